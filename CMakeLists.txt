@@ -1,0 +1,71 @@
+cmake_minimum_required(VERSION 3.16)
+# C as well: ParaView's CMake configuration try-compiles C code.
+project(RaySuite VERSION 0.1.0 LANGUAGES C CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# ParaView loads plugins as shared libraries.
+set(BUILD_SHARED_LIBS ON)
+option(RAYSUITE_BUILD_TESTING "Build RaySuite's tests" ON)
+option(RAYSUITE_BUILD_BENCHMARKS "Build RaySuite's benchmarks" ON)
+
+# Warnings for our own targets only (ParaView's headers are system headers).
+function(raysuite_target_warnings target)
+  target_compile_options(${target} PRIVATE
+    $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow=local>)
+endfunction()
+
+include(GNUInstallDirs)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}")
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
+
+# ---- dependencies (Debian bookworm packages, see README) ------------------
+find_package(ParaView 5.11 REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(TBB REQUIRED)
+# The HDF5 that ParaView itself links (Debian: the OpenMPI build); a second
+# HDF5 in one process would clash.
+if(NOT TARGET VTK::hdf5)
+  find_package(VTK REQUIRED COMPONENTS hdf5)
+endif()
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET
+  libavcodec libavformat libavutil libswscale)
+if(RAYSUITE_BUILD_TESTING)
+  find_package(GTest REQUIRED)
+endif()
+if(RAYSUITE_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+message(STATUS "RaySuite: ParaView ${ParaView_VERSION}, Embree ${embree_VERSION}, "
+  "TBB ${TBB_VERSION}, libavcodec ${FFMPEG_libavcodec_VERSION}")
+
+# ---- VTK-free cores ---------------------------------------------------------
+add_subdirectory(Filters/FluidSurface/Core)
+
+# ---- ParaView plugins: all land in one folder, for PV_PLUGIN_PATH -----------
+set(RAYSUITE_PLUGIN_SUBDIRECTORY "paraview-${ParaView_VERSION_MAJOR}.${ParaView_VERSION_MINOR}/plugins")
+paraview_plugin_scan(
+  PLUGIN_FILES "${CMAKE_CURRENT_SOURCE_DIR}/Plugins/FluidSurface/paraview.plugin"
+  ENABLE_BY_DEFAULT ON
+  PROVIDES_PLUGINS raysuite_plugins)
+paraview_plugin_build(
+  RUNTIME_DESTINATION "${CMAKE_INSTALL_BINDIR}"
+  LIBRARY_DESTINATION "${CMAKE_INSTALL_LIBDIR}"
+  LIBRARY_SUBDIRECTORY "${RAYSUITE_PLUGIN_SUBDIRECTORY}"
+  PLUGINS_FILE_NAME "RaySuite.plugins.xml"
+  PLUGINS ${raysuite_plugins})
+set(RAYSUITE_PLUGIN_DIR "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/${RAYSUITE_PLUGIN_SUBDIRECTORY}")
+
+add_subdirectory(Data)
+if(RAYSUITE_BUILD_TESTING)
+  enable_testing()
+  add_subdirectory(Testing)
+endif()

@@ -1,0 +1,1 @@
+# generators are Python scripts, see README.md

@@ -1,0 +1,168 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace raysuite
+{
+
+/// Fixed-radius neighbour search over a static point set.
+///
+/// Points are sorted by cell so that a cell's points are contiguous (cache
+/// friendly), and non-empty cells are found through an open-addressing hash
+/// table, so memory grows with the number of points and not with the volume of
+/// the bounding box (isolated particles far away cost nothing). Queries accept
+/// any radius, also radii much larger than the cell (variable smoothing length,
+/// thesis 3.4.2: the cell is the average h). Building uses TBB; queries are
+/// const and may run concurrently.
+template <typename Real>
+class HashGrid
+{
+public:
+  using Index = std::uint32_t;
+
+  /// Builds the grid over `count` points stored as xyz triples. The caller
+  /// keeps `xyz` alive only for the call: the grid keeps a sorted copy.
+  /// Throws std::invalid_argument for a non-positive or non-finite cell size
+  /// and for non-finite coordinates.
+  void Build(const Real* xyz, std::size_t count, double cellSize);
+
+  std::size_t GetNumberOfPoints() const { return this->Order.size(); }
+  std::size_t GetNumberOfCells() const { return this->CellKeys.size(); }
+  /// The cell size actually used: it grows above the requested one only when
+  /// the bounding box spans more than 2^20 requested cells on an axis.
+  double GetCellSize() const { return this->CellSize; }
+
+  /// Calls `visit(index, squaredDistance)` for every point with
+  /// |p - q| <= radius (the index is the one given to Build).
+  template <typename Visitor>
+  void ForEachInRadius(const Real q[3], double radius, Visitor&& visit) const;
+
+  /// Number of points with |p - q| <= radius.
+  std::size_t CountInRadius(const Real q[3], double radius) const;
+
+  /// Distance from point `self` (an index given to Build) to its nearest other
+  /// point, duplicates counting as 0; +infinity when it is alone.
+  double NearestNeighborDistance(Index self) const;
+
+  /// Position of an input point (from the sorted copy).
+  std::array<Real, 3> GetPoint(Index i) const;
+
+private:
+  using Key = std::uint64_t;
+  static constexpr int AxisBits = 21;
+  static constexpr std::int64_t AxisCells = std::int64_t(1) << (AxisBits - 1);
+  static constexpr std::uint32_t EmptySlot = std::numeric_limits<std::uint32_t>::max();
+
+  std::array<std::int64_t, 3> CellOf(const Real p[3]) const;
+  static Key PackKey(std::int64_t i, std::int64_t j, std::int64_t k)
+  {
+    return Key(i) | (Key(j) << AxisBits) | (Key(k) << (2 * AxisBits));
+  }
+  static std::uint64_t Mix(Key key);
+  /// Index into CellKeys of the cell with this key, or EmptySlot.
+  std::uint32_t FindCell(Key key) const;
+
+  template <typename Visitor>
+  void VisitCell(std::uint32_t cell, const Real q[3], double r2, Visitor& visit) const;
+
+  double CellSize = 1.0;
+  double InverseCellSize = 1.0;
+  std::array<double, 3> Origin{ 0, 0, 0 };
+  std::array<std::int64_t, 3> MaxCell{ 0, 0, 0 }; // cell coordinates are in [0, MaxCell]
+
+  std::vector<Index> Order;          // sorted position -> input index
+  std::vector<Index> SortedPosition; // input index -> sorted position
+  std::vector<Real> SortedXYZ;       // coordinates in sorted order
+  std::vector<Key> CellKeys;         // one per non-empty cell, ascending
+  std::vector<Index> CellStart;      // CellKeys.size() + 1 offsets into Order
+  std::vector<std::uint32_t> Table;  // hash slot -> cell, EmptySlot when free
+  std::uint64_t TableMask = 0;
+};
+
+template <typename Real>
+template <typename Visitor>
+void HashGrid<Real>::VisitCell(
+  std::uint32_t cell, const Real q[3], double r2, Visitor& visit) const
+{
+  for (Index s = this->CellStart[cell], e = this->CellStart[cell + 1]; s < e; ++s)
+  {
+    const Real* p = &this->SortedXYZ[3 * std::size_t(s)];
+    const double dx = double(p[0]) - double(q[0]);
+    const double dy = double(p[1]) - double(q[1]);
+    const double dz = double(p[2]) - double(q[2]);
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    if (d2 <= r2)
+    {
+      visit(this->Order[s], d2);
+    }
+  }
+}
+
+template <typename Real>
+template <typename Visitor>
+void HashGrid<Real>::ForEachInRadius(const Real q[3], double radius, Visitor&& visit) const
+{
+  if (this->Order.empty() || !(radius >= 0.0))
+  {
+    return;
+  }
+  const double r2 = radius * radius;
+  // Cell range of the query box, clamped to the occupied cells so that a
+  // radius larger than the whole data set stays cheap.
+  std::array<std::int64_t, 3> lo, hi;
+  for (int a = 0; a < 3; ++a)
+  {
+    const double l = std::floor((double(q[a]) - radius - this->Origin[a]) * this->InverseCellSize);
+    const double h = std::floor((double(q[a]) + radius - this->Origin[a]) * this->InverseCellSize);
+    if (h < 0.0 || l > double(this->MaxCell[a]))
+    {
+      return; // the query box misses every point
+    }
+    lo[a] = l < 0.0 ? 0 : std::int64_t(l);
+    hi[a] = h > double(this->MaxCell[a]) ? this->MaxCell[a] : std::int64_t(h);
+  }
+  const double rangeCells =
+    double(hi[0] - lo[0] + 1) * double(hi[1] - lo[1] + 1) * double(hi[2] - lo[2] + 1);
+  if (rangeCells > double(this->CellKeys.size()))
+  {
+    // Fewer non-empty cells than cells in the range: scan the non-empty ones.
+    const Key mask = (Key(1) << AxisBits) - 1;
+    for (std::uint32_t c = 0; c < this->CellKeys.size(); ++c)
+    {
+      const Key key = this->CellKeys[c];
+      const std::int64_t i = std::int64_t(key & mask);
+      const std::int64_t j = std::int64_t((key >> AxisBits) & mask);
+      const std::int64_t k = std::int64_t(key >> (2 * AxisBits));
+      if (i >= lo[0] && i <= hi[0] && j >= lo[1] && j <= hi[1] && k >= lo[2] && k <= hi[2])
+      {
+        this->VisitCell(c, q, r2, visit);
+      }
+    }
+    return;
+  }
+  for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
+  {
+    for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
+    {
+      for (std::int64_t i = lo[0]; i <= hi[0]; ++i)
+      {
+        const std::uint32_t cell = this->FindCell(PackKey(i, j, k));
+        if (cell != EmptySlot)
+        {
+          this->VisitCell(cell, q, r2, visit);
+        }
+      }
+    }
+  }
+}
+
+extern template class HashGrid<float>;
+extern template class HashGrid<double>;
+
+} // namespace raysuite

@@ -1,0 +1,79 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @class vtkParticleNeighborhoods
+ * @brief Smoothing length, neighbour counts and boundary kind of particles.
+ *
+ * The first step of the FluidSurface preprocessing (thesis 3.4.2) for any
+ * point set of particles. The output is the input with three point arrays:
+ * - `SmoothingLength` (double): the selected input array, or, when none is
+ *   selected, the estimate h = median nearest-neighbour distance /
+ *   SpacingFactor (the thesis' ideal spacing is about 0.4 h);
+ * - `NeighborCount` (int): other particles within h of each particle;
+ * - `BoundaryKind` (unsigned char, 0 inner, 1 boundary, 2 isolated, 3 wall):
+ *   the selected input array, or a classification by neighbour count.
+ * Field data `EstimatedSmoothingLength` and `ReferenceNeighborCount` report
+ * the global figures the classification used.
+ *
+ * Data split over MPI ranks gives the same result as one rank: particles near
+ * a partition border see ghost copies of their neighbours on other ranks.
+ *
+ * Input array 0 is the optional smoothing length, input array 1 the optional
+ * boundary kind.
+ */
+#ifndef vtkParticleNeighborhoods_h
+#define vtkParticleNeighborhoods_h
+
+#include "RaySuiteFluidSurfaceModule.h"
+#include "vtkPointSetAlgorithm.h"
+
+class vtkMultiProcessController;
+
+class RAYSUITEFLUIDSURFACE_EXPORT vtkParticleNeighborhoods : public vtkPointSetAlgorithm
+{
+public:
+  static vtkParticleNeighborhoods* New();
+  vtkTypeMacro(vtkParticleNeighborhoods, vtkPointSetAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  ///@{
+  /// Ideal particle spacing as a fraction of h, used when h is estimated.
+  vtkSetClampMacro(SpacingFactor, double, 1e-3, 10.0);
+  vtkGetMacro(SpacingFactor, double);
+  ///@}
+
+  ///@{
+  /// Particles with fewer neighbours within h are isolated (thesis: 20).
+  vtkSetClampMacro(IsolatedNeighborThreshold, int, 0, 100000);
+  vtkGetMacro(IsolatedNeighborThreshold, int);
+  ///@}
+
+  ///@{
+  /// Particles with fewer neighbours than this fraction of the full-neighbourhood
+  /// count (upper quartile of non-isolated particles' counts) are boundary particles.
+  vtkSetClampMacro(BoundaryNeighborRatio, double, 0.0, 1.0);
+  vtkGetMacro(BoundaryNeighborRatio, double);
+  ///@}
+
+  ///@{
+  /// Controller for data split over ranks; the global one by default.
+  void SetController(vtkMultiProcessController* controller);
+  vtkGetObjectMacro(Controller, vtkMultiProcessController);
+  ///@}
+
+protected:
+  vtkParticleNeighborhoods();
+  ~vtkParticleNeighborhoods() override;
+
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  double SpacingFactor = 0.4;
+  int IsolatedNeighborThreshold = 20;
+  double BoundaryNeighborRatio = 0.7;
+  vtkMultiProcessController* Controller = nullptr;
+
+private:
+  vtkParticleNeighborhoods(const vtkParticleNeighborhoods&) = delete;
+  void operator=(const vtkParticleNeighborhoods&) = delete;
+};
+
+#endif

@@ -1,0 +1,8 @@
+add_executable(RaySuiteCoreTests
+  TestHashGrid.cpp
+  TestOrderStatistics.cpp
+  TestParticleNeighborhoods.cpp)
+target_link_libraries(RaySuiteCoreTests PRIVATE RaySuite::FluidSurfaceCore GTest::gtest_main)
+raysuite_target_warnings(RaySuiteCoreTests)
+include(GoogleTest)
+gtest_discover_tests(RaySuiteCoreTests PROPERTIES LABELS "core")

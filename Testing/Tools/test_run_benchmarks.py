@@ -1,0 +1,156 @@
+#!/usr/bin/env python3
+"""Self-test of run_benchmarks.py: python3 test_run_benchmarks.py (exit 0 = ok)."""
+
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+import run_benchmarks as rb  # noqa: E402
+
+PYTHON = sys.executable if os.path.isfile(sys.executable) else "/usr/bin/python3"
+RUNNER = os.path.join(HERE, "run_benchmarks.py")
+
+# Deterministic "benchmark": seconds = n/10 + rep/100, so over reps 0..4 the
+# median is n/10 + 0.02, min n/10 and max n/10 + 0.04; rmse = 1/n.
+METRICS_SCRIPT = (
+    "import json, sys; n, rep = int(sys.argv[1]), int(sys.argv[2]); "
+    "print('some chatter'); "
+    "print('RAYSUITE_METRICS', json.dumps({'seconds': n / 10 + rep / 100, "
+    "'rmse': 1 / n, 'label': 'not a number'}))"
+)
+
+
+class RunBenchmarksTest(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.dir = self.tmp.name
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def write_spec(self, spec, name="spec.json"):
+        path = os.path.join(self.dir, name)
+        with open(path, "w") as f:
+            json.dump(spec, f)
+        return path
+
+    def run_cli(self, *args):
+        return subprocess.run([PYTHON, RUNNER] + list(args),
+                              capture_output=True, text=True, timeout=60)
+
+    def test_sweep_report_plot(self):
+        spec = self.write_spec({
+            "name": "selftest", "title": "Self-test sweep",
+            "command": [PYTHON, "-c", METRICS_SCRIPT, "{n}", "{rep}"],
+            "params": {"n": [1, 2, 4]}, "repetitions": 5, "warmup": 1,
+            "plot": {"x": "rmse", "y": "seconds", "logx": True, "label": "n={n}"},
+        })
+        md, js, png = (os.path.join(self.dir, f) for f in ("o.md", "o.json", "o.png"))
+        proc = self.run_cli(spec, "--markdown", md, "--json", js, "--plot", png)
+        self.assertEqual(proc.returncode, 0, proc.stderr)
+
+        with open(md) as f:
+            report = f.read()
+        self.assertEqual(report, proc.stdout)
+        self.assertIn("# Benchmark: selftest", report)
+        self.assertIn("CPUs", report)
+        header = next(l for l in report.splitlines() if l.startswith("| n "))
+        self.assertEqual([c.strip() for c in header.strip("|").split("|")],
+                         ["n", "seconds", "rmse", "wall_seconds"])
+        rows = {}
+        for line in report.splitlines():
+            cells = [c.strip() for c in line.strip("|").split("|")]
+            if line.startswith("| ") and cells[0].isdigit():
+                rows[int(cells[0])] = cells
+        self.assertEqual(sorted(rows), [1, 2, 4])
+        for n, cells in rows.items():
+            self.assertEqual(cells[1], "%s (%s–%s)" % (rb._fmt(n / 10 + 0.02),
+                                                       rb._fmt(n / 10), rb._fmt(n / 10 + 0.04)))
+            self.assertEqual(cells[2].split()[0], rb._fmt(1 / n))
+
+        with open(js) as f:
+            raw = json.load(f)
+        self.assertEqual(len(raw["results"]), 3)
+        first = raw["results"][0]
+        self.assertEqual(len(first["runs"]), 5)  # warmup not counted
+        self.assertAlmostEqual(first["summary"]["seconds"]["median"], 0.12)
+        self.assertEqual(first["runs"][0]["label"], "not a number")
+        self.assertIn("nproc", raw["machine"])
+
+        with open(png, "rb") as f:
+            self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
+        self.assertGreater(os.path.getsize(png), 1000)
+
+    def test_quick_and_wall_time(self):
+        # No metrics line: the runner's own wall time becomes "seconds".
+        spec = self.write_spec({"name": "wall", "command": [PYTHON, "-c", "pass"],
+                                "params": [{"k": "a"}, {"k": "b"}], "repetitions": 9})
+        js = os.path.join(self.dir, "o.json")
+        proc = self.run_cli(spec, "--quick", "--json", js)
+        self.assertEqual(proc.returncode, 0, proc.stderr)
+        with open(js) as f:
+            raw = json.load(f)
+        for r in raw["results"]:
+            self.assertEqual(len(r["runs"]), 1)
+            self.assertEqual(r["runs"][0]["seconds"], r["runs"][0]["wall_seconds"])
+            self.assertGreater(r["runs"][0]["seconds"], 0)
+
+    def test_failing_command(self):
+        script = "import sys; sys.stderr.write('boom: renderer exploded\\n'); sys.exit(3)"
+        spec = self.write_spec({"name": "bad", "command": [PYTHON, "-c", script]})
+        proc = self.run_cli(spec, "--runs", "2")
+        self.assertNotEqual(proc.returncode, 0)
+        self.assertIn("exit status 3", proc.stderr)
+        self.assertIn("boom: renderer exploded", proc.stderr)
+        self.assertIn("sys.exit(3)", proc.stderr)  # the command is shown
+
+    def test_retries(self):
+        # Fails on its first call only, like a launcher losing a race.
+        marker = os.path.join(self.dir, "marker")
+        script = ("import os, sys; p = sys.argv[1]; seen = os.path.exists(p); "
+                  "open(p, 'w').close(); sys.exit(0 if seen else 1)")
+        spec = {"name": "flaky", "command": [PYTHON, "-c", script, marker]}
+        proc = self.run_cli(self.write_spec(spec), "--quick")
+        self.assertEqual(proc.returncode, 1)  # no retries by default
+        os.remove(marker)
+        js = os.path.join(self.dir, "o.json")
+        proc = self.run_cli(self.write_spec(dict(spec, retries=1)), "--quick", "--json", js)
+        self.assertEqual(proc.returncode, 0, proc.stderr)
+        self.assertIn("retrying", proc.stderr)
+        self.assertIn("1 failed run(s) were retried", proc.stdout)
+        with open(js) as f:
+            self.assertEqual(len(json.load(f)["results"][0]["retried_failures"]), 1)
+
+    def test_timeout(self):
+        spec = self.write_spec({"name": "slow", "timeout": 0.3,
+                                "command": [PYTHON, "-c", "import time; time.sleep(30)"]})
+        proc = self.run_cli(spec, "--quick")
+        self.assertEqual(proc.returncode, 1)
+        self.assertIn("timed out", proc.stderr)
+
+    def test_spec_errors_and_python_spec(self):
+        bad = self.write_spec({"name": "typo", "command": ["echo", "{nn}"],
+                               "params": {"n": [1]}})
+        proc = self.run_cli(bad, "--quick")
+        self.assertEqual(proc.returncode, 2)
+        self.assertIn("{nn}", proc.stderr)
+
+        path = os.path.join(self.dir, "spec.py")
+        with open(path, "w") as f:
+            f.write(r'''SPEC = {"name": "py", "command": "echo {a} {b} '{\"x\": 1}'",
+        "params": {"a": [1, 2], "b": ["x", "y"]}}
+''')
+        spec = rb.load_spec(path)
+        self.assertEqual(len(spec["combinations"]), 4)
+        self.assertEqual(spec["combinations"][1], {"a": 1, "b": "y"})
+        argv, _ = rb.build_run(spec, spec["combinations"][3], 0)
+        self.assertEqual(argv, ["echo", "2", "y", '{"x": 1}'])
+
+
+if __name__ == "__main__":
+    unittest.main()

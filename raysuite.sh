@@ -1,0 +1,96 @@
+#!/usr/bin/env bash
+# RaySuite entry point: installs what is missing, builds, then runs the demo,
+# the tests or the benchmarks. See README.md.
+set -euo pipefail
+
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+BUILD_DIR="${RAYSUITE_BUILD_DIR:-$ROOT/build}"
+JOBS="${RAYSUITE_JOBS:-$(nproc)}"
+
+# Debian bookworm packages. paraview-dev does not pull every -dev package its
+# CMake configuration looks for: the Qt, codec and geometry ones below are
+# needed by find_package(ParaView). Never add python3-vtk9: it removes
+# python3-paraview and pvpython.
+PACKAGES=(
+  paraview paraview-dev python3-paraview
+  libembree-dev libtbb-dev libhdf5-openmpi-dev
+  libavcodec-dev libavformat-dev libavutil-dev libswscale-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  openmpi-bin libopenmpi-dev python3-mpi4py
+  xvfb xauth python3-numpy python3-matplotlib python3-dev
+  cmake g++ make pkg-config
+  qtbase5-dev qttools5-dev qtxmlpatterns5-dev-tools libqt5svg5-dev
+  libqt5x11extras5-dev libqt5opengl5-dev
+  libutfcpp-dev libdouble-conversion-dev libtheora-dev libnetcdf-dev
+  libxml2-dev liblzma-dev liblz4-dev libjpeg-dev libglew-dev libgl2ps-dev
+  libgdal-dev libfreetype-dev libexpat1-dev libboost-dev libtiff-dev
+  libpng-dev zlib1g-dev libx11-dev libgl-dev libeigen3-dev
+)
+
+log() { printf '[raysuite] %s\n' "$*" >&2; }
+
+install_dependencies() {
+  local missing=()
+  for p in "${PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
+  done
+  if [ "${#missing[@]}" -eq 0 ]; then
+    log "all ${#PACKAGES[@]} packages present"
+    return
+  fi
+  log "installing ${#missing[@]} missing packages: ${missing[*]}"
+  local sudo=()
+  [ "$(id -u)" -eq 0 ] || sudo=(sudo)
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo[@]}" apt-get update -qq
+  "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+}
+
+build() {
+  log "configuring and building in $BUILD_DIR"
+  cmake -S "$ROOT" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake --build "$BUILD_DIR" -j "$JOBS"
+}
+
+plugin_dir() {
+  echo "$BUILD_DIR/lib/paraview-5.11/plugins"
+}
+
+cmd_demo() {
+  local out="${1:-$ROOT/demo-output}"
+  install_dependencies
+  build
+  mkdir -p "$out"
+  log "running the demo pipeline in pvbatch, output in $out"
+  RAYSUITE_PLUGIN_DIR="$(plugin_dir)" xvfb-run -a pvbatch \
+    "$ROOT/Testing/Demo/raysuite_demo.py" \
+    --input "$ROOT/../shared/data/dam_break_frame_23_24389_particles.vtk" \
+    --output "$out"
+  log "demo done: pictures and files are in $out"
+}
+
+cmd_test() {
+  install_dependencies
+  build
+  log "running the test suite"
+  (cd "$BUILD_DIR" && ctest --output-on-failure --timeout 600 "$@")
+}
+
+cmd_bench() {
+  install_dependencies
+  build
+  log "running the benchmarks (not part of the test suite)"
+  "$BUILD_DIR/bin/RaySuiteCoreBenchmarks" --benchmark_repetitions=5 \
+    --benchmark_report_aggregates_only=true "$@"
+}
+
+case "${1:-}" in
+  demo) shift; cmd_demo "$@" ;;
+  test) shift; cmd_test "$@" ;;
+  bench) shift; cmd_bench "$@" ;;
+  deps) install_dependencies ;;
+  build) install_dependencies; build ;;
+  *)
+    echo "usage: $0 demo [OUTPUT_DIR] | test [CTEST_ARGS] | bench | build | deps" >&2
+    exit 2 ;;
+esac
