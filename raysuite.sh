@@ -64,7 +64,7 @@ cmd_demo() {
   log "running the demo pipeline in pvbatch, output in $out"
   RAYSUITE_PLUGIN_DIR="$(plugin_dir)" xvfb-run -a pvbatch \
     "$ROOT/Testing/Demo/raysuite_demo.py" \
-    --input "$ROOT/../shared/data/dam_break_frame_23_24389_particles.vtk" \
+    --input "$ROOT/Data/Particles/dam_break_frame_23_24389_particles.vtk" \
     --output "$out"
   log "demo done: pictures and files are in $out"
 }
@@ -79,9 +79,21 @@ cmd_test() {
 cmd_bench() {
   install_dependencies
   build
-  log "running the benchmarks (not part of the test suite)"
-  "$BUILD_DIR/bin/RaySuiteCoreBenchmarks" --benchmark_repetitions=5 \
-    --benchmark_report_aggregates_only=true "$@"
+  local out="$ROOT/Documentation/Benchmarks"
+  local runs="${RAYSUITE_BENCH_RUNS:-5}"
+  mkdir -p "$out" "$BUILD_DIR/bench-data"
+  log "core benchmarks (Google Benchmark, median of $runs), not part of the test suite"
+  "$BUILD_DIR/bin/RaySuiteCoreBenchmarks" --benchmark_repetitions="$runs" \
+    --benchmark_report_aggregates_only=true "$@" | tee "$out/core_benchmarks.txt"
+  for n in 10000 100000 1000000; do
+    [ -f "$BUILD_DIR/bench-data/particles_$n.vtp" ] || /usr/bin/python3 "$ROOT/Data/generate_particles.py" \
+      --count "$n" --seed 1 --output "$BUILD_DIR/bench-data/particles_$n.vtp"
+  done
+  log "whole-pipeline benchmarks (pvbatch, median of $runs)"
+  RAYSUITE_PLUGIN_DIR="$(plugin_dir)" RAYSUITE_BENCH_DATA="$BUILD_DIR/bench-data" /usr/bin/python3 "$ROOT/Testing/Tools/run_benchmarks.py" \
+    "$ROOT/Testing/Benchmarks/particle_neighborhoods.json" --runs "$runs" \
+    --markdown "$out/particle_neighborhoods.md" --json "$out/particle_neighborhoods.json" \
+    --plot "$out/particle_neighborhoods.png"
 }
 
 case "${1:-}" in

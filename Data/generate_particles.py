@@ -4,13 +4,15 @@
 The scene is a dam break in a tank (floor z=0, walls x=0, x=LX, y=0, y=LY,
 open top) at one instant:
 
-* column  - the collapsing water column plus the thin layer running ahead of
-            it, on a jittered lattice with the coarse spacing ``alpha``;
-* front   - the surge front (a hump with a steep toe) on a finer lattice,
-            spacing ``alpha * FINE``;
-* sheet   - a thin plunging wave sheet thrown forward from the crest of the
-            front, same fine spacing;
-* droplets- isolated particles scattered above the front, flying outward.
+* column   - the collapsing water column plus the thin layer running ahead of
+             it, on a jittered lattice with the coarse spacing ``alpha``;
+* front    - the surge front (a hump with a steep toe) on a finer lattice,
+             spacing ``alpha * FINE``;
+* sheet    - a thin plunging wave sheet thrown forward from the crest of the
+             front, same fine spacing;
+* droplets - isolated particles above the front, flying forward and outward
+             faster than the fluid, on a coarse, strongly jittered lattice
+             that keeps them about h apart and clear of the fluid surface.
 
 Every particle is a pure function of (seed, global index): lattice regions map
 the index to a lattice site through per-column site counts, and all random
@@ -21,6 +23,11 @@ straight into the appended-data section of the .vtp file.
 
 The smoothing length follows the FPM rule of thumb that a particle distance of
 about 0.4 h is ideal: h = spacing / 0.4 for each region.
+
+BoundaryKind is derived from the generator geometry, measured on the
+unjittered lattice in units of the region's spacing: 1 = within one spacing of
+a free surface (takes precedence), 3 = within one spacing of the floor or a
+wall, 2 = droplet, 0 = inner.
 """
 
 import argparse
@@ -75,7 +82,7 @@ X_FRONT_START = 1.0      # start of the finely resolved front region
 LAYER = 0.09             # thickness of the layer ahead of the column
 SHEET_LEN = 0.32         # x length of the plunging sheet
 U = 2.0                  # reference front speed
-FINE = 0.5               # spacing ratio of the front/sheet/droplets to the column
+FINE = 0.5               # spacing of the front and sheet relative to the column
 JITTER = 0.12            # lattice jitter, fraction of the spacing
 H_FACTOR = 1.0 / 0.4     # h = spacing / 0.4
 
@@ -129,11 +136,11 @@ def fluid_top(x, y):
 class Region:
     """Particles between two height fields on a regular lattice of spacing s.
 
-    Sites are (i+0.5, j+0.5, k+0.5)*s with x_lo <= x < x_hi, 0 < y < LY and
-    z_lo(x,y) <= z < z_hi(x,y) evaluated at the (i, j) column centre.  The
-    sites are enumerated column by column (x slowest, then y, then z), so a
-    local index maps to its site with one searchsorted over the cumulative
-    column counts.
+    Sites are ((i+0.5)*s, y0+(j+0.5)*s, (k+0.5)*s) with x_lo <= x < x_hi,
+    rows centred across 0 < y < LY, and z_lo(x,y) <= z < z_hi(x,y) evaluated
+    at the (i, j) column centre.  The sites are enumerated column by column
+    (x slowest, then y, then z), so a local index maps to its site with one
+    searchsorted over the cumulative column counts.
 
     ratio: lattice spacing / alpha; h_ratio: (h * 0.4) / alpha.
     """
@@ -153,12 +160,17 @@ class Region:
     def velocity(self, x, y, z, top):
         return self._velocity(x, y, z, top)
 
+    @staticmethod
+    def _y0(s):
+        return 0.5 * (LY - int(LY / s) * s)
+
     def _columns(self, s):
         i0 = int(np.ceil(self.x_lo / s - 0.5))
         i1 = int(np.ceil(self.x_hi / s - 0.5))
-        nj = int(np.ceil(LY / s - 0.5))
+        # Centre the rows in y so that jittered particles stay inside the walls.
+        nj = int(LY / s)
         x = (np.arange(i0, max(i1, i0)) + 0.5) * s
-        y = (np.arange(nj) + 0.5) * s
+        y = (np.arange(nj) + 0.5) * s + self._y0(s)
         xx, yy = np.meshgrid(x, y, indexing="ij")
         return i0, nj, xx.ravel(), yy.ravel()
 
@@ -224,7 +236,7 @@ class Region:
         iz = local - (self.cum_end[c] - self.count[c])
         lat = np.empty((len(local), 3))
         lat[:, 0] = (c // self.nj + self.i0 + 0.5) * s
-        lat[:, 1] = (c % self.nj + 0.5) * s
+        lat[:, 1] = (c % self.nj + 0.5) * s + self._y0(s)
         lat[:, 2] = (self.k0[c] + iz + 0.5) * s
         pos = lat.copy()
         for a in range(3):
@@ -235,11 +247,11 @@ class Region:
 
 # Spray cloud above the front.  Droplets sit on a coarse lattice with a large
 # jitter: that keeps them apart (nearest neighbour >= (1 - 2*SPRAY_JITTER) *
-# spacing, about 0.6 h), so they really are isolated, unlike uniform random
+# spacing, about 1.0 h), so they really are isolated, unlike uniform random
 # points, which would often land within h of each other.
 SPRAY_RATIO = 2.0          # droplet lattice spacing / alpha
-SPRAY_JITTER = 0.3
-SPRAY_GAP = 1.5            # clearance above the fluid surface, in droplet h
+SPRAY_JITTER = 0.2
+SPRAY_GAP = 2.5            # clearance above the fluid surface, in droplet h
 SPRAY_DX = 0.36            # extent ahead of the crest
 SPRAY_HEIGHT = 0.45        # cloud height when droplets are the whole scene
 
@@ -258,7 +270,10 @@ class Spray(Region):
         u = (x - crest_x(y)) / SPRAY_DX
         lo = fluid_top(x, y) + SPRAY_GAP * alpha * FINE * H_FACTOR
         hi = lo + self.height * (1.0 - 0.6 * np.clip(u, 0.0, 1.0))
-        inside = (u > 0.05) & (u <= 1.0)
+        # Keep whole jitter cells inside the tank.
+        margin = SPRAY_JITTER * SPRAY_RATIO * alpha
+        inside = ((u > 0.05) & (u <= 1.0) & (x < LX - margin)
+                  & (y > margin) & (y < LY - margin))
         return np.where(inside, lo, 1.0), np.where(inside, hi, 0.0)
 
     def fit_height(self, alpha, n):
@@ -488,8 +503,8 @@ def write_vtp(path, n, seed, scene_name, chunk):
             kinds += np.bincount(kind, minlength=4)
         f.seek(base + total)
         f.write(VTP_FOOTER)
-    return {"bbox": (lo, hi), "h": (min(p.h for p in scene.parts), max(p.h for p in scene.parts)), "kinds": kinds,
-            "regions": {p.name: p.n for p in scene.parts}}
+    hs = [p.h for p in scene.parts]
+    return {"bbox": (lo, hi), "h": (min(hs), max(hs)), "kinds": kinds}
 
 
 def main(argv=None):

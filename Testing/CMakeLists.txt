@@ -1,1 +1,53 @@
 add_subdirectory(Core)
+if(RAYSUITE_BUILD_BENCHMARKS)
+  add_subdirectory(Benchmarks)
+endif()
+
+# pvbatch / pvpython / pvserver tests. They are Python scripts started the
+# way a user starts ParaView (xvfb-run -a ...), with the plugin folder of
+# this build; each gets its own scratch folder.
+set(RAYSUITE_PYTHON /usr/bin/python3)
+set(RAYSUITE_PARTICLES "${PROJECT_SOURCE_DIR}/Data/Particles")
+function(raysuite_add_python_test name)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "LABELS;COMMAND" ${ARGN})
+  set(work "${CMAKE_CURRENT_BINARY_DIR}/work/${name}")
+  add_test(NAME ${name} COMMAND ${ARG_COMMAND} WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 300)
+  endif()
+  set_tests_properties(${name} PROPERTIES
+    LABELS "${ARG_LABELS}"
+    TIMEOUT ${ARG_TIMEOUT}
+    # One X server / MPI job at a time: 2 cores, and xvfb-run -a races.
+    RESOURCE_LOCK display
+    ENVIRONMENT "RAYSUITE_PLUGIN_DIR=${RAYSUITE_PLUGIN_DIR};RAYSUITE_SOURCE_DIR=${PROJECT_SOURCE_DIR};RAYSUITE_WORK_DIR=${work};PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR}/Python;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+endfunction()
+
+set(py "${CMAKE_CURRENT_SOURCE_DIR}/Python")
+raysuite_add_python_test(pvbatch.ParticleNeighborhoods LABELS pvbatch
+  COMMAND xvfb-run -a pvbatch "${py}/test_particle_neighborhoods.py")
+raysuite_add_python_test(pvbatch.ParticleNeighborhoods.BadInput LABELS pvbatch
+  COMMAND ${RAYSUITE_PYTHON} "${py}/test_bad_input.py")
+raysuite_add_python_test(mpi.ParticleNeighborhoods.DamBreak LABELS mpi
+  COMMAND ${RAYSUITE_PYTHON} "${py}/test_mpi_matches_serial.py"
+    "${RAYSUITE_PARTICLES}/dam_break_frame_23_24389_particles.vtk")
+raysuite_add_python_test(mpi.ParticleNeighborhoods.GeneratedVariableH LABELS mpi
+  COMMAND ${RAYSUITE_PYTHON} "${py}/test_mpi_matches_serial.py" generated:20000:5
+    SmoothingLengthArray=h)
+raysuite_add_python_test(clientserver.ParticleNeighborhoods LABELS clientserver
+  COMMAND ${RAYSUITE_PYTHON} "${py}/test_client_server.py"
+    "${RAYSUITE_PARTICLES}/dam_break_frame_23_24389_particles.vtk"
+    "${CMAKE_CURRENT_BINARY_DIR}/work/clientserver.ParticleNeighborhoods"
+    "${CMAKE_CURRENT_SOURCE_DIR}/Baselines/client_server_boundary_kind.png")
+raysuite_add_python_test(demo.DamBreak LABELS demo
+  COMMAND ${RAYSUITE_PYTHON} "${py}/test_demo.py")
+
+# The tools every part's tests and benchmarks use, and the data generators.
+set(tools "${CMAKE_CURRENT_SOURCE_DIR}/Tools")
+raysuite_add_python_test(tools.CompareImages LABELS tools
+  COMMAND ${RAYSUITE_PYTHON} "${tools}/test_compare_images.py")
+raysuite_add_python_test(tools.RunBenchmarks LABELS tools
+  COMMAND ${RAYSUITE_PYTHON} "${tools}/test_run_benchmarks.py")
+raysuite_add_python_test(data.Generators LABELS data
+  COMMAND ${RAYSUITE_PYTHON} "${PROJECT_SOURCE_DIR}/Data/test_generators.py"
+    --workdir "${CMAKE_CURRENT_BINARY_DIR}/work/data.Generators")

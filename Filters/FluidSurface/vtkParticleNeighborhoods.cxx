@@ -73,6 +73,29 @@ vtkParticleNeighborhoods::~vtkParticleNeighborhoods()
   this->SetController(nullptr);
 }
 
+int vtkParticleNeighborhoods::FillInputPortInformation(int, vtkInformation* info)
+{
+  // Any data set is accepted here so that a non-point-set gets a message
+  // that says what to do, not the pipeline's generic type error.
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkDataSet");
+  return 1;
+}
+
+int vtkParticleNeighborhoods::RequestDataObject(
+  vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkDataObject* input = vtkDataObject::GetData(inputVector[0]);
+  if (input && !vtkPointSet::SafeDownCast(input))
+  {
+    vtkErrorMacro(<< "Particle Neighborhoods needs particles as a point set (polydata, "
+                     "unstructured grid, ...), but the input is a "
+                  << input->GetClassName()
+                  << ". Convert it first, e.g. with Cell Centers or Extract Surface.");
+    return 0;
+  }
+  return this->Superclass::RequestDataObject(request, inputVector, outputVector);
+}
+
 int vtkParticleNeighborhoods::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
@@ -168,7 +191,12 @@ int vtkParticleNeighborhoods::RequestData(
   this->UpdateProgress(0.05);
 
   double estimated = std::numeric_limits<double>::quiet_NaN();
-  if (!hArray)
+  const bool estimate = !hArray && !(this->SmoothingLength > 0.0);
+  if (!hArray && !estimate)
+  {
+    h.assign(owned, this->SmoothingLength);
+  }
+  if (estimate)
   {
     // A coarse grid and a sample give the spacing, which sizes the real grid
     // and, across ranks, the ghost layer the exact nearest distances need.
@@ -223,7 +251,7 @@ int vtkParticleNeighborhoods::RequestData(
     return ParticleNeighborhoods::CountNeighbors(grid, owned, h.data());
   };
   std::vector<std::uint32_t> counts = countNeighbors();
-  if (!hArray)
+  if (estimate)
   {
     estimated = ParticleNeighborhoods::SmoothingLengthFromDensity(
       estimated, ParticleNeighborhoods::ReferenceNeighborCount(counts, settings, ranks), settings);
@@ -282,6 +310,7 @@ void vtkParticleNeighborhoods::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "SpacingFactor: " << this->SpacingFactor << "\n";
+  os << indent << "SmoothingLength: " << this->SmoothingLength << "\n";
   os << indent << "IsolatedNeighborThreshold: " << this->IsolatedNeighborThreshold << "\n";
   os << indent << "BoundaryNeighborRatio: " << this->BoundaryNeighborRatio << "\n";
   os << indent << "Controller: " << this->Controller << "\n";

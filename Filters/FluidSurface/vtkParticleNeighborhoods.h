@@ -5,9 +5,9 @@
  *
  * The first step of the FluidSurface preprocessing (thesis 3.4.2) for any
  * point set of particles. The output is the input with three point arrays:
- * - `SmoothingLength` (double): the selected input array, or, when none is
- *   selected, the estimate h = median nearest-neighbour distance /
- *   SpacingFactor (the thesis' ideal spacing is about 0.4 h);
+ * - `SmoothingLength` (double): the selected input array, else the
+ *   SmoothingLength property when positive, else an estimate from the
+ *   particle spacing (the thesis' ideal spacing is about 0.4 h);
  * - `NeighborCount` (int): other particles within h of each particle;
  * - `BoundaryKind` (unsigned char, 0 inner, 1 boundary, 2 isolated, 3 wall):
  *   the selected input array, or a classification by neighbour count.
@@ -42,6 +42,15 @@ public:
   ///@}
 
   ///@{
+  /// A smoothing length for every particle, used when no array is selected;
+  /// 0 (the default) estimates h from the particle spacing instead. Needed
+  /// for sets that hold no dense fluid to measure the spacing in, e.g. only
+  /// isolated droplets.
+  vtkSetClampMacro(SmoothingLength, double, 0.0, VTK_DOUBLE_MAX);
+  vtkGetMacro(SmoothingLength, double);
+  ///@}
+
+  ///@{
   /// Particles with fewer neighbours within h are isolated (thesis: 20).
   vtkSetClampMacro(IsolatedNeighborThreshold, int, 0, 100000);
   vtkGetMacro(IsolatedNeighborThreshold, int);
@@ -64,9 +73,12 @@ protected:
   vtkParticleNeighborhoods();
   ~vtkParticleNeighborhoods() override;
 
+  int FillInputPortInformation(int port, vtkInformation* info) override;
+  int RequestDataObject(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   double SpacingFactor = 0.4;
+  double SmoothingLength = 0.0;
   int IsolatedNeighborThreshold = 20;
   double BoundaryNeighborRatio = 0.7;
   vtkMultiProcessController* Controller = nullptr;

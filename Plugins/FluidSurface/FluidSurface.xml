@@ -60,6 +60,14 @@
         </ArrayListDomain>
         <Documentation>Per-particle boundary kind (0 inner, 1 boundary, 2 isolated, 3 wall) given by the simulation. "Classify" derives it from neighbour counts.</Documentation>
       </StringVectorProperty>
+      <DoubleVectorProperty name="SmoothingLength"
+                            label="Smoothing Length"
+                            command="SetSmoothingLength"
+                            number_of_elements="1"
+                            default_values="0">
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>One smoothing length for all particles, used when no smoothing length array is selected. 0 estimates h from the particle spacing; set it for data without a dense fluid part to measure the spacing in (only droplets, say).</Documentation>
+      </DoubleVectorProperty>
       <DoubleVectorProperty name="SpacingFactor"
                             label="Spacing Factor"
                             command="SetSpacingFactor"

@@ -1,0 +1,144 @@
+"""RaySuite demo pipeline (pvbatch): a particle frame as ParaView draws it and
+through every RaySuite part that has landed.
+
+Usage: xvfb-run -a pvbatch raysuite_demo.py --input FRAME --output DIR
+(`./raysuite.sh demo` runs it on the dam-break frame.) Writes PNG pictures,
+the filter output as .vtu and summary.json into DIR.
+"""
+import argparse
+import glob
+import json
+import os
+import sys
+import time
+
+import paraview.simple as pvs
+from paraview import servermanager
+
+KIND_NAMES = ["inner", "boundary", "isolated", "wall"]
+
+
+def plugin_paths():
+    folder = os.environ.get("RAYSUITE_PLUGIN_DIR", "")
+    # Each plugin sits in a folder of its name, next to its module libraries.
+    paths = sorted(p for p in glob.glob(os.path.join(folder, "*", "*.so"))
+                   if os.path.basename(p) == os.path.basename(os.path.dirname(p)) + ".so")
+    if not paths:
+        sys.exit("no RaySuite plugins in RAYSUITE_PLUGIN_DIR=%r: build first (./raysuite.sh build)" % folder)
+    return paths
+
+
+def view_of(size=(960, 640)):
+    view = pvs.CreateView("RenderView")
+    view.ViewSize = list(size)
+    view.OrientationAxesVisibility = 0
+    view.UseColorPaletteForBackground = 0
+    view.Background = [1.0, 1.0, 1.0]
+    return view
+
+
+def particles_display(source, view, radius):
+    display = pvs.Show(source, view)
+    display.SetRepresentationType("Point Gaussian")
+    display.ShaderPreset = "Sphere"
+    display.GaussianRadius = radius
+    return display
+
+
+def dark_scalar_bar(array, view):
+    bar = pvs.GetScalarBar(pvs.GetColorTransferFunction(array), view)
+    bar.TitleColor = bar.LabelColor = [0.1, 0.1, 0.1]
+    bar.Title, bar.ComponentTitle = array, ""
+    bar.Visibility = 1
+
+
+def snapshot(view, path, title):
+    caption = pvs.FindSource("Caption") or pvs.Text(registrationName="Caption")
+    caption.Text = title
+    label = pvs.Show(caption, view)
+    label.FontSize = 14
+    label.Color = [0.1, 0.1, 0.1]
+    label.WindowLocation = "Upper Left Corner"
+    view.CameraPosition = [3.0, 2.5, 6.0]
+    view.CameraFocalPoint = [0.0, 1.0, 0.0]
+    view.CameraViewUp = [0.0, 1.0, 0.0]
+    view.ResetCamera(False)
+    pvs.SaveScreenshot(path, view, ImageResolution=view.ViewSize)
+    print("wrote", path)
+    return path
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--input", required=True)
+    parser.add_argument("--output", required=True)
+    args = parser.parse_args()
+    os.makedirs(args.output, exist_ok=True)
+    for path in plugin_paths():
+        pvs.LoadPlugin(path, remote=False, ns=globals())
+
+    frame = pvs.OpenDataFile(args.input)
+    if frame is None:
+        sys.exit("ParaView cannot read %s" % args.input)
+    frame.UpdatePipeline()
+    pictures = []
+
+    # 1. The particles as ParaView draws them: Point Gaussian spheres.
+    view = view_of()
+    display = particles_display(frame, view, 0.025)
+    if frame.PointData.GetArray("velocity") is not None:
+        pvs.ColorBy(display, ("POINTS", "velocity", "Magnitude"))
+        dark_scalar_bar("velocity", view)
+    pictures.append(snapshot(view, os.path.join(args.output, "01_particles.png"),
+                             "Particles as ParaView draws them (Point Gaussian, |velocity|)"))
+
+    # 2. FluidSurface preprocessing: Particle Neighborhoods.
+    start = time.perf_counter()
+    hoods = ParticleNeighborhoods(Input=frame)  # noqa: F821 - from the plugin
+    hoods.UpdatePipeline()
+    seconds = time.perf_counter() - start
+    result = servermanager.Fetch(hoods)
+    if result is None or result.GetNumberOfPoints() == 0:
+        sys.exit("Particle Neighborhoods produced no output (see the error above)")
+    pvs.Hide(frame, view)
+    display = particles_display(hoods, view, 0.025)
+    pvs.ColorBy(display, ("POINTS", "BoundaryKind"))
+    lut = pvs.GetColorTransferFunction("BoundaryKind")
+    lut.InterpretValuesAsCategories = 1
+    lut.Annotations = sum(([str(i), n] for i, n in enumerate(KIND_NAMES)), [])
+    lut.IndexedColors = [0.23, 0.3, 0.75, 0.95, 0.6, 0.1, 0.85, 0.1, 0.1, 0.4, 0.4, 0.4]
+    pvs.HideScalarBarIfNotNeeded(pvs.GetColorTransferFunction("velocity"), view)
+    dark_scalar_bar("BoundaryKind", view)
+    pictures.append(snapshot(view, os.path.join(args.output, "02_boundary_kind.png"),
+                             "Particle Neighborhoods: boundary kind"))
+    pvs.ColorBy(display, ("POINTS", "NeighborCount"))
+    display.RescaleTransferFunctionToDataRange(True, False)
+    pvs.HideScalarBarIfNotNeeded(lut, view)
+    dark_scalar_bar("NeighborCount", view)
+    pictures.append(snapshot(view, os.path.join(args.output, "03_neighbor_count.png"),
+                             "Particle Neighborhoods: neighbours within h"))
+
+    data_path = os.path.join(args.output, "particle_neighborhoods.vtu")
+    pvs.SaveData(data_path, proxy=hoods)
+    kinds = result.GetPointData().GetArray("BoundaryKind")
+    histogram = [0] * len(KIND_NAMES)
+    for i in range(kinds.GetNumberOfTuples()):
+        histogram[int(kinds.GetValue(i))] += 1
+    summary = {
+        "input": os.path.abspath(args.input),
+        "particles": result.GetNumberOfPoints(),
+        "estimated_smoothing_length": result.GetFieldData().GetArray("EstimatedSmoothingLength").GetValue(0),
+        "reference_neighbor_count": result.GetFieldData().GetArray("ReferenceNeighborCount").GetValue(0),
+        "boundary_kinds": dict(zip(KIND_NAMES, histogram)),
+        "particle_neighborhoods_seconds": round(seconds, 3),
+        "pictures": [os.path.basename(p) for p in pictures],
+        "data": os.path.basename(data_path),
+    }
+    with open(os.path.join(args.output, "summary.json"), "w") as f:
+        json.dump(summary, f, indent=2)
+    print(json.dumps(summary, indent=2))
+    for v in list(pvs.GetViews()):
+        pvs.Delete(v)
+
+
+main()

@@ -1,0 +1,71 @@
+"""pvpython client of a 2-rank pvserver: Particle Neighborhoods runs on the server.
+
+Usage: pvpython client_server_neighborhoods.py PORT INPUT OUTPUT_DIR BASELINE.png
+"""
+import os
+import sys
+
+import numpy as np
+import paraview.simple as pvs
+from paraview import servermanager
+
+import raysuite_testing as rt
+
+sys.path.insert(0, os.path.join(rt.SOURCE_DIR, "Testing", "Tools"))
+import compare_images  # noqa: E402
+
+
+def main():
+    port, source, out_dir, baseline = int(sys.argv[1]), sys.argv[2], sys.argv[3], sys.argv[4]
+    pvs.Connect("localhost", port)
+    rt.check(servermanager.ActiveConnection.GetNumberOfDataPartitions() == 2,
+             "the server must run 2 ranks")
+    # Loading it remotely is what a user does for a filter: the server gets
+    # the code, the client the proxy definitions.
+    pvs.LoadPlugin(rt.plugin_path("RaySuiteFluidSurface"), remote=True, ns=globals())
+
+    pieces = pvs.ProgrammableSource(OutputDataSetType="vtkPolyData", Script=rt.piece_source_script(source))
+    f = ParticleNeighborhoods(Input=pieces)  # noqa: F821 - from the plugin
+    f.UpdatePipeline()
+    info = f.GetDataInformation()
+    rt.check(info.GetPointDataInformation().GetArrayInformation("NeighborCount") is not None,
+             "NeighborCount computed on the server")
+    out = servermanager.Fetch(f)
+    a = rt.point_arrays(out)
+    rt.check(set(np.unique(a["Rank"])) == {0, 1}, "both server ranks held particles")
+    h = rt.field_value(out, "EstimatedSmoothingLength")
+    counts = rt.brute_force_counts(a["Points"], h)
+    rt.check(np.array_equal(a["NeighborCount"], counts), "server counts differ from brute force")
+
+    # Render on the server (composited over both ranks) and compare.
+    pvs.GetSettingsProxy("RenderViewSettings").RemoteRenderThreshold = 0.0
+    view = pvs.CreateView("RenderView")
+    view.ViewSize = [480, 320]
+    view.OrientationAxesVisibility = 0
+    view.Background = [1, 1, 1]
+    view.UseColorPaletteForBackground = 0
+    display = pvs.Show(f, view)
+    display.SetRepresentationType("Point Gaussian")  # particles need no vertex cells
+    display.ShaderPreset = "Sphere"
+    display.GaussianRadius = 0.025
+    pvs.ColorBy(display, ("POINTS", "BoundaryKind"))
+    lut = pvs.GetColorTransferFunction("BoundaryKind")
+    lut.InterpretValuesAsCategories = 1
+    lut.Annotations = ["0", "inner", "1", "boundary", "2", "isolated", "3", "wall"]
+    lut.IndexedColors = [0.23, 0.3, 0.75, 0.95, 0.6, 0.1, 0.85, 0.1, 0.1, 0.4, 0.4, 0.4]
+    view.CameraPosition = [3.0, 2.5, 6.0]
+    view.CameraFocalPoint = [0.0, 1.0, 0.0]
+    view.CameraViewUp = [0.0, 1.0, 0.0]
+    view.ResetCamera(False)
+    pvs.Render(view)
+    os.makedirs(out_dir, exist_ok=True)
+    png = os.path.join(out_dir, "client_server_boundary_kind.png")
+    pvs.SaveScreenshot(png, view, ImageResolution=[480, 320])
+    stats = compare_images.image_stats(compare_images.load_png(png))
+    rt.check(stats["foreground_fraction"] > 0.02, "the rendered image is empty: %s" % stats)
+    compare_images.assert_image_matches(png, baseline, rmse_tol=8.0, pixel_tol=40,
+                                        max_bad_fraction=0.02, shift=1)
+    print("client-server: %d particles on 2 ranks, h %.4f, image matches" % (len(counts), h))
+
+
+rt.run_test(main)

@@ -1,0 +1,35 @@
+"""Particle Neighborhoods on particles split over the pvbatch ranks.
+
+Usage: [mpirun -np N] pvbatch mpi_neighborhoods.py INPUT OUTPUT.npz [PROPERTY=VALUE ...]
+
+Each rank reads its piece (raysuite_testing.piece_source_script); the
+results are gathered on rank 0 with the rank each particle was on.
+"""
+import sys
+
+import numpy as np
+import paraview.simple as pvs
+from paraview import servermanager
+
+import raysuite_testing as rt
+
+
+
+def main():
+    source, output = sys.argv[1], sys.argv[2]
+    properties = dict(arg.split("=", 1) for arg in sys.argv[3:])
+    pvs.LoadPlugin(rt.plugin_path("RaySuiteFluidSurface"), remote=False, ns=globals())
+    pieces = pvs.ProgrammableSource(OutputDataSetType="vtkPolyData", Script=rt.piece_source_script(source))
+    f = ParticleNeighborhoods(Input=pieces)  # noqa: F821 - from the plugin
+    for name, value in properties.items():
+        f.SetPropertyWithName(name, ["POINTS", value] if name.endswith("Array") else float(value))
+    f.UpdatePipeline()
+    out = servermanager.Fetch(f)
+    a = rt.point_arrays(out)
+    np.savez(output, id=a["id"], h=a["SmoothingLength"], count=a["NeighborCount"],
+             kind=a["BoundaryKind"], rank=a["Rank"], xyz=a["Points"],
+             estimated=rt.field_value(out, "EstimatedSmoothingLength"))
+    print("ranks used:", sorted(set(a["Rank"].tolist())), "points:", len(a["id"]))
+
+
+rt.run_test(main)

@@ -1,0 +1,143 @@
+"""Shared helpers of RaySuite's pvbatch / pvpython tests.
+
+The tests are started by ctest with the environment set by
+Testing/CMakeLists.txt: RAYSUITE_PLUGIN_DIR (the build's plugin folder),
+RAYSUITE_SOURCE_DIR and RAYSUITE_WORK_DIR (a scratch folder per test).
+"""
+import os
+import subprocess
+import sys
+
+import numpy as np
+
+SOURCE_DIR = os.environ.get("RAYSUITE_SOURCE_DIR",
+                            os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
+PLUGIN_DIR = os.environ.get("RAYSUITE_PLUGIN_DIR", "")
+WORK_DIR = os.environ.get("RAYSUITE_WORK_DIR", os.getcwd())
+SYSTEM_PYTHON = "/usr/bin/python3"
+
+
+def plugin_path(name):
+    """Path of a built RaySuite plugin (.so), checked to exist."""
+    path = os.path.join(PLUGIN_DIR, name, name + ".so")
+    if not os.path.isfile(path):
+        raise FileNotFoundError("plugin %s not built: %s (set RAYSUITE_PLUGIN_DIR)" % (name, path))
+    return path
+
+
+def generated_particles(count, seed=1, scene="mixed"):
+    """A generated particle file (Data/generate_particles.py), made once per work dir."""
+    os.makedirs(WORK_DIR, exist_ok=True)
+    path = os.path.join(WORK_DIR, "particles_%s_%d_%d.vtp" % (scene, count, seed))
+    if not os.path.isfile(path):
+        subprocess.run([SYSTEM_PYTHON, os.path.join(SOURCE_DIR, "Data", "generate_particles.py"),
+                        "--count", str(count), "--seed", str(seed), "--scene", scene,
+                        "--output", path], check=True, stdout=subprocess.DEVNULL)
+    return path
+
+
+# A Programmable Source script: each rank reads the file and keeps its piece,
+# a slab along x, so that the partition border cuts through the fluid (the
+# hard case for neighbourhoods). Debian's ParaView 5.11 fails to move
+# unstructured grids between ranks (XML parse errors in Redistribute DataSet),
+# so the pieces are polydata made here.
+_PIECE_SCRIPT = """
+import numpy as np
+from vtkmodules.vtkCommonDataModel import vtkPolyData
+from vtkmodules.vtkCommonCore import vtkPoints
+from vtkmodules.vtkCommonExecutionModel import vtkStreamingDemandDrivenPipeline as sddp
+from vtkmodules.vtkIOLegacy import vtkGenericDataObjectReader
+from vtkmodules.vtkIOXML import vtkXMLGenericDataObjectReader
+from vtkmodules.util.numpy_support import vtk_to_numpy, numpy_to_vtk
+path = {path!r}
+reader = vtkGenericDataObjectReader() if path.endswith(".vtk") else vtkXMLGenericDataObjectReader()
+reader.SetFileName(path)
+reader.Update()
+data = reader.GetOutput()
+info = self.GetOutputInformation(0)
+piece, pieces = info.Get(sddp.UPDATE_PIECE_NUMBER()), info.Get(sddp.UPDATE_NUMBER_OF_PIECES())
+xyz = vtk_to_numpy(data.GetPoints().GetData())
+order = np.argsort(xyz[:, 0], kind="stable")
+keep = np.sort(np.array_split(order, pieces)[piece])
+out = self.GetPolyDataOutput()
+points = vtkPoints()
+points.SetData(numpy_to_vtk(np.ascontiguousarray(xyz[keep]), deep=True))
+out.SetPoints(points)
+pd = data.GetPointData()
+for i in range(pd.GetNumberOfArrays()):
+    a = numpy_to_vtk(np.ascontiguousarray(vtk_to_numpy(pd.GetArray(i))[keep]), deep=True)
+    a.SetName(pd.GetArray(i).GetName())
+    out.GetPointData().AddArray(a)
+rank = numpy_to_vtk(np.full(len(keep), piece, dtype=np.int32), deep=True)
+rank.SetName("Rank")
+out.GetPointData().AddArray(rank)
+"""
+
+
+def piece_source_script(path):
+    """Programmable Source script that loads this rank's piece of a particle file."""
+    return _PIECE_SCRIPT.format(path=path)
+
+
+def point_arrays(dataset):
+    """Points and point arrays of a VTK data set as numpy arrays."""
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    out = {"Points": vtk_to_numpy(dataset.GetPoints().GetData()).astype(np.float64)}
+    pd = dataset.GetPointData()
+    for i in range(pd.GetNumberOfArrays()):
+        a = pd.GetArray(i)
+        if a is not None:
+            out[a.GetName()] = vtk_to_numpy(a)
+    return out
+
+
+def field_value(dataset, name):
+    a = dataset.GetFieldData().GetArray(name)
+    if a is None:
+        raise AssertionError("field data %s missing" % name)
+    return a.GetValue(0)
+
+
+def brute_force_counts(xyz, radius):
+    """Other points within radius[i] of each point i, by brute force (O(n^2), chunked)."""
+    n = len(xyz)
+    radius = np.broadcast_to(np.asarray(radius, dtype=np.float64), (n,))
+    counts = np.empty(n, dtype=np.int64)
+    step = max(1, 4_000_000 // max(n, 1))
+    for s in range(0, n, step):
+        d2 = ((xyz[s:s + step, None, :] - xyz[None, :, :]) ** 2).sum(axis=2)
+        counts[s:s + step] = (d2 <= (radius[s:s + step, None] ** 2)).sum(axis=1) - 1
+    return counts
+
+
+def check(condition, message):
+    if not condition:
+        raise AssertionError(message)
+
+
+def finish(code=0):
+    """Leaves pvpython/pvbatch: views are deleted first, since sys.exit() with a
+    render view alive segfaults, and sys.exit (not os._exit) lets MPI finalise."""
+    try:
+        import paraview.simple as pvs
+        for view in list(pvs.GetViews()):
+            pvs.Delete(view)
+    except Exception as e:  # noqa: BLE001 - report, but the exit code must stand
+        print("could not delete views:", e, file=sys.stderr)
+    sys.stdout.flush()
+    sys.stderr.flush()
+    sys.exit(code)
+
+
+def run_test(main):
+    """Runs main(); prints the failure and exits non-zero on any exception.
+    On success the script just ends: under mpirun, pvbatch must finish by
+    itself to finalise MPI on every rank."""
+    import traceback
+    try:
+        main()
+    except BaseException:  # noqa: B902 - any failure must fail the process
+        traceback.print_exc()
+        finish(1)
+    print("PASSED")
+    sys.stdout.flush()

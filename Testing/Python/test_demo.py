@@ -1,0 +1,40 @@
+"""The README's demo pipeline runs and writes sensible pictures and files.
+
+Run: /usr/bin/python3 test_demo.py
+"""
+import json
+import os
+import subprocess
+import sys
+
+import raysuite_testing as rt
+
+sys.path.insert(0, os.path.join(rt.SOURCE_DIR, "Testing", "Tools"))
+import compare_images  # noqa: E402
+
+
+def main():
+    out = os.path.join(rt.WORK_DIR, "demo")
+    frame = os.path.join(rt.SOURCE_DIR, "Data", "Particles", "dam_break_frame_23_24389_particles.vtk")
+    run = subprocess.run(["xvfb-run", "-a", "pvbatch", os.path.join(rt.SOURCE_DIR, "Testing", "Demo", "raysuite_demo.py"),
+                          "--input", frame, "--output", out], capture_output=True, text=True, timeout=300)
+    if run.returncode != 0:
+        raise AssertionError("demo failed:\n%s\n%s" % (run.stdout[-3000:], run.stderr[-3000:]))
+    with open(os.path.join(out, "summary.json")) as f:
+        summary = json.load(f)
+    rt.check(summary["particles"] == 24389, "all particles in the output")
+    rt.check(sum(summary["boundary_kinds"].values()) == 24389, "every particle classified")
+    rt.check(0.05 < summary["estimated_smoothing_length"] < 0.2, "h of the dam break")
+    for name in summary["pictures"]:
+        stats = compare_images.image_stats(compare_images.load_png(os.path.join(out, name)))
+        rt.check(stats["foreground_fraction"] > 0.05, "%s is nearly empty: %s" % (name, stats))
+    rt.check(os.path.getsize(os.path.join(out, summary["data"])) > 100000, "the .vtu holds the particles")
+    print("demo ok:", summary["pictures"])
+
+
+if __name__ == "__main__":
+    try:
+        main()
+    except AssertionError as e:
+        print("FAIL:", e)
+        sys.exit(1)

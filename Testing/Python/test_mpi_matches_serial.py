@@ -1,0 +1,52 @@
+"""`mpirun -np 2 pvbatch` gives exactly the single-rank result.
+
+Run: /usr/bin/python3 test_mpi_matches_serial.py INPUT [PROPERTY=VALUE ...]
+"""
+import os
+import subprocess
+import sys
+
+import numpy as np
+
+import raysuite_testing as rt
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def run(ranks, source, output, properties):
+    mpi = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(ranks)] if ranks > 1 else []
+    cmd = ["xvfb-run", "-a"] + mpi + ["pvbatch", os.path.join(HERE, "mpi_neighborhoods.py"),
+                                      source, output] + properties
+    done = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    if done.returncode != 0 or "PASSED" not in done.stdout:
+        raise AssertionError("%s failed:\n%s\n%s" % (" ".join(cmd), done.stdout[-3000:], done.stderr[-3000:]))
+    print(done.stdout.strip().splitlines()[0])
+    result = np.load(output)
+    order = np.argsort(result["id"], kind="stable")
+    return {k: (result[k][order] if result[k].ndim else result[k]) for k in result.files}
+
+
+def main():
+    source, properties = sys.argv[1], sys.argv[2:]
+    os.makedirs(rt.WORK_DIR, exist_ok=True)
+    one = run(1, source, os.path.join(rt.WORK_DIR, "one_rank.npz"), properties)
+    two = run(2, source, os.path.join(rt.WORK_DIR, "two_ranks.npz"), properties)
+    rt.check(len(np.unique(one["id"])) == len(one["id"]), "ids must be unique")
+    rt.check(np.array_equal(one["id"], two["id"]), "both runs see the same particles")
+    rt.check(set(np.unique(two["rank"])) == {0, 1}, "the data must really be split over 2 ranks")
+    share = np.mean(two["rank"] == 1)
+    rt.check(0.1 < share < 0.9, "rank 1 holds %.0f%% of the particles" % (100 * share))
+    rt.check(np.array_equal(one["xyz"], two["xyz"]), "positions kept")
+    for name in ("h", "count", "kind"):
+        diff = np.count_nonzero(one[name] != two[name])
+        rt.check(diff == 0, "%s differs at %d of %d particles between 1 and 2 ranks" % (name, diff, len(one[name])))
+    rt.check(np.array_equal(one["estimated"], two["estimated"], equal_nan=True), "estimated h differs")
+    print("1 rank == 2 ranks for %d particles, rank 1 held %.0f%%" % (len(one["id"]), 100 * share))
+
+
+if __name__ == "__main__":
+    try:
+        main()
+    except AssertionError as e:
+        print("FAIL:", e)
+        sys.exit(1)
