@@ -19,7 +19,8 @@ the index to a lattice site through per-column site counts, and all random
 numbers come from a counter-based hash (splitmix64) of the index.  The output
 is therefore independent of the chunk size, and chunks can be produced and
 written in any order, which is what lets arrays of any length be streamed
-straight into the appended-data section of the .vtp file.
+straight into their places in the .vtp file (inline base64, see
+vtk_xml_stream.py for why not raw appended data).
 
 The smoothing length follows the FPM rule of thumb that a particle distance of
 about 0.4 h is ideal: h = spacing / 0.4 for each region.
@@ -35,6 +36,8 @@ import sys
 import time
 
 import numpy as np
+
+from vtk_xml_stream import ArraySlot, InlineBinaryWriter
 
 # ---------------------------------------------------------------- hash RNG --
 
@@ -436,73 +439,49 @@ ARRAYS = [
 ]
 
 
-def appended_layout(n):
-    """Offset (from the '_' marker) of each array's block; blocks are a UInt64
-    byte count followed by the raw little-endian values."""
-    layout, off = {}, 0
-    for name, _, dtype, ncomp, _ in ARRAYS:
-        nbytes = n * ncomp * np.dtype(dtype).itemsize
-        layout[name] = (off, nbytes)
-        off += 8 + nbytes
-    return layout, off
-
-
-def vtp_header(n, layout):
+def vtp_skeleton(n):
+    """XML text and array slots of the .vtp, in file order."""
     def da(name):
-        _, vtype, _, ncomp, _ = next(a for a in ARRAYS if a[0] == name)
+        _, vtype, dtype, ncomp, _ = next(a for a in ARRAYS if a[0] == name)
         comps = f' NumberOfComponents="{ncomp}"' if ncomp > 1 else ""
-        return (f'        <DataArray type="{vtype}" Name="{name}"{comps} '
-                f'format="appended" offset="{layout[name][0]}"/>\n')
+        return [f'        <DataArray type="{vtype}" Name="{name}"{comps} format="binary">\n',
+                ArraySlot(name, n * ncomp * np.dtype(dtype).itemsize),
+                "\n        </DataArray>\n"]
 
-    return (
-        '<?xml version="1.0"?>\n'
-        '<VTKFile type="PolyData" version="1.0" byte_order="LittleEndian" '
-        'header_type="UInt64">\n'
-        '  <PolyData>\n'
-        f'    <Piece NumberOfPoints="{n}" NumberOfVerts="{n}" NumberOfLines="0" '
-        'NumberOfStrips="0" NumberOfPolys="0">\n'
-        '      <PointData Scalars="h" Vectors="velocity">\n'
-        + "".join(da(a[0]) for a in ARRAYS if a[4] == "PointData")
-        + '      </PointData>\n      <Points>\n' + da("Points")
-        + '      </Points>\n      <Verts>\n' + da("connectivity") + da("offsets")
-        + '      </Verts>\n    </Piece>\n  </PolyData>\n'
-        '  <AppendedData encoding="raw">\n   _'
-    ).encode("ascii")
+    def section(kind):
+        return [p for a in ARRAYS if a[4] == kind for p in da(a[0])]
 
-
-VTP_FOOTER = b"\n  </AppendedData>\n</VTKFile>\n"
+    return (['<?xml version="1.0"?>\n'
+             '<VTKFile type="PolyData" version="1.0" byte_order="LittleEndian" '
+             'header_type="UInt64">\n  <PolyData>\n'
+             f'    <Piece NumberOfPoints="{n}" NumberOfVerts="{n}" NumberOfLines="0" '
+             'NumberOfStrips="0" NumberOfPolys="0">\n'
+             '      <PointData Scalars="h" Vectors="velocity">\n']
+            + section("PointData") + ["      </PointData>\n      <Points>\n"]
+            + section("Points") + ["      </Points>\n      <Verts>\n"]
+            + section("Verts") + ["      </Verts>\n    </Piece>\n  </PolyData>\n</VTKFile>\n"])
 
 
 def write_vtp(path, n, seed, scene_name, chunk):
     """Generate and write; returns summary statistics."""
     rng = HashRNG(seed)
     scene = Scene(scene_name, n)
-    layout, total = appended_layout(n)
     lo = np.full(3, np.inf)
     hi = np.full(3, -np.inf)
     kinds = np.zeros(4, np.int64)
-    with open(path, "wb") as f:
-        f.write(vtp_header(n, layout))
-        base = f.tell()
-        for name, (off, nbytes) in layout.items():
-            f.seek(base + off)
-            f.write(np.uint64(nbytes).tobytes())
-        for start in range(0, n, chunk):
-            stop = min(n, start + chunk)
-            pos, vel, h, kind = scene.chunk(start, stop, rng)
-            ids = np.arange(start, stop, dtype=np.int64)
-            values = {"Points": pos, "velocity": vel, "h": h, "BoundaryKind": kind,
-                      "id": ids, "connectivity": ids, "offsets": ids + 1}
-            # Each array lives in its own block; write this chunk's slice of it.
-            for name, _, dtype, ncomp, _ in ARRAYS:
-                item = ncomp * np.dtype(dtype).itemsize
-                f.seek(base + layout[name][0] + 8 + start * item)
-                f.write(np.ascontiguousarray(values[name], dtype=dtype).tobytes())
-            lo = np.minimum(lo, pos.min(axis=0))
-            hi = np.maximum(hi, pos.max(axis=0))
-            kinds += np.bincount(kind, minlength=4)
-        f.seek(base + total)
-        f.write(VTP_FOOTER)
+    out = InlineBinaryWriter(path, vtp_skeleton(n))
+    for start in range(0, n, chunk):
+        stop = min(n, start + chunk)
+        pos, vel, h, kind = scene.chunk(start, stop, rng)
+        ids = np.arange(start, stop, dtype=np.int64)
+        values = {"Points": pos, "velocity": vel, "h": h, "BoundaryKind": kind,
+                  "id": ids, "connectivity": ids, "offsets": ids + 1}
+        for name, _, dtype, _, _ in ARRAYS:
+            out.write(name, np.asarray(values[name], dtype=dtype))
+        lo = np.minimum(lo, pos.min(axis=0))
+        hi = np.maximum(hi, pos.max(axis=0))
+        kinds += np.bincount(kind, minlength=4)
+    out.close()
     hs = [p.h for p in scene.parts]
     return {"bbox": (lo, hi), "h": (min(hs), max(hs)), "kinds": kinds}
 

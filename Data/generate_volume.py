@@ -28,6 +28,8 @@ import time
 
 import numpy as np
 
+from vtk_xml_stream import ArraySlot, InlineBinaryWriter
+
 from generate_particles import HashRNG
 
 VMAX = 1.0                 # analytic maximum of the field
@@ -148,10 +150,10 @@ def quantize(values, vtype):
     return values.astype(np.float32)
 
 
-def vti_header(field, vtype, nbytes):
+def vti_skeleton(field, vtype, nbytes):
     ext = f"0 {field.nx - 1} 0 {field.ny - 1} 0 {field.nz - 1}"
     vtk_type = {"float32": "Float32", "uint8": "UInt8"}[vtype]
-    return (
+    return [
         '<?xml version="1.0"?>\n'
         '<VTKFile type="ImageData" version="1.0" byte_order="LittleEndian" '
         'header_type="UInt64">\n'
@@ -160,37 +162,40 @@ def vti_header(field, vtype, nbytes):
         f'Spacing="{" ".join(repr(v) for v in field.spacing)}">\n'
         f'    <Piece Extent="{ext}">\n'
         '      <PointData Scalars="scalar">\n'
-        f'        <DataArray type="{vtk_type}" Name="scalar" format="appended" offset="0"/>\n'
+        f'        <DataArray type="{vtk_type}" Name="scalar" format="binary">\n',
+        ArraySlot("scalar", nbytes),
+        '\n        </DataArray>\n'
         '      </PointData>\n'
         '      <CellData>\n      </CellData>\n'
         '    </Piece>\n'
         '  </ImageData>\n'
-        '  <AppendedData encoding="raw">\n   _'
-    ).encode("ascii") + np.uint64(nbytes).tobytes()
-
-
-VTI_FOOTER = b"\n  </AppendedData>\n</VTKFile>\n"
+        '</VTKFile>\n']
 
 
 class FileSink:
-    """.vti (header, one appended block, footer) or bare .raw."""
+    """.vti (inline base64, streamed: see vtk_xml_stream.py) or bare .raw."""
 
     def __init__(self, path, field, vtype):
         self.vti = path.endswith(".vti")
-        self.f = open(path, "wb")
         if self.vti:
             nbytes = field.nx * field.ny * field.nz * np.dtype(vtype).itemsize
-            self.f.write(vti_header(field, vtype, nbytes))
+            self.out = InlineBinaryWriter(path, vti_skeleton(field, vtype, nbytes))
+        else:
+            self.f = open(path, "wb")
         self.index_path = None if self.vti else os.path.splitext(path)[0] + ".json"
         self.layer = None                    # no alignment constraint on flushes
 
     def write(self, k0, slab):
-        self.f.write(slab.tobytes())
+        if self.vti:
+            self.out.write("scalar", slab)
+        else:
+            self.f.write(slab.tobytes())
 
     def close(self, info):
         if self.vti:
-            self.f.write(VTI_FOOTER)
-        self.f.close()
+            self.out.close()
+        else:
+            self.f.close()
 
 
 class BrickSink:

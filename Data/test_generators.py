@@ -5,7 +5,7 @@
 
 Generates small particle and volume files and checks exact counts, byte-level
 determinism (same seed, different chunk sizes), seed sensitivity, the .vtp and
-.vti appended-data layout (parsed independently of the writers), value
+.vti inline base64 layout (decoded independently of the writers), value
 sanity, the presence of empty voxels and of small-scale noise, the uint8
 mapping, and that bricks reassemble to the .raw volume.  Exits non-zero with a
 message naming the first failed check.
@@ -28,6 +28,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import generate_particles  # noqa: E402
 import generate_volume  # noqa: E402
+from vtk_xml_stream import decode_inline  # noqa: E402
 
 
 class CheckFailed(Exception):
@@ -46,6 +47,11 @@ def run(module, *args):
     check(rc == 0, f"{module.__name__} {' '.join(map(str, args))} returned {rc}")
 
 
+def load_json(path):
+    with open(path) as f:
+        return json.load(f)
+
+
 def same_bytes(a, b):
     with open(a, "rb") as fa, open(b, "rb") as fb:
         return fa.read() == fb.read()
@@ -56,45 +62,32 @@ def same_bytes(a, b):
 VTK_DTYPES = {"Float32": "<f4", "Float64": "<f8", "UInt8": "u1", "Int64": "<i8"}
 
 
-def read_appended_xml(path):
-    """Parse a raw-appended VTK XML file: returns (root element, {name: array}).
+def read_inline_xml(path):
+    """Parse a VTK XML file with inline base64 arrays: (root element, {name: array}).
 
-    The XML part is everything before the '_' marker; it is closed by hand so
-    that ElementTree can parse it.  Every block must be a UInt64 byte count
-    followed by exactly that many bytes, the blocks must tile the appended
-    section in offset order, and the file must end with the closing tags.
+    Every array must be one base64 stream of a UInt64 byte count followed by
+    exactly that many bytes (what ParaView's reader expects for "binary").
     """
-    data = open(path, "rb").read()
-    tag = b'<AppendedData encoding="raw">'
-    start = data.find(tag)
-    check(start > 0, f"{path}: no raw AppendedData section")
-    base = data.index(b"_", start + len(tag)) + 1
-    root = ET.fromstring(data[:start + len(tag)] + b"</AppendedData></VTKFile>")
+    root = ET.parse(path).getroot()
     check(root.get("header_type") == "UInt64", f"{path}: header_type is not UInt64")
     check(root.get("byte_order") == "LittleEndian", f"{path}: not LittleEndian")
-
-    arrays, pos = {}, 0
-    elems = sorted(root.iter("DataArray"), key=lambda e: int(e.get("offset")))
-    for e in elems:
-        check(e.get("format") == "appended", f"{path}: {e.get('Name')} not appended")
-        off = int(e.get("offset"))
-        check(off == pos, f"{path}: {e.get('Name')} offset {off}, expected {pos}")
-        nbytes = int(np.frombuffer(data, "<u8", 1, base + off)[0])
+    arrays = {}
+    for e in root.iter("DataArray"):
+        check(e.get("format") == "binary", f"{path}: {e.get('Name')} is not inline binary")
+        nbytes, raw = decode_inline(e.text)
+        check(nbytes == len(raw), f"{path}: {e.get('Name')} declares {nbytes} bytes, holds {len(raw)}")
         dtype = np.dtype(VTK_DTYPES[e.get("type")])
         ncomp = int(e.get("NumberOfComponents", "1"))
         check(nbytes % (dtype.itemsize * ncomp) == 0, f"{path}: {e.get('Name')} ragged block")
-        a = np.frombuffer(data, dtype, nbytes // dtype.itemsize, base + off + 8)
+        a = np.frombuffer(raw, dtype)
         arrays[e.get("Name")] = a.reshape(-1, ncomp) if ncomp > 1 else a
-        pos = off + 8 + nbytes
-    check(data[base + pos:].split() == [b"</AppendedData>", b"</VTKFile>"],
-          f"{path}: appended blocks do not end at the closing tags")
     return root, arrays
 
 
 # ------------------------------------------------------------ particles --
 
 def check_vtp(path, n, scene):
-    root, a = read_appended_xml(path)
+    root, a = read_inline_xml(path)
     check(root.get("type") == "PolyData", f"{path}: not PolyData")
     piece = root.find("PolyData/Piece")
     check(int(piece.get("NumberOfPoints")) == n, f"{path}: NumberOfPoints != {n}")
@@ -139,8 +132,8 @@ def test_particles(wd):
     check_vtp(f("a.vtp"), 10000, "mixed")
     check(same_bytes(f("a.vtp"), f("b.vtp")), "particles: chunk size changed the output")
     check(not same_bytes(f("a.vtp"), f("c.vtp")), "particles: seed does not change the output")
-    _, a = read_appended_xml(f("a.vtp"))
-    _, c = read_appended_xml(f("c.vtp"))
+    _, a = read_inline_xml(f("a.vtp"))
+    _, c = read_inline_xml(f("c.vtp"))
     check(not np.array_equal(a["Points"], c["Points"]), "particles: seeds give equal points")
     for scene in sorted(gp.SCENES):
         run(gp, "--count", 1000, "--seed", 3, "--scene", scene, "--output", f(f"{scene}.vtp"),
@@ -200,12 +193,12 @@ def test_volume(wd):
     ref = load_raw(f("v64.raw"), dims, "<f4")
     check_field(ref, "64^3 float32")
 
-    meta = json.load(open(f("v64.json")))
+    meta = load_json(f("v64.json"))
     check(meta["dims"] == list(dims) and meta["type"] == "float32", "v64.json: dims/type wrong")
     check(np.isclose(meta["data_range"][1], ref.max(), rtol=1e-6), "v64.json: wrong max")
     check(np.isclose(meta["zero_fraction"], np.mean(ref == 0)), "v64.json: wrong zero fraction")
 
-    root, arrays = read_appended_xml(f("v64.vti"))
+    root, arrays = read_inline_xml(f("v64.vti"))
     img = root.find("ImageData")
     check(root.get("type") == "ImageData" and img.get("WholeExtent") == "0 63 0 63 0 63",
           "v64.vti: wrong type or extent")
@@ -217,7 +210,7 @@ def test_volume(wd):
     check(np.abs(u8 - expect).max() <= 1, "uint8: not the [0, VMAX] -> 0..255 mapping")
     check(((u8 == 0) == (ref == 0)).mean() > 0.99, "uint8: zero regions differ from float32")
 
-    index = json.load(open(f("bricks/index.json")))
+    index = load_json(f("bricks/index.json"))
     check(len(index["bricks"]) == 27, f"bricks: {len(index['bricks'])} bricks, expected 27")
     whole = np.full(ref.shape, np.nan, np.float32)
     for b in index["bricks"]:

@@ -119,7 +119,8 @@ def main():
                              "Particle Neighborhoods: neighbours within h"))
 
     data_path = os.path.join(args.output, "particle_neighborhoods.vtu")
-    pvs.SaveData(data_path, proxy=hoods)
+    # Inline binary: this ParaView cannot read appended XML data back (Data/README.md).
+    pvs.SaveData(data_path, proxy=hoods, DataMode="Binary")
     kinds = result.GetPointData().GetArray("BoundaryKind")
     histogram = [0] * len(KIND_NAMES)
     for i in range(kinds.GetNumberOfTuples()):

@@ -1,6 +1,7 @@
 """`mpirun -np 2 pvbatch` gives exactly the single-rank result.
 
 Run: /usr/bin/python3 test_mpi_matches_serial.py INPUT [PROPERTY=VALUE ...]
+INPUT is a particle file or generated:COUNT:SEED (Data/generate_particles.py).
 """
 import os
 import subprocess
@@ -29,6 +30,9 @@ def run(ranks, source, output, properties):
 def main():
     source, properties = sys.argv[1], sys.argv[2:]
     os.makedirs(rt.WORK_DIR, exist_ok=True)
+    if source.startswith("generated:"):
+        _, count, seed = source.split(":")
+        source = rt.generated_particles(int(count), seed=int(seed))
     one = run(1, source, os.path.join(rt.WORK_DIR, "one_rank.npz"), properties)
     two = run(2, source, os.path.join(rt.WORK_DIR, "two_ranks.npz"), properties)
     rt.check(len(np.unique(one["id"])) == len(one["id"]), "ids must be unique")
