@@ -33,7 +33,7 @@ raysuite_add_python_test(mpi.ParticleNeighborhoods.DamBreak LABELS mpi
     "${RAYSUITE_PARTICLES}/dam_break_frame_23_24389_particles.vtk")
 raysuite_add_python_test(mpi.ParticleNeighborhoods.GeneratedVariableH LABELS mpi
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_mpi_matches_serial.py" generated:20000:5
-    SmoothingLengthArray=h)
+    SmoothingLengthSource=Array SmoothingLengthArray=h)
 raysuite_add_python_test(clientserver.ParticleNeighborhoods LABELS clientserver
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_client_server.py"
     "${RAYSUITE_PARTICLES}/dam_break_frame_23_24389_particles.vtk"

@@ -130,9 +130,29 @@ int vtkParticleNeighborhoods::RequestData(
       ToDoubles(input->GetPoints()->GetData(), xyz);
     }
     const std::size_t bad = ParticleNeighborhoods::FindNonFiniteCoordinate(xyz.data(), owned);
-    hArray = this->GetInputArrayToProcess(0, inputVector);
-    kindArray = this->GetInputArrayToProcess(1, inputVector);
-    if (bad != ParticleNeighborhoods::NoInvalid)
+    if (this->SmoothingLengthSource == FROM_ARRAY)
+    {
+      hArray = this->GetInputArrayToProcess(0, inputVector);
+    }
+    if (this->BoundaryKindSource == FROM_KIND_ARRAY)
+    {
+      kindArray = this->GetInputArrayToProcess(1, inputVector);
+    }
+    if (this->SmoothingLengthSource == FROM_ARRAY && !hArray)
+    {
+      error = "Smoothing Length Source is 'Array', but no point array is selected as "
+              "Smoothing Length Array (or the input lacks it).";
+    }
+    else if (this->BoundaryKindSource == FROM_KIND_ARRAY && !kindArray)
+    {
+      error = "Boundary Kind Source is 'Array', but no point array is selected as "
+              "Boundary Kind Array (or the input lacks it).";
+    }
+    else if (this->SmoothingLengthSource == CONSTANT && !(this->SmoothingLength > 0.0))
+    {
+      error = "Smoothing Length Source is 'Constant': set Smoothing Length to a positive value.";
+    }
+    else if (bad != ParticleNeighborhoods::NoInvalid)
     {
       error = "Point " + std::to_string(bad) + " has a NaN or infinite coordinate " +
         PointText(&xyz[3 * bad]) + ": remove such particles before Particle Neighborhoods.";
@@ -191,8 +211,8 @@ int vtkParticleNeighborhoods::RequestData(
   this->UpdateProgress(0.05);
 
   double estimated = std::numeric_limits<double>::quiet_NaN();
-  const bool estimate = !hArray && !(this->SmoothingLength > 0.0);
-  if (!hArray && !estimate)
+  const bool estimate = this->SmoothingLengthSource == ESTIMATE;
+  if (this->SmoothingLengthSource == CONSTANT)
   {
     h.assign(owned, this->SmoothingLength);
   }
@@ -310,6 +330,8 @@ void vtkParticleNeighborhoods::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "SpacingFactor: " << this->SpacingFactor << "\n";
+  os << indent << "SmoothingLengthSource: " << this->SmoothingLengthSource << "\n";
+  os << indent << "BoundaryKindSource: " << this->BoundaryKindSource << "\n";
   os << indent << "SmoothingLength: " << this->SmoothingLength << "\n";
   os << indent << "IsolatedNeighborThreshold: " << this->IsolatedNeighborThreshold << "\n";
   os << indent << "BoundaryNeighborRatio: " << this->BoundaryNeighborRatio << "\n";

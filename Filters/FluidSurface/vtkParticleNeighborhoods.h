@@ -5,20 +5,21 @@
  *
  * The first step of the FluidSurface preprocessing (thesis 3.4.2) for any
  * point set of particles. The output is the input with three point arrays:
- * - `SmoothingLength` (double): the selected input array, else the
- *   SmoothingLength property when positive, else an estimate from the
- *   particle spacing (the thesis' ideal spacing is about 0.4 h);
+ * - `SmoothingLength` (double): estimated from the particle spacing (the
+ *   thesis' ideal spacing is about 0.4 h), the SmoothingLength property, or
+ *   input array 0, as SmoothingLengthSource says;
  * - `NeighborCount` (int): other particles within h of each particle;
  * - `BoundaryKind` (unsigned char, 0 inner, 1 boundary, 2 isolated, 3 wall):
- *   the selected input array, or a classification by neighbour count.
+ *   classified by neighbour count, or input array 1 (BoundaryKindSource).
  * Field data `EstimatedSmoothingLength` and `ReferenceNeighborCount` report
  * the global figures the classification used.
  *
  * Data split over MPI ranks gives the same result as one rank: particles near
  * a partition border see ghost copies of their neighbours on other ranks.
  *
- * Input array 0 is the optional smoothing length, input array 1 the optional
- * boundary kind.
+ * The sources are explicit properties rather than "none" entries of the
+ * array selections: ParaView's array domains default to the input's active
+ * scalars, which would silently turn any scalar into h.
  */
 #ifndef vtkParticleNeighborhoods_h
 #define vtkParticleNeighborhoods_h
@@ -41,11 +42,30 @@ public:
   vtkGetMacro(SpacingFactor, double);
   ///@}
 
+  /// Where h comes from.
+  enum SmoothingLengthSources
+  {
+    ESTIMATE = 0, ///< from the particle spacing (default)
+    CONSTANT = 1, ///< the SmoothingLength property for every particle
+    FROM_ARRAY = 2 ///< input array 0
+  };
+  /// Where the boundary kind comes from.
+  enum BoundaryKindSources
+  {
+    CLASSIFY = 0,       ///< from neighbour counts (default)
+    FROM_KIND_ARRAY = 1 ///< input array 1
+  };
+
   ///@{
-  /// A smoothing length for every particle, used when no array is selected;
-  /// 0 (the default) estimates h from the particle spacing instead. Needed
-  /// for sets that hold no dense fluid to measure the spacing in, e.g. only
-  /// isolated droplets.
+  vtkSetClampMacro(SmoothingLengthSource, int, ESTIMATE, FROM_ARRAY);
+  vtkGetMacro(SmoothingLengthSource, int);
+  vtkSetClampMacro(BoundaryKindSource, int, CLASSIFY, FROM_KIND_ARRAY);
+  vtkGetMacro(BoundaryKindSource, int);
+  ///@}
+
+  ///@{
+  /// h of every particle with SmoothingLengthSource CONSTANT: for sets that
+  /// hold no dense fluid to measure the spacing in, e.g. only droplets.
   vtkSetClampMacro(SmoothingLength, double, 0.0, VTK_DOUBLE_MAX);
   vtkGetMacro(SmoothingLength, double);
   ///@}
@@ -78,7 +98,9 @@ protected:
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   double SpacingFactor = 0.4;
-  double SmoothingLength = 0.0;
+  int SmoothingLengthSource = ESTIMATE;
+  int BoundaryKindSource = CLASSIFY;
+  double SmoothingLength = 0.1;
   int IsolatedNeighborThreshold = 20;
   double BoundaryNeighborRatio = 0.7;
   vtkMultiProcessController* Controller = nullptr;

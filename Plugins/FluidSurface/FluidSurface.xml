@@ -30,43 +30,77 @@
                           number_of_components="1" optional="1"/>
         <Documentation>Particles: any point set (polydata, unstructured grid, ...).</Documentation>
       </InputProperty>
+      <IntVectorProperty name="SmoothingLengthSource"
+                         label="Smoothing Length Source"
+                         command="SetSmoothingLengthSource"
+                         number_of_elements="1"
+                         default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Estimate"/>
+          <Entry value="1" text="Constant"/>
+          <Entry value="2" text="Array"/>
+        </EnumerationDomain>
+        <Documentation>Where h comes from: Estimate computes it from the particle spacing (median nearest distance, refined by the density of full neighbourhoods), Constant uses Smoothing Length for all particles, Array reads Smoothing Length Array.</Documentation>
+      </IntVectorProperty>
       <StringVectorProperty name="SmoothingLengthArray"
                             label="Smoothing Length Array"
                             command="SetInputArrayToProcess"
                             number_of_elements="5"
                             element_types="0 0 0 0 2"
-                            default_values="0 0 0 0 Estimate"
+                            default_values="0"
                             panel_visibility="default">
-        <ArrayListDomain name="array_list" attribute_type="Scalars"
-                         input_domain_name="input_array" none_string="Estimate">
+        <ArrayListDomain name="array_list"
+                         input_domain_name="input_array">
           <RequiredProperties>
             <Property name="Input" function="Input"/>
           </RequiredProperties>
         </ArrayListDomain>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                                   property="SmoothingLengthSource" value="2"/>
+        </Hints>
         <Documentation>Per-particle smoothing length h. "Estimate" computes h from the particle spacing.</Documentation>
       </StringVectorProperty>
+      <IntVectorProperty name="BoundaryKindSource"
+                         label="Boundary Kind Source"
+                         command="SetBoundaryKindSource"
+                         number_of_elements="1"
+                         default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Classify"/>
+          <Entry value="1" text="Array"/>
+        </EnumerationDomain>
+        <Documentation>Where the boundary kind comes from: Classify derives it from neighbour counts, Array reads Boundary Kind Array (e.g. the kinds a simulation such as MESHFREE provides).</Documentation>
+      </IntVectorProperty>
       <StringVectorProperty name="BoundaryKindArray"
                             label="Boundary Kind Array"
                             command="SetInputArrayToProcess"
                             number_of_elements="5"
                             element_types="0 0 0 0 2"
-                            default_values="1 0 0 0 Classify"
-                            panel_visibility="advanced">
-        <ArrayListDomain name="array_list" attribute_type="Scalars"
-                         input_domain_name="input_array" none_string="Classify">
+                            default_values="1">
+        <ArrayListDomain name="array_list"
+                         input_domain_name="input_array">
           <RequiredProperties>
             <Property name="Input" function="Input"/>
           </RequiredProperties>
         </ArrayListDomain>
-        <Documentation>Per-particle boundary kind (0 inner, 1 boundary, 2 isolated, 3 wall) given by the simulation. "Classify" derives it from neighbour counts.</Documentation>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                                   property="BoundaryKindSource" value="1"/>
+        </Hints>
+        <Documentation>The point array holding the boundary kind (0 inner, 1 boundary, 2 isolated, 3 wall) given by the simulation, used when Boundary Kind Source is Array.</Documentation>
       </StringVectorProperty>
       <DoubleVectorProperty name="SmoothingLength"
                             label="Smoothing Length"
                             command="SetSmoothingLength"
                             number_of_elements="1"
-                            default_values="0">
+                            default_values="0.1">
         <DoubleRangeDomain name="range" min="0"/>
-        <Documentation>One smoothing length for all particles, used when no smoothing length array is selected. 0 estimates h from the particle spacing; set it for data without a dense fluid part to measure the spacing in (only droplets, say).</Documentation>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                                   property="SmoothingLengthSource" value="1"/>
+        </Hints>
+        <Documentation>h of every particle when Smoothing Length Source is Constant: for data without a dense fluid part to measure the spacing in (only droplets, say).</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="SpacingFactor"
                             label="Spacing Factor"

@@ -20,6 +20,7 @@ reader = pvs.XMLPolyDataReader(FileName=[path])
 reader.UpdatePipeline()
 f = ParticleNeighborhoods(Input=reader)  # noqa: F821 - from the plugin
 if mode == "given":
+    f.SmoothingLengthSource = "Array"
     f.SmoothingLengthArray = ["POINTS", "h"]
 start = time.perf_counter()
 f.UpdatePipeline()

@@ -34,10 +34,12 @@ CASES = {
     "empty": ("", {}),
     "nan_coordinate": ("xyz[2, 1] = float('nan')", {}),
     "inf_coordinate": ("xyz[4, 2] = float('inf')", {}),
-    "zero_h": ("h[3] = 0.0", {"SmoothingLengthArray": ["POINTS", "h"]}),
-    "negative_h": ("h[1] = -0.5", {"SmoothingLengthArray": ["POINTS", "h"]}),
-    "nan_h": ("h[0] = float('nan')", {"SmoothingLengthArray": ["POINTS", "h"]}),
-    "bad_kind": ("kind[2] = 7", {"BoundaryKindArray": ["POINTS", "BoundaryKind"]}),
+    "zero_h": ("h[3] = 0.0", {"SmoothingLengthSource": "Array", "SmoothingLengthArray": ["POINTS", "h"]}),
+    "negative_h": ("h[1] = -0.5", {"SmoothingLengthSource": "Array", "SmoothingLengthArray": ["POINTS", "h"]}),
+    "nan_h": ("h[0] = float('nan')", {"SmoothingLengthSource": "Array", "SmoothingLengthArray": ["POINTS", "h"]}),
+    "missing_h_array": ("", {"SmoothingLengthSource": "Array", "SmoothingLengthArray": ["POINTS", "nope"]}),
+    "zero_constant_h": ("", {"SmoothingLengthSource": "Constant", "SmoothingLength": 0.0}),
+    "bad_kind": ("kind[2] = 7", {"BoundaryKindSource": "Array", "BoundaryKindArray": ["POINTS", "BoundaryKind"]}),
     "coincident": ("xyz[:] = 1.0", {}),
 }
 

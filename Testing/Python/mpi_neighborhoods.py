@@ -22,7 +22,11 @@ def main():
     pieces = pvs.ProgrammableSource(OutputDataSetType="vtkPolyData", Script=rt.piece_source_script(source))
     f = ParticleNeighborhoods(Input=pieces)  # noqa: F821 - from the plugin
     for name, value in properties.items():
-        f.SetPropertyWithName(name, ["POINTS", value] if name.endswith("Array") else float(value))
+        if name.endswith("Array"):
+            value = ["POINTS", value]
+        elif value.replace(".", "", 1).isdigit():
+            value = float(value)
+        setattr(f, name, value)  # enumerations take their text, e.g. Array
     f.UpdatePipeline()
     out = servermanager.Fetch(f)
     a = rt.point_arrays(out)

@@ -17,6 +17,8 @@ EXPECTED = {
     "zero_h": r"The smoothing length array 'h' holds 0\.0+ at point 3: every h must be finite and positive",
     "negative_h": r"The smoothing length array 'h' holds -0\.50+ at point 1",
     "nan_h": r"The smoothing length array 'h' holds nan at point 0",
+    "missing_h_array": r"Smoothing Length Source is 'Array', but no point array is selected",
+    "zero_constant_h": r"Smoothing Length Source is 'Constant': set Smoothing Length to a positive value",
     "bad_kind": r"The boundary kind array 'BoundaryKind' holds 7\.0+ at point 2",
     "coincident": r"Cannot estimate the smoothing length.*Select a smoothing length array",
     "not_point_set": r"needs particles as a point set .* the input is a vtkImageData",

@@ -68,20 +68,26 @@ def main():
     free = LegacyVTKReader(FileNames=[os.path.join(SHARED, "free_particles_1000_particles.vtk")])
     _, a, _ = check_estimated(free, "vtkUnstructuredGrid")
     rt.check(np.mean(a["BoundaryKind"] == KIND_ISOLATED) > 0.5, "free particles mostly isolated")
-    a = rt.point_arrays(run(free, SmoothingLength=0.125))
+    a = rt.point_arrays(run(free, SmoothingLengthSource="Constant", SmoothingLength=0.125))
     rt.check(np.all(a["SmoothingLength"] == 0.125), "constant h used")
     rt.check(np.all(a["BoundaryKind"] == KIND_ISOLATED), "free particles must all be isolated")
 
     # Generated FPM-like data (polydata) with variable h and given kinds.
     gen = XMLPolyDataReader(FileName=[rt.generated_particles(6000, seed=3)])
+    # The file's active scalars are h: the defaults must still estimate and
+    # classify, not pick the active scalars (also once the input has updated).
+    gen.UpdatePipeline()
+    defaults = ParticleNeighborhoods(Input=gen)  # noqa: F821 - from the plugin
+    rt.check(defaults.SmoothingLengthSource == "Estimate" and defaults.BoundaryKindSource == "Classify",
+             "defaults %s %s" % (defaults.SmoothingLengthSource, defaults.BoundaryKindSource))
     check_estimated(gen, "vtkPolyData")
-    out = run(gen, SmoothingLengthArray=["POINTS", "h"], BoundaryKindArray=["POINTS", "BoundaryKind"])
+    out = run(gen, SmoothingLengthSource="Array", SmoothingLengthArray=["POINTS", "h"],
+              BoundaryKindSource="Array", BoundaryKindArray=["POINTS", "BoundaryKind"])
     a = rt.point_arrays(out)
     rt.check(np.array_equal(a["SmoothingLength"], a["h"].astype(np.float64)), "h taken from the input")
     rt.check(len(np.unique(a["h"])) > 1, "the generated data has a variable h")
     counts = rt.brute_force_counts(a["Points"], a["h"].astype(np.float64))
     rt.check(np.array_equal(a["NeighborCount"], counts), "variable-h counts differ from brute force")
-    rt.check(np.array_equal(a["BoundaryKind"], a["BoundaryKind"]), "kinds taken from the input")
     given = servermanager.Fetch(gen)
     from vtkmodules.util.numpy_support import vtk_to_numpy
     rt.check(np.array_equal(vtk_to_numpy(given.GetPointData().GetArray("BoundaryKind")), a["BoundaryKind"]),
