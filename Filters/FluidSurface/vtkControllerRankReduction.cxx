@@ -26,26 +26,24 @@ void vtkControllerRankReduction::Sum(std::vector<std::uint64_t>& values) const
   values.assign(out.begin(), out.end());
 }
 
+double vtkControllerRankReduction::Reduce(double value, int operation) const
+{
+  double out = value;
+  if (this->Controller)
+  {
+    this->Controller->AllReduce(&value, &out, 1, operation);
+  }
+  return out;
+}
+
 double vtkControllerRankReduction::Max(double value) const
 {
-  if (!this->Controller)
-  {
-    return value;
-  }
-  double out = value;
-  this->Controller->AllReduce(&value, &out, 1, vtkCommunicator::MAX_OP);
-  return out;
+  return this->Reduce(value, vtkCommunicator::MAX_OP);
 }
 
 double vtkControllerRankReduction::Min(double value) const
 {
-  if (!this->Controller)
-  {
-    return value;
-  }
-  double out = value;
-  this->Controller->AllReduce(&value, &out, 1, vtkCommunicator::MIN_OP);
-  return out;
+  return this->Reduce(value, vtkCommunicator::MIN_OP);
 }
 
 bool vtkControllerRankReduction::AllTrue(bool ok) const

@@ -25,6 +25,8 @@ public:
   int GetNumberOfRanks() const;
 
 private:
+  double Reduce(double value, int operation) const;
+
   vtkMultiProcessController* Controller;
 };
 

@@ -8,6 +8,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -42,30 +43,38 @@ void BM_Build(benchmark::State& state)
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
 
+// A fluid block and its grid, built outside the timed loop.
+struct Prepared
+{
+  explicit Prepared(std::size_t count)
+    : XYZ(Fluid(count))
+    , N(XYZ.size() / 3)
+  {
+    this->Grid.Build(this->XYZ.data(), this->N, Spacing / 0.4);
+  }
+  std::vector<double> XYZ;
+  std::size_t N;
+  raysuite::HashGrid<double> Grid;
+};
+
 void BM_CountNeighbors(benchmark::State& state)
 {
-  const auto xyz = Fluid(std::size_t(state.range(0)));
-  const std::size_t n = xyz.size() / 3;
-  raysuite::HashGrid<double> grid;
-  grid.Build(xyz.data(), n, Spacing / 0.4);
-  const std::vector<double> h(n, Spacing / 0.4);
+  const Prepared p(std::size_t(state.range(0)));
+  const std::vector<double> h(p.N, Spacing / 0.4);
   for (auto _ : state)
   {
-    benchmark::DoNotOptimize(raysuite::ParticleNeighborhoods::CountNeighbors(grid, n, h.data()));
+    benchmark::DoNotOptimize(raysuite::ParticleNeighborhoods::CountNeighbors(p.Grid, p.N, h.data()));
   }
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
 
 void BM_NearestNeighborDistances(benchmark::State& state)
 {
-  const auto xyz = Fluid(std::size_t(state.range(0)));
-  const std::size_t n = xyz.size() / 3;
-  raysuite::HashGrid<double> grid;
-  grid.Build(xyz.data(), n, Spacing / 0.4);
+  const Prepared p(std::size_t(state.range(0)));
   for (auto _ : state)
   {
     benchmark::DoNotOptimize(raysuite::ParticleNeighborhoods::NearestNeighborDistances(
-      grid, n, std::numeric_limits<double>::infinity()));
+      p.Grid, p.N, std::numeric_limits<double>::infinity()));
   }
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }

@@ -141,3 +141,14 @@ def run_test(main):
         finish(1)
     print("PASSED")
     sys.stdout.flush()
+
+
+def run_driver(main):
+    """For drivers run by /usr/bin/python3 (they start ParaView themselves):
+    an AssertionError is a test failure, printed as FAIL, exit code 1."""
+    try:
+        code = main()
+    except AssertionError as e:
+        print("FAIL:", e)
+        sys.exit(1)
+    sys.exit(code or 0)

@@ -49,8 +49,4 @@ def main():
 
 
 if __name__ == "__main__":
-    try:
-        main()
-    except AssertionError as e:
-        print("FAIL:", e)
-        sys.exit(1)
+    rt.run_driver(main)
