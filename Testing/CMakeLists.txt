@@ -26,6 +26,9 @@ endfunction()
 set(py "${CMAKE_CURRENT_SOURCE_DIR}/Python")
 raysuite_add_python_test(pvbatch.ParticleNeighborhoods LABELS pvbatch
   COMMAND xvfb-run -a pvbatch "${py}/test_particle_neighborhoods.py")
+raysuite_add_python_test(pvbatch.PluginPath LABELS pvbatch
+  COMMAND ${CMAKE_COMMAND} -E env "PV_PLUGIN_PATH=${RAYSUITE_PLUGIN_DIR}"
+    xvfb-run -a pvbatch "${py}/test_plugin_path.py")
 raysuite_add_python_test(pvbatch.ParticleNeighborhoods.BadInput LABELS pvbatch
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_bad_input.py")
 raysuite_add_python_test(mpi.ParticleNeighborhoods.DamBreak LABELS mpi
@@ -39,6 +42,8 @@ raysuite_add_python_test(clientserver.ParticleNeighborhoods LABELS clientserver
     "${RAYSUITE_PARTICLES}/dam_break_frame_23_24389_particles.vtk"
     "${CMAKE_CURRENT_BINARY_DIR}/work/clientserver.ParticleNeighborhoods"
     "${CMAKE_CURRENT_SOURCE_DIR}/Baselines/client_server_boundary_kind.png")
+raysuite_add_python_test(gui.ParticleNeighborhoods LABELS gui
+  COMMAND ${RAYSUITE_PYTHON} "${py}/test_gui.py")
 raysuite_add_python_test(demo.DamBreak LABELS demo
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_demo.py")
 

@@ -1,0 +1,40 @@
+"""Runs inside the ParaView GUI (paraview --script=... --exit), see test_gui.py.
+
+Loads the plugin as Tools > Manage Plugins does, applies the filter to the
+dam break in the GUI's own render view and writes what it saw to
+$RAYSUITE_WORK_DIR/gui_result.json (exceptions included).
+"""
+import json
+import os
+import traceback
+
+import paraview.simple as pvs
+
+import raysuite_testing as rt
+
+result = {"ok": False}
+try:
+    pvs.LoadPlugin(rt.plugin_path("RaySuiteFluidSurface"), remote=False, ns=globals())
+    frame = pvs.OpenDataFile(os.path.join(rt.SOURCE_DIR, "Data", "Particles",
+                                          "dam_break_frame_23_24389_particles.vtk"))
+    hoods = ParticleNeighborhoods(Input=frame)  # noqa: F821 - from the plugin
+    view = pvs.GetActiveViewOrCreate("RenderView")
+    display = pvs.Show(hoods, view)
+    pvs.ColorBy(display, ("POINTS", "BoundaryKind"))
+    pvs.ResetCamera(view)
+    png = os.path.join(rt.WORK_DIR, "gui_boundary_kind.png")
+    pvs.SaveScreenshot(png, view, ImageResolution=[400, 300])
+    info = hoods.GetDataInformation()
+    result = {
+        "ok": True,
+        "points": info.GetNumberOfPoints(),
+        "arrays": [info.GetPointDataInformation().GetArrayInformation(i).GetName()
+                   for i in range(info.GetPointDataInformation().GetNumberOfArrays())],
+        "kind_range": list(hoods.PointData["BoundaryKind"].GetRange()),
+        "screenshot": png,
+    }
+except Exception:  # noqa: BLE001 - the driver reports it
+    result["error"] = traceback.format_exc()
+os.makedirs(rt.WORK_DIR, exist_ok=True)
+with open(os.path.join(rt.WORK_DIR, "gui_result.json"), "w") as f:
+    json.dump(result, f)
