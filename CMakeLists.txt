@@ -30,6 +30,7 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}"
 find_package(ParaView 5.11 REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(TBB REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 # The HDF5 that ParaView itself links (Debian: the OpenMPI build); a second
 # HDF5 in one process would clash.
 if(NOT TARGET VTK::hdf5)

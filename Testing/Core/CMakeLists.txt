@@ -1,4 +1,5 @@
 add_executable(RaySuiteCoreTests
+  TestAnisotropicKernels.cpp
   TestHashGrid.cpp
   TestOrderStatistics.cpp
   TestParticleNeighborhoods.cpp)

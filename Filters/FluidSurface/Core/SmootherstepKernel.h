@@ -1,0 +1,22 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+namespace raysuite
+{
+
+/// P(x) = 1 - (6x^5 - 15x^4 + 10x^3) on [0, 1], 0 beyond: the reversed
+/// smootherstep of thesis 3.4.2 (C2 at both ends, support [0, 1]).
+inline double ReversedSmootherstep(double x)
+{
+  if (!(x < 1.0))
+  {
+    return 0.0;
+  }
+  if (x <= 0.0)
+  {
+    return 1.0;
+  }
+  return 1.0 - x * x * x * (x * (6.0 * x - 15.0) + 10.0);
+}
+
+} // namespace raysuite
