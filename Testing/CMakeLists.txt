@@ -29,6 +29,8 @@ raysuite_add_python_test(pvbatch.ParticleNeighborhoods LABELS pvbatch
 raysuite_add_python_test(pvbatch.PluginPath LABELS pvbatch
   COMMAND ${CMAKE_COMMAND} -E env "PV_PLUGIN_PATH=${RAYSUITE_PLUGIN_DIR}"
     xvfb-run -a pvbatch "${py}/test_plugin_path.py")
+raysuite_add_python_test(pvbatch.AnisotropicKernels LABELS pvbatch
+  COMMAND xvfb-run -a pvbatch "${py}/test_anisotropic_kernels.py")
 raysuite_add_python_test(pvbatch.ParticleNeighborhoods.BadInput LABELS pvbatch
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_bad_input.py")
 raysuite_add_python_test(mpi.ParticleNeighborhoods.DamBreak LABELS mpi

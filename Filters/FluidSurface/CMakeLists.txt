@@ -2,6 +2,7 @@
 # that its unit tests do not depend on VTK).
 vtk_module_add_module(RaySuite::FluidSurface
   CLASSES
+    vtkAnisotropicKernels
     vtkParticleNeighborhoods
   PRIVATE_CLASSES
     vtkControllerRankReduction

@@ -41,6 +41,9 @@ CASES = {
     "zero_constant_h": ("", {"SmoothingLengthSource": "Constant", "SmoothingLength": 0.0}),
     "bad_kind": ("kind[2] = 7", {"BoundaryKindSource": "Array", "BoundaryKindArray": ["POINTS", "BoundaryKind"]}),
     "coincident": ("xyz[:] = 1.0", {}),
+    # Anisotropic Kernels skips single bad particles, but not all of them.
+    "kernels_empty": ("", {}),
+    "kernels_all_nan": ("xyz[:] = float('nan')", {}),
 }
 
 
@@ -52,9 +55,10 @@ def main():
         properties = {}
     else:
         edit, properties = CASES[case]
-        script = "" if case == "empty" else POINTS.format(edit=edit)
+        script = "" if case.endswith("empty") else POINTS.format(edit=edit)
         source = ProgrammableSource(OutputDataSetType="vtkPolyData", Script=script)
-    f = ParticleNeighborhoods(Input=source, **properties)  # noqa: F821 - from the plugin
+    make = AnisotropicKernels if case.startswith("kernels_") else ParticleNeighborhoods  # noqa: F821
+    f = make(Input=source, **properties)
     f.UpdatePipeline()
     info = f.GetDataInformation()
     n = info.GetNumberOfPoints()

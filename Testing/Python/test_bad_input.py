@@ -1,4 +1,4 @@
-"""Bad input to Particle Neighborhoods: a clear error and no partial output.
+"""Bad input to Particle Neighborhoods and Anisotropic Kernels: a clear error, no partial output.
 
 Each case runs in its own pvbatch (the error text is only on its stderr).
 Run: /usr/bin/python3 test_bad_input.py
@@ -22,6 +22,8 @@ EXPECTED = {
     "bad_kind": r"The boundary kind array 'BoundaryKind' holds 7\.0+ at point 2",
     "coincident": r"Cannot estimate the smoothing length.*Select a smoothing length array",
     "not_point_set": r"needs particles as a point set .* the input is a vtkImageData",
+    "kernels_empty": r"The input has no points: Anisotropic Kernels needs a particle point set",
+    "kernels_all_nan": r"Every particle has a NaN or infinite position, smoothing length or velocity",
 }
 
 

@@ -1,0 +1,272 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkAnisotropicKernels.h"
+
+#include "Core/AnisotropicKernels.h"
+#include "Core/OrderStatistics.h"
+#include "vtkControllerRankReduction.h"
+
+#include "vtkArrayDispatch.h"
+#include "vtkDataArrayRange.h"
+#include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkIntArray.h"
+#include "vtkObjectFactory.h"
+#include "vtkPointData.h"
+#include "vtkPointSet.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+#include "vtkUnsignedCharArray.h"
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+vtkStandardNewMacro(vtkAnisotropicKernels);
+
+namespace
+{
+std::vector<double> Doubles(vtkDataArray* array)
+{
+  std::vector<double> out;
+  if (array)
+  {
+    const auto values = vtk::DataArrayValueRange(array);
+    out.assign(values.begin(), values.end());
+  }
+  return out;
+}
+
+template <typename T, typename ArrayT>
+vtkSmartPointer<ArrayT> MakeArray(const char* name, int components, const std::vector<T>& values)
+{
+  auto a = vtkSmartPointer<ArrayT>::New();
+  a->SetName(name);
+  a->SetNumberOfComponents(components);
+  a->SetNumberOfTuples(vtkIdType(values.size() / std::size_t(components)));
+  std::copy(values.begin(), values.end(), a->GetPointer(0));
+  return a;
+}
+} // namespace
+
+int vtkAnisotropicKernels::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkPointSet* input = vtkPointSet::GetData(inputVector[0]);
+  vtkPointSet* output = vtkPointSet::GetData(outputVector);
+  const vtkControllerRankReduction ranks(this->Controller);
+  const std::size_t n = std::size_t(input->GetNumberOfPoints());
+  std::vector<double> xyz = n ? Doubles(input->GetPoints()->GetData()) : std::vector<double>();
+
+  vtkDataArray* hArray = this->SmoothingLengthSource == FROM_ARRAY
+    ? this->GetInputArrayToProcess(0, inputVector) : nullptr;
+  vtkDataArray* kindArray = this->BoundaryKindSource == FROM_KIND_ARRAY
+    ? this->GetInputArrayToProcess(1, inputVector) : nullptr;
+  vtkDataArray* velocityArray = this->UseVelocity ? this->GetInputArrayToProcess(2, inputVector) : nullptr;
+  std::string error;
+  if (velocityArray && velocityArray->GetNumberOfComponents() != 3)
+  {
+    error = std::string("The velocity array '") + velocityArray->GetName() +
+      "' must have 3 components.";
+  }
+  if (!ranks.AllTrue(error.empty()))
+  {
+    vtkErrorMacro(<< (error.empty() ? "Another rank rejected its part of the input." : error));
+    return 0;
+  }
+  if (this->UseVelocity && !velocityArray)
+  {
+    vtkWarningMacro("Use Velocity is on, but no 3-component Velocity Array is selected: "
+                    "isolated particles stay spheres.");
+  }
+  const std::vector<double> hIn = Doubles(hArray);
+  const std::vector<double> velocity = Doubles(velocityArray);
+
+  // Non-finite particles are skipped (and reported once), not fatal: a
+  // simulation frame with a few broken particles still renders.
+  std::vector<vtkIdType> valid;
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    bool ok = true;
+    for (int a = 0; a < 3; ++a)
+    {
+      ok = ok && std::isfinite(xyz[3 * i + a]) && (velocity.empty() || std::isfinite(velocity[3 * i + a]));
+    }
+    ok = ok && (hIn.empty() || (std::isfinite(hIn[i]) && hIn[i] > 0.0));
+    if (ok)
+    {
+      valid.push_back(vtkIdType(i));
+    }
+  }
+  const std::uint64_t skipped = raysuite::OrderStatistics::GlobalCount(n - valid.size(), ranks);
+  if (raysuite::OrderStatistics::GlobalCount(valid.size(), ranks) == 0)
+  {
+    vtkErrorMacro(<< (n ? "Every particle has a NaN or infinite position, smoothing length or "
+                          "velocity: nothing to build kernels from."
+                        : "The input has no points: Anisotropic Kernels needs a particle point set."));
+    return 0;
+  }
+  if (skipped > 0)
+  {
+    vtkWarningMacro(<< "Skipped " << skipped << " particles with a NaN or infinite position, "
+                    << "smoothing length or velocity; they are kept with KernelRole 2.");
+  }
+  this->UpdateProgress(0.05);
+
+  // h and kinds of the valid particles: Particle Neighborhoods on them.
+  vtkNew<vtkPolyData> subset;
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(vtkIdType(valid.size()));
+  for (std::size_t k = 0; k < valid.size(); ++k)
+  {
+    points->SetPoint(vtkIdType(k), &xyz[3 * std::size_t(valid[k])]);
+  }
+  subset->SetPoints(points);
+  for (vtkDataArray* given : { hArray, kindArray })
+  {
+    if (given)
+    {
+      vtkSmartPointer<vtkDataArray> part = vtk::TakeSmartPointer(given->NewInstance());
+      part->SetName(given->GetName());
+      part->SetNumberOfComponents(1);
+      part->SetNumberOfTuples(vtkIdType(valid.size()));
+      for (std::size_t k = 0; k < valid.size(); ++k)
+      {
+        part->SetTuple1(vtkIdType(k), given->GetTuple1(valid[k]));
+      }
+      subset->GetPointData()->AddArray(part);
+    }
+  }
+  vtkNew<vtkParticleNeighborhoods> neighborhoods;
+  neighborhoods->SetController(this->Controller);
+  neighborhoods->SetSmoothingLengthSource(this->SmoothingLengthSource);
+  neighborhoods->SetBoundaryKindSource(this->BoundaryKindSource);
+  neighborhoods->SetSmoothingLength(this->SmoothingLength);
+  neighborhoods->SetSpacingFactor(this->SpacingFactor);
+  neighborhoods->SetIsolatedNeighborThreshold(this->IsolatedNeighborThreshold);
+  neighborhoods->SetBoundaryNeighborRatio(this->BoundaryNeighborRatio);
+  if (hArray)
+  {
+    neighborhoods->SetInputArrayToProcess(
+      0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, hArray->GetName());
+  }
+  if (kindArray)
+  {
+    neighborhoods->SetInputArrayToProcess(
+      1, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, kindArray->GetName());
+  }
+  neighborhoods->SetInputData(subset);
+  neighborhoods->Update();
+  vtkPointSet* hoods = neighborhoods->GetOutput();
+  if (!ranks.AllTrue(hoods->GetNumberOfPoints() == vtkIdType(valid.size()) &&
+        hoods->GetPointData()->GetArray("SmoothingLength")))
+  {
+    vtkErrorMacro("Particle Neighborhoods failed on the valid particles (see its message).");
+    return 0;
+  }
+  this->UpdateProgress(0.3);
+
+  const std::vector<double> hValid = Doubles(hoods->GetPointData()->GetArray("SmoothingLength"));
+  const std::vector<double> kindValid = Doubles(hoods->GetPointData()->GetArray("BoundaryKind"));
+  const std::vector<double> countValid = Doubles(hoods->GetPointData()->GetArray("NeighborCount"));
+  std::vector<double> h(n, std::numeric_limits<double>::quiet_NaN());
+  std::vector<raysuite::BoundaryKind> kinds(n, raysuite::BoundaryKind::Isolated);
+  std::vector<int> counts(n, 0);
+  std::vector<unsigned char> kindOut(n, static_cast<unsigned char>(raysuite::BoundaryKind::Isolated));
+  for (std::size_t k = 0; k < valid.size(); ++k)
+  {
+    const std::size_t i = std::size_t(valid[k]);
+    h[i] = hValid[k];
+    kinds[i] = raysuite::BoundaryKind(int(kindValid[k]));
+    kindOut[i] = static_cast<unsigned char>(kindValid[k]);
+    counts[i] = int(countValid[k]);
+  }
+
+  raysuite::KernelSettings s;
+  s.ThickBoundaryRadius = this->ThickBoundaryRadius;
+  s.ComponentRadius = this->ComponentRadius;
+  s.SmoothingRadius = this->SmoothingRadius;
+  s.Lambda = this->Lambda;
+  s.LambdaFewNeighbors = this->LambdaFewNeighbors;
+  s.FewNeighbors = std::uint32_t(this->IsolatedNeighborThreshold);
+  s.ScalingSamples = std::size_t(this->ScalingSamples);
+  s.ScalingBuckets = this->ScalingBuckets;
+  s.ScalingDegree = this->ScalingDegree;
+  s.AnisotropyRatio = this->AnisotropyRatio;
+  s.MaxNormalizedVelocity = this->MaxNormalizedVelocity;
+  s.MaxDeformation = this->MaxDeformation;
+  s.IsolatedSize = this->IsolatedSize;
+  s.InnerSphereScale = this->InnerSphereScale;
+  raysuite::KernelInput in;
+  in.Count = n;
+  in.XYZ = xyz.data();
+  in.H = h.data();
+  in.Velocity = velocity.empty() ? nullptr : velocity.data();
+  in.Kinds = kinds.data();
+  const raysuite::KernelOutput k = raysuite::AnisotropicKernels::Compute(in, s);
+  this->UpdateProgress(0.95);
+
+  output->ShallowCopy(input);
+  vtkPointData* pd = output->GetPointData();
+  std::vector<unsigned char> role(n);
+  std::transform(k.Role.begin(), k.Role.end(), role.begin(),
+    [](raysuite::KernelRole r) { return static_cast<unsigned char>(r); });
+  pd->AddArray(MakeArray<double, vtkDoubleArray>("SmoothingLength", 1, h));
+  pd->AddArray(MakeArray<int, vtkIntArray>("NeighborCount", 1, counts));
+  pd->AddArray(MakeArray<unsigned char, vtkUnsignedCharArray>("BoundaryKind", 1, kindOut));
+  pd->AddArray(MakeArray<unsigned char, vtkUnsignedCharArray>("KernelRole", 1, role));
+  pd->AddArray(MakeArray<int, vtkIntArray>("ComponentId", 1,
+    std::vector<int>(k.Component.begin(), k.Component.end())));
+  pd->AddArray(MakeArray<double, vtkDoubleArray>("SmoothedPosition", 3, k.Smoothed));
+  pd->AddArray(MakeArray<double, vtkDoubleArray>("KernelMatrix", 9, k.G));
+  pd->AddArray(MakeArray<double, vtkDoubleArray>("KernelCoefficient", 1, k.Coefficient));
+  pd->AddArray(MakeArray<double, vtkDoubleArray>("Density", 1, k.Density));
+  pd->AddArray(MakeArray<double, vtkDoubleArray>("KernelExtent", 3, k.Extent));
+  pd->AddArray(MakeArray<double, vtkDoubleArray>("InnerSphereRadius", 1, k.InnerRadius));
+  pd->AddArray(MakeArray<double, vtkDoubleArray>("PrincipalStretch", 3, k.Stretch));
+  pd->AddArray(MakeArray<double, vtkDoubleArray>("PrincipalRotation", 4, k.Rotation));
+
+  vtkFieldData* fd = output->GetFieldData();
+  auto field = [fd](const char* name, const std::vector<double>& values) {
+    vtkNew<vtkDoubleArray> a;
+    a->SetName(name);
+    for (const double v : values)
+    {
+      a->InsertNextValue(v);
+    }
+    fd->AddArray(a);
+  };
+  field("KernelScalingCoefficients", k.Scaling.GetCoefficients());
+  field("KernelScalingFallback", { k.Scaling.UsedFallback() ? 1.0 : 0.0 });
+  field("KernelCounts", { double(k.Inner), double(k.Kernels), double(k.IsolatedKernels),
+                          double(k.Skipped), double(k.Components) });
+  field("MaxSemiAxis", { k.MaxSemiAxis });
+  for (const char* name : { "EstimatedSmoothingLength", "ReferenceNeighborCount" })
+  {
+    if (vtkDataArray* a = hoods->GetFieldData()->GetArray(name))
+    {
+      fd->AddArray(a);
+    }
+  }
+  this->UpdateProgress(1.0);
+  return 1;
+}
+
+void vtkAnisotropicKernels::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "UseVelocity: " << this->UseVelocity << "\n";
+  os << indent << "ThickBoundaryRadius: " << this->ThickBoundaryRadius << "\n";
+  os << indent << "ComponentRadius: " << this->ComponentRadius << "\n";
+  os << indent << "SmoothingRadius: " << this->SmoothingRadius << "\n";
+  os << indent << "Lambda: " << this->Lambda << " (few neighbours " << this->LambdaFewNeighbors << ")\n";
+  os << indent << "Scaling: " << this->ScalingSamples << " samples, " << this->ScalingBuckets
+     << " buckets, degree " << this->ScalingDegree << "\n";
+  os << indent << "AnisotropyRatio: " << this->AnisotropyRatio << "\n";
+  os << indent << "Isolated: v_max " << this->MaxNormalizedVelocity << ", d " << this->MaxDeformation
+     << ", k_n " << this->IsolatedSize << "\n";
+  os << indent << "InnerSphereScale: " << this->InnerSphereScale << "\n";
+}
