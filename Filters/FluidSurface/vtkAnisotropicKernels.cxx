@@ -115,75 +115,59 @@ int vtkAnisotropicKernels::RequestData(
   }
   this->UpdateProgress(0.05);
 
-  // h and kinds of the valid particles: Particle Neighborhoods on them.
-  vtkNew<vtkPolyData> subset;
-  vtkNew<vtkPoints> points;
-  points->SetDataTypeToDouble();
-  points->SetNumberOfPoints(vtkIdType(valid.size()));
-  for (std::size_t k = 0; k < valid.size(); ++k)
-  {
-    points->SetPoint(vtkIdType(k), &xyz[3 * std::size_t(valid[k])]);
-  }
-  subset->SetPoints(points);
-  for (vtkDataArray* given : { hArray, kindArray })
-  {
-    if (given)
-    {
-      vtkSmartPointer<vtkDataArray> part = vtk::TakeSmartPointer(given->NewInstance());
-      part->SetName(given->GetName());
-      part->SetNumberOfComponents(1);
-      part->SetNumberOfTuples(vtkIdType(valid.size()));
-      for (std::size_t k = 0; k < valid.size(); ++k)
-      {
-        part->SetTuple1(vtkIdType(k), given->GetTuple1(valid[k]));
-      }
-      subset->GetPointData()->AddArray(part);
-    }
-  }
-  vtkNew<vtkParticleNeighborhoods> neighborhoods;
-  neighborhoods->SetController(this->Controller);
-  neighborhoods->SetSmoothingLengthSource(this->SmoothingLengthSource);
-  neighborhoods->SetBoundaryKindSource(this->BoundaryKindSource);
-  neighborhoods->SetSmoothingLength(this->SmoothingLength);
-  neighborhoods->SetSpacingFactor(this->SpacingFactor);
-  neighborhoods->SetIsolatedNeighborThreshold(this->IsolatedNeighborThreshold);
-  neighborhoods->SetBoundaryNeighborRatio(this->BoundaryNeighborRatio);
-  if (hArray)
-  {
-    neighborhoods->SetInputArrayToProcess(
-      0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, hArray->GetName());
-  }
-  if (kindArray)
-  {
-    neighborhoods->SetInputArrayToProcess(
-      1, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, kindArray->GetName());
-  }
-  neighborhoods->SetInputData(subset);
-  neighborhoods->Update();
-  vtkPointSet* hoods = neighborhoods->GetOutput();
-  if (!ranks.AllTrue(hoods->GetNumberOfPoints() == vtkIdType(valid.size()) &&
-        hoods->GetPointData()->GetArray("SmoothingLength")))
-  {
-    vtkErrorMacro("Particle Neighborhoods failed on the valid particles (see its message).");
-    return 0;
-  }
-  this->UpdateProgress(0.3);
-
-  const std::vector<double> hValid = Doubles(hoods->GetPointData()->GetArray("SmoothingLength"));
-  const std::vector<double> kindValid = Doubles(hoods->GetPointData()->GetArray("BoundaryKind"));
-  const std::vector<double> countValid = Doubles(hoods->GetPointData()->GetArray("NeighborCount"));
+  // h and kinds of the valid particles: from the arrays when both are given
+  // (checked as Particle Neighborhoods checks them), else Particle
+  // Neighborhoods on the valid particles estimates or classifies.
   std::vector<double> h(n, std::numeric_limits<double>::quiet_NaN());
   std::vector<raysuite::BoundaryKind> kinds(n, raysuite::BoundaryKind::Isolated);
-  std::vector<int> counts(n, 0);
   std::vector<unsigned char> kindOut(n, static_cast<unsigned char>(raysuite::BoundaryKind::Isolated));
-  for (std::size_t k = 0; k < valid.size(); ++k)
+  std::vector<int> counts;
+  vtkSmartPointer<vtkPointSet> hoods;
+  if (hArray && kindArray)
   {
-    const std::size_t i = std::size_t(valid[k]);
-    h[i] = hValid[k];
-    kinds[i] = raysuite::BoundaryKind(int(kindValid[k]));
-    kindOut[i] = static_cast<unsigned char>(kindValid[k]);
-    counts[i] = int(countValid[k]);
+    const std::vector<double> given = Doubles(kindArray);
+    for (const vtkIdType i : valid)
+    {
+      const double k = given[std::size_t(i)];
+      if (!(k >= 0 && k < raysuite::BoundaryKindCount && k == std::floor(k)))
+      {
+        error = std::string("The boundary kind array '") + kindArray->GetName() + "' holds " +
+          std::to_string(k) + " at point " + std::to_string(i) +
+          ": kinds are 0 inner, 1 boundary, 2 isolated, 3 wall.";
+        break;
+      }
+      h[std::size_t(i)] = hIn[std::size_t(i)];
+      kinds[std::size_t(i)] = raysuite::BoundaryKind(int(k));
+      kindOut[std::size_t(i)] = static_cast<unsigned char>(k);
+    }
+    if (!ranks.AllTrue(error.empty()))
+    {
+      vtkErrorMacro(<< (error.empty() ? "Another rank rejected its part of the input." : error));
+      return 0;
+    }
   }
+  else
+  {
+    hoods = this->RunNeighborhoods(xyz, valid, hArray, kindArray);
+    if (!ranks.AllTrue(hoods != nullptr))
+    {
+      vtkErrorMacro("Particle Neighborhoods failed on the valid particles (see its message).");
+      return 0;
+    }
+    const std::vector<double> hValid = Doubles(hoods->GetPointData()->GetArray("SmoothingLength"));
+    const std::vector<double> kindValid = Doubles(hoods->GetPointData()->GetArray("BoundaryKind"));
+    const std::vector<double> countValid = Doubles(hoods->GetPointData()->GetArray("NeighborCount"));
+    counts.assign(n, 0);
+    for (std::size_t k = 0; k < valid.size(); ++k)
+    {
+      const std::size_t i = std::size_t(valid[k]);
+      h[i] = hValid[k];
+      kinds[i] = raysuite::BoundaryKind(int(kindValid[k]));
+      kindOut[i] = static_cast<unsigned char>(kindValid[k]);
+      counts[i] = int(countValid[k]);
+    }
+  }
+  this->UpdateProgress(0.3);
 
   raysuite::KernelSettings s;
   s.ThickBoundaryRadius = this->ThickBoundaryRadius;
@@ -215,7 +199,10 @@ int vtkAnisotropicKernels::RequestData(
   std::transform(k.Role.begin(), k.Role.end(), role.begin(),
     [](raysuite::KernelRole r) { return static_cast<unsigned char>(r); });
   pd->AddArray(MakeArray<double, vtkDoubleArray>("SmoothingLength", 1, h));
-  pd->AddArray(MakeArray<int, vtkIntArray>("NeighborCount", 1, counts));
+  if (!counts.empty())
+  {
+    pd->AddArray(MakeArray<int, vtkIntArray>("NeighborCount", 1, counts));
+  }
   pd->AddArray(MakeArray<unsigned char, vtkUnsignedCharArray>("BoundaryKind", 1, kindOut));
   pd->AddArray(MakeArray<unsigned char, vtkUnsignedCharArray>("KernelRole", 1, role));
   pd->AddArray(MakeArray<int, vtkIntArray>("ComponentId", 1,
@@ -246,13 +233,72 @@ int vtkAnisotropicKernels::RequestData(
   field("MaxSemiAxis", { k.MaxSemiAxis });
   for (const char* name : { "EstimatedSmoothingLength", "ReferenceNeighborCount" })
   {
-    if (vtkDataArray* a = hoods->GetFieldData()->GetArray(name))
+    if (vtkDataArray* a = hoods ? hoods->GetFieldData()->GetArray(name) : nullptr)
     {
       fd->AddArray(a);
     }
   }
   this->UpdateProgress(1.0);
   return 1;
+}
+
+vtkSmartPointer<vtkPointSet> vtkAnisotropicKernels::RunNeighborhoods(const std::vector<double>& xyz,
+  const std::vector<vtkIdType>& valid, vtkDataArray* hArray, vtkDataArray* kindArray)
+{
+  vtkNew<vtkPolyData> subset;
+  vtkNew<vtkDoubleArray> coordinates;
+  coordinates->SetNumberOfComponents(3);
+  coordinates->SetNumberOfTuples(vtkIdType(valid.size()));
+  double* c = coordinates->GetPointer(0);
+  for (std::size_t k = 0; k < valid.size(); ++k)
+  {
+    std::copy_n(&xyz[3 * std::size_t(valid[k])], 3, c + 3 * k);
+  }
+  vtkNew<vtkPoints> points;
+  points->SetData(coordinates);
+  subset->SetPoints(points);
+  for (vtkDataArray* given : { hArray, kindArray })
+  {
+    if (given)
+    {
+      const std::vector<double> all = Doubles(given);
+      vtkNew<vtkDoubleArray> part;
+      part->SetName(given->GetName());
+      part->SetNumberOfTuples(vtkIdType(valid.size()));
+      for (std::size_t k = 0; k < valid.size(); ++k)
+      {
+        part->SetValue(vtkIdType(k), all[std::size_t(valid[k])]);
+      }
+      subset->GetPointData()->AddArray(part);
+    }
+  }
+  vtkNew<vtkParticleNeighborhoods> neighborhoods;
+  neighborhoods->SetController(this->Controller);
+  neighborhoods->SetSmoothingLengthSource(this->SmoothingLengthSource);
+  neighborhoods->SetBoundaryKindSource(this->BoundaryKindSource);
+  neighborhoods->SetSmoothingLength(this->SmoothingLength);
+  neighborhoods->SetSpacingFactor(this->SpacingFactor);
+  neighborhoods->SetIsolatedNeighborThreshold(this->IsolatedNeighborThreshold);
+  neighborhoods->SetBoundaryNeighborRatio(this->BoundaryNeighborRatio);
+  if (hArray)
+  {
+    neighborhoods->SetInputArrayToProcess(
+      0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, hArray->GetName());
+  }
+  if (kindArray)
+  {
+    neighborhoods->SetInputArrayToProcess(
+      1, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, kindArray->GetName());
+  }
+  neighborhoods->SetInputData(subset);
+  neighborhoods->Update();
+  vtkPointSet* result = neighborhoods->GetOutput();
+  if (result->GetNumberOfPoints() != vtkIdType(valid.size()) ||
+    !result->GetPointData()->GetArray("SmoothingLength"))
+  {
+    return nullptr;
+  }
+  return result;
 }
 
 void vtkAnisotropicKernels::PrintSelf(ostream& os, vtkIndent indent)

@@ -16,8 +16,8 @@
  * KernelCoefficient (det G / rho), Density (rho), KernelExtent (AABB half
  * size), InnerSphereRadius, PrincipalStretch (semi-axes) and
  * PrincipalRotation (quaternion w x y z: the convention of newer ParaView
- * Point Gaussian and OpenVDB), plus SmoothingLength, NeighborCount and
- * BoundaryKind. Particles with a NaN/Inf position, h or velocity are kept
+ * Point Gaussian and OpenVDB), plus SmoothingLength and BoundaryKind, and
+ * NeighborCount when Particle Neighborhoods ran (h or kinds not both given). Particles with a NaN/Inf position, h or velocity are kept
  * with role 2 (skipped) and reported in one warning.
  */
 #ifndef vtkAnisotropicKernels_h
@@ -25,6 +25,9 @@
 
 #include "RaySuiteFluidSurfaceModule.h"
 #include "vtkParticleNeighborhoods.h"
+#include "vtkSmartPointer.h"
+
+#include <vector>
 
 class RAYSUITEFLUIDSURFACE_EXPORT vtkAnisotropicKernels : public vtkParticleNeighborhoods
 {
@@ -75,6 +78,10 @@ protected:
   ~vtkAnisotropicKernels() override = default;
 
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  /// Particle Neighborhoods on the valid particles; null when it failed.
+  vtkSmartPointer<vtkPointSet> RunNeighborhoods(const std::vector<double>& xyz,
+    const std::vector<vtkIdType>& valid, vtkDataArray* hArray, vtkDataArray* kindArray);
 
   bool UseVelocity = true;
   double ThickBoundaryRadius = 0.8;

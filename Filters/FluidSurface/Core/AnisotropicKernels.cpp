@@ -11,6 +11,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -181,25 +182,31 @@ KernelOutput AnisotropicKernels::Compute(const KernelInput& in, const KernelSett
     h[k] = in.H[i];
     kind[k] = in.Kinds[i];
   }
-  const double hMax = *std::max_element(h.begin(), h.end());
   const double hMean = std::accumulate(h.begin(), h.end(), 0.0) / double(m);
   HashGrid<double> grid;
   grid.Build(x.data(), m, hMean);
 
   // Thick boundary: within r_b h_i of a boundary (free surface, wall or
-  // isolated) particle i. Gathered per particle, so no write races.
-  std::vector<std::uint8_t> thick(m, 0);
-  ParallelFor(m, [&](std::size_t j) {
-    bool found = false;
-    grid.ForEachInRadius(&x[3 * j], s.ThickBoundaryRadius * hMax, [&](Index i, double d2) {
-      const double rb = s.ThickBoundaryRadius * h[i];
-      found = found || (kind[i] != BoundaryKind::Inner && d2 <= rb * rb);
-    });
-    thick[j] = found;
+  // isolated) particle i. Each boundary particle marks its own r_b h_i ball
+  // (relaxed atomic stores of the same value: no race, and no query wider
+  // than needed when h varies).
+  std::vector<std::atomic<std::uint8_t>> marks(m);
+  ParallelFor(m, [&](std::size_t i) {
+    if (kind[i] != BoundaryKind::Inner)
+    {
+      grid.ForEachInRadius(&x[3 * i], s.ThickBoundaryRadius * h[i],
+        [&](Index j, double) { marks[j].store(1, std::memory_order_relaxed); });
+    }
   });
+  std::vector<std::uint8_t> thick(m);
+  for (std::size_t k = 0; k < m; ++k)
+  {
+    thick[k] = marks[k].load(std::memory_order_relaxed);
+  }
 
-  // Connected components of the thick boundary (r_cc), union-find over the
-  // edges gathered in parallel.
+  // Connected components of the thick boundary: i and j are connected when
+  // |x_i - x_j| <= r_cc h_i (thesis 3.4.2), union-find over the edges
+  // gathered in parallel from each particle's own r_cc h_i ball.
   std::vector<Index> thickList;
   std::vector<std::int32_t> local(m, -1);
   for (std::size_t k = 0; k < m; ++k)
@@ -215,9 +222,8 @@ KernelOutput AnisotropicKernels::Compute(const KernelInput& in, const KernelSett
   ParallelFor(t, [&](std::size_t a) {
     const Index i = thickList[a];
     auto& mine = edges.local();
-    grid.ForEachInRadius(&x[3 * i], s.ComponentRadius * hMax, [&](Index j, double d2) {
-      const double r = s.ComponentRadius * std::max(h[i], h[j]);
-      if (j > i && thick[j] && d2 <= r * r)
+    grid.ForEachInRadius(&x[3 * i], s.ComponentRadius * h[i], [&](Index j, double) {
+      if (j != i && thick[j])
       {
         mine.emplace_back(Index(a), Index(local[j]));
       }
@@ -335,40 +341,63 @@ KernelOutput AnisotropicKernels::Compute(const KernelInput& in, const KernelSett
     shape[a] = e;
   });
 
-  // Densities (eq. 3.2) over the thick boundary, from a grid of the
-  // smoothed positions, queried as far as the longest semi-axis reaches.
-  std::vector<double> thickSmooth(3 * t);
-  double maxAxis = 0.0;
-  for (std::size_t a = 0; a < t; ++a)
-  {
-    for (int c = 0; c < 3; ++c)
-    {
-      thickSmooth[3 * a + c] = smooth[3 * thickList[a] + c];
-    }
-    maxAxis = std::max(maxAxis, shape[a].A(0));
-  }
-  out.MaxSemiAxis = maxAxis;
+  // Densities (eq. 3.2) over the thick boundary. rho_i sums the kernels j
+  // whose ellipsoid reaches the smoothed position of i, so a query must
+  // reach as far as the longest semi-axis. Kernels are split into classes of
+  // similar longest semi-axis (factor sqrt 2 apart), each with its own grid
+  // and query radius: a few long splash kernels no longer make every query
+  // visit (2.5 h)^3 worth of particles.
   std::vector<Mat3> g(t);
   std::vector<double> detG(t);
+  double maxAxis = 0.0, minAxis = std::numeric_limits<double>::infinity();
+  for (std::size_t a = 0; a < t; ++a)
+  {
+    maxAxis = std::max(maxAxis, shape[a].A(0));
+    minAxis = std::min(minAxis, shape[a].A(0));
+  }
+  out.MaxSemiAxis = maxAxis;
   ParallelFor(t, [&](std::size_t a) {
     g[a] = shape[a].R * shape[a].A.cwiseInverse().asDiagonal() * shape[a].R.transpose();
     detG[a] = 1.0 / shape[a].A.prod();
   });
-  HashGrid<double> kernelGrid;
-  if (t > 0)
+  const int classes = t ? 1 + int(std::floor(2.0 * std::log2(maxAxis / minAxis))) : 0;
+  std::vector<std::vector<Index>> members(classes);
+  for (std::size_t a = 0; a < t; ++a)
   {
-    kernelGrid.Build(thickSmooth.data(), t, std::max(maxAxis, hMean * 1e-6));
+    const int c = std::min(classes - 1, int(std::floor(2.0 * std::log2(shape[a].A(0) / minAxis))));
+    members[c].push_back(Index(a));
   }
   std::vector<double> rho(t, 0.0);
-  ParallelFor(t, [&](std::size_t a) {
-    const Vec3 si = At(thickSmooth, a);
-    double sum = 0.0;
-    kernelGrid.ForEachInRadius(&thickSmooth[3 * a], maxAxis, [&](Index b, double) {
-      const Vec3 r = si - At(thickSmooth, b);
-      sum += detG[b] * ReversedSmootherstep((g[b] * r).norm());
+  std::vector<double> classXYZ;
+  for (int c = 0; c < classes; ++c)
+  {
+    const auto& list = members[c];
+    if (list.empty())
+    {
+      continue;
+    }
+    double reach = 0.0;
+    classXYZ.resize(3 * list.size());
+    for (std::size_t k = 0; k < list.size(); ++k)
+    {
+      reach = std::max(reach, shape[list[k]].A(0));
+      for (int d = 0; d < 3; ++d)
+      {
+        classXYZ[3 * k + d] = smooth[3 * thickList[list[k]] + d];
+      }
+    }
+    HashGrid<double> kernelGrid;
+    kernelGrid.Build(classXYZ.data(), list.size(), reach);
+    ParallelFor(t, [&](std::size_t a) {
+      const Vec3 si = At(smooth, thickList[a]);
+      double sum = 0.0;
+      kernelGrid.ForEachInRadius(si.data(), reach, [&](Index k, double) {
+        const Index b = list[k];
+        sum += detG[b] * ReversedSmootherstep((g[b] * (si - At(classXYZ, k))).norm());
+      });
+      rho[a] += sum; // in total >= det(G_a): the particle itself at distance 0
     });
-    rho[a] = sum; // >= det(G_a): the particle itself at distance 0
-  });
+  }
 
   // Scatter into the caller's order.
   for (std::size_t k = 0; k < m; ++k)
