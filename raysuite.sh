@@ -90,10 +90,13 @@ cmd_bench() {
       --count "$n" --seed 1 --output "$BUILD_DIR/bench-data/particles_$n.vtp"
   done
   log "whole-pipeline benchmarks (pvbatch, median of $runs)"
-  RAYSUITE_PLUGIN_DIR="$(plugin_dir)" RAYSUITE_BENCH_DATA="$BUILD_DIR/bench-data" /usr/bin/python3 "$ROOT/Testing/Tools/run_benchmarks.py" \
-    "$ROOT/Testing/Benchmarks/particle_neighborhoods.json" --runs "$runs" \
-    --markdown "$out/particle_neighborhoods.md" --json "$out/particle_neighborhoods.json" \
-    --plot "$out/particle_neighborhoods.png"
+  for spec in "$ROOT"/Testing/Benchmarks/*.json; do
+    local name
+    name="$(basename "$spec" .json)"
+    RAYSUITE_PLUGIN_DIR="$(plugin_dir)" RAYSUITE_BENCH_DATA="$BUILD_DIR/bench-data" \
+      /usr/bin/python3 "$ROOT/Testing/Tools/run_benchmarks.py" "$spec" --runs "$runs" \
+      --markdown "$out/$name.md" --json "$out/$name.json" --plot "$out/$name.png"
+  done
 }
 
 case "${1:-}" in

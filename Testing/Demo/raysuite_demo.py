@@ -17,6 +17,19 @@ from paraview import servermanager
 
 KIND_NAMES = ["inner", "boundary", "isolated", "wall"]
 
+# G^-1 of each kernel: the ellipsoid of influence as a tensor for Tensor Glyph.
+KERNEL_SHAPE = """
+import numpy as np
+from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
+data = self.GetInputDataObject(0, 0)
+out = self.GetOutputDataObject(0)
+out.ShallowCopy(data)
+g = vtk_to_numpy(data.GetPointData().GetArray("KernelMatrix")).reshape(-1, 3, 3)
+a = numpy_to_vtk(np.linalg.inv(g).reshape(-1, 9), deep=True)
+a.SetName("KernelShape")
+out.GetPointData().AddArray(a)
+"""
+
 
 def plugin_paths():
     folder = os.environ.get("RAYSUITE_PLUGIN_DIR", "")
@@ -118,6 +131,32 @@ def main():
     pictures.append(snapshot(view, os.path.join(args.output, "03_neighbor_count.png"),
                              "Particle Neighborhoods: neighbours within h"))
 
+    # 3. Anisotropic Kernels: the thick boundary as ellipsoids of influence
+    # (half their support), coloured by how stretched they are.
+    start = time.perf_counter()
+    kernels = AnisotropicKernels(Input=frame)  # noqa: F821 - from the plugin
+    if frame.PointData.GetArray("velocity") is not None:
+        kernels.VelocityArray = ["POINTS", "velocity"]
+    kernels.UpdatePipeline()
+    kernel_seconds = time.perf_counter() - start
+    thick = pvs.Threshold(Input=kernels, Scalars=["POINTS", "KernelRole"], LowerThreshold=1, UpperThreshold=1)
+    shaped = pvs.ProgrammableFilter(Input=thick, Script=KERNEL_SHAPE)
+    anisotropy = pvs.Calculator(Input=shaped, ResultArrayName="Anisotropy",
+                                Function="PrincipalStretch_X/PrincipalStretch_Z")
+    glyphs = pvs.TensorGlyph(Input=anisotropy, Tensors=["POINTS", "KernelShape"],
+                             Scalars=["POINTS", "Anisotropy"], ExtractEigenvalues=1, ScaleFactor=0.5)
+    glyphs.GlyphType.Radius = 1.0  # unit sphere: the glyph's semi-axes are 0.5 a
+    pvs.Hide(hoods, view)
+    pvs.HideScalarBarIfNotNeeded(pvs.GetColorTransferFunction("NeighborCount"), view)
+    ellipsoids = pvs.Show(glyphs, view)
+    pvs.ColorBy(ellipsoids, ("POINTS", "Anisotropy"))
+    ellipsoids.RescaleTransferFunctionToDataRange(True, False)
+    dark_scalar_bar("Anisotropy", view)
+    pictures.append(snapshot(view, os.path.join(args.output, "04_anisotropic_kernels.png"),
+                             "Anisotropic Kernels: thick boundary ellipsoids, longest / shortest axis"))
+    info = servermanager.Fetch(kernels).GetFieldData().GetArray("KernelCounts")
+    kernel_counts = [int(info.GetValue(i)) for i in range(info.GetNumberOfTuples())]
+
     data_path = os.path.join(args.output, "particle_neighborhoods.vtu")
     # Inline binary: this ParaView cannot read appended XML data back (Data/README.md).
     pvs.SaveData(data_path, proxy=hoods, DataMode="Binary")
@@ -132,6 +171,9 @@ def main():
         "reference_neighbor_count": result.GetFieldData().GetArray("ReferenceNeighborCount").GetValue(0),
         "boundary_kinds": dict(zip(KIND_NAMES, histogram)),
         "particle_neighborhoods_seconds": round(seconds, 3),
+        "anisotropic_kernels_seconds": round(kernel_seconds, 3),
+        "kernels": dict(zip(["inner_spheres", "kernels", "isolated_kernels", "skipped", "components"],
+                            kernel_counts)),
         "pictures": [os.path.basename(p) for p in pictures],
         "data": os.path.basename(data_path),
     }

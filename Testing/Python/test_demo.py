@@ -25,6 +25,10 @@ def main():
     rt.check(summary["particles"] == 24389, "all particles in the output")
     rt.check(sum(summary["boundary_kinds"].values()) == 24389, "every particle classified")
     rt.check(0.05 < summary["estimated_smoothing_length"] < 0.2, "h of the dam break")
+    kernels = summary["kernels"]
+    rt.check(kernels["inner_spheres"] + kernels["kernels"] == 24389 and kernels["skipped"] == 0,
+             "every particle is an inner sphere or a kernel: %s" % kernels)
+    rt.check(len(summary["pictures"]) == 4, "4 pictures: %s" % summary["pictures"])
     for name in summary["pictures"]:
         stats = compare_images.image_stats(compare_images.load_png(os.path.join(out, name)))
         rt.check(stats["foreground_fraction"] > 0.05, "%s is nearly empty: %s" % (name, stats))
