@@ -39,6 +39,10 @@ raysuite_add_python_test(mpi.ParticleNeighborhoods.DamBreak LABELS mpi
 raysuite_add_python_test(mpi.ParticleNeighborhoods.GeneratedVariableH LABELS mpi
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_mpi_matches_serial.py" generated:20000:5
     SmoothingLengthSource=Array SmoothingLengthArray=h)
+raysuite_add_python_test(mpi.AnisotropicKernels.DamBreak LABELS mpi
+  COMMAND ${RAYSUITE_PYTHON} "${py}/test_mpi_matches_serial.py"
+    "${RAYSUITE_PARTICLES}/dam_break_frame_23_24389_particles.vtk"
+    Filter=AnisotropicKernels VelocityArray=velocity)
 raysuite_add_python_test(clientserver.ParticleNeighborhoods LABELS clientserver
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_client_server.py"
     "${RAYSUITE_PARTICLES}/dam_break_frame_23_24389_particles.vtk"

@@ -11,6 +11,7 @@
 #include "vtkFieldData.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
+#include "vtkMultiProcessController.h"
 #include "vtkIntArray.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
@@ -19,7 +20,9 @@
 #include "vtkPolyData.h"
 #include "vtkUnsignedCharArray.h"
 
+#include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <limits>
 #include <string>
 #include <vector>
@@ -36,6 +39,101 @@ std::vector<double> Doubles(vtkDataArray* array)
     const auto values = vtk::DataArrayValueRange(array);
     out.assign(values.begin(), values.end());
   }
+  return out;
+}
+
+// The thesis (3.5) replicates the particle set on every node. Here all
+// ranks' valid particles are gathered and put in one canonical order (by
+// position, then h, kind and velocity), so that every rank, and one rank
+// alone, runs the core on the same array and gets bit-identical kernels;
+// each rank keeps the results of its own particles, in its own order.
+raysuite::KernelOutput KernelsOfAllRanks(vtkMultiProcessController* controller,
+  const std::vector<vtkIdType>& valid, const std::vector<double>& xyz, const std::vector<double>& h,
+  const std::vector<raysuite::BoundaryKind>& kinds, const std::vector<double>& velocity,
+  const raysuite::KernelSettings& settings)
+{
+  constexpr int Stride = 8; // x y z h kind vx vy vz
+  std::vector<double> mine(Stride * valid.size());
+  for (std::size_t k = 0; k < valid.size(); ++k)
+  {
+    const std::size_t i = std::size_t(valid[k]);
+    double* p = &mine[Stride * k];
+    std::copy_n(&xyz[3 * i], 3, p);
+    p[3] = h[i];
+    p[4] = double(kinds[i]);
+    for (int a = 0; a < 3; ++a)
+    {
+      p[5 + a] = velocity.empty() ? 0.0 : velocity[3 * i + a];
+    }
+  }
+  std::vector<double> all;
+  vtkIdType myOffset = 0;
+  const int ranks = controller ? controller->GetNumberOfProcesses() : 1;
+  if (ranks > 1)
+  {
+    const vtkIdType length = vtkIdType(mine.size());
+    std::vector<vtkIdType> lengths(ranks), offsets(ranks, 0);
+    controller->AllGather(&length, lengths.data(), 1);
+    for (int r = 1; r < ranks; ++r)
+    {
+      offsets[r] = offsets[r - 1] + lengths[r - 1];
+    }
+    all.resize(std::size_t(offsets[ranks - 1] + lengths[ranks - 1]));
+    controller->AllGatherV(mine.data(), all.data(), length, lengths.data(), offsets.data());
+    myOffset = offsets[controller->GetLocalProcessId()] / Stride;
+  }
+  else
+  {
+    all.swap(mine);
+  }
+  const std::size_t total = all.size() / Stride;
+  std::vector<std::size_t> order(total);
+  std::iota(order.begin(), order.end(), std::size_t(0));
+  std::sort(order.begin(), order.end(), [&all](std::size_t a, std::size_t b) {
+    return std::lexicographical_compare(&all[Stride * a], &all[Stride * a + Stride],
+      &all[Stride * b], &all[Stride * b + Stride]);
+  });
+  std::vector<double> sx(3 * total), sh(total), sv(3 * total);
+  std::vector<raysuite::BoundaryKind> sk(total);
+  std::vector<std::size_t> sortedPosition(total);
+  for (std::size_t r = 0; r < total; ++r)
+  {
+    const double* p = &all[Stride * order[r]];
+    std::copy_n(p, 3, &sx[3 * r]);
+    sh[r] = p[3];
+    sk[r] = raysuite::BoundaryKind(int(p[4]));
+    std::copy_n(p + 5, 3, &sv[3 * r]);
+    sortedPosition[order[r]] = r;
+  }
+  raysuite::KernelInput in;
+  in.Count = total;
+  in.XYZ = sx.data();
+  in.H = sh.data();
+  in.Velocity = velocity.empty() ? nullptr : sv.data();
+  in.Kinds = sk.data();
+  const raysuite::KernelOutput everything = raysuite::AnisotropicKernels::Compute(in, settings);
+
+  // This rank's particles, in its order; invalid ones stay skipped.
+  const std::size_t n = xyz.size() / 3;
+  raysuite::KernelOutput out = everything; // keeps the global figures
+  auto take = [&](auto& field, const auto& from, std::size_t stride, auto fill) {
+    field.assign(stride * n, fill);
+    for (std::size_t k = 0; k < valid.size(); ++k)
+    {
+      const std::size_t src = sortedPosition[std::size_t(myOffset) + k];
+      std::copy_n(&from[stride * src], stride, &field[stride * std::size_t(valid[k])]);
+    }
+  };
+  take(out.Role, everything.Role, 1, raysuite::KernelRole::Skipped);
+  take(out.Component, everything.Component, 1, std::int32_t(-1));
+  take(out.Smoothed, everything.Smoothed, 3, 0.0);
+  take(out.G, everything.G, 9, 0.0);
+  take(out.Stretch, everything.Stretch, 3, 0.0);
+  take(out.Rotation, everything.Rotation, 4, 0.0);
+  take(out.Extent, everything.Extent, 3, 0.0);
+  take(out.Density, everything.Density, 1, 0.0);
+  take(out.Coefficient, everything.Coefficient, 1, 0.0);
+  take(out.InnerRadius, everything.InnerRadius, 1, 0.0);
   return out;
 }
 
@@ -184,13 +282,9 @@ int vtkAnisotropicKernels::RequestData(
   s.MaxDeformation = this->MaxDeformation;
   s.IsolatedSize = this->IsolatedSize;
   s.InnerSphereScale = this->InnerSphereScale;
-  raysuite::KernelInput in;
-  in.Count = n;
-  in.XYZ = xyz.data();
-  in.H = h.data();
-  in.Velocity = velocity.empty() ? nullptr : velocity.data();
-  in.Kinds = kinds.data();
-  const raysuite::KernelOutput k = raysuite::AnisotropicKernels::Compute(in, s);
+  raysuite::KernelOutput k =
+    KernelsOfAllRanks(this->Controller, valid, xyz, h, kinds, velocity, s);
+  k.Skipped = std::size_t(skipped);
   this->UpdateProgress(0.95);
 
   output->ShallowCopy(input);

@@ -1,6 +1,7 @@
-"""Particle Neighborhoods on particles split over the pvbatch ranks.
+"""A FluidSurface filter on particles split over the pvbatch ranks.
 
-Usage: [mpirun -np N] pvbatch mpi_neighborhoods.py INPUT OUTPUT.npz [PROPERTY=VALUE ...]
+Usage: [mpirun -np N] pvbatch mpi_neighborhoods.py INPUT OUTPUT.npz [Filter=NAME] [PROPERTY=VALUE ...]
+(Filter: ParticleNeighborhoods, the default, or AnisotropicKernels).
 
 Each rank reads its piece (raysuite_testing.piece_source_script); the
 results are gathered on rank 0 with the rank each particle was on.
@@ -13,6 +14,11 @@ from paraview import servermanager
 
 import raysuite_testing as rt
 
+# Outputs that must not depend on how the particles are split.
+RESULTS = ("SmoothingLength", "NeighborCount", "BoundaryKind", "KernelRole", "ComponentId",
+           "SmoothedPosition", "KernelMatrix", "KernelCoefficient", "Density", "KernelExtent",
+           "InnerSphereRadius", "PrincipalStretch", "PrincipalRotation")
+
 
 
 def main():
@@ -20,7 +26,8 @@ def main():
     properties = dict(arg.split("=", 1) for arg in sys.argv[3:])
     pvs.LoadPlugin(rt.plugin_path("RaySuiteFluidSurface"), remote=False, ns=globals())
     pieces = pvs.ProgrammableSource(OutputDataSetType="vtkPolyData", Script=rt.piece_source_script(source))
-    f = ParticleNeighborhoods(Input=pieces)  # noqa: F821 - from the plugin
+    make = globals()[properties.pop("Filter", "ParticleNeighborhoods")]
+    f = make(Input=pieces)
     for name, value in properties.items():
         if name.endswith("Array"):
             value = ["POINTS", value]
@@ -30,9 +37,9 @@ def main():
     f.UpdatePipeline()
     out = servermanager.Fetch(f)
     a = rt.point_arrays(out)
-    np.savez(output, id=a["id"], h=a["SmoothingLength"], count=a["NeighborCount"],
-             kind=a["BoundaryKind"], rank=a["Rank"], xyz=a["Points"],
-             estimated=rt.field_value(out, "EstimatedSmoothingLength"))
+    results = {name: a[name] for name in RESULTS if name in a}
+    np.savez(output, id=a["id"], rank=a["Rank"], xyz=a["Points"],
+             estimated=rt.field_value(out, "EstimatedSmoothingLength"), **results)
     print("ranks used:", sorted(set(a["Rank"].tolist())), "points:", len(a["id"]))
 
 

@@ -41,11 +41,14 @@ def main():
     share = np.mean(two["rank"] == 1)
     rt.check(0.1 < share < 0.9, "rank 1 holds %.0f%% of the particles" % (100 * share))
     rt.check(np.array_equal(one["xyz"], two["xyz"]), "positions kept")
-    for name in ("h", "count", "kind"):
-        diff = np.count_nonzero(one[name] != two[name])
+    compared = [k for k in one if k not in ("id", "rank", "xyz", "estimated")]
+    rt.check("SmoothingLength" in compared, "results missing: %s" % compared)
+    for name in compared:
+        diff = np.count_nonzero(np.any((one[name] != two[name]).reshape(len(one["id"]), -1), axis=1))
         rt.check(diff == 0, "%s differs at %d of %d particles between 1 and 2 ranks" % (name, diff, len(one[name])))
     rt.check(np.array_equal(one["estimated"], two["estimated"], equal_nan=True), "estimated h differs")
-    print("1 rank == 2 ranks for %d particles, rank 1 held %.0f%%" % (len(one["id"]), 100 * share))
+    print("1 rank == 2 ranks for %d particles (%s), rank 1 held %.0f%%"
+          % (len(one["id"]), ", ".join(compared), 100 * share))
 
 
 if __name__ == "__main__":
