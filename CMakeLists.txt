@@ -50,6 +50,7 @@ message(STATUS "RaySuite: ParaView ${ParaView_VERSION}, Embree ${embree_VERSION}
 
 # ---- VTK-free cores ---------------------------------------------------------
 add_subdirectory(Filters/FluidSurface/Core)
+add_subdirectory(Representations/FluidSurface/Core)
 
 # ---- ParaView plugins: all land in one folder, for PV_PLUGIN_PATH -----------
 set(RAYSUITE_PLUGIN_SUBDIRECTORY "paraview-${ParaView_VERSION_MAJOR}.${ParaView_VERSION_MINOR}/plugins")

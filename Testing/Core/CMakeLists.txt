@@ -1,9 +1,10 @@
 add_executable(RaySuiteCoreTests
   TestAnisotropicKernels.cpp
+  TestFluidSurfaceRayCaster.cpp
   TestHashGrid.cpp
   TestOrderStatistics.cpp
   TestParticleNeighborhoods.cpp)
-target_link_libraries(RaySuiteCoreTests PRIVATE RaySuite::FluidSurfaceCore GTest::gtest_main)
+target_link_libraries(RaySuiteCoreTests PRIVATE RaySuite::FluidSurfaceCore RaySuite::FluidSurfaceRenderingCore GTest::gtest_main)
 raysuite_target_warnings(RaySuiteCoreTests)
 include(GoogleTest)
 gtest_discover_tests(RaySuiteCoreTests PROPERTIES LABELS "core")

@@ -19,4 +19,15 @@ inline double ReversedSmootherstep(double x)
   return 1.0 - x * x * x * (x * (6.0 * x - 15.0) + 10.0);
 }
 
+/// dP/dx = -30 x^2 (1 - x)^2 on [0, 1], 0 beyond (for surface normals).
+inline double ReversedSmootherstepDerivative(double x)
+{
+  if (!(x < 1.0) || x <= 0.0)
+  {
+    return 0.0;
+  }
+  const double y = x * (1.0 - x);
+  return -30.0 * y * y;
+}
+
 } // namespace raysuite

@@ -1,0 +1,536 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "FluidSurfaceRayCaster.h"
+
+#include "SmootherstepKernel.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace raysuite
+{
+
+/// The query context of one all-hit traversal. RTCIntersectContext must
+/// stay first: Embree hands the callbacks a pointer to it.
+struct FluidSurfaceRayCaster::Query
+{
+  RTCIntersectContext Context;
+  const FluidSurfaceRayCaster* Caster = nullptr;
+  double O[3], D[3]; // the ray in local double coordinates
+  double TMin = 0.0, End = 0.0;
+  bool Cull = false;
+  double Offset = 0.0;
+  std::vector<Interval>* Out = nullptr;
+};
+
+namespace
+{
+// Roots of |a + t b|^2 = 1; false when the line misses.
+bool UnitSphereRoots(const double a[3], const double b[3], double& t0, double& t1)
+{
+  const double bb = b[0] * b[0] + b[1] * b[1] + b[2] * b[2];
+  const double ab = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+  const double aa = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
+  const double disc = ab * ab - bb * (aa - 1.0);
+  if (!(disc >= 0.0) || !(bb > 0.0))
+  {
+    return false;
+  }
+  // The stable pair of roots (no cancellation for grazing or far rays).
+  const double q = -(ab + std::copysign(std::sqrt(disc), ab));
+  const double r0 = q / bb, r1 = q != 0.0 ? (aa - 1.0) / q : r0;
+  t0 = std::min(r0, r1);
+  t1 = std::max(r0, r1);
+  return true;
+}
+
+void Mul(const double* g, const double v[3], double out[3])
+{
+  for (int r = 0; r < 3; ++r)
+  {
+    out[r] = g[3 * r] * v[0] + g[3 * r + 1] * v[1] + g[3 * r + 2] * v[2];
+  }
+}
+
+float Down(double v)
+{
+  return std::nextafter(float(v), -std::numeric_limits<float>::infinity());
+}
+
+float Up(double v)
+{
+  return std::nextafter(float(v), std::numeric_limits<float>::infinity());
+}
+
+void Record(FluidSurfaceRayCaster::Query* q, const RTCIntersectFunctionNArguments* args,
+  double t0, double t1)
+{
+  if (t1 < q->TMin || t0 > q->End)
+  {
+    return; // before the ray starts, or behind its (culled) end
+  }
+  q->Out->push_back({ t0, t1, args->primID });
+  if (q->Cull)
+  {
+    // Offset culling (listing 3.1): clamp the ray to entry + offset, so the
+    // BVH converges to the frontmost candidates.
+    q->End = std::min(q->End, std::max(t0, q->TMin) + q->Offset);
+    RTCRayHit* rh = reinterpret_cast<RTCRayHit*>(args->rayhit);
+    rh->ray.tfar = Up(q->End);
+    rh->hit.geomID = args->geomID;
+    rh->hit.primID = args->primID;
+  }
+}
+} // namespace
+
+/// The Embree callbacks, friends of the caster.
+struct CallbackAccess
+{
+  static void KernelBounds(const RTCBoundsFunctionArguments* args)
+  {
+    const auto* c = static_cast<const FluidSurfaceRayCaster*>(args->geometryUserPtr);
+    const double* p = &c->Center[3 * args->primID];
+    const double* e = &c->Extent[3 * args->primID];
+    RTCBounds* b = args->bounds_o;
+    b->lower_x = Down(p[0] - e[0]);
+    b->lower_y = Down(p[1] - e[1]);
+    b->lower_z = Down(p[2] - e[2]);
+    b->upper_x = Up(p[0] + e[0]);
+    b->upper_y = Up(p[1] + e[1]);
+    b->upper_z = Up(p[2] + e[2]);
+  }
+
+  static void KernelIntersect(const RTCIntersectFunctionNArguments* args)
+  {
+    if (!args->valid[0])
+    {
+      return;
+    }
+    auto* q = reinterpret_cast<FluidSurfaceRayCaster::Query*>(args->context);
+    const FluidSurfaceRayCaster* c = q->Caster;
+    const unsigned int i = args->primID;
+    const double* g = &c->G[9 * i];
+    const double rel[3] = { q->O[0] - c->Center[3 * i], q->O[1] - c->Center[3 * i + 1],
+      q->O[2] - c->Center[3 * i + 2] };
+    double a[3], b[3], t0, t1;
+    Mul(g, rel, a);
+    Mul(g, q->D, b);
+    if (UnitSphereRoots(a, b, t0, t1))
+    {
+      Record(q, args, t0, t1);
+    }
+  }
+
+  static void SphereBounds(const RTCBoundsFunctionArguments* args)
+  {
+    const auto* c = static_cast<const FluidSurfaceRayCaster*>(args->geometryUserPtr);
+    const double* p = &c->SphereCenter[3 * args->primID];
+    const double r = c->SphereRadius[args->primID];
+    RTCBounds* b = args->bounds_o;
+    b->lower_x = Down(p[0] - r);
+    b->lower_y = Down(p[1] - r);
+    b->lower_z = Down(p[2] - r);
+    b->upper_x = Up(p[0] + r);
+    b->upper_y = Up(p[1] + r);
+    b->upper_z = Up(p[2] + r);
+  }
+
+  static void SphereIntersect(const RTCIntersectFunctionNArguments* args)
+  {
+    if (!args->valid[0])
+    {
+      return;
+    }
+    auto* q = reinterpret_cast<FluidSurfaceRayCaster::Query*>(args->context);
+    const FluidSurfaceRayCaster* c = q->Caster;
+    const unsigned int i = args->primID;
+    const double r = c->SphereRadius[i];
+    const double a[3] = { (q->O[0] - c->SphereCenter[3 * i]) / r,
+      (q->O[1] - c->SphereCenter[3 * i + 1]) / r, (q->O[2] - c->SphereCenter[3 * i + 2]) / r };
+    const double b[3] = { q->D[0] / r, q->D[1] / r, q->D[2] / r };
+    double t0, t1;
+    if (UnitSphereRoots(a, b, t0, t1))
+    {
+      Record(q, args, t0, t1);
+    }
+  }
+};
+
+FluidSurfaceRayCaster::FluidSurfaceRayCaster() = default;
+
+FluidSurfaceRayCaster::~FluidSurfaceRayCaster()
+{
+  this->Release();
+}
+
+void FluidSurfaceRayCaster::Release()
+{
+  if (this->KernelScene)
+  {
+    rtcReleaseScene(this->KernelScene);
+  }
+  if (this->SphereScene)
+  {
+    rtcReleaseScene(this->SphereScene);
+  }
+  if (this->Device)
+  {
+    rtcReleaseDevice(this->Device);
+  }
+  this->KernelScene = this->SphereScene = nullptr;
+  this->Device = nullptr;
+}
+
+void FluidSurfaceRayCaster::Build(const SurfaceKernels& k, const SurfaceSettings& settings)
+{
+  this->Release();
+  this->Settings = settings;
+  this->AverageH = k.AverageH > 0.0 && std::isfinite(k.AverageH) ? k.AverageH : 1.0;
+
+  // Keep finite kernels only, shifted to the centre of their bounds.
+  std::array<double, 3> lo{ std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+    std::numeric_limits<double>::infinity() };
+  std::array<double, 3> hi{ -lo[0], -lo[1], -lo[2] };
+  auto finite = [](const double* v, int n) {
+    return std::all_of(v, v + n, [](double x) { return std::isfinite(x); });
+  };
+  std::vector<std::size_t> kernels, spheres;
+  for (std::size_t i = 0; i < k.GetNumberOfKernels(); ++i)
+  {
+    if (finite(&k.Center[3 * i], 3) && finite(&k.G[9 * i], 9) && finite(&k.Extent[3 * i], 3) &&
+      std::isfinite(k.Coefficient[i]) && k.Coefficient[i] > 0.0)
+    {
+      kernels.push_back(i);
+      for (int a = 0; a < 3; ++a)
+      {
+        lo[a] = std::min(lo[a], k.Center[3 * i + a]);
+        hi[a] = std::max(hi[a], k.Center[3 * i + a]);
+      }
+    }
+  }
+  for (std::size_t i = 0; i < k.GetNumberOfSpheres(); ++i)
+  {
+    if (finite(&k.SphereCenter[3 * i], 3) && std::isfinite(k.SphereRadius[i]) && k.SphereRadius[i] > 0.0)
+    {
+      spheres.push_back(i);
+    }
+  }
+  for (int a = 0; a < 3; ++a)
+  {
+    this->Origin[a] = kernels.empty() ? 0.0 : 0.5 * (lo[a] + hi[a]);
+  }
+  this->Center.resize(3 * kernels.size());
+  this->G.resize(9 * kernels.size());
+  this->Coefficient.resize(kernels.size());
+  this->Extent.resize(3 * kernels.size());
+  for (std::size_t n = 0; n < kernels.size(); ++n)
+  {
+    const std::size_t i = kernels[n];
+    for (int a = 0; a < 3; ++a)
+    {
+      this->Center[3 * n + a] = k.Center[3 * i + a] - this->Origin[a];
+      this->Extent[3 * n + a] = k.Extent[3 * i + a];
+    }
+    std::copy_n(&k.G[9 * i], 9, &this->G[9 * n]);
+    this->Coefficient[n] = k.Coefficient[i];
+  }
+  this->SphereCenter.resize(3 * spheres.size());
+  this->SphereRadius.resize(spheres.size());
+  for (std::size_t n = 0; n < spheres.size(); ++n)
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      this->SphereCenter[3 * n + a] = k.SphereCenter[3 * spheres[n] + a] - this->Origin[a];
+    }
+    this->SphereRadius[n] = k.SphereRadius[spheres[n]];
+  }
+
+  this->Device = rtcNewDevice(nullptr);
+  if (!this->Device)
+  {
+    throw std::runtime_error("Embree: cannot create a device (error " +
+      std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
+  }
+  auto scene = [this](std::size_t count, RTCBoundsFunction bounds, RTCIntersectFunctionN intersect) {
+    RTCScene s = rtcNewScene(this->Device);
+    rtcSetSceneBuildQuality(s, RTC_BUILD_QUALITY_HIGH);
+    if (count > 0)
+    {
+      RTCGeometry geometry = rtcNewGeometry(this->Device, RTC_GEOMETRY_TYPE_USER);
+      rtcSetGeometryUserPrimitiveCount(geometry, unsigned(count));
+      rtcSetGeometryUserData(geometry, this);
+      rtcSetGeometryBoundsFunction(geometry, bounds, this);
+      rtcSetGeometryIntersectFunction(geometry, intersect);
+      rtcCommitGeometry(geometry);
+      rtcAttachGeometry(s, geometry);
+      rtcReleaseGeometry(geometry);
+    }
+    rtcCommitScene(s);
+    return s;
+  };
+  this->KernelScene = scene(kernels.size(), CallbackAccess::KernelBounds, CallbackAccess::KernelIntersect);
+  this->SphereScene = scene(spheres.size(), CallbackAccess::SphereBounds, CallbackAccess::SphereIntersect);
+}
+
+double FluidSurfaceRayCaster::FieldAt(
+  const double x[3], const std::vector<Interval>& candidates, double t, RayCounters& counters) const
+{
+  double phi = 0.0;
+  for (const Interval& c : candidates)
+  {
+    if (t < c.T0 || t > c.T1)
+    {
+      continue;
+    }
+    const double* p = &this->Center[3 * c.Prim];
+    const double r[3] = { x[0] - p[0], x[1] - p[1], x[2] - p[2] };
+    double u[3];
+    Mul(&this->G[9 * c.Prim], r, u);
+    phi += this->Coefficient[c.Prim] * ReversedSmootherstep(std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
+    ++counters.KernelEvaluations;
+  }
+  return phi;
+}
+
+std::array<double, 3> FluidSurfaceRayCaster::Gradient(
+  const double x[3], const std::vector<Interval>& candidates, double t) const
+{
+  std::array<double, 3> grad{ 0.0, 0.0, 0.0 };
+  for (const Interval& c : candidates)
+  {
+    if (t < c.T0 || t > c.T1)
+    {
+      continue;
+    }
+    const double* g = &this->G[9 * c.Prim];
+    const double* p = &this->Center[3 * c.Prim];
+    const double r[3] = { x[0] - p[0], x[1] - p[1], x[2] - p[2] };
+    double u[3];
+    Mul(g, r, u);
+    const double len = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+    if (len > 0.0 && len < 1.0)
+    {
+      const double w = this->Coefficient[c.Prim] * ReversedSmootherstepDerivative(len) / len;
+      for (int a = 0; a < 3; ++a) // grad = w G^T u
+      {
+        grad[a] += w * (g[a] * u[0] + g[3 + a] * u[1] + g[6 + a] * u[2]);
+      }
+    }
+  }
+  return grad;
+}
+
+double FluidSurfaceRayCaster::FieldBruteForce(const double xWorld[3]) const
+{
+  const double x[3] = { xWorld[0] - this->Origin[0], xWorld[1] - this->Origin[1], xWorld[2] - this->Origin[2] };
+  std::vector<Interval> all(this->Coefficient.size());
+  for (unsigned int i = 0; i < all.size(); ++i)
+  {
+    all[i] = { -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(), i };
+  }
+  RayCounters ignored;
+  return this->FieldAt(x, all, 0.0, ignored);
+}
+
+SurfaceHit FluidSurfaceRayCaster::Trace(const double originWorld[3], const double dir[3],
+  double tMin, double tMax, RayCounters& counters, bool startsOutside) const
+{
+  ++counters.PrimaryRays;
+  SurfaceHit hit;
+  const double o[3] = { originWorld[0] - this->Origin[0], originWorld[1] - this->Origin[1],
+    originWorld[2] - this->Origin[2] };
+  const double step = this->Settings.StepFactor * this->AverageH;
+  const double threshold = this->Settings.Threshold;
+  std::vector<Interval> candidates, inner;
+
+  auto gather = [&](RTCScene scene, bool cull, std::vector<Interval>& out) {
+    Query q;
+    rtcInitIntersectContext(&q.Context);
+    q.Caster = this;
+    std::copy_n(o, 3, q.O);
+    std::copy_n(dir, 3, q.D);
+    q.TMin = tMin;
+    q.End = tMax;
+    q.Cull = cull;
+    q.Offset = this->Settings.OffsetFactor * this->AverageH;
+    q.Out = &out;
+    RTCRayHit rh;
+    rh.ray.org_x = float(o[0]);
+    rh.ray.org_y = float(o[1]);
+    rh.ray.org_z = float(o[2]);
+    rh.ray.dir_x = float(dir[0]);
+    rh.ray.dir_y = float(dir[1]);
+    rh.ray.dir_z = float(dir[2]);
+    rh.ray.tnear = std::max(0.0f, Down(tMin));
+    rh.ray.tfar = std::isfinite(tMax) ? Up(tMax) : std::numeric_limits<float>::infinity();
+    rh.ray.mask = 0xFFFFFFFFu;
+    rh.ray.flags = 0;
+    rh.ray.time = 0.0f;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(scene, &q.Context, &rh);
+    counters.KernelCandidates += cull || scene == this->KernelScene ? out.size() : 0;
+  };
+  auto insideInner = [&](double t) {
+    for (const Interval& s : inner)
+    {
+      if (t >= s.T0 && t <= s.T1)
+      {
+        return true;
+      }
+    }
+    return false;
+  };
+  // phi - threshold, +infinity inside an inner sphere (inside by construction).
+  auto value = [&](double t) {
+    ++counters.Samples;
+    if (!inner.empty() && insideInner(t))
+    {
+      return std::numeric_limits<double>::infinity();
+    }
+    const double x[3] = { o[0] + t * dir[0], o[1] + t * dir[1], o[2] + t * dir[2] };
+    return this->FieldAt(x, candidates, t, counters) - threshold;
+  };
+  // Value-weighted bisection (regula falsi, Illinois variant) between a and b.
+  auto refine = [&](double a, double fa, double b, double fb) {
+    for (int i = 0; i < this->Settings.BisectionSteps; ++i)
+    {
+      const double m = std::isfinite(fa) && std::isfinite(fb) ? a + (b - a) * fa / (fa - fb) : 0.5 * (a + b);
+      const double fm = value(m);
+      ++counters.BisectionSteps;
+      if ((fm >= 0.0) == (fa >= 0.0))
+      {
+        a = m;
+        fa = fm;
+        fb *= 0.5;
+      }
+      else
+      {
+        b = m;
+        fb = fm;
+        fa *= 0.5;
+      }
+    }
+    return std::isfinite(fa) && std::isfinite(fb) && fa != fb ? a + (b - a) * fa / (fa - fb) : 0.5 * (a + b);
+  };
+  auto finish = [&](double t) {
+    hit.Hit = true;
+    hit.T = t;
+    const double x[3] = { o[0] + t * dir[0], o[1] + t * dir[1], o[2] + t * dir[2] };
+    const auto g = this->Gradient(x, candidates, t);
+    const double len = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+    if (len > 0.0)
+    {
+      hit.Normal = { -g[0] / len, -g[1] / len, -g[2] / len };
+    }
+  };
+  // Uniform samples from tStart to tEnd, jumping over gaps between kernels
+  // (sorted candidates); returns true on a crossing.
+  auto march = [&](double tStart, double tEnd, bool sorted) {
+    double t = tStart, f = value(t);
+    const bool startInside = f >= 0.0;
+    std::size_t next = 0;
+    while (t < tEnd)
+    {
+      double tn = std::min(t + step, tEnd);
+      if (sorted)
+      {
+        // No kernel covers tn and no inner interval: jump to the next entry.
+        while (next < candidates.size() && candidates[next].T1 < tn)
+        {
+          ++next;
+        }
+        bool covered = false;
+        for (std::size_t c = next; c < candidates.size() && candidates[c].T0 <= tn && !covered; ++c)
+        {
+          covered = candidates[c].T1 >= tn;
+        }
+        if (!covered && !startInside && !insideInner(tn))
+        {
+          std::size_t c = next;
+          while (c < candidates.size() && candidates[c].T0 <= tn)
+          {
+            ++c;
+          }
+          if (c == candidates.size())
+          {
+            return false;
+          }
+          t = candidates[c].T0;
+          f = value(t);
+          continue;
+        }
+      }
+      const double fn = value(tn);
+      if ((fn >= 0.0) != startInside)
+      {
+        finish(refine(t, f, tn, fn));
+        return true;
+      }
+      t = tn;
+      f = fn;
+    }
+    return false;
+  };
+
+  if (this->Settings.OffsetCulling && startsOutside)
+  {
+    gather(this->KernelScene, true, candidates);
+    if (candidates.empty())
+    {
+      return hit;
+    }
+    double first = std::numeric_limits<double>::infinity();
+    for (const Interval& c : candidates)
+    {
+      first = std::min(first, std::max(c.T0, tMin));
+    }
+    if (march(first, std::min(tMax, first + this->Settings.OffsetFactor * this->AverageH), false))
+    {
+      ++counters.FirstPassHits;
+      return hit;
+    }
+    ++counters.FullTraversals;
+    candidates.clear();
+  }
+  gather(this->KernelScene, false, candidates);
+  gather(this->SphereScene, false, inner);
+  if (candidates.empty() && (startsOutside || inner.empty()))
+  {
+    return hit;
+  }
+  std::sort(candidates.begin(), candidates.end(), [](const Interval& a, const Interval& b) { return a.T0 < b.T0; });
+  // Merged inner intervals (listing 3.2).
+  std::sort(inner.begin(), inner.end(), [](const Interval& a, const Interval& b) { return a.T0 < b.T0; });
+  std::vector<Interval> merged;
+  for (const Interval& s : inner)
+  {
+    if (!merged.empty() && s.T0 <= merged.back().T1)
+    {
+      merged.back().T1 = std::max(merged.back().T1, s.T1);
+    }
+    else
+    {
+      merged.push_back(s);
+    }
+  }
+  inner.swap(merged);
+  double first = tMin, last = 0.0;
+  for (const Interval& c : candidates)
+  {
+    last = std::max(last, c.T1);
+  }
+  for (const Interval& s : inner)
+  {
+    last = std::max(last, s.T1);
+  }
+  if (startsOutside && !candidates.empty())
+  {
+    first = std::max(candidates.front().T0, tMin);
+  }
+  march(first, std::min(tMax, last + step), true);
+  return hit;
+}
+
+} // namespace raysuite

@@ -1,0 +1,92 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include "RayCounters.h"
+#include "SurfaceKernels.h"
+
+#include <embree3/rtcore.h>
+
+#include <array>
+#include <limits>
+#include <vector>
+
+namespace raysuite
+{
+
+/// Accuracy knobs of the surface intersection (thesis 3.4.3).
+struct SurfaceSettings
+{
+  double Threshold = 0.2;     ///< iso value of phi
+  double StepFactor = 0.1;    ///< sampling step in h_avg
+  int BisectionSteps = 6;     ///< value-weighted bisection iterations
+  bool OffsetCulling = true;  ///< first pass near the frontmost kernel
+  double OffsetFactor = 0.5;  ///< its offset in h_avg
+};
+
+struct SurfaceHit
+{
+  bool Hit = false;
+  double T = std::numeric_limits<double>::infinity();
+  std::array<double, 3> Normal{ 0.0, 0.0, 0.0 }; ///< outward (-grad phi), unit
+};
+
+/// Direct ray casting of the iso-surface phi = threshold of anisotropic
+/// kernels (thesis 3.4.3), with two Embree scenes of user geometry: the
+/// kernels' ellipsoids and the inner spheres, both queried all-hit by
+/// callbacks that gather intervals instead of reporting hits.
+///
+/// Embree works in float: the scene is shifted to a local origin (its
+/// centre) and the callbacks intersect in double with the double ray kept
+/// in the query context, so a scene 1e6 away from the origin renders as one
+/// at the origin. Queries are const and thread safe.
+class FluidSurfaceRayCaster
+{
+public:
+  FluidSurfaceRayCaster();
+  ~FluidSurfaceRayCaster();
+  FluidSurfaceRayCaster(const FluidSurfaceRayCaster&) = delete;
+  FluidSurfaceRayCaster& operator=(const FluidSurfaceRayCaster&) = delete;
+
+  /// Builds both scenes. Non-finite kernels are ignored.
+  void Build(const SurfaceKernels& kernels, const SurfaceSettings& settings = SurfaceSettings());
+
+  /// First crossing of the surface along origin + t dir (dir need not be
+  /// unit) with t in [tMin, tMax]. Inside is phi >= threshold or inside an
+  /// inner sphere. A ray that may start inside the fluid (camera inside,
+  /// continuation rays) must say so: it skips offset culling, which assumes
+  /// the first kernel entry is near the surface (thesis 3.4.3), and looks
+  /// for the exit instead.
+  SurfaceHit Trace(const double origin[3], const double dir[3], double tMin, double tMax,
+    RayCounters& counters, bool startsOutside = true) const;
+
+  /// phi at x over every kernel, without acceleration (references, tests).
+  double FieldBruteForce(const double x[3]) const;
+
+  const SurfaceSettings& GetSettings() const { return this->Settings; }
+
+  /// Public for the Embree callbacks.
+  struct Interval
+  {
+    double T0, T1;
+    unsigned int Prim;
+  };
+  struct Query;
+
+private:
+  friend struct CallbackAccess;
+  double FieldAt(const double x[3], const std::vector<Interval>& candidates, double t,
+    RayCounters& counters) const;
+  std::array<double, 3> Gradient(const double x[3], const std::vector<Interval>& candidates, double t) const;
+
+  void Release();
+
+  RTCDevice Device = nullptr;
+  RTCScene KernelScene = nullptr;
+  RTCScene SphereScene = nullptr;
+  SurfaceSettings Settings;
+  std::array<double, 3> Origin{ 0.0, 0.0, 0.0 }; ///< local origin of the scenes
+  std::vector<double> Center, G, Coefficient, Extent, SphereCenter, SphereRadius;
+  double AverageH = 1.0;
+};
+
+} // namespace raysuite

@@ -1,0 +1,294 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The Embree ray caster against analytic surfaces and brute-force marching
+// of phi over every kernel.
+#include "AnisotropicKernels.h"
+#include "FluidSurfaceRayCaster.h"
+#include "ParticleNeighborhoods.h"
+#include "SmootherstepKernel.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+using namespace raysuite;
+
+namespace
+{
+// Radius (in units of a) where a lone kernel c P(r / a) with c = 1 is 0.2.
+double LoneKernelRadius()
+{
+  double lo = 0.0, hi = 1.0;
+  for (int i = 0; i < 200; ++i)
+  {
+    const double m = 0.5 * (lo + hi);
+    (ReversedSmootherstep(m) > 0.2 ? lo : hi) = m;
+  }
+  return 0.5 * (lo + hi);
+}
+
+SurfaceKernels OneSphere(double cx, double a)
+{
+  SurfaceKernels k;
+  k.Center = { cx, 0.0, 0.0 };
+  k.G = { 1 / a, 0, 0, 0, 1 / a, 0, 0, 0, 1 / a };
+  k.Coefficient = { 1.0 };
+  k.Extent = { a, a, a };
+  k.AverageH = a;
+  return k;
+}
+
+// Kernels of a jittered block of fluid, preprocessed by the FluidSurface core.
+SurfaceKernels Block(double shift = 0.0)
+{
+  const double s = 0.02, h = 2.5 * s;
+  std::vector<double> xyz, hs;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-0.2 * s, 0.2 * s);
+  for (int k = 0; k < 12; ++k)
+    for (int j = 0; j < 12; ++j)
+      for (int i = 0; i < 12; ++i)
+      {
+        xyz.insert(xyz.end(), { shift + i * s + u(rng), j * s + u(rng), k * s + u(rng) });
+        hs.push_back(h);
+      }
+  const std::size_t n = hs.size();
+  HashGrid<double> grid;
+  grid.Build(xyz.data(), n, h);
+  const auto counts = ParticleNeighborhoods::CountNeighbors(grid, n, hs.data());
+  const NeighborhoodSettings ns;
+  const RankReduction single;
+  const auto kinds = ParticleNeighborhoods::Classify(counts, ParticleNeighborhoods::ReferenceNeighborCount(counts, ns, single), ns);
+  KernelInput in;
+  in.Count = n;
+  in.XYZ = xyz.data();
+  in.H = hs.data();
+  in.Kinds = kinds.data();
+  const KernelOutput o = AnisotropicKernels::Compute(in, KernelSettings());
+  SurfaceKernels k;
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    if (o.Role[i] == KernelRole::Kernel)
+    {
+      k.Center.insert(k.Center.end(), &o.Smoothed[3 * i], &o.Smoothed[3 * i] + 3);
+      k.G.insert(k.G.end(), &o.G[9 * i], &o.G[9 * i] + 9);
+      k.Extent.insert(k.Extent.end(), &o.Extent[3 * i], &o.Extent[3 * i] + 3);
+      k.Coefficient.push_back(o.Coefficient[i]);
+    }
+    else if (o.Role[i] == KernelRole::InnerSphere)
+    {
+      k.SphereCenter.insert(k.SphereCenter.end(), &xyz[3 * i], &xyz[3 * i] + 3);
+      k.SphereRadius.push_back(o.InnerRadius[i]);
+    }
+  }
+  k.AverageH = h;
+  return k;
+}
+
+SurfaceSettings Converged()
+{
+  SurfaceSettings s;
+  s.StepFactor = 0.0125;
+  s.BisectionSteps = 16;
+  return s;
+}
+
+// First crossing of phi = 0.2 by brute force: a fine march over phi of every
+// kernel, then plain bisection.
+double BruteForceHit(const FluidSurfaceRayCaster& c, const double o[3], const double d[3], double step, double tMax)
+{
+  auto f = [&](double t) {
+    const double x[3] = { o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2] };
+    return c.FieldBruteForce(x) - 0.2;
+  };
+  const bool inside = f(0.0) >= 0.0;
+  for (double t = 0.0; t < tMax; t += step)
+  {
+    if ((f(t + step) >= 0.0) != inside)
+    {
+      double a = t, b = t + step;
+      for (int i = 0; i < 60; ++i)
+      {
+        const double m = 0.5 * (a + b);
+        ((f(m) >= 0.0) == inside ? a : b) = m;
+      }
+      return 0.5 * (a + b);
+    }
+  }
+  return std::numeric_limits<double>::infinity();
+}
+} // namespace
+
+TEST(FluidSurfaceRayCaster, LoneKernelHitsTheAnalyticSphere)
+{
+  const double a = 0.3, r = LoneKernelRadius() * a;
+  for (const bool culling : { true, false })
+  {
+    FluidSurfaceRayCaster caster;
+    SurfaceSettings s = Converged();
+    s.OffsetCulling = culling;
+    caster.Build(OneSphere(5.0, a), s);
+    const double o[3] = { 0.0, 0.0, 0.0 }, d[3] = { 1.0, 0.0, 0.0 };
+    RayCounters counters;
+    const SurfaceHit hit = caster.Trace(o, d, 0.0, 100.0, counters);
+    ASSERT_TRUE(hit.Hit);
+    EXPECT_NEAR(hit.T, 5.0 - r, 1e-9);
+    EXPECT_NEAR(hit.Normal[0], -1.0, 1e-9); // outward, towards the camera
+    EXPECT_EQ(counters.FirstPassHits, culling ? 1u : 0u);
+  }
+  // Default accuracy: a 0.1 h step and 6 bisection steps land within 1e-4 h.
+  FluidSurfaceRayCaster caster;
+  caster.Build(OneSphere(5.0, a));
+  const double o[3] = { 0.0, 0.0, 0.0 }, d[3] = { 1.0, 0.0, 0.0 };
+  RayCounters counters;
+  EXPECT_NEAR(caster.Trace(o, d, 0.0, 100.0, counters).T, 5.0 - r, 1e-4 * a);
+}
+
+TEST(FluidSurfaceRayCaster, RayMissingEveryBoundCostsNothing)
+{
+  FluidSurfaceRayCaster caster;
+  caster.Build(OneSphere(5.0, 0.3));
+  const double o[3] = { 0.0, 1.0, 0.0 }, d[3] = { 1.0, 0.0, 0.0 };
+  RayCounters counters;
+  EXPECT_FALSE(caster.Trace(o, d, 0.0, 100.0, counters).Hit);
+  EXPECT_EQ(counters.KernelEvaluations, 0u);
+  EXPECT_EQ(counters.Samples, 0u);
+  EXPECT_EQ(counters.PrimaryRays, 1u);
+}
+
+TEST(FluidSurfaceRayCaster, MatchesBruteForceOnAFluidBlock)
+{
+  const SurfaceKernels kernels = Block();
+  FluidSurfaceRayCaster caster;
+  caster.Build(kernels, Converged());
+  RayCounters counters;
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-0.05, 0.27);
+  int hits = 0;
+  for (int r = 0; r < 60; ++r)
+  {
+    // Rays from a camera in front of the block, towards random targets.
+    const double o[3] = { -0.6, 0.11, 0.5 };
+    double d[3] = { 0.11 + u(rng) - o[0], u(rng) - o[1], u(rng) - o[2] };
+    const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    for (double& c : d)
+      c /= len;
+    const SurfaceHit hit = caster.Trace(o, d, 0.0, 10.0, counters);
+    const double expected = BruteForceHit(caster, o, d, 0.0005, 2.0);
+    ASSERT_EQ(hit.Hit, std::isfinite(expected)) << "ray " << r;
+    if (hit.Hit)
+    {
+      ++hits;
+      EXPECT_NEAR(hit.T, expected, 1e-6) << "ray " << r;
+      EXPECT_TRUE(std::isfinite(hit.Normal[0]) && std::isfinite(hit.Normal[1]) && std::isfinite(hit.Normal[2]));
+    }
+  }
+  EXPECT_GT(hits, 20);
+  EXPECT_GT(counters.FirstPassHits, 0u);
+}
+
+TEST(FluidSurfaceRayCaster, OffsetCullingChangesWorkNotResults)
+{
+  const SurfaceKernels kernels = Block();
+  FluidSurfaceRayCaster culled, full;
+  SurfaceSettings s = Converged();
+  culled.Build(kernels, s);
+  s.OffsetCulling = false;
+  full.Build(kernels, s);
+  RayCounters cc, fc;
+  for (int r = 0; r < 40; ++r)
+  {
+    const double o[3] = { -0.6, 0.01 * r, 0.12 }, d[3] = { 1.0, 0.0, 0.0 };
+    const SurfaceHit a = culled.Trace(o, d, 0.0, 10.0, cc), b = full.Trace(o, d, 0.0, 10.0, fc);
+    ASSERT_EQ(a.Hit, b.Hit);
+    if (a.Hit)
+    {
+      EXPECT_NEAR(a.T, b.T, 1e-9);
+    }
+  }
+  EXPECT_LT(cc.KernelCandidates, fc.KernelCandidates); // culling gathers fewer
+}
+
+TEST(FluidSurfaceRayCaster, TranslationByAMillionRendersTheSame)
+{
+  FluidSurfaceRayCaster near, far;
+  near.Build(Block(0.0), Converged());
+  far.Build(Block(1e6), Converged());
+  RayCounters counters;
+  for (int r = 0; r < 20; ++r)
+  {
+    const double d[3] = { 1.0, 0.0, 0.0 };
+    const double o[3] = { -0.6, 0.012 * r, 0.1 }, o2[3] = { 1e6 - 0.6, 0.012 * r, 0.1 };
+    const SurfaceHit a = near.Trace(o, d, 0.0, 10.0, counters), b = far.Trace(o2, d, 0.0, 10.0, counters);
+    ASSERT_EQ(a.Hit, b.Hit) << r;
+    if (a.Hit)
+    {
+      EXPECT_NEAR(a.T, b.T, 1e-6) << r; // the jitter shifts by less than 1e-10 in double
+    }
+  }
+}
+
+TEST(FluidSurfaceRayCaster, CameraInsideTheFluidSeesTheExit)
+{
+  // Deep inside, only inner spheres cover the fluid (phi is 0 there): the
+  // surface seen is where the ray leaves the fluid on the far face.
+  const SurfaceKernels kernels = Block();
+  FluidSurfaceRayCaster caster;
+  caster.Build(kernels, Converged());
+  const double o[3] = { 0.11, 0.11, 0.11 }, d[3] = { 1.0, 0.0, 0.0 };
+  auto inside = [&](double t) {
+    const double x[3] = { o[0] + t, o[1], o[2] };
+    for (std::size_t i = 0; i < kernels.GetNumberOfSpheres(); ++i)
+    {
+      const double* c = &kernels.SphereCenter[3 * i];
+      const double r = kernels.SphereRadius[i];
+      if ((x[0] - c[0]) * (x[0] - c[0]) + (x[1] - c[1]) * (x[1] - c[1]) + (x[2] - c[2]) * (x[2] - c[2]) <= r * r)
+        return true;
+    }
+    return caster.FieldBruteForce(x) >= 0.2;
+  };
+  ASSERT_TRUE(inside(0.0));
+  double a = 0.0, b = 1.0;
+  for (double t = 0.0; t < 1.0; t += 0.0005)
+  {
+    if (!inside(t + 0.0005))
+    {
+      a = t;
+      b = t + 0.0005;
+      break;
+    }
+  }
+  for (int i = 0; i < 60; ++i)
+  {
+    const double m = 0.5 * (a + b);
+    (inside(m) ? a : b) = m;
+  }
+  RayCounters counters;
+  const SurfaceHit hit = caster.Trace(o, d, 0.0, 10.0, counters, false);
+  ASSERT_TRUE(hit.Hit);
+  EXPECT_NEAR(hit.T, 0.5 * (a + b), 1e-6);
+  EXPECT_GT(hit.T, 0.08); // the far face, not the inner side of the shell
+  EXPECT_GT(hit.Normal[0], 0.5); // outward at the far face
+  EXPECT_EQ(counters.FirstPassHits, 0u);
+}
+
+TEST(FluidSurfaceRayCaster, GrazingRaysStayFinite)
+{
+  const double a = 0.3;
+  FluidSurfaceRayCaster caster;
+  caster.Build(OneSphere(0.0, a), Converged());
+  const double r = LoneKernelRadius() * a;
+  RayCounters counters;
+  for (const double y : { a, a * (1 - 1e-12), r, r * (1 - 1e-9), r * (1 + 1e-9) })
+  {
+    const double o[3] = { -5.0, y, 0.0 }, d[3] = { 1.0, 0.0, 0.0 };
+    const SurfaceHit hit = caster.Trace(o, d, 0.0, 10.0, counters);
+    EXPECT_TRUE(std::isfinite(hit.Normal[0]) && std::isfinite(hit.Normal[1]));
+    if (hit.Hit)
+    {
+      EXPECT_TRUE(std::isfinite(hit.T));
+      EXPECT_LE(y, r * (1 + 1e-6));
+    }
+  }
+}
