@@ -5,6 +5,7 @@
 #include "FluidSurfaceRayCaster.h"
 #include "ParticleNeighborhoods.h"
 #include "SmootherstepKernel.h"
+#include "SurfaceImageRenderer.h"
 
 #include <gtest/gtest.h>
 
@@ -291,4 +292,27 @@ TEST(FluidSurfaceRayCaster, GrazingRaysStayFinite)
       EXPECT_LE(y, r * (1 + 1e-6));
     }
   }
+}
+
+TEST(SurfaceImageRenderer, OrthographicImageOfALoneKernel)
+{
+  FluidSurfaceRayCaster caster;
+  caster.Build(OneSphere(0.0, 0.5), Converged());
+  // x, y in [-1, 1]; looking down -z from z = 10 (near) to z = -10 (far).
+  const double worldToNdc[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, -0.1, 0, 0, 0, 0, 1 };
+  const int n = 64;
+  const SurfaceImage image = SurfaceImageRenderer::Render(caster, worldToNdc, n, n, SurfaceShading());
+  const double r = LoneKernelRadius() * 0.5;
+  int covered = 0;
+  for (int p = 0; p < n * n; ++p)
+  {
+    covered += image.RGBA[4 * p + 3] == 255;
+    ASSERT_TRUE(std::isfinite(image.Depth[p]));
+  }
+  EXPECT_NEAR(double(covered) / (n * n), M_PI * r * r / 4.0, 0.02);
+  // Pixel (32, 32) looks at (1/64, 1/64): the surface is at z = sqrt(r^2 - 2/64^2).
+  const double z = std::sqrt(r * r - 2.0 / (64.0 * 64.0));
+  EXPECT_NEAR(image.Depth[32 * n + 32], 0.5 * (-z / 10.0) + 0.5, 1e-6);
+  EXPECT_EQ(image.Depth[0], 1.0f); // the corners see nothing
+  EXPECT_EQ(image.Counters.PrimaryRays, std::uint64_t(n * n));
 }

@@ -1,0 +1,75 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "SurfaceImageRenderer.h"
+
+#include <Eigen/Dense>
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace raysuite
+{
+
+SurfaceImage SurfaceImageRenderer::Render(const FluidSurfaceRayCaster& caster,
+  const double worldToNdc[16], int width, int height, const SurfaceShading& shading,
+  bool cameraInsideFluid)
+{
+  SurfaceImage image;
+  image.Width = std::max(width, 0);
+  image.Height = std::max(height, 0);
+  const std::size_t pixels = std::size_t(image.Width) * std::size_t(image.Height);
+  image.RGBA.assign(4 * pixels, 0);
+  image.Depth.assign(pixels, 1.0f);
+  if (pixels == 0)
+  {
+    return image;
+  }
+  const Eigen::Matrix4d m = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(worldToNdc);
+  const Eigen::Matrix4d inverse = m.inverse();
+  auto unproject = [&inverse](double x, double y, double z) {
+    const Eigen::Vector4d p = inverse * Eigen::Vector4d(x, y, z, 1.0);
+    return Eigen::Vector3d(p.head<3>() / p(3));
+  };
+
+  tbb::enumerable_thread_specific<RayCounters> counters;
+  tbb::parallel_for(tbb::blocked_range<int>(0, image.Height), [&](const tbb::blocked_range<int>& rows) {
+    RayCounters& mine = counters.local();
+    for (int j = rows.begin(); j < rows.end(); ++j)
+    {
+      for (int i = 0; i < image.Width; ++i)
+      {
+        const double x = 2.0 * (i + 0.5) / image.Width - 1.0;
+        const double y = 2.0 * (j + 0.5) / image.Height - 1.0;
+        const Eigen::Vector3d nearPoint = unproject(x, y, -1.0);
+        const Eigen::Vector3d dir = unproject(x, y, 1.0) - nearPoint; // t in [0, 1]
+        const SurfaceHit hit = caster.Trace(nearPoint.data(), dir.data(), 0.0, 1.0, mine, !cameraInsideFluid);
+        if (!hit.Hit)
+        {
+          continue;
+        }
+        const std::size_t p = std::size_t(j) * std::size_t(image.Width) + std::size_t(i);
+        const Eigen::Vector3d point = nearPoint + hit.T * dir;
+        const Eigen::Vector4d ndc = m * Eigen::Vector4d(point(0), point(1), point(2), 1.0);
+        image.Depth[p] = float(std::clamp(0.5 * ndc(2) / ndc(3) + 0.5, 0.0, 1.0));
+        // Headlight: light along the view ray; two-sided normals.
+        const Eigen::Vector3d n(hit.Normal[0], hit.Normal[1], hit.Normal[2]);
+        const double lambert = std::abs(n.dot(dir.normalized()));
+        const double intensity = std::min(1.0, shading.Ambient + shading.Diffuse * lambert);
+        for (int c = 0; c < 3; ++c)
+        {
+          image.RGBA[4 * p + c] = std::uint8_t(std::lround(255.0 * std::clamp(shading.Color[c] * intensity, 0.0, 1.0)));
+        }
+        image.RGBA[4 * p + 3] = 255;
+      }
+    }
+  });
+  for (const RayCounters& c : counters)
+  {
+    image.Counters += c;
+  }
+  return image;
+}
+
+} // namespace raysuite

@@ -1,0 +1,44 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include "FluidSurfaceRayCaster.h"
+#include "RayCounters.h"
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace raysuite
+{
+
+/// A colour + depth image of the fluid surface, ready to be composited with
+/// other geometry by depth.
+struct SurfaceImage
+{
+  int Width = 0, Height = 0;
+  std::vector<std::uint8_t> RGBA;  ///< premultiplied-free RGBA8, alpha 0 where no surface
+  std::vector<float> Depth;        ///< window depth in [0, 1] (1 where no surface)
+  RayCounters Counters;
+};
+
+/// How to shade: a solid colour lit by a headlight (diffuse + ambient).
+struct SurfaceShading
+{
+  std::array<double, 3> Color{ 0.3, 0.55, 0.9 };
+  double Ambient = 0.2;
+  double Diffuse = 0.8;
+};
+
+/// Casts one ray per pixel through the caster with TBB. The camera is given
+/// as the 4x4 world -> normalized device coordinates matrix (row-major,
+/// OpenGL convention, z in [-1, 1]), so perspective and parallel views and
+/// tiles of a larger window all work the same: each pixel's ray runs from
+/// its near-plane to its far-plane point.
+class SurfaceImageRenderer
+{
+public:
+  static SurfaceImage Render(const FluidSurfaceRayCaster& caster, const double worldToNdc[16],
+    int width, int height, const SurfaceShading& shading, bool cameraInsideFluid = false);
+};
+
+} // namespace raysuite
