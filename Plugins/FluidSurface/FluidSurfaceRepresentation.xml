@@ -1,0 +1,105 @@
+<ServerManagerConfiguration>
+  <ProxyGroup name="representations">
+    <RepresentationProxy name="FluidSurfaceRepresentation"
+                         class="vtkFluidSurfaceRepresentation"
+                         processes="client|renderserver|dataserver"
+                         base_proxygroup="representations"
+                         base_proxyname="SurfaceRepresentation">
+      <Documentation>
+        Fluid Surface: the free surface of a particle fluid, ray traced
+        directly from anisotropic kernels with Embree (thesis section 3.4.3),
+        no mesh. Particles without kernel arrays are preprocessed like the
+        Anisotropic Kernels filter does.
+      </Documentation>
+      <DoubleVectorProperty name="SurfaceThreshold" label="Surface Threshold"
+                            command="SetSurfaceThreshold" number_of_elements="1"
+                            default_values="0.2">
+        <DoubleRangeDomain name="range" min="0.01" max="1"/>
+        <Documentation>Iso value of the normalized density field phi (thesis: 0.2).</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="SamplingStep" label="Sampling Step"
+                            command="SetSamplingStep" number_of_elements="1"
+                            default_values="0.1">
+        <DoubleRangeDomain name="range" min="0.001" max="1"/>
+        <Documentation>Distance between field samples along a ray, in average h (thesis: 0.1). Smaller finds thinner features and costs more samples.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="BisectionSteps" label="Bisection Steps"
+                         command="SetBisectionSteps" number_of_elements="1"
+                         default_values="6">
+        <IntRangeDomain name="range" min="0" max="32"/>
+        <Documentation>Value-weighted bisection iterations refining each hit.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="OffsetCulling" label="Offset Culling"
+                         command="SetOffsetCulling" number_of_elements="1"
+                         default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation>First pass with only the kernels near the frontmost one (thesis 3.4.3); a full traversal follows when it finds no surface.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="CullingOffset" label="Culling Offset"
+                            command="SetCullingOffset" number_of_elements="1"
+                            default_values="0.5" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="10"/>
+        <Documentation>Offset of offset culling, in average h (thesis: 0.5).</Documentation>
+      </DoubleVectorProperty>
+      <IdTypeVectorProperty name="FrameCounters" command="GetFrameCounters"
+                            information_only="1" number_of_elements="6"
+                            default_values="0 0 0 0 0 0">
+        <SimpleIdTypeInformationHelper/>
+        <Documentation>Work of the last frame: primary rays, first-pass hits, full traversals, kernel evaluations, samples, bisection steps.</Documentation>
+      </IdTypeVectorProperty>
+    </RepresentationProxy>
+
+    <Extension name="GeometryRepresentation">
+      <Documentation>Adds the Fluid Surface representation type.</Documentation>
+      <RepresentationType subproxy="FluidSurfaceRepresentation" text="Fluid Surface"/>
+      <SubProxy>
+        <Proxy name="FluidSurfaceRepresentation"
+               proxygroup="representations" proxyname="FluidSurfaceRepresentation"/>
+        <ShareProperties subproxy="SurfaceRepresentation">
+          <Exception name="Input"/>
+          <Exception name="Visibility"/>
+          <Exception name="Representation"/>
+        </ShareProperties>
+      </SubProxy>
+      <ExposedProperties>
+        <PropertyGroup label="Fluid Surface">
+          <Property name="SurfaceThreshold"/>
+          <Property name="SamplingStep"/>
+          <Property name="BisectionSteps"/>
+          <Property name="OffsetCulling"/>
+          <Property name="CullingOffset"/>
+          <Hints>
+            <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                                     property="Representation" value="Fluid Surface"/>
+          </Hints>
+        </PropertyGroup>
+      </ExposedProperties>
+    </Extension>
+    <Extension name="UnstructuredGridRepresentation">
+      <Documentation>Adds the Fluid Surface representation type (unstructured grids of vertices, as legacy .vtk particle files load).</Documentation>
+      <RepresentationType subproxy="FluidSurfaceRepresentation" text="Fluid Surface"/>
+      <SubProxy>
+        <Proxy name="FluidSurfaceRepresentation"
+               proxygroup="representations" proxyname="FluidSurfaceRepresentation"/>
+        <ShareProperties subproxy="SurfaceRepresentation">
+          <Exception name="Input"/>
+          <Exception name="Visibility"/>
+          <Exception name="Representation"/>
+        </ShareProperties>
+      </SubProxy>
+      <ExposedProperties>
+        <PropertyGroup label="Fluid Surface">
+          <Property name="SurfaceThreshold"/>
+          <Property name="SamplingStep"/>
+          <Property name="BisectionSteps"/>
+          <Property name="OffsetCulling"/>
+          <Property name="CullingOffset"/>
+          <Hints>
+            <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                                     property="Representation" value="Fluid Surface"/>
+          </Hints>
+        </PropertyGroup>
+      </ExposedProperties>
+    </Extension>
+  </ProxyGroup>
+</ServerManagerConfiguration>

@@ -1,0 +1,326 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkFluidSurfaceMapper.h"
+
+#include "FluidSurfaceRayCaster.h"
+#include "SurfaceImageRenderer.h"
+#include "vtkAnisotropicKernels.h"
+
+#include "vtkActor.h"
+#include "vtkAppendPolyData.h"
+#include "vtkCamera.h"
+#include "vtkCompositeDataSet.h"
+#include "vtkDataArray.h"
+#include "vtkDataArrayRange.h"
+#include "vtkDataObjectTreeRange.h"
+#include "vtkInformation.h"
+#include "vtkMatrix4x4.h"
+#include "vtkObjectFactory.h"
+#include "vtkOpenGLQuadHelper.h"
+#include "vtkOpenGLRenderUtilities.h"
+#include "vtkOpenGLRenderWindow.h"
+#include "vtkOpenGLShaderCache.h"
+#include "vtkOpenGLState.h"
+#include "vtkPointData.h"
+#include "vtkPolyData.h"
+#include "vtkProperty.h"
+#include "vtkRenderer.h"
+#include "vtkShaderProgram.h"
+#include "vtkTextureObject.h"
+#include "vtk_glew.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+vtkStandardNewMacro(vtkFluidSurfaceMapper);
+
+namespace
+{
+std::vector<double> Values(vtkDataArray* a)
+{
+  std::vector<double> out;
+  if (a)
+  {
+    const auto r = vtk::DataArrayValueRange(a);
+    out.assign(r.begin(), r.end());
+  }
+  return out;
+}
+
+vtkDataArray* VelocityArray(vtkPointData* pd)
+{
+  for (const char* name : { "velocity", "Velocity", "v", "V" })
+  {
+    vtkDataArray* a = pd->GetArray(name);
+    if (a && a->GetNumberOfComponents() == 3)
+    {
+      return a;
+    }
+  }
+  return nullptr;
+}
+} // namespace
+
+vtkFluidSurfaceMapper::vtkFluidSurfaceMapper() = default;
+
+vtkFluidSurfaceMapper::~vtkFluidSurfaceMapper()
+{
+  delete this->Quad;
+  if (this->ColorTexture)
+  {
+    this->ColorTexture->Delete();
+  }
+  if (this->DepthTexture)
+  {
+    this->DepthTexture->Delete();
+  }
+}
+
+int vtkFluidSurfaceMapper::FillInputPortInformation(int, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkDataObject");
+  return 1;
+}
+
+vtkSmartPointer<vtkPolyData> vtkFluidSurfaceMapper::MergedInput()
+{
+  vtkDataObject* input = this->GetInputDataObject(0, 0);
+  if (auto* poly = vtkPolyData::SafeDownCast(input))
+  {
+    return poly;
+  }
+  vtkNew<vtkAppendPolyData> append;
+  if (auto* tree = vtkDataObjectTree::SafeDownCast(input))
+  {
+    for (vtkDataObject* leaf : vtk::Range(tree, vtk::DataObjectTreeOptions::TraverseSubTree |
+           vtk::DataObjectTreeOptions::SkipEmptyNodes | vtk::DataObjectTreeOptions::VisitOnlyLeaves))
+    {
+      if (auto* poly = vtkPolyData::SafeDownCast(leaf))
+      {
+        append->AddInputData(poly);
+      }
+    }
+  }
+  if (append->GetNumberOfInputConnections(0) == 0)
+  {
+    return vtkSmartPointer<vtkPolyData>::New();
+  }
+  append->Update();
+  return append->GetOutput();
+}
+
+bool vtkFluidSurfaceMapper::Prepare()
+{
+  vtkDataObject* input = this->GetInputDataObject(0, 0);
+  if (!input)
+  {
+    return false;
+  }
+  if (this->Caster && this->BuildTime > input->GetMTime() && this->BuildTime > this->GetMTime())
+  {
+    return true;
+  }
+  vtkSmartPointer<vtkPolyData> particles = this->MergedInput();
+  if (particles->GetNumberOfPoints() == 0)
+  {
+    this->Caster.reset();
+    return false;
+  }
+  vtkPointData* pd = particles->GetPointData();
+  if (!pd->GetArray("KernelMatrix") || !pd->GetArray("KernelRole"))
+  {
+    // Preprocess here, on this process only: a render must not wait for
+    // other ranks.
+    vtkNew<vtkAnisotropicKernels> kernels;
+    kernels->SetController(nullptr);
+    if (vtkDataArray* v = VelocityArray(pd))
+    {
+      kernels->SetInputArrayToProcess(2, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, v->GetName());
+    }
+    kernels->SetInputData(particles);
+    kernels->Update();
+    particles = vtkPolyData::SafeDownCast(kernels->GetOutputDataObject(0));
+    if (!particles || !particles->GetPointData()->GetArray("KernelMatrix"))
+    {
+      vtkErrorMacro("Fluid Surface: the particles could not be preprocessed (see the message above).");
+      this->Caster.reset();
+      return false;
+    }
+    pd = particles->GetPointData();
+  }
+  const std::vector<double> role = Values(pd->GetArray("KernelRole"));
+  const std::vector<double> center = Values(pd->GetArray("SmoothedPosition"));
+  const std::vector<double> g = Values(pd->GetArray("KernelMatrix"));
+  const std::vector<double> coefficient = Values(pd->GetArray("KernelCoefficient"));
+  const std::vector<double> extent = Values(pd->GetArray("KernelExtent"));
+  const std::vector<double> radius = Values(pd->GetArray("InnerSphereRadius"));
+  const std::vector<double> h = Values(pd->GetArray("SmoothingLength"));
+  const std::vector<double> points = Values(particles->GetPoints()->GetData());
+  raysuite::SurfaceKernels k;
+  double hSum = 0.0;
+  std::size_t hCount = 0;
+  for (std::size_t i = 0; i < role.size(); ++i)
+  {
+    if (role[i] == 1.0)
+    {
+      k.Center.insert(k.Center.end(), &center[3 * i], &center[3 * i] + 3);
+      k.G.insert(k.G.end(), &g[9 * i], &g[9 * i] + 9);
+      k.Coefficient.push_back(coefficient[i]);
+      k.Extent.insert(k.Extent.end(), &extent[3 * i], &extent[3 * i] + 3);
+    }
+    else if (role[i] == 0.0)
+    {
+      k.SphereCenter.insert(k.SphereCenter.end(), &points[3 * i], &points[3 * i] + 3);
+      k.SphereRadius.push_back(radius[i]);
+    }
+    if (i < h.size() && std::isfinite(h[i]))
+    {
+      hSum += h[i];
+      ++hCount;
+    }
+  }
+  k.AverageH = hCount ? hSum / double(hCount) : 0.0;
+  raysuite::SurfaceSettings s;
+  s.Threshold = this->SurfaceThreshold;
+  s.StepFactor = this->SamplingStep;
+  s.BisectionSteps = this->BisectionSteps;
+  s.OffsetCulling = this->OffsetCulling;
+  s.OffsetFactor = this->CullingOffset;
+  this->Caster = std::make_unique<raysuite::FluidSurfaceRayCaster>();
+  this->Caster->Build(k, s);
+  particles->GetBounds(this->Bounds6);
+  for (int a = 0; a < 3; ++a)
+  {
+    this->Bounds6[2 * a] -= k.AverageH;
+    this->Bounds6[2 * a + 1] += k.AverageH;
+  }
+  this->BuildTime.Modified();
+  return true;
+}
+
+double* vtkFluidSurfaceMapper::GetBounds()
+{
+  vtkDataObject* input = this->GetInputDataObject(0, 0);
+  if (vtkDataSet* ds = vtkDataSet::SafeDownCast(input))
+  {
+    ds->GetBounds(this->Bounds);
+  }
+  else if (auto* cd = vtkCompositeDataSet::SafeDownCast(input))
+  {
+    cd->GetBounds(this->Bounds);
+  }
+  else
+  {
+    vtkMath::UninitializeBounds(this->Bounds);
+  }
+  return this->Bounds;
+}
+
+void vtkFluidSurfaceMapper::Render(vtkRenderer* renderer, vtkActor* actor)
+{
+  if (!this->Prepare())
+  {
+    return;
+  }
+  int width = 0, height = 0, x0 = 0, y0 = 0;
+  renderer->GetTiledSizeAndOrigin(&width, &height, &x0, &y0);
+  vtkMatrix4x4* projection = renderer->GetActiveCamera()->GetCompositeProjectionTransformMatrix(
+    renderer->GetTiledAspectRatio(), -1, 1);
+  double worldToNdc[16];
+  for (int r = 0; r < 4; ++r)
+  {
+    for (int c = 0; c < 4; ++c)
+    {
+      worldToNdc[4 * r + c] = projection->GetElement(r, c);
+    }
+  }
+  raysuite::SurfaceShading shading;
+  actor->GetProperty()->GetDiffuseColor(shading.Color.data());
+  shading.Ambient = std::max(0.15, actor->GetProperty()->GetAmbient());
+  const raysuite::SurfaceImage image =
+    raysuite::SurfaceImageRenderer::Render(*this->Caster, worldToNdc, width, height, shading);
+  this->PrimaryRays = vtkIdType(image.Counters.PrimaryRays);
+  this->FirstPassHits = vtkIdType(image.Counters.FirstPassHits);
+  this->FullTraversals = vtkIdType(image.Counters.FullTraversals);
+  this->KernelEvaluations = vtkIdType(image.Counters.KernelEvaluations);
+  this->Samples = vtkIdType(image.Counters.Samples);
+  this->BisectionStepsTaken = vtkIdType(image.Counters.BisectionSteps);
+  this->Draw(renderer, width, height, image.RGBA.data(), image.Depth.data());
+}
+
+void vtkFluidSurfaceMapper::Draw(
+  vtkRenderer* renderer, int width, int height, const unsigned char* rgba, const float* depth)
+{
+  auto* window = vtkOpenGLRenderWindow::SafeDownCast(renderer->GetRenderWindow());
+  if (!window || width <= 0 || height <= 0)
+  {
+    return;
+  }
+  if (!this->ColorTexture)
+  {
+    this->ColorTexture = vtkTextureObject::New();
+    this->DepthTexture = vtkTextureObject::New();
+  }
+  this->ColorTexture->SetContext(window);
+  this->DepthTexture->SetContext(window);
+  this->ColorTexture->Create2DFromRaw(width, height, 4, VTK_UNSIGNED_CHAR, const_cast<unsigned char*>(rgba));
+  this->DepthTexture->CreateDepthFromRaw(width, height, vtkTextureObject::Float32, VTK_FLOAT,
+    const_cast<float*>(depth));
+  if (!this->Quad)
+  {
+    std::string fragment = vtkOpenGLRenderUtilities::GetFullScreenQuadFragmentShaderTemplate();
+    vtkShaderProgram::Substitute(fragment, "//VTK::FSQ::Decl",
+      "uniform sampler2D surfaceColor;\nuniform sampler2D surfaceDepth;\n");
+    vtkShaderProgram::Substitute(fragment, "//VTK::FSQ::Impl",
+      "  vec4 c = texture2D(surfaceColor, texCoord);\n"
+      "  if (c.a == 0.0) { discard; }\n"
+      "  gl_FragData[0] = c;\n"
+      "  gl_FragDepth = texture2D(surfaceDepth, texCoord).r;\n");
+    this->Quad = new vtkOpenGLQuadHelper(window,
+      vtkOpenGLRenderUtilities::GetFullScreenQuadVertexShader().c_str(), fragment.c_str(), "");
+  }
+  else
+  {
+    window->GetShaderCache()->ReadyShaderProgram(this->Quad->Program);
+  }
+  if (!this->Quad->Program || !this->Quad->Program->GetCompiled())
+  {
+    vtkErrorMacro("Fluid Surface: the compositing shader did not compile.");
+    return;
+  }
+  vtkOpenGLState* state = window->GetState();
+  vtkOpenGLState::ScopedglEnableDisable depthTest(state, GL_DEPTH_TEST);
+  vtkOpenGLState::ScopedglEnableDisable blend(state, GL_BLEND);
+  state->vtkglEnable(GL_DEPTH_TEST);
+  state->vtkglDisable(GL_BLEND);
+  state->vtkglDepthMask(GL_TRUE);
+  state->vtkglDepthFunc(GL_LEQUAL);
+  this->ColorTexture->Activate();
+  this->DepthTexture->Activate();
+  this->Quad->Program->SetUniformi("surfaceColor", this->ColorTexture->GetTextureUnit());
+  this->Quad->Program->SetUniformi("surfaceDepth", this->DepthTexture->GetTextureUnit());
+  this->Quad->Render();
+  this->ColorTexture->Deactivate();
+  this->DepthTexture->Deactivate();
+}
+
+void vtkFluidSurfaceMapper::ReleaseGraphicsResources(vtkWindow* window)
+{
+  if (this->ColorTexture)
+  {
+    this->ColorTexture->ReleaseGraphicsResources(window);
+    this->DepthTexture->ReleaseGraphicsResources(window);
+  }
+  delete this->Quad;
+  this->Quad = nullptr;
+  this->Superclass::ReleaseGraphicsResources(window);
+}
+
+void vtkFluidSurfaceMapper::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "SurfaceThreshold: " << this->SurfaceThreshold << "\n";
+  os << indent << "SamplingStep: " << this->SamplingStep << "\n";
+  os << indent << "BisectionSteps: " << this->BisectionSteps << "\n";
+  os << indent << "OffsetCulling: " << this->OffsetCulling << " (" << this->CullingOffset << ")\n";
+}
