@@ -31,6 +31,8 @@ raysuite_add_python_test(pvbatch.PluginPath LABELS pvbatch
     xvfb-run -a pvbatch "${py}/test_plugin_path.py")
 raysuite_add_python_test(pvbatch.AnisotropicKernels LABELS pvbatch
   COMMAND xvfb-run -a pvbatch "${py}/test_anisotropic_kernels.py")
+raysuite_add_python_test(pvbatch.FluidSurface LABELS pvbatch
+  COMMAND xvfb-run -a pvbatch "${py}/test_fluid_surface.py" "${CMAKE_CURRENT_SOURCE_DIR}/Baselines")
 raysuite_add_python_test(pvbatch.ParticleNeighborhoods.BadInput LABELS pvbatch
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_bad_input.py")
 raysuite_add_python_test(mpi.ParticleNeighborhoods.DamBreak LABELS mpi

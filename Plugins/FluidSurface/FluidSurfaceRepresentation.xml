@@ -60,20 +60,21 @@
           <Exception name="Visibility"/>
           <Exception name="Representation"/>
         </ShareProperties>
+        <ExposedProperties>
+          <Property name="FrameCounters"/>
+          <PropertyGroup label="Fluid Surface">
+            <Property name="SurfaceThreshold"/>
+            <Property name="SamplingStep"/>
+            <Property name="BisectionSteps"/>
+            <Property name="OffsetCulling"/>
+            <Property name="CullingOffset"/>
+            <Hints>
+              <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                                       property="Representation" value="Fluid Surface"/>
+            </Hints>
+          </PropertyGroup>
+        </ExposedProperties>
       </SubProxy>
-      <ExposedProperties>
-        <PropertyGroup label="Fluid Surface">
-          <Property name="SurfaceThreshold"/>
-          <Property name="SamplingStep"/>
-          <Property name="BisectionSteps"/>
-          <Property name="OffsetCulling"/>
-          <Property name="CullingOffset"/>
-          <Hints>
-            <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
-                                     property="Representation" value="Fluid Surface"/>
-          </Hints>
-        </PropertyGroup>
-      </ExposedProperties>
     </Extension>
     <Extension name="UnstructuredGridRepresentation">
       <Documentation>Adds the Fluid Surface representation type (unstructured grids of vertices, as legacy .vtk particle files load).</Documentation>
@@ -86,20 +87,21 @@
           <Exception name="Visibility"/>
           <Exception name="Representation"/>
         </ShareProperties>
+        <ExposedProperties>
+          <Property name="FrameCounters"/>
+          <PropertyGroup label="Fluid Surface">
+            <Property name="SurfaceThreshold"/>
+            <Property name="SamplingStep"/>
+            <Property name="BisectionSteps"/>
+            <Property name="OffsetCulling"/>
+            <Property name="CullingOffset"/>
+            <Hints>
+              <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                                       property="Representation" value="Fluid Surface"/>
+            </Hints>
+          </PropertyGroup>
+        </ExposedProperties>
       </SubProxy>
-      <ExposedProperties>
-        <PropertyGroup label="Fluid Surface">
-          <Property name="SurfaceThreshold"/>
-          <Property name="SamplingStep"/>
-          <Property name="BisectionSteps"/>
-          <Property name="OffsetCulling"/>
-          <Property name="CullingOffset"/>
-          <Hints>
-            <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
-                                     property="Representation" value="Fluid Surface"/>
-          </Hints>
-        </PropertyGroup>
-      </ExposedProperties>
     </Extension>
   </ProxyGroup>
 </ServerManagerConfiguration>

@@ -129,6 +129,13 @@ def finish(code=0):
     sys.exit(code)
 
 
+def finish_views():
+    """Deletes every view (pvpython segfaults at exit while views exist)."""
+    import paraview.simple as pvs
+    for view in list(pvs.GetViews()):
+        pvs.Delete(view)
+
+
 def run_test(main):
     """Runs main(); prints the failure and exits non-zero on any exception.
     On success the script just ends: under mpirun, pvbatch must finish by

@@ -481,12 +481,10 @@ SurfaceHit FluidSurfaceRayCaster::Trace(const double originWorld[3], const doubl
     {
       return hit;
     }
-    double first = std::numeric_limits<double>::infinity();
-    for (const Interval& c : candidates)
-    {
-      first = std::min(first, std::max(c.T0, tMin));
-    }
-    if (march(first, std::min(tMax, first + this->Settings.OffsetFactor * this->AverageH), false))
+    // Sorted like the full pass, so both sample at the same places.
+    std::sort(candidates.begin(), candidates.end(), [](const Interval& a, const Interval& b) { return a.T0 < b.T0; });
+    const double first = std::max(candidates.front().T0, tMin);
+    if (march(first, std::min(tMax, first + this->Settings.OffsetFactor * this->AverageH), true))
     {
       ++counters.FirstPassHits;
       return hit;

@@ -1,0 +1,122 @@
+"""The Fluid Surface representation in a builtin pvbatch session.
+
+Run: xvfb-run -a pvbatch test_fluid_surface.py BASELINE_DIR
+Checks the picture against a baseline, depth compositing with ordinary
+geometry, the frame counters and that offset culling only changes work.
+"""
+import os
+import sys
+
+import numpy as np
+import paraview.simple as pvs
+
+import raysuite_testing as rt
+
+sys.path.insert(0, os.path.join(rt.SOURCE_DIR, "Testing", "Tools"))
+import compare_images  # noqa: E402
+
+SIZE = [320, 180]
+WATER = np.array([0.3, 0.55, 0.9])
+BALL = np.array([0.9, 0.4, 0.2])
+
+
+def view_with(*shows):
+    view = pvs.CreateView("RenderView")
+    view.ViewSize = SIZE
+    view.OrientationAxesVisibility = 0
+    view.UseColorPaletteForBackground = 0
+    view.Background = [1, 1, 1]
+    for source, color, representation in shows:
+        display = pvs.Show(source, view)
+        display.SetRepresentationType(representation)
+        display.DiffuseColor = list(color)
+    view.CameraPosition = [3.0, 2.5, 6.0]
+    view.CameraFocalPoint = [0.0, 1.0, 0.0]
+    view.CameraViewUp = [0.0, 1.0, 0.0]
+    view.ResetCamera(False)
+    return view
+
+
+def snapshot(view, name):
+    png = os.path.join(rt.WORK_DIR, name)
+    os.makedirs(rt.WORK_DIR, exist_ok=True)
+    pvs.SaveScreenshot(png, view, ImageResolution=SIZE)
+    return png, compare_images.load_png(png).astype(float) / 255.0
+
+
+def share_of(image, color, tolerance=0.25):
+    # Shaded pixels keep the hue: compare normalised colours.
+    rgb = image[..., :3]
+    norm = rgb / np.maximum(rgb.max(axis=2, keepdims=True), 1e-6)
+    target = color / color.max()
+    return float(np.mean(np.all(np.abs(norm - target) < tolerance, axis=2) & (rgb.max(axis=2) < 0.99)))
+
+
+def counters(view, source):
+    display = pvs.GetDisplayProperties(source, view)
+    display.SMProxy.UpdatePropertyInformation()
+    return list(display.GetProperty("FrameCounters"))
+
+
+def main():
+    baselines = sys.argv[1]
+    pvs.LoadPlugin(rt.plugin_path("RaySuiteFluidSurface"), remote=False, ns=globals())
+    dam = pvs.LegacyVTKReader(FileNames=[os.path.join(rt.SOURCE_DIR, "Data", "Particles",
+                                                     "dam_break_frame_23_24389_particles.vtk")])
+
+    view = view_with((dam, WATER, "Fluid Surface"))
+    pvs.Render(view)
+    png, image = snapshot(view, "fluid_surface_dam_break.png")
+    rt.check(share_of(image, WATER) > 0.05, "no water in the picture")
+    compare_images.assert_image_matches(png, os.path.join(baselines, "fluid_surface_dam_break.png"),
+                                        rmse_tol=6.0, pixel_tol=48, max_bad_fraction=0.01, shift=1)
+    c = counters(view, dam)
+    rt.check(c[0] == SIZE[0] * SIZE[1], "one primary ray per pixel: %s" % c)
+    rt.check(c[1] > 0 and c[3] > 0, "first-pass hits and kernel evaluations expected: %s" % c)
+
+    # Offset culling changes the work, not the picture.
+    pvs.GetDisplayProperties(dam, view).OffsetCulling = 0
+    pvs.Render(view)
+    _, full = snapshot(view, "fluid_surface_no_culling.png")
+    c_full = counters(view, dam)
+    rt.check(c_full[1] == 0 and c_full[2] == 0 and c_full[0] == c[0],
+             "without culling there is neither a first pass nor a fallback: %s" % c_full)
+    # The first pass does not see the inner spheres (thesis 3.4.3); where the
+    # classification leaves one poking through the surface the passes may
+    # disagree. Anywhere else the picture is the same.
+    differ = np.mean(np.abs(full - image).max(axis=2) > 2.5 / 255)
+    rt.check(differ < 0.002, "offset culling changed %.3f%% of the pixels" % (100 * differ))
+
+    # Depth: a ball half in the water shows its upper half; one inside the
+    # bottom layer of water is hidden.
+    half = pvs.Sphere(Center=[0.5, 0.4, 0.0], Radius=0.35, ThetaResolution=48, PhiResolution=48)
+    view2 = view_with((dam, WATER, "Fluid Surface"), (half, BALL, "Surface"))
+    pvs.Render(view2)
+    _, both = snapshot(view2, "fluid_surface_half_ball.png")
+    ball_alone_view = view_with((half, BALL, "Surface"))
+    for camera in ("CameraPosition", "CameraFocalPoint", "CameraViewUp", "CameraViewAngle"):
+        setattr(ball_alone_view, camera, getattr(view2, camera))
+    pvs.Render(ball_alone_view)
+    _, ball_alone = snapshot(ball_alone_view, "half_ball_alone.png")
+    visible, alone = share_of(both, BALL), share_of(ball_alone, BALL)
+    rt.check(0.2 * alone < visible < 0.9 * alone, "half-submerged ball shows %.4f of %.4f" % (visible, alone))
+    hidden = pvs.Sphere(Center=[-0.8, 0.2, 0.0], Radius=0.08)
+    view3 = view_with((dam, WATER, "Fluid Surface"), (hidden, BALL, "Surface"))
+    pvs.Render(view3)
+    _, inside = snapshot(view3, "fluid_surface_hidden_ball.png")
+    rt.check(share_of(inside, BALL) < 1e-4, "a ball under water must be hidden")
+
+    # Looking into the empty upper left of the tank (inside the data bounds,
+    # so the actor is not culled): rays miss every AABB, no kernel work.
+    view.CameraPosition = [-1.0, 3.0, 3.0]
+    view.CameraFocalPoint = [-1.0, 3.0, 0.0]
+    view.CameraViewUp = [0.0, 1.0, 0.0]
+    view.CameraViewAngle = 5.0
+    pvs.Render(view)
+    c_away = counters(view, dam)
+    rt.check(c_away[0] == SIZE[0] * SIZE[1] and c_away[3] == 0 and c_away[4] == 0,
+             "rays that miss every kernel must cost no evaluation: %s" % c_away)
+    rt.finish_views()
+
+
+rt.run_test(main)
