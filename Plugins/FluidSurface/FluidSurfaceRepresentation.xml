@@ -42,10 +42,10 @@
         <Documentation>Offset of offset culling, in average h (thesis: 0.5).</Documentation>
       </DoubleVectorProperty>
       <IdTypeVectorProperty name="FrameCounters" command="GetFrameCounters"
-                            information_only="1" number_of_elements="6"
-                            default_values="0 0 0 0 0 0">
+                            information_only="1" number_of_elements="7"
+                            default_values="0 0 0 0 0 0 0">
         <SimpleIdTypeInformationHelper/>
-        <Documentation>Work of the last frame: primary rays, first-pass hits, full traversals, kernel evaluations, samples, bisection steps.</Documentation>
+        <Documentation>Work of the last frame: primary rays, first-pass hits (offset culling), full-traversal fallbacks, kernel evaluations, samples, bisection steps, attribute interpolations.</Documentation>
       </IdTypeVectorProperty>
     </RepresentationProxy>
 

@@ -12,6 +12,9 @@
 #include "vtkDataArray.h"
 #include "vtkDataArrayRange.h"
 #include "vtkDataObjectTreeRange.h"
+#include "vtkDoubleArray.h"
+#include "vtkScalarsToColors.h"
+#include "vtkUnsignedCharArray.h"
 #include "vtkInformation.h"
 #include "vtkMatrix4x4.h"
 #include "vtkObjectFactory.h"
@@ -109,6 +112,16 @@ vtkSmartPointer<vtkPolyData> vtkFluidSurfaceMapper::MergedInput()
   return append->GetOutput();
 }
 
+vtkDataArray* vtkFluidSurfaceMapper::ColorArray(vtkPolyData* particles)
+{
+  if (!this->GetScalarVisibility() || this->GetScalarMode() != VTK_SCALAR_MODE_USE_POINT_FIELD_DATA ||
+    !this->GetArrayName() || !this->GetLookupTable())
+  {
+    return nullptr;
+  }
+  return particles->GetPointData()->GetArray(this->GetArrayName());
+}
+
 bool vtkFluidSurfaceMapper::Prepare()
 {
   vtkDataObject* input = this->GetInputDataObject(0, 0);
@@ -116,38 +129,44 @@ bool vtkFluidSurfaceMapper::Prepare()
   {
     return false;
   }
-  if (this->Caster && this->BuildTime > input->GetMTime() && this->BuildTime > this->GetMTime())
+  if (!this->Kernels || input->GetMTime() > this->KernelTime)
+  {
+    vtkSmartPointer<vtkPolyData> particles = this->MergedInput();
+    this->Kernels = nullptr;
+    this->Caster.reset();
+    if (particles->GetNumberOfPoints() == 0)
+    {
+      return false;
+    }
+    vtkPointData* pd = particles->GetPointData();
+    if (!pd->GetArray("KernelMatrix") || !pd->GetArray("KernelRole"))
+    {
+      // Preprocess here, on this process only: a render must not wait for
+      // other ranks.
+      vtkNew<vtkAnisotropicKernels> kernels;
+      kernels->SetController(nullptr);
+      if (vtkDataArray* v = VelocityArray(pd))
+      {
+        kernels->SetInputArrayToProcess(2, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, v->GetName());
+      }
+      kernels->SetInputData(particles);
+      kernels->Update();
+      particles = vtkPolyData::SafeDownCast(kernels->GetOutputDataObject(0));
+      if (!particles || !particles->GetPointData()->GetArray("KernelMatrix"))
+      {
+        vtkErrorMacro("Fluid Surface: the particles could not be preprocessed (see the message above).");
+        return false;
+      }
+    }
+    this->Kernels = particles;
+    this->KernelTime.Modified();
+  }
+  if (this->Caster && this->BuildTime > this->KernelTime && this->BuildTime > this->GetMTime())
   {
     return true;
   }
-  vtkSmartPointer<vtkPolyData> particles = this->MergedInput();
-  if (particles->GetNumberOfPoints() == 0)
-  {
-    this->Caster.reset();
-    return false;
-  }
+  vtkPolyData* particles = this->Kernels;
   vtkPointData* pd = particles->GetPointData();
-  if (!pd->GetArray("KernelMatrix") || !pd->GetArray("KernelRole"))
-  {
-    // Preprocess here, on this process only: a render must not wait for
-    // other ranks.
-    vtkNew<vtkAnisotropicKernels> kernels;
-    kernels->SetController(nullptr);
-    if (vtkDataArray* v = VelocityArray(pd))
-    {
-      kernels->SetInputArrayToProcess(2, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, v->GetName());
-    }
-    kernels->SetInputData(particles);
-    kernels->Update();
-    particles = vtkPolyData::SafeDownCast(kernels->GetOutputDataObject(0));
-    if (!particles || !particles->GetPointData()->GetArray("KernelMatrix"))
-    {
-      vtkErrorMacro("Fluid Surface: the particles could not be preprocessed (see the message above).");
-      this->Caster.reset();
-      return false;
-    }
-    pd = particles->GetPointData();
-  }
   const std::vector<double> role = Values(pd->GetArray("KernelRole"));
   const std::vector<double> center = Values(pd->GetArray("SmoothedPosition"));
   const std::vector<double> g = Values(pd->GetArray("KernelMatrix"));
@@ -156,7 +175,11 @@ bool vtkFluidSurfaceMapper::Prepare()
   const std::vector<double> radius = Values(pd->GetArray("InnerSphereRadius"));
   const std::vector<double> h = Values(pd->GetArray("SmoothingLength"));
   const std::vector<double> points = Values(particles->GetPoints()->GetData());
+  vtkDataArray* color = this->ColorArray(particles);
+  const int nc = color ? std::min(color->GetNumberOfComponents(), 3) : 0;
+  const std::vector<double> colorValues = Values(color);
   raysuite::SurfaceKernels k;
+  k.AttributeComponents = nc;
   double hSum = 0.0;
   std::size_t hCount = 0;
   for (std::size_t i = 0; i < role.size(); ++i)
@@ -167,6 +190,10 @@ bool vtkFluidSurfaceMapper::Prepare()
       k.G.insert(k.G.end(), &g[9 * i], &g[9 * i] + 9);
       k.Coefficient.push_back(coefficient[i]);
       k.Extent.insert(k.Extent.end(), &extent[3 * i], &extent[3 * i] + 3);
+      for (int c = 0; c < nc; ++c)
+      {
+        k.Attribute.push_back(colorValues[std::size_t(color->GetNumberOfComponents()) * i + c]);
+      }
     }
     else if (role[i] == 0.0)
     {
@@ -188,12 +215,6 @@ bool vtkFluidSurfaceMapper::Prepare()
   s.OffsetFactor = this->CullingOffset;
   this->Caster = std::make_unique<raysuite::FluidSurfaceRayCaster>();
   this->Caster->Build(k, s);
-  particles->GetBounds(this->Bounds6);
-  for (int a = 0; a < 3; ++a)
-  {
-    this->Bounds6[2 * a] -= k.AverageH;
-    this->Bounds6[2 * a + 1] += k.AverageH;
-  }
   this->BuildTime.Modified();
   return true;
 }
@@ -245,7 +266,49 @@ void vtkFluidSurfaceMapper::Render(vtkRenderer* renderer, vtkActor* actor)
   this->KernelEvaluations = vtkIdType(image.Counters.KernelEvaluations);
   this->Samples = vtkIdType(image.Counters.Samples);
   this->BisectionStepsTaken = vtkIdType(image.Counters.BisectionSteps);
-  this->Draw(renderer, width, height, image.RGBA.data(), image.Depth.data());
+  this->AttributeInterpolations = vtkIdType(image.Counters.AttributeInterpolations);
+  std::vector<unsigned char> rgba = image.RGBA;
+  if (image.AttributeComponents > 0)
+  {
+    // Colour by the display's array and lookup table: interpolated
+    // attribute -> scalar (magnitude or the LUT's component) -> colour.
+    vtkScalarsToColors* lut = this->GetLookupTable();
+    const int nc = image.AttributeComponents;
+    const bool component = nc > 1 && lut->GetVectorMode() == vtkScalarsToColors::COMPONENT;
+    const int which = std::min(std::max(lut->GetVectorComponent(), 0), nc - 1);
+    std::vector<std::size_t> hitPixels;
+    vtkNew<vtkDoubleArray> scalars;
+    for (std::size_t p = 0; p < image.Depth.size(); ++p)
+    {
+      if (image.RGBA[4 * p + 3] == 0)
+      {
+        continue;
+      }
+      const double* a = &image.Attribute[std::size_t(nc) * p];
+      double value = a[0];
+      if (nc > 1)
+      {
+        value = component ? a[which] : std::sqrt(a[0] * a[0] + a[1] * a[1] + (nc > 2 ? a[2] * a[2] : 0.0));
+      }
+      scalars->InsertNextValue(value);
+      hitPixels.push_back(p);
+    }
+    if (!hitPixels.empty())
+    {
+      vtkSmartPointer<vtkUnsignedCharArray> mapped =
+        vtk::TakeSmartPointer(lut->MapScalars(scalars, VTK_COLOR_MODE_MAP_SCALARS, -1, VTK_RGBA));
+      for (std::size_t k = 0; k < hitPixels.size(); ++k)
+      {
+        const std::size_t p = hitPixels[k];
+        for (int c = 0; c < 3; ++c)
+        {
+          rgba[4 * p + c] = static_cast<unsigned char>(
+            std::lround(mapped->GetValue(vtkIdType(4 * k + c)) * double(image.Intensity[p])));
+        }
+      }
+    }
+  }
+  this->Draw(renderer, width, height, rgba.data(), image.Depth.data());
 }
 
 void vtkFluidSurfaceMapper::Draw(

@@ -61,6 +61,7 @@ public:
   vtkGetMacro(KernelEvaluations, vtkIdType);
   vtkGetMacro(Samples, vtkIdType);
   vtkGetMacro(BisectionStepsTaken, vtkIdType);
+  vtkGetMacro(AttributeInterpolations, vtkIdType);
   ///@}
 
 protected:
@@ -81,11 +82,15 @@ protected:
   double CullingOffset = 0.5;
 
   vtkIdType PrimaryRays = 0, FirstPassHits = 0, FullTraversals = 0, KernelEvaluations = 0,
-            Samples = 0, BisectionStepsTaken = 0;
+            Samples = 0, BisectionStepsTaken = 0, AttributeInterpolations = 0;
+
+  /// The colour-mapped point array, or null when colouring is off.
+  vtkDataArray* ColorArray(vtkPolyData* particles);
 
   std::unique_ptr<raysuite::FluidSurfaceRayCaster> Caster;
+  vtkSmartPointer<vtkPolyData> Kernels; ///< preprocessed particles
+  vtkTimeStamp KernelTime;
   vtkTimeStamp BuildTime;
-  double Bounds6[6] = { 0, -1, 0, -1, 0, -1 };
   vtkTextureObject* ColorTexture = nullptr;
   vtkTextureObject* DepthTexture = nullptr;
   vtkOpenGLQuadHelper* Quad = nullptr;

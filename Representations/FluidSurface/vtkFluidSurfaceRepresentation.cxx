@@ -44,6 +44,7 @@ vtkIdType* vtkFluidSurfaceRepresentation::GetFrameCounters()
   this->FrameCounters[3] = m->GetKernelEvaluations();
   this->FrameCounters[4] = m->GetSamples();
   this->FrameCounters[5] = m->GetBisectionStepsTaken();
+  this->FrameCounters[6] = m->GetAttributeInterpolations();
   return this->FrameCounters;
 }
 

@@ -29,8 +29,8 @@ public:
   ///@}
 
   /// Work of the last frame: primary rays, first-pass hits, full traversals,
-  /// kernel evaluations, samples, bisection steps.
-  vtkIdType* GetFrameCounters() VTK_SIZEHINT(6);
+  /// kernel evaluations, samples, bisection steps, attribute interpolations.
+  vtkIdType* GetFrameCounters() VTK_SIZEHINT(7);
 
 protected:
   vtkFluidSurfaceRepresentation();
@@ -38,7 +38,7 @@ protected:
 
   vtkFluidSurfaceMapper* SurfaceMapper() const;
 
-  vtkIdType FrameCounters[6] = { 0, 0, 0, 0, 0, 0 };
+  vtkIdType FrameCounters[7] = { 0, 0, 0, 0, 0, 0, 0 };
 
 private:
   vtkFluidSurfaceRepresentation(const vtkFluidSurfaceRepresentation&) = delete;

@@ -29,6 +29,7 @@ def view_with(*shows):
     for source, color, representation in shows:
         display = pvs.Show(source, view)
         display.SetRepresentationType(representation)
+        display.ColorArrayName = ["POINTS", ""]  # solid colour (ParaView would pick the active scalars)
         display.DiffuseColor = list(color)
     view.CameraPosition = [3.0, 2.5, 6.0]
     view.CameraFocalPoint = [0.0, 1.0, 0.0]
@@ -73,6 +74,21 @@ def main():
     c = counters(view, dam)
     rt.check(c[0] == SIZE[0] * SIZE[1], "one primary ray per pixel: %s" % c)
     rt.check(c[1] > 0 and c[3] > 0, "first-pass hits and kernel evaluations expected: %s" % c)
+    rt.check(c[6] == 0, "a solid colour needs no attribute interpolation: %s" % c)
+
+    # Coloured by |velocity| through the display's own lookup table.
+    display = pvs.GetDisplayProperties(dam, view)
+    pvs.ColorBy(display, ("POINTS", "velocity", "Magnitude"))
+    display.RescaleTransferFunctionToDataRange(True, False)
+    pvs.Render(view)
+    _, colored = snapshot(view, "fluid_surface_velocity.png")
+    c_color = counters(view, dam)
+    rt.check(c_color[6] > 0 and c_color[6] <= c_color[0], "attribute interpolated once per hit: %s" % c_color)
+    lut = pvs.GetColorTransferFunction("velocity")
+    slow = np.array(lut.RGBPoints[1:4])  # the colour of the lowest speed
+    rt.check(share_of(colored, slow, 0.2) > 0.02, "most water is slow: its colour must show")
+    rt.check(np.abs(colored - image).max() > 0.2, "colouring changed nothing")
+    display.ColorArrayName = ["POINTS", ""]
 
     # Offset culling changes the work, not the picture.
     pvs.GetDisplayProperties(dam, view).OffsetCulling = 0

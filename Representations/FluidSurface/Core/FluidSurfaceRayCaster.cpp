@@ -224,8 +224,19 @@ void FluidSurfaceRayCaster::Build(const SurfaceKernels& k, const SurfaceSettings
   this->G.resize(9 * kernels.size());
   this->Coefficient.resize(kernels.size());
   this->Extent.resize(3 * kernels.size());
+  this->AttributeComponents = std::min(3, std::max(0, k.AttributeComponents));
+  if (k.Attribute.size() < std::size_t(k.AttributeComponents) * k.GetNumberOfKernels())
+  {
+    this->AttributeComponents = 0;
+  }
+  const int nc = this->AttributeComponents;
+  this->Attribute.assign(std::size_t(nc) * kernels.size(), 0.0);
   for (std::size_t n = 0; n < kernels.size(); ++n)
   {
+    for (int c = 0; c < nc; ++c)
+    {
+      this->Attribute[nc * n + c] = k.Attribute[std::size_t(k.AttributeComponents) * kernels[n] + c];
+    }
     const std::size_t i = kernels[n];
     for (int a = 0; a < 3; ++a)
     {
@@ -319,6 +330,40 @@ std::array<double, 3> FluidSurfaceRayCaster::Gradient(
     }
   }
   return grad;
+}
+
+std::array<double, 3> FluidSurfaceRayCaster::InterpolateAttribute(
+  const double x[3], const std::vector<Interval>& candidates, double t) const
+{
+  std::array<double, 3> sum{ 0.0, 0.0, 0.0 };
+  double weights = 0.0;
+  const int nc = this->AttributeComponents;
+  for (const Interval& c : candidates)
+  {
+    if (t < c.T0 || t > c.T1)
+    {
+      continue;
+    }
+    const double* p = &this->Center[3 * c.Prim];
+    const double r[3] = { x[0] - p[0], x[1] - p[1], x[2] - p[2] };
+    double u[3];
+    Mul(&this->G[9 * c.Prim], r, u);
+    const double w =
+      this->Coefficient[c.Prim] * ReversedSmootherstep(std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
+    weights += w;
+    for (int k = 0; k < nc; ++k)
+    {
+      sum[k] += w * this->Attribute[std::size_t(nc) * c.Prim + k];
+    }
+  }
+  if (weights > 0.0)
+  {
+    for (int k = 0; k < nc; ++k)
+    {
+      sum[k] /= weights;
+    }
+  }
+  return sum;
 }
 
 double FluidSurfaceRayCaster::FieldBruteForce(const double xWorld[3]) const
@@ -423,6 +468,11 @@ SurfaceHit FluidSurfaceRayCaster::Trace(const double originWorld[3], const doubl
     if (len > 0.0)
     {
       hit.Normal = { -g[0] / len, -g[1] / len, -g[2] / len };
+    }
+    if (this->AttributeComponents > 0) // only when colour mapping asks for it
+    {
+      hit.Attribute = this->InterpolateAttribute(x, candidates, t);
+      ++counters.AttributeInterpolations;
     }
   };
   // Uniform samples from tStart to tEnd, jumping over gaps between kernels

@@ -28,6 +28,9 @@ struct SurfaceHit
   bool Hit = false;
   double T = std::numeric_limits<double>::infinity();
   std::array<double, 3> Normal{ 0.0, 0.0, 0.0 }; ///< outward (-grad phi), unit
+  /// The kernels' attribute interpolated with their weights c_j P at the
+  /// hit (when the kernels carry one).
+  std::array<double, 3> Attribute{ 0.0, 0.0, 0.0 };
 };
 
 /// Direct ray casting of the iso-surface phi = threshold of anisotropic
@@ -63,6 +66,7 @@ public:
   double FieldBruteForce(const double x[3]) const;
 
   const SurfaceSettings& GetSettings() const { return this->Settings; }
+  int GetAttributeComponents() const { return this->AttributeComponents; }
 
   /// Public for the Embree callbacks.
   struct Interval
@@ -77,6 +81,7 @@ private:
   double FieldAt(const double x[3], const std::vector<Interval>& candidates, double t,
     RayCounters& counters) const;
   std::array<double, 3> Gradient(const double x[3], const std::vector<Interval>& candidates, double t) const;
+  std::array<double, 3> InterpolateAttribute(const double x[3], const std::vector<Interval>& candidates, double t) const;
 
   void Release();
 
@@ -85,7 +90,8 @@ private:
   RTCScene SphereScene = nullptr;
   SurfaceSettings Settings;
   std::array<double, 3> Origin{ 0.0, 0.0, 0.0 }; ///< local origin of the scenes
-  std::vector<double> Center, G, Coefficient, Extent, SphereCenter, SphereRadius;
+  std::vector<double> Center, G, Coefficient, Extent, SphereCenter, SphereRadius, Attribute;
+  int AttributeComponents = 0;
   double AverageH = 1.0;
 };
 

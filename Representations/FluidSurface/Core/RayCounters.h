@@ -17,6 +17,7 @@ struct RayCounters
   std::uint64_t KernelEvaluations = 0; ///< P(||G r||) evaluated
   std::uint64_t Samples = 0;           ///< field samples along rays
   std::uint64_t BisectionSteps = 0;
+  std::uint64_t AttributeInterpolations = 0;
 
   RayCounters& operator+=(const RayCounters& o)
   {
@@ -27,6 +28,7 @@ struct RayCounters
     this->KernelEvaluations += o.KernelEvaluations;
     this->Samples += o.Samples;
     this->BisectionSteps += o.BisectionSteps;
+    this->AttributeInterpolations += o.AttributeInterpolations;
     return *this;
   }
 };

@@ -22,6 +22,9 @@ SurfaceImage SurfaceImageRenderer::Render(const FluidSurfaceRayCaster& caster,
   const std::size_t pixels = std::size_t(image.Width) * std::size_t(image.Height);
   image.RGBA.assign(4 * pixels, 0);
   image.Depth.assign(pixels, 1.0f);
+  image.Intensity.assign(pixels, 0.0f);
+  image.AttributeComponents = caster.GetAttributeComponents();
+  image.Attribute.assign(pixels * std::size_t(image.AttributeComponents), 0.0);
   if (pixels == 0)
   {
     return image;
@@ -57,6 +60,11 @@ SurfaceImage SurfaceImageRenderer::Render(const FluidSurfaceRayCaster& caster,
         const Eigen::Vector3d n(hit.Normal[0], hit.Normal[1], hit.Normal[2]);
         const double lambert = std::abs(n.dot(dir.normalized()));
         const double intensity = std::min(1.0, shading.Ambient + shading.Diffuse * lambert);
+        image.Intensity[p] = float(intensity);
+        for (int c = 0; c < image.AttributeComponents; ++c)
+        {
+          image.Attribute[std::size_t(image.AttributeComponents) * p + c] = hit.Attribute[c];
+        }
         for (int c = 0; c < 3; ++c)
         {
           image.RGBA[4 * p + c] = std::uint8_t(std::lround(255.0 * std::clamp(shading.Color[c] * intensity, 0.0, 1.0)));

@@ -18,6 +18,9 @@ struct SurfaceImage
   int Width = 0, Height = 0;
   std::vector<std::uint8_t> RGBA;  ///< premultiplied-free RGBA8, alpha 0 where no surface
   std::vector<float> Depth;        ///< window depth in [0, 1] (1 where no surface)
+  std::vector<float> Intensity;    ///< shading factor where hit, for colour mapping
+  std::vector<double> Attribute;   ///< interpolated attribute per pixel (when present)
+  int AttributeComponents = 0;
   RayCounters Counters;
 };
 

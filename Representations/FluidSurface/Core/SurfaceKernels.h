@@ -18,6 +18,10 @@ struct SurfaceKernels
   std::vector<double> G;           ///< 9 per kernel
   std::vector<double> Coefficient; ///< 1 per kernel
   std::vector<double> Extent;      ///< 3 per kernel
+  /// Optional attribute for colour mapping, AttributeComponents per kernel
+  /// (none: no attribute work at all while tracing).
+  std::vector<double> Attribute;
+  int AttributeComponents = 0;
   std::vector<double> SphereCenter; ///< 3 per inner sphere
   std::vector<double> SphereRadius; ///< 1 per inner sphere
   double AverageH = 0.0;
