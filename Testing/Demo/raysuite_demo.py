@@ -157,6 +157,27 @@ def main():
     info = servermanager.Fetch(kernels).GetFieldData().GetArray("KernelCounts")
     kernel_counts = [int(info.GetValue(i)) for i in range(info.GetNumberOfTuples())]
 
+    # 4. Fluid Surface: the free surface ray traced from the kernels (Embree),
+    # solid and coloured by |velocity|, composited by depth with geometry.
+    pvs.Hide(glyphs, view)
+    pvs.HideScalarBarIfNotNeeded(pvs.GetColorTransferFunction("Anisotropy"), view)
+    surface = pvs.Show(frame, view)
+    surface.SetRepresentationType("Fluid Surface")
+    surface.ColorArrayName = ["POINTS", ""]
+    surface.DiffuseColor = [0.3, 0.55, 0.9]
+    start = time.perf_counter()
+    pictures.append(snapshot(view, os.path.join(args.output, "05_fluid_surface.png"),
+                             "Fluid Surface: ray traced from anisotropic kernels (threshold 0.2)"))
+    surface_seconds = time.perf_counter() - start
+    if frame.PointData.GetArray("velocity") is not None:
+        pvs.ColorBy(surface, ("POINTS", "velocity", "Magnitude"))
+        surface.RescaleTransferFunctionToDataRange(True, False)
+        dark_scalar_bar("velocity", view)
+        pictures.append(snapshot(view, os.path.join(args.output, "06_fluid_surface_velocity.png"),
+                                 "Fluid Surface coloured by |velocity|"))
+    surface.SMProxy.UpdatePropertyInformation()
+    frame_counters = list(surface.GetProperty("FrameCounters"))
+
     data_path = os.path.join(args.output, "particle_neighborhoods.vtu")
     # Inline binary: this ParaView cannot read appended XML data back (Data/README.md).
     pvs.SaveData(data_path, proxy=hoods, DataMode="Binary")
@@ -172,6 +193,10 @@ def main():
         "boundary_kinds": dict(zip(KIND_NAMES, histogram)),
         "particle_neighborhoods_seconds": round(seconds, 3),
         "anisotropic_kernels_seconds": round(kernel_seconds, 3),
+        "fluid_surface_first_image_seconds": round(surface_seconds, 3),
+        "fluid_surface_frame_counters": dict(zip(
+            ["primary_rays", "first_pass_hits", "full_traversals", "kernel_evaluations", "samples",
+             "bisection_steps", "attribute_interpolations"], frame_counters)),
         "kernels": dict(zip(["inner_spheres", "kernels", "isolated_kernels", "skipped", "components"],
                             kernel_counts)),
         "pictures": [os.path.basename(p) for p in pictures],
