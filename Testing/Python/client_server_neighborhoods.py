@@ -20,9 +20,10 @@ def main():
     pvs.Connect("localhost", port)
     rt.check(servermanager.ActiveConnection.GetNumberOfDataPartitions() == 2,
              "the server must run 2 ranks")
-    # Loading it remotely is what a user does for a filter: the server gets
-    # the code, the client the proxy definitions.
+    # On both sides, as a user must: the plugin also adds the Fluid Surface
+    # representation, whose class the client needs to create displays.
     pvs.LoadPlugin(rt.plugin_path("RaySuiteFluidSurface"), remote=True, ns=globals())
+    pvs.LoadPlugin(rt.plugin_path("RaySuiteFluidSurface"), remote=False, ns=globals())
 
     pieces = pvs.ProgrammableSource(OutputDataSetType="vtkPolyData", Script=rt.piece_source_script(source))
     f = ParticleNeighborhoods(Input=pieces)  # noqa: F821 - from the plugin
@@ -65,7 +66,18 @@ def main():
     rt.check(stats["foreground_fraction"] > 0.02, "the rendered image is empty: %s" % stats)
     compare_images.assert_image_matches(png, baseline, rmse_tol=8.0, pixel_tol=40,
                                         max_bad_fraction=0.02, shift=1)
-    print("client-server: %d particles on 2 ranks, h %.4f, image matches" % (len(counts), h))
+    # The Fluid Surface rendered by both server ranks, composited by IceT.
+    display.SetRepresentationType("Fluid Surface")
+    display.ColorArrayName = ["POINTS", ""]
+    display.DiffuseColor = [0.3, 0.55, 0.9]
+    pvs.Render(view)
+    surface_png = os.path.join(out_dir, "client_server_fluid_surface.png")
+    pvs.SaveScreenshot(surface_png, view, ImageResolution=[480, 320])
+    image = compare_images.load_png(surface_png).astype(float) / 255.0
+    water = np.mean((image[..., 2] > image[..., 0] + 0.2) & (image[..., 2] > 0.3))
+    rt.check(water > 0.03, "the Fluid Surface rendered on the server shows no water (%.4f)" % water)
+    print("client-server: %d particles on 2 ranks, h %.4f, image matches, surface covers %.1f%%"
+          % (len(counts), h, 100 * water))
 
 
 rt.run_test(main)

@@ -1,0 +1,72 @@
+"""Whole-pipeline benchmark case: the dam break as a Fluid Surface at 960x540.
+
+Usage: xvfb-run -a pvbatch fluid_surface_render_pipeline.py STEP BISECTIONS CULLING OFFSET
+Prints RAYSUITE_METRICS with the median frame time of 3 renders (after one
+untimed render that preprocesses), the colour RMSE (0-255) against a
+converged reference (step 0.0125 h, 16 bisection steps, rendered once into
+$RAYSUITE_BENCH_DATA) and the fraction of pixels whose hit/miss differs.
+"""
+import json
+import os
+import statistics
+import sys
+import time
+
+import numpy as np
+import paraview.simple as pvs
+
+SOURCE = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(SOURCE, "Testing", "Tools"))
+import compare_images  # noqa: E402
+
+SIZE = [960, 540]
+
+
+def render(step, bisections, culling, offset, png):
+    view = pvs.CreateView("RenderView")
+    view.ViewSize = SIZE
+    view.OrientationAxesVisibility = 0
+    view.UseColorPaletteForBackground = 0
+    view.Background = [1, 1, 1]
+    display = pvs.Show(frame, view)
+    display.SetRepresentationType("Fluid Surface")
+    display.ColorArrayName = ["POINTS", ""]
+    display.DiffuseColor = [0.3, 0.55, 0.9]
+    display.SamplingStep = step
+    display.BisectionSteps = bisections
+    display.OffsetCulling = culling
+    display.CullingOffset = offset
+    view.CameraPosition = [3.0, 2.5, 6.0]
+    view.CameraFocalPoint = [0.0, 1.0, 0.0]
+    view.CameraViewUp = [0.0, 1.0, 0.0]
+    view.ResetCamera(False)
+    pvs.Render(view)  # preprocessing and scene build
+    times = []
+    for _ in range(3):
+        view.CameraPosition = list(view.CameraPosition)  # a real re-render each time
+        start = time.perf_counter()
+        pvs.Render(view)
+        times.append(time.perf_counter() - start)
+    pvs.SaveScreenshot(png, view, ImageResolution=SIZE)
+    pvs.Delete(view)
+    return statistics.median(times)
+
+
+step, bisections, culling, offset = float(sys.argv[1]), int(sys.argv[2]), int(sys.argv[3]), float(sys.argv[4])
+pvs.LoadPlugin(os.path.join(os.environ["RAYSUITE_PLUGIN_DIR"], "RaySuiteFluidSurface", "RaySuiteFluidSurface.so"),
+               remote=False, ns=globals())
+frame = pvs.LegacyVTKReader(FileNames=[os.path.join(SOURCE, "Data", "Particles", "dam_break_frame_23_24389_particles.vtk")])
+work = os.environ.get("RAYSUITE_BENCH_DATA", ".")
+reference = os.path.join(work, "fluid_surface_reference.png")
+if not os.path.exists(reference):
+    render(0.0125, 16, 0, 0.5, reference)
+png = os.path.join(work, "fluid_surface_%g_%d_%d_%g.png" % (step, bisections, culling, offset))
+seconds = render(step, bisections, culling, offset, png)
+a = compare_images.load_png(png).astype(float)
+b = compare_images.load_png(reference).astype(float)
+hit_a, hit_b = np.any(a < 250, axis=2), np.any(b < 250, axis=2)
+print("RAYSUITE_METRICS " + json.dumps({
+    "seconds": seconds,
+    "rmse": float(np.sqrt(np.mean((a - b) ** 2))),
+    "hit_miss_fraction": float(np.mean(hit_a != hit_b)),
+}))
