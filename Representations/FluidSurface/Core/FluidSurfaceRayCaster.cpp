@@ -284,6 +284,14 @@ void FluidSurfaceRayCaster::Build(const SurfaceKernels& k, const SurfaceSettings
   this->SphereScene = scene(spheres.size(), CallbackAccess::SphereBounds, CallbackAccess::SphereIntersect);
 }
 
+double FluidSurfaceRayCaster::KernelSpace(unsigned int prim, const double x[3], double u[3]) const
+{
+  const double* p = &this->Center[3 * prim];
+  const double r[3] = { x[0] - p[0], x[1] - p[1], x[2] - p[2] };
+  Mul(&this->G[9 * prim], r, u);
+  return std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+}
+
 double FluidSurfaceRayCaster::FieldAt(
   const double x[3], const std::vector<Interval>& candidates, double t, RayCounters& counters) const
 {
@@ -294,11 +302,8 @@ double FluidSurfaceRayCaster::FieldAt(
     {
       continue;
     }
-    const double* p = &this->Center[3 * c.Prim];
-    const double r[3] = { x[0] - p[0], x[1] - p[1], x[2] - p[2] };
     double u[3];
-    Mul(&this->G[9 * c.Prim], r, u);
-    phi += this->Coefficient[c.Prim] * ReversedSmootherstep(std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
+    phi += this->Coefficient[c.Prim] * ReversedSmootherstep(this->KernelSpace(c.Prim, x, u));
     ++counters.KernelEvaluations;
   }
   return phi;
@@ -315,11 +320,8 @@ std::array<double, 3> FluidSurfaceRayCaster::Gradient(
       continue;
     }
     const double* g = &this->G[9 * c.Prim];
-    const double* p = &this->Center[3 * c.Prim];
-    const double r[3] = { x[0] - p[0], x[1] - p[1], x[2] - p[2] };
     double u[3];
-    Mul(g, r, u);
-    const double len = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+    const double len = this->KernelSpace(c.Prim, x, u);
     if (len > 0.0 && len < 1.0)
     {
       const double w = this->Coefficient[c.Prim] * ReversedSmootherstepDerivative(len) / len;
@@ -344,12 +346,8 @@ std::array<double, 3> FluidSurfaceRayCaster::InterpolateAttribute(
     {
       continue;
     }
-    const double* p = &this->Center[3 * c.Prim];
-    const double r[3] = { x[0] - p[0], x[1] - p[1], x[2] - p[2] };
     double u[3];
-    Mul(&this->G[9 * c.Prim], r, u);
-    const double w =
-      this->Coefficient[c.Prim] * ReversedSmootherstep(std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
+    const double w = this->Coefficient[c.Prim] * ReversedSmootherstep(this->KernelSpace(c.Prim, x, u));
     weights += w;
     for (int k = 0; k < nc; ++k)
     {
@@ -387,7 +385,11 @@ SurfaceHit FluidSurfaceRayCaster::Trace(const double originWorld[3], const doubl
     originWorld[2] - this->Origin[2] };
   const double step = this->Settings.StepFactor * this->AverageH;
   const double threshold = this->Settings.Threshold;
-  std::vector<Interval> candidates, inner;
+  // Per-thread buffers: no heap traffic per ray once they have grown.
+  thread_local std::vector<Interval> candidates, inner, merged;
+  candidates.clear();
+  inner.clear();
+  merged.clear();
 
   auto gather = [&](RTCScene scene, bool cull, std::vector<Interval>& out) {
     Query q;
@@ -551,7 +553,6 @@ SurfaceHit FluidSurfaceRayCaster::Trace(const double originWorld[3], const doubl
   std::sort(candidates.begin(), candidates.end(), [](const Interval& a, const Interval& b) { return a.T0 < b.T0; });
   // Merged inner intervals (listing 3.2).
   std::sort(inner.begin(), inner.end(), [](const Interval& a, const Interval& b) { return a.T0 < b.T0; });
-  std::vector<Interval> merged;
   for (const Interval& s : inner)
   {
     if (!merged.empty() && s.T0 <= merged.back().T1)

@@ -78,6 +78,8 @@ public:
 
 private:
   friend struct CallbackAccess;
+  /// u = G (x - p) of a kernel (local coordinates); returns |u|.
+  double KernelSpace(unsigned int prim, const double x[3], double u[3]) const;
   double FieldAt(const double x[3], const std::vector<Interval>& candidates, double t,
     RayCounters& counters) const;
   std::array<double, 3> Gradient(const double x[3], const std::vector<Interval>& candidates, double t) const;
