@@ -41,11 +41,23 @@
         <DoubleRangeDomain name="range" min="0" max="10"/>
         <Documentation>Offset of offset culling, in average h (thesis: 0.5).</Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="AmbientOcclusionSamples" label="Ambient Occlusion Samples"
+                         command="SetAmbientOcclusionSamples" number_of_elements="1"
+                         default_values="0">
+        <IntRangeDomain name="range" min="0" max="256"/>
+        <Documentation>Ambient occlusion rays per surface hit (0: none are cast). They use the cheap occlusion path: inner spheres first, no refinement.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="AmbientOcclusionDistance" label="Ambient Occlusion Distance"
+                            command="SetAmbientOcclusionDistance" number_of_elements="1"
+                            default_values="2">
+        <DoubleRangeDomain name="range" min="0" max="100"/>
+        <Documentation>How far ambient occlusion rays reach, in average h.</Documentation>
+      </DoubleVectorProperty>
       <IdTypeVectorProperty name="FrameCounters" command="GetFrameCounters"
-                            information_only="1" number_of_elements="7"
-                            default_values="0 0 0 0 0 0 0">
+                            information_only="1" number_of_elements="8"
+                            default_values="0 0 0 0 0 0 0 0">
         <SimpleIdTypeInformationHelper/>
-        <Documentation>Work of the last frame: primary rays, first-pass hits (offset culling), full-traversal fallbacks, kernel evaluations, samples, bisection steps, attribute interpolations.</Documentation>
+        <Documentation>Work of the last frame: primary rays, first-pass hits (offset culling), full-traversal fallbacks, kernel evaluations, samples, bisection steps, attribute interpolations, ambient occlusion rays.</Documentation>
       </IdTypeVectorProperty>
     </RepresentationProxy>
 
@@ -68,6 +80,8 @@
             <Property name="BisectionSteps"/>
             <Property name="OffsetCulling"/>
             <Property name="CullingOffset"/>
+            <Property name="AmbientOcclusionSamples"/>
+            <Property name="AmbientOcclusionDistance"/>
             <Hints>
               <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
                                        property="Representation" value="Fluid Surface"/>
@@ -95,6 +109,8 @@
             <Property name="BisectionSteps"/>
             <Property name="OffsetCulling"/>
             <Property name="CullingOffset"/>
+            <Property name="AmbientOcclusionSamples"/>
+            <Property name="AmbientOcclusionDistance"/>
             <Hints>
               <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
                                        property="Representation" value="Fluid Surface"/>

@@ -207,6 +207,7 @@ bool vtkFluidSurfaceMapper::Prepare()
     }
   }
   k.AverageH = hCount ? hSum / double(hCount) : 0.0;
+  this->AverageH = k.AverageH > 0.0 ? k.AverageH : 1.0;
   raysuite::SurfaceSettings s;
   s.Threshold = this->SurfaceThreshold;
   s.StepFactor = this->SamplingStep;
@@ -258,6 +259,8 @@ void vtkFluidSurfaceMapper::Render(vtkRenderer* renderer, vtkActor* actor)
   raysuite::SurfaceShading shading;
   actor->GetProperty()->GetDiffuseColor(shading.Color.data());
   shading.Ambient = std::max(0.15, actor->GetProperty()->GetAmbient());
+  shading.AmbientOcclusionSamples = this->AmbientOcclusionSamples;
+  shading.AmbientOcclusionDistance = this->AmbientOcclusionDistance * this->AverageH;
   const raysuite::SurfaceImage image =
     raysuite::SurfaceImageRenderer::Render(*this->Caster, worldToNdc, width, height, shading);
   this->PrimaryRays = vtkIdType(image.Counters.PrimaryRays);
@@ -267,6 +270,7 @@ void vtkFluidSurfaceMapper::Render(vtkRenderer* renderer, vtkActor* actor)
   this->Samples = vtkIdType(image.Counters.Samples);
   this->BisectionStepsTaken = vtkIdType(image.Counters.BisectionSteps);
   this->AttributeInterpolations = vtkIdType(image.Counters.AttributeInterpolations);
+  this->AmbientOcclusionRays = vtkIdType(image.Counters.AmbientOcclusionRays);
   std::vector<unsigned char> rgba = image.RGBA;
   if (image.AttributeComponents > 0)
   {
@@ -386,4 +390,6 @@ void vtkFluidSurfaceMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "SamplingStep: " << this->SamplingStep << "\n";
   os << indent << "BisectionSteps: " << this->BisectionSteps << "\n";
   os << indent << "OffsetCulling: " << this->OffsetCulling << " (" << this->CullingOffset << ")\n";
+  os << indent << "AmbientOcclusion: " << this->AmbientOcclusionSamples << " samples, "
+     << this->AmbientOcclusionDistance << " h\n";
 }

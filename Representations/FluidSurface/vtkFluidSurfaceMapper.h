@@ -54,6 +54,15 @@ public:
   ///@}
 
   ///@{
+  /// Ambient occlusion rays per hit (0: none are cast) and their reach in
+  /// average h.
+  vtkSetClampMacro(AmbientOcclusionSamples, int, 0, 1024);
+  vtkGetMacro(AmbientOcclusionSamples, int);
+  vtkSetClampMacro(AmbientOcclusionDistance, double, 0.0, 1000.0);
+  vtkGetMacro(AmbientOcclusionDistance, double);
+  ///@}
+
+  ///@{
   /// Work of the last frame (raysuite::RayCounters).
   vtkGetMacro(PrimaryRays, vtkIdType);
   vtkGetMacro(FirstPassHits, vtkIdType);
@@ -62,6 +71,7 @@ public:
   vtkGetMacro(Samples, vtkIdType);
   vtkGetMacro(BisectionStepsTaken, vtkIdType);
   vtkGetMacro(AttributeInterpolations, vtkIdType);
+  vtkGetMacro(AmbientOcclusionRays, vtkIdType);
   ///@}
 
 protected:
@@ -80,9 +90,13 @@ protected:
   int BisectionSteps = 6;
   bool OffsetCulling = true;
   double CullingOffset = 0.5;
+  int AmbientOcclusionSamples = 0;
+  double AmbientOcclusionDistance = 2.0;
+  double AverageH = 1.0;
 
   vtkIdType PrimaryRays = 0, FirstPassHits = 0, FullTraversals = 0, KernelEvaluations = 0,
-            Samples = 0, BisectionStepsTaken = 0, AttributeInterpolations = 0;
+            Samples = 0, BisectionStepsTaken = 0, AttributeInterpolations = 0,
+            AmbientOcclusionRays = 0;
 
   /// The colour-mapped point array, or null when colouring is off.
   vtkDataArray* ColorArray(vtkPolyData* particles);

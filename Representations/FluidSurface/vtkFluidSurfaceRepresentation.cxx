@@ -33,6 +33,8 @@ RAYSUITE_FORWARD(SamplingStep, double)
 RAYSUITE_FORWARD(BisectionSteps, int)
 RAYSUITE_FORWARD(OffsetCulling, bool)
 RAYSUITE_FORWARD(CullingOffset, double)
+RAYSUITE_FORWARD(AmbientOcclusionSamples, int)
+RAYSUITE_FORWARD(AmbientOcclusionDistance, double)
 #undef RAYSUITE_FORWARD
 
 vtkIdType* vtkFluidSurfaceRepresentation::GetFrameCounters()
@@ -45,6 +47,7 @@ vtkIdType* vtkFluidSurfaceRepresentation::GetFrameCounters()
   this->FrameCounters[4] = m->GetSamples();
   this->FrameCounters[5] = m->GetBisectionStepsTaken();
   this->FrameCounters[6] = m->GetAttributeInterpolations();
+  this->FrameCounters[7] = m->GetAmbientOcclusionRays();
   return this->FrameCounters;
 }
 

@@ -26,11 +26,14 @@ public:
   void SetBisectionSteps(int value);
   void SetOffsetCulling(bool value);
   void SetCullingOffset(double value);
+  void SetAmbientOcclusionSamples(int value);
+  void SetAmbientOcclusionDistance(double value);
   ///@}
 
   /// Work of the last frame: primary rays, first-pass hits, full traversals,
-  /// kernel evaluations, samples, bisection steps, attribute interpolations.
-  vtkIdType* GetFrameCounters() VTK_SIZEHINT(7);
+  /// kernel evaluations, samples, bisection steps, attribute interpolations,
+  /// ambient occlusion rays.
+  vtkIdType* GetFrameCounters() VTK_SIZEHINT(8);
 
 protected:
   vtkFluidSurfaceRepresentation();
@@ -38,7 +41,7 @@ protected:
 
   vtkFluidSurfaceMapper* SurfaceMapper() const;
 
-  vtkIdType FrameCounters[7] = { 0, 0, 0, 0, 0, 0, 0 };
+  vtkIdType FrameCounters[8] = { 0, 0, 0, 0, 0, 0, 0, 0 };
 
 private:
   vtkFluidSurfaceRepresentation(const vtkFluidSurfaceRepresentation&) = delete;

@@ -316,3 +316,47 @@ TEST(SurfaceImageRenderer, OrthographicImageOfALoneKernel)
   EXPECT_EQ(image.Depth[0], 1.0f); // the corners see nothing
   EXPECT_EQ(image.Counters.PrimaryRays, std::uint64_t(n * n));
 }
+
+TEST(SurfaceImageRenderer, AmbientOcclusionOnlyWhenAskedAndOnlyWhereOccluded)
+{
+  const double worldToNdc[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, -0.1, 0, 0, 0, 0, 1 };
+  // A lone convex kernel: nothing occludes it, AO must not change a pixel.
+  FluidSurfaceRayCaster lone;
+  lone.Build(OneSphere(0.0, 0.5), Converged());
+  SurfaceShading plain, ao;
+  ao.AmbientOcclusionSamples = 8;
+  ao.AmbientOcclusionDistance = 0.5;
+  const SurfaceImage a = SurfaceImageRenderer::Render(lone, worldToNdc, 32, 32, plain);
+  const SurfaceImage b = SurfaceImageRenderer::Render(lone, worldToNdc, 32, 32, ao);
+  EXPECT_EQ(a.Counters.AmbientOcclusionRays, 0u);
+  std::uint64_t hits = 0;
+  for (std::size_t p = 0; p < a.Depth.size(); ++p)
+  {
+    hits += a.RGBA[4 * p + 3] == 255;
+  }
+  EXPECT_EQ(b.Counters.AmbientOcclusionRays, 8 * hits);
+  EXPECT_EQ(a.RGBA, b.RGBA);
+  // A block of fluid seen edge-on next to a second block: AO darkens the gap.
+  SurfaceKernels two = Block(0.0), other = Block(0.27);
+  for (std::size_t i = 0; i < other.GetNumberOfKernels(); ++i)
+  {
+    two.Center.insert(two.Center.end(), &other.Center[3 * i], &other.Center[3 * i] + 3);
+    two.G.insert(two.G.end(), &other.G[9 * i], &other.G[9 * i] + 9);
+    two.Extent.insert(two.Extent.end(), &other.Extent[3 * i], &other.Extent[3 * i] + 3);
+    two.Coefficient.push_back(other.Coefficient[i]);
+  }
+  FluidSurfaceRayCaster pair;
+  pair.Build(two);
+  // Looking down -z on the top faces of both blocks (z = 0.22 .. 0.25).
+  const double top[16] = { 4, 0, 0, -1.1, 0, 4, 0, -0.44, 0, 0, -0.1, 0, 0, 0, 0, 1 };
+  ao.AmbientOcclusionDistance = 0.2;
+  const SurfaceImage c = SurfaceImageRenderer::Render(pair, top, 64, 64, plain);
+  const SurfaceImage d = SurfaceImageRenderer::Render(pair, top, 64, 64, ao);
+  double darker = 0.0;
+  for (std::size_t p = 0; p < c.Depth.size(); ++p)
+  {
+    darker += double(c.RGBA[4 * p + 2]) - double(d.RGBA[4 * p + 2]);
+    ASSERT_GE(int(c.RGBA[4 * p + 2]), int(d.RGBA[4 * p + 2]) - 1); // AO never brightens
+  }
+  EXPECT_GT(darker, 0.0);
+}

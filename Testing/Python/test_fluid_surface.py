@@ -75,6 +75,25 @@ def main():
     rt.check(c[0] == SIZE[0] * SIZE[1], "one primary ray per pixel: %s" % c)
     rt.check(c[1] > 0 and c[3] > 0, "first-pass hits and kernel evaluations expected: %s" % c)
     rt.check(c[6] == 0, "a solid colour needs no attribute interpolation: %s" % c)
+    rt.check(c[7] == 0, "0 ambient occlusion samples cast no AO rays: %s" % c)
+
+    # Ambient occlusion: 8 rays per hit, only darker, in the creases.
+    display = pvs.GetDisplayProperties(dam, view)
+    display.AmbientOcclusionSamples = 8
+    pvs.Render(view)
+    _, occluded = snapshot(view, "fluid_surface_ao.png")
+    c_ao = counters(view, dam)
+    hits = int(np.count_nonzero(np.any(image[..., :3] < 0.99, axis=2)))
+    # 8 per hit pixel (the screenshot's non-background pixels include a few
+    # edge pixels that are not hits).
+    rt.check(c_ao[7] % 8 == 0 and 0.9 * 8 * hits <= c_ao[7] <= 8 * hits,
+             "8 AO rays per hit: %s for about %d hits" % (c_ao, hits))
+    rt.check(c_ao[1:3] == c[1:3], "secondary rays must not count as primary passes: %s vs %s" % (c_ao, c))
+    rt.check(occluded[..., :3].sum() < image[..., :3].sum() - 1.0, "AO must darken somewhere")
+    luma = np.array([0.299, 0.587, 0.114])
+    brighter = np.mean(occluded[..., :3] @ luma > image[..., :3] @ luma + 2.5 / 255)
+    rt.check(brighter < 0.001, "AO brightened %.3f%% of the pixels" % (100 * brighter))
+    display.AmbientOcclusionSamples = 0
 
     # Coloured by |velocity| through the display's own lookup table.
     display = pvs.GetDisplayProperties(dam, view)

@@ -136,6 +136,27 @@ struct CallbackAccess
     b->upper_z = Up(p[2] + r);
   }
 
+  // Occlusion by inner spheres: any overlap of the ray's range ends it.
+  static void SphereOccluded(const RTCOccludedFunctionNArguments* args)
+  {
+    if (!args->valid[0])
+    {
+      return;
+    }
+    auto* q = reinterpret_cast<FluidSurfaceRayCaster::Query*>(args->context);
+    const FluidSurfaceRayCaster* c = q->Caster;
+    const unsigned int i = args->primID;
+    const double r = c->SphereRadius[i];
+    const double a[3] = { (q->O[0] - c->SphereCenter[3 * i]) / r,
+      (q->O[1] - c->SphereCenter[3 * i + 1]) / r, (q->O[2] - c->SphereCenter[3 * i + 2]) / r };
+    const double b[3] = { q->D[0] / r, q->D[1] / r, q->D[2] / r };
+    double t0, t1;
+    if (UnitSphereRoots(a, b, t0, t1) && t1 >= q->TMin && t0 <= q->End)
+    {
+      RTCRayN_tfar(args->ray, args->N, 0) = -std::numeric_limits<float>::infinity();
+    }
+  }
+
   static void SphereIntersect(const RTCIntersectFunctionNArguments* args)
   {
     if (!args->valid[0])
@@ -263,7 +284,8 @@ void FluidSurfaceRayCaster::Build(const SurfaceKernels& k, const SurfaceSettings
     throw std::runtime_error("Embree: cannot create a device (error " +
       std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
   }
-  auto scene = [this](std::size_t count, RTCBoundsFunction bounds, RTCIntersectFunctionN intersect) {
+  auto scene = [this](std::size_t count, RTCBoundsFunction bounds, RTCIntersectFunctionN intersect,
+                 RTCOccludedFunctionN occluded) {
     RTCScene s = rtcNewScene(this->Device);
     rtcSetSceneBuildQuality(s, RTC_BUILD_QUALITY_HIGH);
     if (count > 0)
@@ -273,6 +295,10 @@ void FluidSurfaceRayCaster::Build(const SurfaceKernels& k, const SurfaceSettings
       rtcSetGeometryUserData(geometry, this);
       rtcSetGeometryBoundsFunction(geometry, bounds, this);
       rtcSetGeometryIntersectFunction(geometry, intersect);
+      if (occluded)
+      {
+        rtcSetGeometryOccludedFunction(geometry, occluded);
+      }
       rtcCommitGeometry(geometry);
       rtcAttachGeometry(s, geometry);
       rtcReleaseGeometry(geometry);
@@ -280,8 +306,10 @@ void FluidSurfaceRayCaster::Build(const SurfaceKernels& k, const SurfaceSettings
     rtcCommitScene(s);
     return s;
   };
-  this->KernelScene = scene(kernels.size(), CallbackAccess::KernelBounds, CallbackAccess::KernelIntersect);
-  this->SphereScene = scene(spheres.size(), CallbackAccess::SphereBounds, CallbackAccess::SphereIntersect);
+  this->KernelScene =
+    scene(kernels.size(), CallbackAccess::KernelBounds, CallbackAccess::KernelIntersect, nullptr);
+  this->SphereScene = scene(spheres.size(), CallbackAccess::SphereBounds,
+    CallbackAccess::SphereIntersect, CallbackAccess::SphereOccluded);
 }
 
 double FluidSurfaceRayCaster::KernelSpace(unsigned int prim, const double x[3], double u[3]) const
@@ -376,10 +404,48 @@ double FluidSurfaceRayCaster::FieldBruteForce(const double xWorld[3]) const
   return this->FieldAt(x, all, 0.0, ignored);
 }
 
-SurfaceHit FluidSurfaceRayCaster::Trace(const double originWorld[3], const double dir[3],
-  double tMin, double tMax, RayCounters& counters, bool startsOutside) const
+SurfaceHit FluidSurfaceRayCaster::Trace(const double origin[3], const double dir[3], double tMin,
+  double tMax, RayCounters& counters, bool startsOutside) const
 {
   ++counters.PrimaryRays;
+  return this->TraceImpl(origin, dir, tMin, tMax, counters, startsOutside, false);
+}
+
+bool FluidSurfaceRayCaster::Occluded(const double originWorld[3], const double dir[3], double tMin,
+  double tMax, RayCounters& counters) const
+{
+  const double o[3] = { originWorld[0] - this->Origin[0], originWorld[1] - this->Origin[1],
+    originWorld[2] - this->Origin[2] };
+  Query q;
+  rtcInitIntersectContext(&q.Context);
+  q.Caster = this;
+  std::copy_n(o, 3, q.O);
+  std::copy_n(dir, 3, q.D);
+  q.TMin = tMin;
+  q.End = tMax;
+  RTCRay ray;
+  ray.org_x = float(o[0]);
+  ray.org_y = float(o[1]);
+  ray.org_z = float(o[2]);
+  ray.dir_x = float(dir[0]);
+  ray.dir_y = float(dir[1]);
+  ray.dir_z = float(dir[2]);
+  ray.tnear = std::max(0.0f, Down(tMin));
+  ray.tfar = Up(tMax);
+  ray.mask = 0xFFFFFFFFu;
+  ray.flags = 0;
+  ray.time = 0.0f;
+  rtcOccluded1(this->SphereScene, &q.Context, &ray);
+  if (ray.tfar < 0.0f)
+  {
+    return true;
+  }
+  return this->TraceImpl(originWorld, dir, tMin, tMax, counters, true, true).Hit;
+}
+
+SurfaceHit FluidSurfaceRayCaster::TraceImpl(const double originWorld[3], const double dir[3],
+  double tMin, double tMax, RayCounters& counters, bool startsOutside, bool secondary) const
+{
   SurfaceHit hit;
   const double o[3] = { originWorld[0] - this->Origin[0], originWorld[1] - this->Origin[1],
     originWorld[2] - this->Origin[2] };
@@ -441,7 +507,7 @@ SurfaceHit FluidSurfaceRayCaster::Trace(const double originWorld[3], const doubl
   };
   // Value-weighted bisection (regula falsi, Illinois variant) between a and b.
   auto refine = [&](double a, double fa, double b, double fb) {
-    for (int i = 0; i < this->Settings.BisectionSteps; ++i)
+    for (int i = 0; !secondary && i < this->Settings.BisectionSteps; ++i)
     {
       const double m = std::isfinite(fa) && std::isfinite(fb) ? a + (b - a) * fa / (fa - fb) : 0.5 * (a + b);
       const double fm = value(m);
@@ -464,6 +530,10 @@ SurfaceHit FluidSurfaceRayCaster::Trace(const double originWorld[3], const doubl
   auto finish = [&](double t) {
     hit.Hit = true;
     hit.T = t;
+    if (secondary)
+    {
+      return; // occlusion needs neither normal nor attribute
+    }
     const double x[3] = { o[0] + t * dir[0], o[1] + t * dir[1], o[2] + t * dir[2] };
     const auto g = this->Gradient(x, candidates, t);
     const double len = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
@@ -538,10 +608,10 @@ SurfaceHit FluidSurfaceRayCaster::Trace(const double originWorld[3], const doubl
     const double first = std::max(candidates.front().T0, tMin);
     if (march(first, std::min(tMax, first + this->Settings.OffsetFactor * this->AverageH), true))
     {
-      ++counters.FirstPassHits;
+      counters.FirstPassHits += !secondary; // primary rays only
       return hit;
     }
-    ++counters.FullTraversals;
+    counters.FullTraversals += !secondary;
     candidates.clear();
   }
   gather(this->KernelScene, false, candidates);

@@ -62,6 +62,13 @@ public:
   SurfaceHit Trace(const double origin[3], const double dir[3], double tMin, double tMax,
     RayCounters& counters, bool startsOutside = true) const;
 
+  /// Whether anything of the fluid lies along origin + t dir, t in
+  /// [tMin, tMax]: the cheap path of secondary rays (thesis 3.4.3): inner
+  /// spheres first, any hit ends it; then the surface test without
+  /// bisection, normals or attributes.
+  bool Occluded(const double origin[3], const double dir[3], double tMin, double tMax,
+    RayCounters& counters) const;
+
   /// phi at x over every kernel, without acceleration (references, tests).
   double FieldBruteForce(const double x[3]) const;
 
@@ -78,6 +85,8 @@ public:
 
 private:
   friend struct CallbackAccess;
+  SurfaceHit TraceImpl(const double origin[3], const double dir[3], double tMin, double tMax,
+    RayCounters& counters, bool startsOutside, bool secondary) const;
   /// u = G (x - p) of a kernel (local coordinates); returns |u|.
   double KernelSpace(unsigned int prim, const double x[3], double u[3]) const;
   double FieldAt(const double x[3], const std::vector<Interval>& candidates, double t,

@@ -18,6 +18,7 @@ struct RayCounters
   std::uint64_t Samples = 0;           ///< field samples along rays
   std::uint64_t BisectionSteps = 0;
   std::uint64_t AttributeInterpolations = 0;
+  std::uint64_t AmbientOcclusionRays = 0;
 
   RayCounters& operator+=(const RayCounters& o)
   {
@@ -29,6 +30,7 @@ struct RayCounters
     this->Samples += o.Samples;
     this->BisectionSteps += o.BisectionSteps;
     this->AttributeInterpolations += o.AttributeInterpolations;
+    this->AmbientOcclusionRays += o.AmbientOcclusionRays;
     return *this;
   }
 };

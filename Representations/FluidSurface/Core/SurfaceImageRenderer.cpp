@@ -12,6 +12,38 @@
 namespace raysuite
 {
 
+namespace
+{
+// Stable per-pixel random numbers (splitmix64): the same picture each frame.
+double Random(std::uint64_t& state)
+{
+  std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return double((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+}
+
+// Fraction of cosine-weighted hemisphere rays around n that escape.
+double AmbientOcclusion(const FluidSurfaceRayCaster& caster, const Eigen::Vector3d& x,
+  const Eigen::Vector3d& n, const SurfaceShading& shading, double epsilon, std::uint64_t seed,
+  RayCounters& counters)
+{
+  const Eigen::Vector3d helper = std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d u = n.cross(helper).normalized(), v = n.cross(u);
+  const Eigen::Vector3d start = x + epsilon * n;
+  int open = 0;
+  for (int s = 0; s < shading.AmbientOcclusionSamples; ++s)
+  {
+    const double r1 = Random(seed), r2 = Random(seed);
+    const double phi = 2.0 * M_PI * r1, sr = std::sqrt(r2);
+    const Eigen::Vector3d d = std::cos(phi) * sr * u + std::sin(phi) * sr * v + std::sqrt(1.0 - r2) * n;
+    ++counters.AmbientOcclusionRays;
+    open += !caster.Occluded(start.data(), d.data(), 0.0, shading.AmbientOcclusionDistance, counters);
+  }
+  return double(open) / double(shading.AmbientOcclusionSamples);
+}
+} // namespace
+
 SurfaceImage SurfaceImageRenderer::Render(const FluidSurfaceRayCaster& caster,
   const double worldToNdc[16], int width, int height, const SurfaceShading& shading,
   bool cameraInsideFluid)
@@ -57,9 +89,20 @@ SurfaceImage SurfaceImageRenderer::Render(const FluidSurfaceRayCaster& caster,
         const Eigen::Vector4d ndc = m * Eigen::Vector4d(point(0), point(1), point(2), 1.0);
         image.Depth[p] = float(std::clamp(0.5 * ndc(2) / ndc(3) + 0.5, 0.0, 1.0));
         // Headlight: light along the view ray; two-sided normals.
-        const Eigen::Vector3d n(hit.Normal[0], hit.Normal[1], hit.Normal[2]);
-        const double lambert = std::abs(n.dot(dir.normalized()));
-        const double intensity = std::min(1.0, shading.Ambient + shading.Diffuse * lambert);
+        Eigen::Vector3d n(hit.Normal[0], hit.Normal[1], hit.Normal[2]);
+        const Eigen::Vector3d view = dir.normalized();
+        if (n.dot(view) > 0.0)
+        {
+          n = -n; // face the camera
+        }
+        const double lambert = std::abs(n.dot(view));
+        double intensity = std::min(1.0, shading.Ambient + shading.Diffuse * lambert);
+        if (shading.AmbientOcclusionSamples > 0)
+        {
+          // Occluded directions darken creases and the spaces between drops.
+          const double epsilon = 1e-3 * shading.AmbientOcclusionDistance;
+          intensity *= AmbientOcclusion(caster, point, n, shading, epsilon, std::uint64_t(p) + 1, mine);
+        }
         image.Intensity[p] = float(intensity);
         for (int c = 0; c < image.AttributeComponents; ++c)
         {

@@ -30,6 +30,11 @@ struct SurfaceShading
   std::array<double, 3> Color{ 0.3, 0.55, 0.9 };
   double Ambient = 0.2;
   double Diffuse = 0.8;
+  /// Ambient occlusion: cosine-weighted rays over the hemisphere of the
+  /// normal, reaching AmbientOcclusionDistance (world units), scale the
+  /// shading by the fraction that escapes; 0 samples: no rays at all.
+  int AmbientOcclusionSamples = 0;
+  double AmbientOcclusionDistance = 1.0;
 };
 
 /// Casts one ray per pixel through the caster with TBB. The camera is given
