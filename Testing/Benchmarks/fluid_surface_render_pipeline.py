@@ -1,6 +1,6 @@
 """Whole-pipeline benchmark case: the dam break as a Fluid Surface at 960x540.
 
-Usage: xvfb-run -a pvbatch fluid_surface_render_pipeline.py STEP BISECTIONS CULLING OFFSET
+Usage: xvfb-run -a pvbatch fluid_surface_render_pipeline.py STEP BISECTIONS CULLING OFFSET [AO_SAMPLES]
 Prints RAYSUITE_METRICS with the median frame time of 3 renders (after one
 untimed render that preprocesses), the colour RMSE (0-255) against a
 converged reference (step 0.0125 h, 16 bisection steps, rendered once into
@@ -22,7 +22,7 @@ import compare_images  # noqa: E402
 SIZE = [960, 540]
 
 
-def render(step, bisections, culling, offset, png):
+def render(step, bisections, culling, offset, png, ao=0):
     view = pvs.CreateView("RenderView")
     view.ViewSize = SIZE
     view.OrientationAxesVisibility = 0
@@ -36,6 +36,7 @@ def render(step, bisections, culling, offset, png):
     display.BisectionSteps = bisections
     display.OffsetCulling = culling
     display.CullingOffset = offset
+    display.AmbientOcclusionSamples = ao
     view.CameraPosition = [3.0, 2.5, 6.0]
     view.CameraFocalPoint = [0.0, 1.0, 0.0]
     view.CameraViewUp = [0.0, 1.0, 0.0]
@@ -53,6 +54,7 @@ def render(step, bisections, culling, offset, png):
 
 
 step, bisections, culling, offset = float(sys.argv[1]), int(sys.argv[2]), int(sys.argv[3]), float(sys.argv[4])
+ao = int(sys.argv[5]) if len(sys.argv) > 5 else 0
 pvs.LoadPlugin(os.path.join(os.environ["RAYSUITE_PLUGIN_DIR"], "RaySuiteFluidSurface", "RaySuiteFluidSurface.so"),
                remote=False, ns=globals())
 frame = pvs.LegacyVTKReader(FileNames=[os.path.join(SOURCE, "Data", "Particles", "dam_break_frame_23_24389_particles.vtk")])
@@ -60,8 +62,8 @@ work = os.environ.get("RAYSUITE_BENCH_DATA", ".")
 reference = os.path.join(work, "fluid_surface_reference.png")
 if not os.path.exists(reference):
     render(0.0125, 16, 0, 0.5, reference)
-png = os.path.join(work, "fluid_surface_%g_%d_%d_%g.png" % (step, bisections, culling, offset))
-seconds = render(step, bisections, culling, offset, png)
+png = os.path.join(work, "fluid_surface_%g_%d_%d_%g_%d.png" % (step, bisections, culling, offset, ao))
+seconds = render(step, bisections, culling, offset, png, ao)
 a = compare_images.load_png(png).astype(float)
 b = compare_images.load_png(reference).astype(float)
 hit_a, hit_b = np.any(a < 250, axis=2), np.any(b < 250, axis=2)

@@ -173,8 +173,9 @@ def main():
         pvs.ColorBy(surface, ("POINTS", "velocity", "Magnitude"))
         surface.RescaleTransferFunctionToDataRange(True, False)
         dark_scalar_bar("velocity", view)
+        surface.AmbientOcclusionSamples = 8
         pictures.append(snapshot(view, os.path.join(args.output, "06_fluid_surface_velocity.png"),
-                                 "Fluid Surface coloured by |velocity|"))
+                                 "Fluid Surface coloured by |velocity|, ambient occlusion (8 rays)"))
     surface.SMProxy.UpdatePropertyInformation()
     frame_counters = list(surface.GetProperty("FrameCounters"))
 

@@ -38,7 +38,10 @@ double AmbientOcclusion(const FluidSurfaceRayCaster& caster, const Eigen::Vector
     const double phi = 2.0 * M_PI * r1, sr = std::sqrt(r2);
     const Eigen::Vector3d d = std::cos(phi) * sr * u + std::sin(phi) * sr * v + std::sqrt(1.0 - r2) * n;
     ++counters.AmbientOcclusionRays;
-    open += !caster.Occluded(start.data(), d.data(), 0.0, shading.AmbientOcclusionDistance, counters);
+    // Starting a little away from the hit skips inner spheres that reach
+    // through a thin surface (they would black out the pixel).
+    open += !caster.Occluded(start.data(), d.data(), 0.15 * shading.AmbientOcclusionDistance,
+      shading.AmbientOcclusionDistance, counters);
   }
   return double(open) / double(shading.AmbientOcclusionSamples);
 }
