@@ -63,6 +63,17 @@ float Up(double v)
   return std::nextafter(float(v), std::numeric_limits<float>::infinity());
 }
 
+// A float box that contains centre +- half size whatever the rounding.
+void Box(RTCBounds* b, const double* p, const double* e)
+{
+  b->lower_x = Down(p[0] - e[0]);
+  b->lower_y = Down(p[1] - e[1]);
+  b->lower_z = Down(p[2] - e[2]);
+  b->upper_x = Up(p[0] + e[0]);
+  b->upper_y = Up(p[1] + e[1]);
+  b->upper_z = Up(p[2] + e[2]);
+}
+
 void Record(FluidSurfaceRayCaster::Query* q, const RTCIntersectFunctionNArguments* args,
   double t0, double t1)
 {
@@ -90,15 +101,7 @@ struct CallbackAccess
   static void KernelBounds(const RTCBoundsFunctionArguments* args)
   {
     const auto* c = static_cast<const FluidSurfaceRayCaster*>(args->geometryUserPtr);
-    const double* p = &c->Center[3 * args->primID];
-    const double* e = &c->Extent[3 * args->primID];
-    RTCBounds* b = args->bounds_o;
-    b->lower_x = Down(p[0] - e[0]);
-    b->lower_y = Down(p[1] - e[1]);
-    b->lower_z = Down(p[2] - e[2]);
-    b->upper_x = Up(p[0] + e[0]);
-    b->upper_y = Up(p[1] + e[1]);
-    b->upper_z = Up(p[2] + e[2]);
+    Box(args->bounds_o, &c->Center[3 * args->primID], &c->Extent[3 * args->primID]);
   }
 
   static void KernelIntersect(const RTCIntersectFunctionNArguments* args)
@@ -125,33 +128,28 @@ struct CallbackAccess
   static void SphereBounds(const RTCBoundsFunctionArguments* args)
   {
     const auto* c = static_cast<const FluidSurfaceRayCaster*>(args->geometryUserPtr);
-    const double* p = &c->SphereCenter[3 * args->primID];
     const double r = c->SphereRadius[args->primID];
-    RTCBounds* b = args->bounds_o;
-    b->lower_x = Down(p[0] - r);
-    b->lower_y = Down(p[1] - r);
-    b->lower_z = Down(p[2] - r);
-    b->upper_x = Up(p[0] + r);
-    b->upper_y = Up(p[1] + r);
-    b->upper_z = Up(p[2] + r);
+    const double e[3] = { r, r, r };
+    Box(args->bounds_o, &c->SphereCenter[3 * args->primID], e);
+  }
+
+  // Ray interval of inner sphere i (the sphere mapped to the unit sphere).
+  static bool SphereRoots(const FluidSurfaceRayCaster::Query* q, unsigned int i, double& t0, double& t1)
+  {
+    const FluidSurfaceRayCaster* c = q->Caster;
+    const double r = c->SphereRadius[i];
+    const double a[3] = { (q->O[0] - c->SphereCenter[3 * i]) / r,
+      (q->O[1] - c->SphereCenter[3 * i + 1]) / r, (q->O[2] - c->SphereCenter[3 * i + 2]) / r };
+    const double b[3] = { q->D[0] / r, q->D[1] / r, q->D[2] / r };
+    return UnitSphereRoots(a, b, t0, t1);
   }
 
   // Occlusion by inner spheres: any overlap of the ray's range ends it.
   static void SphereOccluded(const RTCOccludedFunctionNArguments* args)
   {
-    if (!args->valid[0])
-    {
-      return;
-    }
-    auto* q = reinterpret_cast<FluidSurfaceRayCaster::Query*>(args->context);
-    const FluidSurfaceRayCaster* c = q->Caster;
-    const unsigned int i = args->primID;
-    const double r = c->SphereRadius[i];
-    const double a[3] = { (q->O[0] - c->SphereCenter[3 * i]) / r,
-      (q->O[1] - c->SphereCenter[3 * i + 1]) / r, (q->O[2] - c->SphereCenter[3 * i + 2]) / r };
-    const double b[3] = { q->D[0] / r, q->D[1] / r, q->D[2] / r };
+    const auto* q = reinterpret_cast<FluidSurfaceRayCaster::Query*>(args->context);
     double t0, t1;
-    if (UnitSphereRoots(a, b, t0, t1) && t1 >= q->TMin && t0 <= q->End)
+    if (args->valid[0] && SphereRoots(q, args->primID, t0, t1) && t1 >= q->TMin && t0 <= q->End)
     {
       RTCRayN_tfar(args->ray, args->N, 0) = -std::numeric_limits<float>::infinity();
     }
@@ -159,19 +157,9 @@ struct CallbackAccess
 
   static void SphereIntersect(const RTCIntersectFunctionNArguments* args)
   {
-    if (!args->valid[0])
-    {
-      return;
-    }
     auto* q = reinterpret_cast<FluidSurfaceRayCaster::Query*>(args->context);
-    const FluidSurfaceRayCaster* c = q->Caster;
-    const unsigned int i = args->primID;
-    const double r = c->SphereRadius[i];
-    const double a[3] = { (q->O[0] - c->SphereCenter[3 * i]) / r,
-      (q->O[1] - c->SphereCenter[3 * i + 1]) / r, (q->O[2] - c->SphereCenter[3 * i + 2]) / r };
-    const double b[3] = { q->D[0] / r, q->D[1] / r, q->D[2] / r };
     double t0, t1;
-    if (UnitSphereRoots(a, b, t0, t1))
+    if (args->valid[0] && SphereRoots(q, args->primID, t0, t1))
     {
       Record(q, args, t0, t1);
     }
