@@ -53,11 +53,16 @@
         <DoubleRangeDomain name="range" min="0" max="100"/>
         <Documentation>How far ambient occlusion rays reach, in average h.</Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="Shadows" label="Shadows"
+                         command="SetShadows" number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool"/>
+        <Documentation>Hard shadows from the view's directional lights other than the headlight (the light kit's key, fill and back lights). Shadow rays use the cheap occlusion path; none are cast when no such light is on.</Documentation>
+      </IntVectorProperty>
       <IdTypeVectorProperty name="FrameCounters" command="GetFrameCounters"
-                            information_only="1" number_of_elements="8"
-                            default_values="0 0 0 0 0 0 0 0">
+                            information_only="1" number_of_elements="9"
+                            default_values="0 0 0 0 0 0 0 0 0">
         <SimpleIdTypeInformationHelper/>
-        <Documentation>Work of the last frame: primary rays, first-pass hits (offset culling), full-traversal fallbacks, kernel evaluations, samples, bisection steps, attribute interpolations, ambient occlusion rays.</Documentation>
+        <Documentation>Work of the last frame: primary rays, first-pass hits (offset culling), full-traversal fallbacks, kernel evaluations, samples, bisection steps, attribute interpolations, ambient occlusion rays, shadow rays.</Documentation>
       </IdTypeVectorProperty>
     </RepresentationProxy>
 
@@ -82,6 +87,7 @@
             <Property name="CullingOffset"/>
             <Property name="AmbientOcclusionSamples"/>
             <Property name="AmbientOcclusionDistance"/>
+            <Property name="Shadows"/>
             <Hints>
               <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
                                        property="Representation" value="Fluid Surface"/>
@@ -111,6 +117,7 @@
             <Property name="CullingOffset"/>
             <Property name="AmbientOcclusionSamples"/>
             <Property name="AmbientOcclusionDistance"/>
+            <Property name="Shadows"/>
             <Hints>
               <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
                                        property="Representation" value="Fluid Surface"/>

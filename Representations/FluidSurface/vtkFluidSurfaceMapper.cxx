@@ -16,6 +16,8 @@
 #include "vtkScalarsToColors.h"
 #include "vtkUnsignedCharArray.h"
 #include "vtkInformation.h"
+#include "vtkLight.h"
+#include "vtkLightCollection.h"
 #include "vtkMatrix4x4.h"
 #include "vtkObjectFactory.h"
 #include "vtkOpenGLQuadHelper.h"
@@ -261,6 +263,37 @@ void vtkFluidSurfaceMapper::Render(vtkRenderer* renderer, vtkActor* actor)
   shading.Ambient = std::max(0.15, actor->GetProperty()->GetAmbient());
   shading.AmbientOcclusionSamples = this->AmbientOcclusionSamples;
   shading.AmbientOcclusionDistance = this->AmbientOcclusionDistance * this->AverageH;
+  if (this->Shadows)
+  {
+    vtkLightCollection* lights = renderer->GetLights();
+    vtkCollectionSimpleIterator it;
+    lights->InitTraversal(it);
+    while (vtkLight* light = lights->GetNextLight(it))
+    {
+      if (light->GetSwitch() && light->GetIntensity() > 0.0 && !light->LightTypeIsHeadlight() &&
+        !light->GetPositional())
+      {
+        double p[3], f[3];
+        light->GetTransformedPosition(p);
+        light->GetTransformedFocalPoint(f);
+        const double d[3] = { p[0] - f[0], p[1] - f[1], p[2] - f[2] };
+        const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        if (len > 0.0)
+        {
+          shading.ShadowLights.push_back({ d[0] / len, d[1] / len, d[2] / len });
+          shading.ShadowLightIntensities.push_back(light->GetIntensity());
+        }
+      }
+      else if (light->GetSwitch() && light->LightTypeIsHeadlight())
+      {
+        shading.HeadlightIntensity = light->GetIntensity();
+      }
+    }
+    const double* b = this->Kernels->GetBounds();
+    shading.ShadowStart = 0.3 * this->AverageH;
+    shading.ShadowReach = std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) +
+                            (b[5] - b[4]) * (b[5] - b[4])) + this->AverageH;
+  }
   const raysuite::SurfaceImage image =
     raysuite::SurfaceImageRenderer::Render(*this->Caster, worldToNdc, width, height, shading);
   this->PrimaryRays = vtkIdType(image.Counters.PrimaryRays);
@@ -271,6 +304,7 @@ void vtkFluidSurfaceMapper::Render(vtkRenderer* renderer, vtkActor* actor)
   this->BisectionStepsTaken = vtkIdType(image.Counters.BisectionSteps);
   this->AttributeInterpolations = vtkIdType(image.Counters.AttributeInterpolations);
   this->AmbientOcclusionRays = vtkIdType(image.Counters.AmbientOcclusionRays);
+  this->ShadowRays = vtkIdType(image.Counters.ShadowRays);
   std::vector<unsigned char> rgba = image.RGBA;
   if (image.AttributeComponents > 0)
   {

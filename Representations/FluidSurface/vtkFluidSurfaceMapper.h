@@ -63,6 +63,13 @@ public:
   ///@}
 
   ///@{
+  /// Hard shadows from the view's directional lights other than the
+  /// headlight (a headlight's shadows hide behind what casts them).
+  vtkSetMacro(Shadows, bool);
+  vtkGetMacro(Shadows, bool);
+  ///@}
+
+  ///@{
   /// Work of the last frame (raysuite::RayCounters).
   vtkGetMacro(PrimaryRays, vtkIdType);
   vtkGetMacro(FirstPassHits, vtkIdType);
@@ -72,6 +79,7 @@ public:
   vtkGetMacro(BisectionStepsTaken, vtkIdType);
   vtkGetMacro(AttributeInterpolations, vtkIdType);
   vtkGetMacro(AmbientOcclusionRays, vtkIdType);
+  vtkGetMacro(ShadowRays, vtkIdType);
   ///@}
 
 protected:
@@ -92,11 +100,12 @@ protected:
   double CullingOffset = 0.5;
   int AmbientOcclusionSamples = 0;
   double AmbientOcclusionDistance = 2.0;
+  bool Shadows = false;
   double AverageH = 1.0;
 
   vtkIdType PrimaryRays = 0, FirstPassHits = 0, FullTraversals = 0, KernelEvaluations = 0,
             Samples = 0, BisectionStepsTaken = 0, AttributeInterpolations = 0,
-            AmbientOcclusionRays = 0;
+            AmbientOcclusionRays = 0, ShadowRays = 0;
 
   /// The colour-mapped point array, or null when colouring is off.
   vtkDataArray* ColorArray(vtkPolyData* particles);

@@ -35,6 +35,7 @@ RAYSUITE_FORWARD(OffsetCulling, bool)
 RAYSUITE_FORWARD(CullingOffset, double)
 RAYSUITE_FORWARD(AmbientOcclusionSamples, int)
 RAYSUITE_FORWARD(AmbientOcclusionDistance, double)
+RAYSUITE_FORWARD(Shadows, bool)
 #undef RAYSUITE_FORWARD
 
 vtkIdType* vtkFluidSurfaceRepresentation::GetFrameCounters()
@@ -48,6 +49,7 @@ vtkIdType* vtkFluidSurfaceRepresentation::GetFrameCounters()
   this->FrameCounters[5] = m->GetBisectionStepsTaken();
   this->FrameCounters[6] = m->GetAttributeInterpolations();
   this->FrameCounters[7] = m->GetAmbientOcclusionRays();
+  this->FrameCounters[8] = m->GetShadowRays();
   return this->FrameCounters;
 }
 

@@ -28,12 +28,13 @@ public:
   void SetCullingOffset(double value);
   void SetAmbientOcclusionSamples(int value);
   void SetAmbientOcclusionDistance(double value);
+  void SetShadows(bool value);
   ///@}
 
   /// Work of the last frame: primary rays, first-pass hits, full traversals,
   /// kernel evaluations, samples, bisection steps, attribute interpolations,
-  /// ambient occlusion rays.
-  vtkIdType* GetFrameCounters() VTK_SIZEHINT(8);
+  /// ambient occlusion rays, shadow rays.
+  vtkIdType* GetFrameCounters() VTK_SIZEHINT(9);
 
 protected:
   vtkFluidSurfaceRepresentation();
@@ -41,7 +42,7 @@ protected:
 
   vtkFluidSurfaceMapper* SurfaceMapper() const;
 
-  vtkIdType FrameCounters[8] = { 0, 0, 0, 0, 0, 0, 0, 0 };
+  vtkIdType FrameCounters[9] = { 0, 0, 0, 0, 0, 0, 0, 0, 0 };
 
 private:
   vtkFluidSurfaceRepresentation(const vtkFluidSurfaceRepresentation&) = delete;

@@ -94,6 +94,21 @@ def main():
     brighter = np.mean(occluded[..., :3] @ luma > image[..., :3] @ luma + 2.5 / 255)
     rt.check(brighter < 0.001, "AO brightened %.3f%% of the pixels" % (100 * brighter))
     display.AmbientOcclusionSamples = 0
+    rt.check(c_ao[8] == 0, "shadows are off: no shadow rays: %s" % c_ao)
+
+    # Hard shadows: the light kit's lights cast them, a headlight does not.
+    display.Shadows = 1
+    pvs.Render(view)
+    _, shadowed = snapshot(view, "fluid_surface_shadows.png")
+    c_sh = counters(view, dam)
+    rt.check(0 < c_sh[8] <= 4 * c_sh[0], "shadow rays expected with the light kit: %s" % c_sh)
+    rt.check(np.mean(np.abs(shadowed - image).max(axis=2) > 4 / 255) > 0.01, "shadows changed nothing")
+    view.UseLight = 0  # light kit off: the headlight alone
+    pvs.Render(view)
+    c_head = counters(view, dam)
+    rt.check(c_head[8] == 0 and c_head[0] == c[0], "a headlight casts no shadow rays: %s" % c_head)
+    view.UseLight = 1
+    display.Shadows = 0
 
     # Coloured by |velocity| through the display's own lookup table.
     display = pvs.GetDisplayProperties(dam, view)

@@ -19,6 +19,7 @@ struct RayCounters
   std::uint64_t BisectionSteps = 0;
   std::uint64_t AttributeInterpolations = 0;
   std::uint64_t AmbientOcclusionRays = 0;
+  std::uint64_t ShadowRays = 0;
 
   RayCounters& operator+=(const RayCounters& o)
   {
@@ -31,6 +32,7 @@ struct RayCounters
     this->BisectionSteps += o.BisectionSteps;
     this->AttributeInterpolations += o.AttributeInterpolations;
     this->AmbientOcclusionRays += o.AmbientOcclusionRays;
+    this->ShadowRays += o.ShadowRays;
     return *this;
   }
 };

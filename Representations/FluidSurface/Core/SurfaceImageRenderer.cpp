@@ -98,7 +98,31 @@ SurfaceImage SurfaceImageRenderer::Render(const FluidSurfaceRayCaster& caster,
         {
           n = -n; // face the camera
         }
-        const double lambert = std::abs(n.dot(view));
+        double lambert = std::abs(n.dot(view));
+        if (!shading.ShadowLights.empty())
+        {
+          // Headlight and shadow-casting lights, weighted by intensity; a
+          // light counts only where its shadow ray escapes.
+          double lit = shading.HeadlightIntensity * lambert, total = shading.HeadlightIntensity;
+          const Eigen::Vector3d start = point + 1e-3 * shading.ShadowStart * n;
+          for (std::size_t l = 0; l < shading.ShadowLights.size(); ++l)
+          {
+            const Eigen::Vector3d toLight(shading.ShadowLights[l].data());
+            const double w = shading.ShadowLightIntensities[l];
+            total += w;
+            const double cosine = n.dot(toLight);
+            if (cosine <= 0.0)
+            {
+              continue; // facing away: dark without a shadow ray
+            }
+            ++mine.ShadowRays;
+            if (!caster.Occluded(start.data(), toLight.data(), shading.ShadowStart, shading.ShadowReach, mine))
+            {
+              lit += w * cosine;
+            }
+          }
+          lambert = total > 0.0 ? lit / total : 0.0;
+        }
         double intensity = std::min(1.0, shading.Ambient + shading.Diffuse * lambert);
         if (shading.AmbientOcclusionSamples > 0)
         {

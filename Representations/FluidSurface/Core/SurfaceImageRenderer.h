@@ -35,6 +35,15 @@ struct SurfaceShading
   /// shading by the fraction that escapes; 0 samples: no rays at all.
   int AmbientOcclusionSamples = 0;
   double AmbientOcclusionDistance = 1.0;
+  /// Directional lights that cast hard shadows (unit vectors towards each
+  /// light, and intensities), mixed with the headlight by intensity; empty:
+  /// no shadow rays. ShadowStart skips the first stretch of a shadow ray
+  /// (inner spheres reaching through thin surfaces), ShadowReach ends it.
+  std::vector<std::array<double, 3>> ShadowLights;
+  std::vector<double> ShadowLightIntensities;
+  double HeadlightIntensity = 1.0;
+  double ShadowStart = 0.0;
+  double ShadowReach = 1.0;
 };
 
 /// Casts one ray per pixel through the caster with TBB. The camera is given
