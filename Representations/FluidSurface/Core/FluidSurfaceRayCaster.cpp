@@ -95,6 +95,36 @@ void Record(FluidSurfaceRayCaster::Query* q, const RTCIntersectFunctionNArgument
 }
 } // namespace
 
+/// The float ray Embree traverses, for the double ray o + t d, t in [tMin, tMax].
+RTCRay EmbreeRay(const double o[3], const double d[3], double tMin, double tMax)
+{
+  RTCRay ray;
+  ray.org_x = float(o[0]);
+  ray.org_y = float(o[1]);
+  ray.org_z = float(o[2]);
+  ray.dir_x = float(d[0]);
+  ray.dir_y = float(d[1]);
+  ray.dir_z = float(d[2]);
+  ray.tnear = std::max(0.0f, Down(tMin));
+  ray.tfar = std::isfinite(tMax) ? Up(tMax) : std::numeric_limits<float>::infinity();
+  ray.mask = 0xFFFFFFFFu;
+  ray.flags = 0;
+  ray.time = 0.0f;
+  return ray;
+}
+
+/// A query of the caster's scenes along the local double ray o + t d.
+void StartQuery(FluidSurfaceRayCaster::Query& q, const FluidSurfaceRayCaster* caster,
+  const double o[3], const double d[3], double tMin, double tMax)
+{
+  rtcInitIntersectContext(&q.Context);
+  q.Caster = caster;
+  std::copy_n(o, 3, q.O);
+  std::copy_n(d, 3, q.D);
+  q.TMin = tMin;
+  q.End = tMax;
+}
+
 /// The Embree callbacks, friends of the caster.
 struct CallbackAccess
 {
@@ -405,24 +435,8 @@ bool FluidSurfaceRayCaster::Occluded(const double originWorld[3], const double d
   const double o[3] = { originWorld[0] - this->Origin[0], originWorld[1] - this->Origin[1],
     originWorld[2] - this->Origin[2] };
   Query q;
-  rtcInitIntersectContext(&q.Context);
-  q.Caster = this;
-  std::copy_n(o, 3, q.O);
-  std::copy_n(dir, 3, q.D);
-  q.TMin = tMin;
-  q.End = tMax;
-  RTCRay ray;
-  ray.org_x = float(o[0]);
-  ray.org_y = float(o[1]);
-  ray.org_z = float(o[2]);
-  ray.dir_x = float(dir[0]);
-  ray.dir_y = float(dir[1]);
-  ray.dir_z = float(dir[2]);
-  ray.tnear = std::max(0.0f, Down(tMin));
-  ray.tfar = Up(tMax);
-  ray.mask = 0xFFFFFFFFu;
-  ray.flags = 0;
-  ray.time = 0.0f;
+  StartQuery(q, this, o, dir, tMin, tMax);
+  RTCRay ray = EmbreeRay(o, dir, tMin, tMax);
   rtcOccluded1(this->SphereScene, &q.Context, &ray);
   if (ray.tfar < 0.0f)
   {
@@ -447,27 +461,12 @@ SurfaceHit FluidSurfaceRayCaster::TraceImpl(const double originWorld[3], const d
 
   auto gather = [&](RTCScene scene, bool cull, std::vector<Interval>& out) {
     Query q;
-    rtcInitIntersectContext(&q.Context);
-    q.Caster = this;
-    std::copy_n(o, 3, q.O);
-    std::copy_n(dir, 3, q.D);
-    q.TMin = tMin;
-    q.End = tMax;
+    StartQuery(q, this, o, dir, tMin, tMax);
     q.Cull = cull;
     q.Offset = this->Settings.OffsetFactor * this->AverageH;
     q.Out = &out;
     RTCRayHit rh;
-    rh.ray.org_x = float(o[0]);
-    rh.ray.org_y = float(o[1]);
-    rh.ray.org_z = float(o[2]);
-    rh.ray.dir_x = float(dir[0]);
-    rh.ray.dir_y = float(dir[1]);
-    rh.ray.dir_z = float(dir[2]);
-    rh.ray.tnear = std::max(0.0f, Down(tMin));
-    rh.ray.tfar = std::isfinite(tMax) ? Up(tMax) : std::numeric_limits<float>::infinity();
-    rh.ray.mask = 0xFFFFFFFFu;
-    rh.ray.flags = 0;
-    rh.ray.time = 0.0f;
+    rh.ray = EmbreeRay(o, dir, tMin, tMax);
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
     rtcIntersect1(scene, &q.Context, &rh);
