@@ -58,11 +58,29 @@
         <BooleanDomain name="bool"/>
         <Documentation>Hard shadows from the view's directional lights other than the headlight (the light kit's key, fill and back lights). Shadow rays use the cheap occlusion path; none are cast when no such light is on.</Documentation>
       </IntVectorProperty>
+      <DoubleVectorProperty name="OpacityCutoff" label="Opacity Cutoff"
+                            command="SetOpacityCutoff" number_of_elements="1"
+                            default_values="0.99" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0.5" max="1"/>
+        <Documentation>With Opacity below 1, continuation rays go on behind each crossing of the surface until the layers blended so far reach this opacity.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="MaxLayers" label="Max Layers"
+                         command="SetMaxLayers" number_of_elements="1"
+                         default_values="16" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="1" max="256"/>
+        <Documentation>With Opacity below 1, at most this many crossings of the surface (entries and exits) are blended per pixel.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="KernelCacheSize" label="Kernel Cache Size"
+                         command="SetKernelCacheSize" number_of_elements="1"
+                         default_values="4" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="0" max="64"/>
+        <Documentation>Preprocessed inputs (time steps) kept, found again by content; each holds about 250 bytes per particle.</Documentation>
+      </IntVectorProperty>
       <IdTypeVectorProperty name="FrameCounters" command="GetFrameCounters"
-                            information_only="1" number_of_elements="9"
-                            default_values="0 0 0 0 0 0 0 0 0">
+                            information_only="1" number_of_elements="11"
+                            default_values="0 0 0 0 0 0 0 0 0 0 0">
         <SimpleIdTypeInformationHelper/>
-        <Documentation>Work of the last frame: primary rays, first-pass hits (offset culling), full-traversal fallbacks, kernel evaluations, samples, bisection steps, attribute interpolations, ambient occlusion rays, shadow rays.</Documentation>
+        <Documentation>Work of the last frame: primary rays, first-pass hits (offset culling), full-traversal fallbacks, kernel evaluations, samples, bisection steps, attribute interpolations, ambient occlusion rays, shadow rays, continuation rays (transparency); then the number of preprocessings so far (kernel cache misses).</Documentation>
       </IdTypeVectorProperty>
     </RepresentationProxy>
 
@@ -88,6 +106,9 @@
             <Property name="AmbientOcclusionSamples"/>
             <Property name="AmbientOcclusionDistance"/>
             <Property name="Shadows"/>
+            <Property name="OpacityCutoff"/>
+            <Property name="MaxLayers"/>
+            <Property name="KernelCacheSize"/>
             <Hints>
               <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
                                        property="Representation" value="Fluid Surface"/>
@@ -118,6 +139,9 @@
             <Property name="AmbientOcclusionSamples"/>
             <Property name="AmbientOcclusionDistance"/>
             <Property name="Shadows"/>
+            <Property name="OpacityCutoff"/>
+            <Property name="MaxLayers"/>
+            <Property name="KernelCacheSize"/>
             <Hints>
               <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
                                        property="Representation" value="Fluid Surface"/>

@@ -1,6 +1,7 @@
 # VTK adapters of the FluidSurface rendering core (Core/ is built by the top level).
 vtk_module_add_module(RaySuite::FluidSurfaceRendering
   CLASSES
+    vtkFluidSurfaceKernelCache
     vtkFluidSurfaceMapper
     vtkFluidSurfaceRepresentation)
 vtk_module_link(RaySuite::FluidSurfaceRendering PRIVATE RaySuite::FluidSurfaceRenderingCore)

@@ -4,6 +4,7 @@
 #include "FluidSurfaceRayCaster.h"
 #include "SurfaceImageRenderer.h"
 #include "vtkAnisotropicKernels.h"
+#include "vtkFluidSurfaceKernelCache.h"
 
 #include "vtkActor.h"
 #include "vtkAppendPolyData.h"
@@ -26,6 +27,7 @@
 #include "vtkOpenGLShaderCache.h"
 #include "vtkOpenGLState.h"
 #include "vtkPointData.h"
+#include "vtkPointSet.h"
 #include "vtkPolyData.h"
 #include "vtkProperty.h"
 #include "vtkRenderer.h"
@@ -66,7 +68,41 @@ vtkDataArray* VelocityArray(vtkPointData* pd)
 }
 } // namespace
 
-vtkFluidSurfaceMapper::vtkFluidSurfaceMapper() = default;
+vtkFluidSurfaceMapper::vtkFluidSurfaceMapper()
+  : KernelCache(vtkSmartPointer<vtkFluidSurfaceKernelCache>::New())
+{
+}
+
+void vtkFluidSurfaceMapper::SetKernelCache(vtkFluidSurfaceKernelCache* cache)
+{
+  if (cache && cache != this->KernelCache)
+  {
+    this->KernelCache = cache;
+    this->Modified();
+  }
+}
+
+void vtkFluidSurfaceMapper::SetSharedKernels(vtkPolyData* kernels)
+{
+  if (kernels != this->SharedKernels)
+  {
+    this->SharedKernels = kernels;
+    this->Kernels = nullptr; // re-read on the next render
+    this->Modified();
+  }
+}
+
+void vtkFluidSurfaceMapper::SetRowShare(int offset, int stride)
+{
+  stride = std::max(stride, 1);
+  offset = std::min(std::max(offset, 0), stride - 1);
+  if (offset != this->RowOffset || stride != this->RowStride)
+  {
+    this->RowOffset = offset;
+    this->RowStride = stride;
+    this->Modified();
+  }
+}
 
 vtkFluidSurfaceMapper::~vtkFluidSurfaceMapper()
 {
@@ -87,22 +123,30 @@ int vtkFluidSurfaceMapper::FillInputPortInformation(int, vtkInformation* info)
   return 1;
 }
 
-vtkSmartPointer<vtkPolyData> vtkFluidSurfaceMapper::MergedInput()
+vtkSmartPointer<vtkPolyData> vtkFluidSurfaceMapper::MergeParticles(vtkDataObject* data)
 {
-  vtkDataObject* input = this->GetInputDataObject(0, 0);
-  if (auto* poly = vtkPolyData::SafeDownCast(input))
+  auto asParticles = [](vtkPointSet* set) {
+    vtkNew<vtkPolyData> poly;
+    if (set->GetPoints())
+    {
+      poly->SetPoints(set->GetPoints());
+      poly->GetPointData()->ShallowCopy(set->GetPointData());
+    }
+    return vtkSmartPointer<vtkPolyData>(poly);
+  };
+  if (auto* set = vtkPointSet::SafeDownCast(data))
   {
-    return poly;
+    return asParticles(set);
   }
   vtkNew<vtkAppendPolyData> append;
-  if (auto* tree = vtkDataObjectTree::SafeDownCast(input))
+  if (auto* tree = vtkDataObjectTree::SafeDownCast(data))
   {
     for (vtkDataObject* leaf : vtk::Range(tree, vtk::DataObjectTreeOptions::TraverseSubTree |
            vtk::DataObjectTreeOptions::SkipEmptyNodes | vtk::DataObjectTreeOptions::VisitOnlyLeaves))
     {
-      if (auto* poly = vtkPolyData::SafeDownCast(leaf))
+      if (auto* set = vtkPointSet::SafeDownCast(leaf))
       {
-        append->AddInputData(poly);
+        append->AddInputData(asParticles(set));
       }
     }
   }
@@ -112,6 +156,21 @@ vtkSmartPointer<vtkPolyData> vtkFluidSurfaceMapper::MergedInput()
   }
   append->Update();
   return append->GetOutput();
+}
+
+vtkSmartPointer<vtkPolyData> vtkFluidSurfaceMapper::Preprocess(
+  vtkPolyData* particles, vtkMultiProcessController* controller)
+{
+  vtkNew<vtkAnisotropicKernels> kernels;
+  kernels->SetController(controller);
+  if (vtkDataArray* v = VelocityArray(particles->GetPointData()))
+  {
+    kernels->SetInputArrayToProcess(2, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, v->GetName());
+  }
+  kernels->SetInputData(particles);
+  kernels->Update();
+  vtkSmartPointer<vtkPolyData> out = vtkPolyData::SafeDownCast(kernels->GetOutputDataObject(0));
+  return out && out->GetPointData()->GetArray("KernelMatrix") ? out : nullptr;
 }
 
 vtkDataArray* vtkFluidSurfaceMapper::ColorArray(vtkPolyData* particles)
@@ -127,13 +186,21 @@ vtkDataArray* vtkFluidSurfaceMapper::ColorArray(vtkPolyData* particles)
 bool vtkFluidSurfaceMapper::Prepare()
 {
   vtkDataObject* input = this->GetInputDataObject(0, 0);
-  if (!input)
+  if (!input && !this->SharedKernels)
   {
     return false;
   }
-  if (!this->Kernels || input->GetMTime() > this->KernelTime)
+  if (this->SharedKernels)
   {
-    vtkSmartPointer<vtkPolyData> particles = this->MergedInput();
+    if (this->Kernels != this->SharedKernels || this->SharedKernels->GetMTime() > this->KernelTime)
+    {
+      this->Kernels = this->SharedKernels;
+      this->KernelTime.Modified();
+    }
+  }
+  else if (!this->Kernels || input->GetMTime() > this->KernelTime)
+  {
+    vtkSmartPointer<vtkPolyData> particles = MergeParticles(input);
     this->Kernels = nullptr;
     this->Caster.reset();
     if (particles->GetNumberOfPoints() == 0)
@@ -143,25 +210,31 @@ bool vtkFluidSurfaceMapper::Prepare()
     vtkPointData* pd = particles->GetPointData();
     if (!pd->GetArray("KernelMatrix") || !pd->GetArray("KernelRole"))
     {
-      // Preprocess here, on this process only: a render must not wait for
-      // other ranks.
-      vtkNew<vtkAnisotropicKernels> kernels;
-      kernels->SetController(nullptr);
-      if (vtkDataArray* v = VelocityArray(pd))
+      // Each time step once: found again by content when it comes back.
+      const std::uint64_t key = vtkFluidSurfaceKernelCache::Key(particles);
+      if (vtkPolyData* cached = this->KernelCache->Find(key))
       {
-        kernels->SetInputArrayToProcess(2, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, v->GetName());
+        particles = cached;
       }
-      kernels->SetInputData(particles);
-      kernels->Update();
-      particles = vtkPolyData::SafeDownCast(kernels->GetOutputDataObject(0));
-      if (!particles || !particles->GetPointData()->GetArray("KernelMatrix"))
+      else
       {
-        vtkErrorMacro("Fluid Surface: the particles could not be preprocessed (see the message above).");
-        return false;
+        // Preprocess here, on this process only: a render must not wait
+        // for other ranks.
+        particles = Preprocess(particles, nullptr);
+        if (!particles)
+        {
+          vtkErrorMacro("Fluid Surface: the particles could not be preprocessed (see the message above).");
+          return false;
+        }
+        this->KernelCache->Insert(key, particles);
       }
     }
     this->Kernels = particles;
     this->KernelTime.Modified();
+  }
+  if (!this->Kernels)
+  {
+    return false;
   }
   if (this->Caster && this->BuildTime > this->KernelTime && this->BuildTime > this->GetMTime())
   {
@@ -225,7 +298,12 @@ bool vtkFluidSurfaceMapper::Prepare()
 double* vtkFluidSurfaceMapper::GetBounds()
 {
   vtkDataObject* input = this->GetInputDataObject(0, 0);
-  if (vtkDataSet* ds = vtkDataSet::SafeDownCast(input))
+  if (this->SharedKernels)
+  {
+    // Every rank draws its rows of the whole fluid: never culled away.
+    this->SharedKernels->GetBounds(this->Bounds);
+  }
+  else if (vtkDataSet* ds = vtkDataSet::SafeDownCast(input))
   {
     ds->GetBounds(this->Bounds);
   }
@@ -240,6 +318,45 @@ double* vtkFluidSurfaceMapper::GetBounds()
   return this->Bounds;
 }
 
+bool vtkFluidSurfaceMapper::ColorMapping(raysuite::SurfaceShading& shading)
+{
+  vtkScalarsToColors* lut = this->GetLookupTable();
+  if (!this->Caster || this->Caster->GetAttributeComponents() == 0 || !lut)
+  {
+    return false;
+  }
+  // Sampled once per frame through the LUT itself, so Color By, presets,
+  // log scale and the range all apply; the rays then only index the table.
+  constexpr int entries = 1024;
+  const double* range = lut->GetRange();
+  shading.ColorRange = { range[0], range[1] };
+  shading.ColorLogScale = lut->UsingLogScale() && range[0] > 0.0 && range[1] > 0.0;
+  shading.ColorComponent = lut->GetVectorMode() == vtkScalarsToColors::COMPONENT ? lut->GetVectorComponent() : -1;
+  vtkNew<vtkDoubleArray> values;
+  values->SetNumberOfValues(entries + 1);
+  for (int k = 0; k < entries; ++k)
+  {
+    const double u = double(k) / double(entries - 1);
+    values->SetValue(k, shading.ColorLogScale
+        ? std::pow(10.0, std::log10(range[0]) + u * (std::log10(range[1]) - std::log10(range[0])))
+        : range[0] + u * (range[1] - range[0]));
+  }
+  values->SetValue(entries, std::nan(""));
+  // One component: mapped as scalars whatever the LUT's vector mode.
+  vtkSmartPointer<vtkUnsignedCharArray> rgba =
+    vtk::TakeSmartPointer(lut->MapScalars(values, VTK_COLOR_MODE_MAP_SCALARS, 0, VTK_RGBA));
+  shading.ColorTable.resize(3 * entries);
+  for (int k = 0; k < 3 * entries; ++k)
+  {
+    shading.ColorTable[k] = float(rgba->GetValue(vtkIdType(4 * (k / 3) + k % 3)) / 255.0);
+  }
+  for (int c = 0; c < 3; ++c)
+  {
+    shading.NanColor[c] = float(rgba->GetValue(vtkIdType(4 * entries + c)) / 255.0);
+  }
+  return true;
+}
+
 void vtkFluidSurfaceMapper::Render(vtkRenderer* renderer, vtkActor* actor)
 {
   if (!this->Prepare())
@@ -248,6 +365,11 @@ void vtkFluidSurfaceMapper::Render(vtkRenderer* renderer, vtkActor* actor)
   }
   int width = 0, height = 0, x0 = 0, y0 = 0;
   renderer->GetTiledSizeAndOrigin(&width, &height, &x0, &y0);
+  auto* window = vtkOpenGLRenderWindow::SafeDownCast(renderer->GetRenderWindow());
+  if (!window || width <= 0 || height <= 0)
+  {
+    return;
+  }
   vtkMatrix4x4* projection = renderer->GetActiveCamera()->GetCompositeProjectionTransformMatrix(
     renderer->GetTiledAspectRatio(), -1, 1);
   double worldToNdc[16];
@@ -259,10 +381,15 @@ void vtkFluidSurfaceMapper::Render(vtkRenderer* renderer, vtkActor* actor)
     }
   }
   raysuite::SurfaceShading shading;
-  actor->GetProperty()->GetDiffuseColor(shading.Color.data());
-  shading.Ambient = std::max(0.15, actor->GetProperty()->GetAmbient());
+  vtkProperty* property = actor->GetProperty();
+  property->GetDiffuseColor(shading.Color.data());
+  shading.Ambient = std::max(0.15, property->GetAmbient());
+  shading.Opacity = property->GetOpacity();
+  shading.OpacityCutoff = this->OpacityCutoff;
+  shading.MaxLayers = this->MaxLayers;
   shading.AmbientOcclusionSamples = this->AmbientOcclusionSamples;
   shading.AmbientOcclusionDistance = this->AmbientOcclusionDistance * this->AverageH;
+  this->ColorMapping(shading);
   if (this->Shadows)
   {
     vtkLightCollection* lights = renderer->GetLights();
@@ -294,8 +421,13 @@ void vtkFluidSurfaceMapper::Render(vtkRenderer* renderer, vtkActor* actor)
     shading.ShadowReach = std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) +
                             (b[5] - b[4]) * (b[5] - b[4])) + this->AverageH;
   }
-  const raysuite::SurfaceImage image =
-    raysuite::SurfaceImageRenderer::Render(*this->Caster, worldToNdc, width, height, shading);
+  // Rays end at what is drawn already (opaque geometry before this prop):
+  // no work behind it, and transparent layers stop there.
+  this->StopDepth.resize(std::size_t(width) * std::size_t(height));
+  const bool haveDepth =
+    window->GetZbufferData(x0, y0, x0 + width - 1, y0 + height - 1, this->StopDepth.data()) == VTK_OK;
+  const raysuite::SurfaceImage image = raysuite::SurfaceImageRenderer::Render(*this->Caster, worldToNdc,
+    width, height, shading, false, haveDepth ? this->StopDepth.data() : nullptr, this->RowOffset, this->RowStride);
   this->PrimaryRays = vtkIdType(image.Counters.PrimaryRays);
   this->FirstPassHits = vtkIdType(image.Counters.FirstPassHits);
   this->FullTraversals = vtkIdType(image.Counters.FullTraversals);
@@ -305,58 +437,14 @@ void vtkFluidSurfaceMapper::Render(vtkRenderer* renderer, vtkActor* actor)
   this->AttributeInterpolations = vtkIdType(image.Counters.AttributeInterpolations);
   this->AmbientOcclusionRays = vtkIdType(image.Counters.AmbientOcclusionRays);
   this->ShadowRays = vtkIdType(image.Counters.ShadowRays);
-  std::vector<unsigned char> rgba = image.RGBA;
-  if (image.AttributeComponents > 0)
-  {
-    // Colour by the display's array and lookup table: interpolated
-    // attribute -> scalar (magnitude or the LUT's component) -> colour.
-    vtkScalarsToColors* lut = this->GetLookupTable();
-    const int nc = image.AttributeComponents;
-    const bool component = nc > 1 && lut->GetVectorMode() == vtkScalarsToColors::COMPONENT;
-    const int which = std::min(std::max(lut->GetVectorComponent(), 0), nc - 1);
-    std::vector<std::size_t> hitPixels;
-    vtkNew<vtkDoubleArray> scalars;
-    for (std::size_t p = 0; p < image.Depth.size(); ++p)
-    {
-      if (image.RGBA[4 * p + 3] == 0)
-      {
-        continue;
-      }
-      const double* a = &image.Attribute[std::size_t(nc) * p];
-      double value = a[0];
-      if (nc > 1)
-      {
-        value = component ? a[which] : std::sqrt(a[0] * a[0] + a[1] * a[1] + (nc > 2 ? a[2] * a[2] : 0.0));
-      }
-      scalars->InsertNextValue(value);
-      hitPixels.push_back(p);
-    }
-    if (!hitPixels.empty())
-    {
-      vtkSmartPointer<vtkUnsignedCharArray> mapped =
-        vtk::TakeSmartPointer(lut->MapScalars(scalars, VTK_COLOR_MODE_MAP_SCALARS, -1, VTK_RGBA));
-      for (std::size_t k = 0; k < hitPixels.size(); ++k)
-      {
-        const std::size_t p = hitPixels[k];
-        for (int c = 0; c < 3; ++c)
-        {
-          rgba[4 * p + c] = static_cast<unsigned char>(
-            std::lround(mapped->GetValue(vtkIdType(4 * k + c)) * double(image.Intensity[p])));
-        }
-      }
-    }
-  }
-  this->Draw(renderer, width, height, rgba.data(), image.Depth.data());
+  this->ContinuationRays = vtkIdType(image.Counters.ContinuationRays);
+  this->Draw(renderer, width, height, image.RGBA.data(), image.Depth.data());
 }
 
 void vtkFluidSurfaceMapper::Draw(
   vtkRenderer* renderer, int width, int height, const unsigned char* rgba, const float* depth)
 {
   auto* window = vtkOpenGLRenderWindow::SafeDownCast(renderer->GetRenderWindow());
-  if (!window || width <= 0 || height <= 0)
-  {
-    return;
-  }
   if (!this->ColorTexture)
   {
     this->ColorTexture = vtkTextureObject::New();
@@ -392,8 +480,11 @@ void vtkFluidSurfaceMapper::Draw(
   vtkOpenGLState* state = window->GetState();
   vtkOpenGLState::ScopedglEnableDisable depthTest(state, GL_DEPTH_TEST);
   vtkOpenGLState::ScopedglEnableDisable blend(state, GL_BLEND);
+  vtkOpenGLState::ScopedglBlendFuncSeparate blendFunction(state);
   state->vtkglEnable(GL_DEPTH_TEST);
-  state->vtkglDisable(GL_BLEND);
+  // Premultiplied colour: opaque pixels replace, transparent ones blend.
+  state->vtkglEnable(GL_BLEND);
+  state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
   state->vtkglDepthMask(GL_TRUE);
   state->vtkglDepthFunc(GL_LEQUAL);
   this->ColorTexture->Activate();

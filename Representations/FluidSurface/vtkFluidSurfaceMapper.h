@@ -13,17 +13,21 @@
 #define vtkFluidSurfaceMapper_h
 
 #include "RaySuiteFluidSurfaceRenderingModule.h"
+#include "vtkFluidSurfaceKernelCache.h"
 #include "vtkMapper.h"
 #include "vtkSmartPointer.h"
 
 #include <memory>
+#include <vector>
 
+class vtkMultiProcessController;
 class vtkOpenGLQuadHelper;
 class vtkPolyData;
 class vtkTextureObject;
 namespace raysuite
 {
 class FluidSurfaceRayCaster;
+struct SurfaceShading;
 }
 
 class RAYSUITEFLUIDSURFACERENDERING_EXPORT vtkFluidSurfaceMapper : public vtkMapper
@@ -70,6 +74,38 @@ public:
   ///@}
 
   ///@{
+  /// Transparency (the actor's opacity below 1) stops blending layers when
+  /// their accumulated opacity reaches OpacityCutoff or after MaxLayers
+  /// crossings of the surface.
+  vtkSetClampMacro(OpacityCutoff, double, 0.5, 1.0);
+  vtkGetMacro(OpacityCutoff, double);
+  vtkSetClampMacro(MaxLayers, int, 1, 256);
+  vtkGetMacro(MaxLayers, int);
+  ///@}
+
+  /// The particles of every point set in data (a data set or a tree of
+  /// them) as one polydata without cells, point data kept.
+  static vtkSmartPointer<vtkPolyData> MergeParticles(vtkDataObject* data);
+
+  /// Anisotropic kernels of particles (velocity taken from an array named
+  /// velocity/Velocity/v/V when present), together with the other ranks of
+  /// controller (collective) or alone (null); null on failure.
+  static vtkSmartPointer<vtkPolyData> Preprocess(vtkPolyData* particles, vtkMultiProcessController* controller);
+
+  /// Preprocessed inputs are kept here (shared by the full and LOD mapper).
+  void SetKernelCache(vtkFluidSurfaceKernelCache* cache);
+  vtkFluidSurfaceKernelCache* GetKernelCache() const { return this->KernelCache; }
+
+  /// Kernels prepared elsewhere (all particles of every rank, preprocessed
+  /// together by the representation) to use instead of the input; null:
+  /// preprocess the input here.
+  void SetSharedKernels(vtkPolyData* kernels);
+
+  /// Cast only the rows j with j % stride == offset: ranks sharing one view
+  /// (sort-first) each cast their rows; depth compositing merges them.
+  void SetRowShare(int offset, int stride);
+
+  ///@{
   /// Work of the last frame (raysuite::RayCounters).
   vtkGetMacro(PrimaryRays, vtkIdType);
   vtkGetMacro(FirstPassHits, vtkIdType);
@@ -80,6 +116,7 @@ public:
   vtkGetMacro(AttributeInterpolations, vtkIdType);
   vtkGetMacro(AmbientOcclusionRays, vtkIdType);
   vtkGetMacro(ShadowRays, vtkIdType);
+  vtkGetMacro(ContinuationRays, vtkIdType);
   ///@}
 
 protected:
@@ -87,11 +124,12 @@ protected:
   ~vtkFluidSurfaceMapper() override;
 
   int FillInputPortInformation(int port, vtkInformation* info) override;
-  /// Particles of all input blocks in one polydata.
-  vtkSmartPointer<vtkPolyData> MergedInput();
   /// (Re)builds kernels and scenes when the input or a setting changed.
   bool Prepare();
   void Draw(vtkRenderer* renderer, int width, int height, const unsigned char* rgba, const float* depth);
+  /// Colour table and range of the display's lookup table for the caster's
+  /// attribute; false when colouring is off.
+  bool ColorMapping(raysuite::SurfaceShading& shading);
 
   double SurfaceThreshold = 0.2;
   double SamplingStep = 0.1;
@@ -101,17 +139,23 @@ protected:
   int AmbientOcclusionSamples = 0;
   double AmbientOcclusionDistance = 2.0;
   bool Shadows = false;
+  double OpacityCutoff = 0.99;
+  int MaxLayers = 16;
   double AverageH = 1.0;
+  int RowOffset = 0, RowStride = 1;
 
   vtkIdType PrimaryRays = 0, FirstPassHits = 0, FullTraversals = 0, KernelEvaluations = 0,
             Samples = 0, BisectionStepsTaken = 0, AttributeInterpolations = 0,
-            AmbientOcclusionRays = 0, ShadowRays = 0;
+            AmbientOcclusionRays = 0, ShadowRays = 0, ContinuationRays = 0;
 
   /// The colour-mapped point array, or null when colouring is off.
   vtkDataArray* ColorArray(vtkPolyData* particles);
 
   std::unique_ptr<raysuite::FluidSurfaceRayCaster> Caster;
-  vtkSmartPointer<vtkPolyData> Kernels; ///< preprocessed particles
+  vtkSmartPointer<vtkPolyData> Kernels;       ///< preprocessed particles in use
+  vtkSmartPointer<vtkPolyData> SharedKernels; ///< from the representation (MPI)
+  vtkSmartPointer<vtkFluidSurfaceKernelCache> KernelCache;
+  std::vector<float> StopDepth; ///< depth of what was drawn before
   vtkTimeStamp KernelTime;
   vtkTimeStamp BuildTime;
   vtkTextureObject* ColorTexture = nullptr;

@@ -3,14 +3,24 @@
  * @class vtkFluidSurfaceRepresentation
  * @brief The "Fluid Surface" representation: a geometry representation whose
  * mapper ray casts the particles' free surface (vtkFluidSurfaceMapper).
+ *
+ * With particles split over ranks (pvserver, pvbatch under MPI), the kernels
+ * are computed together, each rank its share (vtkAnisotropicKernels with the
+ * global controller, thesis 3.5), then every rank holds all of them and casts
+ * its share of the image rows; ParaView's depth compositing joins the rows,
+ * so the picture is that of one rank, without seams at piece boundaries.
  */
 #ifndef vtkFluidSurfaceRepresentation_h
 #define vtkFluidSurfaceRepresentation_h
 
 #include "RaySuiteFluidSurfaceRenderingModule.h"
 #include "vtkGeometryRepresentationWithFaces.h"
+#include "vtkNew.h"
+#include "vtkSmartPointer.h"
 
+class vtkFluidSurfaceKernelCache;
 class vtkFluidSurfaceMapper;
+class vtkPolyData;
 
 class RAYSUITEFLUIDSURFACERENDERING_EXPORT vtkFluidSurfaceRepresentation : public vtkGeometryRepresentationWithFaces
 {
@@ -29,20 +39,42 @@ public:
   void SetAmbientOcclusionSamples(int value);
   void SetAmbientOcclusionDistance(double value);
   void SetShadows(bool value);
+  void SetOpacityCutoff(double value);
+  void SetMaxLayers(int value);
   ///@}
+
+  /// Preprocessed time steps kept (least recently used go first).
+  void SetKernelCacheSize(int steps);
+
+  /// Below 1 the surface is blended layer by layer by the mapper itself, so
+  /// the actor stays opaque for ParaView (no depth peeling of a full-screen
+  /// quad) and is drawn after the other opaque props.
+  void SetOpacity(double value) override;
+
+  /// The surface is its own level of detail: no decimated stand-in.
+  void SetSuppressLOD(bool) override { this->SuppressLOD = true; }
+
+  int ProcessViewRequest(vtkInformationRequestKey* request, vtkInformation* inInfo,
+    vtkInformation* outInfo) override;
 
   /// Work of the last frame: primary rays, first-pass hits, full traversals,
   /// kernel evaluations, samples, bisection steps, attribute interpolations,
-  /// ambient occlusion rays, shadow rays.
-  vtkIdType* GetFrameCounters() VTK_SIZEHINT(9);
+  /// ambient occlusion rays, shadow rays, continuation rays, and the number
+  /// of preprocessings so far (cache misses).
+  vtkIdType* GetFrameCounters() VTK_SIZEHINT(11);
 
 protected:
   vtkFluidSurfaceRepresentation();
-  ~vtkFluidSurfaceRepresentation() override = default;
+  ~vtkFluidSurfaceRepresentation() override;
+
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  /// Kernels of the particles of all ranks (collective).
+  vtkSmartPointer<vtkPolyData> DistributedKernels(vtkDataObject* localInput);
 
   vtkFluidSurfaceMapper* SurfaceMapper() const;
 
-  vtkIdType FrameCounters[9] = { 0, 0, 0, 0, 0, 0, 0, 0, 0 };
+  vtkNew<vtkFluidSurfaceKernelCache> KernelCache;
+  vtkIdType FrameCounters[11] = { 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0 };
 
 private:
   vtkFluidSurfaceRepresentation(const vtkFluidSurfaceRepresentation&) = delete;

@@ -76,6 +76,8 @@ def main():
     rt.check(c[1] > 0 and c[3] > 0, "first-pass hits and kernel evaluations expected: %s" % c)
     rt.check(c[6] == 0, "a solid colour needs no attribute interpolation: %s" % c)
     rt.check(c[7] == 0, "0 ambient occlusion samples cast no AO rays: %s" % c)
+    rt.check(c[9] == 0, "an opaque surface casts no continuation rays: %s" % c)
+    rt.check(c[10] == 1, "preprocessed once: %s" % c)
 
     # Ambient occlusion: 8 rays per hit, only darker, in the creases.
     display = pvs.GetDisplayProperties(dam, view)
@@ -155,6 +157,44 @@ def main():
     pvs.Render(view3)
     _, inside = snapshot(view3, "fluid_surface_hidden_ball.png")
     rt.check(share_of(inside, BALL) < 1e-4, "a ball under water must be hidden")
+
+    # Transparency: the ball under water shows through the layers of water
+    # in front of it; continuation rays go on behind each crossing.
+    ball3 = view_with((hidden, BALL, "Surface"))
+    for camera in ("CameraPosition", "CameraFocalPoint", "CameraViewUp", "CameraViewAngle"):
+        setattr(ball3, camera, getattr(view3, camera))
+    pvs.Render(ball3)
+    _, ball3_alone = snapshot(ball3, "hidden_ball_alone.png")
+    ball_pixels = np.any(ball3_alone[..., :3] < 0.99, axis=2)
+    rt.check(np.count_nonzero(ball_pixels) > 20, "the hidden ball must be in view")
+    pvs.GetDisplayProperties(dam, view3).Opacity = 0.4
+    pvs.Render(view3)
+    _, through = snapshot(view3, "fluid_surface_transparent_ball.png")
+    c_t = counters(view3, dam)
+    rt.check(c_t[9] > c_t[0] // 20, "transparent water needs continuation rays: %s" % c_t)
+    redder = np.mean(through[ball_pixels, 0] - inside[ball_pixels, 0])
+    rt.check(redder > 0.05, "the ball must show through transparent water (red +%.3f)" % redder)
+    water_pixels = np.any(inside[..., :3] < 0.99, axis=2) & ~ball_pixels
+    lighter = np.mean(through[water_pixels, :3]) - np.mean(inside[water_pixels, :3])
+    rt.check(lighter > 0.05, "transparent water over white must be lighter (+%.3f)" % lighter)
+    rt.check(c_t[10] == 1, "opacity changes no kernels: %s" % c_t)
+
+    # A time series: each step is preprocessed once, found again when the
+    # animation comes back to it.
+    frames = [os.path.join(rt.SOURCE_DIR, "Data", "Particles", name)
+              for name in ("dam_break_frame_23_24389_particles.vtk", "bunny_frame_14_7705_particles.vtk")]
+    series = pvs.LegacyVTKReader(FileNames=frames)
+    view4 = view_with((series, WATER, "Fluid Surface"))
+    for t in (0.0, 1.0, 0.0, 1.0, 0.0):
+        view4.ViewTime = t
+        pvs.Render(view4)
+    c_s = counters(view4, series)
+    rt.check(c_s[10] == 2, "two time steps, two preprocessings, whatever the playback: %s" % c_s)
+    pvs.GetDisplayProperties(series, view4).KernelCacheSize = 0
+    for t in (1.0, 0.0):
+        view4.ViewTime = t
+        pvs.Render(view4)
+    rt.check(counters(view4, series)[10] == 4, "without a cache every change preprocesses")
 
     # Looking into the empty upper left of the tank (inside the data bounds,
     # so the actor is not culled): rays miss every AABB, no kernel work.

@@ -429,6 +429,13 @@ SurfaceHit FluidSurfaceRayCaster::Trace(const double origin[3], const double dir
   return this->TraceImpl(origin, dir, tMin, tMax, counters, startsOutside, false);
 }
 
+SurfaceHit FluidSurfaceRayCaster::Continue(const double origin[3], const double dir[3],
+  double tMin, double tMax, RayCounters& counters, bool startsOutside) const
+{
+  ++counters.ContinuationRays;
+  return this->TraceImpl(origin, dir, tMin, tMax, counters, startsOutside, false);
+}
+
 bool FluidSurfaceRayCaster::Occluded(const double originWorld[3], const double dir[3], double tMin,
   double tMax, RayCounters& counters) const
 {

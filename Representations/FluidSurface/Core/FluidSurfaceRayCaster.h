@@ -53,14 +53,20 @@ public:
   /// Builds both scenes. Non-finite kernels are ignored.
   void Build(const SurfaceKernels& kernels, const SurfaceSettings& settings = SurfaceSettings());
 
-  /// First crossing of the surface along origin + t dir (dir need not be
-  /// unit) with t in [tMin, tMax]. Inside is phi >= threshold or inside an
+  /// First crossing of the surface along origin + t dir with t in
+  /// [tMin, tMax]; dir must be a unit vector, since the sampling step and
+  /// the culling offset are lengths along the ray. Inside is phi >= threshold or inside an
   /// inner sphere. A ray that may start inside the fluid (camera inside,
   /// continuation rays) must say so: it skips offset culling, which assumes
   /// the first kernel entry is near the surface (thesis 3.4.3), and looks
   /// for the exit instead.
   SurfaceHit Trace(const double origin[3], const double dir[3], double tMin, double tMax,
     RayCounters& counters, bool startsOutside = true) const;
+
+  /// Trace() for a ray that goes on behind a transparent layer: counted as
+  /// a continuation ray, not as a primary ray.
+  SurfaceHit Continue(const double origin[3], const double dir[3], double tMin, double tMax,
+    RayCounters& counters, bool startsOutside) const;
 
   /// Whether anything of the fluid lies along origin + t dir, t in
   /// [tMin, tMax]: the cheap path of secondary rays (thesis 3.4.3): inner
@@ -74,6 +80,8 @@ public:
 
   const SurfaceSettings& GetSettings() const { return this->Settings; }
   int GetAttributeComponents() const { return this->AttributeComponents; }
+  /// The sampling step along rays in world units (StepFactor h_avg).
+  double GetSamplingStep() const { return this->Settings.StepFactor * this->AverageH; }
 
   /// Public for the Embree callbacks.
   struct Interval

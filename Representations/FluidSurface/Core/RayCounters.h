@@ -20,6 +20,7 @@ struct RayCounters
   std::uint64_t AttributeInterpolations = 0;
   std::uint64_t AmbientOcclusionRays = 0;
   std::uint64_t ShadowRays = 0;
+  std::uint64_t ContinuationRays = 0; ///< rays behind transparent layers
 
   RayCounters& operator+=(const RayCounters& o)
   {
@@ -33,6 +34,7 @@ struct RayCounters
     this->AttributeInterpolations += o.AttributeInterpolations;
     this->AmbientOcclusionRays += o.AmbientOcclusionRays;
     this->ShadowRays += o.ShadowRays;
+    this->ContinuationRays += o.ContinuationRays;
     return *this;
   }
 };

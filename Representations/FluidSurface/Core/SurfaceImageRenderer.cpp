@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace raysuite
 {
@@ -45,11 +46,38 @@ double AmbientOcclusion(const FluidSurfaceRayCaster& caster, const Eigen::Vector
   }
   return double(open) / double(shading.AmbientOcclusionSamples);
 }
+
+// Colour of the interpolated attribute through the shading's table.
+std::array<double, 3> MappedColor(const SurfaceShading& shading, const std::array<double, 3>& a, int components)
+{
+  double value = a[0];
+  if (components > 1)
+  {
+    value = shading.ColorComponent >= 0
+      ? a[std::min(shading.ColorComponent, components - 1)]
+      : std::sqrt(a[0] * a[0] + a[1] * a[1] + (components > 2 ? a[2] * a[2] : 0.0));
+  }
+  double lo = shading.ColorRange[0], hi = shading.ColorRange[1];
+  if (shading.ColorLogScale)
+  {
+    value = value > 0.0 ? std::log10(value) : -std::numeric_limits<double>::infinity();
+    lo = std::log10(lo);
+    hi = std::log10(hi);
+  }
+  if (std::isnan(value))
+  {
+    return { shading.NanColor[0], shading.NanColor[1], shading.NanColor[2] };
+  }
+  const std::size_t n = shading.ColorTable.size() / 3;
+  const double u = hi > lo ? std::clamp((value - lo) / (hi - lo), 0.0, 1.0) : 0.0;
+  const std::size_t k = std::min(n - 1, std::size_t(u * double(n - 1) + 0.5));
+  return { shading.ColorTable[3 * k], shading.ColorTable[3 * k + 1], shading.ColorTable[3 * k + 2] };
+}
 } // namespace
 
 SurfaceImage SurfaceImageRenderer::Render(const FluidSurfaceRayCaster& caster,
   const double worldToNdc[16], int width, int height, const SurfaceShading& shading,
-  bool cameraInsideFluid)
+  bool cameraInsideFluid, const float* stopDepth, int rowOffset, int rowStride)
 {
   SurfaceImage image;
   image.Width = std::max(width, 0);
@@ -57,89 +85,130 @@ SurfaceImage SurfaceImageRenderer::Render(const FluidSurfaceRayCaster& caster,
   const std::size_t pixels = std::size_t(image.Width) * std::size_t(image.Height);
   image.RGBA.assign(4 * pixels, 0);
   image.Depth.assign(pixels, 1.0f);
-  image.Intensity.assign(pixels, 0.0f);
-  image.AttributeComponents = caster.GetAttributeComponents();
-  image.Attribute.assign(pixels * std::size_t(image.AttributeComponents), 0.0);
   if (pixels == 0)
   {
     return image;
   }
+  rowStride = std::max(rowStride, 1);
   const Eigen::Matrix4d m = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(worldToNdc);
   const Eigen::Matrix4d inverse = m.inverse();
   auto unproject = [&inverse](double x, double y, double z) {
     const Eigen::Vector4d p = inverse * Eigen::Vector4d(x, y, z, 1.0);
     return Eigen::Vector3d(p.head<3>() / p(3));
   };
+  const bool mapped = !shading.ColorTable.empty() && caster.GetAttributeComponents() > 0;
+  const bool transparent = shading.Opacity < 1.0;
+  const double opacity = std::clamp(shading.Opacity, 0.0, 1.0);
+  // Behind a crossing the next one is looked for half a sampling step on:
+  // the crossing was bracketed to within one step, so it cannot come back.
+  const double skip = 0.5 * caster.GetSamplingStep();
+
+  // Lambert term of the headlight and the shadow-casting lights at a hit.
+  auto lighting = [&](const Eigen::Vector3d& point, const Eigen::Vector3d& n, const Eigen::Vector3d& view,
+                    RayCounters& mine) {
+    const double lambert = std::abs(n.dot(view));
+    if (shading.ShadowLights.empty())
+    {
+      return lambert;
+    }
+    // A light counts only where its shadow ray escapes.
+    double lit = shading.HeadlightIntensity * lambert, total = shading.HeadlightIntensity;
+    const Eigen::Vector3d start = point + 1e-3 * shading.ShadowStart * n;
+    for (std::size_t l = 0; l < shading.ShadowLights.size(); ++l)
+    {
+      const Eigen::Vector3d toLight(shading.ShadowLights[l].data());
+      const double w = shading.ShadowLightIntensities[l];
+      total += w;
+      const double cosine = n.dot(toLight);
+      if (cosine <= 0.0)
+      {
+        continue; // facing away: dark without a shadow ray
+      }
+      ++mine.ShadowRays;
+      if (!caster.Occluded(start.data(), toLight.data(), shading.ShadowStart, shading.ShadowReach, mine))
+      {
+        lit += w * cosine;
+      }
+    }
+    return total > 0.0 ? lit / total : 0.0;
+  };
 
   tbb::enumerable_thread_specific<RayCounters> counters;
-  tbb::parallel_for(tbb::blocked_range<int>(0, image.Height), [&](const tbb::blocked_range<int>& rows) {
+  const int rows = (image.Height - rowOffset + rowStride - 1) / rowStride;
+  tbb::parallel_for(tbb::blocked_range<int>(0, std::max(rows, 0)), [&](const tbb::blocked_range<int>& range) {
     RayCounters& mine = counters.local();
-    for (int j = rows.begin(); j < rows.end(); ++j)
+    for (int r = range.begin(); r < range.end(); ++r)
     {
+      const int j = rowOffset + r * rowStride;
       for (int i = 0; i < image.Width; ++i)
       {
+        const std::size_t p = std::size_t(j) * std::size_t(image.Width) + std::size_t(i);
         const double x = 2.0 * (i + 0.5) / image.Width - 1.0;
         const double y = 2.0 * (j + 0.5) / image.Height - 1.0;
         const Eigen::Vector3d nearPoint = unproject(x, y, -1.0);
-        const Eigen::Vector3d dir = unproject(x, y, 1.0) - nearPoint; // t in [0, 1]
-        const SurfaceHit hit = caster.Trace(nearPoint.data(), dir.data(), 0.0, 1.0, mine, !cameraInsideFluid);
-        if (!hit.Hit)
+        Eigen::Vector3d dir = unproject(x, y, 1.0) - nearPoint;
+        const double length = dir.norm();
+        if (!(length > 0.0))
         {
           continue;
         }
-        const std::size_t p = std::size_t(j) * std::size_t(image.Width) + std::size_t(i);
-        const Eigen::Vector3d point = nearPoint + hit.T * dir;
-        const Eigen::Vector4d ndc = m * Eigen::Vector4d(point(0), point(1), point(2), 1.0);
-        image.Depth[p] = float(std::clamp(0.5 * ndc(2) / ndc(3) + 0.5, 0.0, 1.0));
-        // Headlight: light along the view ray; two-sided normals.
-        Eigen::Vector3d n(hit.Normal[0], hit.Normal[1], hit.Normal[2]);
-        const Eigen::Vector3d view = dir.normalized();
-        if (n.dot(view) > 0.0)
+        dir /= length;
+        double tEnd = length;
+        if (stopDepth && stopDepth[p] < 1.0f)
         {
-          n = -n; // face the camera
+          // What is drawn already hides everything behind it.
+          tEnd = std::min(tEnd, (unproject(x, y, 2.0 * stopDepth[p] - 1.0) - nearPoint).dot(dir));
         }
-        double lambert = std::abs(n.dot(view));
-        if (!shading.ShadowLights.empty())
+        double rgb[3] = { 0.0, 0.0, 0.0 }, alpha = 0.0, t = 0.0;
+        bool outside = !cameraInsideFluid;
+        for (int layer = 0; layer < shading.MaxLayers && t < tEnd; ++layer)
         {
-          // Headlight and shadow-casting lights, weighted by intensity; a
-          // light counts only where its shadow ray escapes.
-          double lit = shading.HeadlightIntensity * lambert, total = shading.HeadlightIntensity;
-          const Eigen::Vector3d start = point + 1e-3 * shading.ShadowStart * n;
-          for (std::size_t l = 0; l < shading.ShadowLights.size(); ++l)
+          const SurfaceHit hit = layer == 0 ? caster.Trace(nearPoint.data(), dir.data(), t, tEnd, mine, outside)
+                                            : caster.Continue(nearPoint.data(), dir.data(), t, tEnd, mine, outside);
+          if (!hit.Hit)
           {
-            const Eigen::Vector3d toLight(shading.ShadowLights[l].data());
-            const double w = shading.ShadowLightIntensities[l];
-            total += w;
-            const double cosine = n.dot(toLight);
-            if (cosine <= 0.0)
-            {
-              continue; // facing away: dark without a shadow ray
-            }
-            ++mine.ShadowRays;
-            if (!caster.Occluded(start.data(), toLight.data(), shading.ShadowStart, shading.ShadowReach, mine))
-            {
-              lit += w * cosine;
-            }
+            break;
           }
-          lambert = total > 0.0 ? lit / total : 0.0;
-        }
-        double intensity = std::min(1.0, shading.Ambient + shading.Diffuse * lambert);
-        if (shading.AmbientOcclusionSamples > 0)
-        {
-          // Occluded directions darken creases and the spaces between drops.
-          const double epsilon = 1e-3 * shading.AmbientOcclusionDistance;
-          intensity *= AmbientOcclusion(caster, point, n, shading, epsilon, std::uint64_t(p) + 1, mine);
-        }
-        image.Intensity[p] = float(intensity);
-        for (int c = 0; c < image.AttributeComponents; ++c)
-        {
-          image.Attribute[std::size_t(image.AttributeComponents) * p + c] = hit.Attribute[c];
+          const Eigen::Vector3d point = nearPoint + hit.T * dir;
+          if (layer == 0)
+          {
+            const Eigen::Vector4d ndc = m * Eigen::Vector4d(point(0), point(1), point(2), 1.0);
+            image.Depth[p] = float(std::clamp(0.5 * ndc(2) / ndc(3) + 0.5, 0.0, 1.0));
+          }
+          Eigen::Vector3d n(hit.Normal[0], hit.Normal[1], hit.Normal[2]);
+          // An outward normal against the ray: this crossing enters the fluid.
+          const double facing = n.dot(dir);
+          outside = facing == 0.0 ? !outside : facing > 0.0;
+          if (facing > 0.0)
+          {
+            n = -n; // two-sided: face the camera
+          }
+          double intensity = std::min(1.0, shading.Ambient + shading.Diffuse * lighting(point, n, dir, mine));
+          if (shading.AmbientOcclusionSamples > 0)
+          {
+            // Occluded directions darken creases and the spaces between drops.
+            const double epsilon = 1e-3 * shading.AmbientOcclusionDistance;
+            intensity *= AmbientOcclusion(caster, point, n, shading, epsilon, std::uint64_t(p) + 1, mine);
+          }
+          const std::array<double, 3> base =
+            mapped ? MappedColor(shading, hit.Attribute, caster.GetAttributeComponents()) : shading.Color;
+          const double w = transparent ? (1.0 - alpha) * opacity : 1.0;
+          for (int c = 0; c < 3; ++c)
+          {
+            rgb[c] += w * std::clamp(base[c] * intensity, 0.0, 1.0);
+          }
+          alpha += w;
+          if (!transparent || alpha >= shading.OpacityCutoff)
+          {
+            break;
+          }
+          t = hit.T + skip;
         }
         for (int c = 0; c < 3; ++c)
         {
-          image.RGBA[4 * p + c] = std::uint8_t(std::lround(255.0 * std::clamp(shading.Color[c] * intensity, 0.0, 1.0)));
+          image.RGBA[4 * p + c] = std::uint8_t(std::lround(255.0 * std::clamp(rgb[c], 0.0, 1.0)));
         }
-        image.RGBA[4 * p + 3] = 255;
+        image.RGBA[4 * p + 3] = std::uint8_t(std::lround(255.0 * std::clamp(alpha, 0.0, 1.0)));
       }
     }
   });

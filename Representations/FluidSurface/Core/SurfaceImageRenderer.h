@@ -16,18 +16,32 @@ namespace raysuite
 struct SurfaceImage
 {
   int Width = 0, Height = 0;
-  std::vector<std::uint8_t> RGBA;  ///< premultiplied-free RGBA8, alpha 0 where no surface
-  std::vector<float> Depth;        ///< window depth in [0, 1] (1 where no surface)
-  std::vector<float> Intensity;    ///< shading factor where hit, for colour mapping
-  std::vector<double> Attribute;   ///< interpolated attribute per pixel (when present)
-  int AttributeComponents = 0;
+  /// RGBA8 with premultiplied alpha (255 where an opaque surface was hit,
+  /// 0 where none was), to be blended with (1, 1 - alpha).
+  std::vector<std::uint8_t> RGBA;
+  std::vector<float> Depth; ///< window depth of the first surface, in [0, 1] (1 where none)
   RayCounters Counters;
 };
 
-/// How to shade: a solid colour lit by a headlight (diffuse + ambient).
+/// How to shade: a solid colour, or the kernels' attribute through a colour
+/// table, lit by a headlight (diffuse + ambient).
 struct SurfaceShading
 {
   std::array<double, 3> Color{ 0.3, 0.55, 0.9 };
+  /// Colour mapping of the interpolated attribute (when the caster has one):
+  /// ColorTable holds RGB triples sampled evenly over ColorRange (over its
+  /// log10 with ColorLogScale); ColorComponent -1 maps the magnitude.
+  std::vector<float> ColorTable;
+  std::array<double, 2> ColorRange{ 0.0, 1.0 };
+  int ColorComponent = -1;
+  bool ColorLogScale = false;
+  std::array<float, 3> NanColor{ 1.0f, 0.0f, 0.0f };
+  /// Opacity of each surface layer: below 1, continuation rays go on behind
+  /// every crossing of the surface (entries and exits, thesis 3.4.3) and the
+  /// layers are blended front to back until OpacityCutoff or MaxLayers.
+  double Opacity = 1.0;
+  double OpacityCutoff = 0.99;
+  int MaxLayers = 16;
   double Ambient = 0.2;
   double Diffuse = 0.8;
   /// Ambient occlusion: cosine-weighted rays over the hemisphere of the
@@ -50,12 +64,16 @@ struct SurfaceShading
 /// as the 4x4 world -> normalized device coordinates matrix (row-major,
 /// OpenGL convention, z in [-1, 1]), so perspective and parallel views and
 /// tiles of a larger window all work the same: each pixel's ray runs from
-/// its near-plane to its far-plane point.
+/// its near-plane point to its far-plane point, or to the window depth of
+/// what is already drawn there (stopDepth, one per pixel, may be null).
+/// Only the rows j with j % rowStride == rowOffset are cast: ranks that
+/// share one image (sort-first) each take their rows; the others stay empty.
 class SurfaceImageRenderer
 {
 public:
   static SurfaceImage Render(const FluidSurfaceRayCaster& caster, const double worldToNdc[16],
-    int width, int height, const SurfaceShading& shading, bool cameraInsideFluid = false);
+    int width, int height, const SurfaceShading& shading, bool cameraInsideFluid = false,
+    const float* stopDepth = nullptr, int rowOffset = 0, int rowStride = 1);
 };
 
 } // namespace raysuite
