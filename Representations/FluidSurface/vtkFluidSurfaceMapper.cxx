@@ -20,6 +20,7 @@
 #include "vtkLight.h"
 #include "vtkLightCollection.h"
 #include "vtkMatrix4x4.h"
+#include "vtkMultiProcessController.h"
 #include "vtkObjectFactory.h"
 #include "vtkOpenGLQuadHelper.h"
 #include "vtkOpenGLRenderUtilities.h"
@@ -82,26 +83,74 @@ void vtkFluidSurfaceMapper::SetKernelCache(vtkFluidSurfaceKernelCache* cache)
   }
 }
 
-void vtkFluidSurfaceMapper::SetSharedKernels(vtkPolyData* kernels)
+void vtkFluidSurfaceMapper::SetController(vtkMultiProcessController* controller)
 {
-  if (kernels != this->SharedKernels)
+  if (controller && controller->GetNumberOfProcesses() < 2)
   {
-    this->SharedKernels = kernels;
-    this->Kernels = nullptr; // re-read on the next render
+    controller = nullptr;
+  }
+  if (controller != this->Controller)
+  {
+    this->Controller = controller;
+    this->Kernels = nullptr; // the other path's kernels do not apply
     this->Modified();
   }
 }
 
-void vtkFluidSurfaceMapper::SetRowShare(int offset, int stride)
+void vtkFluidSurfaceMapper::SetGlobalBounds(const double bounds[6])
 {
-  stride = std::max(stride, 1);
-  offset = std::min(std::max(offset, 0), stride - 1);
-  if (offset != this->RowOffset || stride != this->RowStride)
+  std::copy_n(bounds, 6, this->GlobalBounds);
+}
+
+vtkSmartPointer<vtkPolyData> vtkFluidSurfaceMapper::DistributedKernels(vtkDataObject* localInput)
+{
+  vtkMultiProcessController* ranks = this->Controller;
+  vtkSmartPointer<vtkPolyData> local = MergeParticles(localInput);
+  if (!localInput || localInput->GetMTime() > this->LocalKeyTime)
   {
-    this->RowOffset = offset;
-    this->RowStride = stride;
-    this->Modified();
+    this->LocalKey = vtkFluidSurfaceKernelCache::Key(local);
+    this->LocalKeyTime.Modified();
   }
+  // Every rank must take the same branch: a miss anywhere preprocesses
+  // everywhere; an empty set everywhere renders nothing.
+  vtkPolyData* cached = this->KernelCache->Find(this->LocalKey);
+  const long mine[2] = { cached ? 0L : 1L, long(local->GetNumberOfPoints()) };
+  long total[2] = { 0, 0 };
+  ranks->AllReduce(mine, total, 2, vtkCommunicator::SUM_OP);
+  if (total[1] == 0)
+  {
+    return nullptr;
+  }
+  if (total[0] == 0)
+  {
+    return cached;
+  }
+  vtkSmartPointer<vtkPolyData> kernels = Preprocess(local, ranks);
+  const int ok = kernels ? 1 : 0;
+  int allOk = 0;
+  ranks->AllReduce(&ok, &allOk, 1, vtkCommunicator::MIN_OP);
+  if (!allOk)
+  {
+    vtkErrorMacro("Fluid Surface: the particles could not be preprocessed (see the message above).");
+    return nullptr;
+  }
+  // Each rank built the kernels of its own particles knowing its
+  // neighbours'; now each gets all of them to cast its rows of the image.
+  std::vector<vtkSmartPointer<vtkDataObject>> pieces;
+  ranks->AllGather(kernels, pieces);
+  vtkNew<vtkAppendPolyData> append;
+  for (const auto& piece : pieces)
+  {
+    auto* poly = vtkPolyData::SafeDownCast(piece);
+    if (poly && poly->GetNumberOfPoints() > 0)
+    {
+      append->AddInputData(poly);
+    }
+  }
+  append->Update();
+  vtkSmartPointer<vtkPolyData> all = append->GetOutput();
+  this->KernelCache->Insert(this->LocalKey, all);
+  return all;
 }
 
 vtkFluidSurfaceMapper::~vtkFluidSurfaceMapper()
@@ -186,17 +235,20 @@ vtkDataArray* vtkFluidSurfaceMapper::ColorArray(vtkPolyData* particles)
 bool vtkFluidSurfaceMapper::Prepare()
 {
   vtkDataObject* input = this->GetInputDataObject(0, 0);
-  if (!input && !this->SharedKernels)
+  if (this->Controller)
   {
-    return false;
-  }
-  if (this->SharedKernels)
-  {
-    if (this->Kernels != this->SharedKernels || this->SharedKernels->GetMTime() > this->KernelTime)
+    // Collective: every rank renders every frame (RENDER_EMPTY_IMAGES).
+    vtkSmartPointer<vtkPolyData> all = this->DistributedKernels(input);
+    if (all != this->Kernels)
     {
-      this->Kernels = this->SharedKernels;
+      this->Kernels = all;
+      this->Caster.reset();
       this->KernelTime.Modified();
     }
+  }
+  else if (!input)
+  {
+    return false;
   }
   else if (!this->Kernels || input->GetMTime() > this->KernelTime)
   {
@@ -298,12 +350,12 @@ bool vtkFluidSurfaceMapper::Prepare()
 double* vtkFluidSurfaceMapper::GetBounds()
 {
   vtkDataObject* input = this->GetInputDataObject(0, 0);
-  if (this->SharedKernels)
+  if (this->Controller)
   {
-    // Every rank draws its rows of the whole fluid: never culled away.
-    this->SharedKernels->GetBounds(this->Bounds);
+    std::copy_n(this->GlobalBounds, 6, this->Bounds);
+    return this->Bounds;
   }
-  else if (vtkDataSet* ds = vtkDataSet::SafeDownCast(input))
+  if (vtkDataSet* ds = vtkDataSet::SafeDownCast(input))
   {
     ds->GetBounds(this->Bounds);
   }
@@ -427,7 +479,9 @@ void vtkFluidSurfaceMapper::Render(vtkRenderer* renderer, vtkActor* actor)
   const bool haveDepth =
     window->GetZbufferData(x0, y0, x0 + width - 1, y0 + height - 1, this->StopDepth.data()) == VTK_OK;
   const raysuite::SurfaceImage image = raysuite::SurfaceImageRenderer::Render(*this->Caster, worldToNdc,
-    width, height, shading, false, haveDepth ? this->StopDepth.data() : nullptr, this->RowOffset, this->RowStride);
+    width, height, shading, false, haveDepth ? this->StopDepth.data() : nullptr,
+    this->Controller ? this->Controller->GetLocalProcessId() : 0,
+    this->Controller ? this->Controller->GetNumberOfProcesses() : 1);
   this->PrimaryRays = vtkIdType(image.Counters.PrimaryRays);
   this->FirstPassHits = vtkIdType(image.Counters.FirstPassHits);
   this->FullTraversals = vtkIdType(image.Counters.FullTraversals);

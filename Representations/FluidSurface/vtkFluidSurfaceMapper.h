@@ -96,14 +96,19 @@ public:
   void SetKernelCache(vtkFluidSurfaceKernelCache* cache);
   vtkFluidSurfaceKernelCache* GetKernelCache() const { return this->KernelCache; }
 
-  /// Kernels prepared elsewhere (all particles of every rank, preprocessed
-  /// together by the representation) to use instead of the input; null:
-  /// preprocess the input here.
-  void SetSharedKernels(vtkPolyData* kernels);
+  /// Particles split over the ranks of controller, all of which render this
+  /// view (null: this process alone). Then, in Render (every rank enters it,
+  /// see vtkFluidSurfaceRepresentation), the kernels are computed together,
+  /// each rank its share (thesis 3.5), every rank receives all of them and
+  /// casts only the rows j with j % ranks == rank; ParaView's depth
+  /// compositing joins the rows into the single-rank picture, with no seams
+  /// where the pieces meet.
+  void SetController(vtkMultiProcessController* controller);
 
-  /// Cast only the rows j with j % stride == offset: ranks sharing one view
-  /// (sort-first) each cast their rows; depth compositing merges them.
-  void SetRowShare(int offset, int stride);
+  /// With a controller: the bounds of the particles of all ranks (reduced
+  /// by the representation). Every rank reports them, so none is culled
+  /// away from the collective Render and IceT takes every rank's rows.
+  void SetGlobalBounds(const double bounds[6]);
 
   ///@{
   /// Work of the last frame (raysuite::RayCounters).
@@ -126,6 +131,8 @@ protected:
   int FillInputPortInformation(int port, vtkInformation* info) override;
   /// (Re)builds kernels and scenes when the input or a setting changed.
   bool Prepare();
+  /// Kernels of the particles of all ranks (collective over Controller).
+  vtkSmartPointer<vtkPolyData> DistributedKernels(vtkDataObject* localInput);
   void Draw(vtkRenderer* renderer, int width, int height, const unsigned char* rgba, const float* depth);
   /// Colour table and range of the display's lookup table for the caster's
   /// attribute; false when colouring is off.
@@ -142,7 +149,6 @@ protected:
   double OpacityCutoff = 0.99;
   int MaxLayers = 16;
   double AverageH = 1.0;
-  int RowOffset = 0, RowStride = 1;
 
   vtkIdType PrimaryRays = 0, FirstPassHits = 0, FullTraversals = 0, KernelEvaluations = 0,
             Samples = 0, BisectionStepsTaken = 0, AttributeInterpolations = 0,
@@ -153,7 +159,10 @@ protected:
 
   std::unique_ptr<raysuite::FluidSurfaceRayCaster> Caster;
   vtkSmartPointer<vtkPolyData> Kernels;       ///< preprocessed particles in use
-  vtkSmartPointer<vtkPolyData> SharedKernels; ///< from the representation (MPI)
+  vtkMultiProcessController* Controller = nullptr; ///< ranks sharing the view, or null
+  double GlobalBounds[6] = { 1.0, -1.0, 1.0, -1.0, 1.0, -1.0 };
+  vtkTimeStamp LocalKeyTime;                       ///< when LocalKey was computed
+  std::uint64_t LocalKey = 0;                      ///< content hash of the local piece
   vtkSmartPointer<vtkFluidSurfaceKernelCache> KernelCache;
   std::vector<float> StopDepth; ///< depth of what was drawn before
   vtkTimeStamp KernelTime;

@@ -1,20 +1,18 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkFluidSurfaceRepresentation.h"
 
-#include "vtkAppendPolyData.h"
+#include "vtkBoundingBox.h"
+#include "vtkCompositeDataSet.h"
+#include "vtkDataSet.h"
 #include "vtkFluidSurfaceKernelCache.h"
 #include "vtkFluidSurfaceMapper.h"
 #include "vtkInformation.h"
-#include "vtkInformationVector.h"
 #include "vtkMultiProcessController.h"
 #include "vtkObjectFactory.h"
 #include "vtkPVLODActor.h"
 #include "vtkPVRenderView.h"
-#include "vtkPolyData.h"
 #include "vtkProperty.h"
 #include "vtkRenderer.h"
-
-#include <vector>
 
 vtkStandardNewMacro(vtkFluidSurfaceRepresentation);
 
@@ -79,78 +77,6 @@ void vtkFluidSurfaceRepresentation::SetOpacity(double value)
   this->Actor->SetForceOpaque(true);
 }
 
-int vtkFluidSurfaceRepresentation::RequestData(
-  vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
-{
-  if (!this->Superclass::RequestData(request, inputVector, outputVector))
-  {
-    return 0;
-  }
-  vtkMultiProcessController* ranks = Ranks();
-  vtkSmartPointer<vtkPolyData> all;
-  if (ranks)
-  {
-    all = this->DistributedKernels(inputVector[0]->GetNumberOfInformationObjects() == 1
-        ? vtkDataObject::GetData(inputVector[0], 0) : nullptr);
-  }
-  for (vtkMapper* m : { this->Mapper, this->LODMapper })
-  {
-    auto* surface = static_cast<vtkFluidSurfaceMapper*>(m);
-    surface->SetSharedKernels(all);
-    surface->SetRowShare(all ? ranks->GetLocalProcessId() : 0, all ? ranks->GetNumberOfProcesses() : 1);
-  }
-  return 1;
-}
-
-vtkSmartPointer<vtkPolyData> vtkFluidSurfaceRepresentation::DistributedKernels(vtkDataObject* localInput)
-{
-  vtkMultiProcessController* ranks = Ranks();
-  vtkSmartPointer<vtkPolyData> local = vtkFluidSurfaceMapper::MergeParticles(localInput);
-  // Every rank must take the same branch: a miss anywhere preprocesses
-  // everywhere; an empty set everywhere renders nothing.
-  const std::uint64_t key = vtkFluidSurfaceKernelCache::Key(local);
-  vtkPolyData* cached = this->KernelCache->Find(key);
-  const long mine[2] = { cached ? 0L : 1L, long(local->GetNumberOfPoints()) };
-  long total[2] = { 0, 0 };
-  ranks->AllReduce(mine, total, 2, vtkCommunicator::SUM_OP);
-  if (total[1] == 0)
-  {
-    return nullptr;
-  }
-  if (total[0] == 0)
-  {
-    return cached;
-  }
-  vtkSmartPointer<vtkPolyData> kernels = vtkFluidSurfaceMapper::Preprocess(local, ranks);
-  const int ok = kernels ? 1 : 0;
-  int allOk = 0;
-  ranks->AllReduce(&ok, &allOk, 1, vtkCommunicator::MIN_OP);
-  if (!allOk)
-  {
-    vtkErrorMacro("Fluid Surface: the particles could not be preprocessed (see the message above).");
-    return nullptr;
-  }
-  // Each rank built the kernels of its own particles knowing its
-  // neighbours'; now each gets all of them to cast its rows of the image.
-  std::vector<vtkSmartPointer<vtkDataObject>> pieces;
-  ranks->AllGather(kernels, pieces);
-  vtkNew<vtkAppendPolyData> append;
-  for (const auto& piece : pieces)
-  {
-    if (auto* poly = vtkPolyData::SafeDownCast(piece))
-    {
-      if (poly->GetNumberOfPoints() > 0)
-      {
-        append->AddInputData(poly);
-      }
-    }
-  }
-  append->Update();
-  vtkSmartPointer<vtkPolyData> all = append->GetOutput();
-  this->KernelCache->Insert(key, all);
-  return all;
-}
-
 int vtkFluidSurfaceRepresentation::ProcessViewRequest(
   vtkInformationRequestKey* request, vtkInformation* inInfo, vtkInformation* outInfo)
 {
@@ -167,6 +93,49 @@ int vtkFluidSurfaceRepresentation::ProcessViewRequest(
   {
     this->Actor->SetEnableLOD(0);
     auto* view = vtkPVRenderView::SafeDownCast(this->GetView());
+    // Collective casting only where all ranks render this frame together;
+    // with the data delivered to one process it renders alone.
+    vtkMultiProcessController* ranks =
+      view && view->GetUseDistributedRenderingForRender() ? Ranks() : nullptr;
+    double bounds[6] = { 1.0, -1.0, 1.0, -1.0, 1.0, -1.0 };
+    if (ranks)
+    {
+      // Collective like the render that follows (all ranks are in it).
+      double local[6] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX,
+        VTK_DOUBLE_MAX, VTK_DOUBLE_MAX }; // minima and negated maxima
+      vtkDataObject* piece = this->Mapper->GetInputDataObject(0, 0);
+      vtkBoundingBox box;
+      if (auto* ds = vtkDataSet::SafeDownCast(piece))
+      {
+        box.AddBounds(ds->GetBounds());
+      }
+      else if (auto* cd = vtkCompositeDataSet::SafeDownCast(piece))
+      {
+        double b[6];
+        cd->GetBounds(b);
+        box.AddBounds(b);
+      }
+      if (box.IsValid())
+      {
+        for (int a = 0; a < 3; ++a)
+        {
+          local[a] = box.GetMinPoint()[a];
+          local[3 + a] = -box.GetMaxPoint()[a];
+        }
+      }
+      double global[6];
+      ranks->AllReduce(local, global, 6, vtkCommunicator::MIN_OP);
+      for (int a = 0; a < 3; ++a)
+      {
+        bounds[2 * a] = global[a];
+        bounds[2 * a + 1] = -global[3 + a];
+      }
+    }
+    for (vtkMapper* m : { this->Mapper, this->LODMapper })
+    {
+      static_cast<vtkFluidSurfaceMapper*>(m)->SetController(ranks);
+      static_cast<vtkFluidSurfaceMapper*>(m)->SetGlobalBounds(bounds);
+    }
     vtkRenderer* renderer = view ? view->GetRenderer() : nullptr;
     if (renderer && this->Actor->GetProperty()->GetOpacity() < 1.0 && this->GetVisibility())
     {

@@ -4,11 +4,10 @@
  * @brief The "Fluid Surface" representation: a geometry representation whose
  * mapper ray casts the particles' free surface (vtkFluidSurfaceMapper).
  *
- * With particles split over ranks (pvserver, pvbatch under MPI), the kernels
- * are computed together, each rank its share (vtkAnisotropicKernels with the
- * global controller, thesis 3.5), then every rank holds all of them and casts
- * its share of the image rows; ParaView's depth compositing joins the rows,
- * so the picture is that of one rank, without seams at piece boundaries.
+ * With particles split over ranks that render together (pvserver, pvbatch
+ * under MPI), the mappers preprocess and cast collectively (see
+ * vtkFluidSurfaceMapper::SetController); this representation makes every
+ * rank render every frame (RENDER_EMPTY_IMAGES) so that they can.
  */
 #ifndef vtkFluidSurfaceRepresentation_h
 #define vtkFluidSurfaceRepresentation_h
@@ -16,11 +15,9 @@
 #include "RaySuiteFluidSurfaceRenderingModule.h"
 #include "vtkGeometryRepresentationWithFaces.h"
 #include "vtkNew.h"
-#include "vtkSmartPointer.h"
 
 class vtkFluidSurfaceKernelCache;
 class vtkFluidSurfaceMapper;
-class vtkPolyData;
 
 class RAYSUITEFLUIDSURFACERENDERING_EXPORT vtkFluidSurfaceRepresentation : public vtkGeometryRepresentationWithFaces
 {
@@ -66,10 +63,6 @@ public:
 protected:
   vtkFluidSurfaceRepresentation();
   ~vtkFluidSurfaceRepresentation() override;
-
-  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
-  /// Kernels of the particles of all ranks (collective).
-  vtkSmartPointer<vtkPolyData> DistributedKernels(vtkDataObject* localInput);
 
   vtkFluidSurfaceMapper* SurfaceMapper() const;
 

@@ -76,6 +76,19 @@ def main():
     image = compare_images.load_png(surface_png).astype(float) / 255.0
     water = np.mean((image[..., 2] > image[..., 0] + 0.2) & (image[..., 2] > 0.3))
     rt.check(water > 0.03, "the Fluid Surface rendered on the server shows no water (%.4f)" % water)
+    # Both ranks cast half the rows each of the whole fluid: the picture is
+    # the one the client renders alone from all the particles (delivered).
+    # (The counters come from the client's copy of the display: the rays of
+    # the server ranks are counted in mpi.FluidSurface.*.)
+    pvs.GetSettingsProxy("RenderViewSettings").RemoteRenderThreshold = 1e9
+    pvs.Render(view)
+    local_png = os.path.join(out_dir, "client_fluid_surface.png")
+    pvs.SaveScreenshot(local_png, view, ImageResolution=[480, 320])
+    display.SMProxy.UpdatePropertyInformation()
+    rt.check(list(display.GetProperty("FrameCounters"))[0] == 480 * 320,
+             "the client renders alone: every ray (is it really rendering locally?)")
+    compare_images.assert_image_matches(surface_png, local_png, rmse_tol=1.5, pixel_tol=24,
+                                        max_bad_fraction=0.001, shift=0)
     print("client-server: %d particles on 2 ranks, h %.4f, image matches, surface covers %.1f%%"
           % (len(counts), h, 100 * water))
 

@@ -5,6 +5,7 @@ Testing/CMakeLists.txt: RAYSUITE_PLUGIN_DIR (the build's plugin folder),
 RAYSUITE_SOURCE_DIR and RAYSUITE_WORK_DIR (a scratch folder per test).
 """
 import os
+import shutil
 import subprocess
 import sys
 
@@ -148,6 +149,33 @@ def run_test(main):
         finish(1)
     print("PASSED")
     sys.stdout.flush()
+
+
+# Start-up failures of the shared X server, not of the code under test:
+# with two ranks opening GL windows on one Xvfb, now and then one gets no
+# connection (it aborts) or the pair never starts rendering together.
+_X_FLAKES = ("bad X server connection",)
+
+
+def run_logged(cmd, log, timeout=60, retries=1):
+    """Runs cmd with its output in log; returns the output. A run that fails
+    on an X server start-up problem (or hangs) is retried, said in the log."""
+    for attempt in range(retries + 1):
+        with open(log, "w") as out:
+            try:
+                code = subprocess.run(cmd, stdout=out, stderr=subprocess.STDOUT, timeout=timeout).returncode
+            except subprocess.TimeoutExpired:
+                code = "timeout after %d s" % timeout
+        with open(log) as f:
+            text = f.read()
+        if code == 0:
+            return text
+        flaky = not isinstance(code, int) or any(m in text for m in _X_FLAKES)
+        if not flaky or attempt == retries:
+            raise AssertionError("%s: exit %s\n%s" % (" ".join(cmd), code, text[-4000:]))
+        print("retrying after an X server / start-up failure (%s): %s" % (code, " ".join(cmd)))
+        shutil.copy(log, log + ".attempt%d" % (attempt + 1))
+    return text
 
 
 def run_driver(main):
