@@ -4,7 +4,8 @@ Usage: xvfb-run -a pvbatch fluid_surface_render_pipeline.py STEP BISECTIONS CULL
 Prints RAYSUITE_METRICS with the median frame time of 3 renders (after one
 untimed render that preprocesses), the colour RMSE (0-255) against a
 converged reference (step 0.0125 h, 16 bisection steps, rendered once into
-$RAYSUITE_BENCH_DATA) and the fraction of pixels whose hit/miss differs.
+$RAYSUITE_BENCH_DATA), the depth RMSE (in average h, over pixels that hit in
+both) and the fraction of pixels whose hit/miss differs.
 """
 import json
 import os
@@ -14,6 +15,8 @@ import time
 
 import numpy as np
 import paraview.simple as pvs
+from vtkmodules.util.numpy_support import vtk_to_numpy
+from vtkmodules.vtkRenderingCore import vtkWindowToImageFilter
 
 SOURCE = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(SOURCE, "Testing", "Tools"))
@@ -49,8 +52,26 @@ def render(step, bisections, culling, offset, png, ao=0):
         pvs.Render(view)
         times.append(time.perf_counter() - start)
     pvs.SaveScreenshot(png, view, ImageResolution=SIZE)
+    np.save(png + ".depth.npy", eye_depth(view))
     pvs.Delete(view)
     return statistics.median(times)
+
+
+def eye_depth(view):
+    """Distance along the view direction of what each pixel shows (inf: background)."""
+    pvs.Render(view)
+    grab = vtkWindowToImageFilter()
+    grab.SetInput(view.GetRenderWindow())
+    grab.SetInputBufferTypeToZBuffer()
+    grab.ReadFrontBufferOff()
+    grab.Update()
+    dims = grab.GetOutput().GetDimensions()
+    d = vtk_to_numpy(grab.GetOutput().GetPointData().GetScalars()).reshape(dims[1], dims[0]).astype(float)
+    near, far = view.GetActiveCamera().GetClippingRange()
+    z = 2.0 * d - 1.0
+    eye = 2.0 * near * far / (far + near - z * (far - near))
+    eye[d >= 1.0] = np.inf
+    return eye
 
 
 step, bisections, culling, offset = float(sys.argv[1]), int(sys.argv[2]), int(sys.argv[3]), float(sys.argv[4])
@@ -58,6 +79,11 @@ ao = int(sys.argv[5]) if len(sys.argv) > 5 else 0
 pvs.LoadPlugin(os.path.join(os.environ["RAYSUITE_PLUGIN_DIR"], "RaySuiteFluidSurface", "RaySuiteFluidSurface.so"),
                remote=False, ns=globals())
 frame = pvs.LegacyVTKReader(FileNames=[os.path.join(SOURCE, "Data", "Particles", "dam_break_frame_23_24389_particles.vtk")])
+# The average smoothing length, the unit of the step, the offset and the depth error.
+kernels = AnisotropicKernels(Input=frame)  # noqa: F821 - from the plugin
+kernels.UpdatePipeline()
+h = vtk_to_numpy(pvs.servermanager.Fetch(kernels).GetPointData().GetArray("SmoothingLength"))
+AVERAGE_H = float(np.mean(h[np.isfinite(h)]))
 work = os.environ.get("RAYSUITE_BENCH_DATA", ".")
 reference = os.path.join(work, "fluid_surface_reference.png")
 if not os.path.exists(reference):
@@ -67,8 +93,11 @@ seconds = render(step, bisections, culling, offset, png, ao)
 a = compare_images.load_png(png).astype(float)
 b = compare_images.load_png(reference).astype(float)
 hit_a, hit_b = np.any(a < 250, axis=2), np.any(b < 250, axis=2)
+za, zb = np.load(png + ".depth.npy"), np.load(reference + ".depth.npy")
+both = np.isfinite(za) & np.isfinite(zb)
 print("RAYSUITE_METRICS " + json.dumps({
     "seconds": seconds,
     "rmse": float(np.sqrt(np.mean((a - b) ** 2))),
+    "depth_rmse_h": float(np.sqrt(np.mean((za[both] - zb[both]) ** 2)) / AVERAGE_H),
     "hit_miss_fraction": float(np.mean(hit_a != hit_b)),
 }))

@@ -74,14 +74,23 @@ void Box(RTCBounds* b, const double* p, const double* e)
   b->upper_z = Up(p[2] + e[2]);
 }
 
+// Records a candidate; a and b map the ray to kernel space (u = a + t b).
 void Record(FluidSurfaceRayCaster::Query* q, const RTCIntersectFunctionNArguments* args,
-  double t0, double t1)
+  double t0, double t1, const double a[3] = nullptr, const double b[3] = nullptr, double w = 0.0)
 {
   if (t1 < q->TMin || t0 > q->End)
   {
     return; // before the ray starts, or behind its (culled) end
   }
-  q->Out->push_back({ t0, t1, args->primID });
+  FluidSurfaceRayCaster::Interval interval{ t0, t1, args->primID };
+  if (a)
+  {
+    interval.Q0 = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
+    interval.Q1 = 2.0 * (a[0] * b[0] + a[1] * b[1] + a[2] * b[2]);
+    interval.Q2 = b[0] * b[0] + b[1] * b[1] + b[2] * b[2];
+    interval.W = w;
+  }
+  q->Out->push_back(interval);
   if (q->Cull)
   {
     // Offset culling (listing 3.1): clamp the ray to entry + offset, so the
@@ -151,7 +160,7 @@ struct CallbackAccess
     Mul(g, q->D, b);
     if (UnitSphereRoots(a, b, t0, t1))
     {
-      Record(q, args, t0, t1);
+      Record(q, args, t0, t1, a, b, c->Coefficient[i]);
     }
   }
 
@@ -339,7 +348,7 @@ double FluidSurfaceRayCaster::KernelSpace(unsigned int prim, const double x[3], 
 }
 
 double FluidSurfaceRayCaster::FieldAt(
-  const double x[3], const std::vector<Interval>& candidates, double t, RayCounters& counters) const
+  const std::vector<Interval>& candidates, double t, RayCounters& counters) const
 {
   double phi = 0.0;
   for (const Interval& c : candidates)
@@ -348,8 +357,8 @@ double FluidSurfaceRayCaster::FieldAt(
     {
       continue;
     }
-    double u[3];
-    phi += this->Coefficient[c.Prim] * ReversedSmootherstep(this->KernelSpace(c.Prim, x, u));
+    const double r2 = c.Q0 + t * (c.Q1 + t * c.Q2);
+    phi += c.W * ReversedSmootherstep(std::sqrt(std::max(r2, 0.0)));
     ++counters.KernelEvaluations;
   }
   return phi;
@@ -413,13 +422,13 @@ std::array<double, 3> FluidSurfaceRayCaster::InterpolateAttribute(
 double FluidSurfaceRayCaster::FieldBruteForce(const double xWorld[3]) const
 {
   const double x[3] = { xWorld[0] - this->Origin[0], xWorld[1] - this->Origin[1], xWorld[2] - this->Origin[2] };
-  std::vector<Interval> all(this->Coefficient.size());
-  for (unsigned int i = 0; i < all.size(); ++i)
+  double phi = 0.0;
+  for (unsigned int i = 0; i < this->Coefficient.size(); ++i)
   {
-    all[i] = { -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(), i };
+    double u[3];
+    phi += this->Coefficient[i] * ReversedSmootherstep(this->KernelSpace(i, x, u));
   }
-  RayCounters ignored;
-  return this->FieldAt(x, all, 0.0, ignored);
+  return phi;
 }
 
 SurfaceHit FluidSurfaceRayCaster::Trace(const double origin[3], const double dir[3], double tMin,
@@ -496,8 +505,7 @@ SurfaceHit FluidSurfaceRayCaster::TraceImpl(const double originWorld[3], const d
     {
       return std::numeric_limits<double>::infinity();
     }
-    const double x[3] = { o[0] + t * dir[0], o[1] + t * dir[1], o[2] + t * dir[2] };
-    return this->FieldAt(x, candidates, t, counters) - threshold;
+    return this->FieldAt(candidates, t, counters) - threshold;
   };
   // Value-weighted bisection (regula falsi, Illinois variant) between a and b.
   auto refine = [&](double a, double fa, double b, double fb) {

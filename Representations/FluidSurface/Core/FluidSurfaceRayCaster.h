@@ -84,10 +84,15 @@ public:
   double GetSamplingStep() const { return this->Settings.StepFactor * this->AverageH; }
 
   /// Public for the Embree callbacks.
+  /// A kernel (or inner sphere) along the ray: where it is entered and left,
+  /// and, for kernels, |G (x(t) - p)|^2 = Q0 + t (Q1 + t Q2) and the
+  /// coefficient W, so that sampling phi costs a few multiplications per
+  /// candidate instead of a matrix product on data far away in memory.
   struct Interval
   {
     double T0, T1;
     unsigned int Prim;
+    double Q0 = 0.0, Q1 = 0.0, Q2 = 0.0, W = 0.0;
   };
   struct Query;
 
@@ -97,8 +102,7 @@ private:
     RayCounters& counters, bool startsOutside, bool secondary) const;
   /// u = G (x - p) of a kernel (local coordinates); returns |u|.
   double KernelSpace(unsigned int prim, const double x[3], double u[3]) const;
-  double FieldAt(const double x[3], const std::vector<Interval>& candidates, double t,
-    RayCounters& counters) const;
+  double FieldAt(const std::vector<Interval>& candidates, double t, RayCounters& counters) const;
   std::array<double, 3> Gradient(const double x[3], const std::vector<Interval>& candidates, double t) const;
   std::array<double, 3> InterpolateAttribute(const double x[3], const std::vector<Interval>& candidates, double t) const;
 

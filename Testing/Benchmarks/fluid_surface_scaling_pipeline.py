@@ -1,0 +1,67 @@
+"""Whole-pipeline benchmark case: generated particles as a Fluid Surface.
+
+Usage: xvfb-run -a pvbatch fluid_surface_scaling_pipeline.py COUNT
+reads $RAYSUITE_BENCH_DATA/particles_COUNT.vtp (made by ./raysuite.sh bench)
+and prints RAYSUITE_METRICS with: time to the first image (preprocessing,
+scene build and one frame at 960x540), the median opaque frame at 960x540
+and at 3840x2160, the median frame with 16 AO samples + shadows at 960x540,
+and the peak memory the Fluid Surface added, per particle (ru_maxrss after
+the first image minus before it).
+"""
+import json
+import os
+import resource
+import statistics
+import sys
+import time
+
+import paraview.simple as pvs
+
+
+def peak_bytes():
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+
+
+def frame_time(view, renders=3):
+    times = []
+    for _ in range(renders):
+        view.CameraPosition = list(view.CameraPosition)  # a real re-render each time
+        start = time.perf_counter()
+        pvs.Render(view)
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+count = sys.argv[1]
+pvs.LoadPlugin(os.path.join(os.environ["RAYSUITE_PLUGIN_DIR"], "RaySuiteFluidSurface", "RaySuiteFluidSurface.so"),
+               remote=False, ns=globals())
+reader = pvs.XMLPolyDataReader(FileName=[os.path.join(os.environ["RAYSUITE_BENCH_DATA"], "particles_%s.vtp" % count)])
+reader.UpdatePipeline()
+n = reader.GetDataInformation().GetNumberOfPoints()
+view = pvs.CreateView("RenderView")
+view.ViewSize = [960, 540]
+view.OrientationAxesVisibility = 0
+display = pvs.Show(reader, view)
+display.SetRepresentationType("Fluid Surface")
+display.ColorArrayName = ["POINTS", ""]
+view.CameraPosition = [2.0, 1.5, 3.0]
+view.CameraFocalPoint = [0.0, 0.0, 0.0]
+view.CameraViewUp = [0.0, 1.0, 0.0]
+view.ResetCamera(False)
+before = peak_bytes()
+start = time.perf_counter()
+pvs.Render(view)
+first_image = time.perf_counter() - start
+added = peak_bytes() - before
+opaque = frame_time(view)
+view.ViewSize = [3840, 2160]
+opaque_4k = frame_time(view, 2)
+view.ViewSize = [960, 540]
+display.AmbientOcclusionSamples = 16
+display.Shadows = 1
+effects = frame_time(view, 2)
+print("RAYSUITE_METRICS " + json.dumps({
+    "seconds": opaque, "particles": n, "first_image_seconds": first_image,
+    "frame_4k_seconds": opaque_4k, "ao16_shadows_seconds": effects,
+    "peak_bytes_per_particle": added / n,
+}))
