@@ -19,6 +19,7 @@
 #include "vtkInformation.h"
 #include "vtkLight.h"
 #include "vtkLightCollection.h"
+#include "vtkMath.h"
 #include "vtkMatrix4x4.h"
 #include "vtkMultiProcessController.h"
 #include "vtkObjectFactory.h"
@@ -462,6 +463,22 @@ void vtkFluidSurfaceMapper::Render(vtkRenderer* renderer, vtkActor* actor)
           shading.ShadowLights.push_back({ d[0] / len, d[1] / len, d[2] / len });
           shading.ShadowLightIntensities.push_back(light->GetIntensity());
         }
+      }
+      else if (light->GetSwitch() && light->GetIntensity() > 0.0 && !light->LightTypeIsHeadlight() &&
+        light->GetPositional())
+      {
+        double p[3], f[3];
+        light->GetTransformedPosition(p);
+        light->GetTransformedFocalPoint(f);
+        const double d[3] = { f[0] - p[0], f[1] - p[1], f[2] - p[2] };
+        const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        shading.PointLights.push_back({ p[0], p[1], p[2] });
+        shading.PointLightIntensities.push_back(light->GetIntensity());
+        // A cone of 90 degrees or more is a point light (VTK's convention).
+        const bool spot = light->GetConeAngle() < 90.0 && len > 0.0;
+        shading.PointLightAxes.push_back(spot ? std::array<double, 3>{ d[0] / len, d[1] / len, d[2] / len }
+                                              : std::array<double, 3>{ 0.0, 0.0, 1.0 });
+        shading.PointLightConeCosines.push_back(spot ? std::cos(vtkMath::RadiansFromDegrees(light->GetConeAngle())) : -1.0);
       }
       else if (light->GetSwitch() && light->LightTypeIsHeadlight())
       {

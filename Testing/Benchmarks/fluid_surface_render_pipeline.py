@@ -86,7 +86,7 @@ h = vtk_to_numpy(pvs.servermanager.Fetch(kernels).GetPointData().GetArray("Smoot
 AVERAGE_H = float(np.mean(h[np.isfinite(h)]))
 work = os.environ.get("RAYSUITE_BENCH_DATA", ".")
 reference = os.path.join(work, "fluid_surface_reference.png")
-if not os.path.exists(reference):
+if not os.path.exists(reference + ".depth.npy"):  # (references without depth are stale)
     render(0.0125, 16, 0, 0.5, reference)
 png = os.path.join(work, "fluid_surface_%g_%d_%d_%g_%d.png" % (step, bisections, culling, offset, ao))
 seconds = render(step, bisections, culling, offset, png, ao)

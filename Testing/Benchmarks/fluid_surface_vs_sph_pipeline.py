@@ -28,7 +28,7 @@ frame.UpdatePipeline()
 view = pvs.CreateView("RenderView")
 view.ViewSize = [960, 540]
 view.OrientationAxesVisibility = 0
-metrics = {}
+metrics = {"resolution": resolution}
 start = time.perf_counter()
 if route == "fluid":
     display = pvs.Show(frame, view)

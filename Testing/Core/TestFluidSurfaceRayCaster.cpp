@@ -360,3 +360,57 @@ TEST(SurfaceImageRenderer, AmbientOcclusionOnlyWhenAskedAndOnlyWhereOccluded)
   }
   EXPECT_GT(darker, 0.0);
 }
+
+TEST(SurfaceImageRenderer, PointLightShadowsEndAtTheLight)
+{
+  // Looking down -z at a lone kernel at the origin; a second one at x = 2.5,
+  // out of view, lies between it and a point light at x = 5 (shadowing its
+  // +x side), or beyond a point light at x = 1.5 (no shadow: the shadow ray
+  // ends at the light; a directional light along +x would be blocked).
+  const double worldToNdc[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, -0.1, 0, 0, 0, 0, 1 };
+  auto scene = [](bool occluder) {
+    SurfaceKernels k = OneSphere(0.0, 0.5);
+    if (occluder)
+    {
+      const SurfaceKernels b = OneSphere(2.5, 0.5);
+      k.Center.insert(k.Center.end(), b.Center.begin(), b.Center.end());
+      k.G.insert(k.G.end(), b.G.begin(), b.G.end());
+      k.Extent.insert(k.Extent.end(), b.Extent.begin(), b.Extent.end());
+      k.Coefficient.push_back(1.0);
+    }
+    return k;
+  };
+  FluidSurfaceRayCaster alone, pair;
+  alone.Build(scene(false), Converged());
+  pair.Build(scene(true), Converged());
+  auto lit = [&](const FluidSurfaceRayCaster& caster, double lightX, bool directional) {
+    SurfaceShading s;
+    s.ShadowStart = 0.05;
+    s.ShadowReach = 100.0;
+    s.HeadlightIntensity = 0.0;
+    if (directional)
+    {
+      s.ShadowLights = { { 1.0, 0.0, 0.0 } };
+      s.ShadowLightIntensities = { 1.0 };
+    }
+    else
+    {
+      s.PointLights = { { lightX, 0.0, 0.0 } };
+      s.PointLightIntensities = { 1.0 };
+    }
+    const SurfaceImage image = SurfaceImageRenderer::Render(caster, worldToNdc, 48, 48, s);
+    double sum = 0.0;
+    for (std::size_t p = 0; p < image.Depth.size(); ++p)
+    {
+      sum += image.RGBA[4 * p + 2];
+    }
+    EXPECT_GT(image.Counters.ShadowRays, 0u);
+    return sum;
+  };
+  EXPECT_LT(lit(pair, 5.0, false), 0.9 * lit(alone, 5.0, false)); // in the occluder's shadow
+  EXPECT_EQ(lit(pair, 1.5, false), lit(alone, 1.5, false));       // occluder behind the light
+  EXPECT_LT(lit(pair, 0.0, true), 0.9 * lit(alone, 0.0, true));   // a directional light is blocked
+  // No light that casts shadows: no shadow rays.
+  const SurfaceImage none = SurfaceImageRenderer::Render(pair, worldToNdc, 48, 48, SurfaceShading());
+  EXPECT_EQ(none.Counters.ShadowRays, 0u);
+}

@@ -169,15 +169,27 @@ def main():
     pictures.append(snapshot(view, os.path.join(args.output, "05_fluid_surface.png"),
                              "Fluid Surface: ray traced from anisotropic kernels (threshold 0.2)"))
     surface_seconds = time.perf_counter() - start
+    surface.SMProxy.UpdatePropertyInformation()
+    frame_counters = list(surface.GetProperty("FrameCounters"))
+    # Effects, each only when asked for: ambient occlusion and the light
+    # kit's shadows; then transparency with continuation rays.
+    surface.AmbientOcclusionSamples = 16
+    surface.Shadows = 1
+    pictures.append(snapshot(view, os.path.join(args.output, "06_fluid_surface_ao_shadows.png"),
+                             "Fluid Surface: ambient occlusion (16 rays) and shadows of the light kit"))
+    surface.AmbientOcclusionSamples = 0
+    surface.Shadows = 0
+    surface.Opacity = 0.35
+    pictures.append(snapshot(view, os.path.join(args.output, "07_fluid_surface_transparent.png"),
+                             "Fluid Surface, opacity 0.35: every layer blended, front to back"))
+    surface.Opacity = 1.0
     if frame.PointData.GetArray("velocity") is not None:
         pvs.ColorBy(surface, ("POINTS", "velocity", "Magnitude"))
         surface.RescaleTransferFunctionToDataRange(True, False)
         dark_scalar_bar("velocity", view)
         surface.AmbientOcclusionSamples = 8
-        pictures.append(snapshot(view, os.path.join(args.output, "06_fluid_surface_velocity.png"),
+        pictures.append(snapshot(view, os.path.join(args.output, "08_fluid_surface_velocity.png"),
                                  "Fluid Surface coloured by |velocity|, ambient occlusion (8 rays)"))
-    surface.SMProxy.UpdatePropertyInformation()
-    frame_counters = list(surface.GetProperty("FrameCounters"))
 
     data_path = os.path.join(args.output, "particle_neighborhoods.vtu")
     # Inline binary: this ParaView cannot read appended XML data back (Data/README.md).
@@ -197,7 +209,8 @@ def main():
         "fluid_surface_first_image_seconds": round(surface_seconds, 3),
         "fluid_surface_frame_counters": dict(zip(
             ["primary_rays", "first_pass_hits", "full_traversals", "kernel_evaluations", "samples",
-             "bisection_steps", "attribute_interpolations"], frame_counters)),
+             "bisection_steps", "attribute_interpolations", "ambient_occlusion_rays", "shadow_rays",
+             "continuation_rays", "preprocessings"], frame_counters)),
         "kernels": dict(zip(["inner_spheres", "kernels", "isolated_kernels", "skipped", "components"],
                             kernel_counts)),
         "pictures": [os.path.basename(p) for p in pictures],

@@ -28,7 +28,7 @@ def main():
     kernels = summary["kernels"]
     rt.check(kernels["inner_spheres"] + kernels["kernels"] == 24389 and kernels["skipped"] == 0,
              "every particle is an inner sphere or a kernel: %s" % kernels)
-    rt.check(len(summary["pictures"]) == 6, "6 pictures: %s" % summary["pictures"])
+    rt.check(len(summary["pictures"]) == 8, "8 pictures: %s" % summary["pictures"])
     rt.check(summary["fluid_surface_frame_counters"]["primary_rays"] == 960 * 640, "one ray per pixel")
     for name in summary["pictures"]:
         stats = compare_images.image_stats(compare_images.load_png(os.path.join(out, name)))

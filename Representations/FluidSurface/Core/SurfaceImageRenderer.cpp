@@ -107,27 +107,44 @@ SurfaceImage SurfaceImageRenderer::Render(const FluidSurfaceRayCaster& caster,
   auto lighting = [&](const Eigen::Vector3d& point, const Eigen::Vector3d& n, const Eigen::Vector3d& view,
                     RayCounters& mine) {
     const double lambert = std::abs(n.dot(view));
-    if (shading.ShadowLights.empty())
+    if (shading.ShadowLights.empty() && shading.PointLights.empty())
     {
       return lambert;
     }
-    // A light counts only where its shadow ray escapes.
+    // A light counts only where its shadow ray escapes (up to the light).
     double lit = shading.HeadlightIntensity * lambert, total = shading.HeadlightIntensity;
     const Eigen::Vector3d start = point + 1e-3 * shading.ShadowStart * n;
-    for (std::size_t l = 0; l < shading.ShadowLights.size(); ++l)
-    {
-      const Eigen::Vector3d toLight(shading.ShadowLights[l].data());
-      const double w = shading.ShadowLightIntensities[l];
+    auto light = [&](const Eigen::Vector3d& toLight, double w, double reach) {
       total += w;
       const double cosine = n.dot(toLight);
       if (cosine <= 0.0)
       {
-        continue; // facing away: dark without a shadow ray
+        return; // facing away: dark without a shadow ray
       }
       ++mine.ShadowRays;
-      if (!caster.Occluded(start.data(), toLight.data(), shading.ShadowStart, shading.ShadowReach, mine))
+      if (!caster.Occluded(start.data(), toLight.data(), shading.ShadowStart, reach, mine))
       {
         lit += w * cosine;
+      }
+    };
+    for (std::size_t l = 0; l < shading.ShadowLights.size(); ++l)
+    {
+      light(Eigen::Vector3d(shading.ShadowLights[l].data()), shading.ShadowLightIntensities[l], shading.ShadowReach);
+    }
+    for (std::size_t l = 0; l < shading.PointLights.size(); ++l)
+    {
+      const Eigen::Vector3d offset = Eigen::Vector3d(shading.PointLights[l].data()) - point;
+      const double distance = offset.norm();
+      const Eigen::Vector3d toLight = offset / distance;
+      const bool inCone = l >= shading.PointLightAxes.size() ||
+        -toLight.dot(Eigen::Vector3d(shading.PointLightAxes[l].data())) >= shading.PointLightConeCosines[l];
+      if (distance > 0.0 && inCone)
+      {
+        light(toLight, shading.PointLightIntensities[l], std::min(distance, shading.ShadowReach));
+      }
+      else
+      {
+        total += shading.PointLightIntensities[l]; // outside its cone: this light is dark here
       }
     }
     return total > 0.0 ? lit / total : 0.0;

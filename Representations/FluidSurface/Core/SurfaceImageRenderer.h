@@ -50,11 +50,18 @@ struct SurfaceShading
   int AmbientOcclusionSamples = 0;
   double AmbientOcclusionDistance = 1.0;
   /// Directional lights that cast hard shadows (unit vectors towards each
-  /// light, and intensities), mixed with the headlight by intensity; empty:
-  /// no shadow rays. ShadowStart skips the first stretch of a shadow ray
+  /// light, and intensities), mixed with the headlight by intensity; none
+  /// (and no point lights): no shadow rays. ShadowStart skips the first stretch of a shadow ray
   /// (inner spheres reaching through thin surfaces), ShadowReach ends it.
   std::vector<std::array<double, 3>> ShadowLights;
   std::vector<double> ShadowLightIntensities;
+  /// Positional lights that cast hard shadows: positions, intensities and,
+  /// for spot lights, the unit axis and the cosine of the cone half angle
+  /// (-1: a point light). Their shadow rays end at the light.
+  std::vector<std::array<double, 3>> PointLights;
+  std::vector<double> PointLightIntensities;
+  std::vector<std::array<double, 3>> PointLightAxes;
+  std::vector<double> PointLightConeCosines;
   double HeadlightIntensity = 1.0;
   double ShadowStart = 0.0;
   double ShadowReach = 1.0;
