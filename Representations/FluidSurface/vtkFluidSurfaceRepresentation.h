@@ -66,6 +66,11 @@ protected:
 
   vtkFluidSurfaceMapper* SurfaceMapper() const;
 
+  /// Never: transparent or not, the surface blends its own layers and
+  /// writes the depth of the first, and every rank has all the kernels, so
+  /// the particles need not be redistributed for ordered compositing.
+  bool NeedsOrderedCompositing() override { return false; }
+
   vtkNew<vtkFluidSurfaceKernelCache> KernelCache;
   vtkIdType FrameCounters[11] = { 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0 };
 

@@ -1,7 +1,7 @@
 """Runs inside the ParaView GUI (paraview --script=... --exit), see test_gui.py.
 
 Loads the plugin as Tools > Manage Plugins does, applies the filter to the
-dam break in the GUI's own render view and writes what it saw to
+dam break in the GUI's own render view, shows it as a Fluid Surface and writes what it saw to
 $RAYSUITE_WORK_DIR/gui_result.json (exceptions included).
 """
 import json
@@ -25,7 +25,21 @@ try:
     png = os.path.join(rt.WORK_DIR, "gui_boundary_kind.png")
     pvs.SaveScreenshot(png, view, ImageResolution=[400, 300])
     info = hoods.GetDataInformation()
+    # The Fluid Surface representation is in the GUI's list for the file.
+    surface = pvs.Show(frame, view)
+    representations = list(surface.GetProperty("Representation").Available)
+    surface.SetRepresentationType("Fluid Surface")
+    surface.ColorArrayName = ["POINTS", ""]
+    surface.DiffuseColor = [0.3, 0.55, 0.9]
+    surface.AmbientOcclusionSamples = 4
+    pvs.Hide(hoods, view)
+    surface_png = os.path.join(rt.WORK_DIR, "gui_fluid_surface.png")
+    pvs.SaveScreenshot(surface_png, view, ImageResolution=[400, 300])
+    surface.SMProxy.UpdatePropertyInformation()
     result = {
+        "representations": representations,
+        "surface_screenshot": surface_png,
+        "surface_counters": list(surface.GetProperty("FrameCounters")),
         "ok": True,
         "points": info.GetNumberOfPoints(),
         "arrays": [info.GetPointDataInformation().GetArrayInformation(i).GetName()

@@ -31,6 +31,12 @@ def main():
     rt.check(result["kind_range"] == [0, 2], "kinds %s" % result["kind_range"])
     stats = compare_images.image_stats(compare_images.load_png(result["screenshot"]))
     rt.check(stats["foreground_fraction"] > 0.05, "empty GUI view: %s" % stats)
+    rt.check("Fluid Surface" in result["representations"], "no Fluid Surface in %s" % result["representations"])
+    image = compare_images.load_png(result["surface_screenshot"]).astype(float) / 255.0
+    water = (image[..., 2] > image[..., 0] + 0.15) & (image[..., 2] > 0.3)
+    rt.check(water.mean() > 0.02, "the GUI's Fluid Surface shows no water (%.4f)" % water.mean())
+    counters = result["surface_counters"]
+    rt.check(counters[0] == 400 * 300 and counters[7] > 0, "GUI frame counters: %s" % counters)
     rt.check(run.returncode == 0, "paraview exited with %d" % run.returncode)
     print("GUI ok:", result["arrays"])
 

@@ -111,11 +111,12 @@ SurfaceImage SurfaceImageRenderer::Render(const FluidSurfaceRayCaster& caster,
     {
       return lambert;
     }
-    // A light counts only where its shadow ray escapes (up to the light).
-    double lit = shading.HeadlightIntensity * lambert, total = shading.HeadlightIntensity;
+    // A light counts only where its shadow ray escapes (up to the light);
+    // intensities add up as in VTK's own lighting (the light kit's sum to
+    // about 1 where the key light shines).
+    double lit = shading.HeadlightIntensity * lambert;
     const Eigen::Vector3d start = point + 1e-3 * shading.ShadowStart * n;
     auto light = [&](const Eigen::Vector3d& toLight, double w, double reach) {
-      total += w;
       const double cosine = n.dot(toLight);
       if (cosine <= 0.0)
       {
@@ -142,12 +143,8 @@ SurfaceImage SurfaceImageRenderer::Render(const FluidSurfaceRayCaster& caster,
       {
         light(toLight, shading.PointLightIntensities[l], std::min(distance, shading.ShadowReach));
       }
-      else
-      {
-        total += shading.PointLightIntensities[l]; // outside its cone: this light is dark here
-      }
     }
-    return total > 0.0 ? lit / total : 0.0;
+    return std::min(lit, 1.0);
   };
 
   tbb::enumerable_thread_specific<RayCounters> counters;

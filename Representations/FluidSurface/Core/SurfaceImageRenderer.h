@@ -50,7 +50,7 @@ struct SurfaceShading
   int AmbientOcclusionSamples = 0;
   double AmbientOcclusionDistance = 1.0;
   /// Directional lights that cast hard shadows (unit vectors towards each
-  /// light, and intensities), mixed with the headlight by intensity; none
+  /// light, and intensities), added to the headlight's by intensity; none
   /// (and no point lights): no shadow rays. ShadowStart skips the first stretch of a shadow ray
   /// (inner spheres reaching through thin surfaces), ShadowReach ends it.
   std::vector<std::array<double, 3>> ShadowLights;
