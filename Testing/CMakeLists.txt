@@ -7,6 +7,8 @@ endif()
 # way a user starts ParaView (xvfb-run -a ...), with the plugin folder of
 # this build; each gets its own scratch folder.
 set(RAYSUITE_PYTHON /usr/bin/python3)
+# xvfb-run -a, again when the X server could not be reached at start-up.
+set(RAYSUITE_XVFB "${CMAKE_CURRENT_SOURCE_DIR}/Tools/xvfb-run-retry")
 set(RAYSUITE_PARTICLES "${PROJECT_SOURCE_DIR}/Data/Particles")
 function(raysuite_add_python_test name)
   cmake_parse_arguments(ARG "" "TIMEOUT" "LABELS;COMMAND" ${ARGN})
@@ -25,14 +27,14 @@ endfunction()
 
 set(py "${CMAKE_CURRENT_SOURCE_DIR}/Python")
 raysuite_add_python_test(pvbatch.ParticleNeighborhoods LABELS pvbatch
-  COMMAND xvfb-run -a pvbatch "${py}/test_particle_neighborhoods.py")
+  COMMAND ${RAYSUITE_XVFB} pvbatch "${py}/test_particle_neighborhoods.py")
 raysuite_add_python_test(pvbatch.PluginPath LABELS pvbatch
   COMMAND ${CMAKE_COMMAND} -E env "PV_PLUGIN_PATH=${RAYSUITE_PLUGIN_DIR}"
-    xvfb-run -a pvbatch "${py}/test_plugin_path.py")
+    ${RAYSUITE_XVFB} pvbatch "${py}/test_plugin_path.py")
 raysuite_add_python_test(pvbatch.AnisotropicKernels LABELS pvbatch
-  COMMAND xvfb-run -a pvbatch "${py}/test_anisotropic_kernels.py")
+  COMMAND ${RAYSUITE_XVFB} pvbatch "${py}/test_anisotropic_kernels.py")
 raysuite_add_python_test(pvbatch.FluidSurface LABELS pvbatch
-  COMMAND xvfb-run -a pvbatch "${py}/test_fluid_surface.py" "${CMAKE_CURRENT_SOURCE_DIR}/Baselines")
+  COMMAND ${RAYSUITE_XVFB} pvbatch "${py}/test_fluid_surface.py" "${CMAKE_CURRENT_SOURCE_DIR}/Baselines")
 raysuite_add_python_test(pvbatch.ParticleNeighborhoods.BadInput LABELS pvbatch
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_bad_input.py")
 raysuite_add_python_test(mpi.ParticleNeighborhoods.DamBreak LABELS mpi

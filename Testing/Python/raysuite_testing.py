@@ -6,6 +6,7 @@ RAYSUITE_SOURCE_DIR and RAYSUITE_WORK_DIR (a scratch folder per test).
 """
 import os
 import shutil
+import signal
 import subprocess
 import sys
 
@@ -151,20 +152,28 @@ def run_test(main):
     sys.stdout.flush()
 
 
+# xvfb-run -a, again when the X server could not be reached at start-up.
+XVFB = [os.path.join(SOURCE_DIR, "Testing", "Tools", "xvfb-run-retry")]
+
 # Start-up failures of the shared X server, not of the code under test:
 # with two ranks opening GL windows on one Xvfb, now and then one gets no
 # connection (it aborts) or the pair never starts rendering together.
 _X_FLAKES = ("bad X server connection",)
 
 
-def run_logged(cmd, log, timeout=60, retries=1):
+def run_logged(cmd, log, timeout=60, retries=2):
     """Runs cmd with its output in log; returns the output. A run that fails
     on an X server start-up problem (or hangs) is retried, said in the log."""
     for attempt in range(retries + 1):
         with open(log, "w") as out:
+            # Its own session, so that a timeout ends xvfb-run, mpirun and
+            # every rank, not only the first process.
+            child = subprocess.Popen(cmd, stdout=out, stderr=subprocess.STDOUT, start_new_session=True)
             try:
-                code = subprocess.run(cmd, stdout=out, stderr=subprocess.STDOUT, timeout=timeout).returncode
+                code = child.wait(timeout=timeout)
             except subprocess.TimeoutExpired:
+                os.killpg(child.pid, signal.SIGKILL)
+                child.wait()
                 code = "timeout after %d s" % timeout
         with open(log) as f:
             text = f.read()

@@ -8,6 +8,8 @@ import re
 import subprocess
 import sys
 
+import raysuite_testing as rt
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 EXPECTED = {
@@ -30,7 +32,7 @@ EXPECTED = {
 def main():
     failures = []
     for case, pattern in EXPECTED.items():
-        run = subprocess.run(["xvfb-run", "-a", "pvbatch", os.path.join(HERE, "bad_input_case.py"), case],
+        run = subprocess.run(rt.XVFB + ["pvbatch", os.path.join(HERE, "bad_input_case.py"), case],
                              capture_output=True, text=True, timeout=120)
         text = run.stdout + run.stderr
         if run.returncode != 0 or "PASSED" not in run.stdout:

@@ -16,7 +16,7 @@ import compare_images  # noqa: E402
 def main():
     out = os.path.join(rt.WORK_DIR, "demo")
     frame = os.path.join(rt.SOURCE_DIR, "Data", "Particles", "dam_break_frame_23_24389_particles.vtk")
-    run = subprocess.run(["xvfb-run", "-a", "pvbatch", os.path.join(rt.SOURCE_DIR, "Testing", "Demo", "raysuite_demo.py"),
+    run = subprocess.run(rt.XVFB + ["pvbatch", os.path.join(rt.SOURCE_DIR, "Testing", "Demo", "raysuite_demo.py"),
                           "--input", frame, "--output", out], capture_output=True, text=True, timeout=300)
     if run.returncode != 0:
         raise AssertionError("demo failed:\n%s\n%s" % (run.stdout[-3000:], run.stderr[-3000:]))

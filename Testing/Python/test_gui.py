@@ -19,7 +19,7 @@ def main():
     if os.path.exists(out):
         os.remove(out)
     script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "gui_particle_neighborhoods.py")
-    run = subprocess.run(["xvfb-run", "-a", "paraview", "--script=" + script, "--exit"],
+    run = subprocess.run(rt.XVFB + ["paraview", "--script=" + script, "--exit"],
                          capture_output=True, text=True, timeout=240)
     rt.check(os.path.exists(out), "the GUI did not run the script (rc %d):\n%s" % (run.returncode, run.stderr[-3000:]))
     with open(out) as f:

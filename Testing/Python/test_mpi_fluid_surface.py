@@ -19,7 +19,7 @@ def run(ranks, source, opacity):
     png = os.path.join(rt.WORK_DIR, "fluid_surface_%d_ranks.png" % ranks)
     counters = os.path.join(rt.WORK_DIR, "counters_%d_ranks.json" % ranks)
     mpi = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(ranks)] if ranks > 1 else []
-    cmd = ["xvfb-run", "-a"] + mpi + ["pvbatch", os.path.join(HERE, "mpi_fluid_surface.py"),
+    cmd = rt.XVFB + mpi + ["pvbatch", os.path.join(HERE, "mpi_fluid_surface.py"),
                                       source, png, counters, str(opacity)]
     text = rt.run_logged(cmd, os.path.join(rt.WORK_DIR, "pvbatch_%d_ranks.log" % ranks))
     rt.check("PASSED" in text, "%s did not pass:\n%s" % (" ".join(cmd), text[-4000:]))

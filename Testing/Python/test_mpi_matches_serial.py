@@ -16,7 +16,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 
 def run(ranks, source, output, properties):
     mpi = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(ranks)] if ranks > 1 else []
-    cmd = ["xvfb-run", "-a"] + mpi + ["pvbatch", os.path.join(HERE, "mpi_neighborhoods.py"),
+    cmd = rt.XVFB + mpi + ["pvbatch", os.path.join(HERE, "mpi_neighborhoods.py"),
                                       source, output] + properties
     done = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
     if done.returncode != 0 or "PASSED" not in done.stdout:
