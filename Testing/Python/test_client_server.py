@@ -18,42 +18,60 @@ def free_port():
         return s.getsockname()[1]
 
 
-def main():
-    source, out_dir, baseline = sys.argv[1:4]
+# Xvfb start-up races on these machines (Documentation/Development.md):
+# a session whose server or client could not reach its X server runs again.
+X_FLAKE = "bad X server connection"
+
+
+def session(source, out_dir, baseline, log):
+    """One server + client session; returns (exit code, what the client
+    printed); the server's output goes to log."""
     port = free_port()
     env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
     server = subprocess.Popen(
         ["xvfb-run", "-a", "mpiexec", "--oversubscribe", "-n", "2", "pvserver",
          "--server-port=%d" % port],
         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env, start_new_session=True)
-    log = []
     try:
         deadline = time.time() + 120
         while time.time() < deadline:
             line = server.stdout.readline()
             if not line:
-                raise RuntimeError("pvserver exited before accepting connections:\n" + "".join(log))
+                return 1, "pvserver exited before accepting connections:\n" + "".join(log)
             log.append(line)
             if "Accepting connection" in line:
                 break
         else:
-            raise RuntimeError("pvserver did not start in 120 s:\n" + "".join(log))
+            return 1, "pvserver did not start in 120 s:\n" + "".join(log)
         print("pvserver (2 ranks) listening on port %d" % port)
         client = subprocess.run(
             ["xvfb-run", "-a", "pvpython", os.path.join(HERE, "client_server_neighborhoods.py"),
              str(port), source, out_dir, baseline],
             capture_output=True, text=True, timeout=300, env=env)
-        print(client.stdout[-4000:])
-        if client.returncode != 0 or "PASSED" not in client.stdout:
-            print(client.stderr[-4000:])
-            return 1
-        return 0
+        text = client.stdout[-4000:] + client.stderr[-4000:]
+        return (0 if client.returncode == 0 and "PASSED" in client.stdout else 1), text
     finally:
         try:
             server.wait(timeout=20)  # pvserver ends when its client disconnects
         except subprocess.TimeoutExpired:
             os.killpg(server.pid, signal.SIGTERM)
             server.wait(timeout=20)
+        log.extend(server.stdout.readlines() if server.stdout else [])
+
+
+def main():
+    source, out_dir, baseline = sys.argv[1:4]
+    for attempt in range(3):
+        server_log = []
+        code, text = session(source, out_dir, baseline, server_log)
+        print(text)
+        text += "".join(server_log)
+        if code != 0:
+            print("server output:\n" + "".join(server_log)[-3000:])
+        if code == 0 or X_FLAKE not in text or attempt == 2:
+            return code
+        print("[test_client_server] an X server could not be reached; starting the session again")
+    return 1
 
 
 if __name__ == "__main__":
