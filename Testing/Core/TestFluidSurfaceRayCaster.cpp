@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The Embree ray caster against analytic surfaces and brute-force marching
 // of phi over every kernel.
-#include "AnisotropicKernels.h"
+#include "FluidBlock.h"
 #include "FluidSurfaceRayCaster.h"
 #include "ParticleNeighborhoods.h"
 #include "SmootherstepKernel.h"
@@ -40,51 +40,10 @@ SurfaceKernels OneSphere(double cx, double a)
   return k;
 }
 
-// Kernels of a jittered block of fluid, preprocessed by the FluidSurface core.
+// Kernels of a 12^3 jittered block of fluid, preprocessed by the core.
 SurfaceKernels Block(double shift = 0.0)
 {
-  const double s = 0.02, h = 2.5 * s;
-  std::vector<double> xyz, hs;
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> u(-0.2 * s, 0.2 * s);
-  for (int k = 0; k < 12; ++k)
-    for (int j = 0; j < 12; ++j)
-      for (int i = 0; i < 12; ++i)
-      {
-        xyz.insert(xyz.end(), { shift + i * s + u(rng), j * s + u(rng), k * s + u(rng) });
-        hs.push_back(h);
-      }
-  const std::size_t n = hs.size();
-  HashGrid<double> grid;
-  grid.Build(xyz.data(), n, h);
-  const auto counts = ParticleNeighborhoods::CountNeighbors(grid, n, hs.data());
-  const NeighborhoodSettings ns;
-  const RankReduction single;
-  const auto kinds = ParticleNeighborhoods::Classify(counts, ParticleNeighborhoods::ReferenceNeighborCount(counts, ns, single), ns);
-  KernelInput in;
-  in.Count = n;
-  in.XYZ = xyz.data();
-  in.H = hs.data();
-  in.Kinds = kinds.data();
-  const KernelOutput o = AnisotropicKernels::Compute(in, KernelSettings());
-  SurfaceKernels k;
-  for (std::size_t i = 0; i < n; ++i)
-  {
-    if (o.Role[i] == KernelRole::Kernel)
-    {
-      k.Center.insert(k.Center.end(), &o.Smoothed[3 * i], &o.Smoothed[3 * i] + 3);
-      k.G.insert(k.G.end(), &o.G[9 * i], &o.G[9 * i] + 9);
-      k.Extent.insert(k.Extent.end(), &o.Extent[3 * i], &o.Extent[3 * i] + 3);
-      k.Coefficient.push_back(o.Coefficient[i]);
-    }
-    else if (o.Role[i] == KernelRole::InnerSphere)
-    {
-      k.SphereCenter.insert(k.SphereCenter.end(), &xyz[3 * i], &xyz[3 * i] + 3);
-      k.SphereRadius.push_back(o.InnerRadius[i]);
-    }
-  }
-  k.AverageH = h;
-  return k;
+  return raysuite::testing::FluidBlock(12, shift);
 }
 
 SurfaceSettings Converged()
