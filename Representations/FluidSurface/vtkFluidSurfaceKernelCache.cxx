@@ -58,12 +58,13 @@ void vtkFluidSurfaceKernelCache::SetCapacity(int capacity)
   }
 }
 
-std::uint64_t vtkFluidSurfaceKernelCache::Key(vtkPolyData* particles)
+std::uint64_t vtkFluidSurfaceKernelCache::Key(vtkPolyData* particles, vtkDataArray* velocity)
 {
   std::uint64_t h = 0xCBF29CE484222325ULL;
   h = MixArray(h, particles->GetPoints() ? particles->GetPoints()->GetData() : nullptr);
+  h = MixArray(h, velocity);
   vtkPointData* pd = particles->GetPointData();
-  for (const char* name : { "velocity", "Velocity", "v", "V", "SmoothingLength", "BoundaryKind" })
+  for (const char* name : { "SmoothingLength", "BoundaryKind" })
   {
     h = MixArray(h, pd->GetArray(name));
   }

@@ -20,6 +20,7 @@
 #include <list>
 #include <utility>
 
+class vtkDataArray;
 class vtkPolyData;
 
 class RAYSUITEFLUIDSURFACERENDERING_EXPORT vtkFluidSurfaceKernelCache : public vtkObject
@@ -33,8 +34,9 @@ public:
   void SetCapacity(int capacity);
   vtkGetMacro(Capacity, int);
 
-  /// Hash of the arrays the kernels depend on.
-  static std::uint64_t Key(vtkPolyData* particles);
+  /// Hash of what the kernels depend on: positions, the velocity array
+  /// used (may be null), SmoothingLength and BoundaryKind.
+  static std::uint64_t Key(vtkPolyData* particles, vtkDataArray* velocity);
 
   /// The kernels stored under key (now the most recent), or null.
   vtkPolyData* Find(std::uint64_t key);

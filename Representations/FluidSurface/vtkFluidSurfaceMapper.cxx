@@ -106,16 +106,19 @@ void vtkFluidSurfaceMapper::SetGlobalBounds(const double bounds[6])
 vtkSmartPointer<vtkPolyData> vtkFluidSurfaceMapper::DistributedKernels(vtkDataObject* localInput)
 {
   vtkMultiProcessController* ranks = this->Controller;
-  vtkSmartPointer<vtkPolyData> local = MergeParticles(localInput);
+  // Merged and hashed only when the local piece changed: this runs every frame.
+  vtkSmartPointer<vtkPolyData> local;
   if (!localInput || localInput->GetMTime() > this->LocalKeyTime)
   {
-    this->LocalKey = vtkFluidSurfaceKernelCache::Key(local);
+    local = MergeParticles(localInput);
+    this->LocalKey = vtkFluidSurfaceKernelCache::Key(local, VelocityArray(local->GetPointData()));
+    this->LocalCount = local->GetNumberOfPoints();
     this->LocalKeyTime.Modified();
   }
   // Every rank must take the same branch: a miss anywhere preprocesses
   // everywhere; an empty set everywhere renders nothing.
   vtkPolyData* cached = this->KernelCache->Find(this->LocalKey);
-  const long mine[2] = { cached ? 0L : 1L, long(local->GetNumberOfPoints()) };
+  const long mine[2] = { cached ? 0L : 1L, long(this->LocalCount) };
   long total[2] = { 0, 0 };
   ranks->AllReduce(mine, total, 2, vtkCommunicator::SUM_OP);
   if (total[1] == 0)
@@ -125,6 +128,10 @@ vtkSmartPointer<vtkPolyData> vtkFluidSurfaceMapper::DistributedKernels(vtkDataOb
   if (total[0] == 0)
   {
     return cached;
+  }
+  if (!local)
+  {
+    local = MergeParticles(localInput);
   }
   vtkSmartPointer<vtkPolyData> kernels = Preprocess(local, ranks);
   const int ok = kernels ? 1 : 0;
@@ -264,7 +271,7 @@ bool vtkFluidSurfaceMapper::Prepare()
     if (!pd->GetArray("KernelMatrix") || !pd->GetArray("KernelRole"))
     {
       // Each time step once: found again by content when it comes back.
-      const std::uint64_t key = vtkFluidSurfaceKernelCache::Key(particles);
+      const std::uint64_t key = vtkFluidSurfaceKernelCache::Key(particles, VelocityArray(pd));
       if (vtkPolyData* cached = this->KernelCache->Find(key))
       {
         particles = cached;

@@ -163,6 +163,7 @@ protected:
   double GlobalBounds[6] = { 1.0, -1.0, 1.0, -1.0, 1.0, -1.0 };
   vtkTimeStamp LocalKeyTime;                       ///< when LocalKey was computed
   std::uint64_t LocalKey = 0;                      ///< content hash of the local piece
+  vtkIdType LocalCount = 0;                        ///< its number of particles
   vtkSmartPointer<vtkFluidSurfaceKernelCache> KernelCache;
   std::vector<float> StopDepth; ///< depth of what was drawn before
   vtkTimeStamp KernelTime;

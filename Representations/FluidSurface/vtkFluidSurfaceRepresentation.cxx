@@ -12,6 +12,7 @@
 #include "vtkPVLODActor.h"
 #include "vtkPVRenderView.h"
 #include "vtkProperty.h"
+#include "vtkPropCollection.h"
 #include "vtkRenderer.h"
 
 vtkStandardNewMacro(vtkFluidSurfaceRepresentation);
@@ -39,6 +40,9 @@ vtkFluidSurfaceRepresentation::vtkFluidSurfaceRepresentation()
   }
   this->SuppressLOD = true;
   this->SetupDefaults();
+  // Below opacity 1 the mapper blends its own layers: the actor stays opaque
+  // for ParaView (depth peeling cannot peel a full-screen quad).
+  this->Actor->SetForceOpaque(true);
 }
 
 vtkFluidSurfaceRepresentation::~vtkFluidSurfaceRepresentation() = default;
@@ -69,12 +73,6 @@ RAYSUITE_FORWARD(MaxLayers, int)
 void vtkFluidSurfaceRepresentation::SetKernelCacheSize(int steps)
 {
   this->KernelCache->SetCapacity(steps);
-}
-
-void vtkFluidSurfaceRepresentation::SetOpacity(double value)
-{
-  this->Superclass::SetOpacity(value);
-  this->Actor->SetForceOpaque(true);
 }
 
 int vtkFluidSurfaceRepresentation::ProcessViewRequest(
@@ -137,7 +135,8 @@ int vtkFluidSurfaceRepresentation::ProcessViewRequest(
       static_cast<vtkFluidSurfaceMapper*>(m)->SetGlobalBounds(bounds);
     }
     vtkRenderer* renderer = view ? view->GetRenderer() : nullptr;
-    if (renderer && this->Actor->GetProperty()->GetOpacity() < 1.0 && this->GetVisibility())
+    if (renderer && this->Actor->GetProperty()->GetOpacity() < 1.0 && this->GetVisibility() &&
+      renderer->GetViewProps()->GetLastProp() != this->Actor)
     {
       // Transparent layers blend over what is drawn: be drawn last.
       renderer->RemoveActor(this->Actor);

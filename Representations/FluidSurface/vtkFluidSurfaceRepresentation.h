@@ -43,11 +43,6 @@ public:
   /// Preprocessed time steps kept (least recently used go first).
   void SetKernelCacheSize(int steps);
 
-  /// Below 1 the surface is blended layer by layer by the mapper itself, so
-  /// the actor stays opaque for ParaView (no depth peeling of a full-screen
-  /// quad) and is drawn after the other opaque props.
-  void SetOpacity(double value) override;
-
   /// The surface is its own level of detail: no decimated stand-in.
   void SetSuppressLOD(bool) override { this->SuppressLOD = true; }
 
