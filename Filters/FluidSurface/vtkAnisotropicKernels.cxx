@@ -2,6 +2,7 @@
 #include "vtkAnisotropicKernels.h"
 
 #include "Core/AnisotropicKernels.h"
+#include "Core/HugePages.h"
 #include "Core/OrderStatistics.h"
 #include "vtkControllerRankReduction.h"
 
@@ -31,9 +32,12 @@ vtkStandardNewMacro(vtkAnisotropicKernels);
 
 namespace
 {
-std::vector<double> Doubles(vtkDataArray* array)
+// Per-particle scratch (huge pages: see Core/HugePages.h).
+using Doubles = raysuite::LargeVector<double>;
+
+Doubles CopyOf(vtkDataArray* array)
 {
-  std::vector<double> out;
+  Doubles out;
   if (array)
   {
     const auto values = vtk::DataArrayValueRange(array);
@@ -42,18 +46,30 @@ std::vector<double> Doubles(vtkDataArray* array)
   return out;
 }
 
-// The thesis (3.5) replicates the particle set on every node. Here all
-// ranks' valid particles are gathered and put in one canonical order (by
-// position, then h, kind and velocity), so that every rank, and one rank
-// alone, runs the core on the same array and gets bit-identical kernels;
-// each rank keeps the results of its own particles, in its own order.
-raysuite::KernelOutput KernelsOfAllRanks(vtkMultiProcessController* controller,
-  const std::vector<vtkIdType>& valid, const std::vector<double>& xyz, const std::vector<double>& h,
-  const std::vector<raysuite::BoundaryKind>& kinds, const std::vector<double>& velocity,
-  const raysuite::KernelSettings& settings)
+// The thesis (3.5) starts from the complete particle set on every node and
+// splits the work of each step: all ranks' valid particles are gathered
+// here, the core splits the work and exchanges the shares. Its result does
+// not depend on the order of its input, so the kernels are bit-identical to
+// one rank's; each rank keeps the rows of its own particles.
+raysuite::KernelSummary KernelsOfAllRanks(vtkMultiProcessController* controller,
+  const std::vector<vtkIdType>& valid, const Doubles& xyz, const Doubles& h,
+  const raysuite::LargeVector<raysuite::BoundaryKind>& kinds, const Doubles& velocity,
+  const raysuite::KernelSettings& settings, raysuite::KernelArrays results)
 {
+  const vtkControllerRankReduction reduction(controller);
+  raysuite::KernelInput in;
+  if (reduction.GetNumberOfRanks() == 1)
+  {
+    // Rows of skipped particles have h = NaN: the core skips them too.
+    in.Count = h.size();
+    in.XYZ = xyz.data();
+    in.H = h.data();
+    in.Velocity = velocity.empty() ? nullptr : velocity.data();
+    in.Kinds = kinds.data();
+    return raysuite::AnisotropicKernels::Compute(in, settings, results, reduction);
+  }
   constexpr int Stride = 8; // x y z h kind vx vy vz
-  std::vector<double> mine(Stride * valid.size());
+  Doubles mine(Stride * valid.size());
   for (std::size_t k = 0; k < valid.size(); ++k)
   {
     const std::size_t i = std::size_t(valid[k]);
@@ -66,79 +82,47 @@ raysuite::KernelOutput KernelsOfAllRanks(vtkMultiProcessController* controller,
       p[5 + a] = velocity.empty() ? 0.0 : velocity[3 * i + a];
     }
   }
-  std::vector<double> all;
-  vtkIdType myOffset = 0;
-  const int ranks = controller ? controller->GetNumberOfProcesses() : 1;
-  if (ranks > 1)
+  const int ranks = controller->GetNumberOfProcesses();
+  const vtkIdType length = vtkIdType(mine.size());
+  std::vector<vtkIdType> lengths(ranks), offsets(ranks, 0);
+  controller->AllGather(&length, lengths.data(), 1);
+  for (int r = 1; r < ranks; ++r)
   {
-    const vtkIdType length = vtkIdType(mine.size());
-    std::vector<vtkIdType> lengths(ranks), offsets(ranks, 0);
-    controller->AllGather(&length, lengths.data(), 1);
-    for (int r = 1; r < ranks; ++r)
-    {
-      offsets[r] = offsets[r - 1] + lengths[r - 1];
-    }
-    all.resize(std::size_t(offsets[ranks - 1] + lengths[ranks - 1]));
-    controller->AllGatherV(mine.data(), all.data(), length, lengths.data(), offsets.data());
-    myOffset = offsets[controller->GetLocalProcessId()] / Stride;
+    offsets[r] = offsets[r - 1] + lengths[r - 1];
   }
-  else
-  {
-    all.swap(mine);
-  }
+  Doubles all(std::size_t(offsets[ranks - 1] + lengths[ranks - 1]));
+  controller->AllGatherV(mine.data(), all.data(), length, lengths.data(), offsets.data());
+  Doubles().swap(mine);
+  const std::size_t myOffset = std::size_t(offsets[controller->GetLocalProcessId()] / Stride);
+
   const std::size_t total = all.size() / Stride;
-  std::vector<std::size_t> order(total);
-  std::iota(order.begin(), order.end(), std::size_t(0));
-  std::sort(order.begin(), order.end(), [&all](std::size_t a, std::size_t b) {
-    return std::lexicographical_compare(&all[Stride * a], &all[Stride * a + Stride],
-      &all[Stride * b], &all[Stride * b + Stride]);
-  });
-  std::vector<double> sx(3 * total), sh(total), sv(3 * total);
+  Doubles sx(3 * total), sh(total), sv(3 * total);
   std::vector<raysuite::BoundaryKind> sk(total);
-  std::vector<std::size_t> sortedPosition(total);
+  std::vector<std::int64_t> rows(total, -1); // gathered particle -> this rank's row
   for (std::size_t r = 0; r < total; ++r)
   {
-    const double* p = &all[Stride * order[r]];
+    const double* p = &all[Stride * r];
     std::copy_n(p, 3, &sx[3 * r]);
     sh[r] = p[3];
     sk[r] = raysuite::BoundaryKind(int(p[4]));
     std::copy_n(p + 5, 3, &sv[3 * r]);
-    sortedPosition[order[r]] = r;
+    if (r >= myOffset && r < myOffset + valid.size())
+    {
+      rows[r] = valid[r - myOffset];
+    }
   }
-  raysuite::KernelInput in;
+  Doubles().swap(all);
   in.Count = total;
   in.XYZ = sx.data();
   in.H = sh.data();
   in.Velocity = velocity.empty() ? nullptr : sv.data();
   in.Kinds = sk.data();
-  const raysuite::KernelOutput everything = raysuite::AnisotropicKernels::Compute(in, settings);
-
-  // This rank's particles, in its order; invalid ones stay skipped.
-  const std::size_t n = xyz.size() / 3;
-  raysuite::KernelOutput out = everything; // keeps the global figures
-  auto take = [&](auto& field, const auto& from, std::size_t stride, auto fill) {
-    field.assign(stride * n, fill);
-    for (std::size_t k = 0; k < valid.size(); ++k)
-    {
-      const std::size_t src = sortedPosition[std::size_t(myOffset) + k];
-      std::copy_n(&from[stride * src], stride, &field[stride * std::size_t(valid[k])]);
-    }
-  };
-  take(out.Role, everything.Role, 1, raysuite::KernelRole::Skipped);
-  take(out.Component, everything.Component, 1, std::int32_t(-1));
-  take(out.Smoothed, everything.Smoothed, 3, 0.0);
-  take(out.G, everything.G, 9, 0.0);
-  take(out.Stretch, everything.Stretch, 3, 0.0);
-  take(out.Rotation, everything.Rotation, 4, 0.0);
-  take(out.Extent, everything.Extent, 3, 0.0);
-  take(out.Density, everything.Density, 1, 0.0);
-  take(out.Coefficient, everything.Coefficient, 1, 0.0);
-  take(out.InnerRadius, everything.InnerRadius, 1, 0.0);
-  return out;
+  results.Row = rows.data();
+  return raysuite::AnisotropicKernels::Compute(in, settings, results, reduction);
 }
 
-template <typename T, typename ArrayT>
-vtkSmartPointer<ArrayT> MakeArray(const char* name, int components, const std::vector<T>& values)
+template <typename T, typename ArrayT, typename Vector>
+vtkSmartPointer<ArrayT> MakeArray(const char* name, int components, const Vector& values)
 {
   auto a = vtkSmartPointer<ArrayT>::New();
   a->SetName(name);
@@ -156,7 +140,7 @@ int vtkAnisotropicKernels::RequestData(
   vtkPointSet* output = vtkPointSet::GetData(outputVector);
   const vtkControllerRankReduction ranks(this->Controller);
   const std::size_t n = std::size_t(input->GetNumberOfPoints());
-  std::vector<double> xyz = n ? Doubles(input->GetPoints()->GetData()) : std::vector<double>();
+  const Doubles xyz = n ? CopyOf(input->GetPoints()->GetData()) : Doubles();
 
   vtkDataArray* hArray = this->SmoothingLengthSource == FROM_ARRAY
     ? this->GetInputArrayToProcess(0, inputVector) : nullptr;
@@ -179,8 +163,8 @@ int vtkAnisotropicKernels::RequestData(
     vtkWarningMacro("Use Velocity is on, but no 3-component Velocity Array is selected: "
                     "isolated particles stay spheres.");
   }
-  const std::vector<double> hIn = Doubles(hArray);
-  const std::vector<double> velocity = Doubles(velocityArray);
+  const Doubles hIn = CopyOf(hArray);
+  const Doubles velocity = CopyOf(velocityArray);
 
   // Non-finite particles are skipped (and reported once), not fatal: a
   // simulation frame with a few broken particles still renders.
@@ -216,14 +200,14 @@ int vtkAnisotropicKernels::RequestData(
   // h and kinds of the valid particles: from the arrays when both are given
   // (checked as Particle Neighborhoods checks them), else Particle
   // Neighborhoods on the valid particles estimates or classifies.
-  std::vector<double> h(n, std::numeric_limits<double>::quiet_NaN());
-  std::vector<raysuite::BoundaryKind> kinds(n, raysuite::BoundaryKind::Isolated);
-  std::vector<unsigned char> kindOut(n, static_cast<unsigned char>(raysuite::BoundaryKind::Isolated));
-  std::vector<int> counts;
+  Doubles h(n, std::numeric_limits<double>::quiet_NaN());
+  raysuite::LargeVector<raysuite::BoundaryKind> kinds(n, raysuite::BoundaryKind::Isolated);
+  raysuite::LargeVector<unsigned char> kindOut(n, static_cast<unsigned char>(raysuite::BoundaryKind::Isolated));
+  raysuite::LargeVector<int> counts;
   vtkSmartPointer<vtkPointSet> hoods;
   if (hArray && kindArray)
   {
-    const std::vector<double> given = Doubles(kindArray);
+    const Doubles given = CopyOf(kindArray);
     for (const vtkIdType i : valid)
     {
       const double k = given[std::size_t(i)];
@@ -246,15 +230,15 @@ int vtkAnisotropicKernels::RequestData(
   }
   else
   {
-    hoods = this->RunNeighborhoods(xyz, valid, hArray, kindArray);
+    hoods = this->RunNeighborhoods(xyz.data(), valid, hArray, kindArray);
     if (!ranks.AllTrue(hoods != nullptr))
     {
       vtkErrorMacro("Particle Neighborhoods failed on the valid particles (see its message).");
       return 0;
     }
-    const std::vector<double> hValid = Doubles(hoods->GetPointData()->GetArray("SmoothingLength"));
-    const std::vector<double> kindValid = Doubles(hoods->GetPointData()->GetArray("BoundaryKind"));
-    const std::vector<double> countValid = Doubles(hoods->GetPointData()->GetArray("NeighborCount"));
+    const Doubles hValid = CopyOf(hoods->GetPointData()->GetArray("SmoothingLength"));
+    const Doubles kindValid = CopyOf(hoods->GetPointData()->GetArray("BoundaryKind"));
+    const Doubles countValid = CopyOf(hoods->GetPointData()->GetArray("NeighborCount"));
     counts.assign(n, 0);
     for (std::size_t k = 0; k < valid.size(); ++k)
     {
@@ -282,33 +266,57 @@ int vtkAnisotropicKernels::RequestData(
   s.MaxDeformation = this->MaxDeformation;
   s.IsolatedSize = this->IsolatedSize;
   s.InnerSphereScale = this->InnerSphereScale;
-  raysuite::KernelOutput k =
-    KernelsOfAllRanks(this->Controller, valid, xyz, h, kinds, velocity, s);
-  k.Skipped = std::size_t(skipped);
-  this->UpdateProgress(0.95);
-
+  // The core writes straight into the output's arrays.
   output->ShallowCopy(input);
   vtkPointData* pd = output->GetPointData();
-  std::vector<unsigned char> role(n);
-  std::transform(k.Role.begin(), k.Role.end(), role.begin(),
-    [](raysuite::KernelRole r) { return static_cast<unsigned char>(r); });
   pd->AddArray(MakeArray<double, vtkDoubleArray>("SmoothingLength", 1, h));
   if (!counts.empty())
   {
     pd->AddArray(MakeArray<int, vtkIntArray>("NeighborCount", 1, counts));
   }
   pd->AddArray(MakeArray<unsigned char, vtkUnsignedCharArray>("BoundaryKind", 1, kindOut));
-  pd->AddArray(MakeArray<unsigned char, vtkUnsignedCharArray>("KernelRole", 1, role));
-  pd->AddArray(MakeArray<int, vtkIntArray>("ComponentId", 1,
-    std::vector<int>(k.Component.begin(), k.Component.end())));
-  pd->AddArray(MakeArray<double, vtkDoubleArray>("SmoothedPosition", 3, k.Smoothed));
-  pd->AddArray(MakeArray<double, vtkDoubleArray>("KernelMatrix", 9, k.G));
-  pd->AddArray(MakeArray<double, vtkDoubleArray>("KernelCoefficient", 1, k.Coefficient));
-  pd->AddArray(MakeArray<double, vtkDoubleArray>("Density", 1, k.Density));
-  pd->AddArray(MakeArray<double, vtkDoubleArray>("KernelExtent", 3, k.Extent));
-  pd->AddArray(MakeArray<double, vtkDoubleArray>("InnerSphereRadius", 1, k.InnerRadius));
-  pd->AddArray(MakeArray<double, vtkDoubleArray>("PrincipalStretch", 3, k.Stretch));
-  pd->AddArray(MakeArray<double, vtkDoubleArray>("PrincipalRotation", 4, k.Rotation));
+  auto add = [pd, n](auto array, const char* name, int components) {
+    array->SetName(name);
+    array->SetNumberOfComponents(components);
+    array->SetNumberOfTuples(vtkIdType(n));
+    pd->AddArray(array);
+    raysuite::AdviseHugePages(array->GetVoidPointer(0),
+      std::size_t(array->GetDataSize()) * std::size_t(array->GetDataTypeSize()));
+    return array->GetPointer(0);
+  };
+  raysuite::KernelArrays results;
+  static_assert(sizeof(raysuite::KernelRole) == sizeof(unsigned char), "roles are bytes");
+  results.Role = reinterpret_cast<raysuite::KernelRole*>(
+    add(vtkSmartPointer<vtkUnsignedCharArray>::New(), "KernelRole", 1));
+  results.Component = add(vtkSmartPointer<vtkIntArray>::New(), "ComponentId", 1);
+  results.Smoothed = add(vtkSmartPointer<vtkDoubleArray>::New(), "SmoothedPosition", 3);
+  results.G = add(vtkSmartPointer<vtkDoubleArray>::New(), "KernelMatrix", 9);
+  results.Coefficient = add(vtkSmartPointer<vtkDoubleArray>::New(), "KernelCoefficient", 1);
+  results.Density = add(vtkSmartPointer<vtkDoubleArray>::New(), "Density", 1);
+  results.Extent = add(vtkSmartPointer<vtkDoubleArray>::New(), "KernelExtent", 3);
+  results.InnerRadius = add(vtkSmartPointer<vtkDoubleArray>::New(), "InnerSphereRadius", 1);
+  results.Stretch = add(vtkSmartPointer<vtkDoubleArray>::New(), "PrincipalStretch", 3);
+  results.Rotation = add(vtkSmartPointer<vtkDoubleArray>::New(), "PrincipalRotation", 4);
+  results.PreprocessedBy = add(vtkSmartPointer<vtkIntArray>::New(), "PreprocessedByRank", 1);
+  {
+    // This rank's skipped particles are not handed to the core.
+    std::vector<char> isValid(n, 0);
+    for (const vtkIdType i : valid)
+    {
+      isValid[std::size_t(i)] = 1;
+    }
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      if (!isValid[i])
+      {
+        results.Clear(i);
+      }
+    }
+  }
+  raysuite::KernelSummary k =
+    KernelsOfAllRanks(this->Controller, valid, xyz, h, kinds, velocity, s, results);
+  k.Skipped = std::size_t(skipped);
+  this->UpdateProgress(0.95);
 
   vtkFieldData* fd = output->GetFieldData();
   auto field = [fd](const char* name, const std::vector<double>& values) {
@@ -325,6 +333,17 @@ int vtkAnisotropicKernels::RequestData(
   field("KernelCounts", { double(k.Inner), double(k.Kernels), double(k.IsolatedKernels),
                           double(k.Skipped), double(k.Components) });
   field("MaxSemiAxis", { k.MaxSemiAxis });
+  // Where this rank's preprocessing time went, one named component per step.
+  vtkNew<vtkDoubleArray> seconds;
+  seconds->SetName("PreprocessingSeconds");
+  seconds->SetNumberOfComponents(int(k.StepSeconds.size()));
+  seconds->SetNumberOfTuples(1);
+  for (std::size_t c = 0; c < k.StepSeconds.size(); ++c)
+  {
+    seconds->SetComponentName(vtkIdType(c), k.StepSeconds[c].first.c_str());
+    seconds->SetComponent(0, int(c), k.StepSeconds[c].second);
+  }
+  fd->AddArray(seconds);
   for (const char* name : { "EstimatedSmoothingLength", "ReferenceNeighborCount" })
   {
     if (vtkDataArray* a = hoods ? hoods->GetFieldData()->GetArray(name) : nullptr)
@@ -336,7 +355,7 @@ int vtkAnisotropicKernels::RequestData(
   return 1;
 }
 
-vtkSmartPointer<vtkPointSet> vtkAnisotropicKernels::RunNeighborhoods(const std::vector<double>& xyz,
+vtkSmartPointer<vtkPointSet> vtkAnisotropicKernels::RunNeighborhoods(const double* xyz,
   const std::vector<vtkIdType>& valid, vtkDataArray* hArray, vtkDataArray* kindArray)
 {
   vtkNew<vtkPolyData> subset;
@@ -355,7 +374,7 @@ vtkSmartPointer<vtkPointSet> vtkAnisotropicKernels::RunNeighborhoods(const std::
   {
     if (given)
     {
-      const std::vector<double> all = Doubles(given);
+      const Doubles all = CopyOf(given);
       vtkNew<vtkDoubleArray> part;
       part->SetName(given->GetName());
       part->SetNumberOfTuples(vtkIdType(valid.size()));

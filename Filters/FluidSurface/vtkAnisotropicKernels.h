@@ -80,7 +80,7 @@ protected:
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   /// Particle Neighborhoods on the valid particles; null when it failed.
-  vtkSmartPointer<vtkPointSet> RunNeighborhoods(const std::vector<double>& xyz,
+  vtkSmartPointer<vtkPointSet> RunNeighborhoods(const double* xyz,
     const std::vector<vtkIdType>& valid, vtkDataArray* hArray, vtkDataArray* kindArray);
 
   bool UseVelocity = true;

@@ -10,7 +10,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <limits>
+#include <numeric>
 #include <random>
 #include <vector>
 
@@ -389,6 +391,43 @@ TEST(AnisotropicKernels, SmoothingMatchesBruteForce)
     for (int a = 0; a < 3; ++a)
     {
       EXPECT_NEAR(o.Smoothed[3 * i + a], p.XYZ[3 * i + a] + lambda * sum[a] / sw, 1e-12);
+    }
+  }
+}
+
+// Ranks hand the core their particles in any order (thesis 3.5): every bit
+// of the result must follow the particle, not its index.
+TEST(AnisotropicKernels, ResultDoesNotDependOnInputOrder)
+{
+  auto p = Block(9, 7, 6, 0.02, 2.5, 0.25, 3);
+  p.Add(0.5, 0.5, 0.5, 0.05, BoundaryKind::Isolated); // a splash drop
+  p.V[p.V.size() - 3] = 1.0;
+  const auto o = p.Run();
+  std::vector<std::size_t> order(p.Size());
+  std::iota(order.begin(), order.end(), std::size_t(0));
+  std::shuffle(order.begin(), order.end(), std::mt19937(11));
+  Particles q;
+  for (const std::size_t i : order)
+  {
+    q.Add(p.XYZ[3 * i], p.XYZ[3 * i + 1], p.XYZ[3 * i + 2], p.H[i], p.Kinds[i]);
+    std::copy_n(&p.V[3 * i], 3, &q.V[q.V.size() - 3]);
+  }
+  const auto r = q.Run();
+  ASSERT_EQ(o.Components, r.Components);
+  ASSERT_EQ(o.Scaling.GetCoefficients(), r.Scaling.GetCoefficients());
+  for (std::size_t k = 0; k < order.size(); ++k)
+  {
+    const std::size_t i = order[k];
+    ASSERT_EQ(o.Role[i], r.Role[k]);
+    ASSERT_EQ(o.Component[i], r.Component[k]);
+    ASSERT_EQ(o.Density[i], r.Density[k]); // bit-identical
+    for (int c = 0; c < 9; ++c)
+    {
+      ASSERT_EQ(o.G[9 * i + c], r.G[9 * k + c]);
+    }
+    for (int c = 0; c < 3; ++c)
+    {
+      ASSERT_EQ(o.Smoothed[3 * i + c], r.Smoothed[3 * k + c]);
     }
   }
 }

@@ -38,6 +38,8 @@ def main():
     out = servermanager.Fetch(f)
     a = rt.point_arrays(out)
     results = {name: a[name] for name in RESULTS if name in a}
+    if "PreprocessedByRank" in a:  # which rank did a kernel's work: differs by design
+        results["worker"] = a["PreprocessedByRank"]
     np.savez(output, id=a["id"], rank=a["Rank"], xyz=a["Points"],
              estimated=rt.field_value(out, "EstimatedSmoothingLength"), **results)
     print("ranks used:", sorted(set(a["Rank"].tolist())), "points:", len(a["id"]))

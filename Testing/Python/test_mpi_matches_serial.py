@@ -41,7 +41,7 @@ def main():
     share = np.mean(two["rank"] == 1)
     rt.check(0.1 < share < 0.9, "rank 1 holds %.0f%% of the particles" % (100 * share))
     rt.check(np.array_equal(one["xyz"], two["xyz"]), "positions kept")
-    compared = [k for k in one if k not in ("id", "rank", "xyz", "estimated")]
+    compared = [k for k in one if k not in ("id", "rank", "xyz", "estimated", "worker")]
     rt.check("SmoothingLength" in compared, "results missing: %s" % compared)
     for name in compared:
         diff = np.count_nonzero(np.any((one[name] != two[name]).reshape(len(one["id"]), -1), axis=1))
@@ -49,6 +49,17 @@ def main():
     rt.check(np.array_equal(one["estimated"], two["estimated"], equal_nan=True), "estimated h differs")
     print("1 rank == 2 ranks for %d particles (%s), rank 1 held %.0f%%"
           % (len(one["id"]), ", ".join(compared), 100 * share))
+    if "worker" in one:
+        # Thesis 3.5: the ranks split the kernel work, they do not each redo it.
+        kernels = one["KernelRole"] == 1
+        rt.check(np.all(one["worker"][kernels] == 0) and np.all(one["worker"][~kernels] == -1),
+                 "one rank does all kernel work")
+        rt.check(np.all(two["worker"][~kernels] == -1), "only kernels have a worker")
+        by1 = np.mean(two["worker"][kernels] == 1)
+        rt.check(set(np.unique(two["worker"][kernels])) == {0, 1} and 0.45 < by1 < 0.55,
+                 "2 ranks must split the kernels evenly: rank 1 did %.1f%%" % (100 * by1))
+        print("kernel work split: rank 0 %.1f%%, rank 1 %.1f%% of %d kernels"
+              % (100 * (1 - by1), 100 * by1, np.count_nonzero(kernels)))
 
 
 if __name__ == "__main__":

@@ -2,6 +2,7 @@
 #include "AnisotropicKernels.h"
 
 #include "HashGrid.h"
+#include "HugePages.h"
 #include "SmootherstepKernel.h"
 #include "UnionFind.h"
 
@@ -12,9 +13,11 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <tuple>
 #include <utility>
 
 namespace raysuite
@@ -23,6 +26,7 @@ namespace raysuite
 namespace
 {
 using Mat3 = Eigen::Matrix3d;
+using RowMat3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
 using Vec3 = Eigen::Vector3d;
 using Index = HashGrid<double>::Index;
 
@@ -33,10 +37,35 @@ struct Ellipsoid
   Vec3 A = Vec3::Ones();
 };
 
-template <typename Body>
-void ParallelFor(std::size_t count, Body body)
+/// Records the wall-clock time of each step.
+class StepClock
 {
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count),
+public:
+  explicit StepClock(std::vector<std::pair<std::string, double>>& steps)
+    : Steps(steps)
+  {
+  }
+  void Done(const char* step)
+  {
+    const auto now = std::chrono::steady_clock::now();
+    this->Steps.emplace_back(step, std::chrono::duration<double>(now - this->Last).count());
+    this->Last = now;
+  }
+
+private:
+  std::vector<std::pair<std::string, double>>& Steps;
+  std::chrono::steady_clock::time_point Last = std::chrono::steady_clock::now();
+};
+
+/// Runs body(i) in parallel for i in [begin, end): a rank's share.
+template <typename Body>
+void ParallelFor(std::size_t begin, std::size_t end, Body body)
+{
+  if (begin >= end)
+  {
+    return;
+  }
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(begin, end),
     [&](const tbb::blocked_range<std::size_t>& r) {
       for (std::size_t i = r.begin(); i < r.end(); ++i)
       {
@@ -45,7 +74,12 @@ void ParallelFor(std::size_t count, Body body)
     });
 }
 
-Vec3 At(const std::vector<double>& xyz, std::size_t i)
+/// Per thick particle in the exchanged shape buffer: R row-major, the
+/// semi-axes, and 1 when it is an isolated (velocity) kernel.
+constexpr std::size_t ShapeStride = 13;
+
+template <typename Vector>
+Vec3 At(const Vector& xyz, std::size_t i)
 {
   return Vec3(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
 }
@@ -77,25 +111,28 @@ Ellipsoid IsolatedEllipsoid(const Vec3& v, double h, const KernelSettings& s)
 }
 
 /// Weighted covariance (eq. 3.6, 3.7) of offsets y_j = x_j - x_i with
-/// weights w_j; offsets keep it exact far from the origin.
-Mat3 WeightedCovariance(const std::vector<std::pair<Vec3, double>>& yw)
+/// weights w_j, accumulated in one pass over the neighbours (no list);
+/// offsets keep it exact far from the origin.
+struct WeightedMoments
 {
-  double sw = 0.0;
-  Vec3 mean = Vec3::Zero();
-  for (const auto& [y, w] : yw)
+  double W = 0.0;
+  Vec3 M = Vec3::Zero();
+  Mat3 S = Mat3::Zero();
+  std::size_t Count = 0;
+
+  void Add(const Vec3& y, double w)
   {
-    sw += w;
-    mean += w * y;
+    this->W += w;
+    this->M += w * y;
+    this->S.noalias() += (w * y) * y.transpose();
+    ++this->Count;
   }
-  mean /= sw;
-  Mat3 c = Mat3::Zero();
-  for (const auto& [y, w] : yw)
+  Mat3 Covariance() const
   {
-    const Vec3 d = y - mean;
-    c += w * d * d.transpose();
+    const Vec3 mean = this->M / this->W;
+    return this->S / this->W - mean * mean.transpose();
   }
-  return c / sw;
-}
+};
 
 /// Eigen-decomposition of a covariance with the anisotropy clamp (eq. 3.8,
 /// 3.9): semi-axes h k_s sigma~_k, where sigma~_{2,3} >= sigma_1 / k_r.
@@ -132,24 +169,81 @@ bool PcaEllipsoid(const Mat3& c, double h, double ks, double kr, Ellipsoid& e)
 }
 } // namespace
 
-KernelOutput AnisotropicKernels::Compute(const KernelInput& in, const KernelSettings& s)
+void KernelArrays::Clear(std::size_t row) const
+{
+  auto zero = [row](double* a, std::size_t stride) {
+    if (a)
+    {
+      std::fill_n(a + stride * row, stride, 0.0);
+    }
+  };
+  if (this->Role)
+  {
+    this->Role[row] = KernelRole::Skipped;
+  }
+  if (this->Component)
+  {
+    this->Component[row] = -1;
+  }
+  if (this->PreprocessedBy)
+  {
+    this->PreprocessedBy[row] = -1;
+  }
+  zero(this->Smoothed, 3);
+  zero(this->G, 9);
+  zero(this->Stretch, 3);
+  zero(this->Rotation, 4);
+  zero(this->Extent, 3);
+  zero(this->Density, 1);
+  zero(this->Coefficient, 1);
+  zero(this->InnerRadius, 1);
+}
+
+KernelOutput AnisotropicKernels::Compute(
+  const KernelInput& in, const KernelSettings& s, const RankReduction& ranks)
 {
   const std::size_t n = in.Count;
   KernelOutput out;
-  out.Role.assign(n, KernelRole::Skipped);
-  out.Component.assign(n, -1);
-  out.Smoothed.assign(3 * n, 0.0);
-  out.G.assign(9 * n, 0.0);
-  out.Stretch.assign(3 * n, 0.0);
-  out.Rotation.assign(4 * n, 0.0);
-  out.Extent.assign(3 * n, 0.0);
-  out.Density.assign(n, 0.0);
-  out.Coefficient.assign(n, 0.0);
-  out.InnerRadius.assign(n, 0.0);
+  out.Role.resize(n);
+  out.Component.resize(n);
+  out.Smoothed.resize(3 * n);
+  out.G.resize(9 * n);
+  out.Stretch.resize(3 * n);
+  out.Rotation.resize(4 * n);
+  out.Extent.resize(3 * n);
+  out.Density.resize(n);
+  out.Coefficient.resize(n);
+  out.InnerRadius.resize(n);
+  out.PreprocessedBy.resize(n);
+  KernelArrays arrays;
+  arrays.Role = out.Role.data();
+  arrays.Component = out.Component.data();
+  arrays.Smoothed = out.Smoothed.data();
+  arrays.G = out.G.data();
+  arrays.Stretch = out.Stretch.data();
+  arrays.Rotation = out.Rotation.data();
+  arrays.Extent = out.Extent.data();
+  arrays.Density = out.Density.data();
+  arrays.Coefficient = out.Coefficient.data();
+  arrays.InnerRadius = out.InnerRadius.data();
+  arrays.PreprocessedBy = out.PreprocessedBy.data();
+  static_cast<KernelSummary&>(out) = Compute(in, s, arrays, ranks);
+  return out;
+}
+
+KernelSummary AnisotropicKernels::Compute(
+  const KernelInput& in, const KernelSettings& s, const KernelArrays& results, const RankReduction& ranks)
+{
+  const std::size_t n = in.Count;
+  KernelSummary out;
+  StepClock clock(out.StepSeconds);
+  auto rowOf = [&results](std::size_t i) { return results.Row ? results.Row[i] : std::int64_t(i); };
+  const int rank = ranks.GetRank();
+  const bool distributed = ranks.GetNumberOfRanks() > 1;
 
   // Particles with a non-finite position, h or velocity are left out (and
   // counted); the others are compacted so that every loop below is dense.
-  std::vector<Index> valid;
+  LargeVector<Index> valid;
   for (std::size_t i = 0; i < n; ++i)
   {
     bool ok = std::isfinite(in.H[i]) && in.H[i] > 0.0;
@@ -162,6 +256,10 @@ KernelOutput AnisotropicKernels::Compute(const KernelInput& in, const KernelSett
     {
       valid.push_back(Index(i));
     }
+    else if (rowOf(i) >= 0)
+    {
+      results.Clear(std::size_t(rowOf(i)));
+    }
   }
   out.Skipped = n - valid.size();
   const std::size_t m = valid.size();
@@ -169,46 +267,74 @@ KernelOutput AnisotropicKernels::Compute(const KernelInput& in, const KernelSett
   {
     return out;
   }
-  std::vector<double> x(3 * m), h(m), v(3 * m, 0.0);
-  std::vector<BoundaryKind> kind(m);
+  LargeVector<double> x(3 * m);
+  double hSum = 0.0;
   for (std::size_t k = 0; k < m; ++k)
   {
-    const std::size_t i = valid[k];
-    for (int a = 0; a < 3; ++a)
+    std::copy_n(&in.XYZ[3 * std::size_t(valid[k])], 3, &x[3 * k]);
+    hSum += in.H[valid[k]];
+  }
+  HashGrid<double> grid;
+  grid.Build(x.data(), m, hSum / double(m));
+  // From here on particle k is the k-th in the grid's cell order, so the
+  // neighbours a query visits are also neighbours in every array below.
+  // Within a cell particles are ordered by their data (position, h, kind,
+  // velocity): the whole computation, and so every bit of its result, is
+  // then independent of the input order (and of how ranks split it).
+  {
+    auto key = [&](Index k) {
+      const std::size_t i = valid[k];
+      const double* v = in.Velocity ? &in.Velocity[3 * i] : nullptr;
+      return std::make_tuple(x[3 * k], x[3 * k + 1], x[3 * k + 2], in.H[i], int(in.Kinds[i]),
+        v ? v[0] : 0.0, v ? v[1] : 0.0, v ? v[2] : 0.0);
+    };
+    const std::vector<Index> order =
+      grid.AdoptSortedOrder([&key](Index a, Index b) { return key(a) < key(b); });
+    LargeVector<Index> callerIndex(m);
+    for (std::size_t k = 0; k < m; ++k)
     {
-      x[3 * k + a] = in.XYZ[3 * i + a];
-      v[3 * k + a] = in.Velocity ? in.Velocity[3 * i + a] : 0.0;
+      callerIndex[k] = valid[order[k]];
+    }
+    valid.swap(callerIndex);
+  }
+  LargeVector<double> h(m), v(3 * m, 0.0);
+  LargeVector<BoundaryKind> kind(m);
+  ParallelFor(0, m, [&](std::size_t k) {
+    const std::size_t i = valid[k];
+    const auto p = grid.GetPoint(Index(k));
+    std::copy_n(p.data(), 3, &x[3 * k]);
+    if (in.Velocity)
+    {
+      std::copy_n(&in.Velocity[3 * i], 3, &v[3 * k]);
     }
     h[k] = in.H[i];
     kind[k] = in.Kinds[i];
-  }
-  const double hMean = std::accumulate(h.begin(), h.end(), 0.0) / double(m);
-  HashGrid<double> grid;
-  grid.Build(x.data(), m, hMean);
+  });
+  clock.Done("search structure");
 
   // Thick boundary: within r_b h_i of a boundary (free surface, wall or
   // isolated) particle i. Each boundary particle marks its own r_b h_i ball
   // (relaxed atomic stores of the same value: no race, and no query wider
-  // than needed when h varies).
-  std::vector<std::atomic<std::uint8_t>> marks(m);
-  ParallelFor(m, [&](std::size_t i) {
-    if (kind[i] != BoundaryKind::Inner)
-    {
-      grid.ForEachInRadius(&x[3 * i], s.ThickBoundaryRadius * h[i],
-        [&](Index j, double) { marks[j].store(1, std::memory_order_relaxed); });
-    }
-  });
-  std::vector<std::uint8_t> thick(m);
-  for (std::size_t k = 0; k < m; ++k)
+  // than needed when h varies); the ranks' marks are or-reduced.
+  const std::vector<std::size_t> particleShare = ranks.Shares(m);
+  LargeVector<std::uint8_t> thick(m, 0);
   {
-    thick[k] = marks[k].load(std::memory_order_relaxed);
+    std::vector<std::atomic<std::uint8_t>> marks(m);
+    ParallelFor(particleShare[rank], particleShare[rank + 1], [&](std::size_t i) {
+      if (kind[i] != BoundaryKind::Inner)
+      {
+        grid.ForEachInRadius(&x[3 * i], s.ThickBoundaryRadius * h[i],
+          [&](Index j, double) { marks[j].store(1, std::memory_order_relaxed); });
+      }
+    });
+    for (std::size_t k = 0; k < m; ++k)
+    {
+      thick[k] = marks[k].load(std::memory_order_relaxed);
+    }
   }
-
-  // Connected components of the thick boundary: i and j are connected when
-  // |x_i - x_j| <= r_cc h_i (thesis 3.4.2), union-find over the edges
-  // gathered in parallel from each particle's own r_cc h_i ball.
-  std::vector<Index> thickList;
-  std::vector<std::int32_t> local(m, -1);
+  ranks.Or(thick.data(), m);
+  LargeVector<Index> thickList;
+  LargeVector<std::int32_t> local(m, -1);
   for (std::size_t k = 0; k < m; ++k)
   {
     if (thick[k])
@@ -218,12 +344,23 @@ KernelOutput AnisotropicKernels::Compute(const KernelInput& in, const KernelSett
     }
   }
   const std::size_t t = thickList.size();
+  const std::vector<std::size_t> share = ranks.Shares(t);
+  const std::size_t first = share[rank], last = share[rank + 1];
+  clock.Done("thick boundary");
+
+  // Connected components of the thick boundary: i and j are connected when
+  // |x_i - x_j| <= r_cc h_i (thesis 3.4.2), union-find over the edges
+  // gathered in parallel from each particle's own r_cc h_i ball. Each rank
+  // joins the edges of its share; the partial labelings (a root per
+  // particle) are then merged by the same union-find.
   tbb::enumerable_thread_specific<std::vector<std::pair<Index, Index>>> edges;
-  ParallelFor(t, [&](std::size_t a) {
+  ParallelFor(first, last, [&](std::size_t a) {
     const Index i = thickList[a];
     auto& mine = edges.local();
-    grid.ForEachInRadius(&x[3 * i], s.ComponentRadius * h[i], [&](Index j, double) {
-      if (j != i && thick[j])
+    grid.ForEachInRadius(&x[3 * i], s.ComponentRadius * h[i], [&](Index j, double d2) {
+      // A pair within both radii is kept once, from its lower index.
+      const double rj = s.ComponentRadius * h[j];
+      if (thick[j] && (j > i || (j < i && d2 > rj * rj)))
       {
         mine.emplace_back(Index(a), Index(local[j]));
       }
@@ -237,21 +374,40 @@ KernelOutput AnisotropicKernels::Compute(const KernelInput& in, const KernelSett
       sets.Union(a, b);
     }
   }
+  if (distributed)
+  {
+    std::vector<std::uint32_t> roots(t);
+    for (std::size_t a = 0; a < t; ++a)
+    {
+      roots[a] = sets.Find(std::uint32_t(a));
+    }
+    const std::vector<std::uint32_t> all = ranks.AllGather(roots);
+    for (std::size_t r = 0; r < all.size(); r += t)
+    {
+      for (std::size_t a = 0; a < t; ++a)
+      {
+        sets.Union(std::uint32_t(a), all[r + a]);
+      }
+    }
+  }
+  // Numbered in the grid's order: independent of the input order.
   const std::vector<std::int32_t> label = sets.Labels();
   out.Components = label.empty() ? 0 : std::size_t(*std::max_element(label.begin(), label.end()) + 1);
-  std::vector<std::int32_t> component(m, -1);
+  LargeVector<std::int32_t> component(m, -1);
   for (std::size_t a = 0; a < t; ++a)
   {
     component[thickList[a]] = label[a];
   }
   // Inner particles belong to every component (thesis 3.4.2).
   auto sameComponent = [&](Index i, Index j) { return !thick[j] || component[j] == component[i]; };
+  clock.Done("components");
 
   // One Laplacian smoothing pass (eq. 3.4, 3.5) of thick particles, and
-  // their neighbour counts within h for the isolated test.
-  std::vector<double> smooth = x;
-  std::vector<std::uint32_t> neighbors(m, 0);
-  ParallelFor(t, [&](std::size_t a) {
+  // their neighbour counts within h for the isolated test (needed only by
+  // the same share's kernels, so not exchanged).
+  LargeVector<double> moved(3 * t, 0.0);
+  LargeVector<std::uint32_t> neighbors(t, 0);
+  ParallelFor(first, last, [&](std::size_t a) {
     const Index i = thickList[a];
     const double rs = s.SmoothingRadius * h[i];
     double sw = 0.0;
@@ -269,17 +425,21 @@ KernelOutput AnisotropicKernels::Compute(const KernelInput& in, const KernelSett
         sum += w * (At(x, j) - xi);
       }
     });
-    neighbors[i] = count;
+    neighbors[a] = count;
     const double lambda = count < s.FewNeighbors ? s.LambdaFewNeighbors : s.Lambda;
-    const Vec3 moved = xi + lambda * sum / sw; // sw >= 1: the particle itself
-    for (int c = 0; c < 3; ++c)
-    {
-      smooth[3 * i + c] = moved(c);
-    }
+    const Vec3 p = xi + lambda * sum / sw; // sw >= 1: the particle itself
+    std::copy_n(p.data(), 3, &moved[3 * a]);
   });
+  std::vector<std::size_t> blocks(share.size());
+  std::transform(share.begin(), share.end(), blocks.begin(), [](std::size_t o) { return 3 * o; });
+  ranks.AllGatherBlocks(moved.data(), blocks);
+  // Smoothed positions: moved for thick particles, x for inner ones.
+  auto smoothed = [&](Index j) { return thick[j] ? At(moved, std::size_t(local[j])) : At(x, j); };
+  clock.Done("smoothing");
 
   // Kernel scaling k_s(h) from a deterministic, evenly spread sample of
-  // inner particles with full neighbourhoods.
+  // inner particles with full neighbourhoods; the samples are split over
+  // the ranks too and gathered, so every rank fits the same curve.
   std::vector<Index> innerList;
   for (std::size_t k = 0; k < m; ++k)
   {
@@ -291,55 +451,74 @@ KernelOutput AnisotropicKernels::Compute(const KernelInput& in, const KernelSett
   const std::size_t stride =
     std::max<std::size_t>(1, innerList.size() / std::max<std::size_t>(s.ScalingSamples, 1));
   const std::size_t samples = innerList.empty() ? 0 : (innerList.size() + stride - 1) / stride;
-  std::vector<double> sampleH(samples), sampleKs(samples, 0.0);
-  ParallelFor(samples, [&](std::size_t a) {
+  const std::vector<std::size_t> sampleShare = ranks.Shares(samples);
+  std::vector<double> sampled(2 * samples, 0.0); // h, k_s
+  ParallelFor(sampleShare[rank], sampleShare[rank + 1], [&](std::size_t a) {
     const Index i = innerList[a * stride];
-    std::vector<std::pair<Vec3, double>> yw;
+    WeightedMoments moments;
     const Vec3 xi = At(x, i);
     grid.ForEachInRadius(&x[3 * i], h[i], [&](Index j, double d2) {
       const double q = std::sqrt(d2) / h[i];
-      yw.emplace_back(At(x, j) - xi, 1.0 - q * q * q);
+      moments.Add(At(x, j) - xi, 1.0 - q * q * q);
     });
-    sampleH[a] = h[i];
-    if (yw.size() > s.FewNeighbors) // the particle itself is in yw
+    sampled[2 * a] = h[i];
+    if (moments.Count > s.FewNeighbors) // the particle itself is counted
     {
-      const double det = WeightedCovariance(yw).determinant();
-      sampleKs[a] = det > 0.0 ? std::cbrt(1.0 / det) : 0.0;
+      const double det = moments.Covariance().determinant();
+      sampled[2 * a + 1] = det > 0.0 ? std::cbrt(1.0 / det) : 0.0;
     }
   });
+  std::transform(sampleShare.begin(), sampleShare.end(), blocks.begin(),
+    [](std::size_t o) { return 2 * o; });
+  ranks.AllGatherBlocks(sampled.data(), blocks);
+  std::vector<double> sampleH(samples), sampleKs(samples);
+  for (std::size_t a = 0; a < samples; ++a)
+  {
+    sampleH[a] = sampled[2 * a];
+    sampleKs[a] = sampled[2 * a + 1];
+  }
   out.Scaling.Fit(sampleH, sampleKs, s.ScalingBuckets, s.ScalingDegree);
+  clock.Done("kernel scaling");
 
   // Anisotropic kernels: weighted PCA on smoothed positions (neighbours as
   // found on the unsmoothed ones, as the thesis reuses its cache), or the
   // velocity-stretched ellipsoid of isolated particles.
-  std::vector<Ellipsoid> shape(t);
-  std::vector<std::uint8_t> isolated(t, 0);
-  ParallelFor(t, [&](std::size_t a) {
+  LargeVector<double> shapes(ShapeStride * t, 0.0);
+  ParallelFor(first, last, [&](std::size_t a) {
     const Index i = thickList[a];
     Ellipsoid e;
-    bool pca = neighbors[i] >= s.FewNeighbors;
+    bool pca = neighbors[a] >= s.FewNeighbors;
     if (pca)
     {
-      std::vector<std::pair<Vec3, double>> yw;
-      const Vec3 si = At(smooth, i);
+      WeightedMoments moments;
+      const Vec3 si = At(moved, a);
       grid.ForEachInRadius(&x[3 * i], h[i], [&](Index j, double) {
-        const Vec3 y = At(smooth, j) - si;
+        const Vec3 y = smoothed(j) - si;
         const double q = y.norm() / h[i];
         if (q < 1.0 && sameComponent(i, j))
         {
-          yw.emplace_back(y, 1.0 - q * q * q);
+          moments.Add(y, 1.0 - q * q * q);
         }
       });
-      pca = PcaEllipsoid(WeightedCovariance(yw), h[i], out.Scaling.Evaluate(h[i]),
+      pca = PcaEllipsoid(moments.Covariance(), h[i], out.Scaling.Evaluate(h[i]),
         s.AnisotropyRatio, e);
     }
     if (!pca)
     {
       e = IsolatedEllipsoid(At(v, i), h[i], s);
     }
-    isolated[a] = !pca;
-    shape[a] = e;
+    double* p = &shapes[ShapeStride * a];
+    Eigen::Map<RowMat3> rotation(p);
+    Eigen::Map<Vec3> axes(p + 9);
+    rotation = e.R;
+    axes = e.A;
+    p[12] = pca ? 0.0 : 1.0;
   });
+  std::transform(share.begin(), share.end(), blocks.begin(),
+    [](std::size_t o) { return ShapeStride * o; });
+  ranks.AllGatherBlocks(shapes.data(), blocks);
+  auto longestAxis = [&shapes](std::size_t a) { return shapes[ShapeStride * a + 9]; };
+  clock.Done("kernels");
 
   // Densities (eq. 3.2) over the thick boundary. rho_i sums the kernels j
   // whose ellipsoid reaches the smoothed position of i, so a query must
@@ -347,28 +526,30 @@ KernelOutput AnisotropicKernels::Compute(const KernelInput& in, const KernelSett
   // similar longest semi-axis (factor sqrt 2 apart), each with its own grid
   // and query radius: a few long splash kernels no longer make every query
   // visit (2.5 h)^3 worth of particles.
-  std::vector<Mat3> g(t);
-  std::vector<double> detG(t);
+  LargeVector<Mat3> g(t);
+  LargeVector<double> detG(t);
   double maxAxis = 0.0, minAxis = std::numeric_limits<double>::infinity();
   for (std::size_t a = 0; a < t; ++a)
   {
-    maxAxis = std::max(maxAxis, shape[a].A(0));
-    minAxis = std::min(minAxis, shape[a].A(0));
+    maxAxis = std::max(maxAxis, longestAxis(a));
+    minAxis = std::min(minAxis, longestAxis(a));
   }
   out.MaxSemiAxis = maxAxis;
-  ParallelFor(t, [&](std::size_t a) {
-    g[a] = shape[a].R * shape[a].A.cwiseInverse().asDiagonal() * shape[a].R.transpose();
-    detG[a] = 1.0 / shape[a].A.prod();
+  ParallelFor(0, t, [&](std::size_t a) {
+    const Eigen::Map<const RowMat3> rotation(&shapes[ShapeStride * a]);
+    const Eigen::Map<const Vec3> axes(&shapes[ShapeStride * a + 9]);
+    g[a] = rotation * axes.cwiseInverse().asDiagonal() * rotation.transpose();
+    detG[a] = 1.0 / axes.prod();
   });
   const int classes = t ? 1 + int(std::floor(2.0 * std::log2(maxAxis / minAxis))) : 0;
   std::vector<std::vector<Index>> members(classes);
   for (std::size_t a = 0; a < t; ++a)
   {
-    const int c = std::min(classes - 1, int(std::floor(2.0 * std::log2(shape[a].A(0) / minAxis))));
+    const int c = std::min(classes - 1, int(std::floor(2.0 * std::log2(longestAxis(a) / minAxis))));
     members[c].push_back(Index(a));
   }
-  std::vector<double> rho(t, 0.0);
-  std::vector<double> classXYZ;
+  LargeVector<double> rho(t, 0.0);
+  LargeVector<double> classXYZ;
   for (int c = 0; c < classes; ++c)
   {
     const auto& list = members[c];
@@ -380,64 +561,107 @@ KernelOutput AnisotropicKernels::Compute(const KernelInput& in, const KernelSett
     classXYZ.resize(3 * list.size());
     for (std::size_t k = 0; k < list.size(); ++k)
     {
-      reach = std::max(reach, shape[list[k]].A(0));
-      for (int d = 0; d < 3; ++d)
-      {
-        classXYZ[3 * k + d] = smooth[3 * thickList[list[k]] + d];
-      }
+      reach = std::max(reach, longestAxis(list[k]));
+      std::copy_n(&moved[3 * list[k]], 3, &classXYZ[3 * k]);
     }
     HashGrid<double> kernelGrid;
     kernelGrid.Build(classXYZ.data(), list.size(), reach);
-    ParallelFor(t, [&](std::size_t a) {
-      const Vec3 si = At(smooth, thickList[a]);
+    ParallelFor(first, last, [&](std::size_t a) {
+      const Vec3 si = At(moved, a);
       double sum = 0.0;
-      kernelGrid.ForEachInRadius(si.data(), reach, [&](Index k, double) {
+      kernelGrid.ForEachInRadius(si.data(), reach, [&](Index k, double d2) {
         const Index b = list[k];
-        sum += detG[b] * ReversedSmootherstep((g[b] * (si - At(classXYZ, k))).norm());
+        const double longest = longestAxis(b);
+        if (d2 < longest * longest) // else outside b's ellipsoid: P = 0
+        {
+          sum += detG[b] * ReversedSmootherstep((g[b] * (si - At(classXYZ, k))).norm());
+        }
       });
       rho[a] += sum; // in total >= det(G_a): the particle itself at distance 0
     });
   }
+  ranks.AllGatherBlocks(rho.data(), share);
+  clock.Done("densities");
 
-  // Scatter into the caller's order.
-  for (std::size_t k = 0; k < m; ++k)
-  {
-    const std::size_t i = valid[k];
-    for (int c = 0; c < 3; ++c)
+  // Scatter into the caller's rows.
+  auto put = [](double* array, std::size_t width, std::int64_t row, const double* values) {
+    if (array)
     {
-      out.Smoothed[3 * i + c] = smooth[3 * k + c];
+      std::copy_n(values, width, array + width * std::size_t(row));
     }
+  };
+  const double zeros[9] = { 0, 0, 0, 0, 0, 0, 0, 0, 0 };
+  ParallelFor(0, m, [&](std::size_t k) {
+    const std::int64_t row = rowOf(valid[k]);
+    if (row < 0)
+    {
+      return;
+    }
+    const std::size_t r = std::size_t(row);
     if (!thick[k])
     {
-      out.Role[i] = KernelRole::InnerSphere;
-      out.InnerRadius[i] = s.InnerSphereScale * h[k];
-      ++out.Inner;
-      continue;
+      const double radius = s.InnerSphereScale * h[k];
+      put(results.Smoothed, 3, row, &x[3 * k]);
+      put(results.G, 9, row, zeros);
+      put(results.Stretch, 3, row, zeros);
+      put(results.Rotation, 4, row, zeros);
+      put(results.Extent, 3, row, zeros);
+      put(results.Density, 1, row, zeros);
+      put(results.Coefficient, 1, row, zeros);
+      put(results.InnerRadius, 1, row, &radius);
+      if (results.Role)
+      {
+        results.Role[r] = KernelRole::InnerSphere;
+      }
+      if (results.Component)
+      {
+        results.Component[r] = -1;
+      }
+      if (results.PreprocessedBy)
+      {
+        results.PreprocessedBy[r] = -1;
+      }
+      return;
     }
     const std::size_t a = std::size_t(local[k]);
-    const Ellipsoid& e = shape[a];
-    out.Role[i] = KernelRole::Kernel;
-    out.Component[i] = component[k];
-    ++out.Kernels;
-    out.IsolatedKernels += isolated[a];
-    const Mat3 inverse = e.R * e.A.asDiagonal() * e.R.transpose();
-    for (int r = 0; r < 3; ++r)
+    const double* shapeA = &shapes[ShapeStride * a];
+    const Eigen::Map<const RowMat3> rotation(shapeA);
+    const Eigen::Map<const Vec3> axes(shapeA + 9);
+    if (results.Role)
     {
-      for (int c = 0; c < 3; ++c)
-      {
-        out.G[9 * i + 3 * r + c] = g[a](r, c);
-      }
-      out.Extent[3 * i + r] = inverse.row(r).norm(); // eq. 3.11
-      out.Stretch[3 * i + r] = e.A(r);
+      results.Role[r] = KernelRole::Kernel;
     }
-    const Eigen::Quaterniond q(e.R);
-    out.Rotation[4 * i] = q.w();
-    out.Rotation[4 * i + 1] = q.x();
-    out.Rotation[4 * i + 2] = q.y();
-    out.Rotation[4 * i + 3] = q.z();
-    out.Density[i] = rho[a];
-    out.Coefficient[i] = detG[a] / rho[a];
+    if (results.Component)
+    {
+      results.Component[r] = component[k];
+    }
+    if (results.PreprocessedBy)
+    {
+      results.PreprocessedBy[r] = std::int32_t(
+        std::upper_bound(share.begin(), share.end(), a) - share.begin() - 1);
+    }
+    const RowMat3 gRow = g[a];
+    const Mat3 inverse = rotation * axes.asDiagonal() * rotation.transpose();
+    const Vec3 extent(inverse.row(0).norm(), inverse.row(1).norm(), inverse.row(2).norm()); // eq. 3.11
+    const Eigen::Quaterniond q{ Mat3(rotation) };
+    const double wxyz[4] = { q.w(), q.x(), q.y(), q.z() };
+    const double coefficient = detG[a] / rho[a];
+    put(results.Smoothed, 3, row, &moved[3 * a]);
+    put(results.G, 9, row, gRow.data());
+    put(results.Stretch, 3, row, axes.data());
+    put(results.Rotation, 4, row, wxyz);
+    put(results.Extent, 3, row, extent.data());
+    put(results.Density, 1, row, &rho[a]);
+    put(results.Coefficient, 1, row, &coefficient);
+    put(results.InnerRadius, 1, row, zeros);
+  });
+  out.Kernels = t;
+  out.Inner = m - t;
+  for (std::size_t a = 0; a < t; ++a)
+  {
+    out.IsolatedKernels += shapes[ShapeStride * a + 12] != 0.0;
   }
+  clock.Done("output");
   return out;
 }
 

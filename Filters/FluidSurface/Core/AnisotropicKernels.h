@@ -3,9 +3,12 @@
 
 #include "BoundaryKind.h"
 #include "KernelScalingFit.h"
+#include "RankReduction.h"
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
+#include <utility>
 #include <vector>
 
 namespace raysuite
@@ -47,33 +50,69 @@ struct KernelInput
   const BoundaryKind* Kinds = nullptr;
 };
 
-/// Per-particle results; matrices row-major. G maps r to kernel space
-/// (support ||G r|| <= 1): G = R diag(1 / a) R^T with semi-axes a (Stretch,
-/// descending) along the columns of R (Rotation as a unit quaternion w, x, y,
-/// z: the convention of ParaView's anisotropic Point Gaussian and OpenVDB).
-struct KernelOutput
+/// Where the per-particle results go: caller-owned arrays, one row per
+/// particle of the caller (null pointers are not written). Matrices are
+/// row-major. G maps r to kernel space (support ||G r|| <= 1):
+/// G = R diag(1 / a) R^T with semi-axes a (Stretch, descending) along the
+/// columns of R (Rotation as a unit quaternion w, x, y, z: the convention of
+/// ParaView's anisotropic Point Gaussian and OpenVDB).
+struct KernelArrays
 {
-  std::vector<KernelRole> Role;
-  std::vector<std::int32_t> Component; ///< thick boundary component, -1 otherwise
-  std::vector<double> Smoothed;        ///< 3 per particle (x for inner ones)
-  std::vector<double> G;               ///< 9 per particle, 0 unless Kernel
-  std::vector<double> Stretch;         ///< 3 per particle
-  std::vector<double> Rotation;        ///< 4 per particle
-  std::vector<double> Extent;          ///< AABB half size (eq. 3.11), 3 per particle
-  std::vector<double> Density;         ///< rho_i (eq. 3.2)
-  std::vector<double> Coefficient;     ///< det(G_i) / rho_i
-  std::vector<double> InnerRadius;     ///< s h_i for inner spheres, else 0
+  /// Row of input particle i, or -1 when the caller does not want it (a
+  /// particle held by another rank); null: row i.
+  const std::int64_t* Row = nullptr;
+  KernelRole* Role = nullptr;
+  std::int32_t* Component = nullptr;  ///< thick boundary component (in space order), -1 otherwise
+  double* Smoothed = nullptr;         ///< 3 per row (x for inner ones)
+  double* G = nullptr;                ///< 9 per row, 0 unless Kernel
+  double* Stretch = nullptr;          ///< 3 per row
+  double* Rotation = nullptr;         ///< 4 per row
+  double* Extent = nullptr;           ///< AABB half size (eq. 3.11), 3 per row
+  double* Density = nullptr;          ///< rho_i (eq. 3.2)
+  double* Coefficient = nullptr;      ///< det(G_i) / rho_i
+  double* InnerRadius = nullptr;      ///< s h_i for inner spheres, else 0
+  /// The rank that smoothed, shaped and weighed a thick-boundary particle
+  /// (the split of the work over ranks, thesis 3.5); -1 for the others.
+  std::int32_t* PreprocessedBy = nullptr;
 
+  /// Writes the values of a skipped particle (role Skipped, zeros, -1) into
+  /// `row`; Compute does so for the skipped particles it is given.
+  void Clear(std::size_t row) const;
+};
+
+/// What one run found, the same on every rank.
+struct KernelSummary
+{
   KernelScalingFit Scaling;
   std::size_t Inner = 0, Kernels = 0, IsolatedKernels = 0, Skipped = 0, Components = 0;
   double MaxSemiAxis = 0.0;
+  /// Wall-clock seconds of each step on this rank, in order.
+  std::vector<std::pair<std::string, double>> StepSeconds;
+};
+
+/// The results in vectors owned by the output, in the input's order.
+struct KernelOutput : KernelSummary
+{
+  std::vector<KernelRole> Role;
+  std::vector<std::int32_t> Component;
+  std::vector<double> Smoothed, G, Stretch, Rotation, Extent, Density, Coefficient, InnerRadius;
+  std::vector<std::int32_t> PreprocessedBy;
 };
 
 /// The preprocessing of thesis 3.4.2 from particles with h and boundary kind
 /// to anisotropic kernels: thick boundary, connected components, Laplacian
 /// smoothing, automatic kernel scaling, weighted PCA with the anisotropy
 /// clamp, velocity stretching of isolated particles, AABBs and densities.
-/// Queries use HashGrid; loops run on TBB.
+/// Queries use HashGrid over the particles renumbered in its cell order
+/// (neighbours adjacent in memory), ties ordered by the particles' data, so
+/// the result does not depend on the input order; loops run on TBB.
+///
+/// Distributed as in thesis 3.5: every rank holds the complete particle set
+/// (in the same order) and each step runs on one share per rank, then the
+/// shares are exchanged: thick-boundary marks or-reduced, partial component
+/// labelings merged with the same union-find, smoothed positions, scaling
+/// samples, kernels and densities all-gathered. Every rank ends with the
+/// full result, bit-identical to one rank's.
 ///
 /// Deviation, on purpose: eq. 3.10 reads G = R(e_x, v) S^-1 / h, whose norm
 /// ||G r|| = ||S^-1 r|| / h ignores R, so the ellipsoid would stay along x.
@@ -81,7 +120,13 @@ struct KernelOutput
 class AnisotropicKernels
 {
 public:
-  static KernelOutput Compute(const KernelInput& input, const KernelSettings& settings);
+  /// Results into vectors, in the input's order.
+  static KernelOutput Compute(const KernelInput& input, const KernelSettings& settings,
+    const RankReduction& ranks = RankReduction());
+
+  /// Results straight into the caller's arrays (no copy of the output).
+  static KernelSummary Compute(const KernelInput& input, const KernelSettings& settings,
+    const KernelArrays& results, const RankReduction& ranks = RankReduction());
 };
 
 } // namespace raysuite

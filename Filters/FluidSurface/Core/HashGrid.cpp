@@ -141,7 +141,7 @@ void HashGrid<Real>::Build(const Real* xyz, std::size_t count, double cellSize)
     this->MaxCell[a] = std::int64_t(std::floor((box.Hi[a] - box.Lo[a]) * this->InverseCellSize));
   }
 
-  std::vector<std::pair<Key, Index>> keyed(count);
+  LargeVector<std::pair<Key, Index>> keyed(count);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count),
     [&](const tbb::blocked_range<std::size_t>& r) {
       for (std::size_t i = r.begin(); i < r.end(); ++i)

@@ -1,6 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 
+#include "HugePages.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -50,6 +56,14 @@ public:
   /// point, duplicates counting as 0; +infinity when it is alone.
   double NearestNeighborDistance(Index self) const;
 
+  /// Renumbers the points by their sorted position and returns the previous
+  /// index of each: a caller that permutes its per-point arrays the same way
+  /// gets neighbours next to each other in memory. Points of one cell are
+  /// ordered by `less` (on previous indices): with a total order on the
+  /// points' data the numbering no longer depends on the input order.
+  template <typename Less>
+  std::vector<Index> AdoptSortedOrder(Less less);
+
   /// Position of an input point (from the sorted copy).
   std::array<Real, 3> GetPoint(Index i) const;
 
@@ -68,17 +82,18 @@ private:
   /// Index into CellKeys of the cell with this key, or EmptySlot.
   std::uint32_t FindCell(Key key) const;
 
+  /// Visits the sorted points [begin, end) within sqrt(r2) of q.
   template <typename Visitor>
-  void VisitCell(std::uint32_t cell, const Real q[3], double r2, Visitor& visit) const;
+  void VisitPoints(Index begin, Index end, const Real q[3], double r2, Visitor& visit) const;
 
   double CellSize = 1.0;
   double InverseCellSize = 1.0;
   std::array<double, 3> Origin{ 0, 0, 0 };
   std::array<std::int64_t, 3> MaxCell{ 0, 0, 0 }; // cell coordinates are in [0, MaxCell]
 
-  std::vector<Index> Order;          // sorted position -> input index
-  std::vector<Index> SortedPosition; // input index -> sorted position
-  std::vector<Real> SortedXYZ;       // coordinates in sorted order
+  LargeVector<Index> Order;          // sorted position -> input index
+  LargeVector<Index> SortedPosition; // input index -> sorted position
+  LargeVector<Real> SortedXYZ;       // coordinates in sorted order
   std::vector<Key> CellKeys;         // one per non-empty cell, ascending
   std::vector<Index> CellStart;      // CellKeys.size() + 1 offsets into Order
   std::vector<std::uint32_t> Table;  // hash slot -> cell, EmptySlot when free
@@ -87,10 +102,10 @@ private:
 
 template <typename Real>
 template <typename Visitor>
-void HashGrid<Real>::VisitCell(
-  std::uint32_t cell, const Real q[3], double r2, Visitor& visit) const
+void HashGrid<Real>::VisitPoints(
+  Index begin, Index end, const Real q[3], double r2, Visitor& visit) const
 {
-  for (Index s = this->CellStart[cell], e = this->CellStart[cell + 1]; s < e; ++s)
+  for (Index s = begin; s < end; ++s)
   {
     const Real* p = &this->SortedXYZ[3 * std::size_t(s)];
     const double dx = double(p[0]) - double(q[0]);
@@ -141,11 +156,14 @@ void HashGrid<Real>::ForEachInRadius(const Real q[3], double radius, Visitor&& v
       const std::int64_t k = std::int64_t(key >> (2 * AxisBits));
       if (i >= lo[0] && i <= hi[0] && j >= lo[1] && j <= hi[1] && k >= lo[2] && k <= hi[2])
       {
-        this->VisitCell(c, q, r2, visit);
+        this->VisitPoints(this->CellStart[c], this->CellStart[c + 1], q, r2, visit);
       }
     }
     return;
   }
+  // Cells are sorted by key with x in the lowest bits, so the non-empty
+  // cells of one row (j, k) that follow each other in x are adjacent in
+  // CellKeys and their points contiguous: one hash lookup per run of cells.
   for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
   {
     for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
@@ -153,13 +171,54 @@ void HashGrid<Real>::ForEachInRadius(const Real q[3], double radius, Visitor&& v
       for (std::int64_t i = lo[0]; i <= hi[0]; ++i)
       {
         const std::uint32_t cell = this->FindCell(PackKey(i, j, k));
-        if (cell != EmptySlot)
+        if (cell == EmptySlot)
         {
-          this->VisitCell(cell, q, r2, visit);
+          continue;
         }
+        std::uint32_t end = cell + 1;
+        while (i < hi[0] && end < this->CellKeys.size() && this->CellKeys[end] == PackKey(i + 1, j, k))
+        {
+          ++i;
+          ++end;
+        }
+        this->VisitPoints(this->CellStart[cell], this->CellStart[end], q, r2, visit);
       }
     }
   }
+}
+
+template <typename Real>
+template <typename Less>
+std::vector<typename HashGrid<Real>::Index> HashGrid<Real>::AdoptSortedOrder(Less less)
+{
+  const std::size_t n = this->Order.size();
+  LargeVector<Real> xyz(3 * n);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, this->CellKeys.size()),
+    [&](const tbb::blocked_range<std::size_t>& cells) {
+      for (std::size_t c = cells.begin(); c < cells.end(); ++c)
+      {
+        const auto begin = this->Order.begin() + this->CellStart[c];
+        const auto end = this->Order.begin() + this->CellStart[c + 1];
+        std::sort(begin, end, less);
+        for (auto it = begin; it != end; ++it)
+        {
+          const std::size_t to = std::size_t(it - this->Order.begin());
+          const std::size_t from = this->SortedPosition[*it];
+          std::copy_n(&this->SortedXYZ[3 * from], 3, &xyz[3 * to]);
+        }
+      }
+    });
+  this->SortedXYZ.swap(xyz);
+  std::vector<Index> previous(this->Order.begin(), this->Order.end());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n),
+    [this](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t s = r.begin(); s < r.end(); ++s)
+      {
+        this->Order[s] = Index(s);
+        this->SortedPosition[s] = Index(s);
+      }
+    });
+  return previous;
 }
 
 extern template class HashGrid<float>;
