@@ -41,6 +41,12 @@
         <DoubleRangeDomain name="range" min="0" max="10"/>
         <Documentation>Offset of offset culling, in average h (thesis: 0.5).</Documentation>
       </DoubleVectorProperty>
+      <DoubleVectorProperty name="TraversalSegment" label="Traversal Segment"
+                            command="SetTraversalSegment" number_of_elements="1"
+                            default_values="4" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="100"/>
+        <Documentation>When the first pass finds no surface, the full traversal gathers the kernels of one segment of this many average h after the other, so a surface a little behind the first kernel does not cost every kernel along the ray (0: the whole ray at once, as the thesis).</Documentation>
+      </DoubleVectorProperty>
       <IntVectorProperty name="AmbientOcclusionSamples" label="Ambient Occlusion Samples"
                          command="SetAmbientOcclusionSamples" number_of_elements="1"
                          default_values="0">
@@ -103,6 +109,7 @@
             <Property name="BisectionSteps"/>
             <Property name="OffsetCulling"/>
             <Property name="CullingOffset"/>
+            <Property name="TraversalSegment"/>
             <Property name="AmbientOcclusionSamples"/>
             <Property name="AmbientOcclusionDistance"/>
             <Property name="Shadows"/>
@@ -136,6 +143,7 @@
             <Property name="BisectionSteps"/>
             <Property name="OffsetCulling"/>
             <Property name="CullingOffset"/>
+            <Property name="TraversalSegment"/>
             <Property name="AmbientOcclusionSamples"/>
             <Property name="AmbientOcclusionDistance"/>
             <Property name="Shadows"/>

@@ -349,6 +349,7 @@ bool vtkFluidSurfaceMapper::Prepare()
   s.BisectionSteps = this->BisectionSteps;
   s.OffsetCulling = this->OffsetCulling;
   s.OffsetFactor = this->CullingOffset;
+  s.SegmentFactor = this->TraversalSegment;
   this->Caster = std::make_unique<raysuite::FluidSurfaceRayCaster>();
   this->Caster->Build(k, s);
   this->BuildTime.Modified();
@@ -593,6 +594,7 @@ void vtkFluidSurfaceMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "SamplingStep: " << this->SamplingStep << "\n";
   os << indent << "BisectionSteps: " << this->BisectionSteps << "\n";
   os << indent << "OffsetCulling: " << this->OffsetCulling << " (" << this->CullingOffset << ")\n";
+  os << indent << "TraversalSegment: " << this->TraversalSegment << "\n";
   os << indent << "AmbientOcclusion: " << this->AmbientOcclusionSamples << " samples, "
      << this->AmbientOcclusionDistance << " h\n";
 }

@@ -55,6 +55,10 @@ public:
   vtkGetMacro(OffsetCulling, bool);
   vtkSetMacro(CullingOffset, double);
   vtkGetMacro(CullingOffset, double);
+  /// Length in h_avg of the segments the full traversal gathers one after
+  /// the other (0: the whole ray at once, as the thesis).
+  vtkSetMacro(TraversalSegment, double);
+  vtkGetMacro(TraversalSegment, double);
   ///@}
 
   ///@{
@@ -143,6 +147,7 @@ protected:
   int BisectionSteps = 6;
   bool OffsetCulling = true;
   double CullingOffset = 0.5;
+  double TraversalSegment = 4.0;
   int AmbientOcclusionSamples = 0;
   double AmbientOcclusionDistance = 2.0;
   bool Shadows = false;

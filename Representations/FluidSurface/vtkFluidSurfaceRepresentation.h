@@ -33,6 +33,7 @@ public:
   void SetBisectionSteps(int value);
   void SetOffsetCulling(bool value);
   void SetCullingOffset(double value);
+  void SetTraversalSegment(double value);
   void SetAmbientOcclusionSamples(int value);
   void SetAmbientOcclusionDistance(double value);
   void SetShadows(bool value);

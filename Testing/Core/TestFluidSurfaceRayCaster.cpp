@@ -170,6 +170,70 @@ TEST(FluidSurfaceRayCaster, OffsetCullingChangesWorkNotResults)
   EXPECT_LT(cc.KernelCandidates, fc.KernelCandidates); // culling gathers fewer
 }
 
+// The full traversal in segments (the default) must find what one gather of
+// the whole ray finds: rays through two blocks with a gap between them, from
+// outside and from inside, also segments shorter than a kernel.
+TEST(FluidSurfaceRayCaster, SegmentedTraversalFindsWhatTheWholeRayFinds)
+{
+  SurfaceKernels kernels = Block(0.0);
+  SurfaceKernels far = Block(0.6); // and 0.2 higher: part of it behind nothing
+  for (std::size_t i = 1; i < far.Center.size(); i += 3)
+  {
+    far.Center[i] += 0.2;
+  }
+  for (std::size_t i = 1; i < far.SphereCenter.size(); i += 3)
+  {
+    far.SphereCenter[i] += 0.2;
+  }
+  auto append = [](std::vector<double>& to, const std::vector<double>& from) {
+    to.insert(to.end(), from.begin(), from.end());
+  };
+  append(kernels.Center, far.Center);
+  append(kernels.G, far.G);
+  append(kernels.Coefficient, far.Coefficient);
+  append(kernels.Extent, far.Extent);
+  append(kernels.SphereCenter, far.SphereCenter);
+  append(kernels.SphereRadius, far.SphereRadius);
+  for (const bool culling : { false, true })
+  {
+    SurfaceSettings s = Converged();
+    s.OffsetCulling = culling;
+    s.SegmentFactor = 0.0;
+    FluidSurfaceRayCaster whole;
+    whole.Build(kernels, s);
+    for (const double segment : { 0.3, 4.0 })
+    {
+      s.SegmentFactor = segment;
+      FluidSurfaceRayCaster segmented;
+      segmented.Build(kernels, s);
+      RayCounters counters;
+      int hits = 0, behindTheGap = 0;
+      for (int r = 0; r < 60; ++r)
+      {
+        // Some rays pass beside the near block and meet only the far one.
+        const double o[3] = { -0.6, -0.05 + 0.0085 * r, 0.12 }, d[3] = { 1.0, 0.0, 0.02 * (r % 3) };
+        const double n = std::sqrt(1.0 + d[2] * d[2]);
+        const double u[3] = { d[0] / n, d[1] / n, d[2] / n };
+        for (const bool outside : { true, false })
+        {
+          const double* start = outside ? o : kernels.SphereCenter.data(); // an inner sphere
+          const SurfaceHit a = whole.Trace(start, u, 0.0, 10.0, counters, outside);
+          const SurfaceHit b = segmented.Trace(start, u, 0.0, 10.0, counters, outside);
+          ASSERT_EQ(a.Hit, b.Hit) << r << " " << segment << " " << culling << " " << outside;
+          if (a.Hit)
+          {
+            EXPECT_NEAR(a.T, b.T, 1e-6) << r << " " << segment;
+            hits += outside;
+            behindTheGap += outside && a.T > 0.6 + 0.6 - 0.05;
+          }
+        }
+      }
+      EXPECT_GT(hits, 20);
+      EXPECT_GT(behindTheGap, 0); // the gap was crossed
+    }
+  }
+}
+
 TEST(FluidSurfaceRayCaster, TranslationByAMillionRendersTheSame)
 {
   FluidSurfaceRayCaster near, far;

@@ -268,6 +268,38 @@ void FluidSurfaceRayCaster::Build(const SurfaceKernels& k, const SurfaceSettings
   {
     this->Origin[a] = kernels.empty() ? 0.0 : 0.5 * (lo[a] + hi[a]);
   }
+  // Kernels in Morton order of their centres: the ones a ray meets one
+  // after the other sit next to each other in memory.
+  auto morton = [&](const double* c) {
+    std::uint64_t code = 0;
+    std::uint64_t q[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      const double span = hi[a] - lo[a];
+      const double f = span > 0.0 ? (c[a] - lo[a]) / span : 0.0;
+      q[a] = std::uint64_t(std::clamp(f, 0.0, 1.0) * 2097151.0);
+    }
+    for (int bit = 20; bit >= 0; --bit)
+    {
+      for (int a = 0; a < 3; ++a)
+      {
+        code = (code << 1) | ((q[a] >> bit) & 1u);
+      }
+    }
+    return code;
+  };
+  {
+    std::vector<std::pair<std::uint64_t, std::size_t>> keyed(kernels.size());
+    for (std::size_t n = 0; n < kernels.size(); ++n)
+    {
+      keyed[n] = { morton(&k.Center[3 * kernels[n]]), kernels[n] };
+    }
+    std::sort(keyed.begin(), keyed.end());
+    for (std::size_t n = 0; n < kernels.size(); ++n)
+    {
+      kernels[n] = keyed[n].second;
+    }
+  }
   this->Center.resize(3 * kernels.size());
   this->G.resize(9 * kernels.size());
   this->Coefficient.resize(kernels.size());
@@ -305,6 +337,27 @@ void FluidSurfaceRayCaster::Build(const SurfaceKernels& k, const SurfaceSettings
     this->SphereRadius[n] = k.SphereRadius[spheres[n]];
   }
 
+  this->Bounds = { std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+    std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+    std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity() };
+  auto grow = [this](const double* c, const double* e) {
+    for (int a = 0; a < 3; ++a)
+    {
+      this->Bounds[2 * a] = std::min(this->Bounds[2 * a], c[a] - e[a]);
+      this->Bounds[2 * a + 1] = std::max(this->Bounds[2 * a + 1], c[a] + e[a]);
+    }
+  };
+  for (std::size_t n = 0; n < this->Coefficient.size(); ++n)
+  {
+    grow(&this->Center[3 * n], &this->Extent[3 * n]);
+  }
+  for (std::size_t n = 0; n < this->SphereRadius.size(); ++n)
+  {
+    const double r = this->SphereRadius[n];
+    const double e[3] = { r, r, r };
+    grow(&this->SphereCenter[3 * n], e);
+  }
+
   this->Device = rtcNewDevice(nullptr);
   if (!this->Device)
   {
@@ -337,6 +390,35 @@ void FluidSurfaceRayCaster::Build(const SurfaceKernels& k, const SurfaceSettings
     scene(kernels.size(), CallbackAccess::KernelBounds, CallbackAccess::KernelIntersect, nullptr);
   this->SphereScene = scene(spheres.size(), CallbackAccess::SphereBounds,
     CallbackAccess::SphereIntersect, CallbackAccess::SphereOccluded);
+}
+
+bool FluidSurfaceRayCaster::MeetsBounds(
+  const double o[3], const double d[3], double tMin, double tMax) const
+{
+  for (int a = 0; a < 3; ++a)
+  {
+    const double lo = this->Bounds[2 * a], hi = this->Bounds[2 * a + 1];
+    if (d[a] == 0.0)
+    {
+      if (o[a] < lo || o[a] > hi)
+      {
+        return false;
+      }
+      continue;
+    }
+    double t0 = (lo - o[a]) / d[a], t1 = (hi - o[a]) / d[a];
+    if (t0 > t1)
+    {
+      std::swap(t0, t1);
+    }
+    tMin = std::max(tMin, t0);
+    tMax = std::min(tMax, t1);
+    if (!(tMin <= tMax))
+    {
+      return false;
+    }
+  }
+  return true;
 }
 
 double FluidSurfaceRayCaster::KernelSpace(unsigned int prim, const double x[3], double u[3]) const
@@ -450,6 +532,10 @@ bool FluidSurfaceRayCaster::Occluded(const double originWorld[3], const double d
 {
   const double o[3] = { originWorld[0] - this->Origin[0], originWorld[1] - this->Origin[1],
     originWorld[2] - this->Origin[2] };
+  if (!this->MeetsBounds(o, dir, tMin, tMax))
+  {
+    return false;
+  }
   Query q;
   StartQuery(q, this, o, dir, tMin, tMax);
   RTCRay ray = EmbreeRay(o, dir, tMin, tMax);
@@ -467,6 +553,10 @@ SurfaceHit FluidSurfaceRayCaster::TraceImpl(const double originWorld[3], const d
   SurfaceHit hit;
   const double o[3] = { originWorld[0] - this->Origin[0], originWorld[1] - this->Origin[1],
     originWorld[2] - this->Origin[2] };
+  if (!this->MeetsBounds(o, dir, tMin, tMax))
+  {
+    return hit;
+  }
   const double step = this->Settings.StepFactor * this->AverageH;
   const double threshold = this->Settings.Threshold;
   // Per-thread buffers: no heap traffic per ray once they have grown.
@@ -475,14 +565,15 @@ SurfaceHit FluidSurfaceRayCaster::TraceImpl(const double originWorld[3], const d
   inner.clear();
   merged.clear();
 
-  auto gather = [&](RTCScene scene, bool cull, std::vector<Interval>& out) {
+  // Intervals of the kernels (or spheres) of `scene` along [from, to].
+  auto gather = [&](RTCScene scene, bool cull, std::vector<Interval>& out, double from, double to) {
     Query q;
-    StartQuery(q, this, o, dir, tMin, tMax);
+    StartQuery(q, this, o, dir, from, to);
     q.Cull = cull;
     q.Offset = this->Settings.OffsetFactor * this->AverageH;
     q.Out = &out;
     RTCRayHit rh;
-    rh.ray = EmbreeRay(o, dir, tMin, tMax);
+    rh.ray = EmbreeRay(o, dir, from, to);
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
     rtcIntersect1(scene, &q.Context, &rh);
@@ -598,59 +689,102 @@ SurfaceHit FluidSurfaceRayCaster::TraceImpl(const double originWorld[3], const d
     return false;
   };
 
+  auto byEntry = [](const Interval& p, const Interval& q) { return p.T0 < q.T0; };
+  double first = tMin;
   if (this->Settings.OffsetCulling && startsOutside)
   {
-    gather(this->KernelScene, true, candidates);
+    gather(this->KernelScene, true, candidates, tMin, tMax);
     if (candidates.empty())
     {
       return hit;
     }
     // Sorted like the full pass, so both sample at the same places.
-    std::sort(candidates.begin(), candidates.end(), [](const Interval& a, const Interval& b) { return a.T0 < b.T0; });
-    const double first = std::max(candidates.front().T0, tMin);
+    std::sort(candidates.begin(), candidates.end(), byEntry);
+    first = std::max(candidates.front().T0, tMin);
     if (march(first, std::min(tMax, first + this->Settings.OffsetFactor * this->AverageH), true))
     {
       counters.FirstPassHits += !secondary; // primary rays only
       return hit;
     }
     counters.FullTraversals += !secondary;
+  }
+  // The full traversal (listing 3.2), kernels and merged inner intervals,
+  // one segment of the ray after the other: a segment gathers only what
+  // overlaps it, so a crossing a few h behind the first entry no longer
+  // costs every kernel along the whole ray. The state at a segment's end
+  // (inside or outside) carries over to the next. 0: the whole ray at once.
+  const double length = this->Settings.SegmentFactor > 0.0
+    ? this->Settings.SegmentFactor * this->AverageH : std::numeric_limits<double>::infinity();
+  for (double from = first; from < tMax;)
+  {
+    const double to = std::min(tMax, from + length);
     candidates.clear();
-  }
-  gather(this->KernelScene, false, candidates);
-  gather(this->SphereScene, false, inner);
-  if (candidates.empty() && (startsOutside || inner.empty()))
-  {
-    return hit;
-  }
-  std::sort(candidates.begin(), candidates.end(), [](const Interval& a, const Interval& b) { return a.T0 < b.T0; });
-  // Merged inner intervals (listing 3.2).
-  std::sort(inner.begin(), inner.end(), [](const Interval& a, const Interval& b) { return a.T0 < b.T0; });
-  for (const Interval& s : inner)
-  {
-    if (!merged.empty() && s.T0 <= merged.back().T1)
+    inner.clear();
+    merged.clear();
+    gather(this->KernelScene, false, candidates, from, to);
+    gather(this->SphereScene, false, inner, from, to);
+    if (candidates.empty() && inner.empty())
     {
-      merged.back().T1 = std::max(merged.back().T1, s.T1);
+      if (!startsOutside && from == tMin)
+      {
+        return hit; // nothing at all along a ray from inside: no exit to find
+      }
+      // A gap: on to the next kernel entry, found by a culled query.
+      gather(this->KernelScene, true, candidates, to, tMax);
+      gather(this->SphereScene, true, inner, to, tMax);
+      double next = std::numeric_limits<double>::infinity();
+      for (const auto* list : { &candidates, &inner })
+      {
+        for (const Interval& c : *list)
+        {
+          next = std::min(next, std::max(c.T0, to));
+        }
+      }
+      if (!std::isfinite(next))
+      {
+        return hit;
+      }
+      from = next;
+      continue;
     }
-    else
+    std::sort(candidates.begin(), candidates.end(), byEntry);
+    std::sort(inner.begin(), inner.end(), byEntry);
+    for (const Interval& c : inner)
     {
-      merged.push_back(s);
+      if (!merged.empty() && c.T0 <= merged.back().T1)
+      {
+        merged.back().T1 = std::max(merged.back().T1, c.T1);
+      }
+      else
+      {
+        merged.push_back(c);
+      }
     }
+    inner.swap(merged);
+    double last = from;
+    for (const Interval& c : candidates)
+    {
+      last = std::max(last, c.T1);
+    }
+    for (const Interval& c : inner)
+    {
+      last = std::max(last, c.T1);
+    }
+    if (startsOutside && from == first && !candidates.empty())
+    {
+      from = std::max(from, std::min(candidates.front().T0, inner.empty() ? tMax : inner.front().T0));
+    }
+    const double end = std::isfinite(length) ? to : std::min(tMax, last + step);
+    if (march(from, end, true))
+    {
+      return hit;
+    }
+    if (!std::isfinite(length))
+    {
+      return hit;
+    }
+    from = to;
   }
-  inner.swap(merged);
-  double first = tMin, last = 0.0;
-  for (const Interval& c : candidates)
-  {
-    last = std::max(last, c.T1);
-  }
-  for (const Interval& s : inner)
-  {
-    last = std::max(last, s.T1);
-  }
-  if (startsOutside && !candidates.empty())
-  {
-    first = std::max(candidates.front().T0, tMin);
-  }
-  march(first, std::min(tMax, last + step), true);
   return hit;
 }
 

@@ -21,6 +21,9 @@ struct SurfaceSettings
   int BisectionSteps = 6;     ///< value-weighted bisection iterations
   bool OffsetCulling = true;  ///< first pass near the frontmost kernel
   double OffsetFactor = 0.5;  ///< its offset in h_avg
+  /// The full traversal gathers the ray in segments of this many h_avg
+  /// (0: the whole ray at once, as the thesis' listing 3.2).
+  double SegmentFactor = 4.0;
 };
 
 struct SurfaceHit
@@ -107,6 +110,10 @@ private:
   std::array<double, 3> InterpolateAttribute(const double x[3], const std::vector<Interval>& candidates, double t) const;
 
   void Release();
+  /// Whether the local ray o + t d, t in [tMin, tMax], meets the box of all
+  /// kernels and spheres: most pixels of a view miss the fluid, and they
+  /// must cost no more than this test.
+  bool MeetsBounds(const double o[3], const double d[3], double tMin, double tMax) const;
 
   RTCDevice Device = nullptr;
   RTCScene KernelScene = nullptr;
@@ -116,6 +123,7 @@ private:
   std::vector<double> Center, G, Coefficient, Extent, SphereCenter, SphereRadius, Attribute;
   int AttributeComponents = 0;
   double AverageH = 1.0;
+  std::array<double, 6> Bounds{ 0.0, -1.0, 0.0, -1.0, 0.0, -1.0 }; ///< local; empty: lo > hi
 };
 
 } // namespace raysuite
