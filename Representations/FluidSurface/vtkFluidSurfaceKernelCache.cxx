@@ -58,15 +58,14 @@ void vtkFluidSurfaceKernelCache::SetCapacity(int capacity)
   }
 }
 
-std::uint64_t vtkFluidSurfaceKernelCache::Key(vtkPolyData* particles, vtkDataArray* velocity)
+std::uint64_t vtkFluidSurfaceKernelCache::Key(
+  vtkPolyData* particles, std::initializer_list<vtkDataArray*> arrays)
 {
   std::uint64_t h = 0xCBF29CE484222325ULL;
   h = MixArray(h, particles->GetPoints() ? particles->GetPoints()->GetData() : nullptr);
-  h = MixArray(h, velocity);
-  vtkPointData* pd = particles->GetPointData();
-  for (const char* name : { "SmoothingLength", "BoundaryKind" })
+  for (vtkDataArray* a : arrays)
   {
-    h = MixArray(h, pd->GetArray(name));
+    h = MixArray(h, a);
   }
   return h;
 }

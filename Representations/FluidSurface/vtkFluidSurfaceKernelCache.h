@@ -17,6 +17,7 @@
 #include "vtkSmartPointer.h"
 
 #include <cstdint>
+#include <initializer_list>
 #include <list>
 #include <utility>
 
@@ -34,9 +35,9 @@ public:
   void SetCapacity(int capacity);
   vtkGetMacro(Capacity, int);
 
-  /// Hash of what the kernels depend on: positions, the velocity array
-  /// used (may be null), SmoothingLength and BoundaryKind.
-  static std::uint64_t Key(vtkPolyData* particles, vtkDataArray* velocity);
+  /// Hash of what the kernels depend on: positions and the arrays the
+  /// preprocessing uses (velocity, h, kinds; null ones count as absent).
+  static std::uint64_t Key(vtkPolyData* particles, std::initializer_list<vtkDataArray*> arrays);
 
   /// The kernels stored under key (now the most recent), or null.
   vtkPolyData* Find(std::uint64_t key);

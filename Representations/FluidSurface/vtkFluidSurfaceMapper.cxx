@@ -38,6 +38,7 @@
 #include "vtk_glew.h"
 
 #include <algorithm>
+#include <initializer_list>
 #include <cmath>
 #include <vector>
 
@@ -56,17 +57,43 @@ std::vector<double> Values(vtkDataArray* a)
   return out;
 }
 
-vtkDataArray* VelocityArray(vtkPointData* pd)
+// The first array of one of these names with that many components: what the
+// representation takes from its input, and what the cache key hashes.
+vtkDataArray* NamedArray(vtkPointData* pd, std::initializer_list<const char*> names, int components)
 {
-  for (const char* name : { "velocity", "Velocity", "v", "V" })
+  for (const char* name : names)
   {
     vtkDataArray* a = pd->GetArray(name);
-    if (a && a->GetNumberOfComponents() == 3)
+    if (a && a->GetNumberOfComponents() == components)
     {
       return a;
     }
   }
   return nullptr;
+}
+
+vtkDataArray* VelocityArray(vtkPointData* pd)
+{
+  return NamedArray(pd, { "velocity", "Velocity", "v", "V" }, 3);
+}
+
+// A simulation's own h and kinds (or Particle Neighborhoods' output) are used
+// as they are; without them they are estimated.
+vtkDataArray* SmoothingLengthArray(vtkPointData* pd)
+{
+  return NamedArray(pd, { "SmoothingLength", "smoothing_length", "h" }, 1);
+}
+
+vtkDataArray* BoundaryKindArray(vtkPointData* pd)
+{
+  return NamedArray(pd, { "BoundaryKind" }, 1);
+}
+
+std::uint64_t CacheKey(vtkPolyData* particles)
+{
+  vtkPointData* pd = particles->GetPointData();
+  return vtkFluidSurfaceKernelCache::Key(
+    particles, { VelocityArray(pd), SmoothingLengthArray(pd), BoundaryKindArray(pd) });
 }
 } // namespace
 
@@ -111,7 +138,7 @@ vtkSmartPointer<vtkPolyData> vtkFluidSurfaceMapper::DistributedKernels(vtkDataOb
   if (!localInput || localInput->GetMTime() > this->LocalKeyTime)
   {
     local = MergeParticles(localInput);
-    this->LocalKey = vtkFluidSurfaceKernelCache::Key(local, VelocityArray(local->GetPointData()));
+    this->LocalKey = CacheKey(local);
     this->LocalCount = local->GetNumberOfPoints();
     this->LocalKeyTime.Modified();
   }
@@ -220,7 +247,18 @@ vtkSmartPointer<vtkPolyData> vtkFluidSurfaceMapper::Preprocess(
 {
   vtkNew<vtkAnisotropicKernels> kernels;
   kernels->SetController(controller);
-  if (vtkDataArray* v = VelocityArray(particles->GetPointData()))
+  vtkPointData* pd = particles->GetPointData();
+  if (vtkDataArray* h = SmoothingLengthArray(pd))
+  {
+    kernels->SetSmoothingLengthSource(vtkParticleNeighborhoods::FROM_ARRAY);
+    kernels->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, h->GetName());
+  }
+  if (vtkDataArray* kinds = BoundaryKindArray(pd))
+  {
+    kernels->SetBoundaryKindSource(vtkParticleNeighborhoods::FROM_KIND_ARRAY);
+    kernels->SetInputArrayToProcess(1, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, kinds->GetName());
+  }
+  if (vtkDataArray* v = VelocityArray(pd))
   {
     kernels->SetInputArrayToProcess(2, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, v->GetName());
   }
@@ -271,7 +309,7 @@ bool vtkFluidSurfaceMapper::Prepare()
     if (!pd->GetArray("KernelMatrix") || !pd->GetArray("KernelRole"))
     {
       // Each time step once: found again by content when it comes back.
-      const std::uint64_t key = vtkFluidSurfaceKernelCache::Key(particles, VelocityArray(pd));
+      const std::uint64_t key = CacheKey(particles);
       if (vtkPolyData* cached = this->KernelCache->Find(key))
       {
         particles = cached;
