@@ -282,14 +282,23 @@ KernelSummary AnisotropicKernels::Compute(
   // velocity): the whole computation, and so every bit of its result, is
   // then independent of the input order (and of how ranks split it).
   {
-    auto key = [&](Index k) {
-      const std::size_t i = valid[k];
-      const double* v = in.Velocity ? &in.Velocity[3 * i] : nullptr;
-      return std::make_tuple(x[3 * k], x[3 * k + 1], x[3 * k + 2], in.H[i], int(in.Kinds[i]),
-        v ? v[0] : 0.0, v ? v[1] : 0.0, v ? v[2] : 0.0);
+    // Positions first: the rest of the data is read only for coincident points.
+    auto less = [&](Index a, Index b) {
+      for (int c = 0; c < 3; ++c)
+      {
+        if (x[3 * a + c] != x[3 * b + c])
+        {
+          return x[3 * a + c] < x[3 * b + c];
+        }
+      }
+      const std::size_t i = valid[a], j = valid[b];
+      const double zero[3] = { 0.0, 0.0, 0.0 };
+      const double* vi = in.Velocity ? &in.Velocity[3 * i] : zero;
+      const double* vj = in.Velocity ? &in.Velocity[3 * j] : zero;
+      return std::make_tuple(in.H[i], int(in.Kinds[i]), vi[0], vi[1], vi[2]) <
+        std::make_tuple(in.H[j], int(in.Kinds[j]), vj[0], vj[1], vj[2]);
     };
-    const std::vector<Index> order =
-      grid.AdoptSortedOrder([&key](Index a, Index b) { return key(a) < key(b); });
+    const std::vector<Index> order = grid.AdoptSortedOrder(less);
     LargeVector<Index> callerIndex(m);
     for (std::size_t k = 0; k < m; ++k)
     {

@@ -140,7 +140,8 @@ struct CallbackAccess
   static void KernelBounds(const RTCBoundsFunctionArguments* args)
   {
     const auto* c = static_cast<const FluidSurfaceRayCaster*>(args->geometryUserPtr);
-    Box(args->bounds_o, &c->Center[3 * args->primID], &c->Extent[3 * args->primID]);
+    const auto& k = c->Kernels[args->primID];
+    Box(args->bounds_o, k.Center, k.Extent);
   }
 
   static void KernelIntersect(const RTCIntersectFunctionNArguments* args)
@@ -152,15 +153,15 @@ struct CallbackAccess
     auto* q = reinterpret_cast<FluidSurfaceRayCaster::Query*>(args->context);
     const FluidSurfaceRayCaster* c = q->Caster;
     const unsigned int i = args->primID;
-    const double* g = &c->G[9 * i];
-    const double rel[3] = { q->O[0] - c->Center[3 * i], q->O[1] - c->Center[3 * i + 1],
-      q->O[2] - c->Center[3 * i + 2] };
+    const auto& k = c->Kernels[i];
+    const double* g = k.G;
+    const double rel[3] = { q->O[0] - k.Center[0], q->O[1] - k.Center[1], q->O[2] - k.Center[2] };
     double a[3], b[3], t0, t1;
     Mul(g, rel, a);
     Mul(g, q->D, b);
     if (UnitSphereRoots(a, b, t0, t1))
     {
-      Record(q, args, t0, t1, a, b, c->Coefficient[i]);
+      Record(q, args, t0, t1, a, b, k.W);
     }
   }
 
@@ -300,10 +301,7 @@ void FluidSurfaceRayCaster::Build(const SurfaceKernels& k, const SurfaceSettings
       kernels[n] = keyed[n].second;
     }
   }
-  this->Center.resize(3 * kernels.size());
-  this->G.resize(9 * kernels.size());
-  this->Coefficient.resize(kernels.size());
-  this->Extent.resize(3 * kernels.size());
+  this->Kernels.resize(kernels.size());
   this->AttributeComponents = std::min(3, std::max(0, k.AttributeComponents));
   if (k.Attribute.size() < std::size_t(k.AttributeComponents) * k.GetNumberOfKernels())
   {
@@ -318,13 +316,14 @@ void FluidSurfaceRayCaster::Build(const SurfaceKernels& k, const SurfaceSettings
       this->Attribute[nc * n + c] = k.Attribute[std::size_t(k.AttributeComponents) * kernels[n] + c];
     }
     const std::size_t i = kernels[n];
+    KernelRecord& r = this->Kernels[n];
     for (int a = 0; a < 3; ++a)
     {
-      this->Center[3 * n + a] = k.Center[3 * i + a] - this->Origin[a];
-      this->Extent[3 * n + a] = k.Extent[3 * i + a];
+      r.Center[a] = k.Center[3 * i + a] - this->Origin[a];
+      r.Extent[a] = k.Extent[3 * i + a];
     }
-    std::copy_n(&k.G[9 * i], 9, &this->G[9 * n]);
-    this->Coefficient[n] = k.Coefficient[i];
+    std::copy_n(&k.G[9 * i], 9, r.G);
+    r.W = k.Coefficient[i];
   }
   this->SphereCenter.resize(3 * spheres.size());
   this->SphereRadius.resize(spheres.size());
@@ -347,9 +346,9 @@ void FluidSurfaceRayCaster::Build(const SurfaceKernels& k, const SurfaceSettings
       this->Bounds[2 * a + 1] = std::max(this->Bounds[2 * a + 1], c[a] + e[a]);
     }
   };
-  for (std::size_t n = 0; n < this->Coefficient.size(); ++n)
+  for (const KernelRecord& r : this->Kernels)
   {
-    grow(&this->Center[3 * n], &this->Extent[3 * n]);
+    grow(r.Center, r.Extent);
   }
   for (std::size_t n = 0; n < this->SphereRadius.size(); ++n)
   {
@@ -423,9 +422,9 @@ bool FluidSurfaceRayCaster::MeetsBounds(
 
 double FluidSurfaceRayCaster::KernelSpace(unsigned int prim, const double x[3], double u[3]) const
 {
-  const double* p = &this->Center[3 * prim];
+  const double* p = this->Kernels[prim].Center;
   const double r[3] = { x[0] - p[0], x[1] - p[1], x[2] - p[2] };
-  Mul(&this->G[9 * prim], r, u);
+  Mul(this->Kernels[prim].G, r, u);
   return std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
 }
 
@@ -456,12 +455,12 @@ std::array<double, 3> FluidSurfaceRayCaster::Gradient(
     {
       continue;
     }
-    const double* g = &this->G[9 * c.Prim];
+    const double* g = this->Kernels[c.Prim].G;
     double u[3];
     const double len = this->KernelSpace(c.Prim, x, u);
     if (len > 0.0 && len < 1.0)
     {
-      const double w = this->Coefficient[c.Prim] * ReversedSmootherstepDerivative(len) / len;
+      const double w = this->Kernels[c.Prim].W * ReversedSmootherstepDerivative(len) / len;
       for (int a = 0; a < 3; ++a) // grad = w G^T u
       {
         grad[a] += w * (g[a] * u[0] + g[3 + a] * u[1] + g[6 + a] * u[2]);
@@ -484,7 +483,7 @@ std::array<double, 3> FluidSurfaceRayCaster::InterpolateAttribute(
       continue;
     }
     double u[3];
-    const double w = this->Coefficient[c.Prim] * ReversedSmootherstep(this->KernelSpace(c.Prim, x, u));
+    const double w = this->Kernels[c.Prim].W * ReversedSmootherstep(this->KernelSpace(c.Prim, x, u));
     weights += w;
     for (int k = 0; k < nc; ++k)
     {
@@ -505,10 +504,10 @@ double FluidSurfaceRayCaster::FieldBruteForce(const double xWorld[3]) const
 {
   const double x[3] = { xWorld[0] - this->Origin[0], xWorld[1] - this->Origin[1], xWorld[2] - this->Origin[2] };
   double phi = 0.0;
-  for (unsigned int i = 0; i < this->Coefficient.size(); ++i)
+  for (unsigned int i = 0; i < this->Kernels.size(); ++i)
   {
     double u[3];
-    phi += this->Coefficient[i] * ReversedSmootherstep(this->KernelSpace(i, x, u));
+    phi += this->Kernels[i].W * ReversedSmootherstep(this->KernelSpace(i, x, u));
   }
   return phi;
 }

@@ -120,7 +120,17 @@ private:
   RTCScene SphereScene = nullptr;
   SurfaceSettings Settings;
   std::array<double, 3> Origin{ 0.0, 0.0, 0.0 }; ///< local origin of the scenes
-  std::vector<double> Center, G, Coefficient, Extent, SphereCenter, SphereRadius, Attribute;
+  /// One kernel as the callbacks read it, in two adjacent cache lines:
+  /// centre (local), coefficient, G (row-major) and AABB half size.
+  struct alignas(64) KernelRecord
+  {
+    double Center[3];
+    double W;
+    double G[9];
+    double Extent[3];
+  };
+  std::vector<KernelRecord> Kernels;
+  std::vector<double> SphereCenter, SphereRadius, Attribute;
   int AttributeComponents = 0;
   double AverageH = 1.0;
   std::array<double, 6> Bounds{ 0.0, -1.0, 0.0, -1.0, 0.0, -1.0 }; ///< local; empty: lo > hi
