@@ -1,12 +1,13 @@
 """Whole-pipeline benchmark case: generated particles as a Fluid Surface.
 
-Usage: xvfb-run -a pvbatch fluid_surface_scaling_pipeline.py COUNT
+Usage: xvfb-run -a pvbatch fluid_surface_scaling_pipeline.py COUNT [SEGMENT [frame]]
 reads $RAYSUITE_BENCH_DATA/particles_COUNT.vtp (made by ./raysuite.sh bench)
 and prints RAYSUITE_METRICS with: time to the first image (preprocessing,
 scene build and one frame at 960x540), the median opaque frame at 960x540
 and at 3840x2160, the median frame with 16 AO samples + shadows at 960x540,
 and the peak memory the Fluid Surface added, per particle (ru_maxrss after
-the first image minus before it).
+the first image minus before it). SEGMENT sets the Traversal Segment
+(default: the representation's); "frame" stops after the 960x540 frame.
 """
 import json
 import os
@@ -33,6 +34,8 @@ def frame_time(view, renders=3):
 
 
 count = sys.argv[1]
+segment = float(sys.argv[2]) if len(sys.argv) > 2 else None
+frame_only = len(sys.argv) > 3 and sys.argv[3] == "frame"
 pvs.LoadPlugin(os.path.join(os.environ["RAYSUITE_PLUGIN_DIR"], "RaySuiteFluidSurface", "RaySuiteFluidSurface.so"),
                remote=False, ns=globals())
 reader = pvs.XMLPolyDataReader(FileName=[os.path.join(os.environ["RAYSUITE_BENCH_DATA"], "particles_%s.vtp" % count)])
@@ -44,6 +47,8 @@ view.OrientationAxesVisibility = 0
 display = pvs.Show(reader, view)
 display.SetRepresentationType("Fluid Surface")
 display.ColorArrayName = ["POINTS", ""]
+if segment is not None:
+    display.TraversalSegment = segment
 view.CameraPosition = [2.0, 1.5, 3.0]
 view.CameraFocalPoint = [0.0, 0.0, 0.0]
 view.CameraViewUp = [0.0, 1.0, 0.0]
@@ -54,14 +59,17 @@ pvs.Render(view)
 first_image = time.perf_counter() - start
 added = peak_bytes() - before
 opaque = frame_time(view)
-view.ViewSize = [3840, 2160]
-opaque_4k = frame_time(view, 2)
-view.ViewSize = [960, 540]
-display.AmbientOcclusionSamples = 16
-display.Shadows = 1
-effects = frame_time(view, 2)
-print("RAYSUITE_METRICS " + json.dumps({
-    "seconds": opaque, "particles": n, "first_image_seconds": first_image,
-    "frame_4k_seconds": opaque_4k, "ao16_shadows_seconds": effects,
-    "peak_bytes_per_particle": added / n,
-}))
+if frame_only:
+    print("RAYSUITE_METRICS " + json.dumps({"seconds": opaque, "particles": n}))
+else:
+    view.ViewSize = [3840, 2160]
+    opaque_4k = frame_time(view, 2)
+    view.ViewSize = [960, 540]
+    display.AmbientOcclusionSamples = 16
+    display.Shadows = 1
+    effects = frame_time(view, 2)
+    print("RAYSUITE_METRICS " + json.dumps({
+        "seconds": opaque, "particles": n, "first_image_seconds": first_image,
+        "frame_4k_seconds": opaque_4k, "ao16_shadows_seconds": effects,
+        "peak_bytes_per_particle": added / n,
+    }))
