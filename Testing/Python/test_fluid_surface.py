@@ -138,6 +138,17 @@ def main():
     # disagree. Anywhere else the picture is the same.
     differ = np.mean(np.abs(full - image).max(axis=2) > 2.5 / 255)
     rt.check(differ < 0.002, "offset culling changed %.3f%% of the pixels" % (100 * differ))
+    # The full traversal gathered in segments (default) or along the whole
+    # ray at once (the thesis): the same picture, and the same samples.
+    pvs.GetDisplayProperties(dam, view).TraversalSegment = 0
+    pvs.Render(view)
+    _, whole = snapshot(view, "fluid_surface_whole_ray.png")
+    c_whole = counters(view, dam)
+    differ = np.mean(np.abs(whole - full).max(axis=2) > 2.5 / 255)
+    rt.check(differ < 0.0005, "segments changed %.3f%% of the pixels" % (100 * differ))
+    rt.check(abs(c_whole[4] - c_full[4]) < 0.01 * c_full[4], "segments changed the samples: %s vs %s"
+             % (c_whole, c_full))
+    pvs.GetDisplayProperties(dam, view).TraversalSegment = 4
 
     # Depth: a ball half in the water shows its upper half; one inside the
     # bottom layer of water is hidden.
