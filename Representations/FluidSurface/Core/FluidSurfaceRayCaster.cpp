@@ -434,7 +434,11 @@ double FluidSurfaceRayCaster::FieldAt(
   double phi = 0.0;
   for (const Interval& c : candidates)
   {
-    if (t < c.T0 || t > c.T1)
+    if (t < c.T0)
+    {
+      break; // sorted by entry: none of the rest has begun
+    }
+    if (t > c.T1)
     {
       continue;
     }
@@ -451,7 +455,11 @@ std::array<double, 3> FluidSurfaceRayCaster::Gradient(
   std::array<double, 3> grad{ 0.0, 0.0, 0.0 };
   for (const Interval& c : candidates)
   {
-    if (t < c.T0 || t > c.T1)
+    if (t < c.T0)
+    {
+      break; // sorted by entry: none of the rest has begun
+    }
+    if (t > c.T1)
     {
       continue;
     }
@@ -478,7 +486,11 @@ std::array<double, 3> FluidSurfaceRayCaster::InterpolateAttribute(
   const int nc = this->AttributeComponents;
   for (const Interval& c : candidates)
   {
-    if (t < c.T0 || t > c.T1)
+    if (t < c.T0)
+    {
+      break; // sorted by entry: none of the rest has begun
+    }
+    if (t > c.T1)
     {
       continue;
     }

@@ -103,6 +103,7 @@ private:
   friend struct CallbackAccess;
   SurfaceHit TraceImpl(const double origin[3], const double dir[3], double tMin, double tMax,
     RayCounters& counters, bool startsOutside, bool secondary) const;
+  /// The candidate lists below are sorted by entry (T0).
   /// u = G (x - p) of a kernel (local coordinates); returns |u|.
   double KernelSpace(unsigned int prim, const double x[3], double u[3]) const;
   double FieldAt(const std::vector<Interval>& candidates, double t, RayCounters& counters) const;
