@@ -46,17 +46,6 @@ vtkStandardNewMacro(vtkFluidSurfaceMapper);
 
 namespace
 {
-std::vector<double> Values(vtkDataArray* a)
-{
-  std::vector<double> out;
-  if (a)
-  {
-    const auto r = vtk::DataArrayValueRange(a);
-    out.assign(r.begin(), r.end());
-  }
-  return out;
-}
-
 // The first array of one of these names with that many components: what the
 // representation takes from its input, and what the cache key hashes.
 vtkDataArray* NamedArray(vtkPointData* pd, std::initializer_list<const char*> names, int components)
@@ -265,7 +254,21 @@ vtkSmartPointer<vtkPolyData> vtkFluidSurfaceMapper::Preprocess(
   kernels->SetInputData(particles);
   kernels->Update();
   vtkSmartPointer<vtkPolyData> out = vtkPolyData::SafeDownCast(kernels->GetOutputDataObject(0));
-  return out && out->GetPointData()->GetArray("KernelMatrix") ? out : nullptr;
+  if (!out || !out->GetPointData()->GetArray("KernelMatrix"))
+  {
+    return nullptr;
+  }
+  // What the renderer does not read is not kept (in the cache, per time
+  // step): about 75 bytes per particle. The input's own arrays stay.
+  for (const char* name : { "PrincipalStretch", "PrincipalRotation", "Density", "ComponentId",
+         "PreprocessedByRank", "NeighborCount" })
+  {
+    if (!pd->GetArray(name))
+    {
+      out->GetPointData()->RemoveArray(name);
+    }
+  }
+  return out;
 }
 
 vtkDataArray* vtkFluidSurfaceMapper::ColorArray(vtkPolyData* particles)
@@ -340,42 +343,88 @@ bool vtkFluidSurfaceMapper::Prepare()
   }
   vtkPolyData* particles = this->Kernels;
   vtkPointData* pd = particles->GetPointData();
-  const std::vector<double> role = Values(pd->GetArray("KernelRole"));
-  const std::vector<double> center = Values(pd->GetArray("SmoothedPosition"));
-  const std::vector<double> g = Values(pd->GetArray("KernelMatrix"));
-  const std::vector<double> coefficient = Values(pd->GetArray("KernelCoefficient"));
-  const std::vector<double> extent = Values(pd->GetArray("KernelExtent"));
-  const std::vector<double> radius = Values(pd->GetArray("InnerSphereRadius"));
-  const std::vector<double> h = Values(pd->GetArray("SmoothingLength"));
-  const std::vector<double> points = Values(particles->GetPoints()->GetData());
+  // Read in place (no per-particle copies of the arrays: they would be the
+  // peak of a first image); missing or misshapen arrays are an error.
+  vtkDataArray* arrays[7] = { pd->GetArray("KernelRole"), pd->GetArray("SmoothedPosition"),
+    pd->GetArray("KernelMatrix"), pd->GetArray("KernelCoefficient"), pd->GetArray("KernelExtent"),
+    pd->GetArray("InnerSphereRadius"), particles->GetPoints() ? particles->GetPoints()->GetData() : nullptr };
+  const int components[7] = { 1, 3, 9, 1, 3, 1, 3 };
+  const char* names[7] = { "KernelRole", "SmoothedPosition", "KernelMatrix", "KernelCoefficient",
+    "KernelExtent", "InnerSphereRadius", "points" };
+  for (int a = 0; a < 7; ++a)
+  {
+    if (!arrays[a] || arrays[a]->GetNumberOfComponents() != components[a] ||
+      arrays[a]->GetNumberOfTuples() != particles->GetNumberOfPoints())
+    {
+      vtkErrorMacro("Fluid Surface: the kernel array '"
+        << names[a] << "' is missing or has the wrong size (run Anisotropic Kernels, or give "
+                       "the particles without kernel arrays).");
+      return false;
+    }
+  }
+  const auto role = vtk::DataArrayValueRange<1>(arrays[0]);
+  const auto center = vtk::DataArrayValueRange<3>(arrays[1]);
+  const auto g = vtk::DataArrayValueRange<9>(arrays[2]);
+  const auto coefficient = vtk::DataArrayValueRange<1>(arrays[3]);
+  const auto extent = vtk::DataArrayValueRange<3>(arrays[4]);
+  const auto radius = vtk::DataArrayValueRange<1>(arrays[5]);
+  const auto points = vtk::DataArrayValueRange<3>(arrays[6]);
+  vtkDataArray* hArray = pd->GetArray("SmoothingLength");
+  if (hArray && (hArray->GetNumberOfComponents() != 1 || hArray->GetNumberOfTuples() != role.size()))
+  {
+    hArray = nullptr;
+  }
   vtkDataArray* color = this->ColorArray(particles);
   const int nc = color ? std::min(color->GetNumberOfComponents(), 3) : 0;
-  const std::vector<double> colorValues = Values(color);
   raysuite::SurfaceKernels k;
   k.AttributeComponents = nc;
   double hSum = 0.0;
   std::size_t hCount = 0;
-  for (std::size_t i = 0; i < role.size(); ++i)
+  const std::size_t n = std::size_t(role.size());
+  std::size_t kernels = 0, spheres = 0;
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    kernels += role[i] == 1.0;
+    spheres += role[i] == 0.0;
+  }
+  k.Center.reserve(3 * kernels);
+  k.Extent.reserve(3 * kernels);
+  k.G.reserve(9 * kernels);
+  k.Coefficient.reserve(kernels);
+  k.Attribute.reserve(std::size_t(nc) * kernels);
+  k.SphereCenter.reserve(3 * spheres);
+  k.SphereRadius.reserve(spheres);
+  for (std::size_t i = 0; i < n; ++i)
   {
     if (role[i] == 1.0)
     {
-      k.Center.insert(k.Center.end(), &center[3 * i], &center[3 * i] + 3);
-      k.G.insert(k.G.end(), &g[9 * i], &g[9 * i] + 9);
+      for (int c = 0; c < 3; ++c)
+      {
+        k.Center.push_back(center[3 * i + c]);
+        k.Extent.push_back(extent[3 * i + c]);
+      }
+      for (int c = 0; c < 9; ++c)
+      {
+        k.G.push_back(g[9 * i + c]);
+      }
       k.Coefficient.push_back(coefficient[i]);
-      k.Extent.insert(k.Extent.end(), &extent[3 * i], &extent[3 * i] + 3);
       for (int c = 0; c < nc; ++c)
       {
-        k.Attribute.push_back(colorValues[std::size_t(color->GetNumberOfComponents()) * i + c]);
+        k.Attribute.push_back(color->GetComponent(vtkIdType(i), c));
       }
     }
     else if (role[i] == 0.0)
     {
-      k.SphereCenter.insert(k.SphereCenter.end(), &points[3 * i], &points[3 * i] + 3);
+      for (int c = 0; c < 3; ++c)
+      {
+        k.SphereCenter.push_back(points[3 * i + c]);
+      }
       k.SphereRadius.push_back(radius[i]);
     }
-    if (i < h.size() && std::isfinite(h[i]))
+    const double hi = hArray ? hArray->GetComponent(vtkIdType(i), 0) : 0.0;
+    if (hArray && std::isfinite(hi))
     {
-      hSum += h[i];
+      hSum += hi;
       ++hCount;
     }
   }
@@ -389,7 +438,7 @@ bool vtkFluidSurfaceMapper::Prepare()
   s.OffsetFactor = this->CullingOffset;
   s.SegmentFactor = this->TraversalSegment;
   this->Caster = std::make_unique<raysuite::FluidSurfaceRayCaster>();
-  this->Caster->Build(k, s);
+  this->Caster->Build(std::move(k), s);
   this->BuildTime.Modified();
   return true;
 }

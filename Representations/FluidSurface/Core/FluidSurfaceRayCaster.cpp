@@ -233,6 +233,17 @@ void FluidSurfaceRayCaster::Release()
 
 void FluidSurfaceRayCaster::Build(const SurfaceKernels& k, const SurfaceSettings& settings)
 {
+  this->BuildFrom(k, settings, nullptr);
+}
+
+void FluidSurfaceRayCaster::Build(SurfaceKernels&& k, const SurfaceSettings& settings)
+{
+  this->BuildFrom(k, settings, &k);
+}
+
+void FluidSurfaceRayCaster::BuildFrom(
+  const SurfaceKernels& k, const SurfaceSettings& settings, SurfaceKernels* release)
+{
   this->Release();
   this->Settings = settings;
   this->AverageH = k.AverageH > 0.0 && std::isfinite(k.AverageH) ? k.AverageH : 1.0;
@@ -355,6 +366,11 @@ void FluidSurfaceRayCaster::Build(const SurfaceKernels& k, const SurfaceSettings
     const double r = this->SphereRadius[n];
     const double e[3] = { r, r, r };
     grow(&this->SphereCenter[3 * n], e);
+  }
+
+  if (release)
+  {
+    *release = SurfaceKernels(); // copied: freed before the BVHs are built
   }
 
   this->Device = rtcNewDevice(nullptr);

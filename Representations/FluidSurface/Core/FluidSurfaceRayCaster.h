@@ -55,6 +55,9 @@ public:
 
   /// Builds both scenes. Non-finite kernels are ignored.
   void Build(const SurfaceKernels& kernels, const SurfaceSettings& settings = SurfaceSettings());
+  /// Build() that frees the kernels once copied, before the BVHs are built
+  /// (the peak memory of a first image).
+  void Build(SurfaceKernels&& kernels, const SurfaceSettings& settings = SurfaceSettings());
 
   /// First crossing of the surface along origin + t dir with t in
   /// [tMin, tMax]; dir must be a unit vector, since the sampling step and
@@ -111,6 +114,7 @@ private:
   std::array<double, 3> InterpolateAttribute(const double x[3], const std::vector<Interval>& candidates, double t) const;
 
   void Release();
+  void BuildFrom(const SurfaceKernels& kernels, const SurfaceSettings& settings, SurfaceKernels* release);
   /// Whether the local ray o + t d, t in [tMin, tMax], meets the box of all
   /// kernels and spheres: most pixels of a view miss the fluid, and they
   /// must cost no more than this test.
