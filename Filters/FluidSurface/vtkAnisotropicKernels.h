@@ -17,8 +17,15 @@
  * size), InnerSphereRadius, PrincipalStretch (semi-axes) and
  * PrincipalRotation (quaternion w x y z: the convention of newer ParaView
  * Point Gaussian and OpenVDB), plus SmoothingLength and BoundaryKind, and
- * NeighborCount when Particle Neighborhoods ran (h or kinds not both given). Particles with a NaN/Inf position, h or velocity are kept
- * with role 2 (skipped) and reported in one warning.
+ * NeighborCount when Particle Neighborhoods ran (h or kinds not both
+ * given), PreprocessedByRank (which rank computed a kernel, -1 for inner
+ * particles) and the field array PreprocessingSeconds (time of each step).
+ * Particles with a NaN/Inf position, h or velocity are kept with role 2
+ * (skipped) and reported in one warning.
+ *
+ * With particles distributed over MPI ranks, each step's work is split over
+ * the ranks and the shares exchanged (thesis 3.5); the result equals one
+ * rank's to the bit.
  */
 #ifndef vtkAnisotropicKernels_h
 #define vtkAnisotropicKernels_h

@@ -147,6 +147,10 @@
         Gaussian and OpenVDB use). h and boundary kinds are estimated or
         taken from arrays as in Particle Neighborhoods. Particles with
         NaN/Inf positions, h or velocity are skipped (role 2) with one warning.
+        On data distributed over MPI ranks each step is split over the ranks
+        (thesis 3.5; PreprocessedByRank shows which rank computed a kernel),
+        with the same result as on one rank; PreprocessingSeconds (field
+        data) gives the time of each step.
       </Documentation>
       <InputProperty name="Input" command="SetInputConnection">
         <ProxyGroupDomain name="groups">
