@@ -68,6 +68,19 @@ raysuite::KernelSummary KernelsOfAllRanks(vtkMultiProcessController* controller,
     in.Kinds = kinds.data();
     return raysuite::AnisotropicKernels::Compute(in, settings, results, reduction);
   }
+  // This rank's skipped particles are not gathered: their rows are cleared
+  // here (on one rank the core clears them, their h is NaN).
+  for (std::size_t i = 0, k = 0; i < h.size(); ++i)
+  {
+    if (k < valid.size() && std::size_t(valid[k]) == i)
+    {
+      ++k;
+    }
+    else
+    {
+      results.Clear(i);
+    }
+  }
   constexpr int Stride = 8; // x y z h kind vx vy vz
   Doubles mine(Stride * valid.size());
   for (std::size_t k = 0; k < valid.size(); ++k)
@@ -298,21 +311,6 @@ int vtkAnisotropicKernels::RequestData(
   results.Stretch = add(vtkSmartPointer<vtkDoubleArray>::New(), "PrincipalStretch", 3);
   results.Rotation = add(vtkSmartPointer<vtkDoubleArray>::New(), "PrincipalRotation", 4);
   results.PreprocessedBy = add(vtkSmartPointer<vtkIntArray>::New(), "PreprocessedByRank", 1);
-  {
-    // This rank's skipped particles are not handed to the core.
-    std::vector<char> isValid(n, 0);
-    for (const vtkIdType i : valid)
-    {
-      isValid[std::size_t(i)] = 1;
-    }
-    for (std::size_t i = 0; i < n; ++i)
-    {
-      if (!isValid[i])
-      {
-        results.Clear(i);
-      }
-    }
-  }
   raysuite::KernelSummary k =
     KernelsOfAllRanks(this->Controller, valid, xyz, h, kinds, velocity, s, results);
   k.Skipped = std::size_t(skipped);
