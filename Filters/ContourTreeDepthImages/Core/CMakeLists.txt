@@ -1,0 +1,19 @@
+# VTK-free algorithms of ContourTreeDepthImages (unit tested in Testing/Core),
+# callable from simulation code in situ.
+add_library(RaySuiteContourTreeCore STATIC
+  BranchDecomposition.cpp
+  BranchSimplification.cpp
+  ContourTree.cpp
+  ContourTreeSegmentation.cpp
+  MergeTree.cpp)
+add_library(RaySuite::ContourTreeCore ALIAS RaySuiteContourTreeCore)
+target_include_directories(RaySuiteContourTreeCore PUBLIC
+  "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>")
+target_link_libraries(RaySuiteContourTreeCore PUBLIC TBB::tbb)
+set_target_properties(RaySuiteContourTreeCore PROPERTIES POSITION_INDEPENDENT_CODE ON)
+raysuite_target_warnings(RaySuiteContourTreeCore)
+
+# Command-line front end: contour tree of a raw volume as JSON (tests, benchmarks).
+add_executable(raysuite_contour_tree ContourTreeTool.cpp)
+target_link_libraries(raysuite_contour_tree PRIVATE RaySuiteContourTreeCore)
+raysuite_target_warnings(raysuite_contour_tree)

@@ -1,0 +1,75 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "ContourTreeSegmentation.h"
+
+#include <tbb/parallel_invoke.h>
+
+namespace raysuite::ctdi
+{
+
+void ContourTreeSegmentation::Time(const char* step, std::chrono::steady_clock::time_point& since)
+{
+  const auto now = std::chrono::steady_clock::now();
+  StepSeconds.emplace_back(step, std::chrono::duration<double>(now - since).count());
+  since = now;
+}
+
+void ContourTreeSegmentation::BuildTree(
+  const GridTopology& grid, VertexOrder&& order, const Progress& progress)
+{
+  auto since = std::chrono::steady_clock::now();
+  if (progress)
+    progress(0.2, "join and split trees");
+  MergeTree join, split;
+  tbb::parallel_invoke([&] { join = MergeTree::Compute(MergeTree::Kind::Join, grid, order); },
+    [&] { split = MergeTree::Compute(MergeTree::Kind::Split, grid, order); });
+  Time("join and split trees", since);
+  if (progress)
+    progress(0.5, "merge");
+  const std::vector<std::uint32_t> arcs = ContourTree::Merge(std::move(join), std::move(split));
+  Time("merge", since);
+  if (progress)
+    progress(0.7, "superarcs");
+  Tree = ContourTree::Reduce(arcs, order);
+  Time("superarcs", since);
+}
+
+void ContourTreeSegmentation::Decompose(const SimplificationOptions& options, const Progress& progress)
+{
+  auto since = std::chrono::steady_clock::now();
+  if (progress)
+    progress(0.85, "branch decomposition");
+  Decomposition = BranchDecomposition::Compute(Tree, SupernodeValues);
+  // A supernode's arc: one of its incident superarcs in its own branch.
+  SupernodeArc.assign(Tree.Supernodes.size(), UINT32_MAX);
+  for (std::uint32_t a = 0; a < Tree.Superarcs.size(); ++a)
+  {
+    const auto& arc = Tree.Superarcs[a];
+    for (std::uint32_t node : { arc.Low, arc.High })
+      if (SupernodeArc[node] == UINT32_MAX ||
+        Decomposition.SuperarcBranch[a] == Decomposition.SupernodeBranch[node])
+        SupernodeArc[node] = a;
+  }
+  for (auto& a : SupernodeArc)
+    if (a == UINT32_MAX)
+      a = 0; // a single-vertex grid has no superarc
+  Time("branch decomposition", since);
+  Simplify(options);
+  Time("simplification", since);
+}
+
+std::vector<BranchSummary> ContourTreeSegmentation::Summaries() const
+{
+  std::vector<BranchSummary> out;
+  out.reserve(Decomposition.Branches.size());
+  for (const auto& b : Decomposition.Branches)
+    out.push_back({ b.Parent, b.Persistence, b.SubtreeVolume, b.Depth,
+      std::min(b.SaddleValue, b.ExtremumValue), std::max(b.SaddleValue, b.ExtremumValue) });
+  return out;
+}
+
+void ContourTreeSegmentation::Simplify(const SimplificationOptions& options)
+{
+  Simplification = BranchSimplification::Compute(Summaries(), options, ValueMin, ValueMax);
+}
+
+} // namespace raysuite::ctdi
