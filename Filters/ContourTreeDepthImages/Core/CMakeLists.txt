@@ -5,11 +5,15 @@ add_library(RaySuiteContourTreeCore STATIC
   BranchSimplification.cpp
   ContourTree.cpp
   ContourTreeSegmentation.cpp
-  MergeTree.cpp)
+  DepthImageScene.cpp
+  LayeredDepthRenderer.cpp
+  MergeTree.cpp
+  MonotonePathLocator.cpp)
 add_library(RaySuite::ContourTreeCore ALIAS RaySuiteContourTreeCore)
 target_include_directories(RaySuiteContourTreeCore PUBLIC
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>")
-target_link_libraries(RaySuiteContourTreeCore PUBLIC TBB::tbb)
+# The renderer fills the bundle format's View (RaySuite::LdiFormatCore).
+target_link_libraries(RaySuiteContourTreeCore PUBLIC TBB::tbb RaySuite::LdiFormatCore)
 set_target_properties(RaySuiteContourTreeCore PROPERTIES POSITION_INDEPENDENT_CODE ON)
 raysuite_target_warnings(RaySuiteContourTreeCore)
 

@@ -1,0 +1,405 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "LayeredDepthRenderer.h"
+
+#include "NormalEncoding.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <stdexcept>
+
+namespace raysuite::ctdi
+{
+
+struct LayeredDepthRenderer::Ray
+{
+  double Origin[3], Direction[3];
+};
+
+namespace
+{
+constexpr double Infinity = std::numeric_limits<double>::infinity();
+
+double Lerp(double a, double b, double t)
+{
+  return a + (b - a) * t;
+}
+} // namespace
+
+LayeredDepthRenderer::LayeredDepthRenderer(const SegmentedVolume& volume, const MonotonePathLocator& locator)
+  : Volume(volume)
+  , Locator(locator)
+{
+  const auto& d = volume.Dims;
+  if (d[0] < 1 || d[1] < 1 || d[2] < 1 || !volume.Values || !volume.VertexBranch || !volume.VertexArc)
+    throw std::invalid_argument("segmented volume is incomplete");
+  for (int a = 0; a < 3; ++a)
+    if (!(volume.Spacing[a] > 0) || !std::isfinite(volume.Spacing[a]) || !std::isfinite(volume.Origin[a]))
+      throw std::invalid_argument("volume spacing must be positive and finite");
+  if (d[0] < 2 || d[1] < 2 || d[2] < 2)
+    return; // no cells: a flat grid has no volume to render
+  const std::int64_t cx = d[0] - 1, cy = d[1] - 1, cz = d[2] - 1;
+  CellBranch.resize(std::size_t(cx * cy * cz));
+  tbb::parallel_for(std::int64_t(0), cz, [&](std::int64_t k) {
+    const std::uint32_t* b = volume.VertexBranch;
+    for (std::int64_t j = 0; j < cy; ++j)
+      for (std::int64_t i = 0; i < cx; ++i)
+      {
+        const std::int64_t v = i + d[0] * (j + d[1] * k);
+        const std::int64_t corner[8] = { v, v + 1, v + d[0], v + d[0] + 1, v + d[0] * d[1],
+          v + d[0] * d[1] + 1, v + d[0] * d[1] + d[0], v + d[0] * d[1] + d[0] + 1 };
+        std::uint32_t branch = b[corner[0]];
+        for (int c = 1; c < 8 && branch != Mixed; ++c)
+          if (b[corner[c]] != branch)
+            branch = Mixed;
+        CellBranch[std::size_t(i + cx * (j + cy * k))] = branch;
+      }
+  });
+}
+
+std::uint32_t LayeredDepthRenderer::BranchAt(const std::int64_t cell[3], const double l[3], double& value) const
+{
+  const auto& d = Volume.Dims;
+  const std::int64_t v = cell[0] + d[0] * (cell[1] + d[1] * cell[2]);
+  const std::int64_t sx = 1, sy = d[0], sz = d[0] * d[1];
+  auto f = [&](int x, int y, int z) { return double(Volume.Values[v + x * sx + y * sy + z * sz]); };
+  auto face = [&](int x, double y, double z) {
+    return Lerp(Lerp(f(x, 0, 0), f(x, 1, 0), y), Lerp(f(x, 0, 1), f(x, 1, 1), y), z);
+  };
+  const double fx0 = face(0, l[1], l[2]), fx1 = face(1, l[1], l[2]);
+  value = Lerp(fx0, fx1, l[0]);
+  // Along each axis the trilinear interpolant is linear: walking x, then y
+  // on that face, then z on that edge, towards larger values reaches a corner
+  // above the sample, towards smaller ones a corner below: a monotone path.
+  auto corner = [&](bool upwards) {
+    const int x = (fx1 >= fx0) == upwards ? 1 : 0;
+    const double y0 = Lerp(f(x, 0, 0), f(x, 0, 1), l[2]), y1 = Lerp(f(x, 1, 0), f(x, 1, 1), l[2]);
+    const int y = (y1 >= y0) == upwards ? 1 : 0;
+    const int z = (f(x, y, 1) >= f(x, y, 0)) == upwards ? 1 : 0;
+    return std::uint32_t(v + x * sx + y * sy + z * sz);
+  };
+  const std::uint32_t up = corner(true), down = corner(false);
+  const std::uint32_t bu = Volume.VertexBranch[up], bd = Volume.VertexBranch[down];
+  if (bu == bd)
+    return bu; // the tree path between two vertices of a region stays in it
+  const std::uint32_t at = Locator.Locate(Volume.VertexArc[up], Volume.VertexArc[down], value);
+  return (at & MonotonePathLocator::Supernode) ? Volume.SupernodeBranch[at & ~MonotonePathLocator::Supernode]
+                                               : Volume.SuperarcBranch[at];
+}
+
+void LayeredDepthRenderer::Gradient(const std::int64_t cell[3], const double l[3], float g[3]) const
+{
+  const auto& d = Volume.Dims;
+  const std::int64_t v = cell[0] + d[0] * (cell[1] + d[1] * cell[2]);
+  auto f = [&](int x, int y, int z) { return double(Volume.Values[v + x + y * d[0] + z * d[0] * d[1]]); };
+  auto bilerp = [](double a, double b, double c, double e, double s, double t) {
+    return Lerp(Lerp(a, b, s), Lerp(c, e, s), t);
+  };
+  const double gx = bilerp(f(1, 0, 0), f(1, 1, 0), f(1, 0, 1), f(1, 1, 1), l[1], l[2]) -
+    bilerp(f(0, 0, 0), f(0, 1, 0), f(0, 0, 1), f(0, 1, 1), l[1], l[2]);
+  const double gy = bilerp(f(0, 1, 0), f(1, 1, 0), f(0, 1, 1), f(1, 1, 1), l[0], l[2]) -
+    bilerp(f(0, 0, 0), f(1, 0, 0), f(0, 0, 1), f(1, 0, 1), l[0], l[2]);
+  const double gz = bilerp(f(0, 0, 1), f(1, 0, 1), f(0, 1, 1), f(1, 1, 1), l[0], l[1]) -
+    bilerp(f(0, 0, 0), f(1, 0, 0), f(0, 1, 0), f(1, 1, 0), l[0], l[1]);
+  g[0] = float(gx / Volume.Spacing[0]);
+  g[1] = float(gy / Volume.Spacing[1]);
+  g[2] = float(gz / Volume.Spacing[2]);
+}
+
+void LayeredDepthRenderer::Trace(const Ray& ray, const RenderOptions& options, std::vector<float>& depth,
+  std::vector<std::uint32_t>& branch, std::vector<float>& normal, std::vector<float>& scalar,
+  RenderCounters& counters) const
+{
+  ++counters.Rays;
+  if (CellBranch.empty())
+    return;
+  const auto& d = Volume.Dims;
+  const double* o = ray.Origin;
+  const double* dir = ray.Direction;
+  double lo[3], hi[3], tEnter = 0, tExit = Infinity;
+  int enterAxis = -1;
+  for (int a = 0; a < 3; ++a)
+  {
+    lo[a] = Volume.Origin[a];
+    hi[a] = Volume.Origin[a] + Volume.Spacing[a] * double(d[a] - 1);
+    if (dir[a] == 0)
+    {
+      if (o[a] < lo[a] || o[a] > hi[a])
+        return;
+      continue;
+    }
+    double t0 = (lo[a] - o[a]) / dir[a], t1 = (hi[a] - o[a]) / dir[a];
+    if (t0 > t1)
+      std::swap(t0, t1);
+    if (t0 > tEnter)
+    {
+      tEnter = t0;
+      enterAxis = a;
+    }
+    tExit = std::min(tExit, t1);
+  }
+  if (!(tExit > tEnter))
+    return;
+  ++counters.RaysHittingVolume;
+
+  std::int64_t cell[3], step[3];
+  double tNext[3], tDelta[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    const double p = o[a] + tEnter * dir[a];
+    cell[a] = std::clamp(std::int64_t(std::floor((p - lo[a]) / Volume.Spacing[a])), std::int64_t(0), d[a] - 2);
+    step[a] = dir[a] > 0 ? 1 : -1;
+    if (dir[a] == 0)
+    {
+      tNext[a] = tDelta[a] = Infinity;
+      continue;
+    }
+    const double boundary = lo[a] + Volume.Spacing[a] * double(cell[a] + (dir[a] > 0 ? 1 : 0));
+    tNext[a] = (boundary - o[a]) / dir[a];
+    tDelta[a] = Volume.Spacing[a] / std::abs(dir[a]);
+  }
+  const double minSpacing = std::min({ Volume.Spacing[0], Volume.Spacing[1], Volume.Spacing[2] });
+  const double sampleStep = std::max(1e-6, options.SubCellStep) * minSpacing;
+  std::uint32_t current = Mixed;
+  std::size_t fragments = 0;
+  bool first = true;
+
+  auto local = [&](double t, double l[3]) {
+    for (int a = 0; a < 3; ++a)
+      l[a] = std::clamp((o[a] + t * dir[a] - lo[a]) / Volume.Spacing[a] - double(cell[a]), 0.0, 1.0);
+  };
+  auto emit = [&](double t, std::uint32_t b, const double l[3], double value) {
+    float g[3];
+    if (first && enterAxis >= 0)
+    {
+      // Entering through the volume's face: its normal shades the boundary.
+      g[0] = g[1] = g[2] = 0;
+      g[enterAxis] = dir[enterAxis] > 0 ? -1.f : 1.f;
+    }
+    else
+      Gradient(cell, l, g);
+    float len = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+    if (!(len > 0) || !std::isfinite(len))
+    {
+      g[0] = float(-dir[0]), g[1] = float(-dir[1]), g[2] = float(-dir[2]);
+      len = 1;
+    }
+    if (g[0] * dir[0] + g[1] * dir[1] + g[2] * dir[2] > 0)
+      len = -len; // face the camera
+    for (int a = 0; a < 3; ++a)
+      normal.push_back(g[a] / len);
+    depth.push_back(float(t));
+    branch.push_back(b);
+    if (options.StoreScalars)
+      scalar.push_back(float(value));
+    current = b;
+    first = false;
+    ++fragments;
+  };
+
+  double tIn = tEnter;
+  std::uint64_t k = 0; // sample lattice index along the ray
+  while (fragments < options.MaximumLayers)
+  {
+    const double tOut = std::min({ tNext[0], tNext[1], tNext[2], tExit });
+    ++counters.CellsVisited;
+    const std::uint32_t cb = CellBranch[std::size_t(cell[0] + (d[0] - 1) * (cell[1] + (d[1] - 1) * cell[2]))];
+    if (cb != Mixed)
+    {
+      ++counters.HomogeneousCells;
+      if (cb != current)
+      {
+        double l[3];
+        local(tIn, l);
+        double value;
+        BranchAt(cell, l, value);
+        emit(tIn, cb, l, value);
+      }
+    }
+    else
+    {
+      if (first)
+      {
+        double l[3], value;
+        local(tIn, l);
+        ++counters.Samples;
+        emit(tIn, BranchAt(cell, l, value), l, value);
+      }
+      // Samples on one lattice along the whole ray.
+      if (double(k) * sampleStep + tEnter < tIn)
+        k = std::uint64_t(std::ceil((tIn - tEnter) / sampleStep));
+      for (double t = tEnter + double(k) * sampleStep; t < tOut && fragments < options.MaximumLayers;
+           t = tEnter + double(++k) * sampleStep)
+      {
+        double l[3], value;
+        local(t, l);
+        ++counters.Samples;
+        const std::uint32_t b = BranchAt(cell, l, value);
+        if (b != current)
+        {
+          ++counters.TreeWalks;
+          emit(t, b, l, value);
+        }
+      }
+    }
+    if (tOut >= tExit)
+      break;
+    const int axis = tNext[0] <= tNext[1] ? (tNext[0] <= tNext[2] ? 0 : 2) : (tNext[1] <= tNext[2] ? 1 : 2);
+    cell[axis] += step[axis];
+    if (cell[axis] < 0 || cell[axis] > d[axis] - 2)
+      break;
+    tIn = tNext[axis];
+    tNext[axis] += tDelta[axis];
+  }
+  counters.Fragments += fragments;
+}
+
+ldi::View LayeredDepthRenderer::Render(ldi::Camera camera, const RenderOptions& options,
+  RenderCounters* counters, const std::function<void(double)>& progress) const
+{
+  if (camera.Width < 1 || camera.Height < 1)
+    throw std::invalid_argument("image size must be at least 1 x 1");
+  if (options.MaximumLayers < 1)
+    throw std::invalid_argument("at least one layer per pixel is needed");
+  const ldi::CameraFrame frame = ldi::ComputeCameraFrame(camera);
+  const double forward[3] = { -frame.Back[0], -frame.Back[1], -frame.Back[2] };
+  const int w = camera.Width, h = camera.Height;
+  const double aspect = double(w) / double(h);
+  const double halfHeight = camera.Parallel ? camera.ParallelScale
+                                            : std::tan(camera.ViewAngle * M_PI / 360.0);
+  if (!(halfHeight > 0) || !std::isfinite(halfHeight))
+    throw std::invalid_argument("camera view angle or parallel scale must be positive");
+
+  struct Row
+  {
+    std::vector<std::uint32_t> Counts;
+    std::vector<float> Depth, Normal, Scalar;
+    std::vector<std::uint32_t> Branch;
+  };
+  std::vector<Row> rows(static_cast<std::size_t>(h));
+  std::mutex counterLock;
+  RenderCounters total;
+  std::atomic<int> rowsDone{ 0 };
+  tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& range) {
+    RenderCounters mine;
+    for (int y = range.begin(); y != range.end(); ++y)
+    {
+      Row& row = rows[std::size_t(y)];
+      row.Counts.resize(std::size_t(w));
+      for (int x = 0; x < w; ++x)
+      {
+        const double u = ((x + 0.5) / w * 2 - 1) * halfHeight * aspect;
+        const double v = ((y + 0.5) / h * 2 - 1) * halfHeight;
+        Ray ray;
+        for (int a = 0; a < 3; ++a)
+        {
+          if (camera.Parallel)
+          {
+            ray.Origin[a] = camera.Position[a] + u * frame.Right[a] + v * frame.Up[a];
+            ray.Direction[a] = forward[a];
+          }
+          else
+          {
+            ray.Origin[a] = camera.Position[a];
+            ray.Direction[a] = forward[a] + u * frame.Right[a] + v * frame.Up[a];
+          }
+        }
+        const double len = std::sqrt(ray.Direction[0] * ray.Direction[0] +
+          ray.Direction[1] * ray.Direction[1] + ray.Direction[2] * ray.Direction[2]);
+        for (double& c : ray.Direction)
+          c /= len;
+        const std::size_t before = row.Depth.size();
+        Trace(ray, options, row.Depth, row.Branch, row.Normal, row.Scalar, mine);
+        row.Counts[std::size_t(x)] = std::uint32_t(row.Depth.size() - before);
+      }
+      const int done = ++rowsDone;
+      if (progress && done % 16 == 0 && y == range.begin())
+        progress(double(done) / h);
+    }
+    std::lock_guard<std::mutex> lock(counterLock);
+    total.Rays += mine.Rays;
+    total.RaysHittingVolume += mine.RaysHittingVolume;
+    total.CellsVisited += mine.CellsVisited;
+    total.HomogeneousCells += mine.HomogeneousCells;
+    total.Samples += mine.Samples;
+    total.TreeWalks += mine.TreeWalks;
+    total.Fragments += mine.Fragments;
+  });
+  if (counters)
+    *counters = total;
+
+  // Depth range: from the nearest point of the volume's box to its farthest corner.
+  const auto& d = Volume.Dims;
+  double nearest = Infinity, farthest = 0;
+  double boxLo[3], boxHi[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    boxLo[a] = Volume.Origin[a];
+    boxHi[a] = Volume.Origin[a] + Volume.Spacing[a] * double(d[a] - 1);
+  }
+  for (int c = 0; c < 8; ++c)
+  {
+    double dist2 = 0, along = 0;
+    for (int a = 0; a < 3; ++a)
+    {
+      const double p = (c >> a & 1) ? boxHi[a] : boxLo[a];
+      dist2 += (p - camera.Position[a]) * (p - camera.Position[a]);
+      along += (p - camera.Position[a]) * forward[a];
+    }
+    farthest = std::max(farthest, camera.Parallel ? along : std::sqrt(dist2));
+  }
+  double gap2 = 0;
+  for (int a = 0; a < 3; ++a)
+  {
+    const double q = std::clamp(camera.Position[a], boxLo[a], boxHi[a]) - camera.Position[a];
+    gap2 += q * q;
+  }
+  nearest = camera.Parallel ? 0.0 : std::sqrt(gap2);
+  if (camera.Parallel)
+  {
+    nearest = Infinity;
+    for (int c = 0; c < 8; ++c)
+    {
+      double along = 0;
+      for (int a = 0; a < 3; ++a)
+        along += (((c >> a & 1) ? boxHi[a] : boxLo[a]) - camera.Position[a]) * forward[a];
+      nearest = std::min(nearest, along);
+    }
+    nearest = std::max(0.0, nearest);
+  }
+  camera.Near = nearest;
+  camera.Far = std::max(farthest, nearest + 1e-9 * (1 + nearest));
+
+  ldi::View view;
+  view.Cam = camera;
+  view.Counts.reserve(std::size_t(w) * std::size_t(h));
+  std::size_t n = 0;
+  for (const Row& row : rows)
+    n += row.Depth.size();
+  view.Depth.reserve(n);
+  view.BranchIds.reserve(n);
+  view.Normals.reserve(n);
+  if (options.StoreScalars)
+    view.Scalars.reserve(n);
+  for (Row& row : rows)
+  {
+    view.Counts.insert(view.Counts.end(), row.Counts.begin(), row.Counts.end());
+    for (std::size_t f = 0; f < row.Depth.size(); ++f)
+    {
+      view.Depth.push_back(std::clamp(row.Depth[f], float(camera.Near), float(camera.Far)));
+      view.BranchIds.push_back(row.Branch[f]);
+      float cam[3];
+      ldi::WorldToCameraNormal(frame, &row.Normal[3 * f], cam);
+      view.Normals.push_back(ldi::EncodeNormal(cam));
+    }
+    view.Scalars.insert(view.Scalars.end(), row.Scalar.begin(), row.Scalar.end());
+    row = Row();
+  }
+  return view;
+}
+
+} // namespace raysuite::ctdi

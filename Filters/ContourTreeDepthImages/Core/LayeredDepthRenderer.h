@@ -1,0 +1,74 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include "MonotonePathLocator.h"
+
+#include "LdiBundle.h"
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+namespace raysuite::ctdi
+{
+
+/// A segmented volume as the depth-image renderer reads it: the field, each
+/// vertex's branch (its position in the stored branch list) and its position
+/// in the contour tree (ContourTree::VertexArc encoding), and the tree.
+struct SegmentedVolume
+{
+  std::array<std::int64_t, 3> Dims{ 0, 0, 0 };
+  std::array<double, 3> Origin{ 0, 0, 0 }, Spacing{ 1, 1, 1 };
+  const float* Values = nullptr;
+  const std::uint32_t* VertexBranch = nullptr;
+  const std::uint32_t* VertexArc = nullptr;
+  std::vector<std::uint32_t> SuperarcBranch, SupernodeBranch; ///< stored branch positions
+};
+
+struct RenderOptions
+{
+  std::uint32_t MaximumLayers = 64;  ///< fragments per pixel at most
+  double SubCellStep = 0.25;         ///< sampling step in inhomogeneous cells, in cells
+  bool StoreScalars = false;
+};
+
+/// What a render did, so tests can prove work is skipped.
+struct RenderCounters
+{
+  std::uint64_t Rays = 0, RaysHittingVolume = 0, CellsVisited = 0, HomogeneousCells = 0,
+                Samples = 0, TreeWalks = 0, Fragments = 0;
+};
+
+/// Layered depth images of a contour-tree segmentation (thesis 4.5): every
+/// pixel's ray is traversed cell by cell (3D-DDA); a cell whose eight
+/// corners share a branch is taken whole, other cells are sampled uniformly
+/// and each sample's branch found on the monotone path through it. Every
+/// change of branch along the ray is a fragment (depth, branch, normal from
+/// the field gradient, optionally the value), front to back.
+class LayeredDepthRenderer
+{
+public:
+  LayeredDepthRenderer(const SegmentedVolume& volume, const MonotonePathLocator& locator);
+
+  /// Renders one view; camera.Near/Far are set to the depth range of the
+  /// volume along the rays. progress(fraction) is called from one thread.
+  ldi::View Render(ldi::Camera camera, const RenderOptions& options, RenderCounters* counters = nullptr,
+    const std::function<void(double)>& progress = {}) const;
+
+private:
+  const SegmentedVolume& Volume;
+  const MonotonePathLocator& Locator;
+  std::vector<std::uint32_t> CellBranch; ///< branch of a homogeneous cell, or Mixed
+  static constexpr std::uint32_t Mixed = UINT32_MAX;
+
+  struct Ray;
+  void Trace(const Ray& ray, const RenderOptions& options, std::vector<float>& depth,
+    std::vector<std::uint32_t>& branch, std::vector<float>& normal, std::vector<float>& scalar,
+    RenderCounters& counters) const;
+  std::uint32_t BranchAt(const std::int64_t cell[3], const double local[3], double& value) const;
+  void Gradient(const std::int64_t cell[3], const double local[3], float g[3]) const;
+};
+
+} // namespace raysuite::ctdi

@@ -1,0 +1,430 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkContourTreeSegmentation.h"
+
+#include "Core/ContourTreeSegmentation.h"
+
+#include "vtkCellArray.h"
+#include "vtkDataArrayRange.h"
+#include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
+#include "vtkIdTypeArray.h"
+#include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkIntArray.h"
+#include "vtkMultiProcessController.h"
+#include "vtkObjectFactory.h"
+#include "vtkPointData.h"
+#include "vtkCellData.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
+#include "vtkStringArray.h"
+#include "vtkTable.h"
+#include "vtkTypeUInt32Array.h"
+#include "vtkUnsignedCharArray.h"
+#include "vtkUnsignedShortArray.h"
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+vtkStandardNewMacro(vtkContourTreeSegmentation);
+
+using raysuite::ctdi::ContourTreeSegmentation;
+using raysuite::ctdi::GridTopology;
+
+namespace
+{
+
+/// The smallest unsigned array type that holds ids up to maxId.
+vtkSmartPointer<vtkDataArray> IdArray(const char* name, vtkIdType n, std::uint64_t maxId)
+{
+  vtkSmartPointer<vtkDataArray> a;
+  if (maxId <= 0xff)
+    a = vtkSmartPointer<vtkUnsignedCharArray>::New();
+  else if (maxId <= 0xffff)
+    a = vtkSmartPointer<vtkUnsignedShortArray>::New();
+  else
+    a = vtkSmartPointer<vtkTypeUInt32Array>::New();
+  a->SetName(name);
+  a->SetNumberOfTuples(n);
+  return a;
+}
+
+template <typename F>
+void FillIds(vtkDataArray* a, F&& id)
+{
+  const vtkIdType n = a->GetNumberOfTuples();
+  auto fill = [&](auto* typed) {
+    auto* p = typed->GetPointer(0);
+    using T = std::remove_pointer_t<decltype(p)>;
+    for (vtkIdType i = 0; i < n; ++i)
+      p[i] = T(id(i));
+  };
+  if (auto* c = vtkUnsignedCharArray::SafeDownCast(a))
+    fill(c);
+  else if (auto* s = vtkUnsignedShortArray::SafeDownCast(a))
+    fill(s);
+  else
+    fill(vtkTypeUInt32Array::SafeDownCast(a));
+}
+
+template <typename T, typename Value>
+vtkSmartPointer<T> Column(const char* name, std::size_t n, Value&& value)
+{
+  auto a = vtkSmartPointer<T>::New();
+  a->SetName(name);
+  a->SetNumberOfTuples(vtkIdType(n));
+  for (std::size_t i = 0; i < n; ++i)
+    a->SetValue(vtkIdType(i), value(i));
+  return a;
+}
+
+/// The field over the whole extent on every rank (the local array itself
+/// when one rank holds everything).
+vtkSmartPointer<vtkDataArray> WholeField(vtkMultiProcessController* controller, vtkImageData* piece,
+  vtkDataArray* scalars, const int whole[6])
+{
+  int local[6];
+  piece->GetExtent(local);
+  const int ranks = controller ? controller->GetNumberOfProcesses() : 1;
+  if (ranks == 1 && std::equal(local, local + 6, whole))
+    return scalars;
+  std::vector<int> extents(6 * ranks);
+  vtkSmartPointer<vtkDataArray> all;
+  all.TakeReference(scalars->NewInstance());
+  if (ranks > 1)
+  {
+    controller->AllGather(local, extents.data(), 6);
+    controller->AllGatherV(scalars, all);
+  }
+  else
+  {
+    std::copy(local, local + 6, extents.begin());
+    all->DeepCopy(scalars);
+  }
+  vtkSmartPointer<vtkDataArray> field;
+  field.TakeReference(scalars->NewInstance());
+  const vtkIdType nx = whole[1] - whole[0] + 1, ny = whole[3] - whole[2] + 1,
+                  nz = whole[5] - whole[4] + 1;
+  field->SetNumberOfTuples(nx * ny * nz);
+  vtkIdType offset = 0;
+  for (int r = 0; r < ranks; ++r)
+  {
+    const int* e = &extents[6 * r];
+    if (e[1] < e[0] || e[3] < e[2] || e[5] < e[4])
+      continue; // an empty piece
+    for (int k = e[4]; k <= e[5]; ++k)
+      for (int j = e[2]; j <= e[3]; ++j)
+        for (int i = e[0]; i <= e[1]; ++i)
+          field->SetTuple1((i - whole[0]) + nx * ((j - whole[2]) + ny * (k - whole[4])),
+            all->GetTuple1(offset++));
+  }
+  return field;
+}
+
+} // namespace
+
+vtkContourTreeSegmentation::vtkContourTreeSegmentation()
+{
+  this->SetNumberOfOutputPorts(3);
+  this->SetController(vtkMultiProcessController::GetGlobalController());
+  this->SetInputArrayToProcess(
+    0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, vtkDataSetAttributes::SCALARS);
+}
+
+vtkContourTreeSegmentation::~vtkContourTreeSegmentation()
+{
+  this->SetController(nullptr);
+}
+
+void vtkContourTreeSegmentation::SetController(vtkMultiProcessController* c)
+{
+  vtkSetObjectBodyMacro(Controller, vtkMultiProcessController, c);
+}
+
+int vtkContourTreeSegmentation::FillOutputPortInformation(int port, vtkInformation* info)
+{
+  if (port == 0)
+    info->Set(vtkDataObject::DATA_TYPE_NAME(), "vtkImageData");
+  else if (port == 1)
+    info->Set(vtkDataObject::DATA_TYPE_NAME(), "vtkTable");
+  else
+    info->Set(vtkDataObject::DATA_TYPE_NAME(), "vtkPolyData");
+  return 1;
+}
+
+int vtkContourTreeSegmentation::RequestInformation(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkInformation* in = inputVector[0]->GetInformationObject(0);
+  vtkInformation* out = outputVector->GetInformationObject(0);
+  for (auto* key : { vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT() })
+    if (in->Has(key))
+      out->CopyEntry(in, key);
+  for (auto* key : { vtkDataObject::SPACING(), vtkDataObject::ORIGIN(), vtkDataObject::DIRECTION() })
+    if (in->Has(key))
+      out->CopyEntry(in, key);
+  out->Set(vtkAlgorithm::CAN_PRODUCE_SUB_EXTENT(), 1);
+  return 1;
+}
+
+int vtkContourTreeSegmentation::RequestUpdateExtent(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  // The image port asks for a piece; the table and tree ports need no
+  // particular one: the field is gathered over all ranks anyway.
+  vtkInformation* in = inputVector[0]->GetInformationObject(0);
+  vtkInformation* out = outputVector->GetInformationObject(0);
+  if (out->Has(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT()))
+    in->CopyEntry(out, vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT());
+  else if (in->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+    in->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(),
+      in->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()), 6);
+  return 1;
+}
+
+int vtkContourTreeSegmentation::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkImageData* input = vtkImageData::GetData(inputVector[0]);
+  vtkImageData* image = vtkImageData::GetData(outputVector, 0);
+  vtkTable* table = vtkTable::GetData(outputVector, 1);
+  vtkPolyData* treeOut = vtkPolyData::GetData(outputVector, 2);
+  vtkMultiProcessController* controller =
+    (this->Controller && this->Controller->GetNumberOfProcesses() > 1) ? this->Controller : nullptr;
+  const int rank = controller ? controller->GetLocalProcessId() : 0;
+
+  // Validate on every rank and agree, so that no rank waits for a gather
+  // another one skipped.
+  std::string error;
+  vtkDataArray* scalars = input ? this->GetInputArrayToProcess(0, inputVector) : nullptr;
+  if (!input)
+    error = "Contour Tree Segmentation needs image data (vtkImageData) as input.";
+  else if (!scalars && input->GetNumberOfPoints() > 0)
+    error = "Contour Tree Segmentation: no point scalar array selected (Scalars property).";
+  else if (scalars && scalars->GetNumberOfComponents() != 1)
+    error = std::string("Contour Tree Segmentation needs a one-component array; '") +
+      (scalars->GetName() ? scalars->GetName() : "") + "' has " +
+      std::to_string(scalars->GetNumberOfComponents()) +
+      " (compute a magnitude or pick a component with the Calculator first).";
+  int bad = error.empty() ? 0 : 1, anyBad = bad;
+  if (controller)
+    controller->AllReduce(&bad, &anyBad, 1, vtkCommunicator::LOGICAL_OR_OP);
+  if (anyBad)
+  {
+    vtkErrorMacro(<< (error.empty() ? "Another rank rejected its piece of the input." : error));
+    return 0;
+  }
+  int whole[6];
+  vtkInformation* inInfo = inputVector[0]->GetInformationObject(0);
+  if (inInfo->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+    inInfo->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole);
+  else
+    input->GetExtent(whole);
+  if (!controller)
+    input->GetExtent(whole); // one rank segments what it has
+  if (input->GetNumberOfPoints() == 0 && !controller)
+  {
+    image->ShallowCopy(input);
+    return 1;
+  }
+
+  this->UpdateProgress(0.0);
+  const vtkSmartPointer<vtkDataArray> field = WholeField(controller, input, scalars, whole);
+  const GridTopology grid(whole[1] - whole[0] + 1, whole[3] - whole[2] + 1, whole[5] - whole[4] + 1);
+  if (field->GetNumberOfTuples() != grid.VertexCount())
+  {
+    vtkErrorMacro("The scalar array has " << field->GetNumberOfTuples() << " values for "
+                                          << grid.VertexCount() << " grid points.");
+    return 0;
+  }
+  raysuite::ctdi::SimplificationOptions options;
+  options.MaximumBranches = std::size_t(this->MaximumBranches);
+  options.SortBy = this->SortBy == VOLUME ? raysuite::ctdi::SimplificationOptions::Measure::Volume
+                                          : raysuite::ctdi::SimplificationOptions::Measure::Persistence;
+  options.PersistenceThreshold = this->PersistenceThreshold;
+  options.PersistenceIsRelative = this->PersistenceThresholdMode == RELATIVE;
+  options.VolumeThreshold = std::uint64_t(this->VolumeThreshold);
+  options.SelectRange = this->SelectValueRange;
+  options.RangeLow = this->ValueRange[0];
+  options.RangeHigh = this->ValueRange[1];
+  const auto progress = [this](double f, const char*) { this->UpdateProgress(0.9 * f); };
+
+  ContourTreeSegmentation s;
+  try
+  {
+    switch (field->GetDataType())
+    {
+      vtkTemplateMacro(s = ContourTreeSegmentation::Compute(
+                         static_cast<const VTK_TT*>(field->GetVoidPointer(0)), grid, options, progress));
+      default:
+        throw std::invalid_argument(std::string("unsupported scalar type ") + field->GetDataTypeAsString());
+    }
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro("Contour Tree Segmentation of '" << (scalars->GetName() ? scalars->GetName() : "")
+                                                   << "' failed: " << e.what());
+    return 0;
+  }
+
+  // Port 0: the local piece with its vertex labels.
+  image->ShallowCopy(input);
+  int local[6];
+  input->GetExtent(local);
+  const vtkIdType lnx = local[1] - local[0] + 1, lny = local[3] - local[2] + 1;
+  const vtkIdType n = input->GetNumberOfPoints();
+  const auto& dims = grid.Dimensions();
+  auto globalVertex = [&](vtkIdType p) {
+    const vtkIdType i = p % lnx + local[0] - whole[0], j = (p / lnx) % lny + local[2] - whole[2],
+                    k = p / (lnx * lny) + local[4] - whole[4];
+    return std::uint32_t(i + dims[0] * (j + dims[1] * k));
+  };
+  const auto& branches = s.Decomposition.Branches;
+  const std::uint64_t maxBranch = branches.empty() ? 0 : branches.size() - 1;
+  const std::uint64_t maxKept = s.Simplification.Representative.empty()
+    ? 0
+    : *std::max_element(s.Simplification.Representative.begin(), s.Simplification.Representative.end());
+  auto branchId = IdArray("BranchId", n, maxKept);
+  FillIds(branchId, [&](vtkIdType p) { return s.SimplifiedBranch(globalVertex(p)); });
+  auto unsimplified = IdArray("UnsimplifiedBranchId", n, maxBranch);
+  FillIds(unsimplified, [&](vtkIdType p) { return s.UnsimplifiedBranch(globalVertex(p)); });
+  auto arcId = IdArray("ArcId", n, s.Tree.Superarcs.empty() ? 0 : s.Tree.Superarcs.size() - 1);
+  FillIds(arcId, [&](vtkIdType p) { return s.ArcOf(globalVertex(p)); });
+  image->GetPointData()->AddArray(branchId);
+  image->GetPointData()->AddArray(unsimplified);
+  image->GetPointData()->AddArray(arcId);
+  image->GetPointData()->SetActiveScalars("BranchId");
+  this->UpdateProgress(0.95);
+
+  // The tree in field data: what a depth-image writer downstream needs.
+  const std::size_t ns = s.Tree.Supernodes.size(), na = s.Tree.Superarcs.size(), nb = branches.size();
+  vtkFieldData* fd = image->GetFieldData();
+  fd->AddArray(Column<vtkTypeUInt32Array>("ContourTreeSupernodes", ns, [&](std::size_t i) { return s.Tree.Supernodes[i]; }));
+  fd->AddArray(Column<vtkDoubleArray>("ContourTreeSupernodeValues", ns, [&](std::size_t i) { return s.SupernodeValues[i]; }));
+  fd->AddArray(Column<vtkTypeUInt32Array>("ContourTreeSupernodeBranch", ns, [&](std::size_t i) { return s.Decomposition.SupernodeBranch[i]; }));
+  fd->AddArray(Column<vtkTypeUInt32Array>("ContourTreeSuperarcLow", na, [&](std::size_t a) { return s.Tree.Superarcs[a].Low; }));
+  fd->AddArray(Column<vtkTypeUInt32Array>("ContourTreeSuperarcHigh", na, [&](std::size_t a) { return s.Tree.Superarcs[a].High; }));
+  fd->AddArray(Column<vtkTypeUInt32Array>("ContourTreeSuperarcBranch", na, [&](std::size_t a) { return s.Decomposition.SuperarcBranch[a]; }));
+  auto addBranchColumns = [&](auto add) {
+    add(Column<vtkIdTypeArray>("BranchId", nb, [](std::size_t b) { return vtkIdType(b); }));
+    add(Column<vtkIdTypeArray>("Parent", nb, [&](std::size_t b) { return vtkIdType(branches[b].Parent); }));
+    add(Column<vtkIdTypeArray>("SaddleVertex", nb, [&](std::size_t b) { return vtkIdType(s.Tree.Supernodes[branches[b].Saddle]); }));
+    add(Column<vtkDoubleArray>("SaddleValue", nb, [&](std::size_t b) { return branches[b].SaddleValue; }));
+    add(Column<vtkIdTypeArray>("ExtremumVertex", nb, [&](std::size_t b) { return vtkIdType(s.Tree.Supernodes[branches[b].Extremum]); }));
+    add(Column<vtkDoubleArray>("ExtremumValue", nb, [&](std::size_t b) { return branches[b].ExtremumValue; }));
+    add(Column<vtkIntArray>("ExtremumIsMaximum", nb, [&](std::size_t b) { return int(branches[b].ExtremumIsMaximum); }));
+    add(Column<vtkDoubleArray>("Persistence", nb, [&](std::size_t b) { return branches[b].Persistence; }));
+    add(Column<vtkIdTypeArray>("Volume", nb, [&](std::size_t b) { return vtkIdType(branches[b].Volume); }));
+    add(Column<vtkIdTypeArray>("SubtreeVolume", nb, [&](std::size_t b) { return vtkIdType(branches[b].SubtreeVolume); }));
+    add(Column<vtkIntArray>("Depth", nb, [&](std::size_t b) { return branches[b].Depth; }));
+    add(Column<vtkIntArray>("Kept", nb, [&](std::size_t b) { return int(s.Simplification.Kept[b]); }));
+    add(Column<vtkIdTypeArray>("SimplifiedBranchId", nb, [&](std::size_t b) { return vtkIdType(s.Simplification.Representative[b]); }));
+  };
+  addBranchColumns([&](vtkSmartPointer<vtkAbstractArray> a) {
+    a->SetName((std::string("Branch") + a->GetName()).c_str());
+    fd->AddArray(a);
+  });
+  auto steps = vtkSmartPointer<vtkStringArray>::New();
+  steps->SetName("ContourTreeSteps");
+  auto seconds = vtkSmartPointer<vtkDoubleArray>::New();
+  seconds->SetName("ContourTreeSeconds");
+  for (const auto& [name, t] : s.StepSeconds)
+  {
+    steps->InsertNextValue(name);
+    seconds->InsertNextValue(t);
+  }
+  fd->AddArray(steps);
+  fd->AddArray(seconds);
+
+  if (rank != 0)
+    return 1; // table and tree once, on rank 0
+
+  // Port 1: the branch table, with saddle and extremum positions.
+  addBranchColumns([&](vtkSmartPointer<vtkAbstractArray> a) { table->AddColumn(a); });
+  auto position = [&](std::uint32_t v, double xyz[3]) {
+    std::int64_t i, j, k;
+    grid.Coordinates(v, i, j, k);
+    const double ijk[3] = { double(i + whole[0]), double(j + whole[2]), double(k + whole[4]) };
+    input->TransformContinuousIndexToPhysicalPoint(ijk, xyz);
+  };
+  for (const char* which : { "Saddle", "Extremum" })
+  {
+    auto p = vtkSmartPointer<vtkDoubleArray>::New();
+    p->SetName((std::string(which) + "Position").c_str());
+    p->SetNumberOfComponents(3);
+    p->SetNumberOfTuples(vtkIdType(nb));
+    for (std::size_t b = 0; b < nb; ++b)
+    {
+      double xyz[3];
+      const auto node = which[0] == 'S' ? branches[b].Saddle : branches[b].Extremum;
+      position(s.Tree.Supernodes[node], xyz);
+      p->SetTuple(vtkIdType(b), xyz);
+    }
+    table->AddColumn(p);
+  }
+
+  // Port 2: critical points and superarcs.
+  auto points = vtkSmartPointer<vtkPoints>::New();
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(vtkIdType(ns));
+  std::vector<int> up(ns, 0), down(ns, 0);
+  for (const auto& a : s.Tree.Superarcs)
+  {
+    ++up[a.Low];
+    ++down[a.High];
+  }
+  auto verts = vtkSmartPointer<vtkCellArray>::New();
+  for (std::size_t i = 0; i < ns; ++i)
+  {
+    double xyz[3];
+    position(s.Tree.Supernodes[i], xyz);
+    points->SetPoint(vtkIdType(i), xyz);
+    const vtkIdType id = vtkIdType(i);
+    verts->InsertNextCell(1, &id);
+  }
+  auto lines = vtkSmartPointer<vtkCellArray>::New();
+  for (const auto& a : s.Tree.Superarcs)
+  {
+    const vtkIdType ends[2] = { vtkIdType(a.Low), vtkIdType(a.High) };
+    lines->InsertNextCell(2, ends);
+  }
+  treeOut->SetPoints(points);
+  treeOut->SetVerts(verts);
+  treeOut->SetLines(lines);
+  auto* pd = treeOut->GetPointData();
+  pd->AddArray(Column<vtkIdTypeArray>("VertexId", ns, [&](std::size_t i) { return vtkIdType(s.Tree.Supernodes[i]); }));
+  pd->AddArray(Column<vtkDoubleArray>("Value", ns, [&](std::size_t i) { return s.SupernodeValues[i]; }));
+  // 0 minimum, 1 join saddle (several arcs above), 2 split saddle (several
+  // below), 3 maximum; a vertex with several arcs on both sides counts as
+  // a join saddle.
+  pd->AddArray(Column<vtkIntArray>("CriticalType", ns, [&](std::size_t i) {
+    return down[i] == 0 ? 0 : up[i] == 0 ? 3 : up[i] > 1 ? 1 : 2;
+  }));
+  pd->AddArray(Column<vtkIdTypeArray>("BranchId", ns, [&](std::size_t i) {
+    return vtkIdType(s.Simplification.Representative[s.Decomposition.SupernodeBranch[i]]);
+  }));
+  // Cell data: the vertices come first, then the lines.
+  auto* cd = treeOut->GetCellData();
+  cd->AddArray(Column<vtkIdTypeArray>("ArcId", ns + na, [&](std::size_t c) { return c < ns ? vtkIdType(-1) : vtkIdType(c - ns); }));
+  cd->AddArray(Column<vtkIdTypeArray>("BranchId", ns + na, [&](std::size_t c) {
+    const std::uint32_t b = c < ns ? s.Decomposition.SupernodeBranch[c] : s.Decomposition.SuperarcBranch[c - ns];
+    return vtkIdType(s.Simplification.Representative[b]);
+  }));
+  this->UpdateProgress(1.0);
+  return 1;
+}
+
+void vtkContourTreeSegmentation::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "MaximumBranches: " << this->MaximumBranches << "\n"
+     << indent << "SortBy: " << this->SortBy << "\n"
+     << indent << "PersistenceThreshold: " << this->PersistenceThreshold
+     << (this->PersistenceThresholdMode == RELATIVE ? " (relative)" : " (absolute)") << "\n"
+     << indent << "VolumeThreshold: " << this->VolumeThreshold << "\n"
+     << indent << "SelectValueRange: " << this->SelectValueRange << " [" << this->ValueRange[0]
+     << ", " << this->ValueRange[1] << "]\n";
+}

@@ -1,0 +1,6 @@
+paraview_add_plugin(RaySuiteContourTreeDepthImages
+  VERSION "${PROJECT_VERSION}"
+  MODULES RaySuite::ContourTreeDepthImages
+  MODULE_FILES
+    "${PROJECT_SOURCE_DIR}/Filters/ContourTreeDepthImages/vtk.module"
+  SERVER_MANAGER_XML ContourTreeDepthImages.xml)
