@@ -2,6 +2,10 @@
 # level so that its unit tests do not depend on VTK).
 vtk_module_add_module(RaySuite::ContourTreeDepthImages
   CLASSES
-    vtkContourTreeSegmentation)
+    vtkContourTreeDepthImageWriter
+    vtkContourTreeSegmentation
+  PRIVATE_CLASSES
+    vtkContourTreeFieldData
+    vtkImagePieceGather)
 vtk_module_link(RaySuite::ContourTreeDepthImages PRIVATE RaySuite::ContourTreeCore)
 vtk_module_compile_options(RaySuite::ContourTreeDepthImages PRIVATE -Wall -Wextra -Wshadow=local)

@@ -2,6 +2,8 @@
 #include "vtkContourTreeSegmentation.h"
 
 #include "Core/ContourTreeSegmentation.h"
+#include "vtkContourTreeFieldData.h"
+#include "vtkImagePieceGather.h"
 
 #include "vtkCellArray.h"
 #include "vtkDataArrayRange.h"
@@ -79,49 +81,6 @@ vtkSmartPointer<T> Column(const char* name, std::size_t n, Value&& value)
   for (std::size_t i = 0; i < n; ++i)
     a->SetValue(vtkIdType(i), value(i));
   return a;
-}
-
-/// The field over the whole extent on every rank (the local array itself
-/// when one rank holds everything).
-vtkSmartPointer<vtkDataArray> WholeField(vtkMultiProcessController* controller, vtkImageData* piece,
-  vtkDataArray* scalars, const int whole[6])
-{
-  int local[6];
-  piece->GetExtent(local);
-  const int ranks = controller ? controller->GetNumberOfProcesses() : 1;
-  if (ranks == 1 && std::equal(local, local + 6, whole))
-    return scalars;
-  std::vector<int> extents(6 * ranks);
-  vtkSmartPointer<vtkDataArray> all;
-  all.TakeReference(scalars->NewInstance());
-  if (ranks > 1)
-  {
-    controller->AllGather(local, extents.data(), 6);
-    controller->AllGatherV(scalars, all);
-  }
-  else
-  {
-    std::copy(local, local + 6, extents.begin());
-    all->DeepCopy(scalars);
-  }
-  vtkSmartPointer<vtkDataArray> field;
-  field.TakeReference(scalars->NewInstance());
-  const vtkIdType nx = whole[1] - whole[0] + 1, ny = whole[3] - whole[2] + 1,
-                  nz = whole[5] - whole[4] + 1;
-  field->SetNumberOfTuples(nx * ny * nz);
-  vtkIdType offset = 0;
-  for (int r = 0; r < ranks; ++r)
-  {
-    const int* e = &extents[6 * r];
-    if (e[1] < e[0] || e[3] < e[2] || e[5] < e[4])
-      continue; // an empty piece
-    for (int k = e[4]; k <= e[5]; ++k)
-      for (int j = e[2]; j <= e[3]; ++j)
-        for (int i = e[0]; i <= e[1]; ++i)
-          field->SetTuple1((i - whole[0]) + nx * ((j - whole[2]) + ny * (k - whole[4])),
-            all->GetTuple1(offset++));
-  }
-  return field;
 }
 
 } // namespace
@@ -232,7 +191,7 @@ int vtkContourTreeSegmentation::RequestData(
   }
 
   this->UpdateProgress(0.0);
-  const vtkSmartPointer<vtkDataArray> field = WholeField(controller, input, scalars, whole);
+  const vtkSmartPointer<vtkDataArray> field = vtkImagePieceGather::Gather(controller, input, scalars, whole);
   const GridTopology grid(whole[1] - whole[0] + 1, whole[3] - whole[2] + 1, whole[5] - whole[4] + 1);
   if (field->GetNumberOfTuples() != grid.VertexCount())
   {
@@ -300,50 +259,15 @@ int vtkContourTreeSegmentation::RequestData(
   this->UpdateProgress(0.95);
 
   // The tree in field data: what a depth-image writer downstream needs.
-  const std::size_t ns = s.Tree.Supernodes.size(), na = s.Tree.Superarcs.size(), nb = branches.size();
-  vtkFieldData* fd = image->GetFieldData();
-  fd->AddArray(Column<vtkTypeUInt32Array>("ContourTreeSupernodes", ns, [&](std::size_t i) { return s.Tree.Supernodes[i]; }));
-  fd->AddArray(Column<vtkDoubleArray>("ContourTreeSupernodeValues", ns, [&](std::size_t i) { return s.SupernodeValues[i]; }));
-  fd->AddArray(Column<vtkTypeUInt32Array>("ContourTreeSupernodeBranch", ns, [&](std::size_t i) { return s.Decomposition.SupernodeBranch[i]; }));
-  fd->AddArray(Column<vtkTypeUInt32Array>("ContourTreeSuperarcLow", na, [&](std::size_t a) { return s.Tree.Superarcs[a].Low; }));
-  fd->AddArray(Column<vtkTypeUInt32Array>("ContourTreeSuperarcHigh", na, [&](std::size_t a) { return s.Tree.Superarcs[a].High; }));
-  fd->AddArray(Column<vtkTypeUInt32Array>("ContourTreeSuperarcBranch", na, [&](std::size_t a) { return s.Decomposition.SuperarcBranch[a]; }));
-  auto addBranchColumns = [&](auto add) {
-    add(Column<vtkIdTypeArray>("BranchId", nb, [](std::size_t b) { return vtkIdType(b); }));
-    add(Column<vtkIdTypeArray>("Parent", nb, [&](std::size_t b) { return vtkIdType(branches[b].Parent); }));
-    add(Column<vtkIdTypeArray>("SaddleVertex", nb, [&](std::size_t b) { return vtkIdType(s.Tree.Supernodes[branches[b].Saddle]); }));
-    add(Column<vtkDoubleArray>("SaddleValue", nb, [&](std::size_t b) { return branches[b].SaddleValue; }));
-    add(Column<vtkIdTypeArray>("ExtremumVertex", nb, [&](std::size_t b) { return vtkIdType(s.Tree.Supernodes[branches[b].Extremum]); }));
-    add(Column<vtkDoubleArray>("ExtremumValue", nb, [&](std::size_t b) { return branches[b].ExtremumValue; }));
-    add(Column<vtkIntArray>("ExtremumIsMaximum", nb, [&](std::size_t b) { return int(branches[b].ExtremumIsMaximum); }));
-    add(Column<vtkDoubleArray>("Persistence", nb, [&](std::size_t b) { return branches[b].Persistence; }));
-    add(Column<vtkIdTypeArray>("Volume", nb, [&](std::size_t b) { return vtkIdType(branches[b].Volume); }));
-    add(Column<vtkIdTypeArray>("SubtreeVolume", nb, [&](std::size_t b) { return vtkIdType(branches[b].SubtreeVolume); }));
-    add(Column<vtkIntArray>("Depth", nb, [&](std::size_t b) { return branches[b].Depth; }));
-    add(Column<vtkIntArray>("Kept", nb, [&](std::size_t b) { return int(s.Simplification.Kept[b]); }));
-    add(Column<vtkIdTypeArray>("SimplifiedBranchId", nb, [&](std::size_t b) { return vtkIdType(s.Simplification.Representative[b]); }));
-  };
-  addBranchColumns([&](vtkSmartPointer<vtkAbstractArray> a) {
-    a->SetName((std::string("Branch") + a->GetName()).c_str());
-    fd->AddArray(a);
-  });
-  auto steps = vtkSmartPointer<vtkStringArray>::New();
-  steps->SetName("ContourTreeSteps");
-  auto seconds = vtkSmartPointer<vtkDoubleArray>::New();
-  seconds->SetName("ContourTreeSeconds");
-  for (const auto& [name, t] : s.StepSeconds)
-  {
-    steps->InsertNextValue(name);
-    seconds->InsertNextValue(t);
-  }
-  fd->AddArray(steps);
-  fd->AddArray(seconds);
+  vtkContourTreeFieldData::Store(s, scalars->GetName() ? scalars->GetName() : "", image->GetFieldData());
 
   if (rank != 0)
     return 1; // table and tree once, on rank 0
 
   // Port 1: the branch table, with saddle and extremum positions.
-  addBranchColumns([&](vtkSmartPointer<vtkAbstractArray> a) { table->AddColumn(a); });
+  for (const auto& column : vtkContourTreeFieldData::BranchColumns(s))
+    table->AddColumn(column);
+  const std::size_t ns = s.Tree.Supernodes.size(), na = s.Tree.Superarcs.size(), nb = branches.size();
   auto position = [&](std::uint32_t v, double xyz[3]) {
     std::int64_t i, j, k;
     grid.Coordinates(v, i, j, k);

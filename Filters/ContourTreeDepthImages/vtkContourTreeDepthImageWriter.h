@@ -1,0 +1,134 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @class vtkContourTreeDepthImageWriter
+ * @brief Writes layered depth images of a contour-tree segmentation to an
+ * HDF5 bundle (.ctdi, thesis 4.5 and 4.6).
+ *
+ * Input: the image output of vtkContourTreeSegmentation (point arrays
+ * BranchId and ArcId, the tree in field data, the segmented scalars). Each
+ * pixel's ray is traversed voxel by voxel; every change of branch along it
+ * is a fragment (depth, branch, normal, optionally the value). Cameras: a
+ * view fitted to the volume like ParaView's Reset Camera (default), the
+ * given camera (pvpython: copy the view's), or an orbit of N cameras around
+ * the given camera's focal point. With WriteAllTimeSteps every time step of
+ * the input goes into the one file. A Cinema Spec D `data.csv` index is
+ * written next to the file. With data over several MPI ranks, the pieces are
+ * gathered and rank 0 renders and writes.
+ */
+#ifndef vtkContourTreeDepthImageWriter_h
+#define vtkContourTreeDepthImageWriter_h
+
+#include "RaySuiteContourTreeDepthImagesModule.h"
+#include "vtkWriter.h"
+
+#include <memory>
+
+class vtkMultiProcessController;
+
+class RAYSUITECONTOURTREEDEPTHIMAGES_EXPORT vtkContourTreeDepthImageWriter : public vtkWriter
+{
+public:
+  static vtkContourTreeDepthImageWriter* New();
+  vtkTypeMacro(vtkContourTreeDepthImageWriter, vtkWriter);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  vtkSetStringMacro(FileName);
+  vtkGetStringMacro(FileName);
+
+  enum CameraModes
+  {
+    FIT = 0,   ///< ParaView's default view direction, fitted to the volume
+    GIVEN = 1, ///< the Camera* properties
+    ORBIT = 2  ///< OrbitCameras around CameraFocalPoint about CameraViewUp
+  };
+  vtkSetClampMacro(CameraMode, int, FIT, ORBIT);
+  vtkGetMacro(CameraMode, int);
+  vtkSetVector3Macro(CameraPosition, double);
+  vtkGetVector3Macro(CameraPosition, double);
+  vtkSetVector3Macro(CameraFocalPoint, double);
+  vtkGetVector3Macro(CameraFocalPoint, double);
+  vtkSetVector3Macro(CameraViewUp, double);
+  vtkGetVector3Macro(CameraViewUp, double);
+  vtkSetClampMacro(CameraViewAngle, double, 0.1, 179.0);
+  vtkGetMacro(CameraViewAngle, double);
+  vtkSetMacro(CameraParallelProjection, bool);
+  vtkGetMacro(CameraParallelProjection, bool);
+  vtkSetClampMacro(CameraParallelScale, double, 0.0, VTK_DOUBLE_MAX);
+  vtkGetMacro(CameraParallelScale, double);
+  vtkSetClampMacro(OrbitCameras, int, 1, 360);
+  vtkGetMacro(OrbitCameras, int);
+
+  /// Image size of every view (default 1920 x 1080).
+  vtkSetVector2Macro(Resolution, int);
+  vtkGetVector2Macro(Resolution, int);
+  /// Fragments per pixel at most.
+  vtkSetClampMacro(MaximumLayers, int, 1, 65535);
+  vtkGetMacro(MaximumLayers, int);
+  /// Sampling step inside voxels whose corners are in different branches, in voxels.
+  vtkSetClampMacro(SubCellStep, double, 0.001, 1.0);
+  vtkGetMacro(SubCellStep, double);
+  /// Also store each fragment's scalar value.
+  vtkSetMacro(StoreScalars, bool);
+  vtkGetMacro(StoreScalars, bool);
+  /// Depth as float32 instead of 16-bit fixed point over [near, far].
+  vtkSetMacro(FloatDepth, bool);
+  vtkGetMacro(FloatDepth, bool);
+  /// zlib level of the datasets (thesis: 6).
+  vtkSetClampMacro(DeflateLevel, int, 0, 9);
+  vtkGetMacro(DeflateLevel, int);
+  /// Every time step of the input into the one file (else the current one).
+  vtkSetMacro(WriteAllTimeSteps, bool);
+  vtkGetMacro(WriteAllTimeSteps, bool);
+  /// Write data.csv (Cinema Spec D) next to the file.
+  vtkSetMacro(WriteCinemaIndex, bool);
+  vtkGetMacro(WriteCinemaIndex, bool);
+
+  void SetController(vtkMultiProcessController*);
+  vtkGetObjectMacro(Controller, vtkMultiProcessController);
+
+  /// After a write: fragments and bytes of all views (for benchmarks).
+  vtkGetMacro(FragmentCount, vtkIdType);
+  vtkGetMacro(StoredBytes, vtkIdType);
+  vtkGetMacro(RenderSeconds, double);
+
+protected:
+  vtkContourTreeDepthImageWriter();
+  ~vtkContourTreeDepthImageWriter() override;
+
+  int FillInputPortInformation(int port, vtkInformation* info) override;
+  vtkTypeBool ProcessRequest(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*);
+  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*);
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  void WriteData() override {}
+
+  char* FileName = nullptr;
+  int CameraMode = FIT;
+  double CameraPosition[3] = { 0, 0, 1 };
+  double CameraFocalPoint[3] = { 0, 0, 0 };
+  double CameraViewUp[3] = { 0, 1, 0 };
+  double CameraViewAngle = 30.0;
+  bool CameraParallelProjection = false;
+  double CameraParallelScale = 1.0;
+  int OrbitCameras = 8;
+  int Resolution[2] = { 1920, 1080 };
+  int MaximumLayers = 64;
+  double SubCellStep = 0.25;
+  bool StoreScalars = false;
+  bool FloatDepth = false;
+  int DeflateLevel = 6;
+  bool WriteAllTimeSteps = true;
+  bool WriteCinemaIndex = true;
+  vtkMultiProcessController* Controller = nullptr;
+  vtkIdType FragmentCount = 0;
+  vtkIdType StoredBytes = 0;
+  double RenderSeconds = 0;
+
+private:
+  vtkContourTreeDepthImageWriter(const vtkContourTreeDepthImageWriter&) = delete;
+  void operator=(const vtkContourTreeDepthImageWriter&) = delete;
+  struct Internals;
+  std::unique_ptr<Internals> Internal;
+};
+
+#endif
