@@ -98,6 +98,141 @@
       </Hints>
     </SourceProxy>
   </ProxyGroup>
+  <ProxyGroup name="sources">
+    <SourceProxy name="LDIReader" class="vtkContourTreeDepthImageReader" label="LDI Reader">
+      <Documentation short_help="Reads a layered depth image bundle (.ctdi).">
+        Reads one view per time step of a bundle written by the Contour Tree
+        Depth Image writer: the picture (RGBA, every branch coloured by its mean
+        value), the fragment counts and front depth per pixel, and the fragments,
+        branches and camera for the LDI Explorer. The bundle's time steps appear
+        in the animation toolbar. Corrupt or truncated bundles are rejected with
+        an error saying what is wrong.
+      </Documentation>
+      <StringVectorProperty name="FileName" command="SetFileName" number_of_elements="1" animateable="0">
+        <FileListDomain name="files"/>
+        <Documentation>The bundle (.ctdi).</Documentation>
+      </StringVectorProperty>
+      <IntVectorProperty name="ViewIndex" label="View Index" command="SetViewIndex" number_of_elements="1" default_values="0">
+        <IntRangeDomain name="range" min="0"/>
+        <Documentation>Which of the time step's views (cameras) to read, from 0.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="NumberOfViews" command="GetNumberOfViews" information_only="1">
+        <SimpleIntInformationHelper/>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="TimestepValues" repeatable="1" information_only="1">
+        <TimeStepsInformationHelper/>
+      </DoubleVectorProperty>
+      <Hints>
+        <ReaderFactory extensions="ctdi" file_description="RaySuite Contour Tree Depth Images"/>
+      </Hints>
+    </SourceProxy>
+  </ProxyGroup>
+  <ProxyGroup name="filters">
+    <SourceProxy name="LDIExplorer" class="vtkLayeredDepthImageExplorer" label="LDI Explorer">
+      <Documentation short_help="Select, simplify and composite the branches of a layered depth image.">
+        One exploration step on a layered depth image (the LDI Reader's output or
+        another explorer's): select branches (all, by id, by value range, or the
+        most persistent / largest N), then show only them, highlight them, or
+        simplify (discarded branches become their nearest kept ancestor in every
+        fragment; consecutive fragments of one branch merge into the closest).
+        Explorers stack; undo or delete the last one to step back. The picture
+        (RGBA) is composited front to back with Phong shading from the stored
+        normals, branch colours by mean value and view-dependent transparency.
+        Output 1 lists the fragments along the ray of Pick Pixel.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources"/>
+          <Group name="filters"/>
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkImageData"/>
+        </DataTypeDomain>
+        <Documentation>A layered depth image: the LDI Reader's or another LDI Explorer's output.</Documentation>
+      </InputProperty>
+      <IntVectorProperty name="SelectionMode" label="Selection Mode" command="SetSelectionMode" number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="All"/>
+          <Entry value="1" text="Branch Ids"/>
+          <Entry value="2" text="Value Range"/>
+          <Entry value="3" text="Most Persistent"/>
+          <Entry value="4" text="Largest"/>
+        </EnumerationDomain>
+        <Documentation>Which branches are selected.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="Action" command="SetAction" number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Show Selected"/>
+          <Entry value="1" text="Highlight Selected"/>
+          <Entry value="2" text="Simplify to Selected"/>
+        </EnumerationDomain>
+        <Documentation>Show Selected: the others are hidden. Highlight Selected: selected branches in the highlight colour. Simplify to Selected: only the selected branches and their ancestors stay, the others merge into their nearest kept ancestor.</Documentation>
+      </IntVectorProperty>
+      <IdTypeVectorProperty name="BranchIds" label="Branch Ids" command="AddBranchId" clean_command="RemoveAllBranchIds"
+                            repeat_command="1" number_of_elements_per_command="1" use_index="0" number_of_elements="0">
+        <Documentation>Stable branch ids (the Id column of the bundle's branches, the BranchId of Contour Tree Segmentation) for Selection Branch Ids.</Documentation>
+      </IdTypeVectorProperty>
+      <DoubleVectorProperty name="ValueRange" label="Value Range" command="SetValueRange" number_of_elements="2" default_values="0 1">
+        <Documentation>Selection Value Range: branches whose saddle-to-extremum range meets it.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="SelectionCount" label="Selection Count" command="SetSelectionCount" number_of_elements="1" default_values="16">
+        <IntRangeDomain name="range" min="1"/>
+        <Documentation>N of Most Persistent / Largest (the root included; equal keys: shallower first).</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="Opacity" command="SetOpacity" number_of_elements="1" default_values="0.5">
+        <DoubleRangeDomain name="range" min="0" max="1"/>
+        <Documentation>Opacity of every shown branch.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="ViewDependentTransparency" label="View-Dependent Transparency" command="SetViewDependentTransparency" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>Surfaces seen edge-on become more opaque than those facing the viewer (Hummel et al. 2010).</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="ShowRootBranch" label="Show Root Branch" command="SetShowRootBranch" number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool"/>
+        <Documentation>Also draw the root branch (often the region around everything, e.g. a jet's background).</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="ColorMap" label="Color Map" command="SetColorMap" number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="HSV"/>
+          <Entry value="1" text="Cool to Warm"/>
+        </EnumerationDomain>
+        <Documentation>Colours of the branches by the mean of their saddle and extremum values.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="HighlightColor" label="Highlight Color" command="SetHighlightColor" number_of_elements="3" default_values="1 1 0">
+        <DoubleRangeDomain name="range" min="0 0 0" max="1 1 1"/>
+        <Hints><PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Action" value="1"/></Hints>
+        <Documentation>Colour of highlighted branches.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="Background" command="SetBackground" number_of_elements="3" default_values="0.32 0.34 0.43">
+        <DoubleRangeDomain name="range" min="0 0 0" max="1 1 1"/>
+        <Documentation>Colour behind the fragments.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="Ambient" command="SetAmbient" number_of_elements="1" default_values="0.25" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="1"/>
+        <Documentation>Phong ambient coefficient.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="Diffuse" command="SetDiffuse" number_of_elements="1" default_values="0.7" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="1"/>
+        <Documentation>Phong diffuse coefficient.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="Specular" command="SetSpecular" number_of_elements="1" default_values="0.25" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="1"/>
+        <Documentation>Phong specular coefficient.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="SpecularPower" command="SetSpecularPower" number_of_elements="1" default_values="24" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="1" max="128"/>
+        <Documentation>Phong specular exponent.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="PickPixel" label="Pick Pixel" command="SetPickPixel" number_of_elements="2" default_values="-1 -1">
+        <Documentation>Pixel (x from the left, y from the bottom) whose fragments output 1 lists; -1 -1 for none.</Documentation>
+      </IntVectorProperty>
+      <OutputPort name="Layered Depth Image" index="0"/>
+      <OutputPort name="Picked Fragments" index="1"/>
+      <Hints>
+        <ShowInMenu category="RaySuite"/>
+      </Hints>
+    </SourceProxy>
+  </ProxyGroup>
   <ProxyGroup name="writers">
     <WriterProxy name="ContourTreeDepthImageWriter"
                  class="vtkContourTreeDepthImageWriter"

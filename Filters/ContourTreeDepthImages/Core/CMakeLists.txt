@@ -6,6 +6,8 @@ add_library(RaySuiteContourTreeCore STATIC
   ContourTree.cpp
   ContourTreeSegmentation.cpp
   DepthImageScene.cpp
+  FragmentRemapping.cpp
+  LayeredDepthCompositor.cpp
   LayeredDepthRenderer.cpp
   MergeTree.cpp
   MonotonePathLocator.cpp)
