@@ -27,6 +27,9 @@ set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}"
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
 
 # ---- dependencies (Debian bookworm packages, see README) ------------------
+# ParaView links the OpenMPI HDF5; without this FindHDF5 takes the serial
+# h5cc first wherever libhdf5-dev is installed too (netcdf and gdal pull it).
+set(HDF5_PREFER_PARALLEL ON)
 find_package(ParaView 5.11 REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(TBB REQUIRED)
@@ -50,12 +53,16 @@ message(STATUS "RaySuite: ParaView ${ParaView_VERSION}, Embree ${embree_VERSION}
 
 # ---- VTK-free cores ---------------------------------------------------------
 add_subdirectory(Filters/FluidSurface/Core)
+add_subdirectory(Filters/ContourTreeDepthImages/Core)
 add_subdirectory(Representations/FluidSurface/Core)
+add_subdirectory(Readers/ContourTreeDepthImages/Core)
 
 # ---- ParaView plugins: all land in one folder, for PV_PLUGIN_PATH -----------
 set(RAYSUITE_PLUGIN_SUBDIRECTORY "paraview-${ParaView_VERSION_MAJOR}.${ParaView_VERSION_MINOR}/plugins")
 paraview_plugin_scan(
-  PLUGIN_FILES "${CMAKE_CURRENT_SOURCE_DIR}/Plugins/FluidSurface/paraview.plugin"
+  PLUGIN_FILES
+    "${CMAKE_CURRENT_SOURCE_DIR}/Plugins/FluidSurface/paraview.plugin"
+    "${CMAKE_CURRENT_SOURCE_DIR}/Plugins/ContourTreeDepthImages/paraview.plugin"
   ENABLE_BY_DEFAULT ON
   PROVIDES_PLUGINS raysuite_plugins)
 paraview_plugin_build(

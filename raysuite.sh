@@ -13,7 +13,7 @@ JOBS="${RAYSUITE_JOBS:-$(nproc)}"
 # python3-paraview and pvpython.
 PACKAGES=(
   paraview paraview-dev python3-paraview
-  libembree-dev libtbb-dev libhdf5-openmpi-dev
+  libembree-dev libtbb-dev libhdf5-openmpi-dev hdf5-tools
   libavcodec-dev libavformat-dev libavutil-dev libswscale-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   openmpi-bin libopenmpi-dev python3-mpi4py

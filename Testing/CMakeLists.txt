@@ -1,4 +1,5 @@
 add_subdirectory(Core)
+add_subdirectory(Peers)
 if(RAYSUITE_BUILD_BENCHMARKS)
   add_subdirectory(Benchmarks)
 endif()
@@ -35,6 +36,8 @@ raysuite_add_python_test(pvbatch.AnisotropicKernels LABELS pvbatch
   COMMAND ${RAYSUITE_XVFB} pvbatch "${py}/test_anisotropic_kernels.py")
 raysuite_add_python_test(pvbatch.FluidSurface LABELS pvbatch
   COMMAND ${RAYSUITE_XVFB} pvbatch "${py}/test_fluid_surface.py" "${CMAKE_CURRENT_SOURCE_DIR}/Baselines")
+raysuite_add_python_test(pvbatch.ContourTreeDepthImages LABELS pvbatch TIMEOUT 900
+  COMMAND ${RAYSUITE_PYTHON} "${py}/test_contour_tree_depth_images.py")
 raysuite_add_python_test(pvbatch.ParticleNeighborhoods.BadInput LABELS pvbatch
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_bad_input.py")
 raysuite_add_python_test(mpi.ParticleNeighborhoods.DamBreak LABELS mpi
@@ -53,11 +56,15 @@ raysuite_add_python_test(mpi.AnisotropicKernels.DamBreak LABELS mpi
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_mpi_matches_serial.py"
     "${RAYSUITE_PARTICLES}/dam_break_frame_23_24389_particles.vtk"
     Filter=AnisotropicKernels VelocityArray=velocity)
+raysuite_add_python_test(mpi.ContourTreeDepthImages LABELS mpi
+  COMMAND ${RAYSUITE_PYTHON} "${py}/test_mpi_contour_tree.py")
 raysuite_add_python_test(clientserver.ParticleNeighborhoods LABELS clientserver
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_client_server.py"
     "${RAYSUITE_PARTICLES}/dam_break_frame_23_24389_particles.vtk"
     "${CMAKE_CURRENT_BINARY_DIR}/work/clientserver.ParticleNeighborhoods"
     "${CMAKE_CURRENT_SOURCE_DIR}/Baselines/client_server_boundary_kind.png")
+raysuite_add_python_test(clientserver.ContourTreeDepthImages LABELS clientserver
+  COMMAND ${RAYSUITE_PYTHON} "${py}/test_client_server_contour_tree.py")
 raysuite_add_python_test(gui.ParticleNeighborhoods LABELS gui
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_gui.py")
 raysuite_add_python_test(demo.DamBreak LABELS demo

@@ -159,6 +159,18 @@ int vtkContourTreeSegmentation::RequestData(
   // another one skipped.
   std::string error;
   vtkDataArray* scalars = input ? this->GetInputArrayToProcess(0, inputVector) : nullptr;
+  if (input && !scalars)
+  {
+    // Nothing selected (e.g. a proxy created before its input's arrays were
+    // known): the active scalars, else the first one-component array.
+    scalars = input->GetPointData()->GetScalars();
+    for (int i = 0; !scalars && i < input->GetPointData()->GetNumberOfArrays(); ++i)
+    {
+      vtkDataArray* a = input->GetPointData()->GetArray(i);
+      if (a && a->GetNumberOfComponents() == 1)
+        scalars = a;
+    }
+  }
   if (!input)
     error = "Contour Tree Segmentation needs image data (vtkImageData) as input.";
   else if (!scalars && input->GetNumberOfPoints() > 0)
@@ -260,6 +272,14 @@ int vtkContourTreeSegmentation::RequestData(
 
   // The tree in field data: what a depth-image writer downstream needs.
   vtkContourTreeFieldData::Store(s, scalars->GetName() ? scalars->GetName() : "", image->GetFieldData());
+  // How many ranks held part of the field (1 when not distributed).
+  int held = input->GetNumberOfPoints() > 0 ? 1 : 0, holders = held;
+  if (controller)
+    controller->AllReduce(&held, &holders, 1, vtkCommunicator::SUM_OP);
+  auto pieces = vtkSmartPointer<vtkIntArray>::New();
+  pieces->SetName("ContourTreeInputPieces");
+  pieces->InsertNextValue(holders);
+  image->GetFieldData()->AddArray(pieces);
 
   if (rank != 0)
     return 1; // table and tree once, on rank 0

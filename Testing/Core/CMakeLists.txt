@@ -8,3 +8,9 @@ target_link_libraries(RaySuiteCoreTests PRIVATE RaySuite::FluidSurfaceCore RaySu
 raysuite_target_warnings(RaySuiteCoreTests)
 include(GoogleTest)
 gtest_discover_tests(RaySuiteCoreTests PROPERTIES LABELS "core")
+
+add_executable(RaySuiteContourTreeTests TestContourTree.cpp TestLayeredDepthRenderer.cpp)
+target_link_libraries(RaySuiteContourTreeTests PRIVATE RaySuite::ContourTreeCore GTest::gtest_main)
+raysuite_target_warnings(RaySuiteContourTreeTests)
+gtest_discover_tests(RaySuiteContourTreeTests PROPERTIES LABELS "core")
+add_subdirectory(LdiFormat)

@@ -188,7 +188,9 @@ TEST(LayeredDepthRenderer, AxisRaysParallelProjectionAndCameraInside)
       ASSERT_TRUE(std::isfinite(d));
     }
     if (mode == 2)
+    {
       EXPECT_EQ(view.Cam.Near, 0.0);
+    }
   }
 }
 

@@ -1,6 +1,7 @@
 """Starts `mpiexec -n 2 pvserver` on a free localhost port and runs the pvpython client.
 
-Run: /usr/bin/python3 test_client_server.py INPUT OUTPUT_DIR BASELINE.png
+Run: /usr/bin/python3 test_client_server.py INPUT OUTPUT_DIR BASELINE.png [CLIENT.py]
+CLIENT.py (default client_server_neighborhoods.py) gets PORT INPUT OUTPUT_DIR BASELINE.png.
 """
 import os
 import signal
@@ -23,7 +24,7 @@ def free_port():
 X_FLAKE = "bad X server connection"
 
 
-def session(source, out_dir, baseline, log):
+def session(source, out_dir, baseline, log, client_script):
     """One server + client session; returns (exit code, what the client
     printed); the server's output goes to log."""
     port = free_port()
@@ -45,7 +46,7 @@ def session(source, out_dir, baseline, log):
             return 1, "pvserver did not start in 120 s:\n" + "".join(log)
         print("pvserver (2 ranks) listening on port %d" % port)
         client = subprocess.run(
-            ["xvfb-run", "-a", "pvpython", os.path.join(HERE, "client_server_neighborhoods.py"),
+            ["xvfb-run", "-a", "pvpython", os.path.join(HERE, client_script),
              str(port), source, out_dir, baseline],
             capture_output=True, text=True, timeout=300, env=env)
         text = client.stdout[-4000:] + client.stderr[-4000:]
@@ -61,9 +62,10 @@ def session(source, out_dir, baseline, log):
 
 def main():
     source, out_dir, baseline = sys.argv[1:4]
+    client_script = sys.argv[4] if len(sys.argv) > 4 else "client_server_neighborhoods.py"
     for attempt in range(3):
         server_log = []
-        code, text = session(source, out_dir, baseline, server_log)
+        code, text = session(source, out_dir, baseline, server_log, client_script)
         print(text)
         text += "".join(server_log)
         if code != 0:

@@ -1,0 +1,58 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include <hdf5.h>
+
+#include <string>
+
+namespace raysuite::ldi
+{
+
+/// While alive, HDF5 does not print its error stack to stderr (probing a
+/// file that may be broken is expected to fail); the caller turns failures
+/// into exceptions instead, with Describe() for HDF5's own words. The
+/// previous handler (ParaView's, or HDF5's default) comes back afterwards.
+class Hdf5ErrorScope
+{
+public:
+  Hdf5ErrorScope() noexcept
+  {
+    if (H5Eget_auto2(H5E_DEFAULT, &this->SavedFunction, &this->SavedData) < 0)
+    {
+      this->SavedFunction = nullptr;
+      this->SavedData = nullptr;
+    }
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
+  ~Hdf5ErrorScope() { H5Eset_auto2(H5E_DEFAULT, this->SavedFunction, this->SavedData); }
+  Hdf5ErrorScope(const Hdf5ErrorScope&) = delete;
+  Hdf5ErrorScope& operator=(const Hdf5ErrorScope&) = delete;
+
+  /// The most specific descriptions on the current thread's HDF5 error
+  /// stack (from the last failed call), e.g. "truncated file: eof = 800,
+  /// ...", or an empty string when the stack is empty.
+  static std::string Describe()
+  {
+    std::string text;
+    H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, &Collect, &text);
+    return text;
+  }
+
+private:
+  static herr_t Collect(unsigned position, const H5E_error2_t* error, void* data)
+  {
+    auto& text = *static_cast<std::string*>(data);
+    // Upward: the innermost (most specific) error first; two are enough.
+    if (position < 2 && error && error->desc && *error->desc)
+    {
+      text += text.empty() ? "" : "; ";
+      text += error->desc;
+    }
+    return 0;
+  }
+
+  H5E_auto2_t SavedFunction = nullptr;
+  void* SavedData = nullptr;
+};
+
+} // namespace raysuite::ldi

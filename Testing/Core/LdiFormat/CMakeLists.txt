@@ -1,0 +1,33 @@
+# Unit tests of the LDI bundle format core (Readers/ContourTreeDepthImages/Core).
+add_executable(RaySuiteLdiFormatTests
+  TestLdiCinemaIndex.cpp
+  TestLdiCorruption.cpp
+  TestLdiNormalEncoding.cpp
+  TestLdiOnDiskTypes.cpp
+  TestLdiRoundTrip.cpp)
+# The tests inspect and break files with the HDF5 C API: the same HDF5.
+target_link_libraries(RaySuiteLdiFormatTests PRIVATE
+  RaySuite::LdiFormatCore RaySuite::LdiHdf5 GTest::gmock GTest::gtest_main)
+raysuite_target_warnings(RaySuiteLdiFormatTests)
+include(GoogleTest)
+gtest_discover_tests(RaySuiteLdiFormatTests PROPERTIES LABELS "core")
+
+# A small example bundle, for h5dump and as the writer's usage example.
+add_executable(RaySuiteLdiWriteExample LdiWriteExample.cpp)
+target_link_libraries(RaySuiteLdiWriteExample PRIVATE RaySuite::LdiFormatCore)
+raysuite_target_warnings(RaySuiteLdiWriteExample)
+add_dependencies(RaySuiteLdiFormatTests RaySuiteLdiWriteExample)
+
+add_test(NAME LdiFormat.h5dump
+  COMMAND "${CMAKE_COMMAND}" "-DWRITER=$<TARGET_FILE:RaySuiteLdiWriteExample>"
+    "-DDIRECTORY=${CMAKE_CURRENT_BINARY_DIR}/h5dump-example"
+    -P "${CMAKE_CURRENT_SOURCE_DIR}/CheckH5dump.cmake")
+set_tests_properties(LdiFormat.h5dump PROPERTIES LABELS "core")
+
+if(TARGET VTK::IOHDF)
+  add_test(NAME LdiFormat.SameHdf5AsParaView
+    COMMAND "${CMAKE_COMMAND}" "-DEXECUTABLE=$<TARGET_FILE:RaySuiteLdiFormatTests>"
+      "-DPARAVIEW_LIBRARY=$<TARGET_FILE:VTK::IOHDF>"
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/CheckSameHdf5.cmake")
+  set_tests_properties(LdiFormat.SameHdf5AsParaView PROPERTIES LABELS "core")
+endif()

@@ -1,0 +1,579 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Broken bundles are refused with a std::runtime_error that names the file
+// and what is wrong, never read out of bounds: files that are not HDF5,
+// random bytes, truncations, flipped bytes, and valid files edited with the
+// HDF5 C API to break one rule of the format each.
+#include "Hdf5Handle.h"
+#include "LdiBundleLayout.h"
+#include "LdiBundleReader.h"
+#include "LdiBundleWriter.h"
+#include "LdiTestData.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <random>
+
+namespace
+{
+using namespace raysuite::ldi;
+using raysuite::ldi::testing::MakeTimeStep;
+using raysuite::ldi::testing::ScratchDirectory;
+using ::testing::HasSubstr;
+
+/// Lists and reads everything in a bundle; returns the error message, or
+/// an empty string (and a test failure) if the file was accepted.
+std::string Rejection(const std::string& file, bool expectRejected = true)
+{
+  std::string message;
+  try
+  {
+    const LdiBundleReader reader(file);
+    for (std::size_t s = 0; s < reader.GetNumberOfTimeSteps(); ++s)
+    {
+      reader.ReadTimeStep(s);
+    }
+  }
+  catch (const std::runtime_error& error)
+  {
+    message = error.what();
+  }
+  // Every handle closed on every path: HDF5 holds no file open.
+  EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL), 0) << file << ": " << message;
+  if (!message.empty())
+  {
+    return message;
+  }
+  if (expectRejected)
+  {
+    ADD_FAILURE() << file << " was accepted";
+  }
+  return {};
+}
+
+std::vector<char> ReadBytes(const std::string& file)
+{
+  std::ifstream in(file, std::ios::binary);
+  return std::vector<char>(std::istreambuf_iterator<char>(in), {});
+}
+
+void WriteBytes(const std::string& file, const char* data, std::size_t size)
+{
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  out.write(data, std::streamsize(size));
+}
+
+class LdiCorruption : public ::testing::Test
+{
+protected:
+  void SetUp() override
+  {
+    const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
+    this->Scratch = std::make_unique<ScratchDirectory>(std::string("corrupt-") + test->name());
+    this->File = this->WriteValid("bundle.h5", DepthStorage::Quantized16);
+  }
+
+  std::string WriteValid(const std::string& name, DepthStorage storage) const
+  {
+    const std::string file = this->Scratch->File(name);
+    LdiBundleWriter writer(file, WriteOptions{ storage, 6 });
+    writer.AppendTimeStep(MakeTimeStep(0.0, 40, { { 6, 5 }, { 4, 4 } }, 21));
+    writer.AppendTimeStep(MakeTimeStep(1.0, 12, { { 3, 3 } }, 22));
+    return file;
+  }
+
+  /// Opens the file read-write and lets edit change it.
+  template <typename F>
+  void Edit(F&& edit, const std::string& file = {}) const
+  {
+    const std::string& target = file.empty() ? this->File : file;
+    const Hdf5Handle f(H5Fopen(target.c_str(), H5F_ACC_RDWR, H5P_DEFAULT));
+    ASSERT_TRUE(f) << target;
+    edit(f.Get());
+  }
+
+  void ExpectRejected(const std::string& what, const std::string& file = {}) const
+  {
+    const std::string& target = file.empty() ? this->File : file;
+    const std::string message = Rejection(target);
+    EXPECT_THAT(message, HasSubstr("LDI bundle '" + target + "'"));
+    EXPECT_THAT(message, HasSubstr(what));
+  }
+
+  std::unique_ptr<ScratchDirectory> Scratch;
+  std::string File;
+};
+
+// ---- HDF5 edits --------------------------------------------------------------
+
+const std::string View0 = layout::ViewPath(0, 0);
+const std::string Branches0 = layout::TimeStepPath(0) + "/" + layout::BranchesGroup;
+
+void Delete(hid_t file, const std::string& path)
+{
+  ASSERT_GE(H5Ldelete(file, path.c_str(), H5P_DEFAULT), 0) << path;
+}
+
+void DeleteAttribute(hid_t file, const std::string& object, const char* name)
+{
+  ASSERT_GE(H5Adelete_by_name(file, object.c_str(), name, H5P_DEFAULT), 0) << object << name;
+}
+
+template <typename T>
+void SetAttribute(hid_t file, const std::string& object, const char* name, hid_t type,
+  const T* values, hsize_t count = 0)
+{
+  if (H5Aexists_by_name(file, object.c_str(), name, H5P_DEFAULT) > 0)
+  {
+    DeleteAttribute(file, object, name);
+  }
+  const Hdf5Handle o(H5Oopen(file, object.c_str(), H5P_DEFAULT));
+  const Hdf5Handle space(count ? H5Screate_simple(1, &count, nullptr) : H5Screate(H5S_SCALAR));
+  const Hdf5Handle a(H5Acreate2(o.Get(), name, type, space.Get(), H5P_DEFAULT, H5P_DEFAULT));
+  ASSERT_TRUE(a) << object << " " << name;
+  ASSERT_GE(H5Awrite(a.Get(), type, values), 0);
+}
+
+void SetStringAttribute(
+  hid_t file, const std::string& object, const char* name, const std::string& text)
+{
+  const Hdf5Handle type(H5Tcopy(H5T_C_S1));
+  H5Tset_size(type.Get(), text.size() + 1);
+  SetAttribute(file, object, name, type.Get(), text.c_str());
+}
+
+/// Number of elements of a dataset.
+hsize_t ElementCount(hid_t file, const std::string& path)
+{
+  const Hdf5Handle d(H5Dopen2(file, path.c_str(), H5P_DEFAULT));
+  const Hdf5Handle space(d ? H5Dget_space(d.Get()) : H5I_INVALID_HID);
+  return space ? hsize_t(H5Sget_simple_extent_npoints(space.Get())) : 0;
+}
+
+/// Replaces a dataset by a contiguous one of another type or shape.
+void Replace(hid_t file, const std::string& path, hid_t type, const std::vector<hsize_t>& dims,
+  const void* data)
+{
+  Delete(file, path);
+  const Hdf5Handle space(H5Screate_simple(int(dims.size()), dims.data(), nullptr));
+  const Hdf5Handle d(
+    H5Dcreate2(file, path.c_str(), type, space.Get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+  ASSERT_TRUE(d) << path;
+  if (data)
+  {
+    ASSERT_GE(H5Dwrite(d.Get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), 0);
+  }
+}
+
+/// Reads a dataset as T (memType), lets change edit the values, writes them back.
+template <typename T, typename F>
+void Rewrite(hid_t file, const std::string& path, hid_t memType, F&& change)
+{
+  const Hdf5Handle d(H5Dopen2(file, path.c_str(), H5P_DEFAULT));
+  ASSERT_TRUE(d) << path;
+  const Hdf5Handle space(H5Dget_space(d.Get()));
+  std::vector<T> values(std::size_t(H5Sget_simple_extent_npoints(space.Get())));
+  ASSERT_GE(H5Dread(d.Get(), memType, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), 0);
+  change(values);
+  ASSERT_GE(H5Dwrite(d.Get(), memType, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), 0);
+}
+
+// ---- not a bundle ------------------------------------------------------------
+
+TEST_F(LdiCorruption, MissingFileAndDirectory)
+{
+  ExpectRejected("no such file", this->Scratch->File("absent.h5"));
+  ExpectRejected("is not a regular file", this->Scratch->Path.string());
+}
+
+TEST_F(LdiCorruption, TextFileIsNotHdf5)
+{
+  const std::string file = this->Scratch->File("text.h5");
+  const std::string text = "time,view\n0,0\n";
+  WriteBytes(file, text.data(), text.size());
+  ExpectRejected("is not an HDF5 file", file);
+  WriteBytes(file, "", 0);
+  ExpectRejected("is not an HDF5 file", file);
+}
+
+TEST_F(LdiCorruption, RandomBytes)
+{
+  std::mt19937 rng(7);
+  std::vector<char> bytes(8192);
+  for (char& b : bytes)
+  {
+    b = char(rng());
+  }
+  const std::string file = this->Scratch->File("random.h5");
+  WriteBytes(file, bytes.data(), bytes.size());
+  ExpectRejected("is not an HDF5 file", file);
+  // Random bytes behind a valid HDF5 signature and superblock start.
+  const std::vector<char> valid = ReadBytes(this->File);
+  std::copy(valid.begin(), valid.begin() + 16, bytes.begin());
+  WriteBytes(file, bytes.data(), bytes.size());
+  ExpectRejected("cannot open the HDF5 file", file);
+}
+
+TEST_F(LdiCorruption, PlainHdf5FileIsNotABundle)
+{
+  const std::string file = this->Scratch->File("plain.h5");
+  {
+    const Hdf5Handle f(H5Fcreate(file.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
+    ASSERT_TRUE(f);
+  }
+  ExpectRejected(
+    "not a RaySuite LDI bundle: root attribute 'raysuite_ldi_format_version' is missing", file);
+}
+
+TEST_F(LdiCorruption, WrongOrMissingVersion)
+{
+  const int two = 2;
+  this->Edit(
+    [&](hid_t f) { SetAttribute(f, "/", layout::VersionAttribute, H5T_NATIVE_INT, &two); });
+  ExpectRejected("format version 2 is not supported (this reader reads 1)");
+  const double one = 1.0;
+  this->Edit(
+    [&](hid_t f) { SetAttribute(f, "/", layout::VersionAttribute, H5T_NATIVE_DOUBLE, &one); });
+  ExpectRejected("attribute 'raysuite_ldi_format_version' is not an integer");
+  this->Edit([&](hid_t f) { DeleteAttribute(f, "/", layout::VersionAttribute); });
+  ExpectRejected("root attribute 'raysuite_ldi_format_version' is missing");
+}
+
+// ---- truncated and flipped bytes ---------------------------------------------
+
+TEST_F(LdiCorruption, TruncatedFiles)
+{
+  const std::vector<char> bytes = ReadBytes(this->File);
+  const std::string file = this->Scratch->File("truncated.h5");
+  for (const double fraction : { 0.001, 0.01, 0.1, 0.3, 0.5, 0.7, 0.9, 0.99 })
+  {
+    const std::size_t size = std::size_t(fraction * double(bytes.size()));
+    WriteBytes(file, bytes.data(), size);
+    const std::string message = Rejection(file);
+    EXPECT_THAT(message, HasSubstr("LDI bundle '" + file + "'")) << size;
+  }
+  WriteBytes(file, bytes.data(), bytes.size() - 1);
+  ExpectRejected("truncated", file);
+}
+
+TEST_F(LdiCorruption, FlippedByteInCompressedDataFailsItsChecksum)
+{
+  const std::string depth = View0 + "/" + layout::DepthDataset;
+  haddr_t address = 0;
+  hsize_t size = 0;
+  this->Edit(
+    [&](hid_t f)
+    {
+      const Hdf5Handle d(H5Dopen2(f, depth.c_str(), H5P_DEFAULT));
+      const Hdf5Handle space(H5Dget_space(d.Get()));
+      hsize_t offset[1] = { 0 };
+      unsigned mask = 0;
+      ASSERT_GE(H5Dget_chunk_info(d.Get(), space.Get(), 0, offset, &mask, &address, &size), 0);
+    });
+  ASSERT_GT(size, 4u);
+  std::vector<char> bytes = ReadBytes(this->File);
+  bytes[address + size / 2] ^= 0x10;
+  WriteBytes(this->File, bytes.data(), bytes.size());
+  ExpectRejected(depth + ": cannot read the dataset's values");
+}
+
+TEST_F(LdiCorruption, FlippedBytesAnywhereAreRefusedOrHarmless)
+{
+  // One byte flipped at a time (the superblock and root object header
+  // densely, then random places): the reader must refuse the file with a
+  // runtime_error, or return data that passes all its checks (a flip in
+  // unused heap space); it may not crash, hang or throw anything else.
+  // (HDF5 1.10.8 itself leaks a little for a file whose metadata fails its
+  // checksum and says "infinite loop closing library" at exit; harmless.)
+  const std::vector<char> bytes = ReadBytes(this->File);
+  const std::string file = this->Scratch->File("flipped.h5");
+  std::vector<std::size_t> places;
+  for (std::size_t at = 0; at < 512; at += 5)
+  {
+    places.push_back(at);
+  }
+  std::mt19937 rng(11);
+  for (int i = 0; i < 150; ++i)
+  {
+    places.push_back(rng() % bytes.size());
+  }
+  int refused = 0, accepted = 0;
+  for (const std::size_t at : places)
+  {
+    std::vector<char> flipped = bytes;
+    flipped[at] = char(~flipped[at]);
+    WriteBytes(file, flipped.data(), flipped.size());
+    const std::string message = Rejection(file, false);
+    if (message.empty())
+    {
+      ++accepted;
+    }
+    else
+    {
+      ++refused;
+      EXPECT_THAT(message, HasSubstr("LDI bundle '" + file + "'"));
+    }
+  }
+  EXPECT_GT(refused, 0);
+  RecordProperty("refused", refused);
+  RecordProperty("accepted", accepted);
+}
+
+// ---- structure ------------------------------------------------------------------
+
+TEST_F(LdiCorruption, MissingDatasetsGroupsAndAttributes)
+{
+  const std::string normals = layout::ViewPath(0, 1) + "/" + layout::NormalsDataset;
+  this->Edit([&](hid_t f) { Delete(f, normals); });
+  ExpectRejected(normals + ": missing dataset");
+
+  this->File = this->WriteValid("b.h5", DepthStorage::Quantized16);
+  this->Edit([&](hid_t f) { Delete(f, Branches0 + "/persistence"); });
+  ExpectRejected(Branches0 + "/persistence: missing dataset");
+
+  this->File = this->WriteValid("c.h5", DepthStorage::Quantized16);
+  const std::string views1 = layout::TimeStepPath(1) + "/" + layout::ViewsGroup;
+  this->Edit([&](hid_t f) { Delete(f, views1); });
+  ExpectRejected(views1 + ": missing group");
+
+  this->File = this->WriteValid("d.h5", DepthStorage::Quantized16);
+  this->Edit([&](hid_t f) { DeleteAttribute(f, View0, "far"); });
+  ExpectRejected(View0 + ": attribute 'far' missing");
+
+  this->File = this->WriteValid("e.h5", DepthStorage::Quantized16);
+  this->Edit([&](hid_t f) { DeleteAttribute(f, View0 + "/depth", layout::EncodingAttribute); });
+  ExpectRejected(View0 + "/depth: attribute 'encoding' missing");
+}
+
+TEST_F(LdiCorruption, TimeStepsOutOfSequence)
+{
+  this->Edit(
+    [&](hid_t f)
+    {
+      ASSERT_GE(H5Lmove(f, layout::TimeStepPath(1).c_str(), f, "/timesteps/000007", H5P_DEFAULT,
+                  H5P_DEFAULT),
+        0);
+    });
+  ExpectRejected(layout::TimeStepPath(1) + ": missing group");
+}
+
+TEST_F(LdiCorruption, WrongDatasetTypes)
+{
+  const std::string ids = View0 + "/" + layout::BranchIdsDataset;
+  std::vector<std::int32_t> signedIds(10000, 0);
+  this->Edit(
+    [&](hid_t f)
+    {
+      const hsize_t n = ElementCount(f, ids);
+      Replace(f, ids, H5T_NATIVE_INT32, { n }, signedIds.data());
+    });
+  ExpectRejected(ids +
+    ": expected a rank-1 at most 4-byte unsigned integer dataset, found a rank-1 signed 4-byte "
+    "integer dataset");
+
+  this->File = this->WriteValid("b.h5", DepthStorage::Quantized16);
+  const std::string depth = View0 + "/" + layout::DepthDataset;
+  std::vector<double> doubles(10000, 4.0);
+  this->Edit(
+    [&](hid_t f)
+    {
+      const hsize_t n = ElementCount(f, depth);
+      Replace(f, depth, H5T_NATIVE_DOUBLE, { n }, doubles.data());
+      SetStringAttribute(f, depth, layout::EncodingAttribute, layout::Quantized16Encoding);
+    });
+  ExpectRejected(depth +
+    ": expected a rank-1 2-byte unsigned integer dataset, found a rank-1 "
+    "8-byte float dataset");
+
+  this->File = this->WriteValid("c.h5", DepthStorage::Quantized16);
+  this->Edit([&](hid_t f) { SetStringAttribute(f, depth, layout::EncodingAttribute, "float16"); });
+  ExpectRejected(depth + ": unknown depth encoding 'float16'");
+
+  this->File = this->WriteValid("d.h5", DepthStorage::Quantized16);
+  const std::string scalars = View0 + "/" + layout::ScalarsDataset;
+  this->Edit(
+    [&](hid_t f)
+    {
+      const Hdf5Handle type(H5Tcopy(H5T_C_S1));
+      H5Tset_size(type.Get(), 4);
+      Replace(f, scalars, type.Get(), { 3 }, "abcdefghijkl");
+    });
+  ExpectRejected(scalars + ": expected a rank-1 float dataset, found a rank-1 string dataset");
+}
+
+TEST_F(LdiCorruption, WrongRank)
+{
+  const std::string counts = View0 + "/" + layout::CountsDataset;
+  const std::vector<std::uint8_t> flat(30, 0);
+  this->Edit([&](hid_t f) { Replace(f, counts, H5T_NATIVE_UINT8, { 30 }, flat.data()); });
+  ExpectRejected(counts +
+    ": expected a rank-2 at most 4-byte unsigned integer dataset, found a "
+    "rank-1 unsigned 1-byte integer dataset");
+}
+
+TEST_F(LdiCorruption, FragmentArraysOfDifferentLengths)
+{
+  const std::string normals = View0 + "/" + layout::NormalsDataset;
+  std::uint64_t n = 0;
+  this->Edit(
+    [&](hid_t f)
+    {
+      n = ElementCount(f, normals);
+      const std::vector<std::uint16_t> fewer(n - 1, 0);
+      Replace(f, normals, H5T_NATIVE_UINT16, { n - 1 }, fewer.data());
+    });
+  ExpectRejected(
+    normals + ": holds " + std::to_string(n - 1) + " values but depth holds " + std::to_string(n));
+
+  this->File = this->WriteValid("b.h5", DepthStorage::Quantized16);
+  const std::vector<std::uint16_t> volumes(3, 1);
+  this->Edit(
+    [&](hid_t f) { Replace(f, Branches0 + "/volume", H5T_NATIVE_UINT16, { 3 }, volumes.data()); });
+  ExpectRejected(Branches0 + "/volume: holds 3 values but id holds 40");
+}
+
+// ---- values -----------------------------------------------------------------------
+
+TEST_F(LdiCorruption, CountsSumDisagreesWithFragments)
+{
+  this->Edit(
+    [&](hid_t f)
+    {
+      Rewrite<std::uint32_t>(f, View0 + "/" + layout::CountsDataset, H5T_NATIVE_UINT32,
+        [](std::vector<std::uint32_t>& counts) { counts[3] += 1; });
+    });
+  ExpectRejected(View0 + "/counts: counts sum to");
+}
+
+TEST_F(LdiCorruption, CountsNotWidthTimesHeight)
+{
+  const std::int32_t width = 7;
+  this->Edit(
+    [&](hid_t f) { SetAttribute(f, View0, layout::WidthAttribute, H5T_NATIVE_INT32, &width); });
+  ExpectRejected(View0 + "/counts: is 5 x 6 pixels, not height x width = 5 x 7");
+}
+
+TEST_F(LdiCorruption, BranchIdNotBelowBranchCount)
+{
+  this->Edit(
+    [&](hid_t f)
+    {
+      Rewrite<std::uint32_t>(f, View0 + "/" + layout::BranchIdsDataset, H5T_NATIVE_UINT32,
+        [](std::vector<std::uint32_t>& ids) { ids.back() = 40; });
+    });
+  ExpectRejected(View0 + ": fragment ");
+  ExpectRejected("has branch id 40, not below the 40 branches");
+}
+
+TEST_F(LdiCorruption, ParentOutOfRange)
+{
+  // Stored parents are shifted by one (value_offset -1): 7 is parent 6.
+  this->Edit(
+    [&](hid_t f)
+    {
+      Rewrite<std::uint64_t>(f, Branches0 + "/parent", H5T_NATIVE_UINT64,
+        [](std::vector<std::uint64_t>& parents) { parents[5] = 7; });
+    });
+  ExpectRejected(Branches0 + ": branch 5 has parent 6, out of range [-1, 5)");
+
+  this->File = this->WriteValid("b.h5", DepthStorage::Quantized16);
+  const std::int64_t huge = std::numeric_limits<std::int64_t>::max();
+  this->Edit(
+    [&](hid_t f) {
+      SetAttribute(f, Branches0 + "/parent", layout::ValueOffsetAttribute, H5T_NATIVE_INT64, &huge);
+    });
+  ExpectRejected(Branches0 + "/parent: value 1 is out of range");
+}
+
+TEST_F(LdiCorruption, BadCameras)
+{
+  const double nearEqualsFar = 8.5;
+  this->Edit([&](hid_t f) { SetAttribute(f, View0, "near", H5T_NATIVE_DOUBLE, &nearEqualsFar); });
+  ExpectRejected(View0 + ": camera near (8.5) is not below far (8.5)");
+
+  this->File = this->WriteValid("b.h5", DepthStorage::Quantized16);
+  const double position[3] = { 1.0, std::nan(""), 2.0 };
+  this->Edit([&](hid_t f) { SetAttribute(f, View0, "position", H5T_NATIVE_DOUBLE, position, 3); });
+  ExpectRejected(View0 + ": camera has a NaN or infinite parameter");
+
+  this->File = this->WriteValid("c.h5", DepthStorage::Quantized16);
+  const double shortUp[2] = { 0.0, 1.0 };
+  this->Edit([&](hid_t f) { SetAttribute(f, View0, "view_up", H5T_NATIVE_DOUBLE, shortUp, 2); });
+  ExpectRejected(View0 + ": attribute 'view_up' holds 2 values in rank 1, expected 3");
+
+  this->File = this->WriteValid("d.h5", DepthStorage::Quantized16);
+  const std::int32_t two = 2, zero = 0;
+  this->Edit(
+    [&](hid_t f) { SetAttribute(f, View0, layout::ParallelAttribute, H5T_NATIVE_INT32, &two); });
+  ExpectRejected(View0 + ": attribute 'parallel' is 2, not 0 or 1");
+
+  this->File = this->WriteValid("e.h5", DepthStorage::Quantized16);
+  this->Edit(
+    [&](hid_t f) { SetAttribute(f, View0, layout::HeightAttribute, H5T_NATIVE_INT32, &zero); });
+  ExpectRejected(View0 + ": attribute 'height' is 0, not a positive 32-bit size");
+
+  this->File = this->WriteValid("f.h5", DepthStorage::Quantized16);
+  const double time = std::numeric_limits<double>::infinity();
+  this->Edit([&](hid_t f)
+    { SetAttribute(f, layout::TimeStepPath(1), layout::TimeAttribute, H5T_NATIVE_DOUBLE, &time); });
+  ExpectRejected(layout::TimeStepPath(1) + ": time is NaN or infinite");
+}
+
+TEST_F(LdiCorruption, Float32DepthNaNOrOutOfOrder)
+{
+  const std::string file = this->WriteValid("float.h5", DepthStorage::Float32);
+  const View view = LdiBundleReader(file).ReadView(0, 0);
+  // The first pixel with two fragments, swapped.
+  std::size_t first = 0, pixel = 0;
+  while (view.Counts[pixel] < 2)
+  {
+    first += view.Counts[pixel++];
+  }
+  const std::string depth = View0 + "/" + layout::DepthDataset;
+  this->Edit(
+    [&](hid_t f)
+    {
+      Rewrite<float>(f, depth, H5T_NATIVE_FLOAT,
+        [&](std::vector<float>& d) { std::swap(d[first], d[first + 1]); });
+    },
+    file);
+  ExpectRejected(View0 + ": pixel " + std::to_string(pixel), file);
+  ExpectRejected("out of front-to-back depth order", file);
+  this->Edit(
+    [&](hid_t f)
+    {
+      Rewrite<float>(
+        f, depth, H5T_NATIVE_FLOAT, [&](std::vector<float>& d) { d[first] = std::nanf(""); });
+    },
+    file);
+  ExpectRejected(": fragment " + std::to_string(first) + " has a NaN or infinite depth", file);
+}
+
+TEST_F(LdiCorruption, SizeThatCannotBeStoredIsNotAllocated)
+{
+  // The camera claims 50000 x 40000 pixels and counts are a chunked
+  // dataset of that size with no chunk written: 2e9 elements in 0 bytes.
+  const std::string counts = View0 + "/" + layout::CountsDataset;
+  const std::int32_t width = 50000, height = 40000;
+  this->Edit(
+    [&](hid_t f)
+    {
+      SetAttribute(f, View0, layout::WidthAttribute, H5T_NATIVE_INT32, &width);
+      SetAttribute(f, View0, layout::HeightAttribute, H5T_NATIVE_INT32, &height);
+      Delete(f, counts);
+      const hsize_t dims[2] = { hsize_t(height), hsize_t(width) }, chunk[2] = { 1000, 1000 };
+      const Hdf5Handle space(H5Screate_simple(2, dims, nullptr));
+      const Hdf5Handle plist(H5Pcreate(H5P_DATASET_CREATE));
+      H5Pset_chunk(plist.Get(), 2, chunk);
+      const Hdf5Handle d(H5Dcreate2(
+        f, counts.c_str(), H5T_STD_U8LE, space.Get(), H5P_DEFAULT, plist.Get(), H5P_DEFAULT));
+      ASSERT_TRUE(d);
+    });
+  ExpectRejected(counts + ": dataset claims 2000000000 elements but stores 0 bytes");
+}
+
+} // namespace
