@@ -4,3 +4,8 @@ target_link_libraries(RaySuiteCoreBenchmarks PRIVATE RaySuite::FluidSurfaceCore 
 # FluidBlock.h: the fluid block of the ray caster's tests.
 target_include_directories(RaySuiteCoreBenchmarks PRIVATE "${PROJECT_SOURCE_DIR}/Testing/Core")
 raysuite_target_warnings(RaySuiteCoreBenchmarks)
+
+# ContourTreeDepthImages, one run per invocation (specs ctdi_*.json).
+add_executable(raysuite_ctdi_benchmark ContourTreeDepthImageBenchmark.cpp)
+target_link_libraries(raysuite_ctdi_benchmark PRIVATE RaySuite::ContourTreeCore RaySuite::LdiFormatCore)
+raysuite_target_warnings(raysuite_ctdi_benchmark)

@@ -115,7 +115,7 @@ TEST(LayeredDepthRenderer, FragmentsSitOnTheSaddleLevelSet)
   RenderCounters counters;
   const ldi::View view = images.Render(camera, options, &counters);
   ASSERT_EQ(view.Counts.size(), 1u);
-  ASSERT_GE(view.Counts[0], 3u) << "entry, the lower bump's region, and out of it";
+  ASSERT_GE(view.Counts[0], 2u) << "into the lower bump's region and out of it";
   // Where the ray enters the lower bump's region (beyond the saddle at x = 0.5).
   double tChild = -1;
   for (std::uint32_t f = 0; f < view.Counts[0]; ++f)
@@ -156,13 +156,28 @@ TEST(LayeredDepthRenderer, MonotoneFieldHasOneFragmentAndNoSamples)
   camera.Position[0] = -20, camera.Position[1] = 5.5, camera.Position[2] = 4.5;
   camera.FocalPoint[0] = 7.5, camera.FocalPoint[1] = 5.5, camera.FocalPoint[2] = 4.5;
   RenderCounters counters;
-  const ldi::View view = images.Render(camera, {}, &counters);
+  EXPECT_EQ(images.Render(camera, {}, &counters).Depth.size(), 0u)
+    << "entering the root branch is the volume's box, not recorded by default";
+  RenderOptions entries;
+  entries.RootEntryFragments = true;
+  const ldi::View view = images.Render(camera, entries, &counters);
   EXPECT_EQ(counters.Samples, 0u) << "homogeneous cells are never sampled";
   EXPECT_EQ(counters.TreeWalks, 0u);
   EXPECT_GT(counters.RaysHittingVolume, 0u);
+  EXPECT_GT(counters.BricksSkipped, 0u);
   for (std::uint32_t c : view.Counts)
     EXPECT_LE(c, 1u);
   EXPECT_EQ(view.Depth.size(), counters.RaysHittingVolume);
+  // Bricks skipped or not: the same image.
+  entries.SkipUniformBricks = false;
+  RenderCounters cellByCell;
+  const ldi::View same = images.Render(camera, entries, &cellByCell);
+  EXPECT_EQ(cellByCell.BricksSkipped, 0u);
+  EXPECT_GT(cellByCell.CellsVisited, counters.CellsVisited);
+  EXPECT_EQ(same.Counts, view.Counts);
+  EXPECT_EQ(same.BranchIds, view.BranchIds);
+  for (std::size_t f = 0; f < view.Depth.size(); ++f)
+    EXPECT_NEAR(same.Depth[f], view.Depth[f], 1e-4);
 }
 
 TEST(LayeredDepthRenderer, AxisRaysParallelProjectionAndCameraInside)
@@ -192,6 +207,23 @@ TEST(LayeredDepthRenderer, AxisRaysParallelProjectionAndCameraInside)
       EXPECT_EQ(view.Cam.Near, 0.0);
     }
   }
+}
+
+TEST(LayeredDepthRenderer, UniformBricksSkippedGiveTheSameImage)
+{
+  const TwoBumps scene(40);
+  const DepthImageScene images(scene.Segmentation, scene.Grid, scene.Values.data(), scene.Origin, scene.Spacing);
+  RenderOptions skip, cells;
+  cells.SkipUniformBricks = false;
+  RenderCounters a, b;
+  const ldi::View x = images.Render(AlongX(48, 32), skip, &a), y = images.Render(AlongX(48, 32), cells, &b);
+  EXPECT_GT(a.BricksSkipped, 0u);
+  EXPECT_LT(a.CellsVisited, b.CellsVisited);
+  EXPECT_EQ(x.Counts, y.Counts);
+  EXPECT_EQ(x.BranchIds, y.BranchIds);
+  ASSERT_EQ(x.Depth.size(), y.Depth.size());
+  for (std::size_t f = 0; f < x.Depth.size(); ++f)
+    EXPECT_NEAR(x.Depth[f], y.Depth[f], 1e-4);
 }
 
 TEST(LayeredDepthRenderer, MaximumLayersIsRespected)

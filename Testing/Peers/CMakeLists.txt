@@ -23,3 +23,13 @@ set_tests_properties(peer.VtkmContourTree.Sanity PROPERTIES
   LABELS core
   TIMEOUT 300
   ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR}/../Python")
+
+# Our contour tree and branch decomposition against VTK-m's on the same fields.
+add_test(NAME peer.ContourTreeMatchesVtkm
+  COMMAND /usr/bin/python3 "${PROJECT_SOURCE_DIR}/Testing/Python/test_contour_tree_vs_vtkm.py"
+    "$<TARGET_FILE:raysuite_contour_tree>" "$<TARGET_FILE:raysuite_vtkm_contour_tree>"
+    "${CMAKE_CURRENT_BINARY_DIR}/work/peer.ContourTreeMatchesVtkm")
+set_tests_properties(peer.ContourTreeMatchesVtkm PROPERTIES
+  LABELS core
+  TIMEOUT 300
+  ENVIRONMENT "PYTHONPATH=${PROJECT_SOURCE_DIR}/Testing/Python")

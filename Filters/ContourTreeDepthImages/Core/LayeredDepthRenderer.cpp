@@ -59,6 +59,25 @@ LayeredDepthRenderer::LayeredDepthRenderer(const SegmentedVolume& volume, const 
         CellBranch[std::size_t(i + cx * (j + cy * k))] = branch;
       }
   });
+  // Bricks of Brick^3 cells whose cells all share one branch.
+  Bricks = { (cx + Brick - 1) / Brick, (cy + Brick - 1) / Brick, (cz + Brick - 1) / Brick };
+  BrickBranch.resize(std::size_t(Bricks[0] * Bricks[1] * Bricks[2]));
+  tbb::parallel_for(std::int64_t(0), Bricks[2], [&](std::int64_t bk) {
+    for (std::int64_t bj = 0; bj < Bricks[1]; ++bj)
+      for (std::int64_t bi = 0; bi < Bricks[0]; ++bi)
+      {
+        std::uint32_t branch = CellBranch[std::size_t(bi * Brick + cx * (bj * Brick + cy * bk * Brick))];
+        for (std::int64_t k = bk * Brick; k < std::min(cz, (bk + 1) * Brick) && branch != Mixed; ++k)
+          for (std::int64_t j = bj * Brick; j < std::min(cy, (bj + 1) * Brick) && branch != Mixed; ++j)
+            for (std::int64_t i = bi * Brick; i < std::min(cx, (bi + 1) * Brick); ++i)
+              if (CellBranch[std::size_t(i + cx * (j + cy * k))] != branch)
+              {
+                branch = Mixed;
+                break;
+              }
+        BrickBranch[std::size_t(bi + Bricks[0] * (bj + Bricks[1] * bk))] = branch;
+      }
+  });
 }
 
 std::uint32_t LayeredDepthRenderer::BranchAt(const std::int64_t cell[3], const double l[3], double& value) const
@@ -86,7 +105,8 @@ std::uint32_t LayeredDepthRenderer::BranchAt(const std::int64_t cell[3], const d
   const std::uint32_t bu = Volume.VertexBranch[up], bd = Volume.VertexBranch[down];
   if (bu == bd)
     return bu; // the tree path between two vertices of a region stays in it
-  const std::uint32_t at = Locator.Locate(Volume.VertexArc[up], Volume.VertexArc[down], value);
+  const std::uint32_t at = Locator.Locate(Volume.VertexArc[up], Volume.VertexArc[down], value,
+    Volume.SuperarcBranch.data(), Volume.SupernodeBranch.data(), bd);
   return (at & MonotonePathLocator::Supernode) ? Volume.SupernodeBranch[at & ~MonotonePathLocator::Supernode]
                                                : Volume.SuperarcBranch[at];
 }
@@ -148,20 +168,24 @@ void LayeredDepthRenderer::Trace(const Ray& ray, const RenderOptions& options, s
 
   std::int64_t cell[3], step[3];
   double tNext[3], tDelta[3];
-  for (int a = 0; a < 3; ++a)
-  {
-    const double p = o[a] + tEnter * dir[a];
-    cell[a] = std::clamp(std::int64_t(std::floor((p - lo[a]) / Volume.Spacing[a])), std::int64_t(0), d[a] - 2);
-    step[a] = dir[a] > 0 ? 1 : -1;
-    if (dir[a] == 0)
+  // Cell and next crossings at ray parameter t (at entry, and after a brick jump).
+  auto locate = [&](double t) {
+    for (int a = 0; a < 3; ++a)
     {
-      tNext[a] = tDelta[a] = Infinity;
-      continue;
+      const double p = o[a] + t * dir[a];
+      cell[a] = std::clamp(std::int64_t(std::floor((p - lo[a]) / Volume.Spacing[a])), std::int64_t(0), d[a] - 2);
+      step[a] = dir[a] > 0 ? 1 : -1;
+      if (dir[a] == 0)
+      {
+        tNext[a] = tDelta[a] = Infinity;
+        continue;
+      }
+      const double boundary = lo[a] + Volume.Spacing[a] * double(cell[a] + (dir[a] > 0 ? 1 : 0));
+      tNext[a] = std::max(t, (boundary - o[a]) / dir[a]);
+      tDelta[a] = Volume.Spacing[a] / std::abs(dir[a]);
     }
-    const double boundary = lo[a] + Volume.Spacing[a] * double(cell[a] + (dir[a] > 0 ? 1 : 0));
-    tNext[a] = (boundary - o[a]) / dir[a];
-    tDelta[a] = Volume.Spacing[a] / std::abs(dir[a]);
-  }
+  };
+  locate(tEnter);
   const double minSpacing = std::min({ Volume.Spacing[0], Volume.Spacing[1], Volume.Spacing[2] });
   const double sampleStep = std::max(1e-6, options.SubCellStep) * minSpacing;
   std::uint32_t current = Mixed;
@@ -203,8 +227,59 @@ void LayeredDepthRenderer::Trace(const Ray& ray, const RenderOptions& options, s
 
   double tIn = tEnter;
   std::uint64_t k = 0; // sample lattice index along the ray
+  if (!options.RootEntryFragments)
+  {
+    // Entering the root branch (the region around everything) is the
+    // volume's box, not a boundary between regions: it is not recorded.
+    double l[3], value;
+    local(tIn, l);
+    const std::uint32_t cb = CellBranch[std::size_t(cell[0] + (d[0] - 1) * (cell[1] + (d[1] - 1) * cell[2]))];
+    if ((cb != Mixed ? cb : BranchAt(cell, l, value)) == 0)
+    {
+      current = 0;
+      first = false;
+    }
+  }
   while (fragments < options.MaximumLayers)
   {
+    if (options.SkipUniformBricks)
+    {
+      const std::int64_t b[3] = { cell[0] / Brick, cell[1] / Brick, cell[2] / Brick };
+      const std::uint32_t bb = BrickBranch[std::size_t(b[0] + Bricks[0] * (b[1] + Bricks[1] * b[2]))];
+      if (bb != Mixed)
+      {
+        if (bb != current)
+        {
+          double l[3], value;
+          local(tIn, l);
+          BranchAt(cell, l, value);
+          emit(tIn, bb, l, value);
+        }
+        // Leave the brick: the nearest of its far faces along the ray.
+        double tOutBrick = tExit;
+        for (int a = 0; a < 3; ++a)
+          if (dir[a] != 0)
+          {
+            const std::int64_t face = std::clamp((b[a] + (dir[a] > 0 ? 1 : 0)) * Brick, std::int64_t(0), d[a] - 1);
+            tOutBrick = std::min(tOutBrick, (lo[a] + Volume.Spacing[a] * double(face) - o[a]) / dir[a]);
+          }
+        ++counters.BricksSkipped;
+        if (tOutBrick >= tExit)
+          break;
+        tIn = std::max(tOutBrick, tIn);
+        // Step just past the face into the next brick.
+        locate(tIn + 1e-9 * (1 + std::abs(tIn)) * minSpacing);
+        bool inside = true;
+        for (int a = 0; a < 3; ++a)
+        {
+          const double p = o[a] + (tIn + 1e-9 * (1 + std::abs(tIn)) * minSpacing) * dir[a];
+          inside = inside && p >= lo[a] && p <= hi[a];
+        }
+        if (!inside)
+          break;
+        continue;
+      }
+    }
     const double tOut = std::min({ tNext[0], tNext[1], tNext[2], tExit });
     ++counters.CellsVisited;
     const std::uint32_t cb = CellBranch[std::size_t(cell[0] + (d[0] - 1) * (cell[1] + (d[1] - 1) * cell[2]))];
@@ -325,6 +400,7 @@ ldi::View LayeredDepthRenderer::Render(ldi::Camera camera, const RenderOptions& 
     total.RaysHittingVolume += mine.RaysHittingVolume;
     total.CellsVisited += mine.CellsVisited;
     total.HomogeneousCells += mine.HomogeneousCells;
+    total.BricksSkipped += mine.BricksSkipped;
     total.Samples += mine.Samples;
     total.TreeWalks += mine.TreeWalks;
     total.Fragments += mine.Fragments;

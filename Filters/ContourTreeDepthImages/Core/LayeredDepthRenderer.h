@@ -32,13 +32,19 @@ struct RenderOptions
   std::uint32_t MaximumLayers = 64;  ///< fragments per pixel at most
   double SubCellStep = 0.25;         ///< sampling step in inhomogeneous cells, in cells
   bool StoreScalars = false;
+  /// Record where the ray enters the volume into the root branch (the
+  /// region around everything): the volume's box rather than a boundary
+  /// between regions, and most of a bundle's fragments when on.
+  bool RootEntryFragments = false;
+  /// Skip bricks of 8^3 cells that lie in one branch in one step.
+  bool SkipUniformBricks = true;
 };
 
 /// What a render did, so tests can prove work is skipped.
 struct RenderCounters
 {
   std::uint64_t Rays = 0, RaysHittingVolume = 0, CellsVisited = 0, HomogeneousCells = 0,
-                Samples = 0, TreeWalks = 0, Fragments = 0;
+                BricksSkipped = 0, Samples = 0, TreeWalks = 0, Fragments = 0;
 };
 
 /// Layered depth images of a contour-tree segmentation (thesis 4.5): every
@@ -62,6 +68,9 @@ private:
   const MonotonePathLocator& Locator;
   std::vector<std::uint32_t> CellBranch; ///< branch of a homogeneous cell, or Mixed
   static constexpr std::uint32_t Mixed = UINT32_MAX;
+  static constexpr std::int64_t Brick = 8; ///< cells per brick edge
+  std::array<std::int64_t, 3> Bricks{ 0, 0, 0 };
+  std::vector<std::uint32_t> BrickBranch; ///< branch of a uniform brick, or Mixed
 
   struct Ray;
   void Trace(const Ray& ray, const RenderOptions& options, std::vector<float>& depth,

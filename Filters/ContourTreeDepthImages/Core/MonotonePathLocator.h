@@ -27,21 +27,33 @@ public:
 
   /// The superarc (or Supernode | node) at value, on the tree path from
   /// upper down to lower (positions as ContourTree::VertexArc encodes them),
-  /// with value(lower) <= value <= value(upper).
-  std::uint32_t Locate(std::uint32_t upper, std::uint32_t lower, double value) const;
+  /// with value(lower) <= value <= value(upper). (Walking up from the lower
+  /// corner instead was measured 4x slower on the jet: its background
+  /// plateau sits on one long chain of supernodes.)
+  ///
+  /// With regions (a segmentation's region per superarc and per supernode,
+  /// e.g. simplified branches), the walk stops as soon as it reaches the
+  /// lower corner's region and returns lower: the rest of the path stays in
+  /// that connected region.
+  std::uint32_t Locate(std::uint32_t upper, std::uint32_t lower, double value,
+    const std::uint32_t* arcRegion = nullptr, const std::uint32_t* nodeRegion = nullptr,
+    std::uint32_t lowerRegion = UINT32_MAX) const;
 
 private:
   std::vector<double> Value;
   std::vector<std::uint32_t> Low, High;
-  std::vector<std::uint32_t> DownOffsets, DownArcs; ///< arcs below each supernode
-  std::vector<std::uint32_t> Parent, Enter, Leave;  ///< rooted at supernode 0
+  /// The tree rooted at supernode 0: Euler-tour intervals, the arc to the
+  /// parent, children in tour order (so the one towards a node is found by
+  /// binary search).
+  std::vector<std::uint32_t> Parent, ParentArc, Enter, Leave, ChildOffsets, Children;
 
   bool InSubtree(std::uint32_t node, std::uint32_t root) const
   {
     return Enter[root] <= Enter[node] && Enter[node] < Leave[root];
   }
-  /// Whether target lies beyond arc a when leaving node s through it.
-  bool Towards(std::uint32_t s, std::uint32_t a, std::uint32_t target) const;
+  /// The arc leaving node s towards target (a node), or UINT32_MAX if target is s.
+  std::uint32_t Towards(std::uint32_t s, std::uint32_t target) const;
+
 };
 
 } // namespace raysuite::ctdi
