@@ -3,12 +3,16 @@ through every RaySuite part that has landed.
 
 Usage: xvfb-run -a pvbatch raysuite_demo.py --input FRAME --output DIR
 (`./raysuite.sh demo` runs it on the dam-break frame.) Writes PNG pictures,
-the filter output as .vtu and summary.json into DIR.
+the filter output as .vtu and summary.json into DIR. The ContourTreeDepthImages
+part segments a generated jet volume (Data/generate_volume.py), writes a
+layered depth image bundle (.ctdi), reads it back and saves the explorer's
+pictures at two simplification levels.
 """
 import argparse
 import glob
 import json
 import os
+import subprocess
 import sys
 import time
 
@@ -79,6 +83,71 @@ def snapshot(view, path, title):
     pvs.SaveScreenshot(path, view, ImageResolution=view.ViewSize)
     print("wrote", path)
     return path
+
+
+def contour_tree_depth_images(output, view, pictures):
+    """Segment a jet, write its depth images, read them back and explore."""
+    from vtkmodules.vtkIOImage import vtkPNGWriter
+    jet = os.path.join(output, "jet96.vti")
+    source = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    subprocess.run(["/usr/bin/python3", os.path.join(source, "Data", "generate_volume.py"), "--size", "96",
+                    "--seed", "1", "--output", jet], check=True, stdout=subprocess.DEVNULL)
+    volume = pvs.OpenDataFile(jet)
+    start = time.perf_counter()
+    seg = ContourTreeSegmentation(Input=volume, MaximumBranches=256)  # noqa: F821 - from the plugin
+    seg.UpdatePipeline()
+    seconds = time.perf_counter() - start
+    for p in pvs.GetSources().values():
+        pvs.Hide(p, view)
+    # The segmentation on a slice along the jet's axis (branches in colour,
+    # the root branch, the region around everything, transparent), and the
+    # tree's critical points in the same view.
+    cut = pvs.Slice(Input=pvs.OutputPort(seg, 0))
+    cut.SliceType.Normal = [1, 0, 0]
+    sliced = pvs.Show(cut, view)
+    pvs.ColorBy(sliced, ("POINTS", "BranchId"))
+    lut = pvs.GetColorTransferFunction("BranchId")
+    lut.ApplyPreset("Rainbow Uniform", True)
+    lut.RescaleTransferFunction(1.0, 255.0)
+    lut.UseBelowRangeColor = 1
+    lut.BelowRangeColor = [0.85, 0.85, 0.85]
+    dark_scalar_bar("BranchId", view)
+    critical = pvs.Show(pvs.OutputPort(seg, 2), view)
+    critical.SetRepresentationType("Points")
+    critical.PointSize = 2
+    critical.AmbientColor = critical.DiffuseColor = [0.1, 0.1, 0.1]
+    critical.ColorArrayName = ["POINTS", ""]
+    pvs.Show(pvs.Outline(Input=volume), view)
+    view.CameraPosition, view.CameraFocalPoint, view.CameraViewUp = [6.0, 0, 1.0], [0, 0, 1], [0, 0, 1]
+    view.CameraViewAngle = 30
+    pictures.append(snapshot(view, os.path.join(output, "09_contour_tree_segmentation.png"),
+                             "Contour Tree Segmentation of a jet: 256 branches on a slice (grey: root), critical points"))
+    pvs.HideScalarBarIfNotNeeded(lut, view)
+    bundle = os.path.join(output, "jet96.ctdi")
+    start = time.perf_counter()
+    pvs.SaveData(bundle, proxy=seg, CameraMode="Given Camera", CameraPosition=[5.5, -2.2, 1.6],
+                 CameraFocalPoint=[0, 0, 1], CameraViewUp=[0, 0, 1], Resolution=[960, 640])
+    write_seconds = time.perf_counter() - start
+    ldi = LDIReader(FileName=bundle)  # noqa: F821
+    levels = {}
+    for branches, name in ((256, "10_depth_image_256_branches.png"), (24, "11_depth_image_24_branches.png")):
+        explorer = LDIExplorer(Input=ldi, SelectionMode="Most Persistent", SelectionCount=branches,  # noqa: F821
+                               Action="Simplify to Selected", Opacity=0.55)
+        explorer.UpdatePipeline()
+        image = servermanager.Fetch(explorer)
+        writer = vtkPNGWriter()
+        writer.SetInputData(image)
+        writer.SetFileName(os.path.join(output, name))
+        writer.Write()
+        pictures.append(os.path.join(output, name))
+        fd = image.GetFieldData()
+        levels[str(branches)] = {"branches": fd.GetArray("LdiBranchId").GetNumberOfTuples(),
+                                 "fragments": fd.GetArray("FragmentDepth").GetNumberOfTuples()}
+    table = servermanager.Fetch(seg, idx=1)
+    return {"volume": os.path.basename(jet), "vertices": 96 ** 3, "branches": table.GetNumberOfRows(),
+            "segmentation_seconds": round(seconds, 3), "bundle": os.path.basename(bundle),
+            "bundle_bytes": os.path.getsize(bundle), "input_bytes": 96 ** 3 * 4,
+            "bundle_write_seconds": round(write_seconds, 3), "explorer": levels}
 
 
 def main():
@@ -191,6 +260,9 @@ def main():
         pictures.append(snapshot(view, os.path.join(args.output, "08_fluid_surface_velocity.png"),
                                  "Fluid Surface coloured by |velocity|, ambient occlusion (8 rays)"))
 
+    # 5. ContourTreeDepthImages on a generated jet volume.
+    contour_tree = contour_tree_depth_images(args.output, view, pictures)
+
     data_path = os.path.join(args.output, "particle_neighborhoods.vtu")
     # Inline binary: this ParaView cannot read appended XML data back (Data/README.md).
     pvs.SaveData(data_path, proxy=hoods, DataMode="Binary")
@@ -213,6 +285,7 @@ def main():
              "continuation_rays", "preprocessings"], frame_counters)),
         "kernels": dict(zip(["inner_spheres", "kernels", "isolated_kernels", "skipped", "components"],
                             kernel_counts)),
+        "contour_tree_depth_images": contour_tree,
         "pictures": [os.path.basename(p) for p in pictures],
         "data": os.path.basename(data_path),
     }

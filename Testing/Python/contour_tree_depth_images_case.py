@@ -186,6 +186,16 @@ def time_series_case():
         ldi.UpdatePipeline(t)
         depths.append(sm.Fetch(ldi).GetFieldData().GetArray("FragmentDepth").GetNumberOfTuples())
     rt.check(len(set(depths)) > 1, "each step its own fragments: %s" % depths)
+    # The in-situ style script: one bundle per time step.
+    out = os.path.join(WORK, "per_step")
+    subprocess.run(["pvbatch", os.path.join(rt.SOURCE_DIR, "Testing", "Demo", "ctdi_bundle_per_time_step.py"),
+                    "--output", out, "--max-branches", "16", "--resolution", "64", "48"] + files, check=True)
+    per_step = []
+    for i in range(3):
+        one = LDIReader(FileName=os.path.join(out, "step_%06d.ctdi" % i))
+        one.UpdatePipeline()
+        per_step.append(sm.Fetch(one).GetFieldData().GetArray("FragmentDepth").GetNumberOfTuples())
+    rt.check(per_step == depths, "one bundle per step holds what the series bundle holds: %s vs %s" % (per_step, depths))
 
 
 def bad_input(case):
