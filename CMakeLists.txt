@@ -55,6 +55,7 @@ message(STATUS "RaySuite: ParaView ${ParaView_VERSION}, Embree ${embree_VERSION}
 add_subdirectory(Filters/FluidSurface/Core)
 add_subdirectory(Filters/ContourTreeDepthImages/Core)
 add_subdirectory(Representations/FluidSurface/Core)
+add_subdirectory(Representations/TaskVolume/Core)
 add_subdirectory(Readers/ContourTreeDepthImages/Core)
 
 # ---- ParaView plugins: all land in one folder, for PV_PLUGIN_PATH -----------

@@ -13,4 +13,9 @@ add_executable(RaySuiteContourTreeTests TestContourTree.cpp TestLayeredDepthRend
 target_link_libraries(RaySuiteContourTreeTests PRIVATE RaySuite::ContourTreeCore GTest::gtest_main)
 raysuite_target_warnings(RaySuiteContourTreeTests)
 gtest_discover_tests(RaySuiteContourTreeTests PROPERTIES LABELS "core")
+
+add_executable(RaySuiteTaskVolumeTests TestTaskVolume.cpp)
+target_link_libraries(RaySuiteTaskVolumeTests PRIVATE RaySuite::TaskVolumeCore GTest::gtest_main)
+raysuite_target_warnings(RaySuiteTaskVolumeTests)
+gtest_discover_tests(RaySuiteTaskVolumeTests PROPERTIES LABELS "core")
 add_subdirectory(LdiFormat)

@@ -1,0 +1,43 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include "TileImage.h"
+#include "TransferFunction.h"
+#include "VolumeBlocks.h"
+#include "VolumeCamera.h"
+
+#include <array>
+#include <vector>
+
+namespace raysuite::tv
+{
+
+struct RayCastOptions
+{
+  double SampleDistance = 1.0;       ///< world units
+  float EarlyTermination = 1.0f;     ///< stop a ray at this opacity (1: never)
+  float SignificantOpacity = 0.01f;  ///< depth is written at the first sample this opaque by itself
+};
+
+/// Ray casts one block into one tile: along each pixel's ray, the samples
+/// of the global lattice t = k * SampleDistance that fall in the block's
+/// half-open ray interval [t_in, t_out) (so every sample belongs to exactly
+/// one block), trilinear from the volume, classified by the transfer
+/// function, accumulated front to back.
+class BlockRayCaster
+{
+public:
+  BlockRayCaster(const ScalarVolume& volume, const TransferFunction& tf, const RayCastOptions& options);
+
+  /// Adds to counters.Samples / NanSamples.
+  void Render(const VolumeCamera& camera, const VolumeCamera::Frame& frame, const VolumeBlocks::Block& block,
+    TileImage& tile, VolumeCounters& counters) const;
+
+private:
+  const ScalarVolume& Volume;
+  const TransferFunction& Tf;
+  RayCastOptions Options;
+  std::vector<std::array<float, 4>> Table; ///< premultiplied, for the sample distance
+};
+
+} // namespace raysuite::tv

@@ -1,0 +1,13 @@
+# VTK-free core of TaskVolume: task-based volume rendering, blocks x tiles
+# (unit tested in Testing/Core).
+add_library(RaySuiteTaskVolumeCore STATIC
+  BlockRayCaster.cpp
+  TaskVolumeRenderer.cpp
+  TransferFunction.cpp
+  VolumeBlocks.cpp)
+add_library(RaySuite::TaskVolumeCore ALIAS RaySuiteTaskVolumeCore)
+target_include_directories(RaySuiteTaskVolumeCore PUBLIC
+  "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>")
+target_link_libraries(RaySuiteTaskVolumeCore PUBLIC TBB::tbb)
+set_target_properties(RaySuiteTaskVolumeCore PROPERTIES POSITION_INDEPENDENT_CODE ON)
+raysuite_target_warnings(RaySuiteTaskVolumeCore)

@@ -1,0 +1,89 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include <cmath>
+#include <stdexcept>
+
+namespace raysuite::tv
+{
+
+/// A pinhole or parallel camera (VTK's conventions) and its primary rays:
+/// one through the centre of each pixel, row 0 at the bottom. Ray
+/// parameters t are distances from the eye (perspective) or from the image
+/// plane through the eye (parallel), so sample k of every ray sits at
+/// t = k * step whatever block it falls in: one lattice for the whole volume.
+struct VolumeCamera
+{
+  double Position[3] = { 0, 0, 1 }, FocalPoint[3] = { 0, 0, 0 }, ViewUp[3] = { 0, 1, 0 };
+  double ViewAngle = 30;      ///< vertical, degrees
+  bool Parallel = false;
+  double ParallelScale = 1;   ///< half height (parallel)
+  int Width = 1, Height = 1;
+
+  struct Frame
+  {
+    double Forward[3], Right[3], Up[3];
+    double HalfHeight, Aspect;
+  };
+
+  Frame MakeFrame() const
+  {
+    Frame f{};
+    double n = 0;
+    for (int a = 0; a < 3; ++a)
+    {
+      f.Forward[a] = FocalPoint[a] - Position[a];
+      n += f.Forward[a] * f.Forward[a];
+    }
+    n = std::sqrt(n);
+    if (!(n > 0) || Width < 1 || Height < 1)
+      throw std::invalid_argument("camera position equals its focal point, or the image is empty");
+    for (double& c : f.Forward)
+      c /= n;
+    // Right = forward x up, up = right x forward.
+    const double* u = ViewUp;
+    f.Right[0] = f.Forward[1] * u[2] - f.Forward[2] * u[1];
+    f.Right[1] = f.Forward[2] * u[0] - f.Forward[0] * u[2];
+    f.Right[2] = f.Forward[0] * u[1] - f.Forward[1] * u[0];
+    n = std::sqrt(f.Right[0] * f.Right[0] + f.Right[1] * f.Right[1] + f.Right[2] * f.Right[2]);
+    if (!(n > 0))
+      throw std::invalid_argument("camera view up is parallel to the view direction");
+    for (double& c : f.Right)
+      c /= n;
+    f.Up[0] = f.Right[1] * f.Forward[2] - f.Right[2] * f.Forward[1];
+    f.Up[1] = f.Right[2] * f.Forward[0] - f.Right[0] * f.Forward[2];
+    f.Up[2] = f.Right[0] * f.Forward[1] - f.Right[1] * f.Forward[0];
+    f.HalfHeight = Parallel ? ParallelScale : std::tan(ViewAngle * M_PI / 360.0);
+    f.Aspect = double(Width) / double(Height);
+    if (!(f.HalfHeight > 0) || !std::isfinite(f.HalfHeight))
+      throw std::invalid_argument("camera view angle or parallel scale must be positive");
+    return f;
+  }
+
+  /// The ray through pixel (x, y): origin o, unit direction d.
+  void Ray(const Frame& f, int x, int y, double o[3], double d[3]) const
+  {
+    const double u = ((x + 0.5) / Width * 2 - 1) * f.HalfHeight * f.Aspect;
+    const double v = ((y + 0.5) / Height * 2 - 1) * f.HalfHeight;
+    double n = 0;
+    for (int a = 0; a < 3; ++a)
+    {
+      if (Parallel)
+      {
+        o[a] = Position[a] + u * f.Right[a] + v * f.Up[a];
+        d[a] = f.Forward[a];
+      }
+      else
+      {
+        o[a] = Position[a];
+        d[a] = f.Forward[a] + u * f.Right[a] + v * f.Up[a];
+      }
+      n += d[a] * d[a];
+    }
+    n = std::sqrt(n);
+    for (int a = 0; a < 3; ++a)
+      d[a] /= n;
+  }
+};
+
+} // namespace raysuite::tv

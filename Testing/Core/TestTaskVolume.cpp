@@ -1,0 +1,237 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Task-based volume rendering (blocks x tiles, tree compositing, culling)
+// against the single-block, single-tile, single-thread reference, and
+// against closed forms.
+#include "TaskVolumeRenderer.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+using namespace raysuite::tv;
+
+namespace
+{
+
+struct Field
+{
+  ScalarVolume Volume;
+  std::vector<float> Values;
+
+  Field(std::int64_t nx, std::int64_t ny, std::int64_t nz, std::array<double, 3> spacing = { 0.7, 1.1, 0.9 },
+    std::array<double, 3> origin = { -3, 2, 5 })
+  {
+    Volume.Dims = { nx, ny, nz };
+    Volume.Spacing = spacing;
+    Volume.Origin = origin;
+    Values.resize(std::size_t(nx * ny * nz));
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> noise(-0.05f, 0.05f);
+    for (std::int64_t k = 0; k < nz; ++k)
+      for (std::int64_t j = 0; j < ny; ++j)
+        for (std::int64_t i = 0; i < nx; ++i)
+        {
+          const double x = double(i) / double(std::max<std::int64_t>(1, nx - 1)) - 0.5,
+                       y = double(j) / double(std::max<std::int64_t>(1, ny - 1)) - 0.5,
+                       z = double(k) / double(std::max<std::int64_t>(1, nz - 1)) - 0.5;
+          Values[std::size_t(i + nx * (j + ny * k))] =
+            float(std::exp(-(x * x + y * y + z * z) * 8) + 0.5 * std::exp(-((x - 0.3) * (x - 0.3)) * 40)) + noise(rng);
+        }
+    Volume.Values = Values.data();
+  }
+  std::array<double, 3> Center() const
+  {
+    std::array<double, 3> c{};
+    for (int a = 0; a < 3; ++a)
+      c[a] = Volume.Origin[a] + 0.5 * Volume.Spacing[a] * double(Volume.Dims[a] - 1);
+    return c;
+  }
+};
+
+TransferFunction Ramp(float opacity)
+{
+  std::vector<std::array<float, 4>> t(256);
+  for (int i = 0; i < 256; ++i)
+  {
+    const float s = float(i) / 255.f;
+    t[std::size_t(i)] = { s, 1 - s, 0.5f, s < 0.3f ? 0.f : opacity * (s - 0.3f) / 0.7f };
+  }
+  return TransferFunction(t, 0.0, 1.2, 1.0);
+}
+
+VolumeCamera Looking(const Field& f, const std::array<double, 3>& from, bool parallel, int w = 40, int h = 30)
+{
+  VolumeCamera c;
+  const auto center = f.Center();
+  for (int a = 0; a < 3; ++a)
+  {
+    c.FocalPoint[a] = center[a];
+    c.Position[a] = center[a] + from[a];
+  }
+  c.ViewUp[0] = 0, c.ViewUp[1] = 0, c.ViewUp[2] = 1;
+  c.ViewAngle = 40;
+  c.Parallel = parallel;
+  c.ParallelScale = 18;
+  c.Width = w;
+  c.Height = h;
+  return c;
+}
+
+double MaxDifference(const VolumeImage& a, const VolumeImage& b)
+{
+  double m = 0;
+  for (std::size_t i = 0; i < a.Rgba.size(); ++i)
+    m = std::max(m, double(std::abs(a.Rgba[i] - b.Rgba[i])));
+  return m;
+}
+
+} // namespace
+
+TEST(TaskVolume, BlocksAndTilesMatchTheReference)
+{
+  const Field f(37, 29, 23);
+  const TransferFunction tf = Ramp(0.35f);
+  RayCastOptions ray;
+  ray.SampleDistance = 0.6;
+  for (bool parallel : { false, true })
+    for (const auto& from : { std::array<double, 3>{ 40, -25, 18 }, std::array<double, 3>{ 0.5, 0.3, 0.2 } })
+    {
+      if (parallel && from[0] < 1)
+        continue; // "inside" is a perspective case
+      const VolumeCamera camera = Looking(f, from, parallel);
+      const VolumeImage reference = TaskVolumeRenderer::Reference(f.Volume, tf, camera, ray);
+      double alpha = 0;
+      for (std::size_t p = 0; p < reference.Depth.size(); ++p)
+        alpha += reference.Rgba[4 * p + 3];
+      ASSERT_GT(alpha, 1.0) << "the reference shows something";
+      // Block sizes 1 (every cell a block) to larger than the volume, tiles
+      // of 1 pixel to larger than the image.
+      for (const auto& [blockSize, tileSize] : { std::pair<std::int64_t, int>{ 1, 64 }, { 5, 7 }, { 5, 64 },
+             { 16, 1 }, { 100, 64 }, { 7, 13 } })
+      {
+        const VolumeBlocks blocks(f.Volume, blockSize);
+        const TaskVolumeRenderer renderer(f.Volume, blocks, tf);
+        {
+          TaskVolumeOptions options;
+          options.Ray = ray;
+          options.TileSize = tileSize;
+          options.OpacityCulling = false;
+          VolumeCounters counters;
+          const VolumeImage image = renderer.Render(camera, options, &counters);
+          EXPECT_LE(MaxDifference(image, reference), 1.0 / 255)
+            << "block " << blockSize << " tile " << tileSize << (parallel ? " parallel" : " perspective")
+            << (from[0] < 1 ? " inside" : "");
+          for (std::size_t p = 0; p < image.Depth.size(); ++p)
+            ASSERT_EQ(image.Depth[p], reference.Depth[p]) << "first significant sample, pixel " << p;
+          EXPECT_GT(counters.RenderTasks, 0u);
+        }
+      }
+    }
+}
+
+TEST(TaskVolume, TransparentBlocksAreNeverRendered)
+{
+  const Field f(33, 33, 33, { 1, 1, 1 }, { 0, 0, 0 });
+  std::vector<std::array<float, 4>> clear(16, { 1, 1, 1, 0 });
+  const TransferFunction none(clear, 0, 1);
+  const VolumeBlocks blocks(f.Volume, 8);
+  VolumeCounters counters;
+  const VolumeImage image = TaskVolumeRenderer(f.Volume, blocks, none).Render(Looking(f, { 60, 10, 20 }, false), {}, &counters);
+  EXPECT_EQ(counters.BlocksSkippedEmpty, blocks.Blocks.size());
+  EXPECT_EQ(counters.RenderTasks, 0u);
+  EXPECT_EQ(counters.Samples, 0u);
+  for (float c : image.Rgba)
+    ASSERT_EQ(c, 0.f);
+  // Only values above 0.3 are visible: blocks below stay unrendered.
+  const TransferFunction ramp = Ramp(0.3f);
+  TaskVolumeOptions skip, all;
+  all.SkipEmptyBlocks = false;
+  VolumeCounters a, b;
+  const VolumeImage x = TaskVolumeRenderer(f.Volume, blocks, ramp).Render(Looking(f, { 60, 10, 20 }, false), skip, &a);
+  const VolumeImage y = TaskVolumeRenderer(f.Volume, blocks, ramp).Render(Looking(f, { 60, 10, 20 }, false), all, &b);
+  EXPECT_GT(a.BlocksSkippedEmpty, 0u);
+  EXPECT_LT(a.RenderTasks, b.RenderTasks);
+  EXPECT_LE(MaxDifference(x, y), 1.0 / 255) << "skipping empty blocks changes nothing";
+}
+
+TEST(TaskVolume, AnOpaqueFrontBlockCancelsTheBlocksBehind)
+{
+  Field f(41, 17, 17, { 1, 1, 1 }, { 0, 0, 0 });
+  std::fill(f.Values.begin(), f.Values.end(), 1.0f);
+  std::vector<std::array<float, 4>> opaque(8, { 0.8f, 0.4f, 0.2f, 0.9f });
+  const TransferFunction tf(opaque, 0, 2);
+  const VolumeBlocks blocks(f.Volume, 8); // 5 blocks along x
+  VolumeCamera camera = Looking(f, { 80, 0, 0 }, true, 16, 16);
+  camera.ParallelScale = 6;
+  TaskVolumeOptions options;
+  options.TileSize = 16;
+  VolumeCounters culled, full;
+  const VolumeImage a = TaskVolumeRenderer(f.Volume, blocks, tf).Render(camera, options, &culled);
+  options.OpacityCulling = false;
+  const VolumeImage b = TaskVolumeRenderer(f.Volume, blocks, tf).Render(camera, options, &full);
+  EXPECT_EQ(full.RenderTasksCancelled, 0u);
+  EXPECT_GT(culled.RenderTasksCancelled, 0u) << "blocks behind the opaque front block";
+  EXPECT_LT(culled.Samples, full.Samples);
+  EXPECT_LE(MaxDifference(a, b), 0.011) << "what culling leaves out is under 1% opacity";
+}
+
+TEST(TaskVolume, ConstantSlabHasTheClosedFormOpacity)
+{
+  Field f(21, 11, 11, { 0.5, 0.5, 0.5 }, { 0, 0, 0 });
+  std::fill(f.Values.begin(), f.Values.end(), 0.5f);
+  std::vector<std::array<float, 4>> flat(4, { 1, 1, 1, 0.2f });
+  const TransferFunction tf(flat, 0, 1);
+  VolumeCamera camera = Looking(f, { -30, 0, 0 }, true, 1, 1);
+  camera.ParallelScale = 0.1;
+  RayCastOptions ray;
+  ray.SampleDistance = 0.3;
+  const VolumeImage image = TaskVolumeRenderer::Reference(f.Volume, tf, camera, ray);
+  // The ray crosses x in [0, 10]: samples at t = k * 0.3 within [30 - 5 - 0, 30 + 5).
+  const double t0 = 30 - 5, t1 = 30 + 5;
+  int n = 0;
+  for (int k = int(std::ceil(t0 / 0.3)); k * 0.3 < t1; ++k)
+    ++n;
+  const double a = 1 - std::pow(1 - 0.2, 0.3);
+  EXPECT_NEAR(image.Rgba[3], 1 - std::pow(1 - a, n), 1e-5);
+}
+
+TEST(TaskVolume, NanVoxelsAreTransparentAndCounted)
+{
+  Field f(17, 17, 17, { 1, 1, 1 }, { 0, 0, 0 });
+  f.Values[8 + 17 * (8 + 17 * 8)] = std::nanf("");
+  const TransferFunction tf = Ramp(0.5f);
+  const VolumeBlocks blocks(f.Volume, 4);
+  VolumeCounters counters;
+  const VolumeImage image = TaskVolumeRenderer(f.Volume, blocks, tf).Render(Looking(f, { 30, 5, 3 }, false), {}, &counters);
+  EXPECT_GT(counters.NanSamples, 0u);
+  for (float c : image.Rgba)
+    ASSERT_TRUE(std::isfinite(c));
+}
+
+TEST(TaskVolume, DegenerateShapesAndSizes)
+{
+  for (const auto& dims : { std::array<std::int64_t, 3>{ 1, 1, 30 }, std::array<std::int64_t, 3>{ 2, 20, 20 } })
+  {
+    const Field f(dims[0], dims[1], dims[2], { 1, 1, 1 }, { 0, 0, 0 });
+    const TransferFunction tf = Ramp(0.5f);
+    const VolumeCamera camera = Looking(f, { 25, -14, 9 }, false);
+    const VolumeImage reference = TaskVolumeRenderer::Reference(f.Volume, tf, camera, {});
+    for (std::int64_t block : { 1, 1000 })
+    {
+      const VolumeBlocks blocks(f.Volume, block);
+      TaskVolumeOptions options;
+      options.OpacityCulling = false;
+      options.TileSize = 1000;
+      const VolumeImage image = TaskVolumeRenderer(f.Volume, blocks, tf).Render(camera, options);
+      EXPECT_LE(MaxDifference(image, reference), 1.0 / 255) << dims[0] << "x" << dims[1] << "x" << dims[2];
+    }
+  }
+  const Field f(5, 5, 5);
+  EXPECT_THROW(VolumeBlocks(f.Volume, 0), std::invalid_argument);
+  const VolumeBlocks blocks(f.Volume, 2);
+  TaskVolumeOptions bad;
+  bad.TileSize = 0;
+  EXPECT_THROW(TaskVolumeRenderer(f.Volume, blocks, Ramp(0.5f)).Render(Looking(f, { 9, 0, 0 }, false), bad),
+    std::invalid_argument);
+}
