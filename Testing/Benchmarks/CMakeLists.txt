@@ -9,3 +9,8 @@ raysuite_target_warnings(RaySuiteCoreBenchmarks)
 add_executable(raysuite_ctdi_benchmark ContourTreeDepthImageBenchmark.cpp)
 target_link_libraries(raysuite_ctdi_benchmark PRIVATE RaySuite::ContourTreeCore RaySuite::LdiFormatCore)
 raysuite_target_warnings(raysuite_ctdi_benchmark)
+
+# TaskVolume, one frame per invocation (specs task_volume_*.json).
+add_executable(raysuite_task_volume_benchmark TaskVolumeBenchmark.cpp)
+target_link_libraries(raysuite_task_volume_benchmark PRIVATE RaySuite::TaskVolumeCore)
+raysuite_target_warnings(raysuite_task_volume_benchmark)

@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <random>
 
 using namespace raysuite::tv;
@@ -234,4 +236,50 @@ TEST(TaskVolume, DegenerateShapesAndSizes)
   bad.TileSize = 0;
   EXPECT_THROW(TaskVolumeRenderer(f.Volume, blocks, Ramp(0.5f)).Render(Looking(f, { 9, 0, 0 }, false), bad),
     std::invalid_argument);
+}
+
+TEST(TaskVolume, GradientsOnlyWhenShading)
+{
+  const Field f(25, 21, 19);
+  const TransferFunction tf = Ramp(0.4f);
+  const VolumeBlocks blocks(f.Volume, 6);
+  const VolumeCamera camera = Looking(f, { 30, -20, 12 }, false);
+  TaskVolumeOptions options;
+  options.OpacityCulling = false;
+  VolumeCounters flat, shaded;
+  const VolumeImage a = TaskVolumeRenderer(f.Volume, blocks, tf).Render(camera, options, &flat);
+  EXPECT_EQ(flat.GradientEvaluations, 0u) << "no shading, no gradient";
+  options.Ray.Shading = true;
+  const VolumeImage b = TaskVolumeRenderer(f.Volume, blocks, tf).Render(camera, options, &shaded);
+  EXPECT_GT(shaded.GradientEvaluations, 0u);
+  EXPECT_LE(shaded.GradientEvaluations, shaded.Samples);
+  EXPECT_GT(MaxDifference(a, b), 0.01) << "shading changes the picture";
+  const VolumeImage reference = TaskVolumeRenderer::Reference(f.Volume, tf, camera, options.Ray);
+  EXPECT_LE(MaxDifference(b, reference), 1.0 / 255) << "shaded blocks match the shaded reference";
+  for (float c : b.Rgba)
+    ASSERT_TRUE(std::isfinite(c));
+}
+
+TEST(TaskVolume, TaskTraceListsEveryRenderAndComposite)
+{
+  const Field f(30, 30, 30, { 1, 1, 1 }, { 0, 0, 0 });
+  const TransferFunction tf = Ramp(0.4f);
+  const VolumeBlocks blocks(f.Volume, 8);
+  TaskVolumeOptions options;
+  options.TileSize = 16;
+  options.TraceFile = testing::TempDir() + "raysuite_task_trace.json";
+  VolumeCounters counters;
+  TaskVolumeRenderer(f.Volume, blocks, tf).Render(Looking(f, { 40, -30, 20 }, false), options, &counters);
+  std::ifstream in(options.TraceFile);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto count = [&](const std::string& what) {
+    std::size_t n = 0;
+    for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1))
+      ++n;
+    return n;
+  };
+  EXPECT_EQ(text.rfind("{\"traceEvents\": [", 0), 0u);
+  EXPECT_EQ(count("\"cat\": \"render\""), counters.RenderTasks);
+  EXPECT_EQ(count("\"cat\": \"composite\""), counters.CompositeSteps);
+  EXPECT_GT(counters.CompositeSteps, 0u);
 }

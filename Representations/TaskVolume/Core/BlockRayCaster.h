@@ -17,6 +17,10 @@ struct RayCastOptions
   double SampleDistance = 1.0;       ///< world units
   float EarlyTermination = 1.0f;     ///< stop a ray at this opacity (1: never)
   float SignificantOpacity = 0.01f;  ///< depth is written at the first sample this opaque by itself
+  /// Gradient (Phong) shading under a headlight; the gradient is computed
+  /// only when this is on.
+  bool Shading = false;
+  float Ambient = 0.3f, Diffuse = 0.7f, Specular = 0.2f, SpecularPower = 20.f;
 };
 
 /// Ray casts one block into one tile: along each pixel's ray, the samples
@@ -38,6 +42,9 @@ private:
   const TransferFunction& Tf;
   RayCastOptions Options;
   std::vector<std::array<float, 4>> Table; ///< premultiplied, for the sample distance
+  double InverseSpacing[3];
+  bool Flat[3];                ///< an axis of one vertex: no interpolation along it
+  std::int64_t Stride[3], Step[3], Cells[3];
 };
 
 } // namespace raysuite::tv

@@ -2,15 +2,19 @@
 #include "TaskVolumeRenderer.h"
 
 #include <tbb/concurrent_priority_queue.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/task_arena.h>
 #include <tbb/task_group.h>
 
 #include <algorithm>
+#include <chrono>
+#include <fstream>
 #include <atomic>
 #include <cmath>
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <stdexcept>
 
 namespace raysuite::tv
 {
@@ -27,6 +31,15 @@ struct TileWork
   std::unique_ptr<std::atomic<int>[]> Arrivals; ///< per tree node (level, index)
   std::vector<std::size_t> LevelOffset;
   std::atomic<std::size_t> Cancelled{ SIZE_MAX }; ///< positions from here on are cancelled
+};
+
+/// One task of the trace.
+struct TraceEvent
+{
+  const char* Kind;
+  double Start, Duration; // microseconds since the frame began
+  int Thread;
+  std::uint32_t Block, Tile;
 };
 
 struct Task
@@ -176,7 +189,15 @@ VolumeImage TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVol
     ++order;
   }
 
-  std::atomic<std::uint64_t> samples{ 0 }, nanSamples{ 0 }, tasks{ 0 }, cancelled{ 0 }, composites{ 0 };
+  std::atomic<std::uint64_t> samples{ 0 }, nanSamples{ 0 }, gradients{ 0 }, tasks{ 0 }, cancelled{ 0 }, composites{ 0 };
+  const bool tracing = !options.TraceFile.empty();
+  const auto frameStart = std::chrono::steady_clock::now();
+  tbb::enumerable_thread_specific<std::vector<TraceEvent>> trace;
+  auto now = [&] { return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - frameStart).count(); };
+  auto record = [&](const char* kind, double start, std::uint32_t block, std::uint32_t tile) {
+    if (tracing)
+      trace.local().push_back({ kind, start, now() - start, tbb::this_task_arena::current_thread_index(), block, tile });
+  };
   VolumeImage image;
   image.Width = camera.Width, image.Height = camera.Height;
   image.Rgba.assign(std::size_t(4) * std::size_t(camera.Width) * std::size_t(camera.Height), 0.f);
@@ -185,7 +206,7 @@ VolumeImage TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVol
   // A leaf is done (rendered, or cancelled and empty): climb the tree. At
   // each level the second of a node's two inputs to arrive composites them
   // (front over back) into the front one's image.
-  auto finish = [&](TileWork& tile, std::size_t pos) {
+  auto finish = [&](TileWork& tile, std::size_t pos, std::uint32_t tileIndex) {
     std::size_t width = tile.Blocks.size(), index = pos;
     for (std::size_t level = 0; width > 1; ++level, width = (width + 1) / 2, index /= 2)
     {
@@ -205,8 +226,10 @@ VolumeImage TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVol
         }
         else if (!tile.Empty[back])
         {
+          const double start = tracing ? now() : 0;
           tile.Images[front]->Over(*tile.Images[back]);
           composites.fetch_add(1);
+          record("composite", start, tile.Blocks[back], tileIndex);
         }
         tile.Images[back].reset();
         tile.Empty[back] = 1;
@@ -247,21 +270,24 @@ VolumeImage TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVol
       {
         cancelled.fetch_add(1);
         tile.Empty[task.Position] = 1;
-        finish(tile, task.Position);
+        finish(tile, task.Position, task.Tile);
         continue;
       }
+      const double start = tracing ? now() : 0;
       auto img = std::make_unique<TileImage>();
       img->Reset(tile.X0, tile.Y0, tile.W, tile.H);
       caster.Render(camera, frame, Blocks.Blocks[tile.Blocks[task.Position]], *img, mine);
       tasks.fetch_add(1);
+      record("render", start, tile.Blocks[task.Position], task.Tile);
       if (task.Position >= tile.Cancelled.load())
         tile.Empty[task.Position] = 1; // finished after its tile saturated: ignored
       else
         tile.Images[task.Position] = std::move(img);
-      finish(tile, task.Position);
+      finish(tile, task.Position, task.Tile);
     }
     samples.fetch_add(mine.Samples);
     nanSamples.fetch_add(mine.NanSamples);
+    gradients.fetch_add(mine.GradientEvaluations);
   };
   tbb::task_group group;
   const int workers = std::max(1, tbb::this_task_arena::max_concurrency());
@@ -269,6 +295,24 @@ VolumeImage TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVol
     group.run(worker);
   group.wait();
 
+  if (tracing)
+  {
+    std::ofstream out(options.TraceFile);
+    if (!out)
+      throw std::runtime_error("cannot write the task trace " + options.TraceFile);
+    out << "{\"traceEvents\": [";
+    bool first = true;
+    for (const auto& events : trace)
+      for (const TraceEvent& e : events)
+      {
+        out << (first ? "\n" : ",\n") << "{\"name\": \"" << e.Kind << " block " << e.Block << " tile " << e.Tile
+            << "\", \"cat\": \"" << e.Kind << "\", \"ph\": \"X\", \"ts\": " << e.Start << ", \"dur\": "
+            << e.Duration << ", \"pid\": " << options.Rank << ", \"tid\": " << e.Thread
+            << ", \"args\": {\"block\": " << e.Block << ", \"tile\": " << e.Tile << "}}";
+        first = false;
+      }
+    out << "\n], \"displayTimeUnit\": \"ms\"}\n";
+  }
   if (counters)
   {
     *counters = total;
@@ -276,6 +320,7 @@ VolumeImage TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVol
     counters->RenderTasksCancelled = cancelled;
     counters->Samples = samples;
     counters->NanSamples = nanSamples;
+    counters->GradientEvaluations = gradients;
     counters->CompositeSteps = composites;
   }
   return image;

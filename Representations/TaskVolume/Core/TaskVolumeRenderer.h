@@ -3,6 +3,7 @@
 
 #include "BlockRayCaster.h"
 
+#include <string>
 #include <vector>
 
 namespace raysuite::tv
@@ -16,6 +17,10 @@ struct TaskVolumeOptions
   float CullingOpacity = 0.99f;
   bool PriorityScheduling = true;    ///< pending render tasks nearest the camera first
   RayCastOptions Ray;
+  /// When set: a Chrome trace (chrome://tracing, Perfetto) of every render
+  /// and composite task of the frame, per thread (start, duration, block, tile).
+  std::string TraceFile;
+  int Rank = 0;                      ///< the trace's process id
 };
 
 /// The final image: premultiplied RGBA floats and first-significant depth.
