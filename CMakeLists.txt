@@ -56,6 +56,7 @@ add_subdirectory(Filters/FluidSurface/Core)
 add_subdirectory(Filters/ContourTreeDepthImages/Core)
 add_subdirectory(Representations/FluidSurface/Core)
 add_subdirectory(Representations/TaskVolume/Core)
+add_subdirectory(Representations/Common)
 add_subdirectory(Readers/ContourTreeDepthImages/Core)
 
 # ---- ParaView plugins: all land in one folder, for PV_PLUGIN_PATH -----------
@@ -64,6 +65,7 @@ paraview_plugin_scan(
   PLUGIN_FILES
     "${CMAKE_CURRENT_SOURCE_DIR}/Plugins/FluidSurface/paraview.plugin"
     "${CMAKE_CURRENT_SOURCE_DIR}/Plugins/ContourTreeDepthImages/paraview.plugin"
+    "${CMAKE_CURRENT_SOURCE_DIR}/Plugins/TaskVolume/paraview.plugin"
   ENABLE_BY_DEFAULT ON
   PROVIDES_PLUGINS raysuite_plugins)
 paraview_plugin_build(

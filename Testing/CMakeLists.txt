@@ -38,6 +38,8 @@ raysuite_add_python_test(pvbatch.FluidSurface LABELS pvbatch
   COMMAND ${RAYSUITE_XVFB} pvbatch "${py}/test_fluid_surface.py" "${CMAKE_CURRENT_SOURCE_DIR}/Baselines")
 raysuite_add_python_test(pvbatch.ContourTreeDepthImages LABELS pvbatch TIMEOUT 900
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_contour_tree_depth_images.py")
+raysuite_add_python_test(pvbatch.TaskVolume LABELS pvbatch
+  COMMAND ${RAYSUITE_XVFB} pvbatch "${py}/test_task_volume.py")
 raysuite_add_python_test(pvbatch.ParticleNeighborhoods.BadInput LABELS pvbatch
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_bad_input.py")
 raysuite_add_python_test(mpi.ParticleNeighborhoods.DamBreak LABELS mpi
@@ -67,6 +69,8 @@ raysuite_add_python_test(clientserver.ContourTreeDepthImages LABELS clientserver
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_client_server_contour_tree.py")
 raysuite_add_python_test(gui.ParticleNeighborhoods LABELS gui
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_gui.py")
+raysuite_add_python_test(gui.LdiBranchesPanel LABELS gui
+  COMMAND ${RAYSUITE_PYTHON} "${py}/test_gui_ldi_panel.py")
 raysuite_add_python_test(demo.DamBreak LABELS demo
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_demo.py")
 

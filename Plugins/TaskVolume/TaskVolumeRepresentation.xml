@@ -1,0 +1,92 @@
+<ServerManagerConfiguration>
+  <ProxyGroup name="representations">
+    <RepresentationProxy name="TaskVolumeRepresentation"
+                         class="vtkTaskVolumeRepresentation"
+                         processes="client|renderserver|dataserver"
+                         base_proxygroup="representations"
+                         base_proxyname="UniformGridVolumeRepresentation">
+      <Documentation>
+        Task Volume: task-based volume rendering of image data (thesis 5.3).
+        The volume is cut into blocks and the image into tiles; one render
+        task per visible, non-empty block and tile, nearest blocks first; per
+        tile the block images composite along a binary tree in visibility
+        order; tiles whose front part is opaque cancel the blocks behind.
+        Colour, opacity, range, shading and the array come from the display.
+      </Documentation>
+      <IntVectorProperty name="BlockSize" label="Block Size" command="SetBlockSize"
+                         number_of_elements="1" default_values="32">
+        <IntRangeDomain name="range" min="1" max="4096"/>
+        <Documentation>Cells per block edge: smaller blocks skip more empty space and cull more, larger ones cost fewer tasks.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="TileSize" label="Tile Size" command="SetTileSize"
+                         number_of_elements="1" default_values="64">
+        <IntRangeDomain name="range" min="1" max="8192"/>
+        <Documentation>Pixels per tile edge.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="TaskSampleDistance" label="Task Sample Distance" command="SetTaskSampleDistance"
+                            number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>World units between samples along a ray (0: the smallest voxel spacing). Samples lie on one lattice along each ray across blocks, so block borders leave no seams.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="SkipEmptyBlocks" label="Skip Empty Blocks" command="SetSkipEmptyBlocks"
+                         number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation>Blocks whose value range is fully transparent are not rendered.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="OpacityCulling" label="Opacity Culling" command="SetOpacityCulling"
+                         number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation>Once a tile's front part is opaque, the render tasks behind it are cancelled.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="PriorityScheduling" label="Priority Scheduling" command="SetPriorityScheduling"
+                         number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation>Pending render tasks nearest the camera run first (helps opacity culling).</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="EarlyTermination" label="Early Termination" command="SetEarlyTermination"
+                            number_of_elements="1" default_values="0.99" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0.5" max="1"/>
+        <Documentation>A ray stops at this accumulated opacity within a block (1: never).</Documentation>
+      </DoubleVectorProperty>
+      <StringVectorProperty name="TraceFile" label="Trace File" command="SetTraceFile"
+                            number_of_elements="1" default_values="" panel_visibility="advanced">
+        <Documentation>When set, each frame writes a Chrome trace (chrome://tracing, Perfetto) of every render and composite task per thread to this file.</Documentation>
+      </StringVectorProperty>
+      <IdTypeVectorProperty name="FrameCounters" command="GetFrameCounters"
+                            information_only="1" number_of_elements="7" default_values="0 0 0 0 0 0 0">
+        <SimpleIdTypeInformationHelper/>
+        <Documentation>Work of the last frame: blocks visible, blocks skipped empty, render tasks run, render tasks cancelled, samples, gradient evaluations, composite steps.</Documentation>
+      </IdTypeVectorProperty>
+    </RepresentationProxy>
+
+    <Extension name="UniformGridRepresentation">
+      <Documentation>Adds the Task Volume representation type.</Documentation>
+      <RepresentationType subproxy="TaskVolumeRepresentation" text="Task Volume"/>
+      <SubProxy>
+        <Proxy name="TaskVolumeRepresentation"
+               proxygroup="representations" proxyname="TaskVolumeRepresentation"/>
+        <ShareProperties subproxy="VolumeRepresentation">
+          <Exception name="Input"/>
+          <Exception name="Visibility"/>
+        </ShareProperties>
+        <ExposedProperties>
+          <Property name="FrameCounters"/>
+          <PropertyGroup label="Task Volume">
+            <Property name="BlockSize"/>
+            <Property name="TileSize"/>
+            <Property name="TaskSampleDistance"/>
+            <Property name="SkipEmptyBlocks"/>
+            <Property name="OpacityCulling"/>
+            <Property name="PriorityScheduling"/>
+            <Property name="EarlyTermination"/>
+            <Property name="TraceFile"/>
+            <Hints>
+              <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                                       property="Representation" value="Task Volume"/>
+            </Hints>
+          </PropertyGroup>
+        </ExposedProperties>
+      </SubProxy>
+    </Extension>
+  </ProxyGroup>
+</ServerManagerConfiguration>

@@ -1,0 +1,198 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkTaskVolumeMapper.h"
+
+#include "RaySuiteImageQuad.h"
+#include "TaskVolumeRenderer.h"
+
+#include "vtkCamera.h"
+#include "vtkColorTransferFunction.h"
+#include "vtkDataArray.h"
+#include "vtkDataArrayRange.h"
+#include "vtkImageData.h"
+#include "vtkMatrix4x4.h"
+#include "vtkObjectFactory.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkRenderer.h"
+#include "vtkVolume.h"
+#include "vtkVolumeProperty.h"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <vector>
+
+vtkStandardNewMacro(vtkTaskVolumeMapper);
+
+using namespace raysuite::tv;
+
+struct vtkTaskVolumeMapper::Internals
+{
+  // The field as floats and its blocks, rebuilt when the input changes.
+  vtkMTimeType Built = 0;
+  int BuiltBlockSize = 0;
+  std::vector<float> Values;
+  ScalarVolume Volume;
+  std::unique_ptr<VolumeBlocks> Blocks;
+  raysuite::ImageQuad Quad;
+  std::vector<unsigned char> Rgba;
+  std::vector<float> Depth;
+};
+
+vtkTaskVolumeMapper::vtkTaskVolumeMapper()
+  : Internal(new Internals)
+{
+}
+
+vtkTaskVolumeMapper::~vtkTaskVolumeMapper()
+{
+  this->SetTraceFile(nullptr);
+}
+
+void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
+{
+  Internals& in = *this->Internal;
+  vtkImageData* image = vtkImageData::SafeDownCast(this->GetInput());
+  if (!image || image->GetNumberOfPoints() == 0)
+    return;
+  int cellFlag = 0;
+  vtkDataArray* scalars = this->GetScalars(image, this->ScalarMode, this->ArrayAccessMode, this->ArrayId,
+    this->ArrayName, cellFlag);
+  if (!scalars || cellFlag)
+  {
+    vtkErrorMacro("Task Volume needs point scalars to render (pick a point array to colour by).");
+    return;
+  }
+  const vtkMTimeType stamp = std::max(image->GetMTime(), scalars->GetMTime());
+  if (stamp != in.Built || this->BlockSize != in.BuiltBlockSize || !in.Blocks)
+  {
+    int dims[3];
+    image->GetDimensions(dims);
+    in.Values.resize(std::size_t(image->GetNumberOfPoints()));
+    const int component = 0; // the first component (ParaView picks magnitude for vectors elsewhere)
+    for (vtkIdType i = 0; i < scalars->GetNumberOfTuples(); ++i)
+      in.Values[std::size_t(i)] = float(scalars->GetComponent(i, component));
+    double origin[3], spacing[3];
+    image->GetOrigin(origin);
+    image->GetSpacing(spacing);
+    int extent[6];
+    image->GetExtent(extent);
+    for (int a = 0; a < 3; ++a)
+    {
+      in.Volume.Dims[a] = dims[a];
+      in.Volume.Origin[a] = origin[a] + spacing[a] * extent[2 * a];
+      in.Volume.Spacing[a] = spacing[a];
+    }
+    in.Volume.Values = in.Values.data();
+    in.Blocks = std::make_unique<VolumeBlocks>(in.Volume, this->BlockSize);
+    in.Built = stamp;
+    in.BuiltBlockSize = this->BlockSize;
+  }
+
+  // The display's transfer functions as one table over the opacity range.
+  vtkVolumeProperty* property = volume->GetProperty();
+  vtkColorTransferFunction* color = property->GetRGBTransferFunction(0);
+  vtkPiecewiseFunction* opacity = property->GetScalarOpacity(0);
+  double range[2];
+  opacity->GetRange(range);
+  if (!(range[1] > range[0]))
+    range[1] = range[0] + 1;
+  std::vector<std::array<float, 4>> table(1024);
+  for (std::size_t i = 0; i < table.size(); ++i)
+  {
+    const double x = range[0] + (range[1] - range[0]) * double(i) / double(table.size() - 1);
+    double rgb[3];
+    color->GetColor(x, rgb);
+    table[i] = { float(rgb[0]), float(rgb[1]), float(rgb[2]), float(opacity->GetValue(x)) };
+  }
+  const TransferFunction tf(table, range[0], range[1], std::max(1e-9, property->GetScalarOpacityUnitDistance(0)));
+
+  int width = 0, height = 0, x0 = 0, y0 = 0;
+  renderer->GetTiledSizeAndOrigin(&width, &height, &x0, &y0);
+  if (width <= 0 || height <= 0)
+    return;
+  vtkCamera* cam = renderer->GetActiveCamera();
+  VolumeCamera camera;
+  cam->GetPosition(camera.Position);
+  cam->GetFocalPoint(camera.FocalPoint);
+  cam->GetViewUp(camera.ViewUp);
+  camera.ViewAngle = cam->GetViewAngle();
+  camera.Parallel = cam->GetParallelProjection() != 0;
+  camera.ParallelScale = cam->GetParallelScale();
+  camera.Width = width;
+  camera.Height = height;
+
+  TaskVolumeOptions options;
+  options.TileSize = this->TileSize;
+  options.SkipEmptyBlocks = this->SkipEmptyBlocks;
+  options.OpacityCulling = this->OpacityCulling;
+  options.PriorityScheduling = this->PriorityScheduling;
+  options.Ray.SampleDistance = this->SampleDistance > 0
+    ? this->SampleDistance
+    : std::min({ in.Volume.Spacing[0], in.Volume.Spacing[1], in.Volume.Spacing[2] });
+  options.Ray.EarlyTermination = float(this->EarlyTermination);
+  options.Ray.Shading = property->GetShade(0) != 0;
+  options.Ray.Ambient = float(property->GetAmbient(0));
+  options.Ray.Diffuse = float(property->GetDiffuse(0));
+  options.Ray.Specular = float(property->GetSpecular(0));
+  options.Ray.SpecularPower = float(property->GetSpecularPower(0));
+  if (this->TraceFile && *this->TraceFile)
+    options.TraceFile = this->TraceFile;
+  VolumeCounters counters;
+  VolumeImage picture;
+  try
+  {
+    picture = TaskVolumeRenderer(in.Volume, *in.Blocks, tf).Render(camera, options, &counters);
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro("Task Volume: " << e.what());
+    return;
+  }
+  const std::uint64_t work[7] = { counters.BlocksVisible, counters.BlocksSkippedEmpty, counters.RenderTasks,
+    counters.RenderTasksCancelled, counters.Samples, counters.GradientEvaluations, counters.CompositeSteps };
+  std::copy(work, work + 7, this->FrameCounters);
+
+  // Premultiplied colour in bytes; depth of the first significant sample in
+  // the window's depth range (1 where nothing was significant).
+  vtkMatrix4x4* projection = cam->GetCompositeProjectionTransformMatrix(renderer->GetTiledAspectRatio(), -1, 1);
+  const std::size_t pixels = std::size_t(width) * std::size_t(height);
+  in.Rgba.resize(4 * pixels);
+  in.Depth.resize(pixels);
+  const VolumeCamera::Frame frame = camera.MakeFrame();
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x)
+    {
+      const std::size_t p = std::size_t(y) * std::size_t(width) + std::size_t(x);
+      for (int c = 0; c < 4; ++c)
+        in.Rgba[4 * p + std::size_t(c)] =
+          static_cast<unsigned char>(std::lround(255.f * std::clamp(picture.Rgba[4 * p + std::size_t(c)], 0.f, 1.f)));
+      float depth = 1.f;
+      if (picture.Depth[p] < INFINITY)
+      {
+        double o[3], d[3];
+        camera.Ray(frame, x, y, o, d);
+        const double point[4] = { o[0] + picture.Depth[p] * d[0], o[1] + picture.Depth[p] * d[1],
+          o[2] + picture.Depth[p] * d[2], 1.0 };
+        double ndc[4];
+        projection->MultiplyPoint(point, ndc);
+        depth = float(std::clamp(0.5 * ndc[2] / ndc[3] + 0.5, 0.0, 1.0));
+      }
+      in.Depth[p] = depth;
+    }
+  if (!in.Quad.Draw(renderer, width, height, in.Rgba.data(), in.Depth.data()))
+    vtkErrorMacro("Task Volume: the compositing shader did not compile.");
+}
+
+void vtkTaskVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
+{
+  this->Internal->Quad.Release(window);
+  this->Superclass::ReleaseGraphicsResources(window);
+}
+
+void vtkTaskVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "BlockSize: " << this->BlockSize << "\n"
+     << indent << "TileSize: " << this->TileSize << "\n"
+     << indent << "SampleDistance: " << this->SampleDistance << "\n";
+}
