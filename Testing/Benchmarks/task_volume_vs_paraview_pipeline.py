@@ -1,0 +1,46 @@
+"""Task Volume against ParaView's "Ray Cast Only" volume mapper: the same volume, transfer function and view.
+
+Usage: xvfb-run -a pvbatch task_volume_vs_paraview_pipeline.py RENDERER N WIDTH HEIGHT [FRAMES]
+RENDERER: task or paraview; N: the wavelet is N^3 points. Renders FRAMES frames
+(camera rotated 1 degree each, so every frame is a full render) and prints
+RAYSUITE_METRICS with the median seconds per frame; the last frame is saved as
+<renderer>_<N>.png next to this script's working directory for the RMSE.
+"""
+import os
+import statistics
+import sys
+import time
+
+import paraview.simple as pvs
+
+renderer, n, width, height = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4])
+frames = int(sys.argv[5]) if len(sys.argv) > 5 else 5
+folder = os.environ.get("RAYSUITE_PLUGIN_DIR", "")
+pvs.LoadPlugin(os.path.join(folder, "RaySuiteTaskVolume", "RaySuiteTaskVolume.so"), remote=False, ns=globals())
+h = n // 2
+wavelet = pvs.Wavelet(WholeExtent=[-h, n - 1 - h] * 3)
+view = pvs.CreateView("RenderView")
+view.ViewSize = [width, height]
+view.OrientationAxesVisibility = 0
+display = pvs.Show(wavelet, view)
+display.SetRepresentationType("Volume")
+pvs.ColorBy(display, ("POINTS", "RTData"))
+display.RescaleTransferFunctionToDataRange(True, False)
+if renderer == "paraview":
+    display.VolumeRenderingMode = "Ray Cast Only"
+else:
+    display.SetRepresentationType("Task Volume")
+spacing = 1.0
+display.ScalarOpacityUnitDistance = 4.0 * spacing
+view.CameraPosition, view.CameraFocalPoint, view.CameraViewUp = [1.9 * n, -1.5 * n, 1.1 * n], [0, 0, 0], [0, 0, 1]
+pvs.Render(view)  # first frame: data upload and set-up, not measured
+times = []
+for i in range(frames):
+    pvs.GetActiveCamera().Azimuth(1.0)
+    start = time.perf_counter()
+    pvs.Render(view)
+    times.append(time.perf_counter() - start)
+pvs.SaveScreenshot("%s_%d.png" % (renderer, n), view)
+print('RAYSUITE_METRICS {"seconds": %.6f, "min_seconds": %.6f}' % (statistics.median(times), min(times)))
+for v in list(pvs.GetViews()):
+    pvs.Delete(v)
