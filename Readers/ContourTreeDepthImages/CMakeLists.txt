@@ -4,6 +4,7 @@ vtk_module_add_module(RaySuite::ContourTreeDepthImagesReaders
   CLASSES
     vtkContourTreeDepthImageReader
     vtkLayeredDepthImageExplorer
+    vtkLdiBranchTable
   PRIVATE_CLASSES
     vtkLayeredDepthImageData)
 vtk_module_link(RaySuite::ContourTreeDepthImagesReaders PRIVATE RaySuite::ContourTreeCore RaySuite::LdiFormatCore)

@@ -115,14 +115,20 @@ int vtkLayeredDepthImageExplorer::RequestData(
 
   if (this->Action == SIMPLIFY)
   {
-    // Kept: selected with all ancestors (depth-first order: parents first).
+    // Kept: the selected branches and all their ancestors, so a region
+    // picked deep in the tree stays reachable; every other branch merges
+    // into its nearest kept ancestor (depth-first order: parents first).
     BranchSimplification s;
     s.Kept.assign(nb, 0);
     s.Representative.resize(nb);
     for (std::size_t b = 0; b < nb; ++b)
+      for (std::int64_t a = std::int64_t(b); selected[b] && a >= 0 && !s.Kept[std::size_t(a)]; a = branches[std::size_t(a)].Parent)
+        s.Kept[std::size_t(a)] = 1;
+    for (std::size_t b = 0; b < nb; ++b)
     {
       const std::int64_t p = branches[b].Parent;
-      s.Kept[b] = p < 0 ? 1 : (selected[b] && s.Kept[std::size_t(p)]);
+      if (p < 0)
+        s.Kept[b] = 1;
       s.Representative[b] = s.Kept[b] ? std::uint32_t(b) : s.Representative[std::size_t(p)];
     }
     std::vector<std::uint32_t> map;

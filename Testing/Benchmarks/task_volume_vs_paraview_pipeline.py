@@ -4,7 +4,7 @@ Usage: xvfb-run -a pvbatch task_volume_vs_paraview_pipeline.py RENDERER N WIDTH 
 RENDERER: task or paraview; N: the wavelet is N^3 points. Renders FRAMES frames
 (camera rotated 1 degree each, so every frame is a full render) and prints
 RAYSUITE_METRICS with the median seconds per frame; the last frame is saved as
-<renderer>_<N>.png next to this script's working directory for the RMSE.
+<renderer>_<N>.png in $RAYSUITE_BENCH_DATA (or the temporary folder) for the RMSE.
 """
 import os
 import statistics
@@ -40,7 +40,9 @@ for i in range(frames):
     start = time.perf_counter()
     pvs.Render(view)
     times.append(time.perf_counter() - start)
-pvs.SaveScreenshot("%s_%d.png" % (renderer, n), view)
+import tempfile  # noqa: E402
+pvs.SaveScreenshot(os.path.join(os.environ.get("RAYSUITE_BENCH_DATA", tempfile.gettempdir()),
+                                "%s_%d.png" % (renderer, n)), view)
 print('RAYSUITE_METRICS {"seconds": %.6f, "min_seconds": %.6f}' % (statistics.median(times), min(times)))
 for v in list(pvs.GetViews()):
     pvs.Delete(v)
