@@ -34,12 +34,15 @@ add_library(RaySuiteLdiFormatCore STATIC
   LdiBundle.cpp
   LdiBundleReader.cpp
   LdiBundleWriter.cpp
-  LdiCinemaIndex.cpp)
+  LdiCinemaIndex.cpp
+  LdiFragmentCoding.cpp)
 add_library(RaySuite::LdiFormatCore ALIAS RaySuiteLdiFormatCore)
 target_include_directories(RaySuiteLdiFormatCore PUBLIC
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>")
 # Public headers do not include hdf5.h (except Hdf5*.h, for tests and tools).
-target_link_libraries(RaySuiteLdiFormatCore PRIVATE RaySuite::LdiHdf5)
+# Threads: version 2's fragment coding works on bands of rows in parallel.
+find_package(Threads REQUIRED)
+target_link_libraries(RaySuiteLdiFormatCore PRIVATE RaySuite::LdiHdf5 Threads::Threads)
 target_compile_definitions(RaySuiteLdiFormatCore PRIVATE RAYSUITE_VERSION="${PROJECT_VERSION}")
 set_target_properties(RaySuiteLdiFormatCore PROPERTIES POSITION_INDEPENDENT_CODE ON)
 raysuite_target_warnings(RaySuiteLdiFormatCore)

@@ -82,6 +82,10 @@ struct WriteOptions
 {
   DepthStorage Depth = DepthStorage::Quantized16;
   int DeflateLevel = 6; ///< zlib level 0-9; 6 is the thesis' compromise of size and speed
+  /// 2 (default): depth and normals predicted from the neighbouring pixels
+  /// (about 30% smaller files); 1: as they are, for readers older than
+  /// version 2. See Documentation/LdiBundleFormat.md.
+  int FormatVersion = 2;
 };
 
 /// Fragments in a view (the length of its per-fragment arrays).

@@ -12,7 +12,10 @@
 namespace raysuite::ldi::layout
 {
 
-constexpr int FormatVersion = 1;
+/// What the writer writes by default (WriteOptions::FormatVersion) and the
+/// oldest version the reader still reads.
+constexpr int FormatVersion = 2;
+constexpr int OldestFormatVersion = 1;
 
 // Root group
 constexpr const char* VersionAttribute = "raysuite_ldi_format_version";
@@ -33,6 +36,15 @@ constexpr const char* ScalarsDataset = "scalars";
 constexpr const char* EncodingAttribute = "encoding";
 constexpr const char* Quantized16Encoding = "quantized16";
 constexpr const char* Float32Encoding = "float32";
+
+// Version 2, on depth and normals (see LdiFragmentCoding.h): the stored
+// values are zig-zag residuals of the neighbour prediction, in layer-major
+// or pixel order.
+constexpr const char* PredictionAttribute = "prediction";
+constexpr const char* NeighboursPrediction = "neighbours";
+constexpr const char* OrderAttribute = "order";
+constexpr const char* LayerOrder = "layer";
+constexpr const char* PixelOrder = "pixel";
 
 /// On a dataset of integers that may be negative: the stored (unsigned)
 /// values are value - value_offset.

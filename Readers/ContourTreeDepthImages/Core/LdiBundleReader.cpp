@@ -4,8 +4,10 @@
 #include "Hdf5ErrorScope.h"
 #include "Hdf5Io.h"
 #include "LdiBundleLayout.h"
+#include "LdiFragmentCoding.h"
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <stdexcept>
@@ -77,6 +79,37 @@ void RequireSameLength(const hdf5::DatasetShape& shape, std::uint64_t expected,
   }
 }
 
+/// How a view's depth and normals are stored: as they are (version 1) or
+/// as residuals of the neighbour prediction (version 2), each in
+/// layer-major or pixel order.
+struct ViewCoding
+{
+  bool Predicted = false;
+  bool DepthInLayers = false, NormalsInLayers = false;
+};
+
+/// Version 2's attributes of a predicted dataset; returns whether it is in
+/// layer-major order.
+bool ReadPredictedOrder(hid_t group, const char* name, const std::string& viewPath)
+{
+  const std::string path = viewPath + "/" + name;
+  const Hdf5Handle dataset = hdf5::OpenDataset(group, name, path);
+  const std::string prediction =
+    hdf5::ReadStringAttribute(dataset.Get(), layout::PredictionAttribute, path);
+  if (prediction != layout::NeighboursPrediction)
+  {
+    Fail(path + ": unknown prediction '" + prediction + "' (expected '" +
+      layout::NeighboursPrediction + "')");
+  }
+  const std::string order = hdf5::ReadStringAttribute(dataset.Get(), layout::OrderAttribute, path);
+  if (order != layout::LayerOrder && order != layout::PixelOrder)
+  {
+    Fail(path + ": unknown fragment order '" + order + "' (expected '" + layout::LayerOrder +
+      "' or '" + layout::PixelOrder + "')");
+  }
+  return order == layout::LayerOrder;
+}
+
 Camera ReadCamera(hid_t group, const std::string& path)
 {
   Camera camera{};
@@ -115,8 +148,10 @@ Camera ReadCamera(hid_t group, const std::string& path)
 }
 
 /// Checks a view's structure from metadata and lists it.
-ViewInfo DescribeView(hid_t views, std::size_t step, std::size_t index)
+ViewInfo DescribeView(
+  hid_t views, std::size_t step, std::size_t index, int version, ViewCoding& stored)
 {
+  stored.Predicted = version >= 2;
   const std::string path = layout::ViewPath(step, index);
   const Hdf5Handle group = hdf5::OpenGroup(views, layout::IndexName(index), path);
   ViewInfo info;
@@ -143,7 +178,15 @@ ViewInfo DescribeView(hid_t views, std::size_t step, std::size_t index)
       else if (encoding == layout::Float32Encoding)
       {
         info.Depth = DepthStorage::Float32;
-        hdf5::RequireFloat(shape, 1, datasetPath);
+        if (stored.Predicted)
+        {
+          // Residuals of the floats' bit patterns.
+          hdf5::RequireUnsigned(shape, 1, 4, datasetPath, 4);
+        }
+        else
+        {
+          hdf5::RequireFloat(shape, 1, datasetPath);
+        }
       }
       else
       {
@@ -178,11 +221,17 @@ ViewInfo DescribeView(hid_t views, std::size_t step, std::size_t index)
     hdf5::RequireFloat(scalars, 1, path + "/" + layout::ScalarsDataset);
     RequireSameLength(scalars, info.Fragments, path + "/" + layout::ScalarsDataset, fragments);
   }
+  if (stored.Predicted)
+  {
+    stored.DepthInLayers = ReadPredictedOrder(group.Get(), layout::DepthDataset, path);
+    stored.NormalsInLayers = ReadPredictedOrder(group.Get(), layout::NormalsDataset, path);
+  }
   return info;
 }
 
 /// Checks a time step's structure from metadata and lists it.
-TimeStepInfo DescribeTimeStep(hid_t timeSteps, std::size_t step)
+TimeStepInfo DescribeTimeStep(
+  hid_t timeSteps, std::size_t step, int version, std::vector<ViewCoding>& codings)
 {
   const std::string path = layout::TimeStepPath(step);
   const Hdf5Handle group = hdf5::OpenGroup(timeSteps, layout::IndexName(step), path);
@@ -231,7 +280,8 @@ TimeStepInfo DescribeTimeStep(hid_t timeSteps, std::size_t step)
   const std::uint64_t viewCount = hdf5::LinkCount(views.Get(), viewsPath);
   for (std::size_t v = 0; v < viewCount; ++v)
   {
-    info.Views.push_back(DescribeView(views.Get(), step, v));
+    codings.emplace_back();
+    info.Views.push_back(DescribeView(views.Get(), step, v, version, codings.back()));
   }
   return info;
 }
@@ -244,6 +294,7 @@ struct LdiBundleReader::Internals
   std::string Creator;
   Hdf5Handle File;
   std::vector<TimeStepInfo> Steps;
+  std::vector<std::vector<ViewCoding>> Codings; ///< per step and view
 
   /// Runs f with HDF5 quiet; its runtime errors get the file name.
   template <typename F>
@@ -293,9 +344,10 @@ struct LdiBundleReader::Internals
         "' is missing");
     }
     const std::int64_t version = hdf5::ReadIntegerAttribute(root, layout::VersionAttribute, "/");
-    if (version != layout::FormatVersion)
+    if (version < layout::OldestFormatVersion || version > layout::FormatVersion)
     {
       Fail("format version " + std::to_string(version) + " is not supported (this reader reads " +
+        std::to_string(layout::OldestFormatVersion) + " to " +
         std::to_string(layout::FormatVersion) + ")");
     }
     this->Version = int(version);
@@ -308,7 +360,9 @@ struct LdiBundleReader::Internals
     const std::uint64_t count = hdf5::LinkCount(timeSteps.Get(), path);
     for (std::size_t s = 0; s < count; ++s)
     {
-      this->Steps.push_back(DescribeTimeStep(timeSteps.Get(), s));
+      this->Codings.emplace_back();
+      this->Steps.push_back(
+        DescribeTimeStep(timeSteps.Get(), s, this->Version, this->Codings.back()));
     }
   }
 
@@ -439,6 +493,7 @@ View LdiBundleReader::ReadView(std::size_t step, std::size_t view) const
       std::to_string(stepInfo.Views.size()));
   }
   const ViewInfo& info = stepInfo.Views[view];
+  const ViewCoding& stored = d.Codings[step][view];
   return d.Guard(
     [&]
     {
@@ -462,14 +517,44 @@ View LdiBundleReader::ReadView(std::size_t step, std::size_t view) const
           " fragments but the fragment arrays hold " + std::to_string(info.Fragments));
       }
       const std::uint64_t n = info.Fragments;
+      result.BranchIds = ReadColumn<std::uint32_t>(
+        group.Get(), layout::BranchIdsDataset, path, H5T_NATIVE_UINT32, n);
+      result.Normals =
+        ReadColumn<std::uint16_t>(group.Get(), layout::NormalsDataset, path, H5T_NATIVE_UINT16, n);
+      const coding::FragmentGrid grid{ result.Counts, result.BranchIds,
+        std::uint64_t(info.Cam.Width), std::uint64_t(info.Cam.Height) };
+      coding::ResidualOrder order;
+      order.Depth =
+        stored.DepthInLayers ? coding::FragmentOrder::Layer : coding::FragmentOrder::Pixel;
+      order.Normals =
+        stored.NormalsInLayers ? coding::FragmentOrder::Layer : coding::FragmentOrder::Pixel;
       if (info.Depth == DepthStorage::Quantized16)
       {
-        const std::vector<std::uint16_t> q =
+        std::vector<std::uint16_t> q =
           ReadColumn<std::uint16_t>(group.Get(), layout::DepthDataset, path, H5T_NATIVE_UINT16, n);
+        if (stored.Predicted)
+        {
+          const std::vector<std::uint16_t> residuals = std::move(q);
+          const std::vector<std::uint16_t> normalResiduals = std::move(result.Normals);
+          coding::FromResiduals(grid, residuals, normalResiduals, order, q, result.Normals);
+        }
         result.Depth.resize(q.size());
         for (std::size_t i = 0; i < q.size(); ++i)
         {
           result.Depth[i] = DequantizeDepth(q[i], info.Cam.Near, info.Cam.Far);
+        }
+      }
+      else if (stored.Predicted)
+      {
+        const std::vector<std::uint32_t> residuals =
+          ReadColumn<std::uint32_t>(group.Get(), layout::DepthDataset, path, H5T_NATIVE_UINT32, n);
+        const std::vector<std::uint16_t> normalResiduals = std::move(result.Normals);
+        std::vector<std::uint32_t> bits;
+        coding::FromResiduals(grid, residuals, normalResiduals, order, bits, result.Normals);
+        result.Depth.resize(bits.size());
+        if (!bits.empty())
+        {
+          std::memcpy(result.Depth.data(), bits.data(), 4 * bits.size());
         }
       }
       else
@@ -477,10 +562,6 @@ View LdiBundleReader::ReadView(std::size_t step, std::size_t view) const
         result.Depth =
           ReadColumn<float>(group.Get(), layout::DepthDataset, path, H5T_NATIVE_FLOAT, n);
       }
-      result.BranchIds = ReadColumn<std::uint32_t>(
-        group.Get(), layout::BranchIdsDataset, path, H5T_NATIVE_UINT32, n);
-      result.Normals =
-        ReadColumn<std::uint16_t>(group.Get(), layout::NormalsDataset, path, H5T_NATIVE_UINT16, n);
       if (info.HasScalars)
       {
         result.Scalars =

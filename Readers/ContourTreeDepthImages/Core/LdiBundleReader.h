@@ -28,7 +28,9 @@ struct TimeStepInfo
   std::vector<ViewInfo> Views;
 };
 
-/// Reads a layered depth image bundle written by LdiBundleWriter.
+/// Reads a layered depth image bundle written by LdiBundleWriter, format
+/// version 1 or 2 (predicted depth and normals, decoded back to exactly the
+/// values version 1 stores).
 ///
 /// Opening checks the whole structure from metadata alone (format version,
 /// every group, dataset, type, rank and length, every camera), so that
@@ -39,7 +41,8 @@ struct TimeStepInfo
 /// std::runtime_error: "LDI bundle '<file>': <object>: <what is wrong>",
 /// and nothing is ever read out of bounds. HDF5 prints nothing meanwhile.
 /// Indices out of range throw std::out_of_range. Not thread-safe (nor is
-/// Debian's HDF5 build): one thread at a time.
+/// Debian's HDF5 build): one thread at a time (decoding a large view uses
+/// threads of its own, which call no HDF5).
 class LdiBundleReader
 {
 public:

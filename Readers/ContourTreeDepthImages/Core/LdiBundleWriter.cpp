@@ -4,9 +4,12 @@
 #include "Hdf5ErrorScope.h"
 #include "Hdf5Io.h"
 #include "LdiBundleLayout.h"
+#include "LdiFragmentCoding.h"
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <initializer_list>
 #include <stdexcept>
 
 #ifndef RAYSUITE_VERSION
@@ -115,6 +118,65 @@ void WriteCamera(hid_t viewGroup, const std::string& path, const Camera& camera)
     viewGroup, layout::HeightAttribute, path, H5T_STD_I32LE, H5T_NATIVE_INT32, &camera.Height);
 }
 
+/// A string attribute of one name and value.
+struct TextAttribute
+{
+  const char* Name;
+  const char* Value;
+};
+
+/// Writes a 1-D per-fragment dataset with its string attributes and counts
+/// what it costs.
+void WriteFragments(hid_t group, const std::string& viewPath, const char* name, hid_t fileType,
+  hid_t memType, const void* data, hsize_t n, int deflate, ViewStorage& storage,
+  std::initializer_list<TextAttribute> attributes = {})
+{
+  const std::string path = viewPath + "/" + name;
+  storage.StoredBytes +=
+    hdf5::WriteDataset(group, name, path, fileType, memType, data, { n }, deflate);
+  storage.PackedBytes += PackedSize(fileType, n);
+  if (attributes.size() == 0)
+  {
+    return;
+  }
+  Hdf5Handle dataset(H5Dopen2(group, name, H5P_DEFAULT));
+  if (!dataset)
+  {
+    Fail(path + ": cannot reopen dataset");
+  }
+  for (const TextAttribute& attribute : attributes)
+  {
+    hdf5::WriteStringAttribute(dataset.Get(), attribute.Name, path, attribute.Value);
+  }
+}
+
+/// Version 2: depth codes and normals as residuals of the neighbour
+/// prediction (LdiFragmentCoding.h), those of quantized depth and of
+/// normals in layer-major order, where they compress best; float32 depth's
+/// compress better in pixel order (sizes in Documentation/LdiBundleFormat.md).
+template <typename DepthCode>
+void WritePredicted(hid_t group, const std::string& path, const View& view,
+  const std::vector<DepthCode>& depth, const char* encoding, hid_t depthType, hid_t depthMemType,
+  bool depthInLayers, int deflate, ViewStorage& storage)
+{
+  const coding::FragmentGrid grid{ view.Counts, view.BranchIds, std::uint64_t(view.Cam.Width),
+    std::uint64_t(view.Cam.Height) };
+  coding::ResidualOrder order;
+  order.Depth = depthInLayers ? coding::FragmentOrder::Layer : coding::FragmentOrder::Pixel;
+  std::vector<DepthCode> depthResiduals;
+  std::vector<std::uint16_t> normalResiduals;
+  coding::ToResiduals(grid, depth, view.Normals, order, depthResiduals, normalResiduals);
+  const hsize_t n = depth.size();
+  const TextAttribute prediction{ layout::PredictionAttribute, layout::NeighboursPrediction };
+  WriteFragments(group, path, layout::DepthDataset, depthType, depthMemType, depthResiduals.data(),
+    n, deflate, storage,
+    { { layout::EncodingAttribute, encoding }, prediction,
+      { layout::OrderAttribute, depthInLayers ? layout::LayerOrder : layout::PixelOrder } });
+  WriteFragments(group, path, layout::NormalsDataset, H5T_STD_U16LE, H5T_NATIVE_UINT16,
+    normalResiduals.data(), n, deflate, storage,
+    { prediction, { layout::OrderAttribute, layout::LayerOrder } });
+}
+
 ViewStorage WriteView(hid_t viewsGroup, std::size_t stepIndex, std::size_t viewIndex,
   const View& view, const WriteOptions& options)
 {
@@ -135,51 +197,49 @@ ViewStorage WriteView(hid_t viewsGroup, std::size_t stepIndex, std::size_t viewI
   WriteUnsigned(group.Get(), layout::CountsDataset, path + "/" + layout::CountsDataset,
     H5T_NATIVE_UINT32, view.Counts, { hsize_t(view.Cam.Height), hsize_t(view.Cam.Width) }, deflate,
     &storage);
-
-  const std::string depthPath = path + "/" + layout::DepthDataset;
-  const char* encoding;
-  hid_t depthType;
-  if (options.Depth == DepthStorage::Quantized16)
-  {
-    std::vector<std::uint16_t> q(view.Depth.size());
-    std::transform(view.Depth.begin(), view.Depth.end(), q.begin(),
-      [&](float d) { return QuantizeDepth(d, view.Cam.Near, view.Cam.Far); });
-    depthType = H5T_STD_U16LE;
-    storage.StoredBytes += hdf5::WriteDataset(group.Get(), layout::DepthDataset, depthPath,
-      depthType, H5T_NATIVE_UINT16, q.data(), { n }, deflate);
-    encoding = layout::Quantized16Encoding;
-  }
-  else
-  {
-    depthType = H5T_IEEE_F32LE;
-    storage.StoredBytes += hdf5::WriteDataset(group.Get(), layout::DepthDataset, depthPath,
-      depthType, H5T_NATIVE_FLOAT, view.Depth.data(), { n }, deflate);
-    encoding = layout::Float32Encoding;
-  }
-  storage.PackedBytes += PackedSize(depthType, n);
-  {
-    Hdf5Handle depth(H5Dopen2(group.Get(), layout::DepthDataset, H5P_DEFAULT));
-    if (!depth)
-    {
-      Fail(depthPath + ": cannot reopen dataset");
-    }
-    hdf5::WriteStringAttribute(depth.Get(), layout::EncodingAttribute, depthPath, encoding);
-  }
-
   WriteUnsigned(group.Get(), layout::BranchIdsDataset, path + "/" + layout::BranchIdsDataset,
     H5T_NATIVE_UINT32, view.BranchIds, { n }, deflate, &storage);
 
-  storage.StoredBytes +=
-    hdf5::WriteDataset(group.Get(), layout::NormalsDataset, path + "/" + layout::NormalsDataset,
-      H5T_STD_U16LE, H5T_NATIVE_UINT16, view.Normals.data(), { n }, deflate);
-  storage.PackedBytes += 2 * n;
+  const bool quantized = options.Depth == DepthStorage::Quantized16;
+  const char* encoding = quantized ? layout::Quantized16Encoding : layout::Float32Encoding;
+  std::vector<std::uint16_t> codes;
+  if (quantized)
+  {
+    codes.resize(n);
+    std::transform(view.Depth.begin(), view.Depth.end(), codes.begin(),
+      [&](float d) { return QuantizeDepth(d, view.Cam.Near, view.Cam.Far); });
+  }
+  if (options.FormatVersion == 1)
+  {
+    // Version 1: the codes and the floats as they are, in pixel order.
+    WriteFragments(group.Get(), path, layout::DepthDataset,
+      quantized ? H5T_STD_U16LE : H5T_IEEE_F32LE, quantized ? H5T_NATIVE_UINT16 : H5T_NATIVE_FLOAT,
+      quantized ? static_cast<const void*>(codes.data()) : view.Depth.data(), n, deflate, storage,
+      { { layout::EncodingAttribute, encoding } });
+    WriteFragments(group.Get(), path, layout::NormalsDataset, H5T_STD_U16LE, H5T_NATIVE_UINT16,
+      view.Normals.data(), n, deflate, storage);
+  }
+  else if (quantized)
+  {
+    WritePredicted(group.Get(), path, view, codes, encoding, H5T_STD_U16LE, H5T_NATIVE_UINT16, true,
+      deflate, storage);
+  }
+  else
+  {
+    // The floats' bit patterns: integers, so that prediction is exact.
+    std::vector<std::uint32_t> bits(n);
+    if (n > 0)
+    {
+      std::memcpy(bits.data(), view.Depth.data(), 4 * n);
+    }
+    WritePredicted(group.Get(), path, view, bits, encoding, H5T_STD_U32LE, H5T_NATIVE_UINT32, false,
+      deflate, storage);
+  }
 
   if (!view.Scalars.empty())
   {
-    storage.StoredBytes +=
-      hdf5::WriteDataset(group.Get(), layout::ScalarsDataset, path + "/" + layout::ScalarsDataset,
-        H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, view.Scalars.data(), { n }, deflate);
-    storage.PackedBytes += 4 * n;
+    WriteFragments(group.Get(), path, layout::ScalarsDataset, H5T_IEEE_F32LE, H5T_NATIVE_FLOAT,
+      view.Scalars.data(), n, deflate, storage);
   }
   return storage;
 }
@@ -234,6 +294,14 @@ LdiBundleWriter::LdiBundleWriter(const std::string& path, const WriteOptions& op
     throw std::invalid_argument("LDI bundle '" + path + "': deflate level " +
       std::to_string(options.DeflateLevel) + " is not in 0-9");
   }
+  if (options.FormatVersion < layout::OldestFormatVersion ||
+    options.FormatVersion > layout::FormatVersion)
+  {
+    throw std::invalid_argument("LDI bundle '" + path + "': format version " +
+      std::to_string(options.FormatVersion) + " cannot be written (only " +
+      std::to_string(layout::OldestFormatVersion) + " to " + std::to_string(layout::FormatVersion) +
+      ")");
+  }
   const Hdf5ErrorScope quiet;
   try
   {
@@ -244,7 +312,7 @@ LdiBundleWriter::LdiBundleWriter(const std::string& path, const WriteOptions& op
     {
       Fail("cannot create the file");
     }
-    const std::int32_t version = layout::FormatVersion;
+    const std::int32_t version = options.FormatVersion;
     hdf5::WriteAttribute(
       d.File.Get(), layout::VersionAttribute, "/", H5T_STD_I32LE, H5T_NATIVE_INT32, &version);
     hdf5::WriteStringAttribute(d.File.Get(), layout::CreatorAttribute, "/",

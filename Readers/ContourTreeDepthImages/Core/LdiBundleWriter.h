@@ -25,15 +25,21 @@ struct ViewStorage
 
 /// Writes a layered depth image bundle: one HDF5 file holding any number of
 /// time steps, each with its branch decomposition and any number of views
-/// (layout: Documentation/LdiBundleFormat.md). Integers are stored in the
-/// smallest unsigned type that holds them, every dataset chunked with
-/// shuffle + deflate and a checksum. The file is flushed after each time
-/// step, so what was appended survives a later crash of the simulation.
+/// (layout: Documentation/LdiBundleFormat.md), in format version
+/// WriteOptions::FormatVersion: 2 (default) predicts depth and normals from
+/// the neighbouring pixels (LdiFragmentCoding.h), 1 stores them as they
+/// are. Integers are stored in the smallest unsigned type that holds them,
+/// every dataset chunked with shuffle + deflate and a checksum. The file is
+/// flushed after each time step, so what was appended survives a later
+/// crash of the simulation.
 ///
 /// Data that break the model's rules (FindViewProblem, FindBranchProblem)
 /// are refused with std::invalid_argument before anything of that step is
-/// written; HDF5 failures throw std::runtime_error naming the file. Not
-/// thread-safe (nor is Debian's HDF5 build): one thread at a time.
+/// written, and so are a deflate level outside 0-9 and a format version
+/// other than 1 or 2 (by the constructor); HDF5 failures throw
+/// std::runtime_error naming the file. Not thread-safe (nor is Debian's
+/// HDF5 build): one thread at a time (encoding a large view uses threads of
+/// its own, which call no HDF5).
 class LdiBundleWriter
 {
 public:

@@ -2,9 +2,14 @@
 add_executable(RaySuiteLdiFormatTests
   TestLdiCinemaIndex.cpp
   TestLdiCorruption.cpp
+  TestLdiFragmentCoding.cpp
   TestLdiNormalEncoding.cpp
   TestLdiOnDiskTypes.cpp
-  TestLdiRoundTrip.cpp)
+  TestLdiRoundTrip.cpp
+  TestLdiVersions.cpp)
+# Data/: bundles of the version 1 writer, which the reader must keep reading.
+target_compile_definitions(RaySuiteLdiFormatTests PRIVATE
+  RAYSUITE_LDI_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/Data")
 # The tests inspect and break files with the HDF5 C API: the same HDF5.
 target_link_libraries(RaySuiteLdiFormatTests PRIVATE
   RaySuite::LdiFormatCore RaySuite::LdiHdf5 GTest::gmock GTest::gtest_main)

@@ -1,5 +1,6 @@
 # ctest LdiFormat.h5dump: a bundle written by RaySuiteLdiWriteExample is
-# plain HDF5 that h5dump reads, with the documented names and filters.
+# plain HDF5 that h5dump reads, with the documented names, attributes
+# (version 2's prediction and order included) and filters.
 # Arguments: -DWRITER=<example writer> -DDIRECTORY=<scratch directory>
 cmake_minimum_required(VERSION 3.16)
 find_program(H5DUMP h5dump)
@@ -27,6 +28,7 @@ foreach(expected
     "ATTRIBUTE \"view_angle\"" "ATTRIBUTE \"parallel\"" "ATTRIBUTE \"parallel_scale\""
     "ATTRIBUTE \"near\"" "ATTRIBUTE \"far\"" "ATTRIBUTE \"width\"" "ATTRIBUTE \"height\""
     "DATASET \"counts\"" "ATTRIBUTE \"encoding\"" "DATASET \"branch_ids\"" "DATASET \"normals\""
+    "ATTRIBUTE \"prediction\"" "ATTRIBUTE \"order\""
     "DATASET \"scalars\"" "H5T_STD_U8LE" "H5T_STD_U16LE" "H5T_IEEE_F32LE" "CHUNKED"
     "SHUFFLE" "DEFLATE" "LEVEL 6" "CHECKSUM FLETCHER32")
   string(FIND "${dump}" "${expected}" at)

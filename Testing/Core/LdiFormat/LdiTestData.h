@@ -8,11 +8,13 @@
 #include "NormalEncoding.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <random>
 #include <string>
 #include <unistd.h>
+#include <utility>
 #include <vector>
 
 namespace raysuite::ldi::testing
@@ -113,6 +115,81 @@ inline View MakeView(const Camera& camera, std::size_t branchCount, std::uint32_
       if (scalars)
       {
         view.Scalars.push_back(gauss(rng));
+      }
+    }
+  }
+  return view;
+}
+
+/// A 1x1 view whose pixel holds the given fragments (front to back).
+inline View MakePixelView(std::vector<float> depth, std::vector<std::uint32_t> ids,
+  std::vector<std::uint16_t> normals, std::vector<float> scalars = {})
+{
+  View view;
+  view.Cam = MakeCamera(1, 1);
+  view.Counts = { std::uint32_t(depth.size()) };
+  view.Depth = std::move(depth);
+  view.BranchIds = std::move(ids);
+  view.Normals = std::move(normals);
+  view.Scalars = std::move(scalars);
+  return view;
+}
+
+/// A layered depth image of nested, slightly bumpy spheres seen along the
+/// view direction (branch i: sphere i, radius shrinking with i), so that
+/// neighbouring pixels see the same surfaces as real renders do: each ray
+/// enters the spheres it hits front to back and leaves them back to front.
+/// `holes`: every how many pixels one is left empty (0: none).
+inline View MakeSpheresView(
+  const Camera& camera, std::size_t spheres, bool scalars, std::uint32_t holes = 0)
+{
+  View view;
+  view.Cam = camera;
+  const double middle = 0.5 * (camera.Near + camera.Far), half = 0.45 * (camera.Far - camera.Near);
+  struct Hit
+  {
+    float Depth;
+    std::uint32_t Id;
+    float Normal[3];
+  };
+  std::vector<Hit> hits;
+  std::uint64_t pixel = 0;
+  for (std::int32_t y = 0; y < camera.Height; ++y)
+  {
+    for (std::int32_t x = 0; x < camera.Width; ++x, ++pixel)
+    {
+      const double u = 2.0 * (x + 0.5) / camera.Width - 1.0,
+                   v = 2.0 * (y + 0.5) / camera.Height - 1.0;
+      hits.clear();
+      for (std::size_t i = 0; i < spheres && !(holes && pixel % holes == 0); ++i)
+      {
+        const double r =
+          (1.0 - 0.8 * double(i) / double(spheres)) * (1.0 + 0.04 * std::sin(7.0 * u + 3.0 * v));
+        const double h2 = r * r - u * u - v * v;
+        if (h2 <= 0.0)
+        {
+          break;
+        }
+        const double h = std::sqrt(h2);
+        for (const double side : { -1.0, 1.0 })
+        {
+          Hit hit{ float(middle + side * half * h), std::uint32_t(i),
+            { float(u / r), float(v / r), float(-side * h / r) } };
+          hits.push_back(hit);
+        }
+      }
+      std::sort(
+        hits.begin(), hits.end(), [](const Hit& a, const Hit& b) { return a.Depth < b.Depth; });
+      view.Counts.push_back(std::uint32_t(hits.size()));
+      for (const Hit& hit : hits)
+      {
+        view.Depth.push_back(hit.Depth);
+        view.BranchIds.push_back(hit.Id);
+        view.Normals.push_back(EncodeNormal(hit.Normal));
+        if (scalars)
+        {
+          view.Scalars.push_back(hit.Depth * 0.5f + float(hit.Id));
+        }
       }
     }
   }

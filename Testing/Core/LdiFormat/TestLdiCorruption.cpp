@@ -7,12 +7,14 @@
 #include "LdiBundleLayout.h"
 #include "LdiBundleReader.h"
 #include "LdiBundleWriter.h"
+#include "LdiFragmentCoding.h"
 #include "LdiTestData.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -77,14 +79,17 @@ protected:
     this->File = this->WriteValid("bundle.h5", DepthStorage::Quantized16);
   }
 
-  std::string WriteValid(const std::string& name, DepthStorage storage) const
+  std::string WriteValid(const std::string& name, DepthStorage storage, int version = 2) const
   {
     const std::string file = this->Scratch->File(name);
-    LdiBundleWriter writer(file, WriteOptions{ storage, 6 });
-    writer.AppendTimeStep(MakeTimeStep(0.0, 40, { { 6, 5 }, { 4, 4 } }, 21));
+    LdiBundleWriter writer(file, WriteOptions{ storage, 6, version });
+    writer.AppendTimeStep(FirstStep());
     writer.AppendTimeStep(MakeTimeStep(1.0, 12, { { 3, 3 } }, 22));
     return file;
   }
+
+  /// The first time step WriteValid writes.
+  static TimeStep FirstStep() { return MakeTimeStep(0.0, 40, { { 6, 5 }, { 4, 4 } }, 21); }
 
   /// Opens the file read-write and lets edit change it.
   template <typename F>
@@ -169,6 +174,16 @@ void Replace(hid_t file, const std::string& path, hid_t type, const std::vector<
   }
 }
 
+/// Replaces View0's depth by a contiguous dataset of another type, with
+/// the given encoding.
+void ReplaceDepth(hid_t file, hid_t type, const void* data, const char* encoding)
+{
+  const std::string depth = View0 + "/" + layout::DepthDataset;
+  const hsize_t n = ElementCount(file, depth);
+  Replace(file, depth, type, { n }, data);
+  SetStringAttribute(file, depth, layout::EncodingAttribute, encoding);
+}
+
 /// Reads a dataset as T (memType), lets change edit the values, writes them back.
 template <typename T, typename F>
 void Rewrite(hid_t file, const std::string& path, hid_t memType, F&& change)
@@ -231,10 +246,13 @@ TEST_F(LdiCorruption, PlainHdf5FileIsNotABundle)
 
 TEST_F(LdiCorruption, WrongOrMissingVersion)
 {
-  const int two = 2;
-  this->Edit(
-    [&](hid_t f) { SetAttribute(f, "/", layout::VersionAttribute, H5T_NATIVE_INT, &two); });
-  ExpectRejected("format version 2 is not supported (this reader reads 1)");
+  for (const int version : { 0, 3, -1 })
+  {
+    this->Edit(
+      [&](hid_t f) { SetAttribute(f, "/", layout::VersionAttribute, H5T_NATIVE_INT, &version); });
+    ExpectRejected(
+      "format version " + std::to_string(version) + " is not supported (this reader reads 1 to 2)");
+  }
   const double one = 1.0;
   this->Edit(
     [&](hid_t f) { SetAttribute(f, "/", layout::VersionAttribute, H5T_NATIVE_DOUBLE, &one); });
@@ -377,14 +395,9 @@ TEST_F(LdiCorruption, WrongDatasetTypes)
 
   this->File = this->WriteValid("b.h5", DepthStorage::Quantized16);
   const std::string depth = View0 + "/" + layout::DepthDataset;
-  std::vector<double> doubles(10000, 4.0);
-  this->Edit(
-    [&](hid_t f)
-    {
-      const hsize_t n = ElementCount(f, depth);
-      Replace(f, depth, H5T_NATIVE_DOUBLE, { n }, doubles.data());
-      SetStringAttribute(f, depth, layout::EncodingAttribute, layout::Quantized16Encoding);
-    });
+  const std::vector<double> doubles(10000, 4.0);
+  this->Edit([&](hid_t f)
+    { ReplaceDepth(f, H5T_NATIVE_DOUBLE, doubles.data(), layout::Quantized16Encoding); });
   ExpectRejected(depth +
     ": expected a rank-1 2-byte unsigned integer dataset, found a rank-1 "
     "8-byte float dataset");
@@ -523,19 +536,26 @@ TEST_F(LdiCorruption, BadCameras)
   ExpectRejected(layout::TimeStepPath(1) + ": time is NaN or infinite");
 }
 
-TEST_F(LdiCorruption, Float32DepthNaNOrOutOfOrder)
+/// The first pixel of a view with two fragments or more, and the index of
+/// its first fragment.
+std::pair<std::size_t, std::size_t> FirstPixelWithTwo(const View& view)
 {
-  const std::string file = this->WriteValid("float.h5", DepthStorage::Float32);
-  const View view = LdiBundleReader(file).ReadView(0, 0);
-  // The first pixel with two fragments, swapped.
   std::size_t first = 0, pixel = 0;
   while (view.Counts[pixel] < 2)
   {
     first += view.Counts[pixel++];
   }
+  return { pixel, first };
+}
+
+TEST_F(LdiCorruption, Float32DepthNaNOrOutOfOrderVersion1)
+{
+  // Version 1 stores the floats themselves: swap two, or make one NaN.
+  const std::string file = this->WriteValid("float.h5", DepthStorage::Float32, 1);
+  const auto [pixel, first] = FirstPixelWithTwo(LdiBundleReader(file).ReadView(0, 0));
   const std::string depth = View0 + "/" + layout::DepthDataset;
   this->Edit(
-    [&](hid_t f)
+    [&, first = first](hid_t f)
     {
       Rewrite<float>(f, depth, H5T_NATIVE_FLOAT,
         [&](std::vector<float>& d) { std::swap(d[first], d[first + 1]); });
@@ -544,13 +564,98 @@ TEST_F(LdiCorruption, Float32DepthNaNOrOutOfOrder)
   ExpectRejected(View0 + ": pixel " + std::to_string(pixel), file);
   ExpectRejected("out of front-to-back depth order", file);
   this->Edit(
-    [&](hid_t f)
+    [&, first = first](hid_t f)
     {
       Rewrite<float>(
         f, depth, H5T_NATIVE_FLOAT, [&](std::vector<float>& d) { d[first] = std::nanf(""); });
     },
     file);
   ExpectRejected(": fragment " + std::to_string(first) + " has a NaN or infinite depth", file);
+}
+
+/// Replaces the depth and normal residuals of view 0 by those of codes
+/// (quantized16 codes or float32 bit patterns, as the file has them).
+template <typename Code>
+void WriteResiduals(hid_t f, const View& view, const std::vector<Code>& codes, hid_t memType,
+  coding::ResidualOrder order)
+{
+  const coding::FragmentGrid grid{ view.Counts, view.BranchIds, std::uint64_t(view.Cam.Width),
+    std::uint64_t(view.Cam.Height) };
+  std::vector<Code> depth;
+  std::vector<std::uint16_t> normals;
+  coding::ToResiduals(grid, codes, view.Normals, order, depth, normals);
+  Rewrite<Code>(f, View0 + "/" + layout::DepthDataset, memType,
+    [&](std::vector<Code>& stored) { stored = depth; });
+}
+
+TEST_F(LdiCorruption, PredictedDepthNaNOrOutOfOrder)
+{
+  // Version 2: residuals that decode to depths out of order, or to NaN.
+  const View view = FirstStep().Views[0];
+  const auto [pixel, first] = FirstPixelWithTwo(view);
+  std::vector<std::uint32_t> bits(view.Depth.size());
+  std::memcpy(bits.data(), view.Depth.data(), 4 * bits.size());
+  std::swap(bits[first], bits[first + 1]);
+  const coding::ResidualOrder floatOrder{ coding::FragmentOrder::Pixel,
+    coding::FragmentOrder::Layer };
+  const std::string floats = this->WriteValid("float.h5", DepthStorage::Float32);
+  this->Edit(
+    [&](hid_t f) { WriteResiduals(f, view, bits, H5T_NATIVE_UINT32, floatOrder); }, floats);
+  ExpectRejected(View0 + ": pixel " + std::to_string(pixel), floats);
+  ExpectRejected("out of front-to-back depth order", floats);
+
+  std::swap(bits[first], bits[first + 1]);
+  const float nan = std::nanf("");
+  std::memcpy(&bits[first], &nan, 4);
+  this->Edit(
+    [&](hid_t f) { WriteResiduals(f, view, bits, H5T_NATIVE_UINT32, floatOrder); }, floats);
+  ExpectRejected(": fragment " + std::to_string(first) + " has a NaN or infinite depth", floats);
+
+  std::vector<std::uint16_t> codes(view.Depth.size());
+  for (std::size_t i = 0; i < codes.size(); ++i)
+  {
+    codes[i] = QuantizeDepth(view.Depth[i], view.Cam.Near, view.Cam.Far);
+  }
+  codes[first] = std::uint16_t(codes[first + 1] + 1);
+  this->Edit([&](hid_t f) { WriteResiduals(f, view, codes, H5T_NATIVE_UINT16, {}); });
+  ExpectRejected(View0 + ": pixel " + std::to_string(pixel));
+  ExpectRejected("out of front-to-back depth order");
+}
+
+TEST_F(LdiCorruption, PredictionAttributes)
+{
+  const std::string depth = View0 + "/" + layout::DepthDataset;
+  const std::string normals = View0 + "/" + layout::NormalsDataset;
+  this->Edit([&](hid_t f) { DeleteAttribute(f, normals, layout::OrderAttribute); });
+  ExpectRejected(normals + ": attribute 'order' missing");
+
+  this->File = this->WriteValid("b.h5", DepthStorage::Quantized16);
+  this->Edit([&](hid_t f) { DeleteAttribute(f, depth, layout::PredictionAttribute); });
+  ExpectRejected(depth + ": attribute 'prediction' missing");
+
+  this->File = this->WriteValid("c.h5", DepthStorage::Quantized16);
+  this->Edit([&](hid_t f) { SetStringAttribute(f, depth, layout::OrderAttribute, "column"); });
+  ExpectRejected(depth + ": unknown fragment order 'column' (expected 'layer' or 'pixel')");
+
+  this->File = this->WriteValid("d.h5", DepthStorage::Quantized16);
+  this->Edit([&](hid_t f) { SetStringAttribute(f, normals, layout::PredictionAttribute, "none"); });
+  ExpectRejected(normals + ": unknown prediction 'none' (expected 'neighbours')");
+
+  // Float32 residuals are 4-byte unsigned integers, not floats.
+  this->File = this->WriteValid("e.h5", DepthStorage::Float32);
+  const std::vector<float> floats(10000, 4.0f);
+  this->Edit(
+    [&](hid_t f) { ReplaceDepth(f, H5T_NATIVE_FLOAT, floats.data(), layout::Float32Encoding); });
+  ExpectRejected(depth +
+    ": expected a rank-1 4-byte unsigned integer dataset, found a rank-1 4-byte float dataset");
+
+  // A version 2 file that claims version 1: its float32 residuals are not
+  // floats.
+  this->File = this->WriteValid("f.h5", DepthStorage::Float32);
+  const int one = 1;
+  this->Edit(
+    [&](hid_t f) { SetAttribute(f, "/", layout::VersionAttribute, H5T_NATIVE_INT, &one); });
+  ExpectRejected(depth + ": expected a rank-1 float dataset, found a rank-1 unsigned 4-byte");
 }
 
 TEST_F(LdiCorruption, SizeThatCannotBeStoredIsNotAllocated)

@@ -2,7 +2,8 @@
 // What lands on disk, seen through the HDF5 C API: integers in the smallest
 // unsigned type that holds their maximum (thesis 4.6: up to 256 branches,
 // branch ids in one byte), every dataset chunked with shuffle + deflate and
-// a checksum, the root attributes.
+// a checksum, the root attributes, version 2's prediction attributes (and
+// version 1's files without them).
 #include "Hdf5Handle.h"
 #include "LdiBundleLayout.h"
 #include "LdiBundleReader.h"
@@ -162,12 +163,19 @@ TEST(LdiOnDiskTypes, WideIntegersAndFragmentTypes)
   EXPECT_EQ(scalars.Class, H5T_FLOAT);
   EXPECT_EQ(scalars.Size, 4u);
 
+  // Version 2 stores float32 depth as residuals of the floats' bit
+  // patterns (4-byte unsigned), version 1 the floats.
   const std::string floats =
     WriteOne(scratch, step, "f.h5", WriteOptions{ DepthStorage::Float32, 6 });
-  const StoredType depth = TypeOf(floats, ViewDataset(layout::DepthDataset));
+  EXPECT_EQ(UnsignedBytes(floats, ViewDataset(layout::DepthDataset)), 4u);
+  EXPECT_EQ(TypeOf(floats, ViewDataset(layout::DepthDataset)).Rank, 1);
+  const std::string version1 =
+    WriteOne(scratch, step, "f1.h5", WriteOptions{ DepthStorage::Float32, 6, 1 });
+  const StoredType depth = TypeOf(version1, ViewDataset(layout::DepthDataset));
   EXPECT_EQ(depth.Class, H5T_FLOAT);
   EXPECT_EQ(depth.Size, 4u);
   EXPECT_EQ(depth.Rank, 1);
+  EXPECT_EQ(UnsignedBytes(version1, ViewDataset(layout::NormalsDataset)), 2u);
 }
 
 TEST(LdiOnDiskTypes, EveryDatasetIsChunkedShuffledDeflatedAndChecksummed)
@@ -216,19 +224,85 @@ TEST(LdiOnDiskTypes, EveryDatasetIsChunkedShuffledDeflatedAndChecksummed)
   }
 }
 
+/// A string attribute of a dataset ("" if absent).
+std::string TextAttribute(const std::string& file, const std::string& dataset, const char* name)
+{
+  const Hdf5Handle f(H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+  const Hdf5Handle d(f ? H5Dopen2(f.Get(), dataset.c_str(), H5P_DEFAULT) : H5I_INVALID_HID);
+  if (!d || H5Aexists(d.Get(), name) <= 0)
+  {
+    return {};
+  }
+  const Hdf5Handle a(H5Aopen(d.Get(), name, H5P_DEFAULT));
+  const Hdf5Handle type(H5Aget_type(a.Get()));
+  std::string text(H5Tget_size(type.Get()), '\0');
+  EXPECT_GE(H5Aread(a.Get(), type.Get(), text.data()), 0) << dataset << " " << name;
+  return text.c_str();
+}
+
+TEST(LdiOnDiskTypes, Version2PredictsDepthAndNormalsOnly)
+{
+  const ScratchDirectory scratch("coding");
+  TimeStep step = OnePixelStep(5, 4);
+  step.Views[0].Scalars.assign(4, 0.25f);
+  const std::string quantized = WriteOne(scratch, step, "q.h5");
+  const std::string floats =
+    WriteOne(scratch, step, "f.h5", WriteOptions{ DepthStorage::Float32, 6 });
+  const std::string depth = ViewDataset(layout::DepthDataset);
+  const std::string normals = ViewDataset(layout::NormalsDataset);
+  for (const std::string& file : { quantized, floats })
+  {
+    EXPECT_EQ(TextAttribute(file, depth, layout::PredictionAttribute), "neighbours");
+    EXPECT_EQ(TextAttribute(file, normals, layout::PredictionAttribute), "neighbours");
+    EXPECT_EQ(TextAttribute(file, normals, layout::OrderAttribute), "layer");
+    // Counts, branch ids and scalars are stored as they are.
+    for (const char* plain :
+      { layout::CountsDataset, layout::BranchIdsDataset, layout::ScalarsDataset })
+    {
+      EXPECT_EQ(TextAttribute(file, ViewDataset(plain), layout::PredictionAttribute), "") << plain;
+      EXPECT_EQ(TextAttribute(file, ViewDataset(plain), layout::OrderAttribute), "") << plain;
+    }
+  }
+  // Quantized residuals compress best in layer-major order, float ones in
+  // pixel order (Documentation/LdiBundleFormat.md, "Sizes").
+  EXPECT_EQ(TextAttribute(quantized, depth, layout::OrderAttribute), "layer");
+  EXPECT_EQ(TextAttribute(quantized, depth, layout::EncodingAttribute), "quantized16");
+  EXPECT_EQ(TextAttribute(floats, depth, layout::OrderAttribute), "pixel");
+  EXPECT_EQ(TextAttribute(floats, depth, layout::EncodingAttribute), "float32");
+  // Version 1 has neither attribute.
+  const std::string version1 =
+    WriteOne(scratch, step, "v1.h5", WriteOptions{ DepthStorage::Quantized16, 6, 1 });
+  EXPECT_EQ(TextAttribute(version1, depth, layout::PredictionAttribute), "");
+  EXPECT_EQ(TextAttribute(version1, normals, layout::OrderAttribute), "");
+  EXPECT_EQ(TextAttribute(version1, depth, layout::EncodingAttribute), "quantized16");
+}
+
+/// The root attribute raysuite_ldi_format_version of a file (-1 if absent).
+int StoredVersion(const std::string& file)
+{
+  const Hdf5Handle f(H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+  const Hdf5Handle version(
+    f ? H5Aopen(f.Get(), layout::VersionAttribute, H5P_DEFAULT) : H5I_INVALID_HID);
+  const Hdf5Handle type(version ? H5Aget_type(version.Get()) : H5I_INVALID_HID);
+  int value = -1;
+  if (!type || H5Tget_class(type.Get()) != H5T_INTEGER ||
+    H5Aread(version.Get(), H5T_NATIVE_INT, &value) < 0)
+  {
+    ADD_FAILURE() << file << ": no integer version attribute";
+  }
+  return value;
+}
+
 TEST(LdiOnDiskTypes, RootAttributes)
 {
   const ScratchDirectory scratch("root");
   const std::string file = scratch.File("root.h5");
   LdiBundleWriter(file).Close();
+  EXPECT_EQ(StoredVersion(file), 2);
+  const std::string version1 = scratch.File("root1.h5");
+  LdiBundleWriter(version1, WriteOptions{ DepthStorage::Quantized16, 6, 1 }).Close();
+  EXPECT_EQ(StoredVersion(version1), 1);
   const Hdf5Handle f(H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
-  const Hdf5Handle version(H5Aopen(f.Get(), layout::VersionAttribute, H5P_DEFAULT));
-  ASSERT_TRUE(version);
-  const Hdf5Handle type(H5Aget_type(version.Get()));
-  EXPECT_EQ(H5Tget_class(type.Get()), H5T_INTEGER);
-  int value = 0;
-  ASSERT_GE(H5Aread(version.Get(), H5T_NATIVE_INT, &value), 0);
-  EXPECT_EQ(value, 1);
   const Hdf5Handle creator(H5Aopen(f.Get(), layout::CreatorAttribute, H5P_DEFAULT));
   ASSERT_TRUE(creator);
   const Hdf5Handle creatorType(H5Aget_type(creator.Get()));

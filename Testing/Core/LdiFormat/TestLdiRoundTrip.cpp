@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// LDI bundles written and read back: several time steps and views, float32
-// depth exact, quantized16 within one step of (Far - Near) / 65535, empty
-// views, 1x1 images, extreme branch values, what the writer refuses.
+// LDI bundles written and read back: several time steps and views in both
+// format versions, float32 depth exact, quantized16 within one step of
+// (Far - Near) / 65535 and exactly the codes of version 1, empty views and
+// pixels, many layers, 1x1 images, scalars, version 1 files written by the
+// version 1 code, extreme branch values, what the writer refuses.
 #include "LdiBundleReader.h"
 #include "LdiBundleWriter.h"
 #include "LdiTestData.h"
@@ -82,7 +84,7 @@ std::vector<TimeStep> MakeSteps()
   };
 }
 
-void RoundTrip(DepthStorage storage, double tolerance, const std::string& name)
+void RoundTrip(DepthStorage storage, double tolerance, const std::string& name, int version = 2)
 {
   const ScratchDirectory scratch(name);
   const std::string file = scratch.File("bundle.h5");
@@ -90,6 +92,7 @@ void RoundTrip(DepthStorage storage, double tolerance, const std::string& name)
   {
     WriteOptions options;
     options.Depth = storage;
+    options.FormatVersion = version;
     LdiBundleWriter writer(file, options);
     for (const TimeStep& step : steps)
     {
@@ -99,7 +102,7 @@ void RoundTrip(DepthStorage storage, double tolerance, const std::string& name)
     EXPECT_EQ(writer.GetViewStorage().size(), 5u);
   }
   const LdiBundleReader reader(file);
-  EXPECT_EQ(reader.GetFormatVersion(), 1);
+  EXPECT_EQ(reader.GetFormatVersion(), version);
   EXPECT_THAT(reader.GetCreator(), HasSubstr("RaySuite"));
   ASSERT_EQ(reader.GetNumberOfTimeSteps(), steps.size());
   EXPECT_EQ(reader.GetTimes(), (std::vector<double>{ 0.0, 0.5, 1.25 }));
@@ -139,6 +142,12 @@ TEST(LdiRoundTrip, SeveralStepsAndViewsQuantized16WithinOneStep)
   RoundTrip(DepthStorage::Quantized16, 1.0 / 65535.0, "quantized16");
 }
 
+TEST(LdiRoundTrip, SeveralStepsAndViewsVersion1)
+{
+  RoundTrip(DepthStorage::Float32, 0.0, "float32-v1", 1);
+  RoundTrip(DepthStorage::Quantized16, 1.0 / 65535.0, "quantized16-v1", 1);
+}
+
 TEST(LdiRoundTrip, QuantizationErrorIsHalfAStep)
 {
   const double nearDist = 2.0, farDist = 9.0;
@@ -168,12 +177,8 @@ TEST(LdiRoundTrip, EmptyViewsTinyImagesAndEmptyFiles)
   TimeStep single; // one branch, a 1x1 image with five layers
   single.Time = 7.0;
   single.Branches = MakeBranches(1);
-  View pixel;
-  pixel.Cam = MakeCamera(1, 1);
-  pixel.Counts = { 5 };
-  pixel.Depth = { 3.25f, 4.0f, 4.0f, 6.0f, 8.5f };
-  pixel.BranchIds = { 0, 0, 0, 0, 0 };
-  pixel.Normals = { 1, 2, 3, 4, 5 };
+  const View pixel = raysuite::ldi::testing::MakePixelView(
+    { 3.25f, 4.0f, 4.0f, 6.0f, 8.5f }, { 0, 0, 0, 0, 0 }, { 1, 2, 3, 4, 5 });
   single.Views.push_back(pixel);
   {
     LdiBundleWriter writer(file, WriteOptions{ DepthStorage::Float32, 6 });
