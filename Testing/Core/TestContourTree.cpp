@@ -12,6 +12,8 @@
 #include <numeric>
 #include <random>
 
+#include <sys/resource.h>
+
 using namespace raysuite::ctdi;
 
 namespace
@@ -333,4 +335,22 @@ TEST(BranchSimplification, RejectsBrokenTrees)
   tree = SmallTree();
   tree[1].Parent = -1;
   EXPECT_THROW(BranchSimplification::Compute(tree, {}, 0, 10), std::invalid_argument);
+}
+
+TEST(ContourTree, NoiseWithMillionsOfCriticalPointsStaysInItsMemoryBudget)
+{
+  // 128^3 i.i.d. noise: about a quarter of all vertices are critical. The
+  // whole segmentation must stay under 150 bytes per vertex at its peak
+  // (the field itself included).
+  rusage before{};
+  getrusage(RUSAGE_SELF, &before);
+  const GridTopology grid(128, 128, 128);
+  std::vector<float> v = Noise(std::size_t(grid.VertexCount()), 11);
+  const auto s = ContourTreeSegmentation::Compute(v.data(), grid, {});
+  rusage after{};
+  getrusage(RUSAGE_SELF, &after);
+  EXPECT_GT(s.Tree.Supernodes.size(), 400000u);
+  EXPECT_EQ(s.Simplification.KeptCount, 256u);
+  const double bytes = double(after.ru_maxrss - before.ru_maxrss) * 1024.0;
+  EXPECT_LT(bytes / double(grid.VertexCount()), 150.0) << "peak grew by " << bytes / 1e6 << " MB";
 }
