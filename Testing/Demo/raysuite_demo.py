@@ -117,7 +117,8 @@ def contour_tree_depth_images(output, view, pictures):
     critical.PointSize = 2
     critical.AmbientColor = critical.DiffuseColor = [0.1, 0.1, 0.1]
     critical.ColorArrayName = ["POINTS", ""]
-    pvs.Show(pvs.Outline(Input=volume), view)
+    outline = pvs.Outline(Input=volume)
+    pvs.Show(outline, view)
     view.CameraPosition, view.CameraFocalPoint, view.CameraViewUp = [6.0, 0, 1.0], [0, 0, 1], [0, 0, 1]
     view.CameraViewAngle = 30
     pictures.append(snapshot(view, os.path.join(output, "09_contour_tree_segmentation.png"),
@@ -144,10 +145,36 @@ def contour_tree_depth_images(output, view, pictures):
         levels[str(branches)] = {"branches": fd.GetArray("LdiBranchId").GetNumberOfTuples(),
                                  "fragments": fd.GetArray("FragmentDepth").GetNumberOfTuples()}
     table = servermanager.Fetch(seg, idx=1)
+
+    # 6. The same jet as a volume: ParaView's Volume representation, then
+    # Task Volume (blocks x tiles) with the same transfer function and view.
+    for p in pvs.GetSources().values():
+        pvs.Hide(p, view)
+    pvs.Hide(pvs.OutputPort(seg, 2), view)
+    pvs.Hide(outline, view)
+    volume_display = pvs.Show(volume, view)
+    volume_display.SetRepresentationType("Volume")
+    pvs.ColorBy(volume_display, ("POINTS", "scalar"))
+    volume_display.RescaleTransferFunctionToDataRange(True, False)
+    opacity = pvs.GetOpacityTransferFunction("scalar")
+    opacity.Points = [0.0, 0.0, 0.5, 0.0, 0.08, 0.0, 0.5, 0.0, 1.0, 0.6, 0.5, 0.0]
+    view.CameraPosition, view.CameraFocalPoint, view.CameraViewUp = [5.5, -2.2, 1.6], [0, 0, 1], [0, 0, 1]
+    pictures.append(snapshot(view, os.path.join(output, "12_jet_paraview_volume.png"),
+                             "The jet with ParaView's Volume representation"))
+    volume_display.SetRepresentationType("Task Volume")
+    start = time.perf_counter()
+    pictures.append(snapshot(view, os.path.join(output, "13_jet_task_volume.png"),
+                             "The jet with Task Volume: blocks x tiles, tree compositing, culling"))
+    task_seconds = time.perf_counter() - start
+    volume_display.SMProxy.UpdatePropertyInformation()
+    task_counters = dict(zip(["blocks_visible", "blocks_empty", "render_tasks", "cancelled", "samples",
+                              "gradients", "composites"], volume_display.GetProperty("FrameCounters")))
+    pvs.Hide(volume, view)
     return {"volume": os.path.basename(jet), "vertices": 96 ** 3, "branches": table.GetNumberOfRows(),
             "segmentation_seconds": round(seconds, 3), "bundle": os.path.basename(bundle),
             "bundle_bytes": os.path.getsize(bundle), "input_bytes": 96 ** 3 * 4,
-            "bundle_write_seconds": round(write_seconds, 3), "explorer": levels}
+            "bundle_write_seconds": round(write_seconds, 3), "explorer": levels,
+            "task_volume_seconds": round(task_seconds, 3), "task_volume_counters": task_counters}
 
 
 def main():
@@ -260,7 +287,7 @@ def main():
         pictures.append(snapshot(view, os.path.join(args.output, "08_fluid_surface_velocity.png"),
                                  "Fluid Surface coloured by |velocity|, ambient occlusion (8 rays)"))
 
-    # 5. ContourTreeDepthImages on a generated jet volume.
+    # 5. ContourTreeDepthImages on a generated jet volume (and 6. TaskVolume on it).
     contour_tree = contour_tree_depth_images(args.output, view, pictures)
 
     data_path = os.path.join(args.output, "particle_neighborhoods.vtu")

@@ -28,12 +28,19 @@ def main():
     kernels = summary["kernels"]
     rt.check(kernels["inner_spheres"] + kernels["kernels"] == 24389 and kernels["skipped"] == 0,
              "every particle is an inner sphere or a kernel: %s" % kernels)
-    rt.check(len(summary["pictures"]) == 11, "11 pictures: %s" % summary["pictures"])
+    rt.check(len(summary["pictures"]) == 13, "13 pictures: %s" % summary["pictures"])
     ctdi = summary["contour_tree_depth_images"]
     rt.check(ctdi["explorer"]["256"]["branches"] <= 256 and ctdi["explorer"]["24"]["branches"] <= 24,
              "explorer at two simplification levels: %s" % ctdi["explorer"])
     rt.check(ctdi["explorer"]["24"]["fragments"] < ctdi["explorer"]["256"]["fragments"], "simplified: fewer fragments")
     rt.check(0 < ctdi["bundle_bytes"] < ctdi["input_bytes"], "bundle smaller than the volume: %s" % ctdi)
+    tv = ctdi["task_volume_counters"]
+    rt.check(tv["render_tasks"] > 0 and tv["blocks_empty"] > 0, "Task Volume rendered, skipping empty blocks: %s" % tv)
+    ours = compare_images.load_png(os.path.join(out, "13_jet_task_volume.png"))
+    theirs = compare_images.load_png(os.path.join(out, "12_jet_paraview_volume.png"))
+    # Below the titles, which differ.
+    r = compare_images.compare(ours[40:], theirs[40:], rmse_tol=3.0, pixel_tol=32, max_bad_fraction=0.005)
+    rt.check(r.passed, "Task Volume and ParaView's volume rendering of the jet differ: %s" % r.message)
     rt.check(summary["fluid_surface_frame_counters"]["primary_rays"] == 960 * 640, "one ray per pixel")
     for name in summary["pictures"]:
         stats = compare_images.image_stats(compare_images.load_png(os.path.join(out, name)))
