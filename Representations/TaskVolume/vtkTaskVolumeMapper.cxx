@@ -10,6 +10,7 @@
 #include "vtkDataArrayRange.h"
 #include "vtkImageData.h"
 #include "vtkMatrix4x4.h"
+#include "vtkMultiProcessController.h"
 #include "vtkObjectFactory.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkRenderer.h"
@@ -36,6 +37,7 @@ struct vtkTaskVolumeMapper::Internals
   raysuite::ImageQuad Quad;
   std::vector<unsigned char> Rgba;
   std::vector<float> Depth;
+  bool WarnedRanks = false;
 };
 
 vtkTaskVolumeMapper::vtkTaskVolumeMapper()
@@ -51,6 +53,15 @@ vtkTaskVolumeMapper::~vtkTaskVolumeMapper()
 void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
 {
   Internals& in = *this->Internal;
+  vtkMultiProcessController* ranks = vtkMultiProcessController::GetGlobalController();
+  if (ranks && ranks->GetNumberOfProcesses() > 1 && !this->Internal->WarnedRanks)
+  {
+    // Not yet: blocks over ranks with compositing across them (thesis 5.3.2).
+    vtkWarningMacro("Task Volume renders each rank's piece by itself: with "
+      << ranks->GetNumberOfProcesses() << " ranks ParaView composites the pieces by depth, not in "
+      << "visibility order, so translucent volumes look wrong. Use one rank for now.");
+    this->Internal->WarnedRanks = true;
+  }
   vtkImageData* image = vtkImageData::SafeDownCast(this->GetInput());
   if (!image || image->GetNumberOfPoints() == 0)
     return;
