@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iterator>
 #include <random>
@@ -282,4 +283,33 @@ TEST(TaskVolume, TaskTraceListsEveryRenderAndComposite)
   EXPECT_EQ(count("\"cat\": \"render\""), counters.RenderTasks);
   EXPECT_EQ(count("\"cat\": \"composite\""), counters.CompositeSteps);
   EXPECT_GT(counters.CompositeSteps, 0u);
+}
+
+TEST(TaskVolume, SimdBlendingEqualsTheScalarBlend)
+{
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(0.f, 1.f);
+  for (std::size_t n : { std::size_t(1), std::size_t(2), std::size_t(7), std::size_t(1000) })
+  {
+    std::vector<float> front(4 * n), back(4 * n), depth(n), backDepth(n);
+    for (std::size_t p = 0; p < n; ++p)
+    {
+      const float a = u(rng), b = u(rng);
+      for (int c = 0; c < 3; ++c)
+      {
+        front[4 * p + c] = a * u(rng);
+        back[4 * p + c] = b * u(rng);
+      }
+      front[4 * p + 3] = a, back[4 * p + 3] = b;
+      depth[p] = p % 3 ? float(p) : INFINITY;
+      backDepth[p] = float(p) + 0.5f;
+    }
+    std::vector<float> scalar = front, scalarDepth = depth;
+    TileImage::OverPixelsScalar(scalar.data(), scalarDepth.data(), back.data(), backDepth.data(), 0, n);
+    TileImage::OverPixels(front.data(), depth.data(), back.data(), backDepth.data(), n);
+    for (std::size_t i = 0; i < 4 * n; ++i)
+      ASSERT_NEAR(front[i], scalar[i], 1e-6f) << "n " << n << " value " << i;
+    EXPECT_EQ(depth, scalarDepth);
+  }
+  std::printf("AVX2 blending %s on this CPU\n", TileImage::HasAvx2() ? "used" : "not available");
 }

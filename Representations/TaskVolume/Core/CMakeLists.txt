@@ -3,6 +3,7 @@
 add_library(RaySuiteTaskVolumeCore STATIC
   BlockRayCaster.cpp
   TaskVolumeRenderer.cpp
+  TileImage.cpp
   TransferFunction.cpp
   VolumeBlocks.cpp)
 add_library(RaySuite::TaskVolumeCore ALIAS RaySuiteTaskVolumeCore)

@@ -24,19 +24,15 @@ struct TileImage
     Depth.assign(std::size_t(w) * std::size_t(h), std::numeric_limits<float>::infinity());
   }
 
-  /// this = this over behind (this is in front).
-  void Over(const TileImage& behind)
-  {
-    const std::size_t n = Depth.size();
-    for (std::size_t p = 0; p < n; ++p)
-    {
-      const float t = 1.f - Rgba[4 * p + 3];
-      for (int c = 0; c < 4; ++c)
-        Rgba[4 * p + c] += t * behind.Rgba[4 * p + c];
-      if (!(Depth[p] < std::numeric_limits<float>::infinity()))
-        Depth[p] = behind.Depth[p];
-    }
-  }
+  /// this = this over behind (this is in front). AVX2 where the CPU has
+  /// it (chosen at run time), else the scalar loop; both give the same.
+  void Over(const TileImage& behind) { OverPixels(Rgba.data(), Depth.data(), behind.Rgba.data(), behind.Depth.data(), Depth.size()); }
+
+  /// The blend itself, for n pixels (also used by the tests).
+  static void OverPixels(float* rgba, float* depth, const float* behindRgba, const float* behindDepth, std::size_t n);
+  static void OverPixelsScalar(float* rgba, float* depth, const float* behindRgba, const float* behindDepth,
+    std::size_t begin, std::size_t end);
+  static bool HasAvx2();
 
   /// Whether every pixel's opacity reached threshold.
   bool Saturated(float threshold) const
