@@ -6,6 +6,8 @@ vtk_module_add_module(RaySuite::ContourTreeDepthImages
     vtkContourTreeSegmentation
   PRIVATE_CLASSES
     vtkContourTreeFieldData
-    vtkImagePieceGather)
+    vtkImagePieceGather
+  PRIVATE_HEADERS
+    vtkArrayColumn.h)
 vtk_module_link(RaySuite::ContourTreeDepthImages PRIVATE RaySuite::ContourTreeCore)
 vtk_module_compile_options(RaySuite::ContourTreeDepthImages PRIVATE -Wall -Wextra -Wshadow=local)

@@ -2,6 +2,7 @@
 #include "vtkContourTreeFieldData.h"
 
 #include "Core/ContourTreeSegmentation.h"
+#include "vtkArrayColumn.h"
 
 #include "vtkDataArrayRange.h"
 #include "vtkDoubleArray.h"
@@ -21,16 +22,6 @@ using raysuite::ctdi::ContourTreeSegmentation;
 
 namespace
 {
-template <typename T, typename Value>
-vtkSmartPointer<T> Column(const char* name, std::size_t n, Value&& value)
-{
-  auto a = vtkSmartPointer<T>::New();
-  a->SetName(name);
-  a->SetNumberOfTuples(vtkIdType(n));
-  for (std::size_t i = 0; i < n; ++i)
-    a->SetValue(vtkIdType(i), value(i));
-  return a;
-}
 
 /// A field array's values, checked to exist with the expected length.
 bool Read(vtkFieldData* fd, const char* name, std::size_t n, std::vector<double>& out, std::string& error)
@@ -55,31 +46,31 @@ std::vector<vtkSmartPointer<vtkAbstractArray>> vtkContourTreeFieldData::BranchCo
   const std::size_t nb = branches.size();
   const auto& nodes = s.Tree.Supernodes;
   return {
-    Column<vtkIdTypeArray>("BranchId", nb, [](std::size_t b) { return vtkIdType(b); }),
-    Column<vtkIdTypeArray>("Parent", nb, [&](std::size_t b) { return vtkIdType(branches[b].Parent); }),
-    Column<vtkIdTypeArray>("SaddleVertex", nb, [&](std::size_t b) { return vtkIdType(nodes[branches[b].Saddle]); }),
-    Column<vtkDoubleArray>("SaddleValue", nb, [&](std::size_t b) { return branches[b].SaddleValue; }),
-    Column<vtkIdTypeArray>("ExtremumVertex", nb, [&](std::size_t b) { return vtkIdType(nodes[branches[b].Extremum]); }),
-    Column<vtkDoubleArray>("ExtremumValue", nb, [&](std::size_t b) { return branches[b].ExtremumValue; }),
-    Column<vtkIntArray>("ExtremumIsMaximum", nb, [&](std::size_t b) { return int(branches[b].ExtremumIsMaximum); }),
-    Column<vtkDoubleArray>("Persistence", nb, [&](std::size_t b) { return branches[b].Persistence; }),
-    Column<vtkIdTypeArray>("Volume", nb, [&](std::size_t b) { return vtkIdType(branches[b].Volume); }),
-    Column<vtkIdTypeArray>("SubtreeVolume", nb, [&](std::size_t b) { return vtkIdType(branches[b].SubtreeVolume); }),
-    Column<vtkIntArray>("Depth", nb, [&](std::size_t b) { return branches[b].Depth; }),
-    Column<vtkIntArray>("Kept", nb, [&](std::size_t b) { return int(s.Simplification.Kept[b]); }),
-    Column<vtkIdTypeArray>("SimplifiedBranchId", nb, [&](std::size_t b) { return vtkIdType(s.Simplification.Representative[b]); }),
+    vtkArrayColumn<vtkIdTypeArray>("BranchId", nb, [](std::size_t b) { return vtkIdType(b); }),
+    vtkArrayColumn<vtkIdTypeArray>("Parent", nb, [&](std::size_t b) { return vtkIdType(branches[b].Parent); }),
+    vtkArrayColumn<vtkIdTypeArray>("SaddleVertex", nb, [&](std::size_t b) { return vtkIdType(nodes[branches[b].Saddle]); }),
+    vtkArrayColumn<vtkDoubleArray>("SaddleValue", nb, [&](std::size_t b) { return branches[b].SaddleValue; }),
+    vtkArrayColumn<vtkIdTypeArray>("ExtremumVertex", nb, [&](std::size_t b) { return vtkIdType(nodes[branches[b].Extremum]); }),
+    vtkArrayColumn<vtkDoubleArray>("ExtremumValue", nb, [&](std::size_t b) { return branches[b].ExtremumValue; }),
+    vtkArrayColumn<vtkIntArray>("ExtremumIsMaximum", nb, [&](std::size_t b) { return int(branches[b].ExtremumIsMaximum); }),
+    vtkArrayColumn<vtkDoubleArray>("Persistence", nb, [&](std::size_t b) { return branches[b].Persistence; }),
+    vtkArrayColumn<vtkIdTypeArray>("Volume", nb, [&](std::size_t b) { return vtkIdType(branches[b].Volume); }),
+    vtkArrayColumn<vtkIdTypeArray>("SubtreeVolume", nb, [&](std::size_t b) { return vtkIdType(branches[b].SubtreeVolume); }),
+    vtkArrayColumn<vtkIntArray>("Depth", nb, [&](std::size_t b) { return branches[b].Depth; }),
+    vtkArrayColumn<vtkIntArray>("Kept", nb, [&](std::size_t b) { return int(s.Simplification.Kept[b]); }),
+    vtkArrayColumn<vtkIdTypeArray>("SimplifiedBranchId", nb, [&](std::size_t b) { return vtkIdType(s.Simplification.Representative[b]); }),
   };
 }
 
 void vtkContourTreeFieldData::Store(const ContourTreeSegmentation& s, const std::string& scalars, vtkFieldData* fd)
 {
   const std::size_t ns = s.Tree.Supernodes.size(), na = s.Tree.Superarcs.size();
-  fd->AddArray(Column<vtkTypeUInt32Array>("ContourTreeSupernodes", ns, [&](std::size_t i) { return s.Tree.Supernodes[i]; }));
-  fd->AddArray(Column<vtkDoubleArray>("ContourTreeSupernodeValues", ns, [&](std::size_t i) { return s.SupernodeValues[i]; }));
-  fd->AddArray(Column<vtkTypeUInt32Array>("ContourTreeSupernodeBranch", ns, [&](std::size_t i) { return s.Decomposition.SupernodeBranch[i]; }));
-  fd->AddArray(Column<vtkTypeUInt32Array>("ContourTreeSuperarcLow", na, [&](std::size_t a) { return s.Tree.Superarcs[a].Low; }));
-  fd->AddArray(Column<vtkTypeUInt32Array>("ContourTreeSuperarcHigh", na, [&](std::size_t a) { return s.Tree.Superarcs[a].High; }));
-  fd->AddArray(Column<vtkTypeUInt32Array>("ContourTreeSuperarcBranch", na, [&](std::size_t a) { return s.Decomposition.SuperarcBranch[a]; }));
+  fd->AddArray(vtkArrayColumn<vtkTypeUInt32Array>("ContourTreeSupernodes", ns, [&](std::size_t i) { return s.Tree.Supernodes[i]; }));
+  fd->AddArray(vtkArrayColumn<vtkDoubleArray>("ContourTreeSupernodeValues", ns, [&](std::size_t i) { return s.SupernodeValues[i]; }));
+  fd->AddArray(vtkArrayColumn<vtkTypeUInt32Array>("ContourTreeSupernodeBranch", ns, [&](std::size_t i) { return s.Decomposition.SupernodeBranch[i]; }));
+  fd->AddArray(vtkArrayColumn<vtkTypeUInt32Array>("ContourTreeSuperarcLow", na, [&](std::size_t a) { return s.Tree.Superarcs[a].Low; }));
+  fd->AddArray(vtkArrayColumn<vtkTypeUInt32Array>("ContourTreeSuperarcHigh", na, [&](std::size_t a) { return s.Tree.Superarcs[a].High; }));
+  fd->AddArray(vtkArrayColumn<vtkTypeUInt32Array>("ContourTreeSuperarcBranch", na, [&](std::size_t a) { return s.Decomposition.SuperarcBranch[a]; }));
   for (const auto& column : BranchColumns(s))
   {
     column->SetName((std::string("Branch") + column->GetName()).c_str());

@@ -2,6 +2,7 @@
 #include "vtkContourTreeSegmentation.h"
 
 #include "Core/ContourTreeSegmentation.h"
+#include "vtkArrayColumn.h"
 #include "vtkContourTreeFieldData.h"
 #include "vtkImagePieceGather.h"
 
@@ -72,16 +73,6 @@ void FillIds(vtkDataArray* a, F&& id)
     fill(vtkTypeUInt32Array::SafeDownCast(a));
 }
 
-template <typename T, typename Value>
-vtkSmartPointer<T> Column(const char* name, std::size_t n, Value&& value)
-{
-  auto a = vtkSmartPointer<T>::New();
-  a->SetName(name);
-  a->SetNumberOfTuples(vtkIdType(n));
-  for (std::size_t i = 0; i < n; ++i)
-    a->SetValue(vtkIdType(i), value(i));
-  return a;
-}
 
 } // namespace
 
@@ -339,21 +330,21 @@ int vtkContourTreeSegmentation::RequestData(
   treeOut->SetVerts(verts);
   treeOut->SetLines(lines);
   auto* pd = treeOut->GetPointData();
-  pd->AddArray(Column<vtkIdTypeArray>("VertexId", ns, [&](std::size_t i) { return vtkIdType(s.Tree.Supernodes[i]); }));
-  pd->AddArray(Column<vtkDoubleArray>("Value", ns, [&](std::size_t i) { return s.SupernodeValues[i]; }));
+  pd->AddArray(vtkArrayColumn<vtkIdTypeArray>("VertexId", ns, [&](std::size_t i) { return vtkIdType(s.Tree.Supernodes[i]); }));
+  pd->AddArray(vtkArrayColumn<vtkDoubleArray>("Value", ns, [&](std::size_t i) { return s.SupernodeValues[i]; }));
   // 0 minimum, 1 join saddle (several arcs above), 2 split saddle (several
   // below), 3 maximum; a vertex with several arcs on both sides counts as
   // a join saddle.
-  pd->AddArray(Column<vtkIntArray>("CriticalType", ns, [&](std::size_t i) {
+  pd->AddArray(vtkArrayColumn<vtkIntArray>("CriticalType", ns, [&](std::size_t i) {
     return down[i] == 0 ? 0 : up[i] == 0 ? 3 : up[i] > 1 ? 1 : 2;
   }));
-  pd->AddArray(Column<vtkIdTypeArray>("BranchId", ns, [&](std::size_t i) {
+  pd->AddArray(vtkArrayColumn<vtkIdTypeArray>("BranchId", ns, [&](std::size_t i) {
     return vtkIdType(s.Simplification.Representative[s.Decomposition.SupernodeBranch[i]]);
   }));
   // Cell data: the vertices come first, then the lines.
   auto* cd = treeOut->GetCellData();
-  cd->AddArray(Column<vtkIdTypeArray>("ArcId", ns + na, [&](std::size_t c) { return c < ns ? vtkIdType(-1) : vtkIdType(c - ns); }));
-  cd->AddArray(Column<vtkIdTypeArray>("BranchId", ns + na, [&](std::size_t c) {
+  cd->AddArray(vtkArrayColumn<vtkIdTypeArray>("ArcId", ns + na, [&](std::size_t c) { return c < ns ? vtkIdType(-1) : vtkIdType(c - ns); }));
+  cd->AddArray(vtkArrayColumn<vtkIdTypeArray>("BranchId", ns + na, [&](std::size_t c) {
     const std::uint32_t b = c < ns ? s.Decomposition.SupernodeBranch[c] : s.Decomposition.SuperarcBranch[c - ns];
     return vtkIdType(s.Simplification.Representative[b]);
   }));

@@ -4,5 +4,5 @@ vtk_module_add_module(RaySuite::FluidSurfaceRendering
     vtkFluidSurfaceKernelCache
     vtkFluidSurfaceMapper
     vtkFluidSurfaceRepresentation)
-vtk_module_link(RaySuite::FluidSurfaceRendering PRIVATE RaySuite::FluidSurfaceRenderingCore)
+vtk_module_link(RaySuite::FluidSurfaceRendering PRIVATE RaySuite::FluidSurfaceRenderingCore RaySuite::RepresentationsCommon)
 vtk_module_compile_options(RaySuite::FluidSurfaceRendering PRIVATE -Wall -Wextra -Wshadow=local)

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkFluidSurfaceMapper.h"
 
+#include "RaySuiteImageQuad.h"
+
 #include "FluidSurfaceRayCaster.h"
 #include "SurfaceImageRenderer.h"
 #include "vtkAnisotropicKernels.h"
@@ -23,19 +25,12 @@
 #include "vtkMatrix4x4.h"
 #include "vtkMultiProcessController.h"
 #include "vtkObjectFactory.h"
-#include "vtkOpenGLQuadHelper.h"
-#include "vtkOpenGLRenderUtilities.h"
 #include "vtkOpenGLRenderWindow.h"
-#include "vtkOpenGLShaderCache.h"
-#include "vtkOpenGLState.h"
 #include "vtkPointData.h"
 #include "vtkPointSet.h"
 #include "vtkPolyData.h"
 #include "vtkProperty.h"
 #include "vtkRenderer.h"
-#include "vtkShaderProgram.h"
-#include "vtkTextureObject.h"
-#include "vtk_glew.h"
 
 #include <algorithm>
 #include <initializer_list>
@@ -177,18 +172,7 @@ vtkSmartPointer<vtkPolyData> vtkFluidSurfaceMapper::DistributedKernels(vtkDataOb
   return all;
 }
 
-vtkFluidSurfaceMapper::~vtkFluidSurfaceMapper()
-{
-  delete this->Quad;
-  if (this->ColorTexture)
-  {
-    this->ColorTexture->Delete();
-  }
-  if (this->DepthTexture)
-  {
-    this->DepthTexture->Delete();
-  }
-}
+vtkFluidSurfaceMapper::~vtkFluidSurfaceMapper() = default;
 
 int vtkFluidSurfaceMapper::FillInputPortInformation(int, vtkInformation* info)
 {
@@ -604,73 +588,16 @@ void vtkFluidSurfaceMapper::Render(vtkRenderer* renderer, vtkActor* actor)
   this->AmbientOcclusionRays = vtkIdType(image.Counters.AmbientOcclusionRays);
   this->ShadowRays = vtkIdType(image.Counters.ShadowRays);
   this->ContinuationRays = vtkIdType(image.Counters.ContinuationRays);
-  this->Draw(renderer, width, height, image.RGBA.data(), image.Depth.data());
-}
-
-void vtkFluidSurfaceMapper::Draw(
-  vtkRenderer* renderer, int width, int height, const unsigned char* rgba, const float* depth)
-{
-  auto* window = vtkOpenGLRenderWindow::SafeDownCast(renderer->GetRenderWindow());
-  if (!this->ColorTexture)
-  {
-    this->ColorTexture = vtkTextureObject::New();
-    this->DepthTexture = vtkTextureObject::New();
-  }
-  this->ColorTexture->SetContext(window);
-  this->DepthTexture->SetContext(window);
-  this->ColorTexture->Create2DFromRaw(width, height, 4, VTK_UNSIGNED_CHAR, const_cast<unsigned char*>(rgba));
-  this->DepthTexture->CreateDepthFromRaw(width, height, vtkTextureObject::Float32, VTK_FLOAT,
-    const_cast<float*>(depth));
   if (!this->Quad)
-  {
-    std::string fragment = vtkOpenGLRenderUtilities::GetFullScreenQuadFragmentShaderTemplate();
-    vtkShaderProgram::Substitute(fragment, "//VTK::FSQ::Decl",
-      "uniform sampler2D surfaceColor;\nuniform sampler2D surfaceDepth;\n");
-    vtkShaderProgram::Substitute(fragment, "//VTK::FSQ::Impl",
-      "  vec4 c = texture2D(surfaceColor, texCoord);\n"
-      "  if (c.a == 0.0) { discard; }\n"
-      "  gl_FragData[0] = c;\n"
-      "  gl_FragDepth = texture2D(surfaceDepth, texCoord).r;\n");
-    this->Quad = new vtkOpenGLQuadHelper(window,
-      vtkOpenGLRenderUtilities::GetFullScreenQuadVertexShader().c_str(), fragment.c_str(), "");
-  }
-  else
-  {
-    window->GetShaderCache()->ReadyShaderProgram(this->Quad->Program);
-  }
-  if (!this->Quad->Program || !this->Quad->Program->GetCompiled())
-  {
+    this->Quad = std::make_unique<raysuite::ImageQuad>();
+  if (!this->Quad->Draw(renderer, width, height, image.RGBA.data(), image.Depth.data()))
     vtkErrorMacro("Fluid Surface: the compositing shader did not compile.");
-    return;
-  }
-  vtkOpenGLState* state = window->GetState();
-  vtkOpenGLState::ScopedglEnableDisable depthTest(state, GL_DEPTH_TEST);
-  vtkOpenGLState::ScopedglEnableDisable blend(state, GL_BLEND);
-  vtkOpenGLState::ScopedglBlendFuncSeparate blendFunction(state);
-  state->vtkglEnable(GL_DEPTH_TEST);
-  // Premultiplied colour: opaque pixels replace, transparent ones blend.
-  state->vtkglEnable(GL_BLEND);
-  state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-  state->vtkglDepthMask(GL_TRUE);
-  state->vtkglDepthFunc(GL_LEQUAL);
-  this->ColorTexture->Activate();
-  this->DepthTexture->Activate();
-  this->Quad->Program->SetUniformi("surfaceColor", this->ColorTexture->GetTextureUnit());
-  this->Quad->Program->SetUniformi("surfaceDepth", this->DepthTexture->GetTextureUnit());
-  this->Quad->Render();
-  this->ColorTexture->Deactivate();
-  this->DepthTexture->Deactivate();
 }
 
 void vtkFluidSurfaceMapper::ReleaseGraphicsResources(vtkWindow* window)
 {
-  if (this->ColorTexture)
-  {
-    this->ColorTexture->ReleaseGraphicsResources(window);
-    this->DepthTexture->ReleaseGraphicsResources(window);
-  }
-  delete this->Quad;
-  this->Quad = nullptr;
+  if (this->Quad)
+    this->Quad->Release(window);
   this->Superclass::ReleaseGraphicsResources(window);
 }
 

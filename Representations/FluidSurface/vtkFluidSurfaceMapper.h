@@ -21,12 +21,11 @@
 #include <vector>
 
 class vtkMultiProcessController;
-class vtkOpenGLQuadHelper;
 class vtkPolyData;
-class vtkTextureObject;
 namespace raysuite
 {
 class FluidSurfaceRayCaster;
+class ImageQuad;
 struct SurfaceShading;
 }
 
@@ -137,7 +136,6 @@ protected:
   bool Prepare();
   /// Kernels of the particles of all ranks (collective over Controller).
   vtkSmartPointer<vtkPolyData> DistributedKernels(vtkDataObject* localInput);
-  void Draw(vtkRenderer* renderer, int width, int height, const unsigned char* rgba, const float* depth);
   /// Colour table and range of the display's lookup table for the caster's
   /// attribute; false when colouring is off.
   bool ColorMapping(raysuite::SurfaceShading& shading);
@@ -173,9 +171,7 @@ protected:
   std::vector<float> StopDepth; ///< depth of what was drawn before
   vtkTimeStamp KernelTime;
   vtkTimeStamp BuildTime;
-  vtkTextureObject* ColorTexture = nullptr;
-  vtkTextureObject* DepthTexture = nullptr;
-  vtkOpenGLQuadHelper* Quad = nullptr;
+  std::unique_ptr<raysuite::ImageQuad> Quad; ///< draws the picture with its depth
 
 private:
   vtkFluidSurfaceMapper(const vtkFluidSurfaceMapper&) = delete;
