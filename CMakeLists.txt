@@ -33,6 +33,8 @@ set(HDF5_PREFER_PARALLEL ON)
 find_package(ParaView 5.11 REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(TBB REQUIRED)
+# The MPI ParaView runs on (OpenMPI): TaskVolume's core talks it directly.
+find_package(MPI REQUIRED COMPONENTS C)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 # The HDF5 that ParaView itself links (Debian: the OpenMPI build); a second
 # HDF5 in one process would clash.

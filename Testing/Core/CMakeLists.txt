@@ -19,3 +19,14 @@ target_link_libraries(RaySuiteTaskVolumeTests PRIVATE RaySuite::TaskVolumeCore G
 raysuite_target_warnings(RaySuiteTaskVolumeTests)
 gtest_discover_tests(RaySuiteTaskVolumeTests PROPERTIES LABELS "core")
 add_subdirectory(LdiFormat)
+
+# The same renderer over MPI ranks, each holding a piece of the volume.
+add_executable(RaySuiteTaskVolumeRankTests TestTaskVolumeRanks.cpp)
+target_link_libraries(RaySuiteTaskVolumeRankTests PRIVATE RaySuite::TaskVolumeCore GTest::gtest)
+raysuite_target_warnings(RaySuiteTaskVolumeRankTests)
+foreach(ranks 2 3)
+  add_test(NAME mpi.TaskVolumeCore.${ranks}Ranks
+    COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe ${MPIEXEC_NUMPROC_FLAG} ${ranks}
+      $<TARGET_FILE:RaySuiteTaskVolumeRankTests>)
+  set_tests_properties(mpi.TaskVolumeCore.${ranks}Ranks PROPERTIES LABELS "mpi" TIMEOUT 300 RESOURCE_LOCK display)
+endforeach()

@@ -2,6 +2,8 @@
 // Task-based volume rendering (blocks x tiles, tree compositing, culling)
 // against the single-block, single-tile, single-thread reference, and
 // against closed forms.
+#include "BoxVisibilityOrder.h"
+#include "TaskVolumeFixtures.h"
 #include "TaskVolumeRenderer.h"
 
 #include <gtest/gtest.h>
@@ -14,82 +16,7 @@
 
 using namespace raysuite::tv;
 
-namespace
-{
-
-struct Field
-{
-  ScalarVolume Volume;
-  std::vector<float> Values;
-
-  Field(std::int64_t nx, std::int64_t ny, std::int64_t nz, std::array<double, 3> spacing = { 0.7, 1.1, 0.9 },
-    std::array<double, 3> origin = { -3, 2, 5 })
-  {
-    Volume.Dims = { nx, ny, nz };
-    Volume.Spacing = spacing;
-    Volume.Origin = origin;
-    Values.resize(std::size_t(nx * ny * nz));
-    std::mt19937 rng(3);
-    std::uniform_real_distribution<float> noise(-0.05f, 0.05f);
-    for (std::int64_t k = 0; k < nz; ++k)
-      for (std::int64_t j = 0; j < ny; ++j)
-        for (std::int64_t i = 0; i < nx; ++i)
-        {
-          const double x = double(i) / double(std::max<std::int64_t>(1, nx - 1)) - 0.5,
-                       y = double(j) / double(std::max<std::int64_t>(1, ny - 1)) - 0.5,
-                       z = double(k) / double(std::max<std::int64_t>(1, nz - 1)) - 0.5;
-          Values[std::size_t(i + nx * (j + ny * k))] =
-            float(std::exp(-(x * x + y * y + z * z) * 8) + 0.5 * std::exp(-((x - 0.3) * (x - 0.3)) * 40)) + noise(rng);
-        }
-    Volume.Values = Values.data();
-  }
-  std::array<double, 3> Center() const
-  {
-    std::array<double, 3> c{};
-    for (int a = 0; a < 3; ++a)
-      c[a] = Volume.Origin[a] + 0.5 * Volume.Spacing[a] * double(Volume.Dims[a] - 1);
-    return c;
-  }
-};
-
-TransferFunction Ramp(float opacity)
-{
-  std::vector<std::array<float, 4>> t(256);
-  for (int i = 0; i < 256; ++i)
-  {
-    const float s = float(i) / 255.f;
-    t[std::size_t(i)] = { s, 1 - s, 0.5f, s < 0.3f ? 0.f : opacity * (s - 0.3f) / 0.7f };
-  }
-  return TransferFunction(t, 0.0, 1.2, 1.0);
-}
-
-VolumeCamera Looking(const Field& f, const std::array<double, 3>& from, bool parallel, int w = 40, int h = 30)
-{
-  VolumeCamera c;
-  const auto center = f.Center();
-  for (int a = 0; a < 3; ++a)
-  {
-    c.FocalPoint[a] = center[a];
-    c.Position[a] = center[a] + from[a];
-  }
-  c.ViewUp[0] = 0, c.ViewUp[1] = 0, c.ViewUp[2] = 1;
-  c.ViewAngle = 40;
-  c.Parallel = parallel;
-  c.ParallelScale = 18;
-  c.Width = w;
-  c.Height = h;
-  return c;
-}
-
-double MaxDifference(const VolumeImage& a, const VolumeImage& b)
-{
-  double m = 0;
-  for (std::size_t i = 0; i < a.Rgba.size(); ++i)
-    m = std::max(m, double(std::abs(a.Rgba[i] - b.Rgba[i])));
-  return m;
-}
-
-} // namespace
+using namespace raysuite::tv::fixtures;
 
 TEST(TaskVolume, BlocksAndTilesMatchTheReference)
 {
@@ -312,4 +239,80 @@ TEST(TaskVolume, SimdBlendingEqualsTheScalarBlend)
     EXPECT_EQ(depth, scalarDepth);
   }
   std::printf("AVX2 blending %s on this CPU\n", TileImage::HasAvx2() ? "used" : "not available");
+}
+
+TEST(TaskVolume, BoxOrderMatchesTheOrderRaysMeetTheBoxes)
+{
+  // Random k-d partitions of a box; from random eyes (outside and inside)
+  // every ray must meet the boxes in the computed order.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(0, 1);
+  for (int trial = 0; trial < 20; ++trial)
+  {
+    std::vector<AxisBox> boxes{ { { 0, 0, 0 }, { 10, 6, 8 } } };
+    while (boxes.size() < 7)
+    {
+      const std::size_t pick = std::size_t(rng() % boxes.size());
+      const int axis = int(rng() % 3);
+      AxisBox a = boxes[pick], b = a;
+      const double cut = a.Low[axis] + (0.2 + 0.6 * unit(rng)) * (a.High[axis] - a.Low[axis]);
+      a.High[axis] = cut, b.Low[axis] = cut;
+      boxes[pick] = a;
+      boxes.push_back(b);
+    }
+    for (int e = 0; e < 10; ++e)
+    {
+      const std::array<double, 3> eye{ -10 + 30 * unit(rng), -10 + 26 * unit(rng), -10 + 28 * unit(rng) };
+      const std::vector<int> order = BoxVisibilityOrder(boxes, eye);
+      ASSERT_EQ(order.size(), boxes.size());
+      std::vector<int> position(boxes.size());
+      for (std::size_t k = 0; k < order.size(); ++k)
+        position[std::size_t(order[k])] = int(k);
+      for (int r = 0; r < 200; ++r)
+      {
+        std::array<double, 3> target{ 10 * unit(rng), 6 * unit(rng), 8 * unit(rng) }, dir{};
+        for (int a = 0; a < 3; ++a)
+          dir[a] = target[a] - eye[a];
+        std::vector<std::pair<double, int>> hits;
+        for (std::size_t b = 0; b < boxes.size(); ++b)
+        {
+          double t0 = 0, t1 = INFINITY;
+          for (int a = 0; a < 3; ++a)
+          {
+            double a0 = (boxes[b].Low[a] - eye[a]) / dir[a], a1 = (boxes[b].High[a] - eye[a]) / dir[a];
+            if (a0 > a1)
+              std::swap(a0, a1);
+            t0 = std::max(t0, a0), t1 = std::min(t1, a1);
+          }
+          if (t1 > t0 + 1e-9)
+            hits.push_back({ t0, int(b) });
+        }
+        std::sort(hits.begin(), hits.end());
+        for (std::size_t k = 1; k < hits.size(); ++k)
+          ASSERT_LT(position[std::size_t(hits[k - 1].second)], position[std::size_t(hits[k].second)])
+            << "trial " << trial << " eye " << e << " ray " << r;
+      }
+    }
+  }
+  // Overlapping boxes have no order.
+  EXPECT_THROW(BoxVisibilityOrder({ { { 0, 0, 0 }, { 2, 2, 2 } }, { { 1, 1, 1 }, { 3, 3, 3 } } }, { -5, 0, 0 }),
+    std::runtime_error);
+}
+
+TEST(TaskVolume, BlocksOfAPieceFollowTheGlobalGrid)
+{
+  const Field f(37, 29, 23);
+  const FieldPiece piece(f, { 5, 0, 0 }, { 36, 28, 22 });
+  const VolumeBlocks blocks(piece.Volume, 4);
+  EXPECT_EQ(blocks.Count[0], 8); // global cells 5..35: blocks 1..8
+  const auto& first = blocks.Blocks.front();
+  EXPECT_EQ(first.Index[0], 1);
+  EXPECT_EQ(first.Cell0[0], 0);
+  EXPECT_EQ(first.Cell1[0], 3); // global cells 5, 6, 7
+  EXPECT_EQ(first.Low[0], f.Volume.Origin[0] + f.Volume.Spacing[0] * 5.0);
+  const VolumeBlocks whole(f.Volume, 4);
+  EXPECT_EQ(whole.Blocks[1].High[0], first.High[0]) << "the same face, bit for bit";
+  // A rank without data has no blocks.
+  const FieldPiece none(f, { 0, 0, 0 }, { -1, -1, -1 });
+  EXPECT_TRUE(VolumeBlocks(none.Volume, 4).Blocks.empty());
 }

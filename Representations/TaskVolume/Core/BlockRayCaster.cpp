@@ -8,7 +8,8 @@
 namespace raysuite::tv
 {
 
-BlockRayCaster::BlockRayCaster(const ScalarVolume& volume, const TransferFunction& tf, const RayCastOptions& options)
+BlockRayCaster::BlockRayCaster(const ScalarVolume& volume, const TransferFunction& tf, const RayCastOptions& options,
+  const std::array<std::int64_t, 3>* wholeCells)
   : Volume(volume)
   , Tf(tf)
   , Options(options)
@@ -23,13 +24,13 @@ BlockRayCaster::BlockRayCaster(const ScalarVolume& volume, const TransferFunctio
     Stride[a] = a == 0 ? 1 : (a == 1 ? volume.Dims[0] : volume.Dims[0] * volume.Dims[1]);
     Step[a] = Flat[a] ? 0 : Stride[a];
     Cells[a] = std::max<std::int64_t>(1, volume.Dims[a] - 1);
+    WholeCells[a] = wholeCells ? (*wholeCells)[a] : volume.Offset[a] + Cells[a];
   }
 }
 
 void BlockRayCaster::Render(const VolumeCamera& camera, const VolumeCamera::Frame& frame,
   const VolumeBlocks::Block& block, TileImage& tile, VolumeCounters& counters) const
 {
-  const auto& d = Volume.Dims;
   const double dt = Options.SampleDistance;
   std::uint64_t samples = 0, nans = 0, gradients = 0;
   for (int y = 0; y < tile.Height; ++y)
@@ -45,7 +46,7 @@ void BlockRayCaster::Render(const VolumeCamera& camera, const VolumeCamera::Fram
         if (dir[a] == 0)
         {
           // Half-open along the axis too; the last block owns the far face.
-          const bool last = block.Cell1[a] >= std::max<std::int64_t>(1, d[a] - 1);
+          const bool last = Volume.Offset[a] + block.Cell1[a] >= WholeCells[a];
           miss = o[a] < block.Low[a] || o[a] > block.High[a] || (o[a] == block.High[a] && !last);
           continue;
         }
@@ -60,11 +61,11 @@ void BlockRayCaster::Render(const VolumeCamera& camera, const VolumeCamera::Fram
       const std::size_t p = std::size_t(y) * std::size_t(tile.Width) + std::size_t(x);
       float r = tile.Rgba[4 * p], g = tile.Rgba[4 * p + 1], bl = tile.Rgba[4 * p + 2], al = tile.Rgba[4 * p + 3];
       float depth = tile.Depth[p];
-      // The ray in grid coordinates: grid(t) = start + t * step.
+      // The ray in the piece's grid coordinates: grid(t) = start + t * step.
       double start[3], step[3];
       for (int a = 0; a < 3; ++a)
       {
-        start[a] = (o[a] - Volume.Origin[a]) * InverseSpacing[a];
+        start[a] = (o[a] - Volume.Origin[a]) * InverseSpacing[a] - double(Volume.Offset[a]);
         step[a] = dir[a] * InverseSpacing[a];
       }
       for (double k = std::ceil(t0 / dt); k * dt < t1 && al < Options.EarlyTermination; k += 1)

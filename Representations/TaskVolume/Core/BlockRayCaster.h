@@ -31,7 +31,10 @@ struct RayCastOptions
 class BlockRayCaster
 {
 public:
-  BlockRayCaster(const ScalarVolume& volume, const TransferFunction& tf, const RayCastOptions& options);
+  /// wholeCells: cells of the whole volume per axis, when the volume is one
+  /// piece of it (the last block along an axis owns the far face).
+  BlockRayCaster(const ScalarVolume& volume, const TransferFunction& tf, const RayCastOptions& options,
+    const std::array<std::int64_t, 3>* wholeCells = nullptr);
 
   /// Adds to counters.Samples / NanSamples.
   void Render(const VolumeCamera& camera, const VolumeCamera::Frame& frame, const VolumeBlocks::Block& block,
@@ -44,7 +47,7 @@ private:
   std::vector<std::array<float, 4>> Table; ///< premultiplied, for the sample distance
   double InverseSpacing[3];
   bool Flat[3];                ///< an axis of one vertex: no interpolation along it
-  std::int64_t Stride[3], Step[3], Cells[3];
+  std::int64_t Stride[3], Step[3], Cells[3], WholeCells[3];
 };
 
 } // namespace raysuite::tv

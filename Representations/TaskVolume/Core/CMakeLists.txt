@@ -2,13 +2,19 @@
 # (unit tested in Testing/Core).
 add_library(RaySuiteTaskVolumeCore STATIC
   BlockRayCaster.cpp
+  BoxVisibilityOrder.cpp
+  RankExchange.cpp
+  RankGroup.cpp
   TaskVolumeRenderer.cpp
+  TileCompositingTree.cpp
   TileImage.cpp
   TransferFunction.cpp
   VolumeBlocks.cpp)
 add_library(RaySuite::TaskVolumeCore ALIAS RaySuiteTaskVolumeCore)
 target_include_directories(RaySuiteTaskVolumeCore PUBLIC
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>")
-target_link_libraries(RaySuiteTaskVolumeCore PUBLIC TBB::tbb)
+target_link_libraries(RaySuiteTaskVolumeCore PUBLIC TBB::tbb MPI::MPI_C)
+# The C API only: no deprecated C++ bindings pulled in by mpi.h.
+target_compile_definitions(RaySuiteTaskVolumeCore PUBLIC OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
 set_target_properties(RaySuiteTaskVolumeCore PROPERTIES POSITION_INDEPENDENT_CODE ON)
 raysuite_target_warnings(RaySuiteTaskVolumeCore)

@@ -1,36 +1,60 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "TaskVolumeRenderer.h"
 
+#include "BoxVisibilityOrder.h"
+#include "RankExchange.h"
+#include "TileCompositingTree.h"
+
 #include <tbb/concurrent_priority_queue.h>
 #include <tbb/enumerable_thread_specific.h>
+#include <tbb/global_control.h>
 #include <tbb/task_arena.h>
 #include <tbb/task_group.h>
 
 #include <algorithm>
-#include <chrono>
-#include <fstream>
 #include <atomic>
+#include <chrono>
 #include <cmath>
+#include <cstring>
+#include <fstream>
 #include <limits>
 #include <memory>
-#include <mutex>
 #include <stdexcept>
+#include <thread>
 
 namespace raysuite::tv
 {
 namespace
 {
 
-/// One tile: its blocks front to back and the compositing tree over them.
-struct TileWork
+/// What every rank learns of every block.
+struct BlockSummary
 {
-  int X0, Y0, W, H;
-  std::vector<std::uint32_t> Blocks;          ///< visibility order, front first
-  std::vector<std::unique_ptr<TileImage>> Images; ///< per position: the leaf, then the subtree it receives
-  std::vector<std::uint8_t> Empty;            ///< per position: nothing to composite (cancelled)
-  std::unique_ptr<std::atomic<int>[]> Arrivals; ///< per tree node (level, index)
-  std::vector<std::size_t> LevelOffset;
-  std::atomic<std::size_t> Cancelled{ SIZE_MAX }; ///< positions from here on are cancelled
+  std::int32_t Rank, LocalId;
+  std::int64_t Index[3], EndCell[3]; ///< global block coordinates; global cell after its last
+  double Low[3], High[3];
+  float Min, Max;
+};
+
+/// What every rank learns of every rank (the grid of an empty piece is unknown).
+struct RankSummary
+{
+  std::int64_t Blocks;
+  double Origin[3], Spacing[3];
+};
+
+/// Header of a message between ranks, followed by RGBA and depth floats
+/// unless the image is empty.
+struct MessageHeader
+{
+  enum Kind : std::int32_t
+  {
+    Input,    ///< the back input of a node: StepsBefore = its level
+    Finished, ///< a complete tile, for rank 0
+    Cancel    ///< positions from Position on are hidden
+  };
+  std::int32_t MessageKind;
+  std::uint32_t Tile, StepsBefore, Position, Empty;
 };
 
 /// One task of the trace.
@@ -54,12 +78,39 @@ struct Task
   }
 };
 
+std::vector<char> Pack(const MessageHeader& header, const TileImage* image)
+{
+  const bool empty = !image || header.Empty;
+  const std::size_t pixels = empty ? 0 : image->Depth.size();
+  std::vector<char> bytes(sizeof(MessageHeader) + 5 * sizeof(float) * pixels);
+  MessageHeader h = header;
+  h.Empty = empty;
+  std::memcpy(bytes.data(), &h, sizeof h);
+  if (!empty)
+  {
+    std::memcpy(bytes.data() + sizeof h, image->Rgba.data(), 4 * sizeof(float) * pixels);
+    std::memcpy(bytes.data() + sizeof h + 4 * sizeof(float) * pixels, image->Depth.data(), sizeof(float) * pixels);
+  }
+  return bytes;
+}
+
+/// Nothing drawn and nothing significant: sent as a header only.
+bool Blank(const TileImage& image)
+{
+  for (std::size_t p = 0; p < image.Depth.size(); ++p)
+    if (image.Rgba[4 * p + 3] != 0.f || image.Depth[p] < INFINITY)
+      return false;
+  return true;
+}
+
 } // namespace
 
-TaskVolumeRenderer::TaskVolumeRenderer(const ScalarVolume& volume, const VolumeBlocks& blocks, const TransferFunction& tf)
+TaskVolumeRenderer::TaskVolumeRenderer(
+  const ScalarVolume& volume, const VolumeBlocks& blocks, const TransferFunction& tf, const RankGroup* ranks)
   : Volume(volume)
   , Blocks(blocks)
   , Tf(tf)
+  , Ranks(ranks && ranks->Size() > 1 ? ranks : nullptr)
 {
 }
 
@@ -72,7 +123,8 @@ VolumeImage TaskVolumeRenderer::Reference(const ScalarVolume& volume, const Tran
   TileImage tile;
   tile.Reset(0, 0, camera.Width, camera.Height);
   VolumeCounters ignored;
-  caster.Render(camera, frame, one.Blocks.front(), tile, ignored);
+  if (!one.Blocks.empty())
+    caster.Render(camera, frame, one.Blocks.front(), tile, ignored);
   return { camera.Width, camera.Height, std::move(tile.Rgba), std::move(tile.Depth) };
 }
 
@@ -82,56 +134,121 @@ VolumeImage TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVol
   if (options.TileSize < 1)
     throw std::invalid_argument("tile size must be at least one pixel");
   const auto frame = camera.MakeFrame();
-  const BlockRayCaster caster(Volume, Tf, options.Ray);
-  const int ts = options.TileSize, tx = (camera.Width + ts - 1) / ts, ty = (camera.Height + ts - 1) / ts;
-  std::vector<TileWork> tiles(std::size_t(tx) * std::size_t(ty));
-  for (int j = 0; j < ty; ++j)
-    for (int i = 0; i < tx; ++i)
-    {
-      TileWork& t = tiles[std::size_t(j) * std::size_t(tx) + std::size_t(i)];
-      t.X0 = i * ts, t.Y0 = j * ts;
-      t.W = std::min(ts, camera.Width - t.X0), t.H = std::min(ts, camera.Height - t.Y0);
-    }
+  const int rank = Ranks ? Ranks->Rank() : 0, size = Ranks ? Ranks->Size() : 1;
 
-  // The camera in block coordinates (for parallel projection: far behind the image plane).
-  double eye[3];
+  // 1. Every block of every rank, and the grid they share.
+  std::vector<BlockSummary> all;
+  RankSummary grid{ std::int64_t(Blocks.Blocks.size()), {}, {} };
   for (int a = 0; a < 3; ++a)
-    eye[a] = camera.Parallel ? camera.Position[a] - 1e6 * frame.Forward[a] * (Volume.Spacing[a] * double(Volume.Dims[a]) + 1)
-                             : camera.Position[a];
+    grid.Origin[a] = Volume.Origin[a], grid.Spacing[a] = Volume.Spacing[a];
+  {
+    std::vector<BlockSummary> mine(Blocks.Blocks.size());
+    for (std::size_t b = 0; b < mine.size(); ++b)
+    {
+      const auto& block = Blocks.Blocks[b];
+      BlockSummary& s = mine[b];
+      s.Rank = rank, s.LocalId = std::int32_t(b), s.Min = block.Min, s.Max = block.Max;
+      for (int a = 0; a < 3; ++a)
+      {
+        s.Index[a] = block.Index[a], s.Low[a] = block.Low[a], s.High[a] = block.High[a];
+        s.EndCell[a] = Volume.Offset[a] + block.Cell1[a];
+      }
+    }
+    if (!Ranks)
+      all = std::move(mine);
+    else
+    {
+      std::vector<RankSummary> grids(static_cast<std::size_t>(size));
+      MPI_Allgather(&grid, sizeof grid, MPI_BYTE, grids.data(), sizeof grid, MPI_BYTE, Ranks->Comm());
+      std::vector<int> counts(static_cast<std::size_t>(size)), offsets(static_cast<std::size_t>(size));
+      std::size_t total = 0;
+      for (int r = 0; r < size; ++r)
+      {
+        if (grids[std::size_t(r)].Blocks > 0 && total == 0)
+          grid = grids[std::size_t(r)]; // the grid of the first rank with data
+        counts[std::size_t(r)] = int(grids[std::size_t(r)].Blocks * std::int64_t(sizeof(BlockSummary)));
+        offsets[std::size_t(r)] = int(total * sizeof(BlockSummary));
+        total += std::size_t(grids[std::size_t(r)].Blocks);
+      }
+      all.resize(total);
+      MPI_Allgatherv(mine.data(), int(mine.size() * sizeof(BlockSummary)), MPI_BYTE, all.data(), counts.data(),
+        offsets.data(), MPI_BYTE, Ranks->Comm());
+    }
+  }
+  std::array<std::int64_t, 3> wholeCells{ 1, 1, 1 };
+  for (const BlockSummary& s : all)
+    for (int a = 0; a < 3; ++a)
+      wholeCells[a] = std::max(wholeCells[a], s.EndCell[a]);
+  const BlockRayCaster caster(Volume, Tf, options.Ray, &wholeCells);
+
+  // 2. The camera in global block coordinates (for parallel projection: far
+  // behind the image plane), and the ranks' pieces in BSP order.
+  std::array<double, 3> eye{};
+  for (int a = 0; a < 3; ++a)
+    eye[a] = camera.Parallel
+      ? camera.Position[a] - 1e6 * frame.Forward[a] * (grid.Spacing[a] * double(wholeCells[a]) + 1)
+      : camera.Position[a];
   std::array<std::int64_t, 3> eyeBlock{};
   for (int a = 0; a < 3; ++a)
   {
-    const double cellsPerBlock = double(Blocks.Blocks.front().Cell1[a] - Blocks.Blocks.front().Cell0[a]);
-    const double g = std::floor((eye[a] - Volume.Origin[a]) / (Volume.Spacing[a] * cellsPerBlock));
+    const double g = std::floor((eye[a] - grid.Origin[a]) / (grid.Spacing[a] * double(Blocks.BlockSize)));
     eyeBlock[a] = std::int64_t(std::clamp(g, -1e15, 1e15));
   }
-  auto manhattan = [&](const VolumeBlocks::Block& b) {
+  std::vector<int> rankPosition(std::size_t(size), 0);
+  if (Ranks)
+  {
+    std::vector<AxisBox> boxes;
+    std::vector<int> boxRank;
+    for (int r = 0; r < size; ++r)
+    {
+      AxisBox box{ { INFINITY, INFINITY, INFINITY }, { -INFINITY, -INFINITY, -INFINITY } };
+      bool any = false;
+      for (const BlockSummary& s : all)
+        if (s.Rank == r)
+          for (int a = 0; a < 3; ++a, any = true)
+            box.Low[a] = std::min(box.Low[a], s.Low[a]), box.High[a] = std::max(box.High[a], s.High[a]);
+      if (any)
+        boxes.push_back(box), boxRank.push_back(r);
+    }
+    const std::vector<int> order = BoxVisibilityOrder(boxes, eye);
+    for (std::size_t k = 0; k < order.size(); ++k)
+      rankPosition[std::size_t(boxRank[std::size_t(order[k])])] = int(k);
+  }
+  auto manhattan = [&](const BlockSummary& b) {
     double m = 0;
     for (int a = 0; a < 3; ++a)
       m += std::abs(double(b.Index[a] - eyeBlock[a]));
     return m;
   };
 
-  // Visible, non-empty blocks per tile from each block's screen rectangle.
+  // 3. The tiles, and the visible non-empty blocks of each from each
+  // block's screen rectangle.
+  const int ts = options.TileSize, tx = (camera.Width + ts - 1) / ts, ty = (camera.Height + ts - 1) / ts;
+  std::vector<TileCompositingTree> tiles(std::size_t(tx) * std::size_t(ty));
+  for (int j = 0; j < ty; ++j)
+    for (int i = 0; i < tx; ++i)
+    {
+      TileCompositingTree& t = tiles[std::size_t(j) * std::size_t(tx) + std::size_t(i)];
+      t.X0 = i * ts, t.Y0 = j * ts;
+      t.Width = std::min(ts, camera.Width - t.X0), t.Height = std::min(ts, camera.Height - t.Y0);
+    }
   VolumeCounters total;
-  for (std::uint32_t b = 0; b < Blocks.Blocks.size(); ++b)
+  for (std::uint32_t b = 0; b < all.size(); ++b)
   {
-    const auto& block = Blocks.Blocks[b];
+    const BlockSummary& block = all[b];
+    const bool local = block.Rank == rank;
     if (options.SkipEmptyBlocks && (!(block.Min <= block.Max) || Tf.Transparent(block.Min, block.Max)))
     {
-      ++total.BlocksSkippedEmpty;
+      total.BlocksSkippedEmpty += local;
       continue;
     }
     double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
     bool everywhere = false;
     for (int c = 0; c < 8; ++c)
     {
-      double p[3], rel[3];
+      double rel[3];
       for (int a = 0; a < 3; ++a)
-      {
-        p[a] = (c >> a & 1) ? block.High[a] : block.Low[a];
-        rel[a] = p[a] - camera.Position[a];
-      }
+        rel[a] = ((c >> a & 1) ? block.High[a] : block.Low[a]) - camera.Position[a];
       const double z = rel[0] * frame.Forward[0] + rel[1] * frame.Forward[1] + rel[2] * frame.Forward[2];
       const double u = rel[0] * frame.Right[0] + rel[1] * frame.Right[1] + rel[2] * frame.Right[2];
       const double v = rel[0] * frame.Up[0] + rel[1] * frame.Up[1] + rel[2] * frame.Up[2];
@@ -158,142 +275,219 @@ VolumeImage TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVol
         tiles[std::size_t(j) * std::size_t(tx) + std::size_t(i)].Blocks.push_back(b);
         seen = true;
       }
-    total.BlocksVisible += seen;
+    total.BlocksVisible += local && seen;
   }
 
-  // Per tile: visibility order and the tree's arrival counters.
+  // 4. Per tile: visibility order, owners, the tree; this rank's tasks.
   tbb::concurrent_priority_queue<Task> queue;
+  std::size_t expected = 0, localTasks = 0;
   std::uint32_t order = 0;
   for (std::uint32_t t = 0; t < tiles.size(); ++t)
   {
-    TileWork& tile = tiles[t];
+    TileCompositingTree& tile = tiles[t];
     std::stable_sort(tile.Blocks.begin(), tile.Blocks.end(), [&](std::uint32_t a, std::uint32_t b) {
-      return manhattan(Blocks.Blocks[a]) < manhattan(Blocks.Blocks[b]);
+      const double ma = manhattan(all[a]), mb = manhattan(all[b]);
+      if (ma != mb)
+        return ma < mb;
+      return rankPosition[std::size_t(all[a].Rank)] < rankPosition[std::size_t(all[b].Rank)];
     });
-    const std::size_t n = tile.Blocks.size();
-    tile.Images.resize(n);
-    tile.Empty.assign(n, 0);
-    std::size_t nodes = 0;
-    for (std::size_t width = n; ; width = (width + 1) / 2)
-    {
-      tile.LevelOffset.push_back(nodes);
-      nodes += width;
-      if (width <= 1)
-        break;
-    }
-    tile.Arrivals.reset(new std::atomic<int>[std::max<std::size_t>(1, nodes)]);
-    for (std::size_t k = 0; k < nodes; ++k)
-      tile.Arrivals[k] = 0;
-    for (std::uint32_t pos = 0; pos < n; ++pos)
-      queue.push({ options.PriorityScheduling ? manhattan(Blocks.Blocks[tile.Blocks[pos]]) : double(order), order, t, pos });
+    tile.Owner.resize(tile.Blocks.size());
+    for (std::size_t p = 0; p < tile.Blocks.size(); ++p)
+      tile.Owner[p] = all[tile.Blocks[p]].Rank;
+    tile.Build();
+    if (tile.Size() == 0)
+      continue;
+    expected += tile.ExpectedMessages(rank) + (rank == 0 && tile.Owner[0] != 0);
+    for (std::uint32_t pos = 0; pos < tile.Size(); ++pos)
+      if (tile.Owner[pos] == rank)
+      {
+        queue.push({ options.PriorityScheduling ? manhattan(all[tile.Blocks[pos]]) : double(order), order, t, pos });
+        ++localTasks;
+      }
     ++order;
   }
 
   std::atomic<std::uint64_t> samples{ 0 }, nanSamples{ 0 }, gradients{ 0 }, tasks{ 0 }, cancelled{ 0 }, composites{ 0 };
+  std::atomic<std::size_t> remaining{ localTasks };
   const bool tracing = !options.TraceFile.empty();
   const auto frameStart = std::chrono::steady_clock::now();
   tbb::enumerable_thread_specific<std::vector<TraceEvent>> trace;
   auto now = [&] { return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - frameStart).count(); };
   auto record = [&](const char* kind, double start, std::uint32_t block, std::uint32_t tile) {
     if (tracing)
-      trace.local().push_back({ kind, start, now() - start, tbb::this_task_arena::current_thread_index(), block, tile });
+      trace.local().push_back({ kind, start, now() - start,
+        // the thread talking MPI is outside the workers' arena: listed as -1
+        tbb::this_task_arena::current_thread_index(), block, tile });
   };
   VolumeImage image;
   image.Width = camera.Width, image.Height = camera.Height;
-  image.Rgba.assign(std::size_t(4) * std::size_t(camera.Width) * std::size_t(camera.Height), 0.f);
-  image.Depth.assign(std::size_t(camera.Width) * std::size_t(camera.Height), std::numeric_limits<float>::infinity());
-
-  // A leaf is done (rendered, or cancelled and empty): climb the tree. At
-  // each level the second of a node's two inputs to arrive composites them
-  // (front over back) into the front one's image.
-  auto finish = [&](TileWork& tile, std::size_t pos, std::uint32_t tileIndex) {
-    std::size_t width = tile.Blocks.size(), index = pos;
-    for (std::size_t level = 0; width > 1; ++level, width = (width + 1) / 2, index /= 2)
+  if (rank == 0)
+  {
+    image.Rgba.assign(std::size_t(4) * std::size_t(camera.Width) * std::size_t(camera.Height), 0.f);
+    image.Depth.assign(std::size_t(camera.Width) * std::size_t(camera.Height), std::numeric_limits<float>::infinity());
+  }
+  auto place = [&](const TileImage& img) {
+    for (int y = 0; y < img.Height; ++y)
     {
-      const std::size_t parent = index / 2, first = parent * 2, second = first + 1;
-      const std::size_t span = std::size_t(1) << level;
-      if (second < width)
-      {
-        std::atomic<int>& arrivals = tile.Arrivals[tile.LevelOffset[level + 1] + parent];
-        if (arrivals.fetch_add(1) == 0)
-          return; // the other input is not there yet
-        // Both inputs of this node are in: positions first*span (front) and second*span.
-        const std::size_t front = first * span, back = second * span;
-        if (tile.Empty[front])
-        {
-          std::swap(tile.Images[front], tile.Images[back]);
-          tile.Empty[front] = tile.Empty[back];
-        }
-        else if (!tile.Empty[back])
-        {
-          const double start = tracing ? now() : 0;
-          tile.Images[front]->Over(*tile.Images[back]);
-          composites.fetch_add(1);
-          record("composite", start, tile.Blocks[back], tileIndex);
-        }
-        tile.Images[back].reset();
-        tile.Empty[back] = 1;
-      }
-      // The node covering [0, (first + 2) * span) is complete: the front
-      // part of the tile. Opaque there? Then everything behind is hidden.
-      const std::size_t front = first * span;
-      if (options.OpacityCulling && front == 0 && !tile.Empty[0] &&
-        tile.Images[0]->Saturated(options.CullingOpacity))
-      {
-        std::size_t covered = std::min(width, second + 1) * span, expected = SIZE_MAX;
-        tile.Cancelled.compare_exchange_strong(expected, covered);
-      }
-      index = first;
-    }
-    // The root is complete: the tile's image.
-    if (!tile.Empty[0])
-    {
-      const TileImage& img = *tile.Images[0];
-      for (int y = 0; y < img.Height; ++y)
-        for (int x = 0; x < img.Width; ++x)
-        {
-          const std::size_t src = std::size_t(y) * std::size_t(img.Width) + std::size_t(x);
-          const std::size_t dst = std::size_t(img.Y0 + y) * std::size_t(camera.Width) + std::size_t(img.X0 + x);
-          std::copy(&img.Rgba[4 * src], &img.Rgba[4 * src] + 4, &image.Rgba[4 * dst]);
-          image.Depth[dst] = img.Depth[src];
-        }
+      const std::size_t src = std::size_t(y) * std::size_t(img.Width);
+      const std::size_t dst = std::size_t(img.Y0 + y) * std::size_t(camera.Width) + std::size_t(img.X0);
+      std::copy_n(&img.Rgba[4 * src], 4 * std::size_t(img.Width), &image.Rgba[4 * dst]);
+      std::copy_n(&img.Depth[src], std::size_t(img.Width), &image.Depth[dst]);
     }
   };
+
+  std::unique_ptr<RankExchange> exchange = Ranks ? std::make_unique<RankExchange>(*Ranks) : nullptr;
+  std::vector<TileCompositingTree::Handlers> handlers(tiles.size());
+  for (std::uint32_t t = 0; t < tiles.size(); ++t)
+  {
+    TileCompositingTree::Handlers& h = handlers[t];
+    h.Composite = [&, t](TileImage& front, const TileImage& back, std::uint32_t backBlock) {
+      const double start = tracing ? now() : 0;
+      front.Over(back);
+      composites.fetch_add(1);
+      record("composite", start, backBlock, t);
+    };
+    h.Send = [&, t](std::size_t level, std::size_t position) {
+      TileCompositingTree& tl = tiles[t];
+      const TileImage* img = tl.Empty[position] ? nullptr : tl.Images[position].get();
+      const MessageHeader header{ MessageHeader::Input, t, std::uint32_t(level), std::uint32_t(position),
+        std::uint32_t(!img || Blank(*img)) };
+      exchange->Post(tl.Owner[position - (std::size_t(1) << level)], RankExchange::Data, Pack(header, img));
+      tl.Images[position].reset();
+    };
+    h.Complete = [&, t] {
+      TileCompositingTree& tl = tiles[t];
+      const TileImage* img = tl.Empty[0] ? nullptr : tl.Images[0].get();
+      if (rank == 0)
+      {
+        if (img)
+          place(*img);
+      }
+      else
+      {
+        const MessageHeader header{ MessageHeader::Finished, t, 0, 0, std::uint32_t(!img || Blank(*img)) };
+        exchange->Post(0, RankExchange::Data, Pack(header, img));
+      }
+      tl.Images[0].reset();
+    };
+    if (Ranks)
+      h.Cancel = [&, t](std::size_t covered) {
+        TileCompositingTree& tl = tiles[t];
+        std::vector<std::uint8_t> told(std::size_t(size), 0);
+        for (std::size_t p = covered; p < tl.Size(); ++p)
+        {
+          const int r = tl.Owner[p];
+          if (r != rank && !told[std::size_t(r)]++)
+          {
+            const MessageHeader header{ MessageHeader::Cancel, t, 0, std::uint32_t(covered), 1 };
+            exchange->Post(r, RankExchange::Hint, Pack(header, nullptr));
+          }
+        }
+      };
+  }
 
   auto worker = [&] {
     Task task;
     VolumeCounters mine;
     while (queue.try_pop(task))
     {
-      TileWork& tile = tiles[task.Tile];
+      TileCompositingTree& tile = tiles[task.Tile];
       if (task.Position >= tile.Cancelled.load())
       {
         cancelled.fetch_add(1);
         tile.Empty[task.Position] = 1;
-        finish(tile, task.Position, task.Tile);
-        continue;
       }
-      const double start = tracing ? now() : 0;
-      auto img = std::make_unique<TileImage>();
-      img->Reset(tile.X0, tile.Y0, tile.W, tile.H);
-      caster.Render(camera, frame, Blocks.Blocks[tile.Blocks[task.Position]], *img, mine);
-      tasks.fetch_add(1);
-      record("render", start, tile.Blocks[task.Position], task.Tile);
-      if (task.Position >= tile.Cancelled.load())
-        tile.Empty[task.Position] = 1; // finished after its tile saturated: ignored
       else
-        tile.Images[task.Position] = std::move(img);
-      finish(tile, task.Position, task.Tile);
+      {
+        const double start = tracing ? now() : 0;
+        auto img = std::make_unique<TileImage>();
+        img->Reset(tile.X0, tile.Y0, tile.Width, tile.Height);
+        const std::int32_t local = all[tile.Blocks[task.Position]].LocalId;
+        caster.Render(camera, frame, Blocks.Blocks[std::size_t(local)], *img, mine);
+        tasks.fetch_add(1);
+        record("render", start, tile.Blocks[task.Position], task.Tile);
+        if (task.Position >= tile.Cancelled.load())
+          tile.Empty[task.Position] = 1; // finished after its tile saturated: ignored
+        else
+          tile.Images[task.Position] = std::move(img);
+      }
+      tile.Arrive(0, task.Position, rank, handlers[task.Tile], options.OpacityCulling, options.CullingOpacity);
+      remaining.fetch_sub(1);
     }
     samples.fetch_add(mine.Samples);
     nanSamples.fetch_add(mine.NanSamples);
     gradients.fetch_add(mine.GradientEvaluations);
   };
-  tbb::task_group group;
-  const int workers = std::max(1, tbb::this_task_arena::max_concurrency());
-  for (int w = 0; w < workers; ++w)
-    group.run(worker);
-  group.wait();
+
+  if (!Ranks)
+  {
+    tbb::task_arena arena(options.Threads > 0 ? options.Threads : tbb::task_arena::automatic);
+    arena.execute([&] {
+      tbb::task_group group;
+        for (int w = 1; w < tbb::this_task_arena::max_concurrency(); ++w)
+        group.run(worker);
+      worker();
+      group.wait();
+    });
+  }
+  else
+  {
+    // The workers render; this thread alone talks MPI (and composites what
+    // arrives), so its slot goes to the workers.
+    const int threads = options.Threads > 0 ? options.Threads : Ranks->DefaultThreads();
+    const tbb::global_control enough(tbb::global_control::max_allowed_parallelism, std::size_t(threads) + 1);
+    tbb::task_arena arena(threads, 0);
+    tbb::task_group group;
+    arena.execute([&] {
+      for (int w = 0; w < threads; ++w)
+        group.run(worker);
+    });
+    auto receive = [&](int, RankExchange::Tag, std::vector<char>& bytes) {
+      MessageHeader header;
+      std::memcpy(&header, bytes.data(), sizeof header);
+      if (header.Tile >= tiles.size())
+        throw std::runtime_error("task volume: a message for an unknown tile");
+      TileCompositingTree& tile = tiles[header.Tile];
+      std::unique_ptr<TileImage> img;
+      if (!header.Empty)
+      {
+        img = std::make_unique<TileImage>();
+        img->Reset(tile.X0, tile.Y0, tile.Width, tile.Height);
+        const std::size_t pixels = img->Depth.size();
+        if (bytes.size() != sizeof header + 5 * sizeof(float) * pixels)
+          throw std::runtime_error("task volume: a tile message of the wrong size");
+        std::memcpy(img->Rgba.data(), bytes.data() + sizeof header, 4 * sizeof(float) * pixels);
+        std::memcpy(img->Depth.data(), bytes.data() + sizeof header + 4 * sizeof(float) * pixels, sizeof(float) * pixels);
+      }
+      switch (header.MessageKind)
+      {
+        case MessageHeader::Input:
+        {
+          // Sender-initiated: the header says which step of ours this is.
+          const std::size_t position = header.Position, level = header.StepsBefore;
+          tile.Empty[position] = !img;
+          tile.Images[position] = std::move(img);
+          tile.Arrive(level, position >> level, rank, handlers[header.Tile], options.OpacityCulling,
+            options.CullingOpacity);
+          break;
+        }
+        case MessageHeader::Finished:
+          if (img)
+            place(*img);
+          break;
+        case MessageHeader::Cancel:
+          tile.CancelFrom(header.Position);
+          break;
+        default:
+          throw std::runtime_error("task volume: a message of an unknown kind");
+      }
+    };
+    while (!(remaining.load() == 0 && exchange->DataReceived() == expected))
+      if (!exchange->Progress(receive))
+        std::this_thread::sleep_for(std::chrono::microseconds(20));
+    arena.execute([&] { group.wait(); });
+    exchange->Finish(receive);
+  }
 
   if (tracing)
   {
@@ -307,22 +501,29 @@ VolumeImage TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVol
       {
         out << (first ? "\n" : ",\n") << "{\"name\": \"" << e.Kind << " block " << e.Block << " tile " << e.Tile
             << "\", \"cat\": \"" << e.Kind << "\", \"ph\": \"X\", \"ts\": " << e.Start << ", \"dur\": "
-            << e.Duration << ", \"pid\": " << options.Rank << ", \"tid\": " << e.Thread
+            << e.Duration << ", \"pid\": " << rank << ", \"tid\": " << e.Thread
             << ", \"args\": {\"block\": " << e.Block << ", \"tile\": " << e.Tile << "}}";
         first = false;
       }
     out << "\n], \"displayTimeUnit\": \"ms\"}\n";
   }
-  if (counters)
+  total.RenderTasks = tasks;
+  total.RenderTasksCancelled = cancelled;
+  total.Samples = samples;
+  total.NanSamples = nanSamples;
+  total.GradientEvaluations = gradients;
+  total.CompositeSteps = composites;
+  total.BytesSent = exchange ? exchange->BytesSent() : 0;
+  if (Ranks)
   {
-    *counters = total;
-    counters->RenderTasks = tasks;
-    counters->RenderTasksCancelled = cancelled;
-    counters->Samples = samples;
-    counters->NanSamples = nanSamples;
-    counters->GradientEvaluations = gradients;
-    counters->CompositeSteps = composites;
+    std::uint64_t values[9] = { total.BlocksVisible, total.BlocksSkippedEmpty, total.RenderTasks,
+      total.RenderTasksCancelled, total.Samples, total.NanSamples, total.GradientEvaluations, total.CompositeSteps,
+      total.BytesSent };
+    MPI_Allreduce(MPI_IN_PLACE, values, 9, MPI_UINT64_T, MPI_SUM, Ranks->Comm());
+    total = { values[0], values[1], values[2], values[3], values[4], values[5], values[6], values[7], values[8] };
   }
+  if (counters)
+    *counters = total;
   return image;
 }
 

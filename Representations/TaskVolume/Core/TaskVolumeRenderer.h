@@ -2,6 +2,7 @@
 #pragma once
 
 #include "BlockRayCaster.h"
+#include "RankGroup.h"
 
 #include <string>
 #include <vector>
@@ -20,30 +21,43 @@ struct TaskVolumeOptions
   /// When set: a Chrome trace (chrome://tracing, Perfetto) of every render
   /// and composite task of the frame, per thread (start, duration, block, tile).
   std::string TraceFile;
-  int Rank = 0;                      ///< the trace's process id
+  /// Render threads of this rank; 0: the cores of the machine over its ranks.
+  int Threads = 0;
 };
 
-/// The final image: premultiplied RGBA floats and first-significant depth.
+/// The final image: premultiplied RGBA floats and first-significant depth
+/// (on rank 0 only when rendered over several ranks: elsewhere Rgba and
+/// Depth are empty).
 struct VolumeImage
 {
   int Width = 0, Height = 0;
   std::vector<float> Rgba, Depth;
 };
 
-/// Task-based volume rendering in one process (thesis 5.3): the image in
-/// tiles, the volume in blocks; one render task per (visible, non-empty
-/// block, tile), run by all threads from one priority queue (nearest block
-/// first); per tile the block images composite along a binary tree over the
-/// blocks in visibility order (Manhattan distance in block coordinates from
-/// the camera's block, a valid order for a grid of boxes), each step as
-/// soon as both of its inputs are done, no barrier between levels. Once the
-/// front part of a tile's tree is opaque, the tasks behind it are cancelled
-/// (pending ones never run, running ones are ignored).
+/// Task-based volume rendering (thesis 5.3), in one process or over the
+/// ranks of a RankGroup, each holding one piece of the volume: the image in
+/// tiles, the volume in blocks of the global grid. Every rank learns every
+/// block's box and value range (one allgather per frame) and builds, per
+/// tile, the same list of visible non-empty blocks in visibility order:
+/// Manhattan distance in global block coordinates from the camera's block
+/// (a valid order for a grid of boxes), pieces of one block cut by rank
+/// borders in the BSP order of the ranks' boxes. One render task per
+/// (visible local block, tile), run by this rank's threads from one
+/// priority queue (nearest first); per tile the images composite along a
+/// TileCompositingTree across ranks, each step as soon as its inputs are
+/// there. Once the front part of a tile is opaque, the tasks behind it are
+/// cancelled on every rank (pending ones never run, running ones are
+/// ignored). The rank holding a tile's front block completes it and sends
+/// it to rank 0, which assembles the picture.
 class TaskVolumeRenderer
 {
 public:
-  TaskVolumeRenderer(const ScalarVolume& volume, const VolumeBlocks& blocks, const TransferFunction& tf);
+  /// ranks: null for one process; else collective (every rank calls Render
+  /// with the same camera, options and transfer function).
+  TaskVolumeRenderer(const ScalarVolume& volume, const VolumeBlocks& blocks, const TransferFunction& tf,
+    const RankGroup* ranks = nullptr);
 
+  /// counters: the totals over all ranks.
   VolumeImage Render(const VolumeCamera& camera, const TaskVolumeOptions& options,
     VolumeCounters* counters = nullptr) const;
 
@@ -56,6 +70,7 @@ private:
   const ScalarVolume& Volume;
   const VolumeBlocks& Blocks;
   const TransferFunction& Tf;
+  const RankGroup* Ranks;
 };
 
 } // namespace raysuite::tv

@@ -48,7 +48,7 @@ struct TileImage
 struct VolumeCounters
 {
   std::uint64_t BlocksVisible = 0, BlocksSkippedEmpty = 0, RenderTasks = 0, RenderTasksCancelled = 0,
-                Samples = 0, NanSamples = 0, GradientEvaluations = 0, CompositeSteps = 0;
+                Samples = 0, NanSamples = 0, GradientEvaluations = 0, CompositeSteps = 0, BytesSent = 0;
 };
 
 } // namespace raysuite::tv

@@ -1,0 +1,108 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "TileCompositingTree.h"
+
+#include <algorithm>
+
+namespace raysuite::tv
+{
+
+void TileCompositingTree::Build()
+{
+  const std::size_t n = Blocks.size();
+  Images.resize(n);
+  Empty.assign(n, 0);
+  LevelOffset.clear();
+  std::size_t nodes = 0;
+  for (std::size_t width = n;; width = (width + 1) / 2)
+  {
+    LevelOffset.push_back(nodes);
+    nodes += width;
+    if (width <= 1)
+      break;
+  }
+  Arrivals.reset(new std::atomic<int>[std::max<std::size_t>(1, nodes)]);
+  for (std::size_t k = 0; k < nodes; ++k)
+    Arrivals[k] = 0;
+}
+
+void TileCompositingTree::CancelFrom(std::size_t covered)
+{
+  std::size_t current = Cancelled.load();
+  while (covered < current && !Cancelled.compare_exchange_weak(current, covered))
+  {
+  }
+}
+
+std::size_t TileCompositingTree::ExpectedMessages(int rank) const
+{
+  std::size_t count = 0;
+  const std::size_t n = Blocks.size();
+  for (std::size_t span = 1; span < n; span *= 2)
+    for (std::size_t front = 0; front + span < n; front += 2 * span)
+      count += Owner[front] == rank && Owner[front + span] != rank;
+  return count;
+}
+
+void TileCompositingTree::Arrive(std::size_t level, std::size_t index, int rank, const Handlers& h, bool culling,
+  float cullingOpacity)
+{
+  std::size_t width = (Blocks.size() + (std::size_t(1) << level) - 1) >> level;
+  for (; width > 1; ++level, width = (width + 1) / 2, index /= 2)
+  {
+    const std::size_t span = std::size_t(1) << level, first = index & ~std::size_t(1), second = first + 1;
+    const std::size_t front = first * span, back = second * span;
+    // The front part of the tile [0, span) is complete here: opaque? Then
+    // everything from span on is hidden.
+    if (culling && index == 0 && Cancelled.load() > span && !Empty[0] && Images[0]->Saturated(cullingOpacity))
+    {
+      CancelFrom(span);
+      if (h.Cancel)
+        h.Cancel(span);
+    }
+    if (second >= width)
+      continue; // no partner at this level: the result moves up as it is
+    if (index == second && Owner[front] != rank)
+    {
+      h.Send(level, back); // the receiver counts it as its back input
+      return;
+    }
+    // A front input whose back is cancelled does not wait for it.
+    const int add = index == first && Cancelled.load() <= back ? 2 : 1;
+    const int before = Arrivals[LevelOffset[level + 1] + index / 2].fetch_add(add);
+    if (index == second)
+    {
+      if (before >= 2) // the front went on without this input
+      {
+        Images[back].reset();
+        Empty[back] = 1;
+        return;
+      }
+      if (before == 0)
+        return; // the front input is not there yet
+    }
+    else if (before == 0 && add == 1)
+      return; // the back input is not there yet
+    // Both inputs are in, or the front goes on alone (add == 2).
+    const bool backHere = index == second || before == 1;
+    if (backHere)
+    {
+      if (add == 2 || Empty[back])
+      {
+        // Hidden or nothing: dropped.
+      }
+      else if (Empty[front])
+      {
+        std::swap(Images[front], Images[back]);
+        Empty[front] = 0;
+      }
+      else
+        h.Composite(*Images[front], *Images[back], Blocks[back]);
+      Images[back].reset();
+      Empty[back] = 1;
+    }
+    index = first;
+  }
+  h.Complete();
+}
+
+} // namespace raysuite::tv

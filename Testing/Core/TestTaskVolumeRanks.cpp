@@ -1,0 +1,154 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Task-based volume rendering over MPI ranks (run by mpiexec -n 2 and -n 3):
+// each rank holds one piece of the volume; the image assembled on rank 0
+// must equal the single-block, single-rank reference, and the frame's work
+// and traffic must show in the counters, totalled over the ranks.
+#include "TaskVolumeFixtures.h"
+#include "TaskVolumeRenderer.h"
+
+#include <gtest/gtest.h>
+
+#include <mpi.h>
+
+using namespace raysuite::tv;
+using namespace raysuite::tv::fixtures;
+
+namespace
+{
+
+int Rank()
+{
+  int r = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &r);
+  return r;
+}
+
+int Size()
+{
+  int s = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &s);
+  return s;
+}
+
+/// This rank's piece: the extent cut k-d style (alternately along x, y, z)
+/// into Size() pieces sharing their border vertices; with `withEmpty` the
+/// last rank gets nothing.
+FieldPiece MyPiece(const Field& f, bool withEmpty)
+{
+  const int ranks = withEmpty ? Size() - 1 : Size(), rank = Rank();
+  if (rank >= ranks)
+    return FieldPiece(f, { 0, 0, 0 }, { -1, -1, -1 });
+  std::array<std::int64_t, 3> low{ 0, 0, 0 }, high{ f.Volume.Dims[0] - 1, f.Volume.Dims[1] - 1, f.Volume.Dims[2] - 1 };
+  int first = 0, count = ranks, axis = 0;
+  while (count > 1)
+  {
+    const int half = count / 2;
+    const std::int64_t cut = low[axis] + (high[axis] - low[axis]) * half / count;
+    if (rank < first + half)
+      high[axis] = cut, count = half;
+    else
+      low[axis] = cut, first += half, count -= half;
+    axis = (axis + 1) % 3;
+  }
+  return FieldPiece(f, low, high);
+}
+
+} // namespace
+
+TEST(TaskVolumeRanks, PiecesOverRanksMatchTheReference)
+{
+  const RankGroup ranks(MPI_COMM_WORLD);
+  const Field f(37, 29, 23);
+  const TransferFunction tf = Ramp(0.35f);
+  RayCastOptions ray;
+  ray.SampleDistance = 0.6;
+  for (bool withEmpty : { false, true })
+  {
+    if (withEmpty && Size() < 3)
+      continue;
+    const FieldPiece piece = MyPiece(f, withEmpty);
+    for (bool parallel : { false, true })
+      for (const auto& from : { std::array<double, 3>{ 40, -25, 18 }, std::array<double, 3>{ -30, 35, -20 },
+             std::array<double, 3>{ 0.5, 0.3, 0.2 } })
+      {
+        if (parallel && from[0] < 1 && from[0] > 0)
+          continue; // "inside" is a perspective case
+        const VolumeCamera camera = Looking(f, from, parallel);
+        for (const auto& [blockSize, tileSize] : { std::pair<std::int64_t, int>{ 5, 7 }, { 16, 1 }, { 100, 64 },
+               { 7, 13 }, { 2, 32 } })
+        {
+          const VolumeBlocks blocks(piece.Volume, blockSize);
+          const TaskVolumeRenderer renderer(piece.Volume, blocks, tf, &ranks);
+          TaskVolumeOptions options;
+          options.Ray = ray;
+          options.TileSize = tileSize;
+          VolumeCounters counters;
+          const VolumeImage image = renderer.Render(camera, options, &counters);
+          EXPECT_GT(counters.RenderTasks, 0u);
+          EXPECT_GT(counters.BytesSent, 0u) << "tiles travel between ranks";
+          if (Rank() != 0)
+          {
+            EXPECT_TRUE(image.Rgba.empty()) << "the picture is assembled on rank 0 only";
+            continue;
+          }
+          const VolumeImage reference = TaskVolumeRenderer::Reference(f.Volume, tf, camera, ray);
+          EXPECT_LE(MaxDifference(image, reference), 1.0 / 255)
+            << "block " << blockSize << " tile " << tileSize << (parallel ? " parallel" : " perspective")
+            << " from " << from[0] << (withEmpty ? " with an empty rank" : "");
+          std::size_t sameDepth = 0;
+          for (std::size_t p = 0; p < image.Depth.size(); ++p)
+            sameDepth += image.Depth[p] == reference.Depth[p];
+          EXPECT_EQ(sameDepth, image.Depth.size()) << "first significant sample";
+        }
+      }
+  }
+}
+
+TEST(TaskVolumeRanks, AnOpaqueFrontRankCancelsTheRanksBehind)
+{
+  // Rank 0 holds a thin slab in front, the others the deep rest behind it;
+  // opaque everywhere, rank 0's slab saturates every tile and tells the
+  // others, whose pending tasks are then cancelled.
+  const RankGroup ranks(MPI_COMM_WORLD);
+  const Field f(40, 12, 10);
+  std::array<std::int64_t, 3> low{ 0, 0, 0 }, high{ 4, 11, 9 };
+  if (Rank() > 0)
+  {
+    const std::int64_t width = (39 - 4) / (Size() - 1);
+    low[0] = 4 + width * (Rank() - 1);
+    high[0] = Rank() == Size() - 1 ? 39 : low[0] + width;
+  }
+  const FieldPiece piece(f, low, high);
+  std::vector<std::array<float, 4>> opaque(2, { 1.f, 0.5f, 0.2f, 1.f });
+  const TransferFunction tf(opaque, -10, 10, 0.05);
+  const VolumeBlocks blocks(piece.Volume, 2);
+  const TaskVolumeRenderer renderer(piece.Volume, blocks, tf, &ranks);
+  VolumeCamera camera = Looking(f, { -60, 0, 0 }, true, 24, 24);
+  camera.ParallelScale = 3.5; // the volume fills the picture: every tile saturates
+  TaskVolumeOptions options;
+  options.TileSize = 4;
+  VolumeCounters counters;
+  const VolumeImage image = renderer.Render(camera, options, &counters);
+  // How many depends on how far rank 0 runs ahead (the cores are shared);
+  // with two ranks the one behind has eight times rank 0's work.
+  EXPECT_GT(counters.RenderTasksCancelled, Size() == 2 ? counters.RenderTasks / 2 : 0)
+    << "tasks behind the opaque front are never run (" << counters.RenderTasksCancelled << " cancelled, "
+    << counters.RenderTasks << " run)";
+  if (Rank() == 0)
+  {
+    EXPECT_LE(MaxDifference(image, TaskVolumeRenderer::Reference(f.Volume, tf, camera, options.Ray)), 1.0 / 255);
+  }
+}
+
+int main(int argc, char** argv)
+{
+  MPI_Init(&argc, &argv);
+  ::testing::InitGoogleTest(&argc, argv);
+  if (Rank() != 0)
+    delete ::testing::UnitTest::GetInstance()->listeners().Release(
+      ::testing::UnitTest::GetInstance()->listeners().default_result_printer());
+  int failed = RUN_ALL_TESTS();
+  MPI_Allreduce(MPI_IN_PLACE, &failed, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  MPI_Finalize();
+  return failed;
+}
