@@ -60,6 +60,8 @@ raysuite_add_python_test(mpi.AnisotropicKernels.DamBreak LABELS mpi
     Filter=AnisotropicKernels VelocityArray=velocity)
 raysuite_add_python_test(mpi.ContourTreeDepthImages LABELS mpi
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_mpi_contour_tree.py")
+raysuite_add_python_test(mpi.TaskVolume LABELS mpi
+  COMMAND ${RAYSUITE_PYTHON} "${py}/test_mpi_task_volume.py")
 raysuite_add_python_test(clientserver.ParticleNeighborhoods LABELS clientserver
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_client_server.py"
     "${RAYSUITE_PARTICLES}/dam_break_frame_23_24389_particles.vtk"
@@ -67,6 +69,8 @@ raysuite_add_python_test(clientserver.ParticleNeighborhoods LABELS clientserver
     "${CMAKE_CURRENT_SOURCE_DIR}/Baselines/client_server_boundary_kind.png")
 raysuite_add_python_test(clientserver.ContourTreeDepthImages LABELS clientserver
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_client_server_contour_tree.py")
+raysuite_add_python_test(clientserver.TaskVolume LABELS clientserver
+  COMMAND ${RAYSUITE_PYTHON} "${py}/test_client_server_task_volume.py")
 raysuite_add_python_test(gui.ParticleNeighborhoods LABELS gui
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_gui.py")
 raysuite_add_python_test(gui.LdiBranchesPanel LABELS gui

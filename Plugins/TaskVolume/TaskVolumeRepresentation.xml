@@ -53,9 +53,9 @@
         <Documentation>When set, each frame writes a Chrome trace (chrome://tracing, Perfetto) of every render and composite task per thread to this file.</Documentation>
       </StringVectorProperty>
       <IdTypeVectorProperty name="FrameCounters" command="GetFrameCounters"
-                            information_only="1" number_of_elements="7" default_values="0 0 0 0 0 0 0">
+                            information_only="1" number_of_elements="8" default_values="0 0 0 0 0 0 0 0">
         <SimpleIdTypeInformationHelper/>
-        <Documentation>Work of the last frame: blocks visible, blocks skipped empty, render tasks run, render tasks cancelled, samples, gradient evaluations, composite steps.</Documentation>
+        <Documentation>Work of the last frame: blocks visible, blocks skipped empty, render tasks run, render tasks cancelled, samples, gradient evaluations, composite steps, bytes sent between ranks (totals over the ranks).</Documentation>
       </IdTypeVectorProperty>
     </RepresentationProxy>
 
@@ -88,5 +88,25 @@
         </ExposedProperties>
       </SubProxy>
     </Extension>
+  </ProxyGroup>
+
+  <ProxyGroup name="misc">
+    <!-- Server side only, so its information comes from the ranks that render. -->
+    <Proxy name="TaskVolumeFrameCounters" class="vtkTaskVolumeFrameCounters"
+           processes="renderserver|dataserver">
+      <Documentation>
+        The last frame's work of a Task Volume display, read on the server
+        (the display's own FrameCounters are read on the client, which
+        renders nothing in a client-server session).
+      </Documentation>
+      <ProxyProperty name="Display" command="SetDisplay">
+        <Documentation>The display (representation) rendered as Task Volume.</Documentation>
+      </ProxyProperty>
+      <IdTypeVectorProperty name="FrameCounters" command="GetFrameCounters"
+                            information_only="1" number_of_elements="8" default_values="0 0 0 0 0 0 0 0">
+        <SimpleIdTypeInformationHelper/>
+        <Documentation>Blocks visible, blocks skipped empty, render tasks run, render tasks cancelled, samples, gradient evaluations, composite steps, bytes sent between ranks (totals over the ranks).</Documentation>
+      </IdTypeVectorProperty>
+    </Proxy>
   </ProxyGroup>
 </ServerManagerConfiguration>

@@ -1,6 +1,7 @@
 # VTK adapters of the TaskVolume core (Core/ is built by the top level).
 vtk_module_add_module(RaySuite::TaskVolumeRendering
   CLASSES
+    vtkTaskVolumeFrameCounters
     vtkTaskVolumeMapper
     vtkTaskVolumeRepresentation)
 vtk_module_link(RaySuite::TaskVolumeRendering PRIVATE RaySuite::TaskVolumeCore RaySuite::RepresentationsCommon)

@@ -10,6 +10,10 @@
 #include "vtkDataArrayRange.h"
 #include "vtkImageData.h"
 #include "vtkMatrix4x4.h"
+#include "vtkMPI.h"
+#include "vtkMPICommunicator.h"
+#include "vtkMPIController.h"
+#include "vtkMath.h"
 #include "vtkMultiProcessController.h"
 #include "vtkObjectFactory.h"
 #include "vtkPiecewiseFunction.h"
@@ -37,8 +41,22 @@ struct vtkTaskVolumeMapper::Internals
   raysuite::ImageQuad Quad;
   std::vector<unsigned char> Rgba;
   std::vector<float> Depth;
-  bool WarnedRanks = false;
+  std::unique_ptr<RankGroup> Ranks; ///< under MPI with several ranks
 };
+
+namespace
+{
+/// The MPI communicator of ParaView's global controller, when there are
+/// several ranks.
+MPI_Comm ParaViewRanks()
+{
+  auto* controller = vtkMPIController::SafeDownCast(vtkMultiProcessController::GetGlobalController());
+  if (!controller || controller->GetNumberOfProcesses() < 2)
+    return MPI_COMM_NULL;
+  auto* communicator = vtkMPICommunicator::SafeDownCast(controller->GetCommunicator());
+  return communicator && communicator->GetMPIComm() ? *communicator->GetMPIComm()->GetHandle() : MPI_COMM_NULL;
+}
+}
 
 vtkTaskVolumeMapper::vtkTaskVolumeMapper()
   : Internal(new Internals)
@@ -53,47 +71,53 @@ vtkTaskVolumeMapper::~vtkTaskVolumeMapper()
 void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
 {
   Internals& in = *this->Internal;
-  vtkMultiProcessController* ranks = vtkMultiProcessController::GetGlobalController();
-  if (ranks && ranks->GetNumberOfProcesses() > 1 && !this->Internal->WarnedRanks)
-  {
-    // Not yet: blocks over ranks with compositing across them (thesis 5.3.2).
-    vtkWarningMacro("Task Volume renders each rank's piece by itself: with "
-      << ranks->GetNumberOfProcesses() << " ranks ParaView composites the pieces by depth, not in "
-      << "visibility order, so translucent volumes look wrong. Use one rank for now.");
-    this->Internal->WarnedRanks = true;
-  }
+  const MPI_Comm world = this->Distributed ? ParaViewRanks() : MPI_COMM_NULL;
+  if (world != MPI_COMM_NULL && !in.Ranks)
+    in.Ranks = std::make_unique<RankGroup>(world); // collective, like every frame
+  const bool distributed = world != MPI_COMM_NULL;
+
+  // A rank without data still takes part in a distributed frame.
   vtkImageData* image = vtkImageData::SafeDownCast(this->GetInput());
-  if (!image || image->GetNumberOfPoints() == 0)
-    return;
-  int cellFlag = 0;
-  vtkDataArray* scalars = this->GetScalars(image, this->ScalarMode, this->ArrayAccessMode, this->ArrayId,
-    this->ArrayName, cellFlag);
-  if (!scalars || cellFlag)
+  vtkDataArray* scalars = nullptr;
+  if (image && image->GetNumberOfPoints() > 0)
   {
-    vtkErrorMacro("Task Volume needs point scalars to render (pick a point array to colour by).");
-    return;
+    int cellFlag = 0;
+    scalars = this->GetScalars(image, this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
+    if (!scalars || cellFlag)
+    {
+      vtkErrorMacro("Task Volume needs point scalars to render (pick a point array to colour by).");
+      scalars = nullptr;
+    }
   }
-  const vtkMTimeType stamp = std::max(image->GetMTime(), scalars->GetMTime());
+  if (!scalars && !distributed)
+    return;
+  const vtkMTimeType stamp = scalars ? std::max(image->GetMTime(), scalars->GetMTime()) : 0;
   if (stamp != in.Built || this->BlockSize != in.BuiltBlockSize || !in.Blocks)
   {
-    int dims[3];
-    image->GetDimensions(dims);
-    in.Values.resize(std::size_t(image->GetNumberOfPoints()));
-    const int component = 0; // the first component (ParaView picks magnitude for vectors elsewhere)
-    for (vtkIdType i = 0; i < scalars->GetNumberOfTuples(); ++i)
-      in.Values[std::size_t(i)] = float(scalars->GetComponent(i, component));
-    double origin[3], spacing[3];
-    image->GetOrigin(origin);
-    image->GetSpacing(spacing);
-    int extent[6];
-    image->GetExtent(extent);
-    for (int a = 0; a < 3; ++a)
+    in.Volume = ScalarVolume();
+    in.Values.clear();
+    if (scalars)
     {
-      in.Volume.Dims[a] = dims[a];
-      in.Volume.Origin[a] = origin[a] + spacing[a] * extent[2 * a];
-      in.Volume.Spacing[a] = spacing[a];
+      int dims[3], extent[6];
+      image->GetDimensions(dims);
+      image->GetExtent(extent);
+      in.Values.resize(std::size_t(image->GetNumberOfPoints()));
+      const int component = 0; // the first component (ParaView picks magnitude for vectors elsewhere)
+      for (vtkIdType i = 0; i < scalars->GetNumberOfTuples(); ++i)
+        in.Values[std::size_t(i)] = float(scalars->GetComponent(i, component));
+      double origin[3], spacing[3];
+      image->GetOrigin(origin);
+      image->GetSpacing(spacing);
+      for (int a = 0; a < 3; ++a)
+      {
+        // VTK's extents are global indices: the pieces of all ranks agree.
+        in.Volume.Dims[a] = dims[a];
+        in.Volume.Offset[a] = extent[2 * a];
+        in.Volume.Origin[a] = origin[a];
+        in.Volume.Spacing[a] = spacing[a];
+      }
+      in.Volume.Values = in.Values.data();
     }
-    in.Volume.Values = in.Values.data();
     in.Blocks = std::make_unique<VolumeBlocks>(in.Volume, this->BlockSize);
     in.Built = stamp;
     in.BuiltBlockSize = this->BlockSize;
@@ -120,7 +144,7 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   int width = 0, height = 0, x0 = 0, y0 = 0;
   renderer->GetTiledSizeAndOrigin(&width, &height, &x0, &y0);
   if (width <= 0 || height <= 0)
-    return;
+    return; // the same on every rank
   vtkCamera* cam = renderer->GetActiveCamera();
   VolumeCamera camera;
   cam->GetPosition(camera.Position);
@@ -137,9 +161,11 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   options.SkipEmptyBlocks = this->SkipEmptyBlocks;
   options.OpacityCulling = this->OpacityCulling;
   options.PriorityScheduling = this->PriorityScheduling;
-  options.Ray.SampleDistance = this->SampleDistance > 0
-    ? this->SampleDistance
-    : std::min({ in.Volume.Spacing[0], in.Volume.Spacing[1], in.Volume.Spacing[2] });
+  double spacing[3] = { 1, 1, 1 };
+  if (image)
+    image->GetSpacing(spacing); // an empty piece keeps ParaView's spacing too
+  options.Ray.SampleDistance =
+    this->SampleDistance > 0 ? this->SampleDistance : std::min({ spacing[0], spacing[1], spacing[2] });
   options.Ray.EarlyTermination = float(this->EarlyTermination);
   options.Ray.Shading = property->GetShade(0) != 0;
   options.Ray.Ambient = float(property->GetAmbient(0));
@@ -152,16 +178,19 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   VolumeImage picture;
   try
   {
-    picture = TaskVolumeRenderer(in.Volume, *in.Blocks, tf).Render(camera, options, &counters);
+    picture = TaskVolumeRenderer(in.Volume, *in.Blocks, tf, distributed ? in.Ranks.get() : nullptr).Render(camera, options, &counters);
   }
   catch (const std::exception& e)
   {
     vtkErrorMacro("Task Volume: " << e.what());
     return;
   }
-  const std::uint64_t work[7] = { counters.BlocksVisible, counters.BlocksSkippedEmpty, counters.RenderTasks,
-    counters.RenderTasksCancelled, counters.Samples, counters.GradientEvaluations, counters.CompositeSteps };
-  std::copy(work, work + 7, this->FrameCounters);
+  const std::uint64_t work[NumberOfFrameCounters] = { counters.BlocksVisible, counters.BlocksSkippedEmpty,
+    counters.RenderTasks, counters.RenderTasksCancelled, counters.Samples, counters.GradientEvaluations,
+    counters.CompositeSteps, counters.BytesSent };
+  std::copy(work, work + NumberOfFrameCounters, this->FrameCounters);
+  if (picture.Rgba.empty())
+    return; // another rank draws the picture
 
   // Premultiplied colour in bytes; depth of the first significant sample in
   // the window's depth range (1 where nothing was significant).
@@ -177,7 +206,9 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
       for (int c = 0; c < 4; ++c)
         in.Rgba[4 * p + std::size_t(c)] =
           static_cast<unsigned char>(std::lround(255.f * std::clamp(picture.Rgba[4 * p + std::size_t(c)], 0.f, 1.f)));
-      float depth = 1.f;
+      // Nothing significant: at the far plane, or (distributed) just before
+      // it, so that IceT's depth compositing keeps the faint colour.
+      float depth = distributed && in.Rgba[4 * p + 3] > 0 ? 1.f - 1e-6f : 1.f;
       if (picture.Depth[p] < INFINITY)
       {
         double o[3], d[3];
@@ -192,6 +223,25 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
     }
   if (!in.Quad.Draw(renderer, width, height, in.Rgba.data(), in.Depth.data()))
     vtkErrorMacro("Task Volume: the compositing shader did not compile.");
+}
+
+void vtkTaskVolumeMapper::SetWholeBounds(const double bounds[6])
+{
+  if (!std::equal(bounds, bounds + 6, this->WholeBounds))
+  {
+    std::copy(bounds, bounds + 6, this->WholeBounds);
+    this->Modified();
+  }
+}
+
+double* vtkTaskVolumeMapper::GetBounds()
+{
+  if (this->Distributed && vtkMath::AreBoundsInitialized(this->WholeBounds))
+  {
+    std::copy(this->WholeBounds, this->WholeBounds + 6, this->Bounds);
+    return this->Bounds;
+  }
+  return this->Superclass::GetBounds();
 }
 
 void vtkTaskVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)

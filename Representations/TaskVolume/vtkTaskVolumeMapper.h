@@ -8,7 +8,16 @@
  * unit distance, shading and Phong coefficients), the renderer's camera and
  * size. The picture is drawn with the depth of each pixel's first
  * significant sample, so opaque geometry in the view hides it and is hidden
- * by it. One process: the blocks of the local piece.
+ * by it.
+ *
+ * Under MPI (pvbatch, pvserver) every rank renders the blocks of its own
+ * piece and the tiles composite across ranks in visibility order; rank 0
+ * draws the finished picture, the others draw nothing, so ParaView's depth
+ * compositing (IceT) hands it on unchanged. Render is then collective:
+ * every rank must enter it (the representation asks ParaView to render
+ * empty images, turns Distributed on only where the view renders on all
+ * ranks, and hands the bounds of the whole volume so no rank culls its
+ * volume away).
  */
 #ifndef vtkTaskVolumeMapper_h
 #define vtkTaskVolumeMapper_h
@@ -48,9 +57,22 @@ public:
   vtkSetStringMacro(TraceFile);
   vtkGetStringMacro(TraceFile);
 
-  /// The last frame's work: blocks visible, blocks skipped empty, render
-  /// tasks run, cancelled, samples, gradient evaluations, composite steps.
+  /// The last frame's work, totals over the ranks: blocks visible, blocks
+  /// skipped empty, render tasks run, cancelled, samples, gradient
+  /// evaluations, composite steps, bytes sent between ranks.
   const vtkIdType* GetFrameCounters() const { return this->FrameCounters; }
+  static constexpr int NumberOfFrameCounters = 8;
+
+  /// Render across the ranks of ParaView's MPI controller (set by the
+  /// representation where the view renders distributed), else alone.
+  vtkSetMacro(Distributed, bool);
+  vtkGetMacro(Distributed, bool);
+
+  /// The bounds of the whole (distributed) volume, reported by GetBounds so
+  /// that the renderer never culls one rank's piece (Render is collective).
+  void SetWholeBounds(const double bounds[6]);
+  using Superclass::GetBounds;
+  double* GetBounds() override;
 
   void Render(vtkRenderer* renderer, vtkVolume* volume) override;
   void ReleaseGraphicsResources(vtkWindow*) override;
@@ -67,7 +89,9 @@ protected:
   bool PriorityScheduling = true;
   double EarlyTermination = 0.99;
   char* TraceFile = nullptr;
-  vtkIdType FrameCounters[7] = { 0, 0, 0, 0, 0, 0, 0 };
+  vtkIdType FrameCounters[NumberOfFrameCounters] = {};
+  double WholeBounds[6] = { 1, -1, 1, -1, 1, -1 };
+  bool Distributed = false;
 
 private:
   vtkTaskVolumeMapper(const vtkTaskVolumeMapper&) = delete;

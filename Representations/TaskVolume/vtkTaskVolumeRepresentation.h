@@ -6,6 +6,11 @@
  *
  * Colour, opacity, scalar range, shading and the array to render come from
  * the display as for the Volume representation.
+ *
+ * Across ranks the mapper composites by itself and rank 0 hands ParaView
+ * the finished picture with its depth: so this representation asks for
+ * depth compositing, not ParaView's ordered compositing, and for empty
+ * images to be rendered too (every rank must take part in a frame).
  */
 #ifndef vtkTaskVolumeRepresentation_h
 #define vtkTaskVolumeRepresentation_h
@@ -30,7 +35,10 @@ public:
   void SetEarlyTermination(double);
   void SetTraceFile(const char*);
   /// See vtkTaskVolumeMapper::GetFrameCounters.
-  vtkIdType* GetFrameCounters() VTK_SIZEHINT(7);
+  vtkIdType* GetFrameCounters() VTK_SIZEHINT(8);
+
+  int ProcessViewRequest(vtkInformationRequestKey* request_type, vtkInformation* inInfo,
+    vtkInformation* outInfo) override;
 
 protected:
   vtkTaskVolumeRepresentation();
@@ -40,7 +48,7 @@ protected:
 private:
   vtkTaskVolumeRepresentation(const vtkTaskVolumeRepresentation&) = delete;
   void operator=(const vtkTaskVolumeRepresentation&) = delete;
-  vtkIdType Counters[7] = { 0, 0, 0, 0, 0, 0, 0 };
+  vtkIdType Counters[8] = {};
 };
 
 #endif

@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <sstream>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -350,9 +351,11 @@ VolumeImage TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVol
     h.Send = [&, t](std::size_t level, std::size_t position) {
       TileCompositingTree& tl = tiles[t];
       const TileImage* img = tl.Empty[position] ? nullptr : tl.Images[position].get();
+      const double start = tracing ? now() : 0;
       const MessageHeader header{ MessageHeader::Input, t, std::uint32_t(level), std::uint32_t(position),
         std::uint32_t(!img || Blank(*img)) };
       exchange->Post(tl.Owner[position - (std::size_t(1) << level)], RankExchange::Data, Pack(header, img));
+      record("send", start, tl.Blocks[position], t);
       tl.Images[position].reset();
     };
     h.Complete = [&, t] {
@@ -365,8 +368,10 @@ VolumeImage TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVol
       }
       else
       {
+        const double start = tracing ? now() : 0;
         const MessageHeader header{ MessageHeader::Finished, t, 0, 0, std::uint32_t(!img || Blank(*img)) };
         exchange->Post(0, RankExchange::Data, Pack(header, img));
+        record("send", start, tl.Blocks[0], t);
       }
       tl.Images[0].reset();
     };
@@ -491,21 +496,38 @@ VolumeImage TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVol
 
   if (tracing)
   {
-    std::ofstream out(options.TraceFile);
-    if (!out)
-      throw std::runtime_error("cannot write the task trace " + options.TraceFile);
-    out << "{\"traceEvents\": [";
-    bool first = true;
-    for (const auto& events : trace)
-      for (const TraceEvent& e : events)
+    // This rank's events; under MPI gathered to rank 0, one process per rank.
+    std::ostringstream events;
+    for (const auto& list : trace)
+      for (const TraceEvent& e : list)
+        events << ",\n{\"name\": \"" << e.Kind << " block " << e.Block << " tile " << e.Tile << "\", \"cat\": \""
+               << e.Kind << "\", \"ph\": \"X\", \"ts\": " << e.Start << ", \"dur\": " << e.Duration
+               << ", \"pid\": " << rank << ", \"tid\": " << e.Thread << ", \"args\": {\"block\": " << e.Block
+               << ", \"tile\": " << e.Tile << "}}";
+    std::string text = events.str();
+    if (Ranks)
+    {
+      int length = int(text.size());
+      std::vector<int> lengths(static_cast<std::size_t>(size)), offsets(static_cast<std::size_t>(size), 0);
+      MPI_Gather(&length, 1, MPI_INT, lengths.data(), 1, MPI_INT, 0, Ranks->Comm());
+      std::string gathered;
+      if (rank == 0)
       {
-        out << (first ? "\n" : ",\n") << "{\"name\": \"" << e.Kind << " block " << e.Block << " tile " << e.Tile
-            << "\", \"cat\": \"" << e.Kind << "\", \"ph\": \"X\", \"ts\": " << e.Start << ", \"dur\": "
-            << e.Duration << ", \"pid\": " << rank << ", \"tid\": " << e.Thread
-            << ", \"args\": {\"block\": " << e.Block << ", \"tile\": " << e.Tile << "}}";
-        first = false;
+        for (int r = 1; r < size; ++r)
+          offsets[std::size_t(r)] = offsets[std::size_t(r - 1)] + lengths[std::size_t(r - 1)];
+        gathered.resize(std::size_t(offsets.back() + lengths.back()));
       }
-    out << "\n], \"displayTimeUnit\": \"ms\"}\n";
+      MPI_Gatherv(text.data(), length, MPI_CHAR, gathered.data(), lengths.data(), offsets.data(), MPI_CHAR, 0,
+        Ranks->Comm());
+      text.swap(gathered);
+    }
+    if (rank == 0)
+    {
+      std::ofstream out(options.TraceFile);
+      if (!out)
+        throw std::runtime_error("cannot write the task trace " + options.TraceFile);
+      out << "{\"traceEvents\": [" << (text.empty() ? text : text.substr(1)) << "\n], \"displayTimeUnit\": \"ms\"}\n";
+    }
   }
   total.RenderTasks = tasks;
   total.RenderTasksCancelled = cancelled;
