@@ -161,6 +161,15 @@ XVFB = [os.path.join(SOURCE_DIR, "Testing", "Tools", "xvfb-run-retry")]
 _X_FLAKES = ("bad X server connection",)
 
 
+def run_checked(command, timeout=600):
+    """Runs command; returns its standard output, or fails with the end of
+    both outputs."""
+    done = subprocess.run(command, capture_output=True, text=True, timeout=timeout)
+    if done.returncode != 0:
+        raise AssertionError("%s failed:\n%s\n%s" % (" ".join(command), done.stdout[-3000:], done.stderr[-3000:]))
+    return done.stdout
+
+
 def run_logged(cmd, log, timeout=60, retries=2):
     """Runs cmd with its output in log; returns the output. A run that fails
     on an X server start-up problem (or hangs) is retried, said in the log."""

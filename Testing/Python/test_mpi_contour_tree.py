@@ -10,12 +10,6 @@ import raysuite_testing as rt
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
-def run(command):
-    done = subprocess.run(command, capture_output=True, text=True, timeout=600)
-    if done.returncode != 0:
-        raise AssertionError("%s failed:\n%s\n%s" % (" ".join(command), done.stdout[-3000:], done.stderr[-3000:]))
-    return done.stdout
-
 
 def main():
     os.makedirs(rt.WORK_DIR, exist_ok=True)
@@ -24,8 +18,8 @@ def main():
                     "--seed", "3", "--output", volume], check=True, stdout=subprocess.DEVNULL)
     script = os.path.join(HERE, "mpi_contour_tree.py")
     two, one = os.path.join(rt.WORK_DIR, "two"), os.path.join(rt.WORK_DIR, "one")
-    run(rt.XVFB + ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", "2", "pvbatch", script, volume, two])
-    out = run(rt.XVFB + ["pvbatch", script, volume, one, two])
+    rt.run_checked(rt.XVFB + ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", "2", "pvbatch", script, volume, two])
+    out = rt.run_checked(rt.XVFB + ["pvbatch", script, volume, one, two])
     rt.check("PASSED" in out, out)
     print(out.strip().splitlines()[-2])
     print("PASSED")
