@@ -121,17 +121,19 @@ TEST(TaskVolumeRanks, AnOpaqueFrontRankCancelsTheRanksBehind)
   const FieldPiece piece(f, low, high);
   std::vector<std::array<float, 4>> opaque(2, { 1.f, 0.5f, 0.2f, 1.f });
   const TransferFunction tf(opaque, -10, 10, 0.05);
-  const VolumeBlocks blocks(piece.Volume, 2);
+  // Blocks of 12 cells: one across y and z, so a tile's front is one block.
+  const VolumeBlocks blocks(piece.Volume, 12);
   const TaskVolumeRenderer renderer(piece.Volume, blocks, tf, &ranks);
-  VolumeCamera camera = Looking(f, { -60, 0, 0 }, true, 24, 24);
+  VolumeCamera camera = Looking(f, { -60, 0, 0 }, true, 96, 96);
   camera.ParallelScale = 3.5; // the volume fills the picture: every tile saturates
   TaskVolumeOptions options;
-  options.TileSize = 4;
+  options.TileSize = 8;
+  // No early ray termination: rank 0 takes about 28 samples per ray, the
+  // others about 250, so rank 0 is done long before them.
+  options.Ray.SampleDistance = 0.1;
   VolumeCounters counters;
   const VolumeImage image = renderer.Render(camera, options, &counters);
-  // How many depends on how far rank 0 runs ahead (the cores are shared);
-  // with two ranks the one behind has eight times rank 0's work.
-  EXPECT_GT(counters.RenderTasksCancelled, Size() == 2 ? counters.RenderTasks / 2 : 0)
+  EXPECT_GT(counters.RenderTasksCancelled, counters.RenderTasks)
     << "tasks behind the opaque front are never run (" << counters.RenderTasksCancelled << " cancelled, "
     << counters.RenderTasks << " run)";
   if (Rank() == 0)

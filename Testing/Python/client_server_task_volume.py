@@ -28,6 +28,10 @@ def main():
     # Render on the server ranks (IceT), whatever the data size.
     pvs.GetSettingsProxy("RenderViewSettings").RemoteRenderThreshold = 0.0
     view, display = task_volume_scene.build(pvs)
+    if not view.GetClientSideObject().GetRemoteRenderingAvailable():
+        # The server found no OpenGL: its ranks could not reach their X
+        # server (Development.md); the driver runs the session again.
+        raise RuntimeError("the server cannot render (bad X server connection on a server rank)")
     picture = os.path.join(out_dir, "client_server.png")
     pvs.SaveScreenshot(picture, view)
     work = task_volume_scene.counters(display)

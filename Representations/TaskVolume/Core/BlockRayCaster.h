@@ -36,9 +36,11 @@ public:
   BlockRayCaster(const ScalarVolume& volume, const TransferFunction& tf, const RayCastOptions& options,
     const std::array<std::int64_t, 3>* wholeCells = nullptr);
 
-  /// Adds to counters.Samples / NanSamples.
+  /// Adds to counters.Samples / NanSamples. pixels: the image pixels
+  /// [x0, x1) x [y0, y1) the block can cover (its screen rectangle), to skip
+  /// the others of the tile; null: all of them.
   void Render(const VolumeCamera& camera, const VolumeCamera::Frame& frame, const VolumeBlocks::Block& block,
-    TileImage& tile, VolumeCounters& counters) const;
+    TileImage& tile, VolumeCounters& counters, const std::array<int, 4>* pixels = nullptr) const;
 
 private:
   const ScalarVolume& Volume;

@@ -7,7 +7,6 @@
 
 #include <tbb/concurrent_priority_queue.h>
 #include <tbb/enumerable_thread_specific.h>
-#include <tbb/global_control.h>
 #include <tbb/task_arena.h>
 #include <tbb/task_group.h>
 
@@ -56,6 +55,7 @@ struct MessageHeader
   };
   std::int32_t MessageKind;
   std::uint32_t Tile, StepsBefore, Position, Empty;
+  std::int32_t X0 = 0, Y0 = 0, Width = 0, Height = 0; ///< the image's part of the tile
 };
 
 /// One task of the trace.
@@ -86,6 +86,8 @@ std::vector<char> Pack(const MessageHeader& header, const TileImage* image)
   std::vector<char> bytes(sizeof(MessageHeader) + 5 * sizeof(float) * pixels);
   MessageHeader h = header;
   h.Empty = empty;
+  if (!empty)
+    h.X0 = image->X0, h.Y0 = image->Y0, h.Width = image->Width, h.Height = image->Height;
   std::memcpy(bytes.data(), &h, sizeof h);
   if (!empty)
   {
@@ -234,6 +236,8 @@ VolumeImage TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVol
       t.Width = std::min(ts, camera.Width - t.X0), t.Height = std::min(ts, camera.Height - t.Y0);
     }
   VolumeCounters total;
+  // Per block: the pixels [x0, x1) x [y0, y1) it can cover.
+  std::vector<std::array<int, 4>> footprint(all.size(), { 0, camera.Width, 0, camera.Height });
   for (std::uint32_t b = 0; b < all.size(); ++b)
   {
     const BlockSummary& block = all[b];
@@ -268,6 +272,11 @@ VolumeImage TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVol
       // One pixel of margin: a pixel centre on the rectangle's edge.
       i0 = std::max(0, int(std::floor((x0 - 1) / ts))), i1 = std::min(tx - 1, int(std::floor((x1 + 1) / ts)));
       j0 = std::max(0, int(std::floor((y0 - 1) / ts))), j1 = std::min(ty - 1, int(std::floor((y1 + 1) / ts)));
+      // Pixel centres at x + 0.5: one pixel of margin as for the tiles.
+      footprint[b] = { int(std::clamp(std::floor(x0 - 1), 0.0, double(camera.Width))),
+        int(std::clamp(std::ceil(x1 + 1), 0.0, double(camera.Width))),
+        int(std::clamp(std::floor(y0 - 1), 0.0, double(camera.Height))),
+        int(std::clamp(std::ceil(y1 + 1), 0.0, double(camera.Height))) };
     }
     bool seen = false;
     for (int j = j0; j <= j1; ++j)
@@ -308,7 +317,7 @@ VolumeImage TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVol
     ++order;
   }
 
-  std::atomic<std::uint64_t> samples{ 0 }, nanSamples{ 0 }, gradients{ 0 }, tasks{ 0 }, cancelled{ 0 }, composites{ 0 };
+  std::atomic<std::uint64_t> tasks{ 0 }, cancelled{ 0 }, composites{ 0 };
   std::atomic<std::size_t> remaining{ localTasks };
   const bool tracing = !options.TraceFile.empty();
   const auto frameStart = std::chrono::steady_clock::now();
@@ -337,11 +346,30 @@ VolumeImage TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVol
     }
   };
 
+  // Tile images are reused within the frame: allocating one per task costs
+  // page faults and more than the blending.
+  tbb::enumerable_thread_specific<std::vector<std::unique_ptr<TileImage>>> spare;
+  auto acquire = [&](int x0, int y0, int w, int h) {
+    auto& mine = spare.local();
+    std::unique_ptr<TileImage> img;
+    if (mine.empty())
+      img = std::make_unique<TileImage>();
+    else
+    {
+      img = std::move(mine.back());
+      mine.pop_back();
+    }
+    img->Reset(x0, y0, w, h);
+    return img;
+  };
+  auto release = [&](std::unique_ptr<TileImage> img) { spare.local().push_back(std::move(img)); };
+
   std::unique_ptr<RankExchange> exchange = Ranks ? std::make_unique<RankExchange>(*Ranks) : nullptr;
   std::vector<TileCompositingTree::Handlers> handlers(tiles.size());
   for (std::uint32_t t = 0; t < tiles.size(); ++t)
   {
     TileCompositingTree::Handlers& h = handlers[t];
+    h.Release = release;
     h.Composite = [&, t](TileImage& front, const TileImage& back, std::uint32_t backBlock) {
       const double start = tracing ? now() : 0;
       front.Over(back);
@@ -356,7 +384,8 @@ VolumeImage TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVol
         std::uint32_t(!img || Blank(*img)) };
       exchange->Post(tl.Owner[position - (std::size_t(1) << level)], RankExchange::Data, Pack(header, img));
       record("send", start, tl.Blocks[position], t);
-      tl.Images[position].reset();
+      if (tl.Images[position])
+        release(std::move(tl.Images[position]));
     };
     h.Complete = [&, t] {
       TileCompositingTree& tl = tiles[t];
@@ -373,7 +402,8 @@ VolumeImage TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVol
         exchange->Post(0, RankExchange::Data, Pack(header, img));
         record("send", start, tl.Blocks[0], t);
       }
-      tl.Images[0].reset();
+      if (tl.Images[0])
+        release(std::move(tl.Images[0]));
     };
     if (Ranks)
       h.Cancel = [&, t](std::size_t covered) {
@@ -391,37 +421,43 @@ VolumeImage TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVol
       };
   }
 
-  auto worker = [&] {
-    Task task;
-    VolumeCounters mine;
-    while (queue.try_pop(task))
+  // One render task: its block's part of the tile, unless the tile is
+  // already opaque in front of it; then up the tile's tree.
+  auto process = [&](const Task& task, VolumeCounters& mine) {
+    TileCompositingTree& tile = tiles[task.Tile];
+    if (task.Position >= tile.Cancelled.load())
     {
-      TileCompositingTree& tile = tiles[task.Tile];
+      cancelled.fetch_add(1);
+      tile.Empty[task.Position] = 1;
+    }
+    else
+    {
+      const double start = tracing ? now() : 0;
+      // Only the part of the tile the block can reach.
+      const auto& f = footprint[tile.Blocks[task.Position]];
+      const int x0 = std::max(tile.X0, f[0]), x1 = std::min(tile.X0 + tile.Width, f[1]);
+      const int y0 = std::max(tile.Y0, f[2]), y1 = std::min(tile.Y0 + tile.Height, f[3]);
+      auto img = acquire(x0, y0, x1 - x0, y1 - y0);
+      const std::int32_t local = all[tile.Blocks[task.Position]].LocalId;
+      caster.Render(camera, frame, Blocks.Blocks[std::size_t(local)], *img, mine);
+      tasks.fetch_add(1);
+      record("render", start, tile.Blocks[task.Position], task.Tile);
       if (task.Position >= tile.Cancelled.load())
       {
-        cancelled.fetch_add(1);
-        tile.Empty[task.Position] = 1;
+        tile.Empty[task.Position] = 1; // finished after its tile saturated: ignored
+        release(std::move(img));
       }
       else
-      {
-        const double start = tracing ? now() : 0;
-        auto img = std::make_unique<TileImage>();
-        img->Reset(tile.X0, tile.Y0, tile.Width, tile.Height);
-        const std::int32_t local = all[tile.Blocks[task.Position]].LocalId;
-        caster.Render(camera, frame, Blocks.Blocks[std::size_t(local)], *img, mine);
-        tasks.fetch_add(1);
-        record("render", start, tile.Blocks[task.Position], task.Tile);
-        if (task.Position >= tile.Cancelled.load())
-          tile.Empty[task.Position] = 1; // finished after its tile saturated: ignored
-        else
-          tile.Images[task.Position] = std::move(img);
-      }
-      tile.Arrive(0, task.Position, rank, handlers[task.Tile], options.OpacityCulling, options.CullingOpacity);
-      remaining.fetch_sub(1);
+        tile.Images[task.Position] = std::move(img);
     }
-    samples.fetch_add(mine.Samples);
-    nanSamples.fetch_add(mine.NanSamples);
-    gradients.fetch_add(mine.GradientEvaluations);
+    tile.Arrive(0, task.Position, rank, handlers[task.Tile], options.OpacityCulling, options.CullingOpacity);
+    remaining.fetch_sub(1);
+  };
+  tbb::enumerable_thread_specific<VolumeCounters> work;
+  auto worker = [&] {
+    Task task;
+    while (queue.try_pop(task))
+      process(task, work.local());
   };
 
   if (!Ranks)
@@ -429,7 +465,7 @@ VolumeImage TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVol
     tbb::task_arena arena(options.Threads > 0 ? options.Threads : tbb::task_arena::automatic);
     arena.execute([&] {
       tbb::task_group group;
-        for (int w = 1; w < tbb::this_task_arena::max_concurrency(); ++w)
+      for (int w = 1; w < tbb::this_task_arena::max_concurrency(); ++w)
         group.run(worker);
       worker();
       group.wait();
@@ -437,16 +473,12 @@ VolumeImage TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVol
   }
   else
   {
-    // The workers render; this thread alone talks MPI (and composites what
-    // arrives), so its slot goes to the workers.
+    // This thread alone talks MPI, between render tasks of its own (a
+    // thread that only polled would share a core with a renderer and be
+    // scheduled too late); the other threads render.
     const int threads = options.Threads > 0 ? options.Threads : Ranks->DefaultThreads();
-    const tbb::global_control enough(tbb::global_control::max_allowed_parallelism, std::size_t(threads) + 1);
-    tbb::task_arena arena(threads, 0);
+    tbb::task_arena arena(threads);
     tbb::task_group group;
-    arena.execute([&] {
-      for (int w = 0; w < threads; ++w)
-        group.run(worker);
-    });
     auto receive = [&](int, RankExchange::Tag, std::vector<char>& bytes) {
       MessageHeader header;
       std::memcpy(&header, bytes.data(), sizeof header);
@@ -456,8 +488,10 @@ VolumeImage TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVol
       std::unique_ptr<TileImage> img;
       if (!header.Empty)
       {
-        img = std::make_unique<TileImage>();
-        img->Reset(tile.X0, tile.Y0, tile.Width, tile.Height);
+        if (header.X0 < tile.X0 || header.Y0 < tile.Y0 || header.Width < 0 || header.Height < 0 ||
+          header.X0 + header.Width > tile.X0 + tile.Width || header.Y0 + header.Height > tile.Y0 + tile.Height)
+          throw std::runtime_error("task volume: a tile message outside its tile");
+        img = acquire(header.X0, header.Y0, header.Width, header.Height);
         const std::size_t pixels = img->Depth.size();
         if (bytes.size() != sizeof header + 5 * sizeof(float) * pixels)
           throw std::runtime_error("task volume: a tile message of the wrong size");
@@ -478,7 +512,10 @@ VolumeImage TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVol
         }
         case MessageHeader::Finished:
           if (img)
+          {
             place(*img);
+            release(std::move(img));
+          }
           break;
         case MessageHeader::Cancel:
           tile.CancelFrom(header.Position);
@@ -487,10 +524,23 @@ VolumeImage TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVol
           throw std::runtime_error("task volume: a message of an unknown kind");
       }
     };
-    while (!(remaining.load() == 0 && exchange->DataReceived() == expected))
-      if (!exchange->Progress(receive))
-        std::this_thread::sleep_for(std::chrono::microseconds(20));
-    arena.execute([&] { group.wait(); });
+    arena.execute([&] {
+      for (int w = 1; w < threads; ++w)
+        group.run(worker);
+      Task task;
+      while (!(remaining.load() == 0 && exchange->DataReceived() == expected))
+      {
+        bool any = exchange->Progress(receive);
+        if (queue.try_pop(task))
+        {
+          process(task, work.local());
+          any = true;
+        }
+        if (!any)
+          std::this_thread::sleep_for(std::chrono::microseconds(20));
+      }
+      group.wait();
+    });
     exchange->Finish(receive);
   }
 
@@ -529,11 +579,14 @@ VolumeImage TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVol
       out << "{\"traceEvents\": [" << (text.empty() ? text : text.substr(1)) << "\n], \"displayTimeUnit\": \"ms\"}\n";
     }
   }
+  for (const VolumeCounters& w : work)
+  {
+    total.Samples += w.Samples;
+    total.NanSamples += w.NanSamples;
+    total.GradientEvaluations += w.GradientEvaluations;
+  }
   total.RenderTasks = tasks;
   total.RenderTasksCancelled = cancelled;
-  total.Samples = samples;
-  total.NanSamples = nanSamples;
-  total.GradientEvaluations = gradients;
   total.CompositeSteps = composites;
   total.BytesSent = exchange ? exchange->BytesSent() : 0;
   if (Ranks)

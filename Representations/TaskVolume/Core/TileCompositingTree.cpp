@@ -25,6 +25,14 @@ void TileCompositingTree::Build()
     Arrivals[k] = 0;
 }
 
+void TileCompositingTree::Drop(std::size_t position, const Handlers& h)
+{
+  if (Images[position] && h.Release)
+    h.Release(std::move(Images[position]));
+  Images[position].reset();
+  Empty[position] = 1;
+}
+
 void TileCompositingTree::CancelFrom(std::size_t covered)
 {
   std::size_t current = Cancelled.load();
@@ -53,7 +61,7 @@ void TileCompositingTree::Arrive(std::size_t level, std::size_t index, int rank,
     const std::size_t front = first * span, back = second * span;
     // The front part of the tile [0, span) is complete here: opaque? Then
     // everything from span on is hidden.
-    if (culling && index == 0 && Cancelled.load() > span && !Empty[0] && Images[0]->Saturated(cullingOpacity))
+    if (culling && index == 0 && Cancelled.load() > span && !Empty[0] && Images[0]->Saturated(cullingOpacity, X0, Y0, Width, Height))
     {
       CancelFrom(span);
       if (h.Cancel)
@@ -73,8 +81,7 @@ void TileCompositingTree::Arrive(std::size_t level, std::size_t index, int rank,
     {
       if (before >= 2) // the front went on without this input
       {
-        Images[back].reset();
-        Empty[back] = 1;
+        Drop(back, h);
         return;
       }
       if (before == 0)
@@ -97,8 +104,7 @@ void TileCompositingTree::Arrive(std::size_t level, std::size_t index, int rank,
       }
       else
         h.Composite(*Images[front], *Images[back], Blocks[back]);
-      Images[back].reset();
-      Empty[back] = 1;
+      Drop(back, h);
     }
     index = first;
   }

@@ -42,6 +42,8 @@ public:
     std::function<void()> Complete;
     /// Positions from covered on are hidden: tell their other ranks.
     std::function<void(std::size_t covered)> Cancel;
+    /// An image the tree is done with (for reuse); null: freed.
+    std::function<void(std::unique_ptr<TileImage>)> Release;
   };
 
   int X0 = 0, Y0 = 0, Width = 0, Height = 0;
@@ -68,6 +70,8 @@ public:
   std::size_t ExpectedMessages(int rank) const;
 
 private:
+  void Drop(std::size_t position, const Handlers& h);
+
   std::unique_ptr<std::atomic<int>[]> Arrivals; ///< per node (level, index)
   std::vector<std::size_t> LevelOffset;
 };

@@ -69,4 +69,42 @@ void TileImage::OverPixels(float* rgba, float* depth, const float* behindRgba, c
   OverPixelsScalar(rgba, depth, behindRgba, behindDepth, 0, n);
 }
 
+void TileImage::Grow(int x0, int y0, int w, int h)
+{
+  if (Width == 0 || Height == 0)
+  {
+    Reset(x0, y0, w, h); // nothing here yet: where it lies does not count
+    return;
+  }
+  const int nx0 = std::min(X0, x0), ny0 = std::min(Y0, y0);
+  const int nx1 = std::max(X0 + Width, x0 + w), ny1 = std::max(Y0 + Height, y0 + h);
+  TileImage grown;
+  grown.Reset(nx0, ny0, nx1 - nx0, ny1 - ny0);
+  for (int y = 0; y < Height; ++y)
+  {
+    const std::size_t from = std::size_t(y) * std::size_t(Width);
+    const std::size_t to = std::size_t(Y0 + y - ny0) * std::size_t(grown.Width) + std::size_t(X0 - nx0);
+    std::copy_n(&Rgba[4 * from], 4 * std::size_t(Width), &grown.Rgba[4 * to]);
+    std::copy_n(&Depth[from], std::size_t(Width), &grown.Depth[to]);
+  }
+  X0 = grown.X0, Y0 = grown.Y0, Width = grown.Width, Height = grown.Height;
+  Rgba.swap(grown.Rgba);
+  Depth.swap(grown.Depth);
+}
+
+void TileImage::Over(const TileImage& behind)
+{
+  if (behind.Width == 0 || behind.Height == 0)
+    return;
+  if (behind.X0 < X0 || behind.Y0 < Y0 || behind.X0 + behind.Width > X0 + Width ||
+    behind.Y0 + behind.Height > Y0 + Height)
+    Grow(behind.X0, behind.Y0, behind.Width, behind.Height);
+  for (int y = 0; y < behind.Height; ++y)
+  {
+    const std::size_t from = std::size_t(y) * std::size_t(behind.Width);
+    const std::size_t to = std::size_t(behind.Y0 + y - Y0) * std::size_t(Width) + std::size_t(behind.X0 - X0);
+    OverPixels(&Rgba[4 * to], &Depth[to], &behind.Rgba[4 * from], &behind.Depth[from], std::size_t(behind.Width));
+  }
+}
+
 } // namespace raysuite::tv

@@ -31,6 +31,8 @@ public:
   /// Whether every value in [low, high] is fully transparent.
   bool Transparent(double low, double high) const;
   int GetSize() const { return Size; }
+  double GetLow() const { return Low; }
+  double GetScale() const { return Scale; }
 
 private:
   std::vector<std::array<float, 4>> Table;

@@ -24,6 +24,7 @@ struct VolumeCamera
   {
     double Forward[3], Right[3], Up[3];
     double HalfHeight, Aspect;
+    double PixelWidth, PixelHeight; ///< 2 / Width, 2 / Height
   };
 
   Frame MakeFrame() const
@@ -55,6 +56,8 @@ struct VolumeCamera
     f.Up[2] = f.Right[0] * f.Forward[1] - f.Right[1] * f.Forward[0];
     f.HalfHeight = Parallel ? ParallelScale : std::tan(ViewAngle * M_PI / 360.0);
     f.Aspect = double(Width) / double(Height);
+    f.PixelWidth = 2.0 / double(Width);
+    f.PixelHeight = 2.0 / double(Height);
     if (!(f.HalfHeight > 0) || !std::isfinite(f.HalfHeight))
       throw std::invalid_argument("camera view angle or parallel scale must be positive");
     return f;
@@ -63,8 +66,8 @@ struct VolumeCamera
   /// The ray through pixel (x, y): origin o, unit direction d.
   void Ray(const Frame& f, int x, int y, double o[3], double d[3]) const
   {
-    const double u = ((x + 0.5) / Width * 2 - 1) * f.HalfHeight * f.Aspect;
-    const double v = ((y + 0.5) / Height * 2 - 1) * f.HalfHeight;
+    const double u = ((x + 0.5) * f.PixelWidth - 1) * f.HalfHeight * f.Aspect;
+    const double v = ((y + 0.5) * f.PixelHeight - 1) * f.HalfHeight;
     double n = 0;
     for (int a = 0; a < 3; ++a)
     {
@@ -80,9 +83,9 @@ struct VolumeCamera
       }
       n += d[a] * d[a];
     }
-    n = std::sqrt(n);
+    n = 1.0 / std::sqrt(n);
     for (int a = 0; a < 3; ++a)
-      d[a] /= n;
+      d[a] *= n;
   }
 };
 
