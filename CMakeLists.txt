@@ -57,9 +57,9 @@ message(STATUS "RaySuite: ParaView ${ParaView_VERSION}, Embree ${embree_VERSION}
 add_subdirectory(Filters/FluidSurface/Core)
 add_subdirectory(Filters/ContourTreeDepthImages/Core)
 add_subdirectory(Representations/FluidSurface/Core)
+add_subdirectory(Readers/ContourTreeDepthImages/Core)
 add_subdirectory(Representations/TaskVolume/Core)
 add_subdirectory(Representations/Common)
-add_subdirectory(Readers/ContourTreeDepthImages/Core)
 
 # ---- ParaView plugins: all land in one folder, for PV_PLUGIN_PATH -----------
 set(RAYSUITE_PLUGIN_SUBDIRECTORY "paraview-${ParaView_VERSION_MAJOR}.${ParaView_VERSION_MINOR}/plugins")

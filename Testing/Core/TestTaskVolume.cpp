@@ -10,9 +10,12 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <random>
+
+#include <unistd.h>
 
 using namespace raysuite::tv;
 
@@ -315,4 +318,155 @@ TEST(TaskVolume, BlocksOfAPieceFollowTheGlobalGrid)
   // A rank without data has no blocks.
   const FieldPiece none(f, { 0, 0, 0 }, { -1, -1, -1 });
   EXPECT_TRUE(VolumeBlocks(none.Volume, 4).Blocks.empty());
+}
+
+namespace
+{
+std::string TemporaryPath(const std::string& name)
+{
+  return (std::filesystem::temp_directory_path() / ("raysuite_" + std::to_string(::getpid()) + "_" + name)).string();
+}
+}
+
+TEST(TaskVolume, BrickFileKeepsValuesAndRanges)
+{
+  Field f(37, 29, 23);
+  f.Values[100] = NAN;
+  const std::string path = TemporaryPath("bricks.tvb");
+  WriteBrickFile(path, f.Volume, 8, "density");
+  const BrickFileReader file(path);
+  const BrickFileInfo& info = file.Info();
+  EXPECT_EQ(info.Dims, f.Volume.Dims);
+  EXPECT_EQ(info.ArrayName, "density");
+  EXPECT_EQ(info.Count, (std::array<std::int64_t, 3>{ 5, 4, 3 }));
+  const VolumeBlocks blocks(f.Volume, 8);
+  ASSERT_EQ(info.Bricks(), blocks.Blocks.size());
+  std::uint64_t nans = 0;
+  for (std::size_t b = 0; b < info.Bricks(); ++b)
+  {
+    EXPECT_EQ(info.Min[b], blocks.Blocks[b].Min) << "brick " << b;
+    EXPECT_EQ(info.Max[b], blocks.Blocks[b].Max) << "brick " << b;
+    nans += info.Nans[b];
+  }
+  EXPECT_GE(nans, 1u) << "the NaN vertex is counted (in every brick that holds it)";
+  // A brick's values: its cells and the far vertex layer.
+  std::vector<float> brick(info.BrickValues());
+  file.ReadBrick(6, brick.data()); // brick (1, 1, 0)
+  for (std::int64_t k = 0; k <= 8; ++k)
+    for (std::int64_t j = 0; j <= 8; ++j)
+      for (std::int64_t i = 0; i <= 8; ++i)
+        ASSERT_EQ(brick[std::size_t(i + 9 * (j + 9 * k))],
+          f.Values[std::size_t((8 + i) + 37 * ((8 + j) + 29 * k))]);
+  std::filesystem::remove(path);
+}
+
+TEST(TaskVolume, OfflineBricksRenderAsTheVolumeInMemory)
+{
+  const Field f(37, 29, 23);
+  const std::string path = TemporaryPath("offline.tvb");
+  WriteBrickFile(path, f.Volume, 8, "density", true);
+  const TransferFunction tf = Ramp(0.35f);
+  const VolumeCamera camera = Looking(f, { 40, -25, 18 }, false, 48, 36);
+  TaskVolumeOptions options;
+  options.Ray.SampleDistance = 0.6;
+  options.TileSize = 8;
+  options.Threads = 1; // deterministic order: reads go first, as near as their tasks
+  const VolumeBlocks blocks(f.Volume, 8);
+  VolumeCounters inMemory;
+  const VolumeImage expected = TaskVolumeRenderer(f.Volume, blocks, tf).Render(camera, options, &inMemory);
+
+  auto file = std::make_shared<const BrickFileReader>(path);
+  std::vector<std::size_t> all(file->Info().Bricks());
+  for (std::size_t b = 0; b < all.size(); ++b)
+    all[b] = b;
+  BrickCache cache(file, all);
+  const TaskVolumeRenderer offline(cache, tf);
+  options.TraceFile = TemporaryPath("offline_trace.json");
+  VolumeCounters first;
+  const VolumeImage image = offline.Render(camera, options, &first);
+  EXPECT_LE(MaxDifference(image, expected), 1.0 / 255);
+  EXPECT_EQ(first.Samples, inMemory.Samples);
+  EXPECT_EQ(first.BlocksLoaded, inMemory.BlocksVisible) << "each visible non-empty brick read once";
+  EXPECT_LT(first.BlocksLoaded, all.size()) << "the transparent ones are never read";
+  EXPECT_EQ(first.BytesRead, first.BlocksLoaded * 9 * 9 * 9 * sizeof(float));
+  // Rendering starts before the last brick is in (thesis Fig. 5.6).
+  std::ifstream in(options.TraceFile);
+  const std::string trace((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  double firstRender = INFINITY, lastRead = 0;
+  for (std::size_t at = trace.find("{\"name\""); at != std::string::npos; at = trace.find("{\"name\"", at + 1))
+  {
+    const bool io = trace.compare(at, 12, "{\"name\": \"io") == 0, render = trace.compare(at, 16, "{\"name\": \"render") == 0;
+    const double ts = std::stod(trace.substr(trace.find("\"ts\": ", at) + 6));
+    const double dur = std::stod(trace.substr(trace.find("\"dur\": ", at) + 7));
+    if (io)
+      lastRead = std::max(lastRead, ts + dur);
+    if (render)
+      firstRender = std::min(firstRender, ts);
+  }
+  EXPECT_LT(firstRender, lastRead) << "I/O and rendering overlap";
+  std::filesystem::remove(options.TraceFile);
+  options.TraceFile.clear();
+  // Kept: the next frame reads nothing.
+  VolumeCounters second;
+  const VolumeImage again = offline.Render(camera, options, &second);
+  EXPECT_EQ(second.BlocksLoaded, 0u);
+  EXPECT_LE(MaxDifference(again, expected), 1.0 / 255);
+  std::filesystem::remove(path);
+}
+
+TEST(TaskVolume, OfflineTransparentOrHiddenBricksAreNeverRead)
+{
+  const Field f(40, 12, 10);
+  const std::string path = TemporaryPath("hidden.tvb");
+  WriteBrickFile(path, f.Volume, 4, "density");
+  auto file = std::make_shared<const BrickFileReader>(path);
+  std::vector<std::size_t> all(file->Info().Bricks());
+  for (std::size_t b = 0; b < all.size(); ++b)
+    all[b] = b;
+  VolumeCamera camera = Looking(f, { -60, 0, 0 }, true, 24, 24);
+  camera.ParallelScale = 3.5;
+  TaskVolumeOptions options;
+  options.TileSize = 8;
+  options.Threads = 1;
+  {
+    // Transparent everywhere: no work, nothing read.
+    BrickCache cache(file, all);
+    std::vector<std::array<float, 4>> clear(2, { 1.f, 1.f, 1.f, 0.f });
+    VolumeCounters c;
+    TaskVolumeRenderer(cache, TransferFunction(clear, -10, 10)).Render(camera, options, &c);
+    EXPECT_EQ(c.BlocksLoaded, 0u);
+    EXPECT_EQ(c.RenderTasks, 0u);
+  }
+  {
+    // Opaque everywhere: the bricks behind the front layer are never read.
+    BrickCache cache(file, all);
+    std::vector<std::array<float, 4>> opaque(2, { 1.f, 0.5f, 0.2f, 1.f });
+    VolumeCounters c;
+    TaskVolumeRenderer(cache, TransferFunction(opaque, -10, 10, 0.05)).Render(camera, options, &c);
+    EXPECT_GT(c.BlocksLoaded, 0u);
+    EXPECT_LT(c.BlocksLoaded, all.size() / 2) << "most of the 10 layers of bricks stay on disk";
+  }
+  std::filesystem::remove(path);
+}
+
+TEST(TaskVolume, BadBrickFilesAreRefused)
+{
+  EXPECT_THROW(BrickFileReader("/nonexistent/volume.tvb"), std::runtime_error);
+  const std::string path = TemporaryPath("notbricks.tvb");
+  std::ofstream(path) << "not HDF5";
+  try
+  {
+    BrickFileReader bad(path);
+    ADD_FAILURE() << "a text file was read as bricks";
+  }
+  catch (const std::runtime_error& e)
+  {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
+  // Writing to a folder that does not exist leaves nothing behind.
+  const Field f(5, 5, 5);
+  EXPECT_THROW(WriteBrickFile("/nonexistent/x.tvb", f.Volume, 2, "v"), std::runtime_error);
+  EXPECT_THROW(WriteBrickFile(path, f.Volume, 0, "v"), std::invalid_argument);
+  EXPECT_FALSE(std::filesystem::exists(path));
 }

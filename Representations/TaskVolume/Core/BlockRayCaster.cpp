@@ -9,14 +9,14 @@ namespace raysuite::tv
 {
 
 BlockRayCaster::BlockRayCaster(const ScalarVolume& volume, const TransferFunction& tf, const RayCastOptions& options,
-  const std::array<std::int64_t, 3>* wholeCells)
+  const std::array<std::int64_t, 3>* wholeCells, const std::vector<std::array<float, 4>>* table)
   : Volume(volume)
   , Tf(tf)
   , Options(options)
 {
   if (!(options.SampleDistance > 0) || !std::isfinite(options.SampleDistance))
     throw std::invalid_argument("sample distance must be positive");
-  Table = tf.ForStep(options.SampleDistance);
+  Table = table ? *table : tf.ForStep(options.SampleDistance);
   for (int a = 0; a < 3; ++a)
   {
     InverseSpacing[a] = 1.0 / volume.Spacing[a];

@@ -33,8 +33,10 @@ class BlockRayCaster
 public:
   /// wholeCells: cells of the whole volume per axis, when the volume is one
   /// piece of it (the last block along an axis owns the far face).
+  /// table: tf.ForStep(options.SampleDistance) when the caller has it
+  /// already (one per frame for many casters).
   BlockRayCaster(const ScalarVolume& volume, const TransferFunction& tf, const RayCastOptions& options,
-    const std::array<std::int64_t, 3>* wholeCells = nullptr);
+    const std::array<std::int64_t, 3>* wholeCells = nullptr, const std::vector<std::array<float, 4>>* table = nullptr);
 
   /// Adds to counters.Samples / NanSamples. pixels: the image pixels
   /// [x0, x1) x [y0, y1) the block can cover (its screen rectangle), to skip

@@ -71,7 +71,8 @@ struct Task
 {
   double Priority; // smaller: sooner
   std::uint32_t Order;
-  std::uint32_t Tile, Position;
+  std::uint32_t Tile, Position; ///< Tile == IoTask: read brick Position (a local block)
+  static constexpr std::uint32_t IoTask = UINT32_MAX;
   bool operator<(const Task& o) const
   {
     // concurrent_priority_queue pops the largest: invert.
@@ -117,6 +118,15 @@ TaskVolumeRenderer::TaskVolumeRenderer(
 {
 }
 
+TaskVolumeRenderer::TaskVolumeRenderer(BrickCache& bricks, const TransferFunction& tf, const RankGroup* ranks)
+  : Volume(bricks.Grid())
+  , Blocks(bricks.Blocks())
+  , Tf(tf)
+  , Ranks(ranks && ranks->Size() > 1 ? ranks : nullptr)
+  , Bricks(&bricks)
+{
+}
+
 VolumeImage TaskVolumeRenderer::Reference(const ScalarVolume& volume, const TransferFunction& tf,
   const VolumeCamera& camera, const RayCastOptions& options)
 {
@@ -154,7 +164,7 @@ VolumeImage TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVol
       for (int a = 0; a < 3; ++a)
       {
         s.Index[a] = block.Index[a], s.Low[a] = block.Low[a], s.High[a] = block.High[a];
-        s.EndCell[a] = Volume.Offset[a] + block.Cell1[a];
+        s.EndCell[a] = (Bricks ? Bricks->Volume(b).Offset[a] : Volume.Offset[a]) + block.Cell1[a];
       }
     }
     if (!Ranks)
@@ -182,7 +192,20 @@ VolumeImage TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVol
   for (const BlockSummary& s : all)
     for (int a = 0; a < 3; ++a)
       wholeCells[a] = std::max(wholeCells[a], s.EndCell[a]);
-  const BlockRayCaster caster(Volume, Tf, options.Ray, &wholeCells);
+  // One caster for the volume in memory; offline one per brick, made once
+  // it is loaded (all sharing one table).
+  const std::vector<std::array<float, 4>> table = Tf.ForStep(options.Ray.SampleDistance);
+  std::unique_ptr<BlockRayCaster> inMemory;
+  std::vector<std::unique_ptr<BlockRayCaster>> brickCasters(Bricks ? Blocks.Blocks.size() : 0);
+  auto makeCaster = [&](const ScalarVolume& v) {
+    return std::make_unique<BlockRayCaster>(v, Tf, options.Ray, &wholeCells, &table);
+  };
+  if (!Bricks)
+    inMemory = makeCaster(Volume);
+  else
+    for (std::size_t b = 0; b < brickCasters.size(); ++b)
+      if (Bricks->Loaded(b))
+        brickCasters[b] = makeCaster(Bricks->Volume(b));
 
   // 2. The camera in global block coordinates (for parallel projection: far
   // behind the image plane), and the ranks' pieces in BSP order.
@@ -290,7 +313,8 @@ VolumeImage TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVol
 
   // 4. Per tile: visibility order, owners, the tree; this rank's tasks.
   tbb::concurrent_priority_queue<Task> queue;
-  std::size_t expected = 0, localTasks = 0;
+  std::size_t expected = 0, localTasks = 0, ioTasks = 0;
+  std::vector<std::vector<Task>> waiting(Bricks ? Blocks.Blocks.size() : 0); ///< per unread brick
   std::uint32_t order = 0;
   for (std::uint32_t t = 0; t < tiles.size(); ++t)
   {
@@ -311,14 +335,34 @@ VolumeImage TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVol
     for (std::uint32_t pos = 0; pos < tile.Size(); ++pos)
       if (tile.Owner[pos] == rank)
       {
-        queue.push({ options.PriorityScheduling ? manhattan(all[tile.Blocks[pos]]) : double(order), order, t, pos });
+        const Task task{ options.PriorityScheduling ? manhattan(all[tile.Blocks[pos]]) : double(order), order, t, pos };
+        const std::size_t local = std::size_t(all[tile.Blocks[pos]].LocalId);
+        if (Bricks && !Bricks->Loaded(local))
+        {
+          // Queued when its brick is in; the read goes first, as near as
+          // its nearest task.
+          if (waiting[local].empty())
+            ++ioTasks;
+          waiting[local].push_back(task);
+        }
+        else
+          queue.push(task);
         ++localTasks;
       }
     ++order;
   }
+  for (std::uint32_t b = 0; b < waiting.size(); ++b)
+    if (!waiting[b].empty())
+    {
+      double nearest = INFINITY;
+      for (const Task& task : waiting[b])
+        nearest = std::min(nearest, task.Priority);
+      queue.push({ nearest - 0.5, 0, Task::IoTask, b });
+    }
 
   std::atomic<std::uint64_t> tasks{ 0 }, cancelled{ 0 }, composites{ 0 };
-  std::atomic<std::size_t> remaining{ localTasks };
+  std::atomic<std::size_t> remaining{ localTasks + ioTasks }, reading{ ioTasks };
+  std::atomic<std::uint64_t> loaded{ 0 }, bytesRead{ 0 };
   const bool tracing = !options.TraceFile.empty();
   const auto frameStart = std::chrono::steady_clock::now();
   tbb::enumerable_thread_specific<std::vector<TraceEvent>> trace;
@@ -424,6 +468,27 @@ VolumeImage TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVol
   // One render task: its block's part of the tile, unless the tile is
   // already opaque in front of it; then up the tile's tree.
   auto process = [&](const Task& task, VolumeCounters& mine) {
+    if (task.Tile == Task::IoTask)
+    {
+      // A brick whose every task is already hidden behind opaque tiles is
+      // not read at all (its tasks are cancelled when they come up).
+      bool needed = false;
+      for (const Task& render : waiting[task.Position])
+        needed = needed || render.Position < tiles[render.Tile].Cancelled.load();
+      if (needed)
+      {
+        const double start = tracing ? now() : 0;
+        bytesRead.fetch_add(Bricks->Load(task.Position));
+        loaded.fetch_add(1);
+        brickCasters[task.Position] = makeCaster(Bricks->Volume(task.Position));
+        record("io", start, std::uint32_t(task.Position), Task::IoTask);
+      }
+      for (const Task& render : waiting[task.Position])
+        queue.push(render);
+      reading.fetch_sub(1);
+      remaining.fetch_sub(1);
+      return;
+    }
     TileCompositingTree& tile = tiles[task.Tile];
     if (task.Position >= tile.Cancelled.load())
     {
@@ -438,8 +503,8 @@ VolumeImage TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVol
       const int x0 = std::max(tile.X0, f[0]), x1 = std::min(tile.X0 + tile.Width, f[1]);
       const int y0 = std::max(tile.Y0, f[2]), y1 = std::min(tile.Y0 + tile.Height, f[3]);
       auto img = acquire(x0, y0, x1 - x0, y1 - y0);
-      const std::int32_t local = all[tile.Blocks[task.Position]].LocalId;
-      caster.Render(camera, frame, Blocks.Blocks[std::size_t(local)], *img, mine);
+      const std::size_t local = std::size_t(all[tile.Blocks[task.Position]].LocalId);
+      (Bricks ? *brickCasters[local] : *inMemory).Render(camera, frame, Blocks.Blocks[local], *img, mine);
       tasks.fetch_add(1);
       record("render", start, tile.Blocks[task.Position], task.Tile);
       if (task.Position >= tile.Cancelled.load())
@@ -455,9 +520,16 @@ VolumeImage TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVol
   };
   tbb::enumerable_thread_specific<VolumeCounters> work;
   auto worker = [&] {
+    // Until the queue is empty with no read outstanding (a read queues
+    // render tasks when it is done).
     Task task;
-    while (queue.try_pop(task))
-      process(task, work.local());
+    for (;;)
+      if (queue.try_pop(task))
+        process(task, work.local());
+      else if (reading.load() == 0)
+        break;
+      else
+        std::this_thread::yield();
   };
 
   if (!Ranks)
@@ -589,13 +661,16 @@ VolumeImage TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVol
   total.RenderTasksCancelled = cancelled;
   total.CompositeSteps = composites;
   total.BytesSent = exchange ? exchange->BytesSent() : 0;
+  total.BlocksLoaded = loaded;
+  total.BytesRead = bytesRead;
   if (Ranks)
   {
-    std::uint64_t values[9] = { total.BlocksVisible, total.BlocksSkippedEmpty, total.RenderTasks,
+    std::uint64_t values[11] = { total.BlocksVisible, total.BlocksSkippedEmpty, total.RenderTasks,
       total.RenderTasksCancelled, total.Samples, total.NanSamples, total.GradientEvaluations, total.CompositeSteps,
-      total.BytesSent };
-    MPI_Allreduce(MPI_IN_PLACE, values, 9, MPI_UINT64_T, MPI_SUM, Ranks->Comm());
-    total = { values[0], values[1], values[2], values[3], values[4], values[5], values[6], values[7], values[8] };
+      total.BytesSent, total.BlocksLoaded, total.BytesRead };
+    MPI_Allreduce(MPI_IN_PLACE, values, 11, MPI_UINT64_T, MPI_SUM, Ranks->Comm());
+    total = { values[0], values[1], values[2], values[3], values[4], values[5], values[6], values[7], values[8],
+      values[9], values[10] };
   }
   if (counters)
     *counters = total;

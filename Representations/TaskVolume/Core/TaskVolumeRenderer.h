@@ -2,6 +2,7 @@
 #pragma once
 
 #include "BlockRayCaster.h"
+#include "BrickFile.h"
 #include "RankGroup.h"
 
 #include <string>
@@ -56,6 +57,10 @@ public:
   /// with the same camera, options and transfer function).
   TaskVolumeRenderer(const ScalarVolume& volume, const VolumeBlocks& blocks, const TransferFunction& tf,
     const RankGroup* ranks = nullptr);
+  /// Offline (thesis 5.5.2): the blocks are the cache's bricks, each read
+  /// by an I/O task the first time a frame needs it; its render tasks are
+  /// queued once it is in, so rendering overlaps the reading.
+  TaskVolumeRenderer(BrickCache& bricks, const TransferFunction& tf, const RankGroup* ranks = nullptr);
 
   /// counters: the totals over all ranks.
   VolumeImage Render(const VolumeCamera& camera, const TaskVolumeOptions& options,
@@ -71,6 +76,7 @@ private:
   const VolumeBlocks& Blocks;
   const TransferFunction& Tf;
   const RankGroup* Ranks;
+  BrickCache* Bricks = nullptr;
 };
 
 } // namespace raysuite::tv

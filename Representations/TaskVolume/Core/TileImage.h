@@ -58,7 +58,8 @@ private:
 struct VolumeCounters
 {
   std::uint64_t BlocksVisible = 0, BlocksSkippedEmpty = 0, RenderTasks = 0, RenderTasksCancelled = 0,
-                Samples = 0, NanSamples = 0, GradientEvaluations = 0, CompositeSteps = 0, BytesSent = 0;
+                Samples = 0, NanSamples = 0, GradientEvaluations = 0, CompositeSteps = 0, BytesSent = 0,
+                BlocksLoaded = 0, BytesRead = 0; ///< offline: bricks read this frame
 };
 
 } // namespace raysuite::tv

@@ -43,6 +43,7 @@ struct VolumeBlocks
   std::vector<Block> Blocks;
 
   VolumeBlocks(const ScalarVolume& volume, std::int64_t blockSize);
+  VolumeBlocks() = default; ///< filled by hand (BrickCache)
 };
 
 } // namespace raysuite::tv
