@@ -62,6 +62,8 @@ raysuite_add_python_test(mpi.ContourTreeDepthImages LABELS mpi
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_mpi_contour_tree.py")
 raysuite_add_python_test(mpi.TaskVolume LABELS mpi
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_mpi_task_volume.py")
+raysuite_add_python_test(mpi.TaskVolume.Offline LABELS mpi
+  COMMAND ${RAYSUITE_PYTHON} "${py}/test_task_volume_offline.py")
 raysuite_add_python_test(clientserver.ParticleNeighborhoods LABELS clientserver
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_client_server.py"
     "${RAYSUITE_PARTICLES}/dam_break_frame_23_24389_particles.vtk"

@@ -53,9 +53,9 @@
         <Documentation>When set, each frame writes a Chrome trace (chrome://tracing, Perfetto) of every render and composite task per thread to this file.</Documentation>
       </StringVectorProperty>
       <IdTypeVectorProperty name="FrameCounters" command="GetFrameCounters"
-                            information_only="1" number_of_elements="8" default_values="0 0 0 0 0 0 0 0">
+                            information_only="1" number_of_elements="10" default_values="0 0 0 0 0 0 0 0 0 0">
         <SimpleIdTypeInformationHelper/>
-        <Documentation>Work of the last frame: blocks visible, blocks skipped empty, render tasks run, render tasks cancelled, samples, gradient evaluations, composite steps, bytes sent between ranks (totals over the ranks).</Documentation>
+        <Documentation>Work of the last frame: blocks visible, blocks skipped empty, render tasks run, render tasks cancelled, samples, gradient evaluations, composite steps, bytes sent between ranks, bricks read and bytes read (offline) (totals over the ranks).</Documentation>
       </IdTypeVectorProperty>
     </RepresentationProxy>
 
@@ -90,6 +90,76 @@
     </Extension>
   </ProxyGroup>
 
+  <ProxyGroup name="sources">
+    <SourceProxy name="TaskVolumeBrickReader" class="vtkTaskVolumeBrickReader" label="Task Volume Brick Reader">
+      <Documentation short_help="Opens a Task Volume brick file (.tvb) for offline rendering.">
+        Opens a brick file written by the Task Volume Bricks writer. The output
+        is a preview (the volume at the bricks' corners, same bounds and array
+        name); shown as Task Volume, the full-resolution bricks are read while
+        rendering, only the visible non-empty ones, each by an I/O task that
+        overlaps the render tasks (thesis 5.5.2). Set the colour map range to
+        Value Range for the volume's own range, and the display's Scalar
+        Opacity Unit Distance to the volume's spacing (ParaView's default is
+        the preview's cell, a whole brick).
+      </Documentation>
+      <StringVectorProperty name="FileName" command="SetFileName" number_of_elements="1" animateable="0">
+        <FileListDomain name="files"/>
+        <Documentation>The brick file (.tvb).</Documentation>
+      </StringVectorProperty>
+      <DoubleVectorProperty name="ValueRange" label="Value Range" command="GetValueRange"
+                            information_only="1" number_of_elements="2" default_values="0 1">
+        <SimpleDoubleInformationHelper/>
+        <Documentation>Finite range of the whole volume's values.</Documentation>
+      </DoubleVectorProperty>
+      <Hints>
+        <ReaderFactory extensions="tvb" file_description="RaySuite Task Volume Bricks"/>
+      </Hints>
+    </SourceProxy>
+  </ProxyGroup>
+
+  <ProxyGroup name="writers">
+    <WriterProxy name="TaskVolumeBrickWriter" class="vtkTaskVolumeBrickWriter" label="Task Volume Bricks"
+                 supports_parallel="0">
+      <Documentation short_help="Image point scalars as bricks for offline Task Volume rendering (.tvb).">
+        Writes the image's point scalars as bricks of Brick Size cells, each with
+        its far vertex layer, one HDF5 chunk per brick, with every brick's value
+        range (so empty bricks are never read) and a preview. Open the file with
+        the Task Volume Brick Reader.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkImageData"/>
+        </DataTypeDomain>
+        <InputArrayDomain name="input_array" attribute_type="point" number_of_components="1"/>
+        <Documentation>Image data with point scalars.</Documentation>
+      </InputProperty>
+      <StringVectorProperty name="FileName" command="SetFileName" number_of_elements="1">
+        <FileListDomain name="files"/>
+        <Documentation>The brick file to write (.tvb).</Documentation>
+      </StringVectorProperty>
+      <StringVectorProperty name="SelectInputScalars" label="Scalars" command="SetInputArrayToProcess"
+                            number_of_elements="5" element_types="0 0 0 0 2" animateable="0">
+        <ArrayListDomain name="array_list" attribute_type="Scalars" input_domain_name="input_array">
+          <RequiredProperties>
+            <Property name="Input" function="Input"/>
+          </RequiredProperties>
+        </ArrayListDomain>
+        <Documentation>The point array to write.</Documentation>
+      </StringVectorProperty>
+      <IntVectorProperty name="BrickSize" label="Brick Size" command="SetBrickSize" number_of_elements="1" default_values="32">
+        <IntRangeDomain name="range" min="1" max="4096"/>
+        <Documentation>Cells per brick edge: the block size of offline rendering.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="Compress" command="SetCompress" number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool"/>
+        <Documentation>Shuffle + deflate each brick: smaller file, slower reads.</Documentation>
+      </IntVectorProperty>
+      <Hints>
+        <WriterFactory extensions="tvb" file_description="RaySuite Task Volume Bricks"/>
+      </Hints>
+    </WriterProxy>
+  </ProxyGroup>
+
   <ProxyGroup name="misc">
     <!-- Server side only, so its information comes from the ranks that render. -->
     <Proxy name="TaskVolumeFrameCounters" class="vtkTaskVolumeFrameCounters"
@@ -103,9 +173,9 @@
         <Documentation>The display (representation) rendered as Task Volume.</Documentation>
       </ProxyProperty>
       <IdTypeVectorProperty name="FrameCounters" command="GetFrameCounters"
-                            information_only="1" number_of_elements="8" default_values="0 0 0 0 0 0 0 0">
+                            information_only="1" number_of_elements="10" default_values="0 0 0 0 0 0 0 0 0 0">
         <SimpleIdTypeInformationHelper/>
-        <Documentation>Blocks visible, blocks skipped empty, render tasks run, render tasks cancelled, samples, gradient evaluations, composite steps, bytes sent between ranks (totals over the ranks).</Documentation>
+        <Documentation>Blocks visible, blocks skipped empty, render tasks run, render tasks cancelled, samples, gradient evaluations, composite steps, bytes sent between ranks, bricks read and bytes read (offline) (totals over the ranks).</Documentation>
       </IdTypeVectorProperty>
     </Proxy>
   </ProxyGroup>

@@ -1,6 +1,8 @@
 # VTK adapters of the TaskVolume core (Core/ is built by the top level).
 vtk_module_add_module(RaySuite::TaskVolumeRendering
   CLASSES
+    vtkTaskVolumeBrickReader
+    vtkTaskVolumeBrickWriter
     vtkTaskVolumeFrameCounters
     vtkTaskVolumeMapper
     vtkTaskVolumeRepresentation)

@@ -18,7 +18,7 @@ void vtkTaskVolumeFrameCounters::SetDisplay(vtkObject* display)
 
 vtkIdType* vtkTaskVolumeFrameCounters::GetFrameCounters()
 {
-  std::fill(this->Counters, this->Counters + 8, 0);
+  std::fill(this->Counters, this->Counters + vtkTaskVolumeMapper::NumberOfFrameCounters, 0);
   vtkObject* display = this->Display;
   if (auto* composite = vtkCompositeRepresentation::SafeDownCast(display))
     display = composite->GetActiveRepresentation();

@@ -30,7 +30,7 @@ public:
   void SetDisplay(vtkObject* display);
   /// See vtkTaskVolumeMapper::GetFrameCounters; zeros while the display is
   /// not rendered as Task Volume.
-  vtkIdType* GetFrameCounters() VTK_SIZEHINT(8);
+  vtkIdType* GetFrameCounters() VTK_SIZEHINT(10);
 
 protected:
   vtkTaskVolumeFrameCounters() = default;
@@ -40,7 +40,7 @@ private:
   vtkTaskVolumeFrameCounters(const vtkTaskVolumeFrameCounters&) = delete;
   void operator=(const vtkTaskVolumeFrameCounters&) = delete;
   vtkWeakPointer<vtkObject> Display;
-  vtkIdType Counters[8] = {};
+  vtkIdType Counters[10] = {};
 };
 
 #endif

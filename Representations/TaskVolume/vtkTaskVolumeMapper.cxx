@@ -8,6 +8,9 @@
 #include "vtkColorTransferFunction.h"
 #include "vtkDataArray.h"
 #include "vtkDataArrayRange.h"
+#include "vtkFieldData.h"
+#include "vtkStringArray.h"
+#include "vtkTaskVolumeBrickReader.h"
 #include "vtkImageData.h"
 #include "vtkMatrix4x4.h"
 #include "vtkMPI.h"
@@ -42,6 +45,54 @@ struct vtkTaskVolumeMapper::Internals
   std::vector<unsigned char> Rgba;
   std::vector<float> Depth;
   std::unique_ptr<RankGroup> Ranks; ///< under MPI with several ranks
+  // Offline: the brick file and this rank's bricks of it, kept between frames.
+  std::shared_ptr<const BrickFileReader> BrickFile;
+  std::vector<std::size_t> BrickList;
+  std::unique_ptr<BrickCache> Bricks;
+
+  /// The input is a brick file's preview: this rank's bricks (those of its
+  /// piece of the preview), opened once. Throws on a bad file.
+  BrickCache* OfflineBricks(vtkImageData* preview)
+  {
+    auto* name = preview ? vtkStringArray::SafeDownCast(
+                             preview->GetFieldData()->GetAbstractArray(vtkTaskVolumeBrickReader::FileArrayName()))
+                         : nullptr;
+    if (!name || name->GetNumberOfValues() == 0)
+    {
+      Bricks.reset();
+      return nullptr;
+    }
+    const std::string path = name->GetValue(0);
+    if (!BrickFile || BrickFile->Path() != path)
+    {
+      BrickFile = std::make_shared<const BrickFileReader>(path);
+      Bricks.reset();
+    }
+    const BrickFileInfo& info = BrickFile->Info();
+    int extent[6];
+    preview->GetExtent(extent);
+    std::vector<std::size_t> mine;
+    if (preview->GetNumberOfPoints() > 0)
+      for (std::int64_t k = 0; k < info.Count[2]; ++k)
+        for (std::int64_t j = 0; j < info.Count[1]; ++j)
+          for (std::int64_t i = 0; i < info.Count[0]; ++i)
+          {
+            // Brick (i, j, k) is preview cell (i, j, k); a flat axis has one.
+            const std::int64_t at[3] = { i, j, k };
+            bool inside = true;
+            for (int a = 0; a < 3; ++a)
+              inside = inside && (extent[2 * a] == extent[2 * a + 1] ? at[a] == extent[2 * a]
+                                                                       : at[a] >= extent[2 * a] && at[a] < extent[2 * a + 1]);
+            if (inside)
+              mine.push_back(std::size_t(i + info.Count[0] * (j + info.Count[1] * k)));
+          }
+    if (!Bricks || mine != BrickList)
+    {
+      BrickList = mine;
+      Bricks = std::make_unique<BrickCache>(BrickFile, BrickList);
+    }
+    return Bricks.get();
+  }
 };
 
 namespace
@@ -78,8 +129,19 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
 
   // A rank without data still takes part in a distributed frame.
   vtkImageData* image = vtkImageData::SafeDownCast(this->GetInput());
+  BrickCache* offline = nullptr;
+  try
+  {
+    offline = in.OfflineBricks(image);
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro("Task Volume: " << e.what());
+    if (!distributed)
+      return; // (under MPI every rank must still take part: rendered as empty)
+  }
   vtkDataArray* scalars = nullptr;
-  if (image && image->GetNumberOfPoints() > 0)
+  if (!offline && image && image->GetNumberOfPoints() > 0)
   {
     int cellFlag = 0;
     scalars = this->GetScalars(image, this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
@@ -89,7 +151,7 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
       scalars = nullptr;
     }
   }
-  if (!scalars && !distributed)
+  if (!scalars && !offline && !distributed)
     return;
   const vtkMTimeType stamp = scalars ? std::max(image->GetMTime(), scalars->GetMTime()) : 0;
   if (stamp != in.Built || this->BlockSize != in.BuiltBlockSize || !in.Blocks)
@@ -162,7 +224,9 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   options.OpacityCulling = this->OpacityCulling;
   options.PriorityScheduling = this->PriorityScheduling;
   double spacing[3] = { 1, 1, 1 };
-  if (image)
+  if (offline)
+    std::copy(in.BrickFile->Info().Spacing.begin(), in.BrickFile->Info().Spacing.end(), spacing);
+  else if (image)
     image->GetSpacing(spacing); // an empty piece keeps ParaView's spacing too
   options.Ray.SampleDistance =
     this->SampleDistance > 0 ? this->SampleDistance : std::min({ spacing[0], spacing[1], spacing[2] });
@@ -178,7 +242,9 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   VolumeImage picture;
   try
   {
-    picture = TaskVolumeRenderer(in.Volume, *in.Blocks, tf, distributed ? in.Ranks.get() : nullptr).Render(camera, options, &counters);
+    const RankGroup* ranks = distributed ? in.Ranks.get() : nullptr;
+    picture = offline ? TaskVolumeRenderer(*offline, tf, ranks).Render(camera, options, &counters)
+                      : TaskVolumeRenderer(in.Volume, *in.Blocks, tf, ranks).Render(camera, options, &counters);
   }
   catch (const std::exception& e)
   {
@@ -187,7 +253,7 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   }
   const std::uint64_t work[NumberOfFrameCounters] = { counters.BlocksVisible, counters.BlocksSkippedEmpty,
     counters.RenderTasks, counters.RenderTasksCancelled, counters.Samples, counters.GradientEvaluations,
-    counters.CompositeSteps, counters.BytesSent };
+    counters.CompositeSteps, counters.BytesSent, counters.BlocksLoaded, counters.BytesRead };
   std::copy(work, work + NumberOfFrameCounters, this->FrameCounters);
   if (picture.Rgba.empty())
     return; // another rank draws the picture

@@ -59,9 +59,10 @@ public:
 
   /// The last frame's work, totals over the ranks: blocks visible, blocks
   /// skipped empty, render tasks run, cancelled, samples, gradient
-  /// evaluations, composite steps, bytes sent between ranks.
+  /// evaluations, composite steps, bytes sent between ranks, and offline
+  /// (input from the Task Volume Brick Reader) bricks read and their bytes.
   const vtkIdType* GetFrameCounters() const { return this->FrameCounters; }
-  static constexpr int NumberOfFrameCounters = 8;
+  static constexpr int NumberOfFrameCounters = 10;
 
   /// Render across the ranks of ParaView's MPI controller (set by the
   /// representation where the view renders distributed), else alone.

@@ -35,7 +35,7 @@ public:
   void SetEarlyTermination(double);
   void SetTraceFile(const char*);
   /// See vtkTaskVolumeMapper::GetFrameCounters.
-  vtkIdType* GetFrameCounters() VTK_SIZEHINT(8);
+  vtkIdType* GetFrameCounters() VTK_SIZEHINT(10);
 
   int ProcessViewRequest(vtkInformationRequestKey* request_type, vtkInformation* inInfo,
     vtkInformation* outInfo) override;
@@ -48,7 +48,7 @@ protected:
 private:
   vtkTaskVolumeRepresentation(const vtkTaskVolumeRepresentation&) = delete;
   void operator=(const vtkTaskVolumeRepresentation&) = delete;
-  vtkIdType Counters[8] = {};
+  vtkIdType Counters[10] = {};
 };
 
 #endif

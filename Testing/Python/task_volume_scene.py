@@ -2,7 +2,7 @@
 client-server: a wavelet volume as Task Volume with an opaque sphere in it."""
 
 COUNTERS = ["blocks_visible", "blocks_empty", "render_tasks", "cancelled", "samples", "gradients", "composites",
-            "bytes_sent"]
+            "bytes_sent", "bricks_read", "bytes_read"]
 
 
 def build(pvs):

@@ -132,6 +132,19 @@ void WriteBrickFile(const std::string& path, const ScalarVolume& v, std::int64_t
       { hsize_t(bricks) }, 0);
     h5::WriteDataset(file.Get(), "brick_nan", root + "brick_nan", H5T_STD_U64LE, H5T_NATIVE_UINT64,
       info.Nans.data(), { hsize_t(bricks) }, 0);
+    const auto pd = info.PreviewDims();
+    std::vector<float> preview;
+    preview.reserve(std::size_t(pd[0] * pd[1] * pd[2]));
+    for (std::int64_t k = 0; k < pd[2]; ++k)
+      for (std::int64_t j = 0; j < pd[1]; ++j)
+        for (std::int64_t i = 0; i < pd[0]; ++i)
+        {
+          const std::int64_t x = std::min(i * brick, v.Dims[0] - 1), y = std::min(j * brick, v.Dims[1] - 1),
+                             z = std::min(k * brick, v.Dims[2] - 1);
+          preview.push_back(v.Values[x + v.Dims[0] * (y + v.Dims[1] * z)]);
+        }
+    h5::WriteDataset(file.Get(), "preview", root + "preview", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, preview.data(),
+      { hsize_t(preview.size()) }, 0);
   }
   catch (...)
   {
@@ -197,6 +210,16 @@ BrickFileReader::BrickFileReader(const std::string& path)
   readRanges("brick_min", H5T_NATIVE_FLOAT, info.Min.data());
   readRanges("brick_max", H5T_NATIVE_FLOAT, info.Max.data());
   readRanges("brick_nan", H5T_NATIVE_UINT64, info.Nans.data());
+  {
+    const auto pd = info.PreviewDims();
+    const std::size_t n = std::size_t(pd[0] * pd[1] * pd[2]);
+    Hdf5Handle d = h5::OpenDataset(file, "preview", root + "preview");
+    const h5::DatasetShape shape = h5::DescribeDataset(d.Get(), root + "preview");
+    if (shape.Dims.size() != 1 || shape.Dims[0] != n)
+      throw std::runtime_error(root + "preview: one value per brick corner expected");
+    info.Preview.resize(n);
+    h5::ReadDataset(d.Get(), shape, H5T_NATIVE_FLOAT, info.Preview.data(), root + "preview");
+  }
   Hdf5->Bricks = h5::OpenDataset(file, "bricks", root + "bricks");
   const h5::DatasetShape shape = h5::DescribeDataset(Hdf5->Bricks.Get(), root + "bricks");
   const std::vector<hsize_t> expected{ hsize_t(bricks), hsize_t(info.BrickDims[2]), hsize_t(info.BrickDims[1]),

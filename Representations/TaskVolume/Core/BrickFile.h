@@ -29,6 +29,15 @@ struct BrickFileInfo
   std::vector<float> Min, Max;        ///< per brick, x fastest
   std::vector<std::uint64_t> Nans;
   float ValueMin = 0, ValueMax = 0;   ///< finite range of the whole volume
+  /// The volume at the bricks' corners (global vertex min(i B, dims - 1)),
+  /// PreviewDims() of them, x fastest: a coarse picture without reading a
+  /// brick.
+  std::vector<float> Preview;
+
+  std::array<std::int64_t, 3> PreviewDims() const
+  {
+    return { Dims[0] == 1 ? 1 : Count[0] + 1, Dims[1] == 1 ? 1 : Count[1] + 1, Dims[2] == 1 ? 1 : Count[2] + 1 };
+  }
 
   std::size_t Bricks() const { return std::size_t(Count[0] * Count[1] * Count[2]); }
   std::size_t BrickValues() const { return std::size_t(BrickDims[0] * BrickDims[1] * BrickDims[2]); }

@@ -1,0 +1,103 @@
+"""Offline Task Volume under pvbatch on as many ranks as it runs on: a brick
+file of a wavelet read on demand while rendering, against the same wavelet
+rendered from memory.
+
+Run: [mpirun -np N] xvfb-run -a pvbatch task_volume_offline.py WORKDIR [write]
+With "write" (one rank): writes WORKDIR/wavelet.tvb, renders it and the
+wavelet in memory, checks they agree and saves WORKDIR/one.png. Without: reads
+WORKDIR/wavelet.tvb on N ranks and checks the picture equals one.png.
+"""
+import json
+import os
+import sys
+
+import paraview.simple as pvs
+from paraview import servermanager as sm
+
+import raysuite_testing as rt
+import task_volume_scene
+
+sys.path.insert(0, os.path.join(rt.SOURCE_DIR, "Testing", "Tools"))
+import compare_images  # noqa: E402
+
+EXTENT = [-40, 40, -32, 32, -24, 24]
+
+
+def view_of(source, view=None):
+    view = view or pvs.CreateView("RenderView")
+    view.ViewSize = [320, 240]
+    view.OrientationAxesVisibility = 0
+    view.UseFXAA = 0
+    view.UseColorPaletteForBackground = 0
+    view.Background = [0.1, 0.1, 0.15]
+    display = pvs.Show(source, view)
+    display.SetRepresentationType("Task Volume")
+    pvs.ColorBy(display, ("POINTS", "RTData"))
+    display.BlockSize = 16
+    display.TileSize = 32
+    # ParaView's default is the cell length of the data shown: the preview's
+    # cells are bricks. The volume's own spacing:
+    display.ScalarOpacityUnitDistance = 1.0
+    view.CameraPosition, view.CameraFocalPoint, view.CameraViewUp = [130, -110, 80], [0, 0, 0], [0, 0, 1]
+    return view, display
+
+
+def main():
+    work = sys.argv[1]
+    write = len(sys.argv) > 2 and sys.argv[2] == "write"
+    bricks = os.path.join(work, "wavelet.tvb")
+    pvs.LoadPlugin(rt.plugin_path("RaySuiteTaskVolume"), remote=False, ns=globals())
+    lut = pvs.GetColorTransferFunction("RTData")
+    opacity = pvs.GetOpacityTransferFunction("RTData")
+    if write:
+        wavelet = pvs.Wavelet(WholeExtent=EXTENT)
+        pvs.SaveData(bricks, proxy=wavelet, BrickSize=16, Scalars=["POINTS", "RTData"])
+        rt.check(os.path.exists(bricks), "the brick file was written")
+    reader = TaskVolumeBrickReader(FileName=bricks)  # noqa: F821 - from the plugin
+    reader.UpdatePipelineInformation()
+    lo, hi = reader.GetProperty("ValueRange")
+    rt.check(hi > lo, "the file's value range: %s" % [lo, hi])
+    view, display = view_of(reader)
+    if write:
+        memory_view, memory = view_of(pvs.FindSource("Wavelet1"))
+    # The volume's own range (the preview's is narrower), kept from now on.
+    lut.AutomaticRescaleRangeMode = "Never"
+    lut.RescaleTransferFunction(lo, hi)
+    opacity.RescaleTransferFunction(lo, hi)
+    opacity.Points = [lo, 0, 0.5, 0, hi, 0.6, 0.5, 0]
+    picture = os.path.join(work, "one.png" if write else "ranks.png")
+    pvs.SaveScreenshot(picture, view)
+    first = task_volume_scene.counters(display)
+    pvs.Render(view)
+    second = task_volume_scene.counters(display)
+    print("offline first frame", first, "second", second)
+    rt.check(first["bricks_read"] > 0 and first["bytes_read"] > 0, "bricks read on demand: %s" % first)
+    rt.check(second["bricks_read"] == 0, "kept for the next frame: %s" % second)
+    ranks = sm.vtkProcessModule.GetProcessModule().GetNumberOfLocalPartitions()
+    if write:
+        # The same volume in memory, the same picture.
+        in_memory = os.path.join(work, "in_memory.png")
+        pvs.SaveScreenshot(in_memory, memory_view)
+        result = compare_images.compare(picture, in_memory, rmse_tol=1.0, pixel_tol=4, max_bad_fraction=0.002)
+        print("offline vs in memory:", result.message)
+        rt.check(result.passed, "the offline picture differs from the in-memory one: %s" % result.message)
+        rt.check(compare_images.image_stats(compare_images.load_png(picture))["foreground_fraction"] > 0.2,
+                 "the volume shows")
+        # A file that is not a brick file: an error, no output.
+        bad = os.path.join(work, "not_bricks.tvb")
+        with open(bad, "w") as f:
+            f.write("not HDF5\n")
+        broken = TaskVolumeBrickReader(FileName=bad)  # noqa: F821
+        broken.UpdatePipeline()
+        rt.check(broken.GetDataInformation().GetNumberOfPoints() == 0, "nothing read from a bad file")
+    else:
+        rt.check(ranks > 1, "on several ranks")
+        rt.check(first["bytes_sent"] > 0, "tiles went between the ranks: %s" % first)
+        result = compare_images.compare(picture, os.path.join(work, "one.png"), rmse_tol=1.0, pixel_tol=4,
+                                        max_bad_fraction=0.002)
+        print("%d ranks vs 1 rank, offline:" % ranks, result.message)
+        rt.check(result.passed, "the offline picture on %d ranks differs: %s" % (ranks, result.message))
+    json.dump({"ranks": ranks, "first": first}, open(os.path.join(work, "ranks%d.json" % ranks), "w"))
+
+
+rt.run_test(main)
