@@ -1,6 +1,8 @@
 """Runs raysuite_task_volume_benchmark on a generated volume (for the task_volume_*.json specs).
 
-Usage: /usr/bin/python3 task_volume_benchmark.py FIELD [ARGS...]   (FIELD: jet<N> or noise<N>, see ctdi_benchmark.py)
+Usage: /usr/bin/python3 task_volume_benchmark.py FIELD [--ranks K] [ARGS...]
+FIELD: jet<N> or noise<N> (see ctdi_benchmark.py); --ranks K runs it under mpiexec -n K.
+ARGS "--bricks NAME" name a brick file in the benchmark data folder.
 """
 import os
 import subprocess
@@ -12,9 +14,20 @@ from ctdi_benchmark import volume  # noqa: E402
 
 def main():
     raw, n = volume(sys.argv[1])
+    args = sys.argv[2:]
+    launcher = []
+    if "--ranks" in args:
+        at = args.index("--ranks")
+        ranks = int(args[at + 1])
+        del args[at:at + 2]
+        if ranks > 1:
+            launcher = ["mpiexec", "--allow-run-as-root", "--oversubscribe", "-n", str(ranks)]
+    if "--bricks" in args:
+        at = args.index("--bricks") + 1
+        args[at] = os.path.join(os.path.dirname(raw), args[at])
     bin_dir = os.path.normpath(os.path.join(os.environ["RAYSUITE_PLUGIN_DIR"], "..", "..", "..", "bin"))
-    out = subprocess.run([os.path.join(bin_dir, "raysuite_task_volume_benchmark"), "--raw", raw, "--size", str(n)]
-                         + sys.argv[2:], check=True, capture_output=True, text=True).stdout
+    out = subprocess.run(launcher + [os.path.join(bin_dir, "raysuite_task_volume_benchmark"), "--raw", raw,
+                                     "--size", str(n)] + args, check=True, capture_output=True, text=True).stdout
     print(out.strip())
 
 
