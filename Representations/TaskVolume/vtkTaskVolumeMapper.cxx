@@ -45,6 +45,7 @@ struct vtkTaskVolumeMapper::Internals
   std::vector<unsigned char> Rgba;
   std::vector<float> Depth;
   std::unique_ptr<RankGroup> Ranks; ///< under MPI with several ranks
+  VolumeImage Picture;
   // Offline: the brick file and this rank's bricks of it, kept between frames.
   std::shared_ptr<const BrickFileReader> BrickFile;
   std::vector<std::size_t> BrickList;
@@ -239,12 +240,14 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   if (this->TraceFile && *this->TraceFile)
     options.TraceFile = this->TraceFile;
   VolumeCounters counters;
-  VolumeImage picture;
+  VolumeImage& picture = in.Picture; // kept: no new 40 MB of pages per 1080p frame
   try
   {
     const RankGroup* ranks = distributed ? in.Ranks.get() : nullptr;
-    picture = offline ? TaskVolumeRenderer(*offline, tf, ranks).Render(camera, options, &counters)
-                      : TaskVolumeRenderer(in.Volume, *in.Blocks, tf, ranks).Render(camera, options, &counters);
+    if (offline)
+      TaskVolumeRenderer(*offline, tf, ranks).Render(camera, options, picture, &counters);
+    else
+      TaskVolumeRenderer(in.Volume, *in.Blocks, tf, ranks).Render(camera, options, picture, &counters);
   }
   catch (const std::exception& e)
   {

@@ -35,7 +35,7 @@ public:
   vtkTypeMacro(vtkTaskVolumeMapper, vtkVolumeMapper);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
-  /// Cells per block edge.
+  /// Cells per block edge (offline: the brick file's).
   vtkSetClampMacro(BlockSize, int, 1, 4096);
   vtkGetMacro(BlockSize, int);
   /// Pixels per tile edge.
@@ -82,7 +82,7 @@ protected:
   vtkTaskVolumeMapper();
   ~vtkTaskVolumeMapper() override;
 
-  int BlockSize = 32;
+  int BlockSize = 16;
   int TileSize = 64;
   double SampleDistance = 0.0;
   bool SkipEmptyBlocks = true;

@@ -133,9 +133,16 @@ int main(int argc, char** argv)
   const double blockSeconds = Since(t0);
   const TaskVolumeRenderer renderer(volume, blocks, tf, &group);
   VolumeCounters counters;
+  // Two frames into one picture: the first pays for the picture's pages, the
+  // second is the frame time of an interactive session.
+  VolumeImage image;
   MPI_Barrier(MPI_COMM_WORLD);
   t0 = std::chrono::steady_clock::now();
-  const VolumeImage image = renderer.Render(camera, o, &counters);
+  renderer.Render(camera, o, image, &counters);
+  const double firstFrame = Since(t0);
+  MPI_Barrier(MPI_COMM_WORLD);
+  t0 = std::chrono::steady_clock::now();
+  renderer.Render(camera, o, image, &counters);
   const double seconds = Since(t0);
   std::string extra;
   if (!opt["--bricks"].empty())
@@ -184,15 +191,16 @@ int main(int argc, char** argv)
     BrickCache cache(file, mine);
     const TaskVolumeRenderer offline(cache, tf, &group);
     VolumeCounters first;
+    VolumeImage offlineImage;
     MPI_Barrier(MPI_COMM_WORLD);
     t0 = std::chrono::steady_clock::now();
-    offline.Render(camera, o, &first);
+    offline.Render(camera, o, offlineImage, &first);
     const double firstSeconds = Since(t0);
     char text[512];
     std::snprintf(text, sizeof text,
       ", \"first_image_seconds\": %.6f, \"read_seconds\": %.6f, \"in_memory_seconds\": %.6f, "
       "\"first_image_ratio\": %.4f, \"bricks_read\": %llu, \"bytes_read\": %llu",
-      firstSeconds, readSeconds, seconds, firstSeconds / (seconds + readSeconds),
+      firstSeconds, readSeconds, firstFrame, firstSeconds / (firstFrame + readSeconds),
       (unsigned long long)first.BlocksLoaded, (unsigned long long)first.BytesRead);
     extra = text;
   }
@@ -200,12 +208,12 @@ int main(int argc, char** argv)
     std::printf("RAYSUITE_METRICS {\"seconds\": %.6f, \"blocks_seconds\": %.6f, \"samples\": %llu, "
                 "\"msamples_per_second_per_core\": %.3f, \"blocks_visible\": %llu, \"blocks_empty\": %llu, "
                 "\"render_tasks\": %llu, \"cancelled\": %llu, \"composites\": %llu, \"threads\": %d, "
-                "\"ranks\": %d, \"bytes_sent\": %llu%s",
+                "\"ranks\": %d, \"bytes_sent\": %llu, \"first_frame_seconds\": %.6f%s",
       seconds, blockSeconds, (unsigned long long)counters.Samples,
       double(counters.Samples) / seconds / (cores * ranks) / 1e6, (unsigned long long)counters.BlocksVisible,
       (unsigned long long)counters.BlocksSkippedEmpty, (unsigned long long)counters.RenderTasks,
       (unsigned long long)counters.RenderTasksCancelled, (unsigned long long)counters.CompositeSteps, cores, ranks,
-      (unsigned long long)counters.BytesSent, extra.c_str());
+      (unsigned long long)counters.BytesSent, firstFrame, extra.c_str());
   const double reference = std::stod(opt["--reference-step"]);
   if (reference > 0 && rank == 0 && ranks == 1)
   {

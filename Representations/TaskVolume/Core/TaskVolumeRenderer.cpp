@@ -144,6 +144,14 @@ VolumeImage TaskVolumeRenderer::Reference(const ScalarVolume& volume, const Tran
 VolumeImage TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVolumeOptions& options,
   VolumeCounters* counters) const
 {
+  VolumeImage image;
+  Render(camera, options, image, counters);
+  return image;
+}
+
+void TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVolumeOptions& options, VolumeImage& image,
+  VolumeCounters* counters) const
+{
   if (options.TileSize < 1)
     throw std::invalid_argument("tile size must be at least one pixel");
   const auto frame = camera.MakeFrame();
@@ -373,13 +381,14 @@ VolumeImage TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVol
         // the thread talking MPI is outside the workers' arena: listed as -1
         tbb::this_task_arena::current_thread_index(), block, tile });
   };
-  VolumeImage image;
   image.Width = camera.Width, image.Height = camera.Height;
   if (rank == 0)
   {
     image.Rgba.assign(std::size_t(4) * std::size_t(camera.Width) * std::size_t(camera.Height), 0.f);
     image.Depth.assign(std::size_t(camera.Width) * std::size_t(camera.Height), std::numeric_limits<float>::infinity());
   }
+  else
+    image.Rgba.clear(), image.Depth.clear();
   auto place = [&](const TileImage& img) {
     for (int y = 0; y < img.Height; ++y)
     {
@@ -674,7 +683,6 @@ VolumeImage TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVol
   }
   if (counters)
     *counters = total;
-  return image;
 }
 
 } // namespace raysuite::tv

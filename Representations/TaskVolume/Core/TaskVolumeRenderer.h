@@ -65,6 +65,11 @@ public:
   /// counters: the totals over all ranks.
   VolumeImage Render(const VolumeCamera& camera, const TaskVolumeOptions& options,
     VolumeCounters* counters = nullptr) const;
+  /// The same into image, whose memory is reused: a caller that keeps it
+  /// between frames saves the page faults of a new 1080p picture (about
+  /// 40 MB, some 100 ms on these machines).
+  void Render(const VolumeCamera& camera, const TaskVolumeOptions& options, VolumeImage& image,
+    VolumeCounters* counters = nullptr) const;
 
   /// The same picture by one block, one tile, one thread, no culling: the
   /// reference the task renderer must match.
