@@ -82,7 +82,7 @@ protected:
   vtkTaskVolumeMapper();
   ~vtkTaskVolumeMapper() override;
 
-  int BlockSize = 16;
+  int BlockSize = 32;
   int TileSize = 64;
   double SampleDistance = 0.0;
   bool SkipEmptyBlocks = true;
