@@ -135,15 +135,15 @@ int main(int argc, char** argv)
   VolumeCounters counters;
   // Two frames into one picture: the first pays for the picture's pages, the
   // second is the frame time of an interactive session.
+  auto timedFrame = [&](const TaskVolumeRenderer& r, VolumeImage& picture, VolumeCounters& work) {
+    MPI_Barrier(MPI_COMM_WORLD); // all ranks start together
+    const auto start = std::chrono::steady_clock::now();
+    r.Render(camera, o, picture, &work);
+    return Since(start);
+  };
   VolumeImage image;
-  MPI_Barrier(MPI_COMM_WORLD);
-  t0 = std::chrono::steady_clock::now();
-  renderer.Render(camera, o, image, &counters);
-  const double firstFrame = Since(t0);
-  MPI_Barrier(MPI_COMM_WORLD);
-  t0 = std::chrono::steady_clock::now();
-  renderer.Render(camera, o, image, &counters);
-  const double seconds = Since(t0);
+  const double firstFrame = timedFrame(renderer, image, counters);
+  const double seconds = timedFrame(renderer, image, counters);
   std::string extra;
   if (!opt["--bricks"].empty())
   {
@@ -192,10 +192,7 @@ int main(int argc, char** argv)
     const TaskVolumeRenderer offline(cache, tf, &group);
     VolumeCounters first;
     VolumeImage offlineImage;
-    MPI_Barrier(MPI_COMM_WORLD);
-    t0 = std::chrono::steady_clock::now();
-    offline.Render(camera, o, offlineImage, &first);
-    const double firstSeconds = Since(t0);
+    const double firstSeconds = timedFrame(offline, offlineImage, first);
     char text[512];
     std::snprintf(text, sizeof text,
       ", \"first_image_seconds\": %.6f, \"read_seconds\": %.6f, \"in_memory_seconds\": %.6f, "
