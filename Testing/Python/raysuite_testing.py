@@ -4,6 +4,7 @@ The tests are started by ctest with the environment set by
 Testing/CMakeLists.txt: RAYSUITE_PLUGIN_DIR (the build's plugin folder),
 RAYSUITE_SOURCE_DIR and RAYSUITE_WORK_DIR (a scratch folder per test).
 """
+import json
 import os
 import shutil
 import signal
@@ -194,6 +195,22 @@ def run_logged(cmd, log, timeout=60, retries=2):
         print("retrying after an X server / start-up failure (%s): %s" % (code, " ".join(cmd)))
         shutil.copy(log, log + ".attempt%d" % (attempt + 1))
     return text
+
+
+def run_gui_script(script, report):
+    """Runs script (in this folder) inside the ParaView GUI (paraview
+    --script=... --exit), retried on X start-up failures; the script writes
+    WORK_DIR/report, a JSON object with "ok" (and "error"). Returns it."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    path = os.path.join(WORK_DIR, report)
+    if os.path.exists(path):
+        os.remove(path)
+    text = run_logged(XVFB + ["paraview", "--script=" + os.path.join(here, script), "--exit"],
+                      os.path.join(WORK_DIR, "paraview.log"), timeout=240)
+    check(os.path.exists(path), "the GUI did not run %s:\n%s" % (script, text[-3000:]))
+    result = json.load(open(path))
+    check(result["ok"], "%s failed inside the GUI:\n%s\n%s" % (script, result.get("error"), text[-2000:]))
+    return result
 
 
 def run_driver(main):
