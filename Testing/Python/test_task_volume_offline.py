@@ -15,8 +15,10 @@ def main():
     out = rt.run_checked(rt.XVFB + ["pvbatch", script, rt.WORK_DIR, "write"])
     rt.check("PASSED" in out, out)
     print("\n".join(line for line in out.splitlines() if "offline" in line))
-    out = rt.run_checked(rt.XVFB + ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", "2", "pvbatch", script,
-                                    rt.WORK_DIR])
+    # Retried when the two ranks hang or lose their X server at start-up
+    # (Documentation/Development.md), like the other MPI picture tests.
+    out = rt.run_logged(rt.XVFB + ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", "2", "pvbatch", script,
+                                   rt.WORK_DIR], os.path.join(rt.WORK_DIR, "mpirun.log"), timeout=120)
     rt.check("PASSED" in out, out)
     print("\n".join(line for line in out.splitlines() if "offline" in line))
     print("PASSED")

@@ -203,7 +203,9 @@ void BlockRayCaster::Render(const VolumeCamera& camera, const VolumeCamera::Fram
       }
       // Samples k * dt in [t0, t1): the same test as k * dt < t1, so every
       // sample belongs to exactly one block.
-      std::int64_t kBegin = std::int64_t(std::ceil(t0 * inverseDt)), kEnd = std::int64_t(std::ceil(t1 * inverseDt));
+      // A first guess (truncation: t >= 0), made exact by the loops below;
+      // no ceil call per pixel and block.
+      std::int64_t kBegin = std::int64_t(t0 * inverseDt), kEnd = std::int64_t(t1 * inverseDt);
       // The first k with k dt >= t0 and the first with k dt >= t1, exactly:
       // the neighbour block's t0 is this one's t1, bit for bit.
       while (double(kBegin - 1) * dt >= t0)
