@@ -59,6 +59,7 @@ add_subdirectory(Filters/ContourTreeDepthImages/Core)
 add_subdirectory(Representations/FluidSurface/Core)
 add_subdirectory(Readers/ContourTreeDepthImages/Core)
 add_subdirectory(Representations/TaskVolume/Core)
+add_subdirectory(Representations/VideoDelivery/Core)
 add_subdirectory(Representations/Common)
 
 # ---- ParaView plugins: all land in one folder, for PV_PLUGIN_PATH -----------

@@ -1,0 +1,73 @@
+#include "FrameAssembler.h"
+
+#include <algorithm>
+#include <cstring>
+#include <stdexcept>
+
+namespace raysuite::video {
+
+FrameAssembler::FrameAssembler(int tileCount, std::size_t framesKept)
+  : TileCount_(tileCount), FramesKept_(std::max<std::size_t>(framesKept, 1)), Pending_(static_cast<std::size_t>(tileCount)) {
+  if (tileCount < 1) {
+    throw std::invalid_argument("frame assembler: at least one tile");
+  }
+}
+
+void FrameAssembler::Add(DecodedTile tile) {
+  const int index = tile.config.tileIndex;
+  if (index < 0 || index >= TileCount_ || tile.config.tileCount != TileCount_) {
+    throw std::invalid_argument("frame assembler: tile " + std::to_string(index) + " of " +
+      std::to_string(tile.config.tileCount) + " does not belong to a " + std::to_string(TileCount_) + "-tile view");
+  }
+  auto& pending = Pending_[static_cast<std::size_t>(index)];
+  pending[tile.frameNumber] = std::move(tile);
+  while (pending.size() > FramesKept_) {
+    pending.erase(pending.begin());
+    ++Dropped_;
+  }
+}
+
+std::optional<std::uint64_t> FrameAssembler::NewestComplete() const {
+  // Frames every tile index holds; newest first.
+  const auto& first = Pending_.front();
+  for (auto it = first.rbegin(); it != first.rend(); ++it) {
+    const bool everywhere = std::all_of(Pending_.begin() + 1, Pending_.end(),
+      [&](const auto& tiles) { return tiles.count(it->first) > 0; });
+    if (everywhere) {
+      return it->first;
+    }
+  }
+  return std::nullopt;
+}
+
+bool FrameAssembler::Take(std::uint64_t frame, std::vector<std::uint8_t>& rgba, int& viewWidth, int& viewHeight) {
+  for (const auto& tiles : Pending_) {
+    if (!tiles.count(frame)) {
+      return false;
+    }
+  }
+  Last_.clear();
+  const ConfigMessage& view = Pending_.front().at(frame).config;
+  viewWidth = static_cast<int>(view.viewWidth);
+  viewHeight = static_cast<int>(view.viewHeight);
+  rgba.resize(static_cast<std::size_t>(viewWidth) * viewHeight * 4);
+  for (auto& tiles : Pending_) {
+    for (auto it = tiles.begin(); it != tiles.end() && it->first < frame;) {
+      it = tiles.erase(it);
+      ++Dropped_;
+    }
+    DecodedTile tile = std::move(tiles.at(frame));
+    tiles.erase(frame);
+    const ConfigMessage& c = tile.config;
+    const std::uint32_t width = std::min(c.tileWidth, view.viewWidth - std::min(c.tileX, view.viewWidth));
+    for (std::uint32_t j = 0; j < c.tileHeight && c.tileY + j < view.viewHeight; ++j) {
+      std::memcpy(rgba.data() + (static_cast<std::size_t>(c.tileY + j) * viewWidth + c.tileX) * 4,
+        tile.rgba->data() + static_cast<std::size_t>(j) * c.tileWidth * 4, static_cast<std::size_t>(width) * 4);
+    }
+    Last_.push_back(std::move(tile));
+  }
+  ++Assembled_;
+  return true;
+}
+
+}  // namespace raysuite::video

@@ -1,0 +1,38 @@
+#pragma once
+// Sort-first assembly on the client (thesis 6.4): a frame is shown only when
+// every tile of it has arrived from its server. Tiles of frames older than
+// the newest complete one are dropped (initial synchronisation, and servers
+// that dropped different frames for a slow link).
+#include "TileStreamClient.h"
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <vector>
+
+namespace raysuite::video {
+
+class FrameAssembler {
+public:
+  explicit FrameAssembler(int tileCount, std::size_t framesKept = 8);
+
+  void Add(DecodedTile tile);
+  /// The newest frame all tiles have arrived for.
+  std::optional<std::uint64_t> NewestComplete() const;
+  /// Composes frame `frame` (complete) into `rgba` (view size from the tiles'
+  /// configuration, resized as needed) and forgets it and everything older.
+  bool Take(std::uint64_t frame, std::vector<std::uint8_t>& rgba, int& viewWidth, int& viewHeight);
+  /// The tiles of the frame Take composed last (for per-stage latencies).
+  const std::vector<DecodedTile>& LastTiles() const { return Last_; }
+  std::uint64_t TilesDropped() const { return Dropped_; }
+  std::uint64_t FramesAssembled() const { return Assembled_; }
+
+private:
+  int TileCount_;
+  std::size_t FramesKept_;
+  std::vector<std::map<std::uint64_t, DecodedTile>> Pending_;  // per tile index
+  std::vector<DecodedTile> Last_;
+  std::uint64_t Dropped_ = 0, Assembled_ = 0;
+};
+
+}  // namespace raysuite::video

@@ -1,0 +1,38 @@
+#pragma once
+// Incremental parser of the stream protocol: bytes in, whole messages out.
+// Wrong magic or version, unknown types and oversized lengths are errors
+// found from the header alone, before any payload is buffered.
+#include "StreamProtocol.h"
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace raysuite::video {
+
+class MessageReader {
+public:
+  explicit MessageReader(std::size_t frameLimit = 64u << 20) : FrameLimit_(frameLimit) {}
+
+  enum class Status { NeedMore, Ready, Error };
+
+  /// Appends received bytes.
+  void Feed(const std::uint8_t* data, std::size_t size);
+  /// The next whole message, if there is one. After Error the reader stays
+  /// in error: the connection is to be closed, with ErrorText() logged.
+  Status Next(Message& message);
+  const std::string& ErrorText() const { return Error_; }
+  /// Bytes still needed for the message being read (at least 1 when NeedMore).
+  std::size_t Missing() const;
+
+private:
+  bool CheckHeader();
+
+  std::size_t FrameLimit_;
+  std::vector<std::uint8_t> Buffer_;
+  std::size_t Start_ = 0;
+  std::string Error_;
+};
+
+}  // namespace raysuite::video

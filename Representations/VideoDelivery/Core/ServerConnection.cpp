@@ -1,0 +1,284 @@
+#include "ServerConnection.h"
+
+#include "Mp4Fragmenter.h"
+#include "PixelConverter.h"
+#include "VideoEncoder.h"
+
+extern "C" {
+#include <libavutil/pixfmt.h>
+}
+
+namespace raysuite::video {
+
+struct ServerConnection::Converted {
+  std::shared_ptr<const GrabbedTile> tile;
+  VideoFrame yuv;  // null: the tile is unchanged
+  std::int64_t convertedNs = 0;
+};
+
+struct ServerConnection::Outgoing {
+  std::vector<std::uint8_t> config;  // a framed Config to send first, if any
+  TileFrameMessage tile;
+};
+
+namespace {
+double Ms(std::int64_t fromNs, std::int64_t toNs) { return static_cast<double>(toNs - fromNs) * 1e-6; }
+}  // namespace
+
+ServerConnection::ServerConnection(std::unique_ptr<StreamTransport> transport, ConnectionSetup setup,
+  InputHandler input, Log log, StageStatistics* statistics)
+  : Transport_(std::move(transport)), Setup_(std::move(setup)), Input_(std::move(input)), Log_(std::move(log)),
+    Statistics_(statistics), Peer_(Transport_->PeerName()), Grabbed_(Setup_.queueFrames), ToEncode_(1),
+    ToDelay_(Setup_.queueFrames), ToSend_(Setup_.delay.Enabled() ? 1024 : Setup_.queueFrames) {
+  Reader_ = std::thread(&ServerConnection::ReadLoop, this);
+  Converter_ = std::thread(&ServerConnection::ConvertLoop, this);
+  Encoder_ = std::thread(&ServerConnection::EncodeLoop, this);
+  if (Setup_.delay.Enabled()) {
+    Delayer_ = std::thread(&ServerConnection::DelayLoop, this);
+  }
+  Sender_ = std::thread(&ServerConnection::SendLoop, this);
+}
+
+ServerConnection::~ServerConnection() {
+  Stop();
+  for (std::thread* t : {&Reader_, &Converter_, &Encoder_, &Delayer_, &Sender_}) {
+    if (t->joinable()) {
+      t->join();
+    }
+  }
+}
+
+void ServerConnection::Offer(const std::shared_ptr<const GrabbedTile>& tile) {
+  if (!Finished_) {
+    Grabbed_.Offer(tile);
+  }
+}
+
+void ServerConnection::Stop(const std::string& reason) {
+  if (!Finished_) {
+    // Best effort: the client learns why (it may be gone already).
+    try {
+      Transport_->Send(Frame(MessageType::Bye, ByeMessage{reason}.Encode()), std::chrono::milliseconds(200));
+    } catch (const std::exception&) {
+    }
+  }
+  End(reason);
+}
+
+void ServerConnection::End(const std::string& reason) {
+  std::call_once(Ended_, [&] {
+    Finished_ = true;
+    Grabbed_.Close();
+    ToEncode_.Close();
+    ToDelay_.Close();
+    ToSend_.Close();
+    Transport_->Shutdown();
+    if (Log_) {
+      Log_("video stream to " + Peer_ + " closed: " + reason);
+    }
+  });
+}
+
+ConnectionCounters ServerConnection::Counters() const {
+  ConnectionCounters c;
+  c.framesEncoded = Encoded_;
+  c.framesUnchanged = Unchanged_;
+  c.framesDropped = Grabbed_.Dropped();
+  c.keyFrames = KeyFrames_;
+  c.bytesSent = BytesSent_;
+  return c;
+}
+
+std::string ServerConnection::EncoderName() const {
+  std::lock_guard<std::mutex> lock(NameMutex_);
+  return EncoderName_;
+}
+
+void ServerConnection::ReadLoop() {
+  try {
+    while (!Finished_) {
+      Message message;
+      std::string error;
+      auto status = Transport_->Receive(message, error, std::chrono::milliseconds(250));
+      if (status == MessageReader::Status::Error) {
+        return End("protocol error from client: " + error);
+      }
+      if (status == MessageReader::Status::NeedMore) {
+        continue;
+      }
+      switch (message.type) {
+        case MessageType::InputEvent:
+          if (Input_) {
+            Input_(InputEventMessage::Decode(message.payload));
+          }
+          break;
+        case MessageType::KeyFrameRequest:
+          KeyFrameWanted_ = true;
+          break;
+        case MessageType::Stats:
+          StatsMessage::Decode(message.payload);  // validated; figures stay with the client
+          break;
+        case MessageType::Bye:
+          return End("client said bye: " + ByeMessage::Decode(message.payload).reason);
+        default:
+          return End(std::string("unexpected ") + MessageTypeName(message.type) + " from client");
+      }
+    }
+  } catch (const ConnectionClosed& e) {
+    End(std::string("client left (") + e.what() + ")");
+  } catch (const std::exception& e) {
+    End(std::string("protocol error from client: ") + e.what());
+  }
+}
+
+void ServerConnection::ConvertLoop() {
+  std::unique_ptr<PixelConverter> converter;
+  std::uint64_t lastVersion = 0;
+  bool first = true;
+  try {
+    while (auto tile = Grabbed_.Pop()) {
+      auto item = std::make_shared<Converted>();
+      item->tile = *tile;
+      const GrabbedTile& t = **tile;
+      const bool unchanged = !first && t.contentVersion == lastVersion && !KeyFrameWanted_;
+      if (!unchanged) {
+        if (!converter || converter->Width() != t.width || converter->Height() != t.height) {
+          // NV12 for the VAAPI/QSV uploads; decided when the encoder opens.
+          converter = std::make_unique<PixelConverter>(t.width, t.height, AV_PIX_FMT_RGBA, AV_PIX_FMT_YUV420P,
+            Setup_.encoder.conversionThreads);
+        }
+        VideoFrame rgba = WrapRgba(const_cast<std::uint8_t*>(t.rgba.data()), t.width, t.height, t.width * 4);
+        item->yuv = converter->Convert(*rgba);
+      }
+      item->convertedNs = NowNs();
+      lastVersion = t.contentVersion;
+      first = false;
+      if (!ToEncode_.Push(std::move(item))) {
+        return;
+      }
+    }
+  } catch (const std::exception& e) {
+    End(std::string("conversion failed: ") + e.what());
+  }
+}
+
+void ServerConnection::EncodeLoop() {
+  std::unique_ptr<VideoEncoder> encoder;
+  std::unique_ptr<PixelConverter> toNv12;
+  std::unique_ptr<Mp4Fragmenter> fragmenter;
+  const bool mp4 = Setup_.hello.flags & kWantsFragmentedMp4;
+  try {
+    while (auto popped = ToEncode_.Pop()) {
+      Converted& item = **popped;
+      const GrabbedTile& t = *item.tile;
+      auto out = std::make_shared<Outgoing>();
+      out->tile.frameNumber = t.frameNumber;
+      out->tile.tileIndex = Setup_.config.tileIndex;
+      out->tile.times.grabbed = t.grabbedNs;
+      out->tile.times.converted = item.convertedNs;
+      if (!item.yuv) {
+        out->tile.flags = kUnchanged;
+        ++Unchanged_;
+      } else {
+        if (!encoder || encoder->Settings().width != t.width || encoder->Settings().height != t.height) {
+          EncoderSettings settings = Setup_.encoder;
+          settings.width = t.width;
+          settings.height = t.height;
+          const bool resized = static_cast<bool>(encoder);
+          encoder = std::make_unique<VideoEncoder>(settings, Log_);
+          {
+            std::lock_guard<std::mutex> lock(NameMutex_);
+            EncoderName_ = encoder->EncoderName();
+          }
+          toNv12.reset();
+          fragmenter.reset();
+          ConfigMessage config = Setup_.config;
+          config.codec = settings.codec;
+          config.encoderName = encoder->EncoderName();
+          config.tileWidth = static_cast<std::uint32_t>(t.visibleWidth);
+          config.tileHeight = static_cast<std::uint32_t>(t.visibleHeight);
+          if (resized) {
+            config.viewWidth = std::max(config.viewWidth, config.tileX + config.tileWidth);
+            config.viewHeight = std::max(config.viewHeight, config.tileY + config.tileHeight);
+          }
+          out->config = Frame(MessageType::Config, config.Encode());
+          out->tile.flags |= resized ? kResized : 0;
+          KeyFrameWanted_ = true;
+        }
+        const AVFrame* input = item.yuv.get();
+        VideoFrame nv12;
+        if (encoder->InputPixelFormat() != AV_PIX_FMT_YUV420P) {
+          if (!toNv12) {
+            toNv12 = std::make_unique<PixelConverter>(t.width, t.height, AV_PIX_FMT_YUV420P,
+              encoder->InputPixelFormat(), Setup_.encoder.conversionThreads);
+          }
+          nv12 = toNv12->Convert(*item.yuv);
+          input = nv12.get();
+        }
+        EncodedFrame encoded = encoder->Encode(*input, KeyFrameWanted_.exchange(false));
+        ++Encoded_;
+        if (encoded.keyFrame) {
+          ++KeyFrames_;
+          out->tile.flags |= kKeyFrame;
+        }
+        if (mp4) {
+          if (!fragmenter) {
+            fragmenter = std::make_unique<Mp4Fragmenter>(encoder->Settings());
+          }
+          out->tile.data = fragmenter->Wrap(encoded);
+        } else {
+          out->tile.data = std::move(encoded.data);
+        }
+      }
+      out->tile.times.encoded = NowNs();
+      if (Statistics_) {
+        Statistics_->Add("server.grab_to_converted", Ms(t.grabbedNs, item.convertedNs));
+        if (item.yuv) {
+          Statistics_->Add("server.encode", Ms(item.convertedNs, out->tile.times.encoded));
+        }
+      }
+      if (!(Setup_.delay.Enabled() ? ToDelay_ : ToSend_).Push(std::move(out))) {
+        return;
+      }
+    }
+  } catch (const std::exception& e) {
+    End(std::string("encoding failed: ") + e.what());
+  }
+}
+
+void ServerConnection::DelayLoop() {
+  NetworkDelay delay(Setup_.delay);
+  while (auto item = ToDelay_.Pop()) {
+    const std::int64_t due = delay.DueNs((*item)->tile.times.encoded);
+    const std::int64_t wait = due - NowNs();
+    if (wait > 0) {
+      std::this_thread::sleep_for(std::chrono::nanoseconds(wait));
+    }
+    if (!ToSend_.Push(std::move(*item))) {
+      return;
+    }
+  }
+}
+
+void ServerConnection::SendLoop() {
+  try {
+    while (auto item = ToSend_.Pop()) {
+      Outgoing& out = **item;
+      if (!out.config.empty()) {
+        Transport_->Send(out.config, Setup_.sendTimeout);
+        BytesSent_ += out.config.size();
+      }
+      out.tile.times.sent = NowNs();
+      const auto framed = Frame(MessageType::TileFrame, out.tile.Encode());
+      Transport_->Send(framed, Setup_.sendTimeout);
+      BytesSent_ += framed.size();
+      if (Statistics_) {
+        Statistics_->Add("server.queued_to_sent", Ms(out.tile.times.encoded, NowNs()));
+      }
+    }
+  } catch (const std::exception& e) {
+    End(std::string("sending failed: ") + e.what());
+  }
+}
+
+}  // namespace raysuite::video

@@ -1,0 +1,243 @@
+#include "TileStreamServer.h"
+
+#include "WebGateway.h"
+
+#include <algorithm>
+#include <cstring>
+#include <stdexcept>
+
+namespace raysuite::video {
+
+bool IsLoopbackAddress(const std::string& address) {
+  return address == "localhost" || address == "::1" || address.rfind("127.", 0) == 0;
+}
+
+TileStreamServer::TileStreamServer(StreamServerOptions options) : Options_(std::move(options)) {
+  if (!IsLoopbackAddress(Options_.address) && Options_.token.empty()) {
+    throw std::invalid_argument("video stream server: listening on " + Options_.address +
+      " (not loopback) needs a token (clients must present it)");
+  }
+  if (Options_.tileCount < 1 || Options_.tileIndex < 0 || Options_.tileIndex >= Options_.tileCount) {
+    throw std::invalid_argument("video stream server: tile index out of range");
+  }
+  Listener_ = TcpSocket::Listen(Options_.address, Options_.port);
+  Port_ = Listener_.LocalPort();
+  Acceptor_ = std::thread(&TileStreamServer::AcceptLoop, this);
+}
+
+TileStreamServer::~TileStreamServer() {
+  Stopping_ = true;
+  Listener_.Shutdown();
+  if (Acceptor_.joinable()) {
+    Acceptor_.join();
+  }
+  std::vector<std::thread> handshakes;
+  {
+    std::lock_guard<std::mutex> lock(Mutex_);
+    handshakes.swap(Handshakes_);
+  }
+  for (auto& t : handshakes) {
+    t.join();
+  }
+  std::lock_guard<std::mutex> lock(Mutex_);
+  for (auto& c : Connections_) {
+    c->Stop("server stopping");
+  }
+  Connections_.clear();
+}
+
+void TileStreamServer::Log(const std::string& text) const {
+  if (Options_.log) {
+    Options_.log(text);
+  }
+}
+
+void TileStreamServer::SetTile(const TileRect& tile) {
+  std::lock_guard<std::mutex> lock(GrabMutex_);
+  Options_.tile = tile;
+}
+
+void TileStreamServer::AcceptLoop() {
+  while (!Stopping_) {
+    TcpSocket client = Listener_.Accept(std::chrono::milliseconds(200));
+    if (!client.Valid()) {
+      continue;
+    }
+    std::lock_guard<std::mutex> lock(Mutex_);
+    // A thread per handshake: a client that never says hello blocks no one.
+    Handshakes_.emplace_back(&TileStreamServer::Handshake, this, std::move(client));
+  }
+}
+
+void TileStreamServer::Handshake(TcpSocket socket) {
+  const std::string peer = socket.PeerAddress();
+  auto refuse = [&](const std::string& reason) {
+    Log("video stream: refused " + peer + ": " + reason);
+    std::lock_guard<std::mutex> lock(Mutex_);
+    ++Totals_.connectionsRefused;
+  };
+  try {
+    std::vector<std::uint8_t> start(4);
+    socket.ReceiveAll(start.data(), start.size(), Options_.helloTimeout);
+    std::unique_ptr<StreamTransport> transport;
+    if (std::memcmp(start.data(), "GET ", 4) == 0) {
+      // A browser: the page itself, or a WebSocket upgrade.
+      transport = AcceptWebClient(std::move(socket), start, Options_.webRoot, Options_.frameLimit, Options_.log);
+      if (!transport) {
+        return;  // a page was served, or the request was refused (logged)
+      }
+    } else {
+      transport = std::make_unique<TcpTransport>(std::move(socket), Options_.frameLimit, start);
+    }
+    Message message;
+    std::string error;
+    auto status = transport->Receive(message, error, Options_.helloTimeout);
+    if (status == MessageReader::Status::Error) {
+      return refuse(error);
+    }
+    if (status == MessageReader::Status::NeedMore || message.type != MessageType::Hello) {
+      return refuse("no Hello");
+    }
+    HelloMessage hello = HelloMessage::Decode(message.payload);
+    if (!Options_.token.empty() && hello.token != Options_.token) {
+      transport->Send(Frame(MessageType::Bye, ByeMessage{"wrong token"}.Encode()), std::chrono::milliseconds(500));
+      return refuse("wrong token");
+    }
+    ConnectionSetup setup;
+    {
+      std::lock_guard<std::mutex> lock(GrabMutex_);
+      setup.config.viewWidth = static_cast<std::uint32_t>(std::max(ViewWidth_, 1));
+      setup.config.viewHeight = static_cast<std::uint32_t>(std::max(ViewHeight_, 1));
+      setup.config.tileX = static_cast<std::uint32_t>(Options_.tile.x);
+      setup.config.tileY = static_cast<std::uint32_t>(Options_.tile.y);
+    }
+    setup.config.tileIndex = static_cast<std::uint16_t>(Options_.tileIndex);
+    setup.config.tileCount = static_cast<std::uint16_t>(Options_.tileCount);
+    setup.encoder = Options_.encoder;
+    setup.hello = hello;
+    setup.delay = Options_.delay;
+    setup.queueFrames = Options_.queueFrames;
+    setup.sendTimeout = Options_.sendTimeout;
+    auto connection = std::make_unique<ServerConnection>(std::move(transport), setup,
+      [this](const InputEventMessage& event) {
+        std::lock_guard<std::mutex> lock(Mutex_);
+        if (Events_.size() < 4096) {
+          Events_.push_back(event);
+        }
+      },
+      Options_.log, &Statistics_);
+    Log("video stream: " + connection->Peer() + " (" + hello.clientName + ") connected");
+    std::lock_guard<std::mutex> lock(Mutex_);
+    ++Totals_.connectionsAccepted;
+    Connections_.push_back(std::move(connection));
+    ClientsChanged_.notify_all();
+  } catch (const std::exception& e) {
+    refuse(e.what());
+  }
+}
+
+void TileStreamServer::PushFrame(const std::uint8_t* rgba, int viewWidth, int viewHeight, int rowStride,
+  std::uint64_t frameNumber) {
+  std::shared_ptr<GrabbedTile> tile;
+  {
+    std::lock_guard<std::mutex> lock(GrabMutex_);
+    ViewWidth_ = viewWidth;
+    ViewHeight_ = viewHeight;
+    TileRect r = Options_.tile;
+    if (r.width <= 0 || r.height <= 0) {
+      r = TileRect{0, 0, viewWidth, viewHeight};
+    }
+    r.x = std::clamp(r.x, 0, viewWidth - 1);
+    r.y = std::clamp(r.y, 0, viewHeight - 1);
+    r.width = std::min(r.width, viewWidth - r.x);
+    r.height = std::min(r.height, viewHeight - r.y);
+    tile = std::make_shared<GrabbedTile>();
+    tile->grabbedNs = NowNs();
+    tile->frameNumber = frameNumber;
+    tile->visibleWidth = r.width;
+    tile->visibleHeight = r.height;
+    tile->width = (r.width + 1) & ~1;
+    tile->height = (r.height + 1) & ~1;
+    tile->rgba.resize(static_cast<std::size_t>(tile->width) * tile->height * 4);
+    const std::size_t rowBytes = static_cast<std::size_t>(r.width) * 4;
+    for (int j = 0; j < tile->height; ++j) {
+      const int source = std::min(j, r.height - 1);  // odd heights: repeat the last row
+      std::uint8_t* out = tile->rgba.data() + static_cast<std::size_t>(j) * tile->width * 4;
+      std::memcpy(out, rgba + static_cast<std::size_t>(r.y + source) * rowStride + static_cast<std::size_t>(r.x) * 4,
+        rowBytes);
+      if (tile->width != r.width) {
+        std::memcpy(out + rowBytes, out + rowBytes - 4, 4);
+      }
+    }
+    const bool same = Previous_ && Previous_->width == tile->width && Previous_->height == tile->height &&
+      Previous_->rgba == tile->rgba;
+    tile->contentVersion = same ? ContentVersion_ : ++ContentVersion_;
+    Previous_ = tile;
+  }
+  std::lock_guard<std::mutex> lock(Mutex_);
+  ++Totals_.framesGrabbed;
+  Statistics_.Add("server.grab", static_cast<double>(NowNs() - tile->grabbedNs) * 1e-6);
+  for (auto it = Connections_.begin(); it != Connections_.end();) {
+    if ((*it)->Finished()) {
+      const ConnectionCounters c = (*it)->Counters();
+      Closed_.framesEncoded += c.framesEncoded;
+      Closed_.framesUnchanged += c.framesUnchanged;
+      Closed_.framesDropped += c.framesDropped;
+      Closed_.keyFrames += c.keyFrames;
+      Closed_.bytesSent += c.bytesSent;
+      it = Connections_.erase(it);
+      ClientsChanged_.notify_all();
+    } else {
+      (*it)->Offer(tile);
+      ++it;
+    }
+  }
+}
+
+std::vector<InputEventMessage> TileStreamServer::TakeInputEvents() {
+  std::lock_guard<std::mutex> lock(Mutex_);
+  std::vector<InputEventMessage> events;
+  events.swap(Events_);
+  return events;
+}
+
+bool TileStreamServer::WaitForClients(int count, std::chrono::milliseconds timeout) {
+  std::unique_lock<std::mutex> lock(Mutex_);
+  return ClientsChanged_.wait_for(lock, timeout, [&] {
+    return std::count_if(Connections_.begin(), Connections_.end(), [](const auto& c) { return !c->Finished(); }) >=
+      count;
+  });
+}
+
+ServerCounters TileStreamServer::Counters() const {
+  std::lock_guard<std::mutex> lock(Mutex_);
+  ServerCounters s = Totals_;
+  s.framesEncoded = Closed_.framesEncoded;
+  s.framesUnchanged = Closed_.framesUnchanged;
+  s.framesDropped = Closed_.framesDropped;
+  s.keyFrames = Closed_.keyFrames;
+  s.bytesSent = Closed_.bytesSent;
+  for (const auto& c : Connections_) {
+    const ConnectionCounters k = c->Counters();
+    s.framesEncoded += k.framesEncoded;
+    s.framesUnchanged += k.framesUnchanged;
+    s.framesDropped += k.framesDropped;
+    s.keyFrames += k.keyFrames;
+    s.bytesSent += k.bytesSent;
+    s.clients += c->Finished() ? 0 : 1;
+  }
+  return s;
+}
+
+std::string TileStreamServer::EncoderName() const {
+  std::lock_guard<std::mutex> lock(Mutex_);
+  for (auto it = Connections_.rbegin(); it != Connections_.rend(); ++it) {
+    std::string name = (*it)->EncoderName();
+    if (!name.empty()) {
+      return name;
+    }
+  }
+  return {};
+}
+
+}  // namespace raysuite::video

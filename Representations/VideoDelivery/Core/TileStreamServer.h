@@ -1,0 +1,109 @@
+#pragma once
+// Streams one tile of a rendered view to every client that connects
+// (native client over TCP, browser over WebSocket on the same port).
+// The renderer calls PushFrame after each frame; it never blocks on a client.
+// Listens on loopback unless told otherwise, and then requires a token.
+#include "GrabbedTile.h"
+#include "NetworkDelay.h"
+#include "ServerConnection.h"
+#include "StageStatistics.h"
+#include "StreamProtocol.h"
+#include "TcpSocket.h"
+#include "VideoCodec.h"
+
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace raysuite::video {
+
+struct TileRect {
+  int x = 0, y = 0, width = 0, height = 0;  // width 0: the whole view
+};
+
+struct StreamServerOptions {
+  std::string address = "127.0.0.1";
+  int port = 0;  // 0: any free port (see Port())
+  /// Required of every client when non-empty; mandatory off loopback.
+  std::string token;
+  EncoderSettings encoder;  // width/height come from the tile
+  TileRect tile;
+  int tileIndex = 0, tileCount = 1;
+  std::size_t queueFrames = 2;
+  std::size_t frameLimit = 64u << 20;
+  std::chrono::milliseconds sendTimeout{30000};
+  std::chrono::milliseconds helloTimeout{5000};
+  NetworkDelaySettings delay;
+  /// Folder with the browser page (index.html, ...); empty: no web clients.
+  std::string webRoot;
+  std::function<void(const std::string&)> log;
+};
+
+struct ServerCounters {
+  std::uint64_t framesGrabbed = 0;
+  std::uint64_t framesEncoded = 0;
+  std::uint64_t framesUnchanged = 0;
+  std::uint64_t framesDropped = 0;
+  std::uint64_t keyFrames = 0;
+  std::uint64_t bytesSent = 0;
+  std::uint64_t connectionsAccepted = 0;
+  std::uint64_t connectionsRefused = 0;
+  int clients = 0;
+};
+
+class TileStreamServer {
+public:
+  explicit TileStreamServer(StreamServerOptions options);
+  ~TileStreamServer();
+  TileStreamServer(const TileStreamServer&) = delete;
+  TileStreamServer& operator=(const TileStreamServer&) = delete;
+
+  int Port() const { return Port_; }
+
+  /// Grabs this server's tile out of a whole rendered view (packed RGBA, top
+  /// row first) and hands it to every client's pipeline. Never blocks.
+  void PushFrame(const std::uint8_t* rgba, int viewWidth, int viewHeight, int rowStride, std::uint64_t frameNumber);
+  /// Input events from all clients since the last call, oldest first.
+  std::vector<InputEventMessage> TakeInputEvents();
+  /// Waits up to `timeout` for at least `count` clients.
+  bool WaitForClients(int count, std::chrono::milliseconds timeout);
+  ServerCounters Counters() const;
+  StageStatistics& Statistics() { return Statistics_; }
+  /// The encoder the newest client's pipeline opened ("" before any frame).
+  std::string EncoderName() const;
+  void SetTile(const TileRect& tile);
+
+private:
+  void AcceptLoop();
+  void Handshake(TcpSocket socket);
+  void Log(const std::string& text) const;
+
+  StreamServerOptions Options_;
+  TcpSocket Listener_;
+  int Port_ = 0;
+  std::atomic<bool> Stopping_{false};
+  std::thread Acceptor_;
+
+  mutable std::mutex Mutex_;
+  std::vector<std::unique_ptr<ServerConnection>> Connections_;
+  std::vector<std::thread> Handshakes_;
+  ConnectionCounters Closed_;  // totals of connections already gone
+  ServerCounters Totals_;
+  std::vector<InputEventMessage> Events_;
+  std::condition_variable ClientsChanged_;
+
+  std::mutex GrabMutex_;
+  std::shared_ptr<GrabbedTile> Previous_;
+  std::uint64_t ContentVersion_ = 0;
+  int ViewWidth_ = 0, ViewHeight_ = 0;
+  StageStatistics Statistics_;
+};
+
+/// True for 127.0.0.0/8, ::1 and "localhost".
+bool IsLoopbackAddress(const std::string& address);
+
+}  // namespace raysuite::video

@@ -1,0 +1,119 @@
+#include "TilingAutoTuner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+namespace raysuite::video {
+namespace {
+
+std::vector<int> Split(int total, int parts) {
+  std::vector<int> sizes(static_cast<std::size_t>(parts), total / parts);
+  for (int i = 0; i < total % parts; ++i) {
+    ++sizes[static_cast<std::size_t>(i)];
+  }
+  return sizes;
+}
+
+}  // namespace
+
+TilingAutoTuner::TilingAutoTuner(int width, int height, int rows, int columns, int minimumSize)
+  : Width_(width), Height_(height), MinimumSize_(std::max(1, minimumSize)) {
+  if (rows < 1 || columns < 1 || width < columns * MinimumSize_ || height < rows * MinimumSize_) {
+    throw std::invalid_argument("tiling: " + std::to_string(rows) + "x" + std::to_string(columns) +
+      " tiles do not fit " + std::to_string(width) + "x" + std::to_string(height));
+  }
+  Current_.rowHeights = Split(height, rows);
+  Current_.columnWidths.assign(static_cast<std::size_t>(rows), Split(width, columns));
+}
+
+std::vector<TileRect> TilingAutoTuner::TilesOf(const Tiling& tiling, int width) {
+  std::vector<TileRect> tiles;
+  int y = 0;
+  for (std::size_t r = 0; r < tiling.rowHeights.size(); ++r) {
+    int x = 0;
+    for (int w : tiling.columnWidths[r]) {
+      tiles.push_back(TileRect{x, y, w, tiling.rowHeights[r]});
+      x += w;
+    }
+    (void)width;
+    y += tiling.rowHeights[r];
+  }
+  return tiles;
+}
+
+std::vector<TileRect> TilingAutoTuner::Tiles() const { return TilesOf(Current_, Width_); }
+
+bool TilingAutoTuner::Shift(std::vector<int>& sizes, const std::vector<double>& seconds) const {
+  const auto slow = static_cast<std::size_t>(std::max_element(seconds.begin(), seconds.end()) - seconds.begin());
+  const auto fast = static_cast<std::size_t>(std::min_element(seconds.begin(), seconds.end()) - seconds.begin());
+  if (slow == fast || seconds[slow] <= 0) {
+    return false;
+  }
+  // Move about the pixels that carry half the time difference, assuming the
+  // slow part's cost is spread evenly over it.
+  const double share = 0.5 * (seconds[slow] - seconds[fast]) / seconds[slow];
+  int move = static_cast<int>(std::lround(share * sizes[slow]));
+  move = std::min(move, sizes[slow] - MinimumSize_);
+  if (move < 1) {
+    return false;
+  }
+  sizes[slow] -= move;
+  sizes[fast] += move;
+  return true;
+}
+
+void TilingAutoTuner::FinishPhase() {
+  Current_ = Best_;
+  Seen_.clear();
+  BestSeconds_ = -1;
+  ++Phase_;
+}
+
+bool TilingAutoTuner::Update(const std::vector<double>& tileSeconds) {
+  if (Phase_ == 2) {
+    return false;
+  }
+  const std::vector<TileRect> tiles = Tiles();
+  if (tileSeconds.size() != tiles.size()) {
+    throw std::invalid_argument("tiling: one time per tile expected");
+  }
+  ++Iterations_;
+  const double slowest = *std::max_element(tileSeconds.begin(), tileSeconds.end());
+  if (BestSeconds_ < 0 || slowest < BestSeconds_) {
+    BestSeconds_ = slowest;
+    Best_ = Current_;
+  }
+  Seen_.insert(Current_);
+  Tiling next = Current_;
+  bool moved = false;
+  if (Phase_ == 0) {
+    // A row's time: the work of its tiles together (phase 2 spreads it).
+    std::vector<double> rows(Current_.rowHeights.size(), 0.0);
+    std::size_t t = 0;
+    for (std::size_t r = 0; r < rows.size(); ++r) {
+      for (std::size_t c = 0; c < Current_.columnWidths[r].size(); ++c) {
+        rows[r] += tileSeconds[t++];
+      }
+    }
+    moved = Shift(next.rowHeights, rows);
+  } else {
+    std::size_t t = 0;
+    for (std::size_t r = 0; r < next.rowHeights.size(); ++r) {
+      const std::size_t n = next.columnWidths[r].size();
+      std::vector<double> row(tileSeconds.begin() + static_cast<std::ptrdiff_t>(t),
+        tileSeconds.begin() + static_cast<std::ptrdiff_t>(t + n));
+      moved = Shift(next.columnWidths[r], row) || moved;
+      t += n;
+    }
+  }
+  if (!moved || Seen_.count(next)) {
+    FinishPhase();  // converged, or a cycle: keep the best of what was seen
+    return Phase_ < 2;
+  }
+  Current_ = next;
+  return true;
+}
+
+}  // namespace raysuite::video

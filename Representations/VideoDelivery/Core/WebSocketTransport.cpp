@@ -1,0 +1,119 @@
+#include "WebSocketTransport.h"
+
+#include <cstring>
+
+namespace raysuite::video {
+
+WebSocketTransport::WebSocketTransport(TcpSocket socket, std::size_t frameLimit)
+  : Socket_(std::move(socket)), FrameLimit_(frameLimit), Reader_(frameLimit), Peer_(Socket_.PeerAddress() + " (browser)") {}
+
+void WebSocketTransport::SendFrame(std::uint8_t opcode, const std::uint8_t* data, std::size_t size,
+  std::chrono::milliseconds timeout) {
+  std::uint8_t header[10];
+  std::size_t length = 2;
+  header[0] = static_cast<std::uint8_t>(0x80 | opcode);  // FIN
+  if (size < 126) {
+    header[1] = static_cast<std::uint8_t>(size);
+  } else if (size < 65536) {
+    header[1] = 126;
+    header[2] = static_cast<std::uint8_t>(size >> 8);
+    header[3] = static_cast<std::uint8_t>(size);
+    length = 4;
+  } else {
+    header[1] = 127;
+    for (int i = 0; i < 8; ++i) {
+      header[2 + i] = static_cast<std::uint8_t>(static_cast<std::uint64_t>(size) >> (56 - 8 * i));
+    }
+    length = 10;
+  }
+  std::lock_guard<std::mutex> lock(SendMutex_);
+  Socket_.SendAll(header, length, timeout);
+  Socket_.SendAll(data, size, timeout);
+}
+
+void WebSocketTransport::Send(const std::vector<std::uint8_t>& framed, std::chrono::milliseconds timeout) {
+  SendFrame(0x2, framed.data(), framed.size(), timeout);
+}
+
+bool WebSocketTransport::Unwrap(std::string& error, std::chrono::milliseconds timeout) {
+  bool progressed = false;
+  for (;;) {
+    if (Raw_.size() < 2) {
+      return progressed;
+    }
+    const std::uint8_t opcode = Raw_[0] & 0x0f;
+    const bool masked = Raw_[1] & 0x80;
+    std::uint64_t size = Raw_[1] & 0x7f;
+    std::size_t offset = 2;
+    if (size == 126) {
+      if (Raw_.size() < 4) {
+        return progressed;
+      }
+      size = (static_cast<std::uint64_t>(Raw_[2]) << 8) | Raw_[3];
+      offset = 4;
+    } else if (size == 127) {
+      if (Raw_.size() < 10) {
+        return progressed;
+      }
+      size = 0;
+      for (int i = 0; i < 8; ++i) {
+        size = (size << 8) | Raw_[2 + i];
+      }
+      offset = 10;
+    }
+    if (!masked) {
+      error = "unmasked WebSocket frame from a client";
+      return false;
+    }
+    if (size > FrameLimit_ + kHeaderBytes) {
+      error = "WebSocket frame of " + std::to_string(size) + " bytes exceeds the bound";
+      return false;
+    }
+    if (Raw_.size() < offset + 4 + size) {
+      return progressed;
+    }
+    std::uint8_t mask[4];
+    std::memcpy(mask, Raw_.data() + offset, 4);
+    std::uint8_t* payload = Raw_.data() + offset + 4;
+    for (std::uint64_t i = 0; i < size; ++i) {
+      payload[i] ^= mask[i & 3];
+    }
+    if (opcode == 0x2 || opcode == 0x0) {
+      Reader_.Feed(payload, static_cast<std::size_t>(size));
+    } else if (opcode == 0x8) {
+      throw ConnectionClosed("browser closed the WebSocket");
+    } else if (opcode == 0x9) {
+      SendFrame(0xA, payload, static_cast<std::size_t>(size), timeout);  // pong
+    } else if (opcode != 0xA) {
+      error = "WebSocket text or unknown frames are not part of the protocol";
+      return false;
+    }
+    Raw_.erase(Raw_.begin(), Raw_.begin() + static_cast<std::ptrdiff_t>(offset + 4 + size));
+    progressed = true;
+  }
+}
+
+MessageReader::Status WebSocketTransport::Receive(Message& message, std::string& error,
+  std::chrono::milliseconds timeout) {
+  std::uint8_t buffer[65536];
+  for (;;) {
+    auto status = Reader_.Next(message);
+    if (status == MessageReader::Status::Error) {
+      error = Reader_.ErrorText();
+    }
+    if (status != MessageReader::Status::NeedMore) {
+      return status;
+    }
+    std::size_t got = Socket_.Receive(buffer, sizeof(buffer), timeout);
+    if (got == 0) {
+      return MessageReader::Status::NeedMore;
+    }
+    Raw_.insert(Raw_.end(), buffer, buffer + got);
+    Unwrap(error, timeout);
+    if (!error.empty()) {
+      return MessageReader::Status::Error;
+    }
+  }
+}
+
+}  // namespace raysuite::video

@@ -1,0 +1,33 @@
+#pragma once
+// Protocol messages in WebSocket binary frames (RFC 6455): server frames
+// unmasked, client frames must be masked; ping answered, close honoured,
+// every frame size bounded before it is buffered.
+#include "StreamTransport.h"
+
+#include <mutex>
+
+namespace raysuite::video {
+
+class WebSocketTransport final : public StreamTransport {
+public:
+  WebSocketTransport(TcpSocket socket, std::size_t frameLimit);
+  void Send(const std::vector<std::uint8_t>& framed, std::chrono::milliseconds timeout) override;
+  MessageReader::Status Receive(Message& message, std::string& error, std::chrono::milliseconds timeout) override;
+  void Shutdown() override { Socket_.Shutdown(); }
+  std::string PeerName() const override { return Peer_; }
+  const char* Kind() const override { return "websocket"; }
+
+private:
+  // Parses whole WebSocket frames out of Raw_ into the message reader.
+  bool Unwrap(std::string& error, std::chrono::milliseconds timeout);
+  void SendFrame(std::uint8_t opcode, const std::uint8_t* data, std::size_t size, std::chrono::milliseconds timeout);
+
+  TcpSocket Socket_;
+  std::size_t FrameLimit_;
+  MessageReader Reader_;
+  std::vector<std::uint8_t> Raw_;
+  std::string Peer_;
+  std::mutex SendMutex_;
+};
+
+}  // namespace raysuite::video
