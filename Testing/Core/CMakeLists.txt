@@ -30,3 +30,8 @@ foreach(ranks 2 3)
       $<TARGET_FILE:RaySuiteTaskVolumeRankTests>)
   set_tests_properties(mpi.TaskVolumeCore.${ranks}Ranks PROPERTIES LABELS "mpi" TIMEOUT 300 RESOURCE_LOCK display)
 endforeach()
+
+add_executable(RaySuiteVideoTests TestVideoCodec.cpp TestVideoProtocol.cpp TestVideoStreaming.cpp)
+target_link_libraries(RaySuiteVideoTests PRIVATE RaySuite::VideoCore GTest::gtest_main)
+raysuite_target_warnings(RaySuiteVideoTests)
+gtest_discover_tests(RaySuiteVideoTests PROPERTIES LABELS "core" DISCOVERY_TIMEOUT 30)

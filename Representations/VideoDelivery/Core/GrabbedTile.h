@@ -13,6 +13,8 @@ struct GrabbedTile {
   std::uint64_t contentVersion = 0;
   int width = 0, height = 0;  // encoded size (even)
   int visibleWidth = 0, visibleHeight = 0;  // the tile's own size
+  int x = 0, y = 0;                         // its place in the view
+  int viewWidth = 0, viewHeight = 0;
   std::int64_t grabbedNs = 0;
   std::vector<std::uint8_t> rgba;  // width * height * 4
 };

@@ -167,6 +167,7 @@ void ServerConnection::EncodeLoop() {
   std::unique_ptr<PixelConverter> toNv12;
   std::unique_ptr<Mp4Fragmenter> fragmenter;
   const bool mp4 = Setup_.hello.flags & kWantsFragmentedMp4;
+  int viewWidth = 0, viewHeight = 0, tileX = 0, tileY = 0;
   try {
     while (auto popped = ToEncode_.Pop()) {
       Converted& item = **popped;
@@ -180,7 +181,12 @@ void ServerConnection::EncodeLoop() {
         out->tile.flags = kUnchanged;
         ++Unchanged_;
       } else {
-        if (!encoder || encoder->Settings().width != t.width || encoder->Settings().height != t.height) {
+        if (!encoder || encoder->Settings().width != t.width || encoder->Settings().height != t.height ||
+            t.viewWidth != viewWidth || t.viewHeight != viewHeight || t.x != tileX || t.y != tileY) {
+          viewWidth = t.viewWidth;
+          viewHeight = t.viewHeight;
+          tileX = t.x;
+          tileY = t.y;
           EncoderSettings settings = Setup_.encoder;
           settings.width = t.width;
           settings.height = t.height;
@@ -195,12 +201,12 @@ void ServerConnection::EncodeLoop() {
           ConfigMessage config = Setup_.config;
           config.codec = settings.codec;
           config.encoderName = encoder->EncoderName();
+          config.viewWidth = static_cast<std::uint32_t>(t.viewWidth);
+          config.viewHeight = static_cast<std::uint32_t>(t.viewHeight);
+          config.tileX = static_cast<std::uint32_t>(t.x);
+          config.tileY = static_cast<std::uint32_t>(t.y);
           config.tileWidth = static_cast<std::uint32_t>(t.visibleWidth);
           config.tileHeight = static_cast<std::uint32_t>(t.visibleHeight);
-          if (resized) {
-            config.viewWidth = std::max(config.viewWidth, config.tileX + config.tileWidth);
-            config.viewHeight = std::max(config.viewHeight, config.tileY + config.tileHeight);
-          }
           out->config = Frame(MessageType::Config, config.Encode());
           out->tile.flags |= resized ? kResized : 0;
           KeyFrameWanted_ = true;

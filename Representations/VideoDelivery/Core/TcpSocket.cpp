@@ -203,6 +203,10 @@ void TcpSocket::ReceiveAll(void* data, std::size_t size, std::chrono::millisecon
   }
 }
 
+void TcpSocket::SetSendBuffer(int bytes) {
+  ::setsockopt(Fd_, SOL_SOCKET, SO_SNDBUF, &bytes, sizeof(bytes));
+}
+
 void TcpSocket::Shutdown() {
   if (Fd_ >= 0) {
     ::shutdown(Fd_, SHUT_RDWR);

@@ -39,6 +39,9 @@ public:
   std::size_t Receive(void* data, std::size_t size, std::chrono::milliseconds timeout);
   /// Reads exactly `size` bytes (throws on close or timeout).
   void ReceiveAll(void* data, std::size_t size, std::chrono::milliseconds timeout);
+  /// Caps the kernel's send buffer: a backlog there is latency the
+  /// pipeline cannot drop.
+  void SetSendBuffer(int bytes);
   /// Wakes a thread blocked on this socket (other side sees end of stream).
   void Shutdown();
   void Close();

@@ -27,28 +27,22 @@ TileStreamClient::TileStreamClient(StreamClientOptions options)
   hello.token = Options_.token;
   hello.clientName = Options_.clientName;
   SendMessage(MessageType::Hello, hello.Encode());
-  const auto deadline = std::chrono::steady_clock::now() + Options_.connectTimeout;
-  for (;;) {
-    Message message;
-    std::string error;
-    auto status = Transport_->Receive(message, error, Options_.connectTimeout);
-    if (status == MessageReader::Status::Error) {
-      throw std::runtime_error("video stream " + Options_.host + ":" + std::to_string(Options_.port) + ": " + error);
-    }
-    if (status == MessageReader::Status::Ready && message.type == MessageType::Bye) {
-      throw std::runtime_error("video stream server refused: " + ByeMessage::Decode(message.payload).reason);
-    }
-    if (status == MessageReader::Status::Ready && message.type == MessageType::Config) {
-      Config_ = ConfigMessage::Decode(message.payload);
-      auto first = std::make_shared<Received>();
-      first->config = Config_;
-      first->receivedNs = NowNs();
-      ToDecode_.Push(std::move(first));
-      break;
-    }
-    if (std::chrono::steady_clock::now() > deadline) {
-      throw std::runtime_error("video stream server sent no configuration");
-    }
+  // The server answers with a Stats "accepted", or with Bye and its reason.
+  Message message;
+  std::string error;
+  auto status = Transport_->Receive(message, error, Options_.connectTimeout);
+  const std::string where = "video stream " + Options_.host + ":" + std::to_string(Options_.port);
+  if (status == MessageReader::Status::Error) {
+    throw std::runtime_error(where + ": " + error);
+  }
+  if (status == MessageReader::Status::NeedMore) {
+    throw std::runtime_error(where + ": no answer to hello");
+  }
+  if (message.type == MessageType::Bye) {
+    throw std::runtime_error(where + " refused: " + ByeMessage::Decode(message.payload).reason);
+  }
+  if (message.type != MessageType::Stats) {
+    throw std::runtime_error(where + ": unexpected " + MessageTypeName(message.type) + " after hello");
   }
   Receiver_ = std::thread(&TileStreamClient::ReceiveLoop, this);
   Decoder_ = std::thread(&TileStreamClient::DecodeLoop, this);

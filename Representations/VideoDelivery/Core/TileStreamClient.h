@@ -56,13 +56,15 @@ struct ClientCounters {
 
 class TileStreamClient {
 public:
-  /// Connects, says hello and waits for the server's Config; throws with the
-  /// server's reason (e.g. wrong token) or on timeout.
+  /// Connects, says hello and waits to be accepted; throws with the server's
+  /// reason (e.g. wrong token) or on timeout.
   explicit TileStreamClient(StreamClientOptions options);
   ~TileStreamClient();
   TileStreamClient(const TileStreamClient&) = delete;
   TileStreamClient& operator=(const TileStreamClient&) = delete;
 
+  /// The stream's configuration (tile geometry, encoder); valid once the
+  /// first tile arrived.
   ConfigMessage Config() const;
   /// The next decoded tile within `timeout`; empty on timeout or after the
   /// connection ended (see Connected / CloseReason).

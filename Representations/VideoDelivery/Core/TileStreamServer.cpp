@@ -77,6 +77,9 @@ void TileStreamServer::Handshake(TcpSocket socket) {
     ++Totals_.connectionsRefused;
   };
   try {
+    // A few frames in flight at most; more would only be latency.
+    const auto frameBytes = Options_.encoder.bitRate / 8 / std::max(1, Options_.encoder.frameRate);
+    socket.SetSendBuffer(static_cast<int>(std::max<std::int64_t>(256 << 10, 4 * frameBytes)));
     std::vector<std::uint8_t> start(4);
     socket.ReceiveAll(start.data(), start.size(), Options_.helloTimeout);
     std::unique_ptr<StreamTransport> transport;
@@ -103,14 +106,9 @@ void TileStreamServer::Handshake(TcpSocket socket) {
       transport->Send(Frame(MessageType::Bye, ByeMessage{"wrong token"}.Encode()), std::chrono::milliseconds(500));
       return refuse("wrong token");
     }
+    // Accepted: the client may now wait for its first tile.
+    transport->Send(Frame(MessageType::Stats, StatsMessage{{{"accepted", 1}}}.Encode()), Options_.helloTimeout);
     ConnectionSetup setup;
-    {
-      std::lock_guard<std::mutex> lock(GrabMutex_);
-      setup.config.viewWidth = static_cast<std::uint32_t>(std::max(ViewWidth_, 1));
-      setup.config.viewHeight = static_cast<std::uint32_t>(std::max(ViewHeight_, 1));
-      setup.config.tileX = static_cast<std::uint32_t>(Options_.tile.x);
-      setup.config.tileY = static_cast<std::uint32_t>(Options_.tile.y);
-    }
     setup.config.tileIndex = static_cast<std::uint16_t>(Options_.tileIndex);
     setup.config.tileCount = static_cast<std::uint16_t>(Options_.tileCount);
     setup.encoder = Options_.encoder;
@@ -141,8 +139,6 @@ void TileStreamServer::PushFrame(const std::uint8_t* rgba, int viewWidth, int vi
   std::shared_ptr<GrabbedTile> tile;
   {
     std::lock_guard<std::mutex> lock(GrabMutex_);
-    ViewWidth_ = viewWidth;
-    ViewHeight_ = viewHeight;
     TileRect r = Options_.tile;
     if (r.width <= 0 || r.height <= 0) {
       r = TileRect{0, 0, viewWidth, viewHeight};
@@ -156,6 +152,10 @@ void TileStreamServer::PushFrame(const std::uint8_t* rgba, int viewWidth, int vi
     tile->frameNumber = frameNumber;
     tile->visibleWidth = r.width;
     tile->visibleHeight = r.height;
+    tile->x = r.x;
+    tile->y = r.y;
+    tile->viewWidth = viewWidth;
+    tile->viewHeight = viewHeight;
     tile->width = (r.width + 1) & ~1;
     tile->height = (r.height + 1) & ~1;
     tile->rgba.resize(static_cast<std::size_t>(tile->width) * tile->height * 4);

@@ -99,7 +99,6 @@ private:
   std::mutex GrabMutex_;
   std::shared_ptr<GrabbedTile> Previous_;
   std::uint64_t ContentVersion_ = 0;
-  int ViewWidth_ = 0, ViewHeight_ = 0;
   StageStatistics Statistics_;
 };
 

@@ -1,0 +1,233 @@
+// Encoder selection, RGBA <-> YUV, H.264/HEVC round trips through libavcodec,
+// SSIM/PSNR against analytic values, the fMP4 wrapper.
+#include "EncoderSelection.h"
+#include "ImageQuality.h"
+#include "Mp4Fragmenter.h"
+#include "PixelConverter.h"
+#include "VideoDecoder.h"
+#include "VideoEncoder.h"
+#include "VideoFixtures.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+
+extern "C" {
+#include <libavformat/avformat.h>
+#include <libavutil/pixfmt.h>
+}
+
+using namespace raysuite::video;
+using raysuite::video::testing::RenderedLikeFrame;
+
+TEST(VideoCodec, CandidatesAreHardwareFirstSoftwareLast) {
+  unsetenv("RAYSUITE_VIDEO_ENCODER");
+  EXPECT_EQ(EncoderCandidates(Codec::H264),
+    (std::vector<std::string>{"h264_nvenc", "h264_vaapi", "h264_qsv", "libx264"}));
+  EXPECT_EQ(EncoderCandidates(Codec::HEVC),
+    (std::vector<std::string>{"hevc_nvenc", "hevc_vaapi", "hevc_qsv", "libx265"}));
+  EXPECT_EQ(EncoderCandidates(Codec::H264, "h264_vaapi"), (std::vector<std::string>{"h264_vaapi", "libx264"}));
+  EXPECT_EQ(EncoderCandidates(Codec::H264, "libx264"), (std::vector<std::string>{"libx264"}));
+  setenv("RAYSUITE_VIDEO_ENCODER", "h264_qsv", 1);
+  EXPECT_EQ(EncoderCandidates(Codec::H264), (std::vector<std::string>{"h264_qsv", "libx264"}));
+  unsetenv("RAYSUITE_VIDEO_ENCODER");
+  EXPECT_EQ(DecoderCandidates(Codec::H264), (std::vector<std::string>{"h264_cuvid", "h264"}));
+  EXPECT_EQ(ParseCodec("H265"), Codec::HEVC);
+  EXPECT_THROW(ParseCodec("vp9"), std::invalid_argument);
+}
+
+TEST(VideoCodec, SelectionSkipsWhatFailsAndReportsIt) {
+  std::vector<std::string> refused;
+  const std::string chosen = SelectFirstThatOpens({"a", "b", "c"},
+    [](const std::string& name, std::string& reason) {
+      reason = name == "a" ? "not compiled in" : "no device";
+      return name == "c";
+    },
+    [&](const std::string& name, const std::string&) { refused.push_back(name); });
+  EXPECT_EQ(chosen, "c");
+  EXPECT_EQ(refused, std::vector<std::string>{"b"});  // not-compiled-in is no warning
+  EXPECT_THROW(SelectFirstThatOpens({"a"}, [](const std::string&, std::string& r) { r = "x"; return false; }, {}),
+    std::runtime_error);
+}
+
+// No GPU here: forcing a hardware encoder must fall back to the software one
+// with a warning. Where a device exists, the hardware encoder opens instead.
+TEST(VideoCodec, HardwareEncoderFallsBackToSoftwareWithAWarning) {
+  for (const char* hardware : {"h264_nvenc", "h264_vaapi", "h264_qsv"}) {
+    EncoderSettings settings;
+    settings.width = 64;
+    settings.height = 48;
+    settings.encoder = hardware;
+    std::vector<std::string> warnings;
+    VideoEncoder encoder(settings, [&](const std::string& w) { warnings.push_back(w); });
+    if (encoder.EncoderName() == hardware) {
+      EXPECT_TRUE(encoder.IsHardware());
+      continue;  // a machine with the device
+    }
+    EXPECT_EQ(encoder.EncoderName(), "libx264");
+    EXPECT_FALSE(encoder.IsHardware());
+    ASSERT_EQ(warnings.size(), 1u) << hardware;
+    EXPECT_NE(warnings[0].find(hardware), std::string::npos);
+  }
+}
+
+TEST(VideoCodec, BadSettingsAreRefused) {
+  EncoderSettings odd;
+  odd.width = 63;
+  odd.height = 48;
+  EXPECT_THROW(VideoEncoder{odd}, std::invalid_argument);
+  EncoderSettings zero;
+  EXPECT_THROW(VideoEncoder{zero}, std::invalid_argument);
+}
+
+TEST(VideoCodec, QualityMeasuresMatchAnalyticValues) {
+  const int w = 64, h = 48;
+  auto a = RenderedLikeFrame(w, h, 0);
+  EXPECT_DOUBLE_EQ(Ssim(a.data(), a.data(), w, h, w * 4), 1.0);
+  EXPECT_TRUE(std::isinf(Psnr(a.data(), a.data(), w, h, w * 4)));
+  auto b = a;
+  for (std::size_t i = 0; i < b.size(); i += 4) {
+    for (int c = 0; c < 3; ++c) {
+      b[i + c] = static_cast<std::uint8_t>(std::min(255, a[i + c] + ((i / 4) % 2 ? 4 : -4)));
+    }
+  }
+  // Errors of +-4 everywhere (none clipped here): PSNR = 20 log10(255/4).
+  EXPECT_NEAR(Psnr(a.data(), b.data(), w, h, w * 4), 20 * std::log10(255.0 / 4.0), 0.05);
+  const double ssim = Ssim(a.data(), b.data(), w, h, w * 4);
+  EXPECT_LT(ssim, 1.0);
+  EXPECT_GT(ssim, 0.8);
+  EXPECT_THROW(Ssim(a.data(), b.data(), 8, 8, w * 4), std::invalid_argument);
+}
+
+TEST(VideoCodec, RgbaYuvRoundTripIsClose) {
+  const int w = 128, h = 96;
+  auto rgba = RenderedLikeFrame(w, h, 3);
+  PixelConverter toYuv(w, h, AV_PIX_FMT_RGBA, AV_PIX_FMT_YUV420P, 2);
+  PixelConverter toRgba(w, h, AV_PIX_FMT_YUV420P, AV_PIX_FMT_RGBA, 2);
+  VideoFrame source = WrapRgba(rgba.data(), w, h, w * 4);
+  VideoFrame yuv = toYuv.Convert(*source);
+  std::vector<std::uint8_t> back(rgba.size());
+  VideoFrame target = WrapRgba(back.data(), w, h, w * 4);
+  toRgba.Convert(*yuv, *target);
+  EXPECT_GT(Psnr(rgba.data(), back.data(), w, h, w * 4), 30.0);  // 4:2:0 chroma only
+  EXPECT_GT(Ssim(rgba.data(), back.data(), w, h, w * 4), 0.97);
+}
+
+class VideoRoundTrip : public ::testing::TestWithParam<Codec> {};
+
+// Every frame in gives one access unit out (zero delay), the first and the
+// requested ones are IDR, the rest are not, and the decoded pictures match
+// the source (SSIM 0.98 at 4 Mb/s for 320x240, as 16 Mb/s at 1080p).
+TEST_P(VideoRoundTrip, EachFrameDecodesAtOnceAndMatches) {
+  const int w = 320, h = 240;
+  EncoderSettings settings;
+  settings.codec = GetParam();
+  settings.width = w;
+  settings.height = h;
+  settings.bitRate = 4'000'000;
+  settings.threads = 2;
+  VideoEncoder encoder(settings);
+  VideoDecoder decoder(settings.codec, GetParam() == Codec::HEVC ? "hevc" : "h264");
+  PixelConverter toYuv(w, h, AV_PIX_FMT_RGBA, encoder.InputPixelFormat(), 2);
+  std::vector<std::uint8_t> decoded(static_cast<std::size_t>(w) * h * 4);
+  double worst = 1;
+  for (int f = 0; f < 12; ++f) {
+    auto rgba = RenderedLikeFrame(w, h, f);
+    VideoFrame yuv = toYuv.Convert(*WrapRgba(rgba.data(), w, h, w * 4));
+    const bool idr = f == 7;
+    EncodedFrame packet = encoder.Encode(*yuv, idr);
+    ASSERT_FALSE(packet.data.empty()) << "encoder held frame " << f << " back";
+    EXPECT_EQ(packet.keyFrame, f == 0 || idr) << f;
+    VideoFrame picture = decoder.Decode(packet.data.data(), packet.data.size());
+    ASSERT_TRUE(picture) << "decoder held frame " << f << " back";
+    decoder.ToRgba(*picture, decoded.data(), w * 4);
+    worst = std::min(worst, Ssim(rgba.data(), decoded.data(), w, h, w * 4));
+  }
+  EXPECT_GT(worst, 0.98);
+}
+
+INSTANTIATE_TEST_SUITE_P(Codecs, VideoRoundTrip, ::testing::Values(Codec::H264, Codec::HEVC),
+  [](const ::testing::TestParamInfo<Codec>& p) { return std::string(CodecName(p.param)); });
+
+TEST(VideoCodec, CorruptDataIsAnErrorNotACrash) {
+  VideoDecoder decoder(Codec::H264, "h264");
+  std::vector<std::uint8_t> garbage(4096);
+  for (std::size_t i = 0; i < garbage.size(); ++i) {
+    garbage[i] = static_cast<std::uint8_t>(i * 7919u >> 3);
+  }
+  try {
+    VideoFrame picture = decoder.Decode(garbage.data(), garbage.size());
+    EXPECT_FALSE(picture);  // no picture out of noise
+  } catch (const std::runtime_error&) {
+    SUCCEED();
+  }
+}
+
+namespace {
+struct MemoryInput {
+  const std::vector<std::uint8_t>* bytes;
+  std::size_t offset = 0;
+  static int Read(void* opaque, std::uint8_t* out, int size) {
+    auto* self = static_cast<MemoryInput*>(opaque);
+    const std::size_t left = self->bytes->size() - self->offset;
+    if (left == 0) {
+      return AVERROR_EOF;
+    }
+    const std::size_t n = std::min(left, static_cast<std::size_t>(size));
+    std::copy_n(self->bytes->data() + self->offset, n, out);
+    self->offset += n;
+    return static_cast<int>(n);
+  }
+};
+}  // namespace
+
+// The fMP4 stream, as the browser's MSE fallback receives it, demuxes with
+// libavformat: one video stream of the right size and one packet per frame.
+TEST(VideoCodec, FragmentedMp4HoldsEveryFrame) {
+  const int w = 160, h = 120, frames = 6;
+  EncoderSettings settings;
+  settings.width = w;
+  settings.height = h;
+  settings.bitRate = 2'000'000;
+  VideoEncoder encoder(settings);
+  PixelConverter toYuv(w, h, AV_PIX_FMT_RGBA, AV_PIX_FMT_YUV420P);
+  Mp4Fragmenter fragmenter(settings);
+  std::vector<std::uint8_t> stream;
+  std::size_t firstSize = 0;
+  for (int f = 0; f < frames; ++f) {
+    auto rgba = RenderedLikeFrame(w, h, f);
+    EncodedFrame packet = encoder.Encode(*toYuv.Convert(*WrapRgba(rgba.data(), w, h, w * 4)));
+    auto bytes = fragmenter.Wrap(packet);
+    ASSERT_FALSE(bytes.empty()) << "frame " << f << " waited for the next one";
+    if (f == 0) {
+      firstSize = bytes.size();
+      EXPECT_EQ(std::string(bytes.begin() + 4, bytes.begin() + 8), "ftyp");
+    } else {
+      EXPECT_EQ(std::string(bytes.begin() + 4, bytes.begin() + 8), "moof");
+    }
+    stream.insert(stream.end(), bytes.begin(), bytes.end());
+  }
+  EXPECT_GT(firstSize, 0u);
+  MemoryInput input{&stream};
+  auto* buffer = static_cast<std::uint8_t*>(av_malloc(4096));
+  AVIOContext* io = avio_alloc_context(buffer, 4096, 0, &input, &MemoryInput::Read, nullptr, nullptr);
+  AVFormatContext* demuxer = avformat_alloc_context();
+  demuxer->pb = io;
+  ASSERT_EQ(avformat_open_input(&demuxer, nullptr, av_find_input_format("mp4"), nullptr), 0);
+  ASSERT_GE(avformat_find_stream_info(demuxer, nullptr), 0);
+  ASSERT_EQ(demuxer->nb_streams, 1u);
+  EXPECT_EQ(demuxer->streams[0]->codecpar->width, w);
+  EXPECT_EQ(demuxer->streams[0]->codecpar->codec_id, AV_CODEC_ID_H264);
+  AVPacket* packet = av_packet_alloc();
+  int count = 0;
+  while (av_read_frame(demuxer, packet) >= 0) {
+    ++count;
+    av_packet_unref(packet);
+  }
+  EXPECT_EQ(count, frames);
+  av_packet_free(&packet);
+  avformat_close_input(&demuxer);
+  av_freep(&io->buffer);
+  avio_context_free(&io);
+}

@@ -1,0 +1,462 @@
+// Server and client pipelines over loopback TCP: order and quality, skipped
+// unchanged tiles, input events, tokens, bad clients, slow clients, reconnects,
+// multi-tile assembly, simulated delay, and the tiling auto-tuner.
+#include "DropOldestQueue.h"
+#include "FrameAssembler.h"
+#include "ImageQuality.h"
+#include "MessageReader.h"
+#include "TileStreamClient.h"
+#include "TileStreamServer.h"
+#include "TilingAutoTuner.h"
+#include "VideoFixtures.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstring>
+#include <dirent.h>
+#include <fstream>
+#include <mutex>
+#include <thread>
+#include <unistd.h>
+
+using namespace raysuite::video;
+using namespace std::chrono_literals;
+using raysuite::video::testing::RenderedLikeFrame;
+
+namespace {
+
+struct LogCollector {
+  std::mutex mutex;
+  std::vector<std::string> lines;
+  std::function<void(const std::string&)> Sink() {
+    return [this](const std::string& line) {
+      std::lock_guard<std::mutex> lock(mutex);
+      lines.push_back(line);
+    };
+  }
+  bool Contains(const std::string& text) {
+    std::lock_guard<std::mutex> lock(mutex);
+    for (const auto& l : lines) {
+      if (l.find(text) != std::string::npos) {
+        return true;
+      }
+    }
+    return false;
+  }
+};
+
+StreamServerOptions SmallServer(int bitRate = 2'000'000) {
+  StreamServerOptions o;
+  o.encoder.bitRate = bitRate;
+  o.encoder.threads = 1;
+  o.encoder.conversionThreads = 1;
+  o.log = [](const std::string& line) { std::fprintf(stderr, "server: %s\n", line.c_str()); };
+  return o;
+}
+
+StreamClientOptions ClientOf(const TileStreamServer& server) {
+  StreamClientOptions o;
+  o.port = server.Port();
+  o.decoderThreads = 1;
+  o.decoder = "h264";
+  o.log = [](const std::string& line) { std::fprintf(stderr, "client: %s\n", line.c_str()); };
+  return o;
+}
+
+std::size_t ResidentBytes() {
+  std::ifstream statm("/proc/self/statm");
+  std::size_t pages = 0, resident = 0;
+  statm >> pages >> resident;
+  return resident * static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
+}
+
+int ThreadCount() {
+  int count = 0;
+  if (DIR* dir = opendir("/proc/self/task")) {
+    while (dirent* entry = readdir(dir)) {
+      count += entry->d_name[0] != '.';
+    }
+    closedir(dir);
+  }
+  return count;
+}
+
+// Pushes frame f and waits for the client to show it (lockstep: no drops).
+DecodedTile PushAndReceive(TileStreamServer& server, TileStreamClient& client, const std::vector<std::uint8_t>& rgba,
+  int w, int h, std::uint64_t f) {
+  server.PushFrame(rgba.data(), w, h, w * 4, f);
+  for (int tries = 0; tries < 50; ++tries) {
+    auto tile = client.Next(200ms);
+    if (tile && tile->frameNumber == f) {
+      return *tile;
+    }
+  }
+  ADD_FAILURE() << "frame " << f << " never arrived";
+  return {};
+}
+
+}  // namespace
+
+TEST(VideoStreaming, DropOldestQueueDropsAndCloses) {
+  DropOldestQueue<int> q(2);
+  EXPECT_EQ(q.Offer(1), 0);
+  EXPECT_EQ(q.Offer(2), 0);
+  EXPECT_EQ(q.Offer(3), 1);
+  EXPECT_EQ(*q.Pop(), 2);
+  EXPECT_EQ(q.Dropped(), 1u);
+  std::thread waiter([&] {
+    q.Pop();
+    EXPECT_FALSE(q.Pop().has_value());  // closed: no more waiting
+  });
+  std::this_thread::sleep_for(50ms);
+  q.Close();
+  waiter.join();
+  EXPECT_FALSE(q.Push(4));
+}
+
+TEST(VideoStreaming, TilesArriveInOrderAndMatchTheSource) {
+  const int w = 320, h = 240;
+  TileStreamServer server(SmallServer());
+  TileStreamClient client(ClientOf(server));
+  ASSERT_TRUE(server.WaitForClients(1, 5s));
+  double worst = 1;
+  for (std::uint64_t f = 0; f < 12; ++f) {
+    auto rgba = RenderedLikeFrame(w, h, static_cast<int>(f));
+    DecodedTile tile = PushAndReceive(server, client, rgba, w, h, f);
+    ASSERT_TRUE(tile.rgba);
+    EXPECT_EQ(tile.keyFrame, f == 0);
+    EXPECT_LE(tile.server.grabbed, tile.server.converted);
+    EXPECT_LE(tile.server.encoded, tile.server.sent);
+    EXPECT_LE(tile.server.sent, tile.receivedNs);
+    EXPECT_LE(tile.decodedNs, tile.displayableNs);
+    worst = std::min(worst, Ssim(rgba.data(), tile.rgba->data(), w, h, w * 4));
+  }
+  EXPECT_GT(worst, 0.98);
+  EXPECT_EQ(client.Config().encoderName, "libx264");
+  EXPECT_EQ(server.Counters().framesEncoded, 12u);
+  EXPECT_EQ(server.Counters().keyFrames, 1u);
+  EXPECT_GT(client.Statistics().Count("grab_to_displayable"), 10u);
+}
+
+// Simulate only what the scene calls for: a tile that did not change is not
+// converted or encoded, only announced.
+TEST(VideoStreaming, UnchangedTilesAreSkippedAndCounted) {
+  const int w = 160, h = 120;
+  TileStreamServer server(SmallServer());
+  TileStreamClient client(ClientOf(server));
+  ASSERT_TRUE(server.WaitForClients(1, 5s));
+  auto rgba = RenderedLikeFrame(w, h, 0);
+  DecodedTile first = PushAndReceive(server, client, rgba, w, h, 0);
+  for (std::uint64_t f = 1; f <= 4; ++f) {
+    DecodedTile again = PushAndReceive(server, client, rgba, w, h, f);
+    EXPECT_TRUE(again.unchanged);
+    EXPECT_EQ(again.rgba, first.rgba);  // the same picture, not a new decode
+  }
+  auto changed = RenderedLikeFrame(w, h, 5);
+  EXPECT_FALSE(PushAndReceive(server, client, changed, w, h, 5).unchanged);
+  const ServerCounters c = server.Counters();
+  EXPECT_EQ(c.framesEncoded, 2u);
+  EXPECT_EQ(c.framesUnchanged, 4u);
+  EXPECT_EQ(client.Counters().tilesUnchanged, 4u);
+  EXPECT_LT(c.bytesSent, 200000u);
+}
+
+TEST(VideoStreaming, InputEventsReachTheServer) {
+  TileStreamServer server(SmallServer());
+  TileStreamClient client(ClientOf(server));
+  ASSERT_TRUE(server.WaitForClients(1, 5s));
+  InputEventMessage press{InputKind::MousePress, 1, 0, 0.5f, 0.5f, 0, 0};
+  InputEventMessage move{InputKind::MouseMove, 1, 0, 0.6f, 0.5f, 0, 0};
+  client.SendInput(press);
+  client.SendInput(move);
+  std::vector<InputEventMessage> events;
+  for (int i = 0; i < 50 && events.size() < 2; ++i) {
+    std::this_thread::sleep_for(20ms);
+    auto more = server.TakeInputEvents();
+    events.insert(events.end(), more.begin(), more.end());
+  }
+  ASSERT_EQ(events.size(), 2u);
+  EXPECT_EQ(events[0].kind, InputKind::MousePress);
+  EXPECT_FLOAT_EQ(events[1].x, 0.6f);
+}
+
+TEST(VideoStreaming, TokensAreRequiredOffLoopbackAndChecked) {
+  StreamServerOptions open = SmallServer();
+  open.address = "0.0.0.0";
+  EXPECT_THROW(TileStreamServer{open}, std::invalid_argument);
+  StreamServerOptions guarded = SmallServer();
+  guarded.token = "s3cret";
+  LogCollector log;
+  guarded.log = log.Sink();
+  TileStreamServer server(guarded);
+  StreamClientOptions wrong = ClientOf(server);
+  wrong.token = "guess";
+  try {
+    TileStreamClient refused(wrong);
+    ADD_FAILURE() << "a wrong token was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("wrong token"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(log.Contains("wrong token"));
+  StreamClientOptions right = ClientOf(server);
+  right.token = "s3cret";
+  TileStreamClient accepted(right);
+  EXPECT_TRUE(server.WaitForClients(1, 5s));
+  EXPECT_EQ(server.Counters().connectionsRefused, 1u);
+}
+
+// Wrong magic, wrong version, truncated and oversized messages close that
+// connection with a logged reason; the good client keeps streaming.
+TEST(VideoStreaming, BadClientsAreClosedWhileOthersKeepStreaming) {
+  const int w = 160, h = 120;
+  LogCollector log;
+  StreamServerOptions options = SmallServer();
+  options.log = log.Sink();
+  options.helloTimeout = 1000ms;
+  TileStreamServer server(options);
+  TileStreamClient good(ClientOf(server));
+  ASSERT_TRUE(server.WaitForClients(1, 5s));
+
+  auto hello = Frame(MessageType::Hello, HelloMessage{"", "bad", 0}.Encode());
+  std::vector<std::vector<std::uint8_t>> attacks;
+  attacks.push_back(std::vector<std::uint8_t>(32, 0xab));  // wrong magic
+  auto version = hello;
+  version[4] = 9;  // wrong version
+  attacks.push_back(version);
+  attacks.push_back(std::vector<std::uint8_t>(hello.begin(), hello.begin() + 14));  // truncated, then silence
+  // A valid hello, then an input event claiming 1 MB.
+  auto oversized = hello;
+  std::vector<std::uint8_t> header(kHeaderBytes);
+  const std::uint32_t magic = kProtocolMagic, length = 1u << 20;
+  const std::uint16_t v = kProtocolVersion, type = static_cast<std::uint16_t>(MessageType::InputEvent);
+  std::memcpy(header.data(), &magic, 4);
+  std::memcpy(header.data() + 4, &v, 2);
+  std::memcpy(header.data() + 6, &type, 2);
+  std::memcpy(header.data() + 8, &length, 4);
+  oversized.insert(oversized.end(), header.begin(), header.end());
+  attacks.push_back(oversized);
+  std::vector<TcpSocket> sockets;
+  for (const auto& bytes : attacks) {
+    sockets.push_back(TcpSocket::Connect("127.0.0.1", server.Port(), 2000ms));
+    sockets.back().SendAll(bytes.data(), bytes.size(), 1000ms);
+  }
+  for (std::uint64_t f = 0; f < 20; ++f) {
+    auto rgba = RenderedLikeFrame(w, h, static_cast<int>(f));
+    PushAndReceive(server, good, rgba, w, h, f);
+    std::this_thread::sleep_for(50ms);
+  }
+  EXPECT_TRUE(good.Connected());
+  EXPECT_TRUE(log.Contains("wrong magic"));
+  EXPECT_TRUE(log.Contains("protocol version 9"));
+  EXPECT_TRUE(log.Contains("no Hello") || log.Contains("timed out"));
+  EXPECT_TRUE(log.Contains("exceeds the bound"));
+  EXPECT_EQ(server.Counters().clients, 1);
+}
+
+// A client that stops reading for 5 s: the server drops frames at the
+// grab queue (memory stays flat) and the client gets fresh frames after.
+TEST(VideoStreaming, AStalledClientLeavesMemoryFlatAndGetsFreshFrames) {
+  const int w = 1280, h = 720;
+  TileStreamServer server(SmallServer(8'000'000));
+  TcpSocket raw = TcpSocket::Connect("127.0.0.1", server.Port(), 2000ms);
+  auto hello = Frame(MessageType::Hello, HelloMessage{"", "stalled", 0}.Encode());
+  raw.SendAll(hello.data(), hello.size(), 1000ms);
+  ASSERT_TRUE(server.WaitForClients(1, 5s));
+  std::vector<std::vector<std::uint8_t>> frames;
+  for (int f = 0; f < 8; ++f) {
+    frames.push_back(RenderedLikeFrame(w, h, f * 5));
+  }
+  std::uint64_t next = 0;
+  auto pushFor = [&](std::chrono::milliseconds duration) {
+    const auto end = std::chrono::steady_clock::now() + duration;
+    while (std::chrono::steady_clock::now() < end) {
+      server.PushFrame(frames[next % frames.size()].data(), w, h, w * 4, next);
+      ++next;
+      std::this_thread::sleep_for(16ms);
+    }
+  };
+  pushFor(1500ms);  // warm: pipelines, socket buffers and heap at their steady size
+  const std::size_t before = ResidentBytes();
+  pushFor(5000ms);  // nobody reads
+  const std::size_t after = ResidentBytes();
+  EXPECT_LT(after, before + (48u << 20)) << "server memory grew while the client stalled";
+  EXPECT_GT(server.Counters().framesDropped, 50u);
+  // Resume: read until a tile newer than the stall shows up.
+  const std::uint64_t resumedAt = next;
+  std::thread pusher([&] { pushFor(3000ms); });
+  MessageReader reader;
+  std::uint8_t buffer[65536];
+  std::uint64_t newest = 0;
+  const auto deadline = std::chrono::steady_clock::now() + 3000ms;
+  while (newest < resumedAt && std::chrono::steady_clock::now() < deadline) {
+    std::size_t got = raw.Receive(buffer, sizeof(buffer), 200ms);
+    reader.Feed(buffer, got);
+    Message m;
+    while (reader.Next(m) == MessageReader::Status::Ready) {
+      if (m.type == MessageType::TileFrame) {
+        newest = std::max(newest, TileFrameMessage::Decode(std::move(m.payload)).frameNumber);
+      }
+    }
+  }
+  pusher.join();
+  EXPECT_GE(newest, resumedAt) << "no fresh frame after the stall";
+}
+
+TEST(VideoStreaming, ClientsCanLeaveAndComeBackMidStream) {
+  const int w = 160, h = 120;
+  TileStreamServer server(SmallServer());
+  std::uint64_t f = 0;
+  for (int round = 0; round < 3; ++round) {
+    TileStreamClient client(ClientOf(server));
+    ASSERT_TRUE(server.WaitForClients(1, 5s));
+    for (int i = 0; i < 4; ++i, ++f) {
+      auto rgba = RenderedLikeFrame(w, h, static_cast<int>(f));
+      DecodedTile tile = PushAndReceive(server, client, rgba, w, h, f);
+      EXPECT_EQ(tile.keyFrame, i == 0) << "a new client starts with an IDR";
+      EXPECT_GT(Ssim(rgba.data(), tile.rgba->data(), w, h, w * 4), 0.97);
+    }
+  }
+  EXPECT_EQ(server.Counters().connectionsAccepted, 3u);
+}
+
+// Four servers, one tile each, one client assembling whole frames; the
+// clients join at different times, so the first tiles are out of step.
+TEST(VideoStreaming, FourTilesAssembleIntoTheWholeFrame) {
+  const int w = 320, h = 240;
+  std::vector<std::unique_ptr<TileStreamServer>> servers;
+  for (int t = 0; t < 4; ++t) {
+    StreamServerOptions o = SmallServer();
+    o.tile = TileRect{(t % 2) * w / 2, (t / 2) * h / 2, w / 2, h / 2};
+    o.tileIndex = t;
+    o.tileCount = 4;
+    servers.push_back(std::make_unique<TileStreamServer>(o));
+  }
+  std::vector<std::unique_ptr<TileStreamClient>> clients;
+  std::uint64_t f = 0;
+  std::vector<std::vector<std::uint8_t>> sources;
+  auto pushAll = [&] {
+    sources.push_back(RenderedLikeFrame(w, h, static_cast<int>(f)));
+    for (auto& s : servers) {
+      s->PushFrame(sources.back().data(), w, h, w * 4, f);
+    }
+    ++f;
+  };
+  for (int t = 0; t < 4; ++t) {
+    clients.push_back(std::make_unique<TileStreamClient>(ClientOf(*servers[static_cast<std::size_t>(t)])));
+    ASSERT_TRUE(servers[static_cast<std::size_t>(t)]->WaitForClients(1, 5s));
+    pushAll();  // tiles of this frame reach only the clients connected so far
+  }
+  FrameAssembler assembler(4);
+  std::vector<std::uint8_t> frame;
+  int assembled = 0;
+  for (int round = 0; round < 6; ++round) {
+    pushAll();
+    const std::uint64_t target = f - 1;
+    for (auto& c : clients) {
+      for (int tries = 0; tries < 50; ++tries) {
+        auto tile = c->Next(200ms);
+        if (tile) {
+          const std::uint64_t number = tile->frameNumber;
+          assembler.Add(std::move(*tile));
+          if (number == target) {
+            break;
+          }
+        }
+      }
+    }
+    auto ready = assembler.NewestComplete();
+    ASSERT_TRUE(ready.has_value());
+    EXPECT_EQ(*ready, target);
+    int vw = 0, vh = 0;
+    ASSERT_TRUE(assembler.Take(*ready, frame, vw, vh));
+    EXPECT_EQ(vw, w);
+    EXPECT_EQ(vh, h);
+    EXPECT_GT(Ssim(sources[*ready].data(), frame.data(), w, h, w * 4), 0.97);
+    ++assembled;
+  }
+  EXPECT_EQ(assembled, 6);
+  EXPECT_GT(assembler.TilesDropped(), 0u) << "the early, incomplete frames were dropped";
+}
+
+// The delay stage exists only when asked for (one more thread), and then
+// holds every frame back by about the delay.
+TEST(VideoStreaming, SimulatedDelayCostsNothingWhenOff) {
+  const int w = 160, h = 120;
+  auto measure = [&](NetworkDelaySettings delay, int& threads) {
+    StreamServerOptions o = SmallServer();
+    o.delay = delay;
+    TileStreamServer server(o);
+    const int base = ThreadCount();
+    TileStreamClient client(ClientOf(server));
+    EXPECT_TRUE(server.WaitForClients(1, 5s));
+    std::this_thread::sleep_for(100ms);
+    threads = ThreadCount() - base;
+    for (std::uint64_t f = 0; f < 8; ++f) {
+      auto rgba = RenderedLikeFrame(w, h, static_cast<int>(f));
+      PushAndReceive(server, client, rgba, w, h, f);
+    }
+    return client.Statistics().Median("server.queue_send");
+  };
+  int threadsOff = 0, threadsOn = 0;
+  const double off = measure({}, threadsOff);
+  const double on = measure({40, 10, 7}, threadsOn);
+  EXPECT_EQ(threadsOn, threadsOff + 1);
+  EXPECT_LT(off, 20);
+  EXPECT_GT(on, 28);
+  EXPECT_LT(on, 120);
+}
+
+TEST(VideoStreaming, AssemblerRefusesForeignTiles) {
+  FrameAssembler assembler(2);
+  DecodedTile tile;
+  tile.config.tileIndex = 2;
+  tile.config.tileCount = 2;
+  EXPECT_THROW(assembler.Add(tile), std::invalid_argument);
+}
+
+// An unbalanced renderer: cost 1 per pixel plus 30 in a disk near a corner.
+TEST(VideoStreaming, TilingTunerBalancesAnUnevenRenderer) {
+  const int w = 960, h = 540;
+  auto cost = [&](const TileRect& r) {
+    double sum = 0;
+    for (int j = r.y; j < r.y + r.height; j += 2) {
+      for (int i = r.x; i < r.x + r.width; i += 2) {
+        const double dx = i - 0.2 * w, dy = j - 0.25 * h;
+        sum += 1 + (dx * dx + dy * dy < 120.0 * 120.0 ? 30 : 0);
+      }
+    }
+    return sum;
+  };
+  TilingAutoTuner tuner(w, h, 2, 4);
+  auto slowest = [&] {
+    double worst = 0;
+    for (const TileRect& r : tuner.Tiles()) {
+      worst = std::max(worst, cost(r));
+    }
+    return worst;
+  };
+  const double regular = slowest();
+  int steps = 0;
+  while (steps < 500) {
+    std::vector<double> times;
+    for (const TileRect& r : tuner.Tiles()) {
+      times.push_back(cost(r));
+    }
+    ++steps;
+    if (!tuner.Update(times)) {
+      break;
+    }
+  }
+  EXPECT_TRUE(tuner.Converged());
+  EXPECT_LT(steps, 500);
+  const double tuned = slowest();
+  EXPECT_LT(tuned, 0.6 * regular) << "regular " << regular << " tuned " << tuned;
+  long area = 0;
+  for (const TileRect& r : tuner.Tiles()) {
+    EXPECT_GE(r.width, 16);
+    EXPECT_GE(r.height, 16);
+    area += static_cast<long>(r.width) * r.height;
+  }
+  EXPECT_EQ(area, static_cast<long>(w) * h);
+}
