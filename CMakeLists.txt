@@ -60,6 +60,7 @@ add_subdirectory(Representations/FluidSurface/Core)
 add_subdirectory(Readers/ContourTreeDepthImages/Core)
 add_subdirectory(Representations/TaskVolume/Core)
 add_subdirectory(Representations/VideoDelivery/Core)
+add_subdirectory(Representations/VideoDelivery/Client)
 add_subdirectory(Representations/Common)
 
 # ---- ParaView plugins: all land in one folder, for PV_PLUGIN_PATH -----------
@@ -69,6 +70,7 @@ paraview_plugin_scan(
     "${CMAKE_CURRENT_SOURCE_DIR}/Plugins/FluidSurface/paraview.plugin"
     "${CMAKE_CURRENT_SOURCE_DIR}/Plugins/ContourTreeDepthImages/paraview.plugin"
     "${CMAKE_CURRENT_SOURCE_DIR}/Plugins/TaskVolume/paraview.plugin"
+    "${CMAKE_CURRENT_SOURCE_DIR}/Plugins/VideoDelivery/paraview.plugin"
   ENABLE_BY_DEFAULT ON
   PROVIDES_PLUGINS raysuite_plugins)
 paraview_plugin_build(

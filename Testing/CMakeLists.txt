@@ -1,5 +1,6 @@
 add_subdirectory(Core)
 add_subdirectory(Peers)
+add_subdirectory(Tools)
 if(RAYSUITE_BUILD_BENCHMARKS)
   add_subdirectory(Benchmarks)
 endif()
@@ -91,3 +92,10 @@ raysuite_add_python_test(tools.RunBenchmarks LABELS tools
 raysuite_add_python_test(data.Generators LABELS data
   COMMAND ${RAYSUITE_PYTHON} "${PROJECT_SOURCE_DIR}/Data/test_generators.py"
     --workdir "${CMAKE_CURRENT_BINARY_DIR}/work/data.Generators")
+
+# VideoDelivery: a pvbatch view streamed to the native client (1 and 2 ranks,
+# and a server restart).
+foreach(case single mpi restart)
+  raysuite_add_python_test(video.StreamView.${case} LABELS video TIMEOUT 240
+    COMMAND ${RAYSUITE_PYTHON} "${py}/test_video_stream.py" $<TARGET_FILE:raysuite-video-client> ${case})
+endforeach()

@@ -35,12 +35,18 @@ struct LogCollector {
       lines.push_back(line);
     };
   }
+  // Within 2 s: the server logs on its own threads.
   bool Contains(const std::string& text) {
-    std::lock_guard<std::mutex> lock(mutex);
-    for (const auto& l : lines) {
-      if (l.find(text) != std::string::npos) {
-        return true;
+    for (int tries = 0; tries < 100; ++tries) {
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        for (const auto& l : lines) {
+          if (l.find(text) != std::string::npos) {
+            return true;
+          }
+        }
       }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     return false;
   }

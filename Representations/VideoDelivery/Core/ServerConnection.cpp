@@ -26,8 +26,9 @@ double Ms(std::int64_t fromNs, std::int64_t toNs) { return static_cast<double>(t
 }  // namespace
 
 ServerConnection::ServerConnection(std::unique_ptr<StreamTransport> transport, ConnectionSetup setup,
-  InputHandler input, Log log, StageStatistics* statistics)
+  InputHandler input, Log log, Log warn, StageStatistics* statistics)
   : Transport_(std::move(transport)), Setup_(std::move(setup)), Input_(std::move(input)), Log_(std::move(log)),
+    Warn_(std::move(warn)),
     Statistics_(statistics), Peer_(Transport_->PeerName()), Grabbed_(Setup_.queueFrames), ToEncode_(1),
     ToDelay_(Setup_.queueFrames), ToSend_(Setup_.delay.Enabled() ? 1024 : Setup_.queueFrames) {
   Reader_ = std::thread(&ServerConnection::ReadLoop, this);
@@ -191,7 +192,7 @@ void ServerConnection::EncodeLoop() {
           settings.width = t.width;
           settings.height = t.height;
           const bool resized = static_cast<bool>(encoder);
-          encoder = std::make_unique<VideoEncoder>(settings, Log_);
+          encoder = std::make_unique<VideoEncoder>(settings, Warn_);
           {
             std::lock_guard<std::mutex> lock(NameMutex_);
             EncoderName_ = encoder->EncoderName();

@@ -44,7 +44,7 @@ public:
   using Log = std::function<void(const std::string&)>;
 
   ServerConnection(std::unique_ptr<StreamTransport> transport, ConnectionSetup setup, InputHandler input, Log log,
-    StageStatistics* statistics);
+    Log warn, StageStatistics* statistics);
   ~ServerConnection();
   ServerConnection(const ServerConnection&) = delete;
   ServerConnection& operator=(const ServerConnection&) = delete;
@@ -73,6 +73,7 @@ private:
   ConnectionSetup Setup_;
   InputHandler Input_;
   Log Log_;
+  Log Warn_;
   StageStatistics* Statistics_;
   std::string Peer_;
 

@@ -123,7 +123,7 @@ void TileStreamServer::Handshake(TcpSocket socket) {
           Events_.push_back(event);
         }
       },
-      Options_.log, &Statistics_);
+      Options_.log, Options_.warn ? Options_.warn : Options_.log, &Statistics_);
     Log("video stream: " + connection->Peer() + " (" + hello.clientName + ") connected");
     std::lock_guard<std::mutex> lock(Mutex_);
     ++Totals_.connectionsAccepted;

@@ -40,7 +40,10 @@ struct StreamServerOptions {
   NetworkDelaySettings delay;
   /// Folder with the browser page (index.html, ...); empty: no web clients.
   std::string webRoot;
+  /// Connections coming and going, refused clients.
   std::function<void(const std::string&)> log;
+  /// Problems an operator should see: a hardware encoder that did not open.
+  std::function<void(const std::string&)> warn;
 };
 
 struct ServerCounters {

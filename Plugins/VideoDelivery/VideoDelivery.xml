@@ -1,0 +1,82 @@
+<ServerManagerConfiguration>
+  <ProxyGroup name="misc">
+    <Proxy name="VideoStreamServer" class="vtkVideoStreamServer" processes="renderserver|dataserver"
+           label="Video Stream Server">
+      <Documentation short_help="Streams a render view as H.264/HEVC to raysuite-video-client and browsers.">
+        Streams the pictures of a render view, one tile per rank, to RaySuite's
+        native client and to a browser page served on the same port. Use it
+        through the raysuite_video Python module (stream_view). It listens on
+        loopback unless Address says otherwise, and then requires Token.
+      </Documentation>
+      <ProxyProperty name="View" command="SetView">
+        <Documentation>The render view to stream.</Documentation>
+      </ProxyProperty>
+      <StringVectorProperty name="Address" command="SetAddress" number_of_elements="1" default_values="127.0.0.1">
+        <Documentation>Interface to listen on. Anything but loopback requires Token.</Documentation>
+      </StringVectorProperty>
+      <IntVectorProperty name="Port" command="SetPort" number_of_elements="1" default_values="0">
+        <Documentation>Port of rank 0 (rank r listens on Port + r); 0 picks free ports (see ConnectionFile).</Documentation>
+      </IntVectorProperty>
+      <StringVectorProperty name="Token" command="SetToken" number_of_elements="1" default_values="" panel_visibility="never">
+        <Documentation>Secret every client must present (native: --token, browser: ?token=).</Documentation>
+      </StringVectorProperty>
+      <StringVectorProperty name="Codec" command="SetCodec" number_of_elements="1" default_values="h264">
+        <StringListDomain name="list">
+          <String value="h264"/>
+          <String value="hevc"/>
+        </StringListDomain>
+        <Documentation>H.264 (every browser) or HEVC (about half the bits at equal quality).</Documentation>
+      </StringVectorProperty>
+      <DoubleVectorProperty name="BitRate" command="SetBitRate" number_of_elements="1" default_values="16">
+        <DoubleRangeDomain name="range" min="0.5" max="256"/>
+        <Documentation>Constant bit rate target in Mb/s at FrameRate (16 Mb/s at 60 Hz: SSIM about 0.99 at 1080p).</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="FrameRate" command="SetFrameRate" number_of_elements="1" default_values="60">
+        <IntRangeDomain name="range" min="1" max="240"/>
+        <Documentation>Nominal frame rate: the rate control budgets BitRate / FrameRate bits per frame.</Documentation>
+      </IntVectorProperty>
+      <StringVectorProperty name="Preset" command="SetPreset" number_of_elements="1" default_values="ultrafast">
+        <Documentation>Software encoder preset (ultrafast ... veryslow); NVENC maps it to p1 ... p7.</Documentation>
+      </StringVectorProperty>
+      <StringVectorProperty name="Encoder" command="SetEncoder" number_of_elements="1" default_values="">
+        <Documentation>FFmpeg encoder to use (h264_nvenc, libx264, ...). Empty: the first that opens of NVENC, VAAPI, QSV, software.</Documentation>
+      </StringVectorProperty>
+      <StringVectorProperty name="WebRoot" command="SetWebRoot" number_of_elements="1" default_values="" panel_visibility="never">
+        <Documentation>Folder of the browser page; empty: the one built with the plugin.</Documentation>
+      </StringVectorProperty>
+      <IntVectorProperty name="TilePerRank" command="SetTilePerRank" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>Each rank streams its own tile (a native client connects to all); off: rank 0 streams the whole view.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="DelayMs" command="SetDelayMs" number_of_elements="1" default_values="0">
+        <Documentation>Simulated network delay per frame (thesis 6.5.2); 0: off, no cost.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="JitterMs" command="SetJitterMs" number_of_elements="1" default_values="0">
+        <Documentation>Uniform jitter around DelayMs.</Documentation>
+      </DoubleVectorProperty>
+      <StringVectorProperty name="ConnectionFile" command="SetConnectionFile" number_of_elements="1" default_values="">
+        <Documentation>Rank 0 writes the servers' addresses here (JSON) when started.</Documentation>
+      </StringVectorProperty>
+      <Property name="Start" command="Start"/>
+      <Property name="Stop" command="Stop"/>
+      <Property name="Push" command="Push"/>
+      <Property name="TakeInteraction" command="TakeInteraction"/>
+      <DoubleVectorProperty name="Interaction" command="GetInteraction" information_only="1"
+                            number_of_elements="6" default_values="0 0 0 0 1 0">
+        <SimpleDoubleInformationHelper/>
+        <Documentation>Camera moves asked for by the clients since the last TakeInteraction: azimuth, elevation (degrees), pan x, pan y (view fractions), zoom factor, number of input events.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="ActualPort" command="GetActualPort" information_only="1" number_of_elements="1" default_values="0">
+        <SimpleIntInformationHelper/>
+      </IntVectorProperty>
+      <IdTypeVectorProperty name="Counters" command="GetCounters" information_only="1"
+                            number_of_elements="6" default_values="0 0 0 0 0 0">
+        <SimpleIdTypeInformationHelper/>
+        <Documentation>Frames pushed, encoded, unchanged (not encoded), dropped (a client was behind), bytes sent, clients; totals over ranks.</Documentation>
+      </IdTypeVectorProperty>
+      <StringVectorProperty name="EncoderName" command="GetEncoderName" information_only="1" number_of_elements="1" default_values="">
+        <SimpleStringInformationHelper/>
+      </StringVectorProperty>
+    </Proxy>
+  </ProxyGroup>
+</ServerManagerConfiguration>

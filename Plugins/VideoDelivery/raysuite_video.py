@@ -1,0 +1,144 @@
+"""Stream a ParaView render view as H.264/HEVC video to RaySuite's native
+client (raysuite-video-client) and to a browser.
+
+In pvbatch (also ``mpirun -np N pvbatch``) or in pvpython connected to
+pvserver, after loading the RaySuiteVideoDelivery plugin::
+
+    import raysuite_video
+    stream = raysuite_video.stream_view(view, port=8765)   # rank r: port + r
+    print(stream.url)                                      # the browser page
+    stream.serve(seconds=60)   # render, stream, apply the clients' mouse input
+
+Each rank streams its own tile of the view (``tile_per_rank=True``); the
+native client connects to all of them: ``raysuite-video-client --connect
+127.0.0.1:8765 --connect 127.0.0.1:8766``. The browser shows rank 0's
+stream, so use ``tile_per_rank=False`` for a browser on a multi-rank server.
+"""
+import json
+import math
+import time
+
+from paraview import servermanager as _sm
+
+
+class ViewStream(object):
+    """A running stream of one render view (see stream_view)."""
+
+    def __init__(self, view, **settings):
+        self.view = view
+        # The stream shows the server's picture: render there, never on the client.
+        if "RemoteRenderThreshold" in view.ListProperties():
+            view.RemoteRenderThreshold = 0
+        self.proxy = _sm.misc.VideoStreamServer(View=view, **settings)
+        self.proxy.SMProxy.InvokeCommand("Start")
+        self.proxy.UpdatePropertyInformation()
+        self.frames = 0
+
+    @property
+    def port(self):
+        """Rank 0's port."""
+        self.proxy.UpdatePropertyInformation()
+        return int(self.proxy.GetProperty("ActualPort").GetElement(0))
+
+    @property
+    def url(self):
+        address = self.proxy.Address
+        return "http://%s:%d/" % ("127.0.0.1" if address in ("", "0.0.0.0") else address, self.port)
+
+    def counters(self):
+        """Frames pushed, encoded, unchanged, dropped, bytes sent, clients (totals over ranks)."""
+        self.proxy.UpdatePropertyInformation()
+        names = ("frames_pushed", "frames_encoded", "frames_unchanged", "frames_dropped", "bytes_sent", "clients")
+        values = [int(v) for v in self.proxy.GetProperty("Counters")]
+        return dict(zip(names, values))
+
+    def encoder(self):
+        self.proxy.UpdatePropertyInformation()
+        return self.proxy.GetProperty("EncoderName").GetElement(0)
+
+    def push(self):
+        """Streams the view's last rendered picture."""
+        self.proxy.SMProxy.InvokeCommand("Push")
+        self.frames += 1
+
+    def apply_input(self):
+        """Applies the clients' mouse input to the view's camera; True if it moved."""
+        self.proxy.SMProxy.InvokeCommand("TakeInteraction")
+        self.proxy.UpdatePropertyInformation()
+        azimuth, elevation, pan_x, pan_y, zoom, events = list(self.proxy.GetProperty("Interaction"))
+        if not events:
+            return False
+        camera = self.view.GetActiveCamera()
+        moved = False
+        if azimuth or elevation:
+            camera.Azimuth(azimuth)
+            camera.Elevation(elevation)
+            camera.OrthogonalizeViewUp()
+            moved = True
+        if pan_x or pan_y:
+            _pan(camera, self.view, pan_x, pan_y)
+            moved = True
+        if zoom != 1.0:
+            camera.Dolly(zoom)
+            moved = True
+        return moved  # the next Render resets the clipping range
+
+    def serve(self, seconds=None, frames=None, until=None, on_frame=None, frame_rate=None):
+        """Renders and streams until `seconds` pass, `frames` are pushed or
+        `until()` is true; re-renders when input moved the camera or
+        `on_frame(stream)` returns True (e.g. it advanced the time)."""
+        from paraview.simple import Render
+        period = 1.0 / (frame_rate or self.proxy.FrameRate)
+        start = time.time()
+        Render(self.view)
+        self.push()
+        while True:
+            if seconds is not None and time.time() - start >= seconds:
+                break
+            if frames is not None and self.frames >= frames:
+                break
+            if until is not None and until():
+                break
+            tick = time.time()
+            changed = self.apply_input()
+            if on_frame is not None and on_frame(self):
+                changed = True
+            if changed:
+                Render(self.view)
+            self.push()
+            time.sleep(max(0.0, period - (time.time() - tick)))
+
+    def close(self):
+        self.proxy.SMProxy.InvokeCommand("Stop")
+
+
+def _pan(camera, view, dx, dy):
+    position = list(camera.GetPosition())
+    focal = list(camera.GetFocalPoint())
+    up = list(camera.GetViewUp())
+    direction = [f - p for f, p in zip(focal, position)]
+    distance = math.sqrt(sum(d * d for d in direction)) or 1.0
+    right = [direction[1] * up[2] - direction[2] * up[1], direction[2] * up[0] - direction[0] * up[2],
+             direction[0] * up[1] - direction[1] * up[0]]
+    norm = math.sqrt(sum(r * r for r in right)) or 1.0
+    right = [r / norm for r in right]
+    height = 2 * distance * math.tan(math.radians(camera.GetViewAngle()) / 2)
+    width = height * view.ViewSize[0] / float(max(1, view.ViewSize[1]))
+    shift = [-dx * width * r + dy * height * u for r, u in zip(right, up)]
+    camera.SetPosition(*[p + s for p, s in zip(position, shift)])
+    camera.SetFocalPoint(*[f + s for f, s in zip(focal, shift)])
+
+
+def stream_view(view, port=0, address="127.0.0.1", token="", codec="h264", bitrate_mbps=16.0,
+                frame_rate=60, preset="ultrafast", encoder="", tile_per_rank=True, delay_ms=0.0,
+                jitter_ms=0.0, connection_file=""):
+    """Starts streaming `view`; returns a ViewStream. Off loopback a token is required."""
+    return ViewStream(view, Address=address, Port=port, Token=token, Codec=codec, BitRate=bitrate_mbps,
+                      FrameRate=frame_rate, Preset=preset, Encoder=encoder, TilePerRank=1 if tile_per_rank else 0,
+                      DelayMs=delay_ms, JitterMs=jitter_ms, ConnectionFile=connection_file)
+
+
+def read_connection_file(path):
+    """The servers' addresses written by a stream with connection_file=path."""
+    with open(path) as f:
+        return json.load(f)

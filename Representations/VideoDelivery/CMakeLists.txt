@@ -1,0 +1,11 @@
+# VTK adapters of the VideoDelivery core (Core/ and Client/ are built by the
+# top level).
+vtk_module_add_module(RaySuite::VideoDelivery
+  CLASSES
+    vtkVideoStreamServer)
+vtk_module_link(RaySuite::VideoDelivery PRIVATE RaySuite::VideoCore)
+# The browser page served by default (RAYSUITE_VIDEO_WEB_ROOT or the
+# WebRoot property override it).
+vtk_module_definitions(RaySuite::VideoDelivery PRIVATE
+  "RAYSUITE_VIDEO_WEB_ROOT=\"${CMAKE_CURRENT_SOURCE_DIR}/Web\"")
+vtk_module_compile_options(RaySuite::VideoDelivery PRIVATE -Wall -Wextra -Wshadow=local)

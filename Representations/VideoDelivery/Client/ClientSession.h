@@ -1,0 +1,64 @@
+#pragma once
+// A native client's view of one stream: connections to one or many tile
+// servers, whole frames assembled from their tiles, input sent back to all
+// of them, and reconnection when a server goes away or restarts.
+#include "FrameAssembler.h"
+#include "TileStreamClient.h"
+
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace raysuite::video {
+
+struct Endpoint {
+  std::string host = "127.0.0.1";
+  int port = 0;
+};
+
+/// "host:port" or "port".
+Endpoint ParseEndpoint(const std::string& text);
+
+class ClientSession {
+public:
+  ClientSession(std::vector<Endpoint> endpoints, StreamClientOptions options, bool reconnect);
+  ~ClientSession();
+
+  /// The next whole frame, if one completes within `timeout`.
+  bool NextFrame(std::vector<std::uint8_t>& rgba, int& width, int& height, std::uint64_t& frameNumber,
+    std::chrono::milliseconds timeout);
+  /// To every server (the one that owns the camera acts on it).
+  void SendInput(const InputEventMessage& event);
+  /// Writes each server's raw bitstream to `path` (".tileN" inserted for N > 0).
+  void WriteBitstreams(const std::string& path);
+
+  int Connected() const;
+  std::uint64_t Reconnections() const { return Reconnections_; }
+  const FrameAssembler* Assembler() const { return Assembler_.get(); }
+  /// Median of a stage over all connections, milliseconds (NaN if none).
+  double StageMedian(const std::string& stage) const;
+  std::vector<std::string> Stages() const;
+  ClientCounters Totals() const;
+  /// The view's frames that completed, end to end: grab to displayable (ms).
+  const StageStatistics& FrameLatency() const { return FrameLatency_; }
+
+private:
+  bool Reconnect(std::size_t index);
+
+  std::vector<Endpoint> Endpoints_;
+  StreamClientOptions Options_;
+  bool Reconnect_;
+  std::vector<std::unique_ptr<TileStreamClient>> Clients_;
+  std::vector<std::chrono::steady_clock::time_point> RetryAt_;
+  std::vector<bool> EverConnected_;
+  std::vector<std::FILE*> Bitstreams_;
+  std::string BitstreamPath_;
+  std::unique_ptr<FrameAssembler> Assembler_;
+  StageStatistics FrameLatency_;
+  ClientCounters Gone_;  // counters of closed connections
+  std::uint64_t Reconnections_ = 0;
+};
+
+}  // namespace raysuite::video

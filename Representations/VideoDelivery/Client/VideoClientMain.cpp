@@ -1,0 +1,226 @@
+// raysuite-video-client: shows a RaySuite video stream from one or many tile
+// servers in a window, or runs headless writing frames, the raw bitstream and
+// statistics. Mouse and keys go back to the servers (the view's camera moves).
+#include "ClientSession.h"
+#include "PngFile.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#ifdef RAYSUITE_VIDEO_CLIENT_WINDOW
+#include "VideoWindow.h"
+#include <QApplication>
+#endif
+
+using namespace raysuite::video;
+
+namespace {
+
+struct Arguments {
+  std::vector<Endpoint> servers;
+  std::string token;
+  bool headless = false;
+  long frames = -1;
+  double seconds = -1;
+  std::string output;
+  long saveEvery = 0;  // 0: the last frame only
+  std::string bitstream;
+  std::string stats;
+  bool reconnect = false;
+  double dragX = 0, dragY = 0;
+  long dragAfter = 10;
+};
+
+void Usage() {
+  std::cerr <<
+    "usage: raysuite-video-client --connect HOST:PORT [--connect HOST:PORT ...] [options]\n"
+    "  --connect HOST:PORT  a tile server (several: one per tile of the view)\n"
+    "  --token TOKEN        the servers' token (RAYSUITE_VIDEO_TOKEN also works)\n"
+    "  --headless           no window: write frames and statistics\n"
+    "  --frames N           stop after N frames; --seconds S: after S seconds\n"
+    "  --output DIR         PNG frames (the last, or every K-th with --save-every K)\n"
+    "  --bitstream FILE     the raw H.264/HEVC stream (one file per tile), for ffprobe/ffplay\n"
+    "  --stats FILE         JSON: frames/s, latency per stage (medians), counters\n"
+    "  --reconnect          keep reconnecting when a server leaves or restarts\n"
+    "  --drag DX,DY         headless: drag the left button by DX,DY (view fractions)\n"
+    "  --drag-after N       ... after N frames (default 10)\n";
+}
+
+Arguments Parse(int argc, char** argv) {
+  Arguments a;
+  if (const char* token = std::getenv("RAYSUITE_VIDEO_TOKEN")) {
+    a.token = token;
+  }
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        throw std::invalid_argument(arg + " needs a value");
+      }
+      return argv[++i];
+    };
+    if (arg == "--connect") {
+      a.servers.push_back(ParseEndpoint(value()));
+    } else if (arg == "--token") {
+      a.token = value();
+    } else if (arg == "--headless") {
+      a.headless = true;
+    } else if (arg == "--frames") {
+      a.frames = std::stol(value());
+    } else if (arg == "--seconds") {
+      a.seconds = std::stod(value());
+    } else if (arg == "--output") {
+      a.output = value();
+    } else if (arg == "--save-every") {
+      a.saveEvery = std::stol(value());
+    } else if (arg == "--bitstream") {
+      a.bitstream = value();
+    } else if (arg == "--stats") {
+      a.stats = value();
+    } else if (arg == "--reconnect") {
+      a.reconnect = true;
+    } else if (arg == "--drag") {
+      const std::string v = value();
+      if (std::sscanf(v.c_str(), "%lf,%lf", &a.dragX, &a.dragY) != 2) {
+        throw std::invalid_argument("--drag wants DX,DY");
+      }
+    } else if (arg == "--drag-after") {
+      a.dragAfter = std::stol(value());
+    } else if (arg == "--help" || arg == "-h") {
+      Usage();
+      std::exit(0);
+    } else {
+      throw std::invalid_argument("unknown option " + arg);
+    }
+  }
+  if (a.servers.empty()) {
+    throw std::invalid_argument("no --connect HOST:PORT given");
+  }
+  return a;
+}
+
+std::string Json(double value) {
+  if (std::isnan(value) || std::isinf(value)) {
+    return "null";
+  }
+  std::ostringstream s;
+  s << value;
+  return s.str();
+}
+
+void WriteStats(const std::string& path, const ClientSession& session, long frames, double seconds,
+  std::uint64_t lastFrame) {
+  const ClientCounters c = session.Totals();
+  std::ostringstream s;
+  s << "{\n  \"frames\": " << frames << ",\n  \"seconds\": " << Json(seconds)
+    << ",\n  \"frames_per_second\": " << Json(seconds > 0 ? frames / seconds : 0)
+    << ",\n  \"last_frame_number\": " << lastFrame
+    << ",\n  \"frame_grab_to_displayable_ms\": {\"median\": "
+    << Json(session.FrameLatency().Median("frame.grab_to_displayable"))
+    << ", \"p95\": " << Json(session.FrameLatency().Percentile("frame.grab_to_displayable", 0.95)) << "}"
+    << ",\n  \"stage_median_ms\": {";
+  bool first = true;
+  for (const std::string& stage : session.Stages()) {
+    s << (first ? "" : ", ") << "\"" << stage << "\": " << Json(session.StageMedian(stage));
+    first = false;
+  }
+  s << "},\n  \"tiles_received\": " << c.tilesReceived << ",\n  \"tiles_decoded\": " << c.tilesDecoded
+    << ",\n  \"tiles_unchanged\": " << c.tilesUnchanged << ",\n  \"tiles_dropped\": " << c.tilesDropped
+    << ",\n  \"bytes_received\": " << c.bytesReceived << ",\n  \"decode_errors\": " << c.decodeErrors
+    << ",\n  \"frames_assembled\": " << (session.Assembler() ? session.Assembler()->FramesAssembled() : 0)
+    << ",\n  \"tiles_dropped_outdated\": " << (session.Assembler() ? session.Assembler()->TilesDropped() : 0)
+    << ",\n  \"reconnections\": " << session.Reconnections() << "\n}\n";
+  std::ofstream(path) << s.str();
+}
+
+void Drag(ClientSession& session, double dx, double dy) {
+  InputEventMessage e;
+  e.buttons = 1;
+  e.x = 0.5f;
+  e.y = 0.5f;
+  e.kind = InputKind::MousePress;
+  session.SendInput(e);
+  for (int step = 1; step <= 10; ++step) {
+    e.kind = InputKind::MouseMove;
+    e.x = static_cast<float>(0.5 + dx * step / 10);
+    e.y = static_cast<float>(0.5 + dy * step / 10);
+    session.SendInput(e);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  e.kind = InputKind::MouseRelease;
+  e.buttons = 0;
+  session.SendInput(e);
+}
+
+int RunHeadless(const Arguments& a, ClientSession& session) {
+  std::vector<std::uint8_t> rgba;
+  int width = 0, height = 0;
+  std::uint64_t number = 0, last = 0;
+  long frames = 0;
+  const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  bool dragged = a.dragX == 0 && a.dragY == 0;
+  while ((a.frames < 0 || frames < a.frames) && (a.seconds < 0 || elapsed() < a.seconds)) {
+    if (!session.NextFrame(rgba, width, height, number, std::chrono::milliseconds(200))) {
+      if (!a.reconnect && session.Connected() == 0) {
+        break;
+      }
+      continue;
+    }
+    ++frames;
+    last = number;
+    if (!a.output.empty() && a.saveEvery > 0 && frames % a.saveEvery == 0) {
+      WritePng(a.output + "/frame_" + std::to_string(number) + ".png", rgba.data(), width, height);
+    }
+    if (!dragged && frames >= a.dragAfter) {
+      Drag(session, a.dragX, a.dragY);
+      dragged = true;
+    }
+  }
+  const double seconds = elapsed();
+  if (!a.output.empty() && !rgba.empty()) {
+    WritePng(a.output + "/last_frame.png", rgba.data(), width, height);
+  }
+  if (!a.stats.empty()) {
+    WriteStats(a.stats, session, frames, seconds, last);
+  }
+  std::cout << "frames " << frames << " in " << seconds << " s, grab to displayable median "
+            << session.FrameLatency().Median("frame.grab_to_displayable") << " ms\n";
+  return frames > 0 ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const Arguments a = Parse(argc, argv);
+    StreamClientOptions options;
+    options.token = a.token;
+    options.log = [](const std::string& line) { std::cerr << "raysuite-video-client: " << line << "\n"; };
+    ClientSession session(a.servers, options, a.reconnect);
+    if (!a.bitstream.empty()) {
+      session.WriteBitstreams(a.bitstream);
+    }
+    if (a.headless) {
+      return RunHeadless(a, session);
+    }
+#ifdef RAYSUITE_VIDEO_CLIENT_WINDOW
+    QApplication app(argc, argv);
+    VideoWindow window(session);
+    window.show();
+    return app.exec();
+#else
+    std::cerr << "raysuite-video-client: built without Qt, use --headless\n";
+    return 2;
+#endif
+  } catch (const std::exception& e) {
+    std::cerr << "raysuite-video-client: " << e.what() << "\n";
+    Usage();
+    return 2;
+  }
+}

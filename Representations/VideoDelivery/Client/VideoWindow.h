@@ -1,0 +1,34 @@
+#pragma once
+// The native client's window (Qt): shows assembled frames as they complete
+// and sends mouse and wheel events back to the servers.
+#include "ClientSession.h"
+
+#include <QImage>
+#include <QTimer>
+#include <QWidget>
+
+namespace raysuite::video {
+
+class VideoWindow : public QWidget {
+public:
+  explicit VideoWindow(ClientSession& session);
+
+protected:
+  void paintEvent(QPaintEvent* event) override;
+  void mousePressEvent(QMouseEvent* event) override;
+  void mouseReleaseEvent(QMouseEvent* event) override;
+  void mouseMoveEvent(QMouseEvent* event) override;
+  void wheelEvent(QWheelEvent* event) override;
+
+private:
+  void Poll();
+  void Send(InputKind kind, const QPointF& position, Qt::MouseButtons buttons, float delta = 0);
+
+  ClientSession& Session_;
+  QTimer Timer_;
+  std::vector<std::uint8_t> Rgba_;
+  QImage Image_;
+  std::uint64_t Frames_ = 0;
+};
+
+}  // namespace raysuite::video

@@ -1,0 +1,319 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkVideoStreamServer.h"
+
+#include "TileStreamServer.h"
+
+#include "vtkCommunicator.h"
+#include "vtkLogger.h"
+#include "vtkMultiProcessController.h"
+#include "vtkObjectFactory.h"
+#include "vtkPVRenderView.h"
+#include "vtkRenderWindow.h"
+#include "vtkUnsignedCharArray.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <vector>
+
+using namespace raysuite::video;
+
+struct vtkVideoStreamServer::Internals
+{
+  std::unique_ptr<TileStreamServer> Server;
+  vtkMTimeType StartedAt = 0;
+  std::uint64_t Frame = 0;
+  std::vector<unsigned char> Picture;  // top row first
+  int TileIndex = 0, TileCount = 1;
+  int LastWidth = 0, LastHeight = 0;
+  // Input taken from the clients, folded into camera moves until taken.
+  double Pending[6] = {};
+  float LastX = 0, LastY = 0;
+  bool Dragging = false;
+};
+
+vtkStandardNewMacro(vtkVideoStreamServer);
+
+namespace
+{
+vtkMultiProcessController* Controller()
+{
+  vtkMultiProcessController* c = vtkMultiProcessController::GetGlobalController();
+  return c && c->GetNumberOfProcesses() > 1 ? c : nullptr;
+}
+
+int Rank()
+{
+  vtkMultiProcessController* c = Controller();
+  return c ? c->GetLocalProcessId() : 0;
+}
+
+// rows x columns, as square as the rank count allows (2: 1x2, 4: 2x2, 6: 2x3).
+void Layout(int count, int& rows, int& columns)
+{
+  rows = static_cast<int>(std::floor(std::sqrt(static_cast<double>(count))));
+  while (rows > 1 && count % rows)
+  {
+    --rows;
+  }
+  columns = count / rows;
+}
+
+TileRect TileOf(int index, int count, int width, int height)
+{
+  int rows = 1, columns = 1;
+  Layout(count, rows, columns);
+  const int r = index / columns, c = index % columns;
+  TileRect t;
+  t.x = c * width / columns;
+  t.width = (c + 1) * width / columns - t.x;
+  t.y = r * height / rows;
+  t.height = (r + 1) * height / rows - t.y;
+  return t;
+}
+
+const char* Or(const char* value, const char* fallback)
+{
+  return value && *value ? value : fallback;
+}
+}
+
+vtkVideoStreamServer::vtkVideoStreamServer()
+  : Internal(new Internals)
+{
+  this->SetAddress("127.0.0.1");
+  this->SetCodec("h264");
+  this->SetPreset("ultrafast");
+}
+
+vtkVideoStreamServer::~vtkVideoStreamServer()
+{
+  this->Internal->Server.reset();
+  for (char** s : { &this->Address, &this->Token, &this->Codec, &this->Preset, &this->Encoder, &this->WebRoot,
+         &this->ConnectionFile })
+  {
+    delete[] * s;
+  }
+}
+
+void vtkVideoStreamServer::SetView(vtkObject* view)
+{
+  this->View = vtkPVRenderView::SafeDownCast(view);
+  this->Modified();
+}
+
+void vtkVideoStreamServer::Start()
+{
+  this->Internal->Server.reset();
+  vtkMultiProcessController* c = Controller();
+  Internals& in = *this->Internal;
+  in.TileCount = this->TilePerRank && c ? c->GetNumberOfProcesses() : 1;
+  in.TileIndex = in.TileCount > 1 ? Rank() : 0;
+  int port = 0;
+  std::string error;
+  if (in.TileCount > 1 || Rank() == 0)
+  {
+    StreamServerOptions options;
+    options.address = Or(this->Address, "127.0.0.1");
+    options.port = this->Port > 0 ? this->Port + in.TileIndex : 0;
+    options.token = Or(this->Token, "");
+    options.tileIndex = in.TileIndex;
+    options.tileCount = in.TileCount;
+    options.encoder.bitRate = static_cast<std::int64_t>(this->BitRate * 1e6);
+    options.encoder.frameRate = this->FrameRate;
+    options.encoder.preset = Or(this->Preset, "ultrafast");
+    options.encoder.encoder = Or(this->Encoder, "");
+    options.delay.delayMs = this->DelayMs;
+    options.delay.jitterMs = this->JitterMs;
+    const char* web = std::getenv("RAYSUITE_VIDEO_WEB_ROOT");
+    options.webRoot = Or(this->WebRoot, Or(web, RAYSUITE_VIDEO_WEB_ROOT));
+    options.log = [](const std::string& line) { vtkLog(INFO, << line); };
+    options.warn = [](const std::string& line) { vtkGenericWarningMacro(<< line); };
+    try
+    {
+      options.encoder.codec = ParseCodec(Or(this->Codec, "h264"));
+      in.Server = std::make_unique<TileStreamServer>(options);
+      port = in.Server->Port();
+    }
+    catch (const std::exception& e)
+    {
+      error = e.what();
+    }
+  }
+  // Every rank learns the ports (for the connection file) and whether all started.
+  std::vector<int> ports(static_cast<std::size_t>(c ? c->GetNumberOfProcesses() : 1), port);
+  if (c)
+  {
+    c->AllGather(&port, ports.data(), 1);
+  }
+  if (!error.empty())
+  {
+    vtkErrorMacro(<< "video stream server did not start: " << error);
+  }
+  in.StartedAt = this->GetMTime();
+  if (Rank() == 0 && this->ConnectionFile && *this->ConnectionFile)
+  {
+    std::ofstream file(this->ConnectionFile);
+    file << "{\"tiles\": " << in.TileCount << ", \"servers\": [";
+    for (int i = 0; i < in.TileCount; ++i)
+    {
+      file << (i ? ", " : "") << "\"" << Or(this->Address, "127.0.0.1") << ":" << ports[static_cast<std::size_t>(i)] << "\"";
+    }
+    file << "]}\n";
+  }
+}
+
+void vtkVideoStreamServer::Stop()
+{
+  this->Internal->Server.reset();
+}
+
+void vtkVideoStreamServer::Push()
+{
+  Internals& in = *this->Internal;
+  if (!in.Server && in.StartedAt == 0)
+  {
+    this->Start();
+  }
+  vtkMultiProcessController* c = Controller();
+  int size[2] = { 0, 0 };
+  if (Rank() == 0)
+  {
+    vtkRenderWindow* window = this->View ? this->View->GetRenderWindow() : nullptr;
+    if (!window)
+    {
+      vtkErrorMacro(<< "no render view to stream: set View");
+    }
+    else
+    {
+      const int* s = window->GetActualSize();
+      size[0] = s[0];
+      size[1] = s[1];
+      vtkNew<vtkUnsignedCharArray> pixels;
+      window->GetRGBACharPixelData(0, 0, size[0] - 1, size[1] - 1, 0, pixels);
+      // OpenGL rows go bottom up; the stream's go top down.
+      in.Picture.resize(static_cast<std::size_t>(size[0]) * size[1] * 4);
+      const std::size_t row = static_cast<std::size_t>(size[0]) * 4;
+      for (int j = 0; j < size[1]; ++j)
+      {
+        std::memcpy(in.Picture.data() + j * row, pixels->GetPointer(0) + (size[1] - 1 - j) * row, row);
+      }
+    }
+  }
+  if (c && in.TileCount > 1)
+  {
+    c->Broadcast(size, 2, 0);
+    in.Picture.resize(static_cast<std::size_t>(size[0]) * size[1] * 4);
+    if (size[0] > 0)
+    {
+      c->Broadcast(in.Picture.data(), static_cast<vtkIdType>(in.Picture.size()), 0);
+    }
+  }
+  vtkIdType local[6] = {};
+  if (in.Server && size[0] > 0 && size[1] > 0)
+  {
+    if (size[0] != in.LastWidth || size[1] != in.LastHeight)
+    {
+      in.Server->SetTile(TileOf(in.TileIndex, in.TileCount, size[0], size[1]));
+      in.LastWidth = size[0];
+      in.LastHeight = size[1];
+    }
+    in.Server->PushFrame(in.Picture.data(), size[0], size[1], size[0] * 4, in.Frame);
+    const ServerCounters s = in.Server->Counters();
+    local[0] = static_cast<vtkIdType>(s.framesGrabbed);
+    local[1] = static_cast<vtkIdType>(s.framesEncoded);
+    local[2] = static_cast<vtkIdType>(s.framesUnchanged);
+    local[3] = static_cast<vtkIdType>(s.framesDropped);
+    local[4] = static_cast<vtkIdType>(s.bytesSent);
+    local[5] = s.clients;
+  }
+  ++in.Frame;
+  if (c && in.TileCount > 1)
+  {
+    c->Reduce(local, this->Counters, 6, vtkCommunicator::SUM_OP, 0);
+  }
+  else
+  {
+    std::copy(local, local + 6, this->Counters);
+  }
+}
+
+void vtkVideoStreamServer::TakeInteraction()
+{
+  Internals& in = *this->Internal;
+  std::fill(this->Interaction, this->Interaction + 6, 0.0);
+  if (!in.Server)
+  {
+    return;
+  }
+  for (const InputEventMessage& e : in.Server->TakeInputEvents())
+  {
+    in.Pending[5] += 1;
+    if (e.kind == InputKind::MousePress)
+    {
+      in.Dragging = true;
+      in.LastX = e.x;
+      in.LastY = e.y;
+    }
+    else if (e.kind == InputKind::MouseRelease)
+    {
+      in.Dragging = false;
+    }
+    else if (e.kind == InputKind::MouseMove && in.Dragging && e.buttons)
+    {
+      const double dx = e.x - in.LastX, dy = e.y - in.LastY;
+      in.LastX = e.x;
+      in.LastY = e.y;
+      if (e.buttons & 1)
+      {
+        // Left: orbit, a full view width turns the camera by 360 degrees.
+        in.Pending[0] += -360.0 * dx;
+        in.Pending[1] += 180.0 * dy;
+      }
+      else if (e.buttons & 2)
+      {
+        in.Pending[2] += dx;
+        in.Pending[3] += dy;
+      }
+      else
+      {
+        in.Pending[4] += -2.0 * dy;  // right: zoom, log factor
+      }
+    }
+    else if (e.kind == InputKind::Wheel)
+    {
+      in.Pending[4] += std::log(1.1) * e.delta;
+    }
+  }
+  std::copy(in.Pending, in.Pending + 6, this->Interaction);
+  this->Interaction[4] = std::exp(in.Pending[4]);
+  std::fill(in.Pending, in.Pending + 6, 0.0);
+}
+
+double* vtkVideoStreamServer::GetInteraction()
+{
+  return this->Interaction;
+}
+
+int vtkVideoStreamServer::GetActualPort()
+{
+  return this->Internal->Server ? this->Internal->Server->Port() : 0;
+}
+
+vtkIdType* vtkVideoStreamServer::GetCounters()
+{
+  return this->Counters;
+}
+
+const char* vtkVideoStreamServer::GetEncoderName()
+{
+  this->EncoderName = this->Internal->Server ? this->Internal->Server->EncoderName() : std::string();
+  return this->EncoderName.c_str();
+}
+
+void vtkVideoStreamServer::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Address: " << Or(this->Address, "") << "\n" << indent << "Port: " << this->Port << "\n";
+}

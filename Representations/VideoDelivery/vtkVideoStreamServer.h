@@ -1,0 +1,103 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @class vtkVideoStreamServer
+ * @brief Streams a render view as H.264/HEVC to RaySuite's native client and
+ * to a browser, one tile per rank (sort-first, thesis 6.4).
+ *
+ * Lives where the view renders (pvbatch, or pvserver's ranks). Each rank runs
+ * one tile server: rank r listens on Port + r (or any free port when Port is
+ * 0), streams its tile of the view and serves the browser page. Push() is
+ * collective: rank 0 reads the rendered view, every rank gets the picture and
+ * streams its tile. Mouse input from clients is collected on rank 0 and
+ * turned into camera moves (rotate, pan, zoom) that the caller applies to the
+ * view's camera (so it works in client-server too, where the client owns
+ * the camera): see the raysuite_video Python module.
+ */
+#ifndef vtkVideoStreamServer_h
+#define vtkVideoStreamServer_h
+
+#include "RaySuiteVideoDeliveryModule.h"
+#include "vtkObject.h"
+#include "vtkWeakPointer.h"
+
+#include <memory>
+#include <string>
+
+class vtkPVRenderView;
+
+class RAYSUITEVIDEODELIVERY_EXPORT vtkVideoStreamServer : public vtkObject
+{
+public:
+  static vtkVideoStreamServer* New();
+  vtkTypeMacro(vtkVideoStreamServer, vtkObject);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  void SetView(vtkObject* view);
+
+  ///@{ Settings, read by Start().
+  vtkSetStringMacro(Address);
+  vtkGetStringMacro(Address);
+  vtkSetMacro(Port, int);
+  vtkGetMacro(Port, int);
+  vtkSetStringMacro(Token);
+  vtkSetStringMacro(Codec);
+  vtkSetMacro(BitRate, double);  // Mb/s
+  vtkSetMacro(FrameRate, int);
+  vtkSetStringMacro(Preset);
+  vtkSetStringMacro(Encoder);
+  vtkSetStringMacro(WebRoot);
+  vtkSetMacro(TilePerRank, int);
+  vtkSetMacro(DelayMs, double);
+  vtkSetMacro(JitterMs, double);
+  vtkSetStringMacro(ConnectionFile);
+  ///@}
+
+  /// Starts the tile servers (collective). Writes ConnectionFile (rank 0).
+  void Start();
+  /// Stops them (collective); clients see "Bye".
+  void Stop();
+  /// Streams the view's last rendered picture (collective).
+  void Push();
+  /// Moves rank 0's pending input into GetInteraction (not collective).
+  void TakeInteraction();
+  /// Rotate azimuth, elevation (degrees), pan x, y (view fractions), zoom
+  /// factor and the number of input events, as taken by TakeInteraction.
+  double* GetInteraction() VTK_SIZEHINT(6);
+  /// Rank 0's port (0 before Start).
+  int GetActualPort();
+  /// Frames pushed, encoded, unchanged (skipped), dropped; bytes sent;
+  /// clients (totals over ranks, as of the last Push).
+  vtkIdType* GetCounters() VTK_SIZEHINT(6);
+  /// The encoder the newest client got on rank 0 ("" before any frame).
+  const char* GetEncoderName();
+
+protected:
+  vtkVideoStreamServer();
+  ~vtkVideoStreamServer() override;
+
+private:
+  vtkVideoStreamServer(const vtkVideoStreamServer&) = delete;
+  void operator=(const vtkVideoStreamServer&) = delete;
+
+  struct Internals;
+  std::unique_ptr<Internals> Internal;
+  vtkWeakPointer<vtkPVRenderView> View;
+  char* Address = nullptr;
+  int Port = 0;
+  char* Token = nullptr;
+  char* Codec = nullptr;
+  double BitRate = 16;
+  int FrameRate = 60;
+  char* Preset = nullptr;
+  char* Encoder = nullptr;
+  char* WebRoot = nullptr;
+  int TilePerRank = 1;
+  double DelayMs = 0;
+  double JitterMs = 0;
+  char* ConnectionFile = nullptr;
+  double Interaction[6] = {};
+  vtkIdType Counters[6] = {};
+  std::string EncoderName;
+};
+
+#endif

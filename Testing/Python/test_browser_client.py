@@ -1,0 +1,488 @@
+#!/usr/bin/python3
+"""The browser page of VideoDelivery (Representations/VideoDelivery/Web) in
+headless Chromium, against the synthetic stream of raysuite_video_test_server.
+
+For WebCodecs and then for the MSE fallback (?mode=mse) it checks that the page
+connects and shows frames, that its picture matches the server's source frame
+(SSIM on luma >= 0.95), and that a mouse drag on the view turns the server's
+globe by the expected angle (and the picture follows).
+
+Chromium is driven through chromedriver's W3C WebDriver HTTP API with urllib
+(no selenium), so only the standard library and numpy are needed.
+
+    /usr/bin/python3 test_browser_client.py SERVER_BINARY [WEB_ROOT]
+
+WEB_ROOT defaults to $RAYSUITE_SOURCE_DIR (or this checkout)
+/Representations/VideoDelivery/Web. Exit status 0 on success.
+"""
+import base64
+import json
+import os
+import queue
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+import urllib.error
+import urllib.request
+
+import numpy as np
+
+CHROMIUM = "/usr/bin/chromium"
+CHROMEDRIVER = "/usr/bin/chromedriver"
+TOKEN = "browser-test"
+VIEW_WIDTH, VIEW_HEIGHT = 640, 360
+SSIM_MIN = 0.95
+DRAG_PIXELS = 200
+FRAMES_WANTED = 30  # one second of stream at the server's 30 Hz
+ELEMENT = "element-6066-11e4-a52e-4f735466cecf"  # the W3C web element key
+
+
+class Failure(Exception):
+    pass
+
+
+def log(text):
+    print(text, flush=True)
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def wait_for(what, probe, timeout, interval=0.1):
+    """probe() until it returns something true; Failure naming `what` after `timeout` s."""
+    end = time.monotonic() + timeout
+    while True:
+        value = probe()
+        if value:
+            return value
+        if time.monotonic() > end:
+            raise Failure(f"timed out after {timeout:.0f} s waiting for {what}")
+        time.sleep(interval)
+
+
+# ---- images ------------------------------------------------------------------
+
+def read_ppm(path):
+    with open(path, "rb") as f:
+        data = f.read()
+    # "P6\n<w> <h>\n255\n" as the server writes it.
+    magic, width, height, maximum, pixels = data.split(maxsplit=4)
+    if magic != b"P6" or maximum != b"255":
+        raise Failure(f"{path}: not a binary 8-bit PPM")
+    return np.frombuffer(pixels, np.uint8).reshape(int(height), int(width), 3)
+
+
+def write_ppm(path, rgb):
+    with open(path, "wb") as f:
+        f.write(b"P6\n%d %d\n255\n" % (rgb.shape[1], rgb.shape[0]))
+        f.write(np.ascontiguousarray(rgb, np.uint8).tobytes())
+
+
+def luma(rgb):
+    rgb = rgb.astype(np.float64)
+    return 0.299 * rgb[..., 0] + 0.587 * rgb[..., 1] + 0.114 * rgb[..., 2]
+
+
+def ssim(a, b):
+    """Mean SSIM of two luma images: 11x11 Gaussian (sigma 1.5), valid region."""
+    taps = np.exp(-0.5 * (np.arange(11) - 5) ** 2 / 1.5 ** 2)
+    taps /= taps.sum()
+
+    def blur(x):  # separable, 'valid'
+        h, w = x.shape
+        rows = sum(t * x[:, k:k + w - 10] for k, t in enumerate(taps))
+        return sum(t * rows[k:k + h - 10, :] for k, t in enumerate(taps))
+
+    c1, c2 = (0.01 * 255) ** 2, (0.03 * 255) ** 2
+    mu_a, mu_b = blur(a), blur(b)
+    var_a = blur(a * a) - mu_a ** 2
+    var_b = blur(b * b) - mu_b ** 2
+    cov = blur(a * b) - mu_a * mu_b
+    s = ((2 * mu_a * mu_b + c1) * (2 * cov + c2)) / ((mu_a ** 2 + mu_b ** 2 + c1) * (var_a + var_b + c2))
+    return float(s.mean())
+
+
+def frame_code(rgb):
+    """The 16-bit frame number the server paints bottom left (12 px cells)."""
+    top = rgb.shape[0] - 12 - 8
+    code = 0
+    for bit in range(16):
+        cell = luma(rgb[top + 3:top + 9, 8 + 12 * bit + 3:8 + 12 * bit + 9])
+        code |= (cell.mean() > 128) << bit
+    return code
+
+
+# ---- the stream server -------------------------------------------------------
+
+class StreamServer:
+    def __init__(self, binary, web_root, work):
+        self.stderr_path = os.path.join(work, "server.stderr")
+        self.stderr = open(self.stderr_path, "w")
+        self.work = work
+        self.proc = subprocess.Popen(
+            [binary, "--web-root", web_root, "--token", TOKEN, "--seconds", "150",
+             "--width", str(VIEW_WIDTH), "--height", str(VIEW_HEIGHT), "--fps", "30"],
+            stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=self.stderr, text=True, bufsize=1,
+            start_new_session=True)
+        self.messages = queue.Queue()
+        self.last_status = None
+        threading.Thread(target=self._read, daemon=True).start()
+        self.port = self.expect("the server's port", lambda m: list(m) == ["port"], 10)["port"]
+
+    def _read(self):
+        for line in self.proc.stdout:
+            try:
+                message = json.loads(line)
+            except ValueError:
+                message = {"unparsed": line.rstrip()}
+            if "frame" in message and "angle" in message:
+                self.last_status = message
+            self.messages.put(message)
+        self.messages.put(None)
+
+    def expect(self, what, predicate, timeout):
+        end = time.monotonic() + timeout
+        while True:
+            try:
+                message = self.messages.get(timeout=max(0.0, end - time.monotonic()))
+            except queue.Empty:
+                raise Failure(f"timed out waiting for {what} from the server")
+            if message is None:
+                raise Failure(f"the server exited (status {self.proc.wait()}) before {what}")
+            if predicate(message):
+                return message
+
+    def command(self, text):
+        while not self.messages.empty():  # answers come after what is queued
+            self.messages.get_nowait()
+        self.proc.stdin.write(text + "\n")
+        self.proc.stdin.flush()
+
+    def status(self):
+        self.command("status")
+        return self.expect("a status line", lambda m: "angle" in m, 5)
+
+    def frame(self, number):
+        """Frame `number`'s source picture (RGB), or None if no longer kept."""
+        path = os.path.join(self.work, f"server-{number}.ppm")
+        self.command(f"dump {number} {path}")
+        m = self.expect(f"frame {number}", lambda m: m.get("dumped") == number or m.get("frame") == number
+                        and "dump_error" in m, 5)
+        if "dump_error" in m:
+            return None
+        rgb = read_ppm(path)
+        os.unlink(path)
+        return rgb
+
+    def stop(self):
+        if self.proc.poll() is None:
+            try:
+                self.proc.stdin.write("quit\n")
+                self.proc.stdin.flush()
+                self.proc.wait(5)
+            except (OSError, subprocess.TimeoutExpired):
+                pass
+        kill_group(self.proc)
+        self.stderr.close()
+
+    def stderr_tail(self, lines=40):
+        with open(self.stderr_path, errors="replace") as f:
+            return "".join(f.readlines()[-lines:])
+
+
+def kill_group(proc):
+    """The process and whatever it started in its session (Chromium's helpers)."""
+    try:
+        os.killpg(proc.pid, signal.SIGKILL)
+    except (ProcessLookupError, PermissionError):
+        pass
+    try:
+        proc.wait(5)
+    except subprocess.TimeoutExpired:
+        pass
+
+
+# ---- WebDriver ---------------------------------------------------------------
+
+class WebDriver:
+    """The few W3C WebDriver commands this test needs, over chromedriver's HTTP API."""
+
+    def __init__(self, work):
+        self.port = free_port()
+        self.log_path = os.path.join(work, "chromedriver.log")
+        self.proc = subprocess.Popen(
+            [CHROMEDRIVER, f"--port={self.port}", f"--log-path={self.log_path}"],
+            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+        self.base = f"http://127.0.0.1:{self.port}"
+        self.session = None
+        wait_for("chromedriver", self._ready, 15)
+
+    def _ready(self):
+        try:
+            return self.call("GET", "/status", timeout=2).get("ready")
+        except (OSError, Failure):
+            return False
+
+    def call(self, method, path, body=None, timeout=30):
+        data = None if body is None else json.dumps(body).encode()
+        request = urllib.request.Request(self.base + path, data=data, method=method,
+                                         headers={"Content-Type": "application/json"})
+        try:
+            with urllib.request.urlopen(request, timeout=timeout) as reply:
+                return json.loads(reply.read())["value"]
+        except urllib.error.HTTPError as e:
+            try:
+                value = json.loads(e.read())["value"]
+                message = f"{value.get('error')}: {value.get('message', '').splitlines()[0]}"
+            except (ValueError, KeyError, IndexError, AttributeError):
+                message = str(e)
+            raise Failure(f"WebDriver {method} {path}: {message}")
+
+    def start(self, user_data_dir):
+        args = ["--headless=new", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                "--disable-background-networking", "--disable-component-update", "--disable-sync",
+                f"--user-data-dir={user_data_dir}", f"--window-size={VIEW_WIDTH + 100},{VIEW_HEIGHT + 200}"]
+        capabilities = {"browserName": "chrome",
+                        "goog:chromeOptions": {"binary": CHROMIUM, "args": args},
+                        "goog:loggingPrefs": {"browser": "ALL"}}
+        value = self.call("POST", "/session", {"capabilities": {"alwaysMatch": capabilities}}, timeout=60)
+        self.session = value["sessionId"]
+        self.call("POST", self._s("/timeouts"), {"script": 20000, "pageLoad": 20000})
+        return value["capabilities"].get("browserVersion", "?")
+
+    def _s(self, path):
+        return f"/session/{self.session}{path}"
+
+    def navigate(self, url):
+        self.call("POST", self._s("/url"), {"url": url})
+
+    def execute(self, script, *args):
+        return self.call("POST", self._s("/execute/sync"), {"script": script, "args": list(args)})
+
+    def execute_async(self, script, *args):
+        return self.call("POST", self._s("/execute/async"), {"script": script, "args": list(args)})
+
+    def element(self, css):
+        value = self.call("POST", self._s("/element"), {"using": "css selector", "value": css})
+        return {ELEMENT: value[ELEMENT]}
+
+    def drag(self, element, dx):
+        """Left-button drag across `element` (from left of its centre), dx pixels in 300 ms."""
+        actions = [{"type": "pointerMove", "duration": 0, "origin": element, "x": -dx // 2, "y": 0},
+                   {"type": "pointerDown", "button": 0},
+                   {"type": "pointerMove", "duration": 300, "origin": "pointer", "x": dx, "y": 0},
+                   {"type": "pointerUp", "button": 0}]
+        self.call("POST", self._s("/actions"),
+                  {"actions": [{"type": "pointer", "id": "mouse", "parameters": {"pointerType": "mouse"},
+                                "actions": actions}]})
+        self.call("DELETE", self._s("/actions"))
+
+    def browser_log(self):
+        # chromedriver's extension (goog:loggingPrefs) for the page's console.
+        entries = self.call("POST", self._s("/se/log"), {"type": "browser"}, timeout=10)
+        return [f"{e.get('level')} {e.get('message')}" for e in entries]
+
+    def quit(self):
+        if self.session:
+            try:
+                self.call("DELETE", self._s(""), timeout=10)
+            except (OSError, Failure):
+                pass
+            self.session = None
+        kill_group(self.proc)
+
+
+# ---- the checks --------------------------------------------------------------
+
+PAGE_STATE = """const r = window.raysuite;
+return r ? {framesShown: r.framesShown, lastFrameNumber: r.lastFrameNumber, mode: r.mode, decoder: r.decoder,
+            encoder: r.encoder, latencyMs: r.latencyMs, connected: r.connected, closedReason: r.closedReason}
+         : null;"""
+
+SNAPSHOT = """const done = arguments[arguments.length - 1];
+window.raysuite.snapshot().then(done, (e) => done({error: String(e)}));"""
+
+
+def page_state(wd):
+    return wd.execute(PAGE_STATE)
+
+
+def snapshot(wd):
+    s = wd.execute_async(SNAPSHOT)
+    if "error" in s:
+        raise Failure("snapshot failed in the page: " + s["error"])
+    rgba = np.frombuffer(base64.b64decode(s["rgbaBase64"]), np.uint8)
+    return s["frameNumber"], rgba.reshape(s["height"], s["width"], 4)[..., :3]
+
+
+def check_picture(wd, server, mode, label, work):
+    """SSIM of the page's picture against the server's frame of the same number
+    (MSE: the best of the frames around it, the video element may lag)."""
+    number, picture = snapshot(wd)
+    if picture.shape != (VIEW_HEIGHT, VIEW_WIDTH, 3):
+        raise Failure(f"{label}: the page's picture is {picture.shape[1]}x{picture.shape[0]}, "
+                      f"expected {VIEW_WIDTH}x{VIEW_HEIGHT}")
+    code = frame_code(picture)
+    if mode == "webcodecs":
+        candidates = [number]
+    elif number > 0:
+        candidates = range(number - 3, number + 4)
+    else:
+        latest = server.status()["frame"]
+        candidates = range(latest - 20, latest + 1)
+    best = (-1.0, None, None)
+    for n in candidates:
+        reference = server.frame(n) if n > 0 else None
+        if reference is not None:
+            score = ssim(luma(picture), luma(reference))
+            if score > best[0]:
+                best = (score, n, reference)
+    score, matched, reference = best
+    if matched is None:
+        raise Failure(f"{label}: the server no longer keeps frames {list(candidates)} (page says {number})")
+    log(f"  {label}: page frame {number} (its painted code {code}), best server match {matched}: "
+        f"SSIM {score:.4f}")
+    if score < SSIM_MIN:
+        base = os.path.join(work, f"{mode}-{label.replace(' ', '_')}")
+        write_ppm(base + "-page.ppm", picture)
+        write_ppm(base + "-server.ppm", reference)
+        raise Failure(f"{label}: SSIM {score:.4f} < {SSIM_MIN} against server frame {matched}; "
+                      f"pictures in {base}-page.ppm and {base}-server.ppm")
+    if mode == "webcodecs" and code != number & 0xFFFF:
+        raise Failure(f"{label}: the canvas shows frame code {code}, but the page reports frame {number}")
+
+
+def check_mode(wd, server, mode, work):
+    started = time.monotonic()
+    url = f"http://127.0.0.1:{server.port}/?token={TOKEN}" + ("&mode=mse" if mode == "mse" else "")
+    log(f"{mode}: {url}")
+    wd.navigate(url)
+
+    # a. connected and showing frames, in the mode asked for
+    state = wait_for(f"{FRAMES_WANTED} frames shown ({mode})",
+                     lambda: (lambda s: s if s and s["framesShown"] >= FRAMES_WANTED else None)(page_state(wd)),
+                     20)
+    if state["mode"] != mode:
+        raise Failure(f"the page runs in mode {state['mode']!r}, expected {mode!r} (decoder {state['decoder']!r})")
+    first = state["framesShown"]
+    time.sleep(1.0)
+    state = page_state(wd)
+    if state["framesShown"] < first + 10:
+        raise Failure(f"frames stopped: {first} then {state['framesShown']} one second later ({state})")
+    clients = server.status()["clients"]
+    if clients < 1:
+        raise Failure(f"the server counts {clients} clients while the page streams")
+    log(f"  connected: {state['framesShown']} frames shown (frame #{state['lastFrameNumber']}), "
+        f"decoder {state['decoder']!r}, encoder {state['encoder']!r}, latency {state['latencyMs']:.1f} ms, "
+        f"{state['framesShown'] - first} frames in the last second")
+
+    # b. the picture is the server's
+    check_picture(wd, server, mode, "picture", work)
+
+    # c. a drag turns the globe: dx / view width * 360 degrees
+    before = server.status()["angle"]
+    wd.drag(wd.element("#view"), DRAG_PIXELS)
+    expected = DRAG_PIXELS / VIEW_WIDTH * 360.0
+    after = wait_for("the server's angle to change after the drag",
+                     lambda: (lambda a: a if abs(a - before) > 1e-6 else None)(server.status()["angle"]), 5)
+    # The release may trail the last move: let it settle.
+    time.sleep(0.3)
+    after = server.status()["angle"]
+    turned = after - before
+    log(f"  drag of {DRAG_PIXELS} px: angle {before:.2f} -> {after:.2f} (turned {turned:.2f}, "
+        f"expected {expected:.2f})")
+    if abs(turned - expected) > 5.0:
+        raise Failure(f"the drag turned the globe by {turned:.2f} degrees, expected {expected:.2f}")
+    time.sleep(0.5)  # the turned picture reaches the page
+    check_picture(wd, server, mode, "picture after the drag", work)
+    log(f"  {mode} passed in {time.monotonic() - started:.1f} s")
+
+
+def diagnostics(wd, server):
+    if wd and wd.session:
+        try:
+            log("page state: " + json.dumps(page_state(wd)))
+            log("page log (window.raysuite.log):\n  " +
+                "\n  ".join(wd.execute("return window.raysuite ? window.raysuite.log : []")))
+        except Failure as e:
+            log(f"(page state unavailable: {e})")
+        try:
+            log("browser console:\n  " + "\n  ".join(wd.browser_log()))
+        except Failure as e:
+            log(f"(browser console unavailable: {e})")
+    if server:
+        log(f"server's last status: {server.last_status}")
+        log("server stderr (tail):\n" + server.stderr_tail())
+    if wd:
+        try:
+            with open(wd.log_path, errors="replace") as f:
+                tail = f.readlines()[-15:]
+            log("chromedriver log (tail):\n" + "".join(tail))
+        except OSError:
+            pass
+
+
+def main(argv):
+    if len(argv) < 2:
+        print(__doc__, file=sys.stderr)
+        return 2
+    binary = argv[1]
+    source = os.environ.get("RAYSUITE_SOURCE_DIR") or os.path.dirname(
+        os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    web_root = argv[2] if len(argv) > 2 else os.path.join(source, "Representations", "VideoDelivery", "Web")
+    for path in (binary, CHROMIUM, CHROMEDRIVER):
+        if not os.access(path, os.X_OK):
+            print(f"FAIL: {path} is not an executable", file=sys.stderr)
+            return 1
+    if not os.path.isfile(os.path.join(web_root, "index.html")):
+        print(f"FAIL: no index.html in the web root {web_root}", file=sys.stderr)
+        return 1
+
+    started = time.monotonic()
+    work = os.environ.get("RAYSUITE_WORK_DIR")
+    if work:
+        os.makedirs(work, exist_ok=True)
+    work = tempfile.mkdtemp(prefix="browser-client-", dir=work)
+    server = wd = None
+    failed = True
+    try:
+        server = StreamServer(binary, web_root, work)
+        log(f"server on port {server.port}")
+        wd = WebDriver(work)
+        version = wd.start(os.path.join(work, "chromium-profile"))
+        log(f"Chromium {version} via chromedriver on port {wd.port}")
+        for mode in ("webcodecs", "mse"):
+            check_mode(wd, server, mode, work)
+        failed = False
+    except Failure as e:
+        log(f"FAIL: {e}")
+        diagnostics(wd, server)
+    except Exception:
+        import traceback
+        traceback.print_exc()
+        diagnostics(wd, server)
+    finally:
+        if wd:
+            wd.quit()
+        if server:
+            server.stop()
+        if failed:
+            log(f"(files kept in {work})")
+        else:
+            shutil.rmtree(work, ignore_errors=True)
+    if failed:
+        return 1
+    log(f"PASS: browser client, WebCodecs and MSE, in {time.monotonic() - started:.1f} s")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))

@@ -1,0 +1,112 @@
+"""A pvbatch view streamed to raysuite-video-client (headless), the way a
+user starts both: the client's picture equals the server's, a drag turns the
+server's camera, the raw .h264 plays in ffprobe; with two ranks each streams
+its tile and the client assembles them; a server restart is survived.
+
+    python3 test_video_stream.py CLIENT_BINARY single|mpi|restart
+"""
+import json
+import os
+import subprocess
+import sys
+import time
+
+import raysuite_testing as rt
+
+sys.path.insert(0, os.path.join(rt.SOURCE_DIR, "Testing", "Tools"))
+import compare_images  # noqa: E402
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def free_port():
+    import socket
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def wait_for(path, timeout, server):
+    end = time.time() + timeout
+    while time.time() < end:
+        if os.path.exists(path) and os.path.getsize(path) > 0:
+            return
+        if server.poll() is not None:
+            break
+        time.sleep(0.2)
+    raise AssertionError("the server never wrote %s" % path)
+
+
+def main():
+    client_binary, case = sys.argv[1], sys.argv[2]
+    work = os.path.join(rt.WORK_DIR, case)
+    os.makedirs(work, exist_ok=True)
+    files = {k: os.path.join(work, k) for k in ("connection.json", "stop", "server.png", "camera.json")}
+    for path in files.values():
+        if os.path.exists(path):
+            os.remove(path)
+    ranks = 2 if case == "mpi" else 1
+    port = free_port() if case == "restart" else 0
+    scene = [os.path.join(HERE, "video_stream_scene.py"), "--connection-file", files["connection.json"],
+             "--stop-file", files["stop"], "--screenshot", files["server.png"], "--camera-file", files["camera.json"],
+             "--port", str(port)]
+    if case == "restart":
+        scene += ["--restart-after", "4"]
+    pvbatch = ["pvbatch"] + scene
+    if ranks > 1:
+        pvbatch = ["mpiexec", "--allow-run-as-root", "--oversubscribe", "-n", str(ranks)] + pvbatch
+    log = open(os.path.join(work, "server.log"), "w")
+    server = subprocess.Popen(rt.XVFB + pvbatch, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+    try:
+        wait_for(files["connection.json"], 60, server)
+        servers = json.load(open(files["connection.json"]))["servers"]
+        rt.check(len(servers) == ranks, "expected %d tile servers, got %s" % (ranks, servers))
+        command = [client_binary, "--headless", "--output", work, "--stats", os.path.join(work, "stats.json"),
+                   "--bitstream", os.path.join(work, "stream.h264"), "--drag", "0.25,0", "--drag-after", "5"]
+        for s in servers:
+            command += ["--connect", s]
+        command += ["--seconds", "14", "--reconnect"] if case == "restart" else ["--frames", "40", "--seconds", "30"]
+        client = subprocess.run(command, capture_output=True, text=True, timeout=90)
+        print(client.stdout, client.stderr[-2000:])
+        rt.check(client.returncode == 0, "client failed: %s" % client.stderr[-2000:])
+    finally:
+        open(files["stop"], "w").close()
+        try:
+            server.wait(timeout=60)
+        except subprocess.TimeoutExpired:
+            os.killpg(server.pid, 9)
+        log.close()
+    text = open(os.path.join(work, "server.log")).read()
+    rt.check(server.returncode == 0 and "PASSED" in text, "server failed:\n" + text[-3000:])
+    stats = json.load(open(os.path.join(work, "stats.json")))
+    camera = json.load(open(files["camera.json"]))
+    print(json.dumps(stats, indent=1), json.dumps(camera["counters"]))
+    rt.check(stats["frames"] >= 20, "too few frames shown: %d" % stats["frames"])
+    rt.check(stats["decode_errors"] == 0, "decode errors")
+    rt.check(camera["start"]["position"] != camera["end"]["position"], "the drag did not move the server's camera")
+    rt.check(camera["counters"]["frames_unchanged"] > 0, "an unchanged view was re-encoded")
+    # The client's last frame is the server's last picture.
+    client_png = os.path.join(work, "last_frame.png")
+    a = compare_images.load_png(client_png)
+    b = compare_images.load_png(files["server.png"])
+    rt.check(a.shape == b.shape, "client frame %s, server picture %s" % (a.shape, b.shape))
+    score = compare_images.ssim(a, b)
+    print("SSIM client vs server picture: %.4f" % score)
+    rt.check(score >= 0.95, "the client's picture differs from the server's: SSIM %.4f" % score)
+    if case == "restart":
+        rt.check(stats["reconnections"] >= 1, "the client did not reconnect after the server restarted")
+    # The raw bitstream plays in FFmpeg's own tools.
+    probe = subprocess.run(["ffprobe", "-v", "error", "-count_frames", "-select_streams", "v:0", "-show_entries",
+                            "stream=codec_name,width,height,nb_read_frames", "-of", "json",
+                            os.path.join(work, "stream.h264")], capture_output=True, text=True, timeout=60)
+    rt.check(probe.returncode == 0, "ffprobe cannot read the stream: " + probe.stderr)
+    info = json.loads(probe.stdout)["streams"][0]
+    print("ffprobe:", info)
+    width = b.shape[1] // (2 if ranks == 2 else 1)
+    rt.check(info["codec_name"] == "h264" and int(info["width"]) == width, "ffprobe: %s" % info)
+    if case != "restart":
+        rt.check(int(info["nb_read_frames"]) >= 2, "ffprobe decoded too few frames: %s" % info)
+    return 0
+
+
+rt.run_driver(main)

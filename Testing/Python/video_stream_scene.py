@@ -1,0 +1,70 @@
+"""pvbatch (1 or N ranks): streams a render view with raysuite_video until a
+stop file appears, then saves the server's own picture and camera.
+
+    pvbatch video_stream_scene.py --connection-file F --stop-file S --screenshot P --camera-file C
+        [--port N] [--restart-after SECONDS] [--whole-view] [--size W H]
+"""
+import argparse
+import json
+import os
+import sys
+import time
+
+from paraview.simple import *  # noqa: F401,F403
+
+import raysuite_testing as rt
+
+parser = argparse.ArgumentParser()
+parser.add_argument("--connection-file", required=True)
+parser.add_argument("--stop-file", required=True)
+parser.add_argument("--screenshot", required=True)
+parser.add_argument("--camera-file", required=True)
+parser.add_argument("--port", type=int, default=0)
+parser.add_argument("--restart-after", type=float, default=0)
+parser.add_argument("--whole-view", action="store_true")
+parser.add_argument("--size", type=int, nargs=2, default=[640, 360])
+parser.add_argument("--timeout", type=float, default=90)
+args = parser.parse_args()
+
+
+def camera_state(view):
+    camera = view.GetActiveCamera()
+    return {"position": list(camera.GetPosition()), "focal_point": list(camera.GetFocalPoint()),
+            "view_up": list(camera.GetViewUp())}
+
+
+def main():
+    LoadPlugin(rt.plugin_path("RaySuiteVideoDelivery"), remote=False, ns=globals())
+    import raysuite_video
+    view = CreateRenderView(ViewSize=args.size)
+    view.UseFXAA = 0
+    view.OrientationAxesVisibility = 0
+    surface = Elevation(Input=Contour(Input=Wavelet(), ContourBy=["POINTS", "RTData"], Isosurfaces=[150]),
+                        LowPoint=[-10, -10, -10], HighPoint=[10, 10, 10])
+    display = Show(surface, view)
+    ColorBy(display, ("POINTS", "Elevation"))
+    Show(Outline(Input=Wavelet()), view)
+    ResetCamera(view)
+    Render(view)
+    start_camera = camera_state(view)
+    stream = raysuite_video.stream_view(view, port=args.port, tile_per_rank=not args.whole_view,
+                                        connection_file=args.connection_file)
+    deadline = time.time() + args.timeout
+    stop = lambda: os.path.exists(args.stop_file) or time.time() > deadline  # noqa: E731
+    if args.restart_after > 0:
+        # A server restart: the stream goes away, then comes back on the same ports.
+        stream.serve(seconds=args.restart_after, until=stop)
+        stream.close()
+        time.sleep(1.0)
+        stream = raysuite_video.stream_view(view, port=args.port, tile_per_rank=not args.whole_view,
+                                            connection_file=args.connection_file)
+    stream.serve(until=stop)
+    counters = stream.counters()
+    encoder = stream.encoder()
+    stream.close()
+    SaveScreenshot(args.screenshot, view, ImageResolution=args.size)
+    with open(args.camera_file, "w") as f:
+        json.dump({"start": start_camera, "end": camera_state(view), "counters": counters, "encoder": encoder}, f)
+
+
+rt.run_test(main)
