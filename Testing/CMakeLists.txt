@@ -1,4 +1,5 @@
 add_subdirectory(Core)
+add_subdirectory(Fuzz)
 add_subdirectory(Peers)
 add_subdirectory(Tools)
 if(RAYSUITE_BUILD_BENCHMARKS)
@@ -99,3 +100,7 @@ foreach(case single mpi restart)
   raysuite_add_python_test(video.StreamView.${case} LABELS video TIMEOUT 240
     COMMAND ${RAYSUITE_PYTHON} "${py}/test_video_stream.py" $<TARGET_FILE:raysuite-video-client> ${case})
 endforeach()
+# ParaView's own client: the Render View (Video Delivery) with `mpiexec -n 2 pvserver`.
+raysuite_add_python_test(clientserver.VideoRenderView LABELS clientserver video
+  COMMAND ${RAYSUITE_PYTHON} "${py}/test_client_server.py" - "${CMAKE_CURRENT_BINARY_DIR}/work/clientserver.VideoRenderView"
+    - client_server_video_view.py)

@@ -79,4 +79,45 @@
       </StringVectorProperty>
     </Proxy>
   </ProxyGroup>
+  <ProxyGroup name="views">
+    <RenderViewProxy name="VideoRenderView" class="vtkVideoRenderView" label="Render View (Video Delivery)"
+                     processes="client|renderserver|dataserver"
+                     base_proxygroup="views" base_proxyname="RenderView">
+      <Documentation short_help="A render view delivered from the server as H.264/HEVC video.">
+        A render view whose remote-rendered images come to the client as
+        video: lossy H.264/HEVC while you interact (at the interactive image
+        reduction), a lossless LZ4 frame when you stop. At 16 Mb/s a 1080p
+        view needs about 20 times fewer bytes per frame than ParaView's
+        default LZ4 compressor, at SSIM 0.99 (Documentation/VideoDelivery.md).
+      </Documentation>
+      <StringVectorProperty name="CompressorConfig" command="ConfigureCompressor" override="1"
+                            number_of_elements="1" default_values="vtkVideoImageCompressor 0 h264 16 ultrafast"
+                            panel_visibility="never">
+        <Documentation>The video compressor (not linked to the settings' compressor).</Documentation>
+      </StringVectorProperty>
+      <StringVectorProperty name="VideoCodec" command="SetVideoCodec" number_of_elements="1" default_values="h264">
+        <StringListDomain name="list">
+          <String value="h264"/>
+          <String value="hevc"/>
+        </StringListDomain>
+        <Documentation>Codec of interactive frames: H.264, or HEVC (about half the bits at equal quality, slower in software).</Documentation>
+      </StringVectorProperty>
+      <DoubleVectorProperty name="VideoBitRate" command="SetVideoBitRate" number_of_elements="1" default_values="16">
+        <DoubleRangeDomain name="range" min="0.5" max="256"/>
+        <Documentation>Target bit rate of interactive frames, Mb/s at 60 frames/s.</Documentation>
+      </DoubleVectorProperty>
+      <StringVectorProperty name="VideoPreset" command="SetVideoPreset" number_of_elements="1" default_values="ultrafast">
+        <Documentation>Encoder preset: ultrafast (lowest latency) ... veryslow (fewest bits); NVENC maps it to p1..p7.</Documentation>
+      </StringVectorProperty>
+      <IdTypeVectorProperty name="VideoFrameCounters" command="GetVideoFrameCounters" information_only="1"
+                            number_of_elements="5" default_values="0 0 0 0 0">
+        <SimpleIdTypeInformationHelper/>
+        <Documentation>On the client: video frames decoded, lossless frames, key frames, bytes received, last decode time (microseconds).</Documentation>
+      </IdTypeVectorProperty>
+      <StringVectorProperty name="VideoCodecInUse" command="GetVideoCodecInUse" information_only="1"
+                            number_of_elements="1" default_values="">
+        <SimpleStringInformationHelper/>
+      </StringVectorProperty>
+    </RenderViewProxy>
+  </ProxyGroup>
 </ServerManagerConfiguration>

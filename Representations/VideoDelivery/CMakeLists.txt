@@ -2,6 +2,8 @@
 # top level).
 vtk_module_add_module(RaySuite::VideoDelivery
   CLASSES
+    vtkVideoImageCompressor
+    vtkVideoRenderView
     vtkVideoStreamServer)
 vtk_module_link(RaySuite::VideoDelivery PRIVATE RaySuite::VideoCore)
 # The browser page served by default (RAYSUITE_VIDEO_WEB_ROOT or the

@@ -16,6 +16,7 @@ WEB_ROOT defaults to $RAYSUITE_SOURCE_DIR (or this checkout)
 /Representations/VideoDelivery/Web. Exit status 0 on success.
 """
 import base64
+import ctypes
 import json
 import os
 import queue
@@ -27,6 +28,7 @@ import sys
 import tempfile
 import threading
 import time
+import traceback
 import urllib.error
 import urllib.request
 
@@ -123,15 +125,15 @@ def frame_code(rgb):
 # ---- the stream server -------------------------------------------------------
 
 class StreamServer:
-    def __init__(self, binary, web_root, work):
+    def __init__(self, binary, web_root, work, extra_args=()):
         self.stderr_path = os.path.join(work, "server.stderr")
         self.stderr = open(self.stderr_path, "w")
         self.work = work
         self.proc = subprocess.Popen(
             [binary, "--web-root", web_root, "--token", TOKEN, "--seconds", "150",
-             "--width", str(VIEW_WIDTH), "--height", str(VIEW_HEIGHT), "--fps", "30"],
+             "--width", str(VIEW_WIDTH), "--height", str(VIEW_HEIGHT), "--fps", "30", *extra_args],
             stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=self.stderr, text=True, bufsize=1,
-            start_new_session=True)
+            start_new_session=True, preexec_fn=die_with_parent)
         self.messages = queue.Queue()
         self.last_status = None
         threading.Thread(target=self._read, daemon=True).start()
@@ -198,6 +200,12 @@ class StreamServer:
             return "".join(f.readlines()[-lines:])
 
 
+def die_with_parent():
+    """preexec_fn: SIGKILL when this test dies (a CTest timeout, say), no orphan left."""
+    PR_SET_PDEATHSIG = 1
+    ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGKILL)
+
+
 def kill_group(proc):
     """The process and whatever it started in its session (Chromium's helpers)."""
     try:
@@ -220,7 +228,8 @@ class WebDriver:
         self.log_path = os.path.join(work, "chromedriver.log")
         self.proc = subprocess.Popen(
             [CHROMEDRIVER, f"--port={self.port}", f"--log-path={self.log_path}"],
-            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True,
+            preexec_fn=die_with_parent)
         self.base = f"http://127.0.0.1:{self.port}"
         self.session = None
         wait_for("chromedriver", self._ready, 15)
@@ -304,7 +313,8 @@ class WebDriver:
 
 PAGE_STATE = """const r = window.raysuite;
 return r ? {framesShown: r.framesShown, lastFrameNumber: r.lastFrameNumber, mode: r.mode, decoder: r.decoder,
-            encoder: r.encoder, latencyMs: r.latencyMs, connected: r.connected, closedReason: r.closedReason}
+            encoder: r.encoder, latencyMs: r.latencyMs, connected: r.connected, closedReason: r.closedReason,
+            details: r.details()}
          : null;"""
 
 SNAPSHOT = """const done = arguments[arguments.length - 1];
@@ -446,6 +456,8 @@ def main(argv):
         print(f"FAIL: no index.html in the web root {web_root}", file=sys.stderr)
         return 1
 
+    # SIGTERM (ctest, a user) unwinds through the clean-up below.
+    signal.signal(signal.SIGTERM, lambda number, frame: sys.exit(f"FAIL: stopped by signal {number}"))
     started = time.monotonic()
     work = os.environ.get("RAYSUITE_WORK_DIR")
     if work:
@@ -466,7 +478,6 @@ def main(argv):
         log(f"FAIL: {e}")
         diagnostics(wd, server)
     except Exception:
-        import traceback
         traceback.print_exc()
         diagnostics(wd, server)
     finally:

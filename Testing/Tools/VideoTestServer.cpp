@@ -78,12 +78,14 @@ struct Options {
   std::string encoder;
   int width = 640, height = 360, fps = 30;
   std::int64_t bitRate = 8'000'000;
+  bool animate = true;  // false: the picture changes only when dragged
 };
 
 [[noreturn]] void Usage(const char* program, const std::string& problem) {
   std::fprintf(stderr,
     "%s\nusage: %s [--port P] [--address A] [--web-root DIR] [--token T] [--seconds S]\n"
-    "       [--codec h264|hevc] [--encoder NAME] [--width W] [--height H] [--fps F] [--bitrate BPS]\n",
+    "       [--codec h264|hevc] [--encoder NAME] [--width W] [--height H] [--fps F] [--bitrate BPS]\n"
+    "       [--animate 0|1]\n",
     problem.c_str(), program);
   std::exit(2);
 }
@@ -119,6 +121,8 @@ Options Parse(int argc, char** argv) {
         o.fps = std::stoi(value);
       } else if (name == "--bitrate") {
         o.bitRate = std::stoll(value);
+      } else if (name == "--animate") {
+        o.animate = std::stoi(value) != 0;
       } else {
         Usage(argv[0], "unknown option " + name);
       }
@@ -135,10 +139,11 @@ Options Parse(int argc, char** argv) {
 double Smooth(double edge, double x) { return std::clamp(0.5 + x / edge, 0.0, 1.0); }
 
 // A lit globe with a checker texture turned by `angle` degrees about the
-// vertical axis, over a gradient. Its 16-bit frame code (bottom left) and an
-// orbiting dot make every frame differ, so the encoder never idles and a
-// picture's frame can be told by eye.
-void Render(std::vector<std::uint8_t>& rgba, int width, int height, double angle, std::uint64_t frame) {
+// vertical axis, over a gradient. Unless `animate` is false, its 16-bit frame
+// code (bottom left) and an orbiting dot make every frame differ, so the
+// encoder never idles and a picture's frame can be told by eye (and by tests).
+void Render(std::vector<std::uint8_t>& rgba, int width, int height, double angle, std::uint64_t frame,
+  bool animate) {
   const double cx = width * 0.5, cy = height * 0.5;
   const double radius = 0.4 * std::min(width, height);
   const double turn = angle * kPi / 180.0;
@@ -174,7 +179,7 @@ void Render(std::vector<std::uint8_t>& rgba, int width, int height, double angle
         b = (1 - edge) * b + edge * (base[2] * shade + specular);
       }
       const double ddx = i + 0.5 - dotX, ddy = j + 0.5 - dotY;
-      if (ddx * ddx + ddy * ddy < 100) {
+      if (animate && ddx * ddx + ddy * ddy < 100) {
         r = 250, g = 240, b = 80;
       }
       p[0] = static_cast<std::uint8_t>(std::clamp(r, 0.0, 255.0));
@@ -185,7 +190,7 @@ void Render(std::vector<std::uint8_t>& rgba, int width, int height, double angle
   }
   // Frame code: 16 cells of 12x12 pixels, bit 0 first, white = 1.
   const int cell = 12, left = 8, top = height - cell - 8;
-  for (int bit = 0; bit < 16 && left + (bit + 1) * cell <= width && top >= 0; ++bit) {
+  for (int bit = 0; animate && bit < 16 && left + (bit + 1) * cell <= width && top >= 0; ++bit) {
     const std::uint8_t value = (frame >> bit) & 1 ? 235 : 20;
     for (int j = top; j < top + cell; ++j) {
       for (int i = left + bit * cell; i < left + (bit + 1) * cell; ++i) {
@@ -363,7 +368,7 @@ int main(int argc, char** argv) {
       }
     }
     state.angle = angle;
-    Render(rgba, o.width, o.height, angle, frame);
+    Render(rgba, o.width, o.height, angle, frame, o.animate);
     store.Keep(frame, rgba);
     stream->PushFrame(rgba.data(), o.width, o.height, o.width * 4, frame);
     state.frame = frame;

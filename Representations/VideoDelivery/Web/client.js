@@ -38,14 +38,17 @@
     latencyMs: NaN,
     connected: false,
     closedReason: '',
+    lastError: '',
     log: [],  // the last lines of this page's (and its worker's) log
     snapshot: () => sink ? sink.snapshot() : Promise.reject(new Error('not streaming yet')),
+    details: () => sink && sink.details ? sink.details() : null,  // the sink's own state
   };
 
   function log(level, text) {
     const line = `${new Date().toISOString().slice(11, 23)} ${level} ${text}`;
     state.log.push(line);
     if (state.log.length > 200) state.log.shift();
+    if (level === 'error') state.lastError = text;
     (level === 'error' ? console.error : level === 'warn' ? console.warn : console.log)('raysuite: ' + text);
   }
   if (params.get('mode') === 'webcodecs' && !hasWebCodecs) {
@@ -260,6 +263,8 @@
       this.waitForKey = false;
       this.sawInit = false;  // the first fragment carries the init segment
       this.configured = null;
+      this.failed = false;
+      this.closed = false;
       this.watchFrames();
     }
     config(c) {
@@ -269,7 +274,15 @@
         width: c.tileWidth + 'px', height: c.tileHeight + 'px' });
     }
     tile(t) {
-      if (t.flags & TileFlag.Unchanged) return;  // the video keeps showing its last frame
+      if (this.failed) return;  // this browser cannot play the stream (logged)
+      if (t.flags & TileFlag.Unchanged) {
+        // The video keeps showing its last frame, which is this one's picture too.
+        const last = this.appended[this.appended.length - 1];
+        if (!this.ops.length && last && state.lastFrameNumber === last.frameNumber) {
+          state.lastFrameNumber = t.frameNumber;
+        }
+        return;
+      }
       const data = new Uint8Array(t.buffer, t.offset);
       if (!this.source) this.open(data);
       if (this.waitForKey) {
@@ -300,6 +313,8 @@
           this.buffer = this.source.addSourceBuffer(mime);
         } catch (e) {
           log('error', `MSE: addSourceBuffer(${mime}): ${e}`);
+          this.failed = true;
+          this.ops = [];
           return;
         }
         // 'sequence': the timeline simply continues, also across the new init
@@ -368,6 +383,13 @@
         state.lastFrameNumber = a.frameNumber;
         state.latencyMs = performance.timeOrigin + when - a.grabbedLocal;
       }
+    }
+    details() {
+      const v = this.video, b = this.buffer ? this.buffer.buffered : v.buffered;
+      const ranges = [];
+      for (let i = 0; i < b.length; ++i) ranges.push([b.start(i), b.end(i)]);
+      return { paused: v.paused, readyState: v.readyState, currentTime: v.currentTime, buffered: ranges,
+        waitingOps: this.ops.length, appended: this.appended.length, error: v.error && v.error.message };
     }
     reset() {
       this.closed = true;
@@ -528,7 +550,8 @@
     const latency = Number.isFinite(state.latencyMs) ? `${state.latencyMs.toFixed(1)} ms` : '–';
     statusLine.textContent = `${state.connected ? 'streaming' : state.closedReason || 'connecting…'}` +
       ` | ${state.mode} ${state.decoder} | frames shown ${state.framesShown} (#${state.lastFrameNumber})` +
-      ` | latency ${latency} | encoder ${state.encoder || '–'}`;
+      ` | latency ${latency} | encoder ${state.encoder || '–'}` +
+      (state.lastError ? `\nlast error: ${state.lastError}` : '');
   }, 250);
 
   connect();

@@ -6,6 +6,7 @@
 
 const Flag = { Key: 1, Unchanged: 2, Resized: 4 };
 const MAX_PENDING = 30;  // decodes in flight before we give up and resync
+const MAX_FAILURES = 3;  // decoder errors in a row (no picture between) before we give up
 
 let canvas = null;
 let ctx = null;
@@ -19,6 +20,9 @@ let keyRequested = false;
 let pending = [];
 let framesShown = 0;
 let lastFrameNumber = -1;
+const supported = new Map();  // codec string -> isConfigSupported's answer
+let held = null;  // tiles that arrive while a codec's support is being asked
+let failures = 0;
 
 function post(message, transfer) { self.postMessage(message, transfer || []); }
 function log(level, text) { post({ type: 'log', level, text }); }
@@ -74,12 +78,30 @@ function openDecoder(codecString) {
 
 function onError(e) {
   decoder = null;  // closed by the error
-  if (e.name === 'NotSupportedError') {
+  if (e.name === 'NotSupportedError' || ++failures >= MAX_FAILURES) {
+    log('error', `decoder error (${e.name}: ${e.message}); giving up on WebCodecs`);
     post({ type: 'unsupported', codec });
     return;
   }
   log('error', `decoder error (${e.name}: ${e.message}); waiting for a key frame`);
   resetDecoder(true);
+}
+
+// Asks once per codec string; the tiles meanwhile wait, then go through tile() again.
+function checkSupport(codecString) {
+  held = [];
+  const config = { codec: codecString, optimizeForLatency: true, hardwareAcceleration: 'no-preference' };
+  VideoDecoder.isConfigSupported(config).then((r) => r.supported, () => false).then((ok) => {
+    supported.set(codecString, ok);
+    const tiles = held;
+    held = null;
+    if (!ok) {
+      log('error', `this browser's WebCodecs cannot decode ${codecString}`);
+      post({ type: 'unsupported', codec: codecString });
+      return;
+    }
+    for (const t of tiles) tile(t);
+  });
 }
 
 function tile(m) {
@@ -89,6 +111,10 @@ function tile(m) {
     return;
   }
   if (!config || !ctx) return;
+  if (held) {
+    held.push(m);
+    return;
+  }
   const data = new Uint8Array(m.buffer, m.offset);
   const key = (m.flags & Flag.Key) !== 0;
   if (waitingForKey && !key) {
@@ -97,6 +123,12 @@ function tile(m) {
   }
   if (key) {
     const c = codecFromAnnexB(data, config.codec);
+    if (c && !supported.has(c)) {
+      checkSupport(c);
+      held.push(m);
+      return;
+    }
+    if (c && !supported.get(c)) return;  // reported already: the page switches to MSE
     if (c && (!decoder || c !== codec || (m.flags & Flag.Resized))) {
       openDecoder(c);
     } else if (!c && !decoder) {
@@ -134,6 +166,7 @@ function onFrame(frame) {
     ctx.drawImage(frame, 0, 0, tileWidth, tileHeight, tileX, tileY, tileWidth, tileHeight);
   }
   frame.close();
+  failures = 0;
   ++framesShown;
   shown(frameNumber, entry ? entry.grabbedLocal : undefined);
   while (pending.length && pending[0].unchanged) shown(pending.shift().frameNumber);

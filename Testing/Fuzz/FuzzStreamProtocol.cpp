@@ -1,0 +1,45 @@
+// libFuzzer target of the stream protocol parser: arbitrary bytes, fed in
+// arbitrary pieces, must never crash, hang or allocate past the bounds;
+// every message that parses is decoded by its type's own decoder.
+#include "MessageReader.h"
+#include "StreamProtocol.h"
+
+#include <cstddef>
+#include <cstdint>
+#include <stdexcept>
+
+using namespace raysuite::video;
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  if (size < 1) {
+    return 0;
+  }
+  // The first byte picks the piece size, so split headers are exercised too.
+  const std::size_t piece = 1 + data[0] % 64;
+  MessageReader reader(1 << 16);
+  for (std::size_t offset = 1; offset < size; offset += piece) {
+    const std::size_t n = offset + piece > size ? size - offset : piece;
+    reader.Feed(data + offset, n);
+    Message message;
+    MessageReader::Status status;
+    while ((status = reader.Next(message)) == MessageReader::Status::Ready) {
+      try {
+        switch (message.type) {
+          case MessageType::Hello: HelloMessage::Decode(message.payload); break;
+          case MessageType::Config: ConfigMessage::Decode(message.payload); break;
+          case MessageType::TileFrame: TileFrameMessage::Decode(std::move(message.payload)); break;
+          case MessageType::InputEvent: InputEventMessage::Decode(message.payload); break;
+          case MessageType::Stats: StatsMessage::Decode(message.payload); break;
+          case MessageType::Bye: ByeMessage::Decode(message.payload); break;
+          case MessageType::KeyFrameRequest: break;
+        }
+      } catch (const ProtocolError&) {
+        // refused: the server closes that connection
+      }
+    }
+    if (status == MessageReader::Status::Error) {
+      return 0;  // the connection would be closed here
+    }
+  }
+  return 0;
+}

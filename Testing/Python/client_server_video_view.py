@@ -1,0 +1,110 @@
+"""pvpython client of a 2-rank pvserver with a Render View (Video Delivery):
+interactive frames come as H.264, still frames lossless; compared with a
+plain Render View (ParaView's LZ4) showing the same scene.
+
+Usage: pvpython client_server_video_view.py PORT - OUTPUT_DIR -
+"""
+import os
+import sys
+
+import paraview.simple as pvs
+from paraview import servermanager
+from vtkmodules.vtkRenderingCore import vtkWindowToImageFilter
+from vtkmodules.util.numpy_support import vtk_to_numpy
+
+import raysuite_testing as rt
+
+sys.path.insert(0, os.path.join(rt.SOURCE_DIR, "Testing", "Tools"))
+import compare_images  # noqa: E402
+
+SIZE = [640, 360]
+
+
+def client_picture(view):
+    """What the client's window shows now (no new render)."""
+    grab = vtkWindowToImageFilter()
+    grab.SetInput(view.GetRenderWindow())
+    grab.ShouldRerenderOff()
+    grab.ReadFrontBufferOff()
+    grab.Update()
+    image = grab.GetOutput()
+    w, h, _ = image.GetDimensions()
+    rgb = vtk_to_numpy(image.GetPointData().GetScalars()).reshape(h, w, -1)[::-1, :, :3]
+    return rgb.astype(float)
+
+
+def counters(view):
+    view.UpdatePropertyInformation()
+    names = ("video_frames", "lossless_frames", "key_frames", "bytes", "decode_us")
+    return dict(zip(names, [int(v) for v in view.GetProperty("VideoFrameCounters")]))
+
+
+def scene(view):
+    surface = pvs.Elevation(Input=pvs.Contour(Input=pvs.Wavelet(), ContourBy=["POINTS", "RTData"],
+                                              Isosurfaces=[150]), LowPoint=[-10, -10, -10], HighPoint=[10, 10, 10])
+    display = pvs.Show(surface, view)
+    pvs.ColorBy(display, ("POINTS", "Elevation"))
+    view.UseFXAA = 0
+    view.OrientationAxesVisibility = 0
+    view.CameraPosition = [30, 40, 60]
+    view.CameraFocalPoint = [0, 0, 0]
+    view.CameraViewUp = [0, 1, 0]
+    view.ViewSize = SIZE
+
+
+def main():
+    port, out_dir = int(sys.argv[1]), sys.argv[3]
+    pvs.Connect("localhost", port)
+    rt.check(servermanager.ActiveConnection.GetNumberOfDataPartitions() == 2, "the server must run 2 ranks")
+    plugin = rt.plugin_path("RaySuiteVideoDelivery")
+    pvs.LoadPlugin(plugin, remote=True, ns=globals())
+    pvs.LoadPlugin(plugin, remote=False, ns=globals())
+    pvs.GetSettingsProxy("RenderViewSettings").RemoteRenderThreshold = 0.0
+
+    plain = pvs.CreateView("RenderView")
+    scene(plain)
+    pvs.Render(plain)
+    reference = client_picture(plain)
+
+    video = pvs.CreateView("VideoRenderView")
+    scene(video)
+    if not video.GetClientSideObject().GetRemoteRenderingAvailable():
+        raise RuntimeError("the server cannot render (bad X server connection on a server rank)")
+    pvs.Render(video)
+    still = client_picture(video)
+    after_still = counters(video)
+    print("after a still render:", after_still)
+    rt.check(after_still["lossless_frames"] >= 1 and after_still["video_frames"] == 0,
+             "a still render is delivered lossless: %s" % after_still)
+    compare_images.write_png(os.path.join(out_dir, "plain_still.png"), reference)
+    compare_images.write_png(os.path.join(out_dir, "video_first_still.png"), still)
+    result = compare_images.compare(still, reference, rmse_tol=1.0, pixel_tol=4, max_bad_fraction=0.002)
+    print("still frame vs ParaView's Render View:", result.message)
+    rt.check(result.passed, "the lossless frame differs from ParaView's own: %s" % result.message)
+
+    # Interaction: lossy video frames, one stream (one key frame), far fewer bytes.
+    bytes_before = after_still["bytes"]
+    for step in range(8):
+        video.CameraPosition = [30 - step, 40, 60 + step]
+        video.SMProxy.InteractiveRender()
+    moving = counters(video)
+    print("after 8 interactive renders:", moving, "decoder:", video.GetProperty("VideoCodecInUse").GetElement(0))
+    rt.check(moving["video_frames"] == 8, "8 interactive frames as video: %s" % moving)
+    rt.check(moving["key_frames"] == 1, "one key frame, then predicted frames: %s" % moving)
+    video_bytes = (moving["bytes"] - bytes_before) / 8.0
+    lossless_bytes = bytes_before / float(after_still["lossless_frames"])
+    print("bytes per frame: video %.0f, lossless LZ4 %.0f" % (video_bytes, lossless_bytes))
+    rt.check(video_bytes * 4 < lossless_bytes, "video frames are much smaller than LZ4 frames")
+    interactive = client_picture(video)
+    video.CameraPosition = [30 - 7, 40, 60 + 7]
+    pvs.Render(video)
+    still_again = client_picture(video)
+    compare_images.write_png(os.path.join(out_dir, "video_interactive.png"), interactive)
+    compare_images.write_png(os.path.join(out_dir, "video_still.png"), still_again)
+    score = compare_images.ssim(interactive, still_again)
+    print("SSIM interactive (video) vs still (lossless) at the same camera: %.4f" % score)
+    rt.check(score >= 0.9, "the video frame does not show the view: SSIM %.4f" % score)
+    rt.finish_views()
+
+
+rt.run_test(main)
