@@ -54,6 +54,7 @@ def scene(view):
 
 def main():
     port, out_dir = int(sys.argv[1]), sys.argv[3]
+    os.makedirs(out_dir, exist_ok=True)
     pvs.Connect("localhost", port)
     rt.check(servermanager.ActiveConnection.GetNumberOfDataPartitions() == 2, "the server must run 2 ranks")
     plugin = rt.plugin_path("RaySuiteVideoDelivery")
