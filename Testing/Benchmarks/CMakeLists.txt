@@ -14,3 +14,8 @@ raysuite_target_warnings(raysuite_ctdi_benchmark)
 add_executable(raysuite_task_volume_benchmark TaskVolumeBenchmark.cpp)
 target_link_libraries(raysuite_task_volume_benchmark PRIVATE RaySuite::TaskVolumeCore)
 raysuite_target_warnings(raysuite_task_volume_benchmark)
+
+# VideoDelivery on ParaView-rendered frames (video_frames_and_peers.py).
+add_executable(raysuite_video_benchmark VideoBenchmark.cpp)
+target_link_libraries(raysuite_video_benchmark PRIVATE RaySuite::VideoCore RaySuiteVideoClientSession)
+raysuite_target_warnings(raysuite_video_benchmark)

@@ -168,6 +168,7 @@ void TileStreamClient::DecodeLoop() {
   ConfigMessage config;
   std::shared_ptr<const std::vector<std::uint8_t>> last;
   std::vector<std::uint8_t> padded;
+  std::vector<std::shared_ptr<std::vector<std::uint8_t>>> pool;
   bool waitingForKey = true;
   try {
     while (auto popped = ToDecode_.Pop()) {
@@ -220,12 +221,32 @@ void TileStreamClient::DecodeLoop() {
         }
         out.decodedNs = NowNs();
         const int w = picture->width, h = picture->height;
-        padded.resize(static_cast<std::size_t>(w) * h * 4);
-        decoder->ToRgba(*picture, padded.data(), w * 4);
-        auto rgba = std::make_shared<std::vector<std::uint8_t>>(static_cast<std::size_t>(config.tileWidth) * config.tileHeight * 4);
-        const std::size_t row = static_cast<std::size_t>(std::min<std::uint32_t>(config.tileWidth, w)) * 4;
-        for (std::uint32_t j = 0; j < config.tileHeight && static_cast<int>(j) < h; ++j) {
-          std::memcpy(rgba->data() + j * config.tileWidth * 4, padded.data() + static_cast<std::size_t>(j) * w * 4, row);
+        // A buffer no one holds any more (the display queue and the
+        // application release theirs): no new pages for each 1080p frame.
+        std::shared_ptr<std::vector<std::uint8_t>> rgba;
+        for (auto& buffer : pool) {
+          if (buffer.use_count() == 1) {
+            rgba = buffer;
+            break;
+          }
+        }
+        if (!rgba) {
+          rgba = std::make_shared<std::vector<std::uint8_t>>();
+          if (pool.size() < 8) {
+            pool.push_back(rgba);
+          }
+        }
+        rgba->resize(static_cast<std::size_t>(config.tileWidth) * config.tileHeight * 4);
+        if (static_cast<std::uint32_t>(w) == config.tileWidth && static_cast<std::uint32_t>(h) == config.tileHeight) {
+          decoder->ToRgba(*picture, rgba->data(), w * 4);
+        } else {
+          // Odd tile sizes travel padded to even: crop.
+          padded.resize(static_cast<std::size_t>(w) * h * 4);
+          decoder->ToRgba(*picture, padded.data(), w * 4);
+          const std::size_t row = static_cast<std::size_t>(std::min<std::uint32_t>(config.tileWidth, w)) * 4;
+          for (std::uint32_t j = 0; j < config.tileHeight && static_cast<int>(j) < h; ++j) {
+            std::memcpy(rgba->data() + j * config.tileWidth * 4, padded.data() + static_cast<std::size_t>(j) * w * 4, row);
+          }
         }
         out.rgba = last = std::move(rgba);
         out.displayableNs = NowNs();

@@ -147,7 +147,19 @@ void TileStreamServer::PushFrame(const std::uint8_t* rgba, int viewWidth, int vi
     r.y = std::clamp(r.y, 0, viewHeight - 1);
     r.width = std::min(r.width, viewWidth - r.x);
     r.height = std::min(r.height, viewHeight - r.y);
-    tile = std::make_shared<GrabbedTile>();
+    // A pooled tile no pipeline holds any more: no fresh pages per frame.
+    for (auto& pooled : Pool_) {
+      if (pooled.use_count() == 1) {
+        tile = pooled;
+        break;
+      }
+    }
+    if (!tile) {
+      tile = std::make_shared<GrabbedTile>();
+      if (Pool_.size() < 16) {
+        Pool_.push_back(tile);
+      }
+    }
     tile->grabbedNs = NowNs();
     tile->frameNumber = frameNumber;
     tile->visibleWidth = r.width;

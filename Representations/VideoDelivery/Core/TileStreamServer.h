@@ -101,6 +101,7 @@ private:
 
   std::mutex GrabMutex_;
   std::shared_ptr<GrabbedTile> Previous_;
+  std::vector<std::shared_ptr<GrabbedTile>> Pool_;
   std::uint64_t ContentVersion_ = 0;
   StageStatistics Statistics_;
 };

@@ -258,7 +258,8 @@
       canvas.style.display = 'none';
       this.source = null;
       this.buffer = null;
-      this.ops = [];  // appends and removes, one at a time
+      this.ops = [];  // appends and removes waiting, oldest first
+      this.current = null;  // the one the SourceBuffer works on
       this.appended = [];  // {end, frameNumber, grabbedLocal}: what each append added
       this.waitForKey = false;
       this.sawInit = false;  // the first fragment carries the init segment
@@ -278,7 +279,7 @@
       if (t.flags & TileFlag.Unchanged) {
         // The video keeps showing its last frame, which is this one's picture too.
         const last = this.appended[this.appended.length - 1];
-        if (!this.ops.length && last && state.lastFrameNumber === last.frameNumber) {
+        if (!this.ops.length && !this.current && last && state.lastFrameNumber === last.frameNumber) {
           state.lastFrameNumber = t.frameNumber;
         }
         return;
@@ -328,18 +329,21 @@
         log('error', 'MSE: video error ' + (this.video.error && this.video.error.message)));
     }
     pump() {
-      if (!this.buffer || this.buffer.updating || !this.ops.length) return;
-      const op = this.ops[0];
+      // `updating` turns false before 'updateend' runs: a tile arriving in between
+      // must not start the next op (it would append one fragment twice).
+      if (!this.buffer || this.current || this.buffer.updating || !this.ops.length) return;
+      const op = this.current = this.ops.shift();
       try {
         if (op.remove) this.buffer.remove(op.remove[0], op.remove[1]);
         else this.buffer.appendBuffer(op.data);
       } catch (e) {
         log('error', 'MSE: ' + e);
-        this.ops.shift();
+        this.current = null;
       }
     }
     appendDone() {
-      const op = this.ops.shift();
+      const op = this.current;
+      this.current = null;
       const b = this.buffer.buffered;
       if (op && !op.remove && b.length) {
         this.appended.push({ end: b.end(b.length - 1), frameNumber: op.frameNumber, grabbedLocal: op.grabbedLocal });
