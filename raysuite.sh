@@ -98,6 +98,8 @@ cmd_bench() {
       /usr/bin/python3 "$ROOT/Testing/Tools/run_benchmarks.py" "$spec" --runs "$runs" \
       --markdown "$out/$name.md" --json "$out/$name.json" --plot "$out/$name.png"
   done
+  log "video delivery benchmarks (codec sweep, pipeline, tiles; ParaView's compressors in the same run)"
+  /usr/bin/python3 "$ROOT/Testing/Benchmarks/video_benchmark.py" "$BUILD_DIR" "$out" --runs "$runs"
 }
 
 case "${1:-}" in

@@ -104,3 +104,7 @@ endforeach()
 raysuite_add_python_test(clientserver.VideoRenderView LABELS clientserver video
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_client_server.py" - "${CMAKE_CURRENT_BINARY_DIR}/work/clientserver.VideoRenderView"
     - client_server_video_view.py)
+# ... and a 2-rank pvserver's view streamed by its ranks to the native client.
+raysuite_add_python_test(clientserver.VideoStreamView LABELS clientserver video
+  COMMAND ${RAYSUITE_PYTHON} "${py}/test_client_server.py" $<TARGET_FILE:raysuite-video-client>
+    "${CMAKE_CURRENT_BINARY_DIR}/work/clientserver.VideoStreamView" - client_server_video_stream.py)

@@ -26,9 +26,11 @@ class ViewStream(object):
 
     def __init__(self, view, **settings):
         self.view = view
-        # The stream shows the server's picture: render there, never on the client.
-        if "RemoteRenderThreshold" in view.ListProperties():
-            view.RemoteRenderThreshold = 0
+        # The stream shows the server's picture: in client-server sessions it
+        # must render there, never on the client (a session-wide setting).
+        if _sm.ActiveConnection and _sm.ActiveConnection.IsRemote():
+            from paraview.simple import GetSettingsProxy
+            GetSettingsProxy("RenderViewSettings").RemoteRenderThreshold = 0.0
         self.proxy = _sm.misc.VideoStreamServer(View=view, **settings)
         self.proxy.SMProxy.InvokeCommand("Start")
         self.proxy.UpdatePropertyInformation()

@@ -8,9 +8,13 @@
 #include "vtkMultiProcessController.h"
 #include "vtkObjectFactory.h"
 #include "vtkPVRenderView.h"
+#include "vtkPVSynchronizedRenderer.h"
+#include "vtkRenderer.h"
+#include "vtkSynchronizedRenderers.h"
 #include "vtkRenderWindow.h"
 #include "vtkUnsignedCharArray.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -72,6 +76,23 @@ TileRect TileOf(int index, int count, int width, int height)
   t.height = (r + 1) * height / rows - t.y;
   return t;
 }
+
+// The view's synchronizer and the parallel one's last composited picture are
+// protected; pointers to them formed in derived classes are the way in.
+struct ViewAccess : vtkPVRenderView
+{
+  static vtkPVSynchronizedRenderer* Synchronizer(vtkPVRenderView* view)
+  {
+    return view->*(&ViewAccess::SynchronizedRenderers);
+  }
+};
+struct CaptureAccess : vtkSynchronizedRenderers
+{
+  static vtkSynchronizedRenderers::vtkRawImage& Capture(vtkSynchronizedRenderers* synchronizer)
+  {
+    return (synchronizer->*(&CaptureAccess::CaptureRenderedImage))();
+  }
+};
 
 const char* Or(const char* value, const char* fallback)
 {
@@ -187,17 +208,60 @@ void vtkVideoStreamServer::Push()
     }
     else
     {
-      const int* s = window->GetActualSize();
-      size[0] = s[0];
-      size[1] = s[1];
-      vtkNew<vtkUnsignedCharArray> pixels;
-      window->GetRGBACharPixelData(0, 0, size[0] - 1, size[1] - 1, 0, pixels);
-      // OpenGL rows go bottom up; the stream's go top down.
+      // With several ranks the composited picture is IceT's (in client-server
+      // it never reaches rank 0's window); with one, the window's.
+      vtkPVSynchronizedRenderer* synchronizer = ViewAccess::Synchronizer(this->View);
+      vtkSynchronizedRenderers* parallel = synchronizer ? synchronizer->GetParallelSynchronizer() : nullptr;
+      vtkNew<vtkUnsignedCharArray> read;
+      vtkUnsignedCharArray* pixels = nullptr;
+      bool transparentBackground = false;
+      if (parallel)
+      {
+        vtkSynchronizedRenderers::vtkRawImage& image = CaptureAccess::Capture(parallel);
+        if (image.IsValid() && image.GetRawPtr()->GetNumberOfComponents() == 4)
+        {
+          size[0] = image.GetWidth();
+          size[1] = image.GetHeight();
+          pixels = image.GetRawPtr();
+          transparentBackground = true;
+        }
+      }
+      if (!pixels)
+      {
+        const int* s = window->GetActualSize();
+        size[0] = s[0];
+        size[1] = s[1];
+        window->GetRGBACharPixelData(0, 0, size[0] - 1, size[1] - 1, 0, read);
+        pixels = read;
+      }
+      // OpenGL rows go bottom up, the stream's top down; IceT leaves the
+      // background transparent (premultiplied colours): lay it over the
+      // view's background colour, as the client would.
+      int background[3] = { 0, 0, 0 };
+      const double* b = this->View->GetRenderer()->GetBackground();
+      for (int k = 0; k < 3; ++k)
+      {
+        background[k] = static_cast<int>(b[k] * 255 + 0.5);
+      }
       in.Picture.resize(static_cast<std::size_t>(size[0]) * size[1] * 4);
       const std::size_t row = static_cast<std::size_t>(size[0]) * 4;
       for (int j = 0; j < size[1]; ++j)
       {
-        std::memcpy(in.Picture.data() + j * row, pixels->GetPointer(0) + (size[1] - 1 - j) * row, row);
+        unsigned char* to = in.Picture.data() + j * row;
+        std::memcpy(to, pixels->GetPointer(0) + (size[1] - 1 - j) * row, row);
+        if (transparentBackground)
+        {
+          for (int i = 0; i < size[0]; ++i)
+          {
+            unsigned char* p = to + 4 * i;
+            const int clear = 255 - p[3];
+            for (int k = 0; k < 3; ++k)
+            {
+              p[k] = static_cast<unsigned char>(std::min(255, p[k] + (clear * background[k] + 127) / 255));
+            }
+            p[3] = 255;
+          }
+        }
       }
     }
   }

@@ -8,6 +8,7 @@
 //   dump N PATH   writes frame N's source picture as binary PPM (one of the
 //                 last 64 frames) and answers {"dumped":N,"path":PATH}
 //                 or {"dump_error":"...","frame":N}
+//   size W H      renders at W x H from the next frame on (the view's resize)
 //   status        prints the status line now
 //   quit          stops
 #include "TileStreamServer.h"
@@ -81,6 +82,8 @@ struct Options {
   bool animate = true;  // false: the picture changes only when dragged
 };
 
+bool SizeAllowed(int width, int height) { return width >= 16 && height >= 16 && width <= 4096 && height <= 4096; }
+
 [[noreturn]] void Usage(const char* program, const std::string& problem) {
   std::fprintf(stderr,
     "%s\nusage: %s [--port P] [--address A] [--web-root DIR] [--token T] [--seconds S]\n"
@@ -130,7 +133,7 @@ Options Parse(int argc, char** argv) {
       Usage(argv[0], "bad value for " + name + ": " + value);
     }
   }
-  if (o.width < 16 || o.height < 16 || o.width > 4096 || o.height > 4096 || o.fps < 1 || o.fps > 240) {
+  if (!SizeAllowed(o.width, o.height) || o.fps < 1 || o.fps > 240) {
     Usage(argv[0], "size or frame rate out of range");
   }
   return o;
@@ -203,27 +206,31 @@ void Render(std::vector<std::uint8_t>& rgba, int width, int height, double angle
 
 struct KeptFrame {
   std::uint64_t number = 0;
+  int width = 0, height = 0;
   std::vector<std::uint8_t> rgba;
 };
 
 class FrameStore {
 public:
-  void Keep(std::uint64_t number, const std::vector<std::uint8_t>& rgba) {
+  void Keep(std::uint64_t number, int width, int height, const std::vector<std::uint8_t>& rgba) {
     std::lock_guard<std::mutex> lock(Mutex_);
     if (Frames_.size() == kKeptFrames) {
-      Frames_.front().number = number;  // reuse the oldest buffer
-      Frames_.front().rgba = rgba;
-      Frames_.push_back(std::move(Frames_.front()));
+      KeptFrame oldest = std::move(Frames_.front());  // reuse its buffer
       Frames_.pop_front();
+      oldest.rgba = rgba;
+      Frames_.push_back(std::move(oldest));
     } else {
-      Frames_.push_back({number, rgba});
+      Frames_.push_back({0, 0, 0, rgba});
     }
+    Frames_.back().number = number;
+    Frames_.back().width = width;
+    Frames_.back().height = height;
   }
-  bool Find(std::uint64_t number, std::vector<std::uint8_t>& out) const {
+  bool Find(std::uint64_t number, KeptFrame& out) const {
     std::lock_guard<std::mutex> lock(Mutex_);
     for (const auto& f : Frames_) {
       if (f.number == number) {
-        out = f.rgba;
+        out = f;
         return true;
       }
     }
@@ -236,6 +243,7 @@ private:
 };
 
 struct State {
+  std::atomic<std::uint32_t> size{0};  // width << 16 | height, as "size" asks; the loop follows
   std::atomic<std::uint64_t> frame{0};
   std::atomic<double> angle{0};
   std::atomic<int> clients{0};
@@ -250,17 +258,17 @@ std::string StatusLine(int port, const State& s) {
   return out.str();
 }
 
-void Dump(const FrameStore& store, std::uint64_t number, const std::string& path, int width, int height) {
-  std::vector<std::uint8_t> rgba;
-  if (!store.Find(number, rgba)) {
+void Dump(const FrameStore& store, std::uint64_t number, const std::string& path) {
+  KeptFrame kept;
+  if (!store.Find(number, kept)) {
     PrintLine("{\"dump_error\":\"frame not kept (only the last 64 are)\",\"frame\":" + std::to_string(number) + "}");
     return;
   }
   std::ofstream file(path, std::ios::binary);
-  file << "P6\n" << width << " " << height << "\n255\n";
-  std::vector<char> rgb(static_cast<std::size_t>(width) * height * 3);
+  file << "P6\n" << kept.width << " " << kept.height << "\n255\n";
+  std::vector<char> rgb(static_cast<std::size_t>(kept.width) * kept.height * 3);
   for (std::size_t k = 0, n = rgb.size() / 3; k < n; ++k) {
-    std::memcpy(&rgb[k * 3], &rgba[k * 4], 3);
+    std::memcpy(&rgb[k * 3], &kept.rgba[k * 4], 3);
   }
   file.write(rgb.data(), static_cast<std::streamsize>(rgb.size()));
   file.close();
@@ -272,7 +280,7 @@ void Dump(const FrameStore& store, std::uint64_t number, const std::string& path
 }
 
 // Polls stdin so the thread can be joined; EOF just ends the commands.
-void CommandLoop(const FrameStore& store, const State& state, int port, int width, int height) {
+void CommandLoop(const FrameStore& store, State& state, int port) {
   std::string pending;
   char buffer[4096];
   while (!Stop) {
@@ -295,9 +303,17 @@ void CommandLoop(const FrameStore& store, const State& state, int port, int widt
         std::uint64_t number = 0;
         std::string path;
         if (line >> number >> path) {
-          Dump(store, number, path, width, height);
+          Dump(store, number, path);
         } else {
           PrintLine("{\"dump_error\":\"usage: dump N PATH\"}");
+        }
+      } else if (command == "size") {
+        int width = 0, height = 0;
+        if (line >> width >> height && SizeAllowed(width, height)) {
+          state.size = static_cast<std::uint32_t>(width) << 16 | static_cast<std::uint32_t>(height);
+          PrintLine("{\"size\":[" + std::to_string(width) + "," + std::to_string(height) + "]}");
+        } else {
+          PrintLine("{\"error\":\"usage: size W H (16..4096)\"}");
         }
       } else if (command == "status") {
         PrintLine(StatusLine(port, state));
@@ -339,10 +355,12 @@ int main(int argc, char** argv) {
   PrintLine("{\"port\":" + std::to_string(port) + "}");
 
   State state;
+  state.size = static_cast<std::uint32_t>(o.width) << 16 | static_cast<std::uint32_t>(o.height);
   FrameStore store;
-  std::thread commands(CommandLoop, std::cref(store), std::cref(state), port, o.width, o.height);
+  std::thread commands(CommandLoop, std::cref(store), std::ref(state), port);
 
-  std::vector<std::uint8_t> rgba(static_cast<std::size_t>(o.width) * o.height * 4);
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> rgba;
   const auto period = std::chrono::nanoseconds(1'000'000'000LL / o.fps);
   const auto start = std::chrono::steady_clock::now();
   auto due = start;
@@ -368,9 +386,15 @@ int main(int argc, char** argv) {
       }
     }
     state.angle = angle;
-    Render(rgba, o.width, o.height, angle, frame, o.animate);
-    store.Keep(frame, rgba);
-    stream->PushFrame(rgba.data(), o.width, o.height, o.width * 4, frame);
+    const std::uint32_t size = state.size;
+    if (static_cast<int>(size >> 16) != width || static_cast<int>(size & 0xffff) != height) {
+      width = static_cast<int>(size >> 16);
+      height = static_cast<int>(size & 0xffff);
+      rgba.assign(static_cast<std::size_t>(width) * height * 4, 0);
+    }
+    Render(rgba, width, height, angle, frame, o.animate);
+    store.Keep(frame, width, height, rgba);
+    stream->PushFrame(rgba.data(), width, height, width * 4, frame);
     state.frame = frame;
     state.clients = stream->Counters().clients;
     if (now >= nextStatus) {

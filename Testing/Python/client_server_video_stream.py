@@ -1,0 +1,67 @@
+"""pvpython client of a 2-rank pvserver: the server's view is streamed by its
+ranks (one tile each) straight to raysuite-video-client, whose drag turns the
+camera; the client's last frame equals the server's picture.
+
+Usage: pvpython client_server_video_stream.py PORT CLIENT_BINARY OUTPUT_DIR -
+"""
+import json
+import os
+import subprocess
+import sys
+
+import paraview.simple as pvs
+from paraview import servermanager
+
+import raysuite_testing as rt
+
+sys.path.insert(0, os.path.join(rt.SOURCE_DIR, "Testing", "Tools"))
+import compare_images  # noqa: E402
+
+
+def main():
+    port, client_binary, out_dir = int(sys.argv[1]), sys.argv[2], sys.argv[3]
+    os.makedirs(out_dir, exist_ok=True)
+    pvs.Connect("localhost", port)
+    rt.check(servermanager.ActiveConnection.GetNumberOfDataPartitions() == 2, "the server must run 2 ranks")
+    plugin = rt.plugin_path("RaySuiteVideoDelivery")
+    pvs.LoadPlugin(plugin, remote=True, ns=globals())
+    pvs.LoadPlugin(plugin, remote=False, ns=globals())
+    import raysuite_video
+    view = pvs.CreateRenderView(ViewSize=[640, 360])
+    view.UseFXAA = 0
+    view.OrientationAxesVisibility = 0
+    surface = pvs.Elevation(Input=pvs.Contour(Input=pvs.Wavelet(), ContourBy=["POINTS", "RTData"],
+                                              Isosurfaces=[150]), LowPoint=[-10, -10, -10], HighPoint=[10, 10, 10])
+    pvs.ColorBy(pvs.Show(surface, view), ("POINTS", "Elevation"))
+    pvs.ResetCamera(view)
+    start = list(view.CameraPosition)
+    connection = os.path.join(out_dir, "connection.json")
+    if os.path.exists(connection):
+        os.remove(connection)
+    stream = raysuite_video.stream_view(view, connection_file=connection)
+    pvs.Render(view)
+    stream.push()
+    servers = json.load(open(connection))["servers"]
+    rt.check(len(servers) == 2, "one tile server per server rank: %s" % servers)
+    command = [client_binary, "--headless", "--frames", "30", "--seconds", "40", "--drag", "0.2,0",
+               "--drag-after", "5", "--output", out_dir, "--stats", os.path.join(out_dir, "stats.json")]
+    for s in servers:
+        command += ["--connect", s]
+    client = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    stream.serve(until=lambda: client.poll() is not None)
+    print(client.stdout.read()[-2000:])
+    rt.check(client.returncode == 0, "the native client failed")
+    counters = stream.counters()
+    print("server counters:", counters, "encoder:", stream.encoder())
+    rt.check(list(view.CameraPosition) != start, "the client's drag did not turn the server's camera")
+    shot = os.path.join(out_dir, "server.png")
+    pvs.SaveScreenshot(shot, view, ImageResolution=[640, 360])
+    score = compare_images.ssim(compare_images.load_png(os.path.join(out_dir, "last_frame.png")),
+                                compare_images.load_png(shot))
+    print("SSIM client frame vs server picture: %.4f" % score)
+    rt.check(score >= 0.95, "the streamed picture differs from the server's: SSIM %.4f" % score)
+    stream.close()
+    rt.finish_views()
+
+
+rt.run_test(main)
