@@ -96,7 +96,7 @@ raysuite_add_python_test(data.Generators LABELS data
 
 # VideoDelivery: a pvbatch view streamed to the native client (1 and 2 ranks,
 # and a server restart).
-foreach(case single mpi restart)
+foreach(case single mpi restart tiled)
   raysuite_add_python_test(video.StreamView.${case} LABELS video TIMEOUT 240
     COMMAND ${RAYSUITE_PYTHON} "${py}/test_video_stream.py" $<TARGET_FILE:raysuite-video-client> ${case})
 endforeach()

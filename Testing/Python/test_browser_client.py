@@ -40,6 +40,7 @@ TOKEN = "browser-test"
 VIEW_WIDTH, VIEW_HEIGHT = 640, 360
 SSIM_MIN = 0.95
 DRAG_PIXELS = 200
+RESIZED = (481, 271)  # odd: the stream pads to even, the page crops
 FRAMES_WANTED = 30  # one second of stream at the server's 30 Hz
 ELEMENT = "element-6066-11e4-a52e-4f735466cecf"  # the W3C web element key
 
@@ -313,7 +314,7 @@ class WebDriver:
 
 PAGE_STATE = """const r = window.raysuite;
 return r ? {framesShown: r.framesShown, lastFrameNumber: r.lastFrameNumber, mode: r.mode, decoder: r.decoder,
-            encoder: r.encoder, latencyMs: r.latencyMs, connected: r.connected, closedReason: r.closedReason,
+            encoder: r.encoder, viewWidth: r.viewWidth, viewHeight: r.viewHeight, latencyMs: r.latencyMs, connected: r.connected, closedReason: r.closedReason,
             details: r.details()}
          : null;"""
 
@@ -333,13 +334,14 @@ def snapshot(wd):
     return s["frameNumber"], rgba.reshape(s["height"], s["width"], 4)[..., :3]
 
 
-def check_picture(wd, server, mode, label, work):
+def check_picture(wd, server, mode, label, work, size=(VIEW_WIDTH, VIEW_HEIGHT), since=0):
     """SSIM of the page's picture against the server's frame of the same number
-    (MSE: the best of the frames around it, the video element may lag)."""
+    (MSE: the best of the frames around it, the video element may lag), which
+    must be frame `since` or later."""
     number, picture = snapshot(wd)
-    if picture.shape != (VIEW_HEIGHT, VIEW_WIDTH, 3):
+    if picture.shape != (size[1], size[0], 3):
         raise Failure(f"{label}: the page's picture is {picture.shape[1]}x{picture.shape[0]}, "
-                      f"expected {VIEW_WIDTH}x{VIEW_HEIGHT}")
+                      f"expected {size[0]}x{size[1]}")
     code = frame_code(picture)
     if mode == "webcodecs":
         candidates = [number]
@@ -351,7 +353,7 @@ def check_picture(wd, server, mode, label, work):
     best = (-1.0, None, None)
     for n in candidates:
         reference = server.frame(n) if n > 0 else None
-        if reference is not None:
+        if reference is not None and reference.shape == picture.shape:
             score = ssim(luma(picture), luma(reference))
             if score > best[0]:
                 best = (score, n, reference)
@@ -368,6 +370,33 @@ def check_picture(wd, server, mode, label, work):
                       f"pictures in {base}-page.ppm and {base}-server.ppm")
     if mode == "webcodecs" and code != number & 0xFFFF:
         raise Failure(f"{label}: the canvas shows frame code {code}, but the page reports frame {number}")
+    if matched < since:
+        raise Failure(f"{label}: the page still shows frame {matched}, from before frame {since}")
+
+
+def frames_shown(wd, count):
+    """The page's state once it has shown `count` frames, else None."""
+    state = page_state(wd)
+    return state if state and state["framesShown"] >= count else None
+
+
+def check_drag(wd, server):
+    """Drags across the view; returns the server's frame number once it has turned."""
+    before = server.status()["angle"]
+    wd.drag(wd.element("#view"), DRAG_PIXELS)
+    expected = DRAG_PIXELS / VIEW_WIDTH * 360.0
+    end = time.monotonic() + 5
+    while True:  # the events reach the server's next frames
+        status = server.status()
+        turned = status["angle"] - before
+        if abs(turned - expected) <= 2.0 or time.monotonic() > end:
+            break
+        time.sleep(0.1)
+    log(f"  drag of {DRAG_PIXELS} px: angle {before:.2f} -> {status['angle']:.2f} (turned {turned:.2f}, "
+        f"expected {expected:.2f}; {status['inputs']} input events so far)")
+    if abs(turned - expected) > 2.0:
+        raise Failure(f"the drag turned the globe by {turned:.2f} degrees, expected {expected:.2f}")
+    return status["frame"]
 
 
 def check_mode(wd, server, mode, work):
@@ -377,15 +406,13 @@ def check_mode(wd, server, mode, work):
     wd.navigate(url)
 
     # a. connected and showing frames, in the mode asked for
-    state = wait_for(f"{FRAMES_WANTED} frames shown ({mode})",
-                     lambda: (lambda s: s if s and s["framesShown"] >= FRAMES_WANTED else None)(page_state(wd)),
-                     20)
+    state = wait_for(f"{FRAMES_WANTED} frames shown ({mode})", lambda: frames_shown(wd, FRAMES_WANTED), 20)
     if state["mode"] != mode:
         raise Failure(f"the page runs in mode {state['mode']!r}, expected {mode!r} (decoder {state['decoder']!r})")
     first = state["framesShown"]
     time.sleep(1.0)
     state = page_state(wd)
-    if state["framesShown"] < first + 10:
+    if state["framesShown"] < first + 5:  # 30 at full speed; a loaded machine may be slower
         raise Failure(f"frames stopped: {first} then {state['framesShown']} one second later ({state})")
     clients = server.status()["clients"]
     if clients < 1:
@@ -397,22 +424,25 @@ def check_mode(wd, server, mode, work):
     # b. the picture is the server's
     check_picture(wd, server, mode, "picture", work)
 
-    # c. a drag turns the globe: dx / view width * 360 degrees
-    before = server.status()["angle"]
-    wd.drag(wd.element("#view"), DRAG_PIXELS)
-    expected = DRAG_PIXELS / VIEW_WIDTH * 360.0
-    after = wait_for("the server's angle to change after the drag",
-                     lambda: (lambda a: a if abs(a - before) > 1e-6 else None)(server.status()["angle"]), 5)
-    # The release may trail the last move: let it settle.
-    time.sleep(0.3)
-    after = server.status()["angle"]
-    turned = after - before
-    log(f"  drag of {DRAG_PIXELS} px: angle {before:.2f} -> {after:.2f} (turned {turned:.2f}, "
-        f"expected {expected:.2f})")
-    if abs(turned - expected) > 5.0:
-        raise Failure(f"the drag turned the globe by {turned:.2f} degrees, expected {expected:.2f}")
-    time.sleep(0.5)  # the turned picture reaches the page
-    check_picture(wd, server, mode, "picture after the drag", work)
+    # c. a drag turns the globe (dx / view width * 360 degrees), and the page shows it
+    turned_at = check_drag(wd, server)
+    target = page_state(wd)["framesShown"] + 5
+    wait_for("the turned picture", lambda: frames_shown(wd, target), 5)
+    check_picture(wd, server, mode, "picture after the drag", work, since=turned_at)
+
+    # d. a resized view (a new Config and encoder): the page follows, odd sizes cropped
+    size = RESIZED
+    server.command("size %d %d" % size)
+
+    def resized():
+        state = page_state(wd)
+        return (state["viewWidth"], state["viewHeight"]) == size
+
+    wait_for(f"a Config for {size[0]}x{size[1]} at the page", resized, 10)
+    target = page_state(wd)["framesShown"] + 5
+    wait_for(f"frames at {size[0]}x{size[1]}", lambda: frames_shown(wd, target), 5)
+    check_picture(wd, server, mode, f"picture at {size[0]}x{size[1]}", work, size)
+    server.command("size %d %d" % (VIEW_WIDTH, VIEW_HEIGHT))
     log(f"  {mode} passed in {time.monotonic() - started:.1f} s")
 
 

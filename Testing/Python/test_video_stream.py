@@ -1,9 +1,10 @@
 """A pvbatch view streamed to raysuite-video-client (headless), the way a
 user starts both: the client's picture equals the server's, a drag turns the
 server's camera, the raw .h264 plays in ffprobe; with two ranks each streams
-its tile and the client assembles them; a server restart is survived.
+its tile and the client assembles them; a server restart is survived; two
+client processes (mpiexec) drive one tiled display and show the same frames.
 
-    python3 test_video_stream.py CLIENT_BINARY single|mpi|restart
+    python3 test_video_stream.py CLIENT_BINARY single|mpi|restart|tiled
 """
 import json
 import os
@@ -37,6 +38,25 @@ def wait_for(path, timeout, server):
     raise AssertionError("the server never wrote %s" % path)
 
 
+def check_tiled_display(work, files):
+    """Both client ranks showed the same frames, and their tiles together
+    are the server's picture."""
+    shown = [open(os.path.join(work, "stats.json.rank%d.frames" % r)).read().split() for r in (0, 1)]
+    print("frames shown by rank 0 and 1: %d, %d" % (len(shown[0]), len(shown[1])))
+    rt.check(len(shown[0]) >= 20 and shown[0] == shown[1], "the ranks showed different frames")
+    left = compare_images.load_png(os.path.join(work, "last_frame.rank0.png"))
+    right = compare_images.load_png(os.path.join(work, "last_frame.rank1.png"))
+    server = compare_images.load_png(files["server.png"])
+    half = server.shape[1] // 2
+    rt.check(right[:, :half].max() == 0 and left[:, half:].max() == 0, "each rank shows only its own tile")
+    wall = left.copy()
+    wall[:, half:] = right[:, half:]
+    score = compare_images.ssim(wall, server)
+    print("SSIM tiled display vs server picture: %.4f" % score)
+    rt.check(score >= 0.95, "the tiled display differs from the server's picture: SSIM %.4f" % score)
+    return 0
+
+
 def main():
     client_binary, case = sys.argv[1], sys.argv[2]
     work = os.path.join(rt.WORK_DIR, case)
@@ -45,7 +65,7 @@ def main():
     for path in files.values():
         if os.path.exists(path):
             os.remove(path)
-    ranks = 2 if case == "mpi" else 1
+    ranks = 2 if case in ("mpi", "tiled") else 1
     port = free_port() if case == "restart" else 0
     scene = [os.path.join(HERE, "video_stream_scene.py"), "--connection-file", files["connection.json"],
              "--stop-file", files["stop"], "--screenshot", files["server.png"], "--camera-file", files["camera.json"],
@@ -66,6 +86,9 @@ def main():
         for s in servers:
             command += ["--connect", s]
         command += ["--seconds", "14", "--reconnect"] if case == "restart" else ["--frames", "40", "--seconds", "30"]
+        if case == "tiled":
+            command = ["mpiexec", "--allow-run-as-root", "--oversubscribe", "-n", "2"] + \
+                [c for c in command if c not in ("--drag", "0.25,0", "--drag-after", "5")] + ["--mpi"]
         client = subprocess.run(command, capture_output=True, text=True, timeout=90)
         print(client.stdout, client.stderr[-2000:])
         rt.check(client.returncode == 0, "client failed: %s" % client.stderr[-2000:])
@@ -78,6 +101,8 @@ def main():
         log.close()
     text = open(os.path.join(work, "server.log")).read()
     rt.check(server.returncode == 0 and "PASSED" in text, "server failed:\n" + text[-3000:])
+    if case == "tiled":
+        return check_tiled_display(work, files)
     stats = json.load(open(os.path.join(work, "stats.json")))
     camera = json.load(open(files["camera.json"]))
     print(json.dumps(stats, indent=1), json.dumps(camera["counters"]))

@@ -8,7 +8,8 @@
 //   dump N PATH   writes frame N's source picture as binary PPM (one of the
 //                 last 64 frames) and answers {"dumped":N,"path":PATH}
 //                 or {"dump_error":"...","frame":N}
-//   size W H      renders at W x H from the next frame on (the view's resize)
+//   size W H      renders at W x H from the next frame on (the view's resize);
+//                 answers {"size":[W,H]}
 //   status        prints the status line now
 //   quit          stops
 #include "TileStreamServer.h"

@@ -4,8 +4,10 @@ target_include_directories(RaySuiteVideoClientSession PUBLIC "$<BUILD_INTERFACE:
 target_link_libraries(RaySuiteVideoClientSession PUBLIC RaySuite::VideoCore)
 raysuite_target_warnings(RaySuiteVideoClientSession)
 
-add_executable(raysuite-video-client VideoClientMain.cpp)
-target_link_libraries(raysuite-video-client PRIVATE RaySuiteVideoClientSession)
+add_executable(raysuite-video-client VideoClientMain.cpp FrameAgreement.cpp)
+# MPI: several client processes driving one tiled display (--mpi).
+target_link_libraries(raysuite-video-client PRIVATE RaySuiteVideoClientSession MPI::MPI_C)
+target_compile_definitions(raysuite-video-client PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
 find_package(Qt5 COMPONENTS Widgets QUIET)
 if(Qt5Widgets_FOUND)
   target_sources(raysuite-video-client PRIVATE VideoWindow.cpp)

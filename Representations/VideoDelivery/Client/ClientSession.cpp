@@ -111,9 +111,9 @@ int ClientSession::Connected() const {
   return n;
 }
 
-bool ClientSession::NextFrame(std::vector<std::uint8_t>& rgba, int& width, int& height, std::uint64_t& frameNumber,
-  std::chrono::milliseconds timeout) {
+void ClientSession::Poll(std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
+  bool received = false;
   do {
     for (std::size_t i = 0; i < Clients_.size(); ++i) {
       auto& client = Clients_[i];
@@ -127,7 +127,6 @@ bool ClientSession::NextFrame(std::vector<std::uint8_t>& rgba, int& width, int& 
             throw std::runtime_error("stream ended: " + client->CloseReason());
           }
           client.reset();
-          Clients_[i].reset();
           RetryAt_[i] = std::chrono::steady_clock::now();
         }
         if (std::chrono::steady_clock::now() >= RetryAt_[i]) {
@@ -139,34 +138,54 @@ bool ClientSession::NextFrame(std::vector<std::uint8_t>& rgba, int& width, int& 
       const auto wait = Clients_.size() == 1 ? std::chrono::milliseconds(20) : std::chrono::milliseconds(1);
       if (auto tile = client->Next(wait)) {
         if (!Assembler_) {
-          if (tile->config.tileCount != Clients_.size()) {
+          const std::size_t expected = LocalTiles_.empty() ? Clients_.size() : static_cast<std::size_t>(tile->config.tileCount);
+          if (tile->config.tileCount != expected) {
             throw std::runtime_error("the servers stream " + std::to_string(tile->config.tileCount) +
               " tiles, but " + std::to_string(Clients_.size()) + " were given");
           }
-          Assembler_ = std::make_unique<FrameAssembler>(tile->config.tileCount);
+          Assembler_ = std::make_unique<FrameAssembler>(tile->config.tileCount, LocalTiles_);
         }
         Assembler_->Add(std::move(*tile));
-      }
-    }
-    if (Assembler_) {
-      if (auto ready = Assembler_->NewestComplete()) {
-        Assembler_->Take(*ready, rgba, width, height);
-        frameNumber = *ready;
-        const std::int64_t now = NowNs();
-        std::int64_t grabbed = now;
-        bool decoded = false;  // frames of only unchanged tiles cost no latency
-        for (const DecodedTile& t : Assembler_->LastTiles()) {
-          grabbed = std::min(grabbed, t.server.grabbed);
-          decoded = decoded || !t.unchanged;
-        }
-        if (decoded) {
-          FrameLatency_.Add("frame.grab_to_displayable", static_cast<double>(now - grabbed) * 1e-6);
-        }
-        return true;
+        received = true;
       }
     }
     if (Connected() == 0) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  } while (!received && std::chrono::steady_clock::now() < deadline);
+}
+
+std::optional<std::uint64_t> ClientSession::NewestComplete() const {
+  return Assembler_ ? Assembler_->NewestComplete() : std::nullopt;
+}
+
+bool ClientSession::IsComplete(std::uint64_t frame) const { return Assembler_ && Assembler_->IsComplete(frame); }
+
+bool ClientSession::Take(std::uint64_t frameNumber, std::vector<std::uint8_t>& rgba, int& width, int& height) {
+  if (!Assembler_ || !Assembler_->Take(frameNumber, rgba, width, height)) {
+    return false;
+  }
+  const std::int64_t now = NowNs();
+  std::int64_t grabbed = now;
+  bool decoded = false;  // frames of only unchanged tiles cost no latency
+  for (const DecodedTile& t : Assembler_->LastTiles()) {
+    grabbed = std::min(grabbed, t.server.grabbed);
+    decoded = decoded || !t.unchanged;
+  }
+  if (decoded) {
+    FrameLatency_.Add("frame.grab_to_displayable", static_cast<double>(now - grabbed) * 1e-6);
+  }
+  return true;
+}
+
+bool ClientSession::NextFrame(std::vector<std::uint8_t>& rgba, int& width, int& height, std::uint64_t& frameNumber,
+  std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  do {
+    Poll(std::chrono::milliseconds(0));
+    if (auto ready = NewestComplete()) {
+      frameNumber = *ready;
+      return Take(*ready, rgba, width, height);
     }
   } while (std::chrono::steady_clock::now() < deadline);
   return false;

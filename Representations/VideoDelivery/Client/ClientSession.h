@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,16 @@ public:
   /// The next whole frame, if one completes within `timeout`.
   bool NextFrame(std::vector<std::uint8_t>& rgba, int& width, int& height, std::uint64_t& frameNumber,
     std::chrono::milliseconds timeout);
+  /// Receives what has arrived (waits at most `timeout`), without showing.
+  void Poll(std::chrono::milliseconds timeout);
+  std::optional<std::uint64_t> NewestComplete() const;
+  bool IsComplete(std::uint64_t frame) const;
+  /// Composes frame `frameNumber` (complete) and forgets older ones.
+  bool Take(std::uint64_t frameNumber, std::vector<std::uint8_t>& rgba, int& width, int& height);
+  /// This process shows only these tiles (endpoint i serves tile i); for
+  /// several client processes driving one display.
+  void SetLocalTiles(std::vector<int> tiles) { LocalTiles_ = std::move(tiles); }
+
   /// To every server (the one that owns the camera acts on it).
   void SendInput(const InputEventMessage& event);
   /// Writes each server's raw bitstream to `path` (".tileN" inserted for N > 0).
@@ -56,6 +67,7 @@ private:
   std::vector<std::FILE*> Bitstreams_;
   std::string BitstreamPath_;
   std::unique_ptr<FrameAssembler> Assembler_;
+  std::vector<int> LocalTiles_;
   StageStatistics FrameLatency_;
   ClientCounters Gone_;  // counters of closed connections
   std::uint64_t Reconnections_ = 0;

@@ -2,6 +2,7 @@
 // servers in a window, or runs headless writing frames, the raw bitstream and
 // statistics. Mouse and keys go back to the servers (the view's camera moves).
 #include "ClientSession.h"
+#include "FrameAgreement.h"
 #include "PngFile.h"
 
 #include <cmath>
@@ -34,6 +35,7 @@ struct Arguments {
   bool reconnect = false;
   double dragX = 0, dragY = 0;
   long dragAfter = 10;
+  bool mpi = false;
 };
 
 void Usage() {
@@ -48,7 +50,9 @@ void Usage() {
     "  --stats FILE         JSON: frames/s, latency per stage (medians), counters\n"
     "  --reconnect          keep reconnecting when a server leaves or restarts\n"
     "  --drag DX,DY         headless: drag the left button by DX,DY (view fractions)\n"
-    "  --drag-after N       ... after N frames (default 10)\n";
+    "  --drag-after N       ... after N frames (default 10)\n"
+    "  --mpi                under mpiexec: rank r shows the tiles of servers r, r+n, ... and all\n"
+    "                       ranks show the same frame (a tiled display); headless\n";
 }
 
 Arguments Parse(int argc, char** argv) {
@@ -91,6 +95,9 @@ Arguments Parse(int argc, char** argv) {
       }
     } else if (arg == "--drag-after") {
       a.dragAfter = std::stol(value());
+    } else if (arg == "--mpi") {
+      a.mpi = true;
+      a.headless = true;
     } else if (arg == "--help" || arg == "-h") {
       Usage();
       std::exit(0);
@@ -157,6 +164,45 @@ void Drag(ClientSession& session, double dx, double dy) {
   session.SendInput(e);
 }
 
+// Several processes, one display: each shows its tiles of the frame all agree on.
+int RunTiledDisplay(const Arguments& a, ClientSession& session, int rank) {
+  FrameAgreement agreement(MPI_COMM_WORLD);
+  std::vector<std::uint8_t> rgba;
+  int width = 0, height = 0;
+  long frames = 0;
+  std::vector<std::uint64_t> shown;
+  const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  for (;;) {
+    const bool done = (a.frames >= 0 && frames >= a.frames) || (a.seconds >= 0 && elapsed() >= a.seconds);
+    if (agreement.AnyWants(done)) {
+      break;
+    }
+    session.Poll(std::chrono::milliseconds(5));
+    auto frame = agreement.Agree(session.NewestComplete(), [&](std::uint64_t f) { return session.IsComplete(f); });
+    if (frame && session.Take(*frame, rgba, width, height)) {
+      ++frames;
+      shown.push_back(*frame);
+    }
+  }
+  if (!a.output.empty() && !rgba.empty()) {
+    WritePng(a.output + "/last_frame.rank" + std::to_string(rank) + ".png", rgba.data(), width, height);
+  }
+  if (!a.stats.empty()) {
+    const std::string path = a.stats + ".rank" + std::to_string(rank);
+    WriteStats(path, session, frames, elapsed(), shown.empty() ? 0 : shown.back());
+    std::ofstream(path + ".frames") << [&] {
+      std::ostringstream s;
+      for (std::uint64_t f : shown) {
+        s << f << "\n";
+      }
+      return s.str();
+    }();
+  }
+  std::cout << "rank " << rank << ": " << frames << " frames\n";
+  return frames > 0 ? 0 : 1;
+}
+
 int RunHeadless(const Arguments& a, ClientSession& session) {
   std::vector<std::uint8_t> rgba;
   int width = 0, height = 0;
@@ -198,13 +244,36 @@ int RunHeadless(const Arguments& a, ClientSession& session) {
 
 int main(int argc, char** argv) {
   try {
-    const Arguments a = Parse(argc, argv);
+    Arguments a = Parse(argc, argv);
+    int rank = 0, size = 1;
+    if (a.mpi) {
+      MPI_Init(&argc, &argv);
+      MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+      MPI_Comm_size(MPI_COMM_WORLD, &size);
+    }
+    std::vector<int> localTiles;
+    if (a.mpi) {
+      std::vector<Endpoint> mine;
+      for (std::size_t i = 0; i < a.servers.size(); ++i) {
+        if (static_cast<int>(i % static_cast<std::size_t>(size)) == rank) {
+          mine.push_back(a.servers[i]);
+          localTiles.push_back(static_cast<int>(i));
+        }
+      }
+      a.servers = mine;
+    }
     StreamClientOptions options;
     options.token = a.token;
     options.log = [](const std::string& line) { std::cerr << "raysuite-video-client: " << line << "\n"; };
     ClientSession session(a.servers, options, a.reconnect);
+    session.SetLocalTiles(localTiles);
     if (!a.bitstream.empty()) {
       session.WriteBitstreams(a.bitstream);
+    }
+    if (a.mpi) {
+      const int code = RunTiledDisplay(a, session, rank);
+      MPI_Finalize();
+      return code;
     }
     if (a.headless) {
       return RunHeadless(a, session);

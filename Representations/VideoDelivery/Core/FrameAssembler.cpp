@@ -6,10 +6,23 @@
 
 namespace raysuite::video {
 
-FrameAssembler::FrameAssembler(int tileCount, std::size_t framesKept)
-  : TileCount_(tileCount), FramesKept_(std::max<std::size_t>(framesKept, 1)), Pending_(static_cast<std::size_t>(tileCount)) {
+FrameAssembler::FrameAssembler(int tileCount, std::vector<int> localTiles, std::size_t framesKept)
+  : TileCount_(tileCount), Slot_(static_cast<std::size_t>(std::max(tileCount, 0)), -1),
+    FramesKept_(std::max<std::size_t>(framesKept, 1)) {
   if (tileCount < 1) {
     throw std::invalid_argument("frame assembler: at least one tile");
+  }
+  if (localTiles.empty()) {
+    for (int t = 0; t < tileCount; ++t) {
+      localTiles.push_back(t);
+    }
+  }
+  for (int t : localTiles) {
+    if (t < 0 || t >= tileCount || Slot_[static_cast<std::size_t>(t)] >= 0) {
+      throw std::invalid_argument("frame assembler: bad local tile " + std::to_string(t));
+    }
+    Slot_[static_cast<std::size_t>(t)] = static_cast<int>(Pending_.size());
+    Pending_.emplace_back();
   }
 }
 
@@ -19,7 +32,11 @@ void FrameAssembler::Add(DecodedTile tile) {
     throw std::invalid_argument("frame assembler: tile " + std::to_string(index) + " of " +
       std::to_string(tile.config.tileCount) + " does not belong to a " + std::to_string(TileCount_) + "-tile view");
   }
-  auto& pending = Pending_[static_cast<std::size_t>(index)];
+  const int slot = Slot_[static_cast<std::size_t>(index)];
+  if (slot < 0) {
+    throw std::invalid_argument("frame assembler: tile " + std::to_string(index) + " is not shown by this process");
+  }
+  auto& pending = Pending_[static_cast<std::size_t>(slot)];
   pending[tile.frameNumber] = std::move(tile);
   while (pending.size() > FramesKept_) {
     pending.erase(pending.begin());
@@ -40,11 +57,13 @@ std::optional<std::uint64_t> FrameAssembler::NewestComplete() const {
   return std::nullopt;
 }
 
+bool FrameAssembler::IsComplete(std::uint64_t frame) const {
+  return std::all_of(Pending_.begin(), Pending_.end(), [&](const auto& tiles) { return tiles.count(frame) > 0; });
+}
+
 bool FrameAssembler::Take(std::uint64_t frame, std::vector<std::uint8_t>& rgba, int& viewWidth, int& viewHeight) {
-  for (const auto& tiles : Pending_) {
-    if (!tiles.count(frame)) {
-      return false;
-    }
+  if (!IsComplete(frame)) {
+    return false;
   }
   Last_.clear();
   const ConfigMessage& view = Pending_.front().at(frame).config;

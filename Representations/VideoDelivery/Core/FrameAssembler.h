@@ -14,11 +14,14 @@ namespace raysuite::video {
 
 class FrameAssembler {
 public:
-  explicit FrameAssembler(int tileCount, std::size_t framesKept = 8);
+  /// `localTiles`: the tile indices this process shows (empty: all of them;
+  /// several client processes driving one display each show theirs).
+  explicit FrameAssembler(int tileCount, std::vector<int> localTiles = {}, std::size_t framesKept = 8);
 
   void Add(DecodedTile tile);
   /// The newest frame all tiles have arrived for.
   std::optional<std::uint64_t> NewestComplete() const;
+  bool IsComplete(std::uint64_t frame) const;
   /// Composes frame `frame` (complete) into `rgba` (view size from the tiles'
   /// configuration, resized as needed) and forgets it and everything older.
   bool Take(std::uint64_t frame, std::vector<std::uint8_t>& rgba, int& viewWidth, int& viewHeight);
@@ -29,6 +32,7 @@ public:
 
 private:
   int TileCount_;
+  std::vector<int> Slot_;  // tile index -> place in Pending_, -1: not shown here
   std::size_t FramesKept_;
   std::vector<std::map<std::uint64_t, DecodedTile>> Pending_;  // per tile index
   std::vector<DecodedTile> Last_;

@@ -35,6 +35,8 @@
     mode: params.get('mode') === 'mse' || !hasWebCodecs ? 'mse' : 'webcodecs',
     decoder: '',
     encoder: '',
+    viewWidth: 0,
+    viewHeight: 0,
     latencyMs: NaN,
     connected: false,
     closedReason: '',
@@ -380,8 +382,9 @@
       };
       this.video.requestVideoFrameCallback(next);
     }
+    frameAt(mediaTime) { return this.appended.find((x) => x.end > mediaTime + 1e-4); }
     shown(mediaTime, when) {
-      const a = this.appended.find((x) => x.end > mediaTime + 1e-4);
+      const a = this.frameAt(mediaTime);
       state.framesShown += 1;
       if (a) {
         state.lastFrameNumber = a.frameNumber;
@@ -410,7 +413,9 @@
       const ctx = out.getContext('2d', { willReadFrequently: true });
       ctx.fillStyle = '#000';
       ctx.fillRect(0, 0, out.width, out.height);
-      const frameNumber = state.lastFrameNumber;
+      // The frame at the playhead now: the last frame callback may be a frame behind.
+      const at = this.frameAt(this.video.currentTime);
+      const frameNumber = at ? at.frameNumber : state.lastFrameNumber;
       ctx.drawImage(this.video, 0, 0, c.tileWidth, c.tileHeight, c.tileX, c.tileY, c.tileWidth, c.tileHeight);
       const pixels = ctx.getImageData(0, 0, out.width, out.height).data;
       return Promise.resolve({ frameNumber, width: out.width, height: out.height,
@@ -488,6 +493,8 @@
       case Type.Config: {
         const c = parseConfig(r);
         state.encoder = c.encoderName;
+        state.viewWidth = c.viewWidth;
+        state.viewHeight = c.viewHeight;
         log('info', `config: view ${c.viewWidth}x${c.viewHeight}, tile ${c.tileWidth}x${c.tileHeight}` +
           ` at ${c.tileX},${c.tileY}, ${c.codec} from ${c.encoderName}`);
         sink.config(c);
