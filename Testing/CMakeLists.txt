@@ -108,3 +108,8 @@ raysuite_add_python_test(clientserver.VideoRenderView LABELS clientserver video
 raysuite_add_python_test(clientserver.VideoStreamView LABELS clientserver video
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_client_server.py" $<TARGET_FILE:raysuite-video-client>
     "${CMAKE_CURRENT_BINARY_DIR}/work/clientserver.VideoStreamView" - client_server_video_stream.py)
+# The browser page in Debian's headless Chromium (WebDriver): WebCodecs and
+# the MSE fallback, picture against the server's frame, drags, resizes.
+raysuite_add_python_test(browser.VideoClient LABELS browser video TIMEOUT 180
+  COMMAND ${RAYSUITE_PYTHON} "${py}/test_browser_client.py"
+    $<TARGET_FILE:raysuite_video_test_server> "${PROJECT_SOURCE_DIR}/Representations/VideoDelivery/Web")

@@ -75,10 +75,22 @@ def main():
     pvbatch = ["pvbatch"] + scene
     if ranks > 1:
         pvbatch = ["mpiexec", "--allow-run-as-root", "--oversubscribe", "-n", str(ranks)] + pvbatch
-    log = open(os.path.join(work, "server.log"), "w")
-    server = subprocess.Popen(rt.XVFB + pvbatch, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+    # Two pvbatch ranks on one Xvfb now and then hang at start-up (or lose the
+    # X server): start again, at most twice, as the other MPI picture tests do.
+    for attempt in range(3):
+        log = open(os.path.join(work, "server.log"), "w")
+        server = subprocess.Popen(rt.XVFB + pvbatch, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+        try:
+            wait_for(files["connection.json"], 45, server)
+            break
+        except AssertionError:
+            os.killpg(server.pid, 9)
+            server.wait()
+            log.close()
+            if attempt == 2:
+                raise
+            print("the server did not start (attempt %d), starting it again" % (attempt + 1))
     try:
-        wait_for(files["connection.json"], 60, server)
         servers = json.load(open(files["connection.json"]))["servers"]
         rt.check(len(servers) == ranks, "expected %d tile servers, got %s" % (ranks, servers))
         command = [client_binary, "--headless", "--output", work, "--stats", os.path.join(work, "stats.json"),

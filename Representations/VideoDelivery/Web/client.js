@@ -447,6 +447,7 @@
     if (!sink) sink = state.mode === 'webcodecs' ? new WebCodecsSink() : new MseSink();
     else if (sink instanceof MseSink && sink.closed) sink = new MseSink();
     const url = (location.protocol === 'https:' ? 'wss://' : 'ws://') + location.host + '/stream';
+    state.closedReason = '';  // this connection's own, if it ends
     const ws = socket = new WebSocket(url);
     ws.binaryType = 'arraybuffer';
     ws.onopen = () => {

@@ -63,6 +63,7 @@ function resetDecoder(askForKey) {
   decoder = null;
   codec = '';
   pending = [];
+  held = null;
   waitingForKey = true;
   if (askForKey) requestKeyFrame();
 }
@@ -93,7 +94,7 @@ function checkSupport(codecString) {
   const config = { codec: codecString, optimizeForLatency: true, hardwareAcceleration: 'no-preference' };
   VideoDecoder.isConfigSupported(config).then((r) => r.supported, () => false).then((ok) => {
     supported.set(codecString, ok);
-    const tiles = held;
+    const tiles = held || [];  // none if a reset came meanwhile
     held = null;
     if (!ok) {
       log('error', `this browser's WebCodecs cannot decode ${codecString}`);
@@ -105,16 +106,16 @@ function checkSupport(codecString) {
 }
 
 function tile(m) {
+  if (held) {
+    held.push(m);
+    return;
+  }
   if (m.flags & Flag.Unchanged) {
     if (pending.length) pending.push({ frameNumber: m.frameNumber, unchanged: true });
     else shown(m.frameNumber);
     return;
   }
   if (!config || !ctx) return;
-  if (held) {
-    held.push(m);
-    return;
-  }
   const data = new Uint8Array(m.buffer, m.offset);
   const key = (m.flags & Flag.Key) !== 0;
   if (waitingForKey && !key) {
