@@ -67,6 +67,9 @@ cmd_demo() {
     "$ROOT/Testing/Demo/raysuite_demo.py" \
     --input "$ROOT/Data/Particles/dam_break_frame_23_24389_particles.vtk" \
     --output "$out"
+  log "streaming the dam break as H.264 to the native client and to headless Chromium"
+  RAYSUITE_PLUGIN_DIR="$(plugin_dir)" /usr/bin/python3 "$ROOT/Testing/Demo/video_demo.py" \
+    "$ROOT/Data/Particles/dam_break_frame_23_24389_particles.vtk" "$out" "$BUILD_DIR/bin/raysuite-video-client"
   log "demo done: pictures and files are in $out"
 }
 

@@ -113,3 +113,8 @@ raysuite_add_python_test(clientserver.VideoStreamView LABELS clientserver video
 raysuite_add_python_test(browser.VideoClient LABELS browser video TIMEOUT 180
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_browser_client.py"
     $<TARGET_FILE:raysuite_video_test_server> "${PROJECT_SOURCE_DIR}/Representations/VideoDelivery/Web")
+# The README demo's video part: the dam break streamed to the native client and headless Chromium.
+raysuite_add_python_test(demo.VideoStreaming LABELS demo video TIMEOUT 300
+  COMMAND ${RAYSUITE_PYTHON} "${PROJECT_SOURCE_DIR}/Testing/Demo/video_demo.py"
+    "${RAYSUITE_PARTICLES}/dam_break_frame_23_24389_particles.vtk" "${CMAKE_CURRENT_BINARY_DIR}/work/demo.VideoStreaming"
+    $<TARGET_FILE:raysuite-video-client>)

@@ -163,10 +163,19 @@ int Codecs(const std::vector<std::vector<std::uint8_t>>& frames, int w, int h, c
 int Pipeline(const std::vector<std::vector<std::uint8_t>>& frames, int w, int h, const std::string& out) {
   const LoopResult bare = BareLoop(frames, w, h, Codec::H264, "ultrafast", 16'000'000, false);
   StreamServerOptions options;
+  // Threads per stage (0: one per core), to weigh latency against throughput.
+  const char* threads = std::getenv("RAYSUITE_VIDEO_STAGE_THREADS");
+  int encodeThreads = 0, convertThreads = 0, decodeThreads = 0;
+  if (threads) {
+    std::sscanf(threads, "%d,%d,%d", &encodeThreads, &convertThreads, &decodeThreads);
+  }
+  options.encoder.threads = encodeThreads;
+  options.encoder.conversionThreads = convertThreads;
   TileStreamServer server(options);
   StreamClientOptions clientOptions;
   clientOptions.port = server.Port();
   clientOptions.decoder = "h264";
+  clientOptions.decoderThreads = decodeThreads;
   TileStreamClient client(clientOptions);
   server.WaitForClients(1, std::chrono::seconds(5));
   // Latency: one frame at a time, so that no stage waits behind another frame.
@@ -253,7 +262,8 @@ int Serve(const std::vector<std::vector<std::uint8_t>>& frames, int w, int h, in
 
 int Tiles(const std::string& self, const std::string& path, int w, int h, int count, const std::string& out) {
   const int tiles = 4;
-  const double seconds = 6, rate = 200;
+  const double seconds = 6;
+  const double rate = std::getenv("RAYSUITE_TILES_HZ") ? std::atof(std::getenv("RAYSUITE_TILES_HZ")) : 100;
   const std::int64_t start = NowNs() + 3'000'000'000LL;
   std::vector<pid_t> children;
   std::vector<Endpoint> endpoints;
@@ -267,7 +277,7 @@ int Tiles(const std::string& self, const std::string& path, int w, int h, int co
       ::dup2(pipe[1], 1);
       const std::vector<std::string> args{self, "serve", path, std::to_string(w), std::to_string(h),
         std::to_string(count), "0", std::to_string(t), std::to_string(tiles), std::to_string(start),
-        std::to_string(seconds), std::to_string(rate)};
+        std::to_string(seconds + 1), std::to_string(rate)};
       std::vector<char*> argv;
       for (const auto& a : args) {
         argv.push_back(const_cast<char*>(a.c_str()));
@@ -295,7 +305,8 @@ int Tiles(const std::string& self, const std::string& path, int w, int h, int co
   std::uint64_t number = 0;
   long frames = 0;
   Clock::time_point first, last;
-  while (NowNs() < start + static_cast<std::int64_t>((seconds + 1) * 1e9)) {
+  // The servers stream a second longer than the client counts.
+  while (NowNs() < start + static_cast<std::int64_t>(seconds * 1e9)) {
     if (session.NextFrame(rgba, vw, vh, number, std::chrono::milliseconds(100))) {
       if (NowNs() > start + 1'000'000'000LL) {  // after a second of warm-up
         if (frames++ == 0) {

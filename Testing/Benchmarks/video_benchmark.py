@@ -31,8 +31,9 @@ def frames(build, width, height, count):
     return raw, json.load(open(peers))
 
 
-def run(binary, mode, raw, width, height, count, out):
-    subprocess.run([binary, mode, raw, str(width), str(height), str(count), out], check=True)
+def run(binary, mode, raw, width, height, count, out, env=None):
+    subprocess.run([binary, mode, raw, str(width), str(height), str(count), out], check=True,
+                   env=dict(os.environ, **(env or {})))
     return json.load(open(out))
 
 
@@ -107,19 +108,25 @@ def main():
     parser.add_argument("out")
     parser.add_argument("--runs", type=int, default=5)
     parser.add_argument("--quick", action="store_true")
+    parser.add_argument("--reuse-codecs", action="store_true", help="keep the codec sweep of the last run")
     args = parser.parse_args()
     binary = os.path.join(args.build, "bin", "raysuite_video_benchmark")
     os.makedirs(args.out, exist_ok=True)
     raw1080, peers1080 = frames(args.build, 1920, 1080, 60)
     raw2160, peers2160 = frames(args.build, 3840, 2160, 16)
     tmp = os.path.join(args.build, "bench-data")
-    codecs = run(binary, "codecs", raw1080, 1920, 1080, 12 if args.quick else 30, os.path.join(tmp, "codecs.json"))
+    sweep = os.path.join(tmp, "codecs.json")
+    if args.reuse_codecs and os.path.exists(sweep):
+        codecs = json.load(open(sweep))
+    else:
+        codecs = run(binary, "codecs", raw1080, 1920, 1080, 12 if args.quick else 30, sweep)
     p1080 = [run(binary, "pipeline", raw1080, 1920, 1080, 30, os.path.join(tmp, "p1080_%d.json" % i))
              for i in range(args.runs)]
     p2160 = [run(binary, "pipeline", raw2160, 3840, 2160, 16, os.path.join(tmp, "p2160_%d.json" % i))
              for i in range(max(1, args.runs // 2))]
-    tiles = [run(binary, "tiles", raw1080, 1920, 1080, 30, os.path.join(tmp, "tiles_%d.json" % i))
-             for i in range(max(1, args.runs // 2))]
+    # Offered at the target rate (100 Hz) and at 60 Hz.
+    tiles = {hz: [run(binary, "tiles", raw1080, 1920, 1080, 10, os.path.join(tmp, "tiles_%d_%d.json" % (hz, i)),
+                      {"RAYSUITE_TILES_HZ": str(hz)}) for i in range(max(1, args.runs // 2))] for hz in (100, 60)}
     lz4 = peers1080["peers"]["LZ4 (ParaView default, vtkLZ4Compressor 0 3)"]["bytes_per_frame_median"]
     best = [r for r in codecs["runs"] if r["ssim"] is not None and r["ssim"] >= 0.98]
     smallest = min(best, key=lambda r: r["bytes_per_frame"]) if best else None
@@ -128,10 +135,10 @@ def main():
         "machine": os.uname().nodename, "cpus": os.cpu_count(),
         "codecs_1080p": codecs, "peers_1080p": peers1080, "peers_2160p": peers2160,
         "pipeline_1080p": pipeline_summary(p1080), "pipeline_2160p": pipeline_summary(p2160),
-        "tiles_4x960x540": {"assembled_hz_median": statistics.median(t["assembled_hz"] for t in tiles),
-                            "assembled_hz_min_max": [min(t["assembled_hz"] for t in tiles),
-                                                     max(t["assembled_hz"] for t in tiles)],
-                            "runs": tiles},
+        "tiles_4x960x540": {str(hz): {"assembled_hz_median": statistics.median(t["assembled_hz"] for t in runs),
+                                      "assembled_hz_min_max": [min(t["assembled_hz"] for t in runs),
+                                                               max(t["assembled_hz"] for t in runs)],
+                                      "runs": runs} for hz, runs in tiles.items()},
         "bandwidth": {"lz4_bytes_per_frame": lz4, "h264_16mbps_ultrafast_bytes": at16["bytes_per_frame"],
                       "h264_16mbps_ultrafast_ssim": at16["ssim"], "ratio_at_16mbps": lz4 / at16["bytes_per_frame"],
                       "smallest_at_ssim_0_98": smallest,
@@ -141,7 +148,7 @@ def main():
         json.dump(result, f, indent=1)
     plots(codecs, peers1080, result["pipeline_1080p"], os.path.join(SOURCE, "Documentation", "images"))
     print(json.dumps({k: result[k] for k in ("bandwidth", "pipeline_1080p", "pipeline_2160p")}, indent=1))
-    print("tiles:", result["tiles_4x960x540"]["assembled_hz_median"])
+    print("tiles:", {hz: r["assembled_hz_median"] for hz, r in result["tiles_4x960x540"].items()})
 
 
 if __name__ == "__main__":

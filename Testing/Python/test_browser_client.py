@@ -16,62 +16,34 @@ WEB_ROOT defaults to $RAYSUITE_SOURCE_DIR (or this checkout)
 /Representations/VideoDelivery/Web. Exit status 0 on success.
 """
 import base64
-import ctypes
 import json
 import os
 import queue
 import shutil
 import signal
-import socket
 import subprocess
 import sys
 import tempfile
 import threading
 import time
 import traceback
-import urllib.error
-import urllib.request
 
 import numpy as np
 
-CHROMIUM = "/usr/bin/chromium"
-CHROMEDRIVER = "/usr/bin/chromedriver"
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "Tools"))
+from headless_chromium import CHROMEDRIVER, CHROMIUM, Failure, WebDriver, die_with_parent, kill_group, wait_for  # noqa: E402
+
 TOKEN = "browser-test"
 VIEW_WIDTH, VIEW_HEIGHT = 640, 360
 SSIM_MIN = 0.95
 DRAG_PIXELS = 200
 RESIZED = (481, 271)  # odd: the stream pads to even, the page crops
 FRAMES_WANTED = 30  # one second of stream at the server's 30 Hz
-ELEMENT = "element-6066-11e4-a52e-4f735466cecf"  # the W3C web element key
-
-
-class Failure(Exception):
-    pass
 
 
 def log(text):
     print(text, flush=True)
 
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def wait_for(what, probe, timeout, interval=0.1):
-    """probe() until it returns something true; Failure naming `what` after `timeout` s."""
-    end = time.monotonic() + timeout
-    while True:
-        value = probe()
-        if value:
-            return value
-        if time.monotonic() > end:
-            raise Failure(f"timed out after {timeout:.0f} s waiting for {what}")
-        time.sleep(interval)
-
-
-# ---- images ------------------------------------------------------------------
 
 def read_ppm(path):
     with open(path, "rb") as f:
@@ -199,115 +171,6 @@ class StreamServer:
     def stderr_tail(self, lines=40):
         with open(self.stderr_path, errors="replace") as f:
             return "".join(f.readlines()[-lines:])
-
-
-def die_with_parent():
-    """preexec_fn: SIGKILL when this test dies (a CTest timeout, say), no orphan left."""
-    PR_SET_PDEATHSIG = 1
-    ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGKILL)
-
-
-def kill_group(proc):
-    """The process and whatever it started in its session (Chromium's helpers)."""
-    try:
-        os.killpg(proc.pid, signal.SIGKILL)
-    except (ProcessLookupError, PermissionError):
-        pass
-    try:
-        proc.wait(5)
-    except subprocess.TimeoutExpired:
-        pass
-
-
-# ---- WebDriver ---------------------------------------------------------------
-
-class WebDriver:
-    """The few W3C WebDriver commands this test needs, over chromedriver's HTTP API."""
-
-    def __init__(self, work):
-        self.port = free_port()
-        self.log_path = os.path.join(work, "chromedriver.log")
-        self.proc = subprocess.Popen(
-            [CHROMEDRIVER, f"--port={self.port}", f"--log-path={self.log_path}"],
-            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True,
-            preexec_fn=die_with_parent)
-        self.base = f"http://127.0.0.1:{self.port}"
-        self.session = None
-        wait_for("chromedriver", self._ready, 15)
-
-    def _ready(self):
-        try:
-            return self.call("GET", "/status", timeout=2).get("ready")
-        except (OSError, Failure):
-            return False
-
-    def call(self, method, path, body=None, timeout=30):
-        data = None if body is None else json.dumps(body).encode()
-        request = urllib.request.Request(self.base + path, data=data, method=method,
-                                         headers={"Content-Type": "application/json"})
-        try:
-            with urllib.request.urlopen(request, timeout=timeout) as reply:
-                return json.loads(reply.read())["value"]
-        except urllib.error.HTTPError as e:
-            try:
-                value = json.loads(e.read())["value"]
-                message = f"{value.get('error')}: {value.get('message', '').splitlines()[0]}"
-            except (ValueError, KeyError, IndexError, AttributeError):
-                message = str(e)
-            raise Failure(f"WebDriver {method} {path}: {message}")
-
-    def start(self, user_data_dir):
-        args = ["--headless=new", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-                "--disable-background-networking", "--disable-component-update", "--disable-sync",
-                f"--user-data-dir={user_data_dir}", f"--window-size={VIEW_WIDTH + 100},{VIEW_HEIGHT + 200}"]
-        capabilities = {"browserName": "chrome",
-                        "goog:chromeOptions": {"binary": CHROMIUM, "args": args},
-                        "goog:loggingPrefs": {"browser": "ALL"}}
-        value = self.call("POST", "/session", {"capabilities": {"alwaysMatch": capabilities}}, timeout=60)
-        self.session = value["sessionId"]
-        self.call("POST", self._s("/timeouts"), {"script": 20000, "pageLoad": 20000})
-        return value["capabilities"].get("browserVersion", "?")
-
-    def _s(self, path):
-        return f"/session/{self.session}{path}"
-
-    def navigate(self, url):
-        self.call("POST", self._s("/url"), {"url": url})
-
-    def execute(self, script, *args):
-        return self.call("POST", self._s("/execute/sync"), {"script": script, "args": list(args)})
-
-    def execute_async(self, script, *args):
-        return self.call("POST", self._s("/execute/async"), {"script": script, "args": list(args)})
-
-    def element(self, css):
-        value = self.call("POST", self._s("/element"), {"using": "css selector", "value": css})
-        return {ELEMENT: value[ELEMENT]}
-
-    def drag(self, element, dx):
-        """Left-button drag across `element` (from left of its centre), dx pixels in 300 ms."""
-        actions = [{"type": "pointerMove", "duration": 0, "origin": element, "x": -dx // 2, "y": 0},
-                   {"type": "pointerDown", "button": 0},
-                   {"type": "pointerMove", "duration": 300, "origin": "pointer", "x": dx, "y": 0},
-                   {"type": "pointerUp", "button": 0}]
-        self.call("POST", self._s("/actions"),
-                  {"actions": [{"type": "pointer", "id": "mouse", "parameters": {"pointerType": "mouse"},
-                                "actions": actions}]})
-        self.call("DELETE", self._s("/actions"))
-
-    def browser_log(self):
-        # chromedriver's extension (goog:loggingPrefs) for the page's console.
-        entries = self.call("POST", self._s("/se/log"), {"type": "browser"}, timeout=10)
-        return [f"{e.get('level')} {e.get('message')}" for e in entries]
-
-    def quit(self):
-        if self.session:
-            try:
-                self.call("DELETE", self._s(""), timeout=10)
-            except (OSError, Failure):
-                pass
-            self.session = None
-        kill_group(self.proc)
 
 
 # ---- the checks --------------------------------------------------------------
@@ -499,7 +362,7 @@ def main(argv):
         server = StreamServer(binary, web_root, work)
         log(f"server on port {server.port}")
         wd = WebDriver(work)
-        version = wd.start(os.path.join(work, "chromium-profile"))
+        version = wd.start(os.path.join(work, "chromium-profile"), (VIEW_WIDTH + 100, VIEW_HEIGHT + 200))
         log(f"Chromium {version} via chromedriver on port {wd.port}")
         for mode in ("webcodecs", "mse"):
             check_mode(wd, server, mode, work)
