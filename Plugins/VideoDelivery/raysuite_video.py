@@ -16,6 +16,7 @@ stream, so use ``tile_per_rank=False`` for a browser on a multi-rank server.
 """
 import json
 import math
+import os
 import time
 
 from paraview import servermanager as _sm
@@ -70,6 +71,9 @@ class ViewStream(object):
         azimuth, elevation, pan_x, pan_y, zoom, events = list(self.proxy.GetProperty("Interaction"))
         if not events:
             return False
+        if os.environ.get("RAYSUITE_VIDEO_TRACE"):
+            print("raysuite_video: %d input events: azimuth %.1f, elevation %.1f, pan %.3f %.3f, zoom %.3f" %
+                  (events, azimuth, elevation, pan_x, pan_y, zoom), flush=True)
         camera = self.view.GetActiveCamera()
         moved = False
         if azimuth or elevation:

@@ -20,6 +20,18 @@ import compare_images  # noqa: E402
 from headless_chromium import WebDriver, kill_group  # noqa: E402
 
 
+def canvas(wd):
+    """The page's picture now: (frame number, RGB array)."""
+    import base64
+    import numpy as np
+    shot = wd.execute_async("const done = arguments[arguments.length - 1];"
+                            "window.raysuite.snapshot().then(done, (e) => done({error: String(e)}));")
+    if "error" in shot:
+        raise RuntimeError("the page could not snapshot its canvas: " + shot["error"])
+    rgba = np.frombuffer(base64.b64decode(shot["rgbaBase64"]), np.uint8).reshape(shot["height"], shot["width"], 4)
+    return shot["frameNumber"], np.ascontiguousarray(rgba[..., :3])
+
+
 def main():
     frame, out, client = sys.argv[1:4]
     out = os.path.join(out, "video")
@@ -40,7 +52,7 @@ def main():
         address = json.load(open(connection))["servers"][0]
         print("streaming the dam break at", address)
         native = subprocess.run([client, "--connect", address, "--headless", "--frames", "90", "--seconds", "60",
-                                 "--drag", "0.2,0", "--drag-after", "10", "--output", out,
+                                 "--drag", "0.08,0", "--drag-after", "10", "--output", out,
                                  "--bitstream", os.path.join(out, "dam_break.h264"),
                                  "--stats", os.path.join(out, "native_stats.json")],
                                 capture_output=True, text=True, timeout=120)
@@ -65,24 +77,28 @@ def main():
                     time.sleep(0.2)
                 return state
 
-            first = wait(lambda s: s.get("frames", 0) >= 1)
-            # A drag in the page turns the server's camera; the new frames follow.
-            wd.drag(wd.element("#view"), 240)
+            wait(lambda s: s.get("frames", 0) >= 1)
+            time.sleep(2)  # the first frames (the decoder may ask for a key frame) settle
+            before_frame, before = canvas(wd)
+            first = wd.execute(page)
+            # A drag in the page turns the server's camera; the new frame follows
             # (a Fluid Surface frame takes a fraction of a second: the drag's
-            # moves fold into one or two new frames)
-            state = wait(lambda s: s.get("frames", 0) > first.get("frames", 0), 60)
+            # moves fold into one or two new frames).
+            wd.drag(wd.element("#view"), 100)
+            end = time.time() + 60
+            while True:
+                frame_number, after = canvas(wd)
+                score = compare_images.ssim(before, after)
+                if score < 0.98 or time.time() > end:
+                    break
+                time.sleep(0.5)
+            state = wd.execute(page)
             summary["browser_frames_before_drag"] = first.get("frames", 0)
-            shot = wd.execute_async("const done = arguments[arguments.length - 1];"
-                                    "window.raysuite.snapshot().then(done, (e) => done({error: String(e)}));")
-            if "error" in shot:
-                raise RuntimeError("the page could not snapshot its canvas: " + shot["error"])
-            import base64
-            import numpy as np
-            rgba = np.frombuffer(base64.b64decode(shot["rgbaBase64"]), np.uint8).reshape(shot["height"], shot["width"], 4)
-            compare_images.write_png(os.path.join(out, "browser_canvas.png"), rgba[..., :3])
-            summary["browser"] = dict(state, frame_number=shot["frameNumber"])
-            print("browser page (%s): %d frames shown, the drag turned the camera (frame %s)" %
-                  (state.get("mode"), state.get("frames", 0), shot["frameNumber"]))
+            summary["browser_drag_ssim"] = score
+            compare_images.write_png(os.path.join(out, "browser_canvas.png"), after)
+            summary["browser"] = dict(state, frame_number=frame_number)
+            print("browser page (%s): %d frames shown; picture before and after a drag: SSIM %.3f" %
+                  (state.get("mode"), state.get("frames", 0), summary["browser_drag_ssim"]))
         finally:
             wd.quit()
     finally:
@@ -99,7 +115,8 @@ def main():
     with open(os.path.join(out, "summary.json"), "w") as f:
         json.dump(summary, f, indent=1)
     browser = summary.get("browser", {})
-    moved = browser.get("frames", 0) > summary.get("browser_frames_before_drag", 0)
+    moved = browser.get("frames", 0) > summary.get("browser_frames_before_drag", 0) and \
+        summary.get("browser_drag_ssim", 1) < 0.98
     return 0 if probe.returncode == 0 and moved else 1
 
 

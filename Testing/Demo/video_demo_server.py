@@ -27,7 +27,10 @@ pvs.ColorBy(surface, ("POINTS", "velocity", "Magnitude"))
 surface.RescaleTransferFunctionToDataRange(True, False)
 pvs.Show(pvs.Outline(Input=frame), view)
 pvs.ResetCamera(view)
-view.CameraPosition = [-0.6, 1.6, 2.8]
+camera = view.GetActiveCamera()
+camera.Elevation(25)
+camera.Azimuth(-30)
+camera.Dolly(1.3)
 pvs.Render(view)
 stream = raysuite_video.stream_view(view, tile_per_rank=False, connection_file=connection, frame_rate=30)
 deadline = time.time() + 240

@@ -30,7 +30,7 @@ def client_picture(view):
     image = grab.GetOutput()
     w, h, _ = image.GetDimensions()
     rgb = vtk_to_numpy(image.GetPointData().GetScalars()).reshape(h, w, -1)[::-1, :, :3]
-    return rgb.astype(float)
+    return rgb.copy()  # uint8, as compare_images expects of 0-255 pictures
 
 
 def counters(view):
@@ -56,6 +56,8 @@ def main():
     port, out_dir = int(sys.argv[1]), sys.argv[3]
     os.makedirs(out_dir, exist_ok=True)
     pvs.Connect("localhost", port)
+    # The cameras below, not a reset at each view's first render.
+    pvs._DisableFirstRenderCameraReset()
     rt.check(servermanager.ActiveConnection.GetNumberOfDataPartitions() == 2, "the server must run 2 ranks")
     plugin = rt.plugin_path("RaySuiteVideoDelivery")
     pvs.LoadPlugin(plugin, remote=True, ns=globals())
