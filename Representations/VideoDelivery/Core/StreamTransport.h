@@ -6,6 +6,7 @@
 #include "TcpSocket.h"
 
 #include <chrono>
+#include <functional>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -26,6 +27,13 @@ public:
   virtual std::string PeerName() const = 0;
   /// "tcp" or "websocket".
   virtual const char* Kind() const = 0;
+
+protected:
+  /// The receive loop both transports share: the next whole message from
+  /// `reader`, calling `more(error)` for bytes whenever it needs some;
+  /// `more` returns false on timeout and sets `error` on bad data.
+  static MessageReader::Status NextMessage(MessageReader& reader, Message& message, std::string& error,
+    const std::function<bool(std::string&)>& more);
 };
 
 /// The protocol straight on a TCP socket.

@@ -11,22 +11,29 @@ void TcpTransport::Send(const std::vector<std::uint8_t>& framed, std::chrono::mi
   Socket_.SendAll(framed.data(), framed.size(), timeout);
 }
 
-MessageReader::Status TcpTransport::Receive(Message& message, std::string& error, std::chrono::milliseconds timeout) {
-  std::uint8_t buffer[65536];
+MessageReader::Status StreamTransport::NextMessage(MessageReader& reader, Message& message, std::string& error,
+  const std::function<bool(std::string&)>& more) {
   for (;;) {
-    auto status = Reader_.Next(message);
+    auto status = reader.Next(message);
     if (status == MessageReader::Status::Error) {
-      error = Reader_.ErrorText();
+      error = reader.ErrorText();
     }
     if (status != MessageReader::Status::NeedMore) {
       return status;
     }
-    std::size_t got = Socket_.Receive(buffer, sizeof(buffer), timeout);
-    if (got == 0) {
-      return MessageReader::Status::NeedMore;
+    if (!more(error)) {
+      return error.empty() ? MessageReader::Status::NeedMore : MessageReader::Status::Error;
     }
-    Reader_.Feed(buffer, got);
   }
+}
+
+MessageReader::Status TcpTransport::Receive(Message& message, std::string& error, std::chrono::milliseconds timeout) {
+  return NextMessage(Reader_, message, error, [&](std::string&) {
+    std::uint8_t buffer[65536];
+    const std::size_t got = Socket_.Receive(buffer, sizeof(buffer), timeout);
+    Reader_.Feed(buffer, got);
+    return got > 0;
+  });
 }
 
 }  // namespace raysuite::video

@@ -95,25 +95,13 @@ bool WebSocketTransport::Unwrap(std::string& error, std::chrono::milliseconds ti
 
 MessageReader::Status WebSocketTransport::Receive(Message& message, std::string& error,
   std::chrono::milliseconds timeout) {
-  std::uint8_t buffer[65536];
-  for (;;) {
-    auto status = Reader_.Next(message);
-    if (status == MessageReader::Status::Error) {
-      error = Reader_.ErrorText();
-    }
-    if (status != MessageReader::Status::NeedMore) {
-      return status;
-    }
-    std::size_t got = Socket_.Receive(buffer, sizeof(buffer), timeout);
-    if (got == 0) {
-      return MessageReader::Status::NeedMore;
-    }
+  return NextMessage(Reader_, message, error, [&](std::string& bad) {
+    std::uint8_t buffer[65536];
+    const std::size_t got = Socket_.Receive(buffer, sizeof(buffer), timeout);
     Raw_.insert(Raw_.end(), buffer, buffer + got);
-    Unwrap(error, timeout);
-    if (!error.empty()) {
-      return MessageReader::Status::Error;
-    }
-  }
+    Unwrap(bad, timeout);
+    return got > 0 && bad.empty();
+  });
 }
 
 }  // namespace raysuite::video
