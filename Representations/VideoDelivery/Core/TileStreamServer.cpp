@@ -31,13 +31,13 @@ TileStreamServer::~TileStreamServer() {
   if (Acceptor_.joinable()) {
     Acceptor_.join();
   }
-  std::vector<std::thread> handshakes;
+  std::vector<PendingHandshake> handshakes;
   {
     std::lock_guard<std::mutex> lock(Mutex_);
     handshakes.swap(Handshakes_);
   }
-  for (auto& t : handshakes) {
-    t.join();
+  for (auto& h : handshakes) {
+    h.thread.join();
   }
   std::lock_guard<std::mutex> lock(Mutex_);
   for (auto& c : Connections_) {
@@ -64,8 +64,22 @@ void TileStreamServer::AcceptLoop() {
       continue;
     }
     std::lock_guard<std::mutex> lock(Mutex_);
+    // Threads of finished handshakes are joined here, so that a server up
+    // for days does not collect them.
+    for (auto it = Handshakes_.begin(); it != Handshakes_.end();) {
+      if (*it->done) {
+        it->thread.join();
+        it = Handshakes_.erase(it);
+      } else {
+        ++it;
+      }
+    }
     // A thread per handshake: a client that never says hello blocks no one.
-    Handshakes_.emplace_back(&TileStreamServer::Handshake, this, std::move(client));
+    auto done = std::make_shared<std::atomic<bool>>(false);
+    Handshakes_.push_back(PendingHandshake{std::thread([this, done, socket = std::move(client)]() mutable {
+      Handshake(std::move(socket));
+      *done = true;
+    }), done});
   }
 }
 

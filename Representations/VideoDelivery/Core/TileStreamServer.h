@@ -93,7 +93,11 @@ private:
 
   mutable std::mutex Mutex_;
   std::vector<std::unique_ptr<ServerConnection>> Connections_;
-  std::vector<std::thread> Handshakes_;
+  struct PendingHandshake {
+    std::thread thread;
+    std::shared_ptr<std::atomic<bool>> done;
+  };
+  std::vector<PendingHandshake> Handshakes_;
   ConnectionCounters Closed_;  // totals of connections already gone
   ServerCounters Totals_;
   std::vector<InputEventMessage> Events_;

@@ -19,7 +19,7 @@ std::vector<int> Split(int total, int parts) {
 }  // namespace
 
 TilingAutoTuner::TilingAutoTuner(int width, int height, int rows, int columns, int minimumSize)
-  : Width_(width), Height_(height), MinimumSize_(std::max(1, minimumSize)) {
+  : MinimumSize_(std::max(1, minimumSize)) {
   if (rows < 1 || columns < 1 || width < columns * MinimumSize_ || height < rows * MinimumSize_) {
     throw std::invalid_argument("tiling: " + std::to_string(rows) + "x" + std::to_string(columns) +
       " tiles do not fit " + std::to_string(width) + "x" + std::to_string(height));
@@ -28,7 +28,7 @@ TilingAutoTuner::TilingAutoTuner(int width, int height, int rows, int columns, i
   Current_.columnWidths.assign(static_cast<std::size_t>(rows), Split(width, columns));
 }
 
-std::vector<TileRect> TilingAutoTuner::TilesOf(const Tiling& tiling, int width) {
+std::vector<TileRect> TilingAutoTuner::TilesOf(const Tiling& tiling) {
   std::vector<TileRect> tiles;
   int y = 0;
   for (std::size_t r = 0; r < tiling.rowHeights.size(); ++r) {
@@ -37,13 +37,12 @@ std::vector<TileRect> TilingAutoTuner::TilesOf(const Tiling& tiling, int width) 
       tiles.push_back(TileRect{x, y, w, tiling.rowHeights[r]});
       x += w;
     }
-    (void)width;
     y += tiling.rowHeights[r];
   }
   return tiles;
 }
 
-std::vector<TileRect> TilingAutoTuner::Tiles() const { return TilesOf(Current_, Width_); }
+std::vector<TileRect> TilingAutoTuner::Tiles() const { return TilesOf(Current_); }
 
 bool TilingAutoTuner::Shift(std::vector<int>& sizes, const std::vector<double>& seconds) const {
   const auto slow = static_cast<std::size_t>(std::max_element(seconds.begin(), seconds.end()) - seconds.begin());

@@ -40,12 +40,12 @@ public:
   int Iterations() const { return Iterations_; }
 
 private:
-  static std::vector<TileRect> TilesOf(const Tiling& tiling, int width);
+  static std::vector<TileRect> TilesOf(const Tiling& tiling);
   // Shrinks sizes[slow], grows sizes[fast]; false when nothing can move.
   bool Shift(std::vector<int>& sizes, const std::vector<double>& seconds) const;
   void FinishPhase();
 
-  int Width_, Height_, MinimumSize_;
+  int MinimumSize_;
   Tiling Current_;
   int Phase_ = 0;  // 0 rows, 1 columns, 2 done
   int Iterations_ = 0;
