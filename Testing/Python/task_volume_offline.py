@@ -72,7 +72,12 @@ def main():
     second = task_volume_scene.counters(display)
     print("offline first frame", first, "second", second)
     rt.check(first["bricks_read"] > 0 and first["bytes_read"] > 0, "bricks read on demand: %s" % first)
-    rt.check(second["bricks_read"] == 0, "kept for the next frame: %s" % second)
+    # Bricks read once are kept. Opacity culling depends on which tasks win
+    # the race to the front, so a brick skipped as hidden in the first frame
+    # may be needed in the second: only those may be read then.
+    hidden = first["blocks_visible"] - first["bricks_read"]
+    rt.check(second["bricks_read"] <= hidden,
+             "kept for the next frame: %s (%d bricks were never read in the first)" % (second, hidden))
     ranks = sm.vtkProcessModule.GetProcessModule().GetNumberOfLocalPartitions()
     if write:
         # The same volume in memory, the same picture.
