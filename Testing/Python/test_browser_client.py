@@ -31,6 +31,7 @@ import traceback
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "Tools"))
+import compare_images  # noqa: E402  (SSIM as every RaySuite test measures it)
 from headless_chromium import CHROMEDRIVER, CHROMIUM, Failure, WebDriver, die_with_parent, kill_group, wait_for  # noqa: E402
 
 TOKEN = "browser-test"
@@ -55,34 +56,8 @@ def read_ppm(path):
     return np.frombuffer(pixels, np.uint8).reshape(int(height), int(width), 3)
 
 
-def write_ppm(path, rgb):
-    with open(path, "wb") as f:
-        f.write(b"P6\n%d %d\n255\n" % (rgb.shape[1], rgb.shape[0]))
-        f.write(np.ascontiguousarray(rgb, np.uint8).tobytes())
-
-
 def luma(rgb):
-    rgb = rgb.astype(np.float64)
-    return 0.299 * rgb[..., 0] + 0.587 * rgb[..., 1] + 0.114 * rgb[..., 2]
-
-
-def ssim(a, b):
-    """Mean SSIM of two luma images: 11x11 Gaussian (sigma 1.5), valid region."""
-    taps = np.exp(-0.5 * (np.arange(11) - 5) ** 2 / 1.5 ** 2)
-    taps /= taps.sum()
-
-    def blur(x):  # separable, 'valid'
-        h, w = x.shape
-        rows = sum(t * x[:, k:k + w - 10] for k, t in enumerate(taps))
-        return sum(t * rows[k:k + h - 10, :] for k, t in enumerate(taps))
-
-    c1, c2 = (0.01 * 255) ** 2, (0.03 * 255) ** 2
-    mu_a, mu_b = blur(a), blur(b)
-    var_a = blur(a * a) - mu_a ** 2
-    var_b = blur(b * b) - mu_b ** 2
-    cov = blur(a * b) - mu_a * mu_b
-    s = ((2 * mu_a * mu_b + c1) * (2 * cov + c2)) / ((mu_a ** 2 + mu_b ** 2 + c1) * (var_a + var_b + c2))
-    return float(s.mean())
+    return rgb.astype(np.float64) @ np.array([0.299, 0.587, 0.114])
 
 
 def frame_code(rgb):
@@ -217,7 +192,7 @@ def check_picture(wd, server, mode, label, work, size=(VIEW_WIDTH, VIEW_HEIGHT),
     for n in candidates:
         reference = server.frame(n) if n > 0 else None
         if reference is not None and reference.shape == picture.shape:
-            score = ssim(luma(picture), luma(reference))
+            score = compare_images.ssim(picture, reference)
             if score > best[0]:
                 best = (score, n, reference)
     score, matched, reference = best
@@ -227,10 +202,10 @@ def check_picture(wd, server, mode, label, work, size=(VIEW_WIDTH, VIEW_HEIGHT),
         f"SSIM {score:.4f}")
     if score < SSIM_MIN:
         base = os.path.join(work, f"{mode}-{label.replace(' ', '_')}")
-        write_ppm(base + "-page.ppm", picture)
-        write_ppm(base + "-server.ppm", reference)
+        compare_images.write_png(base + "-page.png", picture)
+        compare_images.write_png(base + "-server.png", reference)
         raise Failure(f"{label}: SSIM {score:.4f} < {SSIM_MIN} against server frame {matched}; "
-                      f"pictures in {base}-page.ppm and {base}-server.ppm")
+                      f"pictures in {base}-page.png and {base}-server.png")
     if mode == "webcodecs" and code != number & 0xFFFF:
         raise Failure(f"{label}: the canvas shows frame code {code}, but the page reports frame {number}")
     if matched < since:
