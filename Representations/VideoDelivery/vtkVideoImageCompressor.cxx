@@ -2,6 +2,7 @@
 #include "vtkVideoImageCompressor.h"
 
 #include "PixelConverter.h"
+#include "Premultiplied.h"
 #include "VideoDecoder.h"
 #include "VideoEncoder.h"
 
@@ -166,28 +167,20 @@ int vtkVideoImageCompressor::Compress()
         in.ToYuv = std::make_unique<PixelConverter>(ew, eh, AV_PIX_FMT_RGBA, in.Encoder->InputPixelFormat());
         this->InUse = in.Encoder->EncoderName();
       }
-      // Premultiplied RGBA over the background, into an even-sized copy.
-      in.Padded.assign(static_cast<std::size_t>(ew) * eh * 4, 255);
-      int background[3];
-      for (int c = 0; c < 3; ++c)
-      {
-        background[c] = static_cast<int>(this->Background[c] * 255.0 + 0.5);
-      }
+      // An even-sized copy (edge pixels repeated), laid over the background.
+      in.Padded.resize(static_cast<std::size_t>(ew) * eh * 4);
       const std::uint8_t* pixels = input->GetPointer(0);
       for (int j = 0; j < eh; ++j)
       {
         const std::uint8_t* from = pixels + static_cast<std::size_t>(std::min(j, h - 1)) * w * 4;
         std::uint8_t* to = in.Padded.data() + static_cast<std::size_t>(j) * ew * 4;
-        for (int i = 0; i < ew; ++i)
+        std::memcpy(to, from, static_cast<std::size_t>(w) * 4);
+        if (ew != w)
         {
-          const std::uint8_t* p = from + 4 * std::min(i, w - 1);
-          const int transparent = 255 - p[3];
-          for (int c = 0; c < 3; ++c)
-          {
-            to[4 * i + c] = static_cast<std::uint8_t>(std::min(255, p[c] + (transparent * background[c] + 127) / 255));
-          }
+          std::memcpy(to + 4 * w, from + 4 * (w - 1), 4);
         }
       }
+      LayOverBackground(in.Padded.data(), ew, eh, ew * 4, this->Background);
       const std::uint8_t* rgba = in.Padded.data();
       VideoFrame source = WrapRgba(const_cast<std::uint8_t*>(rgba), ew, eh, ew * 4);
       VideoFrame yuv = in.ToYuv->Convert(*source);

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkVideoStreamServer.h"
 
+#include "Premultiplied.h"
 #include "TileStreamServer.h"
 
 #include "vtkCommunicator.h"
@@ -235,33 +236,18 @@ void vtkVideoStreamServer::Push()
         pixels = read;
       }
       // OpenGL rows go bottom up, the stream's top down; IceT leaves the
-      // background transparent (premultiplied colours): lay it over the
-      // view's background colour, as the client would.
-      int background[3] = { 0, 0, 0 };
-      const double* b = this->View->GetRenderer()->GetBackground();
-      for (int k = 0; k < 3; ++k)
-      {
-        background[k] = static_cast<int>(b[k] * 255 + 0.5);
-      }
+      // background transparent (premultiplied colours), as the client would
+      // fill it.
       in.Picture.resize(static_cast<std::size_t>(size[0]) * size[1] * 4);
       const std::size_t row = static_cast<std::size_t>(size[0]) * 4;
       for (int j = 0; j < size[1]; ++j)
       {
-        unsigned char* to = in.Picture.data() + j * row;
-        std::memcpy(to, pixels->GetPointer(0) + (size[1] - 1 - j) * row, row);
-        if (transparentBackground)
-        {
-          for (int i = 0; i < size[0]; ++i)
-          {
-            unsigned char* p = to + 4 * i;
-            const int clear = 255 - p[3];
-            for (int k = 0; k < 3; ++k)
-            {
-              p[k] = static_cast<unsigned char>(std::min(255, p[k] + (clear * background[k] + 127) / 255));
-            }
-            p[3] = 255;
-          }
-        }
+        std::memcpy(in.Picture.data() + j * row, pixels->GetPointer(0) + (size[1] - 1 - j) * row, row);
+      }
+      if (transparentBackground)
+      {
+        LayOverBackground(in.Picture.data(), size[0], size[1], static_cast<int>(row),
+          this->View->GetRenderer()->GetBackground());
       }
     }
   }

@@ -4,6 +4,7 @@
 #include "ImageQuality.h"
 #include "Mp4Fragmenter.h"
 #include "PixelConverter.h"
+#include "Premultiplied.h"
 #include "VideoDecoder.h"
 #include "VideoEncoder.h"
 #include "VideoFixtures.h"
@@ -230,4 +231,13 @@ TEST(VideoCodec, FragmentedMp4HoldsEveryFrame) {
   avformat_close_input(&demuxer);
   av_freep(&io->buffer);
   avio_context_free(&io);
+}
+
+// Premultiplied pixels over a background: transparent gives the background,
+// opaque keeps its colour, half transparent adds half the background.
+TEST(VideoCodec, PremultipliedPicturesAreLaidOverTheBackground) {
+  std::vector<std::uint8_t> rgba{0, 0, 0, 0, 200, 100, 50, 255, 100, 50, 0, 128};
+  const double background[3] = {1.0, 0.5, 0.0};
+  LayOverBackground(rgba.data(), 3, 1, 12, background);
+  EXPECT_EQ(rgba, (std::vector<std::uint8_t>{255, 128, 0, 255, 200, 100, 50, 255, 227, 114, 0, 255}));
 }

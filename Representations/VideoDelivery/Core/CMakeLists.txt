@@ -11,6 +11,7 @@ add_library(RaySuiteVideoCore STATIC
   Mp4Fragmenter.cpp
   NetworkDelay.cpp
   PixelConverter.cpp
+  Premultiplied.cpp
   ServerConnection.cpp
   StageStatistics.cpp
   StreamProtocol.cpp
