@@ -4,6 +4,7 @@
 #include "Premultiplied.h"
 #include "TileStreamServer.h"
 
+#include "vtkCommand.h"
 #include "vtkCommunicator.h"
 #include "vtkLogger.h"
 #include "vtkMultiProcessController.h"
@@ -30,6 +31,12 @@ struct vtkVideoStreamServer::Internals
   vtkMTimeType StartedAt = 0;
   std::uint64_t Frame = 0;
   std::vector<unsigned char> Picture;  // top row first
+  int PictureSize[2] = { 0, 0 };
+  // Renders of the view's window, and the render the picture is from: a push
+  // without a render in between streams the same picture again.
+  unsigned long Renders = 0, PictureRender = 0;
+  vtkWeakPointer<vtkRenderWindow> Observed;
+  unsigned long ObserverTag = 0;
   int TileIndex = 0, TileCount = 1;
   int LastWidth = 0, LastHeight = 0;
   // Input taken from the clients, folded into camera moves until taken.
@@ -111,6 +118,10 @@ vtkVideoStreamServer::vtkVideoStreamServer()
 
 vtkVideoStreamServer::~vtkVideoStreamServer()
 {
+  if (this->Internal->Observed)
+  {
+    this->Internal->Observed->RemoveObserver(this->Internal->ObserverTag);
+  }
   this->Internal->Server.reset();
   for (char** s : { &this->Address, &this->Token, &this->Codec, &this->Preset, &this->Encoder, &this->WebRoot,
          &this->ConnectionFile })
@@ -121,7 +132,18 @@ vtkVideoStreamServer::~vtkVideoStreamServer()
 
 void vtkVideoStreamServer::SetView(vtkObject* view)
 {
+  Internals& in = *this->Internal;
+  if (in.Observed)
+  {
+    in.Observed->RemoveObserver(in.ObserverTag);
+  }
   this->View = vtkPVRenderView::SafeDownCast(view);
+  in.Observed = this->View ? this->View->GetRenderWindow() : nullptr;
+  if (in.Observed)
+  {
+    in.ObserverTag = in.Observed->AddObserver(vtkCommand::EndEvent, this, &vtkVideoStreamServer::CountRender);
+  }
+  in.Picture.clear();
   this->Modified();
 }
 
@@ -191,6 +213,60 @@ void vtkVideoStreamServer::Stop()
   this->Internal->Server.reset();
 }
 
+void vtkVideoStreamServer::CountRender()
+{
+  ++this->Internal->Renders;
+}
+
+void vtkVideoStreamServer::CapturePicture()
+{
+  Internals& in = *this->Internal;
+  vtkRenderWindow* window = this->View->GetRenderWindow();
+  // With several ranks the composited picture is IceT's (in client-server
+  // it never reaches rank 0's window); with one, the window's.
+  vtkPVSynchronizedRenderer* synchronizer = ViewAccess::Synchronizer(this->View);
+  vtkSynchronizedRenderers* parallel = synchronizer ? synchronizer->GetParallelSynchronizer() : nullptr;
+  vtkNew<vtkUnsignedCharArray> read;
+  vtkUnsignedCharArray* pixels = nullptr;
+  int size[2] = { 0, 0 };
+  if (parallel)
+  {
+    vtkSynchronizedRenderers::vtkRawImage& image = CaptureAccess::Capture(parallel);
+    if (!image.IsValid() || image.GetRawPtr()->GetNumberOfComponents() != 4)
+    {
+      return; // nothing composited since: keep the last picture
+    }
+    size[0] = image.GetWidth();
+    size[1] = image.GetHeight();
+    pixels = image.GetRawPtr();
+  }
+  else
+  {
+    const int* s = window->GetActualSize();
+    size[0] = s[0];
+    size[1] = s[1];
+    window->GetRGBACharPixelData(0, 0, size[0] - 1, size[1] - 1, 0, read);
+    pixels = read;
+  }
+  // OpenGL rows go bottom up, the stream's top down; IceT leaves the
+  // background transparent (premultiplied colours), as the client would
+  // fill it.
+  in.Picture.resize(static_cast<std::size_t>(size[0]) * size[1] * 4);
+  const std::size_t row = static_cast<std::size_t>(size[0]) * 4;
+  for (int j = 0; j < size[1]; ++j)
+  {
+    std::memcpy(in.Picture.data() + j * row, pixels->GetPointer(0) + (size[1] - 1 - j) * row, row);
+  }
+  if (parallel)
+  {
+    LayOverBackground(in.Picture.data(), size[0], size[1], static_cast<int>(row),
+      this->View->GetRenderer()->GetBackground());
+  }
+  in.PictureSize[0] = size[0];
+  in.PictureSize[1] = size[1];
+  in.PictureRender = in.Renders;
+}
+
 void vtkVideoStreamServer::Push()
 {
   Internals& in = *this->Internal;
@@ -202,53 +278,18 @@ void vtkVideoStreamServer::Push()
   int size[2] = { 0, 0 };
   if (Rank() == 0)
   {
-    vtkRenderWindow* window = this->View ? this->View->GetRenderWindow() : nullptr;
-    if (!window)
+    if (!this->View || !this->View->GetRenderWindow())
     {
       vtkErrorMacro(<< "no render view to stream: set View");
     }
     else
     {
-      // With several ranks the composited picture is IceT's (in client-server
-      // it never reaches rank 0's window); with one, the window's.
-      vtkPVSynchronizedRenderer* synchronizer = ViewAccess::Synchronizer(this->View);
-      vtkSynchronizedRenderers* parallel = synchronizer ? synchronizer->GetParallelSynchronizer() : nullptr;
-      vtkNew<vtkUnsignedCharArray> read;
-      vtkUnsignedCharArray* pixels = nullptr;
-      bool transparentBackground = false;
-      if (parallel)
+      if (in.Picture.empty() || in.Renders != in.PictureRender)
       {
-        vtkSynchronizedRenderers::vtkRawImage& image = CaptureAccess::Capture(parallel);
-        if (image.IsValid() && image.GetRawPtr()->GetNumberOfComponents() == 4)
-        {
-          size[0] = image.GetWidth();
-          size[1] = image.GetHeight();
-          pixels = image.GetRawPtr();
-          transparentBackground = true;
-        }
+        this->CapturePicture();
       }
-      if (!pixels)
-      {
-        const int* s = window->GetActualSize();
-        size[0] = s[0];
-        size[1] = s[1];
-        window->GetRGBACharPixelData(0, 0, size[0] - 1, size[1] - 1, 0, read);
-        pixels = read;
-      }
-      // OpenGL rows go bottom up, the stream's top down; IceT leaves the
-      // background transparent (premultiplied colours), as the client would
-      // fill it.
-      in.Picture.resize(static_cast<std::size_t>(size[0]) * size[1] * 4);
-      const std::size_t row = static_cast<std::size_t>(size[0]) * 4;
-      for (int j = 0; j < size[1]; ++j)
-      {
-        std::memcpy(in.Picture.data() + j * row, pixels->GetPointer(0) + (size[1] - 1 - j) * row, row);
-      }
-      if (transparentBackground)
-      {
-        LayOverBackground(in.Picture.data(), size[0], size[1], static_cast<int>(row),
-          this->View->GetRenderer()->GetBackground());
-      }
+      size[0] = in.PictureSize[0];
+      size[1] = in.PictureSize[1];
     }
   }
   if (c && in.TileCount > 1)

@@ -78,6 +78,9 @@ protected:
 private:
   vtkVideoStreamServer(const vtkVideoStreamServer&) = delete;
   void operator=(const vtkVideoStreamServer&) = delete;
+  void CountRender();
+  // Rank 0: the view's last rendered picture into Internal->Picture.
+  void CapturePicture();
 
   struct Internals;
   std::unique_ptr<Internals> Internal;

@@ -150,6 +150,15 @@ void TileStreamServer::Handshake(TcpSocket socket) {
 
 void TileStreamServer::PushFrame(const std::uint8_t* rgba, int viewWidth, int viewHeight, int rowStride,
   std::uint64_t frameNumber) {
+  {
+    // Nobody watching: no copy, no comparison (a new client's pipeline
+    // encodes whatever it gets first anyway).
+    std::lock_guard<std::mutex> lock(Mutex_);
+    ++Totals_.framesGrabbed;
+    if (Connections_.empty()) {
+      return;
+    }
+  }
   std::shared_ptr<GrabbedTile> tile;
   {
     std::lock_guard<std::mutex> lock(GrabMutex_);
@@ -201,7 +210,6 @@ void TileStreamServer::PushFrame(const std::uint8_t* rgba, int viewWidth, int vi
     Previous_ = tile;
   }
   std::lock_guard<std::mutex> lock(Mutex_);
-  ++Totals_.framesGrabbed;
   Statistics_.Add("server.grab", static_cast<double>(NowNs() - tile->grabbedNs) * 1e-6);
   for (auto it = Connections_.begin(); it != Connections_.end();) {
     if ((*it)->Finished()) {
