@@ -63,7 +63,7 @@ cmd_demo() {
   build
   mkdir -p "$out"
   log "running the demo pipeline in pvbatch, output in $out"
-  RAYSUITE_PLUGIN_DIR="$(plugin_dir)" xvfb-run -a pvbatch \
+  RAYSUITE_PLUGIN_DIR="$(plugin_dir)" xvfb-run -a -s "-screen 0 1280x1024x24 -noreset" pvbatch \
     "$ROOT/Testing/Demo/raysuite_demo.py" \
     --input "$ROOT/Data/Particles/dam_break_frame_23_24389_particles.vtk" \
     --output "$out"

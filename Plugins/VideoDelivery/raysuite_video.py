@@ -32,6 +32,9 @@ class ViewStream(object):
         if _sm.ActiveConnection and _sm.ActiveConnection.IsRemote():
             from paraview.simple import GetSettingsProxy
             GetSettingsProxy("RenderViewSettings").RemoteRenderThreshold = 0.0
+            if not view.GetClientSideObject().GetRemoteRenderingAvailable():
+                raise RuntimeError("stream_view: the server cannot render (a server rank has no OpenGL window: "
+                                   "check its DISPLAY, e.g. a bad X server connection); the stream would stay empty")
         self.proxy = _sm.misc.VideoStreamServer(View=view, **settings)
         self.proxy.SMProxy.InvokeCommand("Start")
         self.proxy.UpdatePropertyInformation()

@@ -21,6 +21,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <mutex>
+#include <string>
 #include <vector>
 
 using namespace raysuite::video;
@@ -43,6 +45,24 @@ struct vtkVideoStreamServer::Internals
   double Pending[6] = {};
   float LastX = 0, LastY = 0;
   bool Dragging = false;
+  // Warnings of the pipeline threads, shown from the main thread: in a
+  // pvserver the output window forwards to the client over ParaView's own
+  // socket, which a second thread writing to would corrupt.
+  std::mutex WarningMutex;
+  std::vector<std::string> Warnings;
+
+  void ShowWarnings()
+  {
+    std::vector<std::string> shown;
+    {
+      std::lock_guard<std::mutex> lock(this->WarningMutex);
+      shown.swap(this->Warnings);
+    }
+    for (const std::string& w : shown)
+    {
+      vtkGenericWarningMacro(<< w);
+    }
+  }
 };
 
 vtkStandardNewMacro(vtkVideoStreamServer);
@@ -173,7 +193,13 @@ void vtkVideoStreamServer::Start()
     const char* web = std::getenv("RAYSUITE_VIDEO_WEB_ROOT");
     options.webRoot = Or(this->WebRoot, Or(web, RAYSUITE_VIDEO_WEB_ROOT));
     options.log = [](const std::string& line) { vtkLog(INFO, << line); };
-    options.warn = [](const std::string& line) { vtkGenericWarningMacro(<< line); };
+    options.warn = [&in](const std::string& line) {
+      std::lock_guard<std::mutex> lock(in.WarningMutex);
+      if (in.Warnings.size() < 100)
+      {
+        in.Warnings.push_back(line);
+      }
+    };
     try
     {
       options.encoder.codec = ParseCodec(Or(this->Codec, "h264"));
@@ -211,6 +237,7 @@ void vtkVideoStreamServer::Start()
 void vtkVideoStreamServer::Stop()
 {
   this->Internal->Server.reset();
+  this->Internal->ShowWarnings();
 }
 
 void vtkVideoStreamServer::CountRender()
@@ -274,6 +301,7 @@ void vtkVideoStreamServer::Push()
   {
     this->Start();
   }
+  in.ShowWarnings();
   vtkMultiProcessController* c = Controller();
   int size[2] = { 0, 0 };
   if (Rank() == 0)
@@ -334,6 +362,7 @@ void vtkVideoStreamServer::TakeInteraction()
 {
   Internals& in = *this->Internal;
   std::fill(this->Interaction, this->Interaction + 6, 0.0);
+  in.ShowWarnings();
   if (!in.Server)
   {
     return;

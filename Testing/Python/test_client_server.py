@@ -22,6 +22,9 @@ def free_port():
 # Xvfb start-up races on these machines (Documentation/Development.md):
 # a session whose server or client could not reach its X server runs again.
 X_FLAKE = "bad X server connection"
+# -noreset: see Testing/Tools/xvfb-run-retry (an X server that resets when
+# its last client leaves refuses the connections that come meanwhile).
+XVFB = ["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24 -noreset"]
 
 
 def session(source, out_dir, baseline, log, client_script):
@@ -30,7 +33,7 @@ def session(source, out_dir, baseline, log, client_script):
     port = free_port()
     env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
     server = subprocess.Popen(
-        ["xvfb-run", "-a", "mpiexec", "--oversubscribe", "-n", "2", "pvserver",
+        XVFB + ["mpiexec", "--oversubscribe", "-n", "2", "pvserver",
          "--server-port=%d" % port],
         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env, start_new_session=True)
     try:
@@ -46,7 +49,7 @@ def session(source, out_dir, baseline, log, client_script):
             return 1, "pvserver did not start in 120 s:\n" + "".join(log)
         print("pvserver (2 ranks) listening on port %d" % port)
         client = subprocess.run(
-            ["xvfb-run", "-a", "pvpython", os.path.join(HERE, client_script),
+            XVFB + ["pvpython", os.path.join(HERE, client_script),
              str(port), source, out_dir, baseline],
             capture_output=True, text=True, timeout=300, env=env)
         text = client.stdout[-4000:] + client.stderr[-4000:]
