@@ -44,6 +44,13 @@ endif()
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET
   libavcodec libavformat libavutil libswscale)
+# libyuv (Debian's libyuv-dev, no pkg-config file): the RGBA <-> YUV
+# conversions of VideoDelivery.
+find_path(LIBYUV_INCLUDE_DIR libyuv.h REQUIRED)
+find_library(LIBYUV_LIBRARY yuv REQUIRED)
+add_library(RaySuite::libyuv UNKNOWN IMPORTED)
+set_target_properties(RaySuite::libyuv PROPERTIES IMPORTED_LOCATION "${LIBYUV_LIBRARY}"
+  INTERFACE_INCLUDE_DIRECTORIES "${LIBYUV_INCLUDE_DIR}")
 if(RAYSUITE_BUILD_TESTING)
   find_package(GTest REQUIRED)
 endif()

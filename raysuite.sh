@@ -14,7 +14,7 @@ JOBS="${RAYSUITE_JOBS:-$(nproc)}"
 PACKAGES=(
   paraview paraview-dev python3-paraview
   libembree-dev libtbb-dev libhdf5-openmpi-dev hdf5-tools
-  libavcodec-dev libavformat-dev libavutil-dev libswscale-dev ffmpeg
+  libavcodec-dev libavformat-dev libavutil-dev libswscale-dev libyuv-dev ffmpeg
   chromium chromium-driver clang libclang-rt-14-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   openmpi-bin libopenmpi-dev python3-mpi4py

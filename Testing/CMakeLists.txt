@@ -81,6 +81,8 @@ raysuite_add_python_test(gui.LdiBranchesPanel LABELS gui
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_gui_ldi_panel.py")
 raysuite_add_python_test(gui.TaskVolume LABELS gui
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_gui_task_volume.py")
+raysuite_add_python_test(gui.VideoRenderView LABELS gui video
+  COMMAND ${RAYSUITE_PYTHON} "${py}/test_gui_video_view.py")
 raysuite_add_python_test(demo.DamBreak LABELS demo
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_demo.py")
 

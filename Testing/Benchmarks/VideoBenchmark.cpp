@@ -6,6 +6,8 @@
 //   pipeline FRAMES W H COUNT OUT.json  server + client over loopback: latency per
 //                                       stage (one frame at a time), throughput,
 //                                       and the bare libavcodec loop on the same frames
+//   convert  FRAMES W H COUNT OUT.json  RGBA <-> I420: libyuv (PixelConverter) against
+//                                       libswscale (bilinear, 1 and 2 slice threads)
 //   tiles    FRAMES W H COUNT OUT.json  4 server processes, one tile each, one client
 //   serve    FRAMES W H COUNT PORT TILE TILES START_NS SECONDS RATE  (a tile server, for "tiles")
 #include "ClientSession.h"
@@ -33,7 +35,9 @@
 #include <unistd.h>
 
 extern "C" {
+#include <libavutil/opt.h>
 #include <libavutil/pixfmt.h>
+#include <libswscale/swscale.h>
 }
 
 using namespace raysuite::video;
@@ -161,7 +165,8 @@ int Codecs(const std::vector<std::vector<std::uint8_t>>& frames, int w, int h, c
 }
 
 int Pipeline(const std::vector<std::vector<std::uint8_t>>& frames, int w, int h, const std::string& out) {
-  const LoopResult bare = BareLoop(frames, w, h, Codec::H264, "ultrafast", 16'000'000, false);
+  LoopResult bare = BareLoop(frames, w, h, Codec::H264, "ultrafast", 16'000'000, false);
+  std::vector<double> bareTotals;
   StreamServerOptions options;
   // Threads per stage (0: one per core), to weigh latency against throughput.
   const char* threads = std::getenv("RAYSUITE_VIDEO_STAGE_THREADS");
@@ -181,7 +186,13 @@ int Pipeline(const std::vector<std::vector<std::uint8_t>>& frames, int w, int h,
   // Latency: one frame at a time, so that no stage waits behind another frame.
   std::vector<double> latency;
   std::uint64_t number = 0;
+  // Rounds of the bare loop and of the pipeline alternate, so that both see
+  // the same machine (2 shared cores: its speed drifts within a minute).
   for (int round = 0; round < 3; ++round) {
+    if (round > 0) {
+      bare = BareLoop(frames, w, h, Codec::H264, "ultrafast", 16'000'000, false);
+    }
+    bareTotals.push_back(bare.total);
     for (std::size_t i = 0; i < frames.size(); ++i, ++number) {
       server.PushFrame(frames[i].data(), w, h, w * 4, number);
       while (auto tile = client.Next(std::chrono::milliseconds(2000))) {
@@ -225,11 +236,73 @@ int Pipeline(const std::vector<std::vector<std::uint8_t>>& frames, int w, int h,
        << ", \"total\": " << Json(bare.total) << "},\n"
        << " \"pipeline_grab_to_displayable_ms\": {\"median\": " << Json(Median(latency)) << ", \"p95\": "
        << Json(p95) << "},\n \"pipeline_stage_median_ms\": {" << lockstep.str();
+  bare.total = Median(bareTotals);
   json << "},\n \"overhead_vs_bare_loop\": " << Json(Median(latency) / bare.total - 1.0)
        << ",\n \"throughput_offered_hz\": 240, \"throughput_shown_hz\": " << Json(shown)
        << ", \"frames_dropped\": " << server.Counters().framesDropped << "}\n";
   std::cerr << "latency median " << Median(latency) << " ms (bare loop " << bare.total << " ms), throughput " << shown
             << " Hz\n";
+  return 0;
+}
+
+// The peer of PixelConverter's libyuv route: libswscale as it was used
+// before (bilinear chroma, slice threads through sws_scale_frame).
+struct SwscaleConverter {
+  SwsContext* context = nullptr;
+  SwscaleConverter(int w, int h, AVPixelFormat from, AVPixelFormat to, int threads) {
+    context = sws_alloc_context();
+    av_opt_set_int(context, "srcw", w, 0);
+    av_opt_set_int(context, "srch", h, 0);
+    av_opt_set_int(context, "src_format", from, 0);
+    av_opt_set_int(context, "dstw", w, 0);
+    av_opt_set_int(context, "dsth", h, 0);
+    av_opt_set_int(context, "dst_format", to, 0);
+    av_opt_set_int(context, "sws_flags", SWS_BILINEAR, 0);
+    av_opt_set_int(context, "threads", threads, 0);
+    if (sws_init_context(context, nullptr, nullptr) < 0) {
+      throw std::runtime_error("libswscale: cannot convert");
+    }
+  }
+  ~SwscaleConverter() { sws_freeContext(context); }
+  void Convert(const AVFrame& from, AVFrame& to) {
+    if (sws_scale_frame(context, &to, &from) < 0) {
+      throw std::runtime_error("libswscale: conversion failed");
+    }
+  }
+};
+
+int Convert(const std::vector<std::vector<std::uint8_t>>& frames, int w, int h, const std::string& out) {
+  VideoFrame yuv = AllocateVideoFrame(w, h, AV_PIX_FMT_YUV420P);
+  std::vector<std::uint8_t> back(static_cast<std::size_t>(w) * h * 4);
+  VideoFrame rgba = WrapRgba(back.data(), w, h, w * 4);
+  // Each route converts every frame 5 times, routes interleaved per frame.
+  PixelConverter yuvToI420(w, h, AV_PIX_FMT_RGBA, AV_PIX_FMT_YUV420P), yuvToRgba(w, h, AV_PIX_FMT_YUV420P, AV_PIX_FMT_RGBA);
+  SwscaleConverter sws1(w, h, AV_PIX_FMT_RGBA, AV_PIX_FMT_YUV420P, 1), sws2(w, h, AV_PIX_FMT_RGBA, AV_PIX_FMT_YUV420P, 2);
+  SwscaleConverter back1(w, h, AV_PIX_FMT_YUV420P, AV_PIX_FMT_RGBA, 1);
+  std::vector<double> libyuv, swscale1, swscale2, libyuvBack, swscaleBack;
+  auto time = [](std::vector<double>& into, auto&& work) {
+    const auto t0 = Clock::now();
+    work();
+    into.push_back(Ms(t0, Clock::now()));
+  };
+  for (int repeat = 0; repeat < 5; ++repeat) {
+    for (const auto& f : frames) {
+      VideoFrame source = WrapRgba(const_cast<std::uint8_t*>(f.data()), w, h, w * 4);
+      time(swscale1, [&] { sws1.Convert(*source, *yuv); });
+      time(swscale2, [&] { sws2.Convert(*source, *yuv); });
+      time(libyuv, [&] { yuvToI420.Convert(*source, *yuv); });
+      time(swscaleBack, [&] { back1.Convert(*yuv, *rgba); });
+      time(libyuvBack, [&] { yuvToRgba.Convert(*yuv, *rgba); });
+    }
+  }
+  std::ofstream(out) << "{\"width\": " << w << ", \"height\": " << h << ", \"conversions\": " << libyuv.size()
+                     << ",\n \"rgba_to_i420_ms\": {\"libyuv\": " << Json(Median(libyuv))
+                     << ", \"libswscale_1_thread\": " << Json(Median(swscale1))
+                     << ", \"libswscale_2_threads\": " << Json(Median(swscale2)) << "},\n \"i420_to_rgba_ms\": {\"libyuv\": "
+                     << Json(Median(libyuvBack)) << ", \"libswscale_1_thread\": " << Json(Median(swscaleBack)) << "}}\n";
+  std::cerr << w << "x" << h << " RGBA->I420: libyuv " << Median(libyuv) << " ms, libswscale " << Median(swscale1)
+            << " ms (1 thread), " << Median(swscale2) << " ms (2 threads); back: libyuv " << Median(libyuvBack)
+            << " ms, libswscale " << Median(swscaleBack) << " ms\n";
   return 0;
 }
 
@@ -335,7 +408,7 @@ int Tiles(const std::string& self, const std::string& path, int w, int h, int co
 int main(int argc, char** argv) {
   try {
     if (argc < 7) {
-      std::cerr << "usage: raysuite_video_benchmark codecs|pipeline|tiles FRAMES W H COUNT OUT.json\n";
+      std::cerr << "usage: raysuite_video_benchmark codecs|pipeline|convert|tiles FRAMES W H COUNT OUT.json\n";
       return 2;
     }
     const std::string mode = argv[1], path = argv[2];
@@ -353,6 +426,9 @@ int main(int argc, char** argv) {
     }
     if (mode == "pipeline") {
       return Pipeline(frames, w, h, argv[6]);
+    }
+    if (mode == "convert") {
+      return Convert(frames, w, h, argv[6]);
     }
     std::cerr << "unknown mode " << mode << "\n";
     return 2;

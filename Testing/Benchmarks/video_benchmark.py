@@ -120,13 +120,16 @@ def main():
         codecs = json.load(open(sweep))
     else:
         codecs = run(binary, "codecs", raw1080, 1920, 1080, 12 if args.quick else 30, sweep)
+    convert = {"1080p": run(binary, "convert", raw1080, 1920, 1080, 30, os.path.join(tmp, "convert_1080.json")),
+               "2160p": run(binary, "convert", raw2160, 3840, 2160, 16, os.path.join(tmp, "convert_2160.json"))}
     p1080 = [run(binary, "pipeline", raw1080, 1920, 1080, 30, os.path.join(tmp, "p1080_%d.json" % i))
              for i in range(args.runs)]
     p2160 = [run(binary, "pipeline", raw2160, 3840, 2160, 16, os.path.join(tmp, "p2160_%d.json" % i))
              for i in range(max(1, args.runs // 2))]
-    # Offered at the target rate (100 Hz) and at 60 Hz.
+    # Offered above the target rate (120 Hz: what is assembled is then the
+    # capacity) and at 60 Hz.
     tiles = {hz: [run(binary, "tiles", raw1080, 1920, 1080, 10, os.path.join(tmp, "tiles_%d_%d.json" % (hz, i)),
-                      {"RAYSUITE_TILES_HZ": str(hz)}) for i in range(max(1, args.runs // 2))] for hz in (100, 60)}
+                      {"RAYSUITE_TILES_HZ": str(hz)}) for i in range(max(1, args.runs // 2))] for hz in (120, 60)}
     lz4 = peers1080["peers"]["LZ4 (ParaView default, vtkLZ4Compressor 0 3)"]["bytes_per_frame_median"]
     best = [r for r in codecs["runs"] if r["ssim"] is not None and r["ssim"] >= 0.98]
     smallest = min(best, key=lambda r: r["bytes_per_frame"]) if best else None
@@ -134,6 +137,7 @@ def main():
     result = {
         "machine": os.uname().nodename, "cpus": os.cpu_count(),
         "codecs_1080p": codecs, "peers_1080p": peers1080, "peers_2160p": peers2160,
+        "conversion": convert,
         "pipeline_1080p": pipeline_summary(p1080), "pipeline_2160p": pipeline_summary(p2160),
         "tiles_4x960x540": {str(hz): {"assembled_hz_median": statistics.median(t["assembled_hz"] for t in runs),
                                       "assembled_hz_min_max": [min(t["assembled_hz"] for t in runs),

@@ -99,6 +99,10 @@ TEST(TaskVolume, AnOpaqueFrontBlockCancelsTheBlocksBehind)
   camera.ParallelScale = 6;
   TaskVolumeOptions options;
   options.TileSize = 16;
+  // One thread takes the tasks in priority order, front block first; with
+  // two, a busy machine can let the back blocks finish before the front one
+  // turns the tile opaque, and there is nothing left to cancel.
+  options.Threads = 1;
   VolumeCounters culled, full;
   const VolumeImage a = TaskVolumeRenderer(f.Volume, blocks, tf).Render(camera, options, &culled);
   options.OpacityCulling = false;

@@ -17,6 +17,7 @@
 extern "C" {
 #include <libavformat/avformat.h>
 #include <libavutil/pixfmt.h>
+#include <libswscale/swscale.h>
 }
 
 using namespace raysuite::video;
@@ -113,6 +114,85 @@ TEST(VideoCodec, RgbaYuvRoundTripIsClose) {
   toRgba.Convert(*yuv, *target);
   EXPECT_GT(Psnr(rgba.data(), back.data(), w, h, w * 4), 30.0);  // 4:2:0 chroma only
   EXPECT_GT(Ssim(rgba.data(), back.data(), w, h, w * 4), 0.97);
+}
+
+namespace {
+// The peer: libswscale's own conversion (BT.601 limited range, bilinear).
+VideoFrame SwscaleConvert(const AVFrame& source, int targetFormat) {
+  VideoFrame target = AllocateVideoFrame(source.width, source.height, targetFormat);
+  SwsContext* c = sws_getContext(source.width, source.height, static_cast<AVPixelFormat>(source.format), source.width,
+    source.height, static_cast<AVPixelFormat>(targetFormat), SWS_BILINEAR, nullptr, nullptr, nullptr);
+  EXPECT_NE(c, nullptr);
+  EXPECT_GE(sws_scale_frame(c, target.get(), &source), 0);
+  sws_freeContext(c);
+  return target;
+}
+
+struct PlaneDifference {
+  int largest = 0;
+  double mean = 0;
+};
+
+PlaneDifference Compare(const AVFrame& a, const AVFrame& b, int plane, int width, int height) {
+  PlaneDifference d;
+  for (int j = 0; j < height; ++j) {
+    for (int i = 0; i < width; ++i) {
+      const int e = std::abs(a.data[plane][j * a.linesize[plane] + i] - b.data[plane][j * b.linesize[plane] + i]);
+      d.largest = std::max(d.largest, e);
+      d.mean += e;
+    }
+  }
+  d.mean /= static_cast<double>(width) * height;
+  return d;
+}
+}  // namespace
+
+// RGBA <-> I420/NV12 take libyuv; it must agree with libswscale: luma to
+// the rounding, chroma up to its 2x2 siting (box against bilinear) at edges.
+TEST(VideoCodec, LibyuvConversionsAgreeWithLibswscale) {
+  const int w = 320, h = 240;
+  auto rgba = RenderedLikeFrame(w, h, 5);
+  VideoFrame source = WrapRgba(rgba.data(), w, h, w * 4);
+  PixelConverter toI420(w, h, AV_PIX_FMT_RGBA, AV_PIX_FMT_YUV420P);
+  PixelConverter toNv12(w, h, AV_PIX_FMT_RGBA, AV_PIX_FMT_NV12);
+  PixelConverter i420ToNv12(w, h, AV_PIX_FMT_YUV420P, AV_PIX_FMT_NV12);
+  PixelConverter toRgba(w, h, AV_PIX_FMT_YUV420P, AV_PIX_FMT_RGBA);
+  PixelConverter nv12ToRgba(w, h, AV_PIX_FMT_NV12, AV_PIX_FMT_RGBA);
+  for (const PixelConverter* c : {&toI420, &toNv12, &i420ToNv12, &toRgba, &nv12ToRgba}) {
+    EXPECT_STREQ(c->Library(), "libyuv");
+  }
+  EXPECT_STREQ(PixelConverter(w, h, AV_PIX_FMT_YUVJ420P, AV_PIX_FMT_RGBA).Library(), "libswscale");
+
+  VideoFrame ours = toI420.Convert(*source);
+  VideoFrame peer = SwscaleConvert(*source, AV_PIX_FMT_YUV420P);
+  EXPECT_LE(Compare(*ours, *peer, 0, w, h).largest, 1);
+  for (int plane : {1, 2}) {
+    const PlaneDifference d = Compare(*ours, *peer, plane, w / 2, h / 2);
+    EXPECT_LT(d.mean, 1.0) << "plane " << plane;
+    EXPECT_LE(d.largest, 24) << "plane " << plane;
+  }
+  // NV12 is the same samples, interleaved, whichever way it is made.
+  VideoFrame nv12 = toNv12.Convert(*source);
+  VideoFrame viaI420 = i420ToNv12.Convert(*ours);
+  EXPECT_EQ(Compare(*nv12, *viaI420, 0, w, h).largest, 0);
+  EXPECT_EQ(Compare(*nv12, *viaI420, 1, w, h / 2).largest, 0);
+  for (int j = 0; j < h / 2; ++j) {
+    for (int i = 0; i < w / 2; ++i) {
+      ASSERT_EQ(nv12->data[1][j * nv12->linesize[1] + 2 * i], ours->data[1][j * ours->linesize[1] + i]);
+      ASSERT_EQ(nv12->data[1][j * nv12->linesize[1] + 2 * i + 1], ours->data[2][j * ours->linesize[2] + i]);
+    }
+  }
+  // Back to RGBA: the same picture as libswscale's, from I420 and from NV12.
+  std::vector<std::uint8_t> back(rgba.size()), backNv12(rgba.size());
+  toRgba.Convert(*ours, *WrapRgba(back.data(), w, h, w * 4));
+  nv12ToRgba.Convert(*nv12, *WrapRgba(backNv12.data(), w, h, w * 4));
+  VideoFrame peerRgba = SwscaleConvert(*ours, AV_PIX_FMT_RGBA);
+  EXPECT_GT(Psnr(back.data(), peerRgba->data[0], w, h, w * 4), 40.0);
+  EXPECT_EQ(back, backNv12);
+  EXPECT_GT(Ssim(rgba.data(), back.data(), w, h, w * 4), 0.97);
+  // Frames that do not fit are refused, not overrun.
+  VideoFrame small = AllocateVideoFrame(w / 2, h, AV_PIX_FMT_YUV420P);
+  EXPECT_THROW(toI420.Convert(*source, *small), std::invalid_argument);
 }
 
 class VideoRoundTrip : public ::testing::TestWithParam<Codec> {};

@@ -145,6 +145,32 @@ TEST(VideoStreaming, TilesArriveInOrderAndMatchTheSource) {
   EXPECT_GT(client.Statistics().Count("grab_to_displayable"), 10u);
 }
 
+// Odd view and tile sizes: the tile is cut out of the view, padded to even
+// (4:2:0) for the encoder and shown at its own size, matching the source.
+TEST(VideoStreaming, OddTilesAreCutPaddedAndShownAtTheirSize) {
+  const int w = 161, h = 121;
+  const TileRect cut{37, 11, 73, 55};
+  StreamServerOptions o = SmallServer();
+  o.tile = cut;
+  TileStreamServer server(o);
+  TileStreamClient client(ClientOf(server));
+  ASSERT_TRUE(server.WaitForClients(1, 5s));
+  for (std::uint64_t f = 0; f < 4; ++f) {
+    auto rgba = RenderedLikeFrame(w, h, static_cast<int>(f));
+    DecodedTile tile = PushAndReceive(server, client, rgba, w, h, f);
+    ASSERT_TRUE(tile.rgba);
+    EXPECT_EQ(client.Config().tileWidth, 73u);
+    EXPECT_EQ(client.Config().tileHeight, 55u);
+    EXPECT_EQ(client.Config().tileX, 37u);
+    ASSERT_EQ(tile.rgba->size(), 73u * 55u * 4u);
+    std::vector<std::uint8_t> crop(73 * 55 * 4);
+    for (int j = 0; j < cut.height; ++j) {
+      std::memcpy(crop.data() + j * cut.width * 4, rgba.data() + ((cut.y + j) * w + cut.x) * 4, cut.width * 4);
+    }
+    EXPECT_GT(Ssim(crop.data(), tile.rgba->data(), cut.width, cut.height, cut.width * 4), 0.95) << "frame " << f;
+  }
+}
+
 // Simulate only what the scene calls for: a tile that did not change is not
 // converted or encoded, only announced.
 TEST(VideoStreaming, UnchangedTilesAreSkippedAndCounted) {

@@ -171,14 +171,14 @@ def run_checked(command, timeout=600):
     return done.stdout
 
 
-def run_logged(cmd, log, timeout=60, retries=2):
+def run_logged(cmd, log, timeout=60, retries=2, env=None):
     """Runs cmd with its output in log; returns the output. A run that fails
     on an X server start-up problem (or hangs) is retried, said in the log."""
     for attempt in range(retries + 1):
         with open(log, "w") as out:
             # Its own session, so that a timeout ends xvfb-run, mpirun and
             # every rank, not only the first process.
-            child = subprocess.Popen(cmd, stdout=out, stderr=subprocess.STDOUT, start_new_session=True)
+            child = subprocess.Popen(cmd, stdout=out, stderr=subprocess.STDOUT, start_new_session=True, env=env)
             try:
                 code = child.wait(timeout=timeout)
             except subprocess.TimeoutExpired:
@@ -197,6 +197,12 @@ def run_logged(cmd, log, timeout=60, retries=2):
     return text
 
 
+def paraview_version():
+    """"5.11.0", as the GUI names its settings file."""
+    out = subprocess.run(["pvpython", "--version"], capture_output=True, text=True).stdout
+    return out.split()[-1]
+
+
 def run_gui_script(script, report):
     """Runs script (in this folder) inside the ParaView GUI (paraview
     --script=... --exit), retried on X start-up failures; the script writes
@@ -205,8 +211,15 @@ def run_gui_script(script, report):
     path = os.path.join(WORK_DIR, report)
     if os.path.exists(path):
         os.remove(path)
+    # The GUI's settings of its own: none of the user's, and no welcome
+    # dialog (modal: a script that lets events run would wait on it forever).
+    config = os.path.join(WORK_DIR, "gui-config")
+    os.makedirs(os.path.join(config, "ParaView"), exist_ok=True)
+    with open(os.path.join(config, "ParaView", "ParaView%s.ini" % paraview_version()), "w") as f:
+        f.write("[General]\nGeneralSettings.ShowWelcomeDialog=false\n")
     text = run_logged(XVFB + ["paraview", "--script=" + os.path.join(here, script), "--exit"],
-                      os.path.join(WORK_DIR, "paraview.log"), timeout=240)
+                      os.path.join(WORK_DIR, "paraview.log"), timeout=240,
+                      env=dict(os.environ, XDG_CONFIG_HOME=config))
     check(os.path.exists(path), "the GUI did not run %s:\n%s" % (script, text[-3000:]))
     result = json.load(open(path))
     check(result["ok"], "%s failed inside the GUI:\n%s\n%s" % (script, result.get("error"), text[-2000:]))

@@ -29,6 +29,6 @@ add_library(RaySuiteVideoCore STATIC
 add_library(RaySuite::VideoCore ALIAS RaySuiteVideoCore)
 target_include_directories(RaySuiteVideoCore PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>")
 find_package(Threads REQUIRED)
-target_link_libraries(RaySuiteVideoCore PUBLIC PkgConfig::FFMPEG Threads::Threads)
+target_link_libraries(RaySuiteVideoCore PUBLIC PkgConfig::FFMPEG Threads::Threads PRIVATE RaySuite::libyuv)
 set_target_properties(RaySuiteVideoCore PROPERTIES POSITION_INDEPENDENT_CODE ON)
 raysuite_target_warnings(RaySuiteVideoCore)

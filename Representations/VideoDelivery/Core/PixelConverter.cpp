@@ -3,9 +3,15 @@
 #include "LibavError.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <thread>
+
+#include <libyuv/convert.h>
+#include <libyuv/convert_argb.h>
+#include <libyuv/convert_from.h>
+#include <libyuv/convert_from_argb.h>
 
 extern "C" {
 #include <libavutil/opt.h>
@@ -19,6 +25,22 @@ PixelConverter::PixelConverter(int width, int height, int sourceFormat, int targ
   : Width_(width), Height_(height), SourceFormat_(sourceFormat), TargetFormat_(targetFormat) {
   if (width <= 0 || height <= 0) {
     throw std::invalid_argument("pixel converter: empty image " + std::to_string(width) + "x" + std::to_string(height));
+  }
+  // libyuv's names give the 32-bit word's byte order: its "ABGR" is bytes
+  // R, G, B, A in memory, the renderer's RGBA.
+  if (sourceFormat == AV_PIX_FMT_RGBA && targetFormat == AV_PIX_FMT_YUV420P) {
+    Route_ = Route::RgbaToI420;
+  } else if (sourceFormat == AV_PIX_FMT_RGBA && targetFormat == AV_PIX_FMT_NV12) {
+    Route_ = Route::RgbaToNv12;
+  } else if (sourceFormat == AV_PIX_FMT_YUV420P && targetFormat == AV_PIX_FMT_RGBA) {
+    Route_ = Route::I420ToRgba;
+  } else if (sourceFormat == AV_PIX_FMT_NV12 && targetFormat == AV_PIX_FMT_RGBA) {
+    Route_ = Route::Nv12ToRgba;
+  } else if (sourceFormat == AV_PIX_FMT_YUV420P && targetFormat == AV_PIX_FMT_NV12) {
+    Route_ = Route::I420ToNv12;
+  }
+  if (Route_ != Route::Swscale) {
+    return;
   }
   if (threads <= 0) {
     threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -48,11 +70,44 @@ PixelConverter::PixelConverter(int width, int height, int sourceFormat, int targ
 
 PixelConverter::~PixelConverter() { sws_freeContext(Context_); }
 
+const char* PixelConverter::Library() const { return Route_ == Route::Swscale ? "libswscale" : "libyuv"; }
+
 void PixelConverter::Convert(const AVFrame& source, AVFrame& target) {
   if (source.width != Width_ || source.height != Height_ || source.format != SourceFormat_) {
     throw std::invalid_argument("pixel converter: frame does not match the converter's size or format");
   }
-  int status = sws_scale_frame(Context_, &target, &source);
+  if (target.width != Width_ || target.height != Height_ || target.format != TargetFormat_) {
+    throw std::invalid_argument("pixel converter: target frame does not match the converter's size or format");
+  }
+  const std::uint8_t* const* in = source.data;
+  const int* is = source.linesize;
+  std::uint8_t* const* out = target.data;
+  const int* os = target.linesize;
+  int status = 0;
+  switch (Route_) {
+    case Route::RgbaToI420:
+      status = libyuv::ABGRToI420(in[0], is[0], out[0], os[0], out[1], os[1], out[2], os[2], Width_, Height_);
+      break;
+    case Route::RgbaToNv12:
+      status = libyuv::ABGRToNV12(in[0], is[0], out[0], os[0], out[1], os[1], Width_, Height_);
+      break;
+    case Route::I420ToRgba:
+      status = libyuv::I420ToABGR(in[0], is[0], in[1], is[1], in[2], is[2], out[0], os[0], Width_, Height_);
+      break;
+    case Route::Nv12ToRgba:
+      status = libyuv::NV12ToABGR(in[0], is[0], in[1], is[1], out[0], os[0], Width_, Height_);
+      break;
+    case Route::I420ToNv12:
+      status = libyuv::I420ToNV12(in[0], is[0], in[1], is[1], in[2], is[2], out[0], os[0], out[1], os[1], Width_,
+        Height_);
+      break;
+    case Route::Swscale:
+      status = sws_scale_frame(Context_, &target, &source);
+      break;
+  }
+  if (Route_ != Route::Swscale && status != 0) {
+    throw std::runtime_error("libyuv conversion failed");
+  }
   if (status < 0) {
     throw std::runtime_error("libswscale conversion failed: " + LibavErrorText(status));
   }

@@ -1,6 +1,10 @@
 #pragma once
-// Colour conversion between the renderer's RGBA and the codecs' YUV, through
-// libswscale with slice threads (at 1080p it costs as much as the encode).
+// Colour conversion between the renderer's RGBA and the codecs' YUV.
+// RGBA <-> I420/NV12 (BT.601 limited range) go through libyuv, whose SIMD
+// row functions convert 1080p in about 0.35 ms on one core where
+// libswscale takes 5 ms on two (measured in
+// `raysuite_video_benchmark convert`); any other pair through libswscale
+// with slice threads.
 #include "VideoFrame.h"
 
 struct SwsContext;
@@ -25,7 +29,12 @@ public:
   int SourceFormat() const { return SourceFormat_; }
   int TargetFormat() const { return TargetFormat_; }
 
+  /// "libyuv" or "libswscale".
+  const char* Library() const;
+
 private:
+  enum class Route { Swscale, RgbaToI420, RgbaToNv12, I420ToRgba, Nv12ToRgba, I420ToNv12 };
+  Route Route_ = Route::Swscale;
   SwsContext* Context_ = nullptr;
   int Width_;
   int Height_;

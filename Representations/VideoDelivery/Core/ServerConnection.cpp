@@ -10,12 +10,6 @@ extern "C" {
 
 namespace raysuite::video {
 
-struct ServerConnection::Converted {
-  std::shared_ptr<const GrabbedTile> tile;
-  VideoFrame yuv;  // null: the tile is unchanged
-  std::int64_t convertedNs = 0;
-};
-
 struct ServerConnection::Outgoing {
   std::vector<std::uint8_t> config;  // a framed Config to send first, if any
   TileFrameMessage tile;
@@ -29,10 +23,9 @@ ServerConnection::ServerConnection(std::unique_ptr<StreamTransport> transport, C
   InputHandler input, Log log, Log warn, StageStatistics* statistics)
   : Transport_(std::move(transport)), Setup_(std::move(setup)), Input_(std::move(input)), Log_(std::move(log)),
     Warn_(std::move(warn)),
-    Statistics_(statistics), Peer_(Transport_->PeerName()), Grabbed_(Setup_.queueFrames), ToEncode_(1),
+    Statistics_(statistics), Peer_(Transport_->PeerName()), Grabbed_(Setup_.queueFrames),
     ToDelay_(Setup_.queueFrames), ToSend_(Setup_.delay.Enabled() ? 1024 : Setup_.queueFrames) {
   Reader_ = std::thread(&ServerConnection::ReadLoop, this);
-  Converter_ = std::thread(&ServerConnection::ConvertLoop, this);
   Encoder_ = std::thread(&ServerConnection::EncodeLoop, this);
   if (Setup_.delay.Enabled()) {
     Delayer_ = std::thread(&ServerConnection::DelayLoop, this);
@@ -42,7 +35,7 @@ ServerConnection::ServerConnection(std::unique_ptr<StreamTransport> transport, C
 
 ServerConnection::~ServerConnection() {
   Stop();
-  for (std::thread* t : {&Reader_, &Converter_, &Encoder_, &Delayer_, &Sender_}) {
+  for (std::thread* t : {&Reader_, &Encoder_, &Delayer_, &Sender_}) {
     if (t->joinable()) {
       t->join();
     }
@@ -70,7 +63,6 @@ void ServerConnection::End(const std::string& reason) {
   std::call_once(Ended_, [&] {
     Finished_ = true;
     Grabbed_.Close();
-    ToEncode_.Close();
     ToDelay_.Close();
     ToSend_.Close();
     Transport_->Shutdown();
@@ -132,53 +124,28 @@ void ServerConnection::ReadLoop() {
   }
 }
 
-void ServerConnection::ConvertLoop() {
-  std::unique_ptr<PixelConverter> converter;
-  std::uint64_t lastVersion = 0;
-  bool first = true;
-  try {
-    while (auto tile = Grabbed_.Pop()) {
-      auto item = std::make_shared<Converted>();
-      item->tile = *tile;
-      const GrabbedTile& t = **tile;
-      const bool unchanged = !first && t.contentVersion == lastVersion && !KeyFrameWanted_;
-      if (!unchanged) {
-        if (!converter || converter->Width() != t.width || converter->Height() != t.height) {
-          // NV12 for the VAAPI/QSV uploads; decided when the encoder opens.
-          converter = std::make_unique<PixelConverter>(t.width, t.height, AV_PIX_FMT_RGBA, AV_PIX_FMT_YUV420P,
-            Setup_.encoder.conversionThreads);
-        }
-        VideoFrame rgba = WrapRgba(const_cast<std::uint8_t*>(t.rgba.data()), t.width, t.height, t.width * 4);
-        item->yuv = converter->Convert(*rgba);
-      }
-      item->convertedNs = NowNs();
-      lastVersion = t.contentVersion;
-      first = false;
-      if (!ToEncode_.Push(std::move(item))) {
-        return;
-      }
-    }
-  } catch (const std::exception& e) {
-    End(std::string("conversion failed: ") + e.what());
-  }
-}
-
 void ServerConnection::EncodeLoop() {
   std::unique_ptr<VideoEncoder> encoder;
   std::unique_ptr<PixelConverter> toNv12;
   std::unique_ptr<Mp4Fragmenter> fragmenter;
   const bool mp4 = Setup_.hello.flags & kWantsFragmentedMp4;
   int viewWidth = 0, viewHeight = 0, tileX = 0, tileY = 0;
+  std::uint64_t lastVersion = 0;
+  bool first = true;
   try {
-    while (auto popped = ToEncode_.Pop()) {
-      Converted& item = **popped;
-      const GrabbedTile& t = *item.tile;
+    while (auto popped = Grabbed_.Pop()) {
+      const GrabbedTile& t = **popped;
       auto out = std::make_shared<Outgoing>();
       out->tile.frameNumber = t.frameNumber;
       out->tile.tileIndex = Setup_.config.tileIndex;
       out->tile.times.grabbed = t.grabbedNs;
-      out->tile.times.converted = item.convertedNs;
-      if (!item.yuv) {
+      out->tile.times.converted = t.convertedNs;
+      // Same pixels as the tile encoded last (frames dropped in between
+      // included): say so instead of encoding them again.
+      const bool unchanged = !first && t.contentVersion == lastVersion && !KeyFrameWanted_;
+      lastVersion = t.contentVersion;
+      first = false;
+      if (unchanged) {
         out->tile.flags = kUnchanged;
         ++Unchanged_;
       } else {
@@ -212,14 +179,14 @@ void ServerConnection::EncodeLoop() {
           out->tile.flags |= resized ? kResized : 0;
           KeyFrameWanted_ = true;
         }
-        const AVFrame* input = item.yuv.get();
+        const AVFrame* input = t.yuv.get();
         VideoFrame nv12;
         if (encoder->InputPixelFormat() != AV_PIX_FMT_YUV420P) {
           if (!toNv12) {
             toNv12 = std::make_unique<PixelConverter>(t.width, t.height, AV_PIX_FMT_YUV420P,
               encoder->InputPixelFormat(), Setup_.encoder.conversionThreads);
           }
-          nv12 = toNv12->Convert(*item.yuv);
+          nv12 = toNv12->Convert(*t.yuv);
           input = nv12.get();
         }
         EncodedFrame encoded = encoder->Encode(*input, KeyFrameWanted_.exchange(false));
@@ -239,9 +206,9 @@ void ServerConnection::EncodeLoop() {
       }
       out->tile.times.encoded = NowNs();
       if (Statistics_) {
-        Statistics_->Add("server.grab_to_converted", Ms(t.grabbedNs, item.convertedNs));
-        if (item.yuv) {
-          Statistics_->Add("server.encode", Ms(item.convertedNs, out->tile.times.encoded));
+        Statistics_->Add("server.grab_to_converted", Ms(t.grabbedNs, t.convertedNs));
+        if (!unchanged) {
+          Statistics_->Add("server.encode", Ms(t.convertedNs, out->tile.times.encoded));
         }
       }
       if (!(Setup_.delay.Enabled() ? ToDelay_ : ToSend_).Push(std::move(out))) {

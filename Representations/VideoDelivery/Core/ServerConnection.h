@@ -1,7 +1,8 @@
 #pragma once
-// The server side of one client's pipeline (thesis 6.3): grabbed tiles ->
-// convert thread -> encode thread -> [delay thread] -> send thread, joined by
-// bounded queues, plus a thread reading the client's messages. Tiles are
+// The server side of one client's pipeline (thesis 6.3): grabbed tiles
+// (converted to I420 when grabbed) -> encode thread -> [delay thread] -> send
+// thread, joined by bounded queues, plus a thread reading the client's
+// messages. Tiles are
 // dropped at the first queue when the client falls behind; behind it the
 // queues push back, so memory stays bounded whatever the client does.
 #include "DropOldestQueue.h"
@@ -60,10 +61,8 @@ public:
   std::string EncoderName() const;
 
 private:
-  struct Converted;
   struct Outgoing;
   void ReadLoop();
-  void ConvertLoop();
   void EncodeLoop();
   void DelayLoop();
   void SendLoop();
@@ -78,7 +77,6 @@ private:
   std::string Peer_;
 
   DropOldestQueue<std::shared_ptr<const GrabbedTile>> Grabbed_;
-  DropOldestQueue<std::shared_ptr<Converted>> ToEncode_;
   DropOldestQueue<std::shared_ptr<Outgoing>> ToDelay_;
   DropOldestQueue<std::shared_ptr<Outgoing>> ToSend_;
   std::atomic<bool> Finished_{false};
@@ -87,7 +85,7 @@ private:
   mutable std::mutex NameMutex_;
   std::string EncoderName_;
   std::once_flag Ended_;
-  std::thread Reader_, Converter_, Encoder_, Delayer_, Sender_;
+  std::thread Reader_, Encoder_, Delayer_, Sender_;
 };
 
 }  // namespace raysuite::video

@@ -1,10 +1,15 @@
 #include "TileStreamServer.h"
 
+#include "PixelConverter.h"
 #include "WebGateway.h"
 
 #include <algorithm>
 #include <cstring>
 #include <stdexcept>
+
+extern "C" {
+#include <libavutil/pixfmt.h>
+}
 
 namespace raysuite::video {
 
@@ -170,9 +175,11 @@ void TileStreamServer::PushFrame(const std::uint8_t* rgba, int viewWidth, int vi
     r.y = std::clamp(r.y, 0, viewHeight - 1);
     r.width = std::min(r.width, viewWidth - r.x);
     r.height = std::min(r.height, viewHeight - r.y);
-    // A pooled tile no pipeline holds any more: no fresh pages per frame.
+    const int width = (r.width + 1) & ~1, height = (r.height + 1) & ~1;
+    // A pooled tile no pipeline (and no encoder) holds any more: no fresh
+    // pages per frame.
     for (auto& pooled : Pool_) {
-      if (pooled.use_count() == 1) {
+      if (pooled.use_count() == 1 && (!pooled->yuv || av_frame_is_writable(pooled->yuv.get()))) {
         tile = pooled;
         break;
       }
@@ -191,21 +198,45 @@ void TileStreamServer::PushFrame(const std::uint8_t* rgba, int viewWidth, int vi
     tile->y = r.y;
     tile->viewWidth = viewWidth;
     tile->viewHeight = viewHeight;
-    tile->width = (r.width + 1) & ~1;
-    tile->height = (r.height + 1) & ~1;
-    tile->rgba.resize(static_cast<std::size_t>(tile->width) * tile->height * 4);
-    const std::size_t rowBytes = static_cast<std::size_t>(r.width) * 4;
-    for (int j = 0; j < tile->height; ++j) {
-      const int source = std::min(j, r.height - 1);  // odd heights: repeat the last row
-      std::uint8_t* out = tile->rgba.data() + static_cast<std::size_t>(j) * tile->width * 4;
-      std::memcpy(out, rgba + static_cast<std::size_t>(r.y + source) * rowStride + static_cast<std::size_t>(r.x) * 4,
-        rowBytes);
-      if (tile->width != r.width) {
-        std::memcpy(out + rowBytes, out + rowBytes - 4, 4);
+    tile->width = width;
+    tile->height = height;
+    if (!tile->yuv || tile->yuv->width != width || tile->yuv->height != height) {
+      tile->yuv = AllocateVideoFrame(width, height, AV_PIX_FMT_YUV420P);
+    }
+    if (!Converter_ || Converter_->Width() != r.width || Converter_->Height() != r.height) {
+      Converter_ = std::make_unique<PixelConverter>(r.width, r.height, AV_PIX_FMT_RGBA, AV_PIX_FMT_YUV420P,
+        Options_.encoder.conversionThreads);
+    }
+    // The visible rectangle straight from the caller's picture into the
+    // tile's planes; odd sizes then repeat the last luma column and row
+    // (libyuv already wrote the chroma samples that cover them).
+    VideoFrame source = WrapRgba(const_cast<std::uint8_t*>(rgba) + static_cast<std::size_t>(r.y) * rowStride +
+        static_cast<std::size_t>(r.x) * 4, r.width, r.height, rowStride);
+    VideoFrame visible(av_frame_alloc());
+    if (!visible) {
+      throw std::bad_alloc();
+    }
+    visible->width = r.width;
+    visible->height = r.height;
+    visible->format = AV_PIX_FMT_YUV420P;
+    for (int plane = 0; plane < 3; ++plane) {
+      visible->data[plane] = tile->yuv->data[plane];
+      visible->linesize[plane] = tile->yuv->linesize[plane];
+    }
+    Converter_->Convert(*source, *visible);
+    std::uint8_t* luma = tile->yuv->data[0];
+    const int stride = tile->yuv->linesize[0];
+    if (width != r.width) {
+      for (int j = 0; j < r.height; ++j) {
+        luma[j * stride + r.width] = luma[j * stride + r.width - 1];
       }
     }
-    const bool same = Previous_ && Previous_->width == tile->width && Previous_->height == tile->height &&
-      Previous_->rgba == tile->rgba;
+    if (height != r.height) {
+      std::memcpy(luma + static_cast<std::ptrdiff_t>(r.height) * stride,
+        luma + static_cast<std::ptrdiff_t>(r.height - 1) * stride, static_cast<std::size_t>(width));
+    }
+    tile->convertedNs = NowNs();
+    const bool same = Previous_ && SamePicture(*Previous_->yuv, *tile->yuv);
     tile->contentVersion = same ? ContentVersion_ : ++ContentVersion_;
     Previous_ = tile;
   }
