@@ -35,9 +35,7 @@
 #include <unistd.h>
 
 extern "C" {
-#include <libavutil/opt.h>
 #include <libavutil/pixfmt.h>
-#include <libswscale/swscale.h>
 }
 
 using namespace raysuite::video;
@@ -245,40 +243,17 @@ int Pipeline(const std::vector<std::vector<std::uint8_t>>& frames, int w, int h,
   return 0;
 }
 
-// The peer of PixelConverter's libyuv route: libswscale as it was used
-// before (bilinear chroma, slice threads through sws_scale_frame).
-struct SwscaleConverter {
-  SwsContext* context = nullptr;
-  SwscaleConverter(int w, int h, AVPixelFormat from, AVPixelFormat to, int threads) {
-    context = sws_alloc_context();
-    av_opt_set_int(context, "srcw", w, 0);
-    av_opt_set_int(context, "srch", h, 0);
-    av_opt_set_int(context, "src_format", from, 0);
-    av_opt_set_int(context, "dstw", w, 0);
-    av_opt_set_int(context, "dsth", h, 0);
-    av_opt_set_int(context, "dst_format", to, 0);
-    av_opt_set_int(context, "sws_flags", SWS_BILINEAR, 0);
-    av_opt_set_int(context, "threads", threads, 0);
-    if (sws_init_context(context, nullptr, nullptr) < 0) {
-      throw std::runtime_error("libswscale: cannot convert");
-    }
-  }
-  ~SwscaleConverter() { sws_freeContext(context); }
-  void Convert(const AVFrame& from, AVFrame& to) {
-    if (sws_scale_frame(context, &to, &from) < 0) {
-      throw std::runtime_error("libswscale: conversion failed");
-    }
-  }
-};
-
 int Convert(const std::vector<std::vector<std::uint8_t>>& frames, int w, int h, const std::string& out) {
   VideoFrame yuv = AllocateVideoFrame(w, h, AV_PIX_FMT_YUV420P);
   std::vector<std::uint8_t> back(static_cast<std::size_t>(w) * h * 4);
   VideoFrame rgba = WrapRgba(back.data(), w, h, w * 4);
   // Each route converts every frame 5 times, routes interleaved per frame.
   PixelConverter yuvToI420(w, h, AV_PIX_FMT_RGBA, AV_PIX_FMT_YUV420P), yuvToRgba(w, h, AV_PIX_FMT_YUV420P, AV_PIX_FMT_RGBA);
-  SwscaleConverter sws1(w, h, AV_PIX_FMT_RGBA, AV_PIX_FMT_YUV420P, 1), sws2(w, h, AV_PIX_FMT_RGBA, AV_PIX_FMT_YUV420P, 2);
-  SwscaleConverter back1(w, h, AV_PIX_FMT_YUV420P, AV_PIX_FMT_RGBA, 1);
+  // The peer: libswscale as PixelConverter used it before (bilinear chroma,
+  // slice threads through sws_scale_frame).
+  const auto sws = ConversionLibrary::Libswscale;
+  PixelConverter sws1(w, h, AV_PIX_FMT_RGBA, AV_PIX_FMT_YUV420P, 1, sws), sws2(w, h, AV_PIX_FMT_RGBA, AV_PIX_FMT_YUV420P, 2, sws);
+  PixelConverter back1(w, h, AV_PIX_FMT_YUV420P, AV_PIX_FMT_RGBA, 1, sws);
   std::vector<double> libyuv, swscale1, swscale2, libyuvBack, swscaleBack;
   auto time = [](std::vector<double>& into, auto&& work) {
     const auto t0 = Clock::now();

@@ -21,14 +21,17 @@ extern "C" {
 
 namespace raysuite::video {
 
-PixelConverter::PixelConverter(int width, int height, int sourceFormat, int targetFormat, int threads)
+PixelConverter::PixelConverter(int width, int height, int sourceFormat, int targetFormat, int threads,
+  ConversionLibrary library)
   : Width_(width), Height_(height), SourceFormat_(sourceFormat), TargetFormat_(targetFormat) {
   if (width <= 0 || height <= 0) {
     throw std::invalid_argument("pixel converter: empty image " + std::to_string(width) + "x" + std::to_string(height));
   }
   // libyuv's names give the 32-bit word's byte order: its "ABGR" is bytes
   // R, G, B, A in memory, the renderer's RGBA.
-  if (sourceFormat == AV_PIX_FMT_RGBA && targetFormat == AV_PIX_FMT_YUV420P) {
+  if (library == ConversionLibrary::Libswscale) {
+    Route_ = Route::Swscale;
+  } else if (sourceFormat == AV_PIX_FMT_RGBA && targetFormat == AV_PIX_FMT_YUV420P) {
     Route_ = Route::RgbaToI420;
   } else if (sourceFormat == AV_PIX_FMT_RGBA && targetFormat == AV_PIX_FMT_NV12) {
     Route_ = Route::RgbaToNv12;

@@ -11,10 +11,16 @@ struct SwsContext;
 
 namespace raysuite::video {
 
+/// Which library converts: libyuv where it can (Fastest), or always
+/// libswscale (the peer the benchmark and tests measure libyuv against).
+enum class ConversionLibrary { Fastest, Libswscale };
+
 class PixelConverter {
 public:
-  /// threads = 0: one per core. BT.601 limited range, as the encoders signal.
-  PixelConverter(int width, int height, int sourceFormat, int targetFormat, int threads = 0);
+  /// threads = 0: one per core (libswscale only). BT.601 limited range, as
+  /// the encoders signal.
+  PixelConverter(int width, int height, int sourceFormat, int targetFormat, int threads = 0,
+    ConversionLibrary library = ConversionLibrary::Fastest);
   ~PixelConverter();
   PixelConverter(const PixelConverter&) = delete;
   PixelConverter& operator=(const PixelConverter&) = delete;
