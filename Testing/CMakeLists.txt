@@ -106,6 +106,10 @@ endforeach()
 raysuite_add_python_test(clientserver.VideoRenderView LABELS clientserver video
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_client_server.py" - "${CMAKE_CURRENT_BINARY_DIR}/work/clientserver.VideoRenderView"
     - client_server_video_view.py)
+# ... and the same view in the ParaView GUI connected to that server.
+raysuite_add_python_test(clientserver.VideoRenderViewGui LABELS clientserver gui video
+  COMMAND ${RAYSUITE_PYTHON} "${py}/test_client_server.py" - "${CMAKE_CURRENT_BINARY_DIR}/work/clientserver.VideoRenderViewGui"
+    - gui_client_server_video_view.py)
 # ... and a 2-rank pvserver's view streamed by its ranks to the native client.
 raysuite_add_python_test(clientserver.VideoStreamView LABELS clientserver video
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_client_server.py" $<TARGET_FILE:raysuite-video-client>

@@ -14,7 +14,9 @@
 #include <chrono>
 #include <algorithm>
 #include <cstring>
+#include <set>
 #include <sstream>
+#include <string>
 
 extern "C"
 {
@@ -54,6 +56,9 @@ struct vtkVideoImageCompressor::Internals
   Codec DecoderCodec = Codec::H264;
   vtkNew<vtkLZ4Compressor> Lz4;
   std::vector<std::uint8_t> Padded; // even-sized copies for the 4:2:0 codecs
+  // Each encoder/decoder warning once: a new image size opens a new stream,
+  // which would repeat why the hardware encoder did not open.
+  std::set<std::string> Warned;
 };
 
 vtkStandardNewMacro(vtkVideoImageCompressor);
@@ -162,8 +167,12 @@ int vtkVideoImageCompressor::Compress()
         settings.height = eh;
         settings.bitRate = static_cast<std::int64_t>(this->BitRate * 1e6);
         settings.preset = this->Preset;
-        in.Encoder = std::make_unique<VideoEncoder>(
-          settings, [this](const std::string& warning) { vtkWarningMacro(<< warning); });
+        in.Encoder = std::make_unique<VideoEncoder>(settings, [this](const std::string& warning) {
+          if (this->Internal->Warned.insert(warning).second)
+          {
+            vtkWarningMacro(<< warning);
+          }
+        });
         in.ToYuv = std::make_unique<PixelConverter>(ew, eh, AV_PIX_FMT_RGBA, in.Encoder->InputPixelFormat());
         this->InUse = in.Encoder->EncoderName();
       }
@@ -250,8 +259,12 @@ int vtkVideoImageCompressor::Decompress()
       const Codec codec = static_cast<Codec>(header.codec);
       if (!in.Decoder || in.DecoderCodec != codec)
       {
-        in.Decoder = std::make_unique<VideoDecoder>(
-          codec, std::string(), [this](const std::string& warning) { vtkWarningMacro(<< warning); });
+        in.Decoder = std::make_unique<VideoDecoder>(codec, std::string(), [this](const std::string& warning) {
+          if (this->Internal->Warned.insert(warning).second)
+          {
+            vtkWarningMacro(<< warning);
+          }
+        });
         in.DecoderCodec = codec;
         this->InUse = in.Decoder->DecoderName();
       }

@@ -22,6 +22,7 @@
 #include <cstring>
 #include <fstream>
 #include <mutex>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,7 @@ struct vtkVideoStreamServer::Internals
   // socket, which a second thread writing to would corrupt.
   std::mutex WarningMutex;
   std::vector<std::string> Warnings;
+  std::set<std::string> Shown;  // each warning once (every client's encoder would repeat it)
 
   void ShowWarnings()
   {
@@ -60,7 +62,10 @@ struct vtkVideoStreamServer::Internals
     }
     for (const std::string& w : shown)
     {
-      vtkGenericWarningMacro(<< w);
+      if (this->Shown.insert(w).second)
+      {
+        vtkGenericWarningMacro(<< w);
+      }
     }
   }
 };

@@ -172,7 +172,7 @@ TEST(VideoStreaming, OddTilesAreCutPaddedAndShownAtTheirSize) {
 }
 
 // Simulate only what the scene calls for: a tile that did not change is not
-// converted or encoded, only announced.
+// encoded, only announced.
 TEST(VideoStreaming, UnchangedTilesAreSkippedAndCounted) {
   const int w = 160, h = 120;
   TileStreamServer server(SmallServer());

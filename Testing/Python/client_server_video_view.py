@@ -9,48 +9,11 @@ import sys
 
 import paraview.simple as pvs
 from paraview import servermanager
-from vtkmodules.vtkRenderingCore import vtkWindowToImageFilter
-from vtkmodules.util.numpy_support import vtk_to_numpy
-
 import raysuite_testing as rt
+from video_view_checks import client_picture, counters, require_server_rendering, scene
 
 sys.path.insert(0, os.path.join(rt.SOURCE_DIR, "Testing", "Tools"))
 import compare_images  # noqa: E402
-
-SIZE = [640, 360]
-
-
-def client_picture(view):
-    """What the client's window shows now (no new render)."""
-    grab = vtkWindowToImageFilter()
-    grab.SetInput(view.GetRenderWindow())
-    grab.ShouldRerenderOff()
-    grab.ReadFrontBufferOff()
-    grab.Update()
-    image = grab.GetOutput()
-    w, h, _ = image.GetDimensions()
-    rgb = vtk_to_numpy(image.GetPointData().GetScalars()).reshape(h, w, -1)[::-1, :, :3]
-    return rgb.copy()  # uint8, as compare_images expects of 0-255 pictures
-
-
-def counters(view):
-    view.UpdatePropertyInformation()
-    names = ("video_frames", "lossless_frames", "key_frames", "bytes", "decode_us")
-    return dict(zip(names, [int(v) for v in view.GetProperty("VideoFrameCounters")]))
-
-
-def scene(view):
-    surface = pvs.Elevation(Input=pvs.Contour(Input=pvs.Wavelet(), ContourBy=["POINTS", "RTData"],
-                                              Isosurfaces=[150]), LowPoint=[-10, -10, -10], HighPoint=[10, 10, 10])
-    display = pvs.Show(surface, view)
-    pvs.ColorBy(display, ("POINTS", "Elevation"))
-    view.UseFXAA = 0
-    view.OrientationAxesVisibility = 0
-    view.CameraPosition = [30, 40, 60]
-    view.CameraFocalPoint = [0, 0, 0]
-    view.CameraViewUp = [0, 1, 0]
-    view.ViewSize = SIZE
-
 
 def main():
     port, out_dir = int(sys.argv[1]), sys.argv[3]
@@ -71,8 +34,7 @@ def main():
 
     video = pvs.CreateView("VideoRenderView")
     scene(video)
-    if not video.GetClientSideObject().GetRemoteRenderingAvailable():
-        raise RuntimeError("the server cannot render (bad X server connection on a server rank)")
+    require_server_rendering(video)
     pvs.Render(video)
     still = client_picture(video)
     after_still = counters(video)

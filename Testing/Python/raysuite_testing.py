@@ -203,6 +203,17 @@ def paraview_version():
     return out.split()[-1]
 
 
+def gui_environment(work_dir):
+    """The environment of a test's ParaView GUI: settings of its own, none
+    of the user's, and no welcome dialog (modal: a script that lets events
+    run would wait on it forever)."""
+    config = os.path.join(work_dir, "gui-config")
+    os.makedirs(os.path.join(config, "ParaView"), exist_ok=True)
+    with open(os.path.join(config, "ParaView", "ParaView%s.ini" % paraview_version()), "w") as f:
+        f.write("[General]\nGeneralSettings.ShowWelcomeDialog=false\n")
+    return dict(os.environ, XDG_CONFIG_HOME=config, RAYSUITE_WORK_DIR=work_dir)
+
+
 def run_gui_script(script, report):
     """Runs script (in this folder) inside the ParaView GUI (paraview
     --script=... --exit), retried on X start-up failures; the script writes
@@ -211,15 +222,8 @@ def run_gui_script(script, report):
     path = os.path.join(WORK_DIR, report)
     if os.path.exists(path):
         os.remove(path)
-    # The GUI's settings of its own: none of the user's, and no welcome
-    # dialog (modal: a script that lets events run would wait on it forever).
-    config = os.path.join(WORK_DIR, "gui-config")
-    os.makedirs(os.path.join(config, "ParaView"), exist_ok=True)
-    with open(os.path.join(config, "ParaView", "ParaView%s.ini" % paraview_version()), "w") as f:
-        f.write("[General]\nGeneralSettings.ShowWelcomeDialog=false\n")
     text = run_logged(XVFB + ["paraview", "--script=" + os.path.join(here, script), "--exit"],
-                      os.path.join(WORK_DIR, "paraview.log"), timeout=240,
-                      env=dict(os.environ, XDG_CONFIG_HOME=config))
+                      os.path.join(WORK_DIR, "paraview.log"), timeout=240, env=gui_environment(WORK_DIR))
     check(os.path.exists(path), "the GUI did not run %s:\n%s" % (script, text[-3000:]))
     result = json.load(open(path))
     check(result["ok"], "%s failed inside the GUI:\n%s\n%s" % (script, result.get("error"), text[-2000:]))

@@ -2,13 +2,17 @@
 
 Run: /usr/bin/python3 test_client_server.py INPUT OUTPUT_DIR BASELINE.png [CLIENT.py]
 CLIENT.py (default client_server_neighborhoods.py) gets PORT INPUT OUTPUT_DIR BASELINE.png.
+A CLIENT.py named gui_*.py runs in the ParaView GUI instead (--server-url).
 """
+import json
 import os
 import signal
 import socket
 import subprocess
 import sys
 import time
+
+import raysuite_testing as rt
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -48,6 +52,8 @@ def session(source, out_dir, baseline, log, client_script):
         else:
             return 1, "pvserver did not start in 120 s:\n" + "".join(log)
         print("pvserver (2 ranks) listening on port %d" % port)
+        if client_script.startswith("gui_"):
+            return gui_session(port, out_dir, client_script)
         client = subprocess.run(
             XVFB + ["pvpython", os.path.join(HERE, client_script),
              str(port), source, out_dir, baseline],
@@ -61,6 +67,25 @@ def session(source, out_dir, baseline, log, client_script):
             os.killpg(server.pid, signal.SIGTERM)
             server.wait(timeout=20)
         log.extend(server.stdout.readlines() if server.stdout else [])
+
+
+def gui_session(port, out_dir, client_script):
+    """The ParaView GUI as the client (--server-url): the script writes
+    OUT_DIR/<script>.json with "ok" (and "error")."""
+    os.makedirs(out_dir, exist_ok=True)
+    report = os.path.join(out_dir, client_script.replace(".py", ".json"))
+    if os.path.exists(report):
+        os.remove(report)
+    env = dict(rt.gui_environment(out_dir), OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+    client = subprocess.run(
+        XVFB + ["paraview", "--server-url=cs://localhost:%d" % port, "--script=" + os.path.join(HERE, client_script),
+                "--exit"], capture_output=True, text=True, timeout=300, env=env)
+    text = client.stdout[-3000:] + client.stderr[-3000:]
+    if not os.path.exists(report):
+        return 1, "the GUI did not write %s (exit %d):\n%s" % (report, client.returncode, text)
+    result = json.load(open(report))
+    print("GUI report:", json.dumps(result))
+    return (0 if result.get("ok") else 1), text + "\n" + str(result.get("error", ""))
 
 
 def main():
