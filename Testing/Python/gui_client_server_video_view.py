@@ -4,7 +4,6 @@ test_client_server.py: a Render View (Video Delivery) in the GUI's layout
 delivers interactive frames as H.264 and still frames lossless. Writes what
 it saw to $RAYSUITE_WORK_DIR/gui_client_server_video_view.json.
 """
-import json
 import os
 import sys
 import traceback
@@ -64,9 +63,4 @@ try:
     result["ok"] = True
 except Exception:  # noqa: BLE001 - the driver reports it
     result["error"] = traceback.format_exc()
-try:
-    text = json.dumps(result)
-except (TypeError, ValueError):
-    text = json.dumps({"ok": False, "error": "unreadable result: %r" % (result,)})
-with open(os.path.join(rt.WORK_DIR, "gui_client_server_video_view.json"), "w") as f:
-    f.write(text)
+rt.write_report(result, "gui_client_server_video_view.json")

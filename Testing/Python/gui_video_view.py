@@ -5,7 +5,6 @@ Loads the VideoDelivery plugin as Tools > Manage Plugins does, opens a
 same surface in both and saves both views. Writes what it saw to
 $RAYSUITE_WORK_DIR/gui_video_view.json.
 """
-import json
 import os
 import traceback
 
@@ -34,9 +33,4 @@ try:
               "bit_rate": video.GetProperty("VideoBitRate").GetElement(0), "views": [v.GetXMLName() for v in pvs.GetViews()]}
 except Exception:  # noqa: BLE001 - the driver reports it
     result["error"] = traceback.format_exc()
-try:
-    text = json.dumps(result)
-except (TypeError, ValueError):
-    text = json.dumps({"ok": False, "error": "unreadable result: %r" % (result,)})
-with open(os.path.join(rt.WORK_DIR, "gui_video_view.json"), "w") as f:
-    f.write(text)
+rt.write_report(result, "gui_video_view.json")

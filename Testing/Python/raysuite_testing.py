@@ -203,6 +203,17 @@ def paraview_version():
     return out.split()[-1]
 
 
+def write_report(result, name):
+    """Writes a GUI script's result as WORK_DIR/name (JSON); one that does
+    not serialise becomes a failure that says so, never a truncated file."""
+    try:
+        text = json.dumps(result)
+    except (TypeError, ValueError):
+        text = json.dumps({"ok": False, "error": "unreadable result: %r" % (result,)})
+    with open(os.path.join(WORK_DIR, name), "w") as f:
+        f.write(text)
+
+
 def gui_environment(work_dir):
     """The environment of a test's ParaView GUI: settings of its own, none
     of the user's, and no welcome dialog (modal: a script that lets events
