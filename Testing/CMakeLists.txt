@@ -97,8 +97,8 @@ raysuite_add_python_test(data.Generators LABELS data
     --workdir "${CMAKE_CURRENT_BINARY_DIR}/work/data.Generators")
 
 # VideoDelivery: a pvbatch view streamed to the native client (1 and 2 ranks,
-# and a server restart).
-foreach(case single mpi restart tiled)
+# a server restart, a tiled display of 2 clients, tiles balanced by the tuner).
+foreach(case single mpi restart tiled balanced)
   raysuite_add_python_test(video.StreamView.${case} LABELS video TIMEOUT 240
     COMMAND ${RAYSUITE_PYTHON} "${py}/test_video_stream.py" $<TARGET_FILE:raysuite-video-client> ${case})
 endforeach()

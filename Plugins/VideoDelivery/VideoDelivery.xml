@@ -48,6 +48,10 @@
         <BooleanDomain name="bool"/>
         <Documentation>Each rank streams its own tile (a native client connects to all); off: rank 0 streams the whole view.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="BalanceTiles" command="SetBalanceTiles" number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool"/>
+        <Documentation>With a tile per rank: move the tile borders until every rank's encoder takes the same time per frame (thesis 6.5.3: row heights, then the columns of each row, every 15 pushes; the best tiling is kept).</Documentation>
+      </IntVectorProperty>
       <DoubleVectorProperty name="DelayMs" command="SetDelayMs" number_of_elements="1" default_values="0">
         <Documentation>Simulated network delay per frame (thesis 6.5.2); 0: off, no cost.</Documentation>
       </DoubleVectorProperty>
@@ -76,6 +80,10 @@
       </IdTypeVectorProperty>
       <StringVectorProperty name="EncoderName" command="GetEncoderName" information_only="1" number_of_elements="1" default_values="">
         <SimpleStringInformationHelper/>
+      </StringVectorProperty>
+      <StringVectorProperty name="TileLayout" command="GetTileLayout" information_only="1" number_of_elements="1" default_values="">
+        <SimpleStringInformationHelper/>
+        <Documentation>The tiles streamed now: "x y width height" per rank, ";" between them.</Documentation>
       </StringVectorProperty>
     </Proxy>
   </ProxyGroup>

@@ -62,6 +62,12 @@ class ViewStream(object):
         self.proxy.UpdatePropertyInformation()
         return self.proxy.GetProperty("EncoderName").GetElement(0)
 
+    def tile_layout(self):
+        """The tiles streamed now, one (x, y, width, height) per rank."""
+        self.proxy.UpdatePropertyInformation()
+        text = self.proxy.GetProperty("TileLayout").GetElement(0)
+        return [tuple(int(v) for v in tile.split()) for tile in text.split(";") if tile]
+
     def push(self):
         """Streams the view's last rendered picture."""
         self.proxy.SMProxy.InvokeCommand("Push")
@@ -140,11 +146,13 @@ def _pan(camera, view, dx, dy):
 
 def stream_view(view, port=0, address="127.0.0.1", token="", codec="h264", bitrate_mbps=16.0,
                 frame_rate=60, preset="ultrafast", encoder="", tile_per_rank=True, delay_ms=0.0,
-                jitter_ms=0.0, connection_file=""):
-    """Starts streaming `view`; returns a ViewStream. Off loopback a token is required."""
+                jitter_ms=0.0, connection_file="", balance_tiles=False):
+    """Starts streaming `view`; returns a ViewStream. Off loopback a token is required.
+    balance_tiles: move the ranks' tile borders until their encoders take the same time."""
     return ViewStream(view, Address=address, Port=port, Token=token, Codec=codec, BitRate=bitrate_mbps,
                       FrameRate=frame_rate, Preset=preset, Encoder=encoder, TilePerRank=1 if tile_per_rank else 0,
-                      DelayMs=delay_ms, JitterMs=jitter_ms, ConnectionFile=connection_file)
+                      DelayMs=delay_ms, JitterMs=jitter_ms, ConnectionFile=connection_file,
+                      BalanceTiles=1 if balance_tiles else 0)
 
 
 def read_connection_file(path):

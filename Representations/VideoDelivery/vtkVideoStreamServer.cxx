@@ -3,6 +3,7 @@
 
 #include "Premultiplied.h"
 #include "TileStreamServer.h"
+#include "TilingAutoTuner.h"
 
 #include "vtkCommand.h"
 #include "vtkCommunicator.h"
@@ -23,6 +24,7 @@
 #include <fstream>
 #include <mutex>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -42,6 +44,14 @@ struct vtkVideoStreamServer::Internals
   unsigned long ObserverTag = 0;
   int TileIndex = 0, TileCount = 1;
   int LastWidth = 0, LastHeight = 0;
+  std::vector<TileRect> Tiles;  // every rank's, the same on all ranks
+  // Tile balancing: the tuner and the encoder time already weighed.
+  std::unique_ptr<TilingAutoTuner> Tuner;
+  int PushesSinceBalance = 0;
+  std::uint64_t FramesMark = 0, EncodeNsMark = 0;
+  // After a new layout every encoder starts a new stream with an IDR: the
+  // next window only settles, the one after it is weighed.
+  bool Settling = false;
   // Input taken from the clients, folded into camera moves until taken.
   double Pending[6] = {};
   float LastX = 0, LastY = 0;
@@ -335,14 +345,20 @@ void vtkVideoStreamServer::Push()
     }
   }
   vtkIdType local[6] = {};
+  // The same decisions on every rank (size and settings are), so that the
+  // balancing's collectives meet.
+  const bool balance = this->BalanceTiles && in.TileCount > 1 && c;
+  if (size[0] > 0 && size[1] > 0 &&
+    (size[0] != in.LastWidth || size[1] != in.LastHeight || balance != static_cast<bool>(in.Tuner)))
+  {
+    this->LayOutTiles(size[0], size[1]);
+  }
+  else if (balance && ++in.PushesSinceBalance >= 15)
+  {
+    this->BalanceStep();
+  }
   if (in.Server && size[0] > 0 && size[1] > 0)
   {
-    if (size[0] != in.LastWidth || size[1] != in.LastHeight)
-    {
-      in.Server->SetTile(TileOf(in.TileIndex, in.TileCount, size[0], size[1]));
-      in.LastWidth = size[0];
-      in.LastHeight = size[1];
-    }
     in.Server->PushFrame(in.Picture.data(), size[0], size[1], size[0] * 4, in.Frame);
     const ServerCounters s = in.Server->Counters();
     local[0] = static_cast<vtkIdType>(s.framesGrabbed);
@@ -361,6 +377,115 @@ void vtkVideoStreamServer::Push()
   {
     std::copy(local, local + 6, this->Counters);
   }
+}
+
+void vtkVideoStreamServer::LayOutTiles(int width, int height)
+{
+  Internals& in = *this->Internal;
+  in.LastWidth = width;
+  in.LastHeight = height;
+  in.Tiles.clear();
+  in.Tuner.reset();
+  in.PushesSinceBalance = 0;
+  in.Settling = true;
+  if (this->BalanceTiles && in.TileCount > 1 && Controller())
+  {
+    int rows = 1, columns = 1;
+    Layout(in.TileCount, rows, columns);
+    in.Tuner = std::make_unique<TilingAutoTuner>(width, height, rows, columns);
+    in.Tiles = in.Tuner->Tiles();
+  }
+  else
+  {
+    for (int t = 0; t < in.TileCount; ++t)
+    {
+      in.Tiles.push_back(TileOf(t, in.TileCount, width, height));
+    }
+  }
+  if (in.Server)
+  {
+    const ServerCounters s = in.Server->Counters();
+    in.FramesMark = s.framesEncoded;
+    in.EncodeNsMark = s.encodeNs;
+    in.Server->SetTile(in.Tiles[static_cast<std::size_t>(in.TileIndex)]);
+  }
+}
+
+void vtkVideoStreamServer::BalanceStep()
+{
+  Internals& in = *this->Internal;
+  vtkMultiProcessController* c = Controller();
+  in.PushesSinceBalance = 0;
+  // This rank's encoder milliseconds per frame since the last step (0: none
+  // encoded, e.g. no client or an unchanged picture: nothing to weigh).
+  double cost = 0.0;
+  if (in.Server)
+  {
+    const ServerCounters s = in.Server->Counters();
+    if (s.framesEncoded > in.FramesMark && !in.Settling)
+    {
+      cost = static_cast<double>(s.encodeNs - in.EncodeNsMark) * 1e-6 /
+        static_cast<double>(s.framesEncoded - in.FramesMark);
+    }
+    in.FramesMark = s.framesEncoded;
+    in.EncodeNsMark = s.encodeNs;
+  }
+  if (in.Settling)
+  {
+    in.Settling = false;
+    return;  // the same on every rank: no collective skipped by one of them
+  }
+  std::vector<double> costs(static_cast<std::size_t>(in.TileCount), 0.0);
+  c->Gather(&cost, costs.data(), 1, 0);
+  std::vector<int> rects(4 * static_cast<std::size_t>(in.TileCount), 0);
+  if (Rank() == 0)
+  {
+    const bool measured = std::all_of(costs.begin(), costs.end(), [](double v) { return v > 0.0; });
+    if (measured && !in.Tuner->Converged())
+    {
+      in.Tuner->Update(costs);
+    }
+    vtkVLog(vtkLogger::VERBOSITY_TRACE, << "tile balancing: encoder ms per frame " << costs[0] << " (rank 0), "
+                                           << costs.back() << " (last rank); converged " << in.Tuner->Converged());
+    const std::vector<TileRect> tiles = in.Tuner->Tiles();
+    for (std::size_t t = 0; t < tiles.size(); ++t)
+    {
+      rects[4 * t] = tiles[t].x;
+      rects[4 * t + 1] = tiles[t].y;
+      rects[4 * t + 2] = tiles[t].width;
+      rects[4 * t + 3] = tiles[t].height;
+    }
+  }
+  c->Broadcast(rects.data(), static_cast<vtkIdType>(rects.size()), 0);
+  const std::vector<TileRect> previous = in.Tiles;
+  for (std::size_t t = 0; t < in.Tiles.size(); ++t)
+  {
+    in.Tiles[t] = TileRect{ rects[4 * t], rects[4 * t + 1], rects[4 * t + 2], rects[4 * t + 3] };
+  }
+  bool changed = false;
+  for (std::size_t t = 0; t < in.Tiles.size(); ++t)
+  {
+    const TileRect& a = in.Tiles[t];
+    const TileRect& b = previous[t];
+    changed = changed || a.x != b.x || a.y != b.y || a.width != b.width || a.height != b.height;
+  }
+  in.Settling = changed;
+  if (in.Server && changed)
+  {
+    in.Server->SetTile(in.Tiles[static_cast<std::size_t>(in.TileIndex)]);
+  }
+}
+
+const char* vtkVideoStreamServer::GetTileLayout()
+{
+  std::ostringstream text;
+  for (std::size_t t = 0; t < this->Internal->Tiles.size(); ++t)
+  {
+    const TileRect& r = this->Internal->Tiles[t];
+    text << (t ? ";" : "") << r.x << " " << r.y << " " << r.width << " " << r.height;
+  }
+  this->TileLayout = text.str();
+  return this->TileLayout.c_str();
 }
 
 void vtkVideoStreamServer::TakeInteraction()

@@ -52,6 +52,14 @@ public:
   vtkSetStringMacro(ConnectionFile);
   ///@}
 
+  /// With a tile per rank: move the tile borders so that every rank's
+  /// encoder takes the same time per frame (thesis 6.5.3, TilingAutoTuner:
+  /// row heights, then columns per row, every 15 pushes, best tiling kept).
+  vtkSetMacro(BalanceTiles, int);
+  vtkGetMacro(BalanceTiles, int);
+  /// The tiles now streamed, "x y width height" per rank, ";" between them.
+  const char* GetTileLayout();
+
   /// Starts the tile servers (collective). Writes ConnectionFile (rank 0).
   void Start();
   /// Stops them (collective); clients see "Bye".
@@ -81,6 +89,9 @@ private:
   void CountRender();
   // Rank 0: the view's last rendered picture into Internal->Picture.
   void CapturePicture();
+  // Tiles for a new view size, or one tuning step (collective).
+  void LayOutTiles(int width, int height);
+  void BalanceStep();
 
   struct Internals;
   std::unique_ptr<Internals> Internal;
@@ -95,12 +106,14 @@ private:
   char* Encoder = nullptr;
   char* WebRoot = nullptr;
   int TilePerRank = 1;
+  int BalanceTiles = 0;
   double DelayMs = 0;
   double JitterMs = 0;
   char* ConnectionFile = nullptr;
   double Interaction[6] = {};
   vtkIdType Counters[6] = {};
   std::string EncoderName;
+  std::string TileLayout;
 };
 
 #endif

@@ -65,13 +65,17 @@ def main():
     for path in files.values():
         if os.path.exists(path):
             os.remove(path)
-    ranks = 2 if case in ("mpi", "tiled") else 1
+    ranks = 2 if case in ("mpi", "tiled", "balanced") else 1
     port = free_port() if case == "restart" else 0
     scene = [os.path.join(HERE, "video_stream_scene.py"), "--connection-file", files["connection.json"],
              "--stop-file", files["stop"], "--screenshot", files["server.png"], "--camera-file", files["camera.json"],
              "--port", str(port)]
     if case == "restart":
         scene += ["--restart-after", "4"]
+    if case == "balanced":
+        # 720p: the encoders' cost follows the content more than their
+        # fixed cost per frame.
+        scene += ["--balance", "14", "--size", "1280", "720"]
     pvbatch = ["pvbatch"] + scene
     if ranks > 1:
         pvbatch = ["mpiexec", "--allow-run-as-root", "--oversubscribe", "-n", str(ranks)] + pvbatch
@@ -94,10 +98,17 @@ def main():
         servers = json.load(open(files["connection.json"]))["servers"]
         rt.check(len(servers) == ranks, "expected %d tile servers, got %s" % (ranks, servers))
         command = [client_binary, "--headless", "--output", work, "--stats", os.path.join(work, "stats.json"),
-                   "--bitstream", os.path.join(work, "stream.h264"), "--drag", "0.25,0", "--drag-after", "5"]
+                   "--bitstream", os.path.join(work, "stream.h264")]
+        if case != "balanced":
+            command += ["--drag", "0.25,0", "--drag-after", "5"]
         for s in servers:
             command += ["--connect", s]
-        command += ["--seconds", "14", "--reconnect"] if case == "restart" else ["--frames", "40", "--seconds", "30"]
+        if case == "restart":
+            command += ["--seconds", "14", "--reconnect"]
+        elif case == "balanced":
+            command += ["--seconds", "20"]  # 14 s turning, then a still picture
+        else:
+            command += ["--frames", "40", "--seconds", "30"]
         if case == "tiled":
             command = ["mpiexec", "--allow-run-as-root", "--oversubscribe", "-n", "2"] + \
                 [c for c in command if c not in ("--drag", "0.25,0", "--drag-after", "5")] + ["--mpi"]
@@ -120,7 +131,16 @@ def main():
     print(json.dumps(stats, indent=1), json.dumps(camera["counters"]))
     rt.check(stats["frames"] >= 20, "too few frames shown: %d" % stats["frames"])
     rt.check(stats["decode_errors"] == 0, "decode errors")
-    rt.check(camera["start"]["position"] != camera["end"]["position"], "the drag did not move the server's camera")
+    if case == "balanced":
+        # The left tile holds the turning surface, the right one background:
+        # the tuner moves the border left, so that both encode equally long.
+        tiles = camera["tiles"]
+        print("tiles after balancing:", tiles)
+        rt.check(len(tiles) == 2 and tiles[0][2] + tiles[1][2] == 1280, "tiles: %s" % tiles)
+        rt.check(tiles[0][2] < 0.85 * tiles[1][2], "the busy left tile was not narrowed: %s" % tiles)
+    else:
+        rt.check(camera["start"]["position"] != camera["end"]["position"],
+                 "the drag did not move the server's camera")
     rt.check(camera["counters"]["frames_unchanged"] > 0, "an unchanged view was re-encoded")
     # The client's last frame is the server's last picture.
     client_png = os.path.join(work, "last_frame.png")
@@ -132,6 +152,8 @@ def main():
     rt.check(score >= 0.95, "the client's picture differs from the server's: SSIM %.4f" % score)
     if case == "restart":
         rt.check(stats["reconnections"] >= 1, "the client did not reconnect after the server restarted")
+    if case == "balanced":
+        return 0  # the tiles changed size mid-stream: ffprobe is checked by the other cases
     # The raw bitstream plays in FFmpeg's own tools.
     probe = subprocess.run(["ffprobe", "-v", "error", "-count_frames", "-select_streams", "v:0", "-show_entries",
                             "stream=codec_name,width,height,nb_read_frames", "-of", "json",

@@ -2,7 +2,10 @@
 stop file appears, then saves the server's own picture and camera.
 
     pvbatch video_stream_scene.py --connection-file F --stop-file S --screenshot P --camera-file C
-        [--port N] [--restart-after SECONDS] [--whole-view] [--size W H]
+        [--port N] [--restart-after SECONDS] [--whole-view] [--size W H] [--balance SECONDS]
+
+--balance: the surface fills the left of the view and turns for SECONDS
+(then stands still), streamed with balance_tiles=True.
 """
 import argparse
 import json
@@ -24,6 +27,7 @@ parser.add_argument("--restart-after", type=float, default=0)
 parser.add_argument("--whole-view", action="store_true")
 parser.add_argument("--size", type=int, nargs=2, default=[640, 360])
 parser.add_argument("--timeout", type=float, default=90)
+parser.add_argument("--balance", type=float, default=0)
 args = parser.parse_args()
 
 
@@ -41,14 +45,32 @@ def main():
     view.OrientationAxesVisibility = 0
     surface = Elevation(Input=Contour(Input=Wavelet(), ContourBy=["POINTS", "RTData"], Isosurfaces=[150]),
                         LowPoint=[-10, -10, -10], HighPoint=[10, 10, 10])
+    if args.balance:
+        # Random colours per point: a surface that is costly to encode.
+        surface = RandomAttributes(Input=surface, GeneratePointScalars=1, DataType="Float")
     display = Show(surface, view)
-    ColorBy(display, ("POINTS", "Elevation"))
-    Show(Outline(Input=Wavelet()), view)
+    ColorBy(display, ("POINTS", "RandomPointScalars" if args.balance else "Elevation"))
+    if not args.balance:
+        Show(Outline(Input=Wavelet()), view)
     ResetCamera(view)
+    if args.balance:
+        # All the detail in the left third: the right tile encodes a flat
+        # background, the left one a turning surface.
+        camera = view.GetActiveCamera()
+        camera.Zoom(1.6)
+        view.CenterOfRotation = [0, 0, 0]
+        shift = [p - f for p, f in zip(camera.GetPosition(), camera.GetFocalPoint())]
+        right = [0.0, 0.0, 0.0]
+        up, d = camera.GetViewUp(), [-s for s in shift]
+        right = [d[1] * up[2] - d[2] * up[1], d[2] * up[0] - d[0] * up[2], d[0] * up[1] - d[1] * up[0]]
+        norm = sum(r * r for r in right) ** 0.5
+        offset = [11.0 * r / norm for r in right]
+        camera.SetFocalPoint(*[f + o for f, o in zip(camera.GetFocalPoint(), offset)])
+        camera.SetPosition(*[p + o for p, o in zip(camera.GetPosition(), offset)])
     Render(view)
     start_camera = camera_state(view)
     stream = raysuite_video.stream_view(view, port=args.port, tile_per_rank=not args.whole_view,
-                                        connection_file=args.connection_file)
+                                        connection_file=args.connection_file, balance_tiles=args.balance > 0)
     deadline = time.time() + args.timeout
     stop = lambda: os.path.exists(args.stop_file) or time.time() > deadline  # noqa: E731
     if args.restart_after > 0:
@@ -58,13 +80,23 @@ def main():
         time.sleep(1.0)
         stream = raysuite_video.stream_view(view, port=args.port, tile_per_rank=not args.whole_view,
                                             connection_file=args.connection_file)
-    stream.serve(until=stop)
+    turn_until = time.time() + args.balance
+
+    def turn(_):
+        if time.time() > turn_until:
+            return False
+        display.Orientation = [0, (display.Orientation[1] + 3) % 360, 0]
+        return True
+
+    stream.serve(until=stop, on_frame=turn if args.balance else None)
+    tiles = stream.tile_layout()
     counters = stream.counters()
     encoder = stream.encoder()
     stream.close()
     SaveScreenshot(args.screenshot, view, ImageResolution=args.size)
     with open(args.camera_file, "w") as f:
-        json.dump({"start": start_camera, "end": camera_state(view), "counters": counters, "encoder": encoder}, f)
+        json.dump({"start": start_camera, "end": camera_state(view), "counters": counters, "encoder": encoder,
+                   "tiles": tiles}, f)
 
 
 rt.run_test(main)

@@ -75,6 +75,7 @@ void ServerConnection::End(const std::string& reason) {
 ConnectionCounters ServerConnection::Counters() const {
   ConnectionCounters c;
   c.framesEncoded = Encoded_;
+  c.encodeNs = EncodeNs_;
   c.framesUnchanged = Unchanged_;
   c.framesDropped = Grabbed_.Dropped();
   c.keyFrames = KeyFrames_;
@@ -189,7 +190,9 @@ void ServerConnection::EncodeLoop() {
           nv12 = toNv12->Convert(*t.yuv);
           input = nv12.get();
         }
+        const std::int64_t encodeStart = NowNs();
         EncodedFrame encoded = encoder->Encode(*input, KeyFrameWanted_.exchange(false));
+        EncodeNs_ += static_cast<std::uint64_t>(NowNs() - encodeStart);
         ++Encoded_;
         if (encoded.keyFrame) {
           ++KeyFrames_;

@@ -28,6 +28,7 @@ struct ConnectionCounters {
   std::uint64_t framesDropped = 0;    // never encoded: the client was behind
   std::uint64_t keyFrames = 0;
   std::uint64_t bytesSent = 0;
+  std::uint64_t encodeNs = 0;  // time spent in the encoder (tile balancing weighs it)
 };
 
 struct ConnectionSetup {
@@ -81,7 +82,7 @@ private:
   DropOldestQueue<std::shared_ptr<Outgoing>> ToSend_;
   std::atomic<bool> Finished_{false};
   std::atomic<bool> KeyFrameWanted_{true};
-  std::atomic<std::uint64_t> Encoded_{0}, Unchanged_{0}, KeyFrames_{0}, BytesSent_{0};
+  std::atomic<std::uint64_t> Encoded_{0}, Unchanged_{0}, KeyFrames_{0}, BytesSent_{0}, EncodeNs_{0};
   mutable std::mutex NameMutex_;
   std::string EncoderName_;
   std::once_flag Ended_;

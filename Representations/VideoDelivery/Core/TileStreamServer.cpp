@@ -250,6 +250,7 @@ void TileStreamServer::PushFrame(const std::uint8_t* rgba, int viewWidth, int vi
       Closed_.framesDropped += c.framesDropped;
       Closed_.keyFrames += c.keyFrames;
       Closed_.bytesSent += c.bytesSent;
+      Closed_.encodeNs += c.encodeNs;
       it = Connections_.erase(it);
       ClientsChanged_.notify_all();
     } else {
@@ -282,6 +283,7 @@ ServerCounters TileStreamServer::Counters() const {
   s.framesDropped = Closed_.framesDropped;
   s.keyFrames = Closed_.keyFrames;
   s.bytesSent = Closed_.bytesSent;
+  s.encodeNs = Closed_.encodeNs;
   for (const auto& c : Connections_) {
     const ConnectionCounters k = c->Counters();
     s.framesEncoded += k.framesEncoded;
@@ -289,6 +291,7 @@ ServerCounters TileStreamServer::Counters() const {
     s.framesDropped += k.framesDropped;
     s.keyFrames += k.keyFrames;
     s.bytesSent += k.bytesSent;
+    s.encodeNs += k.encodeNs;
     s.clients += c->Finished() ? 0 : 1;
   }
   return s;

@@ -54,6 +54,7 @@ struct ServerCounters {
   std::uint64_t framesDropped = 0;
   std::uint64_t keyFrames = 0;
   std::uint64_t bytesSent = 0;
+  std::uint64_t encodeNs = 0;
   std::uint64_t connectionsAccepted = 0;
   std::uint64_t connectionsRefused = 0;
   int clients = 0;
