@@ -120,6 +120,15 @@ TileRect TileOf(int index, int count, int width, int height)
   return t;
 }
 
+// Whether the tuner's smallest tiles (16 pixels) fit the view: smaller views
+// keep the regular tiling.
+bool TunerFits(int count, int width, int height)
+{
+  int rows = 1, columns = 1;
+  Layout(count, rows, columns);
+  return width >= 16 * columns && height >= 16 * rows;
+}
+
 // The view's synchronizer and the parallel one's last composited picture are
 // protected; pointers to them formed in derived classes are the way in.
 struct ViewAccess : vtkPVRenderView
@@ -347,7 +356,7 @@ void vtkVideoStreamServer::Push()
   vtkIdType local[6] = {};
   // The same decisions on every rank (size and settings are), so that the
   // balancing's collectives meet.
-  const bool balance = this->BalanceTiles && in.TileCount > 1 && c;
+  const bool balance = this->BalanceTiles && in.TileCount > 1 && c && TunerFits(in.TileCount, size[0], size[1]);
   if (size[0] > 0 && size[1] > 0 &&
     (size[0] != in.LastWidth || size[1] != in.LastHeight || balance != static_cast<bool>(in.Tuner)))
   {
@@ -388,7 +397,7 @@ void vtkVideoStreamServer::LayOutTiles(int width, int height)
   in.Tuner.reset();
   in.PushesSinceBalance = 0;
   in.Settling = true;
-  if (this->BalanceTiles && in.TileCount > 1 && Controller())
+  if (this->BalanceTiles && in.TileCount > 1 && Controller() && TunerFits(in.TileCount, width, height))
   {
     int rows = 1, columns = 1;
     Layout(in.TileCount, rows, columns);

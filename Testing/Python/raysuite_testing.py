@@ -4,6 +4,7 @@ The tests are started by ctest with the environment set by
 Testing/CMakeLists.txt: RAYSUITE_PLUGIN_DIR (the build's plugin folder),
 RAYSUITE_SOURCE_DIR and RAYSUITE_WORK_DIR (a scratch folder per test).
 """
+import functools
 import json
 import os
 import shutil
@@ -197,6 +198,7 @@ def run_logged(cmd, log, timeout=60, retries=2, env=None):
     return text
 
 
+@functools.lru_cache(maxsize=None)
 def paraview_version():
     """"5.11.0", as the GUI names its settings file."""
     out = subprocess.run(["pvpython", "--version"], capture_output=True, text=True).stdout
