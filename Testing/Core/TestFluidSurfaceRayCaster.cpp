@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -93,7 +94,9 @@ TEST(FluidSurfaceRayCaster, LoneKernelHitsTheAnalyticSphere)
     RayCounters counters;
     const SurfaceHit hit = caster.Trace(o, d, 0.0, 100.0, counters);
     ASSERT_TRUE(hit.Hit);
-    EXPECT_NEAR(hit.T, 5.0 - r, 1e-9);
+    // Converged up to the candidates' float data: a few float steps of the
+    // distance along the ray (2.4e-6 here, 1e-5 of the kernel's radius).
+    EXPECT_NEAR(hit.T, 5.0 - r, 4.0 * 5.0 * std::numeric_limits<float>::epsilon());
     EXPECT_NEAR(hit.Normal[0], -1.0, 1e-9); // outward, towards the camera
     EXPECT_EQ(counters.FirstPassHits, culling ? 1u : 0u);
   }

@@ -26,26 +26,34 @@ struct FluidSurfaceRayCaster::Query
 
 namespace
 {
-// Roots of |a + t b|^2 = 1; false when the line misses.
-bool UnitSphereRoots(const double a[3], const double b[3], double& t0, double& t1)
+// Where |a + t b| <= 1, as the interval's entry and exit and its closest
+// approach (C, R, S); false when the line misses. No division or square
+// root for a miss (most of the boxes a ray meets), and no cancellation for
+// grazing or far rays: the roots are C -+ sqrt((1 - R) / S).
+inline bool UnitSphereCrossing(const double a[3], const double b[3], double& t0, double& t1,
+  FluidSurfaceRayCaster::Interval& out)
 {
   const double bb = b[0] * b[0] + b[1] * b[1] + b[2] * b[2];
   const double ab = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
   const double aa = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
-  const double disc = ab * ab - bb * (aa - 1.0);
-  if (!(disc >= 0.0) || !(bb > 0.0))
+  const double slack = bb - (aa * bb - ab * ab); // bb (1 - R)
+  if (!(slack >= 0.0) || !(bb > 0.0))
   {
     return false;
   }
-  // The stable pair of roots (no cancellation for grazing or far rays).
-  const double q = -(ab + std::copysign(std::sqrt(disc), ab));
-  const double r0 = q / bb, r1 = q != 0.0 ? (aa - 1.0) / q : r0;
-  t0 = std::min(r0, r1);
-  t1 = std::max(r0, r1);
+  const double inverse = 1.0 / bb;
+  const double c = -ab * inverse;
+  const double half = std::sqrt(slack) * inverse;
+  t0 = c - half;
+  t1 = c + half;
+  out.C = float(c);
+  out.R = float(std::max(0.0, aa + ab * c));
+  out.S = float(bb);
   return true;
 }
 
-void Mul(const double* g, const double v[3], double out[3])
+template <typename Matrix>
+void Mul(const Matrix* g, const double v[3], double out[3])
 {
   for (int r = 0; r < 3; ++r)
   {
@@ -63,8 +71,23 @@ float Up(double v)
   return std::nextafter(float(v), std::numeric_limits<float>::infinity());
 }
 
+// A float above (below) v, at least one float step: cheaper than nextafter
+// for the bounds of every candidate, which only need to be conservative.
+inline float UpFast(double v)
+{
+  const float f = float(v);
+  return f + std::abs(f) * 0x1p-22f + 0x1p-126f;
+}
+
+inline float DownFast(double v)
+{
+  const float f = float(v);
+  return f - std::abs(f) * 0x1p-22f - 0x1p-126f;
+}
+
 // A float box that contains centre +- half size whatever the rounding.
-void Box(RTCBounds* b, const double* p, const double* e)
+template <typename Real>
+void Box(RTCBounds* b, const Real* p, const Real* e)
 {
   b->lower_x = Down(p[0] - e[0]);
   b->lower_y = Down(p[1] - e[1]);
@@ -74,22 +97,18 @@ void Box(RTCBounds* b, const double* p, const double* e)
   b->upper_z = Up(p[2] + e[2]);
 }
 
-// Records a candidate; a and b map the ray to kernel space (u = a + t b).
-void Record(FluidSurfaceRayCaster::Query* q, const RTCIntersectFunctionNArguments* args,
-  double t0, double t1, const double a[3] = nullptr, const double b[3] = nullptr, double w = 0.0)
+// Records a candidate entered at t0 and left at t1 (closest approach and
+// coefficient already in it).
+inline void Record(FluidSurfaceRayCaster::Query* q, const RTCIntersectFunctionNArguments* args,
+  double t0, double t1, FluidSurfaceRayCaster::Interval& interval)
 {
   if (t1 < q->TMin || t0 > q->End)
   {
     return; // before the ray starts, or behind its (culled) end
   }
-  FluidSurfaceRayCaster::Interval interval{ t0, t1, args->primID };
-  if (a)
-  {
-    interval.Q0 = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
-    interval.Q1 = 2.0 * (a[0] * b[0] + a[1] * b[1] + a[2] * b[2]);
-    interval.Q2 = b[0] * b[0] + b[1] * b[1] + b[2] * b[2];
-    interval.W = w;
-  }
+  interval.T0 = DownFast(t0);
+  interval.T1 = UpFast(t1);
+  interval.Prim = args->primID;
   q->Out->push_back(interval);
   if (q->Cull)
   {
@@ -97,12 +116,35 @@ void Record(FluidSurfaceRayCaster::Query* q, const RTCIntersectFunctionNArgument
     // BVH converges to the frontmost candidates.
     q->End = std::min(q->End, std::max(t0, q->TMin) + q->Offset);
     RTCRayHit* rh = reinterpret_cast<RTCRayHit*>(args->rayhit);
-    rh->ray.tfar = Up(q->End);
+    rh->ray.tfar = UpFast(q->End);
     rh->hit.geomID = args->geomID;
     rh->hit.primID = args->primID;
   }
 }
 } // namespace
+
+/// Sorts candidates by entry. Embree's traversal visits boxes about front
+/// to back, so a short list is nearly sorted already and insertion sort
+/// beats std::sort on it; long lists (whole-ray gathers) go to std::sort.
+void SortByEntry(std::vector<FluidSurfaceRayCaster::Interval>::iterator begin,
+  std::vector<FluidSurfaceRayCaster::Interval>::iterator end)
+{
+  if (end - begin > 256)
+  {
+    std::sort(begin, end, [](const auto& p, const auto& q) { return p.T0 < q.T0; });
+    return;
+  }
+  for (auto i = begin + (begin != end); i < end; ++i)
+  {
+    const FluidSurfaceRayCaster::Interval moving = *i;
+    auto j = i;
+    for (; j != begin && moving.T0 < (j - 1)->T0; --j)
+    {
+      *j = *(j - 1);
+    }
+    *j = moving;
+  }
+}
 
 /// The float ray Embree traverses, for the double ray o + t d, t in [tMin, tMax].
 RTCRay EmbreeRay(const double o[3], const double d[3], double tMin, double tMax)
@@ -154,14 +196,15 @@ struct CallbackAccess
     const FluidSurfaceRayCaster* c = q->Caster;
     const unsigned int i = args->primID;
     const auto& k = c->Kernels[i];
-    const double* g = k.G;
     const double rel[3] = { q->O[0] - k.Center[0], q->O[1] - k.Center[1], q->O[2] - k.Center[2] };
     double a[3], b[3], t0, t1;
-    Mul(g, rel, a);
-    Mul(g, q->D, b);
-    if (UnitSphereRoots(a, b, t0, t1))
+    Mul(k.G, rel, a);
+    Mul(k.G, q->D, b);
+    FluidSurfaceRayCaster::Interval interval;
+    if (UnitSphereCrossing(a, b, t0, t1, interval))
     {
-      Record(q, args, t0, t1, a, b, k.W);
+      interval.W = k.W;
+      Record(q, args, t0, t1, interval);
     }
   }
 
@@ -174,14 +217,15 @@ struct CallbackAccess
   }
 
   // Ray interval of inner sphere i (the sphere mapped to the unit sphere).
-  static bool SphereRoots(const FluidSurfaceRayCaster::Query* q, unsigned int i, double& t0, double& t1)
+  static bool SphereRoots(const FluidSurfaceRayCaster::Query* q, unsigned int i, double& t0, double& t1,
+    FluidSurfaceRayCaster::Interval& interval)
   {
     const FluidSurfaceRayCaster* c = q->Caster;
     const double r = c->SphereRadius[i];
     const double a[3] = { (q->O[0] - c->SphereCenter[3 * i]) / r,
       (q->O[1] - c->SphereCenter[3 * i + 1]) / r, (q->O[2] - c->SphereCenter[3 * i + 2]) / r };
     const double b[3] = { q->D[0] / r, q->D[1] / r, q->D[2] / r };
-    return UnitSphereRoots(a, b, t0, t1);
+    return UnitSphereCrossing(a, b, t0, t1, interval);
   }
 
   // Occlusion by inner spheres: any overlap of the ray's range ends it.
@@ -189,7 +233,8 @@ struct CallbackAccess
   {
     const auto* q = reinterpret_cast<FluidSurfaceRayCaster::Query*>(args->context);
     double t0, t1;
-    if (args->valid[0] && SphereRoots(q, args->primID, t0, t1) && t1 >= q->TMin && t0 <= q->End)
+    FluidSurfaceRayCaster::Interval interval;
+    if (args->valid[0] && SphereRoots(q, args->primID, t0, t1, interval) && t1 >= q->TMin && t0 <= q->End)
     {
       RTCRayN_tfar(args->ray, args->N, 0) = -std::numeric_limits<float>::infinity();
     }
@@ -199,9 +244,10 @@ struct CallbackAccess
   {
     auto* q = reinterpret_cast<FluidSurfaceRayCaster::Query*>(args->context);
     double t0, t1;
-    if (args->valid[0] && SphereRoots(q, args->primID, t0, t1))
+    FluidSurfaceRayCaster::Interval interval;
+    if (args->valid[0] && SphereRoots(q, args->primID, t0, t1, interval))
     {
-      Record(q, args, t0, t1);
+      Record(q, args, t0, t1, interval);
     }
   }
 };
@@ -328,13 +374,18 @@ void FluidSurfaceRayCaster::BuildFrom(
     }
     const std::size_t i = kernels[n];
     KernelRecord& r = this->Kernels[n];
+    for (int c = 0; c < 9; ++c)
+    {
+      r.G[c] = float(k.G[9 * i + c]);
+    }
     for (int a = 0; a < 3; ++a)
     {
-      r.Center[a] = k.Center[3 * i + a] - this->Origin[a];
-      r.Extent[a] = k.Extent[3 * i + a];
+      r.Center[a] = float(k.Center[3 * i + a] - this->Origin[a]);
+      // Grown by more than the float rounding of centre and G can move
+      // the ellipsoid: the box still holds all of it.
+      r.Extent[a] = Up(k.Extent[3 * i + a] * (1.0 + 1e-6));
     }
-    std::copy_n(&k.G[9 * i], 9, r.G);
-    r.W = k.Coefficient[i];
+    r.W = float(k.Coefficient[i]);
   }
   this->SphereCenter.resize(3 * spheres.size());
   this->SphereRadius.resize(spheres.size());
@@ -350,11 +401,11 @@ void FluidSurfaceRayCaster::BuildFrom(
   this->Bounds = { std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
     std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
     std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity() };
-  auto grow = [this](const double* c, const double* e) {
+  auto grow = [this](const auto* c, const auto* e) {
     for (int a = 0; a < 3; ++a)
     {
-      this->Bounds[2 * a] = std::min(this->Bounds[2 * a], c[a] - e[a]);
-      this->Bounds[2 * a + 1] = std::max(this->Bounds[2 * a + 1], c[a] + e[a]);
+      this->Bounds[2 * a] = std::min(this->Bounds[2 * a], double(c[a]) - double(e[a]));
+      this->Bounds[2 * a + 1] = std::max(this->Bounds[2 * a + 1], double(c[a]) + double(e[a]));
     }
   };
   for (const KernelRecord& r : this->Kernels)
@@ -438,16 +489,18 @@ bool FluidSurfaceRayCaster::MeetsBounds(
 
 double FluidSurfaceRayCaster::KernelSpace(unsigned int prim, const double x[3], double u[3]) const
 {
-  const double* p = this->Kernels[prim].Center;
+  const float* p = this->Kernels[prim].Center;
   const double r[3] = { x[0] - p[0], x[1] - p[1], x[2] - p[2] };
   Mul(this->Kernels[prim].G, r, u);
   return std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
 }
 
 double FluidSurfaceRayCaster::FieldAt(
-  const std::vector<Interval>& candidates, double t, RayCounters& counters) const
+  const std::vector<Interval>& candidates, double tRay, RayCounters& counters) const
 {
-  double phi = 0.0;
+  const float t = float(tRay);
+  float phi = 0.0f;
+  std::uint64_t evaluations = 0;
   for (const Interval& c : candidates)
   {
     if (t < c.T0)
@@ -458,11 +511,13 @@ double FluidSurfaceRayCaster::FieldAt(
     {
       continue;
     }
-    const double r2 = c.Q0 + t * (c.Q1 + t * c.Q2);
-    phi += c.W * ReversedSmootherstep(std::sqrt(std::max(r2, 0.0)));
-    ++counters.KernelEvaluations;
+    const float d = t - c.C;
+    const float r2 = c.R + c.S * d * d;
+    phi += c.W * ReversedSmootherstep(std::sqrt(r2));
+    ++evaluations;
   }
-  return phi;
+  counters.KernelEvaluations += evaluations;
+  return double(phi);
 }
 
 std::array<double, 3> FluidSurfaceRayCaster::Gradient(
@@ -479,7 +534,7 @@ std::array<double, 3> FluidSurfaceRayCaster::Gradient(
     {
       continue;
     }
-    const double* g = this->Kernels[c.Prim].G;
+    const float* g = this->Kernels[c.Prim].G;
     double u[3];
     const double len = this->KernelSpace(c.Prim, x, u);
     if (len > 0.0 && len < 1.0)
@@ -604,6 +659,14 @@ SurfaceHit FluidSurfaceRayCaster::TraceImpl(const double originWorld[3], const d
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
     rtcIntersect1(scene, &q.Context, &rh);
+    if (cull)
+    {
+      // Kept before the culled end grew short: entered behind it, so
+      // neither the first pass nor a gap's next entry needs them.
+      const float end = UpFast(q.End);
+      out.erase(std::remove_if(out.begin(), out.end(), [end](const Interval& c) { return c.T0 > end; }),
+        out.end());
+    }
     counters.KernelCandidates += cull || scene == this->KernelScene ? out.size() : 0;
   };
   auto insideInner = [&](double t) {
@@ -716,7 +779,6 @@ SurfaceHit FluidSurfaceRayCaster::TraceImpl(const double originWorld[3], const d
     return false;
   };
 
-  auto byEntry = [](const Interval& p, const Interval& q) { return p.T0 < q.T0; };
   double first = tMin;
   if (this->Settings.OffsetCulling && startsOutside)
   {
@@ -726,8 +788,8 @@ SurfaceHit FluidSurfaceRayCaster::TraceImpl(const double originWorld[3], const d
       return hit;
     }
     // Sorted like the full pass, so both sample at the same places.
-    std::sort(candidates.begin(), candidates.end(), byEntry);
-    first = std::max(candidates.front().T0, tMin);
+    SortByEntry(candidates.begin(), candidates.end());
+    first = std::max(double(candidates.front().T0), tMin);
     if (march(first, std::min(tMax, first + this->Settings.OffsetFactor * this->AverageH), true))
     {
       counters.FirstPassHits += !secondary; // primary rays only
@@ -764,7 +826,7 @@ SurfaceHit FluidSurfaceRayCaster::TraceImpl(const double originWorld[3], const d
       {
         for (const Interval& c : *list)
         {
-          next = std::min(next, std::max(c.T0, to));
+          next = std::min(next, std::max(double(c.T0), to));
         }
       }
       if (!std::isfinite(next))
@@ -774,8 +836,8 @@ SurfaceHit FluidSurfaceRayCaster::TraceImpl(const double originWorld[3], const d
       from = next;
       continue;
     }
-    std::sort(candidates.begin(), candidates.end(), byEntry);
-    std::sort(inner.begin(), inner.end(), byEntry);
+    SortByEntry(candidates.begin(), candidates.end());
+    SortByEntry(inner.begin(), inner.end());
     for (const Interval& c : inner)
     {
       if (!merged.empty() && c.T0 <= merged.back().T1)
@@ -791,15 +853,15 @@ SurfaceHit FluidSurfaceRayCaster::TraceImpl(const double originWorld[3], const d
     double last = from;
     for (const Interval& c : candidates)
     {
-      last = std::max(last, c.T1);
+      last = std::max(last, double(c.T1));
     }
     for (const Interval& c : inner)
     {
-      last = std::max(last, c.T1);
+      last = std::max(last, double(c.T1));
     }
     if (startsOutside && from == first && !candidates.empty())
     {
-      from = std::max(from, std::min(candidates.front().T0, inner.empty() ? tMax : inner.front().T0));
+      from = std::max(from, std::min(double(candidates.front().T0), inner.empty() ? tMax : double(inner.front().T0)));
     }
     const double end = std::isfinite(length) ? to : std::min(tMax, last + step);
     if (march(from, end, true))

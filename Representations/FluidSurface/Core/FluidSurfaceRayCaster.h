@@ -91,14 +91,18 @@ public:
 
   /// Public for the Embree callbacks.
   /// A kernel (or inner sphere) along the ray: where it is entered and left,
-  /// and, for kernels, |G (x(t) - p)|^2 = Q0 + t (Q1 + t Q2) and the
-  /// coefficient W, so that sampling phi costs a few multiplications per
-  /// candidate instead of a matrix product on data far away in memory.
+  /// and, for kernels, |G (x(t) - p)|^2 = R + S (t - C)^2 (C: the closest
+  /// approach to the centre, R: the squared distance there, in kernel
+  /// units) and the coefficient W, so that sampling phi costs a few
+  /// multiplications per candidate instead of a matrix product on data far
+  /// away in memory. Floats, computed in double: 28 bytes to gather and sort
+  /// instead of 56 (the distances along one ray keep 7 digits, far finer
+  /// than the sampling step).
   struct Interval
   {
-    double T0, T1;
+    float T0, T1;
+    float C = 0.0f, R = 0.0f, S = 0.0f, W = 0.0f;
     unsigned int Prim;
-    double Q0 = 0.0, Q1 = 0.0, Q2 = 0.0, W = 0.0;
   };
   struct Query;
 
@@ -125,14 +129,16 @@ private:
   RTCScene SphereScene = nullptr;
   SurfaceSettings Settings;
   std::array<double, 3> Origin{ 0.0, 0.0, 0.0 }; ///< local origin of the scenes
-  /// One kernel as the callbacks read it, in two adjacent cache lines:
-  /// centre (local), coefficient, G (row-major) and AABB half size.
+  /// One kernel as the callbacks read it, in one cache line: centre
+  /// (local), coefficient, G (row-major) and AABB half size, in float (the
+  /// callbacks compute in double; local coordinates keep float's 7 digits
+  /// relative to the scene, not to its distance from the world origin).
   struct alignas(64) KernelRecord
   {
-    double Center[3];
-    double W;
-    double G[9];
-    double Extent[3];
+    float Center[3];
+    float W;
+    float G[9];
+    float Extent[3];
   };
   std::vector<KernelRecord> Kernels;
   std::vector<double> SphereCenter, SphereRadius, Attribute;
