@@ -9,6 +9,7 @@
 #include "vtkArrayDispatch.h"
 #include "vtkDataArrayRange.h"
 #include "vtkDoubleArray.h"
+#include "vtkFloatArray.h"
 #include "vtkFieldData.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
@@ -302,14 +303,25 @@ int vtkAnisotropicKernels::RequestData(
   results.Role = reinterpret_cast<raysuite::KernelRole*>(
     add(vtkSmartPointer<vtkUnsignedCharArray>::New(), "KernelRole", 1));
   results.Component = add(vtkSmartPointer<vtkIntArray>::New(), "ComponentId", 1);
-  results.Smoothed = add(vtkSmartPointer<vtkDoubleArray>::New(), "SmoothedPosition", 3);
-  results.G = add(vtkSmartPointer<vtkDoubleArray>::New(), "KernelMatrix", 9);
-  results.Coefficient = add(vtkSmartPointer<vtkDoubleArray>::New(), "KernelCoefficient", 1);
-  results.Density = add(vtkSmartPointer<vtkDoubleArray>::New(), "Density", 1);
-  results.Extent = add(vtkSmartPointer<vtkDoubleArray>::New(), "KernelExtent", 3);
-  results.InnerRadius = add(vtkSmartPointer<vtkDoubleArray>::New(), "InnerSphereRadius", 1);
-  results.Stretch = add(vtkSmartPointer<vtkDoubleArray>::New(), "PrincipalStretch", 3);
-  results.Rotation = add(vtkSmartPointer<vtkDoubleArray>::New(), "PrincipalRotation", 4);
+  // The kernel arrays in the points' precision: particles in float get
+  // float kernels (half the memory of the largest part of the output), in
+  // double (say, far from the origin) double ones.
+  const bool single = n > 0 && input->GetPoints()->GetDataType() == VTK_FLOAT;
+  auto real = [&add, single](const char* name, int components) -> raysuite::RealOutput {
+    if (single)
+    {
+      return add(vtkSmartPointer<vtkFloatArray>::New(), name, components);
+    }
+    return add(vtkSmartPointer<vtkDoubleArray>::New(), name, components);
+  };
+  results.Smoothed = real("SmoothedPosition", 3);
+  results.G = real("KernelMatrix", 9);
+  results.Coefficient = real("KernelCoefficient", 1);
+  results.Density = real("Density", 1);
+  results.Extent = real("KernelExtent", 3);
+  results.InnerRadius = real("InnerSphereRadius", 1);
+  results.Stretch = real("PrincipalStretch", 3);
+  results.Rotation = real("PrincipalRotation", 4);
   results.PreprocessedBy = add(vtkSmartPointer<vtkIntArray>::New(), "PreprocessedByRank", 1);
   raysuite::KernelSummary k =
     KernelsOfAllRanks(this->Controller, valid, xyz, h, kinds, velocity, s, results);

@@ -25,6 +25,19 @@ a.SetName("velocity")
 out.GetPointData().AddArray(a)
 """
 
+POINTS_AS = """
+from vtkmodules.vtkCommonCore import vtkPoints, VTK_DOUBLE, VTK_FLOAT
+data = self.GetInputDataObject(0, 0)
+out = self.GetOutputDataObject(0)
+out.ShallowCopy(data)
+points = vtkPoints()
+points.SetDataType(%s)
+points.DeepCopy(data.GetPoints())
+out.SetPoints(points)
+"""
+KERNEL_ARRAYS = ("KernelMatrix", "KernelCoefficient", "Density", "KernelExtent", "PrincipalStretch",
+                 "PrincipalRotation", "SmoothedPosition", "InnerSphereRadius")
+
 
 def kernels(source, **properties):
     f = AnisotropicKernels(Input=source, **properties)  # noqa: F821 - from the plugin
@@ -35,8 +48,7 @@ def kernels(source, **properties):
 
 def check_finite_kernels(a):
     kernel = a["KernelRole"] == KERNEL
-    for name in ("KernelMatrix", "KernelCoefficient", "Density", "KernelExtent", "PrincipalStretch",
-                 "PrincipalRotation", "SmoothedPosition", "InnerSphereRadius"):
+    for name in KERNEL_ARRAYS:
         rt.check(np.all(np.isfinite(a[name][a["KernelRole"] != SKIPPED])), "%s has NaN/Inf" % name)
     c = a["KernelCoefficient"][kernel]
     rt.check(np.all((c > 0) & (c <= 1 + 1e-12)), "det(G)/rho must lie in (0, 1]: rho includes det(G)")
@@ -59,6 +71,17 @@ def main():
     dam.UpdatePipeline()
     out, a = kernels(dam, VelocityArray=["POINTS", "velocity"])
     check_finite_kernels(a)
+    # The kernel arrays come in the points' precision: float for particles
+    # given in float (half the memory), double for double, with the same
+    # kernels to float accuracy.
+    _, af = kernels(pvs.ProgrammableFilter(Input=dam, Script=POINTS_AS % "VTK_FLOAT"), VelocityArray=["POINTS", "velocity"])
+    _, ad = kernels(pvs.ProgrammableFilter(Input=dam, Script=POINTS_AS % "VTK_DOUBLE"), VelocityArray=["POINTS", "velocity"])
+    rt.check({af[name].dtype for name in KERNEL_ARRAYS} == {np.dtype(np.float32)}, "float points, float kernel arrays")
+    rt.check({ad[name].dtype for name in KERNEL_ARRAYS} == {np.dtype(np.float64)}, "double points, double kernel arrays")
+    rt.check(np.array_equal(af["KernelRole"], ad["KernelRole"]), "float and double points, other roles")
+    for name in KERNEL_ARRAYS:
+        scale = float(np.abs(ad[name]).max()) or 1.0
+        rt.check(np.allclose(af[name], ad[name], rtol=1e-5, atol=1e-5 * scale), "%s: float and double differ" % name)
     roles = np.bincount(a["KernelRole"], minlength=3)
     rt.check(roles[INNER] > 1000 and roles[KERNEL] > 1000 and roles[SKIPPED] == 0, "roles %s" % roles)
     inner = a["KernelRole"] == INNER

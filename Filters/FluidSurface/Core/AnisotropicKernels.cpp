@@ -171,12 +171,7 @@ bool PcaEllipsoid(const Mat3& c, double h, double ks, double kr, Ellipsoid& e)
 
 void KernelArrays::Clear(std::size_t row) const
 {
-  auto zero = [row](double* a, std::size_t stride) {
-    if (a)
-    {
-      std::fill_n(a + stride * row, stride, 0.0);
-    }
-  };
+  auto zero = [row](const RealOutput& a, std::size_t stride) { a.Fill(stride, row, 0.0); };
   if (this->Role)
   {
     this->Role[row] = KernelRole::Skipped;
@@ -593,11 +588,8 @@ KernelSummary AnisotropicKernels::Compute(
   clock.Done("densities");
 
   // Scatter into the caller's rows.
-  auto put = [](double* array, std::size_t width, std::int64_t row, const double* values) {
-    if (array)
-    {
-      std::copy_n(values, width, array + width * std::size_t(row));
-    }
+  auto put = [](const RealOutput& array, std::size_t width, std::int64_t row, const double* values) {
+    array.Put(width, std::size_t(row), values);
   };
   const double zeros[9] = { 0, 0, 0, 0, 0, 0, 0, 0, 0 };
   ParallelFor(0, m, [&](std::size_t k) {

@@ -4,6 +4,7 @@
 #include "BoundaryKind.h"
 #include "KernelScalingFit.h"
 #include "RankReduction.h"
+#include "RealOutput.h"
 
 #include <cstddef>
 #include <cstdint>
@@ -63,14 +64,14 @@ struct KernelArrays
   const std::int64_t* Row = nullptr;
   KernelRole* Role = nullptr;
   std::int32_t* Component = nullptr;  ///< thick boundary component (in space order), -1 otherwise
-  double* Smoothed = nullptr;         ///< 3 per row (x for inner ones)
-  double* G = nullptr;                ///< 9 per row, 0 unless Kernel
-  double* Stretch = nullptr;          ///< 3 per row
-  double* Rotation = nullptr;         ///< 4 per row
-  double* Extent = nullptr;           ///< AABB half size (eq. 3.11), 3 per row
-  double* Density = nullptr;          ///< rho_i (eq. 3.2)
-  double* Coefficient = nullptr;      ///< det(G_i) / rho_i
-  double* InnerRadius = nullptr;      ///< s h_i for inner spheres, else 0
+  RealOutput Smoothed;                ///< 3 per row (x for inner ones)
+  RealOutput G;                       ///< 9 per row, 0 unless Kernel
+  RealOutput Stretch;                 ///< 3 per row
+  RealOutput Rotation;                ///< 4 per row
+  RealOutput Extent;                  ///< AABB half size (eq. 3.11), 3 per row
+  RealOutput Density;                 ///< rho_i (eq. 3.2)
+  RealOutput Coefficient;             ///< det(G_i) / rho_i
+  RealOutput InnerRadius;             ///< s h_i for inner spheres, else 0
   /// The rank that smoothed, shaped and weighed a thick-boundary particle
   /// (the split of the work over ranks, thesis 3.5); -1 for the others.
   std::int32_t* PreprocessedBy = nullptr;
