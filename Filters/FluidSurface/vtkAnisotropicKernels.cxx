@@ -47,14 +47,34 @@ Doubles CopyOf(vtkDataArray* array)
   return out;
 }
 
+// The array as the core reads it: in place when it is a plain float or
+// double array (no per-particle copy), else copied into `copy` as doubles.
+raysuite::RealInput InPlace(vtkDataArray* array, Doubles& copy)
+{
+  if (auto* f = vtkAOSDataArrayTemplate<float>::FastDownCast(array))
+  {
+    return f->GetPointer(0);
+  }
+  if (auto* d = vtkAOSDataArrayTemplate<double>::FastDownCast(array))
+  {
+    return d->GetPointer(0);
+  }
+  if (!array)
+  {
+    return raysuite::RealInput();
+  }
+  copy = CopyOf(array);
+  return copy.data();
+}
+
 // The thesis (3.5) starts from the complete particle set on every node and
 // splits the work of each step: all ranks' valid particles are gathered
 // here, the core splits the work and exchanges the shares. Its result does
 // not depend on the order of its input, so the kernels are bit-identical to
 // one rank's; each rank keeps the rows of its own particles.
 raysuite::KernelSummary KernelsOfAllRanks(vtkMultiProcessController* controller,
-  const std::vector<vtkIdType>& valid, const Doubles& xyz, const Doubles& h,
-  const raysuite::LargeVector<raysuite::BoundaryKind>& kinds, const Doubles& velocity,
+  const std::vector<vtkIdType>& valid, raysuite::RealInput xyz, const Doubles& h,
+  const raysuite::LargeVector<raysuite::BoundaryKind>& kinds, raysuite::RealInput velocity,
   const raysuite::KernelSettings& settings, raysuite::KernelArrays results)
 {
   const vtkControllerRankReduction reduction(controller);
@@ -63,9 +83,9 @@ raysuite::KernelSummary KernelsOfAllRanks(vtkMultiProcessController* controller,
   {
     // Rows of skipped particles have h = NaN: the core skips them too.
     in.Count = h.size();
-    in.XYZ = xyz.data();
+    in.XYZ = xyz;
     in.H = h.data();
-    in.Velocity = velocity.empty() ? nullptr : velocity.data();
+    in.Velocity = velocity;
     in.Kinds = kinds.data();
     return raysuite::AnisotropicKernels::Compute(in, settings, results, reduction);
   }
@@ -88,12 +108,15 @@ raysuite::KernelSummary KernelsOfAllRanks(vtkMultiProcessController* controller,
   {
     const std::size_t i = std::size_t(valid[k]);
     double* p = &mine[Stride * k];
-    std::copy_n(&xyz[3 * i], 3, p);
+    for (int a = 0; a < 3; ++a)
+    {
+      p[a] = xyz[3 * i + a];
+    }
     p[3] = h[i];
     p[4] = double(kinds[i]);
     for (int a = 0; a < 3; ++a)
     {
-      p[5 + a] = velocity.empty() ? 0.0 : velocity[3 * i + a];
+      p[5 + a] = velocity ? velocity[3 * i + a] : 0.0;
     }
   }
   const int ranks = controller->GetNumberOfProcesses();
@@ -129,7 +152,7 @@ raysuite::KernelSummary KernelsOfAllRanks(vtkMultiProcessController* controller,
   in.Count = total;
   in.XYZ = sx.data();
   in.H = sh.data();
-  in.Velocity = velocity.empty() ? nullptr : sv.data();
+  in.Velocity = velocity ? raysuite::RealInput(sv.data()) : raysuite::RealInput();
   in.Kinds = sk.data();
   results.Row = rows.data();
   return raysuite::AnisotropicKernels::Compute(in, settings, results, reduction);
@@ -154,7 +177,8 @@ int vtkAnisotropicKernels::RequestData(
   vtkPointSet* output = vtkPointSet::GetData(outputVector);
   const vtkControllerRankReduction ranks(this->Controller);
   const std::size_t n = std::size_t(input->GetNumberOfPoints());
-  const Doubles xyz = n ? CopyOf(input->GetPoints()->GetData()) : Doubles();
+  Doubles xyzCopy, velocityCopy;
+  const raysuite::RealInput xyz = n ? InPlace(input->GetPoints()->GetData(), xyzCopy) : raysuite::RealInput();
 
   vtkDataArray* hArray = this->SmoothingLengthSource == FROM_ARRAY
     ? this->GetInputArrayToProcess(0, inputVector) : nullptr;
@@ -177,8 +201,8 @@ int vtkAnisotropicKernels::RequestData(
     vtkWarningMacro("Use Velocity is on, but no 3-component Velocity Array is selected: "
                     "isolated particles stay spheres.");
   }
-  const Doubles hIn = CopyOf(hArray);
-  const Doubles velocity = CopyOf(velocityArray);
+  Doubles hIn = CopyOf(hArray);
+  const raysuite::RealInput velocity = InPlace(velocityArray, velocityCopy);
 
   // Non-finite particles are skipped (and reported once), not fatal: a
   // simulation frame with a few broken particles still renders.
@@ -188,7 +212,7 @@ int vtkAnisotropicKernels::RequestData(
     bool ok = true;
     for (int a = 0; a < 3; ++a)
     {
-      ok = ok && std::isfinite(xyz[3 * i + a]) && (velocity.empty() || std::isfinite(velocity[3 * i + a]));
+      ok = ok && std::isfinite(xyz[3 * i + a]) && (!velocity || std::isfinite(velocity[3 * i + a]));
     }
     ok = ok && (hIn.empty() || (std::isfinite(hIn[i]) && hIn[i] > 0.0));
     if (ok)
@@ -244,7 +268,7 @@ int vtkAnisotropicKernels::RequestData(
   }
   else
   {
-    hoods = this->RunNeighborhoods(xyz.data(), valid, hArray, kindArray);
+    hoods = this->RunNeighborhoods(xyz, valid, hArray, kindArray);
     if (!ranks.AllTrue(hoods != nullptr))
     {
       vtkErrorMacro("Particle Neighborhoods failed on the valid particles (see its message).");
@@ -263,6 +287,7 @@ int vtkAnisotropicKernels::RequestData(
       counts[i] = int(countValid[k]);
     }
   }
+  Doubles().swap(hIn); // in h now
   this->UpdateProgress(0.3);
 
   raysuite::KernelSettings s;
@@ -365,7 +390,7 @@ int vtkAnisotropicKernels::RequestData(
   return 1;
 }
 
-vtkSmartPointer<vtkPointSet> vtkAnisotropicKernels::RunNeighborhoods(const double* xyz,
+vtkSmartPointer<vtkPointSet> vtkAnisotropicKernels::RunNeighborhoods(const raysuite::RealInput& xyz,
   const std::vector<vtkIdType>& valid, vtkDataArray* hArray, vtkDataArray* kindArray)
 {
   vtkNew<vtkPolyData> subset;
@@ -375,7 +400,10 @@ vtkSmartPointer<vtkPointSet> vtkAnisotropicKernels::RunNeighborhoods(const doubl
   double* c = coordinates->GetPointer(0);
   for (std::size_t k = 0; k < valid.size(); ++k)
   {
-    std::copy_n(&xyz[3 * std::size_t(valid[k])], 3, c + 3 * k);
+    for (int a = 0; a < 3; ++a)
+    {
+      c[3 * k + a] = xyz[3 * std::size_t(valid[k]) + a];
+    }
   }
   vtkNew<vtkPoints> points;
   points->SetData(coordinates);

@@ -36,6 +36,11 @@
 
 #include <vector>
 
+namespace raysuite
+{
+struct RealInput;
+}
+
 class RAYSUITEFLUIDSURFACE_EXPORT vtkAnisotropicKernels : public vtkParticleNeighborhoods
 {
 public:
@@ -87,7 +92,7 @@ protected:
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   /// Particle Neighborhoods on the valid particles; null when it failed.
-  vtkSmartPointer<vtkPointSet> RunNeighborhoods(const double* xyz,
+  vtkSmartPointer<vtkPointSet> RunNeighborhoods(const raysuite::RealInput& xyz,
     const std::vector<vtkIdType>& valid, vtkDataArray* hArray, vtkDataArray* kindArray);
 
   bool UseVelocity = true;

@@ -262,15 +262,18 @@ KernelSummary AnisotropicKernels::Compute(
   {
     return out;
   }
-  LargeVector<double> x(3 * m);
+  LargeVector<double> compact(3 * m);
   double hSum = 0.0;
   for (std::size_t k = 0; k < m; ++k)
   {
-    std::copy_n(&in.XYZ[3 * std::size_t(valid[k])], 3, &x[3 * k]);
+    for (int a = 0; a < 3; ++a)
+    {
+      compact[3 * k + a] = in.XYZ[3 * std::size_t(valid[k]) + a];
+    }
     hSum += in.H[valid[k]];
   }
   HashGrid<double> grid;
-  grid.Build(x.data(), m, hSum / double(m));
+  grid.Build(compact.data(), m, hSum / double(m));
   // From here on particle k is the k-th in the grid's cell order, so the
   // neighbours a query visits are also neighbours in every array below.
   // Within a cell particles are ordered by their data (position, h, kind,
@@ -281,17 +284,15 @@ KernelSummary AnisotropicKernels::Compute(
     auto less = [&](Index a, Index b) {
       for (int c = 0; c < 3; ++c)
       {
-        if (x[3 * a + c] != x[3 * b + c])
+        if (compact[3 * a + c] != compact[3 * b + c])
         {
-          return x[3 * a + c] < x[3 * b + c];
+          return compact[3 * a + c] < compact[3 * b + c];
         }
       }
       const std::size_t i = valid[a], j = valid[b];
-      const double zero[3] = { 0.0, 0.0, 0.0 };
-      const double* vi = in.Velocity ? &in.Velocity[3 * i] : zero;
-      const double* vj = in.Velocity ? &in.Velocity[3 * j] : zero;
-      return std::make_tuple(in.H[i], int(in.Kinds[i]), vi[0], vi[1], vi[2]) <
-        std::make_tuple(in.H[j], int(in.Kinds[j]), vj[0], vj[1], vj[2]);
+      auto velocity = [&in](std::size_t p, int c) { return in.Velocity ? in.Velocity[3 * p + c] : 0.0; };
+      return std::make_tuple(in.H[i], int(in.Kinds[i]), velocity(i, 0), velocity(i, 1), velocity(i, 2)) <
+        std::make_tuple(in.H[j], int(in.Kinds[j]), velocity(j, 0), velocity(j, 1), velocity(j, 2));
     };
     const std::vector<Index> order = grid.AdoptSortedOrder(less);
     LargeVector<Index> callerIndex(m);
@@ -301,19 +302,21 @@ KernelSummary AnisotropicKernels::Compute(
     }
     valid.swap(callerIndex);
   }
-  LargeVector<double> h(m), v(3 * m, 0.0);
+  // Positions from the grid's sorted copy (no copy of our own); velocities
+  // are read from the input where an isolated kernel needs one.
+  LargeVector<double>().swap(compact);
+  const double* const x = grid.GetSortedPoints();
+  LargeVector<double> h(m);
   LargeVector<BoundaryKind> kind(m);
   ParallelFor(0, m, [&](std::size_t k) {
     const std::size_t i = valid[k];
-    const auto p = grid.GetPoint(Index(k));
-    std::copy_n(p.data(), 3, &x[3 * k]);
-    if (in.Velocity)
-    {
-      std::copy_n(&in.Velocity[3 * i], 3, &v[3 * k]);
-    }
     h[k] = in.H[i];
     kind[k] = in.Kinds[i];
   });
+  auto velocityOf = [&in, &valid](std::size_t k) {
+    const std::size_t i = valid[k];
+    return in.Velocity ? Vec3(in.Velocity[3 * i], in.Velocity[3 * i + 1], in.Velocity[3 * i + 2]) : Vec3::Zero();
+  };
   clock.Done("search structure");
 
   // Thick boundary: within r_b h_i of a boundary (free surface, wall or
@@ -509,7 +512,7 @@ KernelSummary AnisotropicKernels::Compute(
     }
     if (!pca)
     {
-      e = IsolatedEllipsoid(At(v, i), h[i], s);
+      e = IsolatedEllipsoid(velocityOf(i), h[i], s);
     }
     double* p = &shapes[ShapeStride * a];
     Eigen::Map<RowMat3> rotation(p);

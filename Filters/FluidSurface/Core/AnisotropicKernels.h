@@ -4,6 +4,7 @@
 #include "BoundaryKind.h"
 #include "KernelScalingFit.h"
 #include "RankReduction.h"
+#include "RealInput.h"
 #include "RealOutput.h"
 
 #include <cstddef>
@@ -45,9 +46,9 @@ enum class KernelRole : std::uint8_t
 struct KernelInput
 {
   std::size_t Count = 0;
-  const double* XYZ = nullptr;      ///< 3 per particle
+  RealInput XYZ;                    ///< 3 per particle
   const double* H = nullptr;        ///< smoothing length per particle
-  const double* Velocity = nullptr; ///< 3 per particle, may be null (zero velocity)
+  RealInput Velocity;               ///< 3 per particle, may be null (zero velocity)
   const BoundaryKind* Kinds = nullptr;
 };
 

@@ -66,6 +66,9 @@ public:
 
   /// Position of an input point (from the sorted copy).
   std::array<Real, 3> GetPoint(Index i) const;
+  /// The sorted copy itself, 3 per point: after AdoptSortedOrder point i is
+  /// at 3 i, so a caller needs no copy of its own.
+  const Real* GetSortedPoints() const { return this->SortedXYZ.data(); }
 
 private:
   using Key = std::uint64_t;
