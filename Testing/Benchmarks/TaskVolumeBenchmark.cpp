@@ -58,7 +58,7 @@ int main(int argc, char** argv)
   std::map<std::string, std::string> opt{ { "--width", "1920" }, { "--height", "1080" }, { "--block", "32" },
     { "--tile", "64" }, { "--step", "1" }, { "--reference-step", "0" }, { "--culling", "1" }, { "--empty", "1" },
     { "--priority", "1" }, { "--threads", "0" }, { "--termination", "0.99" }, { "--bricks", "" },
-    { "--depth", "0" }, { "--trace", "" }, { "--split", "2" } };
+    { "--depth", "0" }, { "--trace", "" }, { "--split", "2" }, { "--packets", "1" } };
   std::int64_t n = 0;
   for (int i = 1; i + 1 < argc; i += 2)
     opt[argv[i]] = argv[i + 1];
@@ -66,7 +66,7 @@ int main(int argc, char** argv)
   {
     std::cerr << "usage: raysuite_task_volume_benchmark --raw FILE --size N [--width W --height H --block B "
                  "--tile T --step S --reference-step R --culling 0|1 --empty 0|1 --priority 0|1 --threads K "
-                 "--termination A --depth Z --bricks FILE]\n";
+                 "--termination A --depth Z --bricks FILE --packets 0|1]\n";
     MPI_Finalize();
     return 2;
   }
@@ -126,6 +126,7 @@ int main(int argc, char** argv)
   o.PriorityScheduling = opt["--priority"] == "1";
   o.Ray.SampleDistance = std::stod(opt["--step"]);
   o.Ray.EarlyTermination = std::stof(opt["--termination"]);
+  o.Ray.Packets = opt["--packets"] == "1";
   o.Threads = cores;
   o.TraceFile = opt["--trace"];
   auto t0 = std::chrono::steady_clock::now();

@@ -148,7 +148,7 @@ TEST(TaskVolume, NanVoxelsAreTransparentAndCounted)
 
 TEST(TaskVolume, DegenerateShapesAndSizes)
 {
-  for (const auto& dims : { std::array<std::int64_t, 3>{ 1, 1, 30 }, std::array<std::int64_t, 3>{ 2, 20, 20 } })
+  for (const auto& dims : { std::array<std::int64_t, 3>{ 1, 1, 30 }, std::array<std::int64_t, 3>{ 3, 29, 23 } })
   {
     const Field f(dims[0], dims[1], dims[2], { 1, 1, 1 }, { 0, 0, 0 });
     const TransferFunction tf = Ramp(0.5f);
@@ -246,6 +246,45 @@ TEST(TaskVolume, SimdBlendingEqualsTheScalarBlend)
     EXPECT_EQ(depth, scalarDepth);
   }
   std::printf("AVX2 blending %s on this CPU\n", TileImage::HasAvx2() ? "used" : "not available");
+}
+
+TEST(TaskVolume, RayPacketsMatchOneRayAtATime)
+{
+  // NaN voxels, an opaque transfer function (early termination inside a
+  // packet), blocks cut by the image edge, a three-vertex-thick volume.
+  for (const auto& dims : { std::array<std::int64_t, 3>{ 37, 29, 23 }, std::array<std::int64_t, 3>{ 3, 29, 23 } })
+  {
+    Field f(dims[0], dims[1], dims[2]);
+    for (std::size_t v = 0; v < f.Values.size(); v += 97)
+      f.Values[v] = std::nanf("");
+    for (const float opacity : { 0.35f, 1.0f })
+    {
+      const TransferFunction tf = Ramp(opacity);
+      const VolumeCamera camera = Looking(f, { 30, -20, 15 }, false, 53, 31);
+      const VolumeBlocks blocks(f.Volume, 7);
+      TaskVolumeOptions options;
+      options.TileSize = 16;
+      options.OpacityCulling = false;
+      options.Ray.SampleDistance = 0.45;
+      options.Ray.EarlyTermination = 0.95f;
+      VolumeCounters packed, single;
+      const VolumeImage a = TaskVolumeRenderer(f.Volume, blocks, tf).Render(camera, options, &packed);
+      options.Ray.Packets = false;
+      const VolumeImage b = TaskVolumeRenderer(f.Volume, blocks, tf).Render(camera, options, &single);
+      EXPECT_LE(MaxDifference(a, b), 1.0 / 255) << dims[0] << " opacity " << opacity;
+      // The same samples, up to a ray that turns opaque one sample apart
+      // (float against double positions).
+      EXPECT_NEAR(double(packed.Samples), double(single.Samples), 1e-3 * double(single.Samples));
+      EXPECT_NEAR(double(packed.NanSamples), double(single.NanSamples), 1e-2 * double(single.NanSamples) + 1);
+      EXPECT_GT(packed.NanSamples, 0u) << dims[0] << " opacity " << opacity;
+      EXPECT_GT(packed.Samples, 1000u) << dims[0] << " opacity " << opacity;
+      std::size_t differentDepth = 0;
+      for (std::size_t p = 0; p < a.Depth.size(); ++p)
+        differentDepth += a.Depth[p] != b.Depth[p];
+      EXPECT_LE(differentDepth, a.Depth.size() / 500) << "first significant samples";
+    }
+  }
+  std::printf("AVX2 ray packets %s on this CPU\n", TileImage::HasAvx2() ? "used" : "not available");
 }
 
 TEST(TaskVolume, BoxOrderMatchesTheOrderRaysMeetTheBoxes)

@@ -1,9 +1,17 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "BlockRayCaster.h"
 
+#include "TileImage.h"
+
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
+
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#define RAYSUITE_X86 1
+#endif
 
 namespace raysuite::tv
 {
@@ -136,12 +144,308 @@ MarchResult March(const MarchConstants& c, const VolumeBlocks::Block& block,
   return out;
 }
 
+/// One pixel's ray through one block, ready to march: samples kBegin..kEnd-1.
+struct BlockRay
+{
+  Ray R;
+  std::int64_t KBegin = 0, KEnd = 0;
+};
+
+
+#ifdef RAYSUITE_X86
+/// Rays of the 4 pixels x..x+3 of row y and their interval in the box
+/// [low, high): VolumeCamera::Ray and the slab test of the scalar setup,
+/// operation for operation in the same order (no fused multiply-add), so
+/// the intervals are the scalar ones to the bit and neighbouring blocks
+/// still split every ray exactly. false: a direction component is 0 in
+/// some lane (the scalar setup handles that case).
+__attribute__((target("avx2"))) bool RaysOf4(const VolumeCamera& camera, const VolumeCamera::Frame& f, int x,
+  int y, const double low[3], const double high[3], double o[3][4], double d[3][4], double t0[4], double t1[4])
+{
+  const __m256d px = _mm256_add_pd(_mm256_set_pd(x + 3, x + 2, x + 1, x), _mm256_set1_pd(0.5));
+  const __m256d u = _mm256_mul_pd(
+    _mm256_mul_pd(_mm256_sub_pd(_mm256_mul_pd(px, _mm256_set1_pd(f.PixelWidth)), _mm256_set1_pd(1.0)),
+      _mm256_set1_pd(f.HalfHeight)),
+    _mm256_set1_pd(f.Aspect));
+  const double v = ((y + 0.5) * f.PixelHeight - 1) * f.HalfHeight;
+  __m256d vo[3], vd[3], n = _mm256_setzero_pd();
+  for (int a = 0; a < 3; ++a)
+  {
+    const __m256d across = _mm256_mul_pd(u, _mm256_set1_pd(f.Right[a]));
+    if (camera.Parallel)
+    {
+      vo[a] = _mm256_add_pd(_mm256_add_pd(_mm256_set1_pd(camera.Position[a]), across), _mm256_set1_pd(v * f.Up[a]));
+      vd[a] = _mm256_set1_pd(f.Forward[a]);
+    }
+    else
+    {
+      vo[a] = _mm256_set1_pd(camera.Position[a]);
+      vd[a] = _mm256_add_pd(_mm256_add_pd(_mm256_set1_pd(f.Forward[a]), across), _mm256_set1_pd(v * f.Up[a]));
+    }
+    n = _mm256_add_pd(n, _mm256_mul_pd(vd[a], vd[a]));
+  }
+  n = _mm256_div_pd(_mm256_set1_pd(1.0), _mm256_sqrt_pd(n));
+  __m256d vt0 = _mm256_setzero_pd(), vt1 = _mm256_set1_pd(INFINITY);
+  for (int a = 0; a < 3; ++a)
+  {
+    vd[a] = _mm256_mul_pd(vd[a], n);
+    if (_mm256_movemask_pd(_mm256_cmp_pd(vd[a], _mm256_setzero_pd(), _CMP_EQ_OQ)))
+      return false;
+    const __m256d inverse = _mm256_div_pd(_mm256_set1_pd(1.0), vd[a]);
+    const __m256d a0 = _mm256_mul_pd(_mm256_sub_pd(_mm256_set1_pd(low[a]), vo[a]), inverse);
+    const __m256d a1 = _mm256_mul_pd(_mm256_sub_pd(_mm256_set1_pd(high[a]), vo[a]), inverse);
+    vt0 = _mm256_max_pd(vt0, _mm256_min_pd(a0, a1));
+    vt1 = _mm256_min_pd(vt1, _mm256_max_pd(a0, a1));
+    _mm256_storeu_pd(o[a], vo[a]);
+    _mm256_storeu_pd(d[a], vd[a]);
+  }
+  _mm256_storeu_pd(t0, vt0);
+  _mm256_storeu_pd(t1, vt1);
+  return true;
+}
+
+/// The pixel a streamed ray belongs to, and what it starts from (the
+/// tile's pixel, or transparent in a blank tile).
+struct StreamedRay
+{
+  BlockRay Ray;
+  std::size_t Pixel;
+};
+
+/// March<false> for a stream of rays, 8 lanes with AVX2: once half the
+/// lanes' rays are done (no samples left, or opaque) those lanes take the
+/// stream's next rays, so the lanes stay busy however the rays' lengths
+/// differ. Corners come as 8-byte pairs and table entries as 16-byte rows,
+/// transposed into lanes (cheaper than gathers); a flat x axis gathers. The
+/// arithmetic is the scalar march's, in float relative to the block's
+/// first cell (a block spans few cells: float keeps 1e-6 of a cell where
+/// the scalar march keeps double). Results go into the tile at each ray's
+/// pixel; blank: the tile's pixels start transparent instead of as stored.
+__attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants& c,
+  const VolumeBlocks::Block& block, const StreamedRay* rays, std::size_t n, double dt, TileImage& tile, bool blank)
+{
+  MarchResult out;
+  std::int64_t cellLast[3], cellBase = 0;
+  for (int d = 0; d < 3; ++d)
+  {
+    cellLast[d] = std::min(block.Cell1[d], c.Cells[d]) - 1;
+    cellBase += block.Cell0[d] * c.Stride[d];
+  }
+  // Lane state, spilled here only when a lane changes rays.
+  alignas(32) float q0[3][8] = {}, step[3][8] = {}, lr[8] = {}, lg[8] = {}, lb[8] = {}, la[8] = {}, ld[8] = {};
+  alignas(32) std::int32_t li[8] = {}, lcount[8] = {};
+  std::int64_t lray[8];
+  std::size_t next = 0;
+  auto load = [&](int j) {
+    lray[j] = -1;
+    lcount[j] = 0;
+    li[j] = 0;
+    while (next < n)
+    {
+      const StreamedRay& sr = rays[next];
+      const std::size_t p = sr.Pixel;
+      if (blank)
+        lr[j] = lg[j] = lb[j] = la[j] = 0.f, ld[j] = INFINITY;
+      else
+        lr[j] = tile.Rgba[4 * p], lg[j] = tile.Rgba[4 * p + 1], lb[j] = tile.Rgba[4 * p + 2],
+        la[j] = tile.Rgba[4 * p + 3], ld[j] = tile.Depth[p];
+      lray[j] = std::int64_t(next++);
+      if (!(la[j] < c.EarlyTermination))
+      {
+        // Opaque already: nothing to add (the scalar march takes no sample).
+        lray[j] = -1;
+        continue;
+      }
+      lcount[j] = std::int32_t(sr.Ray.KEnd - sr.Ray.KBegin);
+      for (int d = 0; d < 3; ++d)
+      {
+        q0[d][j] = float(sr.Ray.R.Start[d] - double(block.Cell0[d]));
+        step[d][j] = float(sr.Ray.R.Step[d]);
+      }
+      return;
+    }
+  };
+  auto store = [&](int j) {
+    if (lray[j] < 0)
+      return;
+    const std::size_t p = rays[lray[j]].Pixel;
+    tile.Rgba[4 * p] = lr[j], tile.Rgba[4 * p + 1] = lg[j], tile.Rgba[4 * p + 2] = lb[j], tile.Rgba[4 * p + 3] = la[j];
+    tile.Depth[p] = ld[j];
+  };
+  for (int j = 0; j < 8; ++j)
+    load(j);
+
+  __m256 vhigh[3], vlastf[3], vflat[3];
+  __m256i vstride[3];
+  for (int d = 0; d < 3; ++d)
+  {
+    vhigh[d] = _mm256_set1_ps(float(cellLast[d] + 1 - block.Cell0[d]));
+    vlastf[d] = _mm256_set1_ps(float(cellLast[d] - block.Cell0[d]));
+    vflat[d] = _mm256_set1_ps(c.Flat[d] ? 0.f : 1.f);
+    vstride[d] = _mm256_set1_epi32(std::int32_t(c.Stride[d]));
+  }
+  const float* base = c.Values + cellBase;
+  const bool pairs = c.Step[0] == 1;
+  const __m256i s0 = _mm256_set1_epi32(std::int32_t(c.Step[0])), s1 = _mm256_set1_epi32(std::int32_t(c.Step[1])),
+                s2 = _mm256_set1_epi32(std::int32_t(c.Step[2]));
+  const __m256i s10 = _mm256_add_epi32(s1, s0), s20 = _mm256_add_epi32(s2, s0), s21 = _mm256_add_epi32(s2, s1),
+                s210 = _mm256_add_epi32(s21, s0);
+  const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.f), half = _mm256_set1_ps(0.5f);
+  const __m256 low = _mm256_set1_ps(c.TableLow), scale = _mm256_set1_ps(c.TableScale);
+  const __m256 last = _mm256_set1_ps(float(c.TableLast));
+  const __m256 early = _mm256_set1_ps(c.EarlyTermination), significant = _mm256_set1_ps(c.SignificantOpacity);
+  const __m256i oneI = _mm256_set1_epi32(1);
+  __m256 vq0[3], vstep[3], vr, vg, vb, va, noDepth;
+  __m256i vi, vcount;
+  // (Not lambdas: they would not inherit this function's target.)
+#define RAYSUITE_RELOAD()                                                                           \
+  do                                                                                                \
+  {                                                                                                 \
+    for (int d = 0; d < 3; ++d)                                                                     \
+      vq0[d] = _mm256_load_ps(q0[d]), vstep[d] = _mm256_load_ps(step[d]);                           \
+    vr = _mm256_load_ps(lr), vg = _mm256_load_ps(lg), vb = _mm256_load_ps(lb), va = _mm256_load_ps(la); \
+    noDepth = _mm256_cmp_ps(_mm256_load_ps(ld), _mm256_set1_ps(INFINITY), _CMP_NLT_UQ);           \
+    vi = _mm256_load_si256(reinterpret_cast<const __m256i*>(li));                                   \
+    vcount = _mm256_load_si256(reinterpret_cast<const __m256i*>(lcount));                           \
+  } while (false)
+  RAYSUITE_RELOAD();
+  for (;;)
+  {
+    __m256 live = _mm256_and_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(vcount, vi)), _mm256_cmp_ps(va, early, _CMP_LT_OQ));
+    int liveBits = _mm256_movemask_ps(live);
+    // Refilled once half the lanes are idle: refilling on every finished
+    // ray costs more than the idle lanes (rays take about 9 samples a block).
+    if (__builtin_popcount(unsigned(liveBits)) <= 4)
+    {
+      // Lanes done: their ray's result out, the stream's next ray in.
+      _mm256_store_ps(lr, vr), _mm256_store_ps(lg, vg), _mm256_store_ps(lb, vb), _mm256_store_ps(la, va);
+      _mm256_store_si256(reinterpret_cast<__m256i*>(li), vi);
+      bool any = false;
+      for (int j = 0; j < 8; ++j)
+        if (!(liveBits & (1 << j)))
+        {
+          store(j);
+          load(j);
+          any = any || lray[j] >= 0;
+        }
+      if (!liveBits && !any)
+        break;
+      RAYSUITE_RELOAD();
+      live = _mm256_and_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(vcount, vi)), _mm256_cmp_ps(va, early, _CMP_LT_OQ));
+      liveBits = _mm256_movemask_ps(live);
+    }
+    const __m256 fi = _mm256_cvtepi32_ps(vi);
+    __m256 l[3];
+    __m256i index = _mm256_setzero_si256();
+    for (int d = 0; d < 3; ++d)
+    {
+      const __m256 at = _mm256_min_ps(_mm256_max_ps(_mm256_fmadd_ps(fi, vstep[d], vq0[d]), zero), vhigh[d]);
+      const __m256 cell = _mm256_min_ps(_mm256_round_ps(at, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC), vlastf[d]);
+      l[d] = _mm256_mul_ps(_mm256_min_ps(_mm256_sub_ps(at, cell), one), vflat[d]);
+      index = _mm256_add_epi32(index, _mm256_mullo_epi32(_mm256_cvttps_epi32(cell), vstride[d]));
+    }
+    // Idle lanes read the block's first vertex (always valid).
+    index = _mm256_and_si256(index, _mm256_castps_si256(live));
+    __m256 v000, v100, v010, v110, v001, v101, v011, v111;
+    if (pairs)
+    {
+      // x-neighbours are adjacent: per lane two 8-byte loads give the four
+      // corners of a cell face, and a transpose makes 4 vectors of 8 lanes
+      // (cheaper than 8 gathers of 8).
+      alignas(32) std::int32_t ix[8];
+      _mm256_store_si256(reinterpret_cast<__m256i*>(ix), index);
+#define RAYSUITE_FACE(j, dz)                                                                        \
+  _mm_loadh_pi(_mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(base + ix[j] + (dz)))),    \
+    reinterpret_cast<const __m64*>(base + ix[j] + (dz) + c.Step[1]))
+#define RAYSUITE_LANES(j, dz) _mm256_insertf128_ps(_mm256_castps128_ps256(RAYSUITE_FACE(j, dz)), RAYSUITE_FACE(j + 4, dz), 1)
+#define RAYSUITE_TRANSPOSE(dz, a, b, e, f)                                                          \
+  do                                                                                                \
+  {                                                                                                 \
+    const __m256 w0 = RAYSUITE_LANES(0, dz), w1 = RAYSUITE_LANES(1, dz);                            \
+    const __m256 w2 = RAYSUITE_LANES(2, dz), w3 = RAYSUITE_LANES(3, dz);                            \
+    const __m256 x0 = _mm256_unpacklo_ps(w0, w1), x1 = _mm256_unpackhi_ps(w0, w1);                  \
+    const __m256 x2 = _mm256_unpacklo_ps(w2, w3), x3 = _mm256_unpackhi_ps(w2, w3);                  \
+    a = _mm256_shuffle_ps(x0, x2, _MM_SHUFFLE(1, 0, 1, 0));                                         \
+    b = _mm256_shuffle_ps(x0, x2, _MM_SHUFFLE(3, 2, 3, 2));                                         \
+    e = _mm256_shuffle_ps(x1, x3, _MM_SHUFFLE(1, 0, 1, 0));                                         \
+    f = _mm256_shuffle_ps(x1, x3, _MM_SHUFFLE(3, 2, 3, 2));                                         \
+  } while (false)
+      RAYSUITE_TRANSPOSE(0, v000, v100, v010, v110);
+      RAYSUITE_TRANSPOSE(c.Step[2], v001, v101, v011, v111);
+#undef RAYSUITE_TRANSPOSE
+#undef RAYSUITE_LANES
+#undef RAYSUITE_FACE
+    }
+    else
+    {
+      v000 = _mm256_i32gather_ps(base, index, 4);
+      v100 = _mm256_i32gather_ps(base, _mm256_add_epi32(index, s0), 4);
+      v010 = _mm256_i32gather_ps(base, _mm256_add_epi32(index, s1), 4);
+      v110 = _mm256_i32gather_ps(base, _mm256_add_epi32(index, s10), 4);
+      v001 = _mm256_i32gather_ps(base, _mm256_add_epi32(index, s2), 4);
+      v101 = _mm256_i32gather_ps(base, _mm256_add_epi32(index, s20), 4);
+      v011 = _mm256_i32gather_ps(base, _mm256_add_epi32(index, s21), 4);
+      v111 = _mm256_i32gather_ps(base, _mm256_add_epi32(index, s210), 4);
+    }
+    const __m256 f00 = _mm256_fmadd_ps(l[0], _mm256_sub_ps(v100, v000), v000);
+    const __m256 f10 = _mm256_fmadd_ps(l[0], _mm256_sub_ps(v110, v010), v010);
+    const __m256 f01 = _mm256_fmadd_ps(l[0], _mm256_sub_ps(v101, v001), v001);
+    const __m256 f11 = _mm256_fmadd_ps(l[0], _mm256_sub_ps(v111, v011), v011);
+    const __m256 f0 = _mm256_fmadd_ps(l[1], _mm256_sub_ps(f10, f00), f00);
+    const __m256 f1 = _mm256_fmadd_ps(l[1], _mm256_sub_ps(f11, f01), f01);
+    const __m256 value = _mm256_fmadd_ps(l[2], _mm256_sub_ps(f1, f0), f0);
+    const __m256 number = _mm256_cmp_ps(value, value, _CMP_ORD_Q); // NaN voxels are transparent
+    const __m256 use = _mm256_and_ps(live, number);
+    out.Samples += std::uint64_t(__builtin_popcount(unsigned(liveBits)));
+    out.Nans += std::uint64_t(__builtin_popcount(unsigned(liveBits & ~_mm256_movemask_ps(number))));
+    const __m256 x = _mm256_min_ps(_mm256_max_ps(_mm256_mul_ps(_mm256_sub_ps(value, low), scale), zero), last);
+    const __m256i entry = _mm256_and_si256(_mm256_slli_epi32(_mm256_cvttps_epi32(_mm256_add_ps(x, half)), 2),
+      _mm256_castps_si256(use));
+    // A table entry is 4 adjacent floats: 8 loads and a transpose beat 4
+    // gathers of 8.
+    alignas(32) std::int32_t e[8];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(e), entry);
+#define RAYSUITE_PAIR(j) \
+  _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(c.Table + e[j])), _mm_loadu_ps(c.Table + e[j + 4]), 1)
+    const __m256 t0 = RAYSUITE_PAIR(0), t1 = RAYSUITE_PAIR(1), t2 = RAYSUITE_PAIR(2), t3 = RAYSUITE_PAIR(3);
+#undef RAYSUITE_PAIR
+    const __m256 u0 = _mm256_unpacklo_ps(t0, t1), u1 = _mm256_unpackhi_ps(t0, t1);
+    const __m256 u2 = _mm256_unpacklo_ps(t2, t3), u3 = _mm256_unpackhi_ps(t2, t3);
+    const __m256 tr = _mm256_shuffle_ps(u0, u2, _MM_SHUFFLE(1, 0, 1, 0));
+    const __m256 tg = _mm256_shuffle_ps(u0, u2, _MM_SHUFFLE(3, 2, 3, 2));
+    const __m256 tb = _mm256_shuffle_ps(u1, u3, _MM_SHUFFLE(1, 0, 1, 0));
+    const __m256 ta = _mm256_shuffle_ps(u1, u3, _MM_SHUFFLE(3, 2, 3, 2));
+    const __m256 w = _mm256_and_ps(_mm256_sub_ps(one, va), use);
+    vr = _mm256_fmadd_ps(w, tr, vr);
+    vg = _mm256_fmadd_ps(w, tg, vg);
+    vb = _mm256_fmadd_ps(w, tb, vb);
+    va = _mm256_fmadd_ps(w, ta, va);
+    // The first sample that is itself significant: the same sample
+    // whichever block renders it (k dt in double, as the scalar march).
+    const __m256 first = _mm256_and_ps(_mm256_and_ps(use, noDepth), _mm256_cmp_ps(ta, significant, _CMP_GE_OQ));
+    if (const int firstBits = _mm256_movemask_ps(first))
+    {
+      _mm256_store_si256(reinterpret_cast<__m256i*>(li), vi);
+      for (int j = 0; j < 8; ++j)
+        if (firstBits & (1 << j))
+          ld[j] = float(double(rays[lray[j]].Ray.KBegin + li[j]) * dt);
+      noDepth = _mm256_andnot_ps(first, noDepth);
+    }
+    vi = _mm256_add_epi32(vi, _mm256_and_si256(oneI, _mm256_castps_si256(live)));
+  }
+#undef RAYSUITE_RELOAD
+  return out;
+}
+#endif
 
 } // namespace
 
 void BlockRayCaster::Render(const VolumeCamera& camera, const VolumeCamera::Frame& frame,
-  const VolumeBlocks::Block& block, TileImage& tile, VolumeCounters& counters, const std::array<int, 4>* pixels) const
+  const VolumeBlocks::Block& block, TileImage& tile, VolumeCounters& counters, const std::array<int, 4>* pixels,
+  bool blank) const
 {
+  if (blank && pixels)
+    throw std::invalid_argument("a blank tile is written whole: no pixel rectangle");
   const double dt = Options.SampleDistance, inverseDt = 1.0 / dt;
   std::uint64_t samples = 0, nans = 0, gradients = 0;
   MarchConstants march{};
@@ -165,69 +469,154 @@ void BlockRayCaster::Render(const VolumeCamera& camera, const VolumeCamera::Fram
     xBegin = std::max(0, (*pixels)[0] - tile.X0), xEnd = std::min(tile.Width, (*pixels)[1] - tile.X0);
     yBegin = std::max(0, (*pixels)[2] - tile.Y0), yEnd = std::min(tile.Height, (*pixels)[3] - tile.Y0);
   }
-  for (int y = yBegin; y < yEnd; ++y)
-    for (int x = xBegin; x < xEnd; ++x)
+  // The ray o + t dir inside the block for t in [t0, t1): its samples, or
+  // false when it takes none.
+  auto finish = [&](const double o[3], const double dir[3], double t0, double t1, BlockRay& out) {
+    if (!(t1 > t0))
+      return false;
+    // The ray in the piece's grid coordinates: grid(t) = start + t * step.
+    double start[3], step[3];
+    for (int a = 0; a < 3; ++a)
     {
-      double o[3], dir[3];
-      camera.Ray(frame, tile.X0 + x, tile.Y0 + y, o, dir);
-      // Half-open interval of the ray inside the block's box.
-      double t0 = 0, t1 = INFINITY;
-      bool miss = false;
-      for (int a = 0; a < 3 && !miss; ++a)
+      start[a] = (o[a] - Volume.Origin[a]) * InverseSpacing[a] - double(Volume.Offset[a]);
+      step[a] = dir[a] * InverseSpacing[a];
+    }
+    // Samples k * dt in [t0, t1): the same test as k * dt < t1, so every
+    // sample belongs to exactly one block.
+    // A first guess (truncation: t >= 0), made exact by the loops below;
+    // no ceil call per pixel and block.
+    std::int64_t kBegin = std::int64_t(t0 * inverseDt), kEnd = std::int64_t(t1 * inverseDt);
+    // The first k with k dt >= t0 and the first with k dt >= t1, exactly:
+    // the neighbour block's t0 is this one's t1, bit for bit.
+    while (double(kBegin - 1) * dt >= t0)
+      --kBegin;
+    while (double(kBegin) * dt < t0)
+      ++kBegin;
+    while (double(kEnd - 1) * dt >= t1)
+      --kEnd;
+    while (double(kEnd) * dt < t1)
+      ++kEnd;
+    if (kEnd <= kBegin)
+      return false;
+    out.R = Ray{ { start[0] + double(kBegin) * dt * step[0], start[1] + double(kBegin) * dt * step[1],
+                   start[2] + double(kBegin) * dt * step[2] },
+      { dt * step[0], dt * step[1], dt * step[2] }, { float(dir[0]), float(dir[1]), float(dir[2]) } };
+    out.KBegin = kBegin;
+    out.KEnd = kEnd;
+    return true;
+  };
+  // The pixel's ray in the block: false when it misses or takes no sample.
+  auto setup = [&](int x, int y, BlockRay& out) {
+    double o[3], dir[3];
+    camera.Ray(frame, tile.X0 + x, tile.Y0 + y, o, dir);
+    // Half-open interval of the ray inside the block's box.
+    double t0 = 0, t1 = INFINITY;
+    for (int a = 0; a < 3; ++a)
+    {
+      if (dir[a] == 0)
       {
-        if (dir[a] == 0)
+        // Half-open along the axis too; the last block owns the far face.
+        const bool last = Volume.Offset[a] + block.Cell1[a] >= WholeCells[a];
+        if (o[a] < block.Low[a] || o[a] > block.High[a] || (o[a] == block.High[a] && !last))
+          return false;
+        continue;
+      }
+      const double inverse = 1.0 / dir[a];
+      double a0 = (block.Low[a] - o[a]) * inverse, a1 = (block.High[a] - o[a]) * inverse;
+      if (a0 > a1)
+        std::swap(a0, a1);
+      t0 = std::max(t0, a0);
+      t1 = std::min(t1, a1);
+    }
+    return finish(o, dir, t0, t1, out);
+  };
+  // A pixel of a blank tile whose ray takes no sample here.
+  auto none = [&](int x, int y) {
+    if (!blank)
+      return;
+    const std::size_t p = std::size_t(y) * std::size_t(tile.Width) + std::size_t(x);
+    std::fill_n(&tile.Rgba[4 * p], 4, 0.f);
+    tile.Depth[p] = INFINITY;
+  };
+  auto one = [&](int x, int y, const BlockRay& ray) {
+    const std::size_t p = std::size_t(y) * std::size_t(tile.Width) + std::size_t(x);
+    float r = 0, g = 0, bl = 0, al = 0, depth = INFINITY;
+    if (!blank)
+      r = tile.Rgba[4 * p], g = tile.Rgba[4 * p + 1], bl = tile.Rgba[4 * p + 2], al = tile.Rgba[4 * p + 3],
+      depth = tile.Depth[p];
+    const MarchResult m = Options.Shading
+      ? March<true>(march, block, ray.R, ray.KBegin, ray.KEnd, dt, r, g, bl, al, depth)
+      : March<false>(march, block, ray.R, ray.KBegin, ray.KEnd, dt, r, g, bl, al, depth);
+    samples += m.Samples, nans += m.Nans, gradients += m.Gradients;
+    tile.Rgba[4 * p] = r, tile.Rgba[4 * p + 1] = g, tile.Rgba[4 * p + 2] = bl, tile.Rgba[4 * p + 3] = al;
+    tile.Depth[p] = depth;
+  };
+#ifdef RAYSUITE_X86
+  // Packets where gathers can address the block with 32-bit offsets.
+  std::int64_t reach = 0;
+  for (int d = 0; d < 3; ++d)
+    reach += (std::min(block.Cell1[d], Cells[d]) - block.Cell0[d] + 1) * Stride[d];
+  const bool packets = Options.Packets && !Options.Shading && TileImage::HasAvx2() &&
+    reach < std::int64_t(std::numeric_limits<std::int32_t>::max());
+#else
+  const bool packets = false;
+#endif
+#ifdef RAYSUITE_X86
+  if (packets)
+  {
+    // Every ray of the tile that takes a sample here, then one stream.
+    thread_local std::vector<StreamedRay> stream;
+    stream.clear();
+    auto add = [&](int x, int y, bool found, const StreamedRay& sr) {
+      if (found)
+      {
+        stream.push_back(sr);
+        stream.back().Pixel = std::size_t(y) * std::size_t(tile.Width) + std::size_t(x);
+      }
+      else
+        none(x, y);
+    };
+    for (int y = yBegin; y < yEnd; ++y)
+    {
+      int x = xBegin;
+      // Four rays at a time up to the directions and the box (the divisions
+      // and square roots), each finished alone.
+      for (; x + 4 <= xEnd; x += 4)
+      {
+        double o[3][4], d[3][4], t0[4], t1[4];
+        if (!RaysOf4(camera, frame, tile.X0 + x, tile.Y0 + y, block.Low.data(), block.High.data(), o, d, t0, t1))
         {
-          // Half-open along the axis too; the last block owns the far face.
-          const bool last = Volume.Offset[a] + block.Cell1[a] >= WholeCells[a];
-          miss = o[a] < block.Low[a] || o[a] > block.High[a] || (o[a] == block.High[a] && !last);
+          for (int j = 0; j < 4; ++j)
+          {
+            StreamedRay sr;
+            add(x + j, y, setup(x + j, y, sr.Ray), sr);
+          }
           continue;
         }
-        const double inverse = 1.0 / dir[a];
-        double a0 = (block.Low[a] - o[a]) * inverse, a1 = (block.High[a] - o[a]) * inverse;
-        if (a0 > a1)
-          std::swap(a0, a1);
-        t0 = std::max(t0, a0);
-        t1 = std::min(t1, a1);
+        for (int j = 0; j < 4; ++j)
+        {
+          const double oj[3] = { o[0][j], o[1][j], o[2][j] }, dj[3] = { d[0][j], d[1][j], d[2][j] };
+          StreamedRay sr;
+          add(x + j, y, finish(oj, dj, t0[j], t1[j], sr.Ray), sr);
+        }
       }
-      if (miss || !(t1 > t0))
-        continue;
-      const std::size_t p = std::size_t(y) * std::size_t(tile.Width) + std::size_t(x);
-      float r = tile.Rgba[4 * p], g = tile.Rgba[4 * p + 1], bl = tile.Rgba[4 * p + 2], al = tile.Rgba[4 * p + 3];
-      float depth = tile.Depth[p];
-      // The ray in the piece's grid coordinates: grid(t) = start + t * step.
-      double start[3], step[3];
-      for (int a = 0; a < 3; ++a)
+      for (; x < xEnd; ++x)
       {
-        start[a] = (o[a] - Volume.Origin[a]) * InverseSpacing[a] - double(Volume.Offset[a]);
-        step[a] = dir[a] * InverseSpacing[a];
+        StreamedRay sr;
+        add(x, y, setup(x, y, sr.Ray), sr);
       }
-      // Samples k * dt in [t0, t1): the same test as k * dt < t1, so every
-      // sample belongs to exactly one block.
-      // A first guess (truncation: t >= 0), made exact by the loops below;
-      // no ceil call per pixel and block.
-      std::int64_t kBegin = std::int64_t(t0 * inverseDt), kEnd = std::int64_t(t1 * inverseDt);
-      // The first k with k dt >= t0 and the first with k dt >= t1, exactly:
-      // the neighbour block's t0 is this one's t1, bit for bit.
-      while (double(kBegin - 1) * dt >= t0)
-        --kBegin;
-      while (double(kBegin) * dt < t0)
-        ++kBegin;
-      while (double(kEnd - 1) * dt >= t1)
-        --kEnd;
-      while (double(kEnd) * dt < t1)
-        ++kEnd;
-      if (kEnd <= kBegin)
-        continue;
-      Ray ray{ { start[0] + double(kBegin) * dt * step[0], start[1] + double(kBegin) * dt * step[1],
-                 start[2] + double(kBegin) * dt * step[2] },
-        { dt * step[0], dt * step[1], dt * step[2] }, { float(dir[0]), float(dir[1]), float(dir[2]) } };
-      const MarchResult m = Options.Shading
-        ? March<true>(march, block, ray, kBegin, kEnd, dt, r, g, bl, al, depth)
-        : March<false>(march, block, ray, kBegin, kEnd, dt, r, g, bl, al, depth);
-      samples += m.Samples, nans += m.Nans, gradients += m.Gradients;
-      tile.Rgba[4 * p] = r, tile.Rgba[4 * p + 1] = g, tile.Rgba[4 * p + 2] = bl, tile.Rgba[4 * p + 3] = al;
-      tile.Depth[p] = depth;
     }
+    const MarchResult m = MarchStream(march, block, stream.data(), stream.size(), dt, tile, blank);
+    samples += m.Samples, nans += m.Nans;
+  }
+  else
+#endif
+    for (int y = yBegin; y < yEnd; ++y)
+      for (int x = xBegin; x < xEnd; ++x)
+      {
+        BlockRay ray;
+        setup(x, y, ray) ? one(x, y, ray) : none(x, y);
+      }
   counters.Samples += samples;
   counters.NanSamples += nans;
   counters.GradientEvaluations += gradients;

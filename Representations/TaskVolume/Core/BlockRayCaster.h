@@ -21,6 +21,10 @@ struct RayCastOptions
   /// only when this is on.
   bool Shading = false;
   float Ambient = 0.3f, Diffuse = 0.7f, Specular = 0.2f, SpecularPower = 20.f;
+  /// Unshaded rays in packets of 8 neighbouring pixels with AVX2 where the
+  /// CPU has it (false: one ray at a time, the reference the packets are
+  /// tested against).
+  bool Packets = true;
 };
 
 /// Ray casts one block into one tile: along each pixel's ray, the samples
@@ -40,9 +44,13 @@ public:
 
   /// Adds to counters.Samples / NanSamples. pixels: the image pixels
   /// [x0, x1) x [y0, y1) the block can cover (its screen rectangle), to skip
-  /// the others of the tile; null: all of them.
+  /// the others of the tile; null: all of them. blank: the tile holds
+  /// nothing yet, not even zeros (TileImage::Allocate): every pixel of it is
+  /// written, transparent and without depth where the ray takes no sample
+  /// (pixels must then be null).
   void Render(const VolumeCamera& camera, const VolumeCamera::Frame& frame, const VolumeBlocks::Block& block,
-    TileImage& tile, VolumeCounters& counters, const std::array<int, 4>* pixels = nullptr) const;
+    TileImage& tile, VolumeCounters& counters, const std::array<int, 4>* pixels = nullptr,
+    bool blank = false) const;
 
 private:
   const ScalarVolume& Volume;

@@ -131,7 +131,9 @@ VolumeImage TaskVolumeRenderer::Reference(const ScalarVolume& volume, const Tran
   const VolumeCamera& camera, const RayCastOptions& options)
 {
   const VolumeBlocks one(volume, std::max({ volume.Dims[0], volume.Dims[1], volume.Dims[2] }));
-  const BlockRayCaster caster(volume, tf, options);
+  RayCastOptions scalar = options;
+  scalar.Packets = false; // one ray at a time: the reference of the packets too
+  const BlockRayCaster caster(volume, tf, scalar);
   const auto frame = camera.MakeFrame();
   TileImage tile;
   tile.Reset(0, 0, camera.Width, camera.Height);
@@ -402,7 +404,7 @@ void TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVolumeOpti
   // Tile images are reused within the frame: allocating one per task costs
   // page faults and more than the blending.
   tbb::enumerable_thread_specific<std::vector<std::unique_ptr<TileImage>>> spare;
-  auto acquire = [&](int x0, int y0, int w, int h) {
+  auto acquire = [&](int x0, int y0, int w, int h, bool blank = false) {
     auto& mine = spare.local();
     std::unique_ptr<TileImage> img;
     if (mine.empty())
@@ -412,7 +414,7 @@ void TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVolumeOpti
       img = std::move(mine.back());
       mine.pop_back();
     }
-    img->Reset(x0, y0, w, h);
+    blank ? img->Allocate(x0, y0, w, h) : img->Reset(x0, y0, w, h);
     return img;
   };
   auto release = [&](std::unique_ptr<TileImage> img) { spare.local().push_back(std::move(img)); };
@@ -511,9 +513,11 @@ void TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVolumeOpti
       const auto& f = footprint[tile.Blocks[task.Position]];
       const int x0 = std::max(tile.X0, f[0]), x1 = std::min(tile.X0 + tile.Width, f[1]);
       const int y0 = std::max(tile.Y0, f[2]), y1 = std::min(tile.Y0 + tile.Height, f[3]);
-      auto img = acquire(x0, y0, x1 - x0, y1 - y0);
+      // The caster writes every pixel of it: no clearing first.
+      auto img = acquire(x0, y0, x1 - x0, y1 - y0, true);
       const std::size_t local = std::size_t(all[tile.Blocks[task.Position]].LocalId);
-      (Bricks ? *brickCasters[local] : *inMemory).Render(camera, frame, Blocks.Blocks[local], *img, mine);
+      (Bricks ? *brickCasters[local] : *inMemory)
+        .Render(camera, frame, Blocks.Blocks[local], *img, mine, nullptr, true);
       tasks.fetch_add(1);
       record("render", start, tile.Blocks[task.Position], task.Tile);
       if (task.Position >= tile.Cancelled.load())

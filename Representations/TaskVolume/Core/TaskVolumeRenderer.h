@@ -71,8 +71,8 @@ public:
   void Render(const VolumeCamera& camera, const TaskVolumeOptions& options, VolumeImage& image,
     VolumeCounters* counters = nullptr) const;
 
-  /// The same picture by one block, one tile, one thread, no culling: the
-  /// reference the task renderer must match.
+  /// The same picture by one block, one tile, one thread, no culling, one
+  /// ray at a time (no packets): the reference the task renderer must match.
   static VolumeImage Reference(const ScalarVolume& volume, const TransferFunction& tf,
     const VolumeCamera& camera, const RayCastOptions& options);
 

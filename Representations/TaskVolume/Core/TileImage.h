@@ -27,6 +27,15 @@ struct TileImage
     Depth.assign(std::size_t(Width) * std::size_t(Height), std::numeric_limits<float>::infinity());
   }
 
+  /// Reset() without clearing: for a writer that sets every pixel (a block
+  /// cast into a tile image of its own), so the frame pays no memset per task.
+  void Allocate(int x0, int y0, int w, int h)
+  {
+    X0 = x0, Y0 = y0, Width = std::max(0, w), Height = std::max(0, h);
+    Rgba.resize(std::size_t(4) * std::size_t(Width) * std::size_t(Height));
+    Depth.resize(std::size_t(Width) * std::size_t(Height));
+  }
+
   /// this = this over behind (this is in front). AVX2 where the CPU has
   /// it (chosen at run time), else the scalar loop; both give the same.
   void Over(const TileImage& behind);
