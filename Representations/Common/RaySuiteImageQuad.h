@@ -27,7 +27,11 @@ class ImageQuad
 {
 public:
   /// Returns false (nothing drawn) when the shader does not compile.
-  bool Draw(vtkRenderer* renderer, int width, int height, const unsigned char* rgba, const float* depth)
+  /// covered: the pixels [x0, x1) x [y0, y1) of the picture outside which it
+  /// is transparent, drawn alone (a software OpenGL shades every fragment
+  /// of the quad otherwise); null: all of them.
+  bool Draw(vtkRenderer* renderer, int width, int height, const unsigned char* rgba, const float* depth,
+    const int* covered = nullptr)
   {
     auto* window = vtkOpenGLRenderWindow::SafeDownCast(renderer->GetRenderWindow());
     if (!window)
@@ -61,7 +65,18 @@ public:
     vtkOpenGLState* state = window->GetState();
     vtkOpenGLState::ScopedglEnableDisable depthTest(state, GL_DEPTH_TEST);
     vtkOpenGLState::ScopedglEnableDisable blend(state, GL_BLEND);
+    vtkOpenGLState::ScopedglEnableDisable scissorTest(state, GL_SCISSOR_TEST);
+    vtkOpenGLState::ScopedglScissor scissor(state);
     vtkOpenGLState::ScopedglBlendFuncSeparate blendFunction(state);
+    if (covered)
+    {
+      if (covered[1] <= covered[0] || covered[3] <= covered[2])
+        return true; // transparent everywhere: nothing to draw
+      int size[2], origin[2];
+      renderer->GetTiledSizeAndOrigin(&size[0], &size[1], &origin[0], &origin[1]);
+      state->vtkglEnable(GL_SCISSOR_TEST);
+      state->vtkglScissor(origin[0] + covered[0], origin[1] + covered[2], covered[1] - covered[0], covered[3] - covered[2]);
+    }
     state->vtkglEnable(GL_DEPTH_TEST);
     // Premultiplied colour: opaque pixels replace, transparent ones blend.
     state->vtkglEnable(GL_BLEND);

@@ -24,7 +24,12 @@
 #include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <memory>
 #include <vector>
@@ -268,29 +273,51 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   in.Rgba.resize(4 * pixels);
   in.Depth.resize(pixels);
   const VolumeCamera::Frame frame = camera.MakeFrame();
-  for (int y = 0; y < height; ++y)
-    for (int x = 0; x < width; ++x)
-    {
-      const std::size_t p = std::size_t(y) * std::size_t(width) + std::size_t(x);
-      for (int c = 0; c < 4; ++c)
-        in.Rgba[4 * p + std::size_t(c)] =
-          static_cast<unsigned char>(std::lround(255.f * std::clamp(picture.Rgba[4 * p + std::size_t(c)], 0.f, 1.f)));
-      // Nothing significant: at the far plane, or (distributed) just before
-      // it, so that IceT's depth compositing keeps the faint colour.
-      float depth = distributed && in.Rgba[4 * p + 3] > 0 ? 1.f - 1e-6f : 1.f;
-      if (picture.Depth[p] < INFINITY)
+  double m[16];
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c)
+      m[4 * r + c] = projection->GetElement(r, c);
+  // Rows in parallel: on one thread this pass alone took a fifth of a
+  // 1080p frame. Colour rounds half up (the values are in [0, 1]). The
+  // rectangle of visible pixels is all the quad needs to draw.
+  struct Covered
+  {
+    int X0 = INT_MAX, X1 = INT_MIN, Y0 = INT_MAX, Y1 = INT_MIN;
+  };
+  tbb::enumerable_thread_specific<Covered> covered;
+  tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& rows) {
+    Covered& mine = covered.local();
+    for (int y = rows.begin(); y < rows.end(); ++y)
+      for (int x = 0; x < width; ++x)
       {
-        double o[3], d[3];
-        camera.Ray(frame, x, y, o, d);
-        const double point[4] = { o[0] + picture.Depth[p] * d[0], o[1] + picture.Depth[p] * d[1],
-          o[2] + picture.Depth[p] * d[2], 1.0 };
-        double ndc[4];
-        projection->MultiplyPoint(point, ndc);
-        depth = float(std::clamp(0.5 * ndc[2] / ndc[3] + 0.5, 0.0, 1.0));
+        const std::size_t p = std::size_t(y) * std::size_t(width) + std::size_t(x);
+        for (int c = 0; c < 4; ++c)
+          in.Rgba[4 * p + std::size_t(c)] =
+            static_cast<unsigned char>(255.f * std::clamp(picture.Rgba[4 * p + std::size_t(c)], 0.f, 1.f) + 0.5f);
+        // Nothing significant: at the far plane, or (distributed) just before
+        // it, so that IceT's depth compositing keeps the faint colour.
+        if (in.Rgba[4 * p + 3] > 0)
+          mine.X0 = std::min(mine.X0, x), mine.X1 = std::max(mine.X1, x + 1), mine.Y0 = std::min(mine.Y0, y),
+          mine.Y1 = std::max(mine.Y1, y + 1);
+        float depth = distributed && in.Rgba[4 * p + 3] > 0 ? 1.f - 1e-6f : 1.f;
+        if (picture.Depth[p] < INFINITY)
+        {
+          double o[3], d[3];
+          camera.Ray(frame, x, y, o, d);
+          const double point[3] = { o[0] + picture.Depth[p] * d[0], o[1] + picture.Depth[p] * d[1],
+            o[2] + picture.Depth[p] * d[2] };
+          const double z = m[8] * point[0] + m[9] * point[1] + m[10] * point[2] + m[11];
+          const double w = m[12] * point[0] + m[13] * point[1] + m[14] * point[2] + m[15];
+          depth = float(std::clamp(0.5 * z / w + 0.5, 0.0, 1.0));
+        }
+        in.Depth[p] = depth;
       }
-      in.Depth[p] = depth;
-    }
-  if (!in.Quad.Draw(renderer, width, height, in.Rgba.data(), in.Depth.data()))
+  });
+  int rectangle[4] = { INT_MAX, INT_MIN, INT_MAX, INT_MIN };
+  for (const Covered& c : covered)
+    rectangle[0] = std::min(rectangle[0], c.X0), rectangle[1] = std::max(rectangle[1], c.X1),
+    rectangle[2] = std::min(rectangle[2], c.Y0), rectangle[3] = std::max(rectangle[3], c.Y1);
+  if (!in.Quad.Draw(renderer, width, height, in.Rgba.data(), in.Depth.data(), rectangle))
     vtkErrorMacro("Task Volume: the compositing shader did not compile.");
 }
 
