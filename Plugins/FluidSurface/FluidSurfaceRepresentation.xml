@@ -80,7 +80,7 @@
                          command="SetKernelCacheSize" number_of_elements="1"
                          default_values="4" panel_visibility="advanced">
         <IntRangeDomain name="range" min="0" max="64"/>
-        <Documentation>Preprocessed inputs (time steps) kept, found again by content; each holds about 250 bytes per particle.</Documentation>
+        <Documentation>Preprocessed inputs (time steps) kept, found again by content; each holds about 90 bytes per particle for particles in float (about 160 in double) beyond the input.</Documentation>
       </IntVectorProperty>
       <IdTypeVectorProperty name="FrameCounters" command="GetFrameCounters"
                             information_only="1" number_of_elements="11"

@@ -243,7 +243,8 @@ vtkSmartPointer<vtkPolyData> vtkFluidSurfaceMapper::Preprocess(
     return nullptr;
   }
   // What the renderer does not read is not kept (in the cache, per time
-  // step): about 75 bytes per particle. The input's own arrays stay.
+  // step): about 40 bytes per particle in float, 75 in double. The input's
+  // own arrays stay.
   for (const char* name : { "PrincipalStretch", "PrincipalRotation", "Density", "ComponentId",
          "PreprocessedByRank", "NeighborCount" })
   {
