@@ -780,7 +780,11 @@ SurfaceHit FluidSurfaceRayCaster::TraceImpl(const double originWorld[3], const d
   };
 
   double first = tMin;
-  if (this->Settings.OffsetCulling && startsOutside)
+  // Offset culling for primary rays only: a secondary ray starts at the
+  // surface, inside the supports of the kernels around it, where the first
+  // entry says nothing about the crossing; the culled pass then fails
+  // nearly always and is paid twice (AO + shadows 1.16x faster without it).
+  if (this->Settings.OffsetCulling && startsOutside && !secondary)
   {
     gather(this->KernelScene, true, candidates, tMin, tMax);
     if (candidates.empty())

@@ -77,7 +77,8 @@ public:
   /// Whether anything of the fluid lies along origin + t dir, t in
   /// [tMin, tMax]: the cheap path of secondary rays (thesis 3.4.3): inner
   /// spheres first, any hit ends it; then the surface test without
-  /// bisection, normals or attributes.
+  /// bisection, normals or attributes, and without offset culling (the ray
+  /// starts among the kernels of the surface it leaves).
   bool Occluded(const double origin[3], const double dir[3], double tMin, double tMax,
     RayCounters& counters) const;
 
