@@ -3,8 +3,9 @@ add_executable(RaySuiteCoreTests
   TestFluidSurfaceRayCaster.cpp
   TestHashGrid.cpp
   TestOrderStatistics.cpp
-  TestParticleNeighborhoods.cpp)
-target_link_libraries(RaySuiteCoreTests PRIVATE RaySuite::FluidSurfaceCore RaySuite::FluidSurfaceRenderingCore GTest::gtest_main)
+  TestParticleNeighborhoods.cpp
+  TestScreenTileBins.cpp)
+target_link_libraries(RaySuiteCoreTests PRIVATE RaySuite::FluidSurfaceCore RaySuite::FluidSurfaceRenderingCore Eigen3::Eigen GTest::gtest_main)
 raysuite_target_warnings(RaySuiteCoreTests)
 include(GoogleTest)
 gtest_discover_tests(RaySuiteCoreTests PROPERTIES LABELS "core")

@@ -2,6 +2,7 @@
 # Testing/Core); the Fluid Surface representation is its VTK adapter.
 add_library(RaySuiteFluidSurfaceRenderingCore STATIC
   FluidSurfaceRayCaster.cpp
+  ScreenTileBins.cpp
   SurfaceImageRenderer.cpp)
 add_library(RaySuite::FluidSurfaceRenderingCore ALIAS RaySuiteFluidSurfaceRenderingCore)
 target_include_directories(RaySuiteFluidSurfaceRenderingCore PUBLIC

@@ -98,23 +98,34 @@ void Box(RTCBounds* b, const Real* p, const Real* e)
 }
 
 // Records a candidate entered at t0 and left at t1 (closest approach and
-// coefficient already in it).
-inline void Record(FluidSurfaceRayCaster::Query* q, const RTCIntersectFunctionNArguments* args,
-  double t0, double t1, FluidSurfaceRayCaster::Interval& interval)
+// coefficient already in it); true when it shortened a culled ray.
+inline bool Record(FluidSurfaceRayCaster::Query* q, unsigned int prim, double t0, double t1,
+  FluidSurfaceRayCaster::Interval& interval)
 {
   if (t1 < q->TMin || t0 > q->End)
   {
-    return; // before the ray starts, or behind its (culled) end
+    return false; // before the ray starts, or behind its (culled) end
   }
   interval.T0 = DownFast(t0);
   interval.T1 = UpFast(t1);
-  interval.Prim = args->primID;
+  interval.Prim = prim;
   q->Out->push_back(interval);
-  if (q->Cull)
+  if (!q->Cull)
   {
-    // Offset culling (listing 3.1): clamp the ray to entry + offset, so the
-    // BVH converges to the frontmost candidates.
-    q->End = std::min(q->End, std::max(t0, q->TMin) + q->Offset);
+    return false;
+  }
+  // Offset culling (listing 3.1): clamp the ray to entry + offset, so the
+  // search converges to the frontmost candidates.
+  q->End = std::min(q->End, std::max(t0, q->TMin) + q->Offset);
+  return true;
+}
+
+// Record() from an Embree callback: a culled ray's tfar follows its end.
+inline void Record(FluidSurfaceRayCaster::Query* q, const RTCIntersectFunctionNArguments* args,
+  double t0, double t1, FluidSurfaceRayCaster::Interval& interval)
+{
+  if (Record(q, args->primID, t0, t1, interval))
+  {
     RTCRayHit* rh = reinterpret_cast<RTCRayHit*>(args->rayhit);
     rh->ray.tfar = UpFast(q->End);
     rh->hit.geomID = args->geomID;
@@ -193,18 +204,50 @@ struct CallbackAccess
       return;
     }
     auto* q = reinterpret_cast<FluidSurfaceRayCaster::Query*>(args->context);
-    const FluidSurfaceRayCaster* c = q->Caster;
-    const unsigned int i = args->primID;
-    const auto& k = c->Kernels[i];
+    double t0, t1;
+    FluidSurfaceRayCaster::Interval interval;
+    if (KernelCrossing(q, args->primID, t0, t1, interval))
+    {
+      Record(q, args, t0, t1, interval);
+    }
+  }
+
+  // Where the query's ray crosses the ellipsoid of kernel i.
+  static bool KernelCrossing(const FluidSurfaceRayCaster::Query* q, unsigned int i, double& t0, double& t1,
+    FluidSurfaceRayCaster::Interval& interval)
+  {
+    const auto& k = q->Caster->Kernels[i];
     const double rel[3] = { q->O[0] - k.Center[0], q->O[1] - k.Center[1], q->O[2] - k.Center[2] };
-    double a[3], b[3], t0, t1;
+    double a[3], b[3];
     Mul(k.G, rel, a);
     Mul(k.G, q->D, b);
-    FluidSurfaceRayCaster::Interval interval;
-    if (UnitSphereCrossing(a, b, t0, t1, interval))
+    interval.W = k.W;
+    return UnitSphereCrossing(a, b, t0, t1, interval);
+  }
+
+  // The culled first pass over a tile's front-to-back list: the entries
+  // are ordered by a lower bound of their entry distance, so the walk ends
+  // once that bound passes the culled end, as the BVH traversal would.
+  static void WalkFront(FluidSurfaceRayCaster::Query* q, const FluidSurfaceRayCaster::FrontList& front)
+  {
+    const std::int16_t x = std::int16_t(front.X), y = std::int16_t(front.Y);
+    for (const ScreenTileBins::Entry* e = front.Begin; e != front.End; ++e)
     {
-      interval.W = k.W;
-      Record(q, args, t0, t1, interval);
+      const double bound = double(e->Key) - front.Shift;
+      if (bound > q->End + 1e-6 * (std::abs(q->End) + std::abs(front.Shift) + 1e-30))
+      {
+        break;
+      }
+      if (x < e->X0 || x > e->X1 || y < e->Y0 || y > e->Y1)
+      {
+        continue;
+      }
+      double t0, t1;
+      FluidSurfaceRayCaster::Interval interval;
+      if (KernelCrossing(q, e->Kernel, t0, t1, interval))
+      {
+        Record(q, e->Kernel, t0, t1, interval);
+      }
     }
   }
 
@@ -602,6 +645,13 @@ SurfaceHit FluidSurfaceRayCaster::Trace(const double origin[3], const double dir
   return this->TraceImpl(origin, dir, tMin, tMax, counters, startsOutside, false);
 }
 
+SurfaceHit FluidSurfaceRayCaster::Trace(const double origin[3], const double dir[3], double tMin,
+  double tMax, RayCounters& counters, bool startsOutside, const FrontList& front) const
+{
+  ++counters.PrimaryRays;
+  return this->TraceImpl(origin, dir, tMin, tMax, counters, startsOutside, false, &front);
+}
+
 SurfaceHit FluidSurfaceRayCaster::Continue(const double origin[3], const double dir[3],
   double tMin, double tMax, RayCounters& counters, bool startsOutside) const
 {
@@ -630,7 +680,8 @@ bool FluidSurfaceRayCaster::Occluded(const double originWorld[3], const double d
 }
 
 SurfaceHit FluidSurfaceRayCaster::TraceImpl(const double originWorld[3], const double dir[3],
-  double tMin, double tMax, RayCounters& counters, bool startsOutside, bool secondary) const
+  double tMin, double tMax, RayCounters& counters, bool startsOutside, bool secondary,
+  const FrontList* front) const
 {
   SurfaceHit hit;
   const double o[3] = { originWorld[0] - this->Origin[0], originWorld[1] - this->Origin[1],
@@ -648,17 +699,25 @@ SurfaceHit FluidSurfaceRayCaster::TraceImpl(const double originWorld[3], const d
   merged.clear();
 
   // Intervals of the kernels (or spheres) of `scene` along [from, to].
-  auto gather = [&](RTCScene scene, bool cull, std::vector<Interval>& out, double from, double to) {
+  auto gather = [&](RTCScene scene, bool cull, std::vector<Interval>& out, double from, double to,
+                  bool firstPass = false) {
     Query q;
     StartQuery(q, this, o, dir, from, to);
     q.Cull = cull;
     q.Offset = this->Settings.OffsetFactor * this->AverageH;
     q.Out = &out;
-    RTCRayHit rh;
-    rh.ray = EmbreeRay(o, dir, from, to);
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(scene, &q.Context, &rh);
+    if (front && firstPass)
+    {
+      CallbackAccess::WalkFront(&q, *front); // the first pass of a primary ray
+    }
+    else
+    {
+      RTCRayHit rh;
+      rh.ray = EmbreeRay(o, dir, from, to);
+      rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+      rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+      rtcIntersect1(scene, &q.Context, &rh);
+    }
     if (cull)
     {
       // Kept before the culled end grew short: entered behind it, so
@@ -786,7 +845,7 @@ SurfaceHit FluidSurfaceRayCaster::TraceImpl(const double originWorld[3], const d
   // nearly always and is paid twice (AO + shadows 1.16x faster without it).
   if (this->Settings.OffsetCulling && startsOutside && !secondary)
   {
-    gather(this->KernelScene, true, candidates, tMin, tMax);
+    gather(this->KernelScene, true, candidates, tMin, tMax, true);
     if (candidates.empty())
     {
       return hit;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "RayCounters.h"
+#include "ScreenTileBins.h"
 #include "SurfaceKernels.h"
 
 #include <embree3/rtcore.h>
@@ -24,6 +25,10 @@ struct SurfaceSettings
   /// The full traversal gathers the ray in segments of this many h_avg
   /// (0: the whole ray at once, as the thesis' listing 3.2).
   double SegmentFactor = 4.0;
+  /// Primary rays of an image walk per-tile front-to-back lists of this
+  /// many pixels square for the culled first pass instead of traversing
+  /// Embree's BVH (the same candidates, found faster); 0: Embree for all.
+  int ScreenTileSize = 8;
 };
 
 struct SurfaceHit
@@ -69,6 +74,20 @@ public:
   SurfaceHit Trace(const double origin[3], const double dir[3], double tMin, double tMax,
     RayCounters& counters, bool startsOutside = true) const;
 
+  /// The kernels pixel (X, Y) of an image may see, front to back
+  /// (ScreenTileBins), for the first pass of its primary ray.
+  struct FrontList
+  {
+    const ScreenTileBins::Entry* Begin = nullptr;
+    const ScreenTileBins::Entry* End = nullptr;
+    double Shift = 0.0; ///< ScreenTileBins::Shift() of the ray's origin
+    int X = 0, Y = 0;
+  };
+  /// Trace() of a primary ray whose culled first pass walks `front`
+  /// instead of the BVH.
+  SurfaceHit Trace(const double origin[3], const double dir[3], double tMin, double tMax,
+    RayCounters& counters, bool startsOutside, const FrontList& front) const;
+
   /// Trace() for a ray that goes on behind a transparent layer: counted as
   /// a continuation ray, not as a primary ray.
   SurfaceHit Continue(const double origin[3], const double dir[3], double tMin, double tMax,
@@ -81,6 +100,32 @@ public:
   /// starts among the kernels of the surface it leaves).
   bool Occluded(const double origin[3], const double dir[3], double tMin, double tMax,
     RayCounters& counters) const;
+
+  std::size_t GetNumberOfKernels() const { return this->Kernels.size(); }
+  /// World box of kernel i (as built: the ellipsoid is inside).
+  void GetKernelBox(std::size_t i, double lo[3], double hi[3]) const
+  {
+    const KernelRecord& k = this->Kernels[i];
+    for (int a = 0; a < 3; ++a)
+    {
+      lo[a] = double(k.Center[a]) - double(k.Extent[a]) + this->Origin[a];
+      hi[a] = double(k.Center[a]) + double(k.Extent[a]) + this->Origin[a];
+    }
+  }
+
+  /// World centre and matrix G (row-major) of kernel i, as built.
+  void GetKernel(std::size_t i, double center[3], double g[9]) const
+  {
+    const KernelRecord& k = this->Kernels[i];
+    for (int a = 0; a < 3; ++a)
+    {
+      center[a] = double(k.Center[a]) + this->Origin[a];
+    }
+    for (int c = 0; c < 9; ++c)
+    {
+      g[c] = double(k.G[c]);
+    }
+  }
 
   /// phi at x over every kernel, without acceleration (references, tests).
   double FieldBruteForce(const double x[3]) const;
@@ -110,7 +155,7 @@ public:
 private:
   friend struct CallbackAccess;
   SurfaceHit TraceImpl(const double origin[3], const double dir[3], double tMin, double tMax,
-    RayCounters& counters, bool startsOutside, bool secondary) const;
+    RayCounters& counters, bool startsOutside, bool secondary, const FrontList* front = nullptr) const;
   /// The candidate lists below are sorted by entry (T0).
   /// u = G (x - p) of a kernel (local coordinates); returns |u|.
   double KernelSpace(unsigned int prim, const double x[3], double u[3]) const;

@@ -147,6 +147,15 @@ SurfaceImage SurfaceImageRenderer::Render(const FluidSurfaceRayCaster& caster,
     return std::min(lit, 1.0);
   };
 
+  // Primary rays that start outside the fluid find their first candidates
+  // in per-tile front-to-back lists of the kernels instead of the BVH.
+  ScreenTileBins bins;
+  const SurfaceSettings& settings = caster.GetSettings();
+  if (settings.OffsetCulling && settings.ScreenTileSize > 0 && !cameraInsideFluid)
+  {
+    bins.Build(caster, worldToNdc, image.Width, image.Height, settings.ScreenTileSize);
+  }
+
   tbb::enumerable_thread_specific<RayCounters> counters;
   const int rows = (image.Height - rowOffset + rowStride - 1) / rowStride;
   tbb::parallel_for(tbb::blocked_range<int>(0, std::max(rows, 0)), [&](const tbb::blocked_range<int>& range) {
@@ -157,6 +166,11 @@ SurfaceImage SurfaceImageRenderer::Render(const FluidSurfaceRayCaster& caster,
       for (int i = 0; i < image.Width; ++i)
       {
         const std::size_t p = std::size_t(j) * std::size_t(image.Width) + std::size_t(i);
+        if (bins.IsValid() && bins.Begin(i, j) == bins.End(i, j))
+        {
+          ++mine.PrimaryRays; // no kernel's box projects here: a miss, for free
+          continue;
+        }
         const double x = 2.0 * (i + 0.5) / image.Width - 1.0;
         const double y = 2.0 * (j + 0.5) / image.Height - 1.0;
         const Eigen::Vector3d nearPoint = unproject(x, y, -1.0);
@@ -177,8 +191,25 @@ SurfaceImage SurfaceImageRenderer::Render(const FluidSurfaceRayCaster& caster,
         bool outside = !cameraInsideFluid;
         for (int layer = 0; layer < shading.MaxLayers && t < tEnd; ++layer)
         {
-          const SurfaceHit hit = layer == 0 ? caster.Trace(nearPoint.data(), dir.data(), t, tEnd, mine, outside)
-                                            : caster.Continue(nearPoint.data(), dir.data(), t, tEnd, mine, outside);
+          SurfaceHit hit;
+          if (layer > 0)
+          {
+            hit = caster.Continue(nearPoint.data(), dir.data(), t, tEnd, mine, outside);
+          }
+          else if (bins.IsValid())
+          {
+            FluidSurfaceRayCaster::FrontList front;
+            front.Begin = bins.Begin(i, j);
+            front.End = bins.End(i, j);
+            front.Shift = bins.Shift(nearPoint.data());
+            front.X = i;
+            front.Y = j;
+            hit = caster.Trace(nearPoint.data(), dir.data(), t, tEnd, mine, outside, front);
+          }
+          else
+          {
+            hit = caster.Trace(nearPoint.data(), dir.data(), t, tEnd, mine, outside);
+          }
           if (!hit.Hit)
           {
             break;

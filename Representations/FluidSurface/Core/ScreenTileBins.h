@@ -1,0 +1,70 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace raysuite
+{
+
+class FluidSurfaceRayCaster;
+
+/// The kernels in front-to-back order per tile of the image, for the first
+/// (offset-culled) pass of primary rays: all of them start on the near
+/// plane and go through the eye (or share one direction), so one list per
+/// tile replaces a BVH traversal per pixel. A ray walks its tile's list
+/// until the lower bound of the entries passes the culled end; a pixel
+/// whose tile holds nothing misses the fluid without any work.
+///
+/// Conservative by construction: an entry's pixel rectangle holds the
+/// projection of the kernel's ellipsoid (its box's where the ellipsoid
+/// reaches behind the eye), grown by more than rounding, and its key is at
+/// most the distance along any pixel ray to the kernel's box, so the walk
+/// finds the candidates the Embree pass finds.
+class ScreenTileBins
+{
+public:
+  /// One kernel in one tile: 16 bytes, so a walk over entries that do not
+  /// cover the pixel costs a few compares each.
+  struct Entry
+  {
+    float Key;            ///< lower bound of the distance to the box, minus the base
+    std::uint32_t Kernel; ///< index in the caster
+    std::int16_t X0, X1, Y0, Y1; ///< pixels (inclusive) whose rays may meet the box
+  };
+
+  /// Bins the caster's kernels for the view worldToNdc (row-major, OpenGL
+  /// convention) at width x height. Returns false, and holds nothing, when
+  /// the view cannot be binned (kernels straddling the eye plane, an image
+  /// too large for 16-bit pixel indices): callers then use Embree.
+  bool Build(const FluidSurfaceRayCaster& caster, const double worldToNdc[16], int width, int height,
+    int tileSize);
+
+  bool IsValid() const { return this->Valid; }
+  const Entry* Begin(int i, int j) const { return this->Entries.data() + this->Offsets[this->Tile(i, j)]; }
+  const Entry* End(int i, int j) const { return this->Entries.data() + this->Offsets[this->Tile(i, j) + 1]; }
+  /// What to subtract from an entry's key to bound the entry distance of
+  /// a kernel along the pixel ray that starts at origin (world).
+  double Shift(const double origin[3]) const;
+  std::size_t GetNumberOfEntries() const { return this->Entries.size(); }
+  /// Kernels in every tile: their box reaches behind the eye plane.
+  std::size_t GetNumberOfStraddling() const { return this->Straddling; }
+
+private:
+  std::size_t Tile(int i, int j) const
+  {
+    return std::size_t(j / this->TileSize) * std::size_t(this->TilesX) + std::size_t(i / this->TileSize);
+  }
+
+  bool Valid = false;
+  bool Perspective = true;
+  double Eye[3] = { 0.0, 0.0, 0.0 };       ///< perspective: where all rays meet
+  double Direction[3] = { 0.0, 0.0, 1.0 }; ///< parallel: the rays' common direction
+  std::size_t Straddling = 0;
+  double KeyBase = 0.0; ///< keys are relative to it (floats near the scene, not the origin)
+  int TileSize = 8, TilesX = 0, TilesY = 0;
+  std::vector<std::uint32_t> Offsets; ///< per tile, into Entries (one more than tiles)
+  std::vector<Entry> Entries;
+};
+
+} // namespace raysuite

@@ -1,0 +1,201 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The per-tile front-to-back lists of primary rays against brute force:
+// every kernel a pixel's ray crosses is in that pixel's list, in front of
+// where the ray enters it; and images with the lists equal images with
+// Embree's culled traversal.
+#include "FluidBlock.h"
+#include "FluidSurfaceRayCaster.h"
+#include "ScreenTileBins.h"
+#include "SurfaceImageRenderer.h"
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+
+using namespace raysuite;
+
+namespace
+{
+// Row-major world -> NDC of a camera at eye looking at target (OpenGL
+// conventions, as VTK's composite projection), perspective or parallel.
+std::array<double, 16> View(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, bool perspective,
+  double aspect, double n = 0.05)
+{
+  const Eigen::Vector3d f = (target - eye).normalized();
+  const Eigen::Vector3d s = f.cross(Eigen::Vector3d::UnitY()).normalized(), u = s.cross(f);
+  Eigen::Matrix4d view = Eigen::Matrix4d::Identity();
+  view.block<1, 3>(0, 0) = s.transpose();
+  view.block<1, 3>(1, 0) = u.transpose();
+  view.block<1, 3>(2, 0) = -f.transpose();
+  view(0, 3) = -s.dot(eye);
+  view(1, 3) = -u.dot(eye);
+  view(2, 3) = f.dot(eye);
+  const double fa = 5.0;
+  Eigen::Matrix4d p = Eigen::Matrix4d::Zero();
+  if (perspective)
+  {
+    const double t = std::tan(0.5 * 30.0 * M_PI / 180.0);
+    p(0, 0) = 1.0 / (t * aspect);
+    p(1, 1) = 1.0 / t;
+    p(2, 2) = -(fa + n) / (fa - n);
+    p(2, 3) = -2.0 * fa * n / (fa - n);
+    p(3, 2) = -1.0;
+  }
+  else
+  {
+    const double half = 0.2;
+    p(0, 0) = 1.0 / (half * aspect);
+    p(1, 1) = 1.0 / half;
+    p(2, 2) = -2.0 / (fa - n);
+    p(2, 3) = -(fa + n) / (fa - n);
+    p(3, 3) = 1.0;
+  }
+  const Eigen::Matrix4d m = p * view;
+  std::array<double, 16> out;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c)
+      out[4 * r + c] = m(r, c);
+  return out;
+}
+
+// The pixel ray as the renderer casts it: near-plane point and unit direction.
+void PixelRay(const std::array<double, 16>& worldToNdc, int w, int h, int i, int j, Eigen::Vector3d& o,
+  Eigen::Vector3d& d)
+{
+  const Eigen::Matrix4d inverse =
+    Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(worldToNdc.data()).inverse();
+  auto unproject = [&](double x, double y, double z) {
+    const Eigen::Vector4d p = inverse * Eigen::Vector4d(x, y, z, 1.0);
+    return Eigen::Vector3d(p.head<3>() / p(3));
+  };
+  const double x = 2.0 * (i + 0.5) / w - 1.0, y = 2.0 * (j + 0.5) / h - 1.0;
+  o = unproject(x, y, -1.0);
+  d = (unproject(x, y, 1.0) - o).normalized();
+}
+
+SurfaceKernels Shifted(double by)
+{
+  SurfaceKernels k = raysuite::testing::FluidBlock(12);
+  for (double& c : k.Center)
+    c += by;
+  for (double& c : k.SphereCenter)
+    c += by;
+  return k;
+}
+
+// Every crossing of every kernel by every pixel ray is in the pixel's list,
+// with a key in front of where the ray enters it (or starts, if inside).
+std::size_t ExpectConservative(const FluidSurfaceRayCaster& caster, const std::array<double, 16>& worldToNdc,
+  int w, int h, int tile)
+{
+  ScreenTileBins bins;
+  EXPECT_TRUE(bins.Build(caster, worldToNdc.data(), w, h, tile));
+  int crossings = 0;
+  for (int j = 0; j < h; ++j)
+  {
+    for (int i = 0; i < w; ++i)
+    {
+      Eigen::Vector3d o, d;
+      PixelRay(worldToNdc, w, h, i, j, o, d);
+      const double shift = bins.Shift(o.data());
+      for (std::size_t k = 0; k < caster.GetNumberOfKernels(); ++k)
+      {
+        double p[3], g[9];
+        caster.GetKernel(k, p, g);
+        const Eigen::Matrix3d gm = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(g);
+        const Eigen::Vector3d a = gm * (o - Eigen::Vector3d(p[0], p[1], p[2])), b = gm * d;
+        const double slack = b.squaredNorm() - a.cross(b).squaredNorm();
+        if (slack < 0.0)
+        {
+          continue;
+        }
+        const double t0 = (-a.dot(b) - std::sqrt(slack)) / b.squaredNorm();
+        const double t1 = (-a.dot(b) + std::sqrt(slack)) / b.squaredNorm();
+        if (t1 < 0.0)
+        {
+          continue; // behind the near plane
+        }
+        ++crossings;
+        bool found = false;
+        for (const ScreenTileBins::Entry* e = bins.Begin(i, j); e != bins.End(i, j) && !found; ++e)
+        {
+          found = e->Kernel == k && i >= e->X0 && i <= e->X1 && j >= e->Y0 && j <= e->Y1 &&
+            double(e->Key) - shift <= std::max(t0, 0.0) + 1e-9 * (1.0 + std::abs(t0));
+        }
+        EXPECT_TRUE(found) << "kernel " << k << " at pixel " << i << ", " << j;
+        if (!found)
+        {
+          return bins.GetNumberOfStraddling();
+        }
+      }
+    }
+  }
+  EXPECT_GT(crossings, 1000);
+  return bins.GetNumberOfStraddling();
+}
+} // namespace
+
+TEST(ScreenTileBins, EveryCrossingIsInItsPixelsList)
+{
+  FluidSurfaceRayCaster caster;
+  caster.Build(raysuite::testing::FluidBlock(12));
+  const Eigen::Vector3d target(0.11, 0.11, 0.11);
+  for (const bool perspective : { true, false })
+  {
+    // Tiles that divide the image and tiles that do not.
+    ExpectConservative(caster, View(Eigen::Vector3d(-0.4, 0.35, 0.6), target, perspective, 40.0 / 30.0), 40, 30, 8);
+    ExpectConservative(caster, View(Eigen::Vector3d(0.5, -0.3, -0.4), target, perspective, 37.0 / 23.0), 37, 23, 5);
+  }
+}
+
+TEST(ScreenTileBins, FarFromTheOriginAndWithTheEyeAmongKernelBoxes)
+{
+  // A million away: keys are relative to the nearest, not to the origin.
+  FluidSurfaceRayCaster far;
+  far.Build(Shifted(1e6));
+  const Eigen::Vector3d shift(1e6, 1e6, 1e6);
+  ExpectConservative(far, View(Eigen::Vector3d(-0.4, 0.35, 0.6) + shift, Eigen::Vector3d(0.11, 0.11, 0.11) + shift,
+    true, 1.0), 24, 24, 8);
+  // An eye among the kernels of the block's corner: those reaching behind
+  // the eye plane go into every tile.
+  FluidSurfaceRayCaster near;
+  near.Build(raysuite::testing::FluidBlock(12));
+  const std::size_t straddling = ExpectConservative(near, View(Eigen::Vector3d(0.01, 0.01, 0.01),
+    Eigen::Vector3d(0.3, 0.3, 0.3), true, 1.0, 0.001), 24, 24, 8);
+  EXPECT_GT(straddling, 0u);
+}
+
+TEST(ScreenTileBins, ImagesEqualThoseOfTheCulledBvhTraversal)
+{
+  const SurfaceKernels kernels = raysuite::testing::FluidBlock(12);
+  FluidSurfaceRayCaster binned, bvh;
+  SurfaceSettings s;
+  binned.Build(kernels, s);
+  s.ScreenTileSize = 0;
+  bvh.Build(kernels, s);
+  const int w = 64, h = 48;
+  for (const bool perspective : { true, false })
+  {
+    const auto view = View(Eigen::Vector3d(-0.4, 0.35, 0.6), Eigen::Vector3d(0.11, 0.11, 0.11), perspective, 4.0 / 3.0);
+    const SurfaceImage a = SurfaceImageRenderer::Render(binned, view.data(), w, h, SurfaceShading());
+    const SurfaceImage b = SurfaceImageRenderer::Render(bvh, view.data(), w, h, SurfaceShading());
+    int differ = 0, hits = 0;
+    for (int p = 0; p < w * h; ++p)
+    {
+      hits += b.RGBA[4 * p + 3] > 0;
+      int most = 0;
+      for (int c = 0; c < 4; ++c)
+        most = std::max(most, std::abs(int(a.RGBA[4 * p + c]) - int(b.RGBA[4 * p + c])));
+      EXPECT_LE(most, 1) << "pixel " << p;
+      EXPECT_NEAR(a.Depth[p], b.Depth[p], 1e-6) << "pixel " << p;
+      differ += most > 0;
+    }
+    EXPECT_GT(hits, w * h / 10);
+    EXPECT_LE(differ, w * h / 500); // rounding ties only
+    EXPECT_EQ(a.Counters.PrimaryRays, b.Counters.PrimaryRays);
+    EXPECT_EQ(a.Counters.FirstPassHits, b.Counters.FirstPassHits);
+    EXPECT_EQ(a.Counters.FullTraversals, b.Counters.FullTraversals);
+  }
+}
