@@ -47,6 +47,12 @@
         <DoubleRangeDomain name="range" min="0" max="100"/>
         <Documentation>When the first pass finds no surface, the full traversal gathers the kernels of one segment of this many average h after the other, so a surface a little behind the first kernel does not cost every kernel along the ray (0: the whole ray at once, as the thesis).</Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="ScreenTileSize" label="Screen Tile Size"
+                         command="SetScreenTileSize" number_of_elements="1"
+                         default_values="8" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="0" max="64"/>
+        <Documentation>The first pass of the camera rays walks, per tile of this many pixels square, the kernels that project there from front to back instead of traversing Embree's BVH per pixel: the same surface, found faster (0: Embree for every ray).</Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="AmbientOcclusionSamples" label="Ambient Occlusion Samples"
                          command="SetAmbientOcclusionSamples" number_of_elements="1"
                          default_values="0">
@@ -110,6 +116,7 @@
             <Property name="OffsetCulling"/>
             <Property name="CullingOffset"/>
             <Property name="TraversalSegment"/>
+            <Property name="ScreenTileSize"/>
             <Property name="AmbientOcclusionSamples"/>
             <Property name="AmbientOcclusionDistance"/>
             <Property name="Shadows"/>
@@ -144,6 +151,7 @@
             <Property name="OffsetCulling"/>
             <Property name="CullingOffset"/>
             <Property name="TraversalSegment"/>
+            <Property name="ScreenTileSize"/>
             <Property name="AmbientOcclusionSamples"/>
             <Property name="AmbientOcclusionDistance"/>
             <Property name="Shadows"/>

@@ -422,6 +422,7 @@ bool vtkFluidSurfaceMapper::Prepare()
   s.OffsetCulling = this->OffsetCulling;
   s.OffsetFactor = this->CullingOffset;
   s.SegmentFactor = this->TraversalSegment;
+  s.ScreenTileSize = this->ScreenTileSize;
   this->Caster = std::make_unique<raysuite::FluidSurfaceRayCaster>();
   this->Caster->Build(std::move(k), s);
   this->BuildTime.Modified();
@@ -610,6 +611,7 @@ void vtkFluidSurfaceMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "BisectionSteps: " << this->BisectionSteps << "\n";
   os << indent << "OffsetCulling: " << this->OffsetCulling << " (" << this->CullingOffset << ")\n";
   os << indent << "TraversalSegment: " << this->TraversalSegment << "\n";
+  os << indent << "ScreenTileSize: " << this->ScreenTileSize << "\n";
   os << indent << "AmbientOcclusion: " << this->AmbientOcclusionSamples << " samples, "
      << this->AmbientOcclusionDistance << " h\n";
 }

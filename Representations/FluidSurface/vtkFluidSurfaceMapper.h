@@ -61,6 +61,13 @@ public:
   ///@}
 
   ///@{
+  /// Tile size in pixels of the camera rays' front-to-back kernel lists for
+  /// the culled first pass (0: Embree's BVH for every ray).
+  vtkSetMacro(ScreenTileSize, int);
+  vtkGetMacro(ScreenTileSize, int);
+  ///@}
+
+  ///@{
   /// Ambient occlusion rays per hit (0: none are cast) and their reach in
   /// average h.
   vtkSetClampMacro(AmbientOcclusionSamples, int, 0, 1024);
@@ -146,6 +153,7 @@ protected:
   bool OffsetCulling = true;
   double CullingOffset = 0.5;
   double TraversalSegment = 4.0;
+  int ScreenTileSize = 8;
   int AmbientOcclusionSamples = 0;
   double AmbientOcclusionDistance = 2.0;
   bool Shadows = false;

@@ -34,6 +34,7 @@ public:
   void SetOffsetCulling(bool value);
   void SetCullingOffset(double value);
   void SetTraversalSegment(double value);
+  void SetScreenTileSize(int value);
   void SetAmbientOcclusionSamples(int value);
   void SetAmbientOcclusionDistance(double value);
   void SetShadows(bool value);

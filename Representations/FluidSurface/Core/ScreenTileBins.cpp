@@ -117,7 +117,7 @@ bool ScreenTileBins::Build(const FluidSurfaceRayCaster& caster, const double wor
   this->Valid = false;
   this->Straddling = 0;
   this->Offsets.clear();
-  this->Entries.clear();
+  this->Entries.reset();
   if (width <= 0 || height <= 0 || width > 32767 || height > 32767 || tileSize <= 0)
   {
     return false;
@@ -212,17 +212,17 @@ bool ScreenTileBins::Build(const FluidSurfaceRayCaster& caster, const double wor
     }
   });
 
-  // Front to back over the visible kernels; ties in kernel order, so the
-  // lists are the same whatever the threads did.
-  std::vector<std::pair<double, std::uint32_t>> order;
-  order.reserve(n);
-  std::size_t straddling = 0;
-  for (std::size_t k = 0; k < n; ++k)
+  // Front to back over the visible kernels, keys relative to the nearest;
+  // ties in kernel order, so the lists are the same whatever the threads did.
+  std::size_t straddling = 0, visible = 0;
+  this->KeyBase = std::numeric_limits<double>::infinity();
+  for (const Binned& b : binned)
   {
-    if (binned[k].X0 <= binned[k].X1)
+    if (b.X0 <= b.X1)
     {
-      order.emplace_back(binned[k].Key, std::uint32_t(k));
-      straddling += binned[k].Straddles;
+      ++visible;
+      straddling += b.Straddles;
+      this->KeyBase = std::min(this->KeyBase, b.Key);
     }
   }
   if (straddling > MaximumStraddling)
@@ -230,48 +230,60 @@ bool ScreenTileBins::Build(const FluidSurfaceRayCaster& caster, const double wor
     return false;
   }
   this->Straddling = straddling;
-  tbb::parallel_sort(order.begin(), order.end());
-  this->KeyBase = order.empty() ? 0.0 : order.front().first;
+  std::vector<Entry> order;
+  order.reserve(visible);
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    const Binned& b = binned[k];
+    if (b.X0 <= b.X1)
+    {
+      order.push_back({ FloorFloat(b.Key - this->KeyBase), std::uint32_t(k), std::int16_t(b.X0),
+        std::int16_t(b.X1), std::int16_t(b.Y0), std::int16_t(b.Y1) });
+    }
+  }
+  binned = std::vector<Binned>();
+  tbb::parallel_sort(order.begin(), order.end(),
+    [](const Entry& p, const Entry& q) { return p.Key < q.Key || (p.Key == q.Key && p.Kernel < q.Kernel); });
 
   this->TileSize = tileSize;
   this->TilesX = (width + tileSize - 1) / tileSize;
   this->TilesY = (height + tileSize - 1) / tileSize;
   const std::size_t tiles = std::size_t(this->TilesX) * std::size_t(this->TilesY);
-  std::vector<std::uint32_t> count(tiles + 1, 0);
-  auto forTiles = [&](const Binned& b, auto&& f) {
-    for (int ty = b.Y0 / tileSize; ty <= b.Y1 / tileSize; ++ty)
-    {
-      for (int tx = b.X0 / tileSize; tx <= b.X1 / tileSize; ++tx)
-      {
-        f(std::size_t(ty) * std::size_t(this->TilesX) + std::size_t(tx));
-      }
-    }
+  // Counted, then filled, by bands of tile rows: each band reads every
+  // entry in order and writes only its own tiles, so lists stay sorted.
+  this->Offsets.assign(tiles + 1, 0);
+  std::uint32_t* offsets = this->Offsets.data();
+  auto byBands = [&](auto&& visit) {
+    tbb::parallel_for(tbb::blocked_range<int>(0, this->TilesY, std::max(1, this->TilesY / 8)),
+      [&](const tbb::blocked_range<int>& rows) {
+        for (const Entry& e : order)
+        {
+          const int ty0 = std::max(int(e.Y0) / tileSize, rows.begin());
+          const int ty1 = std::min(int(e.Y1) / tileSize, rows.end() - 1);
+          for (int ty = ty0; ty <= ty1; ++ty)
+          {
+            const std::size_t row = std::size_t(ty) * std::size_t(this->TilesX);
+            for (int tx = e.X0 / tileSize; tx <= e.X1 / tileSize; ++tx)
+            {
+              visit(row + std::size_t(tx), e);
+            }
+          }
+        }
+      });
   };
-  std::size_t total = 0;
-  for (const auto& o : order)
-  {
-    forTiles(binned[o.second], [&](std::size_t t) {
-      ++count[t + 1];
-      ++total;
-    });
-  }
-  if (total > std::numeric_limits<std::uint32_t>::max())
-  {
-    return false;
-  }
+  byBands([&](std::size_t t, const Entry&) { ++offsets[t + 1]; });
   for (std::size_t t = 0; t < tiles; ++t)
   {
-    count[t + 1] += count[t];
+    if (offsets[t + 1] > std::numeric_limits<std::uint32_t>::max() - offsets[t])
+    {
+      return false;
+    }
+    offsets[t + 1] += offsets[t];
   }
-  this->Offsets = count;
-  this->Entries.resize(total);
-  for (const auto& o : order)
-  {
-    const Binned& b = binned[o.second];
-    const Entry e{ FloorFloat(b.Key - this->KeyBase), o.second, std::int16_t(b.X0), std::int16_t(b.X1),
-      std::int16_t(b.Y0), std::int16_t(b.Y1) };
-    forTiles(b, [&](std::size_t t) { this->Entries[count[t]++] = e; });
-  }
+  this->Entries.reset(new Entry[offsets[tiles]]); // no zeroing: every slot is written below
+  std::vector<std::uint32_t> cursor(this->Offsets.begin(), this->Offsets.end() - 1);
+  Entry* entries = this->Entries.get();
+  byBands([&](std::size_t t, const Entry& e) { entries[cursor[t]++] = e; });
   this->Valid = true;
   return true;
 }

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace raysuite
@@ -41,12 +42,12 @@ public:
     int tileSize);
 
   bool IsValid() const { return this->Valid; }
-  const Entry* Begin(int i, int j) const { return this->Entries.data() + this->Offsets[this->Tile(i, j)]; }
-  const Entry* End(int i, int j) const { return this->Entries.data() + this->Offsets[this->Tile(i, j) + 1]; }
+  const Entry* Begin(int i, int j) const { return this->Entries.get() + this->Offsets[this->Tile(i, j)]; }
+  const Entry* End(int i, int j) const { return this->Entries.get() + this->Offsets[this->Tile(i, j) + 1]; }
   /// What to subtract from an entry's key to bound the entry distance of
   /// a kernel along the pixel ray that starts at origin (world).
   double Shift(const double origin[3]) const;
-  std::size_t GetNumberOfEntries() const { return this->Entries.size(); }
+  std::size_t GetNumberOfEntries() const { return this->Offsets.empty() ? 0 : this->Offsets.back(); }
   /// Kernels in every tile: their box reaches behind the eye plane.
   std::size_t GetNumberOfStraddling() const { return this->Straddling; }
 
@@ -64,7 +65,7 @@ private:
   double KeyBase = 0.0; ///< keys are relative to it (floats near the scene, not the origin)
   int TileSize = 8, TilesX = 0, TilesY = 0;
   std::vector<std::uint32_t> Offsets; ///< per tile, into Entries (one more than tiles)
-  std::vector<Entry> Entries;
+  std::unique_ptr<Entry[]> Entries;
 };
 
 } // namespace raysuite
