@@ -151,11 +151,11 @@ SurfaceImage SurfaceImageRenderer::Render(const FluidSurfaceRayCaster& caster,
   // in per-tile front-to-back lists of the kernels instead of the BVH.
   ScreenTileBins bins;
   const SurfaceSettings& settings = caster.GetSettings();
-  // Where kernels outnumber pixels (1M particles at 960x540), building the
-  // lists costs more than the traversals they save: 0.21 against 0.18 s
-  // there, against 0.59 / 0.66 s at 1920x1080 (Documentation/FluidSurface.md).
+  // Where kernels are more than half the pixels (1M particles at 960x540),
+  // building the lists costs more than the traversals they save (0.90x
+  // there, 1.19x at 1920x1080: Documentation/Benchmarks/fluid_surface_tiles.md).
   if (settings.OffsetCulling && settings.ScreenTileSize > 0 && !cameraInsideFluid &&
-    caster.GetNumberOfKernels() <= pixels)
+    2 * caster.GetNumberOfKernels() <= pixels)
   {
     bins.Build(caster, worldToNdc, image.Width, image.Height, settings.ScreenTileSize);
   }
