@@ -10,9 +10,7 @@ both) and the fraction of pixels whose hit/miss differs.
 """
 import json
 import os
-import statistics
 import sys
-import time
 
 import numpy as np
 import paraview.simple as pvs
@@ -22,6 +20,7 @@ from vtkmodules.vtkRenderingCore import vtkWindowToImageFilter
 SOURCE = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(SOURCE, "Testing", "Tools"))
 import compare_images  # noqa: E402
+from render_timing import median_frame_seconds  # noqa: E402
 
 SIZE = [960, 540]
 
@@ -47,16 +46,11 @@ def render(step, bisections, culling, offset, png, ao=0, segment=4.0):
     view.CameraViewUp = [0.0, 1.0, 0.0]
     view.ResetCamera(False)
     pvs.Render(view)  # preprocessing and scene build
-    times = []
-    for _ in range(3):
-        view.CameraPosition = list(view.CameraPosition)  # a real re-render each time
-        start = time.perf_counter()
-        pvs.Render(view)
-        times.append(time.perf_counter() - start)
+    seconds = median_frame_seconds(view, 3)
     pvs.SaveScreenshot(png, view, ImageResolution=SIZE)
     np.save(png + ".depth.npy", eye_depth(view))
     pvs.Delete(view)
-    return statistics.median(times)
+    return seconds
 
 
 def eye_depth(view):

@@ -12,25 +12,17 @@ the first image minus before it). SEGMENT sets the Traversal Segment
 import json
 import os
 import resource
-import statistics
 import sys
 import time
 
 import paraview.simple as pvs
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "Tools"))
+from render_timing import median_frame_seconds  # noqa: E402
+
 
 def peak_bytes():
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
-
-
-def frame_time(view, renders=3):
-    times = []
-    for _ in range(renders):
-        view.CameraPosition = list(view.CameraPosition)  # a real re-render each time
-        start = time.perf_counter()
-        pvs.Render(view)
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
 
 
 count = sys.argv[1]
@@ -58,16 +50,16 @@ start = time.perf_counter()
 pvs.Render(view)
 first_image = time.perf_counter() - start
 added = peak_bytes() - before
-opaque = frame_time(view)
+opaque = median_frame_seconds(view)
 if frame_only:
     print("RAYSUITE_METRICS " + json.dumps({"seconds": opaque, "particles": n}))
 else:
     view.ViewSize = [3840, 2160]
-    opaque_4k = frame_time(view, 2)
+    opaque_4k = median_frame_seconds(view, 2)
     view.ViewSize = [960, 540]
     display.AmbientOcclusionSamples = 16
     display.Shadows = 1
-    effects = frame_time(view, 2)
+    effects = median_frame_seconds(view, 2)
     print("RAYSUITE_METRICS " + json.dumps({
         "seconds": opaque, "particles": n, "first_image_seconds": first_image,
         "frame_4k_seconds": opaque_4k, "ao16_shadows_seconds": effects,

@@ -11,11 +11,12 @@ import json
 import os
 import statistics
 import sys
-import time
 
 import paraview.simple as pvs
 
 SOURCE = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(SOURCE, "Testing", "Tools"))
+from render_timing import median_frame_seconds  # noqa: E402
 scene, width, height = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
 pvs.LoadPlugin(os.path.join(os.environ["RAYSUITE_PLUGIN_DIR"], "RaySuiteFluidSurface", "RaySuiteFluidSurface.so"),
                remote=False, ns=globals())
@@ -46,13 +47,7 @@ for _ in range(3):
     for tile in rounds:
         display.ScreenTileSize = tile
         pvs.Render(view)  # the scene is rebuilt with the new setting
-        times = []
-        for _ in range(5):
-            view.CameraPosition = list(view.CameraPosition)  # a real re-render each time
-            start = time.perf_counter()
-            pvs.Render(view)
-            times.append(time.perf_counter() - start)
-        rounds[tile].append(statistics.median(times))
+        rounds[tile].append(median_frame_seconds(view, 5))
 bvh, tiles = statistics.median(rounds[0]), statistics.median(rounds[8])
 print("RAYSUITE_METRICS " + json.dumps({"seconds": tiles, "bvh_seconds": bvh, "tiles_seconds": tiles,
                                         "speedup": bvh / tiles}))
