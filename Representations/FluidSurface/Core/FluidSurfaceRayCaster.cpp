@@ -225,9 +225,9 @@ struct CallbackAccess
     return UnitSphereCrossing(a, b, t0, t1, interval);
   }
 
-  // The culled first pass over a tile's front-to-back list: the entries
-  // are ordered by a lower bound of their entry distance, so the walk ends
-  // once that bound passes the culled end, as the BVH traversal would.
+  // A gather over a tile's front-to-back list: the entries are ordered by
+  // a lower bound of their entry distance, so the walk ends once that
+  // bound passes the query's (culled) end, as the BVH traversal would.
   static void WalkFront(FluidSurfaceRayCaster::Query* q, const FluidSurfaceRayCaster::FrontList& front)
   {
     const std::int16_t x = std::int16_t(front.X), y = std::int16_t(front.Y);
@@ -699,16 +699,16 @@ SurfaceHit FluidSurfaceRayCaster::TraceImpl(const double originWorld[3], const d
   merged.clear();
 
   // Intervals of the kernels (or spheres) of `scene` along [from, to].
-  auto gather = [&](RTCScene scene, bool cull, std::vector<Interval>& out, double from, double to,
-                  bool firstPass = false) {
+  auto gather = [&](RTCScene scene, bool cull, std::vector<Interval>& out, double from, double to) {
     Query q;
     StartQuery(q, this, o, dir, from, to);
     q.Cull = cull;
     q.Offset = this->Settings.OffsetFactor * this->AverageH;
     q.Out = &out;
-    if (front && firstPass)
+    if (front && scene == this->KernelScene)
     {
-      CallbackAccess::WalkFront(&q, *front); // the first pass of a primary ray
+      // A camera ray: its kernels, culled or not, from its tile's list.
+      CallbackAccess::WalkFront(&q, *front);
     }
     else
     {
@@ -845,7 +845,7 @@ SurfaceHit FluidSurfaceRayCaster::TraceImpl(const double originWorld[3], const d
   // nearly always and is paid twice (AO + shadows 1.16x faster without it).
   if (this->Settings.OffsetCulling && startsOutside && !secondary)
   {
-    gather(this->KernelScene, true, candidates, tMin, tMax, true);
+    gather(this->KernelScene, true, candidates, tMin, tMax);
     if (candidates.empty())
     {
       return hit;

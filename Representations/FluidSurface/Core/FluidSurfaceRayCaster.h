@@ -83,8 +83,8 @@ public:
     double Shift = 0.0; ///< ScreenTileBins::Shift() of the ray's origin
     int X = 0, Y = 0;
   };
-  /// Trace() of a primary ray whose culled first pass walks `front`
-  /// instead of the BVH.
+  /// Trace() of a primary ray whose kernels come from `front` instead of
+  /// the BVH (the inner spheres still from theirs).
   SurfaceHit Trace(const double origin[3], const double dir[3], double tMin, double tMax,
     RayCounters& counters, bool startsOutside, const FrontList& front) const;
 
