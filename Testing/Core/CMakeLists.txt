@@ -1,5 +1,6 @@
 add_executable(RaySuiteCoreTests
   TestAnisotropicKernels.cpp
+  TestCandidateColumns.cpp
   TestFluidSurfaceRayCaster.cpp
   TestHashGrid.cpp
   TestOrderStatistics.cpp

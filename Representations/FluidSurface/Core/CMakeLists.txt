@@ -1,6 +1,7 @@
 # VTK-free ray casting of FluidSurface kernels with Embree (unit tested in
 # Testing/Core); the Fluid Surface representation is its VTK adapter.
 add_library(RaySuiteFluidSurfaceRenderingCore STATIC
+  CandidateColumns.cpp
   FluidSurfaceRayCaster.cpp
   ScreenTileBins.cpp
   SurfaceImageRenderer.cpp)

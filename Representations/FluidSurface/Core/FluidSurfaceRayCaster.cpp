@@ -539,28 +539,9 @@ double FluidSurfaceRayCaster::KernelSpace(unsigned int prim, const double x[3], 
 }
 
 double FluidSurfaceRayCaster::FieldAt(
-  const std::vector<Interval>& candidates, double tRay, RayCounters& counters) const
+  const CandidateColumns& candidates, double t, RayCounters& counters) const
 {
-  const float t = float(tRay);
-  float phi = 0.0f;
-  std::uint64_t evaluations = 0;
-  for (const Interval& c : candidates)
-  {
-    if (t < c.T0)
-    {
-      break; // sorted by entry: none of the rest has begun
-    }
-    if (t > c.T1)
-    {
-      continue;
-    }
-    const float d = t - c.C;
-    const float r2 = c.R + c.S * d * d;
-    phi += c.W * ReversedSmootherstep(std::sqrt(r2));
-    ++evaluations;
-  }
-  counters.KernelEvaluations += evaluations;
-  return double(phi);
+  return double(candidates.Field(float(t), counters.KernelEvaluations));
 }
 
 std::array<double, 3> FluidSurfaceRayCaster::Gradient(
@@ -694,6 +675,7 @@ SurfaceHit FluidSurfaceRayCaster::TraceImpl(const double originWorld[3], const d
   const double threshold = this->Settings.Threshold;
   // Per-thread buffers: no heap traffic per ray once they have grown.
   thread_local std::vector<Interval> candidates, inner, merged;
+  thread_local CandidateColumns columns; // the candidates again, for sampling phi
   candidates.clear();
   inner.clear();
   merged.clear();
@@ -745,7 +727,7 @@ SurfaceHit FluidSurfaceRayCaster::TraceImpl(const double originWorld[3], const d
     {
       return std::numeric_limits<double>::infinity();
     }
-    return this->FieldAt(candidates, t, counters) - threshold;
+    return this->FieldAt(columns, t, counters) - threshold;
   };
   // Value-weighted bisection (regula falsi, Illinois variant) between a and b.
   auto refine = [&](double a, double fa, double b, double fb) {
@@ -852,6 +834,7 @@ SurfaceHit FluidSurfaceRayCaster::TraceImpl(const double originWorld[3], const d
     }
     // Sorted like the full pass, so both sample at the same places.
     SortByEntry(candidates.begin(), candidates.end());
+    columns.Assign(candidates);
     first = std::max(double(candidates.front().T0), tMin);
     if (march(first, std::min(tMax, first + this->Settings.OffsetFactor * this->AverageH), true))
     {
@@ -900,6 +883,7 @@ SurfaceHit FluidSurfaceRayCaster::TraceImpl(const double originWorld[3], const d
       continue;
     }
     SortByEntry(candidates.begin(), candidates.end());
+    columns.Assign(candidates);
     SortByEntry(inner.begin(), inner.end());
     for (const Interval& c : inner)
     {

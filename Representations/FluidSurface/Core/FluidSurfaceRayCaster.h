@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 
+#include "CandidateColumns.h"
 #include "RayCounters.h"
 #include "ScreenTileBins.h"
 #include "SurfaceKernels.h"
@@ -159,7 +160,7 @@ private:
   /// The candidate lists below are sorted by entry (T0).
   /// u = G (x - p) of a kernel (local coordinates); returns |u|.
   double KernelSpace(unsigned int prim, const double x[3], double u[3]) const;
-  double FieldAt(const std::vector<Interval>& candidates, double t, RayCounters& counters) const;
+  double FieldAt(const CandidateColumns& candidates, double t, RayCounters& counters) const;
   std::array<double, 3> Gradient(const double x[3], const std::vector<Interval>& candidates, double t) const;
   std::array<double, 3> InterpolateAttribute(const double x[3], const std::vector<Interval>& candidates, double t) const;
 
