@@ -1,11 +1,11 @@
 """Whole-pipeline benchmark case: the dam break as a Fluid Surface at 960x540.
 
-Usage: xvfb-run -a pvbatch fluid_surface_render_pipeline.py STEP BISECTIONS CULLING OFFSET [AO_SAMPLES [SEGMENT]]
+Usage: xvfb-run -a pvbatch fluid_surface_render_pipeline.py STEP BISECTIONS CULLING OFFSET [AO_SAMPLES [SEGMENT [FXAA]]]
 Prints RAYSUITE_METRICS with the median frame time of 3 renders (after one
 untimed render that preprocesses), the colour RMSE (0-255) against a
 converged reference (step 0.0125 h, 16 bisection steps, no culling, the
 whole ray gathered at once; rendered once into
-$RAYSUITE_BENCH_DATA), the depth RMSE (in average h, over pixels that hit in
+$RAYSUITE_BENCH_DATA, with ParaView's default FXAA), the depth RMSE (in average h, over pixels that hit in
 both) and the fraction of pixels whose hit/miss differs.
 """
 import json
@@ -25,8 +25,9 @@ from render_timing import median_frame_seconds  # noqa: E402
 SIZE = [960, 540]
 
 
-def render(step, bisections, culling, offset, png, ao=0, segment=4.0):
+def render(step, bisections, culling, offset, png, ao=0, segment=4.0, fxaa=1):
     view = pvs.CreateView("RenderView")
+    view.UseFXAA = fxaa  # ParaView's default is on: a full-screen pass, 16 ms here in Mesa's llvmpipe
     view.ViewSize = SIZE
     view.OrientationAxesVisibility = 0
     view.UseColorPaletteForBackground = 0
@@ -73,6 +74,7 @@ def eye_depth(view):
 step, bisections, culling, offset = float(sys.argv[1]), int(sys.argv[2]), int(sys.argv[3]), float(sys.argv[4])
 ao = int(sys.argv[5]) if len(sys.argv) > 5 else 0
 segment = float(sys.argv[6]) if len(sys.argv) > 6 else 4.0
+fxaa = int(sys.argv[7]) if len(sys.argv) > 7 else 1
 pvs.LoadPlugin(os.path.join(os.environ["RAYSUITE_PLUGIN_DIR"], "RaySuiteFluidSurface", "RaySuiteFluidSurface.so"),
                remote=False, ns=globals())
 frame = pvs.LegacyVTKReader(FileNames=[os.path.join(SOURCE, "Data", "Particles", "dam_break_frame_23_24389_particles.vtk")])
@@ -85,8 +87,9 @@ work = os.environ.get("RAYSUITE_BENCH_DATA", ".")
 reference = os.path.join(work, "fluid_surface_reference.png")
 if not os.path.exists(reference + ".depth.npy"):  # (references without depth are stale)
     render(0.0125, 16, 0, 0.5, reference, 0, 0.0)  # the thesis' whole-ray traversal
-png = os.path.join(work, "fluid_surface_%g_%d_%d_%g_%d_%g.png" % (step, bisections, culling, offset, ao, segment))
-seconds = render(step, bisections, culling, offset, png, ao, segment)
+png = os.path.join(work, "fluid_surface_%g_%d_%d_%g_%d_%g%s.png" % (step, bisections, culling, offset, ao, segment,
+                                                                     "" if fxaa else "_nofxaa"))
+seconds = render(step, bisections, culling, offset, png, ao, segment, fxaa)
 a = compare_images.load_png(png).astype(float)
 b = compare_images.load_png(reference).astype(float)
 hit_a, hit_b = np.any(a < 250, axis=2), np.any(b < 250, axis=2)

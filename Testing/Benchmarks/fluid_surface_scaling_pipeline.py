@@ -4,7 +4,7 @@ Usage: xvfb-run -a pvbatch fluid_surface_scaling_pipeline.py COUNT [SEGMENT [fra
 reads $RAYSUITE_BENCH_DATA/particles_COUNT.vtp (made by ./raysuite.sh bench)
 and prints RAYSUITE_METRICS with: time to the first image (preprocessing,
 scene build and one frame at 960x540), the median opaque frame at 960x540
-and at 3840x2160, the median frame with 16 AO samples + shadows at 960x540,
+and at 3840x2160 (also without ParaView's default FXAA), the median frame with 16 AO samples + shadows at 960x540,
 and the peak memory the Fluid Surface added, per particle (ru_maxrss after
 the first image minus before it). SEGMENT sets the Traversal Segment
 (default: the representation's); "frame" stops after the 960x540 frame.
@@ -56,12 +56,16 @@ if frame_only:
 else:
     view.ViewSize = [3840, 2160]
     opaque_4k = median_frame_seconds(view, 2)
+    view.UseFXAA = 0  # ParaView's default full-screen FXAA pass: about 0.23 s at 4K in Mesa's llvmpipe
+    opaque_4k_no_fxaa = median_frame_seconds(view, 2)
+    view.UseFXAA = 1
     view.ViewSize = [960, 540]
     display.AmbientOcclusionSamples = 16
     display.Shadows = 1
     effects = median_frame_seconds(view, 2)
     print("RAYSUITE_METRICS " + json.dumps({
         "seconds": opaque, "particles": n, "first_image_seconds": first_image,
-        "frame_4k_seconds": opaque_4k, "ao16_shadows_seconds": effects,
+        "frame_4k_seconds": opaque_4k, "frame_4k_no_fxaa_seconds": opaque_4k_no_fxaa,
+        "ao16_shadows_seconds": effects,
         "peak_bytes_per_particle": added / n,
     }))
