@@ -55,11 +55,14 @@ if frame_only:
     print("RAYSUITE_METRICS " + json.dumps({"seconds": opaque, "particles": n}))
 else:
     view.ViewSize = [3840, 2160]
+    pvs.Render(view)  # untimed: the window's buffers grow
     opaque_4k = median_frame_seconds(view, 2)
-    view.UseFXAA = 0  # ParaView's default full-screen FXAA pass: about 0.23 s at 4K in Mesa's llvmpipe
+    view.UseFXAA = 0  # ParaView's default full-screen FXAA pass, costly in Mesa's llvmpipe
+    pvs.Render(view)
     opaque_4k_no_fxaa = median_frame_seconds(view, 2)
     view.UseFXAA = 1
     view.ViewSize = [960, 540]
+    pvs.Render(view)
     display.AmbientOcclusionSamples = 16
     display.Shadows = 1
     effects = median_frame_seconds(view, 2)
