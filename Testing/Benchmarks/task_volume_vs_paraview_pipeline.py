@@ -1,10 +1,13 @@
 """Task Volume against ParaView's "Ray Cast Only" volume mapper: the same volume, transfer function and view.
 
-Usage: xvfb-run -a pvbatch task_volume_vs_paraview_pipeline.py RENDERER N WIDTH HEIGHT [FRAMES]
+Usage: xvfb-run -a pvbatch task_volume_vs_paraview_pipeline.py RENDERER N WIDTH HEIGHT [FRAMES [FXAA]]
 RENDERER: task or paraview; N: the wavelet is N^3 points. Renders FRAMES frames
 (camera rotated 1 degree each, so every frame is a full render) and prints
 RAYSUITE_METRICS with the median seconds per frame; the last frame is saved as
 <renderer>_<N>.png in $RAYSUITE_BENCH_DATA (or the temporary folder) for the RMSE.
+FXAA 0 switches off ParaView's default full-screen anti-aliasing pass in the
+view (the same cost for both renderers: a pass over every pixel in Mesa's
+llvmpipe); such frames are saved as <renderer>_<N>_nofxaa.png.
 """
 import os
 import statistics
@@ -15,6 +18,7 @@ import paraview.simple as pvs
 
 renderer, n, width, height = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4])
 frames = int(sys.argv[5]) if len(sys.argv) > 5 else 5
+fxaa = int(sys.argv[6]) if len(sys.argv) > 6 else 1
 folder = os.environ.get("RAYSUITE_PLUGIN_DIR", "")
 pvs.LoadPlugin(os.path.join(folder, "RaySuiteTaskVolume", "RaySuiteTaskVolume.so"), remote=False, ns=globals())
 h = n // 2
@@ -22,6 +26,7 @@ wavelet = pvs.Wavelet(WholeExtent=[-h, n - 1 - h] * 3)
 view = pvs.CreateView("RenderView")
 view.ViewSize = [width, height]
 view.OrientationAxesVisibility = 0
+view.UseFXAA = fxaa
 display = pvs.Show(wavelet, view)
 display.SetRepresentationType("Volume")
 pvs.ColorBy(display, ("POINTS", "RTData"))
@@ -42,7 +47,7 @@ for i in range(frames):
     times.append(time.perf_counter() - start)
 import tempfile  # noqa: E402
 pvs.SaveScreenshot(os.path.join(os.environ.get("RAYSUITE_BENCH_DATA", tempfile.gettempdir()),
-                                "%s_%d.png" % (renderer, n)), view)
+                                "%s_%d%s.png" % (renderer, n, "" if fxaa else "_nofxaa")), view)
 print('RAYSUITE_METRICS {"seconds": %.6f, "min_seconds": %.6f}' % (statistics.median(times), min(times)))
 for v in list(pvs.GetViews()):
     pvs.Delete(v)
