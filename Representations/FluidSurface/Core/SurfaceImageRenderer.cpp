@@ -147,13 +147,13 @@ SurfaceImage SurfaceImageRenderer::Render(const FluidSurfaceRayCaster& caster,
     return std::min(lit, 1.0);
   };
 
-  // Primary rays that start outside the fluid find their first candidates
-  // in per-tile front-to-back lists of the kernels instead of the BVH.
+  // Primary rays that start outside the fluid take their kernels from
+  // per-tile front-to-back lists instead of the BVH.
   ScreenTileBins bins;
   const SurfaceSettings& settings = caster.GetSettings();
   // Where kernels are more than half the pixels (1M particles at 960x540),
   // building the lists costs more than the traversals they save (0.90x
-  // there, 1.19x at 1920x1080: Documentation/Benchmarks/fluid_surface_tiles.md).
+  // there at e91cf56, which used them; 1.18x at 1920x1080: Benchmarks.md).
   if (settings.OffsetCulling && settings.ScreenTileSize > 0 && !cameraInsideFluid &&
     2 * caster.GetNumberOfKernels() <= pixels)
   {
@@ -172,7 +172,7 @@ SurfaceImage SurfaceImageRenderer::Render(const FluidSurfaceRayCaster& caster,
         const std::size_t p = std::size_t(j) * std::size_t(image.Width) + std::size_t(i);
         if (bins.IsValid() && bins.Begin(i, j) == bins.End(i, j))
         {
-          ++mine.PrimaryRays; // no kernel's box projects here: a miss, for free
+          ++mine.PrimaryRays; // no kernel's ellipsoid projects here: a miss, for free
           continue;
         }
         const double x = 2.0 * (i + 0.5) / image.Width - 1.0;
