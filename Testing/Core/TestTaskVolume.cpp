@@ -113,6 +113,58 @@ TEST(TaskVolume, AnOpaqueFrontBlockCancelsTheBlocksBehind)
   EXPECT_LE(MaxDifference(a, b), 0.011) << "what culling leaves out is under 1% opacity";
 }
 
+TEST(TaskVolume, StopOpacityMakesTheWholeRayReachTheTermination)
+{
+  FrontOpacity front;
+  front.X0 = 10, front.Y0 = 20, front.Width = 2, front.Height = 1, front.End = 1;
+  front.Alpha = { 0.5f, 0.995f };
+  const float t = 0.99f;
+  EXPECT_EQ(front.StopOpacity(9, 20, t), t) << "outside the front part: nothing in front";
+  EXPECT_EQ(front.StopOpacity(10, 21, t), t);
+  const float stop = front.StopOpacity(10, 20, t);
+  EXPECT_NEAR(0.5f + (1 - 0.5f) * stop, t, 1e-6f) << "front over the stopped ray is the termination opacity";
+  EXPECT_LE(front.StopOpacity(11, 20, t), 0.f) << "opaque in front: no sample at all";
+  EXPECT_EQ(front.StopOpacity(10, 20, 1.f), 1.f) << "termination 1: rays never stop early";
+  front.Alpha[1] = 1.f;
+  EXPECT_LE(front.StopOpacity(11, 20, 1.f), 0.f) << "fully opaque in front hides everything even then";
+}
+
+TEST(TaskVolume, RaysStopBehindOpaquePixelsOfTheFrontPart)
+{
+  // Opaque where y < 8 in the front block (x >= 32, the camera looks down
+  // -x), faint everywhere else: the tile never saturates, so no task is
+  // cancelled, but behind the opaque half the rays stop.
+  Field f(41, 17, 17, { 1, 1, 1 }, { 0, 0, 0 });
+  for (std::int64_t k = 0; k < 17; ++k)
+    for (std::int64_t j = 0; j < 17; ++j)
+      for (std::int64_t i = 0; i < 41; ++i)
+        f.Values[std::size_t(i + 41 * (j + 17 * k))] = i >= 32 && j < 8 ? 1.0f : 0.4f;
+  const TransferFunction tf = Ramp(0.6f);
+  const VolumeBlocks blocks(f.Volume, 8); // 5 blocks along x
+  VolumeCamera camera = Looking(f, { 80, 0, 0 }, true, 16, 16);
+  camera.ParallelScale = 9;
+  for (const bool packets : { true, false })
+  {
+    TaskVolumeOptions options;
+    options.TileSize = 16;
+    options.Threads = 1; // priority order: the front block first (see above)
+    options.Ray.EarlyTermination = 0.99f;
+    options.Ray.Packets = packets;
+    VolumeCounters culled, full;
+    const VolumeImage a = TaskVolumeRenderer(f.Volume, blocks, tf).Render(camera, options, &culled);
+    options.OpacityCulling = false;
+    const VolumeImage b = TaskVolumeRenderer(f.Volume, blocks, tf).Render(camera, options, &full);
+    const VolumeImage reference = TaskVolumeRenderer::Reference(f.Volume, tf, camera, options.Ray);
+    EXPECT_EQ(culled.RenderTasksCancelled, 0u) << "no tile is opaque all over";
+    EXPECT_EQ(culled.RenderTasks, full.RenderTasks);
+    EXPECT_LT(double(culled.Samples), 0.8 * double(full.Samples)) << "rays behind the opaque half stop";
+    EXPECT_LE(MaxDifference(a, reference), 1.0 / 255) << "as the single front-to-back ray, which stops there too";
+    EXPECT_LE(MaxDifference(b, reference), 0.011) << "without culling the blocks behind add under 1% opacity";
+    for (std::size_t p = 0; p < a.Depth.size(); ++p)
+      ASSERT_EQ(a.Depth[p], reference.Depth[p]) << "first significant sample, pixel " << p << " packets " << packets;
+  }
+}
+
 TEST(TaskVolume, ConstantSlabHasTheClosedFormOpacity)
 {
   Field f(21, 11, 11, { 0.5, 0.5, 0.5 }, { 0, 0, 0 });

@@ -61,16 +61,17 @@ struct MarchConstants
   const float* Table; ///< 4 floats per entry, premultiplied
   float TableLow, TableScale;
   int TableLast;
-  float EarlyTermination, SignificantOpacity;
+  float SignificantOpacity;
   float InverseSpacing[3];
   float Ambient, Diffuse, Specular, SpecularPower;
 };
 
-/// Front to back along one ray through one block: samples kBegin..kEnd-1.
+/// Front to back along one ray through one block: samples kBegin..kEnd-1,
+/// until the opacity reaches stop.
 template <bool Shade>
 MarchResult March(const MarchConstants& c, const VolumeBlocks::Block& block,
-  const Ray& ray, std::int64_t kBegin, std::int64_t kEnd, double dt, float& r, float& g, float& b, float& a,
-  float& depth)
+  const Ray& ray, std::int64_t kBegin, std::int64_t kEnd, float stop, double dt, float& r, float& g, float& b,
+  float& a, float& depth)
 {
   MarchResult out;
   // Trilinear in the block's cells: cell index clamped to the block (the
@@ -87,7 +88,7 @@ MarchResult March(const MarchConstants& c, const VolumeBlocks::Block& block,
   }
   const std::int64_t s0 = c.Step[0], s1 = c.Step[1], s2 = c.Step[2];
   double q[3] = { ray.Start[0], ray.Start[1], ray.Start[2] };
-  for (std::int64_t k = kBegin; k < kEnd && a < c.EarlyTermination; ++k)
+  for (std::int64_t k = kBegin; k < kEnd && a < stop; ++k)
   {
     std::int64_t index = 0;
     float l[3];
@@ -144,11 +145,13 @@ MarchResult March(const MarchConstants& c, const VolumeBlocks::Block& block,
   return out;
 }
 
-/// One pixel's ray through one block, ready to march: samples kBegin..kEnd-1.
+/// One pixel's ray through one block, ready to march: samples kBegin..kEnd-1
+/// until its opacity reaches Stop.
 struct BlockRay
 {
   Ray R;
   std::int64_t KBegin = 0, KEnd = 0;
+  float Stop = 1.f;
 };
 
 
@@ -232,7 +235,8 @@ __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants
     cellBase += block.Cell0[d] * c.Stride[d];
   }
   // Lane state, spilled here only when a lane changes rays.
-  alignas(32) float q0[3][8] = {}, step[3][8] = {}, lr[8] = {}, lg[8] = {}, lb[8] = {}, la[8] = {}, ld[8] = {};
+  alignas(32) float q0[3][8] = {}, step[3][8] = {}, lr[8] = {}, lg[8] = {}, lb[8] = {}, la[8] = {}, ld[8] = {},
+                    lstop[8] = {};
   alignas(32) std::int32_t li[8] = {}, lcount[8] = {};
   std::int64_t lray[8];
   std::size_t next = 0;
@@ -250,7 +254,8 @@ __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants
         lr[j] = tile.Rgba[4 * p], lg[j] = tile.Rgba[4 * p + 1], lb[j] = tile.Rgba[4 * p + 2],
         la[j] = tile.Rgba[4 * p + 3], ld[j] = tile.Depth[p];
       lray[j] = std::int64_t(next++);
-      if (!(la[j] < c.EarlyTermination))
+      lstop[j] = sr.Ray.Stop;
+      if (!(la[j] < lstop[j]))
       {
         // Opaque already: nothing to add (the scalar march takes no sample).
         lray[j] = -1;
@@ -284,7 +289,11 @@ __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants
     vflat[d] = _mm256_set1_ps(c.Flat[d] ? 0.f : 1.f);
     vstride[d] = _mm256_set1_epi32(std::int32_t(c.Stride[d]));
   }
+  // In registers, not re-read through c after every store of the loop.
   const float* base = c.Values + cellBase;
+  const float* table = c.Table;
+  const std::int64_t rowStep = c.Step[1], sliceStep = c.Step[2];
+  std::uint64_t samples = 0, nans = 0;
   const bool pairs = c.Step[0] == 1;
   const __m256i s0 = _mm256_set1_epi32(std::int32_t(c.Step[0])), s1 = _mm256_set1_epi32(std::int32_t(c.Step[1])),
                 s2 = _mm256_set1_epi32(std::int32_t(c.Step[2]));
@@ -293,9 +302,9 @@ __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants
   const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.f), half = _mm256_set1_ps(0.5f);
   const __m256 low = _mm256_set1_ps(c.TableLow), scale = _mm256_set1_ps(c.TableScale);
   const __m256 last = _mm256_set1_ps(float(c.TableLast));
-  const __m256 early = _mm256_set1_ps(c.EarlyTermination), significant = _mm256_set1_ps(c.SignificantOpacity);
+  const __m256 significant = _mm256_set1_ps(c.SignificantOpacity);
   const __m256i oneI = _mm256_set1_epi32(1);
-  __m256 vq0[3], vstep[3], vr, vg, vb, va, noDepth;
+  __m256 vq0[3], vstep[3], vr, vg, vb, va, vstop, noDepth;
   __m256i vi, vcount;
   // (Not lambdas: they would not inherit this function's target.)
 #define RAYSUITE_RELOAD()                                                                           \
@@ -304,6 +313,7 @@ __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants
     for (int d = 0; d < 3; ++d)                                                                     \
       vq0[d] = _mm256_load_ps(q0[d]), vstep[d] = _mm256_load_ps(step[d]);                           \
     vr = _mm256_load_ps(lr), vg = _mm256_load_ps(lg), vb = _mm256_load_ps(lb), va = _mm256_load_ps(la); \
+    vstop = _mm256_load_ps(lstop);                                                                  \
     noDepth = _mm256_cmp_ps(_mm256_load_ps(ld), _mm256_set1_ps(INFINITY), _CMP_NLT_UQ);           \
     vi = _mm256_load_si256(reinterpret_cast<const __m256i*>(li));                                   \
     vcount = _mm256_load_si256(reinterpret_cast<const __m256i*>(lcount));                           \
@@ -311,7 +321,11 @@ __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants
   RAYSUITE_RELOAD();
   for (;;)
   {
-    __m256 live = _mm256_and_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(vcount, vi)), _mm256_cmp_ps(va, early, _CMP_LT_OQ));
+    // A lane's next sample position depends only on its count, not on its
+    // opacity: the loads of the next samples need not wait for this blend
+    // (one dependency chain per iteration made the march latency-bound).
+    __m256i inRange = _mm256_cmpgt_epi32(vcount, vi);
+    __m256 live = _mm256_and_ps(_mm256_castsi256_ps(inRange), _mm256_cmp_ps(va, vstop, _CMP_LT_OQ));
     int liveBits = _mm256_movemask_ps(live);
     // Refilled once half the lanes are idle: refilling on every finished
     // ray costs more than the idle lanes (rays take about 9 samples a block).
@@ -331,7 +345,8 @@ __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants
       if (!liveBits && !any)
         break;
       RAYSUITE_RELOAD();
-      live = _mm256_and_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(vcount, vi)), _mm256_cmp_ps(va, early, _CMP_LT_OQ));
+      inRange = _mm256_cmpgt_epi32(vcount, vi);
+      live = _mm256_and_ps(_mm256_castsi256_ps(inRange), _mm256_cmp_ps(va, vstop, _CMP_LT_OQ));
       liveBits = _mm256_movemask_ps(live);
     }
     const __m256 fi = _mm256_cvtepi32_ps(vi);
@@ -344,8 +359,9 @@ __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants
       l[d] = _mm256_mul_ps(_mm256_min_ps(_mm256_sub_ps(at, cell), one), vflat[d]);
       index = _mm256_add_epi32(index, _mm256_mullo_epi32(_mm256_cvttps_epi32(cell), vstride[d]));
     }
-    // Idle lanes read the block's first vertex (always valid).
-    index = _mm256_and_si256(index, _mm256_castps_si256(live));
+    // Lanes past their ray's end read the block's first vertex (always
+    // valid); saturated lanes go on reading their own ray's samples.
+    index = _mm256_and_si256(index, inRange);
     __m256 v000, v100, v010, v110, v001, v101, v011, v111;
     if (pairs)
     {
@@ -356,7 +372,7 @@ __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants
       _mm256_store_si256(reinterpret_cast<__m256i*>(ix), index);
 #define RAYSUITE_FACE(j, dz)                                                                        \
   _mm_loadh_pi(_mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(base + ix[j] + (dz)))),    \
-    reinterpret_cast<const __m64*>(base + ix[j] + (dz) + c.Step[1]))
+    reinterpret_cast<const __m64*>(base + ix[j] + (dz) + rowStep))
 #define RAYSUITE_LANES(j, dz) _mm256_insertf128_ps(_mm256_castps128_ps256(RAYSUITE_FACE(j, dz)), RAYSUITE_FACE(j + 4, dz), 1)
 #define RAYSUITE_TRANSPOSE(dz, a, b, e, f)                                                          \
   do                                                                                                \
@@ -371,7 +387,7 @@ __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants
     f = _mm256_shuffle_ps(x1, x3, _MM_SHUFFLE(3, 2, 3, 2));                                         \
   } while (false)
       RAYSUITE_TRANSPOSE(0, v000, v100, v010, v110);
-      RAYSUITE_TRANSPOSE(c.Step[2], v001, v101, v011, v111);
+      RAYSUITE_TRANSPOSE(sliceStep, v001, v101, v011, v111);
 #undef RAYSUITE_TRANSPOSE
 #undef RAYSUITE_LANES
 #undef RAYSUITE_FACE
@@ -396,8 +412,8 @@ __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants
     const __m256 value = _mm256_fmadd_ps(l[2], _mm256_sub_ps(f1, f0), f0);
     const __m256 number = _mm256_cmp_ps(value, value, _CMP_ORD_Q); // NaN voxels are transparent
     const __m256 use = _mm256_and_ps(live, number);
-    out.Samples += std::uint64_t(__builtin_popcount(unsigned(liveBits)));
-    out.Nans += std::uint64_t(__builtin_popcount(unsigned(liveBits & ~_mm256_movemask_ps(number))));
+    samples += std::uint64_t(__builtin_popcount(unsigned(liveBits)));
+    nans += std::uint64_t(__builtin_popcount(unsigned(liveBits & ~_mm256_movemask_ps(number))));
     const __m256 x = _mm256_min_ps(_mm256_max_ps(_mm256_mul_ps(_mm256_sub_ps(value, low), scale), zero), last);
     const __m256i entry = _mm256_and_si256(_mm256_slli_epi32(_mm256_cvttps_epi32(_mm256_add_ps(x, half)), 2),
       _mm256_castps_si256(use));
@@ -406,7 +422,7 @@ __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants
     alignas(32) std::int32_t e[8];
     _mm256_store_si256(reinterpret_cast<__m256i*>(e), entry);
 #define RAYSUITE_PAIR(j) \
-  _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(c.Table + e[j])), _mm_loadu_ps(c.Table + e[j + 4]), 1)
+  _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(table + e[j])), _mm_loadu_ps(table + e[j + 4]), 1)
     const __m256 t0 = RAYSUITE_PAIR(0), t1 = RAYSUITE_PAIR(1), t2 = RAYSUITE_PAIR(2), t3 = RAYSUITE_PAIR(3);
 #undef RAYSUITE_PAIR
     const __m256 u0 = _mm256_unpacklo_ps(t0, t1), u1 = _mm256_unpackhi_ps(t0, t1);
@@ -431,9 +447,10 @@ __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants
           ld[j] = float(double(rays[lray[j]].Ray.KBegin + li[j]) * dt);
       noDepth = _mm256_andnot_ps(first, noDepth);
     }
-    vi = _mm256_add_epi32(vi, _mm256_and_si256(oneI, _mm256_castps_si256(live)));
+    vi = _mm256_add_epi32(vi, _mm256_and_si256(oneI, inRange));
   }
 #undef RAYSUITE_RELOAD
+  out.Samples = samples, out.Nans = nans;
   return out;
 }
 #endif
@@ -442,7 +459,7 @@ __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants
 
 void BlockRayCaster::Render(const VolumeCamera& camera, const VolumeCamera::Frame& frame,
   const VolumeBlocks::Block& block, TileImage& tile, VolumeCounters& counters, const std::array<int, 4>* pixels,
-  bool blank) const
+  bool blank, const FrontOpacity* front) const
 {
   if (blank && pixels)
     throw std::invalid_argument("a blank tile is written whole: no pixel rectangle");
@@ -459,7 +476,6 @@ void BlockRayCaster::Render(const VolumeCamera& camera, const VolumeCamera::Fram
   march.TableLow = float(Tf.GetLow());
   march.TableScale = float(Tf.GetScale());
   march.TableLast = Tf.GetSize() - 1;
-  march.EarlyTermination = Options.EarlyTermination;
   march.SignificantOpacity = Options.SignificantOpacity;
   march.Ambient = Options.Ambient, march.Diffuse = Options.Diffuse, march.Specular = Options.Specular,
   march.SpecularPower = Options.SpecularPower;
@@ -505,8 +521,16 @@ void BlockRayCaster::Render(const VolumeCamera& camera, const VolumeCamera::Fram
     out.KEnd = kEnd;
     return true;
   };
-  // The pixel's ray in the block: false when it misses or takes no sample.
+  auto stopAt = [&](int x, int y) {
+    const float t = Options.EarlyTermination;
+    return front ? front->StopOpacity(tile.X0 + x, tile.Y0 + y, t) : t;
+  };
+  // The pixel's ray in the block: false when it misses or takes no sample
+  // (or the pixel is opaque in front of the block).
   auto setup = [&](int x, int y, BlockRay& out) {
+    out.Stop = stopAt(x, y);
+    if (!(out.Stop > 0.f))
+      return false;
     double o[3], dir[3];
     camera.Ray(frame, tile.X0 + x, tile.Y0 + y, o, dir);
     // Half-open interval of the ray inside the block's box.
@@ -545,8 +569,8 @@ void BlockRayCaster::Render(const VolumeCamera& camera, const VolumeCamera::Fram
       r = tile.Rgba[4 * p], g = tile.Rgba[4 * p + 1], bl = tile.Rgba[4 * p + 2], al = tile.Rgba[4 * p + 3],
       depth = tile.Depth[p];
     const MarchResult m = Options.Shading
-      ? March<true>(march, block, ray.R, ray.KBegin, ray.KEnd, dt, r, g, bl, al, depth)
-      : March<false>(march, block, ray.R, ray.KBegin, ray.KEnd, dt, r, g, bl, al, depth);
+      ? March<true>(march, block, ray.R, ray.KBegin, ray.KEnd, ray.Stop, dt, r, g, bl, al, depth)
+      : March<false>(march, block, ray.R, ray.KBegin, ray.KEnd, ray.Stop, dt, r, g, bl, al, depth);
     samples += m.Samples, nans += m.Nans, gradients += m.Gradients;
     tile.Rgba[4 * p] = r, tile.Rgba[4 * p + 1] = g, tile.Rgba[4 * p + 2] = bl, tile.Rgba[4 * p + 3] = al;
     tile.Depth[p] = depth;
@@ -597,7 +621,8 @@ void BlockRayCaster::Render(const VolumeCamera& camera, const VolumeCamera::Fram
         {
           const double oj[3] = { o[0][j], o[1][j], o[2][j] }, dj[3] = { d[0][j], d[1][j], d[2][j] };
           StreamedRay sr;
-          add(x + j, y, finish(oj, dj, t0[j], t1[j], sr.Ray), sr);
+          sr.Ray.Stop = stopAt(x + j, y);
+          add(x + j, y, sr.Ray.Stop > 0.f && finish(oj, dj, t0[j], t1[j], sr.Ray), sr);
         }
       }
       for (; x < xEnd; ++x)

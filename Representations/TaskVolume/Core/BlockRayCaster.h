@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 
+#include "FrontOpacity.h"
 #include "TileImage.h"
 #include "TransferFunction.h"
 #include "VolumeBlocks.h"
@@ -47,10 +48,12 @@ public:
   /// the others of the tile; null: all of them. blank: the tile holds
   /// nothing yet, not even zeros (TileImage::Allocate): every pixel of it is
   /// written, transparent and without depth where the ray takes no sample
-  /// (pixels must then be null).
+  /// (pixels must then be null). front: the opacity already in front of
+  /// the block, so rays stop where the whole ray is opaque enough and take
+  /// no sample where it is already (null: nothing in front).
   void Render(const VolumeCamera& camera, const VolumeCamera::Frame& frame, const VolumeBlocks::Block& block,
     TileImage& tile, VolumeCounters& counters, const std::array<int, 4>* pixels = nullptr,
-    bool blank = false) const;
+    bool blank = false, const FrontOpacity* front = nullptr) const;
 
 private:
   const ScalarVolume& Volume;

@@ -516,8 +516,11 @@ void TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVolumeOpti
       // The caster writes every pixel of it: no clearing first.
       auto img = acquire(x0, y0, x1 - x0, y1 - y0, true);
       const std::size_t local = std::size_t(all[tile.Blocks[task.Position]].LocalId);
+      // Rays stop where the tile's complete front part is opaque enough.
+      const std::shared_ptr<const FrontOpacity> front =
+        options.OpacityCulling ? tile.FrontFor(task.Position) : nullptr;
       (Bricks ? *brickCasters[local] : *inMemory)
-        .Render(camera, frame, Blocks.Blocks[local], *img, mine, nullptr, true);
+        .Render(camera, frame, Blocks.Blocks[local], *img, mine, nullptr, true, front.get());
       tasks.fetch_add(1);
       record("render", start, tile.Blocks[task.Position], task.Tile);
       if (task.Position >= tile.Cancelled.load())

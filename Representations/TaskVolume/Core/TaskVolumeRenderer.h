@@ -15,7 +15,7 @@ struct TaskVolumeOptions
 {
   int TileSize = 64;                 ///< pixels per tile edge
   bool SkipEmptyBlocks = true;       ///< block min/max against the transfer function
-  bool OpacityCulling = true;        ///< cancel the blocks behind a saturated tile
+  bool OpacityCulling = true;        ///< cancel the blocks behind a saturated tile, stop rays behind opaque pixels
   float CullingOpacity = 0.99f;
   bool PriorityScheduling = true;    ///< pending render tasks nearest the camera first
   RayCastOptions Ray;

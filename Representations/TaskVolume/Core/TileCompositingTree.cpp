@@ -11,6 +11,7 @@ void TileCompositingTree::Build()
   const std::size_t n = Blocks.size();
   Images.resize(n);
   Empty.assign(n, 0);
+  std::atomic_store(&Front, std::shared_ptr<const FrontOpacity>());
   LevelOffset.clear();
   std::size_t nodes = 0;
   for (std::size_t width = n;; width = (width + 1) / 2)
@@ -41,6 +42,18 @@ void TileCompositingTree::CancelFrom(std::size_t covered)
   }
 }
 
+void TileCompositingTree::Publish(std::size_t end)
+{
+  // A copy: Images[0] changes as the tree climbs on, in other threads.
+  const TileImage& img = *Images[0];
+  auto f = std::make_shared<FrontOpacity>();
+  f->X0 = img.X0, f->Y0 = img.Y0, f->Width = img.Width, f->Height = img.Height, f->End = end;
+  f->Alpha.resize(img.Depth.size());
+  for (std::size_t p = 0; p < f->Alpha.size(); ++p)
+    f->Alpha[p] = img.Rgba[4 * p + 3];
+  std::atomic_store(&Front, std::shared_ptr<const FrontOpacity>(std::move(f)));
+}
+
 std::size_t TileCompositingTree::ExpectedMessages(int rank) const
 {
   std::size_t count = 0;
@@ -61,11 +74,16 @@ void TileCompositingTree::Arrive(std::size_t level, std::size_t index, int rank,
     const std::size_t front = first * span, back = second * span;
     // The front part of the tile [0, span) is complete here: opaque? Then
     // everything from span on is hidden.
-    if (culling && index == 0 && Cancelled.load() > span && !Empty[0] && Images[0]->Saturated(cullingOpacity, X0, Y0, Width, Height))
+    if (culling && index == 0 && Cancelled.load() > span && !Empty[0])
     {
-      CancelFrom(span);
-      if (h.Cancel)
-        h.Cancel(span);
+      if (Images[0]->Saturated(cullingOpacity, X0, Y0, Width, Height))
+      {
+        CancelFrom(span);
+        if (h.Cancel)
+          h.Cancel(span);
+      }
+      else if (span < Blocks.size())
+        Publish(span); // (until the partner's input comes, nobody else touches Images[0])
     }
     if (second >= width)
       continue; // no partner at this level: the result moves up as it is

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 
+#include "FrontOpacity.h"
 #include "TileImage.h"
 
 #include <atomic>
@@ -26,7 +27,9 @@ namespace raysuite::tv
 /// Opacity culling: once the front part [0, c) of the tile is opaque,
 /// positions from c on are cancelled (Cancelled), and a node whose front
 /// covers that part no longer waits for its back input: it goes on, and the
-/// back input is dropped whenever it comes.
+/// back input is dropped whenever it comes. Pixel culling: each complete
+/// front part's opacity is published (FrontFor), so the render tasks behind
+/// it stop their rays where the pixel is opaque already.
 class TileCompositingTree
 {
 public:
@@ -62,6 +65,14 @@ public:
   void Arrive(std::size_t level, std::size_t index, int rank, const Handlers& handlers, bool culling,
     float cullingOpacity);
 
+  /// The opacity of the largest complete front part before position, or
+  /// null (none yet, or culling off). Safe while the tree is climbing.
+  std::shared_ptr<const FrontOpacity> FrontFor(std::size_t position) const
+  {
+    std::shared_ptr<const FrontOpacity> f = std::atomic_load(&Front);
+    return f && f->End <= position ? f : nullptr;
+  }
+
   /// Lower Cancelled to covered (from another rank or this one).
   void CancelFrom(std::size_t covered);
 
@@ -71,6 +82,9 @@ public:
 
 private:
   void Drop(std::size_t position, const Handlers& h);
+  void Publish(std::size_t end);
+
+  std::shared_ptr<const FrontOpacity> Front; ///< atomic_load / atomic_store only
 
   std::unique_ptr<std::atomic<int>[]> Arrivals; ///< per node (level, index)
   std::vector<std::size_t> LevelOffset;
