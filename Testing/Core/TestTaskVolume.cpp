@@ -165,6 +165,29 @@ TEST(TaskVolume, RaysStopBehindOpaquePixelsOfTheFrontPart)
   }
 }
 
+TEST(TaskVolume, AReusedPictureKeepsNothingOfTheLastFrame)
+{
+  // The mapper keeps one picture for every frame; only the pixels no tile
+  // image covers are cleared, so a smaller view must not show the last one.
+  const Field f(37, 29, 23);
+  const TransferFunction tf = Ramp(0.35f);
+  const VolumeBlocks blocks(f.Volume, 8);
+  const TaskVolumeRenderer renderer(f.Volume, blocks, tf);
+  TaskVolumeOptions options;
+  options.TileSize = 8;
+  VolumeImage reused;
+  renderer.Render(Looking(f, { 0.5, 0.3, 0.2 }, false), options, reused); // inside: every pixel
+  const VolumeCamera far = Looking(f, { 120, -80, 60 }, false);
+  renderer.Render(far, options, reused);
+  const VolumeImage fresh = renderer.Render(far, options);
+  std::size_t empty = 0;
+  for (std::size_t p = 0; p < fresh.Depth.size(); ++p)
+    empty += fresh.Rgba[4 * p + 3] == 0.f;
+  ASSERT_GT(empty, fresh.Depth.size() / 4) << "the far view leaves much of the picture empty";
+  EXPECT_EQ(reused.Rgba, fresh.Rgba);
+  EXPECT_EQ(reused.Depth, fresh.Depth);
+}
+
 TEST(TaskVolume, ConstantSlabHasTheClosedFormOpacity)
 {
   Field f(21, 11, 11, { 0.5, 0.5, 0.5 }, { 0, 0, 0 });

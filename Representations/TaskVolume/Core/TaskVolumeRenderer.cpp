@@ -7,6 +7,7 @@
 
 #include <tbb/concurrent_priority_queue.h>
 #include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 #include <tbb/task_group.h>
 
@@ -384,14 +385,18 @@ void TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVolumeOpti
         tbb::this_task_arena::current_thread_index(), block, tile });
   };
   image.Width = camera.Width, image.Height = camera.Height;
+  // Rank 0's picture is cleared only where no tile image lands, at the end
+  // and on all threads (clearing it all first took 3 ms of a 1080p frame).
+  std::vector<std::array<int, 4>> placed(rank == 0 ? tiles.size() : 0, { 0, 0, 0, 0 }); ///< x0, y0, w, h
   if (rank == 0)
   {
-    image.Rgba.assign(std::size_t(4) * std::size_t(camera.Width) * std::size_t(camera.Height), 0.f);
-    image.Depth.assign(std::size_t(camera.Width) * std::size_t(camera.Height), std::numeric_limits<float>::infinity());
+    image.Rgba.resize(std::size_t(4) * std::size_t(camera.Width) * std::size_t(camera.Height));
+    image.Depth.resize(std::size_t(camera.Width) * std::size_t(camera.Height));
   }
   else
     image.Rgba.clear(), image.Depth.clear();
-  auto place = [&](const TileImage& img) {
+  auto place = [&](std::uint32_t t, const TileImage& img) {
+    placed[t] = { img.X0, img.Y0, img.Width, img.Height };
     for (int y = 0; y < img.Height; ++y)
     {
       const std::size_t src = std::size_t(y) * std::size_t(img.Width);
@@ -448,7 +453,7 @@ void TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVolumeOpti
       if (rank == 0)
       {
         if (img)
-          place(*img);
+          place(t, *img);
       }
       else
       {
@@ -601,7 +606,7 @@ void TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVolumeOpti
         case MessageHeader::Finished:
           if (img)
           {
-            place(*img);
+            place(header.Tile, *img);
             release(std::move(img));
           }
           break;
@@ -632,6 +637,22 @@ void TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVolumeOpti
     exchange->Finish(receive);
   }
 
+  if (rank == 0)
+    tbb::parallel_for(std::size_t(0), tiles.size(), [&](std::size_t t) {
+      const TileCompositingTree& tile = tiles[t];
+      const auto [px, py, pw, ph] = placed[t];
+      auto clear = [&](int y, int x0, int x1) {
+        const std::size_t row = std::size_t(y) * std::size_t(camera.Width);
+        std::fill(&image.Rgba[4 * (row + std::size_t(x0))], &image.Rgba[4 * (row + std::size_t(x1))], 0.f);
+        std::fill(&image.Depth[row + std::size_t(x0)], &image.Depth[row + std::size_t(x1)],
+          std::numeric_limits<float>::infinity());
+      };
+      for (int y = tile.Y0; y < tile.Y0 + tile.Height; ++y)
+        if (y >= py && y < py + ph)
+          clear(y, tile.X0, px), clear(y, px + pw, tile.X0 + tile.Width);
+        else
+          clear(y, tile.X0, tile.X0 + tile.Width);
+    });
   if (tracing)
   {
     // This rank's events; under MPI gathered to rank 0, one process per rank.
