@@ -197,5 +197,17 @@ TEST(ScreenTileBins, ImagesEqualThoseOfTheCulledBvhTraversal)
     EXPECT_EQ(a.Counters.PrimaryRays, b.Counters.PrimaryRays);
     EXPECT_EQ(a.Counters.FirstPassHits, b.Counters.FirstPassHits);
     EXPECT_EQ(a.Counters.FullTraversals, b.Counters.FullTraversals);
+    // One rank's rows of a distributed frame (rows 1, 4, 7, ...; tiles are
+    // walked tile by tile): those rows as in the whole image, none other.
+    const SurfaceImage rows = SurfaceImageRenderer::Render(binned, view.data(), w, h, SurfaceShading(), false,
+      nullptr, 1, 3);
+    for (int p = 0; p < w * h; ++p)
+    {
+      const bool mine = (p / w) % 3 == 1;
+      for (int c = 0; c < 4; ++c)
+        ASSERT_EQ(rows.RGBA[4 * p + c], mine ? a.RGBA[4 * p + c] : 0) << "pixel " << p;
+      ASSERT_EQ(rows.Depth[p], mine ? a.Depth[p] : 1.0f) << "pixel " << p;
+    }
+    EXPECT_EQ(rows.Counters.PrimaryRays, std::uint64_t(w * (h / 3)));
   }
 }

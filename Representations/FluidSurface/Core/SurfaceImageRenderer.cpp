@@ -160,107 +160,140 @@ SurfaceImage SurfaceImageRenderer::Render(const FluidSurfaceRayCaster& caster,
     bins.Build(caster, worldToNdc, image.Width, image.Height, settings.ScreenTileSize);
   }
 
-  tbb::enumerable_thread_specific<RayCounters> counters;
-  const int rows = (image.Height - rowOffset + rowStride - 1) / rowStride;
-  tbb::parallel_for(tbb::blocked_range<int>(0, std::max(rows, 0)), [&](const tbb::blocked_range<int>& range) {
-    RayCounters& mine = counters.local();
-    for (int r = range.begin(); r < range.end(); ++r)
+  // One pixel's ray (or layers of rays) into image.
+  auto shadePixel = [&](int i, int j, RayCounters& mine) {
+    const std::size_t p = std::size_t(j) * std::size_t(image.Width) + std::size_t(i);
+    if (bins.IsValid() && bins.Begin(i, j) == bins.End(i, j))
     {
-      const int j = rowOffset + r * rowStride;
-      for (int i = 0; i < image.Width; ++i)
-      {
-        const std::size_t p = std::size_t(j) * std::size_t(image.Width) + std::size_t(i);
-        if (bins.IsValid() && bins.Begin(i, j) == bins.End(i, j))
-        {
-          ++mine.PrimaryRays; // no kernel's ellipsoid projects here: a miss, for free
-          continue;
-        }
-        const double x = 2.0 * (i + 0.5) / image.Width - 1.0;
-        const double y = 2.0 * (j + 0.5) / image.Height - 1.0;
-        const Eigen::Vector3d nearPoint = unproject(x, y, -1.0);
-        Eigen::Vector3d dir = unproject(x, y, 1.0) - nearPoint;
-        const double length = dir.norm();
-        if (!(length > 0.0))
-        {
-          continue;
-        }
-        dir /= length;
-        double tEnd = length;
-        if (stopDepth && stopDepth[p] < 1.0f)
-        {
-          // What is drawn already hides everything behind it.
-          tEnd = std::min(tEnd, (unproject(x, y, 2.0 * stopDepth[p] - 1.0) - nearPoint).dot(dir));
-        }
-        double rgb[3] = { 0.0, 0.0, 0.0 }, alpha = 0.0, t = 0.0;
-        bool outside = !cameraInsideFluid;
-        for (int layer = 0; layer < shading.MaxLayers && t < tEnd; ++layer)
-        {
-          SurfaceHit hit;
-          if (layer > 0)
-          {
-            hit = caster.Continue(nearPoint.data(), dir.data(), t, tEnd, mine, outside);
-          }
-          else if (bins.IsValid())
-          {
-            FluidSurfaceRayCaster::FrontList front;
-            front.Begin = bins.Begin(i, j);
-            front.End = bins.End(i, j);
-            front.Shift = bins.Shift(nearPoint.data());
-            front.X = i;
-            front.Y = j;
-            hit = caster.Trace(nearPoint.data(), dir.data(), t, tEnd, mine, outside, front);
-          }
-          else
-          {
-            hit = caster.Trace(nearPoint.data(), dir.data(), t, tEnd, mine, outside);
-          }
-          if (!hit.Hit)
-          {
-            break;
-          }
-          const Eigen::Vector3d point = nearPoint + hit.T * dir;
-          if (layer == 0)
-          {
-            const Eigen::Vector4d ndc = m * Eigen::Vector4d(point(0), point(1), point(2), 1.0);
-            image.Depth[p] = float(std::clamp(0.5 * ndc(2) / ndc(3) + 0.5, 0.0, 1.0));
-          }
-          Eigen::Vector3d n(hit.Normal[0], hit.Normal[1], hit.Normal[2]);
-          // An outward normal against the ray: this crossing enters the fluid.
-          const double facing = n.dot(dir);
-          outside = facing == 0.0 ? !outside : facing > 0.0;
-          if (facing > 0.0)
-          {
-            n = -n; // two-sided: face the camera
-          }
-          double intensity = std::min(1.0, shading.Ambient + shading.Diffuse * lighting(point, n, dir, mine));
-          if (shading.AmbientOcclusionSamples > 0)
-          {
-            // Occluded directions darken creases and the spaces between drops.
-            const double epsilon = 1e-3 * shading.AmbientOcclusionDistance;
-            intensity *= AmbientOcclusion(caster, point, n, shading, epsilon, std::uint64_t(p) + 1, mine);
-          }
-          const std::array<double, 3> base =
-            mapped ? MappedColor(shading, hit.Attribute, caster.GetAttributeComponents()) : shading.Color;
-          const double w = transparent ? (1.0 - alpha) * opacity : 1.0;
-          for (int c = 0; c < 3; ++c)
-          {
-            rgb[c] += w * std::clamp(base[c] * intensity, 0.0, 1.0);
-          }
-          alpha += w;
-          if (!transparent || alpha >= shading.OpacityCutoff)
-          {
-            break;
-          }
-          t = hit.T + skip;
-        }
-        for (int c = 0; c < 3; ++c)
-        {
-          image.RGBA[4 * p + c] = std::uint8_t(std::lround(255.0 * std::clamp(rgb[c], 0.0, 1.0)));
-        }
-        image.RGBA[4 * p + 3] = std::uint8_t(std::lround(255.0 * std::clamp(alpha, 0.0, 1.0)));
-      }
+      ++mine.PrimaryRays; // no kernel's ellipsoid projects here: a miss, for free
+      return;
     }
-  });
+    const double x = 2.0 * (i + 0.5) / image.Width - 1.0;
+    const double y = 2.0 * (j + 0.5) / image.Height - 1.0;
+    const Eigen::Vector3d nearPoint = unproject(x, y, -1.0);
+    Eigen::Vector3d dir = unproject(x, y, 1.0) - nearPoint;
+    const double length = dir.norm();
+    if (!(length > 0.0))
+    {
+      return;
+    }
+    dir /= length;
+    double tEnd = length;
+    if (stopDepth && stopDepth[p] < 1.0f)
+    {
+      // What is drawn already hides everything behind it.
+      tEnd = std::min(tEnd, (unproject(x, y, 2.0 * stopDepth[p] - 1.0) - nearPoint).dot(dir));
+    }
+    double rgb[3] = { 0.0, 0.0, 0.0 }, alpha = 0.0, t = 0.0;
+    bool outside = !cameraInsideFluid;
+    for (int layer = 0; layer < shading.MaxLayers && t < tEnd; ++layer)
+    {
+      SurfaceHit hit;
+      if (layer > 0)
+      {
+        hit = caster.Continue(nearPoint.data(), dir.data(), t, tEnd, mine, outside);
+      }
+      else if (bins.IsValid())
+      {
+        FluidSurfaceRayCaster::FrontList front;
+        front.Begin = bins.Begin(i, j);
+        front.End = bins.End(i, j);
+        front.Shift = bins.Shift(nearPoint.data());
+        front.X = i;
+        front.Y = j;
+        hit = caster.Trace(nearPoint.data(), dir.data(), t, tEnd, mine, outside, front);
+      }
+      else
+      {
+        hit = caster.Trace(nearPoint.data(), dir.data(), t, tEnd, mine, outside);
+      }
+      if (!hit.Hit)
+      {
+        break;
+      }
+      const Eigen::Vector3d point = nearPoint + hit.T * dir;
+      if (layer == 0)
+      {
+        const Eigen::Vector4d ndc = m * Eigen::Vector4d(point(0), point(1), point(2), 1.0);
+        image.Depth[p] = float(std::clamp(0.5 * ndc(2) / ndc(3) + 0.5, 0.0, 1.0));
+      }
+      Eigen::Vector3d n(hit.Normal[0], hit.Normal[1], hit.Normal[2]);
+      // An outward normal against the ray: this crossing enters the fluid.
+      const double facing = n.dot(dir);
+      outside = facing == 0.0 ? !outside : facing > 0.0;
+      if (facing > 0.0)
+      {
+        n = -n; // two-sided: face the camera
+      }
+      double intensity = std::min(1.0, shading.Ambient + shading.Diffuse * lighting(point, n, dir, mine));
+      if (shading.AmbientOcclusionSamples > 0)
+      {
+        // Occluded directions darken creases and the spaces between drops.
+        const double epsilon = 1e-3 * shading.AmbientOcclusionDistance;
+        intensity *= AmbientOcclusion(caster, point, n, shading, epsilon, std::uint64_t(p) + 1, mine);
+      }
+      const std::array<double, 3> base =
+        mapped ? MappedColor(shading, hit.Attribute, caster.GetAttributeComponents()) : shading.Color;
+      const double w = transparent ? (1.0 - alpha) * opacity : 1.0;
+      for (int c = 0; c < 3; ++c)
+      {
+        rgb[c] += w * std::clamp(base[c] * intensity, 0.0, 1.0);
+      }
+      alpha += w;
+      if (!transparent || alpha >= shading.OpacityCutoff)
+      {
+        break;
+      }
+      t = hit.T + skip;
+    }
+    for (int c = 0; c < 3; ++c)
+    {
+      image.RGBA[4 * p + c] = std::uint8_t(std::lround(255.0 * std::clamp(rgb[c], 0.0, 1.0)));
+    }
+    image.RGBA[4 * p + 3] = std::uint8_t(std::lround(255.0 * std::clamp(alpha, 0.0, 1.0)));
+  };
+
+  tbb::enumerable_thread_specific<RayCounters> counters;
+  if (bins.IsValid())
+  {
+    // Tile by tile: the rays of one tile walk the same list one after the
+    // other while it and its kernels are in cache (row by row, a row of
+    // tiles' lists did not fit).
+    const int ts = settings.ScreenTileSize;
+    const int tilesX = (image.Width + ts - 1) / ts, tilesY = (image.Height + ts - 1) / ts;
+    tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY), [&](const tbb::blocked_range<int>& range) {
+      RayCounters& mine = counters.local();
+      for (int t = range.begin(); t < range.end(); ++t)
+      {
+        const int i0 = (t % tilesX) * ts, j0 = (t / tilesX) * ts;
+        for (int j = j0; j < std::min(j0 + ts, image.Height); ++j)
+        {
+          if (j < rowOffset || (j - rowOffset) % rowStride != 0)
+          {
+            continue; // another rank's row
+          }
+          for (int i = i0; i < std::min(i0 + ts, image.Width); ++i)
+          {
+            shadePixel(i, j, mine);
+          }
+        }
+      }
+    });
+  }
+  else
+  {
+    const int rows = (image.Height - rowOffset + rowStride - 1) / rowStride;
+    tbb::parallel_for(tbb::blocked_range<int>(0, std::max(rows, 0)), [&](const tbb::blocked_range<int>& range) {
+      RayCounters& mine = counters.local();
+      for (int r = range.begin(); r < range.end(); ++r)
+      {
+        for (int i = 0; i < image.Width; ++i)
+        {
+          shadePixel(i, rowOffset + r * rowStride, mine);
+        }
+      }
+    });
+  }
   for (const RayCounters& c : counters)
   {
     image.Counters += c;
