@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
 using namespace raysuite;
@@ -209,5 +210,34 @@ TEST(ScreenTileBins, ImagesEqualThoseOfTheCulledBvhTraversal)
       ASSERT_EQ(rows.Depth[p], mine ? a.Depth[p] : 1.0f) << "pixel " << p;
     }
     EXPECT_EQ(rows.Counters.PrimaryRays, std::uint64_t(w * (h / 3)));
+  }
+}
+
+TEST(ScreenTileBins, VectorWalksFindWhatOneKernelAtATimeFinds)
+{
+  // AVX2 tests four listed ellipsoids at a time; the same candidates to the
+  // bit, so the same images and the same work.
+  const SurfaceKernels kernels = raysuite::testing::FluidBlock(12);
+  FluidSurfaceRayCaster caster;
+  caster.Build(kernels, SurfaceSettings());
+  const bool vector = FluidSurfaceRayCaster::GetVectorWalks();
+  std::printf("vector walks %s on this CPU\n", vector ? "used" : "not available");
+  for (const bool perspective : { true, false })
+  {
+    const auto view = View(Eigen::Vector3d(-0.4, 0.35, 0.6), Eigen::Vector3d(0.11, 0.11, 0.11), perspective, 4.0 / 3.0);
+    FluidSurfaceRayCaster::SetVectorWalks(false);
+    const SurfaceImage one = SurfaceImageRenderer::Render(caster, view.data(), 64, 48, SurfaceShading());
+    FluidSurfaceRayCaster::SetVectorWalks(true);
+    const SurfaceImage four = SurfaceImageRenderer::Render(caster, view.data(), 64, 48, SurfaceShading());
+    FluidSurfaceRayCaster::SetVectorWalks(vector);
+    EXPECT_EQ(one.RGBA, four.RGBA);
+    EXPECT_EQ(one.Depth, four.Depth);
+    EXPECT_GT(one.Counters.KernelCandidates, 1000u);
+    EXPECT_EQ(one.Counters.KernelCandidates, four.Counters.KernelCandidates);
+    EXPECT_EQ(one.Counters.KernelEvaluations, four.Counters.KernelEvaluations);
+    EXPECT_EQ(one.Counters.Samples, four.Counters.Samples);
+    EXPECT_EQ(one.Counters.BisectionSteps, four.Counters.BisectionSteps);
+    EXPECT_EQ(one.Counters.FirstPassHits, four.Counters.FirstPassHits);
+    EXPECT_EQ(one.Counters.FullTraversals, four.Counters.FullTraversals);
   }
 }

@@ -4,9 +4,15 @@
 #include "SmootherstepKernel.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
 #include <string>
+
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#define RAYSUITE_X86 1
+#endif
 
 namespace raysuite
 {
@@ -188,6 +194,15 @@ void StartQuery(FluidSurfaceRayCaster::Query& q, const FluidSurfaceRayCaster* ca
 }
 
 /// The Embree callbacks, friends of the caster.
+/// Vector walks where the CPU has AVX2, unless switched off.
+static std::atomic<bool> VectorWalks{
+#ifdef RAYSUITE_X86
+  __builtin_cpu_supports("avx2") != 0
+#else
+  false
+#endif
+};
+
 struct CallbackAccess
 {
   static void KernelBounds(const RTCBoundsFunctionArguments* args)
@@ -228,17 +243,35 @@ struct CallbackAccess
   // A gather over a tile's front-to-back list: the entries are ordered by
   // a lower bound of their entry distance, so the walk ends once that
   // bound passes the query's (culled) end, as the BVH traversal would.
+  static bool Beyond(const FluidSurfaceRayCaster::Query* q, const FluidSurfaceRayCaster::FrontList& front,
+    const ScreenTileBins::Entry* e)
+  {
+    const double bound = double(e->Key) - front.Shift;
+    return bound > q->End + 1e-6 * (std::abs(q->End) + std::abs(front.Shift) + 1e-30);
+  }
+
+  static bool Covers(const ScreenTileBins::Entry* e, std::int16_t x, std::int16_t y)
+  {
+    return x >= e->X0 && x <= e->X1 && y >= e->Y0 && y <= e->Y1;
+  }
+
   static void WalkFront(FluidSurfaceRayCaster::Query* q, const FluidSurfaceRayCaster::FrontList& front)
   {
+#ifdef RAYSUITE_X86
+    if (VectorWalks.load(std::memory_order_relaxed))
+    {
+      WalkFrontAvx2(q, front);
+      return;
+    }
+#endif
     const std::int16_t x = std::int16_t(front.X), y = std::int16_t(front.Y);
     for (const ScreenTileBins::Entry* e = front.Begin; e != front.End; ++e)
     {
-      const double bound = double(e->Key) - front.Shift;
-      if (bound > q->End + 1e-6 * (std::abs(q->End) + std::abs(front.Shift) + 1e-30))
+      if (Beyond(q, front, e))
       {
         break;
       }
-      if (x < e->X0 || x > e->X1 || y < e->Y0 || y > e->Y1)
+      if (!Covers(e, x, y))
       {
         continue;
       }
@@ -250,6 +283,119 @@ struct CallbackAccess
       }
     }
   }
+
+#ifdef RAYSUITE_X86
+  // WalkFront with the ellipsoid tests of four listed kernels at a time:
+  // the entries whose rectangle holds the pixel are picked without a
+  // branch, their records transposed into lanes, and the crossings
+  // recorded in list order as the scalar walk does. The arithmetic is
+  // KernelCrossing's, operation for operation in double and without fused
+  // multiply-adds, so the candidates are the same to the bit.
+  __attribute__((target("avx2"))) static void WalkFrontAvx2(
+    FluidSurfaceRayCaster::Query* q, const FluidSurfaceRayCaster::FrontList& front)
+  {
+    const float* records = reinterpret_cast<const float*>(q->Caster->Kernels.data());
+    constexpr int stride = int(sizeof(FluidSurfaceRayCaster::KernelRecord) / sizeof(float));
+    static_assert(stride >= 16, "a record holds centre, W, G and extent: 16 floats");
+    const std::int16_t x = std::int16_t(front.X), y = std::int16_t(front.Y);
+    const __m256d o[3] = { _mm256_set1_pd(q->O[0]), _mm256_set1_pd(q->O[1]), _mm256_set1_pd(q->O[2]) };
+    const __m256d d[3] = { _mm256_set1_pd(q->D[0]), _mm256_set1_pd(q->D[1]), _mm256_set1_pd(q->D[2]) };
+    const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0);
+    const __m256d sign = _mm256_set1_pd(-0.0);
+    const ScreenTileBins::Entry* e = front.Begin;
+    bool last = false;
+    while (!last && e != front.End)
+    {
+      // Up to four entries over the pixel, before the first whose key is
+      // past the (culled) end; the end only shrinks, so it is checked again.
+      const ScreenTileBins::Entry* pick[4];
+      int n = 0;
+      for (; e != front.End && n < 4; ++e)
+      {
+        if (Beyond(q, front, e))
+        {
+          last = true;
+          break;
+        }
+        pick[n] = e;
+        n += Covers(e, x, y);
+      }
+      if (n == 0)
+      {
+        continue;
+      }
+      // Lanes: centre x y z and W, G 0-3, G 4-7, G 8 and the extent.
+      __m128 rows[4][4];
+      for (int j = 0; j < 4; ++j)
+      {
+        const float* r = records + std::size_t(pick[j < n ? j : 0]->Kernel) * std::size_t(stride);
+        for (int g = 0; g < 4; ++g)
+        {
+          rows[g][j] = _mm_loadu_ps(r + 4 * g);
+        }
+      }
+      for (int g = 0; g < 4; ++g)
+      {
+        _MM_TRANSPOSE4_PS(rows[g][0], rows[g][1], rows[g][2], rows[g][3]);
+      }
+      // (Macros, not lambdas: a lambda would not inherit the target.)
+#define RAYSUITE_LANES(g, f) _mm256_cvtps_pd(rows[g][f])
+      const __m256d center[3] = { RAYSUITE_LANES(0, 0), RAYSUITE_LANES(0, 1), RAYSUITE_LANES(0, 2) };
+      const __m256d gm[9] = { RAYSUITE_LANES(1, 0), RAYSUITE_LANES(1, 1), RAYSUITE_LANES(1, 2), RAYSUITE_LANES(1, 3),
+        RAYSUITE_LANES(2, 0), RAYSUITE_LANES(2, 1), RAYSUITE_LANES(2, 2), RAYSUITE_LANES(2, 3), RAYSUITE_LANES(3, 0) };
+#undef RAYSUITE_LANES
+      const __m256d rel[3] = { _mm256_sub_pd(o[0], center[0]), _mm256_sub_pd(o[1], center[1]),
+        _mm256_sub_pd(o[2], center[2]) };
+      __m256d a[3], b[3];
+      for (int r = 0; r < 3; ++r)
+      {
+        a[r] = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(gm[3 * r], rel[0]), _mm256_mul_pd(gm[3 * r + 1], rel[1])),
+          _mm256_mul_pd(gm[3 * r + 2], rel[2]));
+        b[r] = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(gm[3 * r], d[0]), _mm256_mul_pd(gm[3 * r + 1], d[1])),
+          _mm256_mul_pd(gm[3 * r + 2], d[2]));
+      }
+#define RAYSUITE_DOT(u, v)                                                                        \
+  _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(u[0], v[0]), _mm256_mul_pd(u[1], v[1])), _mm256_mul_pd(u[2], v[2]))
+      const __m256d bb = RAYSUITE_DOT(b, b), ab = RAYSUITE_DOT(a, b), aa = RAYSUITE_DOT(a, a);
+#undef RAYSUITE_DOT
+      const __m256d slack = _mm256_sub_pd(bb, _mm256_sub_pd(_mm256_mul_pd(aa, bb), _mm256_mul_pd(ab, ab)));
+      const int ok = _mm256_movemask_pd(
+        _mm256_and_pd(_mm256_cmp_pd(slack, zero, _CMP_GE_OQ), _mm256_cmp_pd(bb, zero, _CMP_GT_OQ)));
+      if (!(ok & ((1 << n) - 1)))
+      {
+        continue;
+      }
+      const __m256d inverse = _mm256_div_pd(one, bb);
+      const __m256d c = _mm256_mul_pd(_mm256_xor_pd(ab, sign), inverse);
+      const __m256d half = _mm256_mul_pd(_mm256_sqrt_pd(slack), inverse);
+      alignas(32) double t0[4], t1[4], cc[4], rr[4], ss[4];
+      _mm256_store_pd(t0, _mm256_sub_pd(c, half));
+      _mm256_store_pd(t1, _mm256_add_pd(c, half));
+      _mm256_store_pd(cc, c);
+      _mm256_store_pd(rr, _mm256_max_pd(_mm256_add_pd(aa, _mm256_mul_pd(ab, c)), zero));
+      _mm256_store_pd(ss, bb);
+      alignas(16) float w[4];
+      _mm_store_ps(w, rows[0][3]);
+      for (int j = 0; j < n; ++j)
+      {
+        if (j > 0 && Beyond(q, front, pick[j]))
+        {
+          last = true;
+          break;
+        }
+        if (ok & (1 << j))
+        {
+          FluidSurfaceRayCaster::Interval interval;
+          interval.C = float(cc[j]);
+          interval.R = float(rr[j]);
+          interval.S = float(ss[j]);
+          interval.W = w[j];
+          Record(q, pick[j]->Kernel, t0[j], t1[j], interval);
+        }
+      }
+    }
+  }
+#endif
 
   static void SphereBounds(const RTCBoundsFunctionArguments* args)
   {
@@ -294,6 +440,20 @@ struct CallbackAccess
     }
   }
 };
+
+void FluidSurfaceRayCaster::SetVectorWalks(bool on)
+{
+#ifdef RAYSUITE_X86
+  VectorWalks = on && __builtin_cpu_supports("avx2");
+#else
+  (void)on;
+#endif
+}
+
+bool FluidSurfaceRayCaster::GetVectorWalks()
+{
+  return VectorWalks;
+}
 
 FluidSurfaceRayCaster::FluidSurfaceRayCaster() = default;
 

@@ -132,6 +132,11 @@ public:
   double FieldBruteForce(const double x[3]) const;
 
   const SurfaceSettings& GetSettings() const { return this->Settings; }
+  /// Whether the tile-list walks test four ellipsoids at a time in AVX2
+  /// (where the CPU has it; the default) or one at a time: both find the
+  /// same candidates to the bit. Process-wide, for tests and comparisons.
+  static void SetVectorWalks(bool on);
+  static bool GetVectorWalks();
   int GetAttributeComponents() const { return this->AttributeComponents; }
   /// The sampling step along rays in world units (StepFactor h_avg).
   double GetSamplingStep() const { return this->Settings.StepFactor * this->AverageH; }
