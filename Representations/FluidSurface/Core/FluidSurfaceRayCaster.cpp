@@ -112,10 +112,16 @@ inline bool Record(FluidSurfaceRayCaster::Query* q, unsigned int prim, double t0
   {
     return false; // before the ray starts, or behind its (culled) end
   }
-  interval.T0 = DownFast(t0);
-  interval.T1 = UpFast(t1);
-  interval.Prim = prim;
-  q->Out->push_back(interval);
+  // Field by field into the list: copying the struct whole read back the
+  // stores of its parts just made (a store-forwarding stall).
+  FluidSurfaceRayCaster::Interval& out = q->Out->emplace_back();
+  out.T0 = DownFast(t0);
+  out.T1 = UpFast(t1);
+  out.C = interval.C;
+  out.R = interval.R;
+  out.S = interval.S;
+  out.W = interval.W;
+  out.Prim = prim;
   if (!q->Cull)
   {
     return false;
