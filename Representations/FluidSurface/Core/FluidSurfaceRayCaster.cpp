@@ -258,7 +258,8 @@ struct CallbackAccess
 
   static bool Covers(const ScreenTileBins::Entry* e, std::int16_t x, std::int16_t y)
   {
-    return x >= e->X0 && x <= e->X1 && y >= e->Y0 && y <= e->Y1;
+    // (& rather than &&: one unpredictable branch instead of four)
+    return (x >= e->X0) & (x <= e->X1) & (y >= e->Y0) & (y <= e->Y1);
   }
 
   static void WalkFront(FluidSurfaceRayCaster::Query* q, const FluidSurfaceRayCaster::FrontList& front)
