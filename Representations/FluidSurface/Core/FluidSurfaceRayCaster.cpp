@@ -249,11 +249,16 @@ struct CallbackAccess
   // A gather over a tile's front-to-back list: the entries are ordered by
   // a lower bound of their entry distance, so the walk ends once that
   // bound passes the query's (culled) end, as the BVH traversal would.
-  static bool Beyond(const FluidSurfaceRayCaster::Query* q, const FluidSurfaceRayCaster::FrontList& front,
-    const ScreenTileBins::Entry* e)
+  // The largest key bound a walk still takes: the query's end, with slack
+  // for the keys' float rounding.
+  static double KeyLimit(const FluidSurfaceRayCaster::Query* q, const FluidSurfaceRayCaster::FrontList& front)
   {
-    const double bound = double(e->Key) - front.Shift;
-    return bound > q->End + 1e-6 * (std::abs(q->End) + std::abs(front.Shift) + 1e-30);
+    return q->End + 1e-6 * (std::abs(q->End) + std::abs(front.Shift) + 1e-30);
+  }
+
+  static bool Beyond(const FluidSurfaceRayCaster::FrontList& front, const ScreenTileBins::Entry* e, double limit)
+  {
+    return double(e->Key) - front.Shift > limit;
   }
 
   static bool Covers(const ScreenTileBins::Entry* e, std::int16_t x, std::int16_t y)
@@ -274,7 +279,7 @@ struct CallbackAccess
     const std::int16_t x = std::int16_t(front.X), y = std::int16_t(front.Y);
     for (const ScreenTileBins::Entry* e = front.Begin; e != front.End; ++e)
     {
-      if (Beyond(q, front, e))
+      if (Beyond(front, e, KeyLimit(q, front)))
       {
         break;
       }
@@ -310,6 +315,7 @@ struct CallbackAccess
     const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0);
     const __m256d sign = _mm256_set1_pd(-0.0);
     const ScreenTileBins::Entry* e = front.Begin;
+    double limit = KeyLimit(q, front); // (again after every record: the end only shrinks)
     bool last = false;
     while (!last && e != front.End)
     {
@@ -319,7 +325,7 @@ struct CallbackAccess
       int n = 0;
       for (; e != front.End && n < 4; ++e)
       {
-        if (Beyond(q, front, e))
+        if (Beyond(front, e, limit))
         {
           last = true;
           break;
@@ -385,7 +391,7 @@ struct CallbackAccess
       _mm_store_ps(w, rows[0][3]);
       for (int j = 0; j < n; ++j)
       {
-        if (j > 0 && Beyond(q, front, pick[j]))
+        if (j > 0 && Beyond(front, pick[j], limit))
         {
           last = true;
           break;
@@ -397,7 +403,10 @@ struct CallbackAccess
           interval.R = float(rr[j]);
           interval.S = float(ss[j]);
           interval.W = w[j];
-          Record(q, pick[j]->Kernel, t0[j], t1[j], interval);
+          if (Record(q, pick[j]->Kernel, t0[j], t1[j], interval))
+          {
+            limit = KeyLimit(q, front);
+          }
         }
       }
     }
