@@ -996,7 +996,7 @@ SurfaceHit FluidSurfaceRayCaster::TraceImpl(const double originWorld[3], const d
     return false;
   };
 
-  double first = tMin;
+  double first = tMin, resume = tMin;
   // Offset culling for primary rays only: a secondary ray starts at the
   // surface, inside the supports of the kernels around it, where the first
   // entry says nothing about the crossing; the culled pass then fails
@@ -1012,12 +1012,17 @@ SurfaceHit FluidSurfaceRayCaster::TraceImpl(const double originWorld[3], const d
     SortByEntry(candidates.begin(), candidates.end());
     columns.Assign(candidates);
     first = std::max(double(candidates.front().T0), tMin);
-    if (march(first, std::min(tMax, first + this->Settings.OffsetFactor * this->AverageH), true))
+    const double culledEnd = std::min(tMax, first + this->Settings.OffsetFactor * this->AverageH);
+    if (march(first, culledEnd, true))
     {
       counters.FirstPassHits += !secondary; // primary rays only
       return hit;
     }
     counters.FullTraversals += !secondary;
+    // Up to culledEnd the culled candidates were every kernel there (all
+    // that begin before the culled end), and phi did not cross: the full
+    // traversal goes on from there instead of sampling it again.
+    resume = culledEnd;
   }
   // The full traversal (listing 3.2), kernels and merged inner intervals,
   // one segment of the ray after the other: a segment gathers only what
@@ -1026,7 +1031,7 @@ SurfaceHit FluidSurfaceRayCaster::TraceImpl(const double originWorld[3], const d
   // (inside or outside) carries over to the next. 0: the whole ray at once.
   const double length = this->Settings.SegmentFactor > 0.0
     ? this->Settings.SegmentFactor * this->AverageH : std::numeric_limits<double>::infinity();
-  for (double from = first; from < tMax;)
+  for (double from = resume; from < tMax;)
   {
     const double to = std::min(tMax, from + length);
     candidates.clear();
