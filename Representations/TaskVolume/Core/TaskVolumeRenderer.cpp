@@ -621,13 +621,28 @@ void TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVolumeOpti
       for (int w = 1; w < threads; ++w)
         group.run(worker);
       Task task;
+      // MPI is polled between tasks, but not after every one: a poll (two
+      // probes and the sends' tests) cost about as much as the gaps of a
+      // 1-rank frame between tasks, some 40 ms of a 2-rank 1080p frame.
+      auto polled = std::chrono::steady_clock::now() - std::chrono::hours(1);
       while (!(remaining.load() == 0 && exchange->DataReceived() == expected))
       {
-        bool any = exchange->Progress(receive);
+        bool any = false;
+        const auto at = std::chrono::steady_clock::now();
+        if (at - polled >= std::chrono::microseconds(100))
+        {
+          any = exchange->Progress(receive);
+          polled = at;
+        }
         if (queue.try_pop(task))
         {
           process(task, work.local());
           any = true;
+        }
+        else if (!any)
+        {
+          any = exchange->Progress(receive); // nothing to render: wait on MPI
+          polled = at;
         }
         if (!any)
           std::this_thread::sleep_for(std::chrono::microseconds(20));
