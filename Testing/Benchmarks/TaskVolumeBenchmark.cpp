@@ -60,13 +60,26 @@ int main(int argc, char** argv)
     { "--priority", "1" }, { "--threads", "0" }, { "--termination", "0.99" }, { "--bricks", "" },
     { "--depth", "0" }, { "--trace", "" }, { "--split", "2" }, { "--packets", "1" } };
   std::int64_t n = 0;
-  for (int i = 1; i + 1 < argc; i += 2)
-    opt[argv[i]] = argv[i + 1];
-  if (!opt.count("--raw") || !opt.count("--size"))
+  // Options in pairs, each one known: a stray or misspelt one (say
+  // "--split 0" as one argument) is an error, not a silent default.
+  bool bad = false;
+  for (int i = 1; i < argc; i += 2)
+  {
+    const std::string key = argv[i];
+    if (i + 1 >= argc || (!opt.count(key) && key != "--raw" && key != "--size"))
+    {
+      if (rank == 0)
+        std::cerr << "raysuite_task_volume_benchmark: unknown option or option without a value: '" << key << "'\n";
+      bad = true;
+      break;
+    }
+    opt[key] = argv[i + 1];
+  }
+  if (bad || !opt.count("--raw") || !opt.count("--size"))
   {
     std::cerr << "usage: raysuite_task_volume_benchmark --raw FILE --size N [--width W --height H --block B "
                  "--tile T --step S --reference-step R --culling 0|1 --empty 0|1 --priority 0|1 --threads K "
-                 "--termination A --depth Z --bricks FILE --packets 0|1]\n";
+                 "--termination A --depth Z --bricks FILE --packets 0|1 --split 0|1|2 --trace FILE]\n";
     MPI_Finalize();
     return 2;
   }
