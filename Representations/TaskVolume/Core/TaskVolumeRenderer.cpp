@@ -627,23 +627,18 @@ void TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVolumeOpti
       auto polled = std::chrono::steady_clock::now() - std::chrono::hours(1);
       while (!(remaining.load() == 0 && exchange->DataReceived() == expected))
       {
-        bool any = false;
+        const bool have = queue.try_pop(task);
         const auto at = std::chrono::steady_clock::now();
-        if (at - polled >= std::chrono::microseconds(100))
+        bool any = have;
+        // Polled once per turn when the interval is up, or when there is
+        // nothing to render (then it waits on MPI).
+        if (!have || at - polled >= std::chrono::microseconds(100))
         {
-          any = exchange->Progress(receive);
+          any = exchange->Progress(receive) || any;
           polled = at;
         }
-        if (queue.try_pop(task))
-        {
+        if (have)
           process(task, work.local());
-          any = true;
-        }
-        else if (!any)
-        {
-          any = exchange->Progress(receive); // nothing to render: wait on MPI
-          polled = at;
-        }
         if (!any)
           std::this_thread::sleep_for(std::chrono::microseconds(20));
       }
