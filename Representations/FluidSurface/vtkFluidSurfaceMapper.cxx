@@ -576,8 +576,14 @@ void vtkFluidSurfaceMapper::Render(vtkRenderer* renderer, vtkActor* actor)
   this->StopDepth.resize(std::size_t(width) * std::size_t(height));
   const bool haveDepth =
     window->GetZbufferData(x0, y0, x0 + width - 1, y0 + height - 1, this->StopDepth.data()) == VTK_OK;
-  const raysuite::SurfaceImage image = raysuite::SurfaceImageRenderer::Render(*this->Caster, worldToNdc,
-    width, height, shading, false, haveDepth ? this->StopDepth.data() : nullptr,
+  if (!this->Image)
+  {
+    this->Image = std::make_unique<raysuite::SurfaceImage>();
+    this->Bins = std::make_unique<raysuite::ScreenTileBins>();
+  }
+  const raysuite::SurfaceImage& image = *this->Image;
+  raysuite::SurfaceImageRenderer::Render(*this->Caster, worldToNdc, width, height, shading, *this->Image,
+    *this->Bins, false, haveDepth ? this->StopDepth.data() : nullptr,
     this->Controller ? this->Controller->GetLocalProcessId() : 0,
     this->Controller ? this->Controller->GetNumberOfProcesses() : 1);
   this->PrimaryRays = vtkIdType(image.Counters.PrimaryRays);

@@ -26,6 +26,8 @@ namespace raysuite
 {
 class FluidSurfaceRayCaster;
 class ImageQuad;
+class ScreenTileBins;
+struct SurfaceImage;
 struct SurfaceShading;
 }
 
@@ -177,6 +179,9 @@ protected:
   vtkIdType LocalCount = 0;                        ///< its number of particles
   vtkSmartPointer<vtkFluidSurfaceKernelCache> KernelCache;
   std::vector<float> StopDepth; ///< depth of what was drawn before
+  // Kept from frame to frame so that a frame reuses their pages.
+  std::unique_ptr<raysuite::SurfaceImage> Image;
+  std::unique_ptr<raysuite::ScreenTileBins> Bins;
   vtkTimeStamp KernelTime;
   vtkTimeStamp BuildTime;
   std::unique_ptr<raysuite::ImageQuad> Quad; ///< draws the picture with its depth

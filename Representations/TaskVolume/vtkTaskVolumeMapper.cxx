@@ -51,6 +51,7 @@ struct vtkTaskVolumeMapper::Internals
   std::vector<float> Depth;
   std::unique_ptr<RankGroup> Ranks; ///< under MPI with several ranks
   VolumeImage Picture;
+  TaskVolumeRenderer::FrameMemory Memory; ///< the frame's buffers, kept for the next one
   // Offline: the brick file and this rank's bricks of it, kept between frames.
   std::shared_ptr<const BrickFileReader> BrickFile;
   std::vector<std::size_t> BrickList;
@@ -250,9 +251,9 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   {
     const RankGroup* ranks = distributed ? in.Ranks.get() : nullptr;
     if (offline)
-      TaskVolumeRenderer(*offline, tf, ranks).Render(camera, options, picture, &counters);
+      TaskVolumeRenderer(*offline, tf, ranks).Render(camera, options, picture, &counters, &in.Memory);
     else
-      TaskVolumeRenderer(in.Volume, *in.Blocks, tf, ranks).Render(camera, options, picture, &counters);
+      TaskVolumeRenderer(in.Volume, *in.Blocks, tf, ranks).Render(camera, options, picture, &counters, &in.Memory);
   }
   catch (const std::exception& e)
   {

@@ -147,17 +147,20 @@ int main(int argc, char** argv)
   const double blockSeconds = Since(t0);
   const TaskVolumeRenderer renderer(volume, blocks, tf, &group);
   VolumeCounters counters;
-  // Two frames into one picture: the first pays for the picture's pages, the
-  // second is the frame time of an interactive session.
-  auto timedFrame = [&](const TaskVolumeRenderer& r, VolumeImage& picture, VolumeCounters& work) {
+  // Two frames into one picture and one frame memory: the first pays for
+  // their pages, the second is the frame time of an interactive session
+  // (the representation keeps both between frames).
+  auto timedFrame = [&](const TaskVolumeRenderer& r, VolumeImage& picture, VolumeCounters& work,
+                      TaskVolumeRenderer::FrameMemory* memory) {
     MPI_Barrier(MPI_COMM_WORLD); // all ranks start together
     const auto start = std::chrono::steady_clock::now();
-    r.Render(camera, o, picture, &work);
+    r.Render(camera, o, picture, &work, memory);
     return Since(start);
   };
   VolumeImage image;
-  const double firstFrame = timedFrame(renderer, image, counters);
-  const double seconds = timedFrame(renderer, image, counters);
+  TaskVolumeRenderer::FrameMemory memory;
+  const double firstFrame = timedFrame(renderer, image, counters, &memory);
+  const double seconds = timedFrame(renderer, image, counters, &memory);
   std::string extra;
   if (!opt["--bricks"].empty())
   {
@@ -206,7 +209,7 @@ int main(int argc, char** argv)
     const TaskVolumeRenderer offline(cache, tf, &group);
     VolumeCounters first;
     VolumeImage offlineImage;
-    const double firstSeconds = timedFrame(offline, offlineImage, first);
+    const double firstSeconds = timedFrame(offline, offlineImage, first, nullptr);
     char text[512];
     std::snprintf(text, sizeof text,
       ", \"first_image_seconds\": %.6f, \"read_seconds\": %.6f, \"in_memory_seconds\": %.6f, "

@@ -103,21 +103,16 @@ int ProjectedBox(const Eigen::Matrix4d& m, const double lo[3], const double hi[3
   return behind;
 }
 
-struct Binned
-{
-  double Key = 0.0;
-  int X0 = 0, X1 = -1, Y0 = 0, Y1 = -1; // empty: not seen
-  bool Straddles = false;
-};
 } // namespace
 
 bool ScreenTileBins::Build(const FluidSurfaceRayCaster& caster, const double worldToNdc[16], int width,
   int height, int tileSize)
 {
+  // The buffers keep their memory from the last build: a page new to the
+  // process costs a fault, some 10 us on these machines.
   this->Valid = false;
   this->Straddling = 0;
   this->Offsets.clear();
-  this->Entries.reset();
   if (width <= 0 || height <= 0 || width > 32767 || height > 32767 || tileSize <= 0)
   {
     return false;
@@ -157,7 +152,8 @@ bool ScreenTileBins::Build(const FluidSurfaceRayCaster& caster, const double wor
   }
 
   const std::size_t n = caster.GetNumberOfKernels();
-  std::vector<Binned> binned(n);
+  std::vector<Binned>& binned = this->Binning;
+  binned.assign(n, Binned{});
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t k = r.begin(); k < r.end(); ++k)
     {
@@ -230,7 +226,8 @@ bool ScreenTileBins::Build(const FluidSurfaceRayCaster& caster, const double wor
     return false;
   }
   this->Straddling = straddling;
-  std::vector<Entry> order;
+  std::vector<Entry>& order = this->Order;
+  order.clear();
   order.reserve(visible);
   for (std::size_t k = 0; k < n; ++k)
   {
@@ -241,7 +238,6 @@ bool ScreenTileBins::Build(const FluidSurfaceRayCaster& caster, const double wor
         std::int16_t(b.X1), std::int16_t(b.Y0), std::int16_t(b.Y1) });
     }
   }
-  binned = std::vector<Binned>();
   tbb::parallel_sort(order.begin(), order.end(),
     [](const Entry& p, const Entry& q) { return p.Key < q.Key || (p.Key == q.Key && p.Kernel < q.Kernel); });
 
@@ -280,8 +276,13 @@ bool ScreenTileBins::Build(const FluidSurfaceRayCaster& caster, const double wor
     }
     offsets[t + 1] += offsets[t];
   }
-  this->Entries.reset(new Entry[offsets[tiles]]); // no zeroing: every slot is written below
-  std::vector<std::uint32_t> cursor(this->Offsets.begin(), this->Offsets.end() - 1);
+  if (offsets[tiles] > this->EntryCapacity)
+  {
+    this->Entries.reset(new Entry[offsets[tiles]]); // no zeroing: every slot is written below
+    this->EntryCapacity = offsets[tiles];
+  }
+  std::vector<std::uint32_t>& cursor = this->Cursor;
+  cursor.assign(this->Offsets.begin(), this->Offsets.end() - 1);
   Entry* entries = this->Entries.get();
   byBands([&](std::size_t t, const Entry& e) { entries[cursor[t]++] = e; });
   this->Valid = true;

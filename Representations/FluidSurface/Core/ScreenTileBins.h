@@ -22,6 +22,9 @@ class FluidSurfaceRayCaster;
 /// reaches behind the eye), grown by more than rounding, and its key is at
 /// most the distance along any pixel ray to the kernel's box, so the walk
 /// finds the candidates the Embree pass finds.
+///
+/// Kept from view to view (by the mapper), a rebuild reuses the memory of
+/// the last one.
 class ScreenTileBins
 {
 public:
@@ -42,6 +45,8 @@ public:
     int tileSize);
 
   bool IsValid() const { return this->Valid; }
+  /// Holds nothing (keeping the memory for the next Build).
+  void Discard() { this->Valid = false; }
   const Entry* Begin(int i, int j) const { return this->Entries.get() + this->Offsets[this->Tile(i, j)]; }
   const Entry* End(int i, int j) const { return this->Entries.get() + this->Offsets[this->Tile(i, j) + 1]; }
   /// What to subtract from an entry's key to bound the entry distance of
@@ -57,6 +62,14 @@ private:
     return std::size_t(j / this->TileSize) * std::size_t(this->TilesX) + std::size_t(i / this->TileSize);
   }
 
+  /// A kernel's key and pixel rectangle while the lists are built.
+  struct Binned
+  {
+    double Key = 0.0;
+    int X0 = 0, X1 = -1, Y0 = 0, Y1 = -1; // empty: not seen
+    bool Straddles = false;
+  };
+
   bool Valid = false;
   bool Perspective = true;
   double Eye[3] = { 0.0, 0.0, 0.0 };       ///< perspective: where all rays meet
@@ -66,6 +79,11 @@ private:
   int TileSize = 8, TilesX = 0, TilesY = 0;
   std::vector<std::uint32_t> Offsets; ///< per tile, into Entries (one more than tiles)
   std::unique_ptr<Entry[]> Entries;
+  std::size_t EntryCapacity = 0;
+  // Scratch of Build, kept so that the next view's build reuses its pages.
+  std::vector<Binned> Binning;
+  std::vector<Entry> Order;
+  std::vector<std::uint32_t> Cursor;
 };
 
 } // namespace raysuite

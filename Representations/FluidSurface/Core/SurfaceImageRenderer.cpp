@@ -80,6 +80,17 @@ SurfaceImage SurfaceImageRenderer::Render(const FluidSurfaceRayCaster& caster,
   bool cameraInsideFluid, const float* stopDepth, int rowOffset, int rowStride)
 {
   SurfaceImage image;
+  ScreenTileBins bins;
+  Render(caster, worldToNdc, width, height, shading, image, bins, cameraInsideFluid, stopDepth, rowOffset,
+    rowStride);
+  return image;
+}
+
+void SurfaceImageRenderer::Render(const FluidSurfaceRayCaster& caster, const double worldToNdc[16], int width,
+  int height, const SurfaceShading& shading, SurfaceImage& image, ScreenTileBins& bins, bool cameraInsideFluid,
+  const float* stopDepth, int rowOffset, int rowStride)
+{
+  image.Counters = RayCounters{};
   image.Width = std::max(width, 0);
   image.Height = std::max(height, 0);
   const std::size_t pixels = std::size_t(image.Width) * std::size_t(image.Height);
@@ -87,7 +98,8 @@ SurfaceImage SurfaceImageRenderer::Render(const FluidSurfaceRayCaster& caster,
   image.Depth.assign(pixels, 1.0f);
   if (pixels == 0)
   {
-    return image;
+    bins.Discard();
+    return;
   }
   rowStride = std::max(rowStride, 1);
   const Eigen::Matrix4d m = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(worldToNdc);
@@ -149,7 +161,6 @@ SurfaceImage SurfaceImageRenderer::Render(const FluidSurfaceRayCaster& caster,
 
   // Primary rays that start outside the fluid take their kernels from
   // per-tile front-to-back lists instead of the BVH.
-  ScreenTileBins bins;
   const SurfaceSettings& settings = caster.GetSettings();
   // Where kernels are more than half the pixels (1M particles at 960x540),
   // building the lists costs more than the traversals they save (0.90x
@@ -158,6 +169,10 @@ SurfaceImage SurfaceImageRenderer::Render(const FluidSurfaceRayCaster& caster,
     2 * caster.GetNumberOfKernels() <= pixels)
   {
     bins.Build(caster, worldToNdc, image.Width, image.Height, settings.ScreenTileSize);
+  }
+  else
+  {
+    bins.Discard();
   }
 
   // One pixel's ray (or layers of rays) into image.
@@ -298,7 +313,6 @@ SurfaceImage SurfaceImageRenderer::Render(const FluidSurfaceRayCaster& caster,
   {
     image.Counters += c;
   }
-  return image;
 }
 
 } // namespace raysuite

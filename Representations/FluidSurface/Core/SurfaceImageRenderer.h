@@ -3,6 +3,7 @@
 
 #include "FluidSurfaceRayCaster.h"
 #include "RayCounters.h"
+#include "ScreenTileBins.h"
 
 #include <array>
 #include <cstdint>
@@ -80,6 +81,12 @@ class SurfaceImageRenderer
 public:
   static SurfaceImage Render(const FluidSurfaceRayCaster& caster, const double worldToNdc[16],
     int width, int height, const SurfaceShading& shading, bool cameraInsideFluid = false,
+    const float* stopDepth = nullptr, int rowOffset = 0, int rowStride = 1);
+  /// The same into image and bins (the per-tile lists) that the caller keeps
+  /// from frame to frame: their buffers are reused. New ones cost a page
+  /// fault per 4 KiB, some 10 us on these machines, 16 ms of a 960x540 frame.
+  static void Render(const FluidSurfaceRayCaster& caster, const double worldToNdc[16], int width, int height,
+    const SurfaceShading& shading, SurfaceImage& image, ScreenTileBins& bins, bool cameraInsideFluid = false,
     const float* stopDepth = nullptr, int rowOffset = 0, int rowStride = 1);
 };
 

@@ -4,10 +4,20 @@
 namespace raysuite::tv
 {
 
-RankExchange::RankExchange(const RankGroup& ranks)
+RankExchange::RankExchange(const RankGroup& ranks, Buffers& buffers)
   : Ranks(ranks)
+  , Memory(buffers)
   , HintsSentTo(std::size_t(ranks.Size()), 0)
 {
+}
+
+std::vector<char> RankExchange::Buffer(std::size_t capacity)
+{
+  std::vector<char> bytes;
+  Memory.Spent.try_pop(bytes);
+  bytes.clear();
+  bytes.reserve(capacity);
+  return bytes;
 }
 
 void RankExchange::Post(int destination, Tag tag, std::vector<char> bytes)
@@ -30,7 +40,8 @@ bool RankExchange::ReceiveOne(Tag tag, bool wait, const Receiver& receive)
     return false;
   int count = 0;
   MPI_Get_count(&status, MPI_BYTE, &count);
-  std::vector<char> bytes(static_cast<std::size_t>(count));
+  std::vector<char>& bytes = Memory.Incoming;
+  bytes.resize(static_cast<std::size_t>(count));
   MPI_Recv(bytes.data(), count, MPI_BYTE, status.MPI_SOURCE, tag, Ranks.Comm(), MPI_STATUS_IGNORE);
   if (tag == Data)
     ++Received;
@@ -63,7 +74,13 @@ bool RankExchange::Progress(const Receiver& receive)
   {
     int done = 0;
     MPI_Test(&it->second, &done, MPI_STATUS_IGNORE);
-    it = done ? InFlight.erase(it) : std::next(it);
+    if (done)
+    {
+      Memory.Spent.push(std::move(it->first.Bytes));
+      it = InFlight.erase(it);
+    }
+    else
+      ++it;
   }
   return any;
 }
@@ -78,7 +95,10 @@ void RankExchange::Finish(const Receiver& receive)
     ReceiveOne(Hint, true, receive);
   // Every data message was expected, so received: these complete.
   for (auto& [message, request] : InFlight)
+  {
     MPI_Wait(&request, MPI_STATUS_IGNORE);
+    Memory.Spent.push(std::move(message.Bytes));
+  }
   InFlight.clear();
 }
 

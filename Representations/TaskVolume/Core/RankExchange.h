@@ -28,8 +28,19 @@ public:
     Hint = 102
   };
 
-  explicit RankExchange(const RankGroup& ranks);
+  /// Message memory kept from frame to frame (TaskVolumeRenderer::FrameMemory):
+  /// sent buffers come back for the next messages, one buffer receives.
+  struct Buffers
+  {
+    tbb::concurrent_queue<std::vector<char>> Spent;
+    std::vector<char> Incoming;
+  };
 
+  RankExchange(const RankGroup& ranks, Buffers& buffers);
+
+  /// An empty buffer with room for capacity bytes, with the memory of a
+  /// sent one where there is one. Thread-safe.
+  std::vector<char> Buffer(std::size_t capacity);
   /// Thread-safe.
   void Post(int destination, Tag tag, std::vector<char> bytes);
 
@@ -54,6 +65,7 @@ private:
   bool ReceiveOne(Tag tag, bool wait, const Receiver& receive);
 
   const RankGroup& Ranks;
+  Buffers& Memory;
   tbb::concurrent_queue<Outgoing> Queue;
   std::list<std::pair<Outgoing, MPI_Request>> InFlight; ///< buffers live until sent
   std::vector<int> HintsSentTo;

@@ -81,11 +81,12 @@ struct Task
   }
 };
 
-std::vector<char> Pack(const MessageHeader& header, const TileImage* image)
+/// Into bytes (a spent buffer of RankExchange, whose pages are in already).
+std::vector<char> Pack(const MessageHeader& header, const TileImage* image, std::vector<char> bytes)
 {
   const bool empty = !image || header.Empty;
   const std::size_t pixels = empty ? 0 : image->Depth.size();
-  std::vector<char> bytes(sizeof(MessageHeader) + 5 * sizeof(float) * pixels);
+  bytes.resize(sizeof(MessageHeader) + 5 * sizeof(float) * pixels);
   MessageHeader h = header;
   h.Empty = empty;
   if (!empty)
@@ -109,6 +110,21 @@ bool Blank(const TileImage& image)
 }
 
 } // namespace
+
+struct TaskVolumeRenderer::FrameMemory::Buffers
+{
+  std::vector<BlockSummary> Mine, All;
+  std::vector<std::array<int, 4>> Footprint;
+  tbb::enumerable_thread_specific<std::vector<std::unique_ptr<TileImage>>> Spare; ///< per thread
+  RankExchange::Buffers Messages;
+};
+
+TaskVolumeRenderer::FrameMemory::FrameMemory()
+  : Held(std::make_unique<Buffers>())
+{
+}
+
+TaskVolumeRenderer::FrameMemory::~FrameMemory() = default;
 
 TaskVolumeRenderer::TaskVolumeRenderer(
   const ScalarVolume& volume, const VolumeBlocks& blocks, const TransferFunction& tf, const RankGroup* ranks)
@@ -153,20 +169,23 @@ VolumeImage TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVol
 }
 
 void TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVolumeOptions& options, VolumeImage& image,
-  VolumeCounters* counters) const
+  VolumeCounters* counters, FrameMemory* memory) const
 {
+  FrameMemory own; // used when the caller keeps none
+  FrameMemory::Buffers& held = *(memory ? memory : &own)->Held;
   if (options.TileSize < 1)
     throw std::invalid_argument("tile size must be at least one pixel");
   const auto frame = camera.MakeFrame();
   const int rank = Ranks ? Ranks->Rank() : 0, size = Ranks ? Ranks->Size() : 1;
 
   // 1. Every block of every rank, and the grid they share.
-  std::vector<BlockSummary> all;
+  std::vector<BlockSummary>& all = held.All;
   RankSummary grid{ std::int64_t(Blocks.Blocks.size()), {}, {} };
   for (int a = 0; a < 3; ++a)
     grid.Origin[a] = Volume.Origin[a], grid.Spacing[a] = Volume.Spacing[a];
   {
-    std::vector<BlockSummary> mine(Blocks.Blocks.size());
+    std::vector<BlockSummary>& mine = Ranks ? held.Mine : all;
+    mine.resize(Blocks.Blocks.size());
     for (std::size_t b = 0; b < mine.size(); ++b)
     {
       const auto& block = Blocks.Blocks[b];
@@ -178,9 +197,7 @@ void TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVolumeOpti
         s.EndCell[a] = (Bricks ? Bricks->Volume(b).Offset[a] : Volume.Offset[a]) + block.Cell1[a];
       }
     }
-    if (!Ranks)
-      all = std::move(mine);
-    else
+    if (Ranks)
     {
       std::vector<RankSummary> grids(static_cast<std::size_t>(size));
       MPI_Allgather(&grid, sizeof grid, MPI_BYTE, grids.data(), sizeof grid, MPI_BYTE, Ranks->Comm());
@@ -271,7 +288,8 @@ void TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVolumeOpti
     }
   VolumeCounters total;
   // Per block: the pixels [x0, x1) x [y0, y1) it can cover.
-  std::vector<std::array<int, 4>> footprint(all.size(), { 0, camera.Width, 0, camera.Height });
+  std::vector<std::array<int, 4>>& footprint = held.Footprint;
+  footprint.assign(all.size(), { 0, camera.Width, 0, camera.Height });
   for (std::uint32_t b = 0; b < all.size(); ++b)
   {
     const BlockSummary& block = all[b];
@@ -406,9 +424,12 @@ void TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVolumeOpti
     }
   };
 
-  // Tile images are reused within the frame: allocating one per task costs
-  // page faults and more than the blending.
-  tbb::enumerable_thread_specific<std::vector<std::unique_ptr<TileImage>>> spare;
+  // Tile images are reused within the frame and, kept in the frame memory,
+  // from frame to frame: allocating one per task costs page faults and more
+  // than the blending. Each has room for a whole tile, so any will do.
+  auto& spare = held.Spare;
+  const std::size_t tilePixels =
+    std::size_t(std::min(options.TileSize, camera.Width)) * std::size_t(std::min(options.TileSize, camera.Height));
   auto acquire = [&](int x0, int y0, int w, int h, bool blank = false) {
     auto& mine = spare.local();
     std::unique_ptr<TileImage> img;
@@ -419,12 +440,15 @@ void TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVolumeOpti
       img = std::move(mine.back());
       mine.pop_back();
     }
+    img->Reserve(tilePixels);
     blank ? img->Allocate(x0, y0, w, h) : img->Reset(x0, y0, w, h);
     return img;
   };
   auto release = [&](std::unique_ptr<TileImage> img) { spare.local().push_back(std::move(img)); };
 
-  std::unique_ptr<RankExchange> exchange = Ranks ? std::make_unique<RankExchange>(*Ranks) : nullptr;
+  // So does every message buffer.
+  const std::size_t largest = sizeof(MessageHeader) + 5 * sizeof(float) * tilePixels;
+  std::unique_ptr<RankExchange> exchange = Ranks ? std::make_unique<RankExchange>(*Ranks, held.Messages) : nullptr;
   std::vector<TileCompositingTree::Handlers> handlers(tiles.size());
   for (std::uint32_t t = 0; t < tiles.size(); ++t)
   {
@@ -442,7 +466,8 @@ void TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVolumeOpti
       const double start = tracing ? now() : 0;
       const MessageHeader header{ MessageHeader::Input, t, std::uint32_t(level), std::uint32_t(position),
         std::uint32_t(!img || Blank(*img)) };
-      exchange->Post(tl.Owner[position - (std::size_t(1) << level)], RankExchange::Data, Pack(header, img));
+      exchange->Post(tl.Owner[position - (std::size_t(1) << level)], RankExchange::Data,
+        Pack(header, img, exchange->Buffer(largest)));
       record("send", start, tl.Blocks[position], t);
       if (tl.Images[position])
         release(std::move(tl.Images[position]));
@@ -459,7 +484,7 @@ void TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVolumeOpti
       {
         const double start = tracing ? now() : 0;
         const MessageHeader header{ MessageHeader::Finished, t, 0, 0, std::uint32_t(!img || Blank(*img)) };
-        exchange->Post(0, RankExchange::Data, Pack(header, img));
+        exchange->Post(0, RankExchange::Data, Pack(header, img, exchange->Buffer(largest)));
         record("send", start, tl.Blocks[0], t);
       }
       if (tl.Images[0])
@@ -475,7 +500,7 @@ void TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVolumeOpti
           if (r != rank && !told[std::size_t(r)]++)
           {
             const MessageHeader header{ MessageHeader::Cancel, t, 0, std::uint32_t(covered), 1 };
-            exchange->Post(r, RankExchange::Hint, Pack(header, nullptr));
+            exchange->Post(r, RankExchange::Hint, Pack(header, nullptr, exchange->Buffer(largest)));
           }
         }
       };

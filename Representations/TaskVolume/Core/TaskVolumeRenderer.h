@@ -5,6 +5,7 @@
 #include "BrickFile.h"
 #include "RankGroup.h"
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -53,6 +54,23 @@ struct VolumeImage
 class TaskVolumeRenderer
 {
 public:
+  /// The buffers of a frame (block summaries, footprints, tile images,
+  /// message buffers), for a caller that renders frame after frame to keep
+  /// and pass in: the next frame reuses their pages. New pages cost a fault
+  /// each 4 KiB, some 10 us on these machines: 3,000 faults, 30 ms, of a
+  /// 512^3 frame at 1080p. One frame at a time uses it.
+  class FrameMemory
+  {
+  public:
+    FrameMemory();
+    ~FrameMemory();
+
+  private:
+    friend class TaskVolumeRenderer;
+    struct Buffers;
+    std::unique_ptr<Buffers> Held;
+  };
+
   /// ranks: null for one process; else collective (every rank calls Render
   /// with the same camera, options and transfer function).
   TaskVolumeRenderer(const ScalarVolume& volume, const VolumeBlocks& blocks, const TransferFunction& tf,
@@ -67,9 +85,9 @@ public:
     VolumeCounters* counters = nullptr) const;
   /// The same into image, whose memory is reused: a caller that keeps it
   /// between frames saves the page faults of a new 1080p picture (about
-  /// 40 MB, some 100 ms on these machines).
+  /// 40 MB, some 100 ms on these machines); so does memory for the rest.
   void Render(const VolumeCamera& camera, const TaskVolumeOptions& options, VolumeImage& image,
-    VolumeCounters* counters = nullptr) const;
+    VolumeCounters* counters = nullptr, FrameMemory* memory = nullptr) const;
 
   /// The same picture by one block, one tile, one thread, no culling, one
   /// ray at a time (no packets): the reference the task renderer must match.

@@ -36,6 +36,14 @@ struct TileImage
     Depth.resize(std::size_t(Width) * std::size_t(Height));
   }
 
+  /// Room for pixels without reallocating (an image taken from a pool for
+  /// any part of any tile: a reallocation would fault in new pages).
+  void Reserve(std::size_t pixels)
+  {
+    Rgba.reserve(4 * pixels);
+    Depth.reserve(pixels);
+  }
+
   /// this = this over behind (this is in front). AVX2 where the CPU has
   /// it (chosen at run time), else the scalar loop; both give the same.
   void Over(const TileImage& behind);
