@@ -213,6 +213,43 @@ TEST(ScreenTileBins, ImagesEqualThoseOfTheCulledBvhTraversal)
   }
 }
 
+TEST(ScreenTileBins, FramesIntoKeptBuffersEqualFreshFrames)
+{
+  // The mapper keeps one image and one set of lists for every frame: what
+  // the last frame left (another view, size, rows, or lists not built at
+  // all) must change nothing.
+  const SurfaceKernels kernels = raysuite::testing::FluidBlock(12);
+  FluidSurfaceRayCaster caster;
+  caster.Build(kernels, SurfaceSettings());
+  SurfaceImage kept;
+  ScreenTileBins bins;
+  struct Frame
+  {
+    Eigen::Vector3d From;
+    bool Perspective, Inside;
+    int Width, Height, RowOffset, RowStride;
+  };
+  const Frame frames[] = { { { -0.4, 0.35, 0.6 }, true, false, 64, 48, 0, 1 },
+    { { 0.5, -0.3, 0.45 }, false, false, 80, 45, 0, 1 }, { { -0.4, 0.35, 0.6 }, true, true, 64, 48, 0, 1 },
+    { { 0.3, 0.6, -0.5 }, true, false, 72, 60, 1, 3 }, { { -0.4, 0.35, 0.6 }, true, false, 64, 48, 0, 1 } };
+  for (const Frame& f : frames)
+  {
+    const auto view = View(f.From, Eigen::Vector3d(0.11, 0.11, 0.11), f.Perspective, double(f.Width) / f.Height);
+    SurfaceImageRenderer::Render(caster, view.data(), f.Width, f.Height, SurfaceShading(), kept, bins, f.Inside,
+      nullptr, f.RowOffset, f.RowStride);
+    const SurfaceImage fresh = SurfaceImageRenderer::Render(caster, view.data(), f.Width, f.Height,
+      SurfaceShading(), f.Inside, nullptr, f.RowOffset, f.RowStride);
+    EXPECT_EQ(bins.IsValid(), !f.Inside) << "lists only for a camera outside the fluid";
+    EXPECT_EQ(kept.Width, fresh.Width);
+    EXPECT_EQ(kept.Height, fresh.Height);
+    EXPECT_EQ(kept.RGBA, fresh.RGBA);
+    EXPECT_EQ(kept.Depth, fresh.Depth);
+    EXPECT_EQ(kept.Counters.PrimaryRays, fresh.Counters.PrimaryRays);
+    EXPECT_EQ(kept.Counters.FirstPassHits, fresh.Counters.FirstPassHits);
+    EXPECT_EQ(kept.Counters.KernelEvaluations, fresh.Counters.KernelEvaluations);
+  }
+}
+
 TEST(ScreenTileBins, VectorWalksFindWhatOneKernelAtATimeFinds)
 {
   // AVX2 tests four listed ellipsoids at a time; the same candidates to the

@@ -188,6 +188,34 @@ TEST(TaskVolume, AReusedPictureKeepsNothingOfTheLastFrame)
   EXPECT_EQ(reused.Depth, fresh.Depth);
 }
 
+TEST(TaskVolume, FramesWithKeptMemoryEqualFramesWithout)
+{
+  // The mapper keeps one frame memory: tile images and block lists of the
+  // last frame (another tile size, view, block size) must change nothing.
+  const Field f(37, 29, 23);
+  const TransferFunction tf = Ramp(0.35f);
+  TaskVolumeRenderer::FrameMemory memory;
+  int frames = 0;
+  for (const auto& [blockSize, tileSize] : { std::pair<std::int64_t, int>{ 8, 8 }, { 5, 23 }, { 16, 3 }, { 7, 64 } })
+    for (const auto& from : { std::array<double, 3>{ 40, -25, 18 }, std::array<double, 3>{ 0.5, 0.3, 0.2 } })
+      for (bool culling : { true, false })
+      {
+        const VolumeBlocks blocks(f.Volume, blockSize);
+        const TaskVolumeRenderer renderer(f.Volume, blocks, tf);
+        TaskVolumeOptions options;
+        options.TileSize = tileSize;
+        options.OpacityCulling = culling;
+        const VolumeCamera camera = Looking(f, from, false);
+        VolumeImage kept;
+        renderer.Render(camera, options, kept, nullptr, &memory);
+        const VolumeImage fresh = renderer.Render(camera, options);
+        EXPECT_EQ(kept.Rgba, fresh.Rgba) << "block " << blockSize << " tile " << tileSize;
+        EXPECT_EQ(kept.Depth, fresh.Depth) << "block " << blockSize << " tile " << tileSize;
+        ++frames;
+      }
+  EXPECT_EQ(frames, 16);
+}
+
 TEST(TaskVolume, ConstantSlabHasTheClosedFormOpacity)
 {
   Field f(21, 11, 11, { 0.5, 0.5, 0.5 }, { 0, 0, 0 });

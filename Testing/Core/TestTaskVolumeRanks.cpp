@@ -62,6 +62,9 @@ TEST(TaskVolumeRanks, PiecesOverRanksMatchTheReference)
   const TransferFunction tf = Ramp(0.35f);
   RayCastOptions ray;
   ray.SampleDistance = 0.6;
+  // One frame memory for all the frames, as the mapper keeps it: message
+  // buffers and tile images of other tile sizes and views are reused.
+  TaskVolumeRenderer::FrameMemory memory;
   for (bool withEmpty : { false, true })
   {
     if (withEmpty && Size() < 3)
@@ -83,7 +86,8 @@ TEST(TaskVolumeRanks, PiecesOverRanksMatchTheReference)
           options.Ray = ray;
           options.TileSize = tileSize;
           VolumeCounters counters;
-          const VolumeImage image = renderer.Render(camera, options, &counters);
+          VolumeImage image;
+          renderer.Render(camera, options, image, &counters, &memory);
           EXPECT_GT(counters.RenderTasks, 0u);
           EXPECT_GT(counters.BytesSent, 0u) << "tiles travel between ranks";
           if (Rank() != 0)

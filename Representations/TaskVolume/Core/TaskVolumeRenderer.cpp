@@ -609,7 +609,7 @@ void TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVolumeOpti
         if (header.X0 < tile.X0 || header.Y0 < tile.Y0 || header.Width < 0 || header.Height < 0 ||
           header.X0 + header.Width > tile.X0 + tile.Width || header.Y0 + header.Height > tile.Y0 + tile.Height)
           throw std::runtime_error("task volume: a tile message outside its tile");
-        img = acquire(header.X0, header.Y0, header.Width, header.Height);
+        img = acquire(header.X0, header.Y0, header.Width, header.Height, true); // all copied in below
         const std::size_t pixels = img->Depth.size();
         if (bytes.size() != sizeof header + 5 * sizeof(float) * pixels)
           throw std::runtime_error("task volume: a tile message of the wrong size");
