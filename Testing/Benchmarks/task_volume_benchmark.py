@@ -1,7 +1,10 @@
 """Runs raysuite_task_volume_benchmark on a generated volume (for the task_volume_*.json specs).
 
 Usage: /usr/bin/python3 task_volume_benchmark.py FIELD [--ranks K] [ARGS...]
-FIELD: jet<N> or noise<N> (see ctdi_benchmark.py); --ranks K runs it under mpiexec -n K.
+FIELD: jet<N> or noise<N> (see ctdi_benchmark.py); --ranks K runs it under mpiexec -n K
+(which binds rank r to core r). --cpu C pins a 1-rank run to core C (taskset; "any": the
+system's choice): the two vCPUs of these machines can differ in speed by a third for hours,
+so a 1-rank figure says little unless one knows which core ran it.
 ARGS "--bricks NAME" name a brick file in the benchmark data folder.
 """
 import os
@@ -22,6 +25,14 @@ def main():
         del args[at:at + 2]
         if ranks > 1:
             launcher = ["mpiexec", "--allow-run-as-root", "--oversubscribe", "-n", str(ranks)]
+    if "--cpu" in args:
+        at = args.index("--cpu")
+        cpu = args[at + 1]
+        del args[at:at + 2]
+        if cpu != "any":
+            if launcher:
+                sys.exit("task_volume_benchmark.py: --cpu pins a 1-rank run (mpiexec binds the ranks itself)")
+            launcher = ["taskset", "-c", str(int(cpu))]
     if "--bricks" in args:
         at = args.index("--bricks") + 1
         args[at] = os.path.join(os.path.dirname(raw), args[at])
