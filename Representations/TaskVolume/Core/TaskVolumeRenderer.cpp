@@ -426,10 +426,13 @@ void TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVolumeOpti
 
   // Tile images are reused within the frame and, kept in the frame memory,
   // from frame to frame: allocating one per task costs page faults and more
-  // than the blending. Each has room for a whole tile, so any will do.
+  // than the blending. Each has room for a whole tile, so any will do; but
+  // not for tiles of more than 256^2 pixels (over 1.3 MB each, and a frame
+  // holds many at once), whose images grow to what they need.
   auto& spare = held.Spare;
-  const std::size_t tilePixels =
+  const std::size_t wholeTile =
     std::size_t(std::min(options.TileSize, camera.Width)) * std::size_t(std::min(options.TileSize, camera.Height));
+  const std::size_t tilePixels = wholeTile <= 256 * 256 ? wholeTile : 0;
   auto acquire = [&](int x0, int y0, int w, int h, bool blank = false) {
     auto& mine = spare.local();
     std::unique_ptr<TileImage> img;
