@@ -114,57 +114,6 @@ MPI_Comm ParaViewRanks()
   auto* communicator = vtkMPICommunicator::SafeDownCast(controller->GetCommunicator());
   return communicator && communicator->GetMPIComm() ? *communicator->GetMPIComm()->GetHandle() : MPI_COMM_NULL;
 }
-
-/// Window depth of the point at ray distance t along pixel (x, y)'s ray:
-/// clip z and w are affine in t with coefficients affine in the pixel's
-/// (u, v) over the ray's length, so a pixel costs a square root and two
-/// divisions instead of making its ray and projecting the point.
-class WindowDepth
-{
-public:
-  WindowDepth(const VolumeCamera& camera, const VolumeCamera::Frame& f, const double m[16])
-    : Camera(camera)
-    , F(f)
-  {
-    auto dot = [](const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
-    for (int k = 0; k < 2; ++k)
-    {
-      const double* row = m + (k == 0 ? 8 : 12);
-      Origin[k] = dot(row, camera.Position) + row[3];
-      Along[k] = dot(row, f.Forward);
-      PerU[k] = dot(row, f.Right);
-      PerV[k] = dot(row, f.Up);
-    }
-    FF = dot(f.Forward, f.Forward), RR = dot(f.Right, f.Right), UU = dot(f.Up, f.Up);
-    FR = 2 * dot(f.Forward, f.Right), FU = 2 * dot(f.Forward, f.Up), RU = 2 * dot(f.Right, f.Up);
-  }
-
-  float At(int x, int y, double t) const
-  {
-    // As VolumeCamera::Ray.
-    const double u = ((x + 0.5) * F.PixelWidth - 1) * F.HalfHeight * F.Aspect;
-    const double v = ((y + 0.5) * F.PixelHeight - 1) * F.HalfHeight;
-    double z, w;
-    if (Camera.Parallel)
-    {
-      z = Origin[0] + u * PerU[0] + v * PerV[0] + t * Along[0];
-      w = Origin[1] + u * PerU[1] + v * PerV[1] + t * Along[1];
-    }
-    else
-    {
-      const double s = t / std::sqrt(FF + u * u * RR + v * v * UU + u * FR + v * FU + u * v * RU);
-      z = Origin[0] + s * (Along[0] + u * PerU[0] + v * PerV[0]);
-      w = Origin[1] + s * (Along[1] + u * PerU[1] + v * PerV[1]);
-    }
-    return float(std::clamp(0.5 * z / w + 0.5, 0.0, 1.0));
-  }
-
-private:
-  const VolumeCamera& Camera;
-  const VolumeCamera::Frame& F;
-  double Origin[2], Along[2], PerU[2], PerV[2]; ///< of clip z (0) and w (1)
-  double FF, RR, UU, FR, FU, RU;
-};
 }
 
 vtkTaskVolumeMapper::vtkTaskVolumeMapper()
@@ -337,7 +286,6 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
     int X0 = INT_MAX, X1 = INT_MIN, Y0 = INT_MAX, Y1 = INT_MIN;
   };
   tbb::enumerable_thread_specific<Covered> covered;
-  const WindowDepth windowDepth(camera, frame, m);
   tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& rows) {
     Covered& mine = covered.local();
     for (int y = rows.begin(); y < rows.end(); ++y)
@@ -354,7 +302,15 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
           mine.Y1 = std::max(mine.Y1, y + 1);
         float depth = distributed && in.Rgba[4 * p + 3] > 0 ? 1.f - 1e-6f : 1.f;
         if (picture.Depth[p] < INFINITY)
-          depth = windowDepth.At(x, y, picture.Depth[p]);
+        {
+          double o[3], d[3];
+          camera.Ray(frame, x, y, o, d);
+          const double point[3] = { o[0] + picture.Depth[p] * d[0], o[1] + picture.Depth[p] * d[1],
+            o[2] + picture.Depth[p] * d[2] };
+          const double z = m[8] * point[0] + m[9] * point[1] + m[10] * point[2] + m[11];
+          const double w = m[12] * point[0] + m[13] * point[1] + m[14] * point[2] + m[15];
+          depth = float(std::clamp(0.5 * z / w + 0.5, 0.0, 1.0));
+        }
         in.Depth[p] = depth;
       }
   });
