@@ -246,9 +246,6 @@ struct CallbackAccess
     return UnitSphereCrossing(a, b, t0, t1, interval);
   }
 
-  // A gather over a tile's front-to-back list: the entries are ordered by
-  // a lower bound of their entry distance, so the walk ends once that
-  // bound passes the query's (culled) end, as the BVH traversal would.
   // The largest key bound a walk still takes: the query's end, with slack
   // for the keys' float rounding.
   static double KeyLimit(const FluidSurfaceRayCaster::Query* q, const FluidSurfaceRayCaster::FrontList& front)
@@ -267,6 +264,9 @@ struct CallbackAccess
     return (x >= e->X0) & (x <= e->X1) & (y >= e->Y0) & (y <= e->Y1);
   }
 
+  // A gather over a tile's front-to-back list: the entries are ordered by
+  // a lower bound of their entry distance, so the walk ends once that
+  // bound passes the query's (culled) end, as the BVH traversal would.
   static void WalkFront(FluidSurfaceRayCaster::Query* q, const FluidSurfaceRayCaster::FrontList& front)
   {
 #ifdef RAYSUITE_X86

@@ -20,6 +20,7 @@
 #include <sstream>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
@@ -171,8 +172,8 @@ VolumeImage TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVol
 void TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVolumeOptions& options, VolumeImage& image,
   VolumeCounters* counters, FrameMemory* memory) const
 {
-  FrameMemory own; // used when the caller keeps none
-  FrameMemory::Buffers& held = *(memory ? memory : &own)->Held;
+  std::optional<FrameMemory> own; // made only when the caller keeps none
+  FrameMemory::Buffers& held = *(memory ? memory : &own.emplace())->Held;
   if (options.TileSize < 1)
     throw std::invalid_argument("tile size must be at least one pixel");
   const auto frame = camera.MakeFrame();
