@@ -2,8 +2,8 @@
 // raysuite_task_volume_benchmark: one Task Volume frame of a raw float32
 // volume, timed, with its counters and the sampling throughput per core;
 // optionally the RMSE against the single-block reference at another sample
-// distance. Under mpiexec every rank holds a z-slab of the volume and the
-// frame is distributed. With --bricks FILE: the offline first image from a
+// distance. Under mpiexec every rank holds a slab of the volume (--split:
+// across x, y or z) and the frame is distributed. With --bricks FILE: the offline first image from a
 // brick file (written from the raw volume when missing), next to the frame
 // from memory and the pure read time of the bricks, the file's pages dropped
 // from the page cache before each. Prints one RAYSUITE_METRICS line on rank 0
@@ -58,7 +58,8 @@ int main(int argc, char** argv)
   std::map<std::string, std::string> opt{ { "--width", "1920" }, { "--height", "1080" }, { "--block", "32" },
     { "--tile", "64" }, { "--step", "1" }, { "--reference-step", "0" }, { "--culling", "1" }, { "--empty", "1" },
     { "--priority", "1" }, { "--threads", "0" }, { "--termination", "0.99" }, { "--bricks", "" },
-    { "--depth", "0" }, { "--trace", "" }, { "--split", "2" }, { "--packets", "1" } };
+    { "--depth", "0" }, { "--trace", "" }, { "--split", "2" }, { "--packets", "1" },
+    { "--helper", "1" } };
   std::int64_t n = 0;
   // Options in pairs, each one known: a stray or misspelt one (say
   // "--split 0" as one argument) is an error, not a silent default.
@@ -79,7 +80,7 @@ int main(int argc, char** argv)
   {
     std::cerr << "usage: raysuite_task_volume_benchmark --raw FILE --size N [--width W --height H --block B "
                  "--tile T --step S --reference-step R --culling 0|1 --empty 0|1 --priority 0|1 --threads K "
-                 "--termination A --depth Z --bricks FILE --packets 0|1 --split 0|1|2 --trace FILE]\n";
+                 "--termination A --depth Z --bricks FILE --packets 0|1 --split 0|1|2 --helper 0|1 --trace FILE]\n";
     MPI_Finalize();
     return 2;
   }
@@ -90,7 +91,15 @@ int main(int argc, char** argv)
   const std::int64_t depth = std::stoll(opt["--depth"]) > 0 ? std::stoll(opt["--depth"]) : n;
   const int split = std::stoi(opt["--split"]);
   const std::int64_t extent[3] = { n, n, depth };
-  const std::int64_t s0 = (extent[split] - 1) * rank / ranks, s1 = (extent[split] - 1) * (rank + 1) / ranks;
+  // The slab borders on block borders: a border through a block would leave
+  // the next rank a sliver of it, one cell thick, whose tasks set up every
+  // ray of the block's footprint for a sample or two (5% of a 2-rank frame).
+  const std::int64_t block = std::stoll(opt["--block"]);
+  auto border = [&](int r) {
+    const std::int64_t even = (extent[split] - 1) * r / ranks;
+    return std::min(extent[split] - 1, (even + block / 2) / block * block);
+  };
+  const std::int64_t s0 = border(rank), s1 = border(rank + 1);
   std::int64_t low[3] = { 0, 0, 0 }, dims[3] = { n, n, depth };
   low[split] = s0, dims[split] = s1 - s0 + 1;
   std::vector<float> values(std::size_t(dims[0] * dims[1] * dims[2]));
@@ -141,9 +150,10 @@ int main(int argc, char** argv)
   o.Ray.EarlyTermination = std::stof(opt["--termination"]);
   o.Ray.Packets = opt["--packets"] == "1";
   o.Threads = cores;
+  o.IdleCoreHelper = opt["--helper"] == "1";
   o.TraceFile = opt["--trace"];
   auto t0 = std::chrono::steady_clock::now();
-  const VolumeBlocks blocks(volume, std::stoll(opt["--block"]));
+  const VolumeBlocks blocks(volume, block);
   const double blockSeconds = Since(t0);
   const TaskVolumeRenderer renderer(volume, blocks, tf, &group);
   VolumeCounters counters;
@@ -179,7 +189,7 @@ int main(int argc, char** argv)
       all.Dims = { n, n, depth };
       all.Offset = { 0, 0, 0 };
       all.Values = whole.data();
-      WriteBrickFile(path, all, std::stoll(opt["--block"]), "jet");
+      WriteBrickFile(path, all, block, "jet");
     }
     MPI_Barrier(MPI_COMM_WORLD);
     auto file = std::make_shared<const BrickFileReader>(path);
@@ -222,12 +232,12 @@ int main(int argc, char** argv)
     std::printf("RAYSUITE_METRICS {\"seconds\": %.6f, \"blocks_seconds\": %.6f, \"samples\": %llu, "
                 "\"msamples_per_second_per_core\": %.3f, \"blocks_visible\": %llu, \"blocks_empty\": %llu, "
                 "\"render_tasks\": %llu, \"cancelled\": %llu, \"composites\": %llu, \"threads\": %d, "
-                "\"ranks\": %d, \"bytes_sent\": %llu, \"first_frame_seconds\": %.6f%s",
+                "\"ranks\": %d, \"bytes_sent\": %llu, \"helper_tasks\": %llu, \"first_frame_seconds\": %.6f%s",
       seconds, blockSeconds, (unsigned long long)counters.Samples,
       double(counters.Samples) / seconds / (cores * ranks) / 1e6, (unsigned long long)counters.BlocksVisible,
       (unsigned long long)counters.BlocksSkippedEmpty, (unsigned long long)counters.RenderTasks,
       (unsigned long long)counters.RenderTasksCancelled, (unsigned long long)counters.CompositeSteps, cores, ranks,
-      (unsigned long long)counters.BytesSent, firstFrame, extra.c_str());
+      (unsigned long long)counters.BytesSent, (unsigned long long)counters.HelperTasks, firstFrame, extra.c_str());
   const double reference = std::stod(opt["--reference-step"]);
   if (reference > 0 && rank == 0 && ranks == 1)
   {

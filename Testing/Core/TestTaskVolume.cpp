@@ -3,6 +3,7 @@
 // against the single-block, single-tile, single-thread reference, and
 // against closed forms.
 #include "BoxVisibilityOrder.h"
+#include "IdleCoreWorker.h"
 #include "TaskVolumeFixtures.h"
 #include "TaskVolumeRenderer.h"
 
@@ -14,7 +15,9 @@
 #include <fstream>
 #include <iterator>
 #include <random>
+#include <thread>
 
+#include <sched.h>
 #include <unistd.h>
 
 using namespace raysuite::tv;
@@ -616,3 +619,39 @@ TEST(TaskVolume, BadBrickFilesAreRefused)
   EXPECT_THROW(WriteBrickFile(path, f.Volume, 0, "v"), std::invalid_argument);
   EXPECT_FALSE(std::filesystem::exists(path));
 }
+
+#ifdef __linux__
+TEST(IdleCoreWorker, RunsEveryJobOnOneThreadAtIdlePriorityOnEveryCore)
+{
+  ASSERT_TRUE(IdleCoreWorker::Available());
+  IdleCoreWorker worker;
+  std::thread::id first, second;
+  int policy = -1, cores = 0;
+  worker.Start([&] {
+    first = std::this_thread::get_id();
+    policy = sched_getscheduler(0);
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    if (sched_getaffinity(0, sizeof set, &set) == 0)
+      cores = CPU_COUNT(&set);
+  });
+  worker.Wait();
+  worker.Start([&] { second = std::this_thread::get_id(); });
+  worker.Wait();
+  EXPECT_NE(first, std::this_thread::get_id()) << "a thread of its own";
+  EXPECT_EQ(first, second) << "kept from job to job (its tile images stay one set)";
+  EXPECT_EQ(policy, SCHED_IDLE) << "runs only on a core nothing else wants";
+  EXPECT_EQ(cores, int(sysconf(_SC_NPROCESSORS_ONLN))) << "any core, not only the one this rank is bound to";
+}
+
+TEST(IdleCoreWorker, WaitThrowsWhatTheJobThrew)
+{
+  IdleCoreWorker worker;
+  worker.Start([] { throw std::runtime_error("brick unreadable"); });
+  EXPECT_THROW(worker.Wait(), std::runtime_error);
+  bool ran = false;
+  worker.Start([&] { ran = true; });
+  EXPECT_NO_THROW(worker.Wait());
+  EXPECT_TRUE(ran) << "the thread lives on";
+}
+#endif

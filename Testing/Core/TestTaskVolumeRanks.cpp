@@ -148,6 +148,57 @@ TEST(TaskVolumeRanks, AnOpaqueFrontRankCancelsTheRanksBehind)
   }
 }
 
+TEST(TaskVolumeRanks, IdleCoreHelpersChangeNoPixel)
+{
+  // Rank 0 holds almost all of the volume, so the other ranks are done
+  // early and their cores idle: rank 0's helper may render there. Who
+  // renders a task must not matter: without culling (whose stop opacities
+  // depend on the order tasks finish) the picture is the same bit for bit,
+  // with it within 1/255 of the reference.
+  const RankGroup ranks(MPI_COMM_WORLD);
+  const Field f(41, 27, 19);
+  std::array<std::int64_t, 3> low{ 0, 0, 0 }, high{ 34, 26, 18 };
+  if (Rank() > 0)
+  {
+    low[0] = 34 + (Rank() - 1) * 6 / (Size() - 1);
+    high[0] = Rank() == Size() - 1 ? 40 : 34 + Rank() * 6 / (Size() - 1);
+  }
+  const FieldPiece piece(f, low, high);
+  const TransferFunction tf = Ramp(0.35f);
+  const VolumeBlocks blocks(piece.Volume, 6);
+  const TaskVolumeRenderer renderer(piece.Volume, blocks, tf, &ranks);
+  TaskVolumeRenderer::FrameMemory memory;
+  for (const auto& from : { std::array<double, 3>{ 45, -30, 20 }, std::array<double, 3>{ -35, 30, -25 } })
+  {
+    const VolumeCamera camera = Looking(f, from, false, 160, 120);
+    for (bool culling : { false, true })
+    {
+      TaskVolumeOptions options;
+      options.Ray.SampleDistance = 0.05; // frames long enough (0.1 s) for a helper to come in
+      options.TileSize = 8;
+      options.OpacityCulling = culling;
+      VolumeImage with, without;
+      VolumeCounters helped, alone;
+      renderer.Render(camera, options, with, &helped, &memory);
+      options.IdleCoreHelper = false;
+      renderer.Render(camera, options, without, &alone, &memory);
+      EXPECT_EQ(alone.HelperTasks, 0u);
+      EXPECT_EQ(helped.RenderTasks + helped.RenderTasksCancelled, alone.RenderTasks + alone.RenderTasksCancelled)
+        << "every task once, whoever runs it";
+      if (Rank() != 0)
+        continue;
+      if (!culling)
+      {
+        EXPECT_EQ(with.Rgba, without.Rgba) << "from " << from[0];
+        EXPECT_EQ(with.Depth, without.Depth) << "from " << from[0];
+        EXPECT_EQ(helped.Samples, alone.Samples);
+      }
+      const VolumeImage reference = TaskVolumeRenderer::Reference(f.Volume, tf, camera, options.Ray);
+      EXPECT_LE(MaxDifference(with, reference), 1.0 / 255) << "from " << from[0] << (culling ? " culling" : "");
+    }
+  }
+}
+
 int main(int argc, char** argv)
 {
   MPI_Init(&argc, &argv);

@@ -3,6 +3,7 @@
 add_library(RaySuiteTaskVolumeCore STATIC
   BlockRayCaster.cpp
   BoxVisibilityOrder.cpp
+  IdleCoreWorker.cpp
   BrickFile.cpp
   RankExchange.cpp
   RankGroup.cpp

@@ -2,6 +2,7 @@
 #include "TaskVolumeRenderer.h"
 
 #include "BoxVisibilityOrder.h"
+#include "IdleCoreWorker.h"
 #include "RankExchange.h"
 #include "TileCompositingTree.h"
 
@@ -118,6 +119,7 @@ struct TaskVolumeRenderer::FrameMemory::Buffers
   std::vector<std::array<int, 4>> Footprint;
   tbb::enumerable_thread_specific<std::vector<std::unique_ptr<TileImage>>> Spare; ///< per thread
   RankExchange::Buffers Messages;
+  std::unique_ptr<IdleCoreWorker> Helper; ///< made by the first frame over ranks that wants one
 };
 
 TaskVolumeRenderer::FrameMemory::FrameMemory()
@@ -390,7 +392,7 @@ void TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVolumeOpti
       queue.push({ nearest - 0.5, 0, Task::IoTask, b });
     }
 
-  std::atomic<std::uint64_t> tasks{ 0 }, cancelled{ 0 }, composites{ 0 };
+  std::atomic<std::uint64_t> tasks{ 0 }, cancelled{ 0 }, composites{ 0 }, helped{ 0 };
   std::atomic<std::size_t> remaining{ localTasks + ioTasks }, reading{ ioTasks };
   std::atomic<std::uint64_t> loaded{ 0 }, bytesRead{ 0 };
   const bool tracing = !options.TraceFile.empty();
@@ -400,7 +402,7 @@ void TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVolumeOpti
   auto record = [&](const char* kind, double start, std::uint32_t block, std::uint32_t tile) {
     if (tracing)
       trace.local().push_back({ kind, start, now() - start,
-        // the thread talking MPI is outside the workers' arena: listed as -1
+        // a thread outside the workers' arena (the idle-core helper): -2
         tbb::this_task_arena::current_thread_index(), block, tile });
   };
   image.Width = camera.Width, image.Height = camera.Height;
@@ -646,6 +648,34 @@ void TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVolumeOpti
           throw std::runtime_error("task volume: a message of an unknown kind");
       }
     };
+    IdleCoreWorker* helper = nullptr;
+    if (options.IdleCoreHelper && IdleCoreWorker::Available())
+    {
+      if (!held.Helper)
+        held.Helper = std::make_unique<IdleCoreWorker>();
+      helper = held.Helper.get();
+      helper->Start([&] {
+        Task task;
+        VolumeCounters& mine = work.local();
+        while (!(queue.empty() && reading.load() == 0))
+        {
+          // Tasks only once it has a core to itself, and until one of them
+          // was interrupted (the core is wanted again).
+          if (!IdleCoreWorker::KeptCoreFor(std::chrono::milliseconds(5)))
+            continue;
+          while (queue.try_pop(task))
+          {
+            const auto wall = std::chrono::steady_clock::now();
+            const auto cpu = IdleCoreWorker::ThreadTime();
+            process(task, mine);
+            helped.fetch_add(task.Tile != Task::IoTask);
+            if ((std::chrono::steady_clock::now() - wall) - (IdleCoreWorker::ThreadTime() - cpu) >
+              std::chrono::microseconds(500))
+              break;
+          }
+        }
+      });
+    }
     arena.execute([&] {
       for (int w = 1; w < threads; ++w)
         group.run(worker);
@@ -654,6 +684,7 @@ void TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVolumeOpti
       // probes and the sends' tests) cost about as much as the gaps of a
       // 1-rank frame between tasks, some 40 ms of a 2-rank 1080p frame.
       auto polled = std::chrono::steady_clock::now() - std::chrono::hours(1);
+      std::chrono::microseconds idle(10);
       while (!(remaining.load() == 0 && exchange->DataReceived() == expected))
       {
         const bool have = queue.try_pop(task);
@@ -668,11 +699,16 @@ void TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVolumeOpti
         }
         if (have)
           process(task, work.local());
+        // Idle: waits longer the longer nothing comes (up to 1 ms), so that
+        // the helpers on this core are not woken off it at every look.
+        idle = any ? std::chrono::microseconds(20) : std::min(2 * idle, std::chrono::microseconds(1000));
         if (!any)
-          std::this_thread::sleep_for(std::chrono::microseconds(20));
+          std::this_thread::sleep_for(idle);
       }
       group.wait();
     });
+    if (helper)
+      helper->Wait();
     exchange->Finish(receive);
   }
 
@@ -739,14 +775,15 @@ void TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVolumeOpti
   total.BytesSent = exchange ? exchange->BytesSent() : 0;
   total.BlocksLoaded = loaded;
   total.BytesRead = bytesRead;
+  total.HelperTasks = helped;
   if (Ranks)
   {
-    std::uint64_t values[11] = { total.BlocksVisible, total.BlocksSkippedEmpty, total.RenderTasks,
+    std::uint64_t values[12] = { total.BlocksVisible, total.BlocksSkippedEmpty, total.RenderTasks,
       total.RenderTasksCancelled, total.Samples, total.NanSamples, total.GradientEvaluations, total.CompositeSteps,
-      total.BytesSent, total.BlocksLoaded, total.BytesRead };
-    MPI_Allreduce(MPI_IN_PLACE, values, 11, MPI_UINT64_T, MPI_SUM, Ranks->Comm());
+      total.BytesSent, total.BlocksLoaded, total.BytesRead, total.HelperTasks };
+    MPI_Allreduce(MPI_IN_PLACE, values, 12, MPI_UINT64_T, MPI_SUM, Ranks->Comm());
     total = { values[0], values[1], values[2], values[3], values[4], values[5], values[6], values[7], values[8],
-      values[9], values[10] };
+      values[9], values[10], values[11] };
   }
   if (counters)
     *counters = total;

@@ -25,6 +25,10 @@ struct TaskVolumeOptions
   std::string TraceFile;
   /// Render threads of this rank; 0: the cores of the machine over its ranks.
   int Threads = 0;
+  /// Over ranks: one more render thread per rank that runs only on a core
+  /// nothing else wants (IdleCoreWorker), such as that of a rank waiting
+  /// for the others.
+  bool IdleCoreHelper = true;
 };
 
 /// The final image: premultiplied RGBA floats and first-significant depth

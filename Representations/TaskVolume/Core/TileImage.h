@@ -76,7 +76,8 @@ struct VolumeCounters
 {
   std::uint64_t BlocksVisible = 0, BlocksSkippedEmpty = 0, RenderTasks = 0, RenderTasksCancelled = 0,
                 Samples = 0, NanSamples = 0, GradientEvaluations = 0, CompositeSteps = 0, BytesSent = 0,
-                BlocksLoaded = 0, BytesRead = 0; ///< offline: bricks read this frame
+                BlocksLoaded = 0, BytesRead = 0, ///< offline: bricks read this frame
+                HelperTasks = 0; ///< render tasks run by the ranks' idle-core helpers
 };
 
 } // namespace raysuite::tv
