@@ -684,7 +684,7 @@ void TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVolumeOpti
       // probes and the sends' tests) cost about as much as the gaps of a
       // 1-rank frame between tasks, some 40 ms of a 2-rank 1080p frame.
       auto polled = std::chrono::steady_clock::now() - std::chrono::hours(1);
-      std::chrono::microseconds idle(10);
+      std::chrono::microseconds idle(10); // doubled before the first wait: 20 us
       while (!(remaining.load() == 0 && exchange->DataReceived() == expected))
       {
         const bool have = queue.try_pop(task);
