@@ -14,9 +14,9 @@
         Colour, opacity, range, shading and the array come from the display.
       </Documentation>
       <IntVectorProperty name="BlockSize" label="Block Size" command="SetBlockSize"
-                         number_of_elements="1" default_values="32">
-        <IntRangeDomain name="range" min="1" max="4096"/>
-        <Documentation>Cells per block edge: smaller blocks skip more empty space and cull more, larger ones cost fewer tasks (16 is faster on sparse volumes, 32 on dense ones: Documentation/TaskVolume.md). Offline, the brick file's brick size is used.</Documentation>
+                         number_of_elements="1" default_values="0">
+        <IntRangeDomain name="range" min="0" max="4096"/>
+        <Documentation>Cells per block edge: smaller blocks skip more empty space and cull more, larger ones cost fewer tasks and fewer ray set-ups (Documentation/TaskVolume.md). 0 (the default): automatic, per frame blocks of 64 unless their non-empty blocks hold over a quarter more of the volume than blocks of 32 do under the current transfer function, then 32 (dense volumes render faster in large blocks, sparse ones in small). Offline, the brick file's brick size is used.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="TileSize" label="Tile Size" command="SetTileSize"
                          number_of_elements="1" default_values="64">

@@ -2,6 +2,7 @@
 #include "vtkTaskVolumeMapper.h"
 
 #include "RaySuiteImageQuad.h"
+#include "AutomaticBlockSize.h"
 #include "TaskVolumeRenderer.h"
 
 #include "vtkCamera.h"
@@ -46,6 +47,7 @@ struct vtkTaskVolumeMapper::Internals
   std::vector<float> Values;
   ScalarVolume Volume;
   std::unique_ptr<VolumeBlocks> Blocks;
+  std::unique_ptr<VolumeBlocks> LargeBlocks; ///< block size 0: blocks twice as large, chosen per frame
   raysuite::ImageQuad Quad;
   std::vector<unsigned char> Rgba;
   std::vector<float> Depth;
@@ -187,7 +189,10 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
       }
       in.Volume.Values = in.Values.data();
     }
-    in.Blocks = std::make_unique<VolumeBlocks>(in.Volume, this->BlockSize);
+    const bool automatic = this->BlockSize == 0;
+    in.Blocks = std::make_unique<VolumeBlocks>(in.Volume, automatic ? AutomaticSmallBlocks : this->BlockSize);
+    in.LargeBlocks =
+      automatic ? std::make_unique<VolumeBlocks>(in.Volume, 2 * AutomaticSmallBlocks) : nullptr;
     in.Built = stamp;
     in.BuiltBlockSize = this->BlockSize;
   }
@@ -253,7 +258,12 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
     if (offline)
       TaskVolumeRenderer(*offline, tf, ranks).Render(camera, options, picture, &counters, &in.Memory);
     else
-      TaskVolumeRenderer(in.Volume, *in.Blocks, tf, ranks).Render(camera, options, picture, &counters, &in.Memory);
+    {
+      const bool large =
+        in.LargeBlocks && AutomaticBlockSize(*in.Blocks, *in.LargeBlocks, tf, ranks) == in.LargeBlocks->BlockSize;
+      TaskVolumeRenderer(in.Volume, large ? *in.LargeBlocks : *in.Blocks, tf, ranks)
+        .Render(camera, options, picture, &counters, &in.Memory);
+    }
   }
   catch (const std::exception& e)
   {

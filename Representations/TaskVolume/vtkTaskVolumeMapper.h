@@ -35,9 +35,12 @@ public:
   vtkTypeMacro(vtkTaskVolumeMapper, vtkVolumeMapper);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
-  /// Cells per block edge (offline: the brick file's).
-  vtkSetClampMacro(BlockSize, int, 1, 4096);
+  /// Cells per block edge (offline: the brick file's); 0: automatic, per
+  /// frame blocks of AutomaticSmallBlocks or twice that (AutomaticBlockSize).
+  vtkSetClampMacro(BlockSize, int, 0, 4096);
   vtkGetMacro(BlockSize, int);
+  /// The smaller of the two automatic block sizes (the other is twice it).
+  static constexpr int AutomaticSmallBlocks = 32;
   /// Pixels per tile edge.
   vtkSetClampMacro(TileSize, int, 1, 8192);
   vtkGetMacro(TileSize, int);
@@ -82,7 +85,7 @@ protected:
   vtkTaskVolumeMapper();
   ~vtkTaskVolumeMapper() override;
 
-  int BlockSize = 32;
+  int BlockSize = 0;
   int TileSize = 64;
   double SampleDistance = 0.0;
   bool SkipEmptyBlocks = true;

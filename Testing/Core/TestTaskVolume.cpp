@@ -2,6 +2,7 @@
 // Task-based volume rendering (blocks x tiles, tree compositing, culling)
 // against the single-block, single-tile, single-thread reference, and
 // against closed forms.
+#include "AutomaticBlockSize.h"
 #include "BoxVisibilityOrder.h"
 #include "IdleCoreWorker.h"
 #include "TaskVolumeFixtures.h"
@@ -618,6 +619,33 @@ TEST(TaskVolume, BadBrickFilesAreRefused)
   EXPECT_THROW(WriteBrickFile("/nonexistent/x.tvb", f.Volume, 2, "v"), std::runtime_error);
   EXPECT_THROW(WriteBrickFile(path, f.Volume, 0, "v"), std::invalid_argument);
   EXPECT_FALSE(std::filesystem::exists(path));
+}
+
+TEST(TaskVolume, AutomaticBlockSizeIsLargeForDenseAndSmallForSparseVolumes)
+{
+  // A 33^3 volume, 1 on the vertices [14, 18]^3 and 0 elsewhere: the cube
+  // meets 2^3 blocks of 8 cells (4,096 cells) and 2^3 blocks of 16 (32,768).
+  ScalarVolume v;
+  v.Dims = { 33, 33, 33 };
+  std::vector<float> values(33 * 33 * 33, 0.f);
+  for (int k = 14; k <= 18; ++k)
+    for (int j = 14; j <= 18; ++j)
+      for (int i = 14; i <= 18; ++i)
+        values[std::size_t(i + 33 * (j + 33 * k))] = 1.f;
+  v.Values = values.data();
+  const VolumeBlocks small(v, 8), large(v, 16);
+  const TransferFunction sparse({ { 1, 1, 1, 0 }, { 1, 1, 1, 0.5f } }, 0.0, 1.0);
+  const TransferFunction dense({ { 1, 1, 1, 0.1f }, { 1, 1, 1, 0.5f } }, 0.0, 1.0);
+  EXPECT_EQ(AutomaticBlockSize(small, large, sparse, nullptr), 8) << "large blocks would render 8x the cells";
+  EXPECT_EQ(AutomaticBlockSize(small, large, dense, nullptr), 16) << "nothing to skip: fewer tasks and set-ups";
+  // NaN blocks are empty, like transparent ones.
+  std::fill(values.begin(), values.end(), std::nanf(""));
+  for (int k = 14; k <= 18; ++k)
+    for (int j = 14; j <= 18; ++j)
+      for (int i = 14; i <= 18; ++i)
+        values[std::size_t(i + 33 * (j + 33 * k))] = 1.f;
+  const VolumeBlocks nanSmall(v, 8), nanLarge(v, 16);
+  EXPECT_EQ(AutomaticBlockSize(nanSmall, nanLarge, dense, nullptr), 8);
 }
 
 #ifdef __linux__

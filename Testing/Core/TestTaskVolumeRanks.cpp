@@ -3,6 +3,7 @@
 // each rank holds one piece of the volume; the image assembled on rank 0
 // must equal the single-block, single-rank reference, and the frame's work
 // and traffic must show in the counters, totalled over the ranks.
+#include "AutomaticBlockSize.h"
 #include "TaskVolumeFixtures.h"
 #include "TaskVolumeRenderer.h"
 
@@ -197,6 +198,34 @@ TEST(TaskVolumeRanks, IdleCoreHelpersChangeNoPixel)
       EXPECT_LE(MaxDifference(with, reference), 1.0 / 255) << "from " << from[0] << (culling ? " culling" : "");
     }
   }
+}
+
+TEST(TaskVolumeRanks, AutomaticBlockSizeIsOneAnswerOnEveryRank)
+{
+  // The ranks' pieces differ (rank 0's may be all empty where another's is
+  // dense), but every rank must cut the volume alike: the blocks lie on one
+  // global grid. Dense under a transparent-nowhere function, sparse under a
+  // high threshold, so both answers come up.
+  const RankGroup ranks(MPI_COMM_WORLD);
+  const Field f(45, 38, 29);
+  const FieldPiece piece = MyPiece(f, false);
+  const VolumeBlocks small(piece.Volume, 4), large(piece.Volume, 8);
+  std::vector<std::int64_t> answers;
+  for (float threshold : { 0.f, 0.45f, 0.8f, 0.95f })
+  {
+    std::vector<std::array<float, 4>> table(256);
+    for (int i = 0; i < 256; ++i)
+      table[std::size_t(i)] = { 1, 1, 1, float(i) / 255.f * 1.2f < threshold ? 0.f : 0.3f };
+    const TransferFunction tf(table, 0.0, 1.2);
+    const std::int64_t mine = AutomaticBlockSize(small, large, tf, &ranks);
+    std::int64_t low = mine, high = mine;
+    MPI_Allreduce(MPI_IN_PLACE, &low, 1, MPI_INT64_T, MPI_MIN, MPI_COMM_WORLD);
+    MPI_Allreduce(MPI_IN_PLACE, &high, 1, MPI_INT64_T, MPI_MAX, MPI_COMM_WORLD);
+    EXPECT_EQ(low, high) << "threshold " << threshold;
+    answers.push_back(mine);
+  }
+  EXPECT_EQ(answers.front(), 8) << "dense: the large blocks";
+  EXPECT_EQ(answers.back(), 4) << "sparse: the small blocks";
 }
 
 int main(int argc, char** argv)

@@ -1,6 +1,7 @@
 # VTK-free core of TaskVolume: task-based volume rendering, blocks x tiles
 # (unit tested in Testing/Core).
 add_library(RaySuiteTaskVolumeCore STATIC
+  AutomaticBlockSize.cpp
   BlockRayCaster.cpp
   BoxVisibilityOrder.cpp
   IdleCoreWorker.cpp
