@@ -16,7 +16,7 @@
       <IntVectorProperty name="BlockSize" label="Block Size" command="SetBlockSize"
                          number_of_elements="1" default_values="0">
         <IntRangeDomain name="range" min="0" max="4096"/>
-        <Documentation>Cells per block edge: smaller blocks skip more empty space and cull more, larger ones cost fewer tasks and fewer ray set-ups (Documentation/TaskVolume.md). 0 (the default): automatic, per frame blocks of 64 unless their non-empty blocks hold over a quarter more of the volume than blocks of 32 do under the current transfer function, then 32 (dense volumes render faster in large blocks, sparse ones in small). Offline, the brick file's brick size is used.</Documentation>
+        <Documentation>Cells per block edge: smaller blocks skip more empty space and cull more, larger ones cost fewer tasks and fewer ray set-ups (Documentation/TaskVolume.md). 0 (the default): automatic, per frame the largest of 32, 64 and 128 whose non-empty blocks hold at most a quarter more of the volume than those of 32 under the current transfer function (dense volumes render faster in large blocks, sparse ones in small). Offline, the brick file's brick size is used.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="TileSize" label="Tile Size" command="SetTileSize"
                          number_of_elements="1" default_values="64">
@@ -44,9 +44,9 @@
         <Documentation>Pending render tasks nearest the camera run first (helps opacity culling).</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="EarlyTermination" label="Early Termination" command="SetEarlyTermination"
-                            number_of_elements="1" default_values="0.99" panel_visibility="advanced">
+                            number_of_elements="1" default_values="0.996" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0.5" max="1"/>
-        <Documentation>A ray stops at this accumulated opacity within a block (1: never).</Documentation>
+        <Documentation>A ray stops at this accumulated opacity, across blocks (and a tile's blocks behind are cancelled once its front part reaches it everywhere); 1: never. The default, 0.996 (1 - 1/255), stops once what lies behind can change a pixel by less than one 8-bit level; 0.99 is 8% faster on a dense volume and 15% further from the converged picture (Documentation/TaskVolume.md).</Documentation>
       </DoubleVectorProperty>
       <StringVectorProperty name="TraceFile" label="Trace File" command="SetTraceFile"
                             number_of_elements="1" default_values="" panel_visibility="advanced">

@@ -32,6 +32,7 @@
 #include <algorithm>
 #include <climits>
 #include <cmath>
+#include <iterator>
 #include <memory>
 #include <vector>
 
@@ -47,7 +48,7 @@ struct vtkTaskVolumeMapper::Internals
   std::vector<float> Values;
   ScalarVolume Volume;
   std::unique_ptr<VolumeBlocks> Blocks;
-  std::unique_ptr<VolumeBlocks> LargeBlocks; ///< block size 0: blocks twice as large, chosen per frame
+  std::vector<std::unique_ptr<VolumeBlocks>> LargerBlocks; ///< block size 0: the larger cuts, one chosen per frame
   raysuite::ImageQuad Quad;
   std::vector<unsigned char> Rgba;
   std::vector<float> Depth;
@@ -190,9 +191,11 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
       in.Volume.Values = in.Values.data();
     }
     const bool automatic = this->BlockSize == 0;
-    in.Blocks = std::make_unique<VolumeBlocks>(in.Volume, automatic ? AutomaticSmallBlocks : this->BlockSize);
-    in.LargeBlocks =
-      automatic ? std::make_unique<VolumeBlocks>(in.Volume, 2 * AutomaticSmallBlocks) : nullptr;
+    in.Blocks = std::make_unique<VolumeBlocks>(in.Volume, automatic ? AutomaticBlockSizes[0] : this->BlockSize);
+    in.LargerBlocks.clear();
+    if (automatic)
+      for (std::size_t c = 1; c < std::size(AutomaticBlockSizes); ++c)
+        in.LargerBlocks.push_back(std::make_unique<VolumeBlocks>(in.Volume, AutomaticBlockSizes[c]));
     in.Built = stamp;
     in.BuiltBlockSize = this->BlockSize;
   }
@@ -243,6 +246,9 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   options.Ray.SampleDistance =
     this->SampleDistance > 0 ? this->SampleDistance : std::min({ spacing[0], spacing[1], spacing[2] });
   options.Ray.EarlyTermination = float(this->EarlyTermination);
+  // Tiles are cancelled at the opacity rays stop at: a ray in a block behind
+  // ends where a single ray would.
+  options.CullingOpacity = options.Ray.EarlyTermination;
   options.Ray.Shading = property->GetShade(0) != 0;
   options.Ray.Ambient = float(property->GetAmbient(0));
   options.Ray.Diffuse = float(property->GetDiffuse(0));
@@ -259,10 +265,15 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
       TaskVolumeRenderer(*offline, tf, ranks).Render(camera, options, picture, &counters, &in.Memory);
     else
     {
-      const bool large =
-        in.LargeBlocks && AutomaticBlockSize(*in.Blocks, *in.LargeBlocks, tf, ranks) == in.LargeBlocks->BlockSize;
-      TaskVolumeRenderer(in.Volume, large ? *in.LargeBlocks : *in.Blocks, tf, ranks)
-        .Render(camera, options, picture, &counters, &in.Memory);
+      const VolumeBlocks* blocks = in.Blocks.get();
+      if (!in.LargerBlocks.empty())
+      {
+        std::vector<const VolumeBlocks*> cuts{ blocks };
+        for (const auto& cut : in.LargerBlocks)
+          cuts.push_back(cut.get());
+        blocks = cuts[AutomaticBlockSize(cuts, tf, ranks)];
+      }
+      TaskVolumeRenderer(in.Volume, *blocks, tf, ranks).Render(camera, options, picture, &counters, &in.Memory);
     }
   }
   catch (const std::exception& e)

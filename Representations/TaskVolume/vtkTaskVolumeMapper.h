@@ -36,11 +36,9 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// Cells per block edge (offline: the brick file's); 0: automatic, per
-  /// frame blocks of AutomaticSmallBlocks or twice that (AutomaticBlockSize).
+  /// frame one of AutomaticBlockSizes (AutomaticBlockSize).
   vtkSetClampMacro(BlockSize, int, 0, 4096);
   vtkGetMacro(BlockSize, int);
-  /// The smaller of the two automatic block sizes (the other is twice it).
-  static constexpr int AutomaticSmallBlocks = 32;
   /// Pixels per tile edge.
   vtkSetClampMacro(TileSize, int, 1, 8192);
   vtkGetMacro(TileSize, int);
@@ -91,7 +89,7 @@ protected:
   bool SkipEmptyBlocks = true;
   bool OpacityCulling = true;
   bool PriorityScheduling = true;
-  double EarlyTermination = 0.99;
+  double EarlyTermination = 0.996; ///< 1 - 1/255: what is behind changes no 8-bit level
   char* TraceFile = nullptr;
   vtkIdType FrameCounters[NumberOfFrameCounters] = {};
   double WholeBounds[6] = { 1, -1, 1, -1, 1, -1 };

@@ -1,6 +1,6 @@
 """Task Volume against ParaView's "Ray Cast Only" volume mapper: the same volume, transfer function and view.
 
-Usage: xvfb-run -a pvbatch task_volume_vs_paraview_pipeline.py RENDERER N WIDTH HEIGHT [FRAMES [FXAA]]
+Usage: xvfb-run -a pvbatch task_volume_vs_paraview_pipeline.py RENDERER N WIDTH HEIGHT [FRAMES [FXAA [TERMINATION]]]
 RENDERER: task, paraview or reference; N: the wavelet is N^3 points. Renders
 FRAMES frames (camera rotated 1 degree each, so every frame is a full render)
 and prints RAYSUITE_METRICS with the median seconds per frame; the last frame is
@@ -10,7 +10,8 @@ of 1/8 voxel without early termination (converged); when its picture of the
 same view is there, task and paraview also report their RMSE (of 255) against it.
 FXAA 0 switches off ParaView's default full-screen anti-aliasing pass in the
 view (the same cost for both renderers: a pass over every pixel in Mesa's
-llvmpipe); such frames are saved as <renderer>_<N>_nofxaa.png.
+llvmpipe); such frames are saved as <renderer>_<N>_nofxaa.png. TERMINATION sets
+Task Volume's early termination (default: the representation's).
 """
 import json
 import os
@@ -23,6 +24,7 @@ import paraview.simple as pvs
 renderer, n, width, height = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4])
 frames = int(sys.argv[5]) if len(sys.argv) > 5 else 5
 fxaa = int(sys.argv[6]) if len(sys.argv) > 6 else 1
+termination = float(sys.argv[7]) if len(sys.argv) > 7 else None
 folder = os.environ.get("RAYSUITE_PLUGIN_DIR", "")
 pvs.LoadPlugin(os.path.join(folder, "RaySuiteTaskVolume", "RaySuiteTaskVolume.so"), remote=False, ns=globals())
 h = n // 2
@@ -42,6 +44,8 @@ else:
 if renderer == "reference":
     display.TaskSampleDistance = 0.125
     display.EarlyTermination = 1.0
+elif renderer == "task" and termination is not None:
+    display.EarlyTermination = termination
 spacing = 1.0
 display.ScalarOpacityUnitDistance = 4.0 * spacing
 view.CameraPosition, view.CameraFocalPoint, view.CameraViewUp = [1.9 * n, -1.5 * n, 1.1 * n], [0, 0, 0], [0, 0, 1]

@@ -624,28 +624,33 @@ TEST(TaskVolume, BadBrickFilesAreRefused)
 TEST(TaskVolume, AutomaticBlockSizeIsLargeForDenseAndSmallForSparseVolumes)
 {
   // A 33^3 volume, 1 on the vertices [14, 18]^3 and 0 elsewhere: the cube
-  // meets 2^3 blocks of 8 cells (4,096 cells) and 2^3 blocks of 16 (32,768).
+  // meets 2^3 blocks of 8 cells (4,096 cells), 2^3 blocks of 16 (32,768)
+  // and the one block of 32 (32,768).
   ScalarVolume v;
   v.Dims = { 33, 33, 33 };
   std::vector<float> values(33 * 33 * 33, 0.f);
-  for (int k = 14; k <= 18; ++k)
-    for (int j = 14; j <= 18; ++j)
-      for (int i = 14; i <= 18; ++i)
-        values[std::size_t(i + 33 * (j + 33 * k))] = 1.f;
+  auto cube = [&] {
+    for (int k = 14; k <= 18; ++k)
+      for (int j = 14; j <= 18; ++j)
+        for (int i = 14; i <= 18; ++i)
+          values[std::size_t(i + 33 * (j + 33 * k))] = 1.f;
+  };
+  cube();
   v.Values = values.data();
-  const VolumeBlocks small(v, 8), large(v, 16);
+  const VolumeBlocks b8(v, 8), b16(v, 16), b32(v, 32);
+  const std::vector<const VolumeBlocks*> cuts{ &b8, &b16, &b32 };
   const TransferFunction sparse({ { 1, 1, 1, 0 }, { 1, 1, 1, 0.5f } }, 0.0, 1.0);
   const TransferFunction dense({ { 1, 1, 1, 0.1f }, { 1, 1, 1, 0.5f } }, 0.0, 1.0);
-  EXPECT_EQ(AutomaticBlockSize(small, large, sparse, nullptr), 8) << "large blocks would render 8x the cells";
-  EXPECT_EQ(AutomaticBlockSize(small, large, dense, nullptr), 16) << "nothing to skip: fewer tasks and set-ups";
+  // Against the smallest cut, not the next: blocks of 32 add nothing to
+  // those of 16, but 16 already hold 8 times the cells of 8.
+  EXPECT_EQ(AutomaticBlockSize(cuts, sparse, nullptr), 0u) << "larger blocks would render 8x the cells";
+  EXPECT_EQ(AutomaticBlockSize(cuts, dense, nullptr), 2u) << "nothing to skip: the largest, fewest tasks and set-ups";
+  EXPECT_EQ(AutomaticBlockSize({ &b16, &b32 }, sparse, nullptr), 1u) << "no more cells: the larger";
   // NaN blocks are empty, like transparent ones.
   std::fill(values.begin(), values.end(), std::nanf(""));
-  for (int k = 14; k <= 18; ++k)
-    for (int j = 14; j <= 18; ++j)
-      for (int i = 14; i <= 18; ++i)
-        values[std::size_t(i + 33 * (j + 33 * k))] = 1.f;
-  const VolumeBlocks nanSmall(v, 8), nanLarge(v, 16);
-  EXPECT_EQ(AutomaticBlockSize(nanSmall, nanLarge, dense, nullptr), 8);
+  cube();
+  const VolumeBlocks n8(v, 8), n16(v, 16);
+  EXPECT_EQ(AutomaticBlockSize({ &n8, &n16 }, dense, nullptr), 0u);
 }
 
 #ifdef __linux__

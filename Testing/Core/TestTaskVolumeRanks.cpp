@@ -209,7 +209,7 @@ TEST(TaskVolumeRanks, AutomaticBlockSizeIsOneAnswerOnEveryRank)
   const RankGroup ranks(MPI_COMM_WORLD);
   const Field f(45, 38, 29);
   const FieldPiece piece = MyPiece(f, false);
-  const VolumeBlocks small(piece.Volume, 4), large(piece.Volume, 8);
+  const VolumeBlocks b4(piece.Volume, 4), b8(piece.Volume, 8), b16(piece.Volume, 16);
   std::vector<std::int64_t> answers;
   for (float threshold : { 0.f, 0.45f, 0.8f, 0.95f })
   {
@@ -217,15 +217,15 @@ TEST(TaskVolumeRanks, AutomaticBlockSizeIsOneAnswerOnEveryRank)
     for (int i = 0; i < 256; ++i)
       table[std::size_t(i)] = { 1, 1, 1, float(i) / 255.f * 1.2f < threshold ? 0.f : 0.3f };
     const TransferFunction tf(table, 0.0, 1.2);
-    const std::int64_t mine = AutomaticBlockSize(small, large, tf, &ranks);
+    const std::int64_t mine = std::int64_t(AutomaticBlockSize({ &b4, &b8, &b16 }, tf, &ranks));
     std::int64_t low = mine, high = mine;
     MPI_Allreduce(MPI_IN_PLACE, &low, 1, MPI_INT64_T, MPI_MIN, MPI_COMM_WORLD);
     MPI_Allreduce(MPI_IN_PLACE, &high, 1, MPI_INT64_T, MPI_MAX, MPI_COMM_WORLD);
     EXPECT_EQ(low, high) << "threshold " << threshold;
     answers.push_back(mine);
   }
-  EXPECT_EQ(answers.front(), 8) << "dense: the large blocks";
-  EXPECT_EQ(answers.back(), 4) << "sparse: the small blocks";
+  EXPECT_EQ(answers.front(), 2) << "dense: the largest blocks";
+  EXPECT_EQ(answers.back(), 0) << "sparse: the smallest blocks";
 }
 
 int main(int argc, char** argv)

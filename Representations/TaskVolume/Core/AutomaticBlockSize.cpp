@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "AutomaticBlockSize.h"
 
+#include <cstdint>
+
 namespace raysuite::tv
 {
 namespace
@@ -19,13 +21,19 @@ std::uint64_t NonEmptyCells(const VolumeBlocks& blocks, const TransferFunction& 
 
 } // namespace
 
-std::int64_t AutomaticBlockSize(
-  const VolumeBlocks& small, const VolumeBlocks& large, const TransferFunction& tf, const RankGroup* ranks)
+std::size_t AutomaticBlockSize(
+  const std::vector<const VolumeBlocks*>& cuts, const TransferFunction& tf, const RankGroup* ranks)
 {
-  std::uint64_t cells[2] = { NonEmptyCells(small, tf), NonEmptyCells(large, tf) };
+  std::vector<std::uint64_t> cells(cuts.size());
+  for (std::size_t c = 0; c < cuts.size(); ++c)
+    cells[c] = NonEmptyCells(*cuts[c], tf);
   if (ranks && ranks->Size() > 1)
-    MPI_Allreduce(MPI_IN_PLACE, cells, 2, MPI_UINT64_T, MPI_SUM, ranks->Comm());
-  return 4 * cells[1] <= 5 * cells[0] ? large.BlockSize : small.BlockSize;
+    MPI_Allreduce(MPI_IN_PLACE, cells.data(), int(cells.size()), MPI_UINT64_T, MPI_SUM, ranks->Comm());
+  std::size_t chosen = 0;
+  for (std::size_t c = 1; c < cuts.size(); ++c)
+    if (4 * cells[c] <= 5 * cells[0])
+      chosen = c;
+  return chosen;
 }
 
 } // namespace raysuite::tv
