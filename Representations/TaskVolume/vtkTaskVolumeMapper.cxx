@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkTaskVolumeMapper.h"
 
-#include "RaySuiteImageQuad.h"
 #include "AutomaticBlockSize.h"
+#include "RaySuiteImageQuad.h"
 #include "TaskVolumeRenderer.h"
 
 #include "vtkCamera.h"
@@ -32,7 +32,6 @@
 #include <algorithm>
 #include <climits>
 #include <cmath>
-#include <iterator>
 #include <memory>
 #include <vector>
 
@@ -47,8 +46,9 @@ struct vtkTaskVolumeMapper::Internals
   int BuiltBlockSize = 0;
   std::vector<float> Values;
   ScalarVolume Volume;
-  std::unique_ptr<VolumeBlocks> Blocks;
-  std::vector<std::unique_ptr<VolumeBlocks>> LargerBlocks; ///< block size 0: the larger cuts, one chosen per frame
+  /// The volume cut into blocks: one cut, or (block size 0) one per
+  /// automatic block size, of which each frame takes one.
+  std::vector<std::unique_ptr<VolumeBlocks>> Cuts;
   raysuite::ImageQuad Quad;
   std::vector<unsigned char> Rgba;
   std::vector<float> Depth;
@@ -164,7 +164,7 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   if (!scalars && !offline && !distributed)
     return;
   const vtkMTimeType stamp = scalars ? std::max(image->GetMTime(), scalars->GetMTime()) : 0;
-  if (stamp != in.Built || this->BlockSize != in.BuiltBlockSize || !in.Blocks)
+  if (stamp != in.Built || this->BlockSize != in.BuiltBlockSize || in.Cuts.empty())
   {
     in.Volume = ScalarVolume();
     in.Values.clear();
@@ -190,12 +190,12 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
       }
       in.Volume.Values = in.Values.data();
     }
-    const bool automatic = this->BlockSize == 0;
-    in.Blocks = std::make_unique<VolumeBlocks>(in.Volume, automatic ? AutomaticBlockSizes[0] : this->BlockSize);
-    in.LargerBlocks.clear();
-    if (automatic)
-      for (std::size_t c = 1; c < std::size(AutomaticBlockSizes); ++c)
-        in.LargerBlocks.push_back(std::make_unique<VolumeBlocks>(in.Volume, AutomaticBlockSizes[c]));
+    in.Cuts.clear();
+    if (this->BlockSize == 0)
+      for (const std::int64_t size : AutomaticBlockSizes)
+        in.Cuts.push_back(std::make_unique<VolumeBlocks>(in.Volume, size));
+    else
+      in.Cuts.push_back(std::make_unique<VolumeBlocks>(in.Volume, this->BlockSize));
     in.Built = stamp;
     in.BuiltBlockSize = this->BlockSize;
   }
@@ -265,15 +265,11 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
       TaskVolumeRenderer(*offline, tf, ranks).Render(camera, options, picture, &counters, &in.Memory);
     else
     {
-      const VolumeBlocks* blocks = in.Blocks.get();
-      if (!in.LargerBlocks.empty())
-      {
-        std::vector<const VolumeBlocks*> cuts{ blocks };
-        for (const auto& cut : in.LargerBlocks)
-          cuts.push_back(cut.get());
-        blocks = cuts[AutomaticBlockSize(cuts, tf, ranks)];
-      }
-      TaskVolumeRenderer(in.Volume, *blocks, tf, ranks).Render(camera, options, picture, &counters, &in.Memory);
+      std::vector<const VolumeBlocks*> cuts;
+      for (const auto& cut : in.Cuts)
+        cuts.push_back(cut.get());
+      const VolumeBlocks& blocks = *cuts[cuts.size() > 1 ? AutomaticBlockSize(cuts, tf, ranks) : 0];
+      TaskVolumeRenderer(in.Volume, blocks, tf, ranks).Render(camera, options, picture, &counters, &in.Memory);
     }
   }
   catch (const std::exception& e)
