@@ -80,9 +80,7 @@ void IdleCoreWorker::Loop()
     std::exception_ptr failed;
     try
     {
-#ifdef __linux__
       Job();
-#endif
     }
     catch (...)
     {

@@ -17,7 +17,8 @@ namespace raysuite::tv
 /// rank waits for the others, which a static split of the volume always
 /// leaves (the rank with less of the visible volume finishes first). Kept
 /// from frame to frame (its per-thread tile images stay one set). Elsewhere
-/// than on Linux it is not Available() and runs nothing.
+/// than on Linux its priority cannot be lowered, so it is not Available():
+/// callers leave it out (it would take a rank's core from the rank).
 class IdleCoreWorker
 {
 public:
