@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// raysuite_task_volume_benchmark: one Task Volume frame of a raw float32
-// volume, timed, with its counters and the sampling throughput per core;
+// raysuite_task_volume_benchmark: Task Volume frames of a raw float32
+// volume, timed (the median of --frames after a first one), with its counters and the sampling throughput per core;
 // optionally the RMSE against the single-block reference at another sample
 // distance. Under mpiexec every rank holds a slab of the volume (--split:
 // across x, y or z) and the frame is distributed. With --bricks FILE: the offline first image from a
@@ -18,6 +18,7 @@
 #include <tbb/global_control.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -59,7 +60,7 @@ int main(int argc, char** argv)
     { "--tile", "64" }, { "--step", "1" }, { "--reference-step", "0" }, { "--culling", "1" }, { "--empty", "1" },
     { "--priority", "1" }, { "--threads", "0" }, { "--termination", "0.99" }, { "--bricks", "" },
     { "--depth", "0" }, { "--trace", "" }, { "--split", "2" }, { "--packets", "1" },
-    { "--helper", "1" } };
+    { "--helper", "1" }, { "--frames", "1" } };
   std::int64_t n = 0;
   // Options in pairs, each one known: a stray or misspelt one (say
   // "--split 0" as one argument) is an error, not a silent default.
@@ -76,11 +77,17 @@ int main(int argc, char** argv)
     }
     opt[key] = argv[i + 1];
   }
+  if (!bad && std::stoi(opt["--frames"]) < 1)
+  {
+    if (rank == 0)
+      std::cerr << "raysuite_task_volume_benchmark: --frames must be at least 1\n";
+    bad = true;
+  }
   if (bad || !opt.count("--raw") || !opt.count("--size"))
   {
     std::cerr << "usage: raysuite_task_volume_benchmark --raw FILE --size N [--width W --height H --block B "
                  "--tile T --step S --reference-step R --culling 0|1 --empty 0|1 --priority 0|1 --threads K "
-                 "--termination A --depth Z --bricks FILE --packets 0|1 --split 0|1|2 --helper 0|1 --trace FILE]\n";
+                 "--termination A --depth Z --bricks FILE --packets 0|1 --split 0|1|2 --helper 0|1 --frames N --trace FILE]\n";
     MPI_Finalize();
     return 2;
   }
@@ -170,7 +177,15 @@ int main(int argc, char** argv)
   VolumeImage image;
   TaskVolumeRenderer::FrameMemory memory;
   const double firstFrame = timedFrame(renderer, image, counters, &memory);
-  const double seconds = timedFrame(renderer, image, counters, &memory);
+  // The median of several frames: one frame of these shared machines can
+  // be a third off, and what drifts from frame to frame (memory kept in
+  // the frame memory) shows only after the second.
+  const int frames = std::stoi(opt["--frames"]);
+  std::vector<double> times;
+  for (int k = 0; k < frames; ++k)
+    times.push_back(timedFrame(renderer, image, counters, &memory));
+  std::nth_element(times.begin(), times.begin() + frames / 2, times.end());
+  const double seconds = times[std::size_t(frames / 2)];
   std::string extra;
   if (!opt["--bricks"].empty())
   {

@@ -7,6 +7,7 @@
 #include "IdleCoreWorker.h"
 #include "TaskVolumeFixtures.h"
 #include "TaskVolumeRenderer.h"
+#include "TileImagePool.h"
 
 #include <gtest/gtest.h>
 
@@ -672,7 +673,7 @@ TEST(IdleCoreWorker, RunsEveryJobOnOneThreadAtIdlePriorityOnEveryCore)
   worker.Start([&] { second = std::this_thread::get_id(); });
   worker.Wait();
   EXPECT_NE(first, std::this_thread::get_id()) << "a thread of its own";
-  EXPECT_EQ(first, second) << "kept from job to job (its tile images stay one set)";
+  EXPECT_EQ(first, second) << "kept from job to job, not one thread per frame";
   EXPECT_EQ(policy, SCHED_IDLE) << "runs only on a core nothing else wants";
   EXPECT_EQ(cores, int(sysconf(_SC_NPROCESSORS_ONLN))) << "any core, not only the one this rank is bound to";
 }
@@ -688,3 +689,38 @@ TEST(IdleCoreWorker, WaitThrowsWhatTheJobThrew)
   EXPECT_TRUE(ran) << "the thread lives on";
 }
 #endif
+
+// Over ranks, the idle-core helper renders into images that the rank's main
+// thread composites and gives back: a frame's images pass from one thread
+// to the other. The pool must hand them back round instead of making new
+// ones every frame (page faults) while the other thread's list grows.
+TEST(TileImagePool, ImagesGivenBackOnOneThreadAreTakenOnAnother)
+{
+  TileImagePool pool;
+  const std::size_t perFrame = 100, pixels = 64 * 64;
+  for (int frame = 0; frame < 10; ++frame)
+  {
+    // Taken on this thread, given back on another (alive at the same time,
+    // so the two are different threads).
+    std::vector<std::unique_ptr<TileImage>> images;
+    for (std::size_t k = 0; k < perFrame; ++k)
+      images.push_back(pool.Take(pixels));
+    for (const auto& image : images)
+    {
+      ASSERT_TRUE(image);
+      EXPECT_GE(image->Rgba.capacity(), 4 * pixels);
+      EXPECT_GE(image->Depth.capacity(), pixels);
+    }
+    std::thread giver([&] {
+      for (auto& image : images)
+        pool.Give(std::move(image));
+    });
+    giver.join();
+  }
+  // The first frame makes them all; the second makes those the giver kept
+  // for itself; after that, none.
+  EXPECT_LE(pool.Made(), perFrame + TileImagePool::LocalCapacity);
+  EXPECT_EQ(pool.Size(), pool.Made()) << "every image made is held, none lost";
+  pool.Give(nullptr);
+  EXPECT_EQ(pool.Size(), pool.Made()) << "nothing is no image";
+}

@@ -11,6 +11,7 @@ add_library(RaySuiteTaskVolumeCore STATIC
   TaskVolumeRenderer.cpp
   TileCompositingTree.cpp
   TileImage.cpp
+  TileImagePool.cpp
   TransferFunction.cpp
   VolumeBlocks.cpp)
 add_library(RaySuite::TaskVolumeCore ALIAS RaySuiteTaskVolumeCore)

@@ -5,6 +5,7 @@
 #include "IdleCoreWorker.h"
 #include "RankExchange.h"
 #include "TileCompositingTree.h"
+#include "TileImagePool.h"
 
 #include <tbb/concurrent_priority_queue.h>
 #include <tbb/enumerable_thread_specific.h>
@@ -117,7 +118,7 @@ struct TaskVolumeRenderer::FrameMemory::Buffers
 {
   std::vector<BlockSummary> Mine, All;
   std::vector<std::array<int, 4>> Footprint;
-  tbb::enumerable_thread_specific<std::vector<std::unique_ptr<TileImage>>> Spare; ///< per thread
+  TileImagePool Images;
   RankExchange::Buffers Messages;
   std::unique_ptr<IdleCoreWorker> Helper; ///< made by the first frame over ranks that wants one
 };
@@ -428,29 +429,19 @@ void TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVolumeOpti
   };
 
   // Tile images are reused within the frame and, kept in the frame memory,
-  // from frame to frame: allocating one per task costs page faults and more
-  // than the blending. Each has room for a whole tile, so any will do; but
-  // not for tiles of more than 256^2 pixels (over 1.3 MB each, and a frame
-  // holds many at once), whose images grow to what they need.
-  auto& spare = held.Spare;
+  // from frame to frame. Each has room for a whole tile, so any will do;
+  // but not for tiles of more than 256^2 pixels (over 1.3 MB each, and a
+  // frame holds many at once), whose images grow to what they need.
+  TileImagePool& pool = held.Images;
   const std::size_t wholeTile =
     std::size_t(std::min(options.TileSize, camera.Width)) * std::size_t(std::min(options.TileSize, camera.Height));
   const std::size_t tilePixels = wholeTile <= 256 * 256 ? wholeTile : 0;
   auto acquire = [&](int x0, int y0, int w, int h, bool blank = false) {
-    auto& mine = spare.local();
-    std::unique_ptr<TileImage> img;
-    if (mine.empty())
-      img = std::make_unique<TileImage>();
-    else
-    {
-      img = std::move(mine.back());
-      mine.pop_back();
-    }
-    img->Reserve(tilePixels);
+    std::unique_ptr<TileImage> img = pool.Take(tilePixels);
     blank ? img->Allocate(x0, y0, w, h) : img->Reset(x0, y0, w, h);
     return img;
   };
-  auto release = [&](std::unique_ptr<TileImage> img) { spare.local().push_back(std::move(img)); };
+  auto release = [&](std::unique_ptr<TileImage> img) { pool.Give(std::move(img)); };
 
   // So does every message buffer.
   const std::size_t largest = sizeof(MessageHeader) + 5 * sizeof(float) * tilePixels;
