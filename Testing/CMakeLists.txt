@@ -92,6 +92,8 @@ raysuite_add_python_test(tools.CompareImages LABELS tools
   COMMAND ${RAYSUITE_PYTHON} "${tools}/test_compare_images.py")
 raysuite_add_python_test(tools.RunBenchmarks LABELS tools
   COMMAND ${RAYSUITE_PYTHON} "${tools}/test_run_benchmarks.py")
+raysuite_add_python_test(tools.TaskVolumeScalingRatios LABELS tools
+  COMMAND ${RAYSUITE_PYTHON} "${tools}/test_task_volume_scaling_ratios.py")
 raysuite_add_python_test(data.Generators LABELS data
   COMMAND ${RAYSUITE_PYTHON} "${PROJECT_SOURCE_DIR}/Data/test_generators.py"
     --workdir "${CMAKE_CURRENT_BINARY_DIR}/work/data.Generators")
