@@ -30,9 +30,9 @@ public:
   std::unique_ptr<TileImage> Take(std::size_t pixels);
   void Give(std::unique_ptr<TileImage> image);
 
-  /// Images held now, in all lists.
+  /// Images held now, in all lists; and images made since the pool was
+  /// (not taken from it). Both only while no thread takes or gives.
   std::size_t Size() const;
-  /// Images made since the pool was made (not taken from it).
   std::size_t Made() const { return Allocated; }
 
   /// Images a thread keeps without the lock.
