@@ -16,7 +16,7 @@ namespace raysuite::tv
 /// Ranks that share a machine's cores, one core each, give it the time a
 /// rank waits for the others, which a static split of the volume always
 /// leaves (the rank with less of the visible volume finishes first). Kept
-/// from frame to frame (its per-thread tile images stay one set). Elsewhere
+/// from frame to frame (not a thread started per frame). Elsewhere
 /// than on Linux its priority cannot be lowered, so it is not Available():
 /// callers leave it out (it would take a rank's core from the rank).
 class IdleCoreWorker
