@@ -5,7 +5,8 @@ add_executable(RaySuiteCoreTests
   TestHashGrid.cpp
   TestOrderStatistics.cpp
   TestParticleNeighborhoods.cpp
-  TestScreenTileBins.cpp)
+  TestScreenTileBins.cpp
+  TestSortLastDomains.cpp)
 target_link_libraries(RaySuiteCoreTests PRIVATE RaySuite::FluidSurfaceCore RaySuite::FluidSurfaceRenderingCore Eigen3::Eigen GTest::gtest_main)
 raysuite_target_warnings(RaySuiteCoreTests)
 include(GoogleTest)

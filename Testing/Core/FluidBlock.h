@@ -65,5 +65,17 @@ inline SurfaceKernels FluidBlock(int side = 12, double shift = 0.0)
   return k;
 }
 
+/// Appends from's kernels and spheres to to's (no attributes).
+inline void AppendKernels(SurfaceKernels& to, const SurfaceKernels& from)
+{
+  auto append = [](std::vector<double>& a, const std::vector<double>& b) { a.insert(a.end(), b.begin(), b.end()); };
+  append(to.Center, from.Center);
+  append(to.G, from.G);
+  append(to.Coefficient, from.Coefficient);
+  append(to.Extent, from.Extent);
+  append(to.SphereCenter, from.SphereCenter);
+  append(to.SphereRadius, from.SphereRadius);
+}
+
 } // namespace testing
 } // namespace raysuite

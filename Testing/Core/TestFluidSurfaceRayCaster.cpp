@@ -188,15 +188,7 @@ TEST(FluidSurfaceRayCaster, SegmentedTraversalFindsWhatTheWholeRayFinds)
   {
     far.SphereCenter[i] += 0.2;
   }
-  auto append = [](std::vector<double>& to, const std::vector<double>& from) {
-    to.insert(to.end(), from.begin(), from.end());
-  };
-  append(kernels.Center, far.Center);
-  append(kernels.G, far.G);
-  append(kernels.Coefficient, far.Coefficient);
-  append(kernels.Extent, far.Extent);
-  append(kernels.SphereCenter, far.SphereCenter);
-  append(kernels.SphereRadius, far.SphereRadius);
+  raysuite::testing::AppendKernels(kernels, far);
   for (const bool culling : { false, true })
   {
     SurfaceSettings s = Converged();

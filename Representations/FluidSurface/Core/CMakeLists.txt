@@ -2,8 +2,10 @@
 # Testing/Core); the Fluid Surface representation is its VTK adapter.
 add_library(RaySuiteFluidSurfaceRenderingCore STATIC
   CandidateColumns.cpp
+  DomainKernels.cpp
   FluidSurfaceRayCaster.cpp
   ScreenTileBins.cpp
+  SpatialPartition.cpp
   SurfaceImageRenderer.cpp)
 add_library(RaySuite::FluidSurfaceRenderingCore ALIAS RaySuiteFluidSurfaceRenderingCore)
 target_include_directories(RaySuiteFluidSurfaceRenderingCore PUBLIC

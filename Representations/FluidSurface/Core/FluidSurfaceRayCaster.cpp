@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "FluidSurfaceRayCaster.h"
 
+#include "SpatialPartition.h"
+
 #include "SmootherstepKernel.h"
 
 #include <algorithm>
@@ -680,30 +682,7 @@ void FluidSurfaceRayCaster::BuildFrom(
 bool FluidSurfaceRayCaster::MeetsBounds(
   const double o[3], const double d[3], double tMin, double tMax) const
 {
-  for (int a = 0; a < 3; ++a)
-  {
-    const double lo = this->Bounds[2 * a], hi = this->Bounds[2 * a + 1];
-    if (d[a] == 0.0)
-    {
-      if (o[a] < lo || o[a] > hi)
-      {
-        return false;
-      }
-      continue;
-    }
-    double t0 = (lo - o[a]) / d[a], t1 = (hi - o[a]) / d[a];
-    if (t0 > t1)
-    {
-      std::swap(t0, t1);
-    }
-    tMin = std::max(tMin, t0);
-    tMax = std::min(tMax, t1);
-    if (!(tMin <= tMax))
-    {
-      return false;
-    }
-  }
-  return true;
+  return SpatialPartition::Clip(this->Bounds, o, d, tMin, tMax);
 }
 
 double FluidSurfaceRayCaster::KernelSpace(unsigned int prim, const double x[3], double u[3]) const
@@ -809,6 +788,14 @@ SurfaceHit FluidSurfaceRayCaster::Trace(const double origin[3], const double dir
   return this->TraceImpl(origin, dir, tMin, tMax, counters, startsOutside, false, &front);
 }
 
+SurfaceHit FluidSurfaceRayCaster::TraceFromDomainFace(const double origin[3], const double dir[3],
+  double tMin, double tMax, RayCounters& counters, const FrontList* front, bool exitsVisible) const
+{
+  ++counters.PrimaryRays;
+  return this->TraceImpl(origin, dir, tMin, tMax, counters, true, false, front,
+    exitsVisible ? FaceStart::EntriesAndExits : FaceStart::EntriesOnly);
+}
+
 SurfaceHit FluidSurfaceRayCaster::Continue(const double origin[3], const double dir[3],
   double tMin, double tMax, RayCounters& counters, bool startsOutside) const
 {
@@ -838,8 +825,9 @@ bool FluidSurfaceRayCaster::Occluded(const double originWorld[3], const double d
 
 SurfaceHit FluidSurfaceRayCaster::TraceImpl(const double originWorld[3], const double dir[3],
   double tMin, double tMax, RayCounters& counters, bool startsOutside, bool secondary,
-  const FrontList* front) const
+  const FrontList* front, FaceStart face) const
 {
+  const bool fromFace = face != FaceStart::None;
   SurfaceHit hit;
   const double o[3] = { originWorld[0] - this->Origin[0], originWorld[1] - this->Origin[1],
     originWorld[2] - this->Origin[2] };
@@ -997,6 +985,7 @@ SurfaceHit FluidSurfaceRayCaster::TraceImpl(const double originWorld[3], const d
   };
 
   double first = tMin, resume = tMin;
+  bool mayStartInside = fromFace; // narrowed by the culled pass below
   // Offset culling for primary rays only: a secondary ray starts at the
   // surface, inside the supports of the kernels around it, where the first
   // entry says nothing about the crossing; the culled pass then fails
@@ -1010,19 +999,33 @@ SurfaceHit FluidSurfaceRayCaster::TraceImpl(const double originWorld[3], const d
     }
     // Sorted like the full pass, so both sample at the same places.
     SortByEntry(candidates.begin(), candidates.end());
-    columns.Assign(candidates);
-    first = std::max(double(candidates.front().T0), tMin);
-    const double culledEnd = std::min(tMax, first + this->Settings.OffsetFactor * this->AverageH);
-    if (march(first, culledEnd, true))
+    // A ray that enters a domain inside a kernel's support or an inner
+    // sphere may start inside the fluid, where the culled pass (no inner
+    // spheres) cannot tell: it takes the full traversal from the face. One
+    // that enters in empty space is culled as a ray from the near plane is.
+    mayStartInside = fromFace && double(candidates.front().T0) < tMin;
+    if (fromFace && !mayStartInside)
     {
-      counters.FirstPassHits += !secondary; // primary rays only
-      return hit;
+      gather(this->SphereScene, true, inner, tMin, tMax);
+      mayStartInside = std::any_of(inner.begin(), inner.end(), [tMin](const Interval& c) { return c.T0 < tMin; });
+      inner.clear();
     }
-    counters.FullTraversals += !secondary;
-    // Up to culledEnd the culled candidates were every kernel there (all
-    // that begin before the culled end), and phi did not cross: the full
-    // traversal goes on from there instead of sampling it again.
-    resume = culledEnd;
+    if (!mayStartInside)
+    {
+      columns.Assign(candidates);
+      first = std::max(double(candidates.front().T0), tMin);
+      const double culledEnd = std::min(tMax, first + this->Settings.OffsetFactor * this->AverageH);
+      if (march(first, culledEnd, true))
+      {
+        counters.FirstPassHits += !secondary; // primary rays only
+        return hit;
+      }
+      counters.FullTraversals += !secondary;
+      // Up to culledEnd the culled candidates were every kernel there (all
+      // that begin before the culled end), and phi did not cross: the full
+      // traversal goes on from there instead of sampling it again.
+      resume = culledEnd;
+    }
   }
   // The full traversal (listing 3.2), kernels and merged inner intervals,
   // one segment of the ray after the other: a segment gathers only what
@@ -1078,6 +1081,10 @@ SurfaceHit FluidSurfaceRayCaster::TraceImpl(const double originWorld[3], const d
       }
     }
     inner.swap(merged);
+    if (mayStartInside && face == FaceStart::EntriesOnly && from == tMin && value(tMin) >= 0.0)
+    {
+      return hit; // inside at the face: the entry is a nearer domain's
+    }
     double last = from;
     for (const Interval& c : candidates)
     {

@@ -89,6 +89,17 @@ public:
   SurfaceHit Trace(const double origin[3], const double dir[3], double tMin, double tMax,
     RayCounters& counters, bool startsOutside, const FrontList& front) const;
 
+  /// A primary ray that begins where it enters a rank's domain (sort-last
+  /// rendering). Where it enters in empty space it is culled like a ray
+  /// from the near plane. Where a kernel's support or an inner sphere
+  /// straddles the face it may start inside the fluid: then it skips offset
+  /// culling, and if it does start inside it reports nothing unless
+  /// exitsVisible (the camera is in the fluid, so exits are what it sees):
+  /// else a nearer domain holds the entry, and depth compositing would
+  /// drop the exit anyway. front may be null (kernels from the BVH).
+  SurfaceHit TraceFromDomainFace(const double origin[3], const double dir[3], double tMin, double tMax,
+    RayCounters& counters, const FrontList* front, bool exitsVisible) const;
+
   /// Trace() for a ray that goes on behind a transparent layer: counted as
   /// a continuation ray, not as a primary ray.
   SurfaceHit Continue(const double origin[3], const double dir[3], double tMin, double tMax,
@@ -160,8 +171,17 @@ public:
 
 private:
   friend struct CallbackAccess;
+  /// How a ray starts: at the near plane, or at a domain face where only
+  /// entries count, or where entries and exits count.
+  enum class FaceStart
+  {
+    None,
+    EntriesOnly,
+    EntriesAndExits
+  };
   SurfaceHit TraceImpl(const double origin[3], const double dir[3], double tMin, double tMax,
-    RayCounters& counters, bool startsOutside, bool secondary, const FrontList* front = nullptr) const;
+    RayCounters& counters, bool startsOutside, bool secondary, const FrontList* front = nullptr,
+    FaceStart face = FaceStart::None) const;
   /// The candidate lists below are sorted by entry (T0).
   /// u = G (x - p) of a kernel (local coordinates); returns |u|.
   double KernelSpace(unsigned int prim, const double x[3], double u[3]) const;

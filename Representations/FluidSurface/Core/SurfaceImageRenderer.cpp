@@ -73,22 +73,34 @@ std::array<double, 3> MappedColor(const SurfaceShading& shading, const std::arra
   const std::size_t k = std::min(n - 1, std::size_t(u * double(n - 1) + 0.5));
   return { shading.ColorTable[3 * k], shading.ColorTable[3 * k + 1], shading.ColorTable[3 * k + 2] };
 }
+// The tile list of pixel (i, j) for its primary ray's first pass.
+FluidSurfaceRayCaster::FrontList FrontOf(const ScreenTileBins& bins, int i, int j, const Eigen::Vector3d& nearPoint)
+{
+  FluidSurfaceRayCaster::FrontList front;
+  front.Begin = bins.Begin(i, j);
+  front.End = bins.End(i, j);
+  front.Shift = bins.Shift(nearPoint.data());
+  front.X = i;
+  front.Y = j;
+  return front;
+}
 } // namespace
 
 SurfaceImage SurfaceImageRenderer::Render(const FluidSurfaceRayCaster& caster,
   const double worldToNdc[16], int width, int height, const SurfaceShading& shading,
-  bool cameraInsideFluid, const float* stopDepth, int rowOffset, int rowStride)
+  bool cameraInsideFluid, const float* stopDepth, int rowOffset, int rowStride,
+  const SpatialPartition::Box* domain)
 {
   SurfaceImage image;
   ScreenTileBins bins;
   Render(caster, worldToNdc, width, height, shading, image, bins, cameraInsideFluid, stopDepth, rowOffset,
-    rowStride);
+    rowStride, domain);
   return image;
 }
 
 void SurfaceImageRenderer::Render(const FluidSurfaceRayCaster& caster, const double worldToNdc[16], int width,
   int height, const SurfaceShading& shading, SurfaceImage& image, ScreenTileBins& bins, bool cameraInsideFluid,
-  const float* stopDepth, int rowOffset, int rowStride)
+  const float* stopDepth, int rowOffset, int rowStride, const SpatialPartition::Box* domain)
 {
   image.Counters = RayCounters{};
   image.Width = std::max(width, 0);
@@ -200,6 +212,13 @@ void SurfaceImageRenderer::Render(const FluidSurfaceRayCaster& caster, const dou
       tEnd = std::min(tEnd, (unproject(x, y, 2.0 * stopDepth[p] - 1.0) - nearPoint).dot(dir));
     }
     double rgb[3] = { 0.0, 0.0, 0.0 }, alpha = 0.0, t = 0.0;
+    if (domain && !SpatialPartition::Clip(*domain, nearPoint.data(), dir.data(), t, tEnd))
+    {
+      return; // another rank's part of space
+    }
+    // Entered at a face of the domain, not at the near plane: the ray may
+    // start inside the fluid there.
+    const bool fromFace = t > 0.0;
     bool outside = !cameraInsideFluid;
     for (int layer = 0; layer < shading.MaxLayers && t < tEnd; ++layer)
     {
@@ -208,15 +227,19 @@ void SurfaceImageRenderer::Render(const FluidSurfaceRayCaster& caster, const dou
       {
         hit = caster.Continue(nearPoint.data(), dir.data(), t, tEnd, mine, outside);
       }
-      else if (bins.IsValid())
+      else if (fromFace)
       {
         FluidSurfaceRayCaster::FrontList front;
-        front.Begin = bins.Begin(i, j);
-        front.End = bins.End(i, j);
-        front.Shift = bins.Shift(nearPoint.data());
-        front.X = i;
-        front.Y = j;
-        hit = caster.Trace(nearPoint.data(), dir.data(), t, tEnd, mine, outside, front);
+        if (bins.IsValid())
+        {
+          front = FrontOf(bins, i, j, nearPoint);
+        }
+        hit = caster.TraceFromDomainFace(nearPoint.data(), dir.data(), t, tEnd, mine,
+          bins.IsValid() ? &front : nullptr, cameraInsideFluid);
+      }
+      else if (bins.IsValid())
+      {
+        hit = caster.Trace(nearPoint.data(), dir.data(), t, tEnd, mine, outside, FrontOf(bins, i, j, nearPoint));
       }
       else
       {

@@ -4,6 +4,7 @@
 #include "FluidSurfaceRayCaster.h"
 #include "RayCounters.h"
 #include "ScreenTileBins.h"
+#include "SpatialPartition.h"
 
 #include <array>
 #include <cstdint>
@@ -76,18 +77,23 @@ struct SurfaceShading
 /// what is already drawn there (stopDepth, one per pixel, may be null).
 /// Only the rows j with j % rowStride == rowOffset are cast: ranks that
 /// share one image (sort-first) each take their rows; the others stay empty.
+/// With a domain (sort-last), rays are clipped to that box: a rank casts
+/// only through its own part of space and its pixels' depths composite
+/// with the other ranks' into the single-rank picture.
 class SurfaceImageRenderer
 {
 public:
   static SurfaceImage Render(const FluidSurfaceRayCaster& caster, const double worldToNdc[16],
     int width, int height, const SurfaceShading& shading, bool cameraInsideFluid = false,
-    const float* stopDepth = nullptr, int rowOffset = 0, int rowStride = 1);
+    const float* stopDepth = nullptr, int rowOffset = 0, int rowStride = 1,
+    const SpatialPartition::Box* domain = nullptr);
   /// The same into image and bins (the per-tile lists) that the caller keeps
   /// from frame to frame: their buffers are reused. New ones cost a page
   /// fault per 4 KiB, some 10 us on these machines, 16 ms of a 960x540 frame.
   static void Render(const FluidSurfaceRayCaster& caster, const double worldToNdc[16], int width, int height,
     const SurfaceShading& shading, SurfaceImage& image, ScreenTileBins& bins, bool cameraInsideFluid = false,
-    const float* stopDepth = nullptr, int rowOffset = 0, int rowStride = 1);
+    const float* stopDepth = nullptr, int rowOffset = 0, int rowStride = 1,
+    const SpatialPartition::Box* domain = nullptr);
 };
 
 } // namespace raysuite

@@ -1,0 +1,118 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "DomainKernels.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace raysuite
+{
+
+namespace
+{
+// Per kernel: centre 3, G 9, coefficient 1, extent 3, then the attribute.
+constexpr std::size_t KernelFields = 16;
+constexpr std::size_t SphereFields = 4; // centre 3, radius 1
+constexpr std::size_t HeaderFields = 2; // kernel count, sphere count
+
+void PutKernel(const SurfaceKernels& k, std::size_t i, std::vector<double>& out)
+{
+  const std::size_t nc = std::size_t(k.AttributeComponents);
+  out.insert(out.end(), &k.Center[3 * i], &k.Center[3 * i] + 3);
+  out.insert(out.end(), &k.G[9 * i], &k.G[9 * i] + 9);
+  out.push_back(k.Coefficient[i]);
+  out.insert(out.end(), &k.Extent[3 * i], &k.Extent[3 * i] + 3);
+  if (nc)
+  {
+    out.insert(out.end(), &k.Attribute[nc * i], &k.Attribute[nc * i] + nc);
+  }
+}
+} // namespace
+
+std::vector<std::vector<double>> DomainKernels::Split(
+  const SurfaceKernels& k, const SpatialPartition& partition)
+{
+  const int domains = partition.GetNumberOfDomains();
+  using Lists = std::vector<std::vector<std::size_t>>;
+  Lists kernelsOf = Lists(std::size_t(domains)), spheresOf = Lists(std::size_t(domains));
+  for (std::size_t i = 0; i < k.GetNumberOfKernels(); ++i)
+  {
+    double lo[3], hi[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      lo[a] = k.Center[3 * i + a] - k.Extent[3 * i + a];
+      hi[a] = k.Center[3 * i + a] + k.Extent[3 * i + a];
+    }
+    partition.ForEachOverlapping(lo, hi, [&](int d) { kernelsOf[std::size_t(d)].push_back(i); });
+  }
+  for (std::size_t i = 0; i < k.GetNumberOfSpheres(); ++i)
+  {
+    double lo[3], hi[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      lo[a] = k.SphereCenter[3 * i + a] - k.SphereRadius[i];
+      hi[a] = k.SphereCenter[3 * i + a] + k.SphereRadius[i];
+    }
+    partition.ForEachOverlapping(lo, hi, [&](int d) { spheresOf[std::size_t(d)].push_back(i); });
+  }
+  const std::size_t perKernel = KernelFields + std::size_t(k.AttributeComponents);
+  auto buffers = std::vector<std::vector<double>>(std::size_t(domains));
+  for (std::size_t d = 0; d < buffers.size(); ++d)
+  {
+    std::vector<double>& out = buffers[d];
+    out.reserve(HeaderFields + perKernel * kernelsOf[d].size() + SphereFields * spheresOf[d].size());
+    out.push_back(double(kernelsOf[d].size()));
+    out.push_back(double(spheresOf[d].size()));
+    for (const std::size_t i : kernelsOf[d])
+    {
+      PutKernel(k, i, out);
+    }
+    for (const std::size_t i : spheresOf[d])
+    {
+      out.insert(out.end(), &k.SphereCenter[3 * i], &k.SphereCenter[3 * i] + 3);
+      out.push_back(k.SphereRadius[i]);
+    }
+  }
+  return buffers;
+}
+
+void DomainKernels::Append(const double* buffer, std::size_t size, SurfaceKernels& into)
+{
+  if (size < HeaderFields)
+  {
+    throw std::runtime_error("DomainKernels: a buffer without its header");
+  }
+  const std::size_t nc = std::size_t(into.AttributeComponents);
+  const std::size_t perKernel = KernelFields + nc;
+  const std::size_t kernels = std::size_t(buffer[0]), spheres = std::size_t(buffer[1]);
+  if (size != HeaderFields + perKernel * kernels + SphereFields * spheres)
+  {
+    throw std::runtime_error("DomainKernels: a buffer of the wrong size (attribute components differ?)");
+  }
+  const double* p = buffer + HeaderFields;
+  for (std::size_t i = 0; i < kernels; ++i, p += perKernel)
+  {
+    into.Center.insert(into.Center.end(), p, p + 3);
+    into.G.insert(into.G.end(), p + 3, p + 12);
+    into.Coefficient.push_back(p[12]);
+    into.Extent.insert(into.Extent.end(), p + 13, p + 16);
+    into.Attribute.insert(into.Attribute.end(), p + 16, p + 16 + nc);
+  }
+  for (std::size_t i = 0; i < spheres; ++i, p += SphereFields)
+  {
+    into.SphereCenter.insert(into.SphereCenter.end(), p, p + 3);
+    into.SphereRadius.push_back(p[3]);
+  }
+}
+
+std::size_t DomainKernels::CountOutside(const SurfaceKernels& k, const SpatialPartition::Box& box)
+{
+  std::size_t outside = 0;
+  for (std::size_t i = 0; i < k.GetNumberOfKernels(); ++i)
+  {
+    const double* c = &k.Center[3 * i];
+    outside += c[0] < box[0] || c[0] > box[1] || c[1] < box[2] || c[1] > box[3] || c[2] < box[4] || c[2] > box[5];
+  }
+  return outside;
+}
+
+} // namespace raysuite

@@ -1,0 +1,32 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include "SpatialPartition.h"
+#include "SurfaceKernels.h"
+
+#include <cstddef>
+#include <vector>
+
+namespace raysuite
+{
+
+/// Moves kernels and inner spheres to the domains they reach: each one goes
+/// to every domain its box (the kernel's AABB, the sphere's cube) overlaps,
+/// so a domain holds its own kernels plus the ghosts whose support reaches
+/// into it, and phi inside the domain is the field of all kernels.
+class DomainKernels
+{
+public:
+  /// One flat buffer per domain of what overlaps it (every attribute
+  /// component kept), for an all-to-all exchange.
+  static std::vector<std::vector<double>> Split(const SurfaceKernels& kernels, const SpatialPartition& partition);
+
+  /// Appends the kernels and spheres of a buffer made by Split (the same
+  /// attribute component count as into's).
+  static void Append(const double* buffer, std::size_t size, SurfaceKernels& into);
+
+  /// Kernels of `kernels` whose centre lies outside box: the ghosts.
+  static std::size_t CountOutside(const SurfaceKernels& kernels, const SpatialPartition::Box& box);
+};
+
+} // namespace raysuite

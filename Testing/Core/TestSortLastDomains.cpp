@@ -1,0 +1,315 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Sort-last rendering of the Fluid Surface: the k-d domains tile space, and
+// the images of domains (own kernels plus the ghosts that reach in, rays
+// clipped to the domain) composited by depth equal the image of all kernels.
+// Negative controls: without ghosts, or with one domain left out, the
+// composite fails the same threshold.
+#include "DomainKernels.h"
+#include "FluidBlock.h"
+#include "FluidSurfaceRayCaster.h"
+#include "SpatialPartition.h"
+#include "SurfaceImageRenderer.h"
+#include "ViewMatrix.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+using namespace raysuite;
+using raysuite::testing::View;
+
+namespace
+{
+// Kernels of two jittered blocks side by side, apart by a gap thinner than
+// their supports in places: fluid that crosses every cut of a 2-4 way split.
+SurfaceKernels Scene()
+{
+  SurfaceKernels a = raysuite::testing::FluidBlock(12, 0.0);
+  const SurfaceKernels b = raysuite::testing::FluidBlock(8, 0.25);
+  raysuite::testing::AppendKernels(a, b);
+  return a;
+}
+
+std::vector<double> Centres(const SurfaceKernels& k)
+{
+  std::vector<double> xyz(k.Center);
+  xyz.insert(xyz.end(), k.SphereCenter.begin(), k.SphereCenter.end());
+  return xyz;
+}
+
+SpatialPartition::Box BoundsOf(const SurfaceKernels& k, double margin)
+{
+  SpatialPartition::Box b{ 1e300, -1e300, 1e300, -1e300, 1e300, -1e300 };
+  for (std::size_t i = 0; i < k.GetNumberOfKernels(); ++i)
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      b[2 * a] = std::min(b[2 * a], k.Center[3 * i + a] - k.Extent[3 * i + a] - margin);
+      b[2 * a + 1] = std::max(b[2 * a + 1], k.Center[3 * i + a] + k.Extent[3 * i + a] + margin);
+    }
+  }
+  return b;
+}
+
+// What domain d holds: every kernel that reaches into it, or (no ghosts)
+// only those whose centre lies in it.
+SurfaceKernels DomainOf(const SurfaceKernels& all, const SpatialPartition& p, int d, bool ghosts)
+{
+  const std::vector<double> buffer = DomainKernels::Split(all, p)[std::size_t(d)];
+  SurfaceKernels mine;
+  mine.AverageH = all.AverageH;
+  DomainKernels::Append(buffer.data(), buffer.size(), mine);
+  if (ghosts)
+  {
+    return mine;
+  }
+  SurfaceKernels own;
+  own.AverageH = all.AverageH;
+  const SpatialPartition::Box& b = p.GetBox(d);
+  auto inside = [&b](const double* c) {
+    return c[0] >= b[0] && c[0] < b[1] && c[1] >= b[2] && c[1] < b[3] && c[2] >= b[4] && c[2] < b[5];
+  };
+  for (std::size_t i = 0; i < mine.GetNumberOfKernels(); ++i)
+  {
+    if (inside(&mine.Center[3 * i]))
+    {
+      own.Center.insert(own.Center.end(), &mine.Center[3 * i], &mine.Center[3 * i] + 3);
+      own.G.insert(own.G.end(), &mine.G[9 * i], &mine.G[9 * i] + 9);
+      own.Coefficient.push_back(mine.Coefficient[i]);
+      own.Extent.insert(own.Extent.end(), &mine.Extent[3 * i], &mine.Extent[3 * i] + 3);
+    }
+  }
+  for (std::size_t i = 0; i < mine.GetNumberOfSpheres(); ++i)
+  {
+    if (inside(&mine.SphereCenter[3 * i]))
+    {
+      own.SphereCenter.insert(own.SphereCenter.end(), &mine.SphereCenter[3 * i], &mine.SphereCenter[3 * i] + 3);
+      own.SphereRadius.push_back(mine.SphereRadius[i]);
+    }
+  }
+  return own;
+}
+
+struct Camera
+{
+  std::array<double, 16> WorldToNdc;
+  bool InsideFluid = false;
+};
+
+constexpr int Width = 64, Height = 48;
+
+// The depth composite of the domains' images (IceT's rule: nearest wins).
+SurfaceImage Composite(const SurfaceKernels& all, const SpatialPartition& p, const Camera& camera,
+  bool ghosts, int leaveOut = -1, std::size_t* busiest = nullptr)
+{
+  SurfaceImage out;
+  for (int d = 0; d < p.GetNumberOfDomains(); ++d)
+  {
+    if (d == leaveOut)
+    {
+      continue;
+    }
+    FluidSurfaceRayCaster caster;
+    caster.Build(DomainOf(all, p, d, ghosts));
+    const SurfaceImage image = SurfaceImageRenderer::Render(caster, camera.WorldToNdc.data(), Width, Height,
+      SurfaceShading(), camera.InsideFluid, nullptr, 0, 1, &p.GetBox(d));
+    if (out.RGBA.empty())
+    {
+      out.RGBA.assign(image.RGBA.size(), 0);
+      out.Depth.assign(image.Depth.size(), 1.0f);
+    }
+    for (std::size_t q = 0; q < image.Depth.size(); ++q)
+    {
+      if (image.Depth[q] < out.Depth[q])
+      {
+        out.Depth[q] = image.Depth[q];
+        std::copy_n(&image.RGBA[4 * q], 4, &out.RGBA[4 * q]);
+      }
+    }
+    out.Counters += image.Counters;
+    if (busiest)
+    {
+      *busiest = std::max(*busiest, image.Counters.Samples);
+    }
+  }
+  return out;
+}
+
+// Pixels whose colour differs by more than 8 levels or whose depth differs
+// by more than 1e-3 (the bisection brackets the crossing far closer).
+std::size_t BadPixels(const SurfaceImage& a, const SurfaceImage& b)
+{
+  std::size_t bad = 0;
+  for (std::size_t q = 0; q < a.Depth.size(); ++q)
+  {
+    int diff = 0;
+    for (int c = 0; c < 4; ++c)
+    {
+      diff = std::max(diff, std::abs(int(a.RGBA[4 * q + c]) - int(b.RGBA[4 * q + c])));
+    }
+    bad += diff > 8 || std::abs(a.Depth[q] - b.Depth[q]) > 1e-3f;
+  }
+  return bad;
+}
+
+std::vector<Camera> Cameras()
+{
+  const Eigen::Vector3d target(0.2, 0.11, 0.11);
+  return {
+    { View(Eigen::Vector3d(-0.3, 0.45, 0.7), target, true, double(Width) / Height), false },
+    { View(Eigen::Vector3d(0.6, -0.2, -0.5), target, false, double(Width) / Height), false },
+    // The eye among the kernels of the gap between the blocks, inside a domain.
+    { View(Eigen::Vector3d(0.24, 0.3, 0.05), Eigen::Vector3d(0.1, 0.1, 0.1), true, double(Width) / Height, 0.001),
+      false },
+    // The eye inside the fluid of the large block: it sees the exit.
+    { View(Eigen::Vector3d(0.11, 0.11, 0.11), Eigen::Vector3d(0.4, 0.15, 0.1), true, double(Width) / Height, 0.001),
+      true },
+  };
+}
+
+// Measured at 64x48 (default settings) over the 4 cameras at 1-4 domains:
+// at most 2 bad pixels with ghosts (a thin film sampled from a face instead
+// of from the first kernel entry); without ghosts 47-868, a domain left
+// out 167-3072.
+constexpr std::size_t MaxBadPixels = 4;
+} // namespace
+
+TEST(SpatialPartition, DomainsTileTheBoundsAndShareThePoints)
+{
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::vector<double> xyz;
+  for (int i = 0; i < 20000; ++i)
+  {
+    // A dense cluster and a sparse halo: medians, not midpoints.
+    const double s = i % 4 == 0 ? 3.0 : 0.3;
+    xyz.insert(xyz.end(), { s * n(rng) + 1.0, 0.5 * s * n(rng), 0.2 * s * n(rng) });
+  }
+  const SpatialPartition::Box bounds{ -15, 17, -8, 8, -4, 4 };
+  const double volume = 32.0 * 16.0 * 8.0;
+  for (int domains = 1; domains <= 5; ++domains)
+  {
+    const SpatialPartition p = SpatialPartition::Build(xyz.data(), xyz.size() / 3, bounds, domains, RankReduction());
+    ASSERT_EQ(p.GetNumberOfDomains(), domains);
+    double sum = 0.0;
+    std::vector<int> count(std::size_t(domains), 0);
+    for (int d = 0; d < domains; ++d)
+    {
+      const auto& b = p.GetBox(d);
+      sum += (b[1] - b[0]) * (b[3] - b[2]) * (b[5] - b[4]);
+      for (int e = d + 1; e < domains; ++e)
+      {
+        const auto& c = p.GetBox(e);
+        const double overlap = std::max(0.0, std::min(b[1], c[1]) - std::max(b[0], c[0])) *
+          std::max(0.0, std::min(b[3], c[3]) - std::max(b[2], c[2])) *
+          std::max(0.0, std::min(b[5], c[5]) - std::max(b[4], c[4]));
+        EXPECT_EQ(overlap, 0.0) << domains << " domains: " << d << " and " << e << " overlap";
+      }
+    }
+    EXPECT_NEAR(sum, volume, 1e-9 * volume) << domains << " domains leave a gap";
+    for (std::size_t i = 0; i < xyz.size() / 3; ++i)
+    {
+      int holders = 0;
+      const double* x = &xyz[3 * i];
+      for (int d = 0; d < domains; ++d)
+      {
+        const auto& b = p.GetBox(d);
+        const bool in = x[0] >= b[0] && x[0] < b[1] && x[1] >= b[2] && x[1] < b[3] && x[2] >= b[4] && x[2] < b[5];
+        holders += in;
+        count[std::size_t(d)] += in;
+      }
+      EXPECT_EQ(holders, 1);
+    }
+    const auto [lo, hi] = std::minmax_element(count.begin(), count.end());
+    // Cuts fall on the edges of refined histogram bins: even shares.
+    EXPECT_LT(double(*hi) / double(*lo), 1.01) << domains << " domains";
+  }
+}
+
+TEST(SpatialPartition, ClipsRaysToTheBox)
+{
+  const SpatialPartition::Box b{ 0, 1, 0, 1, 0, 1 };
+  const double o[3] = { -1.0, 0.5, 0.5 }, d[3] = { 1.0, 0.0, 0.0 };
+  double t0 = 0.0, t1 = 10.0;
+  ASSERT_TRUE(SpatialPartition::Clip(b, o, d, t0, t1));
+  EXPECT_DOUBLE_EQ(t0, 1.0);
+  EXPECT_DOUBLE_EQ(t1, 2.0);
+  const double above[3] = { -1.0, 1.5, 0.5 };
+  t0 = 0.0;
+  t1 = 10.0;
+  EXPECT_FALSE(SpatialPartition::Clip(b, above, d, t0, t1));
+}
+
+TEST(SortLastDomains, CompositeOfDomainsEqualsTheWholeImage)
+{
+  const SurfaceKernels all = Scene();
+  FluidSurfaceRayCaster whole;
+  whole.Build(all);
+  const SpatialPartition::Box bounds = BoundsOf(all, 0.3);
+  const std::vector<double> centres = Centres(all);
+  const std::vector<Camera> cameras = Cameras();
+  for (std::size_t c = 0; c < cameras.size(); ++c)
+  {
+    const Camera& camera = cameras[c];
+    const SurfaceImage reference = SurfaceImageRenderer::Render(whole, camera.WorldToNdc.data(), Width, Height,
+      SurfaceShading(), camera.InsideFluid);
+    std::size_t covered = 0;
+    for (std::size_t q = 0; q < reference.Depth.size(); ++q)
+    {
+      covered += reference.Depth[q] < 1.0f;
+    }
+    ASSERT_GT(covered, reference.Depth.size() / 10) << "camera " << c << " sees too little fluid to test";
+    for (int domains = 1; domains <= 4; ++domains)
+    {
+      const SpatialPartition p = SpatialPartition::Build(centres.data(), centres.size() / 3, bounds, domains,
+        RankReduction());
+      // Each domain casts only through its box: none takes more samples
+      // than the whole image (together they take more: a domain behind the
+      // visible surface still finds its own, hidden one).
+      std::size_t busiest = 0;
+      const SurfaceImage composite = Composite(all, p, camera, true, -1, &busiest);
+      EXPECT_LE(BadPixels(composite, reference), MaxBadPixels) << "camera " << c << ", " << domains << " domains";
+      EXPECT_LE(busiest, reference.Counters.Samples) << "camera " << c << ", " << domains << " domains";
+      if (domains == 1)
+      {
+        continue;
+      }
+      // Negative controls: a domain left out loses its part; without
+      // ghosts phi misses kernels near every cut (seams). From inside the
+      // fluid at 2 domains the rays meet no cut at the surface they see.
+      EXPECT_GT(BadPixels(Composite(all, p, camera, true, domains - 1), reference), 100u)
+        << "camera " << c << ", " << domains << " domains";
+      if (!camera.InsideFluid)
+      {
+        EXPECT_GT(BadPixels(Composite(all, p, camera, false), reference), 10 * MaxBadPixels)
+          << "camera " << c << ", " << domains << " domains";
+      }
+    }
+  }
+}
+
+TEST(SortLastDomains, AKernelStraddlingThreeDomainsReachesEach)
+{
+  // Points that cut x once and then y on one side: three domains meet on
+  // the line where the second cut ends on the first.
+  const std::vector<double> xyz = { -1, 0, 0, -1, 0.1, 0, 1, -1, 0, 1, 1, 0 };
+  const SpatialPartition p =
+    SpatialPartition::Build(xyz.data(), 4, SpatialPartition::Box{ -2, 2, -2, 2, -2, 2 }, 3, RankReduction(), 8);
+  const double x = p.GetBox(0)[1], y = p.GetBox(1)[3];
+  ASSERT_EQ(p.GetBox(1)[0], x);
+  ASSERT_EQ(p.GetBox(2)[2], y);
+  SurfaceKernels one;
+  one.Center = { x, y, 0.0 };
+  one.G = { 4, 0, 0, 0, 4, 0, 0, 0, 4 };
+  one.Coefficient = { 1.0 };
+  one.Extent = { 0.25, 0.25, 0.25 };
+  one.AverageH = 0.25;
+  int holders = 0;
+  for (const auto& b : DomainKernels::Split(one, p))
+  {
+    holders += b[0] == 1.0;
+  }
+  EXPECT_EQ(holders, 3);
+}
