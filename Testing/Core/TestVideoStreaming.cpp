@@ -22,60 +22,9 @@
 
 using namespace raysuite::video;
 using namespace std::chrono_literals;
-using raysuite::video::testing::RenderedLikeFrame;
+using namespace raysuite::video::testing;
 
 namespace {
-
-struct LogCollector {
-  std::mutex mutex;
-  std::vector<std::string> lines;
-  std::function<void(const std::string&)> Sink() {
-    return [this](const std::string& line) {
-      std::lock_guard<std::mutex> lock(mutex);
-      lines.push_back(line);
-    };
-  }
-  // Within 2 s: the server logs on its own threads.
-  bool Contains(const std::string& text) {
-    for (int tries = 0; tries < 100; ++tries) {
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        for (const auto& l : lines) {
-          if (l.find(text) != std::string::npos) {
-            return true;
-          }
-        }
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    return false;
-  }
-};
-
-StreamServerOptions SmallServer(int bitRate = 2'000'000) {
-  StreamServerOptions o;
-  o.encoder.bitRate = bitRate;
-  o.encoder.threads = 1;
-  o.encoder.conversionThreads = 1;
-  o.log = [](const std::string& line) { std::fprintf(stderr, "server: %s\n", line.c_str()); };
-  return o;
-}
-
-StreamClientOptions ClientOf(const TileStreamServer& server) {
-  StreamClientOptions o;
-  o.port = server.Port();
-  o.decoderThreads = 1;
-  o.decoder = "h264";
-  o.log = [](const std::string& line) { std::fprintf(stderr, "client: %s\n", line.c_str()); };
-  return o;
-}
-
-std::size_t ResidentBytes() {
-  std::ifstream statm("/proc/self/statm");
-  std::size_t pages = 0, resident = 0;
-  statm >> pages >> resident;
-  return resident * static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
-}
 
 int ThreadCount() {
   int count = 0;
@@ -245,7 +194,7 @@ TEST(VideoStreaming, BadClientsAreClosedWhileOthersKeepStreaming) {
   LogCollector log;
   StreamServerOptions options = SmallServer();
   options.log = log.Sink();
-  options.helloTimeout = 1000ms;
+  options.handshakeTimeout = 1000ms;
   TileStreamServer server(options);
   TileStreamClient good(ClientOf(server));
   ASSERT_TRUE(server.WaitForClients(1, 5s));

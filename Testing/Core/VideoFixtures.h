@@ -1,8 +1,20 @@
 #pragma once
 // Frames that look like renderings (smooth background, a shaded sphere that
 // moves, thin lines) for the video tests, and small helpers.
+#include "TileStreamClient.h"
+#include "TileStreamServer.h"
+
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdint>
+#include <fstream>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <unistd.h>
 #include <vector>
 
 namespace raysuite::video::testing {
@@ -31,6 +43,60 @@ inline std::vector<std::uint8_t> RenderedLikeFrame(int width, int height, int fr
     }
   }
   return rgba;
+}
+
+// Collects log lines of a server or client (they log on their own threads).
+struct LogCollector {
+  std::mutex mutex;
+  std::vector<std::string> lines;
+  std::function<void(const std::string&)> Sink() {
+    return [this](const std::string& line) {
+      std::lock_guard<std::mutex> lock(mutex);
+      lines.push_back(line);
+    };
+  }
+  int Count(const std::string& text) {
+    std::lock_guard<std::mutex> lock(mutex);
+    return static_cast<int>(std::count_if(lines.begin(), lines.end(),
+      [&](const std::string& l) { return l.find(text) != std::string::npos; }));
+  }
+  // Within 3 s.
+  bool Contains(const std::string& text) {
+    for (int tries = 0; tries < 150; ++tries) {
+      if (Count(text) > 0) {
+        return true;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return false;
+  }
+};
+
+inline std::size_t ResidentBytes() {
+  std::ifstream statm("/proc/self/statm");
+  std::size_t pages = 0, resident = 0;
+  statm >> pages >> resident;
+  return resident * static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
+}
+
+// A server of one encoder thread, logging to stderr.
+inline StreamServerOptions SmallServer(int bitRate = 2'000'000) {
+  StreamServerOptions o;
+  o.encoder.bitRate = bitRate;
+  o.encoder.threads = 1;
+  o.encoder.conversionThreads = 1;
+  o.log = [](const std::string& line) { std::fprintf(stderr, "server: %s\n", line.c_str()); };
+  return o;
+}
+
+// A client of that server, one decoder thread.
+inline StreamClientOptions ClientOf(const TileStreamServer& server) {
+  StreamClientOptions o;
+  o.port = server.Port();
+  o.decoderThreads = 1;
+  o.decoder = "h264";
+  o.log = [](const std::string& line) { std::fprintf(stderr, "client: %s\n", line.c_str()); };
+  return o;
 }
 
 }  // namespace raysuite::video::testing

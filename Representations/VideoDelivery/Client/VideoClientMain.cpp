@@ -36,6 +36,7 @@ struct Arguments {
   double dragX = 0, dragY = 0;
   long dragAfter = 10;
   bool mpi = false;
+  std::uint64_t maximumViewPixels = 8192ull * 8192;
 };
 
 void Usage() {
@@ -49,6 +50,7 @@ void Usage() {
     "  --bitstream FILE     the raw H.264/HEVC stream (one file per tile), for ffprobe/ffplay\n"
     "  --stats FILE         JSON: frames/s, latency per stage (medians), counters\n"
     "  --reconnect          keep reconnecting when a server leaves or restarts\n"
+    "  --max-view-pixels N  refuse servers announcing larger views (default 8192x8192)\n"
     "  --drag DX,DY         headless: drag the left button by DX,DY (view fractions)\n"
     "  --drag-after N       ... after N frames (default 10)\n"
     "  --mpi                under mpiexec: rank r shows the tiles of servers r, r+n, ... and all\n"
@@ -88,6 +90,8 @@ Arguments Parse(int argc, char** argv) {
       a.stats = value();
     } else if (arg == "--reconnect") {
       a.reconnect = true;
+    } else if (arg == "--max-view-pixels") {
+      a.maximumViewPixels = std::stoull(value());
     } else if (arg == "--drag") {
       const std::string v = value();
       if (std::sscanf(v.c_str(), "%lf,%lf", &a.dragX, &a.dragY) != 2) {
@@ -264,6 +268,7 @@ int main(int argc, char** argv) {
     }
     StreamClientOptions options;
     options.token = a.token;
+    options.maximumViewPixels = a.maximumViewPixels;
     options.log = [](const std::string& line) { std::cerr << "raysuite-video-client: " << line << "\n"; };
     ClientSession session(a.servers, options, a.reconnect);
     session.SetLocalTiles(localTiles);

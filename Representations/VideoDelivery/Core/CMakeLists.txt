@@ -10,8 +10,10 @@ add_library(RaySuiteVideoCore STATIC
   MessageReader.cpp
   Mp4Fragmenter.cpp
   NetworkDelay.cpp
+  OriginPolicy.cpp
   PixelConverter.cpp
   Premultiplied.cpp
+  RefusalLog.cpp
   ServerConnection.cpp
   StageStatistics.cpp
   StreamProtocol.cpp

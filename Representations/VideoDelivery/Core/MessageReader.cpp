@@ -1,5 +1,6 @@
 #include "MessageReader.h"
 
+#include <algorithm>
 #include <cstring>
 
 namespace raysuite::video {
@@ -49,6 +50,8 @@ bool MessageReader::CheckHeader() {
     const std::size_t limit = MaximumPayload(type, FrameLimit_);
     if (limit == 0) {
       Error_ = "unknown message type " + std::to_string(h.type);
+    } else if (!Allowed(h.type)) {
+      Error_ = std::string(MessageTypeName(type)) + " where only " + AllowedNames() + " may come";
     } else if (h.length > limit) {
       Error_ = std::string(MessageTypeName(type)) + " of " + std::to_string(h.length) + " bytes exceeds the bound of " +
         std::to_string(limit);
@@ -77,6 +80,33 @@ MessageReader::Status MessageReader::Next(Message& message) {
   message.payload.assign(begin, begin + h.length);
   Start_ += kHeaderBytes + h.length;
   return Status::Ready;
+}
+
+void MessageReader::Allow(std::initializer_list<MessageType> types) {
+  Allowed_ = 0;
+  for (MessageType type : types) {
+    Allowed_ |= 1u << static_cast<std::uint16_t>(type);
+  }
+}
+
+std::string MessageReader::AllowedNames() const {
+  std::string names;
+  for (std::uint16_t type = 0; type < 32; ++type) {
+    if (Allowed(type) && MaximumPayload(static_cast<MessageType>(type), FrameLimit_) > 0) {
+      names += (names.empty() ? "" : ", ") + std::string(MessageTypeName(static_cast<MessageType>(type)));
+    }
+  }
+  return names;
+}
+
+std::size_t MessageReader::LargestMessage() const {
+  std::size_t largest = 0;
+  for (std::uint16_t type = 0; type < 32; ++type) {
+    if (Allowed(type)) {
+      largest = std::max(largest, MaximumPayload(static_cast<MessageType>(type), FrameLimit_));
+    }
+  }
+  return kHeaderBytes + largest;
 }
 
 std::size_t MessageReader::Missing() const {

@@ -1,11 +1,12 @@
 #pragma once
 // Incremental parser of the stream protocol: bytes in, whole messages out.
-// Wrong magic or version, unknown types and oversized lengths are errors
-// found from the header alone, before any payload is buffered.
+// Wrong magic or version, unknown or unexpected types and oversized lengths
+// are errors found from the header alone, before any payload is buffered.
 #include "StreamProtocol.h"
 
 #include <cstddef>
 #include <cstdint>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -25,11 +26,22 @@ public:
   const std::string& ErrorText() const { return Error_; }
   /// Bytes still needed for the message being read (at least 1 when NeedMore).
   std::size_t Missing() const;
+  /// Only these types pass (e.g. only Hello before a client is
+  /// authenticated); any other is an error from its header alone.
+  void Allow(std::initializer_list<MessageType> types);
+  /// Header + the largest payload of the allowed types: what a transport
+  /// may read ahead at most.
+  std::size_t LargestMessage() const;
+  /// Bytes held, consumed or not (what a peer made this side keep).
+  std::size_t Buffered() const { return Buffer_.size(); }
 
 private:
   bool CheckHeader();
+  std::string AllowedNames() const;
+  bool Allowed(std::uint16_t type) const { return type < 32 && (Allowed_ >> type & 1u); }
 
   std::size_t FrameLimit_;
+  std::uint32_t Allowed_ = ~0u;
   std::vector<std::uint8_t> Buffer_;
   std::size_t Start_ = 0;
   std::string Error_;

@@ -6,8 +6,9 @@
 #include "TcpSocket.h"
 
 #include <chrono>
-#include <functional>
 #include <cstdint>
+#include <functional>
+#include <initializer_list>
 #include <memory>
 #include <string>
 #include <vector>
@@ -19,21 +20,29 @@ public:
   virtual ~StreamTransport() = default;
   /// Sends one framed protocol message (header + payload).
   virtual void Send(const std::vector<std::uint8_t>& framed, std::chrono::milliseconds timeout) = 0;
-  /// The next message: Ready, NeedMore (timeout, nothing whole yet) or Error
-  /// (bad data: `error` says why; the connection is to be closed). Throws
-  /// ConnectionClosed when the peer left.
+  /// The next message within `timeout` in all (however the bytes trickle):
+  /// Ready, NeedMore (timeout, nothing whole yet) or Error (bad data or an
+  /// unexpected type: `error` says why; the connection is to be closed).
+  /// Throws ConnectionClosed when the peer left.
   virtual MessageReader::Status Receive(Message& message, std::string& error, std::chrono::milliseconds timeout) = 0;
+  /// Only these message types are accepted from the peer from now on.
+  void Allow(std::initializer_list<MessageType> types) { Reader_.Allow(types); }
+  /// Bytes of the peer's messages held now (bounded by the allowed types).
+  virtual std::size_t Buffered() const { return Reader_.Buffered(); }
   virtual void Shutdown() = 0;
   virtual std::string PeerName() const = 0;
   /// "tcp" or "websocket".
   virtual const char* Kind() const = 0;
 
 protected:
+  explicit StreamTransport(std::size_t frameLimit) : Reader_(frameLimit) {}
   /// The receive loop both transports share: the next whole message from
-  /// `reader`, calling `more(error)` for bytes whenever it needs some;
-  /// `more` returns false on timeout and sets `error` on bad data.
-  static MessageReader::Status NextMessage(MessageReader& reader, Message& message, std::string& error,
-    const std::function<bool(std::string&)>& more);
+  /// Reader_, calling `more(error, timeLeft)` for bytes whenever it needs
+  /// some; `more` returns false on timeout and sets `error` on bad data.
+  MessageReader::Status NextMessage(Message& message, std::string& error, std::chrono::milliseconds timeout,
+    const std::function<bool(std::string&, std::chrono::milliseconds)>& more);
+
+  MessageReader Reader_;
 };
 
 /// The protocol straight on a TCP socket.
@@ -49,7 +58,6 @@ public:
 
 private:
   TcpSocket Socket_;
-  MessageReader Reader_;
   std::string Peer_;
 };
 

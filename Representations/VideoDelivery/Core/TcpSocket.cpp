@@ -1,5 +1,6 @@
 #include "TcpSocket.h"
 
+#include <algorithm>
 #include <arpa/inet.h>
 #include <cerrno>
 #include <cstring>
@@ -191,10 +192,16 @@ std::size_t TcpSocket::Receive(void* data, std::size_t size, std::chrono::millis
   }
 }
 
+std::chrono::milliseconds TimeLeft(Deadline deadline) {
+  const auto left = std::chrono::ceil<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+  return std::max(left, std::chrono::milliseconds(0));
+}
+
 void TcpSocket::ReceiveAll(void* data, std::size_t size, std::chrono::milliseconds timeout) {
   auto* bytes = static_cast<std::uint8_t*>(data);
+  const Deadline deadline = std::chrono::steady_clock::now() + timeout;
   while (size > 0) {
-    std::size_t got = Receive(bytes, size, timeout);
+    std::size_t got = Receive(bytes, size, TimeLeft(deadline));
     if (got == 0) {
       throw std::runtime_error("timed out waiting for the peer");
     }

@@ -37,7 +37,8 @@ public:
   /// Reads what is there (at most `size`), waiting up to `timeout`: returns 0
   /// on timeout, throws on error or when the peer closed.
   std::size_t Receive(void* data, std::size_t size, std::chrono::milliseconds timeout);
-  /// Reads exactly `size` bytes (throws on close or timeout).
+  /// Reads exactly `size` bytes within `timeout` in all (throws on close or
+  /// timeout): a peer trickling bytes cannot stretch it.
   void ReceiveAll(void* data, std::size_t size, std::chrono::milliseconds timeout);
   /// Caps the kernel's send buffer: a backlog there is latency the
   /// pipeline cannot drop.
@@ -49,6 +50,10 @@ public:
 private:
   int Fd_ = -1;
 };
+
+using Deadline = std::chrono::steady_clock::time_point;
+/// What is left until `deadline`; 0 once it passed.
+std::chrono::milliseconds TimeLeft(Deadline deadline);
 
 /// Thrown when the peer closed the connection.
 struct ConnectionClosed : std::runtime_error {

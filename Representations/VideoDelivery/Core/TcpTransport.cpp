@@ -1,9 +1,11 @@
 #include "StreamTransport.h"
 
+#include <algorithm>
+
 namespace raysuite::video {
 
 TcpTransport::TcpTransport(TcpSocket socket, std::size_t frameLimit, std::vector<std::uint8_t> alreadyRead)
-  : Socket_(std::move(socket)), Reader_(frameLimit), Peer_(Socket_.PeerAddress()) {
+  : StreamTransport(frameLimit), Socket_(std::move(socket)), Peer_(Socket_.PeerAddress()) {
   Reader_.Feed(alreadyRead.data(), alreadyRead.size());
 }
 
@@ -11,26 +13,28 @@ void TcpTransport::Send(const std::vector<std::uint8_t>& framed, std::chrono::mi
   Socket_.SendAll(framed.data(), framed.size(), timeout);
 }
 
-MessageReader::Status StreamTransport::NextMessage(MessageReader& reader, Message& message, std::string& error,
-  const std::function<bool(std::string&)>& more) {
+MessageReader::Status StreamTransport::NextMessage(Message& message, std::string& error,
+  std::chrono::milliseconds timeout, const std::function<bool(std::string&, std::chrono::milliseconds)>& more) {
+  const Deadline deadline = std::chrono::steady_clock::now() + timeout;
   for (;;) {
-    auto status = reader.Next(message);
+    auto status = Reader_.Next(message);
     if (status == MessageReader::Status::Error) {
-      error = reader.ErrorText();
+      error = Reader_.ErrorText();
     }
     if (status != MessageReader::Status::NeedMore) {
       return status;
     }
-    if (!more(error)) {
+    if (!more(error, TimeLeft(deadline))) {
       return error.empty() ? MessageReader::Status::NeedMore : MessageReader::Status::Error;
     }
   }
 }
 
 MessageReader::Status TcpTransport::Receive(Message& message, std::string& error, std::chrono::milliseconds timeout) {
-  return NextMessage(Reader_, message, error, [&](std::string&) {
+  return NextMessage(message, error, timeout, [&](std::string&, std::chrono::milliseconds left) {
+    // No more than the largest message allowed now: before a Hello, ~1 KB.
     std::uint8_t buffer[65536];
-    const std::size_t got = Socket_.Receive(buffer, sizeof(buffer), timeout);
+    const std::size_t got = Socket_.Receive(buffer, std::min(sizeof(buffer), Reader_.LargestMessage()), left);
     Reader_.Feed(buffer, got);
     return got > 0;
   });

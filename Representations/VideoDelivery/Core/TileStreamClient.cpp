@@ -17,12 +17,21 @@ struct TileStreamClient::Received {
 
 namespace {
 double Ms(std::int64_t fromNs, std::int64_t toNs) { return static_cast<double>(toNs - fromNs) * 1e-6; }
+
+// Decoded pictures cover their tile, padded by the encoder by a few pixels
+// at most; a small picture for a huge tile is a server lying about sizes.
+bool PictureFitsTile(int width, int height, const ConfigMessage& config) {
+  const auto w = static_cast<std::uint32_t>(width), h = static_cast<std::uint32_t>(height);
+  return w >= config.tileWidth && h >= config.tileHeight && w <= config.tileWidth + 16 && h <= config.tileHeight + 16;
+}
 }  // namespace
 
 TileStreamClient::TileStreamClient(StreamClientOptions options)
   : Options_(std::move(options)), ToDecode_(Options_.queueFrames), ToDisplay_(Options_.queueFrames) {
   Transport_ = std::make_unique<TcpTransport>(
     TcpSocket::Connect(Options_.host, Options_.port, Options_.connectTimeout), Options_.frameLimit);
+  // What a server sends, nothing else, each type within its bound.
+  Transport_->Allow({MessageType::Config, MessageType::TileFrame, MessageType::Stats, MessageType::Bye});
   HelloMessage hello;
   hello.token = Options_.token;
   hello.clientName = Options_.clientName;
@@ -115,6 +124,15 @@ std::optional<DecodedTile> TileStreamClient::Next(std::chrono::milliseconds time
   return ToDisplay_.PopFor(timeout);
 }
 
+std::string TileStreamClient::CheckConfig(const ConfigMessage& config) const {
+  const std::uint64_t pixels = static_cast<std::uint64_t>(config.viewWidth) * config.viewHeight;
+  if (pixels > Options_.maximumViewPixels) {
+    return "a view of " + std::to_string(config.viewWidth) + "x" + std::to_string(config.viewHeight) +
+      " exceeds this client's bound of " + std::to_string(Options_.maximumViewPixels) + " pixels";
+  }
+  return {};
+}
+
 void TileStreamClient::ReceiveLoop() {
   try {
     while (!Ended_) {
@@ -133,6 +151,10 @@ void TileStreamClient::ReceiveLoop() {
       Bytes_ += item->bytes;
       if (message.type == MessageType::Config) {
         item->config = ConfigMessage::Decode(message.payload);
+        const std::string bad = CheckConfig(*item->config);
+        if (!bad.empty()) {
+          return End("refused the server's configuration: " + bad);
+        }
       } else if (message.type == MessageType::TileFrame) {
         item->tile = TileFrameMessage::Decode(std::move(message.payload));
         ++Received_;
@@ -178,6 +200,9 @@ void TileStreamClient::DecodeLoop() {
           decoder = std::make_unique<VideoDecoder>(item.config->codec, Options_.decoder, Options_.log,
             Options_.decoderThreads);
         }
+        // The tile with the decoder's own padding (aligned to 16-64 pixels),
+        // no more: a bitstream announcing a larger picture fails unallocated.
+        decoder->LimitPixels(static_cast<std::int64_t>(item.config->tileWidth + 128) * (item.config->tileHeight + 128));
         config = *item.config;
         {
           std::lock_guard<std::mutex> lock(Mutex_);
@@ -221,6 +246,10 @@ void TileStreamClient::DecodeLoop() {
         }
         out.decodedNs = NowNs();
         const int w = picture->width, h = picture->height;
+        if (!PictureFitsTile(w, h, config)) {
+          return End("the server's " + std::to_string(w) + "x" + std::to_string(h) + " picture does not match its " +
+            std::to_string(config.tileWidth) + "x" + std::to_string(config.tileHeight) + " tile");
+        }
         // A buffer no one holds any more (the display queue and the
         // application release theirs): no new pages for each 1080p frame.
         std::shared_ptr<std::vector<std::uint8_t>> rgba;

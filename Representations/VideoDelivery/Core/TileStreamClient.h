@@ -28,6 +28,9 @@ struct StreamClientOptions {
   int decoderThreads = 0;
   std::size_t queueFrames = 2;
   std::size_t frameLimit = 64u << 20;
+  /// The largest view (pixels) a server may announce: larger ones end the
+  /// stream before anything of that size is allocated.
+  std::uint64_t maximumViewPixels = 8192ull * 8192;
   std::chrono::milliseconds connectTimeout{5000};
   std::function<void(const std::string&)> log;
 };
@@ -85,6 +88,8 @@ private:
   void ReceiveLoop();
   void DecodeLoop();
   void SendMessage(MessageType type, const std::vector<std::uint8_t>& payload);
+  // Announced sizes against the client's bounds; the reason when they fail.
+  std::string CheckConfig(const ConfigMessage& config) const;
   void End(const std::string& reason);
 
   StreamClientOptions Options_;

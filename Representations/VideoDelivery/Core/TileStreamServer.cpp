@@ -17,16 +17,21 @@ bool IsLoopbackAddress(const std::string& address) {
   return address == "localhost" || address == "::1" || address.rfind("127.", 0) == 0;
 }
 
-TileStreamServer::TileStreamServer(StreamServerOptions options) : Options_(std::move(options)) {
+TileStreamServer::TileStreamServer(StreamServerOptions options)
+  : Options_(std::move(options)), Refusals_(Options_.log) {
   if (!IsLoopbackAddress(Options_.address) && Options_.token.empty()) {
     throw std::invalid_argument("video stream server: listening on " + Options_.address +
       " (not loopback) needs a token (clients must present it)");
+  }
+  if (Options_.maximumPendingHandshakes < 1 || Options_.maximumClients < 1) {
+    throw std::invalid_argument("video stream server: at least one pending handshake and one client");
   }
   if (Options_.tileCount < 1 || Options_.tileIndex < 0 || Options_.tileIndex >= Options_.tileCount) {
     throw std::invalid_argument("video stream server: tile index out of range");
   }
   Listener_ = TcpSocket::Listen(Options_.address, Options_.port);
   Port_ = Listener_.LocalPort();
+  Policy_ = std::make_unique<OriginPolicy>(Options_.address, Port_, Options_.allowedHosts);
   Acceptor_ = std::thread(&TileStreamServer::AcceptLoop, this);
 }
 
@@ -79,7 +84,14 @@ void TileStreamServer::AcceptLoop() {
         ++it;
       }
     }
-    // A thread per handshake: a client that never says hello blocks no one.
+    if (Handshakes_.size() >= static_cast<std::size_t>(Options_.maximumPendingHandshakes)) {
+      ++Totals_.connectionsRefused;
+      Refusals_.Refuse(client.PeerAddress(),
+        "too many pending handshakes (" + std::to_string(Options_.maximumPendingHandshakes) + ")");
+      continue;  // closed here: no thread, no buffer
+    }
+    // A thread per handshake: a client that never says hello blocks no one
+    // (and the handshake's deadline ends it).
     auto done = std::make_shared<std::atomic<bool>>(false);
     Handshakes_.push_back(PendingHandshake{std::thread([this, done, socket = std::move(client)]() mutable {
       Handshake(std::move(socket));
@@ -91,66 +103,106 @@ void TileStreamServer::AcceptLoop() {
 void TileStreamServer::Handshake(TcpSocket socket) {
   const std::string peer = socket.PeerAddress();
   auto refuse = [&](const std::string& reason) {
-    Log("video stream: refused " + peer + ": " + reason);
+    Refusals_.Refuse(peer, reason);
     std::lock_guard<std::mutex> lock(Mutex_);
     ++Totals_.connectionsRefused;
   };
   try {
-    // A few frames in flight at most; more would only be latency.
-    const auto frameBytes = Options_.encoder.bitRate / 8 / std::max(1, Options_.encoder.frameRate);
-    socket.SetSendBuffer(static_cast<int>(std::max<std::int64_t>(256 << 10, 4 * frameBytes)));
-    std::vector<std::uint8_t> start(4);
-    socket.ReceiveAll(start.data(), start.size(), Options_.helloTimeout);
-    std::unique_ptr<StreamTransport> transport;
-    if (std::memcmp(start.data(), "GET ", 4) == 0) {
-      // A browser: the page itself, or a WebSocket upgrade.
-      transport = AcceptWebClient(std::move(socket), start, Options_.webRoot, Options_.frameLimit, Options_.log);
-      if (!transport) {
-        return;  // a page was served, or the request was refused (logged)
-      }
-    } else {
-      transport = std::make_unique<TcpTransport>(std::move(socket), Options_.frameLimit, start);
+    const Deadline deadline = std::chrono::steady_clock::now() + Options_.handshakeTimeout;
+    std::unique_ptr<StreamTransport> transport = OpenTransport(std::move(socket), deadline, refuse);
+    if (!transport) {
+      return;  // a page was served, or the request was refused (logged)
     }
+    // Nothing but a Hello within its bound before the client is known.
+    transport->Allow({MessageType::Hello});
     Message message;
     std::string error;
-    auto status = transport->Receive(message, error, Options_.helloTimeout);
+    auto status = transport->Receive(message, error, TimeLeft(deadline));
     if (status == MessageReader::Status::Error) {
       return refuse(error);
     }
-    if (status == MessageReader::Status::NeedMore || message.type != MessageType::Hello) {
-      return refuse("no Hello");
+    if (status == MessageReader::Status::NeedMore) {
+      return refuse("no Hello within the handshake deadline");
     }
     HelloMessage hello = HelloMessage::Decode(message.payload);
     if (!Options_.token.empty() && hello.token != Options_.token) {
       transport->Send(Frame(MessageType::Bye, ByeMessage{"wrong token"}.Encode()), std::chrono::milliseconds(500));
       return refuse("wrong token");
     }
-    // Accepted: the client may now wait for its first tile.
-    transport->Send(Frame(MessageType::Stats, StatsMessage{{{"accepted", 1}}}.Encode()), Options_.helloTimeout);
-    ConnectionSetup setup;
-    setup.config.tileIndex = static_cast<std::uint16_t>(Options_.tileIndex);
-    setup.config.tileCount = static_cast<std::uint16_t>(Options_.tileCount);
-    setup.encoder = Options_.encoder;
-    setup.hello = hello;
-    setup.delay = Options_.delay;
-    setup.queueFrames = Options_.queueFrames;
-    setup.sendTimeout = Options_.sendTimeout;
-    auto connection = std::make_unique<ServerConnection>(std::move(transport), setup,
-      [this](const InputEventMessage& event) {
-        std::lock_guard<std::mutex> lock(Mutex_);
-        if (Events_.size() < 4096) {
-          Events_.push_back(event);
-        }
-      },
-      Options_.log, Options_.warn ? Options_.warn : Options_.log, &Statistics_);
-    Log("video stream: " + connection->Peer() + " (" + hello.clientName + ") connected");
-    std::lock_guard<std::mutex> lock(Mutex_);
-    ++Totals_.connectionsAccepted;
-    Connections_.push_back(std::move(connection));
-    ClientsChanged_.notify_all();
+    if (!ReserveClient()) {
+      transport->Send(Frame(MessageType::Bye, ByeMessage{"too many clients"}.Encode()), std::chrono::milliseconds(500));
+      return refuse("too many clients (" + std::to_string(Options_.maximumClients) + ")");
+    }
+    Admit(std::move(transport), hello);
   } catch (const std::exception& e) {
     refuse(e.what());
   }
+}
+
+std::unique_ptr<StreamTransport> TileStreamServer::OpenTransport(TcpSocket socket, Deadline deadline,
+  const std::function<void(const std::string&)>& refuse) {
+  // A few frames in flight at most; more would only be latency.
+  const auto frameBytes = Options_.encoder.bitRate / 8 / std::max(1, Options_.encoder.frameRate);
+  socket.SetSendBuffer(static_cast<int>(std::max<std::int64_t>(256 << 10, 4 * frameBytes)));
+  std::vector<std::uint8_t> start(4);
+  socket.ReceiveAll(start.data(), start.size(), TimeLeft(deadline));
+  if (std::memcmp(start.data(), "GET ", 4) != 0) {
+    return std::make_unique<TcpTransport>(std::move(socket), Options_.frameLimit, start);
+  }
+  // A browser: the page itself, or a WebSocket upgrade.
+  WebGatewaySettings web;
+  web.webRoot = Options_.webRoot;
+  web.frameLimit = Options_.frameLimit;
+  web.policy = Policy_.get();
+  web.deadline = deadline;
+  web.log = Options_.log;
+  web.refuse = refuse;
+  return AcceptWebClient(std::move(socket), start, web);
+}
+
+bool TileStreamServer::ReserveClient() {
+  std::lock_guard<std::mutex> lock(Mutex_);
+  const auto active = std::count_if(Connections_.begin(), Connections_.end(), [](const auto& c) { return !c->Finished(); });
+  if (active + Admitting_ >= Options_.maximumClients) {
+    return false;
+  }
+  ++Admitting_;
+  return true;
+}
+
+void TileStreamServer::Admit(std::unique_ptr<StreamTransport> transport, const HelloMessage& hello) {
+  struct Release {
+    TileStreamServer* server;
+    ~Release() {
+      std::lock_guard<std::mutex> lock(server->Mutex_);
+      --server->Admitting_;
+    }
+  } release{this};
+  // From now on only what a client sends: no TileFrame or Config.
+  transport->Allow({MessageType::InputEvent, MessageType::KeyFrameRequest, MessageType::Stats, MessageType::Bye});
+  // Accepted: the client may now wait for its first tile.
+  transport->Send(Frame(MessageType::Stats, StatsMessage{{{"accepted", 1}}}.Encode()), Options_.handshakeTimeout);
+  ConnectionSetup setup;
+  setup.config.tileIndex = static_cast<std::uint16_t>(Options_.tileIndex);
+  setup.config.tileCount = static_cast<std::uint16_t>(Options_.tileCount);
+  setup.encoder = Options_.encoder;
+  setup.hello = hello;
+  setup.delay = Options_.delay;
+  setup.queueFrames = Options_.queueFrames;
+  setup.sendTimeout = Options_.sendTimeout;
+  auto connection = std::make_unique<ServerConnection>(std::move(transport), setup,
+    [this](const InputEventMessage& event) {
+      std::lock_guard<std::mutex> lock(Mutex_);
+      if (Events_.size() < 4096) {
+        Events_.push_back(event);
+      }
+    },
+    Options_.log, Options_.warn ? Options_.warn : Options_.log, &Statistics_);
+  Log("video stream: " + connection->Peer() + " (" + hello.clientName + ") connected");
+  std::lock_guard<std::mutex> lock(Mutex_);
+  ++Totals_.connectionsAccepted;
+  Connections_.push_back(std::move(connection));
+  ClientsChanged_.notify_all();
 }
 
 void TileStreamServer::PushFrame(const std::uint8_t* rgba, int viewWidth, int viewHeight, int rowStride,

@@ -5,7 +5,9 @@
 // Listens on loopback unless told otherwise, and then requires a token.
 #include "GrabbedTile.h"
 #include "NetworkDelay.h"
+#include "OriginPolicy.h"
 #include "PixelConverter.h"
+#include "RefusalLog.h"
 #include "ServerConnection.h"
 #include "StageStatistics.h"
 #include "StreamProtocol.h"
@@ -37,7 +39,17 @@ struct StreamServerOptions {
   std::size_t queueFrames = 2;
   std::size_t frameLimit = 64u << 20;
   std::chrono::milliseconds sendTimeout{30000};
-  std::chrono::milliseconds helloTimeout{5000};
+  /// One deadline for a client's whole handshake (a browser's HTTP request
+  /// header, then the Hello), however slowly its bytes trickle.
+  std::chrono::milliseconds handshakeTimeout{5000};
+  /// Connections not yet past their Hello (each holds a thread); more are
+  /// closed at once.
+  int maximumPendingHandshakes = 16;
+  /// Clients streaming at once (each holds four threads and an encoder).
+  int maximumClients = 64;
+  /// Names besides the bound address (and loopback names on a loopback
+  /// bind) that browsers may use in Host and Origin: a proxy, an FQDN.
+  std::vector<std::string> allowedHosts;
   NetworkDelaySettings delay;
   /// Folder with the browser page (index.html, ...); empty: no web clients.
   std::string webRoot;
@@ -87,11 +99,18 @@ public:
 private:
   void AcceptLoop();
   void Handshake(TcpSocket socket);
+  std::unique_ptr<StreamTransport> OpenTransport(TcpSocket socket, Deadline deadline,
+    const std::function<void(const std::string&)>& refuse);
+  // A place among the clients, or false when they are at the maximum.
+  bool ReserveClient();
+  void Admit(std::unique_ptr<StreamTransport> transport, const HelloMessage& hello);
   void Log(const std::string& text) const;
 
   StreamServerOptions Options_;
   TcpSocket Listener_;
   int Port_ = 0;
+  std::unique_ptr<OriginPolicy> Policy_;
+  RefusalLog Refusals_;
   std::atomic<bool> Stopping_{false};
   std::thread Acceptor_;
 
@@ -102,6 +121,7 @@ private:
     std::shared_ptr<std::atomic<bool>> done;
   };
   std::vector<PendingHandshake> Handshakes_;
+  int Admitting_ = 0;  // clients past their Hello, not yet in Connections_
   ConnectionCounters Closed_;  // totals of connections already gone
   ServerCounters Totals_;
   std::vector<InputEventMessage> Events_;

@@ -66,6 +66,8 @@ bool VideoDecoder::Open(const std::string& name, std::string& reason) {
   return true;
 }
 
+void VideoDecoder::LimitPixels(std::int64_t pixels) { Context_->max_pixels = pixels; }
+
 VideoFrame VideoDecoder::Decode(const std::uint8_t* data, std::size_t size) {
   av_packet_unref(Packet_);
   if (av_new_packet(Packet_, static_cast<int>(size)) < 0) {

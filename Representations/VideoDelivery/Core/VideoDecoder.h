@@ -27,6 +27,9 @@ public:
   VideoDecoder& operator=(const VideoDecoder&) = delete;
 
   const std::string& DecoderName() const { return Name_; }
+  /// Pictures larger than this (as the bitstream announces them) fail to
+  /// decode instead of being allocated.
+  void LimitPixels(std::int64_t pixels);
 
   /// Decodes one access unit. Returns the decoded picture (YUV, decoder
   /// memory) or null when the unit gave none (e.g. data before the first IDR).

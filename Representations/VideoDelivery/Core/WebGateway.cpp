@@ -50,6 +50,76 @@ void Respond(TcpSocket& socket, const std::string& status, const std::string& ty
   socket.SendAll(text.data(), text.size(), std::chrono::milliseconds(2000));
 }
 
+struct HttpRequest {
+  std::string method, path;
+  std::map<std::string, std::string> headers;  // names in lower case
+};
+
+std::string Header(const HttpRequest& request, const std::string& name) {
+  const auto found = request.headers.find(name);
+  return found == request.headers.end() ? std::string() : found->second;
+}
+
+// The request header, within the handshake's one deadline (however slowly it
+// trickles) and its size bound; false with the reason.
+bool ReadRequest(TcpSocket& socket, const std::vector<std::uint8_t>& alreadyRead, Deadline deadline,
+  std::string& request, std::string& why) {
+  request.assign(alreadyRead.begin(), alreadyRead.end());
+  char buffer[2048];
+  while (request.find("\r\n\r\n") == std::string::npos) {
+    if (request.size() > kMaximumRequest) {
+      why = "HTTP request header too large";
+      return false;
+    }
+    const std::size_t got = socket.Receive(buffer, sizeof(buffer), TimeLeft(deadline));
+    if (got == 0) {
+      why = "HTTP request header not complete within the handshake deadline";
+      return false;
+    }
+    request.append(buffer, got);
+  }
+  if (request.size() > request.find("\r\n\r\n") + 4) {
+    why = "data after the HTTP request header";
+    return false;
+  }
+  return true;
+}
+
+HttpRequest ParseRequest(const std::string& text) {
+  HttpRequest request;
+  std::istringstream lines(text);
+  std::string target, version, line;
+  lines >> request.method >> target >> version;
+  request.path = target.substr(0, target.find('?'));
+  std::getline(lines, line);
+  while (std::getline(lines, line) && line != "\r" && !line.empty()) {
+    const auto colon = line.find(':');
+    if (colon != std::string::npos) {
+      request.headers[Lower(Trim(line.substr(0, colon)))] = Trim(line.substr(colon + 1));
+    }
+  }
+  return request;
+}
+
+void ServeFile(TcpSocket& socket, const HttpRequest& request, const WebGatewaySettings& settings) {
+  auto found = PageFiles().find(request.path);
+  if (request.method != "GET" || settings.webRoot.empty() || found == PageFiles().end()) {
+    Respond(socket, "404 Not Found", "text/plain", "not found\n");
+    return;
+  }
+  std::ifstream file(settings.webRoot + "/" + found->second, std::ios::binary);
+  if (!file) {
+    Respond(socket, "404 Not Found", "text/plain", "page file missing on the server\n");
+    if (settings.log) {
+      settings.log("video web gateway: missing " + settings.webRoot + "/" + found->second);
+    }
+    return;
+  }
+  std::ostringstream body;
+  body << file.rdbuf();
+  Respond(socket, "200 OK", ContentType(found->second), body.str());
+}
+
 }  // namespace
 
 std::string WebSocketAccept(const std::string& key) {
@@ -66,70 +136,40 @@ std::string WebSocketAccept(const std::string& key) {
 }
 
 std::unique_ptr<StreamTransport> AcceptWebClient(TcpSocket socket, const std::vector<std::uint8_t>& alreadyRead,
-  const std::string& webRoot, std::size_t frameLimit,
-  const std::function<void(const std::string&)>& log) {
-  auto note = [&](const std::string& text) {
-    if (log) {
-      log("video web gateway: " + socket.PeerAddress() + ": " + text);
+  const WebGatewaySettings& settings) {
+  auto refuse = [&](const std::string& status, const std::string& reason) {
+    Respond(socket, status, "text/plain", reason + "\n");
+    if (settings.refuse) {
+      settings.refuse(reason);
     }
+    return nullptr;
   };
-  std::string request(alreadyRead.begin(), alreadyRead.end());
-  char buffer[2048];
-  while (request.find("\r\n\r\n") == std::string::npos) {
-    if (request.size() > kMaximumRequest) {
-      note("request header too large");
-      return nullptr;
+  std::string request, why;
+  if (!ReadRequest(socket, alreadyRead, settings.deadline, request, why)) {
+    if (settings.refuse) {
+      settings.refuse(why);
     }
-    std::size_t got = socket.Receive(buffer, sizeof(buffer), std::chrono::milliseconds(5000));
-    if (got == 0) {
-      note("request timed out");
-      return nullptr;
-    }
-    request.append(buffer, got);
-  }
-  if (request.size() > request.find("\r\n\r\n") + 4) {
-    note("data after the request header");
     return nullptr;
   }
-  std::istringstream lines(request);
-  std::string method, target, version;
-  lines >> method >> target >> version;
-  std::map<std::string, std::string> headers;
-  std::string line;
-  std::getline(lines, line);
-  while (std::getline(lines, line) && line != "\r" && !line.empty()) {
-    const auto colon = line.find(':');
-    if (colon != std::string::npos) {
-      headers[Lower(Trim(line.substr(0, colon)))] = Trim(line.substr(colon + 1));
-    }
+  const HttpRequest http = ParseRequest(request);
+  if (settings.policy && !settings.policy->AcceptsHost(Header(http, "host"), why)) {
+    return refuse("403 Forbidden", why);
   }
-  const std::string path = target.substr(0, target.find('?'));
-  if (Lower(headers["upgrade"]) == "websocket") {
-    if (path != "/stream" || headers["sec-websocket-key"].empty() || headers["sec-websocket-version"] != "13") {
-      Respond(socket, "400 Bad Request", "text/plain", "bad WebSocket upgrade\n");
-      note("bad WebSocket upgrade");
-      return nullptr;
+  if (Lower(Header(http, "upgrade")) == "websocket") {
+    if (settings.policy && !settings.policy->AcceptsOrigin(Header(http, "origin"), why)) {
+      return refuse("403 Forbidden", why);
+    }
+    if (http.path != "/stream" || Header(http, "sec-websocket-key").empty() ||
+        Header(http, "sec-websocket-version") != "13") {
+      return refuse("400 Bad Request", "bad WebSocket upgrade");
     }
     const std::string reply = "HTTP/1.1 101 Switching Protocols\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
-                              "Sec-WebSocket-Accept: " + WebSocketAccept(headers["sec-websocket-key"]) + "\r\n\r\n";
+                              "Sec-WebSocket-Accept: " + WebSocketAccept(Header(http, "sec-websocket-key")) + "\r\n\r\n";
     socket.SendAll(reply.data(), reply.size(), std::chrono::milliseconds(2000));
     // The token comes in the Hello message, as for native clients.
-    return std::make_unique<WebSocketTransport>(std::move(socket), frameLimit);
+    return std::make_unique<WebSocketTransport>(std::move(socket), settings.frameLimit);
   }
-  auto found = PageFiles().find(path);
-  if (method != "GET" || webRoot.empty() || found == PageFiles().end()) {
-    Respond(socket, "404 Not Found", "text/plain", "not found\n");
-    return nullptr;
-  }
-  std::ifstream file(webRoot + "/" + found->second, std::ios::binary);
-  if (!file) {
-    Respond(socket, "404 Not Found", "text/plain", "page file missing on the server\n");
-    note(std::string("missing ") + webRoot + "/" + found->second);
-    return nullptr;
-  }
-  std::ostringstream body;
-  body << file.rdbuf();
-  Respond(socket, "200 OK", ContentType(found->second), body.str());
+  ServeFile(socket, http, settings);
   return nullptr;
 }
 

@@ -1,11 +1,12 @@
 #include "WebSocketTransport.h"
 
+#include <algorithm>
 #include <cstring>
 
 namespace raysuite::video {
 
 WebSocketTransport::WebSocketTransport(TcpSocket socket, std::size_t frameLimit)
-  : Socket_(std::move(socket)), FrameLimit_(frameLimit), Reader_(frameLimit), Peer_(Socket_.PeerAddress() + " (browser)") {}
+  : StreamTransport(frameLimit), Socket_(std::move(socket)), Peer_(Socket_.PeerAddress() + " (browser)") {}
 
 void WebSocketTransport::SendFrame(std::uint8_t opcode, const std::uint8_t* data, std::size_t size,
   std::chrono::milliseconds timeout) {
@@ -65,7 +66,8 @@ bool WebSocketTransport::Unwrap(std::string& error, std::chrono::milliseconds ti
       error = "unmasked WebSocket frame from a client";
       return false;
     }
-    if (size > FrameLimit_ + kHeaderBytes) {
+    // One protocol message per frame: before a Hello, a Hello's size at most.
+    if (size > Reader_.LargestMessage()) {
       error = "WebSocket frame of " + std::to_string(size) + " bytes exceeds the bound";
       return false;
     }
@@ -95,9 +97,11 @@ bool WebSocketTransport::Unwrap(std::string& error, std::chrono::milliseconds ti
 
 MessageReader::Status WebSocketTransport::Receive(Message& message, std::string& error,
   std::chrono::milliseconds timeout) {
-  return NextMessage(Reader_, message, error, [&](std::string& bad) {
+  return NextMessage(message, error, timeout, [&](std::string& bad, std::chrono::milliseconds left) {
     std::uint8_t buffer[65536];
-    const std::size_t got = Socket_.Receive(buffer, sizeof(buffer), timeout);
+    constexpr std::size_t kFrameHeader = 14;
+    const std::size_t most = std::min(sizeof(buffer), Reader_.LargestMessage() + kFrameHeader);
+    const std::size_t got = Socket_.Receive(buffer, most, left);
     Raw_.insert(Raw_.end(), buffer, buffer + got);
     Unwrap(bad, timeout);
     return got > 0 && bad.empty();

@@ -16,6 +16,7 @@ public:
   void Shutdown() override { Socket_.Shutdown(); }
   std::string PeerName() const override { return Peer_; }
   const char* Kind() const override { return "websocket"; }
+  std::size_t Buffered() const override { return Reader_.Buffered() + Raw_.size(); }
 
 private:
   // Parses whole WebSocket frames out of Raw_ into the message reader.
@@ -23,8 +24,6 @@ private:
   void SendFrame(std::uint8_t opcode, const std::uint8_t* data, std::size_t size, std::chrono::milliseconds timeout);
 
   TcpSocket Socket_;
-  std::size_t FrameLimit_;
-  MessageReader Reader_;
   std::vector<std::uint8_t> Raw_;
   std::string Peer_;
   std::mutex SendMutex_;
