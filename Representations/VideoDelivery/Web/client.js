@@ -16,6 +16,12 @@
   const TileFlag = { Key: 1, Unchanged: 2, Resized: 4 };
   const Input = { Press: 1, Release: 2, Move: 3, Wheel: 4 };
   const TILE_HEADER = 8 + 2 + 1 + 4 * 8;  // frameNumber, tileIndex, flags, four stage times
+  // What a server may announce, as the native client checks it: payload
+  // bounds per type (StreamProtocol.cpp) and the largest view; beyond them
+  // the page refuses the stream before sizing a canvas or a video by it.
+  const MAX_PAYLOAD = { 2: 1024, 3: 64 << 20, 6: 16384, 7: 1024 };  // Config, TileFrame, Stats, Bye
+  const MAX_SIDE = 16384;
+  const MAX_VIEW_PIXELS = 8192 * 8192;
   const MOVE_INTERVAL_MS = 10;
   const MSE_LIVE_SLACK_S = 0.1;
 
@@ -106,12 +112,36 @@
   }
 
   function parseConfig(r) {
-    const c = { codec: r.u8() === 1 ? 'hevc' : 'h264' };
+    const codec = r.u8();
+    const c = { codec: codec === 1 ? 'hevc' : 'h264' };
     for (const k of ['viewWidth', 'viewHeight', 'tileX', 'tileY', 'tileWidth', 'tileHeight']) c[k] = r.u32();
     c.tileIndex = r.u16();
     c.tileCount = r.u16();
     c.encoderName = r.string();
+    const bad = codec > 1 ? 'unknown codec ' + codec : configProblem(c);
+    if (bad) throw new Error(bad);
     return c;
+  }
+
+  // Why the announced sizes cannot be right, or '' when they fit the bounds.
+  function configProblem(c) {
+    const side = (x) => x >= 1 && x <= MAX_SIDE;
+    if (!side(c.viewWidth) || !side(c.viewHeight) || c.viewWidth * c.viewHeight > MAX_VIEW_PIXELS) {
+      return `a view of ${c.viewWidth}x${c.viewHeight} exceeds this page's bound of ${MAX_VIEW_PIXELS} pixels`;
+    }
+    if (!side(c.tileWidth) || !side(c.tileHeight) || c.tileX + c.tileWidth > c.viewWidth ||
+        c.tileY + c.tileHeight > c.viewHeight || c.tileCount < 1 || c.tileIndex >= c.tileCount) {
+      return 'the tile does not fit the view';
+    }
+    return '';
+  }
+
+  // A server that announces impossible sizes: stop, and do not come back.
+  function refuseServer(why) {
+    log('error', 'refused the server: ' + why);
+    state.closedReason = 'refused the server: ' + why;
+    refused = true;
+    if (socket) socket.close(1000, 'bad sizes');
   }
 
   function inputEvent(kind, event, delta) {
@@ -476,8 +506,13 @@
       log('error', 'malformed message from the server');
       return;
     }
+    const type = v.getUint16(6, true);
+    if (!(type in MAX_PAYLOAD) || buffer.byteLength - HEADER > MAX_PAYLOAD[type]) {
+      refuseServer(`message type ${type} of ${buffer.byteLength - HEADER} bytes`);
+      return;
+    }
     const r = new Reader(buffer, HEADER);
-    switch (v.getUint16(6, true)) {
+    switch (type) {
       case Type.Stats: {
         const n = r.u16();
         for (let i = 0; i < n; ++i) {
@@ -492,7 +527,13 @@
         break;
       }
       case Type.Config: {
-        const c = parseConfig(r);
+        let c;
+        try {
+          c = parseConfig(r);
+        } catch (e) {
+          refuseServer(e.message);
+          return;
+        }
         state.encoder = c.encoderName;
         state.viewWidth = c.viewWidth;
         state.viewHeight = c.viewHeight;
@@ -519,7 +560,7 @@
         break;
       }
       default:
-        log('warn', 'unexpected message type ' + v.getUint16(6, true));
+        log('warn', 'unexpected message type ' + type);
     }
   }
 

@@ -161,7 +161,11 @@ function onFrame(frame) {
     const p = pending.shift();
     if (!p.unchanged && p.frameNumber === frameNumber) entry = p;
   }
-  if (config) {
+  if (config && (frame.displayWidth < config.tileWidth || frame.displayHeight < config.tileHeight)) {
+    // A picture smaller than its tile: the server lies about sizes.
+    log('error', `a ${frame.displayWidth}x${frame.displayHeight} picture for a ` +
+      `${config.tileWidth}x${config.tileHeight} tile; not drawn`);
+  } else if (config) {
     // The decoded picture may be one pixel larger (even padding): crop.
     const { tileX, tileY, tileWidth, tileHeight } = config;
     ctx.drawImage(frame, 0, 0, tileWidth, tileHeight, tileX, tileY, tileWidth, tileHeight);
