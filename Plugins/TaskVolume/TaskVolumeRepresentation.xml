@@ -106,11 +106,19 @@
         <FileListDomain name="files"/>
         <Documentation>The brick file (.tvb).</Documentation>
       </StringVectorProperty>
+      <!-- Not "never" shown: then Python names them (bricks.ValueRange, as the guide's recipe). -->
       <DoubleVectorProperty name="ValueRange" label="Value Range" command="GetValueRange"
-                            information_only="1" number_of_elements="2" default_values="0 1">
+                            information_only="1" number_of_elements="2" default_values="0 1"
+                            panel_visibility="advanced">
         <SimpleDoubleInformationHelper/>
-        <Documentation>Finite range of the whole volume's values.</Documentation>
+        <Documentation>Finite range of the whole volume's values (NaN and infinite voxels excluded).</Documentation>
       </DoubleVectorProperty>
+      <IdTypeVectorProperty name="NonFiniteValues" label="Non-Finite Values" command="GetNonFiniteValues"
+                            information_only="1" number_of_elements="1" default_values="-1"
+                            panel_visibility="advanced">
+        <SimpleIdTypeInformationHelper/>
+        <Documentation>NaN and infinite voxels of the whole volume (-1: a file written before they were counted).</Documentation>
+      </IdTypeVectorProperty>
       <Hints>
         <ReaderFactory extensions="tvb" file_description="RaySuite Task Volume Bricks"/>
       </Hints>

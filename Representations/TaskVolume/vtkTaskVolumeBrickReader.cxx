@@ -69,6 +69,11 @@ int vtkTaskVolumeBrickReader::RequestInformation(vtkInformation*, vtkInformation
     spacing[a] = pd[a] > 1 ? extentLength / double(pd[a] - 1) : info.Spacing[a];
   }
   this->ValueRange[0] = info.ValueMin, this->ValueRange[1] = info.ValueMax;
+  this->NonFiniteValues = vtkIdType(info.NonFinite);
+  if (info.RangeFromBricks)
+    vtkWarningMacro(<< this->FileName << ": the stored value range is not finite (written by an older RaySuite); "
+                    << "using the finite extrema of its bricks, which may be narrower. Write the bricks again "
+                    << "for the exact finite range.");
   vtkInformation* outInfo = out->GetInformationObject(0);
   outInfo->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole, 6);
   outInfo->Set(vtkDataObject::SPACING(), spacing, 3);

@@ -11,7 +11,9 @@
  * overlapping render tasks), and only the visible non-empty ones; with
  * several ranks each reads the bricks of its piece of the preview. No brick
  * is read here. ValueRange: the finite range of the whole volume (for the
- * transfer function).
+ * transfer function; NaN and infinite voxels never widen it, they render as
+ * in memory: NaN transparent, infinities at the transfer function's ends);
+ * NonFiniteValues: how many voxels are NaN or infinite.
  */
 #ifndef vtkTaskVolumeBrickReader_h
 #define vtkTaskVolumeBrickReader_h
@@ -32,6 +34,9 @@ public:
   vtkGetStringMacro(FileName);
   /// Finite range of the whole volume (after the information pass).
   vtkGetVector2Macro(ValueRange, double);
+  /// NaN and infinite voxels of the whole volume (-1: the file predates the
+  /// count).
+  vtkGetMacro(NonFiniteValues, vtkIdType);
   /// Name of the field data array that carries the file name.
   static const char* FileArrayName() { return "TaskVolumeBrickFile"; }
 
@@ -43,6 +48,7 @@ protected:
 
   char* FileName = nullptr;
   double ValueRange[2] = { 0, 1 };
+  vtkIdType NonFiniteValues = -1;
 
 private:
   vtkTaskVolumeBrickReader(const vtkTaskVolumeBrickReader&) = delete;

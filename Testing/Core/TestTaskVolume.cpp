@@ -511,6 +511,59 @@ TEST(TaskVolume, BrickFileKeepsValuesAndRanges)
   std::filesystem::remove(path);
 }
 
+TEST(TaskVolume, BrickFileKeepsInfinitiesOutOfTheRange)
+{
+  Field f(37, 29, 23);
+  float lo = INFINITY, hi = -INFINITY;
+  for (const float v : f.Values)
+    lo = std::min(lo, v), hi = std::max(hi, v);
+  // In the middle, where the rays of the camera below pass.
+  f.Values[std::size_t(18 + 37 * (14 + 29 * 11))] = INFINITY;
+  f.Values[std::size_t(10 + 37 * (14 + 29 * 11))] = -INFINITY;
+  f.Values[std::size_t(25 + 37 * (14 + 29 * 11))] = NAN;
+  const std::string path = TemporaryPath("infinite.tvb");
+  WriteBrickFile(path, f.Volume, 8, "density");
+  auto file = std::make_shared<const BrickFileReader>(path);
+  const BrickFileInfo& info = file->Info();
+  EXPECT_EQ(info.ValueMin, lo);
+  EXPECT_EQ(info.ValueMax, hi) << "the finite range: no infinity in it";
+  EXPECT_EQ(info.NonFinite, 3);
+  EXPECT_FALSE(info.RangeFromBricks);
+  // Rendered offline as in memory (infinities at the transfer function's
+  // ends, NaN transparent), over the stored range.
+  std::vector<std::array<float, 4>> table(256);
+  for (int i = 0; i < 256; ++i)
+    table[std::size_t(i)] = { float(i) / 255.f, 0.3f, 1.f - float(i) / 255.f, 0.2f + 0.6f * float(i) / 255.f };
+  const TransferFunction tf(table, info.ValueMin, info.ValueMax);
+  const VolumeCamera camera = Looking(f, { 40, -25, 18 }, false, 48, 36);
+  TaskVolumeOptions options;
+  options.Ray.SampleDistance = 0.6;
+  options.TileSize = 8;
+  const VolumeBlocks blocks(f.Volume, 8);
+  VolumeCounters inMemory, offline;
+  const VolumeImage expected = TaskVolumeRenderer(f.Volume, blocks, tf).Render(camera, options, &inMemory);
+  std::vector<std::size_t> all(info.Bricks());
+  for (std::size_t b = 0; b < all.size(); ++b)
+    all[b] = b;
+  BrickCache cache(file, all);
+  const VolumeImage image = TaskVolumeRenderer(cache, tf).Render(camera, options, &offline);
+  EXPECT_LE(MaxDifference(image, expected), 1.0 / 255);
+  EXPECT_EQ(offline.NanSamples, inMemory.NanSamples);
+  EXPECT_GT(inMemory.NanSamples, 0u) << "the camera's rays meet the NaN and the infinities (inf - inf is NaN)";
+  std::filesystem::remove(path);
+
+  // No finite value at all: the range is [0, 0], not [inf, -inf].
+  Field nan(5, 5, 5);
+  std::fill(nan.Values.begin(), nan.Values.end(), NAN);
+  nan.Values[7] = INFINITY;
+  WriteBrickFile(path, nan.Volume, 4, "density");
+  const BrickFileReader empty(path);
+  EXPECT_EQ(empty.Info().ValueMin, 0.f);
+  EXPECT_EQ(empty.Info().ValueMax, 0.f);
+  EXPECT_EQ(empty.Info().NonFinite, 125);
+  std::filesystem::remove(path);
+}
+
 TEST(TaskVolume, OfflineBricksRenderAsTheVolumeInMemory)
 {
   const Field f(37, 29, 23);

@@ -4,13 +4,16 @@ rendered from memory.
 
 Run: [mpirun -np N] xvfb-run -a pvbatch task_volume_offline.py WORKDIR [write]
 With "write" (one rank): writes WORKDIR/wavelet.tvb, renders it and the
-wavelet in memory, checks they agree and saves WORKDIR/one.png. Without: reads
+wavelet in memory, checks they agree and saves WORKDIR/one.png; and bricks of
+a wavelet with a +Inf and a NaN voxel follow the guide's recipe
+(RescaleTransferFunction(*ValueRange), Render) as in memory. Without: reads
 WORKDIR/wavelet.tvb on N ranks and checks the picture equals one.png.
 """
 import json
 import os
 import sys
 
+import numpy as np
 import paraview.simple as pvs
 from paraview import servermanager as sm
 
@@ -23,7 +26,7 @@ import compare_images  # noqa: E402
 EXTENT = [-40, 40, -32, 32, -24, 24]
 
 
-def view_of(source, view=None):
+def view_of(source, view=None, array="RTData"):
     view = view or pvs.CreateView("RenderView")
     view.ViewSize = [320, 240]
     view.OrientationAxesVisibility = 0
@@ -32,7 +35,7 @@ def view_of(source, view=None):
     view.Background = [0.1, 0.1, 0.15]
     display = pvs.Show(source, view)
     display.SetRepresentationType("Task Volume")
-    pvs.ColorBy(display, ("POINTS", "RTData"))
+    pvs.ColorBy(display, ("POINTS", array))
     display.BlockSize = 16
     display.TileSize = 32
     # ParaView's default is the cell length of the data shown: the preview's
@@ -40,6 +43,61 @@ def view_of(source, view=None):
     display.ScalarOpacityUnitDistance = 1.0
     view.CameraPosition, view.CameraFocalPoint, view.CameraViewUp = [130, -110, 80], [0, 0, 0], [0, 0, 1]
     return view, display
+
+
+def check_as_in_memory(offline, memory_view, in_memory, what=""):
+    """The offline picture equals memory_view's (saved to in_memory) and shows the volume."""
+    pvs.SaveScreenshot(in_memory, memory_view)
+    result = compare_images.compare(offline, in_memory, rmse_tol=1.0, pixel_tol=4, max_bad_fraction=0.002)
+    print(" ".join(filter(None, ["offline", what, "vs in memory:"])), result.message)
+    rt.check(result.passed, "the offline picture %s differs from the in-memory one: %s" % (what, result.message))
+    rt.check(compare_images.image_stats(compare_images.load_png(offline))["foreground_fraction"] > 0.2,
+             "the volume shows")
+
+
+# One +Inf voxel in the middle, one NaN a third in: the volume's finite range
+# is RTData's without them.
+_NON_FINITE_SCRIPT = """
+import numpy as np
+values = np.array(inputs[0].PointData["RTData"], dtype=np.float32)
+values[len(values) // 2] = np.inf
+values[len(values) // 3] = np.nan
+output.PointData.append(values, "Spiky")
+"""
+
+
+def check_non_finite_voxels(work):
+    """Bricks of a volume with a +Inf and a NaN voxel: the reader's range is
+    finite, the two are counted, and the guide's recipe renders as memory."""
+    wavelet = pvs.Wavelet(WholeExtent=EXTENT)
+    spiky = pvs.ProgrammableFilter(Input=wavelet, Script=_NON_FINITE_SCRIPT)
+    spiky.UpdatePipeline()
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    values = vtk_to_numpy(sm.Fetch(spiky).GetPointData().GetArray("Spiky"))
+    finite = values[np.isfinite(values)]
+    path = os.path.join(work, "spiky.tvb")
+    pvs.SaveData(path, proxy=spiky, BrickSize=16, Scalars=["POINTS", "Spiky"])
+    reader = TaskVolumeBrickReader(FileName=path)  # noqa: F821 - from the plugin
+    reader.UpdatePipelineInformation()
+    lo, hi = reader.ValueRange  # as the guide's recipe reads it
+    count = reader.NonFiniteValues
+    print("offline non-finite: value range", [lo, hi], "non-finite voxels", count)
+    rt.check(np.isfinite([lo, hi]).all() and (lo, hi) == (float(finite.min()), float(finite.max())),
+             "the file's range is the finite range %s: %s" % ([finite.min(), finite.max()], [lo, hi]))
+    rt.check(count == 2, "the +Inf and the NaN voxel are counted: %s" % count)
+    # The guide's recipe (Documentation/TaskVolume.md, Offline: Show,
+    # ColorBy, RescaleTransferFunction(*ValueRange), Render); it aborted
+    # pvbatch with an infinite range. The same transfer function in memory.
+    view, _ = view_of(reader, array="Spiky")
+    memory_view, _ = view_of(spiky, array="Spiky")
+    lut, opacity = pvs.GetColorTransferFunction("Spiky"), pvs.GetOpacityTransferFunction("Spiky")
+    lut.AutomaticRescaleRangeMode = "Never"
+    lut.RescaleTransferFunction(*reader.ValueRange)
+    opacity.RescaleTransferFunction(*reader.ValueRange)
+    opacity.Points = [lo, 0, 0.5, 0, hi, 0.6, 0.5, 0]
+    offline = os.path.join(work, "spiky_offline.png")
+    pvs.SaveScreenshot(offline, view)
+    check_as_in_memory(offline, memory_view, os.path.join(work, "spiky_in_memory.png"), "non-finite")
 
 
 def main():
@@ -81,13 +139,7 @@ def main():
     ranks = sm.vtkProcessModule.GetProcessModule().GetNumberOfLocalPartitions()
     if write:
         # The same volume in memory, the same picture.
-        in_memory = os.path.join(work, "in_memory.png")
-        pvs.SaveScreenshot(in_memory, memory_view)
-        result = compare_images.compare(picture, in_memory, rmse_tol=1.0, pixel_tol=4, max_bad_fraction=0.002)
-        print("offline vs in memory:", result.message)
-        rt.check(result.passed, "the offline picture differs from the in-memory one: %s" % result.message)
-        rt.check(compare_images.image_stats(compare_images.load_png(picture))["foreground_fraction"] > 0.2,
-                 "the volume shows")
+        check_as_in_memory(picture, memory_view, os.path.join(work, "in_memory.png"))
         # A file that is not a brick file: an error, no output.
         bad = os.path.join(work, "not_bricks.tvb")
         with open(bad, "w") as f:
@@ -95,6 +147,7 @@ def main():
         broken = TaskVolumeBrickReader(FileName=bad)  # noqa: F821
         broken.UpdatePipeline()
         rt.check(broken.GetDataInformation().GetNumberOfPoints() == 0, "nothing read from a bad file")
+        check_non_finite_voxels(work)
     else:
         rt.check(ranks > 1, "on several ranks")
         rt.check(first["bytes_sent"] > 0, "tiles went between the ranks: %s" % first)

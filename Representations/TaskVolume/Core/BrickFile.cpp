@@ -45,6 +45,40 @@ BrickFileInfo Describe(const ScalarVolume& v, std::int64_t brick)
   return info;
 }
 
+/// The finite range of the whole volume and its count of NaN and infinite
+/// vertices, into info ([0, 0] when no value is finite).
+void MeasureFiniteRange(const ScalarVolume& v, BrickFileInfo& info)
+{
+  const std::size_t n = std::size_t(v.Dims[0] * v.Dims[1] * v.Dims[2]);
+  float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+  std::int64_t nonFinite = 0;
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const float value = v.Values[i];
+    if (!std::isfinite(value))
+      ++nonFinite;
+    else
+      lo = std::min(lo, value), hi = std::max(hi, value);
+  }
+  if (lo > hi)
+    lo = hi = 0;
+  info.ValueMin = lo, info.ValueMax = hi, info.NonFinite = nonFinite;
+}
+
+/// Files written before the finite range was stored may hold an infinite
+/// one: the finite extrema of the bricks instead.
+void EstimateRangeFromBricks(BrickFileInfo& info)
+{
+  float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+  for (std::size_t b = 0; b < info.Min.size(); ++b)
+    for (const float value : { info.Min[b], info.Max[b] })
+      if (std::isfinite(value))
+        lo = std::min(lo, value), hi = std::max(hi, value);
+  if (lo > hi)
+    lo = hi = 0;
+  info.ValueMin = lo, info.ValueMax = hi, info.RangeFromBricks = true;
+}
+
 } // namespace
 
 void WriteBrickFile(const std::string& path, const ScalarVolume& v, std::int64_t brick, const std::string& arrayName,
@@ -59,6 +93,7 @@ void WriteBrickFile(const std::string& path, const ScalarVolume& v, std::int64_t
   info.Min.assign(bricks, std::numeric_limits<float>::infinity());
   info.Max.assign(bricks, -std::numeric_limits<float>::infinity());
   info.Nans.assign(bricks, 0);
+  MeasureFiniteRange(v, info);
   std::lock_guard<std::mutex> guard(Hdf5Lock());
   Hdf5ErrorScope quiet;
   try
@@ -85,7 +120,6 @@ void WriteBrickFile(const std::string& path, const ScalarVolume& v, std::int64_t
     const hsize_t one[4] = { 1, dims[1], dims[2], dims[3] };
     Hdf5Handle memory(H5Screate_simple(4, one, nullptr));
     std::vector<float> values(perBrick);
-    float lo = std::numeric_limits<float>::infinity(), hi = -lo;
     for (std::size_t b = 0; b < bricks; ++b)
     {
       const std::int64_t index[3] = { std::int64_t(b) % info.Count[0], (std::int64_t(b) / info.Count[0]) % info.Count[1],
@@ -103,10 +137,7 @@ void WriteBrickFile(const std::string& path, const ScalarVolume& v, std::int64_t
             if (std::isnan(value))
               ++info.Nans[b];
             else
-            {
               info.Min[b] = std::min(info.Min[b], value), info.Max[b] = std::max(info.Max[b], value);
-              lo = std::min(lo, value), hi = std::max(hi, value);
-            }
           }
       const hsize_t start[4] = { hsize_t(b), 0, 0, 0 };
       H5Sselect_hyperslab(space.Get(), H5S_SELECT_SET, start, nullptr, one, nullptr);
@@ -124,8 +155,9 @@ void WriteBrickFile(const std::string& path, const ScalarVolume& v, std::int64_t
     h5::WriteAttribute(file.Get(), "spacing", root, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, info.Spacing.data(), 3);
     h5::WriteAttribute(file.Get(), "brick", root, H5T_STD_I64LE, H5T_NATIVE_INT64, &info.Brick);
     h5::WriteStringAttribute(file.Get(), "array", root, arrayName);
-    const float range[2] = { lo, hi };
+    const float range[2] = { info.ValueMin, info.ValueMax };
     h5::WriteAttribute(file.Get(), "value_range", root, H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, range, 2);
+    h5::WriteAttribute(file.Get(), "non_finite", root, H5T_STD_I64LE, H5T_NATIVE_INT64, &info.NonFinite);
     h5::WriteDataset(file.Get(), "brick_min", root + "brick_min", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, info.Min.data(),
       { hsize_t(bricks) }, 0);
     h5::WriteDataset(file.Get(), "brick_max", root + "brick_max", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, info.Max.data(),
@@ -187,6 +219,12 @@ BrickFileReader::BrickFileReader(const std::string& path)
   double range[2];
   h5::ReadDoubleArrayAttribute(file, "value_range", root, range, 2);
   info.ValueMin = float(range[0]), info.ValueMax = float(range[1]);
+  if (h5::HasAttribute(file, "non_finite", root))
+  {
+    info.NonFinite = h5::ReadIntegerAttribute(file, "non_finite", root);
+    if (info.NonFinite < 0)
+      throw std::runtime_error(path + ": attribute non_finite is negative");
+  }
   if (info.Brick < 1)
     throw std::runtime_error(path + ": brick size " + std::to_string(info.Brick));
   for (int a = 0; a < 3; ++a)
@@ -210,6 +248,8 @@ BrickFileReader::BrickFileReader(const std::string& path)
   readRanges("brick_min", H5T_NATIVE_FLOAT, info.Min.data());
   readRanges("brick_max", H5T_NATIVE_FLOAT, info.Max.data());
   readRanges("brick_nan", H5T_NATIVE_UINT64, info.Nans.data());
+  if (!std::isfinite(info.ValueMin) || !std::isfinite(info.ValueMax) || info.ValueMin > info.ValueMax)
+    EstimateRangeFromBricks(info);
   {
     const auto pd = info.PreviewDims();
     const std::size_t n = std::size_t(pd[0] * pd[1] * pd[2]);

@@ -16,8 +16,9 @@ namespace raysuite::tv
 /// thesis 5.5.2): an HDF5 file whose dataset "bricks" holds one brick per
 /// chunk, each brick B^3 cells with its far vertex layer (the ghost layer
 /// trilinear sampling needs), so a block is one chunk read. Per brick the
-/// finite value range and NaN count are stored too, so empty bricks are
-/// skipped without reading them. Layout: Documentation/TaskVolume.md.
+/// range of its non-NaN values and its NaN count are stored too, so empty
+/// bricks are skipped without reading them. Layout:
+/// Documentation/TaskVolume.md.
 struct BrickFileInfo
 {
   std::array<std::int64_t, 3> Dims{}; ///< vertices of the whole volume
@@ -26,9 +27,20 @@ struct BrickFileInfo
   std::array<std::int64_t, 3> Count{}; ///< bricks per axis
   std::array<std::int64_t, 3> BrickDims{}; ///< stored vertices per brick (B + 1, or 1 on a flat axis)
   std::string ArrayName;
-  std::vector<float> Min, Max;        ///< per brick, x fastest
+  /// Per brick, x fastest: the range of its non-NaN values (infinities
+  /// included: they clamp to the transfer function's ends, as in memory).
+  std::vector<float> Min, Max;
   std::vector<std::uint64_t> Nans;
-  float ValueMin = 0, ValueMax = 0;   ///< finite range of the whole volume
+  /// Finite range of the whole volume ([0, 0] when no value is finite):
+  /// an infinity never reaches a transfer function's range.
+  float ValueMin = 0, ValueMax = 0;
+  /// NaN and infinite vertices of the whole volume; -1 in files written
+  /// before it was stored.
+  std::int64_t NonFinite = -1;
+  /// The file's stored range was not finite (written before the finite range
+  /// was stored): ValueMin/ValueMax are the finite extrema of its bricks
+  /// instead, which may be narrower than the finite range.
+  bool RangeFromBricks = false;
   /// The volume at the bricks' corners (global vertex min(i B, dims - 1)),
   /// PreviewDims() of them, x fastest: a coarse picture without reading a
   /// brick.
