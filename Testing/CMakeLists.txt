@@ -50,12 +50,11 @@ raysuite_add_python_test(mpi.ParticleNeighborhoods.DamBreak LABELS mpi
 raysuite_add_python_test(mpi.ParticleNeighborhoods.GeneratedVariableH LABELS mpi
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_mpi_matches_serial.py" generated:20000:5
     SmoothingLengthSource=Array SmoothingLengthArray=h)
-raysuite_add_python_test(mpi.FluidSurface.DamBreak LABELS mpi
-  COMMAND ${RAYSUITE_PYTHON} "${py}/test_mpi_fluid_surface.py"
-    "${RAYSUITE_PARTICLES}/dam_break_frame_23_24389_particles.vtk")
-raysuite_add_python_test(mpi.FluidSurface.Transparent LABELS mpi
-  COMMAND ${RAYSUITE_PYTHON} "${py}/test_mpi_fluid_surface.py"
-    "${RAYSUITE_PARTICLES}/dam_break_frame_23_24389_particles.vtk" 0.5)
+foreach(mode opaque transparent far inside)
+  raysuite_add_python_test(mpi.FluidSurface.DamBreak.${mode} LABELS mpi
+    COMMAND ${RAYSUITE_PYTHON} "${py}/test_mpi_fluid_surface.py"
+      "${RAYSUITE_PARTICLES}/dam_break_frame_23_24389_particles.vtk" ${mode})
+endforeach()
 raysuite_add_python_test(mpi.AnisotropicKernels.DamBreak LABELS mpi
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_mpi_matches_serial.py"
     "${RAYSUITE_PARTICLES}/dam_break_frame_23_24389_particles.vtk"

@@ -3,9 +3,9 @@
 vtk_module_add_module(RaySuite::FluidSurface
   CLASSES
     vtkAnisotropicKernels
+    vtkControllerRankReduction
     vtkParticleNeighborhoods
   PRIVATE_CLASSES
-    vtkControllerRankReduction
     vtkParticleGhostExchange)
 vtk_module_link(RaySuite::FluidSurface PRIVATE RaySuite::FluidSurfaceCore)
 vtk_module_compile_options(RaySuite::FluidSurface PRIVATE -Wall -Wextra -Wshadow=local)

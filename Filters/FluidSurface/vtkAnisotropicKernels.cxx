@@ -149,10 +149,14 @@ raysuite::KernelSummary KernelsOfAllRanks(vtkMultiProcessController* controller,
     }
   }
   Doubles().swap(all);
+  // Velocity where any rank has it: a rank without particles (and so
+  // without a velocity array) still shapes its share of the isolated
+  // kernels from the gathered velocities.
+  const bool anyVelocity = !reduction.AllTrue(!velocity);
   in.Count = total;
   in.XYZ = sx.data();
   in.H = sh.data();
-  in.Velocity = velocity ? raysuite::RealInput(sv.data()) : raysuite::RealInput();
+  in.Velocity = anyVelocity ? raysuite::RealInput(sv.data()) : raysuite::RealInput();
   in.Kinds = sk.data();
   results.Row = rows.data();
   return raysuite::AnisotropicKernels::Compute(in, settings, results, reduction);

@@ -89,11 +89,15 @@
         <Documentation>Preprocessed inputs (time steps) kept, found again by content; each holds about 90 bytes per particle for particles in float (about 160 in double) beyond the input.</Documentation>
       </IntVectorProperty>
       <IdTypeVectorProperty name="FrameCounters" command="GetFrameCounters"
-                            information_only="1" number_of_elements="11"
-                            default_values="0 0 0 0 0 0 0 0 0 0 0">
+                            information_only="1" number_of_elements="15"
+                            default_values="0 0 0 0 0 0 0 0 0 0 0 0 0 0 0">
         <SimpleIdTypeInformationHelper/>
-        <Documentation>Work of the last frame: primary rays, first-pass hits (offset culling), full-traversal fallbacks, kernel evaluations, samples, bisection steps, attribute interpolations, ambient occlusion rays, shadow rays, continuation rays (transparency); then the number of preprocessings so far (kernel cache misses).</Documentation>
+        <Documentation>Work of the last frame: primary rays, first-pass hits (offset culling), full-traversal fallbacks, kernel evaluations, samples, bisection steps, attribute interpolations, ambient occlusion rays, shadow rays, continuation rays (transparency); then the number of preprocessings so far (kernel cache misses); then this rank's share of the scene: its own kernels (centre in its box), ghost kernels (reaching into its box from outside) and the bytes it moved in the sort-last exchange, and 1 when the frame was rendered sort-last (opaque, no ambient occlusion, no shadows, over several ranks) or 0. In pvbatch --symmetric each rank reads its own; a client reads the first rank's.</Documentation>
       </IdTypeVectorProperty>
+      <StringVectorProperty name="RankCounters" command="GetRankCounters" information_only="1">
+        <SimpleStringInformationHelper/>
+        <Documentation>Every rank's share and work of the last frame, as JSON: a list of objects with rank, sort_last, own_kernels, ghost_kernels, bytes_exchanged (sort-last exchange), primary_rays, samples and kernel_evaluations. In pvpython: json.loads(display.GetProperty("RankCounters").GetData()) after display.SMProxy.UpdatePropertyInformation().</Documentation>
+      </StringVectorProperty>
     </RepresentationProxy>
 
     <Extension name="GeometryRepresentation">
@@ -109,6 +113,7 @@
         </ShareProperties>
         <ExposedProperties>
           <Property name="FrameCounters"/>
+          <Property name="RankCounters"/>
           <PropertyGroup label="Fluid Surface">
             <Property name="SurfaceThreshold"/>
             <Property name="SamplingStep"/>
@@ -144,6 +149,7 @@
         </ShareProperties>
         <ExposedProperties>
           <Property name="FrameCounters"/>
+          <Property name="RankCounters"/>
           <PropertyGroup label="Fluid Surface">
             <Property name="SurfaceThreshold"/>
             <Property name="SamplingStep"/>

@@ -1,6 +1,7 @@
 # VTK adapters of the FluidSurface rendering core (Core/ is built by the top level).
 vtk_module_add_module(RaySuite::FluidSurfaceRendering
   CLASSES
+    vtkFluidSurfaceDomainExchange
     vtkFluidSurfaceKernelCache
     vtkFluidSurfaceMapper
     vtkFluidSurfaceRepresentation)

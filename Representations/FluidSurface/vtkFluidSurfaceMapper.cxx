@@ -6,6 +6,7 @@
 #include "FluidSurfaceRayCaster.h"
 #include "SurfaceImageRenderer.h"
 #include "vtkAnisotropicKernels.h"
+#include "vtkFluidSurfaceDomainExchange.h"
 #include "vtkFluidSurfaceKernelCache.h"
 
 #include "vtkActor.h"
@@ -35,6 +36,8 @@
 #include <algorithm>
 #include <initializer_list>
 #include <cmath>
+#include <sstream>
+#include <string>
 #include <vector>
 
 vtkStandardNewMacro(vtkFluidSurfaceMapper);
@@ -114,7 +117,7 @@ void vtkFluidSurfaceMapper::SetGlobalBounds(const double bounds[6])
   std::copy_n(bounds, 6, this->GlobalBounds);
 }
 
-vtkSmartPointer<vtkPolyData> vtkFluidSurfaceMapper::DistributedKernels(vtkDataObject* localInput)
+vtkSmartPointer<vtkPolyData> vtkFluidSurfaceMapper::DistributedKernels(vtkDataObject* localInput, bool gather)
 {
   vtkMultiProcessController* ranks = this->Controller;
   // Merged and hashed only when the local piece changed: this runs every frame.
@@ -126,9 +129,11 @@ vtkSmartPointer<vtkPolyData> vtkFluidSurfaceMapper::DistributedKernels(vtkDataOb
     this->LocalCount = local->GetNumberOfPoints();
     this->LocalKeyTime.Modified();
   }
+  // The gathered kernels and this rank's own are cached apart.
+  const std::uint64_t key = gather ? this->LocalKey : this->LocalKey ^ 0x9E3779B97F4A7C15ULL;
   // Every rank must take the same branch: a miss anywhere preprocesses
   // everywhere; an empty set everywhere renders nothing.
-  vtkPolyData* cached = this->KernelCache->Find(this->LocalKey);
+  vtkPolyData* cached = this->KernelCache->Find(key);
   const long mine[2] = { cached ? 0L : 1L, long(this->LocalCount) };
   long total[2] = { 0, 0 };
   ranks->AllReduce(mine, total, 2, vtkCommunicator::SUM_OP);
@@ -153,6 +158,17 @@ vtkSmartPointer<vtkPolyData> vtkFluidSurfaceMapper::DistributedKernels(vtkDataOb
     vtkErrorMacro("Fluid Surface: the particles could not be preprocessed (see the message above).");
     return nullptr;
   }
+  if (gather)
+  {
+    kernels = AllGathered(ranks, kernels);
+  }
+  this->KernelCache->Insert(key, kernels);
+  return kernels;
+}
+
+vtkSmartPointer<vtkPolyData> vtkFluidSurfaceMapper::AllGathered(
+  vtkMultiProcessController* ranks, vtkPolyData* kernels)
+{
   // Each rank built the kernels of its own particles knowing its
   // neighbours'; now each gets all of them to cast its rows of the image.
   std::vector<vtkSmartPointer<vtkDataObject>> pieces;
@@ -167,9 +183,7 @@ vtkSmartPointer<vtkPolyData> vtkFluidSurfaceMapper::DistributedKernels(vtkDataOb
     }
   }
   append->Update();
-  vtkSmartPointer<vtkPolyData> all = append->GetOutput();
-  this->KernelCache->Insert(this->LocalKey, all);
-  return all;
+  return append->GetOutput();
 }
 
 vtkFluidSurfaceMapper::~vtkFluidSurfaceMapper() = default;
@@ -266,67 +280,75 @@ vtkDataArray* vtkFluidSurfaceMapper::ColorArray(vtkPolyData* particles)
   return particles->GetPointData()->GetArray(this->GetArrayName());
 }
 
-bool vtkFluidSurfaceMapper::Prepare()
+bool vtkFluidSurfaceMapper::UpdateKernels(bool sortLast)
 {
   vtkDataObject* input = this->GetInputDataObject(0, 0);
   if (this->Controller)
   {
     // Collective: every rank renders every frame (RENDER_EMPTY_IMAGES).
-    vtkSmartPointer<vtkPolyData> all = this->DistributedKernels(input);
-    if (all != this->Kernels)
+    // Sort-last keeps this rank's own kernels, else all ranks' are gathered.
+    vtkSmartPointer<vtkPolyData> kernels = this->DistributedKernels(input, !sortLast);
+    if (kernels != this->Kernels || sortLast != this->SortLast)
     {
-      this->Kernels = all;
+      this->Kernels = kernels;
+      this->SortLast = sortLast;
       this->Caster.reset();
       this->KernelTime.Modified();
     }
+    return this->Kernels != nullptr;
   }
-  else if (!input)
+  this->SortLast = false;
+  if (!input)
   {
     return false;
   }
-  else if (!this->Kernels || input->GetMTime() > this->KernelTime)
-  {
-    vtkSmartPointer<vtkPolyData> particles = MergeParticles(input);
-    this->Kernels = nullptr;
-    this->Caster.reset();
-    if (particles->GetNumberOfPoints() == 0)
-    {
-      return false;
-    }
-    vtkPointData* pd = particles->GetPointData();
-    if (!pd->GetArray("KernelMatrix") || !pd->GetArray("KernelRole"))
-    {
-      // Each time step once: found again by content when it comes back.
-      const std::uint64_t key = CacheKey(particles);
-      if (vtkPolyData* cached = this->KernelCache->Find(key))
-      {
-        particles = cached;
-      }
-      else
-      {
-        // Preprocess here, on this process only: a render must not wait
-        // for other ranks.
-        particles = Preprocess(particles, nullptr);
-        if (!particles)
-        {
-          vtkErrorMacro("Fluid Surface: the particles could not be preprocessed (see the message above).");
-          return false;
-        }
-        this->KernelCache->Insert(key, particles);
-      }
-    }
-    this->Kernels = particles;
-    this->KernelTime.Modified();
-  }
-  if (!this->Kernels)
-  {
-    return false;
-  }
-  if (this->Caster && this->BuildTime > this->KernelTime && this->BuildTime > this->GetMTime())
+  if (this->Kernels && input->GetMTime() <= this->KernelTime)
   {
     return true;
   }
-  vtkPolyData* particles = this->Kernels;
+  vtkSmartPointer<vtkPolyData> particles = MergeParticles(input);
+  this->Kernels = nullptr;
+  this->Caster.reset();
+  if (particles->GetNumberOfPoints() == 0)
+  {
+    return false;
+  }
+  vtkPointData* pd = particles->GetPointData();
+  if (!pd->GetArray("KernelMatrix") || !pd->GetArray("KernelRole"))
+  {
+    // Each time step once: found again by content when it comes back.
+    const std::uint64_t key = CacheKey(particles);
+    if (vtkPolyData* cached = this->KernelCache->Find(key))
+    {
+      particles = cached;
+    }
+    else
+    {
+      // Preprocess here, on this process only: a render must not wait
+      // for other ranks.
+      particles = Preprocess(particles, nullptr);
+      if (!particles)
+      {
+        vtkErrorMacro("Fluid Surface: the particles could not be preprocessed (see the message above).");
+        return false;
+      }
+      this->KernelCache->Insert(key, particles);
+    }
+  }
+  this->Kernels = particles;
+  this->KernelTime.Modified();
+  return true;
+}
+
+bool vtkFluidSurfaceMapper::CasterKernels(
+  vtkPolyData* particles, raysuite::SurfaceKernels& k, double& hSum, std::size_t& hCount, std::string& error)
+{
+  hSum = 0.0;
+  hCount = 0;
+  if (this->SortLast && particles->GetNumberOfPoints() == 0)
+  {
+    return true; // an empty piece: no kernels of its own, ghosts may come
+  }
   vtkPointData* pd = particles->GetPointData();
   // Read in place (no per-particle copies of the arrays: they would be the
   // peak of a first image); missing or misshapen arrays are an error.
@@ -341,9 +363,9 @@ bool vtkFluidSurfaceMapper::Prepare()
     if (!arrays[a] || arrays[a]->GetNumberOfComponents() != components[a] ||
       arrays[a]->GetNumberOfTuples() != particles->GetNumberOfPoints())
     {
-      vtkErrorMacro("Fluid Surface: the kernel array '"
-        << names[a] << "' is missing or has the wrong size (run Anisotropic Kernels, or give "
-                       "the particles without kernel arrays).");
+      error = std::string("Fluid Surface: the kernel array '") + names[a] +
+        "' is missing or has the wrong size (run Anisotropic Kernels, or give the particles "
+        "without kernel arrays).";
       return false;
     }
   }
@@ -361,10 +383,7 @@ bool vtkFluidSurfaceMapper::Prepare()
   }
   vtkDataArray* color = this->ColorArray(particles);
   const int nc = color ? std::min(color->GetNumberOfComponents(), 3) : 0;
-  raysuite::SurfaceKernels k;
   k.AttributeComponents = nc;
-  double hSum = 0.0;
-  std::size_t hCount = 0;
   const std::size_t n = std::size_t(role.size());
   std::size_t kernels = 0, spheres = 0;
   for (std::size_t i = 0; i < n; ++i)
@@ -413,8 +432,50 @@ bool vtkFluidSurfaceMapper::Prepare()
       ++hCount;
     }
   }
+  return true;
+}
+
+bool vtkFluidSurfaceMapper::Prepare(bool sortLast)
+{
+  if (!this->UpdateKernels(sortLast))
+  {
+    return false;
+  }
+  // In sort-last every rank rebuilds together: the exchange is collective.
+  const bool stale = !this->Caster || this->BuildTime <= this->KernelTime || this->BuildTime <= this->GetMTime();
+  if (!this->OnAnyRank(stale))
+  {
+    return true;
+  }
+  raysuite::SurfaceKernels k;
+  double hSum = 0.0;
+  std::size_t hCount = 0;
+  std::string error;
+  bool ok = this->CasterKernels(this->Kernels, k, hSum, hCount, error);
+  if (this->SortLast)
+  {
+    ok = this->SortLastKernels(ok, k, hSum, hCount, error);
+  }
+  if (!ok)
+  {
+    vtkErrorMacro(<< (error.empty() ? "Fluid Surface: another rank could not prepare its kernels." : error));
+    this->Caster.reset();
+    return false;
+  }
   k.AverageH = hCount ? hSum / double(hCount) : 0.0;
   this->AverageH = k.AverageH > 0.0 ? k.AverageH : 1.0;
+  if (this->SortLast)
+  {
+    vtkFluidSurfaceDomainExchange::Result mine = vtkFluidSurfaceDomainExchange::Exchange(this->Controller, k);
+    k = std::move(mine.Kernels);
+    this->Domain = mine.Domain;
+    this->DomainCounters = { vtkIdType(mine.OwnKernels), vtkIdType(mine.GhostKernels),
+      vtkIdType(mine.BytesSent + mine.BytesReceived) };
+  }
+  else
+  {
+    this->DomainCounters = { vtkIdType(k.GetNumberOfKernels()), 0, 0 };
+  }
   raysuite::SurfaceSettings s;
   s.Threshold = this->SurfaceThreshold;
   s.StepFactor = this->SamplingStep;
@@ -427,6 +488,46 @@ bool vtkFluidSurfaceMapper::Prepare()
   this->Caster->Build(std::move(k), s);
   this->BuildTime.Modified();
   return true;
+}
+
+bool vtkFluidSurfaceMapper::OnAnyRank(bool flag) const
+{
+  if (!this->SortLast)
+  {
+    return flag; // one rank, or ranks that each build from all kernels
+  }
+  const int mine = flag ? 1 : 0;
+  int any = 0;
+  this->Controller->AllReduce(&mine, &any, 1, vtkCommunicator::MAX_OP);
+  return any != 0;
+}
+
+bool vtkFluidSurfaceMapper::SortLastKernels(
+  bool ok, raysuite::SurfaceKernels& k, double& hSum, std::size_t& hCount, std::string& error)
+{
+  // One reduction: failures, the attribute components (an empty piece has
+  // none) and the h statistics that set the sampling step everywhere.
+  const double mine[4] = { ok ? 0.0 : 1.0, double(k.AttributeComponents), hSum, double(hCount) };
+  double sums[4] = { 0, 0, 0, 0 }, maxima[4] = { 0, 0, 0, 0 };
+  this->Controller->AllReduce(mine, sums, 4, vtkCommunicator::SUM_OP);
+  this->Controller->AllReduce(mine, maxima, 4, vtkCommunicator::MAX_OP);
+  if (sums[0] > 0.0)
+  {
+    return false;
+  }
+  const int components = int(maxima[1]);
+  if (k.AttributeComponents != components && k.GetNumberOfKernels() > 0)
+  {
+    error = "Fluid Surface: the colour array has a different number of components on another rank.";
+    ok = false;
+  }
+  k.AttributeComponents = components;
+  hSum = sums[2];
+  hCount = std::size_t(sums[3]);
+  const double failed = ok ? 0.0 : 1.0;
+  double anyFailed = 0.0;
+  this->Controller->AllReduce(&failed, &anyFailed, 1, vtkCommunicator::MAX_OP);
+  return anyFailed == 0.0;
 }
 
 double* vtkFluidSurfaceMapper::GetBounds()
@@ -493,7 +594,11 @@ bool vtkFluidSurfaceMapper::ColorMapping(raysuite::SurfaceShading& shading)
 
 void vtkFluidSurfaceMapper::Render(vtkRenderer* renderer, vtkActor* actor)
 {
-  if (!this->Prepare())
+  // Sort-last where each rank's picture of its own part of space is exact:
+  // opaque, and no secondary rays that would need other ranks' kernels.
+  const bool sortLast = this->Controller && actor->GetProperty()->GetOpacity() >= 1.0 &&
+    this->AmbientOcclusionSamples == 0 && !this->Shadows;
+  if (!this->Prepare(sortLast))
   {
     return;
   }
@@ -584,8 +689,9 @@ void vtkFluidSurfaceMapper::Render(vtkRenderer* renderer, vtkActor* actor)
   const raysuite::SurfaceImage& image = *this->Image;
   raysuite::SurfaceImageRenderer::Render(*this->Caster, worldToNdc, width, height, shading, *this->Image,
     *this->Bins, false, haveDepth ? this->StopDepth.data() : nullptr,
-    this->Controller ? this->Controller->GetLocalProcessId() : 0,
-    this->Controller ? this->Controller->GetNumberOfProcesses() : 1);
+    this->Controller && !this->SortLast ? this->Controller->GetLocalProcessId() : 0,
+    this->Controller && !this->SortLast ? this->Controller->GetNumberOfProcesses() : 1,
+    this->SortLast ? &this->Domain : nullptr);
   this->PrimaryRays = vtkIdType(image.Counters.PrimaryRays);
   this->FirstPassHits = vtkIdType(image.Counters.FirstPassHits);
   this->FullTraversals = vtkIdType(image.Counters.FullTraversals);
@@ -596,10 +702,44 @@ void vtkFluidSurfaceMapper::Render(vtkRenderer* renderer, vtkActor* actor)
   this->AmbientOcclusionRays = vtkIdType(image.Counters.AmbientOcclusionRays);
   this->ShadowRays = vtkIdType(image.Counters.ShadowRays);
   this->ContinuationRays = vtkIdType(image.Counters.ContinuationRays);
+  this->GatherRankCounters();
   if (!this->Quad)
     this->Quad = std::make_unique<raysuite::ImageQuad>();
   if (!this->Quad->Draw(renderer, width, height, image.RGBA.data(), image.Depth.data()))
     vtkErrorMacro("Fluid Surface: the compositing shader did not compile.");
+}
+
+void vtkFluidSurfaceMapper::GatherRankCounters()
+{
+  const vtkIdType mine[RankCounterCount] = { this->DomainCounters[0], this->DomainCounters[1],
+    this->DomainCounters[2], this->PrimaryRays, this->Samples, this->KernelEvaluations };
+  const int ranks = this->Controller ? this->Controller->GetNumberOfProcesses() : 1;
+  std::vector<vtkIdType> all(std::size_t(ranks) * RankCounterCount);
+  if (this->Controller)
+  {
+    // Every rank renders every frame: a small gather to the rank that
+    // answers the client's information requests.
+    this->Controller->Gather(mine, all.data(), RankCounterCount, 0);
+  }
+  else
+  {
+    std::copy_n(mine, RankCounterCount, all.data());
+  }
+  static const char* const names[RankCounterCount] = { "own_kernels", "ghost_kernels", "bytes_exchanged",
+    "primary_rays", "samples", "kernel_evaluations" };
+  std::ostringstream json;
+  json << "[";
+  for (int r = 0; r < ranks; ++r)
+  {
+    json << (r ? ", " : "") << "{\"rank\": " << r << ", \"sort_last\": " << (this->SortLast ? 1 : 0);
+    for (int c = 0; c < RankCounterCount; ++c)
+    {
+      json << ", \"" << names[c] << "\": " << all[std::size_t(r) * RankCounterCount + std::size_t(c)];
+    }
+    json << "}";
+  }
+  json << "]";
+  this->RankCounters = json.str();
 }
 
 void vtkFluidSurfaceMapper::ReleaseGraphicsResources(vtkWindow* window)

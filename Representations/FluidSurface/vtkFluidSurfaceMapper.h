@@ -17,7 +17,9 @@
 #include "vtkMapper.h"
 #include "vtkSmartPointer.h"
 
+#include <array>
 #include <memory>
+#include <string>
 #include <vector>
 
 class vtkMultiProcessController;
@@ -28,6 +30,7 @@ class FluidSurfaceRayCaster;
 class ImageQuad;
 class ScreenTileBins;
 struct SurfaceImage;
+struct SurfaceKernels;
 struct SurfaceShading;
 }
 
@@ -111,10 +114,14 @@ public:
   /// Particles split over the ranks of controller, all of which render this
   /// view (null: this process alone). Then, in Render (every rank enters it,
   /// see vtkFluidSurfaceRepresentation), the kernels are computed together,
-  /// each rank its share (thesis 3.5), every rank receives all of them and
-  /// casts only the rows j with j % ranks == rank; ParaView's depth
-  /// compositing joins the rows into the single-rank picture, with no seams
-  /// where the pieces meet.
+  /// each rank those of its own particles. An opaque surface without
+  /// ambient occlusion or shadows is rendered sort-last: space is split into
+  /// one box per rank (vtkFluidSurfaceDomainExchange), each rank receives
+  /// the kernels that reach into its box and casts only through it, and
+  /// ParaView's depth compositing (IceT) joins the boxes into the
+  /// single-rank picture. Otherwise (transparency, AO, shadows: rays that
+  /// cross boxes) every rank receives all kernels and casts the rows j with
+  /// j % ranks == rank.
   void SetController(vtkMultiProcessController* controller);
 
   /// With a controller: the bounds of the particles of all ranks (reduced
@@ -136,15 +143,48 @@ public:
   vtkGetMacro(ContinuationRays, vtkIdType);
   ///@}
 
+  ///@{
+  /// This rank's share of the scene: kernels whose centre lies in its box,
+  /// ghost kernels (centre outside, support reaching in) and bytes it moved
+  /// in the sort-last exchange; all kernels, 0, 0 when not sort-last.
+  vtkIdType GetOwnKernels() const { return this->DomainCounters[0]; }
+  vtkIdType GetGhostKernels() const { return this->DomainCounters[1]; }
+  vtkIdType GetBytesExchanged() const { return this->DomainCounters[2]; }
+  /// Whether the last frame was rendered sort-last.
+  bool GetSortLast() const { return this->SortLast; }
+  /// On the first rank: every rank's share and work of the last frame, as a
+  /// JSON list of objects (rank, sort_last, own_kernels, ghost_kernels,
+  /// bytes_exchanged, primary_rays, samples, kernel_evaluations).
+  const char* GetRankCounters() const { return this->RankCounters.c_str(); }
+  ///@}
+
 protected:
   vtkFluidSurfaceMapper();
   ~vtkFluidSurfaceMapper() override;
 
   int FillInputPortInformation(int port, vtkInformation* info) override;
   /// (Re)builds kernels and scenes when the input or a setting changed.
-  bool Prepare();
-  /// Kernels of the particles of all ranks (collective over Controller).
-  vtkSmartPointer<vtkPolyData> DistributedKernels(vtkDataObject* localInput);
+  bool Prepare(bool sortLast);
+  /// Kernels of the input (collective over Controller), into Kernels.
+  bool UpdateKernels(bool sortLast);
+  /// Kernels of this rank's particles, or of all ranks' when gather
+  /// (collective over Controller).
+  vtkSmartPointer<vtkPolyData> DistributedKernels(vtkDataObject* localInput, bool gather);
+  static vtkSmartPointer<vtkPolyData> AllGathered(vtkMultiProcessController* ranks, vtkPolyData* kernels);
+  /// What the caster reads of preprocessed particles, and the sum and count
+  /// of their finite h; false (and error) on missing or misshapen arrays.
+  bool CasterKernels(vtkPolyData* particles, raysuite::SurfaceKernels& kernels, double& hSum,
+    std::size_t& hCount, std::string& error);
+  /// Agrees over the ranks on failure, attribute components and the h
+  /// statistics before the sort-last exchange; false on any rank's failure.
+  bool SortLastKernels(bool ok, raysuite::SurfaceKernels& kernels, double& hSum, std::size_t& hCount,
+    std::string& error);
+  /// flag on any rank (collective in sort-last, where all rebuild together).
+  bool OnAnyRank(bool flag) const;
+  /// Gathers the ranks' counters of the frame into RankCounters (collective).
+  void GatherRankCounters();
+  static constexpr int RankCounterCount = 6;
+  std::string RankCounters = "[]";
   /// Colour table and range of the display's lookup table for the caster's
   /// attribute; false when colouring is off.
   bool ColorMapping(raysuite::SurfaceShading& shading);
@@ -174,6 +214,9 @@ protected:
   vtkSmartPointer<vtkPolyData> Kernels;       ///< preprocessed particles in use
   vtkMultiProcessController* Controller = nullptr; ///< ranks sharing the view, or null
   double GlobalBounds[6] = { 1.0, -1.0, 1.0, -1.0, 1.0, -1.0 };
+  bool SortLast = false;                           ///< the kernels are this rank's domain's
+  std::array<double, 6> Domain{ 0.0, -1.0, 0.0, -1.0, 0.0, -1.0 }; ///< this rank's box
+  std::array<vtkIdType, 3> DomainCounters{ 0, 0, 0 };
   vtkTimeStamp LocalKeyTime;                       ///< when LocalKey was computed
   std::uint64_t LocalKey = 0;                      ///< content hash of the local piece
   vtkIdType LocalCount = 0;                        ///< its number of particles

@@ -86,7 +86,8 @@ int vtkFluidSurfaceRepresentation::ProcessViewRequest(
   }
   if (request == vtkPVView::REQUEST_UPDATE() && Ranks())
   {
-    // Each rank casts its own rows: all of them must render every frame.
+    // Each rank casts its own part (its box, or its rows): all of them must
+    // render every frame.
     outInfo->Set(vtkPVRenderView::RENDER_EMPTY_IMAGES(), 1);
   }
   else if (request == vtkPVView::REQUEST_RENDER())
@@ -162,7 +163,16 @@ vtkIdType* vtkFluidSurfaceRepresentation::GetFrameCounters()
   this->FrameCounters[8] = m->GetShadowRays();
   this->FrameCounters[9] = m->GetContinuationRays();
   this->FrameCounters[10] = this->KernelCache->GetInsertions();
+  this->FrameCounters[11] = m->GetOwnKernels();
+  this->FrameCounters[12] = m->GetGhostKernels();
+  this->FrameCounters[13] = m->GetBytesExchanged();
+  this->FrameCounters[14] = m->GetSortLast() ? 1 : 0;
   return this->FrameCounters;
+}
+
+const char* vtkFluidSurfaceRepresentation::GetRankCounters()
+{
+  return this->SurfaceMapper()->GetRankCounters();
 }
 
 void vtkFluidSurfaceRepresentation::PrintSelf(ostream& os, vtkIndent indent)

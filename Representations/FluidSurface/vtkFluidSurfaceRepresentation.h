@@ -55,7 +55,9 @@ public:
   /// kernel evaluations, samples, bisection steps, attribute interpolations,
   /// ambient occlusion rays, shadow rays, continuation rays, and the number
   /// of preprocessings so far (cache misses).
-  vtkIdType* GetFrameCounters() VTK_SIZEHINT(11);
+  vtkIdType* GetFrameCounters() VTK_SIZEHINT(15);
+  /// See vtkFluidSurfaceMapper::GetRankCounters.
+  const char* GetRankCounters();
 
 protected:
   vtkFluidSurfaceRepresentation();
@@ -69,7 +71,7 @@ protected:
   bool NeedsOrderedCompositing() override { return false; }
 
   vtkNew<vtkFluidSurfaceKernelCache> KernelCache;
-  vtkIdType FrameCounters[11] = { 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0 };
+  vtkIdType FrameCounters[15] = {};
 
 private:
   vtkFluidSurfaceRepresentation(const vtkFluidSurfaceRepresentation&) = delete;

@@ -1,12 +1,13 @@
 """The Fluid Surface of particles split over the pvbatch ranks, as a picture.
 
-Usage: [mpirun -np N] pvbatch mpi_fluid_surface.py INPUT OUTPUT.png COUNTERS.json [Opacity]
+Usage: [mpirun -np N] pvbatch mpi_fluid_surface.py INPUT OUTPUT.png COUNTERS.json
+           [--opacity O] [--split slab|random|one|empty-first] [--offset D] [--camera outside|inside-domain]
 Each rank reads its piece (raysuite_testing.piece_source_script); the view
-is rendered and composited by ParaView; rank 0 writes the picture and the
-frame counters it reads back.
+is rendered and composited by ParaView (IceT); rank 0 writes the picture,
+its frame counters and every rank's (the RankCounters property).
 """
+import argparse
 import json
-import sys
 
 import paraview.simple as pvs
 
@@ -15,11 +16,23 @@ import raysuite_testing as rt
 SIZE = [400, 240]
 
 
+def arguments():
+    p = argparse.ArgumentParser()
+    p.add_argument("source")
+    p.add_argument("png")
+    p.add_argument("counters")
+    p.add_argument("--opacity", type=float, default=1.0)
+    p.add_argument("--split", default="slab")
+    p.add_argument("--offset", type=float, default=0.0)
+    p.add_argument("--camera", default="outside")
+    return p.parse_args()
+
+
 def main():
-    source, png, counters = sys.argv[1], sys.argv[2], sys.argv[3]
-    opacity = float(sys.argv[4]) if len(sys.argv) > 4 else 1.0
+    a = arguments()
     pvs.LoadPlugin(rt.plugin_path("RaySuiteFluidSurface"), remote=False, ns=globals())
-    pieces = pvs.ProgrammableSource(OutputDataSetType="vtkPolyData", Script=rt.piece_source_script(source))
+    pieces = pvs.ProgrammableSource(OutputDataSetType="vtkPolyData",
+                                    Script=rt.piece_source_script(a.source, a.split, a.offset))
     view = pvs.CreateView("RenderView")
     view.ViewSize = SIZE
     view.OrientationAxesVisibility = 0
@@ -29,18 +42,28 @@ def main():
     display.SetRepresentationType("Fluid Surface")
     display.ColorArrayName = ["POINTS", ""]
     display.DiffuseColor = [0.3, 0.55, 0.9]
-    display.Opacity = opacity
-    view.CameraPosition = [3.0, 2.5, 6.0]
-    view.CameraFocalPoint = [0.0, 1.0, 0.0]
-    view.CameraViewUp = [0.0, 1.0, 0.0]
-    view.ResetCamera(False)
+    display.Opacity = a.opacity
+    o = a.offset
+    if a.camera == "inside-domain":
+        # Among the splash above the dam break's front, inside the last
+        # slab's box, looking back over the whole fluid.
+        view.CameraPosition = [o + 0.75, o + 0.35, o + 0.3]
+        view.CameraFocalPoint = [o + 0.0, o + 0.1, o + 0.0]
+        view.CameraViewUp = [0.0, 1.0, 0.0]
+        view.CameraViewAngle = 60
+    else:
+        view.CameraPosition = [o + 3.0, o + 2.5, o + 6.0]
+        view.CameraFocalPoint = [o + 0.0, o + 1.0, o + 0.0]
+        view.CameraViewUp = [0.0, 1.0, 0.0]
+        view.ResetCamera(False)
     print("showing", flush=True)
     pvs.Render(view)
     print("rendered", flush=True)
-    pvs.SaveScreenshot(png, view, ImageResolution=SIZE)
+    pvs.SaveScreenshot(a.png, view, ImageResolution=SIZE)
     display.SMProxy.UpdatePropertyInformation()
-    with open(counters, "w") as f:
-        json.dump({"counters": list(display.GetProperty("FrameCounters")), "pixels": SIZE[0] * SIZE[1]}, f)
-
+    with open(a.counters, "w") as f:
+        json.dump({"counters": list(display.GetProperty("FrameCounters")),
+                   "ranks": json.loads(display.GetProperty("RankCounters").GetData()),
+                   "pixels": SIZE[0] * SIZE[1]}, f)
 
 rt.run_test(main)

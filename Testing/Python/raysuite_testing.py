@@ -61,11 +61,23 @@ data = reader.GetOutput()
 info = self.GetOutputInformation(0)
 piece, pieces = info.Get(sddp.UPDATE_PIECE_NUMBER()), info.Get(sddp.UPDATE_NUMBER_OF_PIECES())
 xyz = vtk_to_numpy(data.GetPoints().GetData())
-order = np.argsort(xyz[:, 0], kind="stable")
-keep = np.sort(np.array_split(order, pieces)[piece])
+split = {split!r}
+if split == "random":  # every piece spread over the whole fluid
+    keep = np.flatnonzero(np.random.default_rng(7).integers(0, pieces, len(xyz)) == piece)
+elif split == "one":  # the last piece holds every particle, the others none
+    keep = np.arange(len(xyz)) if piece == pieces - 1 else np.arange(0)
+elif split == "empty-first":  # slabs over all but the first piece, which is empty
+    order = np.argsort(xyz[:, 0], kind="stable")
+    parts = pieces - 1 if pieces > 1 else 1  # (max is VTK's array max in a Programmable Source)
+    keep = np.sort(np.array_split(order, parts)[piece - 1]) if piece > 0 or pieces == 1 else np.arange(0)
+else:  # slabs along x, as a simulation splits its domain
+    order = np.argsort(xyz[:, 0], kind="stable")
+    keep = np.sort(np.array_split(order, pieces)[piece])
 out = self.GetPolyDataOutput()
 points = vtkPoints()
-points.SetData(numpy_to_vtk(np.ascontiguousarray(xyz[keep]), deep=True))
+offset = {offset!r}
+mine = xyz[keep] if offset == 0.0 else xyz[keep].astype(np.float64) + offset  # far away: double
+points.SetData(numpy_to_vtk(np.ascontiguousarray(mine), deep=True))
 out.SetPoints(points)
 pd = data.GetPointData()
 for i in range(pd.GetNumberOfArrays()):
@@ -78,9 +90,12 @@ out.GetPointData().AddArray(rank)
 """
 
 
-def piece_source_script(path):
-    """Programmable Source script that loads this rank's piece of a particle file."""
-    return _PIECE_SCRIPT.format(path=path)
+def piece_source_script(path, split="slab", offset=0.0):
+    """Programmable Source script that loads this rank's piece of a particle
+    file: split "slab" (along x), "random", "one" (the last rank holds all)
+    or "empty-first" (rank 0 holds none); offset is added to the positions
+    (in double)."""
+    return _PIECE_SCRIPT.format(path=path, split=split, offset=float(offset))
 
 
 def point_arrays(dataset):

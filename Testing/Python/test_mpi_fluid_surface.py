@@ -1,12 +1,21 @@
-"""`mpirun -np 2 pvbatch`: the Fluid Surface of particles split over two
-ranks is the single-rank picture, without seams where the pieces meet, and
-each rank cast only its share of the rays.
+"""`mpirun -np N pvbatch`: the Fluid Surface of particles split over N ranks
+is the single-rank picture.
 
-Run: /usr/bin/python3 test_mpi_fluid_surface.py INPUT [OPACITY]
+Opaque surfaces are rendered sort-last: each rank casts only through its own
+box of space, from its own kernels and the ghosts that reach in, and IceT
+composites the boxes by depth. Transparent ones fall back to every rank
+holding all kernels and casting its rows.
+
+Run: /usr/bin/python3 test_mpi_fluid_surface.py INPUT MODE
+MODE: opaque (slab splits at 2-4 ranks, random, one rank holding all, an
+empty rank), transparent, far (1e6 from the origin), inside (the camera
+inside one rank's box).
 """
 import json
 import os
 import sys
+
+import numpy as np
 
 import raysuite_testing as rt
 
@@ -14,36 +23,99 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(rt.SOURCE_DIR, "Testing", "Tools"))
 import compare_images  # noqa: E402
 
+# Measured on the dam break at 400x240: RMSE 0.25, 0.003% of pixels off by
+# more than 16 levels at 2 ranks (a thin film sampled from a box face
+# instead of from the first kernel entry). The issue's bound is RMSE 1/255
+# of full scale.
+TOLERANCE = dict(rmse_tol=1.0, pixel_tol=16, max_bad_fraction=0.0005, shift=0)
 
-def run(ranks, source, opacity):
-    png = os.path.join(rt.WORK_DIR, "fluid_surface_%d_ranks.png" % ranks)
-    counters = os.path.join(rt.WORK_DIR, "counters_%d_ranks.json" % ranks)
+
+def run(ranks, source, name, *options):
+    png = os.path.join(rt.WORK_DIR, "fluid_surface_%s_%d_ranks.png" % (name, ranks))
+    counters = os.path.join(rt.WORK_DIR, "counters_%s_%d_ranks.json" % (name, ranks))
     mpi = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(ranks)] if ranks > 1 else []
     cmd = rt.XVFB + mpi + ["pvbatch", os.path.join(HERE, "mpi_fluid_surface.py"),
-                                      source, png, counters, str(opacity)]
-    text = rt.run_logged(cmd, os.path.join(rt.WORK_DIR, "pvbatch_%d_ranks.log" % ranks))
+                           source, png, counters] + list(options)
+    text = rt.run_logged(cmd, os.path.join(rt.WORK_DIR, "pvbatch_%s_%d_ranks.log" % (name, ranks)))
     rt.check("PASSED" in text, "%s did not pass:\n%s" % (" ".join(cmd), text[-4000:]))
+    rt.check("ERROR" not in text, "error messages on valid input:\n%s" % text[-4000:])
     with open(counters) as f:
         return png, json.load(f)
 
 
-def main():
-    source = sys.argv[1]
-    opacity = float(sys.argv[2]) if len(sys.argv) > 2 else 1.0
-    os.makedirs(rt.WORK_DIR, exist_ok=True)
-    one_png, one = run(1, source, opacity)
-    two_png, two = run(2, source, opacity)
-    stats = compare_images.image_stats(compare_images.load_png(one_png))
+def check_negative_controls(reference_png):
+    """Plausible wrong pictures fail the tolerance the ranks pass."""
+    image = compare_images.load_png(reference_png).astype(np.float64)
+    wrong = {
+        "10% darker": image * 0.9,
+        "mirrored": image[:, ::-1],
+        "background only": np.full_like(image, 255.0),
+        "shifted by 3 pixels": np.roll(image, 3, axis=1),
+    }
+    for what, picture in wrong.items():
+        result = compare_images.compare(np.clip(picture, 0, 255).astype(np.uint8), reference_png, **TOLERANCE)
+        rt.check(not result.passed, "the %s picture passes the tolerance: %s" % (what, result.message))
+
+
+def check_sort_last(name, ranks, counters, reference):
+    """Each rank holds its share plus ghosts, never all kernels, and casts
+    only the rays through its box."""
+    total = reference["ranks"][0]["own_kernels"]
+    mine = counters["ranks"]
+    rt.check(len(mine) == ranks and all(r["sort_last"] == 1 for r in mine), "%s: not sort-last: %s" % (name, mine))
+    own = [r["own_kernels"] for r in mine]
+    # A kernel centred exactly on a face counts for both boxes.
+    rt.check(total <= sum(own) <= total * 1.001, "%s: own kernels %s vs %d in all" % (name, own, total))
+    for r in mine:
+        held = r["own_kernels"] + r["ghost_kernels"]
+        rt.check(held < 0.8 * total, "%s: rank %d holds %d of %d kernels" % (name, r["rank"], held, total))
+        rt.check(r["own_kernels"] <= 1.6 * total / ranks, "%s: rank %d owns %d of %d (unbalanced)"
+                 % (name, r["rank"], r["own_kernels"], total))
+        rt.check(r["primary_rays"] < counters["pixels"], "%s: rank %d cast every pixel" % (name, r["rank"]))
+        rt.check(r["bytes_exchanged"] > 0, "%s: rank %d exchanged nothing" % (name, r["rank"]))
+
+
+def compare_runs(source, name, runs, *options):
+    """The 1-rank picture against each (ranks, split) run."""
+    ref_png, ref = run(1, source, name + "_reference", *options)
+    stats = compare_images.image_stats(compare_images.load_png(ref_png))
     rt.check(stats["foreground_fraction"] > 0.05, "the single-rank picture is empty: %s" % stats)
-    # Same kernels, summed in another order: differences are rounding-level.
-    compare_images.assert_image_matches(two_png, one_png, rmse_tol=1.0, pixel_tol=16,
-                                        max_bad_fraction=0.0005, shift=0)
+    check_negative_controls(ref_png)
+    for ranks, split in runs:
+        label = "%s_%s" % (name, split)
+        png, counters = run(ranks, source, label, "--split", split, *options)
+        result = compare_images.assert_image_matches(png, ref_png, **TOLERANCE)
+        check_sort_last("%s at %d ranks" % (label, ranks), ranks, counters, ref)
+        print("%d ranks, %s split == 1 rank: %s; own+ghost kernels per rank %s of %d"
+              % (ranks, split, result.message, [r["own_kernels"] + r["ghost_kernels"] for r in counters["ranks"]],
+                 ref["ranks"][0]["own_kernels"]), flush=True)
+
+
+def transparent(source):
+    one_png, one = run(1, source, "transparent", "--opacity", "0.5")
+    two_png, two = run(2, source, "transparent", "--opacity", "0.5")
+    compare_images.assert_image_matches(two_png, one_png, **TOLERANCE)
     pixels = one["pixels"]
-    rt.check(one["counters"][0] == pixels, "one rank casts every pixel: %s" % one)
+    rt.check(two["ranks"][0]["sort_last"] == 0, "transparency is not sort-last yet: %s" % two)
     # Rank 0 reports its own work: every other row.
     rt.check(two["counters"][0] == pixels // 2, "rank 0 of 2 casts half the rows: %s" % two)
-    print("2 ranks == 1 rank (opacity %.2f); rank 0 cast %d of %d primary rays"
-          % (opacity, two["counters"][0], pixels))
+    print("transparent: 2 ranks == 1 rank; rank 0 cast %d of %d primary rays" % (two["counters"][0], pixels))
+
+
+def main():
+    source, mode = sys.argv[1], sys.argv[2]
+    os.makedirs(rt.WORK_DIR, exist_ok=True)
+    if mode == "opaque":
+        compare_runs(source, "opaque", [(2, "slab"), (3, "slab"), (4, "slab"), (3, "random"), (2, "one"),
+                                        (3, "empty-first")])
+    elif mode == "far":
+        compare_runs(source, "far", [(3, "slab")], "--offset", "1e6")
+    elif mode == "inside":
+        compare_runs(source, "inside", [(3, "slab")], "--camera", "inside-domain")
+    elif mode == "transparent":
+        transparent(source)
+    else:
+        raise SystemExit("unknown mode %s" % mode)
 
 
 if __name__ == "__main__":

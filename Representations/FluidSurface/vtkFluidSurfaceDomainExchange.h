@@ -1,0 +1,39 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#ifndef vtkFluidSurfaceDomainExchange_h
+#define vtkFluidSurfaceDomainExchange_h
+
+#include "Core/SpatialPartition.h"
+#include "Core/SurfaceKernels.h"
+
+#include <cstdint>
+
+class vtkMultiProcessController;
+
+/// The sort-last split of the Fluid Surface over the ranks that render one
+/// view: the ranks' kernels partition space into one box per rank
+/// (raysuite::SpatialPartition), and every kernel and inner sphere moves to
+/// each rank whose box it reaches (one MPI all-to-all). A rank then holds
+/// its own kernels plus the ghosts that reach into its box, never all of
+/// them. Collective; not a vtkObject, a value the mapper keeps.
+class vtkFluidSurfaceDomainExchange
+{
+public:
+  /// What this rank ray casts and what the exchange cost it.
+  struct Result
+  {
+    raysuite::SurfaceKernels Kernels; ///< own + ghosts, AverageH as given
+    raysuite::SpatialPartition::Box Domain{ 0.0, -1.0, 0.0, -1.0, 0.0, -1.0 };
+    std::uint64_t OwnKernels = 0, GhostKernels = 0;
+    std::uint64_t BytesSent = 0, BytesReceived = 0; ///< to and from other ranks
+  };
+
+  /// local: this rank's kernels, with the same AttributeComponents on
+  /// every rank. Empty everywhere: an empty result with an empty domain.
+  static Result Exchange(vtkMultiProcessController* controller, const raysuite::SurfaceKernels& local);
+
+private:
+  static raysuite::SpatialPartition::Box GlobalBounds(
+    vtkMultiProcessController* controller, const raysuite::SurfaceKernels& local);
+};
+
+#endif
