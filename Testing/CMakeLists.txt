@@ -42,6 +42,8 @@ raysuite_add_python_test(pvbatch.ContourTreeDepthImages LABELS pvbatch TIMEOUT 9
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_contour_tree_depth_images.py")
 raysuite_add_python_test(pvbatch.TaskVolume LABELS pvbatch
   COMMAND ${RAYSUITE_XVFB} pvbatch "${py}/test_task_volume.py")
+raysuite_add_python_test(pvbatch.TaskVolume.Components LABELS pvbatch
+  COMMAND ${RAYSUITE_XVFB} pvbatch "${py}/test_task_volume_components.py")
 raysuite_add_python_test(pvbatch.ParticleNeighborhoods.BadInput LABELS pvbatch
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_bad_input.py")
 raysuite_add_python_test(mpi.ParticleNeighborhoods.DamBreak LABELS mpi

@@ -4,12 +4,14 @@
 #include "AutomaticBlockSize.h"
 #include "RaySuiteImageQuad.h"
 #include "TaskVolumeRenderer.h"
+#include "TupleValues.h"
 
 #include "vtkCamera.h"
 #include "vtkColorTransferFunction.h"
 #include "vtkDataArray.h"
 #include "vtkDataArrayRange.h"
 #include "vtkFieldData.h"
+#include "vtkFloatArray.h"
 #include "vtkStringArray.h"
 #include "vtkTaskVolumeBrickReader.h"
 #include "vtkImageData.h"
@@ -19,9 +21,12 @@
 #include "vtkMPIController.h"
 #include "vtkMath.h"
 #include "vtkMultiProcessController.h"
+#include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkRenderer.h"
+#include "vtkScalarsToColors.h"
+#include "vtkSmartPointer.h"
 #include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
 
@@ -33,6 +38,7 @@
 #include <climits>
 #include <cmath>
 #include <memory>
+#include <string>
 #include <vector>
 
 vtkStandardNewMacro(vtkTaskVolumeMapper);
@@ -44,6 +50,7 @@ struct vtkTaskVolumeMapper::Internals
   // The field as floats and its blocks, rebuilt when the input changes.
   vtkMTimeType Built = 0;
   int BuiltBlockSize = 0;
+  TupleValues BuiltTuples; ///< the component (or magnitude) Values hold
   std::vector<float> Values;
   ScalarVolume Volume;
   /// The volume cut into blocks: one cut, or (block size 0) one per
@@ -117,6 +124,56 @@ MPI_Comm ParaViewRanks()
   auto* communicator = vtkMPICommunicator::SafeDownCast(controller->GetCommunicator());
   return communicator && communicator->GetMPIComm() ? *communicator->GetMPIComm()->GetHandle() : MPI_COMM_NULL;
 }
+
+/// The value per tuple ParaView's Volume shows for this array and display
+/// (vtkImageVolumeRepresentation::UpdateMapperParameters hands the colour
+/// map's vector mode and component to its volume mapper). Returns why it
+/// cannot be rendered, or "".
+std::string ChooseTupleValues(vtkDataArray* scalars, vtkVolumeProperty* property, TupleValues& out)
+{
+  out = TupleValues();
+  out.Components = scalars->GetNumberOfComponents();
+  if (out.Components == 1)
+    return {};
+  const std::string what = "a " + std::to_string(out.Components) + "-component array (" +
+    (scalars->GetName() ? scalars->GetName() : "unnamed") + ")";
+  if (!property->GetIndependentComponents())
+    return "Task Volume renders one component or the magnitude of " + what +
+      ", not its components mapped together: turn Map Scalars on and Multi Components Mapping and "
+      "Use Separate Opacity Array off.";
+  vtkColorTransferFunction* color = property->GetRGBTransferFunction(0);
+  if (color->GetVectorMode() == vtkScalarsToColors::MAGNITUDE)
+  {
+    out.Magnitude = true;
+    return {};
+  }
+  if (color->GetVectorMode() != vtkScalarsToColors::COMPONENT)
+    return "Task Volume cannot show the values of " + what + " as RGB colours: colour by a component or the Magnitude.";
+  out.Component = color->GetVectorComponent();
+  if (out.Component < 0 || out.Component >= out.Components)
+    return "Task Volume: component " + std::to_string(out.Component) + " of " + what + " does not exist.";
+  return {};
+}
+
+/// One float per tuple of scalars as choice says, into out (VTK calls only
+/// per array, not per value).
+void CopyTupleValues(vtkDataArray* scalars, const TupleValues& choice, float* out)
+{
+  const std::size_t n = std::size_t(scalars->GetNumberOfTuples());
+  auto asFloats = [&] {
+    vtkNew<vtkFloatArray> copy; // other memory layouts and types
+    copy->DeepCopy(scalars);
+    choice.Extract(copy->GetPointer(0), n, out);
+  };
+  if (!scalars->HasStandardMemoryLayout())
+    return asFloats();
+  switch (scalars->GetDataType())
+  {
+    vtkTemplateMacro(choice.Extract(static_cast<const VTK_TT*>(scalars->GetVoidPointer(0)), n, out));
+    default:
+      asFloats();
+  }
+}
 }
 
 vtkTaskVolumeMapper::vtkTaskVolumeMapper()
@@ -161,10 +218,20 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
       scalars = nullptr;
     }
   }
+  TupleValues tuples;
+  if (scalars)
+  {
+    const std::string problem = ChooseTupleValues(scalars, volume->GetProperty(), tuples);
+    if (!problem.empty())
+    {
+      vtkErrorMacro(<< problem);
+      scalars = nullptr; // nothing rendered (under MPI an empty piece)
+    }
+  }
   if (!scalars && !offline && !distributed)
     return;
   const vtkMTimeType stamp = scalars ? std::max(image->GetMTime(), scalars->GetMTime()) : 0;
-  if (stamp != in.Built || this->BlockSize != in.BuiltBlockSize || in.Cuts.empty())
+  if (stamp != in.Built || tuples != in.BuiltTuples || this->BlockSize != in.BuiltBlockSize || in.Cuts.empty())
   {
     in.Volume = ScalarVolume();
     in.Values.clear();
@@ -174,9 +241,7 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
       image->GetDimensions(dims);
       image->GetExtent(extent);
       in.Values.resize(std::size_t(image->GetNumberOfPoints()));
-      const int component = 0; // the first component (ParaView picks magnitude for vectors elsewhere)
-      for (vtkIdType i = 0; i < scalars->GetNumberOfTuples(); ++i)
-        in.Values[std::size_t(i)] = float(scalars->GetComponent(i, component));
+      CopyTupleValues(scalars, tuples, in.Values.data());
       double origin[3], spacing[3];
       image->GetOrigin(origin);
       image->GetSpacing(spacing);
@@ -197,6 +262,7 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
     else
       in.Cuts.push_back(std::make_unique<VolumeBlocks>(in.Volume, this->BlockSize));
     in.Built = stamp;
+    in.BuiltTuples = tuples;
     in.BuiltBlockSize = this->BlockSize;
   }
 

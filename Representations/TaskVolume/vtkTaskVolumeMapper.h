@@ -6,7 +6,9 @@
  *
  * Uses the volume property's colour and scalar opacity functions (and its
  * unit distance, shading and Phong coefficients), the renderer's camera and
- * size. The picture is drawn with the depth of each pixel's first
+ * size. Of a multi-component array it renders what ParaView's Volume does:
+ * the colour map's vector component or the magnitude (components mapped
+ * together are refused with an error). The picture is drawn with the depth of each pixel's first
  * significant sample, so opaque geometry in the view hides it and is hidden
  * by it.
  *

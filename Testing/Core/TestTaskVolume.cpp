@@ -8,6 +8,7 @@
 #include "TaskVolumeFixtures.h"
 #include "TaskVolumeRenderer.h"
 #include "TileImagePool.h"
+#include "TupleValues.h"
 
 #include <gtest/gtest.h>
 
@@ -509,6 +510,27 @@ TEST(TaskVolume, BrickFileKeepsValuesAndRanges)
         ASSERT_EQ(brick[std::size_t(i + 9 * (j + 9 * k))],
           f.Values[std::size_t((8 + i) + 37 * ((8 + j) + 29 * k))]);
   std::filesystem::remove(path);
+}
+
+TEST(TaskVolume, TupleValuesTakeAComponentOrTheMagnitude)
+{
+  const std::vector<double> tuples = { 3, 4, 12, -1, 0, 0, 0, 0, 0 };
+  std::vector<float> out(3);
+  TupleValues choice;
+  choice.Components = 3;
+  choice.Component = 1;
+  choice.Extract(tuples.data(), 3, out.data());
+  EXPECT_EQ(out, (std::vector<float>{ 4, 0, 0 }));
+  choice.Magnitude = true;
+  choice.Extract(tuples.data(), 3, out.data());
+  EXPECT_EQ(out, (std::vector<float>{ 13, 1, 0 }));
+  // One component: itself, never its absolute value.
+  const std::vector<short> scalars = { -5, 7 };
+  TupleValues single;
+  single.Magnitude = true;
+  single.Extract(scalars.data(), 2, out.data());
+  EXPECT_EQ(out[0], -5.f);
+  EXPECT_EQ(out[1], 7.f);
 }
 
 TEST(TaskVolume, BrickFileKeepsInfinitiesOutOfTheRange)

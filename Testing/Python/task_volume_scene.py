@@ -5,6 +5,20 @@ COUNTERS = ["blocks_visible", "blocks_empty", "render_tasks", "cancelled", "samp
             "bytes_sent", "bricks_read", "bytes_read"]
 
 
+def plain_view(pvs, size):
+    """A render view of size pixels for picture comparisons: no axes, no
+    FXAA, a fixed dark background."""
+    view = pvs.CreateView("RenderView")
+    view.ViewSize = size
+    view.OrientationAxesVisibility = 0
+    # FXAA smooths each rank's image before IceT composites them, and the
+    # one picture of a single rank after: edges would differ for that alone.
+    view.UseFXAA = 0
+    view.UseColorPaletteForBackground = 0
+    view.Background = [0.1, 0.1, 0.15]
+    return view
+
+
 def build(pvs):
     """Returns (view, display) for the Task Volume display."""
     wavelet = pvs.Wavelet(WholeExtent=[-40, 40, -32, 32, -24, 24])
@@ -12,14 +26,7 @@ def build(pvs):
     # translucent volume in front of geometry another rank holds would show
     # over the background instead: IceT composites by depth, not blending.)
     sphere = pvs.Sphere(Center=[62, -52, 30], Radius=11, ThetaResolution=48, PhiResolution=48)
-    view = pvs.CreateView("RenderView")
-    view.ViewSize = [360, 270]
-    view.OrientationAxesVisibility = 0
-    # FXAA smooths each rank's image before IceT composites them, and the
-    # one picture of a single rank after: edges would differ for that alone.
-    view.UseFXAA = 0
-    view.UseColorPaletteForBackground = 0
-    view.Background = [0.1, 0.1, 0.15]
+    view = plain_view(pvs, [360, 270])
     pvs.Show(sphere, view).DiffuseColor = [0.2, 0.8, 0.3]
     display = pvs.Show(wavelet, view)
     display.SetRepresentationType("Task Volume")
