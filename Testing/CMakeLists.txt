@@ -105,6 +105,9 @@ foreach(case single mpi restart tiled balanced)
   raysuite_add_python_test(video.StreamView.${case} LABELS video TIMEOUT 240
     COMMAND ${RAYSUITE_PYTHON} "${py}/test_video_stream.py" $<TARGET_FILE:raysuite-video-client> ${case})
 endforeach()
+# Off loopback without a token stream_view raises instead of returning a dead stream.
+raysuite_add_python_test(video.StreamView.RefusedWithoutToken LABELS video
+  COMMAND ${RAYSUITE_XVFB} pvbatch "${py}/test_video_stream_refused.py")
 # ParaView's own client: the Render View (Video Delivery) with `mpiexec -n 2 pvserver`.
 raysuite_add_python_test(clientserver.VideoRenderView LABELS clientserver video
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_client_server.py" - "${CMAKE_CURRENT_BINARY_DIR}/work/clientserver.VideoRenderView"

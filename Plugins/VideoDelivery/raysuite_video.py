@@ -39,6 +39,9 @@ class ViewStream(object):
         self.proxy.SMProxy.InvokeCommand("Start")
         self.proxy.UpdatePropertyInformation()
         self.frames = 0
+        if self.port == 0:
+            self.close()
+            raise RuntimeError("stream_view: the video stream server did not start: " + _why_not_started(settings))
 
     @property
     def port(self):
@@ -125,6 +128,19 @@ class ViewStream(object):
 
     def close(self):
         self.proxy.SMProxy.InvokeCommand("Stop")
+
+
+def _is_loopback(address):
+    """As the server decides it (TileStreamServer.cpp, IsLoopbackAddress)."""
+    return address in ("localhost", "::1") or address.startswith("127.")
+
+
+def _why_not_started(settings):
+    address, token = settings.get("Address") or "127.0.0.1", settings.get("Token") or ""
+    if not _is_loopback(address) and not token:
+        return ("listening on %s (not loopback) needs a token that clients must present: "
+                "stream_view(view, address=%r, token=...)" % (address, address))
+    return "see the error logged above (port %s taken? unknown codec or encoder?)" % settings.get("Port")
 
 
 def _pan(camera, view, dx, dy):
