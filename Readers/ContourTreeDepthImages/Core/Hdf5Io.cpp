@@ -316,11 +316,13 @@ void RequireUnsigned(const DatasetShape& shape, int rank, std::size_t maxSize,
   }
 }
 
-void RequireFloat(const DatasetShape& shape, int rank, const std::string& path)
+void RequireFloat(const DatasetShape& shape, int rank, const std::string& path, std::size_t exactSize)
 {
-  if (shape.Class != H5T_FLOAT || shape.Dims.size() != std::size_t(rank))
+  if (shape.Class != H5T_FLOAT || shape.Dims.size() != std::size_t(rank) ||
+    (exactSize && shape.Size != exactSize))
   {
-    Fail(path + ": expected a rank-" + std::to_string(rank) + " float dataset, found a " +
+    const std::string bytes = exactSize ? std::to_string(exactSize) + "-byte " : "";
+    Fail(path + ": expected a rank-" + std::to_string(rank) + " " + bytes + "float dataset, found a " +
       ShapeName(shape));
   }
 }

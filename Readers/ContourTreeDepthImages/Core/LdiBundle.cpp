@@ -122,6 +122,13 @@ std::string FindCameraProblem(const Camera& camera)
   {
     return "camera near (" + Text(camera.Near) + ") is not below far (" + Text(camera.Far) + ")";
   }
+  // Perspective depths are distances from the eye: none is negative (0 is
+  // the camera inside the volume, which the writer stores).
+  if (!camera.Parallel && camera.Near < 0.0)
+  {
+    return "camera attribute 'near' (" + Text(camera.Near) +
+      ") is negative on a perspective view (depths are distances from the eye)";
+  }
   if (camera.Width <= 0 || camera.Height <= 0)
   {
     return "image size " + std::to_string(camera.Width) + " x " + std::to_string(camera.Height) +

@@ -104,8 +104,8 @@ bool ReadPredictedOrder(hid_t group, const char* name, const std::string& viewPa
   const std::string order = hdf5::ReadStringAttribute(dataset.Get(), layout::OrderAttribute, path);
   if (order != layout::LayerOrder && order != layout::PixelOrder)
   {
-    Fail(path + ": unknown fragment order '" + order + "' (expected '" + layout::LayerOrder +
-      "' or '" + layout::PixelOrder + "')");
+    Fail(path + ": attribute '" + layout::OrderAttribute + "' is '" + order + "', not '" +
+      layout::LayerOrder + "' or '" + layout::PixelOrder + "'");
   }
   return order == layout::LayerOrder;
 }
@@ -185,7 +185,7 @@ ViewInfo DescribeView(
         }
         else
         {
-          hdf5::RequireFloat(shape, 1, datasetPath);
+          hdf5::RequireFloat(shape, 1, datasetPath, 4);
         }
       }
       else
@@ -218,7 +218,7 @@ ViewInfo DescribeView(
   info.HasScalars = describe(layout::ScalarsDataset, false, scalars);
   if (info.HasScalars)
   {
-    hdf5::RequireFloat(scalars, 1, path + "/" + layout::ScalarsDataset);
+    hdf5::RequireFloat(scalars, 1, path + "/" + layout::ScalarsDataset, 4);
     RequireSameLength(scalars, info.Fragments, path + "/" + layout::ScalarsDataset, fragments);
   }
   if (stored.Predicted)
@@ -265,7 +265,7 @@ TimeStepInfo DescribeTimeStep(
     }
     else
     {
-      hdf5::RequireFloat(shape, 1, columnPath);
+      hdf5::RequireFloat(shape, 1, columnPath, 8);
     }
     if (c == 0)
     {

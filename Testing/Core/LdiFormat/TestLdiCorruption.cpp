@@ -415,7 +415,7 @@ TEST_F(LdiCorruption, WrongDatasetTypes)
       H5Tset_size(type.Get(), 4);
       Replace(f, scalars, type.Get(), { 3 }, "abcdefghijkl");
     });
-  ExpectRejected(scalars + ": expected a rank-1 float dataset, found a rank-1 string dataset");
+  ExpectRejected(scalars + ": expected a rank-1 4-byte float dataset, found a rank-1 string dataset");
 }
 
 TEST_F(LdiCorruption, WrongRank)
@@ -635,7 +635,7 @@ TEST_F(LdiCorruption, PredictionAttributes)
 
   this->File = this->WriteValid("c.h5", DepthStorage::Quantized16);
   this->Edit([&](hid_t f) { SetStringAttribute(f, depth, layout::OrderAttribute, "column"); });
-  ExpectRejected(depth + ": unknown fragment order 'column' (expected 'layer' or 'pixel')");
+  ExpectRejected(depth + ": attribute 'order' is 'column', not 'layer' or 'pixel'");
 
   this->File = this->WriteValid("d.h5", DepthStorage::Quantized16);
   this->Edit([&](hid_t f) { SetStringAttribute(f, normals, layout::PredictionAttribute, "none"); });
@@ -655,7 +655,64 @@ TEST_F(LdiCorruption, PredictionAttributes)
   const int one = 1;
   this->Edit(
     [&](hid_t f) { SetAttribute(f, "/", layout::VersionAttribute, H5T_NATIVE_INT, &one); });
-  ExpectRejected(depth + ": expected a rank-1 float dataset, found a rank-1 unsigned 4-byte");
+  ExpectRejected(depth + ": expected a rank-1 4-byte float dataset, found a rank-1 unsigned 4-byte");
+}
+
+// Edited through HDF5, so every checksum is recomputed: only the format's
+// own rules can refuse these (issue 27).
+TEST_F(LdiCorruption, CraftedAttributesWithValidChecksums)
+{
+  // Perspective depths are distances from the eye: a negative near is no
+  // depth range of such a view.
+  for (const double near : { -2.0, -1e-9 })
+  {
+    this->File = this->WriteValid("near" + std::to_string(near) + ".h5", DepthStorage::Quantized16);
+    this->Edit([&](hid_t f) { SetAttribute(f, View0, "near", H5T_NATIVE_DOUBLE, &near); });
+    ExpectRejected(View0 + ": camera attribute 'near' (" + (near == -2.0 ? "-2" : "-1e-09") +
+      ") is negative on a perspective view");
+  }
+  // 0 is a camera inside the volume (the writer stores that).
+  this->File = this->WriteValid("inside.h5", DepthStorage::Quantized16);
+  const double zero = 0.0;
+  this->Edit([&](hid_t f) { SetAttribute(f, View0, "near", H5T_NATIVE_DOUBLE, &zero); });
+  EXPECT_EQ(Rejection(this->File, false), "") << "near 0: the camera inside the volume";
+  // ... while a parallel view may start behind its camera position.
+  this->File = this->WriteValid("parallel.h5", DepthStorage::Quantized16);
+  const double behind = -2.0;
+  const std::int32_t one = 1;
+  this->Edit(
+    [&](hid_t f)
+    {
+      SetAttribute(f, View0, "near", H5T_NATIVE_DOUBLE, &behind);
+      SetAttribute(f, View0, layout::ParallelAttribute, H5T_NATIVE_INT32, &one);
+    });
+  EXPECT_EQ(Rejection(this->File, false), "") << "a parallel view may start behind its position";
+
+  const std::string normals = View0 + "/" + layout::NormalsDataset;
+  this->File = this->WriteValid("order.h5", DepthStorage::Quantized16);
+  this->Edit([&](hid_t f) { SetStringAttribute(f, normals, layout::OrderAttribute, "diagonal"); });
+  ExpectRejected(normals + ": attribute 'order' is 'diagonal', not 'layer' or 'pixel'");
+
+  // The format's reals are float64: a float32 column is not read as one.
+  const std::string persistence = Branches0 + "/persistence";
+  this->File = this->WriteValid("persistence.h5", DepthStorage::Quantized16);
+  this->Edit(
+    [&](hid_t f)
+    {
+      const std::vector<float> values(std::size_t(ElementCount(f, persistence)), 1.5f);
+      Replace(f, persistence, H5T_IEEE_F32LE, { values.size() }, values.data());
+    });
+  ExpectRejected(persistence + ": expected a rank-1 8-byte float dataset, found a rank-1 4-byte float dataset");
+  // ... and the fragments' scalars are float32.
+  const std::string scalars = View0 + "/" + layout::ScalarsDataset;
+  this->File = this->WriteValid("scalars.h5", DepthStorage::Quantized16);
+  this->Edit(
+    [&](hid_t f)
+    {
+      const std::vector<double> values(std::size_t(ElementCount(f, scalars)), 0.5);
+      Replace(f, scalars, H5T_IEEE_F64LE, { values.size() }, values.data());
+    });
+  ExpectRejected(scalars + ": expected a rank-1 4-byte float dataset, found a rank-1 8-byte float dataset");
 }
 
 TEST_F(LdiCorruption, SizeThatCannotBeStoredIsNotAllocated)
