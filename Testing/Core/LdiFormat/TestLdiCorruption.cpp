@@ -19,6 +19,7 @@
 #include <fstream>
 #include <limits>
 #include <random>
+#include <tuple>
 
 namespace
 {
@@ -693,26 +694,25 @@ TEST_F(LdiCorruption, CraftedAttributesWithValidChecksums)
   this->Edit([&](hid_t f) { SetStringAttribute(f, normals, layout::OrderAttribute, "diagonal"); });
   ExpectRejected(normals + ": attribute 'order' is 'diagonal', not 'layer' or 'pixel'");
 
-  // The format's reals are float64: a float32 column is not read as one.
+  // The format's reals are float64, the fragments' scalars float32: a
+  // float of another size is not read as one.
   const std::string persistence = Branches0 + "/persistence";
-  this->File = this->WriteValid("persistence.h5", DepthStorage::Quantized16);
-  this->Edit(
-    [&](hid_t f)
-    {
-      const std::vector<float> values(std::size_t(ElementCount(f, persistence)), 1.5f);
-      Replace(f, persistence, H5T_IEEE_F32LE, { values.size() }, values.data());
-    });
-  ExpectRejected(persistence + ": expected a rank-1 8-byte float dataset, found a rank-1 4-byte float dataset");
-  // ... and the fragments' scalars are float32.
   const std::string scalars = View0 + "/" + layout::ScalarsDataset;
-  this->File = this->WriteValid("scalars.h5", DepthStorage::Quantized16);
-  this->Edit(
-    [&](hid_t f)
-    {
-      const std::vector<double> values(std::size_t(ElementCount(f, scalars)), 0.5);
-      Replace(f, scalars, H5T_IEEE_F64LE, { values.size() }, values.data());
-    });
-  ExpectRejected(scalars + ": expected a rank-1 4-byte float dataset, found a rank-1 8-byte float dataset");
+  for (const auto& [path, type, found] : { std::make_tuple(persistence, H5T_IEEE_F32LE, "8-byte float dataset, found a rank-1 4"),
+         std::make_tuple(scalars, H5T_IEEE_F64LE, "4-byte float dataset, found a rank-1 8") })
+  {
+    this->File = this->WriteValid("size.h5", DepthStorage::Quantized16);
+    this->Edit(
+      [&, path = path, type = type](hid_t f)
+      {
+        const std::vector<double> values(std::size_t(ElementCount(f, path)), 0.5);
+        const Hdf5Handle space(H5Screate_simple(1, std::vector<hsize_t>{ values.size() }.data(), nullptr));
+        Delete(f, path);
+        const Hdf5Handle d(H5Dcreate2(f, path.c_str(), type, space.Get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+        ASSERT_GE(H5Dwrite(d.Get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), 0);
+      });
+    ExpectRejected(path + ": expected a rank-1 " + found + "-byte float dataset");
+  }
 }
 
 TEST_F(LdiCorruption, SizeThatCannotBeStoredIsNotAllocated)
