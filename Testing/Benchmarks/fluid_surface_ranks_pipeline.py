@@ -11,6 +11,7 @@ colour), writes them to OUT_DIR/rank_R.json, and rank 0 prints
 RAYSUITE_METRICS: the largest per-rank growth and CPU, their sums, the
 bytes each rank moved in the sort-last exchange, and the wall time.
 """
+import builtins
 import json
 import os
 import resource
@@ -70,13 +71,15 @@ def cpu_seconds():
     return u.ru_utime + u.ru_stime
 
 
+# pvbatch runs scripts with VTK's array algorithms (max, sum) in scope:
+# the builtins are named explicitly below.
 def main():
     count, out_dir = int(sys.argv[1]), sys.argv[2]
     controller = servermanager.vtkProcessModule.GetProcessModule().GetGlobalController()
     rank, ranks = controller.GetLocalProcessId(), controller.GetNumberOfProcesses()
-    rows = max(1, -(-count // (24389 * COLUMNS)))
+    rows = builtins.max(1, -(-count // (24389 * COLUMNS)))
     pvs.LoadPlugin(os.path.join(os.environ["RAYSUITE_PLUGIN_DIR"], "RaySuiteFluidSurface", "RaySuiteFluidSurface.so"),
-                   remote=False, ns=globals())
+                   remote=False)
     source = pvs.ProgrammableSource(OutputDataSetType="vtkPolyData",
                                     Script=PIECE.format(path=DAM_BREAK, rows=rows, columns=COLUMNS))
     source.UpdatePipeline()  # the simulation's data: not counted
@@ -106,12 +109,12 @@ def main():
                 every.append(json.load(f))
         metrics = {
             "ranks": ranks, "particles": 24389 * COLUMNS * rows,
-            "max_growth_mib": max(e["growth_bytes"] for e in every) / 2**20,
-            "sum_growth_mib": sum(e["growth_bytes"] for e in every) / 2**20,
-            "max_cpu_seconds": max(e["cpu_seconds"] for e in every),
-            "sum_cpu_seconds": sum(e["cpu_seconds"] for e in every),
-            "max_bytes_exchanged": max(e["bytes_exchanged"] for e in every),
-            "seconds": max(e["wall_seconds"] for e in every),
+            "max_growth_mib": builtins.max(e["growth_bytes"] for e in every) / 2**20,
+            "sum_growth_mib": builtins.sum(e["growth_bytes"] for e in every) / 2**20,
+            "max_cpu_seconds": builtins.max(e["cpu_seconds"] for e in every),
+            "sum_cpu_seconds": builtins.sum(e["cpu_seconds"] for e in every),
+            "max_bytes_exchanged": builtins.max(e["bytes_exchanged"] for e in every),
+            "seconds": builtins.max(e["wall_seconds"] for e in every),
             "per_rank": every,
         }
         print("RAYSUITE_METRICS " + json.dumps(metrics), flush=True)

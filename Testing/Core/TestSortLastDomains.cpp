@@ -15,7 +15,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <condition_variable>
+#include <mutex>
 #include <random>
+#include <thread>
 
 using namespace raysuite;
 using raysuite::testing::View;
@@ -90,6 +93,97 @@ SurfaceKernels DomainOf(const SurfaceKernels& all, const SpatialPartition& p, in
     }
   }
   return own;
+}
+
+/// Ranks as threads of one process: Sum adds every thread's values, as
+/// MPI's all-reduce would, so a collective core runs over "ranks" here.
+class ThreadRanks : public RankReduction
+{
+public:
+  struct Shared
+  {
+    explicit Shared(int ranks)
+      : Ranks(ranks)
+    {
+    }
+    const int Ranks;
+    std::mutex Mutex;
+    std::condition_variable Done;
+    int Arrived = 0, Contributions = 0;
+    long Generation = 0;
+    std::vector<std::uint64_t> Sum;
+  };
+
+  ThreadRanks(Shared& shared, int rank)
+    : S(shared)
+    , Rank(rank)
+  {
+  }
+  int GetRank() const override { return this->Rank; }
+  int GetNumberOfRanks() const override { return this->S.Ranks; }
+  void Sum(std::vector<std::uint64_t>& values) const override
+  {
+    {
+      std::lock_guard<std::mutex> lock(this->S.Mutex);
+      if (this->S.Contributions++ == 0)
+      {
+        this->S.Sum.assign(values.size(), 0);
+      }
+      for (std::size_t i = 0; i < values.size(); ++i)
+      {
+        this->S.Sum[i] += values[i];
+      }
+    }
+    this->Barrier([] {});
+    {
+      std::lock_guard<std::mutex> lock(this->S.Mutex);
+      values = this->S.Sum;
+    }
+    this->Barrier([this] { this->S.Contributions = 0; });
+  }
+
+private:
+  template <typename F>
+  void Barrier(F last) const
+  {
+    std::unique_lock<std::mutex> lock(this->S.Mutex);
+    const long generation = this->S.Generation;
+    if (++this->S.Arrived == this->S.Ranks)
+    {
+      last();
+      this->S.Arrived = 0;
+      ++this->S.Generation;
+      this->S.Done.notify_all();
+      return;
+    }
+    this->S.Done.wait(lock, [&] { return generation != this->S.Generation; });
+  }
+
+  Shared& S;
+  const int Rank;
+};
+
+/// SpatialPartition::Build on one thread per rank, rank r holding pieces[r].
+std::vector<SpatialPartition> BuildOnRanks(const std::vector<std::vector<double>>& pieces,
+  const SpatialPartition::Box& bounds)
+{
+  const int ranks = int(pieces.size());
+  ThreadRanks::Shared shared(ranks);
+  std::vector<SpatialPartition> out(pieces.size());
+  std::vector<std::thread> threads;
+  for (int r = 0; r < ranks; ++r)
+  {
+    threads.emplace_back([&, r] {
+      const ThreadRanks mine(shared, r);
+      out[std::size_t(r)] = SpatialPartition::Build(pieces[std::size_t(r)].data(), pieces[std::size_t(r)].size() / 3,
+        bounds, ranks, mine);
+    });
+  }
+  for (std::thread& t : threads)
+  {
+    t.join();
+  }
+  return out;
 }
 
 struct Camera
@@ -228,6 +322,62 @@ TEST(SpatialPartition, DomainsTileTheBoundsAndShareThePoints)
   }
 }
 
+TEST(SpatialPartition, RanksAgreeAndASplitInSpaceIsKept)
+{
+  // A long box along z split by the "simulation" into slabs along x: the
+  // ranks' histograms give every rank the same boxes, cut along x where
+  // each rank's slab already is, though z is the longest axis.
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const SpatialPartition::Box bounds{ 0, 4, 0, 1, 0, 12 };
+  for (const int ranks : { 2, 3, 4 })
+  {
+    using Pieces = std::vector<std::vector<double>>;
+    Pieces slabs = Pieces(std::size_t(ranks)), random = Pieces(std::size_t(ranks));
+    for (int i = 0; i < 30000; ++i)
+    {
+      const double p[3] = { 4.0 * u(rng), u(rng), 12.0 * u(rng) };
+      const int slab = std::min(ranks - 1, int(p[0] / 4.0 * ranks));
+      slabs[std::size_t(slab)].insert(slabs[std::size_t(slab)].end(), p, p + 3);
+      auto& any = random[std::size_t(i % ranks)];
+      any.insert(any.end(), p, p + 3);
+    }
+    const std::vector<SpatialPartition> kept = BuildOnRanks(slabs, bounds);
+    for (int r = 0; r < ranks; ++r)
+    {
+      for (int d = 0; d < ranks; ++d)
+      {
+        EXPECT_EQ(kept[std::size_t(r)].GetBox(d), kept[0].GetBox(d)) << ranks << " ranks: rank " << r << " differs";
+      }
+      std::size_t away = 0;
+      const auto& mine = kept[0].GetBox(r);
+      const auto& points = slabs[std::size_t(r)];
+      for (std::size_t i = 0; i < points.size(); i += 3)
+      {
+        away += points[i] < mine[0] || points[i] > mine[1] || points[i + 2] < mine[4] || points[i + 2] > mine[5];
+      }
+      // Only points within a histogram bin of a slab border may move.
+      EXPECT_LT(double(away), 0.01 * double(points.size())) << ranks << " ranks: rank " << r << "'s slab moves";
+    }
+    // Interleaved pieces: whatever the axes, the shares stay even.
+    const std::vector<SpatialPartition> mixed = BuildOnRanks(random, bounds);
+    std::vector<std::size_t> share(std::size_t(ranks), 0);
+    for (const auto& piece : random)
+    {
+      for (std::size_t i = 0; i < piece.size(); i += 3)
+      {
+        for (int d = 0; d < ranks; ++d)
+        {
+          const auto& b = mixed[0].GetBox(d);
+          share[std::size_t(d)] += piece[i] >= b[0] && piece[i] < b[1] && piece[i + 2] >= b[4] && piece[i + 2] < b[5];
+        }
+      }
+    }
+    const auto [lo, hi] = std::minmax_element(share.begin(), share.end());
+    EXPECT_LT(double(*hi) / double(*lo), 1.01) << ranks << " ranks";
+  }
+}
+
 TEST(SpatialPartition, ClipsRaysToTheBox)
 {
   const SpatialPartition::Box b{ 0, 1, 0, 1, 0, 1 };
@@ -292,14 +442,31 @@ TEST(SortLastDomains, CompositeOfDomainsEqualsTheWholeImage)
 
 TEST(SortLastDomains, AKernelStraddlingThreeDomainsReachesEach)
 {
-  // Points that cut x once and then y on one side: three domains meet on
-  // the line where the second cut ends on the first.
+  // Three domains of a plane of points: they meet on a line, where the
+  // second cut ends on the first.
   const std::vector<double> xyz = { -1, 0, 0, -1, 0.1, 0, 1, -1, 0, 1, 1, 0 };
   const SpatialPartition p =
     SpatialPartition::Build(xyz.data(), 4, SpatialPartition::Box{ -2, 2, -2, 2, -2, 2 }, 3, RankReduction(), 8);
-  const double x = p.GetBox(0)[1], y = p.GetBox(1)[3];
-  ASSERT_EQ(p.GetBox(1)[0], x);
-  ASSERT_EQ(p.GetBox(2)[2], y);
+  // A corner of one box where three boxes meet.
+  std::array<double, 3> meet{ 0, 0, 0 };
+  int most = 0;
+  for (int d = 0; d < p.GetNumberOfDomains(); ++d)
+  {
+    const auto& b = p.GetBox(d);
+    for (int c = 0; c < 8; ++c)
+    {
+      const double corner[3] = { b[c & 1], b[2 + ((c >> 1) & 1)], 0.0 };
+      int touching = 0;
+      p.ForEachOverlapping(corner, corner, [&touching](int) { ++touching; });
+      if (touching > most)
+      {
+        most = touching;
+        meet = { corner[0], corner[1], corner[2] };
+      }
+    }
+  }
+  ASSERT_EQ(most, 3);
+  const double x = meet[0], y = meet[1];
   SurfaceKernels one;
   one.Center = { x, y, 0.0 };
   one.G = { 4, 0, 0, 0, 4, 0, 0, 0, 4 };

@@ -15,7 +15,10 @@ namespace raysuite
 /// that gives both halves their share of the domains. The medians come from
 /// histograms summed over the ranks, so no rank sees another's points and
 /// every rank builds the same boxes (sort-last rendering: domain r is what
-/// rank r ray casts, disjoint boxes composite by depth without seams).
+/// rank r ray casts, disjoint boxes composite by depth without seams). Each
+/// cut is on the axis that moves the fewest points from the rank that holds
+/// them to the rank whose domain they fall in: data already split in space
+/// (slabs, blocks) keeps its split.
 class SpatialPartition
 {
 public:
