@@ -26,10 +26,14 @@ def main():
     view, display = task_volume_scene.build(pvs)
     pvs.SaveScreenshot(prefix + ".png", view)
     counters = task_volume_scene.counters(display)
-    # Without culling the work is deterministic: every sample taken once,
-    # whichever rank holds it.
+    # Without culling and early termination the work is deterministic: every
+    # sample taken once, whichever rank holds it, and blended in the same
+    # order: the picture is the same bit for bit (the view's FXAA is off; on,
+    # it smooths rank 0's picture before IceT composites by depth, which
+    # changes pixels at the volume's outline: Documentation/TaskVolume.md).
     display.OpacityCulling = 0
-    pvs.Render(view)
+    display.EarlyTermination = 1.0
+    pvs.SaveScreenshot(prefix + "_exact.png", view)
     all_samples = task_volume_scene.counters(display)["samples"]
     json.dump({"ranks": ranks, "counters": counters, "all_samples": all_samples}, open(prefix + ".json", "w"))
     print("ranks", ranks, counters, "samples without culling", all_samples)
@@ -44,6 +48,10 @@ def main():
                                         max_bad_fraction=0.002)
         print("1 rank vs %d ranks:" % theirs["ranks"], result.message)
         rt.check(result.passed, "the picture on %d ranks differs from one rank's: %s" % (theirs["ranks"], result.message))
+        exact = compare_images.compare(prefix + "_exact.png", other + "_exact.png", rmse_tol=0.0, pixel_tol=0,
+                                       max_bad_fraction=0.0)
+        print("1 rank vs %d ranks, no culling, no early termination:" % theirs["ranks"], exact.message)
+        rt.check(exact.passed and exact.max_diff == 0, "not the same bit for bit: %s" % exact.message)
         image = compare_images.load_png(prefix + ".png")
         rt.check(compare_images.image_stats(image)["foreground_fraction"] > 0.2, "the volume shows")
 
