@@ -50,6 +50,14 @@ void vtkTaskVolumeBrickWriter::WriteData()
     vtkErrorMacro("Task Volume bricks need point scalars (select a point array).");
     return;
   }
+  if (scalars->GetNumberOfComponents() != 1)
+  {
+    // Bricks hold one value per voxel; writing component 0 would be silent.
+    vtkErrorMacro("Task Volume bricks hold one value per voxel, but "
+      << (scalars->GetName() ? scalars->GetName() : "the array") << " has " << scalars->GetNumberOfComponents()
+      << " components: write one component or the magnitude (e.g. a Calculator with mag(...)).");
+    return;
+  }
   int extent[6], whole[6];
   image->GetExtent(extent);
   vtkStreamingDemandDrivenPipeline::GetWholeExtent(this->GetInputInformation(), whole);

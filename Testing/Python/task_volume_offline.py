@@ -148,6 +148,11 @@ def main():
         broken.UpdatePipeline()
         rt.check(broken.GetDataInformation().GetNumberOfPoints() == 0, "nothing read from a bad file")
         check_non_finite_voxels(work)
+        # A vector array: refused, no file (bricks hold one value per voxel).
+        vectors = pvs.Calculator(Input=pvs.FindSource("Wavelet1"), ResultArrayName="V", Function="RTData*iHat")
+        path = os.path.join(work, "vectors.tvb")
+        pvs.SaveData(path, proxy=vectors, Scalars=["POINTS", "V"])
+        rt.check(not os.path.exists(path), "a 3-component array is not written as bricks of its component 0")
     else:
         rt.check(ranks > 1, "on several ranks")
         rt.check(first["bytes_sent"] > 0, "tiles went between the ranks: %s" % first)
