@@ -57,10 +57,17 @@ foreach(mode opaque transparent far inside)
     COMMAND ${RAYSUITE_PYTHON} "${py}/test_mpi_fluid_surface.py"
       "${RAYSUITE_PARTICLES}/dam_break_frame_23_24389_particles.vtk" ${mode})
 endforeach()
-raysuite_add_python_test(mpi.AnisotropicKernels.DamBreak LABELS mpi
-  COMMAND ${RAYSUITE_PYTHON} "${py}/test_mpi_matches_serial.py"
-    "${RAYSUITE_PARTICLES}/dam_break_frame_23_24389_particles.vtk"
-    Filter=AnisotropicKernels VelocityArray=velocity)
+# Bit for bit against one rank: slabs as a simulation splits them, pieces
+# spread over the whole fluid (redistributed), an empty rank, and one rank
+# holding everything.
+foreach(case "2;slab" "3;slab" "4;random" "3;empty-first" "2;one")
+  list(GET case 0 ranks)
+  list(GET case 1 split)
+  raysuite_add_python_test(mpi.AnisotropicKernels.DamBreak.${ranks}Ranks.${split} LABELS mpi
+    COMMAND ${RAYSUITE_PYTHON} "${py}/test_mpi_matches_serial.py"
+      "${RAYSUITE_PARTICLES}/dam_break_frame_23_24389_particles.vtk"
+      Filter=AnisotropicKernels VelocityArray=velocity Ranks=${ranks} Split=${split})
+endforeach()
 raysuite_add_python_test(mpi.ContourTreeDepthImages LABELS mpi
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_mpi_contour_tree.py")
 raysuite_add_python_test(mpi.TaskVolume LABELS mpi

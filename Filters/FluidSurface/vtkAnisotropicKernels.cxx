@@ -5,6 +5,7 @@
 #include "Core/HugePages.h"
 #include "Core/OrderStatistics.h"
 #include "vtkControllerRankReduction.h"
+#include "vtkGhostedParticleKernels.h"
 
 #include "vtkArrayDispatch.h"
 #include "vtkDataArrayRange.h"
@@ -67,15 +68,17 @@ raysuite::RealInput InPlace(vtkDataArray* array, Doubles& copy)
   return copy.data();
 }
 
-// The thesis (3.5) starts from the complete particle set on every node and
-// splits the work of each step: all ranks' valid particles are gathered
-// here, the core splits the work and exchanges the shares. Its result does
-// not depend on the order of its input, so the kernels are bit-identical to
-// one rank's; each rank keeps the rows of its own particles.
-raysuite::KernelSummary KernelsOfAllRanks(vtkMultiProcessController* controller,
+// On one rank the core runs on the particles as they are. Over ranks no
+// rank gathers the others' particles (the thesis, 3.5, starts from all of
+// them on every node): vtkGhostedParticleKernels moves each particle to the
+// rank of its box of space, lends each rank the ghosts its own results
+// need and sends the results back, so each rank keeps the rows of its own
+// particles, equal to one rank's.
+raysuite::KernelSummary KernelsOfRanks(vtkMultiProcessController* controller,
   const std::vector<vtkIdType>& valid, raysuite::RealInput xyz, const Doubles& h,
   const raysuite::LargeVector<raysuite::BoundaryKind>& kinds, raysuite::RealInput velocity,
-  const raysuite::KernelSettings& settings, raysuite::KernelArrays results)
+  const raysuite::KernelSettings& settings, raysuite::KernelArrays results,
+  vtkGhostedParticleKernels::Traffic& traffic)
 {
   const vtkControllerRankReduction reduction(controller);
   raysuite::KernelInput in;
@@ -89,8 +92,8 @@ raysuite::KernelSummary KernelsOfAllRanks(vtkMultiProcessController* controller,
     in.Kinds = kinds.data();
     return raysuite::AnisotropicKernels::Compute(in, settings, results, reduction);
   }
-  // This rank's skipped particles are not gathered: their rows are cleared
-  // here (on one rank the core clears them, their h is NaN).
+  // This rank's skipped particles stay out: their rows are cleared here (on
+  // one rank the core clears them, their h is NaN).
   for (std::size_t i = 0, k = 0; i < h.size(); ++i)
   {
     if (k < valid.size() && std::size_t(valid[k]) == i)
@@ -102,64 +105,37 @@ raysuite::KernelSummary KernelsOfAllRanks(vtkMultiProcessController* controller,
       results.Clear(i);
     }
   }
-  constexpr int Stride = 8; // x y z h kind vx vy vz
-  Doubles mine(Stride * valid.size());
-  for (std::size_t k = 0; k < valid.size(); ++k)
+  // The valid particles' own values, in the order of valid.
+  const std::size_t count = valid.size();
+  Doubles xyzValid(3 * count), hValid(count), vValid(velocity ? 3 * count : 0);
+  std::vector<raysuite::BoundaryKind> kindValid(count);
+  std::vector<std::int64_t> rows(count);
+  for (std::size_t k = 0; k < count; ++k)
   {
     const std::size_t i = std::size_t(valid[k]);
-    double* p = &mine[Stride * k];
-    for (int a = 0; a < 3; ++a)
+    for (std::size_t a = 0; a < 3; ++a)
     {
-      p[a] = xyz[3 * i + a];
+      xyzValid[3 * k + a] = xyz[3 * i + a];
+      if (velocity)
+      {
+        vValid[3 * k + a] = velocity[3 * i + a];
+      }
     }
-    p[3] = h[i];
-    p[4] = double(kinds[i]);
-    for (int a = 0; a < 3; ++a)
-    {
-      p[5 + a] = velocity ? velocity[3 * i + a] : 0.0;
-    }
+    hValid[k] = h[i];
+    kindValid[k] = kinds[i];
+    rows[k] = std::int64_t(i);
   }
-  const int ranks = controller->GetNumberOfProcesses();
-  const vtkIdType length = vtkIdType(mine.size());
-  std::vector<vtkIdType> lengths(ranks), offsets(ranks, 0);
-  controller->AllGather(&length, lengths.data(), 1);
-  for (int r = 1; r < ranks; ++r)
-  {
-    offsets[r] = offsets[r - 1] + lengths[r - 1];
-  }
-  Doubles all(std::size_t(offsets[ranks - 1] + lengths[ranks - 1]));
-  controller->AllGatherV(mine.data(), all.data(), length, lengths.data(), offsets.data());
-  Doubles().swap(mine);
-  const std::size_t myOffset = std::size_t(offsets[controller->GetLocalProcessId()] / Stride);
-
-  const std::size_t total = all.size() / Stride;
-  Doubles sx(3 * total), sh(total), sv(3 * total);
-  std::vector<raysuite::BoundaryKind> sk(total);
-  std::vector<std::int64_t> rows(total, -1); // gathered particle -> this rank's row
-  for (std::size_t r = 0; r < total; ++r)
-  {
-    const double* p = &all[Stride * r];
-    std::copy_n(p, 3, &sx[3 * r]);
-    sh[r] = p[3];
-    sk[r] = raysuite::BoundaryKind(int(p[4]));
-    std::copy_n(p + 5, 3, &sv[3 * r]);
-    if (r >= myOffset && r < myOffset + valid.size())
-    {
-      rows[r] = valid[r - myOffset];
-    }
-  }
-  Doubles().swap(all);
+  vtkGhostedParticleKernels::Particles mine;
+  mine.Count = count;
+  mine.XYZ = xyzValid.data();
+  mine.H = hValid.data();
+  mine.Kinds = kindValid.data();
+  mine.Velocity = velocity ? raysuite::RealInput(vValid.data()) : raysuite::RealInput();
+  mine.Rows = rows.data();
   // Velocity where any rank has it: a rank without particles (and so
-  // without a velocity array) still shapes its share of the isolated
-  // kernels from the gathered velocities.
+  // without a velocity array) has nothing to shape without it anyway.
   const bool anyVelocity = !reduction.AllTrue(!velocity);
-  in.Count = total;
-  in.XYZ = sx.data();
-  in.H = sh.data();
-  in.Velocity = anyVelocity ? raysuite::RealInput(sv.data()) : raysuite::RealInput();
-  in.Kinds = sk.data();
-  results.Row = rows.data();
-  return raysuite::AnisotropicKernels::Compute(in, settings, results, reduction);
+  return vtkGhostedParticleKernels::Compute(controller, mine, anyVelocity, settings, results, traffic);
 }
 
 template <typename T, typename ArrayT, typename Vector>
@@ -352,8 +328,9 @@ int vtkAnisotropicKernels::RequestData(
   results.Stretch = real("PrincipalStretch", 3);
   results.Rotation = real("PrincipalRotation", 4);
   results.PreprocessedBy = add(vtkSmartPointer<vtkIntArray>::New(), "PreprocessedByRank", 1);
+  vtkGhostedParticleKernels::Traffic traffic;
   raysuite::KernelSummary k =
-    KernelsOfAllRanks(this->Controller, valid, xyz, h, kinds, velocity, s, results);
+    KernelsOfRanks(this->Controller, valid, xyz, h, kinds, velocity, s, results, traffic);
   k.Skipped = std::size_t(skipped);
   this->UpdateProgress(0.95);
 

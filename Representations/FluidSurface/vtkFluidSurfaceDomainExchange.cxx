@@ -1,63 +1,15 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkFluidSurfaceDomainExchange.h"
 
-#include "Core/DomainKernels.h"
+#include "DomainKernels.h"
+#include "vtkControllerAllToAll.h"
 #include "vtkControllerRankReduction.h"
 
-#include "vtkMPI.h"
-#include "vtkMPICommunicator.h"
-#include "vtkMPIController.h"
 #include "vtkMultiProcessController.h"
 
 #include <algorithm>
 #include <limits>
-#include <stdexcept>
 #include <vector>
-
-namespace
-{
-MPI_Comm CommunicatorOf(vtkMultiProcessController* controller)
-{
-  auto* mpi = vtkMPIController::SafeDownCast(controller);
-  auto* communicator = mpi ? vtkMPICommunicator::SafeDownCast(mpi->GetCommunicator()) : nullptr;
-  if (!communicator || !communicator->GetMPIComm())
-  {
-    throw std::runtime_error("the sort-last Fluid Surface needs an MPI controller");
-  }
-  return *communicator->GetMPIComm()->GetHandle();
-}
-
-/// Every rank's buffers[r] to rank r; returns what each rank sent here,
-/// one after the other, with the offsets of each rank's part.
-std::vector<double> AllToAll(MPI_Comm comm, const std::vector<std::vector<double>>& buffers,
-  std::vector<int>& offsets, std::uint64_t& sent)
-{
-  const int ranks = int(buffers.size());
-  int me = 0;
-  MPI_Comm_rank(comm, &me);
-  const std::size_t n = std::size_t(ranks);
-  std::vector<int> sendCounts(n), sendOffsets(n, 0);
-  std::vector<double> flat;
-  for (int r = 0; r < ranks; ++r)
-  {
-    sendOffsets[std::size_t(r)] = int(flat.size());
-    sendCounts[std::size_t(r)] = int(buffers[std::size_t(r)].size());
-    flat.insert(flat.end(), buffers[std::size_t(r)].begin(), buffers[std::size_t(r)].end());
-    sent += r == me ? 0 : sizeof(double) * buffers[std::size_t(r)].size();
-  }
-  std::vector<int> receiveCounts(n);
-  MPI_Alltoall(sendCounts.data(), 1, MPI_INT, receiveCounts.data(), 1, MPI_INT, comm);
-  offsets.assign(n + 1, 0);
-  for (int r = 0; r < ranks; ++r)
-  {
-    offsets[std::size_t(r) + 1] = offsets[std::size_t(r)] + receiveCounts[std::size_t(r)];
-  }
-  std::vector<double> received(std::size_t(offsets.back()));
-  MPI_Alltoallv(flat.data(), sendCounts.data(), sendOffsets.data(), MPI_DOUBLE, received.data(),
-    receiveCounts.data(), offsets.data(), MPI_DOUBLE, comm);
-  return received;
-}
-} // namespace
 
 raysuite::SpatialPartition::Box vtkFluidSurfaceDomainExchange::GlobalBounds(
   vtkMultiProcessController* controller, const raysuite::SurfaceKernels& k)
@@ -106,14 +58,15 @@ vtkFluidSurfaceDomainExchange::Result vtkFluidSurfaceDomainExchange::Exchange(
   result.Domain = partition.GetBox(ranks.GetRank());
 
   std::vector<int> offsets;
-  const std::vector<double> received =
-    AllToAll(CommunicatorOf(controller), raysuite::DomainKernels::Split(local, partition), offsets, result.BytesSent);
+  std::uint64_t moved = 0;
+  const std::vector<double> received = vtkControllerAllToAll::Exchange(
+    controller, raysuite::DomainKernels::Split(local, partition), offsets, moved);
   for (std::size_t r = 0; r + 1 < offsets.size(); ++r)
   {
-    const std::size_t size = std::size_t(offsets[r + 1] - offsets[r]);
-    raysuite::DomainKernels::Append(received.data() + offsets[r], size, result.Kernels);
-    result.BytesReceived += int(r) == ranks.GetRank() ? 0 : sizeof(double) * size;
+    raysuite::DomainKernels::Append(
+      received.data() + offsets[r], std::size_t(offsets[r + 1] - offsets[r]), result.Kernels);
   }
+  result.BytesMoved = moved;
   result.GhostKernels = raysuite::DomainKernels::CountOutside(result.Kernels, result.Domain);
   result.OwnKernels = result.Kernels.GetNumberOfKernels() - result.GhostKernels;
   return result;

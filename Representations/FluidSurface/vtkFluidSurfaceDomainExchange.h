@@ -2,8 +2,8 @@
 #ifndef vtkFluidSurfaceDomainExchange_h
 #define vtkFluidSurfaceDomainExchange_h
 
-#include "Core/SpatialPartition.h"
-#include "Core/SurfaceKernels.h"
+#include "SpatialPartition.h"
+#include "SurfaceKernels.h"
 
 #include <cstdint>
 
@@ -24,7 +24,7 @@ public:
     raysuite::SurfaceKernels Kernels; ///< own + ghosts, AverageH as given
     raysuite::SpatialPartition::Box Domain{ 0.0, -1.0, 0.0, -1.0, 0.0, -1.0 };
     std::uint64_t OwnKernels = 0, GhostKernels = 0;
-    std::uint64_t BytesSent = 0, BytesReceived = 0; ///< to and from other ranks
+    std::uint64_t BytesMoved = 0; ///< sent to and received from other ranks
   };
 
   /// local: this rank's kernels, with the same AttributeComponents on

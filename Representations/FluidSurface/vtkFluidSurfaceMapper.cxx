@@ -470,7 +470,7 @@ bool vtkFluidSurfaceMapper::Prepare(bool sortLast)
     k = std::move(mine.Kernels);
     this->Domain = mine.Domain;
     this->DomainCounters = { vtkIdType(mine.OwnKernels), vtkIdType(mine.GhostKernels),
-      vtkIdType(mine.BytesSent + mine.BytesReceived) };
+      vtkIdType(mine.BytesMoved) };
   }
   else
   {

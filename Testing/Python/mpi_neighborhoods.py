@@ -25,7 +25,8 @@ def main():
     source, output = sys.argv[1], sys.argv[2]
     properties = dict(arg.split("=", 1) for arg in sys.argv[3:])
     pvs.LoadPlugin(rt.plugin_path("RaySuiteFluidSurface"), remote=False, ns=globals())
-    pieces = pvs.ProgrammableSource(OutputDataSetType="vtkPolyData", Script=rt.piece_source_script(source))
+    split = properties.pop("Split", "slab")
+    pieces = pvs.ProgrammableSource(OutputDataSetType="vtkPolyData", Script=rt.piece_source_script(source, split))
     make = globals()[properties.pop("Filter", "ParticleNeighborhoods")]
     f = make(Input=pieces)
     for name, value in properties.items():

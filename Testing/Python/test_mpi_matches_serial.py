@@ -1,7 +1,9 @@
-"""`mpirun -np 2 pvbatch` gives exactly the single-rank result.
+"""`mpirun -np N pvbatch` gives exactly the single-rank result.
 
-Run: /usr/bin/python3 test_mpi_matches_serial.py INPUT [PROPERTY=VALUE ...]
-INPUT is a particle file or generated:COUNT:SEED (Data/generate_particles.py).
+Run: /usr/bin/python3 test_mpi_matches_serial.py INPUT [Ranks=N] [Split=S] [PROPERTY=VALUE ...]
+INPUT is a particle file or generated:COUNT:SEED (Data/generate_particles.py);
+N ranks (default 2) hold the pieces of split S (raysuite_testing's
+piece_source_script: slab, random, one, empty-first).
 """
 import os
 import subprocess
@@ -29,38 +31,49 @@ def run(ranks, source, output, properties):
 
 def main():
     source, properties = sys.argv[1], sys.argv[2:]
+    options = dict(p.split("=", 1) for p in properties if p.split("=", 1)[0] in ("Ranks", "Split"))
+    properties = [p for p in properties if p.split("=", 1)[0] != "Ranks"]
+    ranks, split = int(options.get("Ranks", 2)), options.get("Split", "slab")
     os.makedirs(rt.WORK_DIR, exist_ok=True)
     if source.startswith("generated:"):
         _, count, seed = source.split(":")
         source = rt.generated_particles(int(count), seed=int(seed))
     one = run(1, source, os.path.join(rt.WORK_DIR, "one_rank.npz"), properties)
-    two = run(2, source, os.path.join(rt.WORK_DIR, "two_ranks.npz"), properties)
+    two = run(ranks, source, os.path.join(rt.WORK_DIR, "%d_ranks.npz" % ranks), properties)
     rt.check(len(np.unique(one["id"])) == len(one["id"]), "ids must be unique")
     rt.check(np.array_equal(one["id"], two["id"]), "both runs see the same particles")
-    rt.check(set(np.unique(two["rank"])) == {0, 1}, "the data must really be split over 2 ranks")
+    holders = set(range(1, ranks)) if split in ("one", "empty-first") else set(range(ranks))
+    holders = {ranks - 1} if split == "one" else holders
+    rt.check(set(np.unique(two["rank"])) == holders, "the data must really be split over the ranks %s" % holders)
     share = np.mean(two["rank"] == 1)
-    rt.check(0.1 < share < 0.9, "rank 1 holds %.0f%% of the particles" % (100 * share))
     rt.check(np.array_equal(one["xyz"], two["xyz"]), "positions kept")
     compared = [k for k in one if k not in ("id", "rank", "xyz", "estimated", "worker")]
     rt.check("SmoothingLength" in compared, "results missing: %s" % compared)
     for name in compared:
         diff = np.count_nonzero(np.any((one[name] != two[name]).reshape(len(one["id"]), -1), axis=1))
         rt.check(diff == 0, "%s differs at %d of %d particles between 1 and 2 ranks" % (name, diff, len(one[name])))
-    rt.check(np.array_equal(one["estimated"], two["estimated"], equal_nan=True), "estimated h differs")
-    print("1 rank == 2 ranks for %d particles (%s), rank 1 held %.0f%%"
-          % (len(one["id"]), ", ".join(compared), 100 * share))
+    # The field value travels to the client from the first non-empty piece;
+    # when rank 0 holds none, it arrives through ParaView's fetch with 11
+    # significant digits (every per-particle h above is equal to the bit).
+    digits = 1e-10 if split in ("one", "empty-first") else 0.0
+    rt.check(np.allclose(one["estimated"], two["estimated"], rtol=digits, atol=0.0, equal_nan=True),
+             "estimated h differs: %r vs %r" % (one["estimated"], two["estimated"]))
+    print("1 rank == %d ranks (%s split) for %d particles (%s), rank 1 held %.0f%%"
+          % (ranks, split, len(one["id"]), ", ".join(compared), 100 * share))
     if "worker" in one:
-        # Thesis 3.5: the ranks split the kernel work, they do not each redo it.
+        # Each rank shapes the kernels of the particles in its own box of
+        # space, once; a split already in space (these slabs) stays put.
         kernels = one["KernelRole"] == 1
         rt.check(np.all(one["worker"][kernels] == 0) and np.all(one["worker"][~kernels] == -1),
                  "one rank does all kernel work")
         rt.check(np.all(two["worker"][~kernels] == -1), "only kernels have a worker")
-        by1 = np.mean(two["worker"][kernels] == 1)
-        rt.check(set(np.unique(two["worker"][kernels])) == {0, 1} and 0.45 < by1 < 0.55,
-                 "2 ranks must split the kernels evenly: rank 1 did %.1f%%" % (100 * by1))
-        print("kernel work split: rank 0 %.1f%%, rank 1 %.1f%% of %d kernels"
-              % (100 * (1 - by1), 100 * by1, np.count_nonzero(kernels)))
-
+        rt.check(set(np.unique(two["worker"][kernels])) == set(range(ranks)), "every rank shapes kernels")
+        at_home = np.mean(two["worker"][kernels] == two["rank"][kernels])
+        rt.check(split != "slab" or at_home > 0.95,
+                 "only %.1f%% of the kernels were shaped where their particle is" % (100 * at_home))
+        shares = [np.mean(two["worker"][kernels] == r) for r in range(ranks)]
+        print("kernel work per rank %s of %d kernels, %.2f%% shaped away from their particle's rank"
+              % (["%.1f%%" % (100 * x) for x in shares], np.count_nonzero(kernels), 100 * (1 - at_home)))
 
 if __name__ == "__main__":
     rt.run_driver(main)

@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstring>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -56,6 +57,122 @@ private:
   std::vector<std::pair<std::string, double>>& Steps;
   std::chrono::steady_clock::time_point Last = std::chrono::steady_clock::now();
 };
+
+/// The inner particles of `inner` a hash of their position and h selects,
+/// about `wanted` of the `total` over all ranks: a sample that depends on
+/// the particles' data only.
+std::vector<HashGrid<double>::Index> SampledInner(const std::vector<HashGrid<double>::Index>& inner,
+  std::uint64_t total, std::size_t wanted, const double* x, const double* h)
+{
+  if (total <= wanted)
+  {
+    return inner;
+  }
+  const double threshold = double(wanted) / double(total) * 18446744073709551615.0;
+  std::vector<HashGrid<double>::Index> out;
+  for (const auto i : inner)
+  {
+    std::uint64_t z = 0x9E3779B97F4A7C15ULL;
+    for (const double v : { x[3 * i], x[3 * i + 1], x[3 * i + 2], h[i] })
+    {
+      std::uint64_t bits = 0;
+      std::memcpy(&bits, &v, sizeof bits);
+      z ^= bits + 0x9E3779B97F4A7C15ULL + (z << 6) + (z >> 2);
+      z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+      z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+      z ^= z >> 31;
+    }
+    if (double(z) < threshold)
+    {
+      out.push_back(i);
+    }
+  }
+  return out;
+}
+
+/// Every rank's `mine`, rank after rank (the ranks' sizes may differ).
+std::vector<double> GatheredBlocks(const std::vector<double>& mine, const RankReduction& ranks)
+{
+  const int count = ranks.GetNumberOfRanks();
+  std::vector<std::uint64_t> sizes(std::size_t(count), 0);
+  sizes[std::size_t(ranks.GetRank())] = mine.size();
+  ranks.Sum(sizes);
+  std::vector<std::size_t> offsets(std::size_t(count) + 1, 0);
+  for (int r = 0; r < count; ++r)
+  {
+    offsets[std::size_t(r) + 1] = offsets[std::size_t(r)] + std::size_t(sizes[std::size_t(r)]);
+  }
+  std::vector<double> all(offsets.back(), 0.0);
+  std::copy(mine.begin(), mine.end(), all.begin() + std::ptrdiff_t(offsets[std::size_t(ranks.GetRank())]));
+  ranks.AllGatherBlocks(all.data(), offsets);
+  return all;
+}
+
+/// A density class's query reach (its longest semi-axis) and the lower
+/// corner of its kernels' grid, over the members `counted` selects, reduced
+/// over ranks when given (collective then, also for an empty list). 0: no
+/// counted member anywhere.
+template <typename Axis, typename Counted>
+double ClassReach(const std::vector<HashGrid<double>::Index>& list, Axis longestAxis, const LargeVector<double>& moved,
+  const RankReduction* ranks, Counted counted, std::array<double, 3>& corner)
+{
+  double reach = 0.0;
+  corner.fill(std::numeric_limits<double>::infinity());
+  for (const auto b : list)
+  {
+    if (counted(b))
+    {
+      reach = std::max(reach, longestAxis(b));
+      for (int a = 0; a < 3; ++a)
+      {
+        corner[std::size_t(a)] = std::min(corner[std::size_t(a)], moved[3 * b + std::size_t(a)]);
+      }
+    }
+  }
+  if (ranks)
+  {
+    reach = ranks->Max(reach);
+    for (double& c : corner)
+    {
+      c = ranks->Min(c);
+    }
+  }
+  return reach;
+}
+
+/// The components of the thick particles (label per entry of thickList)
+/// merged over the ranks by `merge`; components becomes their global count.
+std::vector<std::int32_t> MergedLabels(const ComponentMerge& merge, const std::vector<std::int32_t>& label,
+  const LargeVector<HashGrid<double>::Index>& thickList, const LargeVector<HashGrid<double>::Index>& valid,
+  const HashGrid<double>& grid, const KernelInput& in, std::size_t& components)
+{
+  std::vector<std::int32_t> byInput(in.Count, -1);
+  std::vector<ParticleOrderKey> first(components);
+  const double* x = grid.GetSortedPoints();
+  for (std::size_t a = 0; a < thickList.size(); ++a)
+  {
+    const auto k = thickList[a];
+    const std::size_t i = valid[k];
+    byInput[i] = label[a];
+    if (i < in.Owned)
+    {
+      ParticleOrderKey key;
+      key.Cell = grid.GetCellKey(k);
+      key.Data = { x[3 * k], x[3 * k + 1], x[3 * k + 2], in.H[i], double(in.Kinds[i]),
+        in.Velocity ? in.Velocity[3 * i] : 0.0, in.Velocity ? in.Velocity[3 * i + 1] : 0.0,
+        in.Velocity ? in.Velocity[3 * i + 2] : 0.0 };
+      ParticleOrderKey& f = first[std::size_t(label[a])];
+      f = std::min(f, key);
+    }
+  }
+  const std::vector<std::int32_t> merged = merge.Merge(byInput, first, components);
+  std::vector<std::int32_t> out(thickList.size());
+  for (std::size_t a = 0; a < thickList.size(); ++a)
+  {
+    out[a] = merged[valid[thickList[a]]];
+  }
+  return out;
+}
 
 /// Runs body(i) in parallel for i in [begin, end): a rank's share.
 template <typename Body>
@@ -233,8 +350,15 @@ KernelSummary AnisotropicKernels::Compute(
   KernelSummary out;
   StepClock clock(out.StepSeconds);
   auto rowOf = [&results](std::size_t i) { return results.Row ? results.Row[i] : std::int64_t(i); };
-  const int rank = ranks.GetRank();
-  const bool distributed = ranks.GetNumberOfRanks() > 1;
+  // Ghosted: this rank holds its own particles and ghosts around them and
+  // works on all of them; ranks only reduce. Else (thesis 3.5) every rank
+  // holds all particles and each step is split over the ranks.
+  const bool ghosted = in.Owned != KernelInput::AllOwned;
+  const RankReduction alone;
+  const RankReduction& split = ghosted ? alone : ranks;
+  const int rank = split.GetRank();
+  const bool distributed = split.GetNumberOfRanks() > 1;
+  auto own = [&in](std::size_t i) { return i < in.Owned; };
 
   // Particles with a non-finite position, h or velocity are left out (and
   // counted); the others are compacted so that every loop below is dense.
@@ -258,7 +382,7 @@ KernelSummary AnisotropicKernels::Compute(
   }
   out.Skipped = n - valid.size();
   const std::size_t m = valid.size();
-  if (m == 0)
+  if (m == 0 && !ghosted) // a ghosted rank without particles still takes part in the reductions
   {
     return out;
   }
@@ -273,7 +397,15 @@ KernelSummary AnisotropicKernels::Compute(
     hSum += in.H[valid[k]];
   }
   HashGrid<double> grid;
-  grid.Build(compact.data(), m, hSum / double(m));
+  const double cell = in.CellSize > 0.0 ? in.CellSize : hSum / double(m);
+  if (in.GridOrigin)
+  {
+    grid.Build(compact.data(), m, cell, { in.GridOrigin[0], in.GridOrigin[1], in.GridOrigin[2] });
+  }
+  else
+  {
+    grid.Build(compact.data(), m, cell);
+  }
   // From here on particle k is the k-th in the grid's cell order, so the
   // neighbours a query visits are also neighbours in every array below.
   // Within a cell particles are ordered by their data (position, h, kind,
@@ -323,7 +455,7 @@ KernelSummary AnisotropicKernels::Compute(
   // isolated) particle i. Each boundary particle marks its own r_b h_i ball
   // (relaxed atomic stores of the same value: no race, and no query wider
   // than needed when h varies); the ranks' marks are or-reduced.
-  const std::vector<std::size_t> particleShare = ranks.Shares(m);
+  const std::vector<std::size_t> particleShare = split.Shares(m);
   LargeVector<std::uint8_t> thick(m, 0);
   {
     std::vector<std::atomic<std::uint8_t>> marks(m);
@@ -339,7 +471,7 @@ KernelSummary AnisotropicKernels::Compute(
       thick[k] = marks[k].load(std::memory_order_relaxed);
     }
   }
-  ranks.Or(thick.data(), m);
+  split.Or(thick.data(), m);
   LargeVector<Index> thickList;
   LargeVector<std::int32_t> local(m, -1);
   for (std::size_t k = 0; k < m; ++k)
@@ -351,7 +483,7 @@ KernelSummary AnisotropicKernels::Compute(
     }
   }
   const std::size_t t = thickList.size();
-  const std::vector<std::size_t> share = ranks.Shares(t);
+  const std::vector<std::size_t> share = split.Shares(t);
   const std::size_t first = share[rank], last = share[rank + 1];
   clock.Done("thick boundary");
 
@@ -388,7 +520,7 @@ KernelSummary AnisotropicKernels::Compute(
     {
       roots[a] = sets.Find(std::uint32_t(a));
     }
-    const std::vector<std::uint32_t> all = ranks.AllGather(roots);
+    const std::vector<std::uint32_t> all = split.AllGather(roots);
     for (std::size_t r = 0; r < all.size(); r += t)
     {
       for (std::size_t a = 0; a < t; ++a)
@@ -398,8 +530,12 @@ KernelSummary AnisotropicKernels::Compute(
     }
   }
   // Numbered in the grid's order: independent of the input order.
-  const std::vector<std::int32_t> label = sets.Labels();
+  std::vector<std::int32_t> label = sets.Labels();
   out.Components = label.empty() ? 0 : std::size_t(*std::max_element(label.begin(), label.end()) + 1);
+  if (in.Merge)
+  {
+    label = MergedLabels(*in.Merge, label, thickList, valid, grid, in, out.Components);
+  }
   LargeVector<std::int32_t> component(m, -1);
   for (std::size_t a = 0; a < t; ++a)
   {
@@ -439,29 +575,35 @@ KernelSummary AnisotropicKernels::Compute(
   });
   std::vector<std::size_t> blocks(share.size());
   std::transform(share.begin(), share.end(), blocks.begin(), [](std::size_t o) { return 3 * o; });
-  ranks.AllGatherBlocks(moved.data(), blocks);
+  split.AllGatherBlocks(moved.data(), blocks);
   // Smoothed positions: moved for thick particles, x for inner ones.
   auto smoothed = [&](Index j) { return thick[j] ? At(moved, std::size_t(local[j])) : At(x, j); };
   clock.Done("smoothing");
 
-  // Kernel scaling k_s(h) from a deterministic, evenly spread sample of
-  // inner particles with full neighbourhoods; the samples are split over
-  // the ranks too and gathered, so every rank fits the same curve.
+  // Kernel scaling k_s(h) from a sample of the inner particles with full
+  // neighbourhoods, chosen by a hash of each one's data: the same sample
+  // whatever the order of the particles and however ranks split them. The
+  // samples are split over the ranks too (ghosted: each rank its own) and
+  // gathered, so every rank fits the same curve.
   std::vector<Index> innerList;
   for (std::size_t k = 0; k < m; ++k)
   {
-    if (!thick[k])
+    if (!thick[k] && own(valid[k]))
     {
       innerList.push_back(Index(k));
     }
   }
-  const std::size_t stride =
-    std::max<std::size_t>(1, innerList.size() / std::max<std::size_t>(s.ScalingSamples, 1));
-  const std::size_t samples = innerList.empty() ? 0 : (innerList.size() + stride - 1) / stride;
-  const std::vector<std::size_t> sampleShare = ranks.Shares(samples);
+  std::vector<std::uint64_t> innerCount{ innerList.size() };
+  if (ghosted)
+  {
+    ranks.Sum(innerCount);
+  }
+  innerList = SampledInner(innerList, innerCount[0], s.ScalingSamples, x, h.data());
+  const std::size_t samples = innerList.size();
+  const std::vector<std::size_t> sampleShare = split.Shares(samples);
   std::vector<double> sampled(2 * samples, 0.0); // h, k_s
   ParallelFor(sampleShare[rank], sampleShare[rank + 1], [&](std::size_t a) {
-    const Index i = innerList[a * stride];
+    const Index i = innerList[a];
     WeightedMoments moments;
     const Vec3 xi = At(x, i);
     grid.ForEachInRadius(&x[3 * i], h[i], [&](Index j, double d2) {
@@ -477,12 +619,23 @@ KernelSummary AnisotropicKernels::Compute(
   });
   std::transform(sampleShare.begin(), sampleShare.end(), blocks.begin(),
     [](std::size_t o) { return 2 * o; });
-  ranks.AllGatherBlocks(sampled.data(), blocks);
-  std::vector<double> sampleH(samples), sampleKs(samples);
-  for (std::size_t a = 0; a < samples; ++a)
+  split.AllGatherBlocks(sampled.data(), blocks);
+  if (ghosted)
   {
-    sampleH[a] = sampled[2 * a];
-    sampleKs[a] = sampled[2 * a + 1];
+    sampled = GatheredBlocks(sampled, ranks);
+  }
+  // In (h, k_s) order: the fit's sums then do not depend on who sampled what.
+  std::vector<std::pair<double, double>> pairs(sampled.size() / 2);
+  for (std::size_t a = 0; a < pairs.size(); ++a)
+  {
+    pairs[a] = { sampled[2 * a], sampled[2 * a + 1] };
+  }
+  std::sort(pairs.begin(), pairs.end());
+  std::vector<double> sampleH(pairs.size()), sampleKs(pairs.size());
+  for (std::size_t a = 0; a < pairs.size(); ++a)
+  {
+    sampleH[a] = pairs[a].first;
+    sampleKs[a] = pairs[a].second;
   }
   out.Scaling.Fit(sampleH, sampleKs, s.ScalingBuckets, s.ScalingDegree);
   clock.Done("kernel scaling");
@@ -523,7 +676,7 @@ KernelSummary AnisotropicKernels::Compute(
   });
   std::transform(share.begin(), share.end(), blocks.begin(),
     [](std::size_t o) { return ShapeStride * o; });
-  ranks.AllGatherBlocks(shapes.data(), blocks);
+  split.AllGatherBlocks(shapes.data(), blocks);
   auto longestAxis = [&shapes](std::size_t a) { return shapes[ShapeStride * a + 9]; };
   clock.Done("kernels");
 
@@ -538,8 +691,19 @@ KernelSummary AnisotropicKernels::Compute(
   double maxAxis = 0.0, minAxis = std::numeric_limits<double>::infinity();
   for (std::size_t a = 0; a < t; ++a)
   {
-    maxAxis = std::max(maxAxis, longestAxis(a));
-    minAxis = std::min(minAxis, longestAxis(a));
+    // Ghosts' kernels near the outer edge of the ghost layer may be off:
+    // the classes (and so the grids and the order of the sums) are those
+    // of the own kernels of all ranks, as on one rank.
+    if (!ghosted || own(valid[thickList[a]]))
+    {
+      maxAxis = std::max(maxAxis, longestAxis(a));
+      minAxis = std::min(minAxis, longestAxis(a));
+    }
+  }
+  if (ghosted)
+  {
+    maxAxis = ranks.Max(maxAxis);
+    minAxis = ranks.Min(minAxis);
   }
   out.MaxSemiAxis = maxAxis;
   ParallelFor(0, t, [&](std::size_t a) {
@@ -548,31 +712,33 @@ KernelSummary AnisotropicKernels::Compute(
     g[a] = rotation * axes.cwiseInverse().asDiagonal() * rotation.transpose();
     detG[a] = 1.0 / axes.prod();
   });
-  const int classes = t ? 1 + int(std::floor(2.0 * std::log2(maxAxis / minAxis))) : 0;
-  std::vector<std::vector<Index>> members(classes);
+  const int classes = maxAxis > 0.0 ? 1 + int(std::floor(2.0 * std::log2(maxAxis / minAxis))) : 0;
+  std::vector<std::vector<Index>> members(std::size_t(std::max(classes, 0)));
   for (std::size_t a = 0; a < t; ++a)
   {
-    const int c = std::min(classes - 1, int(std::floor(2.0 * std::log2(longestAxis(a) / minAxis))));
-    members[c].push_back(Index(a));
+    const int c = std::clamp(int(std::floor(2.0 * std::log2(longestAxis(a) / minAxis))), 0, classes - 1);
+    members[std::size_t(c)].push_back(Index(a));
   }
   LargeVector<double> rho(t, 0.0);
   LargeVector<double> classXYZ;
   for (int c = 0; c < classes; ++c)
   {
-    const auto& list = members[c];
-    if (list.empty())
+    const auto& list = members[std::size_t(c)];
+    // The class's reach and grid corner over the own kernels of all ranks.
+    std::array<double, 3> corner{ 0.0, 0.0, 0.0 };
+    const double reach = ClassReach(list, longestAxis, moved, ghosted ? &ranks : nullptr,
+      [&](Index b) { return !ghosted || own(valid[thickList[b]]); }, corner);
+    if (list.empty() || !(reach > 0.0))
     {
-      continue;
+      continue; // no kernel here, or ghosts only: none reaches an own particle
     }
-    double reach = 0.0;
     classXYZ.resize(3 * list.size());
     for (std::size_t k = 0; k < list.size(); ++k)
     {
-      reach = std::max(reach, longestAxis(list[k]));
       std::copy_n(&moved[3 * list[k]], 3, &classXYZ[3 * k]);
     }
     HashGrid<double> kernelGrid;
-    kernelGrid.Build(classXYZ.data(), list.size(), reach);
+    kernelGrid.Build(classXYZ.data(), list.size(), reach, corner);
     ParallelFor(first, last, [&](std::size_t a) {
       const Vec3 si = At(moved, a);
       double sum = 0.0;
@@ -587,7 +753,7 @@ KernelSummary AnisotropicKernels::Compute(
       rho[a] += sum; // in total >= det(G_a): the particle itself at distance 0
     });
   }
-  ranks.AllGatherBlocks(rho.data(), share);
+  split.AllGatherBlocks(rho.data(), share);
   clock.Done("densities");
 
   // Scatter into the caller's rows.
@@ -659,12 +825,24 @@ KernelSummary AnisotropicKernels::Compute(
     put(results.Coefficient, 1, row, &coefficient);
     put(results.InnerRadius, 1, row, zeros);
   });
-  out.Kernels = t;
-  out.Inner = m - t;
-  for (std::size_t a = 0; a < t; ++a)
+  std::vector<std::uint64_t> counts{ 0, 0, 0, 0 }; // kernels, inner, isolated, skipped
+  for (std::size_t k = 0; k < m; ++k)
   {
-    out.IsolatedKernels += shapes[ShapeStride * a + 12] != 0.0;
+    if (!ghosted || own(valid[k]))
+    {
+      counts[thick[k] ? 0 : 1] += 1;
+      counts[2] += thick[k] && shapes[ShapeStride * std::size_t(local[k]) + 12] != 0.0;
+    }
   }
+  counts[3] = out.Skipped;
+  if (ghosted)
+  {
+    ranks.Sum(counts);
+  }
+  out.Kernels = counts[0];
+  out.Inner = counts[1];
+  out.IsolatedKernels = counts[2];
+  out.Skipped = counts[3];
   clock.Done("output");
   return out;
 }

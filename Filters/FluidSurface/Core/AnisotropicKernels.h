@@ -2,6 +2,7 @@
 #pragma once
 
 #include "BoundaryKind.h"
+#include "ComponentMerge.h"
 #include "KernelScalingFit.h"
 #include "RankReduction.h"
 #include "RealInput.h"
@@ -45,11 +46,37 @@ enum class KernelRole : std::uint8_t
 
 struct KernelInput
 {
+  static constexpr std::size_t AllOwned = ~std::size_t(0);
+
   std::size_t Count = 0;
   RealInput XYZ;                    ///< 3 per particle
   const double* H = nullptr;        ///< smoothing length per particle
   RealInput Velocity;               ///< 3 per particle, may be null (zero velocity)
   const BoundaryKind* Kinds = nullptr;
+
+  /// Ghosted runs over ranks: particles [0, Owned) are this rank's own, the
+  /// rest copies of other ranks' particles within GhostWidth of them; each
+  /// rank computes its own particles' results (see AnisotropicKernels).
+  /// AllOwned: not ghosted.
+  std::size_t Owned = AllOwned;
+  /// The neighbour grid's cell size and lower corner, the same on every
+  /// rank (the average h and the lower corner of all particles), so that
+  /// every rank visits neighbours in one rank's order; 0 / null: this
+  /// input's own.
+  double CellSize = 0.0;
+  const double* GridOrigin = nullptr;
+  /// Joins the components over the ranks (ghosted runs); null: this
+  /// input's components are all there are.
+  const ComponentMerge* Merge = nullptr;
+
+  /// How far around its own particles a rank needs ghosts for its own
+  /// results to equal one rank's: the reach of the densities' kernels
+  /// (maxSemiAxis) and of the smoothed positions (one Laplacian step),
+  /// plus the chain PCA -> smoothing -> thick boundary, in h_max.
+  static double GhostWidth(const KernelSettings& s, double hMax, double maxSemiAxis)
+  {
+    return maxSemiAxis + (1.0 + s.Lambda * s.SmoothingRadius + 1.0 + s.SmoothingRadius + s.ThickBoundaryRadius) * hMax;
+  }
 };
 
 /// Where the per-particle results go: caller-owned arrays, one row per
@@ -109,7 +136,15 @@ struct KernelOutput : KernelSummary
 /// (neighbours adjacent in memory), ties ordered by the particles' data, so
 /// the result does not depend on the input order; loops run on TBB.
 ///
-/// Distributed as in thesis 3.5: every rank holds the complete particle set
+/// Ghosted (KernelInput::Owned): each rank holds its own particles and the
+/// ghosts within KernelInput::GhostWidth of them, works on all of them and
+/// keeps its own results; the ranks only sum counts, gather the scaling
+/// samples, reduce the density classes and merge the components (through
+/// KernelInput::Merge). With the common grid of KernelInput::CellSize and
+/// GridOrigin every own particle sees the neighbours, in the order, one rank
+/// holding all particles sees: its results are one rank's.
+///
+/// Replicated, as in thesis 3.5: every rank holds the complete particle set
 /// (in the same order) and each step runs on one share per rank, then the
 /// shares are exchanged: thick-boundary marks or-reduced, partial component
 /// labelings merged with the same union-find, smoothed positions, scaling

@@ -5,6 +5,7 @@ add_library(RaySuiteFluidSurfaceCore STATIC
   KernelScalingFit.cpp
   OrderStatistics.cpp
   ParticleNeighborhoods.cpp
+  SpatialPartition.cpp
   UnionFind.cpp)
 add_library(RaySuite::FluidSurfaceCore ALIAS RaySuiteFluidSurfaceCore)
 target_include_directories(RaySuiteFluidSurfaceCore PUBLIC

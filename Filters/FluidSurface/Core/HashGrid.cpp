@@ -76,6 +76,20 @@ std::uint32_t HashGrid<Real>::FindCell(Key key) const
 template <typename Real>
 void HashGrid<Real>::Build(const Real* xyz, std::size_t count, double cellSize)
 {
+  this->BuildFrom(xyz, count, cellSize, nullptr);
+}
+
+template <typename Real>
+void HashGrid<Real>::Build(
+  const Real* xyz, std::size_t count, double cellSize, const std::array<double, 3>& origin)
+{
+  this->BuildFrom(xyz, count, cellSize, &origin);
+}
+
+template <typename Real>
+void HashGrid<Real>::BuildFrom(
+  const Real* xyz, std::size_t count, double cellSize, const std::array<double, 3>* origin)
+{
   if (!(cellSize > 0.0) || !std::isfinite(cellSize))
   {
     throw std::invalid_argument(
@@ -100,7 +114,7 @@ void HashGrid<Real>::Build(const Real* xyz, std::size_t count, double cellSize)
     return;
   }
 
-  const Bounds box = tbb::parallel_reduce(
+  Bounds box = tbb::parallel_reduce(
     tbb::blocked_range<std::size_t>(0, count), Bounds{},
     [xyz](const tbb::blocked_range<std::size_t>& r, Bounds b) {
       for (std::size_t i = r.begin(); i < r.end(); ++i)
@@ -122,6 +136,13 @@ void HashGrid<Real>::Build(const Real* xyz, std::size_t count, double cellSize)
   if (!box.Finite)
   {
     throw std::invalid_argument("HashGrid: the points contain NaN or infinite coordinates");
+  }
+  if (origin)
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      box.Lo[a] = std::min(box.Lo[a], (*origin)[a]); // points below it: cells from the lowest
+    }
   }
 
   // Keys pack 21 bits per axis: widen the cells if the box is too long.

@@ -37,6 +37,16 @@ public:
   /// Throws std::invalid_argument for a non-positive or non-finite cell size
   /// and for non-finite coordinates.
   void Build(const Real* xyz, std::size_t count, double cellSize);
+  /// Build() with cells counted from a given lower corner (at or below every
+  /// point) instead of the points' own: grids of different subsets of one
+  /// point set then share their cells, so queries visit common points in
+  /// the same order (ranks holding pieces of the particles).
+  void Build(const Real* xyz, std::size_t count, double cellSize, const std::array<double, 3>& origin);
+
+private:
+  void BuildFrom(const Real* xyz, std::size_t count, double cellSize, const std::array<double, 3>* origin);
+
+public:
 
   std::size_t GetNumberOfPoints() const { return this->Order.size(); }
   std::size_t GetNumberOfCells() const { return this->CellKeys.size(); }
@@ -63,6 +73,14 @@ public:
   /// points' data the numbering no longer depends on the input order.
   template <typename Less>
   std::vector<Index> AdoptSortedOrder(Less less);
+
+  /// The key of the cell of an input point: cells ascend in key order, the
+  /// order in which AdoptSortedOrder numbers the points.
+  std::uint64_t GetCellKey(Index i) const
+  {
+    const auto c = this->CellOf(&this->SortedXYZ[3 * std::size_t(this->SortedPosition[i])]);
+    return PackKey(c[0], c[1], c[2]);
+  }
 
   /// Position of an input point (from the sorted copy).
   std::array<Real, 3> GetPoint(Index i) const;

@@ -5,7 +5,6 @@ add_library(RaySuiteFluidSurfaceRenderingCore STATIC
   DomainKernels.cpp
   FluidSurfaceRayCaster.cpp
   ScreenTileBins.cpp
-  SpatialPartition.cpp
   SurfaceImageRenderer.cpp)
 add_library(RaySuite::FluidSurfaceRenderingCore ALIAS RaySuiteFluidSurfaceRenderingCore)
 target_include_directories(RaySuiteFluidSurfaceRenderingCore PUBLIC

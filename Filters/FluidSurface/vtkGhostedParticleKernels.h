@@ -1,0 +1,49 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#ifndef vtkGhostedParticleKernels_h
+#define vtkGhostedParticleKernels_h
+
+#include "Core/AnisotropicKernels.h"
+#include "Core/SpatialPartition.h"
+
+#include <cstdint>
+#include <vector>
+
+class vtkMultiProcessController;
+
+/// Anisotropic kernels of particles split over ranks, without gathering
+/// them: the particles are first moved to the rank whose box of space
+/// (raysuite::SpatialPartition) they lie in (a split already in space, such
+/// as a simulation's slabs, stays where it is), then each rank receives as
+/// ghosts the other ranks' particles within the width its own results need
+/// (KernelInput::GhostWidth), runs the ghosted core, and sends each result
+/// back to the rank and row its particle came from. Collective; not a
+/// vtkObject.
+class vtkGhostedParticleKernels
+{
+public:
+  /// This rank's valid particles as the filter holds them: particle k is
+  /// row Rows[k] of the output.
+  struct Particles
+  {
+    std::size_t Count = 0;
+    raysuite::RealInput XYZ;
+    const double* H = nullptr;
+    const raysuite::BoundaryKind* Kinds = nullptr;
+    raysuite::RealInput Velocity; ///< may be null on every rank
+    const std::int64_t* Rows = nullptr;
+  };
+
+  /// What this rank held and moved.
+  struct Traffic
+  {
+    std::uint64_t Own = 0, Ghosts = 0, BytesMoved = 0;
+    double GhostWidth = 0.0;
+    int Rounds = 0; ///< ghost exchanges (a second when the kernels reach further than planned)
+  };
+
+  static raysuite::KernelSummary Compute(vtkMultiProcessController* controller, const Particles& particles,
+    bool velocity, const raysuite::KernelSettings& settings, const raysuite::KernelArrays& results,
+    Traffic& traffic);
+};
+
+#endif
