@@ -349,6 +349,11 @@ int vtkAnisotropicKernels::RequestData(
   field("KernelCounts", { double(k.Inner), double(k.Kernels), double(k.IsolatedKernels),
                           double(k.Skipped), double(k.Components) });
   field("MaxSemiAxis", { k.MaxSemiAxis });
+  // This rank's share over ranks: particles it worked on as its own, ghosts
+  // it was lent, bytes it sent and received, the ghost width and the number
+  // of ghost exchanges (all 0 on one rank).
+  field("RankTraffic", { double(traffic.Own), double(traffic.Ghosts), double(traffic.BytesMoved),
+                         traffic.GhostWidth, double(traffic.Rounds) });
   // Where this rank's preprocessing time went, one named component per step.
   vtkNew<vtkDoubleArray> seconds;
   seconds->SetName("PreprocessingSeconds");

@@ -23,19 +23,23 @@ MPI_Comm CommunicatorOf(vtkMultiProcessController* controller)
 } // namespace
 
 std::vector<double> vtkControllerAllToAll::Exchange(vtkMultiProcessController* controller,
-  const std::vector<std::vector<double>>& buffers, std::vector<int>& offsets, std::uint64_t& moved)
+  std::vector<std::vector<double>>& buffers, std::vector<int>& offsets, std::uint64_t& moved)
 {
   const MPI_Comm comm = CommunicatorOf(controller);
   const std::size_t n = buffers.size();
   const std::size_t me = std::size_t(controller->GetLocalProcessId());
-  std::vector<int> sendCounts(n), sendOffsets(n, 0);
+  std::vector<int> sendCounts(n, 0), sendOffsets(n, 0);
   std::vector<double> flat;
   for (std::size_t r = 0; r < n; ++r)
   {
     sendOffsets[r] = int(flat.size());
-    sendCounts[r] = int(buffers[r].size());
-    flat.insert(flat.end(), buffers[r].begin(), buffers[r].end());
-    moved += r == me ? 0 : sizeof(double) * buffers[r].size();
+    if (r != me)
+    {
+      sendCounts[r] = int(buffers[r].size());
+      flat.insert(flat.end(), buffers[r].begin(), buffers[r].end());
+      moved += sizeof(double) * buffers[r].size();
+      std::vector<double>().swap(buffers[r]);
+    }
   }
   std::vector<int> receiveCounts(n);
   MPI_Alltoall(sendCounts.data(), 1, MPI_INT, receiveCounts.data(), 1, MPI_INT, comm);
@@ -43,7 +47,7 @@ std::vector<double> vtkControllerAllToAll::Exchange(vtkMultiProcessController* c
   for (std::size_t r = 0; r < n; ++r)
   {
     offsets[r + 1] = offsets[r] + receiveCounts[r];
-    moved += r == me ? 0 : sizeof(double) * std::size_t(receiveCounts[r]);
+    moved += sizeof(double) * std::size_t(receiveCounts[r]);
   }
   std::vector<double> received(std::size_t(offsets.back()));
   MPI_Alltoallv(flat.data(), sendCounts.data(), sendOffsets.data(), MPI_DOUBLE, received.data(),

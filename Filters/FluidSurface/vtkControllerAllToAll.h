@@ -14,11 +14,13 @@ class vtkMultiProcessController;
 class vtkControllerAllToAll
 {
 public:
-  /// Collective. Returns what the ranks sent here, rank after rank, with
-  /// offsets[s] .. offsets[s + 1] the part of rank s; adds the bytes sent to
-  /// and received from other ranks to moved.
+  /// Collective. Returns what the other ranks sent here, rank after rank,
+  /// with offsets[s] .. offsets[s + 1] the part of rank s (empty for this
+  /// rank: buffers[this rank] stays where it is, uncopied, for the caller;
+  /// the other buffers are freed once sent). Adds the bytes sent to and
+  /// received from other ranks to moved.
   static std::vector<double> Exchange(vtkMultiProcessController* controller,
-    const std::vector<std::vector<double>>& buffers, std::vector<int>& offsets, std::uint64_t& moved);
+    std::vector<std::vector<double>>& buffers, std::vector<int>& offsets, std::uint64_t& moved);
 };
 
 #endif

@@ -31,23 +31,24 @@ using Box = raysuite::SpatialPartition::Box;
 /// The particles of this rank in their own box, and where they came from.
 struct Held
 {
-  std::vector<double> Rows; ///< RowFields per particle: own ones, then ghosts
+  std::vector<double> Rows; ///< RowFields per particle: own ones, then ghosts (freed by Run)
+  std::vector<double> Origins; ///< origin rank and row of each own particle (set by Run)
   std::size_t Own = 0;
   std::vector<std::vector<std::size_t>> Lent; ///< own particles sent to each rank as ghosts
   std::vector<std::size_t> GhostOffsets;      ///< per source rank, into the particles
 };
 
 /// Lower and upper corners of all ranks' particles.
-Box GlobalBounds(const raysuite::RankReduction& ranks, const std::vector<double>& rows)
+Box GlobalBounds(const raysuite::RankReduction& ranks, const std::vector<double>& xyz)
 {
   Box b;
   for (int a = 0; a < 3; ++a)
   {
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (std::size_t k = 0; k < rows.size(); k += RowFields)
+    for (std::size_t k = 0; k < xyz.size(); k += 3)
     {
-      lo = std::min(lo, rows[k + std::size_t(a)]);
-      hi = std::max(hi, rows[k + std::size_t(a)]);
+      lo = std::min(lo, xyz[k + std::size_t(a)]);
+      hi = std::max(hi, xyz[k + std::size_t(a)]);
     }
     b[std::size_t(2 * a)] = ranks.Min(lo);
     b[std::size_t(2 * a + 1)] = ranks.Max(hi);
@@ -55,39 +56,34 @@ Box GlobalBounds(const raysuite::RankReduction& ranks, const std::vector<double>
   return b;
 }
 
-std::vector<double> RowsOf(const vtkGhostedParticleKernels::Particles& p, int rank)
+/// This rank's particles moved to the ranks whose boxes hold them: returns
+/// the particles in this rank's box (its own that stay, then the others').
+std::vector<double> Redistributed(vtkMultiProcessController* controller,
+  const vtkGhostedParticleKernels::Particles& p, const raysuite::SpatialPartition& partition, std::uint64_t& moved)
 {
-  std::vector<double> rows(RowFields * p.Count);
+  const int me = controller->GetLocalProcessId();
+  auto out = std::vector<std::vector<double>>(std::size_t(partition.GetNumberOfDomains()));
   for (std::size_t k = 0; k < p.Count; ++k)
   {
-    double* r = &rows[RowFields * k];
+    const double x[3] = { p.XYZ[3 * k], p.XYZ[3 * k + 1], p.XYZ[3 * k + 2] };
+    int to = -1;
+    partition.ForEachOverlapping(x, x, [&to](int d) { to = to < 0 ? d : to; }); // a face: the first box
+    std::vector<double>& o = out[std::size_t(std::max(to, 0))];
+    o.insert(o.end(), x, x + 3);
+    o.push_back(p.H[k]);
+    o.push_back(double(p.Kinds[k]));
     for (std::size_t a = 0; a < 3; ++a)
     {
-      r[a] = p.XYZ[3 * k + a];
-      r[Velocity + a] = p.Velocity ? p.Velocity[3 * k + a] : 0.0;
+      o.push_back(p.Velocity ? p.Velocity[3 * k + a] : 0.0);
     }
-    r[3] = p.H[k];
-    r[Kind] = double(p.Kinds[k]);
-    r[OriginRank] = double(rank);
-    r[OriginRow] = double(p.Rows[k]);
-  }
-  return rows;
-}
-
-/// Moves every particle to the rank whose box holds it.
-std::vector<double> Redistributed(vtkMultiProcessController* controller, const std::vector<double>& rows,
-  const raysuite::SpatialPartition& partition, std::uint64_t& moved)
-{
-  auto out = std::vector<std::vector<double>>(std::size_t(partition.GetNumberOfDomains()));
-  for (std::size_t k = 0; k < rows.size(); k += RowFields)
-  {
-    const double* r = &rows[k];
-    int to = -1;
-    partition.ForEachOverlapping(r, r, [&to](int d) { to = to < 0 ? d : to; }); // a face: the first box
-    out[std::size_t(std::max(to, 0))].insert(out[std::size_t(std::max(to, 0))].end(), r, r + RowFields);
+    o.push_back(double(me));
+    o.push_back(double(p.Rows[k]));
   }
   std::vector<int> offsets;
-  return vtkControllerAllToAll::Exchange(controller, out, offsets, moved);
+  const std::vector<double> others = vtkControllerAllToAll::Exchange(controller, out, offsets, moved);
+  std::vector<double> mine = std::move(out[std::size_t(me)]);
+  mine.insert(mine.end(), others.begin(), others.end());
+  return mine;
 }
 
 double DistanceToBox(const double* p, const Box& b)
@@ -103,7 +99,7 @@ double DistanceToBox(const double* p, const Box& b)
 
 /// own: this rank's particles in its box; appends the other ranks'
 /// particles within width of this rank's box as ghosts.
-Held WithGhosts(vtkMultiProcessController* controller, std::vector<double> own,
+Held WithGhosts(vtkMultiProcessController* controller, const std::vector<double>& own,
   const raysuite::SpatialPartition& partition, double width, std::uint64_t& moved)
 {
   const int ranks = partition.GetNumberOfDomains(), me = controller->GetLocalProcessId();
@@ -125,7 +121,8 @@ Held WithGhosts(vtkMultiProcessController* controller, std::vector<double> own,
   }
   std::vector<int> offsets;
   const std::vector<double> ghosts = vtkControllerAllToAll::Exchange(controller, out, offsets, moved);
-  held.Rows = std::move(own);
+  held.Rows.reserve(own.size() + ghosts.size());
+  held.Rows = own;
   held.Rows.insert(held.Rows.end(), ghosts.begin(), ghosts.end());
   for (const int o : offsets)
   {
@@ -166,7 +163,7 @@ struct LocalResults
 };
 
 /// The ghosted core over what this rank holds.
-raysuite::KernelSummary Run(const Held& held, bool velocity, const raysuite::KernelSettings& settings,
+raysuite::KernelSummary Run(Held& held, bool velocity, const raysuite::KernelSettings& settings,
   double cellSize, const Box& bounds, const vtkGhostComponentMerge& merge, const raysuite::RankReduction& ranks,
   LocalResults& results)
 {
@@ -186,6 +183,14 @@ raysuite::KernelSummary Run(const Held& held, bool velocity, const raysuite::Ker
     }
     rows[k] = k < held.Own ? std::int64_t(k) : -1;
   }
+  // Only where its own particles came from is needed past here.
+  held.Origins.resize(2 * held.Own);
+  for (std::size_t k = 0; k < held.Own; ++k)
+  {
+    held.Origins[2 * k] = held.Rows[RowFields * k + OriginRank];
+    held.Origins[2 * k + 1] = held.Rows[RowFields * k + OriginRow];
+  }
+  std::vector<double>().swap(held.Rows);
   const double origin[3] = { bounds[0], bounds[2], bounds[4] };
   raysuite::KernelInput in;
   in.Count = n;
@@ -200,6 +205,32 @@ raysuite::KernelSummary Run(const Held& held, bool velocity, const raysuite::Ker
   return raysuite::AnisotropicKernels::Compute(in, settings, results.Arrays(rows.data()), ranks);
 }
 
+/// One result record (see ResultFields) into results' row.
+void Write(const double* r, const raysuite::KernelArrays& results)
+{
+  const std::size_t row = std::size_t(r[0]);
+  if (results.Role)
+  {
+    results.Role[row] = raysuite::KernelRole(int(r[1]));
+  }
+  if (results.Component)
+  {
+    results.Component[row] = std::int32_t(r[2]);
+  }
+  results.Smoothed.Put(3, row, r + 3);
+  results.G.Put(9, row, r + 6);
+  results.Stretch.Put(3, row, r + 15);
+  results.Rotation.Put(4, row, r + 18);
+  results.Extent.Put(3, row, r + 22);
+  results.Density.Put(1, row, r + 25);
+  results.Coefficient.Put(1, row, r + 26);
+  results.InnerRadius.Put(1, row, r + 27);
+  if (results.PreprocessedBy)
+  {
+    results.PreprocessedBy[row] = std::int32_t(r[28]);
+  }
+}
+
 /// Sends each own particle's results back to the rank and output row it
 /// came from, and writes the ones that come here into results.
 void SendBack(vtkMultiProcessController* controller, const Held& held, const LocalResults& local,
@@ -209,10 +240,9 @@ void SendBack(vtkMultiProcessController* controller, const Held& held, const Loc
   auto out = std::vector<std::vector<double>>(std::size_t(controller->GetNumberOfProcesses()));
   for (std::size_t k = 0; k < held.Own; ++k)
   {
-    const double* r = &held.Rows[RowFields * k];
-    std::vector<double>& o = out[std::size_t(r[OriginRank])];
+    std::vector<double>& o = out[std::size_t(held.Origins[2 * k])];
     const bool kernel = local.Role[k] == raysuite::KernelRole::Kernel;
-    o.push_back(r[OriginRow]);
+    o.push_back(held.Origins[2 * k + 1]);
     o.push_back(double(local.Role[k]));
     o.push_back(double(local.Component[k]));
     o.insert(o.end(), &local.Smoothed[3 * k], &local.Smoothed[3 * k] + 3);
@@ -224,33 +254,17 @@ void SendBack(vtkMultiProcessController* controller, const Held& held, const Loc
     o.push_back(local.Coefficient[k]);
     o.push_back(local.InnerRadius[k]);
     o.push_back(kernel ? double(me) : -1.0); // who shaped it
+    if (std::size_t(held.Origins[2 * k]) == std::size_t(me))
+    {
+      Write(&o[o.size() - ResultFields], results); // stays: no buffer kept
+      o.resize(o.size() - ResultFields);
+    }
   }
   std::vector<int> offsets;
   const std::vector<double> back = vtkControllerAllToAll::Exchange(controller, out, offsets, moved);
   for (std::size_t k = 0; k < back.size(); k += ResultFields)
   {
-    const double* r = &back[k];
-    const std::size_t row = std::size_t(r[0]);
-    if (results.Role)
-    {
-      results.Role[row] = raysuite::KernelRole(int(r[1]));
-    }
-    if (results.Component)
-    {
-      results.Component[row] = std::int32_t(r[2]);
-    }
-    results.Smoothed.Put(3, row, r + 3);
-    results.G.Put(9, row, r + 6);
-    results.Stretch.Put(3, row, r + 15);
-    results.Rotation.Put(4, row, r + 18);
-    results.Extent.Put(3, row, r + 22);
-    results.Density.Put(1, row, r + 25);
-    results.Coefficient.Put(1, row, r + 26);
-    results.InnerRadius.Put(1, row, r + 27);
-    if (results.PreprocessedBy)
-    {
-      results.PreprocessedBy[row] = std::int32_t(r[28]);
-    }
+    Write(&back[k], results);
   }
 }
 } // namespace
@@ -260,8 +274,12 @@ raysuite::KernelSummary vtkGhostedParticleKernels::Compute(vtkMultiProcessContro
   const raysuite::KernelArrays& results, Traffic& traffic)
 {
   const vtkControllerRankReduction ranks(controller);
-  const std::vector<double> rows = RowsOf(particles, ranks.GetRank());
-  const Box bounds = GlobalBounds(ranks, rows);
+  std::vector<double> positions(3 * particles.Count);
+  for (std::size_t k = 0; k < 3 * particles.Count; ++k)
+  {
+    positions[k] = particles.XYZ[k];
+  }
+  const Box bounds = GlobalBounds(ranks, positions);
   // The common grid: all ranks' average h, from the corner of all particles.
   double hSum = 0.0, hMax = 0.0;
   for (std::size_t k = 0; k < particles.Count; ++k)
@@ -275,23 +293,18 @@ raysuite::KernelSummary vtkGhostedParticleKernels::Compute(vtkMultiProcessContro
   controller->AllReduce(&hSum, &hTotal, 1, vtkCommunicator::SUM_OP);
   const double cellSize = count[0] ? hTotal / double(count[0]) : 1.0;
   hMax = ranks.Max(hMax);
-
-  std::vector<double> positions(3 * particles.Count);
-  for (std::size_t k = 0; k < particles.Count; ++k)
-  {
-    std::copy_n(&rows[RowFields * k], 3, &positions[3 * k]);
-  }
   const raysuite::SpatialPartition partition =
     raysuite::SpatialPartition::Build(positions.data(), particles.Count, bounds, ranks.GetNumberOfRanks(), ranks);
   std::vector<double>().swap(positions);
-  const std::vector<double> own = Redistributed(controller, rows, partition, traffic.BytesMoved);
+  const std::vector<double> own = Redistributed(controller, particles, partition, traffic.BytesMoved);
 
   // First with kernels reaching 2 h_max (the dam break's reach 1.8 h), again
-  // wider if they reach further.
+  // wider if they reach further (collective: MaxSemiAxis is every rank's).
   double width = raysuite::KernelInput::GhostWidth(settings, hMax, 2.0 * hMax);
   for (traffic.Rounds = 1;; ++traffic.Rounds)
   {
-    const Held held = WithGhosts(controller, own, partition, width, traffic.BytesMoved);
+    Held held = WithGhosts(controller, own, partition, width, traffic.BytesMoved);
+    const std::size_t ghosts = held.Rows.size() / RowFields - held.Own;
     const vtkGhostComponentMerge merge(controller, held.Lent, held.GhostOffsets);
     LocalResults local(held.Own);
     raysuite::KernelSummary summary = Run(held, velocity, settings, cellSize, bounds, merge, ranks, local);
@@ -302,7 +315,7 @@ raysuite::KernelSummary vtkGhostedParticleKernels::Compute(vtkMultiProcessContro
       continue;
     }
     traffic.Own = held.Own;
-    traffic.Ghosts = held.Rows.size() / RowFields - held.Own;
+    traffic.Ghosts = ghosts;
     traffic.GhostWidth = width;
     SendBack(controller, held, local, results, traffic.BytesMoved);
     return summary;

@@ -59,12 +59,17 @@ vtkFluidSurfaceDomainExchange::Result vtkFluidSurfaceDomainExchange::Exchange(
 
   std::vector<int> offsets;
   std::uint64_t moved = 0;
-  const std::vector<double> received = vtkControllerAllToAll::Exchange(
-    controller, raysuite::DomainKernels::Split(local, partition), offsets, moved);
+  std::vector<std::vector<double>> buffers = raysuite::DomainKernels::Split(local, partition);
+  const std::vector<double> received = vtkControllerAllToAll::Exchange(controller, buffers, offsets, moved);
+  const std::vector<double>& mine = buffers[std::size_t(ranks.GetRank())];
+  raysuite::DomainKernels::Append(mine.data(), mine.size(), result.Kernels);
   for (std::size_t r = 0; r + 1 < offsets.size(); ++r)
   {
-    raysuite::DomainKernels::Append(
-      received.data() + offsets[r], std::size_t(offsets[r + 1] - offsets[r]), result.Kernels);
+    if (offsets[r + 1] > offsets[r])
+    {
+      raysuite::DomainKernels::Append(
+        received.data() + offsets[r], std::size_t(offsets[r + 1] - offsets[r]), result.Kernels);
+    }
   }
   result.BytesMoved = moved;
   result.GhostKernels = raysuite::DomainKernels::CountOutside(result.Kernels, result.Domain);

@@ -70,12 +70,15 @@ struct KernelInput
   const ComponentMerge* Merge = nullptr;
 
   /// How far around its own particles a rank needs ghosts for its own
-  /// results to equal one rank's: the reach of the densities' kernels
-  /// (maxSemiAxis) and of the smoothed positions (one Laplacian step),
-  /// plus the chain PCA -> smoothing -> thick boundary, in h_max.
+  /// results to equal one rank's: a density sums the kernels whose
+  /// ellipsoid (maxSemiAxis) reaches its smoothed position, both ends moved
+  /// by up to lambda r_s h by the smoothing; each such kernel's PCA needs
+  /// its neighbours within h smoothed, from theirs within r_s h, whose
+  /// thick-boundary marks come from r_b h further.
   static double GhostWidth(const KernelSettings& s, double hMax, double maxSemiAxis)
   {
-    return maxSemiAxis + (1.0 + s.Lambda * s.SmoothingRadius + 1.0 + s.SmoothingRadius + s.ThickBoundaryRadius) * hMax;
+    const double moved = 2.0 * s.Lambda * s.SmoothingRadius;
+    return maxSemiAxis + (moved + 1.0 + s.SmoothingRadius + s.ThickBoundaryRadius) * hMax;
   }
 };
 
