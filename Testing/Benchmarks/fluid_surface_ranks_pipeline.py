@@ -75,6 +75,7 @@ def cpu_seconds():
 # the builtins are named explicitly below.
 def main():
     count, out_dir = int(sys.argv[1]), sys.argv[2]
+    os.makedirs(out_dir, exist_ok=True)
     controller = servermanager.vtkProcessModule.GetProcessModule().GetGlobalController()
     rank, ranks = controller.GetLocalProcessId(), controller.GetNumberOfProcesses()
     rows = builtins.max(1, -(-count // (24389 * COLUMNS)))
