@@ -25,6 +25,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numeric>
 #include <limits>
 #include <string>
@@ -77,7 +78,7 @@ raysuite::RealInput InPlace(vtkDataArray* array, Doubles& copy)
 raysuite::KernelSummary KernelsOfRanks(vtkMultiProcessController* controller,
   const std::vector<vtkIdType>& valid, raysuite::RealInput xyz, const Doubles& h,
   const raysuite::LargeVector<raysuite::BoundaryKind>& kinds, raysuite::RealInput velocity,
-  const raysuite::KernelSettings& settings, raysuite::KernelArrays results,
+  const raysuite::KernelSettings& settings, const std::function<raysuite::KernelArrays(std::size_t)>& allocate,
   vtkGhostedParticleKernels::Traffic& traffic)
 {
   const vtkControllerRankReduction reduction(controller);
@@ -90,21 +91,25 @@ raysuite::KernelSummary KernelsOfRanks(vtkMultiProcessController* controller,
     in.H = h.data();
     in.Velocity = velocity;
     in.Kinds = kinds.data();
-    return raysuite::AnisotropicKernels::Compute(in, settings, results, reduction);
+    return raysuite::AnisotropicKernels::Compute(in, settings, allocate(h.size()), reduction);
   }
-  // This rank's skipped particles stay out: their rows are cleared here (on
-  // one rank the core clears them, their h is NaN).
-  for (std::size_t i = 0, k = 0; i < h.size(); ++i)
-  {
-    if (k < valid.size() && std::size_t(valid[k]) == i)
+  // This rank's skipped particles stay out: their rows are cleared once
+  // the arrays are made (on one rank the core clears them, their h is NaN).
+  auto allocateAndClear = [&](std::size_t extra) {
+    const raysuite::KernelArrays results = allocate(h.size() + extra);
+    for (std::size_t i = 0, k = 0; i < h.size(); ++i)
     {
-      ++k;
+      if (k < valid.size() && std::size_t(valid[k]) == i)
+      {
+        ++k;
+      }
+      else
+      {
+        results.Clear(i);
+      }
     }
-    else
-    {
-      results.Clear(i);
-    }
-  }
+    return results;
+  };
   // The valid particles' own values, in the order of valid.
   const std::size_t count = valid.size();
   Doubles xyzValid(3 * count), hValid(count), vValid(velocity ? 3 * count : 0);
@@ -132,10 +137,11 @@ raysuite::KernelSummary KernelsOfRanks(vtkMultiProcessController* controller,
   mine.Kinds = kindValid.data();
   mine.Velocity = velocity ? raysuite::RealInput(vValid.data()) : raysuite::RealInput();
   mine.Rows = rows.data();
+  mine.OutputRows = h.size();
   // Velocity where any rank has it: a rank without particles (and so
   // without a velocity array) has nothing to shape without it anyway.
   const bool anyVelocity = !reduction.AllTrue(!velocity);
-  return vtkGhostedParticleKernels::Compute(controller, mine, anyVelocity, settings, results, traffic);
+  return vtkGhostedParticleKernels::Compute(controller, mine, anyVelocity, settings, allocateAndClear, traffic);
 }
 
 template <typename T, typename ArrayT, typename Vector>
@@ -294,43 +300,58 @@ int vtkAnisotropicKernels::RequestData(
     pd->AddArray(MakeArray<int, vtkIntArray>("NeighborCount", 1, counts));
   }
   pd->AddArray(MakeArray<unsigned char, vtkUnsignedCharArray>("BoundaryKind", 1, kindOut));
-  auto add = [pd, n](auto array, const char* name, int components) {
-    array->SetName(name);
-    array->SetNumberOfComponents(components);
-    array->SetNumberOfTuples(vtkIdType(n));
-    pd->AddArray(array);
-    raysuite::AdviseHugePages(array->GetVoidPointer(0),
-      std::size_t(array->GetDataSize()) * std::size_t(array->GetDataTypeSize()));
-    return array->GetPointer(0);
-  };
-  raysuite::KernelArrays results;
-  static_assert(sizeof(raysuite::KernelRole) == sizeof(unsigned char), "roles are bytes");
-  results.Role = reinterpret_cast<raysuite::KernelRole*>(
-    add(vtkSmartPointer<vtkUnsignedCharArray>::New(), "KernelRole", 1));
-  results.Component = add(vtkSmartPointer<vtkIntArray>::New(), "ComponentId", 1);
-  // The kernel arrays in the points' precision: particles in float get
-  // float kernels (half the memory of the largest part of the output), in
-  // double (say, far from the origin) double ones.
+  // The result arrays, made with `rows` rows: n, or n plus the rows of
+  // particles other ranks lend this one to shape (trimmed again below).
+  std::vector<vtkDataArray*> made;
   const bool single = n > 0 && input->GetPoints()->GetDataType() == VTK_FLOAT;
-  auto real = [&add, single](const char* name, int components) -> raysuite::RealOutput {
-    if (single)
-    {
-      return add(vtkSmartPointer<vtkFloatArray>::New(), name, components);
-    }
-    return add(vtkSmartPointer<vtkDoubleArray>::New(), name, components);
+  auto allocate = [pd, &made, single](std::size_t rows) {
+    auto add = [pd, &made, rows](auto array, const char* name, int components) {
+      array->SetName(name);
+      array->SetNumberOfComponents(components);
+      array->SetNumberOfTuples(vtkIdType(rows));
+      pd->AddArray(array);
+      made.push_back(array);
+      raysuite::AdviseHugePages(array->GetVoidPointer(0),
+        std::size_t(array->GetDataSize()) * std::size_t(array->GetDataTypeSize()));
+      return array->GetPointer(0);
+    };
+    raysuite::KernelArrays results;
+    static_assert(sizeof(raysuite::KernelRole) == sizeof(unsigned char), "roles are bytes");
+    results.Role = reinterpret_cast<raysuite::KernelRole*>(
+      add(vtkSmartPointer<vtkUnsignedCharArray>::New(), "KernelRole", 1));
+    results.Component = add(vtkSmartPointer<vtkIntArray>::New(), "ComponentId", 1);
+    // The kernel arrays in the points' precision: particles in float get
+    // float kernels (half the memory of the largest part of the output), in
+    // double (say, far from the origin) double ones.
+    auto real = [&add, single](const char* name, int components) -> raysuite::RealOutput {
+      if (single)
+      {
+        return add(vtkSmartPointer<vtkFloatArray>::New(), name, components);
+      }
+      return add(vtkSmartPointer<vtkDoubleArray>::New(), name, components);
+    };
+    results.Smoothed = real("SmoothedPosition", 3);
+    results.G = real("KernelMatrix", 9);
+    results.Coefficient = real("KernelCoefficient", 1);
+    results.Density = real("Density", 1);
+    results.Extent = real("KernelExtent", 3);
+    results.InnerRadius = real("InnerSphereRadius", 1);
+    results.Stretch = real("PrincipalStretch", 3);
+    results.Rotation = real("PrincipalRotation", 4);
+    results.PreprocessedBy = add(vtkSmartPointer<vtkIntArray>::New(), "PreprocessedByRank", 1);
+    return results;
   };
-  results.Smoothed = real("SmoothedPosition", 3);
-  results.G = real("KernelMatrix", 9);
-  results.Coefficient = real("KernelCoefficient", 1);
-  results.Density = real("Density", 1);
-  results.Extent = real("KernelExtent", 3);
-  results.InnerRadius = real("InnerSphereRadius", 1);
-  results.Stretch = real("PrincipalStretch", 3);
-  results.Rotation = real("PrincipalRotation", 4);
-  results.PreprocessedBy = add(vtkSmartPointer<vtkIntArray>::New(), "PreprocessedByRank", 1);
   vtkGhostedParticleKernels::Traffic traffic;
   raysuite::KernelSummary k =
-    KernelsOfRanks(this->Controller, valid, xyz, h, kinds, velocity, s, results, traffic);
+    KernelsOfRanks(this->Controller, valid, xyz, h, kinds, velocity, s, allocate, traffic);
+  for (vtkDataArray* a : made)
+  {
+    if (a->GetNumberOfTuples() > vtkIdType(n))
+    {
+      a->SetNumberOfTuples(vtkIdType(n));
+      a->Squeeze();
+    }
+  }
   k.Skipped = std::size_t(skipped);
   this->UpdateProgress(0.95);
 

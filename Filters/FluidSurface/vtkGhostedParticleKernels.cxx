@@ -23,8 +23,20 @@ enum RowField : std::size_t
   OriginRank = 8,
   OriginRow = 9
 };
-// A result on its way back: the output row, then the values.
-constexpr std::size_t ResultFields = 1 + 1 + 1 + 3 + 9 + 3 + 4 + 3 + 1 + 1 + 1 + 1;
+// A result on its way back: the output row, role, component, the real
+// arrays below, and the rank that shaped it.
+struct RealField
+{
+  std::size_t Offset, Width;
+  raysuite::RealOutput raysuite::KernelArrays::*Array;
+};
+constexpr RealField RealFields[] = { { 3, 3, &raysuite::KernelArrays::Smoothed },
+  { 6, 9, &raysuite::KernelArrays::G }, { 15, 3, &raysuite::KernelArrays::Stretch },
+  { 18, 4, &raysuite::KernelArrays::Rotation }, { 22, 3, &raysuite::KernelArrays::Extent },
+  { 25, 1, &raysuite::KernelArrays::Density }, { 26, 1, &raysuite::KernelArrays::Coefficient },
+  { 27, 1, &raysuite::KernelArrays::InnerRadius } };
+constexpr std::size_t ShapedBy = 28;
+constexpr std::size_t ResultFields = 29;
 
 using Box = raysuite::SpatialPartition::Box;
 
@@ -131,46 +143,28 @@ Held WithGhosts(vtkMultiProcessController* controller, const std::vector<double>
   return held;
 }
 
-/// The core's results for this rank's own particles, RowFields-free.
-struct LocalResults
+/// Where the core writes each own particle's results: its output row when
+/// it came from this rank, else one of the extra rows after outputRows.
+std::vector<std::int64_t> OwnRows(const Held& held, int me, std::size_t outputRows)
 {
-  explicit LocalResults(std::size_t n)
-    : Role(n), Component(n), PreprocessedBy(n), Smoothed(3 * n), G(9 * n), Stretch(3 * n), Rotation(4 * n),
-      Extent(3 * n), Density(n), Coefficient(n), InnerRadius(n)
+  std::vector<std::int64_t> rows(held.Rows.size() / RowFields, -1);
+  std::size_t extra = outputRows;
+  for (std::size_t k = 0; k < held.Own; ++k)
   {
+    const double* r = &held.Rows[RowFields * k];
+    rows[k] = int(r[OriginRank]) == me ? std::int64_t(r[OriginRow]) : std::int64_t(extra++);
   }
-  std::vector<raysuite::KernelRole> Role;
-  std::vector<std::int32_t> Component, PreprocessedBy;
-  std::vector<double> Smoothed, G, Stretch, Rotation, Extent, Density, Coefficient, InnerRadius;
+  return rows;
+}
 
-  raysuite::KernelArrays Arrays(const std::int64_t* rows)
-  {
-    raysuite::KernelArrays a;
-    a.Row = rows;
-    a.Role = this->Role.data();
-    a.Component = this->Component.data();
-    a.PreprocessedBy = this->PreprocessedBy.data();
-    a.Smoothed = this->Smoothed.data();
-    a.G = this->G.data();
-    a.Stretch = this->Stretch.data();
-    a.Rotation = this->Rotation.data();
-    a.Extent = this->Extent.data();
-    a.Density = this->Density.data();
-    a.Coefficient = this->Coefficient.data();
-    a.InnerRadius = this->InnerRadius.data();
-    return a;
-  }
-};
-
-/// The ghosted core over what this rank holds.
-raysuite::KernelSummary Run(Held& held, bool velocity, const raysuite::KernelSettings& settings,
-  double cellSize, const Box& bounds, const vtkGhostComponentMerge& merge, const raysuite::RankReduction& ranks,
-  LocalResults& results)
+/// The ghosted core over what this rank holds, into results' rows.
+raysuite::KernelSummary Run(Held& held, const std::vector<std::int64_t>& rows, bool velocity,
+  const raysuite::KernelSettings& settings, double cellSize, const Box& bounds, const vtkGhostComponentMerge& merge,
+  const raysuite::RankReduction& ranks, const raysuite::KernelArrays& results)
 {
   const std::size_t n = held.Rows.size() / RowFields;
   std::vector<double> xyz(3 * n), h(n), v(velocity ? 3 * n : 0);
   std::vector<raysuite::BoundaryKind> kinds(n);
-  std::vector<std::int64_t> rows(n, -1);
   for (std::size_t k = 0; k < n; ++k)
   {
     const double* r = &held.Rows[RowFields * k];
@@ -181,7 +175,6 @@ raysuite::KernelSummary Run(Held& held, bool velocity, const raysuite::KernelSet
     {
       std::copy_n(r + Velocity, 3, &v[3 * k]);
     }
-    rows[k] = k < held.Own ? std::int64_t(k) : -1;
   }
   // Only where its own particles came from is needed past here.
   held.Origins.resize(2 * held.Own);
@@ -202,7 +195,9 @@ raysuite::KernelSummary Run(Held& held, bool velocity, const raysuite::KernelSet
   in.CellSize = cellSize;
   in.GridOrigin = origin;
   in.Merge = &merge;
-  return raysuite::AnisotropicKernels::Compute(in, settings, results.Arrays(rows.data()), ranks);
+  raysuite::KernelArrays into = results;
+  into.Row = rows.data();
+  return raysuite::AnisotropicKernels::Compute(in, settings, into, ranks);
 }
 
 /// One result record (see ResultFields) into results' row.
@@ -217,47 +212,51 @@ void Write(const double* r, const raysuite::KernelArrays& results)
   {
     results.Component[row] = std::int32_t(r[2]);
   }
-  results.Smoothed.Put(3, row, r + 3);
-  results.G.Put(9, row, r + 6);
-  results.Stretch.Put(3, row, r + 15);
-  results.Rotation.Put(4, row, r + 18);
-  results.Extent.Put(3, row, r + 22);
-  results.Density.Put(1, row, r + 25);
-  results.Coefficient.Put(1, row, r + 26);
-  results.InnerRadius.Put(1, row, r + 27);
+  for (const RealField& f : RealFields)
+  {
+    (results.*f.Array).Put(f.Width, row, r + f.Offset);
+  }
   if (results.PreprocessedBy)
   {
-    results.PreprocessedBy[row] = std::int32_t(r[28]);
+    results.PreprocessedBy[row] = std::int32_t(r[ShapedBy]);
   }
 }
 
-/// Sends each own particle's results back to the rank and output row it
-/// came from, and writes the ones that come here into results.
-void SendBack(vtkMultiProcessController* controller, const Held& held, const LocalResults& local,
+/// The record of the results in `row` for the output row `to` elsewhere.
+void Read(const raysuite::KernelArrays& results, std::size_t row, double to, int me, std::vector<double>& o)
+{
+  const std::size_t at = o.size();
+  o.resize(at + ResultFields);
+  double* r = &o[at];
+  const bool kernel = results.Role[row] == raysuite::KernelRole::Kernel;
+  r[0] = to;
+  r[1] = double(results.Role[row]);
+  r[2] = double(results.Component[row]);
+  for (const RealField& f : RealFields)
+  {
+    (results.*f.Array).Get(f.Width, row, r + f.Offset);
+  }
+  r[ShapedBy] = kernel ? double(me) : -1.0;
+}
+
+/// Sends the results of the particles other ranks lent this one back to
+/// their rank and output row, and writes the ones that come back here; the
+/// particles that stayed are marked as shaped here.
+void SendBack(vtkMultiProcessController* controller, const Held& held, const std::vector<std::int64_t>& rows,
   const raysuite::KernelArrays& results, std::uint64_t& moved)
 {
   const int me = controller->GetLocalProcessId();
   auto out = std::vector<std::vector<double>>(std::size_t(controller->GetNumberOfProcesses()));
   for (std::size_t k = 0; k < held.Own; ++k)
   {
-    std::vector<double>& o = out[std::size_t(held.Origins[2 * k])];
-    const bool kernel = local.Role[k] == raysuite::KernelRole::Kernel;
-    o.push_back(held.Origins[2 * k + 1]);
-    o.push_back(double(local.Role[k]));
-    o.push_back(double(local.Component[k]));
-    o.insert(o.end(), &local.Smoothed[3 * k], &local.Smoothed[3 * k] + 3);
-    o.insert(o.end(), &local.G[9 * k], &local.G[9 * k] + 9);
-    o.insert(o.end(), &local.Stretch[3 * k], &local.Stretch[3 * k] + 3);
-    o.insert(o.end(), &local.Rotation[4 * k], &local.Rotation[4 * k] + 4);
-    o.insert(o.end(), &local.Extent[3 * k], &local.Extent[3 * k] + 3);
-    o.push_back(local.Density[k]);
-    o.push_back(local.Coefficient[k]);
-    o.push_back(local.InnerRadius[k]);
-    o.push_back(kernel ? double(me) : -1.0); // who shaped it
-    if (std::size_t(held.Origins[2 * k]) == std::size_t(me))
+    const std::size_t row = std::size_t(rows[k]);
+    if (int(held.Origins[2 * k]) != me)
     {
-      Write(&o[o.size() - ResultFields], results); // stays: no buffer kept
-      o.resize(o.size() - ResultFields);
+      Read(results, row, held.Origins[2 * k + 1], me, out[std::size_t(held.Origins[2 * k])]);
+    }
+    else if (results.PreprocessedBy)
+    {
+      results.PreprocessedBy[row] = results.Role[row] == raysuite::KernelRole::Kernel ? me : -1;
     }
   }
   std::vector<int> offsets;
@@ -270,8 +269,8 @@ void SendBack(vtkMultiProcessController* controller, const Held& held, const Loc
 } // namespace
 
 raysuite::KernelSummary vtkGhostedParticleKernels::Compute(vtkMultiProcessController* controller,
-  const Particles& particles, bool velocity, const raysuite::KernelSettings& settings,
-  const raysuite::KernelArrays& results, Traffic& traffic)
+  const Particles& particles, bool velocity, const raysuite::KernelSettings& settings, const Allocate& allocate,
+  Traffic& traffic)
 {
   const vtkControllerRankReduction ranks(controller);
   std::vector<double> positions(3 * particles.Count);
@@ -301,13 +300,19 @@ raysuite::KernelSummary vtkGhostedParticleKernels::Compute(vtkMultiProcessContro
   // First with kernels reaching 2 h_max (the dam break's reach 1.8 h), again
   // wider if they reach further (collective: MaxSemiAxis is every rank's).
   double width = raysuite::KernelInput::GhostWidth(settings, hMax, 2.0 * hMax);
+  std::size_t lent = 0; // particles of other ranks this rank shapes
+  for (std::size_t k = 0; k < own.size(); k += RowFields)
+  {
+    lent += int(own[k + OriginRank]) != ranks.GetRank();
+  }
+  const raysuite::KernelArrays results = allocate(lent);
   for (traffic.Rounds = 1;; ++traffic.Rounds)
   {
     Held held = WithGhosts(controller, own, partition, width, traffic.BytesMoved);
     const std::size_t ghosts = held.Rows.size() / RowFields - held.Own;
     const vtkGhostComponentMerge merge(controller, held.Lent, held.GhostOffsets);
-    LocalResults local(held.Own);
-    raysuite::KernelSummary summary = Run(held, velocity, settings, cellSize, bounds, merge, ranks, local);
+    const std::vector<std::int64_t> rows = OwnRows(held, ranks.GetRank(), particles.OutputRows);
+    raysuite::KernelSummary summary = Run(held, rows, velocity, settings, cellSize, bounds, merge, ranks, results);
     const double needed = raysuite::KernelInput::GhostWidth(settings, hMax, summary.MaxSemiAxis);
     if (needed > width && traffic.Rounds == 1)
     {
@@ -317,7 +322,7 @@ raysuite::KernelSummary vtkGhostedParticleKernels::Compute(vtkMultiProcessContro
     traffic.Own = held.Own;
     traffic.Ghosts = ghosts;
     traffic.GhostWidth = width;
-    SendBack(controller, held, local, results, traffic.BytesMoved);
+    SendBack(controller, held, rows, results, traffic.BytesMoved);
     return summary;
   }
 }

@@ -6,6 +6,7 @@
 #include "Core/SpatialPartition.h"
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 class vtkMultiProcessController;
@@ -31,7 +32,13 @@ public:
     const raysuite::BoundaryKind* Kinds = nullptr;
     raysuite::RealInput Velocity; ///< may be null on every rank
     const std::int64_t* Rows = nullptr;
+    std::size_t OutputRows = 0; ///< rows of the output (valid and skipped particles)
   };
+
+  /// Makes the output arrays with OutputRows + extra rows (extra: rows for
+  /// the particles other ranks lend this one to shape, sent back to them
+  /// afterwards; the caller then trims the arrays to OutputRows).
+  using Allocate = std::function<raysuite::KernelArrays(std::size_t extra)>;
 
   /// What this rank held and moved.
   struct Traffic
@@ -42,8 +49,7 @@ public:
   };
 
   static raysuite::KernelSummary Compute(vtkMultiProcessController* controller, const Particles& particles,
-    bool velocity, const raysuite::KernelSettings& settings, const raysuite::KernelArrays& results,
-    Traffic& traffic);
+    bool velocity, const raysuite::KernelSettings& settings, const Allocate& allocate, Traffic& traffic);
 };
 
 #endif

@@ -82,6 +82,15 @@
         <IntRangeDomain name="range" min="1" max="256"/>
         <Documentation>With Opacity below 1, at most this many crossings of the surface (entries and exits) are blended per pixel.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="SecondaryRaysOverRanks" label="Secondary Rays Over Ranks"
+                         command="SetSecondaryRaysOverRanks" number_of_elements="1"
+                         default_values="0" panel_visibility="advanced">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="All Kernels (exact)"/>
+          <Entry value="1" text="Own Box Only (approximate)"/>
+        </EnumerationDomain>
+        <Documentation>On several MPI ranks with Ambient Occlusion or Shadows: All Kernels gives every rank every kernel and each casts its rows (the picture of one rank, memory not divided); Own Box Only renders sort-last, each rank's occlusion and shadow rays seeing only its own and its ghost kernels (memory divided; occluders beyond the ghosts are missed: see the user guide for the error).</Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="KernelCacheSize" label="Kernel Cache Size"
                          command="SetKernelCacheSize" number_of_elements="1"
                          default_values="4" panel_visibility="advanced">
@@ -127,6 +136,7 @@
             <Property name="Shadows"/>
             <Property name="OpacityCutoff"/>
             <Property name="MaxLayers"/>
+            <Property name="SecondaryRaysOverRanks"/>
             <Property name="KernelCacheSize"/>
             <Hints>
               <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
@@ -163,6 +173,7 @@
             <Property name="Shadows"/>
             <Property name="OpacityCutoff"/>
             <Property name="MaxLayers"/>
+            <Property name="SecondaryRaysOverRanks"/>
             <Property name="KernelCacheSize"/>
             <Hints>
               <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
@@ -172,5 +183,23 @@
         </ExposedProperties>
       </SubProxy>
     </Extension>
+  </ProxyGroup>
+  <ProxyGroup name="misc">
+    <!-- Server side only, so its information comes from the ranks that render. -->
+    <Proxy name="FluidSurfaceRankCounters" class="vtkFluidSurfaceRankCounters"
+           processes="renderserver|dataserver">
+      <Documentation>
+        Every rank's share and work of a Fluid Surface display's last frame,
+        read on the server (the display's own properties are read on the
+        client, which renders nothing in a client-server session).
+      </Documentation>
+      <ProxyProperty name="Display" command="SetDisplay">
+        <Documentation>The display (representation) rendered as Fluid Surface.</Documentation>
+      </ProxyProperty>
+      <StringVectorProperty name="RankCounters" command="GetRankCounters" information_only="1">
+        <SimpleStringInformationHelper/>
+        <Documentation>JSON list, one object per rank: rank, sort_last, own_kernels, ghost_kernels, bytes_exchanged, primary_rays, samples, kernel_evaluations.</Documentation>
+      </StringVectorProperty>
+    </Proxy>
   </ProxyGroup>
 </ServerManagerConfiguration>

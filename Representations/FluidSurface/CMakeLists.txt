@@ -4,6 +4,7 @@ vtk_module_add_module(RaySuite::FluidSurfaceRendering
     vtkFluidSurfaceDomainExchange
     vtkFluidSurfaceKernelCache
     vtkFluidSurfaceMapper
+    vtkFluidSurfaceRankCounters
     vtkFluidSurfaceRepresentation)
 vtk_module_link(RaySuite::FluidSurfaceRendering PRIVATE RaySuite::FluidSurfaceRenderingCore RaySuite::RepresentationsCommon)
 vtk_module_compile_options(RaySuite::FluidSurfaceRendering PRIVATE -Wall -Wextra -Wshadow=local)

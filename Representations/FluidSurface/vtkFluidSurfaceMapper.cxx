@@ -594,10 +594,12 @@ bool vtkFluidSurfaceMapper::ColorMapping(raysuite::SurfaceShading& shading)
 
 void vtkFluidSurfaceMapper::Render(vtkRenderer* renderer, vtkActor* actor)
 {
-  // Sort-last where each rank's picture of its own part of space is exact:
-  // opaque, and no secondary rays that would need other ranks' kernels.
+  // Sort-last where each rank's picture of its own part of space is exact
+  // (opaque, and no secondary rays that would need other ranks' kernels),
+  // or where the user accepts secondary rays that see its box only.
+  const bool secondary = this->AmbientOcclusionSamples > 0 || this->Shadows;
   const bool sortLast = this->Controller && actor->GetProperty()->GetOpacity() >= 1.0 &&
-    this->AmbientOcclusionSamples == 0 && !this->Shadows;
+    (!secondary || this->SecondaryRaysOverRanks == OWN_BOX);
   if (!this->Prepare(sortLast))
   {
     return;

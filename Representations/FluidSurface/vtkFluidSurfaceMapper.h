@@ -98,6 +98,21 @@ public:
   vtkGetMacro(MaxLayers, int);
   ///@}
 
+  ///@{
+  /// Over ranks, where ambient occlusion or shadow rays are cast: ALL_KERNELS
+  /// (every rank holds every kernel and casts its rows: exact, memory not
+  /// divided) or OWN_BOX (sort-last, each rank's secondary rays see its own
+  /// and its ghost kernels only: divided, occluders further than the ghosts
+  /// are missed; see Documentation/FluidSurface.md for the error).
+  enum SecondaryRays
+  {
+    ALL_KERNELS = 0,
+    OWN_BOX = 1
+  };
+  vtkSetClampMacro(SecondaryRaysOverRanks, int, ALL_KERNELS, OWN_BOX);
+  vtkGetMacro(SecondaryRaysOverRanks, int);
+  ///@}
+
   /// The particles of every point set in data (a data set or a tree of
   /// them) as one polydata without cells, point data kept.
   static vtkSmartPointer<vtkPolyData> MergeParticles(vtkDataObject* data);
@@ -201,6 +216,7 @@ protected:
   bool Shadows = false;
   double OpacityCutoff = 0.99;
   int MaxLayers = 16;
+  int SecondaryRaysOverRanks = ALL_KERNELS;
   double AverageH = 1.0;
 
   vtkIdType PrimaryRays = 0, FirstPassHits = 0, FullTraversals = 0, KernelEvaluations = 0,

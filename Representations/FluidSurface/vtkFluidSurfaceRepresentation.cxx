@@ -70,6 +70,7 @@ RAYSUITE_FORWARD(AmbientOcclusionDistance, double)
 RAYSUITE_FORWARD(Shadows, bool)
 RAYSUITE_FORWARD(OpacityCutoff, double)
 RAYSUITE_FORWARD(MaxLayers, int)
+RAYSUITE_FORWARD(SecondaryRaysOverRanks, int)
 #undef RAYSUITE_FORWARD
 
 void vtkFluidSurfaceRepresentation::SetKernelCacheSize(int steps)

@@ -40,6 +40,7 @@ public:
   void SetShadows(bool value);
   void SetOpacityCutoff(double value);
   void SetMaxLayers(int value);
+  void SetSecondaryRaysOverRanks(int value);
   ///@}
 
   /// Preprocessed time steps kept (least recently used go first).

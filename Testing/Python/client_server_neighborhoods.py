@@ -2,6 +2,7 @@
 
 Usage: pvpython client_server_neighborhoods.py PORT INPUT OUTPUT_DIR BASELINE.png
 """
+import json
 import os
 import sys
 
@@ -76,7 +77,16 @@ def main():
     image = compare_images.load_png(surface_png).astype(float) / 255.0
     water = np.mean((image[..., 2] > image[..., 0] + 0.2) & (image[..., 2] > 0.3))
     rt.check(water > 0.03, "the Fluid Surface rendered on the server shows no water (%.4f)" % water)
-    # Both ranks cast half the rows each of the whole fluid: the picture is
+    # Sort-last on the server: each rank held its share of the kernels plus
+    # ghosts, not all of them (read on the server, where it rendered).
+    probe = servermanager.misc.FluidSurfaceRankCounters(Display=display)
+    probe.UpdatePropertyInformation()
+    ranks = json.loads(probe.GetProperty("RankCounters").GetData())
+    rt.check(len(ranks) == 2 and all(r["sort_last"] == 1 for r in ranks), "not sort-last on the server: %s" % ranks)
+    total = sum(r["own_kernels"] for r in ranks)
+    rt.check(all(r["own_kernels"] + r["ghost_kernels"] < 0.8 * total for r in ranks),
+             "a server rank held nearly every kernel: %s" % ranks)
+    # The picture is
     # the one the client renders alone from all the particles (delivered).
     # (The counters come from the client's copy of the display: the rays of
     # the server ranks are counted in mpi.FluidSurface.*.)

@@ -2,6 +2,7 @@
 
 Usage: [mpirun -np N] pvbatch mpi_fluid_surface.py INPUT OUTPUT.png COUNTERS.json
            [--opacity O] [--split slab|random|one|empty-first] [--offset D] [--camera outside|inside-domain]
+           [--ao N] [--shadows] [--secondary all-kernels|own-box]
 Each rank reads its piece (raysuite_testing.piece_source_script); the view
 is rendered and composited by ParaView (IceT); rank 0 writes the picture,
 its frame counters and every rank's (the RankCounters property).
@@ -25,6 +26,9 @@ def arguments():
     p.add_argument("--split", default="slab")
     p.add_argument("--offset", type=float, default=0.0)
     p.add_argument("--camera", default="outside")
+    p.add_argument("--ao", type=int, default=0, help="ambient occlusion samples")
+    p.add_argument("--shadows", action="store_true", help="the light kit's shadows")
+    p.add_argument("--secondary", default="all-kernels", choices=["all-kernels", "own-box"])
     return p.parse_args()
 
 
@@ -43,6 +47,11 @@ def main():
     display.ColorArrayName = ["POINTS", ""]
     display.DiffuseColor = [0.3, 0.55, 0.9]
     display.Opacity = a.opacity
+    display.AmbientOcclusionSamples = a.ao
+    display.Shadows = int(a.shadows)
+    if a.shadows:
+        view.UseLight = 1  # the light kit: its key, fill and back lights cast the shadows
+    display.SecondaryRaysOverRanks = 1 if a.secondary == "own-box" else 0
     o = a.offset
     if a.camera == "inside-domain":
         # Among the splash above the dam break's front, inside the last

@@ -41,6 +41,19 @@ struct RealOutput
     }
   }
 
+  /// The values Put into row (a result on its way elsewhere).
+  void Get(std::size_t width, std::size_t row, double* values) const
+  {
+    if (this->Doubles)
+    {
+      std::copy_n(this->Doubles + width * row, width, values);
+    }
+    else if (this->Floats)
+    {
+      std::copy_n(this->Floats + width * row, width, values);
+    }
+  }
+
   void Fill(std::size_t width, std::size_t row, double value) const
   {
     if (this->Doubles)
