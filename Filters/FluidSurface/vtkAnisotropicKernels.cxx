@@ -209,15 +209,16 @@ int vtkAnisotropicKernels::RequestData(
   const std::uint64_t skipped = raysuite::OrderStatistics::GlobalCount(n - valid.size(), ranks);
   if (raysuite::OrderStatistics::GlobalCount(valid.size(), ranks) == 0)
   {
-    vtkErrorMacro(<< (n ? "Every particle has a NaN or infinite position, smoothing length or "
-                          "velocity: nothing to build kernels from."
+    vtkErrorMacro(<< (n ? "Every particle has a NaN or infinite position or velocity, or a smoothing "
+                          "length that is zero, negative or not finite: nothing to build kernels from."
                         : "The input has no points: Anisotropic Kernels needs a particle point set."));
     return 0;
   }
   if (skipped > 0)
   {
-    vtkWarningMacro(<< "Skipped " << skipped << " particles with a NaN or infinite position, "
-                    << "smoothing length or velocity; they are kept with KernelRole 2.");
+    vtkWarningMacro(<< "Skipped " << skipped << " particles with a NaN or infinite position or "
+                    << "velocity, or a smoothing length that is zero, negative or not finite; they are "
+                    << "kept with KernelRole 2.");
   }
   this->UpdateProgress(0.05);
 

@@ -38,7 +38,7 @@ raysuite::SpatialPartition::Box vtkFluidSurfaceDomainExchange::GlobalBounds(
 }
 
 vtkFluidSurfaceDomainExchange::Result vtkFluidSurfaceDomainExchange::Exchange(
-  vtkMultiProcessController* controller, const raysuite::SurfaceKernels& local)
+  vtkMultiProcessController* controller, const raysuite::SurfaceKernels& local, double margin)
 {
   Result result;
   result.Kernels.AverageH = local.AverageH;
@@ -59,7 +59,7 @@ vtkFluidSurfaceDomainExchange::Result vtkFluidSurfaceDomainExchange::Exchange(
 
   std::vector<int> offsets;
   std::uint64_t moved = 0;
-  std::vector<std::vector<double>> buffers = raysuite::DomainKernels::Split(local, partition);
+  std::vector<std::vector<double>> buffers = raysuite::DomainKernels::Split(local, partition, margin);
   const std::vector<double> received = vtkControllerAllToAll::Exchange(controller, buffers, offsets, moved);
   const std::vector<double>& mine = buffers[std::size_t(ranks.GetRank())];
   raysuite::DomainKernels::Append(mine.data(), mine.size(), result.Kernels);

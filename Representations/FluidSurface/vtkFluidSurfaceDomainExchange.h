@@ -28,8 +28,11 @@ public:
   };
 
   /// local: this rank's kernels, with the same AttributeComponents on
-  /// every rank. Empty everywhere: an empty result with an empty domain.
-  static Result Exchange(vtkMultiProcessController* controller, const raysuite::SurfaceKernels& local);
+  /// every rank; margin: how far outside its box a rank also needs the
+  /// kernels (the reach of its ambient occlusion rays). Empty everywhere:
+  /// an empty result with an empty domain.
+  static Result Exchange(
+    vtkMultiProcessController* controller, const raysuite::SurfaceKernels& local, double margin = 0.0);
 
 private:
   static raysuite::SpatialPartition::Box GlobalBounds(

@@ -466,7 +466,11 @@ bool vtkFluidSurfaceMapper::Prepare(bool sortLast)
   this->AverageH = k.AverageH > 0.0 ? k.AverageH : 1.0;
   if (this->SortLast)
   {
-    vtkFluidSurfaceDomainExchange::Result mine = vtkFluidSurfaceDomainExchange::Exchange(this->Controller, k);
+    // Ambient occlusion rays reach AO distance from a hit: ghosts that far
+    // out make them exact; shadow rays reach across the scene (not exact).
+    const double margin = this->AmbientOcclusionSamples > 0 ? this->AmbientOcclusionDistance * this->AverageH : 0.0;
+    vtkFluidSurfaceDomainExchange::Result mine =
+      vtkFluidSurfaceDomainExchange::Exchange(this->Controller, k, margin);
     k = std::move(mine.Kernels);
     this->Domain = mine.Domain;
     this->DomainCounters = { vtkIdType(mine.OwnKernels), vtkIdType(mine.GhostKernels),

@@ -25,7 +25,7 @@ EXPECTED = {
     "coincident": r"Cannot estimate the smoothing length.*Select a smoothing length array",
     "not_point_set": r"needs particles as a point set .* the input is a vtkImageData",
     "kernels_empty": r"The input has no points: Anisotropic Kernels needs a particle point set",
-    "kernels_all_nan": r"Every particle has a NaN or infinite position, smoothing length or velocity",
+    "kernels_all_nan": r"Every particle has a NaN or infinite position or velocity, or a smoothing length that is zero, negative or not finite",
 }
 
 

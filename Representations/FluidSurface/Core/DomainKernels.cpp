@@ -29,7 +29,7 @@ void PutKernel(const SurfaceKernels& k, std::size_t i, std::vector<double>& out)
 } // namespace
 
 std::vector<std::vector<double>> DomainKernels::Split(
-  const SurfaceKernels& k, const SpatialPartition& partition)
+  const SurfaceKernels& k, const SpatialPartition& partition, double margin)
 {
   const int domains = partition.GetNumberOfDomains();
   using Lists = std::vector<std::vector<std::size_t>>;
@@ -39,8 +39,8 @@ std::vector<std::vector<double>> DomainKernels::Split(
     double lo[3], hi[3];
     for (int a = 0; a < 3; ++a)
     {
-      lo[a] = k.Center[3 * i + a] - k.Extent[3 * i + a];
-      hi[a] = k.Center[3 * i + a] + k.Extent[3 * i + a];
+      lo[a] = k.Center[3 * i + a] - k.Extent[3 * i + a] - margin;
+      hi[a] = k.Center[3 * i + a] + k.Extent[3 * i + a] + margin;
     }
     partition.ForEachOverlapping(lo, hi, [&](int d) { kernelsOf[std::size_t(d)].push_back(i); });
   }
@@ -49,8 +49,8 @@ std::vector<std::vector<double>> DomainKernels::Split(
     double lo[3], hi[3];
     for (int a = 0; a < 3; ++a)
     {
-      lo[a] = k.SphereCenter[3 * i + a] - k.SphereRadius[i];
-      hi[a] = k.SphereCenter[3 * i + a] + k.SphereRadius[i];
+      lo[a] = k.SphereCenter[3 * i + a] - k.SphereRadius[i] - margin;
+      hi[a] = k.SphereCenter[3 * i + a] + k.SphereRadius[i] + margin;
     }
     partition.ForEachOverlapping(lo, hi, [&](int d) { spheresOf[std::size_t(d)].push_back(i); });
   }

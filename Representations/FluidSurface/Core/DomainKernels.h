@@ -17,9 +17,12 @@ namespace raysuite
 class DomainKernels
 {
 public:
-  /// One flat buffer per domain of what overlaps it (every attribute
-  /// component kept), for an all-to-all exchange.
-  static std::vector<std::vector<double>> Split(const SurfaceKernels& kernels, const SpatialPartition& partition);
+  /// One flat buffer per domain of what overlaps it, or comes within margin
+  /// of it (every attribute component kept), for an all-to-all exchange.
+  /// A margin as long as the ambient occlusion rays makes the occlusion of
+  /// every hit in the domain exact.
+  static std::vector<std::vector<double>> Split(
+    const SurfaceKernels& kernels, const SpatialPartition& partition, double margin = 0.0);
 
   /// Appends the kernels and spheres of a buffer made by Split (the same
   /// attribute component count as into's).
