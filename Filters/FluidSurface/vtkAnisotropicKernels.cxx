@@ -110,33 +110,14 @@ raysuite::KernelSummary KernelsOfRanks(vtkMultiProcessController* controller,
     }
     return results;
   };
-  // The valid particles' own values, in the order of valid.
-  const std::size_t count = valid.size();
-  Doubles xyzValid(3 * count), hValid(count), vValid(velocity ? 3 * count : 0);
-  std::vector<raysuite::BoundaryKind> kindValid(count);
-  std::vector<std::int64_t> rows(count);
-  for (std::size_t k = 0; k < count; ++k)
-  {
-    const std::size_t i = std::size_t(valid[k]);
-    for (std::size_t a = 0; a < 3; ++a)
-    {
-      xyzValid[3 * k + a] = xyz[3 * i + a];
-      if (velocity)
-      {
-        vValid[3 * k + a] = velocity[3 * i + a];
-      }
-    }
-    hValid[k] = h[i];
-    kindValid[k] = kinds[i];
-    rows[k] = std::int64_t(i);
-  }
   vtkGhostedParticleKernels::Particles mine;
-  mine.Count = count;
-  mine.XYZ = xyzValid.data();
-  mine.H = hValid.data();
-  mine.Kinds = kindValid.data();
-  mine.Velocity = velocity ? raysuite::RealInput(vValid.data()) : raysuite::RealInput();
-  mine.Rows = rows.data();
+  mine.Count = valid.size();
+  static_assert(sizeof(vtkIdType) == sizeof(long long), "valid rows are 64-bit ids");
+  mine.Valid = reinterpret_cast<const long long*>(valid.data());
+  mine.XYZ = xyz;
+  mine.H = h.data();
+  mine.Kinds = kinds.data();
+  mine.Velocity = velocity;
   mine.OutputRows = h.size();
   // Velocity where any rank has it: a rank without particles (and so
   // without a velocity array) has nothing to shape without it anyway.
@@ -264,6 +245,9 @@ int vtkAnisotropicKernels::RequestData(
     const Doubles hValid = CopyOf(hoods->GetPointData()->GetArray("SmoothingLength"));
     const Doubles kindValid = CopyOf(hoods->GetPointData()->GetArray("BoundaryKind"));
     const Doubles countValid = CopyOf(hoods->GetPointData()->GetArray("NeighborCount"));
+    // Only its field data is read past here: its copy of the particles goes.
+    hoods->GetPointData()->Initialize();
+    hoods->SetPoints(nullptr);
     counts.assign(n, 0);
     for (std::size_t k = 0; k < valid.size(); ++k)
     {

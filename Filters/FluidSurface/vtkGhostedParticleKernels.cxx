@@ -40,15 +40,60 @@ constexpr std::size_t ResultFields = 29;
 
 using Box = raysuite::SpatialPartition::Box;
 
-/// The particles of this rank in their own box, and where they came from.
+/// What this rank works on, as the core reads it: its own particles (those
+/// in its box), then the ghosts lent to it; and where the own ones came
+/// from.
 struct Held
 {
-  std::vector<double> Rows; ///< RowFields per particle: own ones, then ghosts (freed by Run)
-  std::vector<double> Origins; ///< origin rank and row of each own particle (set by Run)
   std::size_t Own = 0;
+  bool Velocity = false;         ///< whether any rank has velocities
+  std::vector<double> XYZ, H, V; ///< V: 3 per particle, empty without velocity
+  std::vector<raysuite::BoundaryKind> Kinds;
+  std::vector<double> Origins;                ///< origin rank and row of each own particle
   std::vector<std::vector<std::size_t>> Lent; ///< own particles sent to each rank as ghosts
   std::vector<std::size_t> GhostOffsets;      ///< per source rank, into the particles
+
+  std::size_t Size() const { return this->H.size(); }
+
+  /// Appends count particles of `width` fields each (x y z h kind vx vy vz ...).
+  void Append(const double* rows, std::size_t count, std::size_t width)
+  {
+    for (std::size_t k = 0; k < count; ++k)
+    {
+      const double* r = rows + width * k;
+      this->XYZ.insert(this->XYZ.end(), r, r + 3);
+      this->H.push_back(r[3]);
+      this->Kinds.push_back(raysuite::BoundaryKind(int(r[Kind])));
+      if (this->Velocity)
+      {
+        this->V.insert(this->V.end(), r + RowField::Velocity, r + RowField::Velocity + 3);
+      }
+    }
+  }
+
+  /// Particle k's row for another rank: x y z h kind vx vy vz.
+  void Row(std::size_t k, double* r) const
+  {
+    std::copy_n(&this->XYZ[3 * k], 3, r);
+    r[3] = this->H[k];
+    r[Kind] = double(this->Kinds[k]);
+    for (std::size_t a = 0; a < 3; ++a)
+    {
+      r[RowField::Velocity + a] = this->V.empty() ? 0.0 : this->V[3 * k + a];
+    }
+  }
+
+  void DropGhosts()
+  {
+    this->XYZ.resize(3 * this->Own);
+    this->H.resize(this->Own);
+    this->Kinds.resize(this->Own);
+    this->V.resize(this->Velocity ? 3 * this->Own : 0);
+  }
 };
+
+/// What a ghost carries: x y z h kind vx vy vz.
+constexpr std::size_t GhostFields = 8;
 
 /// Lower and upper corners of all ranks' particles.
 Box GlobalBounds(const raysuite::RankReduction& ranks, const std::vector<double>& xyz)
@@ -70,34 +115,49 @@ Box GlobalBounds(const raysuite::RankReduction& ranks, const std::vector<double>
 
 /// This rank's particles moved to the ranks whose boxes hold them: returns
 /// the particles in this rank's box (its own that stay, then the others').
-std::vector<double> Redistributed(vtkMultiProcessController* controller,
-  const vtkGhostedParticleKernels::Particles& p, const raysuite::SpatialPartition& partition, std::uint64_t& moved)
+Held Redistributed(vtkMultiProcessController* controller, const vtkGhostedParticleKernels::Particles& p,
+  bool velocity, const raysuite::SpatialPartition& partition, std::uint64_t& moved)
 {
   const int me = controller->GetLocalProcessId();
   auto out = std::vector<std::vector<double>>(std::size_t(partition.GetNumberOfDomains()));
   for (std::size_t k = 0; k < p.Count; ++k)
   {
-    const double x[3] = { p.XYZ[3 * k], p.XYZ[3 * k + 1], p.XYZ[3 * k + 2] };
+    const std::size_t i = std::size_t(p.Valid[k]);
+    const double x[3] = { p.XYZ[3 * i], p.XYZ[3 * i + 1], p.XYZ[3 * i + 2] };
     int to = -1;
     partition.ForEachOverlapping(x, x, [&to](int d) { to = to < 0 ? d : to; }); // a face: the first box
     std::vector<double>& o = out[std::size_t(std::max(to, 0))];
     o.insert(o.end(), x, x + 3);
-    o.push_back(p.H[k]);
-    o.push_back(double(p.Kinds[k]));
+    o.push_back(p.H[i]);
+    o.push_back(double(p.Kinds[i]));
     for (std::size_t a = 0; a < 3; ++a)
     {
-      o.push_back(p.Velocity ? p.Velocity[3 * k + a] : 0.0);
+      o.push_back(p.Velocity ? p.Velocity[3 * i + a] : 0.0);
     }
     o.push_back(double(me));
-    o.push_back(double(p.Rows[k]));
+    o.push_back(double(i));
   }
   std::vector<int> offsets;
   const std::vector<double> others = vtkControllerAllToAll::Exchange(controller, out, offsets, moved);
-  std::vector<double> mine = std::move(out[std::size_t(me)]);
-  mine.insert(mine.end(), others.begin(), others.end());
-  return mine;
+  Held held;
+  held.Velocity = velocity;
+  const std::vector<double>* parts[] = { &out[std::size_t(me)], &others };
+  for (const std::vector<double>* rows : parts)
+  {
+    held.Append(rows->data(), rows->size() / RowFields, RowFields);
+    for (std::size_t k = 0; k < rows->size(); k += RowFields)
+    {
+      held.Origins.push_back((*rows)[k + OriginRank]);
+      held.Origins.push_back((*rows)[k + OriginRow]);
+    }
+    if (rows == &out[std::size_t(me)])
+    {
+      std::vector<double>().swap(out[std::size_t(me)]);
+    }
+  }
+  held.Own = held.Size();
+  return held;
 }
-
 double DistanceToBox(const double* p, const Box& b)
 {
   double d2 = 0.0;
@@ -109,88 +169,64 @@ double DistanceToBox(const double* p, const Box& b)
   return std::sqrt(d2);
 }
 
-/// own: this rank's particles in its box; appends the other ranks'
-/// particles within width of this rank's box as ghosts.
-Held WithGhosts(vtkMultiProcessController* controller, const std::vector<double>& own,
-  const raysuite::SpatialPartition& partition, double width, std::uint64_t& moved)
+/// Replaces held's ghosts by the other ranks' particles within width of
+/// this rank's box.
+void WithGhosts(vtkMultiProcessController* controller, Held& held, const raysuite::SpatialPartition& partition,
+  double width, std::uint64_t& moved)
 {
   const int ranks = partition.GetNumberOfDomains(), me = controller->GetLocalProcessId();
-  Held held;
-  held.Own = own.size() / RowFields;
-  held.Lent.resize(std::size_t(ranks));
+  held.DropGhosts();
+  held.Lent.assign(std::size_t(ranks), {});
+  held.GhostOffsets.clear();
   auto out = std::vector<std::vector<double>>(std::size_t(ranks));
+  double r[GhostFields];
   for (std::size_t k = 0; k < held.Own; ++k)
   {
-    const double* r = &own[RowFields * k];
     for (int d = 0; d < ranks; ++d)
     {
-      if (d != me && DistanceToBox(r, partition.GetBox(d)) <= width)
+      if (d != me && DistanceToBox(&held.XYZ[3 * k], partition.GetBox(d)) <= width)
       {
-        out[std::size_t(d)].insert(out[std::size_t(d)].end(), r, r + RowFields);
+        held.Row(k, r);
+        out[std::size_t(d)].insert(out[std::size_t(d)].end(), r, r + GhostFields);
         held.Lent[std::size_t(d)].push_back(k);
       }
     }
   }
   std::vector<int> offsets;
   const std::vector<double> ghosts = vtkControllerAllToAll::Exchange(controller, out, offsets, moved);
-  held.Rows.reserve(own.size() + ghosts.size());
-  held.Rows = own;
-  held.Rows.insert(held.Rows.end(), ghosts.begin(), ghosts.end());
+  held.Append(ghosts.data(), ghosts.size() / GhostFields, GhostFields);
   for (const int o : offsets)
   {
-    held.GhostOffsets.push_back(held.Own + std::size_t(o) / RowFields);
+    held.GhostOffsets.push_back(held.Own + std::size_t(o) / GhostFields);
   }
-  return held;
 }
 
 /// Where the core writes each own particle's results: its output row when
 /// it came from this rank, else one of the extra rows after outputRows.
 std::vector<std::int64_t> OwnRows(const Held& held, int me, std::size_t outputRows)
 {
-  std::vector<std::int64_t> rows(held.Rows.size() / RowFields, -1);
+  std::vector<std::int64_t> rows(held.Size(), -1);
   std::size_t extra = outputRows;
   for (std::size_t k = 0; k < held.Own; ++k)
   {
-    const double* r = &held.Rows[RowFields * k];
-    rows[k] = int(r[OriginRank]) == me ? std::int64_t(r[OriginRow]) : std::int64_t(extra++);
+    const bool mine = int(held.Origins[2 * k]) == me;
+    rows[k] = mine ? std::int64_t(held.Origins[2 * k + 1]) : std::int64_t(extra++);
   }
   return rows;
 }
 
 /// The ghosted core over what this rank holds, into results' rows.
-raysuite::KernelSummary Run(Held& held, const std::vector<std::int64_t>& rows, bool velocity,
+raysuite::KernelSummary Run(const Held& held, const std::vector<std::int64_t>& rows, bool velocity,
   const raysuite::KernelSettings& settings, double cellSize, const Box& bounds, const vtkGhostComponentMerge& merge,
   const raysuite::RankReduction& ranks, const raysuite::KernelArrays& results)
 {
-  const std::size_t n = held.Rows.size() / RowFields;
-  std::vector<double> xyz(3 * n), h(n), v(velocity ? 3 * n : 0);
-  std::vector<raysuite::BoundaryKind> kinds(n);
-  for (std::size_t k = 0; k < n; ++k)
-  {
-    const double* r = &held.Rows[RowFields * k];
-    std::copy_n(r, 3, &xyz[3 * k]);
-    h[k] = r[3];
-    kinds[k] = raysuite::BoundaryKind(int(r[Kind]));
-    if (velocity)
-    {
-      std::copy_n(r + Velocity, 3, &v[3 * k]);
-    }
-  }
-  // Only where its own particles came from is needed past here.
-  held.Origins.resize(2 * held.Own);
-  for (std::size_t k = 0; k < held.Own; ++k)
-  {
-    held.Origins[2 * k] = held.Rows[RowFields * k + OriginRank];
-    held.Origins[2 * k + 1] = held.Rows[RowFields * k + OriginRow];
-  }
-  std::vector<double>().swap(held.Rows);
   const double origin[3] = { bounds[0], bounds[2], bounds[4] };
   raysuite::KernelInput in;
-  in.Count = n;
-  in.XYZ = xyz.data();
-  in.H = h.data();
-  in.Kinds = kinds.data();
-  in.Velocity = velocity ? raysuite::RealInput(v.data()) : raysuite::RealInput();
+  in.Count = held.Size();
+  in.XYZ = held.XYZ.data();
+  in.H = held.H.data();
+  in.Kinds = held.Kinds.data();
+  in.Velocity = velocity ? raysuite::RealInput(held.V.data()) : raysuite::RealInput();
   in.Owned = held.Own;
   in.CellSize = cellSize;
   in.GridOrigin = origin;
@@ -274,18 +310,19 @@ raysuite::KernelSummary vtkGhostedParticleKernels::Compute(vtkMultiProcessContro
 {
   const vtkControllerRankReduction ranks(controller);
   std::vector<double> positions(3 * particles.Count);
-  for (std::size_t k = 0; k < 3 * particles.Count; ++k)
-  {
-    positions[k] = particles.XYZ[k];
-  }
-  const Box bounds = GlobalBounds(ranks, positions);
   // The common grid: all ranks' average h, from the corner of all particles.
   double hSum = 0.0, hMax = 0.0;
   for (std::size_t k = 0; k < particles.Count; ++k)
   {
-    hSum += particles.H[k];
-    hMax = std::max(hMax, particles.H[k]);
+    const std::size_t i = std::size_t(particles.Valid[k]);
+    for (std::size_t a = 0; a < 3; ++a)
+    {
+      positions[3 * k + a] = particles.XYZ[3 * i + a];
+    }
+    hSum += particles.H[i];
+    hMax = std::max(hMax, particles.H[i]);
   }
+  const Box bounds = GlobalBounds(ranks, positions);
   std::vector<std::uint64_t> count{ particles.Count };
   ranks.Sum(count);
   double hTotal = 0.0;
@@ -295,21 +332,20 @@ raysuite::KernelSummary vtkGhostedParticleKernels::Compute(vtkMultiProcessContro
   const raysuite::SpatialPartition partition =
     raysuite::SpatialPartition::Build(positions.data(), particles.Count, bounds, ranks.GetNumberOfRanks(), ranks);
   std::vector<double>().swap(positions);
-  const std::vector<double> own = Redistributed(controller, particles, partition, traffic.BytesMoved);
+  Held held = Redistributed(controller, particles, velocity, partition, traffic.BytesMoved);
 
   // First with kernels reaching 2 h_max (the dam break's reach 1.8 h), again
   // wider if they reach further (collective: MaxSemiAxis is every rank's).
   double width = raysuite::KernelInput::GhostWidth(settings, hMax, 2.0 * hMax);
   std::size_t lent = 0; // particles of other ranks this rank shapes
-  for (std::size_t k = 0; k < own.size(); k += RowFields)
+  for (std::size_t k = 0; k < held.Own; ++k)
   {
-    lent += int(own[k + OriginRank]) != ranks.GetRank();
+    lent += int(held.Origins[2 * k]) != ranks.GetRank();
   }
   const raysuite::KernelArrays results = allocate(lent);
   for (traffic.Rounds = 1;; ++traffic.Rounds)
   {
-    Held held = WithGhosts(controller, own, partition, width, traffic.BytesMoved);
-    const std::size_t ghosts = held.Rows.size() / RowFields - held.Own;
+    WithGhosts(controller, held, partition, width, traffic.BytesMoved);
     const vtkGhostComponentMerge merge(controller, held.Lent, held.GhostOffsets);
     const std::vector<std::int64_t> rows = OwnRows(held, ranks.GetRank(), particles.OutputRows);
     raysuite::KernelSummary summary = Run(held, rows, velocity, settings, cellSize, bounds, merge, ranks, results);
@@ -320,7 +356,7 @@ raysuite::KernelSummary vtkGhostedParticleKernels::Compute(vtkMultiProcessContro
       continue;
     }
     traffic.Own = held.Own;
-    traffic.Ghosts = ghosts;
+    traffic.Ghosts = held.Size() - held.Own;
     traffic.GhostWidth = width;
     SendBack(controller, held, rows, results, traffic.BytesMoved);
     return summary;

@@ -22,16 +22,16 @@ class vtkMultiProcessController;
 class vtkGhostedParticleKernels
 {
 public:
-  /// This rank's valid particles as the filter holds them: particle k is
-  /// row Rows[k] of the output.
+  /// This rank's particles as the filter holds them (one row per input
+  /// point, read in place); the valid ones are the rows Valid[0 .. Count).
   struct Particles
   {
     std::size_t Count = 0;
+    const long long* Valid = nullptr;
     raysuite::RealInput XYZ;
     const double* H = nullptr;
     const raysuite::BoundaryKind* Kinds = nullptr;
     raysuite::RealInput Velocity; ///< may be null on every rank
-    const std::int64_t* Rows = nullptr;
     std::size_t OutputRows = 0; ///< rows of the output (valid and skipped particles)
   };
 

@@ -38,7 +38,7 @@ raysuite::SpatialPartition::Box vtkFluidSurfaceDomainExchange::GlobalBounds(
 }
 
 vtkFluidSurfaceDomainExchange::Result vtkFluidSurfaceDomainExchange::Exchange(
-  vtkMultiProcessController* controller, const raysuite::SurfaceKernels& local, double margin)
+  vtkMultiProcessController* controller, raysuite::SurfaceKernels&& local, double margin)
 {
   Result result;
   result.Kernels.AverageH = local.AverageH;
@@ -59,10 +59,13 @@ vtkFluidSurfaceDomainExchange::Result vtkFluidSurfaceDomainExchange::Exchange(
 
   std::vector<int> offsets;
   std::uint64_t moved = 0;
-  std::vector<std::vector<double>> buffers = raysuite::DomainKernels::Split(local, partition, margin);
+  // What stays is kept in place (one copy of the kernels), what others
+  // need goes out.
+  const int me = ranks.GetRank();
+  std::vector<std::vector<double>> buffers = raysuite::DomainKernels::Split(local, partition, margin, me);
+  raysuite::DomainKernels::KeepOverlapping(local, result.Domain, margin);
+  result.Kernels = std::move(local);
   const std::vector<double> received = vtkControllerAllToAll::Exchange(controller, buffers, offsets, moved);
-  const std::vector<double>& mine = buffers[std::size_t(ranks.GetRank())];
-  raysuite::DomainKernels::Append(mine.data(), mine.size(), result.Kernels);
   for (std::size_t r = 0; r + 1 < offsets.size(); ++r)
   {
     if (offsets[r + 1] > offsets[r])

@@ -27,12 +27,12 @@ public:
     std::uint64_t BytesMoved = 0; ///< sent to and received from other ranks
   };
 
-  /// local: this rank's kernels, with the same AttributeComponents on
-  /// every rank; margin: how far outside its box a rank also needs the
+  /// local: this rank's kernels (consumed), with the same
+  /// AttributeComponents on every rank; margin: how far outside its box a rank also needs the
   /// kernels (the reach of its ambient occlusion rays). Empty everywhere:
   /// an empty result with an empty domain.
   static Result Exchange(
-    vtkMultiProcessController* controller, const raysuite::SurfaceKernels& local, double margin = 0.0);
+    vtkMultiProcessController* controller, raysuite::SurfaceKernels&& local, double margin = 0.0);
 
 private:
   static raysuite::SpatialPartition::Box GlobalBounds(

@@ -470,7 +470,7 @@ bool vtkFluidSurfaceMapper::Prepare(bool sortLast)
     // out make them exact; shadow rays reach across the scene (not exact).
     const double margin = this->AmbientOcclusionSamples > 0 ? this->AmbientOcclusionDistance * this->AverageH : 0.0;
     vtkFluidSurfaceDomainExchange::Result mine =
-      vtkFluidSurfaceDomainExchange::Exchange(this->Controller, k, margin);
+      vtkFluidSurfaceDomainExchange::Exchange(this->Controller, std::move(k), margin);
     k = std::move(mine.Kernels);
     this->Domain = mine.Domain;
     this->DomainCounters = { vtkIdType(mine.OwnKernels), vtkIdType(mine.GhostKernels),

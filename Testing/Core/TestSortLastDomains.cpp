@@ -440,6 +440,31 @@ TEST(SortLastDomains, CompositeOfDomainsEqualsTheWholeImage)
   }
 }
 
+TEST(SortLastDomains, KeepingInPlaceKeepsWhatSplitSends)
+{
+  const SurfaceKernels all = Scene();
+  const std::vector<double> centres = Centres(all);
+  const SpatialPartition p =
+    SpatialPartition::Build(centres.data(), centres.size() / 3, BoundsOf(all, 0.3), 3, RankReduction());
+  for (const double margin : { 0.0, 0.05 })
+  {
+    const auto buffers = DomainKernels::Split(all, p, margin);
+    for (int d = 0; d < 3; ++d)
+    {
+      SurfaceKernels kept = all;
+      DomainKernels::KeepOverlapping(kept, p.GetBox(d), margin);
+      SurfaceKernels sent;
+      DomainKernels::Append(buffers[std::size_t(d)].data(), buffers[std::size_t(d)].size(), sent);
+      EXPECT_EQ(kept.Center, sent.Center) << "domain " << d << ", margin " << margin;
+      EXPECT_EQ(kept.G, sent.G);
+      EXPECT_EQ(kept.SphereCenter, sent.SphereCenter);
+      EXPECT_EQ(kept.SphereRadius, sent.SphereRadius);
+      EXPECT_LT(kept.GetNumberOfKernels(), all.GetNumberOfKernels());
+    }
+    EXPECT_EQ(DomainKernels::Split(all, p, margin, 1)[1].size(), 2u) << "the skipped domain gets its header only";
+  }
+}
+
 TEST(SortLastDomains, AKernelStraddlingThreeDomainsReachesEach)
 {
   // Three domains of a plane of points: they meet on a line, where the

@@ -28,8 +28,59 @@ void PutKernel(const SurfaceKernels& k, std::size_t i, std::vector<double>& out)
 }
 } // namespace
 
+namespace
+{
+// Whether [lo, hi] grown by margin meets box.
+bool Meets(const double* c, const double* half, double margin, const SpatialPartition::Box& b)
+{
+  for (int a = 0; a < 3; ++a)
+  {
+    if (c[a] + half[a] + margin < b[2 * a] || c[a] - half[a] - margin > b[2 * a + 1])
+    {
+      return false;
+    }
+  }
+  return true;
+}
+} // namespace
+
+void DomainKernels::KeepOverlapping(SurfaceKernels& k, const SpatialPartition::Box& box, double margin)
+{
+  const std::size_t nc = std::size_t(k.AttributeComponents);
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < k.GetNumberOfKernels(); ++i)
+  {
+    if (Meets(&k.Center[3 * i], &k.Extent[3 * i], margin, box))
+    {
+      std::copy_n(&k.Center[3 * i], 3, &k.Center[3 * kept]);
+      std::copy_n(&k.G[9 * i], 9, &k.G[9 * kept]);
+      k.Coefficient[kept] = k.Coefficient[i];
+      std::copy_n(&k.Extent[3 * i], 3, &k.Extent[3 * kept]);
+      std::copy_n(k.Attribute.data() + nc * i, nc, k.Attribute.data() + nc * kept);
+      ++kept;
+    }
+  }
+  k.Center.resize(3 * kept);
+  k.G.resize(9 * kept);
+  k.Coefficient.resize(kept);
+  k.Extent.resize(3 * kept);
+  k.Attribute.resize(nc * kept);
+  std::size_t spheres = 0;
+  for (std::size_t i = 0; i < k.GetNumberOfSpheres(); ++i)
+  {
+    const double r[3] = { k.SphereRadius[i], k.SphereRadius[i], k.SphereRadius[i] };
+    if (Meets(&k.SphereCenter[3 * i], r, margin, box))
+    {
+      std::copy_n(&k.SphereCenter[3 * i], 3, &k.SphereCenter[3 * spheres]);
+      k.SphereRadius[spheres++] = k.SphereRadius[i];
+    }
+  }
+  k.SphereCenter.resize(3 * spheres);
+  k.SphereRadius.resize(spheres);
+}
+
 std::vector<std::vector<double>> DomainKernels::Split(
-  const SurfaceKernels& k, const SpatialPartition& partition, double margin)
+  const SurfaceKernels& k, const SpatialPartition& partition, double margin, int skip)
 {
   const int domains = partition.GetNumberOfDomains();
   using Lists = std::vector<std::vector<std::size_t>>;
@@ -42,7 +93,12 @@ std::vector<std::vector<double>> DomainKernels::Split(
       lo[a] = k.Center[3 * i + a] - k.Extent[3 * i + a] - margin;
       hi[a] = k.Center[3 * i + a] + k.Extent[3 * i + a] + margin;
     }
-    partition.ForEachOverlapping(lo, hi, [&](int d) { kernelsOf[std::size_t(d)].push_back(i); });
+    partition.ForEachOverlapping(lo, hi, [&](int d) {
+      if (d != skip)
+      {
+        kernelsOf[std::size_t(d)].push_back(i);
+      }
+    });
   }
   for (std::size_t i = 0; i < k.GetNumberOfSpheres(); ++i)
   {
@@ -52,7 +108,12 @@ std::vector<std::vector<double>> DomainKernels::Split(
       lo[a] = k.SphereCenter[3 * i + a] - k.SphereRadius[i] - margin;
       hi[a] = k.SphereCenter[3 * i + a] + k.SphereRadius[i] + margin;
     }
-    partition.ForEachOverlapping(lo, hi, [&](int d) { spheresOf[std::size_t(d)].push_back(i); });
+    partition.ForEachOverlapping(lo, hi, [&](int d) {
+      if (d != skip)
+      {
+        spheresOf[std::size_t(d)].push_back(i);
+      }
+    });
   }
   const std::size_t perKernel = KernelFields + std::size_t(k.AttributeComponents);
   auto buffers = std::vector<std::vector<double>>(std::size_t(domains));
