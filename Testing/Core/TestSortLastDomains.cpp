@@ -440,6 +440,46 @@ TEST(SortLastDomains, CompositeOfDomainsEqualsTheWholeImage)
   }
 }
 
+TEST(SortLastDomains, ADropletExactlyOnAFaceIsRenderedOnce)
+{
+  // The scene split in two along x, and an isolated droplet centred on the
+  // face: both boxes hold it, the composite shows it as one rank does.
+  SurfaceKernels all = Scene();
+  all.Center.insert(all.Center.end(), { 0.11, 0.36, 0.11 });
+  all.G.insert(all.G.end(), { 40, 0, 0, 0, 40, 0, 0, 0, 40 });
+  all.Coefficient.push_back(1.0);
+  all.Extent.insert(all.Extent.end(), { 0.025, 0.025, 0.025 });
+  // Two points give one cut along x; the droplet is then centred on it.
+  const SpatialPartition::Box bounds = BoundsOf(all, 0.3);
+  const std::vector<double> two = { 0.0, 0.2, 0.1, 0.22, 0.2, 0.1 };
+  const SpatialPartition p = SpatialPartition::Build(two.data(), 2, bounds, 2, RankReduction(), 2);
+  ASSERT_EQ(p.GetBox(0)[1], p.GetBox(1)[0]);
+  all.Center[all.Center.size() - 3] = p.GetBox(0)[1];
+  FluidSurfaceRayCaster whole;
+  whole.Build(all);
+  int holders = 0;
+  for (const auto& b : DomainKernels::Split(all, p))
+  {
+    SurfaceKernels k;
+    DomainKernels::Append(b.data(), b.size(), k);
+    holders += !k.Center.empty() && k.Center[3 * (k.GetNumberOfKernels() - 1) + 1] == 0.36;
+  }
+  EXPECT_EQ(holders, 2) << "both boxes hold the droplet on their face";
+  const Camera camera{ View(Eigen::Vector3d(-0.3, 0.6, 0.7), Eigen::Vector3d(0.11, 0.3, 0.11), true,
+    double(Width) / Height), false };
+  const SurfaceImage reference =
+    SurfaceImageRenderer::Render(whole, camera.WorldToNdc.data(), Width, Height, SurfaceShading(), false);
+  const SurfaceImage composite = Composite(all, p, camera, true);
+  EXPECT_LE(BadPixels(composite, reference), MaxBadPixels);
+  // Negative control: the droplet left out of both boxes.
+  SurfaceKernels dry = all;
+  dry.Center.resize(dry.Center.size() - 3);
+  dry.G.resize(dry.G.size() - 9);
+  dry.Coefficient.pop_back();
+  dry.Extent.resize(dry.Extent.size() - 3);
+  EXPECT_GT(BadPixels(Composite(dry, p, camera, true), reference), 2 * MaxBadPixels);
+}
+
 TEST(SortLastDomains, KeepingInPlaceKeepsWhatSplitSends)
 {
   const SurfaceKernels all = Scene();
