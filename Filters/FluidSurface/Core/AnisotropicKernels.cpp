@@ -174,7 +174,7 @@ std::vector<std::int32_t> MergedLabels(const ComponentMerge& merge, const std::v
   return out;
 }
 
-/// Runs body(i) in parallel for i in [begin, end): a rank's share.
+/// Runs body(i) in parallel for i in [begin, end).
 template <typename Body>
 void ParallelFor(std::size_t begin, std::size_t end, Body body)
 {
@@ -351,13 +351,8 @@ KernelSummary AnisotropicKernels::Compute(
   StepClock clock(out.StepSeconds);
   auto rowOf = [&results](std::size_t i) { return results.Row ? results.Row[i] : std::int64_t(i); };
   // Ghosted: this rank holds its own particles and ghosts around them and
-  // works on all of them; ranks only reduce. Else (thesis 3.5) every rank
-  // holds all particles and each step is split over the ranks.
+  // works on all of them; ranks only reduce. Else it works on all it holds.
   const bool ghosted = in.Owned != KernelInput::AllOwned;
-  const RankReduction alone;
-  const RankReduction& split = ghosted ? alone : ranks;
-  const int rank = split.GetRank();
-  const bool distributed = split.GetNumberOfRanks() > 1;
   auto own = [&in](std::size_t i) { return i < in.Owned; };
 
   // Particles with a non-finite position, h or velocity are left out (and
@@ -454,12 +449,12 @@ KernelSummary AnisotropicKernels::Compute(
   // Thick boundary: within r_b h_i of a boundary (free surface, wall or
   // isolated) particle i. Each boundary particle marks its own r_b h_i ball
   // (relaxed atomic stores of the same value: no race, and no query wider
-  // than needed when h varies); the ranks' marks are or-reduced.
-  const std::vector<std::size_t> particleShare = split.Shares(m);
+  // than needed when h varies).
+
   LargeVector<std::uint8_t> thick(m, 0);
   {
     std::vector<std::atomic<std::uint8_t>> marks(m);
-    ParallelFor(particleShare[rank], particleShare[rank + 1], [&](std::size_t i) {
+    ParallelFor(0, m, [&](std::size_t i) {
       if (kind[i] != BoundaryKind::Inner)
       {
         grid.ForEachInRadius(&x[3 * i], s.ThickBoundaryRadius * h[i],
@@ -471,7 +466,6 @@ KernelSummary AnisotropicKernels::Compute(
       thick[k] = marks[k].load(std::memory_order_relaxed);
     }
   }
-  split.Or(thick.data(), m);
   LargeVector<Index> thickList;
   LargeVector<std::int32_t> local(m, -1);
   for (std::size_t k = 0; k < m; ++k)
@@ -483,17 +477,14 @@ KernelSummary AnisotropicKernels::Compute(
     }
   }
   const std::size_t t = thickList.size();
-  const std::vector<std::size_t> share = split.Shares(t);
-  const std::size_t first = share[rank], last = share[rank + 1];
   clock.Done("thick boundary");
 
   // Connected components of the thick boundary: i and j are connected when
   // |x_i - x_j| <= r_cc h_i (thesis 3.4.2), union-find over the edges
-  // gathered in parallel from each particle's own r_cc h_i ball. Each rank
-  // joins the edges of its share; the partial labelings (a root per
-  // particle) are then merged by the same union-find.
+  // gathered in parallel from each particle's own r_cc h_i ball (ghosted,
+  // KernelInput::Merge joins them with the other ranks').
   tbb::enumerable_thread_specific<std::vector<std::pair<Index, Index>>> edges;
-  ParallelFor(first, last, [&](std::size_t a) {
+  ParallelFor(0, t, [&](std::size_t a) {
     const Index i = thickList[a];
     auto& mine = edges.local();
     grid.ForEachInRadius(&x[3 * i], s.ComponentRadius * h[i], [&](Index j, double d2) {
@@ -511,22 +502,6 @@ KernelSummary AnisotropicKernels::Compute(
     for (const auto& [a, b] : mine)
     {
       sets.Union(a, b);
-    }
-  }
-  if (distributed)
-  {
-    std::vector<std::uint32_t> roots(t);
-    for (std::size_t a = 0; a < t; ++a)
-    {
-      roots[a] = sets.Find(std::uint32_t(a));
-    }
-    const std::vector<std::uint32_t> all = split.AllGather(roots);
-    for (std::size_t r = 0; r < all.size(); r += t)
-    {
-      for (std::size_t a = 0; a < t; ++a)
-      {
-        sets.Union(std::uint32_t(a), all[r + a]);
-      }
     }
   }
   // Numbered in the grid's order: independent of the input order.
@@ -547,10 +522,10 @@ KernelSummary AnisotropicKernels::Compute(
 
   // One Laplacian smoothing pass (eq. 3.4, 3.5) of thick particles, and
   // their neighbour counts within h for the isolated test (needed only by
-  // the same share's kernels, so not exchanged).
+  // the kernels).
   LargeVector<double> moved(3 * t, 0.0);
   LargeVector<std::uint32_t> neighbors(t, 0);
-  ParallelFor(first, last, [&](std::size_t a) {
+  ParallelFor(0, t, [&](std::size_t a) {
     const Index i = thickList[a];
     const double rs = s.SmoothingRadius * h[i];
     double sw = 0.0;
@@ -573,18 +548,15 @@ KernelSummary AnisotropicKernels::Compute(
     const Vec3 p = xi + lambda * sum / sw; // sw >= 1: the particle itself
     std::copy_n(p.data(), 3, &moved[3 * a]);
   });
-  std::vector<std::size_t> blocks(share.size());
-  std::transform(share.begin(), share.end(), blocks.begin(), [](std::size_t o) { return 3 * o; });
-  split.AllGatherBlocks(moved.data(), blocks);
   // Smoothed positions: moved for thick particles, x for inner ones.
   auto smoothed = [&](Index j) { return thick[j] ? At(moved, std::size_t(local[j])) : At(x, j); };
   clock.Done("smoothing");
 
   // Kernel scaling k_s(h) from a sample of the inner particles with full
   // neighbourhoods, chosen by a hash of each one's data: the same sample
-  // whatever the order of the particles and however ranks split them. The
-  // samples are split over the ranks too (ghosted: each rank its own) and
-  // gathered, so every rank fits the same curve.
+  // whatever the order of the particles and however ranks split them.
+  // Ghosted, each rank samples its own and all are gathered, so every rank
+  // fits the same curve.
   std::vector<Index> innerList;
   for (std::size_t k = 0; k < m; ++k)
   {
@@ -600,9 +572,8 @@ KernelSummary AnisotropicKernels::Compute(
   }
   innerList = SampledInner(innerList, innerCount[0], s.ScalingSamples, x, h.data());
   const std::size_t samples = innerList.size();
-  const std::vector<std::size_t> sampleShare = split.Shares(samples);
   std::vector<double> sampled(2 * samples, 0.0); // h, k_s
-  ParallelFor(sampleShare[rank], sampleShare[rank + 1], [&](std::size_t a) {
+  ParallelFor(0, samples, [&](std::size_t a) {
     const Index i = innerList[a];
     WeightedMoments moments;
     const Vec3 xi = At(x, i);
@@ -617,9 +588,6 @@ KernelSummary AnisotropicKernels::Compute(
       sampled[2 * a + 1] = det > 0.0 ? std::cbrt(1.0 / det) : 0.0;
     }
   });
-  std::transform(sampleShare.begin(), sampleShare.end(), blocks.begin(),
-    [](std::size_t o) { return 2 * o; });
-  split.AllGatherBlocks(sampled.data(), blocks);
   if (ghosted)
   {
     sampled = GatheredBlocks(sampled, ranks);
@@ -644,7 +612,7 @@ KernelSummary AnisotropicKernels::Compute(
   // found on the unsmoothed ones, as the thesis reuses its cache), or the
   // velocity-stretched ellipsoid of isolated particles.
   LargeVector<double> shapes(ShapeStride * t, 0.0);
-  ParallelFor(first, last, [&](std::size_t a) {
+  ParallelFor(0, t, [&](std::size_t a) {
     const Index i = thickList[a];
     Ellipsoid e;
     bool pca = neighbors[a] >= s.FewNeighbors;
@@ -674,9 +642,6 @@ KernelSummary AnisotropicKernels::Compute(
     axes = e.A;
     p[12] = pca ? 0.0 : 1.0;
   });
-  std::transform(share.begin(), share.end(), blocks.begin(),
-    [](std::size_t o) { return ShapeStride * o; });
-  split.AllGatherBlocks(shapes.data(), blocks);
   auto longestAxis = [&shapes](std::size_t a) { return shapes[ShapeStride * a + 9]; };
   clock.Done("kernels");
 
@@ -739,7 +704,11 @@ KernelSummary AnisotropicKernels::Compute(
     }
     HashGrid<double> kernelGrid;
     kernelGrid.Build(classXYZ.data(), list.size(), reach, corner);
-    ParallelFor(first, last, [&](std::size_t a) {
+    ParallelFor(0, t, [&](std::size_t a) {
+      if (ghosted && !own(valid[thickList[a]]))
+      {
+        return; // a ghost's density is its own rank's to compute
+      }
       const Vec3 si = At(moved, a);
       double sum = 0.0;
       kernelGrid.ForEachInRadius(si.data(), reach, [&](Index k, double d2) {
@@ -753,7 +722,6 @@ KernelSummary AnisotropicKernels::Compute(
       rho[a] += sum; // in total >= det(G_a): the particle itself at distance 0
     });
   }
-  split.AllGatherBlocks(rho.data(), share);
   clock.Done("densities");
 
   // Scatter into the caller's rows.
@@ -807,8 +775,7 @@ KernelSummary AnisotropicKernels::Compute(
     }
     if (results.PreprocessedBy)
     {
-      results.PreprocessedBy[r] = std::int32_t(
-        std::upper_bound(share.begin(), share.end(), a) - share.begin() - 1);
+      results.PreprocessedBy[r] = std::int32_t(ranks.GetRank());
     }
     const RowMat3 gRow = g[a];
     const Mat3 inverse = rotation * axes.asDiagonal() * rotation.transpose();

@@ -147,12 +147,9 @@ struct KernelOutput : KernelSummary
 /// GridOrigin every own particle sees the neighbours, in the order, one rank
 /// holding all particles sees: its results are one rank's.
 ///
-/// Replicated, as in thesis 3.5: every rank holds the complete particle set
-/// (in the same order) and each step runs on one share per rank, then the
-/// shares are exchanged: thick-boundary marks or-reduced, partial component
-/// labelings merged with the same union-find, smoothed positions, scaling
-/// samples, kernels and densities all-gathered. Every rank ends with the
-/// full result, bit-identical to one rank's.
+/// (Thesis 3.5 gives every rank the complete particle set and splits each
+/// step over the ranks; that replicated the data on every rank and is not
+/// done.)
 ///
 /// Deviation, on purpose: eq. 3.10 reads G = R(e_x, v) S^-1 / h, whose norm
 /// ||G r|| = ||S^-1 r|| / h ignores R, so the ellipsoid would stay along x.
