@@ -56,8 +56,11 @@ def main():
     # when rank 0 holds none, it arrives through ParaView's fetch with 11
     # significant digits (every per-particle h above is equal to the bit).
     digits = 1e-10 if split in ("one", "empty-first") else 0.0
-    rt.check(np.allclose(one["estimated"], two["estimated"], rtol=digits, atol=0.0, equal_nan=True),
+    same = lambda a, b: np.allclose(a, b, rtol=digits, atol=0.0, equal_nan=True)  # noqa: E731
+    rt.check(same(one["estimated"], two["estimated"]),
              "estimated h differs: %r vs %r" % (one["estimated"], two["estimated"]))
+    # Measured: 2e-11 relative with an empty rank 0; an estimate 1e-9 off fails.
+    rt.check(not same(one["estimated"], one["estimated"] * (1 + 1e-9)), "the h tolerance passes a wrong estimate")
     print("1 rank == %d ranks (%s split) for %d particles (%s), rank 1 held %.0f%%"
           % (ranks, split, len(one["id"]), ", ".join(compared), 100 * share))
     if "worker" in one:
