@@ -60,7 +60,11 @@ def main():
     rt.check(same(one["estimated"], two["estimated"]),
              "estimated h differs: %r vs %r" % (one["estimated"], two["estimated"]))
     # Measured: 2e-11 relative with an empty rank 0; an estimate 1e-9 off fails.
-    rt.check(not same(one["estimated"], one["estimated"] * (1 + 1e-9)), "the h tolerance passes a wrong estimate")
+    # (With h from an array nothing is estimated: NaN on both, nothing to perturb.)
+    if np.all(np.isfinite(one["estimated"])):
+        rt.check(not same(one["estimated"], one["estimated"] * (1 + 1e-9)), "the h tolerance passes a wrong estimate")
+    else:
+        rt.check("SmoothingLengthArray=h" in properties, "estimated h is NaN: %r" % one["estimated"])
     print("1 rank == %d ranks (%s split) for %d particles (%s), rank 1 held %.0f%%"
           % (ranks, split, len(one["id"]), ", ".join(compared), 100 * share))
     if "worker" in one:
