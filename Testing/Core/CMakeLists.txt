@@ -14,6 +14,8 @@ gtest_discover_tests(RaySuiteCoreTests PROPERTIES LABELS "core")
 
 add_executable(RaySuiteContourTreeTests TestContourTree.cpp TestLayeredDepthRenderer.cpp)
 target_link_libraries(RaySuiteContourTreeTests PRIVATE RaySuite::ContourTreeCore GTest::gtest_main)
+# The distributed contour tree, its blocks run as threads.
+target_sources(RaySuiteContourTreeTests PRIVATE TestBlockContourTree.cpp)
 raysuite_target_warnings(RaySuiteContourTreeTests)
 gtest_discover_tests(RaySuiteContourTreeTests PROPERTIES LABELS "core")
 

@@ -2,6 +2,8 @@
 # callable from simulation code in situ.
 add_library(RaySuiteContourTreeCore STATIC
   BranchDecomposition.cpp
+  BlockContourTree.cpp
+  BoundaryTrees.cpp
   BranchSimplification.cpp
   ContourTree.cpp
   ContourTreeSegmentation.cpp

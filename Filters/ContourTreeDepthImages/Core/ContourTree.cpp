@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "ContourTree.h"
 
+#include <algorithm>
 #include <stdexcept>
 
+#include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 
 namespace raysuite::ctdi
@@ -133,7 +135,33 @@ ContourTree ContourTree::Reduce(const std::vector<std::uint32_t>& arcs, const Ve
       if (regular(lo) && !regular(hi))
         tree.Superarcs[tree.VertexArc[lo]].High = tree.VertexArc[hi] & ~SupernodeFlag;
     }
+  tree.NumberSuperarcs();
   return tree;
+}
+
+void ContourTree::NumberSuperarcs()
+{
+  // By (Low, High): a tree has one arc per pair, so the numbering depends
+  // on the tree alone, not on the order its vertices were visited in.
+  const std::size_t na = Superarcs.size();
+  std::vector<std::uint32_t> byEnds(na), renamed(na);
+  for (std::uint32_t a = 0; a < na; ++a)
+    byEnds[a] = a;
+  std::sort(byEnds.begin(), byEnds.end(), [this](std::uint32_t a, std::uint32_t b) {
+    return Superarcs[a].Low < Superarcs[b].Low ||
+      (Superarcs[a].Low == Superarcs[b].Low && Superarcs[a].High < Superarcs[b].High);
+  });
+  std::vector<Superarc> sorted(na);
+  for (std::uint32_t i = 0; i < na; ++i)
+  {
+    sorted[i] = Superarcs[byEnds[i]];
+    renamed[byEnds[i]] = i;
+  }
+  Superarcs = std::move(sorted);
+  tbb::parallel_for(std::size_t(0), VertexArc.size(), [&](std::size_t v) {
+    if (!(VertexArc[v] & SupernodeFlag))
+      VertexArc[v] = renamed[VertexArc[v]];
+  });
 }
 
 } // namespace raysuite::ctdi

@@ -38,6 +38,10 @@ struct ContourTree
 
   /// Collapses the augmented contour tree to supernodes and superarcs.
   static ContourTree Reduce(const std::vector<std::uint32_t>& arcs, const VertexOrder& order);
+
+  /// Numbers the superarcs by their ends (Low, then High) and renames them
+  /// in VertexArc, so every rank and one rank number them alike.
+  void NumberSuperarcs();
 };
 
 } // namespace raysuite::ctdi

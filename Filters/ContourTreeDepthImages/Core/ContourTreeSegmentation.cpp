@@ -33,6 +33,42 @@ void ContourTreeSegmentation::BuildTree(
   Time("superarcs", since);
 }
 
+void ContourTreeSegmentation::GlueBlock(const GridBlock& block, VertexOrder&& order,
+  const BoundaryTrees::KeyOf& key, const BoundaryTrees::ValueOf& value, BlockExchange& exchange,
+  const Progress& progress)
+{
+  auto since = std::chrono::steady_clock::now();
+  Time("vertex order", since);
+  if (progress)
+    progress(0.2, "boundary trees");
+  const std::vector<GridBlock> blocks = exchange.AllBlocks(block);
+  std::vector<BoundaryVertex> mine;
+  if (!block.Empty())
+    mine = BoundaryTrees::Compute(
+      block, GridTopology(block.Dims[0], block.Dims[1], block.Dims[2]), order, key, value, blocks);
+  const std::vector<BoundaryVertex> others = exchange.OthersBoundaries(mine);
+  Counters = { std::uint64_t(block.VertexCount()), mine.size(), others.size(),
+    (mine.size() + others.size()) * sizeof(BoundaryVertex) };
+  Time("boundary trees", since);
+  if (progress)
+    progress(0.5, "glued contour tree");
+  // A vertex several blocks hold counts on the first of them only.
+  std::vector<std::uint8_t> counted(std::size_t(block.VertexCount()), 1);
+  for (int r = 0; r < exchange.Rank(); ++r)
+    block.ClearShared(blocks[std::size_t(r)], counted);
+  Tree = BlockContourTree::Compute(block, order, key, value, others, counted, SupernodeValues);
+  order = VertexOrder();
+  std::vector<std::uint64_t> interior(Tree.Superarcs.size());
+  for (std::size_t a = 0; a < interior.size(); ++a)
+    interior[a] = Tree.Superarcs[a].Interior;
+  exchange.Sum(interior);
+  for (std::size_t a = 0; a < interior.size(); ++a)
+    Tree.Superarcs[a].Interior = std::uint32_t(interior[a]);
+  ValueMin = SupernodeValues.front();
+  ValueMax = SupernodeValues.back();
+  Time("glued contour tree", since);
+}
+
 void ContourTreeSegmentation::Decompose(const SimplificationOptions& options, const Progress& progress)
 {
   auto since = std::chrono::steady_clock::now();

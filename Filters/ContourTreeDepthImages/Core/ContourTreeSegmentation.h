@@ -2,6 +2,8 @@
 #pragma once
 
 #include "BranchDecomposition.h"
+#include "BlockContourTree.h"
+#include "BlockExchange.h"
 #include "BranchSimplification.h"
 #include "ContourTree.h"
 #include "GridTopology.h"
@@ -36,6 +38,17 @@ struct ContourTreeSegmentation
   static ContourTreeSegmentation Compute(const T* values, const GridTopology& grid,
     const SimplificationOptions& options, const Progress& progress = {});
 
+  /// The same segmentation for one rank's block of a distributed field:
+  /// every rank calls it with its block; each ends with the global tree,
+  /// branches and simplification (equal to one rank's) and the superarcs
+  /// of its own vertices (VertexArc is indexed by the block's vertices).
+  /// Throws std::invalid_argument on every rank when one rank's values are
+  /// not finite.
+  template <typename T>
+  static ContourTreeSegmentation ComputeBlock(const T* values, const GridBlock& block, BlockExchange& exchange,
+    const SimplificationOptions& options, const Progress& progress = {});
+  BlockCounters Counters;
+
   /// Branch id of a vertex before and after simplification.
   std::uint32_t UnsimplifiedBranch(std::uint32_t vertex) const
   {
@@ -59,6 +72,8 @@ struct ContourTreeSegmentation
 
 private:
   std::vector<std::uint32_t> SupernodeArc;
+  void GlueBlock(const GridBlock& block, VertexOrder&& order, const BoundaryTrees::KeyOf& key,
+    const BoundaryTrees::ValueOf& value, BlockExchange& exchange, const Progress& progress);
   void BuildTree(const GridTopology& grid, VertexOrder&& order, const Progress& progress);
   void Decompose(const SimplificationOptions& options, const Progress& progress);
   void Time(const char* step, std::chrono::steady_clock::time_point& since);
@@ -80,6 +95,32 @@ ContourTreeSegmentation ContourTreeSegmentation::Compute(const T* values, const 
   s.SupernodeValues.resize(s.Tree.Supernodes.size());
   for (std::size_t i = 0; i < s.Tree.Supernodes.size(); ++i)
     s.SupernodeValues[i] = double(values[s.Tree.Supernodes[i]]);
+  s.Decompose(options, progress);
+  return s;
+}
+
+template <typename T>
+ContourTreeSegmentation ContourTreeSegmentation::ComputeBlock(const T* values, const GridBlock& block,
+  BlockExchange& exchange, const SimplificationOptions& options, const Progress& progress)
+{
+  if (progress)
+    progress(0.0, "vertex order");
+  VertexOrder order;
+  std::string error;
+  try
+  {
+    order = VertexOrder::Compute(values, std::size_t(block.VertexCount()));
+  }
+  catch (const std::invalid_argument& e)
+  {
+    error = e.what();
+  }
+  if (!exchange.AllSucceeded(error.empty()))
+    throw std::invalid_argument(error.empty() ? "another rank's values are NaN or infinite" : error);
+  const BoundaryTrees::KeyOf key = [values](std::uint32_t v) { return std::uint64_t(detail::OrderedBits(values[v])); };
+  const BoundaryTrees::ValueOf value = [values](std::uint32_t v) { return double(values[v]); };
+  ContourTreeSegmentation s;
+  s.GlueBlock(block, std::move(order), key, value, exchange, progress);
   s.Decompose(options, progress);
   return s;
 }

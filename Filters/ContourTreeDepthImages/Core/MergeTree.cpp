@@ -8,7 +8,13 @@ namespace raysuite::ctdi
 
 MergeTree MergeTree::Compute(Kind kind, const GridTopology& grid, const VertexOrder& order)
 {
+  return Compute(kind, &grid, order, Adjacency{});
+}
+
+MergeTree MergeTree::Compute(Kind kind, const GridTopology* grid, const VertexOrder& order, const Adjacency& extra)
+{
   const std::size_t n = order.Sorted.size();
+  const std::size_t gridVertices = grid ? std::size_t(grid->VertexCount()) : 0;
   MergeTree tree;
   tree.Next.assign(n, NoVertex);
   tree.Children.assign(n, 0);
@@ -28,23 +34,31 @@ MergeTree MergeTree::Compute(Kind kind, const GridTopology& grid, const VertexOr
   const LinkComponents& link = LinkComponents::Freudenthal();
   auto sweep = [&](std::uint32_t v, std::uint32_t r, auto swept) {
     parent[v] = v;
-    std::uint32_t neighbor[GridTopology::NeighborCount];
-    unsigned mask = 0;
-    grid.ForEachIndexedNeighbor(v, [&](int k, std::uint32_t u) {
-      neighbor[k] = u;
-      mask |= unsigned(swept(rank[u], r)) << k;
-    });
-    // One lookup per component of the swept part of the link.
-    for (unsigned reps = link.Representatives(std::uint16_t(mask)); reps; reps &= reps - 1)
-    {
-      const std::uint32_t root = find(neighbor[__builtin_ctz(reps)]);
+    auto join = [&](std::uint32_t u) {
+      const std::uint32_t root = find(u);
       if (root != v)
       {
         tree.Next[root] = v;
         ++tree.Children[v];
         parent[root] = v;
       }
+    };
+    if (v < gridVertices)
+    {
+      std::uint32_t neighbor[GridTopology::NeighborCount];
+      unsigned mask = 0;
+      grid->ForEachIndexedNeighbor(v, [&](int k, std::uint32_t u) {
+        neighbor[k] = u;
+        mask |= unsigned(swept(rank[u], r)) << k;
+      });
+      // One lookup per component of the swept part of the link.
+      for (unsigned reps = link.Representatives(std::uint16_t(mask)); reps; reps &= reps - 1)
+        join(neighbor[__builtin_ctz(reps)]);
     }
+    if (!extra.Offsets.empty())
+      for (std::uint32_t e = extra.Offsets[v]; e < extra.Offsets[v + 1]; ++e)
+        if (swept(rank[extra.Targets[e]], r))
+          join(extra.Targets[e]);
   };
   if (kind == Kind::Join)
     for (std::size_t r = n; r-- > 0;)

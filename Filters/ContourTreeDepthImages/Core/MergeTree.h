@@ -25,6 +25,17 @@ struct MergeTree
   std::vector<std::uint8_t> Children; ///< at most 14: one per neighbour
 
   static MergeTree Compute(Kind kind, const GridTopology& grid, const VertexOrder& order);
+
+  /// Edges besides the grid's, in compressed rows: vertex v's extra
+  /// neighbours are Targets[Offsets[v] .. Offsets[v + 1]).
+  struct Adjacency
+  {
+    std::vector<std::uint32_t> Offsets, Targets;
+  };
+  /// The tree of a graph: the first grid->VertexCount() vertices of the
+  /// order are the grid's (none without a grid), all of them may have
+  /// extra edges (a block glued to the other blocks' boundary trees).
+  static MergeTree Compute(Kind kind, const GridTopology* grid, const VertexOrder& order, const Adjacency& extra);
 };
 
 } // namespace raysuite::ctdi
