@@ -6,6 +6,7 @@ vtk_module_add_module(RaySuite::ContourTreeDepthImages
     vtkContourTreeSegmentation
   PRIVATE_CLASSES
     vtkContourTreeFieldData
+    vtkControllerBlockExchange
     vtkImagePieceGather
   PRIVATE_HEADERS
     vtkArrayColumn.h)

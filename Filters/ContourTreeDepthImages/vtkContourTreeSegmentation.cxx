@@ -4,7 +4,7 @@
 #include "Core/ContourTreeSegmentation.h"
 #include "vtkArrayColumn.h"
 #include "vtkContourTreeFieldData.h"
-#include "vtkImagePieceGather.h"
+#include "vtkControllerBlockExchange.h"
 
 #include "vtkCellArray.h"
 #include "vtkDataArrayRange.h"
@@ -29,6 +29,8 @@
 #include "vtkUnsignedShortArray.h"
 
 #include <algorithm>
+#include <chrono>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -73,6 +75,191 @@ void FillIds(vtkDataArray* a, F&& id)
     fill(vtkTypeUInt32Array::SafeDownCast(a));
 }
 
+
+
+using Segmentation = raysuite::ctdi::ContourTreeSegmentation;
+using ProgressFn = raysuite::ctdi::ContourTreeSegmentation::Progress;
+using PositionOf = std::function<void(std::uint32_t, double[3])>;
+
+raysuite::ctdi::SimplificationOptions OptionsOf(vtkContourTreeSegmentation* f)
+{
+  using Options = raysuite::ctdi::SimplificationOptions;
+  Options options;
+  options.MaximumBranches = std::size_t(f->GetMaximumBranches());
+  options.SortBy = f->GetSortBy() == vtkContourTreeSegmentation::VOLUME ? Options::Measure::Volume
+                                                                      : Options::Measure::Persistence;
+  options.PersistenceThreshold = f->GetPersistenceThreshold();
+  options.PersistenceIsRelative = f->GetPersistenceThresholdMode() == vtkContourTreeSegmentation::RELATIVE;
+  options.VolumeThreshold = std::uint64_t(f->GetVolumeThreshold());
+  options.SelectRange = f->GetSelectValueRange();
+  options.RangeLow = f->GetValueRange()[0];
+  options.RangeHigh = f->GetValueRange()[1];
+  return options;
+}
+
+/// One rank: the whole field is the input.
+Segmentation SegmentWhole(vtkImageData* input, vtkDataArray* field,
+  const raysuite::ctdi::SimplificationOptions& options, const ProgressFn& progress)
+{
+  int e[6];
+  input->GetExtent(e);
+  const GridTopology grid(e[1] - e[0] + 1, e[3] - e[2] + 1, e[5] - e[4] + 1);
+  switch (field->GetDataType())
+  {
+    vtkTemplateMacro(return Segmentation::Compute(
+      static_cast<const VTK_TT*>(field->GetVoidPointer(0)), grid, options, progress));
+    default:
+      throw std::invalid_argument(std::string("unsupported scalar type ") + field->GetDataTypeAsString());
+  }
+}
+
+/// Several ranks: each its own piece, glued through the boundary trees
+/// (no rank holds more of the field than its piece).
+Segmentation SegmentBlock(vtkMultiProcessController* controller, vtkImageData* input, vtkDataArray* field,
+  const int whole[6], const raysuite::ctdi::SimplificationOptions& options, const ProgressFn& progress)
+{
+  int piece[6];
+  input->GetExtent(piece);
+  if (input->GetNumberOfPoints() == 0)
+    piece[1] = piece[0] - 1; // an empty piece, whatever extent it claims
+  const auto block = raysuite::ctdi::GridBlock::FromExtents(whole, piece);
+  vtkControllerBlockExchange exchange(controller);
+  // A rank without points may have no array at all: any type serves it.
+  switch (field ? field->GetDataType() : VTK_FLOAT)
+  {
+    vtkTemplateMacro(return Segmentation::ComputeBlock(
+      field ? static_cast<const VTK_TT*>(field->GetVoidPointer(0)) : nullptr, block, exchange, options, progress));
+    default:
+      throw std::invalid_argument(std::string("unsupported scalar type ") + field->GetDataTypeAsString());
+  }
+}
+
+/// BranchId, UnsimplifiedBranchId and ArcId of every vertex of the piece.
+void LabelVertices(const Segmentation& s, vtkImageData* image)
+{
+  const vtkIdType n = image->GetNumberOfPoints();
+  const auto& branches = s.Decomposition.Branches;
+  const std::uint64_t maxBranch = branches.empty() ? 0 : branches.size() - 1;
+  const std::uint64_t maxKept = s.Simplification.Representative.empty()
+    ? 0
+    : *std::max_element(s.Simplification.Representative.begin(), s.Simplification.Representative.end());
+  auto branchId = IdArray("BranchId", n, maxKept);
+  FillIds(branchId, [&](vtkIdType p) { return s.SimplifiedBranch(std::uint32_t(p)); });
+  auto unsimplified = IdArray("UnsimplifiedBranchId", n, maxBranch);
+  FillIds(unsimplified, [&](vtkIdType p) { return s.UnsimplifiedBranch(std::uint32_t(p)); });
+  auto arcId = IdArray("ArcId", n, s.Tree.Superarcs.empty() ? 0 : s.Tree.Superarcs.size() - 1);
+  FillIds(arcId, [&](vtkIdType p) { return s.ArcOf(std::uint32_t(p)); });
+  image->GetPointData()->AddArray(branchId);
+  image->GetPointData()->AddArray(unsimplified);
+  image->GetPointData()->AddArray(arcId);
+  image->GetPointData()->SetActiveScalars("BranchId");
+}
+
+/// How many ranks held part of the field, and per rank what it held,
+/// exchanged and took (the same table on every rank).
+void StoreRankFigures(vtkMultiProcessController* controller, vtkImageData* input, const Segmentation& s,
+  double seconds, vtkFieldData* fd)
+{
+  const int ranks = controller ? controller->GetNumberOfProcesses() : 1;
+  int held = input->GetNumberOfPoints() > 0 ? 1 : 0, holders = held;
+  if (controller)
+    controller->AllReduce(&held, &holders, 1, vtkCommunicator::SUM_OP);
+  auto pieces = vtkSmartPointer<vtkIntArray>::New();
+  pieces->SetName("ContourTreeInputPieces");
+  pieces->InsertNextValue(holders);
+  fd->AddArray(pieces);
+  const char* names[] = { "Vertices", "BoundaryVertices", "ReceivedVertices", "BytesMoved", "Seconds" };
+  const double mine[5] = { double(controller ? s.Counters.Vertices : std::uint64_t(input->GetNumberOfPoints())),
+    double(s.Counters.BoundaryVertices), double(s.Counters.ReceivedVertices), double(s.Counters.BytesMoved),
+    seconds };
+  auto table = vtkSmartPointer<vtkDoubleArray>::New();
+  table->SetName("ContourTreeRankCounters");
+  table->SetNumberOfComponents(5);
+  for (int c = 0; c < 5; ++c)
+    table->SetComponentName(c, names[c]);
+  table->SetNumberOfTuples(ranks);
+  if (controller)
+    controller->AllGather(mine, table->GetPointer(0), 5);
+  else
+    std::copy(mine, mine + 5, table->GetPointer(0));
+  fd->AddArray(table);
+}
+
+/// Port 1: the branch table, with saddle and extremum positions.
+void WriteBranchTable(const Segmentation& s, const PositionOf& position, vtkTable* table)
+{
+  for (const auto& column : vtkContourTreeFieldData::BranchColumns(s))
+    table->AddColumn(column);
+  const auto& branches = s.Decomposition.Branches;
+  const std::size_t nb = branches.size();
+  for (const char* which : { "Saddle", "Extremum" })
+  {
+    auto p = vtkSmartPointer<vtkDoubleArray>::New();
+    p->SetName((std::string(which) + "Position").c_str());
+    p->SetNumberOfComponents(3);
+    p->SetNumberOfTuples(vtkIdType(nb));
+    for (std::size_t b = 0; b < nb; ++b)
+    {
+      double xyz[3];
+      const auto node = which[0] == 'S' ? branches[b].Saddle : branches[b].Extremum;
+      position(s.Tree.Supernodes[node], xyz);
+      p->SetTuple(vtkIdType(b), xyz);
+    }
+    table->AddColumn(p);
+  }
+}
+
+/// Port 2: critical points and superarcs.
+void WriteTree(const Segmentation& s, const PositionOf& position, vtkPolyData* treeOut)
+{
+  const std::size_t ns = s.Tree.Supernodes.size(), na = s.Tree.Superarcs.size();
+  auto points = vtkSmartPointer<vtkPoints>::New();
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(vtkIdType(ns));
+  std::vector<int> up(ns, 0), down(ns, 0);
+  for (const auto& a : s.Tree.Superarcs)
+  {
+    ++up[a.Low];
+    ++down[a.High];
+  }
+  auto verts = vtkSmartPointer<vtkCellArray>::New();
+  for (std::size_t i = 0; i < ns; ++i)
+  {
+    double xyz[3];
+    position(s.Tree.Supernodes[i], xyz);
+    points->SetPoint(vtkIdType(i), xyz);
+    const vtkIdType id = vtkIdType(i);
+    verts->InsertNextCell(1, &id);
+  }
+  auto lines = vtkSmartPointer<vtkCellArray>::New();
+  for (const auto& a : s.Tree.Superarcs)
+  {
+    const vtkIdType ends[2] = { vtkIdType(a.Low), vtkIdType(a.High) };
+    lines->InsertNextCell(2, ends);
+  }
+  treeOut->SetPoints(points);
+  treeOut->SetVerts(verts);
+  treeOut->SetLines(lines);
+  auto* pd = treeOut->GetPointData();
+  pd->AddArray(vtkArrayColumn<vtkIdTypeArray>("VertexId", ns, [&](std::size_t i) { return vtkIdType(s.Tree.Supernodes[i]); }));
+  pd->AddArray(vtkArrayColumn<vtkDoubleArray>("Value", ns, [&](std::size_t i) { return s.SupernodeValues[i]; }));
+  // 0 minimum, 1 join saddle (several arcs above), 2 split saddle (several
+  // below), 3 maximum; a vertex with several arcs on both sides counts as
+  // a join saddle.
+  pd->AddArray(vtkArrayColumn<vtkIntArray>("CriticalType", ns, [&](std::size_t i) {
+    return down[i] == 0 ? 0 : up[i] == 0 ? 3 : up[i] > 1 ? 1 : 2;
+  }));
+  pd->AddArray(vtkArrayColumn<vtkIdTypeArray>("BranchId", ns, [&](std::size_t i) {
+    return vtkIdType(s.Simplification.Representative[s.Decomposition.SupernodeBranch[i]]);
+  }));
+  // Cell data: the vertices come first, then the lines.
+  auto* cd = treeOut->GetCellData();
+  cd->AddArray(vtkArrayColumn<vtkIdTypeArray>("ArcId", ns + na, [&](std::size_t c) { return c < ns ? vtkIdType(-1) : vtkIdType(c - ns); }));
+  cd->AddArray(vtkArrayColumn<vtkIdTypeArray>("BranchId", ns + na, [&](std::size_t c) {
+    const std::uint32_t b = c < ns ? s.Decomposition.SupernodeBranch[c] : s.Decomposition.SuperarcBranch[c - ns];
+    return vtkIdType(s.Simplification.Representative[b]);
+  }));
+}
 
 } // namespace
 
@@ -124,7 +311,7 @@ int vtkContourTreeSegmentation::RequestUpdateExtent(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
   // The image port asks for a piece; the table and tree ports need no
-  // particular one: the field is gathered over all ranks anyway.
+  // particular one: every rank ends with the whole tree.
   vtkInformation* in = inputVector[0]->GetInformationObject(0);
   vtkInformation* out = outputVector->GetInformationObject(0);
   if (out->Has(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT()))
@@ -140,16 +327,79 @@ int vtkContourTreeSegmentation::RequestData(
 {
   vtkImageData* input = vtkImageData::GetData(inputVector[0]);
   vtkImageData* image = vtkImageData::GetData(outputVector, 0);
-  vtkTable* table = vtkTable::GetData(outputVector, 1);
-  vtkPolyData* treeOut = vtkPolyData::GetData(outputVector, 2);
   vtkMultiProcessController* controller =
     (this->Controller && this->Controller->GetNumberOfProcesses() > 1) ? this->Controller : nullptr;
   const int rank = controller ? controller->GetLocalProcessId() : 0;
 
-  // Validate on every rank and agree, so that no rank waits for a gather
+  // Validate on every rank and agree, so that no rank waits in a collective
   // another one skipped.
-  std::string error;
-  vtkDataArray* scalars = input ? this->GetInputArrayToProcess(0, inputVector) : nullptr;
+  vtkDataArray* scalars = nullptr;
+  const std::string error = this->CheckInput(input, inputVector, scalars);
+  int bad = error.empty() ? 0 : 1, anyBad = bad;
+  if (controller)
+    controller->AllReduce(&bad, &anyBad, 1, vtkCommunicator::LOGICAL_OR_OP);
+  if (anyBad)
+  {
+    vtkErrorMacro(<< (error.empty() ? "Another rank rejected its piece of the input." : error));
+    return 0;
+  }
+  int whole[6];
+  vtkInformation* inInfo = inputVector[0]->GetInformationObject(0);
+  if (controller && inInfo->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+    inInfo->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole);
+  else
+    input->GetExtent(whole); // one rank segments what it has
+  if (input->GetNumberOfPoints() == 0 && !controller)
+  {
+    image->ShallowCopy(input);
+    return 1;
+  }
+
+  this->UpdateProgress(0.0);
+  const auto start = std::chrono::steady_clock::now();
+  ContourTreeSegmentation s;
+  const std::string name = scalars && scalars->GetName() ? scalars->GetName() : "";
+  try
+  {
+    const auto options = OptionsOf(this);
+    const ProgressFn progress = [this](double f, const char*) { this->UpdateProgress(0.9 * f); };
+    s = controller ? SegmentBlock(controller, input, scalars, whole, options, progress)
+                   : SegmentWhole(input, scalars, options, progress);
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro("Contour Tree Segmentation of '" << name << "' failed: " << e.what());
+    return 0;
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  // Port 0: the local piece with its vertex labels and the tree in field
+  // data (what a depth-image writer downstream needs).
+  image->ShallowCopy(input);
+  LabelVertices(s, image);
+  this->UpdateProgress(0.95);
+  vtkContourTreeFieldData::Store(s, name, image->GetFieldData());
+  StoreRankFigures(controller, input, s, seconds, image->GetFieldData());
+  if (rank == 0) // table and tree once, on rank 0
+  {
+    const GridTopology grid(whole[1] - whole[0] + 1, whole[3] - whole[2] + 1, whole[5] - whole[4] + 1);
+    auto position = [&](std::uint32_t v, double xyz[3]) {
+      std::int64_t i, j, k;
+      grid.Coordinates(v, i, j, k);
+      const double ijk[3] = { double(i + whole[0]), double(j + whole[2]), double(k + whole[4]) };
+      input->TransformContinuousIndexToPhysicalPoint(ijk, xyz);
+    };
+    WriteBranchTable(s, position, vtkTable::GetData(outputVector, 1));
+    WriteTree(s, position, vtkPolyData::GetData(outputVector, 2));
+  }
+  this->UpdateProgress(1.0);
+  return 1;
+}
+
+std::string vtkContourTreeSegmentation::CheckInput(
+  vtkImageData* input, vtkInformationVector** inputVector, vtkDataArray*& scalars)
+{
+  scalars = input ? this->GetInputArrayToProcess(0, inputVector) : nullptr;
   if (input && !scalars)
   {
     // Nothing selected (e.g. a proxy created before its input's arrays were
@@ -163,193 +413,18 @@ int vtkContourTreeSegmentation::RequestData(
     }
   }
   if (!input)
-    error = "Contour Tree Segmentation needs image data (vtkImageData) as input.";
-  else if (!scalars && input->GetNumberOfPoints() > 0)
-    error = "Contour Tree Segmentation: no point scalar array selected (Scalars property).";
-  else if (scalars && scalars->GetNumberOfComponents() != 1)
-    error = std::string("Contour Tree Segmentation needs a one-component array; '") +
+    return "Contour Tree Segmentation needs image data (vtkImageData) as input.";
+  if (!scalars && input->GetNumberOfPoints() > 0)
+    return "Contour Tree Segmentation: no point scalar array selected (Scalars property).";
+  if (scalars && scalars->GetNumberOfComponents() != 1)
+    return std::string("Contour Tree Segmentation needs a one-component array; '") +
       (scalars->GetName() ? scalars->GetName() : "") + "' has " +
       std::to_string(scalars->GetNumberOfComponents()) +
       " (compute a magnitude or pick a component with the Calculator first).";
-  int bad = error.empty() ? 0 : 1, anyBad = bad;
-  if (controller)
-    controller->AllReduce(&bad, &anyBad, 1, vtkCommunicator::LOGICAL_OR_OP);
-  if (anyBad)
-  {
-    vtkErrorMacro(<< (error.empty() ? "Another rank rejected its piece of the input." : error));
-    return 0;
-  }
-  int whole[6];
-  vtkInformation* inInfo = inputVector[0]->GetInformationObject(0);
-  if (inInfo->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
-    inInfo->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole);
-  else
-    input->GetExtent(whole);
-  if (!controller)
-    input->GetExtent(whole); // one rank segments what it has
-  if (input->GetNumberOfPoints() == 0 && !controller)
-  {
-    image->ShallowCopy(input);
-    return 1;
-  }
-
-  this->UpdateProgress(0.0);
-  const vtkSmartPointer<vtkDataArray> field = vtkImagePieceGather::Gather(controller, input, scalars, whole);
-  const GridTopology grid(whole[1] - whole[0] + 1, whole[3] - whole[2] + 1, whole[5] - whole[4] + 1);
-  if (field->GetNumberOfTuples() != grid.VertexCount())
-  {
-    vtkErrorMacro("The scalar array has " << field->GetNumberOfTuples() << " values for "
-                                          << grid.VertexCount() << " grid points.");
-    return 0;
-  }
-  raysuite::ctdi::SimplificationOptions options;
-  options.MaximumBranches = std::size_t(this->MaximumBranches);
-  options.SortBy = this->SortBy == VOLUME ? raysuite::ctdi::SimplificationOptions::Measure::Volume
-                                          : raysuite::ctdi::SimplificationOptions::Measure::Persistence;
-  options.PersistenceThreshold = this->PersistenceThreshold;
-  options.PersistenceIsRelative = this->PersistenceThresholdMode == RELATIVE;
-  options.VolumeThreshold = std::uint64_t(this->VolumeThreshold);
-  options.SelectRange = this->SelectValueRange;
-  options.RangeLow = this->ValueRange[0];
-  options.RangeHigh = this->ValueRange[1];
-  const auto progress = [this](double f, const char*) { this->UpdateProgress(0.9 * f); };
-
-  ContourTreeSegmentation s;
-  try
-  {
-    switch (field->GetDataType())
-    {
-      vtkTemplateMacro(s = ContourTreeSegmentation::Compute(
-                         static_cast<const VTK_TT*>(field->GetVoidPointer(0)), grid, options, progress));
-      default:
-        throw std::invalid_argument(std::string("unsupported scalar type ") + field->GetDataTypeAsString());
-    }
-  }
-  catch (const std::exception& e)
-  {
-    vtkErrorMacro("Contour Tree Segmentation of '" << (scalars->GetName() ? scalars->GetName() : "")
-                                                   << "' failed: " << e.what());
-    return 0;
-  }
-
-  // Port 0: the local piece with its vertex labels.
-  image->ShallowCopy(input);
-  int local[6];
-  input->GetExtent(local);
-  const vtkIdType lnx = local[1] - local[0] + 1, lny = local[3] - local[2] + 1;
-  const vtkIdType n = input->GetNumberOfPoints();
-  const auto& dims = grid.Dimensions();
-  auto globalVertex = [&](vtkIdType p) {
-    const vtkIdType i = p % lnx + local[0] - whole[0], j = (p / lnx) % lny + local[2] - whole[2],
-                    k = p / (lnx * lny) + local[4] - whole[4];
-    return std::uint32_t(i + dims[0] * (j + dims[1] * k));
-  };
-  const auto& branches = s.Decomposition.Branches;
-  const std::uint64_t maxBranch = branches.empty() ? 0 : branches.size() - 1;
-  const std::uint64_t maxKept = s.Simplification.Representative.empty()
-    ? 0
-    : *std::max_element(s.Simplification.Representative.begin(), s.Simplification.Representative.end());
-  auto branchId = IdArray("BranchId", n, maxKept);
-  FillIds(branchId, [&](vtkIdType p) { return s.SimplifiedBranch(globalVertex(p)); });
-  auto unsimplified = IdArray("UnsimplifiedBranchId", n, maxBranch);
-  FillIds(unsimplified, [&](vtkIdType p) { return s.UnsimplifiedBranch(globalVertex(p)); });
-  auto arcId = IdArray("ArcId", n, s.Tree.Superarcs.empty() ? 0 : s.Tree.Superarcs.size() - 1);
-  FillIds(arcId, [&](vtkIdType p) { return s.ArcOf(globalVertex(p)); });
-  image->GetPointData()->AddArray(branchId);
-  image->GetPointData()->AddArray(unsimplified);
-  image->GetPointData()->AddArray(arcId);
-  image->GetPointData()->SetActiveScalars("BranchId");
-  this->UpdateProgress(0.95);
-
-  // The tree in field data: what a depth-image writer downstream needs.
-  vtkContourTreeFieldData::Store(s, scalars->GetName() ? scalars->GetName() : "", image->GetFieldData());
-  // How many ranks held part of the field (1 when not distributed).
-  int held = input->GetNumberOfPoints() > 0 ? 1 : 0, holders = held;
-  if (controller)
-    controller->AllReduce(&held, &holders, 1, vtkCommunicator::SUM_OP);
-  auto pieces = vtkSmartPointer<vtkIntArray>::New();
-  pieces->SetName("ContourTreeInputPieces");
-  pieces->InsertNextValue(holders);
-  image->GetFieldData()->AddArray(pieces);
-
-  if (rank != 0)
-    return 1; // table and tree once, on rank 0
-
-  // Port 1: the branch table, with saddle and extremum positions.
-  for (const auto& column : vtkContourTreeFieldData::BranchColumns(s))
-    table->AddColumn(column);
-  const std::size_t ns = s.Tree.Supernodes.size(), na = s.Tree.Superarcs.size(), nb = branches.size();
-  auto position = [&](std::uint32_t v, double xyz[3]) {
-    std::int64_t i, j, k;
-    grid.Coordinates(v, i, j, k);
-    const double ijk[3] = { double(i + whole[0]), double(j + whole[2]), double(k + whole[4]) };
-    input->TransformContinuousIndexToPhysicalPoint(ijk, xyz);
-  };
-  for (const char* which : { "Saddle", "Extremum" })
-  {
-    auto p = vtkSmartPointer<vtkDoubleArray>::New();
-    p->SetName((std::string(which) + "Position").c_str());
-    p->SetNumberOfComponents(3);
-    p->SetNumberOfTuples(vtkIdType(nb));
-    for (std::size_t b = 0; b < nb; ++b)
-    {
-      double xyz[3];
-      const auto node = which[0] == 'S' ? branches[b].Saddle : branches[b].Extremum;
-      position(s.Tree.Supernodes[node], xyz);
-      p->SetTuple(vtkIdType(b), xyz);
-    }
-    table->AddColumn(p);
-  }
-
-  // Port 2: critical points and superarcs.
-  auto points = vtkSmartPointer<vtkPoints>::New();
-  points->SetDataTypeToDouble();
-  points->SetNumberOfPoints(vtkIdType(ns));
-  std::vector<int> up(ns, 0), down(ns, 0);
-  for (const auto& a : s.Tree.Superarcs)
-  {
-    ++up[a.Low];
-    ++down[a.High];
-  }
-  auto verts = vtkSmartPointer<vtkCellArray>::New();
-  for (std::size_t i = 0; i < ns; ++i)
-  {
-    double xyz[3];
-    position(s.Tree.Supernodes[i], xyz);
-    points->SetPoint(vtkIdType(i), xyz);
-    const vtkIdType id = vtkIdType(i);
-    verts->InsertNextCell(1, &id);
-  }
-  auto lines = vtkSmartPointer<vtkCellArray>::New();
-  for (const auto& a : s.Tree.Superarcs)
-  {
-    const vtkIdType ends[2] = { vtkIdType(a.Low), vtkIdType(a.High) };
-    lines->InsertNextCell(2, ends);
-  }
-  treeOut->SetPoints(points);
-  treeOut->SetVerts(verts);
-  treeOut->SetLines(lines);
-  auto* pd = treeOut->GetPointData();
-  pd->AddArray(vtkArrayColumn<vtkIdTypeArray>("VertexId", ns, [&](std::size_t i) { return vtkIdType(s.Tree.Supernodes[i]); }));
-  pd->AddArray(vtkArrayColumn<vtkDoubleArray>("Value", ns, [&](std::size_t i) { return s.SupernodeValues[i]; }));
-  // 0 minimum, 1 join saddle (several arcs above), 2 split saddle (several
-  // below), 3 maximum; a vertex with several arcs on both sides counts as
-  // a join saddle.
-  pd->AddArray(vtkArrayColumn<vtkIntArray>("CriticalType", ns, [&](std::size_t i) {
-    return down[i] == 0 ? 0 : up[i] == 0 ? 3 : up[i] > 1 ? 1 : 2;
-  }));
-  pd->AddArray(vtkArrayColumn<vtkIdTypeArray>("BranchId", ns, [&](std::size_t i) {
-    return vtkIdType(s.Simplification.Representative[s.Decomposition.SupernodeBranch[i]]);
-  }));
-  // Cell data: the vertices come first, then the lines.
-  auto* cd = treeOut->GetCellData();
-  cd->AddArray(vtkArrayColumn<vtkIdTypeArray>("ArcId", ns + na, [&](std::size_t c) { return c < ns ? vtkIdType(-1) : vtkIdType(c - ns); }));
-  cd->AddArray(vtkArrayColumn<vtkIdTypeArray>("BranchId", ns + na, [&](std::size_t c) {
-    const std::uint32_t b = c < ns ? s.Decomposition.SupernodeBranch[c] : s.Decomposition.SuperarcBranch[c - ns];
-    return vtkIdType(s.Simplification.Representative[b]);
-  }));
-  this->UpdateProgress(1.0);
-  return 1;
+  if (scalars && scalars->GetNumberOfTuples() != input->GetNumberOfPoints())
+    return "Contour Tree Segmentation: the scalar array has " + std::to_string(scalars->GetNumberOfTuples()) +
+      " values for " + std::to_string(input->GetNumberOfPoints()) + " grid points.";
+  return {};
 }
 
 void vtkContourTreeSegmentation::PrintSelf(ostream& os, vtkIndent indent)

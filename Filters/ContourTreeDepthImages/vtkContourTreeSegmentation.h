@@ -16,9 +16,14 @@
  *   vertex, value and position, persistence, volume, depth, kept);
  * - port 2: the tree as polydata: critical points as vertices at their
  *   positions, superarcs as lines.
- * With data split over MPI ranks, every rank gathers the whole field, all
- * compute the same tree, and each labels its own piece; ports 1 and 2 are
- * filled on rank 0 only, so ParaView's reduction does not repeat rows.
+ * With data split over MPI ranks, each rank keeps only its own piece: it
+ * reduces its piece's join and split trees to its boundary and critical
+ * vertices, the ranks exchange those, and each glues them to its piece to
+ * get the global tree and its own vertices' labels (equal to one rank's;
+ * Documentation/ContourTreeDepthImages.md). Field data array
+ * `ContourTreeRankCounters` gives per rank what it held and exchanged.
+ * Ports 1 and 2 are filled on rank 0 only, so ParaView's reduction does not
+ * repeat rows.
  */
 #ifndef vtkContourTreeSegmentation_h
 #define vtkContourTreeSegmentation_h
@@ -26,6 +31,9 @@
 #include "RaySuiteContourTreeDepthImagesModule.h"
 #include "vtkImageAlgorithm.h"
 
+#include <string>
+
+class vtkDataArray;
 class vtkMultiProcessController;
 
 class RAYSUITECONTOURTREEDEPTHIMAGES_EXPORT vtkContourTreeSegmentation : public vtkImageAlgorithm
@@ -93,6 +101,9 @@ protected:
   int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  /// The scalars to segment, or the error message that rejects the input.
+  std::string CheckInput(vtkImageData* input, vtkInformationVector** inputVector, vtkDataArray*& scalars);
 
   int MaximumBranches = 256;
   int SortBy = PERSISTENCE;
