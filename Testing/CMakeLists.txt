@@ -70,6 +70,10 @@ foreach(case "2;slab" "3;slab" "4;random" "3;empty-first" "2;one")
 endforeach()
 raysuite_add_python_test(mpi.ContourTreeDepthImages LABELS mpi
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_mpi_contour_tree.py")
+# The distributed contour tree at 2, 3 and 4 ranks on hard cases and on
+# ParaView's reader's pieces: one rank's labels at every vertex, VTK-m's tree.
+raysuite_add_python_test(mpi.ContourTreeSegmentation.Pieces LABELS mpi
+  COMMAND ${RAYSUITE_PYTHON} "${py}/test_mpi_contour_tree_pieces.py" "$<TARGET_FILE:raysuite_vtkm_contour_tree>")
 raysuite_add_python_test(mpi.TaskVolume LABELS mpi
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_mpi_task_volume.py")
 raysuite_add_python_test(mpi.TaskVolume.Offline LABELS mpi
