@@ -183,6 +183,9 @@ void StoreRankFigures(vtkMultiProcessController* controller, vtkImageData* input
   else
     std::copy(mine, mine + 5, table->GetPointer(0));
   fd->AddArray(table);
+  // CPU time of this process per step (ContourTreeSteps names them).
+  fd->AddArray(vtkArrayColumn<vtkDoubleArray>(
+    "ContourTreeCpuSeconds", s.StepCpuSeconds.size(), [&](std::size_t i) { return s.StepCpuSeconds[i]; }));
 }
 
 /// Port 1: the branch table, with saddle and extremum positions.

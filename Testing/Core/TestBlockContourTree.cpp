@@ -368,6 +368,6 @@ TEST(BlockContourTree, BoundaryTreesAreSmall)
   const auto boundary = BoundaryTrees::Compute(block, grid, order,
     [&](std::uint32_t v) { return std::uint64_t(detail::OrderedBits(values[v])); },
     [&](std::uint32_t v) { return double(values[v]); });
-  EXPECT_GE(boundary.size(), 40u * 40u); // the shared face
-  EXPECT_LT(boundary.size(), values.size() / 8);
+  EXPECT_GE(boundary.Vertices.size(), 40u * 40u); // the shared face
+  EXPECT_LT(boundary.Vertices.size(), values.size() / 8);
 }

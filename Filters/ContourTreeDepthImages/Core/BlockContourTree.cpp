@@ -60,31 +60,6 @@ private:
   std::vector<std::pair<std::uint32_t, std::uint32_t>> ById;
 };
 
-/// The other blocks' reduced join (or split) trees as edges of the graph.
-MergeTree::Adjacency ExtraEdges(
-  const std::vector<BoundaryVertex>& others, const GluedIndex& index, std::size_t n, bool join)
-{
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
-  for (const auto& b : others)
-    if (const std::uint32_t next = join ? b.JoinNext : b.SplitNext; next != NoVertex)
-    {
-      const std::uint32_t u = index(b.Id), w = index(next);
-      edges.emplace_back(u, w);
-      edges.emplace_back(w, u);
-    }
-  MergeTree::Adjacency adjacency;
-  adjacency.Offsets.assign(n + 1, 0);
-  for (const auto& e : edges)
-    ++adjacency.Offsets[e.first + 1];
-  for (std::size_t v = 0; v < n; ++v)
-    adjacency.Offsets[v + 1] += adjacency.Offsets[v];
-  adjacency.Targets.resize(edges.size());
-  std::vector<std::uint32_t> fill(adjacency.Offsets.begin(), adjacency.Offsets.end() - 1);
-  for (const auto& e : edges)
-    adjacency.Targets[fill[e.first]++] = e.second;
-  return adjacency;
-}
-
 /// The block's own order merged with the foreign vertices' (both sorted).
 VertexOrder GluedOrder(const GridBlock& block, const VertexOrder& order, const BoundaryTrees::KeyOf& key,
   const std::vector<BoundaryVertex>& foreign)
@@ -109,11 +84,129 @@ VertexOrder GluedOrder(const GridBlock& block, const VertexOrder& order, const B
   }
   return glued;
 }
+/// The kept vertices (this block's and the foreign ones), numbered in
+/// vertex order: the graph the boundary trees are glued on.
+class KeptVertices
+{
+public:
+  KeptVertices(const VertexOrder& glued, const std::vector<std::uint8_t>& kept)
+  {
+    const std::size_t local = kept.size();
+    for (std::uint32_t d : glued.Sorted)
+      if (d >= local || kept[d])
+        Dense.push_back(d);
+    ByDense.reserve(Dense.size());
+    for (std::uint32_t i = 0; i < Dense.size(); ++i)
+      ByDense.emplace_back(Dense[i], i);
+    std::sort(ByDense.begin(), ByDense.end());
+  }
+  std::size_t Size() const { return Dense.size(); }
+  std::uint32_t DenseOf(std::uint32_t i) const { return Dense[i]; }
+  std::uint32_t Of(std::uint32_t dense) const
+  {
+    const auto it = std::lower_bound(ByDense.begin(), ByDense.end(), std::make_pair(dense, std::uint32_t(0)));
+    if (it == ByDense.end() || it->first != dense)
+      throw std::logic_error("a boundary tree names a vertex this block does not keep");
+    return it->second;
+  }
+
+private:
+  std::vector<std::uint32_t> Dense;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> ByDense;
+};
+
+/// The global join (or split) tree restricted to the kept vertices: the
+/// tree of the graph of every block's reduced tree, this one's included.
+MergeTree KeptTree(bool join, const std::vector<BoundaryVertex>& mine, const std::vector<BoundaryVertex>& others,
+  const GluedIndex& index, const KeptVertices& kept)
+{
+  const std::size_t m = kept.Size();
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
+  for (const auto* list : { &mine, &others })
+    for (const auto& b : *list)
+      if (const std::uint32_t next = join ? b.JoinNext : b.SplitNext; next != NoVertex)
+      {
+        const std::uint32_t u = kept.Of(index(b.Id)), w = kept.Of(index(next));
+        edges.emplace_back(u, w);
+        edges.emplace_back(w, u);
+      }
+  MergeTree::Adjacency adjacency;
+  adjacency.Offsets.assign(m + 1, 0);
+  for (const auto& e : edges)
+    ++adjacency.Offsets[e.first + 1];
+  for (std::size_t v = 0; v < m; ++v)
+    adjacency.Offsets[v + 1] += adjacency.Offsets[v];
+  adjacency.Targets.resize(edges.size());
+  std::vector<std::uint32_t> fill(adjacency.Offsets.begin(), adjacency.Offsets.end() - 1);
+  for (const auto& e : edges)
+    adjacency.Targets[fill[e.first]++] = e.second;
+  VertexOrder order; // kept vertices are numbered in vertex order
+  order.Sorted.resize(m);
+  for (std::uint32_t i = 0; i < m; ++i)
+    order.Sorted[i] = i;
+  order.Rank = order.Sorted;
+  return MergeTree::Compute(join ? MergeTree::Kind::Join : MergeTree::Kind::Split, nullptr, order, adjacency);
+}
+
+/// The block's augmented tree (local) turned into the global one restricted
+/// to the glued vertices. Between two kept vertices the block's tree is a
+/// chain of regular vertices, and those lie, in vertex order, on the global
+/// path that leaves the upper kept vertex (they are connected to it at
+/// their own level): each is placed on the edge of the kept tree that spans
+/// its value, after the chains that edge gets from other kept vertices.
+MergeTree Augment(MergeTree&& local, const MergeTree& keptTree, const KeptVertices& kept,
+  const std::vector<std::uint8_t>& isKept, const VertexOrder& glued, bool join)
+{
+  const std::size_t n = isKept.size(), total = glued.Sorted.size(), m = kept.Size();
+  const std::uint32_t* rank = glued.Rank.data();
+  auto beyond = [&](std::uint32_t a, std::uint32_t b) { return join ? rank[a] > rank[b] : rank[a] < rank[b]; };
+  // Each regular vertex's edge of the kept tree, found by walking its
+  // chain and the kept path below its top together.
+  auto walkChains = [&](auto&& place) {
+    for (std::uint32_t i = 0; i < m; ++i)
+    {
+      const std::uint32_t top = kept.DenseOf(i);
+      if (top >= n)
+        continue;
+      std::uint32_t c = i;
+      for (std::uint32_t v = local.Next[top]; v != NoVertex && !isKept[v]; v = local.Next[v])
+      {
+        while (keptTree.Next[c] != NoVertex && beyond(kept.DenseOf(keptTree.Next[c]), v))
+          c = keptTree.Next[c];
+        place(c, v);
+      }
+    }
+  };
+  std::vector<std::uint32_t> offsets(m + 1, 0);
+  walkChains([&](std::uint32_t c, std::uint32_t) { ++offsets[c + 1]; });
+  for (std::size_t i = 0; i < m; ++i)
+    offsets[i + 1] += offsets[i];
+  std::vector<std::uint32_t> onEdge(offsets.back()), fill(offsets.begin(), offsets.end() - 1);
+  walkChains([&](std::uint32_t c, std::uint32_t v) { onEdge[fill[c]++] = v; });
+  MergeTree tree = std::move(local);
+  tree.Next.resize(total, NoVertex);
+  for (std::uint32_t i = 0; i < m; ++i)
+  {
+    auto first = onEdge.begin() + offsets[i], last = onEdge.begin() + offsets[i + 1];
+    // Chains from several kept vertices can share an edge.
+    std::sort(first, last, [&](std::uint32_t a, std::uint32_t b) { return beyond(a, b); });
+    std::uint32_t at = kept.DenseOf(i);
+    for (auto it = first; it != last; ++it)
+      at = tree.Next[at] = *it;
+    tree.Next[at] = keptTree.Next[i] == NoVertex ? NoVertex : kept.DenseOf(keptTree.Next[i]);
+  }
+  tree.Children.assign(total, 0);
+  for (std::uint32_t next : tree.Next)
+    if (next != NoVertex)
+      ++tree.Children[next];
+  return tree;
+}
 } // namespace
 
-ContourTree BlockContourTree::Compute(const GridBlock& block, const VertexOrder& order,
-  const BoundaryTrees::KeyOf& key, const BoundaryTrees::ValueOf& value, const std::vector<BoundaryVertex>& others,
-  const std::vector<std::uint8_t>& counted, std::vector<double>& supernodeValues)
+ContourTree BlockContourTree::Compute(const GridBlock& block, VertexOrder&& order,
+  const BoundaryTrees::KeyOf& key, const BoundaryTrees::ValueOf& value, BoundaryTrees&& mine,
+  const std::vector<BoundaryVertex>& others, const std::vector<std::uint8_t>& counted,
+  std::vector<double>& supernodeValues)
 {
   const std::vector<BoundaryVertex> foreign = ForeignVertices(block, others);
   const GluedIndex index(block, foreign);
@@ -121,15 +214,22 @@ ContourTree BlockContourTree::Compute(const GridBlock& block, const VertexOrder&
   if (n == 0)
     throw std::invalid_argument("no block holds any vertex");
   const VertexOrder glued = GluedOrder(block, order, key, foreign);
+  order = VertexOrder(); // the glued order replaces it
+  mine.Kept.resize(local, 0); // an empty block keeps nothing
+  mine.Join.Next.resize(local, NoVertex);
+  mine.Split.Next.resize(local, NoVertex);
   MergeTree join, split;
   {
-    const MergeTree::Adjacency joinEdges = ExtraEdges(others, index, n, true);
-    const MergeTree::Adjacency splitEdges = ExtraEdges(others, index, n, false);
-    std::unique_ptr<GridTopology> grid;
-    if (!block.Empty())
-      grid = std::make_unique<GridTopology>(block.Dims[0], block.Dims[1], block.Dims[2]);
-    tbb::parallel_invoke([&] { join = MergeTree::Compute(MergeTree::Kind::Join, grid.get(), glued, joinEdges); },
-      [&] { split = MergeTree::Compute(MergeTree::Kind::Split, grid.get(), glued, splitEdges); });
+    const KeptVertices kept(glued, mine.Kept);
+    tbb::parallel_invoke(
+      [&] {
+        join = Augment(std::move(mine.Join), KeptTree(true, mine.Vertices, others, index, kept), kept, mine.Kept,
+          glued, true);
+      },
+      [&] {
+        split = Augment(std::move(mine.Split), KeptTree(false, mine.Vertices, others, index, kept), kept,
+          mine.Kept, glued, false);
+      });
   }
   ContourTree tree = ContourTree::Reduce(ContourTree::Merge(std::move(join), std::move(split)), glued);
 

@@ -11,12 +11,13 @@ namespace raysuite::ctdi
 {
 
 /// Phase two of the distributed contour tree: the global contour tree as
-/// one block sees it. The block's grid is glued to the other blocks'
-/// boundary trees (their reduced join and split trees as extra edges), so
-/// the join and split trees of that graph are the global ones restricted
-/// to the block's vertices and every block's boundary vertices; merging
-/// them (Carr, Snoeyink and Axen) gives the global contour tree restricted
-/// to those vertices. It has every supernode (they are all boundary
+/// one block sees it. Every block's boundary trees (reduced join and split
+/// trees) glued at their shared vertices give the global join and split
+/// trees restricted to the kept vertices; the block's own regular vertices
+/// are then put back on them (Augment), which gives the global trees
+/// restricted to the block's vertices and every kept vertex, and merging
+/// those (Carr, Snoeyink and Axen) gives the global contour tree restricted
+/// to the same vertices. It has every supernode (they are all boundary
 /// vertices of some block), hence every superarc, numbered as one rank
 /// numbers them; each of the block's vertices gets its superarc.
 struct BlockContourTree
@@ -25,8 +26,10 @@ struct BlockContourTree
   /// Interior counts only the regular vertices `counted` marks (each shared
   /// vertex on one block), so summing it over the blocks gives one rank's.
   /// SupernodeValues gets the supernodes' values.
-  static ContourTree Compute(const GridBlock& block, const VertexOrder& order, const BoundaryTrees::KeyOf& key,
-    const BoundaryTrees::ValueOf& value, const std::vector<BoundaryVertex>& others,
+  /// `mine` is this block's phase one (its trees are reused); `order` is
+  /// the block's vertex order (released once merged with the others').
+  static ContourTree Compute(const GridBlock& block, VertexOrder&& order, const BoundaryTrees::KeyOf& key,
+    const BoundaryTrees::ValueOf& value, BoundaryTrees&& mine, const std::vector<BoundaryVertex>& others,
     const std::vector<std::uint8_t>& counted, std::vector<double>& supernodeValues);
 };
 

@@ -26,31 +26,30 @@ std::uint32_t NextKept(const MergeTree& t, const std::vector<std::uint8_t>& kept
 }
 } // namespace
 
-std::vector<BoundaryVertex> BoundaryTrees::Compute(const GridBlock& block, const GridTopology& grid,
-  const VertexOrder& order, const KeyOf& key, const ValueOf& value, const std::vector<GridBlock>& blocks)
+BoundaryTrees BoundaryTrees::Compute(const GridBlock& block, const GridTopology& grid, const VertexOrder& order,
+  const KeyOf& key, const ValueOf& value, const std::vector<GridBlock>& otherBlocks)
 {
-  MergeTree join, split;
-  tbb::parallel_invoke([&] { join = MergeTree::Compute(MergeTree::Kind::Join, grid, order); },
-    [&] { split = MergeTree::Compute(MergeTree::Kind::Split, grid, order); });
+  BoundaryTrees t;
+  tbb::parallel_invoke([&] { t.Join = MergeTree::Compute(MergeTree::Kind::Join, grid, order); },
+    [&] { t.Split = MergeTree::Compute(MergeTree::Kind::Split, grid, order); });
   const auto n = std::uint32_t(order.Sorted.size());
-  std::vector<std::uint8_t> kept(n, 0);
-  for (const GridBlock& other : blocks)
-    block.MarkInnerFacesOf(other, kept);
+  t.Kept.assign(n, 0);
+  for (const GridBlock& other : otherBlocks)
+    block.MarkShared(other, t.Kept);
   std::size_t count = 0;
   for (std::uint32_t v = 0; v < n; ++v)
-    if (kept[v] || block.OnInnerFace(v) || Critical(join, v) || Critical(split, v))
+    if (t.Kept[v] || block.OnInnerFace(v) || Critical(t.Join, v) || Critical(t.Split, v))
     {
-      kept[v] = 1;
+      t.Kept[v] = 1;
       ++count;
     }
-  std::vector<BoundaryVertex> out;
-  out.reserve(count);
+  t.Vertices.reserve(count);
   auto global = [&](std::uint32_t u) { return u == NoVertex ? NoVertex : block.GlobalId(u); };
   for (std::uint32_t v = 0; v < n; ++v)
-    if (kept[v])
-      out.push_back({ key(v), block.GlobalId(v), global(NextKept(join, kept, v)),
-        global(NextKept(split, kept, v)), value(v) });
-  return out;
+    if (t.Kept[v])
+      t.Vertices.push_back({ key(v), block.GlobalId(v), global(NextKept(t.Join, t.Kept, v)),
+        global(NextKept(t.Split, t.Kept, v)), value(v) });
+  return t;
 }
 
 } // namespace raysuite::ctdi

@@ -3,6 +3,7 @@
 
 #include "GridBlock.h"
 #include "GridTopology.h"
+#include "MergeTree.h"
 #include "VertexOrder.h"
 
 #include <cstdint>
@@ -26,8 +27,9 @@ struct BoundaryVertex
 };
 
 /// Phase one of the distributed contour tree: a block's join and split
-/// trees reduced to the vertices the other blocks need, namely those on
-/// faces another block continues plus the block's own critical vertices
+/// trees reduced to the vertices the other blocks need, namely those it
+/// shares with another block or on faces another block continues, plus
+/// the block's own critical vertices
 /// (every critical vertex of the whole field is one of these). Between two
 /// of them the reduced tree keeps exactly the superlevel (sublevel)
 /// connectivity the block gives, which is what gluing the blocks needs
@@ -37,11 +39,18 @@ struct BoundaryTrees
   using KeyOf = std::function<std::uint64_t(std::uint32_t local)>;
   using ValueOf = std::function<double(std::uint32_t local)>;
 
-  /// `blocks`: every rank's block (this one included): where pieces overlap
-  /// by more than a layer, the vertices on the others' inner faces are
-  /// kept too.
-  static std::vector<BoundaryVertex> Compute(const GridBlock& block, const GridTopology& grid,
-    const VertexOrder& order, const KeyOf& key, const ValueOf& value, const std::vector<GridBlock>& blocks = {});
+  /// What the other ranks get: the kept vertices with their reduced trees.
+  std::vector<BoundaryVertex> Vertices;
+  /// What this rank keeps for phase two: its augmented trees and which of
+  /// its vertices are kept (Vertices in local index order).
+  MergeTree Join, Split;
+  std::vector<std::uint8_t> Kept;
+
+  /// The vertices this block shares with `otherBlocks` are kept, so that
+  /// blocks agree on what they keep where they overlap (one shared layer,
+  /// or more with ghost levels).
+  static BoundaryTrees Compute(const GridBlock& block, const GridTopology& grid, const VertexOrder& order,
+    const KeyOf& key, const ValueOf& value, const std::vector<GridBlock>& otherBlocks = {});
 };
 
 } // namespace raysuite::ctdi

@@ -11,6 +11,9 @@ void ContourTreeSegmentation::Time(const char* step, std::chrono::steady_clock::
   const auto now = std::chrono::steady_clock::now();
   StepSeconds.emplace_back(step, std::chrono::duration<double>(now - since).count());
   since = now;
+  const std::clock_t cpu = std::clock();
+  StepCpuSeconds.push_back(double(cpu - CpuSince) / CLOCKS_PER_SEC);
+  CpuSince = cpu;
 }
 
 void ContourTreeSegmentation::BuildTree(
@@ -35,29 +38,29 @@ void ContourTreeSegmentation::BuildTree(
 
 void ContourTreeSegmentation::GlueBlock(const GridBlock& block, VertexOrder&& order,
   const BoundaryTrees::KeyOf& key, const BoundaryTrees::ValueOf& value, BlockExchange& exchange,
-  const Progress& progress)
+  const Progress& progress, std::chrono::steady_clock::time_point& since)
 {
-  auto since = std::chrono::steady_clock::now();
-  Time("vertex order", since);
   if (progress)
     progress(0.2, "boundary trees");
   const std::vector<GridBlock> blocks = exchange.AllBlocks(block);
-  std::vector<BoundaryVertex> mine;
+  std::vector<GridBlock> otherBlocks = blocks;
+  otherBlocks.erase(otherBlocks.begin() + exchange.Rank());
+  BoundaryTrees mine;
   if (!block.Empty())
     mine = BoundaryTrees::Compute(
-      block, GridTopology(block.Dims[0], block.Dims[1], block.Dims[2]), order, key, value, blocks);
-  const std::vector<BoundaryVertex> others = exchange.OthersBoundaries(mine);
-  Counters = { std::uint64_t(block.VertexCount()), mine.size(), others.size(),
-    (mine.size() + others.size()) * sizeof(BoundaryVertex) };
+      block, GridTopology(block.Dims[0], block.Dims[1], block.Dims[2]), order, key, value, otherBlocks);
   Time("boundary trees", since);
+  const std::vector<BoundaryVertex> others = exchange.OthersBoundaries(mine.Vertices);
+  Counters = { std::uint64_t(block.VertexCount()), mine.Vertices.size(), others.size(),
+    (mine.Vertices.size() + others.size()) * sizeof(BoundaryVertex) };
+  Time("exchange", since);
   if (progress)
     progress(0.5, "glued contour tree");
   // A vertex several blocks hold counts on the first of them only.
   std::vector<std::uint8_t> counted(std::size_t(block.VertexCount()), 1);
   for (int r = 0; r < exchange.Rank(); ++r)
     block.ClearShared(blocks[std::size_t(r)], counted);
-  Tree = BlockContourTree::Compute(block, order, key, value, others, counted, SupernodeValues);
-  order = VertexOrder();
+  Tree = BlockContourTree::Compute(block, std::move(order), key, value, std::move(mine), others, counted, SupernodeValues);
   std::vector<std::uint64_t> interior(Tree.Superarcs.size());
   for (std::size_t a = 0; a < interior.size(); ++a)
     interior[a] = Tree.Superarcs[a].Interior;

@@ -10,6 +10,7 @@
 #include "VertexOrder.h"
 
 #include <chrono>
+#include <ctime>
 #include <functional>
 #include <string>
 #include <utility>
@@ -28,8 +29,10 @@ struct ContourTreeSegmentation
   BranchDecomposition Decomposition;
   BranchSimplification Simplification;
   double ValueMin = 0, ValueMax = 0;
-  /// Seconds per step, in the order they ran.
+  /// Seconds per step, in the order they ran: wall clock, and CPU time of
+  /// the whole process (all its threads) over the same step.
   std::vector<std::pair<std::string, double>> StepSeconds;
+  std::vector<double> StepCpuSeconds;
 
   /// progress(fraction, step name) is called between steps.
   using Progress = std::function<void(double, const char*)>;
@@ -73,10 +76,12 @@ struct ContourTreeSegmentation
 private:
   std::vector<std::uint32_t> SupernodeArc;
   void GlueBlock(const GridBlock& block, VertexOrder&& order, const BoundaryTrees::KeyOf& key,
-    const BoundaryTrees::ValueOf& value, BlockExchange& exchange, const Progress& progress);
+    const BoundaryTrees::ValueOf& value, BlockExchange& exchange, const Progress& progress,
+    std::chrono::steady_clock::time_point& since);
   void BuildTree(const GridTopology& grid, VertexOrder&& order, const Progress& progress);
   void Decompose(const SimplificationOptions& options, const Progress& progress);
   void Time(const char* step, std::chrono::steady_clock::time_point& since);
+  std::clock_t CpuSince = std::clock();
 };
 
 template <typename T>
@@ -84,10 +89,10 @@ ContourTreeSegmentation ContourTreeSegmentation::Compute(const T* values, const 
   const SimplificationOptions& options, const Progress& progress)
 {
   auto since = std::chrono::steady_clock::now();
+  ContourTreeSegmentation s;
   if (progress)
     progress(0.0, "vertex order");
   VertexOrder order = VertexOrder::Compute(values, std::size_t(grid.VertexCount()));
-  ContourTreeSegmentation s;
   s.ValueMin = double(values[order.Sorted.front()]);
   s.ValueMax = double(values[order.Sorted.back()]);
   s.Time("vertex order", since);
@@ -103,6 +108,8 @@ template <typename T>
 ContourTreeSegmentation ContourTreeSegmentation::ComputeBlock(const T* values, const GridBlock& block,
   BlockExchange& exchange, const SimplificationOptions& options, const Progress& progress)
 {
+  auto since = std::chrono::steady_clock::now();
+  ContourTreeSegmentation s;
   if (progress)
     progress(0.0, "vertex order");
   VertexOrder order;
@@ -117,10 +124,10 @@ ContourTreeSegmentation ContourTreeSegmentation::ComputeBlock(const T* values, c
   }
   if (!exchange.AllSucceeded(error.empty()))
     throw std::invalid_argument(error.empty() ? "another rank's values are NaN or infinite" : error);
+  s.Time("vertex order", since);
   const BoundaryTrees::KeyOf key = [values](std::uint32_t v) { return std::uint64_t(detail::OrderedBits(values[v])); };
   const BoundaryTrees::ValueOf value = [values](std::uint32_t v) { return double(values[v]); };
-  ContourTreeSegmentation s;
-  s.GlueBlock(block, std::move(order), key, value, exchange, progress);
+  s.GlueBlock(block, std::move(order), key, value, exchange, progress, since);
   s.Decompose(options, progress);
   return s;
 }

@@ -74,24 +74,11 @@ struct GridBlock
     return false;
   }
 
-  /// Marks (1) the local vertices that lie on an inner face of `other`:
-  /// where a path leaves `other` into this block when they overlap by more
-  /// than a layer (ghost levels), so both must keep them.
-  void MarkInnerFacesOf(const GridBlock& other, std::vector<std::uint8_t>& mine) const
+  /// Marks (1) the local vertices that `other` holds too: where blocks
+  /// overlap (a shared layer, or more with ghost levels) both keep them.
+  void MarkShared(const GridBlock& other, std::vector<std::uint8_t>& mine) const
   {
-    if (Empty() || other.Empty())
-      return;
-    for (int a = 0; a < 3; ++a)
-      for (const bool high : { false, true })
-      {
-        const std::int64_t plane = high ? other.Offset[a] + other.Dims[a] - 1 : other.Offset[a];
-        if (high ? plane + 1 >= Whole[a] : plane <= 0)
-          continue; // a face of the whole grid
-        GridBlock face = other;
-        face.Offset[a] = plane;
-        face.Dims[a] = 1;
-        ForEachShared(face, [&](std::size_t v) { mine[v] = 1; });
-      }
+    ForEachShared(other, [&](std::size_t v) { mine[v] = 1; });
   }
 
   /// Marks (0) the local vertices that `other` holds too, e.g. to count each
