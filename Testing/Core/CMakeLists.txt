@@ -12,7 +12,8 @@ raysuite_target_warnings(RaySuiteCoreTests)
 include(GoogleTest)
 gtest_discover_tests(RaySuiteCoreTests PROPERTIES LABELS "core")
 
-add_executable(RaySuiteContourTreeTests TestContourTree.cpp TestLayeredDepthRenderer.cpp)
+add_executable(RaySuiteContourTreeTests TestContourTree.cpp TestLayeredDepthRenderer.cpp
+  TestDistributedDepthImages.cpp)
 target_link_libraries(RaySuiteContourTreeTests PRIVATE RaySuite::ContourTreeCore GTest::gtest_main)
 raysuite_target_warnings(RaySuiteContourTreeTests)
 gtest_discover_tests(RaySuiteContourTreeTests PROPERTIES LABELS "core")

@@ -1,11 +1,14 @@
 # VTK-free algorithms of ContourTreeDepthImages (unit tested in Testing/Core),
 # callable from simulation code in situ.
 add_library(RaySuiteContourTreeCore STATIC
+  BlockOwnership.cpp
   BranchDecomposition.cpp
   BranchSimplification.cpp
   ContourTree.cpp
   ContourTreeSegmentation.cpp
   DepthImageScene.cpp
+  FragmentMerge.cpp
+  FragmentPacking.cpp
   FragmentRemapping.cpp
   LayeredDepthCompositor.cpp
   LayeredDepthRenderer.cpp

@@ -11,9 +11,16 @@ namespace raysuite::ctdi
 
 DepthImageScene::DepthImageScene(const ContourTreeSegmentation& s, const GridTopology& grid,
   std::vector<float> values, const std::array<double, 3>& origin, const std::array<double, 3>& spacing)
+  : DepthImageScene(s, GridBlock{ grid.Dimensions(), { 0, 0, 0 }, { 0, 0, 0 } }, std::move(values), origin, spacing)
+{
+}
+
+DepthImageScene::DepthImageScene(const ContourTreeSegmentation& s, const GridBlock& block,
+  std::vector<float> values, const std::array<double, 3>& origin, const std::array<double, 3>& spacing)
   : Values(std::move(values))
 {
-  const std::size_t n = std::size_t(grid.VertexCount());
+  const bool empty = block.Dims[0] < 1 || block.Dims[1] < 1 || block.Dims[2] < 1;
+  const std::size_t n = empty ? 0 : std::size_t(block.VertexCount());
   if (Values.size() != n || s.Tree.VertexArc.size() != n)
     throw std::invalid_argument("segmentation and field sizes differ from the grid");
   const auto& branches = s.Decomposition.Branches;
@@ -58,7 +65,9 @@ DepthImageScene::DepthImageScene(const ContourTreeSegmentation& s, const GridTop
   tbb::parallel_for(std::size_t(0), n, [&](std::size_t v) {
     VertexBranch[v] = stored(s.UnsimplifiedBranch(std::uint32_t(v)));
   });
-  Volume.Dims = grid.Dimensions();
+  Volume.Dims = block.Dims;
+  Volume.Offset = block.Offset;
+  Volume.WholeDims = block.WholeDims;
   Volume.Origin = origin;
   Volume.Spacing = spacing;
   Volume.Values = Values.data();

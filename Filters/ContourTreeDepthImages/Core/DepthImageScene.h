@@ -13,6 +13,15 @@
 namespace raysuite::ctdi
 {
 
+/// Where a block of grid points lies in the whole grid (SegmentedVolume).
+struct GridBlock
+{
+  std::array<std::int64_t, 3> Dims{ 0, 0, 0 };      ///< the block's points (a zero: empty)
+  std::array<std::int64_t, 3> Offset{ 0, 0, 0 };    ///< its first point in the whole grid
+  std::array<std::int64_t, 3> WholeDims{ 0, 0, 0 }; ///< the whole grid's points
+  std::int64_t VertexCount() const { return Dims[0] * Dims[1] * Dims[2]; }
+};
+
 /// A segmentation ready to be rendered into depth images and stored: the
 /// kept branches in depth-first order (the bundle's branch list, whose
 /// positions the fragments carry), every vertex's position in it, and the
@@ -31,6 +40,11 @@ public:
   }
   DepthImageScene(const ContourTreeSegmentation& segmentation, const GridTopology& grid,
     std::vector<float> values, const std::array<double, 3>& origin, const std::array<double, 3>& spacing);
+  /// One block of a distributed volume: the segmentation's VertexArc and
+  /// the values are the block's points; the tree and branches are global;
+  /// origin is the whole grid's first point. RenderBlock renders the block.
+  DepthImageScene(const ContourTreeSegmentation& segmentation, const GridBlock& block,
+    std::vector<float> values, const std::array<double, 3>& origin, const std::array<double, 3>& spacing);
 
   // The renderer points into the members: the scene stays where it is.
   DepthImageScene(const DepthImageScene&) = delete;
@@ -45,6 +59,13 @@ public:
     RenderCounters* counters = nullptr, const std::function<void(double)>& progress = {}) const
   {
     return Renderer->Render(camera, options, counters, progress);
+  }
+  /// The block's fragments, entry[pixel] marking where the first one is the
+  /// ray's entry into the block (see LayeredDepthRenderer::RenderBlock).
+  ldi::View RenderBlock(const ldi::Camera& camera, const RenderOptions& options, std::vector<std::uint8_t>& entry,
+    RenderCounters* counters = nullptr, const std::function<void(double)>& progress = {}) const
+  {
+    return Renderer->RenderBlock(camera, options, entry, counters, progress);
   }
 
 private:

@@ -35,13 +35,19 @@ LayeredDepthRenderer::LayeredDepthRenderer(const SegmentedVolume& volume, const 
   , Locator(locator)
 {
   const auto& d = volume.Dims;
-  if (d[0] < 1 || d[1] < 1 || d[2] < 1 || !volume.Values || !volume.VertexBranch || !volume.VertexArc)
+  const bool block = volume.WholeDims[0] != 0 || volume.WholeDims[1] != 0 || volume.WholeDims[2] != 0;
+  Whole = block ? volume.WholeDims : d;
+  const bool empty = block && (d[0] < 1 || d[1] < 1 || d[2] < 1);
+  if (!empty && (d[0] < 1 || d[1] < 1 || d[2] < 1 || !volume.Values || !volume.VertexBranch || !volume.VertexArc))
     throw std::invalid_argument("segmented volume is incomplete");
+  for (int a = 0; a < 3; ++a)
+    if (Whole[a] < 1 || volume.Offset[a] < 0 || (!empty && volume.Offset[a] + d[a] > Whole[a]))
+      throw std::invalid_argument("the block lies outside the whole grid");
   for (int a = 0; a < 3; ++a)
     if (!(volume.Spacing[a] > 0) || !std::isfinite(volume.Spacing[a]) || !std::isfinite(volume.Origin[a]))
       throw std::invalid_argument("volume spacing must be positive and finite");
   if (d[0] < 2 || d[1] < 2 || d[2] < 2)
-    return; // no cells: a flat grid has no volume to render
+    return; // no cells: a flat grid (or an empty block) has no volume to render
   const std::int64_t cx = d[0] - 1, cy = d[1] - 1, cz = d[2] - 1;
   CellBranch.resize(std::size_t(cx * cy * cz));
   tbb::parallel_for(std::int64_t(0), cz, [&](std::int64_t k) {
@@ -83,7 +89,8 @@ LayeredDepthRenderer::LayeredDepthRenderer(const SegmentedVolume& volume, const 
 std::uint32_t LayeredDepthRenderer::BranchAt(const std::int64_t cell[3], const double l[3], double& value) const
 {
   const auto& d = Volume.Dims;
-  const std::int64_t v = cell[0] + d[0] * (cell[1] + d[1] * cell[2]);
+  const auto& off = Volume.Offset;
+  const std::int64_t v = (cell[0] - off[0]) + d[0] * ((cell[1] - off[1]) + d[1] * (cell[2] - off[2]));
   const std::int64_t sx = 1, sy = d[0], sz = d[0] * d[1];
   auto f = [&](int x, int y, int z) { return double(Volume.Values[v + x * sx + y * sy + z * sz]); };
   auto face = [&](int x, double y, double z) {
@@ -114,7 +121,8 @@ std::uint32_t LayeredDepthRenderer::BranchAt(const std::int64_t cell[3], const d
 void LayeredDepthRenderer::Gradient(const std::int64_t cell[3], const double l[3], float g[3]) const
 {
   const auto& d = Volume.Dims;
-  const std::int64_t v = cell[0] + d[0] * (cell[1] + d[1] * cell[2]);
+  const auto& off = Volume.Offset;
+  const std::int64_t v = (cell[0] - off[0]) + d[0] * ((cell[1] - off[1]) + d[1] * (cell[2] - off[2]));
   auto f = [&](int x, int y, int z) { return double(Volume.Values[v + x + y * d[0] + z * d[0] * d[1]]); };
   auto bilerp = [](double a, double b, double c, double e, double s, double t) {
     return Lerp(Lerp(a, b, s), Lerp(c, e, s), t);
@@ -130,41 +138,67 @@ void LayeredDepthRenderer::Gradient(const std::int64_t cell[3], const double l[3
   g[2] = float(gz / Volume.Spacing[2]);
 }
 
-void LayeredDepthRenderer::Trace(const Ray& ray, const RenderOptions& options, std::vector<float>& depth,
+bool LayeredDepthRenderer::Trace(const Ray& ray, const RenderOptions& options, std::vector<float>& depth,
   std::vector<std::uint32_t>& branch, std::vector<float>& normal, std::vector<float>& scalar,
   RenderCounters& counters) const
 {
   ++counters.Rays;
   if (CellBranch.empty())
-    return;
+    return false;
   const auto& d = Volume.Dims;
+  const auto& off = Volume.Offset;
   const double* o = ray.Origin;
   const double* dir = ray.Direction;
-  double lo[3], hi[3], tEnter = 0, tExit = Infinity;
-  int enterAxis = -1;
+  // Where the ray enters and leaves a box of grid points [first, last].
+  auto clip = [&](const std::int64_t* first, const std::int64_t* last, double& tIn, double& tOut, int& axis) {
+    tIn = 0, tOut = Infinity, axis = -1;
+    for (int a = 0; a < 3; ++a)
+    {
+      const double l = Volume.Origin[a] + Volume.Spacing[a] * double(first[a]);
+      const double h = Volume.Origin[a] + Volume.Spacing[a] * double(last[a]);
+      if (dir[a] == 0)
+      {
+        if (o[a] < l || o[a] > h)
+          return false;
+        continue;
+      }
+      double t0 = (l - o[a]) / dir[a], t1 = (h - o[a]) / dir[a];
+      if (t0 > t1)
+        std::swap(t0, t1);
+      if (t0 > tIn)
+      {
+        tIn = t0;
+        axis = a;
+      }
+      tOut = std::min(tOut, t1);
+    }
+    return tOut > tIn;
+  };
+  // The whole grid decides the entry face, the sample lattice and whether
+  // this block holds the ray's entry; the block clips the traversal.
+  const std::int64_t zero[3] = { 0, 0, 0 }, wholeLast[3] = { Whole[0] - 1, Whole[1] - 1, Whole[2] - 1 };
+  const std::int64_t blockLast[3] = { off[0] + d[0] - 1, off[1] + d[1] - 1, off[2] + d[2] - 1 };
+  double tEnterWhole, tExitWhole, tEnter, tExit;
+  int enterAxis, blockAxis;
+  if (!clip(zero, wholeLast, tEnterWhole, tExitWhole, enterAxis))
+    return false;
+  const bool isWhole = off[0] == 0 && off[1] == 0 && off[2] == 0 && d[0] == Whole[0] && d[1] == Whole[1] &&
+    d[2] == Whole[2];
+  if (isWhole)
+    tEnter = tEnterWhole, tExit = tExitWhole;
+  else if (!clip(off.data(), blockLast, tEnter, tExit, blockAxis))
+    return false;
+  ++counters.RaysHittingVolume;
+  // A block the ray enters inside the grid starts in the branch the ray was
+  // in: its first fragment is recorded and marked, the merge decides.
+  const bool entryBlock = tEnter == tEnterWhole;
+  const std::size_t maximumLayers = std::size_t(options.MaximumLayers) + (entryBlock ? 0 : 1);
+  double lo[3], hi[3];
   for (int a = 0; a < 3; ++a)
   {
-    lo[a] = Volume.Origin[a];
-    hi[a] = Volume.Origin[a] + Volume.Spacing[a] * double(d[a] - 1);
-    if (dir[a] == 0)
-    {
-      if (o[a] < lo[a] || o[a] > hi[a])
-        return;
-      continue;
-    }
-    double t0 = (lo[a] - o[a]) / dir[a], t1 = (hi[a] - o[a]) / dir[a];
-    if (t0 > t1)
-      std::swap(t0, t1);
-    if (t0 > tEnter)
-    {
-      tEnter = t0;
-      enterAxis = a;
-    }
-    tExit = std::min(tExit, t1);
+    lo[a] = Volume.Origin[a] + Volume.Spacing[a] * double(off[a]);
+    hi[a] = Volume.Origin[a] + Volume.Spacing[a] * double(blockLast[a]);
   }
-  if (!(tExit > tEnter))
-    return;
-  ++counters.RaysHittingVolume;
 
   std::int64_t cell[3], step[3];
   double tNext[3], tDelta[3];
@@ -173,14 +207,15 @@ void LayeredDepthRenderer::Trace(const Ray& ray, const RenderOptions& options, s
     for (int a = 0; a < 3; ++a)
     {
       const double p = o[a] + t * dir[a];
-      cell[a] = std::clamp(std::int64_t(std::floor((p - lo[a]) / Volume.Spacing[a])), std::int64_t(0), d[a] - 2);
+      cell[a] = std::clamp(std::int64_t(std::floor((p - Volume.Origin[a]) / Volume.Spacing[a])), off[a],
+        off[a] + d[a] - 2);
       step[a] = dir[a] > 0 ? 1 : -1;
       if (dir[a] == 0)
       {
         tNext[a] = tDelta[a] = Infinity;
         continue;
       }
-      const double boundary = lo[a] + Volume.Spacing[a] * double(cell[a] + (dir[a] > 0 ? 1 : 0));
+      const double boundary = Volume.Origin[a] + Volume.Spacing[a] * double(cell[a] + (dir[a] > 0 ? 1 : 0));
       tNext[a] = std::max(t, (boundary - o[a]) / dir[a]);
       tDelta[a] = Volume.Spacing[a] / std::abs(dir[a]);
     }
@@ -190,11 +225,14 @@ void LayeredDepthRenderer::Trace(const Ray& ray, const RenderOptions& options, s
   const double sampleStep = std::max(1e-6, options.SubCellStep) * minSpacing;
   std::uint32_t current = Mixed;
   std::size_t fragments = 0;
-  bool first = true;
+  bool first = entryBlock;
+  auto cellIndex = [&] {
+    return std::size_t((cell[0] - off[0]) + (d[0] - 1) * ((cell[1] - off[1]) + (d[1] - 1) * (cell[2] - off[2])));
+  };
 
   auto local = [&](double t, double l[3]) {
     for (int a = 0; a < 3; ++a)
-      l[a] = std::clamp((o[a] + t * dir[a] - lo[a]) / Volume.Spacing[a] - double(cell[a]), 0.0, 1.0);
+      l[a] = std::clamp((o[a] + t * dir[a] - Volume.Origin[a]) / Volume.Spacing[a] - double(cell[a]), 0.0, 1.0);
   };
   auto emit = [&](double t, std::uint32_t b, const double l[3], double value) {
     float g[3];
@@ -227,24 +265,24 @@ void LayeredDepthRenderer::Trace(const Ray& ray, const RenderOptions& options, s
 
   double tIn = tEnter;
   std::uint64_t k = 0; // sample lattice index along the ray
-  if (!options.RootEntryFragments)
+  if (entryBlock && !options.RootEntryFragments)
   {
     // Entering the root branch (the region around everything) is the
     // volume's box, not a boundary between regions: it is not recorded.
     double l[3], value;
     local(tIn, l);
-    const std::uint32_t cb = CellBranch[std::size_t(cell[0] + (d[0] - 1) * (cell[1] + (d[1] - 1) * cell[2]))];
+    const std::uint32_t cb = CellBranch[cellIndex()];
     if ((cb != Mixed ? cb : BranchAt(cell, l, value)) == 0)
     {
       current = 0;
       first = false;
     }
   }
-  while (fragments < options.MaximumLayers)
+  while (fragments < maximumLayers)
   {
     if (options.SkipUniformBricks)
     {
-      const std::int64_t b[3] = { cell[0] / Brick, cell[1] / Brick, cell[2] / Brick };
+      const std::int64_t b[3] = { (cell[0] - off[0]) / Brick, (cell[1] - off[1]) / Brick, (cell[2] - off[2]) / Brick };
       const std::uint32_t bb = BrickBranch[std::size_t(b[0] + Bricks[0] * (b[1] + Bricks[1] * b[2]))];
       if (bb != Mixed)
       {
@@ -260,8 +298,9 @@ void LayeredDepthRenderer::Trace(const Ray& ray, const RenderOptions& options, s
         for (int a = 0; a < 3; ++a)
           if (dir[a] != 0)
           {
-            const std::int64_t face = std::clamp((b[a] + (dir[a] > 0 ? 1 : 0)) * Brick, std::int64_t(0), d[a] - 1);
-            tOutBrick = std::min(tOutBrick, (lo[a] + Volume.Spacing[a] * double(face) - o[a]) / dir[a]);
+            const std::int64_t face =
+              off[a] + std::clamp((b[a] + (dir[a] > 0 ? 1 : 0)) * Brick, std::int64_t(0), d[a] - 1);
+            tOutBrick = std::min(tOutBrick, (Volume.Origin[a] + Volume.Spacing[a] * double(face) - o[a]) / dir[a]);
           }
         ++counters.BricksSkipped;
         if (tOutBrick >= tExit)
@@ -282,7 +321,7 @@ void LayeredDepthRenderer::Trace(const Ray& ray, const RenderOptions& options, s
     }
     const double tOut = std::min({ tNext[0], tNext[1], tNext[2], tExit });
     ++counters.CellsVisited;
-    const std::uint32_t cb = CellBranch[std::size_t(cell[0] + (d[0] - 1) * (cell[1] + (d[1] - 1) * cell[2]))];
+    const std::uint32_t cb = CellBranch[cellIndex()];
     if (cb != Mixed)
     {
       ++counters.HomogeneousCells;
@@ -302,13 +341,15 @@ void LayeredDepthRenderer::Trace(const Ray& ray, const RenderOptions& options, s
         double l[3], value;
         local(tIn, l);
         ++counters.Samples;
-        emit(tIn, BranchAt(cell, l, value), l, value);
+        // BranchAt sets value: call it before value is read as an argument.
+        const std::uint32_t b = BranchAt(cell, l, value);
+        emit(tIn, b, l, value);
       }
       // Samples on one lattice along the whole ray.
-      if (double(k) * sampleStep + tEnter < tIn)
-        k = std::uint64_t(std::ceil((tIn - tEnter) / sampleStep));
-      for (double t = tEnter + double(k) * sampleStep; t < tOut && fragments < options.MaximumLayers;
-           t = tEnter + double(++k) * sampleStep)
+      if (double(k) * sampleStep + tEnterWhole < tIn)
+        k = std::uint64_t(std::ceil((tIn - tEnterWhole) / sampleStep));
+      for (double t = tEnterWhole + double(k) * sampleStep; t < tOut && fragments < maximumLayers;
+           t = tEnterWhole + double(++k) * sampleStep)
       {
         double l[3], value;
         local(t, l);
@@ -325,16 +366,29 @@ void LayeredDepthRenderer::Trace(const Ray& ray, const RenderOptions& options, s
       break;
     const int axis = tNext[0] <= tNext[1] ? (tNext[0] <= tNext[2] ? 0 : 2) : (tNext[1] <= tNext[2] ? 1 : 2);
     cell[axis] += step[axis];
-    if (cell[axis] < 0 || cell[axis] > d[axis] - 2)
+    if (cell[axis] < off[axis] || cell[axis] > off[axis] + d[axis] - 2)
       break;
     tIn = tNext[axis];
     tNext[axis] += tDelta[axis];
   }
   counters.Fragments += fragments;
+  return !entryBlock && fragments > 0;
 }
 
 ldi::View LayeredDepthRenderer::Render(ldi::Camera camera, const RenderOptions& options,
   RenderCounters* counters, const std::function<void(double)>& progress) const
+{
+  return RenderImpl(camera, options, nullptr, counters, progress);
+}
+
+ldi::View LayeredDepthRenderer::RenderBlock(ldi::Camera camera, const RenderOptions& options,
+  std::vector<std::uint8_t>& entry, RenderCounters* counters, const std::function<void(double)>& progress) const
+{
+  return RenderImpl(camera, options, &entry, counters, progress);
+}
+
+ldi::View LayeredDepthRenderer::RenderImpl(ldi::Camera camera, const RenderOptions& options,
+  std::vector<std::uint8_t>* entry, RenderCounters* counters, const std::function<void(double)>& progress) const
 {
   if (camera.Width < 1 || camera.Height < 1)
     throw std::invalid_argument("image size must be at least 1 x 1");
@@ -352,6 +406,7 @@ ldi::View LayeredDepthRenderer::Render(ldi::Camera camera, const RenderOptions& 
   struct Row
   {
     std::vector<std::uint32_t> Counts;
+    std::vector<std::uint8_t> Entry;
     std::vector<float> Depth, Normal, Scalar;
     std::vector<std::uint32_t> Branch;
   };
@@ -365,6 +420,8 @@ ldi::View LayeredDepthRenderer::Render(ldi::Camera camera, const RenderOptions& 
     {
       Row& row = rows[std::size_t(y)];
       row.Counts.resize(std::size_t(w));
+      if (entry)
+        row.Entry.assign(std::size_t(w), 0);
       for (int x = 0; x < w; ++x)
       {
         const double u = ((x + 0.5) / w * 2 - 1) * halfHeight * aspect;
@@ -388,7 +445,9 @@ ldi::View LayeredDepthRenderer::Render(ldi::Camera camera, const RenderOptions& 
         for (double& c : ray.Direction)
           c /= len;
         const std::size_t before = row.Depth.size();
-        Trace(ray, options, row.Depth, row.Branch, row.Normal, row.Scalar, mine);
+        const bool entered = Trace(ray, options, row.Depth, row.Branch, row.Normal, row.Scalar, mine);
+        if (entry && entered)
+          row.Entry[std::size_t(x)] = 1;
         row.Counts[std::size_t(x)] = std::uint32_t(row.Depth.size() - before);
       }
       const int done = ++rowsDone;
@@ -408,8 +467,8 @@ ldi::View LayeredDepthRenderer::Render(ldi::Camera camera, const RenderOptions& 
   if (counters)
     *counters = total;
 
-  // Depth range: from the nearest point of the volume's box to its farthest corner.
-  const auto& d = Volume.Dims;
+  // Depth range: from the nearest point of the whole grid's box to its farthest corner.
+  const auto& d = Whole;
   double nearest = Infinity, farthest = 0;
   double boxLo[3], boxHi[3];
   for (int a = 0; a < 3; ++a)
@@ -453,6 +512,11 @@ ldi::View LayeredDepthRenderer::Render(ldi::Camera camera, const RenderOptions& 
   ldi::View view;
   view.Cam = camera;
   view.Counts.reserve(std::size_t(w) * std::size_t(h));
+  if (entry)
+  {
+    entry->clear();
+    entry->reserve(std::size_t(w) * std::size_t(h));
+  }
   std::size_t n = 0;
   for (const Row& row : rows)
     n += row.Depth.size();
@@ -464,6 +528,8 @@ ldi::View LayeredDepthRenderer::Render(ldi::Camera camera, const RenderOptions& 
   for (Row& row : rows)
   {
     view.Counts.insert(view.Counts.end(), row.Counts.begin(), row.Counts.end());
+    if (entry)
+      entry->insert(entry->end(), row.Entry.begin(), row.Entry.end());
     for (std::size_t f = 0; f < row.Depth.size(); ++f)
     {
       view.Depth.push_back(std::clamp(row.Depth[f], float(camera.Near), float(camera.Far)));

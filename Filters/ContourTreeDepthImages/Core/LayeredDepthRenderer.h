@@ -21,6 +21,13 @@ struct SegmentedVolume
 {
   std::array<std::int64_t, 3> Dims{ 0, 0, 0 };
   std::array<double, 3> Origin{ 0, 0, 0 }, Spacing{ 1, 1, 1 };
+  /// A block of a larger grid: Dims are the block's points, Offset the
+  /// index of its first point in the whole grid, WholeDims the whole grid's
+  /// (all zero: the block is the whole grid). Origin is the whole grid's
+  /// first point. Rays are clipped to the block's box; the sample lattice,
+  /// the entry face and the depth range stay the whole grid's, so blocks
+  /// rendered apart and merged (FragmentMerge) give the whole grid's image.
+  std::array<std::int64_t, 3> Offset{ 0, 0, 0 }, WholeDims{ 0, 0, 0 };
   const float* Values = nullptr;
   const std::uint32_t* VertexBranch = nullptr;
   const std::uint32_t* VertexArc = nullptr;
@@ -63,6 +70,15 @@ public:
   ldi::View Render(ldi::Camera camera, const RenderOptions& options, RenderCounters* counters = nullptr,
     const std::function<void(double)>& progress = {}) const;
 
+  /// Renders the block's part of every ray. entry[pixel] is 1 where the
+  /// pixel's first fragment is where its ray enters this block (not the
+  /// whole grid): the branch the ray is in there, recorded whatever the ray
+  /// held before, so the merge keeps it only where that branch differs from
+  /// the previous block's last fragment. Such a pixel may hold up to
+  /// MaximumLayers + 1 fragments (the merge truncates).
+  ldi::View RenderBlock(ldi::Camera camera, const RenderOptions& options, std::vector<std::uint8_t>& entry,
+    RenderCounters* counters = nullptr, const std::function<void(double)>& progress = {}) const;
+
 private:
   const SegmentedVolume& Volume;
   const MonotonePathLocator& Locator;
@@ -72,10 +88,15 @@ private:
   std::array<std::int64_t, 3> Bricks{ 0, 0, 0 };
   std::vector<std::uint32_t> BrickBranch; ///< branch of a uniform brick, or Mixed
 
+  std::array<std::int64_t, 3> Whole{ 0, 0, 0 }; ///< the whole grid's points
+
   struct Ray;
-  void Trace(const Ray& ray, const RenderOptions& options, std::vector<float>& depth,
+  /// Returns true where the first fragment is an entry into a block.
+  bool Trace(const Ray& ray, const RenderOptions& options, std::vector<float>& depth,
     std::vector<std::uint32_t>& branch, std::vector<float>& normal, std::vector<float>& scalar,
     RenderCounters& counters) const;
+  ldi::View RenderImpl(ldi::Camera camera, const RenderOptions& options, std::vector<std::uint8_t>* entry,
+    RenderCounters* counters, const std::function<void(double)>& progress) const;
   std::uint32_t BranchAt(const std::int64_t cell[3], const double local[3], double& value) const;
   void Gradient(const std::int64_t cell[3], const double local[3], float g[3]) const;
 };
