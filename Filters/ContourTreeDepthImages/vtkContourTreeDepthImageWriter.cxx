@@ -1,14 +1,17 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkContourTreeDepthImageWriter.h"
 
+#include "Core/BlockOwnership.h"
 #include "Core/DepthImageScene.h"
+#include "Core/FragmentMerge.h"
+#include "Core/FragmentPacking.h"
 #include "LdiBundleWriter.h"
 #include "LdiCinemaIndex.h"
 #include "vtkContourTreeFieldData.h"
-#include "vtkImagePieceGather.h"
 
 #include "vtkDataArrayRange.h"
 #include "vtkFieldData.h"
+#include "vtkIdTypeArray.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
@@ -18,6 +21,8 @@
 #include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkStringArray.h"
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <string>
@@ -53,6 +58,8 @@ void Rotate(const double v[3], const double axis[3], double angle, double out[3]
 vtkContourTreeDepthImageWriter::vtkContourTreeDepthImageWriter()
   : Internal(new Internals)
 {
+  this->RankCounters = vtkIdTypeArray::New();
+  this->RankCounters->SetName("RankCounters");
   this->SetController(vtkMultiProcessController::GetGlobalController());
 }
 
@@ -60,6 +67,7 @@ vtkContourTreeDepthImageWriter::~vtkContourTreeDepthImageWriter()
 {
   this->SetFileName(nullptr);
   this->SetController(nullptr);
+  this->RankCounters->Delete();
 }
 
 void vtkContourTreeDepthImageWriter::SetController(vtkMultiProcessController* c)
@@ -130,7 +138,7 @@ int vtkContourTreeDepthImageWriter::RequestData(
   if (!this->FileName || !*this->FileName)
     return fail("Contour Tree Depth Image writer: no file name.");
 
-  // Every rank checks its piece; all agree before gathering.
+  // Every rank checks its piece; all agree before rendering.
   std::string error;
   vtkDataArray* branchIds = input ? input->GetPointData()->GetArray("BranchId") : nullptr;
   vtkDataArray* arcIds = input ? input->GetPointData()->GetArray("ArcId") : nullptr;
@@ -151,26 +159,63 @@ int vtkContourTreeDepthImageWriter::RequestData(
   if (anyBad)
     return fail("Contour Tree Depth Image writer: " + (error.empty() ? std::string("another rank rejected its piece") : error) + ".");
 
+  // Which cells this rank renders: every rank's extent (relative to the
+  // whole extent), each cell to the lowest rank holding its corners.
   int whole[6];
   if (controller && inInfo->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
     inInfo->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole);
   else
     input->GetExtent(whole);
-  const auto allScalars = vtkImagePieceGather::Gather(controller, input, scalars, whole, true);
-  const auto allBranches = vtkImagePieceGather::Gather(controller, input, branchIds, whole, true);
-  const auto allArcs = vtkImagePieceGather::Gather(controller, input, arcIds, whole, true);
-  if (rank != 0)
-    return 1; // rank 0 renders and writes
-
-  const auto start = std::chrono::steady_clock::now();
-  const raysuite::ctdi::GridTopology grid(whole[1] - whole[0] + 1, whole[3] - whole[2] + 1, whole[5] - whole[4] + 1);
-  ContourTreeSegmentation s;
-  error = vtkContourTreeFieldData::Load(input->GetFieldData(), allArcs, s);
-  if (error.empty() && std::size_t(grid.VertexCount()) != s.Tree.VertexArc.size())
-    error = "the field data describe another grid";
+  int piece[6];
+  input->GetExtent(piece);
+  const int ranks = controller ? controller->GetNumberOfProcesses() : 1;
+  int mine[6] = { 0, -1, 0, -1, 0, -1 };
+  if (input->GetNumberOfPoints() > 0)
+    for (int i = 0; i < 6; ++i)
+      mine[i] = piece[i] - whole[2 * (i / 2)];
+  std::vector<int> all(std::size_t(6 * ranks));
+  if (controller)
+    controller->AllGather(mine, all.data(), 6);
+  else
+    std::copy(mine, mine + 6, all.begin());
+  std::vector<std::array<std::int64_t, 6>> extents(static_cast<std::size_t>(ranks));
+  for (int r = 0; r < ranks; ++r)
+    for (int i = 0; i < 6; ++i)
+      extents[std::size_t(r)][std::size_t(i)] = all[std::size_t(6 * r + i)];
+  std::array<std::int64_t, 3> wholeDims;
+  std::int64_t wholeCells = 1;
+  for (int a = 0; a < 3; ++a)
+  {
+    wholeDims[a] = std::int64_t(whole[2 * a + 1]) - whole[2 * a] + 1;
+    wholeCells *= std::max<std::int64_t>(0, wholeDims[a] - 1);
+  }
+  // The same on every rank (all hold all extents): every rank fails alike.
+  const auto owned = raysuite::ctdi::BlockOwnership::Assign(extents, error);
   if (!error.empty())
-    return fail("Contour Tree Depth Image writer: the contour tree in the input is unusable: " + error + ".");
+    return fail("Contour Tree Depth Image writer: the pieces cannot be split into blocks: " + error + ".");
+  std::int64_t ownedCells = 0;
+  for (const auto& c : owned)
+    ownedCells += c.Count();
+  if (ownedCells != wholeCells)
+    return fail("Contour Tree Depth Image writer: the pieces hold " + std::to_string(ownedCells) + " of the " +
+      std::to_string(wholeCells) + " cells of the whole extent.");
+  const raysuite::ctdi::CellBox& cells = owned[std::size_t(rank)];
+  raysuite::ctdi::GridBlock block;
+  block.WholeDims = wholeDims;
+  int blockExtent[6] = { 0, -1, 0, -1, 0, -1 };
+  if (!cells.Empty())
+    for (int a = 0; a < 3; ++a)
+    {
+      block.Offset[a] = cells.Lo[a];
+      block.Dims[a] = cells.Hi[a] - cells.Lo[a] + 1;
+      blockExtent[2 * a] = int(cells.Lo[a]) + whole[2 * a];
+      blockExtent[2 * a + 1] = int(cells.Hi[a]) + whole[2 * a];
+    }
 
+  // This rank's block: the tree (global) and its points' arcs and values.
+  const auto start = std::chrono::steady_clock::now();
+  ContourTreeSegmentation s;
+  std::unique_ptr<raysuite::ctdi::DepthImageScene> scene;
   double origin[3], spacing[3];
   input->GetOrigin(origin);
   input->GetSpacing(spacing);
@@ -180,129 +225,236 @@ int vtkContourTreeDepthImageWriter::RequestData(
     o[a] = origin[a] + spacing[a] * whole[2 * a];
     sp[a] = spacing[a];
   }
-  std::vector<float> values(std::size_t(grid.VertexCount()));
-  {
-    const auto range = vtk::DataArrayValueRange<1>(allScalars);
-    std::copy(range.begin(), range.end(), values.begin());
-  }
-  std::vector<ldi::View> views;
-  try
-  {
-    const raysuite::ctdi::DepthImageScene scene(s, grid, std::move(values), o, sp);
+  error = vtkContourTreeFieldData::LoadBlock(input->GetFieldData(), arcIds, piece, blockExtent, whole, s);
+  if (!error.empty())
+    error = "the contour tree in the input is unusable: " + error;
+  else
+    try
+    {
+      std::vector<float> values(std::size_t(cells.Empty() ? 0 : block.VertexCount()));
+      std::int64_t pd[3];
+      for (int a = 0; a < 3; ++a)
+        pd[a] = std::int64_t(piece[2 * a + 1]) - piece[2 * a] + 1;
+      if (!values.empty() && (scalars->GetNumberOfComponents() != 1 || scalars->GetNumberOfTuples() != pd[0] * pd[1] * pd[2]))
+        throw std::invalid_argument("the segmented scalars do not match the piece's extent");
+      auto copy = [&](const auto* v) {
+        std::size_t at = 0;
+        for (int k = blockExtent[4]; k <= blockExtent[5]; ++k)
+          for (int j = blockExtent[2]; j <= blockExtent[3]; ++j)
+          {
+            const auto* row = v + (blockExtent[0] - piece[0]) + pd[0] * ((j - piece[2]) + pd[1] * (k - piece[4]));
+            for (std::int64_t i = 0; i < block.Dims[0]; ++i)
+              values[at++] = float(row[i]);
+          }
+      };
+      if (!values.empty())
+        switch (scalars->GetDataType())
+        {
+          vtkTemplateMacro(copy(static_cast<const VTK_TT*>(scalars->GetVoidPointer(0))));
+          default:
+            throw std::invalid_argument(std::string("unsupported scalar type ") + scalars->GetDataTypeAsString());
+        }
+      scene = std::make_unique<raysuite::ctdi::DepthImageScene>(s, block, std::move(values), o, sp);
+    }
+    catch (const std::exception& e)
+    {
+      error = e.what();
+    }
+  bad = error.empty() ? 0 : 1;
+  anyBad = bad;
+  if (controller)
+    controller->AllReduce(&bad, &anyBad, 1, vtkCommunicator::LOGICAL_OR_OP);
+  if (anyBad)
+    return fail("Contour Tree Depth Image writer: " + (error.empty() ? std::string("another rank rejected its piece") : error) + ".");
 
-    // Cameras.
-    double center[3], radius2 = 0;
+  // Cameras (the whole volume's, the same on every rank).
+  double center[3], radius2 = 0;
+  for (int a = 0; a < 3; ++a)
+  {
+    const double extent = sp[a] * double(wholeDims[a] - 1);
+    center[a] = o[a] + 0.5 * extent;
+    radius2 += 0.25 * extent * extent;
+  }
+  const double radius = std::sqrt(radius2);
+  std::vector<ldi::Camera> cameras;
+  ldi::Camera base{};
+  base.ViewAngle = this->CameraViewAngle;
+  base.Parallel = this->CameraParallelProjection;
+  base.ParallelScale = this->CameraParallelScale;
+  base.Width = this->Resolution[0];
+  base.Height = this->Resolution[1];
+  if (this->CameraMode == FIT)
+  {
+    // ParaView's Reset Camera: looking down -z, up +y, the bounding sphere in view.
+    const double distance = radius / std::sin(base.ViewAngle * M_PI / 360.0);
     for (int a = 0; a < 3; ++a)
     {
-      const double extent = sp[a] * double(grid.Dimensions()[a] - 1);
-      center[a] = o[a] + 0.5 * extent;
-      radius2 += 0.25 * extent * extent;
+      base.FocalPoint[a] = center[a];
+      base.Position[a] = center[a] + (a == 2 ? distance : 0.0);
+      base.ViewUp[a] = a == 1 ? 1.0 : 0.0;
     }
-    const double radius = std::sqrt(radius2);
-    std::vector<ldi::Camera> cameras;
-    ldi::Camera base{};
-    base.ViewAngle = this->CameraViewAngle;
-    base.Parallel = this->CameraParallelProjection;
-    base.ParallelScale = this->CameraParallelScale;
-    base.Width = this->Resolution[0];
-    base.Height = this->Resolution[1];
-    if (this->CameraMode == FIT)
-    {
-      // ParaView's Reset Camera: looking down -z, up +y, the bounding sphere in view.
-      const double distance = radius / std::sin(base.ViewAngle * M_PI / 360.0);
-      for (int a = 0; a < 3; ++a)
-      {
-        base.FocalPoint[a] = center[a];
-        base.Position[a] = center[a] + (a == 2 ? distance : 0.0);
-        base.ViewUp[a] = a == 1 ? 1.0 : 0.0;
-      }
-      if (base.Parallel)
-        base.ParallelScale = radius;
-      cameras.push_back(base);
-    }
-    else
-    {
-      for (int a = 0; a < 3; ++a)
-      {
-        base.Position[a] = this->CameraPosition[a];
-        base.FocalPoint[a] = this->CameraFocalPoint[a];
-        base.ViewUp[a] = this->CameraViewUp[a];
-      }
-      const int n = this->CameraMode == ORBIT ? this->OrbitCameras : 1;
-      double up[3] = { base.ViewUp[0], base.ViewUp[1], base.ViewUp[2] };
-      const double len = std::sqrt(up[0] * up[0] + up[1] * up[1] + up[2] * up[2]);
-      for (double& u : up)
-        u /= (len > 0 ? len : 1);
-      for (int i = 0; i < n; ++i)
-      {
-        ldi::Camera c = base;
-        const double offset[3] = { base.Position[0] - base.FocalPoint[0],
-          base.Position[1] - base.FocalPoint[1], base.Position[2] - base.FocalPoint[2] };
-        double rotated[3];
-        Rotate(offset, up, 2 * M_PI * i / n, rotated);
-        for (int a = 0; a < 3; ++a)
-          c.Position[a] = base.FocalPoint[a] + rotated[a];
-        cameras.push_back(c);
-      }
-    }
-    raysuite::ctdi::RenderOptions options;
-    options.MaximumLayers = std::uint32_t(this->MaximumLayers);
-    options.SubCellStep = this->SubCellStep;
-    options.StoreScalars = this->StoreScalars;
-    const std::size_t steps = std::max<std::size_t>(1, internal.Times.size());
-    for (std::size_t c = 0; c < cameras.size(); ++c)
-    {
-      const std::string problem = ldi::FindCameraProblem([&] {
-        ldi::Camera probe = cameras[c];
-        probe.Near = 0;
-        probe.Far = 1;
-        return probe;
-      }());
-      if (!problem.empty())
-        return fail("Contour Tree Depth Image writer: camera " + std::to_string(c) + ": " + problem);
-      views.push_back(scene.Render(cameras[c], options, nullptr, [&](double f) {
-        this->UpdateProgress((double(internal.Current) + (double(c) + f) / double(cameras.size())) / double(steps));
-      }));
-    }
-
-    if (internal.Current == 0)
-    {
-      ldi::WriteOptions wo;
-      wo.Depth = this->FloatDepth ? ldi::DepthStorage::Float32 : ldi::DepthStorage::Quantized16;
-      wo.DeflateLevel = this->DeflateLevel;
-      internal.Bundle = std::make_unique<ldi::LdiBundleWriter>(this->FileName, wo);
-      internal.Rows.clear();
-      this->FragmentCount = 0;
-      this->StoredBytes = 0;
-      this->RenderSeconds = 0;
-    }
-    const double time = internal.Times.empty()
-      ? (input->GetInformation()->Has(vtkDataObject::DATA_TIME_STEP()) ? input->GetInformation()->Get(vtkDataObject::DATA_TIME_STEP()) : 0.0)
-      : internal.Times[internal.Current];
-    this->RenderSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const ldi::TimeStep step{ time, scene.Branches(), views };
-    for (const auto& stored : internal.Bundle->AppendTimeStep(step))
-    {
-      this->StoredBytes += vtkIdType(stored.StoredBytes);
-      this->FragmentCount += vtkIdType(stored.Fragments);
-    }
-    const std::string file = this->FileName;
-    const std::string base_name = file.substr(file.find_last_of('/') + 1);
-    for (std::size_t v = 0; v < views.size(); ++v)
-    {
-      ldi::CinemaRow row;
-      row.Time = time;
-      row.TimeStep = internal.Current;
-      row.View = v;
-      ldi::CameraAngles(views[v].Cam, row.Phi, row.Theta);
-      row.File = base_name;
-      internal.Rows.push_back(row);
-    }
+    if (base.Parallel)
+      base.ParallelScale = radius;
+    cameras.push_back(base);
   }
-  catch (const std::exception& e)
+  else
   {
-    return fail(std::string("Contour Tree Depth Image writer: ") + e.what());
+    for (int a = 0; a < 3; ++a)
+    {
+      base.Position[a] = this->CameraPosition[a];
+      base.FocalPoint[a] = this->CameraFocalPoint[a];
+      base.ViewUp[a] = this->CameraViewUp[a];
+    }
+    const int n = this->CameraMode == ORBIT ? this->OrbitCameras : 1;
+    double up[3] = { base.ViewUp[0], base.ViewUp[1], base.ViewUp[2] };
+    const double len = std::sqrt(up[0] * up[0] + up[1] * up[1] + up[2] * up[2]);
+    for (double& u : up)
+      u /= (len > 0 ? len : 1);
+    for (int i = 0; i < n; ++i)
+    {
+      ldi::Camera c = base;
+      const double offset[3] = { base.Position[0] - base.FocalPoint[0], base.Position[1] - base.FocalPoint[1],
+        base.Position[2] - base.FocalPoint[2] };
+      double rotated[3];
+      Rotate(offset, up, 2 * M_PI * i / n, rotated);
+      for (int a = 0; a < 3; ++a)
+        c.Position[a] = base.FocalPoint[a] + rotated[a];
+      cameras.push_back(c);
+    }
   }
+  for (std::size_t c = 0; c < cameras.size(); ++c)
+  {
+    const std::string problem = ldi::FindCameraProblem([&] {
+      ldi::Camera probe = cameras[c];
+      probe.Near = 0;
+      probe.Far = 1;
+      return probe;
+    }());
+    if (!problem.empty())
+      return fail("Contour Tree Depth Image writer: camera " + std::to_string(c) + ": " + problem);
+  }
+  if (internal.Current == 0)
+  {
+    this->FragmentCount = 0;
+    this->StoredBytes = 0;
+    this->RenderSeconds = 0;
+    this->RenderedFragments = 0;
+    this->SentBytes = 0;
+    this->ReceivedBytes = 0;
+  }
+
+  // Every rank renders its block; rank 0 gathers the fragments (only them),
+  // merges them in depth order and writes. Rank 0's failures are kept until
+  // every rank has done its collectives, then shared.
+  raysuite::ctdi::RenderOptions options;
+  options.MaximumLayers = std::uint32_t(this->MaximumLayers);
+  options.SubCellStep = this->SubCellStep;
+  options.StoreScalars = this->StoreScalars;
+  const std::size_t steps = std::max<std::size_t>(1, internal.Times.size());
+  std::vector<ldi::View> views;
+  std::string rootError;
+  for (std::size_t c = 0; c < cameras.size(); ++c)
+  {
+    const auto progress = [&](double f) {
+      this->UpdateProgress((double(internal.Current) + (double(c) + f) / double(cameras.size())) / double(steps));
+    };
+    raysuite::ctdi::RenderCounters counters;
+    try
+    {
+      if (!controller)
+      {
+        views.push_back(scene->Render(cameras[c], options, &counters, progress));
+        this->RenderedFragments += vtkIdType(counters.Fragments);
+        continue;
+      }
+      raysuite::ctdi::BlockFragments fragments;
+      fragments.View = scene->RenderBlock(cameras[c], options, fragments.Entry, &counters, progress);
+      this->RenderedFragments += vtkIdType(counters.Fragments);
+      std::vector<char> bytes;
+      if (rank != 0)
+        bytes = raysuite::ctdi::FragmentPacking::Pack(fragments);
+      vtkIdType length = vtkIdType(bytes.size());
+      std::vector<vtkIdType> lengths(std::size_t(ranks), 0), offsets(std::size_t(ranks), 0);
+      controller->Gather(&length, lengths.data(), 1, 0);
+      vtkIdType total = 0;
+      for (int r = 0; r < ranks; ++r)
+      {
+        offsets[std::size_t(r)] = total;
+        total += lengths[std::size_t(r)];
+      }
+      std::vector<char> received(rank == 0 ? std::size_t(std::max<vtkIdType>(total, 1)) : 1);
+      controller->GatherV(bytes.data(), received.data(), length, lengths.data(), offsets.data(), 0);
+      this->SentBytes += length;
+      if (rank != 0)
+        continue;
+      this->ReceivedBytes += total;
+      try
+      {
+        std::vector<raysuite::ctdi::BlockFragments> others;
+        others.reserve(std::size_t(ranks));
+        for (int r = 1; r < ranks; ++r)
+          others.push_back(raysuite::ctdi::FragmentPacking::Unpack(received.data() + offsets[std::size_t(r)],
+            std::size_t(lengths[std::size_t(r)]), fragments.View.Cam));
+        std::vector<const raysuite::ctdi::BlockFragments*> blocks{ &fragments };
+        for (const auto& b : others)
+          blocks.push_back(&b);
+        views.push_back(raysuite::ctdi::FragmentMerge::Merge(
+          fragments.View.Cam, blocks, options.MaximumLayers, options.RootEntryFragments));
+      }
+      catch (const std::exception& e)
+      {
+        rootError = e.what();
+      }
+    }
+    catch (const std::exception& e)
+    {
+      // The render fails alike on every rank (same cameras, same options).
+      return fail(std::string("Contour Tree Depth Image writer: ") + e.what());
+    }
+  }
+
+  if (rank == 0 && rootError.empty())
+    try
+    {
+      if (internal.Current == 0)
+      {
+        ldi::WriteOptions wo;
+        wo.Depth = this->FloatDepth ? ldi::DepthStorage::Float32 : ldi::DepthStorage::Quantized16;
+        wo.DeflateLevel = this->DeflateLevel;
+        internal.Bundle = std::make_unique<ldi::LdiBundleWriter>(this->FileName, wo);
+        internal.Rows.clear();
+      }
+      const double time = internal.Times.empty()
+        ? (input->GetInformation()->Has(vtkDataObject::DATA_TIME_STEP()) ? input->GetInformation()->Get(vtkDataObject::DATA_TIME_STEP()) : 0.0)
+        : internal.Times[internal.Current];
+      this->RenderSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const ldi::TimeStep step{ time, scene->Branches(), views };
+      for (const auto& stored : internal.Bundle->AppendTimeStep(step))
+      {
+        this->StoredBytes += vtkIdType(stored.StoredBytes);
+        this->FragmentCount += vtkIdType(stored.Fragments);
+      }
+      const std::string file = this->FileName;
+      const std::string base_name = file.substr(file.find_last_of('/') + 1);
+      for (std::size_t v = 0; v < views.size(); ++v)
+      {
+        ldi::CinemaRow row;
+        row.Time = time;
+        row.TimeStep = internal.Current;
+        row.View = v;
+        ldi::CameraAngles(views[v].Cam, row.Phi, row.Theta);
+        row.File = base_name;
+        internal.Rows.push_back(row);
+      }
+    }
+    catch (const std::exception& e)
+    {
+      rootError = e.what();
+    }
+  if (rank != 0)
+    this->RenderSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!this->ShareRootError(rootError))
+    return fail("Contour Tree Depth Image writer: " + (rootError.empty() ? std::string("rank 0 failed to write") : rootError) + ".");
 
   ++internal.Current;
   if (internal.Current < internal.Times.size())
@@ -312,22 +464,56 @@ int vtkContourTreeDepthImageWriter::RequestData(
   }
   request->Remove(vtkStreamingDemandDrivenPipeline::CONTINUE_EXECUTING());
   internal.Current = 0;
-  try
-  {
-    internal.Bundle->Close();
-    internal.Bundle.reset();
-    if (this->WriteCinemaIndex)
+  std::string rootError2;
+  if (rank == 0)
+    try
     {
-      const std::string file = this->FileName;
-      const auto slash = file.find_last_of('/');
-      ldi::WriteCinemaIndex(slash == std::string::npos ? "." : file.substr(0, slash), internal.Rows);
+      internal.Bundle->Close();
+      internal.Bundle.reset();
+      if (this->WriteCinemaIndex)
+      {
+        const std::string file = this->FileName;
+        const auto slash = file.find_last_of('/');
+        ldi::WriteCinemaIndex(slash == std::string::npos ? "." : file.substr(0, slash), internal.Rows);
+      }
     }
-  }
-  catch (const std::exception& e)
-  {
-    return fail(std::string("Contour Tree Depth Image writer: ") + e.what());
-  }
+    catch (const std::exception& e)
+    {
+      rootError2 = e.what();
+    }
+  if (!this->ShareRootError(rootError2))
+    return fail("Contour Tree Depth Image writer: " + (rootError2.empty() ? std::string("rank 0 failed to write") : rootError2) + ".");
+
+  // Every rank's counters on every rank (three numbers per rank).
+  const vtkIdType counters[3] = { this->RenderedFragments, this->SentBytes, this->ReceivedBytes };
+  std::vector<vtkIdType> table(std::size_t(3 * ranks));
+  if (controller)
+    controller->AllGather(counters, table.data(), 3);
+  else
+    std::copy(counters, counters + 3, table.begin());
+  this->RankCounters->SetNumberOfComponents(3);
+  this->RankCounters->SetComponentName(0, "RenderedFragments");
+  this->RankCounters->SetComponentName(1, "SentBytes");
+  this->RankCounters->SetComponentName(2, "ReceivedBytes");
+  this->RankCounters->SetNumberOfTuples(ranks);
+  for (vtkIdType i = 0; i < 3 * ranks; ++i)
+    this->RankCounters->SetValue(i, table[std::size_t(i)]);
   return 1;
+}
+
+bool vtkContourTreeDepthImageWriter::ShareRootError(std::string& error)
+{
+  vtkMultiProcessController* controller =
+    (this->Controller && this->Controller->GetNumberOfProcesses() > 1) ? this->Controller : nullptr;
+  int ok = error.empty() ? 1 : 0;
+  if (controller)
+    controller->Broadcast(&ok, 1, 0);
+  return ok == 1;
+}
+
+vtkIdTypeArray* vtkContourTreeDepthImageWriter::GetRankCounters()
+{
+  return this->RankCounters;
 }
 
 void vtkContourTreeDepthImageWriter::PrintSelf(ostream& os, vtkIndent indent)

@@ -12,8 +12,12 @@
  * given camera (pvpython: copy the view's), or an orbit of N cameras around
  * the given camera's focal point. With WriteAllTimeSteps every time step of
  * the input goes into the one file. A Cinema Spec D `data.csv` index is
- * written next to the file. With data over several MPI ranks, the pieces are
- * gathered and rank 0 renders and writes.
+ * written next to the file. With data over several MPI ranks, each rank
+ * renders the fragments of its own block (its piece's cells, each cell on
+ * one rank: the lowest whose piece holds it) for the whole image, rank 0
+ * gathers the fragments only (never the field), merges them per pixel in
+ * depth order (dropping a block's entry fragment where the ray did not
+ * change branch there) and writes: the same bundle as one rank's.
  */
 #ifndef vtkContourTreeDepthImageWriter_h
 #define vtkContourTreeDepthImageWriter_h
@@ -22,7 +26,9 @@
 #include "vtkWriter.h"
 
 #include <memory>
+#include <string>
 
+class vtkIdTypeArray;
 class vtkMultiProcessController;
 
 class RAYSUITECONTOURTREEDEPTHIMAGES_EXPORT vtkContourTreeDepthImageWriter : public vtkWriter
@@ -90,6 +96,14 @@ public:
   vtkGetMacro(FragmentCount, vtkIdType);
   vtkGetMacro(StoredBytes, vtkIdType);
   vtkGetMacro(RenderSeconds, double);
+  /// After a write, this rank's work: fragments it rendered (all views and
+  /// time steps, a block's entry fragments included), bytes of fragments it
+  /// sent to rank 0 and (rank 0) received.
+  vtkGetMacro(RenderedFragments, vtkIdType);
+  vtkGetMacro(SentBytes, vtkIdType);
+  vtkGetMacro(ReceivedBytes, vtkIdType);
+  /// Every rank's three counters above, one tuple per rank (on every rank).
+  vtkIdTypeArray* GetRankCounters();
 
 protected:
   vtkContourTreeDepthImageWriter();
@@ -123,10 +137,17 @@ protected:
   vtkIdType FragmentCount = 0;
   vtkIdType StoredBytes = 0;
   double RenderSeconds = 0;
+  vtkIdType RenderedFragments = 0;
+  vtkIdType SentBytes = 0;
+  vtkIdType ReceivedBytes = 0;
+  vtkIdTypeArray* RankCounters = nullptr;
 
 private:
   vtkContourTreeDepthImageWriter(const vtkContourTreeDepthImageWriter&) = delete;
   void operator=(const vtkContourTreeDepthImageWriter&) = delete;
+  /// Broadcasts whether rank 0 succeeded (error empty there): false on every
+  /// rank when it did not.
+  bool ShareRootError(std::string& error);
   struct Internals;
   std::unique_ptr<Internals> Internal;
 };

@@ -100,6 +100,25 @@ void vtkContourTreeFieldData::Store(const ContourTreeSegmentation& s, const std:
 
 std::string vtkContourTreeFieldData::Load(vtkFieldData* fd, vtkDataArray* arcIds, ContourTreeSegmentation& s)
 {
+  return LoadTree(fd, arcIds, nullptr, s);
+}
+
+std::string vtkContourTreeFieldData::LoadBlock(vtkFieldData* fd, vtkDataArray* arcIds, const int pieceExtent[6],
+  const int blockExtent[6], const int wholeExtent[6], ContourTreeSegmentation& s)
+{
+  BlockExtents extents;
+  for (int i = 0; i < 6; ++i)
+  {
+    extents.Piece[i] = pieceExtent[i];
+    extents.Block[i] = blockExtent[i];
+    extents.Whole[i] = wholeExtent[i];
+  }
+  return LoadTree(fd, arcIds, &extents, s);
+}
+
+std::string vtkContourTreeFieldData::LoadTree(
+  vtkFieldData* fd, vtkDataArray* arcIds, const BlockExtents* block, ContourTreeSegmentation& s)
+{
   std::string error;
   std::vector<double> nodes, values, nodeBranch, low, high, arcBranch;
   if (!fd || !Read(fd, "ContourTreeSupernodes", std::size_t(-1), nodes, error))
@@ -126,7 +145,11 @@ std::string vtkContourTreeFieldData::Load(vtkFieldData* fd, vtkDataArray* arcIds
     Read(fd, name, nb, *out, error);
   if (!error.empty())
     return error;
-  if (!arcIds || std::size_t(arcIds->GetNumberOfTuples()) == 0)
+  bool emptyBlock = false;
+  if (block)
+    for (int a = 0; a < 3; ++a)
+      emptyBlock = emptyBlock || block->Block[2 * a + 1] < block->Block[2 * a];
+  if (!emptyBlock && (!arcIds || std::size_t(arcIds->GetNumberOfTuples()) == 0))
     return "the ArcId point array is missing";
 
   // Supernode index of a vertex, for the branches' saddles and extrema.
@@ -178,21 +201,82 @@ std::string vtkContourTreeFieldData::Load(vtkFieldData* fd, vtkDataArray* arcIds
   }
   s.ValueMin = range[0];
   s.ValueMax = range[1];
-  const std::size_t n = std::size_t(arcIds->GetNumberOfTuples());
-  s.Tree.VertexArc.resize(n);
-  const auto arcs = vtk::DataArrayValueRange<1>(arcIds);
-  for (std::size_t v = 0; v < n; ++v)
+  const double arcCount = double(low.size() ? low.size() : 1);
+  if (!block)
   {
-    const double a = arcs[vtkIdType(v)];
-    if (!(a >= 0) || a >= double(low.size() ? low.size() : 1))
-      return "ArcId of vertex " + std::to_string(v) + " is out of range";
-    s.Tree.VertexArc[v] = std::uint32_t(a);
+    const std::size_t n = std::size_t(arcIds->GetNumberOfTuples());
+    s.Tree.VertexArc.resize(n);
+    const auto arcs = vtk::DataArrayValueRange<1>(arcIds);
+    for (std::size_t v = 0; v < n; ++v)
+    {
+      const double a = arcs[vtkIdType(v)];
+      if (!(a >= 0) || a >= arcCount)
+        return "ArcId of vertex " + std::to_string(v) + " is out of range";
+      s.Tree.VertexArc[v] = std::uint32_t(a);
+    }
+    for (std::size_t i = 0; i < ns; ++i)
+    {
+      if (s.Tree.Supernodes[i] >= n)
+        return "supernode " + std::to_string(i) + " is not a vertex of the image";
+      s.Tree.VertexArc[s.Tree.Supernodes[i]] = ContourTree::SupernodeFlag | std::uint32_t(i);
+    }
+    return "";
   }
+
+  // A block: the piece's ArcId values at the block's points, supernodes
+  // flagged where they lie in the block (ids are whole-grid vertices).
+  const int* p = block->Piece;
+  const int* b = block->Block;
+  const int* w = block->Whole;
+  std::int64_t wd[3], pd[3], bd[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    wd[a] = std::int64_t(w[2 * a + 1]) - w[2 * a] + 1;
+    pd[a] = std::int64_t(p[2 * a + 1]) - p[2 * a] + 1;
+    bd[a] = emptyBlock ? 0 : std::int64_t(b[2 * a + 1]) - b[2 * a] + 1;
+    if (!emptyBlock && (b[2 * a] < p[2 * a] || b[2 * a + 1] > p[2 * a + 1] || b[2 * a] < w[2 * a] || b[2 * a + 1] > w[2 * a + 1]))
+      return "the block lies outside the piece or the whole extent";
+  }
+  const std::int64_t blockPoints = bd[0] * bd[1] * bd[2];
+  s.Tree.VertexArc.assign(std::size_t(blockPoints), 0);
+  if (blockPoints == 0)
+    return "";
+  if (arcIds->GetNumberOfTuples() != pd[0] * pd[1] * pd[2] || arcIds->GetNumberOfComponents() != 1)
+    return "the ArcId point array does not match the piece's extent";
+  auto copy = [&](const auto* arcs) -> std::string {
+    std::size_t at = 0;
+    for (std::int64_t k = b[4]; k <= b[5]; ++k)
+      for (std::int64_t j = b[2]; j <= b[3]; ++j)
+      {
+        const auto* row = arcs + (b[0] - p[0]) + pd[0] * ((j - p[2]) + pd[1] * (k - p[4]));
+        for (std::int64_t i = 0; i < bd[0]; ++i, ++at)
+        {
+          const double a = double(row[i]);
+          if (!(a >= 0) || a >= arcCount)
+            return "ArcId of vertex " + std::to_string(at) + " of the block is out of range";
+          s.Tree.VertexArc[at] = std::uint32_t(a);
+        }
+      }
+    return "";
+  };
+  switch (arcIds->GetDataType())
+  {
+    vtkTemplateMacro(error = copy(static_cast<const VTK_TT*>(arcIds->GetVoidPointer(0))));
+    default:
+      return std::string("unsupported ArcId type ") + arcIds->GetDataTypeAsString();
+  }
+  if (!error.empty())
+    return error;
   for (std::size_t i = 0; i < ns; ++i)
   {
-    if (s.Tree.Supernodes[i] >= n)
+    const std::int64_t v = s.Tree.Supernodes[i];
+    if (v >= wd[0] * wd[1] * wd[2])
       return "supernode " + std::to_string(i) + " is not a vertex of the image";
-    s.Tree.VertexArc[s.Tree.Supernodes[i]] = ContourTree::SupernodeFlag | std::uint32_t(i);
+    const std::int64_t x = v % wd[0] + w[0], y = (v / wd[0]) % wd[1] + w[2], z = v / (wd[0] * wd[1]) + w[4];
+    if (x < b[0] || x > b[1] || y < b[2] || y > b[3] || z < b[4] || z > b[5])
+      continue;
+    s.Tree.VertexArc[std::size_t((x - b[0]) + bd[0] * ((y - b[2]) + bd[1] * (z - b[4])))] =
+      ContourTree::SupernodeFlag | std::uint32_t(i);
   }
   return "";
 }

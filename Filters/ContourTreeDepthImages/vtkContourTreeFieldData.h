@@ -45,11 +45,25 @@ public:
   /// array; returns what is missing or inconsistent ("" when all is well).
   static std::string Load(vtkFieldData* fd, vtkDataArray* arcIds, raysuite::ctdi::ContourTreeSegmentation& s);
 
+  /// The same for one block of a distributed image: the tree from field
+  /// data (global, as on every rank) and VertexArc for the points of
+  /// blockExtent only, read from arcIds, the ArcId array of the rank's piece
+  /// (pieceExtent). Extents are inclusive point indices as VTK's; the block
+  /// lies in the piece (an empty blockExtent gives an empty VertexArc).
+  static std::string LoadBlock(vtkFieldData* fd, vtkDataArray* arcIds, const int pieceExtent[6],
+    const int blockExtent[6], const int wholeExtent[6], raysuite::ctdi::ContourTreeSegmentation& s);
+
 protected:
   vtkContourTreeFieldData() = default;
   ~vtkContourTreeFieldData() override = default;
 
 private:
+  struct BlockExtents
+  {
+    int Piece[6], Block[6], Whole[6];
+  };
+  static std::string LoadTree(vtkFieldData* fd, vtkDataArray* arcIds, const BlockExtents* block,
+    raysuite::ctdi::ContourTreeSegmentation& s);
   vtkContourTreeFieldData(const vtkContourTreeFieldData&) = delete;
   void operator=(const vtkContourTreeFieldData&) = delete;
 };
