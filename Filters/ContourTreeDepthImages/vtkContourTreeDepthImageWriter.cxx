@@ -212,10 +212,7 @@ int vtkContourTreeDepthImageWriter::RequestData(
       blockExtent[2 * a + 1] = int(cells.Hi[a]) + whole[2 * a];
     }
 
-  // This rank's block: the tree (global) and its points' arcs and values.
   const auto start = std::chrono::steady_clock::now();
-  ContourTreeSegmentation s;
-  std::unique_ptr<raysuite::ctdi::DepthImageScene> scene;
   double origin[3], spacing[3];
   input->GetOrigin(origin);
   input->GetSpacing(spacing);
@@ -225,6 +222,70 @@ int vtkContourTreeDepthImageWriter::RequestData(
     o[a] = origin[a] + spacing[a] * whole[2 * a];
     sp[a] = spacing[a];
   }
+  // What every rank renders must agree: the grid's placement and the camera
+  // and render settings are those of the lowest rank that holds points (in
+  // pvbatch --symmetric each rank sets its own writer's properties; an
+  // empty piece may not know the origin).
+  struct Settings
+  {
+    double Origin[3], Spacing[3], Position[3], FocalPoint[3], ViewUp[3], ViewAngle, ParallelScale, SubCellStep;
+    int CameraMode, Parallel, OrbitCameras, Resolution[2], MaximumLayers, StoreScalars;
+  } settings;
+  for (int a = 0; a < 3; ++a)
+  {
+    settings.Origin[a] = o[a];
+    settings.Spacing[a] = sp[a];
+    settings.Position[a] = this->CameraPosition[a];
+    settings.FocalPoint[a] = this->CameraFocalPoint[a];
+    settings.ViewUp[a] = this->CameraViewUp[a];
+  }
+  settings.ViewAngle = this->CameraViewAngle;
+  settings.ParallelScale = this->CameraParallelScale;
+  settings.SubCellStep = this->SubCellStep;
+  settings.CameraMode = this->CameraMode;
+  settings.Parallel = this->CameraParallelProjection ? 1 : 0;
+  settings.OrbitCameras = this->OrbitCameras;
+  settings.Resolution[0] = this->Resolution[0];
+  settings.Resolution[1] = this->Resolution[1];
+  settings.MaximumLayers = this->MaximumLayers;
+  settings.StoreScalars = this->StoreScalars ? 1 : 0;
+  if (controller)
+  {
+    int candidate = input->GetNumberOfPoints() > 0 ? rank : ranks, root = candidate;
+    controller->AllReduce(&candidate, &root, 1, vtkCommunicator::MIN_OP);
+    if (root >= ranks)
+      root = 0;
+    std::vector<double> d{ settings.ViewAngle, settings.ParallelScale, settings.SubCellStep };
+    for (const double* v : { settings.Origin, settings.Spacing, settings.Position, settings.FocalPoint, settings.ViewUp })
+      d.insert(d.end(), v, v + 3);
+    std::vector<int> i{ settings.CameraMode, settings.Parallel, settings.OrbitCameras, settings.Resolution[0],
+      settings.Resolution[1], settings.MaximumLayers, settings.StoreScalars };
+    controller->Broadcast(d.data(), vtkIdType(d.size()), root);
+    controller->Broadcast(i.data(), vtkIdType(i.size()), root);
+    settings.ViewAngle = d[0];
+    settings.ParallelScale = d[1];
+    settings.SubCellStep = d[2];
+    std::size_t at = 3;
+    for (double* v : { settings.Origin, settings.Spacing, settings.Position, settings.FocalPoint, settings.ViewUp })
+      for (int a = 0; a < 3; ++a)
+        v[a] = d[at++];
+    settings.CameraMode = i[0];
+    settings.Parallel = i[1];
+    settings.OrbitCameras = i[2];
+    settings.Resolution[0] = i[3];
+    settings.Resolution[1] = i[4];
+    settings.MaximumLayers = i[5];
+    settings.StoreScalars = i[6];
+    for (int a = 0; a < 3; ++a)
+    {
+      o[a] = settings.Origin[a];
+      sp[a] = settings.Spacing[a];
+    }
+  }
+
+  // This rank's block: the tree (global) and its points' arcs and values.
+  ContourTreeSegmentation s;
+  std::unique_ptr<raysuite::ctdi::DepthImageScene> scene;
   error = vtkContourTreeFieldData::LoadBlock(input->GetFieldData(), arcIds, piece, blockExtent, whole, s);
   if (!error.empty())
     error = "the contour tree in the input is unusable: " + error;
@@ -278,12 +339,12 @@ int vtkContourTreeDepthImageWriter::RequestData(
   const double radius = std::sqrt(radius2);
   std::vector<ldi::Camera> cameras;
   ldi::Camera base{};
-  base.ViewAngle = this->CameraViewAngle;
-  base.Parallel = this->CameraParallelProjection;
-  base.ParallelScale = this->CameraParallelScale;
-  base.Width = this->Resolution[0];
-  base.Height = this->Resolution[1];
-  if (this->CameraMode == FIT)
+  base.ViewAngle = settings.ViewAngle;
+  base.Parallel = (settings.Parallel != 0);
+  base.ParallelScale = settings.ParallelScale;
+  base.Width = settings.Resolution[0];
+  base.Height = settings.Resolution[1];
+  if (settings.CameraMode == FIT)
   {
     // ParaView's Reset Camera: looking down -z, up +y, the bounding sphere in view.
     const double distance = radius / std::sin(base.ViewAngle * M_PI / 360.0);
@@ -301,11 +362,11 @@ int vtkContourTreeDepthImageWriter::RequestData(
   {
     for (int a = 0; a < 3; ++a)
     {
-      base.Position[a] = this->CameraPosition[a];
-      base.FocalPoint[a] = this->CameraFocalPoint[a];
-      base.ViewUp[a] = this->CameraViewUp[a];
+      base.Position[a] = settings.Position[a];
+      base.FocalPoint[a] = settings.FocalPoint[a];
+      base.ViewUp[a] = settings.ViewUp[a];
     }
-    const int n = this->CameraMode == ORBIT ? this->OrbitCameras : 1;
+    const int n = settings.CameraMode == ORBIT ? settings.OrbitCameras : 1;
     double up[3] = { base.ViewUp[0], base.ViewUp[1], base.ViewUp[2] };
     const double len = std::sqrt(up[0] * up[0] + up[1] * up[1] + up[2] * up[2]);
     for (double& u : up)
@@ -347,9 +408,9 @@ int vtkContourTreeDepthImageWriter::RequestData(
   // merges them in depth order and writes. Rank 0's failures are kept until
   // every rank has done its collectives, then shared.
   raysuite::ctdi::RenderOptions options;
-  options.MaximumLayers = std::uint32_t(this->MaximumLayers);
-  options.SubCellStep = this->SubCellStep;
-  options.StoreScalars = this->StoreScalars;
+  options.MaximumLayers = std::uint32_t(settings.MaximumLayers);
+  options.SubCellStep = settings.SubCellStep;
+  options.StoreScalars = settings.StoreScalars != 0;
   const std::size_t steps = std::max<std::size_t>(1, internal.Times.size());
   std::vector<ldi::View> views;
   std::string rootError;
@@ -399,7 +460,7 @@ int vtkContourTreeDepthImageWriter::RequestData(
         for (const auto& b : others)
           blocks.push_back(&b);
         views.push_back(raysuite::ctdi::FragmentMerge::Merge(
-          fragments.View.Cam, blocks, options.MaximumLayers, options.RootEntryFragments));
+          fragments.View.Cam, blocks, options.MaximumLayers, options.RootEntryFragments, this->KeepBlockEntryFragments));
       }
       catch (const std::exception& e)
       {

@@ -102,6 +102,10 @@ public:
   vtkGetMacro(RenderedFragments, vtkIdType);
   vtkGetMacro(SentBytes, vtkIdType);
   vtkGetMacro(ReceivedBytes, vtkIdType);
+  /// A test's negative control: keep every block-entry fragment in the
+  /// merge (the bundle then differs from one rank's). Off by default.
+  vtkSetMacro(KeepBlockEntryFragments, bool);
+  vtkGetMacro(KeepBlockEntryFragments, bool);
   /// Every rank's three counters above, one tuple per rank (on every rank).
   vtkIdTypeArray* GetRankCounters();
 
@@ -137,6 +141,7 @@ protected:
   vtkIdType FragmentCount = 0;
   vtkIdType StoredBytes = 0;
   double RenderSeconds = 0;
+  bool KeepBlockEntryFragments = false;
   vtkIdType RenderedFragments = 0;
   vtkIdType SentBytes = 0;
   vtkIdType ReceivedBytes = 0;

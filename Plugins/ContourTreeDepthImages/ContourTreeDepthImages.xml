@@ -323,6 +323,13 @@
         <BooleanDomain name="bool"/>
         <Documentation>Write a Cinema Spec D data.csv next to the bundle.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="KeepBlockEntryFragments" command="SetKeepBlockEntryFragments" number_of_elements="1" default_values="0" panel_visibility="never">
+        <BooleanDomain name="bool"/>
+        <Documentation>Tests only (a negative control): over several ranks, keep every fragment where a ray enters a rank's block, even where it stays in the same branch.</Documentation>
+      </IntVectorProperty>
+      <IdTypeVectorProperty name="RankCounters" command="GetRankCounters" information_only="1" repeatable="1" si_class="vtkSIDataArrayProperty">
+        <Documentation>After a write, per rank: fragments it rendered, bytes of fragments it sent to rank 0, bytes rank 0 received (three numbers per rank, rank by rank).</Documentation>
+      </IdTypeVectorProperty>
       <Hints>
         <WriterFactory extensions="ctdi" file_description="RaySuite Contour Tree Depth Images"/>
       </Hints>
