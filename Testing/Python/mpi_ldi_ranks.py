@@ -1,13 +1,16 @@
 """Contour Tree Segmentation + the depth image writer on as many ranks as it runs on
 (`mpirun -np N pvbatch --symmetric`), each rank rendering its own block.
 
-Run: [mpirun -np N] xvfb-run -a pvbatch --symmetric mpi_ldi_ranks.py VOLUME.vti PREFIX [KEEP_PREFIX]
+Run: [mpirun -np N] xvfb-run -a pvbatch --symmetric mpi_ldi_ranks.py VOLUME.vti PREFIX [--keep KEEP] [--bad BAD]
 Writes PREFIX.ctdi (three orbit views crossing every block border) and, on
 rank 0, PREFIX.json: every rank's counters (fragments rendered, bytes sent
-and received) With KEEP_PREFIX also KEEP_PREFIX.ctdi, the negative
-control: the merge keeps every block-entry fragment.
+and received) With --keep also KEEP.ctdi, the negative control: the
+merge keeps every block-entry fragment. With --bad, BAD.ctdi from a bad piece
+on rank 1 (its ArcId array removed): every rank must report the error and no
+file may appear.
 """
 import json
+import os
 import re
 import sys
 
@@ -19,7 +22,8 @@ import raysuite_testing as rt
 
 def main():
     volume, prefix = sys.argv[1], sys.argv[2]
-    keep = sys.argv[3] if len(sys.argv) > 3 else None
+    options = dict(zip(sys.argv[3::2], sys.argv[4::2]))
+    keep, bad = options.get("--keep"), options.get("--bad")
     pvs.LoadPlugin(rt.plugin_path("RaySuiteContourTreeDepthImages"), remote=False, ns=globals())
     reader = pvs.XMLImageDataReader(FileName=[volume])
     seg = ContourTreeSegmentation(Input=reader, MaximumBranches=32)  # noqa: F821 - from the plugin
@@ -33,8 +37,8 @@ def main():
     size = max(b[2 * a + 1] - b[2 * a] for a in range(3))
     # What pvs.SaveData(prefix + ".ctdi", proxy=seg, ...) does, keeping the
     # writer to read its counters.
-    def write(path, keep_entries):
-        writer = pvs.CreateWriter(path, seg)
+    def write(path, keep_entries, source=seg):
+        writer = pvs.CreateWriter(path, source)
         writer.Resolution = [120, 80]
         writer.MaximumLayers = 12
         writer.CameraMode = "Orbit"
@@ -55,6 +59,11 @@ def main():
         write(keep + ".ctdi", True)
     controller = sm.vtkProcessModule.GetProcessModule().GetGlobalController()
     rank, ranks = controller.GetLocalProcessId(), controller.GetNumberOfProcesses()
+    if bad:
+        # Rank 1's piece lacks ArcId; the others' are fine.
+        source = pvs.PassArrays(Input=seg, PointDataArrays=["BranchId", "scalar"]) if rank == 1 else seg
+        write(bad + ".ctdi", False, source)
+        print("RAYSUITE_BAD_FILE", int(os.path.exists(bad + ".ctdi")))
     counters = [flat[3 * r:3 * r + 3] for r in range(len(flat) // 3)]
     rt.check(len(counters) == ranks and len(flat) == 3 * ranks, "one row of counters per rank: %s" % flat)
     if rank == 0:

@@ -5,11 +5,13 @@ fragments as one rank's: the same counts per pixel and branch ids, normals,
 depth within the 16-bit quantisation. The counters show the work divided: every
 rank rendered only part of the fragments and sent O(fragments) bytes. Negative
 control: keeping the block-entry fragments in the merge changes the bundle.
+A bad piece on one rank: a clear error on every rank and no file.
 
 Run: /usr/bin/python3 test_mpi_ldi_ranks.py
 """
 import json
 import os
+import re
 import subprocess
 
 import raysuite_testing as rt
@@ -25,12 +27,25 @@ def main():
                    check=True, stdout=subprocess.DEVNULL)
     script = os.path.join(HERE, "mpi_ldi_ranks.py")
     prefixes = {}
-    keep = os.path.join(rt.WORK_DIR, "keep")
+    keep, bad = os.path.join(rt.WORK_DIR, "keep"), os.path.join(rt.WORK_DIR, "bad")
     for n in (1, 2, 3, 4):
         prefixes[n] = os.path.join(rt.WORK_DIR, "ranks%d" % n)
-        # At 3 ranks also the negative control, in the same run.
-        rt.run_checked(rt.XVFB + ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(n),
-                                  "pvbatch", "--symmetric", script, volume, prefixes[n]] + ([keep] if n == 3 else []))
+        # In the same runs: at 3 ranks the negative control, at 2 a bad piece.
+        extra = {2: ["--bad", bad], 3: ["--keep", keep]}.get(n, [])
+        run = subprocess.run(rt.XVFB + ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(n),
+                                        "pvbatch", "--symmetric", script, volume, prefixes[n]] + extra,
+                             capture_output=True, text=True, timeout=300)
+        rt.check(run.returncode == 0, "%d ranks failed:\n%s\n%s" % (n, run.stdout[-3000:], run.stderr[-3000:]))
+        if n == 2:
+            text = run.stdout + run.stderr
+            rt.check("RAYSUITE_BAD_FILE 0" in run.stdout and "RAYSUITE_BAD_FILE 1" not in run.stdout
+                     and not os.path.exists(bad + ".ctdi"), "a bad piece left a file: %s" % run.stdout[-2000:])
+            rank1 = re.search(r"pvbatch\.1 .*Contour Tree Depth Image writer: the input is not the image output "
+                              r"of Contour Tree Segmentation", text)
+            rank0 = re.search(r"pvbatch\.0 .*Contour Tree Depth Image writer: another rank rejected its piece", text)
+            rt.check(rank1 and rank0, "the bad piece's error on every rank:\n%s" % text[-3000:])
+            print("bad piece on rank 1: error on rank 1 (%s...) and on rank 0 (another rank rejected its piece), "
+                  "no file" % rank1.group(0)[:60])
 
     # Counters: the work is divided, the bytes moved are O(fragments).
     one = json.load(open(prefixes[1] + ".json"))
