@@ -190,6 +190,15 @@ int vtkContourTreeDepthImageWriter::RequestData(
     wholeCells *= std::max<std::int64_t>(0, wholeDims[a] - 1);
   }
   // The same on every rank (all hold all extents): every rank fails alike.
+  for (int r = 0; r < ranks; ++r)
+    for (int a = 0; a < 3; ++a)
+    {
+      const auto& e = extents[std::size_t(r)];
+      if (e[std::size_t(2 * a + 1)] >= e[std::size_t(2 * a)] &&
+        (e[std::size_t(2 * a)] < 0 || e[std::size_t(2 * a + 1)] >= wholeDims[a]))
+        return fail("Contour Tree Depth Image writer: the piece of rank " + std::to_string(r) +
+          " reaches beyond the whole extent.");
+    }
   const auto owned = raysuite::ctdi::BlockOwnership::Assign(extents, error);
   if (!error.empty())
     return fail("Contour Tree Depth Image writer: the pieces cannot be split into blocks: " + error + ".");
