@@ -68,11 +68,11 @@ foreach(case "2;slab" "3;slab" "4;random" "3;empty-first" "2;one")
       "${RAYSUITE_PARTICLES}/dam_break_frame_23_24389_particles.vtk"
       Filter=AnisotropicKernels VelocityArray=velocity Ranks=${ranks} Split=${split})
 endforeach()
-raysuite_add_python_test(mpi.ContourTreeDepthImages LABELS mpi
-  COMMAND ${RAYSUITE_PYTHON} "${py}/test_mpi_contour_tree.py")
 # Each rank renders its own block's fragments; the merged bundle at 1-4 ranks.
 raysuite_add_python_test(mpi.ContourTreeDepthImages.Ranks LABELS mpi
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_mpi_ldi_ranks.py")
+raysuite_add_python_test(mpi.ContourTreeDepthImages LABELS mpi
+  COMMAND ${RAYSUITE_PYTHON} "${py}/test_mpi_contour_tree.py")
 raysuite_add_python_test(mpi.TaskVolume LABELS mpi
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_mpi_task_volume.py")
 raysuite_add_python_test(mpi.TaskVolume.Offline LABELS mpi

@@ -11,7 +11,6 @@
 
 #include "vtkDataArrayRange.h"
 #include "vtkFieldData.h"
-#include "vtkIdTypeArray.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
@@ -58,8 +57,7 @@ void Rotate(const double v[3], const double axis[3], double angle, double out[3]
 vtkContourTreeDepthImageWriter::vtkContourTreeDepthImageWriter()
   : Internal(new Internals)
 {
-  this->RankCounters = vtkIdTypeArray::New();
-  this->RankCounters->SetName("RankCounters");
+
   this->SetController(vtkMultiProcessController::GetGlobalController());
 }
 
@@ -67,7 +65,6 @@ vtkContourTreeDepthImageWriter::~vtkContourTreeDepthImageWriter()
 {
   this->SetFileName(nullptr);
   this->SetController(nullptr);
-  this->RankCounters->Delete();
 }
 
 void vtkContourTreeDepthImageWriter::SetController(vtkMultiProcessController* c)
@@ -209,7 +206,7 @@ int vtkContourTreeDepthImageWriter::RequestData(
     return fail("Contour Tree Depth Image writer: the pieces hold " + std::to_string(ownedCells) + " of the " +
       std::to_string(wholeCells) + " cells of the whole extent.");
   const raysuite::ctdi::CellBox& cells = owned[std::size_t(rank)];
-  raysuite::ctdi::GridBlock block;
+  raysuite::ctdi::BlockPlacement block;
   block.WholeDims = wholeDims;
   int blockExtent[6] = { 0, -1, 0, -1, 0, -1 };
   if (!cells.Empty())
@@ -561,13 +558,12 @@ int vtkContourTreeDepthImageWriter::RequestData(
     controller->AllGather(counters, table.data(), 3);
   else
     std::copy(counters, counters + 3, table.begin());
-  this->RankCounters->SetNumberOfComponents(3);
-  this->RankCounters->SetComponentName(0, "RenderedFragments");
-  this->RankCounters->SetComponentName(1, "SentBytes");
-  this->RankCounters->SetComponentName(2, "ReceivedBytes");
-  this->RankCounters->SetNumberOfTuples(ranks);
-  for (vtkIdType i = 0; i < 3 * ranks; ++i)
-    this->RankCounters->SetValue(i, table[std::size_t(i)]);
+  std::string json = "[";
+  for (int r = 0; r < ranks; ++r)
+    json += std::string(r ? ", " : "") + "{\"rank\": " + std::to_string(r) + ", \"fragments_rendered\": " +
+      std::to_string(table[std::size_t(3 * r)]) + ", \"bytes_sent\": " + std::to_string(table[std::size_t(3 * r + 1)]) +
+      ", \"bytes_received\": " + std::to_string(table[std::size_t(3 * r + 2)]) + "}";
+  this->RankCounters = json + "]";
   return 1;
 }
 
@@ -579,11 +575,6 @@ bool vtkContourTreeDepthImageWriter::ShareRootError(std::string& error)
   if (controller)
     controller->Broadcast(&ok, 1, 0);
   return ok == 1;
-}
-
-vtkIdTypeArray* vtkContourTreeDepthImageWriter::GetRankCounters()
-{
-  return this->RankCounters;
 }
 
 void vtkContourTreeDepthImageWriter::PrintSelf(ostream& os, vtkIndent indent)

@@ -28,7 +28,6 @@
 #include <memory>
 #include <string>
 
-class vtkIdTypeArray;
 class vtkMultiProcessController;
 
 class RAYSUITECONTOURTREEDEPTHIMAGES_EXPORT vtkContourTreeDepthImageWriter : public vtkWriter
@@ -106,8 +105,11 @@ public:
   /// merge (the bundle then differs from one rank's). Off by default.
   vtkSetMacro(KeepBlockEntryFragments, bool);
   vtkGetMacro(KeepBlockEntryFragments, bool);
-  /// Every rank's three counters above, one tuple per rank (on every rank).
-  vtkIdTypeArray* GetRankCounters();
+  /// Every rank's counters above, as JSON (on every rank): a list of
+  /// objects with rank, fragments_rendered, bytes_sent, bytes_received.
+  /// pvpython: w.UpdatePropertyInformation();
+  /// json.loads(w.GetProperty("RankCounters").GetData()).
+  const char* GetRankCounters() const { return this->RankCounters.c_str(); }
 
 protected:
   vtkContourTreeDepthImageWriter();
@@ -145,7 +147,7 @@ protected:
   vtkIdType RenderedFragments = 0;
   vtkIdType SentBytes = 0;
   vtkIdType ReceivedBytes = 0;
-  vtkIdTypeArray* RankCounters = nullptr;
+  std::string RankCounters = "[]";
 
 private:
   vtkContourTreeDepthImageWriter(const vtkContourTreeDepthImageWriter&) = delete;

@@ -327,9 +327,10 @@
         <BooleanDomain name="bool"/>
         <Documentation>Tests only (a negative control): over several ranks, keep every fragment where a ray enters a rank's block, even where it stays in the same branch.</Documentation>
       </IntVectorProperty>
-      <IdTypeVectorProperty name="RankCounters" command="GetRankCounters" information_only="1" repeatable="1" si_class="vtkSIDataArrayProperty">
-        <Documentation>After a write, per rank: fragments it rendered, bytes of fragments it sent to rank 0, bytes rank 0 received (three numbers per rank, rank by rank).</Documentation>
-      </IdTypeVectorProperty>
+      <StringVectorProperty name="RankCounters" command="GetRankCounters" information_only="1">
+        <SimpleStringInformationHelper/>
+        <Documentation>Every rank's work in the last write, as JSON: a list of objects with rank, fragments_rendered (its block's fragments, all views and time steps), bytes_sent (fragments sent to rank 0) and bytes_received (rank 0). In pvpython: json.loads(writer.GetProperty("RankCounters").GetData()) after writer.UpdatePropertyInformation().</Documentation>
+      </StringVectorProperty>
       <Hints>
         <WriterFactory extensions="ctdi" file_description="RaySuite Contour Tree Depth Images"/>
       </Hints>

@@ -69,7 +69,7 @@ struct Block
   Block(const Bumps& whole, const CellBox& cells)
     : Segmentation(whole.Segmentation)
   {
-    GridBlock block;
+    BlockPlacement block;
     block.WholeDims = whole.Dims;
     std::vector<float> values;
     Segmentation.Tree.VertexArc.clear();

@@ -50,11 +50,11 @@ def main():
         writer.UpdatePipeline()
         # The writer's per-rank counters, as pvpython reads them.
         writer.UpdatePropertyInformation()
-        flat = [int(v) for v in writer.GetProperty("RankCounters")]
+        rows = json.loads(writer.GetProperty("RankCounters").GetData())
         pvs.Delete(writer)
-        return flat
+        return rows
 
-    flat = write(prefix + ".ctdi", False)
+    rows = write(prefix + ".ctdi", False)
     if keep:
         write(keep + ".ctdi", True)
     controller = sm.vtkProcessModule.GetProcessModule().GetGlobalController()
@@ -64,8 +64,8 @@ def main():
         source = pvs.PassArrays(Input=seg, PointDataArrays=["BranchId", "scalar"]) if rank == 1 else seg
         write(bad + ".ctdi", False, source)
         print("RAYSUITE_BAD_FILE", int(os.path.exists(bad + ".ctdi")))
-    counters = [flat[3 * r:3 * r + 3] for r in range(len(flat) // 3)]
-    rt.check(len(counters) == ranks and len(flat) == 3 * ranks, "one row of counters per rank: %s" % flat)
+    rt.check([r["rank"] for r in rows] == list(range(ranks)), "one row of counters per rank: %s" % rows)
+    counters = [[r["fragments_rendered"], r["bytes_sent"], r["bytes_received"]] for r in rows]
     if rank == 0:
         with open(prefix + ".json", "w") as f:
             json.dump({"ranks": ranks, "counters": counters, "views": 3, "pixels": 120 * 80}, f)

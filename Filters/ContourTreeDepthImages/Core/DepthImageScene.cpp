@@ -11,11 +11,11 @@ namespace raysuite::ctdi
 
 DepthImageScene::DepthImageScene(const ContourTreeSegmentation& s, const GridTopology& grid,
   std::vector<float> values, const std::array<double, 3>& origin, const std::array<double, 3>& spacing)
-  : DepthImageScene(s, GridBlock{ grid.Dimensions(), { 0, 0, 0 }, { 0, 0, 0 } }, std::move(values), origin, spacing)
+  : DepthImageScene(s, BlockPlacement{ grid.Dimensions(), { 0, 0, 0 }, { 0, 0, 0 } }, std::move(values), origin, spacing)
 {
 }
 
-DepthImageScene::DepthImageScene(const ContourTreeSegmentation& s, const GridBlock& block,
+DepthImageScene::DepthImageScene(const ContourTreeSegmentation& s, const BlockPlacement& block,
   std::vector<float> values, const std::array<double, 3>& origin, const std::array<double, 3>& spacing)
   : Values(std::move(values))
 {

@@ -14,7 +14,7 @@ namespace raysuite::ctdi
 {
 
 /// Where a block of grid points lies in the whole grid (SegmentedVolume).
-struct GridBlock
+struct BlockPlacement
 {
   std::array<std::int64_t, 3> Dims{ 0, 0, 0 };      ///< the block's points (a zero: empty)
   std::array<std::int64_t, 3> Offset{ 0, 0, 0 };    ///< its first point in the whole grid
@@ -43,7 +43,7 @@ public:
   /// One block of a distributed volume: the segmentation's VertexArc and
   /// the values are the block's points; the tree and branches are global;
   /// origin is the whole grid's first point. RenderBlock renders the block.
-  DepthImageScene(const ContourTreeSegmentation& segmentation, const GridBlock& block,
+  DepthImageScene(const ContourTreeSegmentation& segmentation, const BlockPlacement& block,
     std::vector<float> values, const std::array<double, 3>& origin, const std::array<double, 3>& spacing);
 
   // The renderer points into the members: the scene stays where it is.
