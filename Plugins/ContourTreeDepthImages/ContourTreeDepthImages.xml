@@ -323,6 +323,14 @@
         <BooleanDomain name="bool"/>
         <Documentation>Write a Cinema Spec D data.csv next to the bundle.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="KeepBlockEntryFragments" command="SetKeepBlockEntryFragments" number_of_elements="1" default_values="0" panel_visibility="never">
+        <BooleanDomain name="bool"/>
+        <Documentation>Tests only (a negative control): over several ranks, keep every fragment where a ray enters a rank's block, even where it stays in the same branch.</Documentation>
+      </IntVectorProperty>
+      <StringVectorProperty name="RankCounters" command="GetRankCounters" information_only="1">
+        <SimpleStringInformationHelper/>
+        <Documentation>Every rank's work in the last write, as JSON: a list of objects with rank, fragments_rendered (its block's fragments, all views and time steps), bytes_sent (fragments sent to rank 0) and bytes_received (rank 0). In pvpython: json.loads(writer.GetProperty("RankCounters").GetData()) after writer.UpdatePropertyInformation().</Documentation>
+      </StringVectorProperty>
       <Hints>
         <WriterFactory extensions="ctdi" file_description="RaySuite Contour Tree Depth Images"/>
       </Hints>

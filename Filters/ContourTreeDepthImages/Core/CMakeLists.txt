@@ -1,6 +1,7 @@
 # VTK-free algorithms of ContourTreeDepthImages (unit tested in Testing/Core),
 # callable from simulation code in situ.
 add_library(RaySuiteContourTreeCore STATIC
+  BlockOwnership.cpp
   BranchDecomposition.cpp
   BlockContourTree.cpp
   BoundaryTrees.cpp
@@ -8,6 +9,8 @@ add_library(RaySuiteContourTreeCore STATIC
   ContourTree.cpp
   ContourTreeSegmentation.cpp
   DepthImageScene.cpp
+  FragmentMerge.cpp
+  FragmentPacking.cpp
   FragmentRemapping.cpp
   LayeredDepthCompositor.cpp
   LayeredDepthRenderer.cpp
