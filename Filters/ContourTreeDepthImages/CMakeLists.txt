@@ -7,7 +7,6 @@ vtk_module_add_module(RaySuite::ContourTreeDepthImages
   PRIVATE_CLASSES
     vtkContourTreeFieldData
     vtkControllerBlockExchange
-    vtkImagePieceGather
   PRIVATE_HEADERS
     vtkArrayColumn.h)
 vtk_module_link(RaySuite::ContourTreeDepthImages PRIVATE RaySuite::ContourTreeCore)

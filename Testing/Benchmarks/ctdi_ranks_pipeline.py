@@ -24,6 +24,9 @@ import time
 import paraview.simple as pvs
 from paraview import servermanager
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import rank_files  # noqa: E402 - beside this script
+
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
@@ -116,14 +119,10 @@ def main():
         controller.Barrier()
         bundle = os.path.join(out_dir, "bundle.ctdi")
         mine["writer"] = measured(lambda: pvs.SaveData(bundle, proxy=seg, Resolution=[640, 360], MaximumLayers=16))
-    with open(os.path.join(out_dir, "rank_%d.json" % rank), "w") as f:
-        json.dump(mine, f)
+    rank_files.write_rank(out_dir, rank, mine)
     controller.Barrier()
     if rank == 0:
-        every = []
-        for r in range(ranks):
-            with open(os.path.join(out_dir, "rank_%d.json" % r)) as f:
-                every.append(json.load(f))
+        every = rank_files.read_ranks(out_dir, ranks)
         metrics = {"ranks": ranks, "field": field, "branches": every[0]["branches"],
                    "table_digest": every[0]["table_digest"],
                    "max_bytes_moved": builtins.max(e["bytes_moved"] for e in every),

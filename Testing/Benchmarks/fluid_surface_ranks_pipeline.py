@@ -21,6 +21,9 @@ import time
 import paraview.simple as pvs
 from paraview import servermanager
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import rank_files  # noqa: E402 - beside this script
+
 DAM_BREAK = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
                          "Data", "Particles", "dam_break_frame_23_24389_particles.vtk")
 COLUMNS = 8
@@ -100,14 +103,10 @@ def main():
     counters = list(display.GetProperty("FrameCounters"))
     mine.update({"own_kernels": counters[11], "ghost_kernels": counters[12], "bytes_exchanged": counters[13],
                  "sort_last": counters[14]})
-    with open(os.path.join(out_dir, "rank_%d.json" % rank), "w") as f:
-        json.dump(mine, f)
+    rank_files.write_rank(out_dir, rank, mine)
     controller.Barrier()
     if rank == 0:
-        every = []
-        for r in range(ranks):
-            with open(os.path.join(out_dir, "rank_%d.json" % r)) as f:
-                every.append(json.load(f))
+        every = rank_files.read_ranks(out_dir, ranks)
         metrics = {
             "ranks": ranks, "particles": 24389 * COLUMNS * rows,
             "max_growth_mib": builtins.max(e["growth_bytes"] for e in every) / 2**20,
