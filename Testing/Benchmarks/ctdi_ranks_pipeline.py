@@ -23,6 +23,7 @@ import time
 
 import paraview.simple as pvs
 from paraview import servermanager
+from vtkmodules.vtkCommonCore import vtkIntArray
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import rank_files  # noqa: E402 - beside this script
@@ -92,9 +93,19 @@ def main():
     os.makedirs(out_dir, exist_ok=True)
     controller = servermanager.vtkProcessModule.GetProcessModule().GetGlobalController()
     rank, ranks = controller.GetLocalProcessId(), controller.GetNumberOfProcesses()
+    # Rank 0 writes the volume; every rank learns whether it could, so that
+    # a failure there does not leave the others waiting.
+    ok = vtkIntArray()
+    ok.InsertNextValue(1)
     if rank == 0:
-        volume_path(field)
-    controller.Barrier()
+        try:
+            volume_path(field)
+        except Exception as e:  # noqa: BLE001 - reported, then every rank stops
+            print("could not write the volume: %s" % e, file=sys.stderr)
+            ok.SetValue(0, 0)
+    controller.Broadcast(ok, 0)
+    if ok.GetValue(0) != 1:
+        sys.exit(1)
     pvs.LoadPlugin(os.path.join(os.environ["RAYSUITE_PLUGIN_DIR"], "RaySuiteContourTreeDepthImages",
                                 "RaySuiteContourTreeDepthImages.so"), remote=False, ns=globals())
     reader = pvs.XMLImageDataReader(FileName=[volume_path(field)])
