@@ -157,45 +157,67 @@ MergeTree KeptTree(bool join, const std::vector<BoundaryVertex>& mine, const std
 MergeTree Augment(MergeTree&& local, const MergeTree& keptTree, const KeptVertices& kept,
   const std::vector<std::uint8_t>& isKept, const VertexOrder& glued, bool join)
 {
-  const std::size_t n = isKept.size(), total = glued.Sorted.size(), m = kept.Size();
+  const std::size_t n = isKept.size(), m = kept.Size();
   const std::uint32_t* rank = glued.Rank.data();
   auto beyond = [&](std::uint32_t a, std::uint32_t b) { return join ? rank[a] > rank[b] : rank[a] < rank[b]; };
-  // Each regular vertex's edge of the kept tree, found by walking its
-  // chain and the kept path below its top together.
-  auto walkChains = [&](auto&& place) {
-    for (std::uint32_t i = 0; i < m; ++i)
-    {
-      const std::uint32_t top = kept.DenseOf(i);
-      if (top >= n)
-        continue;
-      std::uint32_t c = i;
-      for (std::uint32_t v = local.Next[top]; v != NoVertex && !isKept[v]; v = local.Next[v])
-      {
-        while (keptTree.Next[c] != NoVertex && beyond(kept.DenseOf(keptTree.Next[c]), v))
-          c = keptTree.Next[c];
-        place(c, v);
-      }
-    }
-  };
-  std::vector<std::uint32_t> offsets(m + 1, 0);
-  walkChains([&](std::uint32_t c, std::uint32_t) { ++offsets[c + 1]; });
-  for (std::size_t i = 0; i < m; ++i)
-    offsets[i + 1] += offsets[i];
-  std::vector<std::uint32_t> onEdge(offsets.back()), fill(offsets.begin(), offsets.end() - 1);
-  walkChains([&](std::uint32_t c, std::uint32_t v) { onEdge[fill[c]++] = v; });
   MergeTree tree = std::move(local);
-  tree.Next.resize(total, NoVertex);
+  tree.Next.resize(glued.Sorted.size(), NoVertex);
+  // One walk down every chain, next to the kept path below its top, links
+  // each regular vertex after the last one placed on the same kept edge (a
+  // regular vertex's own link is read before it is rewritten; kept
+  // vertices' links are written last). Edges that chains from several kept
+  // vertices share may get their vertices out of order: sorted afterwards.
+  std::vector<std::uint32_t> head(m, NoVertex), tail(m, NoVertex);
+  std::vector<std::uint32_t> unsorted;
   for (std::uint32_t i = 0; i < m; ++i)
   {
-    auto first = onEdge.begin() + offsets[i], last = onEdge.begin() + offsets[i + 1];
-    // Chains from several kept vertices can share an edge.
-    std::sort(first, last, [&](std::uint32_t a, std::uint32_t b) { return beyond(a, b); });
-    std::uint32_t at = kept.DenseOf(i);
-    for (auto it = first; it != last; ++it)
-      at = tree.Next[at] = *it;
-    tree.Next[at] = keptTree.Next[i] == NoVertex ? NoVertex : kept.DenseOf(keptTree.Next[i]);
+    const std::uint32_t top = kept.DenseOf(i);
+    if (top >= n)
+      continue;
+    std::uint32_t c = i;
+    for (std::uint32_t v = tree.Next[top]; v != NoVertex && !isKept[v];)
+    {
+      const std::uint32_t below = tree.Next[v];
+      while (keptTree.Next[c] != NoVertex && beyond(kept.DenseOf(keptTree.Next[c]), v))
+        c = keptTree.Next[c];
+      if (head[c] == NoVertex)
+        head[c] = v;
+      else
+      {
+        if (beyond(v, tail[c]))
+          unsorted.push_back(c);
+        tree.Next[tail[c]] = v;
+      }
+      tail[c] = v;
+      v = below;
+    }
   }
-  tree.Children.assign(total, 0);
+  std::sort(unsorted.begin(), unsorted.end());
+  unsorted.erase(std::unique(unsorted.begin(), unsorted.end()), unsorted.end());
+  std::vector<std::uint32_t> onEdge;
+  for (const std::uint32_t c : unsorted)
+  {
+    onEdge.assign(1, head[c]);
+    while (onEdge.back() != tail[c])
+      onEdge.push_back(tree.Next[onEdge.back()]);
+    std::sort(onEdge.begin(), onEdge.end(), [&](std::uint32_t a, std::uint32_t b) { return beyond(a, b); });
+    head[c] = onEdge.front();
+    for (std::size_t k = 0; k + 1 < onEdge.size(); ++k)
+      tree.Next[onEdge[k]] = onEdge[k + 1];
+    tail[c] = onEdge.back();
+  }
+  for (std::uint32_t i = 0; i < m; ++i)
+  {
+    const std::uint32_t below = keptTree.Next[i] == NoVertex ? NoVertex : kept.DenseOf(keptTree.Next[i]);
+    if (head[i] == NoVertex)
+      tree.Next[kept.DenseOf(i)] = below;
+    else
+    {
+      tree.Next[kept.DenseOf(i)] = head[i];
+      tree.Next[tail[i]] = below;
+    }
+  }
+  tree.Children.assign(tree.Next.size(), 0);
   for (std::uint32_t next : tree.Next)
     if (next != NoVertex)
       ++tree.Children[next];
