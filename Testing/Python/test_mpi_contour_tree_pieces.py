@@ -7,7 +7,7 @@ uneven pieces, a one-plane piece, an empty piece, NaN), and a generated jet
 read by ParaView's own XML image reader, which hands each rank its piece.
 Every rank's BranchId, UnsimplifiedBranchId and ArcId at every vertex, the
 tree and the branch table must equal one rank's; the work must be divided
-(no rank holds more than its piece); the trees at 4 ranks must equal VTK-m's.
+(no rank holds more than its piece); the trees at every rank count must equal VTK-m's.
 """
 import glob
 import json
@@ -148,10 +148,9 @@ def main():
                 bound = np.prod(shape) / ranks + 2 * max(shape[0] * shape[1], shape[1] * shape[2], shape[0] * shape[2])
                 rt.check(max(held) <= bound, "%d ranks, %s: a rank held %d of %d vertices"
                          % (ranks, tag, max(held), np.prod(shape)))
-            if ranks == 4:
-                diffs = peer.compare(as_peer_json(whole), peer.run_peer(
-                    vtkm, *write_raw(work, tag, data)), names=("RaySuite 4 ranks", "VTK-m"))
-                rt.check(not diffs, "%s at 4 ranks against VTK-m:\n%s" % (tag, "\n".join(diffs)))
+            diffs = peer.compare(as_peer_json(whole), vtkm_tree(vtkm, work, tag, data),
+                                 names=("RaySuite %d ranks" % ranks, "VTK-m"))
+            rt.check(not diffs, "%s at %d ranks against VTK-m:\n%s" % (tag, ranks, "\n".join(diffs)))
         print("%d ranks: %d cases equal to one rank's" % (ranks, len(reference)))
         if ranks == 2:
             # Negative control: a rank that put its piece one plane off.
@@ -165,6 +164,16 @@ def main():
     jet_rank0 = load(os.path.join(work, "ranks4"), tags[-1], 4)[0]
     print("jet 48^3 by ParaView's reader at 4 ranks: per-rank vertices %s, boundary vertices sent %s"
           % ([int(c[0]) for c in jet_rank0["counters"]], [int(c[1]) for c in jet_rank0["counters"]]))
+
+
+VTKM_TREES = {}
+
+
+def vtkm_tree(vtkm, work, tag, data):
+    """VTK-m's tree of a case's field (run once per case)."""
+    if tag not in VTKM_TREES:
+        VTKM_TREES[tag] = peer.run_peer(vtkm, *write_raw(work, tag, data))
+    return VTKM_TREES[tag]
 
 
 def write_raw(work, tag, data):

@@ -8,8 +8,8 @@ holding all kernels and casting its rows.
 
 Run: /usr/bin/python3 test_mpi_fluid_surface.py INPUT MODE
 MODE: opaque (slab splits at 2-4 ranks, random, one rank holding all, an
-empty rank), transparent, far (1e6 from the origin), inside (the camera
-inside one rank's box).
+empty rank), transparent, far (1e6 from the origin) and inside (the camera
+inside one rank's box), each at 2, 3 and 4 ranks.
 """
 import json
 import os
@@ -93,13 +93,16 @@ def compare_runs(source, name, runs, *options):
 
 def transparent(source):
     one_png, one = run(1, source, "transparent", "--opacity", "0.5")
-    two_png, two = run(2, source, "transparent", "--opacity", "0.5")
-    compare_images.assert_image_matches(two_png, one_png, **TOLERANCE)
     pixels = one["pixels"]
-    rt.check(two["ranks"][0]["sort_last"] == 0, "transparency is not sort-last yet: %s" % two)
-    # Rank 0 reports its own work: every other row.
-    rt.check(two["counters"][0] == pixels // 2, "rank 0 of 2 casts half the rows: %s" % two)
-    print("transparent: 2 ranks == 1 rank; rank 0 cast %d of %d primary rays" % (two["counters"][0], pixels))
+    for ranks in (2, 3, 4):
+        png, counters = run(ranks, source, "transparent", "--opacity", "0.5")
+        compare_images.assert_image_matches(png, one_png, **TOLERANCE)
+        rt.check(counters["ranks"][0]["sort_last"] == 0, "transparency is not sort-last yet: %s" % counters)
+        # Rank 0 reports its own work: every N-th row.
+        rt.check(abs(counters["counters"][0] - pixels / ranks) <= pixels / 100,
+                 "rank 0 of %d casts a %d-th of the rows: %s" % (ranks, ranks, counters))
+        print("transparent: %d ranks == 1 rank; rank 0 cast %d of %d primary rays"
+              % (ranks, counters["counters"][0], pixels))
 
 
 def main():
@@ -109,9 +112,9 @@ def main():
         compare_runs(source, "opaque", [(2, "slab"), (3, "slab"), (4, "slab"), (3, "random"), (2, "one"),
                                         (3, "empty-first")])
     elif mode == "far":
-        compare_runs(source, "far", [(3, "slab")], "--offset", "1e6")
+        compare_runs(source, "far", [(2, "slab"), (3, "slab"), (4, "slab")], "--offset", "1e6")
     elif mode == "inside":
-        compare_runs(source, "inside", [(3, "slab")], "--camera", "inside-domain")
+        compare_runs(source, "inside", [(2, "slab"), (3, "slab"), (4, "slab")], "--camera", "inside-domain")
     elif mode == "transparent":
         transparent(source)
     else:
