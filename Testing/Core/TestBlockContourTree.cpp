@@ -153,9 +153,16 @@ struct BlockRun
   std::vector<std::string> Errors;
 };
 
+SimplificationOptions FiveBranches()
+{
+  SimplificationOptions options;
+  options.MaximumBranches = 5;
+  return options;
+}
+
 template <typename T>
 BlockRun RunBlocks(const std::vector<T>& whole, const std::array<int, 3>& dims, const Extents& extents,
-  bool dropOthers = false)
+  bool dropOthers = false, const SimplificationOptions& options = FiveBranches())
 {
   const int n = int(extents.size());
   ThreadExchange exchange(n);
@@ -165,8 +172,6 @@ BlockRun RunBlocks(const std::vector<T>& whole, const std::array<int, 3>& dims, 
   const int wholeExtent[6] = { 0, dims[0] - 1, 0, dims[1] - 1, 0, dims[2] - 1 };
   for (const auto& e : extents)
     run.Blocks.push_back(GridBlock::FromExtents(wholeExtent, e.data()));
-  SimplificationOptions options;
-  options.MaximumBranches = 5;
   std::vector<std::thread> threads;
   for (int r = 0; r < n; ++r)
     threads.emplace_back([&, r] {
@@ -194,10 +199,9 @@ BlockRun RunBlocks(const std::vector<T>& whole, const std::array<int, 3>& dims, 
 /// Returns the number of differences (0 when equal) so negative controls
 /// can assert there are some.
 template <typename T>
-std::size_t Differences(const std::vector<T>& whole, const std::array<int, 3>& dims, const BlockRun& run)
+std::size_t Differences(const std::vector<T>& whole, const std::array<int, 3>& dims, const BlockRun& run,
+  const SimplificationOptions& options = FiveBranches())
 {
-  SimplificationOptions options;
-  options.MaximumBranches = 5;
   const GridTopology grid(dims[0], dims[1], dims[2]);
   const auto one = ContourTreeSegmentation::Compute(whole.data(), grid, options);
   std::size_t differences = 0;
@@ -334,6 +338,23 @@ TEST(BlockContourTree, OneLayerBlockUnevenAndEmptyPieces)
                                                         { 1, last, 0, 12, 0, 10 }, { 0, -1, 0, -1, 0, -1 } })), 0u);
   // Pieces overlapping by more than a layer (ghost levels): shared vertices count once.
   EXPECT_EQ(Differences(v, Dims, RunBlocks(v, Dims, { { 0, 10, 0, 12, 0, 10 }, { 6, last, 0, 12, 0, 10 } })), 0u);
+}
+
+TEST(BlockContourTree, SimplificationByPersistenceVolumeAndRange)
+{
+  // The branches are decomposed and simplified on the global tree: every
+  // rule keeps what one rank keeps.
+  const auto v = Noise(Dims, 8);
+  SimplificationOptions persistence, volume, range;
+  persistence.PersistenceThreshold = 0.3;
+  persistence.PersistenceIsRelative = true;
+  volume.SortBy = SimplificationOptions::Measure::Volume;
+  volume.VolumeThreshold = 20;
+  range.SelectRange = true;
+  range.RangeLow = 0.2;
+  range.RangeHigh = 0.6;
+  for (const auto& options : { persistence, volume, range })
+    EXPECT_EQ(Differences(v, Dims, RunBlocks(v, Dims, Slabs(Dims, { 5 }, { 6 }), false, options), options), 0u);
 }
 
 TEST(BlockContourTree, GluingIsWhatMakesItRight)

@@ -35,6 +35,7 @@ def fields():
         "noise": noise,
         "plateau-on-border": np.where(np.abs(xx - c) <= 3, np.float32(0.5), noise),
         "maximum-on-border": (-((xx - c) ** 2 + (yy - 5) ** 2 + (zz - 4) ** 2)).astype(np.float32),
+        "minimum-on-border": ((xx - c) ** 2 + (yy - 5) ** 2 + (zz - 4) ** 2).astype(np.float32),
         "saddle-on-border": (np.cos(0.6 * (xx - c)) * bump).astype(np.float32),
         "uint8-ties": peer.plateaus((x, y, z), 6),
         "checkerboard": peer.checkerboard((x, y, z)),
@@ -45,7 +46,8 @@ def fields():
 
 
 CASES = [("noise", "even"), ("noise", "uneven"), ("noise", "one-layer"), ("noise", "empty-last"),
-         ("plateau-on-border", "even"), ("maximum-on-border", "even"), ("saddle-on-border", "even"),
+         ("plateau-on-border", "even"), ("maximum-on-border", "even"), ("minimum-on-border", "even"),
+         ("saddle-on-border", "even"),
          ("uint8-ties", "even"), ("checkerboard", "even"), ("constant", "even"), ("image-2d", "uneven"),
          ("nan", "even")]
 

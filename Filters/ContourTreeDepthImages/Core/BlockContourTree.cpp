@@ -153,7 +153,7 @@ MergeTree KeptTree(bool join, const std::vector<BoundaryVertex>& mine, const std
 /// chain of regular vertices, and those lie, in vertex order, on the global
 /// path that leaves the upper kept vertex (they are connected to it at
 /// their own level): each is placed on the edge of the kept tree that spans
-/// its value, after the chains that edge gets from other kept vertices.
+/// its value, in vertex order with the other chains placed on that edge.
 MergeTree Augment(MergeTree&& local, const MergeTree& keptTree, const KeptVertices& kept,
   const std::vector<std::uint8_t>& isKept, const VertexOrder& glued, bool join)
 {
