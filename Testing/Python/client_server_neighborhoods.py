@@ -65,8 +65,9 @@ def main():
     pvs.SaveScreenshot(png, view, ImageResolution=[480, 320])
     stats = compare_images.image_stats(compare_images.load_png(png))
     rt.check(stats["foreground_fraction"] > 0.02, "the rendered image is empty: %s" % stats)
-    compare_images.assert_image_matches(png, baseline, rmse_tol=8.0, pixel_tol=40,
-                                        max_bad_fraction=0.02, shift=1)
+    result = compare_images.assert_image_matches(png, baseline, **BASELINE_TOLERANCE)
+    print("boundary kinds against the baseline: %s" % result.message)
+    compare_images.assert_rejects_wrong_pictures(baseline, **BASELINE_TOLERANCE)
     # The Fluid Surface rendered by both server ranks, composited by IceT.
     display.SetRepresentationType("Fluid Surface")
     display.ColorArrayName = ["POINTS", ""]
@@ -97,10 +98,19 @@ def main():
     display.SMProxy.UpdatePropertyInformation()
     rt.check(list(display.GetProperty("FrameCounters"))[0] == 480 * 320,
              "the client renders alone: every ray (is it really rendering locally?)")
-    compare_images.assert_image_matches(surface_png, local_png, rmse_tol=1.5, pixel_tol=24,
-                                        max_bad_fraction=0.001, shift=0)
+    result = compare_images.assert_image_matches(surface_png, local_png, **RANKS_TOLERANCE)
+    print("2 server ranks against the client alone: %s" % result.message)
+    compare_images.assert_rejects_wrong_pictures(local_png, **RANKS_TOLERANCE)
     print("client-server: %d particles on 2 ranks, h %.4f, image matches, surface covers %.1f%%"
           % (len(counts), h, 100 * water))
 
+
+# Glyphs coloured by boundary kind against the stored baseline (measured
+# RMSE 0.34, 0.002% of pixels off by more than 40; it was RMSE
+# 8, which a flat-coloured picture passed), and the Fluid Surface of 2
+# server ranks against the client's own; each rejects the plausible wrong
+# pictures of compare_images.wrong_pictures.
+BASELINE_TOLERANCE = dict(rmse_tol=1.2, pixel_tol=40, max_bad_fraction=0.001, shift=1)
+RANKS_TOLERANCE = dict(rmse_tol=0.5, pixel_tol=8, max_bad_fraction=0.0005, shift=0)  # measured RMSE 0.004, max 2
 
 rt.run_test(main)

@@ -53,6 +53,12 @@ def share_of(image, color, tolerance=0.25):
     return float(np.mean(np.all(np.abs(norm - target) < tolerance, axis=2) & (rgb.max(axis=2) < 0.99)))
 
 
+# Measured against the baseline: RMSE 0.25, 0.002% of pixels off by more
+# than 48 (it was 6, which a 10% darker surface passed). A few times that, so that the
+# plausible wrong pictures of compare_images.wrong_pictures all fail.
+TOLERANCE = dict(rmse_tol=1.0, pixel_tol=32, max_bad_fraction=0.001, shift=1)
+
+
 def counters(view, source):
     display = pvs.GetDisplayProperties(source, view)
     display.SMProxy.UpdatePropertyInformation()
@@ -69,8 +75,10 @@ def main():
     pvs.Render(view)
     png, image = snapshot(view, "fluid_surface_dam_break.png")
     rt.check(share_of(image, WATER) > 0.05, "no water in the picture")
-    compare_images.assert_image_matches(png, os.path.join(baselines, "fluid_surface_dam_break.png"),
-                                        rmse_tol=6.0, pixel_tol=48, max_bad_fraction=0.01, shift=1)
+    baseline = os.path.join(baselines, "fluid_surface_dam_break.png")
+    result = compare_images.assert_image_matches(png, baseline, **TOLERANCE)
+    print("dam break against its baseline: %s" % result.message)
+    compare_images.assert_rejects_wrong_pictures(baseline, **TOLERANCE)
     c = counters(view, dam)
     rt.check(c[0] == SIZE[0] * SIZE[1], "one primary ray per pixel: %s" % c)
     rt.check(c[1] > 0 and c[3] > 0, "first-pass hits and kernel evaluations expected: %s" % c)

@@ -45,16 +45,7 @@ def run(ranks, source, name, *options):
 
 def check_negative_controls(reference_png):
     """Plausible wrong pictures fail the tolerance the ranks pass."""
-    image = compare_images.load_png(reference_png).astype(np.float64)
-    wrong = {
-        "10% darker": image * 0.9,
-        "mirrored": image[:, ::-1],
-        "background only": np.full_like(image, 255.0),
-        "shifted by 3 pixels": np.roll(image, 3, axis=1),
-    }
-    for what, picture in wrong.items():
-        result = compare_images.compare(np.clip(picture, 0, 255).astype(np.uint8), reference_png, **TOLERANCE)
-        rt.check(not result.passed, "the %s picture passes the tolerance: %s" % (what, result.message))
+    compare_images.assert_rejects_wrong_pictures(reference_png, **TOLERANCE)
 
 
 def check_sort_last(name, ranks, counters, reference):
