@@ -5,7 +5,9 @@
 
 #include "FluidSurfaceRayCaster.h"
 #include "SurfaceImageRenderer.h"
+#include "TransparentBands.h"
 #include "vtkAnisotropicKernels.h"
+#include "vtkControllerAllToAll.h"
 #include "vtkFluidSurfaceDomainExchange.h"
 #include "vtkFluidSurfaceKernelCache.h"
 
@@ -599,11 +601,11 @@ bool vtkFluidSurfaceMapper::ColorMapping(raysuite::SurfaceShading& shading)
 void vtkFluidSurfaceMapper::Render(vtkRenderer* renderer, vtkActor* actor)
 {
   // Sort-last where each rank's picture of its own part of space is exact
-  // (opaque, and no secondary rays that would need other ranks' kernels),
-  // or where the user accepts secondary rays that see its box only.
+  // (no secondary rays that would need other ranks' kernels), or where the
+  // user accepts secondary rays that see its box only. Opaque boxes
+  // composite by depth (IceT), transparent ones by CompositeTransparentBands.
   const bool secondary = this->AmbientOcclusionSamples > 0 || this->Shadows;
-  const bool sortLast = this->Controller && actor->GetProperty()->GetOpacity() >= 1.0 &&
-    (!secondary || this->SecondaryRaysOverRanks == OWN_BOX);
+  const bool sortLast = this->Controller && (!secondary || this->SecondaryRaysOverRanks == OWN_BOX);
   if (!this->Prepare(sortLast))
   {
     return;
@@ -698,6 +700,11 @@ void vtkFluidSurfaceMapper::Render(vtkRenderer* renderer, vtkActor* actor)
     this->Controller && !this->SortLast ? this->Controller->GetLocalProcessId() : 0,
     this->Controller && !this->SortLast ? this->Controller->GetNumberOfProcesses() : 1,
     this->SortLast ? &this->Domain : nullptr);
+  this->CompositeBytes = 0;
+  if (this->SortLast && shading.Opacity < 1.0)
+  {
+    this->CompositeTransparentBands();
+  }
   this->PrimaryRays = vtkIdType(image.Counters.PrimaryRays);
   this->FirstPassHits = vtkIdType(image.Counters.FirstPassHits);
   this->FullTraversals = vtkIdType(image.Counters.FullTraversals);
@@ -715,10 +722,25 @@ void vtkFluidSurfaceMapper::Render(vtkRenderer* renderer, vtkActor* actor)
     vtkErrorMacro("Fluid Surface: the compositing shader did not compile.");
 }
 
+void vtkFluidSurfaceMapper::CompositeTransparentBands()
+{
+  // Collective (direct send): each rank gets the fragments of its band of
+  // rows and draws the band blended; IceT then joins the bands by depth,
+  // each drawn by one rank only.
+  const int ranks = this->Controller->GetNumberOfProcesses(), me = this->Controller->GetLocalProcessId();
+  std::vector<std::vector<double>> buffers = raysuite::TransparentBands::Split(*this->Image, ranks, me);
+  std::vector<int> offsets;
+  std::uint64_t moved = 0;
+  const std::vector<double> received = vtkControllerAllToAll::Exchange(this->Controller, buffers, offsets, moved);
+  raysuite::TransparentBands::Blend(
+    *this->Image, ranks, me, received.data(), received.size() / raysuite::TransparentBands::FragmentSize);
+  this->CompositeBytes = vtkIdType(moved);
+}
+
 void vtkFluidSurfaceMapper::GatherRankCounters()
 {
   const vtkIdType mine[RankCounterCount] = { this->DomainCounters[0], this->DomainCounters[1],
-    this->DomainCounters[2], this->PrimaryRays, this->Samples, this->KernelEvaluations };
+    this->DomainCounters[2], this->PrimaryRays, this->Samples, this->KernelEvaluations, this->CompositeBytes };
   const int ranks = this->Controller ? this->Controller->GetNumberOfProcesses() : 1;
   std::vector<vtkIdType> all(std::size_t(ranks) * RankCounterCount);
   if (this->Controller)
@@ -732,7 +754,7 @@ void vtkFluidSurfaceMapper::GatherRankCounters()
     std::copy_n(mine, RankCounterCount, all.data());
   }
   static const char* const names[RankCounterCount] = { "own_kernels", "ghost_kernels", "bytes_exchanged",
-    "primary_rays", "samples", "kernel_evaluations" };
+    "primary_rays", "samples", "kernel_evaluations", "composite_bytes" };
   std::ostringstream json;
   json << "[";
   for (int r = 0; r < ranks; ++r)

@@ -169,7 +169,8 @@ public:
   bool GetSortLast() const { return this->SortLast; }
   /// On the first rank: every rank's share and work of the last frame, as a
   /// JSON list of objects (rank, sort_last, own_kernels, ghost_kernels,
-  /// bytes_exchanged, primary_rays, samples, kernel_evaluations).
+  /// bytes_exchanged, primary_rays, samples, kernel_evaluations, and
+  /// composite_bytes: bytes of transparent fragments sent and received).
   const char* GetRankCounters() const { return this->RankCounters.c_str(); }
   ///@}
 
@@ -198,7 +199,9 @@ protected:
   bool OnAnyRank(bool flag) const;
   /// Gathers the ranks' counters of the frame into RankCounters (collective).
   void GatherRankCounters();
-  static constexpr int RankCounterCount = 6;
+  /// Blends the ranks' transparent fragments band by band (collective).
+  void CompositeTransparentBands();
+  static constexpr int RankCounterCount = 7;
   std::string RankCounters = "[]";
   /// Colour table and range of the display's lookup table for the caster's
   /// attribute; false when colouring is off.
@@ -233,6 +236,7 @@ protected:
   bool SortLast = false;                           ///< the kernels are this rank's domain's
   std::array<double, 6> Domain{ 0.0, -1.0, 0.0, -1.0, 0.0, -1.0 }; ///< this rank's box
   std::array<vtkIdType, 3> DomainCounters{ 0, 0, 0 };
+  vtkIdType CompositeBytes = 0; ///< moved by CompositeTransparentBands this frame
   vtkTimeStamp LocalKeyTime;                       ///< when LocalKey was computed
   std::uint64_t LocalKey = 0;                      ///< content hash of the local piece
   vtkIdType LocalCount = 0;                        ///< its number of particles

@@ -3,18 +3,22 @@
 // the images of domains (own kernels plus the ghosts that reach in, rays
 // clipped to the domain) composited by depth equal the image of all kernels.
 // Negative controls: without ghosts, or with one domain left out, the
-// composite fails the same threshold.
+// composite fails the same threshold. Transparent domains are blended by
+// TransparentBands' direct send, checked the same way, and against the
+// plausible mistakes (nearest fragment wins, back-to-front order).
 #include "DomainKernels.h"
 #include "FluidBlock.h"
 #include "FluidSurfaceRayCaster.h"
 #include "SpatialPartition.h"
 #include "SurfaceImageRenderer.h"
+#include "TransparentBands.h"
 #include "ViewMatrix.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <condition_variable>
 #include <mutex>
 #include <random>
@@ -246,6 +250,91 @@ std::size_t BadPixels(const SurfaceImage& a, const SurfaceImage& b)
     bad += diff > 8 || std::abs(a.Depth[q] - b.Depth[q]) > 1e-3f;
   }
   return bad;
+}
+
+// How the transparent ranks' fragments are put together (negative controls
+// are the plausible mistakes).
+enum class Blending
+{
+  DirectSend,  // TransparentBands: each band's fragments blended by depth
+  NearestWins, // depth compositing as for opaque surfaces
+  BackToFront, // the right blend in the wrong order
+};
+
+// The transparent composite of the domains' images: each "rank" splits its
+// image into bands, and the band's rank blends what it receives.
+SurfaceImage TransparentComposite(const SurfaceKernels& all, const SpatialPartition& p, const Camera& camera,
+  const SurfaceShading& shading, Blending blending, int leaveOut = -1)
+{
+  const int ranks = p.GetNumberOfDomains();
+  std::vector<SurfaceImage> images;
+  for (int d = 0; d < ranks; ++d)
+  {
+    FluidSurfaceRayCaster caster;
+    caster.Build(d == leaveOut ? SurfaceKernels() : DomainOf(all, p, d, true));
+    images.push_back(SurfaceImageRenderer::Render(caster, camera.WorldToNdc.data(), Width, Height, shading,
+      camera.InsideFluid, nullptr, 0, 1, &p.GetBox(d)));
+    if (blending == Blending::BackToFront)
+    {
+      for (float& z : images.back().Depth)
+      {
+        z = z < 1.0f ? 1.0f - z : z;
+      }
+    }
+  }
+  if (blending == Blending::NearestWins)
+  {
+    SurfaceImage out = images[0];
+    for (const SurfaceImage& image : images)
+    {
+      for (std::size_t q = 0; q < image.Depth.size(); ++q)
+      {
+        if (image.Depth[q] < out.Depth[q])
+        {
+          out.Depth[q] = image.Depth[q];
+          std::copy_n(&image.RGBA[4 * q], 4, &out.RGBA[4 * q]);
+        }
+      }
+    }
+    return out;
+  }
+  std::vector<std::vector<std::vector<double>>> sent;
+  for (int d = 0; d < ranks; ++d)
+  {
+    sent.push_back(TransparentBands::Split(images[std::size_t(d)], ranks, d));
+  }
+  SurfaceImage out = images[0];
+  for (int b = 0; b < ranks; ++b)
+  {
+    std::vector<double> received;
+    for (int d = 0; d < ranks; ++d)
+    {
+      const std::vector<double>& part = sent[std::size_t(d)][std::size_t(b)];
+      received.insert(received.end(), part.begin(), part.end());
+    }
+    SurfaceImage band = images[std::size_t(b)];
+    TransparentBands::Blend(band, ranks, b, received.data(), received.size() / TransparentBands::FragmentSize);
+    const std::array<int, 2> rows = TransparentBands::Rows(Height, ranks, b);
+    for (std::size_t q = std::size_t(rows[0]) * Width; q < std::size_t(rows[1]) * Width; ++q)
+    {
+      out.Depth[q] = band.Depth[q];
+      std::copy_n(&band.RGBA[4 * q], 4, &out.RGBA[4 * q]);
+    }
+    for (std::size_t q = 0; q < band.Depth.size(); ++q)
+    {
+      EXPECT_TRUE(
+        (q >= std::size_t(rows[0]) * Width && q < std::size_t(rows[1]) * Width) || band.RGBA[4 * q + 3] == 0)
+        << "band " << b << " drew outside its rows";
+    }
+  }
+  if (blending == Blending::BackToFront)
+  {
+    for (float& z : out.Depth)
+    {
+      z = z < 1.0f ? 1.0f - z : z;
+    }
+  }
+  return out;
 }
 
 std::vector<Camera> Cameras()
@@ -544,4 +633,105 @@ TEST(SortLastDomains, AKernelStraddlingThreeDomainsReachesEach)
     holders += b[0] == 1.0;
   }
   EXPECT_EQ(holders, 3);
+}
+
+TEST(TransparentBands, BandsCoverEveryRowOnce)
+{
+  for (const int height : { 0, 1, 7, 48, 1081 })
+  {
+    for (int bands = 1; bands <= 9; ++bands)
+    {
+      int next = 0;
+      for (int b = 0; b < bands; ++b)
+      {
+        const std::array<int, 2> rows = TransparentBands::Rows(height, bands, b);
+        EXPECT_EQ(rows[0], next);
+        EXPECT_LE(rows[1] - rows[0], height / bands + 1);
+        next = rows[1];
+      }
+      EXPECT_EQ(next, height);
+    }
+  }
+}
+
+TEST(TransparentBands, BlendsFragmentsFrontToBackWhateverTheirOrder)
+{
+  // One pixel, three fragments: half-transparent red at depth 0.2, green at
+  // 0.5 and blue at 0.8. The closed form of "over": red 0.5, green 0.25,
+  // blue 0.125, alpha 0.875, depth of the nearest.
+  SurfaceImage image;
+  image.Width = 1;
+  image.Height = 1;
+  image.RGBA = { 0, 0, 128, 128 }; // this rank's own fragment: the blue one
+  image.Depth = { 0.8f };
+  SurfaceImage red = image, green = image;
+  red.RGBA = { 128, 0, 0, 128 };
+  red.Depth = { 0.2f };
+  green.RGBA = { 0, 128, 0, 128 };
+  green.Depth = { 0.5f };
+  std::vector<double> received = TransparentBands::Split(green, 1, -1)[0];
+  const std::vector<double> fromRed = TransparentBands::Split(red, 1, -1)[0];
+  received.insert(received.end(), fromRed.begin(), fromRed.end());
+  TransparentBands::Blend(image, 1, 0, received.data(), 2);
+  const double a = 128.0 / 255.0;
+  EXPECT_NEAR(image.RGBA[0], 255.0 * a, 1.0);
+  EXPECT_NEAR(image.RGBA[1], 255.0 * (1 - a) * a, 1.0);
+  EXPECT_NEAR(image.RGBA[2], 255.0 * (1 - a) * (1 - a) * a, 1.0);
+  EXPECT_NEAR(image.RGBA[3], 255.0 * (1 - (1 - a) * (1 - a) * (1 - a)), 1.0);
+  EXPECT_EQ(image.Depth[0], 0.2f);
+}
+
+// Measured at 64x48, opacity 0.5, over the 4 cameras at 1-4 domains: at
+// most 12 of 3,072 pixels off (a layer more or less where a thin film, two
+// crossings within a sampling step, is sampled from a face; all are behind
+// the first layer, where more of them show than in an opaque picture).
+// Nearest-wins compositing: 179-2,860 off, back to front 179-2,860, a
+// domain left out 346-3,072.
+constexpr std::size_t MaxTransparentBadPixels = 16;
+TEST(SortLastDomains, TransparentDomainsBlendedInBandsEqualTheWholeImage)
+{
+  const SurfaceKernels all = Scene();
+  FluidSurfaceRayCaster whole;
+  whole.Build(all);
+  const std::vector<double> centres = Centres(all);
+  SurfaceShading shading;
+  shading.Opacity = 0.5;
+  std::size_t worstGood = 0, leastWrong = std::size_t(-1);
+  const std::vector<Camera> cameras = Cameras();
+  for (std::size_t c = 0; c < cameras.size(); ++c)
+  {
+    const Camera& camera = cameras[c];
+    const SurfaceImage reference = SurfaceImageRenderer::Render(whole, camera.WorldToNdc.data(), Width, Height,
+      shading, camera.InsideFluid);
+    for (int domains = 1; domains <= 4; ++domains)
+    {
+      const SpatialPartition p = SpatialPartition::Build(centres.data(), centres.size() / 3, BoundsOf(all, 0.3),
+        domains, RankReduction());
+      const SurfaceImage mine = TransparentComposite(all, p, camera, shading, Blending::DirectSend);
+      const std::size_t bad = BadPixels(mine, reference);
+      EXPECT_LE(bad, MaxTransparentBadPixels) << "camera " << c << ", " << domains << " domains";
+      worstGood = std::max(worstGood, bad);
+      if (domains == 1)
+      {
+        continue;
+      }
+      // From inside the fluid at 2 domains no visible layer lies behind the
+      // cut: every pixel has one fragment, and no order can be wrong.
+      for (const Blending wrong : { Blending::NearestWins, Blending::BackToFront })
+      {
+        if (camera.InsideFluid && domains == 2)
+        {
+          continue;
+        }
+        const std::size_t off = BadPixels(TransparentComposite(all, p, camera, shading, wrong), reference);
+        EXPECT_GT(off, 4 * MaxTransparentBadPixels) << "camera " << c << ", " << domains << " domains, blending " << int(wrong);
+        leastWrong = std::min(leastWrong, off);
+      }
+      const std::size_t off =
+        BadPixels(TransparentComposite(all, p, camera, shading, Blending::DirectSend, domains - 1), reference);
+      EXPECT_GT(off, 4 * MaxTransparentBadPixels) << "camera " << c << ", " << domains << " domains, one left out";
+      leastWrong = std::min(leastWrong, off);
+    }
+  }
+  std::printf("transparent bands: at most %zu bad pixels; wrong composites at least %zu\n", worstGood, leastWrong);
 }

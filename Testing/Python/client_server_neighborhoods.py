@@ -16,6 +16,45 @@ sys.path.insert(0, os.path.join(rt.SOURCE_DIR, "Testing", "Tools"))
 import compare_images  # noqa: E402
 
 
+def server_against_client(view, display, out_dir, name):
+    """The Fluid Surface rendered by both server ranks (sort-last, each rank
+    its share of the kernels plus ghosts, composited by IceT) against the
+    picture the client renders alone from all the particles (delivered).
+    Returns the water's fraction of the server picture."""
+    pvs.GetSettingsProxy("RenderViewSettings").RemoteRenderThreshold = 0.0
+    pvs.Render(view)
+    surface_png = os.path.join(out_dir, "client_server_fluid_surface_%s.png" % name)
+    pvs.SaveScreenshot(surface_png, view, ImageResolution=[480, 320])
+    image = compare_images.load_png(surface_png).astype(float) / 255.0
+    water = np.mean((image[..., 2] > image[..., 0] + 0.2) & (image[..., 2] > 0.3))
+    rt.check(water > 0.03, "%s: the Fluid Surface rendered on the server shows no water (%.4f)" % (name, water))
+    # Read on the server, where it rendered.
+    probe = servermanager.misc.FluidSurfaceRankCounters(Display=display)
+    probe.UpdatePropertyInformation()
+    ranks = json.loads(probe.GetProperty("RankCounters").GetData())
+    rt.check(len(ranks) == 2 and all(r["sort_last"] == 1 for r in ranks),
+             "%s: not sort-last on the server: %s" % (name, ranks))
+    total = sum(r["own_kernels"] for r in ranks)
+    rt.check(all(r["own_kernels"] + r["ghost_kernels"] < 0.8 * total for r in ranks),
+             "%s: a server rank held nearly every kernel: %s" % (name, ranks))
+    transparent = display.Opacity < 1.0
+    rt.check(all((r["composite_bytes"] > 0) == transparent for r in ranks),
+             "%s: fragments exchanged only when transparent: %s" % (name, ranks))
+    # (The counters below come from the client's copy of the display: the
+    # rays of the server ranks are counted in mpi.FluidSurface.*.)
+    pvs.GetSettingsProxy("RenderViewSettings").RemoteRenderThreshold = 1e9
+    pvs.Render(view)
+    local_png = os.path.join(out_dir, "client_fluid_surface_%s.png" % name)
+    pvs.SaveScreenshot(local_png, view, ImageResolution=[480, 320])
+    display.SMProxy.UpdatePropertyInformation()
+    rt.check(list(display.GetProperty("FrameCounters"))[0] == 480 * 320,
+             "the client renders alone: every ray (is it really rendering locally?)")
+    result = compare_images.assert_image_matches(surface_png, local_png, **RANKS_TOLERANCE)
+    print("%s: 2 server ranks against the client alone: %s" % (name, result.message))
+    compare_images.assert_rejects_wrong_pictures(local_png, **RANKS_TOLERANCE)
+    return water
+
+
 def main():
     port, source, out_dir, baseline = int(sys.argv[1]), sys.argv[2], sys.argv[3], sys.argv[4]
     pvs.Connect("localhost", port)
@@ -72,35 +111,10 @@ def main():
     display.SetRepresentationType("Fluid Surface")
     display.ColorArrayName = ["POINTS", ""]
     display.DiffuseColor = [0.3, 0.55, 0.9]
-    pvs.Render(view)
-    surface_png = os.path.join(out_dir, "client_server_fluid_surface.png")
-    pvs.SaveScreenshot(surface_png, view, ImageResolution=[480, 320])
-    image = compare_images.load_png(surface_png).astype(float) / 255.0
-    water = np.mean((image[..., 2] > image[..., 0] + 0.2) & (image[..., 2] > 0.3))
-    rt.check(water > 0.03, "the Fluid Surface rendered on the server shows no water (%.4f)" % water)
-    # Sort-last on the server: each rank held its share of the kernels plus
-    # ghosts, not all of them (read on the server, where it rendered).
-    probe = servermanager.misc.FluidSurfaceRankCounters(Display=display)
-    probe.UpdatePropertyInformation()
-    ranks = json.loads(probe.GetProperty("RankCounters").GetData())
-    rt.check(len(ranks) == 2 and all(r["sort_last"] == 1 for r in ranks), "not sort-last on the server: %s" % ranks)
-    total = sum(r["own_kernels"] for r in ranks)
-    rt.check(all(r["own_kernels"] + r["ghost_kernels"] < 0.8 * total for r in ranks),
-             "a server rank held nearly every kernel: %s" % ranks)
-    # The picture is
-    # the one the client renders alone from all the particles (delivered).
-    # (The counters come from the client's copy of the display: the rays of
-    # the server ranks are counted in mpi.FluidSurface.*.)
-    pvs.GetSettingsProxy("RenderViewSettings").RemoteRenderThreshold = 1e9
-    pvs.Render(view)
-    local_png = os.path.join(out_dir, "client_fluid_surface.png")
-    pvs.SaveScreenshot(local_png, view, ImageResolution=[480, 320])
-    display.SMProxy.UpdatePropertyInformation()
-    rt.check(list(display.GetProperty("FrameCounters"))[0] == 480 * 320,
-             "the client renders alone: every ray (is it really rendering locally?)")
-    result = compare_images.assert_image_matches(surface_png, local_png, **RANKS_TOLERANCE)
-    print("2 server ranks against the client alone: %s" % result.message)
-    compare_images.assert_rejects_wrong_pictures(local_png, **RANKS_TOLERANCE)
+    water = server_against_client(view, display, out_dir, "opaque")
+    # Transparent: the server ranks blend their boxes' layers band by band.
+    display.Opacity = 0.5
+    server_against_client(view, display, out_dir, "transparent")
     print("client-server: %d particles on 2 ranks, h %.4f, image matches, surface covers %.1f%%"
           % (len(counts), h, 100 * water))
 
@@ -111,6 +125,8 @@ def main():
 # server ranks against the client's own; each rejects the plausible wrong
 # pictures of compare_images.wrong_pictures.
 BASELINE_TOLERANCE = dict(rmse_tol=1.2, pixel_tol=40, max_bad_fraction=0.001, shift=1)
-RANKS_TOLERANCE = dict(rmse_tol=0.5, pixel_tol=8, max_bad_fraction=0.0005, shift=0)  # measured RMSE 0.004, max 2
+# Measured: opaque RMSE 0.004, max 2; transparent (opacity 0.5, blended in
+# bands) RMSE 0.095, max 9 in 0.0007% of pixels.
+RANKS_TOLERANCE = dict(rmse_tol=0.5, pixel_tol=8, max_bad_fraction=0.0005, shift=0)
 
 rt.run_test(main)

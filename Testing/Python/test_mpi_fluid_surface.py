@@ -1,15 +1,17 @@
 """`mpirun -np N pvbatch`: the Fluid Surface of particles split over N ranks
 is the single-rank picture.
 
-Opaque surfaces are rendered sort-last: each rank casts only through its own
-box of space, from its own kernels and the ghosts that reach in, and IceT
-composites the boxes by depth. Transparent ones fall back to every rank
-holding all kernels and casting its rows.
+Both are rendered sort-last: each rank casts only through its own box of
+space, from its own kernels and the ghosts that reach in. IceT composites
+opaque boxes by depth; transparent ones are first blended band by band in
+visibility order (each rank gets its rows' fragments from all ranks), and
+IceT joins the bands.
 
 Run: /usr/bin/python3 test_mpi_fluid_surface.py INPUT MODE
 MODE: opaque (slab splits at 2-4 ranks, random, one rank holding all, an
-empty rank), transparent, far (1e6 from the origin) and inside (the camera
-inside one rank's box), each at 2, 3 and 4 ranks.
+empty rank), transparent (slabs at 2-4 ranks, random), far (1e6 from the
+origin) and inside (the camera inside one rank's box), each at 2, 3 and 4
+ranks.
 """
 import json
 import os
@@ -26,7 +28,11 @@ import compare_images  # noqa: E402
 # Measured on the dam break at 400x240: RMSE 0.25, 0.003% of pixels off by
 # more than 16 levels at 2 ranks (a thin film sampled from a box face
 # instead of from the first kernel entry). The issue's bound is RMSE 1/255
-# of full scale.
+# of full scale. Transparent (opacity 0.5, blended in bands): RMSE 0.09,
+# 0.14 and 0.30 at 2-4 slab ranks, 0.32 at 3 random ones, at most 0.005% of
+# pixels off by more than 16 (a layer more or less where a thin film is
+# sampled from a box face); the issue's bound there is RMSE 2/255, the
+# opaque one is kept.
 TOLERANCE = dict(rmse_tol=1.0, pixel_tol=16, max_bad_fraction=0.0005, shift=0)
 
 
@@ -66,34 +72,34 @@ def check_sort_last(name, ranks, counters, reference):
         rt.check(r["bytes_exchanged"] > 0, "%s: rank %d exchanged nothing" % (name, r["rank"]))
 
 
-def compare_runs(source, name, runs, *options):
+def check_transparent_bands(name, counters):
+    """Every rank sent and received fragments of the bands it does not own."""
+    for r in counters["ranks"]:
+        rt.check(r["composite_bytes"] > 0, "%s: rank %d composited nothing: %s" % (name, r["rank"], r))
+
+
+def compare_runs(source, name, runs, *options, transparent=False):
     """The 1-rank picture against each (ranks, split) run."""
     ref_png, ref = run(1, source, name + "_reference", *options)
     stats = compare_images.image_stats(compare_images.load_png(ref_png))
     rt.check(stats["foreground_fraction"] > 0.05, "the single-rank picture is empty: %s" % stats)
     check_negative_controls(ref_png)
+    if transparent:
+        # Transparency lost (each rank's nearest layer only, or an opaque
+        # surface) must fail too.
+        opaque_png, _ = run(1, source, name + "_opaque_control")
+        rt.check(not compare_images.check(opaque_png, ref_png, **TOLERANCE).passed,
+                 "the opaque picture passes for the transparent one")
     for ranks, split in runs:
         label = "%s_%s" % (name, split)
         png, counters = run(ranks, source, label, "--split", split, *options)
         result = compare_images.assert_image_matches(png, ref_png, **TOLERANCE)
         check_sort_last("%s at %d ranks" % (label, ranks), ranks, counters, ref)
+        if transparent:
+            check_transparent_bands("%s at %d ranks" % (label, ranks), counters)
         print("%d ranks, %s split == 1 rank: %s; own+ghost kernels per rank %s of %d"
               % (ranks, split, result.message, [r["own_kernels"] + r["ghost_kernels"] for r in counters["ranks"]],
                  ref["ranks"][0]["own_kernels"]), flush=True)
-
-
-def transparent(source):
-    one_png, one = run(1, source, "transparent", "--opacity", "0.5")
-    pixels = one["pixels"]
-    for ranks in (2, 3, 4):
-        png, counters = run(ranks, source, "transparent", "--opacity", "0.5")
-        compare_images.assert_image_matches(png, one_png, **TOLERANCE)
-        rt.check(counters["ranks"][0]["sort_last"] == 0, "transparency is not sort-last yet: %s" % counters)
-        # Rank 0 reports its own work: every N-th row.
-        rt.check(abs(counters["counters"][0] - pixels / ranks) <= pixels / 100,
-                 "rank 0 of %d casts a %d-th of the rows: %s" % (ranks, ranks, counters))
-        print("transparent: %d ranks == 1 rank; rank 0 cast %d of %d primary rays"
-              % (ranks, counters["counters"][0], pixels))
 
 
 def main():
@@ -107,7 +113,8 @@ def main():
     elif mode == "inside":
         compare_runs(source, "inside", [(2, "slab"), (3, "slab"), (4, "slab")], "--camera", "inside-domain")
     elif mode == "transparent":
-        transparent(source)
+        compare_runs(source, "transparent", [(2, "slab"), (3, "slab"), (4, "slab"), (3, "random")],
+                     "--opacity", "0.5", transparent=True)
     else:
         raise SystemExit("unknown mode %s" % mode)
 

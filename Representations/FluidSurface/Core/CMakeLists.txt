@@ -5,7 +5,8 @@ add_library(RaySuiteFluidSurfaceRenderingCore STATIC
   DomainKernels.cpp
   FluidSurfaceRayCaster.cpp
   ScreenTileBins.cpp
-  SurfaceImageRenderer.cpp)
+  SurfaceImageRenderer.cpp
+  TransparentBands.cpp)
 add_library(RaySuite::FluidSurfaceRenderingCore ALIAS RaySuiteFluidSurfaceRenderingCore)
 target_include_directories(RaySuiteFluidSurfaceRenderingCore PUBLIC
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>")

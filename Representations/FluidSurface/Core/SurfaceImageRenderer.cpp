@@ -234,8 +234,10 @@ void SurfaceImageRenderer::Render(const FluidSurfaceRayCaster& caster, const dou
         {
           front = FrontOf(bins, i, j, nearPoint);
         }
+        // Exits are seen from inside the fluid, and through it where it is
+        // transparent (the entry's layer is a nearer domain's).
         hit = caster.TraceFromDomainFace(nearPoint.data(), dir.data(), t, tEnd, mine,
-          bins.IsValid() ? &front : nullptr, cameraInsideFluid);
+          bins.IsValid() ? &front : nullptr, cameraInsideFluid || transparent);
       }
       else if (bins.IsValid())
       {

@@ -79,7 +79,9 @@ struct SurfaceShading
 /// share one image (sort-first) each take their rows; the others stay empty.
 /// With a domain (sort-last), rays are clipped to that box: a rank casts
 /// only through its own part of space and its pixels' depths composite
-/// with the other ranks' into the single-rank picture.
+/// with the other ranks' into the single-rank picture; transparent layers
+/// found in the box are blended into one fragment per pixel for
+/// TransparentBands to blend with the other ranks'.
 class SurfaceImageRenderer
 {
 public:
