@@ -85,6 +85,25 @@ cmd_bench() {
   build
   local out="$ROOT/Documentation/Benchmarks"
   local runs="${RAYSUITE_BENCH_RUNS:-5}"
+  # Published figures come from one clean revision: refuse uncommitted
+  # changes (the result folder itself aside) unless RAYSUITE_BENCH_ALLOW_DIRTY=1,
+  # which marks every result DIRTY.
+  local dirty_flag=()
+  if git -C "$ROOT" rev-parse HEAD >/dev/null 2>&1; then
+    local changed
+    changed="$(git -C "$ROOT" status --porcelain --untracked-files=no -- . ':!Documentation/Benchmarks')"
+    if [ -n "$changed" ]; then
+      if [ "${RAYSUITE_BENCH_ALLOW_DIRTY:-0}" = 1 ]; then
+        log "WARNING: uncommitted changes; every result is marked DIRTY"
+        dirty_flag=(--allow-dirty)
+      else
+        log "uncommitted changes (commit them, or RAYSUITE_BENCH_ALLOW_DIRTY=1 to mark the results DIRTY):"
+        printf '%s\n' "$changed" >&2
+        exit 2
+      fi
+    fi
+    log "benchmarks at revision $(git -C "$ROOT" describe --always --dirty)"
+  fi
   mkdir -p "$out" "$BUILD_DIR/bench-data"
   log "core benchmarks (Google Benchmark, median of $runs), not part of the test suite"
   "$BUILD_DIR/bin/RaySuiteCoreBenchmarks" --benchmark_repetitions="$runs" \
@@ -94,15 +113,22 @@ cmd_bench() {
       --count "$n" --seed 1 --output "$BUILD_DIR/bench-data/particles_$n.vtp"
   done
   log "whole-pipeline benchmarks (pvbatch, median of $runs)"
+  # Every spec runs, whatever an earlier one did; the failures are listed at the end.
+  # --plot is passed to all: specs without plot.x write no plot.
+  local failed=()
   for spec in "$ROOT"/Testing/Benchmarks/*.json; do
     local name
     name="$(basename "$spec" .json)"
     RAYSUITE_PLUGIN_DIR="$(plugin_dir)" RAYSUITE_BENCH_DATA="$BUILD_DIR/bench-data" \
-      /usr/bin/python3 "$ROOT/Testing/Tools/run_benchmarks.py" "$spec" --runs "$runs" \
-      --markdown "$out/$name.md" --json "$out/$name.json" --plot "$out/$name.png"
+      /usr/bin/python3 "$ROOT/Testing/Tools/run_benchmarks.py" "$spec" --runs "$runs" "${dirty_flag[@]}" \
+      --markdown "$out/$name.md" --json "$out/$name.json" --plot "$out/$name.png" || failed+=("$name")
   done
   log "video delivery benchmarks (codec sweep, pipeline, tiles; ParaView's compressors in the same run)"
-  /usr/bin/python3 "$ROOT/Testing/Benchmarks/video_benchmark.py" "$BUILD_DIR" "$out" --runs "$runs"
+  /usr/bin/python3 "$ROOT/Testing/Benchmarks/video_benchmark.py" "$BUILD_DIR" "$out" --runs "$runs" || failed+=(video_benchmark)
+  if [ "${#failed[@]}" -gt 0 ]; then
+    log "failed: ${failed[*]}"
+    exit 1
+  fi
 }
 
 case "${1:-}" in

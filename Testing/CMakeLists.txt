@@ -144,3 +144,27 @@ raysuite_add_python_test(demo.VideoStreaming LABELS demo video TIMEOUT 300
   COMMAND ${RAYSUITE_PYTHON} "${PROJECT_SOURCE_DIR}/Testing/Demo/video_demo.py"
     "${RAYSUITE_PARTICLES}/dam_break_frame_23_24389_particles.vtk" "${CMAKE_CURRENT_BINARY_DIR}/work/demo.VideoStreaming"
     $<TARGET_FILE:raysuite-video-client>)
+
+# Benchmark specs on tiny data (label benchmark-smoke): each spec in
+# Testing/Benchmarks/ runs its "smoke" block once (run_benchmarks.py --smoke),
+# so a spec that no longer runs fails here and not in the next ./raysuite.sh
+# bench. A spec without a smoke block fails too. No figures are written.
+if(RAYSUITE_BUILD_BENCHMARKS)
+  set(smoke_data "${CMAKE_CURRENT_BINARY_DIR}/work/benchmark-smoke-data")
+  file(MAKE_DIRECTORY "${smoke_data}")
+  add_test(NAME benchmark-smoke.data
+    COMMAND ${RAYSUITE_PYTHON} "${PROJECT_SOURCE_DIR}/Data/generate_particles.py"
+      --count 2000 --seed 1 --output "${smoke_data}/particles_2000.vtp")
+  set_tests_properties(benchmark-smoke.data PROPERTIES LABELS benchmark-smoke
+    FIXTURES_SETUP benchmark-smoke-data TIMEOUT 60)
+  file(GLOB smoke_specs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/Benchmarks/*.json")
+  foreach(spec IN LISTS smoke_specs)
+    get_filename_component(spec_name "${spec}" NAME_WE)
+    add_test(NAME benchmark-smoke.${spec_name}
+      COMMAND ${RAYSUITE_PYTHON} "${tools}/run_benchmarks.py" "${spec}" --smoke
+      WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+    set_tests_properties(benchmark-smoke.${spec_name} PROPERTIES
+      LABELS benchmark-smoke TIMEOUT 120 RESOURCE_LOCK display FIXTURES_REQUIRED benchmark-smoke-data
+      ENVIRONMENT "RAYSUITE_PLUGIN_DIR=${RAYSUITE_PLUGIN_DIR};RAYSUITE_BENCH_DATA=${smoke_data};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  endforeach()
+endif()

@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Whole-pipeline benchmark runner: what accuracy costs in time.
 
-    python3 run_benchmarks.py SPEC.json|SPEC.py [--runs N | --quick]
+    python3 run_benchmarks.py SPEC.json|SPEC.py [--runs N | --quick | --smoke]
         [--markdown out.md] [--json out.json] [--plot out.png] [--dry-run]
+        [--allow-dirty]
 
 The spec (JSON object, or a Python file defining a dict SPEC) holds:
 
@@ -12,6 +13,10 @@ The spec (JSON object, or a Python file defining a dict SPEC) holds:
                 placeholders; also {rep} (0-based repetition, warmups are
                 negative) and {spec_dir}
     params      list of dicts, or dict of lists for a cartesian sweep
+    vars        {name: value} constants of the command, substituted like params
+                but not swept (the report lists them once, not as columns);
+                a list standing alone as one argument gives 0 or more arguments;
+                a smoke block replaces them with tiny ones
     repetitions measured runs per combination (default 5)
     warmup      unmeasured runs per combination first (default 0)
     timeout     seconds per run (default 600)
@@ -21,6 +26,17 @@ The spec (JSON object, or a Python file defining a dict SPEC) holds:
     plot        {"x": metric, "y": metric (default "seconds"), "logx": bool,
                  "logy": bool, "line": bool (join the points in spec order),
                  "label": "template with {param}s", "xlabel": .., "ylabel": ..}
+    smoke       keys that replace the spec's own under --smoke (typically
+                "params": the tiniest case that still runs every step of the
+                pipeline; "vars" and "env" are merged into the spec's own); --smoke is 1 run, no warmup, and fails
+                (exit 2) on a spec without this block
+
+--plot on a spec without plot.x writes no plot and says so (exit 0), so one
+loop can pass --plot to every spec.  Results (--markdown, --json) are only
+written from a clean revision: `git status` of the spec's repository shows
+no change to tracked files outside the folders the results go to.  Else the
+runner refuses (exit 2) unless --allow-dirty, which marks the report and the
+JSON as DIRTY.  A --smoke result is marked as such.
 
 Every run may print, anywhere in its stdout, a line
     RAYSUITE_METRICS {"seconds": 1.23, "rmse": 0.01}
@@ -81,6 +97,8 @@ def load_spec(path):
     spec.setdefault("timeout", 600)
     spec.setdefault("retries", 0)
     spec["spec_dir"] = os.path.dirname(os.path.abspath(path))
+    if not isinstance(spec.get("vars", {}), dict):
+        raise SpecError("vars must be an object")
     spec["combinations"] = expand_params(spec.get("params"))
     return spec
 
@@ -114,8 +132,15 @@ def substitute(text, context):
 
 
 def build_run(spec, params, rep):
-    context = dict(params, rep=rep, spec_dir=spec["spec_dir"])
-    argv = [substitute(a, context) for a in spec["command"]]
+    context = dict(spec.get("vars", {}))
+    context.update(params, rep=rep, spec_dir=spec["spec_dir"])
+    argv = []
+    for a in spec["command"]:
+        whole = PLACEHOLDER.fullmatch(a)
+        if whole and isinstance(context.get(whole.group(1)), list):
+            argv += [str(v) for v in context[whole.group(1)]]  # a list: 0 or more arguments
+        else:
+            argv.append(substitute(a, context))
     env = {k: substitute(str(v), context) for k, v in spec.get("env", {}).items()}
     return argv, env
 
@@ -279,12 +304,76 @@ def git_revision(path):
         return None
 
 
+def git_state(path, output_dirs=()):
+    """(commit, changed tracked files outside output_dirs) of path's repository.
+
+    (None, None) outside a git work tree.  The result folders themselves are
+    left out: `./raysuite.sh bench` rewrites Documentation/Benchmarks/ spec
+    after spec, and a changed result file does not change what is measured.
+    """
+    def git(*args):
+        return subprocess.run(["git", "-C", path] + list(args), capture_output=True,
+                              text=True, timeout=20)
+    try:
+        top = git("rev-parse", "--show-toplevel")
+        head = git("rev-parse", "HEAD")
+        if top.returncode != 0 or head.returncode != 0:
+            return None, None
+        status = git("status", "--porcelain", "--untracked-files=no")
+        if status.returncode != 0:
+            return None, None
+    except (OSError, subprocess.SubprocessError):
+        return None, None
+    root = top.stdout.strip()
+    outs = [os.path.realpath(d) for d in output_dirs]
+    changed = []
+    for line in status.stdout.splitlines():
+        name = line[3:].split(" -> ")[-1].strip('"')
+        full = os.path.realpath(os.path.join(root, name))
+        if not any(full == d or full.startswith(d + os.sep) for d in outs):
+            changed.append(name)
+    return head.stdout.strip(), changed
+
+
+def apply_smoke(spec):
+    """The spec as --smoke runs it: its "smoke" block over it, 1 run, no warmup."""
+    smoke = spec.get("smoke")
+    if not isinstance(smoke, dict) or not smoke:
+        raise SpecError("--smoke needs a \"smoke\" block in the spec (the tiniest case, e.g. "
+                        "{\"params\": {...}}); %s has none" % spec["name"])
+    spec = dict(spec)
+    for key, value in smoke.items():
+        if key in ("name", "smoke"):
+            raise SpecError("smoke may not replace %r" % key)
+        if key in ("vars", "env") and isinstance(value, dict):
+            spec[key] = dict(spec.get(key, {}), **value)  # merged: override only what is big
+        else:
+            spec[key] = value
+    if "command" in smoke and isinstance(spec["command"], str):
+        spec["command"] = shlex.split(spec["command"])
+    spec["combinations"] = expand_params(spec.get("params"))
+    spec["repetitions"], spec["warmup"] = 1, 0
+    return spec
+
+
 def _label(params):
     return ", ".join("%s=%s" % kv for kv in params.items()) or "(default)"
 
 
 def _fmt(v):
     return "%.4g" % v if isinstance(v, float) else str(v)
+
+
+def revision_line(context):
+    rev = context.get("revision") or "unknown"
+    if context.get("smoke"):
+        rev += " **SMOKE RUN (tiny data, 1 run): not a figure**"
+    if context.get("dirty_files"):
+        rev += (" **DIRTY: uncommitted changes to %s; these figures do not come from a commit**"
+                % ", ".join(context["dirty_files"]))
+    elif not context.get("commit"):
+        rev += " **(no git commit recorded)**"
+    return rev
 
 
 def markdown(spec, results, context):
@@ -300,8 +389,9 @@ def markdown(spec, results, context):
         "- date: %s" % context["date"],
         "- machine: %s, %s CPUs (%s), host %s" % (context["cpu"], context["nproc"],
                                                  context["platform"], context["host"]),
-        "- revision: %s" % (context.get("revision") or "unknown"),
+        "- revision: %s" % revision_line(context),
         "- command: `%s`" % shlex.join(spec["command"]),
+    ] + (["- settings: %s" % _label(spec["vars"])] if spec.get("vars") else []) + [
         "- invocation: `%s`" % context["invocation"],
         "- runs: %d per combination, %d warmup, timeout %s s, %d retries"
         % (spec["repetitions"], spec["warmup"], spec["timeout"], spec["retries"]),
@@ -328,14 +418,14 @@ def markdown(spec, results, context):
 
 
 def plot(spec, results, path):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     cfg = spec.get("plot", {})
     x, y = cfg.get("x"), cfg.get("y", "seconds")
     if x is None:
-        raise SpecError("--plot needs spec plot.x (the metric on the x axis)")
+        print("run_benchmarks: %s has no plot.x: no plot written" % spec["name"], file=sys.stderr)
+        return False
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(7, 5), dpi=100)
     for r in results:
         sx, sy = r["summary"].get(x), r["summary"].get(y)
@@ -364,6 +454,7 @@ def plot(spec, results, path):
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
+    return True
 
 
 def main(argv=None):
@@ -373,14 +464,20 @@ def main(argv=None):
     group = p.add_mutually_exclusive_group()
     group.add_argument("--runs", type=int, help="override repetitions")
     group.add_argument("--quick", action="store_true", help="1 run, no warmup")
+    group.add_argument("--smoke", action="store_true",
+                       help="the spec's smoke block (tiny data), 1 run, no warmup")
     p.add_argument("--markdown", help="write the Markdown report here")
     p.add_argument("--json", help="write raw results here")
     p.add_argument("--plot", help="write the x/y plot (PNG) here")
     p.add_argument("--dry-run", action="store_true", help="print the commands only")
+    p.add_argument("--allow-dirty", action="store_true",
+                   help="write results from uncommitted changes (marked DIRTY)")
     a = p.parse_args(argv)
     try:
         spec = load_spec(a.spec)
-        if a.quick:
+        if a.smoke:
+            spec = apply_smoke(spec)
+        elif a.quick:
             spec["repetitions"], spec["warmup"] = 1, 0
         elif a.runs is not None:
             spec["repetitions"] = a.runs
@@ -392,6 +489,18 @@ def main(argv=None):
             return 0
         context = machine_context([os.path.basename(sys.argv[0])] + argv)
         context["revision"] = git_revision(spec["spec_dir"])
+        outputs = [os.path.dirname(os.path.abspath(f)) for f in (a.markdown, a.json, a.plot) if f]
+        commit, dirty = git_state(spec["spec_dir"], outputs)
+        context["commit"], context["dirty_files"] = commit, dirty or []
+        context["dirty"] = bool(dirty)
+        context["smoke"] = bool(a.smoke)
+        if dirty and (a.markdown or a.json or a.plot) and not a.allow_dirty:
+            raise SpecError("refusing to write results from a dirty revision (%s changed: %s); "
+                            "commit first, or pass --allow-dirty to write them marked DIRTY"
+                            % (context["revision"], ", ".join(dirty)))
+        if dirty:
+            print("run_benchmarks: WARNING: DIRTY revision %s (%s): results are marked so"
+                  % (context["revision"], ", ".join(dirty)), file=sys.stderr)
         results = run_sweep(spec)
         report = markdown(spec, results, context)
         sys.stdout.write(report)

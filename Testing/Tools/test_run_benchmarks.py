@@ -151,6 +151,85 @@ class RunBenchmarksTest(unittest.TestCase):
         argv, _ = rb.build_run(spec, spec["combinations"][3], 0)
         self.assertEqual(argv, ["echo", "2", "y", '{"x": 1}'])
 
+    def test_smoke_vars_and_plot_without_x(self):
+        spec = self.write_spec({
+            "name": "smokey", "command": [PYTHON, "-c", METRICS_SCRIPT, "{n}", "{rep}", "{extra}"],
+            "params": {"n": [100, 200]}, "vars": {"extra": []}, "repetitions": 5, "warmup": 2,
+            "smoke": {"params": {"n": [1]}, "vars": {"extra": ["a", "b"]}},
+        })
+        loaded = rb.apply_smoke(rb.load_spec(spec))
+        self.assertEqual(loaded["combinations"], [{"n": 1}])
+        self.assertEqual((loaded["repetitions"], loaded["warmup"]), (1, 0))
+        argv, _ = rb.build_run(loaded, {"n": 1}, 0)
+        self.assertEqual(argv[-3:], ["0", "a", "b"])  # a list var: 0 or more arguments
+        argv, _ = rb.build_run(rb.load_spec(spec), {"n": 100}, 3)
+        self.assertEqual(argv[-2:], ["100", "3"])
+        md, png = os.path.join(self.dir, "s.md"), os.path.join(self.dir, "s.png")
+        proc = self.run_cli(spec, "--smoke", "--markdown", md, "--plot", png)
+        self.assertEqual(proc.returncode, 0, proc.stderr)  # no plot.x: no plot, no error
+        self.assertFalse(os.path.exists(png))
+        self.assertIn("no plot.x", proc.stderr)
+        with open(md) as f:
+            report = f.read()
+        self.assertIn("SMOKE RUN", report)
+        self.assertIn("| 1 |", report)
+        self.assertIn("settings: extra=", report)
+
+        nosmoke = self.write_spec({"name": "plain", "command": ["true"]}, "plain.json")
+        proc = self.run_cli(nosmoke, "--smoke")
+        self.assertEqual(proc.returncode, 2)
+        self.assertIn("smoke", proc.stderr)
+
+    def test_dirty_revision_refused_or_marked(self):
+        def git(*args):
+            subprocess.run(["git", "-C", self.dir, "-c", "user.name=t", "-c", "user.email=t@t"] + list(args),
+                           check=True, capture_output=True)
+        git("init", "-q")
+        spec = self.write_spec({"name": "rev", "command": [PYTHON, "-c", METRICS_SCRIPT, "1", "{rep}"],
+                                "repetitions": 1})
+        os.makedirs(os.path.join(self.dir, "results"))
+        git("add", "spec.json")
+        git("commit", "-q", "-m", "spec")
+        js = os.path.join(self.dir, "results", "r.json")
+        proc = self.run_cli(spec, "--json", js)
+        self.assertEqual(proc.returncode, 0, proc.stderr)
+        with open(js) as f:
+            machine = json.load(f)["machine"]
+        self.assertFalse(machine["dirty"])
+        self.assertEqual(len(machine["commit"]), 40)
+        # A committed result file rewritten is not a dirty revision ...
+        git("add", "results/r.json")
+        git("commit", "-q", "-m", "result")
+        proc = self.run_cli(spec, "--json", js)
+        self.assertEqual(proc.returncode, 0, proc.stderr)
+        # ... a changed spec is: refused, or written marked DIRTY.
+        with open(spec, "a") as f:
+            f.write("\n")
+        md = os.path.join(self.dir, "results", "r.md")
+        proc = self.run_cli(spec, "--json", js, "--markdown", md)
+        self.assertEqual(proc.returncode, 2)
+        self.assertIn("dirty", proc.stderr)
+        proc = self.run_cli(spec, "--json", js, "--markdown", md, "--allow-dirty")
+        self.assertEqual(proc.returncode, 0, proc.stderr)
+        with open(md) as f:
+            self.assertIn("DIRTY", f.read())
+        with open(js) as f:
+            machine = json.load(f)["machine"]
+        self.assertTrue(machine["dirty"])
+        self.assertEqual(machine["dirty_files"], ["spec.json"])
+
+    def test_every_spec_has_a_smoke_block(self):
+        specs = os.path.join(os.path.dirname(HERE), "Benchmarks")
+        names = sorted(n for n in os.listdir(specs) if n.endswith(".json"))
+        self.assertGreater(len(names), 10)
+        for name in names:
+            with self.subTest(spec=name):
+                spec = rb.load_spec(os.path.join(specs, name))
+                smoke = rb.apply_smoke(spec)
+                for params in smoke["combinations"] + spec["combinations"]:
+                    rb.build_run(smoke, params, 0)  # every placeholder known
+                    rb.build_run(spec, params, 0)
+
 
 if __name__ == "__main__":
     unittest.main()
