@@ -168,3 +168,8 @@ if(RAYSUITE_BUILD_BENCHMARKS)
       ENVIRONMENT "RAYSUITE_PLUGIN_DIR=${RAYSUITE_PLUGIN_DIR};RAYSUITE_BENCH_DATA=${smoke_data};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
   endforeach()
 endif()
+
+# SSIM of compare_images.py against hand-computed values, the definition
+# summed plainly, and the C++ raysuite::video::Ssim on the same pictures.
+raysuite_add_python_test(tools.SsimReference LABELS tools
+  COMMAND ${RAYSUITE_PYTHON} "${tools}/test_ssim_reference.py" $<TARGET_FILE:raysuite_image_quality>)

@@ -41,3 +41,34 @@ add_executable(RaySuiteVideoTests TestVideoCodec.cpp TestVideoHardening.cpp Test
 target_link_libraries(RaySuiteVideoTests PRIVATE RaySuite::VideoCore GTest::gtest_main)
 raysuite_target_warnings(RaySuiteVideoTests)
 gtest_discover_tests(RaySuiteVideoTests PROPERTIES LABELS "core" DISCOVERY_TIMEOUT 30)
+
+# Task Volume against a plain reference ray caster written in the test from
+# the equations (no code shared with BlockRayCaster), with negative controls.
+add_executable(RaySuiteTaskVolumeOracleTests TestTaskVolumeOracle.cpp)
+target_link_libraries(RaySuiteTaskVolumeOracleTests PRIVATE RaySuite::TaskVolumeCore GTest::gtest_main)
+raysuite_target_warnings(RaySuiteTaskVolumeOracleTests)
+gtest_discover_tests(RaySuiteTaskVolumeOracleTests PROPERTIES LABELS "core")
+
+# Fluid Surface against closed forms: P, sphere and ellipsoid hits and
+# normals, G of a line and a plane (issue 22).
+add_executable(RaySuiteFluidClosedFormTests TestFluidKernelClosedForms.cpp)
+target_link_libraries(RaySuiteFluidClosedFormTests PRIVATE RaySuite::FluidSurfaceCore RaySuite::FluidSurfaceRenderingCore GTest::gtest_main)
+raysuite_target_warnings(RaySuiteFluidClosedFormTests)
+gtest_discover_tests(RaySuiteFluidClosedFormTests PROPERTIES LABELS "core")
+
+# SSIM and PSNR against their definitions computed plainly in the test, and
+# the tool test_ssim_reference.py runs to hold the Python SSIM against them.
+add_executable(RaySuiteImageQualityTests TestImageQualityReference.cpp)
+target_link_libraries(RaySuiteImageQualityTests PRIVATE RaySuite::VideoCore GTest::gtest_main)
+raysuite_target_warnings(RaySuiteImageQualityTests)
+gtest_discover_tests(RaySuiteImageQualityTests PROPERTIES LABELS "core")
+add_executable(raysuite_image_quality ImageQualityTool.cpp)
+target_link_libraries(raysuite_image_quality PRIVATE RaySuite::VideoCore)
+raysuite_target_warnings(raysuite_image_quality)
+
+# LayeredDepthCompositor against hand-computed fragments and a brute-force
+# per-pixel sort and blend, with negative controls.
+add_executable(RaySuiteLayeredDepthCompositorTests TestLayeredDepthCompositor.cpp)
+target_link_libraries(RaySuiteLayeredDepthCompositorTests PRIVATE RaySuite::ContourTreeCore GTest::gtest_main)
+raysuite_target_warnings(RaySuiteLayeredDepthCompositorTests)
+gtest_discover_tests(RaySuiteLayeredDepthCompositorTests PROPERTIES LABELS "core")
