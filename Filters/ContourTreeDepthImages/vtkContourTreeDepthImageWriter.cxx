@@ -383,7 +383,7 @@ std::string CheckCameras(const std::vector<ldi::Camera>& cameras)
   for (std::size_t c = 0; c < cameras.size(); ++c)
   {
     ldi::Camera probe = cameras[c];
-    probe.Near = 0;
+    probe.Near = 0.5; // any valid range: the renderer sets the real one
     probe.Far = 1;
     const std::string problem = ldi::FindCameraProblem(probe);
     if (!problem.empty())

@@ -204,7 +204,9 @@ TEST(LayeredDepthRenderer, AxisRaysParallelProjectionAndCameraInside)
     }
     if (mode == 2)
     {
-      EXPECT_EQ(view.Cam.Near, 0.0);
+      // Inside: a small positive near (a millionth of far), never 0.
+      EXPECT_GT(view.Cam.Near, 0.0);
+      EXPECT_LE(view.Cam.Near, 1e-6 * view.Cam.Far);
     }
   }
 }

@@ -506,6 +506,16 @@ ldi::View LayeredDepthRenderer::RenderImpl(ldi::Camera camera, const RenderOptio
     }
     nearest = std::max(0.0, nearest);
   }
+  else
+  {
+    // A camera inside the box is at distance 0 from it, but a perspective
+    // depth range must start in front of the eye: near 0 is a singular
+    // projection (no depth buffer or clipping range can be built from it),
+    // so readers refuse it. A millionth of the far distance clamps nothing
+    // a ray can hit (fragments start at the first cell boundary) and costs
+    // no 16-bit depth precision.
+    nearest = std::max(nearest, farthest > 0 ? 1e-6 * farthest : 1e-9);
+  }
   camera.Near = nearest;
   camera.Far = std::max(farthest, nearest + 1e-9 * (1 + nearest));
 

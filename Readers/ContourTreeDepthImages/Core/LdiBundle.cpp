@@ -122,12 +122,14 @@ std::string FindCameraProblem(const Camera& camera)
   {
     return "camera near (" + Text(camera.Near) + ") is not below far (" + Text(camera.Far) + ")";
   }
-  // Perspective depths are distances from the eye: none is negative (0 is
-  // the camera inside the volume, which the writer stores).
-  if (!camera.Parallel && camera.Near < 0.0)
+  // Perspective depths are distances from the eye, and the range starts in
+  // front of it: near 0 is a singular projection (the writer stores a small
+  // positive near for a camera inside the volume).
+  if (!camera.Parallel && !(camera.Near > 0.0))
   {
     return "camera attribute 'near' (" + Text(camera.Near) +
-      ") is negative on a perspective view (depths are distances from the eye)";
+      ") is not positive on a perspective view (depths are distances from the eye, "
+      "and the range must start in front of it)";
   }
   if (camera.Width <= 0 || camera.Height <= 0)
   {

@@ -663,20 +663,21 @@ TEST_F(LdiCorruption, PredictionAttributes)
 // own rules can refuse these (issue 27).
 TEST_F(LdiCorruption, CraftedAttributesWithValidChecksums)
 {
-  // Perspective depths are distances from the eye: a negative near is no
-  // depth range of such a view.
-  for (const double near : { -2.0, -1e-9 })
+  // Perspective depths are distances from the eye, in front of it: a near
+  // of 0 or below is no depth range of such a view (the writer stores a
+  // small positive near for a camera inside the volume).
+  for (const double near : { -2.0, -1e-9, 0.0, -0.0 })
   {
     this->File = this->WriteValid("near" + std::to_string(near) + ".h5", DepthStorage::Quantized16);
     this->Edit([&](hid_t f) { SetAttribute(f, View0, "near", H5T_NATIVE_DOUBLE, &near); });
-    ExpectRejected(View0 + ": camera attribute 'near' (" + (near == -2.0 ? "-2" : "-1e-09") +
-      ") is negative on a perspective view");
+    const std::string text = near == -2.0 ? "-2" : near == -1e-9 ? "-1e-09" : std::signbit(near) ? "-0" : "0";
+    ExpectRejected(View0 + ": camera attribute 'near' (" + text + ") is not positive on a perspective view");
   }
-  // 0 is a camera inside the volume (the writer stores that).
+  // A tiny positive near (a camera inside the volume) is read.
   this->File = this->WriteValid("inside.h5", DepthStorage::Quantized16);
-  const double zero = 0.0;
-  this->Edit([&](hid_t f) { SetAttribute(f, View0, "near", H5T_NATIVE_DOUBLE, &zero); });
-  EXPECT_EQ(Rejection(this->File, false), "") << "near 0: the camera inside the volume";
+  const double tiny = 1e-6;
+  this->Edit([&](hid_t f) { SetAttribute(f, View0, "near", H5T_NATIVE_DOUBLE, &tiny); });
+  EXPECT_EQ(Rejection(this->File, false), "") << "near 1e-6: the camera inside the volume";
   // ... while a parallel view may start behind its camera position.
   this->File = this->WriteValid("parallel.h5", DepthStorage::Quantized16);
   const double behind = -2.0;
