@@ -5,11 +5,15 @@
 // and traffic must show in the counters, totalled over the ranks.
 #include "AutomaticBlockSize.h"
 #include "TaskVolumeFixtures.h"
+#include "TaskVolumePlainReference.h"
 #include "TaskVolumeRenderer.h"
 
 #include <gtest/gtest.h>
 
 #include <mpi.h>
+
+#include <algorithm>
+#include <cstdio>
 
 using namespace raysuite::tv;
 using namespace raysuite::tv::fixtures;
@@ -107,6 +111,60 @@ TEST(TaskVolumeRanks, PiecesOverRanksMatchTheReference)
         }
       }
   }
+}
+
+TEST(TaskVolumeRanks, PiecesOverRanksMatchThePlainReference)
+{
+  // The independent reference of TestTaskVolumeOracle.cpp (written from the
+  // equations, nothing shared with the renderer) for the whole field, against
+  // the picture the ranks assemble from their pieces: shaded and not, with
+  // culling and early termination (allowed 1 - termination more), and a
+  // negative control (one rank's piece mirrored) that fails the tolerance.
+  const RankGroup ranks(MPI_COMM_WORLD);
+  const Field f(37, 29, 23);
+  const auto table = plain::RampTable(0.35f);
+  const TransferFunction tf(table, 0.0, 1.2, 1.0);
+  const plain::PlainTf plainTf{ table, 0.0, 1.2, 1.0 };
+  const plain::PlainGrid grid = plain::ToPlain(f);
+  const FieldPiece piece = MyPiece(f, false);
+  FieldPiece mirrored = piece;
+  if (Rank() == 1)
+    std::reverse(mirrored.Values.begin(), mirrored.Values.end());
+  mirrored.Volume.Values = mirrored.Values.empty() ? nullptr : mirrored.Values.data();
+  double largest = 0;
+  for (const bool parallel : { false, true })
+    for (const bool shade : { false, true })
+      for (const float termination : { 1.0f, 0.99f })
+      {
+        const VolumeCamera camera = Looking(f, { 40, -25, 18 }, parallel, 41, 29);
+        TaskVolumeOptions options;
+        options.TileSize = 8;
+        options.Threads = 1;
+        options.OpacityCulling = termination < 1;
+        options.CullingOpacity = termination;
+        options.Ray.SampleDistance = 0.6;
+        options.Ray.Shading = shade;
+        options.Ray.EarlyTermination = termination;
+        const VolumeBlocks blocks(piece.Volume, 5);
+        const VolumeImage image = TaskVolumeRenderer(piece.Volume, blocks, tf, &ranks).Render(camera, options);
+        const VolumeBlocks wrongBlocks(mirrored.Volume, 5);
+        const VolumeImage wrong = TaskVolumeRenderer(mirrored.Volume, wrongBlocks, tf, &ranks).Render(camera, options);
+        if (Rank() != 0)
+          continue;
+        plain::PlainShading shading;
+        shading.On = shade;
+        const plain::PlainImage reference = plain::PlainRayCast(grid, plainTf, plain::ToPlain(camera), 0.6, shading);
+        const double error = plain::MaxError(image, reference);
+        if (termination == 1.0f)
+          largest = std::max(largest, error);
+        EXPECT_LE(error, plain::Tolerance + (1.0 - termination))
+          << (parallel ? "parallel" : "perspective") << (shade ? " shaded" : "") << " termination " << termination;
+        EXPECT_GT(plain::MaxError(wrong, reference), 100 * plain::Tolerance + (1.0 - termination))
+          << "rank 1's piece mirrored passes";
+      }
+  if (Rank() == 0)
+    std::printf("%d ranks against the plain reference: largest error %.3g (tolerance %.3g)\n", Size(), largest,
+      plain::Tolerance);
 }
 
 TEST(TaskVolumeRanks, AnOpaqueFrontRankCancelsTheRanksBehind)
