@@ -119,9 +119,10 @@ foreach(case single mpi restart tiled balanced)
   raysuite_add_python_test(video.StreamView.${case} LABELS video TIMEOUT 240
     COMMAND ${RAYSUITE_PYTHON} "${py}/test_video_stream.py" $<TARGET_FILE:raysuite-video-client> ${case})
 endforeach()
-# Off loopback without a token stream_view raises instead of returning a dead stream.
-raysuite_add_python_test(video.StreamView.RefusedWithoutToken LABELS video
-  COMMAND ${RAYSUITE_XVFB} pvbatch "${py}/test_video_stream_refused.py")
+# A token by default (URL, owner-only connection file), clients without it or
+# with a wrong one refused; no token only as an explicit opt-out on loopback.
+raysuite_add_python_test(video.StreamView.Token LABELS video TIMEOUT 180
+  COMMAND ${RAYSUITE_XVFB} pvbatch "${py}/test_video_stream_token.py" $<TARGET_FILE:raysuite-video-client>)
 # ParaView's own client: the Render View (Video Delivery) with `mpiexec -n 2 pvserver`.
 raysuite_add_python_test(clientserver.VideoRenderView LABELS clientserver video
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_client_server.py" - "${CMAKE_CURRENT_BINARY_DIR}/work/clientserver.VideoRenderView"
@@ -139,6 +140,11 @@ raysuite_add_python_test(clientserver.VideoStreamView LABELS clientserver video
 raysuite_add_python_test(browser.VideoClient LABELS browser video TIMEOUT 180
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_browser_client.py"
     $<TARGET_FILE:raysuite_video_test_server> "${PROJECT_SOURCE_DIR}/Representations/VideoDelivery/Web")
+# ... and against a lying fake server (the real protocol, oversized view,
+# tile and message announcements): refused with its status, nothing sized,
+# no reconnect; the same fake server with honest sizes is accepted.
+raysuite_add_python_test(browser.VideoClient.LyingServer LABELS browser video TIMEOUT 120
+  COMMAND ${RAYSUITE_PYTHON} "${py}/test_browser_lying_server.py" "${PROJECT_SOURCE_DIR}/Representations/VideoDelivery/Web")
 # The README demo's video part: the dam break streamed to the native client and headless Chromium.
 raysuite_add_python_test(demo.VideoStreaming LABELS demo video TIMEOUT 300
   COMMAND ${RAYSUITE_PYTHON} "${PROJECT_SOURCE_DIR}/Testing/Demo/video_demo.py"

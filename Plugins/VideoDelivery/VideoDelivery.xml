@@ -6,7 +6,10 @@
         Streams the pictures of a render view, one tile per rank, to RaySuite's
         native client and to a browser page served on the same port. Use it
         through the raysuite_video Python module (stream_view). It listens on
-        loopback unless Address says otherwise, and then requires Token.
+        loopback unless Address says otherwise. Every client must present a
+        token: Token, or one drawn at Start (128 random bits, see ActualToken,
+        Url and ConnectionFile) unless RequireToken is off, which is allowed
+        on loopback only.
       </Documentation>
       <ProxyProperty name="View" command="SetView">
         <Documentation>The render view to stream.</Documentation>
@@ -18,8 +21,12 @@
         <Documentation>Port of rank 0 (rank r listens on Port + r); 0 picks free ports (see ConnectionFile).</Documentation>
       </IntVectorProperty>
       <StringVectorProperty name="Token" command="SetToken" number_of_elements="1" default_values="" panel_visibility="never">
-        <Documentation>Secret every client must present (native: --token, browser: ?token=).</Documentation>
+        <Documentation>Secret every client must present (native: --token or --connection-file, browser: ?token=). Empty: a random one is drawn at Start (unless RequireToken is off).</Documentation>
       </StringVectorProperty>
+      <IntVectorProperty name="RequireToken" command="SetRequireToken" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>On: clients must present Token (or the drawn one). Off: any local process and any page in a local browser may watch and drive the view; allowed on loopback only.</Documentation>
+      </IntVectorProperty>
       <StringVectorProperty name="Codec" command="SetCodec" number_of_elements="1" default_values="h264">
         <StringListDomain name="list">
           <String value="h264"/>
@@ -59,7 +66,7 @@
         <Documentation>Uniform jitter around DelayMs.</Documentation>
       </DoubleVectorProperty>
       <StringVectorProperty name="ConnectionFile" command="SetConnectionFile" number_of_elements="1" default_values="">
-        <Documentation>Rank 0 writes the servers' addresses here (JSON) when started.</Documentation>
+        <Documentation>Rank 0 writes the servers' addresses, the token and the page's URL here (JSON, readable by its owner only) when started; raysuite-video-client --connection-file reads it.</Documentation>
       </StringVectorProperty>
       <Property name="Start" command="Start"/>
       <Property name="Stop" command="Stop"/>
@@ -73,6 +80,14 @@
       <IntVectorProperty name="ActualPort" command="GetActualPort" information_only="1" number_of_elements="1" default_values="0">
         <SimpleIntInformationHelper/>
       </IntVectorProperty>
+      <StringVectorProperty name="ActualToken" command="GetActualToken" information_only="1" number_of_elements="1" default_values="">
+        <SimpleStringInformationHelper/>
+        <Documentation>The token clients must present (Token or the drawn one; empty when opted out or not started).</Documentation>
+      </StringVectorProperty>
+      <StringVectorProperty name="Url" command="GetUrl" information_only="1" number_of_elements="1" default_values="">
+        <SimpleStringInformationHelper/>
+        <Documentation>Rank 0's browser page, with ?token= when there is one.</Documentation>
+      </StringVectorProperty>
       <IdTypeVectorProperty name="Counters" command="GetCounters" information_only="1"
                             number_of_elements="6" default_values="0 0 0 0 0 0">
         <SimpleIdTypeInformationHelper/>

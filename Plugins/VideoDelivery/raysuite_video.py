@@ -6,8 +6,15 @@ pvserver, after loading the RaySuiteVideoDelivery plugin::
 
     import raysuite_video
     stream = raysuite_video.stream_view(view, port=8765)   # rank r: port + r
-    print(stream.url)                                      # the browser page
+    print(stream.url)          # the browser page, with its token: ?token=...
     stream.serve(seconds=60)   # render, stream, apply the clients' mouse input
+
+Every client must present a token: a random one (128 bits) unless you give
+``token=...``; it is in ``stream.url``, ``stream.token`` and the connection
+file (``connection_file=...``, which ``raysuite-video-client
+--connection-file`` reads). ``require_token=False`` opts out, on loopback
+only: then any local user and any web page open in a local browser can
+watch and drive the view.
 
 Each rank streams its own tile of the view (``tile_per_rank=True``); the
 native client connects to all of them: ``raysuite-video-client --connect
@@ -39,6 +46,8 @@ class ViewStream(object):
         self.proxy.SMProxy.InvokeCommand("Start")
         self.proxy.UpdatePropertyInformation()
         self.frames = 0
+        self._token = self.proxy.GetProperty("ActualToken").GetElement(0)
+        self._url = self.proxy.GetProperty("Url").GetElement(0)
         if self.port == 0:
             self.close()
             raise RuntimeError("stream_view: the video stream server did not start: " + _why_not_started(settings))
@@ -50,9 +59,14 @@ class ViewStream(object):
         return int(self.proxy.GetProperty("ActualPort").GetElement(0))
 
     @property
+    def token(self):
+        """The token every client must present ("" when opted out)."""
+        return self._token
+
+    @property
     def url(self):
-        address = self.proxy.Address
-        return "http://%s:%d/" % ("127.0.0.1" if address in ("", "0.0.0.0") else address, self.port)
+        """Rank 0's browser page, with ?token= when there is one."""
+        return self._url
 
     def counters(self):
         """Frames pushed, encoded, unchanged, dropped, bytes sent, clients (totals over ranks)."""
@@ -136,8 +150,8 @@ def _is_loopback(address):
 
 
 def _why_not_started(settings):
-    address, token = settings.get("Address") or "127.0.0.1", settings.get("Token") or ""
-    if not _is_loopback(address) and not token:
+    address = settings.get("Address") or "127.0.0.1"
+    if not _is_loopback(address) and not settings.get("Token") and not settings.get("RequireToken"):
         return ("listening on %s (not loopback) needs a token that clients must present: "
                 "stream_view(view, address=%r, token=...)" % (address, address))
     return "see the error logged above (port %s taken? unknown codec or encoder?)" % settings.get("Port")
@@ -162,16 +176,28 @@ def _pan(camera, view, dx, dy):
 
 def stream_view(view, port=0, address="127.0.0.1", token="", codec="h264", bitrate_mbps=16.0,
                 frame_rate=60, preset="ultrafast", encoder="", tile_per_rank=True, delay_ms=0.0,
-                jitter_ms=0.0, connection_file="", balance_tiles=False):
-    """Starts streaming `view`; returns a ViewStream. Off loopback a token is required.
+                jitter_ms=0.0, connection_file="", balance_tiles=False, require_token=True, quiet=False):
+    """Starts streaming `view`; returns a ViewStream and prints its URL (unless quiet).
+    token: the secret clients must present; "" draws a random one (stream.token, stream.url,
+    the connection file). require_token=False: no token at all, allowed on loopback only.
     balance_tiles: move the ranks' tile borders until their encoders take the same time."""
-    return ViewStream(view, Address=address, Port=port, Token=token, Codec=codec, BitRate=bitrate_mbps,
-                      FrameRate=frame_rate, Preset=preset, Encoder=encoder, TilePerRank=1 if tile_per_rank else 0,
-                      DelayMs=delay_ms, JitterMs=jitter_ms, ConnectionFile=connection_file,
-                      BalanceTiles=1 if balance_tiles else 0)
+    if not require_token:
+        if token:
+            raise ValueError("stream_view: require_token=False and a token contradict each other")
+        if not _is_loopback(address or "127.0.0.1"):
+            raise ValueError("stream_view: require_token=False is allowed on loopback only, not on %r: "
+                             "anyone who reaches %s could watch and drive the view" % (address, address))
+    stream = ViewStream(view, Address=address, Port=port, Token=token or "", RequireToken=1 if require_token else 0,
+                        Codec=codec, BitRate=bitrate_mbps, FrameRate=frame_rate, Preset=preset, Encoder=encoder,
+                        TilePerRank=1 if tile_per_rank else 0, DelayMs=delay_ms, JitterMs=jitter_ms,
+                        ConnectionFile=connection_file, BalanceTiles=1 if balance_tiles else 0)
+    if not quiet:
+        print("raysuite_video: streaming at %s%s" % (stream.url, "" if stream.token else " (no token: loopback only)"),
+              flush=True)
+    return stream
 
 
 def read_connection_file(path):
-    """The servers' addresses written by a stream with connection_file=path."""
+    """What a stream with connection_file=path wrote: {"tiles", "servers", "token", "url"}."""
     with open(path) as f:
         return json.load(f)

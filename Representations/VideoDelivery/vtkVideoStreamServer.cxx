@@ -2,6 +2,7 @@
 #include "vtkVideoStreamServer.h"
 
 #include "Premultiplied.h"
+#include "StreamToken.h"
 #include "TileStreamServer.h"
 #include "TilingAutoTuner.h"
 
@@ -200,12 +201,40 @@ void vtkVideoStreamServer::Start()
   in.TileIndex = in.TileCount > 1 ? Rank() : 0;
   int port = 0;
   std::string error;
-  if (in.TileCount > 1 || Rank() == 0)
+  // Unless opted out (loopback only, the core refuses it elsewhere), a token:
+  // rank 0 draws it, every rank's server asks for the same.
+  std::string token = Or(this->Token, "");
+  if (token.empty() && this->RequireToken)
+  {
+    char drawn[33] = {};
+    if (Rank() == 0)
+    {
+      try
+      {
+        std::strncpy(drawn, GenerateToken().c_str(), sizeof(drawn) - 1);
+      }
+      catch (const std::exception& e)
+      {
+        error = e.what();
+      }
+    }
+    if (c)
+    {
+      c->Broadcast(drawn, static_cast<vtkIdType>(sizeof(drawn)), 0);
+    }
+    token = drawn;
+    if (token.empty() && error.empty())
+    {
+      error = "rank 0 could not draw a token";
+    }
+  }
+  this->ActualToken = token;
+  if (error.empty() && (in.TileCount > 1 || Rank() == 0))
   {
     StreamServerOptions options;
     options.address = Or(this->Address, "127.0.0.1");
     options.port = this->Port > 0 ? this->Port + in.TileIndex : 0;
-    options.token = Or(this->Token, "");
+    options.token = token;
     options.tileIndex = in.TileIndex;
     options.tileCount = in.TileCount;
     options.encoder.bitRate = static_cast<std::int64_t>(this->BitRate * 1e6);
@@ -246,15 +275,26 @@ void vtkVideoStreamServer::Start()
     vtkErrorMacro(<< "video stream server did not start: " << error);
   }
   in.StartedAt = this->GetMTime();
+  this->Url = port > 0 ? StreamUrl(Or(this->Address, "127.0.0.1"), port, token) : std::string();
   if (Rank() == 0 && this->ConnectionFile && *this->ConnectionFile)
   {
-    std::ofstream file(this->ConnectionFile);
-    file << "{\"tiles\": " << in.TileCount << ", \"servers\": [";
+    ConnectionInfo info;
+    info.tiles = in.TileCount;
     for (int i = 0; i < in.TileCount; ++i)
     {
-      file << (i ? ", " : "") << "\"" << Or(this->Address, "127.0.0.1") << ":" << ports[static_cast<std::size_t>(i)] << "\"";
+      info.servers.push_back(std::string(Or(this->Address, "127.0.0.1")) + ":" +
+        std::to_string(ports[static_cast<std::size_t>(i)]));
     }
-    file << "]}\n";
+    info.token = token;
+    info.url = this->Url;
+    try
+    {
+      WriteConnectionFile(this->ConnectionFile, info);
+    }
+    catch (const std::exception& e)
+    {
+      vtkErrorMacro(<< e.what());
+    }
   }
 }
 
@@ -558,6 +598,16 @@ double* vtkVideoStreamServer::GetInteraction()
 int vtkVideoStreamServer::GetActualPort()
 {
   return this->Internal->Server ? this->Internal->Server->Port() : 0;
+}
+
+const char* vtkVideoStreamServer::GetActualToken()
+{
+  return this->Internal->Server ? this->ActualToken.c_str() : "";
+}
+
+const char* vtkVideoStreamServer::GetUrl()
+{
+  return this->Internal->Server ? this->Url.c_str() : "";
 }
 
 vtkIdType* vtkVideoStreamServer::GetCounters()

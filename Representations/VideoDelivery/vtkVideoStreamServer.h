@@ -40,6 +40,10 @@ public:
   vtkSetMacro(Port, int);
   vtkGetMacro(Port, int);
   vtkSetStringMacro(Token);
+  /// On (the default), an empty Token is replaced at Start by a random one
+  /// (128 bits, see GetActualToken). Off: no token, allowed on loopback only.
+  vtkSetMacro(RequireToken, int);
+  vtkGetMacro(RequireToken, int);
   vtkSetStringMacro(Codec);
   vtkSetMacro(BitRate, double);  // Mb/s
   vtkSetMacro(FrameRate, int);
@@ -73,6 +77,10 @@ public:
   double* GetInteraction() VTK_SIZEHINT(6);
   /// Rank 0's port (0 before Start).
   int GetActualPort();
+  /// The token clients must present ("" before Start, or when opted out).
+  const char* GetActualToken();
+  /// Rank 0's browser page with the token: http://host:port/?token=...
+  const char* GetUrl();
   /// Frames pushed, encoded, unchanged (skipped), dropped; bytes sent;
   /// clients (totals over ranks, as of the last Push).
   vtkIdType* GetCounters() VTK_SIZEHINT(6);
@@ -99,6 +107,9 @@ private:
   char* Address = nullptr;
   int Port = 0;
   char* Token = nullptr;
+  int RequireToken = 1;
+  std::string ActualToken;
+  std::string Url;
   char* Codec = nullptr;
   double BitRate = 16;
   int FrameRate = 60;

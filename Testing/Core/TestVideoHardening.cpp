@@ -5,6 +5,7 @@
 #include "OriginPolicy.h"
 #include "PixelConverter.h"
 #include "RefusalLog.h"
+#include "StreamToken.h"
 #include "TileStreamClient.h"
 #include "TileStreamServer.h"
 #include "VideoEncoder.h"
@@ -14,6 +15,9 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <filesystem>
+#include <set>
+#include <sys/stat.h>
 #include <mutex>
 #include <thread>
 
@@ -362,4 +366,51 @@ TEST(VideoHardening, NativeClientRefusesSizesBeyondItsBoundsBeforeAllocating) {
   ConfigMessage big;
   big.viewWidth = big.viewHeight = big.tileWidth = big.tileHeight = 4096;
   ExpectRefused(big, "320x180 picture does not match its 4096x4096 tile", 40u << 20);
+}
+
+// A token by default (issue 27): 128 random bits as hex, never the same
+// twice; tokens that would break the URL or the JSON are refused; the
+// connection file hands servers, token and URL to the client, readable by
+// its owner only.
+TEST(VideoHardening, TokensAreRandomAndTheConnectionFileCarriesThem) {
+  std::set<std::string> drawn;
+  for (int i = 0; i < 64; ++i) {
+    const std::string token = GenerateToken();
+    ASSERT_EQ(token.size(), 32u);
+    EXPECT_EQ(token.find_first_not_of("0123456789abcdef"), std::string::npos) << token;
+    EXPECT_TRUE(IsUsableToken(token));
+    drawn.insert(token);
+  }
+  EXPECT_EQ(drawn.size(), 64u);
+  for (const std::string& bad : std::vector<std::string>{"", "a b", "a&b", "x\"y", "50%", "#frag", std::string(257, 'a')}) {
+    EXPECT_FALSE(IsUsableToken(bad)) << bad;
+  }
+  StreamServerOptions odd = SmallServer();
+  odd.token = "a&b";
+  EXPECT_THROW(TileStreamServer{odd}, std::invalid_argument);
+
+  EXPECT_EQ(StreamUrl("127.0.0.1", 8765, "abc"), "http://127.0.0.1:8765/?token=abc");
+  EXPECT_EQ(StreamUrl("0.0.0.0", 8765, ""), "http://127.0.0.1:8765/");
+  EXPECT_EQ(StreamUrl("::1", 1, "t"), "http://[::1]:1/?token=t");
+
+  const std::filesystem::path path =
+    std::filesystem::temp_directory_path() / ("raysuite-connection-" + GenerateToken() + ".json");
+  ConnectionInfo info;
+  info.tiles = 2;
+  info.servers = {"127.0.0.1:5000", "127.0.0.1:5001"};
+  info.token = GenerateToken();
+  info.url = StreamUrl("127.0.0.1", 5000, info.token);
+  { std::ofstream before(path); before << "an older, world-readable file"; }
+  std::filesystem::permissions(path, std::filesystem::perms::all);
+  WriteConnectionFile(path.string(), info);
+  struct stat status {};
+  ASSERT_EQ(::stat(path.c_str(), &status), 0);
+  EXPECT_EQ(status.st_mode & 0777, 0600u) << "the token is a secret: owner only";
+  const ConnectionInfo read = ReadConnectionFile(path.string());
+  EXPECT_EQ(read.tiles, 2);
+  EXPECT_EQ(read.servers, info.servers);
+  EXPECT_EQ(read.token, info.token);
+  EXPECT_EQ(read.url, info.url);
+  std::filesystem::remove(path);
+  EXPECT_THROW(ReadConnectionFile(path.string()), std::runtime_error);
 }

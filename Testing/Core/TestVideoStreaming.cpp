@@ -5,6 +5,7 @@
 #include "FrameAssembler.h"
 #include "ImageQuality.h"
 #include "MessageReader.h"
+#include "NetworkDelay.h"
 #include "TileStreamClient.h"
 #include "TileStreamServer.h"
 #include "TilingAutoTuner.h"
@@ -361,7 +362,9 @@ TEST(VideoStreaming, FourTilesAssembleIntoTheWholeFrame) {
 }
 
 // The delay stage exists only when asked for (one more thread), and then
-// holds every frame back by about the delay.
+// holds every frame back by at least delay - jitter. No wall-time bounds
+// (issue 22): what "off costs nothing" means is that no stage exists, and
+// the schedule itself is checked on given clocks.
 TEST(VideoStreaming, SimulatedDelayCostsNothingWhenOff) {
   const int w = 160, h = 120;
   auto measure = [&](NetworkDelaySettings delay, int& threads) {
@@ -383,9 +386,21 @@ TEST(VideoStreaming, SimulatedDelayCostsNothingWhenOff) {
   const double off = measure({}, threadsOff);
   const double on = measure({40, 10, 7}, threadsOn);
   EXPECT_EQ(threadsOn, threadsOff + 1);
-  EXPECT_LT(off, 20);
-  EXPECT_GT(on, 28);
-  EXPECT_LT(on, 120);
+  // The frames waited for the delay (a floor, which no slow machine can
+  // break); the off pipeline's figure is printed, never bounded.
+  EXPECT_GT(on, 28.0) << "off: " << off << " ms";  // 30 ms less the clocks' granularity
+  // The schedule: each frame due delay +- jitter after it is ready, never
+  // before the previous one (TCP keeps the order).
+  NetworkDelay delay({40, 10, 7});
+  std::int64_t last = 0;
+  for (std::int64_t k = 0; k < 200; ++k) {
+    const std::int64_t ready = k * 5'000'000;  // a frame every 5 ms: faster than the delay's spread
+    const std::int64_t due = delay.DueNs(ready);
+    EXPECT_GE(due, ready + 30'000'000) << k;
+    EXPECT_GE(due, last) << k;
+    EXPECT_LE(due, std::max(last, ready + 50'000'000)) << k;
+    last = due;
+  }
 }
 
 TEST(VideoStreaming, AssemblerRefusesForeignTiles) {

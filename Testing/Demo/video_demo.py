@@ -49,9 +49,9 @@ def main():
         end = time.time() + 120
         while not os.path.exists(connection) and time.time() < end and server.poll() is None:
             time.sleep(0.2)
-        address = json.load(open(connection))["servers"][0]
-        print("streaming the dam break at", address)
-        native = subprocess.run([client, "--connect", address, "--headless", "--frames", "90", "--seconds", "60",
+        info = json.load(open(connection))  # the server, its token and the page's URL
+        print("streaming the dam break at", info["url"])
+        native = subprocess.run([client, "--connection-file", connection, "--headless", "--frames", "90", "--seconds", "60",
                                  "--drag", "0.08,0", "--drag-after", "10", "--output", out,
                                  "--bitstream", os.path.join(out, "dam_break.h264"),
                                  "--stats", os.path.join(out, "native_stats.json")],
@@ -64,7 +64,7 @@ def main():
         wd = WebDriver(out)
         try:
             wd.start(os.path.join(out, "chromium-profile"), (1100, 760))
-            wd.navigate("http://%s/" % address)
+            wd.navigate(info["url"])
             page = "const r = window.raysuite; return r ? {frames: r.framesShown, mode: r.mode, frame: r.lastFrameNumber} : null;"
 
             def wait(condition, seconds=30):

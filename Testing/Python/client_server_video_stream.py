@@ -41,12 +41,15 @@ def main():
     stream = raysuite_video.stream_view(view, connection_file=connection)
     pvs.Render(view)
     stream.push()
-    servers = json.load(open(connection))["servers"]
+    info = json.load(open(connection))
+    servers = info["servers"]
     rt.check(len(servers) == 2, "one tile server per server rank: %s" % servers)
+    # A token by default, the same for both ranks' servers, handed over in the file.
+    rt.check(len(info["token"]) == 32 and info["token"] == stream.token and stream.token in stream.url,
+             "the stream's token is not in the connection file and URL: %s, %r" % (info, stream.url))
     command = [client_binary, "--headless", "--frames", "30", "--seconds", "40", "--drag", "0.2,0",
                "--drag-after", "5", "--output", out_dir, "--stats", os.path.join(out_dir, "stats.json")]
-    for s in servers:
-        command += ["--connect", s]
+    command += ["--connection-file", connection]
     client = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     stream.serve(until=lambda: client.poll() is not None)
     print(client.stdout.read()[-2000:])

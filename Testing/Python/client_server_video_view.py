@@ -10,7 +10,8 @@ import sys
 import paraview.simple as pvs
 from paraview import servermanager
 import raysuite_testing as rt
-from video_view_checks import client_picture, counters, require_server_rendering, scene
+from video_view_checks import VIDEO_SSIM_MIN, client_picture, counters, require_server_rendering, scene
+from video_ssim_controls import check_with_controls
 
 sys.path.insert(0, os.path.join(rt.SOURCE_DIR, "Testing", "Tools"))
 import compare_images  # noqa: E402
@@ -61,14 +62,22 @@ def main():
     print("bytes per frame: video %.0f, lossless LZ4 %.0f" % (video_bytes, lossless_bytes))
     rt.check(video_bytes * 4 < lossless_bytes, "video frames are much smaller than LZ4 frames")
     interactive = client_picture(video)
+    # The lossless stills of the previous camera step (a negative control)
+    # and of the interactive frame's own.
+    video.CameraPosition = [30 - 6, 40, 60 + 6]
+    pvs.Render(video)
+    previous_step = client_picture(video)
     video.CameraPosition = [30 - 7, 40, 60 + 7]
     pvs.Render(video)
     still_again = client_picture(video)
     compare_images.write_png(os.path.join(out_dir, "video_interactive.png"), interactive)
     compare_images.write_png(os.path.join(out_dir, "video_still.png"), still_again)
-    score = compare_images.ssim(interactive, still_again)
-    print("SSIM interactive (video) vs still (lossless) at the same camera: %.4f" % score)
-    rt.check(score >= 0.9, "the video frame does not show the view: SSIM %.4f" % score)
+    # One camera step (1 of 78 units) changes the picture less than the codec
+    # does (measured: SSIM 0.980 against the good frame's 0.985), so that
+    # control is relative: the frame is nearer its own camera's still. The
+    # still of 7 steps earlier (the first one) must fail the threshold.
+    check_with_controls(interactive, still_again, VIDEO_SSIM_MIN, previous_step, "interactive video frame", out_dir,
+                        earlier={"7 camera steps earlier": still}, previous_below_threshold=False)
     rt.finish_views()
 
 

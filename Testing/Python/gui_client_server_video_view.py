@@ -12,7 +12,8 @@ import paraview.simple as pvs
 from paraview import servermanager as sm
 
 import raysuite_testing as rt
-from video_view_checks import client_picture, counters, require_server_rendering, scene
+from video_view_checks import VIDEO_SSIM_MIN, client_picture, counters, require_server_rendering, scene
+from video_ssim_controls import check_with_controls
 
 sys.path.insert(0, os.path.join(rt.SOURCE_DIR, "Testing", "Tools"))
 import compare_images  # noqa: E402
@@ -34,6 +35,7 @@ try:
     result["before"] = counters(video)
     pvs.Render(video)
     result["after_still"] = counters(video)
+    first_still = client_picture(video)  # 7 camera steps before the last: a negative control
     for step in range(8):
         video.CameraPosition = [30 - step, 40, 60 + step]
         video.SMProxy.InteractiveRender()
@@ -43,6 +45,12 @@ try:
     still = client_picture(video)
     compare_images.write_png(os.path.join(rt.WORK_DIR, "gui_video_interactive.png"), interactive)
     compare_images.write_png(os.path.join(rt.WORK_DIR, "gui_video_still.png"), still)
+    # The lossless still of the previous camera step: a negative control.
+    video.CameraPosition = [30 - 6, 40, 60 + 6]
+    pvs.Render(video)
+    previous_step = client_picture(video)
+    video.CameraPosition = [30 - 7, 40, 60 + 7]
+    pvs.Render(video)
     result["ssim_interactive_vs_still"] = float(compare_images.ssim(interactive, still))
     result["foreground"] = compare_images.image_stats(still)["foreground_fraction"]
     result["decoder"] = video.GetProperty("VideoCodecInUse").GetElement(0)
@@ -58,8 +66,11 @@ try:
     lossless_bytes = still_render["bytes"] / float(still_render["lossless_frames"])
     rt.check(video_bytes * 4 < lossless_bytes, "video %.0f B against lossless %.0f B" % (video_bytes, lossless_bytes))
     rt.check(result["foreground"] > 0.05, "the GUI's video view shows nothing")
-    rt.check(result["ssim_interactive_vs_still"] >= 0.9,
-             "the video frame does not show the view: SSIM %.4f" % result["ssim_interactive_vs_still"])
+    # As in client_server_video_view.py: the previous step relatively, 7 steps earlier below the threshold.
+    result["ssim"] = check_with_controls(interactive, still, VIDEO_SSIM_MIN, previous_step,
+                                         "GUI interactive video frame", rt.WORK_DIR,
+                                         earlier={"7 camera steps earlier": first_still},
+                                         previous_below_threshold=False)
     result["ok"] = True
 except Exception:  # noqa: BLE001 - the driver reports it
     result["error"] = traceback.format_exc()

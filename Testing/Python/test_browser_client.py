@@ -34,7 +34,6 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(
 import compare_images  # noqa: E402  (SSIM as every RaySuite test measures it)
 from headless_chromium import CHROMEDRIVER, CHROMIUM, Failure, WebDriver, die_with_parent, kill_group, wait_for  # noqa: E402
 
-TOKEN = "browser-test"
 VIEW_WIDTH, VIEW_HEIGHT = 640, 360
 SSIM_MIN = 0.95
 DRAG_PIXELS = 200
@@ -78,14 +77,18 @@ class StreamServer:
         self.stderr = open(self.stderr_path, "w")
         self.work = work
         self.proc = subprocess.Popen(
-            [binary, "--web-root", web_root, "--token", TOKEN, "--seconds", "150",
+            [binary, "--web-root", web_root, "--seconds", "150",
              "--width", str(VIEW_WIDTH), "--height", str(VIEW_HEIGHT), "--fps", "30", *extra_args],
             stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=self.stderr, text=True, bufsize=1,
             start_new_session=True, preexec_fn=die_with_parent)
         self.messages = queue.Queue()
         self.last_status = None
         threading.Thread(target=self._read, daemon=True).start()
-        self.port = self.expect("the server's port", lambda m: list(m) == ["port"], 10)["port"]
+        first = self.expect("the server's port", lambda m: sorted(m) == ["port", "token", "url"], 10)
+        # A token by default, drawn by the server: the page gets it in the URL.
+        self.port, self.token, self.url = first["port"], first["token"], first["url"]
+        if len(self.token) != 32 or "?token=" + self.token not in self.url:
+            raise Failure(f"the server drew no token by default: {first}")
 
     def _read(self):
         for line in self.proc.stdout:
@@ -239,7 +242,7 @@ def check_drag(wd, server):
 
 def check_mode(wd, server, mode, work):
     started = time.monotonic()
-    url = f"http://127.0.0.1:{server.port}/?token={TOKEN}" + ("&mode=mse" if mode == "mse" else "")
+    url = server.url + ("&mode=mse" if mode == "mse" else "")
     log(f"{mode}: {url}")
     wd.navigate(url)
 

@@ -16,6 +16,19 @@ import raysuite_testing as rt
 
 sys.path.insert(0, os.path.join(rt.SOURCE_DIR, "Testing", "Tools"))
 import compare_images  # noqa: E402
+from video_ssim_controls import check_with_controls  # noqa: E402
+
+# SSIM of the client's picture against the server's at the same camera (its
+# last frame, lossless-like after the view stood still). Measured: good
+# 0.9994-0.9998 (single, mpi, restart, tiled; worst error 0.0006); negative
+# controls background only 0.865, mirrored 0.967 (tiled 0.933), previous camera
+# step 0.873-0.891. 0.997 allows 5x the worst measured error and rejects the
+# closest control (mirrored) by 0.03.
+SSIM_MIN = 0.997
+# balanced: random colours per point at 720p in uneven tiles, the costliest
+# picture to encode. Measured: good 0.981-0.989 (error up to 0.019); background only
+# 0.83-0.84, mirrored 0.66-0.68. 0.97 allows 1.6x the worst measured error.
+SSIM_MIN_BALANCED = 0.97
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -51,9 +64,7 @@ def check_tiled_display(work, files):
     rt.check(right[:, :half].max() == 0 and left[:, half:].max() == 0, "each rank shows only its own tile")
     wall = left.copy()
     wall[:, half:] = right[:, half:]
-    score = compare_images.ssim(wall, server)
-    print("SSIM tiled display vs server picture: %.4f" % score)
-    rt.check(score >= 0.95, "the tiled display differs from the server's picture: SSIM %.4f" % score)
+    check_with_controls(wall, server, SSIM_MIN, label="tiled display", out_dir=work)
     return 0
 
 
@@ -61,7 +72,8 @@ def main():
     client_binary, case = sys.argv[1], sys.argv[2]
     work = os.path.join(rt.WORK_DIR, case)
     os.makedirs(work, exist_ok=True)
-    files = {k: os.path.join(work, k) for k in ("connection.json", "stop", "server.png", "camera.json")}
+    files = {k: os.path.join(work, k) for k in ("connection.json", "stop", "server.png", "camera.json",
+                                                 "server.previous_step.png")}
     for path in files.values():
         if os.path.exists(path):
             os.remove(path)
@@ -95,14 +107,16 @@ def main():
                 raise
             print("the server did not start (attempt %d), starting it again" % (attempt + 1))
     try:
-        servers = json.load(open(files["connection.json"]))["servers"]
+        info = json.load(open(files["connection.json"]))
+        servers = info["servers"]
         rt.check(len(servers) == ranks, "expected %d tile servers, got %s" % (ranks, servers))
+        rt.check(len(info["token"]) == 32 and "?token=" + info["token"] in info["url"],
+                 "no token drawn by default: %s" % info)
         command = [client_binary, "--headless", "--output", work, "--stats", os.path.join(work, "stats.json"),
                    "--bitstream", os.path.join(work, "stream.h264")]
         if case != "balanced":
             command += ["--drag", "0.25,0", "--drag-after", "5"]
-        for s in servers:
-            command += ["--connect", s]
+        command += ["--connection-file", files["connection.json"]]  # the servers and their token
         if case == "restart":
             command += ["--seconds", "14", "--reconnect"]
         elif case == "balanced":
@@ -147,9 +161,9 @@ def main():
     a = compare_images.load_png(client_png)
     b = compare_images.load_png(files["server.png"])
     rt.check(a.shape == b.shape, "client frame %s, server picture %s" % (a.shape, b.shape))
-    score = compare_images.ssim(a, b)
-    print("SSIM client vs server picture: %.4f" % score)
-    rt.check(score >= 0.95, "the client's picture differs from the server's: SSIM %.4f" % score)
+    previous_png = os.path.splitext(files["server.png"])[0] + ".previous_step.png"
+    previous = compare_images.load_png(previous_png) if case != "balanced" else None
+    check_with_controls(a, b, SSIM_MIN_BALANCED if case == "balanced" else SSIM_MIN, previous, "client picture", work)
     if case == "restart":
         rt.check(stats["reconnections"] >= 1, "the client did not reconnect after the server restarted")
     if case == "balanced":

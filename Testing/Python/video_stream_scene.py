@@ -71,15 +71,25 @@ def main():
     start_camera = camera_state(view)
     stream = raysuite_video.stream_view(view, port=args.port, tile_per_rank=not args.whole_view,
                                         connection_file=args.connection_file, balance_tiles=args.balance > 0)
+    # Every camera the clients' input moved the view to: the one before the
+    # last is the previous camera step (a negative control of the tests).
+    cameras = [camera_state(view)]
+
+    def on_frame(s):
+        if camera_state(view) != cameras[-1]:
+            cameras.append(camera_state(view))
+        return turn(s) if args.balance else False
+
     deadline = time.time() + args.timeout
     stop = lambda: os.path.exists(args.stop_file) or time.time() > deadline  # noqa: E731
     if args.restart_after > 0:
         # A server restart: the stream goes away, then comes back on the same ports.
-        stream.serve(seconds=args.restart_after, until=stop)
+        stream.serve(seconds=args.restart_after, until=stop, on_frame=on_frame)
         stream.close()
         time.sleep(1.0)
+        # The same token: the clients that knew the first server reconnect.
         stream = raysuite_video.stream_view(view, port=args.port, tile_per_rank=not args.whole_view,
-                                            connection_file=args.connection_file)
+                                            connection_file=args.connection_file, token=stream.token)
     turn_until = time.time() + args.balance
 
     def turn(_):
@@ -88,12 +98,20 @@ def main():
         display.Orientation = [0, (display.Orientation[1] + 3) % 360, 0]
         return True
 
-    stream.serve(until=stop, on_frame=turn if args.balance else None)
+    stream.serve(until=stop, on_frame=on_frame)
     tiles = stream.tile_layout()
     counters = stream.counters()
     encoder = stream.encoder()
     stream.close()
     SaveScreenshot(args.screenshot, view, ImageResolution=args.size)
+    if len(cameras) >= 2 and not args.balance:
+        camera = view.GetActiveCamera()
+        previous = cameras[-2]
+        camera.SetPosition(*previous["position"])
+        camera.SetFocalPoint(*previous["focal_point"])
+        camera.SetViewUp(*previous["view_up"])
+        SaveScreenshot(os.path.splitext(args.screenshot)[0] + ".previous_step.png", view, ImageResolution=args.size)
+        print("camera steps: %d, the previous one saved" % (len(cameras) - 1))
     with open(args.camera_file, "w") as f:
         json.dump({"start": start_camera, "end": camera_state(view), "counters": counters, "encoder": encoder,
                    "tiles": tiles}, f)

@@ -5,6 +5,13 @@ from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkRenderingCore import vtkWindowToImageFilter
 
 SIZE = [640, 360]
+# SSIM of an interactive (H.264) frame against the lossless still at the same
+# camera. Measured (clientserver.VideoRenderView, 640x360, x264): good frame
+# 0.9847 (GUI: 0.9827; error 0.015-0.017); controls background only 0.933, mirrored
+# 0.936, 7 camera steps earlier 0.925. 0.97 allows twice the measured error
+# and rejects every control by 0.034 or more. (The previous camera step,
+# 0.980, is closer than the codec's error: checked relatively.)
+VIDEO_SSIM_MIN = 0.97
 
 
 def client_picture(view):

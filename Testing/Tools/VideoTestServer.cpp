@@ -2,8 +2,11 @@
 // trying the page by hand): renders a shaded, textured globe whose rotation is
 // an angle that left-button drags change, and streams it with TileStreamServer.
 //
-// stdout, one JSON object a line: {"port":P} first, then once a second (and on
-// "status") {"port":P,"frame":N,"angle":deg,"clients":k,"inputs":n}.
+// stdout, one JSON object a line: {"port":P,"token":T,"url":U} first (U is
+// the page with ?token=T), then once a second (and on "status")
+// {"port":P,"frame":N,"angle":deg,"clients":k,"inputs":n}.
+// Clients must present a token: --token T, else a random one (128 bits);
+// --no-token opts out, on a loopback --address only.
 // stdin commands, one a line:
 //   dump N PATH   writes frame N's source picture as binary PPM (one of the
 //                 last 64 frames) and answers {"dumped":N,"path":PATH}
@@ -12,6 +15,7 @@
 //                 answers {"size":[W,H]}
 //   status        prints the status line now
 //   quit          stops
+#include "StreamToken.h"
 #include "TileStreamServer.h"
 
 #include <poll.h>
@@ -74,7 +78,9 @@ struct Options {
   std::string address = "127.0.0.1";
   int port = 0;
   std::string webRoot;
-  std::string token;
+  std::string token;  // empty: drawn at start, unless noToken
+  bool noToken = false;
+  std::string connectionFile;
   double seconds = 0;  // 0: until "quit" or a signal
   std::string codec = "h264";
   std::string encoder;
@@ -87,7 +93,8 @@ bool SizeAllowed(int width, int height) { return width >= 16 && height >= 16 && 
 
 [[noreturn]] void Usage(const char* program, const std::string& problem) {
   std::fprintf(stderr,
-    "%s\nusage: %s [--port P] [--address A] [--web-root DIR] [--token T] [--seconds S]\n"
+    "%s\nusage: %s [--port P] [--address A] [--web-root DIR] [--token T | --no-token] [--seconds S]\n"
+    "       [--connection-file F]\n"
     "       [--codec h264|hevc] [--encoder NAME] [--width W] [--height H] [--fps F] [--bitrate BPS]\n"
     "       [--animate 0|1]\n",
     problem.c_str(), program);
@@ -98,6 +105,10 @@ Options Parse(int argc, char** argv) {
   Options o;
   for (int i = 1; i < argc; ++i) {
     const std::string name = argv[i];
+    if (name == "--no-token") {
+      o.noToken = true;
+      continue;
+    }
     if (i + 1 >= argc) {
       Usage(argv[0], "missing value after " + name);
     }
@@ -111,6 +122,8 @@ Options Parse(int argc, char** argv) {
         o.webRoot = value;
       } else if (name == "--token") {
         o.token = value;
+      } else if (name == "--connection-file") {
+        o.connectionFile = value;
       } else if (name == "--seconds") {
         o.seconds = std::stod(value);
       } else if (name == "--codec") {
@@ -136,6 +149,12 @@ Options Parse(int argc, char** argv) {
   }
   if (!SizeAllowed(o.width, o.height) || o.fps < 1 || o.fps > 240) {
     Usage(argv[0], "size or frame rate out of range");
+  }
+  if (o.noToken && !o.token.empty()) {
+    Usage(argv[0], "--no-token and --token contradict each other");
+  }
+  if (o.noToken && !IsLoopbackAddress(o.address)) {
+    Usage(argv[0], "--no-token is allowed on a loopback --address only, not " + o.address);
   }
   return o;
 }
@@ -338,22 +357,30 @@ int main(int argc, char** argv) {
   StreamServerOptions server;
   server.address = o.address;
   server.port = o.port;
-  server.token = o.token;
   server.webRoot = o.webRoot;
   server.encoder.frameRate = o.fps;
   server.encoder.bitRate = o.bitRate;
   server.encoder.encoder = o.encoder;
   server.log = [](const std::string& line) { std::fprintf(stderr, "video test server: %s\n", line.c_str()); };
   std::unique_ptr<TileStreamServer> stream;
+  ConnectionInfo info;
   try {
+    server.token = o.noToken ? std::string() : o.token.empty() ? GenerateToken() : o.token;
     server.encoder.codec = ParseCodec(o.codec);
     stream = std::make_unique<TileStreamServer>(server);
+    info.servers = {o.address + ":" + std::to_string(stream->Port())};
+    info.token = server.token;
+    info.url = StreamUrl(o.address, stream->Port(), server.token);
+    if (!o.connectionFile.empty()) {
+      WriteConnectionFile(o.connectionFile, info);
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "video test server: %s\n", e.what());
     return 1;
   }
   const int port = stream->Port();
-  PrintLine("{\"port\":" + std::to_string(port) + "}");
+  PrintLine("{\"port\":" + std::to_string(port) + ",\"token\":" + JsonString(info.token) + ",\"url\":" +
+    JsonString(info.url) + "}");
 
   State state;
   state.size = static_cast<std::uint32_t>(o.width) << 16 | static_cast<std::uint32_t>(o.height);

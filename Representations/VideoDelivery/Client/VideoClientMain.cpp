@@ -4,6 +4,7 @@
 #include "ClientSession.h"
 #include "FrameAgreement.h"
 #include "PngFile.h"
+#include "StreamToken.h"
 
 #include <cmath>
 #include <cstdio>
@@ -43,6 +44,7 @@ void Usage() {
   std::cerr <<
     "usage: raysuite-video-client --connect HOST:PORT [--connect HOST:PORT ...] [options]\n"
     "  --connect HOST:PORT  a tile server (several: one per tile of the view)\n"
+    "  --connection-file F  the servers and their token, as stream_view(connection_file=F) wrote them\n"
     "  --token TOKEN        the servers' token (RAYSUITE_VIDEO_TOKEN also works)\n"
     "  --headless           no window: write frames and statistics\n"
     "  --frames N           stop after N frames; --seconds S: after S seconds\n"
@@ -72,6 +74,12 @@ Arguments Parse(int argc, char** argv) {
     };
     if (arg == "--connect") {
       a.servers.push_back(ParseEndpoint(value()));
+    } else if (arg == "--connection-file") {
+      const ConnectionInfo info = ReadConnectionFile(value());
+      for (const std::string& server : info.servers) {
+        a.servers.push_back(ParseEndpoint(server));
+      }
+      a.token = info.token;
     } else if (arg == "--token") {
       a.token = value();
     } else if (arg == "--headless") {

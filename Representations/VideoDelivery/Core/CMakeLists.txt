@@ -17,6 +17,7 @@ add_library(RaySuiteVideoCore STATIC
   ServerConnection.cpp
   StageStatistics.cpp
   StreamProtocol.cpp
+  StreamToken.cpp
   TcpSocket.cpp
   TcpTransport.cpp
   TileStreamClient.cpp

@@ -1,6 +1,7 @@
 #include "TileStreamServer.h"
 
 #include "PixelConverter.h"
+#include "StreamToken.h"
 #include "WebGateway.h"
 
 #include <algorithm>
@@ -22,6 +23,10 @@ TileStreamServer::TileStreamServer(StreamServerOptions options)
   if (!IsLoopbackAddress(Options_.address) && Options_.token.empty()) {
     throw std::invalid_argument("video stream server: listening on " + Options_.address +
       " (not loopback) needs a token (clients must present it)");
+  }
+  if (!Options_.token.empty() && !IsUsableToken(Options_.token)) {
+    throw std::invalid_argument("video stream server: the token must be 1-256 printable characters without "
+      "spaces, quotes, '&', '#' or '%' (it travels in a URL)");
   }
   if (Options_.maximumPendingHandshakes < 1 || Options_.maximumClients < 1) {
     throw std::invalid_argument("video stream server: at least one pending handshake and one client");

@@ -31,7 +31,9 @@ struct TileRect {
 struct StreamServerOptions {
   std::string address = "127.0.0.1";
   int port = 0;  // 0: any free port (see Port())
-  /// Required of every client when non-empty; mandatory off loopback.
+  /// Required of every client when non-empty; mandatory off loopback. The
+  /// entry points (stream_view, VideoStreamServer, the test server) fill it
+  /// with GenerateToken() unless the user opts out on loopback.
   std::string token;
   EncoderSettings encoder;  // width/height come from the tile
   TileRect tile;
