@@ -88,8 +88,15 @@
         <EnumerationDomain name="enum">
           <Entry value="0" text="All Kernels (exact)"/>
           <Entry value="1" text="Own Box Only (approximate)"/>
+          <Entry value="2" text="Own Box + Occluder Grid (approximate)"/>
         </EnumerationDomain>
-        <Documentation>On several MPI ranks with Ambient Occlusion or Shadows: All Kernels gives every rank every kernel and each casts its rows (the picture of one rank, memory not divided); Own Box Only renders sort-last, each rank's occlusion and shadow rays seeing only its own and its ghost kernels (memory divided; occluders beyond the ghosts are missed: see the user guide for the error).</Documentation>
+        <Documentation>On several MPI ranks with Ambient Occlusion or Shadows: All Kernels gives every rank every kernel and each casts its rows (the picture of one rank, memory not divided); Own Box Only renders sort-last, each rank's occlusion and shadow rays seeing only its own and its ghost kernels (memory divided; occluders beyond the ghosts are missed); Own Box + Occluder Grid also lets shadow rays that leave a rank's kernels test a coarse grid of the whole fluid that every rank holds (Occluder Grid Cells). See the user guide for the error and cost of each.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="OccluderGridCells" label="Occluder Grid Cells"
+                         command="SetOccluderGridCells" number_of_elements="1"
+                         default_values="128" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="8" max="1024"/>
+        <Documentation>With Secondary Rays Over Ranks = Own Box + Occluder Grid: cells of the occluder grid along the longest side of the data's bounds (cubes; one byte a cell on every rank, 128: at most 2 MiB). Finer grids shadow closer to one rank's picture and need ghosts out to one cell.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="KernelCacheSize" label="Kernel Cache Size"
                          command="SetKernelCacheSize" number_of_elements="1"
@@ -137,6 +144,7 @@
             <Property name="OpacityCutoff"/>
             <Property name="MaxLayers"/>
             <Property name="SecondaryRaysOverRanks"/>
+            <Property name="OccluderGridCells"/>
             <Property name="KernelCacheSize"/>
             <Hints>
               <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
@@ -174,6 +182,7 @@
             <Property name="OpacityCutoff"/>
             <Property name="MaxLayers"/>
             <Property name="SecondaryRaysOverRanks"/>
+            <Property name="OccluderGridCells"/>
             <Property name="KernelCacheSize"/>
             <Hints>
               <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"

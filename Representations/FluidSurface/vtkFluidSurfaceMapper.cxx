@@ -4,6 +4,7 @@
 #include "RaySuiteImageQuad.h"
 
 #include "FluidSurfaceRayCaster.h"
+#include "OccluderGrid.h"
 #include "SurfaceImageRenderer.h"
 #include "TransparentBands.h"
 #include "vtkAnisotropicKernels.h"
@@ -469,12 +470,32 @@ bool vtkFluidSurfaceMapper::Prepare(bool sortLast)
   if (this->SortLast)
   {
     // Ambient occlusion rays reach AO distance from a hit: ghosts that far
-    // out make them exact; shadow rays reach across the scene (not exact).
-    const double margin = this->AmbientOcclusionSamples > 0 ? this->AmbientOcclusionDistance * this->AverageH : 0.0;
+    // out make them exact; shadow rays reach across the scene (not exact,
+    // unless the occluder grid stands in for the rest: its cells start a
+    // cell out, where the ghosts end).
+    double margin = this->AmbientOcclusionSamples > 0 ? this->AmbientOcclusionDistance * this->AverageH : 0.0;
+    if (this->UsesOccluderGrid())
+    {
+      margin = std::max(margin, 1.001 * this->OccluderCellSize());
+    }
     vtkFluidSurfaceDomainExchange::Result mine =
       vtkFluidSurfaceDomainExchange::Exchange(this->Controller, std::move(k), margin);
     k = std::move(mine.Kernels);
     this->Domain = mine.Domain;
+    if (this->UsesOccluderGrid())
+    {
+      std::array<double, 6> exact = this->Domain;
+      for (int a = 0; a < 3; ++a)
+      {
+        exact[2 * a] -= margin;
+        exact[2 * a + 1] += margin;
+      }
+      this->BuildOccluderGrid(k, exact);
+    }
+    else
+    {
+      this->Occluders.reset();
+    }
     this->DomainCounters = { vtkIdType(mine.OwnKernels), vtkIdType(mine.GhostKernels),
       vtkIdType(mine.BytesMoved) };
   }
@@ -494,6 +515,34 @@ bool vtkFluidSurfaceMapper::Prepare(bool sortLast)
   this->Caster->Build(std::move(k), s);
   this->BuildTime.Modified();
   return true;
+}
+
+std::array<double, 6> vtkFluidSurfaceMapper::OccluderBounds() const
+{
+  const double* b = this->GlobalBounds;
+  return { b[0], b[1], b[2], b[3], b[4], b[5] };
+}
+
+double vtkFluidSurfaceMapper::OccluderCellSize() const
+{
+  return raysuite::OccluderGrid::CellSize(
+    this->OccluderBounds(), this->OccluderGridCells, raysuite::OccluderGrid::MinCellOverH * this->AverageH);
+}
+
+void vtkFluidSurfaceMapper::BuildOccluderGrid(const raysuite::SurfaceKernels& kernels, const std::array<double, 6>& exact)
+{
+  if (!this->Occluders)
+  {
+    this->Occluders = std::make_unique<raysuite::OccluderGrid>();
+  }
+  raysuite::OccluderGrid& grid = *this->Occluders;
+  grid.Reset(this->OccluderBounds(), this->OccluderGridCells, raysuite::OccluderGrid::MinCellOverH * this->AverageH);
+  grid.MarkCentres(kernels, this->Domain);
+  std::vector<std::uint8_t>& marks = grid.GetMarks();
+  std::vector<std::uint8_t> all(marks.size());
+  this->Controller->AllReduce(marks.data(), all.data(), vtkIdType(marks.size()), vtkCommunicator::MAX_OP);
+  marks.swap(all);
+  grid.DropInside(exact);
 }
 
 bool vtkFluidSurfaceMapper::OnAnyRank(bool flag) const
@@ -605,7 +654,7 @@ void vtkFluidSurfaceMapper::Render(vtkRenderer* renderer, vtkActor* actor)
   // user accepts secondary rays that see its box only. Opaque boxes
   // composite by depth (IceT), transparent ones by CompositeTransparentBands.
   const bool secondary = this->AmbientOcclusionSamples > 0 || this->Shadows;
-  const bool sortLast = this->Controller && (!secondary || this->SecondaryRaysOverRanks == OWN_BOX);
+  const bool sortLast = this->Controller && (!secondary || this->SecondaryRaysOverRanks != ALL_KERNELS);
   if (!this->Prepare(sortLast))
   {
     return;
@@ -637,6 +686,7 @@ void vtkFluidSurfaceMapper::Render(vtkRenderer* renderer, vtkActor* actor)
   shading.AmbientOcclusionSamples = this->AmbientOcclusionSamples;
   shading.AmbientOcclusionDistance = this->AmbientOcclusionDistance * this->AverageH;
   this->ColorMapping(shading);
+  shading.ShadowOccluders = this->UsesOccluderGrid() ? this->Occluders.get() : nullptr;
   if (this->Shadows)
   {
     vtkLightCollection* lights = renderer->GetLights();
@@ -679,7 +729,8 @@ void vtkFluidSurfaceMapper::Render(vtkRenderer* renderer, vtkActor* actor)
         shading.HeadlightIntensity = light->GetIntensity();
       }
     }
-    const double* b = this->Kernels->GetBounds();
+    // Across all of the data, also where this rank holds only its box.
+    const double* b = this->GetBounds();
     shading.ShadowStart = 0.3 * this->AverageH;
     shading.ShadowReach = std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) +
                             (b[5] - b[4]) * (b[5] - b[4])) + this->AverageH;
@@ -740,7 +791,8 @@ void vtkFluidSurfaceMapper::CompositeTransparentBands()
 void vtkFluidSurfaceMapper::GatherRankCounters()
 {
   const vtkIdType mine[RankCounterCount] = { this->DomainCounters[0], this->DomainCounters[1],
-    this->DomainCounters[2], this->PrimaryRays, this->Samples, this->KernelEvaluations, this->CompositeBytes };
+    this->DomainCounters[2], this->PrimaryRays, this->Samples, this->KernelEvaluations, this->CompositeBytes,
+    vtkIdType(this->UsesOccluderGrid() && this->Occluders ? this->Occluders->GetNumberOfCells() : 0) };
   const int ranks = this->Controller ? this->Controller->GetNumberOfProcesses() : 1;
   std::vector<vtkIdType> all(std::size_t(ranks) * RankCounterCount);
   if (this->Controller)
@@ -754,7 +806,7 @@ void vtkFluidSurfaceMapper::GatherRankCounters()
     std::copy_n(mine, RankCounterCount, all.data());
   }
   static const char* const names[RankCounterCount] = { "own_kernels", "ghost_kernels", "bytes_exchanged",
-    "primary_rays", "samples", "kernel_evaluations", "composite_bytes" };
+    "primary_rays", "samples", "kernel_evaluations", "composite_bytes", "occluder_grid_bytes" };
   std::ostringstream json;
   json << "[";
   for (int r = 0; r < ranks; ++r)

@@ -28,6 +28,7 @@ namespace raysuite
 {
 class FluidSurfaceRayCaster;
 class ImageQuad;
+class OccluderGrid;
 class ScreenTileBins;
 struct SurfaceImage;
 struct SurfaceKernels;
@@ -101,16 +102,22 @@ public:
   ///@{
   /// Over ranks, where ambient occlusion or shadow rays are cast: ALL_KERNELS
   /// (every rank holds every kernel and casts its rows: exact, memory not
-  /// divided) or OWN_BOX (sort-last, each rank's secondary rays see its own
+  /// divided), OWN_BOX (sort-last, each rank's secondary rays see its own
   /// and its ghost kernels only: divided, occluders further than the ghosts
-  /// are missed; see Documentation/FluidSurface.md for the error).
+  /// are missed) or OWN_BOX_AND_OCCLUDER_GRID (sort-last, and shadow rays
+  /// that leave a rank's kernels test a coarse grid of the whole fluid that
+  /// every rank holds, OccluderGridCells along the longest axis, one byte a
+  /// cell); see Documentation/FluidSurface.md for the error of each.
   enum SecondaryRays
   {
     ALL_KERNELS = 0,
-    OWN_BOX = 1
+    OWN_BOX = 1,
+    OWN_BOX_AND_OCCLUDER_GRID = 2
   };
-  vtkSetClampMacro(SecondaryRaysOverRanks, int, ALL_KERNELS, OWN_BOX);
+  vtkSetClampMacro(SecondaryRaysOverRanks, int, ALL_KERNELS, OWN_BOX_AND_OCCLUDER_GRID);
   vtkGetMacro(SecondaryRaysOverRanks, int);
+  vtkSetClampMacro(OccluderGridCells, int, 8, 1024);
+  vtkGetMacro(OccluderGridCells, int);
   ///@}
 
   /// The particles of every point set in data (a data set or a tree of
@@ -169,8 +176,9 @@ public:
   bool GetSortLast() const { return this->SortLast; }
   /// On the first rank: every rank's share and work of the last frame, as a
   /// JSON list of objects (rank, sort_last, own_kernels, ghost_kernels,
-  /// bytes_exchanged, primary_rays, samples, kernel_evaluations, and
-  /// composite_bytes: bytes of transparent fragments sent and received).
+  /// bytes_exchanged, primary_rays, samples, kernel_evaluations,
+  /// composite_bytes: bytes of transparent fragments sent and received,
+  /// occluder_grid_bytes: the shadow rays' occluder grid it holds).
   const char* GetRankCounters() const { return this->RankCounters.c_str(); }
   ///@}
 
@@ -201,7 +209,7 @@ protected:
   void GatherRankCounters();
   /// Blends the ranks' transparent fragments band by band (collective).
   void CompositeTransparentBands();
-  static constexpr int RankCounterCount = 7;
+  static constexpr int RankCounterCount = 8;
   std::string RankCounters = "[]";
   /// Colour table and range of the display's lookup table for the caster's
   /// attribute; false when colouring is off.
@@ -220,6 +228,7 @@ protected:
   double OpacityCutoff = 0.99;
   int MaxLayers = 16;
   int SecondaryRaysOverRanks = ALL_KERNELS;
+  int OccluderGridCells = 128;
   double AverageH = 1.0;
 
   vtkIdType PrimaryRays = 0, FirstPassHits = 0, FullTraversals = 0, KernelEvaluations = 0,
@@ -237,6 +246,18 @@ protected:
   std::array<double, 6> Domain{ 0.0, -1.0, 0.0, -1.0, 0.0, -1.0 }; ///< this rank's box
   std::array<vtkIdType, 3> DomainCounters{ 0, 0, 0 };
   vtkIdType CompositeBytes = 0; ///< moved by CompositeTransparentBands this frame
+  std::unique_ptr<raysuite::OccluderGrid> Occluders; ///< other ranks' fluid for shadow rays (sort-last)
+  /// Builds Occluders over GlobalBounds from the kernels of this rank's box
+  /// (collective); exact: where this rank's kernels answer exactly.
+  void BuildOccluderGrid(const raysuite::SurfaceKernels& kernels, const std::array<double, 6>& exact);
+  /// The occluder grid's bounds (GlobalBounds) and the edge of its cubes.
+  std::array<double, 6> OccluderBounds() const;
+  double OccluderCellSize() const;
+  /// Whether shadow rays use Occluders (sort-last, shadows, the grid option).
+  bool UsesOccluderGrid() const
+  {
+    return this->SortLast && this->Shadows && this->SecondaryRaysOverRanks == OWN_BOX_AND_OCCLUDER_GRID;
+  }
   vtkTimeStamp LocalKeyTime;                       ///< when LocalKey was computed
   std::uint64_t LocalKey = 0;                      ///< content hash of the local piece
   vtkIdType LocalCount = 0;                        ///< its number of particles

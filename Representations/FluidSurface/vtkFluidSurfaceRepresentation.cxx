@@ -71,6 +71,7 @@ RAYSUITE_FORWARD(Shadows, bool)
 RAYSUITE_FORWARD(OpacityCutoff, double)
 RAYSUITE_FORWARD(MaxLayers, int)
 RAYSUITE_FORWARD(SecondaryRaysOverRanks, int)
+RAYSUITE_FORWARD(OccluderGridCells, int)
 #undef RAYSUITE_FORWARD
 
 void vtkFluidSurfaceRepresentation::SetKernelCacheSize(int steps)

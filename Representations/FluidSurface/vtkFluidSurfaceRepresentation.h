@@ -41,6 +41,7 @@ public:
   void SetOpacityCutoff(double value);
   void SetMaxLayers(int value);
   void SetSecondaryRaysOverRanks(int value);
+  void SetOccluderGridCells(int value);
   ///@}
 
   /// Preprocessed time steps kept (least recently used go first).

@@ -3,6 +3,7 @@ add_executable(RaySuiteCoreTests
   TestCandidateColumns.cpp
   TestFluidSurfaceRayCaster.cpp
   TestHashGrid.cpp
+  TestOccluderGrid.cpp
   TestOrderStatistics.cpp
   TestParticleNeighborhoods.cpp
   TestScreenTileBins.cpp

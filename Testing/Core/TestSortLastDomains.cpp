@@ -9,6 +9,7 @@
 #include "DomainKernels.h"
 #include "FluidBlock.h"
 #include "FluidSurfaceRayCaster.h"
+#include "OccluderGrid.h"
 #include "SpatialPartition.h"
 #include "SurfaceImageRenderer.h"
 #include "TransparentBands.h"
@@ -734,4 +735,120 @@ TEST(SortLastDomains, TransparentDomainsBlendedInBandsEqualTheWholeImage)
     }
   }
   std::printf("transparent bands: at most %zu bad pixels; wrong composites at least %zu\n", worstGood, leastWrong);
+}
+
+namespace
+{
+// The shadows of domains (own kernels, ghosts out to margin, rays clipped
+// to the box) composited by depth, each domain's shadow rays also testing
+// an occluder grid of `cells` along the longest axis (0: no grid).
+SurfaceImage ShadowComposite(const SurfaceKernels& all, const SpatialPartition& p, const Camera& camera,
+  const SurfaceShading& shading, int cells, double minCell)
+{
+  const double margin = cells > 0 ? 1.001 * OccluderGrid::CellSize(BoundsOf(all, 0.0), cells, minCell) : 0.0;
+  const int domains = p.GetNumberOfDomains();
+  std::vector<SurfaceKernels> kernels;
+  for (int d = 0; d < domains; ++d)
+  {
+    const std::vector<double> buffer = DomainKernels::Split(all, p, margin)[std::size_t(d)];
+    kernels.emplace_back();
+    kernels.back().AverageH = all.AverageH;
+    DomainKernels::Append(buffer.data(), buffer.size(), kernels.back());
+  }
+  // The ranks' marks combined by a maximum, as the mapper's all-reduce.
+  const SpatialPartition::Box bounds = BoundsOf(all, 0.0);
+  std::vector<std::uint8_t> combined;
+  for (int d = 0; cells > 0 && d < domains; ++d)
+  {
+    OccluderGrid grid;
+    grid.Reset(bounds, cells, minCell);
+    grid.MarkCentres(kernels[std::size_t(d)], p.GetBox(d));
+    combined.resize(grid.GetNumberOfCells(), 0);
+    std::transform(combined.begin(), combined.end(), grid.GetMarks().begin(), combined.begin(),
+      [](std::uint8_t a, std::uint8_t b) { return std::max(a, b); });
+  }
+  SurfaceImage out;
+  for (int d = 0; d < domains; ++d)
+  {
+    OccluderGrid grid;
+    SurfaceShading mine = shading;
+    if (cells > 0)
+    {
+      grid.Reset(bounds, cells, minCell);
+      grid.GetMarks() = combined;
+      SpatialPartition::Box exact = p.GetBox(d);
+      for (int a = 0; a < 3; ++a)
+      {
+        exact[2 * a] -= margin;
+        exact[2 * a + 1] += margin;
+      }
+      grid.DropInside(exact);
+      mine.ShadowOccluders = &grid;
+    }
+    FluidSurfaceRayCaster caster;
+    caster.Build(kernels[std::size_t(d)]);
+    const SurfaceImage image = SurfaceImageRenderer::Render(caster, camera.WorldToNdc.data(), Width, Height, mine,
+      camera.InsideFluid, nullptr, 0, 1, &p.GetBox(d));
+    if (out.RGBA.empty())
+    {
+      out = image;
+      continue;
+    }
+    for (std::size_t q = 0; q < image.Depth.size(); ++q)
+    {
+      if (image.Depth[q] < out.Depth[q])
+      {
+        out.Depth[q] = image.Depth[q];
+        std::copy_n(&image.RGBA[4 * q], 4, &out.RGBA[4 * q]);
+      }
+    }
+  }
+  return out;
+}
+} // namespace
+
+TEST(SortLastDomains, AnOccluderGridGivesShadowsFromOtherDomains)
+{
+  // A tall block, and a low one 0.28 further along x in another box: the
+  // light, low from -x, puts the low block's facing side in the tall one's
+  // shadow, which that box's kernels cannot see.
+  SurfaceKernels all = raysuite::testing::FluidBlock(12, 0.0);
+  raysuite::testing::AppendKernels(all, raysuite::testing::FluidBlock(8, 0.5));
+  FluidSurfaceRayCaster whole;
+  whole.Build(all);
+  const SpatialPartition::Box bounds = BoundsOf(all, 0.3);
+  const std::vector<double> two = { 0.3, 0.1, 0.1, 0.42, 0.1, 0.1 };
+  const SpatialPartition p = SpatialPartition::Build(two.data(), 2, bounds, 2, RankReduction(), 2);
+  ASSERT_GT(p.GetBox(0)[1], 0.25);
+  ASSERT_LT(p.GetBox(0)[1], 0.45);
+  SurfaceShading shading;
+  shading.ShadowLights = { { -0.989, 0.148, 0.0 } };
+  shading.ShadowLightIntensities = { 1.0 };
+  shading.HeadlightIntensity = 0.3;
+  shading.ShadowStart = 0.3 * all.AverageH;
+  shading.ShadowReach = 2.0;
+  const Camera camera{ View(Eigen::Vector3d(0.3, 0.35, 0.6), Eigen::Vector3d(0.55, 0.07, 0.07), true,
+    double(Width) / Height), false };
+  const SurfaceImage reference =
+    SurfaceImageRenderer::Render(whole, camera.WorldToNdc.data(), Width, Height, shading, false);
+  SurfaceShading unshadowed = shading;
+  unshadowed.ShadowReach = 0.2; // the tall block lies further
+  const std::size_t shadowed = BadPixels(
+    reference, SurfaceImageRenderer::Render(whole, camera.WorldToNdc.data(), Width, Height, unshadowed, false));
+  // Measured: 231 of the 231 pixels the far block shadows are wrong with
+  // no grid (Own Box Only), at most 2 with the grid at 16-128 cells (cubes
+  // of at least h/2); cubes finer than the particle spacing leak (128
+  // cells, no floor: 133).
+  EXPECT_GT(shadowed, 150u) << "the far block must shadow enough of the view to test";
+  EXPECT_GT(BadPixels(ShadowComposite(all, p, camera, shading, 0, 0.0), reference), shadowed / 2)
+    << "without the grid the far shadow is lost";
+  EXPECT_GT(BadPixels(ShadowComposite(all, p, camera, shading, 128, 0.0), reference), shadowed / 4)
+    << "cubes finer than the particles leak";
+  for (const int cells : { 16, 128 })
+  {
+    EXPECT_LE(
+      BadPixels(ShadowComposite(all, p, camera, shading, cells, OccluderGrid::MinCellOverH * all.AverageH), reference),
+      4u)
+      << cells << " cells";
+  }
 }

@@ -2,19 +2,23 @@
 
 Usage: [mpirun -np N] pvbatch mpi_fluid_surface.py INPUT OUTPUT.png COUNTERS.json
            [--opacity O] [--split slab|random|one|empty-first] [--offset D] [--camera outside|inside-domain]
-           [--ao N] [--shadows] [--secondary all-kernels|own-box]
+           [--ao N] [--shadows] [--secondary all-kernels|own-box|own-box-grid] [--frames N]
 Each rank reads its piece (raysuite_testing.piece_source_script); the view
 is rendered and composited by ParaView (IceT); rank 0 writes the picture,
-its frame counters and every rank's (the RankCounters property).
+its frame counters and every rank's (the RankCounters property), and with
+--frames N the median wall time of N more renders of the same view.
 """
 import argparse
 import json
+import statistics
+import time
 
 import paraview.simple as pvs
 
 import raysuite_testing as rt
 
 SIZE = [400, 240]
+SECONDARY = {"all-kernels": 0, "own-box": 1, "own-box-grid": 2}  # Secondary Rays Over Ranks
 
 
 def arguments():
@@ -28,7 +32,9 @@ def arguments():
     p.add_argument("--camera", default="outside")
     p.add_argument("--ao", type=int, default=0, help="ambient occlusion samples")
     p.add_argument("--shadows", action="store_true", help="the light kit's shadows")
-    p.add_argument("--secondary", default="all-kernels", choices=["all-kernels", "own-box"])
+    p.add_argument("--secondary", default="all-kernels", choices=list(SECONDARY))
+    p.add_argument("--frames", type=int, default=0, help="renders to time after the first")
+    p.add_argument("--grid-cells", type=int, default=128, help="Occluder Grid Cells")
     return p.parse_args()
 
 
@@ -51,7 +57,8 @@ def main():
     display.Shadows = int(a.shadows)
     if a.shadows:
         view.UseLight = 1  # the light kit: its key, fill and back lights cast the shadows
-    display.SecondaryRaysOverRanks = 1 if a.secondary == "own-box" else 0
+    display.SecondaryRaysOverRanks = SECONDARY[a.secondary]
+    display.OccluderGridCells = a.grid_cells
     o = a.offset
     if a.camera == "inside-domain":
         # Among the splash above the dam break's front, inside the last
@@ -69,10 +76,16 @@ def main():
     pvs.Render(view)
     print("rendered", flush=True)
     pvs.SaveScreenshot(a.png, view, ImageResolution=SIZE)
+    seconds = []
+    for _ in range(a.frames):
+        start = time.perf_counter()
+        pvs.Render(view)
+        seconds.append(time.perf_counter() - start)
     display.SMProxy.UpdatePropertyInformation()
     with open(a.counters, "w") as f:
         json.dump({"counters": list(display.GetProperty("FrameCounters")),
                    "ranks": json.loads(display.GetProperty("RankCounters").GetData()),
-                   "pixels": SIZE[0] * SIZE[1]}, f)
+                   "pixels": SIZE[0] * SIZE[1],
+                   "frame_seconds": statistics.median(seconds) if seconds else None}, f)
 
 rt.run_test(main)

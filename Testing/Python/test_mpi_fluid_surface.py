@@ -11,7 +11,7 @@ Run: /usr/bin/python3 test_mpi_fluid_surface.py INPUT MODE
 MODE: opaque (slab splits at 2-4 ranks, random, one rank holding all, an
 empty rank), transparent (slabs at 2-4 ranks, random), far (1e6 from the
 origin) and inside (the camera inside one rank's box), each at 2, 3 and 4
-ranks.
+ranks; shadows (4 ranks, Own Box Only against Own Box + Occluder Grid).
 """
 import json
 import os
@@ -102,6 +102,26 @@ def compare_runs(source, name, runs, *options, transparent=False):
                  ref["ranks"][0]["own_kernels"]), flush=True)
 
 
+def shadows(source):
+    """Shadows over 4 ranks in sort-last: with the occluder grid the far
+    occluders of other boxes shadow again, closer to one rank's picture than
+    each box alone."""
+    ref_png, ref = run(1, source, "shadows_reference", "--shadows")
+    rmse = {}
+    for secondary in ("own-box", "own-box-grid"):
+        png, counters = run(4, source, "shadows_" + secondary, "--shadows", "--secondary", secondary)
+        check_sort_last("shadows %s at 4 ranks" % secondary, 4, counters, ref)
+        grid = [r["occluder_grid_bytes"] for r in counters["ranks"]]
+        rt.check(all(g > 0 for g in grid) == (secondary == "own-box-grid"), "occluder grid bytes %s" % grid)
+        rmse[secondary] = compare_images.compare(png, ref_png, rmse_tol=None, pixel_tol=16,
+                                                 max_bad_fraction=None).rmse
+    # Measured at 400x240: own box 2.99, with the grid (128 cells, cubes of
+    # h/2) 1.66.
+    rt.check(rmse["own-box-grid"] < 0.75 * rmse["own-box"] and rmse["own-box-grid"] < 2.0,
+             "the occluder grid does not bring the shadows closer to one rank's: %s" % rmse)
+    print("shadows at 4 ranks, RMSE against one rank: %s" % rmse)
+
+
 def main():
     source, mode = sys.argv[1], sys.argv[2]
     os.makedirs(rt.WORK_DIR, exist_ok=True)
@@ -115,6 +135,8 @@ def main():
     elif mode == "transparent":
         compare_runs(source, "transparent", [(2, "slab"), (3, "slab"), (4, "slab"), (3, "random")],
                      "--opacity", "0.5", transparent=True)
+    elif mode == "shadows":
+        shadows(source)
     else:
         raise SystemExit("unknown mode %s" % mode)
 

@@ -4,6 +4,7 @@ add_library(RaySuiteFluidSurfaceRenderingCore STATIC
   CandidateColumns.cpp
   DomainKernels.cpp
   FluidSurfaceRayCaster.cpp
+  OccluderGrid.cpp
   ScreenTileBins.cpp
   SurfaceImageRenderer.cpp
   TransparentBands.cpp)

@@ -147,7 +147,9 @@ void SurfaceImageRenderer::Render(const FluidSurfaceRayCaster& caster, const dou
         return; // facing away: dark without a shadow ray
       }
       ++mine.ShadowRays;
-      if (!caster.Occluded(start.data(), toLight.data(), shading.ShadowStart, reach, mine))
+      if (!caster.Occluded(start.data(), toLight.data(), shading.ShadowStart, reach, mine) &&
+        !(shading.ShadowOccluders &&
+          shading.ShadowOccluders->Occluded(start.data(), toLight.data(), shading.ShadowStart, reach)))
       {
         lit += w * cosine;
       }

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "FluidSurfaceRayCaster.h"
+#include "OccluderGrid.h"
 #include "RayCounters.h"
 #include "ScreenTileBins.h"
 #include "SpatialPartition.h"
@@ -67,6 +68,9 @@ struct SurfaceShading
   double HeadlightIntensity = 1.0;
   double ShadowStart = 0.0;
   double ShadowReach = 1.0;
+  /// Sort-last: the other ranks' fluid, coarsely, for shadow rays that leave
+  /// this rank's kernels (null: they see the caster's kernels only).
+  const OccluderGrid* ShadowOccluders = nullptr;
 };
 
 /// Casts one ray per pixel through the caster with TBB. The camera is given
