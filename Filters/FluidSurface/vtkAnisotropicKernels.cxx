@@ -12,6 +12,7 @@
 #include "vtkDoubleArray.h"
 #include "vtkFloatArray.h"
 #include "vtkFieldData.h"
+#include "vtkDataObject.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkMultiProcessController.h"
@@ -151,7 +152,12 @@ int vtkAnisotropicKernels::RequestData(
     ? this->GetInputArrayToProcess(0, inputVector) : nullptr;
   vtkDataArray* kindArray = this->BoundaryKindSource == FROM_KIND_ARRAY
     ? this->GetInputArrayToProcess(1, inputVector) : nullptr;
-  vtkDataArray* velocityArray = this->UseVelocity ? this->GetInputArrayToProcess(2, inputVector) : nullptr;
+  // Asked for only where one was chosen: an unchosen index is a VTK error.
+  vtkInformationVector* chosen = this->GetInformation()->Get(vtkAlgorithm::INPUT_ARRAYS_TO_PROCESS());
+  const bool velocityChosen = chosen && chosen->GetNumberOfInformationObjects() > 2 &&
+    chosen->GetInformationObject(2)->Has(vtkDataObject::FIELD_NAME());
+  vtkDataArray* velocityArray =
+    this->UseVelocity && velocityChosen ? this->GetInputArrayToProcess(2, inputVector) : nullptr;
   std::string error;
   if (velocityArray && velocityArray->GetNumberOfComponents() != 3)
   {

@@ -28,6 +28,7 @@
 #include "vtkMath.h"
 #include "vtkMatrix4x4.h"
 #include "vtkMultiProcessController.h"
+#include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkOpenGLRenderWindow.h"
 #include "vtkPointData.h"
@@ -38,6 +39,7 @@
 
 #include <algorithm>
 #include <initializer_list>
+#include <iomanip>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -746,8 +748,9 @@ void vtkFluidSurfaceMapper::Render(vtkRenderer* renderer, vtkActor* actor)
     this->Bins = std::make_unique<raysuite::ScreenTileBins>();
   }
   const raysuite::SurfaceImage& image = *this->Image;
+  this->EyeInFluid = this->ViewStartsInsideFluid(projection);
   raysuite::SurfaceImageRenderer::Render(*this->Caster, worldToNdc, width, height, shading, *this->Image,
-    *this->Bins, false, haveDepth ? this->StopDepth.data() : nullptr,
+    *this->Bins, this->EyeInFluid, haveDepth ? this->StopDepth.data() : nullptr,
     this->Controller && !this->SortLast ? this->Controller->GetLocalProcessId() : 0,
     this->Controller && !this->SortLast ? this->Controller->GetNumberOfProcesses() : 1,
     this->SortLast ? &this->Domain : nullptr);
@@ -773,6 +776,29 @@ void vtkFluidSurfaceMapper::Render(vtkRenderer* renderer, vtkActor* actor)
     vtkErrorMacro("Fluid Surface: the compositing shader did not compile.");
 }
 
+bool vtkFluidSurfaceMapper::ViewStartsInsideFluid(vtkMatrix4x4* worldToNdc) const
+{
+  // The middle of the near plane: the eye of a perspective view.
+  vtkNew<vtkMatrix4x4> ndcToWorld;
+  vtkMatrix4x4::Invert(worldToNdc, ndcToWorld);
+  double p[4] = { 0.0, 0.0, -1.0, 1.0 };
+  ndcToWorld->MultiplyPoint(p, p);
+  const double x[3] = { p[0] / p[3], p[1] / p[3], p[2] / p[3] };
+  if (!this->SortLast)
+  {
+    return this->Caster->Contains(x);
+  }
+  // Only the box holding it sees all the fluid around it; every box must
+  // know (its rays from faces inside the fluid then see exits).
+  const std::array<double, 6>& b = this->Domain;
+  const bool mine = x[0] >= b[0] && x[0] <= b[1] && x[1] >= b[2] && x[1] <= b[3] && x[2] >= b[4] &&
+    x[2] <= b[5] && this->Caster->Contains(x);
+  const int local = mine ? 1 : 0;
+  int any = 0;
+  this->Controller->AllReduce(&local, &any, 1, vtkCommunicator::MAX_OP);
+  return any != 0;
+}
+
 void vtkFluidSurfaceMapper::CompositeTransparentBands()
 {
   // Collective (direct send): each rank gets the fragments of its band of
@@ -792,21 +818,25 @@ void vtkFluidSurfaceMapper::GatherRankCounters()
 {
   const vtkIdType mine[RankCounterCount] = { this->DomainCounters[0], this->DomainCounters[1],
     this->DomainCounters[2], this->PrimaryRays, this->Samples, this->KernelEvaluations, this->CompositeBytes,
-    vtkIdType(this->UsesOccluderGrid() && this->Occluders ? this->Occluders->GetNumberOfCells() : 0) };
+    vtkIdType(this->UsesOccluderGrid() && this->Occluders ? this->Occluders->GetNumberOfCells() : 0),
+    this->EyeInFluid ? 1 : 0 };
   const int ranks = this->Controller ? this->Controller->GetNumberOfProcesses() : 1;
   std::vector<vtkIdType> all(std::size_t(ranks) * RankCounterCount);
+  std::vector<double> boxes(std::size_t(ranks) * 6);
   if (this->Controller)
   {
     // Every rank renders every frame: a small gather to the rank that
     // answers the client's information requests.
     this->Controller->Gather(mine, all.data(), RankCounterCount, 0);
+    this->Controller->Gather(this->Domain.data(), boxes.data(), 6, 0);
   }
   else
   {
     std::copy_n(mine, RankCounterCount, all.data());
+    std::copy_n(this->Domain.data(), 6, boxes.data());
   }
   static const char* const names[RankCounterCount] = { "own_kernels", "ghost_kernels", "bytes_exchanged",
-    "primary_rays", "samples", "kernel_evaluations", "composite_bytes", "occluder_grid_bytes" };
+    "primary_rays", "samples", "kernel_evaluations", "composite_bytes", "occluder_grid_bytes", "eye_in_fluid" };
   std::ostringstream json;
   json << "[";
   for (int r = 0; r < ranks; ++r)
@@ -815,6 +845,15 @@ void vtkFluidSurfaceMapper::GatherRankCounters()
     for (int c = 0; c < RankCounterCount; ++c)
     {
       json << ", \"" << names[c] << "\": " << all[std::size_t(r) * RankCounterCount + std::size_t(c)];
+    }
+    if (this->SortLast)
+    {
+      json << ", \"box\": [" << std::setprecision(17);
+      for (int k = 0; k < 6; ++k)
+      {
+        json << (k ? ", " : "") << boxes[std::size_t(r) * 6 + std::size_t(k)];
+      }
+      json << "]";
     }
     json << "}";
   }

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+class vtkMatrix4x4;
 class vtkMultiProcessController;
 class vtkPolyData;
 namespace raysuite
@@ -178,7 +179,9 @@ public:
   /// JSON list of objects (rank, sort_last, own_kernels, ghost_kernels,
   /// bytes_exchanged, primary_rays, samples, kernel_evaluations,
   /// composite_bytes: bytes of transparent fragments sent and received,
-  /// occluder_grid_bytes: the shadow rays' occluder grid it holds).
+  /// occluder_grid_bytes: the shadow rays' occluder grid it holds,
+  /// eye_in_fluid: 1 where the view starts inside the fluid, and in
+  /// sort-last its box, xmin xmax ymin ymax zmin zmax).
   const char* GetRankCounters() const { return this->RankCounters.c_str(); }
   ///@}
 
@@ -209,7 +212,11 @@ protected:
   void GatherRankCounters();
   /// Blends the ranks' transparent fragments band by band (collective).
   void CompositeTransparentBands();
-  static constexpr int RankCounterCount = 8;
+  static constexpr int RankCounterCount = 9;
+  /// Whether the view's near plane starts inside the fluid (its middle;
+  /// collective in sort-last, where the box holding it answers).
+  bool ViewStartsInsideFluid(vtkMatrix4x4* worldToNdc) const;
+  bool EyeInFluid = false; ///< of the last frame
   std::string RankCounters = "[]";
   /// Colour table and range of the display's lookup table for the caster's
   /// attribute; false when colouring is off.

@@ -292,6 +292,53 @@ TEST(FluidSurfaceRayCaster, CameraInsideTheFluidSeesTheExit)
   EXPECT_EQ(counters.FirstPassHits, 0u);
 }
 
+TEST(FluidSurfaceRayCaster, ContainsIsTheFieldTestedByBruteForce)
+{
+  // Points over the block and around it against phi >= threshold or an
+  // inner sphere, summed over every kernel and sphere; within a hair of
+  // the surface either answer is right.
+  const SurfaceKernels kernels = Block();
+  FluidSurfaceRayCaster caster;
+  caster.Build(kernels, Converged());
+  auto inside = [&](const double x[3], bool& nearSurface) {
+    const double phi = caster.FieldBruteForce(x);
+    nearSurface = std::abs(phi - 0.2) < 0.02;
+    for (std::size_t i = 0; i < kernels.GetNumberOfSpheres(); ++i)
+    {
+      const double* c = &kernels.SphereCenter[3 * i];
+      const double r = kernels.SphereRadius[i];
+      if ((x[0] - c[0]) * (x[0] - c[0]) + (x[1] - c[1]) * (x[1] - c[1]) + (x[2] - c[2]) * (x[2] - c[2]) <= r * r)
+      {
+        return true;
+      }
+    }
+    return phi >= 0.2;
+  };
+  std::mt19937 random(5);
+  std::uniform_real_distribution<double> u(-0.04, 0.26);
+  int in = 0, out = 0, checked = 0;
+  for (int i = 0; i < 400; ++i)
+  {
+    const double x[3] = { u(random), u(random), u(random) };
+    bool nearSurface = false;
+    const bool expected = inside(x, nearSurface);
+    if (nearSurface)
+    {
+      continue;
+    }
+    ++checked;
+    EXPECT_EQ(caster.Contains(x), expected) << x[0] << " " << x[1] << " " << x[2];
+    (expected ? in : out) += 1;
+  }
+  EXPECT_GT(in, 100);
+  EXPECT_GT(out, 100);
+  EXPECT_GT(checked, 300);
+  FluidSurfaceRayCaster empty;
+  empty.Build(SurfaceKernels());
+  const double origin[3] = { 0.0, 0.0, 0.0 };
+  EXPECT_FALSE(empty.Contains(origin));
+}
+
 TEST(FluidSurfaceRayCaster, GrazingRaysStayFinite)
 {
   const double a = 0.3;

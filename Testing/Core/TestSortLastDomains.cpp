@@ -852,3 +852,45 @@ TEST(SortLastDomains, AnOccluderGridGivesShadowsFromOtherDomains)
       << cells << " cells";
   }
 }
+
+TEST(SortLastDomains, ADomainKnowsWhetherAPointInItsBoxIsInsideTheFluid)
+{
+  // What the mapper asks of the box holding the eye: its own and ghost
+  // kernels answer as all kernels do for any point of the box (near the
+  // faces too, where the fluid goes on in the next box).
+  const SurfaceKernels all = Scene();
+  FluidSurfaceRayCaster whole;
+  whole.Build(all);
+  const std::vector<double> centres = Centres(all);
+  std::mt19937 random(11);
+  int inside = 0, tested = 0;
+  for (int domains = 2; domains <= 4; ++domains)
+  {
+    const SpatialPartition p =
+      SpatialPartition::Build(centres.data(), centres.size() / 3, BoundsOf(all, 0.3), domains, RankReduction());
+    for (int d = 0; d < domains; ++d)
+    {
+      FluidSurfaceRayCaster mine;
+      mine.Build(DomainOf(all, p, d, true));
+      const SpatialPartition::Box& b = p.GetBox(d);
+      // Points of the fluid's part of the box, and the box's faces.
+      std::uniform_real_distribution<double> ux(std::max(b[0], -0.05), std::min(b[1], 0.45));
+      std::uniform_real_distribution<double> uy(std::max(b[2], -0.05), std::min(b[3], 0.3));
+      std::uniform_real_distribution<double> uz(std::max(b[4], -0.05), std::min(b[5], 0.3));
+      for (int i = 0; i < 300; ++i)
+      {
+        double x[3] = { ux(random), uy(random), uz(random) };
+        if (i % 3 == 0)
+        {
+          x[0] = i % 2 ? std::max(b[0], -0.05) : std::min(b[1], 0.45); // on a face
+        }
+        const bool expected = whole.Contains(x);
+        EXPECT_EQ(mine.Contains(x), expected) << domains << " domains, domain " << d;
+        inside += expected;
+        ++tested;
+      }
+    }
+  }
+  EXPECT_GT(inside, tested / 10);
+  EXPECT_LT(inside, tested - tested / 10);
+}

@@ -32,6 +32,8 @@ def main():
     for name, value in properties.items():
         if name.endswith("Array"):
             value = ["POINTS", value]
+        elif value.isdigit():
+            value = int(value)  # integer properties (switches, counts) refuse floats
         elif value.replace(".", "", 1).isdigit():
             value = float(value)
         setattr(f, name, value)  # enumerations take their text, e.g. Array

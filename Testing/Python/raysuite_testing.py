@@ -7,6 +7,7 @@ RAYSUITE_SOURCE_DIR and RAYSUITE_WORK_DIR (a scratch folder per test).
 import functools
 import json
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -185,6 +186,16 @@ def run_checked(command, timeout=600):
     if done.returncode != 0:
         raise AssertionError("%s failed:\n%s\n%s" % (" ".join(command), done.stdout[-3000:], done.stderr[-3000:]))
     return done.stdout
+
+
+# VTK's error lines: vtkOutputWindow's "ERROR: In ..." and vtkLogger's "ERR|".
+_VTK_ERROR = re.compile(r"ERROR: In |\bERR\|")
+
+
+def check_no_vtk_errors(text, what):
+    """No VTK error message in a run's output (valid input must give none)."""
+    lines = [line for line in text.splitlines() if _VTK_ERROR.search(line)]
+    check(not lines, "%s: error messages on valid input:\n%s" % (what, "\n".join(lines[:10])))
 
 
 def run_logged(cmd, log, timeout=60, retries=2, env=None):

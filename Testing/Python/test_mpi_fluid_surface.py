@@ -11,7 +11,9 @@ Run: /usr/bin/python3 test_mpi_fluid_surface.py INPUT MODE
 MODE: opaque (slab splits at 2-4 ranks, random, one rank holding all, an
 empty rank), transparent (slabs at 2-4 ranks, random), far (1e6 from the
 origin) and inside (the camera inside one rank's box), each at 2, 3 and 4
-ranks; shadows (4 ranks, Own Box Only against Own Box + Occluder Grid).
+ranks; shadows (4 ranks, Own Box Only against Own Box + Occluder Grid);
+droplet (an isolated particle on the face between two boxes) and
+inside-fluid (the eye in the water), each at 2, 3 and 4 ranks.
 """
 import json
 import os
@@ -44,7 +46,7 @@ def run(ranks, source, name, *options):
                            source, png, counters] + list(options)
     text = rt.run_logged(cmd, os.path.join(rt.WORK_DIR, "pvbatch_%s_%d_ranks.log" % (name, ranks)))
     rt.check("PASSED" in text, "%s did not pass:\n%s" % (" ".join(cmd), text[-4000:]))
-    rt.check("ERROR" not in text, "error messages on valid input:\n%s" % text[-4000:])
+    rt.check_no_vtk_errors(text, " ".join(cmd))
     with open(counters) as f:
         return png, json.load(f)
 
@@ -54,9 +56,9 @@ def check_negative_controls(reference_png):
     compare_images.assert_rejects_wrong_pictures(reference_png, **TOLERANCE)
 
 
-def check_sort_last(name, ranks, counters, reference):
+def check_sort_last(name, ranks, counters, reference, eye_in_a_box=False):
     """Each rank holds its share plus ghosts, never all kernels, and casts
-    only the rays through its box."""
+    only the rays through its box (the box holding the eye casts them all)."""
     total = reference["ranks"][0]["own_kernels"]
     mine = counters["ranks"]
     rt.check(len(mine) == ranks and all(r["sort_last"] == 1 for r in mine), "%s: not sort-last: %s" % (name, mine))
@@ -68,7 +70,8 @@ def check_sort_last(name, ranks, counters, reference):
         rt.check(held < 0.8 * total, "%s: rank %d holds %d of %d kernels" % (name, r["rank"], held, total))
         rt.check(r["own_kernels"] <= 1.6 * total / ranks, "%s: rank %d owns %d of %d (unbalanced)"
                  % (name, r["rank"], r["own_kernels"], total))
-        rt.check(r["primary_rays"] < counters["pixels"], "%s: rank %d cast every pixel" % (name, r["rank"]))
+        rt.check(r["primary_rays"] < counters["pixels"] or eye_in_a_box,
+                 "%s: rank %d cast every pixel" % (name, r["rank"]))
         rt.check(r["bytes_exchanged"] > 0, "%s: rank %d exchanged nothing" % (name, r["rank"]))
 
 
@@ -78,9 +81,11 @@ def check_transparent_bands(name, counters):
         rt.check(r["composite_bytes"] > 0, "%s: rank %d composited nothing: %s" % (name, r["rank"], r))
 
 
-def compare_runs(source, name, runs, *options, transparent=False):
+def compare_runs(source, name, runs, *options, transparent=False, eye_in_fluid=False, eye_in_box=False):
     """The 1-rank picture against each (ranks, split) run."""
     ref_png, ref = run(1, source, name + "_reference", *options)
+    if eye_in_fluid:
+        check_eye_in_fluid(name + " on one rank", ref)
     stats = compare_images.image_stats(compare_images.load_png(ref_png))
     rt.check(stats["foreground_fraction"] > 0.05, "the single-rank picture is empty: %s" % stats)
     check_negative_controls(ref_png)
@@ -94,12 +99,54 @@ def compare_runs(source, name, runs, *options, transparent=False):
         label = "%s_%s" % (name, split)
         png, counters = run(ranks, source, label, "--split", split, *options)
         result = compare_images.assert_image_matches(png, ref_png, **TOLERANCE)
-        check_sort_last("%s at %d ranks" % (label, ranks), ranks, counters, ref)
+        check_sort_last("%s at %d ranks" % (label, ranks), ranks, counters, ref,
+                        eye_in_a_box=eye_in_fluid or eye_in_box)
         if transparent:
             check_transparent_bands("%s at %d ranks" % (label, ranks), counters)
+        if eye_in_fluid:
+            check_eye_in_fluid("%s at %d ranks" % (label, ranks), counters)
         print("%d ranks, %s split == 1 rank: %s; own+ghost kernels per rank %s of %d"
               % (ranks, split, result.message, [r["own_kernels"] + r["ghost_kernels"] for r in counters["ranks"]],
                  ref["ranks"][0]["own_kernels"]), flush=True)
+
+
+def check_eye_in_fluid(name, counters):
+    """Every rank knows the view starts inside the fluid."""
+    rt.check(all(r["eye_in_fluid"] == 1 for r in counters["ranks"]),
+             "%s: the eye inside the fluid was not seen: %s" % (name, counters["ranks"]))
+
+
+# The droplet is looked at from close by and sampled finely (0.005 h): at
+# the default 0.1 h the silhouette of a lone sphere depends on where the
+# samples fall, on one rank as on N (RMSE 6.66 and 6.40 against 0.005 h on
+# one and two ranks), while at 0.005 h two ranks equal one to the bit.
+DROPLET_VIEW = ["--camera", "droplet", "--sampling-step", "0.005"]
+
+
+def droplet_on_border(source):
+    """An isolated particle centred on the face between the first two
+    ranks' boxes: held by both, drawn as one rank draws it."""
+    for ranks in (2, 3, 4):
+        # The face moves a hair when the droplet joins the partition: place
+        # it on the face the partition with it gives.
+        x = None
+        for attempt in range(4):
+            at = [x if x is not None else -1.0, 2.0, 0.0]
+            png, counters = run(ranks, source, "droplet_%d" % attempt, "--droplet", *map(repr, at),
+                                *DROPLET_VIEW)
+            face = counters["ranks"][0]["box"][1]
+            if x is not None and abs(face - x) <= 1e-6:
+                break
+            x = face
+        rt.check(abs(face - x) <= 1e-6, "%d ranks: the droplet at x %r is not on the face %r" % (ranks, x, face))
+        at = ["--droplet", repr(x), "2.0", "0.0"] + DROPLET_VIEW
+        ref_png, ref = run(1, source, "droplet_reference", *at)
+        bare_png, _ = run(1, source, "droplet_left_out", *(at + ["--no-droplet"]))
+        rt.check(not compare_images.check(bare_png, ref_png, **TOLERANCE).passed,
+                 "the picture without the droplet passes for the one with it")
+        result = compare_images.assert_image_matches(png, ref_png, **TOLERANCE)
+        check_sort_last("droplet at %d ranks" % ranks, ranks, counters, ref, eye_in_a_box=True)
+        print("droplet on the face x = %.9f at %d ranks == 1 rank: %s" % (x, ranks, result.message), flush=True)
 
 
 def shadows(source):
@@ -131,12 +178,18 @@ def main():
     elif mode == "far":
         compare_runs(source, "far", [(2, "slab"), (3, "slab"), (4, "slab")], "--offset", "1e6")
     elif mode == "inside":
-        compare_runs(source, "inside", [(2, "slab"), (3, "slab"), (4, "slab")], "--camera", "inside-domain")
+        compare_runs(source, "inside", [(2, "slab"), (3, "slab"), (4, "slab")], "--camera", "inside-domain",
+                     eye_in_box=True)
     elif mode == "transparent":
         compare_runs(source, "transparent", [(2, "slab"), (3, "slab"), (4, "slab"), (3, "random")],
                      "--opacity", "0.5", transparent=True)
     elif mode == "shadows":
         shadows(source)
+    elif mode == "droplet":
+        droplet_on_border(source)
+    elif mode == "inside-fluid":
+        compare_runs(source, "inside_fluid", [(2, "slab"), (3, "slab"), (4, "slab")], "--camera", "inside-fluid",
+                     eye_in_fluid=True)
     else:
         raise SystemExit("unknown mode %s" % mode)
 

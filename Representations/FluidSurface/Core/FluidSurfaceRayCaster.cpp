@@ -774,6 +774,47 @@ double FluidSurfaceRayCaster::FieldBruteForce(const double xWorld[3]) const
   return phi;
 }
 
+bool FluidSurfaceRayCaster::Contains(const double xWorld[3]) const
+{
+  if (!this->KernelScene || !this->SphereScene)
+  {
+    return false;
+  }
+  // The kernels and spheres that hold x: those a ray of no length from x
+  // meets (the BVHs find them), then the inside test of value(t) at x.
+  const double o[3] = { xWorld[0] - this->Origin[0], xWorld[1] - this->Origin[1], xWorld[2] - this->Origin[2] };
+  const double dir[3] = { 1.0, 0.0, 0.0 };
+  const double reach = 1e-9 * this->AverageH;
+  std::vector<Interval> found;
+  auto gather = [&](RTCScene scene) {
+    found.clear();
+    Query q;
+    StartQuery(q, this, o, dir, 0.0, reach);
+    q.Out = &found;
+    RTCRayHit rh;
+    rh.ray = EmbreeRay(o, dir, 0.0, reach);
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(scene, &q.Context, &rh);
+  };
+  gather(this->SphereScene);
+  for (const Interval& s : found)
+  {
+    if (s.T0 <= 0.0f && s.T1 >= 0.0f)
+    {
+      return true;
+    }
+  }
+  gather(this->KernelScene);
+  double phi = 0.0;
+  for (const Interval& c : found)
+  {
+    double u[3];
+    phi += this->Kernels[c.Prim].W * ReversedSmootherstep(this->KernelSpace(c.Prim, o, u));
+  }
+  return phi >= this->Settings.Threshold;
+}
+
 SurfaceHit FluidSurfaceRayCaster::Trace(const double origin[3], const double dir[3], double tMin,
   double tMax, RayCounters& counters, bool startsOutside) const
 {

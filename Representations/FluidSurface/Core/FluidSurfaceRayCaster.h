@@ -141,6 +141,10 @@ public:
 
   /// phi at x over every kernel, without acceleration (references, tests).
   double FieldBruteForce(const double x[3]) const;
+  /// Whether x lies inside the fluid (phi >= threshold or in an inner
+  /// sphere), from the kernels and spheres that hold x (found by the BVHs).
+  /// For the eye of a view, once per frame.
+  bool Contains(const double x[3]) const;
 
   const SurfaceSettings& GetSettings() const { return this->Settings; }
   /// Whether the tile-list walks test four ellipsoids at a time in AVX2
