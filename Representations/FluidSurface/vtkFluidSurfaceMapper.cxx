@@ -819,7 +819,7 @@ void vtkFluidSurfaceMapper::GatherRankCounters()
   const vtkIdType mine[RankCounterCount] = { this->DomainCounters[0], this->DomainCounters[1],
     this->DomainCounters[2], this->PrimaryRays, this->Samples, this->KernelEvaluations, this->CompositeBytes,
     vtkIdType(this->UsesOccluderGrid() && this->Occluders ? this->Occluders->GetNumberOfCells() : 0),
-    this->EyeInFluid ? 1 : 0 };
+    this->EyeInFluid ? 1 : 0, vtkIdType(this->KernelCache ? this->KernelCache->GetInsertions() : 0) };
   const int ranks = this->Controller ? this->Controller->GetNumberOfProcesses() : 1;
   std::vector<vtkIdType> all(std::size_t(ranks) * RankCounterCount);
   std::vector<double> boxes(std::size_t(ranks) * 6);
@@ -836,7 +836,8 @@ void vtkFluidSurfaceMapper::GatherRankCounters()
     std::copy_n(this->Domain.data(), 6, boxes.data());
   }
   static const char* const names[RankCounterCount] = { "own_kernels", "ghost_kernels", "bytes_exchanged",
-    "primary_rays", "samples", "kernel_evaluations", "composite_bytes", "occluder_grid_bytes", "eye_in_fluid" };
+    "primary_rays", "samples", "kernel_evaluations", "composite_bytes", "occluder_grid_bytes", "eye_in_fluid",
+    "kernel_cache_insertions" };
   std::ostringstream json;
   json << "[";
   for (int r = 0; r < ranks; ++r)

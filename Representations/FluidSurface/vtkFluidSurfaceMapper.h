@@ -180,7 +180,8 @@ public:
   /// bytes_exchanged, primary_rays, samples, kernel_evaluations,
   /// composite_bytes: bytes of transparent fragments sent and received,
   /// occluder_grid_bytes: the shadow rays' occluder grid it holds,
-  /// eye_in_fluid: 1 where the view starts inside the fluid, and in
+  /// eye_in_fluid: 1 where the view starts inside the fluid,
+  /// kernel_cache_insertions: preprocessed inputs it cached so far, and in
   /// sort-last its box, xmin xmax ymin ymax zmin zmax).
   const char* GetRankCounters() const { return this->RankCounters.c_str(); }
   ///@}
@@ -212,7 +213,7 @@ protected:
   void GatherRankCounters();
   /// Blends the ranks' transparent fragments band by band (collective).
   void CompositeTransparentBands();
-  static constexpr int RankCounterCount = 9;
+  static constexpr int RankCounterCount = 10;
   /// Whether the view's near plane starts inside the fluid (its middle;
   /// collective in sort-last, where the box holding it answers).
   bool ViewStartsInsideFluid(vtkMatrix4x4* worldToNdc) const;

@@ -3,6 +3,7 @@
 Usage: [mpirun -np N] pvbatch mpi_fluid_surface.py INPUT OUTPUT.png COUNTERS.json
            [--opacity O] [--split slab|random|one|empty-first] [--offset D]
            [--camera outside|inside-domain|inside-fluid|droplet] [--droplet X Y Z]
+           [--times T ...] [--drift D]
            [--ao N] [--shadows] [--secondary all-kernels|own-box|own-box-grid] [--frames N]
 Each rank reads its piece (raysuite_testing.piece_source_script); the view
 is rendered and composited by ParaView (IceT); rank 0 writes the picture,
@@ -50,6 +51,8 @@ def arguments():
     p.add_argument("--frames", type=int, default=0, help="renders to time after the first")
     p.add_argument("--grid-cells", type=int, default=128, help="Occluder Grid Cells")
     p.add_argument("--sampling-step", type=float, default=0.1, help="Sampling Step (h_avg)")
+    p.add_argument("--times", type=float, nargs="+", help="time steps to render in turn (a drifting series)")
+    p.add_argument("--drift", type=float, default=0.3, help="x drift per unit of time with --times")
     return p.parse_args()
 
 
@@ -57,7 +60,9 @@ def main():
     a = arguments()
     pvs.LoadPlugin(rt.plugin_path("RaySuiteFluidSurface"), remote=False, ns=globals())
     pieces = pvs.ProgrammableSource(OutputDataSetType="vtkPolyData",
-                                    Script=rt.piece_source_script(a.source, a.split, a.offset))
+                                    Script=rt.piece_source_script(a.source, a.split, a.offset, a.drift))
+    if a.times:
+        pieces.ScriptRequestInformation = rt.TIME_STEPS_SCRIPT
     if a.droplet:
         # One point on the first piece, appended to each rank's particles
         # without their arrays (the droplet has none; an append keeps only
@@ -116,6 +121,9 @@ def main():
         view.CameraViewUp = [0.0, 1.0, 0.0]
         view.ResetCamera(False)
     print("showing", flush=True)
+    if a.times:
+        render_times(a, view, display)
+        return
     pvs.Render(view)
     print("rendered", flush=True)
     pvs.SaveScreenshot(a.png, view, ImageResolution=SIZE)
@@ -130,5 +138,22 @@ def main():
                    "ranks": json.loads(display.GetProperty("RankCounters").GetData()),
                    "pixels": SIZE[0] * SIZE[1],
                    "frame_seconds": statistics.median(seconds) if seconds else None}, f)
+
+def render_times(a, view, display):
+    """Each of --times in turn: its picture (PNG-k.png) and, after it, the
+    kernel cache's insertions so far on every rank."""
+    scene = pvs.GetAnimationScene()
+    scene.UpdateAnimationUsingDataTimeSteps()
+    frames = []
+    for k, t in enumerate(a.times):
+        view.ViewTime = t
+        pvs.Render(view)
+        pvs.SaveScreenshot(a.png.replace(".png", "-%d.png" % k), view, ImageResolution=SIZE)
+        display.SMProxy.UpdatePropertyInformation()
+        frames.append({"time": t, "counters": list(display.GetProperty("FrameCounters")),
+                       "ranks": json.loads(display.GetProperty("RankCounters").GetData())})
+    with open(a.counters, "w") as f:
+        json.dump({"frames": frames, "pixels": SIZE[0] * SIZE[1]}, f)
+
 
 rt.run_test(main)

@@ -71,6 +71,17 @@ elif split == "empty-first":  # slabs over all but the first piece, which is emp
     order = np.argsort(xyz[:, 0], kind="stable")
     parts = pieces - 1 if pieces > 1 else 1  # (max is VTK's array max in a Programmable Source)
     keep = np.sort(np.array_split(order, parts)[piece - 1]) if piece > 0 or pieces == 1 else np.arange(0)
+elif split == "block":  # columns along x, each cut along z: a 2-D block decomposition
+    # (plain int arithmetic: sum and max are VTK's array functions here)
+    columns = int(np.ceil(np.sqrt(pieces)))
+    starts = [0]
+    for c in range(columns):  # the first piece of each column
+        starts.append(starts[-1] + pieces // columns + (1 if c < pieces % columns else 0))
+    column = [c for c in range(columns) if starts[c] <= piece < starts[c + 1]][0]
+    order = np.argsort(xyz[:, 0], kind="stable")
+    mine = np.array_split(order, columns)[column]
+    mine = mine[np.argsort(xyz[mine, 2], kind="stable")]
+    keep = np.sort(np.array_split(mine, starts[column + 1] - starts[column])[piece - starts[column]])
 else:  # slabs along x, as a simulation splits its domain
     order = np.argsort(xyz[:, 0], kind="stable")
     keep = np.sort(np.array_split(order, pieces)[piece])
@@ -78,6 +89,12 @@ out = self.GetPolyDataOutput()
 points = vtkPoints()
 offset = {offset!r}
 mine = xyz[keep] if offset == 0.0 else xyz[keep].astype(np.float64) + offset  # far away: double
+drift = {drift!r}  # a time series: x moves by drift per unit of time
+if drift:
+    t = info.Get(sddp.UPDATE_TIME_STEP()) if info.Has(sddp.UPDATE_TIME_STEP()) else 0.0
+    mine = mine.astype(np.float64)
+    mine[:, 0] += drift * t
+    mine[:, 1] *= 1.0 + 0.1 * t  # and the fluid stretches: each step is new data
 points.SetData(numpy_to_vtk(np.ascontiguousarray(mine), deep=True))
 out.SetPoints(points)
 pd = data.GetPointData()
@@ -91,12 +108,23 @@ out.GetPointData().AddArray(rank)
 """
 
 
-def piece_source_script(path, split="slab", offset=0.0):
+def piece_source_script(path, split="slab", offset=0.0, drift=0.0):
     """Programmable Source script that loads this rank's piece of a particle
-    file: split "slab" (along x), "random", "one" (the last rank holds all)
-    or "empty-first" (rank 0 holds none); offset is added to the positions
-    (in double)."""
-    return _PIECE_SCRIPT.format(path=path, split=split, offset=float(offset))
+    file: split "slab" (along x), "block" (columns along x cut along z),
+    "random", "one" (the last rank holds all) or "empty-first" (rank 0 holds
+    none); offset is added to the positions (in double); with drift the
+    particles move along x by drift per unit of time and stretch in y (use
+    with TIME_STEPS_SCRIPT)."""
+    return _PIECE_SCRIPT.format(path=path, split=split, offset=float(offset), drift=float(drift))
+
+
+# ScriptRequestInformation of a Programmable Source: time steps 0, 1 and 2.
+TIME_STEPS_SCRIPT = """
+from vtkmodules.vtkCommonExecutionModel import vtkStreamingDemandDrivenPipeline as sddp
+info = self.GetOutputInformation(0)
+info.Set(sddp.TIME_STEPS(), [0.0, 1.0, 2.0], 3)
+info.Set(sddp.TIME_RANGE(), [0.0, 2.0], 2)
+"""
 
 
 def point_arrays(dataset):
@@ -188,8 +216,10 @@ def run_checked(command, timeout=600):
     return done.stdout
 
 
-# VTK's error lines: vtkOutputWindow's "ERROR: In ..." and vtkLogger's "ERR|".
-_VTK_ERROR = re.compile(r"ERROR: In |\bERR\|")
+# VTK's error lines (vtkOutputWindow's "ERROR: In ...", vtkLogger's "ERR|")
+# and Python exceptions in pipeline scripts (a Programmable Source's script
+# fails with a traceback and an empty output, not a VTK error).
+_VTK_ERROR = re.compile(r"ERROR: In |\bERR\||^Traceback ")
 
 
 def check_no_vtk_errors(text, what):

@@ -8,12 +8,13 @@ visibility order (each rank gets its rows' fragments from all ranks), and
 IceT joins the bands.
 
 Run: /usr/bin/python3 test_mpi_fluid_surface.py INPUT MODE
-MODE: opaque (slab splits at 2-4 ranks, random, one rank holding all, an
-empty rank), transparent (slabs at 2-4 ranks, random), far (1e6 from the
+MODE: opaque (slab splits at 2-4 ranks; random, block (columns cut along
+z), one rank holding all and an empty rank at 3 or 4), transparent (slabs at 2-4 ranks, random), far (1e6 from the
 origin) and inside (the camera inside one rank's box), each at 2, 3 and 4
 ranks; shadows (4 ranks, Own Box Only against Own Box + Occluder Grid);
-droplet (an isolated particle on the face between two boxes) and
-inside-fluid (the eye in the water), each at 2, 3 and 4 ranks.
+droplet (an isolated particle on the face between two boxes),
+inside-fluid (the eye in the water) and time-series (3 steps and the first
+again: pictures and each rank's kernel cache), each at 2, 3 and 4 ranks.
 """
 import json
 import os
@@ -149,6 +150,42 @@ def droplet_on_border(source):
         print("droplet on the face x = %.9f at %d ranks == 1 rank: %s" % (x, ranks, result.message), flush=True)
 
 
+TIMES = ["0", "1", "2", "0"]  # back to the first step: found in the kernel cache
+
+
+def time_series(source):
+    """A drifting series of 3 steps shown in turn, then the first again:
+    each step's picture at N ranks is one rank's, each rank preprocesses
+    each new step once and finds the first step in its kernel cache."""
+    def frames(ranks, split):
+        png = os.path.join(rt.WORK_DIR, "series_%s_%d_ranks.png" % (split, ranks))
+        counters = os.path.join(rt.WORK_DIR, "series_%s_%d_ranks.json" % (split, ranks))
+        mpi = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(ranks)] if ranks > 1 else []
+        cmd = rt.XVFB + mpi + ["pvbatch", os.path.join(HERE, "mpi_fluid_surface.py"), source, png, counters,
+                               "--split", split, "--times"] + TIMES
+        text = rt.run_logged(cmd, os.path.join(rt.WORK_DIR, "pvbatch_series_%s_%d_ranks.log" % (split, ranks)))
+        rt.check("PASSED" in text, "%s did not pass:\n%s" % (" ".join(cmd), text[-4000:]))
+        rt.check_no_vtk_errors(text, " ".join(cmd))
+        with open(counters) as f:
+            return [png.replace(".png", "-%d.png" % k) for k in range(len(TIMES))], json.load(f)["frames"]
+
+    one_pngs, one = frames(1, "slab")
+    rt.check(not compare_images.check(one_pngs[1], one_pngs[0], **TOLERANCE).passed,
+             "the steps of the series look the same: the test would not see a stale step")
+    for ranks, split in ((2, "slab"), (3, "slab"), (4, "block")):
+        pngs, mine = frames(ranks, split)
+        for k, t in enumerate(TIMES):
+            compare_images.assert_image_matches(pngs[k], one_pngs[k], **TOLERANCE)
+            rt.check(all(r["sort_last"] == 1 for r in mine[k]["ranks"]), "step %s not sort-last" % t)
+            inserted = [r["kernel_cache_insertions"] for r in mine[k]["ranks"]]
+            expected = min(k + 1, 3)  # the last step is the first again
+            rt.check(all(i == expected for i in inserted),
+                     "%d ranks, step %s: kernel cache insertions %s, expected %d on every rank"
+                     % (ranks, t, inserted, expected))
+        print("time series at %d ranks (%s): every step == 1 rank, the first step found in each rank's cache"
+              % (ranks, split), flush=True)
+
+
 def shadows(source):
     """Shadows over 4 ranks in sort-last: with the occluder grid the far
     occluders of other boxes shadow again, closer to one rank's picture than
@@ -173,8 +210,9 @@ def main():
     source, mode = sys.argv[1], sys.argv[2]
     os.makedirs(rt.WORK_DIR, exist_ok=True)
     if mode == "opaque":
-        compare_runs(source, "opaque", [(2, "slab"), (3, "slab"), (4, "slab"), (3, "random"), (2, "one"),
-                                        (3, "empty-first")])
+        compare_runs(source, "opaque", [(2, "slab"), (3, "slab"), (4, "slab"), (3, "random"), (4, "random"),
+                                        (3, "block"), (4, "block"), (2, "one"), (4, "one"), (3, "empty-first"),
+                                        (4, "empty-first")])
     elif mode == "far":
         compare_runs(source, "far", [(2, "slab"), (3, "slab"), (4, "slab")], "--offset", "1e6")
     elif mode == "inside":
@@ -185,6 +223,8 @@ def main():
                      "--opacity", "0.5", transparent=True)
     elif mode == "shadows":
         shadows(source)
+    elif mode == "time-series":
+        time_series(source)
     elif mode == "droplet":
         droplet_on_border(source)
     elif mode == "inside-fluid":
