@@ -18,7 +18,7 @@ PACKAGES=(
   chromium chromium-driver clang libclang-rt-14-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   openmpi-bin libopenmpi-dev python3-mpi4py
-  xvfb xauth python3-numpy python3-matplotlib python3-dev
+  xvfb xauth python3-numpy python3-matplotlib python3-skimage python3-dev
   cmake g++ make pkg-config
   qtbase5-dev qttools5-dev qtxmlpatterns5-dev-tools libqt5svg5-dev
   libqt5x11extras5-dev libqt5opengl5-dev

@@ -111,6 +111,36 @@ class SsimReferenceTest(unittest.TestCase):
         _, a, b = pairs()[0]
         self.assertGreater(abs(compare_images.ssim(a, b[:, ::-1]) - plain_ssim(a, b)), 1e-2)
 
+    def test_against_scikit_image(self):
+        """Pinned to an external implementation: scikit-image's
+        structural_similarity with Wang et al.'s setup (Gaussian weights,
+        sigma 1.5 over 11x11, population variances, data range 255) on the
+        same BT.601 luma, and its PSNR on the RGB values. python3-skimage is
+        one of the packages ./raysuite.sh installs: without it this fails."""
+        from skimage.metrics import peak_signal_noise_ratio, structural_similarity
+        worst = 0.0
+        for name, a, b in pairs():
+            with self.subTest(pair=name):
+                x, y = (0.299 * i[:, :, 0] + 0.587 * i[:, :, 1] + 0.114 * i[:, :, 2]
+                        for i in (a.astype(np.float64), b.astype(np.float64)))
+                reference = structural_similarity(x, y, gaussian_weights=True, sigma=1.5,
+                                                  use_sample_covariance=False, data_range=255)
+                ours = compare_images.ssim(a, b)
+                worst = max(worst, abs(ours - reference))
+                self.assertAlmostEqual(ours, reference, delta=1e-9)
+                if TOOL:
+                    cxx, psnr = cxx_ssim(a, b)
+                    self.assertAlmostEqual(cxx, reference, delta=2e-5)
+                    self.assertAlmostEqual(psnr, peak_signal_noise_ratio(a, b, data_range=255), delta=1e-9)
+        print("python SSIM against scikit-image: largest difference %.3g" % worst)
+        # Negative control: scikit-image's own default (a 7x7 uniform window,
+        # sample variances) is a different SSIM, and the pin tells them apart
+        # (0.967 against 0.998 on the shifted ramp).
+        _, a, b = pairs()[3]
+        x, y = (0.299 * i[:, :, 0] + 0.587 * i[:, :, 1] + 0.114 * i[:, :, 2]
+                for i in (a.astype(np.float64), b.astype(np.float64)))
+        self.assertGreater(abs(structural_similarity(x, y, data_range=255) - compare_images.ssim(a, b)), 1e-2)
+
     def test_cxx_and_python_agree(self):
         if not TOOL:
             self.skipTest("no raysuite_image_quality tool given")
