@@ -36,9 +36,10 @@ def main():
     pvs.SaveScreenshot(picture, view)
     work = task_volume_scene.counters(display)
     print("server counters", work)
-    result = compare_images.compare(picture, baseline, rmse_tol=1.0, pixel_tol=4, max_bad_fraction=0.002)
+    result = compare_images.compare(picture, baseline, **task_volume_scene.RANKS_TOLERANCE)
     print("2-rank pvserver vs 1-rank pvbatch:", result.message)
     rt.check(result.passed, "the client's picture differs from one rank's: %s" % result.message)
+    compare_images.assert_rejects_wrong_pictures(baseline, **task_volume_scene.RANKS_TOLERANCE)
     rt.check(work["bytes_sent"] > 0 and work["composites"] > 0, "tiles composited across the server ranks: %s" % work)
     # Another view direction, traced: the server's ranks write one Chrome
     # trace (rank 0 gathers the others' events), one process per rank.

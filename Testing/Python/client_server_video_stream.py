@@ -16,6 +16,7 @@ import raysuite_testing as rt
 
 sys.path.insert(0, os.path.join(rt.SOURCE_DIR, "Testing", "Tools"))
 import compare_images  # noqa: E402
+import video_ssim_controls  # noqa: E402
 
 
 def main():
@@ -59,10 +60,13 @@ def main():
     rt.check(list(view.CameraPosition) != start, "the client's drag did not turn the server's camera")
     shot = os.path.join(out_dir, "server.png")
     pvs.SaveScreenshot(shot, view, ImageResolution=[640, 360])
-    score = compare_images.ssim(compare_images.load_png(os.path.join(out_dir, "last_frame.png")),
-                                compare_images.load_png(shot))
-    print("SSIM client frame vs server picture: %.4f" % score)
-    rt.check(score >= 0.95, "the streamed picture differs from the server's: SSIM %.4f" % score)
+    # Measured SSIM 0.9997 (the codec's error 3e-4; the threshold is 10 times
+    # it); the server's picture background only (0.906) or mirrored (0.927)
+    # fails it.
+    scores = video_ssim_controls.check_with_controls(
+        compare_images.load_png(os.path.join(out_dir, "last_frame.png")), compare_images.load_png(shot), 0.997,
+        label="client frame vs server picture")
+    print("SSIM client frame vs server picture, and the controls: %s" % scores)
     stream.close()
     rt.finish_views()
 

@@ -44,10 +44,10 @@ def main():
         rt.check(counters["bytes_sent"] == 0, "one rank sends nothing: %s" % counters)
         rt.check(theirs["all_samples"] == all_samples,
                  "the same samples on %d ranks and on one: %s vs %s" % (theirs["ranks"], theirs, all_samples))
-        result = compare_images.compare(prefix + ".png", other + ".png", rmse_tol=1.0, pixel_tol=4,
-                                        max_bad_fraction=0.002)
+        result = compare_images.compare(prefix + ".png", other + ".png", **task_volume_scene.RANKS_TOLERANCE)
         print("1 rank vs %d ranks:" % theirs["ranks"], result.message)
         rt.check(result.passed, "the picture on %d ranks differs from one rank's: %s" % (theirs["ranks"], result.message))
+        compare_images.assert_rejects_wrong_pictures(prefix + ".png", **task_volume_scene.RANKS_TOLERANCE)
         exact = compare_images.compare(prefix + "_exact.png", other + "_exact.png", rmse_tol=0.0, pixel_tol=0,
                                        max_bad_fraction=0.0)
         print("1 rank vs %d ranks, no culling, no early termination:" % theirs["ranks"], exact.message)

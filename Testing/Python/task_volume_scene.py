@@ -1,6 +1,11 @@
 """The scene the Task Volume tests render on any number of ranks, builtin or
 client-server: a wavelet volume as Task Volume with an opaque sphere in it."""
 
+# N ranks (pvbatch or pvserver) against one rank's picture: measured RMSE
+# 0.141, at most 1 level off (culling and early termination decide per
+# rank; without them the pictures are equal to the bit). The tolerance is
+# a few times that; the wrong pictures of compare_images fail it.
+RANKS_TOLERANCE = dict(rmse_tol=0.5, pixel_tol=4, max_bad_fraction=0.002)
 COUNTERS = ["blocks_visible", "blocks_empty", "render_tasks", "cancelled", "samples", "gradients", "composites",
             "bytes_sent", "bricks_read", "bytes_read"]
 

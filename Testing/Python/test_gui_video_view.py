@@ -9,6 +9,7 @@ import raysuite_testing as rt
 
 sys.path.insert(0, os.path.join(rt.SOURCE_DIR, "Testing", "Tools"))
 import compare_images  # noqa: E402
+import video_ssim_controls  # noqa: E402
 
 
 def main():
@@ -22,9 +23,10 @@ def main():
     stats = compare_images.image_stats(video)
     rt.check(stats["foreground_fraction"] > 0.05, "the video view shows nothing: %s" % stats)
     # Builtin session: nothing is compressed, the picture is the render view's.
-    score = compare_images.ssim(plain, video)
-    rt.check(score > 0.99, "video view differs from the render view in the GUI: SSIM %.4f" % score)
-    print("GUI ok: SSIM %.4f, %s" % (score, stats))
+    # Measured SSIM 1.0000 (builtin: the picture is not encoded); the
+    # background only (0.853) and mirrored (0.836) render views fail it.
+    scores = video_ssim_controls.check_with_controls(video, plain, 0.999, label="GUI video view")
+    print("GUI ok: SSIM %s, %s" % (scores, stats))
 
 
 if __name__ == "__main__":

@@ -21,6 +21,12 @@ def counters(display):
                      "composites"], display.GetProperty("FrameCounters")))
 
 
+# Measured: RMSE 1.34, 0.0025% of pixels off by more than 24 (the two
+# mappers sample differently); ParaView's picture 10% darker, mirrored,
+# background only, shifted or flat fails it.
+AGAINST_PARAVIEW = dict(rmse_tol=4.0, pixel_tol=24, max_bad_fraction=0.01)
+
+
 def main():
     os.makedirs(rt.WORK_DIR, exist_ok=True)
     pvs.LoadPlugin(rt.plugin_path("RaySuiteTaskVolume"), remote=False, ns=globals())
@@ -40,9 +46,10 @@ def main():
     display.TileSize = 32
     pvs.SaveScreenshot(ours, view)
     c = counters(display)
-    result = compare_images.compare(ours, theirs, rmse_tol=4.0, pixel_tol=24, max_bad_fraction=0.01)
+    result = compare_images.compare(ours, theirs, **AGAINST_PARAVIEW)
     print("Task Volume vs ParaView's volume mapper:", result.message, c)
     rt.check(result.passed, "Task Volume differs from ParaView's Volume representation: %s" % result.message)
+    compare_images.assert_rejects_wrong_pictures(theirs, **AGAINST_PARAVIEW)
     rt.check(c["render_tasks"] > 0 and c["samples"] > 0 and c["composites"] > 0, "work done: %s" % c)
     rt.check(c["gradients"] == 0, "shading off: no gradients (%s)" % c)
 
