@@ -1,18 +1,61 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkParticleGhostExchange.h"
 
-#include "vtkMPICommunicator.h"
-#include "vtkMPIController.h"
+#include "vtkControllerAllToAll.h"
 #include "vtkMultiProcessController.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <limits>
-#include <stdexcept>
 
 namespace
 {
-constexpr int GhostTag = 48151;
+// Every rank's bounding box of its own particles (an empty rank's is
+// inverted: nothing falls in it), 6 doubles a rank.
+std::vector<double> BoxesOfAllRanks(vtkMultiProcessController* controller, const std::vector<double>& xyz,
+  std::size_t owned)
+{
+  const double inf = std::numeric_limits<double>::infinity();
+  double box[6] = { inf, -inf, inf, -inf, inf, -inf };
+  for (std::size_t i = 0; i < owned; ++i)
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      box[2 * a] = std::min(box[2 * a], xyz[3 * i + a]);
+      box[2 * a + 1] = std::max(box[2 * a + 1], xyz[3 * i + a]);
+    }
+  }
+  std::vector<double> boxes(6 * std::size_t(controller->GetNumberOfProcesses()));
+  controller->AllGather(box, boxes.data(), 6);
+  return boxes;
 }
+
+// For each other rank, this rank's particles within width of its box.
+std::vector<std::vector<double>> WithinReach(
+  const std::vector<double>& xyz, std::size_t owned, const std::vector<double>& boxes, double width, int me)
+{
+  const int ranks = int(boxes.size() / 6);
+  auto outgoing = std::vector<std::vector<double>>(std::size_t(ranks));
+  for (int r = 0; r < ranks; ++r)
+  {
+    const double* b = &boxes[6 * std::size_t(r)];
+    if (r == me || !(b[0] <= b[1]))
+    {
+      continue;
+    }
+    for (std::size_t i = 0; i < owned; ++i)
+    {
+      const double* p = &xyz[3 * i];
+      if (p[0] >= b[0] - width && p[0] <= b[1] + width && p[1] >= b[2] - width && p[1] <= b[3] + width &&
+        p[2] >= b[4] - width && p[2] <= b[5] + width)
+      {
+        outgoing[std::size_t(r)].insert(outgoing[std::size_t(r)].end(), p, p + 3);
+      }
+    }
+  }
+  return outgoing;
+}
+} // namespace
 
 vtkParticleGhostExchange::vtkParticleGhostExchange(vtkMultiProcessController* controller)
   : Controller(controller)
@@ -28,82 +71,13 @@ std::size_t vtkParticleGhostExchange::Exchange(
   {
     return 0;
   }
-  auto* mpi = vtkMPIController::SafeDownCast(this->Controller);
-  if (!mpi)
-  {
-    throw std::runtime_error("ghost exchange across ranks needs an MPI controller");
-  }
-  const int me = this->Controller->GetLocalProcessId();
-
-  // Everybody's bounds (an empty rank has an inverted box nothing falls in).
-  double box[6] = { std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
-    std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
-    std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity() };
-  for (std::size_t i = 0; i < owned; ++i)
-  {
-    for (int a = 0; a < 3; ++a)
-    {
-      box[2 * a] = std::min(box[2 * a], xyz[3 * i + a]);
-      box[2 * a + 1] = std::max(box[2 * a + 1], xyz[3 * i + a]);
-    }
-  }
-  std::vector<double> boxes(6 * ranks);
-  this->Controller->AllGather(box, boxes.data(), 6);
-
-  std::vector<std::vector<double>> outgoing(ranks);
-  for (int r = 0; r < ranks; ++r)
-  {
-    const double* b = &boxes[6 * r];
-    if (r == me || !(b[0] <= b[1]))
-    {
-      continue;
-    }
-    for (std::size_t i = 0; i < owned; ++i)
-    {
-      const double* p = &xyz[3 * i];
-      if (p[0] >= b[0] - width && p[0] <= b[1] + width && p[1] >= b[2] - width &&
-        p[1] <= b[3] + width && p[2] >= b[4] - width && p[2] <= b[5] + width)
-      {
-        outgoing[r].insert(outgoing[r].end(), p, p + 3);
-      }
-    }
-  }
-
-  // sizes[s * ranks + r]: how many doubles rank s sends to rank r.
-  std::vector<vtkIdType> mySizes(ranks), sizes(ranks * ranks);
-  for (int r = 0; r < ranks; ++r)
-  {
-    mySizes[r] = vtkIdType(outgoing[r].size());
-  }
-  this->Controller->AllGather(mySizes.data(), sizes.data(), ranks);
-
-  std::vector<vtkMPICommunicator::Request> requests(ranks);
-  for (int r = 0; r < ranks; ++r)
-  {
-    if (r != me && !outgoing[r].empty())
-    {
-      mpi->NoBlockSend(outgoing[r].data(), int(outgoing[r].size()), r, GhostTag, requests[r]);
-    }
-  }
-  std::size_t received = 0;
-  for (int s = 0; s < ranks; ++s)
-  {
-    const vtkIdType n = sizes[std::size_t(s) * ranks + me];
-    if (s == me || n == 0)
-    {
-      continue;
-    }
-    const std::size_t at = xyz.size();
-    xyz.resize(at + std::size_t(n));
-    this->Controller->Receive(xyz.data() + at, n, s, GhostTag);
-    received += std::size_t(n) / 3;
-  }
-  for (int r = 0; r < ranks; ++r)
-  {
-    if (r != me && !outgoing[r].empty())
-    {
-      requests[r].Wait();
-    }
-  }
-  return received;
+  const std::vector<double> boxes = BoxesOfAllRanks(this->Controller, xyz, owned);
+  std::vector<std::vector<double>> outgoing =
+    WithinReach(xyz, owned, boxes, width, this->Controller->GetLocalProcessId());
+  // One all-to-all; what comes back is rank after rank, as it was sent.
+  std::vector<int> offsets;
+  std::uint64_t moved = 0;
+  const std::vector<double> ghosts = vtkControllerAllToAll::Exchange(this->Controller, outgoing, offsets, moved);
+  xyz.insert(xyz.end(), ghosts.begin(), ghosts.end());
+  return ghosts.size() / 3;
 }
