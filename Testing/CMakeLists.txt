@@ -52,7 +52,7 @@ raysuite_add_python_test(mpi.ParticleNeighborhoods.DamBreak LABELS mpi
 raysuite_add_python_test(mpi.ParticleNeighborhoods.GeneratedVariableH LABELS mpi
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_mpi_matches_serial.py" generated:20000:5
     SmoothingLengthSource=Array SmoothingLengthArray=h)
-foreach(mode opaque transparent far inside shadows droplet inside-fluid time-series)
+foreach(mode opaque transparent far inside shadows droplet droplet-corner inside-fluid time-series)
   raysuite_add_python_test(mpi.FluidSurface.DamBreak.${mode} LABELS mpi
     COMMAND ${RAYSUITE_PYTHON} "${py}/test_mpi_fluid_surface.py"
       "${RAYSUITE_PARTICLES}/dam_break_frame_23_24389_particles.vtk" ${mode})

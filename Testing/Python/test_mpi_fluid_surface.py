@@ -12,7 +12,8 @@ MODE: opaque (slab splits at 2-4 ranks; random, block (columns cut along
 z), one rank holding all and an empty rank at 3 or 4), transparent (slabs at 2-4 ranks, random), far (1e6 from the
 origin) and inside (the camera inside one rank's box), each at 2, 3 and 4
 ranks; shadows (4 ranks, Own Box Only against Own Box + Occluder Grid);
-droplet (an isolated particle on the face between two boxes),
+droplet (an isolated particle on the face between two boxes; -corner:
+on the edge of three boxes of a 4-rank block split),
 inside-fluid (the eye in the water) and time-series (3 steps and the first
 again: pictures and each rank's kernel cache), each at 2, 3 and 4 ranks.
 """
@@ -124,30 +125,42 @@ def check_eye_in_fluid(name, counters):
 DROPLET_VIEW = ["--camera", "droplet", "--sampling-step", "0.005"]
 
 
-def droplet_on_border(source):
+def boxes_touching(point, boxes):
+    """How many of the ranks' boxes hold the point (on a face counts)."""
+    return sum(all(b[2 * a] <= point[a] <= b[2 * a + 1] for a in range(3)) for b in boxes)
+
+
+def droplet_on_border(source, corner=False):
     """An isolated particle centred on the face between the first two
-    ranks' boxes: held by both, drawn as one rank draws it."""
-    for ranks in (2, 3, 4):
-        # The face moves a hair when the droplet joins the partition: place
-        # it on the face the partition with it gives.
-        x = None
+    ranks' boxes (corner: on the edge where three boxes of a block split
+    meet, a kernel straddling three ranks): held by each, drawn as one rank
+    draws it."""
+    runs = [(4, "block")] if corner else [(2, "slab"), (3, "slab"), (4, "slab")]
+    for ranks, split in runs:
+        # The faces move a hair when the droplet joins the partition: place
+        # it where the partition with it puts them.
+        at, where = None, [-1.0, 2.0, 0.0]
         for attempt in range(4):
-            at = [x if x is not None else -1.0, 2.0, 0.0]
-            png, counters = run(ranks, source, "droplet_%d" % attempt, "--droplet", *map(repr, at),
-                                *DROPLET_VIEW)
-            face = counters["ranks"][0]["box"][1]
-            if x is not None and abs(face - x) <= 1e-6:
+            png, counters = run(ranks, source, "droplet_%d" % attempt, "--split", split,
+                                "--droplet", *map(repr, where), *DROPLET_VIEW)
+            box = counters["ranks"][0]["box"]
+            face = [box[1], 2.0, box[5] if corner else 0.0]
+            if at is not None and max(abs(face[a] - at[a]) for a in (0, 2)) <= 1e-6:
                 break
-            x = face
-        rt.check(abs(face - x) <= 1e-6, "%d ranks: the droplet at x %r is not on the face %r" % (ranks, x, face))
-        at = ["--droplet", repr(x), "2.0", "0.0"] + DROPLET_VIEW
-        ref_png, ref = run(1, source, "droplet_reference", *at)
-        bare_png, _ = run(1, source, "droplet_left_out", *(at + ["--no-droplet"]))
+            at = where = face
+        label = "%d ranks (%s)" % (ranks, split)
+        rt.check(max(abs(face[a] - at[a]) for a in (0, 2)) <= 1e-6,
+                 "%s: the droplet at %r is not on the face %r" % (label, at, face))
+        touching = boxes_touching(at, [r["box"] for r in counters["ranks"]])
+        rt.check(touching >= (3 if corner else 2), "%s: the droplet touches %d boxes" % (label, touching))
+        options = ["--droplet"] + [repr(c) for c in at] + DROPLET_VIEW
+        ref_png, ref = run(1, source, "droplet_reference", *options)
+        bare_png, _ = run(1, source, "droplet_left_out", *(options + ["--no-droplet"]))
         rt.check(not compare_images.check(bare_png, ref_png, **TOLERANCE).passed,
                  "the picture without the droplet passes for the one with it")
         result = compare_images.assert_image_matches(png, ref_png, **TOLERANCE)
-        check_sort_last("droplet at %d ranks" % ranks, ranks, counters, ref, eye_in_a_box=True)
-        print("droplet on the face x = %.9f at %d ranks == 1 rank: %s" % (x, ranks, result.message), flush=True)
+        check_sort_last("droplet at %s" % label, ranks, counters, ref, eye_in_a_box=True)
+        print("droplet at %r, in %d boxes, %s == 1 rank: %s" % (at, touching, label, result.message), flush=True)
 
 
 TIMES = ["0", "1", "2", "0"]  # back to the first step: found in the kernel cache
@@ -210,9 +223,9 @@ def main():
     source, mode = sys.argv[1], sys.argv[2]
     os.makedirs(rt.WORK_DIR, exist_ok=True)
     if mode == "opaque":
-        compare_runs(source, "opaque", [(2, "slab"), (3, "slab"), (4, "slab"), (3, "random"), (4, "random"),
-                                        (3, "block"), (4, "block"), (2, "one"), (4, "one"), (3, "empty-first"),
-                                        (4, "empty-first")])
+        compare_runs(source, "opaque", [(2, "slab"), (3, "slab"), (4, "slab"), (2, "random"), (3, "random"),
+                                        (4, "random"), (3, "block"), (4, "block"), (2, "one"), (3, "one"),
+                                        (4, "one"), (2, "empty-first"), (3, "empty-first"), (4, "empty-first")])
     elif mode == "far":
         compare_runs(source, "far", [(2, "slab"), (3, "slab"), (4, "slab")], "--offset", "1e6")
     elif mode == "inside":
@@ -227,6 +240,8 @@ def main():
         time_series(source)
     elif mode == "droplet":
         droplet_on_border(source)
+    elif mode == "droplet-corner":
+        droplet_on_border(source, corner=True)
     elif mode == "inside-fluid":
         compare_runs(source, "inside_fluid", [(2, "slab"), (3, "slab"), (4, "slab")], "--camera", "inside-fluid",
                      eye_in_fluid=True)
