@@ -1,7 +1,8 @@
 """Runs inside the ParaView GUI (paraview --script=... --exit), see test_gui.py.
 
 Loads the plugin as Tools > Manage Plugins does, applies the filter to the
-dam break in the GUI's own render view, shows it as a Fluid Surface and writes what it saw to
+dam break in the GUI's own render view, shows it as a Fluid Surface, then two
+files without a velocity array one after the other, and writes what it saw to
 $RAYSUITE_WORK_DIR/gui_result.json (exceptions included).
 """
 import json
@@ -11,6 +12,27 @@ import traceback
 import paraview.simple as pvs
 
 import raysuite_testing as rt
+
+
+
+def write_points_only(source, path, half):
+    """Half of source's particles (every other one), their positions only,
+    as a legacy .vtk file."""
+    from vtkmodules.vtkCommonCore import vtkPoints
+    from vtkmodules.vtkCommonDataModel import vtkPolyData
+    from vtkmodules.vtkIOLegacy import vtkPolyDataWriter
+    data = pvs.servermanager.Fetch(source)
+    points = vtkPoints()
+    for i in range(half, data.GetNumberOfPoints(), 2):
+        points.InsertNextPoint(data.GetPoint(i))
+    poly = vtkPolyData()
+    poly.SetPoints(points)
+    writer = vtkPolyDataWriter()
+    writer.SetFileName(path)
+    writer.SetInputData(poly)
+    writer.Write()
+    return path
+
 
 result = {"ok": False}
 try:
@@ -36,6 +58,14 @@ try:
     surface_png = os.path.join(rt.WORK_DIR, "gui_fluid_surface.png")
     pvs.SaveScreenshot(surface_png, view, ImageResolution=[400, 300])
     surface.SMProxy.UpdatePropertyInformation()
+    # Files without a velocity array, shown one after the other as a user
+    # opens them (issue 24: the second one printed a red error).
+    bare = []
+    for k, name in enumerate(("no_velocity_a.vtk", "no_velocity_b.vtk")):
+        bare.append(pvs.OpenDataFile(write_points_only(frame, os.path.join(rt.WORK_DIR, name), k)))
+        shown = pvs.Show(bare[-1], view)
+        shown.SetRepresentationType("Fluid Surface")
+        pvs.Render(view)
     result = {
         "representations": representations,
         "surface_screenshot": surface_png,

@@ -38,6 +38,8 @@ def main():
     counters = result["surface_counters"]
     rt.check(counters[0] == 400 * 300 and counters[7] > 0, "GUI frame counters: %s" % counters)
     rt.check(run.returncode == 0, "paraview exited with %d" % run.returncode)
+    # Valid input, files without velocity among them: warnings, no errors.
+    rt.check_no_vtk_errors(run.stdout + run.stderr, "the GUI session")
     print("GUI ok:", result["arrays"])
 
 
