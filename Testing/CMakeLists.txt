@@ -36,6 +36,10 @@ raysuite_add_python_test(pvbatch.PluginPath LABELS pvbatch
     ${RAYSUITE_XVFB} pvbatch "${py}/test_plugin_path.py")
 raysuite_add_python_test(pvbatch.AnisotropicKernels LABELS pvbatch
   COMMAND ${RAYSUITE_XVFB} pvbatch "${py}/test_anisotropic_kernels.py")
+# G, rho, det G / rho, semi-axes and smoothed positions against an
+# independent numpy reference (issue 22), with negative controls.
+raysuite_add_python_test(pvbatch.AnisotropicKernels.NumpyOracle LABELS pvbatch
+  COMMAND ${RAYSUITE_XVFB} pvbatch "${py}/test_kernels_numpy_oracle.py")
 raysuite_add_python_test(pvbatch.FluidSurface LABELS pvbatch
   COMMAND ${RAYSUITE_XVFB} pvbatch "${py}/test_fluid_surface.py" "${CMAKE_CURRENT_SOURCE_DIR}/Baselines")
 raysuite_add_python_test(pvbatch.ContourTreeDepthImages LABELS pvbatch TIMEOUT 900
