@@ -9,6 +9,7 @@
 #include "LdiCinemaIndex.h"
 #include "vtkContourTreeFieldData.h"
 
+#include "vtkAlgorithm.h"
 #include "vtkDataArrayRange.h"
 #include "vtkFieldData.h"
 #include "vtkImageData.h"
@@ -482,7 +483,9 @@ struct vtkContourTreeDepthImageWriter::Internals
   void AppendTimeStep(const Pass& pass, double time, std::chrono::steady_clock::time_point start);
   double TimeOf(vtkImageData* input) const;
   bool NextTimeStep(vtkInformation* request);
+  bool Appending() const { return this->Self.TimeStepsPerBundle > 0; }
   std::string CloseBundle(const Pass& pass);
+  void FinishBundle();
 };
 
 /// This rank's settings: the grid's placement (its first point the whole
@@ -600,8 +603,13 @@ void vtkContourTreeDepthImageWriter::Internals::AppendTimeStep(
   const Pass& pass, double time, std::chrono::steady_clock::time_point start)
 {
   vtkContourTreeDepthImageWriter& w = this->Self;
-  if (this->Current == 0)
+  // A new bundle at the first step of a write, unless appending to the open
+  // one (in situ); a changed file name closes the open one first.
+  const bool keep = this->Bundle && (this->Appending() || this->Current != 0) && this->Bundle->GetPath() == w.FileName;
+  if (!keep)
   {
+    if (this->Bundle)
+      this->FinishBundle();
     ldi::WriteOptions wo;
     wo.Depth = w.FloatDepth ? ldi::DepthStorage::Float32 : ldi::DepthStorage::Quantized16;
     wo.DeflateLevel = w.DeflateLevel;
@@ -611,6 +619,7 @@ void vtkContourTreeDepthImageWriter::Internals::AppendTimeStep(
   // Rank 0's time includes opening the bundle, not writing it.
   w.RenderSeconds += SecondsSince(start);
   const ldi::TimeStep step{ time, pass.Scene->Branches(), pass.Views };
+  const std::size_t index = this->Bundle->GetNumberOfTimeSteps();
   for (const auto& stored : this->Bundle->AppendTimeStep(step))
   {
     w.StoredBytes += vtkIdType(stored.StoredBytes);
@@ -622,7 +631,7 @@ void vtkContourTreeDepthImageWriter::Internals::AppendTimeStep(
   {
     ldi::CinemaRow row;
     row.Time = time;
-    row.TimeStep = this->Current;
+    row.TimeStep = index;
     row.View = v;
     ldi::CameraAngles(pass.Views[v].Cam, row.Phi, row.Theta);
     row.File = base_name;
@@ -653,27 +662,53 @@ bool vtkContourTreeDepthImageWriter::Internals::NextTimeStep(vtkInformation* req
   return false;
 }
 
-/// Rank 0 closes the bundle and writes data.csv: its error, empty elsewhere.
+/// Rank 0 closes the bundle and writes data.csv at the end of a write (when
+/// appending: once the bundle holds TimeStepsPerBundle steps): its error,
+/// empty elsewhere.
 std::string vtkContourTreeDepthImageWriter::Internals::CloseBundle(const Pass& pass)
 {
-  if (pass.Rank != 0)
+  if (pass.Rank != 0 || !this->Bundle)
+    return {};
+  if (this->Appending() && this->Bundle->GetNumberOfTimeSteps() < std::size_t(this->Self.TimeStepsPerBundle))
     return {};
   try
   {
-    this->Bundle->Close();
-    this->Bundle.reset();
-    if (this->Self.WriteCinemaIndex)
-    {
-      const std::string file = this->Self.FileName;
-      const auto slash = file.find_last_of('/');
-      ldi::WriteCinemaIndex(slash == std::string::npos ? "." : file.substr(0, slash), this->Rows);
-    }
+    this->FinishBundle();
   }
   catch (const std::exception& e)
   {
     return e.what();
   }
   return {};
+}
+
+/// Closes the open bundle and writes data.csv next to it (throws on failure).
+void vtkContourTreeDepthImageWriter::Internals::FinishBundle()
+{
+  const std::unique_ptr<ldi::LdiBundleWriter> bundle = std::move(this->Bundle);
+  bundle->Close();
+  if (this->Self.WriteCinemaIndex)
+  {
+    const std::string& file = bundle->GetPath();
+    const auto slash = file.find_last_of('/');
+    ldi::WriteCinemaIndex(slash == std::string::npos ? "." : file.substr(0, slash), this->Rows);
+  }
+}
+
+/// True when some source upstream of the algorithm is a trivial producer
+/// (Catalyst's adaptor, a TrivialProducer in a script): it holds one data
+/// object and cannot produce the other time steps it may announce.
+static bool FedByTrivialProducer(vtkAlgorithm* algorithm, int depth = 0)
+{
+  if (!algorithm || depth > 256)
+    return false;
+  if (algorithm->IsA("vtkTrivialProducer"))
+    return true;
+  for (int port = 0; port < algorithm->GetNumberOfInputPorts(); ++port)
+    for (int c = 0; c < algorithm->GetNumberOfInputConnections(port); ++c)
+      if (FedByTrivialProducer(algorithm->GetInputAlgorithm(port, c), depth + 1))
+        return true;
+  return false;
 }
 
 vtkContourTreeDepthImageWriter::vtkContourTreeDepthImageWriter()
@@ -685,6 +720,9 @@ vtkContourTreeDepthImageWriter::vtkContourTreeDepthImageWriter()
 
 vtkContourTreeDepthImageWriter::~vtkContourTreeDepthImageWriter()
 {
+  // A partial in-situ bundle (fewer than TimeStepsPerBundle steps) is closed
+  // here unless CloseBundle() did it, rank 0's only.
+  this->CloseBundle();
   this->SetFileName(nullptr);
   this->SetController(nullptr);
 }
@@ -715,7 +753,10 @@ int vtkContourTreeDepthImageWriter::RequestInformation(
 {
   vtkInformation* in = inputVector[0]->GetInformationObject(0);
   this->Internal->Times.clear();
-  if (this->WriteAllTimeSteps && in->Has(vtkStreamingDemandDrivenPipeline::TIME_STEPS()))
+  // In situ (appending, or data from a trivial producer) only the current
+  // step exists: asking for the others would get the current data again.
+  if (this->WriteAllTimeSteps && this->TimeStepsPerBundle == 0 &&
+    in->Has(vtkStreamingDemandDrivenPipeline::TIME_STEPS()) && !FedByTrivialProducer(this->GetInputAlgorithm(0, 0)))
   {
     const double* t = in->Get(vtkStreamingDemandDrivenPipeline::TIME_STEPS());
     this->Internal->Times.assign(t, t + in->Length(vtkStreamingDemandDrivenPipeline::TIME_STEPS()));
@@ -805,6 +846,25 @@ bool vtkContourTreeDepthImageWriter::ShareRootError(std::string& error)
   return ok == 1;
 }
 
+void vtkContourTreeDepthImageWriter::CloseBundle()
+{
+  if (!this->Internal->Bundle)
+    return;
+  try
+  {
+    this->Internal->FinishBundle();
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro(<< "Contour Tree Depth Image writer: closing the bundle failed: " << e.what());
+  }
+}
+
+int vtkContourTreeDepthImageWriter::GetOpenBundleTimeSteps() const
+{
+  return this->Internal->Bundle ? int(this->Internal->Bundle->GetNumberOfTimeSteps()) : 0;
+}
+
 void vtkContourTreeDepthImageWriter::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
@@ -812,5 +872,6 @@ void vtkContourTreeDepthImageWriter::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "CameraMode: " << this->CameraMode << "\n"
      << indent << "Resolution: " << this->Resolution[0] << " x " << this->Resolution[1] << "\n"
      << indent << "MaximumLayers: " << this->MaximumLayers << "\n"
-     << indent << "SubCellStep: " << this->SubCellStep << "\n";
+     << indent << "SubCellStep: " << this->SubCellStep << "\n"
+     << indent << "TimeStepsPerBundle: " << this->TimeStepsPerBundle << "\n";
 }

@@ -11,7 +11,13 @@
  * view fitted to the volume like ParaView's Reset Camera (default), the
  * given camera (pvpython: copy the view's), or an orbit of N cameras around
  * the given camera's focal point. With WriteAllTimeSteps every time step of
- * the input goes into the one file. A Cinema Spec D `data.csv` index is
+ * the input goes into the one file, unless the data comes from a trivial
+ * producer (Catalyst's adaptor, a TrivialProducer in a script): that holds
+ * one step only, so its current step is written. In situ, TimeStepsPerBundle
+ * N > 0 makes every write append the input's current step (its own data) to
+ * the open bundle, which is complete (closed, data.csv written) after N
+ * steps; the next write starts a new one, a changed FileName closes the open
+ * bundle first and deleting the writer closes a partial one. A Cinema Spec D `data.csv` index is
  * written next to the file. With data over several MPI ranks, each rank
  * renders the fragments of its own block (its piece's cells, each cell on
  * one rank: the lowest whose piece holds it) for the whole image, rank 0
@@ -84,6 +90,17 @@ public:
   /// Every time step of the input into the one file (else the current one).
   vtkSetMacro(WriteAllTimeSteps, bool);
   vtkGetMacro(WriteAllTimeSteps, bool);
+  /// In situ: 0 (default) writes a bundle per write; N > 0 appends the
+  /// current step of each write to the open bundle, closed after N steps.
+  vtkSetClampMacro(TimeStepsPerBundle, int, 0, VTK_INT_MAX);
+  vtkGetMacro(TimeStepsPerBundle, int);
+  /// Time steps in the bundle now open for appending (rank 0; 0: none open).
+  int GetOpenBundleTimeSteps() const;
+  /// Closes a bundle left open by TimeStepsPerBundle (fewer steps than N)
+  /// and writes its data.csv; nothing when none is open. Call it (Catalyst:
+  /// writer.InvokeCommand("CloseBundle")) at the end of the run, before
+  /// MPI and HDF5 shut down. Not collective: only rank 0 holds the file.
+  void CloseBundle();
   /// Write data.csv (Cinema Spec D) next to the file.
   vtkSetMacro(WriteCinemaIndex, bool);
   vtkGetMacro(WriteCinemaIndex, bool);
@@ -138,6 +155,7 @@ protected:
   bool FloatDepth = false;
   int DeflateLevel = 6;
   bool WriteAllTimeSteps = true;
+  int TimeStepsPerBundle = 0;
   bool WriteCinemaIndex = true;
   vtkMultiProcessController* Controller = nullptr;
   vtkIdType FragmentCount = 0;

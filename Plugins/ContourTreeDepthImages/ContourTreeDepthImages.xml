@@ -317,8 +317,15 @@
       </IntVectorProperty>
       <IntVectorProperty name="WriteAllTimeSteps" label="Write All Time Steps" command="SetWriteAllTimeSteps" number_of_elements="1" default_values="1">
         <BooleanDomain name="bool"/>
-        <Documentation>Write every time step of the input into the one bundle (else the current one).</Documentation>
+        <Documentation>Write every time step of the input into the one bundle (else the current one). Data from a trivial producer (Catalyst's adaptor) holds its current step only, which is then written.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="TimeStepsPerBundle" label="Time Steps Per Bundle" command="SetTimeStepsPerBundle" number_of_elements="1" default_values="0">
+        <IntRangeDomain name="range" min="0"/>
+        <Documentation>In situ (Catalyst): 0 writes a bundle per write; N > 0 makes every write append the input's current time step to the open bundle, which is closed (complete, with its data.csv) once it holds N steps; the next write starts a new bundle (set FileName per bundle). A changed FileName closes the open bundle first; deleting the writer closes a partial one.</Documentation>
+      </IntVectorProperty>
+      <Property name="CloseBundle" label="Close Bundle" command="CloseBundle" panel_widget="command_button">
+        <Documentation>Closes a bundle left open by Time Steps Per Bundle (a partial last one) and writes its data.csv. Catalyst: writer.InvokeCommand("CloseBundle") in catalyst_finalize.</Documentation>
+      </Property>
       <IntVectorProperty name="WriteCinemaIndex" label="Write Cinema Index" command="SetWriteCinemaIndex" number_of_elements="1" default_values="1">
         <BooleanDomain name="bool"/>
         <Documentation>Write a Cinema Spec D data.csv next to the bundle.</Documentation>
