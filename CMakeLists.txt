@@ -89,6 +89,7 @@ paraview_plugin_build(
 set(RAYSUITE_PLUGIN_DIR "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/${RAYSUITE_PLUGIN_SUBDIRECTORY}")
 
 add_subdirectory(Data)
+add_subdirectory(Examples/Catalyst)
 if(RAYSUITE_BUILD_TESTING)
   enable_testing()
   add_subdirectory(Testing)
