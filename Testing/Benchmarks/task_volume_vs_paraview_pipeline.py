@@ -1,13 +1,20 @@
 """Task Volume against ParaView's "Ray Cast Only" volume mapper: the same volume, transfer function and view.
 
 Usage: xvfb-run -a pvbatch task_volume_vs_paraview_pipeline.py RENDERER N WIDTH HEIGHT [FRAMES [FXAA [TERMINATION]]]
-RENDERER: task, paraview or reference; N: the wavelet is N^3 points. Renders
+RENDERER: plain, task, paraview or reference; N: the wavelet is N^3 points. Renders
 FRAMES frames (camera rotated 1 degree each, so every frame is a full render)
 and prints RAYSUITE_METRICS with the median seconds per frame; the last frame is
 saved as <renderer>_<N>.png in $RAYSUITE_BENCH_DATA (or the temporary folder).
 "reference" is the common reference of both: Task Volume at a sample distance
 of 1/8 voxel without early termination (converged); when its picture of the
 same view is there, task and paraview also report their RMSE (of 255) against it.
+"plain" is the independent reference of issue 22: the plain ray caster of
+Testing/Core/TaskVolumePlainReference.h (written from the equations, double
+precision, no blocks, tiles or early termination; run by the command
+raysuite_task_volume_plain_render of the build) at a sample distance of 1/4
+voxel with ParaView's colour and opacity functions sampled at 4096 entries,
+composited over the view's background; task and paraview report
+rmse_vs_plain against its picture. It renders once per scene (cached).
 FXAA 0 switches off ParaView's default full-screen anti-aliasing pass in the
 view (the same cost for both renderers: a pass over every pixel in Mesa's
 llvmpipe); such frames are saved as <renderer>_<N>_nofxaa.png. TERMINATION sets
@@ -49,26 +56,99 @@ elif renderer == "task" and termination is not None:
 spacing = 1.0
 display.ScalarOpacityUnitDistance = 4.0 * spacing
 view.CameraPosition, view.CameraFocalPoint, view.CameraViewUp = [1.9 * n, -1.5 * n, 1.1 * n], [0, 0, 0], [0, 0, 1]
-pvs.Render(view)  # first frame: data upload and set-up, not measured
-times = []
-for i in range(frames):
-    pvs.GetActiveCamera().Azimuth(1.0)
-    start = time.perf_counter()
-    pvs.Render(view)
-    times.append(time.perf_counter() - start)
 import tempfile  # noqa: E402
-folder = os.environ.get("RAYSUITE_BENCH_DATA", tempfile.gettempdir())
-picture = os.path.join(folder, "%s_%d%s.png")
+data_folder = os.environ.get("RAYSUITE_BENCH_DATA", tempfile.gettempdir())
+picture = os.path.join(data_folder, "%s_%d%s.png")
 suffix = "" if fxaa else "_nofxaa"
-pvs.SaveScreenshot(picture % (renderer, n, suffix), view)
-metrics = {"seconds": statistics.median(times), "min_seconds": min(times)}
-reference = picture % ("reference", n, suffix)
-if renderer != "reference" and os.path.exists(reference):
-    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "Tools"))
-    import numpy as np  # noqa: E402
-    from compare_images import load_png  # noqa: E402
-    a, b = load_png(picture % (renderer, n, suffix)), load_png(reference)
-    metrics["rmse_vs_reference"] = float(np.sqrt(np.mean((a.astype(float) - b.astype(float)) ** 2)))
-print("RAYSUITE_METRICS " + json.dumps(metrics))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "Tools"))
+import numpy as np  # noqa: E402
+from compare_images import load_png, write_png  # noqa: E402
+
+
+def plain_scene_text():
+    """The scene for raysuite_task_volume_plain_render: grid, camera, transfer function."""
+    image = pvs.servermanager.Fetch(wavelet)
+    ext, origin, spacing = image.GetExtent(), image.GetOrigin(), image.GetSpacing()
+    lut = display.LookupTable.GetClientSideObject()
+    opacity = display.ScalarOpacityFunction.GetClientSideObject()
+    low, high = lut.GetRange()
+    entries = 4096
+    rows = []
+    for i in range(entries):
+        x = low + (high - low) * i / (entries - 1)
+        rgb = [0.0, 0.0, 0.0]
+        lut.GetColor(x, rgb)
+        rows.append("%.9g %.9g %.9g %.9g" % (tuple(rgb) + (opacity.GetValue(x),)))
+    lines = ["dims %d %d %d" % tuple(ext[2 * a + 1] - ext[2 * a] + 1 for a in range(3)),
+             "origin %r %r %r" % tuple(origin[a] + spacing[a] * ext[2 * a] for a in range(3)),
+             "spacing %r %r %r" % tuple(spacing),
+             "eye %r %r %r" % tuple(view.CameraPosition), "focus %r %r %r" % tuple(view.CameraFocalPoint),
+             "up %r %r %r" % tuple(view.CameraViewUp), "angle %r" % view.CameraViewAngle,
+             "parallel %d" % int(view.CameraParallelProjection), "scale %r" % view.CameraParallelScale,
+             "size %d %d" % (width, height), "step 0.25", "threads %d" % (os.cpu_count() or 1),
+             "tf %r %r %r %d" % (low, high, display.ScalarOpacityUnitDistance, entries)] + rows
+    return "\n".join(lines) + "\n", image
+
+
+def render_plain():
+    """The plain reference's picture over the view's background (cached per scene)."""
+    import subprocess  # noqa: E402
+    from vtkmodules.util.numpy_support import vtk_to_numpy  # noqa: E402
+    pvs.Render(view)  # ParaView's first render resets the camera: the others' start
+    for _ in range(frames):
+        pvs.GetActiveCamera().Azimuth(1.0)  # the camera the other renderers end at
+    text, image = plain_scene_text()
+    scene_path = os.path.join(data_folder, "plain_%d_%dx%d.txt" % (n, width, height))
+    out_png = picture % ("plain", n, "")
+    if os.path.exists(out_png) and os.path.exists(scene_path) and open(scene_path).read() == text:
+        return {"cached": 1}
+    volume_path = os.path.join(data_folder, "plain_%d.f32" % n)
+    vtk_to_numpy(image.GetPointData().GetArray("RTData")).astype(np.float32).tofile(volume_path)
+    rgba_path = os.path.join(data_folder, "plain_%d.rgba.f32" % n)
+    with open(scene_path + ".new", "w") as f:
+        f.write(text)
+    tool = os.path.join(folder, "..", "..", "..", "bin", "raysuite_task_volume_plain_render")
+    start = time.perf_counter()
+    subprocess.run([tool, scene_path + ".new", volume_path, rgba_path], check=True)
+    seconds = time.perf_counter() - start
+    rgba = np.fromfile(rgba_path, np.float32).reshape(height, width, 4)[::-1]  # row 0 at the bottom
+    background = np.asarray(view.Background, np.float64)
+    rgb = rgba[..., :3] + (1.0 - rgba[..., 3:4]) * background
+    write_png(out_png, np.clip(np.rint(rgb * 255.0), 0, 255).astype(np.uint8))
+    os.replace(scene_path + ".new", scene_path)
+    os.unlink(volume_path)
+    os.unlink(rgba_path)
+    return {"plain_seconds": seconds}
+
+
+def rmse(a_png, b_png):
+    a, b = load_png(a_png), load_png(b_png)
+    return float(np.sqrt(np.mean((a.astype(float) - b.astype(float)) ** 2)))
+
+
+view.UseColorPaletteForBackground = 0
+view.Background = [0.32, 0.34, 0.43]
+
+
+def timed_frames():
+    """Median seconds per frame; the last frame saved, and scored against the references."""
+    pvs.Render(view)  # first frame: data upload and set-up, not measured
+    times = []
+    for _ in range(frames):
+        pvs.GetActiveCamera().Azimuth(1.0)
+        start = time.perf_counter()
+        pvs.Render(view)
+        times.append(time.perf_counter() - start)
+    pvs.SaveScreenshot(picture % (renderer, n, suffix), view)
+    metrics = {"seconds": statistics.median(times), "min_seconds": min(times)}
+    reference = picture % ("reference", n, suffix)
+    if renderer != "reference" and os.path.exists(reference):
+        metrics["rmse_vs_reference"] = rmse(picture % (renderer, n, suffix), reference)
+    if os.path.exists(picture % ("plain", n, "")):
+        metrics["rmse_vs_plain"] = rmse(picture % (renderer, n, suffix), picture % ("plain", n, ""))
+    return metrics
+
+
+print("RAYSUITE_METRICS " + json.dumps(render_plain() if renderer == "plain" else timed_frames()))
 for v in list(pvs.GetViews()):
     pvs.Delete(v)

@@ -106,12 +106,11 @@ inline double Trilinear(const PlainGrid& grid, const double g[3], double gradien
   return value(w[0], w[1], w[2]);
 }
 
-inline PlainImage PlainRayCast(const PlainGrid& grid, const PlainTf& tf, const PlainCamera& cam, double dt,
-  const PlainShading& shading = {})
+/// Rows [y0, y1) of the picture into image (sized W x H by the caller), so
+/// that a caller may split the rows over threads.
+inline void PlainRayCastRows(const PlainGrid& grid, const PlainTf& tf, const PlainCamera& cam, double dt,
+  const PlainShading& shading, int y0, int y1, PlainImage& image)
 {
-  PlainImage image;
-  image.W = cam.W, image.H = cam.H;
-  image.Rgba.assign(std::size_t(4 * cam.W * cam.H), 0.0);
   double forward[3], right[3], up[3];
   for (int a = 0; a < 3; ++a)
     forward[a] = cam.Focus[a] - cam.Eye[a];
@@ -125,7 +124,7 @@ inline PlainImage PlainRayCast(const PlainGrid& grid, const PlainTf& tf, const P
   for (int a = 0; a < 3; ++a)
     lo[a] = grid.Origin[a], hi[a] = grid.Origin[a] + grid.Spacing[a] * double(grid.N[a] - 1);
   const int entries = int(tf.Rgba.size());
-  for (int y = 0; y < cam.H; ++y)
+  for (int y = y0; y < y1; ++y)
     for (int x = 0; x < cam.W; ++x)
     {
       // Normalised device coordinates of the pixel centre, in [-1, 1].
@@ -187,6 +186,15 @@ inline PlainImage PlainRayCast(const PlainGrid& grid, const PlainTf& tf, const P
       double* out = &image.Rgba[std::size_t(4 * (y * cam.W + x))];
       out[0] = C[0], out[1] = C[1], out[2] = C[2], out[3] = A;
     }
+}
+
+inline PlainImage PlainRayCast(const PlainGrid& grid, const PlainTf& tf, const PlainCamera& cam, double dt,
+  const PlainShading& shading = {})
+{
+  PlainImage image;
+  image.W = cam.W, image.H = cam.H;
+  image.Rgba.assign(std::size_t(4 * cam.W * cam.H), 0.0);
+  PlainRayCastRows(grid, tf, cam, dt, shading, 0, cam.H, image);
   return image;
 }
 

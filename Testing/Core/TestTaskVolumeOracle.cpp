@@ -206,8 +206,15 @@ TEST(TaskVolumeOracle, WrongPicturesFailTheTolerance)
   EXPECT_LE(right, Tolerance) << "the control itself";
 
   double smallest = INFINITY;
+  // The consistency tests of TestTaskVolume.cpp and TestTaskVolumeRanks.cpp
+  // (renderer against TaskVolumeRenderer::Reference or against itself in
+  // another configuration) bound the largest difference by 1/255, or by
+  // 0.011 where culling leaves out under 1% opacity: these wrong pictures
+  // must fail those bounds too, so they are the controls of those tests.
+  const double consistencyBound = 0.011;
   auto wrong = [&](const char* what, double error) {
     EXPECT_GT(error, 10 * Tolerance) << what << " passes the tolerance";
+    EXPECT_GT(error, consistencyBound) << what << " passes the consistency tests' bound";
     smallest = std::min(smallest, error);
     std::printf("%-36s max error %.4f\n", what, error);
   };

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
 extern "C" {
@@ -21,6 +22,7 @@ extern "C" {
 }
 
 using namespace raysuite::video;
+using raysuite::video::testing::ExpectWrongPicturesFail;
 using raysuite::video::testing::RenderedLikeFrame;
 
 TEST(VideoCodec, CandidatesAreHardwareFirstSoftwareLast) {
@@ -112,8 +114,15 @@ TEST(VideoCodec, RgbaYuvRoundTripIsClose) {
   std::vector<std::uint8_t> back(rgba.size());
   VideoFrame target = WrapRgba(back.data(), w, h, w * 4);
   toRgba.Convert(*yuv, *target);
-  EXPECT_GT(Psnr(rgba.data(), back.data(), w, h, w * 4), 30.0);  // 4:2:0 chroma only
-  EXPECT_GT(Ssim(rgba.data(), back.data(), w, h, w * 4), 0.97);
+  const auto psnr = [&](const std::uint8_t* a, const std::uint8_t* b) { return Psnr(a, b, w, h, w * 4); };
+  const auto ssim = [&](const std::uint8_t* a, const std::uint8_t* b) { return Ssim(a, b, w, h, w * 4); };
+  std::printf("RGBA-YUV-RGBA: PSNR %.2f SSIM %.5f\n", psnr(rgba.data(), back.data()), ssim(rgba.data(), back.data()));
+  // 4:2:0 chroma only. Measured PSNR 34.5 dB, SSIM 0.9990: the bounds allow
+  // twice the squared error and three times 1 - SSIM.
+  EXPECT_GT(psnr(rgba.data(), back.data()), 32.0);
+  EXPECT_GT(ssim(rgba.data(), back.data()), 0.997);
+  ExpectWrongPicturesFail(w, h, 3, 32.0, psnr);
+  ExpectWrongPicturesFail(w, h, 3, 0.997, ssim, {"10% darker"});  // SSIM hardly sees a gain; PSNR does
 }
 
 namespace {
@@ -187,9 +196,16 @@ TEST(VideoCodec, LibyuvConversionsAgreeWithLibswscale) {
   toRgba.Convert(*ours, *WrapRgba(back.data(), w, h, w * 4));
   nv12ToRgba.Convert(*nv12, *WrapRgba(backNv12.data(), w, h, w * 4));
   VideoFrame peerRgba = SwscaleConvert(*ours, AV_PIX_FMT_RGBA);
-  EXPECT_GT(Psnr(back.data(), peerRgba->data[0], w, h, w * 4), 40.0);
+  const auto psnr = [&](const std::uint8_t* a, const std::uint8_t* b) { return Psnr(a, b, w, h, w * 4); };
+  const auto ssim = [&](const std::uint8_t* a, const std::uint8_t* b) { return Ssim(a, b, w, h, w * 4); };
+  std::printf("libyuv vs libswscale: PSNR %.2f, SSIM to the source %.5f\n", psnr(back.data(), peerRgba->data[0]),
+    ssim(rgba.data(), back.data()));
+  // Measured PSNR 46.0 dB against libswscale, SSIM 0.9989 to the source.
+  EXPECT_GT(psnr(back.data(), peerRgba->data[0]), 43.0);
   EXPECT_EQ(back, backNv12);
-  EXPECT_GT(Ssim(rgba.data(), back.data(), w, h, w * 4), 0.97);
+  EXPECT_GT(ssim(rgba.data(), back.data()), 0.997);
+  ExpectWrongPicturesFail(w, h, 5, 43.0, psnr);
+  ExpectWrongPicturesFail(w, h, 5, 0.997, ssim, {"10% darker"});
   // Frames that do not fit are refused, not overrun.
   VideoFrame small = AllocateVideoFrame(w / 2, h, AV_PIX_FMT_YUV420P);
   EXPECT_THROW(toI420.Convert(*source, *small), std::invalid_argument);
@@ -199,7 +215,7 @@ class VideoRoundTrip : public ::testing::TestWithParam<Codec> {};
 
 // Every frame in gives one access unit out (zero delay), the first and the
 // requested ones are IDR, the rest are not, and the decoded pictures match
-// the source (SSIM 0.98 at 4 Mb/s for 320x240, as 16 Mb/s at 1080p).
+// the source (SSIM 0.985 at 4 Mb/s for 320x240, as 16 Mb/s at 1080p).
 TEST_P(VideoRoundTrip, EachFrameDecodesAtOnceAndMatches) {
   const int w = 320, h = 240;
   EncoderSettings settings;
@@ -225,7 +241,11 @@ TEST_P(VideoRoundTrip, EachFrameDecodesAtOnceAndMatches) {
     decoder.ToRgba(*picture, decoded.data(), w * 4);
     worst = std::min(worst, Ssim(rgba.data(), decoded.data(), w, h, w * 4));
   }
-  EXPECT_GT(worst, 0.98);
+  std::printf("%s round trip: worst SSIM %.5f\n", CodecName(GetParam()), worst);
+  // Measured worst SSIM 0.9972 (H.264) and 0.9952 (HEVC).
+  EXPECT_GT(worst, 0.985);
+  ExpectWrongPicturesFail(w, h, 11, 0.985,
+    [&](const std::uint8_t* a, const std::uint8_t* b) { return Ssim(a, b, w, h, w * 4); }, {"10% darker"});
 }
 
 INSTANTIATE_TEST_SUITE_P(Codecs, VideoRoundTrip, ::testing::Values(Codec::H264, Codec::HEVC),

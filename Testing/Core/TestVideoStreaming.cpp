@@ -88,7 +88,10 @@ TEST(VideoStreaming, TilesArriveInOrderAndMatchTheSource) {
     EXPECT_LE(tile.decodedNs, tile.displayableNs);
     worst = std::min(worst, Ssim(rgba.data(), tile.rgba->data(), w, h, w * 4));
   }
-  EXPECT_GT(worst, 0.98);
+  std::printf("tiles in order: worst SSIM %.5f\n", worst);
+  EXPECT_GT(worst, 0.98);  // measured 0.989 at 2 Mb/s
+  ExpectWrongPicturesFail(w, h, 11, 0.98,
+    [&](const std::uint8_t* a, const std::uint8_t* b) { return Ssim(a, b, w, h, w * 4); }, {"10% darker"});
   EXPECT_EQ(client.Config().encoderName, "libx264");
   EXPECT_EQ(server.Counters().framesEncoded, 12u);
   EXPECT_EQ(server.Counters().keyFrames, 1u);
@@ -105,6 +108,17 @@ TEST(VideoStreaming, OddTilesAreCutPaddedAndShownAtTheirSize) {
   TileStreamServer server(o);
   TileStreamClient client(ClientOf(server));
   ASSERT_TRUE(server.WaitForClients(1, 5s));
+  const auto crop = [&](const std::uint8_t* frame) {
+    std::vector<std::uint8_t> tile(static_cast<std::size_t>(cut.width) * cut.height * 4);
+    for (int j = 0; j < cut.height; ++j) {
+      std::memcpy(tile.data() + j * cut.width * 4, frame + ((cut.y + j) * w + cut.x) * 4, cut.width * 4);
+    }
+    return tile;
+  };
+  // SSIM of the tile's part of two whole frames.
+  const auto tileSsim = [&](const std::uint8_t* a, const std::uint8_t* b) {
+    return Ssim(crop(a).data(), crop(b).data(), cut.width, cut.height, cut.width * 4);
+  };
   for (std::uint64_t f = 0; f < 4; ++f) {
     auto rgba = RenderedLikeFrame(w, h, static_cast<int>(f));
     DecodedTile tile = PushAndReceive(server, client, rgba, w, h, f);
@@ -113,12 +127,11 @@ TEST(VideoStreaming, OddTilesAreCutPaddedAndShownAtTheirSize) {
     EXPECT_EQ(client.Config().tileHeight, 55u);
     EXPECT_EQ(client.Config().tileX, 37u);
     ASSERT_EQ(tile.rgba->size(), 73u * 55u * 4u);
-    std::vector<std::uint8_t> crop(73 * 55 * 4);
-    for (int j = 0; j < cut.height; ++j) {
-      std::memcpy(crop.data() + j * cut.width * 4, rgba.data() + ((cut.y + j) * w + cut.x) * 4, cut.width * 4);
-    }
-    EXPECT_GT(Ssim(crop.data(), tile.rgba->data(), cut.width, cut.height, cut.width * 4), 0.95) << "frame " << f;
+    const double ssim = Ssim(crop(rgba.data()).data(), tile.rgba->data(), cut.width, cut.height, cut.width * 4);
+    std::printf("odd tile, frame %d: SSIM %.5f\n", static_cast<int>(f), ssim);
+    EXPECT_GT(ssim, 0.995) << "frame " << f;  // measured 0.9984-0.9989
   }
+  ExpectWrongPicturesFail(w, h, 3, 0.995, tileSsim, {"10% darker"});
 }
 
 // Simulate only what the scene calls for: a tile that did not change is not
@@ -296,9 +309,13 @@ TEST(VideoStreaming, ClientsCanLeaveAndComeBackMidStream) {
       auto rgba = RenderedLikeFrame(w, h, static_cast<int>(f));
       DecodedTile tile = PushAndReceive(server, client, rgba, w, h, f);
       EXPECT_EQ(tile.keyFrame, i == 0) << "a new client starts with an IDR";
-      EXPECT_GT(Ssim(rgba.data(), tile.rgba->data(), w, h, w * 4), 0.97);
+      const double ssim = Ssim(rgba.data(), tile.rgba->data(), w, h, w * 4);
+      std::printf("round %d frame %d: SSIM %.5f\n", round, i, ssim);
+      EXPECT_GT(ssim, 0.99);  // measured 0.9964 (key frames) to 0.9987
     }
   }
+  ExpectWrongPicturesFail(w, h, 11, 0.99,
+    [&](const std::uint8_t* a, const std::uint8_t* b) { return Ssim(a, b, w, h, w * 4); }, {"10% darker"});
   EXPECT_EQ(server.Counters().connectionsAccepted, 3u);
 }
 
@@ -354,9 +371,13 @@ TEST(VideoStreaming, FourTilesAssembleIntoTheWholeFrame) {
     ASSERT_TRUE(assembler.Take(*ready, frame, vw, vh));
     EXPECT_EQ(vw, w);
     EXPECT_EQ(vh, h);
-    EXPECT_GT(Ssim(sources[*ready].data(), frame.data(), w, h, w * 4), 0.97);
+    const double ssim = Ssim(sources[*ready].data(), frame.data(), w, h, w * 4);
+    std::printf("assembled frame %d: SSIM %.5f\n", static_cast<int>(*ready), ssim);
+    EXPECT_GT(ssim, 0.996);  // measured 0.9987-0.9988
     ++assembled;
   }
+  ExpectWrongPicturesFail(w, h, static_cast<int>(f) - 1, 0.996,
+    [&](const std::uint8_t* a, const std::uint8_t* b) { return Ssim(a, b, w, h, w * 4); }, {"10% darker"});
   EXPECT_EQ(assembled, 6);
   EXPECT_GT(assembler.TilesDropped(), 0u) << "the early, incomplete frames were dropped";
 }

@@ -4,6 +4,8 @@
 #include "TileStreamClient.h"
 #include "TileStreamServer.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -14,6 +16,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <utility>
 #include <unistd.h>
 #include <vector>
 
@@ -43,6 +46,55 @@ inline std::vector<std::uint8_t> RenderedLikeFrame(int width, int height, int fr
     }
   }
   return rgba;
+}
+
+// Plausible wrong pictures of RenderedLikeFrame(width, height, frame), the
+// negative controls of every quality threshold in the video tests (issue
+// 22): mirrored, background only (the sky without sphere or lines), the
+// previous frame, half the tiles missing (the right half background) and
+// 10% darker.
+inline std::vector<std::pair<std::string, std::vector<std::uint8_t>>> WrongPictures(int width, int height, int frame) {
+  const auto good = RenderedLikeFrame(width, height, frame);
+  auto sky = good;
+  for (int j = 0; j < height; ++j) {
+    for (int i = 0; i < width; ++i) {
+      std::uint8_t* p = sky.data() + (static_cast<std::size_t>(j) * width + i) * 4;
+      p[0] = static_cast<std::uint8_t>(40 + 60.0 * j / height);
+      p[1] = static_cast<std::uint8_t>(50 + 50.0 * j / height);
+      p[2] = static_cast<std::uint8_t>(80 + 90.0 * j / height);
+    }
+  }
+  auto mirrored = good, half = good, darker = good;
+  for (int j = 0; j < height; ++j) {
+    for (int i = 0; i < width; ++i) {
+      const std::size_t at = (static_cast<std::size_t>(j) * width + i) * 4;
+      const std::size_t from = (static_cast<std::size_t>(j) * width + (width - 1 - i)) * 4;
+      std::copy_n(good.data() + from, 4, mirrored.data() + at);
+      if (i >= width / 2) {
+        std::copy_n(sky.data() + at, 4, half.data() + at);
+      }
+      for (int c = 0; c < 3; ++c) {
+        darker[at + c] = static_cast<std::uint8_t>(0.9 * good[at + c]);
+      }
+    }
+  }
+  return {{"mirrored", mirrored}, {"background only", sky}, {"previous frame", RenderedLikeFrame(width, height, frame - 1)},
+    {"half the tiles missing", half}, {"10% darker", darker}};
+}
+
+// Each wrong picture of the frame scores below `threshold` by `score`
+// (score(picture, good frame), higher is better), else the test fails.
+template <typename Score>
+void ExpectWrongPicturesFail(int width, int height, int frame, double threshold, Score score,
+  const std::vector<std::string>& skip = {}) {
+  const auto good = RenderedLikeFrame(width, height, frame);
+  for (const auto& [what, picture] : WrongPictures(width, height, frame)) {
+    if (std::find(skip.begin(), skip.end(), what) == skip.end()) {
+      const double wrong = score(picture.data(), good.data());
+      std::printf("  negative control '%s': %.4f (threshold %.4f)\n", what.c_str(), wrong, threshold);
+      EXPECT_LT(wrong, threshold) << "negative control '" << what << "' passes";
+    }
+  }
 }
 
 // Collects log lines of a server or client (they log on their own threads).

@@ -16,6 +16,12 @@ from video_ssim_controls import check_with_controls
 sys.path.insert(0, os.path.join(rt.SOURCE_DIR, "Testing", "Tools"))
 import compare_images  # noqa: E402
 
+# The lossless still against a plain Render View: measured identical (RMSE
+# 0, largest difference 0); a little room for the GPU-less rasteriser. The wrong pictures of
+# compare_images fail it (checked next to the comparison).
+LOSSLESS_TOLERANCE = dict(rmse_tol=0.5, pixel_tol=2, max_bad_fraction=0.0005)
+
+
 def main():
     port, out_dir = int(sys.argv[1]), sys.argv[3]
     os.makedirs(out_dir, exist_ok=True)
@@ -44,9 +50,11 @@ def main():
              "a still render is delivered lossless: %s" % after_still)
     compare_images.write_png(os.path.join(out_dir, "plain_still.png"), reference)
     compare_images.write_png(os.path.join(out_dir, "video_first_still.png"), still)
-    result = compare_images.compare(still, reference, rmse_tol=1.0, pixel_tol=4, max_bad_fraction=0.002)
+    result = compare_images.compare(still, reference, **LOSSLESS_TOLERANCE)
     print("still frame vs ParaView's Render View:", result.message)
     rt.check(result.passed, "the lossless frame differs from ParaView's own: %s" % result.message)
+    rejected = compare_images.assert_rejects_wrong_pictures(reference, **LOSSLESS_TOLERANCE)
+    print("lossless still, negative controls rejected:", "; ".join(rejected))
 
     # Interaction: lossy video frames, one stream (one key frame), far fewer bytes.
     bytes_before = after_still["bytes"]

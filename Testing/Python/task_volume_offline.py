@@ -45,12 +45,25 @@ def view_of(source, view=None, array="RTData"):
     return view, display
 
 
+# Offline against in memory and N ranks against 1. Measured: RMSE 0.22-0.29,
+# largest difference 1 level;
+# compare_images.wrong_pictures of the reference fail it (checked next to
+# each comparison).
+OFFLINE_TOLERANCE = dict(rmse_tol=1.0, pixel_tol=4, max_bad_fraction=0.002)
+
+
+def check_matches_with_controls(picture, reference, what):
+    result = compare_images.compare(picture, reference, **OFFLINE_TOLERANCE)
+    print(what + ":", result.message)
+    rt.check(result.passed, "%s: the pictures differ: %s" % (what, result.message))
+    rejected = compare_images.assert_rejects_wrong_pictures(reference, **OFFLINE_TOLERANCE)
+    print("negative controls rejected:", "; ".join("%s %s" % kv for kv in rejected.items()))
+
+
 def check_as_in_memory(offline, memory_view, in_memory, what=""):
     """The offline picture equals memory_view's (saved to in_memory) and shows the volume."""
     pvs.SaveScreenshot(in_memory, memory_view)
-    result = compare_images.compare(offline, in_memory, rmse_tol=1.0, pixel_tol=4, max_bad_fraction=0.002)
-    print(" ".join(filter(None, ["offline", what, "vs in memory:"])), result.message)
-    rt.check(result.passed, "the offline picture %s differs from the in-memory one: %s" % (what, result.message))
+    check_matches_with_controls(offline, in_memory, " ".join(filter(None, ["offline", what, "vs in memory"])))
     rt.check(compare_images.image_stats(compare_images.load_png(offline))["foreground_fraction"] > 0.2,
              "the volume shows")
 
@@ -156,10 +169,7 @@ def main():
     else:
         rt.check(ranks > 1, "on several ranks")
         rt.check(first["bytes_sent"] > 0, "tiles went between the ranks: %s" % first)
-        result = compare_images.compare(picture, os.path.join(work, "one.png"), rmse_tol=1.0, pixel_tol=4,
-                                        max_bad_fraction=0.002)
-        print("%d ranks vs 1 rank, offline:" % ranks, result.message)
-        rt.check(result.passed, "the offline picture on %d ranks differs: %s" % (ranks, result.message))
+        check_matches_with_controls(picture, os.path.join(work, "one.png"), "%d ranks vs 1 rank, offline" % ranks)
     json.dump({"ranks": ranks, "first": first}, open(os.path.join(work, "ranks%d.json" % ranks), "w"))
 
 

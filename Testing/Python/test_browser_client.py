@@ -4,7 +4,7 @@ headless Chromium, against the synthetic stream of raysuite_video_test_server.
 
 For WebCodecs and then for the MSE fallback (?mode=mse) it checks that the page
 connects and shows frames, that its picture matches the server's source frame
-(SSIM on luma >= 0.95), and that a mouse drag on the view turns the server's
+(SSIM on luma >= 0.98), and that a mouse drag on the view turns the server's
 globe by the expected angle (and the picture follows).
 
 Chromium is driven through chromedriver's W3C WebDriver HTTP API with urllib
@@ -32,10 +32,14 @@ import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "Tools"))
 import compare_images  # noqa: E402  (SSIM as every RaySuite test measures it)
+from video_ssim_controls import check_with_controls  # noqa: E402
 from headless_chromium import CHROMEDRIVER, CHROMIUM, Failure, WebDriver, die_with_parent, kill_group, wait_for  # noqa: E402
 
 VIEW_WIDTH, VIEW_HEIGHT = 640, 360
-SSIM_MIN = 0.95
+# Measured SSIM 0.994 (1 - SSIM three times below the bound); the background
+# and the mirrored picture score 0.81.
+SSIM_MIN = 0.98
+EARLIER_FRAMES = 10  # a negative control: the server's frame this many before the best match
 DRAG_PIXELS = 200
 RESIZED = (481, 271)  # odd: the stream pads to even, the page crops
 FRAMES_WANTED = 30  # one second of stream at the server's 30 Hz
@@ -203,12 +207,16 @@ def check_picture(wd, server, mode, label, work, size=(VIEW_WIDTH, VIEW_HEIGHT),
         raise Failure(f"{label}: the server no longer keeps frames {list(candidates)} (page says {number})")
     log(f"  {label}: page frame {number} (its painted code {code}), best server match {matched}: "
         f"SSIM {score:.4f}")
-    if score < SSIM_MIN:
-        base = os.path.join(work, f"{mode}-{label.replace(' ', '_')}")
-        compare_images.write_png(base + "-page.png", picture)
-        compare_images.write_png(base + "-server.png", reference)
-        raise Failure(f"{label}: SSIM {score:.4f} < {SSIM_MIN} against server frame {matched}; "
-                      f"pictures in {base}-page.png and {base}-server.png")
+    earlier = server.frame(matched - EARLIER_FRAMES) if matched > EARLIER_FRAMES else None
+    if earlier is not None and earlier.shape != picture.shape:
+        earlier = None  # from before a resize
+    try:
+        # The globe turns little in 10 frames (SSIM 0.992 between them): the
+        # picture must be nearer to its own frame than to that one.
+        check_with_controls(picture, reference, SSIM_MIN, previous_step=earlier, label=f"{mode}-{label}",
+                            out_dir=work, previous_below_threshold=False)
+    except AssertionError as e:
+        raise Failure(f"{label} against server frame {matched}: {e}")
     if mode == "webcodecs" and code != number & 0xFFFF:
         raise Failure(f"{label}: the canvas shows frame code {code}, but the page reports frame {number}")
     if matched < since:

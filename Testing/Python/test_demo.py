@@ -39,8 +39,14 @@ def main():
     ours = compare_images.load_png(os.path.join(out, "13_jet_task_volume.png"))
     theirs = compare_images.load_png(os.path.join(out, "12_jet_paraview_volume.png"))
     # Below the titles, which differ.
-    r = compare_images.compare(ours[40:], theirs[40:], rmse_tol=3.0, pixel_tol=32, max_bad_fraction=0.005)
+    # The two renderers differ in sampling and interpolation: measured RMSE
+    # 0.25, largest difference 6 levels; the bounds are 3 and 2 times those.
+    # The wrong pictures of compare_images (3-pixel shift: RMSE 1.0) fail them.
+    against_paraview = dict(rmse_tol=0.75, pixel_tol=12, max_bad_fraction=0.001)
+    r = compare_images.compare(ours[40:], theirs[40:], **against_paraview)
     rt.check(r.passed, "Task Volume and ParaView's volume rendering of the jet differ: %s" % r.message)
+    rejected = compare_images.assert_rejects_wrong_pictures(theirs[40:], **against_paraview)
+    print("Task Volume vs ParaView:", r.message, "; negative controls rejected:", rejected)
     rt.check(summary["fluid_surface_frame_counters"]["primary_rays"] == 960 * 640, "one ray per pixel")
     for name in summary["pictures"]:
         stats = compare_images.image_stats(compare_images.load_png(os.path.join(out, name)))

@@ -59,6 +59,19 @@ def share_of(image, color, tolerance=0.25):
 TOLERANCE = dict(rmse_tol=1.0, pixel_tol=32, max_bad_fraction=0.001, shift=1)
 
 
+def check_same_picture(picture, reference, max_bad_fraction, what):
+    """Two settings that change the work, not the picture: under
+    max_bad_fraction of the pixels off by more than 2.5 levels, and the
+    wrong pictures of compare_images (of the reference) are not."""
+    tolerance = dict(rmse_tol=None, pixel_tol=2, max_bad_fraction=max_bad_fraction)
+    result = compare_images.compare(picture, reference, **tolerance)
+    print("%s: %s" % (what, result.message))
+    rt.check(result.passed, "%s changed the picture: %s" % (what, result.message))
+    rejected = compare_images.assert_rejects_wrong_pictures(reference, **tolerance)
+    print("%s, negative controls rejected: %s" % (what, "; ".join("%s %.2f%%" % (k, float(m.split("bad pixels ")[1]
+          .split("%")[0])) for k, m in rejected.items())))
+
+
 def counters(view, source):
     display = pvs.GetDisplayProperties(source, view)
     display.SMProxy.UpdatePropertyInformation()
@@ -144,16 +157,15 @@ def main():
     # The first pass does not see the inner spheres (thesis 3.4.3); where the
     # classification leaves one poking through the surface the passes may
     # disagree. Anywhere else the picture is the same.
-    differ = np.mean(np.abs(full - image).max(axis=2) > 2.5 / 255)
-    rt.check(differ < 0.002, "offset culling changed %.3f%% of the pixels" % (100 * differ))
+    # Measured: 0.024% of the pixels (max 150 levels: a sphere's edge).
+    check_same_picture(full, image, 0.001, "offset culling on against off")
     # The full traversal gathered in segments (default) or along the whole
     # ray at once (the thesis): the same picture, and the same samples.
     pvs.GetDisplayProperties(dam, view).TraversalSegment = 0
     pvs.Render(view)
     _, whole = snapshot(view, "fluid_surface_whole_ray.png")
     c_whole = counters(view, dam)
-    differ = np.mean(np.abs(whole - full).max(axis=2) > 2.5 / 255)
-    rt.check(differ < 0.0005, "segments changed %.3f%% of the pixels" % (100 * differ))
+    check_same_picture(whole, full, 0.0005, "segmented against whole-ray traversal")  # measured: identical
     rt.check(abs(c_whole[4] - c_full[4]) < 0.01 * c_full[4], "segments changed the samples: %s vs %s"
              % (c_whole, c_full))
     pvs.GetDisplayProperties(dam, view).TraversalSegment = 4

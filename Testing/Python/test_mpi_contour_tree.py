@@ -17,11 +17,13 @@ def main():
     subprocess.run([rt.SYSTEM_PYTHON, os.path.join(rt.SOURCE_DIR, "Data", "generate_volume.py"), "--size", "40",
                     "--seed", "3", "--output", volume], check=True, stdout=subprocess.DEVNULL)
     script = os.path.join(HERE, "mpi_contour_tree.py")
-    two, one = os.path.join(rt.WORK_DIR, "two"), os.path.join(rt.WORK_DIR, "one")
+    two, one, bumped = (os.path.join(rt.WORK_DIR, n) for n in ("two", "one", "bumped"))
     rt.run_checked(rt.XVFB + ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", "2", "pvbatch", script, volume, two])
-    out = rt.run_checked(rt.XVFB + ["pvbatch", script, volume, one, two])
+    # The negative control: the same volume with one voxel raised, on one rank.
+    rt.run_checked(rt.XVFB + ["pvbatch", script, volume, bumped, "--bump"])
+    out = rt.run_checked(rt.XVFB + ["pvbatch", script, volume, one, "--same", two, "--differs", bumped])
     rt.check("PASSED" in out, out)
-    print(out.strip().splitlines()[-2])
+    print("\n".join(line for line in out.splitlines() if line.startswith(("same tree", "negative control"))))
     print("PASSED")
 
 

@@ -318,13 +318,16 @@ def wrong_pictures(reference):
     """Plausible wrong renderings of a reference picture, for negative
     controls: a threshold must reject every one of them. The foreground
     (what differs from the border's colour) 10% darker, the picture
-    mirrored, background only, shifted by 3 pixels, and flat (every
-    foreground pixel the mean foreground colour, i.e. no shading)."""
+    mirrored, background only, shifted by 3 pixels, flat (every
+    foreground pixel the mean foreground colour, i.e. no shading) and half
+    the tiles missing (the right half background, as when the tiles of
+    half the ranks never arrive)."""
     img = _as_image(reference, alpha=False).astype(np.float64)
     stats = image_stats(img.astype(np.uint8))
     background = np.asarray(stats["background"], np.float64)
     fg = np.abs(img - background).max(axis=2) > 8
-    flat, darker = img.copy(), img.copy()
+    flat, darker, half = img.copy(), img.copy(), img.copy()
+    half[:, img.shape[1] // 2:] = background
     if fg.any():
         flat[fg] = img[fg].mean(axis=0)
         darker[fg] *= 0.9
@@ -334,15 +337,17 @@ def wrong_pictures(reference):
         "background only": np.broadcast_to(background, img.shape),
         "shifted by 3 pixels": np.roll(img, 3, axis=1),
         "flat": flat,
+        "half the tiles missing": half,
     }
     return {k: np.clip(v, 0, 255).astype(np.uint8) for k, v in pictures.items()}
 
 
 def assert_rejects_wrong_pictures(baseline_png, **tols):
     """Raises AssertionError if a plausible wrong picture of the baseline
-    passes these tolerances; returns {what: message} of the rejections."""
+    (a PNG path or an image array) passes these tolerances; returns
+    {what: message} of the rejections."""
     rejected = {}
-    for what, picture in wrong_pictures(load_png(baseline_png)).items():
+    for what, picture in wrong_pictures(_as_image(baseline_png, alpha=False)).items():
         result = compare(picture, baseline_png, **tols)
         if result.passed:
             raise AssertionError("the %s picture passes the tolerance: %s" % (what, result.message))

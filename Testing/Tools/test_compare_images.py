@@ -71,14 +71,17 @@ class CompareImagesTest(unittest.TestCase):
     def test_wrong_pictures_differ_and_are_rejected(self):
         base = self.png("base.png", self.img)
         wrong = ci.wrong_pictures(self.img)
-        self.assertEqual(set(wrong), {"10% darker", "mirrored", "background only", "shifted by 3 pixels", "flat"})
+        self.assertEqual(set(wrong), {"10% darker", "mirrored", "background only", "shifted by 3 pixels", "flat",
+                                       "half the tiles missing"})
         for what, picture in wrong.items():
             self.assertEqual(picture.shape, self.img.shape[:2] + (3,), what)
             self.assertFalse(ci.compare(picture, base, rmse_tol=1.0).passed, what)
         # A tolerance loose enough to pass them is reported.
         with self.assertRaises(AssertionError):
             ci.assert_rejects_wrong_pictures(base, rmse_tol=200.0, pixel_tol=255, max_bad_fraction=1.0)
-        self.assertEqual(len(ci.assert_rejects_wrong_pictures(base, rmse_tol=1.0)), 5)
+        self.assertEqual(len(ci.assert_rejects_wrong_pictures(base, rmse_tol=1.0)), 6)
+        # An array works as the baseline too.
+        self.assertEqual(len(ci.assert_rejects_wrong_pictures(self.img, rmse_tol=1.0)), 6)
 
     def test_noise_within_tolerance(self):
         rng = np.random.default_rng(1)

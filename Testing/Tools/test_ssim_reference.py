@@ -156,6 +156,11 @@ class SsimReferenceTest(unittest.TestCase):
                 mse = np.mean((a.astype(float) - b.astype(float)) ** 2)
                 self.assertAlmostEqual(psnr, 10 * math.log10(255 ** 2 / mse), delta=1e-9)
         print("C++ against python SSIM: largest difference %.3g" % worst)
+        # Negative control: the C++ SSIM of a wrong pair (the second picture
+        # mirrored) is not within the agreement bound of the right pair's.
+        for name, a, b in pairs()[:2]:
+            wrong, _ = cxx_ssim(a, np.ascontiguousarray(b[:, ::-1]))
+            self.assertGreater(abs(wrong - compare_images.ssim(a, b)), 100 * 2e-5, name)
 
 
 def plain_ssim_window_mean(img):
