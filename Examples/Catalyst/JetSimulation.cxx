@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // A small MPI simulation instrumented with ParaView Catalyst (the legacy
-// vtkCPProcessor API of ParaView 5.11): a pulsing scalar jet advected by a
+// vtkCPProcessor API of ParaView 5.11): three pulsing scalar jets advected by a
 // swirling flow through the unit cube, first-order upwind on an n^3 grid,
 // split in z slabs over the ranks (one ghost plane each side, exchanged
 // every sub-step). It writes no file itself: every output step it hands its
@@ -8,7 +8,7 @@
 // first plane, whole extent the grid's) to the Catalyst scripts given.
 //
 // Usage: [mpiexec -n N] raysuite-jet-simulation [--steps 20] [--size 40]
-//        [--substeps 4] [--timing timing.json] script.py [script.py ...]
+//        [--substeps 8] [--timing timing.json] script.py [script.py ...]
 // Scripts are Catalyst v2 Python scripts (catalyst_execute) or legacy
 // coprocessing scripts (DoCoProcessing), detected by vtkCPPythonPipeline.
 #include "vtkCPDataDescription.h"
@@ -38,7 +38,7 @@ namespace
 {
 struct Options
 {
-  int Steps = 20, Size = 40, Substeps = 4;
+  int Steps = 20, Size = 40, Substeps = 8;
   std::string Timing;
   std::vector<std::string> Scripts;
 };
@@ -90,11 +90,18 @@ void Velocity(double x, double y, double /*z*/, double v[3])
   v[2] = 0.15 + 0.85 * std::exp(-r2 / 0.02);
 }
 
-/// The inflow at z = 0: a jet off the axis whose strength pulses in time.
+/// The inflow at z = 0: three jets around the axis, each pulsing in time
+/// with its own phase (separate maxima: the contour tree has branches).
 double Inflow(double x, double y, double t)
 {
-  const double dx = x - 0.62, dy = y - 0.5;
-  return std::exp(-(dx * dx + dy * dy) / 0.006) * (0.6 + 0.4 * std::sin(6.0 * t));
+  double c = 0;
+  for (int jet = 0; jet < 3; ++jet)
+  {
+    const double angle = 2.0944 * jet;
+    const double dx = x - 0.5 - 0.2 * std::cos(angle), dy = y - 0.5 - 0.2 * std::sin(angle);
+    c += std::exp(-(dx * dx + dy * dy) / 0.006) * (0.55 + 0.45 * std::sin(20.0 * t + angle));
+  }
+  return c;
 }
 
 void ExchangeGhosts(Slab& s)
