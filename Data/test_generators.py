@@ -220,6 +220,52 @@ def test_volume(wd):
     check(np.array_equal(whole, ref), "bricks do not reassemble to the .raw volume")
 
 
+def test_head(wd):
+    """The head phantom (--scene head): deterministic, about 60% air, a
+    closed skull shell between the brain and the air, noise in air and
+    tissue, the same values in .raw and .vti, uint8 the [0, 1] mapping."""
+    gv = generate_volume
+    f = lambda name: os.path.join(wd, name)  # noqa: E731
+    dims = (100, 124, 106)   # a third of the default: the skull still 1.5 voxels thick
+    base = ["--scene", "head", "--dims", *dims, "--type", "uint8"]
+    run(gv, *base, "--seed", 4, "--output", f("head_a.raw"))
+    run(gv, *base, "--seed", 4, "--output", f("head_b.raw"))
+    run(gv, *base, "--seed", 5, "--output", f("head_c.raw"))
+    run(gv, *base, "--seed", 4, "--output", f("head_a.vti"))
+    run(gv, "--scene", "head", "--dims", *dims, "--seed", 4, "--output", f("head_f.raw"))
+    check(same_bytes(f("head_a.raw"), f("head_b.raw")), "head: same seed, different bytes")
+    check(not same_bytes(f("head_a.raw"), f("head_c.raw")), "head: seed does not change the data")
+    v = load_raw(f("head_a.raw"), dims, "u1")
+    _, arrays = read_inline_xml(f("head_a.vti"))
+    check(np.array_equal(arrays["scalar"], v.ravel()), "head.vti: data differ from .raw")
+    ref = load_raw(f("head_f.raw"), dims, "<f4")
+    check(ref.min() >= 0 and ref.max() <= gv.VMAX, "head: float values outside [0, VMAX]")
+    check(np.abs(v - np.rint(ref.astype(np.float64) * 255)).max() <= 1, "head uint8: not the [0, 1] mapping")
+    meta = load_json(f("head_a.json"))
+    check(meta["scene"] == "head" and meta["dims"] == list(dims), "head json: scene/dims wrong")
+    air = np.mean(v < 0.5 * gv.HEAD_LEVELS["csf"] * 255)
+    check(0.55 < air < 0.68, f"head: air fraction {air:.3f}, expected about 0.6")
+    check(np.isclose(meta["air_fraction"], np.mean(ref < 0.5 * gv.HEAD_LEVELS["csf"]), atol=1e-9),
+          "head json: wrong air fraction")
+    # Transparent under a transfer function zero over the lower third: air,
+    # fluid and eyes; what is left is tissue and bone, under half the volume.
+    check(0.3 < np.mean(v >= 85) < 0.45, f"head: {np.mean(v >= 85):.3f} of the voxels above a third")
+    # The corners are air, the centre tissue; along each of the six axis
+    # rays from the centre outwards bone is crossed before the air.
+    check(v[0, 0, 0] < 20 and v[-1, -1, -1] < 20, "head: corners are not air")
+    cz, cy, cx = (d // 2 for d in dims[::-1])
+    check(v[cz, cy, cx] > 100, "head: the centre is not tissue")
+    rays = [v[cz, cy, cx:], v[cz, cy, cx::-1], v[cz, cy:, cx], v[cz, cy::-1, cx], v[cz:, cy, cx]]
+    for i, ray in enumerate(rays):
+        first_air = int(np.argmax(ray < 20))
+        check(first_air > 0 and ray[:first_air].max() > 0.78 * 255, f"head: no skull on ray {i} before the air")
+    # Noise: air is not all zero, and a flat tissue region varies.
+    outside = v[v < 20]
+    check(0.2 < np.mean(outside == 0) < 0.8, "head: air has no noise (or no zeros)")
+    core = v[cz - 2:cz + 3, cy - 2:cy + 3, cx - 2:cx + 3].astype(np.float64)
+    check(1.0 < core.std() < 12.0, f"head: noise in tissue {core.std():.2f} of 255 is implausible")
+
+
 def test_cli(wd):
     """The scripts also run as programs, with the interpreter running this test,
     and give the same bytes as the in-process runs."""
@@ -241,7 +287,7 @@ def main():
     os.makedirs(wd, exist_ok=True)
     t0 = time.perf_counter()
     try:
-        for test in (test_particles, test_volume, test_cli):
+        for test in (test_particles, test_volume, test_head, test_cli):
             test(wd)
     except CheckFailed as e:
         print(f"FAIL: {e}", file=sys.stderr)
