@@ -72,6 +72,9 @@ try:
     pvs.LoadPlugin(rt.plugin_path("RaySuiteContourTreeDepthImages"), remote=False, ns=globals())
     panel = sm.ProxyManager().GetProxy("raysuite_panels", "LDIBranches")
     rt.check(panel is not None, "loading the plugin in the GUI made no LDI Branches panel")
+    # 0. Closed by default; opened when an LDI source becomes active.
+    result["visible_at_start"] = panel.GetProperty("PanelVisible").GetElement(0)
+    rt.check(result["visible_at_start"] == 0, "the panel is open although no LDI source is active")
     volume = os.path.join(rt.WORK_DIR, "jet32.vti")
     subprocess.run([rt.SYSTEM_PYTHON, os.path.join(rt.SOURCE_DIR, "Data", "generate_volume.py"), "--size", "32",
                     "--seed", "3", "--output", volume], check=True, stdout=subprocess.DEVNULL)
@@ -79,9 +82,13 @@ try:
     bundle = os.path.join(rt.WORK_DIR, "jet32.ctdi")
     pvs.SaveData(bundle, proxy=seg, Resolution=[160, 120])
     view = pvs.GetActiveViewOrCreate("RenderView")
+    rt.check(panel.GetProperty("PanelVisible").GetElement(0) == 0, "a segmentation opened the panel")
     ldi = pvs.OpenDataFile(bundle)
     ldi.UpdatePipeline()
     pvs.Show(ldi, view)
+    pvs.SetActiveSource(ldi)
+    result["visible_with_reader"] = panel.GetProperty("PanelVisible").GetElement(0)
+    rt.check(result["visible_with_reader"] == 1, "an active LDI Reader did not open the panel")
 
     # 1. The tree follows the active source and shows the bundle's branches.
     pvs.SetActiveSource(seg)

@@ -25,6 +25,9 @@
       <IntVectorProperty name="Request" number_of_elements="1" default_values="0">
         <Documentation>Set to press a button; the panel resets it to 0 when done.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="PanelVisible" number_of_elements="1" default_values="0">
+        <Documentation>1 while the panel is shown (written by the panel): closed at start, opened when an LDI Reader or Explorer becomes active.</Documentation>
+      </IntVectorProperty>
       <StringVectorProperty name="SourceName" number_of_elements="1" default_values="">
         <Documentation>Registration name of the source whose branches the tree shows ("" for none).</Documentation>
       </StringVectorProperty>

@@ -34,6 +34,7 @@
 #include <QPixmap>
 #include <QPushButton>
 #include <QSpinBox>
+#include <QTimer>
 #include <QTreeWidget>
 #include <QVBoxLayout>
 
@@ -129,7 +130,30 @@ pqLdiBranchesPanel::pqLdiBranchesPanel(QWidget* parent)
   QObject::connect(pqApplicationCore::instance()->getPluginManager(), &pqPluginManager::pluginsUpdated, this,
     [this]() { this->stateProxy(); });
   this->stateProxy();
+  // Closed at start (issue 24): hidden explicitly, so that showing the main
+  // window does not show it, and a show before the event loop runs (a plugin
+  // loaded at start-up) is refused unless an LDI source is active. Opened
+  // from the View menu or when an LDI source becomes active.
+  this->Superclass::setVisible(false);
+  QTimer::singleShot(0, this, [this]() { this->StartingUp = false; });
+  QObject::connect(this, &QDockWidget::visibilityChanged, this, [this](bool) { this->publishVisibility(); });
   this->setSource(active.activeSource());
+}
+
+void pqLdiBranchesPanel::setVisible(bool visible)
+{
+  if (visible && this->StartingUp && !this->Source)
+    visible = false;
+  this->Superclass::setVisible(visible);
+  this->publishVisibility();
+}
+
+void pqLdiBranchesPanel::publishVisibility()
+{
+  this->writeState([this](vtkSMProxy* state) {
+    vtkSMPropertyHelper(state, "PanelVisible").Set(this->isVisible() ? 1 : 0);
+    state->UpdateVTKObjects();
+  });
 }
 
 pqLdiBranchesPanel::~pqLdiBranchesPanel()
@@ -244,8 +268,12 @@ void pqLdiBranchesPanel::setSource(pqPipelineSource* source)
     QObject::disconnect(this->Source.data(), nullptr, this, nullptr);
   this->Source = IsLdiSource(source) ? source : nullptr;
   if (this->Source)
+  {
     QObject::connect(this->Source.data(), QOverload<pqPipelineSource*>::of(&pqPipelineSource::dataUpdated), this,
       &pqLdiBranchesPanel::refresh);
+    this->show(); // an LDI source became active: its branches are what the panel is for
+    this->raise();
+  }
   this->refresh();
 }
 

@@ -13,6 +13,9 @@
  * active view and make it active; Undo deletes the active explorer and
  * activates its input.
  *
+ * Closed by default: it opens when an LDI Reader or Explorer becomes active
+ * (or from the View menu).
+ *
  * The panel keeps a state proxy (misc/LDIBranchesPanel, registered as
  * raysuite_panels/LDIBranches) that mirrors its rows and takes requests, so
  * that Python in the GUI can drive and check it.
@@ -49,6 +52,10 @@ public:
   pqLdiBranchesPanel(QWidget* parent = nullptr);
   ~pqLdiBranchesPanel() override;
 
+  /// Refuses to be shown at start-up unless an LDI source is active (the
+  /// panel is closed by default; the View menu or an active LDI source opens it).
+  void setVisible(bool visible) override;
+
   /// Registration group and name of the state proxy.
   static const char* StateGroup() { return "raysuite_panels"; }
   static const char* StateName() { return "LDIBranches"; }
@@ -76,6 +83,7 @@ private:
   void writeState(const std::function<void(vtkSMProxy*)>& write);
   void publishRows();
   void publishSelection();
+  void publishVisibility();
   void setStatus(const QString& text);
   void updateButtons();
   /// A new explorer on the active source; selectionMode 1 (ids) or 3 (most persistent).
@@ -89,6 +97,7 @@ private:
   vtkSmartPointer<vtkSMProxy> State;
   unsigned long StateObserver = 0;
   bool Updating = false;
+  bool StartingUp = true;
 
   QLabel* Title = nullptr;
   QTreeWidget* Tree = nullptr;
