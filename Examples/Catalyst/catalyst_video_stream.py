@@ -46,6 +46,7 @@ for name in ("RaySuiteTaskVolume", "RaySuiteVideoDelivery"):
     pvs.LoadPlugin(os.path.join(PLUGIN_DIR, name, name + ".so"), remote=False, ns=globals())
 import raysuite_video  # noqa: E402 - comes with the VideoDelivery plugin
 
+os.makedirs(OUTPUT, exist_ok=True)
 producer = pvs.TrivialProducer(registrationName="input")
 view = pvs.CreateRenderView(ViewSize=SIZE, OrientationAxesVisibility=0, UseFXAA=0, UseColorPaletteForBackground=0,
                             Background=[0.08, 0.09, 0.12])
