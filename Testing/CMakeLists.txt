@@ -96,6 +96,8 @@ raysuite_add_python_test(clientserver.TaskVolume LABELS clientserver
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_client_server_task_volume.py")
 raysuite_add_python_test(gui.ParticleNeighborhoods LABELS gui
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_gui.py")
+raysuite_add_python_test(gui.EveryPartOnValidData LABELS gui
+  COMMAND ${RAYSUITE_PYTHON} "${py}/test_gui_everything.py")
 raysuite_add_python_test(gui.LdiBranchesPanel LABELS gui
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_gui_ldi_panel.py")
 raysuite_add_python_test(gui.TaskVolume LABELS gui

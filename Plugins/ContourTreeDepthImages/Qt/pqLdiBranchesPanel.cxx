@@ -62,6 +62,16 @@ bool IsLdiSource(pqPipelineSource* source)
   return name && (std::strcmp(name, "LDIReader") == 0 || std::strcmp(name, "LDIExplorer") == 0);
 }
 
+/// False for an LDI Reader whose file holds no view (not a bundle, or unreadable).
+bool HasViews(pqPipelineSource* source)
+{
+  vtkSMProxy* proxy = source->getProxy();
+  if (std::strcmp(proxy->GetXMLName(), "LDIReader") != 0)
+    return true;
+  proxy->UpdatePropertyInformation();
+  return vtkSMPropertyHelper(proxy, "NumberOfViews").GetAsInt() > 0;
+}
+
 bool IsExplorer(pqPipelineSource* source)
 {
   return source && source->getProxy() && std::strcmp(source->getProxy()->GetXMLName(), "LDIExplorer") == 0;
@@ -291,6 +301,13 @@ void pqLdiBranchesPanel::refresh()
   {
     this->Table->Clear();
     this->Title->setText(QString("%1: apply it to see its branches.").arg(this->Source->getSMName()));
+  }
+  else if (!HasViews(this->Source))
+  {
+    // Fetching would update a reader that failed (ParaView's GUI crashed in
+    // its data-updated handlers when the panel did so during registration).
+    this->Table->Clear();
+    this->Title->setText(QString("%1: no readable bundle.").arg(this->Source->getSMName()));
   }
   else
   {
