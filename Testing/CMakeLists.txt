@@ -187,7 +187,8 @@ raysuite_add_python_test(tools.SsimReference LABELS tools
   COMMAND ${RAYSUITE_PYTHON} "${tools}/test_ssim_reference.py" $<TARGET_FILE:raysuite_image_quality>)
 
 # In situ (Documentation/InSitu.md): the Catalyst example simulation on 1 and
-# 2 ranks, writing layered depth image bundles and streaming Task Volume.
+# 2 ranks, writing layered depth image bundles, streaming Task Volume, and
+# showing its data in a Catalyst Live client.
 if(TARGET raysuite-jet-simulation)
   foreach(ranks 1 2)
     raysuite_add_python_test(insitu.ContourTreeDepthImages.${ranks}Ranks LABELS insitu mpi TIMEOUT 180
@@ -195,5 +196,7 @@ if(TARGET raysuite-jet-simulation)
     raysuite_add_python_test(insitu.VideoStream.${ranks}Ranks LABELS insitu mpi video TIMEOUT 180
       COMMAND ${RAYSUITE_PYTHON} "${py}/test_insitu_video.py" $<TARGET_FILE:raysuite-jet-simulation>
         $<TARGET_FILE:raysuite-video-client> ${ranks})
+    raysuite_add_python_test(insitu.CatalystLive.${ranks}Ranks LABELS insitu mpi TIMEOUT 180
+      COMMAND ${RAYSUITE_PYTHON} "${py}/test_insitu_live.py" $<TARGET_FILE:raysuite-jet-simulation> ${ranks})
   endforeach()
 endif()
