@@ -10,4 +10,3 @@ add_executable(raysuite-jet-simulation JetSimulation.cxx)
 target_link_libraries(raysuite-jet-simulation PRIVATE
   ParaView::Catalyst ParaView::PythonCatalyst VTK::CommonDataModel MPI::MPI_CXX)
 raysuite_target_warnings(raysuite-jet-simulation)
-set(RAYSUITE_CATALYST_EXAMPLE TRUE PARENT_SCOPE)
