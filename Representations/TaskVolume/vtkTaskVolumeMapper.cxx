@@ -2,6 +2,7 @@
 #include "vtkTaskVolumeMapper.h"
 
 #include "AutomaticBlockSize.h"
+#include "MacroCells.h"
 #include "RaySuiteImageQuad.h"
 #include "TaskVolumeRenderer.h"
 #include "TupleValues.h"
@@ -35,8 +36,11 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <chrono>
 #include <climits>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <string>
 #include <vector>
@@ -56,6 +60,9 @@ struct vtkTaskVolumeMapper::Internals
   /// The volume cut into blocks: one cut, or (block size 0) one per
   /// automatic block size, of which each frame takes one.
   std::vector<std::unique_ptr<VolumeBlocks>> Cuts;
+  /// Macro cells of 8^3 cells for space leaping inside blocks, built with
+  /// the blocks (null offline).
+  std::unique_ptr<MacroCells> Macro;
   raysuite::ImageQuad Quad;
   std::vector<unsigned char> Rgba;
   std::vector<float> Depth;
@@ -186,8 +193,38 @@ vtkTaskVolumeMapper::~vtkTaskVolumeMapper()
   this->SetTraceFile(nullptr);
 }
 
+namespace
+{
+using Clock = std::chrono::steady_clock;
+double Seconds(Clock::time_point a, Clock::time_point b)
+{
+  return std::chrono::duration<double>(b - a).count();
+}
+/// Benchmark switches, read once: RAYSUITE_TASK_VOLUME_SPACE_LEAPING=0 turns
+/// space leaping inside blocks off (for A/B runs of one build);
+/// RAYSUITE_TASK_VOLUME_TIMES=file appends one JSON line per frame with the
+/// seconds of each part of the mapper's frame (the frame breakdown of
+/// Documentation/Benchmarks.md).
+bool SpaceLeaping()
+{
+  static const bool on = [] {
+    const char* v = std::getenv("RAYSUITE_TASK_VOLUME_SPACE_LEAPING");
+    return !(v && std::string(v) == "0");
+  }();
+  return on;
+}
+const char* TimesFile()
+{
+  static const char* path = std::getenv("RAYSUITE_TASK_VOLUME_TIMES");
+  return path && *path ? path : nullptr;
+}
+}
+
 void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
 {
+  const Clock::time_point start = Clock::now();
+  Clock::time_point prepared = start, tabled = start, rendered = start, converted = start;
+  bool rebuilt = false;
   Internals& in = *this->Internal;
   const MPI_Comm world = this->Distributed ? ParaViewRanks() : MPI_COMM_NULL;
   if (world != MPI_COMM_NULL && !in.Ranks)
@@ -256,6 +293,7 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
       in.Volume.Values = in.Values.data();
     }
     in.Cuts.clear();
+    in.Macro = std::make_unique<MacroCells>(in.Volume, 8);
     if (this->BlockSize == 0)
       for (const std::int64_t size : AutomaticBlockSizes)
         in.Cuts.push_back(std::make_unique<VolumeBlocks>(in.Volume, size));
@@ -264,7 +302,9 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
     in.Built = stamp;
     in.BuiltTuples = tuples;
     in.BuiltBlockSize = this->BlockSize;
+    rebuilt = true;
   }
+  prepared = Clock::now();
 
   // The display's transfer functions as one table over the opacity range.
   vtkVolumeProperty* property = volume->GetProperty();
@@ -283,6 +323,7 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
     table[i] = { float(rgb[0]), float(rgb[1]), float(rgb[2]), float(opacity->GetValue(x)) };
   }
   const TransferFunction tf(table, range[0], range[1], std::max(1e-9, property->GetScalarOpacityUnitDistance(0)));
+  tabled = Clock::now();
 
   int width = 0, height = 0, x0 = 0, y0 = 0;
   renderer->GetTiledSizeAndOrigin(&width, &height, &x0, &y0);
@@ -322,6 +363,8 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   options.Ray.SpecularPower = float(property->GetSpecularPower(0));
   if (this->TraceFile && *this->TraceFile)
     options.TraceFile = this->TraceFile;
+  if (!offline && SpaceLeaping())
+    options.Ray.Leap = in.Macro.get();
   VolumeCounters counters;
   VolumeImage& picture = in.Picture; // kept: no new 40 MB of pages per 1080p frame
   try
@@ -347,8 +390,26 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
     counters.RenderTasks, counters.RenderTasksCancelled, counters.Samples, counters.GradientEvaluations,
     counters.CompositeSteps, counters.BytesSent, counters.BlocksLoaded, counters.BytesRead };
   std::copy(work, work + NumberOfFrameCounters, this->FrameCounters);
+  rendered = Clock::now();
+  auto report = [&] {
+    if (!TimesFile())
+      return;
+    const Clock::time_point end = Clock::now();
+    if (FILE* f = std::fopen(TimesFile(), "a"))
+    {
+      std::fprintf(f,
+        "{\"frame\": %.6f, \"input\": %.6f, \"rebuilt\": %s, \"table\": %.6f, \"render\": %.6f, "
+        "\"convert\": %.6f, \"quad\": %.6f, \"samples\": %llu, \"width\": %d, \"height\": %d, "
+        "\"space_leaping\": %s}\n",
+        Seconds(start, end), Seconds(start, prepared), rebuilt ? "true" : "false", Seconds(prepared, tabled),
+        Seconds(tabled, rendered), Seconds(rendered, converted > rendered ? converted : rendered),
+        converted > rendered ? Seconds(converted, end) : 0.0, static_cast<unsigned long long>(counters.Samples),
+        width, height, options.Ray.Leap ? "true" : "false");
+      std::fclose(f);
+    }
+  };
   if (picture.Rgba.empty())
-    return; // another rank draws the picture
+    return report(); // another rank draws the picture
 
   // Premultiplied colour in bytes; depth of the first significant sample in
   // the window's depth range (1 where nothing was significant).
@@ -401,8 +462,10 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   for (const Covered& c : covered)
     rectangle[0] = std::min(rectangle[0], c.X0), rectangle[1] = std::max(rectangle[1], c.X1),
     rectangle[2] = std::min(rectangle[2], c.Y0), rectangle[3] = std::max(rectangle[3], c.Y1);
+  converted = Clock::now();
   if (!in.Quad.Draw(renderer, width, height, in.Rgba.data(), in.Depth.data(), rectangle))
     vtkErrorMacro("Task Volume: the compositing shader did not compile.");
+  report();
 }
 
 void vtkTaskVolumeMapper::SetWholeBounds(const double bounds[6])

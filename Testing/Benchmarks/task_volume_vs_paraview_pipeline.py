@@ -1,7 +1,16 @@
 """Task Volume against ParaView's "Ray Cast Only" volume mapper: the same volume, transfer function and view.
 
 Usage: xvfb-run -a pvbatch task_volume_vs_paraview_pipeline.py RENDERER N WIDTH HEIGHT [FRAMES [FXAA [TERMINATION]]]
-RENDERER: plain, task, paraview or reference; N: the wavelet is N^3 points. Renders
+RENDERER: plain, task, task_noleap (Task Volume without space leaping inside
+blocks: RAYSUITE_TASK_VOLUME_SPACE_LEAPING=0), paraview or reference; N: the
+wavelet is N^3 points, or head:X,Y,Z the head phantom of Data/generate_volume.py
+(--scene head --seed 1, uint8, X x Y x Z voxels; generated once into
+$RAYSUITE_BENCH_DATA), a sparse scan's proxy, with issue 23's transfer
+function: opacity zero over the lower third of the range, ramping to 1 over
+the rest (ParaView's default colour map and unit distance). Task Volume
+frames also report the mapper's frame breakdown (RAYSUITE_TASK_VOLUME_TIMES:
+input, table, render, convert, quad seconds, medians over the frames) and
+the frame's samples. Renders
 FRAMES frames (camera rotated 1 degree each, so every frame is a full render)
 and prints RAYSUITE_METRICS with the median seconds per frame; the last frame is
 saved as <renderer>_<N>.png in $RAYSUITE_BENCH_DATA (or the temporary folder).
@@ -28,21 +37,48 @@ import time
 
 import paraview.simple as pvs
 
-renderer, n, width, height = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4])
+renderer, scene, width, height = sys.argv[1], sys.argv[2], int(sys.argv[3]), int(sys.argv[4])
 frames = int(sys.argv[5]) if len(sys.argv) > 5 else 5
 fxaa = int(sys.argv[6]) if len(sys.argv) > 6 else 1
 termination = float(sys.argv[7]) if len(sys.argv) > 7 else None
+import tempfile  # noqa: E402
+data_folder = os.environ.get("RAYSUITE_BENCH_DATA", tempfile.gettempdir())
+here = os.path.dirname(os.path.abspath(__file__))
+times_file = None
+if renderer == "task_noleap":
+    os.environ["RAYSUITE_TASK_VOLUME_SPACE_LEAPING"] = "0"  # read by the mapper at its first frame
+if renderer in ("task", "task_noleap"):
+    times_file = os.path.join(data_folder, "task_volume_times_%d.jsonl" % os.getpid())
+    os.environ["RAYSUITE_TASK_VOLUME_TIMES"] = times_file
 folder = os.environ.get("RAYSUITE_PLUGIN_DIR", "")
 pvs.LoadPlugin(os.path.join(folder, "RaySuiteTaskVolume", "RaySuiteTaskVolume.so"), remote=False, ns=globals())
-h = n // 2
-wavelet = pvs.Wavelet(WholeExtent=[-h, n - 1 - h] * 3)
+head = scene.startswith("head:")
+if head:
+    dims = [int(v) for v in scene[5:].split(",")]
+    n = max(dims)
+    name = "head%dx%dx%d" % tuple(dims)
+    path = os.path.join(data_folder, name + ".vti")
+    if not os.path.exists(path):
+        import subprocess  # noqa: E402
+        subprocess.run(["/usr/bin/python3", os.path.join(here, "..", "..", "Data", "generate_volume.py"), "--scene",
+                        "head", "--dims", *map(str, dims), "--seed", "1", "--type", "uint8", "--output",
+                        path + ".new.vti"], check=True, stdout=subprocess.DEVNULL)
+        os.replace(path + ".new.vti", path)
+    source = pvs.XMLImageDataReader(FileName=[path])
+    array = "scalar"
+else:
+    n = int(scene)
+    name = "%d" % n
+    h = n // 2
+    source = pvs.Wavelet(WholeExtent=[-h, n - 1 - h] * 3)
+    array = "RTData"
 view = pvs.CreateView("RenderView")
 view.ViewSize = [width, height]
 view.OrientationAxesVisibility = 0
 view.UseFXAA = fxaa
-display = pvs.Show(wavelet, view)
+display = pvs.Show(source, view)
 display.SetRepresentationType("Volume")
-pvs.ColorBy(display, ("POINTS", "RTData"))
+pvs.ColorBy(display, ("POINTS", array))
 display.RescaleTransferFunctionToDataRange(True, False)
 if renderer == "paraview":
     display.VolumeRenderingMode = "Ray Cast Only"
@@ -51,23 +87,32 @@ else:
 if renderer == "reference":
     display.TaskSampleDistance = 0.125
     display.EarlyTermination = 1.0
-elif renderer == "task" and termination is not None:
+elif renderer.startswith("task") and termination is not None:
     display.EarlyTermination = termination
-spacing = 1.0
-display.ScalarOpacityUnitDistance = 4.0 * spacing
-view.CameraPosition, view.CameraFocalPoint, view.CameraViewUp = [1.9 * n, -1.5 * n, 1.1 * n], [0, 0, 0], [0, 0, 1]
-import tempfile  # noqa: E402
-data_folder = os.environ.get("RAYSUITE_BENCH_DATA", tempfile.gettempdir())
-picture = os.path.join(data_folder, "%s_%d%s.png")
+if head:
+    # Issue 23's transfer function: transparent over the lower third of the
+    # range, opacity ramping to 1 over the rest.
+    low, high = display.LookupTable.RGBPoints[0], display.LookupTable.RGBPoints[-4]
+    third = low + (high - low) / 3.0
+    display.ScalarOpacityFunction.Points = [low, 0.0, 0.5, 0.0, third, 0.0, 0.5, 0.0, high, 1.0, 0.5, 0.0]
+    centre = [0.5 * (d - 1) for d in dims]
+    view.CameraFocalPoint = centre
+    view.CameraPosition = [centre[0] + 1.6 * n, centre[1] + 1.9 * n, centre[2] + 0.9 * n]
+    view.CameraViewUp = [0, 0, 1]
+else:
+    spacing = 1.0
+    display.ScalarOpacityUnitDistance = 4.0 * spacing
+    view.CameraPosition, view.CameraFocalPoint, view.CameraViewUp = [1.9 * n, -1.5 * n, 1.1 * n], [0, 0, 0], [0, 0, 1]
+picture = os.path.join(data_folder, "%s_%s%s.png")
 suffix = "" if fxaa else "_nofxaa"
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "Tools"))
+sys.path.insert(0, os.path.join(here, "..", "Tools"))
 import numpy as np  # noqa: E402
 from compare_images import load_png, write_png  # noqa: E402
 
 
 def plain_scene_text():
     """The scene for raysuite_task_volume_plain_render: grid, camera, transfer function."""
-    image = pvs.servermanager.Fetch(wavelet)
+    image = pvs.servermanager.Fetch(source)
     ext, origin, spacing = image.GetExtent(), image.GetOrigin(), image.GetSpacing()
     lut = display.LookupTable.GetClientSideObject()
     opacity = display.ScalarOpacityFunction.GetClientSideObject()
@@ -98,13 +143,13 @@ def render_plain():
     for _ in range(frames):
         pvs.GetActiveCamera().Azimuth(1.0)  # the camera the other renderers end at
     text, image = plain_scene_text()
-    scene_path = os.path.join(data_folder, "plain_%d_%dx%d.txt" % (n, width, height))
-    out_png = picture % ("plain", n, "")
+    scene_path = os.path.join(data_folder, "plain_%s_%dx%d.txt" % (name, width, height))
+    out_png = picture % ("plain", name, "")
     if os.path.exists(out_png) and os.path.exists(scene_path) and open(scene_path).read() == text:
         return {"cached": 1}
-    volume_path = os.path.join(data_folder, "plain_%d.f32" % n)
-    vtk_to_numpy(image.GetPointData().GetArray("RTData")).astype(np.float32).tofile(volume_path)
-    rgba_path = os.path.join(data_folder, "plain_%d.rgba.f32" % n)
+    volume_path = os.path.join(data_folder, "plain_%s.f32" % name)
+    vtk_to_numpy(image.GetPointData().GetArray(array)).astype(np.float32).tofile(volume_path)
+    rgba_path = os.path.join(data_folder, "plain_%s.rgba.f32" % name)
     with open(scene_path + ".new", "w") as f:
         f.write(text)
     tool = os.path.join(folder, "..", "..", "..", "bin", "raysuite_task_volume_plain_render")
@@ -139,13 +184,23 @@ def timed_frames():
         start = time.perf_counter()
         pvs.Render(view)
         times.append(time.perf_counter() - start)
-    pvs.SaveScreenshot(picture % (renderer, n, suffix), view)
+    pvs.SaveScreenshot(picture % (renderer, name, suffix), view)
     metrics = {"seconds": statistics.median(times), "min_seconds": min(times)}
-    reference = picture % ("reference", n, suffix)
+    reference = picture % ("reference", name, suffix)
     if renderer != "reference" and os.path.exists(reference):
-        metrics["rmse_vs_reference"] = rmse(picture % (renderer, n, suffix), reference)
-    if os.path.exists(picture % ("plain", n, "")):
-        metrics["rmse_vs_plain"] = rmse(picture % (renderer, n, suffix), picture % ("plain", n, ""))
+        metrics["rmse_vs_reference"] = rmse(picture % (renderer, name, suffix), reference)
+    if os.path.exists(picture % ("plain", name, "")):
+        metrics["rmse_vs_plain"] = rmse(picture % (renderer, name, suffix), picture % ("plain", name, ""))
+    if times_file and os.path.exists(times_file):
+        # The mapper's breakdown of the measured frames (the last `frames`
+        # lines; the screenshot's frame is left out), and what ParaView spends
+        # around it (view, FXAA, the window) as the rest of the frame.
+        rows = [json.loads(line) for line in open(times_file)][1:1 + frames]
+        os.unlink(times_file)
+        for key in ("input", "table", "render", "convert", "quad", "frame"):
+            metrics["mapper_%s_seconds" % key] = statistics.median(r[key] for r in rows)
+        metrics["outside_mapper_seconds"] = statistics.median(t - r["frame"] for t, r in zip(times, rows))
+        metrics["samples"] = statistics.median(r["samples"] for r in rows)
     return metrics
 
 

@@ -5,6 +5,7 @@
 #include "AutomaticBlockSize.h"
 #include "BoxVisibilityOrder.h"
 #include "IdleCoreWorker.h"
+#include "MacroCells.h"
 #include "TaskVolumeFixtures.h"
 #include "TaskVolumeRenderer.h"
 #include "TileImagePool.h"
@@ -92,6 +93,197 @@ TEST(TaskVolume, TransparentBlocksAreNeverRendered)
   EXPECT_GT(a.BlocksSkippedEmpty, 0u);
   EXPECT_LT(a.RenderTasks, b.RenderTasks);
   EXPECT_LE(MaxDifference(x, y), 1.0 / 255) << "skipping empty blocks changes nothing";
+}
+
+TEST(TaskVolume, MacroCellsHoldTheRangeOfTheirCellsAndOneVertexMore)
+{
+  // Against brute force: vertices [m M - 1, (m + 1) M + 1] of each axis
+  // (clamped), NaN left out, a macro cell of NaN only empty; sizes that do
+  // not divide the cells, a flat axis.
+  for (const auto& dims : { std::array<std::int64_t, 3>{ 37, 29, 23 }, std::array<std::int64_t, 3>{ 1, 17, 9 } })
+    for (const std::int64_t size : { 1, 3, 8, 64 })
+    {
+      Field f(dims[0], dims[1], dims[2]);
+      for (std::size_t v = 0; v < f.Values.size(); v += 13)
+        f.Values[v] = std::nanf("");
+      if (dims[0] == 1)
+        std::fill(f.Values.begin(), f.Values.begin() + 17 * 3, std::nanf("")); // z 0..2 all NaN
+      const MacroCells m(f.Volume, size);
+      std::size_t empty = 0;
+      for (std::int64_t mk = 0; mk < m.Count[2]; ++mk)
+        for (std::int64_t mj = 0; mj < m.Count[1]; ++mj)
+          for (std::int64_t mi = 0; mi < m.Count[0]; ++mi)
+          {
+            float lo = INFINITY, hi = -INFINITY;
+            const std::int64_t mm[3] = { mi, mj, mk };
+            std::int64_t a0[3], a1[3];
+            for (int a = 0; a < 3; ++a)
+              a0[a] = std::max<std::int64_t>(0, mm[a] * size - 1),
+              a1[a] = std::min(dims[a] - 1, (mm[a] + 1) * size + 1);
+            for (std::int64_t k = a0[2]; k <= a1[2]; ++k)
+              for (std::int64_t j = a0[1]; j <= a1[1]; ++j)
+                for (std::int64_t i = a0[0]; i <= a1[0]; ++i)
+                {
+                  const float x = f.Values[std::size_t(i + dims[0] * (j + dims[1] * k))];
+                  if (!std::isnan(x))
+                    lo = std::min(lo, x), hi = std::max(hi, x);
+                }
+            ASSERT_EQ(m.Min[m.Index(mi, mj, mk)], lo) << size << " " << mi << " " << mj << " " << mk;
+            ASSERT_EQ(m.Max[m.Index(mi, mj, mk)], hi) << size << " " << mi << " " << mj << " " << mk;
+            empty += !(lo <= hi);
+          }
+      const std::int64_t cells[3] = { std::max<std::int64_t>(1, dims[0] - 1), dims[1] - 1, dims[2] - 1 };
+      for (int a = 0; a < 3; ++a)
+        EXPECT_EQ(m.Count[a], (cells[a] + size - 1) / size);
+      if (dims[0] == 1 && size == 1)
+      {
+        EXPECT_GT(empty, 0u) << "NaN-only macro cells";
+      }
+      // Transparent: a range inside the ramp's zero part (and one entry
+      // more) only; NaN-only cells are transparent.
+      const TransferFunction ramp = Ramp(0.35f);
+      const auto transparent = m.Transparent(ramp);
+      for (std::size_t c = 0; c < transparent.size(); ++c)
+      {
+        bool clear = true;
+        if (m.Min[c] <= m.Max[c])
+          for (int e = std::max(0, ramp.Index(m.Min[c]) - 1); e <= std::min(255, ramp.Index(m.Max[c]) + 1); ++e)
+            clear = clear && ramp.Opacity(e) == 0;
+        ASSERT_EQ(transparent[c] != 0, clear) << c;
+      }
+    }
+}
+
+TEST(TaskVolume, SpaceLeapingGivesThePictureWithoutItWithFewerSamples)
+{
+  // Leaping over transparent macro cells inside blocks: the same picture,
+  // depth bit for bit and colour up to compositing's rounding (without
+  // culling, whose results depend on when the front part's opacity
+  // arrives), in packets and one ray at a
+  // time, shaded, with NaN voxels, blocks smaller and larger than the macro
+  // cells, from outside, inside and with parallel rays; and fewer samples.
+  // A field whose visible part is a shell around a transparent core in a
+  // transparent box, as a scan's head in air, plus the fixtures' field.
+  Field shell(41, 35, 29, { 1, 1, 1 }, { 0, 0, 0 });
+  for (std::int64_t k = 0; k < 29; ++k)
+    for (std::int64_t j = 0; j < 35; ++j)
+      for (std::int64_t i = 0; i < 41; ++i)
+      {
+        const double r = std::sqrt((i - 20) * (i - 20) / 400.0 + (j - 17) * (j - 17) / 289.0 + (k - 14) * (k - 14) / 196.0);
+        shell.Values[std::size_t(i + 41 * (j + 35 * k))] = float(r < 0.85 ? 0.55 : (r < 1.0 ? 1.0 : 0.05));
+      }
+  Field nan(37, 29, 23);
+  for (std::size_t v = 0; v < nan.Values.size(); v += 97)
+    nan.Values[v] = std::nanf("");
+  std::uint64_t leapt = 0, full = 0;
+  int cases = 0, exact = 0;
+  std::uint64_t tasksLeapt = 0, tasksFull = 0;
+  double largest = 0;
+  for (const Field* f : { &shell, &nan })
+    for (const std::int64_t macroSize : { 2, 4, 8 })
+    {
+      const MacroCells macro(f->Volume, macroSize);
+      for (const float opacity : { 0.35f, 1.0f })
+      {
+        // The shell's core (0.55) visible at 0.35 opacity, hidden below 0.6 otherwise.
+        std::vector<std::array<float, 4>> t(256);
+        for (int i = 0; i < 256; ++i)
+        {
+          const float s = float(i) / 255.f;
+          const float from = opacity < 1 ? 0.3f : 0.6f;
+          t[std::size_t(i)] = { s, 1 - s, 0.5f, s < from ? 0.f : opacity * (s - from) / (1 - from) };
+        }
+        const TransferFunction tf(t, 0.0, 1.2, 1.0);
+        for (const auto& [from, parallel] : { std::pair<std::array<double, 3>, bool>{ { 30, -20, 15 }, false },
+               { { 0.5, 0.3, 0.2 }, false }, { { -25, 30, 40 }, true }, { { 0, 50.123, 0 }, true } })
+          for (const std::int64_t blockSize : { 3, 16, 64 })
+            for (const bool packets : { true, false })
+              for (const bool shade : { false, true })
+              {
+                if (shade && packets)
+                  continue;
+                const VolumeCamera camera = Looking(*f, from, parallel, 47, 31);
+                const VolumeBlocks blocks(f->Volume, blockSize);
+                TaskVolumeOptions options;
+                options.TileSize = 16;
+                options.Threads = 2;
+                options.OpacityCulling = false;
+                options.Ray.SampleDistance = 0.45;
+                options.Ray.EarlyTermination = 0.95f;
+                options.Ray.Packets = packets;
+                options.Ray.Shading = shade;
+                VolumeCounters without, with;
+                const VolumeImage a = TaskVolumeRenderer(f->Volume, blocks, tf).Render(camera, options, &without);
+                options.Ray.Leap = &macro;
+                const VolumeImage b = TaskVolumeRenderer(f->Volume, blocks, tf).Render(camera, options, &with);
+                ++cases;
+                // Every block's image is the same bit for bit; tiles that no
+                // longer list a block whose visible part misses them composite
+                // their others in another grouping (float rounding).
+                const double difference = MaxDifference(a, b);
+                largest = std::max(largest, difference);
+                ASSERT_LE(difference, 1e-6) << cases << " block " << blockSize << " macro " << macroSize
+                                            << (packets ? " packets" : "") << (shade ? " shaded" : "");
+                exact += a.Rgba == b.Rgba;
+                ASSERT_EQ(a.Depth, b.Depth) << cases;
+                // Blocks smaller than a macro cell's reach are skipped whole
+                // already, or not at all; from inside, rays may end before
+                // the transparent part.
+                const bool inside = std::abs(from[0]) < 1;
+                if (blockSize >= 2 * macroSize && !inside)
+                {
+                  EXPECT_LT(with.Samples, without.Samples) << cases << " block " << blockSize;
+                }
+                else
+                {
+                  EXPECT_LE(with.Samples, without.Samples) << cases << " block " << blockSize;
+                }
+                // Blocks' visible parts cover fewer tiles, or none.
+                EXPECT_LE(with.RenderTasks, without.RenderTasks);
+                tasksLeapt += with.RenderTasks, tasksFull += without.RenderTasks;
+                EXPECT_GT(with.Samples, 0u);
+                leapt += with.Samples, full += without.Samples;
+                // With culling on, the pictures match within what culling at
+                // 0.95 may leave out (which tasks it stops depends on timing).
+                if (blockSize == 16 && !shade)
+                {
+                  options.OpacityCulling = true;
+                  options.CullingOpacity = 0.95f;
+                  const VolumeImage c = TaskVolumeRenderer(f->Volume, blocks, tf).Render(camera, options);
+                  EXPECT_LE(MaxDifference(a, c), 0.05 + 1.0 / 255) << cases;
+                }
+              }
+      }
+    }
+  std::printf("space leaping: %d of %d pictures equal bit for bit, the others within %.3g; %.3g of the samples "
+              "taken\n", exact, cases, largest, double(leapt) / double(full));
+  EXPECT_GT(exact, cases / 2);
+  EXPECT_LT(tasksLeapt, tasksFull);
+  std::printf("render tasks %.3g of those without\n", double(tasksLeapt) / double(tasksFull));
+  EXPECT_LT(double(leapt), 0.9 * double(full));
+
+  // Controls: macro cells that claim a narrower range than their cells hold
+  // (each a single value, its minimum) leave visible samples out: the
+  // picture changes, so the comparison above can fail.
+  MacroCells lying(shell.Volume, 4);
+  lying.Max = lying.Min;
+  std::vector<std::array<float, 4>> t(256);
+  for (int i = 0; i < 256; ++i)
+    t[std::size_t(i)] = { 1, 1, 1, i < 80 ? 0.f : 0.5f };
+  const TransferFunction tf(t, 0.0, 1.2, 1.0);
+  const VolumeBlocks blocks(shell.Volume, 16);
+  TaskVolumeOptions options;
+  options.OpacityCulling = false;
+  const VolumeCamera camera = Looking(shell, { 30, -20, 15 }, false, 47, 31);
+  const VolumeImage right = TaskVolumeRenderer(shell.Volume, blocks, tf).Render(camera, options);
+  options.Ray.Leap = &lying;
+  const VolumeImage wrong = TaskVolumeRenderer(shell.Volume, blocks, tf).Render(camera, options);
+  EXPECT_GT(MaxDifference(right, wrong), 0.05) << "lying macro cells change the picture";
+  // Macro cells of another volume are refused.
+  const Field other(9, 9, 9);
+  const MacroCells foreign(other.Volume, 4);
+  options.Ray.Leap = &foreign;
+  EXPECT_THROW(TaskVolumeRenderer(shell.Volume, blocks, tf).Render(camera, options), std::invalid_argument);
 }
 
 TEST(TaskVolume, AnOpaqueFrontBlockCancelsTheBlocksBehind)

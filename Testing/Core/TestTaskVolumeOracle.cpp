@@ -43,6 +43,7 @@ struct RampScene
   std::vector<std::array<float, 4>> Table = RampTable(0.35f);
   TransferFunction Tf{ Table, 0.0, 1.2, 1.0 };
   PlainTf Plain{ Table, 0.0, 1.2, 1.0 };
+  MacroCells Macro{ F.Volume, 4 };
 };
 
 struct Scene
@@ -149,6 +150,7 @@ TEST(TaskVolumeOracle, TaskVolumeMatchesThePlainReference)
     { "parallel along an axis", { 0, 50.123, 0 }, true, 0.9 },
   };
   double largest[2] = { 0, 0 }, largestStopped[2] = { 0, 0 }; // termination 0.99, 0.9
+  std::uint64_t leapSamples = 0, fullSamples = 0;
   for (const Scene& s : scenes)
     for (bool shade : { false, true })
     {
@@ -161,6 +163,7 @@ TEST(TaskVolumeOracle, TaskVolumeMatchesThePlainReference)
         { std::pair<std::int64_t, int>{ 5, 7 }, { 8, 16 }, { 16, 64 }, { 3, 5 }, { 64, 8 } })
         for (bool packets : { true, false })
           for (float termination : { 1.0f, 0.99f, 0.9f })
+            for (bool leap : { false, true })
           {
             if (shade && packets)
               continue; // shaded rays are never packets
@@ -175,6 +178,8 @@ TEST(TaskVolumeOracle, TaskVolumeMatchesThePlainReference)
             options.Ray.EarlyTermination = termination;
             options.Ray.Packets = packets;
             options.Ray.Shading = shade;
+            // Space leaping over transparent macro cells of 4^3 cells.
+            options.Ray.Leap = leap ? &scene.Macro : nullptr;
             VolumeCounters counters;
             const VolumeImage image = TaskVolumeRenderer(scene.F.Volume, blocks, scene.Tf).Render(camera, options, &counters);
             const double error = MaxError(image, reference);
@@ -182,13 +187,18 @@ TEST(TaskVolumeOracle, TaskVolumeMatchesThePlainReference)
             double& worst = termination == 1.0f ? largest[shade] : largestStopped[termination < 0.95f];
             worst = std::max(worst, error);
             EXPECT_LE(error, allowed) << s.Name << (shade ? " shaded" : "") << " block " << blockSize << " tile "
-                                      << tileSize << (packets ? " packets" : "") << " termination " << termination;
+                                      << tileSize << (packets ? " packets" : "") << " termination " << termination
+                                      << (leap ? " space leaping" : "");
+            (leap ? leapSamples : fullSamples) += counters.Samples;
             EXPECT_GT(counters.RenderTasks, 1u) << "several blocks and tiles";
           }
     }
   std::printf("largest error against the plain reference without termination: %.3g unshaded, %.3g shaded "
               "(tolerance %.3g); with termination 0.99: %.3g (allowed %.3g), 0.9: %.3g (allowed %.3g)\n",
     largest[0], largest[1], Tolerance, largestStopped[0], Tolerance + 0.01, largestStopped[1], Tolerance + 0.1);
+  // Space leaping took fewer samples for the same pictures.
+  EXPECT_LT(double(leapSamples), 0.95 * double(fullSamples));
+  std::printf("space leaping took %.3g of the samples\n", double(leapSamples) / double(fullSamples));
 }
 
 TEST(TaskVolumeOracle, WrongPicturesFailTheTolerance)

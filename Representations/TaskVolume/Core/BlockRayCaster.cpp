@@ -34,6 +34,17 @@ BlockRayCaster::BlockRayCaster(const ScalarVolume& volume, const TransferFunctio
     Cells[a] = std::max<std::int64_t>(1, volume.Dims[a] - 1);
     WholeCells[a] = wholeCells ? (*wholeCells)[a] : volume.Offset[a] + Cells[a];
   }
+  if (options.Leap && !options.Leap->Min.empty())
+  {
+    if (options.Leap->Dims != volume.Dims)
+      throw std::invalid_argument("macro cells of another volume");
+    MacroTransparent = options.Leap->Transparent(tf);
+    if (std::find(MacroTransparent.begin(), MacroTransparent.end(), 1) != MacroTransparent.end())
+      Macro = options.Leap;
+    else
+      MacroTransparent.clear(); // nothing to leap over
+  }
+  Options.Leap = nullptr; // Macro from here on
 }
 
 namespace
@@ -68,10 +79,14 @@ struct MarchConstants
 
 /// Front to back along one ray through one block: samples kBegin..kEnd-1,
 /// until the opacity reaches stop.
+/// Only the samples kBegin + [seg[2 s], seg[2 s + 1]) for s < segments are
+/// taken (space leaping); the positions of those skipped are stepped over
+/// as the full march steps them, so the samples taken are the same to the
+/// bit.
 template <bool Shade>
 MarchResult March(const MarchConstants& c, const VolumeBlocks::Block& block,
-  const Ray& ray, std::int64_t kBegin, std::int64_t kEnd, float stop, double dt, float& r, float& g, float& b,
-  float& a, float& depth)
+  const Ray& ray, std::int64_t kBegin, const std::int32_t* seg, std::size_t segments, float stop, double dt,
+  float& r, float& g, float& b, float& a, float& depth)
 {
   MarchResult out;
   // Trilinear in the block's cells: cell index clamped to the block (the
@@ -88,7 +103,13 @@ MarchResult March(const MarchConstants& c, const VolumeBlocks::Block& block,
   }
   const std::int64_t s0 = c.Step[0], s1 = c.Step[1], s2 = c.Step[2];
   double q[3] = { ray.Start[0], ray.Start[1], ray.Start[2] };
-  for (std::int64_t k = kBegin; k < kEnd && a < stop; ++k)
+  std::int64_t k = kBegin;
+  for (std::size_t run = 0; run < segments && a < stop; ++run)
+  {
+  for (const std::int64_t runBegin = kBegin + seg[2 * run]; k < runBegin; ++k)
+    for (int d = 0; d < 3; ++d)
+      q[d] += ray.Step[d];
+  for (const std::int64_t kEnd = kBegin + seg[2 * run + 1]; k < kEnd && a < stop; ++k)
   {
     std::int64_t index = 0;
     float l[3];
@@ -142,6 +163,7 @@ MarchResult March(const MarchConstants& c, const VolumeBlocks::Block& block,
     if (!(depth < INFINITY) && s[3] >= c.SignificantOpacity)
       depth = float(double(k) * dt);
   }
+  }
   return out;
 }
 
@@ -152,6 +174,9 @@ struct BlockRay
   Ray R;
   std::int64_t KBegin = 0, KEnd = 0;
   float Stop = 1.f;
+  /// Space leaping: the samples KBegin + [RunBegin, RunEnd) that cross the
+  /// block's visible macro cells' box.
+  std::int64_t RunBegin = 0, RunEnd = 0;
 };
 
 
@@ -213,6 +238,9 @@ struct StreamedRay
 {
   BlockRay Ray;
   std::size_t Pixel;
+  /// Space leaping: runs Segment .. Segment + Segments - 1 of the stream's
+  /// run list (sample offsets from KBegin, begin and end); 0: the whole ray.
+  std::uint32_t Segment = 0, Segments = 0;
 };
 
 /// March<false> for a stream of rays, 8 lanes with AVX2: once half the
@@ -225,7 +253,8 @@ struct StreamedRay
 /// the scalar march keeps double). Results go into the tile at each ray's
 /// pixel; blank: the tile's pixels start transparent instead of as stored.
 __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants& c,
-  const VolumeBlocks::Block& block, const StreamedRay* rays, std::size_t n, double dt, TileImage& tile, bool blank)
+  const VolumeBlocks::Block& block, const StreamedRay* rays, std::size_t n, double dt, TileImage& tile, bool blank,
+  const std::int32_t* runs)
 {
   MarchResult out;
   std::int64_t cellLast[3], cellBase = 0;
@@ -239,6 +268,7 @@ __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants
                     lstop[8] = {};
   alignas(32) std::int32_t li[8] = {}, lcount[8] = {};
   std::int64_t lray[8];
+  std::uint32_t lrun[8] = {}, lrunEnd[8] = {}; // a lane's run and the end of its ray's runs
   std::size_t next = 0;
   auto load = [&](int j) {
     lray[j] = -1;
@@ -262,6 +292,12 @@ __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants
         continue;
       }
       lcount[j] = std::int32_t(sr.Ray.KEnd - sr.Ray.KBegin);
+      lrun[j] = lrunEnd[j] = 0;
+      if (sr.Segments)
+      {
+        lrun[j] = sr.Segment, lrunEnd[j] = sr.Segment + sr.Segments;
+        li[j] = runs[2 * lrun[j]], lcount[j] = runs[2 * lrun[j] + 1];
+      }
       for (int d = 0; d < 3; ++d)
       {
         q0[d][j] = float(sr.Ray.R.Start[d] - double(block.Cell0[d]));
@@ -338,6 +374,15 @@ __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants
       for (int j = 0; j < 8; ++j)
         if (!(liveBits & (1 << j)))
         {
+          if (lray[j] >= 0 && la[j] < lstop[j] && lrun[j] + 1 < lrunEnd[j])
+          {
+            // The ray's next run of samples (space leaping): same lane,
+            // same colour, the samples between skipped.
+            ++lrun[j];
+            li[j] = runs[2 * lrun[j]], lcount[j] = runs[2 * lrun[j] + 1];
+            any = true;
+            continue;
+          }
           store(j);
           load(j);
           any = any || lray[j] >= 0;
@@ -485,6 +530,96 @@ void BlockRayCaster::Render(const VolumeCamera& camera, const VolumeCamera::Fram
     xBegin = std::max(0, (*pixels)[0] - tile.X0), xEnd = std::min(tile.Width, (*pixels)[1] - tile.X0);
     yBegin = std::max(0, (*pixels)[2] - tile.Y0), yEnd = std::min(tile.Height, (*pixels)[3] - tile.Y0);
   }
+  // Space leaping: the macro cells the block's cells lie in; runs of a
+  // ray's samples outside the transparent ones.
+  const std::int64_t macro = Macro ? Macro->Size : 1;
+  std::int64_t cellFirst[3], cellLastHere[3];
+  bool leap = false;
+  if (Macro)
+  {
+    std::int64_t m0[3], m1[3];
+    for (int d = 0; d < 3; ++d)
+    {
+      cellFirst[d] = block.Cell0[d], cellLastHere[d] = std::min(block.Cell1[d], Cells[d]) - 1;
+      m0[d] = cellFirst[d] / macro, m1[d] = cellLastHere[d] / macro;
+    }
+    for (std::int64_t k = m0[2]; k <= m1[2] && !leap; ++k)
+      for (std::int64_t j = m0[1]; j <= m1[1] && !leap; ++j)
+        for (std::int64_t i = m0[0]; i <= m1[0] && !leap; ++i)
+          leap = MacroTransparent[Macro->Index(i, j, k)] != 0;
+  }
+  // The box of the block's macro cells that are not transparent: rays
+  // sample only where they cross it (one sample of margin on either side).
+  double tightLow[3] = { 0, 0, 0 }, tightHigh[3] = { 0, 0, 0 };
+  bool nothing = false; // every macro cell of the block transparent
+  if (leap)
+  {
+    std::array<std::int64_t, 3> lo{}, hi{};
+    nothing = !Macro->VisibleCells(MacroTransparent, block.Cell0, block.Cell1, lo, hi);
+    for (int d = 0; d < 3 && !nothing; ++d)
+    {
+      tightLow[d] = Volume.Origin[d] + Volume.Spacing[d] * double(Volume.Offset[d] + lo[d]);
+      tightHigh[d] = Volume.Origin[d] + Volume.Spacing[d] * double(Volume.Offset[d] + std::min(hi[d], Volume.Dims[d] - 1));
+    }
+  }
+  thread_local std::vector<std::int32_t> runs; // (begin, end) sample offsets from KBegin
+  runs.clear();
+  // Appends the ray's runs of samples outside transparent macro cells
+  // (walking the macro cells it crosses, Amanatides-Woo in units of samples;
+  // where this puts a sample on a macro cell face differently from the
+  // march, the macro cells' one vertex of margin covers it); returns how many.
+  std::int64_t macroStride[3] = { 1, Macro ? Macro->Count[0] : 0, Macro ? Macro->Count[0] * Macro->Count[1] : 0 };
+  auto split = [&](const BlockRay& ray) {
+    const std::int64_t n = ray.RunEnd;
+    const std::size_t first = runs.size();
+
+    double next[3], delta[3];
+    std::int64_t m[3], mEnd[3], mStep[3], index = 0;
+    const double j0 = double(ray.RunBegin);
+    for (int d = 0; d < 3; ++d)
+    {
+      const double p = ray.R.Start[d] + j0 * ray.R.Step[d], s = ray.R.Step[d];
+      // The cell of the first sample, clamped into the block as the march does.
+      const std::int64_t cell = Flat[d]
+        ? 0
+        : std::min(std::int64_t(std::max(p, double(cellFirst[d]))), cellLastHere[d]);
+      m[d] = cell / macro;
+      index += m[d] * macroStride[d];
+      next[d] = INFINITY, delta[d] = INFINITY, mStep[d] = 0, mEnd[d] = m[d];
+      // The sample (as a real index) where the ray crosses into the next
+      // macro cell along d, for macro cells that lie in the block.
+      if (s > 0 && (m[d] + 1) * macro <= cellLastHere[d])
+      {
+        next[d] = j0 + (double((m[d] + 1) * macro) - p) / s, delta[d] = double(macro) / s, mStep[d] = 1;
+        mEnd[d] = cellLastHere[d] / macro;
+      }
+      else if (s < 0 && m[d] * macro > cellFirst[d])
+      {
+        next[d] = j0 + (double(m[d] * macro) - p) / s, delta[d] = -double(macro) / s, mStep[d] = -1;
+        mEnd[d] = cellFirst[d] / macro;
+      }
+    }
+    for (std::int64_t j = ray.RunBegin; j < n;)
+    {
+      const int d = next[0] <= next[1] ? (next[0] <= next[2] ? 0 : 2) : (next[1] <= next[2] ? 1 : 2);
+      // Samples up to the crossing stay in this macro cell.
+      const std::int64_t end = next[d] < double(n) ? std::max(j, std::int64_t(next[d]) + 1) : n;
+      if (end > j && !MacroTransparent[std::size_t(index)])
+      {
+        if (runs.size() > first && runs.back() == j)
+          runs.back() = std::int32_t(end);
+        else
+          runs.push_back(std::int32_t(j)), runs.push_back(std::int32_t(end));
+      }
+      j = end;
+      if (j >= n)
+        break;
+      m[d] += mStep[d];
+      index += mStep[d] * macroStride[d];
+      next[d] = m[d] == mEnd[d] ? INFINITY : next[d] + delta[d];
+    }
+    return std::uint32_t((runs.size() - first) / 2);
+  };
   // The ray o + t dir inside the block for t in [t0, t1): its samples, or
   // false when it takes none.
   auto finish = [&](const double o[3], const double dir[3], double t0, double t1, BlockRay& out) {
@@ -519,6 +654,29 @@ void BlockRayCaster::Render(const VolumeCamera& camera, const VolumeCamera::Fram
       { dt * step[0], dt * step[1], dt * step[2] }, { float(dir[0]), float(dir[1]), float(dir[2]) } };
     out.KBegin = kBegin;
     out.KEnd = kEnd;
+    out.RunBegin = 0, out.RunEnd = kEnd - kBegin;
+    if (leap)
+    {
+      if (nothing)
+        return false;
+      double ta = t0, tb = t1;
+      for (int a = 0; a < 3; ++a)
+        if (dir[a] != 0)
+        {
+          const double inverse = 1.0 / dir[a];
+          double a0 = (tightLow[a] - o[a]) * inverse, a1 = (tightHigh[a] - o[a]) * inverse;
+          if (a0 > a1)
+            std::swap(a0, a1);
+          ta = std::max(ta, a0), tb = std::min(tb, a1);
+        }
+      if (!(tb >= ta))
+        return false; // the ray misses the visible part
+      // One sample of margin on either side.
+      out.RunBegin = std::max<std::int64_t>(0, std::int64_t(ta * inverseDt) - 1 - kBegin);
+      out.RunEnd = std::min<std::int64_t>(kEnd - kBegin, std::int64_t(tb * inverseDt) + 2 - kBegin);
+      if (out.RunEnd <= out.RunBegin)
+        return false;
+    }
     return true;
   };
   auto stopAt = [&](int x, int y) {
@@ -568,9 +726,19 @@ void BlockRayCaster::Render(const VolumeCamera& camera, const VolumeCamera::Fram
     if (!blank)
       r = tile.Rgba[4 * p], g = tile.Rgba[4 * p + 1], bl = tile.Rgba[4 * p + 2], al = tile.Rgba[4 * p + 3],
       depth = tile.Depth[p];
+    std::int32_t whole[2] = { 0, std::int32_t(ray.KEnd - ray.KBegin) };
+    const std::int32_t* seg = whole;
+    std::size_t segments = 1;
+    if (leap)
+    {
+      runs.clear();
+      if (!(segments = split(ray)))
+        return none(x, y); // every sample in transparent macro cells
+      seg = runs.data();
+    }
     const MarchResult m = Options.Shading
-      ? March<true>(march, block, ray.R, ray.KBegin, ray.KEnd, ray.Stop, dt, r, g, bl, al, depth)
-      : March<false>(march, block, ray.R, ray.KBegin, ray.KEnd, ray.Stop, dt, r, g, bl, al, depth);
+      ? March<true>(march, block, ray.R, ray.KBegin, seg, segments, ray.Stop, dt, r, g, bl, al, depth)
+      : March<false>(march, block, ray.R, ray.KBegin, seg, segments, ray.Stop, dt, r, g, bl, al, depth);
     samples += m.Samples, nans += m.Nans, gradients += m.Gradients;
     tile.Rgba[4 * p] = r, tile.Rgba[4 * p + 1] = g, tile.Rgba[4 * p + 2] = bl, tile.Rgba[4 * p + 3] = al;
     tile.Depth[p] = depth;
@@ -591,7 +759,12 @@ void BlockRayCaster::Render(const VolumeCamera& camera, const VolumeCamera::Fram
     // Every ray of the tile that takes a sample here, then one stream.
     thread_local std::vector<StreamedRay> stream;
     stream.clear();
-    auto add = [&](int x, int y, bool found, const StreamedRay& sr) {
+    auto add = [&](int x, int y, bool found, StreamedRay& sr) {
+      if (found && leap)
+      {
+        sr.Segment = std::uint32_t(runs.size() / 2);
+        found = (sr.Segments = split(sr.Ray)) > 0;
+      }
       if (found)
       {
         stream.push_back(sr);
@@ -631,7 +804,7 @@ void BlockRayCaster::Render(const VolumeCamera& camera, const VolumeCamera::Fram
         add(x, y, setup(x, y, sr.Ray), sr);
       }
     }
-    const MarchResult m = MarchStream(march, block, stream.data(), stream.size(), dt, tile, blank);
+    const MarchResult m = MarchStream(march, block, stream.data(), stream.size(), dt, tile, blank, runs.data());
     samples += m.Samples, nans += m.Nans;
   }
   else

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "FrontOpacity.h"
+#include "MacroCells.h"
 #include "TileImage.h"
 #include "TransferFunction.h"
 #include "VolumeBlocks.h"
@@ -26,6 +27,12 @@ struct RayCastOptions
   /// CPU has it (false: one ray at a time, the reference the packets are
   /// tested against).
   bool Packets = true;
+  /// Space leaping inside blocks: the volume's macro cells (built from the
+  /// same volume; null: none). Each caster tests them against its transfer
+  /// function once and marches each ray only through the runs of its
+  /// samples outside transparent macro cells: the same picture, bit for
+  /// bit, with fewer samples.
+  const MacroCells* Leap = nullptr;
 };
 
 /// Ray casts one block into one tile: along each pixel's ray, the samples
@@ -63,6 +70,8 @@ private:
   double InverseSpacing[3];
   bool Flat[3];                ///< an axis of one vertex: no interpolation along it
   std::int64_t Stride[3], Step[3], Cells[3], WholeCells[3];
+  const MacroCells* Macro = nullptr;          ///< Options.Leap when some macro cell is transparent
+  std::vector<std::uint8_t> MacroTransparent; ///< per macro cell, against Tf
 };
 
 } // namespace raysuite::tv

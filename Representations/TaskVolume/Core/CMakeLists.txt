@@ -5,6 +5,7 @@ add_library(RaySuiteTaskVolumeCore STATIC
   BlockRayCaster.cpp
   BoxVisibilityOrder.cpp
   IdleCoreWorker.cpp
+  MacroCells.cpp
   BrickFile.cpp
   RankExchange.cpp
   RankGroup.cpp

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "TaskVolumeRenderer.h"
 
+#include "MacroCells.h"
+
 #include "BoxVisibilityOrder.h"
 #include "IdleCoreWorker.h"
 #include "RankExchange.h"
@@ -37,7 +39,12 @@ struct BlockSummary
   std::int32_t Rank, LocalId;
   std::int64_t Index[3], EndCell[3]; ///< global block coordinates; global cell after its last
   double Low[3], High[3];
+  /// Space leaping: the box of the block's macro cells that are not
+  /// transparent (its whole box without leaping), for its screen rectangle;
+  /// Hidden: all of them transparent.
+  double VisibleLow[3], VisibleHigh[3];
   float Min, Max;
+  std::int32_t Hidden;
 };
 
 /// What every rank learns of every rank (the grid of an empty piece is unknown).
@@ -154,6 +161,7 @@ VolumeImage TaskVolumeRenderer::Reference(const ScalarVolume& volume, const Tran
   const VolumeBlocks one(volume, std::max({ volume.Dims[0], volume.Dims[1], volume.Dims[2] }));
   RayCastOptions scalar = options;
   scalar.Packets = false; // one ray at a time: the reference of the packets too
+  scalar.Leap = nullptr;   // and every sample taken
   const BlockRayCaster caster(volume, tf, scalar);
   const auto frame = camera.MakeFrame();
   TileImage tile;
@@ -190,17 +198,39 @@ void TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVolumeOpti
   {
     std::vector<BlockSummary>& mine = Ranks ? held.Mine : all;
     mine.resize(Blocks.Blocks.size());
-    for (std::size_t b = 0; b < mine.size(); ++b)
+    const MacroCells* macro = Bricks || !options.SkipEmptyBlocks ? nullptr : options.Ray.Leap;
+    std::vector<std::uint8_t> transparent;
+    if (macro && !macro->Min.empty())
     {
+      if (macro->Dims != Volume.Dims)
+        throw std::invalid_argument("macro cells of another volume");
+      transparent = macro->Transparent(Tf);
+    }
+    tbb::parallel_for(std::size_t(0), mine.size(), [&](std::size_t b) {
       const auto& block = Blocks.Blocks[b];
       BlockSummary& s = mine[b];
-      s.Rank = rank, s.LocalId = std::int32_t(b), s.Min = block.Min, s.Max = block.Max;
+      s.Rank = rank, s.LocalId = std::int32_t(b), s.Min = block.Min, s.Max = block.Max, s.Hidden = 0;
       for (int a = 0; a < 3; ++a)
       {
         s.Index[a] = block.Index[a], s.Low[a] = block.Low[a], s.High[a] = block.High[a];
+        s.VisibleLow[a] = block.Low[a], s.VisibleHigh[a] = block.High[a];
         s.EndCell[a] = (Bricks ? Bricks->Volume(b).Offset[a] : Volume.Offset[a]) + block.Cell1[a];
       }
-    }
+      std::array<std::int64_t, 3> lo{}, hi{};
+      if (!transparent.empty() && block.Min <= block.Max && !Tf.Transparent(block.Min, block.Max))
+      {
+        if (!macro->VisibleCells(transparent, block.Cell0, block.Cell1, lo, hi))
+          s.Hidden = 1;
+        else
+          for (int a = 0; a < 3; ++a)
+          {
+            // As BlockRayCaster's box of the same cells.
+            s.VisibleLow[a] = Volume.Origin[a] + Volume.Spacing[a] * double(Volume.Offset[a] + lo[a]);
+            s.VisibleHigh[a] =
+              Volume.Origin[a] + Volume.Spacing[a] * double(Volume.Offset[a] + std::min(hi[a], Volume.Dims[a] - 1));
+          }
+      }
+    });
     if (Ranks)
     {
       std::vector<RankSummary> grids(static_cast<std::size_t>(size));
@@ -230,7 +260,10 @@ void TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVolumeOpti
   std::unique_ptr<BlockRayCaster> inMemory;
   std::vector<std::unique_ptr<BlockRayCaster>> brickCasters(Bricks ? Blocks.Blocks.size() : 0);
   auto makeCaster = [&](const ScalarVolume& v) {
-    return std::make_unique<BlockRayCaster>(v, Tf, options.Ray, &wholeCells, &table);
+    RayCastOptions ray = options.Ray;
+    if (Bricks)
+      ray.Leap = nullptr; // macro cells are of a volume in memory, not of bricks
+    return std::make_unique<BlockRayCaster>(v, Tf, ray, &wholeCells, &table);
   };
   if (!Bricks)
     inMemory = makeCaster(Volume);
@@ -298,7 +331,7 @@ void TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVolumeOpti
   {
     const BlockSummary& block = all[b];
     const bool local = block.Rank == rank;
-    if (options.SkipEmptyBlocks && (!(block.Min <= block.Max) || Tf.Transparent(block.Min, block.Max)))
+    if (options.SkipEmptyBlocks && (!(block.Min <= block.Max) || block.Hidden || Tf.Transparent(block.Min, block.Max)))
     {
       total.BlocksSkippedEmpty += local;
       continue;
@@ -309,7 +342,7 @@ void TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVolumeOpti
     {
       double rel[3];
       for (int a = 0; a < 3; ++a)
-        rel[a] = ((c >> a & 1) ? block.High[a] : block.Low[a]) - camera.Position[a];
+        rel[a] = ((c >> a & 1) ? block.VisibleHigh[a] : block.VisibleLow[a]) - camera.Position[a];
       const double z = rel[0] * frame.Forward[0] + rel[1] * frame.Forward[1] + rel[2] * frame.Forward[2];
       const double u = rel[0] * frame.Right[0] + rel[1] * frame.Right[1] + rel[2] * frame.Right[2];
       const double v = rel[0] * frame.Up[0] + rel[1] * frame.Up[1] + rel[2] * frame.Up[2];

@@ -31,6 +31,8 @@ public:
   /// Whether every value in [low, high] is fully transparent.
   bool Transparent(double low, double high) const;
   int GetSize() const { return Size; }
+  /// Opacity of entry i (per unit length, not premultiplied).
+  float Opacity(int i) const { return Table[std::size_t(i)][3]; }
   double GetLow() const { return Low; }
   double GetScale() const { return Scale; }
 
