@@ -98,6 +98,8 @@ raysuite_add_python_test(gui.ParticleNeighborhoods LABELS gui
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_gui.py")
 raysuite_add_python_test(gui.EveryPartOnValidData LABELS gui
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_gui_everything.py")
+raysuite_add_python_test(gui.VideoStreamToolbar LABELS gui video
+  COMMAND ${RAYSUITE_PYTHON} "${py}/test_gui_video_stream.py" $<TARGET_FILE:raysuite-video-client>)
 raysuite_add_python_test(gui.LdiBranchesPanel LABELS gui
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_gui_ldi_panel.py")
 raysuite_add_python_test(gui.TaskVolume LABELS gui

@@ -24,6 +24,7 @@ stream, so use ``tile_per_rank=False`` for a browser on a multi-rank server.
 import json
 import math
 import os
+import sys
 import time
 
 from paraview import servermanager as _sm
@@ -195,6 +196,54 @@ def stream_view(view, port=0, address="127.0.0.1", token="", codec="h264", bitra
         print("raysuite_video: streaming at %s%s" % (stream.url, "" if stream.token else " (no token: loopback only)"),
               flush=True)
     return stream
+
+
+# The GUI's Video Streaming toolbar (Plugins/VideoDelivery/Qt) drives one
+# stream through these: the same ViewStream as stream_view.
+_gui_stream = None
+_GUI_GROUP, _GUI_NAME = "raysuite_streams", "GUIStream"
+
+
+def gui_start(view=None, connection_file=""):
+    """Starts streaming `view` (default: the active view) for the GUI's toolbar;
+    registers the stream's proxy as raysuite_streams/GUIStream (where the
+    toolbar reads its URL). A failure is reported, not raised."""
+    global _gui_stream
+    from paraview.simple import GetActiveView, Render
+    if _gui_stream is not None:
+        return _gui_stream
+    view = view or GetActiveView()
+    try:
+        if view is None or not view.IsA("vtkSMRenderViewProxy"):
+            raise RuntimeError("make a render view active first")
+        _gui_stream = stream_view(view, connection_file=connection_file, quiet=True)
+    except (RuntimeError, ValueError) as e:
+        print("raysuite_video: could not start streaming: %s" % e, file=sys.stderr, flush=True)
+        return None
+    _sm.ProxyManager().RegisterProxy(_GUI_GROUP, _GUI_NAME, _gui_stream.proxy)
+    Render(view)
+    _gui_stream.push()
+    print("raysuite_video: streaming at %s" % _gui_stream.url, flush=True)
+    return _gui_stream
+
+
+def gui_tick():
+    """One tick of the toolbar's timer: the clients' input applied, the picture pushed."""
+    from paraview.simple import Render
+    if _gui_stream is None:
+        return False
+    if _gui_stream.apply_input():
+        Render(_gui_stream.view)
+    _gui_stream.push()
+    return True
+
+
+def gui_stop():
+    global _gui_stream
+    if _gui_stream is not None:
+        _gui_stream.close()
+        _sm.ProxyManager().UnRegisterProxy(_GUI_GROUP, _GUI_NAME, _gui_stream.proxy)
+        _gui_stream = None
 
 
 def read_connection_file(path):

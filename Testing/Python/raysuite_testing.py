@@ -283,16 +283,18 @@ def gui_environment(work_dir):
     return dict(os.environ, XDG_CONFIG_HOME=config, RAYSUITE_WORK_DIR=work_dir)
 
 
-def run_gui_script(script, report):
+def run_gui_script(script, report, env=None):
     """Runs script (in this folder) inside the ParaView GUI (paraview
-    --script=... --exit), retried on X start-up failures; the script writes
-    WORK_DIR/report, a JSON object with "ok" (and "error"). Returns it."""
+    --script=... --exit; env: more environment variables), retried on X
+    start-up failures; the script writes WORK_DIR/report, a JSON object with
+    "ok" (and "error"). Returns it."""
     here = os.path.dirname(os.path.abspath(__file__))
     path = os.path.join(WORK_DIR, report)
     if os.path.exists(path):
         os.remove(path)
     text = run_logged(XVFB + ["paraview", "--script=" + os.path.join(here, script), "--exit"],
-                      os.path.join(WORK_DIR, "paraview.log"), timeout=240, env=gui_environment(WORK_DIR))
+                      os.path.join(WORK_DIR, "paraview.log"), timeout=240,
+                      env=dict(gui_environment(WORK_DIR), **(env or {})))
     check(os.path.exists(path), "the GUI did not run %s:\n%s" % (script, text[-3000:]))
     result = json.load(open(path))
     check(result["ok"], "%s failed inside the GUI:\n%s\n%s" % (script, result.get("error"), text[-2000:]))
