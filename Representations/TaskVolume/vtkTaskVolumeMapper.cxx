@@ -337,6 +337,7 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   camera.ViewAngle = cam->GetViewAngle();
   camera.Parallel = cam->GetParallelProjection() != 0;
   camera.ParallelScale = cam->GetParallelScale();
+  cam->GetWindowCenter(camera.WindowCenter); // tiles of a screenshot larger than the view
   camera.Width = width;
   camera.Height = height;
 
@@ -412,39 +413,69 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
     return report(); // another rank draws the picture
 
   // Premultiplied colour in bytes; depth of the first significant sample in
-  // the window's depth range (1 where nothing was significant).
+  // the window's depth range (1 where nothing was significant); only over
+  // the rectangle of the pixels that show something (a byte of opacity),
+  // and only that rectangle goes to the quad, drawn in a viewport of its own
+  // (a 1080p picture of a head covers some 40% of the window: the rest was
+  // converted and uploaded for nothing).
   vtkMatrix4x4* projection = cam->GetCompositeProjectionTransformMatrix(renderer->GetTiledAspectRatio(), -1, 1);
-  const std::size_t pixels = std::size_t(width) * std::size_t(height);
-  in.Rgba.resize(4 * pixels);
-  in.Depth.resize(pixels);
   const VolumeCamera::Frame frame = camera.MakeFrame();
   double m[16];
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c)
       m[4 * r + c] = projection->GetElement(r, c);
-  // Rows in parallel: on one thread this pass alone took a fifth of a
-  // 1080p frame. Colour rounds half up (the values are in [0, 1]). The
-  // rectangle of visible pixels is all the quad needs to draw.
+  // 1. The rectangle, rows in parallel (alpha only).
   struct Covered
   {
     int X0 = INT_MAX, X1 = INT_MIN, Y0 = INT_MAX, Y1 = INT_MIN;
   };
   tbb::enumerable_thread_specific<Covered> covered;
+  // Alpha rounds to a byte above 0 from here (255 a + 0.5 >= 1).
+  const float visible = 0.5f / 255.f;
   tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& rows) {
     Covered& mine = covered.local();
     for (int y = rows.begin(); y < rows.end(); ++y)
-      for (int x = 0; x < width; ++x)
+    {
+      const float* alpha = &picture.Rgba[4 * std::size_t(y) * std::size_t(width) + 3];
+      int first = 0, last = width - 1;
+      while (first < width && !(alpha[4 * std::size_t(first)] >= visible))
+        ++first;
+      if (first == width)
+        continue;
+      while (!(alpha[4 * std::size_t(last)] >= visible))
+        --last;
+      mine.X0 = std::min(mine.X0, first), mine.X1 = std::max(mine.X1, last + 1);
+      mine.Y0 = std::min(mine.Y0, y), mine.Y1 = std::max(mine.Y1, y + 1);
+    }
+  });
+  int rectangle[4] = { INT_MAX, INT_MIN, INT_MAX, INT_MIN };
+  for (const Covered& c : covered)
+    rectangle[0] = std::min(rectangle[0], c.X0), rectangle[1] = std::max(rectangle[1], c.X1),
+    rectangle[2] = std::min(rectangle[2], c.Y0), rectangle[3] = std::max(rectangle[3], c.Y1);
+  if (rectangle[1] <= rectangle[0] || rectangle[3] <= rectangle[2])
+  {
+    converted = Clock::now();
+    return report(); // transparent everywhere: nothing to draw
+  }
+  // 2. Bytes and depths of the rectangle, rows in parallel. Colour rounds
+  // half up (the values are in [0, 1]).
+  const int cw = rectangle[1] - rectangle[0], ch = rectangle[3] - rectangle[2];
+  const std::size_t pixels = std::size_t(cw) * std::size_t(ch);
+  in.Rgba.resize(4 * pixels);
+  in.Depth.resize(pixels);
+  tbb::parallel_for(tbb::blocked_range<int>(0, ch), [&](const tbb::blocked_range<int>& rows) {
+    for (int row = rows.begin(); row < rows.end(); ++row)
+      for (int col = 0; col < cw; ++col)
       {
+        const int x = rectangle[0] + col, y = rectangle[2] + row;
         const std::size_t p = std::size_t(y) * std::size_t(width) + std::size_t(x);
+        const std::size_t q = std::size_t(row) * std::size_t(cw) + std::size_t(col);
         for (int c = 0; c < 4; ++c)
-          in.Rgba[4 * p + std::size_t(c)] =
+          in.Rgba[4 * q + std::size_t(c)] =
             static_cast<unsigned char>(255.f * std::clamp(picture.Rgba[4 * p + std::size_t(c)], 0.f, 1.f) + 0.5f);
         // Nothing significant: at the far plane, or (distributed) just before
         // it, so that IceT's depth compositing keeps the faint colour.
-        if (in.Rgba[4 * p + 3] > 0)
-          mine.X0 = std::min(mine.X0, x), mine.X1 = std::max(mine.X1, x + 1), mine.Y0 = std::min(mine.Y0, y),
-          mine.Y1 = std::max(mine.Y1, y + 1);
-        float depth = distributed && in.Rgba[4 * p + 3] > 0 ? 1.f - 1e-6f : 1.f;
+        float depth = distributed && in.Rgba[4 * q + 3] > 0 ? 1.f - 1e-6f : 1.f;
         if (picture.Depth[p] < INFINITY)
         {
           double o[3], d[3];
@@ -455,15 +486,23 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
           const double w = m[12] * point[0] + m[13] * point[1] + m[14] * point[2] + m[15];
           depth = float(std::clamp(0.5 * z / w + 0.5, 0.0, 1.0));
         }
-        in.Depth[p] = depth;
+        in.Depth[q] = depth;
       }
   });
-  int rectangle[4] = { INT_MAX, INT_MIN, INT_MAX, INT_MIN };
-  for (const Covered& c : covered)
-    rectangle[0] = std::min(rectangle[0], c.X0), rectangle[1] = std::max(rectangle[1], c.X1),
-    rectangle[2] = std::min(rectangle[2], c.Y0), rectangle[3] = std::max(rectangle[3], c.Y1);
   converted = Clock::now();
-  if (!in.Quad.Draw(renderer, width, height, in.Rgba.data(), in.Depth.data(), rectangle))
+  // The rectangle's picture over the rectangle alone: a viewport of its size
+  // where it lies in the renderer's (the quad covers its viewport).
+  bool drawn = false;
+  if (auto* window = vtkOpenGLRenderWindow::SafeDownCast(renderer->GetRenderWindow()))
+  {
+    vtkOpenGLState* state = window->GetState();
+    vtkOpenGLState::ScopedglViewport viewport(state);
+    int size[2], origin[2];
+    renderer->GetTiledSizeAndOrigin(&size[0], &size[1], &origin[0], &origin[1]);
+    state->vtkglViewport(origin[0] + rectangle[0], origin[1] + rectangle[2], cw, ch);
+    drawn = in.Quad.Draw(renderer, cw, ch, in.Rgba.data(), in.Depth.data());
+  }
+  if (!drawn)
     vtkErrorMacro("Task Volume: the compositing shader did not compile.");
   report();
 }
