@@ -991,3 +991,47 @@ TEST(TileImagePool, ImagesGivenBackOnOneThreadAreTakenOnAnother)
   pool.Give(nullptr);
   EXPECT_EQ(pool.Size(), pool.Made()) << "nothing is no image";
 }
+
+// A screenshot larger than the view renders tiles (VTK's window-to-image
+// magnification): each tile a narrower angle and a shifted window centre.
+// The tiles must assemble the whole picture; without the window centre
+// every tile would be the middle of the picture (issue 24's GUI montage).
+TEST(TaskVolume, TiledWindowsAssembleTheWholePicture)
+{
+  const Field f(37, 29, 23);
+  const TransferFunction tf = Ramp(0.35f);
+  const VolumeBlocks blocks(f.Volume, 8);
+  const TaskVolumeRenderer renderer(f.Volume, blocks, tf);
+  TaskVolumeOptions options;
+  options.Ray.SampleDistance = 0.6;
+  options.TileSize = 8;
+  const int m = 2, w = 20, h = 15;
+  for (bool parallel : { false, true })
+  {
+    const VolumeCamera whole = Looking(f, { 40, -25, 18 }, parallel, m * w, m * h);
+    const VolumeImage full = renderer.Render(whole, options);
+    double largest = 0, unshifted = 0;
+    for (int j = 0; j < m; ++j)
+      for (int i = 0; i < m; ++i)
+      {
+        VolumeCamera tile = whole;
+        tile.Width = w, tile.Height = h;
+        tile.ViewAngle = 2 * std::atan(std::tan(whole.ViewAngle * M_PI / 360) / m) * 180 / M_PI;
+        tile.ParallelScale = whole.ParallelScale / m;
+        const VolumeImage centred = renderer.Render(tile, options);
+        tile.WindowCenter[0] = 2 * i - m + 1, tile.WindowCenter[1] = 2 * j - m + 1;
+        const VolumeImage image = renderer.Render(tile, options);
+        for (int y = 0; y < h; ++y)
+          for (int x = 0; x < w; ++x)
+            for (int c = 0; c < 4; ++c)
+            {
+              const float expected = full.Rgba[std::size_t(4 * ((j * h + y) * full.Width + i * w + x) + c)];
+              const std::size_t at = std::size_t(4 * (y * w + x) + c);
+              largest = std::max(largest, double(std::abs(image.Rgba[at] - expected)));
+              unshifted = std::max(unshifted, double(std::abs(centred.Rgba[at] - expected)));
+            }
+      }
+    EXPECT_LE(largest, 1e-5) << (parallel ? "parallel" : "perspective");
+    EXPECT_GT(unshifted, 0.05) << "negative control: the tiles without their window centre";
+  }
+}

@@ -27,6 +27,27 @@ def counters(display):
 AGAINST_PARAVIEW = dict(rmse_tol=4.0, pixel_tol=24, max_bad_fraction=0.01)
 
 
+# A screenshot twice the view's size (rendered in tiles) against the same
+# view rendered at that size: measured RMSE 0.12, largest difference 1.
+MAGNIFIED_TOLERANCE = dict(rmse_tol=0.5, pixel_tol=4, max_bad_fraction=0.001)
+
+
+def check_magnified_screenshot(view):
+    """ParaView renders a screenshot larger than the view in tiles (a shifted
+    window per tile): the picture must equal the view rendered at that size."""
+    direct_png = os.path.join(rt.WORK_DIR, "task_volume_direct.png")
+    pvs.SaveScreenshot(direct_png, view, ImageResolution=[400, 300])
+    view.ViewSize = [200, 150]
+    magnified = os.path.join(rt.WORK_DIR, "task_volume_magnified.png")
+    pvs.SaveScreenshot(magnified, view, ImageResolution=[400, 300])
+    view.ViewSize = [400, 300]
+    result = compare_images.compare(magnified, direct_png, **MAGNIFIED_TOLERANCE)
+    print("screenshot at twice the view's size vs the view at that size:", result.message)
+    rt.check(result.passed, "a magnified screenshot differs (each tile the middle of the picture?): %s"
+             % result.message)
+    compare_images.assert_rejects_wrong_pictures(direct_png, **MAGNIFIED_TOLERANCE)
+
+
 def main():
     os.makedirs(rt.WORK_DIR, exist_ok=True)
     pvs.LoadPlugin(rt.plugin_path("RaySuiteTaskVolume"), remote=False, ns=globals())
@@ -59,6 +80,7 @@ def main():
     shaded = counters(display)
     rt.check(shaded["gradients"] > 0, "shading on computes gradients: %s" % shaded)
     display.Shade = 0
+    check_magnified_screenshot(view)
 
     # A transfer function transparent below 80% of the range: the
     # blocks holding only such values are never rendered.

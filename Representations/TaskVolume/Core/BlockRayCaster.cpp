@@ -192,10 +192,11 @@ __attribute__((target("avx2"))) bool RaysOf4(const VolumeCamera& camera, const V
 {
   const __m256d px = _mm256_add_pd(_mm256_set_pd(x + 3, x + 2, x + 1, x), _mm256_set1_pd(0.5));
   const __m256d u = _mm256_mul_pd(
-    _mm256_mul_pd(_mm256_sub_pd(_mm256_mul_pd(px, _mm256_set1_pd(f.PixelWidth)), _mm256_set1_pd(1.0)),
+    _mm256_mul_pd(_mm256_add_pd(_mm256_sub_pd(_mm256_mul_pd(px, _mm256_set1_pd(f.PixelWidth)), _mm256_set1_pd(1.0)),
+                    _mm256_set1_pd(f.CenterU)),
       _mm256_set1_pd(f.HalfHeight)),
     _mm256_set1_pd(f.Aspect));
-  const double v = ((y + 0.5) * f.PixelHeight - 1) * f.HalfHeight;
+  const double v = ((y + 0.5) * f.PixelHeight - 1 + f.CenterV) * f.HalfHeight;
   __m256d vo[3], vd[3], n = _mm256_setzero_pd();
   for (int a = 0; a < 3; ++a)
   {

@@ -351,8 +351,8 @@ void TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVolumeOpti
         everywhere = true; // the block reaches behind the eye
         break;
       }
-      const double px = ((camera.Parallel ? u : u / z) / (frame.HalfHeight * frame.Aspect) + 1) * 0.5 * camera.Width;
-      const double py = ((camera.Parallel ? v : v / z) / frame.HalfHeight + 1) * 0.5 * camera.Height;
+      double px, py;
+      camera.PlaneToPixel(frame, camera.Parallel ? u : u / z, camera.Parallel ? v : v / z, px, py);
       x0 = std::min(x0, px), x1 = std::max(x1, px), y0 = std::min(y0, py), y1 = std::max(y1, py);
     }
     int i0 = 0, i1 = tx - 1, j0 = 0, j1 = ty - 1;

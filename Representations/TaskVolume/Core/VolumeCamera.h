@@ -18,6 +18,10 @@ struct VolumeCamera
   double ViewAngle = 30;      ///< vertical, degrees
   bool Parallel = false;
   double ParallelScale = 1;   ///< half height (parallel)
+  /// VTK's window centre: the image window shifted by this many half
+  /// widths / heights. ParaView's screenshots larger than the view render
+  /// tiles this way (a narrower angle, a shifted window per tile).
+  double WindowCenter[2] = { 0, 0 };
   int Width = 1, Height = 1;
 
   struct Frame
@@ -25,6 +29,7 @@ struct VolumeCamera
     double Forward[3], Right[3], Up[3];
     double HalfHeight, Aspect;
     double PixelWidth, PixelHeight; ///< 2 / Width, 2 / Height
+    double CenterU, CenterV;        ///< WindowCenter
   };
 
   Frame MakeFrame() const
@@ -58,16 +63,27 @@ struct VolumeCamera
     f.Aspect = double(Width) / double(Height);
     f.PixelWidth = 2.0 / double(Width);
     f.PixelHeight = 2.0 / double(Height);
+    f.CenterU = WindowCenter[0];
+    f.CenterV = WindowCenter[1];
     if (!(f.HalfHeight > 0) || !std::isfinite(f.HalfHeight))
       throw std::invalid_argument("camera view angle or parallel scale must be positive");
     return f;
   }
 
+  /// The pixel coordinates (in pixels, 0.5 at the first pixel's centre) of
+  /// a point at (u, v) on the image plane at distance 1 (perspective: u / z,
+  /// v / z of the point in the camera frame; parallel: u, v): Ray's inverse.
+  void PlaneToPixel(const Frame& f, double u, double v, double& px, double& py) const
+  {
+    px = (u / (f.HalfHeight * f.Aspect) - f.CenterU + 1) * 0.5 * Width;
+    py = (v / f.HalfHeight - f.CenterV + 1) * 0.5 * Height;
+  }
+
   /// The ray through pixel (x, y): origin o, unit direction d.
   void Ray(const Frame& f, int x, int y, double o[3], double d[3]) const
   {
-    const double u = ((x + 0.5) * f.PixelWidth - 1) * f.HalfHeight * f.Aspect;
-    const double v = ((y + 0.5) * f.PixelHeight - 1) * f.HalfHeight;
+    const double u = ((x + 0.5) * f.PixelWidth - 1 + f.CenterU) * f.HalfHeight * f.Aspect;
+    const double v = ((y + 0.5) * f.PixelHeight - 1 + f.CenterV) * f.HalfHeight;
     double n = 0;
     for (int a = 0; a < 3; ++a)
     {
