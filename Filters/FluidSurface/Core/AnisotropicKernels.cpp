@@ -343,44 +343,72 @@ KernelOutput AnisotropicKernels::Compute(
   return out;
 }
 
-KernelSummary AnisotropicKernels::Compute(
-  const KernelInput& in, const KernelSettings& s, const KernelArrays& results, const RankReduction& ranks)
+namespace
 {
-  const std::size_t n = in.Count;
-  KernelSummary out;
-  StepClock clock(out.StepSeconds);
-  auto rowOf = [&results](std::size_t i) { return results.Row ? results.Row[i] : std::int64_t(i); };
-  // Ghosted: this rank holds its own particles and ghosts around them and
-  // works on all of them; ranks only reduce. Else it works on all it holds.
-  const bool ghosted = in.Owned != KernelInput::AllOwned;
-  auto own = [&in](std::size_t i) { return i < in.Owned; };
+/// What every phase needs to know about the run: the input, the settings,
+/// the ranks and whether this rank holds ghosts.
+struct RunContext
+{
+  const KernelInput& In;
+  const KernelSettings& S;
+  const RankReduction& Ranks;
+  bool Ghosted = false;
 
-  // Particles with a non-finite position, h or velocity are left out (and
-  // counted); the others are compacted so that every loop below is dense.
+  /// Input particle i is this rank's own (always true when not ghosted).
+  bool Own(std::size_t i) const { return i < this->In.Owned; }
+};
+
+/// The valid particles renumbered in the neighbour grid's cell order:
+/// particle k is the k-th in the grid, so the neighbours a query visits are
+/// also neighbours in every per-particle array.
+struct SortedParticles
+{
+  HashGrid<double> Grid;
+  LargeVector<Index> Valid; ///< k -> input index
+  LargeVector<double> H;
+  LargeVector<BoundaryKind> Kind;
+  const double* X = nullptr; ///< the grid's sorted positions, 3 per particle
+
+  std::size_t Size() const { return this->Valid.size(); }
+  Vec3 Velocity(const KernelInput& in, std::size_t k) const
+  {
+    const std::size_t i = this->Valid[k];
+    return in.Velocity ? Vec3(in.Velocity[3 * i], in.Velocity[3 * i + 1], in.Velocity[3 * i + 2]) : Vec3::Zero();
+  }
+};
+
+/// Input indices of the particles with a finite position, h and velocity;
+/// the others' rows are cleared (skipped particles are left out, counted).
+LargeVector<Index> ValidParticles(const KernelInput& in, const KernelArrays& results)
+{
   LargeVector<Index> valid;
-  for (std::size_t i = 0; i < n; ++i)
+  for (std::size_t i = 0; i < in.Count; ++i)
   {
     bool ok = std::isfinite(in.H[i]) && in.H[i] > 0.0;
     for (int a = 0; a < 3; ++a)
     {
-      ok = ok && std::isfinite(in.XYZ[3 * i + a]) &&
-        (!in.Velocity || std::isfinite(in.Velocity[3 * i + a]));
+      ok = ok && std::isfinite(in.XYZ[3 * i + a]) && (!in.Velocity || std::isfinite(in.Velocity[3 * i + a]));
     }
     if (ok)
     {
       valid.push_back(Index(i));
     }
-    else if (rowOf(i) >= 0)
+    else if (!results.Row || results.Row[i] >= 0)
     {
-      results.Clear(std::size_t(rowOf(i)));
+      results.Clear(results.Row ? std::size_t(results.Row[i]) : i);
     }
   }
-  out.Skipped = n - valid.size();
+  return valid;
+}
+
+/// Builds the neighbour grid over the valid particles and renumbers them in
+/// its order. Within a cell particles are ordered by their data (position,
+/// h, kind, velocity): the whole computation, and so every bit of its
+/// result, is then independent of the input order (and of how ranks split
+/// it).
+void SortIntoGrid(const KernelInput& in, LargeVector<Index>&& valid, SortedParticles& p)
+{
   const std::size_t m = valid.size();
-  if (m == 0 && !ghosted) // a ghosted rank without particles still takes part in the reductions
-  {
-    return out;
-  }
   LargeVector<double> compact(3 * m);
   double hSum = 0.0;
   for (std::size_t k = 0; k < m; ++k)
@@ -391,112 +419,115 @@ KernelSummary AnisotropicKernels::Compute(
     }
     hSum += in.H[valid[k]];
   }
-  HashGrid<double> grid;
   const double cell = in.CellSize > 0.0 ? in.CellSize : hSum / double(m);
   if (in.GridOrigin)
   {
-    grid.Build(compact.data(), m, cell, { in.GridOrigin[0], in.GridOrigin[1], in.GridOrigin[2] });
+    p.Grid.Build(compact.data(), m, cell, { in.GridOrigin[0], in.GridOrigin[1], in.GridOrigin[2] });
   }
   else
   {
-    grid.Build(compact.data(), m, cell);
+    p.Grid.Build(compact.data(), m, cell);
   }
-  // From here on particle k is the k-th in the grid's cell order, so the
-  // neighbours a query visits are also neighbours in every array below.
-  // Within a cell particles are ordered by their data (position, h, kind,
-  // velocity): the whole computation, and so every bit of its result, is
-  // then independent of the input order (and of how ranks split it).
-  {
-    // Positions first: the rest of the data is read only for coincident points.
-    auto less = [&](Index a, Index b) {
-      for (int c = 0; c < 3; ++c)
-      {
-        if (compact[3 * a + c] != compact[3 * b + c])
-        {
-          return compact[3 * a + c] < compact[3 * b + c];
-        }
-      }
-      const std::size_t i = valid[a], j = valid[b];
-      auto velocity = [&in](std::size_t p, int c) { return in.Velocity ? in.Velocity[3 * p + c] : 0.0; };
-      return std::make_tuple(in.H[i], int(in.Kinds[i]), velocity(i, 0), velocity(i, 1), velocity(i, 2)) <
-        std::make_tuple(in.H[j], int(in.Kinds[j]), velocity(j, 0), velocity(j, 1), velocity(j, 2));
-    };
-    const std::vector<Index> order = grid.AdoptSortedOrder(less);
-    LargeVector<Index> callerIndex(m);
-    for (std::size_t k = 0; k < m; ++k)
+  // Positions first: the rest of the data is read only for coincident points.
+  auto less = [&](Index a, Index b) {
+    for (int c = 0; c < 3; ++c)
     {
-      callerIndex[k] = valid[order[k]];
+      if (compact[3 * a + c] != compact[3 * b + c])
+      {
+        return compact[3 * a + c] < compact[3 * b + c];
+      }
     }
-    valid.swap(callerIndex);
-  }
-  // Positions from the grid's sorted copy (no copy of our own); velocities
-  // are read from the input where an isolated kernel needs one.
-  LargeVector<double>().swap(compact);
-  const double* const x = grid.GetSortedPoints();
-  LargeVector<double> h(m);
-  LargeVector<BoundaryKind> kind(m);
-  ParallelFor(0, m, [&](std::size_t k) {
-    const std::size_t i = valid[k];
-    h[k] = in.H[i];
-    kind[k] = in.Kinds[i];
-  });
-  auto velocityOf = [&in, &valid](std::size_t k) {
-    const std::size_t i = valid[k];
-    return in.Velocity ? Vec3(in.Velocity[3 * i], in.Velocity[3 * i + 1], in.Velocity[3 * i + 2]) : Vec3::Zero();
+    const std::size_t i = valid[a], j = valid[b];
+    auto velocity = [&in](std::size_t q, int c) { return in.Velocity ? in.Velocity[3 * q + c] : 0.0; };
+    return std::make_tuple(in.H[i], int(in.Kinds[i]), velocity(i, 0), velocity(i, 1), velocity(i, 2)) <
+      std::make_tuple(in.H[j], int(in.Kinds[j]), velocity(j, 0), velocity(j, 1), velocity(j, 2));
   };
-  clock.Done("search structure");
+  const std::vector<Index> order = p.Grid.AdoptSortedOrder(less);
+  p.Valid.resize(m);
+  for (std::size_t k = 0; k < m; ++k)
+  {
+    p.Valid[k] = valid[order[k]];
+  }
+  // Positions come from the grid's sorted copy (no copy of our own);
+  // velocities are read from the input where an isolated kernel needs one.
+  p.X = p.Grid.GetSortedPoints();
+  p.H.resize(m);
+  p.Kind.resize(m);
+  ParallelFor(0, m, [&](std::size_t k) {
+    const std::size_t i = p.Valid[k];
+    p.H[k] = in.H[i];
+    p.Kind[k] = in.Kinds[i];
+  });
+}
 
-  // Thick boundary: within r_b h_i of a boundary (free surface, wall or
-  // isolated) particle i. Each boundary particle marks its own r_b h_i ball
-  // (relaxed atomic stores of the same value: no race, and no query wider
-  // than needed when h varies).
+/// The thick boundary: particles within r_b h_i of a boundary (free
+/// surface, wall or isolated) particle i, and their numbering.
+struct ThickBoundary
+{
+  LargeVector<std::uint8_t> Thick; ///< per particle: 1 when in it
+  LargeVector<Index> List;         ///< a -> particle
+  LargeVector<std::int32_t> Local; ///< particle -> a, or -1
 
-  LargeVector<std::uint8_t> thick(m, 0);
+  std::size_t Size() const { return this->List.size(); }
+};
+
+/// Each boundary particle marks its own r_b h_i ball (relaxed atomic stores
+/// of the same value: no race, and no query wider than needed when h
+/// varies).
+ThickBoundary MarkThickBoundary(const SortedParticles& p, const KernelSettings& s)
+{
+  const std::size_t m = p.Size();
+  ThickBoundary tb;
+  tb.Thick.assign(m, 0);
   {
     std::vector<std::atomic<std::uint8_t>> marks(m);
     ParallelFor(0, m, [&](std::size_t i) {
-      if (kind[i] != BoundaryKind::Inner)
+      if (p.Kind[i] != BoundaryKind::Inner)
       {
-        grid.ForEachInRadius(&x[3 * i], s.ThickBoundaryRadius * h[i],
+        p.Grid.ForEachInRadius(&p.X[3 * i], s.ThickBoundaryRadius * p.H[i],
           [&](Index j, double) { marks[j].store(1, std::memory_order_relaxed); });
       }
     });
     for (std::size_t k = 0; k < m; ++k)
     {
-      thick[k] = marks[k].load(std::memory_order_relaxed);
+      tb.Thick[k] = marks[k].load(std::memory_order_relaxed);
     }
   }
-  LargeVector<Index> thickList;
-  LargeVector<std::int32_t> local(m, -1);
+  tb.Local.assign(m, -1);
   for (std::size_t k = 0; k < m; ++k)
   {
-    if (thick[k])
+    if (tb.Thick[k])
     {
-      local[k] = std::int32_t(thickList.size());
-      thickList.push_back(Index(k));
+      tb.Local[k] = std::int32_t(tb.List.size());
+      tb.List.push_back(Index(k));
     }
   }
-  const std::size_t t = thickList.size();
-  clock.Done("thick boundary");
+  return tb;
+}
 
-  // Connected components of the thick boundary: i and j are connected when
-  // |x_i - x_j| <= r_cc h_i (thesis 3.4.2), union-find over the edges
-  // gathered in parallel from each particle's own r_cc h_i ball (ghosted,
-  // KernelInput::Merge joins them with the other ranks').
+/// Connected components of the thick boundary (thesis 3.4.2): i and j are
+/// connected when |x_i - x_j| <= r_cc h_i; union-find over the edges
+/// gathered in parallel from each particle's own r_cc h_i ball, numbered in
+/// the grid's order (independent of the input order). Ghosted,
+/// KernelInput::Merge joins them with the other ranks'. Returns the label
+/// per particle (-1 for inner ones); `components` becomes their count.
+LargeVector<std::int32_t> LabelComponents(
+  const RunContext& run, const SortedParticles& p, const ThickBoundary& tb, std::size_t& components)
+{
   tbb::enumerable_thread_specific<std::vector<std::pair<Index, Index>>> edges;
-  ParallelFor(0, t, [&](std::size_t a) {
-    const Index i = thickList[a];
+  ParallelFor(0, tb.Size(), [&](std::size_t a) {
+    const Index i = tb.List[a];
     auto& mine = edges.local();
-    grid.ForEachInRadius(&x[3 * i], s.ComponentRadius * h[i], [&](Index j, double d2) {
+    p.Grid.ForEachInRadius(&p.X[3 * i], run.S.ComponentRadius * p.H[i], [&](Index j, double d2) {
       // A pair within both radii is kept once, from its lower index.
-      const double rj = s.ComponentRadius * h[j];
-      if (thick[j] && (j > i || (j < i && d2 > rj * rj)))
+      const double rj = run.S.ComponentRadius * p.H[j];
+      if (tb.Thick[j] && (j > i || (j < i && d2 > rj * rj)))
       {
-        mine.emplace_back(Index(a), Index(local[j]));
+        mine.emplace_back(Index(a), Index(tb.Local[j]));
       }
     });
   });
-  UnionFind sets(t);
+  UnionFind sets(tb.Size());
   for (const auto& mine : edges)
   {
     for (const auto& [a, b] : mine)
@@ -504,93 +535,110 @@ KernelSummary AnisotropicKernels::Compute(
       sets.Union(a, b);
     }
   }
-  // Numbered in the grid's order: independent of the input order.
   std::vector<std::int32_t> label = sets.Labels();
-  out.Components = label.empty() ? 0 : std::size_t(*std::max_element(label.begin(), label.end()) + 1);
-  if (in.Merge)
+  components = label.empty() ? 0 : std::size_t(*std::max_element(label.begin(), label.end()) + 1);
+  if (run.In.Merge)
   {
-    label = MergedLabels(*in.Merge, label, thickList, valid, grid, in, out.Components);
+    label = MergedLabels(*run.In.Merge, label, tb.List, p.Valid, p.Grid, run.In, components);
   }
-  LargeVector<std::int32_t> component(m, -1);
-  for (std::size_t a = 0; a < t; ++a)
+  LargeVector<std::int32_t> component(p.Size(), -1);
+  for (std::size_t a = 0; a < tb.Size(); ++a)
   {
-    component[thickList[a]] = label[a];
+    component[tb.List[a]] = label[a];
   }
-  // Inner particles belong to every component (thesis 3.4.2).
-  auto sameComponent = [&](Index i, Index j) { return !thick[j] || component[j] == component[i]; };
-  clock.Done("components");
+  return component;
+}
 
-  // One Laplacian smoothing pass (eq. 3.4, 3.5) of thick particles, and
-  // their neighbour counts within h for the isolated test (needed only by
-  // the kernels).
-  LargeVector<double> moved(3 * t, 0.0);
-  LargeVector<std::uint32_t> neighbors(t, 0);
+/// Neighbour j counts for i when inner (inner particles belong to every
+/// component, thesis 3.4.2) or in i's component; the labels are -1 exactly
+/// for inner particles, so one array answers.
+struct SameComponent
+{
+  const LargeVector<std::int32_t>& Component;
+  bool operator()(Index i, Index j) const { return this->Component[j] < 0 || this->Component[j] == this->Component[i]; }
+};
+
+/// One Laplacian smoothing pass (eq. 3.4, 3.5) over the thick particles.
+struct Smoothing
+{
+  LargeVector<double> Moved;           ///< smoothed position per thick particle a, 3 each
+  LargeVector<std::uint32_t> Neighbors; ///< others within h_i, for the isolated test
+};
+
+Smoothing SmoothThickBoundary(
+  const SortedParticles& p, const ThickBoundary& tb, const SameComponent& same, const KernelSettings& s)
+{
+  const std::size_t t = tb.Size();
+  Smoothing out;
+  out.Moved.assign(3 * t, 0.0);
+  out.Neighbors.assign(t, 0);
   ParallelFor(0, t, [&](std::size_t a) {
-    const Index i = thickList[a];
-    const double rs = s.SmoothingRadius * h[i];
+    const Index i = tb.List[a];
+    const double rs = s.SmoothingRadius * p.H[i];
     double sw = 0.0;
     Vec3 sum = Vec3::Zero();
-    const Vec3 xi = At(x, i);
+    const Vec3 xi = At(p.X, i);
     std::uint32_t count = 0;
-    grid.ForEachInRadius(&x[3 * i], rs, [&](Index j, double d2) {
+    p.Grid.ForEachInRadius(&p.X[3 * i], rs, [&](Index j, double d2) {
       const double d = std::sqrt(d2);
-      count += (j != i && d <= h[i]);
-      if (d < rs && sameComponent(i, j))
+      count += (j != i && d <= p.H[i]);
+      if (d < rs && same(i, j))
       {
         const double q = d / rs;
         const double w = 1.0 - q * q * q;
         sw += w;
-        sum += w * (At(x, j) - xi);
+        sum += w * (At(p.X, j) - xi);
       }
     });
-    neighbors[a] = count;
+    out.Neighbors[a] = count;
     const double lambda = count < s.FewNeighbors ? s.LambdaFewNeighbors : s.Lambda;
-    const Vec3 p = xi + lambda * sum / sw; // sw >= 1: the particle itself
-    std::copy_n(p.data(), 3, &moved[3 * a]);
+    const Vec3 moved = xi + lambda * sum / sw; // sw >= 1: the particle itself
+    std::copy_n(moved.data(), 3, &out.Moved[3 * a]);
   });
-  // Smoothed positions: moved for thick particles, x for inner ones.
-  auto smoothed = [&](Index j) { return thick[j] ? At(moved, std::size_t(local[j])) : At(x, j); };
-  clock.Done("smoothing");
+  return out;
+}
 
-  // Kernel scaling k_s(h) from a sample of the inner particles with full
-  // neighbourhoods, chosen by a hash of each one's data: the same sample
-  // whatever the order of the particles and however ranks split them.
-  // Ghosted, each rank samples its own and all are gathered, so every rank
-  // fits the same curve.
+/// Kernel scaling k_s(h) (thesis 3.4.2) from a sample of the inner
+/// particles with full neighbourhoods, chosen by a hash of each one's data:
+/// the same sample whatever the order of the particles and however ranks
+/// split them. Ghosted, each rank samples its own and all are gathered, so
+/// every rank fits the same curve.
+KernelScalingFit FitKernelScaling(const RunContext& run, const SortedParticles& p, const ThickBoundary& tb)
+{
   std::vector<Index> innerList;
-  for (std::size_t k = 0; k < m; ++k)
+  for (std::size_t k = 0; k < p.Size(); ++k)
   {
-    if (!thick[k] && own(valid[k]))
+    if (!tb.Thick[k] && run.Own(p.Valid[k]))
     {
       innerList.push_back(Index(k));
     }
   }
   std::vector<std::uint64_t> innerCount{ innerList.size() };
-  if (ghosted)
+  if (run.Ghosted)
   {
-    ranks.Sum(innerCount);
+    run.Ranks.Sum(innerCount);
   }
-  innerList = SampledInner(innerList, innerCount[0], s.ScalingSamples, x, h.data());
+  innerList = SampledInner(innerList, innerCount[0], run.S.ScalingSamples, p.X, p.H.data());
   const std::size_t samples = innerList.size();
   std::vector<double> sampled(2 * samples, 0.0); // h, k_s
   ParallelFor(0, samples, [&](std::size_t a) {
     const Index i = innerList[a];
     WeightedMoments moments;
-    const Vec3 xi = At(x, i);
-    grid.ForEachInRadius(&x[3 * i], h[i], [&](Index j, double d2) {
-      const double q = std::sqrt(d2) / h[i];
-      moments.Add(At(x, j) - xi, 1.0 - q * q * q);
+    const Vec3 xi = At(p.X, i);
+    p.Grid.ForEachInRadius(&p.X[3 * i], p.H[i], [&](Index j, double d2) {
+      const double q = std::sqrt(d2) / p.H[i];
+      moments.Add(At(p.X, j) - xi, 1.0 - q * q * q);
     });
-    sampled[2 * a] = h[i];
-    if (moments.Count > s.FewNeighbors) // the particle itself is counted
+    sampled[2 * a] = p.H[i];
+    if (moments.Count > run.S.FewNeighbors) // the particle itself is counted
     {
       const double det = moments.Covariance().determinant();
       sampled[2 * a + 1] = det > 0.0 ? std::cbrt(1.0 / det) : 0.0;
     }
   });
-  if (ghosted)
+  if (run.Ghosted)
   {
-    sampled = GatheredBlocks(sampled, ranks);
+    sampled = GatheredBlocks(sampled, run.Ranks);
   }
   // In (h, k_s) order: the fit's sums then do not depend on who sampled what.
   std::vector<std::pair<double, double>> pairs(sampled.size() / 2);
@@ -605,94 +653,139 @@ KernelSummary AnisotropicKernels::Compute(
     sampleH[a] = pairs[a].first;
     sampleKs[a] = pairs[a].second;
   }
-  out.Scaling.Fit(sampleH, sampleKs, s.ScalingBuckets, s.ScalingDegree);
-  clock.Done("kernel scaling");
+  KernelScalingFit fit;
+  fit.Fit(sampleH, sampleKs, run.S.ScalingBuckets, run.S.ScalingDegree);
+  return fit;
+}
 
-  // Anisotropic kernels: weighted PCA on smoothed positions (neighbours as
-  // found on the unsmoothed ones, as the thesis reuses its cache), or the
-  // velocity-stretched ellipsoid of isolated particles.
-  LargeVector<double> shapes(ShapeStride * t, 0.0);
-  ParallelFor(0, t, [&](std::size_t a) {
-    const Index i = thickList[a];
+/// The shape of every thick particle (ShapeStride values each): weighted
+/// PCA on smoothed positions (neighbours as found on the unsmoothed ones,
+/// as the thesis reuses its cache), or the velocity-stretched ellipsoid of
+/// isolated particles.
+LargeVector<double> ShapeKernels(const RunContext& run, const SortedParticles& p, const ThickBoundary& tb,
+  const SameComponent& same, const Smoothing& smoothing, const KernelScalingFit& scaling)
+{
+  const KernelSettings& s = run.S;
+  // Smoothed positions of every particle (moved for thick ones, x for inner
+  // ones) in grid order, read straight in the neighbour loop below; freed
+  // before the densities, which need more.
+  LargeVector<double> smoothed(3 * p.Size());
+  ParallelFor(0, p.Size(), [&](std::size_t j) {
+    const double* from = tb.Thick[j] ? &smoothing.Moved[3 * std::size_t(tb.Local[j])] : &p.X[3 * j];
+    std::copy_n(from, 3, &smoothed[3 * j]);
+  });
+  LargeVector<double> shapes(ShapeStride * tb.Size(), 0.0);
+  ParallelFor(0, tb.Size(), [&](std::size_t a) {
+    const Index i = tb.List[a];
+    const double hi = p.H[i];
     Ellipsoid e;
-    bool pca = neighbors[a] >= s.FewNeighbors;
+    bool pca = smoothing.Neighbors[a] >= s.FewNeighbors;
     if (pca)
     {
       WeightedMoments moments;
-      const Vec3 si = At(moved, a);
-      grid.ForEachInRadius(&x[3 * i], h[i], [&](Index j, double) {
-        const Vec3 y = smoothed(j) - si;
-        const double q = y.norm() / h[i];
-        if (q < 1.0 && sameComponent(i, j))
+      const Vec3 si = At(smoothing.Moved, a);
+      p.Grid.ForEachInRadius(&p.X[3 * i], hi, [&](Index j, double) {
+        const Vec3 y = At(smoothed, j) - si;
+        const double q = y.norm() / hi;
+        if (q < 1.0 && same(i, j))
         {
           moments.Add(y, 1.0 - q * q * q);
         }
       });
-      pca = PcaEllipsoid(moments.Covariance(), h[i], out.Scaling.Evaluate(h[i]),
-        s.AnisotropyRatio, e);
+      pca = PcaEllipsoid(moments.Covariance(), hi, scaling.Evaluate(hi), s.AnisotropyRatio, e);
     }
     if (!pca)
     {
-      e = IsolatedEllipsoid(velocityOf(i), h[i], s);
+      e = IsolatedEllipsoid(p.Velocity(run.In, i), hi, s);
     }
-    double* p = &shapes[ShapeStride * a];
-    Eigen::Map<RowMat3> rotation(p);
-    Eigen::Map<Vec3> axes(p + 9);
+    double* out = &shapes[ShapeStride * a];
+    Eigen::Map<RowMat3> rotation(out);
+    Eigen::Map<Vec3> axes(out + 9);
     rotation = e.R;
     axes = e.A;
-    p[12] = pca ? 0.0 : 1.0;
+    out[12] = pca ? 0.0 : 1.0;
   });
-  auto longestAxis = [&shapes](std::size_t a) { return shapes[ShapeStride * a + 9]; };
-  clock.Done("kernels");
+  return shapes;
+}
 
-  // Densities (eq. 3.2) over the thick boundary. rho_i sums the kernels j
-  // whose ellipsoid reaches the smoothed position of i, so a query must
-  // reach as far as the longest semi-axis. Kernels are split into classes of
-  // similar longest semi-axis (factor sqrt 2 apart), each with its own grid
-  // and query radius: a few long splash kernels no longer make every query
-  // visit (2.5 h)^3 worth of particles.
-  LargeVector<Mat3> g(t);
-  LargeVector<double> detG(t);
-  double maxAxis = 0.0, minAxis = std::numeric_limits<double>::infinity();
+/// Longest semi-axis of thick particle a.
+double LongestAxis(const LargeVector<double>& shapes, std::size_t a)
+{
+  return shapes[ShapeStride * a + 9];
+}
+
+/// G, det G and the density rho (eq. 3.2) per thick particle.
+struct Densities
+{
+  LargeVector<Mat3> G;
+  LargeVector<double> DetG, Rho;
+  double MaxAxis = 0.0; ///< longest semi-axis of any own kernel, over ranks
+};
+
+/// G = R diag(1 / a) R^T and det G from each shape.
+void KernelMatrices(const LargeVector<double>& shapes, std::size_t t, Densities& d)
+{
+  d.G.resize(t);
+  d.DetG.resize(t);
+  ParallelFor(0, t, [&](std::size_t a) {
+    const Eigen::Map<const RowMat3> rotation(&shapes[ShapeStride * a]);
+    const Eigen::Map<const Vec3> axes(&shapes[ShapeStride * a + 9]);
+    d.G[a] = rotation * axes.cwiseInverse().asDiagonal() * rotation.transpose();
+    d.DetG[a] = 1.0 / axes.prod();
+  });
+}
+
+/// rho_i sums the kernels j whose ellipsoid reaches the smoothed position of
+/// i, so a query must reach as far as the longest semi-axis. Kernels are
+/// split into classes of similar longest semi-axis (factor sqrt 2 apart),
+/// each with its own grid and query radius: a few long splash kernels no
+/// longer make every query visit (2.5 h)^3 worth of particles.
+Densities ComputeDensities(
+  const RunContext& run, const SortedParticles& p, const ThickBoundary& tb, const LargeVector<double>& moved,
+  const LargeVector<double>& shapes)
+{
+  const std::size_t t = tb.Size();
+  auto ownKernel = [&](Index a) { return !run.Ghosted || run.Own(p.Valid[tb.List[a]]); };
+  Densities d;
+  double minAxis = std::numeric_limits<double>::infinity();
   for (std::size_t a = 0; a < t; ++a)
   {
     // Ghosts' kernels near the outer edge of the ghost layer may be off:
     // the classes (and so the grids and the order of the sums) are those
     // of the own kernels of all ranks, as on one rank.
-    if (!ghosted || own(valid[thickList[a]]))
+    if (ownKernel(Index(a)))
     {
-      maxAxis = std::max(maxAxis, longestAxis(a));
-      minAxis = std::min(minAxis, longestAxis(a));
+      d.MaxAxis = std::max(d.MaxAxis, LongestAxis(shapes, a));
+      minAxis = std::min(minAxis, LongestAxis(shapes, a));
     }
   }
-  if (ghosted)
+  if (run.Ghosted)
   {
-    maxAxis = ranks.Max(maxAxis);
-    minAxis = ranks.Min(minAxis);
+    d.MaxAxis = run.Ranks.Max(d.MaxAxis);
+    minAxis = run.Ranks.Min(minAxis);
   }
-  out.MaxSemiAxis = maxAxis;
-  ParallelFor(0, t, [&](std::size_t a) {
-    const Eigen::Map<const RowMat3> rotation(&shapes[ShapeStride * a]);
-    const Eigen::Map<const Vec3> axes(&shapes[ShapeStride * a + 9]);
-    g[a] = rotation * axes.cwiseInverse().asDiagonal() * rotation.transpose();
-    detG[a] = 1.0 / axes.prod();
-  });
-  const int classes = maxAxis > 0.0 ? 1 + int(std::floor(2.0 * std::log2(maxAxis / minAxis))) : 0;
+  // Kernels shorter than 1/16 of the longest share the lowest class: each
+  // class costs every particle a query, and a few near-degenerate kernels
+  // (semi-axes of 1e-3 h) made some 20 classes of a handful of members.
+  minAxis = std::max(minAxis, d.MaxAxis / 16.0);
+  KernelMatrices(shapes, t, d);
+  const int classes = d.MaxAxis > 0.0 ? 1 + int(std::floor(2.0 * std::log2(d.MaxAxis / minAxis))) : 0;
   std::vector<std::vector<Index>> members(std::size_t(std::max(classes, 0)));
   for (std::size_t a = 0; a < t; ++a)
   {
-    const int c = std::clamp(int(std::floor(2.0 * std::log2(longestAxis(a) / minAxis))), 0, classes - 1);
+    const int c = std::clamp(int(std::floor(2.0 * std::log2(LongestAxis(shapes, a) / minAxis))), 0, classes - 1);
     members[std::size_t(c)].push_back(Index(a));
   }
-  LargeVector<double> rho(t, 0.0);
+  auto longestAxis = [&shapes](std::size_t a) { return LongestAxis(shapes, a); };
+  d.Rho.assign(t, 0.0);
   LargeVector<double> classXYZ;
   for (int c = 0; c < classes; ++c)
   {
     const auto& list = members[std::size_t(c)];
     // The class's reach and grid corner over the own kernels of all ranks.
     std::array<double, 3> corner{ 0.0, 0.0, 0.0 };
-    const double reach = ClassReach(list, longestAxis, moved, ghosted ? &ranks : nullptr,
-      [&](Index b) { return !ghosted || own(valid[thickList[b]]); }, corner);
+    const double reach =
+      ClassReach(list, longestAxis, moved, run.Ghosted ? &run.Ranks : nullptr, ownKernel, corner);
     if (list.empty() || !(reach > 0.0))
     {
       continue; // no kernel here, or ghosts only: none reaches an own particle
@@ -705,7 +798,7 @@ KernelSummary AnisotropicKernels::Compute(
     HashGrid<double> kernelGrid;
     kernelGrid.Build(classXYZ.data(), list.size(), reach, corner);
     ParallelFor(0, t, [&](std::size_t a) {
-      if (ghosted && !own(valid[thickList[a]]))
+      if (!ownKernel(Index(a)))
       {
         return; // a ghost's density is its own rank's to compute
       }
@@ -713,103 +806,159 @@ KernelSummary AnisotropicKernels::Compute(
       double sum = 0.0;
       kernelGrid.ForEachInRadius(si.data(), reach, [&](Index k, double d2) {
         const Index b = list[k];
-        const double longest = longestAxis(b);
+        const double longest = LongestAxis(shapes, b);
         if (d2 < longest * longest) // else outside b's ellipsoid: P = 0
         {
-          sum += detG[b] * ReversedSmootherstep((g[b] * (si - At(classXYZ, k))).norm());
+          sum += d.DetG[b] * ReversedSmootherstep((d.G[b] * (si - At(classXYZ, k))).norm());
         }
       });
-      rho[a] += sum; // in total >= det(G_a): the particle itself at distance 0
+      d.Rho[a] += sum; // in total >= det(G_a): the particle itself at distance 0
     });
   }
-  clock.Done("densities");
+  return d;
+}
 
-  // Scatter into the caller's rows.
-  auto put = [](const RealOutput& array, std::size_t width, std::int64_t row, const double* values) {
-    array.Put(width, std::size_t(row), values);
+/// Everything the output rows are made of.
+struct KernelResults
+{
+  const SortedParticles& P;
+  const ThickBoundary& TB;
+  const LargeVector<std::int32_t>& Component;
+  const LargeVector<double>& Moved;
+  const LargeVector<double>& Shapes;
+  const Densities& D;
+};
+
+/// Scatters the results into the caller's rows.
+void WriteRows(const RunContext& run, const KernelResults& r, const KernelArrays& results)
+{
+  auto put = [](const RealOutput& array, std::size_t width, std::size_t row, const double* values) {
+    array.Put(width, row, values);
+  };
+  auto set = [](auto* array, std::size_t row, auto value) {
+    if (array)
+    {
+      array[row] = value;
+    }
   };
   const double zeros[9] = { 0, 0, 0, 0, 0, 0, 0, 0, 0 };
-  ParallelFor(0, m, [&](std::size_t k) {
-    const std::int64_t row = rowOf(valid[k]);
+  const std::int32_t rank = std::int32_t(run.Ranks.GetRank());
+  ParallelFor(0, r.P.Size(), [&](std::size_t k) {
+    const std::size_t i = r.P.Valid[k];
+    const std::int64_t row = results.Row ? results.Row[i] : std::int64_t(i);
     if (row < 0)
     {
       return;
     }
-    const std::size_t r = std::size_t(row);
-    if (!thick[k])
+    const std::size_t at = std::size_t(row);
+    if (!r.TB.Thick[k])
     {
-      const double radius = s.InnerSphereScale * h[k];
-      put(results.Smoothed, 3, row, &x[3 * k]);
-      put(results.G, 9, row, zeros);
-      put(results.Stretch, 3, row, zeros);
-      put(results.Rotation, 4, row, zeros);
-      put(results.Extent, 3, row, zeros);
-      put(results.Density, 1, row, zeros);
-      put(results.Coefficient, 1, row, zeros);
-      put(results.InnerRadius, 1, row, &radius);
-      if (results.Role)
-      {
-        results.Role[r] = KernelRole::InnerSphere;
-      }
-      if (results.Component)
-      {
-        results.Component[r] = -1;
-      }
-      if (results.PreprocessedBy)
-      {
-        results.PreprocessedBy[r] = -1;
-      }
+      const double radius = run.S.InnerSphereScale * r.P.H[k];
+      put(results.Smoothed, 3, at, &r.P.X[3 * k]);
+      put(results.G, 9, at, zeros);
+      put(results.Stretch, 3, at, zeros);
+      put(results.Rotation, 4, at, zeros);
+      put(results.Extent, 3, at, zeros);
+      put(results.Density, 1, at, zeros);
+      put(results.Coefficient, 1, at, zeros);
+      put(results.InnerRadius, 1, at, &radius);
+      set(results.Role, at, KernelRole::InnerSphere);
+      set(results.Component, at, std::int32_t(-1));
+      set(results.PreprocessedBy, at, std::int32_t(-1));
       return;
     }
-    const std::size_t a = std::size_t(local[k]);
-    const double* shapeA = &shapes[ShapeStride * a];
-    const Eigen::Map<const RowMat3> rotation(shapeA);
-    const Eigen::Map<const Vec3> axes(shapeA + 9);
-    if (results.Role)
-    {
-      results.Role[r] = KernelRole::Kernel;
-    }
-    if (results.Component)
-    {
-      results.Component[r] = component[k];
-    }
-    if (results.PreprocessedBy)
-    {
-      results.PreprocessedBy[r] = std::int32_t(ranks.GetRank());
-    }
-    const RowMat3 gRow = g[a];
+    const std::size_t a = std::size_t(r.TB.Local[k]);
+    const double* shape = &r.Shapes[ShapeStride * a];
+    const Eigen::Map<const RowMat3> rotation(shape);
+    const Eigen::Map<const Vec3> axes(shape + 9);
+    set(results.Role, at, KernelRole::Kernel);
+    set(results.Component, at, r.Component[k]);
+    set(results.PreprocessedBy, at, rank);
+    const RowMat3 gRow = r.D.G[a];
     const Mat3 inverse = rotation * axes.asDiagonal() * rotation.transpose();
     const Vec3 extent(inverse.row(0).norm(), inverse.row(1).norm(), inverse.row(2).norm()); // eq. 3.11
     const Eigen::Quaterniond q{ Mat3(rotation) };
     const double wxyz[4] = { q.w(), q.x(), q.y(), q.z() };
-    const double coefficient = detG[a] / rho[a];
-    put(results.Smoothed, 3, row, &moved[3 * a]);
-    put(results.G, 9, row, gRow.data());
-    put(results.Stretch, 3, row, axes.data());
-    put(results.Rotation, 4, row, wxyz);
-    put(results.Extent, 3, row, extent.data());
-    put(results.Density, 1, row, &rho[a]);
-    put(results.Coefficient, 1, row, &coefficient);
-    put(results.InnerRadius, 1, row, zeros);
+    const double coefficient = r.D.DetG[a] / r.D.Rho[a];
+    put(results.Smoothed, 3, at, &r.Moved[3 * a]);
+    put(results.G, 9, at, gRow.data());
+    put(results.Stretch, 3, at, axes.data());
+    put(results.Rotation, 4, at, wxyz);
+    put(results.Extent, 3, at, extent.data());
+    put(results.Density, 1, at, &r.D.Rho[a]);
+    put(results.Coefficient, 1, at, &coefficient);
+    put(results.InnerRadius, 1, at, zeros);
   });
+}
+
+/// Kernels, inner spheres and isolated kernels among the own particles,
+/// summed over the ranks when ghosted (with the skipped ones).
+void CountRoles(const RunContext& run, const KernelResults& r, KernelSummary& out)
+{
   std::vector<std::uint64_t> counts{ 0, 0, 0, 0 }; // kernels, inner, isolated, skipped
-  for (std::size_t k = 0; k < m; ++k)
+  for (std::size_t k = 0; k < r.P.Size(); ++k)
   {
-    if (!ghosted || own(valid[k]))
+    if (!run.Ghosted || run.Own(r.P.Valid[k]))
     {
-      counts[thick[k] ? 0 : 1] += 1;
-      counts[2] += thick[k] && shapes[ShapeStride * std::size_t(local[k]) + 12] != 0.0;
+      const bool thick = r.TB.Thick[k];
+      counts[thick ? 0 : 1] += 1;
+      counts[2] += thick && r.Shapes[ShapeStride * std::size_t(r.TB.Local[k]) + 12] != 0.0;
     }
   }
   counts[3] = out.Skipped;
-  if (ghosted)
+  if (run.Ghosted)
   {
-    ranks.Sum(counts);
+    run.Ranks.Sum(counts);
   }
   out.Kernels = counts[0];
   out.Inner = counts[1];
   out.IsolatedKernels = counts[2];
   out.Skipped = counts[3];
+}
+} // namespace
+
+KernelSummary AnisotropicKernels::Compute(
+  const KernelInput& in, const KernelSettings& s, const KernelArrays& results, const RankReduction& ranks)
+{
+  KernelSummary out;
+  StepClock clock(out.StepSeconds);
+  // Ghosted: this rank holds its own particles and ghosts around them and
+  // works on all of them; ranks only reduce. Else it works on all it holds.
+  const RunContext run{ in, s, ranks, in.Owned != KernelInput::AllOwned };
+
+  LargeVector<Index> valid = ValidParticles(in, results);
+  out.Skipped = in.Count - valid.size();
+  if (valid.empty() && !run.Ghosted) // a ghosted rank without particles still takes part in the reductions
+  {
+    return out;
+  }
+  SortedParticles p;
+  SortIntoGrid(in, std::move(valid), p);
+  clock.Done("search structure");
+
+  const ThickBoundary tb = MarkThickBoundary(p, s);
+  clock.Done("thick boundary");
+
+  const LargeVector<std::int32_t> component = LabelComponents(run, p, tb, out.Components);
+  const SameComponent same{ component };
+  clock.Done("components");
+
+  const Smoothing smoothing = SmoothThickBoundary(p, tb, same, s);
+  clock.Done("smoothing");
+
+  out.Scaling = FitKernelScaling(run, p, tb);
+  clock.Done("kernel scaling");
+
+  const LargeVector<double> shapes = ShapeKernels(run, p, tb, same, smoothing, out.Scaling);
+  clock.Done("kernels");
+
+  const Densities densities = ComputeDensities(run, p, tb, smoothing.Moved, shapes);
+  out.MaxSemiAxis = densities.MaxAxis;
+  clock.Done("densities");
+
+  const KernelResults r{ p, tb, component, smoothing.Moved, shapes, densities };
+  WriteRows(run, r, results);
+  CountRoles(run, r, out);
   clock.Done("output");
   return out;
 }
