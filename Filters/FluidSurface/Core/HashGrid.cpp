@@ -65,10 +65,10 @@ std::uint32_t HashGrid<Real>::FindCell(Key key) const
 {
   for (std::uint64_t slot = Mix(key) & this->TableMask;; slot = (slot + 1) & this->TableMask)
   {
-    const Slot& entry = this->Table[slot];
-    if (entry.Cell == EmptySlot || entry.CellKey == key)
+    const std::uint32_t cell = this->Table[slot];
+    if (cell == EmptySlot || this->CellKeys[cell] == key)
     {
-      return entry.Cell;
+      return cell;
     }
   }
 }
@@ -209,16 +209,16 @@ void HashGrid<Real>::BuildFrom(
   {
     tableSize *= 2;
   }
-  this->Table.assign(tableSize, Slot{ 0, EmptySlot });
+  this->Table.assign(tableSize, EmptySlot);
   this->TableMask = tableSize - 1;
   for (std::uint32_t c = 0; c < this->CellKeys.size(); ++c)
   {
     std::uint64_t slot = Mix(this->CellKeys[c]) & this->TableMask;
-    while (this->Table[slot].Cell != EmptySlot)
+    while (this->Table[slot] != EmptySlot)
     {
       slot = (slot + 1) & this->TableMask;
     }
-    this->Table[slot] = Slot{ this->CellKeys[c], c };
+    this->Table[slot] = c;
   }
 }
 
@@ -247,10 +247,8 @@ double HashGrid<Real>::NearestNeighborDistance(Index self) const
   }
   const auto q = this->GetPoint(self);
   // Grow the radius until another point shows up; every point nearer than
-  // that radius was visited, so the minimum found is exact. Half a cell
-  // first: with the spacing well below a cell (particle grids use about h)
-  // most points find their nearest there, in a quarter of the cells.
-  double radius = 0.5 * this->CellSize;
+  // that radius was visited, so the minimum found is exact.
+  double radius = this->CellSize;
   for (;;)
   {
     double best2 = std::numeric_limits<double>::infinity();

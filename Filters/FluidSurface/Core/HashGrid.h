@@ -115,17 +115,9 @@ private:
   LargeVector<Index> Order;          // sorted position -> input index
   LargeVector<Index> SortedPosition; // input index -> sorted position
   LargeVector<Real> SortedXYZ;       // coordinates in sorted order
-  // The cell index and its key side by side: a lookup reads one slot, not
-  // a slot and then CellKeys (two cache misses on large grids). All in huge
-  // pages: lookups land at random in tables of megabytes.
-  struct Slot
-  {
-    Key CellKey;
-    std::uint32_t Cell; // EmptySlot when free
-  };
-  LargeVector<Key> CellKeys;    // one per non-empty cell, ascending
-  LargeVector<Index> CellStart; // CellKeys.size() + 1 offsets into Order
-  LargeVector<Slot> Table;      // hash slot -> cell
+  std::vector<Key> CellKeys;         // one per non-empty cell, ascending
+  std::vector<Index> CellStart;      // CellKeys.size() + 1 offsets into Order
+  std::vector<std::uint32_t> Table;  // hash slot -> cell, EmptySlot when free
   std::uint64_t TableMask = 0;
 };
 
@@ -190,43 +182,14 @@ void HashGrid<Real>::ForEachInRadius(const Real q[3], double radius, Visitor&& v
     }
     return;
   }
-  // Only the cells the sphere touches: rows (j, k) whose slab lies wholly
-  // outside it are skipped and each row's x range is cut to the sphere's
-  // chord, in cell units with a margin for rounding, so no point within the
-  // radius is missed and the visits keep their order (the results do not
-  // change, only the points that would be rejected are no longer read).
-  std::array<double, 3> qc;
-  for (int a = 0; a < 3; ++a)
-  {
-    qc[a] = (double(q[a]) - this->Origin[a]) * this->InverseCellSize;
-  }
-  const double margin = 1e-3 + 1e-9 * (std::abs(qc[0]) + std::abs(qc[1]) + std::abs(qc[2]));
-  const double rc = radius * this->InverseCellSize + margin;
-  auto gap = [margin](double x, std::int64_t cell) {
-    const double g = std::max(double(cell) - x, x - double(cell + 1)) - margin;
-    return g > 0.0 ? g * g : 0.0;
-  };
   // Cells are sorted by key with x in the lowest bits, so the non-empty
   // cells of one row (j, k) that follow each other in x are adjacent in
   // CellKeys and their points contiguous: one hash lookup per run of cells.
   for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
   {
-    const double restK = rc * rc - gap(qc[2], k);
-    if (restK < 0.0)
-    {
-      continue;
-    }
     for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
     {
-      const double rest = restK - gap(qc[1], j);
-      if (rest < 0.0)
-      {
-        continue;
-      }
-      const double half = std::sqrt(rest);
-      const std::int64_t first = std::max(lo[0], std::int64_t(std::floor(qc[0] - half)));
-      const std::int64_t last = std::min(hi[0], std::int64_t(std::floor(qc[0] + half)));
-      for (std::int64_t i = first; i <= last; ++i)
+      for (std::int64_t i = lo[0]; i <= hi[0]; ++i)
       {
         const std::uint32_t cell = this->FindCell(PackKey(i, j, k));
         if (cell == EmptySlot)
@@ -234,7 +197,7 @@ void HashGrid<Real>::ForEachInRadius(const Real q[3], double radius, Visitor&& v
           continue;
         }
         std::uint32_t end = cell + 1;
-        while (i < last && end < this->CellKeys.size() && this->CellKeys[end] == PackKey(i + 1, j, k))
+        while (i < hi[0] && end < this->CellKeys.size() && this->CellKeys[end] == PackKey(i + 1, j, k))
         {
           ++i;
           ++end;
