@@ -14,7 +14,11 @@ if(PARAVIEW_USE_QT)
   list(APPEND ui_interfaces ${dock_interfaces})
   list(APPEND ui_sources ${dock_sources}
     Qt/pqLdiBranchesPanel.cxx
-    Qt/pqLdiBranchesPanel.h)
+    Qt/pqLdiBranchesPanel.h
+    Qt/pqLdiFetchToClient.cxx
+    Qt/pqLdiFetchToClient.h
+    Qt/pqLdiPickedFragments.cxx
+    Qt/pqLdiPickedFragments.h)
   # The panel's state proxy (a NullProxy: no VTK object anywhere).
   list(APPEND ui_xml Qt/LdiBranchesPanel.xml)
 endif()
@@ -36,6 +40,6 @@ if(PARAVIEW_USE_QT)
     ParaView::RemotingServerManager ParaView::RemotingViews
     RaySuite::ContourTreeDepthImagesReaders Qt5::Widgets)
   # Warnings for the panel's own code, not for the generated plugin sources.
-  set_source_files_properties(Qt/pqLdiBranchesPanel.cxx PROPERTIES
+  set_source_files_properties(Qt/pqLdiBranchesPanel.cxx Qt/pqLdiFetchToClient.cxx Qt/pqLdiPickedFragments.cxx PROPERTIES
     COMPILE_OPTIONS "-Wall;-Wextra;-Wshadow=local")
 endif()

@@ -60,6 +60,56 @@ def check_rows_match(panel, source, what):
     return rows, data
 
 
+def pixel_fragments(data, pixel):
+    """(branch ids, depths) of the fragments stored for a pixel, in storage order."""
+    counts = field_or_point(data, "FragmentCount").astype(np.int64)
+    start = int(np.cumsum(counts)[pixel] - counts[pixel])
+    rows = field(data, "FragmentBranch")[start:start + counts[pixel]].astype(np.int64)
+    return [int(v) for v in field(data, "LdiBranchId")[rows]], [float(v) for v in field(data, "FragmentDepth")[start:start + counts[pixel]]]
+
+
+def field_or_point(data, name):
+    array = data.GetPointData().GetArray(name)
+    return vtk_to_numpy(array) if array is not None else field(data, name)
+
+
+def picked_by_selection(panel, explorer, point):
+    from paraview.selection import SelectIDs
+    SelectIDs(IDs=[0, point], FieldType="POINT", Source=explorer)
+    return ([int(v) for v in panel.GetProperty("PickedPixel")], [int(v) for v in panel.GetProperty("PickedBranchIds")],
+            [float(v) for v in panel.GetProperty("PickedDepths")])
+
+
+def check_picking(panel, explorer):
+    data = sm.Fetch(explorer)
+    width = data.GetDimensions()[0]
+    counts = field_or_point(data, "FragmentCount").astype(np.int64)
+    deepest = int(np.argmax(counts))
+    rt.check(counts[deepest] >= 2, "a pixel with several fragments: %d" % counts[deepest])
+    # Negative control first (the window grab shows the last pick): another
+    # pixel with fragments lists other fragments.
+    other = int(np.flatnonzero((counts > 0) & (np.arange(len(counts)) != deepest))[0])
+    _, other_ids, other_depths = picked_by_selection(panel, explorer, other)
+    pixel, ids, depths = picked_by_selection(panel, explorer, deepest)
+    expected_ids, expected_depths = pixel_fragments(data, deepest)
+    rt.check(pixel == [deepest % width, deepest // width], "picked pixel %s for point %d" % (pixel, deepest))
+    rt.check(ids == expected_ids and np.allclose(depths, expected_depths, rtol=0, atol=1e-6),
+             "fragments under the pixel: %s %s (%s), the data has %s %s" % (
+                 ids, depths, panel.GetProperty("PickedStatus").GetElement(0), expected_ids, expected_depths))
+    rt.check((other_ids, other_depths) != (ids, depths), "another pixel listed the same fragments")
+    return {"pixel": pixel, "branch_ids": ids, "depths": depths}
+
+
+def grab_window(path):
+    """The main window as a picture for the docs (the Video Streaming
+    toolbar's grab request: any plugin's would do)."""
+    pvs.LoadPlugin(rt.plugin_path("RaySuiteVideoDelivery"), remote=False, ns=globals())
+    toolbar = sm.ProxyManager().GetProxy("raysuite_panels", "VideoStream")
+    toolbar.GrabFile = path
+    toolbar.Request = 4
+    return path if os.path.exists(path) else None
+
+
 def source_key(proxy):
     for key, value in pvs.GetSources().items():
         if value == proxy:
@@ -167,10 +217,15 @@ try:
     top_rows, _ = check_rows_match(panel, top, "most persistent")
     rt.check(0 < len(top_rows["ids"]) <= 4, "at most 4 branches: %s" % top_rows["ids"])
 
+    # 8. Picking with ParaView's selection: a point of the explorer's picture
+    # lists every fragment under that pixel, front to back.
+    result["picked"] = check_picking(panel, top)
+    result["window"] = grab_window(os.path.join(rt.WORK_DIR, "gui_ldi_picking.png"))
+
     pvs.ResetCamera(view)
     png = os.path.join(rt.WORK_DIR, "gui_ldi_panel.png")
     pvs.SaveScreenshot(png, view, ImageResolution=[320, 240])
-    result = {"ok": True, "branches": n, "swatch_error": swatch_error, "statuses": log, "screenshot": png}
+    result.update({"ok": True, "branches": n, "swatch_error": swatch_error, "statuses": log, "screenshot": png})
 except Exception:  # noqa: BLE001 - the driver reports it
     result["error"] = traceback.format_exc()
     result["statuses"] = log

@@ -28,6 +28,18 @@
       <IntVectorProperty name="PanelVisible" number_of_elements="1" default_values="0">
         <Documentation>1 while the panel is shown (written by the panel): closed at start, opened when an LDI Reader or Explorer becomes active.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="PickedPixel" number_of_elements="2" default_values="-1 -1">
+        <Documentation>The pixel (x from the left, y from the bottom) last picked on the active LDI Explorer's picture with ParaView's selection; -1 -1 for none (written by the panel).</Documentation>
+      </IntVectorProperty>
+      <StringVectorProperty name="PickedStatus" number_of_elements="1" default_values="">
+        <Documentation>What the last pick found, or why it found nothing (written by the panel).</Documentation>
+      </StringVectorProperty>
+      <IdTypeVectorProperty name="PickedBranchIds" repeatable="1" number_of_elements="0">
+        <Documentation>Branch id of every fragment under the picked pixel, front to back (written by the panel).</Documentation>
+      </IdTypeVectorProperty>
+      <DoubleVectorProperty name="PickedDepths" repeatable="1" number_of_elements="0">
+        <Documentation>Depth of every fragment under the picked pixel, front to back (written by the panel).</Documentation>
+      </DoubleVectorProperty>
       <StringVectorProperty name="SourceName" number_of_elements="1" default_values="">
         <Documentation>Registration name of the source whose branches the tree shows ("" for none).</Documentation>
       </StringVectorProperty>

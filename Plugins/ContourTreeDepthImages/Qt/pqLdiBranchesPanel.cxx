@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "pqLdiBranchesPanel.h"
 
+#include "pqLdiFetchToClient.h"
+#include "pqLdiPickedFragments.h"
 #include "vtkLdiBranchTable.h"
 
 #include "pqActiveObjects.h"
@@ -77,48 +79,6 @@ bool IsExplorer(pqPipelineSource* source)
   return source && source->getProxy() && std::strcmp(source->getProxy()->GetXMLName(), "LDIExplorer") == 0;
 }
 
-/// The data of source's output port on the client, the way
-/// paraview.servermanager.Fetch brings it: a ReductionFilter (rank 0's
-/// output: every rank of the reader holds the whole image) and a
-/// ClientServerMoveData. Null with error set on failure.
-vtkSmartPointer<vtkDataObject> FetchToClient(pqPipelineSource* source, int port, QString& error)
-{
-  vtkSMSessionProxyManager* pxm = source->proxyManager();
-  vtkSmartPointer<vtkSMSourceProxy> reducer;
-  reducer.TakeReference(vtkSMSourceProxy::SafeDownCast(pxm->NewProxy("filters", "ReductionFilter")));
-  vtkSmartPointer<vtkSMSourceProxy> mover;
-  mover.TakeReference(vtkSMSourceProxy::SafeDownCast(pxm->NewProxy("filters", "ClientServerMoveData")));
-  if (!reducer || !mover)
-  {
-    error = "ParaView has no ReductionFilter / ClientServerMoveData proxy";
-    return nullptr;
-  }
-  double time = 0;
-  if (pqServer* server = source->getServer())
-    time = server->getTimeKeeper()->getTime();
-  vtkSMPropertyHelper(reducer, "Input").Set(source->getProxy(), static_cast<unsigned int>(port));
-  vtkSMPropertyHelper(reducer, "PassThrough").Set(0);
-  reducer->UpdateVTKObjects();
-  reducer->UpdatePipeline(time);
-  vtkPVDataInformation* info = reducer->GetDataInformation(0);
-  vtkSMPropertyHelper(mover, "Input").Set(reducer);
-  vtkSMPropertyHelper(mover, "OutputDataType").Set(info->GetDataSetType());
-  vtkSMPropertyHelper(mover, "WholeExtent").Set(info->GetExtent(), 6);
-  mover->UpdateVTKObjects();
-  mover->UpdatePipeline(time);
-  auto* algorithm = vtkAlgorithm::SafeDownCast(mover->GetClientSideObject());
-  vtkDataObject* output = algorithm ? algorithm->GetOutputDataObject(0) : nullptr;
-  if (!output)
-  {
-    error = "no data came to the client";
-    return nullptr;
-  }
-  vtkSmartPointer<vtkDataObject> copy;
-  copy.TakeReference(output->NewInstance());
-  copy->ShallowCopy(output);
-  return copy;
-}
-
 QIcon Swatch(const double rgb[3])
 {
   QPixmap pixmap(12, 12);
@@ -190,6 +150,9 @@ void pqLdiBranchesPanel::build()
   this->Tree->header()->setSectionResizeMode(QHeaderView::ResizeToContents);
   layout->addWidget(this->Tree, 1);
   QObject::connect(this->Tree, &QTreeWidget::itemSelectionChanged, this, &pqLdiBranchesPanel::onTreeSelectionChanged);
+  this->Picked = new pqLdiPickedFragments(body);
+  layout->addWidget(this->Picked);
+  QObject::connect(this->Picked, &pqLdiPickedFragments::picked, this, &pqLdiBranchesPanel::publishPick);
 
   auto button = [&](const char* name, const char* text, const char* tip, void (pqLdiBranchesPanel::*slot)()) {
     auto* b = new QPushButton(text, body);
@@ -277,6 +240,7 @@ void pqLdiBranchesPanel::setSource(pqPipelineSource* source)
   if (this->Source)
     QObject::disconnect(this->Source.data(), nullptr, this, nullptr);
   this->Source = IsLdiSource(source) ? source : nullptr;
+  this->Picked->setExplorer(this->Source);
   if (this->Source)
   {
     QObject::connect(this->Source.data(), QOverload<pqPipelineSource*>::of(&pqPipelineSource::dataUpdated), this,
@@ -311,7 +275,7 @@ void pqLdiBranchesPanel::refresh()
   }
   else
   {
-    vtkSmartPointer<vtkDataObject> data = FetchToClient(this->Source, 0, status);
+    vtkSmartPointer<vtkDataObject> data = pqLdiFetchToClient(this->Source, 0, status);
     if (data && !this->Table->Load(data))
       status = QString("%1: %2").arg(this->Source->getSMName(), this->Table->GetError());
     else if (!data)
@@ -400,6 +364,20 @@ void pqLdiBranchesPanel::publishRows()
     set("RowPersistence", persistence);
     set("RowRanges", ranges);
     vtkSMPropertyHelper(state, "SourceName").Set(name.constData());
+  });
+}
+
+void pqLdiBranchesPanel::publishPick(const QString& status)
+{
+  const QByteArray utf8 = status.toUtf8();
+  const int pixel[2] = { this->Picked->pickedX(), this->Picked->pickedY() };
+  this->writeState([&](vtkSMProxy* state) {
+    vtkSMPropertyHelper(state, "PickedPixel").Set(pixel, 2);
+    vtkSMPropertyHelper(state, "PickedStatus").Set(utf8.constData());
+    const auto& ids = this->Picked->branchIds();
+    const auto& depths = this->Picked->depths();
+    vtkSMPropertyHelper(state, "PickedBranchIds").Set(ids.data(), static_cast<unsigned int>(ids.size()));
+    vtkSMPropertyHelper(state, "PickedDepths").Set(depths.data(), static_cast<unsigned int>(depths.size()));
   });
 }
 

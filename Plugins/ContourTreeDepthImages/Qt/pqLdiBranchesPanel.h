@@ -13,6 +13,9 @@
  * active view and make it active; Undo deletes the active explorer and
  * activates its input.
  *
+ * Below the tree it lists every fragment under a pixel of the active LDI
+ * Explorer picked with ParaView's selection (pqLdiPickedFragments).
+ *
  * Closed by default: it opens when an LDI Reader or Explorer becomes active
  * (or from the View menu).
  *
@@ -36,6 +39,7 @@ class QLabel;
 class QPushButton;
 class QSpinBox;
 class QTreeWidget;
+class pqLdiPickedFragments;
 class pqPipelineSource;
 class pqServer;
 class vtkIdList;
@@ -84,6 +88,7 @@ private:
   void publishRows();
   void publishSelection();
   void publishVisibility();
+  void publishPick(const QString& status);
   void setStatus(const QString& text);
   void updateButtons();
   /// A new explorer on the active source; selectionMode 1 (ids) or 3 (most persistent).
@@ -109,6 +114,7 @@ private:
   QSpinBox* Count = nullptr;
   QComboBox* PersistentAction = nullptr;
   QLabel* StatusLabel = nullptr;
+  pqLdiPickedFragments* Picked = nullptr;
 };
 
 #endif
