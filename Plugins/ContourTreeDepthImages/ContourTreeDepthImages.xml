@@ -198,6 +198,11 @@
         </EnumerationDomain>
         <Documentation>Colours of the branches by the mean of their saddle and extremum values.</Documentation>
       </IntVectorProperty>
+      <DoubleVectorProperty name="BranchColors" label="Branch Colors" command="AddBranchColor" clean_command="RemoveAllBranchColors"
+                            repeat_command="1" number_of_elements_per_command="4" use_index="0" number_of_elements="0"
+                            panel_visibility="advanced">
+        <Documentation>Colours chosen for single branches over the colour map: branch id, red, green, blue (in [0, 1]) per branch. The LDI Branches panel sets them when a swatch is double-clicked.</Documentation>
+      </DoubleVectorProperty>
       <DoubleVectorProperty name="HighlightColor" label="Highlight Color" command="SetHighlightColor" number_of_elements="3" default_values="1 1 0">
         <DoubleRangeDomain name="range" min="0 0 0" max="1 1 1"/>
         <Hints><PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Action" value="1"/></Hints>

@@ -26,6 +26,7 @@ using namespace raysuite::ctdi;
 struct vtkLayeredDepthImageExplorer::Internals
 {
   LayeredDepthCompositor Compositor;
+  std::vector<BranchColor> BranchColors;
 };
 
 vtkLayeredDepthImageExplorer::vtkLayeredDepthImageExplorer()
@@ -47,6 +48,24 @@ void vtkLayeredDepthImageExplorer::RemoveAllBranchIds()
   if (!this->BranchIds.empty())
   {
     this->BranchIds.clear();
+    this->Modified();
+  }
+}
+
+void vtkLayeredDepthImageExplorer::AddBranchColor(double id, double r, double g, double b)
+{
+  BranchColor c;
+  c.Id = std::int64_t(id);
+  c.Color[0] = float(r), c.Color[1] = float(g), c.Color[2] = float(b);
+  this->Internal->BranchColors.push_back(c);
+  this->Modified();
+}
+
+void vtkLayeredDepthImageExplorer::RemoveAllBranchColors()
+{
+  if (!this->Internal->BranchColors.empty())
+  {
+    this->Internal->BranchColors.clear();
     this->Modified();
   }
 }
@@ -139,6 +158,7 @@ int vtkLayeredDepthImageExplorer::RequestData(
 
   auto looks = LayeredDepthCompositor::ColorByValue(
     branches, this->ColorMap == 1 ? BranchColorMap::CoolToWarm : BranchColorMap::HSV, float(this->Opacity));
+  LayeredDepthCompositor::OverrideColors(branches, this->Internal->BranchColors, looks);
   for (std::size_t b = 0; b < branches.size(); ++b)
   {
     if (this->Action == HIGHLIGHT)

@@ -69,6 +69,10 @@ public:
   /// 0 HSV (thesis), 1 Cool to Warm.
   vtkSetClampMacro(ColorMap, int, 0, 1);
   vtkGetMacro(ColorMap, int);
+  /// A colour chosen for one branch (stable id), over the colour map; the
+  /// highlight colour still wins for highlighted branches.
+  void AddBranchColor(double id, double r, double g, double b);
+  void RemoveAllBranchColors();
   vtkSetVector3Macro(HighlightColor, double);
   vtkGetVector3Macro(HighlightColor, double);
   vtkSetVector3Macro(Background, double);

@@ -21,6 +21,7 @@ struct vtkLdiBranchTable::Internals
   std::vector<std::array<double, 3>> Colors;
   std::unordered_map<vtkIdType, vtkIdType> RowOfId;
   std::vector<char> Selected;
+  std::vector<raysuite::ctdi::BranchColor> Chosen;
   std::string Error;
 
   bool Valid(vtkIdType row) const { return row >= 0 && std::size_t(row) < this->Branches.size(); }
@@ -33,6 +34,19 @@ vtkLdiBranchTable::vtkLdiBranchTable()
 }
 
 vtkLdiBranchTable::~vtkLdiBranchTable() = default;
+
+void vtkLdiBranchTable::SetBranchColors(const double* idRgb, int count)
+{
+  auto& chosen = this->Internal->Chosen;
+  chosen.assign(std::size_t(std::max(0, count)), raysuite::ctdi::BranchColor{});
+  for (std::size_t i = 0; i < chosen.size(); ++i)
+  {
+    chosen[i].Id = std::int64_t(idRgb[4 * i]);
+    for (int k = 0; k < 3; ++k)
+      chosen[i].Color[k] = float(idRgb[4 * i + 1 + std::size_t(k)]);
+  }
+  this->Modified();
+}
 
 void vtkLdiBranchTable::SetColorMap(int map)
 {
@@ -63,8 +77,9 @@ bool vtkLdiBranchTable::Load(vtkDataObject* data)
     this->Modified();
     return false;
   }
-  const auto looks = raysuite::ctdi::LayeredDepthCompositor::ColorByValue(branches,
+  auto looks = raysuite::ctdi::LayeredDepthCompositor::ColorByValue(branches,
     this->ColorMap == 1 ? raysuite::ctdi::BranchColorMap::CoolToWarm : raysuite::ctdi::BranchColorMap::HSV, 1.f);
+  raysuite::ctdi::LayeredDepthCompositor::OverrideColors(branches, in.Chosen, looks);
   in.Branches = std::move(branches);
   in.Colors.resize(in.Branches.size());
   in.Selected.assign(in.Branches.size(), 0);

@@ -40,6 +40,9 @@ public:
   /// to Warm. Takes effect at the next Load().
   void SetColorMap(int map);
   int GetColorMap() const { return this->ColorMap; }
+  /// Colours chosen for single branches, as the explorer's BranchColors
+  /// property holds them (id, r, g, b per branch). Take effect at the next Load().
+  void SetBranchColors(const double* idRgb, int count);
 
   /// Reads the branches of data (a vtkImageData from the LDI Reader or
   /// Explorer). Returns false, with no rows and GetError() saying why, when

@@ -197,3 +197,28 @@ TEST(LayeredDepthCompositor, MatchesPerPixelSortAndBlend)
     }
   std::printf("compositor against per-pixel sort and blend: largest difference %d of 255\n", worst);
 }
+
+// Colours chosen by id (the LDI Branches panel's double-click) replace the
+// colour map's for those branches only, whatever their position.
+TEST(LayeredDepthCompositor, ChosenColorsReplaceOnlyTheirBranches)
+{
+  std::vector<ldi::Branch> branches(4);
+  for (std::size_t b = 0; b < branches.size(); ++b)
+  {
+    branches[b].Id = std::int64_t(10 * b + 7);
+    branches[b].SaddleValue = double(b);
+    branches[b].ExtremumValue = double(b) + 1;
+  }
+  const auto mapped = LayeredDepthCompositor::ColorByValue(branches, BranchColorMap::HSV, 0.5f);
+  auto looks = mapped;
+  BranchColor chosen;
+  chosen.Id = 27; // the third branch
+  chosen.Color[0] = 0.1f, chosen.Color[1] = 0.2f, chosen.Color[2] = 0.3f;
+  BranchColor absent;
+  absent.Id = 99;
+  LayeredDepthCompositor::OverrideColors(branches, { chosen, absent }, looks);
+  for (std::size_t b = 0; b < branches.size(); ++b)
+    for (int k = 0; k < 3; ++k)
+      EXPECT_EQ(looks[b].Color[k], b == 2 ? chosen.Color[k] : mapped[b].Color[k]) << "branch " << b;
+  EXPECT_EQ(looks[2].Opacity, mapped[2].Opacity) << "a colour changes no opacity";
+}

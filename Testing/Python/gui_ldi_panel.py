@@ -17,7 +17,7 @@ from vtkmodules.util.numpy_support import vtk_to_numpy
 
 import raysuite_testing as rt
 
-SHOW, HIGHLIGHT, SIMPLIFY, UNDO, MOST_PERSISTENT = 1, 2, 3, 4, 5
+SHOW, HIGHLIGHT, SIMPLIFY, UNDO, MOST_PERSISTENT, SET_COLOR = 1, 2, 3, 4, 5, 6
 log = []
 
 
@@ -100,6 +100,36 @@ def check_picking(panel, explorer):
     return {"pixel": pixel, "branch_ids": ids, "depths": depths}
 
 
+def check_color_edit(panel, flat, ldi, before, counts, front):
+    """Request 6 (a double-click on a swatch and the colour dialog): the
+    branch most often in front gets a new colour in the explorer's picture
+    and its swatch; every other pixel keeps its colour. On a reader, an
+    explorer of all branches is made to carry it."""
+    pvs.SetActiveSource(flat)
+    rows = panel_rows(panel)
+    target_row = int(np.bincount(front).argmax())
+    target = rows["ids"][target_row]
+    new = [0.0, 1.0, 0.0] if rows["colors"][target_row][1] < 0.5 else [1.0, 0.0, 1.0]
+    panel.ColorBranchId, panel.ColorRgb = target, new
+    panel.Request = SET_COLOR
+    rt.check(panel.GetProperty("Request").GetElement(0) == 0, "the panel did not take the colour request")
+    rt.check(list(flat.BranchColors) == [target] + new, "the explorer's BranchColors: %s" % list(flat.BranchColors))
+    rt.check(np.allclose(panel_rows(panel)["colors"][target_row], new), "the swatch did not take the colour")
+    after = vtk_to_numpy(sm.Fetch(flat).GetPointData().GetArray("RGBA")).astype(float)[counts > 0, :3]
+    mine = front == target_row
+    rt.check(np.abs(after[mine] - 255 * np.array(new)).max() <= 1.0, "the branch's pixels are not the new colour")
+    rt.check(np.array_equal(after[~mine], before[counts > 0, :3][~mine]), "other branches' pixels changed")
+    rt.check(np.abs(before[counts > 0, :3][mine] - after[mine]).max() > 100, "negative control: the old colour")
+    # On the reader: an explorer of all branches takes the colour.
+    pvs.SetActiveSource(ldi)
+    panel.Request = SET_COLOR
+    made = pvs.GetActiveSource()
+    rt.check(made.GetXMLName() == "LDIExplorer" and made.Input == ldi and made.SelectionMode == "All"
+             and list(made.BranchColors) == [target] + new, "a colour on the reader: %s" % panel.GetProperty("Status"))
+    pvs.Delete(made)
+    return {"branch": target, "color": new, "pixels": int(mine.sum())}
+
+
 def grab_window(path):
     """The main window as a picture for the docs (the Video Streaming
     toolbar's grab request: any plugin's would do)."""
@@ -161,6 +191,7 @@ try:
     swatch_error = float(np.abs(rgba[counts > 0, :3] - expected).max())
     rt.check(swatch_error <= 1.0, "swatch colours differ from the picture by %g" % swatch_error)
     rt.check(len(np.unique(front)) > 2, "the picture shows several branches")
+    result["color_edit"] = check_color_edit(panel, flat, ldi, rgba, counts, front)
     pvs.Delete(flat)
     pvs.SetActiveSource(ldi)
 

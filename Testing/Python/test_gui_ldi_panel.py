@@ -34,6 +34,7 @@ def main():
     result = rt.run_gui_script("gui_ldi_panel.py", "gui_ldi_panel.json")
     print("LDI Branches panel ok: %d branches, swatch error %g" % (result["branches"], result["swatch_error"]))
     print("panel said:", "; ".join(result["statuses"]))
+    print("picked:", result["picked"], "colour edit:", result["color_edit"])
 
 
 if __name__ == "__main__":

@@ -65,6 +65,15 @@ void LayeredDepthCompositor::Composite(const ldi::View& view, const std::vector<
   });
 }
 
+void LayeredDepthCompositor::OverrideColors(const std::vector<ldi::Branch>& branches,
+  const std::vector<BranchColor>& chosen, std::vector<BranchAppearance>& looks)
+{
+  for (std::size_t b = 0; b < branches.size() && b < looks.size(); ++b)
+    for (const BranchColor& c : chosen) // a handful: a user's picks
+      if (c.Id == branches[b].Id)
+        std::copy(c.Color, c.Color + 3, looks[b].Color);
+}
+
 std::vector<BranchAppearance> LayeredDepthCompositor::ColorByValue(
   const std::vector<ldi::Branch>& branches, BranchColorMap map, float opacity)
 {

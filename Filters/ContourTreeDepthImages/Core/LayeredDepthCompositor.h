@@ -17,6 +17,13 @@ struct BranchAppearance
   float Opacity = 1;
 };
 
+/// A colour the user chose for one branch, by its stable id.
+struct BranchColor
+{
+  std::int64_t Id = 0;
+  float Color[3] = { 1, 1, 1 };
+};
+
 struct ShadingOptions
 {
   float Ambient = 0.25f, Diffuse = 0.7f, Specular = 0.25f, SpecularPower = 24.f;
@@ -51,6 +58,11 @@ public:
   /// normalised over all branches.
   static std::vector<BranchAppearance> ColorByValue(const std::vector<ldi::Branch>& branches,
     BranchColorMap map, float opacity);
+
+  /// The chosen colours over looks (one per branch, in branches' order):
+  /// the colour of every branch whose id has one.
+  static void OverrideColors(const std::vector<ldi::Branch>& branches, const std::vector<BranchColor>& chosen,
+    std::vector<BranchAppearance>& looks);
 
 private:
   std::vector<std::array<float, 3>> Normals; ///< decoded, one per 16-bit code

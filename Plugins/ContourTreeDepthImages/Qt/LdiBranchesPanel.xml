@@ -7,7 +7,9 @@
         shows (the rows of its branch tree) and is a way to drive the panel from
         Python in the GUI: set SelectedIds to select tree rows (TreeSelection says what the tree has selected), then Request to
         press a button (1 Show selected, 2 Highlight selected, 3 Simplify to
-        selected, 4 Undo, 5 Most persistent). pvbatch and pvserver never create one.
+        selected, 4 Undo, 5 Most persistent), or 6 to give branch ColorBranchId
+        the colour ColorRgb as a double-click on its swatch and the colour
+        dialog would. pvbatch and pvserver never create one.
       </Documentation>
       <IdTypeVectorProperty name="SelectedIds" repeatable="1" number_of_elements="0">
         <Documentation>Set it to select these branches (stable ids) in the tree, as clicks would; the panel never writes it.</Documentation>
@@ -39,6 +41,12 @@
       </IdTypeVectorProperty>
       <DoubleVectorProperty name="PickedDepths" repeatable="1" number_of_elements="0">
         <Documentation>Depth of every fragment under the picked pixel, front to back (written by the panel).</Documentation>
+      </DoubleVectorProperty>
+      <IdTypeVectorProperty name="ColorBranchId" number_of_elements="1" default_values="0">
+        <Documentation>Branch (stable id) whose colour Request 6 sets.</Documentation>
+      </IdTypeVectorProperty>
+      <DoubleVectorProperty name="ColorRgb" number_of_elements="3" default_values="1 1 1">
+        <Documentation>The colour Request 6 gives it (RGB in [0, 1]).</Documentation>
       </DoubleVectorProperty>
       <StringVectorProperty name="SourceName" number_of_elements="1" default_values="">
         <Documentation>Registration name of the source whose branches the tree shows ("" for none).</Documentation>

@@ -29,6 +29,7 @@
 #include "vtkSMSourceProxy.h"
 #include "vtkSMViewProxy.h"
 
+#include <QColorDialog>
 #include <QComboBox>
 #include <QHBoxLayout>
 #include <QHeaderView>
@@ -53,8 +54,22 @@ enum Request
   HIGHLIGHT = 2,
   SIMPLIFY = 3,
   UNDO = 4,
-  MOST_PERSISTENT = 5
+  MOST_PERSISTENT = 5,
+  SET_COLOR = 6
 };
+
+/// An explorer's chosen branch colours (id, r, g, b per branch).
+std::vector<double> BranchColors(pqPipelineSource* source)
+{
+  std::vector<double> values;
+  if (source && source->getProxy()->GetProperty("BranchColors"))
+  {
+    vtkSMPropertyHelper helper(source->getProxy(), "BranchColors");
+    for (unsigned int i = 0; i < helper.GetNumberOfElements(); ++i)
+      values.push_back(helper.GetAsDouble(i));
+  }
+  return values;
+}
 
 bool IsLdiSource(pqPipelineSource* source)
 {
@@ -150,6 +165,8 @@ void pqLdiBranchesPanel::build()
   this->Tree->header()->setSectionResizeMode(QHeaderView::ResizeToContents);
   layout->addWidget(this->Tree, 1);
   QObject::connect(this->Tree, &QTreeWidget::itemSelectionChanged, this, &pqLdiBranchesPanel::onTreeSelectionChanged);
+  this->Tree->setToolTip("Double-click a branch to choose its colour");
+  QObject::connect(this->Tree, &QTreeWidget::itemDoubleClicked, this, &pqLdiBranchesPanel::chooseColor);
   this->Picked = new pqLdiPickedFragments(body);
   layout->addWidget(this->Picked);
   QObject::connect(this->Picked, &pqLdiPickedFragments::picked, this, &pqLdiBranchesPanel::publishPick);
@@ -275,6 +292,8 @@ void pqLdiBranchesPanel::refresh()
   }
   else
   {
+    const std::vector<double> chosen = BranchColors(this->Source);
+    this->Table->SetBranchColors(chosen.data(), int(chosen.size() / 4));
     vtkSmartPointer<vtkDataObject> data = pqLdiFetchToClient(this->Source, 0, status);
     if (data && !this->Table->Load(data))
       status = QString("%1: %2").arg(this->Source->getSMName(), this->Table->GetError());
@@ -430,6 +449,14 @@ void pqLdiBranchesPanel::onStateModified(vtkObject*, unsigned long, void* callDa
     this->Updating = false;
     this->onTreeSelectionChanged();
   }
+  else if (std::strcmp(name, "Request") == 0 && vtkSMPropertyHelper(state, "Request").GetAsInt() == SET_COLOR)
+  {
+    vtkSmartPointer<vtkSMProxy> keep = state;
+    double rgb[3];
+    vtkSMPropertyHelper(state, "ColorRgb").Get(rgb, 3);
+    this->setBranchColor(vtkSMPropertyHelper(state, "ColorBranchId").GetAsIdType(), rgb);
+    this->writeState([](vtkSMProxy* s) { vtkSMPropertyHelper(s, "Request").Set(NONE); });
+  }
   else if (std::strcmp(name, "MostPersistentCount") == 0)
     this->Count->setValue(vtkSMPropertyHelper(state, "MostPersistentCount").GetAsInt());
   else if (std::strcmp(name, "MostPersistentAction") == 0)
@@ -487,6 +514,9 @@ void pqLdiBranchesPanel::createExplorer(int selectionMode, int action, int count
     return;
   }
   vtkSMProxy* proxy = explorer->getProxy();
+  const std::vector<double> chosen = BranchColors(input); // the colours chosen so far stay
+  if (!chosen.empty())
+    vtkSMPropertyHelper(proxy, "BranchColors").Set(chosen.data(), static_cast<unsigned int>(chosen.size()));
   vtkSMPropertyHelper(proxy, "SelectionMode").Set(selectionMode);
   vtkSMPropertyHelper(proxy, "Action").Set(action);
   if (selectionMode == 1)
@@ -513,11 +543,51 @@ void pqLdiBranchesPanel::createExplorer(int selectionMode, int action, int count
     view->render();
   }
   static const char* const actions[] = { "shows", "highlights", "simplifies to" };
-  const QString what = selectionMode == 1 ? QString("%1 selected branches").arg(ids->GetNumberOfIds())
+  const QString what = selectionMode == 0 ? QString("all branches")
+    : selectionMode == 1                  ? QString("%1 selected branches").arg(ids->GetNumberOfIds())
                                           : QString("the %1 most persistent branches").arg(count);
   const QString message = QString("%1 %2 %3").arg(explorer->getSMName(), actions[action], what);
   pqActiveObjects::instance().setActiveSource(explorer);
   this->setStatus(message);
+}
+
+void pqLdiBranchesPanel::chooseColor(QTreeWidgetItem* item)
+{
+  if (!item || !this->Source)
+    return;
+  const vtkIdType row = vtkIdType(item->data(0, Qt::UserRole).toLongLong());
+  double rgb[3];
+  this->Table->GetColor(row, rgb);
+  const QColor picked =
+    QColorDialog::getColor(QColor::fromRgbF(rgb[0], rgb[1], rgb[2]), this, QString("Colour of branch %1").arg(this->Table->GetId(row)));
+  if (picked.isValid())
+  {
+    const double chosen[3] = { picked.redF(), picked.greenF(), picked.blueF() };
+    this->setBranchColor(this->Table->GetId(row), chosen);
+  }
+}
+
+void pqLdiBranchesPanel::setBranchColor(vtkIdType id, const double rgb[3])
+{
+  if (!IsExplorer(this->Source))
+    this->createExplorer(0, 0, 1); // a reader's picture is fixed: an explorer of all branches takes the colour
+  if (!IsExplorer(this->Source))
+    return;
+  std::vector<double> chosen = BranchColors(this->Source);
+  bool replaced = false;
+  for (std::size_t i = 0; i + 3 < chosen.size(); i += 4)
+    if (vtkIdType(chosen[i]) == id)
+      std::copy(rgb, rgb + 3, chosen.begin() + std::ptrdiff_t(i + 1)), replaced = true;
+  if (!replaced)
+    chosen.insert(chosen.end(), { double(id), rgb[0], rgb[1], rgb[2] });
+  vtkSMProxy* proxy = this->Source->getProxy();
+  vtkSMPropertyHelper(proxy, "BranchColors").Set(chosen.data(), static_cast<unsigned int>(chosen.size()));
+  proxy->UpdateVTKObjects();
+  vtkSMSourceProxy::SafeDownCast(proxy)->UpdatePipeline(this->Source->getServer()->getTimeKeeper()->getTime());
+  if (pqView* view = pqActiveObjects::instance().activeView())
+    view->render();
+  this->refresh();
+  this->setStatus(QString("%1: branch %2 in its own colour").arg(this->Source->getSMName()).arg(id));
 }
 
 void pqLdiBranchesPanel::undo()

@@ -33,12 +33,14 @@
 
 #include "vtkNew.h"
 #include "vtkSmartPointer.h"
+#include "vtkType.h"
 
 class QComboBox;
 class QLabel;
 class QPushButton;
 class QSpinBox;
 class QTreeWidget;
+class QTreeWidgetItem;
 class pqLdiPickedFragments;
 class pqPipelineSource;
 class pqServer;
@@ -76,6 +78,8 @@ public Q_SLOTS:
 
 private Q_SLOTS:
   void onTreeSelectionChanged();
+  /// A colour dialog for the branch of item, then setBranchColor.
+  void chooseColor(QTreeWidgetItem* item);
   void onServerChanged(pqServer* server);
 
 private:
@@ -94,6 +98,9 @@ private:
   /// A new explorer on the active source; selectionMode 1 (ids) or 3 (most persistent).
   void createExplorer(int selectionMode, int action, int count);
   void explore(int action);
+  /// The active explorer draws branch id in rgb (an explorer of all branches
+  /// is made first when a reader is active).
+  void setBranchColor(vtkIdType id, const double rgb[3]);
 
   QPointer<pqPipelineSource> Source;
   vtkNew<vtkLdiBranchTable> Table;
