@@ -201,4 +201,7 @@ if(TARGET raysuite-jet-simulation)
     raysuite_add_python_test(insitu.CatalystLive.${ranks}Ranks LABELS insitu mpi TIMEOUT 180
       COMMAND ${RAYSUITE_PYTHON} "${py}/test_insitu_live.py" $<TARGET_FILE:raysuite-jet-simulation> ${ranks})
   endforeach()
+  # The ParaView GUI itself as the Live client, the simulation on 2 ranks.
+  raysuite_add_python_test(insitu.CatalystLive.Gui LABELS insitu mpi gui TIMEOUT 180
+    COMMAND ${RAYSUITE_PYTHON} "${py}/test_insitu_live.py" $<TARGET_FILE:raysuite-jet-simulation> 2 gui)
 endif()

@@ -7,6 +7,8 @@ updates it saves the view as SCREENSHOT and REPORT (JSON), disconnects and
 leaves.
 
 Run: pvpython insitu_live_client.py PORT READY SCREENSHOT REPORT UPDATES
+ or: RAYSUITE_LIVE_CLIENT_ARGS=$'PORT\nREADY\n...' paraview --script=insitu_live_client.py --exit
+     (the GUI as the Live client)
 """
 import json
 import os
@@ -19,13 +21,21 @@ from paraview import live, servermanager
 
 import raysuite_testing as rt
 
-port, ready, screenshot, report_path, wanted = int(sys.argv[1]), sys.argv[2], sys.argv[3], sys.argv[4], int(sys.argv[5])
+# In the ParaView GUI (paraview --script, which takes no arguments) the
+# arguments come one per line in RAYSUITE_LIVE_CLIENT_ARGS.
+IN_GUI = bool(os.environ.get("RAYSUITE_LIVE_CLIENT_ARGS"))
+ARGS = os.environ["RAYSUITE_LIVE_CLIENT_ARGS"].split("\n") if IN_GUI else sys.argv[1:]
+port, ready, screenshot, report_path, wanted = int(ARGS[0]), ARGS[1], ARGS[2], ARGS[3], int(ARGS[4])
 state = {"connected": False, "updates": [], "closed": False, "shown": False}
 
 
 def main():
     pvs.LoadPlugin(rt.plugin_path("RaySuiteTaskVolume"), remote=False, ns=globals())
-    view = pvs.CreateRenderView(ViewSize=[320, 240], OrientationAxesVisibility=0, UseFXAA=0)
+    if IN_GUI:  # the GUI's own view (a view outside its layout saves no picture)
+        view = pvs.GetActiveViewOrCreate("RenderView")
+        view.OrientationAxesVisibility, view.UseFXAA = 0, 0
+    else:
+        view = pvs.CreateRenderView(ViewSize=[320, 240], OrientationAxesVisibility=0, UseFXAA=0)
     link = live.ConnectToCatalyst("localhost", port)
 
     def connected(obj, event):
@@ -82,6 +92,7 @@ def main():
     # pvpython's own exit would wait for the simulation to end, and then
     # report its end as a socket error: leave now (the report is written).
     print("PASSED", flush=True)
+    open(report_path + ".passed", "w").close()  # the GUI's Python prints to its own console
     sys.stdout.flush()
     os._exit(0)
 

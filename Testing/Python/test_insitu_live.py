@@ -3,7 +3,8 @@ A pvpython Live client (insitu_live_client.py, what the GUI's Catalyst >
 Connect does) listens; the example simulation connects at every step, the
 client extracts its "input" and shows it as Task Volume.
 
-Run: /usr/bin/python3 test_insitu_live.py SIMULATION RANKS
+Run: /usr/bin/python3 test_insitu_live.py SIMULATION RANKS [gui]
+(gui: the ParaView GUI, paraview --script, is the Live client instead of pvpython)
 The client must get at least 5 updates, at increasing times that are the
 simulation's own steps' times, of the whole 32^3 grid (also from 2 ranks),
 whose values change from update to update; its picture must show the volume
@@ -38,15 +39,21 @@ def free_port():
 
 def main():
     simulation, ranks = sys.argv[1], int(sys.argv[2])
-    work = os.path.join(rt.WORK_DIR, "ranks%d" % ranks)
-    shutil.rmtree(work, ignore_errors=True)
+    gui = len(sys.argv) > 3 and sys.argv[3] == "gui"
+    work = os.path.join(rt.WORK_DIR, "ranks%d%s" % (ranks, "-gui" if gui else ""))
+    shutil.rmtree(work, ignore_errors=True)  # no marker of an earlier run
     os.makedirs(work)
     files = {k: os.path.join(work, k) for k in ("ready", "live.png", "live.json", "timing.json", "client.log")}
     port = free_port()
     with open(files["client.log"], "w") as log:
-        client = subprocess.Popen(rt.XVFB + ["pvpython", os.path.join(HERE, "insitu_live_client.py"), str(port),
-                                             files["ready"], files["live.png"], files["live.json"], str(UPDATES)],
-                                  stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+        args = [str(port), files["ready"], files["live.png"], files["live.json"], str(UPDATES)]
+        script = os.path.join(HERE, "insitu_live_client.py")
+        if gui:  # the ParaView GUI is the Live client
+            command, env = rt.XVFB + ["paraview", "--script=" + script, "--exit"], rt.gui_environment(work)
+            env["RAYSUITE_LIVE_CLIENT_ARGS"] = "\n".join(args)
+        else:
+            command, env = rt.XVFB + ["pvpython", script] + args, None
+        client = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT, start_new_session=True, env=env)
         try:
             end = time.time() + 60
             while not os.path.exists(files["ready"]):
@@ -64,7 +71,8 @@ def main():
                 os.killpg(client.pid, 9)
                 client.wait()
     client_text = open(files["client.log"]).read()
-    rt.check(code == 0 and "PASSED" in client_text, "the Live client failed:\n" + client_text[-3000:])
+    rt.check(code == 0 and os.path.exists(files["live.json"] + ".passed"),
+             "the Live client failed:\n" + client_text[-3000:])
     rt.check_no_vtk_errors(text, "the simulation")
     rt.check_no_vtk_errors(client_text, "the Live client")
     times = json.load(open(files["timing.json"]))["times"]
