@@ -2,6 +2,9 @@ add_subdirectory(Core)
 add_subdirectory(Fuzz)
 add_subdirectory(Peers)
 add_subdirectory(Tools)
+if(PARAVIEW_USE_QT)
+  add_subdirectory(Gui)
+endif()
 if(RAYSUITE_BUILD_BENCHMARKS)
   add_subdirectory(Benchmarks)
 endif()
@@ -100,6 +103,15 @@ raysuite_add_python_test(gui.EveryPartOnValidData LABELS gui
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_gui_everything.py")
 raysuite_add_python_test(gui.VideoStreamToolbar LABELS gui video
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_gui_video_stream.py" $<TARGET_FILE:raysuite-video-client>)
+if(TARGET raysuite_test_camera_from_active_view)
+  # The writer's Camera from Active View button in ParaView's Qt machinery.
+  add_test(NAME gui.CameraFromActiveView
+    COMMAND ${RAYSUITE_XVFB} $<TARGET_FILE:raysuite_test_camera_from_active_view>
+      "${RAYSUITE_PLUGIN_DIR}/RaySuiteContourTreeDepthImages/RaySuiteContourTreeDepthImages.so"
+      "${CMAKE_CURRENT_BINARY_DIR}/work/gui.CameraFromActiveView.png")
+  set_tests_properties(gui.CameraFromActiveView PROPERTIES LABELS gui TIMEOUT 120
+    FAIL_REGULAR_EXPRESSION "FAIL:|ERROR: In |ERR\\|")
+endif()
 raysuite_add_python_test(gui.LdiBranchesPanel LABELS gui
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_gui_ldi_panel.py")
 raysuite_add_python_test(gui.TaskVolume LABELS gui

@@ -11,7 +11,14 @@ if(PARAVIEW_USE_QT)
     DOCK_AREA Right
     INTERFACES dock_interfaces
     SOURCES dock_sources)
-  list(APPEND ui_interfaces ${dock_interfaces})
+  paraview_plugin_add_property_widget(
+    KIND WIDGET
+    TYPE "raysuite_camera_from_active_view"
+    CLASS_NAME pqCameraFromActiveViewWidget
+    INTERFACES camera_interfaces
+    SOURCES camera_sources)
+  list(APPEND ui_interfaces ${dock_interfaces} ${camera_interfaces})
+  list(APPEND ui_sources ${camera_sources} Qt/pqCameraFromActiveViewWidget.cxx Qt/pqCameraFromActiveViewWidget.h)
   list(APPEND ui_sources ${dock_sources}
     Qt/pqLdiBranchesPanel.cxx
     Qt/pqLdiBranchesPanel.h
@@ -40,6 +47,7 @@ if(PARAVIEW_USE_QT)
     ParaView::RemotingServerManager ParaView::RemotingViews
     RaySuite::ContourTreeDepthImagesReaders Qt5::Widgets)
   # Warnings for the panel's own code, not for the generated plugin sources.
-  set_source_files_properties(Qt/pqLdiBranchesPanel.cxx Qt/pqLdiFetchToClient.cxx Qt/pqLdiPickedFragments.cxx PROPERTIES
+  set_source_files_properties(Qt/pqLdiBranchesPanel.cxx Qt/pqLdiFetchToClient.cxx Qt/pqLdiPickedFragments.cxx
+    Qt/pqCameraFromActiveViewWidget.cxx PROPERTIES
     COMPILE_OPTIONS "-Wall;-Wextra;-Wshadow=local")
 endif()

@@ -272,6 +272,9 @@
         </EnumerationDomain>
         <Documentation>Fit to Volume: ParaView's Reset Camera view (looking down -z, up +y). Given Camera: the Camera properties (pvpython: copy them from the view, e.g. CameraPosition=view.CameraPosition). Orbit: Orbit Cameras views around the given camera's focal point, about its view up.</Documentation>
       </IntVectorProperty>
+      <Property name="CameraFromActiveView" label="Camera from Active View" panel_widget="raysuite_camera_from_active_view">
+        <Documentation>A button (GUI): copies the active render view's camera and size into the Camera properties and Resolution, and sets Camera Mode to Given Camera.</Documentation>
+      </Property>
       <DoubleVectorProperty name="CameraPosition" command="SetCameraPosition" number_of_elements="3" default_values="0 0 1">
         <Documentation>Camera position (Given Camera, Orbit).</Documentation>
       </DoubleVectorProperty>
