@@ -337,6 +337,7 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   camera.ViewAngle = cam->GetViewAngle();
   camera.Parallel = cam->GetParallelProjection() != 0;
   camera.ParallelScale = cam->GetParallelScale();
+  cam->GetWindowCenter(camera.WindowCenter); // tiles of a screenshot larger than the view
   camera.Width = width;
   camera.Height = height;
 
