@@ -99,12 +99,10 @@ if head:
     view.CameraFocalPoint = centre
     view.CameraPosition = [centre[0] + 1.6 * n, centre[1] + 1.9 * n, centre[2] + 0.9 * n]
     view.CameraViewUp = [0, 0, 1]
-    if os.environ.get("RAYSUITE_BENCH_FAR", "0") != "1":
-        # ParaView's default view of new data: the camera reset to the
-        # volume's bounds (the head fills the picture's height);
-        # RAYSUITE_BENCH_FAR=1 keeps the far view above (the head a sixth
-        # of the picture).
-        pvs.ResetCamera(view)
+    # ParaView's default view of new data: the camera reset to the volume's
+    # bounding sphere along this direction (what ParaView's first render does
+    # anyway: the head 52% of the picture's height, 11% of its pixels).
+    pvs.ResetCamera(view)
 else:
     spacing = 1.0
     display.ScalarOpacityUnitDistance = 4.0 * spacing
