@@ -295,13 +295,15 @@ def machine_context(argv=None):
     }
 
 
-def git_revision(path):
-    try:
-        out = subprocess.run(["git", "-C", path, "describe", "--always", "--dirty"],
-                             capture_output=True, text=True, timeout=10)
-        return out.stdout.strip() or None
-    except (OSError, subprocess.SubprocessError):
+def revision_label(commit, dirty_files):
+    """Short commit, with -dirty only when git_state found changed files.
+
+    Not `git describe --dirty`: that counts the result files an earlier spec
+    of the same `bench` run wrote, and marked clean runs dirty.
+    """
+    if not commit:
         return None
+    return commit[:7] + ("-dirty" if dirty_files else "")
 
 
 def git_state(path, output_dirs=()):
@@ -488,9 +490,9 @@ def main(argv=None):
                 print(shlex.join(build_run(spec, params, 0)[0]))
             return 0
         context = machine_context([os.path.basename(sys.argv[0])] + argv)
-        context["revision"] = git_revision(spec["spec_dir"])
         outputs = [os.path.dirname(os.path.abspath(f)) for f in (a.markdown, a.json, a.plot) if f]
         commit, dirty = git_state(spec["spec_dir"], outputs)
+        context["revision"] = revision_label(commit, dirty)
         context["commit"], context["dirty_files"] = commit, dirty or []
         context["dirty"] = bool(dirty)
         context["smoke"] = bool(a.smoke)

@@ -200,8 +200,16 @@ class RunBenchmarksTest(unittest.TestCase):
         # A committed result file rewritten is not a dirty revision ...
         git("add", "results/r.json")
         git("commit", "-q", "-m", "result")
+        # As in a `bench` run, where an earlier spec rewrote its committed
+        # results before this one starts: the label must stay clean.
+        with open(js, "a") as f:
+            f.write("\n")
         proc = self.run_cli(spec, "--json", js)
         self.assertEqual(proc.returncode, 0, proc.stderr)
+        with open(js) as f:
+            machine = json.load(f)["machine"]
+        self.assertFalse(machine["dirty"])
+        self.assertEqual(machine["revision"], machine["commit"][:7])
         # ... a changed spec is: refused, or written marked DIRTY.
         with open(spec, "a") as f:
             f.write("\n")
@@ -217,6 +225,7 @@ class RunBenchmarksTest(unittest.TestCase):
             machine = json.load(f)["machine"]
         self.assertTrue(machine["dirty"])
         self.assertEqual(machine["dirty_files"], ["spec.json"])
+        self.assertEqual(machine["revision"], machine["commit"][:7] + "-dirty")
 
     def test_every_spec_has_a_smoke_block(self):
         specs = os.path.join(os.path.dirname(HERE), "Benchmarks")
