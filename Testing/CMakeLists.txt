@@ -193,6 +193,21 @@ if(RAYSUITE_BUILD_BENCHMARKS)
       LABELS benchmark-smoke TIMEOUT 120 RESOURCE_LOCK display FIXTURES_REQUIRED benchmark-smoke-data
       ENVIRONMENT "RAYSUITE_PLUGIN_DIR=${RAYSUITE_PLUGIN_DIR};RAYSUITE_BENCH_DATA=${smoke_data};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
   endforeach()
+  # The two benchmarks that are scripts, not specs, on tiny data too.
+  set(smoke_env "RAYSUITE_PLUGIN_DIR=${RAYSUITE_PLUGIN_DIR};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  add_test(NAME benchmark-smoke.video_benchmark
+    COMMAND ${RAYSUITE_PYTHON} "${CMAKE_CURRENT_SOURCE_DIR}/Benchmarks/video_benchmark.py"
+      "${CMAKE_BINARY_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/work/benchmark-smoke.video_benchmark" --smoke)
+  set_tests_properties(benchmark-smoke.video_benchmark PROPERTIES
+    LABELS benchmark-smoke TIMEOUT 180 RESOURCE_LOCK display ENVIRONMENT "${smoke_env}")
+  if(TARGET raysuite-jet-simulation)
+    add_test(NAME benchmark-smoke.insitu_cost
+      COMMAND ${RAYSUITE_PYTHON} "${PROJECT_SOURCE_DIR}/Examples/Catalyst/measure_insitu_cost.py"
+        $<TARGET_FILE:raysuite-jet-simulation> $<TARGET_FILE:raysuite-video-client>
+        --size 16 --steps 3 --repeat 1 --output "${CMAKE_CURRENT_BINARY_DIR}/work/benchmark-smoke.insitu_cost.json")
+    set_tests_properties(benchmark-smoke.insitu_cost PROPERTIES
+      LABELS benchmark-smoke TIMEOUT 180 RESOURCE_LOCK display ENVIRONMENT "${smoke_env}")
+  endif()
 endif()
 
 # SSIM of compare_images.py against hand-computed values, the definition

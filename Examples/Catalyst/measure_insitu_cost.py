@@ -21,11 +21,14 @@ import os
 import shutil
 import statistics
 import subprocess
+import sys
 import tempfile
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 XVFB = [os.path.join(os.path.dirname(HERE), "..", "Testing", "Tools", "xvfb-run-retry")]
+sys.path.insert(0, os.path.join(os.path.dirname(HERE), "..", "Testing", "Tools"))
+from run_benchmarks import run_record  # noqa: E402
 EMPTY = '''from paraview import catalyst
 from paraview.simple import *
 options = catalyst.Options()
@@ -74,6 +77,7 @@ def main():
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--output", default="")
     args = parser.parse_args()
+    record = run_record(HERE, [os.path.dirname(os.path.abspath(args.output))] if args.output else [])
     root = tempfile.mkdtemp(prefix="insitu-cost-")
     empty = os.path.join(root, "empty.py")
     with open(empty, "w") as f:
@@ -96,7 +100,7 @@ def main():
                         "simulation_s_runs": sims, "catalyst_s_runs": cats})
         print("%d rank(s), %-32s simulation step %.4f s (%.4f-%.4f), Catalyst %.4f s (%.4f-%.4f): %.1fx the step"
               % (ranks, name, sim, min(sims), max(sims), catalyst, min(cats), max(cats), catalyst / sim), flush=True)
-    report = {"size": args.size, "steps": args.steps, "substeps": 8, "repeat": args.repeat, "median_over": "steps 1..%d" % (args.steps - 1),
+    report = {"machine": record, "size": args.size, "steps": args.steps, "substeps": 8, "repeat": args.repeat, "median_over": "steps 1..%d" % (args.steps - 1),
               "results": results}
     if args.output:
         with open(args.output, "w") as f:

@@ -5,7 +5,12 @@ the same pvbatch run, then runs raysuite_video_benchmark (codec sweep,
 pipeline latency and throughput against the bare libavcodec loop, 4 tile
 servers) and writes tables and plots.
 
-    python3 video_benchmark.py BUILD_DIR OUTPUT_DIR [--runs N] [--quick]
+    python3 video_benchmark.py BUILD_DIR OUTPUT_DIR [--runs N] [--quick | --smoke]
+
+--smoke runs every part once on small frames (320x180 and 640x360, a few
+frames each) with its data and plots in OUTPUT_DIR: the ctest
+benchmark-smoke.video_benchmark, so that a broken benchmark fails CI. Its
+figures are not results.
 """
 import argparse
 import json
@@ -17,10 +22,11 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 SOURCE = os.path.dirname(os.path.dirname(HERE))
 XVFB = [os.path.join(SOURCE, "Testing", "Tools", "xvfb-run-retry")]
+sys.path.insert(0, os.path.join(SOURCE, "Testing", "Tools"))
+from run_benchmarks import run_record  # noqa: E402
 
 
-def frames(build, width, height, count):
-    data = os.path.join(build, "bench-data")
+def frames(data, width, height, count):
     os.makedirs(data, exist_ok=True)
     raw = os.path.join(data, "video_%dx%d_%d.rgba" % (width, height, count))
     peers = raw.replace(".rgba", "_peers.json")
@@ -109,33 +115,46 @@ def main():
     parser.add_argument("--runs", type=int, default=5)
     parser.add_argument("--quick", action="store_true")
     parser.add_argument("--reuse-codecs", action="store_true", help="keep the codec sweep of the last run")
+    parser.add_argument("--smoke", action="store_true", help="every part once on small frames (ctest)")
     args = parser.parse_args()
     binary = os.path.join(args.build, "bin", "raysuite_video_benchmark")
     os.makedirs(args.out, exist_ok=True)
-    raw1080, peers1080 = frames(args.build, 1920, 1080, 60)
-    raw2160, peers2160 = frames(args.build, 3840, 2160, 16)
-    tmp = os.path.join(args.build, "bench-data")
+    images = args.out if args.smoke else os.path.join(SOURCE, "Documentation", "images")
+    # Taken before the run: the plots below rewrite Documentation/images.
+    record = run_record(SOURCE, [args.out, images])
+    record["smoke"] = args.smoke
+    tmp = os.path.join(args.out if args.smoke else args.build, "bench-data")
+    os.makedirs(tmp, exist_ok=True)
+    # (width, height, frames) of the "1080p" and "2160p" sequences.
+    hd, uhd = ((320, 180, 8), (640, 360, 4)) if args.smoke else ((1920, 1080, 60), (3840, 2160, 16))
+    if args.smoke:
+        args.runs, args.quick = 1, True
+    raw1080, peers1080 = frames(tmp, *hd)
+    raw2160, peers2160 = frames(tmp, *uhd)
+
+    def count(n, seq):
+        return min(n, seq[2])
     sweep = os.path.join(tmp, "codecs.json")
     if args.reuse_codecs and os.path.exists(sweep):
         codecs = json.load(open(sweep))
     else:
-        codecs = run(binary, "codecs", raw1080, 1920, 1080, 12 if args.quick else 30, sweep)
-    convert = {"1080p": run(binary, "convert", raw1080, 1920, 1080, 30, os.path.join(tmp, "convert_1080.json")),
-               "2160p": run(binary, "convert", raw2160, 3840, 2160, 16, os.path.join(tmp, "convert_2160.json"))}
-    p1080 = [run(binary, "pipeline", raw1080, 1920, 1080, 30, os.path.join(tmp, "p1080_%d.json" % i))
+        codecs = run(binary, "codecs", raw1080, hd[0], hd[1], count(12 if args.quick else 30, hd), sweep)
+    convert = {"1080p": run(binary, "convert", raw1080, hd[0], hd[1], count(30, hd), os.path.join(tmp, "convert_1080.json")),
+               "2160p": run(binary, "convert", raw2160, uhd[0], uhd[1], count(16, uhd), os.path.join(tmp, "convert_2160.json"))}
+    p1080 = [run(binary, "pipeline", raw1080, hd[0], hd[1], count(30, hd), os.path.join(tmp, "p1080_%d.json" % i))
              for i in range(args.runs)]
-    p2160 = [run(binary, "pipeline", raw2160, 3840, 2160, 16, os.path.join(tmp, "p2160_%d.json" % i))
+    p2160 = [run(binary, "pipeline", raw2160, uhd[0], uhd[1], count(16, uhd), os.path.join(tmp, "p2160_%d.json" % i))
              for i in range(max(1, args.runs // 2))]
     # Offered above the target rate (120 Hz: what is assembled is then the
     # capacity) and at 60 Hz.
-    tiles = {hz: [run(binary, "tiles", raw1080, 1920, 1080, 10, os.path.join(tmp, "tiles_%d_%d.json" % (hz, i)),
+    tiles = {hz: [run(binary, "tiles", raw1080, hd[0], hd[1], count(10, hd), os.path.join(tmp, "tiles_%d_%d.json" % (hz, i)),
                       {"RAYSUITE_TILES_HZ": str(hz)}) for i in range(max(1, args.runs // 2))] for hz in (120, 60)}
     lz4 = peers1080["peers"]["LZ4 (ParaView default, vtkLZ4Compressor 0 3)"]["bytes_per_frame_median"]
     best = [r for r in codecs["runs"] if r["ssim"] is not None and r["ssim"] >= 0.98]
     smallest = min(best, key=lambda r: r["bytes_per_frame"]) if best else None
     at16 = [r for r in codecs["runs"] if r["codec"] == "h264" and r["preset"] == "ultrafast" and r["mbps"] == 16][0]
     result = {
-        "machine": os.uname().nodename, "cpus": os.cpu_count(),
+        "machine": record, "cpus": os.cpu_count(), "runs": args.runs,
         "codecs_1080p": codecs, "peers_1080p": peers1080, "peers_2160p": peers2160,
         "conversion": convert,
         "pipeline_1080p": pipeline_summary(p1080), "pipeline_2160p": pipeline_summary(p2160),
@@ -150,7 +169,7 @@ def main():
     }
     with open(os.path.join(args.out, "video_delivery.json"), "w") as f:
         json.dump(result, f, indent=1)
-    plots(codecs, peers1080, result["pipeline_1080p"], os.path.join(SOURCE, "Documentation", "images"))
+    plots(codecs, peers1080, result["pipeline_1080p"], images)
     print(json.dumps({k: result[k] for k in ("bandwidth", "pipeline_1080p", "pipeline_2160p")}, indent=1))
     print("tiles:", {hz: r["assembled_hz_median"] for hz, r in result["tiles_4x960x540"].items()})
 

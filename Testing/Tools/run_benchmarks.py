@@ -306,6 +306,17 @@ def revision_label(commit, dirty_files):
     return commit[:7] + ("-dirty" if dirty_files else "")
 
 
+def run_record(path, output_dirs=(), argv=None):
+    """The `machine` block of a result file written outside this runner
+    (video_benchmark.py, measure_insitu_cost.py): machine, date, command and
+    the revision of path's repository, by the same rules as a spec's."""
+    context = machine_context(argv)
+    commit, dirty = git_state(path, output_dirs)
+    context.update(revision=revision_label(commit, dirty), commit=commit,
+                   dirty_files=dirty or [], dirty=bool(dirty))
+    return context
+
+
 def git_state(path, output_dirs=()):
     """(commit, changed tracked files outside output_dirs) of path's repository.
 
