@@ -84,7 +84,7 @@ cmd_bench() {
   install_dependencies
   build
   local out="$ROOT/Documentation/Benchmarks"
-  local runs="${RAYSUITE_BENCH_RUNS:-5}"
+  local runs="${RAYSUITE_BENCH_RUNS:-3}"
   # Published figures come from one clean revision: refuse uncommitted
   # changes (the result folder itself aside) unless RAYSUITE_BENCH_ALLOW_DIRTY=1,
   # which marks every result DIRTY.
