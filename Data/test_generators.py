@@ -3,7 +3,7 @@
 
     python3 Data/test_generators.py [--workdir DIR]
 
-Generates small particle and volume files and checks exact counts, byte-level
+Generates small particle, shape and volume files and checks exact counts, byte-level
 determinism (same seed, different chunk sizes), seed sensitivity, the .vtp and
 .vti inline base64 layout (decoded independently of the writers), value
 sanity, the presence of empty voxels and of small-scale noise, the uint8
@@ -27,6 +27,7 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import generate_particles  # noqa: E402
+import generate_shapes  # noqa: E402
 import generate_volume  # noqa: E402
 from vtk_xml_stream import decode_inline  # noqa: E402
 
@@ -144,6 +145,60 @@ def test_particles(wd):
     for n in (1, 17, 1001):
         run(gp, "--count", n, "--seed", 1, "--output", f("odd.vtp"), "--chunk", 10)
         check_vtp(f("odd.vtp"), n, "mixed")
+
+
+# --------------------------------------------------------------- shapes --
+
+def nearest_distances(p):
+    """Each point's distance to its nearest other point, brute force."""
+    out = np.empty(len(p))
+    for start in range(0, len(p), 512):
+        d = np.linalg.norm(p[start:start + 512, None, :] - p[None, :, :], axis=2)
+        d[np.arange(len(d)), np.arange(start, start + len(d))] = np.inf
+        out[start:start + 512] = d.min(axis=1)
+    return out
+
+
+def evenly_spaced(nn):
+    """No two particles much closer than the typical spacing, none of the
+    fluid much farther (measured: min 0.82, 99th percentile 1.12-1.17 of the
+    median; two copies of a frame 0.3 spacings apart fail it)."""
+    median = np.median(nn)
+    return nn.min() > 0.7 * median and np.percentile(nn, 99) < 1.3 * median
+
+
+def test_shapes(wd):
+    gs = generate_shapes
+    f = lambda name: os.path.join(wd, name)  # noqa: E731
+    for shape in sorted(gs.SHAPES):
+        run(gs, "--shape", shape, "--count", 3000, "--seed", 5, "--output", f(f"{shape}.vtp"))
+        run(gs, "--shape", shape, "--count", 3000, "--seed", 5, "--output", f(f"{shape}2.vtp"))
+        run(gs, "--shape", shape, "--count", 3000, "--seed", 6, "--output", f(f"{shape}6.vtp"))
+        check(same_bytes(f(f"{shape}.vtp"), f(f"{shape}2.vtp")), f"shapes: {shape} not deterministic")
+        check(not same_bytes(f(f"{shape}.vtp"), f(f"{shape}6.vtp")), f"shapes: {shape} ignores the seed")
+        root, a = read_inline_xml(f(f"{shape}.vtp"))
+        piece = root.find("PolyData/Piece")
+        check(int(piece.get("NumberOfPoints")) == 3000 and int(piece.get("NumberOfVerts")) == 3000,
+              f"shapes: {shape} piece counts")
+        p = a["Points"].astype(np.float64)
+        check(p.shape == (3000, 3) and np.isfinite(p).all(), f"shapes: {shape} points")
+        check((a["connectivity"] == np.arange(3000)).all() and (a["offsets"] == np.arange(1, 3001)).all(),
+              f"shapes: {shape} Verts")
+        nn = nearest_distances(p)
+        fluid = nn < 2.5 * np.median(nn)  # the splash's spray is isolated on purpose
+        check(evenly_spaced(nn[fluid]), f"shapes: {shape} unevenly spaced (nearest distances "
+              f"{nn.min():.4f} .. {np.percentile(nn, 99):.4f}, median {np.median(nn):.4f})")
+        isolated = 1.0 - fluid.mean()
+        if shape == "splash":
+            check(0.004 < isolated < 0.02, f"shapes: splash spray share {isolated:.4f}")
+        else:
+            check(isolated == 0.0, f"shapes: {shape} has isolated particles")
+    twice = np.concatenate([p, p[:500] + 0.3 * np.median(nn) * np.array([1.0, 0.0, 0.0])])
+    check(not evenly_spaced(nearest_distances(twice)), "shapes: the spacing check passes overlapping particles")
+    for n in (1, 17):
+        run(gs, "--shape", "knot", "--count", n, "--seed", 1, "--output", f("odd.vtp"))
+        check(int(read_inline_xml(f("odd.vtp"))[0].find("PolyData/Piece").get("NumberOfPoints")) == n,
+              f"shapes: --count {n}")
 
 
 # --------------------------------------------------------------- volume --
@@ -270,7 +325,8 @@ def test_cli(wd):
     """The scripts also run as programs, with the interpreter running this test,
     and give the same bytes as the in-process runs."""
     jobs = [("generate_particles.py", ["--count", "1000", "--seed", "3"], "mixed.vtp", "cli.vtp"),
-            ("generate_volume.py", ["--size", "64", "--seed", "9"], "v64.vti", "cli.vti")]
+            ("generate_volume.py", ["--size", "64", "--seed", "9"], "v64.vti", "cli.vti"),
+            ("generate_shapes.py", ["--shape", "splash", "--count", "3000", "--seed", "5"], "splash.vtp", "cli_s.vtp")]
     for script, args, same_as, out in jobs:
         out = os.path.join(wd, out)
         r = subprocess.run([sys.executable, os.path.join(HERE, script), *args, "--output", out],
@@ -287,7 +343,7 @@ def main():
     os.makedirs(wd, exist_ok=True)
     t0 = time.perf_counter()
     try:
-        for test in (test_particles, test_volume, test_head, test_cli):
+        for test in (test_particles, test_shapes, test_volume, test_head, test_cli):
             test(wd)
     except CheckFailed as e:
         print(f"FAIL: {e}", file=sys.stderr)

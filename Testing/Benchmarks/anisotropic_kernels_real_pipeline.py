@@ -4,8 +4,8 @@ user who just opens positions has), h estimated or given.
 
 Usage: xvfb-run -a pvbatch anisotropic_kernels_real_pipeline.py COPIES MODE
 COPIES copies of Data/Particles/dam_break_frame_23_24389_particles.vtk on a
-grid in x and z (86 copies: 2.10M particles). MODE 'estimate' runs the
-filter with its defaults (h estimated, kinds classified); 'given' takes h
+grid in x and z (86 copies: 2.10M particles; dam_break_copies.py). MODE
+'estimate' runs the filter with its defaults (h estimated, kinds classified); 'given' takes h
 and kinds from arrays that Particle Neighborhoods computed once before.
 The tiled set (with those arrays) is written once to
 $RAYSUITE_BENCH_DATA/dam_break_copies_COPIES.vtp by a separate pvbatch
@@ -16,7 +16,6 @@ memory), the CPU seconds of the filter (user + system: less noisy than the
 wall time on a shared machine) and the filter's own step times (PreprocessingSeconds).
 """
 import json
-import math
 import os
 import resource
 import subprocess
@@ -25,31 +24,15 @@ import time
 
 import paraview.simple as pvs
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-DAM_BREAK = os.path.join(os.path.dirname(os.path.dirname(HERE)), "Data", "Particles",
-                         "dam_break_frame_23_24389_particles.vtk")
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from dam_break_copies import tiled_polydata, write_polydata  # noqa: E402
+
 PLUGIN = os.path.join(os.environ["RAYSUITE_PLUGIN_DIR"], "RaySuiteFluidSurface", "RaySuiteFluidSurface.so")
 
 
 def make_copies(copies, path):
-    import numpy as np
-    from vtkmodules.vtkCommonCore import vtkPoints
-    from vtkmodules.vtkCommonDataModel import vtkPolyData
-    from vtkmodules.vtkIOLegacy import vtkGenericDataObjectReader
-    from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
-    from vtkmodules.util.numpy_support import vtk_to_numpy, numpy_to_vtk
-    reader = vtkGenericDataObjectReader()
-    reader.SetFileName(DAM_BREAK)
-    reader.Update()
-    xyz = vtk_to_numpy(reader.GetOutput().GetPoints().GetData())
-    step = (xyz.max(axis=0) - xyz.min(axis=0)) * 1.05
-    columns = int(math.ceil(math.sqrt(copies)))
-    parts = [xyz + np.array([(c % columns) * step[0], 0.0, (c // columns) * step[2]], dtype=xyz.dtype)
-             for c in range(copies)]
-    tiled = vtkPolyData()
-    points = vtkPoints()
-    points.SetData(numpy_to_vtk(np.ascontiguousarray(np.concatenate(parts)), deep=True))
-    tiled.SetPoints(points)
+    """The tiled set with the smoothing length and kinds Particle Neighborhoods estimates."""
+    tiled = tiled_polydata(copies)
     pvs.LoadPlugin(PLUGIN, remote=False, ns=globals())
     source = pvs.TrivialProducer()
     source.GetClientSideObject().SetOutput(tiled)
@@ -58,13 +41,7 @@ def make_copies(copies, path):
     result = pvs.servermanager.Fetch(hoods)
     for name in ("SmoothingLength", "BoundaryKind"):
         tiled.GetPointData().AddArray(result.GetPointData().GetArray(name))
-    writer = vtkXMLPolyDataWriter()
-    writer.SetFileName(path + ".part")
-    writer.SetInputData(tiled)
-    writer.SetDataModeToAppended()
-    writer.EncodeAppendedDataOff()
-    writer.Write()
-    os.replace(path + ".part", path)
+    write_polydata(tiled, path)
 
 
 def main():
