@@ -1,4 +1,5 @@
 add_subdirectory(Core)
+add_subdirectory(Adapters)
 add_subdirectory(Fuzz)
 add_subdirectory(Peers)
 add_subdirectory(Tools)
@@ -45,6 +46,9 @@ raysuite_add_python_test(pvbatch.AnisotropicKernels.NumpyOracle LABELS pvbatch
   COMMAND ${RAYSUITE_XVFB} pvbatch "${py}/test_kernels_numpy_oracle.py")
 raysuite_add_python_test(pvbatch.FluidSurface LABELS pvbatch
   COMMAND ${RAYSUITE_XVFB} pvbatch "${py}/test_fluid_surface.py" "${CMAKE_CURRENT_SOURCE_DIR}/Baselines")
+# The query and shading knobs change the picture per frame without a rebuild.
+raysuite_add_python_test(pvbatch.FluidSurface.KnobsWithoutRebuild LABELS pvbatch
+  COMMAND ${RAYSUITE_XVFB} pvbatch "${py}/test_fluid_surface_knobs.py")
 raysuite_add_python_test(pvbatch.ContourTreeDepthImages LABELS pvbatch TIMEOUT 900
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_contour_tree_depth_images.py")
 raysuite_add_python_test(pvbatch.TaskVolume LABELS pvbatch

@@ -90,9 +90,34 @@ std::uint64_t CacheKey(vtkPolyData* particles)
 } // namespace
 
 vtkFluidSurfaceMapper::vtkFluidSurfaceMapper()
-  : KernelCache(vtkSmartPointer<vtkFluidSurfaceKernelCache>::New())
+  : Surface(std::make_unique<raysuite::SurfaceSettings>())
+  , Shading(std::make_unique<raysuite::SurfaceShading>())
+  , KernelCache(vtkSmartPointer<vtkFluidSurfaceKernelCache>::New())
 {
 }
+
+// The knobs live in the core's structs (their defaults are the only ones).
+#define RAYSUITE_KNOB(Name, Type, Owner)                                                          \
+  void vtkFluidSurfaceMapper::Set##Name(Type value) { this->SetKnob(this->Owner->Name, value); }  \
+  Type vtkFluidSurfaceMapper::Get##Name() const { return this->Owner->Name; }
+#define RAYSUITE_CLAMPED_KNOB(Name, Type, Owner, Lo, Hi)                                          \
+  void vtkFluidSurfaceMapper::Set##Name(Type value)                                               \
+  {                                                                                              \
+    this->SetKnob(this->Owner->Name, std::clamp<Type>(value, Lo, Hi));                            \
+  }                                                                                              \
+  Type vtkFluidSurfaceMapper::Get##Name() const { return this->Owner->Name; }
+RAYSUITE_KNOB(SurfaceThreshold, double, Surface)
+RAYSUITE_KNOB(SamplingStep, double, Surface)
+RAYSUITE_KNOB(BisectionSteps, int, Surface)
+RAYSUITE_KNOB(OffsetCulling, bool, Surface)
+RAYSUITE_KNOB(CullingOffset, double, Surface)
+RAYSUITE_KNOB(TraversalSegment, double, Surface)
+RAYSUITE_KNOB(ScreenTileSize, int, Surface)
+RAYSUITE_CLAMPED_KNOB(AmbientOcclusionSamples, int, Shading, 0, 1024)
+RAYSUITE_CLAMPED_KNOB(OpacityCutoff, double, Shading, 0.5, 1.0)
+RAYSUITE_CLAMPED_KNOB(MaxLayers, int, Shading, 1, 256)
+#undef RAYSUITE_KNOB
+#undef RAYSUITE_CLAMPED_KNOB
 
 void vtkFluidSurfaceMapper::SetKernelCache(vtkFluidSurfaceKernelCache* cache)
 {
@@ -447,9 +472,13 @@ bool vtkFluidSurfaceMapper::Prepare(bool sortLast)
     return false;
   }
   // In sort-last every rank rebuilds together: the exchange is collective.
-  const bool stale = !this->Caster || this->BuildTime <= this->KernelTime || this->BuildTime <= this->GetMTime();
+  // Only what the scenes are built from counts; the knobs of the queries
+  // and the shading reach the caster below, each frame.
+  const SceneKey key = this->CurrentSceneKey();
+  const bool stale = !this->Caster || this->BuildTime <= this->KernelTime || !(key == this->BuiltScene);
   if (!this->OnAnyRank(stale))
   {
+    this->Caster->SetSettings(*this->Surface);
     return true;
   }
   raysuite::SurfaceKernels k;
@@ -475,7 +504,7 @@ bool vtkFluidSurfaceMapper::Prepare(bool sortLast)
     // out make them exact; shadow rays reach across the scene (not exact,
     // unless the occluder grid stands in for the rest: its cells start a
     // cell out, where the ghosts end).
-    double margin = this->AmbientOcclusionSamples > 0 ? this->AmbientOcclusionDistance * this->AverageH : 0.0;
+    double margin = this->Shading->AmbientOcclusionSamples > 0 ? this->AmbientOcclusionDistance * this->AverageH : 0.0;
     if (this->UsesOccluderGrid())
     {
       margin = std::max(margin, 1.001 * this->OccluderCellSize());
@@ -505,18 +534,30 @@ bool vtkFluidSurfaceMapper::Prepare(bool sortLast)
   {
     this->DomainCounters = { vtkIdType(k.GetNumberOfKernels()), 0, 0 };
   }
-  raysuite::SurfaceSettings s;
-  s.Threshold = this->SurfaceThreshold;
-  s.StepFactor = this->SamplingStep;
-  s.BisectionSteps = this->BisectionSteps;
-  s.OffsetCulling = this->OffsetCulling;
-  s.OffsetFactor = this->CullingOffset;
-  s.SegmentFactor = this->TraversalSegment;
-  s.ScreenTileSize = this->ScreenTileSize;
   this->Caster = std::make_unique<raysuite::FluidSurfaceRayCaster>();
-  this->Caster->Build(std::move(k), s);
+  this->Caster->Build(std::move(k), *this->Surface);
+  this->BuiltScene = key;
+  ++this->SceneBuilds;
   this->BuildTime.Modified();
   return true;
+}
+
+vtkFluidSurfaceMapper::SceneKey vtkFluidSurfaceMapper::CurrentSceneKey()
+{
+  SceneKey key;
+  key.SortLast = this->SortLast;
+  key.ScalarVisibility = this->GetScalarVisibility() != 0;
+  key.ScalarMode = this->GetScalarMode();
+  key.ArrayName = this->GetArrayName() ? this->GetArrayName() : "";
+  if (this->SortLast)
+  {
+    // The ghosts' margin and the occluder grid are built with the scene.
+    key.AmbientOcclusionReach = this->Shading->AmbientOcclusionSamples > 0 ? this->AmbientOcclusionDistance : 0.0;
+    key.OccluderGrid = this->UsesOccluderGrid();
+    key.OccluderGridCells = key.OccluderGrid ? this->OccluderGridCells : 0;
+    std::copy_n(this->GlobalBounds, 6, key.GlobalBounds.begin());
+  }
+  return key;
 }
 
 std::array<double, 6> vtkFluidSurfaceMapper::OccluderBounds() const
@@ -655,7 +696,7 @@ void vtkFluidSurfaceMapper::Render(vtkRenderer* renderer, vtkActor* actor)
   // (no secondary rays that would need other ranks' kernels), or where the
   // user accepts secondary rays that see its box only. Opaque boxes
   // composite by depth (IceT), transparent ones by CompositeTransparentBands.
-  const bool secondary = this->AmbientOcclusionSamples > 0 || this->Shadows;
+  const bool secondary = this->Shading->AmbientOcclusionSamples > 0 || this->Shadows;
   const bool sortLast = this->Controller && (!secondary || this->SecondaryRaysOverRanks != ALL_KERNELS);
   if (!this->Prepare(sortLast))
   {
@@ -678,14 +719,11 @@ void vtkFluidSurfaceMapper::Render(vtkRenderer* renderer, vtkActor* actor)
       worldToNdc[4 * r + c] = projection->GetElement(r, c);
     }
   }
-  raysuite::SurfaceShading shading;
+  raysuite::SurfaceShading shading = *this->Shading; // the user's knobs
   vtkProperty* property = actor->GetProperty();
   property->GetDiffuseColor(shading.Color.data());
   shading.Ambient = std::max(0.15, property->GetAmbient());
   shading.Opacity = property->GetOpacity();
-  shading.OpacityCutoff = this->OpacityCutoff;
-  shading.MaxLayers = this->MaxLayers;
-  shading.AmbientOcclusionSamples = this->AmbientOcclusionSamples;
   shading.AmbientOcclusionDistance = this->AmbientOcclusionDistance * this->AverageH;
   this->ColorMapping(shading);
   shading.ShadowOccluders = this->UsesOccluderGrid() ? this->Occluders.get() : nullptr;
@@ -819,7 +857,8 @@ void vtkFluidSurfaceMapper::GatherRankCounters()
   const vtkIdType mine[RankCounterCount] = { this->DomainCounters[0], this->DomainCounters[1],
     this->DomainCounters[2], this->PrimaryRays, this->Samples, this->KernelEvaluations, this->CompositeBytes,
     vtkIdType(this->UsesOccluderGrid() && this->Occluders ? this->Occluders->GetNumberOfCells() : 0),
-    this->EyeInFluid ? 1 : 0, vtkIdType(this->KernelCache ? this->KernelCache->GetInsertions() : 0) };
+    this->EyeInFluid ? 1 : 0, vtkIdType(this->KernelCache ? this->KernelCache->GetInsertions() : 0),
+    this->SceneBuilds };
   const int ranks = this->Controller ? this->Controller->GetNumberOfProcesses() : 1;
   std::vector<vtkIdType> all(std::size_t(ranks) * RankCounterCount);
   std::vector<double> boxes(std::size_t(ranks) * 6);
@@ -837,7 +876,7 @@ void vtkFluidSurfaceMapper::GatherRankCounters()
   }
   static const char* const names[RankCounterCount] = { "own_kernels", "ghost_kernels", "bytes_exchanged",
     "primary_rays", "samples", "kernel_evaluations", "composite_bytes", "occluder_grid_bytes", "eye_in_fluid",
-    "kernel_cache_insertions" };
+    "kernel_cache_insertions", "scene_builds" };
   std::ostringstream json;
   json << "[";
   for (int r = 0; r < ranks; ++r)
@@ -872,12 +911,14 @@ void vtkFluidSurfaceMapper::ReleaseGraphicsResources(vtkWindow* window)
 void vtkFluidSurfaceMapper::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "SurfaceThreshold: " << this->SurfaceThreshold << "\n";
-  os << indent << "SamplingStep: " << this->SamplingStep << "\n";
-  os << indent << "BisectionSteps: " << this->BisectionSteps << "\n";
-  os << indent << "OffsetCulling: " << this->OffsetCulling << " (" << this->CullingOffset << ")\n";
-  os << indent << "TraversalSegment: " << this->TraversalSegment << "\n";
-  os << indent << "ScreenTileSize: " << this->ScreenTileSize << "\n";
-  os << indent << "AmbientOcclusion: " << this->AmbientOcclusionSamples << " samples, "
+  const raysuite::SurfaceSettings& s = *this->Surface;
+  os << indent << "SurfaceThreshold: " << s.SurfaceThreshold << "\n";
+  os << indent << "SamplingStep: " << s.SamplingStep << "\n";
+  os << indent << "BisectionSteps: " << s.BisectionSteps << "\n";
+  os << indent << "OffsetCulling: " << s.OffsetCulling << " (" << s.CullingOffset << ")\n";
+  os << indent << "TraversalSegment: " << s.TraversalSegment << "\n";
+  os << indent << "ScreenTileSize: " << s.ScreenTileSize << "\n";
+  os << indent << "SceneBuilds: " << this->SceneBuilds << "\n";
+  os << indent << "AmbientOcclusion: " << this->Shading->AmbientOcclusionSamples << " samples, "
      << this->AmbientOcclusionDistance << " h\n";
 }

@@ -17,6 +17,7 @@
 #include "vtkMapper.h"
 #include "vtkSmartPointer.h"
 
+#include <algorithm>
 #include <array>
 #include <memory>
 #include <string>
@@ -33,6 +34,7 @@ class OccluderGrid;
 class ScreenTileBins;
 struct SurfaceImage;
 struct SurfaceKernels;
+struct SurfaceSettings;
 struct SurfaceShading;
 }
 
@@ -50,35 +52,33 @@ public:
 
   ///@{
   /// Iso value of phi, sampling step (in h_avg), bisection iterations,
-  /// offset culling and its offset (in h_avg): thesis 3.4.3 defaults.
-  vtkSetMacro(SurfaceThreshold, double);
-  vtkGetMacro(SurfaceThreshold, double);
-  vtkSetMacro(SamplingStep, double);
-  vtkGetMacro(SamplingStep, double);
-  vtkSetMacro(BisectionSteps, int);
-  vtkGetMacro(BisectionSteps, int);
-  vtkSetMacro(OffsetCulling, bool);
-  vtkGetMacro(OffsetCulling, bool);
-  vtkSetMacro(CullingOffset, double);
-  vtkGetMacro(CullingOffset, double);
-  /// Length in h_avg of the segments the full traversal gathers one after
-  /// the other (0: the whole ray at once, as the thesis).
-  vtkSetMacro(TraversalSegment, double);
-  vtkGetMacro(TraversalSegment, double);
+  /// offset culling and its offset (in h_avg), the full traversal's segment
+  /// length in h_avg (0: the whole ray at once, as the thesis) and the tile
+  /// size in pixels of the camera rays' front-to-back kernel lists (0:
+  /// Embree's BVH for every ray): raysuite::SurfaceSettings, whose defaults
+  /// (thesis 3.4.3) are the only ones. Read per frame: no rebuild.
+  void SetSurfaceThreshold(double value);
+  double GetSurfaceThreshold() const;
+  void SetSamplingStep(double value);
+  double GetSamplingStep() const;
+  void SetBisectionSteps(int value);
+  int GetBisectionSteps() const;
+  void SetOffsetCulling(bool value);
+  bool GetOffsetCulling() const;
+  void SetCullingOffset(double value);
+  double GetCullingOffset() const;
+  void SetTraversalSegment(double value);
+  double GetTraversalSegment() const;
+  void SetScreenTileSize(int value);
+  int GetScreenTileSize() const;
   ///@}
 
   ///@{
-  /// Tile size in pixels of the camera rays' front-to-back kernel lists for
-  /// the culled first pass (0: Embree's BVH for every ray).
-  vtkSetMacro(ScreenTileSize, int);
-  vtkGetMacro(ScreenTileSize, int);
-  ///@}
-
-  ///@{
-  /// Ambient occlusion rays per hit (0: none are cast) and their reach in
-  /// average h.
-  vtkSetClampMacro(AmbientOcclusionSamples, int, 0, 1024);
-  vtkGetMacro(AmbientOcclusionSamples, int);
+  /// Ambient occlusion rays per hit (0: none are cast; at most 1024) and
+  /// their reach in average h. Per frame, except over ranks in sort-last,
+  /// where the reach sets the ghosts' margin.
+  void SetAmbientOcclusionSamples(int value);
+  int GetAmbientOcclusionSamples() const;
   vtkSetClampMacro(AmbientOcclusionDistance, double, 0.0, 1000.0);
   vtkGetMacro(AmbientOcclusionDistance, double);
   ///@}
@@ -92,12 +92,13 @@ public:
 
   ///@{
   /// Transparency (the actor's opacity below 1) stops blending layers when
-  /// their accumulated opacity reaches OpacityCutoff or after MaxLayers
-  /// crossings of the surface.
-  vtkSetClampMacro(OpacityCutoff, double, 0.5, 1.0);
-  vtkGetMacro(OpacityCutoff, double);
-  vtkSetClampMacro(MaxLayers, int, 1, 256);
-  vtkGetMacro(MaxLayers, int);
+  /// their accumulated opacity reaches OpacityCutoff (0.5-1) or after
+  /// MaxLayers (1-256) crossings of the surface (raysuite::SurfaceShading's
+  /// defaults). Per frame: no rebuild.
+  void SetOpacityCutoff(double value);
+  double GetOpacityCutoff() const;
+  void SetMaxLayers(int value);
+  int GetMaxLayers() const;
   ///@}
 
   ///@{
@@ -181,10 +182,18 @@ public:
   /// composite_bytes: bytes of transparent fragments sent and received,
   /// occluder_grid_bytes: the shadow rays' occluder grid it holds,
   /// eye_in_fluid: 1 where the view starts inside the fluid,
-  /// kernel_cache_insertions: preprocessed inputs it cached so far, and in
-  /// sort-last its box, xmin xmax ymin ymax zmin zmax).
+  /// kernel_cache_insertions: preprocessed inputs it cached so far,
+  /// scene_builds: GetSceneBuilds(), and in sort-last its box, xmin xmax
+  /// ymin ymax zmin zmax).
   const char* GetRankCounters() const { return this->RankCounters.c_str(); }
   ///@}
+
+  /// How many times this mapper built its scenes (kernel copy, Embree BVHs,
+  /// the sort-last exchange): when the kernels, the colouring array or,
+  /// over ranks in sort-last, the ghosts' margin or the occluder grid
+  /// change. The query and shading knobs (sampling step, AO samples,
+  /// shadows in one process, transparency...) never rebuild.
+  vtkIdType GetSceneBuilds() const { return this->SceneBuilds; }
 
 protected:
   vtkFluidSurfaceMapper();
@@ -213,7 +222,7 @@ protected:
   void GatherRankCounters();
   /// Blends the ranks' transparent fragments band by band (collective).
   void CompositeTransparentBands();
-  static constexpr int RankCounterCount = 10;
+  static constexpr int RankCounterCount = 11;
   /// Whether the view's near plane starts inside the fluid (its middle;
   /// collective in sort-last, where the box holding it answers).
   bool ViewStartsInsideFluid(vtkMatrix4x4* worldToNdc) const;
@@ -223,18 +232,46 @@ protected:
   /// attribute; false when colouring is off.
   bool ColorMapping(raysuite::SurfaceShading& shading);
 
-  double SurfaceThreshold = 0.2;
-  double SamplingStep = 0.1;
-  int BisectionSteps = 6;
-  bool OffsetCulling = true;
-  double CullingOffset = 0.5;
-  double TraversalSegment = 4.0;
-  int ScreenTileSize = 8;
-  int AmbientOcclusionSamples = 0;
-  double AmbientOcclusionDistance = 2.0;
+  /// What the scenes were built from (Prepare rebuilds when it changes).
+  struct SceneKey
+  {
+    bool SortLast = false;
+    bool ScalarVisibility = false;
+    int ScalarMode = 0;
+    std::string ArrayName;
+    double AmbientOcclusionReach = 0.0; ///< sort-last only, as the rest below
+    bool OccluderGrid = false;
+    int OccluderGridCells = 0;
+    std::array<double, 6> GlobalBounds{};
+    bool operator==(const SceneKey& o) const
+    {
+      return SortLast == o.SortLast && ScalarVisibility == o.ScalarVisibility && ScalarMode == o.ScalarMode &&
+        ArrayName == o.ArrayName && AmbientOcclusionReach == o.AmbientOcclusionReach &&
+        OccluderGrid == o.OccluderGrid && OccluderGridCells == o.OccluderGridCells &&
+        GlobalBounds == o.GlobalBounds;
+    }
+  };
+  SceneKey CurrentSceneKey();
+  SceneKey BuiltScene;
+  vtkIdType SceneBuilds = 0;
+
+  /// A knob of Surface or Shading: set, and Modified() (a render) when it changed.
+  template <typename T>
+  void SetKnob(T& knob, T value)
+  {
+    if (knob != value)
+    {
+      knob = value;
+      this->Modified();
+    }
+  }
+  /// The intersection's knobs (given to the caster per frame) and the
+  /// shading's (each frame's shading starts from them), with the core's
+  /// defaults. Behind pointers: the wrapped header sees no core header.
+  std::unique_ptr<raysuite::SurfaceSettings> Surface;
+  std::unique_ptr<raysuite::SurfaceShading> Shading;
+  double AmbientOcclusionDistance = 2.0; ///< in h_avg (Shading's is in world units)
   bool Shadows = false;
-  double OpacityCutoff = 0.99;
-  int MaxLayers = 16;
   int SecondaryRaysOverRanks = ALL_KERNELS;
   int OccluderGridCells = 128;
   double AverageH = 1.0;

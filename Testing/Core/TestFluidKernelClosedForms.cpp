@@ -193,7 +193,7 @@ TEST(FluidKernelClosedForms, IsotropicKernelHitsAndNormalsAreTheSphere)
   const double s = LevelRadius(c, iso); // kernel units; the sphere's radius is s a
   FluidSurfaceRayCaster caster;
   SurfaceSettings settings;
-  settings.StepFactor = 0.0125;
+  settings.SamplingStep = 0.0125;
   settings.BisectionSteps = 16;
   caster.Build(OneKernel(p, g, ex, ey, ez, { a, a, a }, c), settings);
   std::mt19937 rng(5);
@@ -248,7 +248,7 @@ TEST(FluidKernelClosedForms, AnisotropicKernelHitsAndNormalsAreTheEllipsoid)
   const double s = LevelRadius(c, iso);
   FluidSurfaceRayCaster caster;
   SurfaceSettings settings;
-  settings.StepFactor = 0.0125;
+  settings.SamplingStep = 0.0125;
   settings.BisectionSteps = 16;
   caster.Build(OneKernel(p, g, e0, e1, e2, a, c), settings);
   std::mt19937 rng(9);

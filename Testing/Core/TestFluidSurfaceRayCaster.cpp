@@ -50,7 +50,7 @@ SurfaceKernels Block(double shift = 0.0)
 SurfaceSettings Converged()
 {
   SurfaceSettings s;
-  s.StepFactor = 0.0125;
+  s.SamplingStep = 0.0125;
   s.BisectionSteps = 16;
   return s;
 }
@@ -193,12 +193,12 @@ TEST(FluidSurfaceRayCaster, SegmentedTraversalFindsWhatTheWholeRayFinds)
   {
     SurfaceSettings s = Converged();
     s.OffsetCulling = culling;
-    s.SegmentFactor = 0.0;
+    s.TraversalSegment = 0.0;
     FluidSurfaceRayCaster whole;
     whole.Build(kernels, s);
     for (const double segment : { 0.3, 4.0 })
     {
-      s.SegmentFactor = segment;
+      s.TraversalSegment = segment;
       FluidSurfaceRayCaster segmented;
       segmented.Build(kernels, s);
       RayCounters counters;

@@ -177,6 +177,17 @@ def finish(code=0):
     sys.exit(code)
 
 
+def white_view(size):
+    """A render view of size pixels on a plain white background, no axes."""
+    import paraview.simple as pvs
+    view = pvs.CreateView("RenderView")
+    view.ViewSize = size
+    view.OrientationAxesVisibility = 0
+    view.UseColorPaletteForBackground = 0
+    view.Background = [1, 1, 1]
+    return view
+
+
 def finish_views():
     """Deletes every view (pvpython segfaults at exit while views exist)."""
     import paraview.simple as pvs

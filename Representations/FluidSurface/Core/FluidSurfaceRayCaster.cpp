@@ -812,7 +812,7 @@ bool FluidSurfaceRayCaster::Contains(const double xWorld[3]) const
     double u[3];
     phi += this->Kernels[c.Prim].W * ReversedSmootherstep(this->KernelSpace(c.Prim, o, u));
   }
-  return phi >= this->Settings.Threshold;
+  return phi >= this->Settings.SurfaceThreshold;
 }
 
 SurfaceHit FluidSurfaceRayCaster::Trace(const double origin[3], const double dir[3], double tMin,
@@ -876,8 +876,8 @@ SurfaceHit FluidSurfaceRayCaster::TraceImpl(const double originWorld[3], const d
   {
     return hit;
   }
-  const double step = this->Settings.StepFactor * this->AverageH;
-  const double threshold = this->Settings.Threshold;
+  const double step = this->Settings.SamplingStep * this->AverageH;
+  const double threshold = this->Settings.SurfaceThreshold;
   // Per-thread buffers: no heap traffic per ray once they have grown.
   thread_local std::vector<Interval> candidates, inner, merged;
   thread_local CandidateColumns columns; // the candidates again, for sampling phi
@@ -890,7 +890,7 @@ SurfaceHit FluidSurfaceRayCaster::TraceImpl(const double originWorld[3], const d
     Query q;
     StartQuery(q, this, o, dir, from, to);
     q.Cull = cull;
-    q.Offset = this->Settings.OffsetFactor * this->AverageH;
+    q.Offset = this->Settings.CullingOffset * this->AverageH;
     q.Out = &out;
     if (front && scene == this->KernelScene)
     {
@@ -1055,7 +1055,7 @@ SurfaceHit FluidSurfaceRayCaster::TraceImpl(const double originWorld[3], const d
     {
       columns.Assign(candidates);
       first = std::max(double(candidates.front().T0), tMin);
-      const double culledEnd = std::min(tMax, first + this->Settings.OffsetFactor * this->AverageH);
+      const double culledEnd = std::min(tMax, first + this->Settings.CullingOffset * this->AverageH);
       if (march(first, culledEnd, true))
       {
         counters.FirstPassHits += !secondary; // primary rays only
@@ -1073,8 +1073,8 @@ SurfaceHit FluidSurfaceRayCaster::TraceImpl(const double originWorld[3], const d
   // overlaps it, so a crossing a few h behind the first entry no longer
   // costs every kernel along the whole ray. The state at a segment's end
   // (inside or outside) carries over to the next. 0: the whole ray at once.
-  const double length = this->Settings.SegmentFactor > 0.0
-    ? this->Settings.SegmentFactor * this->AverageH : std::numeric_limits<double>::infinity();
+  const double length = this->Settings.TraversalSegment > 0.0
+    ? this->Settings.TraversalSegment * this->AverageH : std::numeric_limits<double>::infinity();
   for (double from = resume; from < tMax;)
   {
     const double to = std::min(tMax, from + length);

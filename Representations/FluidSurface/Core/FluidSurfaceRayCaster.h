@@ -5,6 +5,7 @@
 #include "RayCounters.h"
 #include "ScreenTileBins.h"
 #include "SurfaceKernels.h"
+#include "SurfaceSettings.h"
 
 #include <embree3/rtcore.h>
 
@@ -14,23 +15,6 @@
 
 namespace raysuite
 {
-
-/// Accuracy knobs of the surface intersection (thesis 3.4.3).
-struct SurfaceSettings
-{
-  double Threshold = 0.2;     ///< iso value of phi
-  double StepFactor = 0.1;    ///< sampling step in h_avg
-  int BisectionSteps = 6;     ///< value-weighted bisection iterations
-  bool OffsetCulling = true;  ///< first pass near the frontmost kernel
-  double OffsetFactor = 0.5;  ///< its offset in h_avg
-  /// The full traversal gathers the ray in segments of this many h_avg
-  /// (0: the whole ray at once, as the thesis' listing 3.2).
-  double SegmentFactor = 4.0;
-  /// Primary rays of an image walk per-tile front-to-back lists of this
-  /// many pixels square for the culled first pass instead of traversing
-  /// Embree's BVH (the same candidates, found faster); 0: Embree for all.
-  int ScreenTileSize = 8;
-};
 
 struct SurfaceHit
 {
@@ -64,6 +48,9 @@ public:
   /// Build() that frees the kernels once copied, before the BVHs are built
   /// (the peak memory of a first image).
   void Build(SurfaceKernels&& kernels, const SurfaceSettings& settings = SurfaceSettings());
+  /// Every setting is read by the queries only: changing them needs no
+  /// rebuild of the scenes (not while a query runs).
+  void SetSettings(const SurfaceSettings& settings) { this->Settings = settings; }
 
   /// First crossing of the surface along origin + t dir with t in
   /// [tMin, tMax]; dir must be a unit vector, since the sampling step and
@@ -153,8 +140,8 @@ public:
   static void SetVectorWalks(bool on);
   static bool GetVectorWalks();
   int GetAttributeComponents() const { return this->AttributeComponents; }
-  /// The sampling step along rays in world units (StepFactor h_avg).
-  double GetSamplingStep() const { return this->Settings.StepFactor * this->AverageH; }
+  /// The sampling step along rays in world units (SamplingStep h_avg).
+  double GetStepLength() const { return this->Settings.SamplingStep * this->AverageH; }
 
   /// Public for the Embree callbacks.
   /// A kernel (or inner sphere) along the ray: where it is entered and left,

@@ -125,7 +125,7 @@ void SurfaceImageRenderer::Render(const FluidSurfaceRayCaster& caster, const dou
   const double opacity = std::clamp(shading.Opacity, 0.0, 1.0);
   // Behind a crossing the next one is looked for half a sampling step on:
   // the crossing was bracketed to within one step, so it cannot come back.
-  const double skip = 0.5 * caster.GetSamplingStep();
+  const double skip = 0.5 * caster.GetStepLength();
 
   // Lambert term of the headlight and the shadow-casting lights at a hit.
   auto lighting = [&](const Eigen::Vector3d& point, const Eigen::Vector3d& n, const Eigen::Vector3d& view,
