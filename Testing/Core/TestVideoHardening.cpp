@@ -214,6 +214,7 @@ TEST(VideoHardening, HostileOriginWebSocketIsRefusedAndSameOriginAccepted) {
   EXPECT_TRUE(log.Contains("DNS rebinding"));
   EXPECT_EQ(StatusOf(port, "GET / HTTP/1.1\r\nHost: evil.example.com:" + std::to_string(port) + "\r\n\r\n"),
     "HTTP/1.1 403 Forbidden");
+  EXPECT_TRUE(Eventually([&] { return server.Counters().connectionsRefused >= 3u; }));
   EXPECT_EQ(server.Counters().connectionsRefused, 3u);
   EXPECT_EQ(server.Counters().clients, 0);
   // The page's own origin gets the stream.

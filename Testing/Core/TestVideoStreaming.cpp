@@ -198,6 +198,7 @@ TEST(VideoStreaming, TokensAreRequiredOffLoopbackAndChecked) {
   right.token = "s3cret";
   TileStreamClient accepted(right);
   EXPECT_TRUE(server.WaitForClients(1, 5s));
+  EXPECT_TRUE(Eventually([&] { return server.Counters().connectionsRefused >= 1u; }));
   EXPECT_EQ(server.Counters().connectionsRefused, 1u);
 }
 

@@ -151,4 +151,18 @@ inline StreamClientOptions ClientOf(const TileStreamServer& server) {
   return o;
 }
 
+/// Waits until condition() holds, at most `limit`: for what the server
+/// records after the client already saw it (a refusal is counted after the
+/// 403 is sent). Synchronisation, not a bound on speed: on time it returns
+/// at once, and a slow machine only waits longer.
+template <typename Condition>
+bool Eventually(Condition condition, std::chrono::milliseconds limit = std::chrono::seconds(10)) {
+  const auto end = std::chrono::steady_clock::now() + limit;
+  while (!condition()) {
+    if (std::chrono::steady_clock::now() > end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return true;
+}
+
 }  // namespace raysuite::video::testing
