@@ -59,6 +59,10 @@
         <BooleanDomain name="bool"/>
         <Documentation>With a tile per rank: move the tile borders until every rank's encoder takes the same time per frame (thesis 6.5.3: row heights, then the columns of each row, every 15 pushes; the best tiling is kept).</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="CompositorTiles" command="SetCompositorTiles" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>With a tile per rank over several ranks: the compositor (IceT) composites each rank's tile straight onto that rank, which grabs and encodes only it (no rank receives the whole frame). Where it cannot, the stream warns once and rank 0 broadcasts the whole frame to every rank, as with this off.</Documentation>
+      </IntVectorProperty>
       <DoubleVectorProperty name="DelayMs" command="SetDelayMs" number_of_elements="1" default_values="0">
         <Documentation>Simulated network delay per frame (thesis 6.5.2); 0: off, no cost.</Documentation>
       </DoubleVectorProperty>
@@ -95,6 +99,10 @@
       </IdTypeVectorProperty>
       <StringVectorProperty name="EncoderName" command="GetEncoderName" information_only="1" number_of_elements="1" default_values="">
         <SimpleStringInformationHelper/>
+      </StringVectorProperty>
+      <StringVectorProperty name="RankCounters" command="GetRankCounters" information_only="1" number_of_elements="1" default_values="[]">
+        <SimpleStringInformationHelper/>
+        <Documentation>Each rank's delivery counters as of the last Push (JSON, one object per rank): tile, tiled_frames, broadcast_frames, pixels_from_compositor, picture_bytes_received, compositor_bytes_sent, frames_encoded, encode_ns, peak_resident_bytes.</Documentation>
       </StringVectorProperty>
       <StringVectorProperty name="TileLayout" command="GetTileLayout" information_only="1" number_of_elements="1" default_values="">
         <SimpleStringInformationHelper/>

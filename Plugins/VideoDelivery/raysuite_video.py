@@ -76,6 +76,23 @@ class ViewStream(object):
         values = [int(v) for v in self.proxy.GetProperty("Counters")]
         return dict(zip(names, values))
 
+    def rank_counters(self):
+        """Each rank's delivery counters as of the last push, a list of dicts (rank order):
+        tile (x, y, width, height), tiled_frames and broadcast_frames (pictures streamed as
+        its own tile from the compositor, and as the whole frame broadcast from rank 0),
+        pixels_from_compositor, picture_bytes_received (from other ranks, after compositing),
+        compositor_bytes_sent (IceT's own count), frames_encoded, encode_ns (its tile's
+        encoders), peak_resident_bytes; plus per_frame figures: picture bytes received and
+        encode milliseconds per frame."""
+        self.proxy.UpdatePropertyInformation()
+        ranks = json.loads(self.proxy.GetProperty("RankCounters").GetElement(0) or "[]")
+        for r in ranks:
+            r["tile"] = tuple(int(v) for v in r["tile"].split())
+            frames = r["tiled_frames"] + r["broadcast_frames"]
+            r["picture_bytes_per_frame"] = r["picture_bytes_received"] / float(frames) if frames else 0.0
+            r["encode_ms_per_frame"] = r["encode_ns"] * 1e-6 / r["frames_encoded"] if r["frames_encoded"] else 0.0
+        return ranks
+
     def encoder(self):
         self.proxy.UpdatePropertyInformation()
         return self.proxy.GetProperty("EncoderName").GetElement(0)
@@ -177,11 +194,15 @@ def _pan(camera, view, dx, dy):
 
 def stream_view(view, port=0, address="127.0.0.1", token="", codec="h264", bitrate_mbps=16.0,
                 frame_rate=60, preset="ultrafast", encoder="", tile_per_rank=True, delay_ms=0.0,
-                jitter_ms=0.0, connection_file="", balance_tiles=False, require_token=True, quiet=False):
+                jitter_ms=0.0, connection_file="", balance_tiles=False, require_token=True, quiet=False,
+                compositor_tiles=True):
     """Starts streaming `view`; returns a ViewStream and prints its URL (unless quiet).
     token: the secret clients must present; "" draws a random one (stream.token, stream.url,
     the connection file). require_token=False: no token at all, allowed on loopback only.
-    balance_tiles: move the ranks' tile borders until their encoders take the same time."""
+    balance_tiles: move the ranks' tile borders until their encoders take the same time.
+    compositor_tiles: with a tile per rank, each rank gets only its own tile from the compositor
+    (IceT); False: rank 0 broadcasts the whole frame to every rank (the fallback, which the
+    stream also takes, with one warning, where the compositor cannot give tiles)."""
     if not require_token:
         if token:
             raise ValueError("stream_view: require_token=False and a token contradict each other")
@@ -191,7 +212,8 @@ def stream_view(view, port=0, address="127.0.0.1", token="", codec="h264", bitra
     stream = ViewStream(view, Address=address, Port=port, Token=token or "", RequireToken=1 if require_token else 0,
                         Codec=codec, BitRate=bitrate_mbps, FrameRate=frame_rate, Preset=preset, Encoder=encoder,
                         TilePerRank=1 if tile_per_rank else 0, DelayMs=delay_ms, JitterMs=jitter_ms,
-                        ConnectionFile=connection_file, BalanceTiles=1 if balance_tiles else 0)
+                        ConnectionFile=connection_file, BalanceTiles=1 if balance_tiles else 0,
+                        CompositorTiles=1 if compositor_tiles else 0)
     if not quiet:
         print("raysuite_video: streaming at %s%s" % (stream.url, "" if stream.token else " (no token: loopback only)"),
               flush=True)

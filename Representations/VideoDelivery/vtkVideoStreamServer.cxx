@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkVideoStreamServer.h"
 
+#include "CompositorTiles.h"
+#include "DeliveryCounters.h"
 #include "Premultiplied.h"
 #include "StreamToken.h"
 #include "TileStreamServer.h"
@@ -17,6 +19,7 @@
 #include "vtkSynchronizedRenderers.h"
 #include "vtkRenderWindow.h"
 #include "vtkUnsignedCharArray.h"
+#include "vtkVideoTileCompositePass.h"
 
 #include <algorithm>
 #include <cmath>
@@ -46,6 +49,17 @@ struct vtkVideoStreamServer::Internals
   int TileIndex = 0, TileCount = 1;
   int LastWidth = 0, LastHeight = 0;
   std::vector<TileRect> Tiles;  // every rank's, the same on all ranks
+  // Sort-first delivery: the compositor's pass that hands each rank its own
+  // tile, whether the held Picture is that tile (PictureTile in the view)
+  // or the whole view, and whether the compositor refused (said once, then
+  // every rank gets the whole frame from rank 0 until the next Start).
+  vtkWeakPointer<vtkVideoTileCompositePass> Pass;
+  bool PictureTiled = false;
+  TileRect PictureTile;
+  bool Refused = false;
+  DeliveryCounters Delivery;  // this rank's, since Start
+  std::vector<DeliveryCounters> RankDelivery;  // every rank's, on rank 0
+  std::vector<std::string> RankTiles;
   // Tile balancing: the tuner and the encoder time already weighed.
   std::unique_ptr<TilingAutoTuner> Tuner;
   int PushesSinceBalance = 0;
@@ -189,6 +203,7 @@ void vtkVideoStreamServer::SetView(vtkObject* view)
     in.ObserverTag = in.Observed->AddObserver(vtkCommand::EndEvent, this, &vtkVideoStreamServer::CountRender);
   }
   in.Picture.clear();
+  in.Pass = nullptr;
   this->Modified();
 }
 
@@ -275,6 +290,7 @@ void vtkVideoStreamServer::Start()
     vtkErrorMacro(<< "video stream server did not start: " << error);
   }
   in.StartedAt = this->GetMTime();
+  this->StartTileDelivery();
   this->Url = port > 0 ? StreamUrl(Or(this->Address, "127.0.0.1"), port, token) : std::string();
   if (Rank() == 0 && this->ConnectionFile && *this->ConnectionFile)
   {
@@ -298,8 +314,71 @@ void vtkVideoStreamServer::Start()
   }
 }
 
+void vtkVideoStreamServer::StartTileDelivery()
+{
+  Internals& in = *this->Internal;
+  in.Delivery = DeliveryCounters();
+  in.RankDelivery.clear();
+  in.RankTiles.clear();
+  in.Refused = false;
+  vtkMultiProcessController* c = Controller();
+  if (in.Pass)
+  {
+    in.Pass->ClearStreamTiles();
+  }
+  if (!c || in.TileCount < 2)
+  {
+    return;
+  }
+  in.PictureTiled = false;
+  in.Picture.clear();
+  in.LastWidth = in.LastHeight = 0;  // tiles laid out again, and handed to the pass
+  // Installed on the broadcast path too (without tiles it composites as
+  // ParaView's pass does), for its count of IceT's bytes.
+  std::string why;
+  in.Pass = vtkVideoTileCompositePass::Install(this->View, why);
+  int mine = in.Pass ? 1 : 0, all = 0;
+  c->AllReduce(&mine, &all, 1, vtkCommunicator::MIN_OP);
+  if (!this->CompositorTiles)
+  {
+    return;
+  }
+  if (!all)
+  {
+    this->RefuseTiles(why.empty() ? "another rank's view does not composite with IceT" : why);
+    return;
+  }
+  // Tiles for the view's size now, so that even the first render is
+  // composited into them (the size is the same on every rank).
+  const int* size = this->View->GetSize();
+  if (size[0] > 0 && size[1] > 0)
+  {
+    this->LayOutTiles(size[0], size[1]);
+    in.Pass->SetStreamTiles(in.Tiles, size[0], size[1]);
+  }
+}
+
+void vtkVideoStreamServer::RefuseTiles(const std::string& why)
+{
+  Internals& in = *this->Internal;
+  if (in.Pass)
+  {
+    in.Pass->ClearStreamTiles();
+  }
+  if (!in.Refused && Rank() == 0)
+  {
+    vtkWarningMacro(<< "video stream: the compositor cannot give each rank its own tile (" << why
+                    << "); rank 0 broadcasts the whole frame to every rank instead");
+  }
+  in.Refused = true;
+}
+
 void vtkVideoStreamServer::Stop()
 {
+  if (this->Internal->Pass)
+  {
+    this->Internal->Pass->ClearStreamTiles();  // the view renders as ParaView's again
+  }
   this->Internal->Server.reset();
   this->Internal->ShowWarnings();
 }
@@ -367,6 +446,13 @@ void vtkVideoStreamServer::Push()
   }
   in.ShowWarnings();
   vtkMultiProcessController* c = Controller();
+  if (c && in.TileCount > 1)
+  {
+    this->PushTiles();
+    ++in.Frame;
+    return;
+  }
+  // One tile (one rank, or rank 0 streaming the whole view).
   int size[2] = { 0, 0 };
   if (Rank() == 0)
   {
@@ -384,19 +470,179 @@ void vtkVideoStreamServer::Push()
       size[1] = in.PictureSize[1];
     }
   }
-  if (c && in.TileCount > 1)
+  vtkIdType local[6] = {};
+  if (size[0] > 0 && size[1] > 0 && (size[0] != in.LastWidth || size[1] != in.LastHeight))
   {
-    c->Broadcast(size, 2, 0);
-    in.Picture.resize(static_cast<std::size_t>(size[0]) * size[1] * 4);
-    if (size[0] > 0)
+    this->LayOutTiles(size[0], size[1]);
+  }
+  if (in.Server && size[0] > 0 && size[1] > 0)
+  {
+    in.Server->PushFrame(in.Picture.data(), size[0], size[1], size[0] * 4, in.Frame);
+    this->ServerCountersInto(local);
+  }
+  ++in.Frame;
+  std::copy(local, local + 6, this->Counters);
+}
+
+void vtkVideoStreamServer::ServerCountersInto(vtkIdType* local)
+{
+  const ServerCounters s = this->Internal->Server->Counters();
+  local[0] = static_cast<vtkIdType>(s.framesGrabbed);
+  local[1] = static_cast<vtkIdType>(s.framesEncoded);
+  local[2] = static_cast<vtkIdType>(s.framesUnchanged);
+  local[3] = static_cast<vtkIdType>(s.framesDropped);
+  local[4] = static_cast<vtkIdType>(s.bytesSent);
+  local[5] = s.clients;
+}
+
+namespace
+{
+// What a rank's last render left it, in the order of what can be done with
+// it: 0 nothing new (push the held picture again), 1 its own tile from the
+// compositor, 2 ParaView's picture (the whole view on rank 0), 3 a tiled
+// render without a usable image.
+enum Fresh : int
+{
+  Held = 0,
+  OwnTile = 1,
+  WholeView = 2,
+  Unusable = 3
+};
+}
+
+bool vtkVideoStreamServer::CaptureTile()
+{
+  Internals& in = *this->Internal;
+  vtkPVSynchronizedRenderer* synchronizer = ViewAccess::Synchronizer(this->View);
+  vtkSynchronizedRenderers* parallel = synchronizer ? synchronizer->GetParallelSynchronizer() : nullptr;
+  if (!parallel)
+  {
+    return false;
+  }
+  vtkSynchronizedRenderers::vtkRawImage& image = CaptureAccess::Capture(parallel);
+  const TileRect tile = in.Pass->GetLastTile();
+  if (!image.IsValid() || image.GetRawPtr()->GetNumberOfComponents() != 4 || image.GetWidth() != tile.width ||
+    image.GetHeight() != tile.height)
+  {
+    return false;
+  }
+  // IceT's rows go bottom up, the stream's top down; its background is left
+  // transparent (premultiplied colours), as in CapturePicture.
+  const std::size_t row = static_cast<std::size_t>(tile.width) * 4;
+  in.Picture.resize(row * tile.height);
+  const unsigned char* pixels = image.GetRawPtr()->GetPointer(0);
+  for (int j = 0; j < tile.height; ++j)
+  {
+    std::memcpy(in.Picture.data() + j * row, pixels + (tile.height - 1 - j) * row, row);
+  }
+  LayOverBackground(in.Picture.data(), tile.width, tile.height, static_cast<int>(row),
+    this->View->GetRenderer()->GetBackground());
+  in.PictureTiled = true;
+  in.PictureTile = tile;
+  in.PictureSize[0] = in.Pass->GetLastPictureSize()[0];
+  in.PictureSize[1] = in.Pass->GetLastPictureSize()[1];
+  in.PictureRender = in.Renders;
+  in.Delivery.pixelsFromCompositor += static_cast<std::uint64_t>(tile.width) * tile.height;
+  return true;
+}
+
+int vtkVideoStreamServer::TakeLastRender()
+{
+  Internals& in = *this->Internal;
+  if (!this->View || !this->View->GetRenderWindow() || (!in.Picture.empty() && in.Renders == in.PictureRender))
+  {
+    return Held;
+  }
+  if (in.Pass && in.Pass->GetLastRenderTiled())
+  {
+    return this->CaptureTile() ? OwnTile : Unusable;
+  }
+  if (in.Pass && !in.Pass->GetLastRefusal().empty())
+  {
+    this->RefuseTiles(in.Pass->GetLastRefusal());
+  }
+  return WholeView;
+}
+
+void vtkVideoStreamServer::BroadcastPicture()
+{
+  Internals& in = *this->Internal;
+  vtkMultiProcessController* c = Controller();
+  int size[2] = { 0, 0 };
+  if (Rank() == 0)
+  {
+    if (!this->View || !this->View->GetRenderWindow())
     {
-      c->Broadcast(in.Picture.data(), static_cast<vtkIdType>(in.Picture.size()), 0);
+      vtkErrorMacro(<< "no render view to stream: set View");
+    }
+    else
+    {
+      if (in.Picture.empty() || in.PictureTiled || in.Renders != in.PictureRender)
+      {
+        this->CapturePicture();
+        in.Delivery.pixelsFromCompositor += static_cast<std::uint64_t>(in.PictureSize[0]) * in.PictureSize[1];
+      }
+      size[0] = in.PictureSize[0];
+      size[1] = in.PictureSize[1];
     }
   }
-  vtkIdType local[6] = {};
+  c->Broadcast(size, 2, 0);
+  in.Picture.resize(static_cast<std::size_t>(size[0]) * size[1] * 4);
+  if (size[0] > 0)
+  {
+    c->Broadcast(in.Picture.data(), static_cast<vtkIdType>(in.Picture.size()), 0);
+  }
+  in.PictureSize[0] = size[0];
+  in.PictureSize[1] = size[1];
+  in.PictureTiled = false;
+  in.PictureRender = in.Renders;
+  if (Rank() != 0)
+  {
+    in.Delivery.pictureBytesReceived += in.Picture.size();
+  }
+}
+
+void vtkVideoStreamServer::PushTiles()
+{
+  Internals& in = *this->Internal;
+  vtkMultiProcessController* c = Controller();
+  const int processes = c->GetNumberOfProcesses();
+  // Every rank learns what every other one holds, so that all take the same
+  // path (the broadcast and the balancing are collectives).
+  const bool tiles = this->CompositorTiles && !in.Refused && in.Pass;
+  const bool wasTiled = in.PictureTiled;
+  if (in.Pass && (in.Picture.empty() || in.Renders != in.PictureRender))
+  {
+    in.Delivery.compositorBytesSent += in.Pass->GetLastBytesSent();  // a render since the last push
+  }
+  int mine = tiles ? this->TakeLastRender() : WholeView;
+  std::vector<int> fresh(static_cast<std::size_t>(processes), Held);
+  c->AllGather(&mine, fresh.data(), 1);
+  const bool allTiles = std::all_of(fresh.begin(), fresh.end(), [](int f) { return f == OwnTile; });
+  const bool allHeld = std::all_of(fresh.begin(), fresh.end(), [](int f) { return f == Held; });
+  int tiled = 0, broadcast = 0;
+  if (tiles && (allTiles || (allHeld && wasTiled)))
+  {
+    tiled = 1;
+  }
+  else if (!tiles || fresh[0] == WholeView || (allHeld && !wasTiled))
+  {
+    // Today's path: rank 0's picture (captured anew after a render) to all.
+    this->BroadcastPicture();
+    broadcast = 1;
+  }
+  else
+  {
+    // Rank 0 holds only its tile and another rank no tile: nothing whole to
+    // stream this time (the next render is tiled again).
+    in.Picture.clear();
+    this->GatherCounters(0, 0);
+    return;
+  }
+  const int size[2] = { in.PictureSize[0], in.PictureSize[1] };
   // The same decisions on every rank (size and settings are), so that the
   // balancing's collectives meet.
-  const bool balance = this->BalanceTiles && in.TileCount > 1 && c && TunerFits(in.TileCount, size[0], size[1]);
+  const bool balance = this->BalanceTiles && TunerFits(in.TileCount, size[0], size[1]);
   if (size[0] > 0 && size[1] > 0 &&
     (size[0] != in.LastWidth || size[1] != in.LastHeight || balance != static_cast<bool>(in.Tuner)))
   {
@@ -408,24 +654,72 @@ void vtkVideoStreamServer::Push()
   }
   if (in.Server && size[0] > 0 && size[1] > 0)
   {
-    in.Server->PushFrame(in.Picture.data(), size[0], size[1], size[0] * 4, in.Frame);
+    if (in.PictureTiled)
+    {
+      in.Server->PushTile(in.Picture.data(), in.PictureTile.width * 4, in.PictureTile, size[0], size[1], in.Frame);
+    }
+    else
+    {
+      in.Server->PushFrame(in.Picture.data(), size[0], size[1], size[0] * 4, in.Frame);
+    }
+  }
+  // The next render composites into the tiles as laid out now.
+  if (this->CompositorTiles && !in.Refused && in.Pass && !in.Tiles.empty())
+  {
+    in.Pass->SetStreamTiles(in.Tiles, in.LastWidth, in.LastHeight);
+  }
+  this->GatherCounters(tiled, broadcast);
+}
+
+void vtkVideoStreamServer::GatherCounters(int tiled, int broadcast)
+{
+  Internals& in = *this->Internal;
+  vtkMultiProcessController* c = Controller();
+  DeliveryCounters frame;
+  frame.tiledFrames = static_cast<std::uint64_t>(tiled);
+  frame.broadcastFrames = static_cast<std::uint64_t>(broadcast);
+  in.Delivery += frame;
+  vtkIdType local[6 + DeliveryCounters::kFields] = {};
+  if (in.Server)
+  {
+    this->ServerCountersInto(local);
     const ServerCounters s = in.Server->Counters();
-    local[0] = static_cast<vtkIdType>(s.framesGrabbed);
-    local[1] = static_cast<vtkIdType>(s.framesEncoded);
-    local[2] = static_cast<vtkIdType>(s.framesUnchanged);
-    local[3] = static_cast<vtkIdType>(s.framesDropped);
-    local[4] = static_cast<vtkIdType>(s.bytesSent);
-    local[5] = s.clients;
+    in.Delivery.framesEncoded = s.framesEncoded;
+    in.Delivery.encodeNs = s.encodeNs;
   }
-  ++in.Frame;
-  if (c && in.TileCount > 1)
+  in.Delivery.peakResidentBytes = PeakResidentBytes();
+  const auto delivery = in.Delivery.ToArray();
+  std::copy(delivery.begin(), delivery.end(), local + 6);
+  const std::size_t width = 6 + DeliveryCounters::kFields;
+  std::vector<vtkIdType> all(width * static_cast<std::size_t>(c->GetNumberOfProcesses()));
+  c->Gather(local, all.data(), static_cast<vtkIdType>(width), 0);
+  if (Rank() != 0)
   {
-    c->Reduce(local, this->Counters, 6, vtkCommunicator::SUM_OP, 0);
+    return;
   }
-  else
+  std::fill(this->Counters, this->Counters + 6, 0);
+  in.RankDelivery.clear();
+  in.RankTiles.clear();
+  for (std::size_t r = 0; r * width < all.size(); ++r)
   {
-    std::copy(local, local + 6, this->Counters);
+    const vtkIdType* row = all.data() + r * width;
+    for (int k = 0; k < 6; ++k)
+    {
+      this->Counters[k] += row[k];
+    }
+    std::uint64_t values[DeliveryCounters::kFields];
+    std::copy(row + 6, row + width, values);
+    in.RankDelivery.push_back(DeliveryCounters::FromArray(values));
+    const TileRect t = r < in.Tiles.size() ? in.Tiles[r] : TileRect{};
+    in.RankTiles.push_back(std::to_string(t.x) + " " + std::to_string(t.y) + " " + std::to_string(t.width) + " " +
+      std::to_string(t.height));
   }
+}
+
+const char* vtkVideoStreamServer::GetRankCounters()
+{
+  this->RankCountersText = RankCountersJson(this->Internal->RankDelivery, this->Internal->RankTiles);
+  return this->RankCountersText.c_str();
 }
 
 void vtkVideoStreamServer::LayOutTiles(int width, int height)

@@ -64,6 +64,21 @@ public:
   /// The tiles now streamed, "x y width height" per rank, ";" between them.
   const char* GetTileLayout();
 
+  /// With a tile per rank over several ranks: on (the default), the
+  /// compositor (IceT) composites each rank's tile straight onto that rank,
+  /// which grabs and encodes it; no rank receives or holds the whole frame.
+  /// Where the compositor cannot (not IceT, ParaView's tile-display mode, a
+  /// view too small for the tiles, an image processing pass), the stream
+  /// warns once and rank 0 broadcasts the whole frame, as with it off.
+  vtkSetMacro(CompositorTiles, int);
+  vtkGetMacro(CompositorTiles, int);
+  /// Each rank's delivery counters as of the last Push (rank 0), JSON: one
+  /// object per rank with its tile, frames streamed as a tile from the
+  /// compositor and as a broadcast whole frame, pixels taken from the
+  /// compositor, picture bytes received from other ranks, bytes IceT sent
+  /// compositing, frames encoded and their encode time, peak memory.
+  const char* GetRankCounters();
+
   /// Starts the tile servers (collective). Writes ConnectionFile (rank 0).
   void Start();
   /// Stops them (collective); clients see "Bye".
@@ -100,6 +115,17 @@ private:
   // Tiles for a new view size, or one tuning step (collective).
   void LayOutTiles(int width, int height);
   void BalanceStep();
+  // Sort-first delivery over several ranks (collective): the compositor's
+  // pass installed at Start, each rank's tile taken from it, or today's
+  // broadcast of rank 0's whole picture where it cannot.
+  void StartTileDelivery();
+  void RefuseTiles(const std::string& why);
+  void PushTiles();
+  int TakeLastRender();
+  bool CaptureTile();
+  void BroadcastPicture();
+  void GatherCounters(int tiledFrames, int broadcastFrames);
+  void ServerCountersInto(vtkIdType* local);
 
   struct Internals;
   std::unique_ptr<Internals> Internal;
@@ -118,6 +144,8 @@ private:
   char* WebRoot = nullptr;
   int TilePerRank = 1;
   int BalanceTiles = 0;
+  int CompositorTiles = 1;
+  std::string RankCountersText;
   double DelayMs = 0;
   double JitterMs = 0;
   char* ConnectionFile = nullptr;

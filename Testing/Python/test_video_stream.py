@@ -10,13 +10,13 @@ import json
 import os
 import subprocess
 import sys
-import time
 
 import raysuite_testing as rt
 
 sys.path.insert(0, os.path.join(rt.SOURCE_DIR, "Testing", "Tools"))
 import compare_images  # noqa: E402
 from video_ssim_controls import check_with_controls  # noqa: E402
+from video_stream_runs import free_port, start_server  # noqa: E402
 
 # SSIM of the client's picture against the server's at the same camera (its
 # last frame, lossless-like after the view stood still). Measured: good
@@ -31,24 +31,6 @@ SSIM_MIN = 0.997
 SSIM_MIN_BALANCED = 0.97
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-
-
-def free_port():
-    import socket
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def wait_for(path, timeout, server):
-    end = time.time() + timeout
-    while time.time() < end:
-        if os.path.exists(path) and os.path.getsize(path) > 0:
-            return
-        if server.poll() is not None:
-            break
-        time.sleep(0.2)
-    raise AssertionError("the server never wrote %s" % path)
 
 
 def check_tiled_display(work, files):
@@ -93,19 +75,7 @@ def main():
         pvbatch = ["mpiexec", "--allow-run-as-root", "--oversubscribe", "-n", str(ranks)] + pvbatch
     # Two pvbatch ranks on one Xvfb now and then hang at start-up (or lose the
     # X server): start again, at most twice, as the other MPI picture tests do.
-    for attempt in range(3):
-        log = open(os.path.join(work, "server.log"), "w")
-        server = subprocess.Popen(rt.XVFB + pvbatch, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
-        try:
-            wait_for(files["connection.json"], 45, server)
-            break
-        except AssertionError:
-            os.killpg(server.pid, 9)
-            server.wait()
-            log.close()
-            if attempt == 2:
-                raise
-            print("the server did not start (attempt %d), starting it again" % (attempt + 1))
+    server, log = start_server(pvbatch, os.path.join(work, "server.log"), files["connection.json"])
     try:
         info = json.load(open(files["connection.json"]))
         servers = info["servers"]

@@ -3,9 +3,15 @@ stop file appears, then saves the server's own picture and camera.
 
     pvbatch video_stream_scene.py --connection-file F --stop-file S --screenshot P --camera-file C
         [--port N] [--restart-after SECONDS] [--whole-view] [--size W H] [--balance SECONDS]
+        [--broadcast] [--frames N] [--control-azimuth DEGREES]
 
 --balance: the surface fills the left of the view and turns for SECONDS
 (then stands still), streamed with balance_tiles=True.
+--broadcast: rank 0 broadcasts the whole frame to every rank (compositor_tiles=False).
+--frames: stop after N pushes (no stop file needed).
+--control-azimuth: also save the server's picture with the camera turned back
+by DEGREES (the previous camera step of a still view, a negative control).
+The camera file holds every rank's delivery counters ("ranks").
 """
 import argparse
 import json
@@ -28,6 +34,9 @@ parser.add_argument("--whole-view", action="store_true")
 parser.add_argument("--size", type=int, nargs=2, default=[640, 360])
 parser.add_argument("--timeout", type=float, default=90)
 parser.add_argument("--balance", type=float, default=0)
+parser.add_argument("--broadcast", action="store_true")
+parser.add_argument("--frames", type=int, default=None)
+parser.add_argument("--control-azimuth", type=float, default=0)
 args = parser.parse_args()
 
 
@@ -70,7 +79,8 @@ def main():
     Render(view)
     start_camera = camera_state(view)
     stream = raysuite_video.stream_view(view, port=args.port, tile_per_rank=not args.whole_view,
-                                        connection_file=args.connection_file, balance_tiles=args.balance > 0)
+                                        connection_file=args.connection_file, balance_tiles=args.balance > 0,
+                                        compositor_tiles=not args.broadcast)
     # Every camera the clients' input moved the view to: the one before the
     # last is the previous camera step (a negative control of the tests).
     cameras = [camera_state(view)]
@@ -89,7 +99,8 @@ def main():
         time.sleep(1.0)
         # The same token: the clients that knew the first server reconnect.
         stream = raysuite_video.stream_view(view, port=args.port, tile_per_rank=not args.whole_view,
-                                            connection_file=args.connection_file, token=stream.token)
+                                            connection_file=args.connection_file, token=stream.token,
+                                            compositor_tiles=not args.broadcast)
     turn_until = time.time() + args.balance
 
     def turn(_):
@@ -98,9 +109,10 @@ def main():
         display.Orientation = [0, (display.Orientation[1] + 3) % 360, 0]
         return True
 
-    stream.serve(until=stop, on_frame=on_frame)
+    stream.serve(until=stop, on_frame=on_frame, frames=args.frames)
     tiles = stream.tile_layout()
     counters = stream.counters()
+    ranks = stream.rank_counters()
     encoder = stream.encoder()
     stream.close()
     SaveScreenshot(args.screenshot, view, ImageResolution=args.size)
@@ -112,9 +124,13 @@ def main():
         camera.SetViewUp(*previous["view_up"])
         SaveScreenshot(os.path.splitext(args.screenshot)[0] + ".previous_step.png", view, ImageResolution=args.size)
         print("camera steps: %d, the previous one saved" % (len(cameras) - 1))
+    elif args.control_azimuth:
+        view.GetActiveCamera().Azimuth(-args.control_azimuth)
+        SaveScreenshot(os.path.splitext(args.screenshot)[0] + ".previous_step.png", view, ImageResolution=args.size)
+        view.GetActiveCamera().Azimuth(args.control_azimuth)
     with open(args.camera_file, "w") as f:
         json.dump({"start": start_camera, "end": camera_state(view), "counters": counters, "encoder": encoder,
-                   "tiles": tiles}, f)
+                   "tiles": tiles, "ranks": ranks, "size": args.size}, f)
 
 
 rt.run_test(main)

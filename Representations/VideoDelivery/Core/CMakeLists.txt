@@ -1,6 +1,8 @@
 # VTK-free core of VideoDelivery: libavcodec encode/decode, the stream
 # protocol, server and client pipelines (unit tested in Testing/Core).
 add_library(RaySuiteVideoCore STATIC
+  CompositorTiles.cpp
+  DeliveryCounters.cpp
   DropOldestQueue.h
   EncoderSelection.cpp
   FrameAssembler.cpp

@@ -212,6 +212,16 @@ void TileStreamServer::Admit(std::unique_ptr<StreamTransport> transport, const H
 
 void TileStreamServer::PushFrame(const std::uint8_t* rgba, int viewWidth, int viewHeight, int rowStride,
   std::uint64_t frameNumber) {
+  Push(rgba, viewWidth, viewHeight, rowStride, frameNumber, nullptr);
+}
+
+void TileStreamServer::PushTile(const std::uint8_t* tileRgba, int rowStride, const TileRect& tile, int viewWidth,
+  int viewHeight, std::uint64_t frameNumber) {
+  Push(tileRgba, viewWidth, viewHeight, rowStride, frameNumber, &tile);
+}
+
+void TileStreamServer::Push(const std::uint8_t* rgba, int viewWidth, int viewHeight, int rowStride,
+  std::uint64_t frameNumber, const TileRect* given) {
   {
     // Nobody watching: no copy, no comparison (a new client's pipeline
     // encodes whatever it gets first anyway).
@@ -224,7 +234,7 @@ void TileStreamServer::PushFrame(const std::uint8_t* rgba, int viewWidth, int vi
   std::shared_ptr<GrabbedTile> tile;
   {
     std::lock_guard<std::mutex> lock(GrabMutex_);
-    TileRect r = Options_.tile;
+    TileRect r = given ? *given : Options_.tile;
     if (r.width <= 0 || r.height <= 0) {
       r = TileRect{0, 0, viewWidth, viewHeight};
     }
@@ -267,8 +277,9 @@ void TileStreamServer::PushFrame(const std::uint8_t* rgba, int viewWidth, int vi
     // The visible rectangle straight from the caller's picture into the
     // tile's planes; odd sizes then repeat the last luma column and row
     // (libyuv already wrote the chroma samples that cover them).
-    VideoFrame source = WrapRgba(const_cast<std::uint8_t*>(rgba) + static_cast<std::size_t>(r.y) * rowStride +
-        static_cast<std::size_t>(r.x) * 4, r.width, r.height, rowStride);
+    // A given tile's pixels start at its own corner; a whole view's at the tile's.
+    const std::size_t offset = given ? 0 : static_cast<std::size_t>(r.y) * rowStride + static_cast<std::size_t>(r.x) * 4;
+    VideoFrame source = WrapRgba(const_cast<std::uint8_t*>(rgba) + offset, r.width, r.height, rowStride);
     VideoFrame visible(av_frame_alloc());
     if (!visible) {
       throw std::bad_alloc();

@@ -88,6 +88,12 @@ public:
   /// 1080p), and hands it to every client's pipeline. Never blocks on a
   /// client; does nothing while there is none.
   void PushFrame(const std::uint8_t* rgba, int viewWidth, int viewHeight, int rowStride, std::uint64_t frameNumber);
+  /// The same for a rank that holds only its tile (sort-first delivery):
+  /// `tileRgba` is that tile's pixels (packed RGBA, top row first), `tile`
+  /// where it lies in the viewWidth x viewHeight view; the server's own tile
+  /// (SetTile) is not used.
+  void PushTile(const std::uint8_t* tileRgba, int rowStride, const TileRect& tile, int viewWidth, int viewHeight,
+    std::uint64_t frameNumber);
   /// Input events from all clients since the last call, oldest first.
   std::vector<InputEventMessage> TakeInputEvents();
   /// Waits up to `timeout` for at least `count` clients.
@@ -99,6 +105,9 @@ public:
   void SetTile(const TileRect& tile);
 
 private:
+  // PushFrame's and PushTile's grab: `given` null takes Options_.tile out of a whole view.
+  void Push(const std::uint8_t* rgba, int viewWidth, int viewHeight, int rowStride, std::uint64_t frameNumber,
+    const TileRect* given);
   void AcceptLoop();
   void Handshake(TcpSocket socket);
   std::unique_ptr<StreamTransport> OpenTransport(TcpSocket socket, Deadline deadline,
