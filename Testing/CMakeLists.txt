@@ -139,6 +139,19 @@ foreach(case single mpi restart tiled balanced)
   raysuite_add_python_test(video.StreamView.${case} LABELS video TIMEOUT 240
     COMMAND ${RAYSUITE_PYTHON} "${py}/test_video_stream.py" $<TARGET_FILE:raysuite-video-client> ${case})
 endforeach()
+# Sort-first delivery (issue 25): each rank gets only its own tile from IceT.
+# 1, 2, 4 ranks against today's broadcast path; the balanced tiling and a
+# restart on 4; a view IceT cannot tile falls back with one warning.
+foreach(ranks 1 2 4)
+  raysuite_add_python_test(video.TileDelivery.${ranks}Ranks LABELS video mpi TIMEOUT 300
+    COMMAND ${RAYSUITE_PYTHON} "${py}/test_video_tile_delivery.py" $<TARGET_FILE:raysuite-video-client> ranks ${ranks})
+endforeach()
+foreach(case balanced restart)
+  raysuite_add_python_test(video.TileDelivery.${case} LABELS video mpi TIMEOUT 300
+    COMMAND ${RAYSUITE_PYTHON} "${py}/test_video_tile_delivery.py" $<TARGET_FILE:raysuite-video-client> ${case} 4)
+endforeach()
+raysuite_add_python_test(video.TileDelivery.fallback LABELS video mpi TIMEOUT 180
+  COMMAND ${RAYSUITE_PYTHON} "${py}/test_video_tile_delivery.py" $<TARGET_FILE:raysuite-video-client> fallback 2)
 # A token by default (URL, owner-only connection file), clients without it or
 # with a wrong one refused; no token only as an explicit opt-out on loopback.
 raysuite_add_python_test(video.StreamView.Token LABELS video TIMEOUT 180
@@ -155,6 +168,12 @@ raysuite_add_python_test(clientserver.VideoRenderViewGui LABELS clientserver gui
 raysuite_add_python_test(clientserver.VideoStreamView LABELS clientserver video
   COMMAND ${RAYSUITE_PYTHON} "${py}/test_client_server.py" $<TARGET_FILE:raysuite-video-client>
     "${CMAKE_CURRENT_BINARY_DIR}/work/clientserver.VideoStreamView" - client_server_video_stream.py)
+# ... and a 4-rank pvserver's view, each rank's tile straight from IceT
+# (issue 25), against the broadcast path, then restarted with balanced tiles.
+raysuite_add_python_test(clientserver.VideoTileDelivery LABELS clientserver video mpi TIMEOUT 400
+  COMMAND ${CMAKE_COMMAND} -E env RAYSUITE_SERVER_RANKS=4
+    ${RAYSUITE_PYTHON} "${py}/test_client_server.py" $<TARGET_FILE:raysuite-video-client>
+    "${CMAKE_CURRENT_BINARY_DIR}/work/clientserver.VideoTileDelivery" - client_server_video_tiles.py)
 # The browser page in Debian's headless Chromium (WebDriver): WebCodecs and
 # the MSE fallback, picture against the server's frame, drags, resizes.
 raysuite_add_python_test(browser.VideoClient LABELS browser video TIMEOUT 180

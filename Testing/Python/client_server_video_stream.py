@@ -13,6 +13,7 @@ import paraview.simple as pvs
 from paraview import servermanager
 
 import raysuite_testing as rt
+import video_stream_runs
 
 sys.path.insert(0, os.path.join(rt.SOURCE_DIR, "Testing", "Tools"))
 import compare_images  # noqa: E402
@@ -28,13 +29,7 @@ def main():
     pvs.LoadPlugin(plugin, remote=True, ns=globals())
     pvs.LoadPlugin(plugin, remote=False, ns=globals())
     import raysuite_video
-    view = pvs.CreateRenderView(ViewSize=[640, 360])
-    view.UseFXAA = 0
-    view.OrientationAxesVisibility = 0
-    surface = pvs.Elevation(Input=pvs.Contour(Input=pvs.Wavelet(), ContourBy=["POINTS", "RTData"],
-                                              Isosurfaces=[150]), LowPoint=[-10, -10, -10], HighPoint=[10, 10, 10])
-    pvs.ColorBy(pvs.Show(surface, view), ("POINTS", "Elevation"))
-    pvs.ResetCamera(view)
+    view = video_stream_runs.surface_view([640, 360])
     start = list(view.CameraPosition)
     connection = os.path.join(out_dir, "connection.json")
     if os.path.exists(connection):

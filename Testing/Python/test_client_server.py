@@ -1,4 +1,5 @@
 """Starts `mpiexec -n 2 pvserver` on a free localhost port and runs the pvpython client.
+RAYSUITE_SERVER_RANKS=N starts N ranks instead.
 
 Run: /usr/bin/python3 test_client_server.py INPUT OUTPUT_DIR BASELINE.png [CLIENT.py]
 CLIENT.py (default client_server_neighborhoods.py) gets PORT INPUT OUTPUT_DIR BASELINE.png.
@@ -29,6 +30,7 @@ X_FLAKE = "bad X server connection"
 # -noreset: see Testing/Tools/xvfb-run-retry (an X server that resets when
 # its last client leaves refuses the connections that come meanwhile).
 XVFB = ["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24 -noreset"]
+RANKS = os.environ.get("RAYSUITE_SERVER_RANKS", "2")
 
 
 def session(source, out_dir, baseline, log, client_script):
@@ -37,7 +39,7 @@ def session(source, out_dir, baseline, log, client_script):
     port = free_port()
     env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
     server = subprocess.Popen(
-        XVFB + ["mpiexec", "--oversubscribe", "-n", "2", "pvserver",
+        XVFB + ["mpiexec", "--oversubscribe", "-n", RANKS, "pvserver",
          "--server-port=%d" % port],
         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env, start_new_session=True)
     try:
@@ -51,7 +53,7 @@ def session(source, out_dir, baseline, log, client_script):
                 break
         else:
             return 1, "pvserver did not start in 120 s:\n" + "".join(log)
-        print("pvserver (2 ranks) listening on port %d" % port)
+        print("pvserver (%s ranks) listening on port %d" % (RANKS, port))
         if client_script.startswith("gui_"):
             return gui_session(port, out_dir, client_script)
         client = subprocess.run(

@@ -104,3 +104,17 @@ def stream_scene(client_binary, work, ranks, scene_extra=(), client_extra=("--fr
     text = open(os.path.join(work, "server.log")).read()
     rt.check(server.returncode == 0 and "PASSED" in text, "server failed:\n" + text[-3000:])
     return json.load(open(files["camera.json"])), stats, text
+
+
+def surface_view(size):
+    """A render view of the wavelet's contour coloured by elevation, as the
+    client-server video tests stream it (call in pvpython, connected)."""
+    import paraview.simple as pvs
+    view = pvs.CreateRenderView(ViewSize=list(size))
+    view.UseFXAA = 0
+    view.OrientationAxesVisibility = 0
+    surface = pvs.Elevation(Input=pvs.Contour(Input=pvs.Wavelet(), ContourBy=["POINTS", "RTData"],
+                                              Isosurfaces=[150]), LowPoint=[-10, -10, -10], HighPoint=[10, 10, 10])
+    pvs.ColorBy(pvs.Show(surface, view), ("POINTS", "Elevation"))
+    pvs.ResetCamera(view)
+    return view
