@@ -238,7 +238,10 @@ def gui_start(view=None, connection_file=""):
     try:
         if view is None or not view.IsA("vtkSMRenderViewProxy"):
             raise RuntimeError("make a render view active first")
-        _gui_stream = stream_view(view, connection_file=connection_file, quiet=True)
+        # The GUI shows this view too, from rank 0's picture of the whole
+        # view: on a multi-rank server the ranks get their tiles from rank 0
+        # (the broadcast path), not from the compositor.
+        _gui_stream = stream_view(view, connection_file=connection_file, quiet=True, compositor_tiles=False)
     except (RuntimeError, ValueError) as e:
         print("raysuite_video: could not start streaming: %s" % e, file=sys.stderr, flush=True)
         return None

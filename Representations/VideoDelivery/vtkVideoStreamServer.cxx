@@ -497,16 +497,17 @@ void vtkVideoStreamServer::ServerCountersInto(vtkIdType* local)
 
 namespace
 {
-// What a rank's last render left it, in the order of what can be done with
-// it: 0 nothing new (push the held picture again), 1 its own tile from the
-// compositor, 2 ParaView's picture (the whole view on rank 0), 3 a tiled
-// render without a usable image.
+// What a rank's last render left it: nothing new (push the held picture
+// again), its own tile from the compositor, ParaView's picture (the whole
+// view on rank 0), a tiled render without a usable image; or no tiles at all
+// (the broadcast path, chosen or after a refusal).
 enum Fresh : int
 {
   Held = 0,
   OwnTile = 1,
   WholeView = 2,
-  Unusable = 3
+  Unusable = 3,
+  NoTiles = 4
 };
 }
 
@@ -615,17 +616,24 @@ void vtkVideoStreamServer::PushTiles()
   {
     in.Delivery.compositorBytesSent += in.Pass->GetLastBytesSent();  // a render since the last push
   }
-  int mine = tiles ? this->TakeLastRender() : WholeView;
+  int mine = tiles ? this->TakeLastRender() : NoTiles;
   std::vector<int> fresh(static_cast<std::size_t>(processes), Held);
   c->AllGather(&mine, fresh.data(), 1);
+  // Decided from what all ranks said (and the last push's agreed path)
+  // only, so that every rank takes the same branch.
+  if (tiles && std::count(fresh.begin(), fresh.end(), NoTiles) > 0)
+  {
+    this->RefuseTiles("another rank's compositor refused them");
+  }
   const bool allTiles = std::all_of(fresh.begin(), fresh.end(), [](int f) { return f == OwnTile; });
   const bool allHeld = std::all_of(fresh.begin(), fresh.end(), [](int f) { return f == Held; });
+  const bool wholeOnRank0 = fresh[0] == WholeView || fresh[0] == NoTiles || (fresh[0] == Held && !wasTiled);
   int tiled = 0, broadcast = 0;
-  if (tiles && (allTiles || (allHeld && wasTiled)))
+  if (allTiles || (allHeld && wasTiled))
   {
     tiled = 1;
   }
-  else if (!tiles || fresh[0] == WholeView || (allHeld && !wasTiled))
+  else if (wholeOnRank0)
   {
     // Today's path: rank 0's picture (captured anew after a render) to all.
     this->BroadcastPicture();

@@ -7,11 +7,14 @@
  * Lives where the view renders (pvbatch, or pvserver's ranks). Each rank runs
  * one tile server: rank r listens on Port + r (or any free port when Port is
  * 0), streams its tile of the view and serves the browser page. Push() is
- * collective: rank 0 reads the rendered view, every rank gets the picture and
- * streams its tile. Mouse input from clients is collected on rank 0 and
- * turned into camera moves (rotate, pan, zoom) that the caller applies to the
- * view's camera (so it works in client-server too, where the client owns
- * the camera): see the raysuite_video Python module.
+ * collective: each rank takes its own tile's composited pixels from IceT
+ * (vtkVideoTileCompositePass, see CompositorTiles) and streams it; where
+ * IceT cannot give tiles, rank 0 reads the whole rendered view and
+ * broadcasts it, and every rank streams its part. Mouse input from clients
+ * is collected on rank 0 and turned into camera moves (rotate, pan, zoom)
+ * that the caller applies to the view's camera (so it works in
+ * client-server too, where the client owns the camera): see the
+ * raysuite_video Python module.
  */
 #ifndef vtkVideoStreamServer_h
 #define vtkVideoStreamServer_h

@@ -41,6 +41,11 @@ struct IceTAccess : vtkIceTSynchronizedRenderers
   }
   static vtkCameraPass* Camera(vtkIceTSynchronizedRenderers* s) { return s->*(&IceTAccess::CameraRenderPass); }
 };
+struct ScreenshotAccess : vtkPVView
+{
+  // Between PrepareForScreenshot and CleanupAfterScreenshot (protected getter).
+  static bool InCapture(vtkPVView* view) { return (view->*(&ScreenshotAccess::GetInCaptureScreenshot))(); }
+};
 }
 
 vtkVideoTileCompositePass* vtkVideoTileCompositePass::Install(vtkPVRenderView* view, std::string& why)
@@ -56,12 +61,14 @@ vtkVideoTileCompositePass* vtkVideoTileCompositePass::Install(vtkPVRenderView* v
   vtkIceTCompositePass*& slot = IceTAccess::Pass(icet);
   if (auto* mine = vtkVideoTileCompositePass::SafeDownCast(slot))
   {
+    mine->View = view;
     return mine;
   }
   // The synchronizer owns its pass and forwards every setting to whichever
   // pass it holds; its camera pass is the one other place that points at it.
   vtkVideoTileCompositePass* pass = vtkVideoTileCompositePass::New();
   pass->CopySettingsOf(slot);
+  pass->View = view;
   IceTAccess::Camera(icet)->SetDelegatePass(pass);
   slot->ReleaseGraphicsResources(view->GetRenderWindow());
   slot->Delete();
@@ -138,7 +145,8 @@ void vtkVideoTileCompositePass::SetupContext(const vtkRenderState* state)
   this->Superclass::SetupContext(state);
   this->LastTiled = false;
   this->LastRefusal.clear();
-  if (this->Tiles.empty())
+  // A screenshot (every rank's view is in it) gets ParaView's whole picture.
+  if (this->Tiles.empty() || (this->View && ScreenshotAccess::InCapture(this->View)))
   {
     return;
   }

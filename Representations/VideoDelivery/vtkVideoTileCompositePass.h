@@ -11,13 +11,15 @@
  * layout by one IceT tile per rank over the one view, so that IceT's reduce
  * strategy composites each tile on the rank that displays it. Without tiles,
  * or where IceT cannot take them (LastRefusal says why), it renders exactly
- * as ParaView's pass does.
+ * as ParaView's pass does; so does a screenshot's render
+ * (vtkPVView::GetInCaptureScreenshot), which must be the whole view.
  */
 #ifndef vtkVideoTileCompositePass_h
 #define vtkVideoTileCompositePass_h
 
 #include "RaySuiteVideoDeliveryModule.h"
 #include "vtkIceTCompositePass.h"
+#include "vtkWeakPointer.h" // for View
 
 #include "TileStreamServer.h" // for TileRect
 
@@ -26,6 +28,7 @@
 #include <vector>
 
 class vtkPVRenderView;
+class vtkPVView;
 
 class RAYSUITEVIDEODELIVERY_EXPORT vtkVideoTileCompositePass : public vtkIceTCompositePass
 {
@@ -69,6 +72,7 @@ private:
   std::string Refusal(const vtkRenderState* state, bool& sized) const;
   void CopySettingsOf(vtkIceTCompositePass* other);
 
+  vtkWeakPointer<vtkPVView> View;
   std::vector<raysuite::video::TileRect> Tiles;
   int TilesSize[2] = { 0, 0 };
   bool LastTiled = false;
