@@ -10,11 +10,15 @@ ranks: the same still scene streamed on the tile path and on today's
 broadcast path; the client's assembled frames agree (video_tile_checks:
 SSIM with a tile missing, tiles swapped and the previous camera step as
 controls), and each rank's counters show its tile and no more (the
-broadcast run as control).
+broadcast run as control). With 2 or more ranks MPI runs over TCP, so that
+the kernel's count of the bytes each rank process reads (/proc/PID/io
+rchar) measures the picture's traffic independently of the counters, over 2
+seconds of pushes without renders (the issue's own way of measuring).
 """
 import json
 import os
 import sys
+import time
 
 import raysuite_testing as rt
 import video_stream_runs as runs
@@ -38,12 +42,52 @@ def fallback_lines(text):
     return [line for line in text.splitlines() if FALLBACK in line]
 
 
-def tile_against_broadcast(client, work, ranks):
-    runs_ = {}
+def read_probe(count_file, window, found):
+    """Bytes each rank process read, and pushes made, over `window` seconds
+    of the still view's pushes (no renders: only the picture's delivery)."""
+    def probe(server):
+        first, pushes = runs.rank_read_bytes(server.pid), int(open(count_file).read())
+        time.sleep(window)
+        last = runs.rank_read_bytes(server.pid)
+        found["pushes"] = int(open(count_file).read()) - pushes
+        found["read"] = {r: last[r] - first[r] for r in first if r in last}
+    return probe
+
+
+def check_read_bytes(reads, ranks):
+    """The kernel's read counts: on the tile path at most 1.25 x a tile's
+    pixels x 4 per push and rank; on the broadcast path (the control) the
+    whole frame, which that bound rejects."""
+    frame = SIZE[0] * SIZE[1] * 4
+    bound = checks.BYTES_PER_TILE_PIXEL_MAX * SIZE[0] * SIZE[1] / ranks
     for path in ("tiles", "broadcast"):
-        extra = ["--size"] + [str(v) for v in SIZE] + ["--control-azimuth", "3"]
+        found = reads[path]
+        rt.check(found.get("pushes", 0) >= 10 and sorted(found["read"]) == list(range(ranks)),
+                 "%s path: no read counts of every rank over 10 pushes: %s" % (path, found))
+        for r in range(1, ranks):
+            per_push = found["read"][r] / float(found["pushes"])
+            print("%s path, rank %d: the process read %.0f bytes per push (%d pushes; bound %.0f, frame %d)" %
+                  (path, r, per_push, found["pushes"], bound, frame))
+            if path == "tiles":
+                rt.check(per_push <= bound, "rank %d read %.0f bytes per push on the tile path, above %.0f" %
+                         (r, per_push, bound))
+            else:
+                rt.check(0.9 * frame <= per_push and per_push > bound,
+                         "rank %d read %.0f bytes per push on the broadcast path: not the whole frame %d above "
+                         "the bound %.0f (the control)" % (r, per_push, frame, bound))
+
+
+def tile_against_broadcast(client, work, ranks):
+    runs_, reads = {}, {}
+    if ranks > 1:
+        os.environ["OMPI_MCA_btl"] = "self,tcp"  # reads of MPI messages are then read() calls
+    for path in ("tiles", "broadcast"):
+        count_file = os.path.join(work, path, "pushes")
+        extra = ["--size"] + [str(v) for v in SIZE] + ["--control-azimuth", "3", "--push-count-file", count_file]
         extra += ["--broadcast"] if path == "broadcast" else []
-        camera, stats, text = runs.stream_scene(client, os.path.join(work, path), ranks, extra)
+        reads[path] = {}
+        probe = read_probe(count_file, 2.0, reads[path]) if ranks > 1 else None
+        camera, stats, text = runs.stream_scene(client, os.path.join(work, path), ranks, extra, probe=probe)
         rt.check(stats["frames"] >= 20 and stats["decode_errors"] == 0, "%s path: client stats %s" % (path, stats))
         rt.check(not fallback_lines(text), "%s path fell back:\n%s" % (path, "\n".join(fallback_lines(text))))
         runs_[path] = camera
@@ -52,6 +96,8 @@ def tile_against_broadcast(client, work, ranks):
                               os.path.join(work, "broadcast", "last_frame.png"), tiles,
                               os.path.join(work, "broadcast", "server.previous_step.png"), work)
     checks.check_rank_counters(runs_["tiles"]["ranks"], runs_["broadcast"]["ranks"], SIZE, ranks)
+    if ranks > 1:
+        check_read_bytes(reads, ranks)
     return 0
 
 

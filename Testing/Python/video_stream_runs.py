@@ -89,16 +89,19 @@ def run_client(client_binary, work, connection_file, extra, timeout=90):
 
 
 def stream_scene(client_binary, work, ranks, scene_extra=(), client_extra=("--frames", "30", "--seconds", "40"),
-                 port=0):
+                 port=0, probe=None):
     """One streamed pvbatch scene with one client; returns the scene's camera
     file (counters, tiles, per-rank counters), the client's stats and the
-    server log's text."""
+    server log's text. probe(server), if given, runs after the client, while
+    the scene still streams."""
     os.makedirs(work, exist_ok=True)
     files = scene_files(work)
     command = mpi(ranks, ["pvbatch"] + scene_command(files, port, scene_extra))
     server, log = start_server(command, os.path.join(work, "server.log"), files["connection.json"])
     try:
         stats = run_client(client_binary, work, files["connection.json"], client_extra)
+        if probe:
+            probe(server)
     finally:
         stop_server(server, log, files["stop"])
     text = open(os.path.join(work, "server.log")).read()
@@ -118,3 +121,25 @@ def surface_view(size):
     pvs.ColorBy(pvs.Show(surface, view), ("POINTS", "Elevation"))
     pvs.ResetCamera(view)
     return view
+
+
+def rank_read_bytes(session):
+    """{MPI rank: bytes read so far (/proc/PID/io rchar)} of the pvbatch ranks
+    started in `session` (the process group of start_server's command)."""
+    found = {}
+    for pid in filter(str.isdigit, os.listdir("/proc")):
+        try:
+            with open("/proc/%s/stat" % pid) as f:
+                fields = f.read().rsplit(")", 1)[1].split()
+            with open("/proc/%s/cmdline" % pid, "rb") as f:
+                command = f.read().split(b"\0")[0]
+            if int(fields[3]) != session or not command.endswith(b"pvbatch"):
+                continue
+            with open("/proc/%s/environ" % pid, "rb") as f:
+                env = dict(v.split(b"=", 1) for v in f.read().split(b"\0") if b"=" in v)
+            with open("/proc/%s/io" % pid) as f:
+                io = dict(line.split(": ") for line in f.read().splitlines())
+            found[int(env[b"OMPI_COMM_WORLD_RANK"])] = int(io["rchar"])
+        except (OSError, KeyError, IndexError, ValueError):
+            continue  # a process that ended meanwhile, or not a rank
+    return found

@@ -3,7 +3,7 @@ stop file appears, then saves the server's own picture and camera.
 
     pvbatch video_stream_scene.py --connection-file F --stop-file S --screenshot P --camera-file C
         [--port N] [--restart-after SECONDS] [--whole-view] [--size W H] [--balance SECONDS]
-        [--broadcast] [--frames N] [--control-azimuth DEGREES]
+        [--broadcast] [--frames N] [--control-azimuth DEGREES] [--push-count-file F]
 
 --balance: the surface fills the left of the view and turns for SECONDS
 (then stands still), streamed with balance_tiles=True.
@@ -11,6 +11,7 @@ stop file appears, then saves the server's own picture and camera.
 --frames: stop after N pushes (no stop file needed).
 --control-azimuth: also save the server's picture with the camera turned back
 by DEGREES (the previous camera step of a still view, a negative control).
+--push-count-file: the number of pushes so far, rewritten after each push.
 The camera file holds every rank's delivery counters ("ranks").
 """
 import argparse
@@ -37,6 +38,7 @@ parser.add_argument("--balance", type=float, default=0)
 parser.add_argument("--broadcast", action="store_true")
 parser.add_argument("--frames", type=int, default=None)
 parser.add_argument("--control-azimuth", type=float, default=0)
+parser.add_argument("--push-count-file", default="")
 args = parser.parse_args()
 
 
@@ -86,6 +88,10 @@ def main():
     cameras = [camera_state(view)]
 
     def on_frame(s):
+        if args.push_count_file:
+            with open(args.push_count_file + ".part", "w") as f:
+                f.write(str(s.frames))
+            os.replace(args.push_count_file + ".part", args.push_count_file)
         if camera_state(view) != cameras[-1]:
             cameras.append(camera_state(view))
         return turn(s) if args.balance else False
