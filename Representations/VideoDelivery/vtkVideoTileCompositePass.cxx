@@ -128,6 +128,15 @@ std::string vtkVideoTileCompositePass::Refusal(const vtkRenderState* state, bool
   {
     return "the view is in ParaView's tile-display mode (its tiles are the display wall's)";
   }
+  // RaySuite's Task Volume and Fluid Surface composite across ranks
+  // themselves (they ask for RENDER_EMPTY_IMAGES) and cast their rays for
+  // the whole view, not for the tile projection IceT hands each draw: in
+  // IceT's tiles they would draw the whole view into every tile.
+  if (this->RenderEmptyImages)
+  {
+    return "a representation composites across ranks itself (RENDER_EMPTY_IMAGES: Task Volume, Fluid Surface) "
+           "and draws the whole view, not IceT's tiles";
+  }
   const double* viewport = renderer->GetViewport();
   if (viewport[0] != 0 || viewport[1] != 0 || viewport[2] != 1 || viewport[3] != 1)
   {
