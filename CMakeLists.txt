@@ -61,6 +61,7 @@ message(STATUS "RaySuite: ParaView ${ParaView_VERSION}, Embree ${embree_VERSION}
   "TBB ${TBB_VERSION}, libavcodec ${FFMPEG_libavcodec_VERSION}")
 
 # ---- VTK-free cores ---------------------------------------------------------
+add_subdirectory(Representations/Common/Core)
 add_subdirectory(Filters/FluidSurface/Core)
 add_subdirectory(Filters/ContourTreeDepthImages/Core)
 add_subdirectory(Representations/FluidSurface/Core)

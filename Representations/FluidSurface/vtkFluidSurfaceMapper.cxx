@@ -2,6 +2,7 @@
 #include "vtkFluidSurfaceMapper.h"
 
 #include "RaySuiteImageQuad.h"
+#include "RaySuiteVtkCamera.h"
 
 #include "FluidSurfaceRayCaster.h"
 #include "OccluderGrid.h"
@@ -14,7 +15,6 @@
 
 #include "vtkActor.h"
 #include "vtkAppendPolyData.h"
-#include "vtkCamera.h"
 #include "vtkCompositeDataSet.h"
 #include "vtkDataArray.h"
 #include "vtkDataArrayRange.h"
@@ -661,23 +661,14 @@ void vtkFluidSurfaceMapper::Render(vtkRenderer* renderer, vtkActor* actor)
   {
     return;
   }
-  int width = 0, height = 0, x0 = 0, y0 = 0;
-  renderer->GetTiledSizeAndOrigin(&width, &height, &x0, &y0);
+  raysuite::VtkView view;
   auto* window = vtkOpenGLRenderWindow::SafeDownCast(renderer->GetRenderWindow());
-  if (!window || width <= 0 || height <= 0)
+  if (!window || !raysuite::ViewOf(renderer, view))
   {
     return;
   }
-  vtkMatrix4x4* projection = renderer->GetActiveCamera()->GetCompositeProjectionTransformMatrix(
-    renderer->GetTiledAspectRatio(), -1, 1);
-  double worldToNdc[16];
-  for (int r = 0; r < 4; ++r)
-  {
-    for (int c = 0; c < 4; ++c)
-    {
-      worldToNdc[4 * r + c] = projection->GetElement(r, c);
-    }
-  }
+  const int width = view.Camera.Width, height = view.Camera.Height, x0 = view.Origin[0], y0 = view.Origin[1];
+  const double* worldToNdc = view.WorldToNdc;
   raysuite::SurfaceShading shading;
   vtkProperty* property = actor->GetProperty();
   property->GetDiffuseColor(shading.Color.data());
@@ -748,7 +739,7 @@ void vtkFluidSurfaceMapper::Render(vtkRenderer* renderer, vtkActor* actor)
     this->Bins = std::make_unique<raysuite::ScreenTileBins>();
   }
   const raysuite::SurfaceImage& image = *this->Image;
-  this->EyeInFluid = this->ViewStartsInsideFluid(projection);
+  this->EyeInFluid = this->ViewStartsInsideFluid(worldToNdc);
   raysuite::SurfaceImageRenderer::Render(*this->Caster, worldToNdc, width, height, shading, *this->Image,
     *this->Bins, this->EyeInFluid, haveDepth ? this->StopDepth.data() : nullptr,
     this->Controller && !this->SortLast ? this->Controller->GetLocalProcessId() : 0,
@@ -776,13 +767,13 @@ void vtkFluidSurfaceMapper::Render(vtkRenderer* renderer, vtkActor* actor)
     vtkErrorMacro("Fluid Surface: the compositing shader did not compile.");
 }
 
-bool vtkFluidSurfaceMapper::ViewStartsInsideFluid(vtkMatrix4x4* worldToNdc) const
+bool vtkFluidSurfaceMapper::ViewStartsInsideFluid(const double worldToNdc[16]) const
 {
   // The middle of the near plane: the eye of a perspective view.
-  vtkNew<vtkMatrix4x4> ndcToWorld;
+  double ndcToWorld[16];
   vtkMatrix4x4::Invert(worldToNdc, ndcToWorld);
   double p[4] = { 0.0, 0.0, -1.0, 1.0 };
-  ndcToWorld->MultiplyPoint(p, p);
+  vtkMatrix4x4::MultiplyPoint(ndcToWorld, p, p);
   const double x[3] = { p[0] / p[3], p[1] / p[3], p[2] / p[3] };
   if (!this->SortLast)
   {

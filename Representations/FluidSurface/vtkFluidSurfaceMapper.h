@@ -22,7 +22,6 @@
 #include <string>
 #include <vector>
 
-class vtkMatrix4x4;
 class vtkMultiProcessController;
 class vtkPolyData;
 namespace raysuite
@@ -216,7 +215,7 @@ protected:
   static constexpr int RankCounterCount = 10;
   /// Whether the view's near plane starts inside the fluid (its middle;
   /// collective in sort-last, where the box holding it answers).
-  bool ViewStartsInsideFluid(vtkMatrix4x4* worldToNdc) const;
+  bool ViewStartsInsideFluid(const double worldToNdc[16]) const;
   bool EyeInFluid = false; ///< of the last frame
   std::string RankCounters = "[]";
   /// Colour table and range of the display's lookup table for the caster's

@@ -4,10 +4,10 @@
 #include "AutomaticBlockSize.h"
 #include "MacroCells.h"
 #include "RaySuiteImageQuad.h"
+#include "RaySuiteVtkCamera.h"
 #include "TaskVolumeRenderer.h"
 #include "TupleValues.h"
 
-#include "vtkCamera.h"
 #include "vtkColorTransferFunction.h"
 #include "vtkDataArray.h"
 #include "vtkDataArrayRange.h"
@@ -16,7 +16,6 @@
 #include "vtkStringArray.h"
 #include "vtkTaskVolumeBrickReader.h"
 #include "vtkImageData.h"
-#include "vtkMatrix4x4.h"
 #include "vtkMPI.h"
 #include "vtkMPICommunicator.h"
 #include "vtkMPIController.h"
@@ -325,21 +324,11 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   const TransferFunction tf(table, range[0], range[1], std::max(1e-9, property->GetScalarOpacityUnitDistance(0)));
   tabled = Clock::now();
 
-  int width = 0, height = 0, x0 = 0, y0 = 0;
-  renderer->GetTiledSizeAndOrigin(&width, &height, &x0, &y0);
-  if (width <= 0 || height <= 0)
+  raysuite::VtkView view;
+  if (!raysuite::ViewOf(renderer, view))
     return; // the same on every rank
-  vtkCamera* cam = renderer->GetActiveCamera();
-  VolumeCamera camera;
-  cam->GetPosition(camera.Position);
-  cam->GetFocalPoint(camera.FocalPoint);
-  cam->GetViewUp(camera.ViewUp);
-  camera.ViewAngle = cam->GetViewAngle();
-  camera.Parallel = cam->GetParallelProjection() != 0;
-  camera.ParallelScale = cam->GetParallelScale();
-  cam->GetWindowCenter(camera.WindowCenter); // tiles of a screenshot larger than the view
-  camera.Width = width;
-  camera.Height = height;
+  const raysuite::PixelCamera& camera = view.Camera;
+  const int width = camera.Width, height = camera.Height;
 
   TaskVolumeOptions options;
   options.TileSize = this->TileSize;
@@ -418,12 +407,7 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   // and only that rectangle goes to the quad, drawn in a viewport of its own
   // (a 1080p picture of a head covers some 40% of the window: the rest was
   // converted and uploaded for nothing).
-  vtkMatrix4x4* projection = cam->GetCompositeProjectionTransformMatrix(renderer->GetTiledAspectRatio(), -1, 1);
-  const VolumeCamera::Frame frame = camera.MakeFrame();
-  double m[16];
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c)
-      m[4 * r + c] = projection->GetElement(r, c);
+  const raysuite::PixelCamera::Frame frame = camera.MakeFrame();
   // 1. The rectangle, rows in parallel (alpha only).
   struct Covered
   {
@@ -482,9 +466,7 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
           camera.Ray(frame, x, y, o, d);
           const double point[3] = { o[0] + picture.Depth[p] * d[0], o[1] + picture.Depth[p] * d[1],
             o[2] + picture.Depth[p] * d[2] };
-          const double z = m[8] * point[0] + m[9] * point[1] + m[10] * point[2] + m[11];
-          const double w = m[12] * point[0] + m[13] * point[1] + m[14] * point[2] + m[15];
-          depth = float(std::clamp(0.5 * z / w + 0.5, 0.0, 1.0));
+          depth = float(raysuite::WindowDepth(view.WorldToNdc, point));
         }
         in.Depth[q] = depth;
       }
@@ -497,9 +479,7 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   {
     vtkOpenGLState* state = window->GetState();
     vtkOpenGLState::ScopedglViewport viewport(state);
-    int size[2], origin[2];
-    renderer->GetTiledSizeAndOrigin(&size[0], &size[1], &origin[0], &origin[1]);
-    state->vtkglViewport(origin[0] + rectangle[0], origin[1] + rectangle[2], cw, ch);
+    state->vtkglViewport(view.Origin[0] + rectangle[0], view.Origin[1] + rectangle[2], cw, ch);
     drawn = in.Quad.Draw(renderer, cw, ch, in.Rgba.data(), in.Depth.data());
   }
   if (!drawn)

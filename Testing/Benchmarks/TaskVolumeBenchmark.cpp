@@ -139,7 +139,7 @@ int main(int argc, char** argv)
     table[std::size_t(i)] = { s, 0.4f + 0.4f * s, 1 - s, s < 0.1f ? 0.f : 0.08f * s };
   }
   const TransferFunction tf(table, 0.0, 1.0, 1.0);
-  VolumeCamera camera;
+  raysuite::PixelCamera camera;
   const double c = 0.5 * double(n - 1), cz = 0.5 * double(depth - 1), far = double(std::max(n, depth));
   camera.FocalPoint[0] = camera.FocalPoint[1] = c;
   camera.FocalPoint[2] = cz;

@@ -73,3 +73,11 @@ add_executable(RaySuiteLayeredDepthCompositorTests TestLayeredDepthCompositor.cp
 target_link_libraries(RaySuiteLayeredDepthCompositorTests PRIVATE RaySuite::ContourTreeCore GTest::gtest_main)
 raysuite_target_warnings(RaySuiteLayeredDepthCompositorTests)
 gtest_discover_tests(RaySuiteLayeredDepthCompositorTests PROPERTIES LABELS "core")
+
+# The ray casters' camera conventions (Representations/Common/Core/PixelCamera.h)
+# against vtkCamera's own matrices, and the mappers' conversion.
+add_executable(RaySuitePixelCameraTests TestPixelCamera.cxx)
+target_link_libraries(RaySuitePixelCameraTests PRIVATE RaySuite::CameraCore RaySuite::RepresentationsCommon
+  VTK::RenderingCore GTest::gtest_main)
+raysuite_target_warnings(RaySuitePixelCameraTests)
+gtest_discover_tests(RaySuitePixelCameraTests PROPERTIES LABELS "core")

@@ -57,9 +57,9 @@ inline TransferFunction Ramp(float opacity)
   return TransferFunction(t, 0.0, 1.2, 1.0);
 }
 
-inline VolumeCamera Looking(const Field& f, const std::array<double, 3>& from, bool parallel, int w = 40, int h = 30)
+inline PixelCamera Looking(const Field& f, const std::array<double, 3>& from, bool parallel, int w = 40, int h = 30)
 {
-  VolumeCamera c;
+  PixelCamera c;
   const auto center = f.Center();
   for (int a = 0; a < 3; ++a)
   {

@@ -226,7 +226,7 @@ inline std::vector<std::array<float, 4>> RampTable(float opacity, float brightne
   return t;
 }
 
-inline PlainCamera ToPlain(const VolumeCamera& c)
+inline PlainCamera ToPlain(const PixelCamera& c)
 {
   PlainCamera p{};
   for (int a = 0; a < 3; ++a)

@@ -39,7 +39,7 @@ TEST(TaskVolume, BlocksAndTilesMatchTheReference)
     {
       if (parallel && from[0] < 1)
         continue; // "inside" is a perspective case
-      const VolumeCamera camera = Looking(f, from, parallel);
+      const raysuite::PixelCamera camera = Looking(f, from, parallel);
       const VolumeImage reference = TaskVolumeRenderer::Reference(f.Volume, tf, camera, ray);
       double alpha = 0;
       for (std::size_t p = 0; p < reference.Depth.size(); ++p)
@@ -202,7 +202,7 @@ TEST(TaskVolume, SpaceLeapingGivesThePictureWithoutItWithFewerSamples)
               {
                 if (shade && packets)
                   continue;
-                const VolumeCamera camera = Looking(*f, from, parallel, 47, 31);
+                const raysuite::PixelCamera camera = Looking(*f, from, parallel, 47, 31);
                 const VolumeBlocks blocks(f->Volume, blockSize);
                 TaskVolumeOptions options;
                 options.TileSize = 16;
@@ -274,7 +274,7 @@ TEST(TaskVolume, SpaceLeapingGivesThePictureWithoutItWithFewerSamples)
   const VolumeBlocks blocks(shell.Volume, 16);
   TaskVolumeOptions options;
   options.OpacityCulling = false;
-  const VolumeCamera camera = Looking(shell, { 30, -20, 15 }, false, 47, 31);
+  const raysuite::PixelCamera camera = Looking(shell, { 30, -20, 15 }, false, 47, 31);
   const VolumeImage right = TaskVolumeRenderer(shell.Volume, blocks, tf).Render(camera, options);
   options.Ray.Leap = &lying;
   const VolumeImage wrong = TaskVolumeRenderer(shell.Volume, blocks, tf).Render(camera, options);
@@ -293,7 +293,7 @@ TEST(TaskVolume, AnOpaqueFrontBlockCancelsTheBlocksBehind)
   std::vector<std::array<float, 4>> opaque(8, { 0.8f, 0.4f, 0.2f, 0.9f });
   const TransferFunction tf(opaque, 0, 2);
   const VolumeBlocks blocks(f.Volume, 8); // 5 blocks along x
-  VolumeCamera camera = Looking(f, { 80, 0, 0 }, true, 16, 16);
+  raysuite::PixelCamera camera = Looking(f, { 80, 0, 0 }, true, 16, 16);
   camera.ParallelScale = 6;
   TaskVolumeOptions options;
   options.TileSize = 16;
@@ -339,7 +339,7 @@ TEST(TaskVolume, RaysStopBehindOpaquePixelsOfTheFrontPart)
         f.Values[std::size_t(i + 41 * (j + 17 * k))] = i >= 32 && j < 8 ? 1.0f : 0.4f;
   const TransferFunction tf = Ramp(0.6f);
   const VolumeBlocks blocks(f.Volume, 8); // 5 blocks along x
-  VolumeCamera camera = Looking(f, { 80, 0, 0 }, true, 16, 16);
+  raysuite::PixelCamera camera = Looking(f, { 80, 0, 0 }, true, 16, 16);
   camera.ParallelScale = 9;
   for (const bool packets : { true, false })
   {
@@ -375,7 +375,7 @@ TEST(TaskVolume, AReusedPictureKeepsNothingOfTheLastFrame)
   options.TileSize = 8;
   VolumeImage reused;
   renderer.Render(Looking(f, { 0.5, 0.3, 0.2 }, false), options, reused); // inside: every pixel
-  const VolumeCamera far = Looking(f, { 120, -80, 60 }, false);
+  const raysuite::PixelCamera far = Looking(f, { 120, -80, 60 }, false);
   renderer.Render(far, options, reused);
   const VolumeImage fresh = renderer.Render(far, options);
   std::size_t empty = 0;
@@ -403,7 +403,7 @@ TEST(TaskVolume, FramesWithKeptMemoryEqualFramesWithout)
         TaskVolumeOptions options;
         options.TileSize = tileSize;
         options.OpacityCulling = culling;
-        const VolumeCamera camera = Looking(f, from, false);
+        const raysuite::PixelCamera camera = Looking(f, from, false);
         VolumeImage kept;
         renderer.Render(camera, options, kept, nullptr, &memory);
         const VolumeImage fresh = renderer.Render(camera, options);
@@ -420,7 +420,7 @@ TEST(TaskVolume, ConstantSlabHasTheClosedFormOpacity)
   std::fill(f.Values.begin(), f.Values.end(), 0.5f);
   std::vector<std::array<float, 4>> flat(4, { 1, 1, 1, 0.2f });
   const TransferFunction tf(flat, 0, 1);
-  VolumeCamera camera = Looking(f, { -30, 0, 0 }, true, 1, 1);
+  raysuite::PixelCamera camera = Looking(f, { -30, 0, 0 }, true, 1, 1);
   camera.ParallelScale = 0.1;
   RayCastOptions ray;
   ray.SampleDistance = 0.3;
@@ -453,7 +453,7 @@ TEST(TaskVolume, DegenerateShapesAndSizes)
   {
     const Field f(dims[0], dims[1], dims[2], { 1, 1, 1 }, { 0, 0, 0 });
     const TransferFunction tf = Ramp(0.5f);
-    const VolumeCamera camera = Looking(f, { 25, -14, 9 }, false);
+    const raysuite::PixelCamera camera = Looking(f, { 25, -14, 9 }, false);
     const VolumeImage reference = TaskVolumeRenderer::Reference(f.Volume, tf, camera, {});
     for (std::int64_t block : { 1, 1000 })
     {
@@ -479,7 +479,7 @@ TEST(TaskVolume, GradientsOnlyWhenShading)
   const Field f(25, 21, 19);
   const TransferFunction tf = Ramp(0.4f);
   const VolumeBlocks blocks(f.Volume, 6);
-  const VolumeCamera camera = Looking(f, { 30, -20, 12 }, false);
+  const raysuite::PixelCamera camera = Looking(f, { 30, -20, 12 }, false);
   TaskVolumeOptions options;
   options.OpacityCulling = false;
   VolumeCounters flat, shaded;
@@ -561,7 +561,7 @@ TEST(TaskVolume, RayPacketsMatchOneRayAtATime)
     for (const float opacity : { 0.35f, 1.0f })
     {
       const TransferFunction tf = Ramp(opacity);
-      const VolumeCamera camera = Looking(f, { 30, -20, 15 }, false, 53, 31);
+      const raysuite::PixelCamera camera = Looking(f, { 30, -20, 15 }, false, 53, 31);
       const VolumeBlocks blocks(f.Volume, 7);
       TaskVolumeOptions options;
       options.TileSize = 16;
@@ -749,7 +749,7 @@ TEST(TaskVolume, BrickFileKeepsInfinitiesOutOfTheRange)
   for (int i = 0; i < 256; ++i)
     table[std::size_t(i)] = { float(i) / 255.f, 0.3f, 1.f - float(i) / 255.f, 0.2f + 0.6f * float(i) / 255.f };
   const TransferFunction tf(table, info.ValueMin, info.ValueMax);
-  const VolumeCamera camera = Looking(f, { 40, -25, 18 }, false, 48, 36);
+  const raysuite::PixelCamera camera = Looking(f, { 40, -25, 18 }, false, 48, 36);
   TaskVolumeOptions options;
   options.Ray.SampleDistance = 0.6;
   options.TileSize = 8;
@@ -784,7 +784,7 @@ TEST(TaskVolume, OfflineBricksRenderAsTheVolumeInMemory)
   const std::string path = TemporaryPath("offline.tvb");
   WriteBrickFile(path, f.Volume, 8, "density", true);
   const TransferFunction tf = Ramp(0.35f);
-  const VolumeCamera camera = Looking(f, { 40, -25, 18 }, false, 48, 36);
+  const raysuite::PixelCamera camera = Looking(f, { 40, -25, 18 }, false, 48, 36);
   TaskVolumeOptions options;
   options.Ray.SampleDistance = 0.6;
   options.TileSize = 8;
@@ -841,7 +841,7 @@ TEST(TaskVolume, OfflineTransparentOrHiddenBricksAreNeverRead)
   std::vector<std::size_t> all(file->Info().Bricks());
   for (std::size_t b = 0; b < all.size(); ++b)
     all[b] = b;
-  VolumeCamera camera = Looking(f, { -60, 0, 0 }, true, 24, 24);
+  raysuite::PixelCamera camera = Looking(f, { -60, 0, 0 }, true, 24, 24);
   camera.ParallelScale = 3.5;
   TaskVolumeOptions options;
   options.TileSize = 8;
@@ -1008,13 +1008,13 @@ TEST(TaskVolume, TiledWindowsAssembleTheWholePicture)
   const int m = 2, w = 20, h = 15;
   for (bool parallel : { false, true })
   {
-    const VolumeCamera whole = Looking(f, { 40, -25, 18 }, parallel, m * w, m * h);
+    const raysuite::PixelCamera whole = Looking(f, { 40, -25, 18 }, parallel, m * w, m * h);
     const VolumeImage full = renderer.Render(whole, options);
     double largest = 0, unshifted = 0;
     for (int j = 0; j < m; ++j)
       for (int i = 0; i < m; ++i)
       {
-        VolumeCamera tile = whole;
+        raysuite::PixelCamera tile = whole;
         tile.Width = w, tile.Height = h;
         tile.ViewAngle = 2 * std::atan(std::tan(whole.ViewAngle * M_PI / 360) / m) * 180 / M_PI;
         tile.ParallelScale = whole.ParallelScale / m;

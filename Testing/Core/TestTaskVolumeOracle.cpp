@@ -3,7 +3,7 @@
 // plain ray caster written here from the equations, sharing nothing with
 // BlockRayCaster or TaskVolumeRenderer but the volume's values:
 //   - one ray through the centre of each pixel (row 0 at the bottom,
-//     VolumeCamera's convention), perspective or parallel;
+//     PixelCamera's convention), perspective or parallel;
 //   - samples at t = k * dt, k = 0, 1, ... (t: distance from the eye, or
 //     from the image plane through it), those inside the volume's box;
 //   - trilinear interpolation of the vertex values;
@@ -154,7 +154,7 @@ TEST(TaskVolumeOracle, TaskVolumeMatchesThePlainReference)
   for (const Scene& s : scenes)
     for (bool shade : { false, true })
     {
-      const VolumeCamera camera = Looking(scene.F, s.From, s.Parallel, 41, 29);
+      const raysuite::PixelCamera camera = Looking(scene.F, s.From, s.Parallel, 41, 29);
       PlainShading shading;
       shading.On = shade;
       const PlainImage reference = PlainRayCast(scene.Grid, scene.Plain, ToPlain(camera), s.Step, shading);
@@ -204,7 +204,7 @@ TEST(TaskVolumeOracle, TaskVolumeMatchesThePlainReference)
 TEST(TaskVolumeOracle, WrongPicturesFailTheTolerance)
 {
   const RampScene scene;
-  const VolumeCamera camera = Looking(scene.F, { 40, -25, 18 }, false, 41, 29);
+  const raysuite::PixelCamera camera = Looking(scene.F, { 40, -25, 18 }, false, 41, 29);
   const double step = 0.6;
   const PlainImage reference = PlainRayCast(scene.Grid, scene.Plain, ToPlain(camera), step);
   TaskVolumeOptions options;
@@ -268,7 +268,7 @@ TEST(TaskVolumeOracle, WrongPicturesFailTheTolerance)
     // reference of a camera half a step closer along its view direction is
     // not this picture... it is, for parallel rays only; here the plain
     // reference moved instead.
-    VolumeCamera moved = camera;
+    raysuite::PixelCamera moved = camera;
     double forward[3];
     double n = 0;
     for (int a = 0; a < 3; ++a)

@@ -81,7 +81,7 @@ TEST(TaskVolumeRanks, PiecesOverRanksMatchTheReference)
       {
         if (parallel && from[0] < 1 && from[0] > 0)
           continue; // "inside" is a perspective case
-        const VolumeCamera camera = Looking(f, from, parallel);
+        const raysuite::PixelCamera camera = Looking(f, from, parallel);
         for (const auto& [blockSize, tileSize] : { std::pair<std::int64_t, int>{ 5, 7 }, { 16, 1 }, { 100, 64 },
                { 7, 13 }, { 2, 32 } })
         {
@@ -136,7 +136,7 @@ TEST(TaskVolumeRanks, PiecesOverRanksMatchThePlainReference)
     for (const bool shade : { false, true })
       for (const float termination : { 1.0f, 0.99f })
       {
-        const VolumeCamera camera = Looking(f, { 40, -25, 18 }, parallel, 41, 29);
+        const raysuite::PixelCamera camera = Looking(f, { 40, -25, 18 }, parallel, 41, 29);
         TaskVolumeOptions options;
         options.TileSize = 8;
         options.Threads = 1;
@@ -187,7 +187,7 @@ TEST(TaskVolumeRanks, AnOpaqueFrontRankCancelsTheRanksBehind)
   // Blocks of 12 cells: one across y and z, so a tile's front is one block.
   const VolumeBlocks blocks(piece.Volume, 12);
   const TaskVolumeRenderer renderer(piece.Volume, blocks, tf, &ranks);
-  VolumeCamera camera = Looking(f, { -60, 0, 0 }, true, 96, 96);
+  raysuite::PixelCamera camera = Looking(f, { -60, 0, 0 }, true, 96, 96);
   camera.ParallelScale = 3.5; // the volume fills the picture: every tile saturates
   TaskVolumeOptions options;
   options.TileSize = 8;
@@ -231,7 +231,7 @@ TEST(TaskVolumeRanks, IdleCoreHelpersChangeNoPixel)
   TaskVolumeRenderer::FrameMemory memory;
   for (const auto& from : { std::array<double, 3>{ 45, -30, 20 }, std::array<double, 3>{ -35, 30, -25 } })
   {
-    const VolumeCamera camera = Looking(f, from, false, 160, 120);
+    const raysuite::PixelCamera camera = Looking(f, from, false, 160, 120);
     for (bool culling : { false, true })
     {
       TaskVolumeOptions options;

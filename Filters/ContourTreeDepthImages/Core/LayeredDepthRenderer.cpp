@@ -395,13 +395,10 @@ ldi::View LayeredDepthRenderer::RenderImpl(ldi::Camera camera, const RenderOptio
   if (options.MaximumLayers < 1)
     throw std::invalid_argument("at least one layer per pixel is needed");
   const ldi::CameraFrame frame = ldi::ComputeCameraFrame(camera);
-  const double forward[3] = { -frame.Back[0], -frame.Back[1], -frame.Back[2] };
+  const PixelCamera rays = ldi::PixelCameraOf(camera);
+  const PixelCamera::Frame rayFrame = rays.MakeFrame(); // throws for a degenerate camera
+  const double* forward = rayFrame.Forward;
   const int w = camera.Width, h = camera.Height;
-  const double aspect = double(w) / double(h);
-  const double halfHeight = camera.Parallel ? camera.ParallelScale
-                                            : std::tan(camera.ViewAngle * M_PI / 360.0);
-  if (!(halfHeight > 0) || !std::isfinite(halfHeight))
-    throw std::invalid_argument("camera view angle or parallel scale must be positive");
 
   struct Row
   {
@@ -424,26 +421,8 @@ ldi::View LayeredDepthRenderer::RenderImpl(ldi::Camera camera, const RenderOptio
         row.Entry.assign(std::size_t(w), 0);
       for (int x = 0; x < w; ++x)
       {
-        const double u = ((x + 0.5) / w * 2 - 1) * halfHeight * aspect;
-        const double v = ((y + 0.5) / h * 2 - 1) * halfHeight;
         Ray ray;
-        for (int a = 0; a < 3; ++a)
-        {
-          if (camera.Parallel)
-          {
-            ray.Origin[a] = camera.Position[a] + u * frame.Right[a] + v * frame.Up[a];
-            ray.Direction[a] = forward[a];
-          }
-          else
-          {
-            ray.Origin[a] = camera.Position[a];
-            ray.Direction[a] = forward[a] + u * frame.Right[a] + v * frame.Up[a];
-          }
-        }
-        const double len = std::sqrt(ray.Direction[0] * ray.Direction[0] +
-          ray.Direction[1] * ray.Direction[1] + ray.Direction[2] * ray.Direction[2]);
-        for (double& c : ray.Direction)
-          c /= len;
+        rays.Ray(rayFrame, x, y, ray.Origin, ray.Direction);
         const std::size_t before = row.Depth.size();
         const bool entered = Trace(ray, options, row.Depth, row.Branch, row.Normal, row.Scalar, mine);
         if (entry && entered)

@@ -43,6 +43,8 @@ target_include_directories(RaySuiteLdiFormatCore PUBLIC
 # Threads: version 2's fragment coding works on bands of rows in parallel.
 find_package(Threads REQUIRED)
 target_link_libraries(RaySuiteLdiFormatCore PRIVATE RaySuite::LdiHdf5 Threads::Threads)
+# A view's camera is the ray casters' PixelCamera (LdiBundle.h).
+target_link_libraries(RaySuiteLdiFormatCore PUBLIC RaySuite::CameraCore)
 target_compile_definitions(RaySuiteLdiFormatCore PRIVATE RAYSUITE_VERSION="${PROJECT_VERSION}")
 set_target_properties(RaySuiteLdiFormatCore PROPERTIES POSITION_INDEPENDENT_CODE ON)
 raysuite_target_warnings(RaySuiteLdiFormatCore)

@@ -76,14 +76,7 @@ CameraFrame ComputeCameraFrame(const Camera& camera)
 {
   CameraFrame frame;
   double forward[3];
-  for (int i = 0; i < 3; ++i)
-  {
-    forward[i] = camera.FocalPoint[i] - camera.Position[i];
-  }
-  Normalize(forward);
-  Cross(forward, camera.ViewUp, frame.Right);
-  Normalize(frame.Right);
-  Cross(frame.Right, forward, frame.Up);
+  ViewAxes(camera.Position, camera.FocalPoint, camera.ViewUp, forward, frame.Right, frame.Up);
   for (int i = 0; i < 3; ++i)
   {
     frame.Back[i] = -forward[i];

@@ -6,6 +6,8 @@
 // LdiBundleReader, layout in Documentation/LdiBundleFormat.md.
 #pragma once
 
+#include "PixelCamera.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -41,6 +43,22 @@ struct Camera
   double Near, Far;     ///< ray-distance range covered by the fragments
   std::int32_t Width, Height;
 };
+
+/// The ray casters' camera of a view (no window centre: a view is one
+/// whole image), whose rays the fragments lie on.
+inline PixelCamera PixelCameraOf(const Camera& camera)
+{
+  PixelCamera c;
+  std::copy(camera.Position, camera.Position + 3, c.Position);
+  std::copy(camera.FocalPoint, camera.FocalPoint + 3, c.FocalPoint);
+  std::copy(camera.ViewUp, camera.ViewUp + 3, c.ViewUp);
+  c.ViewAngle = camera.ViewAngle;
+  c.Parallel = camera.Parallel;
+  c.ParallelScale = camera.ParallelScale;
+  c.Width = camera.Width;
+  c.Height = camera.Height;
+  return c;
+}
 
 /// One layered depth image in compressed-row layout: per pixel only the
 /// fragment count (offsets are its prefix sum, see ComputeOffsets), and flat
@@ -118,7 +136,8 @@ inline float DequantizeDepth(std::uint16_t q, double nearDist, double farDist)
 
 /// The camera's orthonormal frame in world coordinates: Right, Up (ViewUp
 /// made orthogonal to the view direction) and Back (from the focal point
-/// towards the camera), the x, y, z axes of camera coordinates.
+/// towards the camera), the x, y, z axes of camera coordinates
+/// (PixelCamera's ViewAxes; all zero for a degenerate camera).
 struct CameraFrame
 {
   double Right[3], Up[3], Back[3];

@@ -11,6 +11,6 @@ add_library(RaySuiteFluidSurfaceRenderingCore STATIC
 add_library(RaySuite::FluidSurfaceRenderingCore ALIAS RaySuiteFluidSurfaceRenderingCore)
 target_include_directories(RaySuiteFluidSurfaceRenderingCore PUBLIC
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>")
-target_link_libraries(RaySuiteFluidSurfaceRenderingCore PUBLIC RaySuite::FluidSurfaceCore embree TBB::tbb PRIVATE Eigen3::Eigen)
+target_link_libraries(RaySuiteFluidSurfaceRenderingCore PUBLIC RaySuite::FluidSurfaceCore embree TBB::tbb PRIVATE Eigen3::Eigen RaySuite::CameraCore)
 set_target_properties(RaySuiteFluidSurfaceRenderingCore PROPERTIES POSITION_INDEPENDENT_CODE ON)
 raysuite_target_warnings(RaySuiteFluidSurfaceRenderingCore)

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "ScreenTileBins.h"
 
+#include "PixelCamera.h"
+
 #include "FluidSurfaceRayCaster.h"
 
 #include <Eigen/Dense>
@@ -191,11 +193,11 @@ bool ScreenTileBins::Build(const FluidSurfaceRayCaster& caster, const double wor
         b.Y1 = height - 1;
         continue;
       }
-      // Pixel i's ray goes through x = 2 (i + 0.5) / width - 1: the pixels
+      // Pixel i's ray goes through its centre, PixelCenterNdc(i): the pixels
       // whose centres fall in the rectangle, give or take far more than the
       // rounding of either side.
-      auto first = [](double v, int size) { return std::ceil((v + 1.0) * 0.5 * size - 0.5 - 1e-3); };
-      auto last = [](double v, int size) { return std::floor((v + 1.0) * 0.5 * size - 0.5 + 1e-3); };
+      auto first = [](double v, int size) { return std::ceil(NdcToPixel(v, size) - 0.5 - 1e-3); };
+      auto last = [](double v, int size) { return std::floor(NdcToPixel(v, size) - 0.5 + 1e-3); };
       const double i0 = std::max(0.0, first(x0, width)), i1 = std::min(double(width - 1), last(x1, width));
       const double j0 = std::max(0.0, first(y0, height)), j1 = std::min(double(height - 1), last(y1, height));
       if (i0 <= i1 && j0 <= j1)

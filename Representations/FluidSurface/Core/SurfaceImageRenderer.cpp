@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "SurfaceImageRenderer.h"
 
+#include "PixelCamera.h"
+
 #include <Eigen/Dense>
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
@@ -120,6 +122,8 @@ void SurfaceImageRenderer::Render(const FluidSurfaceRayCaster& caster, const dou
     const Eigen::Vector4d p = inverse * Eigen::Vector4d(x, y, z, 1.0);
     return Eigen::Vector3d(p.head<3>() / p(3));
   };
+  // Pixel centres and window depths: PixelCamera.h's conventions.
+  const double pixelWidth = 2.0 / image.Width, pixelHeight = 2.0 / image.Height;
   const bool mapped = !shading.ColorTable.empty() && caster.GetAttributeComponents() > 0;
   const bool transparent = shading.Opacity < 1.0;
   const double opacity = std::clamp(shading.Opacity, 0.0, 1.0);
@@ -197,8 +201,7 @@ void SurfaceImageRenderer::Render(const FluidSurfaceRayCaster& caster, const dou
       ++mine.PrimaryRays; // no kernel's ellipsoid projects here: a miss, for free
       return;
     }
-    const double x = 2.0 * (i + 0.5) / image.Width - 1.0;
-    const double y = 2.0 * (j + 0.5) / image.Height - 1.0;
+    const double x = PixelCenterNdc(i, pixelWidth), y = PixelCenterNdc(j, pixelHeight);
     const Eigen::Vector3d nearPoint = unproject(x, y, -1.0);
     Eigen::Vector3d dir = unproject(x, y, 1.0) - nearPoint;
     const double length = dir.norm();
@@ -256,8 +259,7 @@ void SurfaceImageRenderer::Render(const FluidSurfaceRayCaster& caster, const dou
       const Eigen::Vector3d point = nearPoint + hit.T * dir;
       if (layer == 0)
       {
-        const Eigen::Vector4d ndc = m * Eigen::Vector4d(point(0), point(1), point(2), 1.0);
-        image.Depth[p] = float(std::clamp(0.5 * ndc(2) / ndc(3) + 0.5, 0.0, 1.0));
+        image.Depth[p] = float(WindowDepth(worldToNdc, point.data()));
       }
       Eigen::Vector3d n(hit.Normal[0], hit.Normal[1], hit.Normal[2]);
       // An outward normal against the ray: this crossing enters the fluid.

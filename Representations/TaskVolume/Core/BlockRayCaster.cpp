@@ -182,42 +182,19 @@ struct BlockRay
 
 #ifdef RAYSUITE_X86
 /// Rays of the 4 pixels x..x+3 of row y and their interval in the box
-/// [low, high): VolumeCamera::Ray and the slab test of the scalar setup,
-/// operation for operation in the same order (no fused multiply-add), so
-/// the intervals are the scalar ones to the bit and neighbouring blocks
-/// still split every ray exactly. false: a direction component is 0 in
-/// some lane (the scalar setup handles that case).
-__attribute__((target("avx2"))) bool RaysOf4(const VolumeCamera& camera, const VolumeCamera::Frame& f, int x,
+/// [low, high): PixelCamera::RaysOf4 (PixelCamera::Ray's bits) and the slab
+/// test of the scalar setup, operation for operation in the same order (no
+/// fused multiply-add), so the intervals are the scalar ones to the bit and
+/// neighbouring blocks still split every ray exactly. false: a direction
+/// component is 0 in some lane (the scalar setup handles that case).
+__attribute__((target("avx2"))) bool RaysOf4(const PixelCamera& camera, const PixelCamera::Frame& f, int x,
   int y, const double low[3], const double high[3], double o[3][4], double d[3][4], double t0[4], double t1[4])
 {
-  const __m256d px = _mm256_add_pd(_mm256_set_pd(x + 3, x + 2, x + 1, x), _mm256_set1_pd(0.5));
-  const __m256d u = _mm256_mul_pd(
-    _mm256_mul_pd(_mm256_add_pd(_mm256_sub_pd(_mm256_mul_pd(px, _mm256_set1_pd(f.PixelWidth)), _mm256_set1_pd(1.0)),
-                    _mm256_set1_pd(f.CenterU)),
-      _mm256_set1_pd(f.HalfHeight)),
-    _mm256_set1_pd(f.Aspect));
-  const double v = ((y + 0.5) * f.PixelHeight - 1 + f.CenterV) * f.HalfHeight;
-  __m256d vo[3], vd[3], n = _mm256_setzero_pd();
-  for (int a = 0; a < 3; ++a)
-  {
-    const __m256d across = _mm256_mul_pd(u, _mm256_set1_pd(f.Right[a]));
-    if (camera.Parallel)
-    {
-      vo[a] = _mm256_add_pd(_mm256_add_pd(_mm256_set1_pd(camera.Position[a]), across), _mm256_set1_pd(v * f.Up[a]));
-      vd[a] = _mm256_set1_pd(f.Forward[a]);
-    }
-    else
-    {
-      vo[a] = _mm256_set1_pd(camera.Position[a]);
-      vd[a] = _mm256_add_pd(_mm256_add_pd(_mm256_set1_pd(f.Forward[a]), across), _mm256_set1_pd(v * f.Up[a]));
-    }
-    n = _mm256_add_pd(n, _mm256_mul_pd(vd[a], vd[a]));
-  }
-  n = _mm256_div_pd(_mm256_set1_pd(1.0), _mm256_sqrt_pd(n));
+  __m256d vo[3], vd[3];
+  camera.RaysOf4(f, x, y, vo, vd);
   __m256d vt0 = _mm256_setzero_pd(), vt1 = _mm256_set1_pd(INFINITY);
   for (int a = 0; a < 3; ++a)
   {
-    vd[a] = _mm256_mul_pd(vd[a], n);
     if (_mm256_movemask_pd(_mm256_cmp_pd(vd[a], _mm256_setzero_pd(), _CMP_EQ_OQ)))
       return false;
     const __m256d inverse = _mm256_div_pd(_mm256_set1_pd(1.0), vd[a]);
@@ -503,7 +480,7 @@ __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants
 
 } // namespace
 
-void BlockRayCaster::Render(const VolumeCamera& camera, const VolumeCamera::Frame& frame,
+void BlockRayCaster::Render(const PixelCamera& camera, const PixelCamera::Frame& frame,
   const VolumeBlocks::Block& block, TileImage& tile, VolumeCounters& counters, const std::array<int, 4>* pixels,
   bool blank, const FrontOpacity* front) const
 {

@@ -6,7 +6,7 @@
 #include "TileImage.h"
 #include "TransferFunction.h"
 #include "VolumeBlocks.h"
-#include "VolumeCamera.h"
+#include "PixelCamera.h"
 
 #include <array>
 #include <vector>
@@ -58,7 +58,7 @@ public:
   /// (pixels must then be null). front: the opacity already in front of
   /// the block, so rays stop where the whole ray is opaque enough and take
   /// no sample where it is already (null: nothing in front).
-  void Render(const VolumeCamera& camera, const VolumeCamera::Frame& frame, const VolumeBlocks::Block& block,
+  void Render(const PixelCamera& camera, const PixelCamera::Frame& frame, const VolumeBlocks::Block& block,
     TileImage& tile, VolumeCounters& counters, const std::array<int, 4>* pixels = nullptr,
     bool blank = false, const FrontOpacity* front = nullptr) const;
 

@@ -18,7 +18,7 @@ add_library(RaySuiteTaskVolumeCore STATIC
 add_library(RaySuite::TaskVolumeCore ALIAS RaySuiteTaskVolumeCore)
 target_include_directories(RaySuiteTaskVolumeCore PUBLIC
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>")
-target_link_libraries(RaySuiteTaskVolumeCore PUBLIC TBB::tbb MPI::MPI_C)
+target_link_libraries(RaySuiteTaskVolumeCore PUBLIC TBB::tbb MPI::MPI_C RaySuite::CameraCore)
 # Brick files: HDF5 through the LDI format core's helpers (the HDF5 ParaView links).
 target_link_libraries(RaySuiteTaskVolumeCore PRIVATE RaySuite::LdiFormatCore RaySuite::LdiHdf5)
 # The C API only: no deprecated C++ bindings pulled in by mpi.h.

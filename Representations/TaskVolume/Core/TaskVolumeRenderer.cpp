@@ -156,7 +156,7 @@ TaskVolumeRenderer::TaskVolumeRenderer(BrickCache& bricks, const TransferFunctio
 }
 
 VolumeImage TaskVolumeRenderer::Reference(const ScalarVolume& volume, const TransferFunction& tf,
-  const VolumeCamera& camera, const RayCastOptions& options)
+  const PixelCamera& camera, const RayCastOptions& options)
 {
   const VolumeBlocks one(volume, std::max({ volume.Dims[0], volume.Dims[1], volume.Dims[2] }));
   RayCastOptions scalar = options;
@@ -172,7 +172,7 @@ VolumeImage TaskVolumeRenderer::Reference(const ScalarVolume& volume, const Tran
   return { camera.Width, camera.Height, std::move(tile.Rgba), std::move(tile.Depth) };
 }
 
-VolumeImage TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVolumeOptions& options,
+VolumeImage TaskVolumeRenderer::Render(const PixelCamera& camera, const TaskVolumeOptions& options,
   VolumeCounters* counters) const
 {
   VolumeImage image;
@@ -180,7 +180,7 @@ VolumeImage TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVol
   return image;
 }
 
-void TaskVolumeRenderer::Render(const VolumeCamera& camera, const TaskVolumeOptions& options, VolumeImage& image,
+void TaskVolumeRenderer::Render(const PixelCamera& camera, const TaskVolumeOptions& options, VolumeImage& image,
   VolumeCounters* counters, FrameMemory* memory) const
 {
   std::optional<FrameMemory> own; // made only when the caller keeps none

@@ -85,18 +85,18 @@ public:
   TaskVolumeRenderer(BrickCache& bricks, const TransferFunction& tf, const RankGroup* ranks = nullptr);
 
   /// counters: the totals over all ranks.
-  VolumeImage Render(const VolumeCamera& camera, const TaskVolumeOptions& options,
+  VolumeImage Render(const PixelCamera& camera, const TaskVolumeOptions& options,
     VolumeCounters* counters = nullptr) const;
   /// The same into image, whose memory is reused: a caller that keeps it
   /// between frames saves the page faults of a new 1080p picture (about
   /// 40 MB, some 100 ms on these machines); so does memory for the rest.
-  void Render(const VolumeCamera& camera, const TaskVolumeOptions& options, VolumeImage& image,
+  void Render(const PixelCamera& camera, const TaskVolumeOptions& options, VolumeImage& image,
     VolumeCounters* counters = nullptr, FrameMemory* memory = nullptr) const;
 
   /// The same picture by one block, one tile, one thread, no culling, one
   /// ray at a time (no packets): the reference the task renderer must match.
   static VolumeImage Reference(const ScalarVolume& volume, const TransferFunction& tf,
-    const VolumeCamera& camera, const RayCastOptions& options);
+    const PixelCamera& camera, const RayCastOptions& options);
 
 private:
   const ScalarVolume& Volume;
