@@ -9,6 +9,7 @@ add_library(RaySuiteTaskVolumeCore STATIC
   BrickFile.cpp
   RankExchange.cpp
   RankGroup.cpp
+  TaskVolumeFrame.cpp
   TaskVolumeRenderer.cpp
   TileCompositingTree.cpp
   TileImage.cpp

@@ -12,6 +12,8 @@
 namespace raysuite::tv
 {
 
+class TaskVolumeFrame;
+
 struct TaskVolumeOptions
 {
   int TileSize = 64;                 ///< pixels per tile edge
@@ -71,6 +73,7 @@ public:
 
   private:
     friend class TaskVolumeRenderer;
+    friend class TaskVolumeFrame;
     struct Buffers;
     std::unique_ptr<Buffers> Held;
   };
