@@ -480,195 +480,72 @@ __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants
 
 } // namespace
 
-void BlockRayCaster::Render(const PixelCamera& camera, const PixelCamera::Frame& frame,
-  const VolumeBlocks::Block& block, TileImage& tile, VolumeCounters& counters, const std::array<int, 4>* pixels,
-  bool blank, const FrontOpacity* front) const
+/// One block's rays through one tile (BlockRayCaster::Render): what they
+/// share is set up once; then each pixel's ray is clipped to the block,
+/// cut into runs outside transparent macro cells and marched, one ray at a
+/// time or all of the tile's in one stream (AVX2 packets).
+class BlockRayCaster::TileCaster
 {
-  if (blank && pixels)
-    throw std::invalid_argument("a blank tile is written whole: no pixel rectangle");
-  const double dt = Options.SampleDistance, inverseDt = 1.0 / dt;
-  std::uint64_t samples = 0, nans = 0, gradients = 0;
-  MarchConstants march{};
-  march.Values = Volume.Values;
-  for (int d = 0; d < 3; ++d)
+public:
+  TileCaster(const BlockRayCaster& caster, const PixelCamera& camera, const PixelCamera::Frame& frame,
+    const VolumeBlocks::Block& block, TileImage& tile, bool blank, const FrontOpacity* front,
+    std::vector<std::int32_t>& runs)
+    : C(caster)
+    , Camera(camera)
+    , View(frame)
+    , Block(block)
+    , Tile(tile)
+    , Blank(blank)
+    , Front(front)
+    , Runs(runs)
+    , Dt(caster.Options.SampleDistance)
+    , InverseDt(1.0 / caster.Options.SampleDistance)
   {
-    march.Stride[d] = Stride[d], march.Step[d] = Step[d], march.Cells[d] = Cells[d], march.Flat[d] = Flat[d];
-    march.InverseSpacing[d] = float(InverseSpacing[d]);
+    SetUpMarch();
+    SetUpLeaping();
   }
-  march.Table = Table.front().data();
-  march.TableLow = float(Tf.GetLow());
-  march.TableScale = float(Tf.GetScale());
-  march.TableLast = Tf.GetSize() - 1;
-  march.SignificantOpacity = Options.SignificantOpacity;
-  march.Ambient = Options.Ambient, march.Diffuse = Options.Diffuse, march.Specular = Options.Specular,
-  march.SpecularPower = Options.SpecularPower;
-  int xBegin = 0, xEnd = tile.Width, yBegin = 0, yEnd = tile.Height;
-  if (pixels)
-  {
-    xBegin = std::max(0, (*pixels)[0] - tile.X0), xEnd = std::min(tile.Width, (*pixels)[1] - tile.X0);
-    yBegin = std::max(0, (*pixels)[2] - tile.Y0), yEnd = std::min(tile.Height, (*pixels)[3] - tile.Y0);
-  }
-  // Space leaping: the macro cells the block's cells lie in; runs of a
-  // ray's samples outside the transparent ones.
-  const std::int64_t macro = Macro ? Macro->Size : 1;
-  std::int64_t cellFirst[3], cellLastHere[3];
-  bool leap = false;
-  if (Macro)
-  {
-    std::int64_t m0[3], m1[3];
-    for (int d = 0; d < 3; ++d)
-    {
-      cellFirst[d] = block.Cell0[d], cellLastHere[d] = std::min(block.Cell1[d], Cells[d]) - 1;
-      m0[d] = cellFirst[d] / macro, m1[d] = cellLastHere[d] / macro;
-    }
-    for (std::int64_t k = m0[2]; k <= m1[2] && !leap; ++k)
-      for (std::int64_t j = m0[1]; j <= m1[1] && !leap; ++j)
-        for (std::int64_t i = m0[0]; i <= m1[0] && !leap; ++i)
-          leap = MacroTransparent[Macro->Index(i, j, k)] != 0;
-  }
-  // The box of the block's macro cells that are not transparent: rays
-  // sample only where they cross it (one sample of margin on either side).
-  double tightLow[3] = { 0, 0, 0 }, tightHigh[3] = { 0, 0, 0 };
-  bool nothing = false; // every macro cell of the block transparent
-  if (leap)
-  {
-    std::array<std::int64_t, 3> lo{}, hi{};
-    nothing = !Macro->VisibleCells(MacroTransparent, block.Cell0, block.Cell1, lo, hi);
-    for (int d = 0; d < 3 && !nothing; ++d)
-    {
-      tightLow[d] = Volume.Origin[d] + Volume.Spacing[d] * double(Volume.Offset[d] + lo[d]);
-      tightHigh[d] = Volume.Origin[d] + Volume.Spacing[d] * double(Volume.Offset[d] + std::min(hi[d], Volume.Dims[d] - 1));
-    }
-  }
-  thread_local std::vector<std::int32_t> runs; // (begin, end) sample offsets from KBegin
-  runs.clear();
-  // Appends the ray's runs of samples outside transparent macro cells
-  // (walking the macro cells it crosses, Amanatides-Woo in units of samples;
-  // where this puts a sample on a macro cell face differently from the
-  // march, the macro cells' one vertex of margin covers it); returns how many.
-  std::int64_t macroStride[3] = { 1, Macro ? Macro->Count[0] : 0, Macro ? Macro->Count[0] * Macro->Count[1] : 0 };
-  auto split = [&](const BlockRay& ray) {
-    const std::int64_t n = ray.RunEnd;
-    const std::size_t first = runs.size();
 
-    double next[3], delta[3];
-    std::int64_t m[3], mEnd[3], mStep[3], index = 0;
-    const double j0 = double(ray.RunBegin);
-    for (int d = 0; d < 3; ++d)
-    {
-      const double p = ray.R.Start[d] + j0 * ray.R.Step[d], s = ray.R.Step[d];
-      // The cell of the first sample, clamped into the block as the march does.
-      const std::int64_t cell = Flat[d]
-        ? 0
-        : std::min(std::int64_t(std::max(p, double(cellFirst[d]))), cellLastHere[d]);
-      m[d] = cell / macro;
-      index += m[d] * macroStride[d];
-      next[d] = INFINITY, delta[d] = INFINITY, mStep[d] = 0, mEnd[d] = m[d];
-      // The sample (as a real index) where the ray crosses into the next
-      // macro cell along d, for macro cells that lie in the block.
-      if (s > 0 && (m[d] + 1) * macro <= cellLastHere[d])
+  /// Pixels [xBegin, xEnd) x [yBegin, yEnd) of the tile, one ray at a time.
+  void CastOneByOne(int xBegin, int xEnd, int yBegin, int yEnd)
+  {
+    for (int y = yBegin; y < yEnd; ++y)
+      for (int x = xBegin; x < xEnd; ++x)
       {
-        next[d] = j0 + (double((m[d] + 1) * macro) - p) / s, delta[d] = double(macro) / s, mStep[d] = 1;
-        mEnd[d] = cellLastHere[d] / macro;
+        BlockRay ray;
+        Setup(x, y, ray) ? One(x, y, ray) : None(x, y);
       }
-      else if (s < 0 && m[d] * macro > cellFirst[d])
-      {
-        next[d] = j0 + (double(m[d] * macro) - p) / s, delta[d] = -double(macro) / s, mStep[d] = -1;
-        mEnd[d] = cellFirst[d] / macro;
-      }
-    }
-    for (std::int64_t j = ray.RunBegin; j < n;)
-    {
-      const int d = next[0] <= next[1] ? (next[0] <= next[2] ? 0 : 2) : (next[1] <= next[2] ? 1 : 2);
-      // Samples up to the crossing stay in this macro cell.
-      const std::int64_t end = next[d] < double(n) ? std::max(j, std::int64_t(next[d]) + 1) : n;
-      if (end > j && !MacroTransparent[std::size_t(index)])
-      {
-        if (runs.size() > first && runs.back() == j)
-          runs.back() = std::int32_t(end);
-        else
-          runs.push_back(std::int32_t(j)), runs.push_back(std::int32_t(end));
-      }
-      j = end;
-      if (j >= n)
-        break;
-      m[d] += mStep[d];
-      index += mStep[d] * macroStride[d];
-      next[d] = m[d] == mEnd[d] ? INFINITY : next[d] + delta[d];
-    }
-    return std::uint32_t((runs.size() - first) / 2);
-  };
-  // The ray o + t dir inside the block for t in [t0, t1): its samples, or
-  // false when it takes none.
-  auto finish = [&](const double o[3], const double dir[3], double t0, double t1, BlockRay& out) {
-    if (!(t1 > t0))
-      return false;
-    // The ray in the piece's grid coordinates: grid(t) = start + t * step.
-    double start[3], step[3];
-    for (int a = 0; a < 3; ++a)
-    {
-      start[a] = (o[a] - Volume.Origin[a]) * InverseSpacing[a] - double(Volume.Offset[a]);
-      step[a] = dir[a] * InverseSpacing[a];
-    }
-    // Samples k * dt in [t0, t1): the same test as k * dt < t1, so every
-    // sample belongs to exactly one block.
-    // A first guess (truncation: t >= 0), made exact by the loops below;
-    // no ceil call per pixel and block.
-    std::int64_t kBegin = std::int64_t(t0 * inverseDt), kEnd = std::int64_t(t1 * inverseDt);
-    // The first k with k dt >= t0 and the first with k dt >= t1, exactly:
-    // the neighbour block's t0 is this one's t1, bit for bit.
-    while (double(kBegin - 1) * dt >= t0)
-      --kBegin;
-    while (double(kBegin) * dt < t0)
-      ++kBegin;
-    while (double(kEnd - 1) * dt >= t1)
-      --kEnd;
-    while (double(kEnd) * dt < t1)
-      ++kEnd;
-    if (kEnd <= kBegin)
-      return false;
-    out.R = Ray{ { start[0] + double(kBegin) * dt * step[0], start[1] + double(kBegin) * dt * step[1],
-                   start[2] + double(kBegin) * dt * step[2] },
-      { dt * step[0], dt * step[1], dt * step[2] }, { float(dir[0]), float(dir[1]), float(dir[2]) } };
-    out.KBegin = kBegin;
-    out.KEnd = kEnd;
-    out.RunBegin = 0, out.RunEnd = kEnd - kBegin;
-    if (leap)
-    {
-      if (nothing)
-        return false;
-      double ta = t0, tb = t1;
-      for (int a = 0; a < 3; ++a)
-        if (dir[a] != 0)
-        {
-          const double inverse = 1.0 / dir[a];
-          double a0 = (tightLow[a] - o[a]) * inverse, a1 = (tightHigh[a] - o[a]) * inverse;
-          if (a0 > a1)
-            std::swap(a0, a1);
-          ta = std::max(ta, a0), tb = std::min(tb, a1);
-        }
-      if (!(tb >= ta))
-        return false; // the ray misses the visible part
-      // One sample of margin on either side.
-      out.RunBegin = std::max<std::int64_t>(0, std::int64_t(ta * inverseDt) - 1 - kBegin);
-      out.RunEnd = std::min<std::int64_t>(kEnd - kBegin, std::int64_t(tb * inverseDt) + 2 - kBegin);
-      if (out.RunEnd <= out.RunBegin)
-        return false;
-    }
-    return true;
-  };
-  auto stopAt = [&](int x, int y) {
-    const float t = Options.EarlyTermination;
-    return front ? front->StopOpacity(tile.X0 + x, tile.Y0 + y, t) : t;
-  };
-  // The pixel's ray in the block: false when it misses or takes no sample
-  // (or the pixel is opaque in front of the block).
-  auto setup = [&](int x, int y, BlockRay& out) {
-    out.Stop = stopAt(x, y);
+  }
+#ifdef RAYSUITE_X86
+  /// Whether packets can address the block (32-bit gather offsets).
+  bool PacketsFit() const;
+  /// The same pixels as one stream of packets.
+  void CastStreamed(int xBegin, int xEnd, int yBegin, int yEnd);
+#endif
+
+  std::uint64_t Samples = 0, Nans = 0, Gradients = 0;
+
+private:
+  void SetUpMarch();
+  void SetUpLeaping();
+  std::uint32_t Split(const BlockRay& ray);
+  bool Finish(const double o[3], const double dir[3], double t0, double t1, BlockRay& out) const;
+  bool Leaped(const double o[3], const double dir[3], double t0, double t1, BlockRay& out) const;
+
+  float StopAt(int x, int y) const
+  {
+    const float t = C.Options.EarlyTermination;
+    return Front ? Front->StopOpacity(Tile.X0 + x, Tile.Y0 + y, t) : t;
+  }
+
+  /// The pixel's ray in the block: false when it misses or takes no sample
+  /// (or the pixel is opaque in front of the block).
+  bool Setup(int x, int y, BlockRay& out) const
+  {
+    out.Stop = StopAt(x, y);
     if (!(out.Stop > 0.f))
       return false;
     double o[3], dir[3];
-    camera.Ray(frame, tile.X0 + x, tile.Y0 + y, o, dir);
+    Camera.Ray(View, Tile.X0 + x, Tile.Y0 + y, o, dir);
     // Half-open interval of the ray inside the block's box.
     double t0 = 0, t1 = INFINITY;
     for (int a = 0; a < 3; ++a)
@@ -676,126 +553,335 @@ void BlockRayCaster::Render(const PixelCamera& camera, const PixelCamera::Frame&
       if (dir[a] == 0)
       {
         // Half-open along the axis too; the last block owns the far face.
-        const bool last = Volume.Offset[a] + block.Cell1[a] >= WholeCells[a];
-        if (o[a] < block.Low[a] || o[a] > block.High[a] || (o[a] == block.High[a] && !last))
+        const bool last = C.Volume.Offset[a] + Block.Cell1[a] >= C.WholeCells[a];
+        if (o[a] < Block.Low[a] || o[a] > Block.High[a] || (o[a] == Block.High[a] && !last))
           return false;
         continue;
       }
       const double inverse = 1.0 / dir[a];
-      double a0 = (block.Low[a] - o[a]) * inverse, a1 = (block.High[a] - o[a]) * inverse;
+      double a0 = (Block.Low[a] - o[a]) * inverse, a1 = (Block.High[a] - o[a]) * inverse;
       if (a0 > a1)
         std::swap(a0, a1);
       t0 = std::max(t0, a0);
       t1 = std::min(t1, a1);
     }
-    return finish(o, dir, t0, t1, out);
-  };
-  // A pixel of a blank tile whose ray takes no sample here.
-  auto none = [&](int x, int y) {
-    if (!blank)
+    return Finish(o, dir, t0, t1, out);
+  }
+
+  /// A pixel of a blank tile whose ray takes no sample here.
+  void None(int x, int y)
+  {
+    if (!Blank)
       return;
-    const std::size_t p = std::size_t(y) * std::size_t(tile.Width) + std::size_t(x);
-    std::fill_n(&tile.Rgba[4 * p], 4, 0.f);
-    tile.Depth[p] = INFINITY;
-  };
-  auto one = [&](int x, int y, const BlockRay& ray) {
-    const std::size_t p = std::size_t(y) * std::size_t(tile.Width) + std::size_t(x);
+    const std::size_t p = std::size_t(y) * std::size_t(Tile.Width) + std::size_t(x);
+    std::fill_n(&Tile.Rgba[4 * p], 4, 0.f);
+    Tile.Depth[p] = INFINITY;
+  }
+
+  void One(int x, int y, const BlockRay& ray)
+  {
+    const std::size_t p = std::size_t(y) * std::size_t(Tile.Width) + std::size_t(x);
     float r = 0, g = 0, bl = 0, al = 0, depth = INFINITY;
-    if (!blank)
-      r = tile.Rgba[4 * p], g = tile.Rgba[4 * p + 1], bl = tile.Rgba[4 * p + 2], al = tile.Rgba[4 * p + 3],
-      depth = tile.Depth[p];
+    if (!Blank)
+      r = Tile.Rgba[4 * p], g = Tile.Rgba[4 * p + 1], bl = Tile.Rgba[4 * p + 2], al = Tile.Rgba[4 * p + 3],
+      depth = Tile.Depth[p];
     std::int32_t whole[2] = { 0, std::int32_t(ray.KEnd - ray.KBegin) };
     const std::int32_t* seg = whole;
     std::size_t segments = 1;
-    if (leap)
+    if (Leap)
     {
-      runs.clear();
-      if (!(segments = split(ray)))
-        return none(x, y); // every sample in transparent macro cells
-      seg = runs.data();
+      Runs.clear();
+      if (!(segments = Split(ray)))
+        return None(x, y); // every sample in transparent macro cells
+      seg = Runs.data();
     }
-    const MarchResult m = Options.Shading
-      ? March<true>(march, block, ray.R, ray.KBegin, seg, segments, ray.Stop, dt, r, g, bl, al, depth)
-      : March<false>(march, block, ray.R, ray.KBegin, seg, segments, ray.Stop, dt, r, g, bl, al, depth);
-    samples += m.Samples, nans += m.Nans, gradients += m.Gradients;
-    tile.Rgba[4 * p] = r, tile.Rgba[4 * p + 1] = g, tile.Rgba[4 * p + 2] = bl, tile.Rgba[4 * p + 3] = al;
-    tile.Depth[p] = depth;
-  };
+    const MarchResult m = C.Options.Shading
+      ? March<true>(Constants, Block, ray.R, ray.KBegin, seg, segments, ray.Stop, Dt, r, g, bl, al, depth)
+      : March<false>(Constants, Block, ray.R, ray.KBegin, seg, segments, ray.Stop, Dt, r, g, bl, al, depth);
+    Samples += m.Samples, Nans += m.Nans, Gradients += m.Gradients;
+    Tile.Rgba[4 * p] = r, Tile.Rgba[4 * p + 1] = g, Tile.Rgba[4 * p + 2] = bl, Tile.Rgba[4 * p + 3] = al;
+    Tile.Depth[p] = depth;
+  }
+
+  const BlockRayCaster& C;
+  const PixelCamera& Camera;
+  const PixelCamera::Frame& View;
+  const VolumeBlocks::Block& Block;
+  TileImage& Tile;
+  const bool Blank;
+  const FrontOpacity* Front;
+  std::vector<std::int32_t>& Runs; ///< (begin, end) sample offsets from KBegin
+  const double Dt, InverseDt;
+  MarchConstants Constants{};
+  // Space leaping: the macro cells the block's cells lie in.
+  std::int64_t MacroSize = 1, CellFirst[3] = {}, CellLastHere[3] = {}, MacroStride[3] = {};
+  bool Leap = false;
+  /// The box of the block's macro cells that are not transparent: rays
+  /// sample only where they cross it (one sample of margin on either side).
+  double TightLow[3] = { 0, 0, 0 }, TightHigh[3] = { 0, 0, 0 };
+  bool Nothing = false; ///< every macro cell of the block transparent
+};
+
+void BlockRayCaster::TileCaster::SetUpMarch()
+{
+  const BlockRayCaster& c = C;
+  Constants.Values = c.Volume.Values;
+  for (int d = 0; d < 3; ++d)
+  {
+    Constants.Stride[d] = c.Stride[d], Constants.Step[d] = c.Step[d], Constants.Cells[d] = c.Cells[d],
+    Constants.Flat[d] = c.Flat[d];
+    Constants.InverseSpacing[d] = float(c.InverseSpacing[d]);
+  }
+  Constants.Table = c.Table.front().data();
+  Constants.TableLow = float(c.Tf.GetLow());
+  Constants.TableScale = float(c.Tf.GetScale());
+  Constants.TableLast = c.Tf.GetSize() - 1;
+  Constants.SignificantOpacity = c.Options.SignificantOpacity;
+  Constants.Ambient = c.Options.Ambient, Constants.Diffuse = c.Options.Diffuse, Constants.Specular = c.Options.Specular,
+  Constants.SpecularPower = c.Options.SpecularPower;
+}
+
+void BlockRayCaster::TileCaster::SetUpLeaping()
+{
+  const MacroCells* macro = C.Macro;
+  if (!macro)
+    return;
+  // Leaping only where some macro cell of the block is transparent.
+  MacroSize = macro->Size;
+  std::int64_t m0[3], m1[3];
+  for (int d = 0; d < 3; ++d)
+  {
+    CellFirst[d] = Block.Cell0[d], CellLastHere[d] = std::min(Block.Cell1[d], C.Cells[d]) - 1;
+    m0[d] = CellFirst[d] / MacroSize, m1[d] = CellLastHere[d] / MacroSize;
+  }
+  MacroStride[0] = 1, MacroStride[1] = macro->Count[0], MacroStride[2] = macro->Count[0] * macro->Count[1];
+  for (std::int64_t k = m0[2]; k <= m1[2] && !Leap; ++k)
+    for (std::int64_t j = m0[1]; j <= m1[1] && !Leap; ++j)
+      for (std::int64_t i = m0[0]; i <= m1[0] && !Leap; ++i)
+        Leap = C.MacroTransparent[macro->Index(i, j, k)] != 0;
+  if (!Leap)
+    return;
+  std::array<std::int64_t, 3> lo{}, hi{};
+  Nothing = !macro->VisibleCells(C.MacroTransparent, Block.Cell0, Block.Cell1, lo, hi);
+  const ScalarVolume& v = C.Volume;
+  for (int d = 0; d < 3 && !Nothing; ++d)
+  {
+    TightLow[d] = v.Origin[d] + v.Spacing[d] * double(v.Offset[d] + lo[d]);
+    TightHigh[d] = v.Origin[d] + v.Spacing[d] * double(v.Offset[d] + std::min(hi[d], v.Dims[d] - 1));
+  }
+}
+
+std::uint32_t BlockRayCaster::TileCaster::Split(const BlockRay& ray)
+{
+  // Appends the ray's runs of samples outside transparent macro cells
+  // (walking the macro cells it crosses, Amanatides-Woo in units of samples;
+  // where this puts a sample on a macro cell face differently from the
+  // march, the macro cells' one vertex of margin covers it); returns how many.
+  const std::int64_t n = ray.RunEnd, macro = MacroSize;
+  const std::size_t first = Runs.size();
+  double next[3], delta[3];
+  std::int64_t m[3], mEnd[3], mStep[3], index = 0;
+  const double j0 = double(ray.RunBegin);
+  for (int d = 0; d < 3; ++d)
+  {
+    const double p = ray.R.Start[d] + j0 * ray.R.Step[d], s = ray.R.Step[d];
+    // The cell of the first sample, clamped into the block as the march does.
+    const std::int64_t cell = C.Flat[d]
+      ? 0
+      : std::min(std::int64_t(std::max(p, double(CellFirst[d]))), CellLastHere[d]);
+    m[d] = cell / macro;
+    index += m[d] * MacroStride[d];
+    next[d] = INFINITY, delta[d] = INFINITY, mStep[d] = 0, mEnd[d] = m[d];
+    // The sample (as a real index) where the ray crosses into the next
+    // macro cell along d, for macro cells that lie in the block.
+    if (s > 0 && (m[d] + 1) * macro <= CellLastHere[d])
+    {
+      next[d] = j0 + (double((m[d] + 1) * macro) - p) / s, delta[d] = double(macro) / s, mStep[d] = 1;
+      mEnd[d] = CellLastHere[d] / macro;
+    }
+    else if (s < 0 && m[d] * macro > CellFirst[d])
+    {
+      next[d] = j0 + (double(m[d] * macro) - p) / s, delta[d] = -double(macro) / s, mStep[d] = -1;
+      mEnd[d] = CellFirst[d] / macro;
+    }
+  }
+  for (std::int64_t j = ray.RunBegin; j < n;)
+  {
+    const int d = next[0] <= next[1] ? (next[0] <= next[2] ? 0 : 2) : (next[1] <= next[2] ? 1 : 2);
+    // Samples up to the crossing stay in this macro cell.
+    const std::int64_t end = next[d] < double(n) ? std::max(j, std::int64_t(next[d]) + 1) : n;
+    if (end > j && !C.MacroTransparent[std::size_t(index)])
+    {
+      if (Runs.size() > first && Runs.back() == j)
+        Runs.back() = std::int32_t(end);
+      else
+        Runs.push_back(std::int32_t(j)), Runs.push_back(std::int32_t(end));
+    }
+    j = end;
+    if (j >= n)
+      break;
+    m[d] += mStep[d];
+    index += mStep[d] * MacroStride[d];
+    next[d] = m[d] == mEnd[d] ? INFINITY : next[d] + delta[d];
+  }
+  return std::uint32_t((Runs.size() - first) / 2);
+}
+
+bool BlockRayCaster::TileCaster::Finish(
+  const double o[3], const double dir[3], double t0, double t1, BlockRay& out) const
+{
+  // The ray o + t dir inside the block for t in [t0, t1): its samples, or
+  // false when it takes none.
+  if (!(t1 > t0))
+    return false;
+  // The ray in the piece's grid coordinates: grid(t) = start + t * step.
+  const ScalarVolume& v = C.Volume;
+  double start[3], step[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    start[a] = (o[a] - v.Origin[a]) * C.InverseSpacing[a] - double(v.Offset[a]);
+    step[a] = dir[a] * C.InverseSpacing[a];
+  }
+  // Samples k * dt in [t0, t1): the same test as k * dt < t1, so every
+  // sample belongs to exactly one block.
+  // A first guess (truncation: t >= 0), made exact by the loops below;
+  // no ceil call per pixel and block.
+  const double dt = Dt;
+  std::int64_t kBegin = std::int64_t(t0 * InverseDt), kEnd = std::int64_t(t1 * InverseDt);
+  // The first k with k dt >= t0 and the first with k dt >= t1, exactly:
+  // the neighbour block's t0 is this one's t1, bit for bit.
+  while (double(kBegin - 1) * dt >= t0)
+    --kBegin;
+  while (double(kBegin) * dt < t0)
+    ++kBegin;
+  while (double(kEnd - 1) * dt >= t1)
+    --kEnd;
+  while (double(kEnd) * dt < t1)
+    ++kEnd;
+  if (kEnd <= kBegin)
+    return false;
+  out.R = Ray{ { start[0] + double(kBegin) * dt * step[0], start[1] + double(kBegin) * dt * step[1],
+                 start[2] + double(kBegin) * dt * step[2] },
+    { dt * step[0], dt * step[1], dt * step[2] }, { float(dir[0]), float(dir[1]), float(dir[2]) } };
+  out.KBegin = kBegin;
+  out.KEnd = kEnd;
+  out.RunBegin = 0, out.RunEnd = kEnd - kBegin;
+  return !Leap || Leaped(o, dir, t0, t1, out);
+}
+
+bool BlockRayCaster::TileCaster::Leaped(
+  const double o[3], const double dir[3], double t0, double t1, BlockRay& out) const
+{
+  // The samples of out that cross the visible macro cells' box.
+  if (Nothing)
+    return false;
+  double ta = t0, tb = t1;
+  for (int a = 0; a < 3; ++a)
+    if (dir[a] != 0)
+    {
+      const double inverse = 1.0 / dir[a];
+      double a0 = (TightLow[a] - o[a]) * inverse, a1 = (TightHigh[a] - o[a]) * inverse;
+      if (a0 > a1)
+        std::swap(a0, a1);
+      ta = std::max(ta, a0), tb = std::min(tb, a1);
+    }
+  if (!(tb >= ta))
+    return false; // the ray misses the visible part
+  // One sample of margin on either side.
+  out.RunBegin = std::max<std::int64_t>(0, std::int64_t(ta * InverseDt) - 1 - out.KBegin);
+  out.RunEnd = std::min<std::int64_t>(out.KEnd - out.KBegin, std::int64_t(tb * InverseDt) + 2 - out.KBegin);
+  return out.RunEnd > out.RunBegin;
+}
+
 #ifdef RAYSUITE_X86
-  // Packets where gathers can address the block with 32-bit offsets.
+bool BlockRayCaster::TileCaster::PacketsFit() const
+{
   std::int64_t reach = 0;
   for (int d = 0; d < 3; ++d)
-    reach += (std::min(block.Cell1[d], Cells[d]) - block.Cell0[d] + 1) * Stride[d];
-  const bool packets = Options.Packets && !Options.Shading && TileImage::HasAvx2() &&
-    reach < std::int64_t(std::numeric_limits<std::int32_t>::max());
-#else
-  const bool packets = false;
-#endif
-#ifdef RAYSUITE_X86
-  if (packets)
-  {
-    // Every ray of the tile that takes a sample here, then one stream.
-    thread_local std::vector<StreamedRay> stream;
-    stream.clear();
-    auto add = [&](int x, int y, bool found, StreamedRay& sr) {
-      if (found && leap)
-      {
-        sr.Segment = std::uint32_t(runs.size() / 2);
-        found = (sr.Segments = split(sr.Ray)) > 0;
-      }
-      if (found)
-      {
-        stream.push_back(sr);
-        stream.back().Pixel = std::size_t(y) * std::size_t(tile.Width) + std::size_t(x);
-      }
-      else
-        none(x, y);
-    };
-    for (int y = yBegin; y < yEnd; ++y)
+    reach += (std::min(Block.Cell1[d], C.Cells[d]) - Block.Cell0[d] + 1) * C.Stride[d];
+  return reach < std::int64_t(std::numeric_limits<std::int32_t>::max());
+}
+
+void BlockRayCaster::TileCaster::CastStreamed(int xBegin, int xEnd, int yBegin, int yEnd)
+{
+  // Every ray of the tile that takes a sample here, then one stream.
+  thread_local std::vector<StreamedRay> stream;
+  stream.clear();
+  auto add = [&](int x, int y, bool found, StreamedRay& sr) {
+    if (found && Leap)
     {
-      int x = xBegin;
-      // Four rays at a time up to the directions and the box (the divisions
-      // and square roots), each finished alone.
-      for (; x + 4 <= xEnd; x += 4)
+      sr.Segment = std::uint32_t(Runs.size() / 2);
+      found = (sr.Segments = Split(sr.Ray)) > 0;
+    }
+    if (found)
+    {
+      stream.push_back(sr);
+      stream.back().Pixel = std::size_t(y) * std::size_t(Tile.Width) + std::size_t(x);
+    }
+    else
+      None(x, y);
+  };
+  for (int y = yBegin; y < yEnd; ++y)
+  {
+    int x = xBegin;
+    // Four rays at a time up to the directions and the box (the divisions
+    // and square roots), each finished alone.
+    for (; x + 4 <= xEnd; x += 4)
+    {
+      double o[3][4], d[3][4], t0[4], t1[4];
+      if (!RaysOf4(Camera, View, Tile.X0 + x, Tile.Y0 + y, Block.Low.data(), Block.High.data(), o, d, t0, t1))
       {
-        double o[3][4], d[3][4], t0[4], t1[4];
-        if (!RaysOf4(camera, frame, tile.X0 + x, tile.Y0 + y, block.Low.data(), block.High.data(), o, d, t0, t1))
-        {
-          for (int j = 0; j < 4; ++j)
-          {
-            StreamedRay sr;
-            add(x + j, y, setup(x + j, y, sr.Ray), sr);
-          }
-          continue;
-        }
         for (int j = 0; j < 4; ++j)
         {
-          const double oj[3] = { o[0][j], o[1][j], o[2][j] }, dj[3] = { d[0][j], d[1][j], d[2][j] };
           StreamedRay sr;
-          sr.Ray.Stop = stopAt(x + j, y);
-          add(x + j, y, sr.Ray.Stop > 0.f && finish(oj, dj, t0[j], t1[j], sr.Ray), sr);
+          add(x + j, y, Setup(x + j, y, sr.Ray), sr);
         }
+        continue;
       }
-      for (; x < xEnd; ++x)
+      for (int j = 0; j < 4; ++j)
       {
+        const double oj[3] = { o[0][j], o[1][j], o[2][j] }, dj[3] = { d[0][j], d[1][j], d[2][j] };
         StreamedRay sr;
-        add(x, y, setup(x, y, sr.Ray), sr);
+        sr.Ray.Stop = StopAt(x + j, y);
+        add(x + j, y, sr.Ray.Stop > 0.f && Finish(oj, dj, t0[j], t1[j], sr.Ray), sr);
       }
     }
-    const MarchResult m = MarchStream(march, block, stream.data(), stream.size(), dt, tile, blank, runs.data());
-    samples += m.Samples, nans += m.Nans;
+    for (; x < xEnd; ++x)
+    {
+      StreamedRay sr;
+      add(x, y, Setup(x, y, sr.Ray), sr);
+    }
   }
+  const MarchResult m = MarchStream(Constants, Block, stream.data(), stream.size(), Dt, Tile, Blank, Runs.data());
+  Samples += m.Samples, Nans += m.Nans;
+}
+#endif
+
+void BlockRayCaster::Render(const PixelCamera& camera, const PixelCamera::Frame& frame,
+  const VolumeBlocks::Block& block, TileImage& tile, VolumeCounters& counters, const std::array<int, 4>* pixels,
+  bool blank, const FrontOpacity* front) const
+{
+  if (blank && pixels)
+    throw std::invalid_argument("a blank tile is written whole: no pixel rectangle");
+  int xBegin = 0, xEnd = tile.Width, yBegin = 0, yEnd = tile.Height;
+  if (pixels)
+  {
+    xBegin = std::max(0, (*pixels)[0] - tile.X0), xEnd = std::min(tile.Width, (*pixels)[1] - tile.X0);
+    yBegin = std::max(0, (*pixels)[2] - tile.Y0), yEnd = std::min(tile.Height, (*pixels)[3] - tile.Y0);
+  }
+  thread_local std::vector<std::int32_t> runs;
+  runs.clear();
+  TileCaster rays(*this, camera, frame, block, tile, blank, front, runs);
+#ifdef RAYSUITE_X86
+  // Packets where gathers can address the block with 32-bit offsets.
+  if (Options.Packets && !Options.Shading && TileImage::HasAvx2() && rays.PacketsFit())
+    rays.CastStreamed(xBegin, xEnd, yBegin, yEnd);
   else
 #endif
-    for (int y = yBegin; y < yEnd; ++y)
-      for (int x = xBegin; x < xEnd; ++x)
-      {
-        BlockRay ray;
-        setup(x, y, ray) ? one(x, y, ray) : none(x, y);
-      }
-  counters.Samples += samples;
-  counters.NanSamples += nans;
-  counters.GradientEvaluations += gradients;
+    rays.CastOneByOne(xBegin, xEnd, yBegin, yEnd);
+  counters.Samples += rays.Samples;
+  counters.NanSamples += rays.Nans;
+  counters.GradientEvaluations += rays.Gradients;
 }
 
 } // namespace raysuite::tv

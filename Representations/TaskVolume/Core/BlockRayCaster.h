@@ -63,6 +63,7 @@ public:
     bool blank = false, const FrontOpacity* front = nullptr) const;
 
 private:
+  class TileCaster; // one Render's rays (BlockRayCaster.cpp)
   const ScalarVolume& Volume;
   const TransferFunction& Tf;
   RayCastOptions Options;
