@@ -508,21 +508,16 @@ void FluidSurfaceRayCaster::Build(SurfaceKernels&& k, const SurfaceSettings& set
   this->BuildFrom(k, settings, &k);
 }
 
-void FluidSurfaceRayCaster::BuildFrom(
-  const SurfaceKernels& k, const SurfaceSettings& settings, SurfaceKernels* release)
+namespace
 {
-  this->Release();
-  this->Settings = settings;
-  this->AverageH = k.AverageH > 0.0 && std::isfinite(k.AverageH) ? k.AverageH : 1.0;
-
-  // Keep finite kernels only, shifted to the centre of their bounds.
-  std::array<double, 3> lo{ std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
-    std::numeric_limits<double>::infinity() };
-  std::array<double, 3> hi{ -lo[0], -lo[1], -lo[2] };
+// The kernels and spheres with finite parameters (indices into k), and the
+// bounds [lo, hi] of those kernels' centres.
+void SelectFinite(const SurfaceKernels& k, std::vector<std::size_t>& kernels, std::vector<std::size_t>& spheres,
+  std::array<double, 3>& lo, std::array<double, 3>& hi)
+{
   auto finite = [](const double* v, int n) {
     return std::all_of(v, v + n, [](double x) { return std::isfinite(x); });
   };
-  std::vector<std::size_t> kernels, spheres;
   for (std::size_t i = 0; i < k.GetNumberOfKernels(); ++i)
   {
     if (finite(&k.Center[3 * i], 3) && finite(&k.G[9 * i], 9) && finite(&k.Extent[3 * i], 3) &&
@@ -543,12 +538,13 @@ void FluidSurfaceRayCaster::BuildFrom(
       spheres.push_back(i);
     }
   }
-  for (int a = 0; a < 3; ++a)
-  {
-    this->Origin[a] = kernels.empty() ? 0.0 : 0.5 * (lo[a] + hi[a]);
-  }
-  // Kernels in Morton order of their centres: the ones a ray meets one
-  // after the other sit next to each other in memory.
+}
+
+// Kernels in Morton order of their centres: the ones a ray meets one
+// after the other sit next to each other in memory.
+void MortonOrder(const SurfaceKernels& k, std::vector<std::size_t>& kernels, const std::array<double, 3>& lo,
+  const std::array<double, 3>& hi)
+{
   auto morton = [&](const double* c) {
     std::uint64_t code = 0;
     std::uint64_t q[3];
@@ -579,6 +575,39 @@ void FluidSurfaceRayCaster::BuildFrom(
       kernels[n] = keyed[n].second;
     }
   }
+}
+} // namespace
+
+void FluidSurfaceRayCaster::BuildFrom(
+  const SurfaceKernels& k, const SurfaceSettings& settings, SurfaceKernels* release)
+{
+  this->Release();
+  this->Settings = settings;
+  this->AverageH = k.AverageH > 0.0 && std::isfinite(k.AverageH) ? k.AverageH : 1.0;
+
+  // Keep finite kernels only, shifted to the centre of their bounds.
+  std::array<double, 3> lo{ std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+    std::numeric_limits<double>::infinity() };
+  std::array<double, 3> hi{ -lo[0], -lo[1], -lo[2] };
+  std::vector<std::size_t> kernels, spheres;
+  SelectFinite(k, kernels, spheres, lo, hi);
+  for (int a = 0; a < 3; ++a)
+  {
+    this->Origin[a] = kernels.empty() ? 0.0 : 0.5 * (lo[a] + hi[a]);
+  }
+  MortonOrder(k, kernels, lo, hi);
+  this->CopyKernels(k, kernels, spheres);
+  this->ComputeBounds();
+  if (release)
+  {
+    *release = SurfaceKernels(); // copied: freed before the BVHs are built
+  }
+  this->BuildScenes(kernels.size(), spheres.size());
+}
+
+void FluidSurfaceRayCaster::CopyKernels(
+  const SurfaceKernels& k, const std::vector<std::size_t>& kernels, const std::vector<std::size_t>& spheres)
+{
   this->Kernels.resize(kernels.size());
   this->AttributeComponents = std::min(3, std::max(0, k.AttributeComponents));
   if (k.Attribute.size() < std::size_t(k.AttributeComponents) * k.GetNumberOfKernels())
@@ -618,7 +647,10 @@ void FluidSurfaceRayCaster::BuildFrom(
     }
     this->SphereRadius[n] = k.SphereRadius[spheres[n]];
   }
+}
 
+void FluidSurfaceRayCaster::ComputeBounds()
+{
   this->Bounds = { std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
     std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
     std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity() };
@@ -639,12 +671,10 @@ void FluidSurfaceRayCaster::BuildFrom(
     const double e[3] = { r, r, r };
     grow(&this->SphereCenter[3 * n], e);
   }
+}
 
-  if (release)
-  {
-    *release = SurfaceKernels(); // copied: freed before the BVHs are built
-  }
-
+void FluidSurfaceRayCaster::BuildScenes(std::size_t kernelCount, std::size_t sphereCount)
+{
   this->Device = rtcNewDevice(nullptr);
   if (!this->Device)
   {
@@ -674,10 +704,9 @@ void FluidSurfaceRayCaster::BuildFrom(
     return s;
   };
   this->KernelScene =
-    scene(kernels.size(), CallbackAccess::KernelBounds, CallbackAccess::KernelIntersect, nullptr);
-  this->SphereScene = scene(spheres.size(), CallbackAccess::SphereBounds,
-    CallbackAccess::SphereIntersect, CallbackAccess::SphereOccluded);
-}
+    scene(kernelCount, CallbackAccess::KernelBounds, CallbackAccess::KernelIntersect, nullptr);
+  this->SphereScene = scene(sphereCount, CallbackAccess::SphereBounds,
+    CallbackAccess::SphereIntersect, CallbackAccess::SphereOccluded);}
 
 bool FluidSurfaceRayCaster::MeetsBounds(
   const double o[3], const double d[3], double tMin, double tMax) const

@@ -195,6 +195,13 @@ private:
 
   void Release();
   void BuildFrom(const SurfaceKernels& kernels, const SurfaceSettings& settings, SurfaceKernels* release);
+  // The phases of BuildFrom: Kernels, Attribute and the spheres copied
+  // from k (those given by index, relative to Origin); Bounds of them;
+  // the Embree device and scenes over them.
+  void CopyKernels(
+    const SurfaceKernels& k, const std::vector<std::size_t>& kernels, const std::vector<std::size_t>& spheres);
+  void ComputeBounds();
+  void BuildScenes(std::size_t kernelCount, std::size_t sphereCount);
   /// Whether the local ray o + t d, t in [tMin, tMax], meets the box of all
   /// kernels and spheres: most pixels of a view miss the fluid, and they
   /// must cost no more than this test.

@@ -119,6 +119,21 @@ bool ScreenTileBins::Build(const FluidSurfaceRayCaster& caster, const double wor
   {
     return false;
   }
+  if (!this->LocateViewer(worldToNdc))
+  {
+    return false;
+  }
+  this->BinKernels(caster, worldToNdc, width, height);
+  if (!this->SortVisible() || !this->FillTiles(width, height, tileSize))
+  {
+    return false;
+  }
+  this->Valid = true;
+  return true;
+}
+
+bool ScreenTileBins::LocateViewer(const double worldToNdc[16])
+{
   const Eigen::Matrix4d m = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(worldToNdc);
   // A parallel projection keeps w = 1 (bottom row 0 0 0 1); otherwise all
   // rays meet at the eye, the point that maps to w = 0, x = y = 0.
@@ -147,12 +162,14 @@ bool ScreenTileBins::Build(const FluidSurfaceRayCaster& caster, const double wor
       this->Direction[a] = h(a) / n;
     }
   }
-  if (!std::all_of(this->Eye, this->Eye + 3, [](double v) { return std::isfinite(v); }) ||
-    !std::all_of(this->Direction, this->Direction + 3, [](double v) { return std::isfinite(v); }))
-  {
-    return false;
-  }
+  return std::all_of(this->Eye, this->Eye + 3, [](double v) { return std::isfinite(v); }) &&
+    std::all_of(this->Direction, this->Direction + 3, [](double v) { return std::isfinite(v); });
+}
 
+void ScreenTileBins::BinKernels(const FluidSurfaceRayCaster& caster, const double worldToNdc[16], int width,
+  int height)
+{
+  const Eigen::Matrix4d m = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(worldToNdc);
   const std::size_t n = caster.GetNumberOfKernels();
   std::vector<Binned>& binned = this->Binning;
   binned.assign(n, Binned{});
@@ -209,7 +226,12 @@ bool ScreenTileBins::Build(const FluidSurfaceRayCaster& caster, const double wor
       }
     }
   });
+}
 
+bool ScreenTileBins::SortVisible()
+{
+  const std::vector<Binned>& binned = this->Binning;
+  const std::size_t n = binned.size();
   // Front to back over the visible kernels, keys relative to the nearest;
   // ties in kernel order, so the lists are the same whatever the threads did.
   std::size_t straddling = 0, visible = 0;
@@ -242,7 +264,12 @@ bool ScreenTileBins::Build(const FluidSurfaceRayCaster& caster, const double wor
   }
   tbb::parallel_sort(order.begin(), order.end(),
     [](const Entry& p, const Entry& q) { return p.Key < q.Key || (p.Key == q.Key && p.Kernel < q.Kernel); });
+  return true;
+}
 
+bool ScreenTileBins::FillTiles(int width, int height, int tileSize)
+{
+  const std::vector<Entry>& order = this->Order;
   this->TileSize = tileSize;
   this->TilesX = (width + tileSize - 1) / tileSize;
   this->TilesY = (height + tileSize - 1) / tileSize;
@@ -287,7 +314,6 @@ bool ScreenTileBins::Build(const FluidSurfaceRayCaster& caster, const double wor
   cursor.assign(this->Offsets.begin(), this->Offsets.end() - 1);
   Entry* entries = this->Entries.get();
   byBands([&](std::size_t t, const Entry& e) { entries[cursor[t]++] = e; });
-  this->Valid = true;
   return true;
 }
 

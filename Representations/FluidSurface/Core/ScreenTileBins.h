@@ -62,6 +62,17 @@ private:
     return std::size_t(j / this->TileSize) * std::size_t(this->TilesX) + std::size_t(i / this->TileSize);
   }
 
+  // The phases of Build. Eye or Direction from the view; false where it
+  // has neither.
+  bool LocateViewer(const double worldToNdc[16]);
+  /// Binning: each kernel's key and pixel rectangle.
+  void BinKernels(const FluidSurfaceRayCaster& caster, const double worldToNdc[16], int width, int height);
+  /// Order: the visible kernels front to back, KeyBase, Straddling; false
+  /// where too many straddle the eye plane.
+  bool SortVisible();
+  /// Offsets and Entries: each tile's list; false where they overflow.
+  bool FillTiles(int width, int height, int tileSize);
+
   /// A kernel's key and pixel rectangle while the lists are built.
   struct Binned
   {
