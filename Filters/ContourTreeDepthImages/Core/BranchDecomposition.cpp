@@ -70,22 +70,22 @@ struct Side
     return Max > o.Max;
   }
 };
-} // namespace
 
-BranchDecomposition BranchDecomposition::Compute(
-  const ContourTree& tree, const std::vector<double>& value)
+/// Supernode ranges (indices = vertex order) of each rooted subtree and of
+/// its complement, the rest of the tree.
+struct Ranges
 {
-  const std::size_t s = tree.Supernodes.size();
-  if (value.size() != s)
-    throw std::invalid_argument("one value per supernode expected");
-  if (s == 0)
-    return {};
-  if (tree.Superarcs.size() + 1 != s)
-    throw std::logic_error("a contour tree has one superarc less than supernodes");
-  const RootedTree rooted(tree);
+  std::vector<std::uint32_t> SubMin, SubMax, RestMin, RestMax;
+};
 
-  // Range of each rooted subtree, then of its complement (the rest of the tree).
-  std::vector<std::uint32_t> subMin(s), subMax(s), restMin(s, None), restMax(s, 0);
+Ranges SideRanges(const RootedTree& rooted, std::size_t s)
+{
+  Ranges r{ std::vector<std::uint32_t>(s), std::vector<std::uint32_t>(s), std::vector<std::uint32_t>(s, None),
+    std::vector<std::uint32_t>(s, 0) };
+  auto& subMin = r.SubMin;
+  auto& subMax = r.SubMax;
+  auto& restMin = r.RestMin;
+  auto& restMax = r.RestMax;
   std::vector<std::uint8_t> hasRest(s, 0);
   for (std::size_t i = 0; i < s; ++i)
     subMin[i] = subMax[i] = std::uint32_t(i);
@@ -129,9 +129,20 @@ BranchDecomposition BranchDecomposition::Compute(
       sufMax = std::max(sufMax, subMax[c]);
     }
   }
+  return r;
+}
 
-  // Best neighbour above and below every supernode.
-  std::vector<std::uint32_t> bestUp(s, None), bestDown(s, None);
+/// Best neighbour above and below every supernode (None: none there).
+void BestNeighbours(const RootedTree& rooted, const Ranges& r, const std::vector<double>& value,
+  std::vector<std::uint32_t>& bestUp, std::vector<std::uint32_t>& bestDown)
+{
+  const std::size_t s = value.size();
+  const auto& subMin = r.SubMin;
+  const auto& subMax = r.SubMax;
+  const auto& restMin = r.RestMin;
+  const auto& restMax = r.RestMax;
+  bestUp.assign(s, None);
+  bestDown.assign(s, None);
   for (std::uint32_t v = 0; v < s; ++v)
   {
     Side up{}, down{};
@@ -153,13 +164,18 @@ BranchDecomposition BranchDecomposition::Compute(
       }
     }
   }
+}
 
-  // Chains of mutual best neighbours are the branches.
+/// Chains of mutual best neighbours are the branches: each supernode's
+/// branch, and the branches (parents as positions, Volume its supernodes).
+std::vector<Branch> Chains(const std::vector<std::uint32_t>& bestUp, const std::vector<std::uint32_t>& bestDown,
+  std::vector<std::uint32_t>& supernodeBranch)
+{
+  const std::size_t s = bestUp.size();
   auto chainsUp = [&](std::uint32_t v) {
     return bestUp[v] != None && bestDown[bestUp[v]] == v;
   };
-  BranchDecomposition bd;
-  bd.SupernodeBranch.assign(s, None);
+  supernodeBranch.assign(s, None);
   std::vector<Branch> branches;
   for (std::uint32_t v = 0; v < s; ++v)
   {
@@ -169,11 +185,11 @@ BranchDecomposition BranchDecomposition::Compute(
     const auto id = std::uint32_t(branches.size());
     std::uint32_t top = v;
     std::uint64_t nodes = 1;
-    bd.SupernodeBranch[v] = id;
+    supernodeBranch[v] = id;
     while (chainsUp(top))
     {
       top = bestUp[top];
-      bd.SupernodeBranch[top] = id;
+      supernodeBranch[top] = id;
       ++nodes;
     }
     const bool saddleAbove = bestUp[top] != None, saddleBelow = bestDown[v] != None;
@@ -188,8 +204,15 @@ BranchDecomposition BranchDecomposition::Compute(
   }
   for (auto& b : branches)
     if (b.Parent != -1)
-      b.Parent = bd.SupernodeBranch[b.Saddle];
+      b.Parent = supernodeBranch[b.Saddle];
 
+  return branches;
+}
+
+/// Each superarc's branch; the arcs' interior vertices added to its Volume.
+void AssignArcs(const ContourTree& tree, const std::vector<std::uint32_t>& bestUp,
+  const std::vector<std::uint32_t>& bestDown, BranchDecomposition& bd, std::vector<Branch>& branches)
+{
   bd.SuperarcBranch.resize(tree.Superarcs.size());
   for (std::size_t a = 0; a < tree.Superarcs.size(); ++a)
   {
@@ -204,8 +227,11 @@ BranchDecomposition BranchDecomposition::Compute(
     bd.SuperarcBranch[a] = owner;
     branches[owner].Volume += arc.Interior;
   }
+}
 
-  // Depths (parents first), persistence, then stable ids.
+/// Depths (parents first), saddle and extremum values, persistence.
+void DepthsAndValues(std::vector<Branch>& branches, const std::vector<double>& value)
+{
   const std::size_t nb = branches.size();
   std::vector<std::int32_t> depth(nb, -1);
   std::vector<std::uint32_t> path;
@@ -233,6 +259,13 @@ BranchDecomposition BranchDecomposition::Compute(
     br.ExtremumValue = value[br.Extremum];
     br.Persistence = std::abs(br.ExtremumValue - br.SaddleValue);
   }
+}
+
+/// Stable ids: the root first, then by persistence, depth, extremum;
+/// branches, parents and the supernode and superarc maps renumbered.
+void Renumber(const std::vector<Branch>& branches, BranchDecomposition& bd)
+{
+  const std::size_t nb = branches.size();
   std::vector<std::uint32_t> byId(nb);
   std::iota(byId.begin(), byId.end(), 0u);
   std::sort(byId.begin(), byId.end(), [&](std::uint32_t a, std::uint32_t b) {
@@ -260,7 +293,12 @@ BranchDecomposition BranchDecomposition::Compute(
     x = newId[x];
   for (auto& x : bd.SuperarcBranch)
     x = newId[x];
-  // Subtree volumes, deepest first.
+}
+
+/// Subtree volumes, deepest first.
+void SubtreeVolumes(BranchDecomposition& bd)
+{
+  const std::size_t nb = bd.Branches.size();
   std::vector<std::uint32_t> byDepth(nb);
   std::iota(byDepth.begin(), byDepth.end(), 0u);
   std::sort(byDepth.begin(), byDepth.end(),
@@ -270,6 +308,28 @@ BranchDecomposition BranchDecomposition::Compute(
   for (std::uint32_t b : byDepth)
     if (bd.Branches[b].Parent != -1)
       bd.Branches[bd.Branches[b].Parent].SubtreeVolume += bd.Branches[b].SubtreeVolume;
+}
+} // namespace
+
+BranchDecomposition BranchDecomposition::Compute(
+  const ContourTree& tree, const std::vector<double>& value)
+{
+  const std::size_t s = tree.Supernodes.size();
+  if (value.size() != s)
+    throw std::invalid_argument("one value per supernode expected");
+  if (s == 0)
+    return {};
+  if (tree.Superarcs.size() + 1 != s)
+    throw std::logic_error("a contour tree has one superarc less than supernodes");
+  const RootedTree rooted(tree);
+  std::vector<std::uint32_t> bestUp, bestDown;
+  BestNeighbours(rooted, SideRanges(rooted, s), value, bestUp, bestDown);
+  BranchDecomposition bd;
+  std::vector<Branch> branches = Chains(bestUp, bestDown, bd.SupernodeBranch);
+  AssignArcs(tree, bestUp, bestDown, bd, branches);
+  DepthsAndValues(branches, value);
+  Renumber(branches, bd);
+  SubtreeVolumes(bd);
   return bd;
 }
 

@@ -138,6 +138,294 @@ void LayeredDepthRenderer::Gradient(const std::int64_t cell[3], const double l[3
   g[2] = float(gz / Volume.Spacing[2]);
 }
 
+/// One ray's walk through the block's cells (LayeredDepthRenderer::Trace):
+/// its current cell and next crossings, the branch it is in, and the
+/// fragments it has emitted into the row's arrays.
+class LayeredDepthRenderer::RayWalk
+{
+public:
+  RayWalk(const LayeredDepthRenderer& r, const Ray& ray, const RenderOptions& options, std::vector<float>& depth,
+    std::vector<std::uint32_t>& branch, std::vector<float>& normal, std::vector<float>& scalar,
+    RenderCounters& counters)
+    : R(r)
+    , V(r.Volume)
+    , O(ray.Origin)
+    , Dir(ray.Direction)
+    , Options(options)
+    , Depth(depth)
+    , Branch(branch)
+    , Normal(normal)
+    , Scalar(scalar)
+    , Counters(counters)
+  {
+  }
+
+  /// Where the ray enters and leaves a box of grid points [first, last]:
+  /// false when it misses; axis: of the entry face (-1: starts inside).
+  bool Clip(const std::int64_t* first, const std::int64_t* last, double& tIn, double& tOut, int& axis) const;
+  /// Walks [tEnter, tExit) of the block from the whole grid's entry at
+  /// tEnterWhole (through the face of enterAxis); the fragments' count.
+  std::size_t Walk(double tEnter, double tExit, double tEnterWhole, int enterAxis, bool entryBlock);
+
+private:
+  /// Cell and next crossings at ray parameter t (at entry, and after a brick jump).
+  void Locate(double t);
+  std::size_t CellIndex() const
+  {
+    const auto& d = V.Dims;
+    const auto& off = V.Offset;
+    return std::size_t(
+      (Cell[0] - off[0]) + (d[0] - 1) * ((Cell[1] - off[1]) + (d[1] - 1) * (Cell[2] - off[2])));
+  }
+  void Local(double t, double l[3]) const
+  {
+    for (int a = 0; a < 3; ++a)
+      l[a] = std::clamp((O[a] + t * Dir[a] - V.Origin[a]) / V.Spacing[a] - double(Cell[a]), 0.0, 1.0);
+  }
+  /// A fragment of branch b at t.
+  void Emit(double t, std::uint32_t b, const double l[3], double value);
+  /// In a uniform brick: its fragment, and tIn past its far face; false
+  /// where the ray leaves the block there. Not in one: Uniform false.
+  bool CrossBrick(double& tIn, double tExit, bool& uniform);
+  /// The fragments of the current cell, [tIn, tOut).
+  void CrossCell(double tIn, double tOut, double tEnterWhole, std::uint64_t& k);
+
+  const LayeredDepthRenderer& R;
+  const SegmentedVolume& V;
+  const double* O;
+  const double* Dir;
+  const RenderOptions& Options;
+  std::vector<float>& Depth;
+  std::vector<std::uint32_t>& Branch;
+  std::vector<float>& Normal;
+  std::vector<float>& Scalar;
+  RenderCounters& Counters;
+
+  std::int64_t Cell[3] = {}, Step[3] = {};
+  double TNext[3] = {}, TDelta[3] = {};
+  double MinSpacing = 0, SampleStep = 0;
+  double Lo[3] = {}, Hi[3] = {}; ///< the block's box
+  std::uint32_t Current = Mixed;
+  std::size_t Fragments = 0, MaximumLayers = 0;
+  bool First = false;
+  int EnterAxis = -1;
+};
+
+bool LayeredDepthRenderer::RayWalk::Clip(
+  const std::int64_t* first, const std::int64_t* last, double& tIn, double& tOut, int& axis) const
+{
+  tIn = 0, tOut = Infinity, axis = -1;
+  for (int a = 0; a < 3; ++a)
+  {
+    const double l = V.Origin[a] + V.Spacing[a] * double(first[a]);
+    const double h = V.Origin[a] + V.Spacing[a] * double(last[a]);
+    if (Dir[a] == 0)
+    {
+      if (O[a] < l || O[a] > h)
+        return false;
+      continue;
+    }
+    double t0 = (l - O[a]) / Dir[a], t1 = (h - O[a]) / Dir[a];
+    if (t0 > t1)
+      std::swap(t0, t1);
+    if (t0 > tIn)
+    {
+      tIn = t0;
+      axis = a;
+    }
+    tOut = std::min(tOut, t1);
+  }
+  return tOut > tIn;
+}
+
+void LayeredDepthRenderer::RayWalk::Locate(double t)
+{
+  const auto& d = V.Dims;
+  const auto& off = V.Offset;
+  for (int a = 0; a < 3; ++a)
+  {
+    const double p = O[a] + t * Dir[a];
+    Cell[a] = std::clamp(std::int64_t(std::floor((p - V.Origin[a]) / V.Spacing[a])), off[a], off[a] + d[a] - 2);
+    Step[a] = Dir[a] > 0 ? 1 : -1;
+    if (Dir[a] == 0)
+    {
+      TNext[a] = TDelta[a] = Infinity;
+      continue;
+    }
+    const double boundary = V.Origin[a] + V.Spacing[a] * double(Cell[a] + (Dir[a] > 0 ? 1 : 0));
+    TNext[a] = std::max(t, (boundary - O[a]) / Dir[a]);
+    TDelta[a] = V.Spacing[a] / std::abs(Dir[a]);
+  }
+}
+
+void LayeredDepthRenderer::RayWalk::Emit(double t, std::uint32_t b, const double l[3], double value)
+{
+  float g[3];
+  if (First && EnterAxis >= 0)
+  {
+    // Entering through the volume's face: its normal shades the boundary.
+    g[0] = g[1] = g[2] = 0;
+    g[EnterAxis] = Dir[EnterAxis] > 0 ? -1.f : 1.f;
+  }
+  else
+    R.Gradient(Cell, l, g);
+  float len = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+  if (!(len > 0) || !std::isfinite(len))
+  {
+    g[0] = float(-Dir[0]), g[1] = float(-Dir[1]), g[2] = float(-Dir[2]);
+    len = 1;
+  }
+  if (g[0] * Dir[0] + g[1] * Dir[1] + g[2] * Dir[2] > 0)
+    len = -len; // face the camera
+  for (int a = 0; a < 3; ++a)
+    Normal.push_back(g[a] / len);
+  Depth.push_back(float(t));
+  Branch.push_back(b);
+  if (Options.StoreScalars)
+    Scalar.push_back(float(value));
+  Current = b;
+  First = false;
+  ++Fragments;
+}
+
+bool LayeredDepthRenderer::RayWalk::CrossBrick(double& tIn, double tExit, bool& uniform)
+{
+  const auto& d = V.Dims;
+  const auto& off = V.Offset;
+  const std::int64_t b[3] = { (Cell[0] - off[0]) / Brick, (Cell[1] - off[1]) / Brick, (Cell[2] - off[2]) / Brick };
+  const std::uint32_t bb = R.BrickBranch[std::size_t(b[0] + R.Bricks[0] * (b[1] + R.Bricks[1] * b[2]))];
+  uniform = bb != Mixed;
+  if (!uniform)
+    return true;
+  if (bb != Current)
+  {
+    double l[3], value;
+    Local(tIn, l);
+    R.BranchAt(Cell, l, value);
+    Emit(tIn, bb, l, value);
+  }
+  // Leave the brick: the nearest of its far faces along the ray.
+  double tOutBrick = tExit;
+  for (int a = 0; a < 3; ++a)
+    if (Dir[a] != 0)
+    {
+      const std::int64_t face = off[a] + std::clamp((b[a] + (Dir[a] > 0 ? 1 : 0)) * Brick, std::int64_t(0), d[a] - 1);
+      tOutBrick = std::min(tOutBrick, (V.Origin[a] + V.Spacing[a] * double(face) - O[a]) / Dir[a]);
+    }
+  ++Counters.BricksSkipped;
+  if (tOutBrick >= tExit)
+    return false;
+  tIn = std::max(tOutBrick, tIn);
+  // Step just past the face into the next brick.
+  Locate(tIn + 1e-9 * (1 + std::abs(tIn)) * MinSpacing);
+  bool inside = true;
+  for (int a = 0; a < 3; ++a)
+  {
+    const double p = O[a] + (tIn + 1e-9 * (1 + std::abs(tIn)) * MinSpacing) * Dir[a];
+    inside = inside && p >= Lo[a] && p <= Hi[a];
+  }
+  return inside;
+}
+
+void LayeredDepthRenderer::RayWalk::CrossCell(double tIn, double tOut, double tEnterWhole, std::uint64_t& k)
+{
+  ++Counters.CellsVisited;
+  const std::uint32_t cb = R.CellBranch[CellIndex()];
+  if (cb != Mixed)
+  {
+    ++Counters.HomogeneousCells;
+    if (cb != Current)
+    {
+      double l[3];
+      Local(tIn, l);
+      double value;
+      R.BranchAt(Cell, l, value);
+      Emit(tIn, cb, l, value);
+    }
+    return;
+  }
+  if (First)
+  {
+    double l[3], value;
+    Local(tIn, l);
+    ++Counters.Samples;
+    // BranchAt sets value: call it before value is read as an argument.
+    const std::uint32_t b = R.BranchAt(Cell, l, value);
+    Emit(tIn, b, l, value);
+  }
+  // Samples on one lattice along the whole ray.
+  if (double(k) * SampleStep + tEnterWhole < tIn)
+    k = std::uint64_t(std::ceil((tIn - tEnterWhole) / SampleStep));
+  for (double t = tEnterWhole + double(k) * SampleStep; t < tOut && Fragments < MaximumLayers;
+       t = tEnterWhole + double(++k) * SampleStep)
+  {
+    double l[3], value;
+    Local(t, l);
+    ++Counters.Samples;
+    const std::uint32_t b = R.BranchAt(Cell, l, value);
+    if (b != Current)
+    {
+      ++Counters.TreeWalks;
+      Emit(t, b, l, value);
+    }
+  }
+}
+
+std::size_t LayeredDepthRenderer::RayWalk::Walk(
+  double tEnter, double tExit, double tEnterWhole, int enterAxis, bool entryBlock)
+{
+  const auto& d = V.Dims;
+  const auto& off = V.Offset;
+  EnterAxis = enterAxis;
+  MaximumLayers = std::size_t(Options.MaximumLayers) + (entryBlock ? 0 : 1);
+  for (int a = 0; a < 3; ++a)
+  {
+    Lo[a] = V.Origin[a] + V.Spacing[a] * double(off[a]);
+    Hi[a] = V.Origin[a] + V.Spacing[a] * double(off[a] + d[a] - 1);
+  }
+  Locate(tEnter);
+  MinSpacing = std::min({ V.Spacing[0], V.Spacing[1], V.Spacing[2] });
+  SampleStep = std::max(1e-6, Options.SubCellStep) * MinSpacing;
+  First = entryBlock;
+  double tIn = tEnter;
+  std::uint64_t k = 0; // sample lattice index along the ray
+  if (entryBlock && !Options.RootEntryFragments)
+  {
+    // Entering the root branch (the region around everything) is the
+    // volume's box, not a boundary between regions: it is not recorded.
+    double l[3], value;
+    Local(tIn, l);
+    const std::uint32_t cb = R.CellBranch[CellIndex()];
+    if ((cb != Mixed ? cb : R.BranchAt(Cell, l, value)) == 0)
+    {
+      Current = 0;
+      First = false;
+    }
+  }
+  while (Fragments < MaximumLayers)
+  {
+    if (Options.SkipUniformBricks)
+    {
+      bool uniform = false;
+      if (!CrossBrick(tIn, tExit, uniform))
+        break;
+      if (uniform)
+        continue;
+    }
+    const double tOut = std::min({ TNext[0], TNext[1], TNext[2], tExit });
+    CrossCell(tIn, tOut, tEnterWhole, k);
+    if (tOut >= tExit)
+      break;
+    const int axis = TNext[0] <= TNext[1] ? (TNext[0] <= TNext[2] ? 0 : 2) : (TNext[1] <= TNext[2] ? 1 : 2);
+    Cell[axis] += Step[axis];
+    if (Cell[axis] < off[axis] || Cell[axis] > off[axis] + d[axis] - 2)
+      break;
+    tIn = TNext[axis];
+    TNext[axis] += TDelta[axis];
+  }
+  return Fragments;
+}
+
 bool LayeredDepthRenderer::Trace(const Ray& ray, const RenderOptions& options, std::vector<float>& depth,
   std::vector<std::uint32_t>& branch, std::vector<float>& normal, std::vector<float>& scalar,
   RenderCounters& counters) const
@@ -147,230 +435,26 @@ bool LayeredDepthRenderer::Trace(const Ray& ray, const RenderOptions& options, s
     return false;
   const auto& d = Volume.Dims;
   const auto& off = Volume.Offset;
-  const double* o = ray.Origin;
-  const double* dir = ray.Direction;
-  // Where the ray enters and leaves a box of grid points [first, last].
-  auto clip = [&](const std::int64_t* first, const std::int64_t* last, double& tIn, double& tOut, int& axis) {
-    tIn = 0, tOut = Infinity, axis = -1;
-    for (int a = 0; a < 3; ++a)
-    {
-      const double l = Volume.Origin[a] + Volume.Spacing[a] * double(first[a]);
-      const double h = Volume.Origin[a] + Volume.Spacing[a] * double(last[a]);
-      if (dir[a] == 0)
-      {
-        if (o[a] < l || o[a] > h)
-          return false;
-        continue;
-      }
-      double t0 = (l - o[a]) / dir[a], t1 = (h - o[a]) / dir[a];
-      if (t0 > t1)
-        std::swap(t0, t1);
-      if (t0 > tIn)
-      {
-        tIn = t0;
-        axis = a;
-      }
-      tOut = std::min(tOut, t1);
-    }
-    return tOut > tIn;
-  };
+  RayWalk walk(*this, ray, options, depth, branch, normal, scalar, counters);
   // The whole grid decides the entry face, the sample lattice and whether
   // this block holds the ray's entry; the block clips the traversal.
   const std::int64_t zero[3] = { 0, 0, 0 }, wholeLast[3] = { Whole[0] - 1, Whole[1] - 1, Whole[2] - 1 };
   const std::int64_t blockLast[3] = { off[0] + d[0] - 1, off[1] + d[1] - 1, off[2] + d[2] - 1 };
   double tEnterWhole, tExitWhole, tEnter, tExit;
   int enterAxis, blockAxis;
-  if (!clip(zero, wholeLast, tEnterWhole, tExitWhole, enterAxis))
+  if (!walk.Clip(zero, wholeLast, tEnterWhole, tExitWhole, enterAxis))
     return false;
   const bool isWhole = off[0] == 0 && off[1] == 0 && off[2] == 0 && d[0] == Whole[0] && d[1] == Whole[1] &&
     d[2] == Whole[2];
   if (isWhole)
     tEnter = tEnterWhole, tExit = tExitWhole;
-  else if (!clip(off.data(), blockLast, tEnter, tExit, blockAxis))
+  else if (!walk.Clip(off.data(), blockLast, tEnter, tExit, blockAxis))
     return false;
   ++counters.RaysHittingVolume;
   // A block the ray enters inside the grid starts in the branch the ray was
   // in: its first fragment is recorded and marked, the merge decides.
   const bool entryBlock = tEnter == tEnterWhole;
-  const std::size_t maximumLayers = std::size_t(options.MaximumLayers) + (entryBlock ? 0 : 1);
-  double lo[3], hi[3];
-  for (int a = 0; a < 3; ++a)
-  {
-    lo[a] = Volume.Origin[a] + Volume.Spacing[a] * double(off[a]);
-    hi[a] = Volume.Origin[a] + Volume.Spacing[a] * double(blockLast[a]);
-  }
-
-  std::int64_t cell[3], step[3];
-  double tNext[3], tDelta[3];
-  // Cell and next crossings at ray parameter t (at entry, and after a brick jump).
-  auto locate = [&](double t) {
-    for (int a = 0; a < 3; ++a)
-    {
-      const double p = o[a] + t * dir[a];
-      cell[a] = std::clamp(std::int64_t(std::floor((p - Volume.Origin[a]) / Volume.Spacing[a])), off[a],
-        off[a] + d[a] - 2);
-      step[a] = dir[a] > 0 ? 1 : -1;
-      if (dir[a] == 0)
-      {
-        tNext[a] = tDelta[a] = Infinity;
-        continue;
-      }
-      const double boundary = Volume.Origin[a] + Volume.Spacing[a] * double(cell[a] + (dir[a] > 0 ? 1 : 0));
-      tNext[a] = std::max(t, (boundary - o[a]) / dir[a]);
-      tDelta[a] = Volume.Spacing[a] / std::abs(dir[a]);
-    }
-  };
-  locate(tEnter);
-  const double minSpacing = std::min({ Volume.Spacing[0], Volume.Spacing[1], Volume.Spacing[2] });
-  const double sampleStep = std::max(1e-6, options.SubCellStep) * minSpacing;
-  std::uint32_t current = Mixed;
-  std::size_t fragments = 0;
-  bool first = entryBlock;
-  auto cellIndex = [&] {
-    return std::size_t((cell[0] - off[0]) + (d[0] - 1) * ((cell[1] - off[1]) + (d[1] - 1) * (cell[2] - off[2])));
-  };
-
-  auto local = [&](double t, double l[3]) {
-    for (int a = 0; a < 3; ++a)
-      l[a] = std::clamp((o[a] + t * dir[a] - Volume.Origin[a]) / Volume.Spacing[a] - double(cell[a]), 0.0, 1.0);
-  };
-  auto emit = [&](double t, std::uint32_t b, const double l[3], double value) {
-    float g[3];
-    if (first && enterAxis >= 0)
-    {
-      // Entering through the volume's face: its normal shades the boundary.
-      g[0] = g[1] = g[2] = 0;
-      g[enterAxis] = dir[enterAxis] > 0 ? -1.f : 1.f;
-    }
-    else
-      Gradient(cell, l, g);
-    float len = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
-    if (!(len > 0) || !std::isfinite(len))
-    {
-      g[0] = float(-dir[0]), g[1] = float(-dir[1]), g[2] = float(-dir[2]);
-      len = 1;
-    }
-    if (g[0] * dir[0] + g[1] * dir[1] + g[2] * dir[2] > 0)
-      len = -len; // face the camera
-    for (int a = 0; a < 3; ++a)
-      normal.push_back(g[a] / len);
-    depth.push_back(float(t));
-    branch.push_back(b);
-    if (options.StoreScalars)
-      scalar.push_back(float(value));
-    current = b;
-    first = false;
-    ++fragments;
-  };
-
-  double tIn = tEnter;
-  std::uint64_t k = 0; // sample lattice index along the ray
-  if (entryBlock && !options.RootEntryFragments)
-  {
-    // Entering the root branch (the region around everything) is the
-    // volume's box, not a boundary between regions: it is not recorded.
-    double l[3], value;
-    local(tIn, l);
-    const std::uint32_t cb = CellBranch[cellIndex()];
-    if ((cb != Mixed ? cb : BranchAt(cell, l, value)) == 0)
-    {
-      current = 0;
-      first = false;
-    }
-  }
-  while (fragments < maximumLayers)
-  {
-    if (options.SkipUniformBricks)
-    {
-      const std::int64_t b[3] = { (cell[0] - off[0]) / Brick, (cell[1] - off[1]) / Brick, (cell[2] - off[2]) / Brick };
-      const std::uint32_t bb = BrickBranch[std::size_t(b[0] + Bricks[0] * (b[1] + Bricks[1] * b[2]))];
-      if (bb != Mixed)
-      {
-        if (bb != current)
-        {
-          double l[3], value;
-          local(tIn, l);
-          BranchAt(cell, l, value);
-          emit(tIn, bb, l, value);
-        }
-        // Leave the brick: the nearest of its far faces along the ray.
-        double tOutBrick = tExit;
-        for (int a = 0; a < 3; ++a)
-          if (dir[a] != 0)
-          {
-            const std::int64_t face =
-              off[a] + std::clamp((b[a] + (dir[a] > 0 ? 1 : 0)) * Brick, std::int64_t(0), d[a] - 1);
-            tOutBrick = std::min(tOutBrick, (Volume.Origin[a] + Volume.Spacing[a] * double(face) - o[a]) / dir[a]);
-          }
-        ++counters.BricksSkipped;
-        if (tOutBrick >= tExit)
-          break;
-        tIn = std::max(tOutBrick, tIn);
-        // Step just past the face into the next brick.
-        locate(tIn + 1e-9 * (1 + std::abs(tIn)) * minSpacing);
-        bool inside = true;
-        for (int a = 0; a < 3; ++a)
-        {
-          const double p = o[a] + (tIn + 1e-9 * (1 + std::abs(tIn)) * minSpacing) * dir[a];
-          inside = inside && p >= lo[a] && p <= hi[a];
-        }
-        if (!inside)
-          break;
-        continue;
-      }
-    }
-    const double tOut = std::min({ tNext[0], tNext[1], tNext[2], tExit });
-    ++counters.CellsVisited;
-    const std::uint32_t cb = CellBranch[cellIndex()];
-    if (cb != Mixed)
-    {
-      ++counters.HomogeneousCells;
-      if (cb != current)
-      {
-        double l[3];
-        local(tIn, l);
-        double value;
-        BranchAt(cell, l, value);
-        emit(tIn, cb, l, value);
-      }
-    }
-    else
-    {
-      if (first)
-      {
-        double l[3], value;
-        local(tIn, l);
-        ++counters.Samples;
-        // BranchAt sets value: call it before value is read as an argument.
-        const std::uint32_t b = BranchAt(cell, l, value);
-        emit(tIn, b, l, value);
-      }
-      // Samples on one lattice along the whole ray.
-      if (double(k) * sampleStep + tEnterWhole < tIn)
-        k = std::uint64_t(std::ceil((tIn - tEnterWhole) / sampleStep));
-      for (double t = tEnterWhole + double(k) * sampleStep; t < tOut && fragments < maximumLayers;
-           t = tEnterWhole + double(++k) * sampleStep)
-      {
-        double l[3], value;
-        local(t, l);
-        ++counters.Samples;
-        const std::uint32_t b = BranchAt(cell, l, value);
-        if (b != current)
-        {
-          ++counters.TreeWalks;
-          emit(t, b, l, value);
-        }
-      }
-    }
-    if (tOut >= tExit)
-      break;
-    const int axis = tNext[0] <= tNext[1] ? (tNext[0] <= tNext[2] ? 0 : 2) : (tNext[1] <= tNext[2] ? 1 : 2);
-    cell[axis] += step[axis];
-    if (cell[axis] < off[axis] || cell[axis] > off[axis] + d[axis] - 2)
-      break;
-    tIn = tNext[axis];
-    tNext[axis] += tDelta[axis];
-  }
+  const std::size_t fragments = walk.Walk(tEnter, tExit, tEnterWhole, enterAxis, entryBlock);
   counters.Fragments += fragments;
   return !entryBlock && fragments > 0;
 }

@@ -91,6 +91,7 @@ private:
   std::array<std::int64_t, 3> Whole{ 0, 0, 0 }; ///< the whole grid's points
 
   struct Ray;
+  class RayWalk; // one ray's cells (LayeredDepthRenderer.cpp)
   /// Returns true where the first fragment is an entry into a block.
   bool Trace(const Ray& ray, const RenderOptions& options, std::vector<float>& depth,
     std::vector<std::uint32_t>& branch, std::vector<float>& normal, std::vector<float>& scalar,
