@@ -893,59 +893,44 @@ bool FluidSurfaceRayCaster::Occluded(const double originWorld[3], const double d
   return this->TraceImpl(originWorld, dir, tMin, tMax, counters, true, true).Hit;
 }
 
-SurfaceHit FluidSurfaceRayCaster::TraceImpl(const double originWorld[3], const double dir[3],
-  double tMin, double tMax, RayCounters& counters, bool startsOutside, bool secondary,
-  const FrontList* front, FaceStart face) const
+/// One ray's search for the first crossing of the level set
+/// (FluidSurfaceRayCaster::TraceImpl): the candidate kernels and inner
+/// spheres along the part of the ray being searched, and the hit.
+class FluidSurfaceRayCaster::RaySearch
 {
-  const bool fromFace = face != FaceStart::None;
-  SurfaceHit hit;
-  const double o[3] = { originWorld[0] - this->Origin[0], originWorld[1] - this->Origin[1],
-    originWorld[2] - this->Origin[2] };
-  if (!this->MeetsBounds(o, dir, tMin, tMax))
+public:
+  RaySearch(const FluidSurfaceRayCaster& caster, const double o[3], const double dir[3], RayCounters& counters,
+    bool secondary, const FrontList* front)
+    : C(caster)
+    , O(o)
+    , Dir(dir)
+    , Counters(counters)
+    , Secondary(secondary)
+    , Front(front)
+    , Step(caster.Settings.StepFactor * caster.AverageH)
+    , Threshold(caster.Settings.Threshold)
   {
-    return hit;
+    Candidates.clear();
+    Inner.clear();
+    Merged.clear();
   }
-  const double step = this->Settings.StepFactor * this->AverageH;
-  const double threshold = this->Settings.Threshold;
-  // Per-thread buffers: no heap traffic per ray once they have grown.
-  thread_local std::vector<Interval> candidates, inner, merged;
-  thread_local CandidateColumns columns; // the candidates again, for sampling phi
-  candidates.clear();
-  inner.clear();
-  merged.clear();
 
-  // Intervals of the kernels (or spheres) of `scene` along [from, to].
-  auto gather = [&](RTCScene scene, bool cull, std::vector<Interval>& out, double from, double to) {
-    Query q;
-    StartQuery(q, this, o, dir, from, to);
-    q.Cull = cull;
-    q.Offset = this->Settings.OffsetFactor * this->AverageH;
-    q.Out = &out;
-    if (front && scene == this->KernelScene)
-    {
-      // A camera ray: its kernels, culled or not, from its tile's list.
-      CallbackAccess::WalkFront(&q, *front);
-    }
-    else
-    {
-      RTCRayHit rh;
-      rh.ray = EmbreeRay(o, dir, from, to);
-      rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-      rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-      rtcIntersect1(scene, &q.Context, &rh);
-    }
-    if (cull)
-    {
-      // Kept before the culled end grew short: entered behind it, so
-      // neither the first pass nor a gap's next entry needs them.
-      const float end = UpFast(q.End);
-      out.erase(std::remove_if(out.begin(), out.end(), [end](const Interval& c) { return c.T0 > end; }),
-        out.end());
-    }
-    counters.KernelCandidates += cull || scene == this->KernelScene ? out.size() : 0;
-  };
-  auto insideInner = [&](double t) {
-    for (const Interval& s : inner)
+  /// The culled first pass of a primary ray: true when it decides the ray
+  /// (Hit set, or nothing along it); else the full traversal goes on from
+  /// resume, first the culled pass's start, mayStartInside narrowed.
+  bool CulledPass(double tMin, double tMax, bool fromFace, double& first, double& resume, bool& mayStartInside);
+  /// The full traversal from resume to tMax (listing 3.2), segment by segment.
+  void FullTraversal(double tMin, double tMax, double first, double resume, bool startsOutside,
+    bool mayStartInside, FaceStart face);
+
+  SurfaceHit Hit;
+
+private:
+  /// Intervals of the kernels (or spheres) of scene along [from, to].
+  void Gather(RTCScene scene, bool cull, std::vector<Interval>& out, double from, double to);
+  bool InsideInner(double t) const
+  {
+    for (const Interval& s : Inner)
     {
       if (t >= s.T0 && t <= s.T1)
       {
@@ -953,233 +938,336 @@ SurfaceHit FluidSurfaceRayCaster::TraceImpl(const double originWorld[3], const d
       }
     }
     return false;
-  };
-  // phi - threshold, +infinity inside an inner sphere (inside by construction).
-  auto value = [&](double t) {
-    ++counters.Samples;
-    if (!inner.empty() && insideInner(t))
+  }
+  /// phi - threshold, +infinity inside an inner sphere (inside by construction).
+  double Value(double t)
+  {
+    ++Counters.Samples;
+    if (!Inner.empty() && InsideInner(t))
     {
       return std::numeric_limits<double>::infinity();
     }
-    return this->FieldAt(columns, t, counters) - threshold;
-  };
-  // Value-weighted bisection (regula falsi, Illinois variant) between a and b.
-  auto refine = [&](double a, double fa, double b, double fb) {
-    for (int i = 0; !secondary && i < this->Settings.BisectionSteps; ++i)
-    {
-      const double m = std::isfinite(fa) && std::isfinite(fb) ? a + (b - a) * fa / (fa - fb) : 0.5 * (a + b);
-      const double fm = value(m);
-      ++counters.BisectionSteps;
-      if ((fm >= 0.0) == (fa >= 0.0))
-      {
-        a = m;
-        fa = fm;
-        fb *= 0.5;
-      }
-      else
-      {
-        b = m;
-        fb = fm;
-        fa *= 0.5;
-      }
-    }
-    return std::isfinite(fa) && std::isfinite(fb) && fa != fb ? a + (b - a) * fa / (fa - fb) : 0.5 * (a + b);
-  };
-  auto finish = [&](double t) {
-    hit.Hit = true;
-    hit.T = t;
-    if (secondary)
-    {
-      return; // occlusion needs neither normal nor attribute
-    }
-    const double x[3] = { o[0] + t * dir[0], o[1] + t * dir[1], o[2] + t * dir[2] };
-    const auto g = this->Gradient(x, candidates, t);
-    const double len = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
-    if (len > 0.0)
-    {
-      hit.Normal = { -g[0] / len, -g[1] / len, -g[2] / len };
-    }
-    if (this->AttributeComponents > 0) // only when colour mapping asks for it
-    {
-      hit.Attribute = this->InterpolateAttribute(x, candidates, t);
-      ++counters.AttributeInterpolations;
-    }
-  };
-  // Uniform samples from tStart to tEnd, jumping over gaps between kernels
-  // (sorted candidates); returns true on a crossing.
-  auto march = [&](double tStart, double tEnd, bool sorted) {
-    double t = tStart, f = value(t);
-    const bool startInside = f >= 0.0;
-    std::size_t next = 0;
-    while (t < tEnd)
-    {
-      double tn = std::min(t + step, tEnd);
-      if (sorted)
-      {
-        // No kernel covers tn and no inner interval: jump to the next entry.
-        while (next < candidates.size() && candidates[next].T1 < tn)
-        {
-          ++next;
-        }
-        bool covered = false;
-        for (std::size_t c = next; c < candidates.size() && candidates[c].T0 <= tn && !covered; ++c)
-        {
-          covered = candidates[c].T1 >= tn;
-        }
-        if (!covered && !startInside && !insideInner(tn))
-        {
-          std::size_t c = next;
-          while (c < candidates.size() && candidates[c].T0 <= tn)
-          {
-            ++c;
-          }
-          if (c == candidates.size())
-          {
-            return false;
-          }
-          t = candidates[c].T0;
-          f = value(t);
-          continue;
-        }
-      }
-      const double fn = value(tn);
-      if ((fn >= 0.0) != startInside)
-      {
-        finish(refine(t, f, tn, fn));
-        return true;
-      }
-      t = tn;
-      f = fn;
-    }
-    return false;
-  };
+    return C.FieldAt(Columns, t, Counters) - Threshold;
+  }
+  double Refine(double a, double fa, double b, double fb);
+  void Finish(double t);
+  bool March(double tStart, double tEnd, bool sorted);
+  /// The next kernel entry behind a gap at to (infinity: none).
+  double NextEntry(double to, double tMax);
+  /// Inner intervals sorted and merged; the candidates sorted, into Columns.
+  void SortSegment();
 
+  const FluidSurfaceRayCaster& C;
+  const double* O;
+  const double* Dir;
+  RayCounters& Counters;
+  const bool Secondary;
+  const FrontList* Front;
+  const double Step, Threshold;
+  // Per-thread buffers: no heap traffic per ray once they have grown.
+  struct Buffers
+  {
+    std::vector<Interval> Candidates, Inner, Merged;
+    CandidateColumns Columns; // the candidates again, for sampling phi
+  };
+  static Buffers& ThreadBuffers()
+  {
+    thread_local Buffers buffers;
+    return buffers;
+  }
+  Buffers& Held = ThreadBuffers();
+  std::vector<Interval>& Candidates = Held.Candidates;
+  std::vector<Interval>& Inner = Held.Inner;
+  std::vector<Interval>& Merged = Held.Merged;
+  CandidateColumns& Columns = Held.Columns;
+};
+
+void FluidSurfaceRayCaster::RaySearch::Gather(
+  RTCScene scene, bool cull, std::vector<Interval>& out, double from, double to)
+{
+  Query q;
+  StartQuery(q, &C, O, Dir, from, to);
+  q.Cull = cull;
+  q.Offset = C.Settings.OffsetFactor * C.AverageH;
+  q.Out = &out;
+  if (Front && scene == C.KernelScene)
+  {
+    // A camera ray: its kernels, culled or not, from its tile's list.
+    CallbackAccess::WalkFront(&q, *Front);
+  }
+  else
+  {
+    RTCRayHit rh;
+    rh.ray = EmbreeRay(O, Dir, from, to);
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(scene, &q.Context, &rh);
+  }
+  if (cull)
+  {
+    // Kept before the culled end grew short: entered behind it, so
+    // neither the first pass nor a gap's next entry needs them.
+    const float end = UpFast(q.End);
+    out.erase(std::remove_if(out.begin(), out.end(), [end](const Interval& c) { return c.T0 > end; }), out.end());
+  }
+  Counters.KernelCandidates += cull || scene == C.KernelScene ? out.size() : 0;
+}
+
+double FluidSurfaceRayCaster::RaySearch::Refine(double a, double fa, double b, double fb)
+{
+  // Value-weighted bisection (regula falsi, Illinois variant) between a and b.
+  for (int i = 0; !Secondary && i < C.Settings.BisectionSteps; ++i)
+  {
+    const double m = std::isfinite(fa) && std::isfinite(fb) ? a + (b - a) * fa / (fa - fb) : 0.5 * (a + b);
+    const double fm = Value(m);
+    ++Counters.BisectionSteps;
+    if ((fm >= 0.0) == (fa >= 0.0))
+    {
+      a = m;
+      fa = fm;
+      fb *= 0.5;
+    }
+    else
+    {
+      b = m;
+      fb = fm;
+      fa *= 0.5;
+    }
+  }
+  return std::isfinite(fa) && std::isfinite(fb) && fa != fb ? a + (b - a) * fa / (fa - fb) : 0.5 * (a + b);
+}
+
+void FluidSurfaceRayCaster::RaySearch::Finish(double t)
+{
+  Hit.Hit = true;
+  Hit.T = t;
+  if (Secondary)
+  {
+    return; // occlusion needs neither normal nor attribute
+  }
+  const double x[3] = { O[0] + t * Dir[0], O[1] + t * Dir[1], O[2] + t * Dir[2] };
+  const auto g = C.Gradient(x, Candidates, t);
+  const double len = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+  if (len > 0.0)
+  {
+    Hit.Normal = { -g[0] / len, -g[1] / len, -g[2] / len };
+  }
+  if (C.AttributeComponents > 0) // only when colour mapping asks for it
+  {
+    Hit.Attribute = C.InterpolateAttribute(x, Candidates, t);
+    ++Counters.AttributeInterpolations;
+  }
+}
+
+bool FluidSurfaceRayCaster::RaySearch::March(double tStart, double tEnd, bool sorted)
+{
+  // Uniform samples from tStart to tEnd, jumping over gaps between kernels
+  // (sorted candidates); true on a crossing.
+  const std::vector<Interval>& candidates = Candidates;
+  double t = tStart, f = Value(t);
+  const bool startInside = f >= 0.0;
+  std::size_t next = 0;
+  while (t < tEnd)
+  {
+    double tn = std::min(t + Step, tEnd);
+    if (sorted)
+    {
+      // No kernel covers tn and no inner interval: jump to the next entry.
+      while (next < candidates.size() && candidates[next].T1 < tn)
+      {
+        ++next;
+      }
+      bool covered = false;
+      for (std::size_t c = next; c < candidates.size() && candidates[c].T0 <= tn && !covered; ++c)
+      {
+        covered = candidates[c].T1 >= tn;
+      }
+      if (!covered && !startInside && !InsideInner(tn))
+      {
+        std::size_t c = next;
+        while (c < candidates.size() && candidates[c].T0 <= tn)
+        {
+          ++c;
+        }
+        if (c == candidates.size())
+        {
+          return false;
+        }
+        t = candidates[c].T0;
+        f = Value(t);
+        continue;
+      }
+    }
+    const double fn = Value(tn);
+    if ((fn >= 0.0) != startInside)
+    {
+      Finish(Refine(t, f, tn, fn));
+      return true;
+    }
+    t = tn;
+    f = fn;
+  }
+  return false;
+}
+
+bool FluidSurfaceRayCaster::RaySearch::CulledPass(
+  double tMin, double tMax, bool fromFace, double& first, double& resume, bool& mayStartInside)
+{
+  Gather(C.KernelScene, true, Candidates, tMin, tMax);
+  if (Candidates.empty())
+  {
+    return true;
+  }
+  // Sorted like the full pass, so both sample at the same places.
+  SortByEntry(Candidates.begin(), Candidates.end());
+  // A ray that enters a domain inside a kernel's support or an inner
+  // sphere may start inside the fluid, where the culled pass (no inner
+  // spheres) cannot tell: it takes the full traversal from the face. One
+  // that enters in empty space is culled as a ray from the near plane is.
+  mayStartInside = fromFace && double(Candidates.front().T0) < tMin;
+  if (fromFace && !mayStartInside)
+  {
+    Gather(C.SphereScene, true, Inner, tMin, tMax);
+    mayStartInside = std::any_of(Inner.begin(), Inner.end(), [tMin](const Interval& c) { return c.T0 < tMin; });
+    Inner.clear();
+  }
+  if (mayStartInside)
+  {
+    return false;
+  }
+  Columns.Assign(Candidates);
+  first = std::max(double(Candidates.front().T0), tMin);
+  const double culledEnd = std::min(tMax, first + C.Settings.OffsetFactor * C.AverageH);
+  if (March(first, culledEnd, true))
+  {
+    Counters.FirstPassHits += !Secondary; // primary rays only
+    return true;
+  }
+  Counters.FullTraversals += !Secondary;
+  // Up to culledEnd the culled candidates were every kernel there (all
+  // that begin before the culled end), and phi did not cross: the full
+  // traversal goes on from there instead of sampling it again.
+  resume = culledEnd;
+  return false;
+}
+
+double FluidSurfaceRayCaster::RaySearch::NextEntry(double to, double tMax)
+{
+  // A gap: on to the next kernel entry, found by a culled query.
+  Gather(C.KernelScene, true, Candidates, to, tMax);
+  Gather(C.SphereScene, true, Inner, to, tMax);
+  double next = std::numeric_limits<double>::infinity();
+  for (const auto* list : { &Candidates, &Inner })
+  {
+    for (const Interval& c : *list)
+    {
+      next = std::min(next, std::max(double(c.T0), to));
+    }
+  }
+  return next;
+}
+
+void FluidSurfaceRayCaster::RaySearch::SortSegment()
+{
+  SortByEntry(Candidates.begin(), Candidates.end());
+  Columns.Assign(Candidates);
+  SortByEntry(Inner.begin(), Inner.end());
+  for (const Interval& c : Inner)
+  {
+    if (!Merged.empty() && c.T0 <= Merged.back().T1)
+    {
+      Merged.back().T1 = std::max(Merged.back().T1, c.T1);
+    }
+    else
+    {
+      Merged.push_back(c);
+    }
+  }
+  Inner.swap(Merged);
+}
+
+void FluidSurfaceRayCaster::RaySearch::FullTraversal(double tMin, double tMax, double first, double resume,
+  bool startsOutside, bool mayStartInside, FaceStart face)
+{
+  // Kernels and merged inner intervals, one segment of the ray after the
+  // other: a segment gathers only what overlaps it, so a crossing a few h
+  // behind the first entry no longer costs every kernel along the whole
+  // ray. The state at a segment's end (inside or outside) carries over to
+  // the next. 0: the whole ray at once.
+  const double length = C.Settings.SegmentFactor > 0.0 ? C.Settings.SegmentFactor * C.AverageH
+                                                        : std::numeric_limits<double>::infinity();
+  for (double from = resume; from < tMax;)
+  {
+    const double to = std::min(tMax, from + length);
+    Candidates.clear();
+    Inner.clear();
+    Merged.clear();
+    Gather(C.KernelScene, false, Candidates, from, to);
+    Gather(C.SphereScene, false, Inner, from, to);
+    if (Candidates.empty() && Inner.empty())
+    {
+      if (!startsOutside && from == tMin)
+      {
+        return; // nothing at all along a ray from inside: no exit to find
+      }
+      from = NextEntry(to, tMax);
+      if (!std::isfinite(from))
+      {
+        return;
+      }
+      continue;
+    }
+    SortSegment();
+    if (mayStartInside && face == FaceStart::EntriesOnly && from == tMin && Value(tMin) >= 0.0)
+    {
+      return; // inside at the face: the entry is a nearer domain's
+    }
+    double last = from;
+    for (const auto* list : { &Candidates, &Inner })
+    {
+      for (const Interval& c : *list)
+      {
+        last = std::max(last, double(c.T1));
+      }
+    }
+    if (startsOutside && from == first && !Candidates.empty())
+    {
+      from = std::max(from, std::min(double(Candidates.front().T0), Inner.empty() ? tMax : double(Inner.front().T0)));
+    }
+    const double end = std::isfinite(length) ? to : std::min(tMax, last + Step);
+    if (March(from, end, true) || !std::isfinite(length))
+    {
+      return;
+    }
+    from = to;
+  }
+}
+
+SurfaceHit FluidSurfaceRayCaster::TraceImpl(const double originWorld[3], const double dir[3],
+  double tMin, double tMax, RayCounters& counters, bool startsOutside, bool secondary,
+  const FrontList* front, FaceStart face) const
+{
+  const bool fromFace = face != FaceStart::None;
+  const double o[3] = { originWorld[0] - this->Origin[0], originWorld[1] - this->Origin[1],
+    originWorld[2] - this->Origin[2] };
+  if (!this->MeetsBounds(o, dir, tMin, tMax))
+  {
+    return SurfaceHit();
+  }
+  RaySearch search(*this, o, dir, counters, secondary, front);
   double first = tMin, resume = tMin;
   bool mayStartInside = fromFace; // narrowed by the culled pass below
   // Offset culling for primary rays only: a secondary ray starts at the
   // surface, inside the supports of the kernels around it, where the first
   // entry says nothing about the crossing; the culled pass then fails
   // nearly always and is paid twice (AO + shadows 1.16x faster without it).
-  if (this->Settings.OffsetCulling && startsOutside && !secondary)
+  if (this->Settings.OffsetCulling && startsOutside && !secondary &&
+    search.CulledPass(tMin, tMax, fromFace, first, resume, mayStartInside))
   {
-    gather(this->KernelScene, true, candidates, tMin, tMax);
-    if (candidates.empty())
-    {
-      return hit;
-    }
-    // Sorted like the full pass, so both sample at the same places.
-    SortByEntry(candidates.begin(), candidates.end());
-    // A ray that enters a domain inside a kernel's support or an inner
-    // sphere may start inside the fluid, where the culled pass (no inner
-    // spheres) cannot tell: it takes the full traversal from the face. One
-    // that enters in empty space is culled as a ray from the near plane is.
-    mayStartInside = fromFace && double(candidates.front().T0) < tMin;
-    if (fromFace && !mayStartInside)
-    {
-      gather(this->SphereScene, true, inner, tMin, tMax);
-      mayStartInside = std::any_of(inner.begin(), inner.end(), [tMin](const Interval& c) { return c.T0 < tMin; });
-      inner.clear();
-    }
-    if (!mayStartInside)
-    {
-      columns.Assign(candidates);
-      first = std::max(double(candidates.front().T0), tMin);
-      const double culledEnd = std::min(tMax, first + this->Settings.OffsetFactor * this->AverageH);
-      if (march(first, culledEnd, true))
-      {
-        counters.FirstPassHits += !secondary; // primary rays only
-        return hit;
-      }
-      counters.FullTraversals += !secondary;
-      // Up to culledEnd the culled candidates were every kernel there (all
-      // that begin before the culled end), and phi did not cross: the full
-      // traversal goes on from there instead of sampling it again.
-      resume = culledEnd;
-    }
+    return search.Hit;
   }
-  // The full traversal (listing 3.2), kernels and merged inner intervals,
-  // one segment of the ray after the other: a segment gathers only what
-  // overlaps it, so a crossing a few h behind the first entry no longer
-  // costs every kernel along the whole ray. The state at a segment's end
-  // (inside or outside) carries over to the next. 0: the whole ray at once.
-  const double length = this->Settings.SegmentFactor > 0.0
-    ? this->Settings.SegmentFactor * this->AverageH : std::numeric_limits<double>::infinity();
-  for (double from = resume; from < tMax;)
-  {
-    const double to = std::min(tMax, from + length);
-    candidates.clear();
-    inner.clear();
-    merged.clear();
-    gather(this->KernelScene, false, candidates, from, to);
-    gather(this->SphereScene, false, inner, from, to);
-    if (candidates.empty() && inner.empty())
-    {
-      if (!startsOutside && from == tMin)
-      {
-        return hit; // nothing at all along a ray from inside: no exit to find
-      }
-      // A gap: on to the next kernel entry, found by a culled query.
-      gather(this->KernelScene, true, candidates, to, tMax);
-      gather(this->SphereScene, true, inner, to, tMax);
-      double next = std::numeric_limits<double>::infinity();
-      for (const auto* list : { &candidates, &inner })
-      {
-        for (const Interval& c : *list)
-        {
-          next = std::min(next, std::max(double(c.T0), to));
-        }
-      }
-      if (!std::isfinite(next))
-      {
-        return hit;
-      }
-      from = next;
-      continue;
-    }
-    SortByEntry(candidates.begin(), candidates.end());
-    columns.Assign(candidates);
-    SortByEntry(inner.begin(), inner.end());
-    for (const Interval& c : inner)
-    {
-      if (!merged.empty() && c.T0 <= merged.back().T1)
-      {
-        merged.back().T1 = std::max(merged.back().T1, c.T1);
-      }
-      else
-      {
-        merged.push_back(c);
-      }
-    }
-    inner.swap(merged);
-    if (mayStartInside && face == FaceStart::EntriesOnly && from == tMin && value(tMin) >= 0.0)
-    {
-      return hit; // inside at the face: the entry is a nearer domain's
-    }
-    double last = from;
-    for (const Interval& c : candidates)
-    {
-      last = std::max(last, double(c.T1));
-    }
-    for (const Interval& c : inner)
-    {
-      last = std::max(last, double(c.T1));
-    }
-    if (startsOutside && from == first && !candidates.empty())
-    {
-      from = std::max(from, std::min(double(candidates.front().T0), inner.empty() ? tMax : double(inner.front().T0)));
-    }
-    const double end = std::isfinite(length) ? to : std::min(tMax, last + step);
-    if (march(from, end, true))
-    {
-      return hit;
-    }
-    if (!std::isfinite(length))
-    {
-      return hit;
-    }
-    from = to;
-  }
-  return hit;
+  search.FullTraversal(tMin, tMax, first, resume, startsOutside, mayStartInside, face);
+  return search.Hit;
 }
 
 } // namespace raysuite

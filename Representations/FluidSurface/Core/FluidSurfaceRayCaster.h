@@ -183,6 +183,7 @@ private:
     EntriesOnly,
     EntriesAndExits
   };
+  class RaySearch; // one TraceImpl's ray (FluidSurfaceRayCaster.cpp)
   SurfaceHit TraceImpl(const double origin[3], const double dir[3], double tMin, double tMax,
     RayCounters& counters, bool startsOutside, bool secondary, const FrontList* front = nullptr,
     FaceStart face = FaceStart::None) const;
