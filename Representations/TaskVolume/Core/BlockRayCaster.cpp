@@ -221,6 +221,167 @@ struct StreamedRay
   std::uint32_t Segment = 0, Segments = 0;
 };
 
+/// The 8 lanes of MarchStream: each lane's ray (its index in the stream,
+/// -1: none), its sample index and count, colour, depth and stop opacity,
+/// spilled here only when a lane changes rays.
+struct StreamLanes
+{
+  alignas(32) float Q0[3][8] = {}, Step[3][8] = {}, R[8] = {}, G[8] = {}, B[8] = {}, A[8] = {}, Depth[8] = {},
+                    Stop[8] = {};
+  alignas(32) std::int32_t Index[8] = {}, Count[8] = {};
+  std::int64_t Ray[8];
+  std::uint32_t Run[8] = {}, RunEnd[8] = {}; // a lane's run and the end of its ray's runs
+  std::size_t Next = 0;                      ///< the stream's next ray
+
+  /// Lane j takes the stream's next ray that is not opaque already.
+  void Load(int j, const StreamedRay* rays, std::size_t n, const VolumeBlocks::Block& block, const TileImage& tile,
+    bool blank, const std::int32_t* runs)
+  {
+    Ray[j] = -1;
+    Count[j] = 0;
+    Index[j] = 0;
+    while (Next < n)
+    {
+      const StreamedRay& sr = rays[Next];
+      const std::size_t p = sr.Pixel;
+      if (blank)
+        R[j] = G[j] = B[j] = A[j] = 0.f, Depth[j] = INFINITY;
+      else
+        R[j] = tile.Rgba[4 * p], G[j] = tile.Rgba[4 * p + 1], B[j] = tile.Rgba[4 * p + 2], A[j] = tile.Rgba[4 * p + 3],
+        Depth[j] = tile.Depth[p];
+      Ray[j] = std::int64_t(Next++);
+      Stop[j] = sr.Ray.Stop;
+      if (!(A[j] < Stop[j]))
+      {
+        // Opaque already: nothing to add (the scalar march takes no sample).
+        Ray[j] = -1;
+        continue;
+      }
+      Count[j] = std::int32_t(sr.Ray.KEnd - sr.Ray.KBegin);
+      Run[j] = RunEnd[j] = 0;
+      if (sr.Segments)
+      {
+        Run[j] = sr.Segment, RunEnd[j] = sr.Segment + sr.Segments;
+        Index[j] = runs[2 * Run[j]], Count[j] = runs[2 * Run[j] + 1];
+      }
+      for (int d = 0; d < 3; ++d)
+      {
+        Q0[d][j] = float(sr.Ray.R.Start[d] - double(block.Cell0[d]));
+        Step[d][j] = float(sr.Ray.R.Step[d]);
+      }
+      return;
+    }
+  }
+
+  /// Lane j's result into its ray's pixel.
+  void Store(int j, const StreamedRay* rays, TileImage& tile) const
+  {
+    if (Ray[j] < 0)
+      return;
+    const std::size_t p = rays[Ray[j]].Pixel;
+    tile.Rgba[4 * p] = R[j], tile.Rgba[4 * p + 1] = G[j], tile.Rgba[4 * p + 2] = B[j], tile.Rgba[4 * p + 3] = A[j];
+    tile.Depth[p] = Depth[j];
+  }
+
+  /// The lanes not in liveBits: their ray's next run (space leaping: same
+  /// lane, same colour, the samples between skipped), or their result out
+  /// and the stream's next ray in. false: no lane has a ray any more.
+  bool Refill(int liveBits, const StreamedRay* rays, std::size_t n, const VolumeBlocks::Block& block,
+    TileImage& tile, bool blank, const std::int32_t* runs)
+  {
+    bool any = false;
+    for (int j = 0; j < 8; ++j)
+      if (!(liveBits & (1 << j)))
+      {
+        if (Ray[j] >= 0 && A[j] < Stop[j] && Run[j] + 1 < RunEnd[j])
+        {
+          ++Run[j];
+          Index[j] = runs[2 * Run[j]], Count[j] = runs[2 * Run[j] + 1];
+          any = true;
+          continue;
+        }
+        Store(j, rays, tile);
+        Load(j, rays, n, block, tile, blank, runs);
+        any = any || Ray[j] >= 0;
+      }
+    return liveBits || any;
+  }
+};
+
+/// The 8 corners of each lane's cell (index: of its first corner, relative
+/// to base). pairs: x-neighbours are adjacent, so per lane two 8-byte loads
+/// give the four corners of a cell face, and a transpose makes 4 vectors of
+/// 8 lanes (cheaper than 8 gathers of 8); else gathers.
+__attribute__((target("avx2,fma"), always_inline)) inline void Corners(const float* base, __m256i index, bool pairs,
+  std::int64_t rowStep, std::int64_t sliceStep, const __m256i s[7], __m256 v[8])
+{
+  if (pairs)
+  {
+    alignas(32) std::int32_t ix[8];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(ix), index);
+#define RAYSUITE_FACE(j, dz)                                                                        \
+  _mm_loadh_pi(_mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(base + ix[j] + (dz)))),    \
+    reinterpret_cast<const __m64*>(base + ix[j] + (dz) + rowStep))
+#define RAYSUITE_LANES(j, dz) _mm256_insertf128_ps(_mm256_castps128_ps256(RAYSUITE_FACE(j, dz)), RAYSUITE_FACE(j + 4, dz), 1)
+#define RAYSUITE_TRANSPOSE(dz, a, b, e, f)                                                          \
+  do                                                                                                \
+  {                                                                                                 \
+    const __m256 w0 = RAYSUITE_LANES(0, dz), w1 = RAYSUITE_LANES(1, dz);                            \
+    const __m256 w2 = RAYSUITE_LANES(2, dz), w3 = RAYSUITE_LANES(3, dz);                            \
+    const __m256 x0 = _mm256_unpacklo_ps(w0, w1), x1 = _mm256_unpackhi_ps(w0, w1);                  \
+    const __m256 x2 = _mm256_unpacklo_ps(w2, w3), x3 = _mm256_unpackhi_ps(w2, w3);                  \
+    a = _mm256_shuffle_ps(x0, x2, _MM_SHUFFLE(1, 0, 1, 0));                                         \
+    b = _mm256_shuffle_ps(x0, x2, _MM_SHUFFLE(3, 2, 3, 2));                                         \
+    e = _mm256_shuffle_ps(x1, x3, _MM_SHUFFLE(1, 0, 1, 0));                                         \
+    f = _mm256_shuffle_ps(x1, x3, _MM_SHUFFLE(3, 2, 3, 2));                                         \
+  } while (false)
+    // v: 000, 100, 010, 110, 001, 101, 011, 111
+    RAYSUITE_TRANSPOSE(0, v[0], v[1], v[2], v[3]);
+    RAYSUITE_TRANSPOSE(sliceStep, v[4], v[5], v[6], v[7]);
+#undef RAYSUITE_TRANSPOSE
+#undef RAYSUITE_LANES
+#undef RAYSUITE_FACE
+    return;
+  }
+  // s: the offsets of corners 100, 010, 110, 001, 101, 011, 111
+  v[0] = _mm256_i32gather_ps(base, index, 4);
+  for (int c = 0; c < 7; ++c)
+    v[c + 1] = _mm256_i32gather_ps(base, _mm256_add_epi32(index, s[c]), 4);
+}
+
+/// The premultiplied table entries (entry: 4 times the row, per lane) as
+/// r, g, b, a vectors: a row is 4 adjacent floats, so 8 loads and a
+/// transpose beat 4 gathers of 8.
+__attribute__((target("avx2,fma"), always_inline)) inline void TableRows(
+  const float* table, __m256i entry, __m256& tr, __m256& tg, __m256& tb, __m256& ta)
+{
+  alignas(32) std::int32_t e[8];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(e), entry);
+#define RAYSUITE_PAIR(j) \
+  _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(table + e[j])), _mm_loadu_ps(table + e[j + 4]), 1)
+  const __m256 t0 = RAYSUITE_PAIR(0), t1 = RAYSUITE_PAIR(1), t2 = RAYSUITE_PAIR(2), t3 = RAYSUITE_PAIR(3);
+#undef RAYSUITE_PAIR
+  const __m256 u0 = _mm256_unpacklo_ps(t0, t1), u1 = _mm256_unpackhi_ps(t0, t1);
+  const __m256 u2 = _mm256_unpacklo_ps(t2, t3), u3 = _mm256_unpackhi_ps(t2, t3);
+  tr = _mm256_shuffle_ps(u0, u2, _MM_SHUFFLE(1, 0, 1, 0));
+  tg = _mm256_shuffle_ps(u0, u2, _MM_SHUFFLE(3, 2, 3, 2));
+  tb = _mm256_shuffle_ps(u1, u3, _MM_SHUFFLE(1, 0, 1, 0));
+  ta = _mm256_shuffle_ps(u1, u3, _MM_SHUFFLE(3, 2, 3, 2));
+}
+
+/// Trilinear interpolation of the 8 corners at the lanes' cell
+/// coordinates l.
+__attribute__((target("avx2,fma"), always_inline)) inline __m256 Trilinear(const __m256 v[8], const __m256 l[3])
+{
+  const __m256 f00 = _mm256_fmadd_ps(l[0], _mm256_sub_ps(v[1], v[0]), v[0]);
+  const __m256 f10 = _mm256_fmadd_ps(l[0], _mm256_sub_ps(v[3], v[2]), v[2]);
+  const __m256 f01 = _mm256_fmadd_ps(l[0], _mm256_sub_ps(v[5], v[4]), v[4]);
+  const __m256 f11 = _mm256_fmadd_ps(l[0], _mm256_sub_ps(v[7], v[6]), v[6]);
+  const __m256 f0 = _mm256_fmadd_ps(l[1], _mm256_sub_ps(f10, f00), f00);
+  const __m256 f1 = _mm256_fmadd_ps(l[1], _mm256_sub_ps(f11, f01), f01);
+  return _mm256_fmadd_ps(l[2], _mm256_sub_ps(f1, f0), f0);
+}
+
 /// March<false> for a stream of rays, 8 lanes with AVX2: once half the
 /// lanes' rays are done (no samples left, or opaque) those lanes take the
 /// stream's next rays, so the lanes stay busy however the rays' lengths
@@ -241,58 +402,9 @@ __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants
     cellLast[d] = std::min(block.Cell1[d], c.Cells[d]) - 1;
     cellBase += block.Cell0[d] * c.Stride[d];
   }
-  // Lane state, spilled here only when a lane changes rays.
-  alignas(32) float q0[3][8] = {}, step[3][8] = {}, lr[8] = {}, lg[8] = {}, lb[8] = {}, la[8] = {}, ld[8] = {},
-                    lstop[8] = {};
-  alignas(32) std::int32_t li[8] = {}, lcount[8] = {};
-  std::int64_t lray[8];
-  std::uint32_t lrun[8] = {}, lrunEnd[8] = {}; // a lane's run and the end of its ray's runs
-  std::size_t next = 0;
-  auto load = [&](int j) {
-    lray[j] = -1;
-    lcount[j] = 0;
-    li[j] = 0;
-    while (next < n)
-    {
-      const StreamedRay& sr = rays[next];
-      const std::size_t p = sr.Pixel;
-      if (blank)
-        lr[j] = lg[j] = lb[j] = la[j] = 0.f, ld[j] = INFINITY;
-      else
-        lr[j] = tile.Rgba[4 * p], lg[j] = tile.Rgba[4 * p + 1], lb[j] = tile.Rgba[4 * p + 2],
-        la[j] = tile.Rgba[4 * p + 3], ld[j] = tile.Depth[p];
-      lray[j] = std::int64_t(next++);
-      lstop[j] = sr.Ray.Stop;
-      if (!(la[j] < lstop[j]))
-      {
-        // Opaque already: nothing to add (the scalar march takes no sample).
-        lray[j] = -1;
-        continue;
-      }
-      lcount[j] = std::int32_t(sr.Ray.KEnd - sr.Ray.KBegin);
-      lrun[j] = lrunEnd[j] = 0;
-      if (sr.Segments)
-      {
-        lrun[j] = sr.Segment, lrunEnd[j] = sr.Segment + sr.Segments;
-        li[j] = runs[2 * lrun[j]], lcount[j] = runs[2 * lrun[j] + 1];
-      }
-      for (int d = 0; d < 3; ++d)
-      {
-        q0[d][j] = float(sr.Ray.R.Start[d] - double(block.Cell0[d]));
-        step[d][j] = float(sr.Ray.R.Step[d]);
-      }
-      return;
-    }
-  };
-  auto store = [&](int j) {
-    if (lray[j] < 0)
-      return;
-    const std::size_t p = rays[lray[j]].Pixel;
-    tile.Rgba[4 * p] = lr[j], tile.Rgba[4 * p + 1] = lg[j], tile.Rgba[4 * p + 2] = lb[j], tile.Rgba[4 * p + 3] = la[j];
-    tile.Depth[p] = ld[j];
-  };
+  StreamLanes lanes;
   for (int j = 0; j < 8; ++j)
-    load(j);
+    lanes.Load(j, rays, n, block, tile, blank, runs);
 
   __m256 vhigh[3], vlastf[3], vflat[3];
   __m256i vstride[3];
@@ -311,8 +423,9 @@ __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants
   const bool pairs = c.Step[0] == 1;
   const __m256i s0 = _mm256_set1_epi32(std::int32_t(c.Step[0])), s1 = _mm256_set1_epi32(std::int32_t(c.Step[1])),
                 s2 = _mm256_set1_epi32(std::int32_t(c.Step[2]));
-  const __m256i s10 = _mm256_add_epi32(s1, s0), s20 = _mm256_add_epi32(s2, s0), s21 = _mm256_add_epi32(s2, s1),
-                s210 = _mm256_add_epi32(s21, s0);
+  const __m256i s21 = _mm256_add_epi32(s2, s1);
+  const __m256i corner[7] = { s0, s1, _mm256_add_epi32(s1, s0), s2, _mm256_add_epi32(s2, s0), s21,
+    _mm256_add_epi32(s21, s0) };
   const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.f), half = _mm256_set1_ps(0.5f);
   const __m256 low = _mm256_set1_ps(c.TableLow), scale = _mm256_set1_ps(c.TableScale);
   const __m256 last = _mm256_set1_ps(float(c.TableLast));
@@ -325,12 +438,13 @@ __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants
   do                                                                                                \
   {                                                                                                 \
     for (int d = 0; d < 3; ++d)                                                                     \
-      vq0[d] = _mm256_load_ps(q0[d]), vstep[d] = _mm256_load_ps(step[d]);                           \
-    vr = _mm256_load_ps(lr), vg = _mm256_load_ps(lg), vb = _mm256_load_ps(lb), va = _mm256_load_ps(la); \
-    vstop = _mm256_load_ps(lstop);                                                                  \
-    noDepth = _mm256_cmp_ps(_mm256_load_ps(ld), _mm256_set1_ps(INFINITY), _CMP_NLT_UQ);           \
-    vi = _mm256_load_si256(reinterpret_cast<const __m256i*>(li));                                   \
-    vcount = _mm256_load_si256(reinterpret_cast<const __m256i*>(lcount));                           \
+      vq0[d] = _mm256_load_ps(lanes.Q0[d]), vstep[d] = _mm256_load_ps(lanes.Step[d]);               \
+    vr = _mm256_load_ps(lanes.R), vg = _mm256_load_ps(lanes.G), vb = _mm256_load_ps(lanes.B);        \
+    va = _mm256_load_ps(lanes.A);                                                                   \
+    vstop = _mm256_load_ps(lanes.Stop);                                                             \
+    noDepth = _mm256_cmp_ps(_mm256_load_ps(lanes.Depth), _mm256_set1_ps(INFINITY), _CMP_NLT_UQ);    \
+    vi = _mm256_load_si256(reinterpret_cast<const __m256i*>(lanes.Index));                          \
+    vcount = _mm256_load_si256(reinterpret_cast<const __m256i*>(lanes.Count));                      \
   } while (false)
   RAYSUITE_RELOAD();
   for (;;)
@@ -346,26 +460,10 @@ __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants
     if (__builtin_popcount(unsigned(liveBits)) <= 4)
     {
       // Lanes done: their ray's result out, the stream's next ray in.
-      _mm256_store_ps(lr, vr), _mm256_store_ps(lg, vg), _mm256_store_ps(lb, vb), _mm256_store_ps(la, va);
-      _mm256_store_si256(reinterpret_cast<__m256i*>(li), vi);
-      bool any = false;
-      for (int j = 0; j < 8; ++j)
-        if (!(liveBits & (1 << j)))
-        {
-          if (lray[j] >= 0 && la[j] < lstop[j] && lrun[j] + 1 < lrunEnd[j])
-          {
-            // The ray's next run of samples (space leaping): same lane,
-            // same colour, the samples between skipped.
-            ++lrun[j];
-            li[j] = runs[2 * lrun[j]], lcount[j] = runs[2 * lrun[j] + 1];
-            any = true;
-            continue;
-          }
-          store(j);
-          load(j);
-          any = any || lray[j] >= 0;
-        }
-      if (!liveBits && !any)
+      _mm256_store_ps(lanes.R, vr), _mm256_store_ps(lanes.G, vg), _mm256_store_ps(lanes.B, vb),
+        _mm256_store_ps(lanes.A, va);
+      _mm256_store_si256(reinterpret_cast<__m256i*>(lanes.Index), vi);
+      if (!lanes.Refill(liveBits, rays, n, block, tile, blank, runs))
         break;
       RAYSUITE_RELOAD();
       inRange = _mm256_cmpgt_epi32(vcount, vi);
@@ -385,54 +483,9 @@ __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants
     // Lanes past their ray's end read the block's first vertex (always
     // valid); saturated lanes go on reading their own ray's samples.
     index = _mm256_and_si256(index, inRange);
-    __m256 v000, v100, v010, v110, v001, v101, v011, v111;
-    if (pairs)
-    {
-      // x-neighbours are adjacent: per lane two 8-byte loads give the four
-      // corners of a cell face, and a transpose makes 4 vectors of 8 lanes
-      // (cheaper than 8 gathers of 8).
-      alignas(32) std::int32_t ix[8];
-      _mm256_store_si256(reinterpret_cast<__m256i*>(ix), index);
-#define RAYSUITE_FACE(j, dz)                                                                        \
-  _mm_loadh_pi(_mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(base + ix[j] + (dz)))),    \
-    reinterpret_cast<const __m64*>(base + ix[j] + (dz) + rowStep))
-#define RAYSUITE_LANES(j, dz) _mm256_insertf128_ps(_mm256_castps128_ps256(RAYSUITE_FACE(j, dz)), RAYSUITE_FACE(j + 4, dz), 1)
-#define RAYSUITE_TRANSPOSE(dz, a, b, e, f)                                                          \
-  do                                                                                                \
-  {                                                                                                 \
-    const __m256 w0 = RAYSUITE_LANES(0, dz), w1 = RAYSUITE_LANES(1, dz);                            \
-    const __m256 w2 = RAYSUITE_LANES(2, dz), w3 = RAYSUITE_LANES(3, dz);                            \
-    const __m256 x0 = _mm256_unpacklo_ps(w0, w1), x1 = _mm256_unpackhi_ps(w0, w1);                  \
-    const __m256 x2 = _mm256_unpacklo_ps(w2, w3), x3 = _mm256_unpackhi_ps(w2, w3);                  \
-    a = _mm256_shuffle_ps(x0, x2, _MM_SHUFFLE(1, 0, 1, 0));                                         \
-    b = _mm256_shuffle_ps(x0, x2, _MM_SHUFFLE(3, 2, 3, 2));                                         \
-    e = _mm256_shuffle_ps(x1, x3, _MM_SHUFFLE(1, 0, 1, 0));                                         \
-    f = _mm256_shuffle_ps(x1, x3, _MM_SHUFFLE(3, 2, 3, 2));                                         \
-  } while (false)
-      RAYSUITE_TRANSPOSE(0, v000, v100, v010, v110);
-      RAYSUITE_TRANSPOSE(sliceStep, v001, v101, v011, v111);
-#undef RAYSUITE_TRANSPOSE
-#undef RAYSUITE_LANES
-#undef RAYSUITE_FACE
-    }
-    else
-    {
-      v000 = _mm256_i32gather_ps(base, index, 4);
-      v100 = _mm256_i32gather_ps(base, _mm256_add_epi32(index, s0), 4);
-      v010 = _mm256_i32gather_ps(base, _mm256_add_epi32(index, s1), 4);
-      v110 = _mm256_i32gather_ps(base, _mm256_add_epi32(index, s10), 4);
-      v001 = _mm256_i32gather_ps(base, _mm256_add_epi32(index, s2), 4);
-      v101 = _mm256_i32gather_ps(base, _mm256_add_epi32(index, s20), 4);
-      v011 = _mm256_i32gather_ps(base, _mm256_add_epi32(index, s21), 4);
-      v111 = _mm256_i32gather_ps(base, _mm256_add_epi32(index, s210), 4);
-    }
-    const __m256 f00 = _mm256_fmadd_ps(l[0], _mm256_sub_ps(v100, v000), v000);
-    const __m256 f10 = _mm256_fmadd_ps(l[0], _mm256_sub_ps(v110, v010), v010);
-    const __m256 f01 = _mm256_fmadd_ps(l[0], _mm256_sub_ps(v101, v001), v001);
-    const __m256 f11 = _mm256_fmadd_ps(l[0], _mm256_sub_ps(v111, v011), v011);
-    const __m256 f0 = _mm256_fmadd_ps(l[1], _mm256_sub_ps(f10, f00), f00);
-    const __m256 f1 = _mm256_fmadd_ps(l[1], _mm256_sub_ps(f11, f01), f01);
-    const __m256 value = _mm256_fmadd_ps(l[2], _mm256_sub_ps(f1, f0), f0);
+    __m256 v[8];
+    Corners(base, index, pairs, rowStep, sliceStep, corner, v);
+    const __m256 value = Trilinear(v, l);
     const __m256 number = _mm256_cmp_ps(value, value, _CMP_ORD_Q); // NaN voxels are transparent
     const __m256 use = _mm256_and_ps(live, number);
     samples += std::uint64_t(__builtin_popcount(unsigned(liveBits)));
@@ -440,20 +493,8 @@ __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants
     const __m256 x = _mm256_min_ps(_mm256_max_ps(_mm256_mul_ps(_mm256_sub_ps(value, low), scale), zero), last);
     const __m256i entry = _mm256_and_si256(_mm256_slli_epi32(_mm256_cvttps_epi32(_mm256_add_ps(x, half)), 2),
       _mm256_castps_si256(use));
-    // A table entry is 4 adjacent floats: 8 loads and a transpose beat 4
-    // gathers of 8.
-    alignas(32) std::int32_t e[8];
-    _mm256_store_si256(reinterpret_cast<__m256i*>(e), entry);
-#define RAYSUITE_PAIR(j) \
-  _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(table + e[j])), _mm_loadu_ps(table + e[j + 4]), 1)
-    const __m256 t0 = RAYSUITE_PAIR(0), t1 = RAYSUITE_PAIR(1), t2 = RAYSUITE_PAIR(2), t3 = RAYSUITE_PAIR(3);
-#undef RAYSUITE_PAIR
-    const __m256 u0 = _mm256_unpacklo_ps(t0, t1), u1 = _mm256_unpackhi_ps(t0, t1);
-    const __m256 u2 = _mm256_unpacklo_ps(t2, t3), u3 = _mm256_unpackhi_ps(t2, t3);
-    const __m256 tr = _mm256_shuffle_ps(u0, u2, _MM_SHUFFLE(1, 0, 1, 0));
-    const __m256 tg = _mm256_shuffle_ps(u0, u2, _MM_SHUFFLE(3, 2, 3, 2));
-    const __m256 tb = _mm256_shuffle_ps(u1, u3, _MM_SHUFFLE(1, 0, 1, 0));
-    const __m256 ta = _mm256_shuffle_ps(u1, u3, _MM_SHUFFLE(3, 2, 3, 2));
+    __m256 tr, tg, tb, ta;
+    TableRows(table, entry, tr, tg, tb, ta);
     const __m256 w = _mm256_and_ps(_mm256_sub_ps(one, va), use);
     vr = _mm256_fmadd_ps(w, tr, vr);
     vg = _mm256_fmadd_ps(w, tg, vg);
@@ -464,10 +505,10 @@ __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants
     const __m256 first = _mm256_and_ps(_mm256_and_ps(use, noDepth), _mm256_cmp_ps(ta, significant, _CMP_GE_OQ));
     if (const int firstBits = _mm256_movemask_ps(first))
     {
-      _mm256_store_si256(reinterpret_cast<__m256i*>(li), vi);
+      _mm256_store_si256(reinterpret_cast<__m256i*>(lanes.Index), vi);
       for (int j = 0; j < 8; ++j)
         if (firstBits & (1 << j))
-          ld[j] = float(double(rays[lray[j]].Ray.KBegin + li[j]) * dt);
+          lanes.Depth[j] = float(double(rays[lanes.Ray[j]].Ray.KBegin + lanes.Index[j]) * dt);
       noDepth = _mm256_andnot_ps(first, noDepth);
     }
     vi = _mm256_add_epi32(vi, _mm256_and_si256(oneI, inRange));
