@@ -73,6 +73,15 @@ struct vtkTaskVolumeMapper::Internals
   std::vector<std::size_t> BrickList;
   std::unique_ptr<BrickCache> Bricks;
 
+  /// Values, Volume, its macro cells and cuts for this input (rebuilt
+  /// when it, its chosen tuple values or the block size changed); true
+  /// when rebuilt. A null scalars: an empty piece.
+  bool UseVolume(vtkImageData* image, vtkDataArray* scalars, const TupleValues& tuples, vtkMTimeType stamp,
+    int blockSize);
+  /// Rgba and Depth (the covered rectangle's) drawn into the renderer's
+  /// tile at the rectangle; false when they could not be.
+  bool Draw(vtkRenderer* renderer, const raysuite::VtkView& view, const int rectangle[4]);
+
   /// The input is a brick file's preview: this rank's bricks (those of its
   /// piece of the preview), opened once. Throws on a bad file.
   BrickCache* OfflineBricks(vtkImageData* preview)
@@ -219,11 +228,190 @@ const char* TimesFile()
 }
 }
 
+namespace
+{
+/// The seconds of each part of the mapper's frame, for
+/// RAYSUITE_TASK_VOLUME_TIMES.
+struct FrameTimes
+{
+  Clock::time_point Start = Clock::now(), Prepared = Start, Tabled = Start, Rendered = Start, Converted = Start;
+  bool Rebuilt = false;
+
+  /// One JSON line into TimesFile(), if set.
+  void Report(std::uint64_t samples, int width, int height, bool leaping) const
+  {
+    if (!TimesFile())
+      return;
+    const Clock::time_point end = Clock::now();
+    if (FILE* f = std::fopen(TimesFile(), "a"))
+    {
+      std::fprintf(f,
+        "{\"frame\": %.6f, \"input\": %.6f, \"rebuilt\": %s, \"table\": %.6f, \"render\": %.6f, "
+        "\"convert\": %.6f, \"quad\": %.6f, \"samples\": %llu, \"width\": %d, \"height\": %d, "
+        "\"space_leaping\": %s}\n",
+        Seconds(Start, end), Seconds(Start, Prepared), Rebuilt ? "true" : "false", Seconds(Prepared, Tabled),
+        Seconds(Tabled, Rendered), Seconds(Rendered, Converted > Rendered ? Converted : Rendered),
+        Converted > Rendered ? Seconds(Converted, end) : 0.0, static_cast<unsigned long long>(samples), width,
+        height, leaping ? "true" : "false");
+      std::fclose(f);
+    }
+  }
+};
+
+/// The display's transfer functions as one table over the opacity range.
+TransferFunction TableOf(vtkVolumeProperty* property)
+{
+  vtkColorTransferFunction* color = property->GetRGBTransferFunction(0);
+  vtkPiecewiseFunction* opacity = property->GetScalarOpacity(0);
+  double range[2];
+  opacity->GetRange(range);
+  if (!(range[1] > range[0]))
+    range[1] = range[0] + 1;
+  std::vector<std::array<float, 4>> table(1024);
+  for (std::size_t i = 0; i < table.size(); ++i)
+  {
+    const double x = range[0] + (range[1] - range[0]) * double(i) / double(table.size() - 1);
+    double rgb[3];
+    color->GetColor(x, rgb);
+    table[i] = { float(rgb[0]), float(rgb[1]), float(rgb[2]), float(opacity->GetValue(x)) };
+  }
+  return TransferFunction(table, range[0], range[1], std::max(1e-9, property->GetScalarOpacityUnitDistance(0)));
+}
+
+/// The rectangle [x0, x1) x [y0, y1) of the picture's pixels that show
+/// something (a byte of opacity), rows in parallel (alpha only); false:
+/// transparent everywhere.
+bool CoveredRectangle(const VolumeImage& picture, int rectangle[4])
+{
+  struct Covered
+  {
+    int X0 = INT_MAX, X1 = INT_MIN, Y0 = INT_MAX, Y1 = INT_MIN;
+  };
+  const int width = picture.Width;
+  tbb::enumerable_thread_specific<Covered> covered;
+  // Alpha rounds to a byte above 0 from here (255 a + 0.5 >= 1).
+  const float visible = 0.5f / 255.f;
+  tbb::parallel_for(tbb::blocked_range<int>(0, picture.Height), [&](const tbb::blocked_range<int>& rows) {
+    Covered& mine = covered.local();
+    for (int y = rows.begin(); y < rows.end(); ++y)
+    {
+      const float* alpha = &picture.Rgba[4 * std::size_t(y) * std::size_t(width) + 3];
+      int first = 0, last = width - 1;
+      while (first < width && !(alpha[4 * std::size_t(first)] >= visible))
+        ++first;
+      if (first == width)
+        continue;
+      while (!(alpha[4 * std::size_t(last)] >= visible))
+        --last;
+      mine.X0 = std::min(mine.X0, first), mine.X1 = std::max(mine.X1, last + 1);
+      mine.Y0 = std::min(mine.Y0, y), mine.Y1 = std::max(mine.Y1, y + 1);
+    }
+  });
+  rectangle[0] = INT_MAX, rectangle[1] = INT_MIN, rectangle[2] = INT_MAX, rectangle[3] = INT_MIN;
+  for (const Covered& c : covered)
+    rectangle[0] = std::min(rectangle[0], c.X0), rectangle[1] = std::max(rectangle[1], c.X1),
+    rectangle[2] = std::min(rectangle[2], c.Y0), rectangle[3] = std::max(rectangle[3], c.Y1);
+  return rectangle[1] > rectangle[0] && rectangle[3] > rectangle[2];
+}
+
+/// The rectangle's bytes (premultiplied colour, rounded half up: the values
+/// are in [0, 1]) and window depths (of the first significant sample; 1
+/// where nothing was, or just before it when distributed, so that IceT's
+/// depth compositing keeps the faint colour), rows in parallel.
+void ConvertRectangle(const VolumeImage& picture, const int rectangle[4], const raysuite::VtkView& view,
+  bool distributed, std::vector<unsigned char>& rgba, std::vector<float>& depths)
+{
+  const raysuite::PixelCamera& camera = view.Camera;
+  const raysuite::PixelCamera::Frame frame = camera.MakeFrame();
+  const int width = picture.Width;
+  const int cw = rectangle[1] - rectangle[0], ch = rectangle[3] - rectangle[2];
+  const std::size_t pixels = std::size_t(cw) * std::size_t(ch);
+  rgba.resize(4 * pixels);
+  depths.resize(pixels);
+  tbb::parallel_for(tbb::blocked_range<int>(0, ch), [&](const tbb::blocked_range<int>& rows) {
+    for (int row = rows.begin(); row < rows.end(); ++row)
+      for (int col = 0; col < cw; ++col)
+      {
+        const int x = rectangle[0] + col, y = rectangle[2] + row;
+        const std::size_t p = std::size_t(y) * std::size_t(width) + std::size_t(x);
+        const std::size_t q = std::size_t(row) * std::size_t(cw) + std::size_t(col);
+        for (int c = 0; c < 4; ++c)
+          rgba[4 * q + std::size_t(c)] =
+            static_cast<unsigned char>(255.f * std::clamp(picture.Rgba[4 * p + std::size_t(c)], 0.f, 1.f) + 0.5f);
+        // Nothing significant: at the far plane, or (distributed) just before
+        // it, so that IceT's depth compositing keeps the faint colour.
+        float depth = distributed && rgba[4 * q + 3] > 0 ? 1.f - 1e-6f : 1.f;
+        if (picture.Depth[p] < INFINITY)
+        {
+          double o[3], d[3];
+          camera.Ray(frame, x, y, o, d);
+          const double point[3] = { o[0] + picture.Depth[p] * d[0], o[1] + picture.Depth[p] * d[1],
+            o[2] + picture.Depth[p] * d[2] };
+          depth = float(raysuite::WindowDepth(view.WorldToNdc, point));
+        }
+        depths[q] = depth;
+      }
+  });
+}
+} // namespace
+
+bool vtkTaskVolumeMapper::Internals::UseVolume(
+  vtkImageData* image, vtkDataArray* scalars, const TupleValues& tuples, vtkMTimeType stamp, int blockSize)
+{
+  if (stamp == Built && tuples == BuiltTuples && blockSize == BuiltBlockSize && !Cuts.empty())
+    return false;
+  Volume = ScalarVolume();
+  Values.clear();
+  if (scalars)
+  {
+    int dims[3], extent[6];
+    image->GetDimensions(dims);
+    image->GetExtent(extent);
+    Values.resize(std::size_t(image->GetNumberOfPoints()));
+    CopyTupleValues(scalars, tuples, Values.data());
+    double origin[3], spacing[3];
+    image->GetOrigin(origin);
+    image->GetSpacing(spacing);
+    for (int a = 0; a < 3; ++a)
+    {
+      // VTK's extents are global indices: the pieces of all ranks agree.
+      Volume.Dims[a] = dims[a];
+      Volume.Offset[a] = extent[2 * a];
+      Volume.Origin[a] = origin[a];
+      Volume.Spacing[a] = spacing[a];
+    }
+    Volume.Values = Values.data();
+  }
+  Cuts.clear();
+  Macro = std::make_unique<MacroCells>(Volume, 8);
+  if (blockSize == 0)
+    for (const std::int64_t size : AutomaticBlockSizes)
+      Cuts.push_back(std::make_unique<VolumeBlocks>(Volume, size));
+  else
+    Cuts.push_back(std::make_unique<VolumeBlocks>(Volume, blockSize));
+  Built = stamp;
+  BuiltTuples = tuples;
+  BuiltBlockSize = blockSize;
+  return true;
+}
+
+bool vtkTaskVolumeMapper::Internals::Draw(vtkRenderer* renderer, const raysuite::VtkView& view, const int rectangle[4])
+{
+  // The rectangle's picture over the rectangle alone: a viewport of its size
+  // where it lies in the renderer's (the quad covers its viewport).
+  auto* window = vtkOpenGLRenderWindow::SafeDownCast(renderer->GetRenderWindow());
+  if (!window)
+    return false;
+  const int cw = rectangle[1] - rectangle[0], ch = rectangle[3] - rectangle[2];
+  vtkOpenGLState* state = window->GetState();
+  vtkOpenGLState::ScopedglViewport viewport(state);
+  state->vtkglViewport(view.Origin[0] + rectangle[0], view.Origin[1] + rectangle[2], cw, ch);
+  return Quad.Draw(renderer, cw, ch, Rgba.data(), Depth.data());
+}
+
 void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
 {
-  const Clock::time_point start = Clock::now();
-  Clock::time_point prepared = start, tabled = start, rendered = start, converted = start;
-  bool rebuilt = false;
+  FrameTimes times;
   Internals& in = *this->Internal;
   const MPI_Comm world = this->Distributed ? ParaViewRanks() : MPI_COMM_NULL;
   if (world != MPI_COMM_NULL && !in.Ranks)
@@ -267,62 +455,11 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   if (!scalars && !offline && !distributed)
     return;
   const vtkMTimeType stamp = scalars ? std::max(image->GetMTime(), scalars->GetMTime()) : 0;
-  if (stamp != in.Built || tuples != in.BuiltTuples || this->BlockSize != in.BuiltBlockSize || in.Cuts.empty())
-  {
-    in.Volume = ScalarVolume();
-    in.Values.clear();
-    if (scalars)
-    {
-      int dims[3], extent[6];
-      image->GetDimensions(dims);
-      image->GetExtent(extent);
-      in.Values.resize(std::size_t(image->GetNumberOfPoints()));
-      CopyTupleValues(scalars, tuples, in.Values.data());
-      double origin[3], spacing[3];
-      image->GetOrigin(origin);
-      image->GetSpacing(spacing);
-      for (int a = 0; a < 3; ++a)
-      {
-        // VTK's extents are global indices: the pieces of all ranks agree.
-        in.Volume.Dims[a] = dims[a];
-        in.Volume.Offset[a] = extent[2 * a];
-        in.Volume.Origin[a] = origin[a];
-        in.Volume.Spacing[a] = spacing[a];
-      }
-      in.Volume.Values = in.Values.data();
-    }
-    in.Cuts.clear();
-    in.Macro = std::make_unique<MacroCells>(in.Volume, 8);
-    if (this->BlockSize == 0)
-      for (const std::int64_t size : AutomaticBlockSizes)
-        in.Cuts.push_back(std::make_unique<VolumeBlocks>(in.Volume, size));
-    else
-      in.Cuts.push_back(std::make_unique<VolumeBlocks>(in.Volume, this->BlockSize));
-    in.Built = stamp;
-    in.BuiltTuples = tuples;
-    in.BuiltBlockSize = this->BlockSize;
-    rebuilt = true;
-  }
-  prepared = Clock::now();
-
-  // The display's transfer functions as one table over the opacity range.
+  times.Rebuilt = in.UseVolume(image, scalars, tuples, stamp, this->BlockSize);
+  times.Prepared = Clock::now();
   vtkVolumeProperty* property = volume->GetProperty();
-  vtkColorTransferFunction* color = property->GetRGBTransferFunction(0);
-  vtkPiecewiseFunction* opacity = property->GetScalarOpacity(0);
-  double range[2];
-  opacity->GetRange(range);
-  if (!(range[1] > range[0]))
-    range[1] = range[0] + 1;
-  std::vector<std::array<float, 4>> table(1024);
-  for (std::size_t i = 0; i < table.size(); ++i)
-  {
-    const double x = range[0] + (range[1] - range[0]) * double(i) / double(table.size() - 1);
-    double rgb[3];
-    color->GetColor(x, rgb);
-    table[i] = { float(rgb[0]), float(rgb[1]), float(rgb[2]), float(opacity->GetValue(x)) };
-  }
-  const TransferFunction tf(table, range[0], range[1], std::max(1e-9, property->GetScalarOpacityUnitDistance(0)));
-  tabled = Clock::now();
+  const TransferFunction tf = TableOf(property);
+  times.Tabled = Clock::now();
 
   raysuite::VtkView view;
   if (!raysuite::ViewOf(renderer, view))
@@ -380,109 +517,24 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
     counters.RenderTasks, counters.RenderTasksCancelled, counters.Samples, counters.GradientEvaluations,
     counters.CompositeSteps, counters.BytesSent, counters.BlocksLoaded, counters.BytesRead };
   std::copy(work, work + NumberOfFrameCounters, this->FrameCounters);
-  rendered = Clock::now();
-  auto report = [&] {
-    if (!TimesFile())
-      return;
-    const Clock::time_point end = Clock::now();
-    if (FILE* f = std::fopen(TimesFile(), "a"))
-    {
-      std::fprintf(f,
-        "{\"frame\": %.6f, \"input\": %.6f, \"rebuilt\": %s, \"table\": %.6f, \"render\": %.6f, "
-        "\"convert\": %.6f, \"quad\": %.6f, \"samples\": %llu, \"width\": %d, \"height\": %d, "
-        "\"space_leaping\": %s}\n",
-        Seconds(start, end), Seconds(start, prepared), rebuilt ? "true" : "false", Seconds(prepared, tabled),
-        Seconds(tabled, rendered), Seconds(rendered, converted > rendered ? converted : rendered),
-        converted > rendered ? Seconds(converted, end) : 0.0, static_cast<unsigned long long>(counters.Samples),
-        width, height, options.Ray.Leap ? "true" : "false");
-      std::fclose(f);
-    }
-  };
+  times.Rendered = Clock::now();
+  auto report = [&] { times.Report(counters.Samples, width, height, options.Ray.Leap != nullptr); };
   if (picture.Rgba.empty())
     return report(); // another rank draws the picture
 
-  // Premultiplied colour in bytes; depth of the first significant sample in
-  // the window's depth range (1 where nothing was significant); only over
-  // the rectangle of the pixels that show something (a byte of opacity),
-  // and only that rectangle goes to the quad, drawn in a viewport of its own
-  // (a 1080p picture of a head covers some 40% of the window: the rest was
-  // converted and uploaded for nothing).
-  const raysuite::PixelCamera::Frame frame = camera.MakeFrame();
-  // 1. The rectangle, rows in parallel (alpha only).
-  struct Covered
+  // Premultiplied colour in bytes and window depths only over the rectangle
+  // of the pixels that show something, and only that rectangle goes to the
+  // quad, drawn in a viewport of its own (a 1080p picture of a head covers
+  // some 40% of the window: the rest was converted and uploaded for nothing).
+  int rectangle[4];
+  if (!CoveredRectangle(picture, rectangle))
   {
-    int X0 = INT_MAX, X1 = INT_MIN, Y0 = INT_MAX, Y1 = INT_MIN;
-  };
-  tbb::enumerable_thread_specific<Covered> covered;
-  // Alpha rounds to a byte above 0 from here (255 a + 0.5 >= 1).
-  const float visible = 0.5f / 255.f;
-  tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& rows) {
-    Covered& mine = covered.local();
-    for (int y = rows.begin(); y < rows.end(); ++y)
-    {
-      const float* alpha = &picture.Rgba[4 * std::size_t(y) * std::size_t(width) + 3];
-      int first = 0, last = width - 1;
-      while (first < width && !(alpha[4 * std::size_t(first)] >= visible))
-        ++first;
-      if (first == width)
-        continue;
-      while (!(alpha[4 * std::size_t(last)] >= visible))
-        --last;
-      mine.X0 = std::min(mine.X0, first), mine.X1 = std::max(mine.X1, last + 1);
-      mine.Y0 = std::min(mine.Y0, y), mine.Y1 = std::max(mine.Y1, y + 1);
-    }
-  });
-  int rectangle[4] = { INT_MAX, INT_MIN, INT_MAX, INT_MIN };
-  for (const Covered& c : covered)
-    rectangle[0] = std::min(rectangle[0], c.X0), rectangle[1] = std::max(rectangle[1], c.X1),
-    rectangle[2] = std::min(rectangle[2], c.Y0), rectangle[3] = std::max(rectangle[3], c.Y1);
-  if (rectangle[1] <= rectangle[0] || rectangle[3] <= rectangle[2])
-  {
-    converted = Clock::now();
+    times.Converted = Clock::now();
     return report(); // transparent everywhere: nothing to draw
   }
-  // 2. Bytes and depths of the rectangle, rows in parallel. Colour rounds
-  // half up (the values are in [0, 1]).
-  const int cw = rectangle[1] - rectangle[0], ch = rectangle[3] - rectangle[2];
-  const std::size_t pixels = std::size_t(cw) * std::size_t(ch);
-  in.Rgba.resize(4 * pixels);
-  in.Depth.resize(pixels);
-  tbb::parallel_for(tbb::blocked_range<int>(0, ch), [&](const tbb::blocked_range<int>& rows) {
-    for (int row = rows.begin(); row < rows.end(); ++row)
-      for (int col = 0; col < cw; ++col)
-      {
-        const int x = rectangle[0] + col, y = rectangle[2] + row;
-        const std::size_t p = std::size_t(y) * std::size_t(width) + std::size_t(x);
-        const std::size_t q = std::size_t(row) * std::size_t(cw) + std::size_t(col);
-        for (int c = 0; c < 4; ++c)
-          in.Rgba[4 * q + std::size_t(c)] =
-            static_cast<unsigned char>(255.f * std::clamp(picture.Rgba[4 * p + std::size_t(c)], 0.f, 1.f) + 0.5f);
-        // Nothing significant: at the far plane, or (distributed) just before
-        // it, so that IceT's depth compositing keeps the faint colour.
-        float depth = distributed && in.Rgba[4 * q + 3] > 0 ? 1.f - 1e-6f : 1.f;
-        if (picture.Depth[p] < INFINITY)
-        {
-          double o[3], d[3];
-          camera.Ray(frame, x, y, o, d);
-          const double point[3] = { o[0] + picture.Depth[p] * d[0], o[1] + picture.Depth[p] * d[1],
-            o[2] + picture.Depth[p] * d[2] };
-          depth = float(raysuite::WindowDepth(view.WorldToNdc, point));
-        }
-        in.Depth[q] = depth;
-      }
-  });
-  converted = Clock::now();
-  // The rectangle's picture over the rectangle alone: a viewport of its size
-  // where it lies in the renderer's (the quad covers its viewport).
-  bool drawn = false;
-  if (auto* window = vtkOpenGLRenderWindow::SafeDownCast(renderer->GetRenderWindow()))
-  {
-    vtkOpenGLState* state = window->GetState();
-    vtkOpenGLState::ScopedglViewport viewport(state);
-    state->vtkglViewport(view.Origin[0] + rectangle[0], view.Origin[1] + rectangle[2], cw, ch);
-    drawn = in.Quad.Draw(renderer, cw, ch, in.Rgba.data(), in.Depth.data());
-  }
-  if (!drawn)
+  ConvertRectangle(picture, rectangle, view, distributed, in.Rgba, in.Depth);
+  times.Converted = Clock::now();
+  if (!in.Draw(renderer, view, rectangle))
     vtkErrorMacro("Task Volume: the compositing shader did not compile.");
   report();
 }
