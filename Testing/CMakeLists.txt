@@ -129,6 +129,10 @@ raysuite_add_python_test(tools.RunBenchmarks LABELS tools
   COMMAND ${RAYSUITE_PYTHON} "${tools}/test_run_benchmarks.py")
 raysuite_add_python_test(tools.TaskVolumeScalingRatios LABELS tools
   COMMAND ${RAYSUITE_PYTHON} "${tools}/test_task_volume_scaling_ratios.py")
+# No function in a Core/ folder over 150 lines (issue 26): the cores read as
+# named phases with explicit inputs and outputs.
+raysuite_add_python_test(tools.FunctionLength LABELS tools
+  COMMAND ${RAYSUITE_PYTHON} "${tools}/check_function_length.py" --max 150 "${PROJECT_SOURCE_DIR}")
 raysuite_add_python_test(data.Generators LABELS data
   COMMAND ${RAYSUITE_PYTHON} "${PROJECT_SOURCE_DIR}/Data/test_generators.py"
     --workdir "${CMAKE_CURRENT_BINARY_DIR}/work/data.Generators")
