@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "ScreenTileBins.h"
 
+#include "PixelCamera.h"
+
 #include "FluidSurfaceRayCaster.h"
 
 #include <Eigen/Dense>
@@ -117,6 +119,21 @@ bool ScreenTileBins::Build(const FluidSurfaceRayCaster& caster, const double wor
   {
     return false;
   }
+  if (!this->LocateViewer(worldToNdc))
+  {
+    return false;
+  }
+  this->BinKernels(caster, worldToNdc, width, height);
+  if (!this->SortVisible() || !this->FillTiles(width, height, tileSize))
+  {
+    return false;
+  }
+  this->Valid = true;
+  return true;
+}
+
+bool ScreenTileBins::LocateViewer(const double worldToNdc[16])
+{
   const Eigen::Matrix4d m = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(worldToNdc);
   // A parallel projection keeps w = 1 (bottom row 0 0 0 1); otherwise all
   // rays meet at the eye, the point that maps to w = 0, x = y = 0.
@@ -145,12 +162,14 @@ bool ScreenTileBins::Build(const FluidSurfaceRayCaster& caster, const double wor
       this->Direction[a] = h(a) / n;
     }
   }
-  if (!std::all_of(this->Eye, this->Eye + 3, [](double v) { return std::isfinite(v); }) ||
-    !std::all_of(this->Direction, this->Direction + 3, [](double v) { return std::isfinite(v); }))
-  {
-    return false;
-  }
+  return std::all_of(this->Eye, this->Eye + 3, [](double v) { return std::isfinite(v); }) &&
+    std::all_of(this->Direction, this->Direction + 3, [](double v) { return std::isfinite(v); });
+}
 
+void ScreenTileBins::BinKernels(const FluidSurfaceRayCaster& caster, const double worldToNdc[16], int width,
+  int height)
+{
+  const Eigen::Matrix4d m = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(worldToNdc);
   const std::size_t n = caster.GetNumberOfKernels();
   std::vector<Binned>& binned = this->Binning;
   binned.assign(n, Binned{});
@@ -191,11 +210,11 @@ bool ScreenTileBins::Build(const FluidSurfaceRayCaster& caster, const double wor
         b.Y1 = height - 1;
         continue;
       }
-      // Pixel i's ray goes through x = 2 (i + 0.5) / width - 1: the pixels
+      // Pixel i's ray goes through its centre, PixelCenterNdc(i): the pixels
       // whose centres fall in the rectangle, give or take far more than the
       // rounding of either side.
-      auto first = [](double v, int size) { return std::ceil((v + 1.0) * 0.5 * size - 0.5 - 1e-3); };
-      auto last = [](double v, int size) { return std::floor((v + 1.0) * 0.5 * size - 0.5 + 1e-3); };
+      auto first = [](double v, int size) { return std::ceil(NdcToPixel(v, size) - 0.5 - 1e-3); };
+      auto last = [](double v, int size) { return std::floor(NdcToPixel(v, size) - 0.5 + 1e-3); };
       const double i0 = std::max(0.0, first(x0, width)), i1 = std::min(double(width - 1), last(x1, width));
       const double j0 = std::max(0.0, first(y0, height)), j1 = std::min(double(height - 1), last(y1, height));
       if (i0 <= i1 && j0 <= j1)
@@ -207,7 +226,12 @@ bool ScreenTileBins::Build(const FluidSurfaceRayCaster& caster, const double wor
       }
     }
   });
+}
 
+bool ScreenTileBins::SortVisible()
+{
+  const std::vector<Binned>& binned = this->Binning;
+  const std::size_t n = binned.size();
   // Front to back over the visible kernels, keys relative to the nearest;
   // ties in kernel order, so the lists are the same whatever the threads did.
   std::size_t straddling = 0, visible = 0;
@@ -240,7 +264,12 @@ bool ScreenTileBins::Build(const FluidSurfaceRayCaster& caster, const double wor
   }
   tbb::parallel_sort(order.begin(), order.end(),
     [](const Entry& p, const Entry& q) { return p.Key < q.Key || (p.Key == q.Key && p.Kernel < q.Kernel); });
+  return true;
+}
 
+bool ScreenTileBins::FillTiles(int width, int height, int tileSize)
+{
+  const std::vector<Entry>& order = this->Order;
   this->TileSize = tileSize;
   this->TilesX = (width + tileSize - 1) / tileSize;
   this->TilesY = (height + tileSize - 1) / tileSize;
@@ -285,7 +314,6 @@ bool ScreenTileBins::Build(const FluidSurfaceRayCaster& caster, const double wor
   cursor.assign(this->Offsets.begin(), this->Offsets.end() - 1);
   Entry* entries = this->Entries.get();
   byBands([&](std::size_t t, const Entry& e) { entries[cursor[t]++] = e; });
-  this->Valid = true;
   return true;
 }
 

@@ -182,42 +182,19 @@ struct BlockRay
 
 #ifdef RAYSUITE_X86
 /// Rays of the 4 pixels x..x+3 of row y and their interval in the box
-/// [low, high): VolumeCamera::Ray and the slab test of the scalar setup,
-/// operation for operation in the same order (no fused multiply-add), so
-/// the intervals are the scalar ones to the bit and neighbouring blocks
-/// still split every ray exactly. false: a direction component is 0 in
-/// some lane (the scalar setup handles that case).
-__attribute__((target("avx2"))) bool RaysOf4(const VolumeCamera& camera, const VolumeCamera::Frame& f, int x,
+/// [low, high): PixelCamera::RaysOf4 (PixelCamera::Ray's bits) and the slab
+/// test of the scalar setup, operation for operation in the same order (no
+/// fused multiply-add), so the intervals are the scalar ones to the bit and
+/// neighbouring blocks still split every ray exactly. false: a direction
+/// component is 0 in some lane (the scalar setup handles that case).
+__attribute__((target("avx2"))) bool RaysOf4(const PixelCamera& camera, const PixelCamera::Frame& f, int x,
   int y, const double low[3], const double high[3], double o[3][4], double d[3][4], double t0[4], double t1[4])
 {
-  const __m256d px = _mm256_add_pd(_mm256_set_pd(x + 3, x + 2, x + 1, x), _mm256_set1_pd(0.5));
-  const __m256d u = _mm256_mul_pd(
-    _mm256_mul_pd(_mm256_add_pd(_mm256_sub_pd(_mm256_mul_pd(px, _mm256_set1_pd(f.PixelWidth)), _mm256_set1_pd(1.0)),
-                    _mm256_set1_pd(f.CenterU)),
-      _mm256_set1_pd(f.HalfHeight)),
-    _mm256_set1_pd(f.Aspect));
-  const double v = ((y + 0.5) * f.PixelHeight - 1 + f.CenterV) * f.HalfHeight;
-  __m256d vo[3], vd[3], n = _mm256_setzero_pd();
-  for (int a = 0; a < 3; ++a)
-  {
-    const __m256d across = _mm256_mul_pd(u, _mm256_set1_pd(f.Right[a]));
-    if (camera.Parallel)
-    {
-      vo[a] = _mm256_add_pd(_mm256_add_pd(_mm256_set1_pd(camera.Position[a]), across), _mm256_set1_pd(v * f.Up[a]));
-      vd[a] = _mm256_set1_pd(f.Forward[a]);
-    }
-    else
-    {
-      vo[a] = _mm256_set1_pd(camera.Position[a]);
-      vd[a] = _mm256_add_pd(_mm256_add_pd(_mm256_set1_pd(f.Forward[a]), across), _mm256_set1_pd(v * f.Up[a]));
-    }
-    n = _mm256_add_pd(n, _mm256_mul_pd(vd[a], vd[a]));
-  }
-  n = _mm256_div_pd(_mm256_set1_pd(1.0), _mm256_sqrt_pd(n));
+  __m256d vo[3], vd[3];
+  camera.RaysOf4(f, x, y, vo, vd);
   __m256d vt0 = _mm256_setzero_pd(), vt1 = _mm256_set1_pd(INFINITY);
   for (int a = 0; a < 3; ++a)
   {
-    vd[a] = _mm256_mul_pd(vd[a], n);
     if (_mm256_movemask_pd(_mm256_cmp_pd(vd[a], _mm256_setzero_pd(), _CMP_EQ_OQ)))
       return false;
     const __m256d inverse = _mm256_div_pd(_mm256_set1_pd(1.0), vd[a]);
@@ -244,6 +221,167 @@ struct StreamedRay
   std::uint32_t Segment = 0, Segments = 0;
 };
 
+/// The 8 lanes of MarchStream: each lane's ray (its index in the stream,
+/// -1: none), its sample index and count, colour, depth and stop opacity,
+/// spilled here only when a lane changes rays.
+struct StreamLanes
+{
+  alignas(32) float Q0[3][8] = {}, Step[3][8] = {}, R[8] = {}, G[8] = {}, B[8] = {}, A[8] = {}, Depth[8] = {},
+                    Stop[8] = {};
+  alignas(32) std::int32_t Index[8] = {}, Count[8] = {};
+  std::int64_t Ray[8];
+  std::uint32_t Run[8] = {}, RunEnd[8] = {}; // a lane's run and the end of its ray's runs
+  std::size_t Next = 0;                      ///< the stream's next ray
+
+  /// Lane j takes the stream's next ray that is not opaque already.
+  void Load(int j, const StreamedRay* rays, std::size_t n, const VolumeBlocks::Block& block, const TileImage& tile,
+    bool blank, const std::int32_t* runs)
+  {
+    Ray[j] = -1;
+    Count[j] = 0;
+    Index[j] = 0;
+    while (Next < n)
+    {
+      const StreamedRay& sr = rays[Next];
+      const std::size_t p = sr.Pixel;
+      if (blank)
+        R[j] = G[j] = B[j] = A[j] = 0.f, Depth[j] = INFINITY;
+      else
+        R[j] = tile.Rgba[4 * p], G[j] = tile.Rgba[4 * p + 1], B[j] = tile.Rgba[4 * p + 2], A[j] = tile.Rgba[4 * p + 3],
+        Depth[j] = tile.Depth[p];
+      Ray[j] = std::int64_t(Next++);
+      Stop[j] = sr.Ray.Stop;
+      if (!(A[j] < Stop[j]))
+      {
+        // Opaque already: nothing to add (the scalar march takes no sample).
+        Ray[j] = -1;
+        continue;
+      }
+      Count[j] = std::int32_t(sr.Ray.KEnd - sr.Ray.KBegin);
+      Run[j] = RunEnd[j] = 0;
+      if (sr.Segments)
+      {
+        Run[j] = sr.Segment, RunEnd[j] = sr.Segment + sr.Segments;
+        Index[j] = runs[2 * Run[j]], Count[j] = runs[2 * Run[j] + 1];
+      }
+      for (int d = 0; d < 3; ++d)
+      {
+        Q0[d][j] = float(sr.Ray.R.Start[d] - double(block.Cell0[d]));
+        Step[d][j] = float(sr.Ray.R.Step[d]);
+      }
+      return;
+    }
+  }
+
+  /// Lane j's result into its ray's pixel.
+  void Store(int j, const StreamedRay* rays, TileImage& tile) const
+  {
+    if (Ray[j] < 0)
+      return;
+    const std::size_t p = rays[Ray[j]].Pixel;
+    tile.Rgba[4 * p] = R[j], tile.Rgba[4 * p + 1] = G[j], tile.Rgba[4 * p + 2] = B[j], tile.Rgba[4 * p + 3] = A[j];
+    tile.Depth[p] = Depth[j];
+  }
+
+  /// The lanes not in liveBits: their ray's next run (space leaping: same
+  /// lane, same colour, the samples between skipped), or their result out
+  /// and the stream's next ray in. false: no lane has a ray any more.
+  bool Refill(int liveBits, const StreamedRay* rays, std::size_t n, const VolumeBlocks::Block& block,
+    TileImage& tile, bool blank, const std::int32_t* runs)
+  {
+    bool any = false;
+    for (int j = 0; j < 8; ++j)
+      if (!(liveBits & (1 << j)))
+      {
+        if (Ray[j] >= 0 && A[j] < Stop[j] && Run[j] + 1 < RunEnd[j])
+        {
+          ++Run[j];
+          Index[j] = runs[2 * Run[j]], Count[j] = runs[2 * Run[j] + 1];
+          any = true;
+          continue;
+        }
+        Store(j, rays, tile);
+        Load(j, rays, n, block, tile, blank, runs);
+        any = any || Ray[j] >= 0;
+      }
+    return liveBits || any;
+  }
+};
+
+/// The 8 corners of each lane's cell (index: of its first corner, relative
+/// to base). pairs: x-neighbours are adjacent, so per lane two 8-byte loads
+/// give the four corners of a cell face, and a transpose makes 4 vectors of
+/// 8 lanes (cheaper than 8 gathers of 8); else gathers.
+__attribute__((target("avx2,fma"), always_inline)) inline void Corners(const float* base, __m256i index, bool pairs,
+  std::int64_t rowStep, std::int64_t sliceStep, const __m256i s[7], __m256 v[8])
+{
+  if (pairs)
+  {
+    alignas(32) std::int32_t ix[8];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(ix), index);
+#define RAYSUITE_FACE(j, dz)                                                                        \
+  _mm_loadh_pi(_mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(base + ix[j] + (dz)))),    \
+    reinterpret_cast<const __m64*>(base + ix[j] + (dz) + rowStep))
+#define RAYSUITE_LANES(j, dz) _mm256_insertf128_ps(_mm256_castps128_ps256(RAYSUITE_FACE(j, dz)), RAYSUITE_FACE(j + 4, dz), 1)
+#define RAYSUITE_TRANSPOSE(dz, a, b, e, f)                                                          \
+  do                                                                                                \
+  {                                                                                                 \
+    const __m256 w0 = RAYSUITE_LANES(0, dz), w1 = RAYSUITE_LANES(1, dz);                            \
+    const __m256 w2 = RAYSUITE_LANES(2, dz), w3 = RAYSUITE_LANES(3, dz);                            \
+    const __m256 x0 = _mm256_unpacklo_ps(w0, w1), x1 = _mm256_unpackhi_ps(w0, w1);                  \
+    const __m256 x2 = _mm256_unpacklo_ps(w2, w3), x3 = _mm256_unpackhi_ps(w2, w3);                  \
+    a = _mm256_shuffle_ps(x0, x2, _MM_SHUFFLE(1, 0, 1, 0));                                         \
+    b = _mm256_shuffle_ps(x0, x2, _MM_SHUFFLE(3, 2, 3, 2));                                         \
+    e = _mm256_shuffle_ps(x1, x3, _MM_SHUFFLE(1, 0, 1, 0));                                         \
+    f = _mm256_shuffle_ps(x1, x3, _MM_SHUFFLE(3, 2, 3, 2));                                         \
+  } while (false)
+    // v: 000, 100, 010, 110, 001, 101, 011, 111
+    RAYSUITE_TRANSPOSE(0, v[0], v[1], v[2], v[3]);
+    RAYSUITE_TRANSPOSE(sliceStep, v[4], v[5], v[6], v[7]);
+#undef RAYSUITE_TRANSPOSE
+#undef RAYSUITE_LANES
+#undef RAYSUITE_FACE
+    return;
+  }
+  // s: the offsets of corners 100, 010, 110, 001, 101, 011, 111
+  v[0] = _mm256_i32gather_ps(base, index, 4);
+  for (int c = 0; c < 7; ++c)
+    v[c + 1] = _mm256_i32gather_ps(base, _mm256_add_epi32(index, s[c]), 4);
+}
+
+/// The premultiplied table entries (entry: 4 times the row, per lane) as
+/// r, g, b, a vectors: a row is 4 adjacent floats, so 8 loads and a
+/// transpose beat 4 gathers of 8.
+__attribute__((target("avx2,fma"), always_inline)) inline void TableRows(
+  const float* table, __m256i entry, __m256& tr, __m256& tg, __m256& tb, __m256& ta)
+{
+  alignas(32) std::int32_t e[8];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(e), entry);
+#define RAYSUITE_PAIR(j) \
+  _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(table + e[j])), _mm_loadu_ps(table + e[j + 4]), 1)
+  const __m256 t0 = RAYSUITE_PAIR(0), t1 = RAYSUITE_PAIR(1), t2 = RAYSUITE_PAIR(2), t3 = RAYSUITE_PAIR(3);
+#undef RAYSUITE_PAIR
+  const __m256 u0 = _mm256_unpacklo_ps(t0, t1), u1 = _mm256_unpackhi_ps(t0, t1);
+  const __m256 u2 = _mm256_unpacklo_ps(t2, t3), u3 = _mm256_unpackhi_ps(t2, t3);
+  tr = _mm256_shuffle_ps(u0, u2, _MM_SHUFFLE(1, 0, 1, 0));
+  tg = _mm256_shuffle_ps(u0, u2, _MM_SHUFFLE(3, 2, 3, 2));
+  tb = _mm256_shuffle_ps(u1, u3, _MM_SHUFFLE(1, 0, 1, 0));
+  ta = _mm256_shuffle_ps(u1, u3, _MM_SHUFFLE(3, 2, 3, 2));
+}
+
+/// Trilinear interpolation of the 8 corners at the lanes' cell
+/// coordinates l.
+__attribute__((target("avx2,fma"), always_inline)) inline __m256 Trilinear(const __m256 v[8], const __m256 l[3])
+{
+  const __m256 f00 = _mm256_fmadd_ps(l[0], _mm256_sub_ps(v[1], v[0]), v[0]);
+  const __m256 f10 = _mm256_fmadd_ps(l[0], _mm256_sub_ps(v[3], v[2]), v[2]);
+  const __m256 f01 = _mm256_fmadd_ps(l[0], _mm256_sub_ps(v[5], v[4]), v[4]);
+  const __m256 f11 = _mm256_fmadd_ps(l[0], _mm256_sub_ps(v[7], v[6]), v[6]);
+  const __m256 f0 = _mm256_fmadd_ps(l[1], _mm256_sub_ps(f10, f00), f00);
+  const __m256 f1 = _mm256_fmadd_ps(l[1], _mm256_sub_ps(f11, f01), f01);
+  return _mm256_fmadd_ps(l[2], _mm256_sub_ps(f1, f0), f0);
+}
+
 /// March<false> for a stream of rays, 8 lanes with AVX2: once half the
 /// lanes' rays are done (no samples left, or opaque) those lanes take the
 /// stream's next rays, so the lanes stay busy however the rays' lengths
@@ -264,58 +402,9 @@ __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants
     cellLast[d] = std::min(block.Cell1[d], c.Cells[d]) - 1;
     cellBase += block.Cell0[d] * c.Stride[d];
   }
-  // Lane state, spilled here only when a lane changes rays.
-  alignas(32) float q0[3][8] = {}, step[3][8] = {}, lr[8] = {}, lg[8] = {}, lb[8] = {}, la[8] = {}, ld[8] = {},
-                    lstop[8] = {};
-  alignas(32) std::int32_t li[8] = {}, lcount[8] = {};
-  std::int64_t lray[8];
-  std::uint32_t lrun[8] = {}, lrunEnd[8] = {}; // a lane's run and the end of its ray's runs
-  std::size_t next = 0;
-  auto load = [&](int j) {
-    lray[j] = -1;
-    lcount[j] = 0;
-    li[j] = 0;
-    while (next < n)
-    {
-      const StreamedRay& sr = rays[next];
-      const std::size_t p = sr.Pixel;
-      if (blank)
-        lr[j] = lg[j] = lb[j] = la[j] = 0.f, ld[j] = INFINITY;
-      else
-        lr[j] = tile.Rgba[4 * p], lg[j] = tile.Rgba[4 * p + 1], lb[j] = tile.Rgba[4 * p + 2],
-        la[j] = tile.Rgba[4 * p + 3], ld[j] = tile.Depth[p];
-      lray[j] = std::int64_t(next++);
-      lstop[j] = sr.Ray.Stop;
-      if (!(la[j] < lstop[j]))
-      {
-        // Opaque already: nothing to add (the scalar march takes no sample).
-        lray[j] = -1;
-        continue;
-      }
-      lcount[j] = std::int32_t(sr.Ray.KEnd - sr.Ray.KBegin);
-      lrun[j] = lrunEnd[j] = 0;
-      if (sr.Segments)
-      {
-        lrun[j] = sr.Segment, lrunEnd[j] = sr.Segment + sr.Segments;
-        li[j] = runs[2 * lrun[j]], lcount[j] = runs[2 * lrun[j] + 1];
-      }
-      for (int d = 0; d < 3; ++d)
-      {
-        q0[d][j] = float(sr.Ray.R.Start[d] - double(block.Cell0[d]));
-        step[d][j] = float(sr.Ray.R.Step[d]);
-      }
-      return;
-    }
-  };
-  auto store = [&](int j) {
-    if (lray[j] < 0)
-      return;
-    const std::size_t p = rays[lray[j]].Pixel;
-    tile.Rgba[4 * p] = lr[j], tile.Rgba[4 * p + 1] = lg[j], tile.Rgba[4 * p + 2] = lb[j], tile.Rgba[4 * p + 3] = la[j];
-    tile.Depth[p] = ld[j];
-  };
+  StreamLanes lanes;
   for (int j = 0; j < 8; ++j)
-    load(j);
+    lanes.Load(j, rays, n, block, tile, blank, runs);
 
   __m256 vhigh[3], vlastf[3], vflat[3];
   __m256i vstride[3];
@@ -334,8 +423,9 @@ __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants
   const bool pairs = c.Step[0] == 1;
   const __m256i s0 = _mm256_set1_epi32(std::int32_t(c.Step[0])), s1 = _mm256_set1_epi32(std::int32_t(c.Step[1])),
                 s2 = _mm256_set1_epi32(std::int32_t(c.Step[2]));
-  const __m256i s10 = _mm256_add_epi32(s1, s0), s20 = _mm256_add_epi32(s2, s0), s21 = _mm256_add_epi32(s2, s1),
-                s210 = _mm256_add_epi32(s21, s0);
+  const __m256i s21 = _mm256_add_epi32(s2, s1);
+  const __m256i corner[7] = { s0, s1, _mm256_add_epi32(s1, s0), s2, _mm256_add_epi32(s2, s0), s21,
+    _mm256_add_epi32(s21, s0) };
   const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.f), half = _mm256_set1_ps(0.5f);
   const __m256 low = _mm256_set1_ps(c.TableLow), scale = _mm256_set1_ps(c.TableScale);
   const __m256 last = _mm256_set1_ps(float(c.TableLast));
@@ -348,12 +438,13 @@ __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants
   do                                                                                                \
   {                                                                                                 \
     for (int d = 0; d < 3; ++d)                                                                     \
-      vq0[d] = _mm256_load_ps(q0[d]), vstep[d] = _mm256_load_ps(step[d]);                           \
-    vr = _mm256_load_ps(lr), vg = _mm256_load_ps(lg), vb = _mm256_load_ps(lb), va = _mm256_load_ps(la); \
-    vstop = _mm256_load_ps(lstop);                                                                  \
-    noDepth = _mm256_cmp_ps(_mm256_load_ps(ld), _mm256_set1_ps(INFINITY), _CMP_NLT_UQ);           \
-    vi = _mm256_load_si256(reinterpret_cast<const __m256i*>(li));                                   \
-    vcount = _mm256_load_si256(reinterpret_cast<const __m256i*>(lcount));                           \
+      vq0[d] = _mm256_load_ps(lanes.Q0[d]), vstep[d] = _mm256_load_ps(lanes.Step[d]);               \
+    vr = _mm256_load_ps(lanes.R), vg = _mm256_load_ps(lanes.G), vb = _mm256_load_ps(lanes.B);        \
+    va = _mm256_load_ps(lanes.A);                                                                   \
+    vstop = _mm256_load_ps(lanes.Stop);                                                             \
+    noDepth = _mm256_cmp_ps(_mm256_load_ps(lanes.Depth), _mm256_set1_ps(INFINITY), _CMP_NLT_UQ);    \
+    vi = _mm256_load_si256(reinterpret_cast<const __m256i*>(lanes.Index));                          \
+    vcount = _mm256_load_si256(reinterpret_cast<const __m256i*>(lanes.Count));                      \
   } while (false)
   RAYSUITE_RELOAD();
   for (;;)
@@ -369,26 +460,10 @@ __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants
     if (__builtin_popcount(unsigned(liveBits)) <= 4)
     {
       // Lanes done: their ray's result out, the stream's next ray in.
-      _mm256_store_ps(lr, vr), _mm256_store_ps(lg, vg), _mm256_store_ps(lb, vb), _mm256_store_ps(la, va);
-      _mm256_store_si256(reinterpret_cast<__m256i*>(li), vi);
-      bool any = false;
-      for (int j = 0; j < 8; ++j)
-        if (!(liveBits & (1 << j)))
-        {
-          if (lray[j] >= 0 && la[j] < lstop[j] && lrun[j] + 1 < lrunEnd[j])
-          {
-            // The ray's next run of samples (space leaping): same lane,
-            // same colour, the samples between skipped.
-            ++lrun[j];
-            li[j] = runs[2 * lrun[j]], lcount[j] = runs[2 * lrun[j] + 1];
-            any = true;
-            continue;
-          }
-          store(j);
-          load(j);
-          any = any || lray[j] >= 0;
-        }
-      if (!liveBits && !any)
+      _mm256_store_ps(lanes.R, vr), _mm256_store_ps(lanes.G, vg), _mm256_store_ps(lanes.B, vb),
+        _mm256_store_ps(lanes.A, va);
+      _mm256_store_si256(reinterpret_cast<__m256i*>(lanes.Index), vi);
+      if (!lanes.Refill(liveBits, rays, n, block, tile, blank, runs))
         break;
       RAYSUITE_RELOAD();
       inRange = _mm256_cmpgt_epi32(vcount, vi);
@@ -408,54 +483,9 @@ __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants
     // Lanes past their ray's end read the block's first vertex (always
     // valid); saturated lanes go on reading their own ray's samples.
     index = _mm256_and_si256(index, inRange);
-    __m256 v000, v100, v010, v110, v001, v101, v011, v111;
-    if (pairs)
-    {
-      // x-neighbours are adjacent: per lane two 8-byte loads give the four
-      // corners of a cell face, and a transpose makes 4 vectors of 8 lanes
-      // (cheaper than 8 gathers of 8).
-      alignas(32) std::int32_t ix[8];
-      _mm256_store_si256(reinterpret_cast<__m256i*>(ix), index);
-#define RAYSUITE_FACE(j, dz)                                                                        \
-  _mm_loadh_pi(_mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(base + ix[j] + (dz)))),    \
-    reinterpret_cast<const __m64*>(base + ix[j] + (dz) + rowStep))
-#define RAYSUITE_LANES(j, dz) _mm256_insertf128_ps(_mm256_castps128_ps256(RAYSUITE_FACE(j, dz)), RAYSUITE_FACE(j + 4, dz), 1)
-#define RAYSUITE_TRANSPOSE(dz, a, b, e, f)                                                          \
-  do                                                                                                \
-  {                                                                                                 \
-    const __m256 w0 = RAYSUITE_LANES(0, dz), w1 = RAYSUITE_LANES(1, dz);                            \
-    const __m256 w2 = RAYSUITE_LANES(2, dz), w3 = RAYSUITE_LANES(3, dz);                            \
-    const __m256 x0 = _mm256_unpacklo_ps(w0, w1), x1 = _mm256_unpackhi_ps(w0, w1);                  \
-    const __m256 x2 = _mm256_unpacklo_ps(w2, w3), x3 = _mm256_unpackhi_ps(w2, w3);                  \
-    a = _mm256_shuffle_ps(x0, x2, _MM_SHUFFLE(1, 0, 1, 0));                                         \
-    b = _mm256_shuffle_ps(x0, x2, _MM_SHUFFLE(3, 2, 3, 2));                                         \
-    e = _mm256_shuffle_ps(x1, x3, _MM_SHUFFLE(1, 0, 1, 0));                                         \
-    f = _mm256_shuffle_ps(x1, x3, _MM_SHUFFLE(3, 2, 3, 2));                                         \
-  } while (false)
-      RAYSUITE_TRANSPOSE(0, v000, v100, v010, v110);
-      RAYSUITE_TRANSPOSE(sliceStep, v001, v101, v011, v111);
-#undef RAYSUITE_TRANSPOSE
-#undef RAYSUITE_LANES
-#undef RAYSUITE_FACE
-    }
-    else
-    {
-      v000 = _mm256_i32gather_ps(base, index, 4);
-      v100 = _mm256_i32gather_ps(base, _mm256_add_epi32(index, s0), 4);
-      v010 = _mm256_i32gather_ps(base, _mm256_add_epi32(index, s1), 4);
-      v110 = _mm256_i32gather_ps(base, _mm256_add_epi32(index, s10), 4);
-      v001 = _mm256_i32gather_ps(base, _mm256_add_epi32(index, s2), 4);
-      v101 = _mm256_i32gather_ps(base, _mm256_add_epi32(index, s20), 4);
-      v011 = _mm256_i32gather_ps(base, _mm256_add_epi32(index, s21), 4);
-      v111 = _mm256_i32gather_ps(base, _mm256_add_epi32(index, s210), 4);
-    }
-    const __m256 f00 = _mm256_fmadd_ps(l[0], _mm256_sub_ps(v100, v000), v000);
-    const __m256 f10 = _mm256_fmadd_ps(l[0], _mm256_sub_ps(v110, v010), v010);
-    const __m256 f01 = _mm256_fmadd_ps(l[0], _mm256_sub_ps(v101, v001), v001);
-    const __m256 f11 = _mm256_fmadd_ps(l[0], _mm256_sub_ps(v111, v011), v011);
-    const __m256 f0 = _mm256_fmadd_ps(l[1], _mm256_sub_ps(f10, f00), f00);
-    const __m256 f1 = _mm256_fmadd_ps(l[1], _mm256_sub_ps(f11, f01), f01);
-    const __m256 value = _mm256_fmadd_ps(l[2], _mm256_sub_ps(f1, f0), f0);
+    __m256 v[8];
+    Corners(base, index, pairs, rowStep, sliceStep, corner, v);
+    const __m256 value = Trilinear(v, l);
     const __m256 number = _mm256_cmp_ps(value, value, _CMP_ORD_Q); // NaN voxels are transparent
     const __m256 use = _mm256_and_ps(live, number);
     samples += std::uint64_t(__builtin_popcount(unsigned(liveBits)));
@@ -463,20 +493,8 @@ __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants
     const __m256 x = _mm256_min_ps(_mm256_max_ps(_mm256_mul_ps(_mm256_sub_ps(value, low), scale), zero), last);
     const __m256i entry = _mm256_and_si256(_mm256_slli_epi32(_mm256_cvttps_epi32(_mm256_add_ps(x, half)), 2),
       _mm256_castps_si256(use));
-    // A table entry is 4 adjacent floats: 8 loads and a transpose beat 4
-    // gathers of 8.
-    alignas(32) std::int32_t e[8];
-    _mm256_store_si256(reinterpret_cast<__m256i*>(e), entry);
-#define RAYSUITE_PAIR(j) \
-  _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(table + e[j])), _mm_loadu_ps(table + e[j + 4]), 1)
-    const __m256 t0 = RAYSUITE_PAIR(0), t1 = RAYSUITE_PAIR(1), t2 = RAYSUITE_PAIR(2), t3 = RAYSUITE_PAIR(3);
-#undef RAYSUITE_PAIR
-    const __m256 u0 = _mm256_unpacklo_ps(t0, t1), u1 = _mm256_unpackhi_ps(t0, t1);
-    const __m256 u2 = _mm256_unpacklo_ps(t2, t3), u3 = _mm256_unpackhi_ps(t2, t3);
-    const __m256 tr = _mm256_shuffle_ps(u0, u2, _MM_SHUFFLE(1, 0, 1, 0));
-    const __m256 tg = _mm256_shuffle_ps(u0, u2, _MM_SHUFFLE(3, 2, 3, 2));
-    const __m256 tb = _mm256_shuffle_ps(u1, u3, _MM_SHUFFLE(1, 0, 1, 0));
-    const __m256 ta = _mm256_shuffle_ps(u1, u3, _MM_SHUFFLE(3, 2, 3, 2));
+    __m256 tr, tg, tb, ta;
+    TableRows(table, entry, tr, tg, tb, ta);
     const __m256 w = _mm256_and_ps(_mm256_sub_ps(one, va), use);
     vr = _mm256_fmadd_ps(w, tr, vr);
     vg = _mm256_fmadd_ps(w, tg, vg);
@@ -487,10 +505,10 @@ __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants
     const __m256 first = _mm256_and_ps(_mm256_and_ps(use, noDepth), _mm256_cmp_ps(ta, significant, _CMP_GE_OQ));
     if (const int firstBits = _mm256_movemask_ps(first))
     {
-      _mm256_store_si256(reinterpret_cast<__m256i*>(li), vi);
+      _mm256_store_si256(reinterpret_cast<__m256i*>(lanes.Index), vi);
       for (int j = 0; j < 8; ++j)
         if (firstBits & (1 << j))
-          ld[j] = float(double(rays[lray[j]].Ray.KBegin + li[j]) * dt);
+          lanes.Depth[j] = float(double(rays[lanes.Ray[j]].Ray.KBegin + lanes.Index[j]) * dt);
       noDepth = _mm256_andnot_ps(first, noDepth);
     }
     vi = _mm256_add_epi32(vi, _mm256_and_si256(oneI, inRange));
@@ -503,195 +521,72 @@ __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants
 
 } // namespace
 
-void BlockRayCaster::Render(const VolumeCamera& camera, const VolumeCamera::Frame& frame,
-  const VolumeBlocks::Block& block, TileImage& tile, VolumeCounters& counters, const std::array<int, 4>* pixels,
-  bool blank, const FrontOpacity* front) const
+/// One block's rays through one tile (BlockRayCaster::Render): what they
+/// share is set up once; then each pixel's ray is clipped to the block,
+/// cut into runs outside transparent macro cells and marched, one ray at a
+/// time or all of the tile's in one stream (AVX2 packets).
+class BlockRayCaster::TileCaster
 {
-  if (blank && pixels)
-    throw std::invalid_argument("a blank tile is written whole: no pixel rectangle");
-  const double dt = Options.SampleDistance, inverseDt = 1.0 / dt;
-  std::uint64_t samples = 0, nans = 0, gradients = 0;
-  MarchConstants march{};
-  march.Values = Volume.Values;
-  for (int d = 0; d < 3; ++d)
+public:
+  TileCaster(const BlockRayCaster& caster, const PixelCamera& camera, const PixelCamera::Frame& frame,
+    const VolumeBlocks::Block& block, TileImage& tile, bool blank, const FrontOpacity* front,
+    std::vector<std::int32_t>& runs)
+    : C(caster)
+    , Camera(camera)
+    , View(frame)
+    , Block(block)
+    , Tile(tile)
+    , Blank(blank)
+    , Front(front)
+    , Runs(runs)
+    , Dt(caster.Options.SampleDistance)
+    , InverseDt(1.0 / caster.Options.SampleDistance)
   {
-    march.Stride[d] = Stride[d], march.Step[d] = Step[d], march.Cells[d] = Cells[d], march.Flat[d] = Flat[d];
-    march.InverseSpacing[d] = float(InverseSpacing[d]);
+    SetUpMarch();
+    SetUpLeaping();
   }
-  march.Table = Table.front().data();
-  march.TableLow = float(Tf.GetLow());
-  march.TableScale = float(Tf.GetScale());
-  march.TableLast = Tf.GetSize() - 1;
-  march.SignificantOpacity = Options.SignificantOpacity;
-  march.Ambient = Options.Ambient, march.Diffuse = Options.Diffuse, march.Specular = Options.Specular,
-  march.SpecularPower = Options.SpecularPower;
-  int xBegin = 0, xEnd = tile.Width, yBegin = 0, yEnd = tile.Height;
-  if (pixels)
-  {
-    xBegin = std::max(0, (*pixels)[0] - tile.X0), xEnd = std::min(tile.Width, (*pixels)[1] - tile.X0);
-    yBegin = std::max(0, (*pixels)[2] - tile.Y0), yEnd = std::min(tile.Height, (*pixels)[3] - tile.Y0);
-  }
-  // Space leaping: the macro cells the block's cells lie in; runs of a
-  // ray's samples outside the transparent ones.
-  const std::int64_t macro = Macro ? Macro->Size : 1;
-  std::int64_t cellFirst[3], cellLastHere[3];
-  bool leap = false;
-  if (Macro)
-  {
-    std::int64_t m0[3], m1[3];
-    for (int d = 0; d < 3; ++d)
-    {
-      cellFirst[d] = block.Cell0[d], cellLastHere[d] = std::min(block.Cell1[d], Cells[d]) - 1;
-      m0[d] = cellFirst[d] / macro, m1[d] = cellLastHere[d] / macro;
-    }
-    for (std::int64_t k = m0[2]; k <= m1[2] && !leap; ++k)
-      for (std::int64_t j = m0[1]; j <= m1[1] && !leap; ++j)
-        for (std::int64_t i = m0[0]; i <= m1[0] && !leap; ++i)
-          leap = MacroTransparent[Macro->Index(i, j, k)] != 0;
-  }
-  // The box of the block's macro cells that are not transparent: rays
-  // sample only where they cross it (one sample of margin on either side).
-  double tightLow[3] = { 0, 0, 0 }, tightHigh[3] = { 0, 0, 0 };
-  bool nothing = false; // every macro cell of the block transparent
-  if (leap)
-  {
-    std::array<std::int64_t, 3> lo{}, hi{};
-    nothing = !Macro->VisibleCells(MacroTransparent, block.Cell0, block.Cell1, lo, hi);
-    for (int d = 0; d < 3 && !nothing; ++d)
-    {
-      tightLow[d] = Volume.Origin[d] + Volume.Spacing[d] * double(Volume.Offset[d] + lo[d]);
-      tightHigh[d] = Volume.Origin[d] + Volume.Spacing[d] * double(Volume.Offset[d] + std::min(hi[d], Volume.Dims[d] - 1));
-    }
-  }
-  thread_local std::vector<std::int32_t> runs; // (begin, end) sample offsets from KBegin
-  runs.clear();
-  // Appends the ray's runs of samples outside transparent macro cells
-  // (walking the macro cells it crosses, Amanatides-Woo in units of samples;
-  // where this puts a sample on a macro cell face differently from the
-  // march, the macro cells' one vertex of margin covers it); returns how many.
-  std::int64_t macroStride[3] = { 1, Macro ? Macro->Count[0] : 0, Macro ? Macro->Count[0] * Macro->Count[1] : 0 };
-  auto split = [&](const BlockRay& ray) {
-    const std::int64_t n = ray.RunEnd;
-    const std::size_t first = runs.size();
 
-    double next[3], delta[3];
-    std::int64_t m[3], mEnd[3], mStep[3], index = 0;
-    const double j0 = double(ray.RunBegin);
-    for (int d = 0; d < 3; ++d)
-    {
-      const double p = ray.R.Start[d] + j0 * ray.R.Step[d], s = ray.R.Step[d];
-      // The cell of the first sample, clamped into the block as the march does.
-      const std::int64_t cell = Flat[d]
-        ? 0
-        : std::min(std::int64_t(std::max(p, double(cellFirst[d]))), cellLastHere[d]);
-      m[d] = cell / macro;
-      index += m[d] * macroStride[d];
-      next[d] = INFINITY, delta[d] = INFINITY, mStep[d] = 0, mEnd[d] = m[d];
-      // The sample (as a real index) where the ray crosses into the next
-      // macro cell along d, for macro cells that lie in the block.
-      if (s > 0 && (m[d] + 1) * macro <= cellLastHere[d])
+  /// Pixels [xBegin, xEnd) x [yBegin, yEnd) of the tile, one ray at a time.
+  void CastOneByOne(int xBegin, int xEnd, int yBegin, int yEnd)
+  {
+    for (int y = yBegin; y < yEnd; ++y)
+      for (int x = xBegin; x < xEnd; ++x)
       {
-        next[d] = j0 + (double((m[d] + 1) * macro) - p) / s, delta[d] = double(macro) / s, mStep[d] = 1;
-        mEnd[d] = cellLastHere[d] / macro;
+        BlockRay ray;
+        Setup(x, y, ray) ? One(x, y, ray) : None(x, y);
       }
-      else if (s < 0 && m[d] * macro > cellFirst[d])
-      {
-        next[d] = j0 + (double(m[d] * macro) - p) / s, delta[d] = -double(macro) / s, mStep[d] = -1;
-        mEnd[d] = cellFirst[d] / macro;
-      }
-    }
-    for (std::int64_t j = ray.RunBegin; j < n;)
-    {
-      const int d = next[0] <= next[1] ? (next[0] <= next[2] ? 0 : 2) : (next[1] <= next[2] ? 1 : 2);
-      // Samples up to the crossing stay in this macro cell.
-      const std::int64_t end = next[d] < double(n) ? std::max(j, std::int64_t(next[d]) + 1) : n;
-      if (end > j && !MacroTransparent[std::size_t(index)])
-      {
-        if (runs.size() > first && runs.back() == j)
-          runs.back() = std::int32_t(end);
-        else
-          runs.push_back(std::int32_t(j)), runs.push_back(std::int32_t(end));
-      }
-      j = end;
-      if (j >= n)
-        break;
-      m[d] += mStep[d];
-      index += mStep[d] * macroStride[d];
-      next[d] = m[d] == mEnd[d] ? INFINITY : next[d] + delta[d];
-    }
-    return std::uint32_t((runs.size() - first) / 2);
-  };
-  // The ray o + t dir inside the block for t in [t0, t1): its samples, or
-  // false when it takes none.
-  auto finish = [&](const double o[3], const double dir[3], double t0, double t1, BlockRay& out) {
-    if (!(t1 > t0))
-      return false;
-    // The ray in the piece's grid coordinates: grid(t) = start + t * step.
-    double start[3], step[3];
-    for (int a = 0; a < 3; ++a)
-    {
-      start[a] = (o[a] - Volume.Origin[a]) * InverseSpacing[a] - double(Volume.Offset[a]);
-      step[a] = dir[a] * InverseSpacing[a];
-    }
-    // Samples k * dt in [t0, t1): the same test as k * dt < t1, so every
-    // sample belongs to exactly one block.
-    // A first guess (truncation: t >= 0), made exact by the loops below;
-    // no ceil call per pixel and block.
-    std::int64_t kBegin = std::int64_t(t0 * inverseDt), kEnd = std::int64_t(t1 * inverseDt);
-    // The first k with k dt >= t0 and the first with k dt >= t1, exactly:
-    // the neighbour block's t0 is this one's t1, bit for bit.
-    while (double(kBegin - 1) * dt >= t0)
-      --kBegin;
-    while (double(kBegin) * dt < t0)
-      ++kBegin;
-    while (double(kEnd - 1) * dt >= t1)
-      --kEnd;
-    while (double(kEnd) * dt < t1)
-      ++kEnd;
-    if (kEnd <= kBegin)
-      return false;
-    out.R = Ray{ { start[0] + double(kBegin) * dt * step[0], start[1] + double(kBegin) * dt * step[1],
-                   start[2] + double(kBegin) * dt * step[2] },
-      { dt * step[0], dt * step[1], dt * step[2] }, { float(dir[0]), float(dir[1]), float(dir[2]) } };
-    out.KBegin = kBegin;
-    out.KEnd = kEnd;
-    out.RunBegin = 0, out.RunEnd = kEnd - kBegin;
-    if (leap)
-    {
-      if (nothing)
-        return false;
-      double ta = t0, tb = t1;
-      for (int a = 0; a < 3; ++a)
-        if (dir[a] != 0)
-        {
-          const double inverse = 1.0 / dir[a];
-          double a0 = (tightLow[a] - o[a]) * inverse, a1 = (tightHigh[a] - o[a]) * inverse;
-          if (a0 > a1)
-            std::swap(a0, a1);
-          ta = std::max(ta, a0), tb = std::min(tb, a1);
-        }
-      if (!(tb >= ta))
-        return false; // the ray misses the visible part
-      // One sample of margin on either side.
-      out.RunBegin = std::max<std::int64_t>(0, std::int64_t(ta * inverseDt) - 1 - kBegin);
-      out.RunEnd = std::min<std::int64_t>(kEnd - kBegin, std::int64_t(tb * inverseDt) + 2 - kBegin);
-      if (out.RunEnd <= out.RunBegin)
-        return false;
-    }
-    return true;
-  };
-  auto stopAt = [&](int x, int y) {
-    const float t = Options.EarlyTermination;
-    return front ? front->StopOpacity(tile.X0 + x, tile.Y0 + y, t) : t;
-  };
-  // The pixel's ray in the block: false when it misses or takes no sample
-  // (or the pixel is opaque in front of the block).
-  auto setup = [&](int x, int y, BlockRay& out) {
-    out.Stop = stopAt(x, y);
+  }
+#ifdef RAYSUITE_X86
+  /// Whether packets can address the block (32-bit gather offsets).
+  bool PacketsFit() const;
+  /// The same pixels as one stream of packets.
+  void CastStreamed(int xBegin, int xEnd, int yBegin, int yEnd);
+#endif
+
+  std::uint64_t Samples = 0, Nans = 0, Gradients = 0;
+
+private:
+  void SetUpMarch();
+  void SetUpLeaping();
+  std::uint32_t Split(const BlockRay& ray);
+  bool Finish(const double o[3], const double dir[3], double t0, double t1, BlockRay& out) const;
+  bool Leaped(const double o[3], const double dir[3], double t0, double t1, BlockRay& out) const;
+
+  float StopAt(int x, int y) const
+  {
+    const float t = C.Options.EarlyTermination;
+    return Front ? Front->StopOpacity(Tile.X0 + x, Tile.Y0 + y, t) : t;
+  }
+
+  /// The pixel's ray in the block: false when it misses or takes no sample
+  /// (or the pixel is opaque in front of the block).
+  bool Setup(int x, int y, BlockRay& out) const
+  {
+    out.Stop = StopAt(x, y);
     if (!(out.Stop > 0.f))
       return false;
     double o[3], dir[3];
-    camera.Ray(frame, tile.X0 + x, tile.Y0 + y, o, dir);
+    Camera.Ray(View, Tile.X0 + x, Tile.Y0 + y, o, dir);
     // Half-open interval of the ray inside the block's box.
     double t0 = 0, t1 = INFINITY;
     for (int a = 0; a < 3; ++a)
@@ -699,126 +594,335 @@ void BlockRayCaster::Render(const VolumeCamera& camera, const VolumeCamera::Fram
       if (dir[a] == 0)
       {
         // Half-open along the axis too; the last block owns the far face.
-        const bool last = Volume.Offset[a] + block.Cell1[a] >= WholeCells[a];
-        if (o[a] < block.Low[a] || o[a] > block.High[a] || (o[a] == block.High[a] && !last))
+        const bool last = C.Volume.Offset[a] + Block.Cell1[a] >= C.WholeCells[a];
+        if (o[a] < Block.Low[a] || o[a] > Block.High[a] || (o[a] == Block.High[a] && !last))
           return false;
         continue;
       }
       const double inverse = 1.0 / dir[a];
-      double a0 = (block.Low[a] - o[a]) * inverse, a1 = (block.High[a] - o[a]) * inverse;
+      double a0 = (Block.Low[a] - o[a]) * inverse, a1 = (Block.High[a] - o[a]) * inverse;
       if (a0 > a1)
         std::swap(a0, a1);
       t0 = std::max(t0, a0);
       t1 = std::min(t1, a1);
     }
-    return finish(o, dir, t0, t1, out);
-  };
-  // A pixel of a blank tile whose ray takes no sample here.
-  auto none = [&](int x, int y) {
-    if (!blank)
+    return Finish(o, dir, t0, t1, out);
+  }
+
+  /// A pixel of a blank tile whose ray takes no sample here.
+  void None(int x, int y)
+  {
+    if (!Blank)
       return;
-    const std::size_t p = std::size_t(y) * std::size_t(tile.Width) + std::size_t(x);
-    std::fill_n(&tile.Rgba[4 * p], 4, 0.f);
-    tile.Depth[p] = INFINITY;
-  };
-  auto one = [&](int x, int y, const BlockRay& ray) {
-    const std::size_t p = std::size_t(y) * std::size_t(tile.Width) + std::size_t(x);
+    const std::size_t p = std::size_t(y) * std::size_t(Tile.Width) + std::size_t(x);
+    std::fill_n(&Tile.Rgba[4 * p], 4, 0.f);
+    Tile.Depth[p] = INFINITY;
+  }
+
+  void One(int x, int y, const BlockRay& ray)
+  {
+    const std::size_t p = std::size_t(y) * std::size_t(Tile.Width) + std::size_t(x);
     float r = 0, g = 0, bl = 0, al = 0, depth = INFINITY;
-    if (!blank)
-      r = tile.Rgba[4 * p], g = tile.Rgba[4 * p + 1], bl = tile.Rgba[4 * p + 2], al = tile.Rgba[4 * p + 3],
-      depth = tile.Depth[p];
+    if (!Blank)
+      r = Tile.Rgba[4 * p], g = Tile.Rgba[4 * p + 1], bl = Tile.Rgba[4 * p + 2], al = Tile.Rgba[4 * p + 3],
+      depth = Tile.Depth[p];
     std::int32_t whole[2] = { 0, std::int32_t(ray.KEnd - ray.KBegin) };
     const std::int32_t* seg = whole;
     std::size_t segments = 1;
-    if (leap)
+    if (Leap)
     {
-      runs.clear();
-      if (!(segments = split(ray)))
-        return none(x, y); // every sample in transparent macro cells
-      seg = runs.data();
+      Runs.clear();
+      if (!(segments = Split(ray)))
+        return None(x, y); // every sample in transparent macro cells
+      seg = Runs.data();
     }
-    const MarchResult m = Options.Shading
-      ? March<true>(march, block, ray.R, ray.KBegin, seg, segments, ray.Stop, dt, r, g, bl, al, depth)
-      : March<false>(march, block, ray.R, ray.KBegin, seg, segments, ray.Stop, dt, r, g, bl, al, depth);
-    samples += m.Samples, nans += m.Nans, gradients += m.Gradients;
-    tile.Rgba[4 * p] = r, tile.Rgba[4 * p + 1] = g, tile.Rgba[4 * p + 2] = bl, tile.Rgba[4 * p + 3] = al;
-    tile.Depth[p] = depth;
-  };
+    const MarchResult m = C.Options.Shading
+      ? March<true>(Constants, Block, ray.R, ray.KBegin, seg, segments, ray.Stop, Dt, r, g, bl, al, depth)
+      : March<false>(Constants, Block, ray.R, ray.KBegin, seg, segments, ray.Stop, Dt, r, g, bl, al, depth);
+    Samples += m.Samples, Nans += m.Nans, Gradients += m.Gradients;
+    Tile.Rgba[4 * p] = r, Tile.Rgba[4 * p + 1] = g, Tile.Rgba[4 * p + 2] = bl, Tile.Rgba[4 * p + 3] = al;
+    Tile.Depth[p] = depth;
+  }
+
+  const BlockRayCaster& C;
+  const PixelCamera& Camera;
+  const PixelCamera::Frame& View;
+  const VolumeBlocks::Block& Block;
+  TileImage& Tile;
+  const bool Blank;
+  const FrontOpacity* Front;
+  std::vector<std::int32_t>& Runs; ///< (begin, end) sample offsets from KBegin
+  const double Dt, InverseDt;
+  MarchConstants Constants{};
+  // Space leaping: the macro cells the block's cells lie in.
+  std::int64_t MacroSize = 1, CellFirst[3] = {}, CellLastHere[3] = {}, MacroStride[3] = {};
+  bool Leap = false;
+  /// The box of the block's macro cells that are not transparent: rays
+  /// sample only where they cross it (one sample of margin on either side).
+  double TightLow[3] = { 0, 0, 0 }, TightHigh[3] = { 0, 0, 0 };
+  bool Nothing = false; ///< every macro cell of the block transparent
+};
+
+void BlockRayCaster::TileCaster::SetUpMarch()
+{
+  const BlockRayCaster& c = C;
+  Constants.Values = c.Volume.Values;
+  for (int d = 0; d < 3; ++d)
+  {
+    Constants.Stride[d] = c.Stride[d], Constants.Step[d] = c.Step[d], Constants.Cells[d] = c.Cells[d],
+    Constants.Flat[d] = c.Flat[d];
+    Constants.InverseSpacing[d] = float(c.InverseSpacing[d]);
+  }
+  Constants.Table = c.Table.front().data();
+  Constants.TableLow = float(c.Tf.GetLow());
+  Constants.TableScale = float(c.Tf.GetScale());
+  Constants.TableLast = c.Tf.GetSize() - 1;
+  Constants.SignificantOpacity = c.Options.SignificantOpacity;
+  Constants.Ambient = c.Options.Ambient, Constants.Diffuse = c.Options.Diffuse, Constants.Specular = c.Options.Specular,
+  Constants.SpecularPower = c.Options.SpecularPower;
+}
+
+void BlockRayCaster::TileCaster::SetUpLeaping()
+{
+  const MacroCells* macro = C.Macro;
+  if (!macro)
+    return;
+  // Leaping only where some macro cell of the block is transparent.
+  MacroSize = macro->Size;
+  std::int64_t m0[3], m1[3];
+  for (int d = 0; d < 3; ++d)
+  {
+    CellFirst[d] = Block.Cell0[d], CellLastHere[d] = std::min(Block.Cell1[d], C.Cells[d]) - 1;
+    m0[d] = CellFirst[d] / MacroSize, m1[d] = CellLastHere[d] / MacroSize;
+  }
+  MacroStride[0] = 1, MacroStride[1] = macro->Count[0], MacroStride[2] = macro->Count[0] * macro->Count[1];
+  for (std::int64_t k = m0[2]; k <= m1[2] && !Leap; ++k)
+    for (std::int64_t j = m0[1]; j <= m1[1] && !Leap; ++j)
+      for (std::int64_t i = m0[0]; i <= m1[0] && !Leap; ++i)
+        Leap = C.MacroTransparent[macro->Index(i, j, k)] != 0;
+  if (!Leap)
+    return;
+  std::array<std::int64_t, 3> lo{}, hi{};
+  Nothing = !macro->VisibleCells(C.MacroTransparent, Block.Cell0, Block.Cell1, lo, hi);
+  const ScalarVolume& v = C.Volume;
+  for (int d = 0; d < 3 && !Nothing; ++d)
+  {
+    TightLow[d] = v.Origin[d] + v.Spacing[d] * double(v.Offset[d] + lo[d]);
+    TightHigh[d] = v.Origin[d] + v.Spacing[d] * double(v.Offset[d] + std::min(hi[d], v.Dims[d] - 1));
+  }
+}
+
+std::uint32_t BlockRayCaster::TileCaster::Split(const BlockRay& ray)
+{
+  // Appends the ray's runs of samples outside transparent macro cells
+  // (walking the macro cells it crosses, Amanatides-Woo in units of samples;
+  // where this puts a sample on a macro cell face differently from the
+  // march, the macro cells' one vertex of margin covers it); returns how many.
+  const std::int64_t n = ray.RunEnd, macro = MacroSize;
+  const std::size_t first = Runs.size();
+  double next[3], delta[3];
+  std::int64_t m[3], mEnd[3], mStep[3], index = 0;
+  const double j0 = double(ray.RunBegin);
+  for (int d = 0; d < 3; ++d)
+  {
+    const double p = ray.R.Start[d] + j0 * ray.R.Step[d], s = ray.R.Step[d];
+    // The cell of the first sample, clamped into the block as the march does.
+    const std::int64_t cell = C.Flat[d]
+      ? 0
+      : std::min(std::int64_t(std::max(p, double(CellFirst[d]))), CellLastHere[d]);
+    m[d] = cell / macro;
+    index += m[d] * MacroStride[d];
+    next[d] = INFINITY, delta[d] = INFINITY, mStep[d] = 0, mEnd[d] = m[d];
+    // The sample (as a real index) where the ray crosses into the next
+    // macro cell along d, for macro cells that lie in the block.
+    if (s > 0 && (m[d] + 1) * macro <= CellLastHere[d])
+    {
+      next[d] = j0 + (double((m[d] + 1) * macro) - p) / s, delta[d] = double(macro) / s, mStep[d] = 1;
+      mEnd[d] = CellLastHere[d] / macro;
+    }
+    else if (s < 0 && m[d] * macro > CellFirst[d])
+    {
+      next[d] = j0 + (double(m[d] * macro) - p) / s, delta[d] = -double(macro) / s, mStep[d] = -1;
+      mEnd[d] = CellFirst[d] / macro;
+    }
+  }
+  for (std::int64_t j = ray.RunBegin; j < n;)
+  {
+    const int d = next[0] <= next[1] ? (next[0] <= next[2] ? 0 : 2) : (next[1] <= next[2] ? 1 : 2);
+    // Samples up to the crossing stay in this macro cell.
+    const std::int64_t end = next[d] < double(n) ? std::max(j, std::int64_t(next[d]) + 1) : n;
+    if (end > j && !C.MacroTransparent[std::size_t(index)])
+    {
+      if (Runs.size() > first && Runs.back() == j)
+        Runs.back() = std::int32_t(end);
+      else
+        Runs.push_back(std::int32_t(j)), Runs.push_back(std::int32_t(end));
+    }
+    j = end;
+    if (j >= n)
+      break;
+    m[d] += mStep[d];
+    index += mStep[d] * MacroStride[d];
+    next[d] = m[d] == mEnd[d] ? INFINITY : next[d] + delta[d];
+  }
+  return std::uint32_t((Runs.size() - first) / 2);
+}
+
+bool BlockRayCaster::TileCaster::Finish(
+  const double o[3], const double dir[3], double t0, double t1, BlockRay& out) const
+{
+  // The ray o + t dir inside the block for t in [t0, t1): its samples, or
+  // false when it takes none.
+  if (!(t1 > t0))
+    return false;
+  // The ray in the piece's grid coordinates: grid(t) = start + t * step.
+  const ScalarVolume& v = C.Volume;
+  double start[3], step[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    start[a] = (o[a] - v.Origin[a]) * C.InverseSpacing[a] - double(v.Offset[a]);
+    step[a] = dir[a] * C.InverseSpacing[a];
+  }
+  // Samples k * dt in [t0, t1): the same test as k * dt < t1, so every
+  // sample belongs to exactly one block.
+  // A first guess (truncation: t >= 0), made exact by the loops below;
+  // no ceil call per pixel and block.
+  const double dt = Dt;
+  std::int64_t kBegin = std::int64_t(t0 * InverseDt), kEnd = std::int64_t(t1 * InverseDt);
+  // The first k with k dt >= t0 and the first with k dt >= t1, exactly:
+  // the neighbour block's t0 is this one's t1, bit for bit.
+  while (double(kBegin - 1) * dt >= t0)
+    --kBegin;
+  while (double(kBegin) * dt < t0)
+    ++kBegin;
+  while (double(kEnd - 1) * dt >= t1)
+    --kEnd;
+  while (double(kEnd) * dt < t1)
+    ++kEnd;
+  if (kEnd <= kBegin)
+    return false;
+  out.R = Ray{ { start[0] + double(kBegin) * dt * step[0], start[1] + double(kBegin) * dt * step[1],
+                 start[2] + double(kBegin) * dt * step[2] },
+    { dt * step[0], dt * step[1], dt * step[2] }, { float(dir[0]), float(dir[1]), float(dir[2]) } };
+  out.KBegin = kBegin;
+  out.KEnd = kEnd;
+  out.RunBegin = 0, out.RunEnd = kEnd - kBegin;
+  return !Leap || Leaped(o, dir, t0, t1, out);
+}
+
+bool BlockRayCaster::TileCaster::Leaped(
+  const double o[3], const double dir[3], double t0, double t1, BlockRay& out) const
+{
+  // The samples of out that cross the visible macro cells' box.
+  if (Nothing)
+    return false;
+  double ta = t0, tb = t1;
+  for (int a = 0; a < 3; ++a)
+    if (dir[a] != 0)
+    {
+      const double inverse = 1.0 / dir[a];
+      double a0 = (TightLow[a] - o[a]) * inverse, a1 = (TightHigh[a] - o[a]) * inverse;
+      if (a0 > a1)
+        std::swap(a0, a1);
+      ta = std::max(ta, a0), tb = std::min(tb, a1);
+    }
+  if (!(tb >= ta))
+    return false; // the ray misses the visible part
+  // One sample of margin on either side.
+  out.RunBegin = std::max<std::int64_t>(0, std::int64_t(ta * InverseDt) - 1 - out.KBegin);
+  out.RunEnd = std::min<std::int64_t>(out.KEnd - out.KBegin, std::int64_t(tb * InverseDt) + 2 - out.KBegin);
+  return out.RunEnd > out.RunBegin;
+}
+
 #ifdef RAYSUITE_X86
-  // Packets where gathers can address the block with 32-bit offsets.
+bool BlockRayCaster::TileCaster::PacketsFit() const
+{
   std::int64_t reach = 0;
   for (int d = 0; d < 3; ++d)
-    reach += (std::min(block.Cell1[d], Cells[d]) - block.Cell0[d] + 1) * Stride[d];
-  const bool packets = Options.Packets && !Options.Shading && TileImage::HasAvx2() &&
-    reach < std::int64_t(std::numeric_limits<std::int32_t>::max());
-#else
-  const bool packets = false;
-#endif
-#ifdef RAYSUITE_X86
-  if (packets)
-  {
-    // Every ray of the tile that takes a sample here, then one stream.
-    thread_local std::vector<StreamedRay> stream;
-    stream.clear();
-    auto add = [&](int x, int y, bool found, StreamedRay& sr) {
-      if (found && leap)
-      {
-        sr.Segment = std::uint32_t(runs.size() / 2);
-        found = (sr.Segments = split(sr.Ray)) > 0;
-      }
-      if (found)
-      {
-        stream.push_back(sr);
-        stream.back().Pixel = std::size_t(y) * std::size_t(tile.Width) + std::size_t(x);
-      }
-      else
-        none(x, y);
-    };
-    for (int y = yBegin; y < yEnd; ++y)
+    reach += (std::min(Block.Cell1[d], C.Cells[d]) - Block.Cell0[d] + 1) * C.Stride[d];
+  return reach < std::int64_t(std::numeric_limits<std::int32_t>::max());
+}
+
+void BlockRayCaster::TileCaster::CastStreamed(int xBegin, int xEnd, int yBegin, int yEnd)
+{
+  // Every ray of the tile that takes a sample here, then one stream.
+  thread_local std::vector<StreamedRay> stream;
+  stream.clear();
+  auto add = [&](int x, int y, bool found, StreamedRay& sr) {
+    if (found && Leap)
     {
-      int x = xBegin;
-      // Four rays at a time up to the directions and the box (the divisions
-      // and square roots), each finished alone.
-      for (; x + 4 <= xEnd; x += 4)
+      sr.Segment = std::uint32_t(Runs.size() / 2);
+      found = (sr.Segments = Split(sr.Ray)) > 0;
+    }
+    if (found)
+    {
+      stream.push_back(sr);
+      stream.back().Pixel = std::size_t(y) * std::size_t(Tile.Width) + std::size_t(x);
+    }
+    else
+      None(x, y);
+  };
+  for (int y = yBegin; y < yEnd; ++y)
+  {
+    int x = xBegin;
+    // Four rays at a time up to the directions and the box (the divisions
+    // and square roots), each finished alone.
+    for (; x + 4 <= xEnd; x += 4)
+    {
+      double o[3][4], d[3][4], t0[4], t1[4];
+      if (!RaysOf4(Camera, View, Tile.X0 + x, Tile.Y0 + y, Block.Low.data(), Block.High.data(), o, d, t0, t1))
       {
-        double o[3][4], d[3][4], t0[4], t1[4];
-        if (!RaysOf4(camera, frame, tile.X0 + x, tile.Y0 + y, block.Low.data(), block.High.data(), o, d, t0, t1))
-        {
-          for (int j = 0; j < 4; ++j)
-          {
-            StreamedRay sr;
-            add(x + j, y, setup(x + j, y, sr.Ray), sr);
-          }
-          continue;
-        }
         for (int j = 0; j < 4; ++j)
         {
-          const double oj[3] = { o[0][j], o[1][j], o[2][j] }, dj[3] = { d[0][j], d[1][j], d[2][j] };
           StreamedRay sr;
-          sr.Ray.Stop = stopAt(x + j, y);
-          add(x + j, y, sr.Ray.Stop > 0.f && finish(oj, dj, t0[j], t1[j], sr.Ray), sr);
+          add(x + j, y, Setup(x + j, y, sr.Ray), sr);
         }
+        continue;
       }
-      for (; x < xEnd; ++x)
+      for (int j = 0; j < 4; ++j)
       {
+        const double oj[3] = { o[0][j], o[1][j], o[2][j] }, dj[3] = { d[0][j], d[1][j], d[2][j] };
         StreamedRay sr;
-        add(x, y, setup(x, y, sr.Ray), sr);
+        sr.Ray.Stop = StopAt(x + j, y);
+        add(x + j, y, sr.Ray.Stop > 0.f && Finish(oj, dj, t0[j], t1[j], sr.Ray), sr);
       }
     }
-    const MarchResult m = MarchStream(march, block, stream.data(), stream.size(), dt, tile, blank, runs.data());
-    samples += m.Samples, nans += m.Nans;
+    for (; x < xEnd; ++x)
+    {
+      StreamedRay sr;
+      add(x, y, Setup(x, y, sr.Ray), sr);
+    }
   }
+  const MarchResult m = MarchStream(Constants, Block, stream.data(), stream.size(), Dt, Tile, Blank, Runs.data());
+  Samples += m.Samples, Nans += m.Nans;
+}
+#endif
+
+void BlockRayCaster::Render(const PixelCamera& camera, const PixelCamera::Frame& frame,
+  const VolumeBlocks::Block& block, TileImage& tile, VolumeCounters& counters, const std::array<int, 4>* pixels,
+  bool blank, const FrontOpacity* front) const
+{
+  if (blank && pixels)
+    throw std::invalid_argument("a blank tile is written whole: no pixel rectangle");
+  int xBegin = 0, xEnd = tile.Width, yBegin = 0, yEnd = tile.Height;
+  if (pixels)
+  {
+    xBegin = std::max(0, (*pixels)[0] - tile.X0), xEnd = std::min(tile.Width, (*pixels)[1] - tile.X0);
+    yBegin = std::max(0, (*pixels)[2] - tile.Y0), yEnd = std::min(tile.Height, (*pixels)[3] - tile.Y0);
+  }
+  thread_local std::vector<std::int32_t> runs;
+  runs.clear();
+  TileCaster rays(*this, camera, frame, block, tile, blank, front, runs);
+#ifdef RAYSUITE_X86
+  // Packets where gathers can address the block with 32-bit offsets.
+  if (Options.Packets && !Options.Shading && TileImage::HasAvx2() && rays.PacketsFit())
+    rays.CastStreamed(xBegin, xEnd, yBegin, yEnd);
   else
 #endif
-    for (int y = yBegin; y < yEnd; ++y)
-      for (int x = xBegin; x < xEnd; ++x)
-      {
-        BlockRay ray;
-        setup(x, y, ray) ? one(x, y, ray) : none(x, y);
-      }
-  counters.Samples += samples;
-  counters.NanSamples += nans;
-  counters.GradientEvaluations += gradients;
+    rays.CastOneByOne(xBegin, xEnd, yBegin, yEnd);
+  counters.Samples += rays.Samples;
+  counters.NanSamples += rays.Nans;
+  counters.GradientEvaluations += rays.Gradients;
 }
 
 } // namespace raysuite::tv
