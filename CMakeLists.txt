@@ -61,10 +61,11 @@ message(STATUS "RaySuite: ParaView ${ParaView_VERSION}, Embree ${embree_VERSION}
   "TBB ${TBB_VERSION}, libavcodec ${FFMPEG_libavcodec_VERSION}")
 
 # ---- VTK-free cores ---------------------------------------------------------
+add_subdirectory(Readers/Common/Core)
+add_subdirectory(Readers/ContourTreeDepthImages/Core)
 add_subdirectory(Filters/FluidSurface/Core)
 add_subdirectory(Filters/ContourTreeDepthImages/Core)
 add_subdirectory(Representations/FluidSurface/Core)
-add_subdirectory(Readers/ContourTreeDepthImages/Core)
 add_subdirectory(Representations/TaskVolume/Core)
 add_subdirectory(Representations/VideoDelivery/Core)
 add_subdirectory(Representations/VideoDelivery/Client)

@@ -7,5 +7,5 @@ vtk_module_add_module(RaySuite::ContourTreeDepthImagesReaders
     vtkLdiBranchTable
   PRIVATE_CLASSES
     vtkLayeredDepthImageData)
-vtk_module_link(RaySuite::ContourTreeDepthImagesReaders PRIVATE RaySuite::ContourTreeCore RaySuite::LdiFormatCore)
+vtk_module_link(RaySuite::ContourTreeDepthImagesReaders PRIVATE RaySuite::LdiViewCore RaySuite::LdiFormatCore)
 vtk_module_compile_options(RaySuite::ContourTreeDepthImagesReaders PRIVATE -Wall -Wextra -Wshadow=local)

@@ -25,6 +25,7 @@ add_executable(RaySuiteTaskVolumeTests TestTaskVolume.cpp)
 target_link_libraries(RaySuiteTaskVolumeTests PRIVATE RaySuite::TaskVolumeCore GTest::gtest_main)
 raysuite_target_warnings(RaySuiteTaskVolumeTests)
 gtest_discover_tests(RaySuiteTaskVolumeTests PROPERTIES LABELS "core")
+add_subdirectory(Hdf5)
 add_subdirectory(LdiFormat)
 
 # The same renderer over MPI ranks, each holding a piece of the volume.
@@ -70,6 +71,6 @@ raysuite_target_warnings(raysuite_image_quality)
 # LayeredDepthCompositor against hand-computed fragments and a brute-force
 # per-pixel sort and blend, with negative controls.
 add_executable(RaySuiteLayeredDepthCompositorTests TestLayeredDepthCompositor.cpp)
-target_link_libraries(RaySuiteLayeredDepthCompositorTests PRIVATE RaySuite::ContourTreeCore GTest::gtest_main)
+target_link_libraries(RaySuiteLayeredDepthCompositorTests PRIVATE RaySuite::LdiViewCore GTest::gtest_main)
 raysuite_target_warnings(RaySuiteLayeredDepthCompositorTests)
 gtest_discover_tests(RaySuiteLayeredDepthCompositorTests PROPERTIES LABELS "core")

@@ -5,22 +5,21 @@ add_library(RaySuiteContourTreeCore STATIC
   BranchDecomposition.cpp
   BlockContourTree.cpp
   BoundaryTrees.cpp
-  BranchSimplification.cpp
   ContourTree.cpp
   ContourTreeSegmentation.cpp
   DepthImageScene.cpp
   FragmentMerge.cpp
   FragmentPacking.cpp
-  FragmentRemapping.cpp
-  LayeredDepthCompositor.cpp
   LayeredDepthRenderer.cpp
   MergeTree.cpp
   MonotonePathLocator.cpp)
 add_library(RaySuite::ContourTreeCore ALIAS RaySuiteContourTreeCore)
 target_include_directories(RaySuiteContourTreeCore PUBLIC
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>")
-# The renderer fills the bundle format's View (RaySuite::LdiFormatCore).
-target_link_libraries(RaySuiteContourTreeCore PUBLIC TBB::tbb RaySuite::LdiFormatCore)
+# The renderer fills the bundle format's View (RaySuite::LdiFormatCore); the
+# segmentation selects branches with the viewer side's BranchSimplification
+# (RaySuite::LdiViewCore). Filters use the readers' cores, never the reverse.
+target_link_libraries(RaySuiteContourTreeCore PUBLIC TBB::tbb RaySuite::LdiFormatCore RaySuite::LdiViewCore)
 set_target_properties(RaySuiteContourTreeCore PROPERTIES POSITION_INDEPENDENT_CODE ON)
 raysuite_target_warnings(RaySuiteContourTreeCore)
 

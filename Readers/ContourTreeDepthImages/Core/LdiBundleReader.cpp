@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "LdiBundleReader.h"
 
-#include "Hdf5ErrorScope.h"
+#include "Hdf5Scope.h"
 #include "Hdf5Io.h"
 #include "LdiBundleLayout.h"
 #include "LdiFragmentCoding.h"
@@ -14,6 +14,9 @@
 
 namespace raysuite::ldi
 {
+using hdf5::Hdf5Handle;
+using hdf5::Hdf5Scope;
+
 namespace
 {
 using hdf5::Fail;
@@ -300,7 +303,7 @@ struct LdiBundleReader::Internals
   template <typename F>
   auto Guard(F&& f) const -> decltype(f())
   {
-    const Hdf5ErrorScope quiet;
+    const Hdf5Scope scope;
     try
     {
       return f();

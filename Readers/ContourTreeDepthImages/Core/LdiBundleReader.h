@@ -40,8 +40,10 @@ struct TimeStepInfo
 /// all metadata carry checksums) or breaks the format throws
 /// std::runtime_error: "LDI bundle '<file>': <object>: <what is wrong>",
 /// and nothing is ever read out of bounds. HDF5 prints nothing meanwhile.
-/// Indices out of range throw std::out_of_range. Not thread-safe (nor is
-/// Debian's HDF5 build): one thread at a time (decoding a large view uses
+/// Indices out of range throw std::out_of_range. One reader is used by one
+/// thread at a time; distinct readers and writers (and Task Volume's brick
+/// files) may run on different threads at once: their HDF5 calls take turns
+/// under the process's raysuite::hdf5::Hdf5Lock (decoding a large view uses
 /// threads of its own, which call no HDF5).
 class LdiBundleReader
 {

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "LdiBundleWriter.h"
 
-#include "Hdf5ErrorScope.h"
+#include "Hdf5Scope.h"
 #include "Hdf5Io.h"
 #include "LdiBundleLayout.h"
 #include "LdiFragmentCoding.h"
@@ -18,6 +18,9 @@
 
 namespace raysuite::ldi
 {
+using hdf5::Hdf5Handle;
+using hdf5::Hdf5Scope;
+
 namespace
 {
 using hdf5::Fail;
@@ -302,7 +305,7 @@ LdiBundleWriter::LdiBundleWriter(const std::string& path, const WriteOptions& op
       std::to_string(layout::OldestFormatVersion) + " to " + std::to_string(layout::FormatVersion) +
       ")");
   }
-  const Hdf5ErrorScope quiet;
+  const Hdf5Scope scope;
   try
   {
     // Readable by HDF5 1.10 and later.
@@ -353,7 +356,7 @@ std::vector<ViewStorage> LdiBundleWriter::AppendTimeStep(const TimeStep& step)
   {
     throw std::invalid_argument("LDI bundle '" + d.Path + "': " + error.what());
   }
-  const Hdf5ErrorScope quiet;
+  const Hdf5Scope scope;
   const std::string name = layout::IndexName(d.StepCount);
   std::vector<ViewStorage> storage;
   try
@@ -414,7 +417,7 @@ void LdiBundleWriter::Close()
   {
     return;
   }
-  const Hdf5ErrorScope quiet;
+  const Hdf5Scope scope;
   d.TimeSteps.Reset();
   const hid_t file = d.File.Release();
   if (H5Fclose(file) < 0)

@@ -37,9 +37,11 @@ struct ViewStorage
 /// are refused with std::invalid_argument before anything of that step is
 /// written, and so are a deflate level outside 0-9 and a format version
 /// other than 1 or 2 (by the constructor); HDF5 failures throw
-/// std::runtime_error naming the file. Not thread-safe (nor is Debian's
-/// HDF5 build): one thread at a time (encoding a large view uses threads of
-/// its own, which call no HDF5).
+/// std::runtime_error naming the file. One writer is used by one thread at
+/// a time; distinct writers and readers may run on different threads at
+/// once: their HDF5 calls take turns under the process's
+/// raysuite::hdf5::Hdf5Lock (encoding a large view uses threads of its own,
+/// which call no HDF5).
 class LdiBundleWriter
 {
 public:

@@ -1,33 +1,25 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "BrickFile.h"
 
-#include "Hdf5ErrorScope.h"
 #include "Hdf5Io.h"
+#include "Hdf5Scope.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <mutex>
 #include <stdexcept>
 
 namespace raysuite::tv
 {
 namespace
 {
-namespace h5 = raysuite::ldi::hdf5;
-using raysuite::ldi::Hdf5ErrorScope;
-using raysuite::ldi::Hdf5Handle;
+namespace h5 = raysuite::hdf5;
+using raysuite::hdf5::Hdf5Handle;
+using raysuite::hdf5::Hdf5Scope;
 
 constexpr const char* Format = "raysuite-task-volume-bricks";
 constexpr std::int64_t Version = 1;
-
-/// HDF5 is not thread-safe in Debian's build: one lock for all its calls.
-std::mutex& Hdf5Lock()
-{
-  static std::mutex lock;
-  return lock;
-}
 
 BrickFileInfo Describe(const ScalarVolume& v, std::int64_t brick)
 {
@@ -94,8 +86,7 @@ void WriteBrickFile(const std::string& path, const ScalarVolume& v, std::int64_t
   info.Max.assign(bricks, -std::numeric_limits<float>::infinity());
   info.Nans.assign(bricks, 0);
   MeasureFiniteRange(v, info);
-  std::lock_guard<std::mutex> guard(Hdf5Lock());
-  Hdf5ErrorScope quiet;
+  const Hdf5Scope scope;
   try
   {
     Hdf5Handle access = h5::CreateFileAccess(true);
@@ -196,8 +187,7 @@ BrickFileReader::BrickFileReader(const std::string& path)
   : FilePath(path)
   , Hdf5(new Handles)
 {
-  std::lock_guard<std::mutex> guard(Hdf5Lock());
-  Hdf5ErrorScope quiet;
+  const Hdf5Scope scope;
   BrickFileInfo& info = Description;
   Hdf5Handle access = h5::CreateFileAccess(false);
   Hdf5->File.Reset(H5Fopen(path.c_str(), H5F_ACC_RDONLY, access.Get()));
@@ -271,18 +261,13 @@ BrickFileReader::BrickFileReader(const std::string& path)
   Hdf5->Memory.Reset(H5Screate_simple(4, one, nullptr));
 }
 
-BrickFileReader::~BrickFileReader()
-{
-  std::lock_guard<std::mutex> guard(Hdf5Lock());
-  Hdf5.reset();
-}
+BrickFileReader::~BrickFileReader() = default; // the handles take the HDF5 lock to close
 
 void BrickFileReader::ReadBrick(std::size_t b, float* values) const
 {
   if (b >= Description.Bricks())
     throw std::out_of_range(FilePath + ": no brick " + std::to_string(b));
-  std::lock_guard<std::mutex> guard(Hdf5Lock());
-  Hdf5ErrorScope quiet;
+  const Hdf5Scope scope; // the process's HDF5 lock: bricks are read from TBB tasks
   const hsize_t start[4] = { hsize_t(b), 0, 0, 0 };
   const hsize_t one[4] = { 1, hsize_t(Description.BrickDims[2]), hsize_t(Description.BrickDims[1]),
     hsize_t(Description.BrickDims[0]) };

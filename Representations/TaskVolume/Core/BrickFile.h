@@ -62,8 +62,8 @@ void WriteBrickFile(const std::string& path, const ScalarVolume& volume, std::in
   const std::string& arrayName, bool compress = false, const std::function<void(double)>& progress = {});
 
 /// Reads a brick file's description at once and its bricks on request, from
-/// any thread (HDF5 is called under a lock: Debian's build is not
-/// thread-safe). Throws std::runtime_error naming the file on anything
+/// any thread (HDF5 is called under the process's raysuite::hdf5::Hdf5Lock:
+/// Debian's build is not thread-safe). Throws std::runtime_error naming the file on anything
 /// malformed.
 class BrickFileReader
 {

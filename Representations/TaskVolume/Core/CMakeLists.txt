@@ -19,8 +19,9 @@ add_library(RaySuite::TaskVolumeCore ALIAS RaySuiteTaskVolumeCore)
 target_include_directories(RaySuiteTaskVolumeCore PUBLIC
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>")
 target_link_libraries(RaySuiteTaskVolumeCore PUBLIC TBB::tbb MPI::MPI_C)
-# Brick files: HDF5 through the LDI format core's helpers (the HDF5 ParaView links).
-target_link_libraries(RaySuiteTaskVolumeCore PRIVATE RaySuite::LdiFormatCore RaySuite::LdiHdf5)
+# Brick files: HDF5 through RaySuite::Hdf5 (the HDF5 ParaView links, the
+# process's one HDF5 lock).
+target_link_libraries(RaySuiteTaskVolumeCore PRIVATE RaySuite::Hdf5)
 # The C API only: no deprecated C++ bindings pulled in by mpi.h.
 target_compile_definitions(RaySuiteTaskVolumeCore PUBLIC OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
 set_target_properties(RaySuiteTaskVolumeCore PROPERTIES POSITION_INDEPENDENT_CODE ON)

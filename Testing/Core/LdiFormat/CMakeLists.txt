@@ -12,7 +12,7 @@ target_compile_definitions(RaySuiteLdiFormatTests PRIVATE
   RAYSUITE_LDI_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/Data")
 # The tests inspect and break files with the HDF5 C API: the same HDF5.
 target_link_libraries(RaySuiteLdiFormatTests PRIVATE
-  RaySuite::LdiFormatCore RaySuite::LdiHdf5 GTest::gmock GTest::gtest_main)
+  RaySuite::LdiFormatCore RaySuite::Hdf5 GTest::gmock GTest::gtest_main)
 raysuite_target_warnings(RaySuiteLdiFormatTests)
 include(GoogleTest)
 gtest_discover_tests(RaySuiteLdiFormatTests PROPERTIES LABELS "core")
@@ -29,10 +29,4 @@ add_test(NAME LdiFormat.h5dump
     -P "${CMAKE_CURRENT_SOURCE_DIR}/CheckH5dump.cmake")
 set_tests_properties(LdiFormat.h5dump PROPERTIES LABELS "core")
 
-if(TARGET VTK::IOHDF)
-  add_test(NAME LdiFormat.SameHdf5AsParaView
-    COMMAND "${CMAKE_COMMAND}" "-DEXECUTABLE=$<TARGET_FILE:RaySuiteLdiFormatTests>"
-      "-DPARAVIEW_LIBRARY=$<TARGET_FILE:VTK::IOHDF>"
-      -P "${CMAKE_CURRENT_SOURCE_DIR}/CheckSameHdf5.cmake")
-  set_tests_properties(LdiFormat.SameHdf5AsParaView PROPERTIES LABELS "core")
-endif()
+raysuite_add_same_hdf5_test(LdiFormat.SameHdf5AsParaView RaySuiteLdiFormatTests)

@@ -24,6 +24,7 @@
 namespace
 {
 using namespace raysuite::ldi;
+using raysuite::hdf5::Hdf5Handle;
 using raysuite::ldi::testing::MakeTimeStep;
 using raysuite::ldi::testing::ScratchDirectory;
 using ::testing::HasSubstr;

@@ -17,6 +17,7 @@
 namespace
 {
 using namespace raysuite::ldi;
+using raysuite::hdf5::Hdf5Handle;
 using raysuite::ldi::testing::MakeBranches;
 using raysuite::ldi::testing::MakeCamera;
 using raysuite::ldi::testing::ScratchDirectory;

@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 
+#include "Hdf5Lock.h"
+
 #include <hdf5.h>
 
 #include <utility>
 
-namespace raysuite::ldi
+namespace raysuite::hdf5
 {
 
 /// Owns one HDF5 identifier (file, group, dataset, attribute, dataspace,
@@ -13,7 +15,8 @@ namespace raysuite::ldi
 /// it goes out of scope, so that every path out of a function, exceptions
 /// included, leaves no handle (and no file) open. Move-only. Never wrap the
 /// library's predefined types (H5T_NATIVE_*, H5T_STD_*): they are not ours
-/// to close.
+/// to close. Closing takes the Hdf5Lock, so a handle may be destroyed
+/// outside the Hdf5Scope that opened it (a reader's file, closed with it).
 class Hdf5Handle
 {
 public:
@@ -53,6 +56,7 @@ public:
   {
     if (this->Id >= 0)
     {
+      const Hdf5Lock lock;
       Close(this->Id);
     }
     this->Id = id < 0 ? H5I_INVALID_HID : id;
@@ -93,4 +97,4 @@ private:
   hid_t Id = H5I_INVALID_HID;
 };
 
-} // namespace raysuite::ldi
+} // namespace raysuite::hdf5

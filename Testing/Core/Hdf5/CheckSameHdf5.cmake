@@ -1,5 +1,6 @@
-# ctest LdiFormat.SameHdf5AsParaView: the LDI format core must load the
-# HDF5 library that ParaView's own HDF5 users load (Debian: the OpenMPI
+# ctest Hdf5.SameHdf5AsParaView, LdiFormat.SameHdf5AsParaView: RaySuite's
+# HDF5 users (RaySuite::Hdf5 and the LDI format core through it) must load
+# the HDF5 library that ParaView's own HDF5 users load (Debian: the OpenMPI
 # build), never a second one (e.g. the serial build) next to it.
 # Arguments: -DEXECUTABLE=<our test binary> -DPARAVIEW_LIBRARY=<a ParaView library using HDF5>
 cmake_minimum_required(VERSION 3.16)
@@ -15,12 +16,12 @@ function(hdf5_libraries binary out)
 endfunction()
 hdf5_libraries("${EXECUTABLE}" ours)
 hdf5_libraries("${PARAVIEW_LIBRARY}" theirs)
-message("RaySuite LDI tests load: ${ours}\nParaView (${PARAVIEW_LIBRARY}) loads: ${theirs}")
+message("RaySuite tests (${EXECUTABLE}) load: ${ours}\nParaView (${PARAVIEW_LIBRARY}) loads: ${theirs}")
 if(NOT ours)
-  message(FATAL_ERROR "the LDI tests load no HDF5 library")
+  message(FATAL_ERROR "${EXECUTABLE} loads no HDF5 library")
 endif()
 foreach(library IN LISTS ours)
   if(NOT library IN_LIST theirs)
-    message(FATAL_ERROR "the LDI format core loads ${library}, which ParaView does not")
+    message(FATAL_ERROR "${EXECUTABLE} loads ${library}, which ParaView does not")
   endif()
 endforeach()

@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The few HDF5 operations the LDI bundle writer and reader share, each of
-// which checks what it gets and throws std::runtime_error naming the object
-// (e.g. "/timesteps/000000/views/000001/depth: ...") and HDF5's own words.
-// The reader prefixes the file name. Call them inside an Hdf5ErrorScope.
+// The HDF5 operations RaySuite's file formats share (the LDI bundle writer
+// and reader, Task Volume's brick files), each of which checks what it gets
+// and throws std::runtime_error naming the object (e.g.
+// "/timesteps/000000/views/000001/depth: ...") and HDF5's own words. The
+// callers prefix the file name. Call them inside an Hdf5Scope (the lock and
+// the quiet error stack, see Hdf5Lock.h).
 #pragma once
 
 #include "Hdf5Handle.h"
@@ -11,15 +13,15 @@
 #include <string>
 #include <vector>
 
-namespace raysuite::ldi::hdf5
+namespace raysuite::hdf5
 {
 
 /// Throws std::runtime_error(what), with the innermost messages of HDF5's
 /// error stack appended when it holds any.
 [[noreturn]] void Fail(const std::string& what);
 
-/// File access properties for the writer (forWriting: HDF5 1.10 objects,
-/// see LdiBundleWriter.cpp) and the reader. Both lock the file where the
+/// File access properties for writing (forWriting: HDF5 1.10 objects,
+/// metadata checksums) and for reading. Both lock the file where the
 /// file system can, and go on without a lock where it cannot (parallel
 /// file systems often cannot).
 Hdf5Handle CreateFileAccess(bool forWriting);
@@ -110,4 +112,4 @@ void ReadDoubleArrayAttribute(
 std::int64_t ReadIntegerAttribute(hid_t object, const std::string& name, const std::string& path);
 std::string ReadStringAttribute(hid_t object, const std::string& name, const std::string& path);
 
-} // namespace raysuite::ldi::hdf5
+} // namespace raysuite::hdf5

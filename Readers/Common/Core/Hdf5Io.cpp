@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "Hdf5Io.h"
 
-#include "Hdf5ErrorScope.h"
+#include "Hdf5Scope.h"
 
 #include <algorithm>
 #include <limits>
 #include <stdexcept>
 
-namespace raysuite::ldi::hdf5
+namespace raysuite::hdf5
 {
 namespace
 {
@@ -95,7 +95,7 @@ Hdf5Handle OpenAttribute(hid_t object, const std::string& name, const std::strin
 
 void Fail(const std::string& what)
 {
-  const std::string detail = Hdf5ErrorScope::Describe();
+  const std::string detail = Hdf5Scope::Describe();
   H5Eclear2(H5E_DEFAULT);
   throw std::runtime_error(detail.empty() ? what : what + " (HDF5: " + detail + ")");
 }
@@ -412,4 +412,4 @@ std::string ReadStringAttribute(hid_t object, const std::string& name, const std
   return value;
 }
 
-} // namespace raysuite::ldi::hdf5
+} // namespace raysuite::hdf5
