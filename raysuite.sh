@@ -106,7 +106,7 @@ cmd_bench() {
   fi
   mkdir -p "$out" "$BUILD_DIR/bench-data"
   log "core benchmarks (Google Benchmark, median of $runs), not part of the test suite"
-  "$BUILD_DIR/bin/RaySuiteCoreBenchmarks" --benchmark_repetitions="$runs" \
+  "$BUILD_DIR/bin/RaySuiteFluidSurfaceBenchmarks" --benchmark_repetitions="$runs" \
     --benchmark_report_aggregates_only=true "$@" | tee "$out/core_benchmarks.txt"
   for n in 10000 100000 1000000 10000000; do
     [ -f "$BUILD_DIR/bench-data/particles_$n.vtp" ] || /usr/bin/python3 "$ROOT/Data/generate_particles.py" \

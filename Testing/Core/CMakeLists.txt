@@ -1,4 +1,5 @@
-add_executable(RaySuiteCoreTests
+# The Fluid Surface cores (neighbourhoods, kernels, ray caster): GoogleTest.
+add_executable(RaySuiteFluidSurfaceTests
   TestAnisotropicKernels.cpp
   TestCandidateColumns.cpp
   TestFluidSurfaceRayCaster.cpp
@@ -8,10 +9,10 @@ add_executable(RaySuiteCoreTests
   TestParticleNeighborhoods.cpp
   TestScreenTileBins.cpp
   TestSortLastDomains.cpp)
-target_link_libraries(RaySuiteCoreTests PRIVATE RaySuite::FluidSurfaceCore RaySuite::FluidSurfaceRenderingCore Eigen3::Eigen GTest::gtest_main)
-raysuite_target_warnings(RaySuiteCoreTests)
+target_link_libraries(RaySuiteFluidSurfaceTests PRIVATE RaySuite::FluidSurfaceCore RaySuite::FluidSurfaceRenderingCore Eigen3::Eigen GTest::gtest_main)
+raysuite_target_warnings(RaySuiteFluidSurfaceTests)
 include(GoogleTest)
-gtest_discover_tests(RaySuiteCoreTests PROPERTIES LABELS "core")
+gtest_discover_tests(RaySuiteFluidSurfaceTests PROPERTIES LABELS "core")
 
 add_executable(RaySuiteContourTreeTests TestContourTree.cpp TestLayeredDepthRenderer.cpp
   TestDistributedDepthImages.cpp)
@@ -53,10 +54,10 @@ gtest_discover_tests(RaySuiteTaskVolumeOracleTests PROPERTIES LABELS "core")
 
 # Fluid Surface against closed forms: P, sphere and ellipsoid hits and
 # normals, G of a line and a plane (issue 22).
-add_executable(RaySuiteFluidClosedFormTests TestFluidKernelClosedForms.cpp)
-target_link_libraries(RaySuiteFluidClosedFormTests PRIVATE RaySuite::FluidSurfaceCore RaySuite::FluidSurfaceRenderingCore GTest::gtest_main)
-raysuite_target_warnings(RaySuiteFluidClosedFormTests)
-gtest_discover_tests(RaySuiteFluidClosedFormTests PROPERTIES LABELS "core")
+add_executable(RaySuiteFluidSurfaceClosedFormTests TestFluidKernelClosedForms.cpp)
+target_link_libraries(RaySuiteFluidSurfaceClosedFormTests PRIVATE RaySuite::FluidSurfaceCore RaySuite::FluidSurfaceRenderingCore GTest::gtest_main)
+raysuite_target_warnings(RaySuiteFluidSurfaceClosedFormTests)
+gtest_discover_tests(RaySuiteFluidSurfaceClosedFormTests PROPERTIES LABELS "core")
 
 # SSIM and PSNR against their definitions computed plainly in the test, and
 # the tool test_ssim_reference.py runs to hold the Python SSIM against them.
