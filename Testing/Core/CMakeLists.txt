@@ -40,7 +40,8 @@ foreach(ranks 2 3)
   set_tests_properties(mpi.TaskVolumeCore.${ranks}Ranks PROPERTIES LABELS "mpi" TIMEOUT 300 RESOURCE_LOCK display)
 endforeach()
 
-add_executable(RaySuiteVideoTests TestVideoCodec.cpp TestVideoHardening.cpp TestVideoProtocol.cpp TestVideoStreaming.cpp)
+add_executable(RaySuiteVideoTests TestVideoCodec.cpp TestVideoHardening.cpp TestVideoProtocol.cpp TestVideoProtocolWire.cpp
+  TestVideoStreaming.cpp)
 target_link_libraries(RaySuiteVideoTests PRIVATE RaySuite::VideoCore GTest::gtest_main)
 raysuite_target_warnings(RaySuiteVideoTests)
 gtest_discover_tests(RaySuiteVideoTests PROPERTIES LABELS "core" DISCOVERY_TIMEOUT 30)
