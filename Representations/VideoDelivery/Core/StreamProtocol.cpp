@@ -1,263 +1,329 @@
 #include "StreamProtocol.h"
 
 #include <cstring>
+#include <type_traits>
 
 namespace raysuite::video {
 namespace {
 
 constexpr std::size_t kMaximumString = 256;
 
+/// Writes fields in order, little endian (x86/ARM memory order).
 class Writer {
 public:
   template <class T>
-  void Put(T value) {
-    static_assert(std::is_arithmetic_v<T> || std::is_enum_v<T>);
-    const auto* bytes = reinterpret_cast<const std::uint8_t*>(&value);  // x86/ARM: little endian
+  void Value(const T& value) {
+    static_assert(std::is_arithmetic_v<T>);
+    const auto* bytes = reinterpret_cast<const std::uint8_t*>(&value);
     Bytes.insert(Bytes.end(), bytes, bytes + sizeof(T));
   }
-  void PutString(const std::string& text) {
+  /// An enumeration as one byte; lowest and highest bound it on reading.
+  template <class E>
+  void Enum(const E& value, E, E, const char*) {
+    Value(static_cast<std::uint8_t>(value));
+  }
+  void String(const std::string& text) {
     if (text.size() > kMaximumString) {
       throw ProtocolError("string longer than " + std::to_string(kMaximumString) + " bytes");
     }
-    Put(static_cast<std::uint16_t>(text.size()));
+    Value(static_cast<std::uint16_t>(text.size()));
     Bytes.insert(Bytes.end(), text.begin(), text.end());
+  }
+  /// A u16 count, then each item's fields.
+  template <class T, class Fields>
+  void List(const std::vector<T>& items, Fields fields) {
+    Value(static_cast<std::uint16_t>(items.size()));
+    for (const T& item : items) {
+      fields(*this, item);
+    }
+  }
+  /// The rest of the payload: raw bytes, no length.
+  void Rest(const std::vector<std::uint8_t>& data) {
+    Bytes.reserve(Bytes.size() + data.size());
+    Bytes.insert(Bytes.end(), data.begin(), data.end());
   }
   std::vector<std::uint8_t> Bytes;
 };
 
+/// Reads the same fields back, refusing a payload that is short, too long or
+/// holds a value its field cannot take: ProtocolError("<Message>: ...").
 class Reader {
 public:
-  explicit Reader(const std::vector<std::uint8_t>& bytes, const char* what) : Bytes(bytes), What(what) {}
+  Reader(const std::vector<std::uint8_t>& bytes, const char* what) : Bytes(bytes), What(what) {}
+  /// Rest() may then take the payload's buffer instead of copying it.
+  Reader(std::vector<std::uint8_t>&& bytes, const char* what) : Bytes(bytes), Movable(&bytes), What(what) {}
+
   template <class T>
-  T Get() {
+  void Value(T& value) {
+    static_assert(std::is_arithmetic_v<T>);
     Need(sizeof(T));
-    T value;
     std::memcpy(&value, Bytes.data() + Offset, sizeof(T));
     Offset += sizeof(T);
-    return value;
   }
-  std::string GetString() {
-    const auto size = Get<std::uint16_t>();
+  template <class E>
+  void Enum(E& value, E lowest, E highest, const char* name) {
+    std::uint8_t code = 0;
+    Value(code);
+    if (code < static_cast<std::uint8_t>(lowest) || code > static_cast<std::uint8_t>(highest)) {
+      throw ProtocolError(std::string(What) + ": unknown " + name + " " + std::to_string(code));
+    }
+    value = static_cast<E>(code);
+  }
+  void String(std::string& text) {
+    std::uint16_t size = 0;
+    Value(size);
     if (size > kMaximumString) {
       throw ProtocolError(std::string(What) + ": string of " + std::to_string(size) + " bytes");
     }
     Need(size);
-    std::string text(reinterpret_cast<const char*>(Bytes.data() + Offset), size);
+    text.assign(reinterpret_cast<const char*>(Bytes.data() + Offset), size);
     Offset += size;
-    return text;
   }
+  template <class T, class Fields>
+  void List(std::vector<T>& items, Fields fields) {
+    std::uint16_t count = 0;
+    Value(count);
+    items.clear();
+    for (std::uint16_t i = 0; i < count; ++i) {
+      fields(*this, items.emplace_back());
+    }
+  }
+  void Rest(std::vector<std::uint8_t>& data) {
+    const auto start = static_cast<std::ptrdiff_t>(Offset);
+    if (Movable) {
+      Movable->erase(Movable->begin(), Movable->begin() + start);
+      data = std::move(*Movable);
+      Movable = nullptr;
+      Finished = true;  // Bytes is the moved-from payload now
+    } else {
+      data.assign(Bytes.begin() + start, Bytes.end());
+      Offset = Bytes.size();
+    }
+  }
+  void End() const {
+    if (!Finished && Offset != Bytes.size()) {
+      throw ProtocolError(std::string(What) + ": " + std::to_string(Bytes.size() - Offset) + " bytes too many");
+    }
+  }
+
+private:
   void Need(std::size_t size) const {
     if (Bytes.size() - Offset < size) {
       throw ProtocolError(std::string(What) + ": truncated payload");
     }
   }
-  void End() const {
-    if (Offset != Bytes.size()) {
-      throw ProtocolError(std::string(What) + ": " + std::to_string(Bytes.size() - Offset) + " bytes too many");
+
+  const std::vector<std::uint8_t>& Bytes;
+  std::vector<std::uint8_t>* Movable = nullptr;
+  const char* What;
+  std::size_t Offset = 0;
+  bool Finished = false;
+};
+
+/// Each message's payload, described once: Fields lists its fields in wire
+/// order for Writer and Reader alike (M is the message, const when
+/// writing), and Check refuses decoded values no field type can (sizes
+/// that do not fit, a tile without data). Name prefixes the errors.
+template <class Message>
+struct Layout;
+
+template <>
+struct Layout<HelloMessage> {
+  static constexpr const char* Name = "Hello";
+  template <class F, class M>
+  static void Fields(F& f, M& m) {
+    f.String(m.token);
+    f.String(m.clientName);
+    f.Value(m.flags);
+  }
+  static void Check(const HelloMessage&) {}
+};
+
+template <>
+struct Layout<ConfigMessage> {
+  static constexpr const char* Name = "Config";
+  template <class F, class M>
+  static void Fields(F& f, M& m) {
+    f.Enum(m.codec, Codec::H264, Codec::HEVC, "codec");
+    f.Value(m.viewWidth);
+    f.Value(m.viewHeight);
+    f.Value(m.tileX);
+    f.Value(m.tileY);
+    f.Value(m.tileWidth);
+    f.Value(m.tileHeight);
+    f.Value(m.tileIndex);
+    f.Value(m.tileCount);
+    f.String(m.encoderName);
+  }
+  static void Check(const ConfigMessage& m) {
+    constexpr std::uint32_t kLargest = 16384;
+    if (m.viewWidth == 0 || m.viewHeight == 0 || m.viewWidth > kLargest || m.viewHeight > kLargest ||
+        m.tileWidth == 0 || m.tileHeight == 0 || m.tileX + m.tileWidth > m.viewWidth ||
+        m.tileY + m.tileHeight > m.viewHeight || m.tileCount == 0 || m.tileIndex >= m.tileCount) {
+      throw ProtocolError("Config: the tile does not fit the view");
     }
   }
-  std::size_t Offset = 0;
-
-private:
-  const std::vector<std::uint8_t>& Bytes;
-  const char* What;
 };
+
+template <>
+struct Layout<TileFrameMessage> {
+  static constexpr const char* Name = "TileFrame";
+  template <class F, class M>
+  static void Fields(F& f, M& m) {
+    f.Value(m.frameNumber);
+    f.Value(m.tileIndex);
+    f.Value(m.flags);
+    f.Value(m.times.grabbed);
+    f.Value(m.times.converted);
+    f.Value(m.times.encoded);
+    f.Value(m.times.sent);
+    f.Rest(m.data);
+  }
+  static void Check(const TileFrameMessage& m) {
+    const bool unchanged = m.flags & kUnchanged;
+    if (unchanged != m.data.empty()) {
+      throw ProtocolError(unchanged ? "TileFrame: an unchanged tile with data" : "TileFrame: no data");
+    }
+  }
+};
+
+template <>
+struct Layout<InputEventMessage> {
+  static constexpr const char* Name = "InputEvent";
+  template <class F, class M>
+  static void Fields(F& f, M& m) {
+    f.Enum(m.kind, InputKind::MousePress, InputKind::Key, "kind");
+    f.Value(m.buttons);
+    f.Value(m.modifiers);
+    f.Value(m.x);
+    f.Value(m.y);
+    f.Value(m.delta);
+    f.Value(m.key);
+  }
+  static void Check(const InputEventMessage& m) {
+    // NaN fails both comparisons.
+    if (!(m.x >= -1.f && m.x <= 2.f) || !(m.y >= -1.f && m.y <= 2.f) || !(m.delta >= -1e3f && m.delta <= 1e3f)) {
+      throw ProtocolError("InputEvent: position or delta out of range");
+    }
+  }
+};
+
+template <>
+struct Layout<StatsMessage> {
+  static constexpr const char* Name = "Stats";
+  template <class F, class M>
+  static void Fields(F& f, M& m) {
+    f.List(m.values, [](F& item, auto& value) {
+      item.String(value.first);
+      item.Value(value.second);
+    });
+  }
+  static void Check(const StatsMessage&) {}
+};
+
+template <>
+struct Layout<ByeMessage> {
+  static constexpr const char* Name = "Bye";
+  template <class F, class M>
+  static void Fields(F& f, M& m) {
+    f.String(m.reason);
+  }
+  static void Check(const ByeMessage&) {}
+};
+
+template <class M>
+std::vector<std::uint8_t> Encode(const M& message) {
+  Writer w;
+  Layout<M>::Fields(w, message);
+  return std::move(w.Bytes);
+}
+
+template <class M, class Payload>
+M Decode(Payload&& payload) {
+  Reader r(std::forward<Payload>(payload), Layout<M>::Name);
+  M message;
+  Layout<M>::Fields(r, message);
+  r.End();
+  Layout<M>::Check(message);
+  return message;
+}
+
+/// Per type: its name and its largest payload (0: bounded by frameLimit).
+struct TypeEntry {
+  MessageType type;
+  const char* name;
+  std::size_t maximumPayload;
+};
+constexpr TypeEntry kTypes[] = {
+    {MessageType::Hello, "Hello", 1024},
+    {MessageType::Config, "Config", 1024},
+    {MessageType::TileFrame, "TileFrame", 0},
+    {MessageType::InputEvent, "InputEvent", 64},
+    {MessageType::KeyFrameRequest, "KeyFrameRequest", 64},
+    {MessageType::Stats, "Stats", 16384},
+    {MessageType::Bye, "Bye", 1024},
+};
+
+const TypeEntry* Find(MessageType type) {
+  for (const TypeEntry& entry : kTypes) {
+    if (entry.type == type) {
+      return &entry;
+    }
+  }
+  return nullptr;
+}
 
 }  // namespace
 
 std::size_t MaximumPayload(MessageType type, std::size_t frameLimit) {
-  switch (type) {
-    case MessageType::Hello:
-    case MessageType::Config:
-    case MessageType::Bye:
-      return 1024;
-    case MessageType::TileFrame:
-      return frameLimit;
-    case MessageType::InputEvent:
-    case MessageType::KeyFrameRequest:
-      return 64;
-    case MessageType::Stats:
-      return 16384;
+  const TypeEntry* entry = Find(type);
+  if (!entry) {
+    return 0;  // unknown type
   }
-  return 0;  // unknown type
+  return entry->maximumPayload ? entry->maximumPayload : frameLimit;
 }
 
 const char* MessageTypeName(MessageType type) {
-  switch (type) {
-    case MessageType::Hello: return "Hello";
-    case MessageType::Config: return "Config";
-    case MessageType::TileFrame: return "TileFrame";
-    case MessageType::InputEvent: return "InputEvent";
-    case MessageType::KeyFrameRequest: return "KeyFrameRequest";
-    case MessageType::Stats: return "Stats";
-    case MessageType::Bye: return "Bye";
-  }
-  return "unknown";
+  const TypeEntry* entry = Find(type);
+  return entry ? entry->name : "unknown";
 }
 
 std::vector<std::uint8_t> Frame(MessageType type, const std::vector<std::uint8_t>& payload) {
   Writer w;
-  w.Put(kProtocolMagic);
-  w.Put(kProtocolVersion);
-  w.Put(static_cast<std::uint16_t>(type));
-  w.Put(static_cast<std::uint32_t>(payload.size()));
-  w.Bytes.insert(w.Bytes.end(), payload.begin(), payload.end());
+  w.Value(kProtocolMagic);
+  w.Value(kProtocolVersion);
+  w.Value(static_cast<std::uint16_t>(type));
+  w.Value(static_cast<std::uint32_t>(payload.size()));
+  w.Rest(payload);
   return std::move(w.Bytes);
 }
 
-std::vector<std::uint8_t> HelloMessage::Encode() const {
-  Writer w;
-  w.PutString(token);
-  w.PutString(clientName);
-  w.Put(flags);
-  return std::move(w.Bytes);
-}
-
+std::vector<std::uint8_t> HelloMessage::Encode() const { return video::Encode(*this); }
 HelloMessage HelloMessage::Decode(const std::vector<std::uint8_t>& payload) {
-  Reader r(payload, "Hello");
-  HelloMessage m;
-  m.token = r.GetString();
-  m.clientName = r.GetString();
-  m.flags = r.Get<std::uint8_t>();
-  r.End();
-  return m;
+  return video::Decode<HelloMessage>(payload);
 }
 
-std::vector<std::uint8_t> ConfigMessage::Encode() const {
-  Writer w;
-  w.Put(static_cast<std::uint8_t>(codec));
-  for (std::uint32_t v : {viewWidth, viewHeight, tileX, tileY, tileWidth, tileHeight}) {
-    w.Put(v);
-  }
-  w.Put(tileIndex);
-  w.Put(tileCount);
-  w.PutString(encoderName);
-  return std::move(w.Bytes);
-}
-
+std::vector<std::uint8_t> ConfigMessage::Encode() const { return video::Encode(*this); }
 ConfigMessage ConfigMessage::Decode(const std::vector<std::uint8_t>& payload) {
-  Reader r(payload, "Config");
-  ConfigMessage m;
-  const auto codec = r.Get<std::uint8_t>();
-  if (codec > static_cast<std::uint8_t>(Codec::HEVC)) {
-    throw ProtocolError("Config: unknown codec " + std::to_string(codec));
-  }
-  m.codec = static_cast<Codec>(codec);
-  for (std::uint32_t* v : {&m.viewWidth, &m.viewHeight, &m.tileX, &m.tileY, &m.tileWidth, &m.tileHeight}) {
-    *v = r.Get<std::uint32_t>();
-  }
-  m.tileIndex = r.Get<std::uint16_t>();
-  m.tileCount = r.Get<std::uint16_t>();
-  m.encoderName = r.GetString();
-  r.End();
-  constexpr std::uint32_t kLargest = 16384;
-  if (m.viewWidth == 0 || m.viewHeight == 0 || m.viewWidth > kLargest || m.viewHeight > kLargest ||
-      m.tileWidth == 0 || m.tileHeight == 0 || m.tileX + m.tileWidth > m.viewWidth ||
-      m.tileY + m.tileHeight > m.viewHeight || m.tileCount == 0 || m.tileIndex >= m.tileCount) {
-    throw ProtocolError("Config: the tile does not fit the view");
-  }
-  return m;
+  return video::Decode<ConfigMessage>(payload);
 }
 
-std::vector<std::uint8_t> TileFrameMessage::Encode() const {
-  Writer w;
-  w.Put(frameNumber);
-  w.Put(tileIndex);
-  w.Put(flags);
-  for (std::int64_t t : {times.grabbed, times.converted, times.encoded, times.sent}) {
-    w.Put(t);
-  }
-  w.Bytes.reserve(w.Bytes.size() + data.size());
-  w.Bytes.insert(w.Bytes.end(), data.begin(), data.end());
-  return std::move(w.Bytes);
-}
-
+std::vector<std::uint8_t> TileFrameMessage::Encode() const { return video::Encode(*this); }
 TileFrameMessage TileFrameMessage::Decode(std::vector<std::uint8_t>&& payload) {
-  Reader r(payload, "TileFrame");
-  TileFrameMessage m;
-  m.frameNumber = r.Get<std::uint64_t>();
-  m.tileIndex = r.Get<std::uint16_t>();
-  m.flags = r.Get<std::uint8_t>();
-  for (std::int64_t* t : {&m.times.grabbed, &m.times.converted, &m.times.encoded, &m.times.sent}) {
-    *t = r.Get<std::int64_t>();
-  }
-  const bool unchanged = m.flags & kUnchanged;
-  if (unchanged != (r.Offset == payload.size())) {
-    throw ProtocolError(unchanged ? "TileFrame: an unchanged tile with data" : "TileFrame: no data");
-  }
-  payload.erase(payload.begin(), payload.begin() + static_cast<std::ptrdiff_t>(r.Offset));
-  m.data = std::move(payload);
-  return m;
+  return video::Decode<TileFrameMessage>(std::move(payload));
 }
 
-std::vector<std::uint8_t> InputEventMessage::Encode() const {
-  Writer w;
-  w.Put(static_cast<std::uint8_t>(kind));
-  w.Put(buttons);
-  w.Put(modifiers);
-  w.Put(x);
-  w.Put(y);
-  w.Put(delta);
-  w.Put(key);
-  return std::move(w.Bytes);
-}
-
+std::vector<std::uint8_t> InputEventMessage::Encode() const { return video::Encode(*this); }
 InputEventMessage InputEventMessage::Decode(const std::vector<std::uint8_t>& payload) {
-  Reader r(payload, "InputEvent");
-  InputEventMessage m;
-  const auto kind = r.Get<std::uint8_t>();
-  if (kind < 1 || kind > static_cast<std::uint8_t>(InputKind::Key)) {
-    throw ProtocolError("InputEvent: unknown kind " + std::to_string(kind));
-  }
-  m.kind = static_cast<InputKind>(kind);
-  m.buttons = r.Get<std::uint8_t>();
-  m.modifiers = r.Get<std::uint8_t>();
-  m.x = r.Get<float>();
-  m.y = r.Get<float>();
-  m.delta = r.Get<float>();
-  m.key = r.Get<std::uint32_t>();
-  r.End();
-  // NaN fails both comparisons.
-  if (!(m.x >= -1.f && m.x <= 2.f) || !(m.y >= -1.f && m.y <= 2.f) || !(m.delta >= -1e3f && m.delta <= 1e3f)) {
-    throw ProtocolError("InputEvent: position or delta out of range");
-  }
-  return m;
+  return video::Decode<InputEventMessage>(payload);
 }
 
-std::vector<std::uint8_t> StatsMessage::Encode() const {
-  Writer w;
-  w.Put(static_cast<std::uint16_t>(values.size()));
-  for (const auto& [name, value] : values) {
-    w.PutString(name);
-    w.Put(value);
-  }
-  return std::move(w.Bytes);
-}
-
+std::vector<std::uint8_t> StatsMessage::Encode() const { return video::Encode(*this); }
 StatsMessage StatsMessage::Decode(const std::vector<std::uint8_t>& payload) {
-  Reader r(payload, "Stats");
-  StatsMessage m;
-  const auto count = r.Get<std::uint16_t>();
-  for (std::uint16_t i = 0; i < count; ++i) {
-    std::string name = r.GetString();
-    m.values.emplace_back(std::move(name), r.Get<double>());
-  }
-  r.End();
-  return m;
+  return video::Decode<StatsMessage>(payload);
 }
 
-std::vector<std::uint8_t> ByeMessage::Encode() const {
-  Writer w;
-  w.PutString(reason);
-  return std::move(w.Bytes);
-}
-
-ByeMessage ByeMessage::Decode(const std::vector<std::uint8_t>& payload) {
-  Reader r(payload, "Bye");
-  ByeMessage m;
-  m.reason = r.GetString();
-  r.End();
-  return m;
-}
+std::vector<std::uint8_t> ByeMessage::Encode() const { return video::Encode(*this); }
+ByeMessage ByeMessage::Decode(const std::vector<std::uint8_t>& payload) { return video::Decode<ByeMessage>(payload); }
 
 }  // namespace raysuite::video

@@ -7,6 +7,12 @@
 //
 // Client -> server: Hello, InputEvent, KeyFrameRequest, Stats, Bye.
 // Server -> client: Config, TileFrame, Stats, Bye.
+//
+// Each message's payload is described once, in StreamProtocol.cpp: its
+// Layout lists the fields in wire order (numbers, one-byte enumerations,
+// u16-length strings, u16-counted lists, the raw rest), and Encode and
+// Decode both walk that list. Testing/Core/TestVideoProtocolWire.cpp holds
+// one message per type as bytes.
 #include "VideoCodec.h"
 
 #include <cstddef>
