@@ -3,6 +3,7 @@
 // region of a child branch is bounded by the level set of its saddle value,
 // so along a ray the fragment entering it sits where the trilinear field
 // crosses that value (found by bisection on the exact interpolant).
+#include "CounterSums.h"
 #include "DepthImageScene.h"
 
 #include <gtest/gtest.h>
@@ -239,4 +240,10 @@ TEST(LayeredDepthRenderer, MaximumLayersIsRespected)
     EXPECT_LE(c, 2u);
   options.MaximumLayers = 0;
   EXPECT_THROW(images.Render(AlongX(4, 4), options), std::invalid_argument);
+}
+
+// A render sums its threads' counters with operator+=: every counter counts.
+TEST(LayeredDepthRenderer, CountersSumEveryCounter)
+{
+  raysuite::testing::ExpectSumAddsEveryCounter<raysuite::ctdi::RenderCounters>();
 }

@@ -1,6 +1,7 @@
 // Server and client pipelines over loopback TCP: order and quality, skipped
 // unchanged tiles, input events, tokens, bad clients, slow clients, reconnects,
 // multi-tile assembly, simulated delay, and the tiling auto-tuner.
+#include "CounterSums.h"
 #include "DropOldestQueue.h"
 #include "FrameAssembler.h"
 #include "ImageQuality.h"
@@ -476,4 +477,11 @@ TEST(VideoStreaming, TilingTunerBalancesAnUnevenRenderer) {
     area += static_cast<long>(r.width) * r.height;
   }
   EXPECT_EQ(area, static_cast<long>(w) * h);
+}
+
+// The server sums its connections' counters (gone and open) and a client
+// session its clients' with operator+=: every counter counts.
+TEST(VideoStreaming, CountersSumEveryCounter) {
+  raysuite::testing::ExpectSumAddsEveryCounter<ConnectionCounters>();
+  raysuite::testing::ExpectSumAddsEveryCounter<ClientCounters>();
 }

@@ -455,14 +455,7 @@ ldi::View LayeredDepthRenderer::RenderImpl(ldi::Camera camera, const RenderOptio
         progress(double(done) / h);
     }
     std::lock_guard<std::mutex> lock(counterLock);
-    total.Rays += mine.Rays;
-    total.RaysHittingVolume += mine.RaysHittingVolume;
-    total.CellsVisited += mine.CellsVisited;
-    total.HomogeneousCells += mine.HomogeneousCells;
-    total.BricksSkipped += mine.BricksSkipped;
-    total.Samples += mine.Samples;
-    total.TreeWalks += mine.TreeWalks;
-    total.Fragments += mine.Fragments;
+    total += mine;
   });
   if (counters)
     *counters = total;

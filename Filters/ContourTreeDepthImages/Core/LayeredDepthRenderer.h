@@ -52,6 +52,20 @@ struct RenderCounters
 {
   std::uint64_t Rays = 0, RaysHittingVolume = 0, CellsVisited = 0, HomogeneousCells = 0,
                 BricksSkipped = 0, Samples = 0, TreeWalks = 0, Fragments = 0;
+
+  /// Adds every counter of other (a thread's share of a render).
+  RenderCounters& operator+=(const RenderCounters& other)
+  {
+    this->Rays += other.Rays;
+    this->RaysHittingVolume += other.RaysHittingVolume;
+    this->CellsVisited += other.CellsVisited;
+    this->HomogeneousCells += other.HomogeneousCells;
+    this->BricksSkipped += other.BricksSkipped;
+    this->Samples += other.Samples;
+    this->TreeWalks += other.TreeWalks;
+    this->Fragments += other.Fragments;
+    return *this;
+  }
 };
 
 /// Layered depth images of a contour-tree segmentation (thesis 4.5): every

@@ -119,10 +119,7 @@ void ClientSession::Poll(std::chrono::milliseconds timeout) {
       auto& client = Clients_[i];
       if (!client || !client->Connected()) {
         if (client) {
-          const ClientCounters c = client->Counters();
-          Gone_.tilesReceived += c.tilesReceived;
-          Gone_.tilesDecoded += c.tilesDecoded;
-          Gone_.bytesReceived += c.bytesReceived;
+          Gone_ += client->Counters();
           if (!Reconnect_) {
             throw std::runtime_error("stream ended: " + client->CloseReason());
           }
@@ -233,13 +230,7 @@ ClientCounters ClientSession::Totals() const {
   ClientCounters t = Gone_;
   for (const auto& c : Clients_) {
     if (c) {
-      const ClientCounters k = c->Counters();
-      t.tilesReceived += k.tilesReceived;
-      t.tilesDecoded += k.tilesDecoded;
-      t.tilesUnchanged += k.tilesUnchanged;
-      t.tilesDropped += k.tilesDropped;
-      t.bytesReceived += k.bytesReceived;
-      t.decodeErrors += k.decodeErrors;
+      t += c->Counters();
     }
   }
   return t;

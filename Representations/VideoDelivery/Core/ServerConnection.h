@@ -29,6 +29,16 @@ struct ConnectionCounters {
   std::uint64_t keyFrames = 0;
   std::uint64_t bytesSent = 0;
   std::uint64_t encodeNs = 0;  // time spent in the encoder (tile balancing weighs it)
+
+  ConnectionCounters& operator+=(const ConnectionCounters& other) {
+    framesEncoded += other.framesEncoded;
+    framesUnchanged += other.framesUnchanged;
+    framesDropped += other.framesDropped;
+    keyFrames += other.keyFrames;
+    bytesSent += other.bytesSent;
+    encodeNs += other.encodeNs;
+    return *this;
+  }
 };
 
 struct ConnectionSetup {

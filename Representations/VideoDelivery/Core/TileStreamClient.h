@@ -55,6 +55,16 @@ struct ClientCounters {
   std::uint64_t tilesDropped = 0;  // decoded, never taken by the application
   std::uint64_t bytesReceived = 0;
   std::uint64_t decodeErrors = 0;
+
+  ClientCounters& operator+=(const ClientCounters& other) {
+    tilesReceived += other.tilesReceived;
+    tilesDecoded += other.tilesDecoded;
+    tilesUnchanged += other.tilesUnchanged;
+    tilesDropped += other.tilesDropped;
+    bytesReceived += other.bytesReceived;
+    decodeErrors += other.decodeErrors;
+    return *this;
+  }
 };
 
 class TileStreamClient {

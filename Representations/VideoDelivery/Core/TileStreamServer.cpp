@@ -301,13 +301,7 @@ void TileStreamServer::PushFrame(const std::uint8_t* rgba, int viewWidth, int vi
   Statistics_.Add("server.grab", static_cast<double>(NowNs() - tile->grabbedNs) * 1e-6);
   for (auto it = Connections_.begin(); it != Connections_.end();) {
     if ((*it)->Finished()) {
-      const ConnectionCounters c = (*it)->Counters();
-      Closed_.framesEncoded += c.framesEncoded;
-      Closed_.framesUnchanged += c.framesUnchanged;
-      Closed_.framesDropped += c.framesDropped;
-      Closed_.keyFrames += c.keyFrames;
-      Closed_.bytesSent += c.bytesSent;
-      Closed_.encodeNs += c.encodeNs;
+      Closed_ += (*it)->Counters();
       it = Connections_.erase(it);
       ClientsChanged_.notify_all();
     } else {
@@ -334,21 +328,10 @@ bool TileStreamServer::WaitForClients(int count, std::chrono::milliseconds timeo
 
 ServerCounters TileStreamServer::Counters() const {
   std::lock_guard<std::mutex> lock(Mutex_);
-  ServerCounters s = Totals_;
-  s.framesEncoded = Closed_.framesEncoded;
-  s.framesUnchanged = Closed_.framesUnchanged;
-  s.framesDropped = Closed_.framesDropped;
-  s.keyFrames = Closed_.keyFrames;
-  s.bytesSent = Closed_.bytesSent;
-  s.encodeNs = Closed_.encodeNs;
+  ServerCounters s = Totals_;  // its connection counters stay 0: they are Closed_'s and the connections'
+  s += Closed_;
   for (const auto& c : Connections_) {
-    const ConnectionCounters k = c->Counters();
-    s.framesEncoded += k.framesEncoded;
-    s.framesUnchanged += k.framesUnchanged;
-    s.framesDropped += k.framesDropped;
-    s.keyFrames += k.keyFrames;
-    s.bytesSent += k.bytesSent;
-    s.encodeNs += k.encodeNs;
+    s += c->Counters();
     s.clients += c->Finished() ? 0 : 1;
   }
   return s;

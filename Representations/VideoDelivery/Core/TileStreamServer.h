@@ -61,14 +61,9 @@ struct StreamServerOptions {
   std::function<void(const std::string&)> warn;
 };
 
-struct ServerCounters {
+/// The connections' counters summed (those gone and those open), and the server's own.
+struct ServerCounters : ConnectionCounters {
   std::uint64_t framesGrabbed = 0;
-  std::uint64_t framesEncoded = 0;
-  std::uint64_t framesUnchanged = 0;
-  std::uint64_t framesDropped = 0;
-  std::uint64_t keyFrames = 0;
-  std::uint64_t bytesSent = 0;
-  std::uint64_t encodeNs = 0;
   std::uint64_t connectionsAccepted = 0;
   std::uint64_t connectionsRefused = 0;
   int clients = 0;
