@@ -7,8 +7,8 @@
 namespace raysuite::video {
 
 FrameAssembler::FrameAssembler(int tileCount, std::vector<int> localTiles, std::size_t framesKept)
-  : TileCount_(tileCount), Slot_(static_cast<std::size_t>(std::max(tileCount, 0)), -1),
-    FramesKept_(std::max<std::size_t>(framesKept, 1)) {
+  : TileCount(tileCount), Slot(static_cast<std::size_t>(std::max(tileCount, 0)), -1),
+    FramesKept(std::max<std::size_t>(framesKept, 1)) {
   if (tileCount < 1) {
     throw std::invalid_argument("frame assembler: at least one tile");
   }
@@ -18,37 +18,37 @@ FrameAssembler::FrameAssembler(int tileCount, std::vector<int> localTiles, std::
     }
   }
   for (int t : localTiles) {
-    if (t < 0 || t >= tileCount || Slot_[static_cast<std::size_t>(t)] >= 0) {
+    if (t < 0 || t >= tileCount || Slot[static_cast<std::size_t>(t)] >= 0) {
       throw std::invalid_argument("frame assembler: bad local tile " + std::to_string(t));
     }
-    Slot_[static_cast<std::size_t>(t)] = static_cast<int>(Pending_.size());
-    Pending_.emplace_back();
+    Slot[static_cast<std::size_t>(t)] = static_cast<int>(Pending.size());
+    Pending.emplace_back();
   }
 }
 
 void FrameAssembler::Add(DecodedTile tile) {
   const int index = tile.config.tileIndex;
-  if (index < 0 || index >= TileCount_ || tile.config.tileCount != TileCount_) {
+  if (index < 0 || index >= TileCount || tile.config.tileCount != TileCount) {
     throw std::invalid_argument("frame assembler: tile " + std::to_string(index) + " of " +
-      std::to_string(tile.config.tileCount) + " does not belong to a " + std::to_string(TileCount_) + "-tile view");
+      std::to_string(tile.config.tileCount) + " does not belong to a " + std::to_string(TileCount) + "-tile view");
   }
-  const int slot = Slot_[static_cast<std::size_t>(index)];
+  const int slot = Slot[static_cast<std::size_t>(index)];
   if (slot < 0) {
     throw std::invalid_argument("frame assembler: tile " + std::to_string(index) + " is not shown by this process");
   }
-  auto& pending = Pending_[static_cast<std::size_t>(slot)];
+  auto& pending = Pending[static_cast<std::size_t>(slot)];
   pending[tile.frameNumber] = std::move(tile);
-  while (pending.size() > FramesKept_) {
+  while (pending.size() > FramesKept) {
     pending.erase(pending.begin());
-    ++Dropped_;
+    ++Dropped;
   }
 }
 
 std::optional<std::uint64_t> FrameAssembler::NewestComplete() const {
   // Frames every tile index holds; newest first.
-  const auto& first = Pending_.front();
+  const auto& first = Pending.front();
   for (auto it = first.rbegin(); it != first.rend(); ++it) {
-    const bool everywhere = std::all_of(Pending_.begin() + 1, Pending_.end(),
+    const bool everywhere = std::all_of(Pending.begin() + 1, Pending.end(),
       [&](const auto& tiles) { return tiles.count(it->first) > 0; });
     if (everywhere) {
       return it->first;
@@ -58,22 +58,22 @@ std::optional<std::uint64_t> FrameAssembler::NewestComplete() const {
 }
 
 bool FrameAssembler::IsComplete(std::uint64_t frame) const {
-  return std::all_of(Pending_.begin(), Pending_.end(), [&](const auto& tiles) { return tiles.count(frame) > 0; });
+  return std::all_of(Pending.begin(), Pending.end(), [&](const auto& tiles) { return tiles.count(frame) > 0; });
 }
 
 bool FrameAssembler::Take(std::uint64_t frame, std::vector<std::uint8_t>& rgba, int& viewWidth, int& viewHeight) {
   if (!IsComplete(frame)) {
     return false;
   }
-  Last_.clear();
-  const ConfigMessage& view = Pending_.front().at(frame).config;
+  Last.clear();
+  const ConfigMessage& view = Pending.front().at(frame).config;
   viewWidth = static_cast<int>(view.viewWidth);
   viewHeight = static_cast<int>(view.viewHeight);
   rgba.resize(static_cast<std::size_t>(viewWidth) * viewHeight * 4);
-  for (auto& tiles : Pending_) {
+  for (auto& tiles : Pending) {
     for (auto it = tiles.begin(); it != tiles.end() && it->first < frame;) {
       it = tiles.erase(it);
-      ++Dropped_;
+      ++Dropped;
     }
     DecodedTile tile = std::move(tiles.at(frame));
     tiles.erase(frame);
@@ -83,9 +83,9 @@ bool FrameAssembler::Take(std::uint64_t frame, std::vector<std::uint8_t>& rgba, 
       std::memcpy(rgba.data() + (static_cast<std::size_t>(c.tileY + j) * viewWidth + c.tileX) * 4,
         tile.rgba->data() + static_cast<std::size_t>(j) * c.tileWidth * 4, static_cast<std::size_t>(width) * 4);
     }
-    Last_.push_back(std::move(tile));
+    Last.push_back(std::move(tile));
   }
-  ++Assembled_;
+  ++Assembled;
   return true;
 }
 

@@ -26,17 +26,17 @@ public:
   /// configuration, resized as needed) and forgets it and everything older.
   bool Take(std::uint64_t frame, std::vector<std::uint8_t>& rgba, int& viewWidth, int& viewHeight);
   /// The tiles of the frame Take composed last (for per-stage latencies).
-  const std::vector<DecodedTile>& LastTiles() const { return Last_; }
-  std::uint64_t TilesDropped() const { return Dropped_; }
-  std::uint64_t FramesAssembled() const { return Assembled_; }
+  const std::vector<DecodedTile>& LastTiles() const { return Last; }
+  std::uint64_t TilesDropped() const { return Dropped; }
+  std::uint64_t FramesAssembled() const { return Assembled; }
 
 private:
-  int TileCount_;
-  std::vector<int> Slot_;  // tile index -> place in Pending_, -1: not shown here
-  std::size_t FramesKept_;
-  std::vector<std::map<std::uint64_t, DecodedTile>> Pending_;  // per tile index
-  std::vector<DecodedTile> Last_;
-  std::uint64_t Dropped_ = 0, Assembled_ = 0;
+  int TileCount;
+  std::vector<int> Slot;  // tile index -> place in Pending, -1: not shown here
+  std::size_t FramesKept;
+  std::vector<std::map<std::uint64_t, DecodedTile>> Pending;  // per tile index
+  std::vector<DecodedTile> Last;
+  std::uint64_t Dropped = 0, Assembled = 0;
 };
 
 }  // namespace raysuite::video

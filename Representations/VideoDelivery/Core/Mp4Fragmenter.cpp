@@ -48,18 +48,18 @@ std::vector<std::uint8_t> ParameterSets(Codec codec, const EncodedFrame& keyFram
 
 }  // namespace
 
-Mp4Fragmenter::Mp4Fragmenter(const EncoderSettings& stream) : Stream_(stream) {}
+Mp4Fragmenter::Mp4Fragmenter(const EncoderSettings& stream) : Stream(stream) {}
 
 Mp4Fragmenter::~Mp4Fragmenter() {
-  if (Output_) {
-    av_freep(&Output_->buffer);
-    avio_context_free(&Output_);
+  if (Output) {
+    av_freep(&Output->buffer);
+    avio_context_free(&Output);
   }
-  avformat_free_context(Muxer_);
+  avformat_free_context(Muxer);
 }
 
 int Mp4Fragmenter::Collect(void* opaque, std::uint8_t* data, int size) {
-  auto& bytes = static_cast<Mp4Fragmenter*>(opaque)->Bytes_;
+  auto& bytes = static_cast<Mp4Fragmenter*>(opaque)->Bytes;
   bytes.insert(bytes.end(), data, data + size);
   return size;
 }
@@ -68,39 +68,39 @@ void Mp4Fragmenter::Start(const EncodedFrame& keyFrame) {
   if (!keyFrame.keyFrame) {
     throw std::invalid_argument("fMP4: a stream must start with a key frame");
   }
-  const std::vector<std::uint8_t> sets = ParameterSets(Stream_.codec, keyFrame);
-  if (avformat_alloc_output_context2(&Muxer_, nullptr, "mp4", nullptr) < 0) {
+  const std::vector<std::uint8_t> sets = ParameterSets(Stream.codec, keyFrame);
+  if (avformat_alloc_output_context2(&Muxer, nullptr, "mp4", nullptr) < 0) {
     throw std::runtime_error("libavformat has no mp4 muxer");
   }
   auto* buffer = static_cast<std::uint8_t*>(av_malloc(kIoBufferBytes));
-  Output_ = avio_alloc_context(buffer, kIoBufferBytes, 1, this, nullptr, &Mp4Fragmenter::Collect, nullptr);
-  if (!buffer || !Output_) {
+  Output = avio_alloc_context(buffer, kIoBufferBytes, 1, this, nullptr, &Mp4Fragmenter::Collect, nullptr);
+  if (!buffer || !Output) {
     throw std::bad_alloc();
   }
-  Muxer_->pb = Output_;
-  AVStream* video = avformat_new_stream(Muxer_, nullptr);
-  video->time_base = AVRational{1, Stream_.frameRate};
+  Muxer->pb = Output;
+  AVStream* video = avformat_new_stream(Muxer, nullptr);
+  video->time_base = AVRational{1, Stream.frameRate};
   AVCodecParameters* p = video->codecpar;
   p->codec_type = AVMEDIA_TYPE_VIDEO;
-  p->codec_id = Stream_.codec == Codec::HEVC ? AV_CODEC_ID_HEVC : AV_CODEC_ID_H264;
-  p->codec_tag = Stream_.codec == Codec::HEVC ? MKTAG('h', 'v', 'c', '1') : 0;
-  p->width = Stream_.width;
-  p->height = Stream_.height;
+  p->codec_id = Stream.codec == Codec::HEVC ? AV_CODEC_ID_HEVC : AV_CODEC_ID_H264;
+  p->codec_tag = Stream.codec == Codec::HEVC ? MKTAG('h', 'v', 'c', '1') : 0;
+  p->width = Stream.width;
+  p->height = Stream.height;
   p->extradata = static_cast<std::uint8_t*>(av_mallocz(sets.size() + AV_INPUT_BUFFER_PADDING_SIZE));
   std::memcpy(p->extradata, sets.data(), sets.size());
   p->extradata_size = static_cast<int>(sets.size());
   AVDictionary* options = nullptr;
   av_dict_set(&options, "movflags", "empty_moov+default_base_moof+frag_every_frame", 0);
-  int status = avformat_write_header(Muxer_, &options);
+  int status = avformat_write_header(Muxer, &options);
   av_dict_free(&options);
   if (status < 0) {
     throw std::runtime_error("fMP4 header: " + LibavErrorText(status));
   }
-  avio_flush(Output_);
+  avio_flush(Output);
 }
 
 std::vector<std::uint8_t> Mp4Fragmenter::Wrap(const EncodedFrame& frame) {
-  if (!Muxer_) {
+  if (!Muxer) {
     Start(frame);
   }
   AVPacket* packet = av_packet_alloc();
@@ -109,22 +109,22 @@ std::vector<std::uint8_t> Mp4Fragmenter::Wrap(const EncodedFrame& frame) {
     throw std::bad_alloc();
   }
   std::memcpy(packet->data, frame.data.data(), frame.data.size());
-  packet->pts = packet->dts = Next_++;
+  packet->pts = packet->dts = Next++;
   packet->duration = 1;
   packet->flags = frame.keyFrame ? AV_PKT_FLAG_KEY : 0;
   packet->stream_index = 0;
-  av_packet_rescale_ts(packet, AVRational{1, Stream_.frameRate}, Muxer_->streams[0]->time_base);
-  int status = av_write_frame(Muxer_, packet);
+  av_packet_rescale_ts(packet, AVRational{1, Stream.frameRate}, Muxer->streams[0]->time_base);
+  int status = av_write_frame(Muxer, packet);
   av_packet_free(&packet);
   if (status >= 0) {
-    status = av_write_frame(Muxer_, nullptr);  // flush: this frame's moof + mdat now
+    status = av_write_frame(Muxer, nullptr);  // flush: this frame's moof + mdat now
   }
   if (status < 0) {
     throw std::runtime_error("fMP4 fragment: " + LibavErrorText(status));
   }
-  avio_flush(Output_);
+  avio_flush(Output);
   std::vector<std::uint8_t> out;
-  out.swap(Bytes_);
+  out.swap(Bytes);
   return out;
 }
 

@@ -30,11 +30,11 @@ private:
   void Start(const EncodedFrame& keyFrame);
   static int Collect(void* opaque, std::uint8_t* data, int size);
 
-  EncoderSettings Stream_;
-  AVFormatContext* Muxer_ = nullptr;
-  AVIOContext* Output_ = nullptr;
-  std::vector<std::uint8_t> Bytes_;
-  std::int64_t Next_ = 0;
+  EncoderSettings Stream;
+  AVFormatContext* Muxer = nullptr;
+  AVIOContext* Output = nullptr;
+  std::vector<std::uint8_t> Bytes;
+  std::int64_t Next = 0;
 };
 
 }  // namespace raysuite::video

@@ -23,9 +23,9 @@ public:
   std::int64_t DueNs(std::int64_t readyNs);
 
 private:
-  NetworkDelaySettings Settings_;
-  std::mt19937 Random_;
-  std::int64_t LastDue_ = 0;
+  NetworkDelaySettings Settings;
+  std::mt19937 Random;
+  std::int64_t LastDue = 0;
 };
 
 }  // namespace raysuite::video

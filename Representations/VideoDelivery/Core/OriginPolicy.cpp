@@ -47,24 +47,24 @@ std::string MachineName() {
 }  // namespace
 
 OriginPolicy::OriginPolicy(const std::string& boundAddress, int port, std::vector<std::string> extraHosts)
-  : Port_(port), AnyInterface_(boundAddress.empty() || boundAddress == "0.0.0.0" || boundAddress == "::") {
+  : Port(port), AnyInterface(boundAddress.empty() || boundAddress == "0.0.0.0" || boundAddress == "::") {
   const std::string bound = Lower(boundAddress);
   const bool loopback = bound == "localhost" || bound == "::1" || bound.rfind("127.", 0) == 0;
-  Names_.push_back(bound.find(':') != std::string::npos ? "[" + bound + "]" : bound);
-  if (loopback || AnyInterface_) {
-    Names_.insert(Names_.end(), {"localhost", "127.0.0.1", "[::1]"});
+  Names.push_back(bound.find(':') != std::string::npos ? "[" + bound + "]" : bound);
+  if (loopback || AnyInterface) {
+    Names.insert(Names.end(), {"localhost", "127.0.0.1", "[::1]"});
   }
   if (!loopback) {
-    Names_.push_back(MachineName());  // the page opened by this machine's name
+    Names.push_back(MachineName());  // the page opened by this machine's name
   }
   for (auto& name : extraHosts) {
-    Names_.push_back(Lower(name));
+    Names.push_back(Lower(name));
   }
 }
 
 bool OriginPolicy::OwnName(const std::string& host) const {
   // Any address literal is fine on a wildcard bind: rebinding needs a name.
-  return std::find(Names_.begin(), Names_.end(), host) != Names_.end() || (AnyInterface_ && IsIpLiteral(host));
+  return std::find(Names.begin(), Names.end(), host) != Names.end() || (AnyInterface && IsIpLiteral(host));
 }
 
 bool OriginPolicy::AcceptsHost(const std::string& authority, std::string& why) const {
@@ -74,7 +74,7 @@ bool OriginPolicy::AcceptsHost(const std::string& authority, std::string& why) c
     why = "bad Host header '" + authority + "'";
     return false;
   }
-  if (port != Port_ || !OwnName(host)) {
+  if (port != Port || !OwnName(host)) {
     why = "Host '" + authority + "' is not this server (DNS rebinding?)";
     return false;
   }
@@ -89,7 +89,7 @@ bool OriginPolicy::AcceptsOrigin(const std::string& origin, std::string& why) co
   std::string host;
   int port = 0;
   if (Lower(origin.substr(0, scheme.size())) != scheme || !SplitAuthority(origin.substr(scheme.size()), host, port) ||
-      port != Port_ || !OwnName(host)) {
+      port != Port || !OwnName(host)) {
     why = "Origin '" + origin + "' is not this server's page (cross-site WebSocket)";
     return false;
   }

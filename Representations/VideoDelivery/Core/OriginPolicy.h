@@ -23,9 +23,9 @@ public:
 private:
   bool OwnName(const std::string& host) const;
 
-  int Port_;
-  bool AnyInterface_;
-  std::vector<std::string> Names_;  // lower case; IPv6 in brackets
+  int Port;
+  bool AnyInterface;
+  std::vector<std::string> Names;  // lower case; IPv6 in brackets
 };
 
 }  // namespace raysuite::video

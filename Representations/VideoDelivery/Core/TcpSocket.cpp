@@ -47,8 +47,8 @@ void TuneConnection(int fd) {
 TcpSocket& TcpSocket::operator=(TcpSocket&& other) noexcept {
   if (this != &other) {
     Close();
-    Fd_ = other.Fd_;
-    other.Fd_ = -1;
+    Fd = other.Fd;
+    other.Fd = -1;
   }
   return *this;
 }
@@ -69,13 +69,13 @@ TcpSocket TcpSocket::Listen(const std::string& address, int port, int backlog) {
     throw SystemError("socket");
   }
   int one = 1;
-  ::setsockopt(socket.Fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof(one));
-  int status = ::bind(socket.Fd_, found->ai_addr, found->ai_addrlen);
+  ::setsockopt(socket.Fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof(one));
+  int status = ::bind(socket.Fd, found->ai_addr, found->ai_addrlen);
   ::freeaddrinfo(found);
   if (status != 0) {
     throw SystemError("cannot listen on " + address + ":" + service);
   }
-  if (::listen(socket.Fd_, backlog) != 0) {
+  if (::listen(socket.Fd, backlog) != 0) {
     throw SystemError("listen");
   }
   return socket;
@@ -96,33 +96,33 @@ TcpSocket TcpSocket::Connect(const std::string& host, int port, std::chrono::mil
     ::freeaddrinfo(found);
     throw SystemError("socket");
   }
-  int status = ::connect(socket.Fd_, found->ai_addr, found->ai_addrlen);
+  int status = ::connect(socket.Fd, found->ai_addr, found->ai_addrlen);
   ::freeaddrinfo(found);
   if (status != 0 && errno != EINPROGRESS) {
     throw SystemError("cannot connect to " + host + ":" + service);
   }
   if (status != 0) {
-    if (!Wait(socket.Fd_, POLLOUT, timeout)) {
+    if (!Wait(socket.Fd, POLLOUT, timeout)) {
       throw std::runtime_error("cannot connect to " + host + ":" + service + ": timed out");
     }
     int error = 0;
     socklen_t length = sizeof(error);
-    ::getsockopt(socket.Fd_, SOL_SOCKET, SO_ERROR, &error, &length);
+    ::getsockopt(socket.Fd, SOL_SOCKET, SO_ERROR, &error, &length);
     if (error != 0) {
       errno = error;
       throw SystemError("cannot connect to " + host + ":" + service);
     }
   }
-  ::fcntl(socket.Fd_, F_SETFL, ::fcntl(socket.Fd_, F_GETFL) & ~O_NONBLOCK);
-  TuneConnection(socket.Fd_);
+  ::fcntl(socket.Fd, F_SETFL, ::fcntl(socket.Fd, F_GETFL) & ~O_NONBLOCK);
+  TuneConnection(socket.Fd);
   return socket;
 }
 
 TcpSocket TcpSocket::Accept(std::chrono::milliseconds timeout) const {
-  if (!Wait(Fd_, POLLIN, timeout)) {
+  if (!Wait(Fd, POLLIN, timeout)) {
     return TcpSocket();
   }
-  int fd = ::accept4(Fd_, nullptr, nullptr, SOCK_CLOEXEC);
+  int fd = ::accept4(Fd, nullptr, nullptr, SOCK_CLOEXEC);
   if (fd < 0) {
     return TcpSocket();  // the client gave up in between, or the listener closed
   }
@@ -133,7 +133,7 @@ TcpSocket TcpSocket::Accept(std::chrono::milliseconds timeout) const {
 int TcpSocket::LocalPort() const {
   sockaddr_storage address{};
   socklen_t length = sizeof(address);
-  if (::getsockname(Fd_, reinterpret_cast<sockaddr*>(&address), &length) != 0) {
+  if (::getsockname(Fd, reinterpret_cast<sockaddr*>(&address), &length) != 0) {
     throw SystemError("getsockname");
   }
   return address.ss_family == AF_INET6 ? ntohs(reinterpret_cast<sockaddr_in6*>(&address)->sin6_port)
@@ -143,7 +143,7 @@ int TcpSocket::LocalPort() const {
 std::string TcpSocket::PeerAddress() const {
   sockaddr_storage address{};
   socklen_t length = sizeof(address);
-  if (::getpeername(Fd_, reinterpret_cast<sockaddr*>(&address), &length) != 0) {
+  if (::getpeername(Fd, reinterpret_cast<sockaddr*>(&address), &length) != 0) {
     return "?";
   }
   char host[NI_MAXHOST] = {}, port[NI_MAXSERV] = {};
@@ -155,7 +155,7 @@ std::string TcpSocket::PeerAddress() const {
 void TcpSocket::SendAll(const void* data, std::size_t size, std::chrono::milliseconds timeout) {
   const auto* bytes = static_cast<const std::uint8_t*>(data);
   while (size > 0) {
-    ssize_t sent = ::send(Fd_, bytes, size, MSG_NOSIGNAL | MSG_DONTWAIT);
+    ssize_t sent = ::send(Fd, bytes, size, MSG_NOSIGNAL | MSG_DONTWAIT);
     if (sent > 0) {
       bytes += sent;
       size -= static_cast<std::size_t>(sent);
@@ -165,7 +165,7 @@ void TcpSocket::SendAll(const void* data, std::size_t size, std::chrono::millise
       continue;
     }
     if (sent < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {
-      if (!Wait(Fd_, POLLOUT, timeout)) {
+      if (!Wait(Fd, POLLOUT, timeout)) {
         throw std::runtime_error("peer stopped reading");
       }
       continue;
@@ -175,11 +175,11 @@ void TcpSocket::SendAll(const void* data, std::size_t size, std::chrono::millise
 }
 
 std::size_t TcpSocket::Receive(void* data, std::size_t size, std::chrono::milliseconds timeout) {
-  if (!Wait(Fd_, POLLIN, timeout)) {
+  if (!Wait(Fd, POLLIN, timeout)) {
     return 0;
   }
   for (;;) {
-    ssize_t got = ::recv(Fd_, data, size, 0);
+    ssize_t got = ::recv(Fd, data, size, 0);
     if (got > 0) {
       return static_cast<std::size_t>(got);
     }
@@ -211,19 +211,19 @@ void TcpSocket::ReceiveAll(void* data, std::size_t size, std::chrono::millisecon
 }
 
 void TcpSocket::SetSendBuffer(int bytes) {
-  ::setsockopt(Fd_, SOL_SOCKET, SO_SNDBUF, &bytes, sizeof(bytes));
+  ::setsockopt(Fd, SOL_SOCKET, SO_SNDBUF, &bytes, sizeof(bytes));
 }
 
 void TcpSocket::Shutdown() {
-  if (Fd_ >= 0) {
-    ::shutdown(Fd_, SHUT_RDWR);
+  if (Fd >= 0) {
+    ::shutdown(Fd, SHUT_RDWR);
   }
 }
 
 void TcpSocket::Close() {
-  if (Fd_ >= 0) {
-    ::close(Fd_);
-    Fd_ = -1;
+  if (Fd >= 0) {
+    ::close(Fd);
+    Fd = -1;
   }
 }
 

@@ -12,9 +12,9 @@ namespace raysuite::video {
 class TcpSocket {
 public:
   TcpSocket() = default;
-  explicit TcpSocket(int fd) : Fd_(fd) {}
+  explicit TcpSocket(int fd) : Fd(fd) {}
   ~TcpSocket() { Close(); }
-  TcpSocket(TcpSocket&& other) noexcept : Fd_(other.Fd_) { other.Fd_ = -1; }
+  TcpSocket(TcpSocket&& other) noexcept : Fd(other.Fd) { other.Fd = -1; }
   TcpSocket& operator=(TcpSocket&& other) noexcept;
   TcpSocket(const TcpSocket&) = delete;
   TcpSocket& operator=(const TcpSocket&) = delete;
@@ -26,8 +26,8 @@ public:
   /// A connection, or an invalid socket when none came within `timeout`.
   TcpSocket Accept(std::chrono::milliseconds timeout) const;
 
-  bool Valid() const { return Fd_ >= 0; }
-  int Descriptor() const { return Fd_; }
+  bool Valid() const { return Fd >= 0; }
+  int Descriptor() const { return Fd; }
   int LocalPort() const;
   std::string PeerAddress() const;
 
@@ -48,7 +48,7 @@ public:
   void Close();
 
 private:
-  int Fd_ = -1;
+  int Fd = -1;
 };
 
 using Deadline = std::chrono::steady_clock::time_point;
