@@ -1,4 +1,5 @@
-add_executable(RaySuiteCoreTests
+# The Fluid Surface cores (neighbourhoods, kernels, ray caster): GoogleTest.
+add_executable(RaySuiteFluidSurfaceTests
   TestAnisotropicKernels.cpp
   TestCandidateColumns.cpp
   TestFluidSurfaceRayCaster.cpp
@@ -8,10 +9,10 @@ add_executable(RaySuiteCoreTests
   TestParticleNeighborhoods.cpp
   TestScreenTileBins.cpp
   TestSortLastDomains.cpp)
-target_link_libraries(RaySuiteCoreTests PRIVATE RaySuite::FluidSurfaceCore RaySuite::FluidSurfaceRenderingCore Eigen3::Eigen GTest::gtest_main)
-raysuite_target_warnings(RaySuiteCoreTests)
+target_link_libraries(RaySuiteFluidSurfaceTests PRIVATE RaySuite::FluidSurfaceCore RaySuite::FluidSurfaceRenderingCore Eigen3::Eigen GTest::gtest_main)
+raysuite_target_warnings(RaySuiteFluidSurfaceTests)
 include(GoogleTest)
-gtest_discover_tests(RaySuiteCoreTests PROPERTIES LABELS "core")
+gtest_discover_tests(RaySuiteFluidSurfaceTests PROPERTIES LABELS "core")
 
 add_executable(RaySuiteContourTreeTests TestContourTree.cpp TestLayeredDepthRenderer.cpp
   TestDistributedDepthImages.cpp)
@@ -25,6 +26,7 @@ add_executable(RaySuiteTaskVolumeTests TestTaskVolume.cpp)
 target_link_libraries(RaySuiteTaskVolumeTests PRIVATE RaySuite::TaskVolumeCore GTest::gtest_main)
 raysuite_target_warnings(RaySuiteTaskVolumeTests)
 gtest_discover_tests(RaySuiteTaskVolumeTests PROPERTIES LABELS "core")
+add_subdirectory(Hdf5)
 add_subdirectory(LdiFormat)
 
 # The same renderer over MPI ranks, each holding a piece of the volume.
@@ -38,8 +40,8 @@ foreach(ranks 2 3)
   set_tests_properties(mpi.TaskVolumeCore.${ranks}Ranks PROPERTIES LABELS "mpi" TIMEOUT 300 RESOURCE_LOCK display)
 endforeach()
 
-add_executable(RaySuiteVideoTests TestVideoCodec.cpp TestVideoHardening.cpp TestVideoProtocol.cpp TestVideoStreaming.cpp
-  TestVideoTileDelivery.cpp)
+add_executable(RaySuiteVideoTests TestVideoCodec.cpp TestVideoHardening.cpp TestVideoProtocol.cpp TestVideoProtocolWire.cpp
+  TestVideoStreaming.cpp TestVideoTileDelivery.cpp)
 target_link_libraries(RaySuiteVideoTests PRIVATE RaySuite::VideoCore GTest::gtest_main)
 raysuite_target_warnings(RaySuiteVideoTests)
 gtest_discover_tests(RaySuiteVideoTests PROPERTIES LABELS "core" DISCOVERY_TIMEOUT 30)
@@ -53,10 +55,10 @@ gtest_discover_tests(RaySuiteTaskVolumeOracleTests PROPERTIES LABELS "core")
 
 # Fluid Surface against closed forms: P, sphere and ellipsoid hits and
 # normals, G of a line and a plane (issue 22).
-add_executable(RaySuiteFluidClosedFormTests TestFluidKernelClosedForms.cpp)
-target_link_libraries(RaySuiteFluidClosedFormTests PRIVATE RaySuite::FluidSurfaceCore RaySuite::FluidSurfaceRenderingCore GTest::gtest_main)
-raysuite_target_warnings(RaySuiteFluidClosedFormTests)
-gtest_discover_tests(RaySuiteFluidClosedFormTests PROPERTIES LABELS "core")
+add_executable(RaySuiteFluidSurfaceClosedFormTests TestFluidKernelClosedForms.cpp)
+target_link_libraries(RaySuiteFluidSurfaceClosedFormTests PRIVATE RaySuite::FluidSurfaceCore RaySuite::FluidSurfaceRenderingCore GTest::gtest_main)
+raysuite_target_warnings(RaySuiteFluidSurfaceClosedFormTests)
+gtest_discover_tests(RaySuiteFluidSurfaceClosedFormTests PROPERTIES LABELS "core")
 
 # SSIM and PSNR against their definitions computed plainly in the test, and
 # the tool test_ssim_reference.py runs to hold the Python SSIM against them.
@@ -71,7 +73,7 @@ raysuite_target_warnings(raysuite_image_quality)
 # LayeredDepthCompositor against hand-computed fragments and a brute-force
 # per-pixel sort and blend, with negative controls.
 add_executable(RaySuiteLayeredDepthCompositorTests TestLayeredDepthCompositor.cpp)
-target_link_libraries(RaySuiteLayeredDepthCompositorTests PRIVATE RaySuite::ContourTreeCore GTest::gtest_main)
+target_link_libraries(RaySuiteLayeredDepthCompositorTests PRIVATE RaySuite::LdiViewCore GTest::gtest_main)
 raysuite_target_warnings(RaySuiteLayeredDepthCompositorTests)
 gtest_discover_tests(RaySuiteLayeredDepthCompositorTests PROPERTIES LABELS "core")
 
