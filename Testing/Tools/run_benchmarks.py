@@ -440,8 +440,20 @@ def plot(spec, results, path):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(7, 5), dpi=100)
+
+    def axis(r, name):
+        """A metric's summary, or a numeric parameter of the combination
+        (the ranks of a sweep over ranks) as one that does not vary."""
+        if name in r["summary"]:
+            return r["summary"][name]
+        value = r["params"].get(name)
+        if isinstance(value, (int, float)) and not isinstance(value, bool):
+            return {"median": value, "min": value, "max": value}
+        return None
+
     for r in results:
-        sx, sy = r["summary"].get(x), r["summary"].get(y)
+        r["summary"] = dict(r["summary"], **{n: axis(r, n) for n in (x, y) if axis(r, n) is not None})
+        sx, sy = axis(r, x), axis(r, y)
         if sx is None or sy is None:
             raise SpecError("metric %r or %r missing for %s" % (x, y, _label(r["params"])))
         # Error bars span min..max so the spread of the runs is visible.

@@ -151,6 +151,26 @@ class RunBenchmarksTest(unittest.TestCase):
         argv, _ = rb.build_run(spec, spec["combinations"][3], 0)
         self.assertEqual(argv, ["echo", "2", "y", '{"x": 1}'])
 
+    def test_plot_against_a_parameter(self):
+        # x may be a spec parameter (ranks in a sweep over ranks), not only a
+        # metric; a name that is neither is an error.
+        spec = self.write_spec({
+            "name": "byparam", "command": [PYTHON, "-c", METRICS_SCRIPT, "{n}", "{rep}"],
+            "params": {"n": [1, 2]}, "repetitions": 1,
+            "plot": {"x": "n", "y": "seconds", "line": True},
+        })
+        png = os.path.join(self.dir, "p.png")
+        proc = self.run_cli(spec, "--plot", png)
+        self.assertEqual(proc.returncode, 0, proc.stderr)
+        self.assertTrue(os.path.getsize(png) > 0)
+        wrong = self.write_spec({
+            "name": "byparam", "command": [PYTHON, "-c", METRICS_SCRIPT, "{n}", "{rep}"],
+            "params": {"n": [1, 2]}, "repetitions": 1, "plot": {"x": "nothing", "y": "seconds"},
+        }, "wrong.json")
+        proc = self.run_cli(wrong, "--plot", png)
+        self.assertEqual(proc.returncode, 2)
+        self.assertIn("missing", proc.stderr)
+
     def test_smoke_vars_and_plot_without_x(self):
         spec = self.write_spec({
             "name": "smokey", "command": [PYTHON, "-c", METRICS_SCRIPT, "{n}", "{rep}", "{extra}"],
