@@ -452,7 +452,6 @@ def plot(spec, results, path):
         return None
 
     for r in results:
-        r["summary"] = dict(r["summary"], **{n: axis(r, n) for n in (x, y) if axis(r, n) is not None})
         sx, sy = axis(r, x), axis(r, y)
         if sx is None or sy is None:
             raise SpecError("metric %r or %r missing for %s" % (x, y, _label(r["params"])))
@@ -465,8 +464,8 @@ def plot(spec, results, path):
         ax.annotate(label, (sx["median"], sy["median"]), textcoords="offset points",
                     xytext=(5, 5), fontsize=8)
     if cfg.get("line"):  # a one-parameter sweep reads best as a curve
-        ax.plot([r["summary"][x]["median"] for r in results],
-                [r["summary"][y]["median"] for r in results],
+        ax.plot([axis(r, x)["median"] for r in results],
+                [axis(r, y)["median"] for r in results],
                 "-", color="tab:blue", alpha=0.4)
     if cfg.get("logx"):
         ax.set_xscale("log")
