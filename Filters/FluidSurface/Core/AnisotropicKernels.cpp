@@ -714,25 +714,31 @@ double LongestAxis(const LargeVector<double>& shapes, std::size_t a)
   return shapes[ShapeStride * a + 9];
 }
 
-/// G, det G and the density rho (eq. 3.2) per thick particle.
+/// G, det G, the longest semi-axis and the density rho (eq. 3.2) per thick
+/// particle: all the densities need of the shapes, so that the shapes can
+/// go before the densities' grids are built.
 struct Densities
 {
   LargeVector<Mat3> G;
-  LargeVector<double> DetG, Rho;
+  LargeVector<double> DetG, Longest, Rho;
   double MaxAxis = 0.0; ///< longest semi-axis of any own kernel, over ranks
 };
 
-/// G = R diag(1 / a) R^T and det G from each shape.
-void KernelMatrices(const LargeVector<double>& shapes, std::size_t t, Densities& d)
+/// G = R diag(1 / a) R^T, det G and the longest semi-axis from each shape.
+Densities KernelMatrices(const LargeVector<double>& shapes, std::size_t t)
 {
+  Densities d;
   d.G.resize(t);
   d.DetG.resize(t);
+  d.Longest.resize(t);
   ParallelFor(0, t, [&](std::size_t a) {
     const Eigen::Map<const RowMat3> rotation(&shapes[ShapeStride * a]);
     const Eigen::Map<const Vec3> axes(&shapes[ShapeStride * a + 9]);
     d.G[a] = rotation * axes.cwiseInverse().asDiagonal() * rotation.transpose();
     d.DetG[a] = 1.0 / axes.prod();
+    d.Longest[a] = LongestAxis(shapes, a);
   });
+  return d;
 }
 
 /// rho_i sums the kernels j whose ellipsoid reaches the smoothed position of
@@ -740,13 +746,12 @@ void KernelMatrices(const LargeVector<double>& shapes, std::size_t t, Densities&
 /// split into classes of similar longest semi-axis (factor sqrt 2 apart),
 /// each with its own grid and query radius: a few long splash kernels no
 /// longer make every query visit (2.5 h)^3 worth of particles.
-Densities ComputeDensities(
+void ComputeDensities(
   const RunContext& run, const SortedParticles& p, const ThickBoundary& tb, const LargeVector<double>& moved,
-  const LargeVector<double>& shapes)
+  Densities& d)
 {
   const std::size_t t = tb.Size();
   auto ownKernel = [&](Index a) { return !run.Ghosted || run.Own(p.Valid[tb.List[a]]); };
-  Densities d;
   double minAxis = std::numeric_limits<double>::infinity();
   for (std::size_t a = 0; a < t; ++a)
   {
@@ -755,8 +760,8 @@ Densities ComputeDensities(
     // of the own kernels of all ranks, as on one rank.
     if (ownKernel(Index(a)))
     {
-      d.MaxAxis = std::max(d.MaxAxis, LongestAxis(shapes, a));
-      minAxis = std::min(minAxis, LongestAxis(shapes, a));
+      d.MaxAxis = std::max(d.MaxAxis, d.Longest[a]);
+      minAxis = std::min(minAxis, d.Longest[a]);
     }
   }
   if (run.Ghosted)
@@ -768,15 +773,14 @@ Densities ComputeDensities(
   // class costs every particle a query, and a few near-degenerate kernels
   // (semi-axes of 1e-3 h) made some 20 classes of a handful of members.
   minAxis = std::max(minAxis, d.MaxAxis / 16.0);
-  KernelMatrices(shapes, t, d);
   const int classes = d.MaxAxis > 0.0 ? 1 + int(std::floor(2.0 * std::log2(d.MaxAxis / minAxis))) : 0;
   std::vector<std::vector<Index>> members(std::size_t(std::max(classes, 0)));
   for (std::size_t a = 0; a < t; ++a)
   {
-    const int c = std::clamp(int(std::floor(2.0 * std::log2(LongestAxis(shapes, a) / minAxis))), 0, classes - 1);
+    const int c = std::clamp(int(std::floor(2.0 * std::log2(d.Longest[a] / minAxis))), 0, classes - 1);
     members[std::size_t(c)].push_back(Index(a));
   }
-  auto longestAxis = [&shapes](std::size_t a) { return LongestAxis(shapes, a); };
+  auto longestAxis = [&d](std::size_t a) { return d.Longest[a]; };
   d.Rho.assign(t, 0.0);
   LargeVector<double> classXYZ;
   for (int c = 0; c < classes; ++c)
@@ -806,7 +810,7 @@ Densities ComputeDensities(
       double sum = 0.0;
       kernelGrid.ForEachInRadius(si.data(), reach, [&](Index k, double d2) {
         const Index b = list[k];
-        const double longest = LongestAxis(shapes, b);
+        const double longest = d.Longest[b];
         if (d2 < longest * longest) // else outside b's ellipsoid: P = 0
         {
           sum += d.DetG[b] * ReversedSmootherstep((d.G[b] * (si - At(classXYZ, k))).norm());
@@ -815,85 +819,104 @@ Densities ComputeDensities(
       d.Rho[a] += sum; // in total >= det(G_a): the particle itself at distance 0
     });
   }
-  return d;
 }
 
-/// Everything the output rows are made of.
-struct KernelResults
+/// What the output rows are made of before the densities.
+struct ShapeResults
 {
   const SortedParticles& P;
   const ThickBoundary& TB;
   const LargeVector<std::int32_t>& Component;
   const LargeVector<double>& Moved;
   const LargeVector<double>& Shapes;
-  const Densities& D;
 };
 
-/// Scatters the results into the caller's rows.
-void WriteRows(const RunContext& run, const KernelResults& r, const KernelArrays& results)
+/// Calls row(k, at) for each valid particle k with an output row `at` (in
+/// parallel).
+template <typename Row>
+void ForEachRow(const SortedParticles& p, const KernelArrays& results, Row row)
 {
-  auto put = [](const RealOutput& array, std::size_t width, std::size_t row, const double* values) {
-    array.Put(width, row, values);
-  };
-  auto set = [](auto* array, std::size_t row, auto value) {
-    if (array)
+  ParallelFor(0, p.Size(), [&](std::size_t k) {
+    const std::size_t i = p.Valid[k];
+    const std::int64_t at = results.Row ? results.Row[i] : std::int64_t(i);
+    if (at >= 0)
     {
-      array[row] = value;
+      row(k, std::size_t(at));
     }
-  };
+  });
+}
+
+template <typename T>
+void Set(T* array, std::size_t row, T value)
+{
+  if (array)
+  {
+    array[row] = value;
+  }
+}
+
+/// Scatters all but the densities' results into the caller's rows: the
+/// inner spheres' rows whole, the kernels' shapes (so that the shapes can
+/// be freed before the densities).
+void WriteShapeRows(const RunContext& run, const ShapeResults& r, const KernelArrays& results)
+{
   const double zeros[9] = { 0, 0, 0, 0, 0, 0, 0, 0, 0 };
   const std::int32_t rank = std::int32_t(run.Ranks.GetRank());
-  ParallelFor(0, r.P.Size(), [&](std::size_t k) {
-    const std::size_t i = r.P.Valid[k];
-    const std::int64_t row = results.Row ? results.Row[i] : std::int64_t(i);
-    if (row < 0)
-    {
-      return;
-    }
-    const std::size_t at = std::size_t(row);
+  ForEachRow(r.P, results, [&](std::size_t k, std::size_t at) {
     if (!r.TB.Thick[k])
     {
       const double radius = run.S.InnerSphereScale * r.P.H[k];
-      put(results.Smoothed, 3, at, &r.P.X[3 * k]);
-      put(results.G, 9, at, zeros);
-      put(results.Stretch, 3, at, zeros);
-      put(results.Rotation, 4, at, zeros);
-      put(results.Extent, 3, at, zeros);
-      put(results.Density, 1, at, zeros);
-      put(results.Coefficient, 1, at, zeros);
-      put(results.InnerRadius, 1, at, &radius);
-      set(results.Role, at, KernelRole::InnerSphere);
-      set(results.Component, at, std::int32_t(-1));
-      set(results.PreprocessedBy, at, std::int32_t(-1));
+      results.Smoothed.Put(3, at, &r.P.X[3 * k]);
+      results.G.Put(9, at, zeros);
+      results.Stretch.Put(3, at, zeros);
+      results.Rotation.Put(4, at, zeros);
+      results.Extent.Put(3, at, zeros);
+      results.Density.Put(1, at, zeros);
+      results.Coefficient.Put(1, at, zeros);
+      results.InnerRadius.Put(1, at, &radius);
+      Set(results.Role, at, KernelRole::InnerSphere);
+      Set(results.Component, at, std::int32_t(-1));
+      Set(results.PreprocessedBy, at, std::int32_t(-1));
       return;
     }
     const std::size_t a = std::size_t(r.TB.Local[k]);
     const double* shape = &r.Shapes[ShapeStride * a];
     const Eigen::Map<const RowMat3> rotation(shape);
     const Eigen::Map<const Vec3> axes(shape + 9);
-    set(results.Role, at, KernelRole::Kernel);
-    set(results.Component, at, r.Component[k]);
-    set(results.PreprocessedBy, at, rank);
-    const RowMat3 gRow = r.D.G[a];
+    Set(results.Role, at, KernelRole::Kernel);
+    Set(results.Component, at, r.Component[k]);
+    Set(results.PreprocessedBy, at, rank);
     const Mat3 inverse = rotation * axes.asDiagonal() * rotation.transpose();
     const Vec3 extent(inverse.row(0).norm(), inverse.row(1).norm(), inverse.row(2).norm()); // eq. 3.11
     const Eigen::Quaterniond q{ Mat3(rotation) };
     const double wxyz[4] = { q.w(), q.x(), q.y(), q.z() };
-    const double coefficient = r.D.DetG[a] / r.D.Rho[a];
-    put(results.Smoothed, 3, at, &r.Moved[3 * a]);
-    put(results.G, 9, at, gRow.data());
-    put(results.Stretch, 3, at, axes.data());
-    put(results.Rotation, 4, at, wxyz);
-    put(results.Extent, 3, at, extent.data());
-    put(results.Density, 1, at, &r.D.Rho[a]);
-    put(results.Coefficient, 1, at, &coefficient);
-    put(results.InnerRadius, 1, at, zeros);
+    results.Smoothed.Put(3, at, &r.Moved[3 * a]);
+    results.Stretch.Put(3, at, axes.data());
+    results.Rotation.Put(4, at, wxyz);
+    results.Extent.Put(3, at, extent.data());
+    results.InnerRadius.Put(1, at, zeros);
+  });
+}
+
+/// Scatters G, rho and det G / rho of the kernels into the caller's rows.
+void WriteDensityRows(const SortedParticles& p, const ThickBoundary& tb, const Densities& d, const KernelArrays& results)
+{
+  ForEachRow(p, results, [&](std::size_t k, std::size_t at) {
+    if (tb.Thick[k])
+    {
+      const std::size_t a = std::size_t(tb.Local[k]);
+      const RowMat3 gRow = d.G[a];
+      const double coefficient = d.DetG[a] / d.Rho[a];
+      results.G.Put(9, at, gRow.data());
+      results.Density.Put(1, at, &d.Rho[a]);
+      results.Coefficient.Put(1, at, &coefficient);
+    }
   });
 }
 
 /// Kernels, inner spheres and isolated kernels among the own particles,
 /// summed over the ranks when ghosted (with the skipped ones).
-void CountRoles(const RunContext& run, const KernelResults& r, KernelSummary& out)
+void CountRoles(const RunContext& run, const ShapeResults& r, KernelSummary& out)
 {
   std::vector<std::uint64_t> counts{ 0, 0, 0, 0 }; // kernels, inner, isolated, skipped
   for (std::size_t k = 0; k < r.P.Size(); ++k)
@@ -943,22 +966,30 @@ KernelSummary AnisotropicKernels::Compute(
   const SameComponent same{ component };
   clock.Done("components");
 
-  const Smoothing smoothing = SmoothThickBoundary(p, tb, same, s);
+  Smoothing smoothing = SmoothThickBoundary(p, tb, same, s);
   clock.Done("smoothing");
 
   out.Scaling = FitKernelScaling(run, p, tb);
   clock.Done("kernel scaling");
 
-  const LargeVector<double> shapes = ShapeKernels(run, p, tb, same, smoothing, out.Scaling);
+  LargeVector<double> shapes = ShapeKernels(run, p, tb, same, smoothing, out.Scaling);
+  LargeVector<std::uint32_t>().swap(smoothing.Neighbors);
+  Densities densities = KernelMatrices(shapes, tb.Size());
   clock.Done("kernels");
 
-  const Densities densities = ComputeDensities(run, p, tb, smoothing.Moved, shapes);
+  // The shapes' rows first, then the shapes go: the rank's peak memory is
+  // at the densities, which build a grid per class of kernels.
+  const ShapeResults r{ p, tb, component, smoothing.Moved, shapes };
+  WriteShapeRows(run, r, results);
+  CountRoles(run, r, out);
+  LargeVector<double>().swap(shapes);
+  clock.Done("kernel rows");
+
+  ComputeDensities(run, p, tb, smoothing.Moved, densities);
   out.MaxSemiAxis = densities.MaxAxis;
   clock.Done("densities");
 
-  const KernelResults r{ p, tb, component, smoothing.Moved, shapes, densities };
-  WriteRows(run, r, results);
-  CountRoles(run, r, out);
+  WriteDensityRows(p, tb, densities, results);
   clock.Done("output");
   return out;
 }
