@@ -23,7 +23,7 @@
         <IntRangeDomain name="range" min="1" max="8192"/>
         <Documentation>Pixels per tile edge.</Documentation>
       </IntVectorProperty>
-      <DoubleVectorProperty name="TaskSampleDistance" label="Task Sample Distance" command="SetTaskSampleDistance"
+      <DoubleVectorProperty name="SampleDistance" label="Sample Distance" command="SetSampleDistance"
                             number_of_elements="1" default_values="0">
         <DoubleRangeDomain name="range" min="0"/>
         <Documentation>World units between samples along a ray (0: the smallest voxel spacing). Samples lie on one lattice along each ray across blocks, so block borders leave no seams.</Documentation>
@@ -74,7 +74,7 @@
           <PropertyGroup label="Task Volume">
             <Property name="BlockSize"/>
             <Property name="TileSize"/>
-            <Property name="TaskSampleDistance"/>
+            <Property name="SampleDistance"/>
             <Property name="SkipEmptyBlocks"/>
             <Property name="OpacityCulling"/>
             <Property name="PriorityScheduling"/>

@@ -192,9 +192,38 @@ void CopyTupleValues(vtkDataArray* scalars, const TupleValues& choice, float* ou
 }
 
 vtkTaskVolumeMapper::vtkTaskVolumeMapper()
-  : Internal(new Internals)
+  : Options(std::make_unique<TaskVolumeOptions>())
+  , Internal(new Internals)
 {
 }
+
+namespace
+{
+/// Sets a knob, and Modified() (a render) when it changed.
+template <typename T>
+void SetKnob(vtkObject* owner, T& knob, T value)
+{
+  if (knob != value)
+  {
+    knob = value;
+    owner->Modified();
+  }
+}
+} // namespace
+
+#define RAYSUITE_TV_KNOB(Name, Type, Field, Lo, Hi)                                               \
+  void vtkTaskVolumeMapper::Set##Name(Type value)                                                \
+  {                                                                                              \
+    SetKnob(this, this->Options->Field, decltype(this->Options->Field)(std::clamp<Type>(value, Lo, Hi))); \
+  }                                                                                              \
+  Type vtkTaskVolumeMapper::Get##Name() const { return Type(this->Options->Field); }
+RAYSUITE_TV_KNOB(TileSize, int, TileSize, 1, 8192)
+RAYSUITE_TV_KNOB(SampleDistance, double, Ray.SampleDistance, 0.0, VTK_DOUBLE_MAX)
+RAYSUITE_TV_KNOB(SkipEmptyBlocks, bool, SkipEmptyBlocks, false, true)
+RAYSUITE_TV_KNOB(OpacityCulling, bool, OpacityCulling, false, true)
+RAYSUITE_TV_KNOB(PriorityScheduling, bool, PriorityScheduling, false, true)
+RAYSUITE_TV_KNOB(EarlyTermination, double, Ray.EarlyTermination, 0.5, 1.0)
+#undef RAYSUITE_TV_KNOB
 
 vtkTaskVolumeMapper::~vtkTaskVolumeMapper()
 {
@@ -362,6 +391,11 @@ bool vtkTaskVolumeMapper::Internals::UseVolume(
     return false;
   Volume = ScalarVolume();
   Values.clear();
+  if (image) // an empty piece keeps ParaView's spacing too (the sample distance)
+  {
+    std::copy_n(image->GetOrigin(), 3, Volume.Origin.begin());
+    std::copy_n(image->GetSpacing(), 3, Volume.Spacing.begin());
+  }
   if (scalars)
   {
     int dims[3], extent[6];
@@ -369,16 +403,11 @@ bool vtkTaskVolumeMapper::Internals::UseVolume(
     image->GetExtent(extent);
     Values.resize(std::size_t(image->GetNumberOfPoints()));
     CopyTupleValues(scalars, tuples, Values.data());
-    double origin[3], spacing[3];
-    image->GetOrigin(origin);
-    image->GetSpacing(spacing);
     for (int a = 0; a < 3; ++a)
     {
       // VTK's extents are global indices: the pieces of all ranks agree.
       Volume.Dims[a] = dims[a];
       Volume.Offset[a] = extent[2 * a];
-      Volume.Origin[a] = origin[a];
-      Volume.Spacing[a] = spacing[a];
     }
     Volume.Values = Values.data();
   }
@@ -467,22 +496,7 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   const raysuite::PixelCamera& camera = view.Camera;
   const int width = camera.Width, height = camera.Height;
 
-  TaskVolumeOptions options;
-  options.TileSize = this->TileSize;
-  options.SkipEmptyBlocks = this->SkipEmptyBlocks;
-  options.OpacityCulling = this->OpacityCulling;
-  options.PriorityScheduling = this->PriorityScheduling;
-  double spacing[3] = { 1, 1, 1 };
-  if (offline)
-    std::copy(in.BrickFile->Info().Spacing.begin(), in.BrickFile->Info().Spacing.end(), spacing);
-  else if (image)
-    image->GetSpacing(spacing); // an empty piece keeps ParaView's spacing too
-  options.Ray.SampleDistance =
-    this->SampleDistance > 0 ? this->SampleDistance : std::min({ spacing[0], spacing[1], spacing[2] });
-  options.Ray.EarlyTermination = float(this->EarlyTermination);
-  // Tiles are cancelled at the opacity rays stop at: a ray in a block behind
-  // ends where a single ray would.
-  options.CullingOpacity = options.Ray.EarlyTermination;
+  TaskVolumeOptions options = *this->Options; // 0 sample distance: the core takes the smallest spacing
   options.Ray.Shading = property->GetShade(0) != 0;
   options.Ray.Ambient = float(property->GetAmbient(0));
   options.Ray.Diffuse = float(property->GetDiffuse(0));
@@ -568,6 +582,7 @@ void vtkTaskVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "BlockSize: " << this->BlockSize << "\n"
-     << indent << "TileSize: " << this->TileSize << "\n"
-     << indent << "SampleDistance: " << this->SampleDistance << "\n";
+     << indent << "TileSize: " << this->GetTileSize() << "\n"
+     << indent << "SampleDistance: " << this->GetSampleDistance() << "\n"
+     << indent << "EarlyTermination: " << this->GetEarlyTermination() << "\n";
 }

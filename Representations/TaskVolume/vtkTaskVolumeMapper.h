@@ -29,6 +29,13 @@
 
 #include <memory>
 
+namespace raysuite
+{
+namespace tv // (VTK's wrapper parses no nested namespace definition)
+{
+struct TaskVolumeOptions;
+}
+}
 
 class RAYSUITETASKVOLUMERENDERING_EXPORT vtkTaskVolumeMapper : public vtkVolumeMapper
 {
@@ -41,21 +48,25 @@ public:
   /// frame one of AutomaticBlockSizes (AutomaticBlockSize).
   vtkSetClampMacro(BlockSize, int, 0, 4096);
   vtkGetMacro(BlockSize, int);
-  /// Pixels per tile edge.
-  vtkSetClampMacro(TileSize, int, 1, 8192);
-  vtkGetMacro(TileSize, int);
-  /// World units between samples; 0: the smallest spacing.
-  vtkSetClampMacro(SampleDistance, double, 0.0, VTK_DOUBLE_MAX);
-  vtkGetMacro(SampleDistance, double);
-  vtkSetMacro(SkipEmptyBlocks, bool);
-  vtkGetMacro(SkipEmptyBlocks, bool);
-  vtkSetMacro(OpacityCulling, bool);
-  vtkGetMacro(OpacityCulling, bool);
-  vtkSetMacro(PriorityScheduling, bool);
-  vtkGetMacro(PriorityScheduling, bool);
-  /// Stop a ray at this accumulated opacity (1: never).
-  vtkSetClampMacro(EarlyTermination, double, 0.5, 1.0);
-  vtkGetMacro(EarlyTermination, double);
+  ///@{
+  /// The knobs of raysuite::tv::TaskVolumeOptions (and its RayCastOptions),
+  /// whose defaults are theirs: pixels per tile edge (1-8192); world units
+  /// between samples, 0: the smallest spacing; skip blocks empty under the
+  /// transfer function; cancel blocks behind saturated tiles; nearest tasks
+  /// first; stop a ray at this accumulated opacity (0.5-1, 1: never).
+  void SetTileSize(int value);
+  int GetTileSize() const;
+  void SetSampleDistance(double value);
+  double GetSampleDistance() const;
+  void SetSkipEmptyBlocks(bool value);
+  bool GetSkipEmptyBlocks() const;
+  void SetOpacityCulling(bool value);
+  bool GetOpacityCulling() const;
+  void SetPriorityScheduling(bool value);
+  bool GetPriorityScheduling() const;
+  void SetEarlyTermination(double value);
+  double GetEarlyTermination() const;
+  ///@}
   /// Chrome trace of every task of each frame to this file ("" or null: none).
   vtkSetStringMacro(TraceFile);
   vtkGetStringMacro(TraceFile);
@@ -85,13 +96,10 @@ protected:
   vtkTaskVolumeMapper();
   ~vtkTaskVolumeMapper() override;
 
-  int BlockSize = 0;
-  int TileSize = 64;
-  double SampleDistance = 0.0;
-  bool SkipEmptyBlocks = true;
-  bool OpacityCulling = true;
-  bool PriorityScheduling = true;
-  double EarlyTermination = 0.996; ///< 1 - 1/255: what is behind changes no 8-bit level
+  int BlockSize = 0; ///< the one knob the core does not know: VolumeBlocks take a size
+  /// The frame's knobs with the core's defaults; behind a pointer: the
+  /// wrapped header sees no core header.
+  std::unique_ptr<raysuite::tv::TaskVolumeOptions> Options;
   char* TraceFile = nullptr;
   vtkIdType FrameCounters[NumberOfFrameCounters] = {};
   double WholeBounds[6] = { 1, -1, 1, -1, 1, -1 };

@@ -35,7 +35,7 @@ void vtkTaskVolumeRepresentation::SetTileSize(int v)
 {
   this->TaskMapper()->SetTileSize(v);
 }
-void vtkTaskVolumeRepresentation::SetTaskSampleDistance(double v)
+void vtkTaskVolumeRepresentation::SetSampleDistance(double v)
 {
   this->TaskMapper()->SetSampleDistance(v);
 }

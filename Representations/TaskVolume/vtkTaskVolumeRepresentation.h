@@ -28,7 +28,7 @@ public:
 
   void SetBlockSize(int);
   void SetTileSize(int);
-  void SetTaskSampleDistance(double);
+  void SetSampleDistance(double);
   void SetSkipEmptyBlocks(bool);
   void SetOpacityCulling(bool);
   void SetPriorityScheduling(bool);

@@ -5,75 +5,28 @@
 // ParaView shows must give the same.
 #include "vtkFluidSurfaceMapper.h"
 
+#include "XmlDefaults.h"
+
 #include "vtkNew.h"
-#include "vtkSmartPointer.h"
-#include "vtkXMLDataElement.h"
-#include "vtkXMLUtilities.h"
 
 #include <gtest/gtest.h>
 
-#include <functional>
 #include <map>
-#include <sstream>
 #include <string>
+
+using raysuite::testing::AsNumber;
 
 namespace
 {
-
-/// default_values of every property element under the representation
-/// proxy named "FluidSurfaceRepresentation", by property name.
 std::map<std::string, std::string> XmlDefaults()
 {
-  vtkSmartPointer<vtkXMLDataElement> root;
-  root.TakeReference(vtkXMLUtilities::ReadElementFromFile(RAYSUITE_FLUID_SURFACE_XML));
-  std::map<std::string, std::string> defaults;
-  if (!root)
-  {
-    return defaults;
-  }
-  std::function<void(vtkXMLDataElement*)> walk = [&](vtkXMLDataElement* e) {
-    const char* name = e->GetAttribute("name");
-    const char* value = e->GetAttribute("default_values");
-    if (name && value)
-    {
-      defaults.emplace(name, value);
-    }
-    for (int i = 0; i < e->GetNumberOfNestedElements(); ++i)
-    {
-      walk(e->GetNestedElement(i));
-    }
-  };
-  for (int i = 0; i < root->GetNumberOfNestedElements(); ++i)
-  {
-    vtkXMLDataElement* group = root->GetNestedElement(i);
-    for (int j = 0; j < group->GetNumberOfNestedElements(); ++j)
-    {
-      vtkXMLDataElement* proxy = group->GetNestedElement(j);
-      const char* name = proxy->GetAttribute("name");
-      if (name && std::string(name) == "FluidSurfaceRepresentation")
-      {
-        walk(proxy);
-      }
-    }
-  }
-  return defaults;
+  return raysuite::testing::XmlDefaults(RAYSUITE_FLUID_SURFACE_XML, "FluidSurfaceRepresentation");
 }
-
-double AsNumber(const std::string& text)
-{
-  std::istringstream in(text);
-  double value = 0.0;
-  in >> value;
-  EXPECT_TRUE(!in.fail()) << "not a number: " << text;
-  return value;
-}
-
 } // namespace
 
 TEST(FluidSurfaceKnobs, XmlDefaultsAreTheCoresDefaults)
 {
   const std::map<std::string, std::string> xml = XmlDefaults();
-  ASSERT_FALSE(xml.empty()) << "no FluidSurfaceRepresentation proxy in " << RAYSUITE_FLUID_SURFACE_XML;
   vtkNew<vtkFluidSurfaceMapper> mapper; // the core's defaults, and the mapper's own
   const std::map<std::string, double> code = {
     { "SurfaceThreshold", mapper->GetSurfaceThreshold() },
@@ -91,12 +44,7 @@ TEST(FluidSurfaceKnobs, XmlDefaultsAreTheCoresDefaults)
     { "SecondaryRaysOverRanks", mapper->GetSecondaryRaysOverRanks() },
     { "OccluderGridCells", mapper->GetOccluderGridCells() },
   };
-  for (const auto& [name, value] : code)
-  {
-    const auto it = xml.find(name);
-    ASSERT_NE(it, xml.end()) << name << " has no default_values in the XML";
-    EXPECT_DOUBLE_EQ(AsNumber(it->second), value) << name << ": XML " << it->second << ", code " << value;
-  }
+  raysuite::testing::ExpectSameDefaults(xml, code, RAYSUITE_FLUID_SURFACE_XML);
 }
 
 // The check sees a wrong default: a mapper whose knob was changed no longer

@@ -85,7 +85,7 @@ if renderer == "paraview":
 else:
     display.SetRepresentationType("Task Volume")
 if renderer == "reference":
-    display.TaskSampleDistance = 0.125
+    display.SampleDistance = 0.125
     display.EarlyTermination = 1.0
 elif renderer.startswith("task") and termination is not None:
     display.EarlyTermination = termination

@@ -70,6 +70,33 @@ TEST(TaskVolume, BlocksAndTilesMatchTheReference)
     }
 }
 
+// The sample distance's default, 0, is the volume's smallest spacing (the
+// display's default): the same picture, bit for bit, as that distance
+// given, and not that of the next spacing; negative is refused.
+TEST(TaskVolume, ZeroSampleDistanceIsTheSmallestSpacing)
+{
+  const Field f(37, 29, 23, { 0.9, 0.7, 1.1 });
+  const TransferFunction tf = Ramp(0.35f);
+  const raysuite::PixelCamera camera = Looking(f, { 40, -25, 18 }, false);
+  const VolumeBlocks blocks(f.Volume, 8);
+  const TaskVolumeRenderer renderer(f.Volume, blocks, tf);
+  auto render = [&](double distance) {
+    TaskVolumeOptions options;
+    options.Ray.SampleDistance = distance;
+    options.Threads = 1;
+    return renderer.Render(camera, options);
+  };
+  EXPECT_EQ(TaskVolumeOptions().Ray.SampleDistance, 0.0);
+  const VolumeImage automatic = render(0.0);
+  const VolumeImage smallest = render(0.7);
+  EXPECT_EQ(automatic.Rgba, smallest.Rgba);
+  EXPECT_GT(MaxDifference(automatic, render(0.9)), 1e-3) << "another distance gives another picture";
+  RayCastOptions ray;
+  EXPECT_EQ(TaskVolumeRenderer::Reference(f.Volume, tf, camera, ray).Rgba,
+    TaskVolumeRenderer::Reference(f.Volume, tf, camera, (ray.SampleDistance = 0.7, ray)).Rgba);
+  EXPECT_THROW(render(-0.5), std::invalid_argument);
+}
+
 TEST(TaskVolume, TransparentBlocksAreNeverRendered)
 {
   const Field f(33, 33, 33, { 1, 1, 1 }, { 0, 0, 0 });
@@ -248,7 +275,7 @@ TEST(TaskVolume, SpaceLeapingGivesThePictureWithoutItWithFewerSamples)
                 if (blockSize == 16 && !shade)
                 {
                   options.OpacityCulling = true;
-                  options.CullingOpacity = 0.95f;
+                  options.Ray.EarlyTermination = 0.95f;
                   const VolumeImage c = TaskVolumeRenderer(f->Volume, blocks, tf).Render(camera, options);
                   EXPECT_LE(MaxDifference(a, c), 0.05 + 1.0 / 255) << cases;
                 }
@@ -752,6 +779,7 @@ TEST(TaskVolume, BrickFileKeepsInfinitiesOutOfTheRange)
   const raysuite::PixelCamera camera = Looking(f, { 40, -25, 18 }, false, 48, 36);
   TaskVolumeOptions options;
   options.Ray.SampleDistance = 0.6;
+  options.Ray.EarlyTermination = 1.0f; // no ray stops before the NaN and the infinities
   options.TileSize = 8;
   const VolumeBlocks blocks(f.Volume, 8);
   VolumeCounters inMemory, offline;

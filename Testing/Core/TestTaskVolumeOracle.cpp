@@ -173,7 +173,6 @@ TEST(TaskVolumeOracle, TaskVolumeMatchesThePlainReference)
             options.Threads = 2;
             options.SkipEmptyBlocks = true;
             options.OpacityCulling = termination < 1;
-            options.CullingOpacity = termination;
             options.Ray.SampleDistance = s.Step;
             options.Ray.EarlyTermination = termination;
             options.Ray.Packets = packets;

@@ -141,7 +141,6 @@ TEST(TaskVolumeRanks, PiecesOverRanksMatchThePlainReference)
         options.TileSize = 8;
         options.Threads = 1;
         options.OpacityCulling = termination < 1;
-        options.CullingOpacity = termination;
         options.Ray.SampleDistance = 0.6;
         options.Ray.Shading = shade;
         options.Ray.EarlyTermination = termination;

@@ -16,15 +16,24 @@
 namespace raysuite::tv
 {
 
+double SampleDistanceOf(double requested, const std::array<double, 3>& spacing)
+{
+  if (!(requested >= 0) || !std::isfinite(requested))
+    throw std::invalid_argument("sample distance must be positive, or 0 for the smallest spacing");
+  const double d = requested > 0 ? requested : std::min({ spacing[0], spacing[1], spacing[2] });
+  if (!(d > 0) || !std::isfinite(d))
+    throw std::invalid_argument("sample distance must be positive (the volume's spacing is not)");
+  return d;
+}
+
 BlockRayCaster::BlockRayCaster(const ScalarVolume& volume, const TransferFunction& tf, const RayCastOptions& options,
   const std::array<std::int64_t, 3>* wholeCells, const std::vector<std::array<float, 4>>* table)
   : Volume(volume)
   , Tf(tf)
   , Options(options)
 {
-  if (!(options.SampleDistance > 0) || !std::isfinite(options.SampleDistance))
-    throw std::invalid_argument("sample distance must be positive");
-  Table = table ? *table : tf.ForStep(options.SampleDistance);
+  Options.SampleDistance = SampleDistanceOf(options.SampleDistance, volume.Spacing);
+  Table = table ? *table : tf.ForStep(Options.SampleDistance);
   for (int a = 0; a < 3; ++a)
   {
     InverseSpacing[a] = 1.0 / volume.Spacing[a];

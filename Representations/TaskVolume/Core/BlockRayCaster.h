@@ -16,8 +16,13 @@ namespace raysuite::tv
 
 struct RayCastOptions
 {
-  double SampleDistance = 1.0;       ///< world units
-  float EarlyTermination = 1.0f;     ///< stop a ray at this opacity (1: never)
+  /// World units; 0: the volume's smallest spacing (SampleDistanceOf).
+  double SampleDistance = 0.0;
+  /// Stop a ray at this opacity (1: never). 1 - 1/255: what is behind
+  /// changes no 8-bit level. Over tiles, the opacity a tile is saturated at
+  /// (the blocks behind it are cancelled): a ray in a block behind ends
+  /// where a single ray would.
+  float EarlyTermination = 0.996f;
   float SignificantOpacity = 0.01f;  ///< depth is written at the first sample this opaque by itself
   /// Gradient (Phong) shading under a headlight; the gradient is computed
   /// only when this is on.
@@ -34,6 +39,10 @@ struct RayCastOptions
   /// bit, with fewer samples.
   const MacroCells* Leap = nullptr;
 };
+
+/// The distance between samples: requested, or when 0 the smallest spacing.
+/// Throws std::invalid_argument when negative or not finite.
+double SampleDistanceOf(double requested, const std::array<double, 3>& spacing);
 
 /// Ray casts one block into one tile: along each pixel's ray, the samples
 /// of the global lattice t = k * SampleDistance that fall in the block's

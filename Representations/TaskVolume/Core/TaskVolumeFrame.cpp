@@ -552,7 +552,7 @@ void TaskVolumeFrame::RenderBlock(const Task& task, VolumeCounters& mine)
     else
       tile.Images[task.Position] = std::move(img);
   }
-  tile.Arrive(0, task.Position, Rank, Handlers[task.Tile], Options.OpacityCulling, Options.CullingOpacity);
+  tile.Arrive(0, task.Position, Rank, Handlers[task.Tile], Options.OpacityCulling, Options.Ray.EarlyTermination);
   Remaining.fetch_sub(1);
 }
 
@@ -621,7 +621,7 @@ void TaskVolumeFrame::Receive(std::vector<char>& bytes)
       tile.Empty[position] = !img;
       tile.Images[position] = std::move(img);
       tile.Arrive(
-        level, position >> level, Rank, Handlers[header.Tile], Options.OpacityCulling, Options.CullingOpacity);
+        level, position >> level, Rank, Handlers[header.Tile], Options.OpacityCulling, Options.Ray.EarlyTermination);
       break;
     }
     case MessageHeader::Finished:

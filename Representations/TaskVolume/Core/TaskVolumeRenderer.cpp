@@ -67,7 +67,9 @@ void TaskVolumeRenderer::Render(const PixelCamera& camera, const TaskVolumeOptio
   FrameMemory::Buffers& held = *(memory ? memory : &own.emplace())->Held;
   if (options.TileSize < 1)
     throw std::invalid_argument("tile size must be at least one pixel");
-  const FrameInputs in{ Volume, Blocks, Tf, Ranks, Bricks, camera, options };
+  TaskVolumeOptions resolved = options;
+  resolved.Ray.SampleDistance = SampleDistanceOf(options.Ray.SampleDistance, Volume.Spacing);
+  const FrameInputs in{ Volume, Blocks, Tf, Ranks, Bricks, camera, resolved };
   const VolumeCounters total = TaskVolumeFrame(in, held, image).Render();
   if (counters)
     *counters = total;

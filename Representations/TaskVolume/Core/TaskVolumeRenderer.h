@@ -18,8 +18,9 @@ struct TaskVolumeOptions
 {
   int TileSize = 64;                 ///< pixels per tile edge
   bool SkipEmptyBlocks = true;       ///< block min/max against the transfer function
-  bool OpacityCulling = true;        ///< cancel the blocks behind a saturated tile, stop rays behind opaque pixels
-  float CullingOpacity = 0.99f;
+  /// Cancel the blocks behind a tile saturated at Ray.EarlyTermination,
+  /// stop rays behind opaque pixels.
+  bool OpacityCulling = true;
   bool PriorityScheduling = true;    ///< pending render tasks nearest the camera first
   RayCastOptions Ray;
   /// When set: a Chrome trace (chrome://tracing, Perfetto) of every render
