@@ -256,8 +256,9 @@ int main(int argc, char** argv)
   const double reference = std::stod(opt["--reference-step"]);
   if (reference > 0 && rank == 0 && ranks == 1)
   {
-    RayCastOptions r;
+    RayCastOptions r; // converged: fine steps, no early termination
     r.SampleDistance = reference;
+    r.EarlyTermination = 1.0f;
     const VolumeImage ref = TaskVolumeRenderer::Reference(volume, tf, camera, r);
     double se = 0;
     for (std::size_t i = 0; i < ref.Rgba.size(); ++i)

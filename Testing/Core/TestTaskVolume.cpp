@@ -91,9 +91,11 @@ TEST(TaskVolume, ZeroSampleDistanceIsTheSmallestSpacing)
   const VolumeImage smallest = render(0.7);
   EXPECT_EQ(automatic.Rgba, smallest.Rgba);
   EXPECT_GT(MaxDifference(automatic, render(0.9)), 1e-3) << "another distance gives another picture";
-  RayCastOptions ray;
+  const RayCastOptions ray; // the reference resolves 0 too
+  RayCastOptions given;
+  given.SampleDistance = 0.7;
   EXPECT_EQ(TaskVolumeRenderer::Reference(f.Volume, tf, camera, ray).Rgba,
-    TaskVolumeRenderer::Reference(f.Volume, tf, camera, (ray.SampleDistance = 0.7, ray)).Rgba);
+    TaskVolumeRenderer::Reference(f.Volume, tf, camera, given).Rgba);
   EXPECT_THROW(render(-0.5), std::invalid_argument);
 }
 
