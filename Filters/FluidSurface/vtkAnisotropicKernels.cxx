@@ -37,7 +37,7 @@ vtkStandardNewMacro(vtkAnisotropicKernels);
 namespace
 {
 // Per-particle scratch (huge pages: see Core/HugePages.h).
-using Doubles = raysuite::LargeVector<double>;
+using Doubles = raysuite::fluid::LargeVector<double>;
 
 Doubles CopyOf(vtkDataArray* array)
 {
@@ -52,7 +52,7 @@ Doubles CopyOf(vtkDataArray* array)
 
 // The array as the core reads it: in place when it is a plain float or
 // double array (no per-particle copy), else copied into `copy` as doubles.
-raysuite::RealInput InPlace(vtkDataArray* array, Doubles& copy)
+raysuite::fluid::RealInput InPlace(vtkDataArray* array, Doubles& copy)
 {
   if (auto* f = vtkAOSDataArrayTemplate<float>::FastDownCast(array))
   {
@@ -64,7 +64,7 @@ raysuite::RealInput InPlace(vtkDataArray* array, Doubles& copy)
   }
   if (!array)
   {
-    return raysuite::RealInput();
+    return raysuite::fluid::RealInput();
   }
   copy = CopyOf(array);
   return copy.data();
@@ -76,14 +76,14 @@ raysuite::RealInput InPlace(vtkDataArray* array, Doubles& copy)
 // rank of its box of space, lends each rank the ghosts its own results
 // need and sends the results back, so each rank keeps the rows of its own
 // particles, equal to one rank's.
-raysuite::KernelSummary KernelsOfRanks(vtkMultiProcessController* controller,
-  const std::vector<vtkIdType>& valid, raysuite::RealInput xyz, const Doubles& h,
-  const raysuite::LargeVector<raysuite::BoundaryKind>& kinds, raysuite::RealInput velocity,
-  const raysuite::KernelSettings& settings, const std::function<raysuite::KernelArrays(std::size_t)>& allocate,
+raysuite::fluid::KernelSummary KernelsOfRanks(vtkMultiProcessController* controller,
+  const std::vector<vtkIdType>& valid, raysuite::fluid::RealInput xyz, const Doubles& h,
+  const raysuite::fluid::LargeVector<raysuite::fluid::BoundaryKind>& kinds, raysuite::fluid::RealInput velocity,
+  const raysuite::fluid::KernelSettings& settings, const std::function<raysuite::fluid::KernelArrays(std::size_t)>& allocate,
   vtkGhostedParticleKernels::Traffic& traffic)
 {
   const vtkControllerRankReduction reduction(controller);
-  raysuite::KernelInput in;
+  raysuite::fluid::KernelInput in;
   if (reduction.GetNumberOfRanks() == 1)
   {
     // Rows of skipped particles have h = NaN: the core skips them too.
@@ -92,12 +92,12 @@ raysuite::KernelSummary KernelsOfRanks(vtkMultiProcessController* controller,
     in.H = h.data();
     in.Velocity = velocity;
     in.Kinds = kinds.data();
-    return raysuite::AnisotropicKernels::Compute(in, settings, allocate(h.size()), reduction);
+    return raysuite::fluid::AnisotropicKernels::Compute(in, settings, allocate(h.size()), reduction);
   }
   // This rank's skipped particles stay out: their rows are cleared once
   // the arrays are made (on one rank the core clears them, their h is NaN).
   auto allocateAndClear = [&](std::size_t extra) {
-    const raysuite::KernelArrays results = allocate(h.size() + extra);
+    const raysuite::fluid::KernelArrays results = allocate(h.size() + extra);
     for (std::size_t i = 0, k = 0; i < h.size(); ++i)
     {
       if (k < valid.size() && std::size_t(valid[k]) == i)
@@ -146,7 +146,7 @@ int vtkAnisotropicKernels::RequestData(
   const vtkControllerRankReduction ranks(this->Controller);
   const std::size_t n = std::size_t(input->GetNumberOfPoints());
   Doubles xyzCopy, velocityCopy;
-  const raysuite::RealInput xyz = n ? InPlace(input->GetPoints()->GetData(), xyzCopy) : raysuite::RealInput();
+  const raysuite::fluid::RealInput xyz = n ? InPlace(input->GetPoints()->GetData(), xyzCopy) : raysuite::fluid::RealInput();
 
   vtkDataArray* hArray = this->SmoothingLengthSource == FROM_ARRAY
     ? this->GetInputArrayToProcess(0, inputVector) : nullptr;
@@ -175,7 +175,7 @@ int vtkAnisotropicKernels::RequestData(
                     "isolated particles stay spheres.");
   }
   Doubles hIn = CopyOf(hArray);
-  const raysuite::RealInput velocity = InPlace(velocityArray, velocityCopy);
+  const raysuite::fluid::RealInput velocity = InPlace(velocityArray, velocityCopy);
 
   // Non-finite particles are skipped (and reported once), not fatal: a
   // simulation frame with a few broken particles still renders.
@@ -193,8 +193,8 @@ int vtkAnisotropicKernels::RequestData(
       valid.push_back(vtkIdType(i));
     }
   }
-  const std::uint64_t skipped = raysuite::OrderStatistics::GlobalCount(n - valid.size(), ranks);
-  if (raysuite::OrderStatistics::GlobalCount(valid.size(), ranks) == 0)
+  const std::uint64_t skipped = raysuite::fluid::OrderStatistics::GlobalCount(n - valid.size(), ranks);
+  if (raysuite::fluid::OrderStatistics::GlobalCount(valid.size(), ranks) == 0)
   {
     vtkErrorMacro(<< (n ? "Every particle has a NaN or infinite position or velocity, or a smoothing "
                           "length that is zero, negative or not finite: nothing to build kernels from."
@@ -213,9 +213,9 @@ int vtkAnisotropicKernels::RequestData(
   // (checked as Particle Neighborhoods checks them), else Particle
   // Neighborhoods on the valid particles estimates or classifies.
   Doubles h(n, std::numeric_limits<double>::quiet_NaN());
-  raysuite::LargeVector<raysuite::BoundaryKind> kinds(n, raysuite::BoundaryKind::Isolated);
-  raysuite::LargeVector<unsigned char> kindOut(n, static_cast<unsigned char>(raysuite::BoundaryKind::Isolated));
-  raysuite::LargeVector<int> counts;
+  raysuite::fluid::LargeVector<raysuite::fluid::BoundaryKind> kinds(n, raysuite::fluid::BoundaryKind::Isolated);
+  raysuite::fluid::LargeVector<unsigned char> kindOut(n, static_cast<unsigned char>(raysuite::fluid::BoundaryKind::Isolated));
+  raysuite::fluid::LargeVector<int> counts;
   vtkSmartPointer<vtkPointSet> hoods;
   if (hArray && kindArray)
   {
@@ -223,7 +223,7 @@ int vtkAnisotropicKernels::RequestData(
     for (const vtkIdType i : valid)
     {
       const double k = given[std::size_t(i)];
-      if (!(k >= 0 && k < raysuite::BoundaryKindCount && k == std::floor(k)))
+      if (!(k >= 0 && k < raysuite::fluid::BoundaryKindCount && k == std::floor(k)))
       {
         error = std::string("The boundary kind array '") + kindArray->GetName() + "' holds " +
           std::to_string(k) + " at point " + std::to_string(i) +
@@ -231,7 +231,7 @@ int vtkAnisotropicKernels::RequestData(
         break;
       }
       h[std::size_t(i)] = hIn[std::size_t(i)];
-      kinds[std::size_t(i)] = raysuite::BoundaryKind(int(k));
+      kinds[std::size_t(i)] = raysuite::fluid::BoundaryKind(int(k));
       kindOut[std::size_t(i)] = static_cast<unsigned char>(k);
     }
     if (!ranks.AllTrue(error.empty()))
@@ -259,7 +259,7 @@ int vtkAnisotropicKernels::RequestData(
     {
       const std::size_t i = std::size_t(valid[k]);
       h[i] = hValid[k];
-      kinds[i] = raysuite::BoundaryKind(int(kindValid[k]));
+      kinds[i] = raysuite::fluid::BoundaryKind(int(kindValid[k]));
       kindOut[i] = static_cast<unsigned char>(kindValid[k]);
       counts[i] = int(countValid[k]);
     }
@@ -267,7 +267,7 @@ int vtkAnisotropicKernels::RequestData(
   Doubles().swap(hIn); // in h now
   this->UpdateProgress(0.3);
 
-  raysuite::KernelSettings s;
+  raysuite::fluid::KernelSettings s;
   s.ThickBoundaryRadius = this->ThickBoundaryRadius;
   s.ComponentRadius = this->ComponentRadius;
   s.SmoothingRadius = this->SmoothingRadius;
@@ -302,19 +302,19 @@ int vtkAnisotropicKernels::RequestData(
       array->SetNumberOfTuples(vtkIdType(rows));
       pd->AddArray(array);
       made.push_back(array);
-      raysuite::AdviseHugePages(array->GetVoidPointer(0),
+      raysuite::fluid::AdviseHugePages(array->GetVoidPointer(0),
         std::size_t(array->GetDataSize()) * std::size_t(array->GetDataTypeSize()));
       return array->GetPointer(0);
     };
-    raysuite::KernelArrays results;
-    static_assert(sizeof(raysuite::KernelRole) == sizeof(unsigned char), "roles are bytes");
-    results.Role = reinterpret_cast<raysuite::KernelRole*>(
+    raysuite::fluid::KernelArrays results;
+    static_assert(sizeof(raysuite::fluid::KernelRole) == sizeof(unsigned char), "roles are bytes");
+    results.Role = reinterpret_cast<raysuite::fluid::KernelRole*>(
       add(vtkSmartPointer<vtkUnsignedCharArray>::New(), "KernelRole", 1));
     results.Component = add(vtkSmartPointer<vtkIntArray>::New(), "ComponentId", 1);
     // The kernel arrays in the points' precision: particles in float get
     // float kernels (half the memory of the largest part of the output), in
     // double (say, far from the origin) double ones.
-    auto real = [&add, single](const char* name, int components) -> raysuite::RealOutput {
+    auto real = [&add, single](const char* name, int components) -> raysuite::fluid::RealOutput {
       if (single)
       {
         return add(vtkSmartPointer<vtkFloatArray>::New(), name, components);
@@ -333,7 +333,7 @@ int vtkAnisotropicKernels::RequestData(
     return results;
   };
   vtkGhostedParticleKernels::Traffic traffic;
-  raysuite::KernelSummary k =
+  raysuite::fluid::KernelSummary k =
     KernelsOfRanks(this->Controller, valid, xyz, h, kinds, velocity, s, allocate, traffic);
   for (vtkDataArray* a : made)
   {
@@ -388,7 +388,7 @@ int vtkAnisotropicKernels::RequestData(
   return 1;
 }
 
-vtkSmartPointer<vtkPointSet> vtkAnisotropicKernels::RunNeighborhoods(const raysuite::RealInput& xyz,
+vtkSmartPointer<vtkPointSet> vtkAnisotropicKernels::RunNeighborhoods(const raysuite::fluid::RealInput& xyz,
   const std::vector<vtkIdType>& valid, vtkDataArray* hArray, vtkDataArray* kindArray)
 {
   vtkNew<vtkPolyData> subset;

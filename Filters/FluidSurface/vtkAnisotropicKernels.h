@@ -36,9 +36,14 @@
 
 #include <vector>
 
+// Two namespace blocks, not "namespace raysuite::fluid": ParaView 5.11's wrapper
+// parser (vtkParse) does not take C++17 nested namespace definitions.
 namespace raysuite
 {
+namespace fluid
+{
 struct RealInput;
+}
 }
 
 class RAYSUITEFLUIDSURFACE_EXPORT vtkAnisotropicKernels : public vtkParticleNeighborhoods
@@ -92,7 +97,7 @@ protected:
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   /// Particle Neighborhoods on the valid particles; null when it failed.
-  vtkSmartPointer<vtkPointSet> RunNeighborhoods(const raysuite::RealInput& xyz,
+  vtkSmartPointer<vtkPointSet> RunNeighborhoods(const raysuite::fluid::RealInput& xyz,
     const std::vector<vtkIdType>& valid, vtkDataArray* hArray, vtkDataArray* kindArray);
 
   bool UseVelocity = true;

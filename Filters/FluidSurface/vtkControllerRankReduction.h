@@ -6,10 +6,10 @@
 
 class vtkMultiProcessController;
 
-/// raysuite::RankReduction over a vtkMultiProcessController (MPI in pvbatch
+/// raysuite::fluid::RankReduction over a vtkMultiProcessController (MPI in pvbatch
 /// and pvserver, a single process otherwise). Not a vtkObject: a value the
 /// filters hand to their cores.
-class vtkControllerRankReduction : public raysuite::RankReduction
+class vtkControllerRankReduction : public raysuite::fluid::RankReduction
 {
 public:
   explicit vtkControllerRankReduction(vtkMultiProcessController* controller);

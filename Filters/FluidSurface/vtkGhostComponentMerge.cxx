@@ -62,7 +62,7 @@ std::vector<double> vtkGhostComponentMerge::AllGathered(const std::vector<double
 }
 
 std::vector<std::int32_t> vtkGhostComponentMerge::Merge(const std::vector<std::int32_t>& label,
-  const std::vector<raysuite::ParticleOrderKey>& first, std::size_t& count) const
+  const std::vector<raysuite::fluid::ParticleOrderKey>& first, std::size_t& count) const
 {
   const int me = this->Controller->GetLocalProcessId();
   // Edges: a ghost's component here and its owner's component.
@@ -93,28 +93,28 @@ std::vector<std::int32_t> vtkGhostComponentMerge::Merge(const std::vector<std::i
 
   // One union-find over every rank's components.
   std::map<double, std::uint32_t> index;
-  std::vector<raysuite::ParticleOrderKey> keys;
+  std::vector<raysuite::fluid::ParticleOrderKey> keys;
   for (std::size_t k = 0; k < allNodes.size(); k += KeyFields)
   {
     index.emplace(allNodes[k], std::uint32_t(keys.size()));
-    raysuite::ParticleOrderKey key;
+    raysuite::fluid::ParticleOrderKey key;
     key.Cell = (std::uint64_t(allNodes[k + 1]) << 32) | std::uint64_t(allNodes[k + 2]);
     std::copy_n(&allNodes[k + 3], 8, key.Data.begin());
     keys.push_back(key);
   }
-  raysuite::UnionFind sets(keys.size());
+  raysuite::fluid::UnionFind sets(keys.size());
   for (std::size_t e = 0; e < allEdges.size(); e += 2)
   {
     sets.Union(index.at(allEdges[e]), index.at(allEdges[e + 1]));
   }
   // Numbered by each set's smallest key, as one rank numbers them.
-  std::vector<raysuite::ParticleOrderKey> smallest(keys.size());
+  std::vector<raysuite::fluid::ParticleOrderKey> smallest(keys.size());
   for (std::uint32_t k = 0; k < keys.size(); ++k)
   {
     auto& s = smallest[sets.Find(k)];
     s = std::min(s, keys[k]);
   }
-  std::vector<std::pair<raysuite::ParticleOrderKey, std::uint32_t>> roots;
+  std::vector<std::pair<raysuite::fluid::ParticleOrderKey, std::uint32_t>> roots;
   for (std::uint32_t k = 0; k < keys.size(); ++k)
   {
     if (sets.Find(k) == k)

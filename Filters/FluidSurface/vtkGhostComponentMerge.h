@@ -8,12 +8,12 @@
 
 class vtkMultiProcessController;
 
-/// raysuite::ComponentMerge over MPI for ranks that hold their own particles
+/// raysuite::fluid::ComponentMerge over MPI for ranks that hold their own particles
 /// followed by ghosts: each ghost's component on this rank is joined with
 /// the component its owner found for it, over all ranks (one union-find of
 /// every rank's components, O(components + ghosts on the thick boundary)).
 /// Not a vtkObject.
-class vtkGhostComponentMerge : public raysuite::ComponentMerge
+class vtkGhostComponentMerge : public raysuite::fluid::ComponentMerge
 {
 public:
   /// lent[r]: this rank's own particles it sent to rank r as ghosts, in the
@@ -24,7 +24,7 @@ public:
     std::vector<std::size_t> ghostOffsets);
 
   std::vector<std::int32_t> Merge(const std::vector<std::int32_t>& label,
-    const std::vector<raysuite::ParticleOrderKey>& first, std::size_t& count) const override;
+    const std::vector<raysuite::fluid::ParticleOrderKey>& first, std::size_t& count) const override;
 
 private:
   /// The owner's component of each ghost (-1 where not thick there).

@@ -28,17 +28,17 @@ enum RowField : std::size_t
 struct RealField
 {
   std::size_t Offset, Width;
-  raysuite::RealOutput raysuite::KernelArrays::*Array;
+  raysuite::fluid::RealOutput raysuite::fluid::KernelArrays::*Array;
 };
-constexpr RealField RealFields[] = { { 3, 3, &raysuite::KernelArrays::Smoothed },
-  { 6, 9, &raysuite::KernelArrays::G }, { 15, 3, &raysuite::KernelArrays::Stretch },
-  { 18, 4, &raysuite::KernelArrays::Rotation }, { 22, 3, &raysuite::KernelArrays::Extent },
-  { 25, 1, &raysuite::KernelArrays::Density }, { 26, 1, &raysuite::KernelArrays::Coefficient },
-  { 27, 1, &raysuite::KernelArrays::InnerRadius } };
+constexpr RealField RealFields[] = { { 3, 3, &raysuite::fluid::KernelArrays::Smoothed },
+  { 6, 9, &raysuite::fluid::KernelArrays::G }, { 15, 3, &raysuite::fluid::KernelArrays::Stretch },
+  { 18, 4, &raysuite::fluid::KernelArrays::Rotation }, { 22, 3, &raysuite::fluid::KernelArrays::Extent },
+  { 25, 1, &raysuite::fluid::KernelArrays::Density }, { 26, 1, &raysuite::fluid::KernelArrays::Coefficient },
+  { 27, 1, &raysuite::fluid::KernelArrays::InnerRadius } };
 constexpr std::size_t ShapedBy = 28;
 constexpr std::size_t ResultFields = 29;
 
-using Box = raysuite::SpatialPartition::Box;
+using Box = raysuite::fluid::SpatialPartition::Box;
 
 /// What this rank works on, as the core reads it: its own particles (those
 /// in its box), then the ghosts lent to it; and where the own ones came
@@ -48,7 +48,7 @@ struct Held
   std::size_t Own = 0;
   bool Velocity = false;         ///< whether any rank has velocities
   std::vector<double> XYZ, H, V; ///< V: 3 per particle, empty without velocity
-  std::vector<raysuite::BoundaryKind> Kinds;
+  std::vector<raysuite::fluid::BoundaryKind> Kinds;
   std::vector<double> Origins;                ///< origin rank and row of each own particle
   std::vector<std::vector<std::size_t>> Lent; ///< own particles sent to each rank as ghosts
   std::vector<std::size_t> GhostOffsets;      ///< per source rank, into the particles
@@ -63,7 +63,7 @@ struct Held
       const double* r = rows + width * k;
       this->XYZ.insert(this->XYZ.end(), r, r + 3);
       this->H.push_back(r[3]);
-      this->Kinds.push_back(raysuite::BoundaryKind(int(r[Kind])));
+      this->Kinds.push_back(raysuite::fluid::BoundaryKind(int(r[Kind])));
       if (this->Velocity)
       {
         this->V.insert(this->V.end(), r + RowField::Velocity, r + RowField::Velocity + 3);
@@ -96,7 +96,7 @@ struct Held
 constexpr std::size_t GhostFields = 8;
 
 /// Lower and upper corners of all ranks' particles.
-Box GlobalBounds(const raysuite::RankReduction& ranks, const std::vector<double>& xyz)
+Box GlobalBounds(const raysuite::fluid::RankReduction& ranks, const std::vector<double>& xyz)
 {
   Box b;
   for (int a = 0; a < 3; ++a)
@@ -116,7 +116,7 @@ Box GlobalBounds(const raysuite::RankReduction& ranks, const std::vector<double>
 /// This rank's particles moved to the ranks whose boxes hold them: returns
 /// the particles in this rank's box (its own that stay, then the others').
 Held Redistributed(vtkMultiProcessController* controller, const vtkGhostedParticleKernels::Particles& p,
-  bool velocity, const raysuite::SpatialPartition& partition, std::uint64_t& moved)
+  bool velocity, const raysuite::fluid::SpatialPartition& partition, std::uint64_t& moved)
 {
   const int me = controller->GetLocalProcessId();
   auto out = std::vector<std::vector<double>>(std::size_t(partition.GetNumberOfDomains()));
@@ -171,7 +171,7 @@ double DistanceToBox(const double* p, const Box& b)
 
 /// Replaces held's ghosts by the other ranks' particles within width of
 /// this rank's box.
-void WithGhosts(vtkMultiProcessController* controller, Held& held, const raysuite::SpatialPartition& partition,
+void WithGhosts(vtkMultiProcessController* controller, Held& held, const raysuite::fluid::SpatialPartition& partition,
   double width, std::uint64_t& moved)
 {
   const int ranks = partition.GetNumberOfDomains(), me = controller->GetLocalProcessId();
@@ -216,33 +216,33 @@ std::vector<std::int64_t> OwnRows(const Held& held, int me, std::size_t outputRo
 }
 
 /// The ghosted core over what this rank holds, into results' rows.
-raysuite::KernelSummary Run(const Held& held, const std::vector<std::int64_t>& rows, bool velocity,
-  const raysuite::KernelSettings& settings, double cellSize, const Box& bounds, const vtkGhostComponentMerge& merge,
-  const raysuite::RankReduction& ranks, const raysuite::KernelArrays& results)
+raysuite::fluid::KernelSummary Run(const Held& held, const std::vector<std::int64_t>& rows, bool velocity,
+  const raysuite::fluid::KernelSettings& settings, double cellSize, const Box& bounds, const vtkGhostComponentMerge& merge,
+  const raysuite::fluid::RankReduction& ranks, const raysuite::fluid::KernelArrays& results)
 {
   const double origin[3] = { bounds[0], bounds[2], bounds[4] };
-  raysuite::KernelInput in;
+  raysuite::fluid::KernelInput in;
   in.Count = held.Size();
   in.XYZ = held.XYZ.data();
   in.H = held.H.data();
   in.Kinds = held.Kinds.data();
-  in.Velocity = velocity ? raysuite::RealInput(held.V.data()) : raysuite::RealInput();
+  in.Velocity = velocity ? raysuite::fluid::RealInput(held.V.data()) : raysuite::fluid::RealInput();
   in.Owned = held.Own;
   in.CellSize = cellSize;
   in.GridOrigin = origin;
   in.Merge = &merge;
-  raysuite::KernelArrays into = results;
+  raysuite::fluid::KernelArrays into = results;
   into.Row = rows.data();
-  return raysuite::AnisotropicKernels::Compute(in, settings, into, ranks);
+  return raysuite::fluid::AnisotropicKernels::Compute(in, settings, into, ranks);
 }
 
 /// One result record (see ResultFields) into results' row.
-void Write(const double* r, const raysuite::KernelArrays& results)
+void Write(const double* r, const raysuite::fluid::KernelArrays& results)
 {
   const std::size_t row = std::size_t(r[0]);
   if (results.Role)
   {
-    results.Role[row] = raysuite::KernelRole(int(r[1]));
+    results.Role[row] = raysuite::fluid::KernelRole(int(r[1]));
   }
   if (results.Component)
   {
@@ -259,12 +259,12 @@ void Write(const double* r, const raysuite::KernelArrays& results)
 }
 
 /// The record of the results in `row` for the output row `to` elsewhere.
-void Read(const raysuite::KernelArrays& results, std::size_t row, double to, int me, std::vector<double>& o)
+void Read(const raysuite::fluid::KernelArrays& results, std::size_t row, double to, int me, std::vector<double>& o)
 {
   const std::size_t at = o.size();
   o.resize(at + ResultFields);
   double* r = &o[at];
-  const bool kernel = results.Role[row] == raysuite::KernelRole::Kernel;
+  const bool kernel = results.Role[row] == raysuite::fluid::KernelRole::Kernel;
   r[0] = to;
   r[1] = double(results.Role[row]);
   r[2] = double(results.Component[row]);
@@ -279,7 +279,7 @@ void Read(const raysuite::KernelArrays& results, std::size_t row, double to, int
 /// their rank and output row, and writes the ones that come back here; the
 /// particles that stayed are marked as shaped here.
 void SendBack(vtkMultiProcessController* controller, const Held& held, const std::vector<std::int64_t>& rows,
-  const raysuite::KernelArrays& results, std::uint64_t& moved)
+  const raysuite::fluid::KernelArrays& results, std::uint64_t& moved)
 {
   const int me = controller->GetLocalProcessId();
   auto out = std::vector<std::vector<double>>(std::size_t(controller->GetNumberOfProcesses()));
@@ -292,7 +292,7 @@ void SendBack(vtkMultiProcessController* controller, const Held& held, const std
     }
     else if (results.PreprocessedBy)
     {
-      results.PreprocessedBy[row] = results.Role[row] == raysuite::KernelRole::Kernel ? me : -1;
+      results.PreprocessedBy[row] = results.Role[row] == raysuite::fluid::KernelRole::Kernel ? me : -1;
     }
   }
   std::vector<int> offsets;
@@ -304,8 +304,8 @@ void SendBack(vtkMultiProcessController* controller, const Held& held, const std
 }
 } // namespace
 
-raysuite::KernelSummary vtkGhostedParticleKernels::Compute(vtkMultiProcessController* controller,
-  const Particles& particles, bool velocity, const raysuite::KernelSettings& settings, const Allocate& allocate,
+raysuite::fluid::KernelSummary vtkGhostedParticleKernels::Compute(vtkMultiProcessController* controller,
+  const Particles& particles, bool velocity, const raysuite::fluid::KernelSettings& settings, const Allocate& allocate,
   Traffic& traffic)
 {
   const vtkControllerRankReduction ranks(controller);
@@ -329,27 +329,27 @@ raysuite::KernelSummary vtkGhostedParticleKernels::Compute(vtkMultiProcessContro
   controller->AllReduce(&hSum, &hTotal, 1, vtkCommunicator::SUM_OP);
   const double cellSize = count[0] ? hTotal / double(count[0]) : 1.0;
   hMax = ranks.Max(hMax);
-  const raysuite::SpatialPartition partition =
-    raysuite::SpatialPartition::Build(positions.data(), particles.Count, bounds, ranks.GetNumberOfRanks(), ranks);
+  const raysuite::fluid::SpatialPartition partition =
+    raysuite::fluid::SpatialPartition::Build(positions.data(), particles.Count, bounds, ranks.GetNumberOfRanks(), ranks);
   std::vector<double>().swap(positions);
   Held held = Redistributed(controller, particles, velocity, partition, traffic.BytesMoved);
 
   // First with kernels reaching 2 h_max (the dam break's reach 1.8 h), again
   // wider if they reach further (collective: MaxSemiAxis is every rank's).
-  double width = raysuite::KernelInput::GhostWidth(settings, hMax, 2.0 * hMax);
+  double width = raysuite::fluid::KernelInput::GhostWidth(settings, hMax, 2.0 * hMax);
   std::size_t lent = 0; // particles of other ranks this rank shapes
   for (std::size_t k = 0; k < held.Own; ++k)
   {
     lent += int(held.Origins[2 * k]) != ranks.GetRank();
   }
-  const raysuite::KernelArrays results = allocate(lent);
+  const raysuite::fluid::KernelArrays results = allocate(lent);
   for (traffic.Rounds = 1;; ++traffic.Rounds)
   {
     WithGhosts(controller, held, partition, width, traffic.BytesMoved);
     const vtkGhostComponentMerge merge(controller, held.Lent, held.GhostOffsets);
     const std::vector<std::int64_t> rows = OwnRows(held, ranks.GetRank(), particles.OutputRows);
-    raysuite::KernelSummary summary = Run(held, rows, velocity, settings, cellSize, bounds, merge, ranks, results);
-    const double needed = raysuite::KernelInput::GhostWidth(settings, hMax, summary.MaxSemiAxis);
+    raysuite::fluid::KernelSummary summary = Run(held, rows, velocity, settings, cellSize, bounds, merge, ranks, results);
+    const double needed = raysuite::fluid::KernelInput::GhostWidth(settings, hMax, summary.MaxSemiAxis);
     if (needed > width && traffic.Rounds == 1)
     {
       width = needed;

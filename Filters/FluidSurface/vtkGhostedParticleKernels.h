@@ -13,7 +13,7 @@ class vtkMultiProcessController;
 
 /// Anisotropic kernels of particles split over ranks, without gathering
 /// them: the particles are first moved to the rank whose box of space
-/// (raysuite::SpatialPartition) they lie in (a split already in space, such
+/// (raysuite::fluid::SpatialPartition) they lie in (a split already in space, such
 /// as a simulation's slabs, stays where it is), then each rank receives as
 /// ghosts the other ranks' particles within the width its own results need
 /// (KernelInput::GhostWidth), runs the ghosted core, and sends each result
@@ -28,17 +28,17 @@ public:
   {
     std::size_t Count = 0;
     const long long* Valid = nullptr;
-    raysuite::RealInput XYZ;
+    raysuite::fluid::RealInput XYZ;
     const double* H = nullptr;
-    const raysuite::BoundaryKind* Kinds = nullptr;
-    raysuite::RealInput Velocity; ///< may be null on every rank
+    const raysuite::fluid::BoundaryKind* Kinds = nullptr;
+    raysuite::fluid::RealInput Velocity; ///< may be null on every rank
     std::size_t OutputRows = 0; ///< rows of the output (valid and skipped particles)
   };
 
   /// Makes the output arrays with OutputRows + extra rows (extra: rows for
   /// the particles other ranks lend this one to shape, sent back to them
   /// afterwards; the caller then trims the arrays to OutputRows).
-  using Allocate = std::function<raysuite::KernelArrays(std::size_t extra)>;
+  using Allocate = std::function<raysuite::fluid::KernelArrays(std::size_t extra)>;
 
   /// What this rank held and moved.
   struct Traffic
@@ -48,8 +48,8 @@ public:
     int Rounds = 0; ///< ghost exchanges (a second when the kernels reach further than planned)
   };
 
-  static raysuite::KernelSummary Compute(vtkMultiProcessController* controller, const Particles& particles,
-    bool velocity, const raysuite::KernelSettings& settings, const Allocate& allocate, Traffic& traffic);
+  static raysuite::fluid::KernelSummary Compute(vtkMultiProcessController* controller, const Particles& particles,
+    bool velocity, const raysuite::fluid::KernelSettings& settings, const Allocate& allocate, Traffic& traffic);
 };
 
 #endif

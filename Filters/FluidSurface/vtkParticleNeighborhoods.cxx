@@ -99,8 +99,8 @@ int vtkParticleNeighborhoods::RequestDataObject(
 int vtkParticleNeighborhoods::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
-  using raysuite::HashGrid;
-  using raysuite::ParticleNeighborhoods;
+  using raysuite::fluid::HashGrid;
+  using raysuite::fluid::ParticleNeighborhoods;
 
   vtkPointSet* input = vtkPointSet::GetData(inputVector[0]);
   vtkPointSet* output = vtkPointSet::GetData(outputVector);
@@ -119,7 +119,7 @@ int vtkParticleNeighborhoods::RequestData(
   {
     error = "Particle Neighborhoods needs a point set (polydata, unstructured grid, ...) as input.";
   }
-  else if (raysuite::OrderStatistics::GlobalCount(owned, ranks) == 0)
+  else if (raysuite::fluid::OrderStatistics::GlobalCount(owned, ranks) == 0)
   {
     error = "The input has no points: Particle Neighborhoods needs a particle point set.";
   }
@@ -184,7 +184,7 @@ int vtkParticleNeighborhoods::RequestData(
       for (std::size_t i = 0; i < owned && error.empty(); ++i)
       {
         const double k = kindValues[i];
-        if (!(k >= 0 && k < raysuite::BoundaryKindCount && k == std::floor(k)))
+        if (!(k >= 0 && k < raysuite::fluid::BoundaryKindCount && k == std::floor(k)))
         {
           error = std::string("The boundary kind array '") + kindArray->GetName() + "' holds " +
             std::to_string(k) + " at point " + std::to_string(i) +
@@ -200,7 +200,7 @@ int vtkParticleNeighborhoods::RequestData(
     return 0;
   }
 
-  raysuite::NeighborhoodSettings settings;
+  raysuite::fluid::NeighborhoodSettings settings;
   settings.SpacingFactor = this->SpacingFactor;
   settings.IsolatedNeighborThreshold = std::uint32_t(this->IsolatedNeighborThreshold);
   settings.BoundaryNeighborRatio = this->BoundaryNeighborRatio;
@@ -282,12 +282,12 @@ int vtkParticleNeighborhoods::RequestData(
   this->UpdateProgress(0.9);
 
   double reference = std::numeric_limits<double>::quiet_NaN();
-  std::vector<raysuite::BoundaryKind> kinds;
+  std::vector<raysuite::fluid::BoundaryKind> kinds;
   if (kindArray)
   {
     kinds.resize(owned);
     std::transform(kindValues.begin(), kindValues.end(), kinds.begin(),
-      [](double k) { return raysuite::BoundaryKind(int(k)); });
+      [](double k) { return raysuite::fluid::BoundaryKind(int(k)); });
   }
   else
   {
@@ -308,7 +308,7 @@ int vtkParticleNeighborhoods::RequestData(
   kindOut->SetName("BoundaryKind");
   kindOut->SetNumberOfValues(vtkIdType(owned));
   std::transform(kinds.begin(), kinds.end(), kindOut->GetPointer(0),
-    [](raysuite::BoundaryKind k) { return static_cast<unsigned char>(k); });
+    [](raysuite::fluid::BoundaryKind k) { return static_cast<unsigned char>(k); });
   vtkPointData* pd = output->GetPointData();
   pd->AddArray(hOut);
   pd->AddArray(countOut);

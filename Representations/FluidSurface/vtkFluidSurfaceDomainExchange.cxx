@@ -11,8 +11,8 @@
 #include <limits>
 #include <vector>
 
-raysuite::SpatialPartition::Box vtkFluidSurfaceDomainExchange::GlobalBounds(
-  vtkMultiProcessController* controller, const raysuite::SurfaceKernels& k)
+raysuite::fluid::SpatialPartition::Box vtkFluidSurfaceDomainExchange::GlobalBounds(
+  vtkMultiProcessController* controller, const raysuite::fluid::SurfaceKernels& k)
 {
   // Minima and negated maxima, reduced in one call.
   double local[6], global[6];
@@ -38,12 +38,12 @@ raysuite::SpatialPartition::Box vtkFluidSurfaceDomainExchange::GlobalBounds(
 }
 
 vtkFluidSurfaceDomainExchange::Result vtkFluidSurfaceDomainExchange::Exchange(
-  vtkMultiProcessController* controller, raysuite::SurfaceKernels&& local, double margin)
+  vtkMultiProcessController* controller, raysuite::fluid::SurfaceKernels&& local, double margin)
 {
   Result result;
   result.Kernels.AverageH = local.AverageH;
   result.Kernels.AttributeComponents = local.AttributeComponents;
-  const raysuite::SpatialPartition::Box bounds = GlobalBounds(controller, local);
+  const raysuite::fluid::SpatialPartition::Box bounds = GlobalBounds(controller, local);
   if (!(bounds[0] <= bounds[1]))
   {
     return result; // no kernels on any rank
@@ -52,7 +52,7 @@ vtkFluidSurfaceDomainExchange::Result vtkFluidSurfaceDomainExchange::Exchange(
   std::vector<double> centres(local.Center);
   centres.insert(centres.end(), local.SphereCenter.begin(), local.SphereCenter.end());
   const vtkControllerRankReduction ranks(controller);
-  const raysuite::SpatialPartition partition = raysuite::SpatialPartition::Build(
+  const raysuite::fluid::SpatialPartition partition = raysuite::fluid::SpatialPartition::Build(
     centres.data(), centres.size() / 3, bounds, ranks.GetNumberOfRanks(), ranks);
   std::vector<double>().swap(centres);
   result.Domain = partition.GetBox(ranks.GetRank());
@@ -62,20 +62,20 @@ vtkFluidSurfaceDomainExchange::Result vtkFluidSurfaceDomainExchange::Exchange(
   // What stays is kept in place (one copy of the kernels), what others
   // need goes out.
   const int me = ranks.GetRank();
-  std::vector<std::vector<double>> buffers = raysuite::DomainKernels::Split(local, partition, margin, me);
-  raysuite::DomainKernels::KeepOverlapping(local, result.Domain, margin);
+  std::vector<std::vector<double>> buffers = raysuite::fluid::DomainKernels::Split(local, partition, margin, me);
+  raysuite::fluid::DomainKernels::KeepOverlapping(local, result.Domain, margin);
   result.Kernels = std::move(local);
   const std::vector<double> received = vtkControllerAllToAll::Exchange(controller, buffers, offsets, moved);
   for (std::size_t r = 0; r + 1 < offsets.size(); ++r)
   {
     if (offsets[r + 1] > offsets[r])
     {
-      raysuite::DomainKernels::Append(
+      raysuite::fluid::DomainKernels::Append(
         received.data() + offsets[r], std::size_t(offsets[r + 1] - offsets[r]), result.Kernels);
     }
   }
   result.BytesMoved = moved;
-  result.GhostKernels = raysuite::DomainKernels::CountOutside(result.Kernels, result.Domain);
+  result.GhostKernels = raysuite::fluid::DomainKernels::CountOutside(result.Kernels, result.Domain);
   result.OwnKernels = result.Kernels.GetNumberOfKernels() - result.GhostKernels;
   return result;
 }

@@ -11,7 +11,7 @@ class vtkMultiProcessController;
 
 /// The sort-last split of the Fluid Surface over the ranks that render one
 /// view: the ranks' kernels partition space into one box per rank
-/// (raysuite::SpatialPartition), and every kernel and inner sphere moves to
+/// (raysuite::fluid::SpatialPartition), and every kernel and inner sphere moves to
 /// each rank whose box it reaches (one MPI all-to-all). A rank then holds
 /// its own kernels plus the ghosts that reach into its box, never all of
 /// them. Collective; not a vtkObject, a value the mapper keeps.
@@ -21,8 +21,8 @@ public:
   /// What this rank ray casts and what the exchange cost it.
   struct Result
   {
-    raysuite::SurfaceKernels Kernels; ///< own + ghosts, AverageH as given
-    raysuite::SpatialPartition::Box Domain{ 0.0, -1.0, 0.0, -1.0, 0.0, -1.0 };
+    raysuite::fluid::SurfaceKernels Kernels; ///< own + ghosts, AverageH as given
+    raysuite::fluid::SpatialPartition::Box Domain{ 0.0, -1.0, 0.0, -1.0, 0.0, -1.0 };
     std::uint64_t OwnKernels = 0, GhostKernels = 0;
     std::uint64_t BytesMoved = 0; ///< sent to and received from other ranks
   };
@@ -32,11 +32,11 @@ public:
   /// kernels (the reach of its ambient occlusion rays). Empty everywhere:
   /// an empty result with an empty domain.
   static Result Exchange(
-    vtkMultiProcessController* controller, raysuite::SurfaceKernels&& local, double margin = 0.0);
+    vtkMultiProcessController* controller, raysuite::fluid::SurfaceKernels&& local, double margin = 0.0);
 
 private:
-  static raysuite::SpatialPartition::Box GlobalBounds(
-    vtkMultiProcessController* controller, const raysuite::SurfaceKernels& local);
+  static raysuite::fluid::SpatialPartition::Box GlobalBounds(
+    vtkMultiProcessController* controller, const raysuite::fluid::SurfaceKernels& local);
 };
 
 #endif

@@ -90,8 +90,8 @@ std::uint64_t CacheKey(vtkPolyData* particles)
 } // namespace
 
 vtkFluidSurfaceMapper::vtkFluidSurfaceMapper()
-  : Surface(std::make_unique<raysuite::SurfaceSettings>())
-  , Shading(std::make_unique<raysuite::SurfaceShading>())
+  : Surface(std::make_unique<raysuite::fluid::SurfaceSettings>())
+  , Shading(std::make_unique<raysuite::fluid::SurfaceShading>())
   , KernelCache(vtkSmartPointer<vtkFluidSurfaceKernelCache>::New())
 {
 }
@@ -371,7 +371,7 @@ bool vtkFluidSurfaceMapper::UpdateKernels(bool sortLast)
 }
 
 bool vtkFluidSurfaceMapper::CasterKernels(
-  vtkPolyData* particles, raysuite::SurfaceKernels& k, double& hSum, std::size_t& hCount, std::string& error)
+  vtkPolyData* particles, raysuite::fluid::SurfaceKernels& k, double& hSum, std::size_t& hCount, std::string& error)
 {
   hSum = 0.0;
   hCount = 0;
@@ -481,7 +481,7 @@ bool vtkFluidSurfaceMapper::Prepare(bool sortLast)
     this->Caster->SetSettings(*this->Surface);
     return true;
   }
-  raysuite::SurfaceKernels k;
+  raysuite::fluid::SurfaceKernels k;
   double hSum = 0.0;
   std::size_t hCount = 0;
   std::string error;
@@ -534,7 +534,7 @@ bool vtkFluidSurfaceMapper::Prepare(bool sortLast)
   {
     this->DomainCounters = { vtkIdType(k.GetNumberOfKernels()), 0, 0 };
   }
-  this->Caster = std::make_unique<raysuite::FluidSurfaceRayCaster>();
+  this->Caster = std::make_unique<raysuite::fluid::FluidSurfaceRayCaster>();
   this->Caster->Build(std::move(k), *this->Surface);
   this->BuiltScene = key;
   ++this->SceneBuilds;
@@ -568,18 +568,18 @@ std::array<double, 6> vtkFluidSurfaceMapper::OccluderBounds() const
 
 double vtkFluidSurfaceMapper::OccluderCellSize() const
 {
-  return raysuite::OccluderGrid::CellSize(
-    this->OccluderBounds(), this->OccluderGridCells, raysuite::OccluderGrid::MinCellOverH * this->AverageH);
+  return raysuite::fluid::OccluderGrid::CellSize(
+    this->OccluderBounds(), this->OccluderGridCells, raysuite::fluid::OccluderGrid::MinCellOverH * this->AverageH);
 }
 
-void vtkFluidSurfaceMapper::BuildOccluderGrid(const raysuite::SurfaceKernels& kernels, const std::array<double, 6>& exact)
+void vtkFluidSurfaceMapper::BuildOccluderGrid(const raysuite::fluid::SurfaceKernels& kernels, const std::array<double, 6>& exact)
 {
   if (!this->Occluders)
   {
-    this->Occluders = std::make_unique<raysuite::OccluderGrid>();
+    this->Occluders = std::make_unique<raysuite::fluid::OccluderGrid>();
   }
-  raysuite::OccluderGrid& grid = *this->Occluders;
-  grid.Reset(this->OccluderBounds(), this->OccluderGridCells, raysuite::OccluderGrid::MinCellOverH * this->AverageH);
+  raysuite::fluid::OccluderGrid& grid = *this->Occluders;
+  grid.Reset(this->OccluderBounds(), this->OccluderGridCells, raysuite::fluid::OccluderGrid::MinCellOverH * this->AverageH);
   grid.MarkCentres(kernels, this->Domain);
   std::vector<std::uint8_t>& marks = grid.GetMarks();
   std::vector<std::uint8_t> all(marks.size());
@@ -601,7 +601,7 @@ bool vtkFluidSurfaceMapper::OnAnyRank(bool flag) const
 }
 
 bool vtkFluidSurfaceMapper::SortLastKernels(
-  bool ok, raysuite::SurfaceKernels& k, double& hSum, std::size_t& hCount, std::string& error)
+  bool ok, raysuite::fluid::SurfaceKernels& k, double& hSum, std::size_t& hCount, std::string& error)
 {
   // One reduction: failures, the attribute components (an empty piece has
   // none) and the h statistics that set the sampling step everywhere.
@@ -651,7 +651,7 @@ double* vtkFluidSurfaceMapper::GetBounds()
   return this->Bounds;
 }
 
-bool vtkFluidSurfaceMapper::ColorMapping(raysuite::SurfaceShading& shading)
+bool vtkFluidSurfaceMapper::ColorMapping(raysuite::fluid::SurfaceShading& shading)
 {
   vtkScalarsToColors* lut = this->GetLookupTable();
   if (!this->Caster || this->Caster->GetAttributeComponents() == 0 || !lut)
@@ -710,7 +710,7 @@ void vtkFluidSurfaceMapper::Render(vtkRenderer* renderer, vtkActor* actor)
   }
   const int width = view.Camera.Width, height = view.Camera.Height, x0 = view.Origin[0], y0 = view.Origin[1];
   const double* worldToNdc = view.WorldToNdc;
-  raysuite::SurfaceShading shading = *this->Shading; // the user's knobs
+  raysuite::fluid::SurfaceShading shading = *this->Shading; // the user's knobs
   vtkProperty* property = actor->GetProperty();
   property->GetDiffuseColor(shading.Color.data());
   shading.Ambient = std::max(0.15, property->GetAmbient());
@@ -773,12 +773,12 @@ void vtkFluidSurfaceMapper::Render(vtkRenderer* renderer, vtkActor* actor)
     window->GetZbufferData(x0, y0, x0 + width - 1, y0 + height - 1, this->StopDepth.data()) == VTK_OK;
   if (!this->Image)
   {
-    this->Image = std::make_unique<raysuite::SurfaceImage>();
-    this->Bins = std::make_unique<raysuite::ScreenTileBins>();
+    this->Image = std::make_unique<raysuite::fluid::SurfaceImage>();
+    this->Bins = std::make_unique<raysuite::fluid::ScreenTileBins>();
   }
-  const raysuite::SurfaceImage& image = *this->Image;
+  const raysuite::fluid::SurfaceImage& image = *this->Image;
   this->EyeInFluid = this->ViewStartsInsideFluid(worldToNdc);
-  raysuite::SurfaceImageRenderer::Render(*this->Caster, worldToNdc, width, height, shading, *this->Image,
+  raysuite::fluid::SurfaceImageRenderer::Render(*this->Caster, worldToNdc, width, height, shading, *this->Image,
     *this->Bins, this->EyeInFluid, haveDepth ? this->StopDepth.data() : nullptr,
     this->Controller && !this->SortLast ? this->Controller->GetLocalProcessId() : 0,
     this->Controller && !this->SortLast ? this->Controller->GetNumberOfProcesses() : 1,
@@ -834,12 +834,12 @@ void vtkFluidSurfaceMapper::CompositeTransparentBands()
   // rows and draws the band blended; IceT then joins the bands by depth,
   // each drawn by one rank only.
   const int ranks = this->Controller->GetNumberOfProcesses(), me = this->Controller->GetLocalProcessId();
-  std::vector<std::vector<double>> buffers = raysuite::TransparentBands::Split(*this->Image, ranks, me);
+  std::vector<std::vector<double>> buffers = raysuite::fluid::TransparentBands::Split(*this->Image, ranks, me);
   std::vector<int> offsets;
   std::uint64_t moved = 0;
   const std::vector<double> received = vtkControllerAllToAll::Exchange(this->Controller, buffers, offsets, moved);
-  raysuite::TransparentBands::Blend(
-    *this->Image, ranks, me, received.data(), received.size() / raysuite::TransparentBands::FragmentSize);
+  raysuite::fluid::TransparentBands::Blend(
+    *this->Image, ranks, me, received.data(), received.size() / raysuite::fluid::TransparentBands::FragmentSize);
   this->CompositeBytes = vtkIdType(moved);
 }
 
@@ -902,7 +902,7 @@ void vtkFluidSurfaceMapper::ReleaseGraphicsResources(vtkWindow* window)
 void vtkFluidSurfaceMapper::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  const raysuite::SurfaceSettings& s = *this->Surface;
+  const raysuite::fluid::SurfaceSettings& s = *this->Surface;
   os << indent << "SurfaceThreshold: " << s.SurfaceThreshold << "\n";
   os << indent << "SamplingStep: " << s.SamplingStep << "\n";
   os << indent << "BisectionSteps: " << s.BisectionSteps << "\n";

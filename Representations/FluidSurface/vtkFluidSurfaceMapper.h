@@ -6,7 +6,7 @@
  * Input: particles as polydata (or a composite of them). When they lack the
  * kernel arrays of vtkAnisotropicKernels, they are preprocessed here, once
  * per input change. Each render casts one ray per pixel through the Embree
- * scenes (raysuite::FluidSurfaceRayCaster) and draws the colour with its
+ * scenes (raysuite::fluid::FluidSurfaceRayCaster) and draws the colour with its
  * depth, so the surface occludes and is occluded by other geometry.
  */
 #ifndef vtkFluidSurfaceMapper_h
@@ -25,16 +25,21 @@
 
 class vtkMultiProcessController;
 class vtkPolyData;
+// Two namespace blocks, not "namespace raysuite::fluid": ParaView 5.11's wrapper
+// parser (vtkParse) does not take C++17 nested namespace definitions.
 namespace raysuite
 {
-class FluidSurfaceRayCaster;
 class ImageQuad;
+namespace fluid
+{
+class FluidSurfaceRayCaster;
 class OccluderGrid;
 class ScreenTileBins;
 struct SurfaceImage;
 struct SurfaceKernels;
 struct SurfaceSettings;
 struct SurfaceShading;
+}
 }
 
 class RAYSUITEFLUIDSURFACERENDERING_EXPORT vtkFluidSurfaceMapper : public vtkMapper
@@ -54,7 +59,7 @@ public:
   /// offset culling and its offset (in h_avg), the full traversal's segment
   /// length in h_avg (0: the whole ray at once, as the thesis) and the tile
   /// size in pixels of the camera rays' front-to-back kernel lists (0:
-  /// Embree's BVH for every ray): raysuite::SurfaceSettings, whose defaults
+  /// Embree's BVH for every ray): raysuite::fluid::SurfaceSettings, whose defaults
   /// (thesis 3.4.3) are the only ones. Read per frame: no rebuild.
   void SetSurfaceThreshold(double value);
   double GetSurfaceThreshold() const;
@@ -92,7 +97,7 @@ public:
   ///@{
   /// Transparency (the actor's opacity below 1) stops blending layers when
   /// their accumulated opacity reaches OpacityCutoff (0.5-1) or after
-  /// MaxLayers (1-256) crossings of the surface (raysuite::SurfaceShading's
+  /// MaxLayers (1-256) crossings of the surface (raysuite::fluid::SurfaceShading's
   /// defaults). Per frame: no rebuild.
   void SetOpacityCutoff(double value);
   double GetOpacityCutoff() const;
@@ -153,7 +158,7 @@ public:
   void SetGlobalBounds(const double bounds[6]);
 
   ///@{
-  /// Work of the last frame (raysuite::RayCounters).
+  /// Work of the last frame (raysuite::fluid::RayCounters).
   vtkGetMacro(PrimaryRays, vtkIdType);
   vtkGetMacro(FirstPassHits, vtkIdType);
   vtkGetMacro(FullTraversals, vtkIdType);
@@ -209,11 +214,11 @@ protected:
   static vtkSmartPointer<vtkPolyData> AllGathered(vtkMultiProcessController* ranks, vtkPolyData* kernels);
   /// What the caster reads of preprocessed particles, and the sum and count
   /// of their finite h; false (and error) on missing or misshapen arrays.
-  bool CasterKernels(vtkPolyData* particles, raysuite::SurfaceKernels& kernels, double& hSum,
+  bool CasterKernels(vtkPolyData* particles, raysuite::fluid::SurfaceKernels& kernels, double& hSum,
     std::size_t& hCount, std::string& error);
   /// Agrees over the ranks on failure, attribute components and the h
   /// statistics before the sort-last exchange; false on any rank's failure.
-  bool SortLastKernels(bool ok, raysuite::SurfaceKernels& kernels, double& hSum, std::size_t& hCount,
+  bool SortLastKernels(bool ok, raysuite::fluid::SurfaceKernels& kernels, double& hSum, std::size_t& hCount,
     std::string& error);
   /// flag on any rank (collective in sort-last, where all rebuild together).
   bool OnAnyRank(bool flag) const;
@@ -229,7 +234,7 @@ protected:
   std::string RankCounters = "[]";
   /// Colour table and range of the display's lookup table for the caster's
   /// attribute; false when colouring is off.
-  bool ColorMapping(raysuite::SurfaceShading& shading);
+  bool ColorMapping(raysuite::fluid::SurfaceShading& shading);
 
   /// What the scenes were built from (Prepare rebuilds when it changes).
   struct SceneKey
@@ -267,8 +272,8 @@ protected:
   /// The intersection's knobs (given to the caster per frame) and the
   /// shading's (each frame's shading starts from them), with the core's
   /// defaults. Behind pointers: the wrapped header sees no core header.
-  std::unique_ptr<raysuite::SurfaceSettings> Surface;
-  std::unique_ptr<raysuite::SurfaceShading> Shading;
+  std::unique_ptr<raysuite::fluid::SurfaceSettings> Surface;
+  std::unique_ptr<raysuite::fluid::SurfaceShading> Shading;
   double AmbientOcclusionDistance = 2.0; ///< in h_avg (Shading's is in world units)
   bool Shadows = false;
   int SecondaryRaysOverRanks = ALL_KERNELS;
@@ -282,7 +287,7 @@ protected:
   /// The colour-mapped point array, or null when colouring is off.
   vtkDataArray* ColorArray(vtkPolyData* particles);
 
-  std::unique_ptr<raysuite::FluidSurfaceRayCaster> Caster;
+  std::unique_ptr<raysuite::fluid::FluidSurfaceRayCaster> Caster;
   vtkSmartPointer<vtkPolyData> Kernels;       ///< preprocessed particles in use
   vtkMultiProcessController* Controller = nullptr; ///< ranks sharing the view, or null
   double GlobalBounds[6] = { 1.0, -1.0, 1.0, -1.0, 1.0, -1.0 };
@@ -290,10 +295,10 @@ protected:
   std::array<double, 6> Domain{ 0.0, -1.0, 0.0, -1.0, 0.0, -1.0 }; ///< this rank's box
   std::array<vtkIdType, 3> DomainCounters{ 0, 0, 0 };
   vtkIdType CompositeBytes = 0; ///< moved by CompositeTransparentBands this frame
-  std::unique_ptr<raysuite::OccluderGrid> Occluders; ///< other ranks' fluid for shadow rays (sort-last)
+  std::unique_ptr<raysuite::fluid::OccluderGrid> Occluders; ///< other ranks' fluid for shadow rays (sort-last)
   /// Builds Occluders over GlobalBounds from the kernels of this rank's box
   /// (collective); exact: where this rank's kernels answer exactly.
-  void BuildOccluderGrid(const raysuite::SurfaceKernels& kernels, const std::array<double, 6>& exact);
+  void BuildOccluderGrid(const raysuite::fluid::SurfaceKernels& kernels, const std::array<double, 6>& exact);
   /// The occluder grid's bounds (GlobalBounds) and the edge of its cubes.
   std::array<double, 6> OccluderBounds() const;
   double OccluderCellSize() const;
@@ -308,8 +313,8 @@ protected:
   vtkSmartPointer<vtkFluidSurfaceKernelCache> KernelCache;
   std::vector<float> StopDepth; ///< depth of what was drawn before
   // Kept from frame to frame so that a frame reuses their pages.
-  std::unique_ptr<raysuite::SurfaceImage> Image;
-  std::unique_ptr<raysuite::ScreenTileBins> Bins;
+  std::unique_ptr<raysuite::fluid::SurfaceImage> Image;
+  std::unique_ptr<raysuite::fluid::ScreenTileBins> Bins;
   vtkTimeStamp KernelTime;
   vtkTimeStamp BuildTime;
   std::unique_ptr<raysuite::ImageQuad> Quad; ///< draws the picture with its depth

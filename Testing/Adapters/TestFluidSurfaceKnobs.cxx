@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Each knob of the Fluid Surface representation has one default: the core's
-// (raysuite::SurfaceSettings / SurfaceShading, kept by vtkFluidSurfaceMapper)
+// (raysuite::fluid::SurfaceSettings / SurfaceShading, kept by vtkFluidSurfaceMapper)
 // or, for the knobs the core does not know, the mapper's; the XML that
 // ParaView shows must give the same.
 #include "vtkFluidSurfaceMapper.h"

@@ -34,7 +34,7 @@ std::vector<double> Fluid(std::size_t n)
 void BM_Build(benchmark::State& state)
 {
   const auto xyz = Fluid(std::size_t(state.range(0)));
-  raysuite::HashGrid<double> grid;
+  raysuite::fluid::HashGrid<double> grid;
   for (auto _ : state)
   {
     grid.Build(xyz.data(), xyz.size() / 3, Spacing / 0.4);
@@ -54,7 +54,7 @@ struct Prepared
   }
   std::vector<double> XYZ;
   std::size_t N;
-  raysuite::HashGrid<double> Grid;
+  raysuite::fluid::HashGrid<double> Grid;
 };
 
 void BM_CountNeighbors(benchmark::State& state)
@@ -63,7 +63,7 @@ void BM_CountNeighbors(benchmark::State& state)
   const std::vector<double> h(p.N, Spacing / 0.4);
   for (auto _ : state)
   {
-    benchmark::DoNotOptimize(raysuite::ParticleNeighborhoods::CountNeighbors(p.Grid, p.N, h.data()));
+    benchmark::DoNotOptimize(raysuite::fluid::ParticleNeighborhoods::CountNeighbors(p.Grid, p.N, h.data()));
   }
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
@@ -73,7 +73,7 @@ void BM_NearestNeighborDistances(benchmark::State& state)
   const Prepared p(std::size_t(state.range(0)));
   for (auto _ : state)
   {
-    benchmark::DoNotOptimize(raysuite::ParticleNeighborhoods::NearestNeighborDistances(
+    benchmark::DoNotOptimize(raysuite::fluid::ParticleNeighborhoods::NearestNeighborDistances(
       p.Grid, p.N, std::numeric_limits<double>::infinity()));
   }
   state.SetItemsProcessed(state.iterations() * state.range(0));

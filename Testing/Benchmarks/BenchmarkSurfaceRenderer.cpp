@@ -17,18 +17,18 @@ constexpr double TopView[16] = { 2, 0, 0, -0.8, 0, 2, 0, -0.8, 0, 0, -0.1, 0, 0,
 void RenderFrame(benchmark::State& state, bool culling, int ao)
 {
   const int side = int(state.range(0));
-  const raysuite::SurfaceKernels kernels = raysuite::testing::FluidBlock(side);
-  raysuite::SurfaceSettings settings;
+  const raysuite::fluid::SurfaceKernels kernels = raysuite::fluid::testing::FluidBlock(side);
+  raysuite::fluid::SurfaceSettings settings;
   settings.OffsetCulling = culling;
-  raysuite::FluidSurfaceRayCaster caster;
+  raysuite::fluid::FluidSurfaceRayCaster caster;
   caster.Build(kernels, settings);
-  raysuite::SurfaceShading shading;
+  raysuite::fluid::SurfaceShading shading;
   shading.AmbientOcclusionSamples = ao;
   shading.AmbientOcclusionDistance = 2.0 * kernels.AverageH;
   std::uint64_t rays = 0;
   for (auto _ : state)
   {
-    const raysuite::SurfaceImage image = raysuite::SurfaceImageRenderer::Render(caster, TopView, 480, 270, shading);
+    const raysuite::fluid::SurfaceImage image = raysuite::fluid::SurfaceImageRenderer::Render(caster, TopView, 480, 270, shading);
     rays += image.Counters.PrimaryRays;
     benchmark::DoNotOptimize(image.RGBA.data());
   }

@@ -11,9 +11,7 @@
 #include <random>
 #include <vector>
 
-namespace raysuite
-{
-namespace testing
+namespace raysuite::fluid::testing
 {
 
 /// side^3 particles 0.02 apart (jitter 0.2 spacing), h = 2.5 spacing,
@@ -77,5 +75,4 @@ inline void AppendKernels(SurfaceKernels& to, const SurfaceKernels& from)
   append(to.SphereRadius, from.SphereRadius);
 }
 
-} // namespace testing
-} // namespace raysuite
+} // namespace raysuite::fluid::testing

@@ -19,7 +19,7 @@
 #include <random>
 #include <vector>
 
-using namespace raysuite;
+using namespace raysuite::fluid;
 
 namespace
 {

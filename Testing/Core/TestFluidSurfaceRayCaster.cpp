@@ -14,7 +14,7 @@
 #include <random>
 #include <vector>
 
-using namespace raysuite;
+using namespace raysuite::fluid;
 
 namespace
 {
@@ -44,7 +44,7 @@ SurfaceKernels OneSphere(double cx, double a)
 // Kernels of a 12^3 jittered block of fluid, preprocessed by the core.
 SurfaceKernels Block(double shift = 0.0)
 {
-  return raysuite::testing::FluidBlock(12, shift);
+  return raysuite::fluid::testing::FluidBlock(12, shift);
 }
 
 SurfaceSettings Converged()
@@ -188,7 +188,7 @@ TEST(FluidSurfaceRayCaster, SegmentedTraversalFindsWhatTheWholeRayFinds)
   {
     far.SphereCenter[i] += 0.2;
   }
-  raysuite::testing::AppendKernels(kernels, far);
+  raysuite::fluid::testing::AppendKernels(kernels, far);
   for (const bool culling : { false, true })
   {
     SurfaceSettings s = Converged();

@@ -15,7 +15,7 @@
 
 namespace
 {
-using raysuite::HashGrid;
+using raysuite::fluid::HashGrid;
 
 template <typename Real>
 std::vector<std::uint32_t> BruteForce(

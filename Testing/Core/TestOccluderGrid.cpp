@@ -9,7 +9,7 @@
 #include <cmath>
 #include <random>
 
-using namespace raysuite;
+using namespace raysuite::fluid;
 
 namespace
 {

@@ -9,8 +9,8 @@
 #include <random>
 #include <stdexcept>
 
-using raysuite::OrderStatistics;
-using raysuite::RankReduction;
+using raysuite::fluid::OrderStatistics;
+using raysuite::fluid::RankReduction;
 
 TEST(OrderStatistics, KthSmallestMatchesSort)
 {

@@ -9,11 +9,11 @@
 #include <random>
 #include <vector>
 
-using raysuite::BoundaryKind;
-using raysuite::HashGrid;
-using raysuite::NeighborhoodSettings;
-using raysuite::ParticleNeighborhoods;
-using raysuite::RankReduction;
+using raysuite::fluid::BoundaryKind;
+using raysuite::fluid::HashGrid;
+using raysuite::fluid::NeighborhoodSettings;
+using raysuite::fluid::ParticleNeighborhoods;
+using raysuite::fluid::RankReduction;
 
 namespace
 {

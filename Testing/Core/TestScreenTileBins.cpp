@@ -16,8 +16,8 @@
 #include <cstdio>
 #include <cstdlib>
 
-using namespace raysuite;
-using raysuite::testing::View;
+using namespace raysuite::fluid;
+using raysuite::fluid::testing::View;
 
 namespace
 {
@@ -39,7 +39,7 @@ void PixelRay(const std::array<double, 16>& worldToNdc, int w, int h, int i, int
 
 SurfaceKernels Shifted(double by)
 {
-  SurfaceKernels k = raysuite::testing::FluidBlock(12);
+  SurfaceKernels k = raysuite::fluid::testing::FluidBlock(12);
   for (double& c : k.Center)
     c += by;
   for (double& c : k.SphereCenter)
@@ -102,7 +102,7 @@ std::size_t ExpectConservative(const FluidSurfaceRayCaster& caster, const std::a
 TEST(ScreenTileBins, EveryCrossingIsInItsPixelsList)
 {
   FluidSurfaceRayCaster caster;
-  caster.Build(raysuite::testing::FluidBlock(12));
+  caster.Build(raysuite::fluid::testing::FluidBlock(12));
   const Eigen::Vector3d target(0.11, 0.11, 0.11);
   for (const bool perspective : { true, false })
   {
@@ -123,7 +123,7 @@ TEST(ScreenTileBins, FarFromTheOriginAndWithTheEyeAmongKernelBoxes)
   // An eye among the kernels of the block's corner: those reaching behind
   // the eye plane go into every tile.
   FluidSurfaceRayCaster near;
-  near.Build(raysuite::testing::FluidBlock(12));
+  near.Build(raysuite::fluid::testing::FluidBlock(12));
   const std::size_t straddling = ExpectConservative(near, View(Eigen::Vector3d(0.01, 0.01, 0.01),
     Eigen::Vector3d(0.3, 0.3, 0.3), true, 1.0, 0.001), 24, 24, 8);
   EXPECT_GT(straddling, 0u);
@@ -131,7 +131,7 @@ TEST(ScreenTileBins, FarFromTheOriginAndWithTheEyeAmongKernelBoxes)
 
 TEST(ScreenTileBins, ImagesEqualThoseOfTheCulledBvhTraversal)
 {
-  const SurfaceKernels kernels = raysuite::testing::FluidBlock(12);
+  const SurfaceKernels kernels = raysuite::fluid::testing::FluidBlock(12);
   FluidSurfaceRayCaster binned, bvh;
   SurfaceSettings s;
   binned.Build(kernels, s);
@@ -179,7 +179,7 @@ TEST(ScreenTileBins, FramesIntoKeptBuffersEqualFreshFrames)
   // The mapper keeps one image and one set of lists for every frame: what
   // the last frame left (another view, size, rows, or lists not built at
   // all) must change nothing.
-  const SurfaceKernels kernels = raysuite::testing::FluidBlock(12);
+  const SurfaceKernels kernels = raysuite::fluid::testing::FluidBlock(12);
   FluidSurfaceRayCaster caster;
   caster.Build(kernels, SurfaceSettings());
   SurfaceImage kept;
@@ -215,7 +215,7 @@ TEST(ScreenTileBins, VectorWalksFindWhatOneKernelAtATimeFinds)
 {
   // AVX2 tests four listed ellipsoids at a time; the same candidates to the
   // bit, so the same images and the same work.
-  const SurfaceKernels kernels = raysuite::testing::FluidBlock(12);
+  const SurfaceKernels kernels = raysuite::fluid::testing::FluidBlock(12);
   FluidSurfaceRayCaster caster;
   caster.Build(kernels, SurfaceSettings());
   const bool vector = FluidSurfaceRayCaster::GetVectorWalks();

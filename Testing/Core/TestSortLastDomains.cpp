@@ -25,8 +25,8 @@
 #include <random>
 #include <thread>
 
-using namespace raysuite;
-using raysuite::testing::View;
+using namespace raysuite::fluid;
+using raysuite::fluid::testing::View;
 
 namespace
 {
@@ -34,9 +34,9 @@ namespace
 // their supports in places: fluid that crosses every cut of a 2-4 way split.
 SurfaceKernels Scene()
 {
-  SurfaceKernels a = raysuite::testing::FluidBlock(12, 0.0);
-  const SurfaceKernels b = raysuite::testing::FluidBlock(8, 0.25);
-  raysuite::testing::AppendKernels(a, b);
+  SurfaceKernels a = raysuite::fluid::testing::FluidBlock(12, 0.0);
+  const SurfaceKernels b = raysuite::fluid::testing::FluidBlock(8, 0.25);
+  raysuite::fluid::testing::AppendKernels(a, b);
   return a;
 }
 
@@ -812,8 +812,8 @@ TEST(SortLastDomains, AnOccluderGridGivesShadowsFromOtherDomains)
   // A tall block, and a low one 0.28 further along x in another box: the
   // light, low from -x, puts the low block's facing side in the tall one's
   // shadow, which that box's kernels cannot see.
-  SurfaceKernels all = raysuite::testing::FluidBlock(12, 0.0);
-  raysuite::testing::AppendKernels(all, raysuite::testing::FluidBlock(8, 0.5));
+  SurfaceKernels all = raysuite::fluid::testing::FluidBlock(12, 0.0);
+  raysuite::fluid::testing::AppendKernels(all, raysuite::fluid::testing::FluidBlock(8, 0.5));
   FluidSurfaceRayCaster whole;
   whole.Build(all);
   const SpatialPartition::Box bounds = BoundsOf(all, 0.3);

@@ -7,9 +7,7 @@
 #include <array>
 #include <cmath>
 
-namespace raysuite
-{
-namespace testing
+namespace raysuite::fluid::testing
 {
 
 // Row-major world -> NDC of a camera at eye looking at target (OpenGL
@@ -54,5 +52,4 @@ inline std::array<double, 16> View(const Eigen::Vector3d& eye, const Eigen::Vect
   return out;
 }
 
-} // namespace testing
-} // namespace raysuite
+} // namespace raysuite::fluid::testing

@@ -21,7 +21,7 @@
 #include <tuple>
 #include <utility>
 
-namespace raysuite
+namespace raysuite::fluid
 {
 
 namespace
@@ -963,4 +963,4 @@ KernelSummary AnisotropicKernels::Compute(
   return out;
 }
 
-} // namespace raysuite
+} // namespace raysuite::fluid

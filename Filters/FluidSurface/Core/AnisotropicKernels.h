@@ -14,7 +14,7 @@
 #include <utility>
 #include <vector>
 
-namespace raysuite
+namespace raysuite::fluid
 {
 
 /// Constants of the preprocessing, thesis 3.4.2; radii are factors of h_i.
@@ -166,4 +166,4 @@ public:
     const KernelArrays& results, const RankReduction& ranks = RankReduction());
 };
 
-} // namespace raysuite
+} // namespace raysuite::fluid

@@ -3,7 +3,7 @@
 
 #include <cstdint>
 
-namespace raysuite
+namespace raysuite::fluid
 {
 
 /// Kind of boundary of a particle (thesis 3.3). Wall and free-surface
@@ -18,4 +18,4 @@ enum class BoundaryKind : std::uint8_t
 
 constexpr int BoundaryKindCount = 4;
 
-} // namespace raysuite
+} // namespace raysuite::fluid

@@ -6,7 +6,7 @@
 #include <tuple>
 #include <vector>
 
-namespace raysuite
+namespace raysuite::fluid
 {
 
 /// Where a particle comes in the order of one rank holding all particles:
@@ -41,4 +41,4 @@ public:
     const std::vector<ParticleOrderKey>& first, std::size_t& count) const = 0;
 };
 
-} // namespace raysuite
+} // namespace raysuite::fluid

@@ -11,7 +11,7 @@
 #include <string>
 #include <utility>
 
-namespace raysuite
+namespace raysuite::fluid
 {
 
 namespace
@@ -269,4 +269,4 @@ double HashGrid<Real>::NearestNeighborDistance(Index self) const
 template class HashGrid<float>;
 template class HashGrid<double>;
 
-} // namespace raysuite
+} // namespace raysuite::fluid

@@ -14,7 +14,7 @@
 #include <limits>
 #include <vector>
 
-namespace raysuite
+namespace raysuite::fluid
 {
 
 /// Fixed-radius neighbour search over a static point set.
@@ -245,4 +245,4 @@ std::vector<typename HashGrid<Real>::Index> HashGrid<Real>::AdoptSortedOrder(Les
 extern template class HashGrid<float>;
 extern template class HashGrid<double>;
 
-} // namespace raysuite
+} // namespace raysuite::fluid

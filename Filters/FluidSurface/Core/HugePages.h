@@ -11,7 +11,7 @@
 #include <sys/mman.h>
 #endif
 
-namespace raysuite
+namespace raysuite::fluid
 {
 
 /// Asks the kernel to back a large, not yet touched buffer with transparent
@@ -86,4 +86,4 @@ struct HugePageAllocator
 template <typename T>
 using LargeVector = std::vector<T, HugePageAllocator<T>>;
 
-} // namespace raysuite
+} // namespace raysuite::fluid

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <numeric>
 
-namespace raysuite
+namespace raysuite::fluid
 {
 
 void KernelScalingFit::Fit(
@@ -98,4 +98,4 @@ double KernelScalingFit::Evaluate(double h) const
   return (std::isfinite(g) && g > 0.0 ? g : ContinuumScaling) / (h * h);
 }
 
-} // namespace raysuite
+} // namespace raysuite::fluid

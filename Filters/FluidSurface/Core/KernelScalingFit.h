@@ -4,7 +4,7 @@
 #include <cstddef>
 #include <vector>
 
-namespace raysuite
+namespace raysuite::fluid
 {
 
 /// The automatic kernel scaling k_s(h) of thesis 3.4.2: (h, k_s) samples of
@@ -45,4 +45,4 @@ private:
   bool Fallback = true;
 };
 
-} // namespace raysuite
+} // namespace raysuite::fluid

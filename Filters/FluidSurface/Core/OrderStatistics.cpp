@@ -7,7 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
-namespace raysuite
+namespace raysuite::fluid
 {
 
 namespace
@@ -81,4 +81,4 @@ double OrderStatistics::Median(std::vector<double>& local, const RankReduction& 
   return KthSmallest(local, (n - 1) / 2, ranks);
 }
 
-} // namespace raysuite
+} // namespace raysuite::fluid

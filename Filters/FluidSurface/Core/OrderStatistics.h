@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace raysuite
+namespace raysuite::fluid
 {
 
 /// Exact order statistics of values spread over ranks, without gathering
@@ -28,4 +28,4 @@ public:
   static std::uint64_t GlobalCount(std::size_t localCount, const RankReduction& ranks);
 };
 
-} // namespace raysuite
+} // namespace raysuite::fluid

@@ -10,7 +10,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace raysuite
+namespace raysuite::fluid
 {
 
 namespace
@@ -189,4 +189,4 @@ std::vector<BoundaryKind> ParticleNeighborhoods::Classify(const std::vector<std:
   return kinds;
 }
 
-} // namespace raysuite
+} // namespace raysuite::fluid

@@ -10,7 +10,7 @@
 #include <limits>
 #include <vector>
 
-namespace raysuite
+namespace raysuite::fluid
 {
 
 /// Parameters of the neighbourhood analysis; defaults are the thesis values.
@@ -89,4 +89,4 @@ public:
     double referenceCount, const NeighborhoodSettings& settings);
 };
 
-} // namespace raysuite
+} // namespace raysuite::fluid

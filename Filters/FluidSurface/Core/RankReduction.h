@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace raysuite
+namespace raysuite::fluid
 {
 
 /// The collective operations the cores need when data or work is split over
@@ -60,4 +60,4 @@ public:
   }
 };
 
-} // namespace raysuite
+} // namespace raysuite::fluid

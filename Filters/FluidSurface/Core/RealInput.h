@@ -3,7 +3,7 @@
 
 #include <cstddef>
 
-namespace raysuite
+namespace raysuite::fluid
 {
 
 /// Real-valued input read in place, in doubles or in floats (the caller's
@@ -28,4 +28,4 @@ struct RealInput
   double operator[](std::size_t i) const { return this->Doubles ? this->Doubles[i] : double(this->Floats[i]); }
 };
 
-} // namespace raysuite
+} // namespace raysuite::fluid

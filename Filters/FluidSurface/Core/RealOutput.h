@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cstddef>
 
-namespace raysuite
+namespace raysuite::fluid
 {
 
 /// Where the core writes one real-valued result, width values per row: in
@@ -67,4 +67,4 @@ struct RealOutput
   }
 };
 
-} // namespace raysuite
+} // namespace raysuite::fluid

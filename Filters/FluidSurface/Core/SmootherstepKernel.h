@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 
-namespace raysuite
+namespace raysuite::fluid
 {
 
 /// P(x) = 1 - (6x^5 - 15x^4 + 10x^3) on [0, 1], 0 beyond: the reversed
@@ -32,4 +32,4 @@ inline double ReversedSmootherstepDerivative(double x)
   return -30.0 * y * y;
 }
 
-} // namespace raysuite
+} // namespace raysuite::fluid

@@ -7,7 +7,7 @@
 #include <limits>
 #include <numeric>
 
-namespace raysuite
+namespace raysuite::fluid
 {
 
 namespace
@@ -252,4 +252,4 @@ bool SpatialPartition::Clip(const Box& box, const double o[3], const double d[3]
   return t0 <= t1;
 }
 
-} // namespace raysuite
+} // namespace raysuite::fluid

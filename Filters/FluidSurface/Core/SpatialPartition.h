@@ -7,7 +7,7 @@
 #include <cstddef>
 #include <vector>
 
-namespace raysuite
+namespace raysuite::fluid
 {
 
 /// Disjoint axis-aligned boxes, one per domain, that tile a common box: a
@@ -54,4 +54,4 @@ private:
   std::vector<Box> Boxes;
 };
 
-} // namespace raysuite
+} // namespace raysuite::fluid

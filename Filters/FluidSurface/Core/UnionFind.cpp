@@ -4,7 +4,7 @@
 #include <numeric>
 #include <utility>
 
-namespace raysuite
+namespace raysuite::fluid
 {
 
 UnionFind::UnionFind(std::size_t count)
@@ -56,4 +56,4 @@ std::vector<std::int32_t> UnionFind::Labels()
   return labels;
 }
 
-} // namespace raysuite
+} // namespace raysuite::fluid

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace raysuite
+namespace raysuite::fluid
 {
 
 /// Disjoint sets with path halving and union by size (connected components
@@ -27,4 +27,4 @@ private:
   std::vector<std::uint32_t> Size;
 };
 
-} // namespace raysuite
+} // namespace raysuite::fluid

@@ -7,7 +7,7 @@
 
 #include <cmath>
 
-namespace raysuite
+namespace raysuite::fluid
 {
 
 float CandidateColumns::Field(float t, std::uint64_t& evaluations) const
@@ -66,4 +66,4 @@ __attribute__((target("avx2,fma"))) float CandidateColumns::FieldAvx2(float t, s
   return _mm_cvtss_f32(_mm_add_ss(pair, _mm_shuffle_ps(pair, pair, 1)));
 }
 
-} // namespace raysuite
+} // namespace raysuite::fluid

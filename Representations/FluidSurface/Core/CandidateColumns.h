@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace raysuite
+namespace raysuite::fluid
 {
 
 /// The sampling data of a ray's candidates (sorted by entry) in columns,
@@ -54,4 +54,4 @@ private:
   std::vector<float> T0, T1, C, R, S, W;
 };
 
-} // namespace raysuite
+} // namespace raysuite::fluid

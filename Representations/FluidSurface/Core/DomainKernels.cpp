@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <stdexcept>
 
-namespace raysuite
+namespace raysuite::fluid
 {
 
 namespace
@@ -176,4 +176,4 @@ std::size_t DomainKernels::CountOutside(const SurfaceKernels& k, const SpatialPa
   return outside;
 }
 
-} // namespace raysuite
+} // namespace raysuite::fluid

@@ -7,7 +7,7 @@
 #include <cstddef>
 #include <vector>
 
-namespace raysuite
+namespace raysuite::fluid
 {
 
 /// Moves kernels and inner spheres to the domains they reach: each one goes
@@ -37,4 +37,4 @@ public:
   static std::size_t CountOutside(const SurfaceKernels& kernels, const SpatialPartition::Box& box);
 };
 
-} // namespace raysuite
+} // namespace raysuite::fluid

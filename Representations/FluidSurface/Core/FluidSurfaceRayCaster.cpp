@@ -16,7 +16,7 @@
 #define RAYSUITE_X86 1
 #endif
 
-namespace raysuite
+namespace raysuite::fluid
 {
 
 /// The query context of one all-hit traversal. RTCIntersectContext must
@@ -1270,4 +1270,4 @@ SurfaceHit FluidSurfaceRayCaster::TraceImpl(const double originWorld[3], const d
   return search.Hit;
 }
 
-} // namespace raysuite
+} // namespace raysuite::fluid

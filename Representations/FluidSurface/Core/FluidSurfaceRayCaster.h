@@ -13,7 +13,7 @@
 #include <limits>
 #include <vector>
 
-namespace raysuite
+namespace raysuite::fluid
 {
 
 struct SurfaceHit
@@ -218,4 +218,4 @@ private:
   std::array<double, 6> Bounds{ 0.0, -1.0, 0.0, -1.0, 0.0, -1.0 }; ///< local; empty: lo > hi
 };
 
-} // namespace raysuite
+} // namespace raysuite::fluid

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-namespace raysuite
+namespace raysuite::fluid
 {
 
 double OccluderGrid::CellSize(const Box& bounds, int cells, double minCell)
@@ -122,4 +122,4 @@ std::size_t OccluderGrid::GetNumberOfMarkedCells() const
   return std::size_t(std::count(this->Cells.begin(), this->Cells.end(), std::uint8_t(1)));
 }
 
-} // namespace raysuite
+} // namespace raysuite::fluid

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace raysuite
+namespace raysuite::fluid
 {
 
 /// A coarse summary of where the whole fluid is, that every rank of a
@@ -62,4 +62,4 @@ private:
   std::vector<std::uint8_t> Cells;
 };
 
-} // namespace raysuite
+} // namespace raysuite::fluid

@@ -3,7 +3,7 @@
 
 #include <cstdint>
 
-namespace raysuite
+namespace raysuite::fluid
 {
 
 /// Work done by the ray caster, counted so that tests can prove that work
@@ -39,4 +39,4 @@ struct RayCounters
   }
 };
 
-} // namespace raysuite
+} // namespace raysuite::fluid

@@ -13,7 +13,7 @@
 #include <cmath>
 #include <limits>
 
-namespace raysuite
+namespace raysuite::fluid
 {
 
 namespace
@@ -327,4 +327,4 @@ double ScreenTileBins::Shift(const double o[3]) const
   return o[0] * this->Direction[0] + o[1] * this->Direction[1] + o[2] * this->Direction[2] - this->KeyBase;
 }
 
-} // namespace raysuite
+} // namespace raysuite::fluid

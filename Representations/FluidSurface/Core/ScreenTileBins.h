@@ -5,7 +5,7 @@
 #include <memory>
 #include <vector>
 
-namespace raysuite
+namespace raysuite::fluid
 {
 
 class FluidSurfaceRayCaster;
@@ -97,4 +97,4 @@ private:
   std::vector<std::uint32_t> Cursor;
 };
 
-} // namespace raysuite
+} // namespace raysuite::fluid

@@ -12,7 +12,7 @@
 #include <cmath>
 #include <limits>
 
-namespace raysuite
+namespace raysuite::fluid
 {
 
 namespace
@@ -403,4 +403,4 @@ void SurfaceImageRenderer::Render(const FluidSurfaceRayCaster& caster, const dou
   }
 }
 
-} // namespace raysuite
+} // namespace raysuite::fluid

@@ -12,7 +12,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace raysuite
+namespace raysuite::fluid
 {
 
 /// A colour + depth image of the fluid surface, ready to be composited with
@@ -56,4 +56,4 @@ public:
     const SpatialPartition::Box* domain = nullptr);
 };
 
-} // namespace raysuite
+} // namespace raysuite::fluid

@@ -4,7 +4,7 @@
 #include <cstddef>
 #include <vector>
 
-namespace raysuite
+namespace raysuite::fluid
 {
 
 /// What the ray caster needs of the preprocessed particles (thesis 3.4.2,
@@ -30,4 +30,4 @@ struct SurfaceKernels
   std::size_t GetNumberOfSpheres() const { return this->SphereRadius.size(); }
 };
 
-} // namespace raysuite
+} // namespace raysuite::fluid

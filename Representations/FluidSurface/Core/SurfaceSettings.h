@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 
-namespace raysuite
+namespace raysuite::fluid
 {
 
 /// Accuracy knobs of the surface intersection (thesis 3.4.3), read by the
@@ -25,4 +25,4 @@ struct SurfaceSettings
   int ScreenTileSize = 8;
 };
 
-} // namespace raysuite
+} // namespace raysuite::fluid

@@ -4,7 +4,7 @@
 #include <array>
 #include <vector>
 
-namespace raysuite
+namespace raysuite::fluid
 {
 
 class OccluderGrid;
@@ -59,4 +59,4 @@ struct SurfaceShading
   const OccluderGrid* ShadowOccluders = nullptr;
 };
 
-} // namespace raysuite
+} // namespace raysuite::fluid

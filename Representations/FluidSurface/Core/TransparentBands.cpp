@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <cstring>
 
-namespace raysuite
+namespace raysuite::fluid
 {
 
 namespace
@@ -138,4 +138,4 @@ void TransparentBands::Blend(SurfaceImage& image, int bands, int band, const dou
   }
 }
 
-} // namespace raysuite
+} // namespace raysuite::fluid

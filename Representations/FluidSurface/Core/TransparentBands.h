@@ -7,7 +7,7 @@
 #include <cstddef>
 #include <vector>
 
-namespace raysuite
+namespace raysuite::fluid
 {
 
 /// Sort-last compositing of transparent Fluid Surface images by direct
@@ -39,4 +39,4 @@ public:
   static constexpr std::size_t FragmentSize = 2;
 };
 
-} // namespace raysuite
+} // namespace raysuite::fluid
