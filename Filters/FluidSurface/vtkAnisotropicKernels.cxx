@@ -34,6 +34,41 @@
 
 vtkStandardNewMacro(vtkAnisotropicKernels);
 
+vtkAnisotropicKernels::vtkAnisotropicKernels()
+  : Kernel(std::make_unique<raysuite::fluid::KernelSettings>())
+{
+}
+
+vtkAnisotropicKernels::~vtkAnisotropicKernels() = default;
+
+// Each knob reads and writes its field of Kernel (Modified() when it
+// changes, clamped as the XML's range).
+#define RAYSUITE_KERNEL_KNOB(Name, Type, Lo, Hi)                                                  \
+  void vtkAnisotropicKernels::Set##Name(Type value)                                              \
+  {                                                                                              \
+    const auto clamped = decltype(this->Kernel->Name)(std::clamp<Type>(value, Lo, Hi));          \
+    if (this->Kernel->Name != clamped)                                                           \
+    {                                                                                            \
+      this->Kernel->Name = clamped;                                                              \
+      this->Modified();                                                                          \
+    }                                                                                            \
+  }                                                                                              \
+  Type vtkAnisotropicKernels::Get##Name() const { return Type(this->Kernel->Name); }
+RAYSUITE_KERNEL_KNOB(ThickBoundaryRadius, double, 0.0, 10.0)
+RAYSUITE_KERNEL_KNOB(ComponentRadius, double, 0.0, 10.0)
+RAYSUITE_KERNEL_KNOB(SmoothingRadius, double, 0.0, 10.0)
+RAYSUITE_KERNEL_KNOB(Lambda, double, 0.0, 1.0)
+RAYSUITE_KERNEL_KNOB(LambdaFewNeighbors, double, 0.0, 1.0)
+RAYSUITE_KERNEL_KNOB(ScalingSamples, int, 1, 1000000)
+RAYSUITE_KERNEL_KNOB(ScalingBuckets, int, 1, 1000)
+RAYSUITE_KERNEL_KNOB(ScalingDegree, int, 0, 8)
+RAYSUITE_KERNEL_KNOB(AnisotropyRatio, double, 1.0, 100.0)
+RAYSUITE_KERNEL_KNOB(MaxNormalizedVelocity, double, 1e-6, 1e6)
+RAYSUITE_KERNEL_KNOB(MaxDeformation, double, 0.0, 10.0)
+RAYSUITE_KERNEL_KNOB(IsolatedSize, double, 1e-3, 10.0)
+RAYSUITE_KERNEL_KNOB(InnerSphereScale, double, 0.0, 10.0)
+#undef RAYSUITE_KERNEL_KNOB
+
 namespace
 {
 // Per-particle scratch (huge pages: see Core/HugePages.h).
@@ -267,21 +302,8 @@ int vtkAnisotropicKernels::RequestData(
   Doubles().swap(hIn); // in h now
   this->UpdateProgress(0.3);
 
-  raysuite::fluid::KernelSettings s;
-  s.ThickBoundaryRadius = this->ThickBoundaryRadius;
-  s.ComponentRadius = this->ComponentRadius;
-  s.SmoothingRadius = this->SmoothingRadius;
-  s.Lambda = this->Lambda;
-  s.LambdaFewNeighbors = this->LambdaFewNeighbors;
-  s.FewNeighbors = std::uint32_t(this->IsolatedNeighborThreshold);
-  s.ScalingSamples = std::size_t(this->ScalingSamples);
-  s.ScalingBuckets = this->ScalingBuckets;
-  s.ScalingDegree = this->ScalingDegree;
-  s.AnisotropyRatio = this->AnisotropyRatio;
-  s.MaxNormalizedVelocity = this->MaxNormalizedVelocity;
-  s.MaxDeformation = this->MaxDeformation;
-  s.IsolatedSize = this->IsolatedSize;
-  s.InnerSphereScale = this->InnerSphereScale;
+  raysuite::fluid::KernelSettings s = *this->Kernel;
+  s.FewNeighbors = std::uint32_t(this->GetIsolatedNeighborThreshold()); // Particle Neighborhoods' knob
   // The core writes straight into the output's arrays.
   output->ShallowCopy(input);
   vtkPointData* pd = output->GetPointData();
@@ -426,9 +448,9 @@ vtkSmartPointer<vtkPointSet> vtkAnisotropicKernels::RunNeighborhoods(const raysu
   neighborhoods->SetSmoothingLengthSource(this->SmoothingLengthSource);
   neighborhoods->SetBoundaryKindSource(this->BoundaryKindSource);
   neighborhoods->SetSmoothingLength(this->SmoothingLength);
-  neighborhoods->SetSpacingFactor(this->SpacingFactor);
-  neighborhoods->SetIsolatedNeighborThreshold(this->IsolatedNeighborThreshold);
-  neighborhoods->SetBoundaryNeighborRatio(this->BoundaryNeighborRatio);
+  neighborhoods->SetSpacingFactor(this->GetSpacingFactor());
+  neighborhoods->SetIsolatedNeighborThreshold(this->GetIsolatedNeighborThreshold());
+  neighborhoods->SetBoundaryNeighborRatio(this->GetBoundaryNeighborRatio());
   if (hArray)
   {
     neighborhoods->SetInputArrayToProcess(
@@ -453,15 +475,16 @@ vtkSmartPointer<vtkPointSet> vtkAnisotropicKernels::RunNeighborhoods(const raysu
 void vtkAnisotropicKernels::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
+  const raysuite::fluid::KernelSettings& k = *this->Kernel;
   os << indent << "UseVelocity: " << this->UseVelocity << "\n";
-  os << indent << "ThickBoundaryRadius: " << this->ThickBoundaryRadius << "\n";
-  os << indent << "ComponentRadius: " << this->ComponentRadius << "\n";
-  os << indent << "SmoothingRadius: " << this->SmoothingRadius << "\n";
-  os << indent << "Lambda: " << this->Lambda << " (few neighbours " << this->LambdaFewNeighbors << ")\n";
-  os << indent << "Scaling: " << this->ScalingSamples << " samples, " << this->ScalingBuckets
-     << " buckets, degree " << this->ScalingDegree << "\n";
-  os << indent << "AnisotropyRatio: " << this->AnisotropyRatio << "\n";
-  os << indent << "Isolated: v_max " << this->MaxNormalizedVelocity << ", d " << this->MaxDeformation
-     << ", k_n " << this->IsolatedSize << "\n";
-  os << indent << "InnerSphereScale: " << this->InnerSphereScale << "\n";
+  os << indent << "ThickBoundaryRadius: " << k.ThickBoundaryRadius << "\n";
+  os << indent << "ComponentRadius: " << k.ComponentRadius << "\n";
+  os << indent << "SmoothingRadius: " << k.SmoothingRadius << "\n";
+  os << indent << "Lambda: " << k.Lambda << " (few neighbours " << k.LambdaFewNeighbors << ")\n";
+  os << indent << "Scaling: " << k.ScalingSamples << " samples, " << k.ScalingBuckets << " buckets, degree "
+     << k.ScalingDegree << "\n";
+  os << indent << "AnisotropyRatio: " << k.AnisotropyRatio << "\n";
+  os << indent << "Isolated: v_max " << k.MaxNormalizedVelocity << ", d " << k.MaxDeformation << ", k_n "
+     << k.IsolatedSize << "\n";
+  os << indent << "InnerSphereScale: " << k.InnerSphereScale << "\n";
 }

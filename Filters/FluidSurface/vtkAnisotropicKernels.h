@@ -34,6 +34,7 @@
 #include "vtkParticleNeighborhoods.h"
 #include "vtkSmartPointer.h"
 
+#include <memory>
 #include <vector>
 
 // Two namespace blocks, not "namespace raysuite::fluid": ParaView 5.11's wrapper
@@ -43,6 +44,7 @@ namespace raysuite
 namespace fluid
 {
 struct RealInput;
+struct KernelSettings;
 }
 }
 
@@ -61,38 +63,39 @@ public:
   ///@}
 
   ///@{
-  /// Thesis constants (radii as factors of h).
-  vtkSetClampMacro(ThickBoundaryRadius, double, 0.0, 10.0);
-  vtkGetMacro(ThickBoundaryRadius, double);
-  vtkSetClampMacro(ComponentRadius, double, 0.0, 10.0);
-  vtkGetMacro(ComponentRadius, double);
-  vtkSetClampMacro(SmoothingRadius, double, 0.0, 10.0);
-  vtkGetMacro(SmoothingRadius, double);
-  vtkSetClampMacro(Lambda, double, 0.0, 1.0);
-  vtkGetMacro(Lambda, double);
-  vtkSetClampMacro(LambdaFewNeighbors, double, 0.0, 1.0);
-  vtkGetMacro(LambdaFewNeighbors, double);
-  vtkSetClampMacro(ScalingSamples, int, 1, 1000000);
-  vtkGetMacro(ScalingSamples, int);
-  vtkSetClampMacro(ScalingBuckets, int, 1, 1000);
-  vtkGetMacro(ScalingBuckets, int);
-  vtkSetClampMacro(ScalingDegree, int, 0, 8);
-  vtkGetMacro(ScalingDegree, int);
-  vtkSetClampMacro(AnisotropyRatio, double, 1.0, 100.0);
-  vtkGetMacro(AnisotropyRatio, double);
-  vtkSetClampMacro(MaxNormalizedVelocity, double, 1e-6, 1e6);
-  vtkGetMacro(MaxNormalizedVelocity, double);
-  vtkSetClampMacro(MaxDeformation, double, 0.0, 10.0);
-  vtkGetMacro(MaxDeformation, double);
-  vtkSetClampMacro(IsolatedSize, double, 1e-3, 10.0);
-  vtkGetMacro(IsolatedSize, double);
-  vtkSetClampMacro(InnerSphereScale, double, 0.0, 10.0);
-  vtkGetMacro(InnerSphereScale, double);
+  /// Thesis constants (radii as factors of h): raysuite::fluid::KernelSettings,
+  /// whose defaults are theirs (clamped to the ranges of the XML).
+  void SetThickBoundaryRadius(double value);
+  double GetThickBoundaryRadius() const;
+  void SetComponentRadius(double value);
+  double GetComponentRadius() const;
+  void SetSmoothingRadius(double value);
+  double GetSmoothingRadius() const;
+  void SetLambda(double value);
+  double GetLambda() const;
+  void SetLambdaFewNeighbors(double value);
+  double GetLambdaFewNeighbors() const;
+  void SetScalingSamples(int value);
+  int GetScalingSamples() const;
+  void SetScalingBuckets(int value);
+  int GetScalingBuckets() const;
+  void SetScalingDegree(int value);
+  int GetScalingDegree() const;
+  void SetAnisotropyRatio(double value);
+  double GetAnisotropyRatio() const;
+  void SetMaxNormalizedVelocity(double value);
+  double GetMaxNormalizedVelocity() const;
+  void SetMaxDeformation(double value);
+  double GetMaxDeformation() const;
+  void SetIsolatedSize(double value);
+  double GetIsolatedSize() const;
+  void SetInnerSphereScale(double value);
+  double GetInnerSphereScale() const;
   ///@}
 
 protected:
-  vtkAnisotropicKernels() = default;
-  ~vtkAnisotropicKernels() override = default;
+  vtkAnisotropicKernels();
+  ~vtkAnisotropicKernels() override;
 
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
@@ -101,19 +104,9 @@ protected:
     const std::vector<vtkIdType>& valid, vtkDataArray* hArray, vtkDataArray* kindArray);
 
   bool UseVelocity = true;
-  double ThickBoundaryRadius = 0.8;
-  double ComponentRadius = 0.45;
-  double SmoothingRadius = 1.25;
-  double Lambda = 0.9;
-  double LambdaFewNeighbors = 0.1;
-  int ScalingSamples = 2000;
-  int ScalingBuckets = 20;
-  int ScalingDegree = 4;
-  double AnisotropyRatio = 4.0;
-  double MaxNormalizedVelocity = 50.0;
-  double MaxDeformation = 0.3;
-  double IsolatedSize = 0.35;
-  double InnerSphereScale = 0.5;
+  /// The thesis constants with the core's defaults; behind a pointer: the
+  /// wrapped header sees no core header.
+  std::unique_ptr<raysuite::fluid::KernelSettings> Kernel;
 
 private:
   vtkAnisotropicKernels(const vtkAnisotropicKernels&) = delete;

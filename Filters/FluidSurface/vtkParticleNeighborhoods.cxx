@@ -64,9 +64,28 @@ std::string PointText(const double* p)
 } // namespace
 
 vtkParticleNeighborhoods::vtkParticleNeighborhoods()
+  : Neighborhood(std::make_unique<raysuite::fluid::NeighborhoodSettings>())
 {
   this->SetController(vtkMultiProcessController::GetGlobalController());
 }
+
+// Each knob reads and writes its field of Neighborhood (Modified() when it
+// changes, clamped as the XML's range).
+#define RAYSUITE_NEIGHBORHOOD_KNOB(Name, Type, Lo, Hi)                                            \
+  void vtkParticleNeighborhoods::Set##Name(Type value)                                           \
+  {                                                                                              \
+    const auto clamped = decltype(this->Neighborhood->Name)(std::clamp<Type>(value, Lo, Hi));    \
+    if (this->Neighborhood->Name != clamped)                                                     \
+    {                                                                                            \
+      this->Neighborhood->Name = clamped;                                                        \
+      this->Modified();                                                                          \
+    }                                                                                            \
+  }                                                                                              \
+  Type vtkParticleNeighborhoods::Get##Name() const { return Type(this->Neighborhood->Name); }
+RAYSUITE_NEIGHBORHOOD_KNOB(SpacingFactor, double, 1e-3, 10.0)
+RAYSUITE_NEIGHBORHOOD_KNOB(IsolatedNeighborThreshold, int, 0, 100000)
+RAYSUITE_NEIGHBORHOOD_KNOB(BoundaryNeighborRatio, double, 0.0, 1.0)
+#undef RAYSUITE_NEIGHBORHOOD_KNOB
 
 vtkParticleNeighborhoods::~vtkParticleNeighborhoods()
 {
@@ -200,10 +219,7 @@ int vtkParticleNeighborhoods::RequestData(
     return 0;
   }
 
-  raysuite::fluid::NeighborhoodSettings settings;
-  settings.SpacingFactor = this->SpacingFactor;
-  settings.IsolatedNeighborThreshold = std::uint32_t(this->IsolatedNeighborThreshold);
-  settings.BoundaryNeighborRatio = this->BoundaryNeighborRatio;
+  const raysuite::fluid::NeighborhoodSettings settings = *this->Neighborhood;
   const bool distributed = ranks.GetNumberOfRanks() > 1;
   const vtkParticleGhostExchange ghosts(this->Controller);
   std::vector<double> withGhosts;
@@ -329,11 +345,11 @@ int vtkParticleNeighborhoods::RequestData(
 void vtkParticleNeighborhoods::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "SpacingFactor: " << this->SpacingFactor << "\n";
+  os << indent << "SpacingFactor: " << this->GetSpacingFactor() << "\n";
   os << indent << "SmoothingLengthSource: " << this->SmoothingLengthSource << "\n";
   os << indent << "BoundaryKindSource: " << this->BoundaryKindSource << "\n";
   os << indent << "SmoothingLength: " << this->SmoothingLength << "\n";
-  os << indent << "IsolatedNeighborThreshold: " << this->IsolatedNeighborThreshold << "\n";
-  os << indent << "BoundaryNeighborRatio: " << this->BoundaryNeighborRatio << "\n";
+  os << indent << "IsolatedNeighborThreshold: " << this->GetIsolatedNeighborThreshold() << "\n";
+  os << indent << "BoundaryNeighborRatio: " << this->GetBoundaryNeighborRatio() << "\n";
   os << indent << "Controller: " << this->Controller << "\n";
 }

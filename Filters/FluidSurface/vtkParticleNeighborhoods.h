@@ -27,6 +27,18 @@
 #include "RaySuiteFluidSurfaceModule.h"
 #include "vtkPointSetAlgorithm.h"
 
+#include <memory>
+
+// Two namespace blocks: ParaView 5.11's wrapper parser takes no nested
+// namespace definition.
+namespace raysuite
+{
+namespace fluid
+{
+struct NeighborhoodSettings;
+}
+}
+
 class vtkMultiProcessController;
 
 class RAYSUITEFLUIDSURFACE_EXPORT vtkParticleNeighborhoods : public vtkPointSetAlgorithm
@@ -38,8 +50,8 @@ public:
 
   ///@{
   /// Ideal particle spacing as a fraction of h, used when h is estimated.
-  vtkSetClampMacro(SpacingFactor, double, 1e-3, 10.0);
-  vtkGetMacro(SpacingFactor, double);
+  void SetSpacingFactor(double value); // 1e-3 to 10
+  double GetSpacingFactor() const;
   ///@}
 
   /// Where h comes from.
@@ -72,15 +84,15 @@ public:
 
   ///@{
   /// Particles with fewer neighbours within h are isolated (thesis: 20).
-  vtkSetClampMacro(IsolatedNeighborThreshold, int, 0, 100000);
-  vtkGetMacro(IsolatedNeighborThreshold, int);
+  void SetIsolatedNeighborThreshold(int value); // 0 to 100000
+  int GetIsolatedNeighborThreshold() const;
   ///@}
 
   ///@{
   /// Particles with fewer neighbours than this fraction of the full-neighbourhood
   /// count (upper quartile of non-isolated particles' counts) are boundary particles.
-  vtkSetClampMacro(BoundaryNeighborRatio, double, 0.0, 1.0);
-  vtkGetMacro(BoundaryNeighborRatio, double);
+  void SetBoundaryNeighborRatio(double value); // 0 to 1
+  double GetBoundaryNeighborRatio() const;
   ///@}
 
   ///@{
@@ -97,12 +109,13 @@ protected:
   int RequestDataObject(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
-  double SpacingFactor = 0.4;
+  /// SpacingFactor, IsolatedNeighborThreshold and BoundaryNeighborRatio with
+  /// the core's defaults; behind a pointer: the wrapped header sees no core
+  /// header. The other knobs are the filter's own.
+  std::unique_ptr<raysuite::fluid::NeighborhoodSettings> Neighborhood;
   int SmoothingLengthSource = ESTIMATE;
   int BoundaryKindSource = CLASSIFY;
   double SmoothingLength = 0.1;
-  int IsolatedNeighborThreshold = 20;
-  double BoundaryNeighborRatio = 0.7;
   vtkMultiProcessController* Controller = nullptr;
 
 private:

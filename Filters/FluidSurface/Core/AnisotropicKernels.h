@@ -4,6 +4,7 @@
 #include "BoundaryKind.h"
 #include "ComponentMerge.h"
 #include "KernelScalingFit.h"
+#include "ParticleNeighborhoods.h"
 #include "RankReduction.h"
 #include "RealInput.h"
 #include "RealOutput.h"
@@ -25,7 +26,8 @@ struct KernelSettings
   double SmoothingRadius = 1.25;       ///< r_s = r_b + r_cc
   double Lambda = 0.9;                 ///< smoothing strength
   double LambdaFewNeighbors = 0.1;     ///< ... below FewNeighbors neighbours
-  std::uint32_t FewNeighbors = 20;     ///< fewer neighbours within h: isolated
+  /// Fewer neighbours within h: isolated (Particle Neighborhoods' threshold).
+  std::uint32_t FewNeighbors = NeighborhoodSettings().IsolatedNeighborThreshold;
   std::size_t ScalingSamples = 2000;   ///< inner particles sampled for k_s(h)
   int ScalingBuckets = 20;
   int ScalingDegree = 4;
