@@ -714,6 +714,11 @@ static bool FedByTrivialProducer(vtkAlgorithm* algorithm, int depth = 0)
 vtkContourTreeDepthImageWriter::vtkContourTreeDepthImageWriter()
   : Internal(new Internals(*this))
 {
+  const raysuite::ctdi::RenderOptions render;
+  this->MaximumLayers = int(render.MaximumLayers);
+  this->SubCellStep = render.SubCellStep;
+  this->StoreScalars = render.StoreScalars;
+  this->DeflateLevel = raysuite::ldi::WriteOptions().DeflateLevel;
 
   this->SetController(vtkMultiProcessController::GetGlobalController());
 }

@@ -149,11 +149,14 @@ protected:
   double CameraParallelScale = 1.0;
   int OrbitCameras = 8;
   int Resolution[2] = { 1920, 1080 };
-  int MaximumLayers = 64;
-  double SubCellStep = 0.25;
-  bool StoreScalars = false;
+  // MaximumLayers, SubCellStep, StoreScalars and DeflateLevel take their
+  // defaults from the core's RenderOptions / WriteOptions in the
+  // constructor (one default per knob).
+  int MaximumLayers;
+  double SubCellStep;
+  bool StoreScalars;
   bool FloatDepth = false;
-  int DeflateLevel = 6;
+  int DeflateLevel;
   bool WriteAllTimeSteps = true;
   int TimeStepsPerBundle = 0;
   bool WriteCinemaIndex = true;

@@ -268,6 +268,11 @@ void WriteTree(const Segmentation& s, const PositionOf& position, vtkPolyData* t
 
 vtkContourTreeSegmentation::vtkContourTreeSegmentation()
 {
+  const raysuite::ctdi::SimplificationOptions defaults;
+  this->MaximumBranches = int(defaults.MaximumBranches);
+  this->PersistenceThreshold = defaults.PersistenceThreshold;
+  this->VolumeThreshold = vtkIdType(defaults.VolumeThreshold);
+  this->SelectValueRange = defaults.SelectRange;
   this->SetNumberOfOutputPorts(3);
   this->SetController(vtkMultiProcessController::GetGlobalController());
   this->SetInputArrayToProcess(

@@ -105,12 +105,14 @@ protected:
   /// The scalars to segment, or the error message that rejects the input.
   std::string CheckInput(vtkImageData* input, vtkInformationVector** inputVector, vtkDataArray*& scalars);
 
-  int MaximumBranches = 256;
+  // The simplification's knobs take their defaults from the core's
+  // SimplificationOptions in the constructor (one default per knob).
+  int MaximumBranches;
   int SortBy = PERSISTENCE;
-  double PersistenceThreshold = 0.0;
+  double PersistenceThreshold;
   int PersistenceThresholdMode = ABSOLUTE;
-  vtkIdType VolumeThreshold = 0;
-  bool SelectValueRange = false;
+  vtkIdType VolumeThreshold;
+  bool SelectValueRange;
   double ValueRange[2] = { 0.0, 1.0 };
   vtkMultiProcessController* Controller = nullptr;
 
