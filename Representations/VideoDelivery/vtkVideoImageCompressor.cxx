@@ -28,7 +28,7 @@ using namespace raysuite::video;
 namespace
 {
 // Each compressed frame starts with this header (16 bytes).
-constexpr std::uint32_t kMagic = 0x43565352; // "RSVC"
+constexpr std::uint32_t Magic = 0x43565352; // "RSVC"
 enum Mode : std::uint8_t
 {
   Video = 0,
@@ -36,9 +36,9 @@ enum Mode : std::uint8_t
 };
 struct FrameHeader
 {
-  std::uint32_t magic;
-  std::uint8_t mode, codec, key, reserved;
-  std::uint32_t width, height;
+  std::uint32_t Magic;
+  std::uint8_t Mode, Codec, Key, Reserved;
+  std::uint32_t Width, Height;
 };
 static_assert(sizeof(FrameHeader) == 16, "packed header");
 
@@ -133,7 +133,7 @@ int vtkVideoImageCompressor::Compress()
     return 0;
   }
   const auto start = std::chrono::steady_clock::now();
-  FrameHeader header{ kMagic, this->LossLessMode ? Lossless : Video, 0, 0, 0, static_cast<std::uint32_t>(w),
+  FrameHeader header{ Magic, this->LossLessMode ? Lossless : Video, 0, 0, 0, static_cast<std::uint32_t>(w),
     static_cast<std::uint32_t>(h) };
   Internals& in = *this->Internal;
   std::vector<std::uint8_t> payload;
@@ -159,14 +159,14 @@ int vtkVideoImageCompressor::Compress()
     {
       const int ew = (w + 1) & ~1, eh = (h + 1) & ~1;
       const Codec codec = ParseCodec(this->CodecName);
-      if (!in.Encoder || in.Encoder->Settings().width != ew || in.Encoder->Settings().height != eh)
+      if (!in.Encoder || in.Encoder->GetSettings().Width != ew || in.Encoder->GetSettings().Height != eh)
       {
         EncoderSettings settings;
-        settings.codec = codec;
-        settings.width = ew;
-        settings.height = eh;
-        settings.bitRate = static_cast<std::int64_t>(this->BitRate * 1e6);
-        settings.preset = this->Preset;
+        settings.Codec = codec;
+        settings.Width = ew;
+        settings.Height = eh;
+        settings.BitRate = static_cast<std::int64_t>(this->BitRate * 1e6);
+        settings.Preset = this->Preset;
         in.Encoder = std::make_unique<VideoEncoder>(settings, [this](const std::string& warning) {
           if (this->Internal->Warned.insert(warning).second)
           {
@@ -194,11 +194,11 @@ int vtkVideoImageCompressor::Compress()
       VideoFrame source = WrapRgba(const_cast<std::uint8_t*>(rgba), ew, eh, ew * 4);
       VideoFrame yuv = in.ToYuv->Convert(*source);
       EncodedFrame encoded = in.Encoder->Encode(*yuv);
-      header.codec = static_cast<std::uint8_t>(codec);
-      header.key = encoded.keyFrame;
-      payload = std::move(encoded.data);
+      header.Codec = static_cast<std::uint8_t>(codec);
+      header.Key = encoded.KeyFrame;
+      payload = std::move(encoded.Data);
       ++this->Counters[0];
-      this->Counters[2] += encoded.keyFrame;
+      this->Counters[2] += encoded.KeyFrame;
     }
   }
   catch (const std::exception& e)
@@ -226,9 +226,9 @@ int vtkVideoImageCompressor::Decompress()
     return 0;
   }
   std::memcpy(&header, input->GetPointer(0), sizeof(header));
-  const int w = static_cast<int>(header.width), h = static_cast<int>(header.height);
+  const int w = static_cast<int>(header.Width), h = static_cast<int>(header.Height);
   const vtkIdType bytes = input->GetNumberOfTuples() * input->GetNumberOfComponents();
-  if (header.magic != kMagic || header.mode > Lossless || header.codec > 1 || w <= 0 || h <= 0 ||
+  if (header.Magic != Magic || header.Mode > Lossless || header.Codec > 1 || w <= 0 || h <= 0 ||
     output->GetNumberOfComponents() != 4 || output->GetNumberOfTuples() < static_cast<vtkIdType>(w) * h)
   {
     vtkErrorMacro(<< "video decompressor: not a RaySuite video frame, or the image buffer is too small");
@@ -238,7 +238,7 @@ int vtkVideoImageCompressor::Decompress()
   Internals& in = *this->Internal;
   try
   {
-    if (header.mode == Lossless)
+    if (header.Mode == Lossless)
     {
       vtkNew<vtkUnsignedCharArray> compressed, pixels;
       compressed->SetArray(input->GetPointer(16), bytes - 16, 1);
@@ -256,7 +256,7 @@ int vtkVideoImageCompressor::Decompress()
     }
     else
     {
-      const Codec codec = static_cast<Codec>(header.codec);
+      const Codec codec = static_cast<Codec>(header.Codec);
       if (!in.Decoder || in.DecoderCodec != codec)
       {
         in.Decoder = std::make_unique<VideoDecoder>(codec, std::string(), [this](const std::string& warning) {
@@ -289,7 +289,7 @@ int vtkVideoImageCompressor::Decompress()
         }
       }
       ++this->Counters[0];
-      this->Counters[2] += header.key;
+      this->Counters[2] += header.Key;
     }
   }
   catch (const std::exception& e)

@@ -57,11 +57,11 @@ void vtkVideoRenderView::ConfigureCompressor(const char* configuration)
   this->Superclass::ConfigureCompressor(configuration);
 }
 
-void vtkVideoRenderView::Render(bool interactive, bool skip_rendering)
+void vtkVideoRenderView::Render(bool interactive, bool skipRendering)
 {
   double* background = this->GetRenderer()->GetBackground();
   this->Compressor->SetBackground(background[0], background[1], background[2]);
-  this->Superclass::Render(interactive, skip_rendering);
+  this->Superclass::Render(interactive, skipRendering);
 }
 
 void vtkVideoRenderView::SetVideoCodec(const char* codec)

@@ -39,7 +39,7 @@ public:
   ///@}
 
   /// Hands the background colour to the compressor, then renders.
-  void Render(bool interactive, bool skip_rendering) override;
+  void Render(bool interactive, bool skipRendering) override;
 
   /// See vtkVideoImageCompressor::GetFrameCounters (this side's).
   vtkIdType* GetVideoFrameCounters() VTK_SIZEHINT(5);

@@ -128,10 +128,10 @@ TileRect TileOf(int index, int count, int width, int height)
   Layout(count, rows, columns);
   const int r = index / columns, c = index % columns;
   TileRect t;
-  t.x = c * width / columns;
-  t.width = (c + 1) * width / columns - t.x;
-  t.y = r * height / rows;
-  t.height = (r + 1) * height / rows - t.y;
+  t.X = c * width / columns;
+  t.Width = (c + 1) * width / columns - t.X;
+  t.Y = r * height / rows;
+  t.Height = (r + 1) * height / rows - t.Y;
   return t;
 }
 
@@ -247,21 +247,21 @@ void vtkVideoStreamServer::Start()
   if (error.empty() && (in.TileCount > 1 || Rank() == 0))
   {
     StreamServerOptions options;
-    options.address = Or(this->Address, "127.0.0.1");
-    options.port = this->Port > 0 ? this->Port + in.TileIndex : 0;
-    options.token = token;
-    options.tileIndex = in.TileIndex;
-    options.tileCount = in.TileCount;
-    options.encoder.bitRate = static_cast<std::int64_t>(this->BitRate * 1e6);
-    options.encoder.frameRate = this->FrameRate;
-    options.encoder.preset = Or(this->Preset, "ultrafast");
-    options.encoder.encoder = Or(this->Encoder, "");
-    options.delay.delayMs = this->DelayMs;
-    options.delay.jitterMs = this->JitterMs;
+    options.Address = Or(this->Address, "127.0.0.1");
+    options.Port = this->Port > 0 ? this->Port + in.TileIndex : 0;
+    options.Token = token;
+    options.TileIndex = in.TileIndex;
+    options.TileCount = in.TileCount;
+    options.Encoder.BitRate = static_cast<std::int64_t>(this->BitRate * 1e6);
+    options.Encoder.FrameRate = this->FrameRate;
+    options.Encoder.Preset = Or(this->Preset, "ultrafast");
+    options.Encoder.Encoder = Or(this->Encoder, "");
+    options.Delay.DelayMs = this->DelayMs;
+    options.Delay.JitterMs = this->JitterMs;
     const char* web = std::getenv("RAYSUITE_VIDEO_WEB_ROOT");
-    options.webRoot = Or(this->WebRoot, Or(web, RAYSUITE_VIDEO_WEB_ROOT));
-    options.log = [](const std::string& line) { vtkLog(INFO, << line); };
-    options.warn = [&in](const std::string& line) {
+    options.WebRoot = Or(this->WebRoot, Or(web, RAYSUITE_VIDEO_WEB_ROOT));
+    options.Log = [](const std::string& line) { vtkLog(INFO, << line); };
+    options.Warn = [&in](const std::string& line) {
       std::lock_guard<std::mutex> lock(in.WarningMutex);
       if (in.Warnings.size() < 100)
       {
@@ -270,9 +270,9 @@ void vtkVideoStreamServer::Start()
     };
     try
     {
-      options.encoder.codec = ParseCodec(Or(this->Codec, "h264"));
+      options.Encoder.Codec = ParseCodec(Or(this->Codec, "h264"));
       in.Server = std::make_unique<TileStreamServer>(options);
-      port = in.Server->Port();
+      port = in.Server->GetPort();
     }
     catch (const std::exception& e)
     {
@@ -295,14 +295,14 @@ void vtkVideoStreamServer::Start()
   if (Rank() == 0 && this->ConnectionFile && *this->ConnectionFile)
   {
     ConnectionInfo info;
-    info.tiles = in.TileCount;
+    info.Tiles = in.TileCount;
     for (int i = 0; i < in.TileCount; ++i)
     {
-      info.servers.push_back(std::string(Or(this->Address, "127.0.0.1")) + ":" +
+      info.Servers.push_back(std::string(Or(this->Address, "127.0.0.1")) + ":" +
         std::to_string(ports[static_cast<std::size_t>(i)]));
     }
-    info.token = token;
-    info.url = this->Url;
+    info.Token = token;
+    info.Url = this->Url;
     try
     {
       WriteConnectionFile(this->ConnectionFile, info);
@@ -487,12 +487,12 @@ void vtkVideoStreamServer::Push()
 void vtkVideoStreamServer::ServerCountersInto(vtkIdType* local)
 {
   const ServerCounters s = this->Internal->Server->Counters();
-  local[0] = static_cast<vtkIdType>(s.framesGrabbed);
-  local[1] = static_cast<vtkIdType>(s.framesEncoded);
-  local[2] = static_cast<vtkIdType>(s.framesUnchanged);
-  local[3] = static_cast<vtkIdType>(s.framesDropped);
-  local[4] = static_cast<vtkIdType>(s.bytesSent);
-  local[5] = s.clients;
+  local[0] = static_cast<vtkIdType>(s.FramesGrabbed);
+  local[1] = static_cast<vtkIdType>(s.FramesEncoded);
+  local[2] = static_cast<vtkIdType>(s.FramesUnchanged);
+  local[3] = static_cast<vtkIdType>(s.FramesDropped);
+  local[4] = static_cast<vtkIdType>(s.BytesSent);
+  local[5] = s.Clients;
 }
 
 namespace
@@ -522,28 +522,28 @@ bool vtkVideoStreamServer::CaptureTile()
   }
   vtkSynchronizedRenderers::vtkRawImage& image = CaptureAccess::Capture(parallel);
   const TileRect tile = in.Pass->GetLastTile();
-  if (!image.IsValid() || image.GetRawPtr()->GetNumberOfComponents() != 4 || image.GetWidth() != tile.width ||
-    image.GetHeight() != tile.height)
+  if (!image.IsValid() || image.GetRawPtr()->GetNumberOfComponents() != 4 || image.GetWidth() != tile.Width ||
+    image.GetHeight() != tile.Height)
   {
     return false;
   }
   // IceT's rows go bottom up, the stream's top down; its background is left
   // transparent (premultiplied colours), as in CapturePicture.
-  const std::size_t row = static_cast<std::size_t>(tile.width) * 4;
-  in.Picture.resize(row * tile.height);
+  const std::size_t row = static_cast<std::size_t>(tile.Width) * 4;
+  in.Picture.resize(row * tile.Height);
   const unsigned char* pixels = image.GetRawPtr()->GetPointer(0);
-  for (int j = 0; j < tile.height; ++j)
+  for (int j = 0; j < tile.Height; ++j)
   {
-    std::memcpy(in.Picture.data() + j * row, pixels + (tile.height - 1 - j) * row, row);
+    std::memcpy(in.Picture.data() + j * row, pixels + (tile.Height - 1 - j) * row, row);
   }
-  LayOverBackground(in.Picture.data(), tile.width, tile.height, static_cast<int>(row),
+  LayOverBackground(in.Picture.data(), tile.Width, tile.Height, static_cast<int>(row),
     this->View->GetRenderer()->GetBackground());
   in.PictureTiled = true;
   in.PictureTile = tile;
   in.PictureSize[0] = in.Pass->GetLastPictureSize()[0];
   in.PictureSize[1] = in.Pass->GetLastPictureSize()[1];
   in.PictureRender = in.Renders;
-  in.Delivery.pixelsFromCompositor += static_cast<std::uint64_t>(tile.width) * tile.height;
+  in.Delivery.PixelsFromCompositor += static_cast<std::uint64_t>(tile.Width) * tile.Height;
   return true;
 }
 
@@ -581,7 +581,7 @@ void vtkVideoStreamServer::BroadcastPicture()
       if (in.Picture.empty() || in.PictureTiled || in.Renders != in.PictureRender)
       {
         this->CapturePicture();
-        in.Delivery.pixelsFromCompositor += static_cast<std::uint64_t>(in.PictureSize[0]) * in.PictureSize[1];
+        in.Delivery.PixelsFromCompositor += static_cast<std::uint64_t>(in.PictureSize[0]) * in.PictureSize[1];
       }
       size[0] = in.PictureSize[0];
       size[1] = in.PictureSize[1];
@@ -599,7 +599,7 @@ void vtkVideoStreamServer::BroadcastPicture()
   in.PictureRender = in.Renders;
   if (Rank() != 0)
   {
-    in.Delivery.pictureBytesReceived += in.Picture.size();
+    in.Delivery.PictureBytesReceived += in.Picture.size();
   }
 }
 
@@ -614,7 +614,7 @@ void vtkVideoStreamServer::PushTiles()
   const bool wasTiled = in.PictureTiled;
   if (in.Pass && (in.Picture.empty() || in.Renders != in.PictureRender))
   {
-    in.Delivery.compositorBytesSent += in.Pass->GetLastBytesSent();  // a render since the last push
+    in.Delivery.CompositorBytesSent += in.Pass->GetLastBytesSent();  // a render since the last push
   }
   int mine = tiles ? this->TakeLastRender() : NoTiles;
   std::vector<int> fresh(static_cast<std::size_t>(processes), Held);
@@ -664,7 +664,7 @@ void vtkVideoStreamServer::PushTiles()
   {
     if (in.PictureTiled)
     {
-      in.Server->PushTile(in.Picture.data(), in.PictureTile.width * 4, in.PictureTile, size[0], size[1], in.Frame);
+      in.Server->PushTile(in.Picture.data(), in.PictureTile.Width * 4, in.PictureTile, size[0], size[1], in.Frame);
     }
     else
     {
@@ -684,21 +684,21 @@ void vtkVideoStreamServer::GatherCounters(int tiled, int broadcast)
   Internals& in = *this->Internal;
   vtkMultiProcessController* c = Controller();
   DeliveryCounters frame;
-  frame.tiledFrames = static_cast<std::uint64_t>(tiled);
-  frame.broadcastFrames = static_cast<std::uint64_t>(broadcast);
+  frame.TiledFrames = static_cast<std::uint64_t>(tiled);
+  frame.BroadcastFrames = static_cast<std::uint64_t>(broadcast);
   in.Delivery += frame;
-  vtkIdType local[6 + DeliveryCounters::kFields] = {};
+  vtkIdType local[6 + DeliveryCounters::Fields] = {};
   if (in.Server)
   {
     this->ServerCountersInto(local);
     const ServerCounters s = in.Server->Counters();
-    in.Delivery.framesEncoded = s.framesEncoded;
-    in.Delivery.encodeNs = s.encodeNs;
+    in.Delivery.FramesEncoded = s.FramesEncoded;
+    in.Delivery.EncodeNs = s.EncodeNs;
   }
-  in.Delivery.peakResidentBytes = PeakResidentBytes();
+  in.Delivery.PeakResidentBytes = PeakResidentBytes();
   const auto delivery = in.Delivery.ToArray();
   std::copy(delivery.begin(), delivery.end(), local + 6);
-  const std::size_t width = 6 + DeliveryCounters::kFields;
+  const std::size_t width = 6 + DeliveryCounters::Fields;
   std::vector<vtkIdType> all(width * static_cast<std::size_t>(c->GetNumberOfProcesses()));
   c->Gather(local, all.data(), static_cast<vtkIdType>(width), 0);
   if (Rank() != 0)
@@ -715,12 +715,12 @@ void vtkVideoStreamServer::GatherCounters(int tiled, int broadcast)
     {
       this->Counters[k] += row[k];
     }
-    std::uint64_t values[DeliveryCounters::kFields];
+    std::uint64_t values[DeliveryCounters::Fields];
     std::copy(row + 6, row + width, values);
     in.RankDelivery.push_back(DeliveryCounters::FromArray(values));
     const TileRect t = r < in.Tiles.size() ? in.Tiles[r] : TileRect{};
-    in.RankTiles.push_back(std::to_string(t.x) + " " + std::to_string(t.y) + " " + std::to_string(t.width) + " " +
-      std::to_string(t.height));
+    in.RankTiles.push_back(std::to_string(t.X) + " " + std::to_string(t.Y) + " " + std::to_string(t.Width) + " " +
+      std::to_string(t.Height));
   }
 }
 
@@ -756,8 +756,8 @@ void vtkVideoStreamServer::LayOutTiles(int width, int height)
   if (in.Server)
   {
     const ServerCounters s = in.Server->Counters();
-    in.FramesMark = s.framesEncoded;
-    in.EncodeNsMark = s.encodeNs;
+    in.FramesMark = s.FramesEncoded;
+    in.EncodeNsMark = s.EncodeNs;
     in.Server->SetTile(in.Tiles[static_cast<std::size_t>(in.TileIndex)]);
   }
 }
@@ -773,13 +773,13 @@ void vtkVideoStreamServer::BalanceStep()
   if (in.Server)
   {
     const ServerCounters s = in.Server->Counters();
-    if (s.framesEncoded > in.FramesMark && !in.Settling)
+    if (s.FramesEncoded > in.FramesMark && !in.Settling)
     {
-      cost = static_cast<double>(s.encodeNs - in.EncodeNsMark) * 1e-6 /
-        static_cast<double>(s.framesEncoded - in.FramesMark);
+      cost = static_cast<double>(s.EncodeNs - in.EncodeNsMark) * 1e-6 /
+        static_cast<double>(s.FramesEncoded - in.FramesMark);
     }
-    in.FramesMark = s.framesEncoded;
-    in.EncodeNsMark = s.encodeNs;
+    in.FramesMark = s.FramesEncoded;
+    in.EncodeNsMark = s.EncodeNs;
   }
   if (in.Settling)
   {
@@ -801,10 +801,10 @@ void vtkVideoStreamServer::BalanceStep()
     const std::vector<TileRect> tiles = in.Tuner->Tiles();
     for (std::size_t t = 0; t < tiles.size(); ++t)
     {
-      rects[4 * t] = tiles[t].x;
-      rects[4 * t + 1] = tiles[t].y;
-      rects[4 * t + 2] = tiles[t].width;
-      rects[4 * t + 3] = tiles[t].height;
+      rects[4 * t] = tiles[t].X;
+      rects[4 * t + 1] = tiles[t].Y;
+      rects[4 * t + 2] = tiles[t].Width;
+      rects[4 * t + 3] = tiles[t].Height;
     }
   }
   c->Broadcast(rects.data(), static_cast<vtkIdType>(rects.size()), 0);
@@ -818,7 +818,7 @@ void vtkVideoStreamServer::BalanceStep()
   {
     const TileRect& a = in.Tiles[t];
     const TileRect& b = previous[t];
-    changed = changed || a.x != b.x || a.y != b.y || a.width != b.width || a.height != b.height;
+    changed = changed || a.X != b.X || a.Y != b.Y || a.Width != b.Width || a.Height != b.Height;
   }
   in.Settling = changed;
   if (in.Server && changed)
@@ -833,7 +833,7 @@ const char* vtkVideoStreamServer::GetTileLayout()
   for (std::size_t t = 0; t < this->Internal->Tiles.size(); ++t)
   {
     const TileRect& r = this->Internal->Tiles[t];
-    text << (t ? ";" : "") << r.x << " " << r.y << " " << r.width << " " << r.height;
+    text << (t ? ";" : "") << r.X << " " << r.Y << " " << r.Width << " " << r.Height;
   }
   this->TileLayout = text.str();
   return this->TileLayout.c_str();
@@ -851,28 +851,28 @@ void vtkVideoStreamServer::TakeInteraction()
   for (const InputEventMessage& e : in.Server->TakeInputEvents())
   {
     in.Pending[5] += 1;
-    if (e.kind == InputKind::MousePress)
+    if (e.Kind == InputKind::MousePress)
     {
       in.Dragging = true;
-      in.LastX = e.x;
-      in.LastY = e.y;
+      in.LastX = e.X;
+      in.LastY = e.Y;
     }
-    else if (e.kind == InputKind::MouseRelease)
+    else if (e.Kind == InputKind::MouseRelease)
     {
       in.Dragging = false;
     }
-    else if (e.kind == InputKind::MouseMove && in.Dragging && e.buttons)
+    else if (e.Kind == InputKind::MouseMove && in.Dragging && e.Buttons)
     {
-      const double dx = e.x - in.LastX, dy = e.y - in.LastY;
-      in.LastX = e.x;
-      in.LastY = e.y;
-      if (e.buttons & 1)
+      const double dx = e.X - in.LastX, dy = e.Y - in.LastY;
+      in.LastX = e.X;
+      in.LastY = e.Y;
+      if (e.Buttons & 1)
       {
         // Left: orbit, a full view width turns the camera by 360 degrees.
         in.Pending[0] += -360.0 * dx;
         in.Pending[1] += 180.0 * dy;
       }
-      else if (e.buttons & 2)
+      else if (e.Buttons & 2)
       {
         in.Pending[2] += dx;
         in.Pending[3] += dy;
@@ -882,9 +882,9 @@ void vtkVideoStreamServer::TakeInteraction()
         in.Pending[4] += -2.0 * dy;  // right: zoom, log factor
       }
     }
-    else if (e.kind == InputKind::Wheel)
+    else if (e.Kind == InputKind::Wheel)
     {
-      in.Pending[4] += std::log(1.1) * e.delta;
+      in.Pending[4] += std::log(1.1) * e.Delta;
     }
   }
   std::copy(in.Pending, in.Pending + 6, this->Interaction);
@@ -899,7 +899,7 @@ double* vtkVideoStreamServer::GetInteraction()
 
 int vtkVideoStreamServer::GetActualPort()
 {
-  return this->Internal->Server ? this->Internal->Server->Port() : 0;
+  return this->Internal->Server ? this->Internal->Server->GetPort() : 0;
 }
 
 const char* vtkVideoStreamServer::GetActualToken()

@@ -170,9 +170,9 @@ void vtkVideoTileCompositePass::SetupContext(const vtkRenderState* state)
   icetResetTiles();
   for (const CompositorTile& t : ToCompositorTiles(this->Tiles, this->TilesSize[1]))
   {
-    if (icetAddTile(t.x, t.y, t.width, t.height, t.rank) < 0)
+    if (icetAddTile(t.X, t.Y, t.Width, t.Height, t.Rank) < 0)
     {
-      this->LastRefusal = "IceT refused tile " + std::to_string(t.rank);
+      this->LastRefusal = "IceT refused tile " + std::to_string(t.Rank);
       this->UpdateTileInformation(state);
       return;
     }

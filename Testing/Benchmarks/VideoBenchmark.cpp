@@ -74,19 +74,19 @@ double Median(std::vector<double> v) {
 double Ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
 
 struct LoopResult {
-  double convert = 0, encode = 0, decode = 0, toRgba = 0, bytes = 0, ssim = 0, psnr = 0, total = 0;
-  std::string encoder;
+  double Convert = 0, Encode = 0, Decode = 0, ToRgba = 0, Bytes = 0, Ssim = 0, Psnr = 0, Total = 0;
+  std::string Encoder;
 };
 
 // The bare libavcodec loop: convert, encode, decode, convert back, one thread.
 LoopResult BareLoop(const std::vector<std::vector<std::uint8_t>>& frames, int w, int h, Codec codec,
   const std::string& preset, std::int64_t bitRate, bool quality) {
   EncoderSettings s;
-  s.codec = codec;
-  s.width = w;
-  s.height = h;
-  s.bitRate = bitRate;
-  s.preset = preset;
+  s.Codec = codec;
+  s.Width = w;
+  s.Height = h;
+  s.BitRate = bitRate;
+  s.Preset = preset;
   VideoEncoder encoder(s);
   VideoDecoder decoder(codec, codec == Codec::HEVC ? "hevc" : "h264");
   PixelConverter toYuv(w, h, AV_PIX_FMT_RGBA, encoder.InputPixelFormat());
@@ -98,7 +98,7 @@ LoopResult BareLoop(const std::vector<std::vector<std::uint8_t>>& frames, int w,
     const auto t1 = Clock::now();
     EncodedFrame packet = encoder.Encode(*yuv);
     const auto t2 = Clock::now();
-    VideoFrame picture = decoder.Decode(packet.data.data(), packet.data.size());
+    VideoFrame picture = decoder.Decode(packet.Data.data(), packet.Data.size());
     const auto t3 = Clock::now();
     decoder.ToRgba(*picture, out.data(), w * 4);
     const auto t4 = Clock::now();
@@ -110,22 +110,22 @@ LoopResult BareLoop(const std::vector<std::vector<std::uint8_t>>& frames, int w,
     decode.push_back(Ms(t2, t3));
     toRgba.push_back(Ms(t3, t4));
     total.push_back(Ms(t0, t4));
-    bytes.push_back(static_cast<double>(packet.data.size()));
+    bytes.push_back(static_cast<double>(packet.Data.size()));
     if (quality && i % 3 == 1) {
       ssim.push_back(Ssim(frames[i].data(), out.data(), w, h, w * 4));
       psnr.push_back(Psnr(frames[i].data(), out.data(), w, h, w * 4));
     }
   }
   LoopResult r;
-  r.convert = Median(convert);
-  r.encode = Median(encode);
-  r.decode = Median(decode);
-  r.toRgba = Median(toRgba);
-  r.total = Median(total);
-  r.bytes = Median(bytes);
-  r.ssim = Median(ssim);
-  r.psnr = Median(psnr);
-  r.encoder = encoder.EncoderName();
+  r.Convert = Median(convert);
+  r.Encode = Median(encode);
+  r.Decode = Median(decode);
+  r.ToRgba = Median(toRgba);
+  r.Total = Median(total);
+  r.Bytes = Median(bytes);
+  r.Ssim = Median(ssim);
+  r.Psnr = Median(psnr);
+  r.Encoder = encoder.EncoderName();
   return r;
 }
 
@@ -147,14 +147,14 @@ int Codecs(const std::vector<std::vector<std::uint8_t>>& frames, int w, int h, c
     for (const char* preset : {"ultrafast", "veryfast"}) {
       for (int mbps : {1, 2, 4, 8, 16, 32, 64}) {
         LoopResult r = BareLoop(frames, w, h, codec, preset, mbps * 1'000'000LL, true);
-        json << (first ? "" : ",\n") << "{\"codec\": \"" << CodecName(codec) << "\", \"encoder\": \"" << r.encoder
-             << "\", \"preset\": \"" << preset << "\", \"mbps\": " << mbps << ", \"bytes_per_frame\": " << Json(r.bytes)
-             << ", \"ssim\": " << Json(r.ssim) << ", \"psnr\": " << Json(r.psnr) << ", \"convert_ms\": "
-             << Json(r.convert) << ", \"encode_ms\": " << Json(r.encode) << ", \"decode_ms\": " << Json(r.decode)
-             << ", \"to_rgba_ms\": " << Json(r.toRgba) << "}";
+        json << (first ? "" : ",\n") << "{\"codec\": \"" << CodecName(codec) << "\", \"encoder\": \"" << r.Encoder
+             << "\", \"preset\": \"" << preset << "\", \"mbps\": " << mbps << ", \"bytes_per_frame\": " << Json(r.Bytes)
+             << ", \"ssim\": " << Json(r.Ssim) << ", \"psnr\": " << Json(r.Psnr) << ", \"convert_ms\": "
+             << Json(r.Convert) << ", \"encode_ms\": " << Json(r.Encode) << ", \"decode_ms\": " << Json(r.Decode)
+             << ", \"to_rgba_ms\": " << Json(r.ToRgba) << "}";
         first = false;
-        std::cerr << CodecName(codec) << " " << preset << " " << mbps << " Mb/s: " << r.bytes << " B, SSIM " << r.ssim
-                  << ", encode " << r.encode << " ms\n";
+        std::cerr << CodecName(codec) << " " << preset << " " << mbps << " Mb/s: " << r.Bytes << " B, SSIM " << r.Ssim
+                  << ", encode " << r.Encode << " ms\n";
       }
     }
   }
@@ -172,13 +172,13 @@ int Pipeline(const std::vector<std::vector<std::uint8_t>>& frames, int w, int h,
   if (threads) {
     std::sscanf(threads, "%d,%d,%d", &encodeThreads, &convertThreads, &decodeThreads);
   }
-  options.encoder.threads = encodeThreads;
-  options.encoder.conversionThreads = convertThreads;
+  options.Encoder.Threads = encodeThreads;
+  options.Encoder.ConversionThreads = convertThreads;
   TileStreamServer server(options);
   StreamClientOptions clientOptions;
-  clientOptions.port = server.Port();
-  clientOptions.decoder = "h264";
-  clientOptions.decoderThreads = decodeThreads;
+  clientOptions.Port = server.GetPort();
+  clientOptions.Decoder = "h264";
+  clientOptions.DecoderThreads = decodeThreads;
   TileStreamClient client(clientOptions);
   server.WaitForClients(1, std::chrono::seconds(5));
   // Latency: one frame at a time, so that no stage waits behind another frame.
@@ -190,29 +190,29 @@ int Pipeline(const std::vector<std::vector<std::uint8_t>>& frames, int w, int h,
     if (round > 0) {
       bare = BareLoop(frames, w, h, Codec::H264, "ultrafast", 16'000'000, false);
     }
-    bareTotals.push_back(bare.total);
+    bareTotals.push_back(bare.Total);
     for (std::size_t i = 0; i < frames.size(); ++i, ++number) {
       server.PushFrame(frames[i].data(), w, h, w * 4, number);
       while (auto tile = client.Next(std::chrono::milliseconds(2000))) {
-        if (tile->frameNumber == number) {
+        if (tile->FrameNumber == number) {
           if (number > 0) {
-            latency.push_back(static_cast<double>(tile->displayableNs - tile->server.grabbed) * 1e-6);
+            latency.push_back(static_cast<double>(tile->DisplayableNs - tile->Server.Grabbed) * 1e-6);
           }
           break;
         }
       }
     }
   }
-  StageStatistics& stages = client.Statistics();
+  StageStatistics& stages = client.GetStatistics();
   std::ostringstream lockstep;
   bool first = true;
-  for (const std::string& stage : stages.Stages()) {
+  for (const std::string& stage : stages.GetStages()) {
     lockstep << (first ? "" : ", ") << "\"" << stage << "\": " << Json(stages.Median(stage));
     first = false;
   }
   const double p95 = stages.Percentile("grab_to_displayable", 0.95);
   // Throughput: frames offered at 240 Hz for 4 s; count what is shown.
-  const std::uint64_t shownBefore = client.Counters().tilesDecoded;
+  const std::uint64_t shownBefore = client.Counters().TilesDecoded;
   const auto start = Clock::now();
   std::thread reader([&] {
     while (Ms(start, Clock::now()) < 4500) {
@@ -226,19 +226,19 @@ int Pipeline(const std::vector<std::vector<std::uint8_t>>& frames, int w, int h,
     std::this_thread::sleep_until(start + std::chrono::microseconds(static_cast<long>(pushed * 1e6 / 240)));
   }
   reader.join();
-  const double shown = static_cast<double>(client.Counters().tilesDecoded - shownBefore) / 4.0;
+  const double shown = static_cast<double>(client.Counters().TilesDecoded - shownBefore) / 4.0;
   std::ofstream json(out);
-  json << "{\"width\": " << w << ", \"height\": " << h << ", \"encoder\": \"" << bare.encoder << "\",\n"
-       << " \"bare_loop_ms\": {\"convert\": " << Json(bare.convert) << ", \"encode\": " << Json(bare.encode)
-       << ", \"decode\": " << Json(bare.decode) << ", \"to_rgba\": " << Json(bare.toRgba)
-       << ", \"total\": " << Json(bare.total) << "},\n"
+  json << "{\"width\": " << w << ", \"height\": " << h << ", \"encoder\": \"" << bare.Encoder << "\",\n"
+       << " \"bare_loop_ms\": {\"convert\": " << Json(bare.Convert) << ", \"encode\": " << Json(bare.Encode)
+       << ", \"decode\": " << Json(bare.Decode) << ", \"to_rgba\": " << Json(bare.ToRgba)
+       << ", \"total\": " << Json(bare.Total) << "},\n"
        << " \"pipeline_grab_to_displayable_ms\": {\"median\": " << Json(Median(latency)) << ", \"p95\": "
        << Json(p95) << "},\n \"pipeline_stage_median_ms\": {" << lockstep.str();
-  bare.total = Median(bareTotals);
-  json << "},\n \"overhead_vs_bare_loop\": " << Json(Median(latency) / bare.total - 1.0)
+  bare.Total = Median(bareTotals);
+  json << "},\n \"overhead_vs_bare_loop\": " << Json(Median(latency) / bare.Total - 1.0)
        << ",\n \"throughput_offered_hz\": 240, \"throughput_shown_hz\": " << Json(shown)
-       << ", \"frames_dropped\": " << server.Counters().framesDropped << "}\n";
-  std::cerr << "latency median " << Median(latency) << " ms (bare loop " << bare.total << " ms), throughput " << shown
+       << ", \"frames_dropped\": " << server.Counters().FramesDropped << "}\n";
+  std::cerr << "latency median " << Median(latency) << " ms (bare loop " << bare.Total << " ms), throughput " << shown
             << " Hz\n";
   return 0;
 }
@@ -284,17 +284,17 @@ int Convert(const std::vector<std::vector<std::uint8_t>>& frames, int w, int h, 
 int Serve(const std::vector<std::vector<std::uint8_t>>& frames, int w, int h, int port, int tile, int tiles,
   std::int64_t startNs, double seconds, double rate) {
   StreamServerOptions options;
-  options.port = port;
-  options.tileIndex = tile;
-  options.tileCount = tiles;
+  options.Port = port;
+  options.TileIndex = tile;
+  options.TileCount = tiles;
   const int columns = tiles == 4 ? 2 : tiles;
   const int rows = tiles / columns;
-  options.tile = TileRect{(tile % columns) * w / columns, (tile / columns) * h / rows, w / columns, h / rows};
-  options.encoder.threads = 1;
-  options.encoder.conversionThreads = 1;
-  options.encoder.bitRate = 16'000'000 / tiles;
+  options.Tile = TileRect{(tile % columns) * w / columns, (tile / columns) * h / rows, w / columns, h / rows};
+  options.Encoder.Threads = 1;
+  options.Encoder.ConversionThreads = 1;
+  options.Encoder.BitRate = 16'000'000 / tiles;
   TileStreamServer server(options);
-  std::cout << "ready " << server.Port() << std::endl;
+  std::cout << "ready " << server.GetPort() << std::endl;
   server.WaitForClients(1, std::chrono::seconds(20));
   // Frame k leaves every server at the same time: startNs + k / rate.
   for (std::uint64_t k = 0;; ++k) {
@@ -345,8 +345,8 @@ int Tiles(const std::string& self, const std::string& path, int w, int h, int co
     children.push_back(child);
   }
   StreamClientOptions options;
-  options.decoder = "h264";
-  options.decoderThreads = 1;
+  options.Decoder = "h264";
+  options.DecoderThreads = 1;
   ClientSession session(endpoints, options, false);
   std::vector<std::uint8_t> rgba;
   int vw = 0, vh = 0;
@@ -371,9 +371,9 @@ int Tiles(const std::string& self, const std::string& path, int w, int h, int co
   std::ofstream(out) << "{\"tiles\": " << tiles << ", \"tile_width\": " << w / 2 << ", \"tile_height\": " << h / 2
                      << ", \"offered_hz\": " << rate << ", \"assembled_hz\": " << Json(hz)
                      << ", \"frames_assembled\": " << frames << ", \"tiles_dropped_outdated\": "
-                     << (session.Assembler() ? session.Assembler()->TilesDropped() : 0)
+                     << (session.GetAssembler() ? session.GetAssembler()->TilesDropped() : 0)
                      << ", \"frame_grab_to_displayable_ms_median\": "
-                     << Json(session.FrameLatency().Median("frame.grab_to_displayable")) << "}\n";
+                     << Json(session.GetFrameLatency().Median("frame.grab_to_displayable")) << "}\n";
   std::cerr << "4 tiles assembled at " << hz << " Hz\n";
   return 0;
 }

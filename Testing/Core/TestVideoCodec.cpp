@@ -60,9 +60,9 @@ TEST(VideoCodec, SelectionSkipsWhatFailsAndReportsIt) {
 TEST(VideoCodec, HardwareEncoderFallsBackToSoftwareWithAWarning) {
   for (const char* hardware : {"h264_nvenc", "h264_vaapi", "h264_qsv"}) {
     EncoderSettings settings;
-    settings.width = 64;
-    settings.height = 48;
-    settings.encoder = hardware;
+    settings.Width = 64;
+    settings.Height = 48;
+    settings.Encoder = hardware;
     std::vector<std::string> warnings;
     VideoEncoder encoder(settings, [&](const std::string& w) { warnings.push_back(w); });
     if (encoder.EncoderName() == hardware) {
@@ -78,8 +78,8 @@ TEST(VideoCodec, HardwareEncoderFallsBackToSoftwareWithAWarning) {
 
 TEST(VideoCodec, BadSettingsAreRefused) {
   EncoderSettings odd;
-  odd.width = 63;
-  odd.height = 48;
+  odd.Width = 63;
+  odd.Height = 48;
   EXPECT_THROW(VideoEncoder{odd}, std::invalid_argument);
   EncoderSettings zero;
   EXPECT_THROW(VideoEncoder{zero}, std::invalid_argument);
@@ -138,8 +138,8 @@ VideoFrame SwscaleConvert(const AVFrame& source, int targetFormat) {
 }
 
 struct PlaneDifference {
-  int largest = 0;
-  double mean = 0;
+  int Largest = 0;
+  double Mean = 0;
 };
 
 PlaneDifference Compare(const AVFrame& a, const AVFrame& b, int plane, int width, int height) {
@@ -147,11 +147,11 @@ PlaneDifference Compare(const AVFrame& a, const AVFrame& b, int plane, int width
   for (int j = 0; j < height; ++j) {
     for (int i = 0; i < width; ++i) {
       const int e = std::abs(a.data[plane][j * a.linesize[plane] + i] - b.data[plane][j * b.linesize[plane] + i]);
-      d.largest = std::max(d.largest, e);
-      d.mean += e;
+      d.Largest = std::max(d.Largest, e);
+      d.Mean += e;
     }
   }
-  d.mean /= static_cast<double>(width) * height;
+  d.Mean /= static_cast<double>(width) * height;
   return d;
 }
 }  // namespace
@@ -174,17 +174,17 @@ TEST(VideoCodec, LibyuvConversionsAgreeWithLibswscale) {
 
   VideoFrame ours = toI420.Convert(*source);
   VideoFrame peer = SwscaleConvert(*source, AV_PIX_FMT_YUV420P);
-  EXPECT_LE(Compare(*ours, *peer, 0, w, h).largest, 1);
+  EXPECT_LE(Compare(*ours, *peer, 0, w, h).Largest, 1);
   for (int plane : {1, 2}) {
     const PlaneDifference d = Compare(*ours, *peer, plane, w / 2, h / 2);
-    EXPECT_LT(d.mean, 1.0) << "plane " << plane;
-    EXPECT_LE(d.largest, 24) << "plane " << plane;
+    EXPECT_LT(d.Mean, 1.0) << "plane " << plane;
+    EXPECT_LE(d.Largest, 24) << "plane " << plane;
   }
   // NV12 is the same samples, interleaved, whichever way it is made.
   VideoFrame nv12 = toNv12.Convert(*source);
   VideoFrame viaI420 = i420ToNv12.Convert(*ours);
-  EXPECT_EQ(Compare(*nv12, *viaI420, 0, w, h).largest, 0);
-  EXPECT_EQ(Compare(*nv12, *viaI420, 1, w, h / 2).largest, 0);
+  EXPECT_EQ(Compare(*nv12, *viaI420, 0, w, h).Largest, 0);
+  EXPECT_EQ(Compare(*nv12, *viaI420, 1, w, h / 2).Largest, 0);
   for (int j = 0; j < h / 2; ++j) {
     for (int i = 0; i < w / 2; ++i) {
       ASSERT_EQ(nv12->data[1][j * nv12->linesize[1] + 2 * i], ours->data[1][j * ours->linesize[1] + i]);
@@ -219,13 +219,13 @@ class VideoRoundTrip : public ::testing::TestWithParam<Codec> {};
 TEST_P(VideoRoundTrip, EachFrameDecodesAtOnceAndMatches) {
   const int w = 320, h = 240;
   EncoderSettings settings;
-  settings.codec = GetParam();
-  settings.width = w;
-  settings.height = h;
-  settings.bitRate = 4'000'000;
-  settings.threads = 2;
+  settings.Codec = GetParam();
+  settings.Width = w;
+  settings.Height = h;
+  settings.BitRate = 4'000'000;
+  settings.Threads = 2;
   VideoEncoder encoder(settings);
-  VideoDecoder decoder(settings.codec, GetParam() == Codec::HEVC ? "hevc" : "h264");
+  VideoDecoder decoder(settings.Codec, GetParam() == Codec::HEVC ? "hevc" : "h264");
   PixelConverter toYuv(w, h, AV_PIX_FMT_RGBA, encoder.InputPixelFormat(), 2);
   std::vector<std::uint8_t> decoded(static_cast<std::size_t>(w) * h * 4);
   double worst = 1;
@@ -234,9 +234,9 @@ TEST_P(VideoRoundTrip, EachFrameDecodesAtOnceAndMatches) {
     VideoFrame yuv = toYuv.Convert(*WrapRgba(rgba.data(), w, h, w * 4));
     const bool idr = f == 7;
     EncodedFrame packet = encoder.Encode(*yuv, idr);
-    ASSERT_FALSE(packet.data.empty()) << "encoder held frame " << f << " back";
-    EXPECT_EQ(packet.keyFrame, f == 0 || idr) << f;
-    VideoFrame picture = decoder.Decode(packet.data.data(), packet.data.size());
+    ASSERT_FALSE(packet.Data.empty()) << "encoder held frame " << f << " back";
+    EXPECT_EQ(packet.KeyFrame, f == 0 || idr) << f;
+    VideoFrame picture = decoder.Decode(packet.Data.data(), packet.Data.size());
     ASSERT_TRUE(picture) << "decoder held frame " << f << " back";
     decoder.ToRgba(*picture, decoded.data(), w * 4);
     worst = std::min(worst, Ssim(rgba.data(), decoded.data(), w, h, w * 4));
@@ -267,17 +267,17 @@ TEST(VideoCodec, CorruptDataIsAnErrorNotACrash) {
 
 namespace {
 struct MemoryInput {
-  const std::vector<std::uint8_t>* bytes;
-  std::size_t offset = 0;
+  const std::vector<std::uint8_t>* Bytes;
+  std::size_t Offset = 0;
   static int Read(void* opaque, std::uint8_t* out, int size) {
     auto* self = static_cast<MemoryInput*>(opaque);
-    const std::size_t left = self->bytes->size() - self->offset;
+    const std::size_t left = self->Bytes->size() - self->Offset;
     if (left == 0) {
       return AVERROR_EOF;
     }
     const std::size_t n = std::min(left, static_cast<std::size_t>(size));
-    std::copy_n(self->bytes->data() + self->offset, n, out);
-    self->offset += n;
+    std::copy_n(self->Bytes->data() + self->Offset, n, out);
+    self->Offset += n;
     return static_cast<int>(n);
   }
 };
@@ -288,9 +288,9 @@ struct MemoryInput {
 TEST(VideoCodec, FragmentedMp4HoldsEveryFrame) {
   const int w = 160, h = 120, frames = 6;
   EncoderSettings settings;
-  settings.width = w;
-  settings.height = h;
-  settings.bitRate = 2'000'000;
+  settings.Width = w;
+  settings.Height = h;
+  settings.BitRate = 2'000'000;
   VideoEncoder encoder(settings);
   PixelConverter toYuv(w, h, AV_PIX_FMT_RGBA, AV_PIX_FMT_YUV420P);
   Mp4Fragmenter fragmenter(settings);

@@ -33,14 +33,14 @@ namespace {
 
 StreamServerOptions QuietServer(LogCollector& log) {
   StreamServerOptions o = SmallServer();
-  o.log = log.Sink();
+  o.Log = log.Sink();
   return o;
 }
 
 std::vector<std::uint8_t> Header(MessageType type, std::uint32_t length) {
-  std::vector<std::uint8_t> header(kHeaderBytes);
-  const std::uint32_t magic = kProtocolMagic;
-  const std::uint16_t version = kProtocolVersion, kind = static_cast<std::uint16_t>(type);
+  std::vector<std::uint8_t> header(HeaderBytes);
+  const std::uint32_t magic = ProtocolMagic;
+  const std::uint16_t version = ProtocolVersion, kind = static_cast<std::uint16_t>(type);
   std::memcpy(header.data(), &magic, 4);
   std::memcpy(header.data() + 4, &version, 2);
   std::memcpy(header.data() + 6, &kind, 2);
@@ -112,26 +112,26 @@ bool ClosedWithin(TcpSocket& socket, std::chrono::milliseconds within) {
 }
 
 // One key frame of a w x h picture, as a server would send it.
-std::vector<std::uint8_t> KeyFrame(int w, int h) {
+std::vector<std::uint8_t> EncodedKeyFrame(int w, int h) {
   EncoderSettings settings;
-  settings.width = w;
-  settings.height = h;
-  settings.bitRate = 1'000'000;
-  settings.threads = 1;
-  settings.encoder = "libx264";
+  settings.Width = w;
+  settings.Height = h;
+  settings.BitRate = 1'000'000;
+  settings.Threads = 1;
+  settings.Encoder = "libx264";
   VideoEncoder encoder(settings);
   PixelConverter toYuv(w, h, AV_PIX_FMT_RGBA, AV_PIX_FMT_YUV420P, 1);
   auto rgba = RenderedLikeFrame(w, h, 0);
-  return encoder.Encode(*toYuv.Convert(*WrapRgba(rgba.data(), w, h, w * 4)), true).data;
+  return encoder.Encode(*toYuv.Convert(*WrapRgba(rgba.data(), w, h, w * 4)), true).Data;
 }
 
 // A server that lies about sizes: accepts one client, announces `config`,
 // then sends one key frame `picture`.
 class LyingServer {
 public:
-  LyingServer(ConfigMessage config, std::vector<std::uint8_t> picture) : Listener_(TcpSocket::Listen("127.0.0.1", 0)) {
-    Thread_ = std::thread([this, config, picture] {
-      TcpSocket client = Listener_.Accept(5000ms);
+  LyingServer(ConfigMessage config, std::vector<std::uint8_t> picture) : Listener(TcpSocket::Listen("127.0.0.1", 0)) {
+    Thread = std::thread([this, config, picture] {
+      TcpSocket client = Listener.Accept(5000ms);
       if (!client.Valid()) {
         return;
       }
@@ -142,8 +142,8 @@ public:
       transport.Send(Frame(MessageType::Stats, StatsMessage{{{"accepted", 1}}}.Encode()), 1000ms);
       transport.Send(Frame(MessageType::Config, config.Encode()), 1000ms);
       TileFrameMessage tile;
-      tile.flags = kKeyFrame;
-      tile.data = picture;
+      tile.Flags = KeyFrame;
+      tile.Data = picture;
       transport.Send(Frame(MessageType::TileFrame, tile.Encode()), 1000ms);
       Message ignored;
       try {
@@ -152,29 +152,29 @@ public:
       }
     });
   }
-  ~LyingServer() { Thread_.join(); }
-  int Port() const { return Listener_.LocalPort(); }
+  ~LyingServer() { Thread.join(); }
+  int Port() const { return Listener.LocalPort(); }
 
 private:
-  TcpSocket Listener_;
-  std::thread Thread_;
+  TcpSocket Listener;
+  std::thread Thread;
 };
 
 // The lying server's stream ends on the client with `reason`, and the
 // client's memory grew by less than `ceiling` (what it was told to allocate).
 void ExpectRefused(const ConfigMessage& config, const std::string& reason, std::size_t ceiling) {
   const std::size_t before = ResidentBytes();
-  LyingServer server(config, KeyFrame(320, 180));
+  LyingServer server(config, EncodedKeyFrame(320, 180));
   StreamClientOptions options;
-  options.port = server.Port();
-  options.decoder = "h264";
-  options.decoderThreads = 1;
+  options.Port = server.Port();
+  options.Decoder = "h264";
+  options.DecoderThreads = 1;
   TileStreamClient client(options);
   for (int tries = 0; tries < 50 && client.Connected(); ++tries) {
     client.Next(100ms);
   }
   EXPECT_FALSE(client.Connected()) << "the client kept a stream of impossible sizes";
-  EXPECT_NE(client.CloseReason().find(reason), std::string::npos) << client.CloseReason();
+  EXPECT_NE(client.GetCloseReason().find(reason), std::string::npos) << client.GetCloseReason();
   EXPECT_LT(ResidentBytes(), before + ceiling) << "the client allocated for the announced size";
 }
 
@@ -205,7 +205,7 @@ TEST(VideoHardening, OriginPolicyKnowsItsOwnNames) {
 TEST(VideoHardening, HostileOriginWebSocketIsRefusedAndSameOriginAccepted) {
   LogCollector log;
   TileStreamServer server(QuietServer(log));
-  const int port = server.Port();
+  const int port = server.GetPort();
   EXPECT_EQ(StatusOf(port, Upgrade(port, "127.0.0.1", "http://evil.example.com")), "HTTP/1.1 403 Forbidden");
   EXPECT_TRUE(log.Contains("cross-site WebSocket"));
   // DNS rebinding: the attacker's name, now resolving to this address.
@@ -214,9 +214,9 @@ TEST(VideoHardening, HostileOriginWebSocketIsRefusedAndSameOriginAccepted) {
   EXPECT_TRUE(log.Contains("DNS rebinding"));
   EXPECT_EQ(StatusOf(port, "GET / HTTP/1.1\r\nHost: evil.example.com:" + std::to_string(port) + "\r\n\r\n"),
     "HTTP/1.1 403 Forbidden");
-  EXPECT_TRUE(Eventually([&] { return server.Counters().connectionsRefused >= 3u; }));
-  EXPECT_EQ(server.Counters().connectionsRefused, 3u);
-  EXPECT_EQ(server.Counters().clients, 0);
+  EXPECT_TRUE(Eventually([&] { return server.Counters().ConnectionsRefused >= 3u; }));
+  EXPECT_EQ(server.Counters().ConnectionsRefused, 3u);
+  EXPECT_EQ(server.Counters().Clients, 0);
   // The page's own origin gets the stream.
   TcpSocket browser;
   EXPECT_EQ(StatusOf(port, Upgrade(port, "localhost", "http://localhost:" + std::to_string(port)), &browser),
@@ -254,7 +254,7 @@ TEST(VideoHardening, PreAuthAnnouncementsAreRefusedBeforeTheirBody) {
     auto bytes = Header(MessageType::TileFrame, 60u << 20);
     bytes.resize(60000, 0x55);  // the body begins
     if (webSocket) {
-      bytes = MaskedFrame(std::vector<std::uint8_t>(bytes.begin(), bytes.begin() + kHeaderBytes));
+      bytes = MaskedFrame(std::vector<std::uint8_t>(bytes.begin(), bytes.begin() + HeaderBytes));
     }
     std::thread sender([&] { peer.SendAll(bytes.data(), bytes.size(), 2000ms); });
     Message message;
@@ -274,7 +274,7 @@ TEST(VideoHardening, ServerClosesNonHelloAndOversizedHelloAtTheirHeader) {
   std::vector<TcpSocket> attackers;
   for (auto header : {Header(MessageType::TileFrame, 64u << 20), Header(MessageType::Hello, 4096),
          Header(MessageType::Stats, 16000)}) {
-    attackers.push_back(TcpSocket::Connect("127.0.0.1", server.Port(), 2000ms));
+    attackers.push_back(TcpSocket::Connect("127.0.0.1", server.GetPort(), 2000ms));
     attackers.back().SendAll(header.data(), header.size(), 1000ms);
   }
   for (auto& socket : attackers) {
@@ -285,7 +285,7 @@ TEST(VideoHardening, ServerClosesNonHelloAndOversizedHelloAtTheirHeader) {
   EXPECT_TRUE(log.Contains("Stats where only Hello may come"));
   EXPECT_LT(ResidentBytes(), before + (16u << 20));
   // After a Hello, a server-to-client type is refused too.
-  TcpSocket client = TcpSocket::Connect("127.0.0.1", server.Port(), 2000ms);
+  TcpSocket client = TcpSocket::Connect("127.0.0.1", server.GetPort(), 2000ms);
   auto bytes = Frame(MessageType::Hello, HelloMessage{"", "then a tile", 0}.Encode());
   const auto tile = Header(MessageType::TileFrame, 1u << 20);
   bytes.insert(bytes.end(), tile.begin(), tile.end());
@@ -300,12 +300,12 @@ TEST(VideoHardening, ServerClosesNonHelloAndOversizedHelloAtTheirHeader) {
 TEST(VideoHardening, TrickledHandshakesAreDroppedAtTheDeadline) {
   LogCollector log;
   StreamServerOptions options = QuietServer(log);
-  options.handshakeTimeout = 1000ms;
+  options.HandshakeTimeout = 1000ms;
   TileStreamServer server(options);
   const auto hello = Frame(MessageType::Hello, HelloMessage{"", "slow", 0}.Encode());
-  const std::string request = Upgrade(server.Port(), "127.0.0.1", "");
+  const std::string request = Upgrade(server.GetPort(), "127.0.0.1", "");
   for (const std::string& bytes : {std::string(hello.begin(), hello.end()), request}) {
-    TcpSocket socket = TcpSocket::Connect("127.0.0.1", server.Port(), 2000ms);
+    TcpSocket socket = TcpSocket::Connect("127.0.0.1", server.GetPort(), 2000ms);
     const auto start = std::chrono::steady_clock::now();
     bool closed = false;
     for (std::size_t i = 0; i + 1 < bytes.size() && !closed; ++i) {
@@ -322,28 +322,28 @@ TEST(VideoHardening, TrickledHandshakesAreDroppedAtTheDeadline) {
   }
   EXPECT_TRUE(log.Contains("no Hello within the handshake deadline"));
   EXPECT_TRUE(log.Contains("HTTP request header not complete within the handshake deadline"));
-  EXPECT_EQ(server.Counters().clients, 0);
+  EXPECT_EQ(server.Counters().Clients, 0);
 }
 
 TEST(VideoHardening, PendingHandshakesAndClientsAreBounded) {
   LogCollector log;
   StreamServerOptions options = QuietServer(log);
-  options.maximumPendingHandshakes = 2;
-  options.maximumClients = 1;
-  options.handshakeTimeout = 3000ms;
+  options.MaximumPendingHandshakes = 2;
+  options.MaximumClients = 1;
+  options.HandshakeTimeout = 3000ms;
   TileStreamServer server(options);
   std::vector<TcpSocket> silent;
   for (int i = 0; i < 2; ++i) {
-    silent.push_back(TcpSocket::Connect("127.0.0.1", server.Port(), 2000ms));
+    silent.push_back(TcpSocket::Connect("127.0.0.1", server.GetPort(), 2000ms));
   }
   std::this_thread::sleep_for(500ms);  // the acceptor took both
-  TcpSocket third = TcpSocket::Connect("127.0.0.1", server.Port(), 2000ms);
+  TcpSocket third = TcpSocket::Connect("127.0.0.1", server.GetPort(), 2000ms);
   EXPECT_TRUE(ClosedWithin(third, 2000ms)) << "a third pending handshake was kept";
   EXPECT_TRUE(log.Contains("too many pending handshakes (2)"));
   silent.clear();  // their handshakes end; places free up
   std::this_thread::sleep_for(300ms);
   StreamClientOptions first;
-  first.port = server.Port();
+  first.Port = server.GetPort();
   TileStreamClient one(first);
   ASSERT_TRUE(server.WaitForClients(1, 5s));
   try {
@@ -353,7 +353,7 @@ TEST(VideoHardening, PendingHandshakesAndClientsAreBounded) {
     EXPECT_NE(std::string(e.what()).find("too many clients"), std::string::npos) << e.what();
   }
   EXPECT_TRUE(log.Contains("too many clients (1)"));
-  EXPECT_GE(server.Counters().connectionsRefused, 2u);
+  EXPECT_GE(server.Counters().ConnectionsRefused, 2u);
 }
 
 // Item 7 of issue 27: a 16384x16384 view with a 320x180 key frame grew the
@@ -362,10 +362,10 @@ TEST(VideoHardening, PendingHandshakesAndClientsAreBounded) {
 // before the tile's RGBA buffer (64 MB at 4096x4096) is allocated.
 TEST(VideoHardening, NativeClientRefusesSizesBeyondItsBoundsBeforeAllocating) {
   ConfigMessage huge;
-  huge.viewWidth = huge.viewHeight = huge.tileWidth = huge.tileHeight = 16384;
+  huge.ViewWidth = huge.ViewHeight = huge.TileWidth = huge.TileHeight = 16384;
   ExpectRefused(huge, "16384x16384 exceeds this client's bound", 40u << 20);
   ConfigMessage big;
-  big.viewWidth = big.viewHeight = big.tileWidth = big.tileHeight = 4096;
+  big.ViewWidth = big.ViewHeight = big.TileWidth = big.TileHeight = 4096;
   ExpectRefused(big, "320x180 picture does not match its 4096x4096 tile", 40u << 20);
 }
 
@@ -387,7 +387,7 @@ TEST(VideoHardening, TokensAreRandomAndTheConnectionFileCarriesThem) {
     EXPECT_FALSE(IsUsableToken(bad)) << bad;
   }
   StreamServerOptions odd = SmallServer();
-  odd.token = "a&b";
+  odd.Token = "a&b";
   EXPECT_THROW(TileStreamServer{odd}, std::invalid_argument);
 
   EXPECT_EQ(StreamUrl("127.0.0.1", 8765, "abc"), "http://127.0.0.1:8765/?token=abc");
@@ -397,10 +397,10 @@ TEST(VideoHardening, TokensAreRandomAndTheConnectionFileCarriesThem) {
   const std::filesystem::path path =
     std::filesystem::temp_directory_path() / ("raysuite-connection-" + GenerateToken() + ".json");
   ConnectionInfo info;
-  info.tiles = 2;
-  info.servers = {"127.0.0.1:5000", "127.0.0.1:5001"};
-  info.token = GenerateToken();
-  info.url = StreamUrl("127.0.0.1", 5000, info.token);
+  info.Tiles = 2;
+  info.Servers = {"127.0.0.1:5000", "127.0.0.1:5001"};
+  info.Token = GenerateToken();
+  info.Url = StreamUrl("127.0.0.1", 5000, info.Token);
   { std::ofstream before(path); before << "an older, world-readable file"; }
   std::filesystem::permissions(path, std::filesystem::perms::all);
   WriteConnectionFile(path.string(), info);
@@ -408,10 +408,10 @@ TEST(VideoHardening, TokensAreRandomAndTheConnectionFileCarriesThem) {
   ASSERT_EQ(::stat(path.c_str(), &status), 0);
   EXPECT_EQ(status.st_mode & 0777, 0600u) << "the token is a secret: owner only";
   const ConnectionInfo read = ReadConnectionFile(path.string());
-  EXPECT_EQ(read.tiles, 2);
-  EXPECT_EQ(read.servers, info.servers);
-  EXPECT_EQ(read.token, info.token);
-  EXPECT_EQ(read.url, info.url);
+  EXPECT_EQ(read.Tiles, 2);
+  EXPECT_EQ(read.Servers, info.Servers);
+  EXPECT_EQ(read.Token, info.Token);
+  EXPECT_EQ(read.Url, info.Url);
   std::filesystem::remove(path);
   EXPECT_THROW(ReadConnectionFile(path.string()), std::runtime_error);
 }

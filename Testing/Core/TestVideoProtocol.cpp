@@ -13,7 +13,7 @@ using namespace raysuite::video;
 
 namespace {
 std::vector<std::uint8_t> Header(std::uint32_t magic, std::uint16_t version, std::uint16_t type, std::uint32_t length) {
-  std::vector<std::uint8_t> h(kHeaderBytes);
+  std::vector<std::uint8_t> h(HeaderBytes);
   std::memcpy(h.data(), &magic, 4);
   std::memcpy(h.data() + 4, &version, 2);
   std::memcpy(h.data() + 6, &type, 2);
@@ -32,52 +32,52 @@ Message ReadOne(const std::vector<std::uint8_t>& bytes) {
 
 TEST(VideoProtocol, MessagesRoundTrip) {
   ConfigMessage config;
-  config.codec = Codec::HEVC;
-  config.viewWidth = 1920;
-  config.viewHeight = 1080;
-  config.tileX = 960;
-  config.tileWidth = 960;
-  config.tileHeight = 540;
-  config.tileIndex = 1;
-  config.tileCount = 4;
-  config.encoderName = "libx265";
+  config.Codec = Codec::HEVC;
+  config.ViewWidth = 1920;
+  config.ViewHeight = 1080;
+  config.TileX = 960;
+  config.TileWidth = 960;
+  config.TileHeight = 540;
+  config.TileIndex = 1;
+  config.TileCount = 4;
+  config.EncoderName = "libx265";
   Message m = ReadOne(Frame(MessageType::Config, config.Encode()));
-  ASSERT_EQ(m.type, MessageType::Config);
-  ConfigMessage back = ConfigMessage::Decode(m.payload);
-  EXPECT_EQ(back.codec, Codec::HEVC);
-  EXPECT_EQ(back.tileX, 960u);
-  EXPECT_EQ(back.tileCount, 4);
-  EXPECT_EQ(back.encoderName, "libx265");
+  ASSERT_EQ(m.Type, MessageType::Config);
+  ConfigMessage back = ConfigMessage::Decode(m.Payload);
+  EXPECT_EQ(back.Codec, Codec::HEVC);
+  EXPECT_EQ(back.TileX, 960u);
+  EXPECT_EQ(back.TileCount, 4);
+  EXPECT_EQ(back.EncoderName, "libx265");
 
   TileFrameMessage tile;
-  tile.frameNumber = 1ull << 40;
-  tile.tileIndex = 3;
-  tile.flags = kKeyFrame;
-  tile.times = {1, 2, 3, 4};
-  tile.data = {0, 0, 0, 1, 0x65, 0x88};
+  tile.FrameNumber = 1ull << 40;
+  tile.TileIndex = 3;
+  tile.Flags = KeyFrame;
+  tile.Times = {1, 2, 3, 4};
+  tile.Data = {0, 0, 0, 1, 0x65, 0x88};
   m = ReadOne(Frame(MessageType::TileFrame, tile.Encode()));
-  TileFrameMessage tileBack = TileFrameMessage::Decode(std::move(m.payload));
-  EXPECT_EQ(tileBack.frameNumber, tile.frameNumber);
-  EXPECT_EQ(tileBack.times.sent, 4);
-  EXPECT_EQ(tileBack.data, tile.data);
+  TileFrameMessage tileBack = TileFrameMessage::Decode(std::move(m.Payload));
+  EXPECT_EQ(tileBack.FrameNumber, tile.FrameNumber);
+  EXPECT_EQ(tileBack.Times.Sent, 4);
+  EXPECT_EQ(tileBack.Data, tile.Data);
 
   InputEventMessage input;
-  input.kind = InputKind::MouseMove;
-  input.buttons = 1;
-  input.x = 0.25f;
-  input.y = 0.75f;
+  input.Kind = InputKind::MouseMove;
+  input.Buttons = 1;
+  input.X = 0.25f;
+  input.Y = 0.75f;
   m = ReadOne(Frame(MessageType::InputEvent, input.Encode()));
-  EXPECT_EQ(InputEventMessage::Decode(m.payload).y, 0.75f);
+  EXPECT_EQ(InputEventMessage::Decode(m.Payload).Y, 0.75f);
 
   StatsMessage stats;
-  stats.values = {{"decode_ms", 1.5}, {"frames", 10}};
+  stats.Values = {{"decode_ms", 1.5}, {"frames", 10}};
   m = ReadOne(Frame(MessageType::Stats, stats.Encode()));
-  EXPECT_EQ(StatsMessage::Decode(m.payload).values, stats.values);
+  EXPECT_EQ(StatsMessage::Decode(m.Payload).Values, stats.Values);
 
-  HelloMessage hello{"secret", "test", kWantsFragmentedMp4};
+  HelloMessage hello{"secret", "test", WantsFragmentedMp4};
   m = ReadOne(Frame(MessageType::Hello, hello.Encode()));
-  EXPECT_EQ(HelloMessage::Decode(m.payload).token, "secret");
-  EXPECT_EQ(ByeMessage::Decode(ReadOne(Frame(MessageType::Bye, ByeMessage{"done"}.Encode())).payload).reason, "done");
+  EXPECT_EQ(HelloMessage::Decode(m.Payload).Token, "secret");
+  EXPECT_EQ(ByeMessage::Decode(ReadOne(Frame(MessageType::Bye, ByeMessage{"done"}.Encode())).Payload).Reason, "done");
 }
 
 TEST(VideoProtocol, ByteByByteFeedingGivesTheSameMessages) {
@@ -92,7 +92,7 @@ TEST(VideoProtocol, ByteByByteFeedingGivesTheSameMessages) {
     reader.Feed(&byte, 1);
     Message m;
     while (reader.Next(m) == MessageReader::Status::Ready) {
-      reasons.push_back(ByeMessage::Decode(m.payload).reason);
+      reasons.push_back(ByeMessage::Decode(m.Payload).Reason);
     }
   }
   EXPECT_EQ(reasons, (std::vector<std::string>{"reason 0", "reason 1", "reason 2"}));
@@ -100,22 +100,22 @@ TEST(VideoProtocol, ByteByByteFeedingGivesTheSameMessages) {
 
 TEST(VideoProtocol, MalformedHeadersAreRefusedBeforeThePayload) {
   struct Case {
-    std::vector<std::uint8_t> bytes;
-    const char* expected;
+    std::vector<std::uint8_t> Bytes;
+    const char* Expected;
   };
   const std::vector<Case> cases{
-    {Header(0x12345678, kProtocolVersion, 7, 0), "wrong magic"},
-    {Header(kProtocolMagic, 2, 7, 0), "protocol version 2"},
-    {Header(kProtocolMagic, kProtocolVersion, 99, 0), "unknown message type"},
-    {Header(kProtocolMagic, kProtocolVersion, 1, 5000), "exceeds the bound"},
-    {Header(kProtocolMagic, kProtocolVersion, 3, 0xffffffffu), "exceeds the bound"},
+    {Header(0x12345678, ProtocolVersion, 7, 0), "wrong magic"},
+    {Header(ProtocolMagic, 2, 7, 0), "protocol version 2"},
+    {Header(ProtocolMagic, ProtocolVersion, 99, 0), "unknown message type"},
+    {Header(ProtocolMagic, ProtocolVersion, 1, 5000), "exceeds the bound"},
+    {Header(ProtocolMagic, ProtocolVersion, 3, 0xffffffffu), "exceeds the bound"},
   };
   for (const Case& c : cases) {
     MessageReader reader(1 << 20);
-    reader.Feed(c.bytes.data(), c.bytes.size());
+    reader.Feed(c.Bytes.data(), c.Bytes.size());
     Message m;
     EXPECT_EQ(reader.Next(m), MessageReader::Status::Error);
-    EXPECT_NE(reader.ErrorText().find(c.expected), std::string::npos) << reader.ErrorText();
+    EXPECT_NE(reader.ErrorText().find(c.Expected), std::string::npos) << reader.ErrorText();
     // It stays in error: the connection is closed, nothing more is parsed.
     auto more = Frame(MessageType::Bye, ByeMessage{"x"}.Encode());
     reader.Feed(more.data(), more.size());
@@ -135,14 +135,14 @@ TEST(VideoProtocol, TruncatedMessagesWaitAndBadPayloadsThrow) {
   EXPECT_THROW(ByeMessage::Decode({1, 0, 'a', 'b'}), ProtocolError);          // trailing bytes
   EXPECT_THROW(InputEventMessage::Decode(std::vector<std::uint8_t>(19, 0)), ProtocolError);  // kind 0
   ConfigMessage outside;
-  outside.viewWidth = 100;
-  outside.viewHeight = 100;
-  outside.tileX = 90;
-  outside.tileWidth = 20;
-  outside.tileHeight = 10;
+  outside.ViewWidth = 100;
+  outside.ViewHeight = 100;
+  outside.TileX = 90;
+  outside.TileWidth = 20;
+  outside.TileHeight = 10;
   EXPECT_THROW(ConfigMessage::Decode(outside.Encode()), ProtocolError);
   InputEventMessage nan;
-  nan.x = std::nanf("");
+  nan.X = std::nanf("");
   EXPECT_THROW(InputEventMessage::Decode(nan.Encode()), ProtocolError);
   TileFrameMessage empty;  // a changed tile must carry data
   EXPECT_THROW(TileFrameMessage::Decode(empty.Encode()), ProtocolError);

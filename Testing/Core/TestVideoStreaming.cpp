@@ -45,7 +45,7 @@ DecodedTile PushAndReceive(TileStreamServer& server, TileStreamClient& client, c
   server.PushFrame(rgba.data(), w, h, w * 4, f);
   for (int tries = 0; tries < 50; ++tries) {
     auto tile = client.Next(200ms);
-    if (tile && tile->frameNumber == f) {
+    if (tile && tile->FrameNumber == f) {
       return *tile;
     }
   }
@@ -61,7 +61,7 @@ TEST(VideoStreaming, DropOldestQueueDropsAndCloses) {
   EXPECT_EQ(q.Offer(2), 0);
   EXPECT_EQ(q.Offer(3), 1);
   EXPECT_EQ(*q.Pop(), 2);
-  EXPECT_EQ(q.Dropped(), 1u);
+  EXPECT_EQ(q.GetDropped(), 1u);
   std::thread waiter([&] {
     q.Pop();
     EXPECT_FALSE(q.Pop().has_value());  // closed: no more waiting
@@ -81,22 +81,22 @@ TEST(VideoStreaming, TilesArriveInOrderAndMatchTheSource) {
   for (std::uint64_t f = 0; f < 12; ++f) {
     auto rgba = RenderedLikeFrame(w, h, static_cast<int>(f));
     DecodedTile tile = PushAndReceive(server, client, rgba, w, h, f);
-    ASSERT_TRUE(tile.rgba);
-    EXPECT_EQ(tile.keyFrame, f == 0);
-    EXPECT_LE(tile.server.grabbed, tile.server.converted);
-    EXPECT_LE(tile.server.encoded, tile.server.sent);
-    EXPECT_LE(tile.server.sent, tile.receivedNs);
-    EXPECT_LE(tile.decodedNs, tile.displayableNs);
-    worst = std::min(worst, Ssim(rgba.data(), tile.rgba->data(), w, h, w * 4));
+    ASSERT_TRUE(tile.Rgba);
+    EXPECT_EQ(tile.KeyFrame, f == 0);
+    EXPECT_LE(tile.Server.Grabbed, tile.Server.Converted);
+    EXPECT_LE(tile.Server.Encoded, tile.Server.Sent);
+    EXPECT_LE(tile.Server.Sent, tile.ReceivedNs);
+    EXPECT_LE(tile.DecodedNs, tile.DisplayableNs);
+    worst = std::min(worst, Ssim(rgba.data(), tile.Rgba->data(), w, h, w * 4));
   }
   std::printf("tiles in order: worst SSIM %.5f\n", worst);
   EXPECT_GT(worst, 0.98);  // measured 0.989 at 2 Mb/s
   ExpectWrongPicturesFail(w, h, 11, 0.98,
     [&](const std::uint8_t* a, const std::uint8_t* b) { return Ssim(a, b, w, h, w * 4); }, {"10% darker"});
-  EXPECT_EQ(client.Config().encoderName, "libx264");
-  EXPECT_EQ(server.Counters().framesEncoded, 12u);
-  EXPECT_EQ(server.Counters().keyFrames, 1u);
-  EXPECT_GT(client.Statistics().Count("grab_to_displayable"), 10u);
+  EXPECT_EQ(client.GetConfig().EncoderName, "libx264");
+  EXPECT_EQ(server.Counters().FramesEncoded, 12u);
+  EXPECT_EQ(server.Counters().KeyFrames, 1u);
+  EXPECT_GT(client.GetStatistics().Count("grab_to_displayable"), 10u);
 }
 
 // Odd view and tile sizes: the tile is cut out of the view, padded to even
@@ -105,30 +105,30 @@ TEST(VideoStreaming, OddTilesAreCutPaddedAndShownAtTheirSize) {
   const int w = 161, h = 121;
   const TileRect cut{37, 11, 73, 55};
   StreamServerOptions o = SmallServer();
-  o.tile = cut;
+  o.Tile = cut;
   TileStreamServer server(o);
   TileStreamClient client(ClientOf(server));
   ASSERT_TRUE(server.WaitForClients(1, 5s));
   const auto crop = [&](const std::uint8_t* frame) {
-    std::vector<std::uint8_t> tile(static_cast<std::size_t>(cut.width) * cut.height * 4);
-    for (int j = 0; j < cut.height; ++j) {
-      std::memcpy(tile.data() + j * cut.width * 4, frame + ((cut.y + j) * w + cut.x) * 4, cut.width * 4);
+    std::vector<std::uint8_t> tile(static_cast<std::size_t>(cut.Width) * cut.Height * 4);
+    for (int j = 0; j < cut.Height; ++j) {
+      std::memcpy(tile.data() + j * cut.Width * 4, frame + ((cut.Y + j) * w + cut.X) * 4, cut.Width * 4);
     }
     return tile;
   };
   // SSIM of the tile's part of two whole frames.
   const auto tileSsim = [&](const std::uint8_t* a, const std::uint8_t* b) {
-    return Ssim(crop(a).data(), crop(b).data(), cut.width, cut.height, cut.width * 4);
+    return Ssim(crop(a).data(), crop(b).data(), cut.Width, cut.Height, cut.Width * 4);
   };
   for (std::uint64_t f = 0; f < 4; ++f) {
     auto rgba = RenderedLikeFrame(w, h, static_cast<int>(f));
     DecodedTile tile = PushAndReceive(server, client, rgba, w, h, f);
-    ASSERT_TRUE(tile.rgba);
-    EXPECT_EQ(client.Config().tileWidth, 73u);
-    EXPECT_EQ(client.Config().tileHeight, 55u);
-    EXPECT_EQ(client.Config().tileX, 37u);
-    ASSERT_EQ(tile.rgba->size(), 73u * 55u * 4u);
-    const double ssim = Ssim(crop(rgba.data()).data(), tile.rgba->data(), cut.width, cut.height, cut.width * 4);
+    ASSERT_TRUE(tile.Rgba);
+    EXPECT_EQ(client.GetConfig().TileWidth, 73u);
+    EXPECT_EQ(client.GetConfig().TileHeight, 55u);
+    EXPECT_EQ(client.GetConfig().TileX, 37u);
+    ASSERT_EQ(tile.Rgba->size(), 73u * 55u * 4u);
+    const double ssim = Ssim(crop(rgba.data()).data(), tile.Rgba->data(), cut.Width, cut.Height, cut.Width * 4);
     std::printf("odd tile, frame %d: SSIM %.5f\n", static_cast<int>(f), ssim);
     EXPECT_GT(ssim, 0.995) << "frame " << f;  // measured 0.9984-0.9989
   }
@@ -146,16 +146,16 @@ TEST(VideoStreaming, UnchangedTilesAreSkippedAndCounted) {
   DecodedTile first = PushAndReceive(server, client, rgba, w, h, 0);
   for (std::uint64_t f = 1; f <= 4; ++f) {
     DecodedTile again = PushAndReceive(server, client, rgba, w, h, f);
-    EXPECT_TRUE(again.unchanged);
-    EXPECT_EQ(again.rgba, first.rgba);  // the same picture, not a new decode
+    EXPECT_TRUE(again.Unchanged);
+    EXPECT_EQ(again.Rgba, first.Rgba);  // the same picture, not a new decode
   }
   auto changed = RenderedLikeFrame(w, h, 5);
-  EXPECT_FALSE(PushAndReceive(server, client, changed, w, h, 5).unchanged);
+  EXPECT_FALSE(PushAndReceive(server, client, changed, w, h, 5).Unchanged);
   const ServerCounters c = server.Counters();
-  EXPECT_EQ(c.framesEncoded, 2u);
-  EXPECT_EQ(c.framesUnchanged, 4u);
-  EXPECT_EQ(client.Counters().tilesUnchanged, 4u);
-  EXPECT_LT(c.bytesSent, 200000u);
+  EXPECT_EQ(c.FramesEncoded, 2u);
+  EXPECT_EQ(c.FramesUnchanged, 4u);
+  EXPECT_EQ(client.Counters().TilesUnchanged, 4u);
+  EXPECT_LT(c.BytesSent, 200000u);
 }
 
 TEST(VideoStreaming, InputEventsReachTheServer) {
@@ -173,21 +173,21 @@ TEST(VideoStreaming, InputEventsReachTheServer) {
     events.insert(events.end(), more.begin(), more.end());
   }
   ASSERT_EQ(events.size(), 2u);
-  EXPECT_EQ(events[0].kind, InputKind::MousePress);
-  EXPECT_FLOAT_EQ(events[1].x, 0.6f);
+  EXPECT_EQ(events[0].Kind, InputKind::MousePress);
+  EXPECT_FLOAT_EQ(events[1].X, 0.6f);
 }
 
 TEST(VideoStreaming, TokensAreRequiredOffLoopbackAndChecked) {
   StreamServerOptions open = SmallServer();
-  open.address = "0.0.0.0";
+  open.Address = "0.0.0.0";
   EXPECT_THROW(TileStreamServer{open}, std::invalid_argument);
   StreamServerOptions guarded = SmallServer();
-  guarded.token = "s3cret";
+  guarded.Token = "s3cret";
   LogCollector log;
-  guarded.log = log.Sink();
+  guarded.Log = log.Sink();
   TileStreamServer server(guarded);
   StreamClientOptions wrong = ClientOf(server);
-  wrong.token = "guess";
+  wrong.Token = "guess";
   try {
     TileStreamClient refused(wrong);
     ADD_FAILURE() << "a wrong token was accepted";
@@ -196,11 +196,11 @@ TEST(VideoStreaming, TokensAreRequiredOffLoopbackAndChecked) {
   }
   EXPECT_TRUE(log.Contains("wrong token"));
   StreamClientOptions right = ClientOf(server);
-  right.token = "s3cret";
+  right.Token = "s3cret";
   TileStreamClient accepted(right);
   EXPECT_TRUE(server.WaitForClients(1, 5s));
-  EXPECT_TRUE(Eventually([&] { return server.Counters().connectionsRefused >= 1u; }));
-  EXPECT_EQ(server.Counters().connectionsRefused, 1u);
+  EXPECT_TRUE(Eventually([&] { return server.Counters().ConnectionsRefused >= 1u; }));
+  EXPECT_EQ(server.Counters().ConnectionsRefused, 1u);
 }
 
 // Wrong magic, wrong version, truncated and oversized messages close that
@@ -209,8 +209,8 @@ TEST(VideoStreaming, BadClientsAreClosedWhileOthersKeepStreaming) {
   const int w = 160, h = 120;
   LogCollector log;
   StreamServerOptions options = SmallServer();
-  options.log = log.Sink();
-  options.handshakeTimeout = 1000ms;
+  options.Log = log.Sink();
+  options.HandshakeTimeout = 1000ms;
   TileStreamServer server(options);
   TileStreamClient good(ClientOf(server));
   ASSERT_TRUE(server.WaitForClients(1, 5s));
@@ -224,9 +224,9 @@ TEST(VideoStreaming, BadClientsAreClosedWhileOthersKeepStreaming) {
   attacks.push_back(std::vector<std::uint8_t>(hello.begin(), hello.begin() + 14));  // truncated, then silence
   // A valid hello, then an input event claiming 1 MB.
   auto oversized = hello;
-  std::vector<std::uint8_t> header(kHeaderBytes);
-  const std::uint32_t magic = kProtocolMagic, length = 1u << 20;
-  const std::uint16_t v = kProtocolVersion, type = static_cast<std::uint16_t>(MessageType::InputEvent);
+  std::vector<std::uint8_t> header(HeaderBytes);
+  const std::uint32_t magic = ProtocolMagic, length = 1u << 20;
+  const std::uint16_t v = ProtocolVersion, type = static_cast<std::uint16_t>(MessageType::InputEvent);
   std::memcpy(header.data(), &magic, 4);
   std::memcpy(header.data() + 4, &v, 2);
   std::memcpy(header.data() + 6, &type, 2);
@@ -235,7 +235,7 @@ TEST(VideoStreaming, BadClientsAreClosedWhileOthersKeepStreaming) {
   attacks.push_back(oversized);
   std::vector<TcpSocket> sockets;
   for (const auto& bytes : attacks) {
-    sockets.push_back(TcpSocket::Connect("127.0.0.1", server.Port(), 2000ms));
+    sockets.push_back(TcpSocket::Connect("127.0.0.1", server.GetPort(), 2000ms));
     sockets.back().SendAll(bytes.data(), bytes.size(), 1000ms);
   }
   for (std::uint64_t f = 0; f < 20; ++f) {
@@ -248,7 +248,7 @@ TEST(VideoStreaming, BadClientsAreClosedWhileOthersKeepStreaming) {
   EXPECT_TRUE(log.Contains("protocol version 9"));
   EXPECT_TRUE(log.Contains("no Hello") || log.Contains("timed out"));
   EXPECT_TRUE(log.Contains("exceeds the bound"));
-  EXPECT_EQ(server.Counters().clients, 1);
+  EXPECT_EQ(server.Counters().Clients, 1);
 }
 
 // A client that stops reading for 5 s: the server drops frames at the
@@ -256,7 +256,7 @@ TEST(VideoStreaming, BadClientsAreClosedWhileOthersKeepStreaming) {
 TEST(VideoStreaming, AStalledClientLeavesMemoryFlatAndGetsFreshFrames) {
   const int w = 1280, h = 720;
   TileStreamServer server(SmallServer(8'000'000));
-  TcpSocket raw = TcpSocket::Connect("127.0.0.1", server.Port(), 2000ms);
+  TcpSocket raw = TcpSocket::Connect("127.0.0.1", server.GetPort(), 2000ms);
   auto hello = Frame(MessageType::Hello, HelloMessage{"", "stalled", 0}.Encode());
   raw.SendAll(hello.data(), hello.size(), 1000ms);
   ASSERT_TRUE(server.WaitForClients(1, 5s));
@@ -278,7 +278,7 @@ TEST(VideoStreaming, AStalledClientLeavesMemoryFlatAndGetsFreshFrames) {
   pushFor(5000ms);  // nobody reads
   const std::size_t after = ResidentBytes();
   EXPECT_LT(after, before + (48u << 20)) << "server memory grew while the client stalled";
-  EXPECT_GT(server.Counters().framesDropped, 50u);
+  EXPECT_GT(server.Counters().FramesDropped, 50u);
   // Resume: read until a tile newer than the stall shows up.
   const std::uint64_t resumedAt = next;
   std::thread pusher([&] { pushFor(3000ms); });
@@ -291,8 +291,8 @@ TEST(VideoStreaming, AStalledClientLeavesMemoryFlatAndGetsFreshFrames) {
     reader.Feed(buffer, got);
     Message m;
     while (reader.Next(m) == MessageReader::Status::Ready) {
-      if (m.type == MessageType::TileFrame) {
-        newest = std::max(newest, TileFrameMessage::Decode(std::move(m.payload)).frameNumber);
+      if (m.Type == MessageType::TileFrame) {
+        newest = std::max(newest, TileFrameMessage::Decode(std::move(m.Payload)).FrameNumber);
       }
     }
   }
@@ -310,15 +310,15 @@ TEST(VideoStreaming, ClientsCanLeaveAndComeBackMidStream) {
     for (int i = 0; i < 4; ++i, ++f) {
       auto rgba = RenderedLikeFrame(w, h, static_cast<int>(f));
       DecodedTile tile = PushAndReceive(server, client, rgba, w, h, f);
-      EXPECT_EQ(tile.keyFrame, i == 0) << "a new client starts with an IDR";
-      const double ssim = Ssim(rgba.data(), tile.rgba->data(), w, h, w * 4);
+      EXPECT_EQ(tile.KeyFrame, i == 0) << "a new client starts with an IDR";
+      const double ssim = Ssim(rgba.data(), tile.Rgba->data(), w, h, w * 4);
       std::printf("round %d frame %d: SSIM %.5f\n", round, i, ssim);
       EXPECT_GT(ssim, 0.99);  // measured 0.9964 (key frames) to 0.9987
     }
   }
   ExpectWrongPicturesFail(w, h, 11, 0.99,
     [&](const std::uint8_t* a, const std::uint8_t* b) { return Ssim(a, b, w, h, w * 4); }, {"10% darker"});
-  EXPECT_EQ(server.Counters().connectionsAccepted, 3u);
+  EXPECT_EQ(server.Counters().ConnectionsAccepted, 3u);
 }
 
 // Four servers, one tile each, one client assembling whole frames; the
@@ -328,9 +328,9 @@ TEST(VideoStreaming, FourTilesAssembleIntoTheWholeFrame) {
   std::vector<std::unique_ptr<TileStreamServer>> servers;
   for (int t = 0; t < 4; ++t) {
     StreamServerOptions o = SmallServer();
-    o.tile = TileRect{(t % 2) * w / 2, (t / 2) * h / 2, w / 2, h / 2};
-    o.tileIndex = t;
-    o.tileCount = 4;
+    o.Tile = TileRect{(t % 2) * w / 2, (t / 2) * h / 2, w / 2, h / 2};
+    o.TileIndex = t;
+    o.TileCount = 4;
     servers.push_back(std::make_unique<TileStreamServer>(o));
   }
   std::vector<std::unique_ptr<TileStreamClient>> clients;
@@ -358,7 +358,7 @@ TEST(VideoStreaming, FourTilesAssembleIntoTheWholeFrame) {
       for (int tries = 0; tries < 50; ++tries) {
         auto tile = c->Next(200ms);
         if (tile) {
-          const std::uint64_t number = tile->frameNumber;
+          const std::uint64_t number = tile->FrameNumber;
           assembler.Add(std::move(*tile));
           if (number == target) {
             break;
@@ -392,7 +392,7 @@ TEST(VideoStreaming, SimulatedDelayCostsNothingWhenOff) {
   const int w = 160, h = 120;
   auto measure = [&](NetworkDelaySettings delay, int& threads) {
     StreamServerOptions o = SmallServer();
-    o.delay = delay;
+    o.Delay = delay;
     TileStreamServer server(o);
     const int base = ThreadCount();
     TileStreamClient client(ClientOf(server));
@@ -403,7 +403,7 @@ TEST(VideoStreaming, SimulatedDelayCostsNothingWhenOff) {
       auto rgba = RenderedLikeFrame(w, h, static_cast<int>(f));
       PushAndReceive(server, client, rgba, w, h, f);
     }
-    return client.Statistics().Median("server.queue_send");
+    return client.GetStatistics().Median("server.queue_send");
   };
   int threadsOff = 0, threadsOn = 0;
   const double off = measure({}, threadsOff);
@@ -429,8 +429,8 @@ TEST(VideoStreaming, SimulatedDelayCostsNothingWhenOff) {
 TEST(VideoStreaming, AssemblerRefusesForeignTiles) {
   FrameAssembler assembler(2);
   DecodedTile tile;
-  tile.config.tileIndex = 2;
-  tile.config.tileCount = 2;
+  tile.Config.TileIndex = 2;
+  tile.Config.TileCount = 2;
   EXPECT_THROW(assembler.Add(tile), std::invalid_argument);
 }
 
@@ -439,8 +439,8 @@ TEST(VideoStreaming, TilingTunerBalancesAnUnevenRenderer) {
   const int w = 960, h = 540;
   auto cost = [&](const TileRect& r) {
     double sum = 0;
-    for (int j = r.y; j < r.y + r.height; j += 2) {
-      for (int i = r.x; i < r.x + r.width; i += 2) {
+    for (int j = r.Y; j < r.Y + r.Height; j += 2) {
+      for (int i = r.X; i < r.X + r.Width; i += 2) {
         const double dx = i - 0.2 * w, dy = j - 0.25 * h;
         sum += 1 + (dx * dx + dy * dy < 120.0 * 120.0 ? 30 : 0);
       }
@@ -473,9 +473,9 @@ TEST(VideoStreaming, TilingTunerBalancesAnUnevenRenderer) {
   EXPECT_LT(tuned, 0.6 * regular) << "regular " << regular << " tuned " << tuned;
   long area = 0;
   for (const TileRect& r : tuner.Tiles()) {
-    EXPECT_GE(r.width, 16);
-    EXPECT_GE(r.height, 16);
-    area += static_cast<long>(r.width) * r.height;
+    EXPECT_GE(r.Width, 16);
+    EXPECT_GE(r.Height, 16);
+    area += static_cast<long>(r.Width) * r.Height;
   }
   EXPECT_EQ(area, static_cast<long>(w) * h);
 }

@@ -34,7 +34,7 @@ template <typename Rect>
 int Owner(const std::vector<Rect>& tiles, int x, int y) {
   for (std::size_t t = 0; t < tiles.size(); ++t) {
     const Rect& r = tiles[t];
-    if (x >= r.x && x < r.x + r.width && y >= r.y && y < r.y + r.height) {
+    if (x >= r.X && x < r.X + r.Width && y >= r.Y && y < r.Y + r.Height) {
       return static_cast<int>(t);
     }
   }
@@ -44,7 +44,7 @@ int Owner(const std::vector<Rect>& tiles, int x, int y) {
 DecodedTile Receive(TileStreamClient& client, std::uint64_t frame) {
   for (int tries = 0; tries < 50; ++tries) {
     auto tile = client.Next(200ms);
-    if (tile && tile->frameNumber == frame) {
+    if (tile && tile->FrameNumber == frame) {
       return *tile;
     }
   }
@@ -53,10 +53,10 @@ DecodedTile Receive(TileStreamClient& client, std::uint64_t frame) {
 }
 
 std::vector<std::uint8_t> Crop(const std::vector<std::uint8_t>& rgba, int width, const TileRect& r) {
-  std::vector<std::uint8_t> out(static_cast<std::size_t>(r.width) * r.height * 4);
-  for (int j = 0; j < r.height; ++j) {
-    std::memcpy(out.data() + static_cast<std::size_t>(j) * r.width * 4,
-      rgba.data() + (static_cast<std::size_t>(r.y + j) * width + r.x) * 4, static_cast<std::size_t>(r.width) * 4);
+  std::vector<std::uint8_t> out(static_cast<std::size_t>(r.Width) * r.Height * 4);
+  for (int j = 0; j < r.Height; ++j) {
+    std::memcpy(out.data() + static_cast<std::size_t>(j) * r.Width * 4,
+      rgba.data() + (static_cast<std::size_t>(r.Y + j) * width + r.X) * 4, static_cast<std::size_t>(r.Width) * 4);
   }
   return out;
 }
@@ -76,19 +76,19 @@ TEST(VideoTileDelivery, IceTTilesAreTheStreamTilesBottomUp) {
     for (int x = 0; x < w; ++x) {
       const int mine = Owner(tiles, x, y);
       ASSERT_GE(mine, 0);
-      EXPECT_EQ(icet[static_cast<std::size_t>(Owner(icet, x, h - 1 - y))].rank, mine) << x << " " << y;
+      EXPECT_EQ(icet[static_cast<std::size_t>(Owner(icet, x, h - 1 - y))].Rank, mine) << x << " " << y;
     }
   }
   // Negative control: the tiles taken top-down as they are would give
   // another rank some pixels.
   std::vector<CompositorTile> unflipped;
   for (std::size_t t = 0; t < tiles.size(); ++t) {
-    unflipped.push_back(CompositorTile{tiles[t].x, tiles[t].y, tiles[t].width, tiles[t].height, static_cast<int>(t)});
+    unflipped.push_back(CompositorTile{tiles[t].X, tiles[t].Y, tiles[t].Width, tiles[t].Height, static_cast<int>(t)});
   }
   int wrong = 0;
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
-      wrong += unflipped[static_cast<std::size_t>(Owner(unflipped, x, h - 1 - y))].rank != Owner(tiles, x, y);
+      wrong += unflipped[static_cast<std::size_t>(Owner(unflipped, x, h - 1 - y))].Rank != Owner(tiles, x, y);
     }
   }
   EXPECT_GT(wrong, w * h / 4);
@@ -101,20 +101,20 @@ TEST(VideoTileDelivery, TilesIceTWouldRefuseAreNamed) {
   // "Attempted to create a tile with no pixels").
   EXPECT_NE(CompositorTilesRefusal(Grid(1, 48, 1, 2), 1, 48).find("has no pixels"), std::string::npos);
   auto overlap = Grid(100, 50, 1, 2);
-  overlap[1].x -= 1;
-  overlap[1].width += 1;
+  overlap[1].X -= 1;
+  overlap[1].Width += 1;
   EXPECT_NE(CompositorTilesRefusal(overlap, 100, 50).find("overlaps tile 0"), std::string::npos);
   auto gap = Grid(100, 50, 1, 2);
-  gap[1].width -= 1;
+  gap[1].Width -= 1;
   EXPECT_NE(CompositorTilesRefusal(gap, 100, 50).find("uncovered"), std::string::npos);
   auto outside = Grid(100, 50, 1, 2);
-  outside[1].width += 1;
+  outside[1].Width += 1;
   EXPECT_NE(CompositorTilesRefusal(outside, 100, 50).find("outside"), std::string::npos);
   EXPECT_NE(CompositorTilesRefusal({}, 100, 50), "");
 }
 
 TEST(VideoTileDelivery, CountersAddFieldByField) {
-  std::vector<std::uint64_t> a(DeliveryCounters::kFields), b(DeliveryCounters::kFields);
+  std::vector<std::uint64_t> a(DeliveryCounters::Fields), b(DeliveryCounters::Fields);
   for (std::size_t i = 0; i < a.size(); ++i) {
     a[i] = 1000 * (i + 1) + 7;
     b[i] = 3 * i + 1;
@@ -139,7 +139,7 @@ TEST(VideoTileDelivery, PushingOnlyTheTileStreamsWhatTheWholeViewDid) {
   const int w = 320, h = 240;
   const TileRect tile{w / 2, h / 2, w / 2, h / 2};
   StreamServerOptions whole = SmallServer();
-  whole.tile = tile;
+  whole.Tile = tile;
   TileStreamServer fromView(whole);
   TileStreamServer fromTile(SmallServer());
   TileStreamClient viewClient(ClientOf(fromView));
@@ -151,19 +151,19 @@ TEST(VideoTileDelivery, PushingOnlyTheTileStreamsWhatTheWholeViewDid) {
     const auto frame = RenderedLikeFrame(w, h, static_cast<int>(f));
     const auto own = Crop(frame, w, tile);
     fromView.PushFrame(frame.data(), w, h, w * 4, f);
-    fromTile.PushTile(own.data(), tile.width * 4, tile, w, h, f);
+    fromTile.PushTile(own.data(), tile.Width * 4, tile, w, h, f);
     const DecodedTile a = Receive(viewClient, f), b = Receive(tileClient, f);
-    ASSERT_TRUE(a.rgba && b.rgba);
-    EXPECT_EQ(b.config.tileX, a.config.tileX);
-    EXPECT_EQ(b.config.tileY, a.config.tileY);
-    EXPECT_EQ(b.config.viewWidth, a.config.viewWidth);
-    EXPECT_EQ(b.config.viewHeight, a.config.viewHeight);
-    EXPECT_EQ(b.config.tileWidth, a.config.tileWidth);
-    EXPECT_TRUE(*a.rgba == *b.rgba) << "frame " << f;
+    ASSERT_TRUE(a.Rgba && b.Rgba);
+    EXPECT_EQ(b.Config.TileX, a.Config.TileX);
+    EXPECT_EQ(b.Config.TileY, a.Config.TileY);
+    EXPECT_EQ(b.Config.ViewWidth, a.Config.ViewWidth);
+    EXPECT_EQ(b.Config.ViewHeight, a.Config.ViewHeight);
+    EXPECT_EQ(b.Config.TileWidth, a.Config.TileWidth);
+    EXPECT_TRUE(*a.Rgba == *b.Rgba) << "frame " << f;
     // Negative control: the neighbouring tile's pixels, decoded, differ.
-    const double neighbourSsim = Ssim(Crop(frame, w, neighbour).data(), b.rgba->data(), tile.width, tile.height,
-      tile.width * 4);
-    const double ownSsim = Ssim(own.data(), b.rgba->data(), tile.width, tile.height, tile.width * 4);
+    const double neighbourSsim = Ssim(Crop(frame, w, neighbour).data(), b.Rgba->data(), tile.Width, tile.Height,
+      tile.Width * 4);
+    const double ownSsim = Ssim(own.data(), b.Rgba->data(), tile.Width, tile.Height, tile.Width * 4);
     EXPECT_LT(neighbourSsim, ownSsim - 0.05) << "frame " << f;
   }
 }

@@ -99,17 +99,17 @@ void ExpectWrongPicturesFail(int width, int height, int frame, double threshold,
 
 // Collects log lines of a server or client (they log on their own threads).
 struct LogCollector {
-  std::mutex mutex;
-  std::vector<std::string> lines;
+  std::mutex Mutex;
+  std::vector<std::string> Lines;
   std::function<void(const std::string&)> Sink() {
     return [this](const std::string& line) {
-      std::lock_guard<std::mutex> lock(mutex);
-      lines.push_back(line);
+      std::lock_guard<std::mutex> lock(Mutex);
+      Lines.push_back(line);
     };
   }
   int Count(const std::string& text) {
-    std::lock_guard<std::mutex> lock(mutex);
-    return static_cast<int>(std::count_if(lines.begin(), lines.end(),
+    std::lock_guard<std::mutex> lock(Mutex);
+    return static_cast<int>(std::count_if(Lines.begin(), Lines.end(),
       [&](const std::string& l) { return l.find(text) != std::string::npos; }));
   }
   // Within 3 s.
@@ -134,20 +134,20 @@ inline std::size_t ResidentBytes() {
 // A server of one encoder thread, logging to stderr.
 inline StreamServerOptions SmallServer(int bitRate = 2'000'000) {
   StreamServerOptions o;
-  o.encoder.bitRate = bitRate;
-  o.encoder.threads = 1;
-  o.encoder.conversionThreads = 1;
-  o.log = [](const std::string& line) { std::fprintf(stderr, "server: %s\n", line.c_str()); };
+  o.Encoder.BitRate = bitRate;
+  o.Encoder.Threads = 1;
+  o.Encoder.ConversionThreads = 1;
+  o.Log = [](const std::string& line) { std::fprintf(stderr, "server: %s\n", line.c_str()); };
   return o;
 }
 
 // A client of that server, one decoder thread.
 inline StreamClientOptions ClientOf(const TileStreamServer& server) {
   StreamClientOptions o;
-  o.port = server.Port();
-  o.decoderThreads = 1;
-  o.decoder = "h264";
-  o.log = [](const std::string& line) { std::fprintf(stderr, "client: %s\n", line.c_str()); };
+  o.Port = server.GetPort();
+  o.DecoderThreads = 1;
+  o.Decoder = "h264";
+  o.Log = [](const std::string& line) { std::fprintf(stderr, "client: %s\n", line.c_str()); };
   return o;
 }
 

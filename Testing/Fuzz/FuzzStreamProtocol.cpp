@@ -24,13 +24,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     MessageReader::Status status;
     while ((status = reader.Next(message)) == MessageReader::Status::Ready) {
       try {
-        switch (message.type) {
-          case MessageType::Hello: HelloMessage::Decode(message.payload); break;
-          case MessageType::Config: ConfigMessage::Decode(message.payload); break;
-          case MessageType::TileFrame: TileFrameMessage::Decode(std::move(message.payload)); break;
-          case MessageType::InputEvent: InputEventMessage::Decode(message.payload); break;
-          case MessageType::Stats: StatsMessage::Decode(message.payload); break;
-          case MessageType::Bye: ByeMessage::Decode(message.payload); break;
+        switch (message.Type) {
+          case MessageType::Hello: HelloMessage::Decode(message.Payload); break;
+          case MessageType::Config: ConfigMessage::Decode(message.Payload); break;
+          case MessageType::TileFrame: TileFrameMessage::Decode(std::move(message.Payload)); break;
+          case MessageType::InputEvent: InputEventMessage::Decode(message.Payload); break;
+          case MessageType::Stats: StatsMessage::Decode(message.Payload); break;
+          case MessageType::Bye: ByeMessage::Decode(message.Payload); break;
           case MessageType::KeyFrameRequest: break;
         }
       } catch (const ProtocolError&) {

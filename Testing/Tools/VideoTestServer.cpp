@@ -42,8 +42,8 @@ using namespace raysuite::video;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr std::size_t kKeptFrames = 64;
+constexpr double Pi = 3.14159265358979323846;
+constexpr std::size_t KeptFrames = 64;
 
 std::atomic<bool> Stop{false};
 std::mutex OutputMutex;
@@ -75,18 +75,18 @@ std::string JsonString(const std::string& text) {
 }
 
 struct Options {
-  std::string address = "127.0.0.1";
-  int port = 0;
-  std::string webRoot;
-  std::string token;  // empty: drawn at start, unless noToken
-  bool noToken = false;
-  std::string connectionFile;
-  double seconds = 0;  // 0: until "quit" or a signal
-  std::string codec = "h264";
-  std::string encoder;
-  int width = 640, height = 360, fps = 30;
-  std::int64_t bitRate = 8'000'000;
-  bool animate = true;  // false: the picture changes only when dragged
+  std::string Address = "127.0.0.1";
+  int Port = 0;
+  std::string WebRoot;
+  std::string Token;  // empty: drawn at start, unless NoToken
+  bool NoToken = false;
+  std::string ConnectionFile;
+  double Seconds = 0;  // 0: until "quit" or a signal
+  std::string Codec = "h264";
+  std::string Encoder;
+  int Width = 640, Height = 360, Fps = 30;
+  std::int64_t BitRate = 8'000'000;
+  bool Animate = true;  // false: the picture changes only when dragged
 };
 
 bool SizeAllowed(int width, int height) { return width >= 16 && height >= 16 && width <= 4096 && height <= 4096; }
@@ -106,7 +106,7 @@ Options Parse(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string name = argv[i];
     if (name == "--no-token") {
-      o.noToken = true;
+      o.NoToken = true;
       continue;
     }
     if (i + 1 >= argc) {
@@ -115,31 +115,31 @@ Options Parse(int argc, char** argv) {
     const std::string value = argv[++i];
     try {
       if (name == "--port") {
-        o.port = std::stoi(value);
+        o.Port = std::stoi(value);
       } else if (name == "--address") {
-        o.address = value;
+        o.Address = value;
       } else if (name == "--web-root") {
-        o.webRoot = value;
+        o.WebRoot = value;
       } else if (name == "--token") {
-        o.token = value;
+        o.Token = value;
       } else if (name == "--connection-file") {
-        o.connectionFile = value;
+        o.ConnectionFile = value;
       } else if (name == "--seconds") {
-        o.seconds = std::stod(value);
+        o.Seconds = std::stod(value);
       } else if (name == "--codec") {
-        o.codec = value;
+        o.Codec = value;
       } else if (name == "--encoder") {
-        o.encoder = value;
+        o.Encoder = value;
       } else if (name == "--width") {
-        o.width = std::stoi(value);
+        o.Width = std::stoi(value);
       } else if (name == "--height") {
-        o.height = std::stoi(value);
+        o.Height = std::stoi(value);
       } else if (name == "--fps") {
-        o.fps = std::stoi(value);
+        o.Fps = std::stoi(value);
       } else if (name == "--bitrate") {
-        o.bitRate = std::stoll(value);
+        o.BitRate = std::stoll(value);
       } else if (name == "--animate") {
-        o.animate = std::stoi(value) != 0;
+        o.Animate = std::stoi(value) != 0;
       } else {
         Usage(argv[0], "unknown option " + name);
       }
@@ -147,14 +147,14 @@ Options Parse(int argc, char** argv) {
       Usage(argv[0], "bad value for " + name + ": " + value);
     }
   }
-  if (!SizeAllowed(o.width, o.height) || o.fps < 1 || o.fps > 240) {
+  if (!SizeAllowed(o.Width, o.Height) || o.Fps < 1 || o.Fps > 240) {
     Usage(argv[0], "size or frame rate out of range");
   }
-  if (o.noToken && !o.token.empty()) {
+  if (o.NoToken && !o.Token.empty()) {
     Usage(argv[0], "--no-token and --token contradict each other");
   }
-  if (o.noToken && !IsLoopbackAddress(o.address)) {
-    Usage(argv[0], "--no-token is allowed on a loopback --address only, not " + o.address);
+  if (o.NoToken && !IsLoopbackAddress(o.Address)) {
+    Usage(argv[0], "--no-token is allowed on a loopback --address only, not " + o.Address);
   }
   return o;
 }
@@ -169,9 +169,9 @@ void Render(std::vector<std::uint8_t>& rgba, int width, int height, double angle
   bool animate) {
   const double cx = width * 0.5, cy = height * 0.5;
   const double radius = 0.4 * std::min(width, height);
-  const double turn = angle * kPi / 180.0;
+  const double turn = angle * Pi / 180.0;
   const double light[3] = {-0.45, 0.55, 0.70};
-  const double dotAngle = static_cast<double>(frame % 120) / 120.0 * 2 * kPi;
+  const double dotAngle = static_cast<double>(frame % 120) / 120.0 * 2 * Pi;
   const double dotX = cx + 1.3 * radius * std::cos(dotAngle), dotY = cy + 1.1 * radius * std::sin(dotAngle);
   for (int j = 0; j < height; ++j) {
     const double v = static_cast<double>(j) / height;
@@ -225,31 +225,31 @@ void Render(std::vector<std::uint8_t>& rgba, int width, int height, double angle
 }
 
 struct KeptFrame {
-  std::uint64_t number = 0;
-  int width = 0, height = 0;
-  std::vector<std::uint8_t> rgba;
+  std::uint64_t Number = 0;
+  int Width = 0, Height = 0;
+  std::vector<std::uint8_t> Rgba;
 };
 
 class FrameStore {
 public:
   void Keep(std::uint64_t number, int width, int height, const std::vector<std::uint8_t>& rgba) {
-    std::lock_guard<std::mutex> lock(Mutex_);
-    if (Frames_.size() == kKeptFrames) {
-      KeptFrame oldest = std::move(Frames_.front());  // reuse its buffer
-      Frames_.pop_front();
-      oldest.rgba = rgba;
-      Frames_.push_back(std::move(oldest));
+    std::lock_guard<std::mutex> lock(Mutex);
+    if (Frames.size() == KeptFrames) {
+      KeptFrame oldest = std::move(Frames.front());  // reuse its buffer
+      Frames.pop_front();
+      oldest.Rgba = rgba;
+      Frames.push_back(std::move(oldest));
     } else {
-      Frames_.push_back({0, 0, 0, rgba});
+      Frames.push_back({0, 0, 0, rgba});
     }
-    Frames_.back().number = number;
-    Frames_.back().width = width;
-    Frames_.back().height = height;
+    Frames.back().Number = number;
+    Frames.back().Width = width;
+    Frames.back().Height = height;
   }
   bool Find(std::uint64_t number, KeptFrame& out) const {
-    std::lock_guard<std::mutex> lock(Mutex_);
-    for (const auto& f : Frames_) {
-      if (f.number == number) {
+    std::lock_guard<std::mutex> lock(Mutex);
+    for (const auto& f : Frames) {
+      if (f.Number == number) {
         out = f;
         return true;
       }
@@ -258,23 +258,23 @@ public:
   }
 
 private:
-  mutable std::mutex Mutex_;
-  std::deque<KeptFrame> Frames_;
+  mutable std::mutex Mutex;
+  std::deque<KeptFrame> Frames;
 };
 
 struct State {
-  std::atomic<std::uint32_t> size{0};  // width << 16 | height, as "size" asks; the loop follows
-  std::atomic<std::uint64_t> frame{0};
-  std::atomic<double> angle{0};
-  std::atomic<int> clients{0};
-  std::atomic<std::uint64_t> inputs{0};
+  std::atomic<std::uint32_t> Size{0};  // width << 16 | height, as "size" asks; the loop follows
+  std::atomic<std::uint64_t> Frame{0};
+  std::atomic<double> Angle{0};
+  std::atomic<int> Clients{0};
+  std::atomic<std::uint64_t> Inputs{0};
 };
 
 std::string StatusLine(int port, const State& s) {
   std::ostringstream out;
   out.precision(10);
-  out << "{\"port\":" << port << ",\"frame\":" << s.frame.load() << ",\"angle\":" << s.angle.load()
-      << ",\"clients\":" << s.clients.load() << ",\"inputs\":" << s.inputs.load() << "}";
+  out << "{\"port\":" << port << ",\"frame\":" << s.Frame.load() << ",\"angle\":" << s.Angle.load()
+      << ",\"clients\":" << s.Clients.load() << ",\"inputs\":" << s.Inputs.load() << "}";
   return out.str();
 }
 
@@ -285,10 +285,10 @@ void Dump(const FrameStore& store, std::uint64_t number, const std::string& path
     return;
   }
   std::ofstream file(path, std::ios::binary);
-  file << "P6\n" << kept.width << " " << kept.height << "\n255\n";
-  std::vector<char> rgb(static_cast<std::size_t>(kept.width) * kept.height * 3);
+  file << "P6\n" << kept.Width << " " << kept.Height << "\n255\n";
+  std::vector<char> rgb(static_cast<std::size_t>(kept.Width) * kept.Height * 3);
   for (std::size_t k = 0, n = rgb.size() / 3; k < n; ++k) {
-    std::memcpy(&rgb[k * 3], &kept.rgba[k * 4], 3);
+    std::memcpy(&rgb[k * 3], &kept.Rgba[k * 4], 3);
   }
   file.write(rgb.data(), static_cast<std::streamsize>(rgb.size()));
   file.close();
@@ -330,7 +330,7 @@ void CommandLoop(const FrameStore& store, State& state, int port) {
       } else if (command == "size") {
         int width = 0, height = 0;
         if (line >> width >> height && SizeAllowed(width, height)) {
-          state.size = static_cast<std::uint32_t>(width) << 16 | static_cast<std::uint32_t>(height);
+          state.Size = static_cast<std::uint32_t>(width) << 16 | static_cast<std::uint32_t>(height);
           PrintLine("{\"size\":[" + std::to_string(width) + "," + std::to_string(height) + "]}");
         } else {
           PrintLine("{\"error\":\"usage: size W H (16..4096)\"}");
@@ -355,41 +355,41 @@ int main(int argc, char** argv) {
   std::signal(SIGPIPE, SIG_IGN);
 
   StreamServerOptions server;
-  server.address = o.address;
-  server.port = o.port;
-  server.webRoot = o.webRoot;
-  server.encoder.frameRate = o.fps;
-  server.encoder.bitRate = o.bitRate;
-  server.encoder.encoder = o.encoder;
-  server.log = [](const std::string& line) { std::fprintf(stderr, "video test server: %s\n", line.c_str()); };
+  server.Address = o.Address;
+  server.Port = o.Port;
+  server.WebRoot = o.WebRoot;
+  server.Encoder.FrameRate = o.Fps;
+  server.Encoder.BitRate = o.BitRate;
+  server.Encoder.Encoder = o.Encoder;
+  server.Log = [](const std::string& line) { std::fprintf(stderr, "video test server: %s\n", line.c_str()); };
   std::unique_ptr<TileStreamServer> stream;
   ConnectionInfo info;
   try {
-    server.token = o.noToken ? std::string() : o.token.empty() ? GenerateToken() : o.token;
-    server.encoder.codec = ParseCodec(o.codec);
+    server.Token = o.NoToken ? std::string() : o.Token.empty() ? GenerateToken() : o.Token;
+    server.Encoder.Codec = ParseCodec(o.Codec);
     stream = std::make_unique<TileStreamServer>(server);
-    info.servers = {o.address + ":" + std::to_string(stream->Port())};
-    info.token = server.token;
-    info.url = StreamUrl(o.address, stream->Port(), server.token);
-    if (!o.connectionFile.empty()) {
-      WriteConnectionFile(o.connectionFile, info);
+    info.Servers = {o.Address + ":" + std::to_string(stream->GetPort())};
+    info.Token = server.Token;
+    info.Url = StreamUrl(o.Address, stream->GetPort(), server.Token);
+    if (!o.ConnectionFile.empty()) {
+      WriteConnectionFile(o.ConnectionFile, info);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "video test server: %s\n", e.what());
     return 1;
   }
-  const int port = stream->Port();
-  PrintLine("{\"port\":" + std::to_string(port) + ",\"token\":" + JsonString(info.token) + ",\"url\":" +
-    JsonString(info.url) + "}");
+  const int port = stream->GetPort();
+  PrintLine("{\"port\":" + std::to_string(port) + ",\"token\":" + JsonString(info.Token) + ",\"url\":" +
+    JsonString(info.Url) + "}");
 
   State state;
-  state.size = static_cast<std::uint32_t>(o.width) << 16 | static_cast<std::uint32_t>(o.height);
+  state.Size = static_cast<std::uint32_t>(o.Width) << 16 | static_cast<std::uint32_t>(o.Height);
   FrameStore store;
   std::thread commands(CommandLoop, std::cref(store), std::ref(state), port);
 
   int width = 0, height = 0;
   std::vector<std::uint8_t> rgba;
-  const auto period = std::chrono::nanoseconds(1'000'000'000LL / o.fps);
+  const auto period = std::chrono::nanoseconds(1'000'000'000LL / o.Fps);
   const auto start = std::chrono::steady_clock::now();
   auto due = start;
   auto nextStatus = start;
@@ -398,33 +398,33 @@ int main(int argc, char** argv) {
   double angle = 0;
   for (std::uint64_t frame = 1; !Stop; ++frame) {
     const auto now = std::chrono::steady_clock::now();
-    if (o.seconds > 0 && now - start >= std::chrono::duration<double>(o.seconds)) {
+    if (o.Seconds > 0 && now - start >= std::chrono::duration<double>(o.Seconds)) {
       break;
     }
     for (const InputEventMessage& e : stream->TakeInputEvents()) {
-      ++state.inputs;
-      if (e.kind == InputKind::MousePress && (e.buttons & 1)) {
+      ++state.Inputs;
+      if (e.Kind == InputKind::MousePress && (e.Buttons & 1)) {
         dragging = true;
-        lastX = e.x;
-      } else if (e.kind == InputKind::MouseRelease && !(e.buttons & 1)) {
+        lastX = e.X;
+      } else if (e.Kind == InputKind::MouseRelease && !(e.Buttons & 1)) {
         dragging = false;
-      } else if (e.kind == InputKind::MouseMove && dragging && (e.buttons & 1)) {
-        angle += (e.x - lastX) * 360.0;
-        lastX = e.x;
+      } else if (e.Kind == InputKind::MouseMove && dragging && (e.Buttons & 1)) {
+        angle += (e.X - lastX) * 360.0;
+        lastX = e.X;
       }
     }
-    state.angle = angle;
-    const std::uint32_t size = state.size;
+    state.Angle = angle;
+    const std::uint32_t size = state.Size;
     if (static_cast<int>(size >> 16) != width || static_cast<int>(size & 0xffff) != height) {
       width = static_cast<int>(size >> 16);
       height = static_cast<int>(size & 0xffff);
       rgba.assign(static_cast<std::size_t>(width) * height * 4, 0);
     }
-    Render(rgba, width, height, angle, frame, o.animate);
+    Render(rgba, width, height, angle, frame, o.Animate);
     store.Keep(frame, width, height, rgba);
     stream->PushFrame(rgba.data(), width, height, width * 4, frame);
-    state.frame = frame;
-    state.clients = stream->Counters().clients;
+    state.Frame = frame;
+    state.Clients = stream->Counters().Clients;
     if (now >= nextStatus) {
       PrintLine(StatusLine(port, state));
       nextStatus += std::chrono::seconds(1);

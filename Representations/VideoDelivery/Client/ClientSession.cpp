@@ -14,89 +14,89 @@ Endpoint ParseEndpoint(const std::string& text) {
   const auto colon = text.rfind(':');
   try {
     if (colon == std::string::npos) {
-      e.port = std::stoi(text);
+      e.Port = std::stoi(text);
     } else {
-      e.host = text.substr(0, colon);
-      e.port = std::stoi(text.substr(colon + 1));
+      e.Host = text.substr(0, colon);
+      e.Port = std::stoi(text.substr(colon + 1));
     }
   } catch (const std::exception&) {
     throw std::invalid_argument("not a server address (host:port): " + text);
   }
-  if (e.port <= 0 || e.port > 65535) {
+  if (e.Port <= 0 || e.Port > 65535) {
     throw std::invalid_argument("port out of range: " + text);
   }
   return e;
 }
 
 ClientSession::ClientSession(std::vector<Endpoint> endpoints, StreamClientOptions options, bool reconnect)
-  : Endpoints_(std::move(endpoints)), Options_(std::move(options)), Reconnect_(reconnect),
-    Clients_(Endpoints_.size()), RetryAt_(Endpoints_.size()), EverConnected_(Endpoints_.size(), false),
-    Bitstreams_(Endpoints_.size(), nullptr) {
-  if (Endpoints_.empty()) {
+  : Endpoints(std::move(endpoints)), Options(std::move(options)), Reconnect(reconnect),
+    Clients(Endpoints.size()), RetryAt(Endpoints.size()), EverConnected(Endpoints.size(), false),
+    Bitstreams(Endpoints.size(), nullptr) {
+  if (Endpoints.empty()) {
     throw std::invalid_argument("no server to connect to");
   }
-  for (std::size_t i = 0; i < Endpoints_.size(); ++i) {
-    if (!Reconnect(i) && !Reconnect_) {
-      throw std::runtime_error("cannot connect to " + Endpoints_[i].host + ":" + std::to_string(Endpoints_[i].port));
+  for (std::size_t i = 0; i < Endpoints.size(); ++i) {
+    if (!TryReconnect(i) && !Reconnect) {
+      throw std::runtime_error("cannot connect to " + Endpoints[i].Host + ":" + std::to_string(Endpoints[i].Port));
     }
   }
 }
 
 ClientSession::~ClientSession() {
-  Clients_.clear();
-  for (std::FILE* f : Bitstreams_) {
+  Clients.clear();
+  for (std::FILE* f : Bitstreams) {
     if (f) {
       std::fclose(f);
     }
   }
 }
 
-bool ClientSession::Reconnect(std::size_t index) {
-  StreamClientOptions options = Options_;
-  options.host = Endpoints_[index].host;
-  options.port = Endpoints_[index].port;
+bool ClientSession::TryReconnect(std::size_t index) {
+  StreamClientOptions options = Options;
+  options.Host = Endpoints[index].Host;
+  options.Port = Endpoints[index].Port;
   try {
     auto client = std::make_unique<TileStreamClient>(options);
-    if (Bitstreams_[index]) {
-      std::FILE* file = Bitstreams_[index];
+    if (Bitstreams[index]) {
+      std::FILE* file = Bitstreams[index];
       client->SetBitstreamSink([file](const TileFrameMessage& tile) {
-        if (!tile.data.empty()) {
-          std::fwrite(tile.data.data(), 1, tile.data.size(), file);
+        if (!tile.Data.empty()) {
+          std::fwrite(tile.Data.data(), 1, tile.Data.size(), file);
         }
       });
     }
-    if (EverConnected_[index]) {
-      ++Reconnections_;
+    if (EverConnected[index]) {
+      ++Reconnections;
     }
-    EverConnected_[index] = true;
-    Clients_[index] = std::move(client);
+    EverConnected[index] = true;
+    Clients[index] = std::move(client);
     return true;
   } catch (const std::exception& e) {
-    if (Options_.log) {
-      Options_.log(e.what());
+    if (Options.Log) {
+      Options.Log(e.what());
     }
-    RetryAt_[index] = std::chrono::steady_clock::now() + std::chrono::milliseconds(500);
+    RetryAt[index] = std::chrono::steady_clock::now() + std::chrono::milliseconds(500);
     return false;
   }
 }
 
 void ClientSession::WriteBitstreams(const std::string& path) {
-  for (std::size_t i = 0; i < Endpoints_.size(); ++i) {
+  for (std::size_t i = 0; i < Endpoints.size(); ++i) {
     std::string name = path;
     if (i > 0) {
       const auto dot = path.rfind('.');
       name = dot == std::string::npos ? path + ".tile" + std::to_string(i)
                                       : path.substr(0, dot) + ".tile" + std::to_string(i) + path.substr(dot);
     }
-    Bitstreams_[i] = std::fopen(name.c_str(), "wb");
-    if (!Bitstreams_[i]) {
+    Bitstreams[i] = std::fopen(name.c_str(), "wb");
+    if (!Bitstreams[i]) {
       throw std::runtime_error("cannot write " + name);
     }
-    std::FILE* file = Bitstreams_[i];
-    if (Clients_[i]) {
-      Clients_[i]->SetBitstreamSink([file](const TileFrameMessage& tile) {
-        if (!tile.data.empty()) {
-          std::fwrite(tile.data.data(), 1, tile.data.size(), file);
+    std::FILE* file = Bitstreams[i];
+    if (Clients[i]) {
+      Clients[i]->SetBitstreamSink([file](const TileFrameMessage& tile) {
+        if (!tile.Data.empty()) {
+          std::fwrite(tile.Data.data(), 1, tile.Data.size(), file);
         }
       });
     }
@@ -105,7 +105,7 @@ void ClientSession::WriteBitstreams(const std::string& path) {
 
 int ClientSession::Connected() const {
   int n = 0;
-  for (const auto& c : Clients_) {
+  for (const auto& c : Clients) {
     n += c && c->Connected();
   }
   return n;
@@ -115,34 +115,34 @@ void ClientSession::Poll(std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   bool received = false;
   do {
-    for (std::size_t i = 0; i < Clients_.size(); ++i) {
-      auto& client = Clients_[i];
+    for (std::size_t i = 0; i < Clients.size(); ++i) {
+      auto& client = Clients[i];
       if (!client || !client->Connected()) {
         if (client) {
-          Gone_ += client->Counters();
-          if (!Reconnect_) {
-            throw std::runtime_error("stream ended: " + client->CloseReason());
+          Gone += client->Counters();
+          if (!Reconnect) {
+            throw std::runtime_error("stream ended: " + client->GetCloseReason());
           }
           client.reset();
-          RetryAt_[i] = std::chrono::steady_clock::now();
+          RetryAt[i] = std::chrono::steady_clock::now();
         }
-        if (std::chrono::steady_clock::now() >= RetryAt_[i]) {
-          Reconnect(i);
+        if (std::chrono::steady_clock::now() >= RetryAt[i]) {
+          TryReconnect(i);
         }
         continue;
       }
       // One server: wait on it; several: poll each briefly.
-      const auto wait = Clients_.size() == 1 ? std::chrono::milliseconds(20) : std::chrono::milliseconds(1);
+      const auto wait = Clients.size() == 1 ? std::chrono::milliseconds(20) : std::chrono::milliseconds(1);
       if (auto tile = client->Next(wait)) {
-        if (!Assembler_) {
-          const std::size_t expected = LocalTiles_.empty() ? Clients_.size() : static_cast<std::size_t>(tile->config.tileCount);
-          if (tile->config.tileCount != expected) {
-            throw std::runtime_error("the servers stream " + std::to_string(tile->config.tileCount) +
-              " tiles, but " + std::to_string(Clients_.size()) + " were given");
+        if (!Assembler) {
+          const std::size_t expected = LocalTiles.empty() ? Clients.size() : static_cast<std::size_t>(tile->Config.TileCount);
+          if (tile->Config.TileCount != expected) {
+            throw std::runtime_error("the servers stream " + std::to_string(tile->Config.TileCount) +
+              " tiles, but " + std::to_string(Clients.size()) + " were given");
           }
-          Assembler_ = std::make_unique<FrameAssembler>(tile->config.tileCount, LocalTiles_);
+          Assembler = std::make_unique<FrameAssembler>(tile->Config.TileCount, LocalTiles);
         }
-        Assembler_->Add(std::move(*tile));
+        Assembler->Add(std::move(*tile));
         received = true;
       }
     }
@@ -153,24 +153,24 @@ void ClientSession::Poll(std::chrono::milliseconds timeout) {
 }
 
 std::optional<std::uint64_t> ClientSession::NewestComplete() const {
-  return Assembler_ ? Assembler_->NewestComplete() : std::nullopt;
+  return Assembler ? Assembler->NewestComplete() : std::nullopt;
 }
 
-bool ClientSession::IsComplete(std::uint64_t frame) const { return Assembler_ && Assembler_->IsComplete(frame); }
+bool ClientSession::IsComplete(std::uint64_t frame) const { return Assembler && Assembler->IsComplete(frame); }
 
 bool ClientSession::Take(std::uint64_t frameNumber, std::vector<std::uint8_t>& rgba, int& width, int& height) {
-  if (!Assembler_ || !Assembler_->Take(frameNumber, rgba, width, height)) {
+  if (!Assembler || !Assembler->Take(frameNumber, rgba, width, height)) {
     return false;
   }
   const std::int64_t now = NowNs();
   std::int64_t grabbed = now;
   bool decoded = false;  // frames of only unchanged tiles cost no latency
-  for (const DecodedTile& t : Assembler_->LastTiles()) {
-    grabbed = std::min(grabbed, t.server.grabbed);
-    decoded = decoded || !t.unchanged;
+  for (const DecodedTile& t : Assembler->LastTiles()) {
+    grabbed = std::min(grabbed, t.Server.Grabbed);
+    decoded = decoded || !t.Unchanged;
   }
   if (decoded) {
-    FrameLatency_.Add("frame.grab_to_displayable", static_cast<double>(now - grabbed) * 1e-6);
+    FrameLatency.Add("frame.grab_to_displayable", static_cast<double>(now - grabbed) * 1e-6);
   }
   return true;
 }
@@ -189,7 +189,7 @@ bool ClientSession::NextFrame(std::vector<std::uint8_t>& rgba, int& width, int& 
 }
 
 void ClientSession::SendInput(const InputEventMessage& event) {
-  for (auto& c : Clients_) {
+  for (auto& c : Clients) {
     if (c && c->Connected()) {
       try {
         c->SendInput(event);
@@ -202,9 +202,9 @@ void ClientSession::SendInput(const InputEventMessage& event) {
 
 double ClientSession::StageMedian(const std::string& stage) const {
   std::vector<double> medians;
-  for (const auto& c : Clients_) {
+  for (const auto& c : Clients) {
     if (c) {
-      const double m = c->Statistics().Median(stage);
+      const double m = c->GetStatistics().Median(stage);
       if (!std::isnan(m)) {
         medians.push_back(m);
       }
@@ -218,17 +218,17 @@ double ClientSession::StageMedian(const std::string& stage) const {
 }
 
 std::vector<std::string> ClientSession::Stages() const {
-  for (const auto& c : Clients_) {
+  for (const auto& c : Clients) {
     if (c) {
-      return c->Statistics().Stages();
+      return c->GetStatistics().GetStages();
     }
   }
   return {};
 }
 
 ClientCounters ClientSession::Totals() const {
-  ClientCounters t = Gone_;
-  for (const auto& c : Clients_) {
+  ClientCounters t = Gone;
+  for (const auto& c : Clients) {
     if (c) {
       t += c->Counters();
     }

@@ -15,8 +15,8 @@
 namespace raysuite::video {
 
 struct Endpoint {
-  std::string host = "127.0.0.1";
-  int port = 0;
+  std::string Host = "127.0.0.1";
+  int Port = 0;
 };
 
 /// "host:port" or "port".
@@ -38,7 +38,7 @@ public:
   bool Take(std::uint64_t frameNumber, std::vector<std::uint8_t>& rgba, int& width, int& height);
   /// This process shows only these tiles (endpoint i serves tile i); for
   /// several client processes driving one display.
-  void SetLocalTiles(std::vector<int> tiles) { LocalTiles_ = std::move(tiles); }
+  void SetLocalTiles(std::vector<int> tiles) { LocalTiles = std::move(tiles); }
 
   /// To every server (the one that owns the camera acts on it).
   void SendInput(const InputEventMessage& event);
@@ -46,31 +46,31 @@ public:
   void WriteBitstreams(const std::string& path);
 
   int Connected() const;
-  std::uint64_t Reconnections() const { return Reconnections_; }
-  const FrameAssembler* Assembler() const { return Assembler_.get(); }
+  std::uint64_t GetReconnections() const { return Reconnections; }
+  const FrameAssembler* GetAssembler() const { return Assembler.get(); }
   /// Median of a stage over all connections, milliseconds (NaN if none).
   double StageMedian(const std::string& stage) const;
   std::vector<std::string> Stages() const;
   ClientCounters Totals() const;
   /// The view's frames that completed, end to end: grab to displayable (ms).
-  const StageStatistics& FrameLatency() const { return FrameLatency_; }
+  const StageStatistics& GetFrameLatency() const { return FrameLatency; }
 
 private:
-  bool Reconnect(std::size_t index);
+  bool TryReconnect(std::size_t index);
 
-  std::vector<Endpoint> Endpoints_;
-  StreamClientOptions Options_;
-  bool Reconnect_;
-  std::vector<std::unique_ptr<TileStreamClient>> Clients_;
-  std::vector<std::chrono::steady_clock::time_point> RetryAt_;
-  std::vector<bool> EverConnected_;
-  std::vector<std::FILE*> Bitstreams_;
-  std::string BitstreamPath_;
-  std::unique_ptr<FrameAssembler> Assembler_;
-  std::vector<int> LocalTiles_;
-  StageStatistics FrameLatency_;
-  ClientCounters Gone_;  // counters of closed connections
-  std::uint64_t Reconnections_ = 0;
+  std::vector<Endpoint> Endpoints;
+  StreamClientOptions Options;
+  bool Reconnect;
+  std::vector<std::unique_ptr<TileStreamClient>> Clients;
+  std::vector<std::chrono::steady_clock::time_point> RetryAt;
+  std::vector<bool> EverConnected;
+  std::vector<std::FILE*> Bitstreams;
+  std::string BitstreamPath;
+  std::unique_ptr<FrameAssembler> Assembler;
+  std::vector<int> LocalTiles;
+  StageStatistics FrameLatency;
+  ClientCounters Gone;  // counters of closed connections
+  std::uint64_t Reconnections = 0;
 };
 
 }  // namespace raysuite::video

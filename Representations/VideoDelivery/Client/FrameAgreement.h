@@ -12,7 +12,7 @@ namespace raysuite::video {
 
 class FrameAgreement {
 public:
-  explicit FrameAgreement(MPI_Comm communicator) : Communicator_(communicator) {}
+  explicit FrameAgreement(MPI_Comm communicator) : Communicator(communicator) {}
 
   /// Collective. `newest`: this process's newest complete frame;
   /// `complete(f)`: whether it has frame f complete. Returns the frame all
@@ -23,7 +23,7 @@ public:
   bool AnyWants(bool stop);
 
 private:
-  MPI_Comm Communicator_;
+  MPI_Comm Communicator;
 };
 
 }  // namespace raysuite::video

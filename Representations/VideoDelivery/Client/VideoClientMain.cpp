@@ -24,20 +24,20 @@ using namespace raysuite::video;
 namespace {
 
 struct Arguments {
-  std::vector<Endpoint> servers;
-  std::string token;
-  bool headless = false;
-  long frames = -1;
-  double seconds = -1;
-  std::string output;
-  long saveEvery = 0;  // 0: the last frame only
-  std::string bitstream;
-  std::string stats;
-  bool reconnect = false;
-  double dragX = 0, dragY = 0;
-  long dragAfter = 10;
-  bool mpi = false;
-  std::uint64_t maximumViewPixels = 8192ull * 8192;
+  std::vector<Endpoint> Servers;
+  std::string Token;
+  bool Headless = false;
+  long Frames = -1;
+  double Seconds = -1;
+  std::string Output;
+  long SaveEvery = 0;  // 0: the last frame only
+  std::string Bitstream;
+  std::string Stats;
+  bool Reconnect = false;
+  double DragX = 0, DragY = 0;
+  long DragAfter = 10;
+  bool Mpi = false;
+  std::uint64_t MaximumViewPixels = 8192ull * 8192;
 };
 
 void Usage() {
@@ -62,7 +62,7 @@ void Usage() {
 Arguments Parse(int argc, char** argv) {
   Arguments a;
   if (const char* token = std::getenv("RAYSUITE_VIDEO_TOKEN")) {
-    a.token = token;
+    a.Token = token;
   }
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -73,43 +73,43 @@ Arguments Parse(int argc, char** argv) {
       return argv[++i];
     };
     if (arg == "--connect") {
-      a.servers.push_back(ParseEndpoint(value()));
+      a.Servers.push_back(ParseEndpoint(value()));
     } else if (arg == "--connection-file") {
       const ConnectionInfo info = ReadConnectionFile(value());
-      for (const std::string& server : info.servers) {
-        a.servers.push_back(ParseEndpoint(server));
+      for (const std::string& server : info.Servers) {
+        a.Servers.push_back(ParseEndpoint(server));
       }
-      a.token = info.token;
+      a.Token = info.Token;
     } else if (arg == "--token") {
-      a.token = value();
+      a.Token = value();
     } else if (arg == "--headless") {
-      a.headless = true;
+      a.Headless = true;
     } else if (arg == "--frames") {
-      a.frames = std::stol(value());
+      a.Frames = std::stol(value());
     } else if (arg == "--seconds") {
-      a.seconds = std::stod(value());
+      a.Seconds = std::stod(value());
     } else if (arg == "--output") {
-      a.output = value();
+      a.Output = value();
     } else if (arg == "--save-every") {
-      a.saveEvery = std::stol(value());
+      a.SaveEvery = std::stol(value());
     } else if (arg == "--bitstream") {
-      a.bitstream = value();
+      a.Bitstream = value();
     } else if (arg == "--stats") {
-      a.stats = value();
+      a.Stats = value();
     } else if (arg == "--reconnect") {
-      a.reconnect = true;
+      a.Reconnect = true;
     } else if (arg == "--max-view-pixels") {
-      a.maximumViewPixels = std::stoull(value());
+      a.MaximumViewPixels = std::stoull(value());
     } else if (arg == "--drag") {
       const std::string v = value();
-      if (std::sscanf(v.c_str(), "%lf,%lf", &a.dragX, &a.dragY) != 2) {
+      if (std::sscanf(v.c_str(), "%lf,%lf", &a.DragX, &a.DragY) != 2) {
         throw std::invalid_argument("--drag wants DX,DY");
       }
     } else if (arg == "--drag-after") {
-      a.dragAfter = std::stol(value());
+      a.DragAfter = std::stol(value());
     } else if (arg == "--mpi") {
-      a.mpi = true;
-      a.headless = true;
+      a.Mpi = true;
+      a.Headless = true;
     } else if (arg == "--help" || arg == "-h") {
       Usage();
       std::exit(0);
@@ -117,7 +117,7 @@ Arguments Parse(int argc, char** argv) {
       throw std::invalid_argument("unknown option " + arg);
     }
   }
-  if (a.servers.empty()) {
+  if (a.Servers.empty()) {
     throw std::invalid_argument("no --connect HOST:PORT given");
   }
   return a;
@@ -140,39 +140,39 @@ void WriteStats(const std::string& path, const ClientSession& session, long fram
     << ",\n  \"frames_per_second\": " << Json(seconds > 0 ? frames / seconds : 0)
     << ",\n  \"last_frame_number\": " << lastFrame
     << ",\n  \"frame_grab_to_displayable_ms\": {\"median\": "
-    << Json(session.FrameLatency().Median("frame.grab_to_displayable"))
-    << ", \"p95\": " << Json(session.FrameLatency().Percentile("frame.grab_to_displayable", 0.95)) << "}"
+    << Json(session.GetFrameLatency().Median("frame.grab_to_displayable"))
+    << ", \"p95\": " << Json(session.GetFrameLatency().Percentile("frame.grab_to_displayable", 0.95)) << "}"
     << ",\n  \"stage_median_ms\": {";
   bool first = true;
   for (const std::string& stage : session.Stages()) {
     s << (first ? "" : ", ") << "\"" << stage << "\": " << Json(session.StageMedian(stage));
     first = false;
   }
-  s << "},\n  \"tiles_received\": " << c.tilesReceived << ",\n  \"tiles_decoded\": " << c.tilesDecoded
-    << ",\n  \"tiles_unchanged\": " << c.tilesUnchanged << ",\n  \"tiles_dropped\": " << c.tilesDropped
-    << ",\n  \"bytes_received\": " << c.bytesReceived << ",\n  \"decode_errors\": " << c.decodeErrors
-    << ",\n  \"frames_assembled\": " << (session.Assembler() ? session.Assembler()->FramesAssembled() : 0)
-    << ",\n  \"tiles_dropped_outdated\": " << (session.Assembler() ? session.Assembler()->TilesDropped() : 0)
-    << ",\n  \"reconnections\": " << session.Reconnections() << "\n}\n";
+  s << "},\n  \"tiles_received\": " << c.TilesReceived << ",\n  \"tiles_decoded\": " << c.TilesDecoded
+    << ",\n  \"tiles_unchanged\": " << c.TilesUnchanged << ",\n  \"tiles_dropped\": " << c.TilesDropped
+    << ",\n  \"bytes_received\": " << c.BytesReceived << ",\n  \"decode_errors\": " << c.DecodeErrors
+    << ",\n  \"frames_assembled\": " << (session.GetAssembler() ? session.GetAssembler()->FramesAssembled() : 0)
+    << ",\n  \"tiles_dropped_outdated\": " << (session.GetAssembler() ? session.GetAssembler()->TilesDropped() : 0)
+    << ",\n  \"reconnections\": " << session.GetReconnections() << "\n}\n";
   std::ofstream(path) << s.str();
 }
 
 void Drag(ClientSession& session, double dx, double dy) {
   InputEventMessage e;
-  e.buttons = 1;
-  e.x = 0.5f;
-  e.y = 0.5f;
-  e.kind = InputKind::MousePress;
+  e.Buttons = 1;
+  e.X = 0.5f;
+  e.Y = 0.5f;
+  e.Kind = InputKind::MousePress;
   session.SendInput(e);
   for (int step = 1; step <= 10; ++step) {
-    e.kind = InputKind::MouseMove;
-    e.x = static_cast<float>(0.5 + dx * step / 10);
-    e.y = static_cast<float>(0.5 + dy * step / 10);
+    e.Kind = InputKind::MouseMove;
+    e.X = static_cast<float>(0.5 + dx * step / 10);
+    e.Y = static_cast<float>(0.5 + dy * step / 10);
     session.SendInput(e);
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  e.kind = InputKind::MouseRelease;
-  e.buttons = 0;
+  e.Kind = InputKind::MouseRelease;
+  e.Buttons = 0;
   session.SendInput(e);
 }
 
@@ -186,7 +186,7 @@ int RunTiledDisplay(const Arguments& a, ClientSession& session, int rank) {
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   for (;;) {
-    const bool done = (a.frames >= 0 && frames >= a.frames) || (a.seconds >= 0 && elapsed() >= a.seconds);
+    const bool done = (a.Frames >= 0 && frames >= a.Frames) || (a.Seconds >= 0 && elapsed() >= a.Seconds);
     if (agreement.AnyWants(done)) {
       break;
     }
@@ -197,11 +197,11 @@ int RunTiledDisplay(const Arguments& a, ClientSession& session, int rank) {
       shown.push_back(*frame);
     }
   }
-  if (!a.output.empty() && !rgba.empty()) {
-    WritePng(a.output + "/last_frame.rank" + std::to_string(rank) + ".png", rgba.data(), width, height);
+  if (!a.Output.empty() && !rgba.empty()) {
+    WritePng(a.Output + "/last_frame.rank" + std::to_string(rank) + ".png", rgba.data(), width, height);
   }
-  if (!a.stats.empty()) {
-    const std::string path = a.stats + ".rank" + std::to_string(rank);
+  if (!a.Stats.empty()) {
+    const std::string path = a.Stats + ".rank" + std::to_string(rank);
     WriteStats(path, session, frames, elapsed(), shown.empty() ? 0 : shown.back());
     std::ofstream(path + ".frames") << [&] {
       std::ostringstream s;
@@ -222,33 +222,33 @@ int RunHeadless(const Arguments& a, ClientSession& session) {
   long frames = 0;
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
-  bool dragged = a.dragX == 0 && a.dragY == 0;
-  while ((a.frames < 0 || frames < a.frames) && (a.seconds < 0 || elapsed() < a.seconds)) {
+  bool dragged = a.DragX == 0 && a.DragY == 0;
+  while ((a.Frames < 0 || frames < a.Frames) && (a.Seconds < 0 || elapsed() < a.Seconds)) {
     if (!session.NextFrame(rgba, width, height, number, std::chrono::milliseconds(200))) {
-      if (!a.reconnect && session.Connected() == 0) {
+      if (!a.Reconnect && session.Connected() == 0) {
         break;
       }
       continue;
     }
     ++frames;
     last = number;
-    if (!a.output.empty() && a.saveEvery > 0 && frames % a.saveEvery == 0) {
-      WritePng(a.output + "/frame_" + std::to_string(number) + ".png", rgba.data(), width, height);
+    if (!a.Output.empty() && a.SaveEvery > 0 && frames % a.SaveEvery == 0) {
+      WritePng(a.Output + "/frame_" + std::to_string(number) + ".png", rgba.data(), width, height);
     }
-    if (!dragged && frames >= a.dragAfter) {
-      Drag(session, a.dragX, a.dragY);
+    if (!dragged && frames >= a.DragAfter) {
+      Drag(session, a.DragX, a.DragY);
       dragged = true;
     }
   }
   const double seconds = elapsed();
-  if (!a.output.empty() && !rgba.empty()) {
-    WritePng(a.output + "/last_frame.png", rgba.data(), width, height);
+  if (!a.Output.empty() && !rgba.empty()) {
+    WritePng(a.Output + "/last_frame.png", rgba.data(), width, height);
   }
-  if (!a.stats.empty()) {
-    WriteStats(a.stats, session, frames, seconds, last);
+  if (!a.Stats.empty()) {
+    WriteStats(a.Stats, session, frames, seconds, last);
   }
   std::cout << "frames " << frames << " in " << seconds << " s, grab to displayable median "
-            << session.FrameLatency().Median("frame.grab_to_displayable") << " ms\n";
+            << session.GetFrameLatency().Median("frame.grab_to_displayable") << " ms\n";
   return frames > 0 ? 0 : 1;
 }
 
@@ -258,37 +258,37 @@ int main(int argc, char** argv) {
   try {
     Arguments a = Parse(argc, argv);
     int rank = 0, size = 1;
-    if (a.mpi) {
+    if (a.Mpi) {
       MPI_Init(&argc, &argv);
       MPI_Comm_rank(MPI_COMM_WORLD, &rank);
       MPI_Comm_size(MPI_COMM_WORLD, &size);
     }
     std::vector<int> localTiles;
-    if (a.mpi) {
+    if (a.Mpi) {
       std::vector<Endpoint> mine;
-      for (std::size_t i = 0; i < a.servers.size(); ++i) {
+      for (std::size_t i = 0; i < a.Servers.size(); ++i) {
         if (static_cast<int>(i % static_cast<std::size_t>(size)) == rank) {
-          mine.push_back(a.servers[i]);
+          mine.push_back(a.Servers[i]);
           localTiles.push_back(static_cast<int>(i));
         }
       }
-      a.servers = mine;
+      a.Servers = mine;
     }
     StreamClientOptions options;
-    options.token = a.token;
-    options.maximumViewPixels = a.maximumViewPixels;
-    options.log = [](const std::string& line) { std::cerr << "raysuite-video-client: " << line << "\n"; };
-    ClientSession session(a.servers, options, a.reconnect);
+    options.Token = a.Token;
+    options.MaximumViewPixels = a.MaximumViewPixels;
+    options.Log = [](const std::string& line) { std::cerr << "raysuite-video-client: " << line << "\n"; };
+    ClientSession session(a.Servers, options, a.Reconnect);
     session.SetLocalTiles(localTiles);
-    if (!a.bitstream.empty()) {
-      session.WriteBitstreams(a.bitstream);
+    if (!a.Bitstream.empty()) {
+      session.WriteBitstreams(a.Bitstream);
     }
-    if (a.mpi) {
+    if (a.Mpi) {
       const int code = RunTiledDisplay(a, session, rank);
       MPI_Finalize();
       return code;
     }
-    if (a.headless) {
+    if (a.Headless) {
       return RunHeadless(a, session);
     }
 #ifdef RAYSUITE_VIDEO_CLIENT_WINDOW

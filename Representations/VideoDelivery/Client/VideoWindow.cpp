@@ -6,20 +6,20 @@
 
 namespace raysuite::video {
 
-VideoWindow::VideoWindow(ClientSession& session) : Session_(session) {
+VideoWindow::VideoWindow(ClientSession& session) : Session(session) {
   setWindowTitle("RaySuite video stream");
   setMouseTracking(false);
   resize(960, 540);
-  connect(&Timer_, &QTimer::timeout, this, [this] { Poll(); });
-  Timer_.start(1);
+  connect(&Timer, &QTimer::timeout, this, [this] { Poll(); });
+  Timer.start(1);
 }
 
 void VideoWindow::Poll() {
   int width = 0, height = 0;
   std::uint64_t number = 0;
-  if (Session_.NextFrame(Rgba_, width, height, number, std::chrono::milliseconds(5))) {
-    Image_ = QImage(Rgba_.data(), width, height, width * 4, QImage::Format_RGBA8888);
-    if (++Frames_ == 1) {
+  if (Session.NextFrame(Rgba, width, height, number, std::chrono::milliseconds(5))) {
+    Image = QImage(Rgba.data(), width, height, width * 4, QImage::Format_RGBA8888);
+    if (++Frames == 1) {
       resize(width, height);
     }
     update();
@@ -28,20 +28,20 @@ void VideoWindow::Poll() {
 
 void VideoWindow::paintEvent(QPaintEvent*) {
   QPainter painter(this);
-  if (!Image_.isNull()) {
-    painter.drawImage(rect(), Image_);
+  if (!Image.isNull()) {
+    painter.drawImage(rect(), Image);
   }
 }
 
 void VideoWindow::Send(InputKind kind, const QPointF& position, Qt::MouseButtons buttons, float delta) {
   InputEventMessage e;
-  e.kind = kind;
-  e.x = static_cast<float>(position.x() / std::max(1, width()));
-  e.y = static_cast<float>(position.y() / std::max(1, height()));
-  e.buttons = static_cast<std::uint8_t>((buttons & Qt::LeftButton ? 1 : 0) | (buttons & Qt::MiddleButton ? 2 : 0) |
+  e.Kind = kind;
+  e.X = static_cast<float>(position.x() / std::max(1, width()));
+  e.Y = static_cast<float>(position.y() / std::max(1, height()));
+  e.Buttons = static_cast<std::uint8_t>((buttons & Qt::LeftButton ? 1 : 0) | (buttons & Qt::MiddleButton ? 2 : 0) |
     (buttons & Qt::RightButton ? 4 : 0));
-  e.delta = delta;
-  Session_.SendInput(e);
+  e.Delta = delta;
+  Session.SendInput(e);
 }
 
 void VideoWindow::mousePressEvent(QMouseEvent* event) {

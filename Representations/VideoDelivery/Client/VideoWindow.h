@@ -24,11 +24,11 @@ private:
   void Poll();
   void Send(InputKind kind, const QPointF& position, Qt::MouseButtons buttons, float delta = 0);
 
-  ClientSession& Session_;
-  QTimer Timer_;
-  std::vector<std::uint8_t> Rgba_;
-  QImage Image_;
-  std::uint64_t Frames_ = 0;
+  ClientSession& Session;
+  QTimer Timer;
+  std::vector<std::uint8_t> Rgba;
+  QImage Image;
+  std::uint64_t Frames = 0;
 };
 
 }  // namespace raysuite::video

@@ -13,8 +13,8 @@ namespace raysuite::video {
 /// One tile as IceT's icetAddTile takes it: pixels from the view's bottom
 /// left corner, and the rank that displays (receives) it.
 struct CompositorTile {
-  int x = 0, y = 0, width = 0, height = 0;
-  int rank = 0;
+  int X = 0, Y = 0, Width = 0, Height = 0;
+  int Rank = 0;
 };
 
 /// Why IceT cannot composite `tiles` (tile t displayed by rank t) of a

@@ -6,32 +6,32 @@
 namespace raysuite::video {
 
 DeliveryCounters& DeliveryCounters::operator+=(const DeliveryCounters& other) {
-  tiledFrames += other.tiledFrames;
-  broadcastFrames += other.broadcastFrames;
-  pixelsFromCompositor += other.pixelsFromCompositor;
-  pictureBytesReceived += other.pictureBytesReceived;
-  compositorBytesSent += other.compositorBytesSent;
-  framesEncoded += other.framesEncoded;
-  encodeNs += other.encodeNs;
-  peakResidentBytes += other.peakResidentBytes;
+  TiledFrames += other.TiledFrames;
+  BroadcastFrames += other.BroadcastFrames;
+  PixelsFromCompositor += other.PixelsFromCompositor;
+  PictureBytesReceived += other.PictureBytesReceived;
+  CompositorBytesSent += other.CompositorBytesSent;
+  FramesEncoded += other.FramesEncoded;
+  EncodeNs += other.EncodeNs;
+  PeakResidentBytes += other.PeakResidentBytes;
   return *this;
 }
 
-std::array<std::uint64_t, DeliveryCounters::kFields> DeliveryCounters::ToArray() const {
-  return {tiledFrames, broadcastFrames, pixelsFromCompositor, pictureBytesReceived, compositorBytesSent,
-    framesEncoded, encodeNs, peakResidentBytes};
+std::array<std::uint64_t, DeliveryCounters::Fields> DeliveryCounters::ToArray() const {
+  return {TiledFrames, BroadcastFrames, PixelsFromCompositor, PictureBytesReceived, CompositorBytesSent,
+    FramesEncoded, EncodeNs, PeakResidentBytes};
 }
 
 DeliveryCounters DeliveryCounters::FromArray(const std::uint64_t* v) {
   DeliveryCounters c;
-  c.tiledFrames = v[0];
-  c.broadcastFrames = v[1];
-  c.pixelsFromCompositor = v[2];
-  c.pictureBytesReceived = v[3];
-  c.compositorBytesSent = v[4];
-  c.framesEncoded = v[5];
-  c.encodeNs = v[6];
-  c.peakResidentBytes = v[7];
+  c.TiledFrames = v[0];
+  c.BroadcastFrames = v[1];
+  c.PixelsFromCompositor = v[2];
+  c.PictureBytesReceived = v[3];
+  c.CompositorBytesSent = v[4];
+  c.FramesEncoded = v[5];
+  c.EncodeNs = v[6];
+  c.PeakResidentBytes = v[7];
   return c;
 }
 
@@ -41,11 +41,11 @@ std::string RankCountersJson(const std::vector<DeliveryCounters>& ranks, const s
   for (std::size_t r = 0; r < ranks.size(); ++r) {
     const DeliveryCounters& c = ranks[r];
     out << (r ? "," : "") << "{\"rank\":" << r << ",\"tile\":\"" << (r < tiles.size() ? tiles[r] : std::string())
-        << "\",\"tiled_frames\":" << c.tiledFrames << ",\"broadcast_frames\":" << c.broadcastFrames
-        << ",\"pixels_from_compositor\":" << c.pixelsFromCompositor
-        << ",\"picture_bytes_received\":" << c.pictureBytesReceived
-        << ",\"compositor_bytes_sent\":" << c.compositorBytesSent << ",\"frames_encoded\":" << c.framesEncoded
-        << ",\"encode_ns\":" << c.encodeNs << ",\"peak_resident_bytes\":" << c.peakResidentBytes << "}";
+        << "\",\"tiled_frames\":" << c.TiledFrames << ",\"broadcast_frames\":" << c.BroadcastFrames
+        << ",\"pixels_from_compositor\":" << c.PixelsFromCompositor
+        << ",\"picture_bytes_received\":" << c.PictureBytesReceived
+        << ",\"compositor_bytes_sent\":" << c.CompositorBytesSent << ",\"frames_encoded\":" << c.FramesEncoded
+        << ",\"encode_ns\":" << c.EncodeNs << ",\"peak_resident_bytes\":" << c.PeakResidentBytes << "}";
   }
   out << "]";
   return out.str();

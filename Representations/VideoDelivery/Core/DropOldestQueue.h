@@ -17,84 +17,84 @@ namespace raysuite::video {
 template <class T>
 class DropOldestQueue {
 public:
-  explicit DropOldestQueue(std::size_t capacity) : Capacity_(capacity ? capacity : 1) {}
+  explicit DropOldestQueue(std::size_t capacity) : Capacity(capacity ? capacity : 1) {}
 
   /// Adds without waiting; returns how many old items were dropped for it.
   int Offer(T item) {
     int dropped = 0;
     {
-      std::lock_guard<std::mutex> lock(Mutex_);
-      if (Closed_) {
+      std::lock_guard<std::mutex> lock(Mutex);
+      if (Closed) {
         return 0;
       }
-      while (Items_.size() >= Capacity_) {
-        Items_.pop_front();
+      while (Items.size() >= Capacity) {
+        Items.pop_front();
         ++dropped;
       }
-      Items_.push_back(std::move(item));
+      Items.push_back(std::move(item));
     }
-    Dropped_ += static_cast<std::uint64_t>(dropped);
-    NotEmpty_.notify_one();
+    Dropped += static_cast<std::uint64_t>(dropped);
+    NotEmpty.notify_one();
     return dropped;
   }
   /// Adds, waiting for room; false when the queue was closed.
   bool Push(T item) {
-    std::unique_lock<std::mutex> lock(Mutex_);
-    NotFull_.wait(lock, [this] { return Closed_ || Items_.size() < Capacity_; });
-    if (Closed_) {
+    std::unique_lock<std::mutex> lock(Mutex);
+    NotFull.wait(lock, [this] { return Closed || Items.size() < Capacity; });
+    if (Closed) {
       return false;
     }
-    Items_.push_back(std::move(item));
+    Items.push_back(std::move(item));
     lock.unlock();
-    NotEmpty_.notify_one();
+    NotEmpty.notify_one();
     return true;
   }
   /// The next item, waiting; empty when the queue was closed.
   std::optional<T> Pop() {
-    std::unique_lock<std::mutex> lock(Mutex_);
-    NotEmpty_.wait(lock, [this] { return Closed_ || !Items_.empty(); });
+    std::unique_lock<std::mutex> lock(Mutex);
+    NotEmpty.wait(lock, [this] { return Closed || !Items.empty(); });
     return TakeFront(lock);
   }
   /// The next item if one comes within `timeout`.
   template <class Duration>
   std::optional<T> PopFor(Duration timeout) {
-    std::unique_lock<std::mutex> lock(Mutex_);
-    NotEmpty_.wait_for(lock, timeout, [this] { return Closed_ || !Items_.empty(); });
+    std::unique_lock<std::mutex> lock(Mutex);
+    NotEmpty.wait_for(lock, timeout, [this] { return Closed || !Items.empty(); });
     return TakeFront(lock);
   }
   void Close() {
     {
-      std::lock_guard<std::mutex> lock(Mutex_);
-      Closed_ = true;
-      Items_.clear();
+      std::lock_guard<std::mutex> lock(Mutex);
+      Closed = true;
+      Items.clear();
     }
-    NotEmpty_.notify_all();
-    NotFull_.notify_all();
+    NotEmpty.notify_all();
+    NotFull.notify_all();
   }
-  std::uint64_t Dropped() const { return Dropped_; }
+  std::uint64_t GetDropped() const { return Dropped; }
   std::size_t Size() const {
-    std::lock_guard<std::mutex> lock(Mutex_);
-    return Items_.size();
+    std::lock_guard<std::mutex> lock(Mutex);
+    return Items.size();
   }
 
 private:
   std::optional<T> TakeFront(std::unique_lock<std::mutex>& lock) {
-    if (Closed_ || Items_.empty()) {
+    if (Closed || Items.empty()) {
       return std::nullopt;
     }
-    std::optional<T> item(std::move(Items_.front()));
-    Items_.pop_front();
+    std::optional<T> item(std::move(Items.front()));
+    Items.pop_front();
     lock.unlock();
-    NotFull_.notify_one();
+    NotFull.notify_one();
     return item;
   }
 
-  const std::size_t Capacity_;
-  mutable std::mutex Mutex_;
-  std::condition_variable NotEmpty_, NotFull_;
-  std::deque<T> Items_;
-  bool Closed_ = false;
-  std::atomic<std::uint64_t> Dropped_{0};
+  const std::size_t Capacity;
+  mutable std::mutex Mutex;
+  std::condition_variable NotEmpty, NotFull;
+  std::deque<T> Items;
+  bool Closed = false;
+  std::atomic<std::uint64_t> Dropped{0};
 };
 
 }  // namespace raysuite::video

@@ -27,17 +27,17 @@ FrameAssembler::FrameAssembler(int tileCount, std::vector<int> localTiles, std::
 }
 
 void FrameAssembler::Add(DecodedTile tile) {
-  const int index = tile.config.tileIndex;
-  if (index < 0 || index >= TileCount || tile.config.tileCount != TileCount) {
+  const int index = tile.Config.TileIndex;
+  if (index < 0 || index >= TileCount || tile.Config.TileCount != TileCount) {
     throw std::invalid_argument("frame assembler: tile " + std::to_string(index) + " of " +
-      std::to_string(tile.config.tileCount) + " does not belong to a " + std::to_string(TileCount) + "-tile view");
+      std::to_string(tile.Config.TileCount) + " does not belong to a " + std::to_string(TileCount) + "-tile view");
   }
   const int slot = Slot[static_cast<std::size_t>(index)];
   if (slot < 0) {
     throw std::invalid_argument("frame assembler: tile " + std::to_string(index) + " is not shown by this process");
   }
   auto& pending = Pending[static_cast<std::size_t>(slot)];
-  pending[tile.frameNumber] = std::move(tile);
+  pending[tile.FrameNumber] = std::move(tile);
   while (pending.size() > FramesKept) {
     pending.erase(pending.begin());
     ++Dropped;
@@ -66,9 +66,9 @@ bool FrameAssembler::Take(std::uint64_t frame, std::vector<std::uint8_t>& rgba, 
     return false;
   }
   Last.clear();
-  const ConfigMessage& view = Pending.front().at(frame).config;
-  viewWidth = static_cast<int>(view.viewWidth);
-  viewHeight = static_cast<int>(view.viewHeight);
+  const ConfigMessage& view = Pending.front().at(frame).Config;
+  viewWidth = static_cast<int>(view.ViewWidth);
+  viewHeight = static_cast<int>(view.ViewHeight);
   rgba.resize(static_cast<std::size_t>(viewWidth) * viewHeight * 4);
   for (auto& tiles : Pending) {
     for (auto it = tiles.begin(); it != tiles.end() && it->first < frame;) {
@@ -77,11 +77,11 @@ bool FrameAssembler::Take(std::uint64_t frame, std::vector<std::uint8_t>& rgba, 
     }
     DecodedTile tile = std::move(tiles.at(frame));
     tiles.erase(frame);
-    const ConfigMessage& c = tile.config;
-    const std::uint32_t width = std::min(c.tileWidth, view.viewWidth - std::min(c.tileX, view.viewWidth));
-    for (std::uint32_t j = 0; j < c.tileHeight && c.tileY + j < view.viewHeight; ++j) {
-      std::memcpy(rgba.data() + (static_cast<std::size_t>(c.tileY + j) * viewWidth + c.tileX) * 4,
-        tile.rgba->data() + static_cast<std::size_t>(j) * c.tileWidth * 4, static_cast<std::size_t>(width) * 4);
+    const ConfigMessage& c = tile.Config;
+    const std::uint32_t width = std::min(c.TileWidth, view.ViewWidth - std::min(c.TileX, view.ViewWidth));
+    for (std::uint32_t j = 0; j < c.TileHeight && c.TileY + j < view.ViewHeight; ++j) {
+      std::memcpy(rgba.data() + (static_cast<std::size_t>(c.TileY + j) * viewWidth + c.TileX) * 4,
+        tile.Rgba->data() + static_cast<std::size_t>(j) * c.TileWidth * 4, static_cast<std::size_t>(width) * 4);
     }
     Last.push_back(std::move(tile));
   }

@@ -9,17 +9,17 @@
 namespace raysuite::video {
 
 struct GrabbedTile {
-  std::uint64_t frameNumber = 0;
+  std::uint64_t FrameNumber = 0;
   /// Bumped whenever the tile's pixels differ from the previous grab, so a
   /// pipeline that dropped frames still knows what it last encoded.
-  std::uint64_t contentVersion = 0;
-  int width = 0, height = 0;  // encoded size (even)
-  int visibleWidth = 0, visibleHeight = 0;  // the tile's own size
-  int x = 0, y = 0;                         // its place in the view
-  int viewWidth = 0, viewHeight = 0;
-  std::int64_t grabbedNs = 0;    // the renderer handed the picture over
-  std::int64_t convertedNs = 0;  // ... and it is in `yuv`
-  VideoFrame yuv;                // I420, width x height
+  std::uint64_t ContentVersion = 0;
+  int Width = 0, Height = 0;  // encoded size (even)
+  int VisibleWidth = 0, VisibleHeight = 0;  // the tile's own size
+  int X = 0, Y = 0;                         // its place in the view
+  int ViewWidth = 0, ViewHeight = 0;
+  std::int64_t GrabbedNs = 0;    // the renderer handed the picture over
+  std::int64_t ConvertedNs = 0;  // ... and it is in `Yuv`
+  VideoFrame Yuv;                // I420, width x height
 };
 
 /// Whether two I420 pictures of one size have the same samples.

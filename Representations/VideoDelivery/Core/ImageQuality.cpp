@@ -9,14 +9,14 @@
 namespace raysuite::video {
 namespace {
 
-constexpr int kRadius = 5;  // 11 taps
+constexpr int Radius = 5;  // 11 taps
 
-std::array<double, 2 * kRadius + 1> GaussianWindow() {
-  std::array<double, 2 * kRadius + 1> w{};
+std::array<double, 2 * Radius + 1> GaussianWindow() {
+  std::array<double, 2 * Radius + 1> w{};
   double sum = 0;
-  for (int i = -kRadius; i <= kRadius; ++i) {
-    w[i + kRadius] = std::exp(-(i * i) / (2.0 * 1.5 * 1.5));
-    sum += w[i + kRadius];
+  for (int i = -Radius; i <= Radius; ++i) {
+    w[i + Radius] = std::exp(-(i * i) / (2.0 * 1.5 * 1.5));
+    sum += w[i + Radius];
   }
   for (double& v : w) {
     v /= sum;
@@ -39,14 +39,14 @@ std::vector<float> Luma(const std::uint8_t* rgba, int width, int height, int row
 // Separable blur of one map, "valid" region only (as the reference SSIM).
 std::vector<float> Blur(const std::vector<float>& in, int width, int height) {
   static const auto w = GaussianWindow();
-  const int ow = width - 2 * kRadius;
-  const int oh = height - 2 * kRadius;
+  const int ow = width - 2 * Radius;
+  const int oh = height - 2 * Radius;
   std::vector<float> rows(static_cast<std::size_t>(ow) * height);
   for (int j = 0; j < height; ++j) {
     const float* src = in.data() + static_cast<std::size_t>(j) * width;
     for (int i = 0; i < ow; ++i) {
       double s = 0;
-      for (int k = 0; k <= 2 * kRadius; ++k) {
+      for (int k = 0; k <= 2 * Radius; ++k) {
         s += w[k] * src[i + k];
       }
       rows[static_cast<std::size_t>(j) * ow + i] = static_cast<float>(s);
@@ -56,7 +56,7 @@ std::vector<float> Blur(const std::vector<float>& in, int width, int height) {
   for (int j = 0; j < oh; ++j) {
     for (int i = 0; i < ow; ++i) {
       double s = 0;
-      for (int k = 0; k <= 2 * kRadius; ++k) {
+      for (int k = 0; k <= 2 * Radius; ++k) {
         s += w[k] * rows[static_cast<std::size_t>(j + k) * ow + i];
       }
       out[static_cast<std::size_t>(j) * ow + i] = static_cast<float>(s);
@@ -68,7 +68,7 @@ std::vector<float> Blur(const std::vector<float>& in, int width, int height) {
 }  // namespace
 
 double Ssim(const std::uint8_t* a, const std::uint8_t* b, int width, int height, int rowStride) {
-  if (width <= 2 * kRadius || height <= 2 * kRadius) {
+  if (width <= 2 * Radius || height <= 2 * Radius) {
     throw std::invalid_argument("SSIM needs pictures larger than its 11x11 window");
   }
   const std::vector<float> x = Luma(a, width, height, rowStride);

@@ -14,7 +14,7 @@ namespace raysuite::video {
 
 class MessageReader {
 public:
-  explicit MessageReader(std::size_t frameLimit = 64u << 20) : FrameLimit_(frameLimit) {}
+  explicit MessageReader(std::size_t frameLimit = 64u << 20) : FrameLimit(frameLimit) {}
 
   enum class Status { NeedMore, Ready, Error };
 
@@ -23,7 +23,7 @@ public:
   /// The next whole message, if there is one. After Error the reader stays
   /// in error: the connection is to be closed, with ErrorText() logged.
   Status Next(Message& message);
-  const std::string& ErrorText() const { return Error_; }
+  const std::string& ErrorText() const { return Error; }
   /// Bytes still needed for the message being read (at least 1 when NeedMore).
   std::size_t Missing() const;
   /// Only these types pass (e.g. only Hello before a client is
@@ -33,18 +33,18 @@ public:
   /// may read ahead at most.
   std::size_t LargestMessage() const;
   /// Bytes held, consumed or not (what a peer made this side keep).
-  std::size_t Buffered() const { return Buffer_.size(); }
+  std::size_t Buffered() const { return Buffer.size(); }
 
 private:
   bool CheckHeader();
   std::string AllowedNames() const;
-  bool Allowed(std::uint16_t type) const { return type < 32 && (Allowed_ >> type & 1u); }
+  bool IsAllowed(std::uint16_t type) const { return type < 32 && (Allowed >> type & 1u); }
 
-  std::size_t FrameLimit_;
-  std::uint32_t Allowed_ = ~0u;
-  std::vector<std::uint8_t> Buffer_;
-  std::size_t Start_ = 0;
-  std::string Error_;
+  std::size_t FrameLimit;
+  std::uint32_t Allowed = ~0u;
+  std::vector<std::uint8_t> Buffer;
+  std::size_t Start = 0;
+  std::string Error;
 };
 
 }  // namespace raysuite::video

@@ -4,11 +4,11 @@
 
 namespace raysuite::video {
 
-NetworkDelay::NetworkDelay(const NetworkDelaySettings& settings) : Settings(settings), Random(settings.seed) {}
+NetworkDelay::NetworkDelay(const NetworkDelaySettings& settings) : Settings(settings), Random(settings.Seed) {}
 
 std::int64_t NetworkDelay::DueNs(std::int64_t readyNs) {
-  std::uniform_real_distribution<double> jitter(-Settings.jitterMs, Settings.jitterMs);
-  const double ms = std::max(0.0, Settings.delayMs + jitter(Random));
+  std::uniform_real_distribution<double> jitter(-Settings.JitterMs, Settings.JitterMs);
+  const double ms = std::max(0.0, Settings.DelayMs + jitter(Random));
   LastDue = std::max(LastDue, readyNs + static_cast<std::int64_t>(ms * 1e6));
   return LastDue;
 }

@@ -9,10 +9,10 @@
 namespace raysuite::video {
 
 struct NetworkDelaySettings {
-  double delayMs = 0;
-  double jitterMs = 0;
-  unsigned seed = 1;
-  bool Enabled() const { return delayMs > 0 || jitterMs > 0; }
+  double DelayMs = 0;
+  double JitterMs = 0;
+  unsigned Seed = 1;
+  bool Enabled() const { return DelayMs > 0 || JitterMs > 0; }
 };
 
 class NetworkDelay {

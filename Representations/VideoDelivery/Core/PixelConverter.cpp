@@ -23,63 +23,63 @@ namespace raysuite::video {
 
 PixelConverter::PixelConverter(int width, int height, int sourceFormat, int targetFormat, int threads,
   ConversionLibrary library)
-  : Width_(width), Height_(height), SourceFormat_(sourceFormat), TargetFormat_(targetFormat) {
+  : Width(width), Height(height), SourceFormat(sourceFormat), TargetFormat(targetFormat) {
   if (width <= 0 || height <= 0) {
     throw std::invalid_argument("pixel converter: empty image " + std::to_string(width) + "x" + std::to_string(height));
   }
   // libyuv's names give the 32-bit word's byte order: its "ABGR" is bytes
   // R, G, B, A in memory, the renderer's RGBA.
   if (library == ConversionLibrary::Libswscale) {
-    Route_ = Route::Swscale;
+    Route = Route::Swscale;
   } else if (sourceFormat == AV_PIX_FMT_RGBA && targetFormat == AV_PIX_FMT_YUV420P) {
-    Route_ = Route::RgbaToI420;
+    Route = Route::RgbaToI420;
   } else if (sourceFormat == AV_PIX_FMT_RGBA && targetFormat == AV_PIX_FMT_NV12) {
-    Route_ = Route::RgbaToNv12;
+    Route = Route::RgbaToNv12;
   } else if (sourceFormat == AV_PIX_FMT_YUV420P && targetFormat == AV_PIX_FMT_RGBA) {
-    Route_ = Route::I420ToRgba;
+    Route = Route::I420ToRgba;
   } else if (sourceFormat == AV_PIX_FMT_NV12 && targetFormat == AV_PIX_FMT_RGBA) {
-    Route_ = Route::Nv12ToRgba;
+    Route = Route::Nv12ToRgba;
   } else if (sourceFormat == AV_PIX_FMT_YUV420P && targetFormat == AV_PIX_FMT_NV12) {
-    Route_ = Route::I420ToNv12;
+    Route = Route::I420ToNv12;
   }
-  if (Route_ != Route::Swscale) {
+  if (Route != Route::Swscale) {
     return;
   }
   if (threads <= 0) {
     threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   }
-  Context_ = sws_alloc_context();
-  if (!Context_) {
+  Context = sws_alloc_context();
+  if (!Context) {
     throw std::bad_alloc();
   }
   // Same size in and out: the flag only picks the chroma filter. Threads
   // split the picture into slices (sws_scale_frame is the threaded entry).
-  av_opt_set_int(Context_, "srcw", width, 0);
-  av_opt_set_int(Context_, "srch", height, 0);
-  av_opt_set_int(Context_, "src_format", sourceFormat, 0);
-  av_opt_set_int(Context_, "dstw", width, 0);
-  av_opt_set_int(Context_, "dsth", height, 0);
-  av_opt_set_int(Context_, "dst_format", targetFormat, 0);
-  av_opt_set_int(Context_, "sws_flags", SWS_BILINEAR, 0);
-  av_opt_set_int(Context_, "threads", threads, 0);
-  int status = sws_init_context(Context_, nullptr, nullptr);
+  av_opt_set_int(Context, "srcw", width, 0);
+  av_opt_set_int(Context, "srch", height, 0);
+  av_opt_set_int(Context, "src_format", sourceFormat, 0);
+  av_opt_set_int(Context, "dstw", width, 0);
+  av_opt_set_int(Context, "dsth", height, 0);
+  av_opt_set_int(Context, "dst_format", targetFormat, 0);
+  av_opt_set_int(Context, "sws_flags", SWS_BILINEAR, 0);
+  av_opt_set_int(Context, "threads", threads, 0);
+  int status = sws_init_context(Context, nullptr, nullptr);
   if (status < 0) {
-    sws_freeContext(Context_);
+    sws_freeContext(Context);
     throw std::runtime_error(std::string("libswscale cannot convert ") +
       av_get_pix_fmt_name(static_cast<AVPixelFormat>(sourceFormat)) + " to " +
       av_get_pix_fmt_name(static_cast<AVPixelFormat>(targetFormat)));
   }
 }
 
-PixelConverter::~PixelConverter() { sws_freeContext(Context_); }
+PixelConverter::~PixelConverter() { sws_freeContext(Context); }
 
-const char* PixelConverter::Library() const { return Route_ == Route::Swscale ? "libswscale" : "libyuv"; }
+const char* PixelConverter::Library() const { return Route == Route::Swscale ? "libswscale" : "libyuv"; }
 
 void PixelConverter::Convert(const AVFrame& source, AVFrame& target) {
-  if (source.width != Width_ || source.height != Height_ || source.format != SourceFormat_) {
+  if (source.width != Width || source.height != Height || source.format != SourceFormat) {
     throw std::invalid_argument("pixel converter: frame does not match the converter's size or format");
   }
-  if (target.width != Width_ || target.height != Height_ || target.format != TargetFormat_) {
+  if (target.width != Width || target.height != Height || target.format != TargetFormat) {
     throw std::invalid_argument("pixel converter: target frame does not match the converter's size or format");
   }
   const std::uint8_t* const* in = source.data;
@@ -87,28 +87,28 @@ void PixelConverter::Convert(const AVFrame& source, AVFrame& target) {
   std::uint8_t* const* out = target.data;
   const int* os = target.linesize;
   int status = 0;
-  switch (Route_) {
+  switch (Route) {
     case Route::RgbaToI420:
-      status = libyuv::ABGRToI420(in[0], is[0], out[0], os[0], out[1], os[1], out[2], os[2], Width_, Height_);
+      status = libyuv::ABGRToI420(in[0], is[0], out[0], os[0], out[1], os[1], out[2], os[2], Width, Height);
       break;
     case Route::RgbaToNv12:
-      status = libyuv::ABGRToNV12(in[0], is[0], out[0], os[0], out[1], os[1], Width_, Height_);
+      status = libyuv::ABGRToNV12(in[0], is[0], out[0], os[0], out[1], os[1], Width, Height);
       break;
     case Route::I420ToRgba:
-      status = libyuv::I420ToABGR(in[0], is[0], in[1], is[1], in[2], is[2], out[0], os[0], Width_, Height_);
+      status = libyuv::I420ToABGR(in[0], is[0], in[1], is[1], in[2], is[2], out[0], os[0], Width, Height);
       break;
     case Route::Nv12ToRgba:
-      status = libyuv::NV12ToABGR(in[0], is[0], in[1], is[1], out[0], os[0], Width_, Height_);
+      status = libyuv::NV12ToABGR(in[0], is[0], in[1], is[1], out[0], os[0], Width, Height);
       break;
     case Route::I420ToNv12:
-      status = libyuv::I420ToNV12(in[0], is[0], in[1], is[1], in[2], is[2], out[0], os[0], out[1], os[1], Width_,
-        Height_);
+      status = libyuv::I420ToNV12(in[0], is[0], in[1], is[1], in[2], is[2], out[0], os[0], out[1], os[1], Width,
+        Height);
       break;
     case Route::Swscale:
-      status = sws_scale_frame(Context_, &target, &source);
+      status = sws_scale_frame(Context, &target, &source);
       break;
   }
-  if (Route_ != Route::Swscale && status != 0) {
+  if (Route != Route::Swscale && status != 0) {
     throw std::runtime_error("libyuv conversion failed");
   }
   if (status < 0) {
@@ -117,7 +117,7 @@ void PixelConverter::Convert(const AVFrame& source, AVFrame& target) {
 }
 
 VideoFrame PixelConverter::Convert(const AVFrame& source) {
-  VideoFrame target = AllocateVideoFrame(Width_, Height_, TargetFormat_);
+  VideoFrame target = AllocateVideoFrame(Width, Height, TargetFormat);
   Convert(source, *target);
   return target;
 }

@@ -30,22 +30,22 @@ public:
   /// Converts into a new frame of the target format.
   VideoFrame Convert(const AVFrame& source);
 
-  int Width() const { return Width_; }
-  int Height() const { return Height_; }
-  int SourceFormat() const { return SourceFormat_; }
-  int TargetFormat() const { return TargetFormat_; }
+  int GetWidth() const { return Width; }
+  int GetHeight() const { return Height; }
+  int GetSourceFormat() const { return SourceFormat; }
+  int GetTargetFormat() const { return TargetFormat; }
 
   /// "libyuv" or "libswscale".
   const char* Library() const;
 
 private:
   enum class Route { Swscale, RgbaToI420, RgbaToNv12, I420ToRgba, Nv12ToRgba, I420ToNv12 };
-  Route Route_ = Route::Swscale;
-  SwsContext* Context_ = nullptr;
-  int Width_;
-  int Height_;
-  int SourceFormat_;
-  int TargetFormat_;
+  PixelConverter::Route Route = Route::Swscale;
+  SwsContext* Context = nullptr;
+  int Width;
+  int Height;
+  int SourceFormat;
+  int TargetFormat;
 };
 
 }  // namespace raysuite::video

@@ -14,21 +14,21 @@ namespace raysuite::video {
 
 class RefusalLog {
 public:
-  using Log = std::function<void(const std::string&)>;
-  explicit RefusalLog(Log log, std::chrono::milliseconds quiet = std::chrono::seconds(10))
-    : Log_(std::move(log)), Quiet_(quiet) {}
+  using LogFunction = std::function<void(const std::string&)>;
+  explicit RefusalLog(LogFunction log, std::chrono::milliseconds quiet = std::chrono::seconds(10))
+    : Log(std::move(log)), Quiet(quiet) {}
 
   void Refuse(const std::string& peer, const std::string& reason);
 
 private:
   struct Kind {
-    std::chrono::steady_clock::time_point logged;
-    std::uint64_t unlogged = 0;
+    std::chrono::steady_clock::time_point Logged;
+    std::uint64_t Unlogged = 0;
   };
-  Log Log_;
-  std::chrono::milliseconds Quiet_;
-  std::mutex Mutex_;
-  std::map<std::string, Kind> Kinds_;
+  LogFunction Log;
+  std::chrono::milliseconds Quiet;
+  std::mutex Mutex;
+  std::map<std::string, Kind> Kinds;
 };
 
 }  // namespace raysuite::video

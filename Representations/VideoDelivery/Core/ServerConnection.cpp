@@ -11,8 +11,8 @@ extern "C" {
 namespace raysuite::video {
 
 struct ServerConnection::Outgoing {
-  std::vector<std::uint8_t> config;  // a framed Config to send first, if any
-  TileFrameMessage tile;
+  std::vector<std::uint8_t> Config;  // a framed Config to send first, if any
+  TileFrameMessage Tile;
 };
 
 namespace {
@@ -20,22 +20,22 @@ double Ms(std::int64_t fromNs, std::int64_t toNs) { return static_cast<double>(t
 }  // namespace
 
 ServerConnection::ServerConnection(std::unique_ptr<StreamTransport> transport, ConnectionSetup setup,
-  InputHandler input, Log log, Log warn, StageStatistics* statistics)
-  : Transport_(std::move(transport)), Setup_(std::move(setup)), Input_(std::move(input)), Log_(std::move(log)),
-    Warn_(std::move(warn)),
-    Statistics_(statistics), Peer_(Transport_->PeerName()), Grabbed_(Setup_.queueFrames),
-    ToDelay_(Setup_.queueFrames), ToSend_(Setup_.delay.Enabled() ? 1024 : Setup_.queueFrames) {
-  Reader_ = std::thread(&ServerConnection::ReadLoop, this);
-  Encoder_ = std::thread(&ServerConnection::EncodeLoop, this);
-  if (Setup_.delay.Enabled()) {
-    Delayer_ = std::thread(&ServerConnection::DelayLoop, this);
+  InputHandler input, LogFunction log, LogFunction warn, StageStatistics* statistics)
+  : Transport(std::move(transport)), Setup(std::move(setup)), Input(std::move(input)), Log(std::move(log)),
+    Warn(std::move(warn)),
+    Statistics(statistics), Peer(Transport->PeerName()), Grabbed(Setup.QueueFrames),
+    ToDelay(Setup.QueueFrames), ToSend(Setup.Delay.Enabled() ? 1024 : Setup.QueueFrames) {
+  Reader = std::thread(&ServerConnection::ReadLoop, this);
+  Encoder = std::thread(&ServerConnection::EncodeLoop, this);
+  if (Setup.Delay.Enabled()) {
+    Delayer = std::thread(&ServerConnection::DelayLoop, this);
   }
-  Sender_ = std::thread(&ServerConnection::SendLoop, this);
+  Sender = std::thread(&ServerConnection::SendLoop, this);
 }
 
 ServerConnection::~ServerConnection() {
   Stop();
-  for (std::thread* t : {&Reader_, &Encoder_, &Delayer_, &Sender_}) {
+  for (std::thread* t : {&Reader, &Encoder, &Delayer, &Sender}) {
     if (t->joinable()) {
       t->join();
     }
@@ -43,16 +43,16 @@ ServerConnection::~ServerConnection() {
 }
 
 void ServerConnection::Offer(const std::shared_ptr<const GrabbedTile>& tile) {
-  if (!Finished_) {
-    Grabbed_.Offer(tile);
+  if (!Finished) {
+    Grabbed.Offer(tile);
   }
 }
 
 void ServerConnection::Stop(const std::string& reason) {
-  if (!Finished_) {
+  if (!Finished) {
     // Best effort: the client learns why (it may be gone already).
     try {
-      Transport_->Send(Frame(MessageType::Bye, ByeMessage{reason}.Encode()), std::chrono::milliseconds(200));
+      Transport->Send(Frame(MessageType::Bye, ByeMessage{reason}.Encode()), std::chrono::milliseconds(200));
     } catch (const std::exception&) {
     }
   }
@@ -60,62 +60,62 @@ void ServerConnection::Stop(const std::string& reason) {
 }
 
 void ServerConnection::End(const std::string& reason) {
-  std::call_once(Ended_, [&] {
-    Finished_ = true;
-    Grabbed_.Close();
-    ToDelay_.Close();
-    ToSend_.Close();
-    Transport_->Shutdown();
-    if (Log_) {
-      Log_("video stream to " + Peer_ + " closed: " + reason);
+  std::call_once(Ended, [&] {
+    Finished = true;
+    Grabbed.Close();
+    ToDelay.Close();
+    ToSend.Close();
+    Transport->Shutdown();
+    if (Log) {
+      Log("video stream to " + Peer + " closed: " + reason);
     }
   });
 }
 
 ConnectionCounters ServerConnection::Counters() const {
   ConnectionCounters c;
-  c.framesEncoded = Encoded_;
-  c.encodeNs = EncodeNs_;
-  c.framesUnchanged = Unchanged_;
-  c.framesDropped = Grabbed_.Dropped();
-  c.keyFrames = KeyFrames_;
-  c.bytesSent = BytesSent_;
+  c.FramesEncoded = FramesEncoded;
+  c.EncodeNs = EncodeNs;
+  c.FramesUnchanged = FramesUnchanged;
+  c.FramesDropped = Grabbed.GetDropped();
+  c.KeyFrames = KeyFrames;
+  c.BytesSent = BytesSent;
   return c;
 }
 
-std::string ServerConnection::EncoderName() const {
-  std::lock_guard<std::mutex> lock(NameMutex_);
-  return EncoderName_;
+std::string ServerConnection::GetEncoderName() const {
+  std::lock_guard<std::mutex> lock(NameMutex);
+  return EncoderName;
 }
 
 void ServerConnection::ReadLoop() {
   try {
-    while (!Finished_) {
+    while (!Finished) {
       Message message;
       std::string error;
-      auto status = Transport_->Receive(message, error, std::chrono::milliseconds(250));
+      auto status = Transport->Receive(message, error, std::chrono::milliseconds(250));
       if (status == MessageReader::Status::Error) {
         return End("protocol error from client: " + error);
       }
       if (status == MessageReader::Status::NeedMore) {
         continue;
       }
-      switch (message.type) {
+      switch (message.Type) {
         case MessageType::InputEvent:
-          if (Input_) {
-            Input_(InputEventMessage::Decode(message.payload));
+          if (Input) {
+            Input(InputEventMessage::Decode(message.Payload));
           }
           break;
         case MessageType::KeyFrameRequest:
-          KeyFrameWanted_ = true;
+          KeyFrameWanted = true;
           break;
         case MessageType::Stats:
-          StatsMessage::Decode(message.payload);  // validated; figures stay with the client
+          StatsMessage::Decode(message.Payload);  // validated; figures stay with the client
           break;
         case MessageType::Bye:
-          return End("client said bye: " + ByeMessage::Decode(message.payload).reason);
+          return End("client said bye: " + ByeMessage::Decode(message.Payload).Reason);
         default:
-          return End(std::string("unexpected ") + MessageTypeName(message.type) + " from client");
+          return End(std::string("unexpected ") + MessageTypeName(message.Type) + " from client");
       }
     }
   } catch (const ConnectionClosed& e) {
@@ -129,92 +129,92 @@ void ServerConnection::EncodeLoop() {
   std::unique_ptr<VideoEncoder> encoder;
   std::unique_ptr<PixelConverter> toNv12;
   std::unique_ptr<Mp4Fragmenter> fragmenter;
-  const bool mp4 = Setup_.hello.flags & kWantsFragmentedMp4;
+  const bool mp4 = Setup.Hello.Flags & WantsFragmentedMp4;
   int viewWidth = 0, viewHeight = 0, tileX = 0, tileY = 0;
   std::uint64_t lastVersion = 0;
   bool first = true;
   try {
-    while (auto popped = Grabbed_.Pop()) {
+    while (auto popped = Grabbed.Pop()) {
       const GrabbedTile& t = **popped;
       auto out = std::make_shared<Outgoing>();
-      out->tile.frameNumber = t.frameNumber;
-      out->tile.tileIndex = Setup_.config.tileIndex;
-      out->tile.times.grabbed = t.grabbedNs;
-      out->tile.times.converted = t.convertedNs;
+      out->Tile.FrameNumber = t.FrameNumber;
+      out->Tile.TileIndex = Setup.Config.TileIndex;
+      out->Tile.Times.Grabbed = t.GrabbedNs;
+      out->Tile.Times.Converted = t.ConvertedNs;
       // Same pixels as the tile encoded last (frames dropped in between
       // included): say so instead of encoding them again.
-      const bool unchanged = !first && t.contentVersion == lastVersion && !KeyFrameWanted_;
-      lastVersion = t.contentVersion;
+      const bool unchanged = !first && t.ContentVersion == lastVersion && !KeyFrameWanted;
+      lastVersion = t.ContentVersion;
       first = false;
       if (unchanged) {
-        out->tile.flags = kUnchanged;
-        ++Unchanged_;
+        out->Tile.Flags = Unchanged;
+        ++FramesUnchanged;
       } else {
-        if (!encoder || encoder->Settings().width != t.width || encoder->Settings().height != t.height ||
-            t.viewWidth != viewWidth || t.viewHeight != viewHeight || t.x != tileX || t.y != tileY) {
-          viewWidth = t.viewWidth;
-          viewHeight = t.viewHeight;
-          tileX = t.x;
-          tileY = t.y;
-          EncoderSettings settings = Setup_.encoder;
-          settings.width = t.width;
-          settings.height = t.height;
+        if (!encoder || encoder->GetSettings().Width != t.Width || encoder->GetSettings().Height != t.Height ||
+            t.ViewWidth != viewWidth || t.ViewHeight != viewHeight || t.X != tileX || t.Y != tileY) {
+          viewWidth = t.ViewWidth;
+          viewHeight = t.ViewHeight;
+          tileX = t.X;
+          tileY = t.Y;
+          EncoderSettings settings = Setup.Encoder;
+          settings.Width = t.Width;
+          settings.Height = t.Height;
           const bool resized = static_cast<bool>(encoder);
-          encoder = std::make_unique<VideoEncoder>(settings, Warn_);
+          encoder = std::make_unique<VideoEncoder>(settings, Warn);
           {
-            std::lock_guard<std::mutex> lock(NameMutex_);
-            EncoderName_ = encoder->EncoderName();
+            std::lock_guard<std::mutex> lock(NameMutex);
+            EncoderName = encoder->EncoderName();
           }
           toNv12.reset();
           fragmenter.reset();
-          ConfigMessage config = Setup_.config;
-          config.codec = settings.codec;
-          config.encoderName = encoder->EncoderName();
-          config.viewWidth = static_cast<std::uint32_t>(t.viewWidth);
-          config.viewHeight = static_cast<std::uint32_t>(t.viewHeight);
-          config.tileX = static_cast<std::uint32_t>(t.x);
-          config.tileY = static_cast<std::uint32_t>(t.y);
-          config.tileWidth = static_cast<std::uint32_t>(t.visibleWidth);
-          config.tileHeight = static_cast<std::uint32_t>(t.visibleHeight);
-          out->config = Frame(MessageType::Config, config.Encode());
-          out->tile.flags |= resized ? kResized : 0;
-          KeyFrameWanted_ = true;
+          ConfigMessage config = Setup.Config;
+          config.Codec = settings.Codec;
+          config.EncoderName = encoder->EncoderName();
+          config.ViewWidth = static_cast<std::uint32_t>(t.ViewWidth);
+          config.ViewHeight = static_cast<std::uint32_t>(t.ViewHeight);
+          config.TileX = static_cast<std::uint32_t>(t.X);
+          config.TileY = static_cast<std::uint32_t>(t.Y);
+          config.TileWidth = static_cast<std::uint32_t>(t.VisibleWidth);
+          config.TileHeight = static_cast<std::uint32_t>(t.VisibleHeight);
+          out->Config = Frame(MessageType::Config, config.Encode());
+          out->Tile.Flags |= resized ? Resized : 0;
+          KeyFrameWanted = true;
         }
-        const AVFrame* input = t.yuv.get();
+        const AVFrame* input = t.Yuv.get();
         VideoFrame nv12;
         if (encoder->InputPixelFormat() != AV_PIX_FMT_YUV420P) {
           if (!toNv12) {
-            toNv12 = std::make_unique<PixelConverter>(t.width, t.height, AV_PIX_FMT_YUV420P,
-              encoder->InputPixelFormat(), Setup_.encoder.conversionThreads);
+            toNv12 = std::make_unique<PixelConverter>(t.Width, t.Height, AV_PIX_FMT_YUV420P,
+              encoder->InputPixelFormat(), Setup.Encoder.ConversionThreads);
           }
-          nv12 = toNv12->Convert(*t.yuv);
+          nv12 = toNv12->Convert(*t.Yuv);
           input = nv12.get();
         }
         const std::int64_t encodeStart = NowNs();
-        EncodedFrame encoded = encoder->Encode(*input, KeyFrameWanted_.exchange(false));
-        EncodeNs_ += static_cast<std::uint64_t>(NowNs() - encodeStart);
-        ++Encoded_;
-        if (encoded.keyFrame) {
-          ++KeyFrames_;
-          out->tile.flags |= kKeyFrame;
+        EncodedFrame encoded = encoder->Encode(*input, KeyFrameWanted.exchange(false));
+        EncodeNs += static_cast<std::uint64_t>(NowNs() - encodeStart);
+        ++FramesEncoded;
+        if (encoded.KeyFrame) {
+          ++KeyFrames;
+          out->Tile.Flags |= KeyFrame;
         }
         if (mp4) {
           if (!fragmenter) {
-            fragmenter = std::make_unique<Mp4Fragmenter>(encoder->Settings());
+            fragmenter = std::make_unique<Mp4Fragmenter>(encoder->GetSettings());
           }
-          out->tile.data = fragmenter->Wrap(encoded);
+          out->Tile.Data = fragmenter->Wrap(encoded);
         } else {
-          out->tile.data = std::move(encoded.data);
+          out->Tile.Data = std::move(encoded.Data);
         }
       }
-      out->tile.times.encoded = NowNs();
-      if (Statistics_) {
-        Statistics_->Add("server.grab_to_converted", Ms(t.grabbedNs, t.convertedNs));
+      out->Tile.Times.Encoded = NowNs();
+      if (Statistics) {
+        Statistics->Add("server.grab_to_converted", Ms(t.GrabbedNs, t.ConvertedNs));
         if (!unchanged) {
-          Statistics_->Add("server.encode", Ms(t.convertedNs, out->tile.times.encoded));
+          Statistics->Add("server.encode", Ms(t.ConvertedNs, out->Tile.Times.Encoded));
         }
       }
-      if (!(Setup_.delay.Enabled() ? ToDelay_ : ToSend_).Push(std::move(out))) {
+      if (!(Setup.Delay.Enabled() ? ToDelay : ToSend).Push(std::move(out))) {
         return;
       }
     }
@@ -224,14 +224,14 @@ void ServerConnection::EncodeLoop() {
 }
 
 void ServerConnection::DelayLoop() {
-  NetworkDelay delay(Setup_.delay);
-  while (auto item = ToDelay_.Pop()) {
-    const std::int64_t due = delay.DueNs((*item)->tile.times.encoded);
+  NetworkDelay delay(Setup.Delay);
+  while (auto item = ToDelay.Pop()) {
+    const std::int64_t due = delay.DueNs((*item)->Tile.Times.Encoded);
     const std::int64_t wait = due - NowNs();
     if (wait > 0) {
       std::this_thread::sleep_for(std::chrono::nanoseconds(wait));
     }
-    if (!ToSend_.Push(std::move(*item))) {
+    if (!ToSend.Push(std::move(*item))) {
       return;
     }
   }
@@ -239,18 +239,18 @@ void ServerConnection::DelayLoop() {
 
 void ServerConnection::SendLoop() {
   try {
-    while (auto item = ToSend_.Pop()) {
+    while (auto item = ToSend.Pop()) {
       Outgoing& out = **item;
-      if (!out.config.empty()) {
-        Transport_->Send(out.config, Setup_.sendTimeout);
-        BytesSent_ += out.config.size();
+      if (!out.Config.empty()) {
+        Transport->Send(out.Config, Setup.SendTimeout);
+        BytesSent += out.Config.size();
       }
-      out.tile.times.sent = NowNs();
-      const auto framed = Frame(MessageType::TileFrame, out.tile.Encode());
-      Transport_->Send(framed, Setup_.sendTimeout);
-      BytesSent_ += framed.size();
-      if (Statistics_) {
-        Statistics_->Add("server.queued_to_sent", Ms(out.tile.times.encoded, NowNs()));
+      out.Tile.Times.Sent = NowNs();
+      const auto framed = Frame(MessageType::TileFrame, out.Tile.Encode());
+      Transport->Send(framed, Setup.SendTimeout);
+      BytesSent += framed.size();
+      if (Statistics) {
+        Statistics->Add("server.queued_to_sent", Ms(out.Tile.Times.Encoded, NowNs()));
       }
     }
   } catch (const std::exception& e) {

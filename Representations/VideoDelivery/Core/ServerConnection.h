@@ -23,40 +23,40 @@
 namespace raysuite::video {
 
 struct ConnectionCounters {
-  std::uint64_t framesEncoded = 0;
-  std::uint64_t framesUnchanged = 0;  // sent as "unchanged", not encoded
-  std::uint64_t framesDropped = 0;    // never encoded: the client was behind
-  std::uint64_t keyFrames = 0;
-  std::uint64_t bytesSent = 0;
-  std::uint64_t encodeNs = 0;  // time spent in the encoder (tile balancing weighs it)
+  std::uint64_t FramesEncoded = 0;
+  std::uint64_t FramesUnchanged = 0;  // sent as "unchanged", not encoded
+  std::uint64_t FramesDropped = 0;    // never encoded: the client was behind
+  std::uint64_t KeyFrames = 0;
+  std::uint64_t BytesSent = 0;
+  std::uint64_t EncodeNs = 0;  // time spent in the encoder (tile balancing weighs it)
 
   ConnectionCounters& operator+=(const ConnectionCounters& other) {
-    framesEncoded += other.framesEncoded;
-    framesUnchanged += other.framesUnchanged;
-    framesDropped += other.framesDropped;
-    keyFrames += other.keyFrames;
-    bytesSent += other.bytesSent;
-    encodeNs += other.encodeNs;
+    FramesEncoded += other.FramesEncoded;
+    FramesUnchanged += other.FramesUnchanged;
+    FramesDropped += other.FramesDropped;
+    KeyFrames += other.KeyFrames;
+    BytesSent += other.BytesSent;
+    EncodeNs += other.EncodeNs;
     return *this;
   }
 };
 
 struct ConnectionSetup {
-  ConfigMessage config;  // tile geometry; codec and encoder name filled in here
-  EncoderSettings encoder;
-  HelloMessage hello;
-  NetworkDelaySettings delay;
-  std::size_t queueFrames = 2;
-  std::chrono::milliseconds sendTimeout{30000};
+  ConfigMessage Config;  // tile geometry; codec and encoder name filled in here
+  EncoderSettings Encoder;
+  HelloMessage Hello;
+  NetworkDelaySettings Delay;
+  std::size_t QueueFrames = 2;
+  std::chrono::milliseconds SendTimeout{30000};
 };
 
 class ServerConnection {
 public:
   using InputHandler = std::function<void(const InputEventMessage&)>;
-  using Log = std::function<void(const std::string&)>;
+  using LogFunction = std::function<void(const std::string&)>;
 
-  ServerConnection(std::unique_ptr<StreamTransport> transport, ConnectionSetup setup, InputHandler input, Log log,
-    Log warn, StageStatistics* statistics);
+  ServerConnection(std::unique_ptr<StreamTransport> transport, ConnectionSetup setup, InputHandler input, LogFunction log,
+    LogFunction warn, StageStatistics* statistics);
   ~ServerConnection();
   ServerConnection(const ServerConnection&) = delete;
   ServerConnection& operator=(const ServerConnection&) = delete;
@@ -64,12 +64,12 @@ public:
   /// Hands a grabbed tile to the pipeline; never blocks.
   void Offer(const std::shared_ptr<const GrabbedTile>& tile);
   /// The connection ended (client left, bad data, send failed).
-  bool Finished() const { return Finished_; }
+  bool GetFinished() const { return Finished; }
   void Stop(const std::string& reason = "server stopping");
   ConnectionCounters Counters() const;
-  const std::string& Peer() const { return Peer_; }
+  const std::string& GetPeer() const { return Peer; }
   /// The encoder that opened (empty until the first frame).
-  std::string EncoderName() const;
+  std::string GetEncoderName() const;
 
 private:
   struct Outgoing;
@@ -79,24 +79,24 @@ private:
   void SendLoop();
   void End(const std::string& reason);
 
-  std::unique_ptr<StreamTransport> Transport_;
-  ConnectionSetup Setup_;
-  InputHandler Input_;
-  Log Log_;
-  Log Warn_;
-  StageStatistics* Statistics_;
-  std::string Peer_;
+  std::unique_ptr<StreamTransport> Transport;
+  ConnectionSetup Setup;
+  InputHandler Input;
+  LogFunction Log;
+  LogFunction Warn;
+  StageStatistics* Statistics;
+  std::string Peer;
 
-  DropOldestQueue<std::shared_ptr<const GrabbedTile>> Grabbed_;
-  DropOldestQueue<std::shared_ptr<Outgoing>> ToDelay_;
-  DropOldestQueue<std::shared_ptr<Outgoing>> ToSend_;
-  std::atomic<bool> Finished_{false};
-  std::atomic<bool> KeyFrameWanted_{true};
-  std::atomic<std::uint64_t> Encoded_{0}, Unchanged_{0}, KeyFrames_{0}, BytesSent_{0}, EncodeNs_{0};
-  mutable std::mutex NameMutex_;
-  std::string EncoderName_;
-  std::once_flag Ended_;
-  std::thread Reader_, Encoder_, Delayer_, Sender_;
+  DropOldestQueue<std::shared_ptr<const GrabbedTile>> Grabbed;
+  DropOldestQueue<std::shared_ptr<Outgoing>> ToDelay;
+  DropOldestQueue<std::shared_ptr<Outgoing>> ToSend;
+  std::atomic<bool> Finished{false};
+  std::atomic<bool> KeyFrameWanted{true};
+  std::atomic<std::uint64_t> FramesEncoded{0}, FramesUnchanged{0}, KeyFrames{0}, BytesSent{0}, EncodeNs{0};
+  mutable std::mutex NameMutex;
+  std::string EncoderName;
+  std::once_flag Ended;
+  std::thread Reader, Encoder, Delayer, Sender;
 };
 
 }  // namespace raysuite::video

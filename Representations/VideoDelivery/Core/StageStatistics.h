@@ -11,24 +11,24 @@ namespace raysuite::video {
 
 class StageStatistics {
 public:
-  explicit StageStatistics(std::size_t window = 4096) : Window_(window) {}
+  explicit StageStatistics(std::size_t window = 4096) : Window(window) {}
   void Add(const std::string& stage, double milliseconds);
   /// Median, or NaN without samples.
   double Median(const std::string& stage) const;
   double Percentile(const std::string& stage, double fraction) const;
   std::size_t Count(const std::string& stage) const;
-  std::vector<std::string> Stages() const;
+  std::vector<std::string> GetStages() const;
   void Clear();
 
 private:
-  std::size_t Window_;
-  mutable std::mutex Mutex_;
+  std::size_t Window;
+  mutable std::mutex Mutex;
   struct Ring {
-    std::vector<double> samples;
-    std::size_t next = 0;
-    std::size_t total = 0;
+    std::vector<double> Samples;
+    std::size_t Next = 0;
+    std::size_t Total = 0;
   };
-  std::map<std::string, Ring> Stages_;
+  std::map<std::string, Ring> Stages;
 };
 
 }  // namespace raysuite::video

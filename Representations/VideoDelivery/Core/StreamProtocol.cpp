@@ -6,7 +6,7 @@
 namespace raysuite::video {
 namespace {
 
-constexpr std::size_t kMaximumString = 256;
+constexpr std::size_t MaximumString = 256;
 
 /// Writes fields in order, little endian (x86/ARM memory order).
 class Writer {
@@ -23,8 +23,8 @@ public:
     Value(static_cast<std::uint8_t>(value));
   }
   void String(const std::string& text) {
-    if (text.size() > kMaximumString) {
-      throw ProtocolError("string longer than " + std::to_string(kMaximumString) + " bytes");
+    if (text.size() > MaximumString) {
+      throw ProtocolError("string longer than " + std::to_string(MaximumString) + " bytes");
     }
     Value(static_cast<std::uint16_t>(text.size()));
     Bytes.insert(Bytes.end(), text.begin(), text.end());
@@ -72,7 +72,7 @@ public:
   void String(std::string& text) {
     std::uint16_t size = 0;
     Value(size);
-    if (size > kMaximumString) {
+    if (size > MaximumString) {
       throw ProtocolError(std::string(What) + ": string of " + std::to_string(size) + " bytes");
     }
     Need(size);
@@ -132,9 +132,9 @@ struct Layout<HelloMessage> {
   static constexpr const char* Name = "Hello";
   template <class F, class M>
   static void Fields(F& f, M& m) {
-    f.String(m.token);
-    f.String(m.clientName);
-    f.Value(m.flags);
+    f.String(m.Token);
+    f.String(m.ClientName);
+    f.Value(m.Flags);
   }
   static void Check(const HelloMessage&) {}
 };
@@ -144,22 +144,22 @@ struct Layout<ConfigMessage> {
   static constexpr const char* Name = "Config";
   template <class F, class M>
   static void Fields(F& f, M& m) {
-    f.Enum(m.codec, Codec::H264, Codec::HEVC, "codec");
-    f.Value(m.viewWidth);
-    f.Value(m.viewHeight);
-    f.Value(m.tileX);
-    f.Value(m.tileY);
-    f.Value(m.tileWidth);
-    f.Value(m.tileHeight);
-    f.Value(m.tileIndex);
-    f.Value(m.tileCount);
-    f.String(m.encoderName);
+    f.Enum(m.Codec, Codec::H264, Codec::HEVC, "codec");
+    f.Value(m.ViewWidth);
+    f.Value(m.ViewHeight);
+    f.Value(m.TileX);
+    f.Value(m.TileY);
+    f.Value(m.TileWidth);
+    f.Value(m.TileHeight);
+    f.Value(m.TileIndex);
+    f.Value(m.TileCount);
+    f.String(m.EncoderName);
   }
   static void Check(const ConfigMessage& m) {
-    constexpr std::uint32_t kLargest = 16384;
-    if (m.viewWidth == 0 || m.viewHeight == 0 || m.viewWidth > kLargest || m.viewHeight > kLargest ||
-        m.tileWidth == 0 || m.tileHeight == 0 || m.tileX + m.tileWidth > m.viewWidth ||
-        m.tileY + m.tileHeight > m.viewHeight || m.tileCount == 0 || m.tileIndex >= m.tileCount) {
+    constexpr std::uint32_t Largest = 16384;
+    if (m.ViewWidth == 0 || m.ViewHeight == 0 || m.ViewWidth > Largest || m.ViewHeight > Largest ||
+        m.TileWidth == 0 || m.TileHeight == 0 || m.TileX + m.TileWidth > m.ViewWidth ||
+        m.TileY + m.TileHeight > m.ViewHeight || m.TileCount == 0 || m.TileIndex >= m.TileCount) {
       throw ProtocolError("Config: the tile does not fit the view");
     }
   }
@@ -170,18 +170,18 @@ struct Layout<TileFrameMessage> {
   static constexpr const char* Name = "TileFrame";
   template <class F, class M>
   static void Fields(F& f, M& m) {
-    f.Value(m.frameNumber);
-    f.Value(m.tileIndex);
-    f.Value(m.flags);
-    f.Value(m.times.grabbed);
-    f.Value(m.times.converted);
-    f.Value(m.times.encoded);
-    f.Value(m.times.sent);
-    f.Rest(m.data);
+    f.Value(m.FrameNumber);
+    f.Value(m.TileIndex);
+    f.Value(m.Flags);
+    f.Value(m.Times.Grabbed);
+    f.Value(m.Times.Converted);
+    f.Value(m.Times.Encoded);
+    f.Value(m.Times.Sent);
+    f.Rest(m.Data);
   }
   static void Check(const TileFrameMessage& m) {
-    const bool unchanged = m.flags & kUnchanged;
-    if (unchanged != m.data.empty()) {
+    const bool unchanged = m.Flags & Unchanged;
+    if (unchanged != m.Data.empty()) {
       throw ProtocolError(unchanged ? "TileFrame: an unchanged tile with data" : "TileFrame: no data");
     }
   }
@@ -192,17 +192,17 @@ struct Layout<InputEventMessage> {
   static constexpr const char* Name = "InputEvent";
   template <class F, class M>
   static void Fields(F& f, M& m) {
-    f.Enum(m.kind, InputKind::MousePress, InputKind::Key, "kind");
-    f.Value(m.buttons);
-    f.Value(m.modifiers);
-    f.Value(m.x);
-    f.Value(m.y);
-    f.Value(m.delta);
-    f.Value(m.key);
+    f.Enum(m.Kind, InputKind::MousePress, InputKind::Key, "kind");
+    f.Value(m.Buttons);
+    f.Value(m.Modifiers);
+    f.Value(m.X);
+    f.Value(m.Y);
+    f.Value(m.Delta);
+    f.Value(m.Key);
   }
   static void Check(const InputEventMessage& m) {
     // NaN fails both comparisons.
-    if (!(m.x >= -1.f && m.x <= 2.f) || !(m.y >= -1.f && m.y <= 2.f) || !(m.delta >= -1e3f && m.delta <= 1e3f)) {
+    if (!(m.X >= -1.f && m.X <= 2.f) || !(m.Y >= -1.f && m.Y <= 2.f) || !(m.Delta >= -1e3f && m.Delta <= 1e3f)) {
       throw ProtocolError("InputEvent: position or delta out of range");
     }
   }
@@ -213,7 +213,7 @@ struct Layout<StatsMessage> {
   static constexpr const char* Name = "Stats";
   template <class F, class M>
   static void Fields(F& f, M& m) {
-    f.List(m.values, [](F& item, auto& value) {
+    f.List(m.Values, [](F& item, auto& value) {
       item.String(value.first);
       item.Value(value.second);
     });
@@ -226,7 +226,7 @@ struct Layout<ByeMessage> {
   static constexpr const char* Name = "Bye";
   template <class F, class M>
   static void Fields(F& f, M& m) {
-    f.String(m.reason);
+    f.String(m.Reason);
   }
   static void Check(const ByeMessage&) {}
 };
@@ -250,11 +250,11 @@ M Decode(Payload&& payload) {
 
 /// Per type: its name and its largest payload (0: bounded by frameLimit).
 struct TypeEntry {
-  MessageType type;
-  const char* name;
-  std::size_t maximumPayload;
+  MessageType Type;
+  const char* Name;
+  std::size_t MaximumPayload;
 };
-constexpr TypeEntry kTypes[] = {
+constexpr TypeEntry Types[] = {
     {MessageType::Hello, "Hello", 1024},
     {MessageType::Config, "Config", 1024},
     {MessageType::TileFrame, "TileFrame", 0},
@@ -265,8 +265,8 @@ constexpr TypeEntry kTypes[] = {
 };
 
 const TypeEntry* Find(MessageType type) {
-  for (const TypeEntry& entry : kTypes) {
-    if (entry.type == type) {
+  for (const TypeEntry& entry : Types) {
+    if (entry.Type == type) {
       return &entry;
     }
   }
@@ -280,18 +280,18 @@ std::size_t MaximumPayload(MessageType type, std::size_t frameLimit) {
   if (!entry) {
     return 0;  // unknown type
   }
-  return entry->maximumPayload ? entry->maximumPayload : frameLimit;
+  return entry->MaximumPayload ? entry->MaximumPayload : frameLimit;
 }
 
 const char* MessageTypeName(MessageType type) {
   const TypeEntry* entry = Find(type);
-  return entry ? entry->name : "unknown";
+  return entry ? entry->Name : "unknown";
 }
 
 std::vector<std::uint8_t> Frame(MessageType type, const std::vector<std::uint8_t>& payload) {
   Writer w;
-  w.Value(kProtocolMagic);
-  w.Value(kProtocolVersion);
+  w.Value(ProtocolMagic);
+  w.Value(ProtocolVersion);
   w.Value(static_cast<std::uint16_t>(type));
   w.Value(static_cast<std::uint32_t>(payload.size()));
   w.Rest(payload);

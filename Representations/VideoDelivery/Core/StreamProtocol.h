@@ -24,9 +24,9 @@
 
 namespace raysuite::video {
 
-constexpr std::uint32_t kProtocolMagic = 0x53565352;  // "RSVS" in memory order
-constexpr std::uint16_t kProtocolVersion = 1;
-constexpr std::size_t kHeaderBytes = 12;
+constexpr std::uint32_t ProtocolMagic = 0x53565352;  // "RSVS" in memory order
+constexpr std::uint16_t ProtocolVersion = 1;
+constexpr std::size_t HeaderBytes = 12;
 
 enum class MessageType : std::uint16_t {
   Hello = 1,
@@ -43,8 +43,8 @@ std::size_t MaximumPayload(MessageType type, std::size_t frameLimit);
 const char* MessageTypeName(MessageType type);
 
 struct Message {
-  MessageType type = MessageType::Bye;
-  std::vector<std::uint8_t> payload;
+  MessageType Type = MessageType::Bye;
+  std::vector<std::uint8_t> Payload;
 };
 
 /// Header + payload, ready to send.
@@ -57,48 +57,48 @@ struct ProtocolError : std::runtime_error {
 
 enum HelloFlags : std::uint8_t {
   /// Browser fallback: the server sends fragmented MP4 instead of Annex B.
-  kWantsFragmentedMp4 = 1,
+  WantsFragmentedMp4 = 1,
 };
 
 struct HelloMessage {
-  std::string token;
-  std::string clientName;
-  std::uint8_t flags = 0;
+  std::string Token;
+  std::string ClientName;
+  std::uint8_t Flags = 0;
   std::vector<std::uint8_t> Encode() const;
   static HelloMessage Decode(const std::vector<std::uint8_t>& payload);
 };
 
 /// What the server streams: this connection's tile of the whole view.
 struct ConfigMessage {
-  Codec codec = Codec::H264;
-  std::uint32_t viewWidth = 0, viewHeight = 0;
-  std::uint32_t tileX = 0, tileY = 0, tileWidth = 0, tileHeight = 0;
-  std::uint16_t tileIndex = 0, tileCount = 1;
-  std::string encoderName;
+  video::Codec Codec = video::Codec::H264;
+  std::uint32_t ViewWidth = 0, ViewHeight = 0;
+  std::uint32_t TileX = 0, TileY = 0, TileWidth = 0, TileHeight = 0;
+  std::uint16_t TileIndex = 0, TileCount = 1;
+  std::string EncoderName;
   std::vector<std::uint8_t> Encode() const;
   static ConfigMessage Decode(const std::vector<std::uint8_t>& payload);
 };
 
 enum TileFlags : std::uint8_t {
-  kKeyFrame = 1,
+  KeyFrame = 1,
   /// The tile's pixels did not change: no payload, show the previous tile.
-  kUnchanged = 2,
+  Unchanged = 2,
   /// The tile's size changed: a Config message came first.
-  kResized = 4,
+  Resized = 4,
 };
 
 /// Steady-clock nanoseconds at each server stage (CLOCK_MONOTONIC: the same
 /// clock for all processes on one host).
 struct ServerStageTimes {
-  std::int64_t grabbed = 0, converted = 0, encoded = 0, sent = 0;
+  std::int64_t Grabbed = 0, Converted = 0, Encoded = 0, Sent = 0;
 };
 
 struct TileFrameMessage {
-  std::uint64_t frameNumber = 0;
-  std::uint16_t tileIndex = 0;
-  std::uint8_t flags = 0;
-  ServerStageTimes times;
-  std::vector<std::uint8_t> data;  // Annex B access unit, or an fMP4 fragment
+  std::uint64_t FrameNumber = 0;
+  std::uint16_t TileIndex = 0;
+  std::uint8_t Flags = 0;
+  ServerStageTimes Times;
+  std::vector<std::uint8_t> Data;  // Annex B access unit, or an fMP4 fragment
   std::vector<std::uint8_t> Encode() const;
   static TileFrameMessage Decode(std::vector<std::uint8_t>&& payload);
 };
@@ -107,25 +107,25 @@ enum class InputKind : std::uint8_t { MousePress = 1, MouseRelease = 2, MouseMov
 
 /// Pointer positions are normalised to the whole view, [0, 1], origin top left.
 struct InputEventMessage {
-  InputKind kind = InputKind::MouseMove;
-  std::uint8_t buttons = 0;  // bit 0 left, 1 middle, 2 right
-  std::uint8_t modifiers = 0;  // bit 0 shift, 1 control, 2 alt
-  float x = 0, y = 0;
-  float delta = 0;  // wheel steps
-  std::uint32_t key = 0;
+  InputKind Kind = InputKind::MouseMove;
+  std::uint8_t Buttons = 0;  // bit 0 left, 1 middle, 2 right
+  std::uint8_t Modifiers = 0;  // bit 0 shift, 1 control, 2 alt
+  float X = 0, Y = 0;
+  float Delta = 0;  // wheel steps
+  std::uint32_t Key = 0;
   std::vector<std::uint8_t> Encode() const;
   static InputEventMessage Decode(const std::vector<std::uint8_t>& payload);
 };
 
 /// Named figures (latency medians, counters) in either direction.
 struct StatsMessage {
-  std::vector<std::pair<std::string, double>> values;
+  std::vector<std::pair<std::string, double>> Values;
   std::vector<std::uint8_t> Encode() const;
   static StatsMessage Decode(const std::vector<std::uint8_t>& payload);
 };
 
 struct ByeMessage {
-  std::string reason;
+  std::string Reason;
   std::vector<std::uint8_t> Encode() const;
   static ByeMessage Decode(const std::vector<std::uint8_t>& payload);
 };

@@ -57,11 +57,11 @@ std::string StreamUrl(const std::string& address, int port, const std::string& t
 
 void WriteConnectionFile(const std::string& path, const ConnectionInfo& info) {
   std::ostringstream json;
-  json << "{\"tiles\": " << info.tiles << ", \"servers\": [";
-  for (std::size_t i = 0; i < info.servers.size(); ++i) {
-    json << (i ? ", " : "") << "\"" << info.servers[i] << "\"";
+  json << "{\"tiles\": " << info.Tiles << ", \"servers\": [";
+  for (std::size_t i = 0; i < info.Servers.size(); ++i) {
+    json << (i ? ", " : "") << "\"" << info.Servers[i] << "\"";
   }
-  json << "], \"token\": \"" << info.token << "\", \"url\": \"" << info.url << "\"}\n";
+  json << "], \"token\": \"" << info.Token << "\", \"url\": \"" << info.Url << "\"}\n";
   const std::string text = json.str();
   // Owner only from its creation on, also when the file was there before.
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
@@ -104,17 +104,17 @@ ConnectionInfo ReadConnectionFile(const std::string& path) {
   const std::string list = m[1].str();
   const std::regex quoted("\"([^\"]+)\"");
   for (auto it = std::sregex_iterator(list.begin(), list.end(), quoted); it != std::sregex_iterator(); ++it) {
-    info.servers.push_back((*it)[1].str());
+    info.Servers.push_back((*it)[1].str());
   }
-  if (info.servers.empty()) {
+  if (info.Servers.empty()) {
     throw std::runtime_error("the connection file " + path + " lists no servers");
   }
-  info.tiles = static_cast<int>(info.servers.size());
+  info.Tiles = static_cast<int>(info.Servers.size());
   if (std::regex_search(json, m, std::regex("\"token\"\\s*:\\s*\"([^\"]*)\""))) {
-    info.token = m[1].str();
+    info.Token = m[1].str();
   }
   if (std::regex_search(json, m, std::regex("\"url\"\\s*:\\s*\"([^\"]*)\""))) {
-    info.url = m[1].str();
+    info.Url = m[1].str();
   }
   return info;
 }

@@ -24,10 +24,10 @@ bool IsUsableToken(const std::string& token);
 std::string StreamUrl(const std::string& address, int port, const std::string& token);
 
 struct ConnectionInfo {
-  int tiles = 1;
-  std::vector<std::string> servers;  ///< "host:port", one per tile
-  std::string token;                 ///< empty: the servers ask for none
-  std::string url;                   ///< the browser page of servers[0]
+  int Tiles = 1;
+  std::vector<std::string> Servers;  ///< "host:port", one per tile
+  std::string Token;                 ///< empty: the servers ask for none
+  std::string Url;                   ///< the browser page of servers[0]
 };
 
 /// Writes `info` as JSON, readable by its owner only (it holds the token);

@@ -26,23 +26,23 @@ public:
   /// Throws ConnectionClosed when the peer left.
   virtual MessageReader::Status Receive(Message& message, std::string& error, std::chrono::milliseconds timeout) = 0;
   /// Only these message types are accepted from the peer from now on.
-  void Allow(std::initializer_list<MessageType> types) { Reader_.Allow(types); }
+  void Allow(std::initializer_list<MessageType> types) { Reader.Allow(types); }
   /// Bytes of the peer's messages held now (bounded by the allowed types).
-  virtual std::size_t Buffered() const { return Reader_.Buffered(); }
+  virtual std::size_t Buffered() const { return Reader.Buffered(); }
   virtual void Shutdown() = 0;
   virtual std::string PeerName() const = 0;
   /// "tcp" or "websocket".
   virtual const char* Kind() const = 0;
 
 protected:
-  explicit StreamTransport(std::size_t frameLimit) : Reader_(frameLimit) {}
+  explicit StreamTransport(std::size_t frameLimit) : Reader(frameLimit) {}
   /// The receive loop both transports share: the next whole message from
-  /// Reader_, calling `more(error, timeLeft)` for bytes whenever it needs
+  /// Reader, calling `more(error, timeLeft)` for bytes whenever it needs
   /// some; `more` returns false on timeout and sets `error` on bad data.
   MessageReader::Status NextMessage(Message& message, std::string& error, std::chrono::milliseconds timeout,
     const std::function<bool(std::string&, std::chrono::milliseconds)>& more);
 
-  MessageReader Reader_;
+  MessageReader Reader;
 };
 
 /// The protocol straight on a TCP socket.
@@ -51,14 +51,14 @@ public:
   TcpTransport(TcpSocket socket, std::size_t frameLimit, std::vector<std::uint8_t> alreadyRead = {});
   void Send(const std::vector<std::uint8_t>& framed, std::chrono::milliseconds timeout) override;
   MessageReader::Status Receive(Message& message, std::string& error, std::chrono::milliseconds timeout) override;
-  void Shutdown() override { Socket_.Shutdown(); }
-  std::string PeerName() const override { return Peer_; }
+  void Shutdown() override { Socket.Shutdown(); }
+  std::string PeerName() const override { return Peer; }
   const char* Kind() const override { return "tcp"; }
-  TcpSocket& Socket() { return Socket_; }
+  TcpSocket& GetSocket() { return Socket; }
 
 private:
-  TcpSocket Socket_;
-  std::string Peer_;
+  TcpSocket Socket;
+  std::string Peer;
 };
 
 }  // namespace raysuite::video

@@ -9,10 +9,10 @@
 namespace raysuite::video {
 
 struct TileStreamClient::Received {
-  std::optional<ConfigMessage> config;  // a new stream configuration, or
-  TileFrameMessage tile;                // a tile
-  std::int64_t receivedNs = 0;
-  std::size_t bytes = 0;
+  std::optional<ConfigMessage> Config;  // a new stream configuration, or
+  TileFrameMessage Tile;                // a tile
+  std::int64_t ReceivedNs = 0;
+  std::size_t Bytes = 0;
 };
 
 namespace {
@@ -22,87 +22,87 @@ double Ms(std::int64_t fromNs, std::int64_t toNs) { return static_cast<double>(t
 // at most; a small picture for a huge tile is a server lying about sizes.
 bool PictureFitsTile(int width, int height, const ConfigMessage& config) {
   const auto w = static_cast<std::uint32_t>(width), h = static_cast<std::uint32_t>(height);
-  return w >= config.tileWidth && h >= config.tileHeight && w <= config.tileWidth + 16 && h <= config.tileHeight + 16;
+  return w >= config.TileWidth && h >= config.TileHeight && w <= config.TileWidth + 16 && h <= config.TileHeight + 16;
 }
 }  // namespace
 
 TileStreamClient::TileStreamClient(StreamClientOptions options)
-  : Options_(std::move(options)), ToDecode_(Options_.queueFrames), ToDisplay_(Options_.queueFrames) {
-  Transport_ = std::make_unique<TcpTransport>(
-    TcpSocket::Connect(Options_.host, Options_.port, Options_.connectTimeout), Options_.frameLimit);
+  : Options(std::move(options)), ToDecode(Options.QueueFrames), ToDisplay(Options.QueueFrames) {
+  Transport = std::make_unique<TcpTransport>(
+    TcpSocket::Connect(Options.Host, Options.Port, Options.ConnectTimeout), Options.FrameLimit);
   // What a server sends, nothing else, each type within its bound.
-  Transport_->Allow({MessageType::Config, MessageType::TileFrame, MessageType::Stats, MessageType::Bye});
+  Transport->Allow({MessageType::Config, MessageType::TileFrame, MessageType::Stats, MessageType::Bye});
   HelloMessage hello;
-  hello.token = Options_.token;
-  hello.clientName = Options_.clientName;
+  hello.Token = Options.Token;
+  hello.ClientName = Options.ClientName;
   SendMessage(MessageType::Hello, hello.Encode());
   // The server answers with a Stats "accepted", or with Bye and its reason.
   Message message;
   std::string error;
-  auto status = Transport_->Receive(message, error, Options_.connectTimeout);
-  const std::string where = "video stream " + Options_.host + ":" + std::to_string(Options_.port);
+  auto status = Transport->Receive(message, error, Options.ConnectTimeout);
+  const std::string where = "video stream " + Options.Host + ":" + std::to_string(Options.Port);
   if (status == MessageReader::Status::Error) {
     throw std::runtime_error(where + ": " + error);
   }
   if (status == MessageReader::Status::NeedMore) {
     throw std::runtime_error(where + ": no answer to hello");
   }
-  if (message.type == MessageType::Bye) {
-    throw std::runtime_error(where + " refused: " + ByeMessage::Decode(message.payload).reason);
+  if (message.Type == MessageType::Bye) {
+    throw std::runtime_error(where + " refused: " + ByeMessage::Decode(message.Payload).Reason);
   }
-  if (message.type != MessageType::Stats) {
-    throw std::runtime_error(where + ": unexpected " + MessageTypeName(message.type) + " after hello");
+  if (message.Type != MessageType::Stats) {
+    throw std::runtime_error(where + ": unexpected " + MessageTypeName(message.Type) + " after hello");
   }
-  Receiver_ = std::thread(&TileStreamClient::ReceiveLoop, this);
-  Decoder_ = std::thread(&TileStreamClient::DecodeLoop, this);
+  Receiver = std::thread(&TileStreamClient::ReceiveLoop, this);
+  Decoder = std::thread(&TileStreamClient::DecodeLoop, this);
 }
 
 TileStreamClient::~TileStreamClient() {
-  if (!Ended_) {
+  if (!Ended) {
     try {
       SendMessage(MessageType::Bye, ByeMessage{"client closing"}.Encode());
     } catch (const std::exception&) {
     }
   }
   End("client closed");
-  Receiver_.join();
-  Decoder_.join();
+  Receiver.join();
+  Decoder.join();
 }
 
 void TileStreamClient::End(const std::string& reason) {
-  if (Ended_.exchange(true)) {
+  if (Ended.exchange(true)) {
     return;
   }
   {
-    std::lock_guard<std::mutex> lock(Mutex_);
-    CloseReason_ = reason;
+    std::lock_guard<std::mutex> lock(Mutex);
+    CloseReason = reason;
   }
-  Transport_->Shutdown();
-  ToDecode_.Close();
-  ToDisplay_.Close();
-  if (Options_.log) {
-    Options_.log("video stream " + Options_.host + ":" + std::to_string(Options_.port) + " ended: " + reason);
+  Transport->Shutdown();
+  ToDecode.Close();
+  ToDisplay.Close();
+  if (Options.Log) {
+    Options.Log("video stream " + Options.Host + ":" + std::to_string(Options.Port) + " ended: " + reason);
   }
 }
 
-ConfigMessage TileStreamClient::Config() const {
-  std::lock_guard<std::mutex> lock(Mutex_);
-  return Config_;
+ConfigMessage TileStreamClient::GetConfig() const {
+  std::lock_guard<std::mutex> lock(Mutex);
+  return Config;
 }
 
-std::string TileStreamClient::CloseReason() const {
-  std::lock_guard<std::mutex> lock(Mutex_);
-  return CloseReason_;
+std::string TileStreamClient::GetCloseReason() const {
+  std::lock_guard<std::mutex> lock(Mutex);
+  return CloseReason;
 }
 
 void TileStreamClient::SetBitstreamSink(std::function<void(const TileFrameMessage&)> sink) {
-  std::lock_guard<std::mutex> lock(Mutex_);
-  Sink_ = std::move(sink);
+  std::lock_guard<std::mutex> lock(Mutex);
+  Sink = std::move(sink);
 }
 
 void TileStreamClient::SendMessage(MessageType type, const std::vector<std::uint8_t>& payload) {
-  std::lock_guard<std::mutex> lock(SendMutex_);
-  Transport_->Send(Frame(type, payload), std::chrono::milliseconds(2000));
+  std::lock_guard<std::mutex> lock(SendMutex);
+  Transport->Send(Frame(type, payload), std::chrono::milliseconds(2000));
 }
 
 void TileStreamClient::SendInput(const InputEventMessage& event) { SendMessage(MessageType::InputEvent, event.Encode()); }
@@ -111,34 +111,34 @@ void TileStreamClient::SendStats(const StatsMessage& stats) { SendMessage(Messag
 
 ClientCounters TileStreamClient::Counters() const {
   ClientCounters c;
-  c.tilesReceived = Received_;
-  c.tilesDecoded = Decoded_;
-  c.tilesUnchanged = Unchanged_;
-  c.tilesDropped = ToDisplay_.Dropped();
-  c.bytesReceived = Bytes_;
-  c.decodeErrors = Errors_;
+  c.TilesReceived = TilesReceived;
+  c.TilesDecoded = TilesDecoded;
+  c.TilesUnchanged = TilesUnchanged;
+  c.TilesDropped = ToDisplay.GetDropped();
+  c.BytesReceived = BytesReceived;
+  c.DecodeErrors = DecodeErrors;
   return c;
 }
 
 std::optional<DecodedTile> TileStreamClient::Next(std::chrono::milliseconds timeout) {
-  return ToDisplay_.PopFor(timeout);
+  return ToDisplay.PopFor(timeout);
 }
 
 std::string TileStreamClient::CheckConfig(const ConfigMessage& config) const {
-  const std::uint64_t pixels = static_cast<std::uint64_t>(config.viewWidth) * config.viewHeight;
-  if (pixels > Options_.maximumViewPixels) {
-    return "a view of " + std::to_string(config.viewWidth) + "x" + std::to_string(config.viewHeight) +
-      " exceeds this client's bound of " + std::to_string(Options_.maximumViewPixels) + " pixels";
+  const std::uint64_t pixels = static_cast<std::uint64_t>(config.ViewWidth) * config.ViewHeight;
+  if (pixels > Options.MaximumViewPixels) {
+    return "a view of " + std::to_string(config.ViewWidth) + "x" + std::to_string(config.ViewHeight) +
+      " exceeds this client's bound of " + std::to_string(Options.MaximumViewPixels) + " pixels";
   }
   return {};
 }
 
 void TileStreamClient::ReceiveLoop() {
   try {
-    while (!Ended_) {
+    while (!Ended) {
       Message message;
       std::string error;
-      auto status = Transport_->Receive(message, error, std::chrono::milliseconds(250));
+      auto status = Transport->Receive(message, error, std::chrono::milliseconds(250));
       if (status == MessageReader::Status::Error) {
         return End("protocol error from server: " + error);
       }
@@ -146,35 +146,35 @@ void TileStreamClient::ReceiveLoop() {
         continue;
       }
       auto item = std::make_shared<Received>();
-      item->receivedNs = NowNs();
-      item->bytes = message.payload.size() + kHeaderBytes;
-      Bytes_ += item->bytes;
-      if (message.type == MessageType::Config) {
-        item->config = ConfigMessage::Decode(message.payload);
-        const std::string bad = CheckConfig(*item->config);
+      item->ReceivedNs = NowNs();
+      item->Bytes = message.Payload.size() + HeaderBytes;
+      BytesReceived += item->Bytes;
+      if (message.Type == MessageType::Config) {
+        item->Config = ConfigMessage::Decode(message.Payload);
+        const std::string bad = CheckConfig(*item->Config);
         if (!bad.empty()) {
           return End("refused the server's configuration: " + bad);
         }
-      } else if (message.type == MessageType::TileFrame) {
-        item->tile = TileFrameMessage::Decode(std::move(message.payload));
-        ++Received_;
+      } else if (message.Type == MessageType::TileFrame) {
+        item->Tile = TileFrameMessage::Decode(std::move(message.Payload));
+        ++TilesReceived;
         std::function<void(const TileFrameMessage&)> sink;
         {
-          std::lock_guard<std::mutex> lock(Mutex_);
-          sink = Sink_;
+          std::lock_guard<std::mutex> lock(Mutex);
+          sink = Sink;
         }
         if (sink) {
-          sink(item->tile);
+          sink(item->Tile);
         }
-      } else if (message.type == MessageType::Bye) {
-        return End("server said bye: " + ByeMessage::Decode(message.payload).reason);
-      } else if (message.type == MessageType::Stats) {
-        StatsMessage::Decode(message.payload);
+      } else if (message.Type == MessageType::Bye) {
+        return End("server said bye: " + ByeMessage::Decode(message.Payload).Reason);
+      } else if (message.Type == MessageType::Stats) {
+        StatsMessage::Decode(message.Payload);
         continue;
       } else {
-        return End(std::string("unexpected ") + MessageTypeName(message.type) + " from server");
+        return End(std::string("unexpected ") + MessageTypeName(message.Type) + " from server");
       }
-      if (!ToDecode_.Push(std::move(item))) {
+      if (!ToDecode.Push(std::move(item))) {
         return;
       }
     }
@@ -193,49 +193,49 @@ void TileStreamClient::DecodeLoop() {
   std::vector<std::shared_ptr<std::vector<std::uint8_t>>> pool;
   bool waitingForKey = true;
   try {
-    while (auto popped = ToDecode_.Pop()) {
+    while (auto popped = ToDecode.Pop()) {
       Received& item = **popped;
-      if (item.config) {
-        if (!decoder || item.config->codec != config.codec) {
-          decoder = std::make_unique<VideoDecoder>(item.config->codec, Options_.decoder, Options_.log,
-            Options_.decoderThreads);
+      if (item.Config) {
+        if (!decoder || item.Config->Codec != config.Codec) {
+          decoder = std::make_unique<VideoDecoder>(item.Config->Codec, Options.Decoder, Options.Log,
+            Options.DecoderThreads);
         }
         // The tile with the decoder's own padding (aligned to 16-64 pixels),
         // no more: a bitstream announcing a larger picture fails unallocated.
-        decoder->LimitPixels(static_cast<std::int64_t>(item.config->tileWidth + 128) * (item.config->tileHeight + 128));
-        config = *item.config;
+        decoder->LimitPixels(static_cast<std::int64_t>(item.Config->TileWidth + 128) * (item.Config->TileHeight + 128));
+        config = *item.Config;
         {
-          std::lock_guard<std::mutex> lock(Mutex_);
-          Config_ = config;
+          std::lock_guard<std::mutex> lock(Mutex);
+          Config = config;
         }
         last.reset();
         waitingForKey = true;
         continue;
       }
       DecodedTile out;
-      out.frameNumber = item.tile.frameNumber;
-      out.config = config;
-      out.server = item.tile.times;
-      out.receivedNs = item.receivedNs;
-      out.bytes = item.bytes;
-      out.keyFrame = item.tile.flags & kKeyFrame;
-      if (item.tile.flags & kUnchanged) {
+      out.FrameNumber = item.Tile.FrameNumber;
+      out.Config = config;
+      out.Server = item.Tile.Times;
+      out.ReceivedNs = item.ReceivedNs;
+      out.Bytes = item.Bytes;
+      out.KeyFrame = item.Tile.Flags & KeyFrame;
+      if (item.Tile.Flags & Unchanged) {
         if (!last) {
           continue;  // nothing to repeat yet
         }
-        ++Unchanged_;
-        out.unchanged = true;
-        out.rgba = last;
-        out.decodedNs = out.displayableNs = NowNs();
+        ++TilesUnchanged;
+        out.Unchanged = true;
+        out.Rgba = last;
+        out.DecodedNs = out.DisplayableNs = NowNs();
       } else {
-        if (waitingForKey && !out.keyFrame) {
+        if (waitingForKey && !out.KeyFrame) {
           continue;  // joined mid-stream or after an error: wait for the IDR
         }
         VideoFrame picture;
         try {
-          picture = decoder->Decode(item.tile.data.data(), item.tile.data.size());
+          picture = decoder->Decode(item.Tile.Data.data(), item.Tile.Data.size());
         } catch (const std::runtime_error& e) {
-          ++Errors_;
+          ++DecodeErrors;
           waitingForKey = true;
           RequestKeyFrame();
           continue;
@@ -244,11 +244,11 @@ void TileStreamClient::DecodeLoop() {
         if (!picture) {
           continue;
         }
-        out.decodedNs = NowNs();
+        out.DecodedNs = NowNs();
         const int w = picture->width, h = picture->height;
         if (!PictureFitsTile(w, h, config)) {
           return End("the server's " + std::to_string(w) + "x" + std::to_string(h) + " picture does not match its " +
-            std::to_string(config.tileWidth) + "x" + std::to_string(config.tileHeight) + " tile");
+            std::to_string(config.TileWidth) + "x" + std::to_string(config.TileHeight) + " tile");
         }
         // A buffer no one holds any more (the display queue and the
         // application release theirs): no new pages for each 1080p frame.
@@ -265,30 +265,30 @@ void TileStreamClient::DecodeLoop() {
             pool.push_back(rgba);
           }
         }
-        rgba->resize(static_cast<std::size_t>(config.tileWidth) * config.tileHeight * 4);
-        if (static_cast<std::uint32_t>(w) == config.tileWidth && static_cast<std::uint32_t>(h) == config.tileHeight) {
+        rgba->resize(static_cast<std::size_t>(config.TileWidth) * config.TileHeight * 4);
+        if (static_cast<std::uint32_t>(w) == config.TileWidth && static_cast<std::uint32_t>(h) == config.TileHeight) {
           decoder->ToRgba(*picture, rgba->data(), w * 4);
         } else {
           // Odd tile sizes travel padded to even: crop.
           padded.resize(static_cast<std::size_t>(w) * h * 4);
           decoder->ToRgba(*picture, padded.data(), w * 4);
-          const std::size_t row = static_cast<std::size_t>(std::min<std::uint32_t>(config.tileWidth, w)) * 4;
-          for (std::uint32_t j = 0; j < config.tileHeight && static_cast<int>(j) < h; ++j) {
-            std::memcpy(rgba->data() + j * config.tileWidth * 4, padded.data() + static_cast<std::size_t>(j) * w * 4, row);
+          const std::size_t row = static_cast<std::size_t>(std::min<std::uint32_t>(config.TileWidth, w)) * 4;
+          for (std::uint32_t j = 0; j < config.TileHeight && static_cast<int>(j) < h; ++j) {
+            std::memcpy(rgba->data() + j * config.TileWidth * 4, padded.data() + static_cast<std::size_t>(j) * w * 4, row);
           }
         }
-        out.rgba = last = std::move(rgba);
-        out.displayableNs = NowNs();
-        ++Decoded_;
-        Statistics_.Add("client.decode", Ms(item.receivedNs, out.decodedNs));
-        Statistics_.Add("client.to_rgba", Ms(out.decodedNs, out.displayableNs));
-        Statistics_.Add("server.convert", Ms(out.server.grabbed, out.server.converted));
-        Statistics_.Add("server.encode", Ms(out.server.converted, out.server.encoded));
-        Statistics_.Add("server.queue_send", Ms(out.server.encoded, out.server.sent));
-        Statistics_.Add("network", Ms(out.server.sent, item.receivedNs));
-        Statistics_.Add("grab_to_displayable", Ms(out.server.grabbed, out.displayableNs));
+        out.Rgba = last = std::move(rgba);
+        out.DisplayableNs = NowNs();
+        ++TilesDecoded;
+        Statistics.Add("client.decode", Ms(item.ReceivedNs, out.DecodedNs));
+        Statistics.Add("client.to_rgba", Ms(out.DecodedNs, out.DisplayableNs));
+        Statistics.Add("server.convert", Ms(out.Server.Grabbed, out.Server.Converted));
+        Statistics.Add("server.encode", Ms(out.Server.Converted, out.Server.Encoded));
+        Statistics.Add("server.queue_send", Ms(out.Server.Encoded, out.Server.Sent));
+        Statistics.Add("network", Ms(out.Server.Sent, item.ReceivedNs));
+        Statistics.Add("grab_to_displayable", Ms(out.Server.Grabbed, out.DisplayableNs));
       }
-      ToDisplay_.Offer(std::move(out));
+      ToDisplay.Offer(std::move(out));
     }
   } catch (const std::exception& e) {
     End(std::string("decoding failed: ") + e.what());

@@ -20,49 +20,49 @@
 namespace raysuite::video {
 
 struct StreamClientOptions {
-  std::string host = "127.0.0.1";
-  int port = 0;
-  std::string token;
-  std::string clientName = "raysuite-video-client";
-  std::string decoder;  // empty: NVDEC if it opens, else FFmpeg's
-  int decoderThreads = 0;
-  std::size_t queueFrames = 2;
-  std::size_t frameLimit = 64u << 20;
+  std::string Host = "127.0.0.1";
+  int Port = 0;
+  std::string Token;
+  std::string ClientName = "raysuite-video-client";
+  std::string Decoder;  // empty: NVDEC if it opens, else FFmpeg's
+  int DecoderThreads = 0;
+  std::size_t QueueFrames = 2;
+  std::size_t FrameLimit = 64u << 20;
   /// The largest view (pixels) a server may announce: larger ones end the
   /// stream before anything of that size is allocated.
-  std::uint64_t maximumViewPixels = 8192ull * 8192;
-  std::chrono::milliseconds connectTimeout{5000};
-  std::function<void(const std::string&)> log;
+  std::uint64_t MaximumViewPixels = 8192ull * 8192;
+  std::chrono::milliseconds ConnectTimeout{5000};
+  std::function<void(const std::string&)> Log;
 };
 
 struct DecodedTile {
-  std::uint64_t frameNumber = 0;
-  ConfigMessage config;  // where the tile sits in the view
-  bool unchanged = false;
-  bool keyFrame = false;
-  /// tileWidth x tileHeight x 4, top row first; shared with the previous
+  std::uint64_t FrameNumber = 0;
+  ConfigMessage Config;  // where the tile sits in the view
+  bool Unchanged = false;
+  bool KeyFrame = false;
+  /// TileWidth x TileHeight x 4, top row first; shared with the previous
   /// tile when unchanged.
-  std::shared_ptr<const std::vector<std::uint8_t>> rgba;
-  ServerStageTimes server;
-  std::int64_t receivedNs = 0, decodedNs = 0, displayableNs = 0;
-  std::size_t bytes = 0;
+  std::shared_ptr<const std::vector<std::uint8_t>> Rgba;
+  ServerStageTimes Server;
+  std::int64_t ReceivedNs = 0, DecodedNs = 0, DisplayableNs = 0;
+  std::size_t Bytes = 0;
 };
 
 struct ClientCounters {
-  std::uint64_t tilesReceived = 0;
-  std::uint64_t tilesDecoded = 0;
-  std::uint64_t tilesUnchanged = 0;
-  std::uint64_t tilesDropped = 0;  // decoded, never taken by the application
-  std::uint64_t bytesReceived = 0;
-  std::uint64_t decodeErrors = 0;
+  std::uint64_t TilesReceived = 0;
+  std::uint64_t TilesDecoded = 0;
+  std::uint64_t TilesUnchanged = 0;
+  std::uint64_t TilesDropped = 0;  // decoded, never taken by the application
+  std::uint64_t BytesReceived = 0;
+  std::uint64_t DecodeErrors = 0;
 
   ClientCounters& operator+=(const ClientCounters& other) {
-    tilesReceived += other.tilesReceived;
-    tilesDecoded += other.tilesDecoded;
-    tilesUnchanged += other.tilesUnchanged;
-    tilesDropped += other.tilesDropped;
-    bytesReceived += other.bytesReceived;
-    decodeErrors += other.decodeErrors;
+    TilesReceived += other.TilesReceived;
+    TilesDecoded += other.TilesDecoded;
+    TilesUnchanged += other.TilesUnchanged;
+    TilesDropped += other.TilesDropped;
+    BytesReceived += other.BytesReceived;
+    DecodeErrors += other.DecodeErrors;
     return *this;
   }
 };
@@ -78,17 +78,17 @@ public:
 
   /// The stream's configuration (tile geometry, encoder); valid once the
   /// first tile arrived.
-  ConfigMessage Config() const;
+  ConfigMessage GetConfig() const;
   /// The next decoded tile within `timeout`; empty on timeout or after the
-  /// connection ended (see Connected / CloseReason).
+  /// connection ended (see Connected / GetCloseReason).
   std::optional<DecodedTile> Next(std::chrono::milliseconds timeout);
   void SendInput(const InputEventMessage& event);
   void RequestKeyFrame();
   void SendStats(const StatsMessage& stats);
-  bool Connected() const { return !Ended_; }
-  std::string CloseReason() const;
+  bool Connected() const { return !Ended; }
+  std::string GetCloseReason() const;
   ClientCounters Counters() const;
-  StageStatistics& Statistics() { return Statistics_; }
+  StageStatistics& GetStatistics() { return Statistics; }
   /// Called on the receive thread with every tile as it arrived (e.g. to
   /// write the raw bitstream to a file).
   void SetBitstreamSink(std::function<void(const TileFrameMessage&)> sink);
@@ -102,19 +102,19 @@ private:
   std::string CheckConfig(const ConfigMessage& config) const;
   void End(const std::string& reason);
 
-  StreamClientOptions Options_;
-  std::unique_ptr<TcpTransport> Transport_;
-  mutable std::mutex Mutex_;
-  ConfigMessage Config_;
-  std::string CloseReason_;
-  std::function<void(const TileFrameMessage&)> Sink_;
-  std::mutex SendMutex_;
-  DropOldestQueue<std::shared_ptr<Received>> ToDecode_;
-  DropOldestQueue<DecodedTile> ToDisplay_;
-  std::atomic<bool> Ended_{false};
-  std::atomic<std::uint64_t> Received_{0}, Decoded_{0}, Unchanged_{0}, Bytes_{0}, Errors_{0};
-  StageStatistics Statistics_;
-  std::thread Receiver_, Decoder_;
+  StreamClientOptions Options;
+  std::unique_ptr<TcpTransport> Transport;
+  mutable std::mutex Mutex;
+  ConfigMessage Config;
+  std::string CloseReason;
+  std::function<void(const TileFrameMessage&)> Sink;
+  std::mutex SendMutex;
+  DropOldestQueue<std::shared_ptr<Received>> ToDecode;
+  DropOldestQueue<DecodedTile> ToDisplay;
+  std::atomic<bool> Ended{false};
+  std::atomic<std::uint64_t> TilesReceived{0}, TilesDecoded{0}, TilesUnchanged{0}, BytesReceived{0}, DecodeErrors{0};
+  StageStatistics Statistics;
+  std::thread Receiver, Decoder;
 };
 
 }  // namespace raysuite::video

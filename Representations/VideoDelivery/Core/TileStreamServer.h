@@ -25,48 +25,48 @@
 namespace raysuite::video {
 
 struct TileRect {
-  int x = 0, y = 0, width = 0, height = 0;  // width 0: the whole view
+  int X = 0, Y = 0, Width = 0, Height = 0;  // width 0: the whole view
 };
 
 struct StreamServerOptions {
-  std::string address = "127.0.0.1";
-  int port = 0;  // 0: any free port (see Port())
+  std::string Address = "127.0.0.1";
+  int Port = 0;  // 0: any free port (see GetPort())
   /// Required of every client when non-empty; mandatory off loopback. The
   /// entry points (stream_view, VideoStreamServer, the test server) fill it
   /// with GenerateToken() unless the user opts out on loopback.
-  std::string token;
-  EncoderSettings encoder;  // width/height come from the tile
-  TileRect tile;
-  int tileIndex = 0, tileCount = 1;
-  std::size_t queueFrames = 2;
-  std::size_t frameLimit = 64u << 20;
-  std::chrono::milliseconds sendTimeout{30000};
+  std::string Token;
+  EncoderSettings Encoder;  // width/height come from the tile
+  TileRect Tile;
+  int TileIndex = 0, TileCount = 1;
+  std::size_t QueueFrames = 2;
+  std::size_t FrameLimit = 64u << 20;
+  std::chrono::milliseconds SendTimeout{30000};
   /// One deadline for a client's whole handshake (a browser's HTTP request
   /// header, then the Hello), however slowly its bytes trickle.
-  std::chrono::milliseconds handshakeTimeout{5000};
+  std::chrono::milliseconds HandshakeTimeout{5000};
   /// Connections not yet past their Hello (each holds a thread); more are
   /// closed at once.
-  int maximumPendingHandshakes = 16;
+  int MaximumPendingHandshakes = 16;
   /// Clients streaming at once (each holds four threads and an encoder).
-  int maximumClients = 64;
+  int MaximumClients = 64;
   /// Names besides the bound address (and loopback names on a loopback
   /// bind) that browsers may use in Host and Origin: a proxy, an FQDN.
-  std::vector<std::string> allowedHosts;
-  NetworkDelaySettings delay;
+  std::vector<std::string> AllowedHosts;
+  NetworkDelaySettings Delay;
   /// Folder with the browser page (index.html, ...); empty: no web clients.
-  std::string webRoot;
+  std::string WebRoot;
   /// Connections coming and going, refused clients.
-  std::function<void(const std::string&)> log;
+  std::function<void(const std::string&)> Log;
   /// Problems an operator should see: a hardware encoder that did not open.
-  std::function<void(const std::string&)> warn;
+  std::function<void(const std::string&)> Warn;
 };
 
 /// The connections' counters summed (those gone and those open), and the server's own.
 struct ServerCounters : ConnectionCounters {
-  std::uint64_t framesGrabbed = 0;
-  std::uint64_t connectionsAccepted = 0;
-  std::uint64_t connectionsRefused = 0;
-  int clients = 0;
+  std::uint64_t FramesGrabbed = 0;
+  std::uint64_t ConnectionsAccepted = 0;
+  std::uint64_t ConnectionsRefused = 0;
+  int Clients = 0;
 };
 
 class TileStreamServer {
@@ -76,7 +76,7 @@ public:
   TileStreamServer(const TileStreamServer&) = delete;
   TileStreamServer& operator=(const TileStreamServer&) = delete;
 
-  int Port() const { return Port_; }
+  int GetPort() const { return Port; }
 
   /// Grabs this server's tile out of a whole rendered view (packed RGBA, top
   /// row first), converted to I420 on the caller's thread (0.4 ms at
@@ -94,13 +94,13 @@ public:
   /// Waits up to `timeout` for at least `count` clients.
   bool WaitForClients(int count, std::chrono::milliseconds timeout);
   ServerCounters Counters() const;
-  StageStatistics& Statistics() { return Statistics_; }
+  StageStatistics& GetStatistics() { return Statistics; }
   /// The encoder the newest client's pipeline opened ("" before any frame).
   std::string EncoderName() const;
   void SetTile(const TileRect& tile);
 
 private:
-  // PushFrame's and PushTile's grab: `given` null takes Options_.tile out of a whole view.
+  // PushFrame's and PushTile's grab: `given` null takes Options.Tile out of a whole view.
   void Push(const std::uint8_t* rgba, int viewWidth, int viewHeight, int rowStride, std::uint64_t frameNumber,
     const TileRect* given);
   void AcceptLoop();
@@ -112,33 +112,33 @@ private:
   void Admit(std::unique_ptr<StreamTransport> transport, const HelloMessage& hello);
   void Log(const std::string& text) const;
 
-  StreamServerOptions Options_;
-  TcpSocket Listener_;
-  int Port_ = 0;
-  std::unique_ptr<OriginPolicy> Policy_;
-  RefusalLog Refusals_;
-  std::atomic<bool> Stopping_{false};
-  std::thread Acceptor_;
+  StreamServerOptions Options;
+  TcpSocket Listener;
+  int Port = 0;
+  std::unique_ptr<OriginPolicy> Policy;
+  RefusalLog Refusals;
+  std::atomic<bool> Stopping{false};
+  std::thread Acceptor;
 
-  mutable std::mutex Mutex_;
-  std::vector<std::unique_ptr<ServerConnection>> Connections_;
+  mutable std::mutex Mutex;
+  std::vector<std::unique_ptr<ServerConnection>> Connections;
   struct PendingHandshake {
-    std::thread thread;
-    std::shared_ptr<std::atomic<bool>> done;
+    std::thread Thread;
+    std::shared_ptr<std::atomic<bool>> Done;
   };
-  std::vector<PendingHandshake> Handshakes_;
-  int Admitting_ = 0;  // clients past their Hello, not yet in Connections_
-  ConnectionCounters Closed_;  // totals of connections already gone
-  ServerCounters Totals_;
-  std::vector<InputEventMessage> Events_;
-  std::condition_variable ClientsChanged_;
+  std::vector<PendingHandshake> Handshakes;
+  int Admitting = 0;  // clients past their Hello, not yet in Connections
+  ConnectionCounters Closed;  // totals of connections already gone
+  ServerCounters Totals;
+  std::vector<InputEventMessage> Events;
+  std::condition_variable ClientsChanged;
 
-  std::mutex GrabMutex_;
-  std::unique_ptr<PixelConverter> Converter_;
-  std::shared_ptr<GrabbedTile> Previous_;
-  std::vector<std::shared_ptr<GrabbedTile>> Pool_;
-  std::uint64_t ContentVersion_ = 0;
-  StageStatistics Statistics_;
+  std::mutex GrabMutex;
+  std::unique_ptr<PixelConverter> Converter;
+  std::shared_ptr<GrabbedTile> Previous;
+  std::vector<std::shared_ptr<GrabbedTile>> Pool;
+  std::uint64_t ContentVersion = 0;
+  StageStatistics Statistics;
 };
 
 /// True for 127.0.0.0/8, ::1 and "localhost".

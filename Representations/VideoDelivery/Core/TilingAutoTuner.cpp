@@ -19,30 +19,30 @@ std::vector<int> Split(int total, int parts) {
 }  // namespace
 
 TilingAutoTuner::TilingAutoTuner(int width, int height, int rows, int columns, int minimumSize)
-  : MinimumSize_(std::max(1, minimumSize)) {
-  if (rows < 1 || columns < 1 || width < columns * MinimumSize_ || height < rows * MinimumSize_) {
+  : MinimumSize(std::max(1, minimumSize)) {
+  if (rows < 1 || columns < 1 || width < columns * MinimumSize || height < rows * MinimumSize) {
     throw std::invalid_argument("tiling: " + std::to_string(rows) + "x" + std::to_string(columns) +
       " tiles do not fit " + std::to_string(width) + "x" + std::to_string(height));
   }
-  Current_.rowHeights = Split(height, rows);
-  Current_.columnWidths.assign(static_cast<std::size_t>(rows), Split(width, columns));
+  Current.RowHeights = Split(height, rows);
+  Current.ColumnWidths.assign(static_cast<std::size_t>(rows), Split(width, columns));
 }
 
 std::vector<TileRect> TilingAutoTuner::TilesOf(const Tiling& tiling) {
   std::vector<TileRect> tiles;
   int y = 0;
-  for (std::size_t r = 0; r < tiling.rowHeights.size(); ++r) {
+  for (std::size_t r = 0; r < tiling.RowHeights.size(); ++r) {
     int x = 0;
-    for (int w : tiling.columnWidths[r]) {
-      tiles.push_back(TileRect{x, y, w, tiling.rowHeights[r]});
+    for (int w : tiling.ColumnWidths[r]) {
+      tiles.push_back(TileRect{x, y, w, tiling.RowHeights[r]});
       x += w;
     }
-    y += tiling.rowHeights[r];
+    y += tiling.RowHeights[r];
   }
   return tiles;
 }
 
-std::vector<TileRect> TilingAutoTuner::Tiles() const { return TilesOf(Current_); }
+std::vector<TileRect> TilingAutoTuner::Tiles() const { return TilesOf(Current); }
 
 bool TilingAutoTuner::Shift(std::vector<int>& sizes, const std::vector<double>& seconds) const {
   const auto slow = static_cast<std::size_t>(std::max_element(seconds.begin(), seconds.end()) - seconds.begin());
@@ -54,7 +54,7 @@ bool TilingAutoTuner::Shift(std::vector<int>& sizes, const std::vector<double>& 
   // slow part's cost is spread evenly over it.
   const double share = 0.5 * (seconds[slow] - seconds[fast]) / seconds[slow];
   int move = static_cast<int>(std::lround(share * sizes[slow]));
-  move = std::min(move, sizes[slow] - MinimumSize_);
+  move = std::min(move, sizes[slow] - MinimumSize);
   if (move < 1) {
     return false;
   }
@@ -64,54 +64,54 @@ bool TilingAutoTuner::Shift(std::vector<int>& sizes, const std::vector<double>& 
 }
 
 void TilingAutoTuner::FinishPhase() {
-  Current_ = Best_;
-  Seen_.clear();
-  BestSeconds_ = -1;
-  ++Phase_;
+  Current = Best;
+  Seen.clear();
+  BestSeconds = -1;
+  ++Phase;
 }
 
 bool TilingAutoTuner::Update(const std::vector<double>& tileSeconds) {
-  if (Phase_ == 2) {
+  if (Phase == 2) {
     return false;
   }
   const std::vector<TileRect> tiles = Tiles();
   if (tileSeconds.size() != tiles.size()) {
     throw std::invalid_argument("tiling: one time per tile expected");
   }
-  ++Iterations_;
+  ++Iterations;
   const double slowest = *std::max_element(tileSeconds.begin(), tileSeconds.end());
-  if (BestSeconds_ < 0 || slowest < BestSeconds_) {
-    BestSeconds_ = slowest;
-    Best_ = Current_;
+  if (BestSeconds < 0 || slowest < BestSeconds) {
+    BestSeconds = slowest;
+    Best = Current;
   }
-  Seen_.insert(Current_);
-  Tiling next = Current_;
+  Seen.insert(Current);
+  Tiling next = Current;
   bool moved = false;
-  if (Phase_ == 0) {
+  if (Phase == 0) {
     // A row's time: the work of its tiles together (phase 2 spreads it).
-    std::vector<double> rows(Current_.rowHeights.size(), 0.0);
+    std::vector<double> rows(Current.RowHeights.size(), 0.0);
     std::size_t t = 0;
     for (std::size_t r = 0; r < rows.size(); ++r) {
-      for (std::size_t c = 0; c < Current_.columnWidths[r].size(); ++c) {
+      for (std::size_t c = 0; c < Current.ColumnWidths[r].size(); ++c) {
         rows[r] += tileSeconds[t++];
       }
     }
-    moved = Shift(next.rowHeights, rows);
+    moved = Shift(next.RowHeights, rows);
   } else {
     std::size_t t = 0;
-    for (std::size_t r = 0; r < next.rowHeights.size(); ++r) {
-      const std::size_t n = next.columnWidths[r].size();
+    for (std::size_t r = 0; r < next.RowHeights.size(); ++r) {
+      const std::size_t n = next.ColumnWidths[r].size();
       std::vector<double> row(tileSeconds.begin() + static_cast<std::ptrdiff_t>(t),
         tileSeconds.begin() + static_cast<std::ptrdiff_t>(t + n));
-      moved = Shift(next.columnWidths[r], row) || moved;
+      moved = Shift(next.ColumnWidths[r], row) || moved;
       t += n;
     }
   }
-  if (!moved || Seen_.count(next)) {
+  if (!moved || Seen.count(next)) {
     FinishPhase();  // converged, or a cycle: keep the best of what was seen
-    return Phase_ < 2;
+    return Phase < 2;
   }
-  Current_ = next;
+  Current = next;
   return true;
 }
 

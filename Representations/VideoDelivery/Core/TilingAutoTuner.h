@@ -14,13 +14,13 @@
 namespace raysuite::video {
 
 struct Tiling {
-  std::vector<int> rowHeights;                 // top to bottom, sum = height
-  std::vector<std::vector<int>> columnWidths;  // per row, left to right, sum = width
+  std::vector<int> RowHeights;                 // top to bottom, sum = height
+  std::vector<std::vector<int>> ColumnWidths;  // per row, left to right, sum = width
   bool operator<(const Tiling& other) const {
-    return std::tie(rowHeights, columnWidths) < std::tie(other.rowHeights, other.columnWidths);
+    return std::tie(RowHeights, ColumnWidths) < std::tie(other.RowHeights, other.ColumnWidths);
   }
   bool operator==(const Tiling& other) const {
-    return rowHeights == other.rowHeights && columnWidths == other.columnWidths;
+    return RowHeights == other.RowHeights && ColumnWidths == other.ColumnWidths;
   }
 };
 
@@ -35,9 +35,9 @@ public:
   /// next tiling. Returns false once both phases have converged (Tiles()
   /// is then the best tiling found).
   bool Update(const std::vector<double>& tileSeconds);
-  bool Converged() const { return Phase_ == 2; }
-  const Tiling& Current() const { return Current_; }
-  int Iterations() const { return Iterations_; }
+  bool Converged() const { return Phase == 2; }
+  const Tiling& GetCurrent() const { return Current; }
+  int GetIterations() const { return Iterations; }
 
 private:
   static std::vector<TileRect> TilesOf(const Tiling& tiling);
@@ -45,13 +45,13 @@ private:
   bool Shift(std::vector<int>& sizes, const std::vector<double>& seconds) const;
   void FinishPhase();
 
-  int MinimumSize_;
-  Tiling Current_;
-  int Phase_ = 0;  // 0 rows, 1 columns, 2 done
-  int Iterations_ = 0;
-  std::set<Tiling> Seen_;
-  Tiling Best_;
-  double BestSeconds_ = -1;
+  int MinimumSize;
+  Tiling Current;
+  int Phase = 0;  // 0 rows, 1 columns, 2 done
+  int Iterations = 0;
+  std::set<Tiling> Seen;
+  Tiling Best;
+  double BestSeconds = -1;
 };
 
 }  // namespace raysuite::video

@@ -15,23 +15,23 @@ Codec ParseCodec(const std::string& name);
 /// What a stream is encoded with. The defaults are the low-latency ones the
 /// thesis (6.5) and every remote-visualization peer use.
 struct EncoderSettings {
-  Codec codec = Codec::H264;
-  int width = 0;
-  int height = 0;
+  video::Codec Codec = video::Codec::H264;
+  int Width = 0;
+  int Height = 0;
   /// Target of the constant-bitrate rate control, bits per second.
-  std::int64_t bitRate = 16'000'000;
+  std::int64_t BitRate = 16'000'000;
   /// Nominal frame rate: the VBV holds one frame at this rate.
-  int frameRate = 60;
+  int FrameRate = 60;
   /// Software encoder preset (x264/x265 names; NVENC maps it to p1..p7).
-  std::string preset = "ultrafast";
+  std::string Preset = "ultrafast";
   /// Encoder threads (slice threads); 0 = one per core.
-  int threads = 0;
+  int Threads = 0;
   /// Encoder by FFmpeg name ("libx264", "h264_nvenc", ...); empty = the first
   /// that opens in the order of EncoderCandidates. RAYSUITE_VIDEO_ENCODER
   /// overrides an empty value.
-  std::string encoder;
+  std::string Encoder;
   /// Converter threads for RGBA -> YUV; 0 = one per core.
-  int conversionThreads = 0;
+  int ConversionThreads = 0;
 };
 
 }  // namespace raysuite::video

@@ -21,12 +21,12 @@ class VideoDecoder {
 public:
   using Warning = std::function<void(const std::string&)>;
   /// `decoder` empty: the first of DecoderCandidates that opens.
-  explicit VideoDecoder(Codec codec, const std::string& decoder = {}, Warning warn = {}, int threads = 0);
+  explicit VideoDecoder(video::Codec codec, const std::string& decoder = {}, Warning warn = {}, int threads = 0);
   ~VideoDecoder();
   VideoDecoder(const VideoDecoder&) = delete;
   VideoDecoder& operator=(const VideoDecoder&) = delete;
 
-  const std::string& DecoderName() const { return Name_; }
+  const std::string& DecoderName() const { return Name; }
   /// Pictures larger than this (as the bitstream announces them) fail to
   /// decode instead of being allocated.
   void LimitPixels(std::int64_t pixels);
@@ -42,12 +42,12 @@ public:
 private:
   bool Open(const std::string& name, std::string& reason);
 
-  Codec Codec_;
-  int Threads_;
-  std::string Name_;
-  AVCodecContext* Context_ = nullptr;
-  AVPacket* Packet_ = nullptr;
-  std::unique_ptr<PixelConverter> ToRgba_;
+  video::Codec Codec;
+  int Threads;
+  std::string Name;
+  AVCodecContext* Context = nullptr;
+  AVPacket* Packet = nullptr;
+  std::unique_ptr<PixelConverter> RgbaConverter;
 };
 
 }  // namespace raysuite::video

@@ -18,7 +18,7 @@ namespace raysuite::video {
 namespace {
 
 // A GOP no stream reaches: IDRs come only on request (new client, loss).
-constexpr int kInfiniteGop = 1 << 30;
+constexpr int InfiniteGop = 1 << 30;
 
 bool StartsWith(const std::string& text, const char* prefix) { return text.rfind(prefix, 0) == 0; }
 
@@ -33,21 +33,21 @@ const char* NvencPreset(const std::string& preset) {
 
 }  // namespace
 
-VideoEncoder::VideoEncoder(const EncoderSettings& settings, Warning warn) : Settings_(settings) {
-  if (settings.width <= 0 || settings.height <= 0 || settings.width % 2 || settings.height % 2) {
+VideoEncoder::VideoEncoder(const EncoderSettings& settings, Warning warn) : Settings(settings) {
+  if (settings.Width <= 0 || settings.Height <= 0 || settings.Width % 2 || settings.Height % 2) {
     throw std::invalid_argument("video encoder: frame size must be even and positive, got " +
-      std::to_string(settings.width) + "x" + std::to_string(settings.height));
+      std::to_string(settings.Width) + "x" + std::to_string(settings.Height));
   }
-  if (settings.bitRate <= 0 || settings.frameRate <= 0) {
+  if (settings.BitRate <= 0 || settings.FrameRate <= 0) {
     throw std::invalid_argument("video encoder: bit rate and frame rate must be positive");
   }
   QuietLibavLogOnce();
-  Packet_ = av_packet_alloc();
-  if (!Packet_) {
+  Packet = av_packet_alloc();
+  if (!Packet) {
     throw std::bad_alloc();
   }
   try {
-    Name_ = SelectFirstThatOpens(EncoderCandidates(settings.codec, settings.encoder),
+    Name = SelectFirstThatOpens(EncoderCandidates(settings.Codec, settings.Encoder),
       [this](const std::string& name, std::string& reason) { return Open(name, reason); },
       [&warn](const std::string& name, const std::string& reason) {
         if (warn) {
@@ -55,21 +55,21 @@ VideoEncoder::VideoEncoder(const EncoderSettings& settings, Warning warn) : Sett
         }
       });
   } catch (...) {
-    av_packet_free(&Packet_);
+    av_packet_free(&Packet);
     throw;
   }
 }
 
 VideoEncoder::~VideoEncoder() {
   Close();
-  av_packet_free(&Packet_);
+  av_packet_free(&Packet);
 }
 
-bool VideoEncoder::IsHardware() const { return !StartsWith(Name_, "lib"); }
+bool VideoEncoder::IsHardware() const { return !StartsWith(Name, "lib"); }
 
 void VideoEncoder::Close() {
-  avcodec_free_context(&Context_);
-  av_buffer_unref(&Device_);
+  avcodec_free_context(&Context);
+  av_buffer_unref(&Device);
 }
 
 bool VideoEncoder::Open(const std::string& name, std::string& reason) {
@@ -79,43 +79,43 @@ bool VideoEncoder::Open(const std::string& name, std::string& reason) {
     return false;
   }
   Close();
-  Context_ = avcodec_alloc_context3(codec);
-  if (!Context_) {
+  Context = avcodec_alloc_context3(codec);
+  if (!Context) {
     throw std::bad_alloc();
   }
-  const EncoderSettings& s = Settings_;
-  AVCodecContext& c = *Context_;
-  c.width = s.width;
-  c.height = s.height;
-  c.time_base = AVRational{1, s.frameRate};
-  c.framerate = AVRational{s.frameRate, 1};
-  c.bit_rate = s.bitRate;
-  c.rc_max_rate = s.bitRate;
+  const EncoderSettings& s = Settings;
+  AVCodecContext& c = *Context;
+  c.width = s.Width;
+  c.height = s.Height;
+  c.time_base = AVRational{1, s.FrameRate};
+  c.framerate = AVRational{s.FrameRate, 1};
+  c.bit_rate = s.BitRate;
+  c.rc_max_rate = s.BitRate;
   // A VBV of one frame: a frame never waits behind the previous one's bits.
-  c.rc_buffer_size = static_cast<int>(std::max<std::int64_t>(s.bitRate / s.frameRate, 1));
+  c.rc_buffer_size = static_cast<int>(std::max<std::int64_t>(s.BitRate / s.FrameRate, 1));
   c.max_b_frames = 0;
-  c.gop_size = kInfiniteGop;
+  c.gop_size = InfiniteGop;
   c.thread_type = FF_THREAD_SLICE;
-  c.thread_count = s.threads > 0 ? s.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  c.thread_count = s.Threads > 0 ? s.Threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   c.pix_fmt = AV_PIX_FMT_YUV420P;
   c.color_range = AVCOL_RANGE_MPEG;
   c.colorspace = AVCOL_SPC_BT470BG;
 
   AVDictionary* raw = nullptr;
-  const bool hevc = s.codec == Codec::HEVC;
+  const bool hevc = s.Codec == Codec::HEVC;
   if (name == "libx264") {
-    av_dict_set(&raw, "preset", s.preset.c_str(), 0);
+    av_dict_set(&raw, "preset", s.Preset.c_str(), 0);
     av_dict_set(&raw, "tune", "zerolatency", 0);
     av_dict_set(&raw, "forced-idr", "1", 0);
     av_dict_set(&raw, "x264-params", "scenecut=0:rc-lookahead=0:sync-lookahead=0:bframes=0:sliced-threads=1", 0);
   } else if (name == "libx265") {
-    av_dict_set(&raw, "preset", s.preset.c_str(), 0);
+    av_dict_set(&raw, "preset", s.Preset.c_str(), 0);
     av_dict_set(&raw, "tune", "zerolatency", 0);
     av_dict_set(&raw, "forced-idr", "1", 0);
     av_dict_set(&raw, "x265-params",
       "log-level=error:keyint=-1:scenecut=0:rc-lookahead=0:bframes=0:frame-threads=1:repeat-headers=1", 0);
   } else if (StartsWith(name, hevc ? "hevc_nvenc" : "h264_nvenc")) {
-    av_dict_set(&raw, "preset", NvencPreset(s.preset), 0);
+    av_dict_set(&raw, "preset", NvencPreset(s.Preset), 0);
     av_dict_set(&raw, "tune", "ull", 0);
     av_dict_set(&raw, "rc", "cbr", 0);
     av_dict_set(&raw, "zerolatency", "1", 0);
@@ -123,22 +123,22 @@ bool VideoEncoder::Open(const std::string& name, std::string& reason) {
     av_dict_set(&raw, "forced-idr", "1", 0);
   } else if (name.find("_vaapi") != std::string::npos || name.find("_qsv") != std::string::npos) {
     const bool vaapi = name.find("_vaapi") != std::string::npos;
-    int status = av_hwdevice_ctx_create(&Device_, vaapi ? AV_HWDEVICE_TYPE_VAAPI : AV_HWDEVICE_TYPE_QSV,
+    int status = av_hwdevice_ctx_create(&Device, vaapi ? AV_HWDEVICE_TYPE_VAAPI : AV_HWDEVICE_TYPE_QSV,
       nullptr, nullptr, 0);
     if (status < 0) {
       av_dict_free(&raw);
       reason = std::string("no ") + (vaapi ? "VAAPI" : "QSV") + " device: " + LibavErrorText(status);
       return false;
     }
-    AVBufferRef* frames = av_hwframe_ctx_alloc(Device_);
+    AVBufferRef* frames = av_hwframe_ctx_alloc(Device);
     if (!frames) {
       throw std::bad_alloc();
     }
     auto* framesContext = reinterpret_cast<AVHWFramesContext*>(frames->data);
     framesContext->format = vaapi ? AV_PIX_FMT_VAAPI : AV_PIX_FMT_QSV;
     framesContext->sw_format = AV_PIX_FMT_NV12;
-    framesContext->width = s.width;
-    framesContext->height = s.height;
+    framesContext->width = s.Width;
+    framesContext->height = s.Height;
     framesContext->initial_pool_size = 4;
     status = av_hwframe_ctx_init(frames);
     if (status < 0) {
@@ -158,19 +158,19 @@ bool VideoEncoder::Open(const std::string& name, std::string& reason) {
       av_dict_set(&raw, "forced_idr", "1", 0);
     }
   }
-  int status = avcodec_open2(Context_, codec, &raw);
+  int status = avcodec_open2(Context, codec, &raw);
   av_dict_free(&raw);  // options the encoder did not take
   if (status < 0) {
     reason = LibavErrorText(status);
     Close();
     return false;
   }
-  InputFormat_ = Device_ ? AV_PIX_FMT_NV12 : AV_PIX_FMT_YUV420P;
+  InputFormat = Device ? AV_PIX_FMT_NV12 : AV_PIX_FMT_YUV420P;
   return true;
 }
 
 EncodedFrame VideoEncoder::Encode(const AVFrame& frame, bool idr) {
-  if (frame.width != Settings_.width || frame.height != Settings_.height || frame.format != InputFormat_) {
+  if (frame.width != Settings.Width || frame.height != Settings.Height || frame.format != InputFormat) {
     throw std::invalid_argument("video encoder: frame does not match the stream's size or pixel format");
   }
   VideoFrame input(av_frame_alloc());
@@ -178,8 +178,8 @@ EncodedFrame VideoEncoder::Encode(const AVFrame& frame, bool idr) {
     throw std::bad_alloc();
   }
   int status = 0;
-  if (Context_->hw_frames_ctx) {
-    status = av_hwframe_get_buffer(Context_->hw_frames_ctx, input.get(), 0);
+  if (Context->hw_frames_ctx) {
+    status = av_hwframe_get_buffer(Context->hw_frames_ctx, input.get(), 0);
     if (status >= 0) {
       status = av_hwframe_transfer_data(input.get(), &frame, 0);
     }
@@ -189,21 +189,21 @@ EncodedFrame VideoEncoder::Encode(const AVFrame& frame, bool idr) {
   if (status < 0) {
     throw std::runtime_error("video encoder: cannot take the frame: " + LibavErrorText(status));
   }
-  input->pts = Count_;
+  input->pts = Count;
   input->pict_type = idr ? AV_PICTURE_TYPE_I : AV_PICTURE_TYPE_NONE;
-  status = avcodec_send_frame(Context_, input.get());
+  status = avcodec_send_frame(Context, input.get());
   if (status < 0) {
-    throw std::runtime_error(Name_ + " refused a frame: " + LibavErrorText(status));
+    throw std::runtime_error(Name + " refused a frame: " + LibavErrorText(status));
   }
   EncodedFrame out;
-  out.index = Count_++;
-  while ((status = avcodec_receive_packet(Context_, Packet_)) >= 0) {
-    out.data.insert(out.data.end(), Packet_->data, Packet_->data + Packet_->size);
-    out.keyFrame = out.keyFrame || (Packet_->flags & AV_PKT_FLAG_KEY);
-    av_packet_unref(Packet_);
+  out.Index = Count++;
+  while ((status = avcodec_receive_packet(Context, Packet)) >= 0) {
+    out.Data.insert(out.Data.end(), Packet->data, Packet->data + Packet->size);
+    out.KeyFrame = out.KeyFrame || (Packet->flags & AV_PKT_FLAG_KEY);
+    av_packet_unref(Packet);
   }
   if (status != AVERROR(EAGAIN) && status != AVERROR_EOF) {
-    throw std::runtime_error(Name_ + " failed: " + LibavErrorText(status));
+    throw std::runtime_error(Name + " failed: " + LibavErrorText(status));
   }
   return out;
 }

@@ -17,9 +17,9 @@ struct AVPacket;
 namespace raysuite::video {
 
 struct EncodedFrame {
-  std::vector<std::uint8_t> data;  ///< Annex B access unit
-  bool keyFrame = false;
-  std::int64_t index = 0;          ///< running number of this encoder's frames
+  std::vector<std::uint8_t> Data;  ///< Annex B access unit
+  bool KeyFrame = false;
+  std::int64_t Index = 0;          ///< running number of this encoder's frames
 };
 
 class VideoEncoder {
@@ -32,11 +32,11 @@ public:
   VideoEncoder(const VideoEncoder&) = delete;
   VideoEncoder& operator=(const VideoEncoder&) = delete;
 
-  const std::string& EncoderName() const { return Name_; }
+  const std::string& EncoderName() const { return Name; }
   bool IsHardware() const;
-  const EncoderSettings& Settings() const { return Settings_; }
+  const EncoderSettings& GetSettings() const { return Settings; }
   /// The software pixel format Encode expects (yuv420p, or nv12 for VAAPI/QSV).
-  int InputPixelFormat() const { return InputFormat_; }
+  int InputPixelFormat() const { return InputFormat; }
 
   /// Encodes one frame of InputPixelFormat(); `idr` forces an IDR picture.
   /// Every input gives one output (zero delay).
@@ -46,13 +46,13 @@ private:
   bool Open(const std::string& name, std::string& reason);
   void Close();
 
-  EncoderSettings Settings_;
-  std::string Name_;
-  AVCodecContext* Context_ = nullptr;
-  AVBufferRef* Device_ = nullptr;   // VAAPI / QSV device
-  AVPacket* Packet_ = nullptr;
-  int InputFormat_ = -1;
-  std::int64_t Count_ = 0;
+  EncoderSettings Settings;
+  std::string Name;
+  AVCodecContext* Context = nullptr;
+  AVBufferRef* Device = nullptr;   // VAAPI / QSV device
+  AVPacket* Packet = nullptr;
+  int InputFormat = -1;
+  std::int64_t Count = 0;
 };
 
 }  // namespace raysuite::video

@@ -17,7 +17,7 @@ extern "C" {
 namespace raysuite::video {
 namespace {
 
-constexpr std::size_t kMaximumRequest = 8192;
+constexpr std::size_t MaximumRequest = 8192;
 
 // The page's own files, nothing else: no paths from the request reach the disk.
 const std::map<std::string, const char*>& PageFiles() {
@@ -51,13 +51,13 @@ void Respond(TcpSocket& socket, const std::string& status, const std::string& ty
 }
 
 struct HttpRequest {
-  std::string method, path;
-  std::map<std::string, std::string> headers;  // names in lower case
+  std::string Method, Path;
+  std::map<std::string, std::string> Headers;  // names in lower case
 };
 
 std::string Header(const HttpRequest& request, const std::string& name) {
-  const auto found = request.headers.find(name);
-  return found == request.headers.end() ? std::string() : found->second;
+  const auto found = request.Headers.find(name);
+  return found == request.Headers.end() ? std::string() : found->second;
 }
 
 // The request header, within the handshake's one deadline (however slowly it
@@ -67,7 +67,7 @@ bool ReadRequest(TcpSocket& socket, const std::vector<std::uint8_t>& alreadyRead
   request.assign(alreadyRead.begin(), alreadyRead.end());
   char buffer[2048];
   while (request.find("\r\n\r\n") == std::string::npos) {
-    if (request.size() > kMaximumRequest) {
+    if (request.size() > MaximumRequest) {
       why = "HTTP request header too large";
       return false;
     }
@@ -89,29 +89,29 @@ HttpRequest ParseRequest(const std::string& text) {
   HttpRequest request;
   std::istringstream lines(text);
   std::string target, version, line;
-  lines >> request.method >> target >> version;
-  request.path = target.substr(0, target.find('?'));
+  lines >> request.Method >> target >> version;
+  request.Path = target.substr(0, target.find('?'));
   std::getline(lines, line);
   while (std::getline(lines, line) && line != "\r" && !line.empty()) {
     const auto colon = line.find(':');
     if (colon != std::string::npos) {
-      request.headers[Lower(Trim(line.substr(0, colon)))] = Trim(line.substr(colon + 1));
+      request.Headers[Lower(Trim(line.substr(0, colon)))] = Trim(line.substr(colon + 1));
     }
   }
   return request;
 }
 
 void ServeFile(TcpSocket& socket, const HttpRequest& request, const WebGatewaySettings& settings) {
-  auto found = PageFiles().find(request.path);
-  if (request.method != "GET" || settings.webRoot.empty() || found == PageFiles().end()) {
+  auto found = PageFiles().find(request.Path);
+  if (request.Method != "GET" || settings.WebRoot.empty() || found == PageFiles().end()) {
     Respond(socket, "404 Not Found", "text/plain", "not found\n");
     return;
   }
-  std::ifstream file(settings.webRoot + "/" + found->second, std::ios::binary);
+  std::ifstream file(settings.WebRoot + "/" + found->second, std::ios::binary);
   if (!file) {
     Respond(socket, "404 Not Found", "text/plain", "page file missing on the server\n");
-    if (settings.log) {
-      settings.log("video web gateway: missing " + settings.webRoot + "/" + found->second);
+    if (settings.Log) {
+      settings.Log("video web gateway: missing " + settings.WebRoot + "/" + found->second);
     }
     return;
   }
@@ -139,27 +139,27 @@ std::unique_ptr<StreamTransport> AcceptWebClient(TcpSocket socket, const std::ve
   const WebGatewaySettings& settings) {
   auto refuse = [&](const std::string& status, const std::string& reason) {
     Respond(socket, status, "text/plain", reason + "\n");
-    if (settings.refuse) {
-      settings.refuse(reason);
+    if (settings.Refuse) {
+      settings.Refuse(reason);
     }
     return nullptr;
   };
   std::string request, why;
-  if (!ReadRequest(socket, alreadyRead, settings.deadline, request, why)) {
-    if (settings.refuse) {
-      settings.refuse(why);
+  if (!ReadRequest(socket, alreadyRead, settings.Deadline, request, why)) {
+    if (settings.Refuse) {
+      settings.Refuse(why);
     }
     return nullptr;
   }
   const HttpRequest http = ParseRequest(request);
-  if (settings.policy && !settings.policy->AcceptsHost(Header(http, "host"), why)) {
+  if (settings.Policy && !settings.Policy->AcceptsHost(Header(http, "host"), why)) {
     return refuse("403 Forbidden", why);
   }
   if (Lower(Header(http, "upgrade")) == "websocket") {
-    if (settings.policy && !settings.policy->AcceptsOrigin(Header(http, "origin"), why)) {
+    if (settings.Policy && !settings.Policy->AcceptsOrigin(Header(http, "origin"), why)) {
       return refuse("403 Forbidden", why);
     }
-    if (http.path != "/stream" || Header(http, "sec-websocket-key").empty() ||
+    if (http.Path != "/stream" || Header(http, "sec-websocket-key").empty() ||
         Header(http, "sec-websocket-version") != "13") {
       return refuse("400 Bad Request", "bad WebSocket upgrade");
     }
@@ -167,7 +167,7 @@ std::unique_ptr<StreamTransport> AcceptWebClient(TcpSocket socket, const std::ve
                               "Sec-WebSocket-Accept: " + WebSocketAccept(Header(http, "sec-websocket-key")) + "\r\n\r\n";
     socket.SendAll(reply.data(), reply.size(), std::chrono::milliseconds(2000));
     // The token comes in the Hello message, as for native clients.
-    return std::make_unique<WebSocketTransport>(std::move(socket), settings.frameLimit);
+    return std::make_unique<WebSocketTransport>(std::move(socket), settings.FrameLimit);
   }
   ServeFile(socket, http, settings);
   return nullptr;

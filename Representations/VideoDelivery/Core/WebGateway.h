@@ -13,14 +13,14 @@
 namespace raysuite::video {
 
 struct WebGatewaySettings {
-  std::string webRoot;  // empty: no page, no WebSocket
-  std::size_t frameLimit = 64u << 20;
-  const OriginPolicy* policy = nullptr;  // Host (always) and Origin (WebSocket) checks
-  Deadline deadline;  // for the whole request header
+  std::string WebRoot;  // empty: no page, no WebSocket
+  std::size_t FrameLimit = 64u << 20;
+  const OriginPolicy* Policy = nullptr;  // Host (always) and Origin (WebSocket) checks
+  video::Deadline Deadline;  // for the whole request header
   /// Problems of the server's own (a page file missing).
-  std::function<void(const std::string&)> log;
+  std::function<void(const std::string&)> Log;
   /// A request refused, with the reason (403 for a foreign Host or Origin).
-  std::function<void(const std::string&)> refuse;
+  std::function<void(const std::string&)> Refuse;
 };
 
 /// Handles a connection that started with "GET ". Returns the WebSocket

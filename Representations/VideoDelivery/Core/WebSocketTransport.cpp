@@ -6,7 +6,7 @@
 namespace raysuite::video {
 
 WebSocketTransport::WebSocketTransport(TcpSocket socket, std::size_t frameLimit)
-  : StreamTransport(frameLimit), Socket_(std::move(socket)), Peer_(Socket_.PeerAddress() + " (browser)") {}
+  : StreamTransport(frameLimit), Socket(std::move(socket)), Peer(Socket.PeerAddress() + " (browser)") {}
 
 void WebSocketTransport::SendFrame(std::uint8_t opcode, const std::uint8_t* data, std::size_t size,
   std::chrono::milliseconds timeout) {
@@ -27,9 +27,9 @@ void WebSocketTransport::SendFrame(std::uint8_t opcode, const std::uint8_t* data
     }
     length = 10;
   }
-  std::lock_guard<std::mutex> lock(SendMutex_);
-  Socket_.SendAll(header, length, timeout);
-  Socket_.SendAll(data, size, timeout);
+  std::lock_guard<std::mutex> lock(SendMutex);
+  Socket.SendAll(header, length, timeout);
+  Socket.SendAll(data, size, timeout);
 }
 
 void WebSocketTransport::Send(const std::vector<std::uint8_t>& framed, std::chrono::milliseconds timeout) {
@@ -39,26 +39,26 @@ void WebSocketTransport::Send(const std::vector<std::uint8_t>& framed, std::chro
 bool WebSocketTransport::Unwrap(std::string& error, std::chrono::milliseconds timeout) {
   bool progressed = false;
   for (;;) {
-    if (Raw_.size() < 2) {
+    if (Raw.size() < 2) {
       return progressed;
     }
-    const std::uint8_t opcode = Raw_[0] & 0x0f;
-    const bool masked = Raw_[1] & 0x80;
-    std::uint64_t size = Raw_[1] & 0x7f;
+    const std::uint8_t opcode = Raw[0] & 0x0f;
+    const bool masked = Raw[1] & 0x80;
+    std::uint64_t size = Raw[1] & 0x7f;
     std::size_t offset = 2;
     if (size == 126) {
-      if (Raw_.size() < 4) {
+      if (Raw.size() < 4) {
         return progressed;
       }
-      size = (static_cast<std::uint64_t>(Raw_[2]) << 8) | Raw_[3];
+      size = (static_cast<std::uint64_t>(Raw[2]) << 8) | Raw[3];
       offset = 4;
     } else if (size == 127) {
-      if (Raw_.size() < 10) {
+      if (Raw.size() < 10) {
         return progressed;
       }
       size = 0;
       for (int i = 0; i < 8; ++i) {
-        size = (size << 8) | Raw_[2 + i];
+        size = (size << 8) | Raw[2 + i];
       }
       offset = 10;
     }
@@ -67,21 +67,21 @@ bool WebSocketTransport::Unwrap(std::string& error, std::chrono::milliseconds ti
       return false;
     }
     // One protocol message per frame: before a Hello, a Hello's size at most.
-    if (size > Reader_.LargestMessage()) {
+    if (size > Reader.LargestMessage()) {
       error = "WebSocket frame of " + std::to_string(size) + " bytes exceeds the bound";
       return false;
     }
-    if (Raw_.size() < offset + 4 + size) {
+    if (Raw.size() < offset + 4 + size) {
       return progressed;
     }
     std::uint8_t mask[4];
-    std::memcpy(mask, Raw_.data() + offset, 4);
-    std::uint8_t* payload = Raw_.data() + offset + 4;
+    std::memcpy(mask, Raw.data() + offset, 4);
+    std::uint8_t* payload = Raw.data() + offset + 4;
     for (std::uint64_t i = 0; i < size; ++i) {
       payload[i] ^= mask[i & 3];
     }
     if (opcode == 0x2 || opcode == 0x0) {
-      Reader_.Feed(payload, static_cast<std::size_t>(size));
+      Reader.Feed(payload, static_cast<std::size_t>(size));
     } else if (opcode == 0x8) {
       throw ConnectionClosed("browser closed the WebSocket");
     } else if (opcode == 0x9) {
@@ -90,7 +90,7 @@ bool WebSocketTransport::Unwrap(std::string& error, std::chrono::milliseconds ti
       error = "WebSocket text or unknown frames are not part of the protocol";
       return false;
     }
-    Raw_.erase(Raw_.begin(), Raw_.begin() + static_cast<std::ptrdiff_t>(offset + 4 + size));
+    Raw.erase(Raw.begin(), Raw.begin() + static_cast<std::ptrdiff_t>(offset + 4 + size));
     progressed = true;
   }
 }
@@ -99,10 +99,10 @@ MessageReader::Status WebSocketTransport::Receive(Message& message, std::string&
   std::chrono::milliseconds timeout) {
   return NextMessage(message, error, timeout, [&](std::string& bad, std::chrono::milliseconds left) {
     std::uint8_t buffer[65536];
-    constexpr std::size_t kFrameHeader = 14;
-    const std::size_t most = std::min(sizeof(buffer), Reader_.LargestMessage() + kFrameHeader);
-    const std::size_t got = Socket_.Receive(buffer, most, left);
-    Raw_.insert(Raw_.end(), buffer, buffer + got);
+    constexpr std::size_t FrameHeader = 14;
+    const std::size_t most = std::min(sizeof(buffer), Reader.LargestMessage() + FrameHeader);
+    const std::size_t got = Socket.Receive(buffer, most, left);
+    Raw.insert(Raw.end(), buffer, buffer + got);
     Unwrap(bad, timeout);
     return got > 0 && bad.empty();
   });
