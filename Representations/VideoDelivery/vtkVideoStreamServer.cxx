@@ -171,8 +171,14 @@ vtkVideoStreamServer::vtkVideoStreamServer()
   : Internal(new Internals)
 {
   this->SetAddress("127.0.0.1");
-  this->SetCodec("h264");
-  this->SetPreset("ultrafast");
+  const EncoderSettings encoder;
+  this->SetCodec(CodecName(encoder.Codec));
+  this->SetPreset(encoder.Preset.c_str());
+  this->BitRate = double(encoder.BitRate) / 1e6;
+  this->FrameRate = encoder.FrameRate;
+  const NetworkDelaySettings delay;
+  this->DelayMs = delay.DelayMs;
+  this->JitterMs = delay.JitterMs;
 }
 
 vtkVideoStreamServer::~vtkVideoStreamServer()
@@ -254,7 +260,7 @@ void vtkVideoStreamServer::Start()
     options.TileCount = in.TileCount;
     options.Encoder.BitRate = static_cast<std::int64_t>(this->BitRate * 1e6);
     options.Encoder.FrameRate = this->FrameRate;
-    options.Encoder.Preset = Or(this->Preset, "ultrafast");
+    options.Encoder.Preset = Or(this->Preset, EncoderSettings().Preset.c_str());
     options.Encoder.Encoder = Or(this->Encoder, "");
     options.Delay.DelayMs = this->DelayMs;
     options.Delay.JitterMs = this->JitterMs;
@@ -270,7 +276,7 @@ void vtkVideoStreamServer::Start()
     };
     try
     {
-      options.Encoder.Codec = ParseCodec(Or(this->Codec, "h264"));
+      options.Encoder.Codec = ParseCodec(Or(this->Codec, CodecName(EncoderSettings().Codec)));
       in.Server = std::make_unique<TileStreamServer>(options);
       port = in.Server->GetPort();
     }

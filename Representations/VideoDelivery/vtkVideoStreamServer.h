@@ -47,15 +47,24 @@ public:
   /// (128 bits, see GetActualToken). Off: no token, allowed on loopback only.
   vtkSetMacro(RequireToken, int);
   vtkGetMacro(RequireToken, int);
+  /// The encoder's and the network delay's knobs take their defaults from
+  /// the core's EncoderSettings and NetworkDelaySettings.
   vtkSetStringMacro(Codec);
-  vtkSetMacro(BitRate, double);  // Mb/s
+  vtkGetStringMacro(Codec);
+  vtkSetMacro(BitRate, double); // Mb/s
+  vtkGetMacro(BitRate, double);
   vtkSetMacro(FrameRate, int);
+  vtkGetMacro(FrameRate, int);
   vtkSetStringMacro(Preset);
+  vtkGetStringMacro(Preset);
   vtkSetStringMacro(Encoder);
   vtkSetStringMacro(WebRoot);
   vtkSetMacro(TilePerRank, int);
+  vtkGetMacro(TilePerRank, int);
   vtkSetMacro(DelayMs, double);
+  vtkGetMacro(DelayMs, double);
   vtkSetMacro(JitterMs, double);
+  vtkGetMacro(JitterMs, double);
   vtkSetStringMacro(ConnectionFile);
   ///@}
 
@@ -140,8 +149,8 @@ private:
   std::string ActualToken;
   std::string Url;
   char* Codec = nullptr;
-  double BitRate = 16;
-  int FrameRate = 60;
+  double BitRate;
+  int FrameRate;
   char* Preset = nullptr;
   char* Encoder = nullptr;
   char* WebRoot = nullptr;
@@ -149,8 +158,8 @@ private:
   int BalanceTiles = 0;
   int CompositorTiles = 1;
   std::string RankCountersText;
-  double DelayMs = 0;
-  double JitterMs = 0;
+  double DelayMs;
+  double JitterMs;
   char* ConnectionFile = nullptr;
   double Interaction[6] = {};
   vtkIdType Counters[6] = {};
