@@ -15,7 +15,7 @@ PACKAGES=(
   paraview paraview-dev python3-paraview
   libembree-dev libtbb-dev libhdf5-openmpi-dev hdf5-tools
   libavcodec-dev libavformat-dev libavutil-dev libswscale-dev libyuv-dev ffmpeg
-  chromium chromium-driver clang libclang-rt-14-dev
+  chromium chromium-driver clang clang-format libclang-rt-14-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   openmpi-bin libopenmpi-dev python3-mpi4py
   xvfb xauth python3-numpy python3-matplotlib python3-skimage python3-dev

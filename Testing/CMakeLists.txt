@@ -137,6 +137,11 @@ raysuite_add_python_test(tools.TaskVolumeScalingRatios LABELS tools
 # named phases with explicit inputs and outputs.
 raysuite_add_python_test(tools.FunctionLength LABELS tools
   COMMAND ${RAYSUITE_PYTHON} "${tools}/check_function_length.py" --max 150 "${PROJECT_SOURCE_DIR}")
+# Every C and C++ file as clang-format 14 makes it with the project's
+# .clang-format (VTK's style); the checker first checks itself on a sample
+# with K&R braces. Fix with: python3 Testing/Tools/check_format.py --fix .
+raysuite_add_python_test(tools.ClangFormat LABELS tools
+  COMMAND ${RAYSUITE_PYTHON} "${tools}/check_format.py" "${PROJECT_SOURCE_DIR}")
 raysuite_add_python_test(data.Generators LABELS data
   COMMAND ${RAYSUITE_PYTHON} "${PROJECT_SOURCE_DIR}/Data/test_generators.py"
     --workdir "${CMAKE_CURRENT_BINARY_DIR}/work/data.Generators")
