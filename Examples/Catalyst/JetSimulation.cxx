@@ -76,7 +76,8 @@ struct Slab
   int Planes() const { return Z1 - Z0 + 1; }
   std::size_t At(int i, int j, int kLocal) const
   {
-    return std::size_t(i) + std::size_t(N) * (std::size_t(j) + std::size_t(N) * std::size_t(kLocal));
+    return std::size_t(i) +
+      std::size_t(N) * (std::size_t(j) + std::size_t(N) * std::size_t(kLocal));
   }
 };
 
@@ -109,11 +110,12 @@ void ExchangeGhosts(Slab& s)
   const int plane = s.N * s.N, below = s.Rank - 1, above = s.Rank + 1;
   double* c = s.C.data();
   // Up: my top plane to the rank above, its ghost below; and down.
-  MPI_Sendrecv(c + s.At(0, 0, s.Planes()), plane, MPI_DOUBLE, above < s.Ranks ? above : MPI_PROC_NULL, 0, c,
-    plane, MPI_DOUBLE, below >= 0 ? below : MPI_PROC_NULL, 0, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  MPI_Sendrecv(c + s.At(0, 0, s.Planes()), plane, MPI_DOUBLE,
+    above < s.Ranks ? above : MPI_PROC_NULL, 0, c, plane, MPI_DOUBLE,
+    below >= 0 ? below : MPI_PROC_NULL, 0, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
   MPI_Sendrecv(c + s.At(0, 0, 1), plane, MPI_DOUBLE, below >= 0 ? below : MPI_PROC_NULL, 1,
-    c + s.At(0, 0, s.Planes() + 1), plane, MPI_DOUBLE, above < s.Ranks ? above : MPI_PROC_NULL, 1, MPI_COMM_WORLD,
-    MPI_STATUS_IGNORE);
+    c + s.At(0, 0, s.Planes() + 1), plane, MPI_DOUBLE, above < s.Ranks ? above : MPI_PROC_NULL, 1,
+    MPI_COMM_WORLD, MPI_STATUS_IGNORE);
 }
 
 /// One explicit upwind step of dc/dt + v . grad c = 0 (inflow at z = 0,
@@ -137,7 +139,8 @@ void Advance(Slab& s, double t, double dt)
         double v[3];
         Velocity(x, y, z, v);
         const double c = s.C[s.At(i, j, k)];
-        auto value = [&](int ii, int jj, int kk) {
+        auto value = [&](int ii, int jj, int kk)
+        {
           ii = std::clamp(ii, 0, n - 1);
           jj = std::clamp(jj, 0, n - 1);
           if (s.Z0 + kk - 1 > n - 1)
@@ -179,7 +182,8 @@ vtkImageData* MakePiece(Slab& s)
         scalar->SetValue(at, float(s.C[s.At(i, j, kg - s.Z0 + 1)]));
         double v[3];
         Velocity(i * s.H, j * s.H, kg * s.H, v);
-        velocity->SetTypedTuple(at, std::array<float, 3>{ float(v[0]), float(v[1]), float(v[2]) }.data());
+        velocity->SetTypedTuple(
+          at, std::array<float, 3>{ float(v[0]), float(v[1]), float(v[2]) }.data());
       }
   image->GetPointData()->SetScalars(scalar);
   image->GetPointData()->AddArray(velocity);

@@ -73,7 +73,8 @@ vtkMultiProcessController* SeveralRanks(vtkMultiProcessController* controller)
 /// all take those of the lowest rank that holds points (AgreeOnSettings).
 struct Settings
 {
-  double Origin[3], Spacing[3], Position[3], FocalPoint[3], ViewUp[3], ViewAngle, ParallelScale, SubCellStep;
+  double Origin[3], Spacing[3], Position[3], FocalPoint[3], ViewUp[3], ViewAngle, ParallelScale,
+    SubCellStep;
   int CameraMode, Parallel, OrbitCameras, Resolution[2], MaximumLayers, StoreScalars;
 };
 
@@ -135,7 +136,8 @@ std::string CheckInput(vtkImageData* input, InputArrays& arrays)
     return "the input is not image data";
   vtkDataArray* branchIds = input->GetPointData()->GetArray("BranchId");
   arrays.ArcIds = input->GetPointData()->GetArray("ArcId");
-  auto* scalarName = vtkStringArray::SafeDownCast(input->GetFieldData()->GetAbstractArray("ContourTreeScalars"));
+  auto* scalarName =
+    vtkStringArray::SafeDownCast(input->GetFieldData()->GetAbstractArray("ContourTreeScalars"));
   arrays.Scalars = (scalarName && scalarName->GetNumberOfValues() == 1)
     ? input->GetPointData()->GetArray(scalarName->GetValue(0).c_str())
     : nullptr;
@@ -168,7 +170,8 @@ std::vector<Extent> GatherPieceExtents(vtkImageData* input, const Pass& pass)
 }
 
 /// The same on every rank (all hold all extents): every rank fails alike.
-std::string FindPieceOutside(const std::vector<Extent>& extents, const std::array<std::int64_t, 3>& wholeDims)
+std::string FindPieceOutside(
+  const std::vector<Extent>& extents, const std::array<std::int64_t, 3>& wholeDims)
 {
   for (std::size_t r = 0; r < extents.size(); ++r)
     for (int a = 0; a < 3; ++a)
@@ -207,8 +210,8 @@ std::string SplitIntoBlocks(vtkImageData* input, vtkInformation* inInfo, Pass& p
   for (const auto& c : owned)
     ownedCells += c.Count();
   if (ownedCells != wholeCells)
-    return "the pieces hold " + std::to_string(ownedCells) + " of the " + std::to_string(wholeCells) +
-      " cells of the whole extent.";
+    return "the pieces hold " + std::to_string(ownedCells) + " of the " +
+      std::to_string(wholeCells) + " cells of the whole extent.";
   pass.Cells = owned[std::size_t(pass.Rank)];
   pass.Block.WholeDims = pass.WholeDims;
   if (!pass.Cells.Empty())
@@ -266,14 +269,17 @@ std::vector<float> BlockValues(vtkDataArray* scalars, const Pass& pass)
   for (int a = 0; a < 3; ++a)
     pd[a] = std::int64_t(piece[2 * a + 1]) - piece[2 * a] + 1;
   if (!values.empty() &&
-    (scalars->GetNumberOfComponents() != 1 || scalars->GetNumberOfTuples() != pd[0] * pd[1] * pd[2]))
+    (scalars->GetNumberOfComponents() != 1 ||
+      scalars->GetNumberOfTuples() != pd[0] * pd[1] * pd[2]))
     throw std::invalid_argument("the segmented scalars do not match the piece's extent");
-  auto copy = [&](const auto* v) {
+  auto copy = [&](const auto* v)
+  {
     std::size_t at = 0;
     for (int k = block[4]; k <= block[5]; ++k)
       for (int j = block[2]; j <= block[3]; ++j)
       {
-        const auto* row = v + (block[0] - piece[0]) + pd[0] * ((j - piece[2]) + pd[1] * (k - piece[4]));
+        const auto* row =
+          v + (block[0] - piece[0]) + pd[0] * ((j - piece[2]) + pd[1] * (k - piece[4]));
         for (std::int64_t i = 0; i < pass.Block.Dims[0]; ++i)
           values[at++] = float(row[i]);
       }
@@ -283,7 +289,8 @@ std::vector<float> BlockValues(vtkDataArray* scalars, const Pass& pass)
     {
       vtkTemplateMacro(copy(static_cast<const VTK_TT*>(scalars->GetVoidPointer(0))));
       default:
-        throw std::invalid_argument(std::string("unsupported scalar type ") + scalars->GetDataTypeAsString());
+        throw std::invalid_argument(
+          std::string("unsupported scalar type ") + scalars->GetDataTypeAsString());
     }
   return values;
 }
@@ -291,8 +298,8 @@ std::vector<float> BlockValues(vtkDataArray* scalars, const Pass& pass)
 /// This rank's block: the tree (global) and its points' arcs and values.
 std::string LoadBlock(vtkImageData* input, const InputArrays& arrays, Pass& pass)
 {
-  const std::string error = vtkContourTreeFieldData::LoadBlock(
-    input->GetFieldData(), arrays.ArcIds, pass.Piece, pass.BlockExtent, pass.Whole, pass.Segmentation);
+  const std::string error = vtkContourTreeFieldData::LoadBlock(input->GetFieldData(), arrays.ArcIds,
+    pass.Piece, pass.BlockExtent, pass.Whole, pass.Segmentation);
   if (!error.empty())
     return "the contour tree in the input is unusable: " + error;
   try
@@ -312,7 +319,8 @@ std::string LoadBlock(vtkImageData* input, const InputArrays& arrays, Pass& pass
 
 /// ParaView's Reset Camera: looking down -z, up +y, the whole volume's
 /// bounding sphere in view.
-ldi::Camera FitCamera(ldi::Camera camera, const Settings& s, const std::array<std::int64_t, 3>& wholeDims)
+ldi::Camera FitCamera(
+  ldi::Camera camera, const Settings& s, const std::array<std::int64_t, 3>& wholeDims)
 {
   double center[3], radius2 = 0;
   for (int a = 0; a < 3; ++a)
@@ -353,8 +361,8 @@ std::vector<ldi::Camera> GivenOrOrbitCameras(ldi::Camera base, const Settings& s
   for (int i = 0; i < n; ++i)
   {
     ldi::Camera c = base;
-    const double offset[3] = { base.Position[0] - base.FocalPoint[0], base.Position[1] - base.FocalPoint[1],
-      base.Position[2] - base.FocalPoint[2] };
+    const double offset[3] = { base.Position[0] - base.FocalPoint[0],
+      base.Position[1] - base.FocalPoint[1], base.Position[2] - base.FocalPoint[2] };
     double rotated[3];
     Rotate(offset, up, 2 * M_PI * i / n, rotated);
     for (int a = 0; a < 3; ++a)
@@ -365,7 +373,8 @@ std::vector<ldi::Camera> GivenOrOrbitCameras(ldi::Camera base, const Settings& s
 }
 
 /// The views' cameras (the whole volume's, the same on every rank).
-std::vector<ldi::Camera> BuildCameras(const Settings& s, const std::array<std::int64_t, 3>& wholeDims)
+std::vector<ldi::Camera> BuildCameras(
+  const Settings& s, const std::array<std::int64_t, 3>& wholeDims)
 {
   ldi::Camera base{};
   base.ViewAngle = s.ViewAngle;
@@ -423,7 +432,8 @@ Gathered GatherOnRoot(const Pass& pass, const std::vector<char>& bytes)
     g.Total += g.Lengths[std::size_t(r)];
   }
   g.Bytes.resize(pass.Rank == 0 ? std::size_t(std::max<vtkIdType>(g.Total, 1)) : 1);
-  pass.Controller->GatherV(bytes.data(), g.Bytes.data(), length, g.Lengths.data(), g.Offsets.data(), 0);
+  pass.Controller->GatherV(
+    bytes.data(), g.Bytes.data(), length, g.Lengths.data(), g.Offsets.data(), 0);
   return g;
 }
 
@@ -435,13 +445,14 @@ ldi::View MergeOnRoot(const BlockFragments& own, const Gathered& g, const Pass& 
   std::vector<BlockFragments> others;
   others.reserve(std::size_t(pass.Ranks));
   for (int r = 1; r < pass.Ranks; ++r)
-    others.push_back(raysuite::ctdi::FragmentPacking::Unpack(
-      g.Bytes.data() + g.Offsets[std::size_t(r)], std::size_t(g.Lengths[std::size_t(r)]), own.View.Cam));
+    others.push_back(
+      raysuite::ctdi::FragmentPacking::Unpack(g.Bytes.data() + g.Offsets[std::size_t(r)],
+        std::size_t(g.Lengths[std::size_t(r)]), own.View.Cam));
   std::vector<const BlockFragments*> blocks{ &own };
   for (const auto& b : others)
     blocks.push_back(&b);
-  return raysuite::ctdi::FragmentMerge::Merge(
-    own.View.Cam, blocks, options.MaximumLayers, options.RootEntryFragments, keepBlockEntryFragments);
+  return raysuite::ctdi::FragmentMerge::Merge(own.View.Cam, blocks, options.MaximumLayers,
+    options.RootEntryFragments, keepBlockEntryFragments);
 }
 
 /// Every rank's counters on every rank (three numbers per rank), as JSON.
@@ -454,8 +465,9 @@ std::string GatherRankCounters(const Pass& pass, const vtkIdType counters[3])
     std::copy(counters, counters + 3, table.begin());
   std::string json = "[";
   for (int r = 0; r < pass.Ranks; ++r)
-    json += std::string(r ? ", " : "") + "{\"rank\": " + std::to_string(r) + ", \"fragments_rendered\": " +
-      std::to_string(table[std::size_t(3 * r)]) + ", \"bytes_sent\": " + std::to_string(table[std::size_t(3 * r + 1)]) +
+    json += std::string(r ? ", " : "") + "{\"rank\": " + std::to_string(r) +
+      ", \"fragments_rendered\": " + std::to_string(table[std::size_t(3 * r)]) +
+      ", \"bytes_sent\": " + std::to_string(table[std::size_t(3 * r + 1)]) +
       ", \"bytes_received\": " + std::to_string(table[std::size_t(3 * r + 2)]) + "}";
   return json + "]";
 }
@@ -478,7 +490,8 @@ struct vtkContourTreeDepthImageWriter::Internals
   Settings LocalSettings(vtkImageData* input, const Pass& pass) const;
   void ResetCountersAtFirstStep();
   void RenderViews(Pass& pass);
-  void RenderView(Pass& pass, std::size_t c, const RenderOptions& options, const std::function<void(double)>& progress);
+  void RenderView(Pass& pass, std::size_t c, const RenderOptions& options,
+    const std::function<void(double)>& progress);
   void WriteTimeStep(Pass& pass, vtkImageData* input, std::chrono::steady_clock::time_point start);
   void AppendTimeStep(const Pass& pass, double time, std::chrono::steady_clock::time_point start);
   double TimeOf(vtkImageData* input) const;
@@ -490,7 +503,8 @@ struct vtkContourTreeDepthImageWriter::Internals
 
 /// This rank's settings: the grid's placement (its first point the whole
 /// extent's) and the writer's camera and render properties.
-Settings vtkContourTreeDepthImageWriter::Internals::LocalSettings(vtkImageData* input, const Pass& pass) const
+Settings vtkContourTreeDepthImageWriter::Internals::LocalSettings(
+  vtkImageData* input, const Pass& pass) const
 {
   const vtkContourTreeDepthImageWriter& w = this->Self;
   Settings s;
@@ -540,7 +554,8 @@ void vtkContourTreeDepthImageWriter::Internals::RenderViews(Pass& pass)
   const std::size_t steps = std::max<std::size_t>(1, this->Times.size());
   for (std::size_t c = 0; c < pass.Cameras.size(); ++c)
   {
-    const auto progress = [&](double f) {
+    const auto progress = [&](double f)
+    {
       this->Self.UpdateProgress(
         (double(this->Current) + (double(c) + f) / double(pass.Cameras.size())) / double(steps));
     };
@@ -548,8 +563,8 @@ void vtkContourTreeDepthImageWriter::Internals::RenderViews(Pass& pass)
   }
 }
 
-void vtkContourTreeDepthImageWriter::Internals::RenderView(
-  Pass& pass, std::size_t c, const RenderOptions& options, const std::function<void(double)>& progress)
+void vtkContourTreeDepthImageWriter::Internals::RenderView(Pass& pass, std::size_t c,
+  const RenderOptions& options, const std::function<void(double)>& progress)
 {
   raysuite::ctdi::RenderCounters counters;
   if (!pass.Controller)
@@ -559,7 +574,8 @@ void vtkContourTreeDepthImageWriter::Internals::RenderView(
     return;
   }
   BlockFragments fragments;
-  fragments.View = pass.Scene->RenderBlock(pass.Cameras[c], options, fragments.Entry, &counters, progress);
+  fragments.View =
+    pass.Scene->RenderBlock(pass.Cameras[c], options, fragments.Entry, &counters, progress);
   this->Self.RenderedFragments += vtkIdType(counters.Fragments);
   std::vector<char> bytes;
   if (pass.Rank != 0)
@@ -571,7 +587,8 @@ void vtkContourTreeDepthImageWriter::Internals::RenderView(
   this->Self.ReceivedBytes += gathered.Total;
   try
   {
-    pass.Views.push_back(MergeOnRoot(fragments, gathered, pass, options, this->Self.KeepBlockEntryFragments));
+    pass.Views.push_back(
+      MergeOnRoot(fragments, gathered, pass, options, this->Self.KeepBlockEntryFragments));
   }
   catch (const std::exception& e)
   {
@@ -605,7 +622,8 @@ void vtkContourTreeDepthImageWriter::Internals::AppendTimeStep(
   vtkContourTreeDepthImageWriter& w = this->Self;
   // A new bundle at the first step of a write, unless appending to the open
   // one (in situ); a changed file name closes the open one first.
-  const bool keep = this->Bundle && (this->Appending() || this->Current != 0) && this->Bundle->GetPath() == w.FileName;
+  const bool keep = this->Bundle && (this->Appending() || this->Current != 0) &&
+    this->Bundle->GetPath() == w.FileName;
   if (!keep)
   {
     if (this->Bundle)
@@ -645,7 +663,8 @@ double vtkContourTreeDepthImageWriter::Internals::TimeOf(vtkImageData* input) co
   if (!this->Times.empty())
     return this->Times[this->Current];
   vtkInformation* info = input->GetInformation();
-  return info->Has(vtkDataObject::DATA_TIME_STEP()) ? info->Get(vtkDataObject::DATA_TIME_STEP()) : 0.0;
+  return info->Has(vtkDataObject::DATA_TIME_STEP()) ? info->Get(vtkDataObject::DATA_TIME_STEP())
+                                                    : 0.0;
 }
 
 /// Asks the pipeline for the next time step; false after the last.
@@ -669,7 +688,8 @@ std::string vtkContourTreeDepthImageWriter::Internals::CloseBundle(const Pass& p
 {
   if (pass.Rank != 0 || !this->Bundle)
     return {};
-  if (this->Appending() && this->Bundle->GetNumberOfTimeSteps() < std::size_t(this->Self.TimeStepsPerBundle))
+  if (this->Appending() &&
+    this->Bundle->GetNumberOfTimeSteps() < std::size_t(this->Self.TimeStepsPerBundle))
     return {};
   try
   {
@@ -761,7 +781,8 @@ int vtkContourTreeDepthImageWriter::RequestInformation(
   // In situ (appending, or data from a trivial producer) only the current
   // step exists: asking for the others would get the current data again.
   if (this->WriteAllTimeSteps && this->TimeStepsPerBundle == 0 &&
-    in->Has(vtkStreamingDemandDrivenPipeline::TIME_STEPS()) && !FedByTrivialProducer(this->GetInputAlgorithm(0, 0)))
+    in->Has(vtkStreamingDemandDrivenPipeline::TIME_STEPS()) &&
+    !FedByTrivialProducer(this->GetInputAlgorithm(0, 0)))
   {
     const double* t = in->Get(vtkStreamingDemandDrivenPipeline::TIME_STEPS());
     this->Internal->Times.assign(t, t + in->Length(vtkStreamingDemandDrivenPipeline::TIME_STEPS()));
@@ -787,7 +808,8 @@ int vtkContourTreeDepthImageWriter::RequestData(
   vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector*)
 {
   Internals& internal = *this->Internal;
-  auto fail = [&](const std::string& message) {
+  auto fail = [&](const std::string& message)
+  {
     vtkErrorMacro(<< "Contour Tree Depth Image writer: " << message);
     internal.Bundle.reset();
     internal.Current = 0;

@@ -24,10 +24,12 @@ namespace
 {
 
 /// A field array's values, checked to exist with the expected length.
-bool Read(vtkFieldData* fd, const char* name, std::size_t n, std::vector<double>& out, std::string& error)
+bool Read(
+  vtkFieldData* fd, const char* name, std::size_t n, std::vector<double>& out, std::string& error)
 {
   vtkDataArray* a = fd->GetArray(name);
-  if (!a || a->GetNumberOfComponents() != 1 || (n != std::size_t(-1) && std::size_t(a->GetNumberOfTuples()) != n))
+  if (!a || a->GetNumberOfComponents() != 1 ||
+    (n != std::size_t(-1) && std::size_t(a->GetNumberOfTuples()) != n))
   {
     if (error.empty())
       error = std::string("field array ") + name + (a ? " has the wrong size" : " is missing");
@@ -47,30 +49,48 @@ std::vector<vtkSmartPointer<vtkAbstractArray>> vtkContourTreeFieldData::BranchCo
   const auto& nodes = s.Tree.Supernodes;
   return {
     vtkArrayColumn<vtkIdTypeArray>("BranchId", nb, [](std::size_t b) { return vtkIdType(b); }),
-    vtkArrayColumn<vtkIdTypeArray>("Parent", nb, [&](std::size_t b) { return vtkIdType(branches[b].Parent); }),
-    vtkArrayColumn<vtkIdTypeArray>("SaddleVertex", nb, [&](std::size_t b) { return vtkIdType(nodes[branches[b].Saddle]); }),
-    vtkArrayColumn<vtkDoubleArray>("SaddleValue", nb, [&](std::size_t b) { return branches[b].SaddleValue; }),
-    vtkArrayColumn<vtkIdTypeArray>("ExtremumVertex", nb, [&](std::size_t b) { return vtkIdType(nodes[branches[b].Extremum]); }),
-    vtkArrayColumn<vtkDoubleArray>("ExtremumValue", nb, [&](std::size_t b) { return branches[b].ExtremumValue; }),
-    vtkArrayColumn<vtkIntArray>("ExtremumIsMaximum", nb, [&](std::size_t b) { return int(branches[b].ExtremumIsMaximum); }),
-    vtkArrayColumn<vtkDoubleArray>("Persistence", nb, [&](std::size_t b) { return branches[b].Persistence; }),
-    vtkArrayColumn<vtkIdTypeArray>("Volume", nb, [&](std::size_t b) { return vtkIdType(branches[b].Volume); }),
-    vtkArrayColumn<vtkIdTypeArray>("SubtreeVolume", nb, [&](std::size_t b) { return vtkIdType(branches[b].SubtreeVolume); }),
+    vtkArrayColumn<vtkIdTypeArray>(
+      "Parent", nb, [&](std::size_t b) { return vtkIdType(branches[b].Parent); }),
+    vtkArrayColumn<vtkIdTypeArray>(
+      "SaddleVertex", nb, [&](std::size_t b) { return vtkIdType(nodes[branches[b].Saddle]); }),
+    vtkArrayColumn<vtkDoubleArray>(
+      "SaddleValue", nb, [&](std::size_t b) { return branches[b].SaddleValue; }),
+    vtkArrayColumn<vtkIdTypeArray>(
+      "ExtremumVertex", nb, [&](std::size_t b) { return vtkIdType(nodes[branches[b].Extremum]); }),
+    vtkArrayColumn<vtkDoubleArray>(
+      "ExtremumValue", nb, [&](std::size_t b) { return branches[b].ExtremumValue; }),
+    vtkArrayColumn<vtkIntArray>(
+      "ExtremumIsMaximum", nb, [&](std::size_t b) { return int(branches[b].ExtremumIsMaximum); }),
+    vtkArrayColumn<vtkDoubleArray>(
+      "Persistence", nb, [&](std::size_t b) { return branches[b].Persistence; }),
+    vtkArrayColumn<vtkIdTypeArray>(
+      "Volume", nb, [&](std::size_t b) { return vtkIdType(branches[b].Volume); }),
+    vtkArrayColumn<vtkIdTypeArray>(
+      "SubtreeVolume", nb, [&](std::size_t b) { return vtkIdType(branches[b].SubtreeVolume); }),
     vtkArrayColumn<vtkIntArray>("Depth", nb, [&](std::size_t b) { return branches[b].Depth; }),
-    vtkArrayColumn<vtkIntArray>("Kept", nb, [&](std::size_t b) { return int(s.Simplification.Kept[b]); }),
-    vtkArrayColumn<vtkIdTypeArray>("SimplifiedBranchId", nb, [&](std::size_t b) { return vtkIdType(s.Simplification.Representative[b]); }),
+    vtkArrayColumn<vtkIntArray>(
+      "Kept", nb, [&](std::size_t b) { return int(s.Simplification.Kept[b]); }),
+    vtkArrayColumn<vtkIdTypeArray>("SimplifiedBranchId", nb,
+      [&](std::size_t b) { return vtkIdType(s.Simplification.Representative[b]); }),
   };
 }
 
-void vtkContourTreeFieldData::Store(const ContourTreeSegmentation& s, const std::string& scalars, vtkFieldData* fd)
+void vtkContourTreeFieldData::Store(
+  const ContourTreeSegmentation& s, const std::string& scalars, vtkFieldData* fd)
 {
   const std::size_t ns = s.Tree.Supernodes.size(), na = s.Tree.Superarcs.size();
-  fd->AddArray(vtkArrayColumn<vtkTypeUInt32Array>("ContourTreeSupernodes", ns, [&](std::size_t i) { return s.Tree.Supernodes[i]; }));
-  fd->AddArray(vtkArrayColumn<vtkDoubleArray>("ContourTreeSupernodeValues", ns, [&](std::size_t i) { return s.SupernodeValues[i]; }));
-  fd->AddArray(vtkArrayColumn<vtkTypeUInt32Array>("ContourTreeSupernodeBranch", ns, [&](std::size_t i) { return s.Decomposition.SupernodeBranch[i]; }));
-  fd->AddArray(vtkArrayColumn<vtkTypeUInt32Array>("ContourTreeSuperarcLow", na, [&](std::size_t a) { return s.Tree.Superarcs[a].Low; }));
-  fd->AddArray(vtkArrayColumn<vtkTypeUInt32Array>("ContourTreeSuperarcHigh", na, [&](std::size_t a) { return s.Tree.Superarcs[a].High; }));
-  fd->AddArray(vtkArrayColumn<vtkTypeUInt32Array>("ContourTreeSuperarcBranch", na, [&](std::size_t a) { return s.Decomposition.SuperarcBranch[a]; }));
+  fd->AddArray(vtkArrayColumn<vtkTypeUInt32Array>(
+    "ContourTreeSupernodes", ns, [&](std::size_t i) { return s.Tree.Supernodes[i]; }));
+  fd->AddArray(vtkArrayColumn<vtkDoubleArray>(
+    "ContourTreeSupernodeValues", ns, [&](std::size_t i) { return s.SupernodeValues[i]; }));
+  fd->AddArray(vtkArrayColumn<vtkTypeUInt32Array>("ContourTreeSupernodeBranch", ns,
+    [&](std::size_t i) { return s.Decomposition.SupernodeBranch[i]; }));
+  fd->AddArray(vtkArrayColumn<vtkTypeUInt32Array>(
+    "ContourTreeSuperarcLow", na, [&](std::size_t a) { return s.Tree.Superarcs[a].Low; }));
+  fd->AddArray(vtkArrayColumn<vtkTypeUInt32Array>(
+    "ContourTreeSuperarcHigh", na, [&](std::size_t a) { return s.Tree.Superarcs[a].High; }));
+  fd->AddArray(vtkArrayColumn<vtkTypeUInt32Array>("ContourTreeSuperarcBranch", na,
+    [&](std::size_t a) { return s.Decomposition.SuperarcBranch[a]; }));
   for (const auto& column : BranchColumns(s))
   {
     column->SetName((std::string("Branch") + column->GetName()).c_str());
@@ -98,13 +118,15 @@ void vtkContourTreeFieldData::Store(const ContourTreeSegmentation& s, const std:
   fd->AddArray(range);
 }
 
-std::string vtkContourTreeFieldData::Load(vtkFieldData* fd, vtkDataArray* arcIds, ContourTreeSegmentation& s)
+std::string vtkContourTreeFieldData::Load(
+  vtkFieldData* fd, vtkDataArray* arcIds, ContourTreeSegmentation& s)
 {
   return LoadTree(fd, arcIds, nullptr, s);
 }
 
-std::string vtkContourTreeFieldData::LoadBlock(vtkFieldData* fd, vtkDataArray* arcIds, const int pieceExtent[6],
-  const int blockExtent[6], const int wholeExtent[6], ContourTreeSegmentation& s)
+std::string vtkContourTreeFieldData::LoadBlock(vtkFieldData* fd, vtkDataArray* arcIds,
+  const int pieceExtent[6], const int blockExtent[6], const int wholeExtent[6],
+  ContourTreeSegmentation& s)
 {
   BlockExtents extents;
   for (int i = 0; i < 6; ++i)
@@ -183,8 +205,10 @@ std::string vtkContourTreeFieldData::LoadTree(
   for (std::size_t b = 0; b < nb; ++b)
   {
     auto& br = s.Decomposition.Branches[b];
-    const auto sn = nodeOf.find(std::uint32_t(saddle[b])), en = nodeOf.find(std::uint32_t(extremum[b]));
-    if (sn == nodeOf.end() || en == nodeOf.end() || parent[b] >= double(nb) || simplified[b] >= double(nb))
+    const auto sn = nodeOf.find(std::uint32_t(saddle[b])),
+               en = nodeOf.find(std::uint32_t(extremum[b]));
+    if (sn == nodeOf.end() || en == nodeOf.end() || parent[b] >= double(nb) ||
+      simplified[b] >= double(nb))
       return "branch " + std::to_string(b) + " is inconsistent";
     br.Saddle = sn->second;
     br.Extremum = en->second;
@@ -234,7 +258,9 @@ std::string vtkContourTreeFieldData::LoadTree(
     wd[a] = std::int64_t(w[2 * a + 1]) - w[2 * a] + 1;
     pd[a] = std::int64_t(p[2 * a + 1]) - p[2 * a] + 1;
     bd[a] = emptyBlock ? 0 : std::int64_t(b[2 * a + 1]) - b[2 * a] + 1;
-    if (!emptyBlock && (b[2 * a] < p[2 * a] || b[2 * a + 1] > p[2 * a + 1] || b[2 * a] < w[2 * a] || b[2 * a + 1] > w[2 * a + 1]))
+    if (!emptyBlock &&
+      (b[2 * a] < p[2 * a] || b[2 * a + 1] > p[2 * a + 1] || b[2 * a] < w[2 * a] ||
+        b[2 * a + 1] > w[2 * a + 1]))
       return "the block lies outside the piece or the whole extent";
   }
   const std::int64_t blockPoints = bd[0] * bd[1] * bd[2];
@@ -243,7 +269,8 @@ std::string vtkContourTreeFieldData::LoadTree(
     return "";
   if (arcIds->GetNumberOfTuples() != pd[0] * pd[1] * pd[2] || arcIds->GetNumberOfComponents() != 1)
     return "the ArcId point array does not match the piece's extent";
-  auto copy = [&](const auto* arcs) -> std::string {
+  auto copy = [&](const auto* arcs) -> std::string
+  {
     std::size_t at = 0;
     for (std::int64_t k = b[4]; k <= b[5]; ++k)
       for (std::int64_t j = b[2]; j <= b[3]; ++j)
@@ -272,7 +299,8 @@ std::string vtkContourTreeFieldData::LoadTree(
     const std::int64_t v = s.Tree.Supernodes[i];
     if (v >= wd[0] * wd[1] * wd[2])
       return "supernode " + std::to_string(i) + " is not a vertex of the image";
-    const std::int64_t x = v % wd[0] + w[0], y = (v / wd[0]) % wd[1] + w[2], z = v / (wd[0] * wd[1]) + w[4];
+    const std::int64_t x = v % wd[0] + w[0], y = (v / wd[0]) % wd[1] + w[2],
+                       z = v / (wd[0] * wd[1]) + w[4];
     if (x < b[0] || x > b[1] || y < b[2] || y > b[3] || z < b[4] || z > b[5])
       continue;
     s.Tree.VertexArc[std::size_t((x - b[0]) + bd[0] * ((y - b[2]) + bd[1] * (z - b[4])))] =

@@ -38,12 +38,13 @@ public:
   static std::vector<vtkSmartPointer<vtkAbstractArray>> BranchColumns(
     const raysuite::ctdi::ContourTreeSegmentation& s);
 
-  static void Store(const raysuite::ctdi::ContourTreeSegmentation& s, const std::string& scalars,
-    vtkFieldData* fd);
+  static void Store(
+    const raysuite::ctdi::ContourTreeSegmentation& s, const std::string& scalars, vtkFieldData* fd);
 
   /// Rebuilds the segmentation from field data and the whole image's ArcId
   /// array; returns what is missing or inconsistent ("" when all is well).
-  static std::string Load(vtkFieldData* fd, vtkDataArray* arcIds, raysuite::ctdi::ContourTreeSegmentation& s);
+  static std::string Load(
+    vtkFieldData* fd, vtkDataArray* arcIds, raysuite::ctdi::ContourTreeSegmentation& s);
 
   /// The same for one block of a distributed image: the tree from field
   /// data (global, as on every rank) and VertexArc for the points of

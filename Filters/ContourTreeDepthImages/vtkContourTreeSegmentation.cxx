@@ -7,6 +7,7 @@
 #include "vtkControllerBlockExchange.h"
 
 #include "vtkCellArray.h"
+#include "vtkCellData.h"
 #include "vtkDataArrayRange.h"
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
@@ -18,7 +19,6 @@
 #include "vtkMultiProcessController.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
-#include "vtkCellData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
@@ -61,7 +61,8 @@ template <typename F>
 void FillIds(vtkDataArray* a, F&& id)
 {
   const vtkIdType n = a->GetNumberOfTuples();
-  auto fill = [&](auto* typed) {
+  auto fill = [&](auto* typed)
+  {
     auto* p = typed->GetPointer(0);
     using T = std::remove_pointer_t<decltype(p)>;
     for (vtkIdType i = 0; i < n; ++i)
@@ -75,8 +76,6 @@ void FillIds(vtkDataArray* a, F&& id)
     fill(vtkTypeUInt32Array::SafeDownCast(a));
 }
 
-
-
 using Segmentation = raysuite::ctdi::ContourTreeSegmentation;
 using ProgressFn = raysuite::ctdi::ContourTreeSegmentation::Progress;
 using PositionOf = std::function<void(std::uint32_t, double[3])>;
@@ -86,10 +85,12 @@ raysuite::ctdi::SimplificationOptions OptionsOf(vtkContourTreeSegmentation* f)
   using Options = raysuite::ctdi::SimplificationOptions;
   Options options;
   options.MaximumBranches = std::size_t(f->GetMaximumBranches());
-  options.SortBy = f->GetSortBy() == vtkContourTreeSegmentation::VOLUME ? Options::Measure::Volume
-                                                                      : Options::Measure::Persistence;
+  options.SortBy = f->GetSortBy() == vtkContourTreeSegmentation::VOLUME
+    ? Options::Measure::Volume
+    : Options::Measure::Persistence;
   options.PersistenceThreshold = f->GetPersistenceThreshold();
-  options.PersistenceIsRelative = f->GetPersistenceThresholdMode() == vtkContourTreeSegmentation::RELATIVE;
+  options.PersistenceIsRelative =
+    f->GetPersistenceThresholdMode() == vtkContourTreeSegmentation::RELATIVE;
   options.VolumeThreshold = std::uint64_t(f->GetVolumeThreshold());
   options.SelectRange = f->GetSelectValueRange();
   options.RangeLow = f->GetValueRange()[0];
@@ -109,14 +110,16 @@ Segmentation SegmentWhole(vtkImageData* input, vtkDataArray* field,
     vtkTemplateMacro(return Segmentation::Compute(
       static_cast<const VTK_TT*>(field->GetVoidPointer(0)), grid, options, progress));
     default:
-      throw std::invalid_argument(std::string("unsupported scalar type ") + field->GetDataTypeAsString());
+      throw std::invalid_argument(
+        std::string("unsupported scalar type ") + field->GetDataTypeAsString());
   }
 }
 
 /// Several ranks: each its own piece, glued through the boundary trees
 /// (no rank holds more of the field than its piece).
-Segmentation SegmentBlock(vtkMultiProcessController* controller, vtkImageData* input, vtkDataArray* field,
-  const int whole[6], const raysuite::ctdi::SimplificationOptions& options, const ProgressFn& progress)
+Segmentation SegmentBlock(vtkMultiProcessController* controller, vtkImageData* input,
+  vtkDataArray* field, const int whole[6], const raysuite::ctdi::SimplificationOptions& options,
+  const ProgressFn& progress)
 {
   int piece[6];
   input->GetExtent(piece);
@@ -128,9 +131,11 @@ Segmentation SegmentBlock(vtkMultiProcessController* controller, vtkImageData* i
   switch (field ? field->GetDataType() : VTK_FLOAT)
   {
     vtkTemplateMacro(return Segmentation::ComputeBlock(
-      field ? static_cast<const VTK_TT*>(field->GetVoidPointer(0)) : nullptr, block, exchange, options, progress));
+      field ? static_cast<const VTK_TT*>(field->GetVoidPointer(0)) : nullptr, block, exchange,
+      options, progress));
     default:
-      throw std::invalid_argument(std::string("unsupported scalar type ") + field->GetDataTypeAsString());
+      throw std::invalid_argument(
+        std::string("unsupported scalar type ") + field->GetDataTypeAsString());
   }
 }
 
@@ -142,7 +147,8 @@ void LabelVertices(const Segmentation& s, vtkImageData* image)
   const std::uint64_t maxBranch = branches.empty() ? 0 : branches.size() - 1;
   const std::uint64_t maxKept = s.Simplification.Representative.empty()
     ? 0
-    : *std::max_element(s.Simplification.Representative.begin(), s.Simplification.Representative.end());
+    : *std::max_element(
+        s.Simplification.Representative.begin(), s.Simplification.Representative.end());
   auto branchId = IdArray("BranchId", n, maxKept);
   FillIds(branchId, [&](vtkIdType p) { return s.SimplifiedBranch(std::uint32_t(p)); });
   auto unsimplified = IdArray("UnsimplifiedBranchId", n, maxBranch);
@@ -157,8 +163,8 @@ void LabelVertices(const Segmentation& s, vtkImageData* image)
 
 /// How many ranks held part of the field, and per rank what it held,
 /// exchanged and took (the same table on every rank).
-void StoreRankFigures(vtkMultiProcessController* controller, vtkImageData* input, const Segmentation& s,
-  double seconds, vtkFieldData* fd)
+void StoreRankFigures(vtkMultiProcessController* controller, vtkImageData* input,
+  const Segmentation& s, double seconds, vtkFieldData* fd)
 {
   const int ranks = controller ? controller->GetNumberOfProcesses() : 1;
   int held = input->GetNumberOfPoints() > 0 ? 1 : 0, holders = held;
@@ -168,10 +174,12 @@ void StoreRankFigures(vtkMultiProcessController* controller, vtkImageData* input
   pieces->SetName("ContourTreeInputPieces");
   pieces->InsertNextValue(holders);
   fd->AddArray(pieces);
-  const char* names[] = { "Vertices", "BoundaryVertices", "ReceivedVertices", "BytesMoved", "Seconds" };
-  const double mine[5] = { double(controller ? s.Counters.Vertices : std::uint64_t(input->GetNumberOfPoints())),
-    double(s.Counters.BoundaryVertices), double(s.Counters.ReceivedVertices), double(s.Counters.BytesMoved),
-    seconds };
+  const char* names[] = { "Vertices", "BoundaryVertices", "ReceivedVertices", "BytesMoved",
+    "Seconds" };
+  const double mine[5] = { double(controller ? s.Counters.Vertices
+                                             : std::uint64_t(input->GetNumberOfPoints())),
+    double(s.Counters.BoundaryVertices), double(s.Counters.ReceivedVertices),
+    double(s.Counters.BytesMoved), seconds };
   auto table = vtkSmartPointer<vtkDoubleArray>::New();
   table->SetName("ContourTreeRankCounters");
   table->SetNumberOfComponents(5);
@@ -184,8 +192,8 @@ void StoreRankFigures(vtkMultiProcessController* controller, vtkImageData* input
     std::copy(mine, mine + 5, table->GetPointer(0));
   fd->AddArray(table);
   // CPU time of this process per step (ContourTreeSteps names them).
-  fd->AddArray(vtkArrayColumn<vtkDoubleArray>(
-    "ContourTreeCpuSeconds", s.StepCpuSeconds.size(), [&](std::size_t i) { return s.StepCpuSeconds[i]; }));
+  fd->AddArray(vtkArrayColumn<vtkDoubleArray>("ContourTreeCpuSeconds", s.StepCpuSeconds.size(),
+    [&](std::size_t i) { return s.StepCpuSeconds[i]; }));
 }
 
 /// Port 1: the branch table, with saddle and extremum positions.
@@ -244,24 +252,31 @@ void WriteTree(const Segmentation& s, const PositionOf& position, vtkPolyData* t
   treeOut->SetVerts(verts);
   treeOut->SetLines(lines);
   auto* pd = treeOut->GetPointData();
-  pd->AddArray(vtkArrayColumn<vtkIdTypeArray>("VertexId", ns, [&](std::size_t i) { return vtkIdType(s.Tree.Supernodes[i]); }));
-  pd->AddArray(vtkArrayColumn<vtkDoubleArray>("Value", ns, [&](std::size_t i) { return s.SupernodeValues[i]; }));
+  pd->AddArray(vtkArrayColumn<vtkIdTypeArray>(
+    "VertexId", ns, [&](std::size_t i) { return vtkIdType(s.Tree.Supernodes[i]); }));
+  pd->AddArray(vtkArrayColumn<vtkDoubleArray>(
+    "Value", ns, [&](std::size_t i) { return s.SupernodeValues[i]; }));
   // 0 minimum, 1 join saddle (several arcs above), 2 split saddle (several
   // below), 3 maximum; a vertex with several arcs on both sides counts as
   // a join saddle.
-  pd->AddArray(vtkArrayColumn<vtkIntArray>("CriticalType", ns, [&](std::size_t i) {
-    return down[i] == 0 ? 0 : up[i] == 0 ? 3 : up[i] > 1 ? 1 : 2;
-  }));
-  pd->AddArray(vtkArrayColumn<vtkIdTypeArray>("BranchId", ns, [&](std::size_t i) {
-    return vtkIdType(s.Simplification.Representative[s.Decomposition.SupernodeBranch[i]]);
-  }));
+  pd->AddArray(vtkArrayColumn<vtkIntArray>("CriticalType", ns,
+    [&](std::size_t i) {
+      return down[i] == 0 ? 0 : up[i] == 0 ? 3 : up[i] > 1 ? 1 : 2;
+    }));
+  pd->AddArray(vtkArrayColumn<vtkIdTypeArray>("BranchId", ns,
+    [&](std::size_t i)
+    { return vtkIdType(s.Simplification.Representative[s.Decomposition.SupernodeBranch[i]]); }));
   // Cell data: the vertices come first, then the lines.
   auto* cd = treeOut->GetCellData();
-  cd->AddArray(vtkArrayColumn<vtkIdTypeArray>("ArcId", ns + na, [&](std::size_t c) { return c < ns ? vtkIdType(-1) : vtkIdType(c - ns); }));
-  cd->AddArray(vtkArrayColumn<vtkIdTypeArray>("BranchId", ns + na, [&](std::size_t c) {
-    const std::uint32_t b = c < ns ? s.Decomposition.SupernodeBranch[c] : s.Decomposition.SuperarcBranch[c - ns];
-    return vtkIdType(s.Simplification.Representative[b]);
-  }));
+  cd->AddArray(vtkArrayColumn<vtkIdTypeArray>(
+    "ArcId", ns + na, [&](std::size_t c) { return c < ns ? vtkIdType(-1) : vtkIdType(c - ns); }));
+  cd->AddArray(vtkArrayColumn<vtkIdTypeArray>("BranchId", ns + na,
+    [&](std::size_t c)
+    {
+      const std::uint32_t b =
+        c < ns ? s.Decomposition.SupernodeBranch[c] : s.Decomposition.SuperarcBranch[c - ns];
+      return vtkIdType(s.Simplification.Representative[b]);
+    }));
 }
 
 } // namespace
@@ -308,7 +323,8 @@ int vtkContourTreeSegmentation::RequestInformation(
   for (auto* key : { vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT() })
     if (in->Has(key))
       out->CopyEntry(in, key);
-  for (auto* key : { vtkDataObject::SPACING(), vtkDataObject::ORIGIN(), vtkDataObject::DIRECTION() })
+  for (auto* key :
+    { vtkDataObject::SPACING(), vtkDataObject::ORIGIN(), vtkDataObject::DIRECTION() })
     if (in->Has(key))
       out->CopyEntry(in, key);
   out->Set(vtkAlgorithm::CAN_PRODUCE_SUB_EXTENT(), 1);
@@ -379,7 +395,8 @@ int vtkContourTreeSegmentation::RequestData(
     vtkErrorMacro("Contour Tree Segmentation of '" << name << "' failed: " << e.what());
     return 0;
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds =
+    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   // Port 0: the local piece with its vertex labels and the tree in field
   // data (what a depth-image writer downstream needs).
@@ -390,8 +407,10 @@ int vtkContourTreeSegmentation::RequestData(
   StoreRankFigures(controller, input, s, seconds, image->GetFieldData());
   if (rank == 0) // table and tree once, on rank 0
   {
-    const GridTopology grid(whole[1] - whole[0] + 1, whole[3] - whole[2] + 1, whole[5] - whole[4] + 1);
-    auto position = [&](std::uint32_t v, double xyz[3]) {
+    const GridTopology grid(
+      whole[1] - whole[0] + 1, whole[3] - whole[2] + 1, whole[5] - whole[4] + 1);
+    auto position = [&](std::uint32_t v, double xyz[3])
+    {
       std::int64_t i, j, k;
       grid.Coordinates(v, i, j, k);
       const double ijk[3] = { double(i + whole[0]), double(j + whole[2]), double(k + whole[4]) };
@@ -430,8 +449,9 @@ std::string vtkContourTreeSegmentation::CheckInput(
       std::to_string(scalars->GetNumberOfComponents()) +
       " (compute a magnitude or pick a component with the Calculator first).";
   if (scalars && scalars->GetNumberOfTuples() != input->GetNumberOfPoints())
-    return "Contour Tree Segmentation: the scalar array has " + std::to_string(scalars->GetNumberOfTuples()) +
-      " values for " + std::to_string(input->GetNumberOfPoints()) + " grid points.";
+    return "Contour Tree Segmentation: the scalar array has " +
+      std::to_string(scalars->GetNumberOfTuples()) + " values for " +
+      std::to_string(input->GetNumberOfPoints()) + " grid points.";
   return {};
 }
 

@@ -103,7 +103,8 @@ protected:
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   /// The scalars to segment, or the error message that rejects the input.
-  std::string CheckInput(vtkImageData* input, vtkInformationVector** inputVector, vtkDataArray*& scalars);
+  std::string CheckInput(
+    vtkImageData* input, vtkInformationVector** inputVector, vtkDataArray*& scalars);
 
   // The simplification's knobs take their defaults from the core's
   // SimplificationOptions in the constructor (one default per knob).

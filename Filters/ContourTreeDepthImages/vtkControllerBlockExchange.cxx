@@ -52,7 +52,8 @@ std::vector<GridBlock> vtkControllerBlockExchange::AllBlocks(const GridBlock& mi
   return blocks;
 }
 
-std::vector<BoundaryVertex> vtkControllerBlockExchange::OthersBoundaries(const std::vector<BoundaryVertex>& mine)
+std::vector<BoundaryVertex> vtkControllerBlockExchange::OthersBoundaries(
+  const std::vector<BoundaryVertex>& mine)
 {
   const int ranks = this->Controller->GetNumberOfProcesses(), me = this->Rank();
   const vtkIdType bytes = vtkIdType(mine.size() * sizeof(BoundaryVertex));
@@ -62,8 +63,8 @@ std::vector<BoundaryVertex> vtkControllerBlockExchange::OthersBoundaries(const s
   for (int r = 0; r < ranks; ++r)
     offsets[std::size_t(r) + 1] = offsets[std::size_t(r)] + lengths[std::size_t(r)];
   auto all = std::vector<char>(std::size_t(offsets.back()));
-  this->Controller->AllGatherV(reinterpret_cast<const char*>(mine.data()), all.data(), bytes,
-    lengths.data(), offsets.data());
+  this->Controller->AllGatherV(
+    reinterpret_cast<const char*>(mine.data()), all.data(), bytes, lengths.data(), offsets.data());
   // Everyone else's, without a copy of this rank's own.
   const std::size_t own = std::size_t(lengths[std::size_t(me)]);
   auto others = std::vector<BoundaryVertex>((all.size() - own) / sizeof(BoundaryVertex));
@@ -78,6 +79,7 @@ void vtkControllerBlockExchange::Sum(std::vector<std::uint64_t>& values)
 {
   auto total = std::vector<std::uint64_t>(values.size());
   if (!values.empty())
-    this->Controller->AllReduce(values.data(), total.data(), vtkIdType(values.size()), vtkCommunicator::SUM_OP);
+    this->Controller->AllReduce(
+      values.data(), total.data(), vtkIdType(values.size()), vtkCommunicator::SUM_OP);
   values = std::move(total);
 }

@@ -9,14 +9,14 @@
 
 #include "vtkArrayDispatch.h"
 #include "vtkDataArrayRange.h"
-#include "vtkDoubleArray.h"
-#include "vtkFloatArray.h"
-#include "vtkFieldData.h"
 #include "vtkDataObject.h"
+#include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
+#include "vtkFloatArray.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
-#include "vtkMultiProcessController.h"
 #include "vtkIntArray.h"
+#include "vtkMultiProcessController.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
 #include "vtkPointSet.h"
@@ -27,8 +27,8 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
-#include <numeric>
 #include <limits>
+#include <numeric>
 #include <string>
 #include <vector>
 
@@ -43,17 +43,20 @@ vtkAnisotropicKernels::~vtkAnisotropicKernels() = default;
 
 // Each knob reads and writes its field of Kernel (Modified() when it
 // changes, clamped as the XML's range).
-#define RAYSUITE_KERNEL_KNOB(Name, Type, Lo, Hi)                                                  \
-  void vtkAnisotropicKernels::Set##Name(Type value)                                              \
-  {                                                                                              \
-    const auto clamped = decltype(this->Kernel->Name)(std::clamp<Type>(value, Lo, Hi));          \
-    if (this->Kernel->Name != clamped)                                                           \
-    {                                                                                            \
-      this->Kernel->Name = clamped;                                                              \
-      this->Modified();                                                                          \
-    }                                                                                            \
-  }                                                                                              \
-  Type vtkAnisotropicKernels::Get##Name() const { return Type(this->Kernel->Name); }
+#define RAYSUITE_KERNEL_KNOB(Name, Type, Lo, Hi)                                                   \
+  void vtkAnisotropicKernels::Set##Name(Type value)                                                \
+  {                                                                                                \
+    const auto clamped = decltype(this->Kernel->Name)(std::clamp<Type>(value, Lo, Hi));            \
+    if (this->Kernel->Name != clamped)                                                             \
+    {                                                                                              \
+      this->Kernel->Name = clamped;                                                                \
+      this->Modified();                                                                            \
+    }                                                                                              \
+  }                                                                                                \
+  Type vtkAnisotropicKernels::Get##Name() const                                                    \
+  {                                                                                                \
+    return Type(this->Kernel->Name);                                                               \
+  }
 RAYSUITE_KERNEL_KNOB(ThickBoundaryRadius, double, 0.0, 10.0)
 RAYSUITE_KERNEL_KNOB(ComponentRadius, double, 0.0, 10.0)
 RAYSUITE_KERNEL_KNOB(SmoothingRadius, double, 0.0, 10.0)
@@ -113,8 +116,9 @@ raysuite::fluid::RealInput InPlace(vtkDataArray* array, Doubles& copy)
 // particles, equal to one rank's.
 raysuite::fluid::KernelSummary KernelsOfRanks(vtkMultiProcessController* controller,
   const std::vector<vtkIdType>& valid, raysuite::fluid::RealInput xyz, const Doubles& h,
-  const raysuite::fluid::LargeVector<raysuite::fluid::BoundaryKind>& kinds, raysuite::fluid::RealInput velocity,
-  const raysuite::fluid::KernelSettings& settings, const std::function<raysuite::fluid::KernelArrays(std::size_t)>& allocate,
+  const raysuite::fluid::LargeVector<raysuite::fluid::BoundaryKind>& kinds,
+  raysuite::fluid::RealInput velocity, const raysuite::fluid::KernelSettings& settings,
+  const std::function<raysuite::fluid::KernelArrays(std::size_t)>& allocate,
   vtkGhostedParticleKernels::Traffic& traffic)
 {
   const vtkControllerRankReduction reduction(controller);
@@ -127,11 +131,13 @@ raysuite::fluid::KernelSummary KernelsOfRanks(vtkMultiProcessController* control
     in.H = h.data();
     in.Velocity = velocity;
     in.Kinds = kinds.data();
-    return raysuite::fluid::AnisotropicKernels::Compute(in, settings, allocate(h.size()), reduction);
+    return raysuite::fluid::AnisotropicKernels::Compute(
+      in, settings, allocate(h.size()), reduction);
   }
   // This rank's skipped particles stay out: their rows are cleared once
   // the arrays are made (on one rank the core clears them, their h is NaN).
-  auto allocateAndClear = [&](std::size_t extra) {
+  auto allocateAndClear = [&](std::size_t extra)
+  {
     const raysuite::fluid::KernelArrays results = allocate(h.size() + extra);
     for (std::size_t i = 0, k = 0; i < h.size(); ++i)
     {
@@ -158,7 +164,8 @@ raysuite::fluid::KernelSummary KernelsOfRanks(vtkMultiProcessController* control
   // Velocity where any rank has it: a rank without particles (and so
   // without a velocity array) has nothing to shape without it anyway.
   const bool anyVelocity = !reduction.AllTrue(!velocity);
-  return vtkGhostedParticleKernels::Compute(controller, mine, anyVelocity, settings, allocateAndClear, traffic);
+  return vtkGhostedParticleKernels::Compute(
+    controller, mine, anyVelocity, settings, allocateAndClear, traffic);
 }
 
 template <typename T, typename ArrayT, typename Vector>
@@ -181,14 +188,18 @@ int vtkAnisotropicKernels::RequestData(
   const vtkControllerRankReduction ranks(this->Controller);
   const std::size_t n = std::size_t(input->GetNumberOfPoints());
   Doubles xyzCopy, velocityCopy;
-  const raysuite::fluid::RealInput xyz = n ? InPlace(input->GetPoints()->GetData(), xyzCopy) : raysuite::fluid::RealInput();
+  const raysuite::fluid::RealInput xyz =
+    n ? InPlace(input->GetPoints()->GetData(), xyzCopy) : raysuite::fluid::RealInput();
 
   vtkDataArray* hArray = this->SmoothingLengthSource == FROM_ARRAY
-    ? this->GetInputArrayToProcess(0, inputVector) : nullptr;
+    ? this->GetInputArrayToProcess(0, inputVector)
+    : nullptr;
   vtkDataArray* kindArray = this->BoundaryKindSource == FROM_KIND_ARRAY
-    ? this->GetInputArrayToProcess(1, inputVector) : nullptr;
+    ? this->GetInputArrayToProcess(1, inputVector)
+    : nullptr;
   // Asked for only where one was chosen: an unchosen index is a VTK error.
-  vtkInformationVector* chosen = this->GetInformation()->Get(vtkAlgorithm::INPUT_ARRAYS_TO_PROCESS());
+  vtkInformationVector* chosen =
+    this->GetInformation()->Get(vtkAlgorithm::INPUT_ARRAYS_TO_PROCESS());
   const bool velocityChosen = chosen && chosen->GetNumberOfInformationObjects() > 2 &&
     chosen->GetInformationObject(2)->Has(vtkDataObject::FIELD_NAME());
   vtkDataArray* velocityArray =
@@ -196,8 +207,8 @@ int vtkAnisotropicKernels::RequestData(
   std::string error;
   if (velocityArray && velocityArray->GetNumberOfComponents() != 3)
   {
-    error = std::string("The velocity array '") + velocityArray->GetName() +
-      "' must have 3 components.";
+    error =
+      std::string("The velocity array '") + velocityArray->GetName() + "' must have 3 components.";
   }
   if (!ranks.AllTrue(error.empty()))
   {
@@ -228,19 +239,22 @@ int vtkAnisotropicKernels::RequestData(
       valid.push_back(vtkIdType(i));
     }
   }
-  const std::uint64_t skipped = raysuite::fluid::OrderStatistics::GlobalCount(n - valid.size(), ranks);
+  const std::uint64_t skipped =
+    raysuite::fluid::OrderStatistics::GlobalCount(n - valid.size(), ranks);
   if (raysuite::fluid::OrderStatistics::GlobalCount(valid.size(), ranks) == 0)
   {
-    vtkErrorMacro(<< (n ? "Every particle has a NaN or infinite position or velocity, or a smoothing "
-                          "length that is zero, negative or not finite: nothing to build kernels from."
-                        : "The input has no points: Anisotropic Kernels needs a particle point set."));
+    vtkErrorMacro(
+      << (n ? "Every particle has a NaN or infinite position or velocity, or a smoothing "
+              "length that is zero, negative or not finite: nothing to build kernels from."
+            : "The input has no points: Anisotropic Kernels needs a particle point set."));
     return 0;
   }
   if (skipped > 0)
   {
-    vtkWarningMacro(<< "Skipped " << skipped << " particles with a NaN or infinite position or "
-                    << "velocity, or a smoothing length that is zero, negative or not finite; they are "
-                    << "kept with KernelRole 2.");
+    vtkWarningMacro(
+      << "Skipped " << skipped << " particles with a NaN or infinite position or "
+      << "velocity, or a smoothing length that is zero, negative or not finite; they are "
+      << "kept with KernelRole 2.");
   }
   this->UpdateProgress(0.05);
 
@@ -248,8 +262,10 @@ int vtkAnisotropicKernels::RequestData(
   // (checked as Particle Neighborhoods checks them), else Particle
   // Neighborhoods on the valid particles estimates or classifies.
   Doubles h(n, std::numeric_limits<double>::quiet_NaN());
-  raysuite::fluid::LargeVector<raysuite::fluid::BoundaryKind> kinds(n, raysuite::fluid::BoundaryKind::Isolated);
-  raysuite::fluid::LargeVector<unsigned char> kindOut(n, static_cast<unsigned char>(raysuite::fluid::BoundaryKind::Isolated));
+  raysuite::fluid::LargeVector<raysuite::fluid::BoundaryKind> kinds(
+    n, raysuite::fluid::BoundaryKind::Isolated);
+  raysuite::fluid::LargeVector<unsigned char> kindOut(
+    n, static_cast<unsigned char>(raysuite::fluid::BoundaryKind::Isolated));
   raysuite::fluid::LargeVector<int> counts;
   vtkSmartPointer<vtkPointSet> hoods;
   if (hArray && kindArray)
@@ -303,7 +319,8 @@ int vtkAnisotropicKernels::RequestData(
   this->UpdateProgress(0.3);
 
   raysuite::fluid::KernelSettings s = *this->Kernel;
-  s.FewNeighbors = std::uint32_t(this->GetIsolatedNeighborThreshold()); // Particle Neighborhoods' knob
+  s.FewNeighbors =
+    std::uint32_t(this->GetIsolatedNeighborThreshold()); // Particle Neighborhoods' knob
   // The core writes straight into the output's arrays.
   output->ShallowCopy(input);
   vtkPointData* pd = output->GetPointData();
@@ -317,8 +334,10 @@ int vtkAnisotropicKernels::RequestData(
   // particles other ranks lend this one to shape (trimmed again below).
   std::vector<vtkDataArray*> made;
   const bool single = n > 0 && input->GetPoints()->GetDataType() == VTK_FLOAT;
-  auto allocate = [pd, &made, single](std::size_t rows) {
-    auto add = [pd, &made, rows](auto array, const char* name, int components) {
+  auto allocate = [pd, &made, single](std::size_t rows)
+  {
+    auto add = [pd, &made, rows](auto array, const char* name, int components)
+    {
       array->SetName(name);
       array->SetNumberOfComponents(components);
       array->SetNumberOfTuples(vtkIdType(rows));
@@ -336,7 +355,8 @@ int vtkAnisotropicKernels::RequestData(
     // The kernel arrays in the points' precision: particles in float get
     // float kernels (half the memory of the largest part of the output), in
     // double (say, far from the origin) double ones.
-    auto real = [&add, single](const char* name, int components) -> raysuite::fluid::RealOutput {
+    auto real = [&add, single](const char* name, int components) -> raysuite::fluid::RealOutput
+    {
       if (single)
       {
         return add(vtkSmartPointer<vtkFloatArray>::New(), name, components);
@@ -369,7 +389,8 @@ int vtkAnisotropicKernels::RequestData(
   this->UpdateProgress(0.95);
 
   vtkFieldData* fd = output->GetFieldData();
-  auto field = [fd](const char* name, const std::vector<double>& values) {
+  auto field = [fd](const char* name, const std::vector<double>& values)
+  {
     vtkNew<vtkDoubleArray> a;
     a->SetName(name);
     for (const double v : values)
@@ -380,14 +401,16 @@ int vtkAnisotropicKernels::RequestData(
   };
   field("KernelScalingCoefficients", k.Scaling.GetCoefficients());
   field("KernelScalingFallback", { k.Scaling.UsedFallback() ? 1.0 : 0.0 });
-  field("KernelCounts", { double(k.Inner), double(k.Kernels), double(k.IsolatedKernels),
-                          double(k.Skipped), double(k.Components) });
+  field("KernelCounts",
+    { double(k.Inner), double(k.Kernels), double(k.IsolatedKernels), double(k.Skipped),
+      double(k.Components) });
   field("MaxSemiAxis", { k.MaxSemiAxis });
   // This rank's share over ranks: particles it worked on as its own, ghosts
   // it was lent, bytes it sent and received, the ghost width and the number
   // of ghost exchanges (all 0 on one rank).
-  field("RankTraffic", { double(traffic.Own), double(traffic.Ghosts), double(traffic.BytesMoved),
-                         traffic.GhostWidth, double(traffic.Rounds) });
+  field("RankTraffic",
+    { double(traffic.Own), double(traffic.Ghosts), double(traffic.BytesMoved), traffic.GhostWidth,
+      double(traffic.Rounds) });
   // Where this rank's preprocessing time went, one named component per step.
   vtkNew<vtkDoubleArray> seconds;
   seconds->SetName("PreprocessingSeconds");
@@ -410,8 +433,9 @@ int vtkAnisotropicKernels::RequestData(
   return 1;
 }
 
-vtkSmartPointer<vtkPointSet> vtkAnisotropicKernels::RunNeighborhoods(const raysuite::fluid::RealInput& xyz,
-  const std::vector<vtkIdType>& valid, vtkDataArray* hArray, vtkDataArray* kindArray)
+vtkSmartPointer<vtkPointSet> vtkAnisotropicKernels::RunNeighborhoods(
+  const raysuite::fluid::RealInput& xyz, const std::vector<vtkIdType>& valid, vtkDataArray* hArray,
+  vtkDataArray* kindArray)
 {
   vtkNew<vtkPolyData> subset;
   vtkNew<vtkDoubleArray> coordinates;
@@ -481,10 +505,10 @@ void vtkAnisotropicKernels::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "ComponentRadius: " << k.ComponentRadius << "\n";
   os << indent << "SmoothingRadius: " << k.SmoothingRadius << "\n";
   os << indent << "Lambda: " << k.Lambda << " (few neighbours " << k.LambdaFewNeighbors << ")\n";
-  os << indent << "Scaling: " << k.ScalingSamples << " samples, " << k.ScalingBuckets << " buckets, degree "
-     << k.ScalingDegree << "\n";
+  os << indent << "Scaling: " << k.ScalingSamples << " samples, " << k.ScalingBuckets
+     << " buckets, degree " << k.ScalingDegree << "\n";
   os << indent << "AnisotropyRatio: " << k.AnisotropyRatio << "\n";
-  os << indent << "Isolated: v_max " << k.MaxNormalizedVelocity << ", d " << k.MaxDeformation << ", k_n "
-     << k.IsolatedSize << "\n";
+  os << indent << "Isolated: v_max " << k.MaxNormalizedVelocity << ", d " << k.MaxDeformation
+     << ", k_n " << k.IsolatedSize << "\n";
   os << indent << "InnerSphereScale: " << k.InnerSphereScale << "\n";
 }

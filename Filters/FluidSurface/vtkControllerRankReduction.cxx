@@ -70,8 +70,7 @@ void vtkControllerRankReduction::Sum(std::vector<std::uint64_t>& values) const
     return;
   }
   std::vector<unsigned long long> in(values.begin(), values.end()), out(values.size());
-  this->Controller->AllReduce(
-    in.data(), out.data(), vtkIdType(in.size()), vtkCommunicator::SUM_OP);
+  this->Controller->AllReduce(in.data(), out.data(), vtkIdType(in.size()), vtkCommunicator::SUM_OP);
   values.assign(out.begin(), out.end());
 }
 

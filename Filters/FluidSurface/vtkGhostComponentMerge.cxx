@@ -30,7 +30,8 @@ vtkGhostComponentMerge::vtkGhostComponentMerge(vtkMultiProcessController* contro
 {
 }
 
-std::vector<std::int32_t> vtkGhostComponentMerge::OwnersLabels(const std::vector<std::int32_t>& label) const
+std::vector<std::int32_t> vtkGhostComponentMerge::OwnersLabels(
+  const std::vector<std::int32_t>& label) const
 {
   std::vector<std::vector<double>> out(this->Lent.size());
   for (std::size_t r = 0; r < this->Lent.size(); ++r)
@@ -42,7 +43,8 @@ std::vector<std::int32_t> vtkGhostComponentMerge::OwnersLabels(const std::vector
   }
   std::vector<int> offsets;
   std::uint64_t moved = 0;
-  const std::vector<double> back = vtkControllerAllToAll::Exchange(this->Controller, out, offsets, moved);
+  const std::vector<double> back =
+    vtkControllerAllToAll::Exchange(this->Controller, out, offsets, moved);
   return std::vector<std::int32_t>(back.begin(), back.end());
 }
 
@@ -89,7 +91,8 @@ std::vector<std::int32_t> vtkGhostComponentMerge::Merge(const std::vector<std::i
     nodes.push_back(double(first[c].Cell & 0xFFFFFFFFULL));
     nodes.insert(nodes.end(), first[c].Data.begin(), first[c].Data.end());
   }
-  const std::vector<double> allEdges = this->AllGathered(edges), allNodes = this->AllGathered(nodes);
+  const std::vector<double> allEdges = this->AllGathered(edges),
+                            allNodes = this->AllGathered(nodes);
 
   // One union-find over every rank's components.
   std::map<double, std::uint32_t> index;
@@ -123,7 +126,8 @@ std::vector<std::int32_t> vtkGhostComponentMerge::Merge(const std::vector<std::i
     }
   }
   std::sort(roots.begin(), roots.end(),
-    [](const auto& a, const auto& b) { return a.first < b.first || (!(b.first < a.first) && a.second < b.second); });
+    [](const auto& a, const auto& b)
+    { return a.first < b.first || (!(b.first < a.first) && a.second < b.second); });
   std::vector<std::int32_t> number(keys.size(), -1);
   for (std::size_t r = 0; r < roots.size(); ++r)
   {

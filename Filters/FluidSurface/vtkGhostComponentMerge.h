@@ -20,8 +20,8 @@ public:
   /// order sent; ghostOffsets[s] .. ghostOffsets[s + 1]: where the ghosts
   /// from rank s are among this rank's input particles, in the order rank
   /// s sent them.
-  vtkGhostComponentMerge(vtkMultiProcessController* controller, std::vector<std::vector<std::size_t>> lent,
-    std::vector<std::size_t> ghostOffsets);
+  vtkGhostComponentMerge(vtkMultiProcessController* controller,
+    std::vector<std::vector<std::size_t>> lent, std::vector<std::size_t> ghostOffsets);
 
   std::vector<std::int32_t> Merge(const std::vector<std::int32_t>& label,
     const std::vector<raysuite::fluid::ParticleOrderKey>& first, std::size_t& count) const override;

@@ -32,8 +32,10 @@ struct RealField
 };
 constexpr RealField RealFields[] = { { 3, 3, &raysuite::fluid::KernelArrays::Smoothed },
   { 6, 9, &raysuite::fluid::KernelArrays::G }, { 15, 3, &raysuite::fluid::KernelArrays::Stretch },
-  { 18, 4, &raysuite::fluid::KernelArrays::Rotation }, { 22, 3, &raysuite::fluid::KernelArrays::Extent },
-  { 25, 1, &raysuite::fluid::KernelArrays::Density }, { 26, 1, &raysuite::fluid::KernelArrays::Coefficient },
+  { 18, 4, &raysuite::fluid::KernelArrays::Rotation },
+  { 22, 3, &raysuite::fluid::KernelArrays::Extent },
+  { 25, 1, &raysuite::fluid::KernelArrays::Density },
+  { 26, 1, &raysuite::fluid::KernelArrays::Coefficient },
   { 27, 1, &raysuite::fluid::KernelArrays::InnerRadius } };
 constexpr std::size_t ShapedBy = 28;
 constexpr std::size_t ResultFields = 29;
@@ -115,8 +117,9 @@ Box GlobalBounds(const raysuite::fluid::RankReduction& ranks, const std::vector<
 
 /// This rank's particles moved to the ranks whose boxes hold them: returns
 /// the particles in this rank's box (its own that stay, then the others').
-Held Redistributed(vtkMultiProcessController* controller, const vtkGhostedParticleKernels::Particles& p,
-  bool velocity, const raysuite::fluid::SpatialPartition& partition, std::uint64_t& moved)
+Held Redistributed(vtkMultiProcessController* controller,
+  const vtkGhostedParticleKernels::Particles& p, bool velocity,
+  const raysuite::fluid::SpatialPartition& partition, std::uint64_t& moved)
 {
   const int me = controller->GetLocalProcessId();
   auto out = std::vector<std::vector<double>>(std::size_t(partition.GetNumberOfDomains()));
@@ -125,7 +128,8 @@ Held Redistributed(vtkMultiProcessController* controller, const vtkGhostedPartic
     const std::size_t i = std::size_t(p.Valid[k]);
     const double x[3] = { p.XYZ[3 * i], p.XYZ[3 * i + 1], p.XYZ[3 * i + 2] };
     int to = -1;
-    partition.ForEachOverlapping(x, x, [&to](int d) { to = to < 0 ? d : to; }); // a face: the first box
+    partition.ForEachOverlapping(
+      x, x, [&to](int d) { to = to < 0 ? d : to; }); // a face: the first box
     std::vector<double>& o = out[std::size_t(std::max(to, 0))];
     o.insert(o.end(), x, x + 3);
     o.push_back(p.H[i]);
@@ -138,7 +142,8 @@ Held Redistributed(vtkMultiProcessController* controller, const vtkGhostedPartic
     o.push_back(double(i));
   }
   std::vector<int> offsets;
-  const std::vector<double> others = vtkControllerAllToAll::Exchange(controller, out, offsets, moved);
+  const std::vector<double> others =
+    vtkControllerAllToAll::Exchange(controller, out, offsets, moved);
   Held held;
   held.Velocity = velocity;
   const std::vector<double>* parts[] = { &out[std::size_t(me)], &others };
@@ -171,8 +176,8 @@ double DistanceToBox(const double* p, const Box& b)
 
 /// Replaces held's ghosts by the other ranks' particles within width of
 /// this rank's box.
-void WithGhosts(vtkMultiProcessController* controller, Held& held, const raysuite::fluid::SpatialPartition& partition,
-  double width, std::uint64_t& moved)
+void WithGhosts(vtkMultiProcessController* controller, Held& held,
+  const raysuite::fluid::SpatialPartition& partition, double width, std::uint64_t& moved)
 {
   const int ranks = partition.GetNumberOfDomains(), me = controller->GetLocalProcessId();
   held.DropGhosts();
@@ -193,7 +198,8 @@ void WithGhosts(vtkMultiProcessController* controller, Held& held, const raysuit
     }
   }
   std::vector<int> offsets;
-  const std::vector<double> ghosts = vtkControllerAllToAll::Exchange(controller, out, offsets, moved);
+  const std::vector<double> ghosts =
+    vtkControllerAllToAll::Exchange(controller, out, offsets, moved);
   held.Append(ghosts.data(), ghosts.size() / GhostFields, GhostFields);
   for (const int o : offsets)
   {
@@ -216,8 +222,9 @@ std::vector<std::int64_t> OwnRows(const Held& held, int me, std::size_t outputRo
 }
 
 /// The ghosted core over what this rank holds, into results' rows.
-raysuite::fluid::KernelSummary Run(const Held& held, const std::vector<std::int64_t>& rows, bool velocity,
-  const raysuite::fluid::KernelSettings& settings, double cellSize, const Box& bounds, const vtkGhostComponentMerge& merge,
+raysuite::fluid::KernelSummary Run(const Held& held, const std::vector<std::int64_t>& rows,
+  bool velocity, const raysuite::fluid::KernelSettings& settings, double cellSize,
+  const Box& bounds, const vtkGhostComponentMerge& merge,
   const raysuite::fluid::RankReduction& ranks, const raysuite::fluid::KernelArrays& results)
 {
   const double origin[3] = { bounds[0], bounds[2], bounds[4] };
@@ -259,7 +266,8 @@ void Write(const double* r, const raysuite::fluid::KernelArrays& results)
 }
 
 /// The record of the results in `row` for the output row `to` elsewhere.
-void Read(const raysuite::fluid::KernelArrays& results, std::size_t row, double to, int me, std::vector<double>& o)
+void Read(const raysuite::fluid::KernelArrays& results, std::size_t row, double to, int me,
+  std::vector<double>& o)
 {
   const std::size_t at = o.size();
   o.resize(at + ResultFields);
@@ -278,8 +286,9 @@ void Read(const raysuite::fluid::KernelArrays& results, std::size_t row, double 
 /// Sends the results of the particles other ranks lent this one back to
 /// their rank and output row, and writes the ones that come back here; the
 /// particles that stayed are marked as shaped here.
-void SendBack(vtkMultiProcessController* controller, const Held& held, const std::vector<std::int64_t>& rows,
-  const raysuite::fluid::KernelArrays& results, std::uint64_t& moved)
+void SendBack(vtkMultiProcessController* controller, const Held& held,
+  const std::vector<std::int64_t>& rows, const raysuite::fluid::KernelArrays& results,
+  std::uint64_t& moved)
 {
   const int me = controller->GetLocalProcessId();
   auto out = std::vector<std::vector<double>>(std::size_t(controller->GetNumberOfProcesses()));
@@ -292,7 +301,8 @@ void SendBack(vtkMultiProcessController* controller, const Held& held, const std
     }
     else if (results.PreprocessedBy)
     {
-      results.PreprocessedBy[row] = results.Role[row] == raysuite::fluid::KernelRole::Kernel ? me : -1;
+      results.PreprocessedBy[row] =
+        results.Role[row] == raysuite::fluid::KernelRole::Kernel ? me : -1;
     }
   }
   std::vector<int> offsets;
@@ -304,9 +314,9 @@ void SendBack(vtkMultiProcessController* controller, const Held& held, const std
 }
 } // namespace
 
-raysuite::fluid::KernelSummary vtkGhostedParticleKernels::Compute(vtkMultiProcessController* controller,
-  const Particles& particles, bool velocity, const raysuite::fluid::KernelSettings& settings, const Allocate& allocate,
-  Traffic& traffic)
+raysuite::fluid::KernelSummary vtkGhostedParticleKernels::Compute(
+  vtkMultiProcessController* controller, const Particles& particles, bool velocity,
+  const raysuite::fluid::KernelSettings& settings, const Allocate& allocate, Traffic& traffic)
 {
   const vtkControllerRankReduction ranks(controller);
   std::vector<double> positions(3 * particles.Count);
@@ -329,8 +339,8 @@ raysuite::fluid::KernelSummary vtkGhostedParticleKernels::Compute(vtkMultiProces
   controller->AllReduce(&hSum, &hTotal, 1, vtkCommunicator::SUM_OP);
   const double cellSize = count[0] ? hTotal / double(count[0]) : 1.0;
   hMax = ranks.Max(hMax);
-  const raysuite::fluid::SpatialPartition partition =
-    raysuite::fluid::SpatialPartition::Build(positions.data(), particles.Count, bounds, ranks.GetNumberOfRanks(), ranks);
+  const raysuite::fluid::SpatialPartition partition = raysuite::fluid::SpatialPartition::Build(
+    positions.data(), particles.Count, bounds, ranks.GetNumberOfRanks(), ranks);
   std::vector<double>().swap(positions);
   Held held = Redistributed(controller, particles, velocity, partition, traffic.BytesMoved);
 
@@ -348,8 +358,10 @@ raysuite::fluid::KernelSummary vtkGhostedParticleKernels::Compute(vtkMultiProces
     WithGhosts(controller, held, partition, width, traffic.BytesMoved);
     const vtkGhostComponentMerge merge(controller, held.Lent, held.GhostOffsets);
     const std::vector<std::int64_t> rows = OwnRows(held, ranks.GetRank(), particles.OutputRows);
-    raysuite::fluid::KernelSummary summary = Run(held, rows, velocity, settings, cellSize, bounds, merge, ranks, results);
-    const double needed = raysuite::fluid::KernelInput::GhostWidth(settings, hMax, summary.MaxSemiAxis);
+    raysuite::fluid::KernelSummary summary =
+      Run(held, rows, velocity, settings, cellSize, bounds, merge, ranks, results);
+    const double needed =
+      raysuite::fluid::KernelInput::GhostWidth(settings, hMax, summary.MaxSemiAxis);
     if (needed > width && traffic.Rounds == 1)
     {
       width = needed;

@@ -32,7 +32,7 @@ public:
     const double* H = nullptr;
     const raysuite::fluid::BoundaryKind* Kinds = nullptr;
     raysuite::fluid::RealInput Velocity; ///< may be null on every rank
-    std::size_t OutputRows = 0; ///< rows of the output (valid and skipped particles)
+    std::size_t OutputRows = 0;          ///< rows of the output (valid and skipped particles)
   };
 
   /// Makes the output arrays with OutputRows + extra rows (extra: rows for
@@ -48,8 +48,9 @@ public:
     int Rounds = 0; ///< ghost exchanges (a second when the kernels reach further than planned)
   };
 
-  static raysuite::fluid::KernelSummary Compute(vtkMultiProcessController* controller, const Particles& particles,
-    bool velocity, const raysuite::fluid::KernelSettings& settings, const Allocate& allocate, Traffic& traffic);
+  static raysuite::fluid::KernelSummary Compute(vtkMultiProcessController* controller,
+    const Particles& particles, bool velocity, const raysuite::fluid::KernelSettings& settings,
+    const Allocate& allocate, Traffic& traffic);
 };
 
 #endif

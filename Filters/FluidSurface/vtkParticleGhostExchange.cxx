@@ -12,8 +12,8 @@ namespace
 {
 // Every rank's bounding box of its own particles (an empty rank's is
 // inverted: nothing falls in it), 6 doubles a rank.
-std::vector<double> BoxesOfAllRanks(vtkMultiProcessController* controller, const std::vector<double>& xyz,
-  std::size_t owned)
+std::vector<double> BoxesOfAllRanks(
+  vtkMultiProcessController* controller, const std::vector<double>& xyz, std::size_t owned)
 {
   const double inf = std::numeric_limits<double>::infinity();
   double box[6] = { inf, -inf, inf, -inf, inf, -inf };
@@ -31,8 +31,8 @@ std::vector<double> BoxesOfAllRanks(vtkMultiProcessController* controller, const
 }
 
 // For each other rank, this rank's particles within width of its box.
-std::vector<std::vector<double>> WithinReach(
-  const std::vector<double>& xyz, std::size_t owned, const std::vector<double>& boxes, double width, int me)
+std::vector<std::vector<double>> WithinReach(const std::vector<double>& xyz, std::size_t owned,
+  const std::vector<double>& boxes, double width, int me)
 {
   const int ranks = int(boxes.size() / 6);
   auto outgoing = std::vector<std::vector<double>>(std::size_t(ranks));
@@ -46,8 +46,8 @@ std::vector<std::vector<double>> WithinReach(
     for (std::size_t i = 0; i < owned; ++i)
     {
       const double* p = &xyz[3 * i];
-      if (p[0] >= b[0] - width && p[0] <= b[1] + width && p[1] >= b[2] - width && p[1] <= b[3] + width &&
-        p[2] >= b[4] - width && p[2] <= b[5] + width)
+      if (p[0] >= b[0] - width && p[0] <= b[1] + width && p[1] >= b[2] - width &&
+        p[1] <= b[3] + width && p[2] >= b[4] - width && p[2] <= b[5] + width)
       {
         outgoing[std::size_t(r)].insert(outgoing[std::size_t(r)].end(), p, p + 3);
       }
@@ -77,7 +77,8 @@ std::size_t vtkParticleGhostExchange::Exchange(
   // One all-to-all; what comes back is rank after rank, as it was sent.
   std::vector<int> offsets;
   std::uint64_t moved = 0;
-  const std::vector<double> ghosts = vtkControllerAllToAll::Exchange(this->Controller, outgoing, offsets, moved);
+  const std::vector<double> ghosts =
+    vtkControllerAllToAll::Exchange(this->Controller, outgoing, offsets, moved);
   xyz.insert(xyz.end(), ghosts.begin(), ghosts.end());
   return ghosts.size() / 3;
 }

@@ -71,17 +71,20 @@ vtkParticleNeighborhoods::vtkParticleNeighborhoods()
 
 // Each knob reads and writes its field of Neighborhood (Modified() when it
 // changes, clamped as the XML's range).
-#define RAYSUITE_NEIGHBORHOOD_KNOB(Name, Type, Lo, Hi)                                            \
-  void vtkParticleNeighborhoods::Set##Name(Type value)                                           \
-  {                                                                                              \
-    const auto clamped = decltype(this->Neighborhood->Name)(std::clamp<Type>(value, Lo, Hi));    \
-    if (this->Neighborhood->Name != clamped)                                                     \
-    {                                                                                            \
-      this->Neighborhood->Name = clamped;                                                        \
-      this->Modified();                                                                          \
-    }                                                                                            \
-  }                                                                                              \
-  Type vtkParticleNeighborhoods::Get##Name() const { return Type(this->Neighborhood->Name); }
+#define RAYSUITE_NEIGHBORHOOD_KNOB(Name, Type, Lo, Hi)                                             \
+  void vtkParticleNeighborhoods::Set##Name(Type value)                                             \
+  {                                                                                                \
+    const auto clamped = decltype(this->Neighborhood->Name)(std::clamp<Type>(value, Lo, Hi));      \
+    if (this->Neighborhood->Name != clamped)                                                       \
+    {                                                                                              \
+      this->Neighborhood->Name = clamped;                                                          \
+      this->Modified();                                                                            \
+    }                                                                                              \
+  }                                                                                                \
+  Type vtkParticleNeighborhoods::Get##Name() const                                                 \
+  {                                                                                                \
+    return Type(this->Neighborhood->Name);                                                         \
+  }
 RAYSUITE_NEIGHBORHOOD_KNOB(SpacingFactor, double, 1e-3, 10.0)
 RAYSUITE_NEIGHBORHOOD_KNOB(IsolatedNeighborThreshold, int, 0, 100000)
 RAYSUITE_NEIGHBORHOOD_KNOB(BoundaryNeighborRatio, double, 0.0, 1.0)
@@ -192,8 +195,8 @@ int vtkParticleNeighborhoods::RequestData(
       const std::size_t i = ParticleNeighborhoods::FindInvalidSmoothingLength(h.data(), owned);
       if (i != ParticleNeighborhoods::NoInvalid)
       {
-        error = std::string("The smoothing length array '") + hArray->GetName() +
-          "' holds " + std::to_string(h[i]) + " at point " + std::to_string(i) +
+        error = std::string("The smoothing length array '") + hArray->GetName() + "' holds " +
+          std::to_string(h[i]) + " at point " + std::to_string(i) +
           ": every h must be finite and positive.";
       }
     }
@@ -238,8 +241,8 @@ int vtkParticleNeighborhoods::RequestData(
     // and, across ranks, the ghost layer the exact nearest distances need.
     const double coarse = ranks.Max(ParticleNeighborhoods::CoarseCellSize(xyz.data(), owned));
     grid.Build(xyz.data(), owned, coarse);
-    double spacing =
-      ranks.Max(ParticleNeighborhoods::SampledSpacing(grid, owned, std::max<std::size_t>(owned / 2000, 1)));
+    double spacing = ranks.Max(
+      ParticleNeighborhoods::SampledSpacing(grid, owned, std::max<std::size_t>(owned / 2000, 1)));
     if (!(spacing > 0.0))
     {
       spacing = coarse;
@@ -251,7 +254,8 @@ int vtkParticleNeighborhoods::RequestData(
       withGhosts = xyz;
       ghosts.Exchange(withGhosts, owned, trusted);
       grid.Build(withGhosts.data(), withGhosts.size() / 3, spacing / settings.SpacingFactor);
-      estimated = ParticleNeighborhoods::EstimateSmoothingLength(grid, owned, trusted, settings, ranks);
+      estimated =
+        ParticleNeighborhoods::EstimateSmoothingLength(grid, owned, trusted, settings, ranks);
       if (!std::isinf(estimated) || !distributed)
       {
         break;
@@ -272,7 +276,8 @@ int vtkParticleNeighborhoods::RequestData(
   this->UpdateProgress(0.5);
 
   // Neighbours within h_i: ghosts out to the largest h of any rank.
-  auto countNeighbors = [&]() {
+  auto countNeighbors = [&]()
+  {
     double localMax = 0.0;
     for (const double v : h)
     {
@@ -330,7 +335,8 @@ int vtkParticleNeighborhoods::RequestData(
   pd->AddArray(countOut);
   pd->AddArray(kindOut);
 
-  auto addFieldValue = [output](const char* name, double value) {
+  auto addFieldValue = [output](const char* name, double value)
+  {
     vtkNew<vtkDoubleArray> a;
     a->SetName(name);
     a->InsertNextValue(value);

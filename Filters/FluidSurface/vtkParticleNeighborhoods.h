@@ -57,8 +57,8 @@ public:
   /// Where h comes from.
   enum SmoothingLengthSources
   {
-    ESTIMATE = 0, ///< from the particle spacing (default)
-    CONSTANT = 1, ///< the SmoothingLength property for every particle
+    ESTIMATE = 0,  ///< from the particle spacing (default)
+    CONSTANT = 1,  ///< the SmoothingLength property for every particle
     FROM_ARRAY = 2 ///< input array 0
   };
   /// Where the boundary kind comes from.

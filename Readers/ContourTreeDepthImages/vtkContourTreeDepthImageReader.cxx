@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkContourTreeDepthImageReader.h"
 
-#include "LdiBundleReader.h"
 #include "LayeredDepthCompositor.h"
+#include "LdiBundleReader.h"
 #include "vtkLayeredDepthImageData.h"
 
 #include "vtkImageData.h"
@@ -112,8 +112,9 @@ int vtkContourTreeDepthImageReader::RequestData(
   const auto& info = internal.Bundle->GetTimeStepInfo(step);
   if (std::size_t(this->ViewIndex) >= info.Views.size())
   {
-    vtkErrorMacro("LDI Reader: view " << this->ViewIndex << " requested, time step " << step << " of '"
-                                      << this->FileName << "' has " << info.Views.size() << ".");
+    vtkErrorMacro("LDI Reader: view " << this->ViewIndex << " requested, time step " << step
+                                      << " of '" << this->FileName << "' has " << info.Views.size()
+                                      << ".");
     return 0;
   }
   try
@@ -126,7 +127,8 @@ int vtkContourTreeDepthImageReader::RequestData(
     raysuite::ctdi::ShadingOptions shading;
     shading.Background = { 0.32f, 0.34f, 0.43f, 1.f }; // ParaView's default background
     internal.Compositor.Composite(view,
-      raysuite::ctdi::LayeredDepthCompositor::ColorByValue(branches, raysuite::ctdi::BranchColorMap::HSV, 0.5f),
+      raysuite::ctdi::LayeredDepthCompositor::ColorByValue(
+        branches, raysuite::ctdi::BranchColorMap::HSV, 0.5f),
       shading, rgba);
     vtkLayeredDepthImageData::Store(view, branches, rgba, output);
     output->GetInformation()->Set(vtkDataObject::DATA_TIME_STEP(), times[step]);

@@ -19,7 +19,8 @@
 
 #include <memory>
 
-class RAYSUITECONTOURTREEDEPTHIMAGESREADERS_EXPORT vtkContourTreeDepthImageReader : public vtkImageAlgorithm
+class RAYSUITECONTOURTREEDEPTHIMAGESREADERS_EXPORT vtkContourTreeDepthImageReader
+  : public vtkImageAlgorithm
 {
 public:
   static vtkContourTreeDepthImageReader* New();

@@ -34,7 +34,8 @@ vtkSmartPointer<Array> Wrap(const char* name, const std::vector<T>& values, int 
 }
 
 template <typename Array, typename T>
-bool Unwrap(vtkFieldData* fd, const char* name, std::vector<T>& out, std::string& error, bool optional = false)
+bool Unwrap(vtkFieldData* fd, const char* name, std::vector<T>& out, std::string& error,
+  bool optional = false)
 {
   auto* a = Array::SafeDownCast(fd->GetAbstractArray(name));
   if (!a)
@@ -50,8 +51,9 @@ bool Unwrap(vtkFieldData* fd, const char* name, std::vector<T>& out, std::string
 }
 } // namespace
 
-void vtkLayeredDepthImageData::Store(const ldi::View& view, const std::vector<ldi::Branch>& branches,
-  const std::vector<std::uint8_t>& rgba, vtkImageData* image)
+void vtkLayeredDepthImageData::Store(const ldi::View& view,
+  const std::vector<ldi::Branch>& branches, const std::vector<std::uint8_t>& rgba,
+  vtkImageData* image)
 {
   const auto& cam = view.Cam;
   image->Initialize();
@@ -76,7 +78,8 @@ void vtkLayeredDepthImageData::Store(const ldi::View& view, const std::vector<ld
   fd->AddArray(Wrap<vtkUnsignedShortArray>("FragmentNormal", view.Normals));
   if (!view.Scalars.empty())
     fd->AddArray(Wrap<vtkFloatArray>("FragmentScalar", view.Scalars));
-  auto column = [&](const char* name, auto get) {
+  auto column = [&](const char* name, auto get)
+  {
     std::vector<double> v(branches.size());
     for (std::size_t b = 0; b < branches.size(); ++b)
       v[b] = double(get(branches[b]));
@@ -97,7 +100,8 @@ void vtkLayeredDepthImageData::Store(const ldi::View& view, const std::vector<ld
   fd->AddArray(Wrap<vtkDoubleArray>("Camera", camera));
 }
 
-std::string vtkLayeredDepthImageData::Load(vtkImageData* image, ldi::View& view, std::vector<ldi::Branch>& branches)
+std::string vtkLayeredDepthImageData::Load(
+  vtkImageData* image, ldi::View& view, std::vector<ldi::Branch>& branches)
 {
   if (!image)
     return "no image";
@@ -148,8 +152,9 @@ std::string vtkLayeredDepthImageData::Load(vtkImageData* image, ldi::View& view,
   c.Height = dims[1];
   branches.resize(nb);
   for (std::size_t b = 0; b < nb; ++b)
-    branches[b] = { std::int64_t(id[b]), std::int64_t(parent[b]), std::int64_t(sv[b]), std::int64_t(ev[b]),
-      sval[b], eval[b], pers[b], std::int64_t(vol[b]), std::int32_t(depth[b]) };
+    branches[b] = { std::int64_t(id[b]), std::int64_t(parent[b]), std::int64_t(sv[b]),
+      std::int64_t(ev[b]), sval[b], eval[b], pers[b], std::int64_t(vol[b]),
+      std::int32_t(depth[b]) };
   std::string problem = ldi::FindBranchProblem(branches);
   if (problem.empty())
     problem = ldi::FindViewProblem(view, nb);

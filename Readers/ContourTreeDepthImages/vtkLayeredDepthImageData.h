@@ -31,12 +31,13 @@ public:
 
   /// Fills image (replacing its contents) with view, branches and rgba
   /// (Width*Height*4 bytes).
-  static void Store(const raysuite::ldi::View& view, const std::vector<raysuite::ldi::Branch>& branches,
-    const std::vector<std::uint8_t>& rgba, vtkImageData* image);
+  static void Store(const raysuite::ldi::View& view,
+    const std::vector<raysuite::ldi::Branch>& branches, const std::vector<std::uint8_t>& rgba,
+    vtkImageData* image);
 
   /// Reads them back; returns what is missing or inconsistent ("" if fine).
-  static std::string Load(vtkImageData* image, raysuite::ldi::View& view,
-    std::vector<raysuite::ldi::Branch>& branches);
+  static std::string Load(
+    vtkImageData* image, raysuite::ldi::View& view, std::vector<raysuite::ldi::Branch>& branches);
 
 protected:
   vtkLayeredDepthImageData() = default;

@@ -122,7 +122,8 @@ int vtkLayeredDepthImageExplorer::RequestData(
                                                       : SimplificationOptions::Measure::Persistence;
       try
       {
-        selected = BranchSimplification::Compute(FragmentRemapping::Summaries(branches), options, 0, 1).Kept;
+        selected =
+          BranchSimplification::Compute(FragmentRemapping::Summaries(branches), options, 0, 1).Kept;
       }
       catch (const std::exception& e)
       {
@@ -141,7 +142,8 @@ int vtkLayeredDepthImageExplorer::RequestData(
     s.Kept.assign(nb, 0);
     s.Representative.resize(nb);
     for (std::size_t b = 0; b < nb; ++b)
-      for (std::int64_t a = std::int64_t(b); selected[b] && a >= 0 && !s.Kept[std::size_t(a)]; a = branches[std::size_t(a)].Parent)
+      for (std::int64_t a = std::int64_t(b); selected[b] && a >= 0 && !s.Kept[std::size_t(a)];
+           a = branches[std::size_t(a)].Parent)
         s.Kept[std::size_t(a)] = 1;
     for (std::size_t b = 0; b < nb; ++b)
     {
@@ -156,8 +158,8 @@ int vtkLayeredDepthImageExplorer::RequestData(
     selected.assign(branches.size(), 1);
   }
 
-  auto looks = LayeredDepthCompositor::ColorByValue(
-    branches, this->ColorMap == 1 ? BranchColorMap::CoolToWarm : BranchColorMap::HSV, float(this->Opacity));
+  auto looks = LayeredDepthCompositor::ColorByValue(branches,
+    this->ColorMap == 1 ? BranchColorMap::CoolToWarm : BranchColorMap::HSV, float(this->Opacity));
   LayeredDepthCompositor::OverrideColors(branches, this->Internal->BranchColors, looks);
   for (std::size_t b = 0; b < branches.size(); ++b)
   {
@@ -178,11 +180,13 @@ int vtkLayeredDepthImageExplorer::RequestData(
   shading.Specular = float(this->Specular);
   shading.SpecularPower = float(this->SpecularPower);
   shading.ViewDependentTransparency = this->ViewDependentTransparency;
-  shading.Background = { float(this->Background[0]), float(this->Background[1]), float(this->Background[2]), 1.f };
+  shading.Background = { float(this->Background[0]), float(this->Background[1]),
+    float(this->Background[2]), 1.f };
   std::vector<std::uint8_t> rgba;
   const auto start = std::chrono::steady_clock::now();
   this->Internal->Compositor.Composite(view, looks, shading, rgba);
-  this->CompositeSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  this->CompositeSeconds =
+    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   vtkLayeredDepthImageData::Store(view, branches, rgba, output);
 
   // Fragments along the picked pixel's ray.
@@ -214,7 +218,8 @@ int vtkLayeredDepthImageExplorer::RequestData(
       volume->InsertNextValue(vtkIdType(b.Volume));
     }
   }
-  for (vtkAbstractArray* a : std::initializer_list<vtkAbstractArray*>{ depth, id, persistence, low, high, volume })
+  for (vtkAbstractArray* a :
+    std::initializer_list<vtkAbstractArray*>{ depth, id, persistence, low, high, volume })
     picked->AddColumn(a);
   return 1;
 }

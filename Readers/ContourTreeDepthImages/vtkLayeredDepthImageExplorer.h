@@ -25,7 +25,8 @@
 #include <memory>
 #include <vector>
 
-class RAYSUITECONTOURTREEDEPTHIMAGESREADERS_EXPORT vtkLayeredDepthImageExplorer : public vtkImageAlgorithm
+class RAYSUITECONTOURTREEDEPTHIMAGESREADERS_EXPORT vtkLayeredDepthImageExplorer
+  : public vtkImageAlgorithm
 {
 public:
   static vtkLayeredDepthImageExplorer* New();

@@ -65,7 +65,8 @@ bool vtkLdiBranchTable::Load(vtkDataObject* data)
   auto* image = vtkImageData::SafeDownCast(data);
   if (!image)
   {
-    in.Error = data ? std::string("not a layered depth image: a ") + data->GetClassName() : "no data";
+    in.Error =
+      data ? std::string("not a layered depth image: a ") + data->GetClassName() : "no data";
     this->Modified();
     return false;
   }
@@ -78,7 +79,9 @@ bool vtkLdiBranchTable::Load(vtkDataObject* data)
     return false;
   }
   auto looks = raysuite::ctdi::LayeredDepthCompositor::ColorByValue(branches,
-    this->ColorMap == 1 ? raysuite::ctdi::BranchColorMap::CoolToWarm : raysuite::ctdi::BranchColorMap::HSV, 1.f);
+    this->ColorMap == 1 ? raysuite::ctdi::BranchColorMap::CoolToWarm
+                        : raysuite::ctdi::BranchColorMap::HSV,
+    1.f);
   raysuite::ctdi::LayeredDepthCompositor::OverrideColors(branches, in.Chosen, looks);
   in.Branches = std::move(branches);
   in.Colors.resize(in.Branches.size());
@@ -132,7 +135,8 @@ int vtkLdiBranchTable::GetDepth(vtkIdType row) const
 void vtkLdiBranchTable::GetColor(vtkIdType row, double rgb[3]) const
 {
   for (int k = 0; k < 3; ++k)
-    rgb[k] = this->Internal->Valid(row) ? this->Internal->Colors[std::size_t(row)][std::size_t(k)] : 0.0;
+    rgb[k] =
+      this->Internal->Valid(row) ? this->Internal->Colors[std::size_t(row)][std::size_t(k)] : 0.0;
 }
 
 double vtkLdiBranchTable::GetPersistence(vtkIdType row) const

@@ -30,8 +30,8 @@ public:
   /// covered: the pixels [x0, x1) x [y0, y1) of the picture outside which it
   /// is transparent, drawn alone (a software OpenGL shades every fragment
   /// of the quad otherwise); null: all of them.
-  bool Draw(vtkRenderer* renderer, int width, int height, const unsigned char* rgba, const float* depth,
-    const int* covered = nullptr)
+  bool Draw(vtkRenderer* renderer, int width, int height, const unsigned char* rgba,
+    const float* depth, const int* covered = nullptr)
   {
     auto* window = vtkOpenGLRenderWindow::SafeDownCast(renderer->GetRenderWindow());
     if (!window)
@@ -43,8 +43,10 @@ public:
     }
     this->Color->SetContext(window);
     this->Depth->SetContext(window);
-    this->Color->Create2DFromRaw(width, height, 4, VTK_UNSIGNED_CHAR, const_cast<unsigned char*>(rgba));
-    this->Depth->CreateDepthFromRaw(width, height, vtkTextureObject::Float32, VTK_FLOAT, const_cast<float*>(depth));
+    this->Color->Create2DFromRaw(
+      width, height, 4, VTK_UNSIGNED_CHAR, const_cast<unsigned char*>(rgba));
+    this->Depth->CreateDepthFromRaw(
+      width, height, vtkTextureObject::Float32, VTK_FLOAT, const_cast<float*>(depth));
     if (!this->Quad)
     {
       std::string fragment = vtkOpenGLRenderUtilities::GetFullScreenQuadFragmentShaderTemplate();
@@ -55,8 +57,8 @@ public:
         "  if (c.a == 0.0) { discard; }\n"
         "  gl_FragData[0] = c;\n"
         "  gl_FragDepth = texture2D(surfaceDepth, texCoord).r;\n");
-      this->Quad = std::make_unique<vtkOpenGLQuadHelper>(
-        window, vtkOpenGLRenderUtilities::GetFullScreenQuadVertexShader().c_str(), fragment.c_str(), "");
+      this->Quad = std::make_unique<vtkOpenGLQuadHelper>(window,
+        vtkOpenGLRenderUtilities::GetFullScreenQuadVertexShader().c_str(), fragment.c_str(), "");
     }
     else
       window->GetShaderCache()->ReadyShaderProgram(this->Quad->Program);
@@ -75,7 +77,8 @@ public:
       int size[2], origin[2];
       renderer->GetTiledSizeAndOrigin(&size[0], &size[1], &origin[0], &origin[1]);
       state->vtkglEnable(GL_SCISSOR_TEST);
-      state->vtkglScissor(origin[0] + covered[0], origin[1] + covered[2], covered[1] - covered[0], covered[3] - covered[2]);
+      state->vtkglScissor(origin[0] + covered[0], origin[1] + covered[2], covered[1] - covered[0],
+        covered[3] - covered[2]);
     }
     state->vtkglEnable(GL_DEPTH_TEST);
     // Premultiplied colour: opaque pixels replace, transparent ones blend.

@@ -52,7 +52,8 @@ inline bool ViewOf(vtkRenderer* renderer, VtkView& view)
     return false;
   vtkCamera* camera = renderer->GetActiveCamera();
   view.Camera = CameraOf(camera, width, height);
-  vtkMatrix4x4* m = camera->GetCompositeProjectionTransformMatrix(renderer->GetTiledAspectRatio(), -1, 1);
+  vtkMatrix4x4* m =
+    camera->GetCompositeProjectionTransformMatrix(renderer->GetTiledAspectRatio(), -1, 1);
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c)
       view.WorldToNdc[4 * r + c] = m->GetElement(r, c);

@@ -17,7 +17,8 @@ raysuite::fluid::SpatialPartition::Box vtkFluidSurfaceDomainExchange::GlobalBoun
   // Minima and negated maxima, reduced in one call.
   double local[6], global[6];
   std::fill_n(local, 6, std::numeric_limits<double>::max());
-  auto add = [&local](const double* c, const double* half) {
+  auto add = [&local](const double* c, const double* half)
+  {
     for (int a = 0; a < 3; ++a)
     {
       local[a] = std::min(local[a], c[a] - half[a]);
@@ -62,10 +63,12 @@ vtkFluidSurfaceDomainExchange::Result vtkFluidSurfaceDomainExchange::Exchange(
   // What stays is kept in place (one copy of the kernels), what others
   // need goes out.
   const int me = ranks.GetRank();
-  std::vector<std::vector<double>> buffers = raysuite::fluid::DomainKernels::Split(local, partition, margin, me);
+  std::vector<std::vector<double>> buffers =
+    raysuite::fluid::DomainKernels::Split(local, partition, margin, me);
   raysuite::fluid::DomainKernels::KeepOverlapping(local, result.Domain, margin);
   result.Kernels = std::move(local);
-  const std::vector<double> received = vtkControllerAllToAll::Exchange(controller, buffers, offsets, moved);
+  const std::vector<double> received =
+    vtkControllerAllToAll::Exchange(controller, buffers, offsets, moved);
   for (std::size_t r = 0; r + 1 < offsets.size(); ++r)
   {
     if (offsets[r + 1] > offsets[r])

@@ -31,8 +31,8 @@ public:
   /// AttributeComponents on every rank; margin: how far outside its box a rank also needs the
   /// kernels (the reach of its ambient occlusion rays). Empty everywhere:
   /// an empty result with an empty domain.
-  static Result Exchange(
-    vtkMultiProcessController* controller, raysuite::fluid::SurfaceKernels&& local, double margin = 0.0);
+  static Result Exchange(vtkMultiProcessController* controller,
+    raysuite::fluid::SurfaceKernels&& local, double margin = 0.0);
 
 private:
   static raysuite::fluid::SpatialPartition::Box GlobalBounds(

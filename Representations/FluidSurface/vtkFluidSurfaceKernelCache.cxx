@@ -38,9 +38,11 @@ std::uint64_t MixArray(std::uint64_t h, vtkDataArray* a)
   {
     return Mix(h, "none", 4);
   }
-  const std::uint64_t shape[2] = { std::uint64_t(a->GetNumberOfTuples()), std::uint64_t(a->GetNumberOfComponents()) };
+  const std::uint64_t shape[2] = { std::uint64_t(a->GetNumberOfTuples()),
+    std::uint64_t(a->GetNumberOfComponents()) };
   h = Mix(h, shape, sizeof(shape));
-  return Mix(h, a->GetVoidPointer(0), std::size_t(a->GetDataSize()) * std::size_t(a->GetDataTypeSize()));
+  return Mix(
+    h, a->GetVoidPointer(0), std::size_t(a->GetDataSize()) * std::size_t(a->GetDataTypeSize()));
 }
 } // namespace
 

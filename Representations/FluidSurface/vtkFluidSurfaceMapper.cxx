@@ -20,8 +20,6 @@
 #include "vtkDataArrayRange.h"
 #include "vtkDataObjectTreeRange.h"
 #include "vtkDoubleArray.h"
-#include "vtkScalarsToColors.h"
-#include "vtkUnsignedCharArray.h"
 #include "vtkInformation.h"
 #include "vtkLight.h"
 #include "vtkLightCollection.h"
@@ -36,11 +34,13 @@
 #include "vtkPolyData.h"
 #include "vtkProperty.h"
 #include "vtkRenderer.h"
+#include "vtkScalarsToColors.h"
+#include "vtkUnsignedCharArray.h"
 
 #include <algorithm>
+#include <cmath>
 #include <initializer_list>
 #include <iomanip>
-#include <cmath>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -97,15 +97,24 @@ vtkFluidSurfaceMapper::vtkFluidSurfaceMapper()
 }
 
 // The knobs live in the core's structs (their defaults are the only ones).
-#define RAYSUITE_KNOB(Name, Type, Owner)                                                          \
-  void vtkFluidSurfaceMapper::Set##Name(Type value) { this->SetKnob(this->Owner->Name, value); }  \
-  Type vtkFluidSurfaceMapper::Get##Name() const { return this->Owner->Name; }
-#define RAYSUITE_CLAMPED_KNOB(Name, Type, Owner, Lo, Hi)                                          \
-  void vtkFluidSurfaceMapper::Set##Name(Type value)                                               \
-  {                                                                                              \
-    this->SetKnob(this->Owner->Name, std::clamp<Type>(value, Lo, Hi));                            \
-  }                                                                                              \
-  Type vtkFluidSurfaceMapper::Get##Name() const { return this->Owner->Name; }
+#define RAYSUITE_KNOB(Name, Type, Owner)                                                           \
+  void vtkFluidSurfaceMapper::Set##Name(Type value)                                                \
+  {                                                                                                \
+    this->SetKnob(this->Owner->Name, value);                                                       \
+  }                                                                                                \
+  Type vtkFluidSurfaceMapper::Get##Name() const                                                    \
+  {                                                                                                \
+    return this->Owner->Name;                                                                      \
+  }
+#define RAYSUITE_CLAMPED_KNOB(Name, Type, Owner, Lo, Hi)                                           \
+  void vtkFluidSurfaceMapper::Set##Name(Type value)                                                \
+  {                                                                                                \
+    this->SetKnob(this->Owner->Name, std::clamp<Type>(value, Lo, Hi));                             \
+  }                                                                                                \
+  Type vtkFluidSurfaceMapper::Get##Name() const                                                    \
+  {                                                                                                \
+    return this->Owner->Name;                                                                      \
+  }
 RAYSUITE_KNOB(SurfaceThreshold, double, Surface)
 RAYSUITE_KNOB(SamplingStep, double, Surface)
 RAYSUITE_KNOB(BisectionSteps, int, Surface)
@@ -147,7 +156,8 @@ void vtkFluidSurfaceMapper::SetGlobalBounds(const double bounds[6])
   std::copy_n(bounds, 6, this->GlobalBounds);
 }
 
-vtkSmartPointer<vtkPolyData> vtkFluidSurfaceMapper::DistributedKernels(vtkDataObject* localInput, bool gather)
+vtkSmartPointer<vtkPolyData> vtkFluidSurfaceMapper::DistributedKernels(
+  vtkDataObject* localInput, bool gather)
 {
   vtkMultiProcessController* ranks = this->Controller;
   // Merged and hashed only when the local piece changed: this runs every frame.
@@ -185,7 +195,8 @@ vtkSmartPointer<vtkPolyData> vtkFluidSurfaceMapper::DistributedKernels(vtkDataOb
   ranks->AllReduce(&ok, &allOk, 1, vtkCommunicator::MIN_OP);
   if (!allOk)
   {
-    vtkErrorMacro("Fluid Surface: the particles could not be preprocessed (see the message above).");
+    vtkErrorMacro(
+      "Fluid Surface: the particles could not be preprocessed (see the message above).");
     return nullptr;
   }
   if (gather)
@@ -226,7 +237,8 @@ int vtkFluidSurfaceMapper::FillInputPortInformation(int, vtkInformation* info)
 
 vtkSmartPointer<vtkPolyData> vtkFluidSurfaceMapper::MergeParticles(vtkDataObject* data)
 {
-  auto asParticles = [](vtkPointSet* set) {
+  auto asParticles = [](vtkPointSet* set)
+  {
     vtkNew<vtkPolyData> poly;
     if (set->GetPoints())
     {
@@ -242,8 +254,10 @@ vtkSmartPointer<vtkPolyData> vtkFluidSurfaceMapper::MergeParticles(vtkDataObject
   vtkNew<vtkAppendPolyData> append;
   if (auto* tree = vtkDataObjectTree::SafeDownCast(data))
   {
-    for (vtkDataObject* leaf : vtk::Range(tree, vtk::DataObjectTreeOptions::TraverseSubTree |
-           vtk::DataObjectTreeOptions::SkipEmptyNodes | vtk::DataObjectTreeOptions::VisitOnlyLeaves))
+    for (vtkDataObject* leaf :
+      vtk::Range(tree,
+        vtk::DataObjectTreeOptions::TraverseSubTree | vtk::DataObjectTreeOptions::SkipEmptyNodes |
+          vtk::DataObjectTreeOptions::VisitOnlyLeaves))
     {
       if (auto* set = vtkPointSet::SafeDownCast(leaf))
       {
@@ -273,7 +287,8 @@ vtkSmartPointer<vtkPolyData> vtkFluidSurfaceMapper::Preprocess(
   if (vtkDataArray* kinds = BoundaryKindArray(pd))
   {
     kernels->SetBoundaryKindSource(vtkParticleNeighborhoods::FROM_KIND_ARRAY);
-    kernels->SetInputArrayToProcess(1, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, kinds->GetName());
+    kernels->SetInputArrayToProcess(
+      1, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, kinds->GetName());
   }
   if (vtkDataArray* v = VelocityArray(pd))
   {
@@ -302,8 +317,9 @@ vtkSmartPointer<vtkPolyData> vtkFluidSurfaceMapper::Preprocess(
 
 vtkDataArray* vtkFluidSurfaceMapper::ColorArray(vtkPolyData* particles)
 {
-  if (!this->GetScalarVisibility() || this->GetScalarMode() != VTK_SCALAR_MODE_USE_POINT_FIELD_DATA ||
-    !this->GetArrayName() || !this->GetLookupTable())
+  if (!this->GetScalarVisibility() ||
+    this->GetScalarMode() != VTK_SCALAR_MODE_USE_POINT_FIELD_DATA || !this->GetArrayName() ||
+    !this->GetLookupTable())
   {
     return nullptr;
   }
@@ -359,7 +375,8 @@ bool vtkFluidSurfaceMapper::UpdateKernels(bool sortLast)
       particles = Preprocess(particles, nullptr);
       if (!particles)
       {
-        vtkErrorMacro("Fluid Surface: the particles could not be preprocessed (see the message above).");
+        vtkErrorMacro(
+          "Fluid Surface: the particles could not be preprocessed (see the message above).");
         return false;
       }
       this->KernelCache->Insert(key, particles);
@@ -370,8 +387,8 @@ bool vtkFluidSurfaceMapper::UpdateKernels(bool sortLast)
   return true;
 }
 
-bool vtkFluidSurfaceMapper::CasterKernels(
-  vtkPolyData* particles, raysuite::fluid::SurfaceKernels& k, double& hSum, std::size_t& hCount, std::string& error)
+bool vtkFluidSurfaceMapper::CasterKernels(vtkPolyData* particles,
+  raysuite::fluid::SurfaceKernels& k, double& hSum, std::size_t& hCount, std::string& error)
 {
   hSum = 0.0;
   hCount = 0;
@@ -384,7 +401,8 @@ bool vtkFluidSurfaceMapper::CasterKernels(
   // peak of a first image); missing or misshapen arrays are an error.
   vtkDataArray* arrays[7] = { pd->GetArray("KernelRole"), pd->GetArray("SmoothedPosition"),
     pd->GetArray("KernelMatrix"), pd->GetArray("KernelCoefficient"), pd->GetArray("KernelExtent"),
-    pd->GetArray("InnerSphereRadius"), particles->GetPoints() ? particles->GetPoints()->GetData() : nullptr };
+    pd->GetArray("InnerSphereRadius"),
+    particles->GetPoints() ? particles->GetPoints()->GetData() : nullptr };
   const int components[7] = { 1, 3, 9, 1, 3, 1, 3 };
   const char* names[7] = { "KernelRole", "SmoothedPosition", "KernelMatrix", "KernelCoefficient",
     "KernelExtent", "InnerSphereRadius", "points" };
@@ -407,7 +425,8 @@ bool vtkFluidSurfaceMapper::CasterKernels(
   const auto radius = vtk::DataArrayValueRange<1>(arrays[5]);
   const auto points = vtk::DataArrayValueRange<3>(arrays[6]);
   vtkDataArray* hArray = pd->GetArray("SmoothingLength");
-  if (hArray && (hArray->GetNumberOfComponents() != 1 || hArray->GetNumberOfTuples() != role.size()))
+  if (hArray &&
+    (hArray->GetNumberOfComponents() != 1 || hArray->GetNumberOfTuples() != role.size()))
   {
     hArray = nullptr;
   }
@@ -475,7 +494,8 @@ bool vtkFluidSurfaceMapper::Prepare(bool sortLast)
   // Only what the scenes are built from counts; the knobs of the queries
   // and the shading reach the caster below, each frame.
   const SceneKey key = this->CurrentSceneKey();
-  const bool stale = !this->Caster || this->BuildTime <= this->KernelTime || !(key == this->BuiltScene);
+  const bool stale =
+    !this->Caster || this->BuildTime <= this->KernelTime || !(key == this->BuiltScene);
   if (!this->OnAnyRank(stale))
   {
     this->Caster->SetSettings(*this->Surface);
@@ -492,7 +512,8 @@ bool vtkFluidSurfaceMapper::Prepare(bool sortLast)
   }
   if (!ok)
   {
-    vtkErrorMacro(<< (error.empty() ? "Fluid Surface: another rank could not prepare its kernels." : error));
+    vtkErrorMacro(<< (error.empty() ? "Fluid Surface: another rank could not prepare its kernels."
+                                    : error));
     this->Caster.reset();
     return false;
   }
@@ -504,7 +525,9 @@ bool vtkFluidSurfaceMapper::Prepare(bool sortLast)
     // out make them exact; shadow rays reach across the scene (not exact,
     // unless the occluder grid stands in for the rest: its cells start a
     // cell out, where the ghosts end).
-    double margin = this->Shading->AmbientOcclusionSamples > 0 ? this->AmbientOcclusionDistance * this->AverageH : 0.0;
+    double margin = this->Shading->AmbientOcclusionSamples > 0
+      ? this->AmbientOcclusionDistance * this->AverageH
+      : 0.0;
     if (this->UsesOccluderGrid())
     {
       margin = std::max(margin, 1.001 * this->OccluderCellSize());
@@ -552,7 +575,8 @@ vtkFluidSurfaceMapper::SceneKey vtkFluidSurfaceMapper::CurrentSceneKey()
   if (this->SortLast)
   {
     // The ghosts' margin and the occluder grid are built with the scene.
-    key.AmbientOcclusionReach = this->Shading->AmbientOcclusionSamples > 0 ? this->AmbientOcclusionDistance : 0.0;
+    key.AmbientOcclusionReach =
+      this->Shading->AmbientOcclusionSamples > 0 ? this->AmbientOcclusionDistance : 0.0;
     key.OccluderGrid = this->UsesOccluderGrid();
     key.OccluderGridCells = key.OccluderGrid ? this->OccluderGridCells : 0;
     std::copy_n(this->GlobalBounds, 6, key.GlobalBounds.begin());
@@ -568,22 +592,25 @@ std::array<double, 6> vtkFluidSurfaceMapper::OccluderBounds() const
 
 double vtkFluidSurfaceMapper::OccluderCellSize() const
 {
-  return raysuite::fluid::OccluderGrid::CellSize(
-    this->OccluderBounds(), this->OccluderGridCells, raysuite::fluid::OccluderGrid::MinCellOverH * this->AverageH);
+  return raysuite::fluid::OccluderGrid::CellSize(this->OccluderBounds(), this->OccluderGridCells,
+    raysuite::fluid::OccluderGrid::MinCellOverH * this->AverageH);
 }
 
-void vtkFluidSurfaceMapper::BuildOccluderGrid(const raysuite::fluid::SurfaceKernels& kernels, const std::array<double, 6>& exact)
+void vtkFluidSurfaceMapper::BuildOccluderGrid(
+  const raysuite::fluid::SurfaceKernels& kernels, const std::array<double, 6>& exact)
 {
   if (!this->Occluders)
   {
     this->Occluders = std::make_unique<raysuite::fluid::OccluderGrid>();
   }
   raysuite::fluid::OccluderGrid& grid = *this->Occluders;
-  grid.Reset(this->OccluderBounds(), this->OccluderGridCells, raysuite::fluid::OccluderGrid::MinCellOverH * this->AverageH);
+  grid.Reset(this->OccluderBounds(), this->OccluderGridCells,
+    raysuite::fluid::OccluderGrid::MinCellOverH * this->AverageH);
   grid.MarkCentres(kernels, this->Domain);
   std::vector<std::uint8_t>& marks = grid.GetMarks();
   std::vector<std::uint8_t> all(marks.size());
-  this->Controller->AllReduce(marks.data(), all.data(), vtkIdType(marks.size()), vtkCommunicator::MAX_OP);
+  this->Controller->AllReduce(
+    marks.data(), all.data(), vtkIdType(marks.size()), vtkCommunicator::MAX_OP);
   marks.swap(all);
   grid.DropInside(exact);
 }
@@ -600,8 +627,8 @@ bool vtkFluidSurfaceMapper::OnAnyRank(bool flag) const
   return any != 0;
 }
 
-bool vtkFluidSurfaceMapper::SortLastKernels(
-  bool ok, raysuite::fluid::SurfaceKernels& k, double& hSum, std::size_t& hCount, std::string& error)
+bool vtkFluidSurfaceMapper::SortLastKernels(bool ok, raysuite::fluid::SurfaceKernels& k,
+  double& hSum, std::size_t& hCount, std::string& error)
 {
   // One reduction: failures, the attribute components (an empty piece has
   // none) and the h statistics that set the sampling step everywhere.
@@ -664,13 +691,15 @@ bool vtkFluidSurfaceMapper::ColorMapping(raysuite::fluid::SurfaceShading& shadin
   const double* range = lut->GetRange();
   shading.ColorRange = { range[0], range[1] };
   shading.ColorLogScale = lut->UsingLogScale() && range[0] > 0.0 && range[1] > 0.0;
-  shading.ColorComponent = lut->GetVectorMode() == vtkScalarsToColors::COMPONENT ? lut->GetVectorComponent() : -1;
+  shading.ColorComponent =
+    lut->GetVectorMode() == vtkScalarsToColors::COMPONENT ? lut->GetVectorComponent() : -1;
   vtkNew<vtkDoubleArray> values;
   values->SetNumberOfValues(entries + 1);
   for (int k = 0; k < entries; ++k)
   {
     const double u = double(k) / double(entries - 1);
-    values->SetValue(k, shading.ColorLogScale
+    values->SetValue(k,
+      shading.ColorLogScale
         ? std::pow(10.0, std::log10(range[0]) + u * (std::log10(range[1]) - std::log10(range[0])))
         : range[0] + u * (range[1] - range[0]));
   }
@@ -697,7 +726,8 @@ void vtkFluidSurfaceMapper::Render(vtkRenderer* renderer, vtkActor* actor)
   // user accepts secondary rays that see its box only. Opaque boxes
   // composite by depth (IceT), transparent ones by CompositeTransparentBands.
   const bool secondary = this->Shading->AmbientOcclusionSamples > 0 || this->Shadows;
-  const bool sortLast = this->Controller && (!secondary || this->SecondaryRaysOverRanks != ALL_KERNELS);
+  const bool sortLast =
+    this->Controller && (!secondary || this->SecondaryRaysOverRanks != ALL_KERNELS);
   if (!this->Prepare(sortLast))
   {
     return;
@@ -708,7 +738,8 @@ void vtkFluidSurfaceMapper::Render(vtkRenderer* renderer, vtkActor* actor)
   {
     return;
   }
-  const int width = view.Camera.Width, height = view.Camera.Height, x0 = view.Origin[0], y0 = view.Origin[1];
+  const int width = view.Camera.Width, height = view.Camera.Height, x0 = view.Origin[0],
+            y0 = view.Origin[1];
   const double* worldToNdc = view.WorldToNdc;
   raysuite::fluid::SurfaceShading shading = *this->Shading; // the user's knobs
   vtkProperty* property = actor->GetProperty();
@@ -739,8 +770,8 @@ void vtkFluidSurfaceMapper::Render(vtkRenderer* renderer, vtkActor* actor)
           shading.ShadowLightIntensities.push_back(light->GetIntensity());
         }
       }
-      else if (light->GetSwitch() && light->GetIntensity() > 0.0 && !light->LightTypeIsHeadlight() &&
-        light->GetPositional())
+      else if (light->GetSwitch() && light->GetIntensity() > 0.0 &&
+        !light->LightTypeIsHeadlight() && light->GetPositional())
       {
         double p[3], f[3];
         light->GetTransformedPosition(p);
@@ -751,9 +782,11 @@ void vtkFluidSurfaceMapper::Render(vtkRenderer* renderer, vtkActor* actor)
         shading.PointLightIntensities.push_back(light->GetIntensity());
         // A cone of 90 degrees or more is a point light (VTK's convention).
         const bool spot = light->GetConeAngle() < 90.0 && len > 0.0;
-        shading.PointLightAxes.push_back(spot ? std::array<double, 3>{ d[0] / len, d[1] / len, d[2] / len }
-                                              : std::array<double, 3>{ 0.0, 0.0, 1.0 });
-        shading.PointLightConeCosines.push_back(spot ? std::cos(vtkMath::RadiansFromDegrees(light->GetConeAngle())) : -1.0);
+        shading.PointLightAxes.push_back(spot
+            ? std::array<double, 3>{ d[0] / len, d[1] / len, d[2] / len }
+            : std::array<double, 3>{ 0.0, 0.0, 1.0 });
+        shading.PointLightConeCosines.push_back(
+          spot ? std::cos(vtkMath::RadiansFromDegrees(light->GetConeAngle())) : -1.0);
       }
       else if (light->GetSwitch() && light->LightTypeIsHeadlight())
       {
@@ -764,13 +797,14 @@ void vtkFluidSurfaceMapper::Render(vtkRenderer* renderer, vtkActor* actor)
     const double* b = this->GetBounds();
     shading.ShadowStart = 0.3 * this->AverageH;
     shading.ShadowReach = std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) +
-                            (b[5] - b[4]) * (b[5] - b[4])) + this->AverageH;
+                            (b[5] - b[4]) * (b[5] - b[4])) +
+      this->AverageH;
   }
   // Rays end at what is drawn already (opaque geometry before this prop):
   // no work behind it, and transparent layers stop there.
   this->StopDepth.resize(std::size_t(width) * std::size_t(height));
-  const bool haveDepth =
-    window->GetZbufferData(x0, y0, x0 + width - 1, y0 + height - 1, this->StopDepth.data()) == VTK_OK;
+  const bool haveDepth = window->GetZbufferData(x0, y0, x0 + width - 1, y0 + height - 1,
+                           this->StopDepth.data()) == VTK_OK;
   if (!this->Image)
   {
     this->Image = std::make_unique<raysuite::fluid::SurfaceImage>();
@@ -778,8 +812,8 @@ void vtkFluidSurfaceMapper::Render(vtkRenderer* renderer, vtkActor* actor)
   }
   const raysuite::fluid::SurfaceImage& image = *this->Image;
   this->EyeInFluid = this->ViewStartsInsideFluid(worldToNdc);
-  raysuite::fluid::SurfaceImageRenderer::Render(*this->Caster, worldToNdc, width, height, shading, *this->Image,
-    *this->Bins, this->EyeInFluid, haveDepth ? this->StopDepth.data() : nullptr,
+  raysuite::fluid::SurfaceImageRenderer::Render(*this->Caster, worldToNdc, width, height, shading,
+    *this->Image, *this->Bins, this->EyeInFluid, haveDepth ? this->StopDepth.data() : nullptr,
     this->Controller && !this->SortLast ? this->Controller->GetLocalProcessId() : 0,
     this->Controller && !this->SortLast ? this->Controller->GetNumberOfProcesses() : 1,
     this->SortLast ? &this->Domain : nullptr);
@@ -833,21 +867,26 @@ void vtkFluidSurfaceMapper::CompositeTransparentBands()
   // Collective (direct send): each rank gets the fragments of its band of
   // rows and draws the band blended; IceT then joins the bands by depth,
   // each drawn by one rank only.
-  const int ranks = this->Controller->GetNumberOfProcesses(), me = this->Controller->GetLocalProcessId();
-  std::vector<std::vector<double>> buffers = raysuite::fluid::TransparentBands::Split(*this->Image, ranks, me);
+  const int ranks = this->Controller->GetNumberOfProcesses(),
+            me = this->Controller->GetLocalProcessId();
+  std::vector<std::vector<double>> buffers =
+    raysuite::fluid::TransparentBands::Split(*this->Image, ranks, me);
   std::vector<int> offsets;
   std::uint64_t moved = 0;
-  const std::vector<double> received = vtkControllerAllToAll::Exchange(this->Controller, buffers, offsets, moved);
-  raysuite::fluid::TransparentBands::Blend(
-    *this->Image, ranks, me, received.data(), received.size() / raysuite::fluid::TransparentBands::FragmentSize);
+  const std::vector<double> received =
+    vtkControllerAllToAll::Exchange(this->Controller, buffers, offsets, moved);
+  raysuite::fluid::TransparentBands::Blend(*this->Image, ranks, me, received.data(),
+    received.size() / raysuite::fluid::TransparentBands::FragmentSize);
   this->CompositeBytes = vtkIdType(moved);
 }
 
 void vtkFluidSurfaceMapper::GatherRankCounters()
 {
   const vtkIdType mine[RankCounterCount] = { this->DomainCounters[0], this->DomainCounters[1],
-    this->DomainCounters[2], this->PrimaryRays, this->Samples, this->KernelEvaluations, this->CompositeBytes,
-    vtkIdType(this->UsesOccluderGrid() && this->Occluders ? this->Occluders->GetNumberOfCells() : 0),
+    this->DomainCounters[2], this->PrimaryRays, this->Samples, this->KernelEvaluations,
+    this->CompositeBytes,
+    vtkIdType(
+      this->UsesOccluderGrid() && this->Occluders ? this->Occluders->GetNumberOfCells() : 0),
     this->EyeInFluid ? 1 : 0, vtkIdType(this->KernelCache ? this->KernelCache->GetInsertions() : 0),
     this->SceneBuilds };
   const int ranks = this->Controller ? this->Controller->GetNumberOfProcesses() : 1;
@@ -865,17 +904,19 @@ void vtkFluidSurfaceMapper::GatherRankCounters()
     std::copy_n(mine, RankCounterCount, all.data());
     std::copy_n(this->Domain.data(), 6, boxes.data());
   }
-  static const char* const names[RankCounterCount] = { "own_kernels", "ghost_kernels", "bytes_exchanged",
-    "primary_rays", "samples", "kernel_evaluations", "composite_bytes", "occluder_grid_bytes", "eye_in_fluid",
-    "kernel_cache_insertions", "scene_builds" };
+  static const char* const names[RankCounterCount] = { "own_kernels", "ghost_kernels",
+    "bytes_exchanged", "primary_rays", "samples", "kernel_evaluations", "composite_bytes",
+    "occluder_grid_bytes", "eye_in_fluid", "kernel_cache_insertions", "scene_builds" };
   std::ostringstream json;
   json << "[";
   for (int r = 0; r < ranks; ++r)
   {
-    json << (r ? ", " : "") << "{\"rank\": " << r << ", \"sort_last\": " << (this->SortLast ? 1 : 0);
+    json << (r ? ", " : "") << "{\"rank\": " << r
+         << ", \"sort_last\": " << (this->SortLast ? 1 : 0);
     for (int c = 0; c < RankCounterCount; ++c)
     {
-      json << ", \"" << names[c] << "\": " << all[std::size_t(r) * RankCounterCount + std::size_t(c)];
+      json << ", \"" << names[c]
+           << "\": " << all[std::size_t(r) * RankCounterCount + std::size_t(c)];
     }
     if (this->SortLast)
     {

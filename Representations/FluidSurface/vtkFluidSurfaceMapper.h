@@ -133,7 +133,8 @@ public:
   /// Anisotropic kernels of particles (velocity taken from an array named
   /// velocity/Velocity/v/V when present), together with the other ranks of
   /// controller (collective) or alone (null); null on failure.
-  static vtkSmartPointer<vtkPolyData> Preprocess(vtkPolyData* particles, vtkMultiProcessController* controller);
+  static vtkSmartPointer<vtkPolyData> Preprocess(
+    vtkPolyData* particles, vtkMultiProcessController* controller);
 
   /// Preprocessed inputs are kept here (shared by the full and LOD mapper).
   void SetKernelCache(vtkFluidSurfaceKernelCache* cache);
@@ -211,15 +212,16 @@ protected:
   /// Kernels of this rank's particles, or of all ranks' when gather
   /// (collective over Controller).
   vtkSmartPointer<vtkPolyData> DistributedKernels(vtkDataObject* localInput, bool gather);
-  static vtkSmartPointer<vtkPolyData> AllGathered(vtkMultiProcessController* ranks, vtkPolyData* kernels);
+  static vtkSmartPointer<vtkPolyData> AllGathered(
+    vtkMultiProcessController* ranks, vtkPolyData* kernels);
   /// What the caster reads of preprocessed particles, and the sum and count
   /// of their finite h; false (and error) on missing or misshapen arrays.
   bool CasterKernels(vtkPolyData* particles, raysuite::fluid::SurfaceKernels& kernels, double& hSum,
     std::size_t& hCount, std::string& error);
   /// Agrees over the ranks on failure, attribute components and the h
   /// statistics before the sort-last exchange; false on any rank's failure.
-  bool SortLastKernels(bool ok, raysuite::fluid::SurfaceKernels& kernels, double& hSum, std::size_t& hCount,
-    std::string& error);
+  bool SortLastKernels(bool ok, raysuite::fluid::SurfaceKernels& kernels, double& hSum,
+    std::size_t& hCount, std::string& error);
   /// flag on any rank (collective in sort-last, where all rebuild together).
   bool OnAnyRank(bool flag) const;
   /// Gathers the ranks' counters of the frame into RankCounters (collective).
@@ -249,10 +251,10 @@ protected:
     std::array<double, 6> GlobalBounds{};
     bool operator==(const SceneKey& o) const
     {
-      return SortLast == o.SortLast && ScalarVisibility == o.ScalarVisibility && ScalarMode == o.ScalarMode &&
-        ArrayName == o.ArrayName && AmbientOcclusionReach == o.AmbientOcclusionReach &&
-        OccluderGrid == o.OccluderGrid && OccluderGridCells == o.OccluderGridCells &&
-        GlobalBounds == o.GlobalBounds;
+      return SortLast == o.SortLast && ScalarVisibility == o.ScalarVisibility &&
+        ScalarMode == o.ScalarMode && ArrayName == o.ArrayName &&
+        AmbientOcclusionReach == o.AmbientOcclusionReach && OccluderGrid == o.OccluderGrid &&
+        OccluderGridCells == o.OccluderGridCells && GlobalBounds == o.GlobalBounds;
     }
   };
   SceneKey CurrentSceneKey();
@@ -288,28 +290,31 @@ protected:
   vtkDataArray* ColorArray(vtkPolyData* particles);
 
   std::unique_ptr<raysuite::fluid::FluidSurfaceRayCaster> Caster;
-  vtkSmartPointer<vtkPolyData> Kernels;       ///< preprocessed particles in use
+  vtkSmartPointer<vtkPolyData> Kernels;            ///< preprocessed particles in use
   vtkMultiProcessController* Controller = nullptr; ///< ranks sharing the view, or null
   double GlobalBounds[6] = { 1.0, -1.0, 1.0, -1.0, 1.0, -1.0 };
-  bool SortLast = false;                           ///< the kernels are this rank's domain's
+  bool SortLast = false; ///< the kernels are this rank's domain's
   std::array<double, 6> Domain{ 0.0, -1.0, 0.0, -1.0, 0.0, -1.0 }; ///< this rank's box
   std::array<vtkIdType, 3> DomainCounters{ 0, 0, 0 };
   vtkIdType CompositeBytes = 0; ///< moved by CompositeTransparentBands this frame
-  std::unique_ptr<raysuite::fluid::OccluderGrid> Occluders; ///< other ranks' fluid for shadow rays (sort-last)
+  std::unique_ptr<raysuite::fluid::OccluderGrid>
+    Occluders; ///< other ranks' fluid for shadow rays (sort-last)
   /// Builds Occluders over GlobalBounds from the kernels of this rank's box
   /// (collective); exact: where this rank's kernels answer exactly.
-  void BuildOccluderGrid(const raysuite::fluid::SurfaceKernels& kernels, const std::array<double, 6>& exact);
+  void BuildOccluderGrid(
+    const raysuite::fluid::SurfaceKernels& kernels, const std::array<double, 6>& exact);
   /// The occluder grid's bounds (GlobalBounds) and the edge of its cubes.
   std::array<double, 6> OccluderBounds() const;
   double OccluderCellSize() const;
   /// Whether shadow rays use Occluders (sort-last, shadows, the grid option).
   bool UsesOccluderGrid() const
   {
-    return this->SortLast && this->Shadows && this->SecondaryRaysOverRanks == OWN_BOX_AND_OCCLUDER_GRID;
+    return this->SortLast && this->Shadows &&
+      this->SecondaryRaysOverRanks == OWN_BOX_AND_OCCLUDER_GRID;
   }
-  vtkTimeStamp LocalKeyTime;                       ///< when LocalKey was computed
-  std::uint64_t LocalKey = 0;                      ///< content hash of the local piece
-  vtkIdType LocalCount = 0;                        ///< its number of particles
+  vtkTimeStamp LocalKeyTime;  ///< when LocalKey was computed
+  std::uint64_t LocalKey = 0; ///< content hash of the local piece
+  vtkIdType LocalCount = 0;   ///< its number of particles
   vtkSmartPointer<vtkFluidSurfaceKernelCache> KernelCache;
   std::vector<float> StopDepth; ///< depth of what was drawn before
   // Kept from frame to frame so that a frame reuses their pages.

@@ -11,8 +11,8 @@
 #include "vtkObjectFactory.h"
 #include "vtkPVLODActor.h"
 #include "vtkPVRenderView.h"
-#include "vtkProperty.h"
 #include "vtkPropCollection.h"
+#include "vtkProperty.h"
 #include "vtkRenderer.h"
 
 vtkStandardNewMacro(vtkFluidSurfaceRepresentation);
@@ -52,11 +52,11 @@ vtkFluidSurfaceMapper* vtkFluidSurfaceRepresentation::SurfaceMapper() const
   return static_cast<vtkFluidSurfaceMapper*>(this->Mapper);
 }
 
-#define RAYSUITE_FORWARD(Name, Type)                                                              \
-  void vtkFluidSurfaceRepresentation::Set##Name(Type value)                                       \
+#define RAYSUITE_FORWARD(Name, Type)                                                               \
+  void vtkFluidSurfaceRepresentation::Set##Name(Type value)                                        \
   {                                                                                                \
-    static_cast<vtkFluidSurfaceMapper*>(this->Mapper)->Set##Name(value);                          \
-    static_cast<vtkFluidSurfaceMapper*>(this->LODMapper)->Set##Name(value);                       \
+    static_cast<vtkFluidSurfaceMapper*>(this->Mapper)->Set##Name(value);                           \
+    static_cast<vtkFluidSurfaceMapper*>(this->LODMapper)->Set##Name(value);                        \
   }
 RAYSUITE_FORWARD(SurfaceThreshold, double)
 RAYSUITE_FORWARD(SamplingStep, double)

@@ -19,7 +19,8 @@
 class vtkFluidSurfaceKernelCache;
 class vtkFluidSurfaceMapper;
 
-class RAYSUITEFLUIDSURFACERENDERING_EXPORT vtkFluidSurfaceRepresentation : public vtkGeometryRepresentationWithFaces
+class RAYSUITEFLUIDSURFACERENDERING_EXPORT vtkFluidSurfaceRepresentation
+  : public vtkGeometryRepresentationWithFaces
 {
 public:
   static vtkFluidSurfaceRepresentation* New();
@@ -50,8 +51,8 @@ public:
   /// The surface is its own level of detail: no decimated stand-in.
   void SetSuppressLOD(bool) override { this->SuppressLOD = true; }
 
-  int ProcessViewRequest(vtkInformationRequestKey* request, vtkInformation* inInfo,
-    vtkInformation* outInfo) override;
+  int ProcessViewRequest(
+    vtkInformationRequestKey* request, vtkInformation* inInfo, vtkInformation* outInfo) override;
 
   /// Work of the last frame: primary rays, first-pass hits, full traversals,
   /// kernel evaluations, samples, bisection steps, attribute interpolations,

@@ -34,7 +34,8 @@ vtkTaskVolumeBrickReader::~vtkTaskVolumeBrickReader()
   this->SetFileName(nullptr);
 }
 
-int vtkTaskVolumeBrickReader::RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector* out)
+int vtkTaskVolumeBrickReader::RequestInformation(
+  vtkInformation*, vtkInformationVector**, vtkInformationVector* out)
 {
   Internals& in = *this->Internal;
   if (!this->FileName || !*this->FileName)
@@ -65,15 +66,17 @@ int vtkTaskVolumeBrickReader::RequestInformation(vtkInformation*, vtkInformation
     whole[2 * a] = 0;
     whole[2 * a + 1] = int(pd[a] - 1);
     // The preview spans the volume's bounds exactly.
-    const double extentLength = info.Spacing[a] * double(std::max<std::int64_t>(0, info.Dims[a] - 1));
+    const double extentLength =
+      info.Spacing[a] * double(std::max<std::int64_t>(0, info.Dims[a] - 1));
     spacing[a] = pd[a] > 1 ? extentLength / double(pd[a] - 1) : info.Spacing[a];
   }
   this->ValueRange[0] = info.ValueMin, this->ValueRange[1] = info.ValueMax;
   this->NonFiniteValues = vtkIdType(info.NonFinite);
   if (info.RangeFromBricks)
-    vtkWarningMacro(<< this->FileName << ": the stored value range is not finite (written by an older RaySuite); "
-                    << "using the finite extrema of its bricks, which may be narrower. Write the bricks again "
-                    << "for the exact finite range.");
+    vtkWarningMacro(
+      << this->FileName << ": the stored value range is not finite (written by an older RaySuite); "
+      << "using the finite extrema of its bricks, which may be narrower. Write the bricks again "
+      << "for the exact finite range.");
   vtkInformation* outInfo = out->GetInformationObject(0);
   outInfo->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole, 6);
   outInfo->Set(vtkDataObject::SPACING(), spacing, 3);
@@ -83,7 +86,8 @@ int vtkTaskVolumeBrickReader::RequestInformation(vtkInformation*, vtkInformation
   return 1;
 }
 
-int vtkTaskVolumeBrickReader::RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector* out)
+int vtkTaskVolumeBrickReader::RequestData(
+  vtkInformation*, vtkInformationVector**, vtkInformationVector* out)
 {
   Internals& in = *this->Internal;
   if (!in.File)

@@ -17,7 +17,8 @@ vtkStandardNewMacro(vtkTaskVolumeBrickWriter);
 
 vtkTaskVolumeBrickWriter::vtkTaskVolumeBrickWriter()
 {
-  this->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, vtkDataSetAttributes::SCALARS);
+  this->SetInputArrayToProcess(
+    0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, vtkDataSetAttributes::SCALARS);
 }
 
 vtkTaskVolumeBrickWriter::~vtkTaskVolumeBrickWriter()
@@ -54,7 +55,8 @@ void vtkTaskVolumeBrickWriter::WriteData()
   {
     // Bricks hold one value per voxel; writing component 0 would be silent.
     vtkErrorMacro("Task Volume bricks hold one value per voxel, but "
-      << (scalars->GetName() ? scalars->GetName() : "the array") << " has " << scalars->GetNumberOfComponents()
+      << (scalars->GetName() ? scalars->GetName() : "the array") << " has "
+      << scalars->GetNumberOfComponents()
       << " components: write one component or the magnitude (e.g. a Calculator with mag(...)).");
     return;
   }
@@ -64,8 +66,8 @@ void vtkTaskVolumeBrickWriter::WriteData()
   if (!std::equal(extent, extent + 6, whole))
   {
     vtkErrorMacro("Task Volume bricks: this process holds only part of the image (extent "
-      << extent[0] << ".." << extent[1] << ", " << extent[2] << ".." << extent[3] << ", " << extent[4] << ".."
-      << extent[5] << "); write from one process.");
+      << extent[0] << ".." << extent[1] << ", " << extent[2] << ".." << extent[3] << ", "
+      << extent[4] << ".." << extent[5] << "); write from one process.");
     return;
   }
   std::vector<float> values(std::size_t(scalars->GetNumberOfTuples()));

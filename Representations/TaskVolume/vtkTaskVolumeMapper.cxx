@@ -13,8 +13,6 @@
 #include "vtkDataArrayRange.h"
 #include "vtkFieldData.h"
 #include "vtkFloatArray.h"
-#include "vtkStringArray.h"
-#include "vtkTaskVolumeBrickReader.h"
 #include "vtkImageData.h"
 #include "vtkMPI.h"
 #include "vtkMPICommunicator.h"
@@ -27,6 +25,8 @@
 #include "vtkRenderer.h"
 #include "vtkScalarsToColors.h"
 #include "vtkSmartPointer.h"
+#include "vtkStringArray.h"
+#include "vtkTaskVolumeBrickReader.h"
 #include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
 
@@ -76,8 +76,8 @@ struct vtkTaskVolumeMapper::Internals
   /// Values, Volume, its macro cells and cuts for this input (rebuilt
   /// when it, its chosen tuple values or the block size changed); true
   /// when rebuilt. A null scalars: an empty piece.
-  bool UseVolume(vtkImageData* image, vtkDataArray* scalars, const TupleValues& tuples, vtkMTimeType stamp,
-    int blockSize);
+  bool UseVolume(vtkImageData* image, vtkDataArray* scalars, const TupleValues& tuples,
+    vtkMTimeType stamp, int blockSize);
   /// Rgba and Depth (the covered rectangle's) drawn into the renderer's
   /// tile at the rectangle; false when they could not be.
   bool Draw(vtkRenderer* renderer, const raysuite::VtkView& view, const int rectangle[4]);
@@ -86,8 +86,8 @@ struct vtkTaskVolumeMapper::Internals
   /// piece of the preview), opened once. Throws on a bad file.
   BrickCache* OfflineBricks(vtkImageData* preview)
   {
-    auto* name = preview ? vtkStringArray::SafeDownCast(
-                             preview->GetFieldData()->GetAbstractArray(vtkTaskVolumeBrickReader::FileArrayName()))
+    auto* name = preview ? vtkStringArray::SafeDownCast(preview->GetFieldData()->GetAbstractArray(
+                             vtkTaskVolumeBrickReader::FileArrayName()))
                          : nullptr;
     if (!name || name->GetNumberOfValues() == 0)
     {
@@ -113,8 +113,10 @@ struct vtkTaskVolumeMapper::Internals
             const std::int64_t at[3] = { i, j, k };
             bool inside = true;
             for (int a = 0; a < 3; ++a)
-              inside = inside && (extent[2 * a] == extent[2 * a + 1] ? at[a] == extent[2 * a]
-                                                                       : at[a] >= extent[2 * a] && at[a] < extent[2 * a + 1]);
+              inside = inside &&
+                (extent[2 * a] == extent[2 * a + 1]
+                    ? at[a] == extent[2 * a]
+                    : at[a] >= extent[2 * a] && at[a] < extent[2 * a + 1]);
             if (inside)
               mine.push_back(std::size_t(i + info.Count[0] * (j + info.Count[1] * k)));
           }
@@ -133,11 +135,13 @@ namespace
 /// several ranks.
 MPI_Comm ParaViewRanks()
 {
-  auto* controller = vtkMPIController::SafeDownCast(vtkMultiProcessController::GetGlobalController());
+  auto* controller =
+    vtkMPIController::SafeDownCast(vtkMultiProcessController::GetGlobalController());
   if (!controller || controller->GetNumberOfProcesses() < 2)
     return MPI_COMM_NULL;
   auto* communicator = vtkMPICommunicator::SafeDownCast(controller->GetCommunicator());
-  return communicator && communicator->GetMPIComm() ? *communicator->GetMPIComm()->GetHandle() : MPI_COMM_NULL;
+  return communicator && communicator->GetMPIComm() ? *communicator->GetMPIComm()->GetHandle()
+                                                    : MPI_COMM_NULL;
 }
 
 /// The value per tuple ParaView's Volume shows for this array and display
@@ -163,10 +167,12 @@ std::string ChooseTupleValues(vtkDataArray* scalars, vtkVolumeProperty* property
     return {};
   }
   if (color->GetVectorMode() != vtkScalarsToColors::COMPONENT)
-    return "Task Volume cannot show the values of " + what + " as RGB colours: colour by a component or the Magnitude.";
+    return "Task Volume cannot show the values of " + what +
+      " as RGB colours: colour by a component or the Magnitude.";
   out.Component = color->GetVectorComponent();
   if (out.Component < 0 || out.Component >= out.Components)
-    return "Task Volume: component " + std::to_string(out.Component) + " of " + what + " does not exist.";
+    return "Task Volume: component " + std::to_string(out.Component) + " of " + what +
+      " does not exist.";
   return {};
 }
 
@@ -175,7 +181,8 @@ std::string ChooseTupleValues(vtkDataArray* scalars, vtkVolumeProperty* property
 void CopyTupleValues(vtkDataArray* scalars, const TupleValues& choice, float* out)
 {
   const std::size_t n = std::size_t(scalars->GetNumberOfTuples());
-  auto asFloats = [&] {
+  auto asFloats = [&]
+  {
     vtkNew<vtkFloatArray> copy; // other memory layouts and types
     copy->DeepCopy(scalars);
     choice.Extract(copy->GetPointer(0), n, out);
@@ -184,7 +191,8 @@ void CopyTupleValues(vtkDataArray* scalars, const TupleValues& choice, float* ou
     return asFloats();
   switch (scalars->GetDataType())
   {
-    vtkTemplateMacro(choice.Extract(static_cast<const VTK_TT*>(scalars->GetVoidPointer(0)), n, out));
+    vtkTemplateMacro(
+      choice.Extract(static_cast<const VTK_TT*>(scalars->GetVoidPointer(0)), n, out));
     default:
       asFloats();
   }
@@ -211,12 +219,16 @@ void SetKnob(vtkObject* owner, T& knob, T value)
 }
 } // namespace
 
-#define RAYSUITE_TV_KNOB(Name, Type, Field, Lo, Hi)                                               \
-  void vtkTaskVolumeMapper::Set##Name(Type value)                                                \
-  {                                                                                              \
-    SetKnob(this, this->Options->Field, decltype(this->Options->Field)(std::clamp<Type>(value, Lo, Hi))); \
-  }                                                                                              \
-  Type vtkTaskVolumeMapper::Get##Name() const { return Type(this->Options->Field); }
+#define RAYSUITE_TV_KNOB(Name, Type, Field, Lo, Hi)                                                \
+  void vtkTaskVolumeMapper::Set##Name(Type value)                                                  \
+  {                                                                                                \
+    SetKnob(this, this->Options->Field,                                                            \
+      decltype(this->Options->Field)(std::clamp<Type>(value, Lo, Hi)));                            \
+  }                                                                                                \
+  Type vtkTaskVolumeMapper::Get##Name() const                                                      \
+  {                                                                                                \
+    return Type(this->Options->Field);                                                             \
+  }
 RAYSUITE_TV_KNOB(TileSize, int, TileSize, 1, 8192)
 RAYSUITE_TV_KNOB(SampleDistance, double, Ray.SampleDistance, 0.0, VTK_DOUBLE_MAX)
 RAYSUITE_TV_KNOB(SkipEmptyBlocks, bool, SkipEmptyBlocks, false, true)
@@ -244,7 +256,8 @@ double Seconds(Clock::time_point a, Clock::time_point b)
 /// Documentation/Benchmarks.md).
 bool SpaceLeaping()
 {
-  static const bool on = [] {
+  static const bool on = []
+  {
     const char* v = std::getenv("RAYSUITE_TASK_VOLUME_SPACE_LEAPING");
     return !(v && std::string(v) == "0");
   }();
@@ -263,7 +276,8 @@ namespace
 /// RAYSUITE_TASK_VOLUME_TIMES.
 struct FrameTimes
 {
-  Clock::time_point Start = Clock::now(), Prepared = Start, Tabled = Start, Rendered = Start, Converted = Start;
+  Clock::time_point Start = Clock::now(), Prepared = Start, Tabled = Start, Rendered = Start,
+                    Converted = Start;
   bool Rebuilt = false;
 
   /// One JSON line into TimesFile(), if set.
@@ -278,10 +292,11 @@ struct FrameTimes
         "{\"frame\": %.6f, \"input\": %.6f, \"rebuilt\": %s, \"table\": %.6f, \"render\": %.6f, "
         "\"convert\": %.6f, \"quad\": %.6f, \"samples\": %llu, \"width\": %d, \"height\": %d, "
         "\"space_leaping\": %s}\n",
-        Seconds(Start, end), Seconds(Start, Prepared), Rebuilt ? "true" : "false", Seconds(Prepared, Tabled),
-        Seconds(Tabled, Rendered), Seconds(Rendered, Converted > Rendered ? Converted : Rendered),
-        Converted > Rendered ? Seconds(Converted, end) : 0.0, static_cast<unsigned long long>(samples), width,
-        height, leaping ? "true" : "false");
+        Seconds(Start, end), Seconds(Start, Prepared), Rebuilt ? "true" : "false",
+        Seconds(Prepared, Tabled), Seconds(Tabled, Rendered),
+        Seconds(Rendered, Converted > Rendered ? Converted : Rendered),
+        Converted > Rendered ? Seconds(Converted, end) : 0.0,
+        static_cast<unsigned long long>(samples), width, height, leaping ? "true" : "false");
       std::fclose(f);
     }
   }
@@ -304,7 +319,8 @@ TransferFunction TableOf(vtkVolumeProperty* property)
     color->GetColor(x, rgb);
     table[i] = { float(rgb[0]), float(rgb[1]), float(rgb[2]), float(opacity->GetValue(x)) };
   }
-  return TransferFunction(table, range[0], range[1], std::max(1e-9, property->GetScalarOpacityUnitDistance(0)));
+  return TransferFunction(
+    table, range[0], range[1], std::max(1e-9, property->GetScalarOpacityUnitDistance(0)));
 }
 
 /// The rectangle [x0, x1) x [y0, y1) of the picture's pixels that show
@@ -320,22 +336,24 @@ bool CoveredRectangle(const VolumeImage& picture, int rectangle[4])
   tbb::enumerable_thread_specific<Covered> covered;
   // Alpha rounds to a byte above 0 from here (255 a + 0.5 >= 1).
   const float visible = 0.5f / 255.f;
-  tbb::parallel_for(tbb::blocked_range<int>(0, picture.Height), [&](const tbb::blocked_range<int>& rows) {
-    Covered& mine = covered.local();
-    for (int y = rows.begin(); y < rows.end(); ++y)
+  tbb::parallel_for(tbb::blocked_range<int>(0, picture.Height),
+    [&](const tbb::blocked_range<int>& rows)
     {
-      const float* alpha = &picture.Rgba[4 * std::size_t(y) * std::size_t(width) + 3];
-      int first = 0, last = width - 1;
-      while (first < width && !(alpha[4 * std::size_t(first)] >= visible))
-        ++first;
-      if (first == width)
-        continue;
-      while (!(alpha[4 * std::size_t(last)] >= visible))
-        --last;
-      mine.X0 = std::min(mine.X0, first), mine.X1 = std::max(mine.X1, last + 1);
-      mine.Y0 = std::min(mine.Y0, y), mine.Y1 = std::max(mine.Y1, y + 1);
-    }
-  });
+      Covered& mine = covered.local();
+      for (int y = rows.begin(); y < rows.end(); ++y)
+      {
+        const float* alpha = &picture.Rgba[4 * std::size_t(y) * std::size_t(width) + 3];
+        int first = 0, last = width - 1;
+        while (first < width && !(alpha[4 * std::size_t(first)] >= visible))
+          ++first;
+        if (first == width)
+          continue;
+        while (!(alpha[4 * std::size_t(last)] >= visible))
+          --last;
+        mine.X0 = std::min(mine.X0, first), mine.X1 = std::max(mine.X1, last + 1);
+        mine.Y0 = std::min(mine.Y0, y), mine.Y1 = std::max(mine.Y1, y + 1);
+      }
+    });
   rectangle[0] = INT_MAX, rectangle[1] = INT_MIN, rectangle[2] = INT_MAX, rectangle[3] = INT_MIN;
   for (const Covered& c : covered)
     rectangle[0] = std::min(rectangle[0], c.X0), rectangle[1] = std::max(rectangle[1], c.X1),
@@ -347,8 +365,9 @@ bool CoveredRectangle(const VolumeImage& picture, int rectangle[4])
 /// are in [0, 1]) and window depths (of the first significant sample; 1
 /// where nothing was, or just before it when distributed, so that IceT's
 /// depth compositing keeps the faint colour), rows in parallel.
-void ConvertRectangle(const VolumeImage& picture, const int rectangle[4], const raysuite::VtkView& view,
-  bool distributed, std::vector<unsigned char>& rgba, std::vector<float>& depths)
+void ConvertRectangle(const VolumeImage& picture, const int rectangle[4],
+  const raysuite::VtkView& view, bool distributed, std::vector<unsigned char>& rgba,
+  std::vector<float>& depths)
 {
   const raysuite::PixelCamera& camera = view.Camera;
   const raysuite::PixelCamera::Frame frame = camera.MakeFrame();
@@ -357,35 +376,37 @@ void ConvertRectangle(const VolumeImage& picture, const int rectangle[4], const 
   const std::size_t pixels = std::size_t(cw) * std::size_t(ch);
   rgba.resize(4 * pixels);
   depths.resize(pixels);
-  tbb::parallel_for(tbb::blocked_range<int>(0, ch), [&](const tbb::blocked_range<int>& rows) {
-    for (int row = rows.begin(); row < rows.end(); ++row)
-      for (int col = 0; col < cw; ++col)
-      {
-        const int x = rectangle[0] + col, y = rectangle[2] + row;
-        const std::size_t p = std::size_t(y) * std::size_t(width) + std::size_t(x);
-        const std::size_t q = std::size_t(row) * std::size_t(cw) + std::size_t(col);
-        for (int c = 0; c < 4; ++c)
-          rgba[4 * q + std::size_t(c)] =
-            static_cast<unsigned char>(255.f * std::clamp(picture.Rgba[4 * p + std::size_t(c)], 0.f, 1.f) + 0.5f);
-        // Nothing significant: at the far plane, or (distributed) just before
-        // it, so that IceT's depth compositing keeps the faint colour.
-        float depth = distributed && rgba[4 * q + 3] > 0 ? 1.f - 1e-6f : 1.f;
-        if (picture.Depth[p] < INFINITY)
+  tbb::parallel_for(tbb::blocked_range<int>(0, ch),
+    [&](const tbb::blocked_range<int>& rows)
+    {
+      for (int row = rows.begin(); row < rows.end(); ++row)
+        for (int col = 0; col < cw; ++col)
         {
-          double o[3], d[3];
-          camera.Ray(frame, x, y, o, d);
-          const double point[3] = { o[0] + picture.Depth[p] * d[0], o[1] + picture.Depth[p] * d[1],
-            o[2] + picture.Depth[p] * d[2] };
-          depth = float(raysuite::WindowDepth(view.WorldToNdc, point));
+          const int x = rectangle[0] + col, y = rectangle[2] + row;
+          const std::size_t p = std::size_t(y) * std::size_t(width) + std::size_t(x);
+          const std::size_t q = std::size_t(row) * std::size_t(cw) + std::size_t(col);
+          for (int c = 0; c < 4; ++c)
+            rgba[4 * q + std::size_t(c)] = static_cast<unsigned char>(
+              255.f * std::clamp(picture.Rgba[4 * p + std::size_t(c)], 0.f, 1.f) + 0.5f);
+          // Nothing significant: at the far plane, or (distributed) just before
+          // it, so that IceT's depth compositing keeps the faint colour.
+          float depth = distributed && rgba[4 * q + 3] > 0 ? 1.f - 1e-6f : 1.f;
+          if (picture.Depth[p] < INFINITY)
+          {
+            double o[3], d[3];
+            camera.Ray(frame, x, y, o, d);
+            const double point[3] = { o[0] + picture.Depth[p] * d[0],
+              o[1] + picture.Depth[p] * d[1], o[2] + picture.Depth[p] * d[2] };
+            depth = float(raysuite::WindowDepth(view.WorldToNdc, point));
+          }
+          depths[q] = depth;
         }
-        depths[q] = depth;
-      }
-  });
+    });
 }
 } // namespace
 
-bool vtkTaskVolumeMapper::Internals::UseVolume(
-  vtkImageData* image, vtkDataArray* scalars, const TupleValues& tuples, vtkMTimeType stamp, int blockSize)
+bool vtkTaskVolumeMapper::Internals::UseVolume(vtkImageData* image, vtkDataArray* scalars,
+  const TupleValues& tuples, vtkMTimeType stamp, int blockSize)
 {
   if (stamp == Built && tuples == BuiltTuples && blockSize == BuiltBlockSize && !Cuts.empty())
     return false;
@@ -424,7 +445,8 @@ bool vtkTaskVolumeMapper::Internals::UseVolume(
   return true;
 }
 
-bool vtkTaskVolumeMapper::Internals::Draw(vtkRenderer* renderer, const raysuite::VtkView& view, const int rectangle[4])
+bool vtkTaskVolumeMapper::Internals::Draw(
+  vtkRenderer* renderer, const raysuite::VtkView& view, const int rectangle[4])
 {
   // The rectangle's picture over the rectangle alone: a viewport of its size
   // where it lies in the renderer's (the quad covers its viewport).
@@ -464,7 +486,8 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   if (!offline && image && image->GetNumberOfPoints() > 0)
   {
     int cellFlag = 0;
-    scalars = this->GetScalars(image, this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
+    scalars = this->GetScalars(
+      image, this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
     if (!scalars || cellFlag)
     {
       vtkErrorMacro("Task Volume needs point scalars to render (pick a point array to colour by).");
@@ -496,7 +519,8 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   const raysuite::PixelCamera& camera = view.Camera;
   const int width = camera.Width, height = camera.Height;
 
-  TaskVolumeOptions options = *this->Options; // 0 sample distance: the core takes the smallest spacing
+  TaskVolumeOptions options =
+    *this->Options; // 0 sample distance: the core takes the smallest spacing
   options.Ray.Shading = property->GetShade(0) != 0;
   options.Ray.Ambient = float(property->GetAmbient(0));
   options.Ray.Diffuse = float(property->GetDiffuse(0));
@@ -512,14 +536,16 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   {
     const RankGroup* ranks = distributed ? in.Ranks.get() : nullptr;
     if (offline)
-      TaskVolumeRenderer(*offline, tf, ranks).Render(camera, options, picture, &counters, &in.Memory);
+      TaskVolumeRenderer(*offline, tf, ranks)
+        .Render(camera, options, picture, &counters, &in.Memory);
     else
     {
       std::vector<const VolumeBlocks*> cuts;
       for (const auto& cut : in.Cuts)
         cuts.push_back(cut.get());
       const VolumeBlocks& blocks = *cuts[cuts.size() > 1 ? AutomaticBlockSize(cuts, tf, ranks) : 0];
-      TaskVolumeRenderer(in.Volume, blocks, tf, ranks).Render(camera, options, picture, &counters, &in.Memory);
+      TaskVolumeRenderer(in.Volume, blocks, tf, ranks)
+        .Render(camera, options, picture, &counters, &in.Memory);
     }
   }
   catch (const std::exception& e)
@@ -527,9 +553,10 @@ void vtkTaskVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
     vtkErrorMacro("Task Volume: " << e.what());
     return;
   }
-  const std::uint64_t work[NumberOfFrameCounters] = { counters.BlocksVisible, counters.BlocksSkippedEmpty,
-    counters.RenderTasks, counters.RenderTasksCancelled, counters.Samples, counters.GradientEvaluations,
-    counters.CompositeSteps, counters.BytesSent, counters.BlocksLoaded, counters.BytesRead };
+  const std::uint64_t work[NumberOfFrameCounters] = { counters.BlocksVisible,
+    counters.BlocksSkippedEmpty, counters.RenderTasks, counters.RenderTasksCancelled,
+    counters.Samples, counters.GradientEvaluations, counters.CompositeSteps, counters.BytesSent,
+    counters.BlocksLoaded, counters.BytesRead };
   std::copy(work, work + NumberOfFrameCounters, this->FrameCounters);
   times.Rendered = Clock::now();
   auto report = [&] { times.Report(counters.Samples, width, height, options.Ray.Leap != nullptr); };

@@ -5,9 +5,9 @@
 #include "vtkMath.h"
 #include "vtkMultiProcessController.h"
 #include "vtkObjectFactory.h"
+#include "vtkPVLODVolume.h"
 #include "vtkPVRenderView.h"
 #include "vtkPVView.h"
-#include "vtkPVLODVolume.h"
 #include "vtkTaskVolumeMapper.h"
 
 #include <algorithm>
@@ -96,7 +96,7 @@ int vtkTaskVolumeRepresentation::ProcessViewRequest(
       const bool valid = vtkMath::AreBoundsInitialized(this->DataBounds);
       for (int a = 0; a < 3; ++a)
       {
-        local[a] = valid ? this->DataBounds[2 * a] : VTK_DOUBLE_MAX;       // minima
+        local[a] = valid ? this->DataBounds[2 * a] : VTK_DOUBLE_MAX;          // minima
         local[3 + a] = valid ? -this->DataBounds[2 * a + 1] : VTK_DOUBLE_MAX; // negated maxima
       }
       controller->AllReduce(local, global, 6, vtkCommunicator::MIN_OP);

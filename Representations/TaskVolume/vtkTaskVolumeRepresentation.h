@@ -20,7 +20,8 @@
 
 class vtkTaskVolumeMapper;
 
-class RAYSUITETASKVOLUMERENDERING_EXPORT vtkTaskVolumeRepresentation : public vtkImageVolumeRepresentation
+class RAYSUITETASKVOLUMERENDERING_EXPORT vtkTaskVolumeRepresentation
+  : public vtkImageVolumeRepresentation
 {
 public:
   static vtkTaskVolumeRepresentation* New();

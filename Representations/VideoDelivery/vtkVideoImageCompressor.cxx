@@ -11,8 +11,8 @@
 #include "vtkObjectFactory.h"
 #include "vtkUnsignedCharArray.h"
 
-#include <chrono>
 #include <algorithm>
+#include <chrono>
 #include <cstring>
 #include <set>
 #include <sstream>
@@ -44,7 +44,8 @@ static_assert(sizeof(FrameHeader) == 16, "packed header");
 
 double MsSince(std::chrono::steady_clock::time_point start)
 {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+    .count();
 }
 }
 
@@ -133,8 +134,8 @@ int vtkVideoImageCompressor::Compress()
     return 0;
   }
   const auto start = std::chrono::steady_clock::now();
-  FrameHeader header{ Magic, this->LossLessMode ? Lossless : Video, 0, 0, 0, static_cast<std::uint32_t>(w),
-    static_cast<std::uint32_t>(h) };
+  FrameHeader header{ Magic, this->LossLessMode ? Lossless : Video, 0, 0, 0,
+    static_cast<std::uint32_t>(w), static_cast<std::uint32_t>(h) };
   Internals& in = *this->Internal;
   std::vector<std::uint8_t> payload;
   try
@@ -159,7 +160,8 @@ int vtkVideoImageCompressor::Compress()
     {
       const int ew = (w + 1) & ~1, eh = (h + 1) & ~1;
       const Codec codec = ParseCodec(this->CodecName);
-      if (!in.Encoder || in.Encoder->GetSettings().Width != ew || in.Encoder->GetSettings().Height != eh)
+      if (!in.Encoder || in.Encoder->GetSettings().Width != ew ||
+        in.Encoder->GetSettings().Height != eh)
       {
         EncoderSettings settings;
         settings.Codec = codec;
@@ -167,13 +169,16 @@ int vtkVideoImageCompressor::Compress()
         settings.Height = eh;
         settings.BitRate = static_cast<std::int64_t>(this->BitRate * 1e6);
         settings.Preset = this->Preset;
-        in.Encoder = std::make_unique<VideoEncoder>(settings, [this](const std::string& warning) {
-          if (this->Internal->Warned.insert(warning).second)
+        in.Encoder = std::make_unique<VideoEncoder>(settings,
+          [this](const std::string& warning)
           {
-            vtkWarningMacro(<< warning);
-          }
-        });
-        in.ToYuv = std::make_unique<PixelConverter>(ew, eh, AV_PIX_FMT_RGBA, in.Encoder->InputPixelFormat());
+            if (this->Internal->Warned.insert(warning).second)
+            {
+              vtkWarningMacro(<< warning);
+            }
+          });
+        in.ToYuv =
+          std::make_unique<PixelConverter>(ew, eh, AV_PIX_FMT_RGBA, in.Encoder->InputPixelFormat());
         this->InUse = in.Encoder->EncoderName();
       }
       // An even-sized copy (edge pixels repeated), laid over the background.
@@ -229,9 +234,11 @@ int vtkVideoImageCompressor::Decompress()
   const int w = static_cast<int>(header.Width), h = static_cast<int>(header.Height);
   const vtkIdType bytes = input->GetNumberOfTuples() * input->GetNumberOfComponents();
   if (header.Magic != Magic || header.Mode > Lossless || header.Codec > 1 || w <= 0 || h <= 0 ||
-    output->GetNumberOfComponents() != 4 || output->GetNumberOfTuples() < static_cast<vtkIdType>(w) * h)
+    output->GetNumberOfComponents() != 4 ||
+    output->GetNumberOfTuples() < static_cast<vtkIdType>(w) * h)
   {
-    vtkErrorMacro(<< "video decompressor: not a RaySuite video frame, or the image buffer is too small");
+    vtkErrorMacro(
+      << "video decompressor: not a RaySuite video frame, or the image buffer is too small");
     return 0;
   }
   const auto start = std::chrono::steady_clock::now();
@@ -259,16 +266,19 @@ int vtkVideoImageCompressor::Decompress()
       const Codec codec = static_cast<Codec>(header.Codec);
       if (!in.Decoder || in.DecoderCodec != codec)
       {
-        in.Decoder = std::make_unique<VideoDecoder>(codec, std::string(), [this](const std::string& warning) {
-          if (this->Internal->Warned.insert(warning).second)
+        in.Decoder = std::make_unique<VideoDecoder>(codec, std::string(),
+          [this](const std::string& warning)
           {
-            vtkWarningMacro(<< warning);
-          }
-        });
+            if (this->Internal->Warned.insert(warning).second)
+            {
+              vtkWarningMacro(<< warning);
+            }
+          });
         in.DecoderCodec = codec;
         this->InUse = in.Decoder->DecoderName();
       }
-      VideoFrame picture = in.Decoder->Decode(input->GetPointer(16), static_cast<std::size_t>(bytes - 16));
+      VideoFrame picture =
+        in.Decoder->Decode(input->GetPointer(16), static_cast<std::size_t>(bytes - 16));
       if (!picture)
       {
         vtkErrorMacro(<< "video decompressor: the decoder gave no picture for this frame");
@@ -285,7 +295,8 @@ int vtkVideoImageCompressor::Decompress()
         for (int j = 0; j < h && j < picture->height; ++j)
         {
           std::memcpy(output->GetPointer(static_cast<vtkIdType>(j) * w * 4),
-            in.Padded.data() + static_cast<std::size_t>(j) * picture->width * 4, static_cast<std::size_t>(w) * 4);
+            in.Padded.data() + static_cast<std::size_t>(j) * picture->width * 4,
+            static_cast<std::size_t>(w) * 4);
         }
       }
       ++this->Counters[0];
@@ -305,8 +316,8 @@ int vtkVideoImageCompressor::Decompress()
 const char* vtkVideoImageCompressor::SaveConfiguration()
 {
   std::ostringstream s;
-  s << this->GetClassName() << " " << this->LossLessMode << " " << this->CodecName << " " << this->BitRate << " "
-    << this->Preset;
+  s << this->GetClassName() << " " << this->LossLessMode << " " << this->CodecName << " "
+    << this->BitRate << " " << this->Preset;
   this->SetConfiguration(s.str().c_str());
   return this->Configuration;
 }
@@ -341,6 +352,6 @@ const char* vtkVideoImageCompressor::RestoreConfiguration(const char* stream)
 void vtkVideoImageCompressor::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "Codec: " << this->CodecName << " BitRate: " << this->BitRate << " Preset: " << this->Preset
-     << "\n";
+  os << indent << "Codec: " << this->CodecName << " BitRate: " << this->BitRate
+     << " Preset: " << this->Preset << "\n";
 }

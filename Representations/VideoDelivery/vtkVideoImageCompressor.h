@@ -52,8 +52,8 @@ public:
   /// The encoder (server) or decoder (client) in use.
   const char* GetCodecInUse() const { return this->InUse.c_str(); }
 
-  using vtkImageCompressor::SaveConfiguration;
   using vtkImageCompressor::RestoreConfiguration;
+  using vtkImageCompressor::SaveConfiguration;
   const char* SaveConfiguration() override;
   const char* RestoreConfiguration(const char* stream) override;
 

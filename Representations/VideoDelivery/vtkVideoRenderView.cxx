@@ -17,7 +17,8 @@ namespace
 // pointer to it, formed in a derived class, is the sanctioned way in.
 struct CompressorAccess : vtkPVClientServerSynchronizedRenderers
 {
-  static void Install(vtkPVClientServerSynchronizedRenderers* target, vtkImageCompressor* compressor)
+  static void Install(
+    vtkPVClientServerSynchronizedRenderers* target, vtkImageCompressor* compressor)
   {
     (target->*(&CompressorAccess::SetCompressor))(compressor);
   }
@@ -32,7 +33,8 @@ bool vtkVideoRenderView::Install()
   // Client and server rank 0 have a client-server synchronizer; builtin
   // sessions and the other ranks have none (nothing is delivered there).
   auto* synchronizer = this->SynchronizedRenderers
-    ? vtkPVClientServerSynchronizedRenderers::SafeDownCast(this->SynchronizedRenderers->GetCSSynchronizer())
+    ? vtkPVClientServerSynchronizedRenderers::SafeDownCast(
+        this->SynchronizedRenderers->GetCSSynchronizer())
     : nullptr;
   if (!synchronizer)
   {

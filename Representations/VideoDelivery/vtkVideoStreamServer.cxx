@@ -15,9 +15,9 @@
 #include "vtkObjectFactory.h"
 #include "vtkPVRenderView.h"
 #include "vtkPVSynchronizedRenderer.h"
+#include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
 #include "vtkSynchronizedRenderers.h"
-#include "vtkRenderWindow.h"
 #include "vtkUnsignedCharArray.h"
 #include "vtkVideoTileCompositePass.h"
 
@@ -39,7 +39,7 @@ struct vtkVideoStreamServer::Internals
   std::unique_ptr<TileStreamServer> Server;
   vtkMTimeType StartedAt = 0;
   std::uint64_t Frame = 0;
-  std::vector<unsigned char> Picture;  // top row first
+  std::vector<unsigned char> Picture; // top row first
   int PictureSize[2] = { 0, 0 };
   // Renders of the view's window, and the render the picture is from: a push
   // without a render in between streams the same picture again.
@@ -48,7 +48,7 @@ struct vtkVideoStreamServer::Internals
   unsigned long ObserverTag = 0;
   int TileIndex = 0, TileCount = 1;
   int LastWidth = 0, LastHeight = 0;
-  std::vector<TileRect> Tiles;  // every rank's, the same on all ranks
+  std::vector<TileRect> Tiles; // every rank's, the same on all ranks
   // Sort-first delivery: the compositor's pass that hands each rank its own
   // tile, whether the held Picture is that tile (PictureTile in the view)
   // or the whole view, and whether the compositor refused (said once, then
@@ -57,8 +57,8 @@ struct vtkVideoStreamServer::Internals
   bool PictureTiled = false;
   TileRect PictureTile;
   bool Refused = false;
-  DeliveryCounters Delivery;  // this rank's, since Start
-  std::vector<DeliveryCounters> RankDelivery;  // every rank's, on rank 0
+  DeliveryCounters Delivery;                  // this rank's, since Start
+  std::vector<DeliveryCounters> RankDelivery; // every rank's, on rank 0
   std::vector<std::string> RankTiles;
   // Tile balancing: the tuner and the encoder time already weighed.
   std::unique_ptr<TilingAutoTuner> Tuner;
@@ -76,7 +76,7 @@ struct vtkVideoStreamServer::Internals
   // socket, which a second thread writing to would corrupt.
   std::mutex WarningMutex;
   std::vector<std::string> Warnings;
-  std::set<std::string> Shown;  // each warning once (every client's encoder would repeat it)
+  std::set<std::string> Shown; // each warning once (every client's encoder would repeat it)
 
   void ShowWarnings()
   {
@@ -188,8 +188,8 @@ vtkVideoStreamServer::~vtkVideoStreamServer()
     this->Internal->Observed->RemoveObserver(this->Internal->ObserverTag);
   }
   this->Internal->Server.reset();
-  for (char** s : { &this->Address, &this->Token, &this->Codec, &this->Preset, &this->Encoder, &this->WebRoot,
-         &this->ConnectionFile })
+  for (char** s : { &this->Address, &this->Token, &this->Codec, &this->Preset, &this->Encoder,
+         &this->WebRoot, &this->ConnectionFile })
   {
     delete[] * s;
   }
@@ -206,7 +206,8 @@ void vtkVideoStreamServer::SetView(vtkObject* view)
   in.Observed = this->View ? this->View->GetRenderWindow() : nullptr;
   if (in.Observed)
   {
-    in.ObserverTag = in.Observed->AddObserver(vtkCommand::EndEvent, this, &vtkVideoStreamServer::CountRender);
+    in.ObserverTag =
+      in.Observed->AddObserver(vtkCommand::EndEvent, this, &vtkVideoStreamServer::CountRender);
   }
   in.Picture.clear();
   in.Pass = nullptr;
@@ -267,7 +268,8 @@ void vtkVideoStreamServer::Start()
     const char* web = std::getenv("RAYSUITE_VIDEO_WEB_ROOT");
     options.WebRoot = Or(this->WebRoot, Or(web, RAYSUITE_VIDEO_WEB_ROOT));
     options.Log = [](const std::string& line) { vtkLog(INFO, << line); };
-    options.Warn = [&in](const std::string& line) {
+    options.Warn = [&in](const std::string& line)
+    {
       std::lock_guard<std::mutex> lock(in.WarningMutex);
       if (in.Warnings.size() < 100)
       {
@@ -338,7 +340,7 @@ void vtkVideoStreamServer::StartTileDelivery()
   }
   in.PictureTiled = false;
   in.Picture.clear();
-  in.LastWidth = in.LastHeight = 0;  // tiles laid out again, and handed to the pass
+  in.LastWidth = in.LastHeight = 0; // tiles laid out again, and handed to the pass
   // Installed on the broadcast path too (without tiles it composites as
   // ParaView's pass does), for its count of IceT's bytes.
   std::string why;
@@ -383,7 +385,7 @@ void vtkVideoStreamServer::Stop()
 {
   if (this->Internal->Pass)
   {
-    this->Internal->Pass->ClearStreamTiles();  // the view renders as ParaView's again
+    this->Internal->Pass->ClearStreamTiles(); // the view renders as ParaView's again
   }
   this->Internal->Server.reset();
   this->Internal->ShowWarnings();
@@ -401,7 +403,8 @@ void vtkVideoStreamServer::CapturePicture()
   // With several ranks the composited picture is IceT's (in client-server
   // it never reaches rank 0's window); with one, the window's.
   vtkPVSynchronizedRenderer* synchronizer = ViewAccess::Synchronizer(this->View);
-  vtkSynchronizedRenderers* parallel = synchronizer ? synchronizer->GetParallelSynchronizer() : nullptr;
+  vtkSynchronizedRenderers* parallel =
+    synchronizer ? synchronizer->GetParallelSynchronizer() : nullptr;
   vtkNew<vtkUnsignedCharArray> read;
   vtkUnsignedCharArray* pixels = nullptr;
   int size[2] = { 0, 0 };
@@ -521,15 +524,16 @@ bool vtkVideoStreamServer::CaptureTile()
 {
   Internals& in = *this->Internal;
   vtkPVSynchronizedRenderer* synchronizer = ViewAccess::Synchronizer(this->View);
-  vtkSynchronizedRenderers* parallel = synchronizer ? synchronizer->GetParallelSynchronizer() : nullptr;
+  vtkSynchronizedRenderers* parallel =
+    synchronizer ? synchronizer->GetParallelSynchronizer() : nullptr;
   if (!parallel)
   {
     return false;
   }
   vtkSynchronizedRenderers::vtkRawImage& image = CaptureAccess::Capture(parallel);
   const TileRect tile = in.Pass->GetLastTile();
-  if (!image.IsValid() || image.GetRawPtr()->GetNumberOfComponents() != 4 || image.GetWidth() != tile.Width ||
-    image.GetHeight() != tile.Height)
+  if (!image.IsValid() || image.GetRawPtr()->GetNumberOfComponents() != 4 ||
+    image.GetWidth() != tile.Width || image.GetHeight() != tile.Height)
   {
     return false;
   }
@@ -556,7 +560,8 @@ bool vtkVideoStreamServer::CaptureTile()
 int vtkVideoStreamServer::TakeLastRender()
 {
   Internals& in = *this->Internal;
-  if (!this->View || !this->View->GetRenderWindow() || (!in.Picture.empty() && in.Renders == in.PictureRender))
+  if (!this->View || !this->View->GetRenderWindow() ||
+    (!in.Picture.empty() && in.Renders == in.PictureRender))
   {
     return Held;
   }
@@ -587,7 +592,8 @@ void vtkVideoStreamServer::BroadcastPicture()
       if (in.Picture.empty() || in.PictureTiled || in.Renders != in.PictureRender)
       {
         this->CapturePicture();
-        in.Delivery.PixelsFromCompositor += static_cast<std::uint64_t>(in.PictureSize[0]) * in.PictureSize[1];
+        in.Delivery.PixelsFromCompositor +=
+          static_cast<std::uint64_t>(in.PictureSize[0]) * in.PictureSize[1];
       }
       size[0] = in.PictureSize[0];
       size[1] = in.PictureSize[1];
@@ -620,7 +626,7 @@ void vtkVideoStreamServer::PushTiles()
   const bool wasTiled = in.PictureTiled;
   if (in.Pass && (in.Picture.empty() || in.Renders != in.PictureRender))
   {
-    in.Delivery.CompositorBytesSent += in.Pass->GetLastBytesSent();  // a render since the last push
+    in.Delivery.CompositorBytesSent += in.Pass->GetLastBytesSent(); // a render since the last push
   }
   int mine = tiles ? this->TakeLastRender() : NoTiles;
   std::vector<int> fresh(static_cast<std::size_t>(processes), Held);
@@ -633,7 +639,8 @@ void vtkVideoStreamServer::PushTiles()
   }
   const bool allTiles = std::all_of(fresh.begin(), fresh.end(), [](int f) { return f == OwnTile; });
   const bool allHeld = std::all_of(fresh.begin(), fresh.end(), [](int f) { return f == Held; });
-  const bool wholeOnRank0 = fresh[0] == WholeView || fresh[0] == NoTiles || (fresh[0] == Held && !wasTiled);
+  const bool wholeOnRank0 =
+    fresh[0] == WholeView || fresh[0] == NoTiles || (fresh[0] == Held && !wasTiled);
   int tiled = 0, broadcast = 0;
   if (allTiles || (allHeld && wasTiled))
   {
@@ -670,7 +677,8 @@ void vtkVideoStreamServer::PushTiles()
   {
     if (in.PictureTiled)
     {
-      in.Server->PushTile(in.Picture.data(), in.PictureTile.Width * 4, in.PictureTile, size[0], size[1], in.Frame);
+      in.Server->PushTile(
+        in.Picture.data(), in.PictureTile.Width * 4, in.PictureTile, size[0], size[1], in.Frame);
     }
     else
     {
@@ -725,14 +733,15 @@ void vtkVideoStreamServer::GatherCounters(int tiled, int broadcast)
     std::copy(row + 6, row + width, values);
     in.RankDelivery.push_back(DeliveryCounters::FromArray(values));
     const TileRect t = r < in.Tiles.size() ? in.Tiles[r] : TileRect{};
-    in.RankTiles.push_back(std::to_string(t.X) + " " + std::to_string(t.Y) + " " + std::to_string(t.Width) + " " +
-      std::to_string(t.Height));
+    in.RankTiles.push_back(std::to_string(t.X) + " " + std::to_string(t.Y) + " " +
+      std::to_string(t.Width) + " " + std::to_string(t.Height));
   }
 }
 
 const char* vtkVideoStreamServer::GetRankCounters()
 {
-  this->RankCountersText = RankCountersJson(this->Internal->RankDelivery, this->Internal->RankTiles);
+  this->RankCountersText =
+    RankCountersJson(this->Internal->RankDelivery, this->Internal->RankTiles);
   return this->RankCountersText.c_str();
 }
 
@@ -745,7 +754,8 @@ void vtkVideoStreamServer::LayOutTiles(int width, int height)
   in.Tuner.reset();
   in.PushesSinceBalance = 0;
   in.Settling = true;
-  if (this->BalanceTiles && in.TileCount > 1 && Controller() && TunerFits(in.TileCount, width, height))
+  if (this->BalanceTiles && in.TileCount > 1 && Controller() &&
+    TunerFits(in.TileCount, width, height))
   {
     int rows = 1, columns = 1;
     Layout(in.TileCount, rows, columns);
@@ -790,7 +800,7 @@ void vtkVideoStreamServer::BalanceStep()
   if (in.Settling)
   {
     in.Settling = false;
-    return;  // the same on every rank: no collective skipped by one of them
+    return; // the same on every rank: no collective skipped by one of them
   }
   std::vector<double> costs(static_cast<std::size_t>(in.TileCount), 0.0);
   c->Gather(&cost, costs.data(), 1, 0);
@@ -802,8 +812,9 @@ void vtkVideoStreamServer::BalanceStep()
     {
       in.Tuner->Update(costs);
     }
-    vtkVLog(vtkLogger::VERBOSITY_TRACE, << "tile balancing: encoder ms per frame " << costs[0] << " (rank 0), "
-                                           << costs.back() << " (last rank); converged " << in.Tuner->Converged());
+    vtkVLog(vtkLogger::VERBOSITY_TRACE, << "tile balancing: encoder ms per frame " << costs[0]
+                                        << " (rank 0), " << costs.back()
+                                        << " (last rank); converged " << in.Tuner->Converged());
     const std::vector<TileRect> tiles = in.Tuner->Tiles();
     for (std::size_t t = 0; t < tiles.size(); ++t)
     {
@@ -885,7 +896,7 @@ void vtkVideoStreamServer::TakeInteraction()
       }
       else
       {
-        in.Pending[4] += -2.0 * dy;  // right: zoom, log factor
+        in.Pending[4] += -2.0 * dy; // right: zoom, log factor
       }
     }
     else if (e.Kind == InputKind::Wheel)
@@ -925,12 +936,14 @@ vtkIdType* vtkVideoStreamServer::GetCounters()
 
 const char* vtkVideoStreamServer::GetEncoderName()
 {
-  this->EncoderName = this->Internal->Server ? this->Internal->Server->EncoderName() : std::string();
+  this->EncoderName =
+    this->Internal->Server ? this->Internal->Server->EncoderName() : std::string();
   return this->EncoderName.c_str();
 }
 
 void vtkVideoStreamServer::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "Address: " << Or(this->Address, "") << "\n" << indent << "Port: " << this->Port << "\n";
+  os << indent << "Address: " << Or(this->Address, "") << "\n"
+     << indent << "Port: " << this->Port << "\n";
 }

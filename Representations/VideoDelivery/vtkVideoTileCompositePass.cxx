@@ -39,16 +39,23 @@ struct IceTAccess : vtkIceTSynchronizedRenderers
   {
     return s->*(&IceTAccess::IceTCompositePass);
   }
-  static vtkCameraPass* Camera(vtkIceTSynchronizedRenderers* s) { return s->*(&IceTAccess::CameraRenderPass); }
+  static vtkCameraPass* Camera(vtkIceTSynchronizedRenderers* s)
+  {
+    return s->*(&IceTAccess::CameraRenderPass);
+  }
 };
 struct ScreenshotAccess : vtkPVView
 {
   // Between PrepareForScreenshot and CleanupAfterScreenshot (protected getter).
-  static bool InCapture(vtkPVView* view) { return (view->*(&ScreenshotAccess::GetInCaptureScreenshot))(); }
+  static bool InCapture(vtkPVView* view)
+  {
+    return (view->*(&ScreenshotAccess::GetInCaptureScreenshot))();
+  }
 };
 }
 
-vtkVideoTileCompositePass* vtkVideoTileCompositePass::Install(vtkPVRenderView* view, std::string& why)
+vtkVideoTileCompositePass* vtkVideoTileCompositePass::Install(
+  vtkPVRenderView* view, std::string& why)
 {
   vtkPVSynchronizedRenderer* synchronizer = view ? ViewAccess::Synchronizer(view) : nullptr;
   auto* icet = vtkIceTSynchronizedRenderers::SafeDownCast(
@@ -92,7 +99,8 @@ void vtkVideoTileCompositePass::CopySettingsOf(vtkIceTCompositePass* other)
   this->SetEnableFloatValuePass(other->*(&vtkVideoTileCompositePass::EnableFloatValuePass));
 }
 
-void vtkVideoTileCompositePass::SetStreamTiles(const std::vector<TileRect>& tiles, int width, int height)
+void vtkVideoTileCompositePass::SetStreamTiles(
+  const std::vector<TileRect>& tiles, int width, int height)
 {
   this->Tiles = tiles;
   this->TilesSize[0] = width;
@@ -122,7 +130,8 @@ std::string vtkVideoTileCompositePass::Refusal(const vtkRenderState* state, bool
   const int processes = this->Controller ? this->Controller->GetNumberOfProcesses() : 1;
   if (static_cast<int>(this->Tiles.size()) != processes)
   {
-    return std::to_string(this->Tiles.size()) + " tiles for " + std::to_string(processes) + " ranks";
+    return std::to_string(this->Tiles.size()) + " tiles for " + std::to_string(processes) +
+      " ranks";
   }
   if (this->TileDimensions[0] != 1 || this->TileDimensions[1] != 1)
   {
@@ -134,7 +143,8 @@ std::string vtkVideoTileCompositePass::Refusal(const vtkRenderState* state, bool
   // IceT's tiles they would draw the whole view into every tile.
   if (this->RenderEmptyImages)
   {
-    return "a representation composites across ranks itself (RENDER_EMPTY_IMAGES: Task Volume, Fluid Surface) "
+    return "a representation composites across ranks itself (RENDER_EMPTY_IMAGES: Task Volume, "
+           "Fluid Surface) "
            "and draws the whole view, not IceT's tiles";
   }
   const double* viewport = renderer->GetViewport();

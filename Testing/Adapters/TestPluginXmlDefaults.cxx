@@ -83,7 +83,8 @@ std::vector<Knob> KnobsOf(const std::string& file)
         const char* repeat = e->GetAttribute("repeat_command");
         if (type.find("VectorProperty") == std::string::npos || !command || !defaults ||
           (info && std::string(info) == "1") || (repeat && std::string(repeat) == "1") ||
-          std::string(command).rfind("Set", 0) != 0 || std::string(command) == "SetInputArrayToProcess")
+          std::string(command).rfind("Set", 0) != 0 ||
+          std::string(command) == "SetInputArrayToProcess")
         {
           continue;
         }
@@ -225,7 +226,8 @@ TEST_F(PluginXml, EveryDefaultIsTheVtkClassDefault)
     for (const Knob& knob : KnobsOf(file))
     {
       const vtkClientServerID object(vtkTypeUInt32(id++));
-      ASSERT_TRUE(this->Make(knob.Class, object)) << knob.Class << " is not wrapped (" << knob.File << ")";
+      ASSERT_TRUE(this->Make(knob.Class, object))
+        << knob.Class << " is not wrapped (" << knob.File << ")";
       std::vector<std::string> code;
       if (!this->Ask(object, knob.Getter, code))
       {
@@ -240,10 +242,12 @@ TEST_F(PluginXml, EveryDefaultIsTheVtkClassDefault)
       }
       else
       {
-        ASSERT_EQ(code.size(), xml.size()) << knob.Proxy << "." << knob.Property << ": " << knob.Defaults;
+        ASSERT_EQ(code.size(), xml.size())
+          << knob.Proxy << "." << knob.Property << ": " << knob.Defaults;
         for (std::size_t i = 0; i < xml.size(); ++i)
         {
-          EXPECT_DOUBLE_EQ(std::strtod(xml[i].c_str(), nullptr), std::strtod(code[i].c_str(), nullptr))
+          EXPECT_DOUBLE_EQ(
+            std::strtod(xml[i].c_str(), nullptr), std::strtod(code[i].c_str(), nullptr))
             << knob.Proxy << "." << knob.Property << "[" << i << "]: XML " << knob.Defaults << ", "
             << knob.Class << "::" << knob.Getter << "() " << code[i];
         }
@@ -257,7 +261,8 @@ TEST_F(PluginXml, EveryDefaultIsTheVtkClassDefault)
   const std::set<std::string> allowedWithoutGetter = {};
   for (const std::string& g : noGetter)
   {
-    EXPECT_TRUE(allowedWithoutGetter.count(g)) << "no getter to check the XML default against: " << g;
+    EXPECT_TRUE(allowedWithoutGetter.count(g))
+      << "no getter to check the XML default against: " << g;
   }
   EXPECT_GE(checked, 60) << "the XML walk found too few knobs";
   EXPECT_GE(checkedClasses.size(), 6u);
@@ -288,5 +293,6 @@ TEST_F(PluginXml, AChangedDefaultIsSeen)
   }
   ASSERT_FALSE(xml.empty());
   EXPECT_NE(std::strtod(xml.c_str(), nullptr), std::strtod(code.at(0).c_str(), nullptr));
-  EXPECT_FALSE(this->Ask(object, "GetNoSuchKnob", code)) << "a missing getter is reported, not read as 0";
+  EXPECT_FALSE(this->Ask(object, "GetNoSuchKnob", code))
+    << "a missing getter is reported, not read as 0";
 }

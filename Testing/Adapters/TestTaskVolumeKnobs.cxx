@@ -43,7 +43,8 @@ TEST(TaskVolumeKnobs, XmlDefaultsAreTheCoresDefaults)
   // The core keeps the early termination in single precision, as the rays
   // use it: the XML's 0.996 as a float.
   ASSERT_TRUE(xml.count("EarlyTermination"));
-  EXPECT_EQ(float(raysuite::testing::AsNumber(xml["EarlyTermination"])), float(code["EarlyTermination"]));
+  EXPECT_EQ(
+    float(raysuite::testing::AsNumber(xml["EarlyTermination"])), float(code["EarlyTermination"]));
   xml.erase("EarlyTermination");
   code.erase("EarlyTermination");
   raysuite::testing::ExpectSameDefaults(xml, code, RAYSUITE_TASK_VOLUME_XML);
@@ -58,7 +59,8 @@ TEST(TaskVolumeKnobs, AChangedDefaultIsSeen)
   mapper->SetTileSize(2 * mapper->GetTileSize());
   mapper->SetEarlyTermination(0.99);
   EXPECT_NE(raysuite::testing::AsNumber(xml.at("TileSize")), mapper->GetTileSize());
-  EXPECT_NE(float(raysuite::testing::AsNumber(xml.at("EarlyTermination"))), float(mapper->GetEarlyTermination()));
+  EXPECT_NE(float(raysuite::testing::AsNumber(xml.at("EarlyTermination"))),
+    float(mapper->GetEarlyTermination()));
 }
 
 // A knob set to its value again is no change; out of range is clamped.

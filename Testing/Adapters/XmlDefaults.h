@@ -20,7 +20,8 @@ namespace raysuite::testing
 /// default_values of every property element under the proxy named
 /// proxyName (in any proxy group of file), by property name; empty when
 /// the file or the proxy is not there.
-inline std::map<std::string, std::string> XmlDefaults(const char* file, const std::string& proxyName)
+inline std::map<std::string, std::string> XmlDefaults(
+  const char* file, const std::string& proxyName)
 {
   vtkSmartPointer<vtkXMLDataElement> root;
   root.TakeReference(vtkXMLUtilities::ReadElementFromFile(file));
@@ -29,7 +30,8 @@ inline std::map<std::string, std::string> XmlDefaults(const char* file, const st
   {
     return defaults;
   }
-  std::function<void(vtkXMLDataElement*)> walk = [&](vtkXMLDataElement* e) {
+  std::function<void(vtkXMLDataElement*)> walk = [&](vtkXMLDataElement* e)
+  {
     const char* name = e->GetAttribute("name");
     const char* value = e->GetAttribute("default_values");
     if (name && value)
@@ -76,7 +78,8 @@ inline void ExpectSameDefaults(const std::map<std::string, std::string>& xml,
   {
     const auto it = xml.find(name);
     ASSERT_NE(it, xml.end()) << name << " has no default_values in " << file;
-    EXPECT_DOUBLE_EQ(AsNumber(it->second), value) << name << ": XML " << it->second << ", code " << value;
+    EXPECT_DOUBLE_EQ(AsNumber(it->second), value)
+      << name << ": XML " << it->second << ", code " << value;
   }
 }
 

@@ -26,7 +26,8 @@ std::vector<double> Fluid(std::size_t n)
   for (std::size_t i = 0; i < n; ++i)
   {
     const std::size_t x = i % side, y = (i / side) % side, z = i / (std::size_t(side) * side);
-    xyz.insert(xyz.end(), { x * Spacing + jitter(rng), y * Spacing + jitter(rng), z * Spacing + jitter(rng) });
+    xyz.insert(xyz.end(),
+      { x * Spacing + jitter(rng), y * Spacing + jitter(rng), z * Spacing + jitter(rng) });
   }
   return xyz;
 }
@@ -63,7 +64,8 @@ void BM_CountNeighbors(benchmark::State& state)
   const std::vector<double> h(p.N, Spacing / 0.4);
   for (auto _ : state)
   {
-    benchmark::DoNotOptimize(raysuite::fluid::ParticleNeighborhoods::CountNeighbors(p.Grid, p.N, h.data()));
+    benchmark::DoNotOptimize(
+      raysuite::fluid::ParticleNeighborhoods::CountNeighbors(p.Grid, p.N, h.data()));
   }
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
@@ -103,8 +105,14 @@ void BM_BruteForceCount(benchmark::State& state)
 } // namespace
 
 BENCHMARK(BM_Build)->RangeMultiplier(10)->Range(10000, 1000000)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_CountNeighbors)->RangeMultiplier(10)->Range(10000, 1000000)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_NearestNeighborDistances)->RangeMultiplier(10)->Range(10000, 1000000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CountNeighbors)
+  ->RangeMultiplier(10)
+  ->Range(10000, 1000000)
+  ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NearestNeighborDistances)
+  ->RangeMultiplier(10)
+  ->Range(10000, 1000000)
+  ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BruteForceCount)->Arg(10000)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

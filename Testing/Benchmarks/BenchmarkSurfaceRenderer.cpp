@@ -28,7 +28,8 @@ void RenderFrame(benchmark::State& state, bool culling, int ao)
   std::uint64_t rays = 0;
   for (auto _ : state)
   {
-    const raysuite::fluid::SurfaceImage image = raysuite::fluid::SurfaceImageRenderer::Render(caster, TopView, 480, 270, shading);
+    const raysuite::fluid::SurfaceImage image =
+      raysuite::fluid::SurfaceImageRenderer::Render(caster, TopView, 480, 270, shading);
     rays += image.Counters.PrimaryRays;
     benchmark::DoNotOptimize(image.RGBA.data());
   }

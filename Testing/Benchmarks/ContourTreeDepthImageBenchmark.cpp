@@ -42,7 +42,8 @@ std::vector<T> ReadRaw(const std::string& path, std::size_t n)
 }
 
 /// A three-quarter view of the volume, the bounding sphere in view.
-ldi::Camera ThreeQuarterView(const GridTopology& grid, const std::array<double, 3>& spacing, int w, int h)
+ldi::Camera ThreeQuarterView(
+  const GridTopology& grid, const std::array<double, 3>& spacing, int w, int h)
 {
   ldi::Camera c{};
   double center[3], r2 = 0;
@@ -71,7 +72,8 @@ int main(int argc, char** argv)
 {
   std::map<std::string, std::string> opt{ { "--type", "float32" }, { "--max-branches", "256" },
     { "--width", "1920" }, { "--height", "1080" }, { "--step", "0.25" }, { "--depth", "q16" },
-    { "--composite-frames", "0" }, { "--reference-step", "0" }, { "--bundle", "/tmp/raysuite_ctdi_benchmark.ctdi" } };
+    { "--composite-frames", "0" }, { "--reference-step", "0" },
+    { "--bundle", "/tmp/raysuite_ctdi_benchmark.ctdi" } };
   std::int64_t dims[3] = { 0, 0, 0 };
   for (int i = 1; i < argc; ++i)
   {
@@ -112,7 +114,8 @@ int main(int argc, char** argv)
     t0 = std::chrono::steady_clock::now();
     const DepthImageScene scene(s, grid, values.data(), origin, spacing);
     const double sceneSeconds = Seconds(t0);
-    const ldi::Camera camera = ThreeQuarterView(grid, spacing, std::stoi(opt["--width"]), std::stoi(opt["--height"]));
+    const ldi::Camera camera =
+      ThreeQuarterView(grid, spacing, std::stoi(opt["--width"]), std::stoi(opt["--height"]));
     RenderOptions ro;
     ro.SubCellStep = std::stod(opt["--step"]);
     RenderCounters counters;
@@ -120,9 +123,11 @@ int main(int argc, char** argv)
     const ldi::View view = scene.Render(camera, ro, &counters);
     const double renderSeconds = Seconds(t0);
 
-    std::printf("RAYSUITE_METRICS {\"seconds\": %.6f, \"contour_tree_seconds\": %.6f, \"scene_seconds\": %.6f, "
-                "\"render_seconds\": %.6f, \"branches\": %zu, \"kept_branches\": %zu, \"fragments\": %zu, "
-                "\"samples\": %llu, \"homogeneous_cells\": %llu, \"cells\": %llu",
+    std::printf(
+      "RAYSUITE_METRICS {\"seconds\": %.6f, \"contour_tree_seconds\": %.6f, \"scene_seconds\": "
+      "%.6f, "
+      "\"render_seconds\": %.6f, \"branches\": %zu, \"kept_branches\": %zu, \"fragments\": %zu, "
+      "\"samples\": %llu, \"homogeneous_cells\": %llu, \"cells\": %llu",
       renderSeconds, treeSeconds, sceneSeconds, renderSeconds, s.Decomposition.Branches.size(),
       scene.Branches().size(), view.Depth.size(), (unsigned long long)counters.Samples,
       (unsigned long long)counters.HomogeneousCells, (unsigned long long)counters.CellsVisited);
@@ -158,12 +163,14 @@ int main(int argc, char** argv)
         }
       }
       std::printf(", \"depth_rmse_voxels\": %.6g, \"mismatched_pixels\": %.6g",
-        compared ? std::sqrt(se / double(compared)) : 0.0, covered ? double(mismatched) / double(covered) : 0.0);
+        compared ? std::sqrt(se / double(compared)) : 0.0,
+        covered ? double(mismatched) / double(covered) : 0.0);
     }
 
     // Bundle: raw (file types, uncompressed) and stored (deflated) size.
     ldi::WriteOptions wo;
-    wo.Depth = opt["--depth"] == "f32" ? ldi::DepthStorage::Float32 : ldi::DepthStorage::Quantized16;
+    wo.Depth =
+      opt["--depth"] == "f32" ? ldi::DepthStorage::Float32 : ldi::DepthStorage::Quantized16;
     t0 = std::chrono::steady_clock::now();
     std::uint64_t packed = 0, stored = 0;
     {
@@ -179,7 +186,8 @@ int main(int argc, char** argv)
     std::ifstream file(opt["--bundle"], std::ios::binary | std::ios::ate);
     const double fileBytes = double(file.tellg());
     const double inputBytes = double(n * (opt["--type"] == "uint8" ? 1 : 4));
-    std::printf(", \"write_seconds\": %.6f, \"raw_bytes\": %llu, \"deflated_bytes\": %llu, \"file_bytes\": %.0f, "
+    std::printf(", \"write_seconds\": %.6f, \"raw_bytes\": %llu, \"deflated_bytes\": %llu, "
+                "\"file_bytes\": %.0f, "
                 "\"input_bytes\": %.0f, \"file_percent_of_input\": %.4f",
       writeSeconds, (unsigned long long)packed, (unsigned long long)stored, fileBytes, inputBytes,
       100.0 * fileBytes / inputBytes);
@@ -197,7 +205,8 @@ int main(int argc, char** argv)
       maxError = std::max(maxError, d);
       se += d * d;
     }
-    std::printf(", \"load_seconds\": %.6f, \"stored_depth_max_error_voxels\": %.6g, \"stored_depth_rmse_voxels\": %.6g",
+    std::printf(", \"load_seconds\": %.6f, \"stored_depth_max_error_voxels\": %.6g, "
+                "\"stored_depth_rmse_voxels\": %.6g",
       loadSeconds, maxError, back.Depth.empty() ? 0.0 : std::sqrt(se / double(back.Depth.size())));
     const int frames = std::stoi(opt["--composite-frames"]);
     if (frames > 0)

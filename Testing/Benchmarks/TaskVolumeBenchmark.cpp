@@ -1,13 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // raysuite_task_volume_benchmark: Task Volume frames of a raw float32
-// volume, timed (the median of --frames after a first one), with its counters and the sampling throughput per core;
-// optionally the RMSE against the single-block reference at another sample
+// volume, timed (the median of --frames after a first one), with its counters and the sampling
+// throughput per core; optionally the RMSE against the single-block reference at another sample
 // distance. Under mpiexec every rank holds a slab of the volume (--split:
-// across x, y or z) and the frame is distributed. With --bricks FILE: the offline first image from a
-// brick file (written from the raw volume when missing), next to the frame
-// from memory and the pure read time of the bricks, the file's pages dropped
-// from the page cache before each. Prints one RAYSUITE_METRICS line on rank 0
-// (Testing/Tools/run_benchmarks.py).
+// across x, y or z) and the frame is distributed. With --bricks FILE: the offline first image from
+// a brick file (written from the raw volume when missing), next to the frame from memory and the
+// pure read time of the bricks, the file's pages dropped from the page cache before each. Prints
+// one RAYSUITE_METRICS line on rank 0 (Testing/Tools/run_benchmarks.py).
 #include "BrickFile.h"
 #include "TaskVolumeRenderer.h"
 
@@ -56,11 +55,11 @@ int main(int argc, char** argv)
   int rank = 0, ranks = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &ranks);
-  std::map<std::string, std::string> opt{ { "--width", "1920" }, { "--height", "1080" }, { "--block", "32" },
-    { "--tile", "64" }, { "--step", "1" }, { "--reference-step", "0" }, { "--culling", "1" }, { "--empty", "1" },
-    { "--priority", "1" }, { "--threads", "0" }, { "--termination", "0.99" }, { "--bricks", "" },
-    { "--depth", "0" }, { "--trace", "" }, { "--split", "2" }, { "--packets", "1" },
-    { "--helper", "1" }, { "--frames", "1" } };
+  std::map<std::string, std::string> opt{ { "--width", "1920" }, { "--height", "1080" },
+    { "--block", "32" }, { "--tile", "64" }, { "--step", "1" }, { "--reference-step", "0" },
+    { "--culling", "1" }, { "--empty", "1" }, { "--priority", "1" }, { "--threads", "0" },
+    { "--termination", "0.99" }, { "--bricks", "" }, { "--depth", "0" }, { "--trace", "" },
+    { "--split", "2" }, { "--packets", "1" }, { "--helper", "1" }, { "--frames", "1" } };
   std::int64_t n = 0;
   // Options in pairs, each one known: a stray or misspelt one (say
   // "--split 0" as one argument) is an error, not a silent default.
@@ -71,7 +70,8 @@ int main(int argc, char** argv)
     if (i + 1 >= argc || (!opt.count(key) && key != "--raw" && key != "--size"))
     {
       if (rank == 0)
-        std::cerr << "raysuite_task_volume_benchmark: unknown option or option without a value: '" << key << "'\n";
+        std::cerr << "raysuite_task_volume_benchmark: unknown option or option without a value: '"
+                  << key << "'\n";
       bad = true;
       break;
     }
@@ -85,9 +85,12 @@ int main(int argc, char** argv)
   }
   if (bad || !opt.count("--raw") || !opt.count("--size"))
   {
-    std::cerr << "usage: raysuite_task_volume_benchmark --raw FILE --size N [--width W --height H --block B "
-                 "--tile T --step S --reference-step R --culling 0|1 --empty 0|1 --priority 0|1 --threads K "
-                 "--termination A --depth Z --bricks FILE --packets 0|1 --split 0|1|2 --helper 0|1 --frames N --trace FILE]\n";
+    std::cerr << "usage: raysuite_task_volume_benchmark --raw FILE --size N [--width W --height H "
+                 "--block B "
+                 "--tile T --step S --reference-step R --culling 0|1 --empty 0|1 --priority 0|1 "
+                 "--threads K "
+                 "--termination A --depth Z --bricks FILE --packets 0|1 --split 0|1|2 --helper 0|1 "
+                 "--frames N --trace FILE]\n";
     MPI_Finalize();
     return 2;
   }
@@ -102,7 +105,8 @@ int main(int argc, char** argv)
   // the next rank a sliver of it, one cell thick, whose tasks set up every
   // ray of the block's footprint for a sample or two (5% of a 2-rank frame).
   const std::int64_t block = std::stoll(opt["--block"]);
-  auto border = [&](int r) {
+  auto border = [&](int r)
+  {
     const std::int64_t even = (extent[split] - 1) * r / ranks;
     return std::min(extent[split] - 1, (even + block / 2) / block * block);
   };
@@ -125,7 +129,9 @@ int main(int argc, char** argv)
   }
   const int threads = std::stoi(opt["--threads"]);
   const RankGroup group(MPI_COMM_WORLD);
-  const int cores = threads > 0 ? threads : (ranks > 1 ? group.DefaultThreads() : tbb::this_task_arena::max_concurrency());
+  const int cores = threads > 0
+    ? threads
+    : (ranks > 1 ? group.DefaultThreads() : tbb::this_task_arena::max_concurrency());
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(cores));
   ScalarVolume volume;
   volume.Dims = { dims[0], dims[1], dims[2] };
@@ -140,10 +146,12 @@ int main(int argc, char** argv)
   }
   const TransferFunction tf(table, 0.0, 1.0, 1.0);
   raysuite::PixelCamera camera;
-  const double c = 0.5 * double(n - 1), cz = 0.5 * double(depth - 1), far = double(std::max(n, depth));
+  const double c = 0.5 * double(n - 1), cz = 0.5 * double(depth - 1),
+               far = double(std::max(n, depth));
   camera.FocalPoint[0] = camera.FocalPoint[1] = c;
   camera.FocalPoint[2] = cz;
-  camera.Position[0] = c + 1.6 * far, camera.Position[1] = c - 1.9 * far, camera.Position[2] = cz + 0.9 * far;
+  camera.Position[0] = c + 1.6 * far, camera.Position[1] = c - 1.9 * far,
+  camera.Position[2] = cz + 0.9 * far;
   camera.ViewUp[0] = 0, camera.ViewUp[1] = 0, camera.ViewUp[2] = 1;
   camera.ViewAngle = 30;
   camera.Width = std::stoi(opt["--width"]);
@@ -168,7 +176,8 @@ int main(int argc, char** argv)
   // their pages, the second is the frame time of an interactive session
   // (the representation keeps both between frames).
   auto timedFrame = [&](const TaskVolumeRenderer& r, VolumeImage& picture, VolumeCounters& work,
-                      TaskVolumeRenderer::FrameMemory* memory) {
+                      TaskVolumeRenderer::FrameMemory* memory)
+  {
     MPI_Barrier(MPI_COMM_WORLD); // all ranks start together
     const auto start = std::chrono::steady_clock::now();
     r.Render(camera, o, picture, &work, memory);
@@ -213,9 +222,11 @@ int main(int argc, char** argv)
     const auto& info = file->Info();
     for (std::size_t b = 0; b < info.Bricks(); ++b)
     {
-      const std::int64_t at[3] = { std::int64_t(b) % info.Count[0], (std::int64_t(b) / info.Count[0]) % info.Count[1],
+      const std::int64_t at[3] = { std::int64_t(b) % info.Count[0],
+        (std::int64_t(b) / info.Count[0]) % info.Count[1],
         std::int64_t(b) / (info.Count[0] * info.Count[1]) };
-      const std::int64_t owner = std::min<std::int64_t>(ranks - 1, at[split] * ranks / info.Count[split]);
+      const std::int64_t owner =
+        std::min<std::int64_t>(ranks - 1, at[split] * ranks / info.Count[split]);
       if (owner == rank)
         mine.push_back(b);
     }
@@ -244,15 +255,19 @@ int main(int argc, char** argv)
     extra = text;
   }
   if (rank == 0)
-    std::printf("RAYSUITE_METRICS {\"seconds\": %.6f, \"blocks_seconds\": %.6f, \"samples\": %llu, "
-                "\"msamples_per_second_per_core\": %.3f, \"blocks_visible\": %llu, \"blocks_empty\": %llu, "
-                "\"render_tasks\": %llu, \"cancelled\": %llu, \"composites\": %llu, \"threads\": %d, "
-                "\"ranks\": %d, \"bytes_sent\": %llu, \"helper_tasks\": %llu, \"first_frame_seconds\": %.6f%s",
+    std::printf(
+      "RAYSUITE_METRICS {\"seconds\": %.6f, \"blocks_seconds\": %.6f, \"samples\": %llu, "
+      "\"msamples_per_second_per_core\": %.3f, \"blocks_visible\": %llu, \"blocks_empty\": %llu, "
+      "\"render_tasks\": %llu, \"cancelled\": %llu, \"composites\": %llu, \"threads\": %d, "
+      "\"ranks\": %d, \"bytes_sent\": %llu, \"helper_tasks\": %llu, \"first_frame_seconds\": "
+      "%.6f%s",
       seconds, blockSeconds, (unsigned long long)counters.Samples,
-      double(counters.Samples) / seconds / (cores * ranks) / 1e6, (unsigned long long)counters.BlocksVisible,
-      (unsigned long long)counters.BlocksSkippedEmpty, (unsigned long long)counters.RenderTasks,
-      (unsigned long long)counters.RenderTasksCancelled, (unsigned long long)counters.CompositeSteps, cores, ranks,
-      (unsigned long long)counters.BytesSent, (unsigned long long)counters.HelperTasks, firstFrame, extra.c_str());
+      double(counters.Samples) / seconds / (cores * ranks) / 1e6,
+      (unsigned long long)counters.BlocksVisible, (unsigned long long)counters.BlocksSkippedEmpty,
+      (unsigned long long)counters.RenderTasks, (unsigned long long)counters.RenderTasksCancelled,
+      (unsigned long long)counters.CompositeSteps, cores, ranks,
+      (unsigned long long)counters.BytesSent, (unsigned long long)counters.HelperTasks, firstFrame,
+      extra.c_str());
   const double reference = std::stod(opt["--reference-step"]);
   if (reference > 0 && rank == 0 && ranks == 1)
   {

@@ -16,7 +16,8 @@ namespace raysuite::testing
 template <class Counters>
 void ExpectSumAddsEveryCounter()
 {
-  static_assert(std::is_trivially_copyable_v<Counters> && sizeof(Counters) % sizeof(std::uint64_t) == 0,
+  static_assert(
+    std::is_trivially_copyable_v<Counters> && sizeof(Counters) % sizeof(std::uint64_t) == 0,
     "only for structs of 64-bit counters");
   constexpr std::size_t n = sizeof(Counters) / sizeof(std::uint64_t);
   std::array<std::uint64_t, n> a{}, b{}, sum{};

@@ -35,8 +35,8 @@ inline SurfaceKernels FluidBlock(int side = 12, double shift = 0.0)
   const auto counts = ParticleNeighborhoods::CountNeighbors(grid, n, hs.data());
   const NeighborhoodSettings ns;
   const RankReduction single;
-  const auto kinds =
-    ParticleNeighborhoods::Classify(counts, ParticleNeighborhoods::ReferenceNeighborCount(counts, ns, single), ns);
+  const auto kinds = ParticleNeighborhoods::Classify(
+    counts, ParticleNeighborhoods::ReferenceNeighborCount(counts, ns, single), ns);
   KernelInput in;
   in.Count = n;
   in.XYZ = xyz.data();
@@ -66,7 +66,8 @@ inline SurfaceKernels FluidBlock(int side = 12, double shift = 0.0)
 /// Appends from's kernels and spheres to to's (no attributes).
 inline void AppendKernels(SurfaceKernels& to, const SurfaceKernels& from)
 {
-  auto append = [](std::vector<double>& a, const std::vector<double>& b) { a.insert(a.end(), b.begin(), b.end()); };
+  auto append = [](std::vector<double>& a, const std::vector<double>& b)
+  { a.insert(a.end(), b.begin(), b.end()); };
   append(to.Center, from.Center);
   append(to.G, from.G);
   append(to.Coefficient, from.Coefficient);

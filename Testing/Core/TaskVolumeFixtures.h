@@ -16,8 +16,8 @@ struct Field
   ScalarVolume Volume;
   std::vector<float> Values;
 
-  Field(std::int64_t nx, std::int64_t ny, std::int64_t nz, std::array<double, 3> spacing = { 0.7, 1.1, 0.9 },
-    std::array<double, 3> origin = { -3, 2, 5 })
+  Field(std::int64_t nx, std::int64_t ny, std::int64_t nz,
+    std::array<double, 3> spacing = { 0.7, 1.1, 0.9 }, std::array<double, 3> origin = { -3, 2, 5 })
   {
     Volume.Dims = { nx, ny, nz };
     Volume.Spacing = spacing;
@@ -33,7 +33,9 @@ struct Field
                        y = double(j) / double(std::max<std::int64_t>(1, ny - 1)) - 0.5,
                        z = double(k) / double(std::max<std::int64_t>(1, nz - 1)) - 0.5;
           Values[std::size_t(i + nx * (j + ny * k))] =
-            float(std::exp(-(x * x + y * y + z * z) * 8) + 0.5 * std::exp(-((x - 0.3) * (x - 0.3)) * 40)) + noise(rng);
+            float(std::exp(-(x * x + y * y + z * z) * 8) +
+              0.5 * std::exp(-((x - 0.3) * (x - 0.3)) * 40)) +
+            noise(rng);
         }
     Volume.Values = Values.data();
   }
@@ -57,7 +59,8 @@ inline TransferFunction Ramp(float opacity)
   return TransferFunction(t, 0.0, 1.2, 1.0);
 }
 
-inline PixelCamera Looking(const Field& f, const std::array<double, 3>& from, bool parallel, int w = 40, int h = 30)
+inline PixelCamera Looking(
+  const Field& f, const std::array<double, 3>& from, bool parallel, int w = 40, int h = 30)
 {
   PixelCamera c;
   const auto center = f.Center();
@@ -90,7 +93,8 @@ struct FieldPiece
   ScalarVolume Volume;
   std::vector<float> Values;
 
-  FieldPiece(const Field& f, const std::array<std::int64_t, 3>& low, const std::array<std::int64_t, 3>& high)
+  FieldPiece(
+    const Field& f, const std::array<std::int64_t, 3>& low, const std::array<std::int64_t, 3>& high)
   {
     Volume = f.Volume;
     for (int a = 0; a < 3; ++a)

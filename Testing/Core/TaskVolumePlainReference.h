@@ -88,11 +88,13 @@ inline double Trilinear(const PlainGrid& grid, const double g[3], double gradien
     c[a] = std::clamp(long(std::floor(g[a])), 0L, std::max(0L, grid.N[a] - 2));
     w[a] = grid.N[a] > 1 ? std::clamp(g[a] - double(c[a]), 0.0, 1.0) : 0.0;
   }
-  auto corner = [&](int di, int dj, int dk) {
+  auto corner = [&](int di, int dj, int dk)
+  {
     return grid.At(std::min(c[0] + di, grid.N[0] - 1), std::min(c[1] + dj, grid.N[1] - 1),
       std::min(c[2] + dk, grid.N[2] - 1));
   };
-  auto value = [&](double wx, double wy, double wz) {
+  auto value = [&](double wx, double wy, double wz)
+  {
     double v = 0;
     for (int dk = 0; dk < 2; ++dk)
       for (int dj = 0; dj < 2; ++dj)
@@ -108,8 +110,8 @@ inline double Trilinear(const PlainGrid& grid, const double g[3], double gradien
 
 /// Rows [y0, y1) of the picture into image (sized W x H by the caller), so
 /// that a caller may split the rows over threads.
-inline void PlainRayCastRows(const PlainGrid& grid, const PlainTf& tf, const PlainCamera& cam, double dt,
-  const PlainShading& shading, int y0, int y1, PlainImage& image)
+inline void PlainRayCastRows(const PlainGrid& grid, const PlainTf& tf, const PlainCamera& cam,
+  double dt, const PlainShading& shading, int y0, int y1, PlainImage& image)
 {
   double forward[3], right[3], up[3];
   for (int a = 0; a < 3; ++a)
@@ -188,8 +190,8 @@ inline void PlainRayCastRows(const PlainGrid& grid, const PlainTf& tf, const Pla
     }
 }
 
-inline PlainImage PlainRayCast(const PlainGrid& grid, const PlainTf& tf, const PlainCamera& cam, double dt,
-  const PlainShading& shading = {})
+inline PlainImage PlainRayCast(const PlainGrid& grid, const PlainTf& tf, const PlainCamera& cam,
+  double dt, const PlainShading& shading = {})
 {
   PlainImage image;
   image.W = cam.W, image.H = cam.H;
@@ -208,7 +210,8 @@ inline PlainGrid ToPlain(const Field& f)
 {
   PlainGrid g;
   for (int a = 0; a < 3; ++a)
-    g.N[a] = long(f.Volume.Dims[a]), g.Origin[a] = f.Volume.Origin[a], g.Spacing[a] = f.Volume.Spacing[a];
+    g.N[a] = long(f.Volume.Dims[a]), g.Origin[a] = f.Volume.Origin[a],
+    g.Spacing[a] = f.Volume.Spacing[a];
   g.Values = f.Values;
   return g;
 }

@@ -9,8 +9,8 @@
 
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <numeric>
 #include <random>
@@ -55,7 +55,8 @@ struct Particles
   }
 };
 
-Particles Block(int nx, int ny, int nz, double s, double hFactor, double jitter = 0.0, unsigned seed = 1)
+Particles Block(
+  int nx, int ny, int nz, double s, double hFactor, double jitter = 0.0, unsigned seed = 1)
 {
   Particles p;
   std::mt19937 rng(seed);
@@ -90,7 +91,10 @@ void ExpectAllFinite(const KernelOutput& o)
   }
 }
 
-double Semi(const KernelOutput& o, std::size_t i, int k) { return o.Stretch[3 * i + k]; }
+double Semi(const KernelOutput& o, std::size_t i, int k)
+{
+  return o.Stretch[3 * i + k];
+}
 } // namespace
 
 TEST(AnisotropicKernels, SingleIsolatedParticleAtRestIsASphere)
@@ -204,7 +208,8 @@ TEST(AnisotropicKernels, DensityMatchesBruteForce)
       }
       for (int a = 0; a < 3; ++a)
       {
-        const double ga = o.G[9 * j + 3 * a] * r[0] + o.G[9 * j + 3 * a + 1] * r[1] + o.G[9 * j + 3 * a + 2] * r[2];
+        const double ga =
+          o.G[9 * j + 3 * a] * r[0] + o.G[9 * j + 3 * a + 1] * r[1] + o.G[9 * j + 3 * a + 2] * r[2];
         gr2 += ga * ga;
       }
       const double detG = 1.0 / (o.Stretch[3 * j] * o.Stretch[3 * j + 1] * o.Stretch[3 * j + 2]);

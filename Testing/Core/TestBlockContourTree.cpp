@@ -66,7 +66,8 @@ public:
       std::vector<BoundaryVertex> out;
       for (int r = 0; r < All.Ranks; ++r)
         if (r != Me && !DropOthers)
-          out.insert(out.end(), All.Boundaries[std::size_t(r)].begin(), All.Boundaries[std::size_t(r)].end());
+          out.insert(out.end(), All.Boundaries[std::size_t(r)].begin(),
+            All.Boundaries[std::size_t(r)].end());
       All.Wait();
       return out;
     }
@@ -121,7 +122,8 @@ using Extents = std::vector<std::array<int, 6>>;
 
 /// Blocks cut at the given x (and y) planes, neighbours sharing the plane,
 /// as ParaView's image pieces do.
-Extents Slabs(const std::array<int, 3>& dims, const std::vector<int>& xCuts, const std::vector<int>& yCuts = {})
+Extents Slabs(
+  const std::array<int, 3>& dims, const std::vector<int>& xCuts, const std::vector<int>& yCuts = {})
 {
   Extents out;
   std::vector<int> xs = { 0 }, ys = { 0 };
@@ -136,7 +138,8 @@ Extents Slabs(const std::array<int, 3>& dims, const std::vector<int>& xCuts, con
 }
 
 template <typename T>
-std::vector<T> BlockValues(const std::vector<T>& whole, const std::array<int, 3>& dims, const std::array<int, 6>& e)
+std::vector<T> BlockValues(
+  const std::vector<T>& whole, const std::array<int, 3>& dims, const std::array<int, 6>& e)
 {
   std::vector<T> out;
   for (int z = e[4]; z <= e[5]; ++z)
@@ -161,8 +164,9 @@ SimplificationOptions FiveBranches()
 }
 
 template <typename T>
-BlockRun RunBlocks(const std::vector<T>& whole, const std::array<int, 3>& dims, const Extents& extents,
-  bool dropOthers = false, const SimplificationOptions& options = FiveBranches())
+BlockRun RunBlocks(const std::vector<T>& whole, const std::array<int, 3>& dims,
+  const Extents& extents, bool dropOthers = false,
+  const SimplificationOptions& options = FiveBranches())
 {
   const int n = int(extents.size());
   ThreadExchange exchange(n);
@@ -174,22 +178,24 @@ BlockRun RunBlocks(const std::vector<T>& whole, const std::array<int, 3>& dims, 
     run.Blocks.push_back(GridBlock::FromExtents(wholeExtent, e.data()));
   std::vector<std::thread> threads;
   for (int r = 0; r < n; ++r)
-    threads.emplace_back([&, r] {
-      ThreadExchange::RankView me(exchange, r);
-      me.DropOthers = dropOthers;
-      const std::vector<T> values = run.Blocks[std::size_t(r)].Empty()
-        ? std::vector<T>()
-        : BlockValues(whole, dims, extents[std::size_t(r)]);
-      try
+    threads.emplace_back(
+      [&, r]
       {
-        run.Ranks[std::size_t(r)] =
-          ContourTreeSegmentation::ComputeBlock(values.data(), run.Blocks[std::size_t(r)], me, options);
-      }
-      catch (const std::exception& e)
-      {
-        run.Errors[std::size_t(r)] = e.what();
-      }
-    });
+        ThreadExchange::RankView me(exchange, r);
+        me.DropOthers = dropOthers;
+        const std::vector<T> values = run.Blocks[std::size_t(r)].Empty()
+          ? std::vector<T>()
+          : BlockValues(whole, dims, extents[std::size_t(r)]);
+        try
+        {
+          run.Ranks[std::size_t(r)] = ContourTreeSegmentation::ComputeBlock(
+            values.data(), run.Blocks[std::size_t(r)], me, options);
+        }
+        catch (const std::exception& e)
+        {
+          run.Errors[std::size_t(r)] = e.what();
+        }
+      });
   for (auto& t : threads)
     t.join();
   return run;
@@ -199,8 +205,8 @@ BlockRun RunBlocks(const std::vector<T>& whole, const std::array<int, 3>& dims, 
 /// Returns the number of differences (0 when equal) so negative controls
 /// can assert there are some.
 template <typename T>
-std::size_t Differences(const std::vector<T>& whole, const std::array<int, 3>& dims, const BlockRun& run,
-  const SimplificationOptions& options = FiveBranches())
+std::size_t Differences(const std::vector<T>& whole, const std::array<int, 3>& dims,
+  const BlockRun& run, const SimplificationOptions& options = FiveBranches())
 {
   const GridTopology grid(dims[0], dims[1], dims[2]);
   const auto one = ContourTreeSegmentation::Compute(whole.data(), grid, options);
@@ -265,7 +271,8 @@ template <typename T>
 void ExpectSameOnEverySplit(const std::vector<T>& whole, const std::array<int, 3>& dims)
 {
   for (const auto& extents : Splits(dims))
-    EXPECT_EQ(Differences(whole, dims, RunBlocks(whole, dims, extents)), 0u) << extents.size() << " ranks";
+    EXPECT_EQ(Differences(whole, dims, RunBlocks(whole, dims, extents)), 0u)
+      << extents.size() << " ranks";
 }
 
 } // namespace
@@ -304,9 +311,9 @@ TEST(BlockContourTree, PlateauAcrossTheBorder)
 {
   // Flat over x in [5, 11] (the 2-rank cut is at 8), noise elsewhere.
   const auto noise = Noise(Dims, 4);
-  const auto v = Field(Dims, [&](int x, int y, int z) {
-    return x >= 5 && x <= 11 ? 0.5f : noise[std::size_t(x + Dims[0] * (y + Dims[1] * z))];
-  });
+  const auto v = Field(Dims,
+    [&](int x, int y, int z)
+    { return x >= 5 && x <= 11 ? 0.5f : noise[std::size_t(x + Dims[0] * (y + Dims[1] * z))]; });
   ExpectSameOnEverySplit(v, Dims);
 }
 
@@ -314,16 +321,22 @@ TEST(BlockContourTree, CriticalPointsExactlyOnTheBorder)
 {
   // A maximum, a minimum and a saddle on the plane x = 8 (the 2-rank cut).
   const double c = 8, cy = 6, cz = 5;
-  auto d2 = [&](int x, int y, int z) { return (x - c) * (x - c) + (y - cy) * (y - cy) + (z - cz) * (z - cz); };
+  auto d2 = [&](int x, int y, int z)
+  { return (x - c) * (x - c) + (y - cy) * (y - cy) + (z - cz) * (z - cz); };
   ExpectSameOnEverySplit(Field(Dims, [&](int x, int y, int z) { return -d2(x, y, z); }), Dims);
   ExpectSameOnEverySplit(Field(Dims, [&](int x, int y, int z) { return d2(x, y, z); }), Dims);
-  ExpectSameOnEverySplit(
-    Field(Dims, [&](int x, int y, int z) { return (y - cy) * (y - cy) + (z - cz) * (z - cz) - (x - c) * (x - c); }),
+  ExpectSameOnEverySplit(Field(Dims,
+                           [&](int x, int y, int z) {
+                             return (y - cy) * (y - cy) + (z - cz) * (z - cz) - (x - c) * (x - c);
+                           }),
     Dims);
   // Two maxima left and right of the border joined by a saddle on it.
-  ExpectSameOnEverySplit(Field(Dims, [&](int x, int y, int z) {
-    return std::cos(0.6 * (x - c)) * std::exp(-0.1 * ((y - cy) * (y - cy) + (z - cz) * (z - cz)));
-  }), Dims);
+  ExpectSameOnEverySplit(Field(Dims,
+                           [&](int x, int y, int z) {
+                             return std::cos(0.6 * (x - c)) *
+                               std::exp(-0.1 * ((y - cy) * (y - cy) + (z - cz) * (z - cz)));
+                           }),
+    Dims);
 }
 
 TEST(BlockContourTree, OneLayerBlockUnevenAndEmptyPieces)
@@ -331,13 +344,20 @@ TEST(BlockContourTree, OneLayerBlockUnevenAndEmptyPieces)
   const auto v = Noise(Dims, 5);
   const int last = Dims[0] - 1;
   // A block that is one plane of vertices between two others.
-  EXPECT_EQ(Differences(v, Dims, RunBlocks(v, Dims, { { 0, 6, 0, 12, 0, 10 }, { 6, 6, 0, 12, 0, 10 },
-                                                        { 6, last, 0, 12, 0, 10 } })), 0u);
+  EXPECT_EQ(Differences(v, Dims,
+              RunBlocks(v, Dims,
+                { { 0, 6, 0, 12, 0, 10 }, { 6, 6, 0, 12, 0, 10 }, { 6, last, 0, 12, 0, 10 } })),
+    0u);
   // An empty piece first and last, and a block holding almost everything.
-  EXPECT_EQ(Differences(v, Dims, RunBlocks(v, Dims, { { 0, -1, 0, -1, 0, -1 }, { 0, 1, 0, 12, 0, 10 },
-                                                        { 1, last, 0, 12, 0, 10 }, { 0, -1, 0, -1, 0, -1 } })), 0u);
+  EXPECT_EQ(Differences(v, Dims,
+              RunBlocks(v, Dims,
+                { { 0, -1, 0, -1, 0, -1 }, { 0, 1, 0, 12, 0, 10 }, { 1, last, 0, 12, 0, 10 },
+                  { 0, -1, 0, -1, 0, -1 } })),
+    0u);
   // Pieces overlapping by more than a layer (ghost levels): shared vertices count once.
-  EXPECT_EQ(Differences(v, Dims, RunBlocks(v, Dims, { { 0, 10, 0, 12, 0, 10 }, { 6, last, 0, 12, 0, 10 } })), 0u);
+  EXPECT_EQ(Differences(
+              v, Dims, RunBlocks(v, Dims, { { 0, 10, 0, 12, 0, 10 }, { 6, last, 0, 12, 0, 10 } })),
+    0u);
 }
 
 TEST(BlockContourTree, SimplificationByPersistenceVolumeAndRange)
@@ -354,7 +374,9 @@ TEST(BlockContourTree, SimplificationByPersistenceVolumeAndRange)
   range.RangeLow = 0.2;
   range.RangeHigh = 0.6;
   for (const auto& options : { persistence, volume, range })
-    EXPECT_EQ(Differences(v, Dims, RunBlocks(v, Dims, Slabs(Dims, { 5 }, { 6 }), false, options), options), 0u);
+    EXPECT_EQ(
+      Differences(v, Dims, RunBlocks(v, Dims, Slabs(Dims, { 5 }, { 6 }), false, options), options),
+      0u);
 }
 
 TEST(BlockContourTree, GluingIsWhatMakesItRight)
@@ -373,7 +395,8 @@ TEST(BlockContourTree, NonFiniteValuesFailOnEveryRank)
   ASSERT_EQ(run.Errors.size(), 4u);
   EXPECT_NE(run.Errors[3].find("NaN"), std::string::npos) << run.Errors[3];
   for (int r = 0; r < 3; ++r)
-    EXPECT_NE(run.Errors[std::size_t(r)].find("another rank"), std::string::npos) << run.Errors[std::size_t(r)];
+    EXPECT_NE(run.Errors[std::size_t(r)].find("another rank"), std::string::npos)
+      << run.Errors[std::size_t(r)];
 }
 
 TEST(BlockContourTree, BoundaryTreesAreSmall)
@@ -381,12 +404,14 @@ TEST(BlockContourTree, BoundaryTreesAreSmall)
   // What a rank sends is its boundary and critical vertices, not its block.
   const std::array<int, 3> dims{ { 40, 40, 40 } };
   const int whole[6] = { 0, 39, 0, 39, 0, 39 }, piece[6] = { 0, 19, 0, 39, 0, 39 };
-  const auto field = Field(dims, [](int x, int y, int z) { return std::sin(0.3 * x) + std::cos(0.2 * y) * z; });
+  const auto field =
+    Field(dims, [](int x, int y, int z) { return std::sin(0.3 * x) + std::cos(0.2 * y) * z; });
   const auto values = BlockValues(field, dims, { 0, 19, 0, 39, 0, 39 });
   const GridBlock block = GridBlock::FromExtents(whole, piece);
   const GridTopology grid(20, 40, 40);
   const auto order = VertexOrder::Compute(values.data(), values.size());
-  const auto boundary = BoundaryTrees::Compute(block, grid, order,
+  const auto boundary = BoundaryTrees::Compute(
+    block, grid, order,
     [&](std::uint32_t v) { return std::uint64_t(detail::OrderedBits(values[v])); },
     [&](std::uint32_t v) { return double(values[v]); });
   EXPECT_GE(boundary.Vertices.size(), 40u * 40u); // the shared face

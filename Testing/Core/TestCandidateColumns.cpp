@@ -39,7 +39,8 @@ TEST(CandidateColumns, FieldEqualsTheSumOverCoveringCandidates)
       c.T1 = c.C + half;
       c.W = 0.1f + u(rng);
     }
-    std::sort(list.begin(), list.end(), [](const Candidate& a, const Candidate& b) { return a.T0 < b.T0; });
+    std::sort(
+      list.begin(), list.end(), [](const Candidate& a, const Candidate& b) { return a.T0 < b.T0; });
     CandidateColumns columns;
     columns.Assign(list);
     for (int k = 0; k <= 240; ++k)

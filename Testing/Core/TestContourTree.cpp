@@ -21,7 +21,8 @@ namespace
 
 /// Components of the vertices with rank >= r (above) or <= r (below), by
 /// breadth-first search on the Freudenthal grid graph.
-std::size_t GridComponents(const GridTopology& grid, const VertexOrder& order, std::uint32_t r, bool above)
+std::size_t GridComponents(
+  const GridTopology& grid, const VertexOrder& order, std::uint32_t r, bool above)
 {
   const std::size_t n = order.Rank.size();
   auto inside = [&](std::uint32_t v) { return above ? order.Rank[v] >= r : order.Rank[v] <= r; };
@@ -39,13 +40,15 @@ std::size_t GridComponents(const GridTopology& grid, const VertexOrder& order, s
     {
       const std::uint32_t v = queue.back();
       queue.pop_back();
-      grid.ForEachNeighbor(v, [&](std::uint32_t u) {
-        if (inside(u) && !seen[u])
+      grid.ForEachNeighbor(v,
+        [&](std::uint32_t u)
         {
-          seen[u] = 1;
-          queue.push_back(u);
-        }
-      });
+          if (inside(u) && !seen[u])
+          {
+            seen[u] = 1;
+            queue.push_back(u);
+          }
+        });
     }
   }
   return components;
@@ -82,7 +85,8 @@ std::size_t TreeComponents(const std::vector<std::pair<std::uint32_t, std::uint3
   auto inside = [&](std::uint32_t v) { return above ? order.Rank[v] >= r : order.Rank[v] <= r; };
   std::vector<std::uint32_t> parent(n);
   std::iota(parent.begin(), parent.end(), 0u);
-  auto find = [&](std::uint32_t x) {
+  auto find = [&](std::uint32_t x)
+  {
     while (parent[x] != x)
       x = parent[x] = parent[parent[x]];
     return x;
@@ -216,7 +220,8 @@ TEST(ContourTree, LineByHand)
   EXPECT_EQ(s.Tree.Superarcs.size(), 4u);
   ASSERT_EQ(s.Decomposition.Branches.size(), 4u);
   for (const auto& b : s.Decomposition.Branches)
-    EXPECT_EQ(b.Persistence, std::abs(v[s.Tree.Supernodes[b.Extremum]] - v[s.Tree.Supernodes[b.Saddle]]));
+    EXPECT_EQ(
+      b.Persistence, std::abs(v[s.Tree.Supernodes[b.Extremum]] - v[s.Tree.Supernodes[b.Saddle]]));
 }
 
 TEST(ContourTree, ConstantFieldIsOneBranch)

@@ -90,7 +90,8 @@ struct Block
             Segmentation.Tree.VertexArc.push_back(whole.Segmentation.Tree.VertexArc[v]);
           }
     }
-    Scene = std::make_unique<DepthImageScene>(Segmentation, block, std::move(values), whole.Origin, whole.Spacing);
+    Scene = std::make_unique<DepthImageScene>(
+      Segmentation, block, std::move(values), whole.Origin, whole.Spacing);
   }
 };
 
@@ -129,8 +130,8 @@ struct Difference
   double MaxDepthSteps = 0; ///< in 16-bit quantisation steps of [near, far]
   bool Same(double depthSteps) const
   {
-    return CountMismatches == 0 && BranchMismatches == 0 && NormalMismatches == 0 && ScalarMismatches == 0 &&
-      MaxDepthSteps <= depthSteps;
+    return CountMismatches == 0 && BranchMismatches == 0 && NormalMismatches == 0 &&
+      ScalarMismatches == 0 && MaxDepthSteps <= depthSteps;
   }
 };
 
@@ -150,9 +151,11 @@ Difference Compare(const ldi::View& a, const ldi::View& b)
         d.BranchMismatches += a.BranchIds[fa + f] != b.BranchIds[fb + f];
         d.NormalMismatches += a.Normals[fa + f] != b.Normals[fb + f];
         if (!a.Scalars.empty() || !b.Scalars.empty())
-          d.ScalarMismatches += a.Scalars.size() != a.Depth.size() || b.Scalars.size() != b.Depth.size() ||
+          d.ScalarMismatches += a.Scalars.size() != a.Depth.size() ||
+            b.Scalars.size() != b.Depth.size() ||
             std::abs(a.Scalars[fa + f] - b.Scalars[fb + f]) > 1e-6f;
-        d.MaxDepthSteps = std::max(d.MaxDepthSteps, std::abs(double(a.Depth[fa + f]) - b.Depth[fb + f]) / step);
+        d.MaxDepthSteps =
+          std::max(d.MaxDepthSteps, std::abs(double(a.Depth[fa + f]) - b.Depth[fb + f]) / step);
       }
     fa += a.Counts[p];
     fb += b.Counts[p];
@@ -205,7 +208,8 @@ Rendered RenderBlocks(const Bumps& whole, const Extents& pieces, const ldi::Came
   std::int64_t total = 0;
   for (const auto& c : cells)
     total += c.Count();
-  EXPECT_EQ(total, (whole.Dims[0] - 1) * (whole.Dims[1] - 1) * (whole.Dims[2] - 1)) << "every cell once";
+  EXPECT_EQ(total, (whole.Dims[0] - 1) * (whole.Dims[1] - 1) * (whole.Dims[2] - 1))
+    << "every cell once";
   Rendered r;
   for (const auto& c : cells)
   {
@@ -224,7 +228,8 @@ Rendered RenderBlocks(const Bumps& whole, const Extents& pieces, const ldi::Came
   return r;
 }
 
-std::vector<const BlockFragments*> Pointers(const std::vector<BlockFragments>& blocks, std::size_t skip = SIZE_MAX)
+std::vector<const BlockFragments*> Pointers(
+  const std::vector<BlockFragments>& blocks, std::size_t skip = SIZE_MAX)
 {
   std::vector<const BlockFragments*> p;
   for (std::size_t b = 0; b < blocks.size(); ++b)
@@ -238,7 +243,8 @@ std::vector<const BlockFragments*> Pointers(const std::vector<BlockFragments>& b
 TEST(DistributedDepthImages, BlocksMergeToTheWholeVolumesImage)
 {
   const Bumps whole(24);
-  const DepthImageScene scene(whole.Segmentation, whole.Grid, whole.Values.data(), whole.Origin, whole.Spacing);
+  const DepthImageScene scene(
+    whole.Segmentation, whole.Grid, whole.Values.data(), whole.Origin, whole.Spacing);
   double worst = 0;
   for (const auto& [cameraName, camera] : { std::pair{ "oblique", Oblique(96, 80) },
          std::pair{ "inside", Inside(64, 48) }, std::pair{ "parallel", Parallel(64, 64) } })
@@ -254,31 +260,34 @@ TEST(DistributedDepthImages, BlocksMergeToTheWholeVolumesImage)
       ASSERT_GT(reference.Depth.size(), 200u);
       for (const auto& split : Splits())
       {
-        SCOPED_TRACE(std::string(cameraName) + ", variant " + std::to_string(variant) + ", " + split.Name);
+        SCOPED_TRACE(
+          std::string(cameraName) + ", variant " + std::to_string(variant) + ", " + split.Name);
         const Rendered r = RenderBlocks(whole, split.Pieces, camera, options, true);
-        const ldi::View merged = FragmentMerge::Merge(
-          r.Blocks.front().View.Cam, Pointers(r.Blocks), options.MaximumLayers, options.RootEntryFragments);
+        const ldi::View merged = FragmentMerge::Merge(r.Blocks.front().View.Cam, Pointers(r.Blocks),
+          options.MaximumLayers, options.RootEntryFragments);
         EXPECT_EQ(merged.Cam.Near, reference.Cam.Near);
         EXPECT_EQ(merged.Cam.Far, reference.Cam.Far);
         const Difference d = Compare(merged, reference);
         worst = std::max(worst, d.MaxDepthSteps);
-        EXPECT_TRUE(d.Same(DepthSteps)) << "counts " << d.CountMismatches << ", branches " << d.BranchMismatches
-                                        << ", normals " << d.NormalMismatches << ", scalars " << d.ScalarMismatches
-                                        << ", depth " << d.MaxDepthSteps << " steps";
+        EXPECT_TRUE(d.Same(DepthSteps))
+          << "counts " << d.CountMismatches << ", branches " << d.BranchMismatches << ", normals "
+          << d.NormalMismatches << ", scalars " << d.ScalarMismatches << ", depth "
+          << d.MaxDepthSteps << " steps";
         // The blocks rendered more than the whole only by their entry fragments.
         EXPECT_GE(r.Fragments + 0, std::uint64_t(merged.Depth.size()));
 
         // Negative controls: every entry kept, or one non-empty block lost.
-        const ldi::View kept = FragmentMerge::Merge(
-          r.Blocks.front().View.Cam, Pointers(r.Blocks), options.MaximumLayers, options.RootEntryFragments, true);
+        const ldi::View kept = FragmentMerge::Merge(r.Blocks.front().View.Cam, Pointers(r.Blocks),
+          options.MaximumLayers, options.RootEntryFragments, true);
         // (Rays from inside towards +z cross no z border: no entry to keep there.)
         if (std::string(cameraName) != "inside")
         {
-          EXPECT_FALSE(Compare(kept, reference).Same(DepthSteps)) << "keeping the entry fragments went unnoticed";
+          EXPECT_FALSE(Compare(kept, reference).Same(DepthSteps))
+            << "keeping the entry fragments went unnoticed";
         }
         std::size_t last = r.Blocks.size() - 1;
-        const ldi::View lost = FragmentMerge::Merge(r.Blocks.front().View.Cam, Pointers(r.Blocks, last),
-          options.MaximumLayers, options.RootEntryFragments);
+        const ldi::View lost = FragmentMerge::Merge(r.Blocks.front().View.Cam,
+          Pointers(r.Blocks, last), options.MaximumLayers, options.RootEntryFragments);
         EXPECT_FALSE(Compare(lost, reference).Same(DepthSteps)) << "losing a block went unnoticed";
       }
     }
@@ -289,12 +298,15 @@ TEST(DistributedDepthImages, OneBlockIsTheWholeRender)
 {
   // The whole grid as its one block renders exactly what Render does.
   const Bumps whole(8);
-  const DepthImageScene scene(whole.Segmentation, whole.Grid, whole.Values.data(), whole.Origin, whole.Spacing);
+  const DepthImageScene scene(
+    whole.Segmentation, whole.Grid, whole.Values.data(), whole.Origin, whole.Spacing);
   RenderOptions options;
   options.StoreScalars = true;
-  const Rendered r = RenderBlocks(whole, { { 0, 36, 0, 28, 0, 32 } }, Oblique(64, 48), options, false);
+  const Rendered r =
+    RenderBlocks(whole, { { 0, 36, 0, 28, 0, 32 } }, Oblique(64, 48), options, false);
   const ldi::View reference = scene.Render(Oblique(64, 48), options);
-  EXPECT_TRUE(Compare(scene.Render(Oblique(64, 48), options), reference).Same(0.0)) << "deterministic";
+  EXPECT_TRUE(Compare(scene.Render(Oblique(64, 48), options), reference).Same(0.0))
+    << "deterministic";
   const Difference d = Compare(r.Blocks[0].View, reference);
   EXPECT_TRUE(d.Same(0.0));
   for (auto e : r.Blocks[0].Entry)
@@ -320,15 +332,17 @@ TEST(DistributedDepthImages, PacketsRoundTrip)
   EXPECT_EQ(u.View.BranchIds, b.View.BranchIds);
   EXPECT_EQ(u.View.Normals, b.View.Normals);
   EXPECT_EQ(u.View.Scalars, b.View.Scalars);
-  EXPECT_THROW(FragmentPacking::Unpack(bytes.data(), bytes.size() - 1, b.View.Cam), std::runtime_error);
+  EXPECT_THROW(
+    FragmentPacking::Unpack(bytes.data(), bytes.size() - 1, b.View.Cam), std::runtime_error);
 }
 
 TEST(DistributedDepthImages, EveryCellHasOneOwner)
 {
   std::string error;
   // Ghost level 1 on a 2 x 2 split: corner overlaps vanish with the faces.
-  const auto cells = BlockOwnership::Assign(
-    { { 0, 11, 0, 11, 0, 4 }, { 9, 20, 0, 11, 0, 4 }, { 0, 11, 9, 20, 0, 4 }, { 9, 20, 9, 20, 0, 4 } }, error);
+  const auto cells = BlockOwnership::Assign({ { 0, 11, 0, 11, 0, 4 }, { 9, 20, 0, 11, 0, 4 },
+                                              { 0, 11, 9, 20, 0, 4 }, { 9, 20, 9, 20, 0, 4 } },
+    error);
   ASSERT_EQ(error, "");
   ASSERT_EQ(cells.size(), 4u);
   EXPECT_EQ(cells[0].Hi, (std::array<std::int64_t, 3>{ 11, 11, 4 }));

@@ -26,8 +26,14 @@ namespace
 using Vec = std::array<double, 3>;
 using Mat = std::array<double, 9>; // row-major
 
-double Dot(const Vec& a, const Vec& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-Vec Add(const Vec& a, const Vec& b, double s = 1.0) { return { a[0] + s * b[0], a[1] + s * b[1], a[2] + s * b[2] }; }
+double Dot(const Vec& a, const Vec& b)
+{
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+Vec Add(const Vec& a, const Vec& b, double s = 1.0)
+{
+  return { a[0] + s * b[0], a[1] + s * b[1], a[2] + s * b[2] };
+}
 Vec Unit(const Vec& a)
 {
   const double n = std::sqrt(Dot(a, a));
@@ -83,7 +89,8 @@ Mat KernelMatrix(const Vec& e0, const Vec& e1, const Vec& e2, const Vec& a)
   return g;
 }
 
-SurfaceKernels OneKernel(const Vec& p, const Mat& g, const Vec& e0, const Vec& e1, const Vec& e2, const Vec& a, double c)
+SurfaceKernels OneKernel(
+  const Vec& p, const Mat& g, const Vec& e0, const Vec& e1, const Vec& e2, const Vec& a, double c)
 {
   SurfaceKernels k;
   k.Center = { p[0], p[1], p[2] };
@@ -135,15 +142,16 @@ TEST(FluidKernelClosedForms, ReversedSmootherstepIsItsClosedForm)
   {
     const double x = i / 1000.0;
     worst = std::max(worst, std::abs(ReversedSmootherstep(x) - FactoredP(x)));
-    worstFloat = std::max(worstFloat, std::abs(double(ReversedSmootherstep(float(x))) - FactoredP(double(float(x)))));
+    worstFloat = std::max(
+      worstFloat, std::abs(double(ReversedSmootherstep(float(x))) - FactoredP(double(float(x)))));
     // The derivative against a central difference of the closed form
     // (exact up to h^2 P''' / 6 with P''' bounded by 60).
     const double h = 1e-5;
     const double fd = (FactoredP(x + h) - FactoredP(x - h)) / (2 * h);
     worstDerivative = std::max(worstDerivative, std::abs(ReversedSmootherstepDerivative(x) - fd));
   }
-  std::printf("P: largest error %.3g (double), %.3g (float); dP/dx against differences %.3g\n", worst, worstFloat,
-    worstDerivative);
+  std::printf("P: largest error %.3g (double), %.3g (float); dP/dx against differences %.3g\n",
+    worst, worstFloat, worstDerivative);
   // Measured 1.6e-15, 8.8e-7 (float: a few ulps of the terms near 1) and
   // 9.9e-10 (the difference's own h^2 error); tolerances a few times that.
   EXPECT_LE(worst, 5e-15);
@@ -163,10 +171,13 @@ TEST(FluidKernelClosedForms, ReversedSmootherstepIsItsClosedForm)
   // P''(x) = -60 x (1 - x) (1 - 2x).
   for (double e : { 1e-3, 1e-4 })
   {
-    EXPECT_NEAR(ReversedSmootherstep(1 - e), 10 * e * e * e, 20 * e * e * e * e) << "P ~ 10 (1 - x)^3 at the end";
+    EXPECT_NEAR(ReversedSmootherstep(1 - e), 10 * e * e * e, 20 * e * e * e * e)
+      << "P ~ 10 (1 - x)^3 at the end";
     EXPECT_NEAR(ReversedSmootherstepDerivative(1 - e), -30 * e * e, 70 * e * e * e);
     EXPECT_NEAR(ReversedSmootherstepDerivative(e), -30 * e * e, 70 * e * e * e);
-    const double second = (ReversedSmootherstepDerivative(1 - e + 1e-7) - ReversedSmootherstepDerivative(1 - e - 1e-7)) / 2e-7;
+    const double second = (ReversedSmootherstepDerivative(1 - e + 1e-7) -
+                            ReversedSmootherstepDerivative(1 - e - 1e-7)) /
+      2e-7;
     EXPECT_NEAR(second, 60 * e, 200 * e * e);
   }
   EXPECT_EQ(ReversedSmootherstepDerivative(0.0), 0.0);
@@ -179,7 +190,8 @@ TEST(FluidKernelClosedForms, ReversedSmootherstepIsItsClosedForm)
   for (int i = 0; i <= 1000; ++i)
   {
     const double x = i / 1000.0;
-    smoothstepError = std::max(smoothstepError, std::abs(1 - (3 * x * x - 2 * x * x * x) - FactoredP(x)));
+    smoothstepError =
+      std::max(smoothstepError, std::abs(1 - (3 * x * x - 2 * x * x * x) - FactoredP(x)));
   }
   EXPECT_GT(smoothstepError, 1e3 * 3e-6);
 }
@@ -221,10 +233,11 @@ TEST(FluidKernelClosedForms, IsotropicKernelHitsAndNormalsAreTheSphere)
     EXPECT_NEAR(std::sqrt(Dot(Add(x, p, -1.0), Add(x, p, -1.0))), s * a, 1e-12);
     EXPECT_LT(AngleBetween(expected.Normal, Unit(Add(x, p, -1.0))), 1e-12);
     worstT = std::max(worstT, std::abs(hit.T - expected.T));
-    worstAngle = std::max(worstAngle, AngleBetween({ hit.Normal[0], hit.Normal[1], hit.Normal[2] }, expected.Normal));
+    worstAngle = std::max(
+      worstAngle, AngleBetween({ hit.Normal[0], hit.Normal[1], hit.Normal[2] }, expected.Normal));
   }
-  std::printf("sphere, %d rays: largest hit error %.3g (radius %.3g), normal %.3g rad\n", hits, worstT, s * a,
-    worstAngle);
+  std::printf("sphere, %d rays: largest hit error %.3g (radius %.3g), normal %.3g rad\n", hits,
+    worstT, s * a, worstAngle);
   // Measured 2.4e-7 (of t = 3: the candidates' float data) and 7.6e-7
   // rad; tolerances a few times that.
   EXPECT_LE(worstT, 1e-6);
@@ -258,11 +271,13 @@ TEST(FluidKernelClosedForms, AnisotropicKernelHitsAndNormalsAreTheEllipsoid)
   int hits = 0;
   for (int i = 0; i < 400; ++i)
   {
-    // Aim at a random point of the ellipsoid's interior, 0.9 of the way out along each axis at most.
+    // Aim at a random point of the ellipsoid's interior, 0.9 of the way out along each axis at
+    // most.
     const Vec from = Unit({ n(rng), n(rng), n(rng) });
     const Vec o = Add(p, from, 3.0);
     Vec target = p;
-    const double w0 = u(rng), w1 = u(rng) * std::sqrt(1 - w0 * w0), w2 = u(rng) * std::sqrt(std::max(0.0, 1 - w0 * w0 - w1 * w1));
+    const double w0 = u(rng), w1 = u(rng) * std::sqrt(1 - w0 * w0),
+                 w2 = u(rng) * std::sqrt(std::max(0.0, 1 - w0 * w0 - w1 * w1));
     target = Add(Add(Add(target, e0, w0 * s * a[0]), e1, w1 * s * a[1]), e2, w2 * s * a[2]);
     const Vec d = Unit(Add(target, o, -1.0));
     const ClosedFormHit expected = QuadricHit(o, d, p, g, s);
@@ -287,7 +302,8 @@ TEST(FluidKernelClosedForms, AnisotropicKernelHitsAndNormalsAreTheEllipsoid)
     {
       Vec xp = x, xm = x;
       xp[std::size_t(axis)] += step, xm[std::size_t(axis)] -= step;
-      fd[std::size_t(axis)] = -(caster.FieldBruteForce(xp.data()) - caster.FieldBruteForce(xm.data())) / (2 * step);
+      fd[std::size_t(axis)] =
+        -(caster.FieldBruteForce(xp.data()) - caster.FieldBruteForce(xm.data())) / (2 * step);
     }
     worstDifferences = std::max(worstDifferences, AngleBetween(normal, Unit(fd)));
   }
@@ -305,15 +321,18 @@ TEST(FluidKernelClosedForms, AnisotropicKernelHitsAndNormalsAreTheEllipsoid)
     const Vec x = Add(o, d, expected.T);
     radialWorst = std::max(radialWorst, AngleBetween(expected.Normal, Unit(Add(x, p, -1.0))));
   }
-  std::printf("ellipsoid, %d rays: largest hit error %.3g, normal %.3g rad (%.3g against differences of phi); "
+  std::printf("ellipsoid, %d rays: largest hit error %.3g, normal %.3g rad (%.3g against "
+              "differences of phi); "
               "radial normal off by up to %.3g rad\n",
     hits, worstT, worstAngle, worstDifferences, radialWorst);
   // Measured 2.6e-7 and 3.5e-6 rad (float candidate data); tolerances a
   // few times that.
   EXPECT_LE(worstT, 1e-6);
   EXPECT_LE(worstAngle, 1e-5);
-  EXPECT_LE(worstDifferences, 1e-9); // measured 1.7e-10: the normal is -grad phi at the hit it reports
-  EXPECT_GT(radialWorst, 1e4 * 1e-5) << "the negative control: a sphere's normal fails the tolerance";
+  EXPECT_LE(
+    worstDifferences, 1e-9); // measured 1.7e-10: the normal is -grad phi at the hit it reports
+  EXPECT_GT(radialWorst, 1e4 * 1e-5)
+    << "the negative control: a sphere's normal fails the tolerance";
 }
 
 namespace

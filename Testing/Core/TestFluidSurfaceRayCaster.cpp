@@ -57,9 +57,11 @@ SurfaceSettings Converged()
 
 // First crossing of phi = 0.2 by brute force: a fine march over phi of every
 // kernel, then plain bisection.
-double BruteForceHit(const FluidSurfaceRayCaster& c, const double o[3], const double d[3], double step, double tMax)
+double BruteForceHit(
+  const FluidSurfaceRayCaster& c, const double o[3], const double d[3], double step, double tMax)
 {
-  auto f = [&](double t) {
+  auto f = [&](double t)
+  {
     const double x[3] = { o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2] };
     return c.FieldBruteForce(x) - 0.2;
   };
@@ -144,7 +146,8 @@ TEST(FluidSurfaceRayCaster, MatchesBruteForceOnAFluidBlock)
     {
       ++hits;
       EXPECT_NEAR(hit.T, expected, 1e-6) << "ray " << r;
-      EXPECT_TRUE(std::isfinite(hit.Normal[0]) && std::isfinite(hit.Normal[1]) && std::isfinite(hit.Normal[2]));
+      EXPECT_TRUE(std::isfinite(hit.Normal[0]) && std::isfinite(hit.Normal[1]) &&
+        std::isfinite(hit.Normal[2]));
     }
   }
   EXPECT_GT(hits, 20);
@@ -239,7 +242,8 @@ TEST(FluidSurfaceRayCaster, TranslationByAMillionRendersTheSame)
   {
     const double d[3] = { 1.0, 0.0, 0.0 };
     const double o[3] = { -0.6, 0.012 * r, 0.1 }, o2[3] = { 1e6 - 0.6, 0.012 * r, 0.1 };
-    const SurfaceHit a = near.Trace(o, d, 0.0, 10.0, counters), b = far.Trace(o2, d, 0.0, 10.0, counters);
+    const SurfaceHit a = near.Trace(o, d, 0.0, 10.0, counters),
+                     b = far.Trace(o2, d, 0.0, 10.0, counters);
     ASSERT_EQ(a.Hit, b.Hit) << r;
     if (a.Hit)
     {
@@ -256,13 +260,16 @@ TEST(FluidSurfaceRayCaster, CameraInsideTheFluidSeesTheExit)
   FluidSurfaceRayCaster caster;
   caster.Build(kernels, Converged());
   const double o[3] = { 0.11, 0.11, 0.11 }, d[3] = { 1.0, 0.0, 0.0 };
-  auto inside = [&](double t) {
+  auto inside = [&](double t)
+  {
     const double x[3] = { o[0] + t, o[1], o[2] };
     for (std::size_t i = 0; i < kernels.GetNumberOfSpheres(); ++i)
     {
       const double* c = &kernels.SphereCenter[3 * i];
       const double r = kernels.SphereRadius[i];
-      if ((x[0] - c[0]) * (x[0] - c[0]) + (x[1] - c[1]) * (x[1] - c[1]) + (x[2] - c[2]) * (x[2] - c[2]) <= r * r)
+      if ((x[0] - c[0]) * (x[0] - c[0]) + (x[1] - c[1]) * (x[1] - c[1]) +
+          (x[2] - c[2]) * (x[2] - c[2]) <=
+        r * r)
         return true;
     }
     return caster.FieldBruteForce(x) >= 0.2;
@@ -287,7 +294,7 @@ TEST(FluidSurfaceRayCaster, CameraInsideTheFluidSeesTheExit)
   const SurfaceHit hit = caster.Trace(o, d, 0.0, 10.0, counters, false);
   ASSERT_TRUE(hit.Hit);
   EXPECT_NEAR(hit.T, 0.5 * (a + b), 1e-6);
-  EXPECT_GT(hit.T, 0.08); // the far face, not the inner side of the shell
+  EXPECT_GT(hit.T, 0.08);        // the far face, not the inner side of the shell
   EXPECT_GT(hit.Normal[0], 0.5); // outward at the far face
   EXPECT_EQ(counters.FirstPassHits, 0u);
 }
@@ -300,14 +307,17 @@ TEST(FluidSurfaceRayCaster, ContainsIsTheFieldTestedByBruteForce)
   const SurfaceKernels kernels = Block();
   FluidSurfaceRayCaster caster;
   caster.Build(kernels, Converged());
-  auto inside = [&](const double x[3], bool& nearSurface) {
+  auto inside = [&](const double x[3], bool& nearSurface)
+  {
     const double phi = caster.FieldBruteForce(x);
     nearSurface = std::abs(phi - 0.2) < 0.02;
     for (std::size_t i = 0; i < kernels.GetNumberOfSpheres(); ++i)
     {
       const double* c = &kernels.SphereCenter[3 * i];
       const double r = kernels.SphereRadius[i];
-      if ((x[0] - c[0]) * (x[0] - c[0]) + (x[1] - c[1]) * (x[1] - c[1]) + (x[2] - c[2]) * (x[2] - c[2]) <= r * r)
+      if ((x[0] - c[0]) * (x[0] - c[0]) + (x[1] - c[1]) * (x[1] - c[1]) +
+          (x[2] - c[2]) * (x[2] - c[2]) <=
+        r * r)
       {
         return true;
       }
@@ -366,7 +376,8 @@ TEST(SurfaceImageRenderer, OrthographicImageOfALoneKernel)
   // x, y in [-1, 1]; looking down -z from z = 10 (near) to z = -10 (far).
   const double worldToNdc[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, -0.1, 0, 0, 0, 0, 1 };
   const int n = 64;
-  const SurfaceImage image = SurfaceImageRenderer::Render(caster, worldToNdc, n, n, SurfaceShading());
+  const SurfaceImage image =
+    SurfaceImageRenderer::Render(caster, worldToNdc, n, n, SurfaceShading());
   const double r = LoneKernelRadius() * 0.5;
   int covered = 0;
   for (int p = 0; p < n * n; ++p)
@@ -433,7 +444,8 @@ TEST(SurfaceImageRenderer, PointLightShadowsEndAtTheLight)
   // +x side), or beyond a point light at x = 1.5 (no shadow: the shadow ray
   // ends at the light; a directional light along +x would be blocked).
   const double worldToNdc[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, -0.1, 0, 0, 0, 0, 1 };
-  auto scene = [](bool occluder) {
+  auto scene = [](bool occluder)
+  {
     SurfaceKernels k = OneSphere(0.0, 0.5);
     if (occluder)
     {
@@ -448,7 +460,8 @@ TEST(SurfaceImageRenderer, PointLightShadowsEndAtTheLight)
   FluidSurfaceRayCaster alone, pair;
   alone.Build(scene(false), Converged());
   pair.Build(scene(true), Converged());
-  auto lit = [&](const FluidSurfaceRayCaster& caster, double lightX, bool directional) {
+  auto lit = [&](const FluidSurfaceRayCaster& caster, double lightX, bool directional)
+  {
     SurfaceShading s;
     s.ShadowStart = 0.05;
     s.ShadowReach = 100.0;
@@ -476,6 +489,7 @@ TEST(SurfaceImageRenderer, PointLightShadowsEndAtTheLight)
   EXPECT_EQ(lit(pair, 1.5, false), lit(alone, 1.5, false));       // occluder behind the light
   EXPECT_LT(lit(pair, 0.0, true), 0.9 * lit(alone, 0.0, true));   // a directional light is blocked
   // No light that casts shadows: no shadow rays.
-  const SurfaceImage none = SurfaceImageRenderer::Render(pair, worldToNdc, 48, 48, SurfaceShading());
+  const SurfaceImage none =
+    SurfaceImageRenderer::Render(pair, worldToNdc, 48, 48, SurfaceShading());
   EXPECT_EQ(none.Counters.ShadowRays, 0u);
 }

@@ -18,8 +18,7 @@ namespace
 using raysuite::fluid::HashGrid;
 
 template <typename Real>
-std::vector<std::uint32_t> BruteForce(
-  const std::vector<Real>& xyz, const Real q[3], double radius)
+std::vector<std::uint32_t> BruteForce(const std::vector<Real>& xyz, const Real q[3], double radius)
 {
   std::vector<std::uint32_t> hits;
   for (std::size_t i = 0; i < xyz.size() / 3; ++i)
@@ -68,8 +67,8 @@ double BruteNearest(const std::vector<Real>& xyz, std::size_t self)
 // Queries at data points and at random places, several radii, also radii
 // many cells wide; every answer must equal brute force exactly.
 template <typename Real>
-void ExpectMatchesBruteForce(const std::vector<Real>& xyz, double cell,
-  const std::vector<double>& radii, unsigned seed = 7)
+void ExpectMatchesBruteForce(
+  const std::vector<Real>& xyz, double cell, const std::vector<double>& radii, unsigned seed = 7)
 {
   HashGrid<Real> grid;
   grid.Build(xyz.data(), xyz.size() / 3, cell);
@@ -85,7 +84,8 @@ void ExpectMatchesBruteForce(const std::vector<Real>& xyz, double cell,
   std::uniform_real_distribution<double> anywhere(-2.0, 3.0);
   for (int i = 0; i < 20; ++i)
   {
-    queries.insert(queries.end(), { Real(anywhere(rng)), Real(anywhere(rng)), Real(anywhere(rng)) });
+    queries.insert(
+      queries.end(), { Real(anywhere(rng)), Real(anywhere(rng)), Real(anywhere(rng)) });
   }
   for (std::size_t q = 0; q < queries.size() / 3; ++q)
   {
@@ -235,7 +235,7 @@ TEST(HashGrid, NegativeAndPlanarCoordinates)
   auto xyz = Uniform<double>(1000, 9);
   for (std::size_t i = 0; i < 1000; ++i)
   {
-    xyz[3 * i] -= 10.0;  // negative
+    xyz[3 * i] -= 10.0;   // negative
     xyz[3 * i + 2] = 0.0; // a plane: zero extent in z
   }
   ExpectMatchesBruteForce(xyz, 0.03, { 0.03, 0.1 });
@@ -268,12 +268,14 @@ TEST(HashGrid, ConcurrentQueriesAgree)
   std::vector<std::thread> threads;
   for (int t = 0; t < 4; ++t)
   {
-    threads.emplace_back([&, t] {
-      for (std::size_t i = std::size_t(t); i < 5000; i += 4)
+    threads.emplace_back(
+      [&, t]
       {
-        parallel[i] = grid.CountInRadius(&xyz[3 * i], 0.04);
-      }
-    });
+        for (std::size_t i = std::size_t(t); i < 5000; i += 4)
+        {
+          parallel[i] = grid.CountInRadius(&xyz[3 * i], 0.04);
+        }
+      });
   }
   for (auto& th : threads)
   {

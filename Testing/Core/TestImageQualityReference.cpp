@@ -13,8 +13,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstdint>
+#include <cstdio>
 #include <random>
 #include <vector>
 
@@ -27,7 +27,12 @@ struct Picture
 {
   int W, H;
   std::vector<std::uint8_t> Rgba;
-  Picture(int w, int h) : W(w), H(h), Rgba(std::size_t(4 * w * h), 255) {}
+  Picture(int w, int h)
+    : W(w)
+    , H(h)
+    , Rgba(std::size_t(4 * w * h), 255)
+  {
+  }
   void Set(int x, int y, int r, int g, int b)
   {
     std::uint8_t* p = &Rgba[std::size_t(4 * (y * W + x))];
@@ -101,7 +106,8 @@ TEST(ImageQualityReference, ConstantPicturesHaveTheHandComputedSsim)
   EXPECT_NEAR(Ssim(a.Rgba.data(), b.Rgba.data(), 16, 13, 16 * 4), hand, 2e-5);
   EXPECT_DOUBLE_EQ(Ssim(a.Rgba.data(), a.Rgba.data(), 16, 13, 16 * 4), 1.0);
   // PSNR by hand: every channel 20 off, MSE 400: 10 log10(255^2 / 400).
-  EXPECT_NEAR(Psnr(a.Rgba.data(), b.Rgba.data(), 16, 13, 16 * 4), 10 * std::log10(255.0 * 255.0 / 400.0), 1e-9);
+  EXPECT_NEAR(Psnr(a.Rgba.data(), b.Rgba.data(), 16, 13, 16 * 4),
+    10 * std::log10(255.0 * 255.0 / 400.0), 1e-9);
 }
 
 TEST(ImageQualityReference, AnAntiCorrelatedPictureIsNearMinusOne)
@@ -154,8 +160,10 @@ TEST(ImageQualityReference, SsimMatchesThePlainDefinitionOnNoiseAndBlur)
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x)
         for (int k = 0; k < 4; ++k)
-          shifted.Rgba[std::size_t(4 * (y * w + x) + k)] = b.Rgba[std::size_t(4 * (y * w + (x + 1) % w) + k)];
-    EXPECT_GT(std::abs(Ssim(a.Rgba.data(), shifted.Rgba.data(), w, h, w * 4) - PlainSsim(a, b)), 1000 * 2e-5);
+          shifted.Rgba[std::size_t(4 * (y * w + x) + k)] =
+            b.Rgba[std::size_t(4 * (y * w + (x + 1) % w) + k)];
+    EXPECT_GT(std::abs(Ssim(a.Rgba.data(), shifted.Rgba.data(), w, h, w * 4) - PlainSsim(a, b)),
+      1000 * 2e-5);
   }
   std::printf("SSIM against the plain definition: largest difference %.3g\n", worst);
 }

@@ -37,7 +37,8 @@ ldi::View MakeView(int width, int height, std::vector<std::vector<Fragment>> pix
   v.Cam.Width = width, v.Cam.Height = height;
   for (auto& list : pixels)
   {
-    std::sort(list.begin(), list.end(), [](const Fragment& a, const Fragment& b) { return a.Depth < b.Depth; });
+    std::sort(list.begin(), list.end(),
+      [](const Fragment& a, const Fragment& b) { return a.Depth < b.Depth; });
     v.Counts.push_back(std::uint32_t(list.size()));
     for (const Fragment& f : list)
       v.Depth.push_back(f.Depth), v.BranchIds.push_back(f.Branch), v.Normals.push_back(f.Normal);
@@ -55,10 +56,11 @@ std::uint16_t Facing(float z)
 /// Brute force for one pixel: its fragments sorted by depth (from any
 /// order), blended back to front, C = c_i a_i + (1 - a_i) C, starting from
 /// the background (premultiplied), in double; then to 8 bits.
-std::array<int, 4> BruteForce(std::vector<Fragment> list, const std::vector<BranchAppearance>& looks,
-  const ShadingOptions& o)
+std::array<int, 4> BruteForce(
+  std::vector<Fragment> list, const std::vector<BranchAppearance>& looks, const ShadingOptions& o)
 {
-  std::sort(list.begin(), list.end(), [](const Fragment& a, const Fragment& b) { return a.Depth < b.Depth; });
+  std::sort(list.begin(), list.end(),
+    [](const Fragment& a, const Fragment& b) { return a.Depth < b.Depth; });
   double C[3], A = o.Background[3];
   for (int k = 0; k < 3; ++k)
     C[k] = double(o.Background[3]) * o.Background[k];
@@ -73,7 +75,8 @@ std::array<int, 4> BruteForce(std::vector<Fragment> list, const std::vector<Bran
     double alpha = look.Opacity;
     if (o.ViewDependentTransparency && alpha < 1) // 1 - (1 - a)^(1 / cos theta)
       alpha = 1 - std::pow(1 - alpha, 1 / std::max(facing, 0.05));
-    const double light = o.Ambient + o.Diffuse * facing, spec = o.Specular * std::pow(facing, o.SpecularPower);
+    const double light = o.Ambient + o.Diffuse * facing,
+                 spec = o.Specular * std::pow(facing, o.SpecularPower);
     for (int k = 0; k < 3; ++k)
       C[k] = alpha * std::min(1.0, look.Color[k] * light + spec) + (1 - alpha) * C[k];
     A = alpha + (1 - alpha) * A;
@@ -85,7 +88,8 @@ std::array<int, 4> BruteForce(std::vector<Fragment> list, const std::vector<Bran
   return out;
 }
 
-int MaxDifference(const std::vector<std::uint8_t>& rgba, const std::vector<std::array<int, 4>>& expected)
+int MaxDifference(
+  const std::vector<std::uint8_t>& rgba, const std::vector<std::array<int, 4>>& expected)
 {
   int m = 0;
   for (std::size_t p = 0; p < expected.size(); ++p)
@@ -111,7 +115,7 @@ TEST(LayeredDepthCompositor, ThreeTranslucentFragmentsByHand)
   for (int b = 0; b < 3; ++b)
   {
     looks[std::size_t(b)].Color[0] = b == 0, looks[std::size_t(b)].Color[1] = b == 1,
-                        looks[std::size_t(b)].Color[2] = b == 2;
+    looks[std::size_t(b)].Color[2] = b == 2;
     looks[std::size_t(b)].Opacity = 0.5f;
   }
   ShadingOptions o;
@@ -120,12 +124,15 @@ TEST(LayeredDepthCompositor, ThreeTranslucentFragmentsByHand)
   // the order blue, red, green by depth... given out of order to MakeView,
   // which sorts like the writer.
   const ldi::View view = MakeView(2, 1,
-    { { { 1.0f, 0, front }, { 2.0f, 1, front } }, { { 3.0f, 2, front }, { 1.0f, 0, front }, { 2.0f, 1, front } } });
+    { { { 1.0f, 0, front }, { 2.0f, 1, front } },
+      { { 3.0f, 2, front }, { 1.0f, 0, front }, { 2.0f, 1, front } } });
   std::vector<std::uint8_t> rgba;
   LayeredDepthCompositor().Composite(view, looks, o, rgba);
   auto byte = [](double v) { return int(std::lround(255 * v)); };
-  const int two[4] = { byte(0.75), byte(0.5), byte(0.25), byte(0.75) };                 // (.5625, .375, .1875) / .75
-  const int three[4] = { byte(0.59375 / 0.875), byte(0.40625 / 0.875), byte(0.3125 / 0.875), byte(0.875) };
+  const int two[4] = { byte(0.75), byte(0.5), byte(0.25),
+    byte(0.75) }; // (.5625, .375, .1875) / .75
+  const int three[4] = { byte(0.59375 / 0.875), byte(0.40625 / 0.875), byte(0.3125 / 0.875),
+    byte(0.875) };
   // Within one byte: green's .5 is 127.5, which the float sums round down.
   for (int k = 0; k < 4; ++k)
   {
@@ -174,14 +181,16 @@ TEST(LayeredDepthCompositor, MatchesPerPixelSortAndBlend)
       worst = std::max(worst, error);
       // Measured 1 (of 255): float against double rounding to the nearest
       // byte, and the compositor's stop at opacity 0.996 (0.004 of the rest).
-      EXPECT_LE(error, 1) << (viewDependent ? "view-dependent " : "") << "background alpha " << backgroundAlpha;
+      EXPECT_LE(error, 1) << (viewDependent ? "view-dependent " : "") << "background alpha "
+                          << backgroundAlpha;
 
       // Negative controls at the same tolerance: fragments blended back to
       // front as stored (order reversed), and one branch's opacity ignored.
       std::vector<std::vector<Fragment>> reversed = pixels;
       for (auto& list : reversed)
       {
-        std::sort(list.begin(), list.end(), [](const Fragment& a, const Fragment& b) { return a.Depth < b.Depth; });
+        std::sort(list.begin(), list.end(),
+          [](const Fragment& a, const Fragment& b) { return a.Depth < b.Depth; });
         for (std::size_t i = 0; i < list.size(); ++i)
           list[i].Depth = -list[i].Depth; // the back fragment first
       }
@@ -193,7 +202,8 @@ TEST(LayeredDepthCompositor, MatchesPerPixelSortAndBlend)
       LayeredDepthCompositor().Composite(MakeView(w, h, pixels), opaque, o, rgba);
       const int wrongOpacity = MaxDifference(rgba, expected);
       EXPECT_GT(wrongOpacity, 20) << "branch 0 opaque";
-      std::printf("negative controls: wrong order %d, branch 0 opaque %d (of 255)\n", wrongOrder, wrongOpacity);
+      std::printf("negative controls: wrong order %d, branch 0 opaque %d (of 255)\n", wrongOrder,
+        wrongOpacity);
     }
   std::printf("compositor against per-pixel sort and blend: largest difference %d of 255\n", worst);
 }

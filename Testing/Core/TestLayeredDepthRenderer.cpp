@@ -66,7 +66,8 @@ struct TwoBumps
       double w = 1;
       for (int a = 0; a < 3; ++a)
         w *= (corner >> a & 1) ? c[a] : 1 - c[a];
-      v += w * Values[Grid.Index(i[0] + (corner & 1), i[1] + (corner >> 1 & 1), i[2] + (corner >> 2 & 1))];
+      v += w *
+        Values[Grid.Index(i[0] + (corner & 1), i[1] + (corner >> 1 & 1), i[2] + (corner >> 2 & 1))];
     }
     return v;
   }
@@ -89,7 +90,8 @@ ldi::Camera AlongX(int w, int h)
 TEST(LayeredDepthRenderer, FragmentsSitOnTheSaddleLevelSet)
 {
   const TwoBumps scene(40);
-  const DepthImageScene images(scene.Segmentation, scene.Grid, scene.Values.data(), scene.Origin, scene.Spacing);
+  const DepthImageScene images(
+    scene.Segmentation, scene.Grid, scene.Values.data(), scene.Origin, scene.Spacing);
   // Root (global min to the higher bump) and the lower bump's branch, plus
   // minima on the faces.
   const auto& branches = images.Branches();
@@ -124,7 +126,8 @@ TEST(LayeredDepthRenderer, FragmentsSitOnTheSaddleLevelSet)
       tChild = view.Depth[f];
   ASSERT_GT(tChild, 0) << "no fragment of the lower bump's branch";
   // Bisection on the interpolant along the ray between the saddle (x ~ 0.5) and the bump.
-  auto along = [&](double t) {
+  auto along = [&](double t)
+  {
     const double p[3] = { -1.0 + t, 0.58, 0.5 };
     return scene.Interpolant(p) - saddle;
   };
@@ -184,7 +187,8 @@ TEST(LayeredDepthRenderer, MonotoneFieldHasOneFragmentAndNoSamples)
 TEST(LayeredDepthRenderer, AxisRaysParallelProjectionAndCameraInside)
 {
   const TwoBumps scene(24);
-  const DepthImageScene images(scene.Segmentation, scene.Grid, scene.Values.data(), scene.Origin, scene.Spacing);
+  const DepthImageScene images(
+    scene.Segmentation, scene.Grid, scene.Values.data(), scene.Origin, scene.Spacing);
   for (int mode = 0; mode < 3; ++mode)
   {
     ldi::Camera camera = AlongX(33, 17);
@@ -215,11 +219,13 @@ TEST(LayeredDepthRenderer, AxisRaysParallelProjectionAndCameraInside)
 TEST(LayeredDepthRenderer, UniformBricksSkippedGiveTheSameImage)
 {
   const TwoBumps scene(40);
-  const DepthImageScene images(scene.Segmentation, scene.Grid, scene.Values.data(), scene.Origin, scene.Spacing);
+  const DepthImageScene images(
+    scene.Segmentation, scene.Grid, scene.Values.data(), scene.Origin, scene.Spacing);
   RenderOptions skip, cells;
   cells.SkipUniformBricks = false;
   RenderCounters a, b;
-  const ldi::View x = images.Render(AlongX(48, 32), skip, &a), y = images.Render(AlongX(48, 32), cells, &b);
+  const ldi::View x = images.Render(AlongX(48, 32), skip, &a),
+                  y = images.Render(AlongX(48, 32), cells, &b);
   EXPECT_GT(a.BricksSkipped, 0u);
   EXPECT_LT(a.CellsVisited, b.CellsVisited);
   EXPECT_EQ(x.Counts, y.Counts);
@@ -232,7 +238,8 @@ TEST(LayeredDepthRenderer, UniformBricksSkippedGiveTheSameImage)
 TEST(LayeredDepthRenderer, MaximumLayersIsRespected)
 {
   const TwoBumps scene(24);
-  const DepthImageScene images(scene.Segmentation, scene.Grid, scene.Values.data(), scene.Origin, scene.Spacing);
+  const DepthImageScene images(
+    scene.Segmentation, scene.Grid, scene.Values.data(), scene.Origin, scene.Spacing);
   RenderOptions options;
   options.MaximumLayers = 2;
   const ldi::View view = images.Render(AlongX(16, 16), options);

@@ -15,7 +15,8 @@ namespace
 {
 // Whether the ray meets the cube [lo, lo + size]^3 for t in [t0, t1]: the
 // slab test, written out.
-bool MeetsCube(const double o[3], const double d[3], double t0, double t1, const double lo[3], double size)
+bool MeetsCube(
+  const double o[3], const double d[3], double t0, double t1, const double lo[3], double size)
 {
   for (int a = 0; a < 3; ++a)
   {
@@ -52,8 +53,8 @@ TEST(OccluderGrid, WalksTheCellsASlabTestOfEachCubeFinds)
   SurfaceKernels points;
   for (int i = 0; i < 40; ++i)
   {
-    points.SphereCenter.insert(points.SphereCenter.end(),
-      { -1.0 + 2.0 * u(random), -0.5 + u(random), 0.75 * u(random) });
+    points.SphereCenter.insert(
+      points.SphereCenter.end(), { -1.0 + 2.0 * u(random), -0.5 + u(random), 0.75 * u(random) });
     points.SphereRadius.push_back(0.01);
   }
   grid.MarkCentres(points, bounds);
@@ -65,7 +66,8 @@ TEST(OccluderGrid, WalksTheCellsASlabTestOfEachCubeFinds)
     std::array<double, 3> lo;
     for (int a = 0; a < 3; ++a)
     {
-      lo[a] = bounds[2 * a] + 0.125 * std::floor((points.SphereCenter[3 * i + a] - bounds[2 * a]) / 0.125);
+      lo[a] = bounds[2 * a] +
+        0.125 * std::floor((points.SphereCenter[3 * i + a] - bounds[2 * a]) / 0.125);
     }
     cubes.push_back(lo);
   }

@@ -63,7 +63,7 @@ TEST(ParticleNeighborhoods, LatticeCountsAndClasses)
   EXPECT_EQ(kinds[centre], BoundaryKind::Inner);
   EXPECT_EQ(kinds[lattice], BoundaryKind::Isolated);
   EXPECT_EQ(kinds[10 + 20 * 10], BoundaryKind::Boundary); // middle of a face
-  EXPECT_NE(kinds[0], BoundaryKind::Inner);             // a corner
+  EXPECT_NE(kinds[0], BoundaryKind::Inner);               // a corner
 }
 
 TEST(ParticleNeighborhoods, EstimatesSmoothingLengthFromSpacing)

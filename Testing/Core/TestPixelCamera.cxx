@@ -68,8 +68,9 @@ void Project(const double m[16], const double p[3], double ndc[3])
 /// The largest distance, in NDC, between where VTK projects two points of
 /// pixel (x, y)'s ray (t = 1 and t = 20) and where the convention under test
 /// says that pixel's centre is.
-double WorstOffset(const Scene& s, const std::function<void(const PixelCamera&, const PixelCamera::Frame&, int,
-                                      int, double*, double*)>& ray,
+double WorstOffset(const Scene& s,
+  const std::function<void(
+    const PixelCamera&, const PixelCamera::Frame&, int, int, double*, double*)>& ray,
   const std::function<double(int, int)>& centreX, const std::function<double(int, int)>& centreY)
 {
   vtkNew<vtkCamera> vtk = VtkCameraOf(s);
@@ -89,7 +90,8 @@ double WorstOffset(const Scene& s, const std::function<void(const PixelCamera&, 
         const double p[3] = { o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2] };
         double ndc[3];
         Project(m, p, ndc);
-        worst = std::max({ worst, std::abs(ndc[0] - centreX(x, s.Width)), std::abs(ndc[1] - centreY(y, s.Height)) });
+        worst = std::max({ worst, std::abs(ndc[0] - centreX(x, s.Width)),
+          std::abs(ndc[1] - centreY(y, s.Height)) });
       }
     }
   return worst;
@@ -119,8 +121,9 @@ TEST(PixelCamera, RaysProjectOntoTheirPixelCentresUnderVtksMatrix)
   {
     const double worst = WorstOffset(s, TheRay, Centre, Centre);
     measured = std::max(measured, worst);
-    EXPECT_LE(worst, Tolerance) << (s.Parallel ? "parallel" : "perspective") << " " << s.Width << "x" << s.Height
-                                << " window centre " << s.WindowCenter[0] << ", " << s.WindowCenter[1];
+    EXPECT_LE(worst, Tolerance) << (s.Parallel ? "parallel" : "perspective") << " " << s.Width
+                                << "x" << s.Height << " window centre " << s.WindowCenter[0] << ", "
+                                << s.WindowCenter[1];
   }
   std::printf("largest NDC offset from VTK's projection: %.3g\n", measured);
 }
@@ -143,15 +146,18 @@ TEST(PixelCamera, WrongConventionsFailTheTolerance)
     Scene ignored = s;
     ignored.WindowCenter[0] = ignored.WindowCenter[1] = 0;
     // The rays of a camera without window centre against VTK's with it.
-    auto rayWithout = [&ignored](const PixelCamera& c, const PixelCamera::Frame&, int x, int y, double* o, double* d) {
+    auto rayWithout = [&ignored](const PixelCamera& c, const PixelCamera::Frame&, int x, int y,
+                        double* o, double* d)
+    {
       PixelCamera plain = c;
-      plain.WindowCenter[0] = ignored.WindowCenter[0], plain.WindowCenter[1] = ignored.WindowCenter[1];
+      plain.WindowCenter[0] = ignored.WindowCenter[0],
+      plain.WindowCenter[1] = ignored.WindowCenter[1];
       plain.Ray(plain.MakeFrame(), x, y, o, d);
     };
     centreOff = std::max(centreOff, WorstOffset(s, rayWithout, Centre, Centre));
   }
-  std::printf("controls: corners %.3g, rows from the top %.3g, window centre ignored %.3g\n", cornerOff, topOff,
-    centreOff);
+  std::printf("controls: corners %.3g, rows from the top %.3g, window centre ignored %.3g\n",
+    cornerOff, topOff, centreOff);
   EXPECT_GT(cornerOff, 1e6 * Tolerance);
   EXPECT_GT(topOff, 1e6 * Tolerance);
   EXPECT_GT(centreOff, 1e6 * Tolerance);
@@ -191,7 +197,8 @@ TEST(PixelCamera, WindowDepthIsVtksDepthRange)
     s.Parallel = parallel;
     vtkNew<vtkCamera> vtk = VtkCameraOf(s);
     double m[16];
-    vtkMatrix4x4::DeepCopy(m, vtk->GetCompositeProjectionTransformMatrix(double(s.Width) / s.Height, -1, 1));
+    vtkMatrix4x4::DeepCopy(
+      m, vtk->GetCompositeProjectionTransformMatrix(double(s.Width) / s.Height, -1, 1));
     const PixelCamera camera = raysuite::CameraOf(vtk, s.Width, s.Height);
     const PixelCamera::Frame f = camera.MakeFrame();
     double range[2];
@@ -213,7 +220,8 @@ TEST(PixelCamera, TilesOfALargerImageCastItsRays)
   for (const bool parallel : { false, true })
   {
     PixelCamera whole;
-    const double position[3] = { 3, -4, 2.5 }, focal[3] = { 0.5, 0.2, -0.3 }, up[3] = { 0.1, 0.3, 1 };
+    const double position[3] = { 3, -4, 2.5 }, focal[3] = { 0.5, 0.2, -0.3 },
+                 up[3] = { 0.1, 0.3, 1 };
     std::copy(position, position + 3, whole.Position);
     std::copy(focal, focal + 3, whole.FocalPoint);
     std::copy(up, up + 3, whole.ViewUp);
@@ -234,7 +242,8 @@ TEST(PixelCamera, TilesOfALargerImageCastItsRays)
         if (parallel)
           tile.ParallelScale = whole.ParallelScale / tilesY;
         else
-          tile.ViewAngle = 2 * std::atan(std::tan(whole.ViewAngle * M_PI / 360) / tilesY) * 180 / M_PI;
+          tile.ViewAngle =
+            2 * std::atan(std::tan(whole.ViewAngle * M_PI / 360) / tilesY) * 180 / M_PI;
         tile.WindowCenter[0] = 2.0 * i + 1 - tilesX;
         tile.WindowCenter[1] = 2.0 * j + 1 - tilesY;
         const PixelCamera::Frame tf = tile.MakeFrame();
@@ -248,7 +257,8 @@ TEST(PixelCamera, TilesOfALargerImageCastItsRays)
               worst = std::max({ worst, std::abs(o[a] - wo[a]), std::abs(d[a] - wd[a]) });
           }
       }
-    std::printf("%s tiles against the whole image: %.3g\n", parallel ? "parallel" : "perspective", worst);
+    std::printf(
+      "%s tiles against the whole image: %.3g\n", parallel ? "parallel" : "perspective", worst);
     EXPECT_LE(worst, 1e-12) << (parallel ? "parallel" : "perspective");
   }
 }

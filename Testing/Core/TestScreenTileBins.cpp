@@ -23,12 +23,13 @@ namespace
 {
 
 // The pixel ray as the renderer casts it: near-plane point and unit direction.
-void PixelRay(const std::array<double, 16>& worldToNdc, int w, int h, int i, int j, Eigen::Vector3d& o,
-  Eigen::Vector3d& d)
+void PixelRay(const std::array<double, 16>& worldToNdc, int w, int h, int i, int j,
+  Eigen::Vector3d& o, Eigen::Vector3d& d)
 {
   const Eigen::Matrix4d inverse =
     Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(worldToNdc.data()).inverse();
-  auto unproject = [&](double x, double y, double z) {
+  auto unproject = [&](double x, double y, double z)
+  {
     const Eigen::Vector4d p = inverse * Eigen::Vector4d(x, y, z, 1.0);
     return Eigen::Vector3d(p.head<3>() / p(3));
   };
@@ -49,8 +50,8 @@ SurfaceKernels Shifted(double by)
 
 // Every crossing of every kernel by every pixel ray is in the pixel's list,
 // with a key in front of where the ray enters it (or starts, if inside).
-std::size_t ExpectConservative(const FluidSurfaceRayCaster& caster, const std::array<double, 16>& worldToNdc,
-  int w, int h, int tile)
+std::size_t ExpectConservative(const FluidSurfaceRayCaster& caster,
+  const std::array<double, 16>& worldToNdc, int w, int h, int tile)
 {
   ScreenTileBins bins;
   EXPECT_TRUE(bins.Build(caster, worldToNdc.data(), w, h, tile));
@@ -66,7 +67,8 @@ std::size_t ExpectConservative(const FluidSurfaceRayCaster& caster, const std::a
       {
         double p[3], g[9];
         caster.GetKernel(k, p, g);
-        const Eigen::Matrix3d gm = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(g);
+        const Eigen::Matrix3d gm =
+          Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(g);
         const Eigen::Vector3d a = gm * (o - Eigen::Vector3d(p[0], p[1], p[2])), b = gm * d;
         const double slack = b.squaredNorm() - a.cross(b).squaredNorm();
         if (slack < 0.0)
@@ -107,8 +109,10 @@ TEST(ScreenTileBins, EveryCrossingIsInItsPixelsList)
   for (const bool perspective : { true, false })
   {
     // Tiles that divide the image and tiles that do not.
-    ExpectConservative(caster, View(Eigen::Vector3d(-0.4, 0.35, 0.6), target, perspective, 40.0 / 30.0), 40, 30, 8);
-    ExpectConservative(caster, View(Eigen::Vector3d(0.5, -0.3, -0.4), target, perspective, 37.0 / 23.0), 37, 23, 5);
+    ExpectConservative(
+      caster, View(Eigen::Vector3d(-0.4, 0.35, 0.6), target, perspective, 40.0 / 30.0), 40, 30, 8);
+    ExpectConservative(
+      caster, View(Eigen::Vector3d(0.5, -0.3, -0.4), target, perspective, 37.0 / 23.0), 37, 23, 5);
   }
 }
 
@@ -118,14 +122,17 @@ TEST(ScreenTileBins, FarFromTheOriginAndWithTheEyeAmongKernelBoxes)
   FluidSurfaceRayCaster far;
   far.Build(Shifted(1e6));
   const Eigen::Vector3d shift(1e6, 1e6, 1e6);
-  ExpectConservative(far, View(Eigen::Vector3d(-0.4, 0.35, 0.6) + shift, Eigen::Vector3d(0.11, 0.11, 0.11) + shift,
-    true, 1.0), 24, 24, 8);
+  ExpectConservative(far,
+    View(Eigen::Vector3d(-0.4, 0.35, 0.6) + shift, Eigen::Vector3d(0.11, 0.11, 0.11) + shift, true,
+      1.0),
+    24, 24, 8);
   // An eye among the kernels of the block's corner: those reaching behind
   // the eye plane go into every tile.
   FluidSurfaceRayCaster near;
   near.Build(raysuite::fluid::testing::FluidBlock(12));
-  const std::size_t straddling = ExpectConservative(near, View(Eigen::Vector3d(0.01, 0.01, 0.01),
-    Eigen::Vector3d(0.3, 0.3, 0.3), true, 1.0, 0.001), 24, 24, 8);
+  const std::size_t straddling = ExpectConservative(near,
+    View(Eigen::Vector3d(0.01, 0.01, 0.01), Eigen::Vector3d(0.3, 0.3, 0.3), true, 1.0, 0.001), 24,
+    24, 8);
   EXPECT_GT(straddling, 0u);
 }
 
@@ -140,8 +147,10 @@ TEST(ScreenTileBins, ImagesEqualThoseOfTheCulledBvhTraversal)
   const int w = 64, h = 48;
   for (const bool perspective : { true, false })
   {
-    const auto view = View(Eigen::Vector3d(-0.4, 0.35, 0.6), Eigen::Vector3d(0.11, 0.11, 0.11), perspective, 4.0 / 3.0);
-    const SurfaceImage a = SurfaceImageRenderer::Render(binned, view.data(), w, h, SurfaceShading());
+    const auto view = View(
+      Eigen::Vector3d(-0.4, 0.35, 0.6), Eigen::Vector3d(0.11, 0.11, 0.11), perspective, 4.0 / 3.0);
+    const SurfaceImage a =
+      SurfaceImageRenderer::Render(binned, view.data(), w, h, SurfaceShading());
     const SurfaceImage b = SurfaceImageRenderer::Render(bvh, view.data(), w, h, SurfaceShading());
     int differ = 0, hits = 0;
     for (int p = 0; p < w * h; ++p)
@@ -161,8 +170,8 @@ TEST(ScreenTileBins, ImagesEqualThoseOfTheCulledBvhTraversal)
     EXPECT_EQ(a.Counters.FullTraversals, b.Counters.FullTraversals);
     // One rank's rows of a distributed frame (rows 1, 4, 7, ...; tiles are
     // walked tile by tile): those rows as in the whole image, none other.
-    const SurfaceImage rows = SurfaceImageRenderer::Render(binned, view.data(), w, h, SurfaceShading(), false,
-      nullptr, 1, 3);
+    const SurfaceImage rows = SurfaceImageRenderer::Render(
+      binned, view.data(), w, h, SurfaceShading(), false, nullptr, 1, 3);
     for (int p = 0; p < w * h; ++p)
     {
       const bool mine = (p / w) % 3 == 1;
@@ -191,13 +200,16 @@ TEST(ScreenTileBins, FramesIntoKeptBuffersEqualFreshFrames)
     int Width, Height, RowOffset, RowStride;
   };
   const Frame frames[] = { { { -0.4, 0.35, 0.6 }, true, false, 64, 48, 0, 1 },
-    { { 0.5, -0.3, 0.45 }, false, false, 80, 45, 0, 1 }, { { -0.4, 0.35, 0.6 }, true, true, 64, 48, 0, 1 },
-    { { 0.3, 0.6, -0.5 }, true, false, 72, 60, 1, 3 }, { { -0.4, 0.35, 0.6 }, true, false, 64, 48, 0, 1 } };
+    { { 0.5, -0.3, 0.45 }, false, false, 80, 45, 0, 1 },
+    { { -0.4, 0.35, 0.6 }, true, true, 64, 48, 0, 1 },
+    { { 0.3, 0.6, -0.5 }, true, false, 72, 60, 1, 3 },
+    { { -0.4, 0.35, 0.6 }, true, false, 64, 48, 0, 1 } };
   for (const Frame& f : frames)
   {
-    const auto view = View(f.From, Eigen::Vector3d(0.11, 0.11, 0.11), f.Perspective, double(f.Width) / f.Height);
-    SurfaceImageRenderer::Render(caster, view.data(), f.Width, f.Height, SurfaceShading(), kept, bins, f.Inside,
-      nullptr, f.RowOffset, f.RowStride);
+    const auto view =
+      View(f.From, Eigen::Vector3d(0.11, 0.11, 0.11), f.Perspective, double(f.Width) / f.Height);
+    SurfaceImageRenderer::Render(caster, view.data(), f.Width, f.Height, SurfaceShading(), kept,
+      bins, f.Inside, nullptr, f.RowOffset, f.RowStride);
     const SurfaceImage fresh = SurfaceImageRenderer::Render(caster, view.data(), f.Width, f.Height,
       SurfaceShading(), f.Inside, nullptr, f.RowOffset, f.RowStride);
     EXPECT_EQ(bins.IsValid(), !f.Inside) << "lists only for a camera outside the fluid";
@@ -222,11 +234,14 @@ TEST(ScreenTileBins, VectorWalksFindWhatOneKernelAtATimeFinds)
   std::printf("vector walks %s on this CPU\n", vector ? "used" : "not available");
   for (const bool perspective : { true, false })
   {
-    const auto view = View(Eigen::Vector3d(-0.4, 0.35, 0.6), Eigen::Vector3d(0.11, 0.11, 0.11), perspective, 4.0 / 3.0);
+    const auto view = View(
+      Eigen::Vector3d(-0.4, 0.35, 0.6), Eigen::Vector3d(0.11, 0.11, 0.11), perspective, 4.0 / 3.0);
     FluidSurfaceRayCaster::SetVectorWalks(false);
-    const SurfaceImage one = SurfaceImageRenderer::Render(caster, view.data(), 64, 48, SurfaceShading());
+    const SurfaceImage one =
+      SurfaceImageRenderer::Render(caster, view.data(), 64, 48, SurfaceShading());
     FluidSurfaceRayCaster::SetVectorWalks(true);
-    const SurfaceImage four = SurfaceImageRenderer::Render(caster, view.data(), 64, 48, SurfaceShading());
+    const SurfaceImage four =
+      SurfaceImageRenderer::Render(caster, view.data(), 64, 48, SurfaceShading());
     FluidSurfaceRayCaster::SetVectorWalks(vector);
     EXPECT_EQ(one.RGBA, four.RGBA);
     EXPECT_EQ(one.Depth, four.Depth);

@@ -19,8 +19,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <condition_variable>
+#include <cstdio>
 #include <mutex>
 #include <random>
 #include <thread>
@@ -76,8 +76,10 @@ SurfaceKernels DomainOf(const SurfaceKernels& all, const SpatialPartition& p, in
   SurfaceKernels own;
   own.AverageH = all.AverageH;
   const SpatialPartition::Box& b = p.GetBox(d);
-  auto inside = [&b](const double* c) {
-    return c[0] >= b[0] && c[0] < b[1] && c[1] >= b[2] && c[1] < b[3] && c[2] >= b[4] && c[2] < b[5];
+  auto inside = [&b](const double* c)
+  {
+    return c[0] >= b[0] && c[0] < b[1] && c[1] >= b[2] && c[1] < b[3] && c[2] >= b[4] &&
+      c[2] < b[5];
   };
   for (std::size_t i = 0; i < mine.GetNumberOfKernels(); ++i)
   {
@@ -93,7 +95,8 @@ SurfaceKernels DomainOf(const SurfaceKernels& all, const SpatialPartition& p, in
   {
     if (inside(&mine.SphereCenter[3 * i]))
     {
-      own.SphereCenter.insert(own.SphereCenter.end(), &mine.SphereCenter[3 * i], &mine.SphereCenter[3 * i] + 3);
+      own.SphereCenter.insert(
+        own.SphereCenter.end(), &mine.SphereCenter[3 * i], &mine.SphereCenter[3 * i] + 3);
       own.SphereRadius.push_back(mine.SphereRadius[i]);
     }
   }
@@ -169,8 +172,8 @@ private:
 };
 
 /// SpatialPartition::Build on one thread per rank, rank r holding pieces[r].
-std::vector<SpatialPartition> BuildOnRanks(const std::vector<std::vector<double>>& pieces,
-  const SpatialPartition::Box& bounds)
+std::vector<SpatialPartition> BuildOnRanks(
+  const std::vector<std::vector<double>>& pieces, const SpatialPartition::Box& bounds)
 {
   const int ranks = int(pieces.size());
   ThreadRanks::Shared shared(ranks);
@@ -178,11 +181,13 @@ std::vector<SpatialPartition> BuildOnRanks(const std::vector<std::vector<double>
   std::vector<std::thread> threads;
   for (int r = 0; r < ranks; ++r)
   {
-    threads.emplace_back([&, r] {
-      const ThreadRanks mine(shared, r);
-      out[std::size_t(r)] = SpatialPartition::Build(pieces[std::size_t(r)].data(), pieces[std::size_t(r)].size() / 3,
-        bounds, ranks, mine);
-    });
+    threads.emplace_back(
+      [&, r]
+      {
+        const ThreadRanks mine(shared, r);
+        out[std::size_t(r)] = SpatialPartition::Build(
+          pieces[std::size_t(r)].data(), pieces[std::size_t(r)].size() / 3, bounds, ranks, mine);
+      });
   }
   for (std::thread& t : threads)
   {
@@ -212,8 +217,8 @@ SurfaceImage Composite(const SurfaceKernels& all, const SpatialPartition& p, con
     }
     FluidSurfaceRayCaster caster;
     caster.Build(DomainOf(all, p, d, ghosts));
-    const SurfaceImage image = SurfaceImageRenderer::Render(caster, camera.WorldToNdc.data(), Width, Height,
-      SurfaceShading(), camera.InsideFluid, nullptr, 0, 1, &p.GetBox(d));
+    const SurfaceImage image = SurfaceImageRenderer::Render(caster, camera.WorldToNdc.data(), Width,
+      Height, SurfaceShading(), camera.InsideFluid, nullptr, 0, 1, &p.GetBox(d));
     if (out.RGBA.empty())
     {
       out.RGBA.assign(image.RGBA.size(), 0);
@@ -264,8 +269,8 @@ enum class Blending
 
 // The transparent composite of the domains' images: each "rank" splits its
 // image into bands, and the band's rank blends what it receives.
-SurfaceImage TransparentComposite(const SurfaceKernels& all, const SpatialPartition& p, const Camera& camera,
-  const SurfaceShading& shading, Blending blending, int leaveOut = -1)
+SurfaceImage TransparentComposite(const SurfaceKernels& all, const SpatialPartition& p,
+  const Camera& camera, const SurfaceShading& shading, Blending blending, int leaveOut = -1)
 {
   const int ranks = p.GetNumberOfDomains();
   std::vector<SurfaceImage> images;
@@ -273,8 +278,8 @@ SurfaceImage TransparentComposite(const SurfaceKernels& all, const SpatialPartit
   {
     FluidSurfaceRayCaster caster;
     caster.Build(d == leaveOut ? SurfaceKernels() : DomainOf(all, p, d, true));
-    images.push_back(SurfaceImageRenderer::Render(caster, camera.WorldToNdc.data(), Width, Height, shading,
-      camera.InsideFluid, nullptr, 0, 1, &p.GetBox(d)));
+    images.push_back(SurfaceImageRenderer::Render(caster, camera.WorldToNdc.data(), Width, Height,
+      shading, camera.InsideFluid, nullptr, 0, 1, &p.GetBox(d)));
     if (blending == Blending::BackToFront)
     {
       for (float& z : images.back().Depth)
@@ -314,7 +319,8 @@ SurfaceImage TransparentComposite(const SurfaceKernels& all, const SpatialPartit
       received.insert(received.end(), part.begin(), part.end());
     }
     SurfaceImage band = images[std::size_t(b)];
-    TransparentBands::Blend(band, ranks, b, received.data(), received.size() / TransparentBands::FragmentSize);
+    TransparentBands::Blend(
+      band, ranks, b, received.data(), received.size() / TransparentBands::FragmentSize);
     const std::array<int, 2> rows = TransparentBands::Rows(Height, ranks, b);
     for (std::size_t q = std::size_t(rows[0]) * Width; q < std::size_t(rows[1]) * Width; ++q)
     {
@@ -323,8 +329,8 @@ SurfaceImage TransparentComposite(const SurfaceKernels& all, const SpatialPartit
     }
     for (std::size_t q = 0; q < band.Depth.size(); ++q)
     {
-      EXPECT_TRUE(
-        (q >= std::size_t(rows[0]) * Width && q < std::size_t(rows[1]) * Width) || band.RGBA[4 * q + 3] == 0)
+      EXPECT_TRUE((q >= std::size_t(rows[0]) * Width && q < std::size_t(rows[1]) * Width) ||
+        band.RGBA[4 * q + 3] == 0)
         << "band " << b << " drew outside its rows";
     }
   }
@@ -345,10 +351,12 @@ std::vector<Camera> Cameras()
     { View(Eigen::Vector3d(-0.3, 0.45, 0.7), target, true, double(Width) / Height), false },
     { View(Eigen::Vector3d(0.6, -0.2, -0.5), target, false, double(Width) / Height), false },
     // The eye among the kernels of the gap between the blocks, inside a domain.
-    { View(Eigen::Vector3d(0.24, 0.3, 0.05), Eigen::Vector3d(0.1, 0.1, 0.1), true, double(Width) / Height, 0.001),
+    { View(Eigen::Vector3d(0.24, 0.3, 0.05), Eigen::Vector3d(0.1, 0.1, 0.1), true,
+        double(Width) / Height, 0.001),
       false },
     // The eye inside the fluid of the large block: it sees the exit.
-    { View(Eigen::Vector3d(0.11, 0.11, 0.11), Eigen::Vector3d(0.4, 0.15, 0.1), true, double(Width) / Height, 0.001),
+    { View(Eigen::Vector3d(0.11, 0.11, 0.11), Eigen::Vector3d(0.4, 0.15, 0.1), true,
+        double(Width) / Height, 0.001),
       true },
   };
 }
@@ -375,7 +383,8 @@ TEST(SpatialPartition, DomainsTileTheBoundsAndShareThePoints)
   const double volume = 32.0 * 16.0 * 8.0;
   for (int domains = 1; domains <= 5; ++domains)
   {
-    const SpatialPartition p = SpatialPartition::Build(xyz.data(), xyz.size() / 3, bounds, domains, RankReduction());
+    const SpatialPartition p =
+      SpatialPartition::Build(xyz.data(), xyz.size() / 3, bounds, domains, RankReduction());
     ASSERT_EQ(p.GetNumberOfDomains(), domains);
     double sum = 0.0;
     std::vector<int> count(std::size_t(domains), 0);
@@ -400,7 +409,8 @@ TEST(SpatialPartition, DomainsTileTheBoundsAndShareThePoints)
       for (int d = 0; d < domains; ++d)
       {
         const auto& b = p.GetBox(d);
-        const bool in = x[0] >= b[0] && x[0] < b[1] && x[1] >= b[2] && x[1] < b[3] && x[2] >= b[4] && x[2] < b[5];
+        const bool in =
+          x[0] >= b[0] && x[0] < b[1] && x[1] >= b[2] && x[1] < b[3] && x[2] >= b[4] && x[2] < b[5];
         holders += in;
         count[std::size_t(d)] += in;
       }
@@ -437,17 +447,20 @@ TEST(SpatialPartition, RanksAgreeAndASplitInSpaceIsKept)
     {
       for (int d = 0; d < ranks; ++d)
       {
-        EXPECT_EQ(kept[std::size_t(r)].GetBox(d), kept[0].GetBox(d)) << ranks << " ranks: rank " << r << " differs";
+        EXPECT_EQ(kept[std::size_t(r)].GetBox(d), kept[0].GetBox(d))
+          << ranks << " ranks: rank " << r << " differs";
       }
       std::size_t away = 0;
       const auto& mine = kept[0].GetBox(r);
       const auto& points = slabs[std::size_t(r)];
       for (std::size_t i = 0; i < points.size(); i += 3)
       {
-        away += points[i] < mine[0] || points[i] > mine[1] || points[i + 2] < mine[4] || points[i + 2] > mine[5];
+        away += points[i] < mine[0] || points[i] > mine[1] || points[i + 2] < mine[4] ||
+          points[i + 2] > mine[5];
       }
       // Only points within a histogram bin of a slab border may move.
-      EXPECT_LT(double(away), 0.01 * double(points.size())) << ranks << " ranks: rank " << r << "'s slab moves";
+      EXPECT_LT(double(away), 0.01 * double(points.size()))
+        << ranks << " ranks: rank " << r << "'s slab moves";
     }
     // Interleaved pieces: whatever the axes, the shares stay even.
     const std::vector<SpatialPartition> mixed = BuildOnRanks(random, bounds);
@@ -459,7 +472,8 @@ TEST(SpatialPartition, RanksAgreeAndASplitInSpaceIsKept)
         for (int d = 0; d < ranks; ++d)
         {
           const auto& b = mixed[0].GetBox(d);
-          share[std::size_t(d)] += piece[i] >= b[0] && piece[i] < b[1] && piece[i + 2] >= b[4] && piece[i + 2] < b[5];
+          share[std::size_t(d)] +=
+            piece[i] >= b[0] && piece[i] < b[1] && piece[i + 2] >= b[4] && piece[i + 2] < b[5];
         }
       }
     }
@@ -493,25 +507,28 @@ TEST(SortLastDomains, CompositeOfDomainsEqualsTheWholeImage)
   for (std::size_t c = 0; c < cameras.size(); ++c)
   {
     const Camera& camera = cameras[c];
-    const SurfaceImage reference = SurfaceImageRenderer::Render(whole, camera.WorldToNdc.data(), Width, Height,
-      SurfaceShading(), camera.InsideFluid);
+    const SurfaceImage reference = SurfaceImageRenderer::Render(
+      whole, camera.WorldToNdc.data(), Width, Height, SurfaceShading(), camera.InsideFluid);
     std::size_t covered = 0;
     for (std::size_t q = 0; q < reference.Depth.size(); ++q)
     {
       covered += reference.Depth[q] < 1.0f;
     }
-    ASSERT_GT(covered, reference.Depth.size() / 10) << "camera " << c << " sees too little fluid to test";
+    ASSERT_GT(covered, reference.Depth.size() / 10)
+      << "camera " << c << " sees too little fluid to test";
     for (int domains = 1; domains <= 4; ++domains)
     {
-      const SpatialPartition p = SpatialPartition::Build(centres.data(), centres.size() / 3, bounds, domains,
-        RankReduction());
+      const SpatialPartition p = SpatialPartition::Build(
+        centres.data(), centres.size() / 3, bounds, domains, RankReduction());
       // Each domain casts only through its box: none takes more samples
       // than the whole image (together they take more: a domain behind the
       // visible surface still finds its own, hidden one).
       std::size_t busiest = 0;
       const SurfaceImage composite = Composite(all, p, camera, true, -1, &busiest);
-      EXPECT_LE(BadPixels(composite, reference), MaxBadPixels) << "camera " << c << ", " << domains << " domains";
-      EXPECT_LE(busiest, reference.Counters.Samples) << "camera " << c << ", " << domains << " domains";
+      EXPECT_LE(BadPixels(composite, reference), MaxBadPixels)
+        << "camera " << c << ", " << domains << " domains";
+      EXPECT_LE(busiest, reference.Counters.Samples)
+        << "camera " << c << ", " << domains << " domains";
       if (domains == 1)
       {
         continue;
@@ -556,9 +573,10 @@ TEST(SortLastDomains, ADropletExactlyOnAFaceIsRenderedOnce)
   }
   EXPECT_EQ(holders, 2) << "both boxes hold the droplet on their face";
   const Camera camera{ View(Eigen::Vector3d(-0.3, 0.6, 0.7), Eigen::Vector3d(0.11, 0.3, 0.11), true,
-    double(Width) / Height), false };
-  const SurfaceImage reference =
-    SurfaceImageRenderer::Render(whole, camera.WorldToNdc.data(), Width, Height, SurfaceShading(), false);
+                         double(Width) / Height),
+    false };
+  const SurfaceImage reference = SurfaceImageRenderer::Render(
+    whole, camera.WorldToNdc.data(), Width, Height, SurfaceShading(), false);
   const SurfaceImage composite = Composite(all, p, camera, true);
   EXPECT_LE(BadPixels(composite, reference), MaxBadPixels);
   // Negative control: the droplet left out of both boxes.
@@ -574,8 +592,8 @@ TEST(SortLastDomains, KeepingInPlaceKeepsWhatSplitSends)
 {
   const SurfaceKernels all = Scene();
   const std::vector<double> centres = Centres(all);
-  const SpatialPartition p =
-    SpatialPartition::Build(centres.data(), centres.size() / 3, BoundsOf(all, 0.3), 3, RankReduction());
+  const SpatialPartition p = SpatialPartition::Build(
+    centres.data(), centres.size() / 3, BoundsOf(all, 0.3), 3, RankReduction());
   for (const double margin : { 0.0, 0.05 })
   {
     const auto buffers = DomainKernels::Split(all, p, margin);
@@ -591,7 +609,8 @@ TEST(SortLastDomains, KeepingInPlaceKeepsWhatSplitSends)
       EXPECT_EQ(kept.SphereRadius, sent.SphereRadius);
       EXPECT_LT(kept.GetNumberOfKernels(), all.GetNumberOfKernels());
     }
-    EXPECT_EQ(DomainKernels::Split(all, p, margin, 1)[1].size(), 2u) << "the skipped domain gets its header only";
+    EXPECT_EQ(DomainKernels::Split(all, p, margin, 1)[1].size(), 2u)
+      << "the skipped domain gets its header only";
   }
 }
 
@@ -600,8 +619,8 @@ TEST(SortLastDomains, AKernelStraddlingThreeDomainsReachesEach)
   // Three domains of a plane of points: they meet on a line, where the
   // second cut ends on the first.
   const std::vector<double> xyz = { -1, 0, 0, -1, 0.1, 0, 1, -1, 0, 1, 1, 0 };
-  const SpatialPartition p =
-    SpatialPartition::Build(xyz.data(), 4, SpatialPartition::Box{ -2, 2, -2, 2, -2, 2 }, 3, RankReduction(), 8);
+  const SpatialPartition p = SpatialPartition::Build(
+    xyz.data(), 4, SpatialPartition::Box{ -2, 2, -2, 2, -2, 2 }, 3, RankReduction(), 8);
   // A corner of one box where three boxes meet.
   std::array<double, 3> meet{ 0, 0, 0 };
   int most = 0;
@@ -702,12 +721,12 @@ TEST(SortLastDomains, TransparentDomainsBlendedInBandsEqualTheWholeImage)
   for (std::size_t c = 0; c < cameras.size(); ++c)
   {
     const Camera& camera = cameras[c];
-    const SurfaceImage reference = SurfaceImageRenderer::Render(whole, camera.WorldToNdc.data(), Width, Height,
-      shading, camera.InsideFluid);
+    const SurfaceImage reference = SurfaceImageRenderer::Render(
+      whole, camera.WorldToNdc.data(), Width, Height, shading, camera.InsideFluid);
     for (int domains = 1; domains <= 4; ++domains)
     {
-      const SpatialPartition p = SpatialPartition::Build(centres.data(), centres.size() / 3, BoundsOf(all, 0.3),
-        domains, RankReduction());
+      const SpatialPartition p = SpatialPartition::Build(
+        centres.data(), centres.size() / 3, BoundsOf(all, 0.3), domains, RankReduction());
       const SurfaceImage mine = TransparentComposite(all, p, camera, shading, Blending::DirectSend);
       const std::size_t bad = BadPixels(mine, reference);
       EXPECT_LE(bad, MaxTransparentBadPixels) << "camera " << c << ", " << domains << " domains";
@@ -724,17 +743,22 @@ TEST(SortLastDomains, TransparentDomainsBlendedInBandsEqualTheWholeImage)
         {
           continue;
         }
-        const std::size_t off = BadPixels(TransparentComposite(all, p, camera, shading, wrong), reference);
-        EXPECT_GT(off, 4 * MaxTransparentBadPixels) << "camera " << c << ", " << domains << " domains, blending " << int(wrong);
+        const std::size_t off =
+          BadPixels(TransparentComposite(all, p, camera, shading, wrong), reference);
+        EXPECT_GT(off, 4 * MaxTransparentBadPixels)
+          << "camera " << c << ", " << domains << " domains, blending " << int(wrong);
         leastWrong = std::min(leastWrong, off);
       }
       const std::size_t off =
-        BadPixels(TransparentComposite(all, p, camera, shading, Blending::DirectSend, domains - 1), reference);
-      EXPECT_GT(off, 4 * MaxTransparentBadPixels) << "camera " << c << ", " << domains << " domains, one left out";
+        BadPixels(TransparentComposite(all, p, camera, shading, Blending::DirectSend, domains - 1),
+          reference);
+      EXPECT_GT(off, 4 * MaxTransparentBadPixels)
+        << "camera " << c << ", " << domains << " domains, one left out";
       leastWrong = std::min(leastWrong, off);
     }
   }
-  std::printf("transparent bands: at most %zu bad pixels; wrong composites at least %zu\n", worstGood, leastWrong);
+  std::printf("transparent bands: at most %zu bad pixels; wrong composites at least %zu\n",
+    worstGood, leastWrong);
 }
 
 namespace
@@ -742,10 +766,11 @@ namespace
 // The shadows of domains (own kernels, ghosts out to margin, rays clipped
 // to the box) composited by depth, each domain's shadow rays also testing
 // an occluder grid of `cells` along the longest axis (0: no grid).
-SurfaceImage ShadowComposite(const SurfaceKernels& all, const SpatialPartition& p, const Camera& camera,
-  const SurfaceShading& shading, int cells, double minCell)
+SurfaceImage ShadowComposite(const SurfaceKernels& all, const SpatialPartition& p,
+  const Camera& camera, const SurfaceShading& shading, int cells, double minCell)
 {
-  const double margin = cells > 0 ? 1.001 * OccluderGrid::CellSize(BoundsOf(all, 0.0), cells, minCell) : 0.0;
+  const double margin =
+    cells > 0 ? 1.001 * OccluderGrid::CellSize(BoundsOf(all, 0.0), cells, minCell) : 0.0;
   const int domains = p.GetNumberOfDomains();
   std::vector<SurfaceKernels> kernels;
   for (int d = 0; d < domains; ++d)
@@ -787,8 +812,8 @@ SurfaceImage ShadowComposite(const SurfaceKernels& all, const SpatialPartition& 
     }
     FluidSurfaceRayCaster caster;
     caster.Build(kernels[std::size_t(d)]);
-    const SurfaceImage image = SurfaceImageRenderer::Render(caster, camera.WorldToNdc.data(), Width, Height, mine,
-      camera.InsideFluid, nullptr, 0, 1, &p.GetBox(d));
+    const SurfaceImage image = SurfaceImageRenderer::Render(caster, camera.WorldToNdc.data(), Width,
+      Height, mine, camera.InsideFluid, nullptr, 0, 1, &p.GetBox(d));
     if (out.RGBA.empty())
     {
       out = image;
@@ -827,14 +852,16 @@ TEST(SortLastDomains, AnOccluderGridGivesShadowsFromOtherDomains)
   shading.HeadlightIntensity = 0.3;
   shading.ShadowStart = 0.3 * all.AverageH;
   shading.ShadowReach = 2.0;
-  const Camera camera{ View(Eigen::Vector3d(0.3, 0.35, 0.6), Eigen::Vector3d(0.55, 0.07, 0.07), true,
-    double(Width) / Height), false };
+  const Camera camera{ View(Eigen::Vector3d(0.3, 0.35, 0.6), Eigen::Vector3d(0.55, 0.07, 0.07),
+                         true, double(Width) / Height),
+    false };
   const SurfaceImage reference =
     SurfaceImageRenderer::Render(whole, camera.WorldToNdc.data(), Width, Height, shading, false);
   SurfaceShading unshadowed = shading;
   unshadowed.ShadowReach = 0.2; // the tall block lies further
-  const std::size_t shadowed = BadPixels(
-    reference, SurfaceImageRenderer::Render(whole, camera.WorldToNdc.data(), Width, Height, unshadowed, false));
+  const std::size_t shadowed = BadPixels(reference,
+    SurfaceImageRenderer::Render(
+      whole, camera.WorldToNdc.data(), Width, Height, unshadowed, false));
   // Measured: 231 of the 231 pixels the far block shadows are wrong with
   // no grid (Own Box Only), at most 2 with the grid at 16-128 cells (cubes
   // of at least h/2); cubes finer than the particle spacing leak (128
@@ -846,8 +873,9 @@ TEST(SortLastDomains, AnOccluderGridGivesShadowsFromOtherDomains)
     << "cubes finer than the particles leak";
   for (const int cells : { 16, 128 })
   {
-    EXPECT_LE(
-      BadPixels(ShadowComposite(all, p, camera, shading, cells, OccluderGrid::MinCellOverH * all.AverageH), reference),
+    EXPECT_LE(BadPixels(ShadowComposite(all, p, camera, shading, cells,
+                          OccluderGrid::MinCellOverH * all.AverageH),
+                reference),
       4u)
       << cells << " cells";
   }
@@ -866,8 +894,8 @@ TEST(SortLastDomains, ADomainKnowsWhetherAPointInItsBoxIsInsideTheFluid)
   int inside = 0, tested = 0;
   for (int domains = 2; domains <= 4; ++domains)
   {
-    const SpatialPartition p =
-      SpatialPartition::Build(centres.data(), centres.size() / 3, BoundsOf(all, 0.3), domains, RankReduction());
+    const SpatialPartition p = SpatialPartition::Build(
+      centres.data(), centres.size() / 3, BoundsOf(all, 0.3), domains, RankReduction());
     for (int d = 0; d < domains; ++d)
     {
       FluidSurfaceRayCaster mine;

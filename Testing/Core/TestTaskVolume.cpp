@@ -35,7 +35,8 @@ TEST(TaskVolume, BlocksAndTilesMatchTheReference)
   RayCastOptions ray;
   ray.SampleDistance = 0.6;
   for (bool parallel : { false, true })
-    for (const auto& from : { std::array<double, 3>{ 40, -25, 18 }, std::array<double, 3>{ 0.5, 0.3, 0.2 } })
+    for (const auto& from :
+      { std::array<double, 3>{ 40, -25, 18 }, std::array<double, 3>{ 0.5, 0.3, 0.2 } })
     {
       if (parallel && from[0] < 1)
         continue; // "inside" is a perspective case
@@ -47,8 +48,8 @@ TEST(TaskVolume, BlocksAndTilesMatchTheReference)
       ASSERT_GT(alpha, 1.0) << "the reference shows something";
       // Block sizes 1 (every cell a block) to larger than the volume, tiles
       // of 1 pixel to larger than the image.
-      for (const auto& [blockSize, tileSize] : { std::pair<std::int64_t, int>{ 1, 64 }, { 5, 7 }, { 5, 64 },
-             { 16, 1 }, { 100, 64 }, { 7, 13 } })
+      for (const auto& [blockSize, tileSize] : { std::pair<std::int64_t, int>{ 1, 64 }, { 5, 7 },
+             { 5, 64 }, { 16, 1 }, { 100, 64 }, { 7, 13 } })
       {
         const VolumeBlocks blocks(f.Volume, blockSize);
         const TaskVolumeRenderer renderer(f.Volume, blocks, tf);
@@ -60,10 +61,11 @@ TEST(TaskVolume, BlocksAndTilesMatchTheReference)
           VolumeCounters counters;
           const VolumeImage image = renderer.Render(camera, options, &counters);
           EXPECT_LE(MaxDifference(image, reference), 1.0 / 255)
-            << "block " << blockSize << " tile " << tileSize << (parallel ? " parallel" : " perspective")
-            << (from[0] < 1 ? " inside" : "");
+            << "block " << blockSize << " tile " << tileSize
+            << (parallel ? " parallel" : " perspective") << (from[0] < 1 ? " inside" : "");
           for (std::size_t p = 0; p < image.Depth.size(); ++p)
-            ASSERT_EQ(image.Depth[p], reference.Depth[p]) << "first significant sample, pixel " << p;
+            ASSERT_EQ(image.Depth[p], reference.Depth[p])
+              << "first significant sample, pixel " << p;
           EXPECT_GT(counters.RenderTasks, 0u);
         }
       }
@@ -80,7 +82,8 @@ TEST(TaskVolume, ZeroSampleDistanceIsTheSmallestSpacing)
   const raysuite::PixelCamera camera = Looking(f, { 40, -25, 18 }, false);
   const VolumeBlocks blocks(f.Volume, 8);
   const TaskVolumeRenderer renderer(f.Volume, blocks, tf);
-  auto render = [&](double distance) {
+  auto render = [&](double distance)
+  {
     TaskVolumeOptions options;
     options.Ray.SampleDistance = distance;
     options.Threads = 1;
@@ -90,7 +93,8 @@ TEST(TaskVolume, ZeroSampleDistanceIsTheSmallestSpacing)
   const VolumeImage automatic = render(0.0);
   const VolumeImage smallest = render(0.7);
   EXPECT_EQ(automatic.Rgba, smallest.Rgba);
-  EXPECT_GT(MaxDifference(automatic, render(0.9)), 1e-3) << "another distance gives another picture";
+  EXPECT_GT(MaxDifference(automatic, render(0.9)), 1e-3)
+    << "another distance gives another picture";
   const RayCastOptions ray; // the reference resolves 0 too
   RayCastOptions given;
   given.SampleDistance = 0.7;
@@ -106,7 +110,8 @@ TEST(TaskVolume, TransparentBlocksAreNeverRendered)
   const TransferFunction none(clear, 0, 1);
   const VolumeBlocks blocks(f.Volume, 8);
   VolumeCounters counters;
-  const VolumeImage image = TaskVolumeRenderer(f.Volume, blocks, none).Render(Looking(f, { 60, 10, 20 }, false), {}, &counters);
+  const VolumeImage image = TaskVolumeRenderer(f.Volume, blocks, none)
+                              .Render(Looking(f, { 60, 10, 20 }, false), {}, &counters);
   EXPECT_EQ(counters.BlocksSkippedEmpty, blocks.Blocks.size());
   EXPECT_EQ(counters.RenderTasks, 0u);
   EXPECT_EQ(counters.Samples, 0u);
@@ -117,8 +122,10 @@ TEST(TaskVolume, TransparentBlocksAreNeverRendered)
   TaskVolumeOptions skip, all;
   all.SkipEmptyBlocks = false;
   VolumeCounters a, b;
-  const VolumeImage x = TaskVolumeRenderer(f.Volume, blocks, ramp).Render(Looking(f, { 60, 10, 20 }, false), skip, &a);
-  const VolumeImage y = TaskVolumeRenderer(f.Volume, blocks, ramp).Render(Looking(f, { 60, 10, 20 }, false), all, &b);
+  const VolumeImage x =
+    TaskVolumeRenderer(f.Volume, blocks, ramp).Render(Looking(f, { 60, 10, 20 }, false), skip, &a);
+  const VolumeImage y =
+    TaskVolumeRenderer(f.Volume, blocks, ramp).Render(Looking(f, { 60, 10, 20 }, false), all, &b);
   EXPECT_GT(a.BlocksSkippedEmpty, 0u);
   EXPECT_LT(a.RenderTasks, b.RenderTasks);
   EXPECT_LE(MaxDifference(x, y), 1.0 / 255) << "skipping empty blocks changes nothing";
@@ -129,7 +136,8 @@ TEST(TaskVolume, MacroCellsHoldTheRangeOfTheirCellsAndOneVertexMore)
   // Against brute force: vertices [m M - 1, (m + 1) M + 1] of each axis
   // (clamped), NaN left out, a macro cell of NaN only empty; sizes that do
   // not divide the cells, a flat axis.
-  for (const auto& dims : { std::array<std::int64_t, 3>{ 37, 29, 23 }, std::array<std::int64_t, 3>{ 1, 17, 9 } })
+  for (const auto& dims :
+    { std::array<std::int64_t, 3>{ 37, 29, 23 }, std::array<std::int64_t, 3>{ 1, 17, 9 } })
     for (const std::int64_t size : { 1, 3, 8, 64 })
     {
       Field f(dims[0], dims[1], dims[2]);
@@ -157,11 +165,14 @@ TEST(TaskVolume, MacroCellsHoldTheRangeOfTheirCellsAndOneVertexMore)
                   if (!std::isnan(x))
                     lo = std::min(lo, x), hi = std::max(hi, x);
                 }
-            ASSERT_EQ(m.Min[m.Index(mi, mj, mk)], lo) << size << " " << mi << " " << mj << " " << mk;
-            ASSERT_EQ(m.Max[m.Index(mi, mj, mk)], hi) << size << " " << mi << " " << mj << " " << mk;
+            ASSERT_EQ(m.Min[m.Index(mi, mj, mk)], lo)
+              << size << " " << mi << " " << mj << " " << mk;
+            ASSERT_EQ(m.Max[m.Index(mi, mj, mk)], hi)
+              << size << " " << mi << " " << mj << " " << mk;
             empty += !(lo <= hi);
           }
-      const std::int64_t cells[3] = { std::max<std::int64_t>(1, dims[0] - 1), dims[1] - 1, dims[2] - 1 };
+      const std::int64_t cells[3] = { std::max<std::int64_t>(1, dims[0] - 1), dims[1] - 1,
+        dims[2] - 1 };
       for (int a = 0; a < 3; ++a)
         EXPECT_EQ(m.Count[a], (cells[a] + size - 1) / size);
       if (dims[0] == 1 && size == 1)
@@ -176,7 +187,8 @@ TEST(TaskVolume, MacroCellsHoldTheRangeOfTheirCellsAndOneVertexMore)
       {
         bool clear = true;
         if (m.Min[c] <= m.Max[c])
-          for (int e = std::max(0, ramp.Index(m.Min[c]) - 1); e <= std::min(255, ramp.Index(m.Max[c]) + 1); ++e)
+          for (int e = std::max(0, ramp.Index(m.Min[c]) - 1);
+               e <= std::min(255, ramp.Index(m.Max[c]) + 1); ++e)
             clear = clear && ramp.Opacity(e) == 0;
         ASSERT_EQ(transparent[c] != 0, clear) << c;
       }
@@ -198,8 +210,10 @@ TEST(TaskVolume, SpaceLeapingGivesThePictureWithoutItWithFewerSamples)
     for (std::int64_t j = 0; j < 35; ++j)
       for (std::int64_t i = 0; i < 41; ++i)
       {
-        const double r = std::sqrt((i - 20) * (i - 20) / 400.0 + (j - 17) * (j - 17) / 289.0 + (k - 14) * (k - 14) / 196.0);
-        shell.Values[std::size_t(i + 41 * (j + 35 * k))] = float(r < 0.85 ? 0.55 : (r < 1.0 ? 1.0 : 0.05));
+        const double r = std::sqrt(
+          (i - 20) * (i - 20) / 400.0 + (j - 17) * (j - 17) / 289.0 + (k - 14) * (k - 14) / 196.0);
+        shell.Values[std::size_t(i + 41 * (j + 35 * k))] =
+          float(r < 0.85 ? 0.55 : (r < 1.0 ? 1.0 : 0.05));
       }
   Field nan(37, 29, 23);
   for (std::size_t v = 0; v < nan.Values.size(); v += 97)
@@ -220,11 +234,13 @@ TEST(TaskVolume, SpaceLeapingGivesThePictureWithoutItWithFewerSamples)
         {
           const float s = float(i) / 255.f;
           const float from = opacity < 1 ? 0.3f : 0.6f;
-          t[std::size_t(i)] = { s, 1 - s, 0.5f, s < from ? 0.f : opacity * (s - from) / (1 - from) };
+          t[std::size_t(i)] = { s, 1 - s, 0.5f,
+            s < from ? 0.f : opacity * (s - from) / (1 - from) };
         }
         const TransferFunction tf(t, 0.0, 1.2, 1.0);
-        for (const auto& [from, parallel] : { std::pair<std::array<double, 3>, bool>{ { 30, -20, 15 }, false },
-               { { 0.5, 0.3, 0.2 }, false }, { { -25, 30, 40 }, true }, { { 0, 50.123, 0 }, true } })
+        for (const auto& [from, parallel] :
+          { std::pair<std::array<double, 3>, bool>{ { 30, -20, 15 }, false },
+            { { 0.5, 0.3, 0.2 }, false }, { { -25, 30, 40 }, true }, { { 0, 50.123, 0 }, true } })
           for (const std::int64_t blockSize : { 3, 16, 64 })
             for (const bool packets : { true, false })
               for (const bool shade : { false, true })
@@ -242,17 +258,20 @@ TEST(TaskVolume, SpaceLeapingGivesThePictureWithoutItWithFewerSamples)
                 options.Ray.Packets = packets;
                 options.Ray.Shading = shade;
                 VolumeCounters without, with;
-                const VolumeImage a = TaskVolumeRenderer(f->Volume, blocks, tf).Render(camera, options, &without);
+                const VolumeImage a =
+                  TaskVolumeRenderer(f->Volume, blocks, tf).Render(camera, options, &without);
                 options.Ray.Leap = &macro;
-                const VolumeImage b = TaskVolumeRenderer(f->Volume, blocks, tf).Render(camera, options, &with);
+                const VolumeImage b =
+                  TaskVolumeRenderer(f->Volume, blocks, tf).Render(camera, options, &with);
                 ++cases;
                 // Every block's image is the same bit for bit; tiles that no
                 // longer list a block whose visible part misses them composite
                 // their others in another grouping (float rounding).
                 const double difference = MaxDifference(a, b);
                 largest = std::max(largest, difference);
-                ASSERT_LE(difference, 1e-6) << cases << " block " << blockSize << " macro " << macroSize
-                                            << (packets ? " packets" : "") << (shade ? " shaded" : "");
+                ASSERT_LE(difference, 1e-6)
+                  << cases << " block " << blockSize << " macro " << macroSize
+                  << (packets ? " packets" : "") << (shade ? " shaded" : "");
                 exact += a.Rgba == b.Rgba;
                 ASSERT_EQ(a.Depth, b.Depth) << cases;
                 // Blocks smaller than a macro cell's reach are skipped whole
@@ -278,14 +297,17 @@ TEST(TaskVolume, SpaceLeapingGivesThePictureWithoutItWithFewerSamples)
                 {
                   options.OpacityCulling = true;
                   options.Ray.EarlyTermination = 0.95f;
-                  const VolumeImage c = TaskVolumeRenderer(f->Volume, blocks, tf).Render(camera, options);
+                  const VolumeImage c =
+                    TaskVolumeRenderer(f->Volume, blocks, tf).Render(camera, options);
                   EXPECT_LE(MaxDifference(a, c), 0.05 + 1.0 / 255) << cases;
                 }
               }
       }
     }
-  std::printf("space leaping: %d of %d pictures equal bit for bit, the others within %.3g; %.3g of the samples "
-              "taken\n", exact, cases, largest, double(leapt) / double(full));
+  std::printf("space leaping: %d of %d pictures equal bit for bit, the others within %.3g; %.3g of "
+              "the samples "
+              "taken\n",
+    exact, cases, largest, double(leapt) / double(full));
   EXPECT_GT(exact, cases / 2);
   EXPECT_LT(tasksLeapt, tasksFull);
   std::printf("render tasks %.3g of those without\n", double(tasksLeapt) / double(tasksFull));
@@ -312,7 +334,8 @@ TEST(TaskVolume, SpaceLeapingGivesThePictureWithoutItWithFewerSamples)
   const Field other(9, 9, 9);
   const MacroCells foreign(other.Volume, 4);
   options.Ray.Leap = &foreign;
-  EXPECT_THROW(TaskVolumeRenderer(shell.Volume, blocks, tf).Render(camera, options), std::invalid_argument);
+  EXPECT_THROW(
+    TaskVolumeRenderer(shell.Volume, blocks, tf).Render(camera, options), std::invalid_argument);
 }
 
 TEST(TaskVolume, AnOpaqueFrontBlockCancelsTheBlocksBehind)
@@ -349,11 +372,13 @@ TEST(TaskVolume, StopOpacityMakesTheWholeRayReachTheTermination)
   EXPECT_EQ(front.StopOpacity(9, 20, t), t) << "outside the front part: nothing in front";
   EXPECT_EQ(front.StopOpacity(10, 21, t), t);
   const float stop = front.StopOpacity(10, 20, t);
-  EXPECT_NEAR(0.5f + (1 - 0.5f) * stop, t, 1e-6f) << "front over the stopped ray is the termination opacity";
+  EXPECT_NEAR(0.5f + (1 - 0.5f) * stop, t, 1e-6f)
+    << "front over the stopped ray is the termination opacity";
   EXPECT_LE(front.StopOpacity(11, 20, t), 0.f) << "opaque in front: no sample at all";
   EXPECT_EQ(front.StopOpacity(10, 20, 1.f), 1.f) << "termination 1: rays never stop early";
   front.Alpha[1] = 1.f;
-  EXPECT_LE(front.StopOpacity(11, 20, 1.f), 0.f) << "fully opaque in front hides everything even then";
+  EXPECT_LE(front.StopOpacity(11, 20, 1.f), 0.f)
+    << "fully opaque in front hides everything even then";
 }
 
 TEST(TaskVolume, RaysStopBehindOpaquePixelsOfTheFrontPart)
@@ -384,11 +409,15 @@ TEST(TaskVolume, RaysStopBehindOpaquePixelsOfTheFrontPart)
     const VolumeImage reference = TaskVolumeRenderer::Reference(f.Volume, tf, camera, options.Ray);
     EXPECT_EQ(culled.RenderTasksCancelled, 0u) << "no tile is opaque all over";
     EXPECT_EQ(culled.RenderTasks, full.RenderTasks);
-    EXPECT_LT(double(culled.Samples), 0.8 * double(full.Samples)) << "rays behind the opaque half stop";
-    EXPECT_LE(MaxDifference(a, reference), 1.0 / 255) << "as the single front-to-back ray, which stops there too";
-    EXPECT_LE(MaxDifference(b, reference), 0.011) << "without culling the blocks behind add under 1% opacity";
+    EXPECT_LT(double(culled.Samples), 0.8 * double(full.Samples))
+      << "rays behind the opaque half stop";
+    EXPECT_LE(MaxDifference(a, reference), 1.0 / 255)
+      << "as the single front-to-back ray, which stops there too";
+    EXPECT_LE(MaxDifference(b, reference), 0.011)
+      << "without culling the blocks behind add under 1% opacity";
     for (std::size_t p = 0; p < a.Depth.size(); ++p)
-      ASSERT_EQ(a.Depth[p], reference.Depth[p]) << "first significant sample, pixel " << p << " packets " << packets;
+      ASSERT_EQ(a.Depth[p], reference.Depth[p])
+        << "first significant sample, pixel " << p << " packets " << packets;
   }
 }
 
@@ -423,8 +452,10 @@ TEST(TaskVolume, FramesWithKeptMemoryEqualFramesWithout)
   const TransferFunction tf = Ramp(0.35f);
   TaskVolumeRenderer::FrameMemory memory;
   int frames = 0;
-  for (const auto& [blockSize, tileSize] : { std::pair<std::int64_t, int>{ 8, 8 }, { 5, 23 }, { 16, 3 }, { 7, 64 } })
-    for (const auto& from : { std::array<double, 3>{ 40, -25, 18 }, std::array<double, 3>{ 0.5, 0.3, 0.2 } })
+  for (const auto& [blockSize, tileSize] :
+    { std::pair<std::int64_t, int>{ 8, 8 }, { 5, 23 }, { 16, 3 }, { 7, 64 } })
+    for (const auto& from :
+      { std::array<double, 3>{ 40, -25, 18 }, std::array<double, 3>{ 0.5, 0.3, 0.2 } })
       for (bool culling : { true, false })
       {
         const VolumeBlocks blocks(f.Volume, blockSize);
@@ -470,7 +501,8 @@ TEST(TaskVolume, NanVoxelsAreTransparentAndCounted)
   const TransferFunction tf = Ramp(0.5f);
   const VolumeBlocks blocks(f.Volume, 4);
   VolumeCounters counters;
-  const VolumeImage image = TaskVolumeRenderer(f.Volume, blocks, tf).Render(Looking(f, { 30, 5, 3 }, false), {}, &counters);
+  const VolumeImage image =
+    TaskVolumeRenderer(f.Volume, blocks, tf).Render(Looking(f, { 30, 5, 3 }, false), {}, &counters);
   EXPECT_GT(counters.NanSamples, 0u);
   for (float c : image.Rgba)
     ASSERT_TRUE(std::isfinite(c));
@@ -478,7 +510,8 @@ TEST(TaskVolume, NanVoxelsAreTransparentAndCounted)
 
 TEST(TaskVolume, DegenerateShapesAndSizes)
 {
-  for (const auto& dims : { std::array<std::int64_t, 3>{ 1, 1, 30 }, std::array<std::int64_t, 3>{ 3, 29, 23 } })
+  for (const auto& dims :
+    { std::array<std::int64_t, 3>{ 1, 1, 30 }, std::array<std::int64_t, 3>{ 3, 29, 23 } })
   {
     const Field f(dims[0], dims[1], dims[2], { 1, 1, 1 }, { 0, 0, 0 });
     const TransferFunction tf = Ramp(0.5f);
@@ -491,7 +524,8 @@ TEST(TaskVolume, DegenerateShapesAndSizes)
       options.OpacityCulling = false;
       options.TileSize = 1000;
       const VolumeImage image = TaskVolumeRenderer(f.Volume, blocks, tf).Render(camera, options);
-      EXPECT_LE(MaxDifference(image, reference), 1.0 / 255) << dims[0] << "x" << dims[1] << "x" << dims[2];
+      EXPECT_LE(MaxDifference(image, reference), 1.0 / 255)
+        << dims[0] << "x" << dims[1] << "x" << dims[2];
     }
   }
   const Field f(5, 5, 5);
@@ -499,7 +533,8 @@ TEST(TaskVolume, DegenerateShapesAndSizes)
   const VolumeBlocks blocks(f.Volume, 2);
   TaskVolumeOptions bad;
   bad.TileSize = 0;
-  EXPECT_THROW(TaskVolumeRenderer(f.Volume, blocks, Ramp(0.5f)).Render(Looking(f, { 9, 0, 0 }, false), bad),
+  EXPECT_THROW(
+    TaskVolumeRenderer(f.Volume, blocks, Ramp(0.5f)).Render(Looking(f, { 9, 0, 0 }, false), bad),
     std::invalid_argument);
 }
 
@@ -534,10 +569,12 @@ TEST(TaskVolume, TaskTraceListsEveryRenderAndComposite)
   options.TileSize = 16;
   options.TraceFile = testing::TempDir() + "raysuite_task_trace.json";
   VolumeCounters counters;
-  TaskVolumeRenderer(f.Volume, blocks, tf).Render(Looking(f, { 40, -30, 20 }, false), options, &counters);
+  TaskVolumeRenderer(f.Volume, blocks, tf)
+    .Render(Looking(f, { 40, -30, 20 }, false), options, &counters);
   std::ifstream in(options.TraceFile);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  auto count = [&](const std::string& what) {
+  auto count = [&](const std::string& what)
+  {
     std::size_t n = 0;
     for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1))
       ++n;
@@ -569,7 +606,8 @@ TEST(TaskVolume, SimdBlendingEqualsTheScalarBlend)
       backDepth[p] = float(p) + 0.5f;
     }
     std::vector<float> scalar = front, scalarDepth = depth;
-    TileImage::OverPixelsScalar(scalar.data(), scalarDepth.data(), back.data(), backDepth.data(), 0, n);
+    TileImage::OverPixelsScalar(
+      scalar.data(), scalarDepth.data(), back.data(), backDepth.data(), 0, n);
     TileImage::OverPixels(front.data(), depth.data(), back.data(), backDepth.data(), n);
     for (std::size_t i = 0; i < 4 * n; ++i)
       ASSERT_NEAR(front[i], scalar[i], 1e-6f) << "n " << n << " value " << i;
@@ -582,7 +620,8 @@ TEST(TaskVolume, RayPacketsMatchOneRayAtATime)
 {
   // NaN voxels, an opaque transfer function (early termination inside a
   // packet), blocks cut by the image edge, a three-vertex-thick volume.
-  for (const auto& dims : { std::array<std::int64_t, 3>{ 37, 29, 23 }, std::array<std::int64_t, 3>{ 3, 29, 23 } })
+  for (const auto& dims :
+    { std::array<std::int64_t, 3>{ 37, 29, 23 }, std::array<std::int64_t, 3>{ 3, 29, 23 } })
   {
     Field f(dims[0], dims[1], dims[2]);
     for (std::size_t v = 0; v < f.Values.size(); v += 97)
@@ -598,14 +637,17 @@ TEST(TaskVolume, RayPacketsMatchOneRayAtATime)
       options.Ray.SampleDistance = 0.45;
       options.Ray.EarlyTermination = 0.95f;
       VolumeCounters packed, single;
-      const VolumeImage a = TaskVolumeRenderer(f.Volume, blocks, tf).Render(camera, options, &packed);
+      const VolumeImage a =
+        TaskVolumeRenderer(f.Volume, blocks, tf).Render(camera, options, &packed);
       options.Ray.Packets = false;
-      const VolumeImage b = TaskVolumeRenderer(f.Volume, blocks, tf).Render(camera, options, &single);
+      const VolumeImage b =
+        TaskVolumeRenderer(f.Volume, blocks, tf).Render(camera, options, &single);
       EXPECT_LE(MaxDifference(a, b), 1.0 / 255) << dims[0] << " opacity " << opacity;
       // The same samples, up to a ray that turns opaque one sample apart
       // (float against double positions).
       EXPECT_NEAR(double(packed.Samples), double(single.Samples), 1e-3 * double(single.Samples));
-      EXPECT_NEAR(double(packed.NanSamples), double(single.NanSamples), 1e-2 * double(single.NanSamples) + 1);
+      EXPECT_NEAR(
+        double(packed.NanSamples), double(single.NanSamples), 1e-2 * double(single.NanSamples) + 1);
       EXPECT_GT(packed.NanSamples, 0u) << dims[0] << " opacity " << opacity;
       EXPECT_GT(packed.Samples, 1000u) << dims[0] << " opacity " << opacity;
       std::size_t differentDepth = 0;
@@ -638,7 +680,8 @@ TEST(TaskVolume, BoxOrderMatchesTheOrderRaysMeetTheBoxes)
     }
     for (int e = 0; e < 10; ++e)
     {
-      const std::array<double, 3> eye{ -10 + 30 * unit(rng), -10 + 26 * unit(rng), -10 + 28 * unit(rng) };
+      const std::array<double, 3> eye{ -10 + 30 * unit(rng), -10 + 26 * unit(rng),
+        -10 + 28 * unit(rng) };
       const std::vector<int> order = BoxVisibilityOrder(boxes, eye);
       ASSERT_EQ(order.size(), boxes.size());
       std::vector<int> position(boxes.size());
@@ -655,7 +698,8 @@ TEST(TaskVolume, BoxOrderMatchesTheOrderRaysMeetTheBoxes)
           double t0 = 0, t1 = INFINITY;
           for (int a = 0; a < 3; ++a)
           {
-            double a0 = (boxes[b].Low[a] - eye[a]) / dir[a], a1 = (boxes[b].High[a] - eye[a]) / dir[a];
+            double a0 = (boxes[b].Low[a] - eye[a]) / dir[a],
+                   a1 = (boxes[b].High[a] - eye[a]) / dir[a];
             if (a0 > a1)
               std::swap(a0, a1);
             t0 = std::max(t0, a0), t1 = std::min(t1, a1);
@@ -665,13 +709,15 @@ TEST(TaskVolume, BoxOrderMatchesTheOrderRaysMeetTheBoxes)
         }
         std::sort(hits.begin(), hits.end());
         for (std::size_t k = 1; k < hits.size(); ++k)
-          ASSERT_LT(position[std::size_t(hits[k - 1].second)], position[std::size_t(hits[k].second)])
+          ASSERT_LT(
+            position[std::size_t(hits[k - 1].second)], position[std::size_t(hits[k].second)])
             << "trial " << trial << " eye " << e << " ray " << r;
       }
     }
   }
   // Overlapping boxes have no order.
-  EXPECT_THROW(BoxVisibilityOrder({ { { 0, 0, 0 }, { 2, 2, 2 } }, { { 1, 1, 1 }, { 3, 3, 3 } } }, { -5, 0, 0 }),
+  EXPECT_THROW(BoxVisibilityOrder(
+                 { { { 0, 0, 0 }, { 2, 2, 2 } }, { { 1, 1, 1 }, { 3, 3, 3 } } }, { -5, 0, 0 }),
     std::runtime_error);
 }
 
@@ -697,7 +743,9 @@ namespace
 {
 std::string TemporaryPath(const std::string& name)
 {
-  return (std::filesystem::temp_directory_path() / ("raysuite_" + std::to_string(::getpid()) + "_" + name)).string();
+  return (std::filesystem::temp_directory_path() /
+    ("raysuite_" + std::to_string(::getpid()) + "_" + name))
+    .string();
 }
 }
 
@@ -776,7 +824,8 @@ TEST(TaskVolume, BrickFileKeepsInfinitiesOutOfTheRange)
   // ends, NaN transparent), over the stored range.
   std::vector<std::array<float, 4>> table(256);
   for (int i = 0; i < 256; ++i)
-    table[std::size_t(i)] = { float(i) / 255.f, 0.3f, 1.f - float(i) / 255.f, 0.2f + 0.6f * float(i) / 255.f };
+    table[std::size_t(i)] = { float(i) / 255.f, 0.3f, 1.f - float(i) / 255.f,
+      0.2f + 0.6f * float(i) / 255.f };
   const TransferFunction tf(table, info.ValueMin, info.ValueMax);
   const raysuite::PixelCamera camera = Looking(f, { 40, -25, 18 }, false, 48, 36);
   TaskVolumeOptions options;
@@ -785,7 +834,8 @@ TEST(TaskVolume, BrickFileKeepsInfinitiesOutOfTheRange)
   options.TileSize = 8;
   const VolumeBlocks blocks(f.Volume, 8);
   VolumeCounters inMemory, offline;
-  const VolumeImage expected = TaskVolumeRenderer(f.Volume, blocks, tf).Render(camera, options, &inMemory);
+  const VolumeImage expected =
+    TaskVolumeRenderer(f.Volume, blocks, tf).Render(camera, options, &inMemory);
   std::vector<std::size_t> all(info.Bricks());
   for (std::size_t b = 0; b < all.size(); ++b)
     all[b] = b;
@@ -793,7 +843,8 @@ TEST(TaskVolume, BrickFileKeepsInfinitiesOutOfTheRange)
   const VolumeImage image = TaskVolumeRenderer(cache, tf).Render(camera, options, &offline);
   EXPECT_LE(MaxDifference(image, expected), 1.0 / 255);
   EXPECT_EQ(offline.NanSamples, inMemory.NanSamples);
-  EXPECT_GT(inMemory.NanSamples, 0u) << "the camera's rays meet the NaN and the infinities (inf - inf is NaN)";
+  EXPECT_GT(inMemory.NanSamples, 0u)
+    << "the camera's rays meet the NaN and the infinities (inf - inf is NaN)";
   std::filesystem::remove(path);
 
   // No finite value at all: the range is [0, 0], not [inf, -inf].
@@ -821,7 +872,8 @@ TEST(TaskVolume, OfflineBricksRenderAsTheVolumeInMemory)
   options.Threads = 1; // deterministic order: reads go first, as near as their tasks
   const VolumeBlocks blocks(f.Volume, 8);
   VolumeCounters inMemory;
-  const VolumeImage expected = TaskVolumeRenderer(f.Volume, blocks, tf).Render(camera, options, &inMemory);
+  const VolumeImage expected =
+    TaskVolumeRenderer(f.Volume, blocks, tf).Render(camera, options, &inMemory);
 
   auto file = std::make_shared<const BrickFileReader>(path);
   std::vector<std::size_t> all(file->Info().Bricks());
@@ -841,9 +893,11 @@ TEST(TaskVolume, OfflineBricksRenderAsTheVolumeInMemory)
   std::ifstream in(options.TraceFile);
   const std::string trace((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   double firstRender = INFINITY, lastRead = 0;
-  for (std::size_t at = trace.find("{\"name\""); at != std::string::npos; at = trace.find("{\"name\"", at + 1))
+  for (std::size_t at = trace.find("{\"name\""); at != std::string::npos;
+       at = trace.find("{\"name\"", at + 1))
   {
-    const bool io = trace.compare(at, 12, "{\"name\": \"io") == 0, render = trace.compare(at, 16, "{\"name\": \"render") == 0;
+    const bool io = trace.compare(at, 12, "{\"name\": \"io") == 0,
+               render = trace.compare(at, 16, "{\"name\": \"render") == 0;
     const double ts = std::stod(trace.substr(trace.find("\"ts\": ", at) + 6));
     const double dur = std::stod(trace.substr(trace.find("\"dur\": ", at) + 7));
     if (io)
@@ -927,7 +981,8 @@ TEST(TaskVolume, AutomaticBlockSizeIsLargeForDenseAndSmallForSparseVolumes)
   ScalarVolume v;
   v.Dims = { 33, 33, 33 };
   std::vector<float> values(33 * 33 * 33, 0.f);
-  auto cube = [&] {
+  auto cube = [&]
+  {
     for (int k = 14; k <= 18; ++k)
       for (int j = 14; j <= 18; ++j)
         for (int i = 14; i <= 18; ++i)
@@ -941,8 +996,10 @@ TEST(TaskVolume, AutomaticBlockSizeIsLargeForDenseAndSmallForSparseVolumes)
   const TransferFunction dense({ { 1, 1, 1, 0.1f }, { 1, 1, 1, 0.5f } }, 0.0, 1.0);
   // Against the smallest cut, not the next: blocks of 32 add nothing to
   // those of 16, but 16 already hold 8 times the cells of 8.
-  EXPECT_EQ(AutomaticBlockSize(cuts, sparse, nullptr), 0u) << "larger blocks would render 8x the cells";
-  EXPECT_EQ(AutomaticBlockSize(cuts, dense, nullptr), 2u) << "nothing to skip: the largest, fewest tasks and set-ups";
+  EXPECT_EQ(AutomaticBlockSize(cuts, sparse, nullptr), 0u)
+    << "larger blocks would render 8x the cells";
+  EXPECT_EQ(AutomaticBlockSize(cuts, dense, nullptr), 2u)
+    << "nothing to skip: the largest, fewest tasks and set-ups";
   EXPECT_EQ(AutomaticBlockSize({ &b16, &b32 }, sparse, nullptr), 1u) << "no more cells: the larger";
   // NaN blocks are empty, like transparent ones.
   std::fill(values.begin(), values.end(), std::nanf(""));
@@ -958,21 +1015,24 @@ TEST(IdleCoreWorker, RunsEveryJobOnOneThreadAtIdlePriorityOnEveryCore)
   IdleCoreWorker worker;
   std::thread::id first, second;
   int policy = -1, cores = 0;
-  worker.Start([&] {
-    first = std::this_thread::get_id();
-    policy = sched_getscheduler(0);
-    cpu_set_t set;
-    CPU_ZERO(&set);
-    if (sched_getaffinity(0, sizeof set, &set) == 0)
-      cores = CPU_COUNT(&set);
-  });
+  worker.Start(
+    [&]
+    {
+      first = std::this_thread::get_id();
+      policy = sched_getscheduler(0);
+      cpu_set_t set;
+      CPU_ZERO(&set);
+      if (sched_getaffinity(0, sizeof set, &set) == 0)
+        cores = CPU_COUNT(&set);
+    });
   worker.Wait();
   worker.Start([&] { second = std::this_thread::get_id(); });
   worker.Wait();
   EXPECT_NE(first, std::this_thread::get_id()) << "a thread of its own";
   EXPECT_EQ(first, second) << "kept from job to job, not one thread per frame";
   EXPECT_EQ(policy, SCHED_IDLE) << "runs only on a core nothing else wants";
-  EXPECT_EQ(cores, int(sysconf(_SC_NPROCESSORS_ONLN))) << "any core, not only the one this rank is bound to";
+  EXPECT_EQ(cores, int(sysconf(_SC_NPROCESSORS_ONLN)))
+    << "any core, not only the one this rank is bound to";
 }
 
 TEST(IdleCoreWorker, WaitThrowsWhatTheJobThrew)
@@ -1008,10 +1068,12 @@ TEST(TileImagePool, ImagesGivenBackOnOneThreadAreTakenOnAnother)
       EXPECT_GE(image->Rgba.capacity(), 4 * pixels);
       EXPECT_GE(image->Depth.capacity(), pixels);
     }
-    std::thread giver([&] {
-      for (auto& image : images)
-        pool.Give(std::move(image));
-    });
+    std::thread giver(
+      [&]
+      {
+        for (auto& image : images)
+          pool.Give(std::move(image));
+      });
     giver.join();
   }
   // The first frame makes them all; the second makes those the giver kept
@@ -1055,7 +1117,8 @@ TEST(TaskVolume, TiledWindowsAssembleTheWholePicture)
           for (int x = 0; x < w; ++x)
             for (int c = 0; c < 4; ++c)
             {
-              const float expected = full.Rgba[std::size_t(4 * ((j * h + y) * full.Width + i * w + x) + c)];
+              const float expected =
+                full.Rgba[std::size_t(4 * ((j * h + y) * full.Width + i * w + x) + c)];
               const std::size_t at = std::size_t(4 * (y * w + x) + c);
               largest = std::max(largest, double(std::abs(image.Rgba[at] - expected)));
               unshifted = std::max(unshifted, double(std::abs(centred.Rgba[at] - expected)));

@@ -66,8 +66,8 @@ TEST(TaskVolumeOracle, ThePlainReferenceHasTheClosedFormOfAConstantSlab)
   for (double angle : { 0.0, 20.0, 40.0 })
   {
     const double r = angle * M_PI / 180;
-    PlainCamera cam{ { 5 + 30 * std::cos(r), 2.5, 2 + 30 * std::sin(r) }, { 5, 2.5, 2 }, { 0, 1, 0 }, 30, true, 1.5,
-      7, 5 };
+    PlainCamera cam{ { 5 + 30 * std::cos(r), 2.5, 2 + 30 * std::sin(r) }, { 5, 2.5, 2 },
+      { 0, 1, 0 }, 30, true, 1.5, 7, 5 };
     const double dt = 0.37;
     const PlainImage image = PlainRayCast(g, tf, cam, dt);
     int checked = 0;
@@ -79,7 +79,8 @@ TEST(TaskVolumeOracle, ThePlainReferenceHasTheClosedFormOfAConstantSlab)
         Cross(forward, cam.Up, right);
         Normalize(right);
         Cross(right, forward, up);
-        const double sx = (2.0 * (x + 0.5) / cam.W - 1) * 1.5 * 7.0 / 5.0, sy = (2.0 * (y + 0.5) / cam.H - 1) * 1.5;
+        const double sx = (2.0 * (x + 0.5) / cam.W - 1) * 1.5 * 7.0 / 5.0,
+                     sy = (2.0 * (y + 0.5) / cam.H - 1) * 1.5;
         double o[3], t0 = 0, t1 = INFINITY;
         for (int a = 0; a < 3; ++a)
           o[a] = cam.Eye[a] + sx * right[a] + sy * up[a];
@@ -157,47 +158,54 @@ TEST(TaskVolumeOracle, TaskVolumeMatchesThePlainReference)
       const raysuite::PixelCamera camera = Looking(scene.F, s.From, s.Parallel, 41, 29);
       PlainShading shading;
       shading.On = shade;
-      const PlainImage reference = PlainRayCast(scene.Grid, scene.Plain, ToPlain(camera), s.Step, shading);
+      const PlainImage reference =
+        PlainRayCast(scene.Grid, scene.Plain, ToPlain(camera), s.Step, shading);
       ASSERT_GT(TotalAlpha(reference), 5.0) << s.Name << ": the reference shows something";
       for (const auto& [blockSize, tileSize] :
         { std::pair<std::int64_t, int>{ 5, 7 }, { 8, 16 }, { 16, 64 }, { 3, 5 }, { 64, 8 } })
         for (bool packets : { true, false })
           for (float termination : { 1.0f, 0.99f, 0.9f })
             for (bool leap : { false, true })
-          {
-            if (shade && packets)
-              continue; // shaded rays are never packets
-            const VolumeBlocks blocks(scene.F.Volume, blockSize);
-            TaskVolumeOptions options;
-            options.TileSize = tileSize;
-            options.Threads = 2;
-            options.SkipEmptyBlocks = true;
-            options.OpacityCulling = termination < 1;
-            options.Ray.SampleDistance = s.Step;
-            options.Ray.EarlyTermination = termination;
-            options.Ray.Packets = packets;
-            options.Ray.Shading = shade;
-            // Space leaping over transparent macro cells of 4^3 cells.
-            options.Ray.Leap = leap ? &scene.Macro : nullptr;
-            VolumeCounters counters;
-            const VolumeImage image = TaskVolumeRenderer(scene.F.Volume, blocks, scene.Tf).Render(camera, options, &counters);
-            const double error = MaxError(image, reference);
-            const double allowed = Tolerance + (1.0 - termination);
-            double& worst = termination == 1.0f ? largest[shade] : largestStopped[termination < 0.95f];
-            worst = std::max(worst, error);
-            EXPECT_LE(error, allowed) << s.Name << (shade ? " shaded" : "") << " block " << blockSize << " tile "
-                                      << tileSize << (packets ? " packets" : "") << " termination " << termination
-                                      << (leap ? " space leaping" : "");
-            (leap ? leapSamples : fullSamples) += counters.Samples;
-            EXPECT_GT(counters.RenderTasks, 1u) << "several blocks and tiles";
-          }
+            {
+              if (shade && packets)
+                continue; // shaded rays are never packets
+              const VolumeBlocks blocks(scene.F.Volume, blockSize);
+              TaskVolumeOptions options;
+              options.TileSize = tileSize;
+              options.Threads = 2;
+              options.SkipEmptyBlocks = true;
+              options.OpacityCulling = termination < 1;
+              options.Ray.SampleDistance = s.Step;
+              options.Ray.EarlyTermination = termination;
+              options.Ray.Packets = packets;
+              options.Ray.Shading = shade;
+              // Space leaping over transparent macro cells of 4^3 cells.
+              options.Ray.Leap = leap ? &scene.Macro : nullptr;
+              VolumeCounters counters;
+              const VolumeImage image = TaskVolumeRenderer(scene.F.Volume, blocks, scene.Tf)
+                                          .Render(camera, options, &counters);
+              const double error = MaxError(image, reference);
+              const double allowed = Tolerance + (1.0 - termination);
+              double& worst =
+                termination == 1.0f ? largest[shade] : largestStopped[termination < 0.95f];
+              worst = std::max(worst, error);
+              EXPECT_LE(error, allowed)
+                << s.Name << (shade ? " shaded" : "") << " block " << blockSize << " tile "
+                << tileSize << (packets ? " packets" : "") << " termination " << termination
+                << (leap ? " space leaping" : "");
+              (leap ? leapSamples : fullSamples) += counters.Samples;
+              EXPECT_GT(counters.RenderTasks, 1u) << "several blocks and tiles";
+            }
     }
-  std::printf("largest error against the plain reference without termination: %.3g unshaded, %.3g shaded "
-              "(tolerance %.3g); with termination 0.99: %.3g (allowed %.3g), 0.9: %.3g (allowed %.3g)\n",
-    largest[0], largest[1], Tolerance, largestStopped[0], Tolerance + 0.01, largestStopped[1], Tolerance + 0.1);
+  std::printf(
+    "largest error against the plain reference without termination: %.3g unshaded, %.3g shaded "
+    "(tolerance %.3g); with termination 0.99: %.3g (allowed %.3g), 0.9: %.3g (allowed %.3g)\n",
+    largest[0], largest[1], Tolerance, largestStopped[0], Tolerance + 0.01, largestStopped[1],
+    Tolerance + 0.1);
   // Space leaping took fewer samples for the same pictures.
   EXPECT_LT(double(leapSamples), 0.95 * double(fullSamples));
-  std::printf("space leaping took %.3g of the samples\n", double(leapSamples) / double(fullSamples));
+  std::printf(
+    "space leaping took %.3g of the samples\n", double(leapSamples) / double(fullSamples));
 }
 
 TEST(TaskVolumeOracle, WrongPicturesFailTheTolerance)
@@ -211,7 +219,8 @@ TEST(TaskVolumeOracle, WrongPicturesFailTheTolerance)
   options.OpacityCulling = false;
   options.Ray.SampleDistance = step;
   const VolumeBlocks blocks(scene.F.Volume, 8);
-  const double right = MaxError(TaskVolumeRenderer(scene.F.Volume, blocks, scene.Tf).Render(camera, options), reference);
+  const double right = MaxError(
+    TaskVolumeRenderer(scene.F.Volume, blocks, scene.Tf).Render(camera, options), reference);
   EXPECT_LE(right, Tolerance) << "the control itself";
 
   double smallest = INFINITY;
@@ -221,7 +230,8 @@ TEST(TaskVolumeOracle, WrongPicturesFailTheTolerance)
   // 0.011 where culling leaves out under 1% opacity: these wrong pictures
   // must fail those bounds too, so they are the controls of those tests.
   const double consistencyBound = 0.011;
-  auto wrong = [&](const char* what, double error) {
+  auto wrong = [&](const char* what, double error)
+  {
     EXPECT_GT(error, 10 * Tolerance) << what << " passes the tolerance";
     EXPECT_GT(error, consistencyBound) << what << " passes the consistency tests' bound";
     smallest = std::min(smallest, error);
@@ -237,13 +247,16 @@ TEST(TaskVolumeOracle, WrongPicturesFailTheTolerance)
           mirrored.Values[std::size_t(i + d[0] * (j + d[1] * k))] =
             scene.F.Values[std::size_t(d[0] - 1 - i + d[0] * (j + d[1] * k))];
     const VolumeBlocks mb(mirrored.Volume, 8);
-    wrong("mirrored volume", MaxError(TaskVolumeRenderer(mirrored.Volume, mb, scene.Tf).Render(camera, options), reference));
+    wrong("mirrored volume",
+      MaxError(
+        TaskVolumeRenderer(mirrored.Volume, mb, scene.Tf).Render(camera, options), reference));
   }
   {
     // The transfer function's colours 10% darker.
     const TransferFunction darker(RampTable(0.35f, 0.9f), 0.0, 1.2, 1.0);
     wrong("transfer function 10% darker",
-      MaxError(TaskVolumeRenderer(scene.F.Volume, blocks, darker).Render(camera, options), reference));
+      MaxError(
+        TaskVolumeRenderer(scene.F.Volume, blocks, darker).Render(camera, options), reference));
   }
   {
     // One block (the one holding the field's maximum) left out.
@@ -251,15 +264,18 @@ TEST(TaskVolumeOracle, WrongPicturesFailTheTolerance)
     const auto it = std::max_element(missing.Blocks.begin(), missing.Blocks.end(),
       [](const VolumeBlocks::Block& a, const VolumeBlocks::Block& b) { return a.Max < b.Max; });
     missing.Blocks.erase(it);
-    wrong("one block left out", MaxError(TaskVolumeRenderer(scene.F.Volume, missing, scene.Tf).Render(camera, options), reference));
+    wrong("one block left out",
+      MaxError(
+        TaskVolumeRenderer(scene.F.Volume, missing, scene.Tf).Render(camera, options), reference));
   }
   {
     // The picture upside down (row order).
-    VolumeImage flipped = TaskVolumeRenderer(scene.F.Volume, blocks, scene.Tf).Render(camera, options);
+    VolumeImage flipped =
+      TaskVolumeRenderer(scene.F.Volume, blocks, scene.Tf).Render(camera, options);
     const VolumeImage src = flipped;
     for (int y = 0; y < flipped.Height; ++y)
-      std::copy_n(&src.Rgba[std::size_t(4 * (flipped.Height - 1 - y) * flipped.Width)], 4 * flipped.Width,
-        &flipped.Rgba[std::size_t(4 * y * flipped.Width)]);
+      std::copy_n(&src.Rgba[std::size_t(4 * (flipped.Height - 1 - y) * flipped.Width)],
+        4 * flipped.Width, &flipped.Rgba[std::size_t(4 * y * flipped.Width)]);
     wrong("rows in the wrong order", MaxError(flipped, reference));
   }
   {
@@ -273,8 +289,12 @@ TEST(TaskVolumeOracle, WrongPicturesFailTheTolerance)
     for (int a = 0; a < 3; ++a)
       forward[a] = camera.FocalPoint[a] - camera.Position[a], n += forward[a] * forward[a];
     for (int a = 0; a < 3; ++a)
-      moved.Position[a] -= 0.5 * step * forward[a] / std::sqrt(n), moved.FocalPoint[a] -= 0.5 * step * forward[a] / std::sqrt(n);
-    wrong("samples half a step off", MaxError(TaskVolumeRenderer(scene.F.Volume, blocks, scene.Tf).Render(moved, options), reference));
+      moved.Position[a] -= 0.5 * step * forward[a] / std::sqrt(n),
+        moved.FocalPoint[a] -= 0.5 * step * forward[a] / std::sqrt(n);
+    wrong("samples half a step off",
+      MaxError(
+        TaskVolumeRenderer(scene.F.Volume, blocks, scene.Tf).Render(moved, options), reference));
   }
-  std::printf("right picture: %.3g; smallest wrong one: %.4f; tolerance %.3g\n", right, smallest, Tolerance);
+  std::printf(
+    "right picture: %.3g; smallest wrong one: %.4f; tolerance %.3g\n", right, smallest, Tolerance);
 }

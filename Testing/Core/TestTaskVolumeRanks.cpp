@@ -43,7 +43,8 @@ FieldPiece MyPiece(const Field& f, bool withEmpty)
   const int ranks = withEmpty ? Size() - 1 : Size(), rank = Rank();
   if (rank >= ranks)
     return FieldPiece(f, { 0, 0, 0 }, { -1, -1, -1 });
-  std::array<std::int64_t, 3> low{ 0, 0, 0 }, high{ f.Volume.Dims[0] - 1, f.Volume.Dims[1] - 1, f.Volume.Dims[2] - 1 };
+  std::array<std::int64_t, 3> low{ 0, 0, 0 },
+    high{ f.Volume.Dims[0] - 1, f.Volume.Dims[1] - 1, f.Volume.Dims[2] - 1 };
   int first = 0, count = ranks, axis = 0;
   while (count > 1)
   {
@@ -76,14 +77,14 @@ TEST(TaskVolumeRanks, PiecesOverRanksMatchTheReference)
       continue;
     const FieldPiece piece = MyPiece(f, withEmpty);
     for (bool parallel : { false, true })
-      for (const auto& from : { std::array<double, 3>{ 40, -25, 18 }, std::array<double, 3>{ -30, 35, -20 },
-             std::array<double, 3>{ 0.5, 0.3, 0.2 } })
+      for (const auto& from : { std::array<double, 3>{ 40, -25, 18 },
+             std::array<double, 3>{ -30, 35, -20 }, std::array<double, 3>{ 0.5, 0.3, 0.2 } })
       {
         if (parallel && from[0] < 1 && from[0] > 0)
           continue; // "inside" is a perspective case
         const raysuite::PixelCamera camera = Looking(f, from, parallel);
-        for (const auto& [blockSize, tileSize] : { std::pair<std::int64_t, int>{ 5, 7 }, { 16, 1 }, { 100, 64 },
-               { 7, 13 }, { 2, 32 } })
+        for (const auto& [blockSize, tileSize] :
+          { std::pair<std::int64_t, int>{ 5, 7 }, { 16, 1 }, { 100, 64 }, { 7, 13 }, { 2, 32 } })
         {
           const VolumeBlocks blocks(piece.Volume, blockSize);
           const TaskVolumeRenderer renderer(piece.Volume, blocks, tf, &ranks);
@@ -102,8 +103,9 @@ TEST(TaskVolumeRanks, PiecesOverRanksMatchTheReference)
           }
           const VolumeImage reference = TaskVolumeRenderer::Reference(f.Volume, tf, camera, ray);
           EXPECT_LE(MaxDifference(image, reference), 1.0 / 255)
-            << "block " << blockSize << " tile " << tileSize << (parallel ? " parallel" : " perspective")
-            << " from " << from[0] << (withEmpty ? " with an empty rank" : "");
+            << "block " << blockSize << " tile " << tileSize
+            << (parallel ? " parallel" : " perspective") << " from " << from[0]
+            << (withEmpty ? " with an empty rank" : "");
           std::size_t sameDepth = 0;
           for (std::size_t p = 0; p < image.Depth.size(); ++p)
             sameDepth += image.Depth[p] == reference.Depth[p];
@@ -145,25 +147,29 @@ TEST(TaskVolumeRanks, PiecesOverRanksMatchThePlainReference)
         options.Ray.Shading = shade;
         options.Ray.EarlyTermination = termination;
         const VolumeBlocks blocks(piece.Volume, 5);
-        const VolumeImage image = TaskVolumeRenderer(piece.Volume, blocks, tf, &ranks).Render(camera, options);
+        const VolumeImage image =
+          TaskVolumeRenderer(piece.Volume, blocks, tf, &ranks).Render(camera, options);
         const VolumeBlocks wrongBlocks(mirrored.Volume, 5);
-        const VolumeImage wrong = TaskVolumeRenderer(mirrored.Volume, wrongBlocks, tf, &ranks).Render(camera, options);
+        const VolumeImage wrong =
+          TaskVolumeRenderer(mirrored.Volume, wrongBlocks, tf, &ranks).Render(camera, options);
         if (Rank() != 0)
           continue;
         plain::PlainShading shading;
         shading.On = shade;
-        const plain::PlainImage reference = plain::PlainRayCast(grid, plainTf, plain::ToPlain(camera), 0.6, shading);
+        const plain::PlainImage reference =
+          plain::PlainRayCast(grid, plainTf, plain::ToPlain(camera), 0.6, shading);
         const double error = plain::MaxError(image, reference);
         if (termination == 1.0f)
           largest = std::max(largest, error);
         EXPECT_LE(error, plain::Tolerance + (1.0 - termination))
-          << (parallel ? "parallel" : "perspective") << (shade ? " shaded" : "") << " termination " << termination;
+          << (parallel ? "parallel" : "perspective") << (shade ? " shaded" : "") << " termination "
+          << termination;
         EXPECT_GT(plain::MaxError(wrong, reference), 100 * plain::Tolerance + (1.0 - termination))
           << "rank 1's piece mirrored passes";
       }
   if (Rank() == 0)
-    std::printf("%d ranks against the plain reference: largest error %.3g (tolerance %.3g)\n", Size(), largest,
-      plain::Tolerance);
+    std::printf("%d ranks against the plain reference: largest error %.3g (tolerance %.3g)\n",
+      Size(), largest, plain::Tolerance);
 }
 
 TEST(TaskVolumeRanks, AnOpaqueFrontRankCancelsTheRanksBehind)
@@ -200,11 +206,13 @@ TEST(TaskVolumeRanks, AnOpaqueFrontRankCancelsTheRanksBehind)
   // behind may run first, and "more than half" failed 1 run in 4 under load.
   // Some must be: without cancelling none is.
   EXPECT_GT(counters.RenderTasksCancelled, 0u)
-    << "tasks behind the opaque front are never run (" << counters.RenderTasksCancelled << " cancelled, "
-    << counters.RenderTasks << " run)";
+    << "tasks behind the opaque front are never run (" << counters.RenderTasksCancelled
+    << " cancelled, " << counters.RenderTasks << " run)";
   if (Rank() == 0)
   {
-    EXPECT_LE(MaxDifference(image, TaskVolumeRenderer::Reference(f.Volume, tf, camera, options.Ray)), 1.0 / 255);
+    EXPECT_LE(
+      MaxDifference(image, TaskVolumeRenderer::Reference(f.Volume, tf, camera, options.Ray)),
+      1.0 / 255);
   }
 }
 
@@ -228,7 +236,8 @@ TEST(TaskVolumeRanks, IdleCoreHelpersChangeNoPixel)
   const VolumeBlocks blocks(piece.Volume, 6);
   const TaskVolumeRenderer renderer(piece.Volume, blocks, tf, &ranks);
   TaskVolumeRenderer::FrameMemory memory;
-  for (const auto& from : { std::array<double, 3>{ 45, -30, 20 }, std::array<double, 3>{ -35, 30, -25 } })
+  for (const auto& from :
+    { std::array<double, 3>{ 45, -30, 20 }, std::array<double, 3>{ -35, 30, -25 } })
   {
     const raysuite::PixelCamera camera = Looking(f, from, false, 160, 120);
     for (bool culling : { false, true })
@@ -243,7 +252,8 @@ TEST(TaskVolumeRanks, IdleCoreHelpersChangeNoPixel)
       options.IdleCoreHelper = false;
       renderer.Render(camera, options, without, &alone, &memory);
       EXPECT_EQ(alone.HelperTasks, 0u);
-      EXPECT_EQ(helped.RenderTasks + helped.RenderTasksCancelled, alone.RenderTasks + alone.RenderTasksCancelled)
+      EXPECT_EQ(helped.RenderTasks + helped.RenderTasksCancelled,
+        alone.RenderTasks + alone.RenderTasksCancelled)
         << "every task once, whoever runs it";
       if (Rank() != 0)
         continue;
@@ -253,8 +263,10 @@ TEST(TaskVolumeRanks, IdleCoreHelpersChangeNoPixel)
         EXPECT_EQ(with.Depth, without.Depth) << "from " << from[0];
         EXPECT_EQ(helped.Samples, alone.Samples);
       }
-      const VolumeImage reference = TaskVolumeRenderer::Reference(f.Volume, tf, camera, options.Ray);
-      EXPECT_LE(MaxDifference(with, reference), 1.0 / 255) << "from " << from[0] << (culling ? " culling" : "");
+      const VolumeImage reference =
+        TaskVolumeRenderer::Reference(f.Volume, tf, camera, options.Ray);
+      EXPECT_LE(MaxDifference(with, reference), 1.0 / 255)
+        << "from " << from[0] << (culling ? " culling" : "");
     }
   }
 }

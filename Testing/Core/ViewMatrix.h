@@ -12,8 +12,8 @@ namespace raysuite::fluid::testing
 
 // Row-major world -> NDC of a camera at eye looking at target (OpenGL
 // conventions, as VTK's composite projection), perspective or parallel.
-inline std::array<double, 16> View(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, bool perspective,
-  double aspect, double n = 0.05)
+inline std::array<double, 16> View(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
+  bool perspective, double aspect, double n = 0.05)
 {
   const Eigen::Vector3d f = (target - eye).normalized();
   const Eigen::Vector3d s = f.cross(Eigen::Vector3d::UnitY()).normalized(), u = s.cross(f);

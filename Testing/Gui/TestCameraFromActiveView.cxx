@@ -61,8 +61,8 @@ bool Same(vtkSMProxy* writer, vtkSMProxy* view, const char* name)
   return true;
 }
 
-const char* const Camera[] = { "CameraPosition", "CameraFocalPoint", "CameraViewUp", "CameraViewAngle",
-  "CameraParallelProjection", "CameraParallelScale" };
+const char* const Camera[] = { "CameraPosition", "CameraFocalPoint", "CameraViewUp",
+  "CameraViewAngle", "CameraParallelProjection", "CameraParallelScale" };
 
 bool CameraCopied(vtkSMProxy* writer, vtkSMProxy* view)
 {
@@ -85,12 +85,14 @@ int main(int argc, char** argv)
   pqServer* server = core.getObjectBuilder()->createServer(pqServerResource("builtin:"));
   pqActiveObjects::instance().setActiveServer(server);
   QString error;
-  Check(core.getPluginManager()->loadExtension(server, argv[1], &error, false) == pqPluginManager::LOADED,
+  Check(core.getPluginManager()->loadExtension(server, argv[1], &error, false) ==
+      pqPluginManager::LOADED,
     "the plugin loads");
 
   pqView* view = core.getObjectBuilder()->createView("RenderView", server);
   vtkSMProxy* viewProxy = view->getProxy();
-  const double position[3] = { 3, -7, 5 }, focal[3] = { 0.5, 0.25, 0 }, up[3] = { 0, 0, 1 }, size[2] = { 321, 123 };
+  const double position[3] = { 3, -7, 5 }, focal[3] = { 0.5, 0.25, 0 }, up[3] = { 0, 0, 1 },
+               size[2] = { 321, 123 };
   vtkSMPropertyHelper(viewProxy, "CameraPosition").Set(position, 3);
   vtkSMPropertyHelper(viewProxy, "CameraFocalPoint").Set(focal, 3);
   vtkSMPropertyHelper(viewProxy, "CameraViewUp").Set(up, 3);
@@ -105,7 +107,8 @@ int main(int argc, char** argv)
   Check(writer != nullptr, "the writer proxy exists");
   if (!writer)
     return 1;
-  Check(!CameraCopied(writer, viewProxy), "negative control: the writer's default camera is not the view's");
+  Check(!CameraCopied(writer, viewProxy),
+    "negative control: the writer's default camera is not the view's");
   pqProxyWidget widget(writer);
   auto* button = widget.findChild<QPushButton*>("CameraFromActiveView");
   Check(button != nullptr, "the writer's properties show Camera from Active View");
@@ -116,7 +119,8 @@ int main(int argc, char** argv)
   Check(vtkSMPropertyHelper(writer, "CameraMode").GetAsInt() == 1, "Camera Mode is Given Camera");
   const int resolution[2] = { vtkSMPropertyHelper(writer, "Resolution").GetAsInt(0),
     vtkSMPropertyHelper(writer, "Resolution").GetAsInt(1) };
-  Check(resolution[0] == int(size[0]) && resolution[1] == int(size[1]), "Resolution is the view's size");
+  Check(resolution[0] == int(size[0]) && resolution[1] == int(size[1]),
+    "Resolution is the view's size");
   auto* status = widget.findChild<QLabel*>("CameraFromActiveViewStatus");
   std::printf("the button said: %s\n", status ? status->text().toUtf8().constData() : "(no label)");
   if (argc > 2)

@@ -23,8 +23,8 @@
 #include <sys/resource.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cerrno>
+#include <chrono>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -176,7 +176,7 @@ std::vector<vtkm::Float64> ReadRaw(const Options& options, std::size_t count)
   if (size < 0 || static_cast<std::size_t>(size) != expected)
   {
     throw std::runtime_error("'" + options.Input + "' has " + std::to_string(size) +
-                             " bytes, but --dims and --type need " + std::to_string(expected));
+      " bytes, but --dims and --type need " + std::to_string(expected));
   }
   in.seekg(0);
   std::vector<char> bytes(expected);
@@ -201,7 +201,8 @@ std::vector<vtkm::Float64> ReadRaw(const Options& options, std::size_t count)
   {
     if (!(values[i] == values[i]))
     {
-      throw std::runtime_error("value " + std::to_string(i) + " is NaN; the contour tree needs a total order");
+      throw std::runtime_error(
+        "value " + std::to_string(i) + " is NaN; the contour tree needs a total order");
     }
   }
   return values;
@@ -235,11 +236,9 @@ struct Result
 };
 
 // Converts VTK-m's supernode / sort indices to grid vertex ids.
-Result Collect(const ct::ContourTree& tree,
-               const ct::IdArrayType& sortOrder,
-               const ct::IdArrayType& branchMinimum,
-               const ct::IdArrayType& branchMaximum,
-               const ct::IdArrayType& branchSaddle)
+Result Collect(const ct::ContourTree& tree, const ct::IdArrayType& sortOrder,
+  const ct::IdArrayType& branchMinimum, const ct::IdArrayType& branchMaximum,
+  const ct::IdArrayType& branchSaddle)
 {
   Result result;
   const auto supernodes = tree.Supernodes.ReadPortal();
@@ -276,7 +275,7 @@ Result Collect(const ct::ContourTree& tree,
   std::sort(result.Superarcs.begin(), result.Superarcs.end());
   const auto duplicate = std::adjacent_find(result.Superarcs.begin(), result.Superarcs.end());
   if (roots != 1 || duplicate != result.Superarcs.end() ||
-      result.Superarcs.size() + 1 != result.Supernodes.size())
+    result.Superarcs.size() + 1 != result.Supernodes.size())
   {
     std::cerr << "raysuite_vtkm_contour_tree: warning: VTK-m's superarcs do not form a tree ("
               << roots << " roots, " << result.Superarcs.size() << " superarcs for "
@@ -329,23 +328,19 @@ Result Collect(const ct::ContourTree& tree,
 // Lawrence Berkeley National Laboratory; Copyright (c) Kitware, Inc. (BSD
 // license, see VTK-m's LICENSE.txt).
 void HeightBranchDecompositionRootAtExtremum(const ct::ContourTree& contourTree,
-                                             const vtkm::cont::ArrayHandle<vtkm::Float64> fieldValues,
-                                             const ct::IdArrayType& ctSortOrder,
-                                             const vtkm::Id nIterations,
-                                             ct::IdArrayType& whichBranch,
-                                             ct::IdArrayType& branchMinimum,
-                                             ct::IdArrayType& branchMaximum,
-                                             ct::IdArrayType& branchSaddle,
-                                             ct::IdArrayType& branchParent)
+  const vtkm::cont::ArrayHandle<vtkm::Float64> fieldValues, const ct::IdArrayType& ctSortOrder,
+  const vtkm::Id nIterations, ct::IdArrayType& whichBranch, ct::IdArrayType& branchMinimum,
+  ct::IdArrayType& branchMaximum, ct::IdArrayType& branchSaddle, ct::IdArrayType& branchParent)
 {
-  using vtkm::Id;
   using ct::IdArrayType;
   using ct::MaskedIndex;
+  using vtkm::Id;
   using PCT = ct::ProcessContourTree;
   namespace inc = ct::process_contourtree_inc;
 
   const Id nSupernodes = contourTree.Supernodes.GetNumberOfValues();
-  auto noSuchElementArray = vtkm::cont::ArrayHandleConstant<Id>((Id)ct::NO_SUCH_ELEMENT, nSupernodes);
+  auto noSuchElementArray =
+    vtkm::cont::ArrayHandleConstant<Id>((Id)ct::NO_SUCH_ELEMENT, nSupernodes);
 
   IdArrayType bestUpward, bestDownward;
   vtkm::cont::ArrayCopy(noSuchElementArray, bestUpward);
@@ -407,22 +402,23 @@ void HeightBranchDecompositionRootAtExtremum(const ct::ContourTree& contourTree,
   }
 
   vtkm::cont::ArrayHandle<Id> minHowManyUsed, maxHowManyUsed;
-  vtkm::cont::ArrayCopy(vtkm::cont::ArrayHandleConstant<Id>(0, maxHyperarcs.GetNumberOfValues()),
-                        minHowManyUsed);
-  vtkm::cont::ArrayCopy(vtkm::cont::ArrayHandleConstant<Id>(0, maxHyperarcs.GetNumberOfValues()),
-                        maxHowManyUsed);
+  vtkm::cont::ArrayCopy(
+    vtkm::cont::ArrayHandleConstant<Id>(0, maxHyperarcs.GetNumberOfValues()), minHowManyUsed);
+  vtkm::cont::ArrayCopy(
+    vtkm::cont::ArrayHandleConstant<Id>(0, maxHyperarcs.GetNumberOfValues()), maxHowManyUsed);
 
   // The min and the max hypersweep: cut the hyperarcs at the path from the
   // global extremum to the root, sweep, then prefix-combine along the path.
-  auto hypersweep = [&](auto op, const std::vector<Id>& path, vtkm::cont::ArrayHandle<Id>& hyperarcs,
-                        const vtkm::cont::ArrayHandle<Id>& hyperparents,
-                        vtkm::cont::ArrayHandle<Id>& howManyUsed, IdArrayType& values) {
+  auto hypersweep = [&](auto op, const std::vector<Id>& path,
+                      vtkm::cont::ArrayHandle<Id>& hyperarcs,
+                      const vtkm::cont::ArrayHandle<Id>& hyperparents,
+                      vtkm::cont::ArrayHandle<Id>& howManyUsed, IdArrayType& values)
+  {
     PCT::editHyperarcs(contourTree.Hyperparents.ReadPortal(), path, hyperarcs.WritePortal(),
-                       howManyUsed.WritePortal());
+      howManyUsed.WritePortal());
     PCT::hyperarcScan<decltype(op)>(contourTree.Supernodes, contourTree.Hypernodes, hyperarcs,
-                                    contourTree.Hyperparents, hyperparents,
-                                    contourTree.WhenTransferred, howManyUsed, nIterations, op,
-                                    values);
+      contourTree.Hyperparents, hyperparents, contourTree.WhenTransferred, howManyUsed, nIterations,
+      op, values);
     if (path.size() >= 2) // the guard: VTK-m calls fixPath unconditionally
     {
       PCT::fixPath(op, path, values.WritePortal());
@@ -440,7 +436,8 @@ void HeightBranchDecompositionRootAtExtremum(const ct::ContourTree& contourTree,
 
   vtkm::cont::ArrayHandle<ct::EdgeDataHeight> arcs;
   arcs.Allocate(contourTree.Superarcs.GetNumberOfValues() * 2 - 2);
-  inc::InitialiseArcs initArcs(0, contourTree.Arcs.GetNumberOfValues() - 1, minPath[minPath.size() - 1]);
+  inc::InitialiseArcs initArcs(
+    0, contourTree.Arcs.GetNumberOfValues() - 1, minPath[minPath.size() - 1]);
   invoke(initArcs, minParents, maxParents, minValues, maxValues, contourTree.Superarcs, arcs);
 
   inc::ComputeSubtreeHeight computeSubtreeHeight;
@@ -451,14 +448,8 @@ void HeightBranchDecompositionRootAtExtremum(const ct::ContourTree& contourTree,
   inc::SetBestUpDown setBestUpDown;
   invoke(setBestUpDown, bestUpward, bestDownward, arcs);
 
-  PCT::ComputeBranchData(contourTree,
-                         whichBranch,
-                         branchMinimum,
-                         branchMaximum,
-                         branchSaddle,
-                         branchParent,
-                         bestUpward,
-                         bestDownward);
+  PCT::ComputeBranchData(contourTree, whichBranch, branchMinimum, branchMaximum, branchSaddle,
+    branchParent, bestUpward, bestDownward);
 }
 
 // True when VTK-m's ComputeHeightBranchDecomposition would crash: the root
@@ -484,11 +475,11 @@ int main(int argc, char** argv)
   try
   {
     const vtkm::Id3 meshSize{ options.Dims[0], options.Dims[1], options.Dims[2] };
-    const std::size_t count =
-      static_cast<std::size_t>(meshSize[0] * meshSize[1] * meshSize[2]);
+    const std::size_t count = static_cast<std::size_t>(meshSize[0] * meshSize[1] * meshSize[2]);
     if (count < 2)
     {
-      throw std::runtime_error("the grid has a single vertex; VTK-m's contour tree needs at least 2");
+      throw std::runtime_error(
+        "the grid has a single vertex; VTK-m's contour tree needs at least 2");
     }
     std::vector<vtkm::Float64> values = ReadRaw(options, count);
 
@@ -511,7 +502,7 @@ int main(int argc, char** argv)
       sortOrder = ct::IdArrayType();
       // (One new handle each: ArrayHandles assigned from one another share storage.)
       for (ct::IdArrayType* array :
-           { &whichBranch, &branchMinimum, &branchMaximum, &branchSaddle, &branchParent })
+        { &whichBranch, &branchMinimum, &branchMaximum, &branchSaddle, &branchParent })
       {
         *array = ct::IdArrayType();
       }
@@ -522,30 +513,23 @@ int main(int argc, char** argv)
       // (simulation of simplicity: value, then vertex id) and computes the
       // contour tree augmented with every vertex (computeRegularStructure = 1).
       worklet.Run(field, tree, sortOrder, nIterations, meshSize, /*useMarchingCubes=*/false,
-                  /*computeRegularStructure=*/1u);
+        /*computeRegularStructure=*/1u);
       const auto t1 = Clock::now();
       if (options.Verbose)
       {
-        std::cerr << "run " << run + 1 << ": VTK-m contour tree stages\n" << worklet.TimingsLogString;
+        std::cerr << "run " << run + 1 << ": VTK-m contour tree stages\n"
+                  << worklet.TimingsLogString;
       }
       rootAtExtremum = RootIsGlobalExtremum(tree);
       if (rootAtExtremum)
       {
         HeightBranchDecompositionRootAtExtremum(tree, field, sortOrder, nIterations, whichBranch,
-                                                branchMinimum, branchMaximum, branchSaddle,
-                                                branchParent);
+          branchMinimum, branchMaximum, branchSaddle, branchParent);
       }
       else
       {
-        ct::ProcessContourTree::ComputeHeightBranchDecomposition(tree,
-                                                                 field,
-                                                                 sortOrder,
-                                                                 nIterations,
-                                                                 whichBranch,
-                                                                 branchMinimum,
-                                                                 branchMaximum,
-                                                                 branchSaddle,
-                                                                 branchParent);
+        ct::ProcessContourTree::ComputeHeightBranchDecomposition(tree, field, sortOrder,
+          nIterations, whichBranch, branchMinimum, branchMaximum, branchSaddle, branchParent);
       }
       const auto t2 = Clock::now();
       ctSeconds.push_back(std::chrono::duration<double>(t1 - t0).count());

@@ -116,9 +116,12 @@ PlainImage Render(const Scene& s)
   std::vector<std::thread> threads;
   const int n = std::max(1, s.Threads);
   for (int t = 0; t < n; ++t)
-    threads.emplace_back([&, t] {
-      PlainRayCastRows(s.Grid, s.Tf, s.Camera, s.Step, {}, image.H * t / n, image.H * (t + 1) / n, image);
-    });
+    threads.emplace_back(
+      [&, t]
+      {
+        PlainRayCastRows(
+          s.Grid, s.Tf, s.Camera, s.Step, {}, image.H * t / n, image.H * (t + 1) / n, image);
+      });
   for (auto& t : threads)
     t.join();
   return image;
@@ -139,12 +142,14 @@ int main(int argc, char** argv)
     s.Grid.Values = ReadVolume(argv[2], std::size_t(s.Grid.N[0] * s.Grid.N[1] * s.Grid.N[2]));
     const auto start = std::chrono::steady_clock::now();
     const PlainImage image = Render(s);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::vector<float> out(image.Rgba.begin(), image.Rgba.end());
     std::ofstream(argv[3], std::ios::binary)
-      .write(reinterpret_cast<const char*>(out.data()), std::streamsize(out.size() * sizeof(float)));
-    std::printf("plain reference %dx%d at step %g: %.1f s on %d threads\n", image.W, image.H, s.Step, seconds,
-      s.Threads);
+      .write(
+        reinterpret_cast<const char*>(out.data()), std::streamsize(out.size() * sizeof(float)));
+    std::printf("plain reference %dx%d at step %g: %.1f s on %d threads\n", image.W, image.H,
+      s.Step, seconds, s.Threads);
   }
   catch (const std::exception& e)
   {

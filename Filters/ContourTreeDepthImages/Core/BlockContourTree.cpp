@@ -17,7 +17,8 @@ namespace
 {
 /// The vertices of the other blocks that this block does not hold, once
 /// each, in vertex order; they are numbered after the block's own.
-std::vector<BoundaryVertex> ForeignVertices(const GridBlock& block, const std::vector<BoundaryVertex>& others)
+std::vector<BoundaryVertex> ForeignVertices(
+  const GridBlock& block, const std::vector<BoundaryVertex>& others)
 {
   std::vector<BoundaryVertex> foreign;
   for (const auto& b : others)
@@ -48,7 +49,8 @@ public:
     if (!Block.Empty())
       if (const std::int64_t l = Block.LocalIndex(id); l >= 0)
         return std::uint32_t(l);
-    const auto it = std::lower_bound(ById.begin(), ById.end(), std::make_pair(id, std::uint32_t(0)));
+    const auto it =
+      std::lower_bound(ById.begin(), ById.end(), std::make_pair(id, std::uint32_t(0)));
     if (it == ById.end() || it->first != id)
       throw std::logic_error("a boundary tree names a vertex no block sent");
     return it->second;
@@ -61,8 +63,8 @@ private:
 };
 
 /// The block's own order merged with the foreign vertices' (both sorted).
-VertexOrder GluedOrder(const GridBlock& block, const VertexOrder& order, const BoundaryTrees::KeyOf& key,
-  const std::vector<BoundaryVertex>& foreign)
+VertexOrder GluedOrder(const GridBlock& block, const VertexOrder& order,
+  const BoundaryTrees::KeyOf& key, const std::vector<BoundaryVertex>& foreign)
 {
   const std::size_t local = order.Sorted.size(), n = local + foreign.size();
   VertexOrder glued;
@@ -104,7 +106,8 @@ public:
   std::uint32_t DenseOf(std::uint32_t i) const { return Dense[i]; }
   std::uint32_t Of(std::uint32_t dense) const
   {
-    const auto it = std::lower_bound(ByDense.begin(), ByDense.end(), std::make_pair(dense, std::uint32_t(0)));
+    const auto it =
+      std::lower_bound(ByDense.begin(), ByDense.end(), std::make_pair(dense, std::uint32_t(0)));
     if (it == ByDense.end() || it->first != dense)
       throw std::logic_error("a boundary tree names a vertex this block does not keep");
     return it->second;
@@ -117,8 +120,8 @@ private:
 
 /// The global join (or split) tree restricted to the kept vertices: the
 /// tree of the graph of every block's reduced tree, this one's included.
-MergeTree KeptTree(bool join, const std::vector<BoundaryVertex>& mine, const std::vector<BoundaryVertex>& others,
-  const GluedIndex& index, const KeptVertices& kept)
+MergeTree KeptTree(bool join, const std::vector<BoundaryVertex>& mine,
+  const std::vector<BoundaryVertex>& others, const GluedIndex& index, const KeptVertices& kept)
 {
   const std::size_t m = kept.Size();
   std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
@@ -145,7 +148,8 @@ MergeTree KeptTree(bool join, const std::vector<BoundaryVertex>& mine, const std
   for (std::uint32_t i = 0; i < m; ++i)
     order.Sorted[i] = i;
   order.Rank = order.Sorted;
-  return MergeTree::Compute(join ? MergeTree::Kind::Join : MergeTree::Kind::Split, nullptr, order, adjacency);
+  return MergeTree::Compute(
+    join ? MergeTree::Kind::Join : MergeTree::Kind::Split, nullptr, order, adjacency);
 }
 
 /// The block's augmented tree (local) turned into the global one restricted
@@ -159,7 +163,8 @@ MergeTree Augment(MergeTree&& local, const MergeTree& keptTree, const KeptVertic
 {
   const std::size_t n = isKept.size(), m = kept.Size();
   const std::uint32_t* rank = glued.Rank.data();
-  auto beyond = [&](std::uint32_t a, std::uint32_t b) { return join ? rank[a] > rank[b] : rank[a] < rank[b]; };
+  auto beyond = [&](std::uint32_t a, std::uint32_t b)
+  { return join ? rank[a] > rank[b] : rank[a] < rank[b]; };
   MergeTree tree = std::move(local);
   tree.Next.resize(glued.Sorted.size(), NoVertex);
   // One walk down every chain, next to the kept path below its top, links
@@ -200,7 +205,8 @@ MergeTree Augment(MergeTree&& local, const MergeTree& keptTree, const KeptVertic
     onEdge.assign(1, head[c]);
     while (onEdge.back() != tail[c])
       onEdge.push_back(tree.Next[onEdge.back()]);
-    std::sort(onEdge.begin(), onEdge.end(), [&](std::uint32_t a, std::uint32_t b) { return beyond(a, b); });
+    std::sort(
+      onEdge.begin(), onEdge.end(), [&](std::uint32_t a, std::uint32_t b) { return beyond(a, b); });
     head[c] = onEdge.front();
     for (std::size_t k = 0; k + 1 < onEdge.size(); ++k)
       tree.Next[onEdge[k]] = onEdge[k + 1];
@@ -208,7 +214,8 @@ MergeTree Augment(MergeTree&& local, const MergeTree& keptTree, const KeptVertic
   }
   for (std::uint32_t i = 0; i < m; ++i)
   {
-    const std::uint32_t below = keptTree.Next[i] == NoVertex ? NoVertex : kept.DenseOf(keptTree.Next[i]);
+    const std::uint32_t below =
+      keptTree.Next[i] == NoVertex ? NoVertex : kept.DenseOf(keptTree.Next[i]);
     if (head[i] == NoVertex)
       tree.Next[kept.DenseOf(i)] = below;
     else
@@ -236,7 +243,7 @@ ContourTree BlockContourTree::Compute(const GridBlock& block, VertexOrder&& orde
   if (n == 0)
     throw std::invalid_argument("no block holds any vertex");
   const VertexOrder glued = GluedOrder(block, order, key, foreign);
-  order = VertexOrder(); // the glued order replaces it
+  order = VertexOrder();      // the glued order replaces it
   mine.Kept.resize(local, 0); // an empty block keeps nothing
   mine.Join.Next.resize(local, NoVertex);
   mine.Split.Next.resize(local, NoVertex);
@@ -244,16 +251,19 @@ ContourTree BlockContourTree::Compute(const GridBlock& block, VertexOrder&& orde
   {
     const KeptVertices kept(glued, mine.Kept);
     tbb::parallel_invoke(
-      [&] {
-        join = Augment(std::move(mine.Join), KeptTree(true, mine.Vertices, others, index, kept), kept, mine.Kept,
-          glued, true);
+      [&]
+      {
+        join = Augment(std::move(mine.Join), KeptTree(true, mine.Vertices, others, index, kept),
+          kept, mine.Kept, glued, true);
       },
-      [&] {
-        split = Augment(std::move(mine.Split), KeptTree(false, mine.Vertices, others, index, kept), kept,
-          mine.Kept, glued, false);
+      [&]
+      {
+        split = Augment(std::move(mine.Split), KeptTree(false, mine.Vertices, others, index, kept),
+          kept, mine.Kept, glued, false);
       });
   }
-  ContourTree tree = ContourTree::Reduce(ContourTree::Merge(std::move(join), std::move(split)), glued);
+  ContourTree tree =
+    ContourTree::Reduce(ContourTree::Merge(std::move(join), std::move(split)), glued);
 
   // Back to global terms: supernode ids and values, the block's vertices only.
   supernodeValues.resize(tree.Supernodes.size());

@@ -28,9 +28,10 @@ struct BlockContourTree
   /// SupernodeValues gets the supernodes' values.
   /// `mine` is this block's phase one (its trees are reused); `order` is
   /// the block's vertex order (released once merged with the others').
-  static ContourTree Compute(const GridBlock& block, VertexOrder&& order, const BoundaryTrees::KeyOf& key,
-    const BoundaryTrees::ValueOf& value, BoundaryTrees&& mine, const std::vector<BoundaryVertex>& others,
-    const std::vector<std::uint8_t>& counted, std::vector<double>& supernodeValues);
+  static ContourTree Compute(const GridBlock& block, VertexOrder&& order,
+    const BoundaryTrees::KeyOf& key, const BoundaryTrees::ValueOf& value, BoundaryTrees&& mine,
+    const std::vector<BoundaryVertex>& others, const std::vector<std::uint8_t>& counted,
+    std::vector<double>& supernodeValues);
 };
 
 } // namespace raysuite::ctdi

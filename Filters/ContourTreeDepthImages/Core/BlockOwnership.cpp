@@ -80,8 +80,9 @@ std::vector<CellBox> BlockOwnership::Assign(
     for (std::size_t q = 0; q < r && !box.Empty(); ++q)
       if (!Intersect(box, held[q]).Empty())
       {
-        error = "the cells of rank " + std::to_string(r) + " not held by a lower rank are not one box (rank " +
-          std::to_string(q) + "'s piece overlaps it)";
+        error = "the cells of rank " + std::to_string(r) +
+          " not held by a lower rank are not one box (rank " + std::to_string(q) +
+          "'s piece overlaps it)";
         return {};
       }
     owned[r] = box.Empty() ? CellBox() : box;

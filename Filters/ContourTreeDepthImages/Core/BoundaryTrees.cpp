@@ -26,8 +26,9 @@ std::uint32_t NextKept(const MergeTree& t, const std::vector<std::uint8_t>& kept
 }
 } // namespace
 
-BoundaryTrees BoundaryTrees::Compute(const GridBlock& block, const GridTopology& grid, const VertexOrder& order,
-  const KeyOf& key, const ValueOf& value, const std::vector<GridBlock>& otherBlocks)
+BoundaryTrees BoundaryTrees::Compute(const GridBlock& block, const GridTopology& grid,
+  const VertexOrder& order, const KeyOf& key, const ValueOf& value,
+  const std::vector<GridBlock>& otherBlocks)
 {
   BoundaryTrees t;
   tbb::parallel_invoke([&] { t.Join = MergeTree::Compute(MergeTree::Kind::Join, grid, order); },

@@ -23,7 +23,10 @@ struct BoundaryVertex
   std::uint32_t Id = 0, JoinNext = 0, SplitNext = 0;
   double Value = 0;
 
-  bool operator<(const BoundaryVertex& o) const { return Key < o.Key || (Key == o.Key && Id < o.Id); }
+  bool operator<(const BoundaryVertex& o) const
+  {
+    return Key < o.Key || (Key == o.Key && Id < o.Id);
+  }
 };
 
 /// Phase one of the distributed contour tree: a block's join and split
@@ -49,8 +52,9 @@ struct BoundaryTrees
   /// The vertices this block shares with `otherBlocks` are kept, so that
   /// blocks agree on what they keep where they overlap (one shared layer,
   /// or more with ghost levels).
-  static BoundaryTrees Compute(const GridBlock& block, const GridTopology& grid, const VertexOrder& order,
-    const KeyOf& key, const ValueOf& value, const std::vector<GridBlock>& otherBlocks = {});
+  static BoundaryTrees Compute(const GridBlock& block, const GridTopology& grid,
+    const VertexOrder& order, const KeyOf& key, const ValueOf& value,
+    const std::vector<GridBlock>& otherBlocks = {});
 };
 
 } // namespace raysuite::ctdi

@@ -80,8 +80,8 @@ struct Ranges
 
 Ranges SideRanges(const RootedTree& rooted, std::size_t s)
 {
-  Ranges r{ std::vector<std::uint32_t>(s), std::vector<std::uint32_t>(s), std::vector<std::uint32_t>(s, None),
-    std::vector<std::uint32_t>(s, 0) };
+  Ranges r{ std::vector<std::uint32_t>(s), std::vector<std::uint32_t>(s),
+    std::vector<std::uint32_t>(s, None), std::vector<std::uint32_t>(s, 0) };
   auto& subMin = r.SubMin;
   auto& subMax = r.SubMax;
   auto& restMin = r.RestMin;
@@ -168,13 +168,11 @@ void BestNeighbours(const RootedTree& rooted, const Ranges& r, const std::vector
 
 /// Chains of mutual best neighbours are the branches: each supernode's
 /// branch, and the branches (parents as positions, Volume its supernodes).
-std::vector<Branch> Chains(const std::vector<std::uint32_t>& bestUp, const std::vector<std::uint32_t>& bestDown,
-  std::vector<std::uint32_t>& supernodeBranch)
+std::vector<Branch> Chains(const std::vector<std::uint32_t>& bestUp,
+  const std::vector<std::uint32_t>& bestDown, std::vector<std::uint32_t>& supernodeBranch)
 {
   const std::size_t s = bestUp.size();
-  auto chainsUp = [&](std::uint32_t v) {
-    return bestUp[v] != None && bestDown[bestUp[v]] == v;
-  };
+  auto chainsUp = [&](std::uint32_t v) { return bestUp[v] != None && bestDown[bestUp[v]] == v; };
   supernodeBranch.assign(s, None);
   std::vector<Branch> branches;
   for (std::uint32_t v = 0; v < s; ++v)
@@ -211,7 +209,8 @@ std::vector<Branch> Chains(const std::vector<std::uint32_t>& bestUp, const std::
 
 /// Each superarc's branch; the arcs' interior vertices added to its Volume.
 void AssignArcs(const ContourTree& tree, const std::vector<std::uint32_t>& bestUp,
-  const std::vector<std::uint32_t>& bestDown, BranchDecomposition& bd, std::vector<Branch>& branches)
+  const std::vector<std::uint32_t>& bestDown, BranchDecomposition& bd,
+  std::vector<Branch>& branches)
 {
   bd.SuperarcBranch.resize(tree.Superarcs.size());
   for (std::size_t a = 0; a < tree.Superarcs.size(); ++a)
@@ -268,16 +267,18 @@ void Renumber(const std::vector<Branch>& branches, BranchDecomposition& bd)
   const std::size_t nb = branches.size();
   std::vector<std::uint32_t> byId(nb);
   std::iota(byId.begin(), byId.end(), 0u);
-  std::sort(byId.begin(), byId.end(), [&](std::uint32_t a, std::uint32_t b) {
-    const Branch &x = branches[a], &y = branches[b];
-    if ((x.Parent == -1) != (y.Parent == -1))
-      return x.Parent == -1;
-    if (x.Persistence != y.Persistence)
-      return x.Persistence > y.Persistence;
-    if (x.Depth != y.Depth)
-      return x.Depth < y.Depth;
-    return x.Extremum < y.Extremum;
-  });
+  std::sort(byId.begin(), byId.end(),
+    [&](std::uint32_t a, std::uint32_t b)
+    {
+      const Branch &x = branches[a], &y = branches[b];
+      if ((x.Parent == -1) != (y.Parent == -1))
+        return x.Parent == -1;
+      if (x.Persistence != y.Persistence)
+        return x.Persistence > y.Persistence;
+      if (x.Depth != y.Depth)
+        return x.Depth < y.Depth;
+      return x.Extremum < y.Extremum;
+    });
   std::vector<std::uint32_t> newId(nb);
   for (std::uint32_t i = 0; i < nb; ++i)
     newId[byId[i]] = i;

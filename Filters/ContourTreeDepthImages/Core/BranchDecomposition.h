@@ -17,10 +17,10 @@ struct Branch
   std::uint32_t Saddle = 0, Extremum = 0; ///< supernode indices
   std::int64_t Parent = -1;               ///< branch id, -1 for the root
   double SaddleValue = 0, ExtremumValue = 0;
-  double Persistence = 0;                 ///< |ExtremumValue - SaddleValue|
-  std::uint64_t Volume = 0;               ///< vertices of the branch itself
-  std::uint64_t SubtreeVolume = 0;        ///< with all its descendants
-  std::int32_t Depth = 0;                 ///< 0 for the root
+  double Persistence = 0;          ///< |ExtremumValue - SaddleValue|
+  std::uint64_t Volume = 0;        ///< vertices of the branch itself
+  std::uint64_t SubtreeVolume = 0; ///< with all its descendants
+  std::int32_t Depth = 0;          ///< 0 for the root
   bool ExtremumIsMaximum = true;
 };
 
@@ -37,7 +37,8 @@ struct BranchDecomposition
   std::vector<std::uint32_t> SupernodeBranch;
   std::vector<std::uint32_t> SuperarcBranch;
 
-  static BranchDecomposition Compute(const ContourTree& tree, const std::vector<double>& supernodeValues);
+  static BranchDecomposition Compute(
+    const ContourTree& tree, const std::vector<double>& supernodeValues);
 
   /// Branch of a vertex from its ContourTree::VertexArc entry.
   std::uint32_t BranchOf(std::uint32_t vertexArc) const

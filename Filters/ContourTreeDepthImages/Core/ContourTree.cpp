@@ -29,7 +29,8 @@ std::vector<std::uint32_t> ContourTree::Merge(MergeTree&& join, MergeTree&& spli
   // child in the tree it is removed from, so following Next past it (with
   // path halving) reaches the neighbour the child now has.
   std::vector<std::uint8_t> pruned(n, 0);
-  auto live = [&pruned](std::vector<std::uint32_t>& next, std::uint32_t x) {
+  auto live = [&pruned](std::vector<std::uint32_t>& next, std::uint32_t x)
+  {
     std::uint32_t y = next[x];
     while (y != NoVertex && pruned[y])
     {
@@ -106,8 +107,8 @@ ContourTree ContourTree::Reduce(const std::vector<std::uint32_t>& arcs, const Ve
       if (regular(hi))
         below[hi] = lo;
       else if (!regular(lo))
-        tree.Superarcs.push_back({ tree.VertexArc[lo] & ~SupernodeFlag,
-          tree.VertexArc[hi] & ~SupernodeFlag, 0 });
+        tree.Superarcs.push_back(
+          { tree.VertexArc[lo] & ~SupernodeFlag, tree.VertexArc[hi] & ~SupernodeFlag, 0 });
     }
   // Regular vertices bottom up: a vertex continues the superarc of the
   // vertex below it, or starts one at the supernode below it.
@@ -147,10 +148,12 @@ void ContourTree::NumberSuperarcs()
   std::vector<std::uint32_t> byEnds(na), renamed(na);
   for (std::uint32_t a = 0; a < na; ++a)
     byEnds[a] = a;
-  std::sort(byEnds.begin(), byEnds.end(), [this](std::uint32_t a, std::uint32_t b) {
-    return Superarcs[a].Low < Superarcs[b].Low ||
-      (Superarcs[a].Low == Superarcs[b].Low && Superarcs[a].High < Superarcs[b].High);
-  });
+  std::sort(byEnds.begin(), byEnds.end(),
+    [this](std::uint32_t a, std::uint32_t b)
+    {
+      return Superarcs[a].Low < Superarcs[b].Low ||
+        (Superarcs[a].Low == Superarcs[b].Low && Superarcs[a].High < Superarcs[b].High);
+    });
   std::vector<Superarc> sorted(na);
   for (std::uint32_t i = 0; i < na; ++i)
   {
@@ -158,10 +161,12 @@ void ContourTree::NumberSuperarcs()
     renamed[byEnds[i]] = i;
   }
   Superarcs = std::move(sorted);
-  tbb::parallel_for(std::size_t(0), VertexArc.size(), [&](std::size_t v) {
-    if (!(VertexArc[v] & SupernodeFlag))
-      VertexArc[v] = renamed[VertexArc[v]];
-  });
+  tbb::parallel_for(std::size_t(0), VertexArc.size(),
+    [&](std::size_t v)
+    {
+      if (!(VertexArc[v] & SupernodeFlag))
+        VertexArc[v] = renamed[VertexArc[v]];
+    });
 }
 
 } // namespace raysuite::ctdi

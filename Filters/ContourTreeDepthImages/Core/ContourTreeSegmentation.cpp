@@ -47,8 +47,8 @@ void ContourTreeSegmentation::GlueBlock(const GridBlock& block, VertexOrder&& or
   otherBlocks.erase(otherBlocks.begin() + exchange.Rank());
   BoundaryTrees mine;
   if (!block.Empty())
-    mine = BoundaryTrees::Compute(
-      block, GridTopology(block.Dims[0], block.Dims[1], block.Dims[2]), order, key, value, otherBlocks);
+    mine = BoundaryTrees::Compute(block, GridTopology(block.Dims[0], block.Dims[1], block.Dims[2]),
+      order, key, value, otherBlocks);
   Time("boundary trees", since);
   const std::vector<BoundaryVertex> others = exchange.OthersBoundaries(mine.Vertices);
   Counters = { std::uint64_t(block.VertexCount()), mine.Vertices.size(), others.size(),
@@ -60,7 +60,8 @@ void ContourTreeSegmentation::GlueBlock(const GridBlock& block, VertexOrder&& or
   std::vector<std::uint8_t> counted(std::size_t(block.VertexCount()), 1);
   for (int r = 0; r < exchange.Rank(); ++r)
     block.ClearShared(blocks[std::size_t(r)], counted);
-  Tree = BlockContourTree::Compute(block, std::move(order), key, value, std::move(mine), others, counted, SupernodeValues);
+  Tree = BlockContourTree::Compute(
+    block, std::move(order), key, value, std::move(mine), others, counted, SupernodeValues);
   std::vector<std::uint64_t> interior(Tree.Superarcs.size());
   for (std::size_t a = 0; a < interior.size(); ++a)
     interior[a] = Tree.Superarcs[a].Interior;
@@ -72,7 +73,8 @@ void ContourTreeSegmentation::GlueBlock(const GridBlock& block, VertexOrder&& or
   Time("glued contour tree", since);
 }
 
-void ContourTreeSegmentation::Decompose(const SimplificationOptions& options, const Progress& progress)
+void ContourTreeSegmentation::Decompose(
+  const SimplificationOptions& options, const Progress& progress)
 {
   auto since = std::chrono::steady_clock::now();
   if (progress)

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 
-#include "BranchDecomposition.h"
 #include "BlockContourTree.h"
 #include "BlockExchange.h"
+#include "BranchDecomposition.h"
 #include "BranchSimplification.h"
 #include "ContourTree.h"
 #include "GridTopology.h"
@@ -48,8 +48,8 @@ struct ContourTreeSegmentation
   /// Throws std::invalid_argument on every rank when one rank's values are
   /// not finite.
   template <typename T>
-  static ContourTreeSegmentation ComputeBlock(const T* values, const GridBlock& block, BlockExchange& exchange,
-    const SimplificationOptions& options, const Progress& progress = {});
+  static ContourTreeSegmentation ComputeBlock(const T* values, const GridBlock& block,
+    BlockExchange& exchange, const SimplificationOptions& options, const Progress& progress = {});
   BlockCounters Counters;
 
   /// Branch id of a vertex before and after simplification.
@@ -105,8 +105,9 @@ ContourTreeSegmentation ContourTreeSegmentation::Compute(const T* values, const 
 }
 
 template <typename T>
-ContourTreeSegmentation ContourTreeSegmentation::ComputeBlock(const T* values, const GridBlock& block,
-  BlockExchange& exchange, const SimplificationOptions& options, const Progress& progress)
+ContourTreeSegmentation ContourTreeSegmentation::ComputeBlock(const T* values,
+  const GridBlock& block, BlockExchange& exchange, const SimplificationOptions& options,
+  const Progress& progress)
 {
   auto since = std::chrono::steady_clock::now();
   ContourTreeSegmentation s;
@@ -123,9 +124,11 @@ ContourTreeSegmentation ContourTreeSegmentation::ComputeBlock(const T* values, c
     error = e.what();
   }
   if (!exchange.AllSucceeded(error.empty()))
-    throw std::invalid_argument(error.empty() ? "another rank's values are NaN or infinite" : error);
+    throw std::invalid_argument(
+      error.empty() ? "another rank's values are NaN or infinite" : error);
   s.Time("vertex order", since);
-  const BoundaryTrees::KeyOf key = [values](std::uint32_t v) { return std::uint64_t(detail::OrderedBits(values[v])); };
+  const BoundaryTrees::KeyOf key = [values](std::uint32_t v)
+  { return std::uint64_t(detail::OrderedBits(values[v])); };
   const BoundaryTrees::ValueOf value = [values](std::uint32_t v) { return double(values[v]); };
   s.GlueBlock(block, std::move(order), key, value, exchange, progress, since);
   s.Decompose(options, progress);

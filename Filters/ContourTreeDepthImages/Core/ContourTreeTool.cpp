@@ -35,8 +35,8 @@ std::vector<T> ReadRaw(const std::string& path, std::size_t count)
 }
 
 template <typename T>
-int Run(const std::string& input, const std::string& output, const GridTopology& grid,
-  int repeat, const SimplificationOptions& options)
+int Run(const std::string& input, const std::string& output, const GridTopology& grid, int repeat,
+  const SimplificationOptions& options)
 {
   const std::vector<T> values = ReadRaw<T>(input, std::size_t(grid.VertexCount()));
   std::vector<double> total;
@@ -70,13 +70,15 @@ int Run(const std::string& input, const std::string& output, const GridTopology&
   std::sort(pairs.begin(), pairs.end());
 
   std::ofstream out(output);
-  auto list = [&out](const auto& v) {
+  auto list = [&out](const auto& v)
+  {
     out << "[";
     for (std::size_t i = 0; i < v.size(); ++i)
       out << (i ? "," : "") << v[i];
     out << "]";
   };
-  auto pairList = [&out](const auto& v) {
+  auto pairList = [&out](const auto& v)
+  {
     out << "[";
     for (std::size_t i = 0; i < v.size(); ++i)
       out << (i ? "," : "") << "[" << v[i].first << "," << v[i].second << "]";

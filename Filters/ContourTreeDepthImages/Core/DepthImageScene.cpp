@@ -10,13 +10,16 @@ namespace raysuite::ctdi
 {
 
 DepthImageScene::DepthImageScene(const ContourTreeSegmentation& s, const GridTopology& grid,
-  std::vector<float> values, const std::array<double, 3>& origin, const std::array<double, 3>& spacing)
-  : DepthImageScene(s, BlockPlacement{ grid.Dimensions(), { 0, 0, 0 }, { 0, 0, 0 } }, std::move(values), origin, spacing)
+  std::vector<float> values, const std::array<double, 3>& origin,
+  const std::array<double, 3>& spacing)
+  : DepthImageScene(s, BlockPlacement{ grid.Dimensions(), { 0, 0, 0 }, { 0, 0, 0 } },
+      std::move(values), origin, spacing)
 {
 }
 
 DepthImageScene::DepthImageScene(const ContourTreeSegmentation& s, const BlockPlacement& block,
-  std::vector<float> values, const std::array<double, 3>& origin, const std::array<double, 3>& spacing)
+  std::vector<float> values, const std::array<double, 3>& origin,
+  const std::array<double, 3>& spacing)
   : Values(std::move(values))
 {
   const bool empty = block.Dims[0] < 1 || block.Dims[1] < 1 || block.Dims[2] < 1;
@@ -52,19 +55,18 @@ DepthImageScene::DepthImageScene(const ContourTreeSegmentation& s, const BlockPl
     stack.pop_back();
     const auto& br = branches[b];
     Position[b] = std::int64_t(StoredBranches.size());
-    StoredBranches.push_back({ std::int64_t(b),
-      br.Parent == -1 ? -1 : Position[std::size_t(br.Parent)],
-      std::int64_t(s.Tree.Supernodes[br.Saddle]), std::int64_t(s.Tree.Supernodes[br.Extremum]),
-      br.SaddleValue, br.ExtremumValue, br.Persistence, std::int64_t(region[b]), br.Depth });
+    StoredBranches.push_back(
+      { std::int64_t(b), br.Parent == -1 ? -1 : Position[std::size_t(br.Parent)],
+        std::int64_t(s.Tree.Supernodes[br.Saddle]), std::int64_t(s.Tree.Supernodes[br.Extremum]),
+        br.SaddleValue, br.ExtremumValue, br.Persistence, std::int64_t(region[b]), br.Depth });
     for (auto it = children[b].rbegin(); it != children[b].rend(); ++it)
       stack.push_back(*it);
   }
 
   auto stored = [&](std::uint32_t branch) { return std::uint32_t(Position[rep[branch]]); };
   VertexBranch.resize(n);
-  tbb::parallel_for(std::size_t(0), n, [&](std::size_t v) {
-    VertexBranch[v] = stored(s.UnsimplifiedBranch(std::uint32_t(v)));
-  });
+  tbb::parallel_for(std::size_t(0), n,
+    [&](std::size_t v) { VertexBranch[v] = stored(s.UnsimplifiedBranch(std::uint32_t(v))); });
   Volume.Dims = block.Dims;
   Volume.Offset = block.Offset;
   Volume.WholeDims = block.WholeDims;

@@ -33,18 +33,21 @@ class DepthImageScene
 {
 public:
   template <typename T>
-  DepthImageScene(const ContourTreeSegmentation& segmentation, const GridTopology& grid, const T* values,
-    const std::array<double, 3>& origin, const std::array<double, 3>& spacing)
-    : DepthImageScene(segmentation, grid, Floats(values, std::size_t(grid.VertexCount())), origin, spacing)
+  DepthImageScene(const ContourTreeSegmentation& segmentation, const GridTopology& grid,
+    const T* values, const std::array<double, 3>& origin, const std::array<double, 3>& spacing)
+    : DepthImageScene(
+        segmentation, grid, Floats(values, std::size_t(grid.VertexCount())), origin, spacing)
   {
   }
   DepthImageScene(const ContourTreeSegmentation& segmentation, const GridTopology& grid,
-    std::vector<float> values, const std::array<double, 3>& origin, const std::array<double, 3>& spacing);
+    std::vector<float> values, const std::array<double, 3>& origin,
+    const std::array<double, 3>& spacing);
   /// One block of a distributed volume: the segmentation's VertexArc and
   /// the values are the block's points; the tree and branches are global;
   /// origin is the whole grid's first point. RenderBlock renders the block.
   DepthImageScene(const ContourTreeSegmentation& segmentation, const BlockPlacement& block,
-    std::vector<float> values, const std::array<double, 3>& origin, const std::array<double, 3>& spacing);
+    std::vector<float> values, const std::array<double, 3>& origin,
+    const std::array<double, 3>& spacing);
 
   // The renderer points into the members: the scene stays where it is.
   DepthImageScene(const DepthImageScene&) = delete;
@@ -62,8 +65,9 @@ public:
   }
   /// The block's fragments, entry[pixel] marking where the first one is the
   /// ray's entry into the block (see LayeredDepthRenderer::RenderBlock).
-  ldi::View RenderBlock(const ldi::Camera& camera, const RenderOptions& options, std::vector<std::uint8_t>& entry,
-    RenderCounters* counters = nullptr, const std::function<void(double)>& progress = {}) const
+  ldi::View RenderBlock(const ldi::Camera& camera, const RenderOptions& options,
+    std::vector<std::uint8_t>& entry, RenderCounters* counters = nullptr,
+    const std::function<void(double)>& progress = {}) const
   {
     return Renderer->RenderBlock(camera, options, entry, counters, progress);
   }

@@ -7,8 +7,9 @@
 namespace raysuite::ctdi
 {
 
-ldi::View FragmentMerge::Merge(const ldi::Camera& camera, const std::vector<const BlockFragments*>& blocks,
-  std::uint32_t maximumLayers, bool rootEntryFragments, bool keepEntries)
+ldi::View FragmentMerge::Merge(const ldi::Camera& camera,
+  const std::vector<const BlockFragments*>& blocks, std::uint32_t maximumLayers,
+  bool rootEntryFragments, bool keepEntries)
 {
   const std::size_t pixels = std::size_t(camera.Width) * std::size_t(camera.Height);
   std::vector<const BlockFragments*> used;
@@ -19,8 +20,9 @@ ldi::View FragmentMerge::Merge(const ldi::Camera& camera, const std::vector<cons
     if (!b || b->View.Counts.empty())
       continue;
     const std::size_t n = b->View.Depth.size();
-    if (b->View.Counts.size() != pixels || b->Entry.size() != pixels || b->View.BranchIds.size() != n ||
-      b->View.Normals.size() != n || (!b->View.Scalars.empty() && b->View.Scalars.size() != n))
+    if (b->View.Counts.size() != pixels || b->Entry.size() != pixels ||
+      b->View.BranchIds.size() != n || b->View.Normals.size() != n ||
+      (!b->View.Scalars.empty() && b->View.Scalars.size() != n))
       throw std::invalid_argument("a block's fragments do not match the view");
     scalars = scalars || !b->View.Scalars.empty();
     total += n;
@@ -58,13 +60,15 @@ ldi::View FragmentMerge::Merge(const ldi::Camera& camera, const std::vector<cons
       at[b] += c;
     }
     if (runs.size() > 1)
-      std::sort(runs.begin(), runs.end(), [](const Run& a, const Run& b) {
-        if (a.Depth != b.Depth)
-          return a.Depth < b.Depth;
-        if (a.Entry != b.Entry)
-          return !a.Entry; // the ray's entry into the grid first
-        return a.Block < b.Block;
-      });
+      std::sort(runs.begin(), runs.end(),
+        [](const Run& a, const Run& b)
+        {
+          if (a.Depth != b.Depth)
+            return a.Depth < b.Depth;
+          if (a.Entry != b.Entry)
+            return !a.Entry; // the ray's entry into the grid first
+          return a.Block < b.Block;
+        });
     std::uint32_t current = rootEntryFragments ? None : 0, kept = 0;
     for (const Run& run : runs)
     {

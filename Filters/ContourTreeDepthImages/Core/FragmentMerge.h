@@ -28,8 +28,9 @@ struct FragmentMerge
 {
   /// camera: the view's (Near and Far as every block rendered them).
   /// keepEntries keeps every entry fragment (a test's negative control).
-  static ldi::View Merge(const ldi::Camera& camera, const std::vector<const BlockFragments*>& blocks,
-    std::uint32_t maximumLayers, bool rootEntryFragments, bool keepEntries = false);
+  static ldi::View Merge(const ldi::Camera& camera,
+    const std::vector<const BlockFragments*>& blocks, std::uint32_t maximumLayers,
+    bool rootEntryFragments, bool keepEntries = false);
 };
 
 } // namespace raysuite::ctdi

@@ -53,7 +53,8 @@ std::vector<char> FragmentPacking::Pack(const BlockFragments& block)
   return out;
 }
 
-BlockFragments FragmentPacking::Unpack(const char* data, std::size_t size, const ldi::Camera& camera)
+BlockFragments FragmentPacking::Unpack(
+  const char* data, std::size_t size, const ldi::Camera& camera)
 {
   const char* end = data + size;
   std::uint64_t header[3];

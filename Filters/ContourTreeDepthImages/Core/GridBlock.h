@@ -52,7 +52,8 @@ struct GridBlock
   /// The local index of a global id, or -1 when the block does not hold it.
   std::int64_t LocalIndex(std::uint32_t global) const
   {
-    std::int64_t c[3] = { global % Whole[0], (global / Whole[0]) % Whole[1], global / (Whole[0] * Whole[1]) };
+    std::int64_t c[3] = { global % Whole[0], (global / Whole[0]) % Whole[1],
+      global / (Whole[0] * Whole[1]) };
     for (int a = 0; a < 3; ++a)
     {
       c[a] -= Offset[a];
@@ -67,7 +68,8 @@ struct GridBlock
   /// triangulation out of the block leaves through such a vertex.
   bool OnInnerFace(std::uint32_t local) const
   {
-    const std::int64_t c[3] = { local % Dims[0], (local / Dims[0]) % Dims[1], local / (Dims[0] * Dims[1]) };
+    const std::int64_t c[3] = { local % Dims[0], (local / Dims[0]) % Dims[1],
+      local / (Dims[0] * Dims[1]) };
     for (int a = 0; a < 3; ++a)
       if ((c[a] == 0 && Offset[a] > 0) || (c[a] == Dims[a] - 1 && Offset[a] + Dims[a] < Whole[a]))
         return true;

@@ -30,78 +30,92 @@ double Lerp(double a, double b, double t)
 }
 } // namespace
 
-LayeredDepthRenderer::LayeredDepthRenderer(const SegmentedVolume& volume, const MonotonePathLocator& locator)
+LayeredDepthRenderer::LayeredDepthRenderer(
+  const SegmentedVolume& volume, const MonotonePathLocator& locator)
   : Volume(volume)
   , Locator(locator)
 {
   const auto& d = volume.Dims;
-  const bool block = volume.WholeDims[0] != 0 || volume.WholeDims[1] != 0 || volume.WholeDims[2] != 0;
+  const bool block =
+    volume.WholeDims[0] != 0 || volume.WholeDims[1] != 0 || volume.WholeDims[2] != 0;
   Whole = block ? volume.WholeDims : d;
   const bool empty = block && (d[0] < 1 || d[1] < 1 || d[2] < 1);
-  if (!empty && (d[0] < 1 || d[1] < 1 || d[2] < 1 || !volume.Values || !volume.VertexBranch || !volume.VertexArc))
+  if (!empty &&
+    (d[0] < 1 || d[1] < 1 || d[2] < 1 || !volume.Values || !volume.VertexBranch ||
+      !volume.VertexArc))
     throw std::invalid_argument("segmented volume is incomplete");
   for (int a = 0; a < 3; ++a)
     if (Whole[a] < 1 || volume.Offset[a] < 0 || (!empty && volume.Offset[a] + d[a] > Whole[a]))
       throw std::invalid_argument("the block lies outside the whole grid");
   for (int a = 0; a < 3; ++a)
-    if (!(volume.Spacing[a] > 0) || !std::isfinite(volume.Spacing[a]) || !std::isfinite(volume.Origin[a]))
+    if (!(volume.Spacing[a] > 0) || !std::isfinite(volume.Spacing[a]) ||
+      !std::isfinite(volume.Origin[a]))
       throw std::invalid_argument("volume spacing must be positive and finite");
   if (d[0] < 2 || d[1] < 2 || d[2] < 2)
     return; // no cells: a flat grid (or an empty block) has no volume to render
   const std::int64_t cx = d[0] - 1, cy = d[1] - 1, cz = d[2] - 1;
   CellBranch.resize(std::size_t(cx * cy * cz));
-  tbb::parallel_for(std::int64_t(0), cz, [&](std::int64_t k) {
-    const std::uint32_t* b = volume.VertexBranch;
-    for (std::int64_t j = 0; j < cy; ++j)
-      for (std::int64_t i = 0; i < cx; ++i)
-      {
-        const std::int64_t v = i + d[0] * (j + d[1] * k);
-        const std::int64_t corner[8] = { v, v + 1, v + d[0], v + d[0] + 1, v + d[0] * d[1],
-          v + d[0] * d[1] + 1, v + d[0] * d[1] + d[0], v + d[0] * d[1] + d[0] + 1 };
-        std::uint32_t branch = b[corner[0]];
-        for (int c = 1; c < 8 && branch != Mixed; ++c)
-          if (b[corner[c]] != branch)
-            branch = Mixed;
-        CellBranch[std::size_t(i + cx * (j + cy * k))] = branch;
-      }
-  });
+  tbb::parallel_for(std::int64_t(0), cz,
+    [&](std::int64_t k)
+    {
+      const std::uint32_t* b = volume.VertexBranch;
+      for (std::int64_t j = 0; j < cy; ++j)
+        for (std::int64_t i = 0; i < cx; ++i)
+        {
+          const std::int64_t v = i + d[0] * (j + d[1] * k);
+          const std::int64_t corner[8] = { v, v + 1, v + d[0], v + d[0] + 1, v + d[0] * d[1],
+            v + d[0] * d[1] + 1, v + d[0] * d[1] + d[0], v + d[0] * d[1] + d[0] + 1 };
+          std::uint32_t branch = b[corner[0]];
+          for (int c = 1; c < 8 && branch != Mixed; ++c)
+            if (b[corner[c]] != branch)
+              branch = Mixed;
+          CellBranch[std::size_t(i + cx * (j + cy * k))] = branch;
+        }
+    });
   // Bricks of Brick^3 cells whose cells all share one branch.
   Bricks = { (cx + Brick - 1) / Brick, (cy + Brick - 1) / Brick, (cz + Brick - 1) / Brick };
   BrickBranch.resize(std::size_t(Bricks[0] * Bricks[1] * Bricks[2]));
-  tbb::parallel_for(std::int64_t(0), Bricks[2], [&](std::int64_t bk) {
-    for (std::int64_t bj = 0; bj < Bricks[1]; ++bj)
-      for (std::int64_t bi = 0; bi < Bricks[0]; ++bi)
-      {
-        std::uint32_t branch = CellBranch[std::size_t(bi * Brick + cx * (bj * Brick + cy * bk * Brick))];
-        for (std::int64_t k = bk * Brick; k < std::min(cz, (bk + 1) * Brick) && branch != Mixed; ++k)
-          for (std::int64_t j = bj * Brick; j < std::min(cy, (bj + 1) * Brick) && branch != Mixed; ++j)
-            for (std::int64_t i = bi * Brick; i < std::min(cx, (bi + 1) * Brick); ++i)
-              if (CellBranch[std::size_t(i + cx * (j + cy * k))] != branch)
-              {
-                branch = Mixed;
-                break;
-              }
-        BrickBranch[std::size_t(bi + Bricks[0] * (bj + Bricks[1] * bk))] = branch;
-      }
-  });
+  tbb::parallel_for(std::int64_t(0), Bricks[2],
+    [&](std::int64_t bk)
+    {
+      for (std::int64_t bj = 0; bj < Bricks[1]; ++bj)
+        for (std::int64_t bi = 0; bi < Bricks[0]; ++bi)
+        {
+          std::uint32_t branch =
+            CellBranch[std::size_t(bi * Brick + cx * (bj * Brick + cy * bk * Brick))];
+          for (std::int64_t k = bk * Brick; k < std::min(cz, (bk + 1) * Brick) && branch != Mixed;
+               ++k)
+            for (std::int64_t j = bj * Brick; j < std::min(cy, (bj + 1) * Brick) && branch != Mixed;
+                 ++j)
+              for (std::int64_t i = bi * Brick; i < std::min(cx, (bi + 1) * Brick); ++i)
+                if (CellBranch[std::size_t(i + cx * (j + cy * k))] != branch)
+                {
+                  branch = Mixed;
+                  break;
+                }
+          BrickBranch[std::size_t(bi + Bricks[0] * (bj + Bricks[1] * bk))] = branch;
+        }
+    });
 }
 
-std::uint32_t LayeredDepthRenderer::BranchAt(const std::int64_t cell[3], const double l[3], double& value) const
+std::uint32_t LayeredDepthRenderer::BranchAt(
+  const std::int64_t cell[3], const double l[3], double& value) const
 {
   const auto& d = Volume.Dims;
   const auto& off = Volume.Offset;
-  const std::int64_t v = (cell[0] - off[0]) + d[0] * ((cell[1] - off[1]) + d[1] * (cell[2] - off[2]));
+  const std::int64_t v =
+    (cell[0] - off[0]) + d[0] * ((cell[1] - off[1]) + d[1] * (cell[2] - off[2]));
   const std::int64_t sx = 1, sy = d[0], sz = d[0] * d[1];
   auto f = [&](int x, int y, int z) { return double(Volume.Values[v + x * sx + y * sy + z * sz]); };
-  auto face = [&](int x, double y, double z) {
-    return Lerp(Lerp(f(x, 0, 0), f(x, 1, 0), y), Lerp(f(x, 0, 1), f(x, 1, 1), y), z);
-  };
+  auto face = [&](int x, double y, double z)
+  { return Lerp(Lerp(f(x, 0, 0), f(x, 1, 0), y), Lerp(f(x, 0, 1), f(x, 1, 1), y), z); };
   const double fx0 = face(0, l[1], l[2]), fx1 = face(1, l[1], l[2]);
   value = Lerp(fx0, fx1, l[0]);
   // Along each axis the trilinear interpolant is linear: walking x, then y
   // on that face, then z on that edge, towards larger values reaches a corner
   // above the sample, towards smaller ones a corner below: a monotone path.
-  auto corner = [&](bool upwards) {
+  auto corner = [&](bool upwards)
+  {
     const int x = (fx1 >= fx0) == upwards ? 1 : 0;
     const double y0 = Lerp(f(x, 0, 0), f(x, 0, 1), l[2]), y1 = Lerp(f(x, 1, 0), f(x, 1, 1), l[2]);
     const int y = (y1 >= y0) == upwards ? 1 : 0;
@@ -114,19 +128,21 @@ std::uint32_t LayeredDepthRenderer::BranchAt(const std::int64_t cell[3], const d
     return bu; // the tree path between two vertices of a region stays in it
   const std::uint32_t at = Locator.Locate(Volume.VertexArc[up], Volume.VertexArc[down], value,
     Volume.SuperarcBranch.data(), Volume.SupernodeBranch.data(), bd);
-  return (at & MonotonePathLocator::Supernode) ? Volume.SupernodeBranch[at & ~MonotonePathLocator::Supernode]
-                                               : Volume.SuperarcBranch[at];
+  return (at & MonotonePathLocator::Supernode)
+    ? Volume.SupernodeBranch[at & ~MonotonePathLocator::Supernode]
+    : Volume.SuperarcBranch[at];
 }
 
 void LayeredDepthRenderer::Gradient(const std::int64_t cell[3], const double l[3], float g[3]) const
 {
   const auto& d = Volume.Dims;
   const auto& off = Volume.Offset;
-  const std::int64_t v = (cell[0] - off[0]) + d[0] * ((cell[1] - off[1]) + d[1] * (cell[2] - off[2]));
-  auto f = [&](int x, int y, int z) { return double(Volume.Values[v + x + y * d[0] + z * d[0] * d[1]]); };
-  auto bilerp = [](double a, double b, double c, double e, double s, double t) {
-    return Lerp(Lerp(a, b, s), Lerp(c, e, s), t);
-  };
+  const std::int64_t v =
+    (cell[0] - off[0]) + d[0] * ((cell[1] - off[1]) + d[1] * (cell[2] - off[2]));
+  auto f = [&](int x, int y, int z)
+  { return double(Volume.Values[v + x + y * d[0] + z * d[0] * d[1]]); };
+  auto bilerp = [](double a, double b, double c, double e, double s, double t)
+  { return Lerp(Lerp(a, b, s), Lerp(c, e, s), t); };
   const double gx = bilerp(f(1, 0, 0), f(1, 1, 0), f(1, 0, 1), f(1, 1, 1), l[1], l[2]) -
     bilerp(f(0, 0, 0), f(0, 1, 0), f(0, 0, 1), f(0, 1, 1), l[1], l[2]);
   const double gy = bilerp(f(0, 1, 0), f(1, 1, 0), f(0, 1, 1), f(1, 1, 1), l[0], l[2]) -
@@ -144,9 +160,9 @@ void LayeredDepthRenderer::Gradient(const std::int64_t cell[3], const double l[3
 class LayeredDepthRenderer::RayWalk
 {
 public:
-  RayWalk(const LayeredDepthRenderer& r, const Ray& ray, const RenderOptions& options, std::vector<float>& depth,
-    std::vector<std::uint32_t>& branch, std::vector<float>& normal, std::vector<float>& scalar,
-    RenderCounters& counters)
+  RayWalk(const LayeredDepthRenderer& r, const Ray& ray, const RenderOptions& options,
+    std::vector<float>& depth, std::vector<std::uint32_t>& branch, std::vector<float>& normal,
+    std::vector<float>& scalar, RenderCounters& counters)
     : R(r)
     , V(r.Volume)
     , O(ray.Origin)
@@ -162,7 +178,8 @@ public:
 
   /// Where the ray enters and leaves a box of grid points [first, last]:
   /// false when it misses; axis: of the entry face (-1: starts inside).
-  bool Clip(const std::int64_t* first, const std::int64_t* last, double& tIn, double& tOut, int& axis) const;
+  bool Clip(const std::int64_t* first, const std::int64_t* last, double& tIn, double& tOut,
+    int& axis) const;
   /// Walks [tEnter, tExit) of the block from the whole grid's entry at
   /// tEnterWhole (through the face of enterAxis); the fragments' count.
   std::size_t Walk(double tEnter, double tExit, double tEnterWhole, int enterAxis, bool entryBlock);
@@ -180,7 +197,8 @@ private:
   void Local(double t, double l[3]) const
   {
     for (int a = 0; a < 3; ++a)
-      l[a] = std::clamp((O[a] + t * Dir[a] - V.Origin[a]) / V.Spacing[a] - double(Cell[a]), 0.0, 1.0);
+      l[a] =
+        std::clamp((O[a] + t * Dir[a] - V.Origin[a]) / V.Spacing[a] - double(Cell[a]), 0.0, 1.0);
   }
   /// A fragment of branch b at t.
   void Emit(double t, std::uint32_t b, const double l[3], double value);
@@ -245,7 +263,8 @@ void LayeredDepthRenderer::RayWalk::Locate(double t)
   for (int a = 0; a < 3; ++a)
   {
     const double p = O[a] + t * Dir[a];
-    Cell[a] = std::clamp(std::int64_t(std::floor((p - V.Origin[a]) / V.Spacing[a])), off[a], off[a] + d[a] - 2);
+    Cell[a] = std::clamp(
+      std::int64_t(std::floor((p - V.Origin[a]) / V.Spacing[a])), off[a], off[a] + d[a] - 2);
     Step[a] = Dir[a] > 0 ? 1 : -1;
     if (Dir[a] == 0)
     {
@@ -292,8 +311,10 @@ bool LayeredDepthRenderer::RayWalk::CrossBrick(double& tIn, double tExit, bool& 
 {
   const auto& d = V.Dims;
   const auto& off = V.Offset;
-  const std::int64_t b[3] = { (Cell[0] - off[0]) / Brick, (Cell[1] - off[1]) / Brick, (Cell[2] - off[2]) / Brick };
-  const std::uint32_t bb = R.BrickBranch[std::size_t(b[0] + R.Bricks[0] * (b[1] + R.Bricks[1] * b[2]))];
+  const std::int64_t b[3] = { (Cell[0] - off[0]) / Brick, (Cell[1] - off[1]) / Brick,
+    (Cell[2] - off[2]) / Brick };
+  const std::uint32_t bb =
+    R.BrickBranch[std::size_t(b[0] + R.Bricks[0] * (b[1] + R.Bricks[1] * b[2]))];
   uniform = bb != Mixed;
   if (!uniform)
     return true;
@@ -309,7 +330,8 @@ bool LayeredDepthRenderer::RayWalk::CrossBrick(double& tIn, double tExit, bool& 
   for (int a = 0; a < 3; ++a)
     if (Dir[a] != 0)
     {
-      const std::int64_t face = off[a] + std::clamp((b[a] + (Dir[a] > 0 ? 1 : 0)) * Brick, std::int64_t(0), d[a] - 1);
+      const std::int64_t face =
+        off[a] + std::clamp((b[a] + (Dir[a] > 0 ? 1 : 0)) * Brick, std::int64_t(0), d[a] - 1);
       tOutBrick = std::min(tOutBrick, (V.Origin[a] + V.Spacing[a] * double(face) - O[a]) / Dir[a]);
     }
   ++Counters.BricksSkipped;
@@ -327,7 +349,8 @@ bool LayeredDepthRenderer::RayWalk::CrossBrick(double& tIn, double tExit, bool& 
   return inside;
 }
 
-void LayeredDepthRenderer::RayWalk::CrossCell(double tIn, double tOut, double tEnterWhole, std::uint64_t& k)
+void LayeredDepthRenderer::RayWalk::CrossCell(
+  double tIn, double tOut, double tEnterWhole, std::uint64_t& k)
 {
   ++Counters.CellsVisited;
   const std::uint32_t cb = R.CellBranch[CellIndex()];
@@ -416,7 +439,8 @@ std::size_t LayeredDepthRenderer::RayWalk::Walk(
     CrossCell(tIn, tOut, tEnterWhole, k);
     if (tOut >= tExit)
       break;
-    const int axis = TNext[0] <= TNext[1] ? (TNext[0] <= TNext[2] ? 0 : 2) : (TNext[1] <= TNext[2] ? 1 : 2);
+    const int axis =
+      TNext[0] <= TNext[1] ? (TNext[0] <= TNext[2] ? 0 : 2) : (TNext[1] <= TNext[2] ? 1 : 2);
     Cell[axis] += Step[axis];
     if (Cell[axis] < off[axis] || Cell[axis] > off[axis] + d[axis] - 2)
       break;
@@ -426,9 +450,9 @@ std::size_t LayeredDepthRenderer::RayWalk::Walk(
   return Fragments;
 }
 
-bool LayeredDepthRenderer::Trace(const Ray& ray, const RenderOptions& options, std::vector<float>& depth,
-  std::vector<std::uint32_t>& branch, std::vector<float>& normal, std::vector<float>& scalar,
-  RenderCounters& counters) const
+bool LayeredDepthRenderer::Trace(const Ray& ray, const RenderOptions& options,
+  std::vector<float>& depth, std::vector<std::uint32_t>& branch, std::vector<float>& normal,
+  std::vector<float>& scalar, RenderCounters& counters) const
 {
   ++counters.Rays;
   if (CellBranch.empty())
@@ -438,14 +462,15 @@ bool LayeredDepthRenderer::Trace(const Ray& ray, const RenderOptions& options, s
   RayWalk walk(*this, ray, options, depth, branch, normal, scalar, counters);
   // The whole grid decides the entry face, the sample lattice and whether
   // this block holds the ray's entry; the block clips the traversal.
-  const std::int64_t zero[3] = { 0, 0, 0 }, wholeLast[3] = { Whole[0] - 1, Whole[1] - 1, Whole[2] - 1 };
+  const std::int64_t zero[3] = { 0, 0, 0 },
+                     wholeLast[3] = { Whole[0] - 1, Whole[1] - 1, Whole[2] - 1 };
   const std::int64_t blockLast[3] = { off[0] + d[0] - 1, off[1] + d[1] - 1, off[2] + d[2] - 1 };
   double tEnterWhole, tExitWhole, tEnter, tExit;
   int enterAxis, blockAxis;
   if (!walk.Clip(zero, wholeLast, tEnterWhole, tExitWhole, enterAxis))
     return false;
-  const bool isWhole = off[0] == 0 && off[1] == 0 && off[2] == 0 && d[0] == Whole[0] && d[1] == Whole[1] &&
-    d[2] == Whole[2];
+  const bool isWhole = off[0] == 0 && off[1] == 0 && off[2] == 0 && d[0] == Whole[0] &&
+    d[1] == Whole[1] && d[2] == Whole[2];
   if (isWhole)
     tEnter = tEnterWhole, tExit = tExitWhole;
   else if (!walk.Clip(off.data(), blockLast, tEnter, tExit, blockAxis))
@@ -466,13 +491,15 @@ ldi::View LayeredDepthRenderer::Render(ldi::Camera camera, const RenderOptions& 
 }
 
 ldi::View LayeredDepthRenderer::RenderBlock(ldi::Camera camera, const RenderOptions& options,
-  std::vector<std::uint8_t>& entry, RenderCounters* counters, const std::function<void(double)>& progress) const
+  std::vector<std::uint8_t>& entry, RenderCounters* counters,
+  const std::function<void(double)>& progress) const
 {
   return RenderImpl(camera, options, &entry, counters, progress);
 }
 
 ldi::View LayeredDepthRenderer::RenderImpl(ldi::Camera camera, const RenderOptions& options,
-  std::vector<std::uint8_t>* entry, RenderCounters* counters, const std::function<void(double)>& progress) const
+  std::vector<std::uint8_t>* entry, RenderCounters* counters,
+  const std::function<void(double)>& progress) const
 {
   if (camera.Width < 1 || camera.Height < 1)
     throw std::invalid_argument("image size must be at least 1 x 1");
@@ -495,31 +522,34 @@ ldi::View LayeredDepthRenderer::RenderImpl(ldi::Camera camera, const RenderOptio
   std::mutex counterLock;
   RenderCounters total;
   std::atomic<int> rowsDone{ 0 };
-  tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& range) {
-    RenderCounters mine;
-    for (int y = range.begin(); y != range.end(); ++y)
+  tbb::parallel_for(tbb::blocked_range<int>(0, h),
+    [&](const tbb::blocked_range<int>& range)
     {
-      Row& row = rows[std::size_t(y)];
-      row.Counts.resize(std::size_t(w));
-      if (entry)
-        row.Entry.assign(std::size_t(w), 0);
-      for (int x = 0; x < w; ++x)
+      RenderCounters mine;
+      for (int y = range.begin(); y != range.end(); ++y)
       {
-        Ray ray;
-        rays.Ray(rayFrame, x, y, ray.Origin, ray.Direction);
-        const std::size_t before = row.Depth.size();
-        const bool entered = Trace(ray, options, row.Depth, row.Branch, row.Normal, row.Scalar, mine);
-        if (entry && entered)
-          row.Entry[std::size_t(x)] = 1;
-        row.Counts[std::size_t(x)] = std::uint32_t(row.Depth.size() - before);
+        Row& row = rows[std::size_t(y)];
+        row.Counts.resize(std::size_t(w));
+        if (entry)
+          row.Entry.assign(std::size_t(w), 0);
+        for (int x = 0; x < w; ++x)
+        {
+          Ray ray;
+          rays.Ray(rayFrame, x, y, ray.Origin, ray.Direction);
+          const std::size_t before = row.Depth.size();
+          const bool entered =
+            Trace(ray, options, row.Depth, row.Branch, row.Normal, row.Scalar, mine);
+          if (entry && entered)
+            row.Entry[std::size_t(x)] = 1;
+          row.Counts[std::size_t(x)] = std::uint32_t(row.Depth.size() - before);
+        }
+        const int done = ++rowsDone;
+        if (progress && done % 16 == 0 && y == range.begin())
+          progress(double(done) / h);
       }
-      const int done = ++rowsDone;
-      if (progress && done % 16 == 0 && y == range.begin())
-        progress(double(done) / h);
-    }
-    std::lock_guard<std::mutex> lock(counterLock);
-    total += mine;
-  });
+      std::lock_guard<std::mutex> lock(counterLock);
+      total += mine;
+    });
   if (counters)
     *counters = total;
 

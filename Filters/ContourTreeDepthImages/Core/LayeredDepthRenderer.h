@@ -36,8 +36,8 @@ struct SegmentedVolume
 
 struct RenderOptions
 {
-  std::uint32_t MaximumLayers = 64;  ///< fragments per pixel at most
-  double SubCellStep = 0.25;         ///< sampling step in inhomogeneous cells, in cells
+  std::uint32_t MaximumLayers = 64; ///< fragments per pixel at most
+  double SubCellStep = 0.25;        ///< sampling step in inhomogeneous cells, in cells
   bool StoreScalars = false;
   /// Record where the ray enters the volume into the root branch (the
   /// region around everything): the volume's box rather than a boundary
@@ -81,8 +81,8 @@ public:
 
   /// Renders one view; camera.Near/Far are set to the depth range of the
   /// volume along the rays. progress(fraction) is called from one thread.
-  ldi::View Render(ldi::Camera camera, const RenderOptions& options, RenderCounters* counters = nullptr,
-    const std::function<void(double)>& progress = {}) const;
+  ldi::View Render(ldi::Camera camera, const RenderOptions& options,
+    RenderCounters* counters = nullptr, const std::function<void(double)>& progress = {}) const;
 
   /// Renders the block's part of every ray. entry[pixel] is 1 where the
   /// pixel's first fragment is where its ray enters this block (not the
@@ -90,8 +90,9 @@ public:
   /// held before, so the merge keeps it only where that branch differs from
   /// the previous block's last fragment. Such a pixel may hold up to
   /// MaximumLayers + 1 fragments (the merge truncates).
-  ldi::View RenderBlock(ldi::Camera camera, const RenderOptions& options, std::vector<std::uint8_t>& entry,
-    RenderCounters* counters = nullptr, const std::function<void(double)>& progress = {}) const;
+  ldi::View RenderBlock(ldi::Camera camera, const RenderOptions& options,
+    std::vector<std::uint8_t>& entry, RenderCounters* counters = nullptr,
+    const std::function<void(double)>& progress = {}) const;
 
 private:
   const SegmentedVolume& Volume;
@@ -110,8 +111,9 @@ private:
   bool Trace(const Ray& ray, const RenderOptions& options, std::vector<float>& depth,
     std::vector<std::uint32_t>& branch, std::vector<float>& normal, std::vector<float>& scalar,
     RenderCounters& counters) const;
-  ldi::View RenderImpl(ldi::Camera camera, const RenderOptions& options, std::vector<std::uint8_t>* entry,
-    RenderCounters* counters, const std::function<void(double)>& progress) const;
+  ldi::View RenderImpl(ldi::Camera camera, const RenderOptions& options,
+    std::vector<std::uint8_t>* entry, RenderCounters* counters,
+    const std::function<void(double)>& progress) const;
   std::uint32_t BranchAt(const std::int64_t cell[3], const double local[3], double& value) const;
   void Gradient(const std::int64_t cell[3], const double local[3], float g[3]) const;
 };

@@ -19,7 +19,11 @@ constexpr std::uint32_t NoVertex = UINT32_MAX;
 /// tree), Children how many neighbours it has on the other side.
 struct MergeTree
 {
-  enum class Kind { Join, Split };
+  enum class Kind
+  {
+    Join,
+    Split
+  };
 
   std::vector<std::uint32_t> Next;    ///< NoVertex at the root
   std::vector<std::uint8_t> Children; ///< at most 14: one per neighbour
@@ -35,7 +39,8 @@ struct MergeTree
   /// The tree of a graph: the first grid->VertexCount() vertices of the
   /// order are the grid's (none without a grid), all of them may have
   /// extra edges (a block glued to the other blocks' boundary trees).
-  static MergeTree Compute(Kind kind, const GridTopology* grid, const VertexOrder& order, const Adjacency& extra);
+  static MergeTree Compute(
+    Kind kind, const GridTopology* grid, const VertexOrder& order, const Adjacency& extra);
 };
 
 } // namespace raysuite::ctdi

@@ -87,7 +87,8 @@ std::uint32_t MonotonePathLocator::Towards(std::uint32_t s, std::uint32_t target
   if (!InSubtree(target, s))
     return ParentArc[s];
   // The child whose tour interval holds the target.
-  const auto first = Children.begin() + ChildOffsets[s], last = Children.begin() + ChildOffsets[s + 1];
+  const auto first = Children.begin() + ChildOffsets[s],
+             last = Children.begin() + ChildOffsets[s + 1];
   auto it = std::upper_bound(first, last, Enter[target],
     [this](std::uint32_t enter, std::uint32_t child) { return enter < Enter[child]; });
   return ParentArc[*(it - 1)];
@@ -99,7 +100,8 @@ std::uint32_t MonotonePathLocator::Locate(std::uint32_t from, std::uint32_t to, 
   // The end position as a node: an arc by its end further from the root,
   // which lies in the same subtrees as the arc's interior.
   const bool toArc = !(to & Supernode);
-  const std::uint32_t target = toArc ? (Parent[Low[to]] == High[to] ? Low[to] : High[to]) : to & ~Supernode;
+  const std::uint32_t target =
+    toArc ? (Parent[Low[to]] == High[to] ? Low[to] : High[to]) : to & ~Supernode;
   std::uint32_t at = from;
   for (std::size_t guard = 0; guard <= Value.size(); ++guard)
   {

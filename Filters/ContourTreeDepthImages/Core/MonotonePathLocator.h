@@ -53,7 +53,6 @@ private:
   }
   /// The arc leaving node s towards target (a node), or UINT32_MAX if target is s.
   std::uint32_t Towards(std::uint32_t s, std::uint32_t target) const;
-
 };
 
 } // namespace raysuite::ctdi

@@ -66,7 +66,8 @@ VertexOrder VertexOrder::Compute(const T* values, std::size_t count)
   {
     const std::size_t bad = tbb::parallel_reduce(
       tbb::blocked_range<std::size_t>(0, count), std::size_t(0),
-      [&](const tbb::blocked_range<std::size_t>& r, std::size_t n) {
+      [&](const tbb::blocked_range<std::size_t>& r, std::size_t n)
+      {
         for (std::size_t i = r.begin(); i != r.end(); ++i)
           n += !std::isfinite(values[i]);
         return n;
@@ -83,15 +84,16 @@ VertexOrder VertexOrder::Compute(const T* values, std::size_t count)
   {
     // One 64-bit key per vertex: value bits above the index.
     std::vector<std::uint64_t> keys(count);
-    tbb::parallel_for(std::size_t(0), count, [&](std::size_t i) {
-      keys[i] = (std::uint64_t(detail::OrderedBits(values[i])) << 32) | i;
-    });
+    tbb::parallel_for(std::size_t(0), count,
+      [&](std::size_t i) { keys[i] = (std::uint64_t(detail::OrderedBits(values[i])) << 32) | i; });
     tbb::parallel_sort(keys.begin(), keys.end());
-    tbb::parallel_for(std::size_t(0), count, [&](std::size_t r) {
-      const auto v = std::uint32_t(keys[r]);
-      order.Sorted[r] = v;
-      order.Rank[v] = std::uint32_t(r);
-    });
+    tbb::parallel_for(std::size_t(0), count,
+      [&](std::size_t r)
+      {
+        const auto v = std::uint32_t(keys[r]);
+        order.Sorted[r] = v;
+        order.Rank[v] = std::uint32_t(r);
+      });
   }
   else
   {
@@ -105,14 +107,17 @@ VertexOrder VertexOrder::Compute(const T* values, std::size_t count)
       }
     };
     std::vector<Key> keys(count);
-    tbb::parallel_for(std::size_t(0), count, [&](std::size_t i) {
-      keys[i] = { std::uint64_t(detail::OrderedBits(values[i])), std::uint32_t(i) };
-    });
+    tbb::parallel_for(std::size_t(0), count,
+      [&](std::size_t i) {
+        keys[i] = { std::uint64_t(detail::OrderedBits(values[i])), std::uint32_t(i) };
+      });
     tbb::parallel_sort(keys.begin(), keys.end());
-    tbb::parallel_for(std::size_t(0), count, [&](std::size_t r) {
-      order.Sorted[r] = keys[r].Vertex;
-      order.Rank[keys[r].Vertex] = std::uint32_t(r);
-    });
+    tbb::parallel_for(std::size_t(0), count,
+      [&](std::size_t r)
+      {
+        order.Sorted[r] = keys[r].Vertex;
+        order.Rank[keys[r].Vertex] = std::uint32_t(r);
+      });
   }
   return order;
 }

@@ -14,8 +14,8 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <cstring>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numeric>
 #include <tuple>
@@ -103,7 +103,8 @@ std::vector<double> GatheredBlocks(const std::vector<double>& mine, const RankRe
     offsets[std::size_t(r) + 1] = offsets[std::size_t(r)] + std::size_t(sizes[std::size_t(r)]);
   }
   std::vector<double> all(offsets.back(), 0.0);
-  std::copy(mine.begin(), mine.end(), all.begin() + std::ptrdiff_t(offsets[std::size_t(ranks.GetRank())]));
+  std::copy(
+    mine.begin(), mine.end(), all.begin() + std::ptrdiff_t(offsets[std::size_t(ranks.GetRank())]));
   ranks.AllGatherBlocks(all.data(), offsets);
   return all;
 }
@@ -113,8 +114,9 @@ std::vector<double> GatheredBlocks(const std::vector<double>& mine, const RankRe
 /// over ranks when given (collective then, also for an empty list). 0: no
 /// counted member anywhere.
 template <typename Axis, typename Counted>
-double ClassReach(const std::vector<HashGrid<double>::Index>& list, Axis longestAxis, const LargeVector<double>& moved,
-  const RankReduction* ranks, Counted counted, std::array<double, 3>& corner)
+double ClassReach(const std::vector<HashGrid<double>::Index>& list, Axis longestAxis,
+  const LargeVector<double>& moved, const RankReduction* ranks, Counted counted,
+  std::array<double, 3>& corner)
 {
   double reach = 0.0;
   corner.fill(std::numeric_limits<double>::infinity());
@@ -142,9 +144,10 @@ double ClassReach(const std::vector<HashGrid<double>::Index>& list, Axis longest
 
 /// The components of the thick particles (label per entry of thickList)
 /// merged over the ranks by `merge`; components becomes their global count.
-std::vector<std::int32_t> MergedLabels(const ComponentMerge& merge, const std::vector<std::int32_t>& label,
-  const LargeVector<HashGrid<double>::Index>& thickList, const LargeVector<HashGrid<double>::Index>& valid,
-  const HashGrid<double>& grid, const KernelInput& in, std::size_t& components)
+std::vector<std::int32_t> MergedLabels(const ComponentMerge& merge,
+  const std::vector<std::int32_t>& label, const LargeVector<HashGrid<double>::Index>& thickList,
+  const LargeVector<HashGrid<double>::Index>& valid, const HashGrid<double>& grid,
+  const KernelInput& in, std::size_t& components)
 {
   std::vector<std::int32_t> byInput(in.Count, -1);
   std::vector<ParticleOrderKey> first(components);
@@ -183,7 +186,8 @@ void ParallelFor(std::size_t begin, std::size_t end, Body body)
     return;
   }
   tbb::parallel_for(tbb::blocked_range<std::size_t>(begin, end),
-    [&](const tbb::blocked_range<std::size_t>& r) {
+    [&](const tbb::blocked_range<std::size_t>& r)
+    {
       for (std::size_t i = r.begin(); i < r.end(); ++i)
       {
         body(i);
@@ -373,7 +377,8 @@ struct SortedParticles
   Vec3 Velocity(const KernelInput& in, std::size_t k) const
   {
     const std::size_t i = this->Valid[k];
-    return in.Velocity ? Vec3(in.Velocity[3 * i], in.Velocity[3 * i + 1], in.Velocity[3 * i + 2]) : Vec3::Zero();
+    return in.Velocity ? Vec3(in.Velocity[3 * i], in.Velocity[3 * i + 1], in.Velocity[3 * i + 2])
+                       : Vec3::Zero();
   }
 };
 
@@ -387,7 +392,8 @@ LargeVector<Index> ValidParticles(const KernelInput& in, const KernelArrays& res
     bool ok = std::isfinite(in.H[i]) && in.H[i] > 0.0;
     for (int a = 0; a < 3; ++a)
     {
-      ok = ok && std::isfinite(in.XYZ[3 * i + a]) && (!in.Velocity || std::isfinite(in.Velocity[3 * i + a]));
+      ok = ok && std::isfinite(in.XYZ[3 * i + a]) &&
+        (!in.Velocity || std::isfinite(in.Velocity[3 * i + a]));
     }
     if (ok)
     {
@@ -429,7 +435,8 @@ void SortIntoGrid(const KernelInput& in, LargeVector<Index>&& valid, SortedParti
     p.Grid.Build(compact.data(), m, cell);
   }
   // Positions first: the rest of the data is read only for coincident points.
-  auto less = [&](Index a, Index b) {
+  auto less = [&](Index a, Index b)
+  {
     for (int c = 0; c < 3; ++c)
     {
       if (compact[3 * a + c] != compact[3 * b + c])
@@ -438,8 +445,10 @@ void SortIntoGrid(const KernelInput& in, LargeVector<Index>&& valid, SortedParti
       }
     }
     const std::size_t i = valid[a], j = valid[b];
-    auto velocity = [&in](std::size_t q, int c) { return in.Velocity ? in.Velocity[3 * q + c] : 0.0; };
-    return std::make_tuple(in.H[i], int(in.Kinds[i]), velocity(i, 0), velocity(i, 1), velocity(i, 2)) <
+    auto velocity = [&in](std::size_t q, int c)
+    { return in.Velocity ? in.Velocity[3 * q + c] : 0.0; };
+    return std::make_tuple(
+             in.H[i], int(in.Kinds[i]), velocity(i, 0), velocity(i, 1), velocity(i, 2)) <
       std::make_tuple(in.H[j], int(in.Kinds[j]), velocity(j, 0), velocity(j, 1), velocity(j, 2));
   };
   const std::vector<Index> order = p.Grid.AdoptSortedOrder(less);
@@ -453,11 +462,13 @@ void SortIntoGrid(const KernelInput& in, LargeVector<Index>&& valid, SortedParti
   p.X = p.Grid.GetSortedPoints();
   p.H.resize(m);
   p.Kind.resize(m);
-  ParallelFor(0, m, [&](std::size_t k) {
-    const std::size_t i = p.Valid[k];
-    p.H[k] = in.H[i];
-    p.Kind[k] = in.Kinds[i];
-  });
+  ParallelFor(0, m,
+    [&](std::size_t k)
+    {
+      const std::size_t i = p.Valid[k];
+      p.H[k] = in.H[i];
+      p.Kind[k] = in.Kinds[i];
+    });
 }
 
 /// The thick boundary: particles within r_b h_i of a boundary (free
@@ -481,13 +492,15 @@ ThickBoundary MarkThickBoundary(const SortedParticles& p, const KernelSettings& 
   tb.Thick.assign(m, 0);
   {
     std::vector<std::atomic<std::uint8_t>> marks(m);
-    ParallelFor(0, m, [&](std::size_t i) {
-      if (p.Kind[i] != BoundaryKind::Inner)
+    ParallelFor(0, m,
+      [&](std::size_t i)
       {
-        p.Grid.ForEachInRadius(&p.X[3 * i], s.ThickBoundaryRadius * p.H[i],
-          [&](Index j, double) { marks[j].store(1, std::memory_order_relaxed); });
-      }
-    });
+        if (p.Kind[i] != BoundaryKind::Inner)
+        {
+          p.Grid.ForEachInRadius(&p.X[3 * i], s.ThickBoundaryRadius * p.H[i],
+            [&](Index j, double) { marks[j].store(1, std::memory_order_relaxed); });
+        }
+      });
     for (std::size_t k = 0; k < m; ++k)
     {
       tb.Thick[k] = marks[k].load(std::memory_order_relaxed);
@@ -515,18 +528,22 @@ LargeVector<std::int32_t> LabelComponents(
   const RunContext& run, const SortedParticles& p, const ThickBoundary& tb, std::size_t& components)
 {
   tbb::enumerable_thread_specific<std::vector<std::pair<Index, Index>>> edges;
-  ParallelFor(0, tb.Size(), [&](std::size_t a) {
-    const Index i = tb.List[a];
-    auto& mine = edges.local();
-    p.Grid.ForEachInRadius(&p.X[3 * i], run.S.ComponentRadius * p.H[i], [&](Index j, double d2) {
-      // A pair within both radii is kept once, from its lower index.
-      const double rj = run.S.ComponentRadius * p.H[j];
-      if (tb.Thick[j] && (j > i || (j < i && d2 > rj * rj)))
-      {
-        mine.emplace_back(Index(a), Index(tb.Local[j]));
-      }
+  ParallelFor(0, tb.Size(),
+    [&](std::size_t a)
+    {
+      const Index i = tb.List[a];
+      auto& mine = edges.local();
+      p.Grid.ForEachInRadius(&p.X[3 * i], run.S.ComponentRadius * p.H[i],
+        [&](Index j, double d2)
+        {
+          // A pair within both radii is kept once, from its lower index.
+          const double rj = run.S.ComponentRadius * p.H[j];
+          if (tb.Thick[j] && (j > i || (j < i && d2 > rj * rj)))
+          {
+            mine.emplace_back(Index(a), Index(tb.Local[j]));
+          }
+        });
     });
-  });
   UnionFind sets(tb.Size());
   for (const auto& mine : edges)
   {
@@ -555,46 +572,53 @@ LargeVector<std::int32_t> LabelComponents(
 struct SameComponent
 {
   const LargeVector<std::int32_t>& Component;
-  bool operator()(Index i, Index j) const { return this->Component[j] < 0 || this->Component[j] == this->Component[i]; }
+  bool operator()(Index i, Index j) const
+  {
+    return this->Component[j] < 0 || this->Component[j] == this->Component[i];
+  }
 };
 
 /// One Laplacian smoothing pass (eq. 3.4, 3.5) over the thick particles.
 struct Smoothing
 {
-  LargeVector<double> Moved;           ///< smoothed position per thick particle a, 3 each
+  LargeVector<double> Moved;            ///< smoothed position per thick particle a, 3 each
   LargeVector<std::uint32_t> Neighbors; ///< others within h_i, for the isolated test
 };
 
-Smoothing SmoothThickBoundary(
-  const SortedParticles& p, const ThickBoundary& tb, const SameComponent& same, const KernelSettings& s)
+Smoothing SmoothThickBoundary(const SortedParticles& p, const ThickBoundary& tb,
+  const SameComponent& same, const KernelSettings& s)
 {
   const std::size_t t = tb.Size();
   Smoothing out;
   out.Moved.assign(3 * t, 0.0);
   out.Neighbors.assign(t, 0);
-  ParallelFor(0, t, [&](std::size_t a) {
-    const Index i = tb.List[a];
-    const double rs = s.SmoothingRadius * p.H[i];
-    double sw = 0.0;
-    Vec3 sum = Vec3::Zero();
-    const Vec3 xi = At(p.X, i);
-    std::uint32_t count = 0;
-    p.Grid.ForEachInRadius(&p.X[3 * i], rs, [&](Index j, double d2) {
-      const double d = std::sqrt(d2);
-      count += (j != i && d <= p.H[i]);
-      if (d < rs && same(i, j))
-      {
-        const double q = d / rs;
-        const double w = 1.0 - q * q * q;
-        sw += w;
-        sum += w * (At(p.X, j) - xi);
-      }
+  ParallelFor(0, t,
+    [&](std::size_t a)
+    {
+      const Index i = tb.List[a];
+      const double rs = s.SmoothingRadius * p.H[i];
+      double sw = 0.0;
+      Vec3 sum = Vec3::Zero();
+      const Vec3 xi = At(p.X, i);
+      std::uint32_t count = 0;
+      p.Grid.ForEachInRadius(&p.X[3 * i], rs,
+        [&](Index j, double d2)
+        {
+          const double d = std::sqrt(d2);
+          count += (j != i && d <= p.H[i]);
+          if (d < rs && same(i, j))
+          {
+            const double q = d / rs;
+            const double w = 1.0 - q * q * q;
+            sw += w;
+            sum += w * (At(p.X, j) - xi);
+          }
+        });
+      out.Neighbors[a] = count;
+      const double lambda = count < s.FewNeighbors ? s.LambdaFewNeighbors : s.Lambda;
+      const Vec3 moved = xi + lambda * sum / sw; // sw >= 1: the particle itself
+      std::copy_n(moved.data(), 3, &out.Moved[3 * a]);
     });
-    out.Neighbors[a] = count;
-    const double lambda = count < s.FewNeighbors ? s.LambdaFewNeighbors : s.Lambda;
-    const Vec3 moved = xi + lambda * sum / sw; // sw >= 1: the particle itself
-    std::copy_n(moved.data(), 3, &out.Moved[3 * a]);
-  });
   return out;
 }
 
@@ -603,7 +627,8 @@ Smoothing SmoothThickBoundary(
 /// the same sample whatever the order of the particles and however ranks
 /// split them. Ghosted, each rank samples its own and all are gathered, so
 /// every rank fits the same curve.
-KernelScalingFit FitKernelScaling(const RunContext& run, const SortedParticles& p, const ThickBoundary& tb)
+KernelScalingFit FitKernelScaling(
+  const RunContext& run, const SortedParticles& p, const ThickBoundary& tb)
 {
   std::vector<Index> innerList;
   for (std::size_t k = 0; k < p.Size(); ++k)
@@ -621,21 +646,25 @@ KernelScalingFit FitKernelScaling(const RunContext& run, const SortedParticles& 
   innerList = SampledInner(innerList, innerCount[0], run.S.ScalingSamples, p.X, p.H.data());
   const std::size_t samples = innerList.size();
   std::vector<double> sampled(2 * samples, 0.0); // h, k_s
-  ParallelFor(0, samples, [&](std::size_t a) {
-    const Index i = innerList[a];
-    WeightedMoments moments;
-    const Vec3 xi = At(p.X, i);
-    p.Grid.ForEachInRadius(&p.X[3 * i], p.H[i], [&](Index j, double d2) {
-      const double q = std::sqrt(d2) / p.H[i];
-      moments.Add(At(p.X, j) - xi, 1.0 - q * q * q);
-    });
-    sampled[2 * a] = p.H[i];
-    if (moments.Count > run.S.FewNeighbors) // the particle itself is counted
+  ParallelFor(0, samples,
+    [&](std::size_t a)
     {
-      const double det = moments.Covariance().determinant();
-      sampled[2 * a + 1] = det > 0.0 ? std::cbrt(1.0 / det) : 0.0;
-    }
-  });
+      const Index i = innerList[a];
+      WeightedMoments moments;
+      const Vec3 xi = At(p.X, i);
+      p.Grid.ForEachInRadius(&p.X[3 * i], p.H[i],
+        [&](Index j, double d2)
+        {
+          const double q = std::sqrt(d2) / p.H[i];
+          moments.Add(At(p.X, j) - xi, 1.0 - q * q * q);
+        });
+      sampled[2 * a] = p.H[i];
+      if (moments.Count > run.S.FewNeighbors) // the particle itself is counted
+      {
+        const double det = moments.Covariance().determinant();
+        sampled[2 * a + 1] = det > 0.0 ? std::cbrt(1.0 / det) : 0.0;
+      }
+    });
   if (run.Ghosted)
   {
     sampled = GatheredBlocks(sampled, run.Ranks);
@@ -662,49 +691,57 @@ KernelScalingFit FitKernelScaling(const RunContext& run, const SortedParticles& 
 /// PCA on smoothed positions (neighbours as found on the unsmoothed ones,
 /// as the thesis reuses its cache), or the velocity-stretched ellipsoid of
 /// isolated particles.
-LargeVector<double> ShapeKernels(const RunContext& run, const SortedParticles& p, const ThickBoundary& tb,
-  const SameComponent& same, const Smoothing& smoothing, const KernelScalingFit& scaling)
+LargeVector<double> ShapeKernels(const RunContext& run, const SortedParticles& p,
+  const ThickBoundary& tb, const SameComponent& same, const Smoothing& smoothing,
+  const KernelScalingFit& scaling)
 {
   const KernelSettings& s = run.S;
   // Smoothed positions of every particle (moved for thick ones, x for inner
   // ones) in grid order, read straight in the neighbour loop below; freed
   // before the densities, which need more.
   LargeVector<double> smoothed(3 * p.Size());
-  ParallelFor(0, p.Size(), [&](std::size_t j) {
-    const double* from = tb.Thick[j] ? &smoothing.Moved[3 * std::size_t(tb.Local[j])] : &p.X[3 * j];
-    std::copy_n(from, 3, &smoothed[3 * j]);
-  });
+  ParallelFor(0, p.Size(),
+    [&](std::size_t j)
+    {
+      const double* from =
+        tb.Thick[j] ? &smoothing.Moved[3 * std::size_t(tb.Local[j])] : &p.X[3 * j];
+      std::copy_n(from, 3, &smoothed[3 * j]);
+    });
   LargeVector<double> shapes(ShapeStride * tb.Size(), 0.0);
-  ParallelFor(0, tb.Size(), [&](std::size_t a) {
-    const Index i = tb.List[a];
-    const double hi = p.H[i];
-    Ellipsoid e;
-    bool pca = smoothing.Neighbors[a] >= s.FewNeighbors;
-    if (pca)
+  ParallelFor(0, tb.Size(),
+    [&](std::size_t a)
     {
-      WeightedMoments moments;
-      const Vec3 si = At(smoothing.Moved, a);
-      p.Grid.ForEachInRadius(&p.X[3 * i], hi, [&](Index j, double) {
-        const Vec3 y = At(smoothed, j) - si;
-        const double q = y.norm() / hi;
-        if (q < 1.0 && same(i, j))
-        {
-          moments.Add(y, 1.0 - q * q * q);
-        }
-      });
-      pca = PcaEllipsoid(moments.Covariance(), hi, scaling.Evaluate(hi), s.AnisotropyRatio, e);
-    }
-    if (!pca)
-    {
-      e = IsolatedEllipsoid(p.Velocity(run.In, i), hi, s);
-    }
-    double* out = &shapes[ShapeStride * a];
-    Eigen::Map<RowMat3> rotation(out);
-    Eigen::Map<Vec3> axes(out + 9);
-    rotation = e.R;
-    axes = e.A;
-    out[12] = pca ? 0.0 : 1.0;
-  });
+      const Index i = tb.List[a];
+      const double hi = p.H[i];
+      Ellipsoid e;
+      bool pca = smoothing.Neighbors[a] >= s.FewNeighbors;
+      if (pca)
+      {
+        WeightedMoments moments;
+        const Vec3 si = At(smoothing.Moved, a);
+        p.Grid.ForEachInRadius(&p.X[3 * i], hi,
+          [&](Index j, double)
+          {
+            const Vec3 y = At(smoothed, j) - si;
+            const double q = y.norm() / hi;
+            if (q < 1.0 && same(i, j))
+            {
+              moments.Add(y, 1.0 - q * q * q);
+            }
+          });
+        pca = PcaEllipsoid(moments.Covariance(), hi, scaling.Evaluate(hi), s.AnisotropyRatio, e);
+      }
+      if (!pca)
+      {
+        e = IsolatedEllipsoid(p.Velocity(run.In, i), hi, s);
+      }
+      double* out = &shapes[ShapeStride * a];
+      Eigen::Map<RowMat3> rotation(out);
+      Eigen::Map<Vec3> axes(out + 9);
+      rotation = e.R;
+      axes = e.A;
+      out[12] = pca ? 0.0 : 1.0;
+    });
   return shapes;
 }
 
@@ -731,13 +768,15 @@ Densities KernelMatrices(const LargeVector<double>& shapes, std::size_t t)
   d.G.resize(t);
   d.DetG.resize(t);
   d.Longest.resize(t);
-  ParallelFor(0, t, [&](std::size_t a) {
-    const Eigen::Map<const RowMat3> rotation(&shapes[ShapeStride * a]);
-    const Eigen::Map<const Vec3> axes(&shapes[ShapeStride * a + 9]);
-    d.G[a] = rotation * axes.cwiseInverse().asDiagonal() * rotation.transpose();
-    d.DetG[a] = 1.0 / axes.prod();
-    d.Longest[a] = LongestAxis(shapes, a);
-  });
+  ParallelFor(0, t,
+    [&](std::size_t a)
+    {
+      const Eigen::Map<const RowMat3> rotation(&shapes[ShapeStride * a]);
+      const Eigen::Map<const Vec3> axes(&shapes[ShapeStride * a + 9]);
+      d.G[a] = rotation * axes.cwiseInverse().asDiagonal() * rotation.transpose();
+      d.DetG[a] = 1.0 / axes.prod();
+      d.Longest[a] = LongestAxis(shapes, a);
+    });
   return d;
 }
 
@@ -746,9 +785,8 @@ Densities KernelMatrices(const LargeVector<double>& shapes, std::size_t t)
 /// split into classes of similar longest semi-axis (factor sqrt 2 apart),
 /// each with its own grid and query radius: a few long splash kernels no
 /// longer make every query visit (2.5 h)^3 worth of particles.
-void ComputeDensities(
-  const RunContext& run, const SortedParticles& p, const ThickBoundary& tb, const LargeVector<double>& moved,
-  Densities& d)
+void ComputeDensities(const RunContext& run, const SortedParticles& p, const ThickBoundary& tb,
+  const LargeVector<double>& moved, Densities& d)
 {
   const std::size_t t = tb.Size();
   auto ownKernel = [&](Index a) { return !run.Ghosted || run.Own(p.Valid[tb.List[a]]); };
@@ -773,11 +811,13 @@ void ComputeDensities(
   // class costs every particle a query, and a few near-degenerate kernels
   // (semi-axes of 1e-3 h) made some 20 classes of a handful of members.
   minAxis = std::max(minAxis, d.MaxAxis / 16.0);
-  const int classes = d.MaxAxis > 0.0 ? 1 + int(std::floor(2.0 * std::log2(d.MaxAxis / minAxis))) : 0;
+  const int classes =
+    d.MaxAxis > 0.0 ? 1 + int(std::floor(2.0 * std::log2(d.MaxAxis / minAxis))) : 0;
   std::vector<std::vector<Index>> members(std::size_t(std::max(classes, 0)));
   for (std::size_t a = 0; a < t; ++a)
   {
-    const int c = std::clamp(int(std::floor(2.0 * std::log2(d.Longest[a] / minAxis))), 0, classes - 1);
+    const int c =
+      std::clamp(int(std::floor(2.0 * std::log2(d.Longest[a] / minAxis))), 0, classes - 1);
     members[std::size_t(c)].push_back(Index(a));
   }
   auto longestAxis = [&d](std::size_t a) { return d.Longest[a]; };
@@ -801,23 +841,27 @@ void ComputeDensities(
     }
     HashGrid<double> kernelGrid;
     kernelGrid.Build(classXYZ.data(), list.size(), reach, corner);
-    ParallelFor(0, t, [&](std::size_t a) {
-      if (!ownKernel(Index(a)))
+    ParallelFor(0, t,
+      [&](std::size_t a)
       {
-        return; // a ghost's density is its own rank's to compute
-      }
-      const Vec3 si = At(moved, a);
-      double sum = 0.0;
-      kernelGrid.ForEachInRadius(si.data(), reach, [&](Index k, double d2) {
-        const Index b = list[k];
-        const double longest = d.Longest[b];
-        if (d2 < longest * longest) // else outside b's ellipsoid: P = 0
+        if (!ownKernel(Index(a)))
         {
-          sum += d.DetG[b] * ReversedSmootherstep((d.G[b] * (si - At(classXYZ, k))).norm());
+          return; // a ghost's density is its own rank's to compute
         }
+        const Vec3 si = At(moved, a);
+        double sum = 0.0;
+        kernelGrid.ForEachInRadius(si.data(), reach,
+          [&](Index k, double d2)
+          {
+            const Index b = list[k];
+            const double longest = d.Longest[b];
+            if (d2 < longest * longest) // else outside b's ellipsoid: P = 0
+            {
+              sum += d.DetG[b] * ReversedSmootherstep((d.G[b] * (si - At(classXYZ, k))).norm());
+            }
+          });
+        d.Rho[a] += sum; // in total >= det(G_a): the particle itself at distance 0
       });
-      d.Rho[a] += sum; // in total >= det(G_a): the particle itself at distance 0
-    });
   }
 }
 
@@ -836,14 +880,16 @@ struct ShapeResults
 template <typename Row>
 void ForEachRow(const SortedParticles& p, const KernelArrays& results, Row row)
 {
-  ParallelFor(0, p.Size(), [&](std::size_t k) {
-    const std::size_t i = p.Valid[k];
-    const std::int64_t at = results.Row ? results.Row[i] : std::int64_t(i);
-    if (at >= 0)
+  ParallelFor(0, p.Size(),
+    [&](std::size_t k)
     {
-      row(k, std::size_t(at));
-    }
-  });
+      const std::size_t i = p.Valid[k];
+      const std::int64_t at = results.Row ? results.Row[i] : std::int64_t(i);
+      if (at >= 0)
+      {
+        row(k, std::size_t(at));
+      }
+    });
 }
 
 template <typename T>
@@ -862,56 +908,62 @@ void WriteShapeRows(const RunContext& run, const ShapeResults& r, const KernelAr
 {
   const double zeros[9] = { 0, 0, 0, 0, 0, 0, 0, 0, 0 };
   const std::int32_t rank = std::int32_t(run.Ranks.GetRank());
-  ForEachRow(r.P, results, [&](std::size_t k, std::size_t at) {
-    if (!r.TB.Thick[k])
+  ForEachRow(r.P, results,
+    [&](std::size_t k, std::size_t at)
     {
-      const double radius = run.S.InnerSphereScale * r.P.H[k];
-      results.Smoothed.Put(3, at, &r.P.X[3 * k]);
-      results.G.Put(9, at, zeros);
-      results.Stretch.Put(3, at, zeros);
-      results.Rotation.Put(4, at, zeros);
-      results.Extent.Put(3, at, zeros);
-      results.Density.Put(1, at, zeros);
-      results.Coefficient.Put(1, at, zeros);
-      results.InnerRadius.Put(1, at, &radius);
-      Set(results.Role, at, KernelRole::InnerSphere);
-      Set(results.Component, at, std::int32_t(-1));
-      Set(results.PreprocessedBy, at, std::int32_t(-1));
-      return;
-    }
-    const std::size_t a = std::size_t(r.TB.Local[k]);
-    const double* shape = &r.Shapes[ShapeStride * a];
-    const Eigen::Map<const RowMat3> rotation(shape);
-    const Eigen::Map<const Vec3> axes(shape + 9);
-    Set(results.Role, at, KernelRole::Kernel);
-    Set(results.Component, at, r.Component[k]);
-    Set(results.PreprocessedBy, at, rank);
-    const Mat3 inverse = rotation * axes.asDiagonal() * rotation.transpose();
-    const Vec3 extent(inverse.row(0).norm(), inverse.row(1).norm(), inverse.row(2).norm()); // eq. 3.11
-    const Eigen::Quaterniond q{ Mat3(rotation) };
-    const double wxyz[4] = { q.w(), q.x(), q.y(), q.z() };
-    results.Smoothed.Put(3, at, &r.Moved[3 * a]);
-    results.Stretch.Put(3, at, axes.data());
-    results.Rotation.Put(4, at, wxyz);
-    results.Extent.Put(3, at, extent.data());
-    results.InnerRadius.Put(1, at, zeros);
-  });
+      if (!r.TB.Thick[k])
+      {
+        const double radius = run.S.InnerSphereScale * r.P.H[k];
+        results.Smoothed.Put(3, at, &r.P.X[3 * k]);
+        results.G.Put(9, at, zeros);
+        results.Stretch.Put(3, at, zeros);
+        results.Rotation.Put(4, at, zeros);
+        results.Extent.Put(3, at, zeros);
+        results.Density.Put(1, at, zeros);
+        results.Coefficient.Put(1, at, zeros);
+        results.InnerRadius.Put(1, at, &radius);
+        Set(results.Role, at, KernelRole::InnerSphere);
+        Set(results.Component, at, std::int32_t(-1));
+        Set(results.PreprocessedBy, at, std::int32_t(-1));
+        return;
+      }
+      const std::size_t a = std::size_t(r.TB.Local[k]);
+      const double* shape = &r.Shapes[ShapeStride * a];
+      const Eigen::Map<const RowMat3> rotation(shape);
+      const Eigen::Map<const Vec3> axes(shape + 9);
+      Set(results.Role, at, KernelRole::Kernel);
+      Set(results.Component, at, r.Component[k]);
+      Set(results.PreprocessedBy, at, rank);
+      const Mat3 inverse = rotation * axes.asDiagonal() * rotation.transpose();
+      const Vec3 extent(
+        inverse.row(0).norm(), inverse.row(1).norm(), inverse.row(2).norm()); // eq. 3.11
+      const Eigen::Quaterniond q{ Mat3(rotation) };
+      const double wxyz[4] = { q.w(), q.x(), q.y(), q.z() };
+      results.Smoothed.Put(3, at, &r.Moved[3 * a]);
+      results.Stretch.Put(3, at, axes.data());
+      results.Rotation.Put(4, at, wxyz);
+      results.Extent.Put(3, at, extent.data());
+      results.InnerRadius.Put(1, at, zeros);
+    });
 }
 
 /// Scatters G, rho and det G / rho of the kernels into the caller's rows.
-void WriteDensityRows(const SortedParticles& p, const ThickBoundary& tb, const Densities& d, const KernelArrays& results)
+void WriteDensityRows(const SortedParticles& p, const ThickBoundary& tb, const Densities& d,
+  const KernelArrays& results)
 {
-  ForEachRow(p, results, [&](std::size_t k, std::size_t at) {
-    if (tb.Thick[k])
+  ForEachRow(p, results,
+    [&](std::size_t k, std::size_t at)
     {
-      const std::size_t a = std::size_t(tb.Local[k]);
-      const RowMat3 gRow = d.G[a];
-      const double coefficient = d.DetG[a] / d.Rho[a];
-      results.G.Put(9, at, gRow.data());
-      results.Density.Put(1, at, &d.Rho[a]);
-      results.Coefficient.Put(1, at, &coefficient);
-    }
-  });
+      if (tb.Thick[k])
+      {
+        const std::size_t a = std::size_t(tb.Local[k]);
+        const RowMat3 gRow = d.G[a];
+        const double coefficient = d.DetG[a] / d.Rho[a];
+        results.G.Put(9, at, gRow.data());
+        results.Density.Put(1, at, &d.Rho[a]);
+        results.Coefficient.Put(1, at, &coefficient);
+      }
+    });
 }
 
 /// Kernels, inner spheres and isolated kernels among the own particles,
@@ -940,8 +992,8 @@ void CountRoles(const RunContext& run, const ShapeResults& r, KernelSummary& out
 }
 } // namespace
 
-KernelSummary AnisotropicKernels::Compute(
-  const KernelInput& in, const KernelSettings& s, const KernelArrays& results, const RankReduction& ranks)
+KernelSummary AnisotropicKernels::Compute(const KernelInput& in, const KernelSettings& s,
+  const KernelArrays& results, const RankReduction& ranks)
 {
   KernelSummary out;
   StepClock clock(out.StepSeconds);
@@ -951,7 +1003,8 @@ KernelSummary AnisotropicKernels::Compute(
 
   LargeVector<Index> valid = ValidParticles(in, results);
   out.Skipped = in.Count - valid.size();
-  if (valid.empty() && !run.Ghosted) // a ghosted rank without particles still takes part in the reductions
+  if (valid.empty() &&
+    !run.Ghosted) // a ghosted rank without particles still takes part in the reductions
   {
     return out;
   }

@@ -21,14 +21,14 @@ namespace raysuite::fluid
 /// Constants of the preprocessing, thesis 3.4.2; radii are factors of h_i.
 struct KernelSettings
 {
-  double ThickBoundaryRadius = 0.8;    ///< r_b
-  double ComponentRadius = 0.45;       ///< r_cc
-  double SmoothingRadius = 1.25;       ///< r_s = r_b + r_cc
-  double Lambda = 0.9;                 ///< smoothing strength
-  double LambdaFewNeighbors = 0.1;     ///< ... below FewNeighbors neighbours
+  double ThickBoundaryRadius = 0.8; ///< r_b
+  double ComponentRadius = 0.45;    ///< r_cc
+  double SmoothingRadius = 1.25;    ///< r_s = r_b + r_cc
+  double Lambda = 0.9;              ///< smoothing strength
+  double LambdaFewNeighbors = 0.1;  ///< ... below FewNeighbors neighbours
   /// Fewer neighbours within h: isolated (Particle Neighborhoods' threshold).
   std::uint32_t FewNeighbors = NeighborhoodSettings().IsolatedNeighborThreshold;
-  std::size_t ScalingSamples = 2000;   ///< inner particles sampled for k_s(h)
+  std::size_t ScalingSamples = 2000; ///< inner particles sampled for k_s(h)
   int ScalingBuckets = 20;
   int ScalingDegree = 4;
   double AnisotropyRatio = 4.0;        ///< k_r
@@ -51,9 +51,9 @@ struct KernelInput
   static constexpr std::size_t AllOwned = ~std::size_t(0);
 
   std::size_t Count = 0;
-  RealInput XYZ;                    ///< 3 per particle
-  const double* H = nullptr;        ///< smoothing length per particle
-  RealInput Velocity;               ///< 3 per particle, may be null (zero velocity)
+  RealInput XYZ;             ///< 3 per particle
+  const double* H = nullptr; ///< smoothing length per particle
+  RealInput Velocity;        ///< 3 per particle, may be null (zero velocity)
   const BoundaryKind* Kinds = nullptr;
 
   /// Ghosted runs over ranks: particles [0, Owned) are this rank's own, the
@@ -96,15 +96,15 @@ struct KernelArrays
   /// particle held by another rank); null: row i.
   const std::int64_t* Row = nullptr;
   KernelRole* Role = nullptr;
-  std::int32_t* Component = nullptr;  ///< thick boundary component (in space order), -1 otherwise
-  RealOutput Smoothed;                ///< 3 per row (x for inner ones)
-  RealOutput G;                       ///< 9 per row, 0 unless Kernel
-  RealOutput Stretch;                 ///< 3 per row
-  RealOutput Rotation;                ///< 4 per row
-  RealOutput Extent;                  ///< AABB half size (eq. 3.11), 3 per row
-  RealOutput Density;                 ///< rho_i (eq. 3.2)
-  RealOutput Coefficient;             ///< det(G_i) / rho_i
-  RealOutput InnerRadius;             ///< s h_i for inner spheres, else 0
+  std::int32_t* Component = nullptr; ///< thick boundary component (in space order), -1 otherwise
+  RealOutput Smoothed;               ///< 3 per row (x for inner ones)
+  RealOutput G;                      ///< 9 per row, 0 unless Kernel
+  RealOutput Stretch;                ///< 3 per row
+  RealOutput Rotation;               ///< 4 per row
+  RealOutput Extent;                 ///< AABB half size (eq. 3.11), 3 per row
+  RealOutput Density;                ///< rho_i (eq. 3.2)
+  RealOutput Coefficient;            ///< det(G_i) / rho_i
+  RealOutput InnerRadius;            ///< s h_i for inner spheres, else 0
   /// The rank that smoothed, shaped and weighed a thick-boundary particle
   /// (the split of the work over ranks, thesis 3.5); -1 for the others.
   std::int32_t* PreprocessedBy = nullptr;

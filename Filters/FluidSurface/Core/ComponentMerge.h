@@ -17,7 +17,10 @@ struct ParticleOrderKey
   std::uint64_t Cell = ~std::uint64_t(0);
   std::array<double, 8> Data{};
 
-  bool operator<(const ParticleOrderKey& o) const { return std::tie(Cell, Data) < std::tie(o.Cell, o.Data); }
+  bool operator<(const ParticleOrderKey& o) const
+  {
+    return std::tie(Cell, Data) < std::tie(o.Cell, o.Data);
+  }
 };
 
 /// Joins the thick-boundary components a rank finds among its own and its

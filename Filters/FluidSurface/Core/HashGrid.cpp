@@ -97,8 +97,8 @@ void HashGrid<Real>::BuildFrom(
   }
   if (count >= std::size_t(std::numeric_limits<Index>::max()))
   {
-    throw std::invalid_argument("HashGrid: too many points (" + std::to_string(count) +
-      "); at most 2^32 - 2 are supported");
+    throw std::invalid_argument(
+      "HashGrid: too many points (" + std::to_string(count) + "); at most 2^32 - 2 are supported");
   }
   this->Order.clear();
   this->SortedPosition.clear();
@@ -116,7 +116,8 @@ void HashGrid<Real>::BuildFrom(
 
   Bounds box = tbb::parallel_reduce(
     tbb::blocked_range<std::size_t>(0, count), Bounds{},
-    [xyz](const tbb::blocked_range<std::size_t>& r, Bounds b) {
+    [xyz](const tbb::blocked_range<std::size_t>& r, Bounds b)
+    {
       for (std::size_t i = r.begin(); i < r.end(); ++i)
       {
         for (int a = 0; a < 3; ++a)
@@ -129,7 +130,8 @@ void HashGrid<Real>::BuildFrom(
       }
       return b;
     },
-    [](Bounds a, const Bounds& b) {
+    [](Bounds a, const Bounds& b)
+    {
       a.Join(b);
       return a;
     });
@@ -164,7 +166,8 @@ void HashGrid<Real>::BuildFrom(
 
   LargeVector<std::pair<Key, Index>> keyed(count);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count),
-    [&](const tbb::blocked_range<std::size_t>& r) {
+    [&](const tbb::blocked_range<std::size_t>& r)
+    {
       for (std::size_t i = r.begin(); i < r.end(); ++i)
       {
         const auto c = this->CellOf(xyz + 3 * i);
@@ -178,7 +181,8 @@ void HashGrid<Real>::BuildFrom(
   this->SortedPosition.resize(count);
   this->SortedXYZ.resize(3 * count);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count),
-    [&](const tbb::blocked_range<std::size_t>& r) {
+    [&](const tbb::blocked_range<std::size_t>& r)
+    {
       for (std::size_t s = r.begin(); s < r.end(); ++s)
       {
         const Index i = keyed[s].second;
@@ -252,12 +256,14 @@ double HashGrid<Real>::NearestNeighborDistance(Index self) const
   for (;;)
   {
     double best2 = std::numeric_limits<double>::infinity();
-    this->ForEachInRadius(q.data(), radius, [&](Index j, double d2) {
-      if (j != self && d2 < best2)
+    this->ForEachInRadius(q.data(), radius,
+      [&](Index j, double d2)
       {
-        best2 = d2;
-      }
-    });
+        if (j != self && d2 < best2)
+        {
+          best2 = d2;
+        }
+      });
     if (best2 < std::numeric_limits<double>::infinity())
     {
       return std::sqrt(best2);

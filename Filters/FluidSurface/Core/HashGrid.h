@@ -41,13 +41,14 @@ public:
   /// point) instead of the points' own: grids of different subsets of one
   /// point set then share their cells, so queries visit common points in
   /// the same order (ranks holding pieces of the particles).
-  void Build(const Real* xyz, std::size_t count, double cellSize, const std::array<double, 3>& origin);
+  void Build(
+    const Real* xyz, std::size_t count, double cellSize, const std::array<double, 3>& origin);
 
 private:
-  void BuildFrom(const Real* xyz, std::size_t count, double cellSize, const std::array<double, 3>* origin);
+  void BuildFrom(
+    const Real* xyz, std::size_t count, double cellSize, const std::array<double, 3>* origin);
 
 public:
-
   std::size_t GetNumberOfPoints() const { return this->Order.size(); }
   std::size_t GetNumberOfCells() const { return this->CellKeys.size(); }
   /// The cell size actually used: it grows above the requested one only when
@@ -197,7 +198,8 @@ void HashGrid<Real>::ForEachInRadius(const Real q[3], double radius, Visitor&& v
           continue;
         }
         std::uint32_t end = cell + 1;
-        while (i < hi[0] && end < this->CellKeys.size() && this->CellKeys[end] == PackKey(i + 1, j, k))
+        while (
+          i < hi[0] && end < this->CellKeys.size() && this->CellKeys[end] == PackKey(i + 1, j, k))
         {
           ++i;
           ++end;
@@ -215,7 +217,8 @@ std::vector<typename HashGrid<Real>::Index> HashGrid<Real>::AdoptSortedOrder(Les
   const std::size_t n = this->Order.size();
   LargeVector<Real> xyz(3 * n);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, this->CellKeys.size()),
-    [&](const tbb::blocked_range<std::size_t>& cells) {
+    [&](const tbb::blocked_range<std::size_t>& cells)
+    {
       for (std::size_t c = cells.begin(); c < cells.end(); ++c)
       {
         const auto begin = this->Order.begin() + this->CellStart[c];
@@ -232,7 +235,8 @@ std::vector<typename HashGrid<Real>::Index> HashGrid<Real>::AdoptSortedOrder(Les
   this->SortedXYZ.swap(xyz);
   std::vector<Index> previous(this->Order.begin(), this->Order.end());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n),
-    [this](const tbb::blocked_range<std::size_t>& r) {
+    [this](const tbb::blocked_range<std::size_t>& r)
+    {
       for (std::size_t s = r.begin(); s < r.end(); ++s)
       {
         this->Order[s] = Index(s);

@@ -24,8 +24,8 @@ public:
   static constexpr double ContinuumScaling = 1.0 / 0.15;
 
   /// Fits from samples; non-finite or non-positive samples are ignored.
-  void Fit(const std::vector<double>& h, const std::vector<double>& ks, int buckets = 20,
-    int degree = 4);
+  void Fit(
+    const std::vector<double>& h, const std::vector<double>& ks, int buckets = 20, int degree = 4);
 
   /// k_s at h (h outside the sampled range is clamped to it: a polynomial
   /// must not be extrapolated). Always finite and positive.

@@ -20,7 +20,8 @@ std::size_t FindFirst(std::size_t count, Predicate bad)
 {
   return tbb::parallel_reduce(
     tbb::blocked_range<std::size_t>(0, count), ParticleNeighborhoods::NoInvalid,
-    [&](const tbb::blocked_range<std::size_t>& r, std::size_t found) {
+    [&](const tbb::blocked_range<std::size_t>& r, std::size_t found)
+    {
       for (std::size_t i = r.begin(); i < r.end() && i < found; ++i)
       {
         if (bad(i))
@@ -36,10 +37,12 @@ std::size_t FindFirst(std::size_t count, Predicate bad)
 
 std::size_t ParticleNeighborhoods::FindNonFiniteCoordinate(const double* xyz, std::size_t count)
 {
-  return FindFirst(count, [xyz](std::size_t i) {
-    return !(std::isfinite(xyz[3 * i]) && std::isfinite(xyz[3 * i + 1]) &&
-      std::isfinite(xyz[3 * i + 2]));
-  });
+  return FindFirst(count,
+    [xyz](std::size_t i)
+    {
+      return !(std::isfinite(xyz[3 * i]) && std::isfinite(xyz[3 * i + 1]) &&
+        std::isfinite(xyz[3 * i + 2]));
+    });
 }
 
 std::size_t ParticleNeighborhoods::FindInvalidSmoothingLength(const double* h, std::size_t count)
@@ -92,7 +95,8 @@ std::vector<double> ParticleNeighborhoods::NearestNeighborDistances(
 {
   std::vector<double> d(owned);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, owned),
-    [&](const tbb::blocked_range<std::size_t>& r) {
+    [&](const tbb::blocked_range<std::size_t>& r)
+    {
       for (std::size_t i = r.begin(); i < r.end(); ++i)
       {
         const double v = grid.NearestNeighborDistance(HashGrid<double>::Index(i));
@@ -134,7 +138,8 @@ std::vector<std::uint32_t> ParticleNeighborhoods::CountNeighbors(
 {
   std::vector<std::uint32_t> counts(owned);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, owned),
-    [&](const tbb::blocked_range<std::size_t>& r) {
+    [&](const tbb::blocked_range<std::size_t>& r)
+    {
       for (std::size_t i = r.begin(); i < r.end(); ++i)
       {
         const auto p = grid.GetPoint(HashGrid<double>::Index(i));

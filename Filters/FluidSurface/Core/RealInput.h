@@ -25,7 +25,10 @@ struct RealInput
   }
 
   explicit operator bool() const { return this->Doubles || this->Floats; }
-  double operator[](std::size_t i) const { return this->Doubles ? this->Doubles[i] : double(this->Floats[i]); }
+  double operator[](std::size_t i) const
+  {
+    return this->Doubles ? this->Doubles[i] : double(this->Floats[i]);
+  }
 };
 
 } // namespace raysuite::fluid

@@ -30,7 +30,8 @@ struct CutWindow
   /// How far the cut is from the left domains' share, in points.
   double Imbalance(const Node& n) const
   {
-    return std::abs(double(this->Left) - double(this->Total) * double(n.Count / 2) / double(n.Count));
+    return std::abs(
+      double(this->Left) - double(this->Total) * double(n.Count / 2) / double(n.Count));
   }
 };
 
@@ -113,7 +114,8 @@ std::vector<CutWindow> MedianCuts(const std::vector<Node>& nodes, const std::vec
       }
       if (pass == 0)
       {
-        windows[c].Total = std::accumulate(&histograms[c * width], &histograms[c * width] + width, std::uint64_t(0));
+        windows[c].Total =
+          std::accumulate(&histograms[c * width], &histograms[c * width] + width, std::uint64_t(0));
       }
       Narrow(windows[c], nodes[c / 3], &histograms[c * width], bins);
     }
@@ -124,8 +126,9 @@ std::vector<CutWindow> MedianCuts(const std::vector<Node>& nodes, const std::vec
 /// For every splitting node and axis, how many points (all ranks) would
 /// change rank if the node were cut there: a point on a rank of the left
 /// half's domains that falls right of the cut, or the other way round.
-std::vector<std::uint64_t> Movements(const std::vector<Node>& nodes, const std::vector<CutWindow>& windows,
-  const std::vector<int>& nodeOf, const double* xyz, const RankReduction& ranks)
+std::vector<std::uint64_t> Movements(const std::vector<Node>& nodes,
+  const std::vector<CutWindow>& windows, const std::vector<int>& nodeOf, const double* xyz,
+  const RankReduction& ranks)
 {
   std::vector<std::uint64_t> moved(windows.size(), 0);
   const int rank = ranks.GetRank();
@@ -166,7 +169,8 @@ int ChooseAxis(const Node& n, const CutWindow* windows, const std::uint64_t* mov
   for (int a = 0; a < 3; ++a)
   {
     const bool near = balanced(a) && double(moved[a] - fewest) <= 0.05 * total;
-    if (near && (axis < 0 || n.Box[2 * a + 1] - n.Box[2 * a] > n.Box[2 * axis + 1] - n.Box[2 * axis]))
+    if (near &&
+      (axis < 0 || n.Box[2 * a + 1] - n.Box[2 * a] > n.Box[2 * axis + 1] - n.Box[2 * axis]))
     {
       axis = a;
     }
@@ -228,7 +232,8 @@ SpatialPartition SpatialPartition::Build(const double* xyz, std::size_t count, c
   return p;
 }
 
-bool SpatialPartition::Clip(const Box& box, const double o[3], const double d[3], double& t0, double& t1)
+bool SpatialPartition::Clip(
+  const Box& box, const double o[3], const double d[3], double& t0, double& t1)
 {
   for (int a = 0; a < 3; ++a)
   {

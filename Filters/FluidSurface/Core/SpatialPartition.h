@@ -27,8 +27,8 @@ public:
   /// Collective over ranks (every rank passes the same bounds and domain
   /// count). xyz holds count points of this rank; bounds is the box the
   /// domains tile. Histograms of `bins` bins place each cut.
-  static SpatialPartition Build(const double* xyz, std::size_t count, const Box& bounds, int domains,
-    const RankReduction& ranks, int bins = 1024);
+  static SpatialPartition Build(const double* xyz, std::size_t count, const Box& bounds,
+    int domains, const RankReduction& ranks, int bins = 1024);
 
   int GetNumberOfDomains() const { return int(this->Boxes.size()); }
   const Box& GetBox(int domain) const { return this->Boxes[std::size_t(domain)]; }
@@ -40,7 +40,8 @@ public:
     for (std::size_t d = 0; d < this->Boxes.size(); ++d)
     {
       const Box& b = this->Boxes[d];
-      if (lo[0] <= b[1] && hi[0] >= b[0] && lo[1] <= b[3] && hi[1] >= b[2] && lo[2] <= b[5] && hi[2] >= b[4])
+      if (lo[0] <= b[1] && hi[0] >= b[0] && lo[1] <= b[3] && hi[1] >= b[2] && lo[2] <= b[5] &&
+        hi[2] >= b[4])
       {
         f(int(d));
       }

@@ -15,8 +15,8 @@
 namespace
 {
 /// The view's properties and the writer's of the same name.
-const char* const CameraProperties[] = { "CameraPosition", "CameraFocalPoint", "CameraViewUp", "CameraViewAngle",
-  "CameraParallelProjection", "CameraParallelScale" };
+const char* const CameraProperties[] = { "CameraPosition", "CameraFocalPoint", "CameraViewUp",
+  "CameraViewAngle", "CameraParallelProjection", "CameraParallelScale" };
 const int GivenCamera = 1; // the writer's CameraMode "Given Camera"
 } // namespace
 
@@ -29,14 +29,16 @@ pqCameraFromActiveViewWidget::pqCameraFromActiveViewWidget(
   layout->setContentsMargins(0, 0, 0, 0);
   auto* button = new QPushButton("Camera from Active View", this);
   button->setObjectName("CameraFromActiveView");
-  button->setToolTip("Copy the active render view's camera and size into the Camera properties and "
-                     "set Camera Mode to Given Camera: the bundle is rendered as the view shows the data");
+  button->setToolTip(
+    "Copy the active render view's camera and size into the Camera properties and "
+    "set Camera Mode to Given Camera: the bundle is rendered as the view shows the data");
   layout->addWidget(button);
   this->Status = new QLabel(this);
   this->Status->setObjectName("CameraFromActiveViewStatus");
   this->Status->setWordWrap(true);
   layout->addWidget(this->Status);
-  QObject::connect(button, &QPushButton::clicked, this, &pqCameraFromActiveViewWidget::copyFromActiveView);
+  QObject::connect(
+    button, &QPushButton::clicked, this, &pqCameraFromActiveViewWidget::copyFromActiveView);
   this->setShowLabel(false);
 }
 
@@ -66,7 +68,8 @@ bool pqCameraFromActiveViewWidget::copyFrom(pqView* view)
     vtkSMPropertyHelper(writer, "Resolution").Set(size, 2);
   vtkSMPropertyHelper(writer, "CameraMode").Set(GivenCamera);
   writer->UpdateVTKObjects();
-  this->Status->setText(QString("Camera and size (%1 x %2) of %3.").arg(size[0]).arg(size[1]).arg(view->getSMName()));
+  this->Status->setText(
+    QString("Camera and size (%1 x %2) of %3.").arg(size[0]).arg(size[1]).arg(view->getSMName()));
   Q_EMIT this->changeAvailable();
   Q_EMIT this->changeFinished();
   return true;

@@ -25,7 +25,8 @@ class pqCameraFromActiveViewWidget : public pqPropertyWidget
   typedef pqPropertyWidget Superclass;
 
 public:
-  pqCameraFromActiveViewWidget(vtkSMProxy* proxy, vtkSMProperty* property, QWidget* parent = nullptr);
+  pqCameraFromActiveViewWidget(
+    vtkSMProxy* proxy, vtkSMProperty* property, QWidget* parent = nullptr);
   ~pqCameraFromActiveViewWidget() override;
 
   /// Copies view's camera and size into the writer; false (and says why) for no render view.

@@ -21,8 +21,8 @@
 #include "vtkDataObject.h"
 #include "vtkIdList.h"
 #include "vtkPVDataInformation.h"
-#include "vtkSMParaViewPipelineControllerWithRendering.h"
 #include "vtkSMPVRepresentationProxy.h"
+#include "vtkSMParaViewPipelineControllerWithRendering.h"
 #include "vtkSMPropertyHelper.h"
 #include "vtkSMProxyDefinitionManager.h"
 #include "vtkSMSessionProxyManager.h"
@@ -91,7 +91,8 @@ bool HasViews(pqPipelineSource* source)
 
 bool IsExplorer(pqPipelineSource* source)
 {
-  return source && source->getProxy() && std::strcmp(source->getProxy()->GetXMLName(), "LDIExplorer") == 0;
+  return source && source->getProxy() &&
+    std::strcmp(source->getProxy()->GetXMLName(), "LDIExplorer") == 0;
 }
 
 QIcon Swatch(const double rgb[3])
@@ -109,11 +110,12 @@ pqLdiBranchesPanel::pqLdiBranchesPanel(QWidget* parent)
   this->build();
   pqActiveObjects& active = pqActiveObjects::instance();
   QObject::connect(&active, &pqActiveObjects::sourceChanged, this, &pqLdiBranchesPanel::setSource);
-  QObject::connect(&active, &pqActiveObjects::serverChanged, this, &pqLdiBranchesPanel::onServerChanged);
+  QObject::connect(
+    &active, &pqActiveObjects::serverChanged, this, &pqLdiBranchesPanel::onServerChanged);
   // The dock is made before the plugin's proxy definitions are loaded: the
   // state proxy can only be made once they are.
-  QObject::connect(pqApplicationCore::instance()->getPluginManager(), &pqPluginManager::pluginsUpdated, this,
-    [this]() { this->stateProxy(); });
+  QObject::connect(pqApplicationCore::instance()->getPluginManager(),
+    &pqPluginManager::pluginsUpdated, this, [this]() { this->stateProxy(); });
   this->stateProxy();
   // Closed at start (issue 24): hidden explicitly, so that showing the main
   // window does not show it, and a show before the event loop runs (a plugin
@@ -121,7 +123,8 @@ pqLdiBranchesPanel::pqLdiBranchesPanel(QWidget* parent)
   // from the View menu or when an LDI source becomes active.
   this->Superclass::setVisible(false);
   QTimer::singleShot(0, this, [this]() { this->StartingUp = false; });
-  QObject::connect(this, &QDockWidget::visibilityChanged, this, [this](bool) { this->publishVisibility(); });
+  QObject::connect(
+    this, &QDockWidget::visibilityChanged, this, [this](bool) { this->publishVisibility(); });
   this->setSource(active.activeSource());
 }
 
@@ -135,10 +138,12 @@ void pqLdiBranchesPanel::setVisible(bool visible)
 
 void pqLdiBranchesPanel::publishVisibility()
 {
-  this->writeState([this](vtkSMProxy* state) {
-    vtkSMPropertyHelper(state, "PanelVisible").Set(this->isVisible() ? 1 : 0);
-    state->UpdateVTKObjects();
-  });
+  this->writeState(
+    [this](vtkSMProxy* state)
+    {
+      vtkSMPropertyHelper(state, "PanelVisible").Set(this->isVisible() ? 1 : 0);
+      state->UpdateVTKObjects();
+    });
 }
 
 pqLdiBranchesPanel::~pqLdiBranchesPanel()
@@ -164,14 +169,19 @@ void pqLdiBranchesPanel::build()
   this->Tree->setUniformRowHeights(true);
   this->Tree->header()->setSectionResizeMode(QHeaderView::ResizeToContents);
   layout->addWidget(this->Tree, 1);
-  QObject::connect(this->Tree, &QTreeWidget::itemSelectionChanged, this, &pqLdiBranchesPanel::onTreeSelectionChanged);
+  QObject::connect(this->Tree, &QTreeWidget::itemSelectionChanged, this,
+    &pqLdiBranchesPanel::onTreeSelectionChanged);
   this->Tree->setToolTip("Double-click a branch to choose its colour");
-  QObject::connect(this->Tree, &QTreeWidget::itemDoubleClicked, this, &pqLdiBranchesPanel::chooseColor);
+  QObject::connect(
+    this->Tree, &QTreeWidget::itemDoubleClicked, this, &pqLdiBranchesPanel::chooseColor);
   this->Picked = new pqLdiPickedFragments(body);
   layout->addWidget(this->Picked);
-  QObject::connect(this->Picked, &pqLdiPickedFragments::picked, this, &pqLdiBranchesPanel::publishPick);
+  QObject::connect(
+    this->Picked, &pqLdiPickedFragments::picked, this, &pqLdiBranchesPanel::publishPick);
 
-  auto button = [&](const char* name, const char* text, const char* tip, void (pqLdiBranchesPanel::*slot)()) {
+  auto button =
+    [&](const char* name, const char* text, const char* tip, void (pqLdiBranchesPanel::*slot)())
+  {
     auto* b = new QPushButton(text, body);
     b->setObjectName(name);
     b->setToolTip(tip);
@@ -179,23 +189,27 @@ void pqLdiBranchesPanel::build()
     return b;
   };
   auto* row1 = new QHBoxLayout();
-  this->Show = button("ShowSelected", "Show selected", "A new LDI Explorer showing only the selected branches",
-    &pqLdiBranchesPanel::showSelected);
+  this->Show = button("ShowSelected", "Show selected",
+    "A new LDI Explorer showing only the selected branches", &pqLdiBranchesPanel::showSelected);
   this->Highlight = button("HighlightSelected", "Highlight selected",
-    "A new LDI Explorer drawing the selected branches in the highlight colour", &pqLdiBranchesPanel::highlightSelected);
+    "A new LDI Explorer drawing the selected branches in the highlight colour",
+    &pqLdiBranchesPanel::highlightSelected);
   row1->addWidget(this->Show);
   row1->addWidget(this->Highlight);
   layout->addLayout(row1);
   auto* row2 = new QHBoxLayout();
   this->Simplify = button("SimplifyToSelected", "Simplify to selected",
-    "A new LDI Explorer simplified to the selected branches; the others merge into their nearest kept ancestor",
+    "A new LDI Explorer simplified to the selected branches; the others merge into their nearest "
+    "kept ancestor",
     &pqLdiBranchesPanel::simplifyToSelected);
-  this->Undo = button("Undo", "Undo", "Delete the active LDI Explorer and make its input active", &pqLdiBranchesPanel::undo);
+  this->Undo = button("Undo", "Undo", "Delete the active LDI Explorer and make its input active",
+    &pqLdiBranchesPanel::undo);
   row2->addWidget(this->Simplify);
   row2->addWidget(this->Undo);
   layout->addLayout(row2);
   auto* row3 = new QHBoxLayout();
-  this->Persistent = button("MostPersistent", "Most persistent", "A new LDI Explorer selecting the N most persistent branches",
+  this->Persistent = button("MostPersistent", "Most persistent",
+    "A new LDI Explorer selecting the N most persistent branches",
     &pqLdiBranchesPanel::mostPersistent);
   this->Count = new QSpinBox(body);
   this->Count->setObjectName("MostPersistentCount");
@@ -260,7 +274,8 @@ void pqLdiBranchesPanel::setSource(pqPipelineSource* source)
   this->Picked->setExplorer(this->Source);
   if (this->Source)
   {
-    QObject::connect(this->Source.data(), QOverload<pqPipelineSource*>::of(&pqPipelineSource::dataUpdated), this,
+    QObject::connect(this->Source.data(),
+      QOverload<pqPipelineSource*>::of(&pqPipelineSource::dataUpdated), this,
       &pqLdiBranchesPanel::refresh);
     this->show(); // an LDI source became active: its branches are what the panel is for
     this->raise();
@@ -281,7 +296,8 @@ void pqLdiBranchesPanel::refresh()
   else if (this->Source->modifiedState() == pqProxy::UNINITIALIZED)
   {
     this->Table->Clear();
-    this->Title->setText(QString("%1: apply it to see its branches.").arg(this->Source->getSMName()));
+    this->Title->setText(
+      QString("%1: apply it to see its branches.").arg(this->Source->getSMName()));
   }
   else if (!HasViews(this->Source))
   {
@@ -300,13 +316,16 @@ void pqLdiBranchesPanel::refresh()
     else if (!data)
       this->Table->Clear();
     this->Table->SelectIds(this->Selection);
-    this->Title->setText(QString("%1: %2 branches").arg(this->Source->getSMName()).arg(this->Table->GetNumberOfRows()));
+    this->Title->setText(QString("%1: %2 branches")
+                           .arg(this->Source->getSMName())
+                           .arg(this->Table->GetNumberOfRows()));
   }
   std::vector<QTreeWidgetItem*> items(std::size_t(this->Table->GetNumberOfRows()), nullptr);
   for (vtkIdType row = 0; row < this->Table->GetNumberOfRows(); ++row)
   {
     const vtkIdType parentRow = this->Table->GetParentRow(row);
-    QTreeWidgetItem* parent = parentRow >= 0 && parentRow < row ? items[std::size_t(parentRow)] : nullptr;
+    QTreeWidgetItem* parent =
+      parentRow >= 0 && parentRow < row ? items[std::size_t(parentRow)] : nullptr;
     auto* item = parent ? new QTreeWidgetItem(parent) : new QTreeWidgetItem(this->Tree);
     double rgb[3];
     this->Table->GetColor(row, rgb);
@@ -314,9 +333,10 @@ void pqLdiBranchesPanel::refresh()
     item->setText(0, QString::number(this->Table->GetId(row)));
     item->setData(0, Qt::UserRole, QVariant::fromValue<qlonglong>(row));
     item->setText(1, QString::number(this->Table->GetPersistence(row), 'g', 4));
-    item->setText(2, QString("[%1, %2]")
-                       .arg(this->Table->GetMinimumValue(row), 0, 'g', 4)
-                       .arg(this->Table->GetMaximumValue(row), 0, 'g', 4));
+    item->setText(2,
+      QString("[%1, %2]")
+        .arg(this->Table->GetMinimumValue(row), 0, 'g', 4)
+        .arg(this->Table->GetMaximumValue(row), 0, 'g', 4));
     item->setText(3, QString::number(this->Table->GetVolume(row)));
     for (int c = 1; c < 4; ++c)
       item->setTextAlignment(c, Qt::AlignRight | Qt::AlignVCenter);
@@ -372,48 +392,60 @@ void pqLdiBranchesPanel::publishRows()
     ranges.push_back(this->Table->GetMaximumValue(row));
   }
   const QByteArray name = this->Source ? this->Source->getSMName().toUtf8() : QByteArray();
-  this->writeState([&](vtkSMProxy* state) {
-    auto set = [state](const char* property, const auto& values) {
-      vtkSMPropertyHelper(state, property).Set(values.data(), static_cast<unsigned int>(values.size()));
-    };
-    set("RowIds", ids);
-    set("RowParents", parents);
-    set("RowVolumes", volumes);
-    set("RowColors", colors);
-    set("RowPersistence", persistence);
-    set("RowRanges", ranges);
-    vtkSMPropertyHelper(state, "SourceName").Set(name.constData());
-  });
+  this->writeState(
+    [&](vtkSMProxy* state)
+    {
+      auto set = [state](const char* property, const auto& values)
+      {
+        vtkSMPropertyHelper(state, property)
+          .Set(values.data(), static_cast<unsigned int>(values.size()));
+      };
+      set("RowIds", ids);
+      set("RowParents", parents);
+      set("RowVolumes", volumes);
+      set("RowColors", colors);
+      set("RowPersistence", persistence);
+      set("RowRanges", ranges);
+      vtkSMPropertyHelper(state, "SourceName").Set(name.constData());
+    });
 }
 
 void pqLdiBranchesPanel::publishPick(const QString& status)
 {
   const QByteArray utf8 = status.toUtf8();
   const int pixel[2] = { this->Picked->pickedX(), this->Picked->pickedY() };
-  this->writeState([&](vtkSMProxy* state) {
-    vtkSMPropertyHelper(state, "PickedPixel").Set(pixel, 2);
-    vtkSMPropertyHelper(state, "PickedStatus").Set(utf8.constData());
-    const auto& ids = this->Picked->branchIds();
-    const auto& depths = this->Picked->depths();
-    vtkSMPropertyHelper(state, "PickedBranchIds").Set(ids.data(), static_cast<unsigned int>(ids.size()));
-    vtkSMPropertyHelper(state, "PickedDepths").Set(depths.data(), static_cast<unsigned int>(depths.size()));
-  });
+  this->writeState(
+    [&](vtkSMProxy* state)
+    {
+      vtkSMPropertyHelper(state, "PickedPixel").Set(pixel, 2);
+      vtkSMPropertyHelper(state, "PickedStatus").Set(utf8.constData());
+      const auto& ids = this->Picked->branchIds();
+      const auto& depths = this->Picked->depths();
+      vtkSMPropertyHelper(state, "PickedBranchIds")
+        .Set(ids.data(), static_cast<unsigned int>(ids.size()));
+      vtkSMPropertyHelper(state, "PickedDepths")
+        .Set(depths.data(), static_cast<unsigned int>(depths.size()));
+    });
 }
 
 void pqLdiBranchesPanel::publishSelection()
 {
   vtkNew<vtkIdList> ids;
   this->Table->GetSelectedIds(ids);
-  this->writeState([&](vtkSMProxy* state) {
-    vtkSMPropertyHelper(state, "TreeSelection").Set(ids->GetPointer(0), static_cast<unsigned int>(ids->GetNumberOfIds()));
-  });
+  this->writeState(
+    [&](vtkSMProxy* state)
+    {
+      vtkSMPropertyHelper(state, "TreeSelection")
+        .Set(ids->GetPointer(0), static_cast<unsigned int>(ids->GetNumberOfIds()));
+    });
 }
 
 void pqLdiBranchesPanel::setStatus(const QString& text)
 {
   this->StatusLabel->setText(text);
   const QByteArray utf8 = text.toUtf8();
-  this->writeState([&](vtkSMProxy* state) { vtkSMPropertyHelper(state, "Status").Set(utf8.constData()); });
+  this->writeState(
+    [&](vtkSMProxy* state) { vtkSMPropertyHelper(state, "Status").Set(utf8.constData()); });
 }
 
 void pqLdiBranchesPanel::updateButtons()
@@ -445,11 +477,13 @@ void pqLdiBranchesPanel::onStateModified(vtkObject*, unsigned long, void* callDa
     this->Updating = true;
     this->Tree->clearSelection();
     for (QTreeWidgetItemIterator it(this->Tree); *it; ++it)
-      (*it)->setSelected(this->Table->IsRowSelected(vtkIdType((*it)->data(0, Qt::UserRole).toLongLong())));
+      (*it)->setSelected(
+        this->Table->IsRowSelected(vtkIdType((*it)->data(0, Qt::UserRole).toLongLong())));
     this->Updating = false;
     this->onTreeSelectionChanged();
   }
-  else if (std::strcmp(name, "Request") == 0 && vtkSMPropertyHelper(state, "Request").GetAsInt() == SET_COLOR)
+  else if (std::strcmp(name, "Request") == 0 &&
+    vtkSMPropertyHelper(state, "Request").GetAsInt() == SET_COLOR)
   {
     vtkSmartPointer<vtkSMProxy> keep = state;
     double rgb[3];
@@ -460,7 +494,8 @@ void pqLdiBranchesPanel::onStateModified(vtkObject*, unsigned long, void* callDa
   else if (std::strcmp(name, "MostPersistentCount") == 0)
     this->Count->setValue(vtkSMPropertyHelper(state, "MostPersistentCount").GetAsInt());
   else if (std::strcmp(name, "MostPersistentAction") == 0)
-    this->PersistentAction->setCurrentIndex(vtkSMPropertyHelper(state, "MostPersistentAction").GetAsInt());
+    this->PersistentAction->setCurrentIndex(
+      vtkSMPropertyHelper(state, "MostPersistentAction").GetAsInt());
   else if (std::strcmp(name, "Request") == 0)
   {
     const int request = vtkSMPropertyHelper(state, "Request").GetAsInt();
@@ -516,15 +551,18 @@ void pqLdiBranchesPanel::createExplorer(int selectionMode, int action, int count
   vtkSMProxy* proxy = explorer->getProxy();
   const std::vector<double> chosen = BranchColors(input); // the colours chosen so far stay
   if (!chosen.empty())
-    vtkSMPropertyHelper(proxy, "BranchColors").Set(chosen.data(), static_cast<unsigned int>(chosen.size()));
+    vtkSMPropertyHelper(proxy, "BranchColors")
+      .Set(chosen.data(), static_cast<unsigned int>(chosen.size()));
   vtkSMPropertyHelper(proxy, "SelectionMode").Set(selectionMode);
   vtkSMPropertyHelper(proxy, "Action").Set(action);
   if (selectionMode == 1)
-    vtkSMPropertyHelper(proxy, "BranchIds").Set(ids->GetPointer(0), static_cast<unsigned int>(ids->GetNumberOfIds()));
+    vtkSMPropertyHelper(proxy, "BranchIds")
+      .Set(ids->GetPointer(0), static_cast<unsigned int>(ids->GetNumberOfIds()));
   else
     vtkSMPropertyHelper(proxy, "SelectionCount").Set(count);
   proxy->UpdateVTKObjects();
-  vtkSMSourceProxy::SafeDownCast(proxy)->UpdatePipeline(input->getServer()->getTimeKeeper()->getTime());
+  vtkSMSourceProxy::SafeDownCast(proxy)->UpdatePipeline(
+    input->getServer()->getTimeKeeper()->getTime());
   explorer->setModifiedState(pqProxy::UNMODIFIED);
 
   if (pqView* view = pqActiveObjects::instance().activeView())
@@ -544,8 +582,8 @@ void pqLdiBranchesPanel::createExplorer(int selectionMode, int action, int count
   }
   static const char* const actions[] = { "shows", "highlights", "simplifies to" };
   const QString what = selectionMode == 0 ? QString("all branches")
-    : selectionMode == 1                  ? QString("%1 selected branches").arg(ids->GetNumberOfIds())
-                                          : QString("the %1 most persistent branches").arg(count);
+    : selectionMode == 1 ? QString("%1 selected branches").arg(ids->GetNumberOfIds())
+                         : QString("the %1 most persistent branches").arg(count);
   const QString message = QString("%1 %2 %3").arg(explorer->getSMName(), actions[action], what);
   pqActiveObjects::instance().setActiveSource(explorer);
   this->setStatus(message);
@@ -558,8 +596,8 @@ void pqLdiBranchesPanel::chooseColor(QTreeWidgetItem* item)
   const vtkIdType row = vtkIdType(item->data(0, Qt::UserRole).toLongLong());
   double rgb[3];
   this->Table->GetColor(row, rgb);
-  const QColor picked =
-    QColorDialog::getColor(QColor::fromRgbF(rgb[0], rgb[1], rgb[2]), this, QString("Colour of branch %1").arg(this->Table->GetId(row)));
+  const QColor picked = QColorDialog::getColor(QColor::fromRgbF(rgb[0], rgb[1], rgb[2]), this,
+    QString("Colour of branch %1").arg(this->Table->GetId(row)));
   if (picked.isValid())
   {
     const double chosen[3] = { picked.redF(), picked.greenF(), picked.blueF() };
@@ -570,7 +608,8 @@ void pqLdiBranchesPanel::chooseColor(QTreeWidgetItem* item)
 void pqLdiBranchesPanel::setBranchColor(vtkIdType id, const double rgb[3])
 {
   if (!IsExplorer(this->Source))
-    this->createExplorer(0, 0, 1); // a reader's picture is fixed: an explorer of all branches takes the colour
+    this->createExplorer(
+      0, 0, 1); // a reader's picture is fixed: an explorer of all branches takes the colour
   if (!IsExplorer(this->Source))
     return;
   std::vector<double> chosen = BranchColors(this->Source);
@@ -581,13 +620,16 @@ void pqLdiBranchesPanel::setBranchColor(vtkIdType id, const double rgb[3])
   if (!replaced)
     chosen.insert(chosen.end(), { double(id), rgb[0], rgb[1], rgb[2] });
   vtkSMProxy* proxy = this->Source->getProxy();
-  vtkSMPropertyHelper(proxy, "BranchColors").Set(chosen.data(), static_cast<unsigned int>(chosen.size()));
+  vtkSMPropertyHelper(proxy, "BranchColors")
+    .Set(chosen.data(), static_cast<unsigned int>(chosen.size()));
   proxy->UpdateVTKObjects();
-  vtkSMSourceProxy::SafeDownCast(proxy)->UpdatePipeline(this->Source->getServer()->getTimeKeeper()->getTime());
+  vtkSMSourceProxy::SafeDownCast(proxy)->UpdatePipeline(
+    this->Source->getServer()->getTimeKeeper()->getTime());
   if (pqView* view = pqActiveObjects::instance().activeView())
     view->render();
   this->refresh();
-  this->setStatus(QString("%1: branch %2 in its own colour").arg(this->Source->getSMName()).arg(id));
+  this->setStatus(
+    QString("%1: branch %2 in its own colour").arg(this->Source->getSMName()).arg(id));
 }
 
 void pqLdiBranchesPanel::undo()
@@ -600,7 +642,8 @@ void pqLdiBranchesPanel::undo()
   }
   if (explorer->getNumberOfConsumers() > 0)
   {
-    this->setStatus(QString("Undo: %1 has filters downstream; delete them first").arg(explorer->getSMName()));
+    this->setStatus(
+      QString("Undo: %1 has filters downstream; delete them first").arg(explorer->getSMName()));
     return;
   }
   pqPipelineSource* input = explorer->getInput(0);

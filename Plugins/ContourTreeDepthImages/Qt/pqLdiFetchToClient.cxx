@@ -12,13 +12,16 @@
 #include "vtkSMSessionProxyManager.h"
 #include "vtkSMSourceProxy.h"
 
-vtkSmartPointer<vtkDataObject> pqLdiFetchToClient(pqPipelineSource* source, int port, QString& error)
+vtkSmartPointer<vtkDataObject> pqLdiFetchToClient(
+  pqPipelineSource* source, int port, QString& error)
 {
   vtkSMSessionProxyManager* pxm = source->proxyManager();
   vtkSmartPointer<vtkSMSourceProxy> reducer;
-  reducer.TakeReference(vtkSMSourceProxy::SafeDownCast(pxm->NewProxy("filters", "ReductionFilter")));
+  reducer.TakeReference(
+    vtkSMSourceProxy::SafeDownCast(pxm->NewProxy("filters", "ReductionFilter")));
   vtkSmartPointer<vtkSMSourceProxy> mover;
-  mover.TakeReference(vtkSMSourceProxy::SafeDownCast(pxm->NewProxy("filters", "ClientServerMoveData")));
+  mover.TakeReference(
+    vtkSMSourceProxy::SafeDownCast(pxm->NewProxy("filters", "ClientServerMoveData")));
   if (!reducer || !mover)
   {
     error = "ParaView has no ReductionFilter / ClientServerMoveData proxy";

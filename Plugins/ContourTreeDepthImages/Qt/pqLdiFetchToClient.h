@@ -15,6 +15,7 @@ class vtkDataObject;
 /// paraview.servermanager.Fetch brings it: a ReductionFilter (rank 0's
 /// output: every rank of the reader holds the whole image) and a
 /// ClientServerMoveData. Null with error set on failure.
-vtkSmartPointer<vtkDataObject> pqLdiFetchToClient(pqPipelineSource* source, int port, QString& error);
+vtkSmartPointer<vtkDataObject> pqLdiFetchToClient(
+  pqPipelineSource* source, int port, QString& error);
 
 #endif

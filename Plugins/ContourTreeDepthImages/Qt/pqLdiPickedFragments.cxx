@@ -28,8 +28,9 @@ pqLdiPickedFragments::pqLdiPickedFragments(QWidget* parent)
   layout->setContentsMargins(0, 0, 0, 0);
   this->Title = new QLabel(this);
   this->Title->setWordWrap(true);
-  this->Title->setToolTip("Select a point of an LDI Explorer's picture in the render view "
-                          "(Select Points On, or Interactive Select Points On) to list its fragments");
+  this->Title->setToolTip(
+    "Select a point of an LDI Explorer's picture in the render view "
+    "(Select Points On, or Interactive Select Points On) to list its fragments");
   layout->addWidget(this->Title);
   this->List = new QTreeWidget(this);
   this->List->setObjectName("PickedFragments");
@@ -115,12 +116,15 @@ void pqLdiPickedFragments::pick(vtkIdType point)
     item->setText(0, QString::number(this->Depths.back(), 'g', 5));
     item->setText(1, QString::number(this->BranchIds.back()));
     item->setText(2, QString::number(table->GetValueByName(r, "Persistence").ToDouble(), 'g', 4));
-    item->setText(3, QString("[%1, %2]")
-                       .arg(table->GetValueByName(r, "ValueLow").ToDouble(), 0, 'g', 4)
-                       .arg(table->GetValueByName(r, "ValueHigh").ToDouble(), 0, 'g', 4));
+    item->setText(3,
+      QString("[%1, %2]")
+        .arg(table->GetValueByName(r, "ValueLow").ToDouble(), 0, 'g', 4)
+        .arg(table->GetValueByName(r, "ValueHigh").ToDouble(), 0, 'g', 4));
   }
   const QString status = table ? QString("Pixel (%1, %2): %3 fragments, front to back.")
-                                   .arg(this->Pixel[0]).arg(this->Pixel[1]).arg(rows)
+                                   .arg(this->Pixel[0])
+                                   .arg(this->Pixel[1])
+                                   .arg(rows)
                                : QString("Picked fragments: %1").arg(error);
   this->Title->setText(status);
   Q_EMIT this->picked(status);

@@ -62,14 +62,15 @@ pqVideoStreamToolbar::pqVideoStreamToolbar(QWidget* parent)
   this->Url->setReadOnly(true);
   this->Url->setMinimumWidth(360);
   this->Url->setPlaceholderText("not streaming");
-  this->Url->setToolTip("Open this URL (its token included) in a browser, or give it to raysuite-video-client --url.");
+  this->Url->setToolTip(
+    "Open this URL (its token included) in a browser, or give it to raysuite-video-client --url.");
   this->addWidget(this->Url);
   this->Timer = new QTimer(this);
   QObject::connect(this->Stream, &QAction::toggled, this, &pqVideoStreamToolbar::onToggled);
   QObject::connect(this->Timer, &QTimer::timeout, this, &pqVideoStreamToolbar::tick);
   // The state proxy needs the plugin's proxy definitions, loaded after the toolbar.
-  QObject::connect(pqApplicationCore::instance()->getPluginManager(), &pqPluginManager::pluginsUpdated, this,
-    [this]() { this->stateProxy(); });
+  QObject::connect(pqApplicationCore::instance()->getPluginManager(),
+    &pqPluginManager::pluginsUpdated, this, [this]() { this->stateProxy(); });
   this->stateProxy();
 }
 
@@ -97,7 +98,9 @@ bool pqVideoStreamToolbar::start()
   if (vtkSMProxy* state = this->stateProxy())
     connectionFile = vtkSMPropertyHelper(state, "ConnectionFile").GetAsString();
   vtkPythonInterpreter::RunSimpleString(
-    ("import raysuite_video\nraysuite_video.gui_start(connection_file=" + PythonString(connectionFile) + ")\n").c_str());
+    ("import raysuite_video\nraysuite_video.gui_start(connection_file=" +
+      PythonString(connectionFile) + ")\n")
+      .c_str());
   vtkSMProxy* stream = this->streamProxy();
   if (!stream)
     return false;
@@ -143,8 +146,8 @@ vtkSMProxy* pqVideoStreamToolbar::stateProxy()
   if (!this->State)
     return nullptr;
   pxm->RegisterProxy(StateGroup(), StateName(), this->State);
-  this->StateObserver =
-    this->State->AddObserver(vtkCommand::PropertyModifiedEvent, this, &pqVideoStreamToolbar::onStateModified);
+  this->StateObserver = this->State->AddObserver(
+    vtkCommand::PropertyModifiedEvent, this, &pqVideoStreamToolbar::onStateModified);
   return this->State;
 }
 
@@ -166,7 +169,8 @@ void pqVideoStreamToolbar::onStateModified(vtkObject*, unsigned long, void* call
     if (window && window->width() < 1600)
       window->resize(1600, window->height()); // room for the URL beside the other toolbars
     QApplication::processEvents(); // a script holds the event loop: lay out and paint first
-    this->publish(window && window->grab().save(path) ? "grabbed" : "could not grab the main window");
+    this->publish(
+      window && window->grab().save(path) ? "grabbed" : "could not grab the main window");
   }
   if (request != NONE)
   {

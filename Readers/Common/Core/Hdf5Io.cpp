@@ -316,14 +316,15 @@ void RequireUnsigned(const DatasetShape& shape, int rank, std::size_t maxSize,
   }
 }
 
-void RequireFloat(const DatasetShape& shape, int rank, const std::string& path, std::size_t exactSize)
+void RequireFloat(
+  const DatasetShape& shape, int rank, const std::string& path, std::size_t exactSize)
 {
   if (shape.Class != H5T_FLOAT || shape.Dims.size() != std::size_t(rank) ||
     (exactSize && shape.Size != exactSize))
   {
     const std::string bytes = exactSize ? std::to_string(exactSize) + "-byte " : "";
-    Fail(path + ": expected a rank-" + std::to_string(rank) + " " + bytes + "float dataset, found a " +
-      ShapeName(shape));
+    Fail(path + ": expected a rank-" + std::to_string(rank) + " " + bytes +
+      "float dataset, found a " + ShapeName(shape));
   }
 }
 

@@ -83,7 +83,8 @@ void RequireUnsigned(const DatasetShape& shape, int rank, std::size_t maxSize,
   const std::string& path, std::size_t exactSize = 0);
 /// A float dataset of the given rank; of exactSize bytes per value unless 0
 /// (HDF5 would convert any float silently: the format fixes the size).
-void RequireFloat(const DatasetShape& shape, int rank, const std::string& path, std::size_t exactSize = 0);
+void RequireFloat(
+  const DatasetShape& shape, int rank, const std::string& path, std::size_t exactSize = 0);
 
 /// Reads the whole dataset, converted to memType, into buffer (room for
 /// shape.Elements values). Refuses a dataset that claims more elements than

@@ -33,8 +33,8 @@ BranchSimplification BranchSimplification::Compute(const std::vector<BranchSumma
       root = std::int64_t(b);
     }
     else if (p < 0 || p >= std::int64_t(n) || p == std::int64_t(b))
-      throw std::invalid_argument("branch " + std::to_string(b) + " has an invalid parent " +
-        std::to_string(p));
+      throw std::invalid_argument(
+        "branch " + std::to_string(b) + " has an invalid parent " + std::to_string(p));
   }
   if (root == -1)
     throw std::invalid_argument("branch decomposition has no root");
@@ -42,7 +42,8 @@ BranchSimplification BranchSimplification::Compute(const std::vector<BranchSumma
   const double persistence = options.PersistenceIsRelative
     ? options.PersistenceThreshold * (valueMax - valueMin)
     : options.PersistenceThreshold;
-  auto passes = [&](const BranchSummary& b) {
+  auto passes = [&](const BranchSummary& b)
+  {
     if (b.Persistence < persistence || b.SubtreeVolume < options.VolumeThreshold)
       return false;
     return !options.SelectRange || (b.High >= options.RangeLow && b.Low <= options.RangeHigh);
@@ -53,14 +54,16 @@ BranchSimplification BranchSimplification::Compute(const std::vector<BranchSumma
     if (std::int64_t(b) != root && passes(branches[b]))
       order.push_back(b);
   const bool byVolume = options.SortBy == SimplificationOptions::Measure::Volume;
-  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
-    const BranchSummary &x = branches[a], &y = branches[b];
-    if (byVolume ? x.SubtreeVolume != y.SubtreeVolume : x.Persistence != y.Persistence)
-      return byVolume ? x.SubtreeVolume > y.SubtreeVolume : x.Persistence > y.Persistence;
-    if (x.Depth != y.Depth)
-      return x.Depth < y.Depth;
-    return a < b;
-  });
+  std::sort(order.begin(), order.end(),
+    [&](std::uint32_t a, std::uint32_t b)
+    {
+      const BranchSummary &x = branches[a], &y = branches[b];
+      if (byVolume ? x.SubtreeVolume != y.SubtreeVolume : x.Persistence != y.Persistence)
+        return byVolume ? x.SubtreeVolume > y.SubtreeVolume : x.Persistence > y.Persistence;
+      if (x.Depth != y.Depth)
+        return x.Depth < y.Depth;
+      return a < b;
+    });
   std::vector<std::uint8_t> selected(n, 0);
   selected[root] = 1;
   const std::size_t limit = options.MaximumBranches ? options.MaximumBranches - 1 : order.size();

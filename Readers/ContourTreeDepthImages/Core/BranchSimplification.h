@@ -11,16 +11,20 @@ namespace raysuite::ctdi
 /// decomposition or from one stored in a depth-image bundle).
 struct BranchSummary
 {
-  std::int64_t Parent;          ///< -1 for the root
+  std::int64_t Parent; ///< -1 for the root
   double Persistence;
-  std::uint64_t SubtreeVolume;  ///< vertices of the branch and its descendants
+  std::uint64_t SubtreeVolume; ///< vertices of the branch and its descendants
   std::int32_t Depth;
-  double Low, High;             ///< value range spanned by saddle and extremum
+  double Low, High; ///< value range spanned by saddle and extremum
 };
 
 struct SimplificationOptions
 {
-  enum class Measure { Persistence, Volume };
+  enum class Measure
+  {
+    Persistence,
+    Volume
+  };
   Measure SortBy = Measure::Persistence;
   /// Branches kept at most, the root included; 0 = no limit.
   std::size_t MaximumBranches = 256;

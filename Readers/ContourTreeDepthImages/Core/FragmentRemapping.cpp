@@ -13,8 +13,9 @@ std::vector<BranchSummary> FragmentRemapping::Summaries(const std::vector<ldi::B
   for (std::size_t b = 0; b < branches.size(); ++b)
   {
     const auto& br = branches[b];
-    out[b] = { br.Parent, br.Persistence, std::uint64_t(std::max<std::int64_t>(0, br.Volume)), br.Depth,
-      std::min(br.SaddleValue, br.ExtremumValue), std::max(br.SaddleValue, br.ExtremumValue) };
+    out[b] = { br.Parent, br.Persistence, std::uint64_t(std::max<std::int64_t>(0, br.Volume)),
+      br.Depth, std::min(br.SaddleValue, br.ExtremumValue),
+      std::max(br.SaddleValue, br.ExtremumValue) };
   }
   // Depth-first order: children after parents, so one backward pass sums.
   for (std::size_t b = branches.size(); b-- > 0;)

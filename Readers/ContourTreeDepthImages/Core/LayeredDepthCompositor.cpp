@@ -20,8 +20,9 @@ LayeredDepthCompositor::LayeredDepthCompositor()
     ldi::DecodeNormal(std::uint16_t(c), Normals[c].data());
 }
 
-void LayeredDepthCompositor::Composite(const ldi::View& view, const std::vector<BranchAppearance>& branches,
-  const ShadingOptions& o, std::vector<std::uint8_t>& rgba) const
+void LayeredDepthCompositor::Composite(const ldi::View& view,
+  const std::vector<BranchAppearance>& branches, const ShadingOptions& o,
+  std::vector<std::uint8_t>& rgba) const
 {
   const std::size_t pixels = std::size_t(view.Cam.Width) * std::size_t(view.Cam.Height);
   if (view.Counts.size() != pixels)
@@ -30,39 +31,42 @@ void LayeredDepthCompositor::Composite(const ldi::View& view, const std::vector<
   if (offsets.back() != view.BranchIds.size() || view.Normals.size() != view.BranchIds.size())
     throw std::invalid_argument("view fragment arrays do not match its counts");
   rgba.resize(4 * pixels);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pixels, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t p = r.begin(); p != r.end(); ++p)
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pixels, 4096),
+    [&](const tbb::blocked_range<std::size_t>& r)
     {
-      float c[3] = { 0, 0, 0 }, a = 0;
-      for (std::uint64_t f = offsets[p]; f < offsets[p + 1] && a < 0.996f; ++f)
+      for (std::size_t p = r.begin(); p != r.end(); ++p)
       {
-        const std::uint32_t b = view.BranchIds[f];
-        if (b >= branches.size())
-          continue;
-        const BranchAppearance& look = branches[b];
-        float alpha = look.Opacity;
-        if (alpha <= 0)
-          continue;
-        const auto& n = Normals[view.Normals[f]];
-        const float facing = std::min(1.f, std::abs(n[2])); // headlight: light = view = +z
-        if (o.ViewDependentTransparency && alpha < 1)
-          alpha = 1 - std::pow(1 - alpha, 1 / std::max(facing, 0.05f));
-        const float light = o.Ambient + o.Diffuse * facing;
-        const float spec = o.Specular * std::pow(facing, o.SpecularPower);
-        const float w = (1 - a) * alpha;
+        float c[3] = { 0, 0, 0 }, a = 0;
+        for (std::uint64_t f = offsets[p]; f < offsets[p + 1] && a < 0.996f; ++f)
+        {
+          const std::uint32_t b = view.BranchIds[f];
+          if (b >= branches.size())
+            continue;
+          const BranchAppearance& look = branches[b];
+          float alpha = look.Opacity;
+          if (alpha <= 0)
+            continue;
+          const auto& n = Normals[view.Normals[f]];
+          const float facing = std::min(1.f, std::abs(n[2])); // headlight: light = view = +z
+          if (o.ViewDependentTransparency && alpha < 1)
+            alpha = 1 - std::pow(1 - alpha, 1 / std::max(facing, 0.05f));
+          const float light = o.Ambient + o.Diffuse * facing;
+          const float spec = o.Specular * std::pow(facing, o.SpecularPower);
+          const float w = (1 - a) * alpha;
+          for (int k = 0; k < 3; ++k)
+            c[k] += w * std::min(1.f, look.Color[k] * light + spec);
+          a += w;
+        }
+        // Over the background.
         for (int k = 0; k < 3; ++k)
-          c[k] += w * std::min(1.f, look.Color[k] * light + spec);
-        a += w;
+          c[k] += (1 - a) * o.Background[3] * o.Background[k];
+        a += (1 - a) * o.Background[3];
+        for (int k = 0; k < 3; ++k)
+          rgba[4 * p + k] =
+            std::uint8_t(std::lround(255.f * std::clamp(a > 0 ? c[k] / a : 0.f, 0.f, 1.f)));
+        rgba[4 * p + 3] = std::uint8_t(std::lround(255.f * std::clamp(a, 0.f, 1.f)));
       }
-      // Over the background.
-      for (int k = 0; k < 3; ++k)
-        c[k] += (1 - a) * o.Background[3] * o.Background[k];
-      a += (1 - a) * o.Background[3];
-      for (int k = 0; k < 3; ++k)
-        rgba[4 * p + k] = std::uint8_t(std::lround(255.f * std::clamp(a > 0 ? c[k] / a : 0.f, 0.f, 1.f)));
-      rgba[4 * p + 3] = std::uint8_t(std::lround(255.f * std::clamp(a, 0.f, 1.f)));
-    }
-  });
+    });
 }
 
 void LayeredDepthCompositor::OverrideColors(const std::vector<ldi::Branch>& branches,
@@ -109,7 +113,8 @@ std::vector<BranchAppearance> LayeredDepthCompositor::ColorByValue(
       const float cool[3] = { 0.230f, 0.299f, 0.754f }, mid[3] = { 0.865f, 0.865f, 0.865f },
                   warm[3] = { 0.706f, 0.016f, 0.150f };
       for (int k = 0; k < 3; ++k)
-        c[k] = t < 0.5f ? cool[k] + 2 * t * (mid[k] - cool[k]) : mid[k] + (2 * t - 1) * (warm[k] - mid[k]);
+        c[k] = t < 0.5f ? cool[k] + 2 * t * (mid[k] - cool[k])
+                        : mid[k] + (2 * t - 1) * (warm[k] - mid[k]);
     }
     looks[b].Opacity = opacity;
   }

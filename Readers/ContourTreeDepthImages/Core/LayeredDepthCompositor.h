@@ -56,13 +56,13 @@ public:
 
   /// Colour of each branch by the mean of its saddle and extremum value,
   /// normalised over all branches.
-  static std::vector<BranchAppearance> ColorByValue(const std::vector<ldi::Branch>& branches,
-    BranchColorMap map, float opacity);
+  static std::vector<BranchAppearance> ColorByValue(
+    const std::vector<ldi::Branch>& branches, BranchColorMap map, float opacity);
 
   /// The chosen colours over looks (one per branch, in branches' order):
   /// the colour of every branch whose id has one.
-  static void OverrideColors(const std::vector<ldi::Branch>& branches, const std::vector<BranchColor>& chosen,
-    std::vector<BranchAppearance>& looks);
+  static void OverrideColors(const std::vector<ldi::Branch>& branches,
+    const std::vector<BranchColor>& chosen, std::vector<BranchAppearance>& looks);
 
 private:
   std::vector<std::array<float, 3>> Normals; ///< decoded, one per 16-bit code

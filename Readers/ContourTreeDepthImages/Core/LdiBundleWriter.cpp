@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "LdiBundleWriter.h"
 
-#include "Hdf5Scope.h"
 #include "Hdf5Io.h"
+#include "Hdf5Scope.h"
 #include "LdiBundleLayout.h"
 #include "LdiFragmentCoding.h"
 

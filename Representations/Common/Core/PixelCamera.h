@@ -81,7 +81,7 @@ inline bool ViewAxes(const double position[3], const double focalPoint[3], const
 struct PixelCamera
 {
   double Position[3] = { 0, 0, 1 }, FocalPoint[3] = { 0, 0, 0 }, ViewUp[3] = { 0, 1, 0 };
-  double ViewAngle = 30;    ///< vertical, degrees
+  double ViewAngle = 30; ///< vertical, degrees
   bool Parallel = false;
   double ParallelScale = 1; ///< half height (parallel)
   /// VTK's window centre: the image window shifted by this many half
@@ -94,7 +94,8 @@ struct PixelCamera
   struct Frame
   {
     double Forward[3], Right[3], Up[3];
-    double HalfHeight, Aspect;      ///< of the window on the plane at distance 1 (parallel: in world units)
+    double HalfHeight,
+      Aspect; ///< of the window on the plane at distance 1 (parallel: in world units)
     double PixelWidth, PixelHeight; ///< 2 / Width, 2 / Height
     double CenterU, CenterV;        ///< WindowCenter
   };
@@ -106,8 +107,9 @@ struct PixelCamera
     if (Width < 1 || Height < 1)
       throw std::invalid_argument("the image is empty");
     if (!ViewAxes(Position, FocalPoint, ViewUp, f.Forward, f.Right, f.Up))
-      throw std::invalid_argument("camera position equals its focal point, or its view up is parallel to the "
-                                  "view direction");
+      throw std::invalid_argument(
+        "camera position equals its focal point, or its view up is parallel to the "
+        "view direction");
     f.HalfHeight = Parallel ? ParallelScale : std::tan(ViewAngle * M_PI / 360.0);
     f.Aspect = double(Width) / double(Height);
     f.PixelWidth = 2.0 / double(Width);
@@ -166,10 +168,12 @@ struct PixelCamera
 #if defined(__x86_64__) || defined(__i386__)
   /// Ray for the 4 pixels x..x+3 of row y (AVX2), operation for operation
   /// in Ray's order (no fused multiply-add): the same bits as 4 calls.
-  __attribute__((target("avx2"))) void RaysOf4(const Frame& f, int x, int y, __m256d o[3], __m256d d[3]) const
+  __attribute__((target("avx2"))) void RaysOf4(
+    const Frame& f, int x, int y, __m256d o[3], __m256d d[3]) const
   {
     const __m256d px = _mm256_add_pd(_mm256_set_pd(x + 3, x + 2, x + 1, x), _mm256_set1_pd(0.5));
-    const __m256d ndc = _mm256_sub_pd(_mm256_mul_pd(px, _mm256_set1_pd(f.PixelWidth)), _mm256_set1_pd(1.0));
+    const __m256d ndc =
+      _mm256_sub_pd(_mm256_mul_pd(px, _mm256_set1_pd(f.PixelWidth)), _mm256_set1_pd(1.0));
     const __m256d u = _mm256_mul_pd(
       _mm256_mul_pd(_mm256_add_pd(ndc, _mm256_set1_pd(f.CenterU)), _mm256_set1_pd(f.HalfHeight)),
       _mm256_set1_pd(f.Aspect));
@@ -180,13 +184,15 @@ struct PixelCamera
       const __m256d across = _mm256_mul_pd(u, _mm256_set1_pd(f.Right[a]));
       if (Parallel)
       {
-        o[a] = _mm256_add_pd(_mm256_add_pd(_mm256_set1_pd(Position[a]), across), _mm256_set1_pd(v * f.Up[a]));
+        o[a] = _mm256_add_pd(
+          _mm256_add_pd(_mm256_set1_pd(Position[a]), across), _mm256_set1_pd(v * f.Up[a]));
         d[a] = _mm256_set1_pd(f.Forward[a]);
       }
       else
       {
         o[a] = _mm256_set1_pd(Position[a]);
-        d[a] = _mm256_add_pd(_mm256_add_pd(_mm256_set1_pd(f.Forward[a]), across), _mm256_set1_pd(v * f.Up[a]));
+        d[a] = _mm256_add_pd(
+          _mm256_add_pd(_mm256_set1_pd(f.Forward[a]), across), _mm256_set1_pd(v * f.Up[a]));
       }
       n = _mm256_add_pd(n, _mm256_mul_pd(d[a], d[a]));
     }

@@ -21,7 +21,8 @@ public:
   {
     this->Count = sorted.size();
     const std::size_t padded = (this->Count + 7) / 8 * 8;
-    for (std::vector<float>* column : { &this->T0, &this->T1, &this->C, &this->R, &this->S, &this->W })
+    for (std::vector<float>* column :
+      { &this->T0, &this->T1, &this->C, &this->R, &this->S, &this->W })
     {
       column->resize(padded);
     }

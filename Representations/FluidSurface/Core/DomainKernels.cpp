@@ -44,7 +44,8 @@ bool Meets(const double* c, const double* half, double margin, const SpatialPart
 }
 } // namespace
 
-void DomainKernels::KeepOverlapping(SurfaceKernels& k, const SpatialPartition::Box& box, double margin)
+void DomainKernels::KeepOverlapping(
+  SurfaceKernels& k, const SpatialPartition::Box& box, double margin)
 {
   const std::size_t nc = std::size_t(k.AttributeComponents);
   std::size_t kept = 0;
@@ -93,12 +94,14 @@ std::vector<std::vector<double>> DomainKernels::Split(
       lo[a] = k.Center[3 * i + a] - k.Extent[3 * i + a] - margin;
       hi[a] = k.Center[3 * i + a] + k.Extent[3 * i + a] + margin;
     }
-    partition.ForEachOverlapping(lo, hi, [&](int d) {
-      if (d != skip)
+    partition.ForEachOverlapping(lo, hi,
+      [&](int d)
       {
-        kernelsOf[std::size_t(d)].push_back(i);
-      }
-    });
+        if (d != skip)
+        {
+          kernelsOf[std::size_t(d)].push_back(i);
+        }
+      });
   }
   for (std::size_t i = 0; i < k.GetNumberOfSpheres(); ++i)
   {
@@ -108,19 +111,22 @@ std::vector<std::vector<double>> DomainKernels::Split(
       lo[a] = k.SphereCenter[3 * i + a] - k.SphereRadius[i] - margin;
       hi[a] = k.SphereCenter[3 * i + a] + k.SphereRadius[i] + margin;
     }
-    partition.ForEachOverlapping(lo, hi, [&](int d) {
-      if (d != skip)
+    partition.ForEachOverlapping(lo, hi,
+      [&](int d)
       {
-        spheresOf[std::size_t(d)].push_back(i);
-      }
-    });
+        if (d != skip)
+        {
+          spheresOf[std::size_t(d)].push_back(i);
+        }
+      });
   }
   const std::size_t perKernel = KernelFields + std::size_t(k.AttributeComponents);
   auto buffers = std::vector<std::vector<double>>(std::size_t(domains));
   for (std::size_t d = 0; d < buffers.size(); ++d)
   {
     std::vector<double>& out = buffers[d];
-    out.reserve(HeaderFields + perKernel * kernelsOf[d].size() + SphereFields * spheresOf[d].size());
+    out.reserve(
+      HeaderFields + perKernel * kernelsOf[d].size() + SphereFields * spheresOf[d].size());
     out.push_back(double(kernelsOf[d].size()));
     out.push_back(double(spheresOf[d].size()));
     for (const std::size_t i : kernelsOf[d])
@@ -147,7 +153,8 @@ void DomainKernels::Append(const double* buffer, std::size_t size, SurfaceKernel
   const std::size_t kernels = std::size_t(buffer[0]), spheres = std::size_t(buffer[1]);
   if (size != HeaderFields + perKernel * kernels + SphereFields * spheres)
   {
-    throw std::runtime_error("DomainKernels: a buffer of the wrong size (attribute components differ?)");
+    throw std::runtime_error(
+      "DomainKernels: a buffer of the wrong size (attribute components differ?)");
   }
   const double* p = buffer + HeaderFields;
   for (std::size_t i = 0; i < kernels; ++i, p += perKernel)
@@ -171,7 +178,8 @@ std::size_t DomainKernels::CountOutside(const SurfaceKernels& k, const SpatialPa
   for (std::size_t i = 0; i < k.GetNumberOfKernels(); ++i)
   {
     const double* c = &k.Center[3 * i];
-    outside += c[0] < box[0] || c[0] > box[1] || c[1] < box[2] || c[1] > box[3] || c[2] < box[4] || c[2] > box[5];
+    outside += c[0] < box[0] || c[0] > box[1] || c[1] < box[2] || c[1] > box[3] || c[2] < box[4] ||
+      c[2] > box[5];
   }
   return outside;
 }

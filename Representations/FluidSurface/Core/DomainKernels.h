@@ -22,12 +22,13 @@ public:
   /// domain skip's stays empty (see KeepOverlapping).
   /// A margin as long as the ambient occlusion rays makes the occlusion of
   /// every hit in the domain exact.
-  static std::vector<std::vector<double>> Split(
-    const SurfaceKernels& kernels, const SpatialPartition& partition, double margin = 0.0, int skip = -1);
+  static std::vector<std::vector<double>> Split(const SurfaceKernels& kernels,
+    const SpatialPartition& partition, double margin = 0.0, int skip = -1);
 
   /// Keeps in place only the kernels and spheres that overlap box or come
   /// within margin of it: a rank's own share, without a second copy.
-  static void KeepOverlapping(SurfaceKernels& kernels, const SpatialPartition::Box& box, double margin = 0.0);
+  static void KeepOverlapping(
+    SurfaceKernels& kernels, const SpatialPartition::Box& box, double margin = 0.0);
 
   /// Appends the kernels and spheres of a buffer made by Split (the same
   /// attribute component count as into's).

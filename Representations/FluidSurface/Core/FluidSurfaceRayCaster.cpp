@@ -236,8 +236,8 @@ struct CallbackAccess
   }
 
   // Where the query's ray crosses the ellipsoid of kernel i.
-  static bool KernelCrossing(const FluidSurfaceRayCaster::Query* q, unsigned int i, double& t0, double& t1,
-    FluidSurfaceRayCaster::Interval& interval)
+  static bool KernelCrossing(const FluidSurfaceRayCaster::Query* q, unsigned int i, double& t0,
+    double& t1, FluidSurfaceRayCaster::Interval& interval)
   {
     const auto& k = q->Caster->Kernels[i];
     const double rel[3] = { q->O[0] - k.Center[0], q->O[1] - k.Center[1], q->O[2] - k.Center[2] };
@@ -250,12 +250,14 @@ struct CallbackAccess
 
   // The largest key bound a walk still takes: the query's end, with slack
   // for the keys' float rounding.
-  static double KeyLimit(const FluidSurfaceRayCaster::Query* q, const FluidSurfaceRayCaster::FrontList& front)
+  static double KeyLimit(
+    const FluidSurfaceRayCaster::Query* q, const FluidSurfaceRayCaster::FrontList& front)
   {
     return q->End + 1e-6 * (std::abs(q->End) + std::abs(front.Shift) + 1e-30);
   }
 
-  static bool Beyond(const FluidSurfaceRayCaster::FrontList& front, const ScreenTileBins::Entry* e, double limit)
+  static bool Beyond(
+    const FluidSurfaceRayCaster::FrontList& front, const ScreenTileBins::Entry* e, double limit)
   {
     return double(e->Key) - front.Shift > limit;
   }
@@ -269,7 +271,8 @@ struct CallbackAccess
   // A gather over a tile's front-to-back list: the entries are ordered by
   // a lower bound of their entry distance, so the walk ends once that
   // bound passes the query's (culled) end, as the BVH traversal would.
-  static void WalkFront(FluidSurfaceRayCaster::Query* q, const FluidSurfaceRayCaster::FrontList& front)
+  static void WalkFront(
+    FluidSurfaceRayCaster::Query* q, const FluidSurfaceRayCaster::FrontList& front)
   {
 #ifdef RAYSUITE_X86
     if (VectorWalks.load(std::memory_order_relaxed))
@@ -312,8 +315,10 @@ struct CallbackAccess
     constexpr int stride = int(sizeof(FluidSurfaceRayCaster::KernelRecord) / sizeof(float));
     static_assert(stride >= 16, "a record holds centre, W, G and extent: 16 floats");
     const std::int16_t x = std::int16_t(front.X), y = std::int16_t(front.Y);
-    const __m256d o[3] = { _mm256_set1_pd(q->O[0]), _mm256_set1_pd(q->O[1]), _mm256_set1_pd(q->O[2]) };
-    const __m256d d[3] = { _mm256_set1_pd(q->D[0]), _mm256_set1_pd(q->D[1]), _mm256_set1_pd(q->D[2]) };
+    const __m256d o[3] = { _mm256_set1_pd(q->O[0]), _mm256_set1_pd(q->O[1]),
+      _mm256_set1_pd(q->O[2]) };
+    const __m256d d[3] = { _mm256_set1_pd(q->D[0]), _mm256_set1_pd(q->D[1]),
+      _mm256_set1_pd(q->D[2]) };
     const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0);
     const __m256d sign = _mm256_set1_pd(-0.0);
     const ScreenTileBins::Entry* e = front.Begin;
@@ -355,25 +360,31 @@ struct CallbackAccess
       }
       // (Macros, not lambdas: a lambda would not inherit the target.)
 #define RAYSUITE_LANES(g, f) _mm256_cvtps_pd(rows[g][f])
-      const __m256d center[3] = { RAYSUITE_LANES(0, 0), RAYSUITE_LANES(0, 1), RAYSUITE_LANES(0, 2) };
-      const __m256d gm[9] = { RAYSUITE_LANES(1, 0), RAYSUITE_LANES(1, 1), RAYSUITE_LANES(1, 2), RAYSUITE_LANES(1, 3),
-        RAYSUITE_LANES(2, 0), RAYSUITE_LANES(2, 1), RAYSUITE_LANES(2, 2), RAYSUITE_LANES(2, 3), RAYSUITE_LANES(3, 0) };
+      const __m256d center[3] = { RAYSUITE_LANES(0, 0), RAYSUITE_LANES(0, 1),
+        RAYSUITE_LANES(0, 2) };
+      const __m256d gm[9] = { RAYSUITE_LANES(1, 0), RAYSUITE_LANES(1, 1), RAYSUITE_LANES(1, 2),
+        RAYSUITE_LANES(1, 3), RAYSUITE_LANES(2, 0), RAYSUITE_LANES(2, 1), RAYSUITE_LANES(2, 2),
+        RAYSUITE_LANES(2, 3), RAYSUITE_LANES(3, 0) };
 #undef RAYSUITE_LANES
       const __m256d rel[3] = { _mm256_sub_pd(o[0], center[0]), _mm256_sub_pd(o[1], center[1]),
         _mm256_sub_pd(o[2], center[2]) };
       __m256d a[3], b[3];
       for (int r = 0; r < 3; ++r)
       {
-        a[r] = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(gm[3 * r], rel[0]), _mm256_mul_pd(gm[3 * r + 1], rel[1])),
+        a[r] = _mm256_add_pd(
+          _mm256_add_pd(_mm256_mul_pd(gm[3 * r], rel[0]), _mm256_mul_pd(gm[3 * r + 1], rel[1])),
           _mm256_mul_pd(gm[3 * r + 2], rel[2]));
-        b[r] = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(gm[3 * r], d[0]), _mm256_mul_pd(gm[3 * r + 1], d[1])),
+        b[r] = _mm256_add_pd(
+          _mm256_add_pd(_mm256_mul_pd(gm[3 * r], d[0]), _mm256_mul_pd(gm[3 * r + 1], d[1])),
           _mm256_mul_pd(gm[3 * r + 2], d[2]));
       }
-#define RAYSUITE_DOT(u, v)                                                                        \
-  _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(u[0], v[0]), _mm256_mul_pd(u[1], v[1])), _mm256_mul_pd(u[2], v[2]))
+#define RAYSUITE_DOT(u, v)                                                                         \
+  _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(u[0], v[0]), _mm256_mul_pd(u[1], v[1])),               \
+    _mm256_mul_pd(u[2], v[2]))
       const __m256d bb = RAYSUITE_DOT(b, b), ab = RAYSUITE_DOT(a, b), aa = RAYSUITE_DOT(a, a);
 #undef RAYSUITE_DOT
-      const __m256d slack = _mm256_sub_pd(bb, _mm256_sub_pd(_mm256_mul_pd(aa, bb), _mm256_mul_pd(ab, ab)));
+      const __m256d slack =
+        _mm256_sub_pd(bb, _mm256_sub_pd(_mm256_mul_pd(aa, bb), _mm256_mul_pd(ab, ab)));
       const int ok = _mm256_movemask_pd(
         _mm256_and_pd(_mm256_cmp_pd(slack, zero, _CMP_GE_OQ), _mm256_cmp_pd(bb, zero, _CMP_GT_OQ)));
       if (!(ok & ((1 << n) - 1)))
@@ -424,8 +435,8 @@ struct CallbackAccess
   }
 
   // Ray interval of inner sphere i (the sphere mapped to the unit sphere).
-  static bool SphereRoots(const FluidSurfaceRayCaster::Query* q, unsigned int i, double& t0, double& t1,
-    FluidSurfaceRayCaster::Interval& interval)
+  static bool SphereRoots(const FluidSurfaceRayCaster::Query* q, unsigned int i, double& t0,
+    double& t1, FluidSurfaceRayCaster::Interval& interval)
   {
     const FluidSurfaceRayCaster* c = q->Caster;
     const double r = c->SphereRadius[i];
@@ -441,7 +452,8 @@ struct CallbackAccess
     const auto* q = reinterpret_cast<FluidSurfaceRayCaster::Query*>(args->context);
     double t0, t1;
     FluidSurfaceRayCaster::Interval interval;
-    if (args->valid[0] && SphereRoots(q, args->primID, t0, t1, interval) && t1 >= q->TMin && t0 <= q->End)
+    if (args->valid[0] && SphereRoots(q, args->primID, t0, t1, interval) && t1 >= q->TMin &&
+      t0 <= q->End)
     {
       RTCRayN_tfar(args->ray, args->N, 0) = -std::numeric_limits<float>::infinity();
     }
@@ -512,12 +524,11 @@ namespace
 {
 // The kernels and spheres with finite parameters (indices into k), and the
 // bounds [lo, hi] of those kernels' centres.
-void SelectFinite(const SurfaceKernels& k, std::vector<std::size_t>& kernels, std::vector<std::size_t>& spheres,
-  std::array<double, 3>& lo, std::array<double, 3>& hi)
+void SelectFinite(const SurfaceKernels& k, std::vector<std::size_t>& kernels,
+  std::vector<std::size_t>& spheres, std::array<double, 3>& lo, std::array<double, 3>& hi)
 {
-  auto finite = [](const double* v, int n) {
-    return std::all_of(v, v + n, [](double x) { return std::isfinite(x); });
-  };
+  auto finite = [](const double* v, int n)
+  { return std::all_of(v, v + n, [](double x) { return std::isfinite(x); }); };
   for (std::size_t i = 0; i < k.GetNumberOfKernels(); ++i)
   {
     if (finite(&k.Center[3 * i], 3) && finite(&k.G[9 * i], 9) && finite(&k.Extent[3 * i], 3) &&
@@ -533,7 +544,8 @@ void SelectFinite(const SurfaceKernels& k, std::vector<std::size_t>& kernels, st
   }
   for (std::size_t i = 0; i < k.GetNumberOfSpheres(); ++i)
   {
-    if (finite(&k.SphereCenter[3 * i], 3) && std::isfinite(k.SphereRadius[i]) && k.SphereRadius[i] > 0.0)
+    if (finite(&k.SphereCenter[3 * i], 3) && std::isfinite(k.SphereRadius[i]) &&
+      k.SphereRadius[i] > 0.0)
     {
       spheres.push_back(i);
     }
@@ -542,10 +554,11 @@ void SelectFinite(const SurfaceKernels& k, std::vector<std::size_t>& kernels, st
 
 // Kernels in Morton order of their centres: the ones a ray meets one
 // after the other sit next to each other in memory.
-void MortonOrder(const SurfaceKernels& k, std::vector<std::size_t>& kernels, const std::array<double, 3>& lo,
-  const std::array<double, 3>& hi)
+void MortonOrder(const SurfaceKernels& k, std::vector<std::size_t>& kernels,
+  const std::array<double, 3>& lo, const std::array<double, 3>& hi)
 {
-  auto morton = [&](const double* c) {
+  auto morton = [&](const double* c)
+  {
     std::uint64_t code = 0;
     std::uint64_t q[3];
     for (int a = 0; a < 3; ++a)
@@ -586,8 +599,8 @@ void FluidSurfaceRayCaster::BuildFrom(
   this->AverageH = k.AverageH > 0.0 && std::isfinite(k.AverageH) ? k.AverageH : 1.0;
 
   // Keep finite kernels only, shifted to the centre of their bounds.
-  std::array<double, 3> lo{ std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
-    std::numeric_limits<double>::infinity() };
+  std::array<double, 3> lo{ std::numeric_limits<double>::infinity(),
+    std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity() };
   std::array<double, 3> hi{ -lo[0], -lo[1], -lo[2] };
   std::vector<std::size_t> kernels, spheres;
   SelectFinite(k, kernels, spheres, lo, hi);
@@ -605,8 +618,8 @@ void FluidSurfaceRayCaster::BuildFrom(
   this->BuildScenes(kernels.size(), spheres.size());
 }
 
-void FluidSurfaceRayCaster::CopyKernels(
-  const SurfaceKernels& k, const std::vector<std::size_t>& kernels, const std::vector<std::size_t>& spheres)
+void FluidSurfaceRayCaster::CopyKernels(const SurfaceKernels& k,
+  const std::vector<std::size_t>& kernels, const std::vector<std::size_t>& spheres)
 {
   this->Kernels.resize(kernels.size());
   this->AttributeComponents = std::min(3, std::max(0, k.AttributeComponents));
@@ -620,7 +633,8 @@ void FluidSurfaceRayCaster::CopyKernels(
   {
     for (int c = 0; c < nc; ++c)
     {
-      this->Attribute[nc * n + c] = k.Attribute[std::size_t(k.AttributeComponents) * kernels[n] + c];
+      this->Attribute[nc * n + c] =
+        k.Attribute[std::size_t(k.AttributeComponents) * kernels[n] + c];
     }
     const std::size_t i = kernels[n];
     KernelRecord& r = this->Kernels[n];
@@ -651,10 +665,12 @@ void FluidSurfaceRayCaster::CopyKernels(
 
 void FluidSurfaceRayCaster::ComputeBounds()
 {
-  this->Bounds = { std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
-    std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
-    std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity() };
-  auto grow = [this](const auto* c, const auto* e) {
+  this->Bounds = { std::numeric_limits<double>::infinity(),
+    -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+    -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+    -std::numeric_limits<double>::infinity() };
+  auto grow = [this](const auto* c, const auto* e)
+  {
     for (int a = 0; a < 3; ++a)
     {
       this->Bounds[2 * a] = std::min(this->Bounds[2 * a], double(c[a]) - double(e[a]));
@@ -682,7 +698,8 @@ void FluidSurfaceRayCaster::BuildScenes(std::size_t kernelCount, std::size_t sph
       std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
   }
   auto scene = [this](std::size_t count, RTCBoundsFunction bounds, RTCIntersectFunctionN intersect,
-                 RTCOccludedFunctionN occluded) {
+                 RTCOccludedFunctionN occluded)
+  {
     RTCScene s = rtcNewScene(this->Device);
     rtcSetSceneBuildQuality(s, RTC_BUILD_QUALITY_HIGH);
     if (count > 0)
@@ -706,7 +723,8 @@ void FluidSurfaceRayCaster::BuildScenes(std::size_t kernelCount, std::size_t sph
   this->KernelScene =
     scene(kernelCount, CallbackAccess::KernelBounds, CallbackAccess::KernelIntersect, nullptr);
   this->SphereScene = scene(sphereCount, CallbackAccess::SphereBounds,
-    CallbackAccess::SphereIntersect, CallbackAccess::SphereOccluded);}
+    CallbackAccess::SphereIntersect, CallbackAccess::SphereOccluded);
+}
 
 bool FluidSurfaceRayCaster::MeetsBounds(
   const double o[3], const double d[3], double tMin, double tMax) const
@@ -774,7 +792,8 @@ std::array<double, 3> FluidSurfaceRayCaster::InterpolateAttribute(
       continue;
     }
     double u[3];
-    const double w = this->Kernels[c.Prim].W * ReversedSmootherstep(this->KernelSpace(c.Prim, x, u));
+    const double w =
+      this->Kernels[c.Prim].W * ReversedSmootherstep(this->KernelSpace(c.Prim, x, u));
     weights += w;
     for (int k = 0; k < nc; ++k)
     {
@@ -793,7 +812,8 @@ std::array<double, 3> FluidSurfaceRayCaster::InterpolateAttribute(
 
 double FluidSurfaceRayCaster::FieldBruteForce(const double xWorld[3]) const
 {
-  const double x[3] = { xWorld[0] - this->Origin[0], xWorld[1] - this->Origin[1], xWorld[2] - this->Origin[2] };
+  const double x[3] = { xWorld[0] - this->Origin[0], xWorld[1] - this->Origin[1],
+    xWorld[2] - this->Origin[2] };
   double phi = 0.0;
   for (unsigned int i = 0; i < this->Kernels.size(); ++i)
   {
@@ -811,11 +831,13 @@ bool FluidSurfaceRayCaster::Contains(const double xWorld[3]) const
   }
   // The kernels and spheres that hold x: those a ray of no length from x
   // meets (the BVHs find them), then the inside test of value(t) at x.
-  const double o[3] = { xWorld[0] - this->Origin[0], xWorld[1] - this->Origin[1], xWorld[2] - this->Origin[2] };
+  const double o[3] = { xWorld[0] - this->Origin[0], xWorld[1] - this->Origin[1],
+    xWorld[2] - this->Origin[2] };
   const double dir[3] = { 1.0, 0.0, 0.0 };
   const double reach = 1e-9 * this->AverageH;
   std::vector<Interval> found;
-  auto gather = [&](RTCScene scene) {
+  auto gather = [&](RTCScene scene)
+  {
     found.clear();
     Query q;
     StartQuery(q, this, o, dir, 0.0, reach);
@@ -866,8 +888,8 @@ SurfaceHit FluidSurfaceRayCaster::TraceFromDomainFace(const double origin[3], co
     exitsVisible ? FaceStart::EntriesAndExits : FaceStart::EntriesOnly);
 }
 
-SurfaceHit FluidSurfaceRayCaster::Continue(const double origin[3], const double dir[3],
-  double tMin, double tMax, RayCounters& counters, bool startsOutside) const
+SurfaceHit FluidSurfaceRayCaster::Continue(const double origin[3], const double dir[3], double tMin,
+  double tMax, RayCounters& counters, bool startsOutside) const
 {
   ++counters.ContinuationRays;
   return this->TraceImpl(origin, dir, tMin, tMax, counters, startsOutside, false);
@@ -899,8 +921,8 @@ bool FluidSurfaceRayCaster::Occluded(const double originWorld[3], const double d
 class FluidSurfaceRayCaster::RaySearch
 {
 public:
-  RaySearch(const FluidSurfaceRayCaster& caster, const double o[3], const double dir[3], RayCounters& counters,
-    bool secondary, const FrontList* front)
+  RaySearch(const FluidSurfaceRayCaster& caster, const double o[3], const double dir[3],
+    RayCounters& counters, bool secondary, const FrontList* front)
     : C(caster)
     , O(o)
     , Dir(dir)
@@ -918,7 +940,8 @@ public:
   /// The culled first pass of a primary ray: true when it decides the ray
   /// (Hit set, or nothing along it); else the full traversal goes on from
   /// resume, first the culled pass's start, mayStartInside narrowed.
-  bool CulledPass(double tMin, double tMax, bool fromFace, double& first, double& resume, bool& mayStartInside);
+  bool CulledPass(
+    double tMin, double tMax, bool fromFace, double& first, double& resume, bool& mayStartInside);
   /// The full traversal from resume to tMax (listing 3.2), segment by segment.
   void FullTraversal(double tMin, double tMax, double first, double resume, bool startsOutside,
     bool mayStartInside, FaceStart face);
@@ -1008,7 +1031,9 @@ void FluidSurfaceRayCaster::RaySearch::Gather(
     // Kept before the culled end grew short: entered behind it, so
     // neither the first pass nor a gap's next entry needs them.
     const float end = UpFast(q.End);
-    out.erase(std::remove_if(out.begin(), out.end(), [end](const Interval& c) { return c.T0 > end; }), out.end());
+    out.erase(
+      std::remove_if(out.begin(), out.end(), [end](const Interval& c) { return c.T0 > end; }),
+      out.end());
   }
   Counters.KernelCandidates += cull || scene == C.KernelScene ? out.size() : 0;
 }
@@ -1018,7 +1043,8 @@ double FluidSurfaceRayCaster::RaySearch::Refine(double a, double fa, double b, d
   // Value-weighted bisection (regula falsi, Illinois variant) between a and b.
   for (int i = 0; !Secondary && i < C.Settings.BisectionSteps; ++i)
   {
-    const double m = std::isfinite(fa) && std::isfinite(fb) ? a + (b - a) * fa / (fa - fb) : 0.5 * (a + b);
+    const double m =
+      std::isfinite(fa) && std::isfinite(fb) ? a + (b - a) * fa / (fa - fb) : 0.5 * (a + b);
     const double fm = Value(m);
     ++Counters.BisectionSteps;
     if ((fm >= 0.0) == (fa >= 0.0))
@@ -1034,7 +1060,8 @@ double FluidSurfaceRayCaster::RaySearch::Refine(double a, double fa, double b, d
       fa *= 0.5;
     }
   }
-  return std::isfinite(fa) && std::isfinite(fb) && fa != fb ? a + (b - a) * fa / (fa - fb) : 0.5 * (a + b);
+  return std::isfinite(fa) && std::isfinite(fb) && fa != fb ? a + (b - a) * fa / (fa - fb)
+                                                            : 0.5 * (a + b);
 }
 
 void FluidSurfaceRayCaster::RaySearch::Finish(double t)
@@ -1128,7 +1155,8 @@ bool FluidSurfaceRayCaster::RaySearch::CulledPass(
   if (fromFace && !mayStartInside)
   {
     Gather(C.SphereScene, true, Inner, tMin, tMax);
-    mayStartInside = std::any_of(Inner.begin(), Inner.end(), [tMin](const Interval& c) { return c.T0 < tMin; });
+    mayStartInside =
+      std::any_of(Inner.begin(), Inner.end(), [tMin](const Interval& c) { return c.T0 < tMin; });
     Inner.clear();
   }
   if (mayStartInside)
@@ -1186,8 +1214,8 @@ void FluidSurfaceRayCaster::RaySearch::SortSegment()
   Inner.swap(Merged);
 }
 
-void FluidSurfaceRayCaster::RaySearch::FullTraversal(double tMin, double tMax, double first, double resume,
-  bool startsOutside, bool mayStartInside, FaceStart face)
+void FluidSurfaceRayCaster::RaySearch::FullTraversal(double tMin, double tMax, double first,
+  double resume, bool startsOutside, bool mayStartInside, FaceStart face)
 {
   // Kernels and merged inner intervals, one segment of the ray after the
   // other: a segment gathers only what overlaps it, so a crossing a few h
@@ -1195,7 +1223,7 @@ void FluidSurfaceRayCaster::RaySearch::FullTraversal(double tMin, double tMax, d
   // ray. The state at a segment's end (inside or outside) carries over to
   // the next. 0: the whole ray at once.
   const double length = C.Settings.TraversalSegment > 0.0 ? C.Settings.TraversalSegment * C.AverageH
-                                                        : std::numeric_limits<double>::infinity();
+                                                          : std::numeric_limits<double>::infinity();
   for (double from = resume; from < tMax;)
   {
     const double to = std::min(tMax, from + length);
@@ -1232,7 +1260,8 @@ void FluidSurfaceRayCaster::RaySearch::FullTraversal(double tMin, double tMax, d
     }
     if (startsOutside && from == first && !Candidates.empty())
     {
-      from = std::max(from, std::min(double(Candidates.front().T0), Inner.empty() ? tMax : double(Inner.front().T0)));
+      from = std::max(from,
+        std::min(double(Candidates.front().T0), Inner.empty() ? tMax : double(Inner.front().T0)));
     }
     const double end = std::isfinite(length) ? to : std::min(tMax, last + Step);
     if (March(from, end, true) || !std::isfinite(length))

@@ -84,8 +84,8 @@ public:
   /// exitsVisible (the camera is in the fluid, so exits are what it sees):
   /// else a nearer domain holds the entry, and depth compositing would
   /// drop the exit anyway. front may be null (kernels from the BVH).
-  SurfaceHit TraceFromDomainFace(const double origin[3], const double dir[3], double tMin, double tMax,
-    RayCounters& counters, const FrontList* front, bool exitsVisible) const;
+  SurfaceHit TraceFromDomainFace(const double origin[3], const double dir[3], double tMin,
+    double tMax, RayCounters& counters, const FrontList* front, bool exitsVisible) const;
 
   /// Trace() for a ray that goes on behind a transparent layer: counted as
   /// a continuation ray, not as a primary ray.
@@ -178,16 +178,19 @@ private:
   /// u = G (x - p) of a kernel (local coordinates); returns |u|.
   double KernelSpace(unsigned int prim, const double x[3], double u[3]) const;
   double FieldAt(const CandidateColumns& candidates, double t, RayCounters& counters) const;
-  std::array<double, 3> Gradient(const double x[3], const std::vector<Interval>& candidates, double t) const;
-  std::array<double, 3> InterpolateAttribute(const double x[3], const std::vector<Interval>& candidates, double t) const;
+  std::array<double, 3> Gradient(
+    const double x[3], const std::vector<Interval>& candidates, double t) const;
+  std::array<double, 3> InterpolateAttribute(
+    const double x[3], const std::vector<Interval>& candidates, double t) const;
 
   void Release();
-  void BuildFrom(const SurfaceKernels& kernels, const SurfaceSettings& settings, SurfaceKernels* release);
+  void BuildFrom(
+    const SurfaceKernels& kernels, const SurfaceSettings& settings, SurfaceKernels* release);
   // The phases of BuildFrom: Kernels, Attribute and the spheres copied
   // from k (those given by index, relative to Origin); Bounds of them;
   // the Embree device and scenes over them.
-  void CopyKernels(
-    const SurfaceKernels& k, const std::vector<std::size_t>& kernels, const std::vector<std::size_t>& spheres);
+  void CopyKernels(const SurfaceKernels& k, const std::vector<std::size_t>& kernels,
+    const std::vector<std::size_t>& spheres);
   void ComputeBounds();
   void BuildScenes(std::size_t kernelCount, std::size_t sphereCount);
   /// Whether the local ray o + t d, t in [tMin, tMax], meets the box of all

@@ -26,12 +26,14 @@ void OccluderGrid::Reset(const Box& bounds, int cells, double minCell)
     const double extent = std::max(bounds[2 * a + 1] - bounds[2 * a], 0.0);
     this->Dims[a] = std::clamp(int(std::ceil(extent / this->Cell)), 1, cells);
   }
-  this->Cells.assign(std::size_t(this->Dims[0]) * std::size_t(this->Dims[1]) * std::size_t(this->Dims[2]), 0);
+  this->Cells.assign(
+    std::size_t(this->Dims[0]) * std::size_t(this->Dims[1]) * std::size_t(this->Dims[2]), 0);
 }
 
 void OccluderGrid::MarkCentres(const SurfaceKernels& k, const Box& box)
 {
-  auto mark = [this, &box](const double* p) {
+  auto mark = [this, &box](const double* p)
+  {
     int c[3];
     for (int a = 0; a < 3; ++a)
     {
@@ -39,7 +41,8 @@ void OccluderGrid::MarkCentres(const SurfaceKernels& k, const Box& box)
       {
         return; // another rank's particle (a ghost here)
       }
-      c[a] = std::clamp(int(std::floor((p[a] - this->Bounds[2 * a]) / this->Cell)), 0, this->Dims[a] - 1);
+      c[a] = std::clamp(
+        int(std::floor((p[a] - this->Bounds[2 * a]) / this->Cell)), 0, this->Dims[a] - 1);
     }
     this->Cells[this->Index(c)] = 1;
   };
@@ -59,7 +62,8 @@ void OccluderGrid::DropInside(const Box& exact)
   for (int a = 0; a < 3; ++a)
   {
     lo[a] = std::max(0, int(std::ceil((exact[2 * a] - this->Bounds[2 * a]) / this->Cell)));
-    hi[a] = std::min(this->Dims[a], int(std::floor((exact[2 * a + 1] - this->Bounds[2 * a]) / this->Cell)));
+    hi[a] = std::min(
+      this->Dims[a], int(std::floor((exact[2 * a + 1] - this->Bounds[2 * a]) / this->Cell)));
   }
   int c[3];
   for (c[2] = lo[2]; c[2] < hi[2]; ++c[2])
@@ -74,7 +78,8 @@ void OccluderGrid::DropInside(const Box& exact)
   }
 }
 
-bool OccluderGrid::Occluded(const double origin[3], const double dir[3], double tMin, double tMax) const
+bool OccluderGrid::Occluded(
+  const double origin[3], const double dir[3], double tMin, double tMax) const
 {
   if (this->Cells.empty() || !SpatialPartition::Clip(this->Bounds, origin, dir, tMin, tMax))
   {

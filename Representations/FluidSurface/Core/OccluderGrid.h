@@ -53,7 +53,8 @@ public:
 private:
   std::size_t Index(const int c[3]) const
   {
-    return (std::size_t(c[2]) * std::size_t(this->Dims[1]) + std::size_t(c[1])) * std::size_t(this->Dims[0]) +
+    return (std::size_t(c[2]) * std::size_t(this->Dims[1]) + std::size_t(c[1])) *
+      std::size_t(this->Dims[0]) +
       std::size_t(c[0]);
   }
   Box Bounds{ 0.0, -1.0, 0.0, -1.0, 0.0, -1.0 };

@@ -34,8 +34,8 @@ float FloorFloat(double v)
 // x_ndc = s of the view, (row0 - s row3) . (x, 1) = 0, that touch it,
 // |G^-T n|^2 = (n . p + d)^2, a quadratic in s. False when the ellipsoid
 // reaches behind the eye plane (or G is singular).
-bool EllipseBounds(const FluidSurfaceRayCaster& caster, std::size_t k, const Eigen::Matrix4d& m, double& x0,
-  double& x1, double& y0, double& y1)
+bool EllipseBounds(const FluidSurfaceRayCaster& caster, std::size_t k, const Eigen::Matrix4d& m,
+  double& x0, double& x1, double& y0, double& y1)
 {
   double p[3], g[9];
   caster.GetKernel(k, p, g);
@@ -60,7 +60,8 @@ bool EllipseBounds(const FluidSurfaceRayCaster& caster, std::size_t k, const Eig
     const Eigen::Vector3d g0 = git * m.block<1, 3>(axis, 0).transpose();
     const double h0 = m.block<1, 3>(axis, 0).dot(center) + m(axis, 3);
     // a s^2 - 2 b s + c = 0 with a < 0: the roots bound the silhouette.
-    const double a = g3.squaredNorm() - h3 * h3, b = g0.dot(g3) - h0 * h3, c = g0.squaredNorm() - h0 * h0;
+    const double a = g3.squaredNorm() - h3 * h3, b = g0.dot(g3) - h0 * h3,
+                 c = g0.squaredNorm() - h0 * h0;
     const double disc = b * b - a * c;
     if (!(disc >= 0.0) || !std::isfinite(disc))
     {
@@ -82,8 +83,8 @@ bool EllipseBounds(const FluidSurfaceRayCaster& caster, std::size_t k, const Eig
 
 // The normalized device rectangle of the box's corners in front of the
 // eye; returns how many corners are not.
-int ProjectedBox(const Eigen::Matrix4d& m, const double lo[3], const double hi[3], double& x0, double& x1,
-  double& y0, double& y1)
+int ProjectedBox(const Eigen::Matrix4d& m, const double lo[3], const double hi[3], double& x0,
+  double& x1, double& y0, double& y1)
 {
   x0 = y0 = std::numeric_limits<double>::infinity();
   x1 = y1 = -x0;
@@ -107,8 +108,8 @@ int ProjectedBox(const Eigen::Matrix4d& m, const double lo[3], const double hi[3
 
 } // namespace
 
-bool ScreenTileBins::Build(const FluidSurfaceRayCaster& caster, const double worldToNdc[16], int width,
-  int height, int tileSize)
+bool ScreenTileBins::Build(const FluidSurfaceRayCaster& caster, const double worldToNdc[16],
+  int width, int height, int tileSize)
 {
   // The buffers keep their memory from the last build: a page new to the
   // process costs a fault, some 10 us on these machines.
@@ -134,7 +135,8 @@ bool ScreenTileBins::Build(const FluidSurfaceRayCaster& caster, const double wor
 
 bool ScreenTileBins::LocateViewer(const double worldToNdc[16])
 {
-  const Eigen::Matrix4d m = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(worldToNdc);
+  const Eigen::Matrix4d m =
+    Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(worldToNdc);
   // A parallel projection keeps w = 1 (bottom row 0 0 0 1); otherwise all
   // rays meet at the eye, the point that maps to w = 0, x = y = 0.
   this->Perspective = !(m(3, 0) == 0.0 && m(3, 1) == 0.0 && m(3, 2) == 0.0);
@@ -166,66 +168,72 @@ bool ScreenTileBins::LocateViewer(const double worldToNdc[16])
     std::all_of(this->Direction, this->Direction + 3, [](double v) { return std::isfinite(v); });
 }
 
-void ScreenTileBins::BinKernels(const FluidSurfaceRayCaster& caster, const double worldToNdc[16], int width,
-  int height)
+void ScreenTileBins::BinKernels(
+  const FluidSurfaceRayCaster& caster, const double worldToNdc[16], int width, int height)
 {
-  const Eigen::Matrix4d m = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(worldToNdc);
+  const Eigen::Matrix4d m =
+    Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(worldToNdc);
   const std::size_t n = caster.GetNumberOfKernels();
   std::vector<Binned>& binned = this->Binning;
   binned.assign(n, Binned{});
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t k = r.begin(); k < r.end(); ++k)
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n),
+    [&](const tbb::blocked_range<std::size_t>& r)
     {
-      double lo[3], hi[3];
-      caster.GetKernelBox(k, lo, hi);
-      Binned& b = binned[k];
-      // Lower bound of the distance along any pixel ray to the box: from
-      // the eye (perspective), or along the common direction (parallel).
-      double key = 0.0;
-      for (int a = 0; a < 3; ++a)
+      for (std::size_t k = r.begin(); k < r.end(); ++k)
       {
-        if (this->Perspective)
+        double lo[3], hi[3];
+        caster.GetKernelBox(k, lo, hi);
+        Binned& b = binned[k];
+        // Lower bound of the distance along any pixel ray to the box: from
+        // the eye (perspective), or along the common direction (parallel).
+        double key = 0.0;
+        for (int a = 0; a < 3; ++a)
         {
-          const double gap = std::max({ lo[a] - this->Eye[a], 0.0, this->Eye[a] - hi[a] });
-          key += gap * gap;
+          if (this->Perspective)
+          {
+            const double gap = std::max({ lo[a] - this->Eye[a], 0.0, this->Eye[a] - hi[a] });
+            key += gap * gap;
+          }
+          else
+          {
+            key += std::min(lo[a] * this->Direction[a], hi[a] * this->Direction[a]);
+          }
         }
-        else
+        b.Key = this->Perspective ? std::sqrt(key) : key;
+        double x0, x1, y0, y1;
+        const int behind =
+          EllipseBounds(caster, k, m, x0, x1, y0, y1) ? 0 : ProjectedBox(m, lo, hi, x0, x1, y0, y1);
+        if (behind == 8)
         {
-          key += std::min(lo[a] * this->Direction[a], hi[a] * this->Direction[a]);
+          continue; // all behind the eye: no ray from the near plane on meets it
+        }
+        if (behind > 0)
+        {
+          b.Straddles = true;
+          b.X0 = 0;
+          b.X1 = width - 1;
+          b.Y0 = 0;
+          b.Y1 = height - 1;
+          continue;
+        }
+        // Pixel i's ray goes through its centre, PixelCenterNdc(i): the pixels
+        // whose centres fall in the rectangle, give or take far more than the
+        // rounding of either side.
+        auto first = [](double v, int size) { return std::ceil(NdcToPixel(v, size) - 0.5 - 1e-3); };
+        auto last = [](double v, int size) { return std::floor(NdcToPixel(v, size) - 0.5 + 1e-3); };
+        const double i0 = std::max(0.0, first(x0, width)),
+                     i1 = std::min(double(width - 1), last(x1, width));
+        const double j0 = std::max(0.0, first(y0, height)),
+                     j1 = std::min(double(height - 1), last(y1, height));
+        if (i0 <= i1 && j0 <= j1)
+        {
+          b.X0 = int(i0);
+          b.X1 = int(i1);
+          b.Y0 = int(j0);
+          b.Y1 = int(j1);
         }
       }
-      b.Key = this->Perspective ? std::sqrt(key) : key;
-      double x0, x1, y0, y1;
-      const int behind = EllipseBounds(caster, k, m, x0, x1, y0, y1) ? 0 : ProjectedBox(m, lo, hi, x0, x1, y0, y1);
-      if (behind == 8)
-      {
-        continue; // all behind the eye: no ray from the near plane on meets it
-      }
-      if (behind > 0)
-      {
-        b.Straddles = true;
-        b.X0 = 0;
-        b.X1 = width - 1;
-        b.Y0 = 0;
-        b.Y1 = height - 1;
-        continue;
-      }
-      // Pixel i's ray goes through its centre, PixelCenterNdc(i): the pixels
-      // whose centres fall in the rectangle, give or take far more than the
-      // rounding of either side.
-      auto first = [](double v, int size) { return std::ceil(NdcToPixel(v, size) - 0.5 - 1e-3); };
-      auto last = [](double v, int size) { return std::floor(NdcToPixel(v, size) - 0.5 + 1e-3); };
-      const double i0 = std::max(0.0, first(x0, width)), i1 = std::min(double(width - 1), last(x1, width));
-      const double j0 = std::max(0.0, first(y0, height)), j1 = std::min(double(height - 1), last(y1, height));
-      if (i0 <= i1 && j0 <= j1)
-      {
-        b.X0 = int(i0);
-        b.X1 = int(i1);
-        b.Y0 = int(j0);
-        b.Y1 = int(j1);
-      }
-    }
-  });
+    });
 }
 
 bool ScreenTileBins::SortVisible()
@@ -263,7 +271,8 @@ bool ScreenTileBins::SortVisible()
     }
   }
   tbb::parallel_sort(order.begin(), order.end(),
-    [](const Entry& p, const Entry& q) { return p.Key < q.Key || (p.Key == q.Key && p.Kernel < q.Kernel); });
+    [](const Entry& p, const Entry& q)
+    { return p.Key < q.Key || (p.Key == q.Key && p.Kernel < q.Kernel); });
   return true;
 }
 
@@ -278,9 +287,11 @@ bool ScreenTileBins::FillTiles(int width, int height, int tileSize)
   // entry in order and writes only its own tiles, so lists stay sorted.
   this->Offsets.assign(tiles + 1, 0);
   std::uint32_t* offsets = this->Offsets.data();
-  auto byBands = [&](auto&& visit) {
+  auto byBands = [&](auto&& visit)
+  {
     tbb::parallel_for(tbb::blocked_range<int>(0, this->TilesY, std::max(1, this->TilesY / 8)),
-      [&](const tbb::blocked_range<int>& rows) {
+      [&](const tbb::blocked_range<int>& rows)
+      {
         for (const Entry& e : order)
         {
           const int ty0 = std::max(int(e.Y0) / tileSize, rows.begin());
@@ -324,7 +335,8 @@ double ScreenTileBins::Shift(const double o[3]) const
     const double d[3] = { o[0] - this->Eye[0], o[1] - this->Eye[1], o[2] - this->Eye[2] };
     return std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) - this->KeyBase;
   }
-  return o[0] * this->Direction[0] + o[1] * this->Direction[1] + o[2] * this->Direction[2] - this->KeyBase;
+  return o[0] * this->Direction[0] + o[1] * this->Direction[1] + o[2] * this->Direction[2] -
+    this->KeyBase;
 }
 
 } // namespace raysuite::fluid

@@ -32,8 +32,8 @@ public:
   /// cover the pixel costs a few compares each.
   struct Entry
   {
-    float Key;            ///< lower bound of the distance to the box, minus the base
-    std::uint32_t Kernel; ///< index in the caster
+    float Key;                   ///< lower bound of the distance to the box, minus the base
+    std::uint32_t Kernel;        ///< index in the caster
     std::int16_t X0, X1, Y0, Y1; ///< pixels (inclusive) whose rays may meet the box
   };
 
@@ -41,32 +41,43 @@ public:
   /// convention) at width x height. Returns false, and holds nothing, when
   /// the view cannot be binned (kernels straddling the eye plane, an image
   /// too large for 16-bit pixel indices): callers then use Embree.
-  bool Build(const FluidSurfaceRayCaster& caster, const double worldToNdc[16], int width, int height,
-    int tileSize);
+  bool Build(const FluidSurfaceRayCaster& caster, const double worldToNdc[16], int width,
+    int height, int tileSize);
 
   bool IsValid() const { return this->Valid; }
   /// Holds nothing (keeping the memory for the next Build).
   void Discard() { this->Valid = false; }
-  const Entry* Begin(int i, int j) const { return this->Entries.get() + this->Offsets[this->Tile(i, j)]; }
-  const Entry* End(int i, int j) const { return this->Entries.get() + this->Offsets[this->Tile(i, j) + 1]; }
+  const Entry* Begin(int i, int j) const
+  {
+    return this->Entries.get() + this->Offsets[this->Tile(i, j)];
+  }
+  const Entry* End(int i, int j) const
+  {
+    return this->Entries.get() + this->Offsets[this->Tile(i, j) + 1];
+  }
   /// What to subtract from an entry's key to bound the entry distance of
   /// a kernel along the pixel ray that starts at origin (world).
   double Shift(const double origin[3]) const;
-  std::size_t GetNumberOfEntries() const { return this->Offsets.empty() ? 0 : this->Offsets.back(); }
+  std::size_t GetNumberOfEntries() const
+  {
+    return this->Offsets.empty() ? 0 : this->Offsets.back();
+  }
   /// Kernels in every tile: their box reaches behind the eye plane.
   std::size_t GetNumberOfStraddling() const { return this->Straddling; }
 
 private:
   std::size_t Tile(int i, int j) const
   {
-    return std::size_t(j / this->TileSize) * std::size_t(this->TilesX) + std::size_t(i / this->TileSize);
+    return std::size_t(j / this->TileSize) * std::size_t(this->TilesX) +
+      std::size_t(i / this->TileSize);
   }
 
   // The phases of Build. Eye or Direction from the view; false where it
   // has neither.
   bool LocateViewer(const double worldToNdc[16]);
   /// Binning: each kernel's key and pixel rectangle.
-  void BinKernels(const FluidSurfaceRayCaster& caster, const double worldToNdc[16], int width, int height);
+  void BinKernels(
+    const FluidSurfaceRayCaster& caster, const double worldToNdc[16], int width, int height);
   /// Order: the visible kernels front to back, KeyBase, Straddling; false
   /// where too many straddle the eye plane.
   bool SortVisible();

@@ -31,7 +31,8 @@ double AmbientOcclusion(const FluidSurfaceRayCaster& caster, const Eigen::Vector
   const Eigen::Vector3d& n, const SurfaceShading& shading, double epsilon, std::uint64_t seed,
   RayCounters& counters)
 {
-  const Eigen::Vector3d helper = std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d helper =
+    std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
   const Eigen::Vector3d u = n.cross(helper).normalized(), v = n.cross(u);
   const Eigen::Vector3d start = x + epsilon * n;
   int open = 0;
@@ -39,7 +40,8 @@ double AmbientOcclusion(const FluidSurfaceRayCaster& caster, const Eigen::Vector
   {
     const double r1 = Random(seed), r2 = Random(seed);
     const double phi = 2.0 * M_PI * r1, sr = std::sqrt(r2);
-    const Eigen::Vector3d d = std::cos(phi) * sr * u + std::sin(phi) * sr * v + std::sqrt(1.0 - r2) * n;
+    const Eigen::Vector3d d =
+      std::cos(phi) * sr * u + std::sin(phi) * sr * v + std::sqrt(1.0 - r2) * n;
     ++counters.AmbientOcclusionRays;
     // Starting a little away from the hit skips inner spheres that reach
     // through a thin surface (they would black out the pixel).
@@ -50,7 +52,8 @@ double AmbientOcclusion(const FluidSurfaceRayCaster& caster, const Eigen::Vector
 }
 
 // Colour of the interpolated attribute through the shading's table.
-std::array<double, 3> MappedColor(const SurfaceShading& shading, const std::array<double, 3>& a, int components)
+std::array<double, 3> MappedColor(
+  const SurfaceShading& shading, const std::array<double, 3>& a, int components)
 {
   double value = a[0];
   if (components > 1)
@@ -73,12 +76,14 @@ std::array<double, 3> MappedColor(const SurfaceShading& shading, const std::arra
   const std::size_t n = shading.ColorTable.size() / 3;
   const double u = hi > lo ? std::clamp((value - lo) / (hi - lo), 0.0, 1.0) : 0.0;
   const std::size_t k = std::min(n - 1, std::size_t(u * double(n - 1) + 0.5));
-  return { shading.ColorTable[3 * k], shading.ColorTable[3 * k + 1], shading.ColorTable[3 * k + 2] };
+  return { shading.ColorTable[3 * k], shading.ColorTable[3 * k + 1],
+    shading.ColorTable[3 * k + 2] };
 }
 // Lambert term of the headlight and the shadow-casting lights at a hit
 // (point, normal n facing the viewer along view).
-double Lighting(const FluidSurfaceRayCaster& caster, const SurfaceShading& shading, const Eigen::Vector3d& point,
-  const Eigen::Vector3d& n, const Eigen::Vector3d& view, RayCounters& mine)
+double Lighting(const FluidSurfaceRayCaster& caster, const SurfaceShading& shading,
+  const Eigen::Vector3d& point, const Eigen::Vector3d& n, const Eigen::Vector3d& view,
+  RayCounters& mine)
 {
   const double lambert = std::abs(n.dot(view));
   if (shading.ShadowLights.empty() && shading.PointLights.empty())
@@ -90,7 +95,8 @@ double Lighting(const FluidSurfaceRayCaster& caster, const SurfaceShading& shadi
   // about 1 where the key light shines).
   double lit = shading.HeadlightIntensity * lambert;
   const Eigen::Vector3d start = point + 1e-3 * shading.ShadowStart * n;
-  auto light = [&](const Eigen::Vector3d& toLight, double w, double reach) {
+  auto light = [&](const Eigen::Vector3d& toLight, double w, double reach)
+  {
     const double cosine = n.dot(toLight);
     if (cosine <= 0.0)
     {
@@ -99,14 +105,16 @@ double Lighting(const FluidSurfaceRayCaster& caster, const SurfaceShading& shadi
     ++mine.ShadowRays;
     if (!caster.Occluded(start.data(), toLight.data(), shading.ShadowStart, reach, mine) &&
       !(shading.ShadowOccluders &&
-        shading.ShadowOccluders->Occluded(start.data(), toLight.data(), shading.ShadowStart, reach)))
+        shading.ShadowOccluders->Occluded(
+          start.data(), toLight.data(), shading.ShadowStart, reach)))
     {
       lit += w * cosine;
     }
   };
   for (std::size_t l = 0; l < shading.ShadowLights.size(); ++l)
   {
-    light(Eigen::Vector3d(shading.ShadowLights[l].data()), shading.ShadowLightIntensities[l], shading.ShadowReach);
+    light(Eigen::Vector3d(shading.ShadowLights[l].data()), shading.ShadowLightIntensities[l],
+      shading.ShadowReach);
   }
   for (std::size_t l = 0; l < shading.PointLights.size(); ++l)
   {
@@ -114,7 +122,8 @@ double Lighting(const FluidSurfaceRayCaster& caster, const SurfaceShading& shadi
     const double distance = offset.norm();
     const Eigen::Vector3d toLight = offset / distance;
     const bool inCone = l >= shading.PointLightAxes.size() ||
-      -toLight.dot(Eigen::Vector3d(shading.PointLightAxes[l].data())) >= shading.PointLightConeCosines[l];
+      -toLight.dot(Eigen::Vector3d(shading.PointLightAxes[l].data())) >=
+        shading.PointLightConeCosines[l];
     if (distance > 0.0 && inCone)
     {
       light(toLight, shading.PointLightIntensities[l], std::min(distance, shading.ShadowReach));
@@ -124,7 +133,8 @@ double Lighting(const FluidSurfaceRayCaster& caster, const SurfaceShading& shadi
 }
 
 // The tile list of pixel (i, j) for its primary ray's first pass.
-FluidSurfaceRayCaster::FrontList FrontOf(const ScreenTileBins& bins, int i, int j, const Eigen::Vector3d& nearPoint)
+FluidSurfaceRayCaster::FrontList FrontOf(
+  const ScreenTileBins& bins, int i, int j, const Eigen::Vector3d& nearPoint)
 {
   FluidSurfaceRayCaster::FrontList front;
   front.Begin = bins.Begin(i, j);
@@ -140,9 +150,9 @@ FluidSurfaceRayCaster::FrontList FrontOf(const ScreenTileBins& bins, int i, int 
 class PixelShader
 {
 public:
-  PixelShader(const FluidSurfaceRayCaster& caster, const double worldToNdc[16], const SurfaceShading& shading,
-    SurfaceImage& image, const ScreenTileBins& bins, bool cameraInsideFluid, const float* stopDepth,
-    const SpatialPartition::Box* domain)
+  PixelShader(const FluidSurfaceRayCaster& caster, const double worldToNdc[16],
+    const SurfaceShading& shading, SurfaceImage& image, const ScreenTileBins& bins,
+    bool cameraInsideFluid, const float* stopDepth, const SpatialPartition::Box* domain)
     : Caster(caster)
     , WorldToNdc(worldToNdc)
     , Shading(shading)
@@ -178,8 +188,8 @@ private:
   SurfaceHit Cross(int i, int j, int layer, bool fromFace, const Eigen::Vector3d& nearPoint,
     const Eigen::Vector3d& dir, double t, double tEnd, bool outside, RayCounters& mine) const;
   /// The colour of a crossing at point with the (outward) normal n.
-  std::array<double, 3> Color(const SurfaceHit& hit, const Eigen::Vector3d& point, const Eigen::Vector3d& n,
-    const Eigen::Vector3d& dir, std::size_t p, RayCounters& mine) const;
+  std::array<double, 3> Color(const SurfaceHit& hit, const Eigen::Vector3d& point,
+    const Eigen::Vector3d& n, const Eigen::Vector3d& dir, std::size_t p, RayCounters& mine) const;
 
   const FluidSurfaceRayCaster& Caster;
   const double* WorldToNdc;
@@ -195,8 +205,9 @@ private:
   const double Opacity, Skip;
 };
 
-SurfaceHit PixelShader::Cross(int i, int j, int layer, bool fromFace, const Eigen::Vector3d& nearPoint,
-  const Eigen::Vector3d& dir, double t, double tEnd, bool outside, RayCounters& mine) const
+SurfaceHit PixelShader::Cross(int i, int j, int layer, bool fromFace,
+  const Eigen::Vector3d& nearPoint, const Eigen::Vector3d& dir, double t, double tEnd, bool outside,
+  RayCounters& mine) const
 {
   if (layer > 0)
   {
@@ -216,7 +227,8 @@ SurfaceHit PixelShader::Cross(int i, int j, int layer, bool fromFace, const Eige
   }
   if (Bins.IsValid())
   {
-    return Caster.Trace(nearPoint.data(), dir.data(), t, tEnd, mine, outside, FrontOf(Bins, i, j, nearPoint));
+    return Caster.Trace(
+      nearPoint.data(), dir.data(), t, tEnd, mine, outside, FrontOf(Bins, i, j, nearPoint));
   }
   return Caster.Trace(nearPoint.data(), dir.data(), t, tEnd, mine, outside);
 }
@@ -224,7 +236,8 @@ SurfaceHit PixelShader::Cross(int i, int j, int layer, bool fromFace, const Eige
 std::array<double, 3> PixelShader::Color(const SurfaceHit& hit, const Eigen::Vector3d& point,
   const Eigen::Vector3d& n, const Eigen::Vector3d& dir, std::size_t p, RayCounters& mine) const
 {
-  double intensity = std::min(1.0, Shading.Ambient + Shading.Diffuse * Lighting(Caster, Shading, point, n, dir, mine));
+  double intensity = std::min(
+    1.0, Shading.Ambient + Shading.Diffuse * Lighting(Caster, Shading, point, n, dir, mine));
   if (Shading.AmbientOcclusionSamples > 0)
   {
     // Occluded directions darken creases and the spaces between drops.
@@ -317,14 +330,15 @@ SurfaceImage SurfaceImageRenderer::Render(const FluidSurfaceRayCaster& caster,
 {
   SurfaceImage image;
   ScreenTileBins bins;
-  Render(caster, worldToNdc, width, height, shading, image, bins, cameraInsideFluid, stopDepth, rowOffset,
-    rowStride, domain);
+  Render(caster, worldToNdc, width, height, shading, image, bins, cameraInsideFluid, stopDepth,
+    rowOffset, rowStride, domain);
   return image;
 }
 
-void SurfaceImageRenderer::Render(const FluidSurfaceRayCaster& caster, const double worldToNdc[16], int width,
-  int height, const SurfaceShading& shading, SurfaceImage& image, ScreenTileBins& bins, bool cameraInsideFluid,
-  const float* stopDepth, int rowOffset, int rowStride, const SpatialPartition::Box* domain)
+void SurfaceImageRenderer::Render(const FluidSurfaceRayCaster& caster, const double worldToNdc[16],
+  int width, int height, const SurfaceShading& shading, SurfaceImage& image, ScreenTileBins& bins,
+  bool cameraInsideFluid, const float* stopDepth, int rowOffset, int rowStride,
+  const SpatialPartition::Box* domain)
 {
   image.Counters = RayCounters{};
   image.Width = std::max(width, 0);
@@ -354,7 +368,8 @@ void SurfaceImageRenderer::Render(const FluidSurfaceRayCaster& caster, const dou
   {
     bins.Discard();
   }
-  const PixelShader shader(caster, worldToNdc, shading, image, bins, cameraInsideFluid, stopDepth, domain);
+  const PixelShader shader(
+    caster, worldToNdc, shading, image, bins, cameraInsideFluid, stopDepth, domain);
 
   tbb::enumerable_thread_specific<RayCounters> counters;
   if (bins.IsValid())
@@ -364,38 +379,42 @@ void SurfaceImageRenderer::Render(const FluidSurfaceRayCaster& caster, const dou
     // tiles' lists did not fit).
     const int ts = settings.ScreenTileSize;
     const int tilesX = (image.Width + ts - 1) / ts, tilesY = (image.Height + ts - 1) / ts;
-    tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY), [&](const tbb::blocked_range<int>& range) {
-      RayCounters& mine = counters.local();
-      for (int t = range.begin(); t < range.end(); ++t)
+    tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY),
+      [&](const tbb::blocked_range<int>& range)
       {
-        const int i0 = (t % tilesX) * ts, j0 = (t / tilesX) * ts;
-        for (int j = j0; j < std::min(j0 + ts, image.Height); ++j)
+        RayCounters& mine = counters.local();
+        for (int t = range.begin(); t < range.end(); ++t)
         {
-          if (j < rowOffset || (j - rowOffset) % rowStride != 0)
+          const int i0 = (t % tilesX) * ts, j0 = (t / tilesX) * ts;
+          for (int j = j0; j < std::min(j0 + ts, image.Height); ++j)
           {
-            continue; // another rank's row
-          }
-          for (int i = i0; i < std::min(i0 + ts, image.Width); ++i)
-          {
-            shader.Shade(i, j, mine);
+            if (j < rowOffset || (j - rowOffset) % rowStride != 0)
+            {
+              continue; // another rank's row
+            }
+            for (int i = i0; i < std::min(i0 + ts, image.Width); ++i)
+            {
+              shader.Shade(i, j, mine);
+            }
           }
         }
-      }
-    });
+      });
   }
   else
   {
     const int rows = (image.Height - rowOffset + rowStride - 1) / rowStride;
-    tbb::parallel_for(tbb::blocked_range<int>(0, std::max(rows, 0)), [&](const tbb::blocked_range<int>& range) {
-      RayCounters& mine = counters.local();
-      for (int r = range.begin(); r < range.end(); ++r)
+    tbb::parallel_for(tbb::blocked_range<int>(0, std::max(rows, 0)),
+      [&](const tbb::blocked_range<int>& range)
       {
-        for (int i = 0; i < image.Width; ++i)
+        RayCounters& mine = counters.local();
+        for (int r = range.begin(); r < range.end(); ++r)
         {
-          shader.Shade(i, rowOffset + r * rowStride, mine);
+          for (int i = 0; i < image.Width; ++i)
+          {
+            shader.Shade(i, rowOffset + r * rowStride, mine);
+          }
         }
-      }
-    });
+      });
   }
   for (const RayCounters& c : counters)
   {

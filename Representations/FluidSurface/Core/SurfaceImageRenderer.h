@@ -50,10 +50,10 @@ public:
   /// The same into image and bins (the per-tile lists) that the caller keeps
   /// from frame to frame: their buffers are reused. New ones cost a page
   /// fault per 4 KiB, some 10 us on these machines, 16 ms of a 960x540 frame.
-  static void Render(const FluidSurfaceRayCaster& caster, const double worldToNdc[16], int width, int height,
-    const SurfaceShading& shading, SurfaceImage& image, ScreenTileBins& bins, bool cameraInsideFluid = false,
-    const float* stopDepth = nullptr, int rowOffset = 0, int rowStride = 1,
-    const SpatialPartition::Box* domain = nullptr);
+  static void Render(const FluidSurfaceRayCaster& caster, const double worldToNdc[16], int width,
+    int height, const SurfaceShading& shading, SurfaceImage& image, ScreenTileBins& bins,
+    bool cameraInsideFluid = false, const float* stopDepth = nullptr, int rowOffset = 0,
+    int rowStride = 1, const SpatialPartition::Box* domain = nullptr);
 };
 
 } // namespace raysuite::fluid

@@ -78,7 +78,8 @@ std::array<int, 2> TransparentBands::Rows(int height, int bands, int b)
   return { int(h * b / n), int(h * (b + 1) / n) };
 }
 
-std::vector<std::vector<double>> TransparentBands::Split(const SurfaceImage& image, int bands, int keep)
+std::vector<std::vector<double>> TransparentBands::Split(
+  const SurfaceImage& image, int bands, int keep)
 {
   std::vector<std::vector<double>> buffers(std::size_t(std::max(bands, 1)));
   for (int b = 0; b < bands; ++b)
@@ -89,7 +90,8 @@ std::vector<std::vector<double>> TransparentBands::Split(const SurfaceImage& ima
     }
     const std::array<int, 2> rows = Rows(image.Height, bands, b);
     std::vector<double>& out = buffers[std::size_t(b)];
-    for (std::size_t p = std::size_t(rows[0]) * image.Width; p < std::size_t(rows[1]) * image.Width; ++p)
+    for (std::size_t p = std::size_t(rows[0]) * image.Width; p < std::size_t(rows[1]) * image.Width;
+         ++p)
     {
       if (image.RGBA[4 * p + 3] > 0)
       {
@@ -101,10 +103,12 @@ std::vector<std::vector<double>> TransparentBands::Split(const SurfaceImage& ima
   return buffers;
 }
 
-void TransparentBands::Blend(SurfaceImage& image, int bands, int band, const double* fragments, std::size_t count)
+void TransparentBands::Blend(
+  SurfaceImage& image, int bands, int band, const double* fragments, std::size_t count)
 {
   const std::array<int, 2> rows = Rows(image.Height, bands, band);
-  const std::size_t begin = std::size_t(rows[0]) * image.Width, end = std::size_t(rows[1]) * image.Width;
+  const std::size_t begin = std::size_t(rows[0]) * image.Width,
+                    end = std::size_t(rows[1]) * image.Width;
   std::vector<Fragment> all;
   all.reserve(count + (end - begin) / 4);
   for (std::size_t p = begin; p < end; ++p)
@@ -118,9 +122,9 @@ void TransparentBands::Blend(SurfaceImage& image, int bands, int band, const dou
   {
     all.push_back(Unpack(fragments + FragmentSize * i));
   }
-  std::sort(all.begin(), all.end(), [](const Fragment& a, const Fragment& b) {
-    return a.Pixel != b.Pixel ? a.Pixel < b.Pixel : a.Depth < b.Depth;
-  });
+  std::sort(all.begin(), all.end(),
+    [](const Fragment& a, const Fragment& b)
+    { return a.Pixel != b.Pixel ? a.Pixel < b.Pixel : a.Depth < b.Depth; });
   std::fill(image.RGBA.begin(), image.RGBA.end(), std::uint8_t(0));
   std::fill(image.Depth.begin(), image.Depth.end(), 1.0f);
   for (std::size_t i = 0; i < all.size();)

@@ -34,7 +34,8 @@ public:
   /// received from the others (as Split() packs them, any order), front to
   /// back by depth, into the band's rows; all other rows are cleared (no
   /// fluid, depth 1), since their bands' ranks draw them.
-  static void Blend(SurfaceImage& image, int bands, int band, const double* fragments, std::size_t count);
+  static void Blend(
+    SurfaceImage& image, int bands, int band, const double* fragments, std::size_t count);
   /// Doubles per fragment in Split()'s buffers.
   static constexpr std::size_t FragmentSize = 2;
 };

@@ -28,7 +28,8 @@ std::size_t AutomaticBlockSize(
   for (std::size_t c = 0; c < cuts.size(); ++c)
     cells[c] = NonEmptyCells(*cuts[c], tf);
   if (ranks && ranks->Size() > 1)
-    MPI_Allreduce(MPI_IN_PLACE, cells.data(), int(cells.size()), MPI_UINT64_T, MPI_SUM, ranks->Comm());
+    MPI_Allreduce(
+      MPI_IN_PLACE, cells.data(), int(cells.size()), MPI_UINT64_T, MPI_SUM, ranks->Comm());
   std::size_t chosen = 0;
   for (std::size_t c = 1; c < cuts.size(); ++c)
     if (4 * cells[c] <= 5 * cells[0])

@@ -26,8 +26,9 @@ double SampleDistanceOf(double requested, const std::array<double, 3>& spacing)
   return d;
 }
 
-BlockRayCaster::BlockRayCaster(const ScalarVolume& volume, const TransferFunction& tf, const RayCastOptions& options,
-  const std::array<std::int64_t, 3>* wholeCells, const std::vector<std::array<float, 4>>* table)
+BlockRayCaster::BlockRayCaster(const ScalarVolume& volume, const TransferFunction& tf,
+  const RayCastOptions& options, const std::array<std::int64_t, 3>* wholeCells,
+  const std::vector<std::array<float, 4>>* table)
   : Volume(volume)
   , Tf(tf)
   , Options(options)
@@ -93,8 +94,8 @@ struct MarchConstants
 /// as the full march steps them, so the samples taken are the same to the
 /// bit.
 template <bool Shade>
-MarchResult March(const MarchConstants& c, const VolumeBlocks::Block& block,
-  const Ray& ray, std::int64_t kBegin, const std::int32_t* seg, std::size_t segments, float stop, double dt,
+MarchResult March(const MarchConstants& c, const VolumeBlocks::Block& block, const Ray& ray,
+  std::int64_t kBegin, const std::int32_t* seg, std::size_t segments, float stop, double dt,
   float& r, float& g, float& b, float& a, float& depth)
 {
   MarchResult out;
@@ -115,63 +116,64 @@ MarchResult March(const MarchConstants& c, const VolumeBlocks::Block& block,
   std::int64_t k = kBegin;
   for (std::size_t run = 0; run < segments && a < stop; ++run)
   {
-  for (const std::int64_t runBegin = kBegin + seg[2 * run]; k < runBegin; ++k)
-    for (int d = 0; d < 3; ++d)
-      q[d] += ray.Step[d];
-  for (const std::int64_t kEnd = kBegin + seg[2 * run + 1]; k < kEnd && a < stop; ++k)
-  {
-    std::int64_t index = 0;
-    float l[3];
-    for (int d = 0; d < 3; ++d)
+    for (const std::int64_t runBegin = kBegin + seg[2 * run]; k < runBegin; ++k)
+      for (int d = 0; d < 3; ++d)
+        q[d] += ray.Step[d];
+    for (const std::int64_t kEnd = kBegin + seg[2 * run + 1]; k < kEnd && a < stop; ++k)
     {
-      const double at = std::min(std::max(q[d], cellLow[d]), cellEnd[d]);
-      const std::int64_t cell = std::min(std::int64_t(at), cellLast[d]);
-      l[d] = c.Flat[d] ? 0.f : std::min(float(at - double(cell)), 1.f);
-      index += cell * c.Stride[d];
-      q[d] += ray.Step[d];
+      std::int64_t index = 0;
+      float l[3];
+      for (int d = 0; d < 3; ++d)
+      {
+        const double at = std::min(std::max(q[d], cellLow[d]), cellEnd[d]);
+        const std::int64_t cell = std::min(std::int64_t(at), cellLast[d]);
+        l[d] = c.Flat[d] ? 0.f : std::min(float(at - double(cell)), 1.f);
+        index += cell * c.Stride[d];
+        q[d] += ray.Step[d];
+      }
+      const float* v = c.Values + index;
+      const float v000 = v[0], v100 = v[s0], v010 = v[s1], v110 = v[s1 + s0];
+      const float v001 = v[s2], v101 = v[s2 + s0], v011 = v[s2 + s1], v111 = v[s2 + s1 + s0];
+      const float f00 = v000 + l[0] * (v100 - v000), f10 = v010 + l[0] * (v110 - v010);
+      const float f01 = v001 + l[0] * (v101 - v001), f11 = v011 + l[0] * (v111 - v011);
+      const float f0 = f00 + l[1] * (f10 - f00), f1 = f01 + l[1] * (f11 - f01);
+      const float value = f0 + l[2] * (f1 - f0);
+      ++out.Samples;
+      if (std::isnan(value))
+      {
+        ++out.Nans; // NaN voxels are transparent
+        continue;
+      }
+      const float x = (value - c.TableLow) * c.TableScale;
+      const int entry = x <= 0.f ? 0 : (x >= float(c.TableLast) ? c.TableLast : int(x + 0.5f));
+      const float* s = c.Table + 4 * entry;
+      const float w = 1.f - a;
+      if (Shade && s[3] > 0)
+      {
+        // The trilinear interpolant's gradient from the same corners.
+        ++out.Gradients;
+        const float d0 = (v100 - v000) + l[1] * ((v110 - v010) - (v100 - v000));
+        const float d1 = (v101 - v001) + l[1] * ((v111 - v011) - (v101 - v001));
+        const float gx = (d0 + l[2] * (d1 - d0)) * c.InverseSpacing[0];
+        const float gy = ((f10 - f00) + l[2] * ((f11 - f01) - (f10 - f00))) * c.InverseSpacing[1];
+        const float gz = (f1 - f0) * c.InverseSpacing[2];
+        const float norm = std::sqrt(gx * gx + gy * gy + gz * gz);
+        // Headlight: light and view along the ray; two-sided.
+        const float cosine = norm > 0
+          ? std::abs(gx * ray.Direction[0] + gy * ray.Direction[1] + gz * ray.Direction[2]) / norm
+          : 1.f;
+        const float light = c.Ambient + c.Diffuse * cosine;
+        const float spec = c.Specular * std::pow(cosine, c.SpecularPower) * s[3];
+        r += w * std::min(s[3], s[0] * light + spec), g += w * std::min(s[3], s[1] * light + spec),
+          b += w * std::min(s[3], s[2] * light + spec), a += w * s[3];
+      }
+      else
+        r += w * s[0], g += w * s[1], b += w * s[2], a += w * s[3];
+      // The first sample that is itself significant: the same sample
+      // whichever block renders it.
+      if (!(depth < INFINITY) && s[3] >= c.SignificantOpacity)
+        depth = float(double(k) * dt);
     }
-    const float* v = c.Values + index;
-    const float v000 = v[0], v100 = v[s0], v010 = v[s1], v110 = v[s1 + s0];
-    const float v001 = v[s2], v101 = v[s2 + s0], v011 = v[s2 + s1], v111 = v[s2 + s1 + s0];
-    const float f00 = v000 + l[0] * (v100 - v000), f10 = v010 + l[0] * (v110 - v010);
-    const float f01 = v001 + l[0] * (v101 - v001), f11 = v011 + l[0] * (v111 - v011);
-    const float f0 = f00 + l[1] * (f10 - f00), f1 = f01 + l[1] * (f11 - f01);
-    const float value = f0 + l[2] * (f1 - f0);
-    ++out.Samples;
-    if (std::isnan(value))
-    {
-      ++out.Nans; // NaN voxels are transparent
-      continue;
-    }
-    const float x = (value - c.TableLow) * c.TableScale;
-    const int entry = x <= 0.f ? 0 : (x >= float(c.TableLast) ? c.TableLast : int(x + 0.5f));
-    const float* s = c.Table + 4 * entry;
-    const float w = 1.f - a;
-    if (Shade && s[3] > 0)
-    {
-      // The trilinear interpolant's gradient from the same corners.
-      ++out.Gradients;
-      const float d0 = (v100 - v000) + l[1] * ((v110 - v010) - (v100 - v000));
-      const float d1 = (v101 - v001) + l[1] * ((v111 - v011) - (v101 - v001));
-      const float gx = (d0 + l[2] * (d1 - d0)) * c.InverseSpacing[0];
-      const float gy = ((f10 - f00) + l[2] * ((f11 - f01) - (f10 - f00))) * c.InverseSpacing[1];
-      const float gz = (f1 - f0) * c.InverseSpacing[2];
-      const float norm = std::sqrt(gx * gx + gy * gy + gz * gz);
-      // Headlight: light and view along the ray; two-sided.
-      const float cosine =
-        norm > 0 ? std::abs(gx * ray.Direction[0] + gy * ray.Direction[1] + gz * ray.Direction[2]) / norm : 1.f;
-      const float light = c.Ambient + c.Diffuse * cosine;
-      const float spec = c.Specular * std::pow(cosine, c.SpecularPower) * s[3];
-      r += w * std::min(s[3], s[0] * light + spec), g += w * std::min(s[3], s[1] * light + spec),
-        b += w * std::min(s[3], s[2] * light + spec), a += w * s[3];
-    }
-    else
-      r += w * s[0], g += w * s[1], b += w * s[2], a += w * s[3];
-    // The first sample that is itself significant: the same sample
-    // whichever block renders it.
-    if (!(depth < INFINITY) && s[3] >= c.SignificantOpacity)
-      depth = float(double(k) * dt);
-  }
   }
   return out;
 }
@@ -188,7 +190,6 @@ struct BlockRay
   std::int64_t RunBegin = 0, RunEnd = 0;
 };
 
-
 #ifdef RAYSUITE_X86
 /// Rays of the 4 pixels x..x+3 of row y and their interval in the box
 /// [low, high): PixelCamera::RaysOf4 (PixelCamera::Ray's bits) and the slab
@@ -196,8 +197,9 @@ struct BlockRay
 /// fused multiply-add), so the intervals are the scalar ones to the bit and
 /// neighbouring blocks still split every ray exactly. false: a direction
 /// component is 0 in some lane (the scalar setup handles that case).
-__attribute__((target("avx2"))) bool RaysOf4(const PixelCamera& camera, const PixelCamera::Frame& f, int x,
-  int y, const double low[3], const double high[3], double o[3][4], double d[3][4], double t0[4], double t1[4])
+__attribute__((target("avx2"))) bool RaysOf4(const PixelCamera& camera, const PixelCamera::Frame& f,
+  int x, int y, const double low[3], const double high[3], double o[3][4], double d[3][4],
+  double t0[4], double t1[4])
 {
   __m256d vo[3], vd[3];
   camera.RaysOf4(f, x, y, vo, vd);
@@ -235,16 +237,16 @@ struct StreamedRay
 /// spilled here only when a lane changes rays.
 struct StreamLanes
 {
-  alignas(32) float Q0[3][8] = {}, Step[3][8] = {}, R[8] = {}, G[8] = {}, B[8] = {}, A[8] = {}, Depth[8] = {},
-                    Stop[8] = {};
+  alignas(32) float Q0[3][8] = {}, Step[3][8] = {}, R[8] = {}, G[8] = {}, B[8] = {}, A[8] = {},
+                    Depth[8] = {}, Stop[8] = {};
   alignas(32) std::int32_t Index[8] = {}, Count[8] = {};
   std::int64_t Ray[8];
   std::uint32_t Run[8] = {}, RunEnd[8] = {}; // a lane's run and the end of its ray's runs
   std::size_t Next = 0;                      ///< the stream's next ray
 
   /// Lane j takes the stream's next ray that is not opaque already.
-  void Load(int j, const StreamedRay* rays, std::size_t n, const VolumeBlocks::Block& block, const TileImage& tile,
-    bool blank, const std::int32_t* runs)
+  void Load(int j, const StreamedRay* rays, std::size_t n, const VolumeBlocks::Block& block,
+    const TileImage& tile, bool blank, const std::int32_t* runs)
   {
     Ray[j] = -1;
     Count[j] = 0;
@@ -256,8 +258,8 @@ struct StreamLanes
       if (blank)
         R[j] = G[j] = B[j] = A[j] = 0.f, Depth[j] = INFINITY;
       else
-        R[j] = tile.Rgba[4 * p], G[j] = tile.Rgba[4 * p + 1], B[j] = tile.Rgba[4 * p + 2], A[j] = tile.Rgba[4 * p + 3],
-        Depth[j] = tile.Depth[p];
+        R[j] = tile.Rgba[4 * p], G[j] = tile.Rgba[4 * p + 1], B[j] = tile.Rgba[4 * p + 2],
+        A[j] = tile.Rgba[4 * p + 3], Depth[j] = tile.Depth[p];
       Ray[j] = std::int64_t(Next++);
       Stop[j] = sr.Ray.Stop;
       if (!(A[j] < Stop[j]))
@@ -288,15 +290,16 @@ struct StreamLanes
     if (Ray[j] < 0)
       return;
     const std::size_t p = rays[Ray[j]].Pixel;
-    tile.Rgba[4 * p] = R[j], tile.Rgba[4 * p + 1] = G[j], tile.Rgba[4 * p + 2] = B[j], tile.Rgba[4 * p + 3] = A[j];
+    tile.Rgba[4 * p] = R[j], tile.Rgba[4 * p + 1] = G[j], tile.Rgba[4 * p + 2] = B[j],
+                  tile.Rgba[4 * p + 3] = A[j];
     tile.Depth[p] = Depth[j];
   }
 
   /// The lanes not in liveBits: their ray's next run (space leaping: same
   /// lane, same colour, the samples between skipped), or their result out
   /// and the stream's next ray in. false: no lane has a ray any more.
-  bool Refill(int liveBits, const StreamedRay* rays, std::size_t n, const VolumeBlocks::Block& block,
-    TileImage& tile, bool blank, const std::int32_t* runs)
+  bool Refill(int liveBits, const StreamedRay* rays, std::size_t n,
+    const VolumeBlocks::Block& block, TileImage& tile, bool blank, const std::int32_t* runs)
   {
     bool any = false;
     for (int j = 0; j < 8; ++j)
@@ -321,28 +324,30 @@ struct StreamLanes
 /// to base). pairs: x-neighbours are adjacent, so per lane two 8-byte loads
 /// give the four corners of a cell face, and a transpose makes 4 vectors of
 /// 8 lanes (cheaper than 8 gathers of 8); else gathers.
-__attribute__((target("avx2,fma"), always_inline)) inline void Corners(const float* base, __m256i index, bool pairs,
-  std::int64_t rowStep, std::int64_t sliceStep, const __m256i s[7], __m256 v[8])
+__attribute__((target("avx2,fma"), always_inline)) inline void Corners(const float* base,
+  __m256i index, bool pairs, std::int64_t rowStep, std::int64_t sliceStep, const __m256i s[7],
+  __m256 v[8])
 {
   if (pairs)
   {
     alignas(32) std::int32_t ix[8];
     _mm256_store_si256(reinterpret_cast<__m256i*>(ix), index);
-#define RAYSUITE_FACE(j, dz)                                                                        \
-  _mm_loadh_pi(_mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(base + ix[j] + (dz)))),    \
+#define RAYSUITE_FACE(j, dz)                                                                       \
+  _mm_loadh_pi(_mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(base + ix[j] + (dz)))),   \
     reinterpret_cast<const __m64*>(base + ix[j] + (dz) + rowStep))
-#define RAYSUITE_LANES(j, dz) _mm256_insertf128_ps(_mm256_castps128_ps256(RAYSUITE_FACE(j, dz)), RAYSUITE_FACE(j + 4, dz), 1)
-#define RAYSUITE_TRANSPOSE(dz, a, b, e, f)                                                          \
-  do                                                                                                \
-  {                                                                                                 \
-    const __m256 w0 = RAYSUITE_LANES(0, dz), w1 = RAYSUITE_LANES(1, dz);                            \
-    const __m256 w2 = RAYSUITE_LANES(2, dz), w3 = RAYSUITE_LANES(3, dz);                            \
-    const __m256 x0 = _mm256_unpacklo_ps(w0, w1), x1 = _mm256_unpackhi_ps(w0, w1);                  \
-    const __m256 x2 = _mm256_unpacklo_ps(w2, w3), x3 = _mm256_unpackhi_ps(w2, w3);                  \
-    a = _mm256_shuffle_ps(x0, x2, _MM_SHUFFLE(1, 0, 1, 0));                                         \
-    b = _mm256_shuffle_ps(x0, x2, _MM_SHUFFLE(3, 2, 3, 2));                                         \
-    e = _mm256_shuffle_ps(x1, x3, _MM_SHUFFLE(1, 0, 1, 0));                                         \
-    f = _mm256_shuffle_ps(x1, x3, _MM_SHUFFLE(3, 2, 3, 2));                                         \
+#define RAYSUITE_LANES(j, dz)                                                                      \
+  _mm256_insertf128_ps(_mm256_castps128_ps256(RAYSUITE_FACE(j, dz)), RAYSUITE_FACE(j + 4, dz), 1)
+#define RAYSUITE_TRANSPOSE(dz, a, b, e, f)                                                         \
+  do                                                                                               \
+  {                                                                                                \
+    const __m256 w0 = RAYSUITE_LANES(0, dz), w1 = RAYSUITE_LANES(1, dz);                           \
+    const __m256 w2 = RAYSUITE_LANES(2, dz), w3 = RAYSUITE_LANES(3, dz);                           \
+    const __m256 x0 = _mm256_unpacklo_ps(w0, w1), x1 = _mm256_unpackhi_ps(w0, w1);                 \
+    const __m256 x2 = _mm256_unpacklo_ps(w2, w3), x3 = _mm256_unpackhi_ps(w2, w3);                 \
+    a = _mm256_shuffle_ps(x0, x2, _MM_SHUFFLE(1, 0, 1, 0));                                        \
+    b = _mm256_shuffle_ps(x0, x2, _MM_SHUFFLE(3, 2, 3, 2));                                        \
+    e = _mm256_shuffle_ps(x1, x3, _MM_SHUFFLE(1, 0, 1, 0));                                        \
+    f = _mm256_shuffle_ps(x1, x3, _MM_SHUFFLE(3, 2, 3, 2));                                        \
   } while (false)
     // v: 000, 100, 010, 110, 001, 101, 011, 111
     RAYSUITE_TRANSPOSE(0, v[0], v[1], v[2], v[3]);
@@ -366,9 +371,11 @@ __attribute__((target("avx2,fma"), always_inline)) inline void TableRows(
 {
   alignas(32) std::int32_t e[8];
   _mm256_store_si256(reinterpret_cast<__m256i*>(e), entry);
-#define RAYSUITE_PAIR(j) \
-  _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(table + e[j])), _mm_loadu_ps(table + e[j + 4]), 1)
-  const __m256 t0 = RAYSUITE_PAIR(0), t1 = RAYSUITE_PAIR(1), t2 = RAYSUITE_PAIR(2), t3 = RAYSUITE_PAIR(3);
+#define RAYSUITE_PAIR(j)                                                                           \
+  _mm256_insertf128_ps(                                                                            \
+    _mm256_castps128_ps256(_mm_loadu_ps(table + e[j])), _mm_loadu_ps(table + e[j + 4]), 1)
+  const __m256 t0 = RAYSUITE_PAIR(0), t1 = RAYSUITE_PAIR(1), t2 = RAYSUITE_PAIR(2),
+               t3 = RAYSUITE_PAIR(3);
 #undef RAYSUITE_PAIR
   const __m256 u0 = _mm256_unpacklo_ps(t0, t1), u1 = _mm256_unpackhi_ps(t0, t1);
   const __m256 u2 = _mm256_unpacklo_ps(t2, t3), u3 = _mm256_unpackhi_ps(t2, t3);
@@ -380,7 +387,8 @@ __attribute__((target("avx2,fma"), always_inline)) inline void TableRows(
 
 /// Trilinear interpolation of the 8 corners at the lanes' cell
 /// coordinates l.
-__attribute__((target("avx2,fma"), always_inline)) inline __m256 Trilinear(const __m256 v[8], const __m256 l[3])
+__attribute__((target("avx2,fma"), always_inline)) inline __m256 Trilinear(
+  const __m256 v[8], const __m256 l[3])
 {
   const __m256 f00 = _mm256_fmadd_ps(l[0], _mm256_sub_ps(v[1], v[0]), v[0]);
   const __m256 f10 = _mm256_fmadd_ps(l[0], _mm256_sub_ps(v[3], v[2]), v[2]);
@@ -401,8 +409,8 @@ __attribute__((target("avx2,fma"), always_inline)) inline __m256 Trilinear(const
 /// the scalar march keeps double). Results go into the tile at each ray's
 /// pixel; blank: the tile's pixels start transparent instead of as stored.
 __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants& c,
-  const VolumeBlocks::Block& block, const StreamedRay* rays, std::size_t n, double dt, TileImage& tile, bool blank,
-  const std::int32_t* runs)
+  const VolumeBlocks::Block& block, const StreamedRay* rays, std::size_t n, double dt,
+  TileImage& tile, bool blank, const std::int32_t* runs)
 {
   MarchResult out;
   std::int64_t cellLast[3], cellBase = 0;
@@ -430,7 +438,8 @@ __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants
   const std::int64_t rowStep = c.Step[1], sliceStep = c.Step[2];
   std::uint64_t samples = 0, nans = 0;
   const bool pairs = c.Step[0] == 1;
-  const __m256i s0 = _mm256_set1_epi32(std::int32_t(c.Step[0])), s1 = _mm256_set1_epi32(std::int32_t(c.Step[1])),
+  const __m256i s0 = _mm256_set1_epi32(std::int32_t(c.Step[0])),
+                s1 = _mm256_set1_epi32(std::int32_t(c.Step[1])),
                 s2 = _mm256_set1_epi32(std::int32_t(c.Step[2]));
   const __m256i s21 = _mm256_add_epi32(s2, s1);
   const __m256i corner[7] = { s0, s1, _mm256_add_epi32(s1, s0), s2, _mm256_add_epi32(s2, s0), s21,
@@ -443,17 +452,17 @@ __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants
   __m256 vq0[3], vstep[3], vr, vg, vb, va, vstop, noDepth;
   __m256i vi, vcount;
   // (Not lambdas: they would not inherit this function's target.)
-#define RAYSUITE_RELOAD()                                                                           \
-  do                                                                                                \
-  {                                                                                                 \
-    for (int d = 0; d < 3; ++d)                                                                     \
-      vq0[d] = _mm256_load_ps(lanes.Q0[d]), vstep[d] = _mm256_load_ps(lanes.Step[d]);               \
-    vr = _mm256_load_ps(lanes.R), vg = _mm256_load_ps(lanes.G), vb = _mm256_load_ps(lanes.B);        \
-    va = _mm256_load_ps(lanes.A);                                                                   \
-    vstop = _mm256_load_ps(lanes.Stop);                                                             \
-    noDepth = _mm256_cmp_ps(_mm256_load_ps(lanes.Depth), _mm256_set1_ps(INFINITY), _CMP_NLT_UQ);    \
-    vi = _mm256_load_si256(reinterpret_cast<const __m256i*>(lanes.Index));                          \
-    vcount = _mm256_load_si256(reinterpret_cast<const __m256i*>(lanes.Count));                      \
+#define RAYSUITE_RELOAD()                                                                          \
+  do                                                                                               \
+  {                                                                                                \
+    for (int d = 0; d < 3; ++d)                                                                    \
+      vq0[d] = _mm256_load_ps(lanes.Q0[d]), vstep[d] = _mm256_load_ps(lanes.Step[d]);              \
+    vr = _mm256_load_ps(lanes.R), vg = _mm256_load_ps(lanes.G), vb = _mm256_load_ps(lanes.B);      \
+    va = _mm256_load_ps(lanes.A);                                                                  \
+    vstop = _mm256_load_ps(lanes.Stop);                                                            \
+    noDepth = _mm256_cmp_ps(_mm256_load_ps(lanes.Depth), _mm256_set1_ps(INFINITY), _CMP_NLT_UQ);   \
+    vi = _mm256_load_si256(reinterpret_cast<const __m256i*>(lanes.Index));                         \
+    vcount = _mm256_load_si256(reinterpret_cast<const __m256i*>(lanes.Count));                     \
   } while (false)
   RAYSUITE_RELOAD();
   for (;;)
@@ -484,8 +493,10 @@ __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants
     __m256i index = _mm256_setzero_si256();
     for (int d = 0; d < 3; ++d)
     {
-      const __m256 at = _mm256_min_ps(_mm256_max_ps(_mm256_fmadd_ps(fi, vstep[d], vq0[d]), zero), vhigh[d]);
-      const __m256 cell = _mm256_min_ps(_mm256_round_ps(at, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC), vlastf[d]);
+      const __m256 at =
+        _mm256_min_ps(_mm256_max_ps(_mm256_fmadd_ps(fi, vstep[d], vq0[d]), zero), vhigh[d]);
+      const __m256 cell =
+        _mm256_min_ps(_mm256_round_ps(at, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC), vlastf[d]);
       l[d] = _mm256_mul_ps(_mm256_min_ps(_mm256_sub_ps(at, cell), one), vflat[d]);
       index = _mm256_add_epi32(index, _mm256_mullo_epi32(_mm256_cvttps_epi32(cell), vstride[d]));
     }
@@ -499,9 +510,10 @@ __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants
     const __m256 use = _mm256_and_ps(live, number);
     samples += std::uint64_t(__builtin_popcount(unsigned(liveBits)));
     nans += std::uint64_t(__builtin_popcount(unsigned(liveBits & ~_mm256_movemask_ps(number))));
-    const __m256 x = _mm256_min_ps(_mm256_max_ps(_mm256_mul_ps(_mm256_sub_ps(value, low), scale), zero), last);
-    const __m256i entry = _mm256_and_si256(_mm256_slli_epi32(_mm256_cvttps_epi32(_mm256_add_ps(x, half)), 2),
-      _mm256_castps_si256(use));
+    const __m256 x =
+      _mm256_min_ps(_mm256_max_ps(_mm256_mul_ps(_mm256_sub_ps(value, low), scale), zero), last);
+    const __m256i entry = _mm256_and_si256(
+      _mm256_slli_epi32(_mm256_cvttps_epi32(_mm256_add_ps(x, half)), 2), _mm256_castps_si256(use));
     __m256 tr, tg, tb, ta;
     TableRows(table, entry, tr, tg, tb, ta);
     const __m256 w = _mm256_and_ps(_mm256_sub_ps(one, va), use);
@@ -511,7 +523,8 @@ __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants
     va = _mm256_fmadd_ps(w, ta, va);
     // The first sample that is itself significant: the same sample
     // whichever block renders it (k dt in double, as the scalar march).
-    const __m256 first = _mm256_and_ps(_mm256_and_ps(use, noDepth), _mm256_cmp_ps(ta, significant, _CMP_GE_OQ));
+    const __m256 first =
+      _mm256_and_ps(_mm256_and_ps(use, noDepth), _mm256_cmp_ps(ta, significant, _CMP_GE_OQ));
     if (const int firstBits = _mm256_movemask_ps(first))
     {
       _mm256_store_si256(reinterpret_cast<__m256i*>(lanes.Index), vi);
@@ -537,9 +550,9 @@ __attribute__((target("avx2,fma"))) MarchResult MarchStream(const MarchConstants
 class BlockRayCaster::TileCaster
 {
 public:
-  TileCaster(const BlockRayCaster& caster, const PixelCamera& camera, const PixelCamera::Frame& frame,
-    const VolumeBlocks::Block& block, TileImage& tile, bool blank, const FrontOpacity* front,
-    std::vector<std::int32_t>& runs)
+  TileCaster(const BlockRayCaster& caster, const PixelCamera& camera,
+    const PixelCamera::Frame& frame, const VolumeBlocks::Block& block, TileImage& tile, bool blank,
+    const FrontOpacity* front, std::vector<std::int32_t>& runs)
     : C(caster)
     , Camera(camera)
     , View(frame)
@@ -633,8 +646,8 @@ private:
     const std::size_t p = std::size_t(y) * std::size_t(Tile.Width) + std::size_t(x);
     float r = 0, g = 0, bl = 0, al = 0, depth = INFINITY;
     if (!Blank)
-      r = Tile.Rgba[4 * p], g = Tile.Rgba[4 * p + 1], bl = Tile.Rgba[4 * p + 2], al = Tile.Rgba[4 * p + 3],
-      depth = Tile.Depth[p];
+      r = Tile.Rgba[4 * p], g = Tile.Rgba[4 * p + 1], bl = Tile.Rgba[4 * p + 2],
+      al = Tile.Rgba[4 * p + 3], depth = Tile.Depth[p];
     std::int32_t whole[2] = { 0, std::int32_t(ray.KEnd - ray.KBegin) };
     const std::int32_t* seg = whole;
     std::size_t segments = 1;
@@ -645,11 +658,13 @@ private:
         return None(x, y); // every sample in transparent macro cells
       seg = Runs.data();
     }
-    const MarchResult m = C.Options.Shading
-      ? March<true>(Constants, Block, ray.R, ray.KBegin, seg, segments, ray.Stop, Dt, r, g, bl, al, depth)
-      : March<false>(Constants, Block, ray.R, ray.KBegin, seg, segments, ray.Stop, Dt, r, g, bl, al, depth);
+    const MarchResult m = C.Options.Shading ? March<true>(Constants, Block, ray.R, ray.KBegin, seg,
+                                                segments, ray.Stop, Dt, r, g, bl, al, depth)
+                                            : March<false>(Constants, Block, ray.R, ray.KBegin, seg,
+                                                segments, ray.Stop, Dt, r, g, bl, al, depth);
     Samples += m.Samples, Nans += m.Nans, Gradients += m.Gradients;
-    Tile.Rgba[4 * p] = r, Tile.Rgba[4 * p + 1] = g, Tile.Rgba[4 * p + 2] = bl, Tile.Rgba[4 * p + 3] = al;
+    Tile.Rgba[4 * p] = r, Tile.Rgba[4 * p + 1] = g, Tile.Rgba[4 * p + 2] = bl,
+                  Tile.Rgba[4 * p + 3] = al;
     Tile.Depth[p] = depth;
   }
 
@@ -678,8 +693,8 @@ void BlockRayCaster::TileCaster::SetUpMarch()
   Constants.Values = c.Volume.Values;
   for (int d = 0; d < 3; ++d)
   {
-    Constants.Stride[d] = c.Stride[d], Constants.Step[d] = c.Step[d], Constants.Cells[d] = c.Cells[d],
-    Constants.Flat[d] = c.Flat[d];
+    Constants.Stride[d] = c.Stride[d], Constants.Step[d] = c.Step[d],
+    Constants.Cells[d] = c.Cells[d], Constants.Flat[d] = c.Flat[d];
     Constants.InverseSpacing[d] = float(c.InverseSpacing[d]);
   }
   Constants.Table = c.Table.front().data();
@@ -687,8 +702,8 @@ void BlockRayCaster::TileCaster::SetUpMarch()
   Constants.TableScale = float(c.Tf.GetScale());
   Constants.TableLast = c.Tf.GetSize() - 1;
   Constants.SignificantOpacity = c.Options.SignificantOpacity;
-  Constants.Ambient = c.Options.Ambient, Constants.Diffuse = c.Options.Diffuse, Constants.Specular = c.Options.Specular,
-  Constants.SpecularPower = c.Options.SpecularPower;
+  Constants.Ambient = c.Options.Ambient, Constants.Diffuse = c.Options.Diffuse,
+  Constants.Specular = c.Options.Specular, Constants.SpecularPower = c.Options.SpecularPower;
 }
 
 void BlockRayCaster::TileCaster::SetUpLeaping()
@@ -704,7 +719,8 @@ void BlockRayCaster::TileCaster::SetUpLeaping()
     CellFirst[d] = Block.Cell0[d], CellLastHere[d] = std::min(Block.Cell1[d], C.Cells[d]) - 1;
     m0[d] = CellFirst[d] / MacroSize, m1[d] = CellLastHere[d] / MacroSize;
   }
-  MacroStride[0] = 1, MacroStride[1] = macro->Count[0], MacroStride[2] = macro->Count[0] * macro->Count[1];
+  MacroStride[0] = 1, MacroStride[1] = macro->Count[0],
+  MacroStride[2] = macro->Count[0] * macro->Count[1];
   for (std::int64_t k = m0[2]; k <= m1[2] && !Leap; ++k)
     for (std::int64_t j = m0[1]; j <= m1[1] && !Leap; ++j)
       for (std::int64_t i = m0[0]; i <= m1[0] && !Leap; ++i)
@@ -717,7 +733,8 @@ void BlockRayCaster::TileCaster::SetUpLeaping()
   for (int d = 0; d < 3 && !Nothing; ++d)
   {
     TightLow[d] = v.Origin[d] + v.Spacing[d] * double(v.Offset[d] + lo[d]);
-    TightHigh[d] = v.Origin[d] + v.Spacing[d] * double(v.Offset[d] + std::min(hi[d], v.Dims[d] - 1));
+    TightHigh[d] =
+      v.Origin[d] + v.Spacing[d] * double(v.Offset[d] + std::min(hi[d], v.Dims[d] - 1));
   }
 }
 
@@ -736,9 +753,8 @@ std::uint32_t BlockRayCaster::TileCaster::Split(const BlockRay& ray)
   {
     const double p = ray.R.Start[d] + j0 * ray.R.Step[d], s = ray.R.Step[d];
     // The cell of the first sample, clamped into the block as the march does.
-    const std::int64_t cell = C.Flat[d]
-      ? 0
-      : std::min(std::int64_t(std::max(p, double(CellFirst[d]))), CellLastHere[d]);
+    const std::int64_t cell =
+      C.Flat[d] ? 0 : std::min(std::int64_t(std::max(p, double(CellFirst[d]))), CellLastHere[d]);
     m[d] = cell / macro;
     index += m[d] * MacroStride[d];
     next[d] = INFINITY, delta[d] = INFINITY, mStep[d] = 0, mEnd[d] = m[d];
@@ -746,7 +762,8 @@ std::uint32_t BlockRayCaster::TileCaster::Split(const BlockRay& ray)
     // macro cell along d, for macro cells that lie in the block.
     if (s > 0 && (m[d] + 1) * macro <= CellLastHere[d])
     {
-      next[d] = j0 + (double((m[d] + 1) * macro) - p) / s, delta[d] = double(macro) / s, mStep[d] = 1;
+      next[d] = j0 + (double((m[d] + 1) * macro) - p) / s, delta[d] = double(macro) / s,
+      mStep[d] = 1;
       mEnd[d] = CellLastHere[d] / macro;
     }
     else if (s < 0 && m[d] * macro > CellFirst[d])
@@ -839,7 +856,8 @@ bool BlockRayCaster::TileCaster::Leaped(
     return false; // the ray misses the visible part
   // One sample of margin on either side.
   out.RunBegin = std::max<std::int64_t>(0, std::int64_t(ta * InverseDt) - 1 - out.KBegin);
-  out.RunEnd = std::min<std::int64_t>(out.KEnd - out.KBegin, std::int64_t(tb * InverseDt) + 2 - out.KBegin);
+  out.RunEnd =
+    std::min<std::int64_t>(out.KEnd - out.KBegin, std::int64_t(tb * InverseDt) + 2 - out.KBegin);
   return out.RunEnd > out.RunBegin;
 }
 
@@ -857,7 +875,8 @@ void BlockRayCaster::TileCaster::CastStreamed(int xBegin, int xEnd, int yBegin, 
   // Every ray of the tile that takes a sample here, then one stream.
   thread_local std::vector<StreamedRay> stream;
   stream.clear();
-  auto add = [&](int x, int y, bool found, StreamedRay& sr) {
+  auto add = [&](int x, int y, bool found, StreamedRay& sr)
+  {
     if (found && Leap)
     {
       sr.Segment = std::uint32_t(Runs.size() / 2);
@@ -879,7 +898,8 @@ void BlockRayCaster::TileCaster::CastStreamed(int xBegin, int xEnd, int yBegin, 
     for (; x + 4 <= xEnd; x += 4)
     {
       double o[3][4], d[3][4], t0[4], t1[4];
-      if (!RaysOf4(Camera, View, Tile.X0 + x, Tile.Y0 + y, Block.Low.data(), Block.High.data(), o, d, t0, t1))
+      if (!RaysOf4(Camera, View, Tile.X0 + x, Tile.Y0 + y, Block.Low.data(), Block.High.data(), o,
+            d, t0, t1))
       {
         for (int j = 0; j < 4; ++j)
         {
@@ -902,22 +922,25 @@ void BlockRayCaster::TileCaster::CastStreamed(int xBegin, int xEnd, int yBegin, 
       add(x, y, Setup(x, y, sr.Ray), sr);
     }
   }
-  const MarchResult m = MarchStream(Constants, Block, stream.data(), stream.size(), Dt, Tile, Blank, Runs.data());
+  const MarchResult m =
+    MarchStream(Constants, Block, stream.data(), stream.size(), Dt, Tile, Blank, Runs.data());
   Samples += m.Samples, Nans += m.Nans;
 }
 #endif
 
 void BlockRayCaster::Render(const PixelCamera& camera, const PixelCamera::Frame& frame,
-  const VolumeBlocks::Block& block, TileImage& tile, VolumeCounters& counters, const std::array<int, 4>* pixels,
-  bool blank, const FrontOpacity* front) const
+  const VolumeBlocks::Block& block, TileImage& tile, VolumeCounters& counters,
+  const std::array<int, 4>* pixels, bool blank, const FrontOpacity* front) const
 {
   if (blank && pixels)
     throw std::invalid_argument("a blank tile is written whole: no pixel rectangle");
   int xBegin = 0, xEnd = tile.Width, yBegin = 0, yEnd = tile.Height;
   if (pixels)
   {
-    xBegin = std::max(0, (*pixels)[0] - tile.X0), xEnd = std::min(tile.Width, (*pixels)[1] - tile.X0);
-    yBegin = std::max(0, (*pixels)[2] - tile.Y0), yEnd = std::min(tile.Height, (*pixels)[3] - tile.Y0);
+    xBegin = std::max(0, (*pixels)[0] - tile.X0),
+    xEnd = std::min(tile.Width, (*pixels)[1] - tile.X0);
+    yBegin = std::max(0, (*pixels)[2] - tile.Y0),
+    yEnd = std::min(tile.Height, (*pixels)[3] - tile.Y0);
   }
   thread_local std::vector<std::int32_t> runs;
   runs.clear();

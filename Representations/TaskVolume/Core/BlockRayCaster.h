@@ -3,10 +3,10 @@
 
 #include "FrontOpacity.h"
 #include "MacroCells.h"
+#include "PixelCamera.h"
 #include "TileImage.h"
 #include "TransferFunction.h"
 #include "VolumeBlocks.h"
-#include "PixelCamera.h"
 
 #include <array>
 #include <vector>
@@ -23,7 +23,7 @@ struct RayCastOptions
   /// (the blocks behind it are cancelled): a ray in a block behind ends
   /// where a single ray would.
   float EarlyTermination = 0.996f;
-  float SignificantOpacity = 0.01f;  ///< depth is written at the first sample this opaque by itself
+  float SignificantOpacity = 0.01f; ///< depth is written at the first sample this opaque by itself
   /// Gradient (Phong) shading under a headlight; the gradient is computed
   /// only when this is on.
   bool Shading = false;
@@ -56,8 +56,9 @@ public:
   /// piece of it (the last block along an axis owns the far face).
   /// table: tf.ForStep(options.SampleDistance) when the caller has it
   /// already (one per frame for many casters).
-  BlockRayCaster(const ScalarVolume& volume, const TransferFunction& tf, const RayCastOptions& options,
-    const std::array<std::int64_t, 3>* wholeCells = nullptr, const std::vector<std::array<float, 4>>* table = nullptr);
+  BlockRayCaster(const ScalarVolume& volume, const TransferFunction& tf,
+    const RayCastOptions& options, const std::array<std::int64_t, 3>* wholeCells = nullptr,
+    const std::vector<std::array<float, 4>>* table = nullptr);
 
   /// Adds to counters.Samples / NanSamples. pixels: the image pixels
   /// [x0, x1) x [y0, y1) the block can cover (its screen rectangle), to skip
@@ -67,9 +68,10 @@ public:
   /// (pixels must then be null). front: the opacity already in front of
   /// the block, so rays stop where the whole ray is opaque enough and take
   /// no sample where it is already (null: nothing in front).
-  void Render(const PixelCamera& camera, const PixelCamera::Frame& frame, const VolumeBlocks::Block& block,
-    TileImage& tile, VolumeCounters& counters, const std::array<int, 4>* pixels = nullptr,
-    bool blank = false, const FrontOpacity* front = nullptr) const;
+  void Render(const PixelCamera& camera, const PixelCamera::Frame& frame,
+    const VolumeBlocks::Block& block, TileImage& tile, VolumeCounters& counters,
+    const std::array<int, 4>* pixels = nullptr, bool blank = false,
+    const FrontOpacity* front = nullptr) const;
 
 private:
   class TileCaster; // one Render's rays (BlockRayCaster.cpp)
@@ -78,7 +80,7 @@ private:
   RayCastOptions Options;
   std::vector<std::array<float, 4>> Table; ///< premultiplied, for the sample distance
   double InverseSpacing[3];
-  bool Flat[3];                ///< an axis of one vertex: no interpolation along it
+  bool Flat[3]; ///< an axis of one vertex: no interpolation along it
   std::int64_t Stride[3], Step[3], Cells[3], WholeCells[3];
   const MacroCells* Macro = nullptr;          ///< Options.Leap when some macro cell is transparent
   std::vector<std::uint8_t> MacroTransparent; ///< per macro cell, against Tf

@@ -20,6 +20,7 @@ struct AxisBox
 
 /// Indices into boxes, nearest first. eye: the camera position (for a
 /// parallel projection a point far behind the image plane).
-std::vector<int> BoxVisibilityOrder(const std::vector<AxisBox>& boxes, const std::array<double, 3>& eye);
+std::vector<int> BoxVisibilityOrder(
+  const std::vector<AxisBox>& boxes, const std::array<double, 3>& eye);
 
 } // namespace raysuite::tv

@@ -73,8 +73,8 @@ void EstimateRangeFromBricks(BrickFileInfo& info)
 
 } // namespace
 
-void WriteBrickFile(const std::string& path, const ScalarVolume& v, std::int64_t brick, const std::string& arrayName,
-  bool compress, const std::function<void(double)>& progress)
+void WriteBrickFile(const std::string& path, const ScalarVolume& v, std::int64_t brick,
+  const std::string& arrayName, bool compress, const std::function<void(double)>& progress)
 {
   if (brick < 1)
     throw std::invalid_argument("brick size must be at least one cell");
@@ -93,8 +93,8 @@ void WriteBrickFile(const std::string& path, const ScalarVolume& v, std::int64_t
     Hdf5Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.Get()));
     if (!file)
       h5::Fail("cannot create " + path);
-    const hsize_t dims[4] = { hsize_t(bricks), hsize_t(info.BrickDims[2]), hsize_t(info.BrickDims[1]),
-      hsize_t(info.BrickDims[0]) };
+    const hsize_t dims[4] = { hsize_t(bricks), hsize_t(info.BrickDims[2]),
+      hsize_t(info.BrickDims[1]), hsize_t(info.BrickDims[0]) };
     const hsize_t chunk[4] = { 1, dims[1], dims[2], dims[3] };
     Hdf5Handle space(H5Screate_simple(4, dims, nullptr));
     Hdf5Handle create(H5Pcreate(H5P_DATASET_CREATE));
@@ -104,8 +104,8 @@ void WriteBrickFile(const std::string& path, const ScalarVolume& v, std::int64_t
       H5Pset_shuffle(create.Get());
       H5Pset_deflate(create.Get(), 1);
     }
-    Hdf5Handle dataset(
-      H5Dcreate2(file.Get(), "bricks", H5T_IEEE_F32LE, space.Get(), H5P_DEFAULT, create.Get(), H5P_DEFAULT));
+    Hdf5Handle dataset(H5Dcreate2(
+      file.Get(), "bricks", H5T_IEEE_F32LE, space.Get(), H5P_DEFAULT, create.Get(), H5P_DEFAULT));
     if (!dataset)
       h5::Fail(path + ": cannot create the bricks dataset");
     const hsize_t one[4] = { 1, dims[1], dims[2], dims[3] };
@@ -113,14 +113,16 @@ void WriteBrickFile(const std::string& path, const ScalarVolume& v, std::int64_t
     std::vector<float> values(perBrick);
     for (std::size_t b = 0; b < bricks; ++b)
     {
-      const std::int64_t index[3] = { std::int64_t(b) % info.Count[0], (std::int64_t(b) / info.Count[0]) % info.Count[1],
+      const std::int64_t index[3] = { std::int64_t(b) % info.Count[0],
+        (std::int64_t(b) / info.Count[0]) % info.Count[1],
         std::int64_t(b) / (info.Count[0] * info.Count[1]) };
       std::fill(values.begin(), values.end(), 0.f); // beyond the volume: never sampled
       for (std::int64_t k = 0; k < info.BrickDims[2]; ++k)
         for (std::int64_t j = 0; j < info.BrickDims[1]; ++j)
           for (std::int64_t i = 0; i < info.BrickDims[0]; ++i)
           {
-            const std::int64_t x = index[0] * brick + i, y = index[1] * brick + j, z = index[2] * brick + k;
+            const std::int64_t x = index[0] * brick + i, y = index[1] * brick + j,
+                               z = index[2] * brick + k;
             if (x >= v.Dims[0] || y >= v.Dims[1] || z >= v.Dims[2])
               continue;
             const float value = v.Values[x + v.Dims[0] * (y + v.Dims[1] * z)];
@@ -128,11 +130,13 @@ void WriteBrickFile(const std::string& path, const ScalarVolume& v, std::int64_t
             if (std::isnan(value))
               ++info.Nans[b];
             else
-              info.Min[b] = std::min(info.Min[b], value), info.Max[b] = std::max(info.Max[b], value);
+              info.Min[b] = std::min(info.Min[b], value),
+              info.Max[b] = std::max(info.Max[b], value);
           }
       const hsize_t start[4] = { hsize_t(b), 0, 0, 0 };
       H5Sselect_hyperslab(space.Get(), H5S_SELECT_SET, start, nullptr, one, nullptr);
-      if (H5Dwrite(dataset.Get(), H5T_NATIVE_FLOAT, memory.Get(), space.Get(), H5P_DEFAULT, values.data()) < 0)
+      if (H5Dwrite(dataset.Get(), H5T_NATIVE_FLOAT, memory.Get(), space.Get(), H5P_DEFAULT,
+            values.data()) < 0)
         h5::Fail(path + ": cannot write brick " + std::to_string(b));
       if (progress && b % 64 == 0)
         progress(double(b) / double(bricks));
@@ -142,17 +146,20 @@ void WriteBrickFile(const std::string& path, const ScalarVolume& v, std::int64_t
     h5::WriteAttribute(file.Get(), "version", root, H5T_STD_I64LE, H5T_NATIVE_INT64, &Version);
     const double vertices[3] = { double(info.Dims[0]), double(info.Dims[1]), double(info.Dims[2]) };
     h5::WriteAttribute(file.Get(), "dims", root, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, vertices, 3);
-    h5::WriteAttribute(file.Get(), "origin", root, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, info.Origin.data(), 3);
-    h5::WriteAttribute(file.Get(), "spacing", root, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, info.Spacing.data(), 3);
+    h5::WriteAttribute(
+      file.Get(), "origin", root, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, info.Origin.data(), 3);
+    h5::WriteAttribute(
+      file.Get(), "spacing", root, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, info.Spacing.data(), 3);
     h5::WriteAttribute(file.Get(), "brick", root, H5T_STD_I64LE, H5T_NATIVE_INT64, &info.Brick);
     h5::WriteStringAttribute(file.Get(), "array", root, arrayName);
     const float range[2] = { info.ValueMin, info.ValueMax };
     h5::WriteAttribute(file.Get(), "value_range", root, H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, range, 2);
-    h5::WriteAttribute(file.Get(), "non_finite", root, H5T_STD_I64LE, H5T_NATIVE_INT64, &info.NonFinite);
-    h5::WriteDataset(file.Get(), "brick_min", root + "brick_min", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, info.Min.data(),
-      { hsize_t(bricks) }, 0);
-    h5::WriteDataset(file.Get(), "brick_max", root + "brick_max", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, info.Max.data(),
-      { hsize_t(bricks) }, 0);
+    h5::WriteAttribute(
+      file.Get(), "non_finite", root, H5T_STD_I64LE, H5T_NATIVE_INT64, &info.NonFinite);
+    h5::WriteDataset(file.Get(), "brick_min", root + "brick_min", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT,
+      info.Min.data(), { hsize_t(bricks) }, 0);
+    h5::WriteDataset(file.Get(), "brick_max", root + "brick_max", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT,
+      info.Max.data(), { hsize_t(bricks) }, 0);
     h5::WriteDataset(file.Get(), "brick_nan", root + "brick_nan", H5T_STD_U64LE, H5T_NATIVE_UINT64,
       info.Nans.data(), { hsize_t(bricks) }, 0);
     const auto pd = info.PreviewDims();
@@ -162,12 +169,13 @@ void WriteBrickFile(const std::string& path, const ScalarVolume& v, std::int64_t
       for (std::int64_t j = 0; j < pd[1]; ++j)
         for (std::int64_t i = 0; i < pd[0]; ++i)
         {
-          const std::int64_t x = std::min(i * brick, v.Dims[0] - 1), y = std::min(j * brick, v.Dims[1] - 1),
+          const std::int64_t x = std::min(i * brick, v.Dims[0] - 1),
+                             y = std::min(j * brick, v.Dims[1] - 1),
                              z = std::min(k * brick, v.Dims[2] - 1);
           preview.push_back(v.Values[x + v.Dims[0] * (y + v.Dims[1] * z)]);
         }
-    h5::WriteDataset(file.Get(), "preview", root + "preview", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, preview.data(),
-      { hsize_t(preview.size()) }, 0);
+    h5::WriteDataset(file.Get(), "preview", root + "preview", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT,
+      preview.data(), { hsize_t(preview.size()) }, 0);
   }
   catch (...)
   {
@@ -195,10 +203,12 @@ BrickFileReader::BrickFileReader(const std::string& path)
     h5::Fail("cannot open the brick file " + path);
   const hid_t file = Hdf5->File.Get();
   const std::string root = path + ":/";
-  if (!h5::HasAttribute(file, "format", root) || h5::ReadStringAttribute(file, "format", root) != Format)
+  if (!h5::HasAttribute(file, "format", root) ||
+    h5::ReadStringAttribute(file, "format", root) != Format)
     throw std::runtime_error(path + ": not a Task Volume brick file");
   if (h5::ReadIntegerAttribute(file, "version", root) != Version)
-    throw std::runtime_error(path + ": brick file version " + std::to_string(h5::ReadIntegerAttribute(file, "version", root)) +
+    throw std::runtime_error(path + ": brick file version " +
+      std::to_string(h5::ReadIntegerAttribute(file, "version", root)) +
       " is not supported (this build reads version 1)");
   double dims[3];
   h5::ReadDoubleArrayAttribute(file, "dims", root, dims, 3);
@@ -227,7 +237,8 @@ BrickFileReader::BrickFileReader(const std::string& path)
     info.BrickDims[a] = info.Dims[a] == 1 ? 1 : info.Brick + 1;
   }
   const std::size_t bricks = info.Bricks();
-  auto readRanges = [&](const char* name, hid_t type, void* out) {
+  auto readRanges = [&](const char* name, hid_t type, void* out)
+  {
     Hdf5Handle d = h5::OpenDataset(file, name, root + name);
     const h5::DatasetShape shape = h5::DescribeDataset(d.Get(), root + name);
     if (shape.Dims.size() != 1 || shape.Dims[0] != bricks)
@@ -238,7 +249,8 @@ BrickFileReader::BrickFileReader(const std::string& path)
   readRanges("brick_min", H5T_NATIVE_FLOAT, info.Min.data());
   readRanges("brick_max", H5T_NATIVE_FLOAT, info.Max.data());
   readRanges("brick_nan", H5T_NATIVE_UINT64, info.Nans.data());
-  if (!std::isfinite(info.ValueMin) || !std::isfinite(info.ValueMax) || info.ValueMin > info.ValueMax)
+  if (!std::isfinite(info.ValueMin) || !std::isfinite(info.ValueMax) ||
+    info.ValueMin > info.ValueMax)
     EstimateRangeFromBricks(info);
   {
     const auto pd = info.PreviewDims();
@@ -252,8 +264,8 @@ BrickFileReader::BrickFileReader(const std::string& path)
   }
   Hdf5->Bricks = h5::OpenDataset(file, "bricks", root + "bricks");
   const h5::DatasetShape shape = h5::DescribeDataset(Hdf5->Bricks.Get(), root + "bricks");
-  const std::vector<hsize_t> expected{ hsize_t(bricks), hsize_t(info.BrickDims[2]), hsize_t(info.BrickDims[1]),
-    hsize_t(info.BrickDims[0]) };
+  const std::vector<hsize_t> expected{ hsize_t(bricks), hsize_t(info.BrickDims[2]),
+    hsize_t(info.BrickDims[1]), hsize_t(info.BrickDims[0]) };
   if (shape.Dims != expected || shape.Class != H5T_FLOAT)
     throw std::runtime_error(root + "bricks: not the bricks the file's attributes describe");
   Hdf5->Space.Reset(H5Dget_space(Hdf5->Bricks.Get()));
@@ -272,11 +284,13 @@ void BrickFileReader::ReadBrick(std::size_t b, float* values) const
   const hsize_t one[4] = { 1, hsize_t(Description.BrickDims[2]), hsize_t(Description.BrickDims[1]),
     hsize_t(Description.BrickDims[0]) };
   H5Sselect_hyperslab(Hdf5->Space.Get(), H5S_SELECT_SET, start, nullptr, one, nullptr);
-  if (H5Dread(Hdf5->Bricks.Get(), H5T_NATIVE_FLOAT, Hdf5->Memory.Get(), Hdf5->Space.Get(), H5P_DEFAULT, values) < 0)
+  if (H5Dread(Hdf5->Bricks.Get(), H5T_NATIVE_FLOAT, Hdf5->Memory.Get(), Hdf5->Space.Get(),
+        H5P_DEFAULT, values) < 0)
     h5::Fail(FilePath + ": cannot read brick " + std::to_string(b));
 }
 
-BrickCache::BrickCache(std::shared_ptr<const BrickFileReader> file, const std::vector<std::size_t>& bricks)
+BrickCache::BrickCache(
+  std::shared_ptr<const BrickFileReader> file, const std::vector<std::size_t>& bricks)
   : Reader(std::move(file))
 {
   const BrickFileInfo& info = Reader->Info();
@@ -299,7 +313,8 @@ BrickCache::BrickCache(std::shared_ptr<const BrickFileReader> file, const std::v
       throw std::out_of_range(Reader->Path() + ": no brick " + std::to_string(b));
     VolumeBlocks::Block& block = Metadata.Blocks[n];
     ScalarVolume& v = Volumes[n];
-    block.Index = { std::int64_t(b) % info.Count[0], (std::int64_t(b) / info.Count[0]) % info.Count[1],
+    block.Index = { std::int64_t(b) % info.Count[0],
+      (std::int64_t(b) / info.Count[0]) % info.Count[1],
       std::int64_t(b) / (info.Count[0] * info.Count[1]) };
     v.Origin = info.Origin, v.Spacing = info.Spacing;
     for (int a = 0; a < 3; ++a)
@@ -310,8 +325,8 @@ BrickCache::BrickCache(std::shared_ptr<const BrickFileReader> file, const std::v
       block.Cell0[a] = 0;
       block.Cell1[a] = std::min(info.Brick, cells - v.Offset[a]);
       block.Low[a] = info.Origin[a] + info.Spacing[a] * double(v.Offset[a]);
-      block.High[a] =
-        info.Origin[a] + info.Spacing[a] * double(std::min(v.Offset[a] + block.Cell1[a], info.Dims[a] - 1));
+      block.High[a] = info.Origin[a] +
+        info.Spacing[a] * double(std::min(v.Offset[a] + block.Cell1[a], info.Dims[a] - 1));
     }
     block.Min = info.Min[b], block.Max = info.Max[b], block.NanVertices = info.Nans[b];
   }

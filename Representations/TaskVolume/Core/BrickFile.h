@@ -23,9 +23,10 @@ struct BrickFileInfo
 {
   std::array<std::int64_t, 3> Dims{}; ///< vertices of the whole volume
   std::array<double, 3> Origin{}, Spacing{};
-  std::int64_t Brick = 0;             ///< cells per brick edge
+  std::int64_t Brick = 0;              ///< cells per brick edge
   std::array<std::int64_t, 3> Count{}; ///< bricks per axis
-  std::array<std::int64_t, 3> BrickDims{}; ///< stored vertices per brick (B + 1, or 1 on a flat axis)
+  std::array<std::int64_t, 3>
+    BrickDims{}; ///< stored vertices per brick (B + 1, or 1 on a flat axis)
   std::string ArrayName;
   /// Per brick, x fastest: the range of its non-NaN values (infinities
   /// included: they clamp to the transfer function's ends, as in memory).
@@ -48,18 +49,23 @@ struct BrickFileInfo
 
   std::array<std::int64_t, 3> PreviewDims() const
   {
-    return { Dims[0] == 1 ? 1 : Count[0] + 1, Dims[1] == 1 ? 1 : Count[1] + 1, Dims[2] == 1 ? 1 : Count[2] + 1 };
+    return { Dims[0] == 1 ? 1 : Count[0] + 1, Dims[1] == 1 ? 1 : Count[1] + 1,
+      Dims[2] == 1 ? 1 : Count[2] + 1 };
   }
 
   std::size_t Bricks() const { return std::size_t(Count[0] * Count[1] * Count[2]); }
-  std::size_t BrickValues() const { return std::size_t(BrickDims[0] * BrickDims[1] * BrickDims[2]); }
+  std::size_t BrickValues() const
+  {
+    return std::size_t(BrickDims[0] * BrickDims[1] * BrickDims[2]);
+  }
 };
 
 /// Writes volume (the whole of it) as a brick file. progress(fraction) is
 /// called now and then. Throws std::runtime_error; on failure no file is
 /// left behind.
 void WriteBrickFile(const std::string& path, const ScalarVolume& volume, std::int64_t brick,
-  const std::string& arrayName, bool compress = false, const std::function<void(double)>& progress = {});
+  const std::string& arrayName, bool compress = false,
+  const std::function<void(double)>& progress = {});
 
 /// Reads a brick file's description at once and its bricks on request, from
 /// any thread (HDF5 is called under the process's raysuite::hdf5::Hdf5Lock:

@@ -17,8 +17,8 @@ namespace raysuite::tv
 struct FrontOpacity
 {
   int X0 = 0, Y0 = 0, Width = 0, Height = 0; ///< in image pixels
-  std::size_t End = 0;                      ///< visibility positions [0, End) are in it
-  std::vector<float> Alpha;                 ///< per pixel, row by row
+  std::size_t End = 0;                       ///< visibility positions [0, End) are in it
+  std::vector<float> Alpha;                  ///< per pixel, row by row
 
   /// The opacity at which a ray of image pixel (x, y) may stop, for an
   /// early-termination opacity t; 0 or less: the pixel is hidden already.

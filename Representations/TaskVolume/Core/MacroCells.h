@@ -31,10 +31,11 @@ namespace raysuite::tv
 /// colour zero), so the picture is the one without leaping, bit for bit.
 struct MacroCells
 {
-  std::int64_t Size = 8;                         ///< cells per macro cell edge
-  std::array<std::int64_t, 3> Dims{ 0, 0, 0 };   ///< of the volume they were built from
-  std::array<std::int64_t, 3> Count{ 0, 0, 0 };  ///< macro cells per axis
-  std::vector<float> Min, Max; ///< per macro cell (x fastest): non-NaN values in reach; Min > Max: none
+  std::int64_t Size = 8;                        ///< cells per macro cell edge
+  std::array<std::int64_t, 3> Dims{ 0, 0, 0 };  ///< of the volume they were built from
+  std::array<std::int64_t, 3> Count{ 0, 0, 0 }; ///< macro cells per axis
+  std::vector<float> Min,
+    Max; ///< per macro cell (x fastest): non-NaN values in reach; Min > Max: none
 
   MacroCells() = default;
   MacroCells(const ScalarVolume& volume, std::int64_t size = 8);
@@ -46,8 +47,9 @@ struct MacroCells
   /// the block's cells [cell0, cell1) (the piece's cell indices) that lie in
   /// macro cells not transparent (transparent: from Transparent()), as one
   /// box; false when every macro cell the block reaches is transparent.
-  bool VisibleCells(const std::vector<std::uint8_t>& transparent, const std::array<std::int64_t, 3>& cell0,
-    const std::array<std::int64_t, 3>& cell1, std::array<std::int64_t, 3>& low, std::array<std::int64_t, 3>& high) const;
+  bool VisibleCells(const std::vector<std::uint8_t>& transparent,
+    const std::array<std::int64_t, 3>& cell0, const std::array<std::int64_t, 3>& cell1,
+    std::array<std::int64_t, 3>& low, std::array<std::int64_t, 3>& high) const;
 
   std::size_t Index(std::int64_t i, std::int64_t j, std::int64_t k) const
   {

@@ -62,8 +62,8 @@ bool RankExchange::Progress(const Receiver& receive)
     Bytes += message.Bytes.size();
     if (message.MessageTag == Hint)
       ++HintsSentTo[std::size_t(message.Destination)];
-    MPI_Isend(message.Bytes.data(), int(message.Bytes.size()), MPI_BYTE, message.Destination, message.MessageTag,
-      Ranks.Comm(), &request);
+    MPI_Isend(message.Bytes.data(), int(message.Bytes.size()), MPI_BYTE, message.Destination,
+      message.MessageTag, Ranks.Comm(), &request);
     any = true;
   }
   while (ReceiveOne(Data, false, receive))

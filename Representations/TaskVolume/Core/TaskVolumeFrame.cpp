@@ -51,7 +51,8 @@ std::vector<char> Pack(const MessageHeader& header, const TileImage* image, std:
   if (!empty)
   {
     std::memcpy(bytes.data() + sizeof h, image->Rgba.data(), 4 * sizeof(float) * pixels);
-    std::memcpy(bytes.data() + sizeof h + 4 * sizeof(float) * pixels, image->Depth.data(), sizeof(float) * pixels);
+    std::memcpy(bytes.data() + sizeof h + 4 * sizeof(float) * pixels, image->Depth.data(),
+      sizeof(float) * pixels);
   }
   return bytes;
 }
@@ -133,31 +134,37 @@ void TaskVolumeFrame::SummarizeLocalBlocks(std::vector<BlockSummary>& mine) cons
       throw std::invalid_argument("macro cells of another volume");
     transparent = macro->Transparent(In.Tf);
   }
-  tbb::parallel_for(std::size_t(0), mine.size(), [&](std::size_t b) {
-    const auto& block = In.Blocks.Blocks[b];
-    BlockSummary& s = mine[b];
-    s.Rank = Rank, s.LocalId = std::int32_t(b), s.Min = block.Min, s.Max = block.Max, s.Hidden = 0;
-    for (int a = 0; a < 3; ++a)
+  tbb::parallel_for(std::size_t(0), mine.size(),
+    [&](std::size_t b)
     {
-      s.Index[a] = block.Index[a], s.Low[a] = block.Low[a], s.High[a] = block.High[a];
-      s.VisibleLow[a] = block.Low[a], s.VisibleHigh[a] = block.High[a];
-      s.EndCell[a] = (In.Bricks ? In.Bricks->Volume(b).Offset[a] : volume.Offset[a]) + block.Cell1[a];
-    }
-    std::array<std::int64_t, 3> lo{}, hi{};
-    if (!transparent.empty() && block.Min <= block.Max && !In.Tf.Transparent(block.Min, block.Max))
-    {
-      if (!macro->VisibleCells(transparent, block.Cell0, block.Cell1, lo, hi))
-        s.Hidden = 1;
-      else
-        for (int a = 0; a < 3; ++a)
-        {
-          // As BlockRayCaster's box of the same cells.
-          s.VisibleLow[a] = volume.Origin[a] + volume.Spacing[a] * double(volume.Offset[a] + lo[a]);
-          s.VisibleHigh[a] =
-            volume.Origin[a] + volume.Spacing[a] * double(volume.Offset[a] + std::min(hi[a], volume.Dims[a] - 1));
-        }
-    }
-  });
+      const auto& block = In.Blocks.Blocks[b];
+      BlockSummary& s = mine[b];
+      s.Rank = Rank, s.LocalId = std::int32_t(b), s.Min = block.Min, s.Max = block.Max,
+      s.Hidden = 0;
+      for (int a = 0; a < 3; ++a)
+      {
+        s.Index[a] = block.Index[a], s.Low[a] = block.Low[a], s.High[a] = block.High[a];
+        s.VisibleLow[a] = block.Low[a], s.VisibleHigh[a] = block.High[a];
+        s.EndCell[a] =
+          (In.Bricks ? In.Bricks->Volume(b).Offset[a] : volume.Offset[a]) + block.Cell1[a];
+      }
+      std::array<std::int64_t, 3> lo{}, hi{};
+      if (!transparent.empty() && block.Min <= block.Max &&
+        !In.Tf.Transparent(block.Min, block.Max))
+      {
+        if (!macro->VisibleCells(transparent, block.Cell0, block.Cell1, lo, hi))
+          s.Hidden = 1;
+        else
+          for (int a = 0; a < 3; ++a)
+          {
+            // As BlockRayCaster's box of the same cells.
+            s.VisibleLow[a] =
+              volume.Origin[a] + volume.Spacing[a] * double(volume.Offset[a] + lo[a]);
+            s.VisibleHigh[a] = volume.Origin[a] +
+              volume.Spacing[a] * double(volume.Offset[a] + std::min(hi[a], volume.Dims[a] - 1));
+          }
+      }
+    });
 }
 
 void TaskVolumeFrame::GatherSummaries(const std::vector<BlockSummary>& mine)
@@ -176,8 +183,8 @@ void TaskVolumeFrame::GatherSummaries(const std::vector<BlockSummary>& mine)
     total += std::size_t(grids[std::size_t(r)].Blocks);
   }
   All.resize(total);
-  MPI_Allgatherv(mine.data(), int(mine.size() * sizeof(BlockSummary)), MPI_BYTE, All.data(), counts.data(),
-    offsets.data(), MPI_BYTE, In.Ranks->Comm());
+  MPI_Allgatherv(mine.data(), int(mine.size() * sizeof(BlockSummary)), MPI_BYTE, All.data(),
+    counts.data(), offsets.data(), MPI_BYTE, In.Ranks->Comm());
 }
 
 std::unique_ptr<BlockRayCaster> TaskVolumeFrame::MakeCaster(const ScalarVolume& v) const
@@ -215,7 +222,8 @@ void TaskVolumeFrame::LocateTheEye()
       : Camera.Position[a];
   for (int a = 0; a < 3; ++a)
   {
-    const double g = std::floor((eye[a] - Grid.Origin[a]) / (Grid.Spacing[a] * double(In.Blocks.BlockSize)));
+    const double g =
+      std::floor((eye[a] - Grid.Origin[a]) / (Grid.Spacing[a] * double(In.Blocks.BlockSize)));
     EyeBlock[a] = std::int64_t(std::clamp(g, -1e15, 1e15));
   }
   RankPosition.assign(std::size_t(Size), 0);
@@ -230,7 +238,8 @@ void TaskVolumeFrame::LocateTheEye()
     for (const BlockSummary& s : All)
       if (s.Rank == r)
         for (int a = 0; a < 3; ++a, any = true)
-          box.Low[a] = std::min(box.Low[a], s.Low[a]), box.High[a] = std::max(box.High[a], s.High[a]);
+          box.Low[a] = std::min(box.Low[a], s.Low[a]),
+          box.High[a] = std::max(box.High[a], s.High[a]);
     if (any)
       boxes.push_back(box), boxRank.push_back(r);
   }
@@ -263,7 +272,8 @@ void TaskVolumeFrame::MakeTiles()
     }
 }
 
-bool TaskVolumeFrame::ScreenRectangle(const BlockSummary& block, double& x0, double& x1, double& y0, double& y1) const
+bool TaskVolumeFrame::ScreenRectangle(
+  const BlockSummary& block, double& x0, double& x1, double& y0, double& y1) const
 {
   x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
   for (int c = 0; c < 8; ++c)
@@ -302,8 +312,10 @@ void TaskVolumeFrame::AssignBlocksToTiles()
     if (ScreenRectangle(block, x0, x1, y0, y1))
     {
       // One pixel of margin: a pixel centre on the rectangle's edge.
-      i0 = std::max(0, int(std::floor((x0 - 1) / ts))), i1 = std::min(TilesX - 1, int(std::floor((x1 + 1) / ts)));
-      j0 = std::max(0, int(std::floor((y0 - 1) / ts))), j1 = std::min(TilesY - 1, int(std::floor((y1 + 1) / ts)));
+      i0 = std::max(0, int(std::floor((x0 - 1) / ts))),
+      i1 = std::min(TilesX - 1, int(std::floor((x1 + 1) / ts)));
+      j0 = std::max(0, int(std::floor((y0 - 1) / ts))),
+      j1 = std::min(TilesY - 1, int(std::floor((y1 + 1) / ts)));
       // Pixel centres at x + 0.5: one pixel of margin as for the tiles.
       Footprint[b] = { int(std::clamp(std::floor(x0 - 1), 0.0, double(Camera.Width))),
         int(std::clamp(std::ceil(x1 + 1), 0.0, double(Camera.Width))),
@@ -330,12 +342,14 @@ void TaskVolumeFrame::QueueTasks()
   for (std::uint32_t t = 0; t < Tiles.size(); ++t)
   {
     TileCompositingTree& tile = Tiles[t];
-    std::stable_sort(tile.Blocks.begin(), tile.Blocks.end(), [&](std::uint32_t a, std::uint32_t b) {
-      const double ma = Manhattan(All[a]), mb = Manhattan(All[b]);
-      if (ma != mb)
-        return ma < mb;
-      return RankPosition[std::size_t(All[a].Rank)] < RankPosition[std::size_t(All[b].Rank)];
-    });
+    std::stable_sort(tile.Blocks.begin(), tile.Blocks.end(),
+      [&](std::uint32_t a, std::uint32_t b)
+      {
+        const double ma = Manhattan(All[a]), mb = Manhattan(All[b]);
+        if (ma != mb)
+          return ma < mb;
+        return RankPosition[std::size_t(All[a].Rank)] < RankPosition[std::size_t(All[b].Rank)];
+      });
     tile.Owner.resize(tile.Blocks.size());
     for (std::size_t p = 0; p < tile.Blocks.size(); ++p)
       tile.Owner[p] = All[tile.Blocks[p]].Rank;
@@ -346,8 +360,9 @@ void TaskVolumeFrame::QueueTasks()
     for (std::uint32_t pos = 0; pos < tile.Size(); ++pos)
       if (tile.Owner[pos] == Rank)
       {
-        const Task task{ Options.PriorityScheduling ? Manhattan(All[tile.Blocks[pos]]) : double(order), order, t,
-          pos };
+        const Task task{ Options.PriorityScheduling ? Manhattan(All[tile.Blocks[pos]])
+                                                    : double(order),
+          order, t, pos };
         const std::size_t local = std::size_t(All[tile.Blocks[pos]].LocalId);
         if (In.Bricks && !In.Bricks->Loaded(local))
         {
@@ -379,10 +394,12 @@ void TaskVolumeFrame::QueueTasks()
 
 double TaskVolumeFrame::Now() const
 {
-  return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - FrameStart).count();
+  return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - FrameStart)
+    .count();
 }
 
-void TaskVolumeFrame::Record(const char* kind, double start, std::uint32_t block, std::uint32_t tile)
+void TaskVolumeFrame::Record(
+  const char* kind, double start, std::uint32_t block, std::uint32_t tile)
 {
   if (Tracing)
     Trace.local().push_back({ kind, start, Now() - start,
@@ -407,8 +424,8 @@ void TaskVolumeFrame::PrepareImage()
   // from frame to frame. Each has room for a whole tile, so any will do;
   // but not for tiles of more than 256^2 pixels (over 1.3 MB each, and a
   // frame holds many at once), whose images grow to what they need.
-  const std::size_t wholeTile =
-    std::size_t(std::min(Options.TileSize, Camera.Width)) * std::size_t(std::min(Options.TileSize, Camera.Height));
+  const std::size_t wholeTile = std::size_t(std::min(Options.TileSize, Camera.Width)) *
+    std::size_t(std::min(Options.TileSize, Camera.Height));
   TilePixels = wholeTile <= 256 * 256 ? wholeTile : 0;
   // So does every message buffer.
   LargestMessage = sizeof(MessageHeader) + 5 * sizeof(float) * TilePixels;
@@ -420,7 +437,8 @@ void TaskVolumeFrame::Place(std::uint32_t t, const TileImage& img)
   for (int y = 0; y < img.Height; ++y)
   {
     const std::size_t src = std::size_t(y) * std::size_t(img.Width);
-    const std::size_t dst = std::size_t(img.Y0 + y) * std::size_t(Camera.Width) + std::size_t(img.X0);
+    const std::size_t dst =
+      std::size_t(img.Y0 + y) * std::size_t(Camera.Width) + std::size_t(img.X0);
     std::copy_n(&img.Rgba[4 * src], 4 * std::size_t(img.Width), &Image.Rgba[4 * dst]);
     std::copy_n(&img.Depth[src], std::size_t(img.Width), &Image.Depth[dst]);
   }
@@ -446,25 +464,28 @@ void TaskVolumeFrame::MakeHandlers()
   {
     TileCompositingTree::Handlers& h = Handlers[t];
     h.Release = [this](std::unique_ptr<TileImage> img) { Release(std::move(img)); };
-    h.Composite = [this, t](TileImage& front, const TileImage& back, std::uint32_t backBlock) {
+    h.Composite = [this, t](TileImage& front, const TileImage& back, std::uint32_t backBlock)
+    {
       const double start = Tracing ? Now() : 0;
       front.Over(back);
       Composites.fetch_add(1);
       Record("composite", start, backBlock, t);
     };
-    h.Send = [this, t](std::size_t level, std::size_t position) {
+    h.Send = [this, t](std::size_t level, std::size_t position)
+    {
       TileCompositingTree& tl = Tiles[t];
       const TileImage* img = tl.Empty[position] ? nullptr : tl.Images[position].get();
       const double start = Tracing ? Now() : 0;
-      const MessageHeader header{ MessageHeader::Input, t, std::uint32_t(level), std::uint32_t(position),
-        std::uint32_t(!img || Blank(*img)) };
+      const MessageHeader header{ MessageHeader::Input, t, std::uint32_t(level),
+        std::uint32_t(position), std::uint32_t(!img || Blank(*img)) };
       Exchange->Post(tl.Owner[position - (std::size_t(1) << level)], RankExchange::Data,
         Pack(header, img, Exchange->Buffer(LargestMessage)));
       Record("send", start, tl.Blocks[position], t);
       if (tl.Images[position])
         Release(std::move(tl.Images[position]));
     };
-    h.Complete = [this, t] {
+    h.Complete = [this, t]
+    {
       TileCompositingTree& tl = Tiles[t];
       const TileImage* img = tl.Empty[0] ? nullptr : tl.Images[0].get();
       if (Rank == 0)
@@ -475,7 +496,8 @@ void TaskVolumeFrame::MakeHandlers()
       else
       {
         const double start = Tracing ? Now() : 0;
-        const MessageHeader header{ MessageHeader::Finished, t, 0, 0, std::uint32_t(!img || Blank(*img)) };
+        const MessageHeader header{ MessageHeader::Finished, t, 0, 0,
+          std::uint32_t(!img || Blank(*img)) };
         Exchange->Post(0, RankExchange::Data, Pack(header, img, Exchange->Buffer(LargestMessage)));
         Record("send", start, tl.Blocks[0], t);
       }
@@ -483,7 +505,8 @@ void TaskVolumeFrame::MakeHandlers()
         Release(std::move(tl.Images[0]));
     };
     if (In.Ranks)
-      h.Cancel = [this, t](std::size_t covered) {
+      h.Cancel = [this, t](std::size_t covered)
+      {
         TileCompositingTree& tl = Tiles[t];
         std::vector<std::uint8_t> told(std::size_t(Size), 0);
         for (std::size_t p = covered; p < tl.Size(); ++p)
@@ -492,7 +515,8 @@ void TaskVolumeFrame::MakeHandlers()
           if (r != Rank && !told[std::size_t(r)]++)
           {
             const MessageHeader header{ MessageHeader::Cancel, t, 0, std::uint32_t(covered), 1 };
-            Exchange->Post(r, RankExchange::Hint, Pack(header, nullptr, Exchange->Buffer(LargestMessage)));
+            Exchange->Post(
+              r, RankExchange::Hint, Pack(header, nullptr, Exchange->Buffer(LargestMessage)));
           }
         }
       };
@@ -539,7 +563,8 @@ void TaskVolumeFrame::RenderBlock(const Task& task, VolumeCounters& mine)
     auto img = Acquire(x0, y0, x1 - x0, y1 - y0, true);
     const std::size_t local = std::size_t(All[tile.Blocks[task.Position]].LocalId);
     // Rays stop where the tile's complete front part is opaque enough.
-    const std::shared_ptr<const FrontOpacity> front = Options.OpacityCulling ? tile.FrontFor(task.Position) : nullptr;
+    const std::shared_ptr<const FrontOpacity> front =
+      Options.OpacityCulling ? tile.FrontFor(task.Position) : nullptr;
     (In.Bricks ? *BrickCasters[local] : *InMemory)
       .Render(Camera, View, In.Blocks.Blocks[local], *img, mine, nullptr, true, front.get());
     Tasks.fetch_add(1);
@@ -552,7 +577,8 @@ void TaskVolumeFrame::RenderBlock(const Task& task, VolumeCounters& mine)
     else
       tile.Images[task.Position] = std::move(img);
   }
-  tile.Arrive(0, task.Position, Rank, Handlers[task.Tile], Options.OpacityCulling, Options.Ray.EarlyTermination);
+  tile.Arrive(0, task.Position, Rank, Handlers[task.Tile], Options.OpacityCulling,
+    Options.Ray.EarlyTermination);
   Remaining.fetch_sub(1);
 }
 
@@ -583,13 +609,15 @@ void TaskVolumeFrame::Work()
 void TaskVolumeFrame::RunInOneProcess()
 {
   tbb::task_arena arena(Options.Threads > 0 ? Options.Threads : tbb::task_arena::automatic);
-  arena.execute([this] {
-    tbb::task_group group;
-    for (int w = 1; w < tbb::this_task_arena::max_concurrency(); ++w)
-      group.run([this] { Work(); });
-    Work();
-    group.wait();
-  });
+  arena.execute(
+    [this]
+    {
+      tbb::task_group group;
+      for (int w = 1; w < tbb::this_task_arena::max_concurrency(); ++w)
+        group.run([this] { Work(); });
+      Work();
+      group.wait();
+    });
 }
 
 void TaskVolumeFrame::Receive(std::vector<char>& bytes)
@@ -603,14 +631,16 @@ void TaskVolumeFrame::Receive(std::vector<char>& bytes)
   if (!header.Empty)
   {
     if (header.X0 < tile.X0 || header.Y0 < tile.Y0 || header.Width < 0 || header.Height < 0 ||
-      header.X0 + header.Width > tile.X0 + tile.Width || header.Y0 + header.Height > tile.Y0 + tile.Height)
+      header.X0 + header.Width > tile.X0 + tile.Width ||
+      header.Y0 + header.Height > tile.Y0 + tile.Height)
       throw std::runtime_error("task volume: a tile message outside its tile");
     img = Acquire(header.X0, header.Y0, header.Width, header.Height, true); // all copied in below
     const std::size_t pixels = img->Depth.size();
     if (bytes.size() != sizeof header + 5 * sizeof(float) * pixels)
       throw std::runtime_error("task volume: a tile message of the wrong size");
     std::memcpy(img->Rgba.data(), bytes.data() + sizeof header, 4 * sizeof(float) * pixels);
-    std::memcpy(img->Depth.data(), bytes.data() + sizeof header + 4 * sizeof(float) * pixels, sizeof(float) * pixels);
+    std::memcpy(img->Depth.data(), bytes.data() + sizeof header + 4 * sizeof(float) * pixels,
+      sizeof(float) * pixels);
   }
   switch (header.MessageKind)
   {
@@ -620,8 +650,8 @@ void TaskVolumeFrame::Receive(std::vector<char>& bytes)
       const std::size_t position = header.Position, level = header.StepsBefore;
       tile.Empty[position] = !img;
       tile.Images[position] = std::move(img);
-      tile.Arrive(
-        level, position >> level, Rank, Handlers[header.Tile], Options.OpacityCulling, Options.Ray.EarlyTermination);
+      tile.Arrive(level, position >> level, Rank, Handlers[header.Tile], Options.OpacityCulling,
+        Options.Ray.EarlyTermination);
       break;
     }
     case MessageHeader::Finished:
@@ -641,27 +671,29 @@ void TaskVolumeFrame::Receive(std::vector<char>& bytes)
 
 void TaskVolumeFrame::StartHelper(IdleCoreWorker& helper)
 {
-  helper.Start([this] {
-    Task task;
-    VolumeCounters& mine = ThreadCounters.local();
-    while (!(Queue.empty() && Reading.load() == 0))
+  helper.Start(
+    [this]
     {
-      // Tasks only once it has a core to itself, and until one of them
-      // was interrupted (the core is wanted again).
-      if (!IdleCoreWorker::KeptCoreFor(std::chrono::milliseconds(5)))
-        continue;
-      while (Queue.try_pop(task))
+      Task task;
+      VolumeCounters& mine = ThreadCounters.local();
+      while (!(Queue.empty() && Reading.load() == 0))
       {
-        const auto wall = std::chrono::steady_clock::now();
-        const auto cpu = IdleCoreWorker::ThreadTime();
-        Process(task, mine);
-        Helped.fetch_add(task.Tile != Task::IoTask);
-        if ((std::chrono::steady_clock::now() - wall) - (IdleCoreWorker::ThreadTime() - cpu) >
-          std::chrono::microseconds(500))
-          break;
+        // Tasks only once it has a core to itself, and until one of them
+        // was interrupted (the core is wanted again).
+        if (!IdleCoreWorker::KeptCoreFor(std::chrono::milliseconds(5)))
+          continue;
+        while (Queue.try_pop(task))
+        {
+          const auto wall = std::chrono::steady_clock::now();
+          const auto cpu = IdleCoreWorker::ThreadTime();
+          Process(task, mine);
+          Helped.fetch_add(task.Tile != Task::IoTask);
+          if ((std::chrono::steady_clock::now() - wall) - (IdleCoreWorker::ThreadTime() - cpu) >
+            std::chrono::microseconds(500))
+            break;
+        }
       }
-    }
-  });
+    });
 }
 
 void TaskVolumeFrame::RunOverRanks()
@@ -681,37 +713,40 @@ void TaskVolumeFrame::RunOverRanks()
     helper = Held.Helper.get();
     StartHelper(*helper);
   }
-  arena.execute([&] {
-    for (int w = 1; w < threads; ++w)
-      group.run([this] { Work(); });
-    Task task;
-    // MPI is polled between tasks, but not after every one: a poll (two
-    // probes and the sends' tests) cost about as much as the gaps of a
-    // 1-rank frame between tasks, some 40 ms of a 2-rank 1080p frame.
-    auto polled = std::chrono::steady_clock::now() - std::chrono::hours(1);
-    std::chrono::microseconds idle(10); // doubled before the first wait: 20 us
-    while (!(Remaining.load() == 0 && Exchange->DataReceived() == Expected))
+  arena.execute(
+    [&]
     {
-      const bool have = Queue.try_pop(task);
-      const auto at = std::chrono::steady_clock::now();
-      bool any = have;
-      // Polled once per turn when the interval is up, or when there is
-      // nothing to render (then it waits on MPI).
-      if (!have || at - polled >= std::chrono::microseconds(100))
+      for (int w = 1; w < threads; ++w)
+        group.run([this] { Work(); });
+      Task task;
+      // MPI is polled between tasks, but not after every one: a poll (two
+      // probes and the sends' tests) cost about as much as the gaps of a
+      // 1-rank frame between tasks, some 40 ms of a 2-rank 1080p frame.
+      auto polled = std::chrono::steady_clock::now() - std::chrono::hours(1);
+      std::chrono::microseconds idle(10); // doubled before the first wait: 20 us
+      while (!(Remaining.load() == 0 && Exchange->DataReceived() == Expected))
       {
-        any = Exchange->Progress(receive) || any;
-        polled = at;
+        const bool have = Queue.try_pop(task);
+        const auto at = std::chrono::steady_clock::now();
+        bool any = have;
+        // Polled once per turn when the interval is up, or when there is
+        // nothing to render (then it waits on MPI).
+        if (!have || at - polled >= std::chrono::microseconds(100))
+        {
+          any = Exchange->Progress(receive) || any;
+          polled = at;
+        }
+        if (have)
+          Process(task, ThreadCounters.local());
+        // Idle: waits longer the longer nothing comes (up to 1 ms), so that
+        // the helpers on this core are not woken off it at every look.
+        idle =
+          any ? std::chrono::microseconds(20) : std::min(2 * idle, std::chrono::microseconds(1000));
+        if (!any)
+          std::this_thread::sleep_for(idle);
       }
-      if (have)
-        Process(task, ThreadCounters.local());
-      // Idle: waits longer the longer nothing comes (up to 1 ms), so that
-      // the helpers on this core are not woken off it at every look.
-      idle = any ? std::chrono::microseconds(20) : std::min(2 * idle, std::chrono::microseconds(1000));
-      if (!any)
-        std::this_thread::sleep_for(idle);
-    }
-    group.wait();
-  });
+      group.wait();
+    });
   if (helper)
     helper->Wait();
   Exchange->Finish(receive);
@@ -721,21 +756,25 @@ void TaskVolumeFrame::RunOverRanks()
 
 void TaskVolumeFrame::ClearUncovered()
 {
-  tbb::parallel_for(std::size_t(0), Tiles.size(), [this](std::size_t t) {
-    const TileCompositingTree& tile = Tiles[t];
-    const auto [px, py, pw, ph] = Placed[t];
-    auto clear = [this](int y, int x0, int x1) {
-      const std::size_t row = std::size_t(y) * std::size_t(Camera.Width);
-      std::fill(&Image.Rgba[4 * (row + std::size_t(x0))], &Image.Rgba[4 * (row + std::size_t(x1))], 0.f);
-      std::fill(&Image.Depth[row + std::size_t(x0)], &Image.Depth[row + std::size_t(x1)],
-        std::numeric_limits<float>::infinity());
-    };
-    for (int y = tile.Y0; y < tile.Y0 + tile.Height; ++y)
-      if (y >= py && y < py + ph)
-        clear(y, tile.X0, px), clear(y, px + pw, tile.X0 + tile.Width);
-      else
-        clear(y, tile.X0, tile.X0 + tile.Width);
-  });
+  tbb::parallel_for(std::size_t(0), Tiles.size(),
+    [this](std::size_t t)
+    {
+      const TileCompositingTree& tile = Tiles[t];
+      const auto [px, py, pw, ph] = Placed[t];
+      auto clear = [this](int y, int x0, int x1)
+      {
+        const std::size_t row = std::size_t(y) * std::size_t(Camera.Width);
+        std::fill(
+          &Image.Rgba[4 * (row + std::size_t(x0))], &Image.Rgba[4 * (row + std::size_t(x1))], 0.f);
+        std::fill(&Image.Depth[row + std::size_t(x0)], &Image.Depth[row + std::size_t(x1)],
+          std::numeric_limits<float>::infinity());
+      };
+      for (int y = tile.Y0; y < tile.Y0 + tile.Height; ++y)
+        if (y >= py && y < py + ph)
+          clear(y, tile.X0, px), clear(y, px + pw, tile.X0 + tile.Width);
+        else
+          clear(y, tile.X0, tile.X0 + tile.Width);
+    });
 }
 
 void TaskVolumeFrame::WriteTrace() const
@@ -744,15 +783,16 @@ void TaskVolumeFrame::WriteTrace() const
   std::ostringstream events;
   for (const auto& list : Trace)
     for (const TraceEvent& e : list)
-      events << ",\n{\"name\": \"" << e.Kind << " block " << e.Block << " tile " << e.Tile << "\", \"cat\": \""
-             << e.Kind << "\", \"ph\": \"X\", \"ts\": " << e.Start << ", \"dur\": " << e.Duration
-             << ", \"pid\": " << Rank << ", \"tid\": " << e.Thread << ", \"args\": {\"block\": " << e.Block
-             << ", \"tile\": " << e.Tile << "}}";
+      events << ",\n{\"name\": \"" << e.Kind << " block " << e.Block << " tile " << e.Tile
+             << "\", \"cat\": \"" << e.Kind << "\", \"ph\": \"X\", \"ts\": " << e.Start
+             << ", \"dur\": " << e.Duration << ", \"pid\": " << Rank << ", \"tid\": " << e.Thread
+             << ", \"args\": {\"block\": " << e.Block << ", \"tile\": " << e.Tile << "}}";
   std::string text = events.str();
   if (In.Ranks)
   {
     int length = int(text.size());
-    std::vector<int> lengths(static_cast<std::size_t>(Size)), offsets(static_cast<std::size_t>(Size), 0);
+    std::vector<int> lengths(static_cast<std::size_t>(Size)),
+      offsets(static_cast<std::size_t>(Size), 0);
     MPI_Gather(&length, 1, MPI_INT, lengths.data(), 1, MPI_INT, 0, In.Ranks->Comm());
     std::string gathered;
     if (Rank == 0)
@@ -761,8 +801,8 @@ void TaskVolumeFrame::WriteTrace() const
         offsets[std::size_t(r)] = offsets[std::size_t(r - 1)] + lengths[std::size_t(r - 1)];
       gathered.resize(std::size_t(offsets.back() + lengths.back()));
     }
-    MPI_Gatherv(text.data(), length, MPI_CHAR, gathered.data(), lengths.data(), offsets.data(), MPI_CHAR, 0,
-      In.Ranks->Comm());
+    MPI_Gatherv(text.data(), length, MPI_CHAR, gathered.data(), lengths.data(), offsets.data(),
+      MPI_CHAR, 0, In.Ranks->Comm());
     text.swap(gathered);
   }
   if (Rank == 0)
@@ -770,7 +810,8 @@ void TaskVolumeFrame::WriteTrace() const
     std::ofstream out(Options.TraceFile);
     if (!out)
       throw std::runtime_error("cannot write the task trace " + Options.TraceFile);
-    out << "{\"traceEvents\": [" << (text.empty() ? text : text.substr(1)) << "\n], \"displayTimeUnit\": \"ms\"}\n";
+    out << "{\"traceEvents\": [" << (text.empty() ? text : text.substr(1))
+        << "\n], \"displayTimeUnit\": \"ms\"}\n";
   }
 }
 
@@ -793,11 +834,12 @@ VolumeCounters TaskVolumeFrame::Totals()
   if (In.Ranks)
   {
     std::uint64_t values[12] = { total.BlocksVisible, total.BlocksSkippedEmpty, total.RenderTasks,
-      total.RenderTasksCancelled, total.Samples, total.NanSamples, total.GradientEvaluations, total.CompositeSteps,
-      total.BytesSent, total.BlocksLoaded, total.BytesRead, total.HelperTasks };
+      total.RenderTasksCancelled, total.Samples, total.NanSamples, total.GradientEvaluations,
+      total.CompositeSteps, total.BytesSent, total.BlocksLoaded, total.BytesRead,
+      total.HelperTasks };
     MPI_Allreduce(MPI_IN_PLACE, values, 12, MPI_UINT64_T, MPI_SUM, In.Ranks->Comm());
-    total = { values[0], values[1], values[2], values[3], values[4], values[5], values[6], values[7], values[8],
-      values[9], values[10], values[11] };
+    total = { values[0], values[1], values[2], values[3], values[4], values[5], values[6],
+      values[7], values[8], values[9], values[10], values[11] };
   }
   return total;
 }

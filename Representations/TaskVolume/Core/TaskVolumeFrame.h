@@ -94,7 +94,8 @@ class TaskVolumeFrame
 {
 public:
   /// Throws std::invalid_argument for a degenerate camera.
-  TaskVolumeFrame(const FrameInputs& in, TaskVolumeRenderer::FrameMemory::Buffers& held, VolumeImage& image);
+  TaskVolumeFrame(
+    const FrameInputs& in, TaskVolumeRenderer::FrameMemory::Buffers& held, VolumeImage& image);
   /// The phases in order; the frame's counters, summed over the ranks.
   VolumeCounters Render();
 
@@ -114,7 +115,8 @@ private:
   void MakeTiles();
   void AssignBlocksToTiles();
   /// The block's screen rectangle in pixels; false: it reaches behind the eye.
-  bool ScreenRectangle(const BlockSummary& block, double& x0, double& x1, double& y0, double& y1) const;
+  bool ScreenRectangle(
+    const BlockSummary& block, double& x0, double& x1, double& y0, double& y1) const;
   // 4. Per tile the visibility order, owners and tree; this rank's tasks
   //    (Queue, Waiting, Expected, LocalTasks, IoTasks).
   void QueueTasks();
@@ -159,7 +161,8 @@ private:
 
   int TilesX = 0, TilesY = 0;
   std::vector<TileCompositingTree> Tiles;
-  std::vector<std::array<int, 4>>& Footprint; ///< per block: the pixels [x0, x1) x [y0, y1) it can cover
+  std::vector<std::array<int, 4>>&
+    Footprint; ///< per block: the pixels [x0, x1) x [y0, y1) it can cover
   VolumeCounters Total;
 
   tbb::concurrent_priority_queue<Task> Queue;

@@ -17,8 +17,8 @@ TaskVolumeRenderer::FrameMemory::FrameMemory()
 
 TaskVolumeRenderer::FrameMemory::~FrameMemory() = default;
 
-TaskVolumeRenderer::TaskVolumeRenderer(
-  const ScalarVolume& volume, const VolumeBlocks& blocks, const TransferFunction& tf, const RankGroup* ranks)
+TaskVolumeRenderer::TaskVolumeRenderer(const ScalarVolume& volume, const VolumeBlocks& blocks,
+  const TransferFunction& tf, const RankGroup* ranks)
   : Volume(volume)
   , Blocks(blocks)
   , Tf(tf)
@@ -26,7 +26,8 @@ TaskVolumeRenderer::TaskVolumeRenderer(
 {
 }
 
-TaskVolumeRenderer::TaskVolumeRenderer(BrickCache& bricks, const TransferFunction& tf, const RankGroup* ranks)
+TaskVolumeRenderer::TaskVolumeRenderer(
+  BrickCache& bricks, const TransferFunction& tf, const RankGroup* ranks)
   : Volume(bricks.Grid())
   , Blocks(bricks.Blocks())
   , Tf(tf)
@@ -41,7 +42,7 @@ VolumeImage TaskVolumeRenderer::Reference(const ScalarVolume& volume, const Tran
   const VolumeBlocks one(volume, std::max({ volume.Dims[0], volume.Dims[1], volume.Dims[2] }));
   RayCastOptions scalar = options;
   scalar.Packets = false; // one ray at a time: the reference of the packets too
-  scalar.Leap = nullptr;   // and every sample taken
+  scalar.Leap = nullptr;  // and every sample taken
   const BlockRayCaster caster(volume, tf, scalar);
   const auto frame = camera.MakeFrame();
   TileImage tile;
@@ -52,16 +53,16 @@ VolumeImage TaskVolumeRenderer::Reference(const ScalarVolume& volume, const Tran
   return { camera.Width, camera.Height, std::move(tile.Rgba), std::move(tile.Depth) };
 }
 
-VolumeImage TaskVolumeRenderer::Render(const PixelCamera& camera, const TaskVolumeOptions& options,
-  VolumeCounters* counters) const
+VolumeImage TaskVolumeRenderer::Render(
+  const PixelCamera& camera, const TaskVolumeOptions& options, VolumeCounters* counters) const
 {
   VolumeImage image;
   Render(camera, options, image, counters);
   return image;
 }
 
-void TaskVolumeRenderer::Render(const PixelCamera& camera, const TaskVolumeOptions& options, VolumeImage& image,
-  VolumeCounters* counters, FrameMemory* memory) const
+void TaskVolumeRenderer::Render(const PixelCamera& camera, const TaskVolumeOptions& options,
+  VolumeImage& image, VolumeCounters* counters, FrameMemory* memory) const
 {
   std::optional<FrameMemory> own; // made only when the caller keeps none
   FrameMemory::Buffers& held = *(memory ? memory : &own.emplace())->Held;

@@ -16,12 +16,12 @@ class TaskVolumeFrame;
 
 struct TaskVolumeOptions
 {
-  int TileSize = 64;                 ///< pixels per tile edge
-  bool SkipEmptyBlocks = true;       ///< block min/max against the transfer function
+  int TileSize = 64;           ///< pixels per tile edge
+  bool SkipEmptyBlocks = true; ///< block min/max against the transfer function
   /// Cancel the blocks behind a tile saturated at Ray.EarlyTermination,
   /// stop rays behind opaque pixels.
   bool OpacityCulling = true;
-  bool PriorityScheduling = true;    ///< pending render tasks nearest the camera first
+  bool PriorityScheduling = true; ///< pending render tasks nearest the camera first
   RayCastOptions Ray;
   /// When set: a Chrome trace (chrome://tracing, Perfetto) of every render
   /// and composite task of the frame, per thread (start, duration, block, tile).
@@ -81,12 +81,13 @@ public:
 
   /// ranks: null for one process; else collective (every rank calls Render
   /// with the same camera, options and transfer function).
-  TaskVolumeRenderer(const ScalarVolume& volume, const VolumeBlocks& blocks, const TransferFunction& tf,
-    const RankGroup* ranks = nullptr);
+  TaskVolumeRenderer(const ScalarVolume& volume, const VolumeBlocks& blocks,
+    const TransferFunction& tf, const RankGroup* ranks = nullptr);
   /// Offline (thesis 5.5.2): the blocks are the cache's bricks, each read
   /// by an I/O task the first time a frame needs it; its render tasks are
   /// queued once it is in, so rendering overlaps the reading.
-  TaskVolumeRenderer(BrickCache& bricks, const TransferFunction& tf, const RankGroup* ranks = nullptr);
+  TaskVolumeRenderer(
+    BrickCache& bricks, const TransferFunction& tf, const RankGroup* ranks = nullptr);
 
   /// counters: the totals over all ranks.
   VolumeImage Render(const PixelCamera& camera, const TaskVolumeOptions& options,

@@ -64,13 +64,14 @@ std::size_t TileCompositingTree::ExpectedMessages(int rank) const
   return count;
 }
 
-void TileCompositingTree::Arrive(std::size_t level, std::size_t index, int rank, const Handlers& h, bool culling,
-  float cullingOpacity)
+void TileCompositingTree::Arrive(std::size_t level, std::size_t index, int rank, const Handlers& h,
+  bool culling, float cullingOpacity)
 {
   std::size_t width = (Blocks.size() + (std::size_t(1) << level) - 1) >> level;
   for (; width > 1; ++level, width = (width + 1) / 2, index /= 2)
   {
-    const std::size_t span = std::size_t(1) << level, first = index & ~std::size_t(1), second = first + 1;
+    const std::size_t span = std::size_t(1) << level, first = index & ~std::size_t(1),
+                      second = first + 1;
     const std::size_t front = first * span, back = second * span;
     // The front part of the tile [0, span) is complete here: opaque? Then
     // everything from span on is hidden.

@@ -52,8 +52,10 @@ public:
   int X0 = 0, Y0 = 0, Width = 0, Height = 0;
   std::vector<std::uint32_t> Blocks; ///< global block ids, front first
   std::vector<int> Owner;            ///< rank per position
-  std::vector<std::unique_ptr<TileImage>> Images; ///< per position: its leaf, then the subtrees it received
-  std::vector<std::uint8_t> Empty;   ///< per position: nothing to composite (cancelled or transparent)
+  std::vector<std::unique_ptr<TileImage>>
+    Images; ///< per position: its leaf, then the subtrees it received
+  std::vector<std::uint8_t>
+    Empty; ///< per position: nothing to composite (cancelled or transparent)
   std::atomic<std::size_t> Cancelled{ SIZE_MAX };
 
   /// After Blocks and Owner are set.
@@ -62,8 +64,8 @@ public:
 
   /// The subtree result of node (level, index) is in Images / Empty at its
   /// first position: climb. rank: this rank.
-  void Arrive(std::size_t level, std::size_t index, int rank, const Handlers& handlers, bool culling,
-    float cullingOpacity);
+  void Arrive(std::size_t level, std::size_t index, int rank, const Handlers& handlers,
+    bool culling, float cullingOpacity);
 
   /// The opacity of the largest complete front part before position, or
   /// null (none yet, or culling off). Safe while the tree is climbing.

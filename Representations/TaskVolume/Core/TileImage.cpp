@@ -9,8 +9,8 @@
 namespace raysuite::tv
 {
 
-void TileImage::OverPixelsScalar(float* rgba, float* depth, const float* behindRgba, const float* behindDepth,
-  std::size_t begin, std::size_t end)
+void TileImage::OverPixelsScalar(float* rgba, float* depth, const float* behindRgba,
+  const float* behindDepth, std::size_t begin, std::size_t end)
 {
   for (std::size_t p = begin; p < end; ++p)
   {
@@ -26,7 +26,8 @@ void TileImage::OverPixelsScalar(float* rgba, float* depth, const float* behindR
 namespace
 {
 // Two premultiplied RGBA pixels per 256-bit register: colour += (1 - alpha) x behind.
-__attribute__((target("avx2,fma"))) void OverAvx2(float* rgba, const float* behind, std::size_t pixels)
+__attribute__((target("avx2,fma"))) void OverAvx2(
+  float* rgba, const float* behind, std::size_t pixels)
 {
   const __m256 one = _mm256_set1_ps(1.f);
   std::size_t p = 0;
@@ -52,7 +53,8 @@ bool TileImage::HasAvx2()
 #endif
 }
 
-void TileImage::OverPixels(float* rgba, float* depth, const float* behindRgba, const float* behindDepth, std::size_t n)
+void TileImage::OverPixels(
+  float* rgba, float* depth, const float* behindRgba, const float* behindDepth, std::size_t n)
 {
 #ifdef RAYSUITE_X86
   if (HasAvx2())
@@ -83,7 +85,8 @@ void TileImage::Grow(int x0, int y0, int w, int h)
   for (int y = 0; y < Height; ++y)
   {
     const std::size_t from = std::size_t(y) * std::size_t(Width);
-    const std::size_t to = std::size_t(Y0 + y - ny0) * std::size_t(grown.Width) + std::size_t(X0 - nx0);
+    const std::size_t to =
+      std::size_t(Y0 + y - ny0) * std::size_t(grown.Width) + std::size_t(X0 - nx0);
     std::copy_n(&Rgba[4 * from], 4 * std::size_t(Width), &grown.Rgba[4 * to]);
     std::copy_n(&Depth[from], std::size_t(Width), &grown.Depth[to]);
   }
@@ -102,8 +105,10 @@ void TileImage::Over(const TileImage& behind)
   for (int y = 0; y < behind.Height; ++y)
   {
     const std::size_t from = std::size_t(y) * std::size_t(behind.Width);
-    const std::size_t to = std::size_t(behind.Y0 + y - Y0) * std::size_t(Width) + std::size_t(behind.X0 - X0);
-    OverPixels(&Rgba[4 * to], &Depth[to], &behind.Rgba[4 * from], &behind.Depth[from], std::size_t(behind.Width));
+    const std::size_t to =
+      std::size_t(behind.Y0 + y - Y0) * std::size_t(Width) + std::size_t(behind.X0 - X0);
+    OverPixels(&Rgba[4 * to], &Depth[to], &behind.Rgba[4 * from], &behind.Depth[from],
+      std::size_t(behind.Width));
   }
 }
 

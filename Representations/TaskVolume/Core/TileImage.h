@@ -17,8 +17,8 @@ namespace raysuite::tv
 struct TileImage
 {
   int X0 = 0, Y0 = 0, Width = 0, Height = 0; ///< in image pixels
-  std::vector<float> Rgba;  ///< 4 per pixel, premultiplied
-  std::vector<float> Depth; ///< ray distance, +inf where nothing significant
+  std::vector<float> Rgba;                   ///< 4 per pixel, premultiplied
+  std::vector<float> Depth;                  ///< ray distance, +inf where nothing significant
 
   void Reset(int x0, int y0, int w, int h)
   {
@@ -49,9 +49,10 @@ struct TileImage
   void Over(const TileImage& behind);
 
   /// The blend itself, for n pixels (also used by the tests).
-  static void OverPixels(float* rgba, float* depth, const float* behindRgba, const float* behindDepth, std::size_t n);
-  static void OverPixelsScalar(float* rgba, float* depth, const float* behindRgba, const float* behindDepth,
-    std::size_t begin, std::size_t end);
+  static void OverPixels(
+    float* rgba, float* depth, const float* behindRgba, const float* behindDepth, std::size_t n);
+  static void OverPixelsScalar(float* rgba, float* depth, const float* behindRgba,
+    const float* behindDepth, std::size_t begin, std::size_t end);
   static bool HasAvx2();
 
   /// Whether every pixel of the rectangle (x0, y0, w, h) reached threshold.
@@ -61,7 +62,8 @@ struct TileImage
       return false; // part of it is transparent
     for (int y = y0; y < y0 + h; ++y)
       for (int x = x0; x < x0 + w; ++x)
-        if (Rgba[4 * (std::size_t(y - Y0) * std::size_t(Width) + std::size_t(x - X0)) + 3] < threshold)
+        if (Rgba[4 * (std::size_t(y - Y0) * std::size_t(Width) + std::size_t(x - X0)) + 3] <
+          threshold)
           return false;
     return true;
   }
@@ -74,10 +76,11 @@ private:
 /// What a frame did, so tests can prove work is skipped.
 struct VolumeCounters
 {
-  std::uint64_t BlocksVisible = 0, BlocksSkippedEmpty = 0, RenderTasks = 0, RenderTasksCancelled = 0,
-                Samples = 0, NanSamples = 0, GradientEvaluations = 0, CompositeSteps = 0, BytesSent = 0,
-                BlocksLoaded = 0, BytesRead = 0, ///< offline: bricks read this frame
-                HelperTasks = 0; ///< render tasks run by the ranks' idle-core helpers
+  std::uint64_t BlocksVisible = 0, BlocksSkippedEmpty = 0, RenderTasks = 0,
+                RenderTasksCancelled = 0, Samples = 0, NanSamples = 0, GradientEvaluations = 0,
+                CompositeSteps = 0, BytesSent = 0, BlocksLoaded = 0,
+                BytesRead = 0, ///< offline: bricks read this frame
+    HelperTasks = 0;           ///< render tasks run by the ranks' idle-core helpers
 };
 
 } // namespace raysuite::tv

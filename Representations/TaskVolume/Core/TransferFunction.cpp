@@ -7,7 +7,8 @@
 namespace raysuite::tv
 {
 
-TransferFunction::TransferFunction(std::vector<std::array<float, 4>> rgba, double low, double high, double unit)
+TransferFunction::TransferFunction(
+  std::vector<std::array<float, 4>> rgba, double low, double high, double unit)
   : Table(std::move(rgba))
   , Low(low)
   , High(high)
@@ -28,7 +29,8 @@ std::vector<std::array<float, 4>> TransferFunction::ForStep(double step) const
   std::vector<std::array<float, 4>> out(Table.size());
   for (std::size_t i = 0; i < Table.size(); ++i)
   {
-    const float a = float(1.0 - std::pow(1.0 - std::min(1.0f, std::max(0.0f, Table[i][3])), step / Unit));
+    const float a =
+      float(1.0 - std::pow(1.0 - std::min(1.0f, std::max(0.0f, Table[i][3])), step / Unit));
     out[i] = { Table[i][0] * a, Table[i][1] * a, Table[i][2] * a, a };
   }
   return out;

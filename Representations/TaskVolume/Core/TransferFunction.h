@@ -17,7 +17,8 @@ class TransferFunction
 public:
   /// rgba: n entries of non-premultiplied colour and opacity in [0, 1] over
   /// [low, high]; values outside clamp to the end entries.
-  TransferFunction(std::vector<std::array<float, 4>> rgba, double low, double high, double unitDistance = 1.0);
+  TransferFunction(
+    std::vector<std::array<float, 4>> rgba, double low, double high, double unitDistance = 1.0);
 
   /// The table for one sample distance, premultiplied.
   std::vector<std::array<float, 4>> ForStep(double step) const;

@@ -34,21 +34,23 @@ struct TupleValues
   {
     const std::size_t n = std::size_t(Components);
     const bool magnitude = Magnitude && Components > 1;
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 1 << 14), [&](const tbb::blocked_range<std::size_t>& r) {
-      for (std::size_t i = r.begin(); i < r.end(); ++i)
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 1 << 14),
+      [&](const tbb::blocked_range<std::size_t>& r)
       {
-        const T* tuple = tuples + i * n;
-        if (!magnitude)
+        for (std::size_t i = r.begin(); i < r.end(); ++i)
         {
-          out[i] = float(tuple[Component]);
-          continue;
+          const T* tuple = tuples + i * n;
+          if (!magnitude)
+          {
+            out[i] = float(tuple[Component]);
+            continue;
+          }
+          double sum = 0; // in double, as vtkImageMagnitude
+          for (std::size_t c = 0; c < n; ++c)
+            sum += double(tuple[c]) * double(tuple[c]);
+          out[i] = float(std::sqrt(sum));
         }
-        double sum = 0; // in double, as vtkImageMagnitude
-        for (std::size_t c = 0; c < n; ++c)
-          sum += double(tuple[c]) * double(tuple[c]);
-        out[i] = float(std::sqrt(sum));
-      }
-    });
+      });
   }
 };
 

@@ -32,10 +32,10 @@ struct VolumeBlocks
 {
   struct Block
   {
-    std::array<std::int64_t, 3> Index;      ///< global block coordinates
+    std::array<std::int64_t, 3> Index;        ///< global block coordinates
     std::array<std::int64_t, 3> Cell0, Cell1; ///< the piece's cells [Cell0, Cell1)
     std::array<double, 3> Low, High;          ///< world box
-    float Min, Max;                            ///< finite values of its vertices
+    float Min, Max;                           ///< finite values of its vertices
     std::uint64_t NanVertices;
   };
   std::int64_t BlockSize = 1;

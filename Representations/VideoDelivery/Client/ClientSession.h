@@ -12,9 +12,11 @@
 #include <string>
 #include <vector>
 
-namespace raysuite::video {
+namespace raysuite::video
+{
 
-struct Endpoint {
+struct Endpoint
+{
   std::string Host = "127.0.0.1";
   int Port = 0;
 };
@@ -22,14 +24,15 @@ struct Endpoint {
 /// "host:port" or "port".
 Endpoint ParseEndpoint(const std::string& text);
 
-class ClientSession {
+class ClientSession
+{
 public:
   ClientSession(std::vector<Endpoint> endpoints, StreamClientOptions options, bool reconnect);
   ~ClientSession();
 
   /// The next whole frame, if one completes within `timeout`.
-  bool NextFrame(std::vector<std::uint8_t>& rgba, int& width, int& height, std::uint64_t& frameNumber,
-    std::chrono::milliseconds timeout);
+  bool NextFrame(std::vector<std::uint8_t>& rgba, int& width, int& height,
+    std::uint64_t& frameNumber, std::chrono::milliseconds timeout);
   /// Receives what has arrived (waits at most `timeout`), without showing.
   void Poll(std::chrono::milliseconds timeout);
   std::optional<std::uint64_t> NewestComplete() const;
@@ -69,8 +72,8 @@ private:
   std::unique_ptr<FrameAssembler> Assembler;
   std::vector<int> LocalTiles;
   StageStatistics FrameLatency;
-  ClientCounters Gone;  // counters of closed connections
+  ClientCounters Gone; // counters of closed connections
   std::uint64_t Reconnections = 0;
 };
 
-}  // namespace raysuite::video
+} // namespace raysuite::video

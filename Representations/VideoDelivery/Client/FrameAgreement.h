@@ -8,17 +8,22 @@
 #include <functional>
 #include <optional>
 
-namespace raysuite::video {
+namespace raysuite::video
+{
 
-class FrameAgreement {
+class FrameAgreement
+{
 public:
-  explicit FrameAgreement(MPI_Comm communicator) : Communicator(communicator) {}
+  explicit FrameAgreement(MPI_Comm communicator)
+    : Communicator(communicator)
+  {
+  }
 
   /// Collective. `newest`: this process's newest complete frame;
   /// `complete(f)`: whether it has frame f complete. Returns the frame all
   /// processes show now, or nothing (poll for more tiles and ask again).
-  std::optional<std::uint64_t> Agree(std::optional<std::uint64_t> newest,
-    const std::function<bool(std::uint64_t)>& complete);
+  std::optional<std::uint64_t> Agree(
+    std::optional<std::uint64_t> newest, const std::function<bool(std::uint64_t)>& complete);
   /// Collective: true when any process wants to stop.
   bool AnyWants(bool stop);
 
@@ -26,4 +31,4 @@ private:
   MPI_Comm Communicator;
 };
 
-}  // namespace raysuite::video
+} // namespace raysuite::video

@@ -3,8 +3,9 @@
 #include <cstdint>
 #include <string>
 
-namespace raysuite::video {
+namespace raysuite::video
+{
 
 void WritePng(const std::string& path, const std::uint8_t* rgba, int width, int height);
 
-}  // namespace raysuite::video
+} // namespace raysuite::video

@@ -7,9 +7,11 @@
 #include <QTimer>
 #include <QWidget>
 
-namespace raysuite::video {
+namespace raysuite::video
+{
 
-class VideoWindow : public QWidget {
+class VideoWindow : public QWidget
+{
 public:
   explicit VideoWindow(ClientSession& session);
 
@@ -31,4 +33,4 @@ private:
   std::uint64_t Frames = 0;
 };
 
-}  // namespace raysuite::video
+} // namespace raysuite::video

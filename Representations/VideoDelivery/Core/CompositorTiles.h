@@ -8,11 +8,13 @@
 #include <string>
 #include <vector>
 
-namespace raysuite::video {
+namespace raysuite::video
+{
 
 /// One tile as IceT's icetAddTile takes it: pixels from the view's bottom
 /// left corner, and the rank that displays (receives) it.
-struct CompositorTile {
+struct CompositorTile
+{
   int X = 0, Y = 0, Width = 0, Height = 0;
   int Rank = 0;
 };
@@ -28,4 +30,4 @@ std::string CompositorTilesRefusal(const std::vector<TileRect>& tiles, int width
 /// pixels high: tile t displayed by rank t.
 std::vector<CompositorTile> ToCompositorTiles(const std::vector<TileRect>& tiles, int height);
 
-}  // namespace raysuite::video
+} // namespace raysuite::video

@@ -3,9 +3,11 @@
 #include <fstream>
 #include <sstream>
 
-namespace raysuite::video {
+namespace raysuite::video
+{
 
-DeliveryCounters& DeliveryCounters::operator+=(const DeliveryCounters& other) {
+DeliveryCounters& DeliveryCounters::operator+=(const DeliveryCounters& other)
+{
   TiledFrames += other.TiledFrames;
   BroadcastFrames += other.BroadcastFrames;
   PixelsFromCompositor += other.PixelsFromCompositor;
@@ -17,12 +19,14 @@ DeliveryCounters& DeliveryCounters::operator+=(const DeliveryCounters& other) {
   return *this;
 }
 
-std::array<std::uint64_t, DeliveryCounters::Fields> DeliveryCounters::ToArray() const {
-  return {TiledFrames, BroadcastFrames, PixelsFromCompositor, PictureBytesReceived, CompositorBytesSent,
-    FramesEncoded, EncodeNs, PeakResidentBytes};
+std::array<std::uint64_t, DeliveryCounters::Fields> DeliveryCounters::ToArray() const
+{
+  return { TiledFrames, BroadcastFrames, PixelsFromCompositor, PictureBytesReceived,
+    CompositorBytesSent, FramesEncoded, EncodeNs, PeakResidentBytes };
 }
 
-DeliveryCounters DeliveryCounters::FromArray(const std::uint64_t* v) {
+DeliveryCounters DeliveryCounters::FromArray(const std::uint64_t* v)
+{
   DeliveryCounters c;
   c.TiledFrames = v[0];
   c.BroadcastFrames = v[1];
@@ -35,27 +39,35 @@ DeliveryCounters DeliveryCounters::FromArray(const std::uint64_t* v) {
   return c;
 }
 
-std::string RankCountersJson(const std::vector<DeliveryCounters>& ranks, const std::vector<std::string>& tiles) {
+std::string RankCountersJson(
+  const std::vector<DeliveryCounters>& ranks, const std::vector<std::string>& tiles)
+{
   std::ostringstream out;
   out << "[";
-  for (std::size_t r = 0; r < ranks.size(); ++r) {
+  for (std::size_t r = 0; r < ranks.size(); ++r)
+  {
     const DeliveryCounters& c = ranks[r];
-    out << (r ? "," : "") << "{\"rank\":" << r << ",\"tile\":\"" << (r < tiles.size() ? tiles[r] : std::string())
-        << "\",\"tiled_frames\":" << c.TiledFrames << ",\"broadcast_frames\":" << c.BroadcastFrames
+    out << (r ? "," : "") << "{\"rank\":" << r << ",\"tile\":\""
+        << (r < tiles.size() ? tiles[r] : std::string()) << "\",\"tiled_frames\":" << c.TiledFrames
+        << ",\"broadcast_frames\":" << c.BroadcastFrames
         << ",\"pixels_from_compositor\":" << c.PixelsFromCompositor
         << ",\"picture_bytes_received\":" << c.PictureBytesReceived
-        << ",\"compositor_bytes_sent\":" << c.CompositorBytesSent << ",\"frames_encoded\":" << c.FramesEncoded
-        << ",\"encode_ns\":" << c.EncodeNs << ",\"peak_resident_bytes\":" << c.PeakResidentBytes << "}";
+        << ",\"compositor_bytes_sent\":" << c.CompositorBytesSent
+        << ",\"frames_encoded\":" << c.FramesEncoded << ",\"encode_ns\":" << c.EncodeNs
+        << ",\"peak_resident_bytes\":" << c.PeakResidentBytes << "}";
   }
   out << "]";
   return out.str();
 }
 
-std::uint64_t PeakResidentBytes() {
+std::uint64_t PeakResidentBytes()
+{
   std::ifstream status("/proc/self/status");
   std::string line;
-  while (std::getline(status, line)) {
-    if (line.rfind("VmHWM:", 0) == 0) {
+  while (std::getline(status, line))
+  {
+    if (line.rfind("VmHWM:", 0) == 0)
+    {
       std::istringstream fields(line.substr(6));
       std::uint64_t kib = 0;
       fields >> kib;
@@ -65,4 +77,4 @@ std::uint64_t PeakResidentBytes() {
   return 0;
 }
 
-}  // namespace raysuite::video
+} // namespace raysuite::video

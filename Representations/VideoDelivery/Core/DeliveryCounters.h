@@ -8,9 +8,11 @@
 #include <string>
 #include <vector>
 
-namespace raysuite::video {
+namespace raysuite::video
+{
 
-struct DeliveryCounters {
+struct DeliveryCounters
+{
   /// Pictures this rank streamed that came as its own tile from the
   /// compositor, and as the whole frame broadcast from rank 0.
   std::uint64_t TiledFrames = 0;
@@ -40,9 +42,10 @@ struct DeliveryCounters {
 
 /// The ranks' counters as JSON, one object per rank with its tile
 /// ("x y width height"): what the pvpython API returns.
-std::string RankCountersJson(const std::vector<DeliveryCounters>& ranks, const std::vector<std::string>& tiles);
+std::string RankCountersJson(
+  const std::vector<DeliveryCounters>& ranks, const std::vector<std::string>& tiles);
 
 /// This process's VmHWM in bytes from /proc/self/status (0 where there is none).
 std::uint64_t PeakResidentBytes();
 
-}  // namespace raysuite::video
+} // namespace raysuite::video

@@ -12,22 +12,30 @@
 #include <mutex>
 #include <optional>
 
-namespace raysuite::video {
+namespace raysuite::video
+{
 
 template <class T>
-class DropOldestQueue {
+class DropOldestQueue
+{
 public:
-  explicit DropOldestQueue(std::size_t capacity) : Capacity(capacity ? capacity : 1) {}
+  explicit DropOldestQueue(std::size_t capacity)
+    : Capacity(capacity ? capacity : 1)
+  {
+  }
 
   /// Adds without waiting; returns how many old items were dropped for it.
-  int Offer(T item) {
+  int Offer(T item)
+  {
     int dropped = 0;
     {
       std::lock_guard<std::mutex> lock(Mutex);
-      if (Closed) {
+      if (Closed)
+      {
         return 0;
       }
-      while (Items.size() >= Capacity) {
+      while (Items.size() >= Capacity)
+      {
         Items.pop_front();
         ++dropped;
       }
@@ -38,10 +46,12 @@ public:
     return dropped;
   }
   /// Adds, waiting for room; false when the queue was closed.
-  bool Push(T item) {
+  bool Push(T item)
+  {
     std::unique_lock<std::mutex> lock(Mutex);
     NotFull.wait(lock, [this] { return Closed || Items.size() < Capacity; });
-    if (Closed) {
+    if (Closed)
+    {
       return false;
     }
     Items.push_back(std::move(item));
@@ -50,19 +60,22 @@ public:
     return true;
   }
   /// The next item, waiting; empty when the queue was closed.
-  std::optional<T> Pop() {
+  std::optional<T> Pop()
+  {
     std::unique_lock<std::mutex> lock(Mutex);
     NotEmpty.wait(lock, [this] { return Closed || !Items.empty(); });
     return TakeFront(lock);
   }
   /// The next item if one comes within `timeout`.
   template <class Duration>
-  std::optional<T> PopFor(Duration timeout) {
+  std::optional<T> PopFor(Duration timeout)
+  {
     std::unique_lock<std::mutex> lock(Mutex);
     NotEmpty.wait_for(lock, timeout, [this] { return Closed || !Items.empty(); });
     return TakeFront(lock);
   }
-  void Close() {
+  void Close()
+  {
     {
       std::lock_guard<std::mutex> lock(Mutex);
       Closed = true;
@@ -72,14 +85,17 @@ public:
     NotFull.notify_all();
   }
   std::uint64_t GetDropped() const { return Dropped; }
-  std::size_t Size() const {
+  std::size_t Size() const
+  {
     std::lock_guard<std::mutex> lock(Mutex);
     return Items.size();
   }
 
 private:
-  std::optional<T> TakeFront(std::unique_lock<std::mutex>& lock) {
-    if (Closed || Items.empty()) {
+  std::optional<T> TakeFront(std::unique_lock<std::mutex>& lock)
+  {
+    if (Closed || Items.empty())
+    {
       return std::nullopt;
     }
     std::optional<T> item(std::move(Items.front()));
@@ -94,7 +110,7 @@ private:
   std::condition_variable NotEmpty, NotFull;
   std::deque<T> Items;
   bool Closed = false;
-  std::atomic<std::uint64_t> Dropped{0};
+  std::atomic<std::uint64_t> Dropped{ 0 };
 };
 
-}  // namespace raysuite::video
+} // namespace raysuite::video

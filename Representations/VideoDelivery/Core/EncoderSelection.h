@@ -6,7 +6,8 @@
 #include <string>
 #include <vector>
 
-namespace raysuite::video {
+namespace raysuite::video
+{
 
 /// Encoders to try for a codec, best first: NVENC, VAAPI, QSV, then the
 /// software encoder (libx264 / libx265). A non-empty `override` (a settings
@@ -25,4 +26,4 @@ std::string SelectFirstThatOpens(const std::vector<std::string>& candidates,
   const std::function<bool(const std::string&, std::string& reason)>& tryOpen,
   const std::function<void(const std::string&, const std::string&)>& onRefused);
 
-}  // namespace raysuite::video
+} // namespace raysuite::video

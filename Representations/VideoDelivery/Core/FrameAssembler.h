@@ -10,13 +10,16 @@
 #include <optional>
 #include <vector>
 
-namespace raysuite::video {
+namespace raysuite::video
+{
 
-class FrameAssembler {
+class FrameAssembler
+{
 public:
   /// `localTiles`: the tile indices this process shows (empty: all of them;
   /// several client processes driving one display each show theirs).
-  explicit FrameAssembler(int tileCount, std::vector<int> localTiles = {}, std::size_t framesKept = 8);
+  explicit FrameAssembler(
+    int tileCount, std::vector<int> localTiles = {}, std::size_t framesKept = 8);
 
   void Add(DecodedTile tile);
   /// The newest frame all tiles have arrived for.
@@ -32,11 +35,11 @@ public:
 
 private:
   int TileCount;
-  std::vector<int> Slot;  // tile index -> place in Pending, -1: not shown here
+  std::vector<int> Slot; // tile index -> place in Pending, -1: not shown here
   std::size_t FramesKept;
-  std::vector<std::map<std::uint64_t, DecodedTile>> Pending;  // per tile index
+  std::vector<std::map<std::uint64_t, DecodedTile>> Pending; // per tile index
   std::vector<DecodedTile> Last;
   std::uint64_t Dropped = 0, Assembled = 0;
 };
 
-}  // namespace raysuite::video
+} // namespace raysuite::video

@@ -2,7 +2,8 @@
 // libavutil error codes as text, and the log level RaySuite sets once.
 #include <string>
 
-namespace raysuite::video {
+namespace raysuite::video
+{
 
 /// av_strerror as a std::string.
 std::string LibavErrorText(int status);
@@ -11,4 +12,4 @@ std::string LibavErrorText(int status);
 /// unless RAYSUITE_VIDEO_LOG is set.
 void QuietLibavLogOnce();
 
-}  // namespace raysuite::video
+} // namespace raysuite::video

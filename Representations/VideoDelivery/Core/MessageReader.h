@@ -10,13 +10,23 @@
 #include <string>
 #include <vector>
 
-namespace raysuite::video {
+namespace raysuite::video
+{
 
-class MessageReader {
+class MessageReader
+{
 public:
-  explicit MessageReader(std::size_t frameLimit = 64u << 20) : FrameLimit(frameLimit) {}
+  explicit MessageReader(std::size_t frameLimit = 64u << 20)
+    : FrameLimit(frameLimit)
+  {
+  }
 
-  enum class Status { NeedMore, Ready, Error };
+  enum class Status
+  {
+    NeedMore,
+    Ready,
+    Error
+  };
 
   /// Appends received bytes.
   void Feed(const std::uint8_t* data, std::size_t size);
@@ -47,4 +57,4 @@ private:
   std::string Error;
 };
 
-}  // namespace raysuite::video
+} // namespace raysuite::video

@@ -12,9 +12,11 @@
 struct AVFormatContext;
 struct AVIOContext;
 
-namespace raysuite::video {
+namespace raysuite::video
+{
 
-class Mp4Fragmenter {
+class Mp4Fragmenter
+{
 public:
   explicit Mp4Fragmenter(const EncoderSettings& stream);
   ~Mp4Fragmenter();
@@ -37,4 +39,4 @@ private:
   std::int64_t Next = 0;
 };
 
-}  // namespace raysuite::video
+} // namespace raysuite::video

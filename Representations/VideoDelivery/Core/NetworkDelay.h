@@ -6,16 +6,19 @@
 #include <cstdint>
 #include <random>
 
-namespace raysuite::video {
+namespace raysuite::video
+{
 
-struct NetworkDelaySettings {
+struct NetworkDelaySettings
+{
   double DelayMs = 0;
   double JitterMs = 0;
   unsigned Seed = 1;
   bool Enabled() const { return DelayMs > 0 || JitterMs > 0; }
 };
 
-class NetworkDelay {
+class NetworkDelay
+{
 public:
   explicit NetworkDelay(const NetworkDelaySettings& settings);
   /// When a frame ready at `readyNs` may leave: never before the previous
@@ -28,4 +31,4 @@ private:
   std::int64_t LastDue = 0;
 };
 
-}  // namespace raysuite::video
+} // namespace raysuite::video

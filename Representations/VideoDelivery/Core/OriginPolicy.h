@@ -6,9 +6,11 @@
 #include <string>
 #include <vector>
 
-namespace raysuite::video {
+namespace raysuite::video
+{
 
-class OriginPolicy {
+class OriginPolicy
+{
 public:
   /// `boundAddress`: what the server listens on ("0.0.0.0" or "::": any
   /// interface); `extraHosts`: more names clients use (a proxy, an FQDN).
@@ -25,7 +27,7 @@ private:
 
   int Port;
   bool AnyInterface;
-  std::vector<std::string> Names;  // lower case; IPv6 in brackets
+  std::vector<std::string> Names; // lower case; IPv6 in brackets
 };
 
-}  // namespace raysuite::video
+} // namespace raysuite::video

@@ -9,13 +9,19 @@
 
 struct SwsContext;
 
-namespace raysuite::video {
+namespace raysuite::video
+{
 
 /// Which library converts: libyuv where it can (Fastest), or always
 /// libswscale (the peer the benchmark and tests measure libyuv against).
-enum class ConversionLibrary { Fastest, Libswscale };
+enum class ConversionLibrary
+{
+  Fastest,
+  Libswscale
+};
 
-class PixelConverter {
+class PixelConverter
+{
 public:
   /// threads = 0: one per core (libswscale only). BT.601 limited range, as
   /// the encoders signal.
@@ -39,7 +45,15 @@ public:
   const char* Library() const;
 
 private:
-  enum class Route { Swscale, RgbaToI420, RgbaToNv12, I420ToRgba, Nv12ToRgba, I420ToNv12 };
+  enum class Route
+  {
+    Swscale,
+    RgbaToI420,
+    RgbaToNv12,
+    I420ToRgba,
+    Nv12ToRgba,
+    I420ToNv12
+  };
   PixelConverter::Route Route = Route::Swscale;
   SwsContext* Context = nullptr;
   int Width;
@@ -48,4 +62,4 @@ private:
   int TargetFormat;
 };
 
-}  // namespace raysuite::video
+} // namespace raysuite::video

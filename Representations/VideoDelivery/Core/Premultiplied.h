@@ -4,9 +4,11 @@
 // laid over the background colour before it is encoded.
 #include <cstdint>
 
-namespace raysuite::video {
+namespace raysuite::video
+{
 
 /// In place: rgb += (255 - a) * background / 255, then a = 255.
-void LayOverBackground(std::uint8_t* rgba, int width, int height, int rowStride, const double background[3]);
+void LayOverBackground(
+  std::uint8_t* rgba, int width, int height, int rowStride, const double background[3]);
 
-}  // namespace raysuite::video
+} // namespace raysuite::video

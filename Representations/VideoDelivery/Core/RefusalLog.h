@@ -10,18 +10,24 @@
 #include <mutex>
 #include <string>
 
-namespace raysuite::video {
+namespace raysuite::video
+{
 
-class RefusalLog {
+class RefusalLog
+{
 public:
   using LogFunction = std::function<void(const std::string&)>;
   explicit RefusalLog(LogFunction log, std::chrono::milliseconds quiet = std::chrono::seconds(10))
-    : Log(std::move(log)), Quiet(quiet) {}
+    : Log(std::move(log))
+    , Quiet(quiet)
+  {
+  }
 
   void Refuse(const std::string& peer, const std::string& reason);
 
 private:
-  struct Kind {
+  struct Kind
+  {
     std::chrono::steady_clock::time_point Logged;
     std::uint64_t Unlogged = 0;
   };
@@ -31,4 +37,4 @@ private:
   std::map<std::string, Kind> Kinds;
 };
 
-}  // namespace raysuite::video
+} // namespace raysuite::video

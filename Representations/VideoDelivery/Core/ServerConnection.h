@@ -20,17 +20,20 @@
 #include <string>
 #include <thread>
 
-namespace raysuite::video {
+namespace raysuite::video
+{
 
-struct ConnectionCounters {
+struct ConnectionCounters
+{
   std::uint64_t FramesEncoded = 0;
-  std::uint64_t FramesUnchanged = 0;  // sent as "unchanged", not encoded
-  std::uint64_t FramesDropped = 0;    // never encoded: the client was behind
+  std::uint64_t FramesUnchanged = 0; // sent as "unchanged", not encoded
+  std::uint64_t FramesDropped = 0;   // never encoded: the client was behind
   std::uint64_t KeyFrames = 0;
   std::uint64_t BytesSent = 0;
-  std::uint64_t EncodeNs = 0;  // time spent in the encoder (tile balancing weighs it)
+  std::uint64_t EncodeNs = 0; // time spent in the encoder (tile balancing weighs it)
 
-  ConnectionCounters& operator+=(const ConnectionCounters& other) {
+  ConnectionCounters& operator+=(const ConnectionCounters& other)
+  {
     FramesEncoded += other.FramesEncoded;
     FramesUnchanged += other.FramesUnchanged;
     FramesDropped += other.FramesDropped;
@@ -41,22 +44,24 @@ struct ConnectionCounters {
   }
 };
 
-struct ConnectionSetup {
-  ConfigMessage Config;  // tile geometry; codec and encoder name filled in here
+struct ConnectionSetup
+{
+  ConfigMessage Config; // tile geometry; codec and encoder name filled in here
   EncoderSettings Encoder;
   HelloMessage Hello;
   NetworkDelaySettings Delay;
   std::size_t QueueFrames = 2;
-  std::chrono::milliseconds SendTimeout{30000};
+  std::chrono::milliseconds SendTimeout{ 30000 };
 };
 
-class ServerConnection {
+class ServerConnection
+{
 public:
   using InputHandler = std::function<void(const InputEventMessage&)>;
   using LogFunction = std::function<void(const std::string&)>;
 
-  ServerConnection(std::unique_ptr<StreamTransport> transport, ConnectionSetup setup, InputHandler input, LogFunction log,
-    LogFunction warn, StageStatistics* statistics);
+  ServerConnection(std::unique_ptr<StreamTransport> transport, ConnectionSetup setup,
+    InputHandler input, LogFunction log, LogFunction warn, StageStatistics* statistics);
   ~ServerConnection();
   ServerConnection(const ServerConnection&) = delete;
   ServerConnection& operator=(const ServerConnection&) = delete;
@@ -90,13 +95,14 @@ private:
   DropOldestQueue<std::shared_ptr<const GrabbedTile>> Grabbed;
   DropOldestQueue<std::shared_ptr<Outgoing>> ToDelay;
   DropOldestQueue<std::shared_ptr<Outgoing>> ToSend;
-  std::atomic<bool> Finished{false};
-  std::atomic<bool> KeyFrameWanted{true};
-  std::atomic<std::uint64_t> FramesEncoded{0}, FramesUnchanged{0}, KeyFrames{0}, BytesSent{0}, EncodeNs{0};
+  std::atomic<bool> Finished{ false };
+  std::atomic<bool> KeyFrameWanted{ true };
+  std::atomic<std::uint64_t> FramesEncoded{ 0 }, FramesUnchanged{ 0 }, KeyFrames{ 0 },
+    BytesSent{ 0 }, EncodeNs{ 0 };
   mutable std::mutex NameMutex;
   std::string EncoderName;
   std::once_flag Ended;
   std::thread Reader, Encoder, Delayer, Sender;
 };
 
-}  // namespace raysuite::video
+} // namespace raysuite::video

@@ -7,11 +7,16 @@
 #include <string>
 #include <vector>
 
-namespace raysuite::video {
+namespace raysuite::video
+{
 
-class StageStatistics {
+class StageStatistics
+{
 public:
-  explicit StageStatistics(std::size_t window = 4096) : Window(window) {}
+  explicit StageStatistics(std::size_t window = 4096)
+    : Window(window)
+  {
+  }
   void Add(const std::string& stage, double milliseconds);
   /// Median, or NaN without samples.
   double Median(const std::string& stage) const;
@@ -23,7 +28,8 @@ public:
 private:
   std::size_t Window;
   mutable std::mutex Mutex;
-  struct Ring {
+  struct Ring
+  {
     std::vector<double> Samples;
     std::size_t Next = 0;
     std::size_t Total = 0;
@@ -31,4 +37,4 @@ private:
   std::map<std::string, Ring> Stages;
 };
 
-}  // namespace raysuite::video
+} // namespace raysuite::video

@@ -9,7 +9,8 @@
 #include <string>
 #include <vector>
 
-namespace raysuite::video {
+namespace raysuite::video
+{
 
 /// 128 bits from the kernel's CSPRNG (getrandom), as 32 lower-case hex
 /// digits; throws std::runtime_error if no random bytes can be had.
@@ -23,11 +24,12 @@ bool IsUsableToken(const std::string& token);
 /// The browser page's address: http://host:port/ with ?token=... when there is one.
 std::string StreamUrl(const std::string& address, int port, const std::string& token);
 
-struct ConnectionInfo {
+struct ConnectionInfo
+{
   int Tiles = 1;
-  std::vector<std::string> Servers;  ///< "host:port", one per tile
-  std::string Token;                 ///< empty: the servers ask for none
-  std::string Url;                   ///< the browser page of servers[0]
+  std::vector<std::string> Servers; ///< "host:port", one per tile
+  std::string Token;                ///< empty: the servers ask for none
+  std::string Url;                  ///< the browser page of servers[0]
 };
 
 /// Writes `info` as JSON, readable by its owner only (it holds the token);
@@ -38,4 +40,4 @@ void WriteConnectionFile(const std::string& path, const ConnectionInfo& info);
 /// what is wrong with it.
 ConnectionInfo ReadConnectionFile(const std::string& path);
 
-}  // namespace raysuite::video
+} // namespace raysuite::video

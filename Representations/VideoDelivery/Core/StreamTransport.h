@@ -13,9 +13,11 @@
 #include <string>
 #include <vector>
 
-namespace raysuite::video {
+namespace raysuite::video
+{
 
-class StreamTransport {
+class StreamTransport
+{
 public:
   virtual ~StreamTransport() = default;
   /// Sends one framed protocol message (header + payload).
@@ -24,7 +26,8 @@ public:
   /// Ready, NeedMore (timeout, nothing whole yet) or Error (bad data or an
   /// unexpected type: `error` says why; the connection is to be closed).
   /// Throws ConnectionClosed when the peer left.
-  virtual MessageReader::Status Receive(Message& message, std::string& error, std::chrono::milliseconds timeout) = 0;
+  virtual MessageReader::Status Receive(
+    Message& message, std::string& error, std::chrono::milliseconds timeout) = 0;
   /// Only these message types are accepted from the peer from now on.
   void Allow(std::initializer_list<MessageType> types) { Reader.Allow(types); }
   /// Bytes of the peer's messages held now (bounded by the allowed types).
@@ -35,22 +38,29 @@ public:
   virtual const char* Kind() const = 0;
 
 protected:
-  explicit StreamTransport(std::size_t frameLimit) : Reader(frameLimit) {}
+  explicit StreamTransport(std::size_t frameLimit)
+    : Reader(frameLimit)
+  {
+  }
   /// The receive loop both transports share: the next whole message from
   /// Reader, calling `more(error, timeLeft)` for bytes whenever it needs
   /// some; `more` returns false on timeout and sets `error` on bad data.
-  MessageReader::Status NextMessage(Message& message, std::string& error, std::chrono::milliseconds timeout,
+  MessageReader::Status NextMessage(Message& message, std::string& error,
+    std::chrono::milliseconds timeout,
     const std::function<bool(std::string&, std::chrono::milliseconds)>& more);
 
   MessageReader Reader;
 };
 
 /// The protocol straight on a TCP socket.
-class TcpTransport final : public StreamTransport {
+class TcpTransport final : public StreamTransport
+{
 public:
-  TcpTransport(TcpSocket socket, std::size_t frameLimit, std::vector<std::uint8_t> alreadyRead = {});
+  TcpTransport(
+    TcpSocket socket, std::size_t frameLimit, std::vector<std::uint8_t> alreadyRead = {});
   void Send(const std::vector<std::uint8_t>& framed, std::chrono::milliseconds timeout) override;
-  MessageReader::Status Receive(Message& message, std::string& error, std::chrono::milliseconds timeout) override;
+  MessageReader::Status Receive(
+    Message& message, std::string& error, std::chrono::milliseconds timeout) override;
   void Shutdown() override { Socket.Shutdown(); }
   std::string PeerName() const override { return Peer; }
   const char* Kind() const override { return "tcp"; }
@@ -61,4 +71,4 @@ private:
   std::string Peer;
 };
 
-}  // namespace raysuite::video
+} // namespace raysuite::video

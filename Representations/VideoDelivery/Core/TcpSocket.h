@@ -7,14 +7,23 @@
 #include <stdexcept>
 #include <string>
 
-namespace raysuite::video {
+namespace raysuite::video
+{
 
-class TcpSocket {
+class TcpSocket
+{
 public:
   TcpSocket() = default;
-  explicit TcpSocket(int fd) : Fd(fd) {}
+  explicit TcpSocket(int fd)
+    : Fd(fd)
+  {
+  }
   ~TcpSocket() { Close(); }
-  TcpSocket(TcpSocket&& other) noexcept : Fd(other.Fd) { other.Fd = -1; }
+  TcpSocket(TcpSocket&& other) noexcept
+    : Fd(other.Fd)
+  {
+    other.Fd = -1;
+  }
   TcpSocket& operator=(TcpSocket&& other) noexcept;
   TcpSocket(const TcpSocket&) = delete;
   TcpSocket& operator=(const TcpSocket&) = delete;
@@ -56,8 +65,9 @@ using Deadline = std::chrono::steady_clock::time_point;
 std::chrono::milliseconds TimeLeft(Deadline deadline);
 
 /// Thrown when the peer closed the connection.
-struct ConnectionClosed : std::runtime_error {
+struct ConnectionClosed : std::runtime_error
+{
   using std::runtime_error::runtime_error;
 };
 
-}  // namespace raysuite::video
+} // namespace raysuite::video

@@ -17,27 +17,30 @@
 #include <string>
 #include <thread>
 
-namespace raysuite::video {
+namespace raysuite::video
+{
 
-struct StreamClientOptions {
+struct StreamClientOptions
+{
   std::string Host = "127.0.0.1";
   int Port = 0;
   std::string Token;
   std::string ClientName = "raysuite-video-client";
-  std::string Decoder;  // empty: NVDEC if it opens, else FFmpeg's
+  std::string Decoder; // empty: NVDEC if it opens, else FFmpeg's
   int DecoderThreads = 0;
   std::size_t QueueFrames = 2;
   std::size_t FrameLimit = 64u << 20;
   /// The largest view (pixels) a server may announce: larger ones end the
   /// stream before anything of that size is allocated.
   std::uint64_t MaximumViewPixels = 8192ull * 8192;
-  std::chrono::milliseconds ConnectTimeout{5000};
+  std::chrono::milliseconds ConnectTimeout{ 5000 };
   std::function<void(const std::string&)> Log;
 };
 
-struct DecodedTile {
+struct DecodedTile
+{
   std::uint64_t FrameNumber = 0;
-  ConfigMessage Config;  // where the tile sits in the view
+  ConfigMessage Config; // where the tile sits in the view
   bool Unchanged = false;
   bool KeyFrame = false;
   /// TileWidth x TileHeight x 4, top row first; shared with the previous
@@ -48,15 +51,17 @@ struct DecodedTile {
   std::size_t Bytes = 0;
 };
 
-struct ClientCounters {
+struct ClientCounters
+{
   std::uint64_t TilesReceived = 0;
   std::uint64_t TilesDecoded = 0;
   std::uint64_t TilesUnchanged = 0;
-  std::uint64_t TilesDropped = 0;  // decoded, never taken by the application
+  std::uint64_t TilesDropped = 0; // decoded, never taken by the application
   std::uint64_t BytesReceived = 0;
   std::uint64_t DecodeErrors = 0;
 
-  ClientCounters& operator+=(const ClientCounters& other) {
+  ClientCounters& operator+=(const ClientCounters& other)
+  {
     TilesReceived += other.TilesReceived;
     TilesDecoded += other.TilesDecoded;
     TilesUnchanged += other.TilesUnchanged;
@@ -67,7 +72,8 @@ struct ClientCounters {
   }
 };
 
-class TileStreamClient {
+class TileStreamClient
+{
 public:
   /// Connects, says hello and waits to be accepted; throws with the server's
   /// reason (e.g. wrong token) or on timeout.
@@ -111,10 +117,11 @@ private:
   std::mutex SendMutex;
   DropOldestQueue<std::shared_ptr<Received>> ToDecode;
   DropOldestQueue<DecodedTile> ToDisplay;
-  std::atomic<bool> Ended{false};
-  std::atomic<std::uint64_t> TilesReceived{0}, TilesDecoded{0}, TilesUnchanged{0}, BytesReceived{0}, DecodeErrors{0};
+  std::atomic<bool> Ended{ false };
+  std::atomic<std::uint64_t> TilesReceived{ 0 }, TilesDecoded{ 0 }, TilesUnchanged{ 0 },
+    BytesReceived{ 0 }, DecodeErrors{ 0 };
   StageStatistics Statistics;
   std::thread Receiver, Decoder;
 };
 
-}  // namespace raysuite::video
+} // namespace raysuite::video

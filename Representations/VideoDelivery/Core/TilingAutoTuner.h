@@ -11,20 +11,25 @@
 #include <tuple>
 #include <vector>
 
-namespace raysuite::video {
+namespace raysuite::video
+{
 
-struct Tiling {
-  std::vector<int> RowHeights;                 // top to bottom, sum = height
-  std::vector<std::vector<int>> ColumnWidths;  // per row, left to right, sum = width
-  bool operator<(const Tiling& other) const {
+struct Tiling
+{
+  std::vector<int> RowHeights;                // top to bottom, sum = height
+  std::vector<std::vector<int>> ColumnWidths; // per row, left to right, sum = width
+  bool operator<(const Tiling& other) const
+  {
     return std::tie(RowHeights, ColumnWidths) < std::tie(other.RowHeights, other.ColumnWidths);
   }
-  bool operator==(const Tiling& other) const {
+  bool operator==(const Tiling& other) const
+  {
     return RowHeights == other.RowHeights && ColumnWidths == other.ColumnWidths;
   }
 };
 
-class TilingAutoTuner {
+class TilingAutoTuner
+{
 public:
   /// `minimumSize`: no tile gets narrower or lower than this.
   TilingAutoTuner(int width, int height, int rows, int columns, int minimumSize = 16);
@@ -47,11 +52,11 @@ private:
 
   int MinimumSize;
   Tiling Current;
-  int Phase = 0;  // 0 rows, 1 columns, 2 done
+  int Phase = 0; // 0 rows, 1 columns, 2 done
   int Iterations = 0;
   std::set<Tiling> Seen;
   Tiling Best;
   double BestSeconds = -1;
 };
 
-}  // namespace raysuite::video
+} // namespace raysuite::video

@@ -3,9 +3,14 @@
 #include <cstdint>
 #include <string>
 
-namespace raysuite::video {
+namespace raysuite::video
+{
 
-enum class Codec : std::uint8_t { H264 = 0, HEVC = 1 };
+enum class Codec : std::uint8_t
+{
+  H264 = 0,
+  HEVC = 1
+};
 
 /// "h264" or "hevc".
 const char* CodecName(Codec codec);
@@ -14,7 +19,8 @@ Codec ParseCodec(const std::string& name);
 
 /// What a stream is encoded with. The defaults are the low-latency ones the
 /// thesis (6.5) and every remote-visualization peer use.
-struct EncoderSettings {
+struct EncoderSettings
+{
   video::Codec Codec = video::Codec::H264;
   int Width = 0;
   int Height = 0;
@@ -34,4 +40,4 @@ struct EncoderSettings {
   int ConversionThreads = 0;
 };
 
-}  // namespace raysuite::video
+} // namespace raysuite::video

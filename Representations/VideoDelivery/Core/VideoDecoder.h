@@ -13,15 +13,18 @@
 struct AVCodecContext;
 struct AVPacket;
 
-namespace raysuite::video {
+namespace raysuite::video
+{
 
 class PixelConverter;
 
-class VideoDecoder {
+class VideoDecoder
+{
 public:
   using Warning = std::function<void(const std::string&)>;
   /// `decoder` empty: the first of DecoderCandidates that opens.
-  explicit VideoDecoder(video::Codec codec, const std::string& decoder = {}, Warning warn = {}, int threads = 0);
+  explicit VideoDecoder(
+    video::Codec codec, const std::string& decoder = {}, Warning warn = {}, int threads = 0);
   ~VideoDecoder();
   VideoDecoder(const VideoDecoder&) = delete;
   VideoDecoder& operator=(const VideoDecoder&) = delete;
@@ -50,4 +53,4 @@ private:
   std::unique_ptr<PixelConverter> RgbaConverter;
 };
 
-}  // namespace raysuite::video
+} // namespace raysuite::video

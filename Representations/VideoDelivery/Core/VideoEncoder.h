@@ -14,15 +14,18 @@ struct AVCodecContext;
 struct AVBufferRef;
 struct AVPacket;
 
-namespace raysuite::video {
+namespace raysuite::video
+{
 
-struct EncodedFrame {
-  std::vector<std::uint8_t> Data;  ///< Annex B access unit
+struct EncodedFrame
+{
+  std::vector<std::uint8_t> Data; ///< Annex B access unit
   bool KeyFrame = false;
-  std::int64_t Index = 0;          ///< running number of this encoder's frames
+  std::int64_t Index = 0; ///< running number of this encoder's frames
 };
 
-class VideoEncoder {
+class VideoEncoder
+{
 public:
   using Warning = std::function<void(const std::string&)>;
   /// Opens the first encoder of EncoderCandidates that works; hardware
@@ -49,10 +52,10 @@ private:
   EncoderSettings Settings;
   std::string Name;
   AVCodecContext* Context = nullptr;
-  AVBufferRef* Device = nullptr;   // VAAPI / QSV device
+  AVBufferRef* Device = nullptr; // VAAPI / QSV device
   AVPacket* Packet = nullptr;
   int InputFormat = -1;
   std::int64_t Count = 0;
 };
 
-}  // namespace raysuite::video
+} // namespace raysuite::video

@@ -3,13 +3,16 @@
 // frames move between pipeline threads without copies.
 #include <memory>
 
-extern "C" {
+extern "C"
+{
 #include <libavutil/frame.h>
 }
 
-namespace raysuite::video {
+namespace raysuite::video
+{
 
-struct AVFrameDeleter {
+struct AVFrameDeleter
+{
   void operator()(AVFrame* frame) const { av_frame_free(&frame); }
 };
 using VideoFrame = std::unique_ptr<AVFrame, AVFrameDeleter>;
@@ -21,4 +24,4 @@ VideoFrame AllocateVideoFrame(int width, int height, int pixelFormat);
 /// conversion (no copy; the memory must outlive the frame).
 VideoFrame WrapRgba(unsigned char* rgba, int width, int height, int rowStride);
 
-}  // namespace raysuite::video
+} // namespace raysuite::video

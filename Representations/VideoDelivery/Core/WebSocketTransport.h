@@ -6,13 +6,16 @@
 
 #include <mutex>
 
-namespace raysuite::video {
+namespace raysuite::video
+{
 
-class WebSocketTransport final : public StreamTransport {
+class WebSocketTransport final : public StreamTransport
+{
 public:
   WebSocketTransport(TcpSocket socket, std::size_t frameLimit);
   void Send(const std::vector<std::uint8_t>& framed, std::chrono::milliseconds timeout) override;
-  MessageReader::Status Receive(Message& message, std::string& error, std::chrono::milliseconds timeout) override;
+  MessageReader::Status Receive(
+    Message& message, std::string& error, std::chrono::milliseconds timeout) override;
   void Shutdown() override { Socket.Shutdown(); }
   std::string PeerName() const override { return Peer; }
   const char* Kind() const override { return "websocket"; }
@@ -21,7 +24,8 @@ public:
 private:
   // Parses whole WebSocket frames out of Raw into the message reader.
   bool Unwrap(std::string& error, std::chrono::milliseconds timeout);
-  void SendFrame(std::uint8_t opcode, const std::uint8_t* data, std::size_t size, std::chrono::milliseconds timeout);
+  void SendFrame(std::uint8_t opcode, const std::uint8_t* data, std::size_t size,
+    std::chrono::milliseconds timeout);
 
   TcpSocket Socket;
   std::vector<std::uint8_t> Raw;
@@ -29,4 +33,4 @@ private:
   std::mutex SendMutex;
 };
 
-}  // namespace raysuite::video
+} // namespace raysuite::video

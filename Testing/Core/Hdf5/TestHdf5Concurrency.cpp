@@ -94,8 +94,8 @@ class Hdf5Concurrency : public ::testing::Test
 protected:
   void SetUp() override
   {
-    this->Directory = std::filesystem::temp_directory_path() /
-      ("raysuite-hdf5-" + std::to_string(::getpid()));
+    this->Directory =
+      std::filesystem::temp_directory_path() / ("raysuite-hdf5-" + std::to_string(::getpid()));
     std::filesystem::create_directories(this->Directory);
   }
   void TearDown() override
@@ -149,12 +149,14 @@ protected:
     const std::vector<double> values =
       h5::ReadVector<double>(dataset.Get(), shape, H5T_NATIVE_DOUBLE, path + ":/values");
     const bool same = shape.Dims == std::vector<hsize_t>{ Side, Side } &&
-      values == ValuesOf(thread, round) && h5::ReadIntegerAttribute(file.Get(), "thread", path) == thread &&
+      values == ValuesOf(thread, round) &&
+      h5::ReadIntegerAttribute(file.Get(), "thread", path) == thread &&
       h5::ReadStringAttribute(file.Get(), "name", path) == "thread " + std::to_string(thread);
     occupancy.Leave();
     if (!same)
     {
-      throw std::runtime_error(path + " does not hold what thread " + std::to_string(thread) + " wrote");
+      throw std::runtime_error(
+        path + " does not hold what thread " + std::to_string(thread) + " wrote");
     }
   }
 
@@ -261,7 +263,8 @@ TEST_F(Hdf5Concurrency, ScopesOnManyThreadsLeaveThePrintHandlerAsTheyFoundIt)
   // Control: outside a scope the same failure does reach the handler.
   {
     const h5::Hdf5Lock lock; // not quiet, still one thread at a time
-    const h5::Hdf5Handle file(H5Fopen((this->FileOf(0, 0) + ".missing").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+    const h5::Hdf5Handle file(
+      H5Fopen((this->FileOf(0, 0) + ".missing").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
     EXPECT_FALSE(file);
     H5Eclear2(H5E_DEFAULT);
   }

@@ -417,7 +417,8 @@ TEST_F(LdiCorruption, WrongDatasetTypes)
       H5Tset_size(type.Get(), 4);
       Replace(f, scalars, type.Get(), { 3 }, "abcdefghijkl");
     });
-  ExpectRejected(scalars + ": expected a rank-1 4-byte float dataset, found a rank-1 string dataset");
+  ExpectRejected(
+    scalars + ": expected a rank-1 4-byte float dataset, found a rank-1 string dataset");
 }
 
 TEST_F(LdiCorruption, WrongRank)
@@ -657,7 +658,8 @@ TEST_F(LdiCorruption, PredictionAttributes)
   const int one = 1;
   this->Edit(
     [&](hid_t f) { SetAttribute(f, "/", layout::VersionAttribute, H5T_NATIVE_INT, &one); });
-  ExpectRejected(depth + ": expected a rank-1 4-byte float dataset, found a rank-1 unsigned 4-byte");
+  ExpectRejected(
+    depth + ": expected a rank-1 4-byte float dataset, found a rank-1 unsigned 4-byte");
 }
 
 // Edited through HDF5, so every checksum is recomputed: only the format's
@@ -671,8 +673,12 @@ TEST_F(LdiCorruption, CraftedAttributesWithValidChecksums)
   {
     this->File = this->WriteValid("near" + std::to_string(near) + ".h5", DepthStorage::Quantized16);
     this->Edit([&](hid_t f) { SetAttribute(f, View0, "near", H5T_NATIVE_DOUBLE, &near); });
-    const std::string text = near == -2.0 ? "-2" : near == -1e-9 ? "-1e-09" : std::signbit(near) ? "-0" : "0";
-    ExpectRejected(View0 + ": camera attribute 'near' (" + text + ") is not positive on a perspective view");
+    const std::string text = near == -2.0 ? "-2"
+      : near == -1e-9                     ? "-1e-09"
+      : std::signbit(near)                ? "-0"
+                                          : "0";
+    ExpectRejected(
+      View0 + ": camera attribute 'near' (" + text + ") is not positive on a perspective view");
   }
   // A tiny positive near (a camera inside the volume) is read.
   this->File = this->WriteValid("inside.h5", DepthStorage::Quantized16);
@@ -700,18 +706,22 @@ TEST_F(LdiCorruption, CraftedAttributesWithValidChecksums)
   // float of another size is not read as one.
   const std::string persistence = Branches0 + "/persistence";
   const std::string scalars = View0 + "/" + layout::ScalarsDataset;
-  for (const auto& [path, type, found] : { std::make_tuple(persistence, H5T_IEEE_F32LE, "8-byte float dataset, found a rank-1 4"),
-         std::make_tuple(scalars, H5T_IEEE_F64LE, "4-byte float dataset, found a rank-1 8") })
+  for (const auto& [path, type, found] :
+    { std::make_tuple(persistence, H5T_IEEE_F32LE, "8-byte float dataset, found a rank-1 4"),
+      std::make_tuple(scalars, H5T_IEEE_F64LE, "4-byte float dataset, found a rank-1 8") })
   {
     this->File = this->WriteValid("size.h5", DepthStorage::Quantized16);
     this->Edit(
       [&, path = path, type = type](hid_t f)
       {
         const std::vector<double> values(std::size_t(ElementCount(f, path)), 0.5);
-        const Hdf5Handle space(H5Screate_simple(1, std::vector<hsize_t>{ values.size() }.data(), nullptr));
+        const Hdf5Handle space(
+          H5Screate_simple(1, std::vector<hsize_t>{ values.size() }.data(), nullptr));
         Delete(f, path);
-        const Hdf5Handle d(H5Dcreate2(f, path.c_str(), type, space.Get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
-        ASSERT_GE(H5Dwrite(d.Get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), 0);
+        const Hdf5Handle d(
+          H5Dcreate2(f, path.c_str(), type, space.Get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+        ASSERT_GE(
+          H5Dwrite(d.Get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), 0);
       });
     ExpectRejected(path + ": expected a rank-1 " + found + "-byte float dataset");
   }
