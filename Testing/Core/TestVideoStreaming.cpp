@@ -60,6 +60,24 @@ DecodedTile PushAndReceive(TileStreamServer& server, TileStreamClient& client,
   return {};
 }
 
+/// Waits until the server has accepted count connections in all: a client
+/// that just left may still count among the live ones for a moment, so
+/// WaitForClients alone can return before the next client is there.
+bool WaitForAccepted(
+  const TileStreamServer& server, std::uint64_t count, std::chrono::milliseconds timeout)
+{
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (server.Counters().ConnectionsAccepted < count)
+  {
+    if (std::chrono::steady_clock::now() > deadline)
+    {
+      return false;
+    }
+    std::this_thread::sleep_for(2ms);
+  }
+  return true;
+}
+
 } // namespace
 
 TEST(VideoStreaming, DropOldestQueueDropsAndCloses)
@@ -346,11 +364,13 @@ TEST(VideoStreaming, ClientsCanLeaveAndComeBackMidStream)
   for (int round = 0; round < 3; ++round)
   {
     TileStreamClient client(ClientOf(server));
+    ASSERT_TRUE(WaitForAccepted(server, std::uint64_t(round) + 1, 5s));
     ASSERT_TRUE(server.WaitForClients(1, 5s));
     for (int i = 0; i < 4; ++i, ++f)
     {
       auto rgba = RenderedLikeFrame(w, h, static_cast<int>(f));
       DecodedTile tile = PushAndReceive(server, client, rgba, w, h, f);
+      ASSERT_TRUE(tile.Rgba) << "round " << round << " frame " << i;
       EXPECT_EQ(tile.KeyFrame, i == 0) << "a new client starts with an IDR";
       const double ssim = Ssim(rgba.data(), tile.Rgba->data(), w, h, w * 4);
       std::printf("round %d frame %d: SSIM %.5f\n", round, i, ssim);
