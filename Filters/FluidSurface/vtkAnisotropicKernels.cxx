@@ -4,6 +4,7 @@
 #include "Core/AnisotropicKernels.h"
 #include "Core/HugePages.h"
 #include "Core/OrderStatistics.h"
+#include "RaySuiteStructKnob.h"
 #include "vtkControllerRankReduction.h"
 #include "vtkGhostedParticleKernels.h"
 
@@ -43,34 +44,19 @@ vtkAnisotropicKernels::~vtkAnisotropicKernels() = default;
 
 // Each knob reads and writes its field of Kernel (Modified() when it
 // changes, clamped as the XML's range).
-#define RAYSUITE_KERNEL_KNOB(Name, Type, Lo, Hi)                                                   \
-  void vtkAnisotropicKernels::Set##Name(Type value)                                                \
-  {                                                                                                \
-    const auto clamped = decltype(this->Kernel->Name)(std::clamp<Type>(value, Lo, Hi));            \
-    if (this->Kernel->Name != clamped)                                                             \
-    {                                                                                              \
-      this->Kernel->Name = clamped;                                                                \
-      this->Modified();                                                                            \
-    }                                                                                              \
-  }                                                                                                \
-  Type vtkAnisotropicKernels::Get##Name() const                                                    \
-  {                                                                                                \
-    return Type(this->Kernel->Name);                                                               \
-  }
-RAYSUITE_KERNEL_KNOB(ThickBoundaryRadius, double, 0.0, 10.0)
-RAYSUITE_KERNEL_KNOB(ComponentRadius, double, 0.0, 10.0)
-RAYSUITE_KERNEL_KNOB(SmoothingRadius, double, 0.0, 10.0)
-RAYSUITE_KERNEL_KNOB(Lambda, double, 0.0, 1.0)
-RAYSUITE_KERNEL_KNOB(LambdaFewNeighbors, double, 0.0, 1.0)
-RAYSUITE_KERNEL_KNOB(ScalingSamples, int, 1, 1000000)
-RAYSUITE_KERNEL_KNOB(ScalingBuckets, int, 1, 1000)
-RAYSUITE_KERNEL_KNOB(ScalingDegree, int, 0, 8)
-RAYSUITE_KERNEL_KNOB(AnisotropyRatio, double, 1.0, 100.0)
-RAYSUITE_KERNEL_KNOB(MaxNormalizedVelocity, double, 1e-6, 1e6)
-RAYSUITE_KERNEL_KNOB(MaxDeformation, double, 0.0, 10.0)
-RAYSUITE_KERNEL_KNOB(IsolatedSize, double, 1e-3, 10.0)
-RAYSUITE_KERNEL_KNOB(InnerSphereScale, double, 0.0, 10.0)
-#undef RAYSUITE_KERNEL_KNOB
+RAYSUITE_STRUCT_KNOB(vtkAnisotropicKernels, Kernel, ThickBoundaryRadius, double, 0.0, 10.0)
+RAYSUITE_STRUCT_KNOB(vtkAnisotropicKernels, Kernel, ComponentRadius, double, 0.0, 10.0)
+RAYSUITE_STRUCT_KNOB(vtkAnisotropicKernels, Kernel, SmoothingRadius, double, 0.0, 10.0)
+RAYSUITE_STRUCT_KNOB(vtkAnisotropicKernels, Kernel, Lambda, double, 0.0, 1.0)
+RAYSUITE_STRUCT_KNOB(vtkAnisotropicKernels, Kernel, LambdaFewNeighbors, double, 0.0, 1.0)
+RAYSUITE_STRUCT_KNOB(vtkAnisotropicKernels, Kernel, ScalingSamples, int, 1, 1000000)
+RAYSUITE_STRUCT_KNOB(vtkAnisotropicKernels, Kernel, ScalingBuckets, int, 1, 1000)
+RAYSUITE_STRUCT_KNOB(vtkAnisotropicKernels, Kernel, ScalingDegree, int, 0, 8)
+RAYSUITE_STRUCT_KNOB(vtkAnisotropicKernels, Kernel, AnisotropyRatio, double, 1.0, 100.0)
+RAYSUITE_STRUCT_KNOB(vtkAnisotropicKernels, Kernel, MaxNormalizedVelocity, double, 1e-6, 1e6)
+RAYSUITE_STRUCT_KNOB(vtkAnisotropicKernels, Kernel, MaxDeformation, double, 0.0, 10.0)
+RAYSUITE_STRUCT_KNOB(vtkAnisotropicKernels, Kernel, IsolatedSize, double, 1e-3, 10.0)
+RAYSUITE_STRUCT_KNOB(vtkAnisotropicKernels, Kernel, InnerSphereScale, double, 0.0, 10.0)
 
 namespace
 {

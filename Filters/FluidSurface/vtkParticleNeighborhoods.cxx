@@ -4,6 +4,7 @@
 #include "Core/HashGrid.h"
 #include "Core/OrderStatistics.h"
 #include "Core/ParticleNeighborhoods.h"
+#include "RaySuiteStructKnob.h"
 #include "vtkControllerRankReduction.h"
 #include "vtkParticleGhostExchange.h"
 
@@ -71,24 +72,11 @@ vtkParticleNeighborhoods::vtkParticleNeighborhoods()
 
 // Each knob reads and writes its field of Neighborhood (Modified() when it
 // changes, clamped as the XML's range).
-#define RAYSUITE_NEIGHBORHOOD_KNOB(Name, Type, Lo, Hi)                                             \
-  void vtkParticleNeighborhoods::Set##Name(Type value)                                             \
-  {                                                                                                \
-    const auto clamped = decltype(this->Neighborhood->Name)(std::clamp<Type>(value, Lo, Hi));      \
-    if (this->Neighborhood->Name != clamped)                                                       \
-    {                                                                                              \
-      this->Neighborhood->Name = clamped;                                                          \
-      this->Modified();                                                                            \
-    }                                                                                              \
-  }                                                                                                \
-  Type vtkParticleNeighborhoods::Get##Name() const                                                 \
-  {                                                                                                \
-    return Type(this->Neighborhood->Name);                                                         \
-  }
-RAYSUITE_NEIGHBORHOOD_KNOB(SpacingFactor, double, 1e-3, 10.0)
-RAYSUITE_NEIGHBORHOOD_KNOB(IsolatedNeighborThreshold, int, 0, 100000)
-RAYSUITE_NEIGHBORHOOD_KNOB(BoundaryNeighborRatio, double, 0.0, 1.0)
-#undef RAYSUITE_NEIGHBORHOOD_KNOB
+RAYSUITE_STRUCT_KNOB(vtkParticleNeighborhoods, Neighborhood, SpacingFactor, double, 1e-3, 10.0)
+RAYSUITE_STRUCT_KNOB(
+  vtkParticleNeighborhoods, Neighborhood, IsolatedNeighborThreshold, int, 0, 100000)
+RAYSUITE_STRUCT_KNOB(
+  vtkParticleNeighborhoods, Neighborhood, BoundaryNeighborRatio, double, 0.0, 1.0)
 
 vtkParticleNeighborhoods::~vtkParticleNeighborhoods()
 {
