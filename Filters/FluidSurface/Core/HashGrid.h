@@ -127,16 +127,31 @@ template <typename Visitor>
 void HashGrid<Real>::VisitPoints(
   Index begin, Index end, const Real q[3], double r2, Visitor& visit) const
 {
-  for (Index s = begin; s < end; ++s)
+  // Filter first, without a branch per point, then visit: whether a point
+  // of a query's outer cells lies within the radius is close to a coin toss,
+  // and a mispredicted branch per point cost more than its distance. The
+  // points are visited in the same order either way.
+  constexpr Index Chunk = 64;
+  Index hit[Chunk];
+  double hitD2[Chunk];
+  for (Index s0 = begin; s0 < end; s0 += Chunk)
   {
-    const Real* p = &this->SortedXYZ[3 * std::size_t(s)];
-    const double dx = double(p[0]) - double(q[0]);
-    const double dy = double(p[1]) - double(q[1]);
-    const double dz = double(p[2]) - double(q[2]);
-    const double d2 = dx * dx + dy * dy + dz * dz;
-    if (d2 <= r2)
+    const Index s1 = end - s0 > Chunk ? s0 + Chunk : end;
+    Index hits = 0;
+    for (Index s = s0; s < s1; ++s)
     {
-      visit(this->Order[s], d2);
+      const Real* p = &this->SortedXYZ[3 * std::size_t(s)];
+      const double dx = double(p[0]) - double(q[0]);
+      const double dy = double(p[1]) - double(q[1]);
+      const double dz = double(p[2]) - double(q[2]);
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      hit[hits] = s;
+      hitD2[hits] = d2;
+      hits += Index(d2 <= r2);
+    }
+    for (Index h = 0; h < hits; ++h)
+    {
+      visit(this->Order[hit[h]], hitD2[h]);
     }
   }
 }
