@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -282,4 +283,74 @@ TEST(HashGrid, ConcurrentQueriesAgree)
     th.join();
   }
   EXPECT_EQ(serial, parallel);
+}
+
+// Queries keep the runs of their last box per thread; these are the ways a
+// kept box could answer for the wrong points.
+TEST(HashGrid, QueriesInSortedOrderShareBoxesAndStayExact)
+{
+  // Every point queried at radius = cell, in the grid's own order: the
+  // densities' pattern, where most queries repeat the previous box.
+  const auto xyz = Uniform<double>(2000, 11);
+  HashGrid<double> grid;
+  grid.Build(xyz.data(), 2000, 0.06);
+  grid.AdoptSortedOrder([](std::uint32_t a, std::uint32_t b) { return a < b; });
+  const double* sorted = grid.GetSortedPoints(); // point i at 3 i now
+  const std::vector<double> inSortedOrder(sorted, sorted + xyz.size());
+  for (std::size_t i = 0; i < 2000; ++i)
+  {
+    const double* q = &inSortedOrder[3 * i];
+    ASSERT_EQ(GridQuery(grid, q, 0.06), BruteForce(inSortedOrder, q, 0.06)) << "point " << i;
+  }
+}
+
+TEST(HashGrid, ARebuiltGridAnswersForItsNewPoints)
+{
+  // The same object, the same cells and the same query box, other points:
+  // the box kept from before the rebuild must not be used.
+  const auto a = Uniform<double>(500, 12), b = Uniform<double>(500, 13);
+  const std::array<double, 3> origin{ 0.0, 0.0, 0.0 };
+  const double q[3] = { 0.5, 0.5, 0.5 };
+  HashGrid<double> grid;
+  grid.Build(a.data(), 500, 0.1, origin);
+  const auto before = GridQuery(grid, q, 0.1);
+  ASSERT_EQ(before, BruteForce(a, q, 0.1));
+  grid.Build(b.data(), 500, 0.1, origin);
+  const auto after = GridQuery(grid, q, 0.1);
+  EXPECT_EQ(after, BruteForce(b, q, 0.1));
+  EXPECT_NE(after, before); // control: the two sets answer differently here
+  EXPECT_EQ(grid.CountInRadius(q, 0.1), BruteForce(b, q, 0.1).size());
+}
+
+TEST(HashGrid, AlternatingGridsAndNestedQueriesStayExact)
+{
+  // Two grids with the same cells queried in turn, and a query made from
+  // inside another query's visitor (the outer one's runs are in use).
+  const auto a = Uniform<double>(800, 14), b = Uniform<double>(800, 15);
+  const std::array<double, 3> origin{ 0.0, 0.0, 0.0 };
+  HashGrid<double> ga, gb;
+  ga.Build(a.data(), 800, 0.08, origin);
+  gb.Build(b.data(), 800, 0.08, origin);
+  for (std::size_t i = 0; i < 100; ++i)
+  {
+    const double* q = &a[3 * i];
+    EXPECT_EQ(GridQuery(ga, q, 0.08), BruteForce(a, q, 0.08));
+    EXPECT_EQ(GridQuery(gb, q, 0.08), BruteForce(b, q, 0.08));
+  }
+  const double q[3] = { 0.3, 0.6, 0.4 }, inner[3] = { 0.7, 0.2, 0.5 };
+  std::vector<std::uint32_t> outer, nested;
+  ga.ForEachInRadius(q, 0.08,
+    [&](std::uint32_t i, double)
+    {
+      outer.push_back(i);
+      if (outer.size() == 1)
+      {
+        nested = GridQuery(ga, inner, 0.08);
+      }
+    });
+  std::sort(outer.begin(), outer.end());
+  EXPECT_EQ(outer, BruteForce(a, q, 0.08));
+  EXPECT_EQ(nested, BruteForce(a, inner, 0.08));
+  ASSERT_FALSE(outer.empty());
+  EXPECT_NE(nested, outer); // control: different places, different points
 }

@@ -7,6 +7,7 @@
 #include <tbb/parallel_sort.h>
 
 #include <algorithm>
+#include <atomic>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -34,6 +35,10 @@ struct Bounds
     this->Finite = this->Finite && o.Finite;
   }
 };
+
+/// Numbers every Build of any grid: a cached query box of a grid that has
+/// been built again (or of another grid at the same address) is never used.
+std::atomic<std::uint64_t> Builds{ 0 };
 } // namespace
 
 template <typename Real>
@@ -107,6 +112,7 @@ void HashGrid<Real>::BuildFrom(
   this->CellStart.assign(1, 0);
   this->Table.clear();
   this->TableMask = 0;
+  this->BuildId = ++Builds;
   this->CellSize = cellSize;
   this->InverseCellSize = 1.0 / cellSize;
   if (count == 0)
@@ -227,10 +233,56 @@ void HashGrid<Real>::BuildFrom(
 }
 
 template <typename Real>
+void HashGrid<Real>::FindRuns(
+  const std::array<std::int64_t, 3>& lo, const std::array<std::int64_t, 3>& hi, BoxRuns& box) const
+{
+  box.Grid = this, box.Build = this->BuildId, box.Low = lo, box.High = hi;
+  box.Runs.clear();
+  // Cells are sorted by key with x in the lowest bits, so the non-empty
+  // cells of one row (j, k) that follow each other in x are adjacent in
+  // CellKeys and their points contiguous: one hash lookup per run of cells.
+  for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
+  {
+    for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
+    {
+      for (std::int64_t i = lo[0]; i <= hi[0]; ++i)
+      {
+        const std::uint32_t cell = this->FindCell(PackKey(i, j, k));
+        if (cell == EmptySlot)
+        {
+          continue;
+        }
+        std::uint32_t end = cell + 1;
+        while (
+          i < hi[0] && end < this->CellKeys.size() && this->CellKeys[end] == PackKey(i + 1, j, k))
+        {
+          ++i;
+          ++end;
+        }
+        box.Runs.emplace_back(this->CellStart[cell], this->CellStart[end]);
+      }
+    }
+  }
+}
+
+template <typename Real>
 std::size_t HashGrid<Real>::CountInRadius(const Real q[3], double radius) const
 {
+  // Counted without visiting: no branch per point at all.
   std::size_t n = 0;
-  this->ForEachInRadius(q, radius, [&n](Index, double) { ++n; });
+  if (!(radius >= 0.0))
+  {
+    return n;
+  }
+  const double r2 = radius * radius;
+  this->ForEachRun(q, radius,
+    [&](Index begin, Index end)
+    {
+      for (Index s = begin; s < end; ++s)
+      {
+        n += std::size_t(this->SquaredDistance(s, q) <= r2);
+      }
+    });
   return n;
 }
 

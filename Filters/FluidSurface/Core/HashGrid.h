@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <utility>
 #include <vector>
 
 namespace raysuite::fluid
@@ -104,10 +105,36 @@ private:
   /// Index into CellKeys of the cell with this key, or EmptySlot.
   std::uint32_t FindCell(Key key) const;
 
+  /// The runs of sorted points of the non-empty cells in a box of cells.
+  struct BoxRuns
+  {
+    const HashGrid* Grid = nullptr;
+    std::uint64_t Build = 0;
+    std::array<std::int64_t, 3> Low{}, High{};
+    std::vector<std::pair<Index, Index>> Runs;
+    bool Busy = false;
+  };
+  /// Fills `box` with the runs of cells [lo, hi] (one hash lookup per run).
+  void FindRuns(const std::array<std::int64_t, 3>& lo, const std::array<std::int64_t, 3>& hi,
+    BoxRuns& box) const;
+  /// Calls `run(begin, end)` for each run of sorted points whose cells
+  /// meet the box of the query (q +- radius).
+  template <typename RunVisitor>
+  void ForEachRun(const Real q[3], double radius, RunVisitor&& run) const;
+  /// Squared distance from q to sorted point s.
+  double SquaredDistance(Index s, const Real q[3]) const
+  {
+    const Real* p = &this->SortedXYZ[3 * std::size_t(s)];
+    const double dx = double(p[0]) - double(q[0]);
+    const double dy = double(p[1]) - double(q[1]);
+    const double dz = double(p[2]) - double(q[2]);
+    return dx * dx + dy * dy + dz * dz;
+  }
   /// Visits the sorted points [begin, end) within sqrt(r2) of q.
   template <typename Visitor>
   void VisitPoints(Index begin, Index end, const Real q[3], double r2, Visitor& visit) const;
 
+  std::uint64_t BuildId = 0; ///< unique per Build: what a query's cached box belongs to
   double CellSize = 1.0;
   double InverseCellSize = 1.0;
   std::array<double, 3> Origin{ 0, 0, 0 };
@@ -140,11 +167,7 @@ void HashGrid<Real>::VisitPoints(
     Index hits = 0;
     for (Index s = s0; s < s1; ++s)
     {
-      const Real* p = &this->SortedXYZ[3 * std::size_t(s)];
-      const double dx = double(p[0]) - double(q[0]);
-      const double dy = double(p[1]) - double(q[1]);
-      const double dz = double(p[2]) - double(q[2]);
-      const double d2 = dx * dx + dy * dy + dz * dz;
+      const double d2 = this->SquaredDistance(s, q);
       hit[hits] = s;
       hitD2[hits] = d2;
       hits += Index(d2 <= r2);
@@ -157,14 +180,13 @@ void HashGrid<Real>::VisitPoints(
 }
 
 template <typename Real>
-template <typename Visitor>
-void HashGrid<Real>::ForEachInRadius(const Real q[3], double radius, Visitor&& visit) const
+template <typename RunVisitor>
+void HashGrid<Real>::ForEachRun(const Real q[3], double radius, RunVisitor&& run) const
 {
   if (this->Order.empty() || !(radius >= 0.0))
   {
     return;
   }
-  const double r2 = radius * radius;
   // Cell range of the query box, clamped to the occupied cells so that a
   // radius larger than the whole data set stays cheap.
   std::array<std::int64_t, 3> lo, hi;
@@ -193,36 +215,48 @@ void HashGrid<Real>::ForEachInRadius(const Real q[3], double radius, Visitor&& v
       const std::int64_t k = std::int64_t(key >> (2 * AxisBits));
       if (i >= lo[0] && i <= hi[0] && j >= lo[1] && j <= hi[1] && k >= lo[2] && k <= hi[2])
       {
-        this->VisitPoints(this->CellStart[c], this->CellStart[c + 1], q, r2, visit);
+        run(this->CellStart[c], this->CellStart[c + 1]);
       }
     }
     return;
   }
-  // Cells are sorted by key with x in the lowest bits, so the non-empty
-  // cells of one row (j, k) that follow each other in x are adjacent in
-  // CellKeys and their points contiguous: one hash lookup per run of cells.
-  for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
+  // Queries in the points' sorted order mostly repeat the last box: its
+  // runs are kept per thread (a nested query finds the cache busy and
+  // makes its own).
+  thread_local BoxRuns cache;
+  if (cache.Busy)
   {
-    for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
+    BoxRuns own;
+    this->FindRuns(lo, hi, own);
+    for (const auto& r : own.Runs)
     {
-      for (std::int64_t i = lo[0]; i <= hi[0]; ++i)
-      {
-        const std::uint32_t cell = this->FindCell(PackKey(i, j, k));
-        if (cell == EmptySlot)
-        {
-          continue;
-        }
-        std::uint32_t end = cell + 1;
-        while (
-          i < hi[0] && end < this->CellKeys.size() && this->CellKeys[end] == PackKey(i + 1, j, k))
-        {
-          ++i;
-          ++end;
-        }
-        this->VisitPoints(this->CellStart[cell], this->CellStart[end], q, r2, visit);
-      }
+      run(r.first, r.second);
     }
+    return;
   }
+  if (cache.Grid != this || cache.Build != this->BuildId || cache.Low != lo || cache.High != hi)
+  {
+    this->FindRuns(lo, hi, cache);
+  }
+  cache.Busy = true;
+  for (const auto& r : cache.Runs)
+  {
+    run(r.first, r.second);
+  }
+  cache.Busy = false;
+}
+
+template <typename Real>
+template <typename Visitor>
+void HashGrid<Real>::ForEachInRadius(const Real q[3], double radius, Visitor&& visit) const
+{
+  if (!(radius >= 0.0))
+  {
+    return;
+  }
+  const double r2 = radius * radius;
+  this->ForEachRun(
+    q, radius, [&](Index begin, Index end) { this->VisitPoints(begin, end, q, r2, visit); });
 }
 
 template <typename Real>
