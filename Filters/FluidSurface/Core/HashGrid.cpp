@@ -233,10 +233,17 @@ void HashGrid<Real>::BuildFrom(
 }
 
 template <typename Real>
+typename HashGrid<Real>::BoxRuns& HashGrid<Real>::KeptBox()
+{
+  thread_local BoxRuns kept;
+  return kept;
+}
+
+template <typename Real>
 void HashGrid<Real>::FindRuns(
   const std::array<std::int64_t, 3>& lo, const std::array<std::int64_t, 3>& hi, BoxRuns& box) const
 {
-  box.Grid = this, box.Build = this->BuildId, box.Low = lo, box.High = hi;
+  box.Build = this->BuildId, box.Low = lo, box.High = hi;
   box.Runs.clear();
   // Cells are sorted by key with x in the lowest bits, so the non-empty
   // cells of one row (j, k) that follow each other in x are adjacent in

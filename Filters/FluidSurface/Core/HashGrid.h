@@ -105,15 +105,17 @@ private:
   /// Index into CellKeys of the cell with this key, or EmptySlot.
   std::uint32_t FindCell(Key key) const;
 
-  /// The runs of sorted points of the non-empty cells in a box of cells.
+  /// The runs of sorted points of the non-empty cells in a box of cells,
+  /// and the Build they belong to (build numbers are unique over all grids).
   struct BoxRuns
   {
-    const HashGrid* Grid = nullptr;
     std::uint64_t Build = 0;
     std::array<std::int64_t, 3> Low{}, High{};
     std::vector<std::pair<Index, Index>> Runs;
-    bool Busy = false;
+    bool Busy = false; ///< a query is walking these runs
   };
+  /// This thread's kept box (one for all grids of this point type).
+  static BoxRuns& KeptBox();
   /// Fills `box` with the runs of cells [lo, hi] (one hash lookup per run).
   void FindRuns(const std::array<std::int64_t, 3>& lo, const std::array<std::int64_t, 3>& hi,
     BoxRuns& box) const;
@@ -221,29 +223,26 @@ void HashGrid<Real>::ForEachRun(const Real q[3], double radius, RunVisitor&& run
     return;
   }
   // Queries in the points' sorted order mostly repeat the last box: its
-  // runs are kept per thread (a nested query finds the cache busy and
-  // makes its own).
-  thread_local BoxRuns cache;
-  if (cache.Busy)
+  // runs are kept per thread. A query made from inside another's visitor
+  // finds the kept box busy and makes its own.
+  BoxRuns& kept = KeptBox();
+  BoxRuns own;
+  BoxRuns& box = kept.Busy ? own : kept;
+  if (&box == &own || box.Build != this->BuildId || box.Low != lo || box.High != hi)
   {
-    BoxRuns own;
-    this->FindRuns(lo, hi, own);
-    for (const auto& r : own.Runs)
-    {
-      run(r.first, r.second);
-    }
-    return;
+    this->FindRuns(lo, hi, box);
   }
-  if (cache.Grid != this || cache.Build != this->BuildId || cache.Low != lo || cache.High != hi)
+  struct Walking // busy until the walk ends, also when a visitor throws
   {
-    this->FindRuns(lo, hi, cache);
-  }
-  cache.Busy = true;
-  for (const auto& r : cache.Runs)
+    bool& Busy;
+    ~Walking() { this->Busy = false; }
+  };
+  box.Busy = true;
+  const Walking walking{ box.Busy };
+  for (const auto& r : box.Runs)
   {
     run(r.first, r.second);
   }
-  cache.Busy = false;
 }
 
 template <typename Real>
